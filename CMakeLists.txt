@@ -1,0 +1,43 @@
+# Groundwork: a Qt6 workbench for robot task planning with 3D-grounded vision-language models.
+# pipeline/ is the GUI-free core, widgets/ the Qt6 + VTK views on it, app/ the executable.
+cmake_minimum_required(VERSION 3.22)
+project(Groundwork VERSION 0.1.0 LANGUAGES C CXX)  # C: VTK's MPI module needs it (PLATFORM.md)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(GW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(GW_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+
+# --- Dependencies, all from Debian's archive (scripts/install-deps.sh) -------------------------
+# Qt6 first: PCL's VTK config otherwise defines the versionless Qt:: targets from Qt5.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Test Charts WebSockets)
+find_package(MPI COMPONENTS C)  # must precede PCL/VTK: VTK::mpi refers to MPI::MPI_C
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation
+                                          sample_consensus features surface)
+# PCL's io target drags Debian's Qt5 VTK module into every consumer; Groundwork is Qt6.
+get_target_property(_pcl_io_libs pcl_io INTERFACE_LINK_LIBRARIES)
+list(FILTER _pcl_io_libs EXCLUDE REGEX "GUISupportQt|Qt5")
+set_property(TARGET pcl_io PROPERTY INTERFACE_LINK_LIBRARIES "${_pcl_io_libs}")
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CURL REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(orocos_kdl REQUIRED)
+
+enable_testing()
+
+add_subdirectory(pipeline)
+add_subdirectory(widgets)
+add_subdirectory(app)
+add_subdirectory(tests)

@@ -1,0 +1,27 @@
+// The table of groundwork's subcommands. Each entry's run() gets argv starting at the command name
+// and returns the process exit code (0 ok, 1 failed on bad input, 2 bad usage).
+#pragma once
+
+namespace gw::app {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int argc, char** argv);
+};
+
+int runPerceive(int argc, char** argv);
+int runRegister(int argc, char** argv);
+int runBench(int argc, char** argv);
+
+
+inline const auto& commandTable() {
+  static const Command table[] = {
+      {"perceive", "sensor data -> annotated image, confidence map and scene.json", runPerceive},
+      {"register", "project a LiDAR scan into a camera image (KITTI calibration)", runRegister},
+      {"bench", "benchmarks that print JSON figures (bench perceive --pcd FILE)", runBench},
+  };
+  return table;
+}
+
+}  // namespace gw::app
