@@ -7,9 +7,12 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_AUTOMOC ON)  # QtTest and widget classes use Q_OBJECT
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
+# Optimised with symbols and with asserts kept: perception loops need -O3's vectorisation.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g" CACHE STRING "" FORCE)
 
 option(GW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -23,10 +26,12 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Test Charts WebSockets
 find_package(MPI COMPONENTS C)  # must precede PCL/VTK: VTK::mpi refers to MPI::MPI_C
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters segmentation
                                           sample_consensus features surface)
-# PCL's io target drags Debian's Qt5 VTK module into every consumer; Groundwork is Qt6.
-get_target_property(_pcl_io_libs pcl_io INTERFACE_LINK_LIBRARIES)
-list(FILTER _pcl_io_libs EXCLUDE REGEX "GUISupportQt|Qt5")
-set_property(TARGET pcl_io PROPERTY INTERFACE_LINK_LIBRARIES "${_pcl_io_libs}")
+# PCL's targets drag Debian's Qt5 VTK module into every consumer; Groundwork is Qt6.
+foreach(_pcl_target pcl_io pcl_surface)
+  get_target_property(_pcl_libs ${_pcl_target} INTERFACE_LINK_LIBRARIES)
+  list(FILTER _pcl_libs EXCLUDE REGEX "GUISupportQt|Qt5")
+  set_property(TARGET ${_pcl_target} PROPERTY INTERFACE_LINK_LIBRARIES "${_pcl_libs}")
+endforeach()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -13,8 +13,9 @@ endfunction()
 
 # In dependency order: a stage may link only the stages above it.
 set(GW_STAGE_FOLDERS
-  core sensors registration preprocess segmentation confidence markers perception
-  models prompts plan loop archive robot)
+  core registration sensors preprocess segmentation confidence markers perception
+  models prompts plan loop archive robot
+  CACHE STRING "Pipeline stage folders to build, in dependency order")
 foreach(_folder IN LISTS GW_STAGE_FOLDERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_folder}/CMakeLists.txt)
     add_subdirectory(${_folder})

@@ -13,6 +13,8 @@ struct Command {
 int runPerceive(int argc, char** argv);
 int runRegister(int argc, char** argv);
 int runBench(int argc, char** argv);
+int runAsk(int argc, char** argv);
+int runVerify(int argc, char** argv);
 
 
 inline const auto& commandTable() {
@@ -20,6 +22,8 @@ inline const auto& commandTable() {
       {"perceive", "sensor data -> annotated image, confidence map and scene.json", runPerceive},
       {"register", "project a LiDAR scan into a camera image (KITTI calibration)", runRegister},
       {"bench", "benchmarks that print JSON figures (bench perceive --pcd FILE)", runBench},
+      {"ask", "one planning request to a model backend -> request, raw and parsed answer", runAsk},
+      {"verify", "check a plan against a scene -> findings, executability, task success", runVerify},
   };
   return table;
 }

@@ -47,6 +47,11 @@ struct ChatReply {
   nlohmann::json parsed;     // the JSON object extracted from raw; null when none was found
   double latencyMs = 0;
   Usage usage;
+  // Empty when the answer is usable. Otherwise why it is not: "unparsable answer: ..." (no JSON
+  // object in raw) or "schema violation: ..." (parsed does not match request.responseSchema).
+  // The exchange itself succeeded, so raw and parsed stay available to show or to feed back.
+  std::string answerError;
+  bool answerValid() const { return answerError.empty(); }
 };
 
 class ModelBackend {

@@ -1,0 +1,182 @@
+// `groundwork ask`: fills a prompt template from a scene.json and a task, sends it once to a model
+// backend (OpenAI-compatible, Ollama, the offline planner, or a recorded session) and writes the
+// request, the raw answer, the parsed plan, latency and token usage to one JSON file.
+#include "commands/commands.h"
+
+#include "core/files.h"
+#include "models/backend_factory.h"
+#include "prompts/prompt_builder.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace gw::app {
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "groundwork ask: %s\n", message.c_str());
+  return 1;
+}
+
+int usage(const std::string& message) {
+  std::fprintf(stderr, "groundwork ask: %s (see --help)\n", message.c_str());
+  return 2;
+}
+
+std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
+
+Result<double> number(const std::string& text, const std::string& option, double lo, double hi) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v) && v >= lo && v <= hi) return v;
+  } catch (const std::exception&) {
+  }
+  return makeError("--" + option + ": expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                   ", got '" + text + "'");
+}
+
+Result<ChatImage> loadImage(const std::string& path) {
+  auto bytes = readFile(path, 64ull * 1024 * 1024);
+  if (!bytes) return Error{bytes.error()};
+  ChatImage image;
+  image.bytes = std::move(bytes.value());
+  if (image.bytes.rfind("\x89PNG", 0) == 0) image.mimeType = "image/png";
+  else if (image.bytes.rfind("\xFF\xD8", 0) == 0) image.mimeType = "image/jpeg";
+  else return makeError(path + ": not a PNG or JPEG image");
+  return image;
+}
+
+void addOptions(QCommandLineParser& p) {
+  p.addOptions({
+      {"scene", "scene.json written by `groundwork perceive`.", "FILE"},
+      {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
+      {"task", "The task, e.g. \"put the mug on the plate\".", "TEXT"},
+      {"strategy", "Prompt strategy: direct (default) or iterative.", "NAME", "direct"},
+      {"backend", "openai, ollama, offline (default) or replay.", "NAME"},
+      {"base-url", "Server base URL (openai: up to /v1, default $OPENAI_BASE_URL or "
+                   "https://api.openai.com/v1; ollama: default $OLLAMA_HOST or http://127.0.0.1:11434).", "URL"},
+      {"model", "Model name on the server (openai and ollama).", "NAME"},
+      {"timeout", "Seconds allowed per attempt (default 300).", "SECONDS", "300"},
+      {"attempts", "Attempts on connection errors, 429 and 5xx (default 4).", "N", "4"},
+      {"stream", "Stream the answer (server-sent events / Ollama chunks) and echo it to stderr."},
+      {"structured", "How the schema reaches the server: auto (default), json_schema, json_object, "
+                     "instruction.", "MODE", "auto"},
+      {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
+      {"feedback", "Supervisor feedback to include in the prompt.", "TEXT"},
+      {"max-tokens", "Token limit of the answer (default 2048).", "N", "2048"},
+      {"temperature", "Sampling temperature (default 0).", "T", "0"},
+      {"record", "Record the call into this session file.", "FILE"},
+      {"replay", "Answer from this recorded session (implies --backend replay).", "FILE"},
+      {"out", "Output JSON file.", "FILE"},
+  });
+}
+
+Result<BackendConfig> backendConfig(const QCommandLineParser& p) {
+  BackendConfig c;
+  c.kind = p.isSet("backend") ? opt(p, "backend") : p.isSet("replay") ? "replay" : "offline";
+  if (p.isSet("replay") && c.kind != "replay") return makeError("--replay goes with --backend replay only");
+  if (c.kind == "replay" && !p.isSet("replay")) return makeError("--backend replay needs --replay FILE");
+  c.replayPath = opt(p, "replay");
+  c.baseUrl = opt(p, "base-url");
+  c.model = opt(p, "model");
+  c.recordPath = opt(p, "record");
+  c.stream = p.isSet("stream");
+  auto timeout = number(opt(p, "timeout"), "timeout", 0.1, 86400);
+  if (!timeout) return Error{timeout.error()};
+  c.timeoutS = *timeout;
+  auto attempts = number(opt(p, "attempts"), "attempts", 1, 20);
+  if (!attempts) return Error{attempts.error()};
+  c.maxAttempts = static_cast<int>(*attempts);
+  auto structured = structuredOutputFromName(opt(p, "structured"));
+  if (!structured) return Error{structured.error()};
+  c.structured = *structured;
+  if (c.stream) c.onText = [](const std::string& text) { std::fputs(text.c_str(), stderr); };
+  return c;
+}
+
+Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p) {
+  VlmPromptInputs in;
+  in.strategy = opt(p, "strategy");
+  in.task = opt(p, "task");
+  in.feedback = opt(p, "feedback");
+  auto scene = loadPromptScene(opt(p, "scene"));
+  if (!scene) return Error{scene.error()};
+  in.scene = std::move(scene.value());
+  if (p.isSet("image")) {
+    auto image = loadImage(opt(p, "image"));
+    if (!image) return Error{image.error()};
+    in.images.push_back(std::move(image.value()));
+  }
+  auto tokens = number(opt(p, "max-tokens"), "max-tokens", 1, 1e6);
+  if (!tokens) return Error{tokens.error()};
+  in.maxTokens = static_cast<int>(*tokens);
+  auto temperature = number(opt(p, "temperature"), "temperature", 0, 2);
+  if (!temperature) return Error{temperature.error()};
+  in.temperature = *temperature;
+  return in;
+}
+
+nlohmann::json outputJson(const ChatReply& reply) {
+  nlohmann::json out = {{"backend", reply.backend},
+                        {"model", reply.model},
+                        {"request", reply.request},
+                        {"raw", reply.raw},
+                        {"parsed", reply.parsed},
+                        {"latency_ms", std::round(reply.latencyMs * 1000) / 1000},
+                        {"usage", {{"prompt_tokens", reply.usage.promptTokens},
+                                   {"completion_tokens", reply.usage.completionTokens}}}};
+  if (!reply.answerError.empty()) out["answer_error"] = reply.answerError;
+  return out;
+}
+
+}  // namespace
+
+int runAsk(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Send one planning request to a model backend and write {request, raw, parsed, latency_ms, "
+      "usage} to --out. The API key comes from $OPENAI_API_KEY and is never written anywhere.");
+  parser.addHelpOption();
+  addOptions(parser);
+  if (!parser.parse(app.arguments())) return usage(parser.errorText().toStdString());
+  if (parser.isSet("help")) {
+    std::printf("%s", qPrintable(parser.helpText()));
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty())
+    return usage("unexpected argument '" + parser.positionalArguments().first().toStdString() + "'");
+  for (const char* required : {"scene", "task", "out"})
+    if (!parser.isSet(required)) return usage(std::string("--") + required + " is required");
+  const std::string strategy = opt(parser, "strategy");
+  if (strategy != "direct" && strategy != "iterative") return usage("--strategy must be direct or iterative");
+  auto config = backendConfig(parser);
+  if (!config) return usage(config.error());
+  auto inputs = promptInputs(parser);
+  if (!inputs) return fail(inputs.error());
+  if (inputs->images.empty() && (config->kind == "openai" || config->kind == "ollama"))
+    std::fprintf(stderr, "groundwork ask: note: no --image, the model sees the text only\n");
+  auto library = PromptLibrary::standard(opt(parser, "prompts"));
+  if (!library) return fail(library.error());
+  auto request = buildVlmRequest(*library, *inputs);
+  if (!request) return fail(request.error());
+  auto backend = makeBackend(*config);
+  if (!backend) return fail(backend.error());
+  auto reply = (*backend)->chat(*request);
+  if (config->stream) std::fputs("\n", stderr);
+  if (!reply) return fail(reply.error());
+  const std::string out = opt(parser, "out");
+  const auto text = outputJson(*reply).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  if (auto st = writeFile(out, text); !st) return fail(st.error());
+  if (!reply->answerValid()) return fail(reply->answerError + " (the raw answer is in " + out + ")");
+  std::printf("%s: %s answered in %.0f ms (%d + %d tokens)\n", out.c_str(), reply->model.c_str(), reply->latencyMs,
+              reply->usage.promptTokens, reply->usage.completionTokens);
+  return 0;
+}
+
+}  // namespace gw::app

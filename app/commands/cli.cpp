@@ -1,0 +1,158 @@
+#include "commands/cli.h"
+
+#include "sensors/frame_source.h"
+#include "sensors/intrinsics_io.h"
+#include "sensors/lidar_input.h"
+#include "sensors/pcd_input.h"
+#include "sensors/rgbd_input.h"
+
+#include <cmath>
+#include <cstdio>
+#include <variant>
+
+namespace gw::app {
+
+QStringList argumentsOf(int argc, char** argv) {
+  QStringList args;
+  for (int i = 0; i < argc; ++i) args << QString::fromLocal8Bit(argv[i]);
+  return args;
+}
+
+std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& args,
+                               const char* description) {
+  parser.setApplicationDescription(QString::fromUtf8(description));
+  parser.addHelpOption();
+  if (!parser.parse(args)) return usage(parser.errorText().toStdString());
+  if (parser.isSet(QStringLiteral("help"))) {
+    std::printf("%s", parser.helpText().toLocal8Bit().constData());
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty())
+    return usage("unexpected argument '" + parser.positionalArguments().first().toStdString() + "'");
+  return std::nullopt;
+}
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "groundwork: %s\n", message.c_str());
+  return 1;
+}
+
+int usage(const std::string& message) {
+  std::fprintf(stderr, "groundwork: %s (see --help)\n", message.c_str());
+  return 2;
+}
+
+void addInputOptions(QCommandLineParser& p) {
+  p.addOptions({
+      {"pcd", "An organized colour PCD (x y z rgb/rgba).", "FILE"},
+      {"rgb", "Colour image of an RGB-D pair.", "FILE"},
+      {"depth", "16-bit depth image of an RGB-D pair.", "FILE"},
+      {"depth-scale", "Depth units per metre (TUM 5000, Redwood 1000).", "S"},
+      {"intrinsics", "fx,fy,cx,cy, or an Open3D intrinsics JSON file.", "K"},
+      {"image", "Camera image for a LiDAR scan.", "FILE"},
+      {"lidar", "LiDAR scan: KITTI .bin, PCD or PLY.", "FILE"},
+      {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
+      {"scene", "Scene description JSON (see README).", "FILE"},
+      {"frame", "Frame of a scene sequence to perceive (default: the last).", "N"},
+      {"masks", "Object label image (PNG, 0 = background, k = object k).", "FILE"},
+  });
+}
+
+namespace {
+
+std::string opt(const QCommandLineParser& p, const char* name) {
+  return p.value(QString::fromLatin1(name)).toStdString();
+}
+
+Result<Intrinsics> intrinsicsFrom(const std::string& text) {
+  if (text.find(',') != std::string::npos) return parseIntrinsics(text);
+  return loadIntrinsicsJson(text);
+}
+
+Result<double> positiveNumber(const std::string& text, const std::string& what) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && v > 0 && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  return makeError(what + ": expected a positive number, got '" + text + "'");
+}
+
+std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
+  auto scene = loadSceneDescription(opt(p, "scene"));
+  if (!scene) return InputError{scene.error()};
+  auto source = makeFrameSource(*scene);
+  const int count = source->frameCount();
+  int index = count - 1;
+  if (p.isSet("frame")) {
+    bool ok = false;
+    index = p.value("frame").toInt(&ok);
+    if (!ok || index < 0 || index >= count)
+      return InputError{"--frame: expected 0.." + std::to_string(count - 1), true};
+  }
+  LoadedInput in;
+  for (int i = 0; i <= index; ++i) {
+    auto frame = source->frame(i);
+    if (!frame) return InputError{frame.error()};
+    if (i < index) in.history.push_back(std::move(*frame));
+    else in.frame = std::move(*frame);
+  }
+  in.masksPath = scene->masksPath;
+  for (const auto& o : scene->objects) in.naming.known.push_back({o.label, o.name, o.fragile});
+  in.scene = std::move(*scene);
+  return in;
+}
+
+}  // namespace
+
+std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
+  const int forms = (p.isSet("pcd") ? 1 : 0) + (p.isSet("rgb") || p.isSet("depth") ? 1 : 0) +
+                    (p.isSet("image") || p.isSet("lidar") ? 1 : 0) + (p.isSet("scene") ? 1 : 0);
+  if (forms != 1)
+    return InputError{"give exactly one input: --pcd FILE | --rgb FILE --depth FILE --depth-scale S "
+                      "--intrinsics K | --image FILE --lidar FILE --kitti-calib FILE | --scene FILE",
+                      true};
+  std::variant<LoadedInput, InputError> result;
+  if (p.isSet("scene")) {
+    result = fromScene(p);
+  } else {
+    LoadedInput in;
+    Result<Frame> frame = makeError("no input");
+    if (p.isSet("pcd")) {
+      frame = loadOrganizedPcd(opt(p, "pcd"));
+    } else if (p.isSet("rgb")) {
+      if (!p.isSet("depth") || !p.isSet("depth-scale") || !p.isSet("intrinsics"))
+        return InputError{"--rgb needs --depth, --depth-scale and --intrinsics", true};
+      auto scale = positiveNumber(opt(p, "depth-scale"), "--depth-scale");
+      if (!scale) return InputError{scale.error(), true};
+      auto K = intrinsicsFrom(opt(p, "intrinsics"));
+      if (!K) return InputError{K.error()};
+      frame = loadRgbd(opt(p, "rgb"), opt(p, "depth"), *scale, *K);
+    } else {
+      if (!p.isSet("image") || !p.isSet("lidar") || !p.isSet("kitti-calib"))
+        return InputError{"--image needs --lidar and --kitti-calib", true};
+      auto calib = loadKittiCalib(opt(p, "kitti-calib"));
+      if (!calib) return InputError{calib.error()};
+      frame = loadLidarCamera(opt(p, "image"), opt(p, "lidar"), *calib);
+    }
+    if (!frame) return InputError{frame.error()};
+    in.frame = std::move(*frame);
+    result = std::move(in);
+  }
+  if (auto* in = std::get_if<LoadedInput>(&result); in && p.isSet("masks")) in->masksPath = opt(p, "masks");
+  return result;
+}
+
+std::unique_ptr<Segmenter> makeSegmenter(const LoadedInput& input) {
+  if (!input.masksPath.empty()) return std::make_unique<MaskFileSegmenter>(input.masksPath, input.naming);
+  return std::make_unique<TabletopSegmenter>(TabletopParams{}, input.naming);
+}
+
+std::vector<const Frame*> historyPointers(const LoadedInput& input) {
+  std::vector<const Frame*> out;
+  for (const auto& f : input.history) out.push_back(&f);
+  return out;
+}
+
+}  // namespace gw::app

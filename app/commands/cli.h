@@ -1,0 +1,58 @@
+// Helpers shared by the subcommands: option parsing on top of QCommandLineParser, the input forms
+// of `perceive` (a PCD, an RGB-D pair, an image with a LiDAR scan, or a scene file) and messages.
+#pragma once
+
+#include "core/frame.h"
+#include "core/result.h"
+#include "segmentation/segmentation.h"
+#include "sensors/scene_description.h"
+
+#include <QCommandLineParser>
+#include <QStringList>
+
+#include <memory>
+#include <optional>
+#include <variant>
+#include <string>
+#include <vector>
+
+namespace gw::app {
+
+// argv as a QStringList (argv[0] is the command name).
+QStringList argumentsOf(int argc, char** argv);
+
+// Parses; on --help prints help and returns 0, on a usage error prints it and returns 2;
+// std::nullopt means "go on".
+std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& args,
+                               const char* description);
+
+int fail(const std::string& message);   // prints "groundwork: <message>", returns 1
+int usage(const std::string& message);  // prints it with a --help hint, returns 2
+
+// Adds --pcd, --rgb, --depth, --depth-scale, --intrinsics, --image, --lidar, --kitti-calib,
+// --scene, --frame, --masks.
+void addInputOptions(QCommandLineParser& parser);
+
+// The frames that one input form gives: the frame to perceive, the previous frames (for the
+// temporal term), and what the scene file says about objects and masks.
+struct LoadedInput {
+  Frame frame;
+  std::vector<Frame> history;  // oldest first
+  std::optional<SceneDescription> scene;
+  std::string masksPath;
+  ObjectNaming naming;
+};
+
+// Fails with a usage message (isUsageError set) when not exactly one input form is given.
+struct InputError {
+  std::string message;
+  bool isUsageError = false;
+};
+std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& parser);
+
+// The mask-file segmenter when masks are named, else the built-in tabletop segmenter.
+std::unique_ptr<Segmenter> makeSegmenter(const LoadedInput& input);
+
+std::vector<const Frame*> historyPointers(const LoadedInput& input);
+
+}  // namespace gw::app

@@ -1,0 +1,65 @@
+// groundwork perceive: sensor data -> annotated.png, confidence.png, scene.json, cloud_base.pcd.
+#include "commands/cli.h"
+#include "commands/commands.h"
+
+#include "perception/perception.h"
+
+#include <cstdio>
+#include <variant>
+
+namespace gw::app {
+
+int runPerceive(int argc, char** argv) {
+  QCommandLineParser p;
+  addInputOptions(p);
+  p.addOptions({
+      {"weights", "Confidence weights: default|precision|dynamic|cluttered|l1,l2,l3,l4.", "W",
+       "default"},
+      {"ground", "Ground removal after segmentation: none|cone-cells|ransac.", "M", "none"},
+      {"equalize", "Histogram-equalise the colour image first."},
+      {"max-depth", "Drop points farther than this many metres.", "M"},
+      {"out", "Output folder (created).", "DIR"},
+  });
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Runs the perception stages on one frame and writes DIR/annotated.png, "
+                              "DIR/confidence.png, DIR/scene.json and DIR/cloud_base.pcd."))
+    return *code;
+  if (!p.isSet("out")) return usage("--out DIR is required");
+
+  PerceptionOptions options;
+  auto weights = parseWeights(p.value("weights").toStdString());
+  if (!weights) return usage(weights.error());
+  options.confidence.weights = *weights;
+  const QString ground = p.value("ground");
+  if (ground == "cone-cells") options.ground = GroundRemoval::ConeCells;
+  else if (ground == "ransac") options.ground = GroundRemoval::Ransac;
+  else if (ground != "none") return usage("--ground: expected none, cone-cells or ransac");
+  options.equalizeColour = p.isSet("equalize");
+  if (p.isSet("max-depth")) {
+    bool ok = false;
+    options.maxDepthM = p.value("max-depth").toDouble(&ok);
+    if (!ok || options.maxDepthM <= 0) return usage("--max-depth: expected a positive number");
+  }
+
+  auto loaded = loadInput(p);
+  if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
+  LoadedInput& input = std::get<LoadedInput>(loaded);
+  auto segmenter = makeSegmenter(input);
+  const std::vector<const Frame*> history = historyPointers(input);
+  auto result = runPerception(input.frame, history, *segmenter, options);
+  if (!result) return fail(result.error());
+  const std::string out = p.value("out").toStdString();
+  if (auto st = writePerceptionOutputs(*result, out); !st) return fail(st.error());
+
+  std::printf("perceived %s (%dx%d, %zu previous frames, segmenter %s)\n", result->frame.source.c_str(),
+              result->frame.width(), result->frame.height(), history.size(),
+              result->segmenterName.c_str());
+  for (const auto& m : result->markers)
+    std::printf("  %-36s C=%.3f  mask %d px\n", markerLabel(m).c_str(),
+                m.hasMarker() ? m.marker().confidence : 0.0, m.maskPixels);
+  std::printf("wrote %s/annotated.png, %s/confidence.png, %s/scene.json, %s/cloud_base.pcd\n",
+              out.c_str(), out.c_str(), out.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace gw::app

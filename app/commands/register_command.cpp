@@ -1,0 +1,76 @@
+// groundwork register: project a KITTI LiDAR scan into its camera image and write the projected
+// points (projected.csv) and a depth-coloured overlay (overlay.png).
+#include "commands/cli.h"
+#include "commands/commands.h"
+
+#include "core/files.h"
+#include "registration/overlay.h"
+#include "registration/projection.h"
+#include "sensors/intrinsics_io.h"
+#include "sensors/lidar_input.h"
+#include "sensors/rgbd_input.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gw::app {
+namespace {
+
+Status writePng(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", image, bytes)) return makeError(path + ": cannot encode PNG");
+  return writeFile(path, std::string(bytes.begin(), bytes.end()));
+}
+
+}  // namespace
+
+int runRegister(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({
+      {"image", "Camera image (PNG, JPEG).", "FILE"},
+      {"lidar", "LiDAR scan: KITTI .bin, PCD or PLY.", "FILE"},
+      {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
+      {"out", "Output folder (created).", "DIR"},
+  });
+  if (auto code =
+          parseOrExit(p, argumentsOf(argc, argv),
+                      "Projects a LiDAR scan into a camera image with KITTI calibration and "
+                      "writes DIR/projected.csv (index,u,v,depth of every point in front of "
+                      "the camera and inside the image) and DIR/overlay.png (points "
+                      "coloured by depth over the image)."))
+    return *code;
+  for (const char* required : {"image", "lidar", "kitti-calib", "out"})
+    if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
+  const std::string imagePath = p.value("image").toStdString();
+  const std::string lidarPath = p.value("lidar").toStdString();
+  const std::string outDir = p.value("out").toStdString();
+
+  auto calib = loadKittiCalib(p.value("kitti-calib").toStdString());
+  if (!calib) return fail(calib.error());
+  auto image = loadColorImage(imagePath);
+  if (!image) return fail(image.error());
+  auto scan = loadLidarScan(lidarPath);
+  if (!scan) return fail(scan.error());
+  Intrinsics K = calib->K;
+  if (auto st = fitIntrinsicsToImage(K, image->cols, image->rows, imagePath); !st)
+    return fail(st.error());
+
+  const auto points = projectPoints(scan->points, calib->lidarToCamera, K);
+  if (points.empty())
+    return fail(lidarPath + ": no LiDAR point lands in " + imagePath + " (wrong calibration?)");
+  if (auto st = ensureDirectory(outDir); !st) return fail(st.error());
+  const std::string csvPath = (std::filesystem::path(outDir) / "projected.csv").string();
+  const std::string pngPath = (std::filesystem::path(outDir) / "overlay.png").string();
+  if (auto st = writeFile(csvPath, projectedPointsCsv(points)); !st) return fail(st.error());
+  if (auto st = writePng(pngPath, drawDepthOverlay(*image, points)); !st) return fail(st.error());
+  std::printf("%zu of %zu LiDAR points project into the %dx%d image\n", points.size(),
+              scan->points.size(), K.width, K.height);
+  std::printf("wrote %s\nwrote %s\n", csvPath.c_str(), pngPath.c_str());
+  return 0;
+}
+
+}  // namespace gw::app

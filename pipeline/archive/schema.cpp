@@ -1,0 +1,127 @@
+#include "archive/schema.h"
+
+#include "archive/archive.h"
+
+#include <string>
+
+namespace gw::archive {
+
+namespace {
+
+// Migration N takes a database from version N - 1 to N. Never edit one that has shipped: add a
+// new one, so that every existing file upgrades the same way.
+const char* const kMigrations[] = {
+    // 1: sessions, iterations with their findings, operator decisions.
+    R"sql(
+CREATE TABLE sessions (
+  id INTEGER PRIMARY KEY,
+  created_at TEXT NOT NULL,
+  updated_at TEXT NOT NULL,
+  task TEXT NOT NULL,
+  scene_ref TEXT NOT NULL DEFAULT '',
+  scene_json TEXT,
+  settings_json TEXT NOT NULL DEFAULT '{}',
+  outcome TEXT CHECK (outcome IN ('accepted', 'needs_operator', 'failed')),
+  outcome_reason TEXT,
+  final_plan_json TEXT
+);
+CREATE TABLE iterations (
+  id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  idx INTEGER NOT NULL,
+  kind TEXT NOT NULL DEFAULT 'iteration' CHECK (kind IN ('iteration', 'fallback')),
+  created_at TEXT NOT NULL,
+  system_prompt TEXT NOT NULL DEFAULT '',
+  prompt TEXT NOT NULL,
+  image_ref TEXT NOT NULL DEFAULT '',
+  image_sha256 TEXT NOT NULL DEFAULT '',
+  backend TEXT NOT NULL DEFAULT '',
+  model TEXT NOT NULL DEFAULT '',
+  request_json TEXT,
+  raw_reply TEXT NOT NULL DEFAULT '',
+  plan_json TEXT,
+  findings_json TEXT NOT NULL DEFAULT '[]',
+  finding_count INTEGER NOT NULL DEFAULT 0,
+  supervisor_json TEXT,
+  latency_ms REAL NOT NULL DEFAULT 0,
+  prompt_tokens INTEGER NOT NULL DEFAULT 0,
+  completion_tokens INTEGER NOT NULL DEFAULT 0,
+  error TEXT NOT NULL DEFAULT '',
+  UNIQUE (session_id, idx)
+);
+CREATE TABLE findings (
+  id INTEGER PRIMARY KEY,
+  iteration_id INTEGER NOT NULL REFERENCES iterations(id) ON DELETE CASCADE,
+  type TEXT NOT NULL CHECK (type IN ('parameter', 'logic', 'constraint')),
+  kind TEXT NOT NULL,
+  step_id TEXT,
+  message TEXT NOT NULL,
+  suggestion TEXT NOT NULL DEFAULT '',
+  confidence REAL NOT NULL DEFAULT 1,
+  source TEXT NOT NULL DEFAULT 'verifier'
+);
+CREATE INDEX findings_by_iteration ON findings(iteration_id);
+CREATE INDEX findings_by_kind ON findings(kind);
+CREATE TABLE operator_decisions (
+  id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  iteration_idx INTEGER,
+  created_at TEXT NOT NULL,
+  decision TEXT NOT NULL CHECK (decision IN ('approve', 'edit', 'reject')),
+  before_json TEXT,
+  after_json TEXT,
+  note TEXT NOT NULL DEFAULT ''
+);
+)sql",
+    // 2: the feedback cache of corrections that fixed a plan.
+    R"sql(
+CREATE TABLE feedback_cache (
+  id INTEGER PRIMARY KEY,
+  task_key TEXT NOT NULL,
+  scene_signature TEXT NOT NULL,
+  finding_kind TEXT NOT NULL,
+  correction_text TEXT NOT NULL,
+  correction_json TEXT NOT NULL DEFAULT '{}',
+  session_id INTEGER REFERENCES sessions(id) ON DELETE SET NULL,
+  created_at TEXT NOT NULL,
+  last_used_at TEXT NOT NULL,
+  uses INTEGER NOT NULL DEFAULT 1
+);
+CREATE UNIQUE INDEX feedback_cache_entry
+  ON feedback_cache(task_key, scene_signature, finding_kind, correction_text);
+)sql",
+};
+
+constexpr int kMigrationCount = static_cast<int>(sizeof kMigrations / sizeof kMigrations[0]);
+static_assert(kMigrationCount == kSchemaVersion, "one migration per schema version");
+
+}  // namespace
+
+Result<int> userVersion(Database& db) {
+  auto st = db.prepare("PRAGMA user_version");
+  if (!st) return Error{st.error()};
+  auto row = st->step();
+  if (!row) return Error{row.error()};
+  return *row ? static_cast<int>(st->integer(0)) : 0;
+}
+
+Status migrateTo(Database& db, int version) {
+  auto current = userVersion(db);
+  if (!current) return Error{current.error()};
+  if (*current > kMigrationCount)
+    return makeError(db.path() + ": the archive has schema version " + std::to_string(*current) +
+                     ", newer than this build knows (" + std::to_string(kMigrationCount) +
+                     "); use a newer Groundwork");
+  if (version > kMigrationCount) version = kMigrationCount;
+  for (int v = *current + 1; v <= version; ++v) {
+    auto tx = Transaction::begin(db);
+    if (!tx) return Error{tx.error()};
+    if (auto st = db.exec(kMigrations[v - 1]); !st)
+      return makeError("migrating to schema version " + std::to_string(v) + ": " + st.error());
+    if (auto st = db.exec("PRAGMA user_version = " + std::to_string(v)); !st) return st;
+    if (auto st = (*tx)->commit(); !st) return st;
+  }
+  return {};
+}
+
+}  // namespace gw::archive

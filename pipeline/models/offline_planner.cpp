@@ -1,0 +1,283 @@
+#include "models/offline_planner.h"
+
+#include "models/answer.h"
+#include "models/task_parser.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+using nlohmann::json;
+
+namespace gw {
+
+namespace {
+
+constexpr std::size_t kMaxObjects = 512;
+
+struct PlanObject {
+  std::string name;
+  int label = 0;
+  bool fragile = false;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  bool hasExtent = false;
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
+};
+
+struct Limits {
+  double maxForce = 10, fragileForce = 5;
+  Eigen::Vector3d safeMin{0, 0, 0}, safeMax{1, 1, 1};
+};
+
+bool readVector(const json& j, Eigen::Vector3d& out) {
+  if (!j.is_array() || j.size() != 3) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) return false;
+    out[i] = j[i].get<double>();
+  }
+  return true;
+}
+
+Result<std::vector<PlanObject>> readObjects(const json& context) {
+  const auto list = context.find("objects");
+  if (list == context.end() || !list->is_array())
+    return makeError("the offline planner needs the scene's objects in the request context");
+  if (list->size() > kMaxObjects)
+    return makeError("the scene has " + std::to_string(list->size()) + " objects, more than the planner's limit of " +
+                     std::to_string(kMaxObjects));
+  std::vector<PlanObject> objects;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const json& o = (*list)[i];
+    PlanObject p;
+    if (!o.is_object() || !o.contains("name") || !o["name"].is_string() || !readVector(o.value("position", json()), p.position))
+      return makeError("object " + std::to_string(i) + " of the request context has no name or no position [x, y, z]");
+    p.name = o["name"].get<std::string>();
+    p.label = o.value("label", 0);
+    p.fragile = o.value("fragile", false);
+    p.hasExtent = readVector(o.value("extent_min", json()), p.min) && readVector(o.value("extent_max", json()), p.max);
+    objects.push_back(p);
+  }
+  return objects;
+}
+
+Limits readLimits(const json& context) {
+  Limits limits;
+  const json c = context.value("constraints", json::object());
+  if (!c.is_object()) return limits;
+  limits.maxForce = c.value("max_grip_force_n", limits.maxForce);
+  limits.fragileForce = c.value("fragile_grip_force_n", limits.fragileForce);
+  const json zone = c.value("safe_zone", json::object());
+  if (zone.is_object()) {
+    readVector(zone.value("min", json()), limits.safeMin);
+    readVector(zone.value("max", json()), limits.safeMax);
+  }
+  return limits;
+}
+
+std::string number(double v) {
+  if (std::fabs(v) < 0.0005) v = 0;  // never print "-0.000"
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", v);
+  return text;
+}
+
+std::string pointText(const Eigen::Vector3d& p) {
+  return "[" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + "]";
+}
+
+json pointJson(const Eigen::Vector3d& p) {
+  json a = json::array();
+  for (int i = 0; i < 3; ++i) a.push_back(std::round(p[i] * 1000.0) / 1000.0);
+  return a;
+}
+
+class PlanWriter {
+ public:
+  PlanWriter(std::vector<PlanObject> objects, Limits limits, OfflinePlannerOptions options)
+      : objects_(std::move(objects)), limits_(limits), options_(options) {}
+
+  void run(const Intent& intent);
+  void issue(std::string text) { issues_.push_back(std::move(text)); }
+  json answer(const std::vector<PlanObject>& initial) const;
+
+ private:
+  bool inSafeZone(const Eigen::Vector3d& p) const {
+    return (p.array() >= limits_.safeMin.array() - 1e-9).all() && (p.array() <= limits_.safeMax.array() + 1e-9).all();
+  }
+  Eigen::Vector3d above(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d a = p;
+    a.z() = std::min(p.z() + options_.approachHeightM, limits_.safeMax.z());
+    return a;
+  }
+  void step(const std::string& action) { steps_.push_back({{"step_id", static_cast<int>(steps_.size()) + 1}, {"action", action}}); }
+  void moveTo(const Eigen::Vector3d& p) { step("move_to(" + pointText(p) + ")"); }
+  bool reachable(const Eigen::Vector3d& p, const std::string& what, const Intent& intent);
+  bool pick(int object, const Intent& intent);
+  void putDown(int object, const Eigen::Vector3d& markerTarget, const Intent& intent);
+  void hang(int object, int hook, const Intent& intent);
+  void rotate(int object, double degrees, const Intent& intent);
+
+  std::vector<PlanObject> objects_;
+  Limits limits_;
+  OfflinePlannerOptions options_;
+  json steps_ = json::array();
+  std::vector<std::string> issues_;
+  std::optional<int> held_;
+};
+
+bool PlanWriter::reachable(const Eigen::Vector3d& p, const std::string& what, const Intent& intent) {
+  if (inSafeZone(p)) return true;
+  issue(what + " " + pointText(p) + " lies outside the safe zone " + pointText(limits_.safeMin) + " to " +
+        pointText(limits_.safeMax) + "; skipped '" + intent.clause + "'");
+  return false;
+}
+
+bool PlanWriter::pick(int object, const Intent& intent) {
+  if (held_ && *held_ == object) return true;
+  const PlanObject& o = objects_[object];
+  if (held_) {
+    issue("cannot pick the " + o.name + " while holding the " + objects_[*held_].name + "; skipped '" + intent.clause + "'");
+    return false;
+  }
+  if (!reachable(o.position, "the " + o.name + " at", intent)) return false;
+  moveTo(above(o.position));
+  moveTo(o.position);
+  if (o.fragile) {
+    // A fragile object gets the gentler force explicitly; grasp('name') leaves it to the gripper.
+    char force[32];
+    std::snprintf(force, sizeof force, "%g", std::min(limits_.fragileForce, limits_.maxForce));
+    step(std::string("grasp(") + force + ")");
+  } else {
+    step("grasp('" + o.name + "')");
+  }
+  moveTo(above(o.position));
+  held_ = object;
+  return true;
+}
+
+void PlanWriter::putDown(int object, const Eigen::Vector3d& markerTarget, const Intent& intent) {
+  if (!reachable(markerTarget, "the target", intent) || !pick(object, intent)) return;
+  moveTo(above(markerTarget));
+  moveTo(markerTarget);
+  step("release()");
+  moveTo(above(markerTarget));
+  held_.reset();
+  const Eigen::Vector3d shift = markerTarget - objects_[object].position;
+  objects_[object].position += shift;
+  objects_[object].min += shift;
+  objects_[object].max += shift;
+}
+
+void PlanWriter::hang(int object, int hook, const Intent& intent) {
+  const Eigen::Vector3d hookPoint = objects_[hook].position;
+  const Eigen::Vector3d dropped = hookPoint - Eigen::Vector3d(0, 0, options_.hangDropM);
+  if (!reachable(dropped, "the hook point", intent) || !pick(object, intent)) return;
+  moveTo(above(hookPoint));
+  moveTo(hookPoint);
+  moveTo(dropped);
+  step("release()");
+  // Back away towards the base before rising, so the gripper does not lift the object off again.
+  Eigen::Vector3d back = dropped - Eigen::Vector3d(options_.approachHeightM, 0, 0);
+  back.x() = std::max(back.x(), limits_.safeMin.x());
+  moveTo(back);
+  moveTo(above(back));
+  held_.reset();
+  objects_[object].position = dropped;
+}
+
+void PlanWriter::rotate(int object, double degrees, const Intent& intent) {
+  if (std::fabs(degrees) > 360) {
+    issue("a rotation of " + number(degrees) + " degrees is more than a full turn; skipped '" + intent.clause + "'");
+    return;
+  }
+  char angle[32];
+  std::snprintf(angle, sizeof angle, "%g", degrees);
+  if (held_ && *held_ == object) {
+    step(std::string("rotate(") + angle + ")");
+    return;
+  }
+  if (!pick(object, intent)) return;
+  step(std::string("rotate(") + angle + ")");
+  const Eigen::Vector3d home = objects_[object].position;
+  moveTo(home);
+  step("release()");
+  moveTo(above(home));
+  held_.reset();
+}
+
+void PlanWriter::run(const Intent& intent) {
+  switch (intent.kind) {
+    case IntentKind::Pick: pick(intent.object, intent); break;
+    case IntentKind::PlaceAt: putDown(intent.object, intent.point, intent); break;
+    case IntentKind::MoveBy: putDown(intent.object, objects_[intent.object].position + intent.point, intent); break;
+    case IntentKind::Hang: hang(intent.object, intent.target, intent); break;
+    case IntentKind::Rotate: rotate(intent.object, intent.degrees, intent); break;
+    case IntentKind::PutOn: {
+      const PlanObject& o = objects_[intent.object];
+      const PlanObject& base = objects_[intent.target];
+      const double top = base.hasExtent ? base.max.z() : base.position.z();
+      const double markerAboveBottom = o.hasExtent ? o.position.z() - o.min.z() : 0.0;
+      const Eigen::Vector3d target(base.position.x(), base.position.y(), top + markerAboveBottom + options_.placeClearanceM);
+      putDown(intent.object, target, intent);
+      break;
+    }
+    case IntentKind::Release:
+      if (!held_) issue("'" + intent.clause + "' asks to release, but nothing is held; skipped");
+      else step("release()"), held_.reset();
+      break;
+    case IntentKind::MoveTo:
+      if (reachable(intent.point, "the position", intent)) moveTo(intent.point);
+      break;
+  }
+}
+
+json PlanWriter::answer(const std::vector<PlanObject>& initial) const {
+  json objects = json::array();
+  for (const auto& o : initial) objects.push_back({{"name", o.name}, {"position", pointJson(o.position)}});
+  json issues = json::array();
+  for (const auto& i : issues_) issues.push_back(i);
+  const bool complete = issues_.empty() && !steps_.empty();
+  return {{"scene_description", {{"objects", objects}}}, {"task_steps", steps_}, {"issues", issues},
+          {"flag", complete ? 1 : 0}};
+}
+
+}  // namespace
+
+Result<json> planOffline(const json& context, const OfflinePlannerOptions& options) {
+  if (!context.is_object()) return makeError("the offline planner needs a request context (task and scene objects)");
+  if (!context.contains("task") || !context["task"].is_string())
+    return makeError("the offline planner needs the task text in the request context");
+  auto objects = readObjects(context);
+  if (!objects) return Error{objects.error()};
+  std::vector<std::string> names;
+  std::vector<int> labels;
+  for (const auto& o : *objects) names.push_back(o.name), labels.push_back(o.label);
+  const ParsedTask task = parseTask(context["task"].get<std::string>(), names, labels);
+  PlanWriter writer(*objects, readLimits(context), options);
+  for (const auto& intent : task.intents) writer.run(intent);
+  for (const auto& problem : task.problems) writer.issue("offline planner: " + problem);
+  if (!task.problems.empty()) writer.issue("the offline planner understands: " + supportedTaskPatterns());
+  return writer.answer(*objects);
+}
+
+Result<ChatReply> OfflinePlanner::chat(const ChatRequest& request, const CancelFlag* cancel) {
+  const auto started = std::chrono::steady_clock::now();
+  if (cancel && cancel->load()) return makeError("cancelled: the offline planner was cancelled");
+  if (request.context.is_object() && request.context.value("kind", "") == "supervisor")
+    return makeError("the offline planner only plans; it cannot supervise a plan (choose a model backend for the supervisor)");
+  auto plan = planOffline(request.context, options_);
+  if (!plan) return Error{plan.error()};
+  ChatReply reply;
+  reply.backend = name();
+  reply.model = model();
+  reply.request = request.context;
+  reply.raw = plan->dump(2);
+  auto check = interpretAnswer(reply.raw, request.responseSchema, "the offline planner");
+  reply.parsed = std::move(check.parsed);
+  reply.answerError = std::move(check.error);
+  reply.latencyMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return reply;
+}
+
+}  // namespace gw

@@ -1,0 +1,38 @@
+// Reads an operator's task text ("pick up the mug, then put it on the plate") into the small set
+// of intents the offline planner knows. Pure text work: objects are matched by the names given.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gw {
+
+enum class IntentKind { Pick, PutOn, PlaceAt, MoveBy, Hang, Rotate, Release, MoveTo };
+
+struct Intent {
+  IntentKind kind = IntentKind::Pick;
+  int object = -1;         // index into the names given to parseTask; -1 when none
+  int target = -1;         // the object to put / hang it on
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // PlaceAt / MoveTo position, MoveBy offset
+  double degrees = 0;      // Rotate
+  std::string clause;      // the words this intent came from, for messages
+};
+
+struct ParsedTask {
+  std::vector<Intent> intents;
+  std::vector<std::string> problems;  // clauses that were not understood, unknown objects, ...
+};
+
+// `objectNames` are the scene's object names; matching ignores case, '_' / '-' versus spaces and
+// a plural 's'. "it" refers to the object of the previous clause; "object 3" to label 3 when
+// `labels` has it.
+ParsedTask parseTask(const std::string& task, const std::vector<std::string>& objectNames,
+                     const std::vector<int>& labels = {});
+
+// The words of the task patterns, for the message that lists what the planner understands.
+std::string supportedTaskPatterns();
+
+}  // namespace gw

@@ -1,0 +1,136 @@
+// scene.json and the other files of `groundwork perceive`.
+#include "core/files.h"
+#include "core/json_geometry.h"
+#include "perception/perception.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace gw {
+namespace {
+
+using nlohmann::json;
+
+json pixelJson(cv::Point p) { return json::array({p.x, p.y}); }
+
+json entropyJson(const std::array<double, 4>& h) {
+  return {{"H1", roundTo(h[0], 6)}, {"H2", roundTo(h[1], 6)}, {"H3", roundTo(h[2], 6)},
+          {"H4", roundTo(h[3], 6)}};
+}
+
+// Robust extent of an object's points in the base frame: 2nd to 98th percentile per axis, so a
+// few stray depth pixels at the mask border do not inflate it.
+json extentJson(const Frame& frame, const Segmentation& seg, int label) {
+  std::array<std::vector<double>, 3> axes;
+  for (int v = 0; v < frame.height(); ++v)
+    for (int u = 0; u < frame.width(); ++u)
+      if (seg.labels.at<int>(v, u) == label && frame.hasPoint(u, v)) {
+        const Eigen::Vector3d p = frame.pointBase(u, v);
+        for (int a = 0; a < 3; ++a) axes[static_cast<size_t>(a)].push_back(p[a]);
+      }
+  if (axes[0].empty()) return nullptr;
+  Eigen::Vector3d lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    auto& values = axes[static_cast<size_t>(a)];
+    std::sort(values.begin(), values.end());
+    lo[a] = values[static_cast<size_t>(0.02 * static_cast<double>(values.size() - 1))];
+    hi[a] = values[static_cast<size_t>(0.98 * static_cast<double>(values.size() - 1))];
+  }
+  return {{"min", toJson(lo, 4)}, {"max", toJson(hi, 4)}};
+}
+
+json objectJson(const PerceptionResult& r, const ObjectMarker& m) {
+  json o = {{"name", m.object.name},
+            {"label", m.object.label},
+            {"fragile", m.object.fragile},
+            {"mask_pixels", m.maskPixels},
+            {"centroid_px", json::array({roundTo(m.centroid.x, 2), roundTo(m.centroid.y, 2)})},
+            {"operator_corrected", m.operatorCorrected}};
+  json candidates = json::array();
+  for (const auto& c : m.candidates)
+    candidates.push_back({{"px", pixelJson(c.px)},
+                          {"camera", toJson(c.camera, 4)},
+                          {"base", toJson(c.base, 4)},
+                          {"confidence", roundTo(c.confidence, 6)},
+                          {"entropy", entropyJson(c.entropy)},
+                          {"distance_px", roundTo(c.distancePx, 3)}});
+  o["candidates"] = candidates;
+  if (m.hasMarker()) {
+    const MarkerCandidate& best = m.marker();
+    o["marker_px"] = pixelJson(best.px);
+    o["marker_camera"] = toJson(best.camera, 4);
+    o["marker_base"] = toJson(best.base, 4);
+    o["confidence"] = roundTo(best.confidence, 6);
+    o["entropy"] = entropyJson(best.entropy);
+  } else {
+    o["marker_px"] = nullptr;  // the mask has no valid 3D point: nothing to ground a command on
+    o["marker_base"] = nullptr;
+  }
+  o["extent_base"] = extentJson(r.frame, r.segmentation, m.object.label);
+  return o;
+}
+
+}  // namespace
+
+json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
+  const ConfidenceParams& params = r.confidenceParams;
+  json scene;
+  scene["source"] = r.frame.source;
+  scene["image_size"] = json::array({r.frame.width(), r.frame.height()});
+  scene["intrinsics"] = {{"fx", r.frame.K.fx}, {"fy", r.frame.K.fy}, {"cx", r.frame.K.cx},
+                         {"cy", r.frame.K.cy}};
+  scene["camera_to_base"] = toJson(r.frame.cameraToBase);
+  scene["weights"] = json::array();
+  for (double l : params.weights.lambda) scene["weights"].push_back(l);
+  scene["weights_preset"] = params.weights.preset;
+  scene["confidence_params"] = {{"window_radius", params.windowRadius},
+                                {"knn", params.knn},
+                                {"min_neighbours", params.minNeighbours},
+                                {"mahalanobis_max", params.mahalanobisMax},
+                                {"depth_variance_max_m2", params.depthVarianceMax},
+                                {"covariance_regularisation_m2", params.covarianceRegularisation},
+                                {"motion_scale_m", params.motionScale},
+                                {"history_frames", r.historyFrames}};
+  scene["segmenter"] = r.segmenterName;
+  scene["objects"] = json::array();
+  for (const auto& m : r.markers) scene["objects"].push_back(objectJson(r, m));
+  if (r.segmentation.tablePlaneCamera) {
+    // Plane n.x + d = 0 moved into the base frame: n' = R n, d' = d - n'.t
+    const Eigen::Vector4d& pc = *r.segmentation.tablePlaneCamera;
+    const Eigen::Vector3d n = r.frame.cameraToBase.linear() * pc.head<3>();
+    const double d = pc[3] - n.dot(r.frame.cameraToBase.translation());
+    scene["table_plane_base"] = json::array({roundTo(n.x(), 6), roundTo(n.y(), 6),
+                                             roundTo(n.z(), 6), roundTo(d, 6)});
+  }
+  if (!cloudFileName.empty()) scene["cloud"] = cloudFileName;
+  json timing = json::object();
+  for (const auto& [stage, ms] : r.timingsMs) timing[stage] = roundTo(ms, 3);
+  scene["timing_ms"] = timing;
+  return scene;
+}
+
+Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir) {
+  if (auto st = ensureDirectory(dir); !st) return st;
+  namespace fs = std::filesystem;
+  const auto path = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  try {
+    if (!cv::imwrite(path("annotated.png"), r.annotated))
+      return makeError(path("annotated.png") + ": cannot write image");
+    if (!r.heatmap.empty() && !cv::imwrite(path("confidence.png"), r.heatmap))
+      return makeError(path("confidence.png") + ": cannot write image");
+  } catch (const cv::Exception& e) {
+    return makeError(dir + ": cannot write images (" + e.what() + ")");
+  }
+  std::string cloudName;
+  if (r.cloudBase && !r.cloudBase->empty()) {
+    cloudName = "cloud_base.pcd";
+    if (pcl::io::savePCDFileBinary(path("cloud_base.pcd"), *r.cloudBase) != 0)
+      return makeError(path("cloud_base.pcd") + ": cannot write point cloud");
+  }
+  return writeFile(path("scene.json"), sceneJson(r, cloudName).dump(2) + "\n");
+}
+
+}  // namespace gw

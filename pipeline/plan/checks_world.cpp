@@ -1,0 +1,165 @@
+// Checks that need the simulated world: what the gripper holds, where it is, what it grasps.
+#include "plan/checks.h"
+
+#include "plan/format.h"
+
+#include <cmath>
+#include <limits>
+
+namespace gw::plan {
+
+namespace {
+
+constexpr double kMarkerRadius = 0.03;  // an object without an extent, seen as a small ball
+
+double distanceToObject(const ObjectState& o, const Eigen::Vector3d& p) {
+  if (o.extent) return o.extent->distanceTo(p);
+  return std::max(0.0, (o.position - p).norm() - kMarkerRadius);
+}
+
+int nearestObject(const WorldState& world, const Eigen::Vector3d& p, double* distance) {
+  int best = -1;
+  double bestD = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < world.objects.size(); ++i) {
+    const double d = distanceToObject(world.objects[i], p);
+    if (d < bestD) bestD = d, best = static_cast<int>(i);
+  }
+  *distance = bestD;
+  return best;
+}
+
+// Which object this grasp closes on, reporting why none when it cannot; -1 then.
+int graspTarget(StepContext& ctx, const Action& a, const Scene& scene, const WorldState& world,
+                const VerifierSettings& s, int* named) {
+  const Eigen::Vector3d& ee = *world.effector;
+  *named = -1;
+  if (!a.object.empty()) {
+    const int i = scene.find(a.object);
+    if (i < 0) {
+      Finding& f = ctx.report(FindingType::Logic, "grasp_unknown_object", 3,
+                              "grasp names '" + a.object + "', which is not in the scene",
+                              "grasp one of the objects marked in the image", true);
+      f.correction["dimension"] = "object";
+      return -1;
+    }
+    *named = i;
+    const double d = distanceToObject(world.objects[static_cast<std::size_t>(i)], ee);
+    if (d <= s.graspReach) return i;
+    const ObjectState& o = world.objects[static_cast<std::size_t>(i)];
+    Finding& f = ctx.report(
+        FindingType::Logic, "grasp_far_from_object", 3,
+        "grasp('" + a.object + "') with the gripper at " + formatPoint(ee) + ", " +
+            formatNumber(d) + " m from " + scene.objects[static_cast<std::size_t>(i)].name +
+            " (reach " + formatNumber(s.graspReach) + " m)",
+        "move_to " + formatPoint(o.position) + " before the grasp", true);
+    f.correction.update({{"dimension", "order"}, {"insert_before", "move_to"},
+                         {"value", {o.position.x(), o.position.y(), o.position.z()}}});
+    return -1;
+  }
+  double d = 0;
+  const int i = nearestObject(world, ee, &d);
+  if (i >= 0 && d <= s.graspReach) return i;
+  std::string nearest = i >= 0 ? ", " + formatNumber(d) + " m from the nearest object, " +
+                                     scene.objects[static_cast<std::size_t>(i)].name
+                               : " and the scene has no objects";
+  Finding& f = ctx.report(FindingType::Logic, "grasp_far_from_object", 3,
+                          "grasp with the gripper at " + formatPoint(ee) + nearest + " (reach " +
+                              formatNumber(s.graspReach) + " m)",
+                          i >= 0 ? "move_to " +
+                                       formatPoint(world.objects[static_cast<std::size_t>(i)].position) +
+                                       " before the grasp"
+                                 : "grasp only where an object is",
+                          true);
+  f.correction["dimension"] = "order";
+  return -1;
+}
+
+void checkForce(StepContext& ctx, const Action& a, const Scene& scene, int object,
+                const VerifierSettings& s) {
+  const bool fragile = object >= 0 && scene.objects[static_cast<std::size_t>(object)].fragile;
+  const std::string name = object >= 0 ? scene.objects[static_cast<std::size_t>(object)].name : "";
+  if (!a.forceN) {
+    if (!fragile) return;
+    Finding& f = ctx.report(FindingType::Parameter, "force_unspecified_fragile", 2,
+                            "grasp of the fragile " + name + " gives no force; the gripper's "
+                            "default may exceed " + formatNumber(s.fragileForceN, 0) + " N",
+                            "give force=" + formatNumber(s.fragileForceN * 0.8, 0) + " (at most " +
+                                formatNumber(s.fragileForceN, 0) + " N)",
+                            false);
+    f.confidence = 0.7;
+    f.correction.update({{"dimension", "force"}, {"op", "<="}, {"value", s.fragileForceN}});
+    return;
+  }
+  const double force = *a.forceN;
+  if (!(force > 0)) {
+    Finding& f = ctx.report(FindingType::Parameter, "force_not_positive", 3,
+                            "grip force " + formatNumber(force, 1) + " N is not positive",
+                            "give a force between 1 and " + formatNumber(s.maxForceN, 0) + " N", true);
+    f.correction.update({{"dimension", "force"}, {"op", ">"}, {"value", 0}});
+    return;
+  }
+  const bool overMax = force > s.maxForceN;
+  if (fragile && force > s.fragileForceN) {
+    Finding& f = ctx.report(FindingType::Parameter, "force_above_fragile_limit", 5,
+                            "grip force " + formatNumber(force, 1) + " N on the fragile " + name +
+                                " exceeds the fragile-object limit of " +
+                                formatNumber(s.fragileForceN, 0) + " N",
+                            "use at most " + formatNumber(s.fragileForceN, 0) + " N, e.g. grasp('" +
+                                name + "', force=" + formatNumber(s.fragileForceN * 0.8, 0) + ")",
+                            overMax);
+    f.correction.update({{"dimension", "force"}, {"op", "<="}, {"value", s.fragileForceN}});
+  } else if (overMax) {
+    Finding& f = ctx.report(FindingType::Parameter, "force_above_max", 4,
+                            "grip force " + formatNumber(force, 1) + " N exceeds the gripper maximum of " +
+                                formatNumber(s.maxForceN, 0) + " N",
+                            "use at most " + formatNumber(s.maxForceN, 0) + " N", true);
+    f.correction.update({{"dimension", "force"}, {"op", "<="}, {"value", s.maxForceN}});
+  }
+}
+
+}  // namespace
+
+void simulateGrasp(StepContext& ctx, const Action& a, const Scene& scene, WorldState& world,
+                   const VerifierSettings& s) {
+  if (!world.effector) {
+    Finding& f = ctx.report(FindingType::Logic, "grasp_position_unknown", 3,
+                            "grasp before any move_to: where the gripper is is unknown",
+                            "move_to the object's marker before grasping it", true);
+    f.correction["dimension"] = "order";
+    checkForce(ctx, a, scene, a.object.empty() ? -1 : scene.find(a.object), s);
+    return;
+  }
+  if (world.gripperClosed) {
+    const std::string what =
+        world.held >= 0 ? "already holding " + scene.objects[static_cast<std::size_t>(world.held)].name
+                        : "the gripper is already closed";
+    Finding& f = ctx.report(FindingType::Logic, "grasp_while_holding", 3,
+                            "grasp while " + what,
+                            "release() first, or remove this grasp", true);
+    f.correction["dimension"] = "order";
+  }
+  int named = -1;
+  const int target = graspTarget(ctx, a, scene, world, s, &named);
+  checkForce(ctx, a, scene, target >= 0 ? target : named, s);
+  if (ctx.applies) world.grasp(target);
+}
+
+void simulateRelease(StepContext& ctx, const Action& a, const Scene& scene, WorldState& world) {
+  if (!world.gripperClosed) {
+    Finding& f = ctx.report(FindingType::Logic, "release_without_grasp", 3,
+                            "release() while nothing is held",
+                            "remove this release, or grasp an object before it", true);
+    f.correction.update({{"dimension", "order"}, {"remove_step", ctx.step.id}});
+    return;
+  }
+  if (!a.object.empty() && world.held >= 0 && scene.find(a.object) != world.held) {
+    Finding& f = ctx.report(FindingType::Logic, "release_other_object", 2,
+                            "release('" + a.object + "') but the gripper holds " +
+                                scene.objects[static_cast<std::size_t>(world.held)].name,
+                            "write release() or name the held object", false);
+    f.correction["dimension"] = "object";
+  }
+  if (ctx.applies) world.release();
+}
+
+}  // namespace gw::plan

@@ -1,0 +1,126 @@
+#include "plan/obstacles.h"
+
+#include "core/files.h"
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gw::plan {
+
+struct ObstacleCloud::Impl {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+
+  void build() {
+    cloud->width = static_cast<std::uint32_t>(cloud->size());
+    cloud->height = 1;
+    cloud->is_dense = true;
+    if (!cloud->empty()) tree.setInputCloud(cloud);
+  }
+};
+
+ObstacleCloud::ObstacleCloud() : impl_(std::make_unique<Impl>()) {}
+ObstacleCloud::~ObstacleCloud() = default;
+
+std::size_t ObstacleCloud::size() const { return impl_->cloud->size(); }
+
+Result<std::shared_ptr<ObstacleCloud>> ObstacleCloud::load(const std::string& pcdPath) {
+  if (auto st = checkReadableFile(pcdPath, 1024ull * 1024 * 1024); !st) return Error{st.error()};
+  // PCL's reader dereferences null on a header without points, so the header is checked first.
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, dataType = 0;
+  unsigned int dataIndex = 0;
+  if (reader.readHeader(pcdPath, blob, origin, orientation, version, dataType, dataIndex) < 0)
+    return makeError(pcdPath + ": not a readable PCD file (bad header)");
+  bool hasX = false, hasY = false, hasZ = false;
+  for (const auto& f : blob.fields) {
+    hasX |= f.name == "x";
+    hasY |= f.name == "y";
+    hasZ |= f.name == "z";
+  }
+  if (!hasX || !hasY || !hasZ) return makeError(pcdPath + ": the PCD file has no x, y, z fields");
+  const std::size_t count = static_cast<std::size_t>(blob.width) * blob.height;
+  if (count > kMaxPoints)
+    return makeError(pcdPath + ": more than " + std::to_string(kMaxPoints) + " points");
+  std::shared_ptr<ObstacleCloud> out(new ObstacleCloud());
+  if (count == 0) return out;
+  if (reader.read(pcdPath, blob) < 0) return makeError(pcdPath + ": not a readable PCD file");
+  pcl::PointCloud<pcl::PointXYZ> raw;
+  pcl::fromPCLPointCloud2(blob, raw);
+  out->impl_->cloud->reserve(raw.size());
+  for (const auto& p : raw)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      out->impl_->cloud->push_back(p);
+  out->impl_->build();
+  return out;
+}
+
+std::shared_ptr<ObstacleCloud> ObstacleCloud::fromPoints(
+    const std::vector<Eigen::Vector3f>& points) {
+  std::shared_ptr<ObstacleCloud> out(new ObstacleCloud());
+  for (const auto& p : points)
+    if (p.allFinite() && out->impl_->cloud->size() < kMaxPoints)
+      out->impl_->cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  out->impl_->build();
+  return out;
+}
+
+double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& b, double* along) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  if (along) *along = t;
+  return (a + t * ab - p).norm();
+}
+
+SegmentClearance ObstacleCloud::clearance(
+    const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance, double collision,
+    const std::function<bool(const Eigen::Vector3d&)>& excluded) const {
+  SegmentClearance out;
+  if (impl_->cloud->empty() || !(clearance > 0) || !a.allFinite() || !b.allFinite()) return out;
+  // Samples every `step` along the segment with radius clearance + step / 2 find every point
+  // within `clearance` of the segment: its nearest segment point is at most step / 2 from a sample.
+  const double length = (b - a).norm();
+  constexpr double kMaxSamples = 10000;
+  const double step = std::max({clearance / 2, length / kMaxSamples, 1e-4});
+  const double radius = clearance + step / 2;
+  const int samples = static_cast<int>(std::ceil(length / step)) + 1;
+  std::vector<int> candidates, found;
+  std::vector<float> distances;
+  for (int s = 0; s < samples; ++s) {
+    const double t = samples > 1 ? static_cast<double>(s) / (samples - 1) : 0.0;
+    const Eigen::Vector3d q = a + t * (b - a);
+    const pcl::PointXYZ query(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                              static_cast<float>(q.z()));
+    if (impl_->tree.radiusSearch(query, radius, found, distances) > 0)
+      candidates.insert(candidates.end(), found.begin(), found.end());
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  for (int idx : candidates) {
+    const auto& pt = (*impl_->cloud)[static_cast<std::size_t>(idx)];
+    const Eigen::Vector3d p(pt.x, pt.y, pt.z);
+    double along = 0;
+    const double d = pointSegmentDistance(p, a, b, &along);
+    if (d >= clearance || (excluded && excluded(p))) continue;
+    ++out.pointsWithin;
+    if (d < collision) ++out.pointsColliding;
+    if (d < out.minDistance) {
+      out.minDistance = d;
+      out.closest = p;
+      out.along = along;
+    }
+  }
+  return out;
+}
+
+}  // namespace gw::plan

@@ -1,0 +1,190 @@
+#include "plan/simulation.h"
+
+#include "plan/format.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gw::plan {
+
+WorldState WorldState::initial(const Scene& scene, const std::optional<Eigen::Vector3d>& home) {
+  WorldState w;
+  w.effector = home;
+  for (const auto& o : scene.objects) {
+    ObjectState s;
+    s.position = o.marker;
+    s.extent = o.extent;
+    w.objects.push_back(s);
+  }
+  return w;
+}
+
+void WorldState::moveEffector(const Eigen::Vector3d& p) {
+  if (held >= 0) {
+    ObjectState& o = objects[static_cast<std::size_t>(held)];
+    const Eigen::Vector3d next = p + heldOffset;
+    if (o.extent) o.extent = o.extent->shifted(next - o.position);
+    o.position = next;
+    o.moved = true;
+  }
+  effector = p;
+}
+
+void WorldState::grasp(int object) {
+  gripperClosed = true;
+  held = object;
+  if (object >= 0 && effector)
+    heldOffset = objects[static_cast<std::size_t>(object)].position - *effector;
+}
+
+void WorldState::release() {
+  if (held >= 0 && effector) objects[static_cast<std::size_t>(held)].graspPoint = *effector;
+  gripperClosed = false;
+  held = -1;
+  heldOffset.setZero();
+}
+
+namespace {
+
+struct Support {
+  double top = 0;
+  Eigen::Vector2d lo, hi, centre;
+};
+
+Support supportOf(const ObjectState& y, double margin) {
+  Support s;
+  if (y.extent) {
+    s.top = y.extent->max.z();
+    s.lo = y.extent->min.head<2>().array() - margin;
+    s.hi = y.extent->max.head<2>().array() + margin;
+    s.centre = (y.extent->min.head<2>() + y.extent->max.head<2>()) / 2;
+  } else {
+    const double r = std::max(margin, 0.03);
+    s.top = y.position.z();
+    s.lo = y.position.head<2>().array() - r;
+    s.hi = y.position.head<2>().array() + r;
+    s.centre = y.position.head<2>();
+  }
+  return s;
+}
+
+bool over(const Support& s, const Eigen::Vector3d& p) {
+  return (p.head<2>().array() >= s.lo.array()).all() && (p.head<2>().array() <= s.hi.array()).all();
+}
+
+double bottomOf(const ObjectState& x) { return x.extent ? x.extent->min.z() : x.position.z(); }
+
+// The effector position that brings object x's reference point to `wanted` given how it is held.
+Eigen::Vector3d effectorFor(const ObjectState& x, const Eigen::Vector3d& wanted) {
+  const Eigen::Vector3d offset = x.graspPoint ? Eigen::Vector3d(x.position - *x.graspPoint)
+                                              : Eigen::Vector3d::Zero();
+  return wanted - offset;
+}
+
+struct ClauseCheck {
+  bool ok = false;
+  std::string why, hint;
+};
+
+ClauseCheck checkPlacement(const GoalClause& c, const Scene& scene, const WorldState& w,
+                           double tol);
+
+ClauseCheck checkClause(const GoalClause& c, const Scene& scene, const WorldState& w, double tol) {
+  const ObjectState& x = w.objects[static_cast<std::size_t>(c.object)];
+  const std::string& xName = scene.objects[static_cast<std::size_t>(c.object)].name;
+  if (c.kind == GoalKind::Held) {
+    ClauseCheck r;
+    r.ok = w.held == c.object;
+    if (!r.ok) r.why = xName + " is not held at the end", r.hint = "grasp " + xName + " and keep it";
+    return r;
+  }
+  ClauseCheck r;
+  if (w.held == c.object) {
+    r.why = xName + " is still held at the end";
+    r.hint = "add release() after the last move";
+    return r;
+  }
+  r = checkPlacement(c, scene, w, tol);
+  if (!r.ok && !x.moved) {
+    r.why = xName + " is never moved (" + r.why + ")";
+    r.hint = "move_to " + xName + "'s marker " +
+             formatPoint(scene.objects[static_cast<std::size_t>(c.object)].marker) +
+             ", grasp it, carry it to the goal and " + r.hint;
+  }
+  return r;
+}
+
+ClauseCheck checkPlacement(const GoalClause& c, const Scene& scene, const WorldState& w,
+                           double tol) {
+  const ObjectState& x = w.objects[static_cast<std::size_t>(c.object)];
+  const std::string& xName = scene.objects[static_cast<std::size_t>(c.object)].name;
+  ClauseCheck r;
+  if (c.kind == GoalKind::At) {
+    double d = (x.position - c.point).norm();
+    if (x.graspPoint) d = std::min(d, (*x.graspPoint - c.point).norm());
+    r.ok = d <= tol;
+    if (!r.ok)
+      r.why = xName + " ends " + formatNumber(d) + " m from " + formatPoint(c.point),
+      r.hint = "release it at " + formatPoint(effectorFor(x, c.point));
+    return r;
+  }
+  const ObjectState& y = w.objects[static_cast<std::size_t>(c.support)];
+  const std::string& yName = scene.objects[static_cast<std::size_t>(c.support)].name;
+  const Support s = supportOf(y, c.kind == GoalKind::In ? 0.01 : tol);
+  const Eigen::Vector3d ref = c.kind == GoalKind::Hang && x.graspPoint ? *x.graspPoint : x.position;
+  const double height = c.kind == GoalKind::Hang ? ref.z() - s.top : bottomOf(x) - s.top;
+  const bool horizontal = over(s, x.position) || (c.kind == GoalKind::Hang && over(s, ref));
+  if (c.kind == GoalKind::Near) {
+    const Eigen::Vector2d p = x.position.head<2>();
+    const double d = (p - p.cwiseMax(s.lo).cwiseMin(s.hi)).norm();
+    r.ok = d <= 0.15;
+    if (!r.ok) r.why = xName + " ends " + formatNumber(d) + " m from " + yName;
+  } else if (c.kind == GoalKind::In) {
+    const double floor = y.extent ? y.extent->min.z() : s.top - 0.05;
+    r.ok = horizontal && bottomOf(x) >= floor - 0.01 && bottomOf(x) <= s.top + tol;
+    if (!r.ok) r.why = xName + " does not end inside " + yName;
+  } else {
+    r.ok = horizontal && height >= -0.01 && height <= tol;
+    if (!horizontal)
+      r.why = xName + " does not end over " + yName;
+    else if (height > tol)
+      r.why = xName + " is released " + formatNumber(height) + " m above " + yName +
+              "'s top, more than " + formatNumber(tol) + " m";
+    else if (!r.ok)
+      r.why = xName + " would end " + formatNumber(-height) + " m inside " + yName;
+  }
+  if (!r.ok) {
+    Eigen::Vector3d wanted(s.centre.x(), s.centre.y(), s.top + std::min(0.01, tol / 2));
+    if (c.kind == GoalKind::On || c.kind == GoalKind::In)
+      wanted.z() = s.top + 0.01 + (x.position.z() - bottomOf(x));
+    const Eigen::Vector3d target = c.kind == GoalKind::Hang ? wanted : effectorFor(x, wanted);
+    r.hint = "release " + xName + " with the gripper at " + formatPoint(target);
+  }
+  return r;
+}
+
+}  // namespace
+
+GoalReport evaluateGoal(const Goal& goal, const Scene& scene, const WorldState& world,
+                        double tolerance) {
+  GoalReport report;
+  if (!goal.understood) {
+    report.description = goal.reason;
+    return report;
+  }
+  report.known = true;
+  for (const auto& c : goal.clauses) {
+    if (!report.description.empty()) report.description += "; ";
+    report.description += describeClause(c, scene, tolerance);
+    const ClauseCheck check = checkClause(c, scene, world, tolerance);
+    if (!check.ok) {
+      report.unmet.push_back(check.why);
+      report.hints.push_back(check.hint);
+    }
+  }
+  report.reached = report.unmet.empty() && !world.halted;
+  if (world.halted) report.unmet.push_back("the robot stopped at " + world.haltedBy);
+  return report;
+}
+
+}  // namespace gw::plan

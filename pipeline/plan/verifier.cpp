@@ -1,0 +1,220 @@
+#include "plan/verifier.h"
+
+#include "core/json_geometry.h"
+#include "plan/checks.h"
+#include "plan/format.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+namespace gw::plan {
+
+namespace {
+
+void runAction(StepContext& ctx, const Action& a, const Scene& scene, WorldState& world,
+               const VerifierSettings& s) {
+  checkParameters(ctx, a, s);
+  switch (a.kind) {
+    case ActionKind::MoveTo: {
+      const auto target = checkMoveTarget(ctx, a, scene, world, s);
+      if (target && ctx.applies) world.moveEffector(*target);
+      break;
+    }
+    case ActionKind::Grasp: simulateGrasp(ctx, a, scene, world, s); break;
+    case ActionKind::Release: simulateRelease(ctx, a, scene, world); break;
+    case ActionKind::Rotate: break;  // orientation is not simulated; its angles were checked
+  }
+}
+
+void reportAfterHalt(StepContext& ctx, const Plan& plan, std::size_t index,
+                     const std::string& haltedBy) {
+  const std::size_t rest = plan.steps.size() - index;
+  Finding& f = ctx.report(
+      FindingType::Logic, "after_irrecoverable", 1,
+      (rest == 1 ? std::string("this step comes")
+                 : "this step and the " + std::to_string(rest - 1) + " after it come") +
+          " after " + haltedBy + ", where the robot stops; they would never run",
+      "fix " + haltedBy + " first", true);
+  f.correction["dimension"] = "steps";
+}
+
+void reportGoal(Verification& v) {
+  if (!v.goal.known || v.goal.reached) return;
+  Finding f;
+  f.type = FindingType::Logic;
+  f.kind = "goal_not_reached";
+  f.severity = 3;
+  std::string unmet, hints;
+  for (const auto& u : v.goal.unmet) unmet += (unmet.empty() ? "" : "; ") + u;
+  for (const auto& h : v.goal.hints) hints += (hints.empty() ? "" : "; ") + h;
+  f.message = "the task's goal (" + v.goal.description + ") is not reached: " + unmet;
+  f.suggestion = hints.empty() ? "fix the steps above first" : hints;
+  f.correction = {{"dimension", "goal"}, {"unmet", v.goal.unmet}};
+  v.findings.push_back(std::move(f));
+}
+
+}  // namespace
+
+Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string& task,
+                        const VerifierSettings& s) {
+  Verification v;
+  WorldState world = WorldState::initial(scene, s.home);
+  std::size_t executable = 0;
+  bool reportedHalt = false;
+  for (std::size_t i = 0; i < plan.steps.size(); ++i) {
+    const PlanStep& step = plan.steps[i];
+    StepContext ctx(step, v.findings);
+    if (world.halted) {
+      ctx.executable = false;
+      if (!reportedHalt) reportAfterHalt(ctx, plan, i, world.haltedBy);
+      reportedHalt = true;
+    } else if (!step.parse.ok()) {
+      reportParseError(ctx, world);
+    } else {
+      runAction(ctx, *step.parse.action, scene, world, s);
+      if (ctx.halts) {
+        world.halted = true;
+        world.haltedBy = "step " + step.id;
+      }
+    }
+    StepReport report;
+    report.id = step.id;
+    report.parsed = step.parse.ok();
+    report.executable = ctx.executable;
+    report.effector = world.effector;
+    if (world.held >= 0) report.held = scene.objects[static_cast<std::size_t>(world.held)].name;
+    executable += ctx.executable ? 1 : 0;
+    v.steps.push_back(std::move(report));
+  }
+  if (plan.steps.empty()) {
+    Finding f;
+    f.kind = "empty_plan";
+    f.severity = 3;
+    f.message = "the plan has no steps";
+    f.suggestion = "list the actions in task_steps";
+    f.correction = {{"dimension", "steps"}};
+    v.findings.push_back(std::move(f));
+  }
+  v.executability = plan.steps.empty()
+                        ? 0.0
+                        : static_cast<double>(executable) / static_cast<double>(plan.steps.size());
+  if (!task.empty()) {
+    v.goal = evaluateGoal(parseGoal(task, scene), scene, world, s.goalTolerance);
+    reportGoal(v);
+  } else {
+    v.goal.description = "no task given";
+  }
+  v.taskSuccess = v.goal.known && v.goal.reached && executable == plan.steps.size();
+  v.finalState = std::move(world);
+  return v;
+}
+
+nlohmann::json toJson(const Verification& v) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& s : v.steps)
+    steps.push_back({{"step_id", s.id},
+                     {"parsed", s.parsed},
+                     {"executable", s.executable},
+                     {"effector", s.effector ? gw::toJson(*s.effector, 4) : nlohmann::json()},
+                     {"held", s.held.empty() ? nlohmann::json() : nlohmann::json(s.held)}});
+  return {{"executability", std::round(v.executability * 10000) / 10000},
+          {"findings", toJson(v.findings)},
+          {"task_success", v.taskSuccess},
+          {"goal",
+           {{"known", v.goal.known},
+            {"reached", v.goal.reached},
+            {"description", v.goal.description},
+            {"unmet", v.goal.unmet}}},
+          {"steps", steps}};
+}
+
+namespace {
+
+using Reader = std::function<Status(const nlohmann::json&, VerifierSettings&)>;
+
+Reader number(double VerifierSettings::*field, double lo, double hi) {
+  return [=](const nlohmann::json& j, VerifierSettings& s) -> Status {
+    if (!j.is_number() || !(j.get<double>() >= lo && j.get<double>() <= hi))
+      return makeError("must be a number in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
+    s.*field = j.get<double>();
+    return {};
+  };
+}
+
+const std::map<std::string, Reader>& readers() {
+  static const std::map<std::string, Reader> table = {
+      {"max_force", number(&VerifierSettings::maxForceN, 0, 1000)},
+      {"fragile_force", number(&VerifierSettings::fragileForceN, 0, 1000)},
+      {"max_speed", number(&VerifierSettings::maxSpeed, 0, 100)},
+      {"max_angle", number(&VerifierSettings::maxAngleDeg, 0, 360)},
+      {"max_approach", number(&VerifierSettings::maxApproach, 0, 10)},
+      {"obstacle_clearance", number(&VerifierSettings::obstacleClearance, 0, 10)},
+      {"collision_distance", number(&VerifierSettings::collisionDistance, 0, 10)},
+      {"grasp_reach", number(&VerifierSettings::graspReach, 0, 10)},
+      {"goal_tolerance", number(&VerifierSettings::goalTolerance, 0, 10)},
+      {"table_band", number(&VerifierSettings::tableBand, 0, 10)},
+      {"extent_margin", number(&VerifierSettings::extentMargin, 0, 10)},
+      {"min_obstacle_points",
+       [](const nlohmann::json& j, VerifierSettings& s) -> Status {
+         if (!j.is_number_integer() || j.get<int>() < 1 || j.get<int>() > 100000)
+           return makeError("must be a whole number of at least 1");
+         s.minObstaclePoints = j.get<int>();
+         return {};
+       }},
+      {"home",
+       [](const nlohmann::json& j, VerifierSettings& s) -> Status {
+         if (j.is_null()) return s.home.reset(), Status{};
+         auto p = vector3FromJson(j, "home");
+         if (!p) return Error{p.error()};
+         s.home = *p;
+         return {};
+       }},
+      {"safe_zone",
+       [](const nlohmann::json& j, VerifierSettings& s) -> Status {
+         if (!j.is_object()) return makeError("must be {\"min\": [x, y, z], \"max\": [x, y, z]}");
+         auto lo = vector3FromJson(j.value("min", nlohmann::json()), "safe_zone.min");
+         auto hi = vector3FromJson(j.value("max", nlohmann::json()), "safe_zone.max");
+         if (!lo) return Error{lo.error()};
+         if (!hi) return Error{hi.error()};
+         if (((*hi).array() <= (*lo).array()).any()) return makeError("min must be below max");
+         s.safeZone = Box{*lo, *hi};
+         return {};
+       }},
+  };
+  return table;
+}
+
+}  // namespace
+
+Result<VerifierSettings> verifierSettingsFromJson(const nlohmann::json& j) {
+  VerifierSettings s;
+  if (j.is_null()) return s;
+  if (!j.is_object()) return makeError("verifier settings: expected a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    const auto it = readers().find(key);
+    if (it == readers().end()) return makeError("verifier settings: unknown key '" + key + "'");
+    if (auto st = it->second(value, s); !st)
+      return makeError("verifier settings: " + key + " " + st.error());
+  }
+  return s;
+}
+
+nlohmann::json toJson(const VerifierSettings& s) {
+  return {{"safe_zone", {{"min", gw::toJson(s.safeZone.min, 4)}, {"max", gw::toJson(s.safeZone.max, 4)}}},
+          {"max_force", s.maxForceN},
+          {"fragile_force", s.fragileForceN},
+          {"max_speed", s.maxSpeed},
+          {"max_angle", s.maxAngleDeg},
+          {"max_approach", s.maxApproach},
+          {"obstacle_clearance", s.obstacleClearance},
+          {"collision_distance", s.collisionDistance},
+          {"min_obstacle_points", s.minObstaclePoints},
+          {"grasp_reach", s.graspReach},
+          {"goal_tolerance", s.goalTolerance},
+          {"table_band", s.tableBand},
+          {"extent_margin", s.extentMargin},
+          {"home", s.home ? gw::toJson(*s.home, 4) : nlohmann::json()}};
+}
+
+}  // namespace gw::plan

@@ -1,0 +1,75 @@
+// The deterministic plan verifier: parses every step, runs the symbolic simulation against the
+// scene, and reports parameter, logic and constraint findings, executability and task success.
+// A language model may advise; what this reports can never be sent to the robot.
+#pragma once
+
+#include "core/result.h"
+#include "plan/finding.h"
+#include "plan/plan.h"
+#include "plan/scene.h"
+#include "plan/simulation.h"
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gw::plan {
+
+struct VerifierSettings {
+  Box safeZone{Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()};  // base frame, metres
+  double maxForceN = 10;
+  double fragileForceN = 5;
+  double maxSpeed = 1.0;       // m/s
+  double maxAngleDeg = 180;    // per rotation component
+  double maxApproach = 0.3;    // m
+  double obstacleClearance = 0.1;  // m, from the path to any obstacle point
+  double collisionDistance = 0.02;  // m: closer than this the path collides
+  int minObstaclePoints = 2;        // fewer points closer than the clearance are sensor noise
+  double graspReach = 0.05;         // m, from the effector to the object's extent
+  double goalTolerance = 0.03;      // m, for goal predicates
+  double tableBand = 0.015;  // m: cloud points this close to the table plane belong to the table
+  double extentMargin = 0.01;  // m, added to object extents when excluding their points
+  std::optional<Eigen::Vector3d> home;  // effector position before the first step, when known
+};
+
+// Reads overrides from JSON: {"safe_zone": {"min": [..], "max": [..]}, "max_force": 10, ...};
+// unknown keys are an error so that a typo never silently keeps a default.
+Result<VerifierSettings> verifierSettingsFromJson(const nlohmann::json& j);
+nlohmann::json toJson(const VerifierSettings& s);
+
+struct StepReport {
+  std::string id;
+  bool parsed = false;
+  bool executable = false;  // parsed and its preconditions held, so the robot would run it
+  std::optional<Eigen::Vector3d> effector;  // after the step
+  std::string held;                         // the held object's name after the step
+};
+
+struct Verification {
+  double executability = 0;  // share of steps that parse and pass their preconditions
+  std::vector<Finding> findings;
+  bool taskSuccess = false;  // the goal holds after the simulation and every step would run
+  GoalReport goal;
+  std::vector<StepReport> steps;
+  WorldState finalState;
+
+  bool clean() const { return findings.empty(); }
+};
+
+// Preconditions (a step failing one would not run): it parses; targets inside the safe zone and
+// not in the table; force within the gripper maximum, speed, angles and approach within range;
+// grasp with an open gripper near an object; release with a closed gripper; a path that does not
+// collide. A step refused only for a parameter still moves the simulated world as intended, so
+// that one wrong value is reported once, not again in every later step. A collision stops the
+// robot: later steps never run. The fragile-force limit and the obstacle clearance are findings
+// but not preconditions.
+Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string& task,
+                        const VerifierSettings& settings = {});
+
+// {"executability", "findings", "task_success", "goal": {...}, "steps": [...]}
+nlohmann::json toJson(const Verification& v);
+
+}  // namespace gw::plan

@@ -1,0 +1,133 @@
+// Ground / table removal. The cone-cell method follows the paper: the camera frustum is divided
+// into cells by viewing direction, a PCA plane is fitted per cell, and the points of flat cells
+// that agree with the support plane are removed. RANSAC (PCL) gives that support plane and is
+// also offered on its own.
+#include "preprocess/preprocess.h"
+
+#include <Eigen/Eigenvalues>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <cmath>
+#include <limits>
+
+namespace gw {
+namespace {
+
+Result<Eigen::Vector4d> ransacPlane(const Frame& frame, double threshold) {
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int v = 0; v < frame.height(); v += 2)
+    for (int u = 0; u < frame.width(); u += 2)
+      if (frame.hasPoint(u, v)) {
+        const cv::Vec3f& p = frame.xyz.at<cv::Vec3f>(v, u);
+        cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+      }
+  if (cloud->size() < 100) return makeError(frame.source + ": too few 3D points to find a ground plane");
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(threshold);
+  seg.setMaxIterations(300);
+  seg.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients c;
+  seg.segment(inliers, c);
+  if (inliers.indices.size() < 50 || c.values.size() != 4)
+    return makeError(frame.source + ": no ground or table plane found");
+  Eigen::Vector4d plane(c.values[0], c.values[1], c.values[2], c.values[3]);
+  plane /= plane.head<3>().norm();
+  if (plane[3] < 0) plane = -plane;
+  return plane;
+}
+
+struct CellStats {
+  double n = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sumOuter = Eigen::Matrix3d::Zero();
+  bool ground = false;
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+};
+
+}  // namespace
+
+Result<GroundResult> removeGroundRansac(Frame& frame, double thresholdM) {
+  auto plane = ransacPlane(frame, thresholdM);
+  if (!plane) return Error{plane.error()};
+  GroundResult out;
+  out.plane = *plane;
+  out.removed = cv::Mat(frame.height(), frame.width(), CV_8U, cv::Scalar(0));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < frame.height(); ++v)
+    for (int u = 0; u < frame.width(); ++u) {
+      if (!frame.hasPoint(u, v)) continue;
+      if (std::abs(plane->head<3>().dot(frame.pointCamera(u, v)) + (*plane)[3]) > thresholdM) continue;
+      frame.xyz.at<cv::Vec3f>(v, u) = cv::Vec3f(nan, nan, nan);
+      if (frame.fromLidar()) frame.lidarIndex.at<int>(v, u) = -1;
+      out.removed.at<uchar>(v, u) = 255;
+      ++out.removedPoints;
+    }
+  return out;
+}
+
+Result<GroundResult> removeGroundConeCells(Frame& frame, const GroundRemovalParams& params) {
+  auto reference = ransacPlane(frame, params.planeThresholdM);
+  if (!reference) return Error{reference.error()};
+  const int na = std::max(1, params.azimuthCells), ne = std::max(1, params.elevationCells);
+  // Cell of a point: its viewing direction, binned over the frustum's angular extent.
+  const double halfU = std::atan2(std::max(frame.K.cx, frame.width() - frame.K.cx), frame.K.fx);
+  const double halfV = std::atan2(std::max(frame.K.cy, frame.height() - frame.K.cy), frame.K.fy);
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    const double az = std::atan2(p.x(), p.z()), el = std::atan2(p.y(), p.z());
+    const int a = std::clamp(static_cast<int>((az + halfU) / (2 * halfU) * na), 0, na - 1);
+    const int e = std::clamp(static_cast<int>((el + halfV) / (2 * halfV) * ne), 0, ne - 1);
+    return e * na + a;
+  };
+  std::vector<CellStats> cells(static_cast<size_t>(na * ne));
+  for (int v = 0; v < frame.height(); ++v)
+    for (int u = 0; u < frame.width(); ++u) {
+      if (!frame.hasPoint(u, v)) continue;
+      const Eigen::Vector3d p = frame.pointCamera(u, v);
+      if (p.z() <= 0) continue;
+      CellStats& c = cells[static_cast<size_t>(cellOf(p))];
+      c.n += 1;
+      c.sum += p;
+      c.sumOuter += p * p.transpose();
+    }
+  const double cosTilt = std::cos(params.maxTiltDeg * M_PI / 180.0);
+  GroundResult out;
+  out.plane = *reference;
+  for (auto& c : cells) {
+    if (c.n < params.minCellPoints) continue;
+    const Eigen::Vector3d mean = c.sum / c.n;
+    const Eigen::Matrix3d cov = c.sumOuter / c.n - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(cov);
+    const Eigen::Vector3d lambda = pca.eigenvalues().cwiseMax(0.0);  // ascending
+    const double curvature = lambda[0] / std::max(lambda.sum(), 1e-12);
+    Eigen::Vector3d normal = pca.eigenvectors().col(0);
+    if (normal.dot(reference->head<3>()) < 0) normal = -normal;
+    if (curvature > params.maxCurvature || normal.dot(reference->head<3>()) < cosTilt) continue;
+    c.ground = true;
+    c.plane << normal, -normal.dot(mean);
+    ++out.groundCells;
+  }
+  out.removed = cv::Mat(frame.height(), frame.width(), CV_8U, cv::Scalar(0));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < frame.height(); ++v)
+    for (int u = 0; u < frame.width(); ++u) {
+      if (!frame.hasPoint(u, v)) continue;
+      const Eigen::Vector3d p = frame.pointCamera(u, v);
+      if (p.z() <= 0) continue;
+      const CellStats& c = cells[static_cast<size_t>(cellOf(p))];
+      if (!c.ground || std::abs(c.plane.head<3>().dot(p) + c.plane[3]) > params.planeThresholdM) continue;
+      frame.xyz.at<cv::Vec3f>(v, u) = cv::Vec3f(nan, nan, nan);
+      if (frame.fromLidar()) frame.lidarIndex.at<int>(v, u) = -1;
+      out.removed.at<uchar>(v, u) = 255;
+      ++out.removedPoints;
+    }
+  return out;
+}
+
+}  // namespace gw

@@ -1,0 +1,53 @@
+// Preprocessing (DESIGN.md step 2), each step optional and applied in place to a Frame: ground or
+// table removal, depth filtering and cropping, colour histogram equalisation; and redundancy
+// (voxel) sampling of the frame's points into a cloud.
+#pragma once
+
+#include "core/frame.h"
+#include "core/result.h"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <optional>
+
+namespace gw {
+
+// Equalises the luminance histogram (YCrCb's Y), leaving hue alone.
+cv::Mat equalizeColour(const cv::Mat& bgr);
+
+// Points with camera-frame depth outside [minZ, maxZ] become NaN. Returns how many were removed.
+int filterDepth(Frame& frame, double minZ, double maxZ);
+
+// Points outside the axis-aligned box [min, max] in the robot base frame become NaN.
+int cropToBox(Frame& frame, const Eigen::Vector3d& min, const Eigen::Vector3d& max);
+
+// Voxel-grid sampling (PCL VoxelGrid) of the frame's valid points, in the base frame when
+// `inBaseFrame`, else the camera frame.
+pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM, bool inBaseFrame);
+
+struct GroundRemovalParams {
+  // Cone-shaped cells: the frustum is cut into cells by the direction of each point from the
+  // camera centre (angle bins around the optical axis), so every cell is a cone from the camera.
+  int azimuthCells = 16;
+  int elevationCells = 12;
+  int minCellPoints = 30;
+  double planeThresholdM = 0.012;  // a point this close to its cell's plane is ground
+  double maxTiltDeg = 20.0;        // a cell's plane must be this close to the reference plane
+  double maxCurvature = 0.02;      // smallest eigenvalue share: the cell must be flat
+};
+
+struct GroundResult {
+  cv::Mat removed;            // CV_8U, 255 where a point was removed as ground
+  int removedPoints = 0;
+  Eigen::Vector4d plane;      // reference plane, camera frame, normal towards the camera
+  int groundCells = 0;
+};
+
+// The paper's method: PCA plane per cone cell; a flat cell whose plane agrees with the dominant
+// support plane (found by RANSAC) in tilt has its near-plane points removed.
+Result<GroundResult> removeGroundConeCells(Frame& frame, const GroundRemovalParams& params = {});
+// The alternative: one RANSAC plane (PCL), its inliers removed.
+Result<GroundResult> removeGroundRansac(Frame& frame, double thresholdM = 0.012);
+
+}  // namespace gw

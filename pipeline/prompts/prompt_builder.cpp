@@ -1,0 +1,168 @@
+#include "prompts/prompt_builder.h"
+
+#include <cmath>
+#include <cstdio>
+
+using nlohmann::json;
+
+namespace gw {
+
+namespace {
+
+std::string fixed(double v, int decimals) {
+  if (std::fabs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // never print "-0.000"
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
+
+std::string shortNumber(double v) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+json pointArray(const Eigen::Vector3d& p) {
+  return json::array({std::round(p.x() * 1000) / 1000, std::round(p.y() * 1000) / 1000, std::round(p.z() * 1000) / 1000});
+}
+
+json markersJson(const PromptScene& scene) {
+  json markers = json::array();
+  int index = 1;
+  for (const auto& o : scene.objects)
+    markers.push_back({{"index", index++},
+                       {"name", o.name},
+                       {"label", o.label},
+                       {"fragile", o.fragile},
+                       {"position", formatPoint(o.markerBase)},
+                       {"pixel", formatPixel(o.markerPx)},
+                       {"confidence", fixed(o.confidence, 2)}});
+  return markers;
+}
+
+json objectsJson(const PromptScene& scene) {
+  json objects = json::array();
+  for (const auto& o : scene.objects) {
+    json j = {{"name", o.name}, {"label", o.label}, {"fragile", o.fragile}, {"position", pointArray(o.markerBase)}};
+    if (o.hasExtent) j["extent_min"] = pointArray(o.extentMin), j["extent_max"] = pointArray(o.extentMax);
+    objects.push_back(j);
+  }
+  return objects;
+}
+
+void addSceneFacts(json& context, const PromptScene& scene) {
+  context["markers"] = markersJson(scene);
+  context["objects"] = objectsJson(scene);
+  context["image"] = {{"width", scene.width}, {"height", scene.height}};
+  if (scene.tablePlaneBase) {
+    const Eigen::Vector4d& p = *scene.tablePlaneBase;
+    // A horizontal table (normal along z) is easier to state as a height.
+    if (std::fabs(p[2]) > 0.9 * p.head<3>().norm() && p.head<3>().norm() > 0)
+      context["table_height_m"] = fixed(-p[3] / p[2], 3);
+  }
+}
+
+Result<ChatRequest> fill(const PromptLibrary& library, const std::string& templateName, const json& context) {
+  auto tmpl = library.loadTemplate(templateName);
+  if (!tmpl) return Error{tmpl.error()};
+  ChatRequest request;
+  auto system = tmpl->system.render(context);
+  if (!system) return Error{system.error()};
+  auto user = tmpl->user.render(context);
+  if (!user) return Error{user.error()};
+  request.system = std::move(system.value());
+  request.user = std::move(user.value());
+  if (!tmpl->schemaFile.empty()) {
+    auto schema = library.loadSchema(tmpl->schemaFile);
+    if (!schema) return Error{schema.error()};
+    request.responseSchema = std::move(schema.value());
+    std::string name = tmpl->schemaFile.substr(0, tmpl->schemaFile.find('.'));
+    request.schemaName = name.substr(0, 64);
+  }
+  request.context = context;
+  return request;
+}
+
+}  // namespace
+
+std::string formatPoint(const Eigen::Vector3d& p) {
+  return "[" + fixed(p.x(), 3) + ", " + fixed(p.y(), 3) + ", " + fixed(p.z(), 3) + "]";
+}
+
+std::string formatPixel(const Eigen::Vector2d& px) {
+  return "[" + fixed(px.x(), 0) + ", " + fixed(px.y(), 0) + "]";
+}
+
+json RobotConstraints::toJson() const {
+  auto range = [](double lo, double hi) { return "[" + shortNumber(lo) + ", " + shortNumber(hi) + "]"; };
+  return {{"max_grip_force_n", maxGripForceN},
+          {"fragile_grip_force_n", fragileGripForceN},
+          {"min_obstacle_distance_m", minObstacleDistanceM},
+          {"safe_zone", {{"min", pointArray(safeMin)}, {"max", pointArray(safeMax)}}},
+          {"safe_x", range(safeMin.x(), safeMax.x())},
+          {"safe_y", range(safeMin.y(), safeMax.y())},
+          {"safe_z", range(safeMin.z(), safeMax.z())}};
+}
+
+json vlmTemplateContext(const VlmPromptInputs& in) {
+  json context = {{"kind", "vlm"},
+                  {"strategy", in.strategy},
+                  {"task", in.task},
+                  {"iteration", in.iteration},
+                  {"constraints", in.constraints.toJson()},
+                  {"feedback", in.feedback}};
+  addSceneFacts(context, in.scene);
+  json history = json::array();
+  for (const auto& h : in.history) {
+    json entry = {{"iteration", h.iteration}, {"output", h.output}, {"feedback", h.feedback}};
+    if (h.confidence >= 0) entry["confidence"] = fixed(h.confidence, 2);
+    history.push_back(entry);
+  }
+  context["history"] = history;
+  if (in.roi) {
+    json roi = {{"center", formatPixel(in.roi->centerPx)}, {"radius", fixed(in.roi->radiusPx, 0)},
+                {"measured", in.roi->measured}};
+    if (in.roi->measured) roi["point"] = formatPoint(in.roi->pointBase), roi["confidence"] = fixed(in.roi->confidence, 2);
+    context["roi"] = roi;
+  }
+  return context;
+}
+
+json supervisorTemplateContext(const SupervisorPromptInputs& in) {
+  json context = {{"kind", "supervisor"},
+                  {"task", in.task},
+                  {"iteration", in.iteration},
+                  {"constraints", in.constraints.toJson()}};
+  context["vlm_output"] = in.vlmOutput.is_null() ? in.vlmRaw
+                                                 : in.vlmOutput.dump(2, ' ', false, json::error_handler_t::replace);
+  addSceneFacts(context, in.scene);
+  json history = json::array();
+  for (std::size_t i = 0; i < in.feedbackHistory.size(); ++i)
+    history.push_back({{"number", i + 1}, {"text", in.feedbackHistory[i]}});
+  context["has_feedback_history"] = !history.empty();  // a list section would repeat its heading
+  context["feedback_history"] = history;
+  return context;
+}
+
+Result<ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromptInputs& inputs) {
+  if (inputs.strategy != "direct" && inputs.strategy != "iterative")
+    return makeError("unknown strategy '" + inputs.strategy + "' (direct or iterative)");
+  if (inputs.task.find_first_not_of(" \t\r\n") == std::string::npos) return makeError("the task text is empty");
+  auto request = fill(library, inputs.strategy, vlmTemplateContext(inputs));
+  if (!request) return request;
+  request->images = inputs.images;
+  request->temperature = inputs.temperature;
+  request->maxTokens = inputs.maxTokens;
+  return request;
+}
+
+Result<ChatRequest> buildSupervisorRequest(const PromptLibrary& library, const SupervisorPromptInputs& inputs) {
+  if (inputs.vlmOutput.is_null() && inputs.vlmRaw.empty()) return makeError("there is no VLM output to supervise");
+  auto request = fill(library, "supervisor", supervisorTemplateContext(inputs));
+  if (!request) return request;
+  request->temperature = inputs.temperature;
+  request->maxTokens = inputs.maxTokens;
+  return request;
+}
+
+}  // namespace gw

@@ -1,0 +1,87 @@
+// Segmentation: which pixels belong to which object (the paper's masks M_k), and the Segmenter
+// interface with its two implementations: masks read from a label image, and a built-in tabletop
+// segmenter (table plane removed, the rest clustered).
+#pragma once
+
+#include "core/frame.h"
+#include "core/result.h"
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gw {
+
+struct ObjectInfo {
+  int label = 0;  // the value of this object's pixels in Segmentation::labels
+  std::string name;
+  bool fragile = false;
+};
+
+struct Segmentation {
+  cv::Mat labels;                   // CV_32S, frame size; 0 = background, k = objects[k-1]
+  std::vector<ObjectInfo> objects;  // objects[i].label == i + 1
+  // The supporting plane (a x + b y + c z + d = 0, camera frame, unit normal towards the camera),
+  // when the segmenter found one.
+  std::optional<Eigen::Vector4d> tablePlaneCamera;
+};
+
+class Segmenter {
+ public:
+  virtual ~Segmenter() = default;
+  virtual std::string name() const = 0;
+  virtual Result<Segmentation> segment(const Frame& frame) = 0;
+};
+
+// Names for labels from a scene file: label -> (name, fragile). Missing labels get "object_k".
+struct ObjectNaming {
+  std::vector<ObjectInfo> known;
+  ObjectInfo infoFor(int label) const;
+};
+
+// Reads a PNG label image (8- or 16-bit, one channel; 0 = background, k = object k).
+class MaskFileSegmenter : public Segmenter {
+ public:
+  MaskFileSegmenter(std::string path, ObjectNaming naming);
+  std::string name() const override { return "mask-file"; }
+  Result<Segmentation> segment(const Frame& frame) override;
+
+ private:
+  std::string path_;
+  ObjectNaming naming_;
+};
+
+struct TabletopParams {
+  double planeDistanceM = 0.015;   // RANSAC inlier threshold for the table
+  double minHeightM = 0.012;       // object points sit at least this far above the table
+  double maxHeightM = 0.5;         // and at most this far
+  double maxDepthM = 1.3;          // the workspace: farther points are background, not objects
+  double clusterToleranceM = 0.03; // Euclidean clustering distance
+  int minClusterPoints = 1000;     // smaller clusters are noise, counted at full resolution
+  int sampleStride = 2;            // cluster every stride-th pixel, then grow masks back
+  int maxObjects = 16;
+};
+
+// The classic tabletop pipeline on an organized frame: RANSAC table plane, points above it inside
+// the table's convex hull, Euclidean clusters, each projected back to a pixel mask. Objects are
+// numbered left to right by their centroid in the image.
+class TabletopSegmenter : public Segmenter {
+ public:
+  explicit TabletopSegmenter(TabletopParams params = {}, ObjectNaming naming = {});
+  std::string name() const override { return "tabletop"; }
+  Result<Segmentation> segment(const Frame& frame) override;
+
+ private:
+  TabletopParams params_;
+  ObjectNaming naming_;
+};
+
+// Mean pixel of each label's mask; index k-1 for label k; NaN for an empty label.
+std::vector<cv::Point2d> maskCentroids(const Segmentation& segmentation);
+std::vector<int> maskPixelCounts(const Segmentation& segmentation);
+
+}  // namespace gw

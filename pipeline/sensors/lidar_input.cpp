@@ -1,0 +1,190 @@
+#include "sensors/lidar_input.h"
+
+#include "core/files.h"
+#include "registration/projection.h"
+#include "sensors/cloud_blob.h"
+#include "sensors/intrinsics_io.h"
+#include "sensors/rgbd_input.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace gw {
+namespace {
+
+constexpr std::uint64_t kMaxScanBytes = 1ull << 30;
+constexpr std::uint64_t kMaxCalibBytes = 1 << 20;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// calib.txt lines are "KEY: n n n ...". Values are kept as text until a key is asked for, so a
+// malformed line only fails when its key matters.
+using CalibLines = std::map<std::string, std::string>;
+
+Result<std::vector<double>> calibNumbers(const CalibLines& lines, const std::string& key,
+                                         size_t expected, const std::string& path) {
+  const auto it = lines.find(key);
+  if (it == lines.end()) return makeError(path + ": missing key '" + key + "'");
+  std::vector<double> values;
+  std::istringstream in(it->second);
+  std::string token;
+  while (in >> token) {
+    errno = 0;
+    char* end = nullptr;
+    const double d = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0' || errno == ERANGE)
+      return makeError(path + ": key '" + key + "': '" + token + "' is not a number");
+    if (!std::isfinite(d)) return makeError(path + ": key '" + key + "' holds a non-finite value");
+    values.push_back(d);
+  }
+  if (values.size() != expected)
+    return makeError(path + ": key '" + key + "' has " + std::to_string(values.size()) +
+                     " numbers, expected " + std::to_string(expected));
+  return values;
+}
+
+}  // namespace
+
+Result<LidarScan> loadKittiBin(const std::string& path) {
+  auto bytes = readFile(path, kMaxScanBytes);
+  if (!bytes) return Error{bytes.error()};
+  if (bytes->size() % 16 != 0)
+    return makeError(path + ": truncated: " + std::to_string(bytes->size()) +
+                     " bytes is not a whole number of points (16 bytes each: x y z reflectance)");
+  const size_t n = bytes->size() / 16;
+  LidarScan scan;
+  scan.points.resize(n);
+  scan.intensity.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    float rec[4];
+    std::memcpy(rec, bytes->data() + 16 * i, sizeof rec);
+    scan.points[i] = Eigen::Vector3f(rec[0], rec[1], rec[2]);
+    scan.intensity[i] = rec[3];
+  }
+  scan.source = path;
+  return scan;
+}
+
+Result<LidarScan> loadPointCloudScan(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  Result<pcl::PCLPointCloud2> blob = makeError("");
+  if (ext == ".pcd")
+    blob = readPcdBlob(path, kMaxScanBytes);
+  else if (ext == ".ply")
+    blob = readPlyBlob(path, kMaxScanBytes);
+  else
+    return makeError(path + ": unknown point cloud format '" + ext + "' (expected .pcd or .ply)");
+  if (!blob) return Error{blob.error()};
+  auto cloud = extractCloud(*blob, false, path);
+  if (!cloud) return Error{cloud.error()};
+  LidarScan scan;
+  scan.points = std::move(cloud->xyz);
+  scan.source = path;
+  return scan;
+}
+
+Result<LidarScan> loadLidarScan(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  Result<LidarScan> scan = makeError("");
+  if (ext == ".bin")
+    scan = loadKittiBin(path);
+  else if (ext == ".pcd" || ext == ".ply")
+    scan = loadPointCloudScan(path);
+  else
+    return makeError(path + ": unknown LiDAR format '" + ext +
+                     "' (expected .bin (KITTI), .pcd or .ply)");
+  if (scan && scan->points.empty()) return makeError(path + ": empty cloud (0 points)");
+  return scan;
+}
+
+Result<LidarCalibration> loadKittiCalib(const std::string& path) {
+  auto text = readFile(path, kMaxCalibBytes);
+  if (!text) return Error{text.error()};
+  CalibLines lines;
+  std::istringstream in(*text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;  // blank or comment lines
+    std::string key = line.substr(0, colon);
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t\r") + 1);
+    lines[key] = line.substr(colon + 1);
+  }
+  auto p2 = calibNumbers(lines, "P2", 12, path);
+  if (!p2) return Error{p2.error()};
+  auto r0 = calibNumbers(lines, "R0_rect", 9, path);
+  if (!r0) return Error{r0.error()};
+  auto tr = calibNumbers(lines, "Tr_velo_to_cam", 12, path);
+  if (!tr) return Error{tr.error()};
+
+  const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> P(p2->data());
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R0(r0->data());
+  const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> Tr(tr->data());
+  if (P(0, 1) != 0 || P(1, 0) != 0 || P(2, 0) != 0 || P(2, 1) != 0 || P(2, 2) <= 0 ||
+      P(0, 0) <= 0 || P(1, 1) <= 0)
+    return makeError(path +
+                     ": key 'P2' is not a pinhole projection without skew "
+                     "([fx 0 cx tx; 0 fy cy ty; 0 0 1 tz])");
+  // Scaling P2 by 1/P(2,2) leaves every projected pixel unchanged and makes K(2,2) = 1.
+  const Eigen::Matrix<double, 3, 4> Pn = P / P(2, 2);
+  Eigen::Matrix3d K = Pn.leftCols<3>();
+  LidarCalibration calib;
+  calib.K.fx = K(0, 0), calib.K.fy = K(1, 1), calib.K.cx = K(0, 2), calib.K.cy = K(1, 2);
+
+  Eigen::Matrix4d velo = Eigen::Matrix4d::Identity();
+  velo.topRows<3>() = Tr;
+  Eigen::Matrix4d rect = Eigen::Matrix4d::Identity();
+  rect.topLeftCorner<3, 3>() = R0;
+  Eigen::Matrix4d T = rect * velo;
+  T.block<3, 1>(0, 3) += K.inverse() * Pn.col(3);
+  calib.lidarToCamera.matrix() = T;
+  calib.source = path;
+  return calib;
+}
+
+Result<LidarCalibration> makeLidarCalibration(const Intrinsics& K,
+                                              const Eigen::Affine3d& lidarToCamera,
+                                              const std::string& source) {
+  if (!(K.fx > 0) || !(K.fy > 0) || !std::isfinite(K.cx) || !std::isfinite(K.cy))
+    return makeError(source + ": LiDAR-to-camera calibration needs positive fx, fy");
+  if (!lidarToCamera.matrix().allFinite())
+    return makeError(source + ": LiDAR-to-camera matrix holds a non-finite value");
+  if (lidarToCamera.matrix().row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+    return makeError(source + ": LiDAR-to-camera matrix's last row must be 0 0 0 1");
+  return LidarCalibration{K, lidarToCamera, source};
+}
+
+Result<Frame> loadLidarCamera(const std::string& imagePath, const std::string& lidarPath,
+                              const LidarCalibration& calib) {
+  auto bgr = loadColorImage(imagePath);
+  if (!bgr) return Error{bgr.error()};
+  auto scan = loadLidarScan(lidarPath);
+  if (!scan) return Error{scan.error()};
+  Frame frame;
+  frame.K = calib.K;
+  if (auto st = fitIntrinsicsToImage(frame.K, bgr->cols, bgr->rows, imagePath); !st)
+    return Error{st.error()};
+  frame.bgr = std::move(*bgr);
+  const int filled =
+      registerCameraPoints(frame, transformPoints(scan->points, calib.lidarToCamera));
+  if (filled == 0)
+    return makeError(lidarPath + ": no LiDAR point lands in " + imagePath + " (wrong calibration " +
+                     calib.source + ", or a scan from another frame?)");
+  frame.source = imagePath + " + " + lidarPath;
+  return frame;
+}
+
+}  // namespace gw

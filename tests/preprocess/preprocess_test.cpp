@@ -1,0 +1,83 @@
+// Preprocessing steps on real and synthetic frames: ground removal (cone cells and RANSAC) takes
+// the table and leaves the objects, depth filter and crop, voxel sampling, equalisation.
+#include "preprocess/preprocess.h"
+#include "segmentation/segmentation.h"
+#include "sensors/pcd_input.h"
+#include "support/synthetic_frames.h"
+
+#include <QtTest>
+
+using namespace gw;
+
+namespace {
+int countIn(const cv::Mat& removed, const cv::Mat& labels, bool object) {
+  int n = 0;
+  for (int v = 0; v < removed.rows; ++v)
+    for (int u = 0; u < removed.cols; ++u)
+      if (removed.at<uchar>(v, u) && ((labels.at<int>(v, u) > 0) == object)) ++n;
+  return n;
+}
+}  // namespace
+
+class PreprocessTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void ground_removal_takes_the_table_and_keeps_the_mug_data() {
+    QTest::addColumn<bool>("coneCells");
+    QTest::newRow("cone cells + PCA") << true;
+    QTest::newRow("RANSAC") << false;
+  }
+  void ground_removal_takes_the_table_and_keeps_the_mug() {
+    QFETCH(bool, coneCells);
+    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    TabletopSegmenter segmenter;
+    auto seg = segmenter.segment(*frame);
+    QVERIFY(seg.ok());
+    const int mugPixels = maskPixelCounts(*seg)[0];
+    Frame f = *frame;
+    auto ground = coneCells ? removeGroundConeCells(f) : removeGroundRansac(f);
+    QVERIFY2(ground.ok(), ground.error().c_str());
+    const int objectRemoved = countIn(ground->removed, seg->labels, true);
+    const int tableRemoved = countIn(ground->removed, seg->labels, false);
+    QVERIFY2(tableRemoved > 100000, qPrintable(QString::number(tableRemoved)));
+    QVERIFY2(objectRemoved < mugPixels / 10, qPrintable(QString("%1 of %2").arg(objectRemoved).arg(mugPixels)));
+    if (coneCells) QVERIFY(ground->groundCells > 10);
+  }
+
+  void depth_filter_and_crop_clear_points_outside_data() {
+    QTest::addColumn<bool>("crop");
+    QTest::newRow("depth filter") << false;
+    QTest::newRow("base-frame box") << true;
+  }
+  void depth_filter_and_crop_clear_points_outside() {
+    QFETCH(bool, crop);
+    Frame f = test::syntheticFrame(20, 10, [](int u, int) { return 0.5 + 0.1 * u; });
+    const int removed = crop ? cropToBox(f, Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 1.0))
+                             : filterDepth(f, 0.0, 1.0);
+    QCOMPARE(removed, 14 * 10);  // depths 1.1 .. 2.4 m
+    QVERIFY(f.hasPoint(5, 5));
+    QVERIFY(!f.hasPoint(6, 5));
+  }
+
+  void voxel_sampling_keeps_one_point_per_voxel() {
+    const Frame f = test::syntheticFrame(100, 100, [](int, int) { return 1.0; });
+    const auto cloud = voxelSample(f, 0.01, true);
+    // The plane spans 0.2 m x 0.2 m at 1 m: about 20 x 20 voxels of 1 cm.
+    QVERIFY2(cloud->size() >= 380 && cloud->size() <= 450, qPrintable(QString::number(cloud->size())));
+  }
+
+  void equalisation_stretches_a_dull_image() {
+    cv::Mat dull(50, 50, CV_8UC3);
+    for (int v = 0; v < 50; ++v) dull.row(v).setTo(cv::Scalar(100 + v / 5, 100 + v / 5, 100 + v / 5));
+    const cv::Mat eq = equalizeColour(dull);
+    QCOMPARE(eq.size(), dull.size());
+    double lo, hi;
+    cv::minMaxLoc(eq.reshape(1), &lo, &hi);
+    QVERIFY(hi - lo > 150);
+  }
+};
+
+QTEST_APPLESS_MAIN(PreprocessTest)
+#include "preprocess_test.moc"

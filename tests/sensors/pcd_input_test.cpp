@@ -1,0 +1,91 @@
+// Organized colour PCDs: both shared scenes load with the intrinsics recovered from their points,
+// and a float-packed `x y z rgb` cloud gives back the camera and colours it was made with.
+#include "sensors/pcd_input.h"
+#include "support/test_files.h"
+
+#include <QtTest>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+
+using namespace gw;
+
+class PcdInputTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void shared_pcd_scenes_load_with_plausible_intrinsics_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<double>("fx");
+    QTest::addColumn<double>("fy");
+    QTest::addColumn<double>("cx");
+    QTest::addColumn<double>("cy");
+    QTest::addColumn<double>("tolerance");
+    QTest::addColumn<int>("minPoints");
+    // Measured with this loader: the Kinect scene is the familiar fx = fy = 525 camera (fit
+    // residual 0), the stereo rig a narrower lens (fx = fy = 964.36, residual 0.004 px).
+    QTest::newRow("kinect_milk_carton") << "pcd/milk_cartoon_all_small_clorox.pcd" << 525.0 << 525.0
+                                        << 319.5 << 239.5 << 0.01 << 240000;
+    QTest::newRow("stereo_mug") << "pcd/table_scene_mug_stereo_textured.pcd" << 964.3587 << 964.3586
+                                << 319.8071 << 223.3641 << 0.01 << 200000;
+  }
+  void shared_pcd_scenes_load_with_plausible_intrinsics() {
+    QFETCH(QString, file);
+    QFETCH(double, fx);
+    QFETCH(double, fy);
+    QFETCH(double, cx);
+    QFETCH(double, cy);
+    QFETCH(double, tolerance);
+    QFETCH(int, minPoints);
+    const std::string path = test::dataPath(file.toStdString());
+    auto frame = loadOrganizedPcd(path);
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    QCOMPARE(frame->bgr.type(), CV_8UC3);
+    QCOMPARE(frame->xyz.type(), CV_32FC3);
+    QCOMPARE(frame->width(), 640);
+    QCOMPARE(frame->height(), 480);
+    QCOMPARE(frame->K.width, 640);
+    QCOMPARE(frame->source, path);
+    auto fit = recoverIntrinsics(frame->xyz, path);
+    QVERIFY2(fit.ok(), fit.error().c_str());
+    qInfo("%s: %d points, fx %.4f fy %.4f cx %.4f cy %.4f, rms %.4f px", qPrintable(file),
+          fit->points, fit->K.fx, fit->K.fy, fit->K.cx, fit->K.cy, fit->rmsPx);
+    QVERIFY(fit->points >= minPoints);
+    QVERIFY(std::abs(frame->K.fx - fx) < tolerance);
+    QVERIFY(std::abs(frame->K.fy - fy) < tolerance);
+    QVERIFY(std::abs(frame->K.cx - cx) < tolerance);
+    QVERIFY(std::abs(frame->K.cy - cy) < tolerance);
+    QVERIFY(fit->rmsPx < 0.1);
+    const cv::Scalar mean = cv::mean(frame->bgr);
+    QVERIFY(mean[0] + mean[1] + mean[2] > 30);  // colour came through, not a black image
+  }
+
+  void float_packed_rgb_cloud_gives_back_its_camera_and_colours() {
+    const int w = 64, h = 48;
+    const double fx = 300, fy = 310, cx = 31.5, cy = 23.0;
+    pcl::PointCloud<pcl::PointXYZRGB> cloud(w, h);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        auto& p = cloud.at(u, v);
+        const float z = 1.0f + 0.01f * float(u + v);
+        p.x = float((u - cx) * z / fx), p.y = float((v - cy) * z / fy), p.z = z;
+        p.r = std::uint8_t(4 * u), p.g = std::uint8_t(5 * v), p.b = 200;
+        if (u == 3 && v == 4) p.x = p.y = p.z = std::nanf("");
+      }
+    }
+    const std::string path = test::tmpPath("packed_rgb.pcd");
+    QCOMPARE(pcl::io::savePCDFileBinary(path, cloud), 0);
+    auto frame = loadOrganizedPcd(path);
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    QVERIFY(std::abs(frame->K.fx - fx) < 1e-3 && std::abs(frame->K.fy - fy) < 1e-3);
+    QVERIFY(std::abs(frame->K.cx - cx) < 1e-3 && std::abs(frame->K.cy - cy) < 1e-3);
+    QCOMPARE(frame->bgr.at<cv::Vec3b>(10, 20), cv::Vec3b(200, 50, 80));
+    QVERIFY(!frame->hasPoint(3, 4));
+    QVERIFY(frame->hasPoint(4, 4));
+  }
+};
+
+QTEST_APPLESS_MAIN(PcdInputTest)
+#include "pcd_input_test.moc"
