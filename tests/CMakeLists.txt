@@ -18,6 +18,11 @@ foreach(_src IN LISTS _tests)
   target_compile_definitions(${_name} PRIVATE
     GW_DATA_DIR="${GW_DATA_DIR}" GW_SPEC_DIR="${GW_SPEC_DIR}"
     GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GW_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp/${_name}")
+  if(_dir MATCHES "/tests/app$")
+    # Command-line tests run the built executable as a user would; they never link it.
+    add_dependencies(${_name} groundwork)
+    target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
+  endif()
   add_test(NAME ${_name} COMMAND ${_name})
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600)
 endforeach()

@@ -54,7 +54,7 @@ void addInputOptions(QCommandLineParser& p) {
       {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
       {"scene", "Scene description JSON (see README).", "FILE"},
       {"frame", "Frame of a scene sequence to perceive (default: the last).", "N"},
-      {"masks", "Object label image (PNG, 0 = background, k = object k).", "FILE"},
+      {"masks", "Object masks: a label image (PNG, 0 = background, k = object k) or KITTI label_2.txt.", "FILE"},
   });
 }
 
@@ -145,7 +145,10 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
 }
 
 std::unique_ptr<Segmenter> makeSegmenter(const LoadedInput& input) {
-  if (!input.masksPath.empty()) return std::make_unique<MaskFileSegmenter>(input.masksPath, input.naming);
+  const std::string& masks = input.masksPath;
+  if (masks.size() > 4 && masks.compare(masks.size() - 4, 4, ".txt") == 0)
+    return std::make_unique<KittiLabelSegmenter>(masks);
+  if (!masks.empty()) return std::make_unique<MaskFileSegmenter>(masks, input.naming);
   return std::make_unique<TabletopSegmenter>(TabletopParams{}, input.naming);
 }
 

@@ -1,5 +1,7 @@
 # archive: the SQLite session archive (sessions, iterations, findings, operator decisions, the
-# feedback cache) through the SQLite C API, and the supervisor-dataset export.
+# feedback cache) through the SQLite C API, the loop's recorder on top of it, and the export of
+# supervisor training data.
 gw_add_stage(archive
-  SOURCES sqlite.cpp schema.cpp archive.cpp feedback_cache.cpp sha256.cpp
-  LINKS gw_core gw_plan SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  SOURCES sqlite.cpp schema.cpp archive.cpp feedback_cache.cpp sha256.cpp recorder.cpp
+          augment.cpp slm_dataset.cpp
+  LINKS gw_core gw_plan gw_loop SQLite::SQLite3 nlohmann_json::nlohmann_json)

@@ -73,7 +73,7 @@ std::vector<Suggestion> rankSuggestions(const SupervisorAnswer& answer,
   for (auto& s : ranked)
     for (const auto& c : cached)
       if (s.source == "verifier" && c.kind == s.kind) {
-        s.text = c.text + " (this fixed the same problem in an earlier session)";
+        s.text = c.text;
         s.source = "cache";
       }
   // Only a clean plan needs it: with findings, re-examining a step repeats them in other words.

@@ -107,7 +107,17 @@ cv::Mat renderConfidenceHeatmap(const Frame& frame, const ConfidenceMap& confide
   }
   cv::Mat coloured;
   cv::applyColorMap(level, coloured, cv::COLORMAP_TURBO);
-  coloured.copyTo(dimmed, valid);
+  if (frame.fromLidar()) {
+    // A scan covers few pixels: draw each point as a small disc so the map stays readable.
+    for (int v = 0; v < frame.height(); ++v)
+      for (int u = 0; u < frame.width(); ++u)
+        if (valid.at<uchar>(v, u)) {
+          const cv::Vec3b c = coloured.at<cv::Vec3b>(v, u);
+          cv::circle(dimmed, cv::Point(u, v), 2, cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+        }
+  } else {
+    coloured.copyTo(dimmed, valid);
+  }
 
   const int barWidth = std::max(70, frame.width() / 9);
   cv::Mat out(frame.height(), frame.width() + barWidth, CV_8UC3, cv::Scalar(40, 40, 40));

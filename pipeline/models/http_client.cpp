@@ -9,6 +9,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <memory>
 #include <mutex>
@@ -130,6 +131,21 @@ Failure classify(CURLcode code, const Transfer& t, const std::string& url, const
   }
 }
 
+// Proxies come from the environment (http_proxy, https_proxy, no_proxy), but a model server on
+// this machine is never reached through one.
+std::string loopbackNoProxy() {
+  std::string list;
+  for (const char* name : {"NO_PROXY", "no_proxy"}) {
+    const char* value = std::getenv(name);
+    if (value && *value) {
+      list = value;
+      break;
+    }
+  }
+  if (list == "*") return list;
+  return list + (list.empty() ? "" : ",") + "localhost,127.0.0.1,::1";
+}
+
 bool retryableStatus(long status) {
   return status == 429 || (status >= 500 && status <= 599 && status != 501 && status != 505);
 }
@@ -170,6 +186,8 @@ Attempt performOnce(const HttpRequest& request, const HttpOptions& o, Transfer& 
   curl_easy_setopt(h, CURLOPT_SSL_VERIFYHOST, 2L);
   curl_easy_setopt(h, CURLOPT_FOLLOWLOCATION, 0L);  // a redirect must not carry the key elsewhere
   curl_easy_setopt(h, CURLOPT_ACCEPT_ENCODING, "");
+  const std::string noProxy = loopbackNoProxy();
+  curl_easy_setopt(h, CURLOPT_NOPROXY, noProxy.c_str());
   curl_easy_setopt(h, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(o.maxResponseBytes));
   curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, onBody);
   curl_easy_setopt(h, CURLOPT_WRITEDATA, &t);

@@ -3,6 +3,7 @@
 #include "models/answer.h"
 #include "models/task_parser.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -149,7 +150,9 @@ bool PlanWriter::pick(int object, const Intent& intent) {
     std::snprintf(force, sizeof force, "%g", std::min(limits_.fragileForce, limits_.maxForce));
     step(std::string("grasp(") + force + ")");
   } else {
-    step("grasp('" + o.name + "')");
+    std::string name = o.name;
+    name.erase(std::remove(name.begin(), name.end(), '\''), name.end());  // keep the action parseable
+    step("grasp('" + name + "')");
   }
   moveTo(above(o.position));
   held_ = object;

@@ -1,6 +1,7 @@
 #include "preprocess/preprocess.h"
 
 #include <opencv2/imgproc.hpp>
+#include <pcl/common/common.h>
 #include <pcl/filters/voxel_grid.h>
 
 #include <cmath>
@@ -61,6 +62,13 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
     }
   auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   if (cloud->empty()) return out;
+  // PCL's grid indexes voxels with one int: grow the leaf for large scenes (LiDAR) until it fits.
+  pcl::PointXYZ lo, hi;
+  pcl::getMinMax3D(*cloud, lo, hi);
+  const auto voxels = [&](double leaf) {
+    return ((hi.x - lo.x) / leaf + 1) * ((hi.y - lo.y) / leaf + 1) * ((hi.z - lo.z) / leaf + 1);
+  };
+  while (voxels(leafM) > 1e9) leafM *= 2;
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setInputCloud(cloud);
   grid.setLeafSize(static_cast<float>(leafM), static_cast<float>(leafM), static_cast<float>(leafM));

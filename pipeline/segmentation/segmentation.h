@@ -55,6 +55,19 @@ class MaskFileSegmenter : public Segmenter {
   ObjectNaming naming_;
 };
 
+// Masks from KITTI object labels (label_2.txt): each labelled object's 2D box becomes its mask,
+// named by its type ("Car_1", "Pedestrian_1", ...); DontCare boxes are skipped. Boxes overlap in
+// KITTI; a pixel belongs to the nearest object (smallest camera-frame z of the label's 3D box).
+class KittiLabelSegmenter : public Segmenter {
+ public:
+  explicit KittiLabelSegmenter(std::string path);
+  std::string name() const override { return "kitti-labels"; }
+  Result<Segmentation> segment(const Frame& frame) override;
+
+ private:
+  std::string path_;
+};
+
 struct TabletopParams {
   double planeDistanceM = 0.015;   // RANSAC inlier threshold for the table
   double minHeightM = 0.012;       // object points sit at least this far above the table

@@ -145,7 +145,8 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   kept.erase(std::remove_if(kept.begin(), kept.end(),
                             [&](int i) { return (*s.cloud)[static_cast<size_t>(i)].z > params_.maxDepthM; }),
              kept.end());
-  if (kept.empty()) return makeError("tabletop segmenter: nothing stands on the table");
+  if (kept.empty()) return makeError("tabletop segmenter: nothing stands on the table within " +
+                                         std::to_string(params_.maxDepthM).substr(0, 4) + " m of the camera in " + frame.source);
 
   const std::vector<Cluster> clusters = clusterObjects(s, above, params_);
   if (clusters.empty()) return makeError("tabletop segmenter: no object cluster is large enough");

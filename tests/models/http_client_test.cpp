@@ -34,6 +34,11 @@ gw::HttpRequest post(const ScriptedServer& server) {
   return r;
 }
 
+// Waits until the server saw a request (at most 5 s, so a broken client cannot hang the test).
+void awaitRequest(const ScriptedServer& server) {
+  for (int i = 0; i < 1000 && server.requestCount() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+}
+
 gw::HttpOptions fastOptions(RecordingSleep& sleep) {
   gw::HttpOptions o;
   o.totalTimeoutS = 5;
@@ -69,6 +74,7 @@ class HttpClientTest : public QObject {
   void refuses_a_reply_larger_than_the_cap();
   void sends_json_and_the_headers_given();
   void never_shows_the_api_key_in_messages();
+  void never_sends_loopback_requests_through_a_proxy();
   void parses_retry_after_seconds_and_dates();
   void joins_urls_with_one_slash();
 };
@@ -213,7 +219,7 @@ void HttpClientTest::cancels_a_hanging_request_from_another_thread() {
   o.totalTimeoutS = 60;
   gw::CancelFlag cancel{false};
   std::thread canceller([&] {
-    while (server.requestCount() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    awaitRequest(server);
     cancel = true;
   });
   auto r = gw::httpPost(post(server), o, &cancel);
@@ -230,7 +236,7 @@ void HttpClientTest::cancels_during_the_backoff_pause() {
   o.backoffMaxS = 30;
   gw::CancelFlag cancel{false};
   std::thread canceller([&] {
-    while (server.requestCount() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    awaitRequest(server);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     cancel = true;
   });
@@ -286,6 +292,19 @@ void HttpClientTest::never_shows_the_api_key_in_messages() {
   QVERIFY2(message.find(key) == std::string::npos, message.c_str());
   QVERIFY(message.find("[redacted]") != std::string::npos);
   QVERIFY(message.find("check the API key") != std::string::npos);
+}
+
+void HttpClientTest::never_sends_loopback_requests_through_a_proxy() {
+  ScriptedServer server;
+  server.push(jsonReply(200, "{}"));
+  qputenv("http_proxy", "http://127.0.0.1:9");  // nothing listens there
+  qputenv("no_proxy", "example.org");
+  RecordingSleep sleep;
+  auto r = gw::httpPost(post(server), fastOptions(sleep));
+  qunsetenv("http_proxy");
+  qunsetenv("no_proxy");
+  QVERIFY2(r.ok(), r.error().c_str());
+  QCOMPARE(r->status, 200L);
 }
 
 void HttpClientTest::parses_retry_after_seconds_and_dates() {

@@ -1,0 +1,247 @@
+// `groundwork plan`: runs the supervision loop headless (VLM, verifier, optional supervisor model,
+// up to N_max rounds, fallback, needs_operator), archives every round and writes DIR/session.json.
+#include "archive/recorder.h"
+#include "commands/cli.h"
+#include "commands/commands.h"
+#include "core/files.h"
+#include "loop/template_prompts.h"
+#include "models/backend_factory.h"
+
+#include <QCommandLineParser>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+namespace gw::app {
+
+namespace {
+
+std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
+
+void addOptions(QCommandLineParser& p) {
+  p.addOptions({
+      {"scene", "scene.json written by 'groundwork perceive'.", "FILE"},
+      {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
+      {"task", "The task, e.g. \"hang the headphones on the stand\".", "TEXT"},
+      {"strategy", "Prompt strategy: direct (default) or iterative.", "NAME", "direct"},
+      {"backend", "The VLM: offline (default), openai, ollama or replay.", "NAME", "offline"},
+      {"base-url", "The VLM server's base URL.", "URL"},
+      {"model", "The VLM's model name on the server.", "NAME"},
+      {"replay", "Answer the VLM's calls from this recorded session (--backend replay).", "FILE"},
+      {"record", "Record the VLM's calls into this session file.", "FILE"},
+      {"supervisor-backend", "The supervisor model (SLM): openai, ollama or replay; none "
+                             "(default) leaves the verifier alone.", "NAME"},
+      {"supervisor-base-url", "The supervisor server's base URL.", "URL"},
+      {"supervisor-model", "The supervisor's model name.", "NAME"},
+      {"supervisor-replay", "Answer the supervisor's calls from this recorded session.", "FILE"},
+      {"supervisor-record", "Record the supervisor's calls into this session file.", "FILE"},
+      {"timeout", "Seconds allowed per model call (default 300).", "SECONDS", "300"},
+      {"max-iters", "N_max, the rounds before the fallback (default 5).", "N", "5"},
+      {"tau", "Accept only above this confidence (default 0.8).", "T", "0.8"},
+      {"eps", "The ROI has settled when it moves less than this (default 5).", "PX", "5"},
+      {"no-fallback", "At N_max hand over to the operator without the fallback round."},
+      {"archive", "The session archive (default: " + QString::fromStdString(archive::defaultArchivePath()) + ").", "FILE"},
+      {"no-archive", "Do not archive this session."},
+      {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
+      {"verifier-settings", "Verifier settings JSON (safe_zone, max_force, ...).", "FILE"},
+      {"home", "Effector position before the first step, x,y,z in metres.", "X,Y,Z"},
+      {"events", "Print every loop event as one JSON line on stdout."},
+      {"out", "Output folder for session.json.", "DIR"},
+  });
+}
+
+Result<double> number(const QCommandLineParser& p, const char* name, double lo, double hi) {
+  bool ok = false;
+  const double v = p.value(name).toDouble(&ok);
+  if (!ok || !(v >= lo && v <= hi))
+    return makeError(std::string("--") + name + ": expected a number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + opt(p, name) + "'");
+  return v;
+}
+
+Result<BackendConfig> backendConfig(const QCommandLineParser& p, const std::string& prefix, double timeout) {
+  BackendConfig c;
+  auto get = [&](const char* name) { return opt(p, (prefix + name).c_str()); };
+  auto has = [&](const char* name) { return p.isSet(QString::fromStdString(prefix + name)); };
+  c.kind = get("backend");
+  if (prefix.empty() && !has("backend") && has("replay")) c.kind = "replay";
+  if (c.kind == "replay" && !has("replay")) return makeError("--" + prefix + "backend replay needs --" + prefix + "replay FILE");
+  c.baseUrl = get("base-url");
+  c.model = get("model");
+  c.replayPath = get("replay");
+  c.recordPath = get("record");
+  c.timeoutS = timeout;
+  return c;
+}
+
+Result<ChatImage> loadImage(const std::string& path) {
+  auto bytes = readFile(path, 64ull * 1024 * 1024);
+  if (!bytes) return Error{bytes.error()};
+  ChatImage image;
+  image.bytes = std::move(bytes.value());
+  if (image.bytes.rfind("\x89PNG", 0) == 0) image.mimeType = "image/png";
+  else if (image.bytes.rfind("\xFF\xD8", 0) == 0) image.mimeType = "image/jpeg";
+  else return makeError(path + ": not a PNG or JPEG image");
+  return image;
+}
+
+Result<plan::VerifierSettings> verifierSettings(const QCommandLineParser& p) {
+  plan::VerifierSettings s;
+  if (p.isSet("verifier-settings")) {
+    auto text = readFile(opt(p, "verifier-settings"), 1024 * 1024);
+    if (!text) return Error{text.error()};
+    const auto j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded()) return makeError(opt(p, "verifier-settings") + ": not valid JSON");
+    auto parsed = plan::verifierSettingsFromJson(j);
+    if (!parsed) return makeError(opt(p, "verifier-settings") + ": " + parsed.error());
+    s = *parsed;
+  }
+  if (p.isSet("home")) {
+    const QStringList parts = p.value("home").split(',');
+    bool ok = parts.size() == 3;
+    Eigen::Vector3d home;
+    for (int i = 0; ok && i < 3; ++i) home[i] = parts[i].trimmed().toDouble(&ok);
+    if (!ok) return makeError("--home: expected x,y,z in metres");
+    s.home = home;
+  }
+  return s;
+}
+
+Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
+  loop::LoopSettings s;
+  auto iters = number(p, "max-iters", 1, 100);
+  auto tau = number(p, "tau", 0, 0.999);
+  auto eps = number(p, "eps", 0, 10000);
+  if (!iters) return Error{iters.error()};
+  if (!tau) return Error{tau.error()};
+  if (!eps) return Error{eps.error()};
+  s.maxIterations = static_cast<int>(*iters);
+  s.tau = *tau;
+  s.roiEpsilonPx = *eps;
+  s.strategy = opt(p, "strategy");
+  if (s.strategy != "direct" && s.strategy != "iterative")
+    return makeError("--strategy: direct or iterative, not '" + s.strategy + "'");
+  s.fallback = !p.isSet("no-fallback");
+  auto verifier = verifierSettings(p);
+  if (!verifier) return Error{verifier.error()};
+  s.verifier = *verifier;
+  return s;
+}
+
+void printEvent(const loop::LoopEvent& e) {
+  const nlohmann::json line = {{"event", loop::eventTypeName(e.type)}, {"iteration", e.iteration},
+                               {"kind", e.kind}, {"data", e.data}};
+  std::printf("%s\n", line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  std::fflush(stdout);
+}
+
+nlohmann::json backendJson(const BackendConfig& c, const ModelBackend& b) {
+  return {{"kind", c.kind}, {"name", b.name()}, {"model", b.model()}, {"base_url", c.baseUrl}};
+}
+
+int report(const QCommandLineParser& p, const loop::LoopInput& input,
+           const loop::LoopSettings& settings, const loop::LoopOutcome& out,
+           const archive::Archive* store, const archive::ArchiveRecorder* recorder) {
+  nlohmann::json session = loop::sessionJson(out);
+  session["task"] = input.task;
+  session["scene"] = input.sceneRef;
+  session["image"] = input.imageRef;
+  session["settings"] = settings.toJson();
+  session["archive"] = recorder ? nlohmann::json{{"path", store->path()}, {"session_id", recorder->sessionId()}}
+                                : nlohmann::json();
+  const std::string path = opt(p, "out") + "/session.json";
+  if (auto st = writeFile(path, session.dump(2) + "\n"); !st) return fail(st.error());
+  const nlohmann::json summary = {{"outcome", out.outcome}, {"reason", out.reason},
+                                  {"iterations", out.iterations.size()}, {"session", path},
+                                  {"archive_session", recorder ? nlohmann::json(recorder->sessionId()) : nlohmann::json()}};
+  std::printf("%s\n", summary.dump().c_str());
+  const bool answered = std::any_of(out.iterations.begin(), out.iterations.end(),
+                                    [](const loop::Iteration& it) { return !it.reply.raw.empty(); });
+  if (!answered && !out.iterations.empty()) return fail(out.reason);
+  return 0;
+}
+
+int runPlanWith(const QCommandLineParser& p, const loop::LoopInput& input,
+                const loop::LoopSettings& settings, const BackendConfig& vlmConfig,
+                const std::optional<BackendConfig>& slmConfig) {
+  auto vlm = makeBackend(vlmConfig);
+  if (!vlm) return fail(vlm.error());
+  std::unique_ptr<ModelBackend> slm;
+  if (slmConfig) {
+    auto b = makeBackend(*slmConfig);
+    if (!b) return fail(b.error());
+    slm = std::move(b).value();
+  }
+  auto vlmPrompt = loop::templateVlmPrompt(opt(p, "prompts"), settings.verifier);
+  if (!vlmPrompt) return fail(vlmPrompt.error());
+  auto renderer = loop::templateSupervisorRenderer(opt(p, "prompts"), settings.verifier);
+  if (!renderer) return fail(renderer.error());
+  if (auto st = ensureDirectory(opt(p, "out")); !st) return fail(st.error());
+  std::unique_ptr<archive::Archive> store;
+  std::unique_ptr<archive::ArchiveRecorder> recorder;
+  if (!p.isSet("no-archive")) {
+    auto a = archive::Archive::open(p.isSet("archive") ? opt(p, "archive") : archive::defaultArchivePath());
+    if (!a) return fail(a.error());
+    store = std::move(a).value();
+    nlohmann::json extra = {{"vlm", backendJson(vlmConfig, **vlm)}, {"image", input.imageRef}};
+    if (slm) extra["supervisor"] = backendJson(*slmConfig, *slm);
+    recorder = std::make_unique<archive::ArchiveRecorder>(*store, extra);
+  }
+  loop::LoopCollaborators with;
+  with.vlm = vlm->get();
+  with.slm = slm.get();
+  with.vlmPrompt = *vlmPrompt;
+  with.supervisorPrompt = loop::boundTo(*renderer, *input.scene);
+  with.recorder = recorder.get();
+  with.feedback = recorder.get();
+  if (p.isSet("events")) with.listener = printEvent;
+  auto out = loop::runSupervisionLoop(input, settings, with);
+  if (!out) return fail(out.error());
+  return report(p, input, settings, *out, store.get(), recorder.get());
+}
+
+}  // namespace
+
+int runPlan(int argc, char** argv) {
+  QCommandLineParser p;
+  addOptions(p);
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Plans a task with a VLM under the verifier and an optional "
+                              "supervisor model, and writes DIR/session.json."))
+    return *code;
+  for (const char* required : {"scene", "task", "out"})
+    if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
+  auto settings = loopSettings(p);
+  if (!settings) return usage(settings.error());
+  auto timeout = number(p, "timeout", 0.1, 86400);
+  if (!timeout) return usage(timeout.error());
+  auto vlmConfig = backendConfig(p, "", *timeout);
+  if (!vlmConfig) return usage(vlmConfig.error());
+  std::optional<BackendConfig> slmConfig;
+  if (p.isSet("supervisor-backend")) {
+    auto c = backendConfig(p, "supervisor-", *timeout);
+    if (!c) return usage(c.error());
+    if (c->kind == "offline")
+      return usage("--supervisor-backend offline: the offline planner plans, it cannot supervise");
+    slmConfig = *c;
+  }
+  if (!p.isSet("image") && (vlmConfig->kind == "openai" || vlmConfig->kind == "ollama"))
+    return usage("--image is required with --backend " + vlmConfig->kind);
+
+  auto scene = plan::loadScene(opt(p, "scene"));
+  if (!scene) return fail(scene.error());
+  loop::LoopInput input;
+  input.task = opt(p, "task");
+  input.scene = &*scene;
+  input.sceneRef = opt(p, "scene");
+  if (p.isSet("image")) {
+    auto image = loadImage(opt(p, "image"));
+    if (!image) return fail(image.error());
+    input.images.push_back(std::move(image.value()));
+    input.imageRef = opt(p, "image");
+  }
+  return runPlanWith(p, input, *settings, *vlmConfig, slmConfig);
+}
+
+}  // namespace gw::app

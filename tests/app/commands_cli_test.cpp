@@ -1,0 +1,119 @@
+// The groundwork executable as a user runs it: perceive, register and bench on the shared data,
+// and every bad-input case ending with a clear message and the documented exit code.
+#include <QProcess>
+#include <QtTest>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+struct Run {
+  int exitCode = -1;
+  QString out, err;
+};
+
+Run groundwork(const QStringList& args) {
+  QProcess p;
+  p.start(QStringLiteral(GW_GROUNDWORK_BIN), args);
+  if (!p.waitForFinished(120000)) p.kill();
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
+          QString::fromLocal8Bit(p.readAllStandardOutput()), QString::fromLocal8Bit(p.readAllStandardError())};
+}
+
+QString data(const char* relative) { return QStringLiteral(GW_DATA_DIR) + "/" + relative; }
+QString tmp(const QString& name) {
+  std::filesystem::create_directories(GW_TEST_TMP);
+  return QStringLiteral(GW_TEST_TMP) + "/" + name;
+}
+
+}  // namespace
+
+class CommandsCliTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void perceive_on_a_pcd_writes_the_four_outputs() {
+    const QString out = tmp("milk");
+    const Run r = groundwork({"perceive", "--pcd", data("pcd/milk_cartoon_all_small_clorox.pcd"), "--out", out});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    for (const char* f : {"annotated.png", "confidence.png", "scene.json", "cloud_base.pcd"})
+      QVERIFY2(QFile::exists(out + "/" + f), f);
+    QVERIFY(r.out.contains(out + "/scene.json"));
+  }
+
+  void perceive_on_kitti_with_labels_grounds_every_car() {
+    const QString out = tmp("kitti");
+    const Run r = groundwork({"perceive", "--image", data("kitti/000008/image_2.png"), "--lidar",
+                              data("kitti/000008/velodyne.bin"), "--kitti-calib", data("kitti/000008/calib.txt"),
+                              "--masks", data("kitti/000008/label_2.txt"), "--out", out});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    std::ifstream in((out + "/scene.json").toStdString());
+    const auto scene = nlohmann::json::parse(in);
+    QCOMPARE(scene["objects"].size(), size_t(6));
+    for (const auto& o : scene["objects"]) QVERIFY(!o["marker_base"].is_null());
+  }
+
+  void register_writes_every_projected_point() {
+    const QString out = tmp("register");
+    const Run r = groundwork({"register", "--image", data("kitti/000008/image_2.png"), "--lidar",
+                              data("kitti/000008/velodyne.bin"), "--kitti-calib", data("kitti/000008/calib.txt"),
+                              "--out", out});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QFile csv(out + "/projected.csv");
+    QVERIFY(csv.open(QIODevice::ReadOnly));
+    const QList<QByteArray> lines = csv.readAll().trimmed().split('\n');
+    QCOMPARE(lines.first().trimmed(), QByteArray("index,u,v,depth"));
+    QVERIFY(lines.size() > 17000);
+    QVERIFY(QFile::exists(out + "/overlay.png"));
+  }
+
+  void bench_prints_one_json_line_with_the_figures() {
+    const Run r = groundwork({"bench", "perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"), "--repeats", "1"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto line = nlohmann::json::parse(r.out.trimmed().toStdString());
+    for (const char* key : {"fast_ms", "reference_ms", "ratio", "max_abs_diff", "segmentation_ms"}) QVERIFY(line.contains(key));
+    QVERIFY(line["max_abs_diff"].get<double>() <= 1e-5);
+  }
+
+  void bad_input_fails_with_a_message_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<int>("exitCode");
+    QTest::addColumn<QString>("message");
+    const QString out = tmp("bad");
+    QTest::newRow("no input") << QStringList{"perceive", "--out", out} << 2 << "exactly one input";
+    QTest::newRow("two inputs") << QStringList{"perceive", "--pcd", "a.pcd", "--scene", "s.json", "--out", out} << 2 << "exactly one input";
+    QTest::newRow("no --out") << QStringList{"perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd")} << 2 << "--out";
+    QTest::newRow("missing pcd") << QStringList{"perceive", "--pcd", "/nonexistent/x.pcd", "--out", out} << 1 << "/nonexistent/x.pcd: no such file";
+    QTest::newRow("bad weights") << QStringList{"perceive", "--pcd", "x.pcd", "--weights", "1,2", "--out", out} << 2 << "weights";
+    QTest::newRow("rgb without scale") << QStringList{"perceive", "--rgb", data("tum/TUM_color.png"), "--depth", data("tum/TUM_depth.png"), "--out", out} << 2 << "--depth-scale";
+    QTest::newRow("lidar without masks") << QStringList{"perceive", "--image", data("kitti/000008/image_2.png"), "--lidar", data("kitti/000008/velodyne.bin"), "--kitti-calib", data("kitti/000008/calib.txt"), "--out", out} << 1 << "--masks";
+    QTest::newRow("unknown command") << QStringList{"percieve"} << 2 << "unknown command";
+    QTest::newRow("bench without pcd") << QStringList{"bench", "perceive"} << 2 << "--pcd";
+  }
+  void bad_input_fails_with_a_message() {
+    QFETCH(QStringList, args);
+    QFETCH(int, exitCode);
+    QFETCH(QString, message);
+    const Run r = groundwork(args);
+    QCOMPARE(r.exitCode, exitCode);
+    QVERIFY2(r.err.contains(message), qPrintable(r.err));
+  }
+
+  void truncated_pcd_is_reported_not_crashed_on() {
+    const QString bad = tmp("truncated.pcd");
+    {
+      std::ifstream in(data("pcd/table_scene_mug_stereo_textured.pcd").toStdString(), std::ios::binary);
+      std::string head(5000, '\0');
+      in.read(head.data(), static_cast<std::streamsize>(head.size()));
+      std::ofstream(bad.toStdString(), std::ios::binary) << head;
+    }
+    const Run r = groundwork({"perceive", "--pcd", bad, "--out", tmp("t")});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains(bad), qPrintable(r.err));
+  }
+};
+
+QTEST_GUILESS_MAIN(CommandsCliTest)
+#include "commands_cli_test.moc"

@@ -1,0 +1,23 @@
+#include "common/resources.h"
+
+#include <QtGlobal>
+
+// Q_INIT_RESOURCE must be used outside any namespace.
+static void registerGroundworkResources() { Q_INIT_RESOURCE(groundwork); }
+
+namespace gw::ui {
+
+void initResources() {
+  static const bool once = [] {
+    registerGroundworkResources();
+    return true;
+  }();
+  (void)once;
+}
+
+QIcon icon(const QString& name) {
+  initResources();
+  return QIcon(QStringLiteral(":/groundwork/icons/%1.svg").arg(name));
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,90 @@
+#include "image/image_panel.h"
+
+#include "session/workbench.h"
+
+#include <QCheckBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSlider>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+namespace gw::ui {
+
+ImagePanel::ImagePanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  auto* bar = new QHBoxLayout;
+  heatmap_ = new QCheckBox(tr("Heatmap"), this);
+  heatmap_->setObjectName(QStringLiteral("heatmapToggle"));
+  opacity_ = new QSlider(Qt::Horizontal, this);
+  opacity_->setObjectName(QStringLiteral("heatmapOpacity"));
+  opacity_->setRange(0, 100);
+  opacity_->setValue(60);
+  opacity_->setMaximumWidth(100);
+  opacity_->setToolTip(tr("Heatmap opacity"));
+  masks_ = new QCheckBox(tr("Masks"), this);
+  masks_->setChecked(true);
+  markers_ = new QCheckBox(tr("Markers"), this);
+  markers_->setChecked(true);
+  depth_ = new QCheckBox(tr("Depth points"), this);
+  depth_->setToolTip(tr("LiDAR points (or sampled depth pixels) coloured by depth"));
+  rois_ = new QCheckBox(tr("ROI"), this);
+  rois_->setChecked(true);
+  auto* fit = new QToolButton(this);
+  fit->setText(tr("Fit"));
+  fit->setToolTip(tr("Fit the image to the view (double-click does the same)"));
+  for (QWidget* w : std::initializer_list<QWidget*>{heatmap_, opacity_, masks_, markers_, depth_, rois_, fit})
+    bar->addWidget(w);
+  bar->addStretch(1);
+  layout->addLayout(bar);
+  view_ = new ImageView(this);
+  view_->setObjectName(QStringLiteral("imageView"));
+  layout->addWidget(view_, 1);
+  readout_ = new QLabel(this);
+  readout_->setObjectName(QStringLiteral("hoverReadout"));
+  readout_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  readout_->setMinimumHeight(readout_->fontMetrics().height() + 4);
+  layout->addWidget(readout_);
+
+  for (QCheckBox* box : {heatmap_, masks_, markers_, depth_, rois_})
+    connect(box, &QCheckBox::toggled, this, &ImagePanel::applyLayers);
+  connect(opacity_, &QSlider::valueChanged, this, &ImagePanel::applyLayers);
+  connect(fit, &QToolButton::clicked, view_, &ImageView::fitToWindow);
+  connect(view_, &ImageView::hovered, this,
+          [this](const PixelReadout& r) { readout_->setText(QString::fromStdString(r.text())); });
+  connect(view_, &ImageView::markerMoved, this,
+          [this](int object, QPoint px) { workbench_.moveMarker(object, px); });
+  connect(&workbench_, &Workbench::sceneChanged, this, &ImagePanel::followScene);
+  connect(&workbench_, &Workbench::loopFinished, this, &ImagePanel::followScene);
+  connect(&workbench_, &Workbench::stepSelected, this, &ImagePanel::followSelection);
+  applyLayers();
+  followScene();
+}
+
+QString ImagePanel::readoutText() const { return readout_->text(); }
+
+void ImagePanel::applyLayers() {
+  ImageLayers l;
+  l.heatmap = heatmap_->isChecked();
+  l.heatmapOpacity = opacity_->value() / 100.0;
+  l.masks = masks_->isChecked();
+  l.markers = markers_->isChecked();
+  l.depthPoints = depth_->isChecked();
+  l.rois = rois_->isChecked();
+  opacity_->setEnabled(l.heatmap);
+  view_->setLayers(l);
+}
+
+void ImagePanel::followScene() {
+  view_->setScene(workbench_.scene());
+  std::vector<loop::RoiPoint> rois;
+  if (const auto& outcome = workbench_.outcome())
+    for (const auto& it : outcome->iterations)
+      if (it.roi) rois.push_back(*it.roi);
+  view_->setRegionsOfInterest(std::move(rois));
+}
+
+void ImagePanel::followSelection(int row) { view_->setHighlightedObject(workbench_.trace(row).objectIndex); }
+
+}  // namespace gw::ui

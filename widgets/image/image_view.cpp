@@ -1,0 +1,308 @@
+#include "image/image_view.h"
+
+#include "common/colormap.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gw::ui {
+namespace {
+
+constexpr double kMarkerGrabPx = 12;  // widget pixels
+constexpr double kMinZoom = 0.05, kMaxZoom = 40;
+
+}  // namespace
+
+QColor maskColor(int label) {
+  static const QColor palette[] = {QColor(230, 25, 75),  QColor(60, 180, 75),  QColor(0, 130, 200),
+                                   QColor(245, 130, 48), QColor(145, 30, 180), QColor(70, 240, 240),
+                                   QColor(240, 50, 230), QColor(210, 245, 60), QColor(250, 190, 212),
+                                   QColor(0, 128, 128)};
+  return palette[static_cast<std::size_t>(std::max(0, label - 1)) % (sizeof palette / sizeof palette[0])];
+}
+
+QImage confidenceOverlay(const SceneState& scene) {
+  const cv::Mat& c = scene.perception().confidence.confidence;
+  const Frame& f = scene.frame();
+  QImage out(f.width(), f.height(), QImage::Format_ARGB32);
+  out.fill(Qt::transparent);
+  if (c.empty() || c.rows != f.height() || c.cols != f.width()) return out;
+  for (int v = 0; v < c.rows; ++v) {
+    auto* line = reinterpret_cast<QRgb*>(out.scanLine(v));
+    const double* row = c.ptr<double>(v);
+    for (int u = 0; u < c.cols; ++u)
+      if (std::isfinite(row[u])) line[u] = scaleColor(row[u]).rgb();
+  }
+  return out;
+}
+
+QImage maskOverlay(const SceneState& scene) {
+  const cv::Mat& labels = scene.perception().segmentation.labels;
+  const Frame& f = scene.frame();
+  QImage out(f.width(), f.height(), QImage::Format_ARGB32);
+  out.fill(Qt::transparent);
+  if (labels.empty() || labels.rows != f.height() || labels.cols != f.width()) return out;
+  for (int v = 0; v < labels.rows; ++v) {
+    auto* line = reinterpret_cast<QRgb*>(out.scanLine(v));
+    const int* row = labels.ptr<int>(v);
+    for (int u = 0; u < labels.cols; ++u) {
+      if (row[u] <= 0) continue;
+      // The mask's border is drawn solid so that its outline reads under any fill opacity.
+      const bool edge = u == 0 || v == 0 || u + 1 == labels.cols || v + 1 == labels.rows ||
+                        row[u - 1] != row[u] || row[u + 1] != row[u] ||
+                        labels.at<int>(v - 1, u) != row[u] || labels.at<int>(v + 1, u) != row[u];
+      QColor c = maskColor(row[u]);
+      c.setAlpha(edge ? 255 : 90);
+      line[u] = c.rgba();
+    }
+  }
+  return out;
+}
+
+QImage depthOverlay(const SceneState& scene, int strideForOrganized) {
+  const Frame& f = scene.frame();
+  QImage out(f.width(), f.height(), QImage::Format_ARGB32);
+  out.fill(Qt::transparent);
+  const bool lidar = f.fromLidar() && !f.lidarIndex.empty();
+  const int stride = lidar ? 1 : std::max(1, strideForOrganized);
+  double lo = INFINITY, hi = -INFINITY;
+  for (int v = 0; v < f.height(); v += stride)
+    for (int u = 0; u < f.width(); u += stride)
+      if (f.hasPoint(u, v) && (!lidar || f.lidarIndex.at<int>(v, u) >= 0)) {
+        lo = std::min(lo, f.pointCamera(u, v).z());
+        hi = std::max(hi, f.pointCamera(u, v).z());
+      }
+  if (!(hi > lo)) hi = lo + 1;
+  for (int v = 0; v < f.height(); v += stride)
+    for (int u = 0; u < f.width(); u += stride) {
+      if (!f.hasPoint(u, v) || (lidar && f.lidarIndex.at<int>(v, u) < 0)) continue;
+      const QRgb c = scaleColor((f.pointCamera(u, v).z() - lo) / (hi - lo)).rgb();
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int x = u + du, y = v + dv;
+          if (x >= 0 && y >= 0 && x < f.width() && y < f.height()) out.setPixel(x, y, c);
+        }
+    }
+  return out;
+}
+
+ImageView::ImageView(QWidget* parent) : QWidget(parent) {
+  setMouseTracking(true);
+  setMinimumSize(160, 120);
+  setFocusPolicy(Qt::ClickFocus);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+}
+
+void ImageView::setScene(std::shared_ptr<const SceneState> scene) {
+  const bool sizeChanged = !scene_ || !scene ||
+                           scene->frame().width() != scene_->frame().width() ||
+                           scene->frame().height() != scene_->frame().height();
+  scene_ = std::move(scene);
+  rebuildLayers();
+  if (sizeChanged || !userZoomed_) fitToWindow();
+  update();
+}
+
+void ImageView::rebuildLayers() {
+  if (!scene_) {
+    base_ = heat_ = masks_ = depth_ = QImage();
+    return;
+  }
+  base_ = toQImage(scene_->frame().bgr);
+  heat_ = confidenceOverlay(*scene_);
+  masks_ = maskOverlay(*scene_);
+  depth_ = layers_.depthPoints ? depthOverlay(*scene_) : QImage();
+}
+
+void ImageView::setLayers(const ImageLayers& layers) {
+  const bool needDepth = layers.depthPoints && depth_.isNull() && scene_;
+  layers_ = layers;
+  layers_.heatmapOpacity = std::clamp(layers_.heatmapOpacity, 0.0, 1.0);
+  if (needDepth) depth_ = depthOverlay(*scene_);
+  update();
+}
+
+void ImageView::setRegionsOfInterest(std::vector<loop::RoiPoint> rois) {
+  rois_ = std::move(rois);
+  update();
+}
+
+void ImageView::setHighlightedObject(int objectIndex) {
+  highlighted_ = objectIndex;
+  update();
+}
+
+void ImageView::fitToWindow() {
+  userZoomed_ = false;
+  if (base_.isNull()) return;
+  scale_ = std::min(width() / static_cast<double>(base_.width()), height() / static_cast<double>(base_.height()));
+  scale_ = std::clamp(scale_, kMinZoom, kMaxZoom);
+  offset_ = QPointF((width() - base_.width() * scale_) / 2, (height() - base_.height() * scale_) / 2);
+  update();
+}
+
+void ImageView::zoomBy(double factor, QPointF at) {
+  const QPointF image = toImage(at);
+  scale_ = std::clamp(scale_ * factor, kMinZoom, kMaxZoom);
+  offset_ = at - image * scale_;
+  userZoomed_ = true;
+  update();
+}
+
+QPointF ImageView::toImage(QPointF w) const { return (w - offset_) / scale_; }
+QPointF ImageView::toWidget(QPointF i) const { return i * scale_ + offset_; }
+
+void ImageView::resizeEvent(QResizeEvent*) {
+  if (!userZoomed_) fitToWindow();
+}
+
+void ImageView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(40, 40, 44));
+  if (base_.isNull()) {
+    p.setPen(QColor(200, 200, 200));
+    p.drawText(rect(), Qt::AlignCenter, tr("Open a scene, a PCD, an RGB-D pair or a KITTI frame\n(File > Open, or drop it here)"));
+    return;
+  }
+  const QRectF target(offset_, QSizeF(base_.width() * scale_, base_.height() * scale_));
+  p.setRenderHint(QPainter::SmoothPixmapTransform, scale_ < 1);
+  p.drawImage(target, base_);
+  if (layers_.heatmap) {
+    p.setOpacity(layers_.heatmapOpacity);
+    p.drawImage(target, heat_);
+    p.setOpacity(1);
+  }
+  if (layers_.masks) p.drawImage(target, masks_);
+  if (layers_.depthPoints && !depth_.isNull()) p.drawImage(target, depth_);
+  p.setRenderHint(QPainter::Antialiasing);
+  if (layers_.rois) paintRois(p);
+  if (layers_.markers) paintMarkers(p);
+  if (layers_.heatmap) paintColourBar(p);
+}
+
+void ImageView::paintMarkers(QPainter& p) const {
+  std::vector<QRectF> placed;
+  const QFontMetricsF fm(font());
+  const auto& markers = scene_->markers();
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const ObjectMarker& m = markers[i];
+    if (!m.hasMarker()) continue;
+    const bool dragged = dragging_ == static_cast<int>(i);
+    const QPointF at = toWidget(dragged ? dragImagePos_ : QPointF(m.marker().px.x, m.marker().px.y));
+    const bool highlight = highlighted_ == static_cast<int>(i);
+    if (highlight) {
+      p.setPen(QPen(QColor(255, 235, 59), 3));
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(at, 14, 14);
+    }
+    p.setPen(QPen(Qt::white, 2));
+    p.setBrush(m.operatorCorrected ? QColor(255, 152, 0) : QColor(229, 20, 20));
+    p.drawEllipse(at, 6, 6);
+    const QString label = QString::fromStdString(markerLabel(m)) + (m.operatorCorrected ? tr(" (operator)") : QString());
+    const QSizeF size(fm.horizontalAdvance(label) + 10, fm.height() + 6);
+    QRectF box;
+    for (const QPointF& d : {QPointF(12, -12 - size.height()), QPointF(12, 12), QPointF(-12 - size.width(), -12 - size.height()),
+                             QPointF(-12 - size.width(), 12)}) {
+      box = QRectF(at + d, size);
+      const bool free = std::none_of(placed.begin(), placed.end(), [&](const QRectF& r) { return r.intersects(box); });
+      if (free && rect().contains(box.toRect())) break;
+    }
+    placed.push_back(box);
+    p.setPen(QPen(QColor(255, 255, 255, 200), 1));
+    p.drawLine(at, box.center().x() < at.x() ? box.topRight() + QPointF(0, size.height() / 2)
+                                             : box.topLeft() + QPointF(0, size.height() / 2));
+    p.setBrush(QColor(0, 0, 0, 170));
+    p.setPen(highlight ? QPen(QColor(255, 235, 59), 2) : QPen(QColor(229, 20, 20), 1));
+    p.drawRoundedRect(box, 3, 3);
+    p.setPen(Qt::white);
+    p.drawText(box, Qt::AlignCenter, label);
+  }
+}
+
+void ImageView::paintRois(QPainter& p) const {
+  for (std::size_t i = 0; i < rois_.size(); ++i) {
+    const loop::RoiPoint& r = rois_[i];
+    const QPointF c = toWidget(QPointF(r.requestedPx.x(), r.requestedPx.y()));
+    const double radius = std::max(4.0, r.radiusPx * scale_);
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(QColor(0, 229, 255), 2, Qt::DashLine));
+    p.drawEllipse(c, radius, radius);
+    p.drawText(c + QPointF(radius + 3, -3), tr("ROI %1").arg(i + 1));
+    if (r.measured) {
+      const QPointF m = toWidget(QPointF(r.px.x(), r.px.y()));
+      p.setPen(QPen(QColor(0, 229, 255), 2));
+      p.drawLine(m - QPointF(6, 0), m + QPointF(6, 0));
+      p.drawLine(m - QPointF(0, 6), m + QPointF(0, 6));
+    }
+  }
+}
+
+void ImageView::paintColourBar(QPainter& p) const {
+  const int barH = std::max(40, height() / 2), barW = 14;
+  const QRect bar(width() - barW - 34, (height() - barH) / 2, barW, barH);
+  p.fillRect(bar.adjusted(-4, -10, 32, 10), QColor(0, 0, 0, 150));
+  p.drawImage(bar, colourBar(barW, barH));
+  p.setPen(Qt::white);
+  for (double t : {0.0, 0.5, 1.0}) {
+    const int y = bar.bottom() - static_cast<int>(t * (barH - 1));
+    p.drawText(QPointF(bar.right() + 4, y + 4), QString::number(t, 'g', 2));
+  }
+  p.drawText(QPointF(bar.left() - 2, bar.top() - 2), QStringLiteral("C"));
+}
+
+void ImageView::wheelEvent(QWheelEvent* e) {
+  const double steps = e->angleDelta().y() / 120.0;
+  if (steps != 0) zoomBy(std::pow(1.2, steps), e->position());
+  e->accept();
+}
+
+void ImageView::mousePressEvent(QMouseEvent* e) {
+  lastMouse_ = e->position();
+  if (e->button() == Qt::LeftButton && scene_ && layers_.markers) {
+    const QPointF img = toImage(e->position());
+    dragging_ = scene_->markerNear(cv::Point2d(img.x(), img.y()), kMarkerGrabPx / scale_);
+    if (dragging_ >= 0) {
+      dragImagePos_ = img;
+      setCursor(Qt::ClosedHandCursor);
+      return;
+    }
+  }
+  panning_ = true;
+  setCursor(Qt::SizeAllCursor);
+}
+
+void ImageView::mouseMoveEvent(QMouseEvent* e) {
+  if (panning_) {
+    offset_ += e->position() - lastMouse_;
+    userZoomed_ = true;
+    update();
+  } else if (dragging_ >= 0) {
+    dragImagePos_ = toImage(e->position());
+    update();
+  }
+  lastMouse_ = e->position();
+  if (scene_) {
+    const QPointF img = toImage(e->position());
+    emit hovered(scene_->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5))));
+  }
+}
+
+void ImageView::mouseReleaseEvent(QMouseEvent* e) {
+  unsetCursor();
+  panning_ = false;
+  if (dragging_ < 0) return;
+  const int object = dragging_;
+  dragging_ = -1;
+  const QPointF img = toImage(e->position());
+  update();
+  emit markerMoved(object, QPoint(static_cast<int>(std::lround(img.x())), static_cast<int>(std::lround(img.y()))));
+}
+
+void ImageView::mouseDoubleClickEvent(QMouseEvent*) { fitToWindow(); }
+
+}  // namespace gw::ui

@@ -1,0 +1,89 @@
+// The image view: the RGB frame with toggled overlays (confidence heatmap with its opacity and
+// colour bar, object masks, markers with labels, depth / LiDAR points coloured by depth, the
+// VLM's regions of interest), zoom and pan, a hover readout, and marker dragging.
+#pragma once
+
+#include "loop/roi.h"
+#include "session/scene_state.h"
+
+#include <QImage>
+#include <QPointF>
+#include <QWidget>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace gw::ui {
+
+struct ImageLayers {
+  bool heatmap = false;
+  double heatmapOpacity = 0.6;
+  bool masks = true;
+  bool markers = true;
+  bool depthPoints = false;
+  bool rois = true;
+};
+
+class ImageView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ImageView(QWidget* parent = nullptr);
+
+  void setScene(std::shared_ptr<const SceneState> scene);
+  void setLayers(const ImageLayers& layers);
+  const ImageLayers& layers() const { return layers_; }
+  void setRegionsOfInterest(std::vector<loop::RoiPoint> rois);
+  void setHighlightedObject(int objectIndex);
+
+  void fitToWindow();
+  void zoomBy(double factor, QPointF aroundWidgetPos);
+  double zoom() const { return scale_; }
+  // Image pixel under a widget position, and back.
+  QPointF toImage(QPointF widgetPos) const;
+  QPointF toWidget(QPointF imagePos) const;
+
+  QSize sizeHint() const override { return {640, 480}; }
+
+ signals:
+  void hovered(const gw::ui::PixelReadout& readout);
+  // The operator dropped object `objectIndex`'s marker on image pixel `pixel`.
+  void markerMoved(int objectIndex, QPoint pixel);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+
+ private:
+  std::shared_ptr<const SceneState> scene_;
+  QImage base_, heat_, masks_, depth_;
+  ImageLayers layers_;
+  std::vector<loop::RoiPoint> rois_;
+  int highlighted_ = -1;
+  double scale_ = 1;
+  QPointF offset_;       // widget position of image pixel (0, 0)'s corner
+  bool userZoomed_ = false;
+  bool panning_ = false;
+  QPointF lastMouse_;
+  int dragging_ = -1;    // the object whose marker is being dragged
+  QPointF dragImagePos_;
+
+  void rebuildLayers();
+  void paintMarkers(QPainter& p) const;
+  void paintRois(QPainter& p) const;
+  void paintColourBar(QPainter& p) const;
+};
+
+// The overlay images themselves, for tests and the 3D view's legend: ARGB32, frame size.
+QImage confidenceOverlay(const SceneState& scene);
+QImage maskOverlay(const SceneState& scene);
+QImage depthOverlay(const SceneState& scene, int strideForOrganized = 6);
+QColor maskColor(int label);
+
+}  // namespace gw::ui

@@ -1,0 +1,137 @@
+#include "plan/plan_editing.h"
+
+#include <QUndoCommand>
+
+#include <utility>
+#include <vector>
+
+namespace gw::ui {
+namespace {
+
+// A plan edit: the whole draft before and after. Undo and redo restore a snapshot, which is a
+// plan change, so approvals given in between go stale.
+class SnapshotCommand : public QUndoCommand {
+ public:
+  SnapshotCommand(PlanDraft& draft, std::vector<DraftStep> before, std::vector<DraftStep> after,
+                  const QString& label)
+      : QUndoCommand(label), draft_(draft), before_(std::move(before)), after_(std::move(after)) {}
+
+  void undo() override { draft_.restore(before_); }
+  void redo() override {
+    if (first_) {  // pushEdit applied the edit already, through the draft's own checks
+      first_ = false;
+      return;
+    }
+    draft_.restore(after_);
+  }
+
+ private:
+  PlanDraft& draft_;
+  std::vector<DraftStep> before_, after_;
+  bool first_ = true;
+};
+
+// An approval or rejection: only the approval marks change, the plan stays as it is.
+class ApprovalCommand : public QUndoCommand {
+ public:
+  ApprovalCommand(PlanDraft& draft, std::vector<ApprovalMark> before, std::vector<ApprovalMark> after,
+                  const QString& label)
+      : QUndoCommand(label), draft_(draft), before_(std::move(before)), after_(std::move(after)) {}
+
+  void undo() override { (void)draft_.restoreApprovals(before_); }
+  void redo() override {
+    if (first_) {
+      first_ = false;
+      return;
+    }
+    (void)draft_.restoreApprovals(after_);
+  }
+
+ private:
+  PlanDraft& draft_;
+  std::vector<ApprovalMark> before_, after_;
+  bool first_ = true;
+};
+
+std::string text(const QString& s) { return s.toStdString(); }
+std::size_t index(int row) { return row < 0 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(row); }
+
+}  // namespace
+
+PlanEditing::PlanEditing(QObject* parent) : QObject(parent) {
+  draft_.setListeners([this](bool structural) { emit draftAboutToChange(structural); },
+                      [this](bool structural) { emit draftChanged(structural); });
+  stack_.setUndoLimit(500);
+}
+
+bool PlanEditing::pushEdit(const QString& label, const std::function<Status()>& edit) {
+  auto before = draft_.snapshot();
+  if (auto st = edit(); !st) {
+    emit editRefused(QString::fromStdString(st.error()));
+    return false;
+  }
+  stack_.push(new SnapshotCommand(draft_, std::move(before), draft_.snapshot(), label));
+  return true;
+}
+
+bool PlanEditing::pushApproval(const QString& label, const std::function<Status()>& edit) {
+  auto before = draft_.approvalMarks();
+  if (auto st = edit(); !st) {
+    emit editRefused(QString::fromStdString(st.error()));
+    return false;
+  }
+  stack_.push(new ApprovalCommand(draft_, std::move(before), draft_.approvalMarks(), label));
+  return true;
+}
+
+bool PlanEditing::setAction(int row, const QString& t) {
+  if (row >= 0 && row < static_cast<int>(draft_.size()) && draft_.step(index(row)).actionText == text(t).c_str())
+    return true;  // nothing changed: no undo entry, approvals stay
+  return pushEdit(tr("Edit step %1").arg(row + 1), [&] { return draft_.setAction(index(row), text(t)); });
+}
+
+bool PlanEditing::setDescription(int row, const QString& t) {
+  return pushEdit(tr("Describe step %1").arg(row + 1),
+                  [&] { return draft_.setDescription(index(row), text(t)); });
+}
+
+bool PlanEditing::insertStep(int row, const QString& t) {
+  return pushEdit(tr("Add step %1").arg(row + 1), [&] { return draft_.insertStep(index(row), text(t)); });
+}
+
+bool PlanEditing::removeStep(int row) {
+  return pushEdit(tr("Delete step %1").arg(row + 1), [&] { return draft_.removeStep(index(row)); });
+}
+
+bool PlanEditing::moveStep(int from, int to) {
+  return pushEdit(tr("Move step %1 to %2").arg(from + 1).arg(to + 1),
+                  [&] { return draft_.moveStep(index(from), index(to)); });
+}
+
+bool PlanEditing::approve(int row) {
+  return pushApproval(tr("Approve step %1").arg(row + 1), [&] { return draft_.approve(index(row)); });
+}
+
+bool PlanEditing::reject(int row) {
+  return pushApproval(tr("Reject step %1").arg(row + 1), [&] { return draft_.reject(index(row)); });
+}
+
+bool PlanEditing::approveAll() {
+  return pushApproval(tr("Approve all steps"), [&] { return draft_.approveAll(); });
+}
+
+bool PlanEditing::rejectAll() {
+  return pushApproval(tr("Reject all steps"), [&] { return draft_.rejectAll(); });
+}
+
+void PlanEditing::loadPlan(const plan::Plan& plan, int sourceIteration) {
+  stack_.clear();
+  draft_.load(plan, sourceIteration);
+}
+
+void PlanEditing::clearPlan() {
+  stack_.clear();
+  draft_.clear();
+}
+
+}  // namespace gw::ui

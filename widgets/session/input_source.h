@@ -1,0 +1,49 @@
+// What the workbench opens (a scene description, an organized PCD, an RGB-D pair, a KITTI frame
+// folder), each made into a FrameSource with the segmenter and object names that go with it.
+// Knows no widgets: the file dialog, drag and drop and `groundwork screenshot` all come here.
+#pragma once
+
+#include "core/result.h"
+#include "segmentation/segmentation.h"
+#include "sensors/frame_source.h"
+#include "sensors/scene_description.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gw::ui {
+
+enum class InputKind { Scene, Pcd, Rgbd, Kitti };
+const char* inputKindName(InputKind kind);
+
+// What an RGB-D pair needs besides its two files (the TUM defaults).
+struct RgbdDefaults {
+  double depthScale = 5000;
+  Intrinsics K{525.0, 525.0, 319.5, 239.5, 0, 0};
+};
+
+struct OpenedInput {
+  std::vector<std::string> paths;  // as given
+  InputKind kind = InputKind::Pcd;
+  std::shared_ptr<FrameSource> source;
+  std::optional<SceneDescription> scene;
+  std::string masksPath;  // a label image, or KITTI's label_2.txt
+  ObjectNaming naming;
+  std::string task;  // the scene file's task; "" when it has none
+
+  std::string describe() const { return source ? source->describe() : std::string(); }
+};
+
+// Which kind `paths` are, without reading them: one .json scene file, one .pcd, a KITTI frame
+// folder (or one of its files), or two images (colour and depth, in either order).
+Result<InputKind> classifyInput(const std::vector<std::string>& paths);
+
+// Opens and checks the input (a scene file is parsed whole; the first frame is not read yet).
+Result<OpenedInput> openInput(const std::vector<std::string>& paths, const RgbdDefaults& rgbd = {});
+
+// The mask-file or KITTI-label segmenter when masks are named, else the tabletop segmenter.
+std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input);
+
+}  // namespace gw::ui

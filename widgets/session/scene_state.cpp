@@ -1,0 +1,159 @@
+#include "session/scene_state.h"
+
+#include "plan/format.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace gw::ui {
+
+std::string PixelReadout::text() const {
+  if (!inside) return "";
+  char buf[320];
+  if (!hasPoint) {
+    std::snprintf(buf, sizeof buf, "px (%d, %d)  no 3D point%s%s", u, v, object.empty() ? "" : "  ",
+                  object.c_str());
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "px (%d, %d)  camera [%.3f, %.3f, %.3f]  base [%.3f, %.3f, %.3f]  C %.3f  "
+                "H1 %.3f  H2 %.3f  H3 %.3f  H4 %.3f%s%s",
+                u, v, camera.x(), camera.y(), camera.z(), base.x(), base.y(), base.z(), confidence,
+                entropy[0], entropy[1], entropy[2], entropy[3], object.empty() ? "" : "  ", object.c_str());
+  return buf;
+}
+
+Result<std::shared_ptr<SceneState>> SceneState::create(PerceptionResult perception) {
+  auto state = std::make_shared<SceneState>();
+  state->perception_ = std::move(perception);
+  std::vector<Eigen::Vector3f> points;
+  if (const auto& cloud = state->perception_.cloudBase) {
+    points.reserve(cloud->size());
+    for (const auto& p : cloud->points)
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) points.emplace_back(p.x, p.y, p.z);
+  }
+  if (!points.empty()) state->cloud_ = plan::ObstacleCloud::fromPoints(points);
+  if (auto st = state->rebuildScenes(); !st) return Error{st.error()};
+  return state;
+}
+
+Status SceneState::rebuildScenes() {
+  sceneJson_ = gw::sceneJson(perception_, "");
+  const std::string origin = perception_.frame.source.empty() ? "the perceived frame" : perception_.frame.source;
+  auto scene = plan::sceneFromJson(sceneJson_, "", false);
+  if (!scene) return makeError(origin + ": " + scene.error());
+  planScene_ = std::move(scene).value();
+  planScene_.cloud = cloud_;
+  auto prompt = promptSceneFromJson(sceneJson_, origin);
+  if (!prompt) return makeError(prompt.error());
+  promptScene_ = std::move(prompt).value();
+  return {};
+}
+
+PixelReadout SceneState::readout(int u, int v) const {
+  PixelReadout r;
+  r.u = u;
+  r.v = v;
+  const Frame& f = perception_.frame;
+  r.inside = u >= 0 && v >= 0 && u < f.width() && v < f.height();
+  if (!r.inside) return r;
+  const cv::Mat& labels = perception_.segmentation.labels;
+  if (!labels.empty() && labels.rows == f.height() && labels.cols == f.width()) {
+    const int label = labels.at<int>(v, u);
+    const auto& objects = perception_.segmentation.objects;
+    if (label > 0 && label <= static_cast<int>(objects.size()))
+      r.object = objects[static_cast<std::size_t>(label - 1)].name;
+  }
+  r.hasPoint = f.hasPoint(u, v);
+  if (!r.hasPoint) return r;
+  r.camera = f.pointCamera(u, v);
+  r.base = f.pointBase(u, v);
+  const ConfidenceMap& c = perception_.confidence;
+  if (!c.confidence.empty()) r.confidence = c.confidence.at<double>(v, u);
+  for (std::size_t k = 0; k < 4; ++k)
+    if (!c.entropy[k].empty()) r.entropy[k] = c.entropy[k].at<double>(v, u);
+  return r;
+}
+
+int SceneState::markerNear(const cv::Point2d& px, double radiusPx) const {
+  int best = -1;
+  double bestD = radiusPx;
+  for (std::size_t i = 0; i < perception_.markers.size(); ++i) {
+    const ObjectMarker& m = perception_.markers[i];
+    if (!m.hasMarker()) continue;
+    const cv::Point2d d = cv::Point2d(m.marker().px) - px;
+    const double dist = std::hypot(d.x, d.y);
+    if (dist <= bestD) {
+      bestD = dist;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+Status SceneState::moveMarker(std::size_t index, cv::Point px) {
+  if (index >= perception_.markers.size())
+    return makeError("there is no object " + std::to_string(index + 1) + " to move the marker of");
+  const Frame& f = perception_.frame;
+  if (px.x < 0 || px.y < 0 || px.x >= f.width() || px.y >= f.height())
+    return makeError("pixel (" + std::to_string(px.x) + ", " + std::to_string(px.y) + ") is outside the image");
+  ObjectMarker moved = repickMarker(f, perception_.segmentation, perception_.confidence,
+                                    perception_.markers[index], px);
+  if (!moved.hasMarker())
+    return makeError("no 3D point near (" + std::to_string(px.x) + ", " + std::to_string(px.y) +
+                     "): the marker of " + moved.object.name + " stays where it was");
+  moved.operatorCorrected = true;
+  const ObjectMarker previous = perception_.markers[index];
+  perception_.markers[index] = std::move(moved);
+  perception_.annotated = renderAnnotatedImage(f, perception_.markers);
+  if (auto st = rebuildScenes(); !st) {
+    perception_.markers[index] = previous;
+    perception_.annotated = renderAnnotatedImage(f, perception_.markers);
+    (void)rebuildScenes();
+    return st;
+  }
+  return {};
+}
+
+Result<std::vector<ChatImage>> SceneState::promptImages() const {
+  std::vector<uchar> png;
+  try {
+    if (perception_.annotated.empty() || !cv::imencode(".png", perception_.annotated, png))
+      return makeError("the annotated image cannot be encoded as PNG");
+  } catch (const cv::Exception& e) {
+    return makeError(std::string("the annotated image cannot be encoded: ") + e.what());
+  }
+  ChatImage image;
+  image.mimeType = "image/png";
+  image.bytes.assign(png.begin(), png.end());
+  return std::vector<ChatImage>{std::move(image)};
+}
+
+int SceneState::objectForStep(const std::string& objectName, const std::optional<Eigen::Vector3d>& target,
+                              double radiusM) const {
+  const auto& objects = planScene_.objects;
+  auto markerIndexOf = [&](const std::string& name) {
+    for (std::size_t i = 0; i < perception_.markers.size(); ++i)
+      if (perception_.markers[i].object.name == name) return static_cast<int>(i);
+    return -1;
+  };
+  if (!objectName.empty()) {
+    const int k = planScene_.find(objectName);
+    if (k >= 0) return markerIndexOf(objects[static_cast<std::size_t>(k)].name);
+  }
+  if (!target) return -1;
+  int best = -1;
+  double bestD = radiusM;
+  for (const auto& o : objects) {
+    const double d = (o.marker.head<2>() - target->head<2>()).norm();
+    if (d <= bestD) {
+      bestD = d;
+      best = markerIndexOf(o.name);
+    }
+  }
+  return best;
+}
+
+}  // namespace gw::ui

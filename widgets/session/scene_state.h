@@ -1,0 +1,72 @@
+// One perceived frame as the workbench holds it: the perception result and what is derived from
+// it (the verifier's scene, the prompts' scene, the image sent to the VLM), kept consistent when
+// the operator moves a marker. No widgets: the views read it, the tests drive it.
+#pragma once
+
+#include "core/result.h"
+#include "models/backend.h"
+#include "perception/perception.h"
+#include "plan/scene.h"
+#include "prompts/prompt_scene.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gw::ui {
+
+// What hovering a pixel shows.
+struct PixelReadout {
+  int u = 0, v = 0;
+  bool inside = false;    // the pixel is in the image
+  bool hasPoint = false;  // and has a 3D point
+  Eigen::Vector3d camera = Eigen::Vector3d::Zero();
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  double confidence = 0;
+  std::array<double, 4> entropy{};  // H1..H4
+  std::string object;               // the mask it lies in; "" for background
+
+  std::string text() const;  // one line for the status strip
+};
+
+class SceneState {
+ public:
+  // Builds the verifier's and the prompts' scenes from the perception result.
+  static Result<std::shared_ptr<SceneState>> create(PerceptionResult perception);
+
+  const PerceptionResult& perception() const { return perception_; }
+  const Frame& frame() const { return perception_.frame; }
+  const std::vector<ObjectMarker>& markers() const { return perception_.markers; }
+  const plan::Scene& planScene() const { return planScene_; }
+  const PromptScene& promptScene() const { return promptScene_; }
+  const nlohmann::json& sceneJson() const { return sceneJson_; }
+
+  PixelReadout readout(int u, int v) const;
+
+  // The marker nearest to `px` within `radiusPx` (image pixels), -1 when none.
+  int markerNear(const cv::Point2d& px, double radiusPx) const;
+
+  // The operator dragged object `index`'s marker to `px`: re-picks the most confident 3D point
+  // there (repickMarker), marks the object operator-corrected and rebuilds the derived scenes.
+  Status moveMarker(std::size_t index, cv::Point px);
+
+  // The annotated image as PNG, for the VLM.
+  Result<std::vector<ChatImage>> promptImages() const;
+
+  // The object a plan step refers to: the one it names, else the one whose marker is nearest (in
+  // the base frame's x-y plane) to the step's target within `radiusM`; -1 when none.
+  int objectForStep(const std::string& objectName, const std::optional<Eigen::Vector3d>& target,
+                    double radiusM = 0.05) const;
+
+ private:
+  PerceptionResult perception_;
+  plan::Scene planScene_;
+  PromptScene promptScene_;
+  nlohmann::json sceneJson_;
+  std::shared_ptr<const plan::ObstacleCloud> cloud_;
+
+  Status rebuildScenes();
+};
+
+}  // namespace gw::ui

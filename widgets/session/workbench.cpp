@@ -1,0 +1,342 @@
+#include "session/workbench.h"
+
+#include "core/files.h"
+#include "sensors/intrinsics_io.h"
+#include "session/loop_job.h"
+
+#include <QCoreApplication>
+#include <QDateTime>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QStandardPaths>
+#include <QThread>
+
+namespace gw::ui {
+namespace {
+
+// Previous frames a sequence's temporal term sees.
+constexpr int kHistoryFrames = 2;
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+// Reads frame `index` (and the ones before it for the temporal term) and perceives it.
+Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
+                                                  const PerceptionOptions& options) {
+  std::vector<Frame> history;
+  for (int i = std::max(0, index - kHistoryFrames); i < index; ++i) {
+    auto f = input.source->frame(i);
+    if (!f) return Error{f.error()};
+    history.push_back(std::move(f).value());
+  }
+  auto frame = input.source->frame(index);
+  if (!frame) return Error{frame.error()};
+  std::vector<const Frame*> previous;
+  for (const auto& f : history) previous.push_back(&f);
+  auto segmenter = makeSegmenter(input);
+  auto result = runPerception(std::move(frame).value(), previous, *segmenter, options);
+  if (!result) return Error{result.error()};
+  return SceneState::create(std::move(result).value());
+}
+
+}  // namespace
+
+Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
+    : QObject(parent), settings_(std::move(settings)), editing_(this) {
+  statuses_[static_cast<std::size_t>(Component::Sensor)] = {Health::Warn, tr("no input open")};
+  statuses_[static_cast<std::size_t>(Component::Supervisor)] = {Health::Ok, tr("idle")};
+  statuses_[static_cast<std::size_t>(Component::Robot)] = {Health::Warn, tr("no robot driver: Send writes the plan to the outbox")};
+  modelStatusFromSettings();
+}
+
+Workbench::~Workbench() {
+  if (cancel_) cancel_->store(true);
+  for (QThread* t : {perceptionThread_, loopThread_})
+    if (t) t->wait();
+}
+
+void Workbench::modelStatusFromSettings() {
+  const BackendConfig& vlm = settings_.vlm;
+  const QString what = vlm.kind == "offline" ? tr("offline planner (rule-based, not a model)")
+                                             : qs(vlm.kind + (vlm.model.empty() ? "" : " " + vlm.model));
+  setStatus(Component::Model, Health::Ok, what);
+}
+
+void Workbench::setSettings(const WorkbenchSettings& settings) {
+  settings_ = settings;
+  modelStatusFromSettings();
+  if (scene_) editing_.draft().setVerifier(makeVerifier());
+}
+
+void Workbench::setStatus(Component c, Health h, const QString& reason) {
+  statuses_[static_cast<std::size_t>(c)] = {h, reason};
+  emit statusChanged(c);
+}
+
+int Workbench::frameCount() const { return input_ && input_->source ? input_->source->frameCount() : 0; }
+
+double Workbench::frameRateHz() const { return input_ && input_->source ? input_->source->frameRateHz() : 0; }
+
+bool Workbench::open(const QStringList& paths) {
+  if (perceiving()) {
+    emit message(tr("still reading the previous input"));
+    return false;
+  }
+  std::vector<std::string> list;
+  for (const auto& p : paths) list.push_back(p.toStdString());
+  RgbdDefaults rgbd;
+  rgbd.depthScale = settings_.rgbdDepthScale;
+  if (auto K = parseIntrinsics(settings_.rgbdIntrinsics)) rgbd.K = *K;
+  auto opened = openInput(list, rgbd);
+  if (!opened) {
+    setStatus(Component::Sensor, Health::Error, qs(opened.error()));
+    emit message(qs(opened.error()));
+    return false;
+  }
+  input_ = std::move(opened).value();
+  if (!input_->task.empty()) task_ = qs(input_->task);
+  emit inputOpened(qs(input_->describe()));
+  const int count = input_->source->frameCount();
+  startPerception(input_->scene && input_->scene->isSequence ? 0 : count - 1);
+  return true;
+}
+
+bool Workbench::showFrame(int index) {
+  if (!input_ || perceiving() || index < 0 || index >= frameCount()) return false;
+  startPerception(index);
+  return true;
+}
+
+void Workbench::startPerception(int index) {
+  PerceptionOptions options;
+  if (auto w = parseWeights(settings_.weights)) options.confidence.weights = *w;
+  const OpenedInput input = *input_;
+  setStatus(Component::Sensor, Health::Warn,
+            tr("perceiving frame %1 of %2").arg(index + 1).arg(input.source->frameCount()));
+  perceptionThread_ = QThread::create([this, input, index, options] {
+    auto result = perceiveFrame(input, index, options);
+    auto shared = std::make_shared<Result<std::shared_ptr<SceneState>>>(std::move(result));
+    QMetaObject::invokeMethod(this, [this, index, shared] { finishPerception(index, std::move(*shared)); },
+                              Qt::QueuedConnection);
+  });
+  connect(perceptionThread_, &QThread::finished, perceptionThread_, &QObject::deleteLater);
+  perceptionThread_->start();
+  emit busyChanged(true);
+}
+
+void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> result) {
+  if (perceptionThread_) perceptionThread_->wait();
+  perceptionThread_ = nullptr;
+  emit busyChanged(running());
+  if (!result) {
+    setStatus(Component::Sensor, Health::Error, qs(result.error()));
+    emit message(qs(result.error()));
+    return;
+  }
+  scene_ = std::move(result).value();
+  frameIndex_ = index;
+  const Frame& f = scene_->frame();
+  int withMarker = 0;
+  for (const auto& m : scene_->markers()) withMarker += m.hasMarker() ? 1 : 0;
+  const Health h = withMarker > 0 ? Health::Ok : Health::Warn;
+  setStatus(Component::Sensor, h,
+            tr("%1: %2x%3, frame %4/%5, %6 object(s) with a marker")
+                .arg(qs(input_->describe()))
+                .arg(f.width())
+                .arg(f.height())
+                .arg(index + 1)
+                .arg(frameCount())
+                .arg(withMarker));
+  editing_.draft().frameChanged(makeVerifier());
+  emit sceneChanged(true);
+}
+
+PlanDraft::Verifier Workbench::makeVerifier() const {
+  if (!scene_) return {};
+  auto scene = scene_;
+  const std::string task = task_.toStdString();
+  const plan::VerifierSettings vs = settings_.verifierSettings();
+  return [scene, task, vs](const plan::Plan& p) { return plan::verifyPlan(p, scene->planScene(), task, vs); };
+}
+
+bool Workbench::moveMarker(int objectIndex, QPoint pixel) {
+  if (!scene_ || objectIndex < 0) return false;
+  auto next = std::make_shared<SceneState>(*scene_);
+  if (auto st = next->moveMarker(static_cast<std::size_t>(objectIndex), cv::Point(pixel.x(), pixel.y())); !st) {
+    emit message(qs(st.error()));
+    return false;
+  }
+  scene_ = next;
+  const ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
+  emit message(tr("%1 re-picked by the operator: %2; run again to re-query the model")
+                   .arg(qs(m.object.name), qs(markerLabel(m))));
+  editing_.draft().markersChanged(makeVerifier());
+  emit sceneChanged(false);
+  return true;
+}
+
+bool Workbench::run(const QString& task) {
+  if (running()) return false;
+  if (!scene_) {
+    emit message(tr("open a scene first"));
+    return false;
+  }
+  if (task.trimmed().isEmpty()) {
+    emit message(tr("write a task first"));
+    return false;
+  }
+  auto images = scene_->promptImages();
+  if (!images) {
+    setStatus(Component::Sensor, Health::Error, qs(images.error()));
+    return false;
+  }
+  task_ = task.trimmed();
+  auto job = std::make_shared<LoopJob>();
+  job->task = task_.toStdString();
+  job->scene = scene_->planScene();
+  job->promptScene = scene_->promptScene();
+  job->images = *images;
+  job->sceneRef = input_ && !input_->paths.empty() ? input_->paths.front() : std::string();
+  job->settings = settings_.loopSettings();
+  job->constraints = settings_.constraints;
+  job->vlm = settings_.vlm;
+  if (settings_.supervisorKind != "none") {
+    job->slm = settings_.slm;
+    job->slm->kind = settings_.supervisorKind;
+  }
+  job->promptsFolder = settings_.promptsFolder;
+  dialogue_.clear();
+  dialogue_.setImages(*images);
+  outcome_.reset();
+  cancel_ = std::make_shared<CancelFlag>(false);
+  auto cancel = cancel_;
+  setStatus(Component::Model, Health::Warn, tr("asking %1").arg(qs(job->vlm.kind)));
+  setStatus(Component::Supervisor, Health::Warn, tr("checking each answer"));
+  loopThread_ = QThread::create([this, job, cancel] {
+    auto listener = [this](const loop::LoopEvent& ev) {
+      QMetaObject::invokeMethod(this, [this, ev] { onLoopEvent(ev); }, Qt::QueuedConnection);
+    };
+    auto result = std::make_shared<Result<loop::LoopOutcome>>(runLoopJob(*job, listener, cancel.get()));
+    QMetaObject::invokeMethod(this, [this, result] { finishLoop(std::move(*result)); }, Qt::QueuedConnection);
+  });
+  connect(loopThread_, &QThread::finished, loopThread_, &QObject::deleteLater);
+  loopThread_->start();
+  emit dialogueChanged(-1);
+  emit loopStarted();
+  emit busyChanged(true);
+  return true;
+}
+
+void Workbench::cancel() {
+  if (cancel_) cancel_->store(true);
+  if (running()) emit message(tr("cancelling after the call in flight"));
+}
+
+void Workbench::onLoopEvent(const loop::LoopEvent& event) {
+  const int entry = dialogue_.apply(event);
+  if (event.type == loop::LoopEventType::Warning) emit message(qs(event.data.value("text", std::string())));
+  emit dialogueChanged(entry);
+}
+
+void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
+  if (loopThread_) loopThread_->wait();
+  loopThread_ = nullptr;
+  emit busyChanged(perceiving());
+  if (!result) {
+    setStatus(Component::Model, Health::Error, qs(result.error()));
+    setStatus(Component::Supervisor, Health::Warn, tr("no plan to check"));
+    emit message(qs(result.error()));
+    emit loopFinished(false);
+    return;
+  }
+  outcome_ = std::move(result).value();
+  dialogue_.applyOutcome(*outcome_);
+  const bool modelFailed = !outcome_->iterations.empty() && !outcome_->iterations.back().error.empty() &&
+                           outcome_->iterations.back().reply.raw.empty();
+  modelStatusFromSettings();
+  if (modelFailed) setStatus(Component::Model, Health::Error, qs(outcome_->iterations.back().error));
+  const QString reason = qs(outcome_->reason);
+  setStatus(Component::Supervisor, outcome_->accepted() ? Health::Ok : Health::Warn,
+            outcome_->accepted() ? tr("accepted: %1").arg(reason) : tr("needs the operator: %1").arg(reason));
+  if (outcome_->finalIteration >= 0) {
+    const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
+    editing_.loadPlan(it.plan, it.index);
+  }
+  emit dialogueChanged(-1);
+  emit loopFinished(outcome_->accepted());
+}
+
+bool Workbench::send() {
+  const PlanDraft& d = draft();
+  if (running() || !d.canSend()) {
+    emit message(running() ? tr("the loop is still running") : tr("not sent: %1").arg(qs(d.sendBlocker())));
+    return false;
+  }
+  QString folder = qs(settings_.outboxFolder);
+  if (folder.isEmpty())
+    folder = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/outbox");
+  const QString path = folder + QStringLiteral("/plan-%1.json")
+                                    .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
+  nlohmann::json doc = {{"task", task_.toStdString()},
+                        {"scene", input_ && !input_->paths.empty() ? input_->paths.front() : std::string()},
+                        {"frame", frameIndex_},
+                        {"plan", d.toJson()},
+                        {"verification", plan::toJson(d.verification())},
+                        {"approved_revision", d.revision()}};
+  Status written = ensureDirectory(folder.toStdString());
+  if (written) written = writeFile(path.toStdString(), doc.dump(2) + "\n");
+  if (!written) {
+    setStatus(Component::Robot, Health::Error, qs(written.error()));
+    return false;
+  }
+  lastSent_ = path;
+  setStatus(Component::Robot, Health::Ok, tr("plan of %1 step(s) sent to %2").arg(d.size()).arg(path));
+  emit planSent(path);
+  return true;
+}
+
+void Workbench::stop() {
+  cancel();
+  editing_.draft().revokeApprovals();
+  setStatus(Component::Robot, Health::Warn, tr("stopped by the operator: approvals revoked"));
+}
+
+void Workbench::selectStep(int row) {
+  if (row >= static_cast<int>(draft().size())) row = -1;
+  selectedStep_ = row;
+  emit stepSelected(row);
+}
+
+StepTrace Workbench::trace(int row) const {
+  StepTrace t;
+  const PlanDraft& d = draft();
+  if (row < 0 || row >= static_cast<int>(d.size())) return t;
+  t.row = row;
+  const DraftStep& s = d.step(static_cast<std::size_t>(row));
+  t.iteration = s.sourceIteration;
+  const auto& reports = d.verification().steps;
+  if (static_cast<std::size_t>(row) < reports.size()) {
+    t.target = reports[static_cast<std::size_t>(row)].effector;
+    t.closedAfter = !reports[static_cast<std::size_t>(row)].held.empty();
+  }
+  if (scene_) {
+    const std::string object = s.parse.ok() ? s.parse.action->object : std::string();
+    std::optional<Eigen::Vector3d> target = s.parse.ok() ? s.parse.action->position : std::nullopt;
+    if (!target) target = t.target;
+    t.objectIndex = scene_->objectForStep(object, target);
+  }
+  return t;
+}
+
+bool Workbench::waitUntilIdle(int timeoutMs) {
+  QElapsedTimer timer;
+  timer.start();
+  while (perceiving() || running()) {
+    if (timer.elapsed() > timeoutMs) return false;
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    QThread::msleep(2);
+  }
+  QCoreApplication::processEvents();
+  return true;
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,122 @@
+// The workbench document: the opened input and its frames, the perceived scene, the loop's
+// dialogue, the plan draft and the component statuses. Long work (reading and perceiving a
+// frame, the supervision loop) runs on worker threads; results come back as queued calls, so
+// the GUI thread never blocks. Views get this object, not the main window.
+#pragma once
+
+#include "dialogue/dialogue_log.h"
+#include "plan/plan_editing.h"
+#include "session/health.h"
+#include "session/input_source.h"
+#include "session/scene_state.h"
+#include "session/workbench_settings.h"
+
+#include <QObject>
+#include <QPoint>
+#include <QStringList>
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <optional>
+
+class QThread;
+
+namespace gw::ui {
+
+// Where a plan step leads back to: its marker, its target point and the dialogue entry.
+struct StepTrace {
+  int row = -1;
+  int objectIndex = -1;                      // into SceneState::markers(); -1 when none
+  std::optional<Eigen::Vector3d> target;     // the simulated effector after the step
+  int iteration = -1;                        // the loop iteration it came from
+  bool closedAfter = false;                  // gripper closed after the step
+};
+
+class Workbench : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit Workbench(WorkbenchSettings settings = defaultSettings(), QObject* parent = nullptr);
+  ~Workbench() override;
+
+  const WorkbenchSettings& settings() const { return settings_; }
+  void setSettings(const WorkbenchSettings& settings);
+
+  // Opens an input and perceives its last frame (a sequence: its first). False when the paths
+  // cannot be opened (the sensor status says why) or perception is busy.
+  bool open(const QStringList& paths);
+  const OpenedInput* input() const { return input_ ? &*input_ : nullptr; }
+  int frameCount() const;
+  int frameIndex() const { return frameIndex_; }
+  double frameRateHz() const;
+  bool showFrame(int index);  // perceives frame `index` of the opened input
+  bool perceiving() const { return perceptionThread_ != nullptr; }
+  std::shared_ptr<const SceneState> scene() const { return scene_; }
+
+  // The operator dragged a marker (image pixels). Re-picks and marks the object corrected.
+  bool moveMarker(int objectIndex, QPoint pixel);
+
+  QString task() const { return task_; }
+  void setTask(const QString& task) { task_ = task; }
+  bool run(const QString& task);  // starts the loop on the current scene
+  void cancel();
+  bool running() const { return loopThread_ != nullptr; }
+  const DialogueLog& dialogue() const { return dialogue_; }
+  const std::optional<loop::LoopOutcome>& outcome() const { return outcome_; }
+
+  PlanEditing& editing() { return editing_; }
+  const PlanDraft& draft() const { return editing_.draft(); }
+  // Hands the plan over when (and only when) the draft allows it; writes it to the outbox.
+  bool send();
+  QString lastSentPath() const { return lastSent_; }
+  // The stop key: cancels the loop and voids every approval.
+  void stop();
+
+  void selectStep(int row);
+  int selectedStep() const { return selectedStep_; }
+  StepTrace trace(int row) const;
+
+  ComponentStatus status(Component c) const { return statuses_[static_cast<std::size_t>(c)]; }
+
+  // Spins the event loop until no perception and no loop runs; false on timeout.
+  bool waitUntilIdle(int timeoutMs);
+
+ signals:
+  void inputOpened(const QString& description);
+  void busyChanged(bool busy);
+  void sceneChanged(bool newFrame);  // false: only markers moved
+  void loopStarted();
+  void dialogueChanged(int entry);   // -1: the whole log
+  void loopFinished(bool accepted);
+  void statusChanged(gw::ui::Component component);
+  void stepSelected(int row);
+  void planSent(const QString& path);
+  void message(const QString& text);
+
+ private:
+  WorkbenchSettings settings_;
+  std::optional<OpenedInput> input_;
+  int frameIndex_ = -1;
+  std::shared_ptr<const SceneState> scene_;
+  QString task_;
+  DialogueLog dialogue_;
+  std::optional<loop::LoopOutcome> outcome_;
+  PlanEditing editing_;
+  int selectedStep_ = -1;
+  QString lastSent_;
+  std::array<ComponentStatus, kComponentCount> statuses_;
+  QThread* perceptionThread_ = nullptr;
+  QThread* loopThread_ = nullptr;
+  std::shared_ptr<CancelFlag> cancel_;
+
+  void setStatus(Component c, Health h, const QString& reason);
+  PlanDraft::Verifier makeVerifier() const;
+  void startPerception(int index);
+  void finishPerception(int index, Result<std::shared_ptr<SceneState>> result);
+  void onLoopEvent(const loop::LoopEvent& event);
+  void finishLoop(Result<loop::LoopOutcome> result);
+  void modelStatusFromSettings();
+};
+
+}  // namespace gw::ui

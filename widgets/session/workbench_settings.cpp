@@ -1,0 +1,198 @@
+#include "session/workbench_settings.h"
+
+#include "common/resources.h"
+#include "confidence/confidence.h"
+
+#include <QFile>
+
+#include <cmath>
+
+namespace gw::ui {
+namespace {
+
+bool knownKind(const std::string& k) { return k == "offline" || k == "openai" || k == "ollama"; }
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+std::string readString(QSettings& s, const char* key, const std::string& fallback) {
+  const QVariant v = s.value(key);
+  return v.isValid() && v.canConvert<QString>() ? v.toString().left(4096).toStdString() : fallback;
+}
+
+double readNumber(QSettings& s, const char* key, double fallback) {
+  bool ok = false;
+  const double v = s.value(key).toDouble(&ok);
+  return ok && std::isfinite(v) ? v : fallback;
+}
+
+void readBackend(QSettings& s, const char* group, BackendConfig& c) {
+  s.beginGroup(group);
+  c.kind = readString(s, "kind", c.kind);
+  c.baseUrl = readString(s, "base_url", c.baseUrl);
+  c.model = readString(s, "model", c.model);
+  c.apiKey = readString(s, "api_key", c.apiKey);
+  c.timeoutS = readNumber(s, "timeout_s", c.timeoutS);
+  s.endGroup();
+}
+
+void writeBackend(QSettings& s, const char* group, const BackendConfig& c, bool withKey) {
+  s.beginGroup(group);
+  s.setValue("kind", qs(c.kind));
+  s.setValue("base_url", qs(c.baseUrl));
+  s.setValue("model", qs(c.model));
+  s.setValue("timeout_s", c.timeoutS);
+  if (withKey && !c.apiKey.empty()) s.setValue("api_key", qs(c.apiKey));
+  else s.remove("api_key");
+  s.endGroup();
+}
+
+Result<Eigen::Vector3d> vec3(const nlohmann::json& j, const std::string& key) {
+  if (!j.is_array() || j.size() != 3) return makeError(key + ": expected [x, y, z]");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[static_cast<std::size_t>(i)].is_number()) return makeError(key + ": expected numbers");
+    v[i] = j[static_cast<std::size_t>(i)].get<double>();
+  }
+  return v;
+}
+
+}  // namespace
+
+plan::VerifierSettings WorkbenchSettings::verifierSettings() const {
+  plan::VerifierSettings v;
+  v.safeZone = {constraints.safeMin, constraints.safeMax};
+  v.maxForceN = constraints.maxGripForceN;
+  v.fragileForceN = constraints.fragileGripForceN;
+  v.obstacleClearance = constraints.minObstacleDistanceM;
+  return v;
+}
+
+loop::LoopSettings WorkbenchSettings::loopSettings() const {
+  loop::LoopSettings s;
+  s.maxIterations = maxIterations;
+  s.tau = tau;
+  s.strategy = strategy;
+  s.verifier = verifierSettings();
+  return s;
+}
+
+Status WorkbenchSettings::validate() const {
+  if (!knownKind(vlm.kind)) return makeError("model backend: expected offline, openai or ollama, got '" + vlm.kind + "'");
+  if (supervisorKind != "none" && !knownKind(supervisorKind))
+    return makeError("supervisor: expected none, openai or ollama, got '" + supervisorKind + "'");
+  if (supervisorKind == "offline") return makeError("supervisor: the offline planner cannot supervise");
+  const RobotConstraints& c = constraints;
+  if (!(c.maxGripForceN > 0 && c.maxGripForceN <= 1000)) return makeError("max grip force: expected 0 < F <= 1000 N");
+  if (!(c.fragileGripForceN > 0 && c.fragileGripForceN <= c.maxGripForceN))
+    return makeError("fragile grip force: expected 0 < F <= the max grip force");
+  if (!(c.minObstacleDistanceM >= 0 && c.minObstacleDistanceM <= 2)) return makeError("clearance: expected 0 to 2 m");
+  for (int a = 0; a < 3; ++a)
+    if (!(c.safeMin[a] < c.safeMax[a])) return makeError("safe zone: min must be below max on every axis");
+  if (auto w = parseWeights(weights); !w) return makeError("confidence weights: " + w.error());
+  if (strategy != "direct" && strategy != "iterative") return makeError("strategy: expected direct or iterative");
+  if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
+  if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");
+  if (!(rgbdDepthScale > 0)) return makeError("RGB-D depth scale: expected a positive number");
+  return {};
+}
+
+WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults) {
+  WorkbenchSettings out = defaults;
+  readBackend(s, "vlm", out.vlm);
+  readBackend(s, "slm", out.slm);
+  out.supervisorKind = readString(s, "supervisor/kind", out.supervisorKind);
+  out.rememberApiKey = s.value("remember_api_key", out.rememberApiKey).toBool();
+  if (!out.rememberApiKey) out.vlm.apiKey = out.slm.apiKey = defaults.vlm.apiKey;
+  RobotConstraints& c = out.constraints;
+  c.maxGripForceN = readNumber(s, "robot/max_grip_force_n", c.maxGripForceN);
+  c.fragileGripForceN = readNumber(s, "robot/fragile_grip_force_n", c.fragileGripForceN);
+  c.minObstacleDistanceM = readNumber(s, "robot/min_obstacle_distance_m", c.minObstacleDistanceM);
+  for (int a = 0; a < 3; ++a) {
+    const std::string axis(1, "xyz"[a]);
+    c.safeMin[a] = readNumber(s, ("robot/safe_min_" + axis).c_str(), c.safeMin[a]);
+    c.safeMax[a] = readNumber(s, ("robot/safe_max_" + axis).c_str(), c.safeMax[a]);
+  }
+  out.weights = readString(s, "confidence/weights", out.weights);
+  out.promptsFolder = readString(s, "prompts/folder", out.promptsFolder);
+  out.strategy = readString(s, "loop/strategy", out.strategy);
+  out.maxIterations = static_cast<int>(readNumber(s, "loop/max_iterations", out.maxIterations));
+  out.tau = readNumber(s, "loop/tau", out.tau);
+  out.archivePath = readString(s, "archive/path", out.archivePath);
+  out.outboxFolder = readString(s, "robot/outbox", out.outboxFolder);
+  out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
+  out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
+  if (!out.validate()) return defaults;  // a hand-edited store never leaves nonsense in force
+  return out;
+}
+
+void saveSettings(QSettings& s, const WorkbenchSettings& in) {
+  writeBackend(s, "vlm", in.vlm, in.rememberApiKey);
+  writeBackend(s, "slm", in.slm, in.rememberApiKey);
+  s.setValue("supervisor/kind", qs(in.supervisorKind));
+  s.setValue("remember_api_key", in.rememberApiKey);
+  const RobotConstraints& c = in.constraints;
+  s.setValue("robot/max_grip_force_n", c.maxGripForceN);
+  s.setValue("robot/fragile_grip_force_n", c.fragileGripForceN);
+  s.setValue("robot/min_obstacle_distance_m", c.minObstacleDistanceM);
+  for (int a = 0; a < 3; ++a) {
+    const QString axis(QChar("xyz"[a]));
+    s.setValue("robot/safe_min_" + axis, c.safeMin[a]);
+    s.setValue("robot/safe_max_" + axis, c.safeMax[a]);
+  }
+  s.setValue("confidence/weights", qs(in.weights));
+  s.setValue("prompts/folder", qs(in.promptsFolder));
+  s.setValue("loop/strategy", qs(in.strategy));
+  s.setValue("loop/max_iterations", in.maxIterations);
+  s.setValue("loop/tau", in.tau);
+  s.setValue("archive/path", qs(in.archivePath));
+  s.setValue("robot/outbox", qs(in.outboxFolder));
+  s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
+  s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
+  s.sync();
+}
+
+Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const WorkbenchSettings& base) {
+  if (!j.is_object()) return makeError("settings: expected a JSON object");
+  WorkbenchSettings s = base;
+  try {
+    if (j.contains("vlm_backend")) s.vlm.kind = j.at("vlm_backend").get<std::string>();
+    if (j.contains("vlm_model")) s.vlm.model = j.at("vlm_model").get<std::string>();
+    if (j.contains("supervisor")) s.supervisorKind = j.at("supervisor").get<std::string>();
+    if (j.contains("strategy")) s.strategy = j.at("strategy").get<std::string>();
+    if (j.contains("weights")) s.weights = j.at("weights").get<std::string>();
+    if (j.contains("max_iterations")) s.maxIterations = j.at("max_iterations").get<int>();
+    if (j.contains("tau")) s.tau = j.at("tau").get<double>();
+    if (j.contains("max_grip_force_n")) s.constraints.maxGripForceN = j.at("max_grip_force_n").get<double>();
+    if (j.contains("fragile_grip_force_n"))
+      s.constraints.fragileGripForceN = j.at("fragile_grip_force_n").get<double>();
+    if (j.contains("min_obstacle_distance_m"))
+      s.constraints.minObstacleDistanceM = j.at("min_obstacle_distance_m").get<double>();
+    if (j.contains("safe_zone")) {
+      auto lo = vec3(j.at("safe_zone").value("min", nlohmann::json()), "safe_zone.min");
+      auto hi = vec3(j.at("safe_zone").value("max", nlohmann::json()), "safe_zone.max");
+      if (!lo) return Error{lo.error()};
+      if (!hi) return Error{hi.error()};
+      s.constraints.safeMin = *lo;
+      s.constraints.safeMax = *hi;
+    }
+    if (j.contains("rgbd_depth_scale")) s.rgbdDepthScale = j.at("rgbd_depth_scale").get<double>();
+    if (j.contains("rgbd_intrinsics")) s.rgbdIntrinsics = j.at("rgbd_intrinsics").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    return makeError(std::string("settings: ") + e.what());
+  }
+  if (auto st = s.validate(); !st) return makeError("settings: " + st.error());
+  return s;
+}
+
+WorkbenchSettings defaultSettings() {
+  WorkbenchSettings base;
+  initResources();
+  QFile file(QStringLiteral(":/groundwork/settings/defaults.json"));
+  if (!file.open(QIODevice::ReadOnly)) return base;
+  const QByteArray bytes = file.read(1 << 20);
+  const auto j = nlohmann::json::parse(bytes.constData(), bytes.constData() + bytes.size(), nullptr, false);
+  auto s = settingsFromJson(j, base);
+  return s ? *s : base;
+}
+
+}  // namespace gw::ui
