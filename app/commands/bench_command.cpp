@@ -12,21 +12,38 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <functional>
 
 namespace gw::app {
 namespace {
 
-double medianMs(int repeats, const std::function<void()>& work) {
-  std::vector<double> times;
+// Median of the thread's CPU time and of wall-clock time over `repeats` runs. CPU time is the
+// primary figure: on a shared 2-core machine, wall time also counts the time other processes
+// held the core, which says nothing about this code.
+struct Timing {
+  double cpuMs = 0, wallMs = 0;
+};
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+Timing medianMs(int repeats, const std::function<void()>& work) {
+  std::vector<double> cpu, wall;
   for (int i = 0; i < repeats; ++i) {
+    const double cpu0 = threadCpuMs();
     const auto start = std::chrono::steady_clock::now();
     work();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    cpu.push_back(threadCpuMs() - cpu0);
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::sort(cpu.begin(), cpu.end());
+  std::sort(wall.begin(), wall.end());
+  return {cpu[cpu.size() / 2], wall[wall.size() / 2]};
 }
 
 int benchPerceive(int argc, char** argv) {
@@ -51,7 +68,7 @@ int benchPerceive(int argc, char** argv) {
   PerceptionResult fast, reference;
   fast.frame = reference.frame = *frame;
   std::string segError;
-  const double segmentationMs = medianMs(std::max(1, repeats / 2), [&] {
+  const Timing segmentation = medianMs(std::max(1, repeats / 2), [&] {
     auto s = segmenter.segment(*frame);
     if (s) fast.segmentation = reference.segmentation = *s;
     else segError = s.error();
@@ -62,16 +79,20 @@ int benchPerceive(int argc, char** argv) {
   params.weights = *weights;
   const std::vector<const Frame*> noHistory;
   runConfidenceAndMarkers(fast, noHistory, params, false);  // warm caches and allocations
-  const double fastMs = medianMs(repeats, [&] { runConfidenceAndMarkers(fast, noHistory, params, false); });
-  const double referenceMs =
+  runConfidenceAndMarkers(reference, noHistory, params, true);
+  const Timing fastT = medianMs(repeats, [&] { runConfidenceAndMarkers(fast, noHistory, params, false); });
+  const Timing referenceT =
       medianMs(repeats, [&] { runConfidenceAndMarkers(reference, noHistory, params, true); });
 
   const double diff = maxAbsDifference(fast.confidence.confidence, reference.confidence.confidence);
-  nlohmann::json line = {{"fast_ms", fastMs},
-                         {"reference_ms", referenceMs},
-                         {"ratio", referenceMs / fastMs},
+  nlohmann::json line = {{"fast_ms", fastT.cpuMs},
+                         {"reference_ms", referenceT.cpuMs},
+                         {"ratio", referenceT.cpuMs / fastT.cpuMs},
                          {"max_abs_diff", diff},
-                         {"segmentation_ms", segmentationMs},
+                         {"segmentation_ms", segmentation.cpuMs},
+                         {"fast_wall_ms", fastT.wallMs},
+                         {"reference_wall_ms", referenceT.wallMs},
+                         {"segmentation_wall_ms", segmentation.wallMs},
                          {"pixels", frame->width() * frame->height()},
                          {"objects", fast.markers.size()},
                          {"threads", 1},

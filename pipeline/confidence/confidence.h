@@ -63,6 +63,12 @@ ConfidenceMap computeConfidence(const Frame& frame, const Segmentation& segmenta
                                 const std::vector<const Frame*>& history,
                                 const ConfidenceParams& params);
 
+// The same, into `map`, reusing its buffers when the frame size is unchanged (for streams and
+// benchmarks: fresh multi-megabyte maps per frame cost page faults).
+void computeConfidenceInto(const Frame& frame, const Segmentation& segmentation,
+                           const std::vector<const Frame*>& history, const ConfidenceParams& params,
+                           ConfidenceMap& map);
+
 // The same definitions computed the plain way, a window loop per pixel: the benchmark's and the
 // tests' reference. Organized frames only.
 ConfidenceMap computeConfidenceReference(const Frame& frame, const Segmentation& segmentation,

@@ -174,12 +174,21 @@ void organizedFast(const Frame& frame, const Segmentation& segmentation,
 ConfidenceMap computeConfidence(const Frame& frame, const Segmentation& segmentation,
                                 const std::vector<const Frame*>& history,
                                 const ConfidenceParams& params) {
-  if (frame.fromLidar()) return confidence_detail::computeConfidenceLidar(frame, segmentation, history, params);
   ConfidenceMap map;
+  computeConfidenceInto(frame, segmentation, history, params, map);
+  return map;
+}
+
+void computeConfidenceInto(const Frame& frame, const Segmentation& segmentation,
+                           const std::vector<const Frame*>& history, const ConfidenceParams& params,
+                           ConfidenceMap& map) {
+  if (frame.fromLidar()) {
+    map = confidence_detail::computeConfidenceLidar(frame, segmentation, history, params);
+    return;
+  }
   map.confidence.create(frame.height(), frame.width(), CV_64F);
   for (auto& h : map.entropy) h.create(frame.height(), frame.width(), CV_64F);
   organizedFast(frame, segmentation, history, params, map);
-  return map;
 }
 
 }  // namespace gw

@@ -28,9 +28,10 @@ void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const F
                              const ConfidenceParams& params, bool reference) {
   result.confidenceParams = params;
   result.historyFrames = static_cast<int>(history.size());
-  result.confidence = reference && !result.frame.fromLidar()
-                          ? computeConfidenceReference(result.frame, result.segmentation, history, params)
-                          : computeConfidence(result.frame, result.segmentation, history, params);
+  if (reference && !result.frame.fromLidar())
+    result.confidence = computeConfidenceReference(result.frame, result.segmentation, history, params);
+  else
+    computeConfidenceInto(result.frame, result.segmentation, history, params, result.confidence);
   result.markers = synthesizeMarkers(result.frame, result.segmentation, result.confidence);
   result.annotated = renderAnnotatedImage(result.frame, result.markers);
 }
