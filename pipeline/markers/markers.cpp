@@ -11,17 +11,18 @@ namespace {
 // to label `label` when label > 0. Keeps a small sorted list instead of sorting every pixel.
 std::vector<MarkerCandidate> nearestCandidates(const Frame& frame, const cv::Mat& labels, int label,
                                                const ConfidenceMap& confidence,
-                                               cv::Point2d centre, int count) {
+                                               cv::Point2d centre, int count, cv::Rect area) {
   std::vector<MarkerCandidate> best;
   if (count <= 0) return best;
   auto closer = [](const MarkerCandidate& a, const MarkerCandidate& b) {
     if (a.distancePx != b.distancePx) return a.distancePx < b.distancePx;
     return std::make_pair(a.px.y, a.px.x) < std::make_pair(b.px.y, b.px.x);
   };
-  for (int v = 0; v < frame.height(); ++v) {
+  area &= cv::Rect(0, 0, frame.width(), frame.height());
+  for (int v = area.y; v < area.y + area.height; ++v) {
     const int* row = labels.ptr<int>(v);
     const double* c = confidence.confidence.ptr<double>(v);
-    for (int u = 0; u < frame.width(); ++u) {
+    for (int u = area.x; u < area.x + area.width; ++u) {
       if ((label > 0 && row[u] != label) || std::isnan(c[u])) continue;
       MarkerCandidate m;
       m.px = cv::Point(u, v);
@@ -52,17 +53,16 @@ int mostConfident(const std::vector<MarkerCandidate>& candidates) {
 
 std::vector<ObjectMarker> synthesizeMarkers(const Frame& frame, const Segmentation& segmentation,
                                             const ConfidenceMap& confidence, int candidates) {
-  const std::vector<cv::Point2d> centroids = maskCentroids(segmentation);
-  const std::vector<int> counts = maskPixelCounts(segmentation);
+  const MaskStatistics masks = maskStatistics(segmentation);
   std::vector<ObjectMarker> markers;
   for (size_t i = 0; i < segmentation.objects.size(); ++i) {
     ObjectMarker m;
     m.object = segmentation.objects[i];
-    m.maskPixels = counts[i];
-    m.centroid = centroids[i];
+    m.maskPixels = masks.pixels[i];
+    m.centroid = masks.centroids[i];
     if (m.maskPixels > 0)
       m.candidates = nearestCandidates(frame, segmentation.labels, m.object.label, confidence,
-                                       m.centroid, candidates);
+                                       m.centroid, candidates, masks.boxes[i]);
     m.best = mostConfident(m.candidates);
     markers.push_back(std::move(m));
   }
@@ -77,7 +77,8 @@ ObjectMarker repickMarker(const Frame& frame, const Segmentation& segmentation,
                       pixel.y < frame.height() &&
                       segmentation.labels.at<int>(pixel) == marker.object.label;
   out.candidates = nearestCandidates(frame, segmentation.labels, inside ? marker.object.label : 0,
-                                     confidence, cv::Point2d(pixel.x, pixel.y), candidates);
+                                     confidence, cv::Point2d(pixel.x, pixel.y), candidates,
+                                     cv::Rect(0, 0, frame.width(), frame.height()));
   out.best = mostConfident(out.candidates);
   out.operatorCorrected = true;
   return out;

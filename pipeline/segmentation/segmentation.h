@@ -93,6 +93,15 @@ class TabletopSegmenter : public Segmenter {
   ObjectNaming naming_;
 };
 
+// One pass over the labels: per object (index k-1 for label k) its pixel count, mean pixel
+// (NaN when empty) and bounding box.
+struct MaskStatistics {
+  std::vector<int> pixels;
+  std::vector<cv::Point2d> centroids;
+  std::vector<cv::Rect> boxes;
+};
+MaskStatistics maskStatistics(const Segmentation& segmentation);
+
 // Mean pixel of each label's mask; index k-1 for label k; NaN for an empty label.
 std::vector<cv::Point2d> maskCentroids(const Segmentation& segmentation);
 std::vector<int> maskPixelCounts(const Segmentation& segmentation);
