@@ -25,21 +25,9 @@ Result<Eigen::Vector4d> ransacPlane(const Frame& frame, double threshold) {
         cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
       }
   if (cloud->size() < 100) return makeError(frame.source + ": too few 3D points to find a ground plane");
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(threshold);
-  seg.setMaxIterations(300);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  seg.segment(inliers, c);
-  if (inliers.indices.size() < 50 || c.values.size() != 4)
-    return makeError(frame.source + ": no ground or table plane found");
-  Eigen::Vector4d plane(c.values[0], c.values[1], c.values[2], c.values[3]);
-  plane /= plane.head<3>().norm();
-  if (plane[3] < 0) plane = -plane;
+  pcl::Indices inliers;
+  auto plane = fitSupportPlane(cloud, threshold, inliers, 50);
+  if (!plane) return makeError(frame.source + ": no ground or table plane found");
   return plane;
 }
 
@@ -52,6 +40,26 @@ struct CellStats {
 };
 
 }  // namespace
+
+Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                                        double thresholdM, pcl::Indices& inliers, size_t minInliers) {
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(thresholdM);
+  seg.setMaxIterations(300);
+  seg.setInputCloud(cloud);
+  pcl::PointIndices found;
+  pcl::ModelCoefficients c;
+  seg.segment(found, c);
+  inliers = found.indices;
+  if (inliers.size() < minInliers || c.values.size() != 4) return makeError("no supporting plane found");
+  Eigen::Vector4d plane(c.values[0], c.values[1], c.values[2], c.values[3]);
+  plane /= plane.head<3>().norm();
+  if (plane[3] < 0) plane = -plane;
+  return plane;
+}
 
 Result<GroundResult> removeGroundRansac(Frame& frame, double thresholdM) {
   auto plane = ransacPlane(frame, thresholdM);

@@ -26,6 +26,12 @@ int cropToBox(Frame& frame, const Eigen::Vector3d& min, const Eigen::Vector3d& m
 // `inBaseFrame`, else the camera frame.
 pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM, bool inBaseFrame);
 
+// RANSAC plane (PCL) through `cloud`: unit normal oriented towards the camera (the origin lies on
+// the positive side), `inliers` filled. Fails with fewer than `minInliers` inliers.
+Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                                        double thresholdM, pcl::Indices& inliers,
+                                        size_t minInliers = 100);
+
 struct GroundRemovalParams {
   // Cone-shaped cells: the frustum is cut into cells by the direction of each point from the
   // camera centre (angle bins around the optical axis), so every cell is a cone from the camera.

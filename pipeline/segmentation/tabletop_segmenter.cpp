@@ -4,14 +4,12 @@
 // cell cluster when the pixel itself lies in the object band above the table.
 #include "segmentation/segmentation.h"
 
-#include <pcl/ModelCoefficients.h>
+#include "preprocess/preprocess.h"
+
 #include <pcl/point_types.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
-#include <pcl/segmentation/sac_segmentation.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -37,26 +35,6 @@ Sampled samplePoints(const Frame& frame, int stride) {
       s.pixel.emplace_back(u, v);
     }
   return s;
-}
-
-Result<Eigen::Vector4d> fitTable(const Cloud::Ptr& cloud, double threshold,
-                                 pcl::PointIndices& inliers) {
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(threshold);
-  seg.setMaxIterations(300);
-  seg.setInputCloud(cloud);
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  if (inliers.indices.size() < 100 || coefficients.values.size() != 4)
-    return makeError("tabletop segmenter: found no supporting plane (table) in the frame");
-  Eigen::Vector4d plane(coefficients.values[0], coefficients.values[1], coefficients.values[2],
-                        coefficients.values[3]);
-  plane /= plane.head<3>().norm();
-  if (plane[3] < 0) plane = -plane;  // normal towards the camera (origin on the positive side)
-  return plane;
 }
 
 struct Cluster {
@@ -129,8 +107,8 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   if (s.cloud->size() < 200) return makeError("tabletop segmenter: too few 3D points in " + frame.source);
 
   pcl::PointIndices::Ptr tableInliers = pcl::make_shared<pcl::PointIndices>();
-  auto plane = fitTable(s.cloud, params_.planeDistanceM, *tableInliers);
-  if (!plane) return Error{plane.error()};
+  auto plane = fitSupportPlane(s.cloud, params_.planeDistanceM, tableInliers->indices);
+  if (!plane) return makeError("tabletop segmenter: found no supporting plane (table) in " + frame.source);
 
   Cloud::Ptr hull = tableHull(*s.cloud, tableInliers->indices, *plane);
   if (hull->size() < 3) return makeError("tabletop segmenter: the table plane has no extent");
