@@ -4,4 +4,4 @@
 gw_add_stage(archive
   SOURCES sqlite.cpp schema.cpp archive.cpp feedback_cache.cpp sha256.cpp recorder.cpp
           augment.cpp slm_dataset.cpp
-  LINKS gw_core gw_plan gw_loop SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  LINKS gw_core gw_plan gw_loop SQLite::SQLite3 OpenSSL::Crypto nlohmann_json::nlohmann_json)

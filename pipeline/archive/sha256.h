@@ -1,4 +1,4 @@
-// SHA-256 (FIPS 180-4) of a byte string, for the image hashes the archive records.
+// SHA-256 (OpenSSL) of a byte string, for the image hashes the archive records.
 #pragma once
 
 #include <string>
