@@ -15,6 +15,10 @@ int runRegister(int argc, char** argv);
 int runBench(int argc, char** argv);
 int runAsk(int argc, char** argv);
 int runVerify(int argc, char** argv);
+int runGui(int argc, char** argv);
+int runScreenshot(int argc, char** argv);
+int runPlan(int argc, char** argv);
+int runExportSlmDataset(int argc, char** argv);
 
 
 inline const auto& commandTable() {
@@ -24,6 +28,10 @@ inline const auto& commandTable() {
       {"bench", "benchmarks that print JSON figures (bench perceive --pcd FILE)", runBench},
       {"ask", "one planning request to a model backend -> request, raw and parsed answer", runAsk},
       {"verify", "check a plan against a scene -> findings, executability, task success", runVerify},
+      {"gui", "the operator workbench (gui [FILE] [--task TEXT --backend offline --run])", runGui},
+      {"screenshot", "render the workbench window to a PNG (screenshot --scene FILE --out FILE.png)", runScreenshot},
+      {"plan", "the supervised planning loop, headless -> DIR/session.json and the archive", runPlan},
+      {"export-slm-dataset", "supervisor training pairs (JSON lines) from the archive", runExportSlmDataset},
   };
   return table;
 }

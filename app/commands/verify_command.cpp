@@ -13,14 +13,16 @@ namespace gw::app {
 
 namespace {
 
-// A plan file is the VLM's answer itself, or the output of `groundwork ask` ({"parsed": ...}).
+// A plan file is the VLM's answer itself, the output of `groundwork ask` ({"parsed": ...}) or a
+// session.json of `groundwork plan` ({"final_plan": ...}).
 Result<plan::Plan> readPlanFile(const std::string& path) {
-  auto text = readFile(path, 16ull * 1024 * 1024);
+  auto text = readFile(path, 64ull * 1024 * 1024);
   if (!text) return Error{text.error()};
   nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded()) return makeError(path + ": not valid JSON");
-  if (j.is_object() && !j.contains("task_steps") && j.contains("parsed") && j["parsed"].is_object())
-    return plan::planFromJson(j["parsed"], path);
+  if (j.is_object() && !j.contains("task_steps"))
+    for (const char* key : {"parsed", "final_plan"})
+      if (j.contains(key) && j[key].is_object()) return plan::planFromJson(j[key], path + ": " + key);
   return plan::planFromJson(j, path);
 }
 
@@ -53,7 +55,7 @@ int runVerify(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({
       {"plan", "The plan: JSON in the VLM output format (task_steps with step_id and action), "
-               "or the output of 'groundwork ask'.", "FILE"},
+               "the output of 'groundwork ask' or a session.json of 'groundwork plan'.", "FILE"},
       {"scene", "The scene.json that 'groundwork perceive' wrote.", "FILE"},
       {"task", "The task text; its goal decides task_success.", "TEXT"},
       {"settings", "Verifier settings JSON (safe_zone, max_force, fragile_force, "

@@ -26,7 +26,7 @@ IterationRow iterationRow(const loop::LoopInput& input, const loop::Iteration& i
   row.supervisor["accepted"] = it.accepted;
   row.supervisor["executability"] = it.verification.executability;
   row.supervisor["task_success"] = it.verification.taskSuccess;
-  row.latencyMs = it.reply.latencyMs + it.supervisor.slmReply.latencyMs;
+  row.latencyMs = it.reply.latencyMs;  // the supervisor model's is in row.supervisor["slm"]
   row.promptTokens = it.reply.usage.promptTokens;
   row.completionTokens = it.reply.usage.completionTokens;
   row.error = it.error;

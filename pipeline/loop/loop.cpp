@@ -147,7 +147,8 @@ std::string LoopRun::composeFeedback(const Iteration& it) const {
       text += " " + std::to_string(i + 1) + ") " + earlier[i] + ";";
   }
   if (it.correction) text += " Change nothing else.";
-  return text;
+  const auto first = text.find_first_not_of(' ');
+  return first == std::string::npos ? std::string() : text.substr(first);
 }
 
 void LoopRun::decide(Iteration& it) {
@@ -260,6 +261,7 @@ Result<LoopOutcome> LoopRun::run() {
     if (auto st = with_.recorder->begin(in_, s_); !st) warn("the archive did not open a session: " + st.error());
   emit(LoopEventType::Started, nullptr, {{"task", in_.task}, {"settings", s_.toJson()}});
   std::string feedback;
+  int stoppedAt = 0;  // the round after which no new correction was left, 0 when none
   for (int i = 1; i <= s_.maxIterations; ++i) {
     if (cancelled()) {
       finish("needs_operator", "cancelled by the operator", bestIteration());
@@ -289,6 +291,7 @@ Result<LoopOutcome> LoopRun::run() {
     }
     if (stuck) {
       warn("iteration " + std::to_string(i) + ": every remaining correction was asked before");
+      stoppedAt = i;
       break;
     }
   }
@@ -300,10 +303,9 @@ Result<LoopOutcome> LoopRun::run() {
       return out_;
     }
   }
-  finish("needs_operator",
-         "no plan was accepted within " + std::to_string(s_.maxIterations) +
-             " iterations" + (s_.fallback ? " and the fallback did not fix it" : ""),
-         bestIteration());
+  const std::string why = stoppedAt > 0 ? "no new correction was left after iteration " + std::to_string(stoppedAt)
+                                         : "no plan was accepted within " + std::to_string(s_.maxIterations) + " iterations";
+  finish("needs_operator", why + (s_.fallback ? " and the fallback did not fix it" : ""), bestIteration());
   return out_;
 }
 

@@ -115,6 +115,7 @@ Choice chooseCorrection(const std::vector<Suggestion>& ranked, const FeedbackHis
                         int iteration) {
   Choice choice;
   for (const auto& s : ranked) {
+    if (s.kind == "after_irrecoverable") continue;  // fixed by fixing the step before it
     Correction c = Correction::from(s, iteration);
     if (history.repeats(c)) {
       choice.skipped.push_back("'" + s.text + "' was asked before");

@@ -160,10 +160,13 @@ bool numberFromText(const std::string& text, double& out) {
 }
 
 void normalizeNumber(json& v, bool wantInteger) {
-  if (v.is_object() && v.size() == 1 && canonicalKey(v.begin().key()) == "value") {
-    json inner = v.begin().value();
-    v = std::move(inner);
-  }
+  if (v.is_object())  // {"Value": 0.8} or {"value": 0.8, "reason": "..."}
+    for (auto it = v.begin(); it != v.end(); ++it)
+      if (canonicalKey(it.key()) == "value") {
+        json inner = it.value();
+        v = std::move(inner);
+        break;
+      }
   double d = 0;
   if (v.is_string() && numberFromText(v.get<std::string>(), d)) v = d;
   if (wantInteger && v.is_boolean()) v = v.get<bool>() ? 1 : 0;

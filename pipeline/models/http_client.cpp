@@ -256,6 +256,9 @@ std::string describeHttpError(const HttpResponse& response, const std::string& u
   else if (response.status == 404) hint = " (check the base URL and the model name)";
   else if (response.status == 413) hint = " (the request is too large for this server)";
   else if (response.status == 429) hint = " (rate limited)";
+  if (response.retryAfterS > 0)
+    hint += " (the server asks to wait " + std::to_string(static_cast<long long>(std::ceil(response.retryAfterS))) +
+            " s before trying again)";
   std::string message = "HTTP " + std::to_string(response.status) + " from " + url + ": " +
                         excerpt(detail, 200) + hint;
   if (response.attempts > 1) message += " after " + std::to_string(response.attempts) + " attempts";

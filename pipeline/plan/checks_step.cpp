@@ -180,7 +180,8 @@ std::optional<Eigen::Vector3d> checkMoveTarget(StepContext& ctx, const Action& a
     const Eigen::Vector3d clamped = target.cwiseMax(zone.min).cwiseMin(zone.max);
     std::string suggestion = "keep x, y, z within the safe zone " + formatPoint(zone.min) + " to " +
                              formatPoint(zone.max) + " m, e.g. " + formatPoint(clamped);
-    if (zone.contains(target / 100.0))
+    // [45, 20, 30] is a position in centimetres; [0.45, 1.26, 0.07] is just out of range.
+    if (target.cwiseAbs().maxCoeff() >= 5 && zone.contains(target / 100.0))
       suggestion = "the coordinates look like centimetres: use metres, " +
                    formatPoint(target / 100.0);
     Finding& f = ctx.report(FindingType::Parameter, "position_outside_safe_zone", 4,

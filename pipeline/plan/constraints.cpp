@@ -91,7 +91,8 @@ void checkPath(StepContext& ctx, const Eigen::Vector3d& a, const Eigen::Vector3d
   const auto minPoints = static_cast<std::size_t>(std::max(1, s.minObstaclePoints));
   if (c.pointsWithin < minPoints) return;
   const std::string name = obstacleName(scene, c.closest, s.extentMargin);
-  const double via = std::max({a.z(), b.z(), c.closest.z() + s.obstacleClearance + 0.02});
+  const double via =
+      std::ceil(std::max({a.z(), b.z(), c.closest.z() + s.obstacleClearance + 0.02}) * 100) / 100;
   const Eigen::Vector3d up(a.x(), a.y(), std::min(via, s.safeZone.max.z()));
   const Eigen::Vector3d over(b.x(), b.y(), up.z());
   const std::string route = "go over it: move_to(" + formatPoint(up) + "), move_to(" +

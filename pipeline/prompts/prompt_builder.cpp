@@ -30,7 +30,8 @@ json markersJson(const PromptScene& scene) {
   json markers = json::array();
   int index = 1;
   for (const auto& o : scene.objects)
-    markers.push_back({{"index", index++},
+    if (o.hasMarker)
+      markers.push_back({{"index", index++},
                        {"name", o.name},
                        {"label", o.label},
                        {"fragile", o.fragile},
@@ -43,6 +44,7 @@ json markersJson(const PromptScene& scene) {
 json objectsJson(const PromptScene& scene) {
   json objects = json::array();
   for (const auto& o : scene.objects) {
+    if (!o.hasMarker) continue;
     json j = {{"name", o.name}, {"label", o.label}, {"fragile", o.fragile}, {"position", pointArray(o.markerBase)}};
     if (o.hasExtent) j["extent_min"] = pointArray(o.extentMin), j["extent_max"] = pointArray(o.extentMax);
     objects.push_back(j);
@@ -53,6 +55,10 @@ json objectsJson(const PromptScene& scene) {
 void addSceneFacts(json& context, const PromptScene& scene) {
   context["markers"] = markersJson(scene);
   context["objects"] = objectsJson(scene);
+  json unmarked = json::array();
+  for (const auto& o : scene.objects)
+    if (!o.hasMarker) unmarked.push_back({{"name", o.name}, {"label", o.label}});
+  context["unmarked"] = unmarked;
   context["image"] = {{"width", scene.width}, {"height", scene.height}};
   if (scene.tablePlaneBase) {
     const Eigen::Vector4d& p = *scene.tablePlaneBase;

@@ -26,7 +26,12 @@ Result<PromptObject> objectFromJson(const json& o, const std::string& where) {
     return makeError(where + ": the name is longer than " + std::to_string(kMaxNameChars) + " characters");
   if (o.contains("label") && o["label"].is_number_integer()) p.label = o["label"].get<int>();
   if (o.contains("fragile") && o["fragile"].is_boolean()) p.fragile = o["fragile"].get<bool>();
-  auto base = vector3FromJson(o.value("marker_base", json()), where + " marker_base");
+  const auto marker = o.find("marker_base");
+  if (marker != o.end() && marker->is_null()) {
+    p.hasMarker = false;
+    return p;
+  }
+  auto base = vector3FromJson(marker == o.end() ? json() : *marker, where + " marker_base");
   if (!base) return Error{base.error()};
   p.markerBase = *base;
   if (auto px = o.find("marker_px"); px != o.end()) {

@@ -18,6 +18,9 @@ struct PromptObject {
   std::string name;
   int label = 0;
   bool fragile = false;
+  // False when perceive found no valid 3D point in the mask (marker_base is null): the object is
+  // named in prompts but no motion can be grounded on it.
+  bool hasMarker = true;
   Eigen::Vector2d markerPx = Eigen::Vector2d::Zero();
   Eigen::Vector3d markerBase = Eigen::Vector3d::Zero();  // the red marker's point, robot base frame
   double confidence = 0;
@@ -33,8 +36,8 @@ struct PromptScene {
   std::optional<Eigen::Vector4d> tablePlaneBase;  // a x + b y + c z + d = 0
 };
 
-// `origin` names the document in messages. Objects without a marker_base are refused, as are
-// more than 512 objects and names longer than 128 characters.
+// `origin` names the document in messages. An object must have "marker_base" ([x, y, z], or null
+// when it has no marker); more than 512 objects and names longer than 128 characters are refused.
 Result<PromptScene> promptSceneFromJson(const nlohmann::json& scene, const std::string& origin);
 Result<PromptScene> loadPromptScene(const std::string& path);
 

@@ -2,7 +2,7 @@
 // convergence, N_max and the fallback, needs_operator, no repeated or contradicting correction,
 // the iterative strategy's region of interest, failures, events and the feedback cache.
 #include "loop/loop.h"
-#include "support/scripted.h"
+#include "loop/support/scripted.h"
 
 #include <QtTest>
 

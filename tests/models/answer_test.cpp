@@ -81,6 +81,8 @@ void AnswerTest::maps_supervisor_spelling_variants_onto_the_schema_data() {
       << R"({"Feedback":"ok","Suggestions":[],"Confidence":{"Value":0.75},"PromptForVLM":"p"})" << 0.75;
   QTest::newRow("lower case and string number")
       << R"({"feedback":"ok","suggestions":[{"ID":1,"Text":"t","Confidence":"0.5"}],"confidence":"0.6","prompt_for_vlm":"p"})" << 0.6;
+  QTest::newRow("Value object with a reason")
+      << R"({"Feedback":"ok","Suggestions":[],"Confidence":{"value":0.4,"reason":"r"},"PromptForVLM":"p"})" << 0.4;
   QTest::newRow("percent") << R"({"Feedback":"ok","Suggestions":[],"Confidence":"80%","vlm_prompt":"p"})" << 0.8;
 }
 

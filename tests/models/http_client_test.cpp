@@ -4,6 +4,9 @@
 #include "models/http_client.h"
 #include "support/scripted_server.h"
 
+#include <QDir>
+#include <QProcess>
+#include <QStandardPaths>
 #include <QtTest/QtTest>
 
 #include <ctime>
@@ -75,6 +78,7 @@ class HttpClientTest : public QObject {
   void sends_json_and_the_headers_given();
   void never_shows_the_api_key_in_messages();
   void never_sends_loopback_requests_through_a_proxy();
+  void refuses_a_server_whose_certificate_cannot_be_verified();
   void parses_retry_after_seconds_and_dates();
   void joins_urls_with_one_slash();
 };
@@ -117,6 +121,7 @@ void HttpClientTest::gives_up_when_retry_after_is_beyond_the_limit() {
   const std::string message = gw::describeHttpError(*r, "http://x/v1/chat/completions", "");
   QVERIFY2(message.find("HTTP 429") != std::string::npos && message.find("quota exceeded") != std::string::npos,
            message.c_str());
+  QVERIFY2(message.find("asks to wait 3600 s") != std::string::npos, message.c_str());
 }
 
 void HttpClientTest::backoff_doubles_with_jitter_until_attempts_run_out() {
@@ -305,6 +310,38 @@ void HttpClientTest::never_sends_loopback_requests_through_a_proxy() {
   qunsetenv("no_proxy");
   QVERIFY2(r.ok(), r.error().c_str());
   QCOMPARE(r->status, 200L);
+}
+
+// A real TLS server (openssl s_server) with a self-signed certificate: verification must refuse it.
+void HttpClientTest::refuses_a_server_whose_certificate_cannot_be_verified() {
+  const QString openssl = QStandardPaths::findExecutable("openssl");
+  if (openssl.isEmpty()) QSKIP("openssl is not installed");
+  const QString dir = QString(GW_TEST_TMP);
+  QDir().mkpath(dir);
+  QProcess make;
+  make.start(openssl, {"req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1", "-subj", "/CN=127.0.0.1",
+                       "-keyout", dir + "/key.pem", "-out", dir + "/cert.pem"});
+  QVERIFY(make.waitForFinished(30000) && make.exitCode() == 0);
+  const int port = [] {
+    ScriptedServer probe;  // borrow a free port, then release it for s_server
+    return probe.port();
+  }();
+  QProcess server;
+  server.start(openssl, {"s_server", "-quiet", "-www", "-accept", QString::number(port), "-cert", dir + "/cert.pem",
+                         "-key", dir + "/key.pem"});
+  QVERIFY(server.waitForStarted(10000));
+  gw::HttpRequest req;
+  req.url = "https://127.0.0.1:" + std::to_string(port) + "/v1/chat/completions";
+  req.body = "{}";
+  gw::HttpOptions o;
+  o.maxAttempts = 20;  // connection refused while s_server starts is retried; a TLS failure is not
+  o.backoffBaseS = 0.1;
+  o.backoffMaxS = 0.2;
+  auto r = gw::httpPost(req, o);
+  server.kill();
+  server.waitForFinished(3000);
+  QVERIFY(!r.ok());
+  QVERIFY2(r.error().find("certificate could not be verified") != std::string::npos, r.error().c_str());
 }
 
 void HttpClientTest::parses_retry_after_seconds_and_dates() {

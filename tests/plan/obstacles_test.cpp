@@ -82,6 +82,27 @@ class ObstaclesTest : public QObject {
     QVERIFY(std::fabs(c.minDistance - 0.05) < 1e-6);
   }
 
+  void a_real_stereo_cloud_loads_without_its_missing_points() {
+    const std::string path = std::string(GW_DATA_DIR) + "/pcd/table_scene_mug_stereo_textured.pcd";
+    pcl::PointCloud<pcl::PointXYZ> raw;
+    QCOMPARE(pcl::io::loadPCDFile(path, raw), 0);
+    std::size_t finite = 0;
+    for (const auto& p : raw) finite += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    auto cloud = ObstacleCloud::load(path);
+    QVERIFY2(cloud.ok(), cloud.error().c_str());
+    QCOMPARE((*cloud)->size(), finite);
+    QVERIFY(finite > 100000);
+  }
+
+  // Prints the time of one clearance query, a 0.5 m segment through the middle of the real scene.
+  void clearance_query_in_a_real_cloud_benchmark() {
+    auto cloud = ObstacleCloud::load(std::string(GW_DATA_DIR) + "/pcd/table_scene_mug_stereo_textured.pcd");
+    QVERIFY(cloud.ok());
+    SegmentClearance c;
+    QBENCHMARK { c = (*cloud)->clearance({-0.25, 0.0, 0.75}, {0.25, 0.0, 0.75}, 0.1, 0.02, nullptr); }
+    QVERIFY(c.pointsWithin > 0);
+  }
+
   void broken_cloud_files_are_errors_that_name_the_file() {
     const std::string garbage = kTmp + "/garbage.pcd";
     QVERIFY(writeFile(garbage, "this is not a point cloud\n").ok());

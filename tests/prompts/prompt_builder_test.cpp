@@ -40,6 +40,7 @@ class PromptBuilderTest : public QObject {
   void iterative_prompt_shows_history_and_region_of_interest();
   void supervisor_prompt_shows_the_plan_and_earlier_feedback();
   void an_empty_scene_says_so();
+  void an_object_without_a_marker_is_named_but_not_offered();
   void refuses_unknown_strategies_and_empty_tasks();
   void a_built_request_drives_the_offline_planner_end_to_end();
 };
@@ -64,7 +65,7 @@ void PromptBuilderTest::refuses_bad_scenes_data() {
   QTest::newRow("not an object") << "[]" << "must be a JSON object";
   QTest::newRow("no objects") << R"({"source":"x"})" << "no 'objects' list";
   QTest::newRow("object without name") << R"({"objects":[{"marker_base":[0,0,0]}]})" << "object 0: no name";
-  QTest::newRow("object without marker") << R"({"objects":[{"name":"mug"}]})" << "object 0 marker_base";
+  QTest::newRow("object without marker key") << R"({"objects":[{"name":"mug"}]})" << "object 0 marker_base";
   QTest::newRow("marker with text") << R"({"objects":[{"name":"mug","marker_base":[0,"a",0]}]})" << "marker_base";
   QTest::newRow("bad image size") << R"({"image_size":[640],"objects":[]})" << "image_size";
   QTest::newRow("bad extent") << R"({"objects":[{"name":"m","marker_base":[0,0,0],"extent_base":{"min":[0,0]}}]})"
@@ -175,8 +176,28 @@ void PromptBuilderTest::an_empty_scene_says_so() {
   in.scene.tablePlaneBase.reset();
   auto request = gw::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
-  QVERIFY(has(request->user, "- none: no object was found in the image"));
+  QVERIFY(has(request->user, "- none: no object has a measured position"));
   QVERIFY(!has(request->user, "table surface"));
+}
+
+void PromptBuilderTest::an_object_without_a_marker_is_named_but_not_offered() {
+  json raw = json::parse(gw::readFile(kScene).value());
+  raw["objects"][3]["marker_base"] = nullptr;  // what perceive writes for a mask without depth
+  raw["objects"][3]["marker_px"] = nullptr;
+  auto in = inputs();
+  auto scene = gw::promptSceneFromJson(raw, "scene.json");
+  QVERIFY2(scene.ok(), scene.error().c_str());
+  QVERIFY(!scene->objects[3].hasMarker);
+  in.scene = *scene;
+  auto request = gw::buildVlmRequest(builtin(), in);
+  QVERIFY2(request.ok(), request.error().c_str());
+  QVERIFY(has(request->user, "- hook is in the image but has no measured position: do not plan a motion to it"));
+  QVERIFY(!has(request->user, "- hook at"));
+  QCOMPARE(request->context["objects"].size(), std::size_t(3));
+  in.task = "hang the mug on the hook";
+  auto reply = gw::OfflinePlanner().chat(*gw::buildVlmRequest(builtin(), in));
+  QVERIFY(reply.ok());
+  QCOMPARE(reply->parsed["flag"].get<int>(), 0);
 }
 
 void PromptBuilderTest::refuses_unknown_strategies_and_empty_tasks() {

@@ -124,7 +124,7 @@ int DialogueLog::apply(const loop::LoopEvent& ev) {
     e.suggestions = suggestionNotes(d.value("suggestions", json::array()));
     e.confidence = num(d, "confidence", -1);
     e.nextPrompt = str(d, "prompt_for_vlm");
-    e.accepted = d.value("accepted", false);
+    e.accepted = d.contains("accepted") && d["accepted"].is_boolean() && d["accepted"].get<bool>();
   }
   return indexOf(ev.iteration);
 }
@@ -155,6 +155,56 @@ void DialogueLog::applyOutcome(const loop::LoopOutcome& outcome) {
   reason_ = outcome.reason;
   warnings_ = outcome.warnings;
   running_ = false;
+}
+
+Status DialogueLog::applySessionJson(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("iterations") || !j["iterations"].is_array())
+    return makeError("not a recorded loop run: no iterations list");
+  constexpr std::size_t kMaxIterations = 1000;
+  if (j["iterations"].size() > kMaxIterations) return makeError("more than 1000 iterations: not a loop run");
+  std::vector<DialogueEntry> entries;
+  for (const auto& it : j["iterations"]) {
+    if (!it.is_object()) return makeError("an iteration is not an object");
+    DialogueEntry e;
+    e.iteration = static_cast<int>(num(it, "index", static_cast<double>(entries.size() + 1)));
+    e.kind = str(it, "kind").empty() ? "iteration" : str(it, "kind");
+    e.stage = "done";
+    e.prompt = str(it, "prompt");
+    e.system = str(it, "system_prompt");
+    const json vlm = it.value("vlm", json::object());
+    if (vlm.is_object()) {
+      e.backend = str(vlm, "backend");
+      e.model = str(vlm, "model");
+      e.raw = str(vlm, "raw");
+      e.parsed = vlm.value("parsed", json());
+      e.latencyMs = num(vlm, "latency_ms", 0);
+      e.error = str(vlm, "error");
+      if (vlm.contains("usage") && vlm["usage"].is_object())
+        e.usage = Usage{static_cast<int>(num(vlm["usage"], "prompt_tokens", 0)),
+                        static_cast<int>(num(vlm["usage"], "completion_tokens", 0))};
+    }
+    e.findings = findingNotes(it.value("findings", json::array()));
+    e.executability = num(it, "executability", -1);
+    const json sup = it.value("supervisor", json::object());
+    if (sup.is_object()) {
+      e.supervisorFeedback = str(sup, "feedback");
+      e.suggestions = suggestionNotes(sup.value("suggestions", json::array()));
+      e.confidence = num(sup, "confidence", -1);
+      e.nextPrompt = str(sup, "prompt_for_vlm");
+    }
+    e.accepted = it.contains("accepted") && it["accepted"].is_boolean() && it["accepted"].get<bool>();
+    e.images = images_;
+    entries.push_back(std::move(e));
+  }
+  entries_ = std::move(entries);
+  outcome_ = str(j, "outcome");
+  reason_ = str(j, "reason");
+  warnings_.clear();
+  if (j.contains("warnings") && j["warnings"].is_array())
+    for (const auto& w : j["warnings"])
+      if (w.is_string()) warnings_.push_back(w.get<std::string>());
+  running_ = false;
+  return {};
 }
 
 std::vector<std::pair<int, double>> DialogueLog::confidenceSeries() const {

@@ -49,6 +49,8 @@ class DialogueLog {
   int apply(const loop::LoopEvent& event);
   // Fills every entry from the loop's full record (requests, replies, tokens).
   void applyOutcome(const loop::LoopOutcome& outcome);
+  // A recorded run (loop::sessionJson) shown again. Fails, changing nothing, when `j` is not one.
+  Status applySessionJson(const nlohmann::json& j);
 
   const std::vector<DialogueEntry>& entries() const { return entries_; }
   int indexOf(int iteration) const;  // -1 when no entry has it

@@ -205,13 +205,7 @@ void ImageView::paintMarkers(QPainter& p) const {
     p.drawEllipse(at, 6, 6);
     const QString label = QString::fromStdString(markerLabel(m)) + (m.operatorCorrected ? tr(" (operator)") : QString());
     const QSizeF size(fm.horizontalAdvance(label) + 10, fm.height() + 6);
-    QRectF box;
-    for (const QPointF& d : {QPointF(12, -12 - size.height()), QPointF(12, 12), QPointF(-12 - size.width(), -12 - size.height()),
-                             QPointF(-12 - size.width(), 12)}) {
-      box = QRectF(at + d, size);
-      const bool free = std::none_of(placed.begin(), placed.end(), [&](const QRectF& r) { return r.intersects(box); });
-      if (free && rect().contains(box.toRect())) break;
-    }
+    QRectF box = labelBox(at, size, placed);
     placed.push_back(box);
     p.setPen(QPen(QColor(255, 255, 255, 200), 1));
     p.drawLine(at, box.center().x() < at.x() ? box.topRight() + QPointF(0, size.height() / 2)
@@ -222,6 +216,22 @@ void ImageView::paintMarkers(QPainter& p) const {
     p.setPen(Qt::white);
     p.drawText(box, Qt::AlignCenter, label);
   }
+}
+
+// The first place, in rings moving away from the marker, that overlaps no label placed before and
+// stays in the view; the first candidate when there is none.
+QRectF ImageView::labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const {
+  for (int ring = 0; ring < 6; ++ring) {
+    const double dy = 12 + ring * (size.height() + 3);
+    for (const QPointF& d : {QPointF(12, -dy - size.height()), QPointF(12, dy), QPointF(-12 - size.width(), -dy - size.height()),
+                             QPointF(-12 - size.width(), dy)}) {
+      const QRectF box(at + d, size);
+      if (rect().contains(box.toRect()) &&
+          std::none_of(placed.begin(), placed.end(), [&](const QRectF& r) { return r.intersects(box); }))
+        return box;
+    }
+  }
+  return QRectF(at + QPointF(12, -12 - size.height()), size);
 }
 
 void ImageView::paintRois(QPainter& p) const {

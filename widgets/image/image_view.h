@@ -76,6 +76,7 @@ class ImageView : public QWidget {
 
   void rebuildLayers();
   void paintMarkers(QPainter& p) const;
+  QRectF labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const;
   void paintRois(QPainter& p) const;
   void paintColourBar(QPainter& p) const;
 };

@@ -144,4 +144,13 @@ std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input) {
   return std::make_unique<TabletopSegmenter>(TabletopParams{}, input.naming);
 }
 
+Result<Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {
+  auto result = inner_->segment(frame);
+  if (result) return result;
+  failure_ = result.error();
+  Segmentation none;
+  none.labels = cv::Mat::zeros(frame.height(), frame.width(), CV_32S);
+  return none;
+}
+
 }  // namespace gw::ui

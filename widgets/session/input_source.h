@@ -46,4 +46,18 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const RgbdD
 // The mask-file or KITTI-label segmenter when masks are named, else the tabletop segmenter.
 std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input);
 
+// A frame in which the segmenter finds no object is still worth showing: this one answers with
+// no objects when the inner segmenter fails, and keeps the inner one's reason.
+class ShowAnywaySegmenter : public Segmenter {
+ public:
+  explicit ShowAnywaySegmenter(std::unique_ptr<Segmenter> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  Result<Segmentation> segment(const Frame& frame) override;
+  const std::string& failure() const { return failure_; }
+
+ private:
+  std::unique_ptr<Segmenter> inner_;
+  std::string failure_;
+};
+
 }  // namespace gw::ui

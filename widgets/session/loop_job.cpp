@@ -1,5 +1,8 @@
 #include "session/loop_job.h"
 
+#include "archive/recorder.h"
+#include "loop/template_prompts.h"
+
 #include <memory>
 
 namespace gw::ui {
@@ -23,67 +26,14 @@ class UsageObserver : public ModelBackend {
   Usage last_;
 };
 
-std::string withKnownCorrections(const loop::VlmTurn& turn) {
-  std::string feedback = turn.feedback;
-  if (!turn.knownCorrections.empty()) {
-    feedback += feedback.empty() ? "" : "\n";
-    feedback += "Corrections that fixed this task before:";
-    for (const auto& c : turn.knownCorrections) feedback += "\n- " + c;
-  }
-  if (!turn.revertTo.is_null()) {
-    feedback += feedback.empty() ? "" : "\n";
-    feedback += "Start again from this earlier plan: " + turn.revertTo.dump();
-  }
-  return feedback;
+nlohmann::json backendJson(const BackendConfig& c, const ModelBackend& b) {
+  return {{"kind", c.kind}, {"base_url", c.baseUrl}, {"model", b.model()}};  // never the key
 }
 
 }  // namespace
 
-loop::VlmRequestBuilder vlmRequestBuilder(const PromptLibrary& library, const PromptScene& scene,
-                                          const RobotConstraints& constraints) {
-  return [&library, &scene, constraints](const loop::VlmTurn& turn) -> Result<ChatRequest> {
-    if (!turn.input) return makeError("the loop gave no input for the prompt");
-    VlmPromptInputs in;
-    in.strategy = turn.strategy;
-    in.task = turn.input->task;
-    in.scene = scene;
-    in.constraints = constraints;
-    for (const auto& h : turn.history) in.history.push_back({h.iteration, h.output, h.feedback, h.confidence});
-    in.feedback = withKnownCorrections(turn);
-    if (turn.roi) {
-      RegionOfInterest roi;
-      roi.centerPx = turn.roi->requestedPx;
-      roi.radiusPx = turn.roi->radiusPx;
-      roi.measured = turn.roi->measured;
-      roi.pointBase = turn.roi->base;
-      roi.confidence = turn.roi->confidence;
-      in.roi = roi;
-    }
-    in.images = turn.input->images;
-    in.iteration = turn.iteration;
-    return buildVlmRequest(library, in);
-  };
-}
-
-loop::SupervisorRequestBuilder supervisorRequestBuilder(const PromptLibrary& library, const PromptScene& scene,
-                                                        const RobotConstraints& constraints) {
-  return [&library, &scene, constraints](const loop::SupervisorTurn& turn) -> Result<ChatRequest> {
-    SupervisorPromptInputs in;
-    in.task = turn.task;
-    in.vlmOutput = turn.plan;
-    in.vlmRaw = turn.raw;
-    in.scene = scene;
-    in.constraints = constraints;
-    in.feedbackHistory = turn.feedbackHistory;
-    in.iteration = turn.iteration;
-    return buildSupervisorRequest(library, in);
-  };
-}
-
 Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListener& listener,
                                      const CancelFlag* cancel) {
-  auto library = PromptLibrary::standard(job.promptsFolder);
-  if (!library) return Error{library.error()};
   auto vlm = makeBackend(job.vlm);
   if (!vlm) return makeError("the model backend: " + vlm.error());
   UsageObserver observed(**vlm);
@@ -93,16 +43,36 @@ Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListene
     if (!made) return makeError("the supervisor backend: " + made.error());
     slm = std::move(made).value();
   }
+  auto vlmPrompt = loop::templateVlmPrompt(job.promptsFolder, job.settings.verifier);
+  if (!vlmPrompt) return Error{vlmPrompt.error()};
+  auto renderer = loop::templateSupervisorRenderer(job.promptsFolder, job.settings.verifier);
+  if (!renderer) return Error{renderer.error()};
   loop::LoopInput input;
   input.task = job.task;
   input.scene = &job.scene;
   input.sceneRef = job.sceneRef;
   input.images = job.images;
+  std::unique_ptr<archive::Archive> store;
+  std::unique_ptr<archive::ArchiveRecorder> recorder;
+  std::string archiveWarning;
+  if (!job.archivePath.empty()) {
+    auto opened = archive::Archive::open(job.archivePath);
+    if (opened) {
+      store = std::move(opened).value();
+      nlohmann::json extra = {{"vlm", backendJson(job.vlm, **vlm)}, {"client", "groundwork gui"}};
+      if (slm) extra["supervisor"] = backendJson(*job.slm, *slm);
+      recorder = std::make_unique<archive::ArchiveRecorder>(*store, extra);
+    } else {
+      archiveWarning = "the archive is not recording: " + opened.error();
+    }
+  }
   loop::LoopCollaborators with;
   with.vlm = &observed;
   with.slm = slm.get();
-  with.vlmPrompt = vlmRequestBuilder(*library, job.promptScene, job.constraints);
-  with.supervisorPrompt = supervisorRequestBuilder(*library, job.promptScene, job.constraints);
+  with.vlmPrompt = *vlmPrompt;
+  with.supervisorPrompt = loop::boundTo(*renderer, job.scene);
+  with.recorder = recorder.get();
+  with.feedback = recorder.get();
   with.cancel = cancel;
   with.listener = [&](const loop::LoopEvent& event) {
     if (!listener) return;
@@ -112,7 +82,11 @@ Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListene
                                {"completion_tokens", observed.lastUsage().completionTokens}};
     listener(withUsage);
   };
-  return loop::runSupervisionLoop(input, job.settings, with);
+  if (!archiveWarning.empty() && listener)
+    listener(loop::LoopEvent{loop::LoopEventType::Warning, 0, "", {{"text", archiveWarning}}});
+  auto outcome = loop::runSupervisionLoop(input, job.settings, with);
+  if (outcome && !archiveWarning.empty()) outcome->warnings.push_back(archiveWarning);
+  return outcome;
 }
 
 }  // namespace gw::ui

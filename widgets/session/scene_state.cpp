@@ -1,7 +1,5 @@
 #include "session/scene_state.h"
 
-#include "plan/format.h"
-
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -46,9 +44,6 @@ Status SceneState::rebuildScenes() {
   if (!scene) return makeError(origin + ": " + scene.error());
   planScene_ = std::move(scene).value();
   planScene_.cloud = cloud_;
-  auto prompt = promptSceneFromJson(sceneJson_, origin);
-  if (!prompt) return makeError(prompt.error());
-  promptScene_ = std::move(prompt).value();
   return {};
 }
 
@@ -114,6 +109,7 @@ Status SceneState::moveMarker(std::size_t index, cv::Point px) {
     (void)rebuildScenes();
     return st;
   }
+  corrections_[index] = px;
   return {};
 }
 

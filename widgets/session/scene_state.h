@@ -1,5 +1,5 @@
 // One perceived frame as the workbench holds it: the perception result and what is derived from
-// it (the verifier's scene, the prompts' scene, the image sent to the VLM), kept consistent when
+// it (the verifier's scene, its scene.json, the image sent to the VLM), kept consistent when
 // the operator moves a marker. No widgets: the views read it, the tests drive it.
 #pragma once
 
@@ -7,9 +7,9 @@
 #include "models/backend.h"
 #include "perception/perception.h"
 #include "plan/scene.h"
-#include "prompts/prompt_scene.h"
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,15 +32,20 @@ struct PixelReadout {
 
 class SceneState {
  public:
-  // Builds the verifier's and the prompts' scenes from the perception result.
+  // Builds the verifier's scene (with the voxel-sampled cloud as obstacles) from the result.
   static Result<std::shared_ptr<SceneState>> create(PerceptionResult perception);
 
   const PerceptionResult& perception() const { return perception_; }
   const Frame& frame() const { return perception_.frame; }
   const std::vector<ObjectMarker>& markers() const { return perception_.markers; }
   const plan::Scene& planScene() const { return planScene_; }
-  const PromptScene& promptScene() const { return promptScene_; }
   const nlohmann::json& sceneJson() const { return sceneJson_; }
+  // Why the segmenter found no object, when it failed and the frame is shown without any.
+  const std::string& segmentationNote() const { return segmentationNote_; }
+  void setSegmentationNote(std::string note) { segmentationNote_ = std::move(note); }
+  // Where the operator dropped each corrected marker (object index -> pixel): replaying these
+  // re-picks the same points.
+  const std::map<std::size_t, cv::Point>& corrections() const { return corrections_; }
 
   PixelReadout readout(int u, int v) const;
 
@@ -62,9 +67,10 @@ class SceneState {
  private:
   PerceptionResult perception_;
   plan::Scene planScene_;
-  PromptScene promptScene_;
   nlohmann::json sceneJson_;
   std::shared_ptr<const plan::ObstacleCloud> cloud_;
+  std::string segmentationNote_;
+  std::map<std::size_t, cv::Point> corrections_;
 
   Status rebuildScenes();
 };

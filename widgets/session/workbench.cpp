@@ -32,16 +32,18 @@ Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int 
   if (!frame) return Error{frame.error()};
   std::vector<const Frame*> previous;
   for (const auto& f : history) previous.push_back(&f);
-  auto segmenter = makeSegmenter(input);
-  auto result = runPerception(std::move(frame).value(), previous, *segmenter, options);
+  ShowAnywaySegmenter segmenter(makeSegmenter(input));
+  auto result = runPerception(std::move(frame).value(), previous, segmenter, options);
   if (!result) return Error{result.error()};
-  return SceneState::create(std::move(result).value());
+  auto state = SceneState::create(std::move(result).value());
+  if (state) state.value()->setSegmentationNote(segmenter.failure());
+  return state;
 }
 
 }  // namespace
 
 Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)), editing_(this) {
+    : QObject(parent), settings_(std::move(settings)) {
   statuses_[static_cast<std::size_t>(Component::Sensor)] = {Health::Warn, tr("no input open")};
   statuses_[static_cast<std::size_t>(Component::Supervisor)] = {Health::Ok, tr("idle")};
   statuses_[static_cast<std::size_t>(Component::Robot)] = {Health::Warn, tr("no robot driver: Send writes the plan to the outbox")};
@@ -77,8 +79,8 @@ int Workbench::frameCount() const { return input_ && input_->source ? input_->so
 double Workbench::frameRateHz() const { return input_ && input_->source ? input_->source->frameRateHz() : 0; }
 
 bool Workbench::open(const QStringList& paths) {
-  if (perceiving()) {
-    emit message(tr("still reading the previous input"));
+  if (perceiving() || running()) {
+    emit message(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
     return false;
   }
   std::vector<std::string> list;
@@ -101,7 +103,7 @@ bool Workbench::open(const QStringList& paths) {
 }
 
 bool Workbench::showFrame(int index) {
-  if (!input_ || perceiving() || index < 0 || index >= frameCount()) return false;
+  if (!input_ || perceiving() || running() || index < 0 || index >= frameCount()) return false;
   startPerception(index);
   return true;
 }
@@ -138,15 +140,17 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> 
   int withMarker = 0;
   for (const auto& m : scene_->markers()) withMarker += m.hasMarker() ? 1 : 0;
   const Health h = withMarker > 0 ? Health::Ok : Health::Warn;
-  setStatus(Component::Sensor, h,
-            tr("%1: %2x%3, frame %4/%5, %6 object(s) with a marker")
-                .arg(qs(input_->describe()))
-                .arg(f.width())
-                .arg(f.height())
-                .arg(index + 1)
-                .arg(frameCount())
-                .arg(withMarker));
+  QString reason = tr("%1: %2x%3, frame %4/%5, %6 object(s) with a marker")
+                       .arg(qs(input_->describe()))
+                       .arg(f.width())
+                       .arg(f.height())
+                       .arg(index + 1)
+                       .arg(frameCount())
+                       .arg(withMarker);
+  if (!scene_->segmentationNote().empty()) reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
+  setStatus(Component::Sensor, h, reason);
   editing_.draft().frameChanged(makeVerifier());
+  if (!pendingSession_.is_null()) applyPendingSession();
   emit sceneChanged(true);
 }
 
@@ -193,17 +197,16 @@ bool Workbench::run(const QString& task) {
   auto job = std::make_shared<LoopJob>();
   job->task = task_.toStdString();
   job->scene = scene_->planScene();
-  job->promptScene = scene_->promptScene();
   job->images = *images;
   job->sceneRef = input_ && !input_->paths.empty() ? input_->paths.front() : std::string();
   job->settings = settings_.loopSettings();
-  job->constraints = settings_.constraints;
   job->vlm = settings_.vlm;
   if (settings_.supervisorKind != "none") {
     job->slm = settings_.slm;
     job->slm->kind = settings_.supervisorKind;
   }
   job->promptsFolder = settings_.promptsFolder;
+  job->archivePath = settings_.archivePath;
   dialogue_.clear();
   dialogue_.setImages(*images);
   outcome_.reset();

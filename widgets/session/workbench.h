@@ -17,6 +17,7 @@
 
 #include <array>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -79,6 +80,18 @@ class Workbench : public QObject {
 
   ComponentStatus status(Component c) const { return statuses_[static_cast<std::size_t>(c)]; }
 
+  // A session file: the input, frame, task, the operator's marker corrections, the plan draft
+  // (approvals are never stored: they hold for one sitting) and the recorded dialogue.
+  Status saveSession(const QString& path) const;
+  // Opens the session's input; markers, plan and dialogue follow once its frame is perceived.
+  Status openSession(const QString& path);
+  // A past run from the archive (settings' archive, else the default one): its input reopened
+  // when the file is still there, its dialogue replayed, its final plan in the editor.
+  Status openArchivedSession(std::int64_t sessionId);
+  // "id  date  task  (outcome)" per archived session, newest first, for the chooser.
+  Result<std::vector<std::pair<std::int64_t, QString>>> archivedSessions() const;
+  QString archivePath() const;
+
   // Spins the event loop until no perception and no loop runs; false on timeout.
   bool waitUntilIdle(int timeoutMs);
 
@@ -109,6 +122,7 @@ class Workbench : public QObject {
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<CancelFlag> cancel_;
+  nlohmann::json pendingSession_;  // applied when the session's frame has been perceived
 
   void setStatus(Component c, Health h, const QString& reason);
   PlanDraft::Verifier makeVerifier() const;
@@ -117,6 +131,8 @@ class Workbench : public QObject {
   void onLoopEvent(const loop::LoopEvent& event);
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();
+  void applyPendingSession();
+  Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
 };
 
 }  // namespace gw::ui

@@ -1,4 +1,4 @@
-#include "support/scripted.h"
+#include "loop/support/scripted.h"
 
 namespace gw::test {
 

@@ -1,0 +1,61 @@
+// `groundwork export-slm-dataset`: supervisor training pairs from the archive as JSON lines
+// (instruction, input, output, error_types), plus augmented broken variants of accepted plans.
+#include "archive/slm_dataset.h"
+#include "commands/cli.h"
+#include "commands/commands.h"
+#include "core/files.h"
+#include "loop/template_prompts.h"
+
+#include <QCommandLineParser>
+
+#include <cstdio>
+
+namespace gw::app {
+
+int runExportSlmDataset(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({
+      {"archive", "The session archive to read (default: " +
+                      QString::fromStdString(archive::defaultArchivePath()) + ").", "FILE"},
+      {"out", "The JSON-lines file to write.", "FILE.jsonl"},
+      {"augment", "Broken variants per accepted plan (default 0).", "N", "0"},
+      {"seed", "Seed of the augmentation (default 1): the same seed, the same file.", "S", "1"},
+      {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
+      {"verifier-settings", "Verifier settings JSON that labels the variants.", "FILE"},
+  });
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Writes supervisor training pairs (the supervisor template's input "
+                              "and output) from archived sessions, for LoRA fine-tuning."))
+    return *code;
+  if (!p.isSet("out")) return usage("--out is required");
+  bool ok = false;
+  archive::DatasetOptions options;
+  options.augment = p.value("augment").toInt(&ok);
+  if (!ok || options.augment < 0 || options.augment > 1000) return usage("--augment: a whole number in [0, 1000]");
+  options.seed = p.value("seed").toUInt(&ok);
+  if (!ok) return usage("--seed: a whole number");
+  if (p.isSet("verifier-settings")) {
+    const std::string path = p.value("verifier-settings").toStdString();
+    auto text = readFile(path, 1024 * 1024);
+    if (!text) return fail(text.error());
+    const auto j = nlohmann::json::parse(*text, nullptr, false);
+    if (j.is_discarded()) return fail(path + ": not valid JSON");
+    auto parsed = plan::verifierSettingsFromJson(j);
+    if (!parsed) return fail(path + ": " + parsed.error());
+    options.verifier = *parsed;
+  }
+  const std::string path = p.isSet("archive") ? p.value("archive").toStdString() : archive::defaultArchivePath();
+  if (auto st = checkReadableFile(path, 1ull << 40); !st) return fail(st.error());
+  auto store = archive::Archive::open(path);
+  if (!store) return fail(store.error());
+  auto renderer = loop::templateSupervisorRenderer(p.value("prompts").toStdString(), options.verifier);
+  if (!renderer) return fail(renderer.error());
+  auto stats = archive::exportSlmDataset(**store, p.value("out").toStdString(), options, *renderer);
+  if (!stats) return fail(stats.error());
+  nlohmann::json summary = stats->toJson();
+  summary["out"] = p.value("out").toStdString();
+  std::printf("%s\n", summary.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace gw::app

@@ -1,0 +1,55 @@
+// groundwork gui: the operator workbench. Opens FILE (a scene, a PCD, a KITTI frame folder, or
+// an RGB-D pair) when given, and with --run starts the loop once the frame is perceived.
+#include "commands/cli.h"
+#include "commands/commands.h"
+#include "commands/window_options.h"
+
+#include "window/main_window.h"
+
+#include <QApplication>
+#include <QMetaObject>
+
+#include <cstdio>
+#include <memory>
+
+namespace gw::app {
+
+int runGui(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName(QStringLiteral("groundwork"));
+  QApplication::setApplicationName(QStringLiteral("groundwork"));
+  QCommandLineParser p;
+  addWindowOptions(p);
+  p.addOption({"run", "Run the loop on the task as soon as the input is perceived."});
+  p.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("What to open (one file, or an RGB-D pair)."),
+                          QStringLiteral("[FILE...]"));
+  p.setApplicationDescription(QStringLiteral("The Groundwork operator workbench."));
+  p.addHelpOption();
+  if (!p.parse(app.arguments())) return usage(p.errorText().toStdString());
+  if (p.isSet(QStringLiteral("help"))) {
+    std::printf("%s", qPrintable(p.helpText()));
+    return 0;
+  }
+  if (p.positionalArguments().size() > 2) return usage("open one file, or two for an RGB-D pair");
+  if (p.isSet("run") && !p.isSet("task") && p.positionalArguments().isEmpty())
+    return usage("--run needs something to open and a task");
+
+  MainWindow window(true);
+  if (auto st = applyWindowOptions(p, window); !st) return usage(st.error());
+  window.show();
+  ui::Workbench& wb = window.workbench();
+  if (!p.positionalArguments().isEmpty()) {
+    if (p.isSet("run")) {
+      auto once = std::make_shared<QMetaObject::Connection>();
+      *once = QObject::connect(&wb, &ui::Workbench::sceneChanged, &wb, [&wb, once](bool newFrame) {
+        if (!newFrame) return;
+        QObject::disconnect(*once);
+        wb.run(wb.task());
+      });
+    }
+    wb.open(p.positionalArguments());
+  }
+  return QApplication::exec();
+}
+
+}  // namespace gw::app

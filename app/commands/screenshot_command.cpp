@@ -1,0 +1,78 @@
+// groundwork screenshot: renders the whole workbench window with an input loaded (and, with a
+// task, the supervision loop run to its end) into a PNG, without a screen. The 3D view needs an
+// X display for VTK (run under xvfb-run); Qt itself draws offscreen.
+#include "commands/cli.h"
+#include "commands/commands.h"
+#include "commands/window_options.h"
+
+#include "scene3d/offscreen_scene.h"
+#include "window/main_window.h"
+
+#include <QApplication>
+#include <QImage>
+#include <QRegularExpression>
+
+#include <cstdio>
+#include <optional>
+
+namespace gw::app {
+namespace {
+
+std::optional<QSize> parseSize(const QString& text) {
+  const auto m = QRegularExpression(QStringLiteral("^(\\d{2,5})x(\\d{2,5})$")).match(text.trimmed());
+  if (!m.hasMatch()) return std::nullopt;
+  const QSize size(m.captured(1).toInt(), m.captured(2).toInt());
+  if (size.width() < 320 || size.height() < 240 || size.width() > 7680 || size.height() > 4320) return std::nullopt;
+  return size;
+}
+
+}  // namespace
+
+int runScreenshot(int argc, char** argv) {
+  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  QCommandLineParser p;
+  addWindowOptions(p);
+  p.addOptions({
+      {"scene", "What to open: a scene description, an organized PCD, a KITTI frame folder.", "FILE"},
+      {"size", "Window size in pixels (default 1600x1000).", "WxH", "1600x1000"},
+      {"out", "The PNG to write.", "FILE"},
+      {"timeout", "Seconds allowed for perception and the loop (default 300).", "S", "300"},
+  });
+  if (auto code = parseOrExit(p, app.arguments(),
+                              "Renders the workbench window with FILE opened (and, with --task, the loop run to "
+                              "its end) into --out. Run under xvfb-run for the 3D view."))
+    return *code;
+  if (!p.isSet("scene")) return usage("--scene FILE is required");
+  if (!p.isSet("out")) return usage("--out FILE.png is required");
+  const auto size = parseSize(p.value("size"));
+  if (!size) return usage("--size: expected WxH between 320x240 and 7680x4320, e.g. 1600x1000");
+  bool ok = false;
+  const int timeoutMs = static_cast<int>(p.value("timeout").toDouble(&ok) * 1000);
+  if (!ok || timeoutMs <= 0) return usage("--timeout: expected a positive number of seconds");
+
+  MainWindow window(false);
+  if (auto st = applyWindowOptions(p, window); !st) return usage(st.error());
+  window.resize(*size);
+  window.show();
+  if (!ui::renderingAvailable())
+    std::fprintf(stderr, "groundwork screenshot: no X display: the 3D view stays empty (use xvfb-run)\n");
+  ui::Workbench& wb = window.workbench();
+  if (!wb.open({p.value("scene")})) return fail(wb.status(ui::Component::Sensor).reason.toStdString());
+  if (!wb.waitUntilIdle(timeoutMs)) return fail("perception took longer than --timeout");
+  if (!wb.scene()) return fail(wb.status(ui::Component::Sensor).reason.toStdString());
+  if (p.isSet("task")) {
+    if (!wb.run(p.value("task"))) return fail("the loop could not start on " + p.value("scene").toStdString());
+    if (!wb.waitUntilIdle(timeoutMs)) return fail("the loop took longer than --timeout");
+  }
+  QApplication::processEvents();
+  const QImage shot = window.grab().toImage();
+  const QString out = p.value("out");
+  if (shot.isNull() || !shot.save(out, "PNG")) return fail(out.toStdString() + ": cannot write the PNG");
+  std::printf("%s: %dx%d, %s\n", qPrintable(out), shot.width(), shot.height(),
+              qPrintable(wb.dialogue().outcome().empty() ? QStringLiteral("no loop run")
+                                                         : QString::fromStdString("loop " + wb.dialogue().outcome())));
+  return 0;
+}
+
+}  // namespace gw::app

@@ -1,0 +1,36 @@
+#include "commands/window_options.h"
+
+#include "taskbar/task_bar.h"
+#include "window/main_window.h"
+
+#include <QLineEdit>
+
+namespace gw::app {
+
+void addWindowOptions(QCommandLineParser& p) {
+  p.addOptions({
+      {"task", "The task text, e.g. \"pick up the mug\".", "TEXT"},
+      {"backend", "Model backend: offline (the built-in rule-based planner), openai or ollama.", "NAME"},
+      {"model", "Model name on the server (openai, ollama).", "NAME"},
+      {"base-url", "Server base URL (default $OPENAI_BASE_URL / $OLLAMA_HOST).", "URL"},
+      {"strategy", "Prompt strategy: direct or iterative.", "NAME"},
+  });
+}
+
+Status applyWindowOptions(const QCommandLineParser& p, MainWindow& window) {
+  ui::WorkbenchSettings s = window.workbench().settings();
+  if (p.isSet("backend")) s.vlm.kind = p.value("backend").toStdString();
+  if (p.isSet("model")) s.vlm.model = p.value("model").toStdString();
+  if (p.isSet("base-url")) s.vlm.baseUrl = p.value("base-url").toStdString();
+  if (p.isSet("strategy")) s.strategy = p.value("strategy").toStdString();
+  if (auto st = s.validate(); !st) return st;
+  window.workbench().setSettings(s);
+  window.taskBar().syncFromSettings();
+  if (p.isSet("task")) {
+    window.workbench().setTask(p.value("task"));
+    window.taskBar().taskEdit().setText(p.value("task"));
+  }
+  return {};
+}
+
+}  // namespace gw::app

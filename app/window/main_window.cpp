@@ -1,0 +1,167 @@
+#include "window/main_window.h"
+
+#include "common/resources.h"
+#include "common/status_board.h"
+#include "dialogue/dialogue_panel.h"
+#include "frames/frames_panel.h"
+#include "image/image_panel.h"
+#include "plan/plan_editor.h"
+#include "scene3d/scene_view.h"
+#include "settings/settings_dialog.h"
+#include "taskbar/task_bar.h"
+#include "workbench/dock_layout.h"
+
+#include <QAction>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMenuBar>
+#include <QMimeData>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolBar>
+
+namespace gw::app {
+namespace {
+
+// Bumped whenever the set of docks changes, so that an old saved layout is not applied.
+constexpr int kLayoutVersion = 1;
+
+ui::WorkbenchSettings startupSettings(bool persist) {
+  if (!persist) return ui::defaultSettings();
+  QSettings store;
+  return ui::loadSettings(store, ui::defaultSettings());
+}
+
+}  // namespace
+
+MainWindow::MainWindow(bool persist, QWidget* parent)
+    : QMainWindow(parent), persist_(persist), workbench_(new ui::Workbench(startupSettings(persist), this)) {
+  setWindowTitle(tr("Groundwork"));
+  setWindowIcon(ui::icon(QStringLiteral("app")));
+  setAcceptDrops(true);
+  setDockNestingEnabled(true);
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks | QMainWindow::AllowTabbedDocks);
+  taskBar_ = new ui::TaskBar(*workbench_, this);
+  auto* bar = addToolBar(tr("Task"));
+  bar->setObjectName(QStringLiteral("taskToolBar"));
+  bar->setMovable(false);
+  bar->addWidget(taskBar_);
+  image_ = new ui::ImagePanel(*workbench_, this);
+  scene_ = new ui::ScenePanel(*workbench_, this);
+  dialogue_ = new ui::DialoguePanel(*workbench_, this);
+  plan_ = new ui::PlanEditor(*workbench_, this);
+  frames_ = new ui::FramesPanel(*workbench_, this);
+  addDock(image_, tr("Image"), QStringLiteral("imageDock"), Qt::LeftDockWidgetArea);
+  addDock(scene_, tr("3D view"), QStringLiteral("sceneDock"), Qt::LeftDockWidgetArea);
+  addDock(dialogue_, tr("Dialogue"), QStringLiteral("dialogueDock"), Qt::RightDockWidgetArea);
+  addDock(plan_, tr("Plan"), QStringLiteral("planDock"), Qt::RightDockWidgetArea);
+  addDock(frames_, tr("Sessions and frames"), QStringLiteral("framesDock"), Qt::RightDockWidgetArea);
+  defaultLayout();
+  status_ = new ui::StatusBoard(*workbench_, this);
+  statusBar()->addPermanentWidget(status_, 1);
+  connect(workbench_, &ui::Workbench::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  createMenus();
+  if (persist_) {
+    QSettings store;
+    ui::restoreWindowLayout(store, *this, kLayoutVersion);
+  }
+}
+
+MainWindow::~MainWindow() = default;
+
+QDockWidget* MainWindow::addDock(QWidget* panel, const QString& title, const QString& name, Qt::DockWidgetArea area) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(name);  // saveState() finds docks by name
+  dock->setWidget(panel);
+  dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable | QDockWidget::DockWidgetClosable);
+  addDockWidget(area, dock);
+  docks_.append(dock);
+  return dock;
+}
+
+// Image above the 3D view on the left; dialogue above the plan on the right, frames tabbed with
+// the dialogue.
+void MainWindow::defaultLayout() {
+  for (QDockWidget* d : docks_) {
+    d->setFloating(false);
+    d->show();
+  }
+  addDockWidget(Qt::LeftDockWidgetArea, docks_[0]);
+  splitDockWidget(docks_[0], docks_[1], Qt::Vertical);
+  addDockWidget(Qt::RightDockWidgetArea, docks_[2]);
+  splitDockWidget(docks_[2], docks_[3], Qt::Vertical);
+  tabifyDockWidget(docks_[2], docks_[4]);
+  docks_[2]->raise();
+  resizeDocks({docks_[0], docks_[2]}, {3, 2}, Qt::Horizontal);
+  resizeDocks({docks_[0], docks_[1]}, {1, 1}, Qt::Vertical);
+  resizeDocks({docks_[2], docks_[3]}, {3, 2}, Qt::Vertical);
+}
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(frames_->openAction());
+  file->addAction(frames_->openSessionAction());
+  file->addAction(frames_->saveSessionAction());
+  file->addAction(frames_->openArchivedAction());
+  file->addSeparator();
+  QAction* settings = file->addAction(ui::icon(QStringLiteral("settings")), tr("Settings..."));
+  settings->setShortcut(QKeySequence::Preferences);
+  connect(settings, &QAction::triggered, this, &MainWindow::openSettings);
+  file->addSeparator();
+  QAction* quit = file->addAction(tr("Quit"));
+  quit->setShortcut(QKeySequence::Quit);
+  connect(quit, &QAction::triggered, this, &QWidget::close);
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  for (QAction* a : {taskBar_->runAction(), taskBar_->cancelAction(), taskBar_->stopAction()}) run->addAction(a);
+  QMenu* plan = menuBar()->addMenu(tr("&Plan"));
+  for (QAction* a : {plan_->approveAction(), plan_->rejectAction(), plan_->approveAllAction()}) plan->addAction(a);
+  plan->addSeparator();
+  plan->addAction(plan_->undoAction());
+  plan->addAction(plan_->redoAction());
+  plan->addSeparator();
+  plan->addAction(plan_->sendAction());
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* d : docks_) view->addAction(d->toggleViewAction());
+  view->addSeparator();
+  QAction* reset = view->addAction(tr("Reset layout"));
+  connect(reset, &QAction::triggered, this, &MainWindow::defaultLayout);
+}
+
+void MainWindow::openSettings() {
+  ui::SettingsDialog dialog(workbench_->settings(), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const ui::WorkbenchSettings s = dialog.settings();
+  const bool weightsChanged = s.weights != workbench_->settings().weights;
+  workbench_->setSettings(s);
+  taskBar_->syncFromSettings();
+  if (persist_) {
+    QSettings store;
+    ui::saveSettings(store, s);
+  }
+  if (weightsChanged && workbench_->scene()) workbench_->showFrame(workbench_->frameIndex());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  workbench_->cancel();
+  if (persist_) {
+    QSettings store;
+    ui::saveWindowLayout(store, *this, kLayoutVersion);
+    ui::saveSettings(store, workbench_->settings());
+  }
+  event->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (!ui::droppedPaths(event->mimeData()).isEmpty()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const QStringList paths = ui::droppedPaths(event->mimeData());
+  if (paths.isEmpty()) return;
+  event->acceptProposedAction();
+  workbench_->open(paths);
+}
+
+}  // namespace gw::app

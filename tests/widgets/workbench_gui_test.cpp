@@ -1,0 +1,417 @@
+// The workbench end to end on real data: the mug scene from ../shared/data is perceived, the
+// offline planner runs through the supervision loop on a worker thread, the dialogue fills, the
+// operator edits a step, undoes it, approves all, sends, and a later marker move makes the
+// approvals stale. Also every input form, bad inputs, sessions, and the settings' key rule.
+#include "dialogue/confidence_chart.h"
+#include "dialogue/dialogue_panel.h"
+#include "image/image_panel.h"
+#include "models/offline_planner.h"
+#include "plan/plan_editor.h"
+#include "plan/plan_table_model.h"
+#include "support/gui_support.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QFile>
+#include <QSettings>
+#include <QTableView>
+#include <QtTest/QtTest>
+
+using namespace gw;
+using ui::StepState;
+using ui::Workbench;
+
+namespace {
+
+const QString kTask = QStringLiteral("pick up the mug and place it 20 cm to the left");
+
+int rowOf(const ui::PlanDraft& d, const char* prefix) {
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d.step(i).actionText.rfind(prefix, 0) == 0) return static_cast<int>(i);
+  return -1;
+}
+
+QString writeRedwoodSequence() {
+  nlohmann::json seq = {{"depth_scale", 1000},
+                        {"intrinsics", test::dataFile("redwood_livingroom/camera_primesense.json").toStdString()},
+                        {"rate_hz", 10}};
+  for (int i = 0; i < 5; ++i) {
+    seq["rgb"].push_back(test::dataFile(qPrintable(QStringLiteral("redwood_livingroom/color/%1.jpg").arg(i, 5, 10, QLatin1Char('0')))).toStdString());
+    seq["depth"].push_back(test::dataFile(qPrintable(QStringLiteral("redwood_livingroom/depth/%1.png").arg(i, 5, 10, QLatin1Char('0')))).toStdString());
+  }
+  const QString path = test::scratch(QStringLiteral("redwood_sequence.json"));
+  QFile f(path);
+  if (f.open(QIODevice::WriteOnly)) f.write(nlohmann::json{{"name", "living room"}, {"sequence", seq}}.dump(2).c_str());
+  return path;
+}
+
+}  // namespace
+
+class WorkbenchTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void opens_the_sample_scene_and_reports_the_sensor_ok();
+  void runs_the_offline_planner_on_a_worker_thread_and_fills_the_dialogue();
+  void edit_undo_approve_all_send_then_a_marker_move_makes_it_stale();
+  void hover_shows_the_3d_point_in_both_frames_and_h1_to_h4();
+  void dragging_a_marker_repicks_it_and_marks_it_operator_corrected();
+  void selecting_a_step_highlights_its_marker_and_dialogue_entry();
+  void saves_and_reopens_a_session_without_its_approvals();
+  void replays_a_run_from_the_archive();
+  void opens_each_input_form_data();
+  void opens_each_input_form();
+  void refuses_bad_inputs_without_crashing_data();
+  void refuses_bad_inputs_without_crashing();
+  void steps_through_a_frame_sequence_and_each_new_frame_voids_approvals();
+  void settings_never_store_the_api_key_unless_asked();
+};
+
+void WorkbenchTest::opens_the_sample_scene_and_reports_the_sensor_ok() {
+  Workbench wb(test::testSettings());
+  QSignalSpy changed(&wb, &Workbench::sceneChanged);
+  QVERIFY(wb.open({test::sampleScene()}));
+  QVERIFY(wb.perceiving());
+  QVERIFY(wb.waitUntilIdle(120000));
+  QCOMPARE(changed.count(), 1);
+  QVERIFY(wb.scene());
+  QCOMPARE(wb.scene()->frame().width(), 640);
+  QCOMPARE(wb.status(ui::Component::Sensor).health, ui::Health::Ok);
+  QVERIFY(wb.status(ui::Component::Sensor).reason.contains(QStringLiteral("1 object")));
+  QCOMPARE(wb.task(), kTask);  // the scene file's task
+  const auto& markers = wb.scene()->markers();
+  QVERIFY(!markers.empty());
+  QCOMPARE(QString::fromStdString(markers[0].object.name), QStringLiteral("mug"));
+  QVERIFY(markers[0].hasMarker());
+}
+
+void WorkbenchTest::runs_the_offline_planner_on_a_worker_thread_and_fills_the_dialogue() {
+  Workbench wb(test::testSettings());
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  ui::DialoguePanel panel(wb);
+  QSignalSpy entries(&wb, &Workbench::dialogueChanged);
+  QSignalSpy finished(&wb, &Workbench::loopFinished);
+  QVERIFY(wb.run(kTask));
+  QVERIFY(wb.running());  // run() returned while the loop goes on elsewhere
+  QVERIFY(finished.wait(120000));
+  QVERIFY(!wb.running());
+  QVERIFY(entries.count() >= 4);  // started, asked, answered, checked, supervised ...
+  const auto& log = wb.dialogue().entries();
+  QVERIFY(!log.empty());
+  const ui::DialogueEntry& first = log.front();
+  QCOMPARE(first.iteration, 1);
+  QVERIFY(!first.prompt.empty());
+  QVERIFY(QString::fromStdString(first.prompt).contains(QStringLiteral("mug")));
+  QVERIFY(!first.raw.empty());
+  QVERIFY(first.parsed.contains("task_steps"));
+  QVERIFY(first.usage.has_value());
+  QVERIFY(first.latencyMs >= 0);
+  QVERIFY(first.confidence >= 0);
+  QCOMPARE(first.images.size(), std::size_t(1));
+  QCOMPARE(QString::fromStdString(first.model), QString::fromLatin1(kOfflinePlannerModel));
+  QCOMPARE(panel.cardCount(), static_cast<int>(log.size()));
+  QCOMPARE(panel.chart().pointCount(), static_cast<int>(log.size()));
+  QVERIFY(!panel.card(0)->promptExpanded());  // collapsed by default
+  QVERIFY(wb.outcome().has_value());
+  qInfo("outcome %s after %zu iteration(s): %s", wb.outcome()->outcome.c_str(), log.size(), wb.outcome()->reason.c_str());
+  QVERIFY(!wb.draft().empty());
+  QVERIFY(wb.draft().step(0).sourceIteration >= 1);
+}
+
+void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale() {
+  // The sample mug has stray points 5-6 cm from the straight descent onto it: under the default
+  // 0.10 m clearance the verifier flags the approach and nothing may be sent (the views test
+  // shows those findings). Here the operator's clearance setting is 0.04 m.
+  ui::WorkbenchSettings settings = test::testSettings();
+  settings.constraints.minObstacleDistanceM = 0.04;
+  Workbench wb(settings);
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  ui::PlanEditor editor(wb);
+  QVERIFY(wb.run(kTask));
+  QVERIFY(wb.waitUntilIdle(120000));
+  QVERIFY(!wb.draft().empty());
+  QVERIFY2(wb.draft().verification().clean(), wb.draft().sendBlocker().c_str());
+  const std::string original = wb.draft().step(0).actionText;
+
+  // Edit the first step's parameters through the table, as the delegate would commit them.
+  ui::PlanTableModel& model = editor.model();
+  const QModelIndex params = model.index(0, ui::PlanTableModel::ParametersColumn);
+  QVERIFY(model.setData(params, QStringLiteral("[0.30, 0.10, 0.40]")));
+  QCOMPARE(QString::fromStdString(wb.draft().step(0).actionText), QStringLiteral("move_to([0.30, 0.10, 0.40])"));
+  QVERIFY(!model.setData(params, QStringLiteral("[0.30, 0.10")));  // refused on the spot
+  QCOMPARE(wb.editing().undoStack().count(), 1);
+  editor.undoAction()->trigger();
+  QCOMPARE(wb.draft().step(0).actionText, original);
+
+  QVERIFY(!editor.sendAction()->isEnabled());
+  editor.approveAllAction()->trigger();
+  for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Approved);
+  QVERIFY2(editor.sendAction()->isEnabled(), qPrintable(editor.blockerText()));
+  QSignalSpy sent(&wb, &Workbench::planSent);
+  editor.sendAction()->trigger();
+  QCOMPARE(sent.count(), 1);
+  QFile file(wb.lastSentPath());
+  QVERIFY(file.open(QIODevice::ReadOnly));
+  const auto doc = nlohmann::json::parse(file.readAll().toStdString());
+  QCOMPARE(doc["plan"]["task_steps"].size(), wb.draft().size());
+  QCOMPARE(doc["task"].get<std::string>(), kTask.toStdString());
+
+  // The operator moves the mug's marker: every approval is stale, Send disables.
+  const cv::Point px = wb.scene()->markers()[0].marker().px;
+  QVERIFY(wb.moveMarker(0, QPoint(px.x + 6, px.y + 4)));
+  QVERIFY(!editor.sendAction()->isEnabled());
+  for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Stale);
+  QVERIFY(!wb.send());
+  QCOMPARE(sent.count(), 1);
+}
+
+void WorkbenchTest::hover_shows_the_3d_point_in_both_frames_and_h1_to_h4() {
+  Workbench wb(test::testSettings());
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  ui::ImagePanel panel(wb);
+  panel.resize(800, 640);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  const cv::Point px = wb.scene()->markers()[0].marker().px;
+  const QPointF at = panel.view().toWidget(QPointF(px.x, px.y));
+  QTest::mouseMove(&panel.view(), at.toPoint());
+  QTRY_VERIFY(panel.readoutText().contains(QStringLiteral("base [")));
+  const QPointF img = panel.view().toImage(at.toPoint());
+  const ui::PixelReadout r = wb.scene()->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5)));
+  QVERIFY(r.hasPoint);
+  QCOMPARE(panel.readoutText(), QString::fromStdString(r.text()));
+  for (const char* term : {"camera [", "H1 ", "H2 ", "H3 ", "H4 ", "mug"}) QVERIFY(panel.readoutText().contains(QLatin1String(term)));
+  QVERIFY((r.base - wb.scene()->frame().cameraToBase * r.camera).norm() < 1e-9);
+}
+
+void WorkbenchTest::dragging_a_marker_repicks_it_and_marks_it_operator_corrected() {
+  Workbench wb(test::testSettings());
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  ui::ImagePanel panel(wb);
+  panel.resize(800, 640);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  const ObjectMarker before = wb.scene()->markers()[0];
+  const QPointF from = panel.view().toWidget(QPointF(before.marker().px.x, before.marker().px.y));
+  const QPoint target(before.marker().px.x - 12, before.marker().px.y + 10);
+  const QPointF to = panel.view().toWidget(QPointF(target));
+  QSignalSpy changed(&wb, &Workbench::sceneChanged);
+  QTest::mousePress(&panel.view(), Qt::LeftButton, Qt::NoModifier, from.toPoint());
+  QTest::mouseMove(&panel.view(), ((from + to) / 2).toPoint());
+  QTest::mouseMove(&panel.view(), to.toPoint());
+  QTest::mouseRelease(&panel.view(), Qt::LeftButton, Qt::NoModifier, to.toPoint());
+  QCOMPARE(changed.count(), 1);
+  QCOMPARE(changed.at(0).at(0).toBool(), false);  // the markers changed, not the frame
+  const ObjectMarker& after = wb.scene()->markers()[0];
+  QVERIFY(after.operatorCorrected);
+  QVERIFY(after.hasMarker());
+  QVERIFY(std::hypot(after.marker().px.x - target.x(), after.marker().px.y - target.y()) < 15);
+  QVERIFY(after.marker().px != before.marker().px);
+  // The verifier's scene follows the corrected marker.
+  QVERIFY((wb.scene()->planScene().objects[0].marker - after.marker().base).norm() < 1e-3);
+}
+
+void WorkbenchTest::selecting_a_step_highlights_its_marker_and_dialogue_entry() {
+  Workbench wb(test::testSettings());
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  ui::PlanEditor editor(wb);
+  ui::DialoguePanel dialogue(wb);
+  QVERIFY(wb.run(kTask));
+  QVERIFY(wb.waitUntilIdle(120000));
+  const int grasp = rowOf(wb.draft(), "grasp");
+  QVERIFY(grasp >= 0);
+  QSignalSpy selected(&wb, &Workbench::stepSelected);
+  editor.table().setCurrentIndex(editor.model().index(grasp, ui::PlanTableModel::ActionColumn));
+  QCOMPARE(selected.count(), 1);
+  QCOMPARE(wb.selectedStep(), grasp);
+  const ui::StepTrace t = wb.trace(grasp);
+  QCOMPARE(t.objectIndex, 0);  // the mug
+  QVERIFY(t.target.has_value());
+  QVERIFY(t.closedAfter);
+  QCOMPARE(t.iteration, wb.draft().step(static_cast<std::size_t>(grasp)).sourceIteration);
+  bool highlighted = false;
+  for (int i = 0; i < dialogue.cardCount(); ++i)
+    highlighted |= dialogue.card(i)->iteration() == t.iteration && !dialogue.card(i)->styleSheet().isEmpty();
+  QVERIFY(highlighted);
+}
+
+void WorkbenchTest::saves_and_reopens_a_session_without_its_approvals() {
+  const QString path = test::scratch(QStringLiteral("mug.gwsession.json"));
+  std::size_t steps = 0, entries = 0;
+  cv::Point moved;
+  {
+    Workbench wb(test::testSettings());
+    QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+    QVERIFY(wb.run(kTask));
+    QVERIFY(wb.waitUntilIdle(120000));
+    const cv::Point px = wb.scene()->markers()[0].marker().px;
+    QVERIFY(wb.moveMarker(0, QPoint(px.x + 5, px.y)));
+    moved = wb.scene()->markers()[0].marker().px;
+    QVERIFY(wb.editing().approveAll());
+    steps = wb.draft().size();
+    entries = wb.dialogue().entries().size();
+    QVERIFY(wb.saveSession(path));
+  }
+  Workbench wb(test::testSettings());
+  QVERIFY(wb.openSession(path));
+  QVERIFY(wb.waitUntilIdle(120000));
+  QCOMPARE(wb.draft().size(), steps);
+  QCOMPARE(wb.dialogue().entries().size(), entries);
+  QVERIFY(wb.scene()->markers()[0].operatorCorrected);
+  QCOMPARE(wb.scene()->markers()[0].marker().px, moved);
+  for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Pending);
+  QVERIFY(!wb.draft().canSend());
+  QVERIFY(!wb.openSession(test::sampleScene()));  // a scene is not a session
+}
+
+void WorkbenchTest::replays_a_run_from_the_archive() {
+  const QString archivePath = test::scratch(QStringLiteral("archive.sqlite"));
+  QFile::remove(archivePath);
+  ui::WorkbenchSettings s = test::testSettings();
+  s.archivePath = archivePath.toStdString();
+  std::size_t entries = 0, steps = 0;
+  {
+    Workbench wb(s);
+    QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+    QVERIFY(wb.run(kTask));
+    QVERIFY(wb.waitUntilIdle(120000));
+    QVERIFY2(wb.outcome()->warnings.empty() || !QString::fromStdString(wb.outcome()->warnings.back()).contains(QStringLiteral("archive")),
+             wb.outcome()->warnings.back().c_str());
+    entries = wb.dialogue().entries().size();
+    steps = wb.draft().size();
+  }
+  Workbench wb(s);
+  auto sessions = wb.archivedSessions();
+  QVERIFY2(sessions, sessions ? "" : sessions.error().c_str());
+  QCOMPARE(sessions->size(), std::size_t(1));
+  QVERIFY(sessions->front().second.contains(kTask));
+  QVERIFY(wb.openArchivedSession(sessions->front().first));
+  QVERIFY(wb.waitUntilIdle(120000));
+  QCOMPARE(wb.dialogue().entries().size(), entries);
+  QVERIFY(!wb.dialogue().entries().front().prompt.empty());
+  QCOMPARE(wb.draft().size(), steps);
+  QCOMPARE(wb.task(), kTask);
+  QVERIFY(!wb.openArchivedSession(sessions->front().first + 100));
+}
+
+void WorkbenchTest::opens_each_input_form_data() {
+  QTest::addColumn<QStringList>("paths");
+  QTest::addColumn<QString>("kind");
+  QTest::addColumn<int>("width");
+  QTest::newRow("scene file") << QStringList{test::sampleScene()} << "scene" << 640;
+  QTest::newRow("organized PCD") << QStringList{test::dataFile("pcd/milk_cartoon_all_small_clorox.pcd")} << "pcd" << 640;
+  QTest::newRow("RGB-D pair, depth first") << QStringList{test::dataFile("tum/TUM_depth.png"), test::dataFile("tum/TUM_color.png")}
+                                           << "rgbd" << 640;
+  QTest::newRow("KITTI frame folder") << QStringList{test::dataFile("kitti/000008")} << "kitti" << 1242;
+  QTest::newRow("a file of a KITTI frame") << QStringList{test::dataFile("kitti/000008/velodyne.bin")} << "kitti" << 1242;
+}
+
+void WorkbenchTest::opens_each_input_form() {
+  QFETCH(QStringList, paths);
+  QFETCH(QString, kind);
+  QFETCH(int, width);
+  Workbench wb(test::testSettings());
+  QVERIFY2(test::openAndWait(wb, paths), qPrintable(wb.status(ui::Component::Sensor).reason));
+  QCOMPARE(QString::fromLatin1(ui::inputKindName(wb.input()->kind)), kind);
+  QCOMPARE(wb.scene()->frame().width(), width);
+  QVERIFY(wb.status(ui::Component::Sensor).health != ui::Health::Error);
+}
+
+void WorkbenchTest::refuses_bad_inputs_without_crashing_data() {
+  QTest::addColumn<QStringList>("paths");
+  QTest::addColumn<QString>("contents");  // written to the first path when not empty
+  QTest::newRow("missing file") << QStringList{test::scratch(QStringLiteral("nothing.pcd"))} << "";
+  QTest::newRow("garbage PCD") << QStringList{test::scratch(QStringLiteral("garbage.pcd"))} << "not a point cloud\n";
+  QTest::newRow("JSON that is no scene") << QStringList{test::scratch(QStringLiteral("noscene.json"))} << "{\"hello\": 1}";
+  QTest::newRow("truncated JSON") << QStringList{test::scratch(QStringLiteral("truncated.json"))} << "{\"input\": {";
+  QTest::newRow("an image alone") << QStringList{test::dataFile("tum/TUM_color.png")} << "";
+  QTest::newRow("two colour images") << QStringList{test::dataFile("tum/TUM_color.png"), test::dataFile("redwood_livingroom/color/00000.jpg")} << "";
+  QTest::newRow("three files") << QStringList{test::sampleScene(), test::sampleScene(), test::sampleScene()} << "";
+  QTest::newRow("unknown extension") << QStringList{test::scratch(QStringLiteral("scan.xyz"))} << "1 2 3\n";
+}
+
+void WorkbenchTest::refuses_bad_inputs_without_crashing() {
+  QFETCH(QStringList, paths);
+  QFETCH(QString, contents);
+  if (!contents.isEmpty()) {
+    QFile f(paths.first());
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(contents.toUtf8());
+  }
+  Workbench wb(test::testSettings());
+  const bool started = wb.open(paths);
+  QVERIFY(wb.waitUntilIdle(60000));
+  QVERIFY(!wb.scene());
+  QCOMPARE(wb.status(ui::Component::Sensor).health, ui::Health::Error);
+  QVERIFY(!wb.status(ui::Component::Sensor).reason.isEmpty());
+  qInfo("%s: %s", started ? "perception refused" : "open refused", qPrintable(wb.status(ui::Component::Sensor).reason));
+  QVERIFY(!wb.run(kTask));
+}
+
+void WorkbenchTest::steps_through_a_frame_sequence_and_each_new_frame_voids_approvals() {
+  Workbench wb(test::testSettings());
+  QVERIFY2(test::openAndWait(wb, {writeRedwoodSequence()}), qPrintable(wb.status(ui::Component::Sensor).reason));
+  QCOMPARE(wb.frameCount(), 5);
+  QCOMPARE(wb.frameIndex(), 0);
+  QCOMPARE(wb.frameRateHz(), 10.0);
+  QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.4, 0.0, 0.5])")));
+  QVERIFY(wb.editing().approveAll());
+  QCOMPARE(wb.draft().state(0), StepState::Approved);
+  QVERIFY(wb.showFrame(1));
+  QVERIFY(!wb.showFrame(2));  // one frame at a time
+  QVERIFY(wb.waitUntilIdle(120000));
+  QCOMPARE(wb.frameIndex(), 1);
+  QCOMPARE(wb.scene()->perception().historyFrames, 1);
+  QCOMPARE(wb.draft().state(0), StepState::Stale);
+  QVERIFY(!wb.showFrame(5));
+}
+
+void WorkbenchTest::settings_never_store_the_api_key_unless_asked() {
+  const QString path = test::scratch(QStringLiteral("settings.ini"));
+  QFile::remove(path);
+  ui::WorkbenchSettings s = test::testSettings();
+  s.vlm.kind = "openai";
+  s.vlm.apiKey = "sk-test-secret-key";
+  s.constraints.maxGripForceN = 8;
+  {
+    QSettings store(path, QSettings::IniFormat);
+    ui::saveSettings(store, s);
+  }
+  QFile raw(path);
+  QVERIFY(raw.open(QIODevice::ReadOnly));
+  const QByteArray text = raw.readAll();
+  QVERIFY(!text.contains("sk-test-secret-key"));
+  QVERIFY(text.contains("max_grip_force_n=8"));
+  raw.close();
+  {
+    QSettings store(path, QSettings::IniFormat);
+    const ui::WorkbenchSettings back = ui::loadSettings(store, test::testSettings());
+    QCOMPARE(back.constraints.maxGripForceN, 8.0);
+    QVERIFY(back.vlm.apiKey.empty());
+    QCOMPARE(QString::fromStdString(back.vlm.kind), QStringLiteral("openai"));
+  }
+  s.rememberApiKey = true;
+  {
+    QSettings store(path, QSettings::IniFormat);
+    ui::saveSettings(store, s);
+  }
+  QVERIFY(raw.open(QIODevice::ReadOnly));
+  QVERIFY(raw.readAll().contains("sk-test-secret-key"));
+  raw.close();
+  {  // a hand-edited, contradictory store falls back to the defaults
+    QSettings store(path, QSettings::IniFormat);
+    store.setValue("robot/fragile_grip_force_n", 50);
+    store.sync();
+    QCOMPARE(ui::loadSettings(store, test::testSettings()).constraints.fragileGripForceN,
+             test::testSettings().constraints.fragileGripForceN);
+  }
+}
+
+int main(int argc, char** argv) {
+  if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  WorkbenchTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "workbench_gui_test.moc"

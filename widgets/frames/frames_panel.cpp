@@ -1,0 +1,160 @@
+#include "frames/frames_panel.h"
+
+#include "common/resources.h"
+#include "session/workbench.h"
+
+#include <QAction>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QSlider>
+#include <QTimer>
+#include <QToolBar>
+#include <QUrl>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace gw::ui {
+
+QStringList droppedPaths(const QMimeData* mime) {
+  QStringList paths;
+  if (!mime || !mime->hasUrls()) return paths;
+  for (const QUrl& u : mime->urls())
+    if (u.isLocalFile()) paths << u.toLocalFile();
+  if (paths.size() > 2) paths.clear();  // one input, or an RGB-D pair
+  return paths;
+}
+
+FramesPanel::FramesPanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  auto* bar = new QToolBar(this);
+  bar->setIconSize(QSize(18, 18));
+  open_ = bar->addAction(icon(QStringLiteral("open")), tr("Open input..."));
+  open_->setShortcut(QKeySequence::Open);
+  open_->setObjectName(QStringLiteral("openInput"));
+  openSession_ = bar->addAction(tr("Open session..."));
+  saveSession_ = bar->addAction(tr("Save session..."));
+  saveSession_->setShortcut(QKeySequence::Save);
+  openArchived_ = bar->addAction(tr("Replay from archive..."));
+  openArchived_->setToolTip(tr("Open a past run from the session archive and replay its dialogue"));
+  bar->addSeparator();
+  stepBack_ = bar->addAction(tr("<"));
+  stepBack_->setToolTip(tr("Previous frame"));
+  play_ = bar->addAction(icon(QStringLiteral("play")), tr("Play"));
+  play_->setCheckable(true);
+  stepForward_ = bar->addAction(icon(QStringLiteral("step")), tr("Step"));
+  stepForward_->setToolTip(tr("Next frame"));
+  layout->addWidget(bar);
+  auto* row = new QHBoxLayout;
+  slider_ = new QSlider(Qt::Horizontal, this);
+  frame_ = new QLabel(this);
+  row->addWidget(slider_, 1);
+  row->addWidget(frame_);
+  layout->addLayout(row);
+  source_ = new QLabel(this);
+  source_->setWordWrap(true);
+  source_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(source_);
+  layout->addStretch(1);
+  timer_ = new QTimer(this);
+  for (QAction* a : {open_, saveSession_}) {
+    a->setShortcutContext(Qt::WindowShortcut);
+    addAction(a);
+  }
+
+  connect(open_, &QAction::triggered, this, &FramesPanel::chooseInput);
+  connect(openSession_, &QAction::triggered, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open a session"), {}, tr("Sessions (*.gwsession.json *.json)"));
+    if (path.isEmpty()) return;
+    if (auto st = workbench_.openSession(path); !st) QMessageBox::warning(this, tr("Open session"), QString::fromStdString(st.error()));
+  });
+  connect(saveSession_, &QAction::triggered, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save the session"), QStringLiteral("session.gwsession.json"));
+    if (path.isEmpty()) return;
+    if (auto st = workbench_.saveSession(path); !st) QMessageBox::warning(this, tr("Save session"), QString::fromStdString(st.error()));
+  });
+  connect(openArchived_, &QAction::triggered, this, &FramesPanel::chooseArchived);
+  connect(play_, &QAction::toggled, this, &FramesPanel::setPlaying);
+  connect(stepBack_, &QAction::triggered, this, [this] { step(-1); });
+  connect(stepForward_, &QAction::triggered, this, [this] { step(1); });
+  connect(slider_, &QSlider::sliderReleased, this, [this] { workbench_.showFrame(slider_->value()); });
+  connect(timer_, &QTimer::timeout, this, &FramesPanel::tick);
+  connect(&workbench_, &Workbench::inputOpened, this, [this](const QString& d) { source_->setText(d); });
+  connect(&workbench_, &Workbench::sceneChanged, this, &FramesPanel::refresh);
+  connect(&workbench_, &Workbench::busyChanged, this, &FramesPanel::refresh);
+  refresh();
+}
+
+void FramesPanel::chooseInput() {
+  const QStringList paths = QFileDialog::getOpenFileNames(
+      this, tr("Open a scene, a PCD, a KITTI frame (any of its files) or an RGB-D pair (both images)"), {},
+      tr("Inputs (*.json *.pcd *.png *.jpg *.bin *.txt);;All files (*)"));
+  if (!paths.isEmpty()) workbench_.open(paths);
+}
+
+void FramesPanel::chooseArchived() {
+  auto sessions = workbench_.archivedSessions();
+  if (!sessions || sessions->empty()) {
+    QMessageBox::information(this, tr("Archive"), sessions ? tr("%1 holds no session yet.").arg(workbench_.archivePath())
+                                                           : QString::fromStdString(sessions.error()));
+    return;
+  }
+  QStringList items;
+  for (const auto& s : *sessions) items << s.second;
+  bool ok = false;
+  const QString choice = QInputDialog::getItem(this, tr("Replay from the archive"), workbench_.archivePath(), items, 0, false, &ok);
+  if (!ok) return;
+  const auto id = (*sessions)[static_cast<std::size_t>(items.indexOf(choice))].first;
+  if (auto st = workbench_.openArchivedSession(id); !st) QMessageBox::warning(this, tr("Archive"), QString::fromStdString(st.error()));
+}
+
+bool FramesPanel::playing() const { return timer_->isActive(); }
+
+void FramesPanel::setPlaying(bool on) {
+  const double rate = workbench_.frameRateHz();
+  if (on && rate > 0 && workbench_.frameCount() > 1) {
+    timer_->start(static_cast<int>(std::lround(1000.0 / rate)));
+  } else {
+    timer_->stop();
+  }
+  const QSignalBlocker block(play_);
+  play_->setChecked(timer_->isActive());
+  play_->setIcon(icon(timer_->isActive() ? QStringLiteral("pause") : QStringLiteral("play")));
+  play_->setText(timer_->isActive() ? tr("Pause") : tr("Play"));
+}
+
+// At the recorded rate when perception keeps up; a frame is skipped rather than queued when not.
+void FramesPanel::tick() {
+  if (workbench_.perceiving() || workbench_.running()) return;
+  const int next = workbench_.frameIndex() + 1;
+  if (next >= workbench_.frameCount()) return setPlaying(false);
+  workbench_.showFrame(next);
+}
+
+void FramesPanel::step(int delta) {
+  setPlaying(false);
+  workbench_.showFrame(workbench_.frameIndex() + delta);
+}
+
+void FramesPanel::refresh() {
+  const int count = workbench_.frameCount();
+  const int index = workbench_.frameIndex();
+  const bool busy = workbench_.perceiving();
+  slider_->setRange(0, std::max(0, count - 1));
+  if (!slider_->isSliderDown()) slider_->setValue(std::max(0, index));
+  slider_->setEnabled(count > 1 && !busy);
+  frame_->setText(count > 0 ? tr("frame %1 / %2%3").arg(index + 1).arg(count)
+                                 .arg(workbench_.frameRateHz() > 0 ? tr(" at %1 Hz").arg(workbench_.frameRateHz()) : QString())
+                            : tr("no input"));
+  stepBack_->setEnabled(count > 1 && index > 0);
+  stepForward_->setEnabled(count > 1 && index + 1 < count);
+  play_->setEnabled(count > 1 && workbench_.frameRateHz() > 0);
+  saveSession_->setEnabled(workbench_.input() != nullptr);
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,195 @@
+#include "plan/plan_editor.h"
+
+#include "common/resources.h"
+#include "plan/plan_table_model.h"
+#include "session/workbench.h"
+
+#include <QAction>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QInputDialog>
+#include <QLabel>
+#include <QLineEdit>
+#include <QStyledItemDelegate>
+#include <QTableView>
+#include <QToolButton>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+namespace gw::ui {
+namespace {
+
+// A line editor that checks the action as it would read after the edit, on every keystroke.
+class ActionDelegate : public QStyledItemDelegate {
+ public:
+  ActionDelegate(PlanTableModel& model, QObject* parent) : QStyledItemDelegate(parent), model_(model) {}
+
+  QWidget* createEditor(QWidget* parent, const QStyleOptionViewItem&, const QModelIndex& index) const override {
+    auto* edit = new QLineEdit(parent);
+    edit->setMaxLength(static_cast<int>(plan::kMaxActionChars));
+    const QPersistentModelIndex persistent(index);
+    QObject::connect(edit, &QLineEdit::textChanged, edit, [this, edit, persistent](const QString& text) {
+      const QString action = model_.composedAction(persistent, text);
+      const plan::ActionParse parse = plan::parseAction(action.toStdString());
+      if (parse.ok()) {
+        edit->setStyleSheet(QString());
+        edit->setToolTip(QString::fromStdString(plan::formatAction(*parse.action)));
+      } else {
+        edit->setStyleSheet(QStringLiteral("background: #ffcdd2;"));
+        edit->setToolTip(QStringLiteral("%1 (column %2): %3")
+                             .arg(QString::fromStdString(parse.error->kind))
+                             .arg(parse.error->column)
+                             .arg(QString::fromStdString(parse.error->message)));
+      }
+    });
+    return edit;
+  }
+
+ private:
+  PlanTableModel& model_;
+};
+
+QAction* makeAction(QObject* parent, const QString& text, const QString& iconName, const QKeySequence& key,
+                    const QString& objectName) {
+  auto* a = new QAction(icon(iconName), text, parent);
+  a->setObjectName(objectName);
+  if (!key.isEmpty()) {
+    a->setShortcut(key);
+    a->setToolTip(QStringLiteral("%1 (%2)").arg(text, key.toString(QKeySequence::NativeText)));
+  }
+  return a;
+}
+
+}  // namespace
+
+PlanEditor::PlanEditor(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+  model_ = new PlanTableModel(workbench_.editing(), this);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  createActions();
+  auto* bar = new QToolBar(this);
+  bar->setIconSize(QSize(18, 18));
+  bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  for (QAction* a : {add_, delete_, up_, down_}) bar->addAction(a);
+  bar->addSeparator();
+  for (QAction* a : {approve_, reject_, approveAll_}) bar->addAction(a);
+  bar->addSeparator();
+  for (QAction* a : {undo_, redo_}) bar->addAction(a);
+  layout->addWidget(bar);
+  table_ = new QTableView(this);
+  table_->setObjectName(QStringLiteral("planTable"));
+  table_->setModel(model_);
+  table_->setItemDelegate(new ActionDelegate(*model_, this));
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed |
+                          QAbstractItemView::AnyKeyPressed);
+  table_->horizontalHeader()->setSectionResizeMode(PlanTableModel::FindingsColumn, QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(PlanTableModel::ParametersColumn, QHeaderView::ResizeToContents);
+  table_->verticalHeader()->hide();
+  table_->setWordWrap(false);
+  layout->addWidget(table_, 1);
+  planFindings_ = new QLabel(this);
+  planFindings_->setWordWrap(true);
+  planFindings_->setStyleSheet(QStringLiteral("color: #c62828;"));
+  layout->addWidget(planFindings_);
+  auto* bottom = new QHBoxLayout;
+  blocker_ = new QLabel(this);
+  blocker_->setObjectName(QStringLiteral("sendBlocker"));
+  blocker_->setWordWrap(true);
+  bottom->addWidget(blocker_, 1);
+  auto* sendButton = new QToolButton(this);
+  sendButton->setObjectName(QStringLiteral("sendButton"));
+  sendButton->setDefaultAction(send_);
+  sendButton->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  sendButton->setIconSize(QSize(22, 22));
+  sendButton->setMinimumWidth(96);
+  bottom->addWidget(sendButton);
+  layout->addLayout(bottom);
+
+  connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this,
+          [this](const QModelIndex& current) { workbench_.selectStep(current.isValid() ? current.row() : -1); });
+  connect(&workbench_.editing(), &PlanEditing::draftChanged, this, &PlanEditor::refresh);
+  connect(&workbench_.editing(), &PlanEditing::editRefused, blocker_,
+          [this](const QString& m) { blocker_->setText(QStringLiteral("<b>%1</b>").arg(m.toHtmlEscaped())); });
+  connect(&workbench_, &Workbench::busyChanged, this, &PlanEditor::refresh);
+  refresh();
+}
+
+void PlanEditor::createActions() {
+  PlanEditing& e = workbench_.editing();
+  add_ = makeAction(this, tr("Add"), QStringLiteral("add"), QKeySequence(Qt::CTRL | Qt::Key_Plus), QStringLiteral("addStep"));
+  delete_ = makeAction(this, tr("Delete"), QStringLiteral("delete"), QKeySequence(Qt::CTRL | Qt::Key_Delete), QStringLiteral("deleteStep"));
+  up_ = makeAction(this, tr("Up"), QStringLiteral("up"), QKeySequence(Qt::ALT | Qt::Key_Up), QStringLiteral("moveStepUp"));
+  down_ = makeAction(this, tr("Down"), QStringLiteral("down"), QKeySequence(Qt::ALT | Qt::Key_Down), QStringLiteral("moveStepDown"));
+  approve_ = makeAction(this, tr("Approve"), QStringLiteral("approve"), QKeySequence(Qt::CTRL | Qt::Key_K), QStringLiteral("approveStep"));
+  reject_ = makeAction(this, tr("Reject"), QStringLiteral("reject"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_K), QStringLiteral("rejectStep"));
+  approveAll_ = makeAction(this, tr("Approve all"), QStringLiteral("approve_all"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_A), QStringLiteral("approveAll"));
+  undo_ = makeAction(this, tr("Undo"), QStringLiteral("undo"), QKeySequence::Undo, QStringLiteral("undo"));
+  redo_ = makeAction(this, tr("Redo"), QStringLiteral("redo"), QKeySequence::Redo, QStringLiteral("redo"));
+  send_ = makeAction(this, tr("Send"), QStringLiteral("send"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Return), QStringLiteral("send"));
+  for (QAction* a : {add_, delete_, up_, down_, approve_, reject_, approveAll_, undo_, redo_, send_}) {
+    a->setShortcutContext(Qt::WindowShortcut);
+    addAction(a);
+  }
+  connect(add_, &QAction::triggered, this, [this, &e] {
+    bool ok = false;
+    const QString text = QInputDialog::getText(this, tr("Add a step"), tr("Action (e.g. move_to([0.4, 0.1, 0.2])):"),
+                                               QLineEdit::Normal, QStringLiteral("release()"), &ok);
+    const int at = currentRow() < 0 ? model_->rowCount() : currentRow() + 1;
+    if (ok && e.insertStep(at, text)) selectRow(at);
+  });
+  connect(delete_, &QAction::triggered, this, [this, &e] { e.removeStep(currentRow()); });
+  connect(up_, &QAction::triggered, this, [this, &e] {
+    const int r = currentRow();
+    if (r > 0 && e.moveStep(r, r - 1)) selectRow(r - 1);
+  });
+  connect(down_, &QAction::triggered, this, [this, &e] {
+    const int r = currentRow();
+    if (r >= 0 && e.moveStep(r, r + 1)) selectRow(r + 1);
+  });
+  connect(approve_, &QAction::triggered, this, [this, &e] {
+    const int r = currentRow();
+    if (e.approve(r) && r + 1 < model_->rowCount()) selectRow(r + 1);  // the next step is the next to read
+  });
+  connect(reject_, &QAction::triggered, this, [this, &e] { e.reject(currentRow()); });
+  connect(approveAll_, &QAction::triggered, this, [&e] { e.approveAll(); });
+  connect(undo_, &QAction::triggered, &e.undoStack(), &QUndoStack::undo);
+  connect(redo_, &QAction::triggered, &e.undoStack(), &QUndoStack::redo);
+  connect(&e.undoStack(), &QUndoStack::canUndoChanged, undo_, &QAction::setEnabled);
+  connect(&e.undoStack(), &QUndoStack::canRedoChanged, redo_, &QAction::setEnabled);
+  connect(send_, &QAction::triggered, this, [this] { workbench_.send(); });
+}
+
+int PlanEditor::currentRow() const {
+  const QModelIndex i = table_->currentIndex();
+  return i.isValid() ? i.row() : -1;
+}
+
+void PlanEditor::selectRow(int row) {
+  if (row >= 0 && row < model_->rowCount()) table_->setCurrentIndex(model_->index(row, PlanTableModel::ActionColumn));
+}
+
+QString PlanEditor::blockerText() const { return blocker_->text(); }
+
+void PlanEditor::refresh() {
+  const PlanDraft& d = workbench_.draft();
+  const bool has = !d.empty();
+  const bool idle = !workbench_.running();
+  for (QAction* a : {delete_, up_, down_, approve_, reject_, approveAll_}) a->setEnabled(has && idle);
+  add_->setEnabled(idle);
+  undo_->setEnabled(workbench_.editing().undoStack().canUndo());
+  redo_->setEnabled(workbench_.editing().undoStack().canRedo());
+  send_->setEnabled(idle && d.canSend());
+  const std::string why = d.sendBlocker();
+  blocker_->setText(why.empty() ? tr("Ready to send: every step approved, the verifier found nothing.")
+                                : tr("Send is disabled: %1").arg(QString::fromStdString(why)));
+  QStringList plan;
+  if (has)
+    for (const auto& f : d.planFindings()) plan << QString::fromStdString(f.message);
+  planFindings_->setText(plan.join(QStringLiteral("\n")));
+  planFindings_->setVisible(!plan.isEmpty());
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,48 @@
+// The plan editor dock: the plan table (cells checked against the plan grammar while typing),
+// add / delete / reorder, approve or reject a step or all, undo / redo, and Send, which is
+// enabled only when the draft allows it. Selecting a row selects that step in the workbench.
+#pragma once
+
+#include <QWidget>
+
+class QAction;
+class QLabel;
+class QTableView;
+
+namespace gw::ui {
+
+class PlanTableModel;
+class Workbench;
+
+class PlanEditor : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit PlanEditor(Workbench& workbench, QWidget* parent = nullptr);
+
+  QTableView& table() { return *table_; }
+  PlanTableModel& model() { return *model_; }
+  int currentRow() const;
+
+  QAction* approveAction() const { return approve_; }
+  QAction* rejectAction() const { return reject_; }
+  QAction* approveAllAction() const { return approveAll_; }
+  QAction* sendAction() const { return send_; }
+  QAction* undoAction() const { return undo_; }
+  QAction* redoAction() const { return redo_; }
+  QString blockerText() const;
+
+ private:
+  Workbench& workbench_;
+  PlanTableModel* model_;
+  QTableView* table_;
+  QLabel* blocker_;
+  QLabel* planFindings_;
+  QAction *add_, *delete_, *up_, *down_, *approve_, *reject_, *approveAll_, *send_, *undo_, *redo_;
+
+  void createActions();
+  void refresh();
+  void selectRow(int row);
+};
+
+}  // namespace gw::ui

@@ -1,0 +1,133 @@
+#include "plan/plan_table_model.h"
+
+#include <QBrush>
+#include <QColor>
+
+#include <algorithm>
+
+namespace gw::ui {
+namespace {
+
+QColor severityColour(int severity) {
+  if (severity >= 4) return QColor(198, 40, 40);
+  if (severity == 3) return QColor(239, 108, 0);
+  return QColor(158, 130, 0);
+}
+
+QColor stateColour(StepState s) {
+  switch (s) {
+    case StepState::Approved: return QColor(200, 230, 201);
+    case StepState::Stale: return QColor(255, 224, 178);
+    case StepState::Rejected: return QColor(255, 205, 210);
+    case StepState::Pending: return QColor(236, 239, 241);
+  }
+  return {};
+}
+
+}  // namespace
+
+PlanTableModel::PlanTableModel(PlanEditing& editing, QObject* parent)
+    : QAbstractTableModel(parent), editing_(editing) {
+  connect(&editing_, &PlanEditing::draftAboutToChange, this, [this](bool structural) {
+    if (structural && !resetting_) {
+      resetting_ = true;
+      beginResetModel();
+    }
+  });
+  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
+    if (resetting_) {
+      resetting_ = false;
+      endResetModel();
+    } else if (rowCount() > 0) {
+      emit dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
+    }
+  });
+}
+
+int PlanTableModel::rowCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : static_cast<int>(editing_.draft().size());
+}
+
+int PlanTableModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : ColumnCount; }
+
+QVariant PlanTableModel::headerData(int section, Qt::Orientation o, int role) const {
+  if (role != Qt::DisplayRole) return {};
+  if (o == Qt::Vertical) return section + 1;
+  switch (section) {
+    case StepColumn: return tr("Step");
+    case ActionColumn: return tr("Action");
+    case ParametersColumn: return tr("Parameters");
+    case FindingsColumn: return tr("Findings");
+    case ApprovalColumn: return tr("Approval");
+    default: return {};
+  }
+}
+
+Qt::ItemFlags PlanTableModel::flags(const QModelIndex& index) const {
+  if (!index.isValid()) return Qt::NoItemFlags;
+  Qt::ItemFlags f = Qt::ItemIsEnabled | Qt::ItemIsSelectable;
+  if (index.column() == ActionColumn || index.column() == ParametersColumn) f |= Qt::ItemIsEditable;
+  return f;
+}
+
+QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
+  const PlanDraft& d = editing_.draft();
+  if (!index.isValid() || index.row() >= static_cast<int>(d.size())) return {};
+  const auto row = static_cast<std::size_t>(index.row());
+  const DraftStep& s = d.step(row);
+  const auto findings = d.findingsFor(row);
+  const StepState state = d.state(row);
+  if (role == Qt::DisplayRole || role == Qt::EditRole) {
+    switch (index.column()) {
+      case StepColumn: return QString::fromStdString(PlanDraft::stepId(row));
+      case ActionColumn: return QString::fromStdString(actionName(s.actionText));
+      case ParametersColumn: return QString::fromStdString(actionParameters(s.actionText));
+      case FindingsColumn: {
+        if (!s.parse.ok()) return tr("not an action: %1").arg(QString::fromStdString(s.parse.error->message));
+        QStringList lines;
+        for (const auto& f : findings) lines << QString::fromStdString(f.message);
+        return lines.join(QStringLiteral("; "));
+      }
+      case ApprovalColumn: return QString::fromLatin1(stepStateName(state));
+      default: return {};
+    }
+  }
+  if (role == Qt::ToolTipRole) {
+    QString tip = QString::fromStdString(s.actionText);
+    if (!s.description.empty()) tip += QStringLiteral("\n") + QString::fromStdString(s.description);
+    for (const auto& f : findings)
+      tip += QStringLiteral("\n[%1, severity %2] %3 -> %4")
+                 .arg(QString::fromLatin1(plan::findingTypeName(f.type)))
+                 .arg(f.severity)
+                 .arg(QString::fromStdString(f.message), QString::fromStdString(f.suggestion));
+    if (s.sourceIteration >= 0) tip += tr("\nfrom iteration %1, step %2").arg(s.sourceIteration).arg(QString::fromStdString(s.sourceStepId));
+    return tip;
+  }
+  if (role == Qt::BackgroundRole && index.column() == ApprovalColumn) return QBrush(stateColour(state));
+  if (role == Qt::ForegroundRole && index.column() == FindingsColumn) {
+    int worst = s.parse.ok() ? 0 : 3;
+    for (const auto& f : findings) worst = std::max(worst, f.severity);
+    if (worst > 0) return QBrush(severityColour(worst));
+  }
+  return {};
+}
+
+QString PlanTableModel::composedAction(const QModelIndex& index, const QString& cellText) const {
+  const PlanDraft& d = editing_.draft();
+  if (!index.isValid() || index.row() >= static_cast<int>(d.size())) return cellText;
+  const std::string& text = d.step(static_cast<std::size_t>(index.row())).actionText;
+  if (index.column() == ActionColumn) {
+    if (cellText.contains(QLatin1Char('('))) return cellText;  // a whole action typed into the cell
+    return QString::fromStdString(joinAction(cellText.toStdString(), actionParameters(text)));
+  }
+  if (index.column() == ParametersColumn)
+    return QString::fromStdString(joinAction(actionName(text), cellText.toStdString()));
+  return cellText;
+}
+
+bool PlanTableModel::setData(const QModelIndex& index, const QVariant& value, int role) {
+  if (role != Qt::EditRole || !(flags(index) & Qt::ItemIsEditable)) return false;
+  return editing_.setAction(index.row(), composedAction(index, value.toString()));
+}
+
+}  // namespace gw::ui

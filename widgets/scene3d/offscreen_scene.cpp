@@ -1,0 +1,325 @@
+#include "scene3d/offscreen_scene.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCubeSource.h>
+#include <vtkLineSource.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPointPicker.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkSphereSource.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace gw::ui {
+namespace {
+
+vtkSmartPointer<vtkActor> actorFor(vtkAlgorithm* source, double r, double g, double b) {
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputConnection(source->GetOutputPort());
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(r, g, b);
+  return actor;
+}
+
+vtkSmartPointer<vtkActor> sphere(const Eigen::Vector3d& at, double radius, double r, double g, double b) {
+  vtkNew<vtkSphereSource> s;
+  s->SetCenter(at.x(), at.y(), at.z());
+  s->SetRadius(radius);
+  s->SetThetaResolution(20);
+  s->SetPhiResolution(14);
+  return actorFor(s, r, g, b);
+}
+
+vtkSmartPointer<vtkActor> box(const Eigen::Vector3d& centre, const Eigen::Vector3d& size, double r, double g,
+                              double b) {
+  vtkNew<vtkCubeSource> c;
+  c->SetCenter(centre.x(), centre.y(), centre.z());
+  c->SetXLength(size.x());
+  c->SetYLength(size.y());
+  c->SetZLength(size.z());
+  return actorFor(c, r, g, b);
+}
+
+vtkSmartPointer<vtkActor> line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double g, double bl,
+                               float width) {
+  vtkNew<vtkLineSource> l;
+  l->SetPoint1(a.x(), a.y(), a.z());
+  l->SetPoint2(b.x(), b.y(), b.z());
+  auto actor = actorFor(l, r, g, bl);
+  actor->GetProperty()->SetLineWidth(width);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+vtkSmartPointer<vtkActor> cloudActor(const CloudPoints& cloud, CloudColoring coloring) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(cloud.base.size()));
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents(3);
+  colours->SetNumberOfTuples(static_cast<vtkIdType>(cloud.base.size()));
+  for (std::size_t i = 0; i < cloud.base.size(); ++i) {
+    const auto id = static_cast<vtkIdType>(i);
+    points->SetPoint(id, cloud.base[i].x(), cloud.base[i].y(), cloud.base[i].z());
+    verts->InsertNextCell(1, &id);
+    const auto c = pointColour(cloud, i, coloring);
+    colours->SetTypedTuple(id, c.data());
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+  poly->GetPointData()->SetScalars(colours);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetPointSize(2);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+// An open or closed two-finger gripper standing on the target, fingers pointing down.
+std::vector<vtkSmartPointer<vtkActor>> gripper(const Eigen::Vector3d& at, bool closed, bool flagged) {
+  const double gap = closed ? 0.014 : 0.05, finger = 0.035, t = 0.007;
+  const double r = flagged ? 0.95 : closed ? 1.0 : 0.55, g = flagged ? 0.2 : closed ? 0.6 : 0.9,
+               b = flagged ? 0.2 : closed ? 0.1 : 0.45;
+  std::vector<vtkSmartPointer<vtkActor>> parts;
+  for (double side : {-1.0, 1.0})
+    parts.push_back(box(at + Eigen::Vector3d(side * (gap + t) / 2, 0, finger / 2), {t, t, finger}, r, g, b));
+  parts.push_back(box(at + Eigen::Vector3d(0, 0, finger + t / 2), {gap + 2 * t, t, t}, r, g, b));
+  parts.push_back(line(at + Eigen::Vector3d(0, 0, finger + t), at + Eigen::Vector3d(0, 0, finger + 0.03), r, g, b, 2));
+  return parts;
+}
+
+}  // namespace
+
+struct OffscreenScene::Impl {
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkPointPicker> picker;
+  vtkSmartPointer<vtkActor> cloud, highlight, picked;
+  Eigen::Isometry3d cameraToBase = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d centre = Eigen::Vector3d(0.4, 0, 0.1);
+  double depth = 1.0;
+  double workspace[6] = {0, 1, -0.5, 0.5, 0, 0.5};  // what a reset frames: markers, path, base
+  bool hasCloud = false;
+  int width = 0, height = 0;
+
+  void setMarker(vtkSmartPointer<vtkActor>& slot, const std::optional<Eigen::Vector3d>& p, double r, double g,
+                 double b) {
+    if (slot) renderer->RemoveActor(slot);
+    slot = nullptr;
+    if (!p || !p->allFinite()) return;
+    slot = sphere(*p, 0.02, r, g, b);
+    slot->GetProperty()->SetOpacity(0.55);
+    renderer->AddActor(slot);
+  }
+};
+
+OffscreenScene::OffscreenScene() : impl_(std::make_unique<Impl>()) {
+  impl_->window->SetOffScreenRendering(1);
+  impl_->window->SetMultiSamples(0);
+  impl_->window->AddRenderer(impl_->renderer);
+  impl_->renderer->SetBackground(0.11, 0.12, 0.14);
+  impl_->renderer->SetBackground2(0.25, 0.27, 0.31);
+  impl_->renderer->GradientBackgroundOn();
+  impl_->picker->SetTolerance(0.01);
+  impl_->picker->PickFromListOn();
+  resetCamera();
+}
+
+OffscreenScene::~OffscreenScene() = default;
+
+void OffscreenScene::setGeometry(const SceneGeometry& g, CloudColoring coloring, bool reset,
+                                 const Eigen::Isometry3d& cameraToBase) {
+  Impl& d = *impl_;
+  d.renderer->RemoveAllViewProps();
+  d.picker->InitializePickList();
+  d.highlight = d.picked = nullptr;
+  d.cloud = cloudActor(g.cloud, coloring);
+  d.renderer->AddActor(d.cloud);
+  d.picker->AddPickList(d.cloud);
+  d.hasCloud = !g.cloud.base.empty();
+  d.cameraToBase = cameraToBase;
+  if (d.hasCloud) {
+    std::vector<float> xs, ys, zs;
+    for (const auto& p : g.cloud.base) xs.push_back(p.x()), ys.push_back(p.y()), zs.push_back(p.z());
+    auto median = [](std::vector<float>& v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return static_cast<double>(v[v.size() / 2]);
+    };
+    d.centre = {median(xs), median(ys), median(zs)};
+    d.depth = std::max(0.2, (d.centre - cameraToBase.translation()).norm());
+  }
+  setWorkspace(g);
+  const double axis = 0.2;
+  d.renderer->AddActor(line({0, 0, 0}, {axis, 0, 0}, 0.9, 0.2, 0.2, 4));
+  d.renderer->AddActor(line({0, 0, 0}, {0, axis, 0}, 0.2, 0.85, 0.2, 4));
+  d.renderer->AddActor(line({0, 0, 0}, {0, 0, axis}, 0.25, 0.45, 1.0, 4));
+  for (const auto& m : g.markers)
+    d.renderer->AddActor(sphere(m.position, 0.012, 0.9, m.corrected ? 0.55 : 0.1, 0.1));
+  std::optional<Eigen::Vector3d> previous = g.start;
+  for (const auto& w : g.path) {
+    if (previous)
+      d.renderer->AddActor(w.flagged ? line(*previous, w.position, 1.0, 0.15, 0.15, 5)
+                                     : line(*previous, w.position, 0.3, 0.85, 1.0, 3));
+    for (auto& part : gripper(w.position, w.gripperClosed, w.flagged)) d.renderer->AddActor(part);
+    previous = w.position;
+  }
+  if (reset) resetCamera();
+}
+
+// The markers and the path (and the base origin when it is near them), padded; without either, a
+// box around the middle of the cloud.
+void OffscreenScene::setWorkspace(const SceneGeometry& g) {
+  Impl& d = *impl_;
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& m : g.markers) points.push_back(m.position);
+  for (const auto& w : g.path) points.push_back(w.position);
+  double pad = 0.12;
+  if (points.empty()) {
+    points.push_back(d.centre);
+    pad = 0.35;
+  }
+  Eigen::Vector3d lo = points.front(), hi = points.front();
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (((lo + hi) / 2).norm() < 1.5) {  // the base axes belong in the picture
+    lo = lo.cwiseMin(Eigen::Vector3d::Zero());
+    hi = hi.cwiseMax(Eigen::Vector3d::Zero());
+  }
+  for (int a = 0; a < 3; ++a) {
+    d.workspace[2 * a] = lo[a] - pad;
+    d.workspace[2 * a + 1] = hi[a] + pad;
+  }
+  d.centre = (lo + hi) / 2;
+}
+
+void OffscreenScene::setHighlight(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->highlight, p, 1, 0.92, 0.23); }
+void OffscreenScene::setPicked(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->picked, p, 1, 1, 1); }
+
+QImage OffscreenScene::render(int width, int height) {
+  Impl& d = *impl_;
+  width = std::clamp(width, 16, 4096);
+  height = std::clamp(height, 16, 4096);
+  d.width = width;
+  d.height = height;
+  d.window->SetSize(width, height);
+  d.renderer->ResetCameraClippingRange();
+  d.window->Render();
+  vtkNew<vtkUnsignedCharArray> pixels;
+  QImage out(width, height, QImage::Format_RGB32);
+  if (!d.window->GetRGBACharPixelData(0, 0, width - 1, height - 1, 0, pixels) ||
+      pixels->GetNumberOfTuples() != static_cast<vtkIdType>(width) * height) {
+    out.fill(Qt::black);
+    return out;
+  }
+  const unsigned char* src = pixels->GetPointer(0);
+  for (int y = 0; y < height; ++y) {  // VTK's rows run bottom-up
+    auto* line = reinterpret_cast<QRgb*>(out.scanLine(height - 1 - y));
+    const unsigned char* row = src + static_cast<std::size_t>(y) * width * 4;
+    for (int x = 0; x < width; ++x) line[x] = qRgb(row[4 * x], row[4 * x + 1], row[4 * x + 2]);
+  }
+  return out;
+}
+
+std::optional<QPointF> OffscreenScene::project(const Eigen::Vector3d& p) const {
+  Impl& d = *impl_;
+  if (d.width <= 0 || !p.allFinite()) return std::nullopt;
+  vtkCamera* cam = d.renderer->GetActiveCamera();
+  double pos[3], dir[3];
+  cam->GetPosition(pos);
+  cam->GetDirectionOfProjection(dir);
+  if ((p.x() - pos[0]) * dir[0] + (p.y() - pos[1]) * dir[1] + (p.z() - pos[2]) * dir[2] <= 0) return std::nullopt;
+  d.renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+  d.renderer->WorldToDisplay();
+  double disp[3];
+  d.renderer->GetDisplayPoint(disp);
+  const QPointF at(disp[0], d.height - 1 - disp[1]);
+  if (at.x() < 0 || at.y() < 0 || at.x() >= d.width || at.y() >= d.height) return std::nullopt;
+  return at;
+}
+
+std::optional<Eigen::Vector3d> OffscreenScene::pick(QPointF at) {
+  Impl& d = *impl_;
+  if (d.width <= 0 || !d.hasCloud) return std::nullopt;
+  if (!d.picker->Pick(at.x(), d.height - 1 - at.y(), 0, d.renderer) || d.picker->GetPointId() < 0)
+    return std::nullopt;
+  double p[3];
+  d.picker->GetDataSet()->GetPoint(d.picker->GetPointId(), p);
+  return Eigen::Vector3d(p[0], p[1], p[2]);
+}
+
+void OffscreenScene::orbit(double dx, double dy) {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  cam->Azimuth(dx);
+  cam->Elevation(std::clamp(dy, -80.0, 80.0));
+  cam->OrthogonalizeViewUp();
+}
+
+void OffscreenScene::pan(double dxPx, double dyPx) {
+  Impl& d = *impl_;
+  vtkCamera* cam = d.renderer->GetActiveCamera();
+  double pos[3], focal[3], up[3], dir[3];
+  cam->GetPosition(pos);
+  cam->GetFocalPoint(focal);
+  cam->GetViewUp(up);
+  cam->GetDirectionOfProjection(dir);
+  const Eigen::Vector3d u(up[0], up[1], up[2]), f(dir[0], dir[1], dir[2]);
+  const Eigen::Vector3d right = f.cross(u).normalized();
+  const double dist = cam->GetDistance();
+  const double perPx = 2 * dist * std::tan(cam->GetViewAngle() * 3.14159265358979323846 / 360) / std::max(1, d.height);
+  const Eigen::Vector3d shift = (-dxPx * right + dyPx * u) * perPx;
+  cam->SetPosition(pos[0] + shift.x(), pos[1] + shift.y(), pos[2] + shift.z());
+  cam->SetFocalPoint(focal[0] + shift.x(), focal[1] + shift.y(), focal[2] + shift.z());
+}
+
+void OffscreenScene::zoom(double factor) {
+  if (factor > 0 && std::isfinite(factor)) impl_->renderer->GetActiveCamera()->Dolly(std::clamp(factor, 0.1, 10.0));
+}
+
+// Looking the way the sensor looked, from a little lower so that heights read, and framed so that
+// the cloud, the base axes and the path all show.
+void OffscreenScene::resetCamera() {
+  Impl& d = *impl_;
+  vtkCamera* cam = d.renderer->GetActiveCamera();
+  cam->SetViewAngle(40);
+  if (!d.hasCloud) {
+    cam->SetPosition(1.4, -1.2, 1.1);
+    cam->SetFocalPoint(0.4, 0, 0.1);
+    cam->SetViewUp(0, 0, 1);
+  } else {
+    const Eigen::Vector3d sensor = d.cameraToBase.translation();
+    Eigen::Vector3d back = sensor - d.centre;
+    if (back.norm() < 1e-6) back = Eigen::Vector3d(0, 0, 1);
+    const Eigen::Vector3d position = d.centre + back.normalized() * d.depth;
+    const Eigen::Vector3d up = d.cameraToBase.linear() * Eigen::Vector3d(0, -1, 0);
+    cam->SetFocalPoint(d.centre.x(), d.centre.y(), d.centre.z());
+    cam->SetPosition(position.x(), position.y(), position.z());
+    cam->SetViewUp(up.x(), up.y(), up.z());
+    cam->OrthogonalizeViewUp();
+    cam->Elevation(-20);
+    cam->OrthogonalizeViewUp();
+  }
+  d.renderer->ResetCamera(d.workspace);  // keeps the direction, fits the distance
+  cam->Dolly(1.2);  // the fit is to the box's bounding sphere: closer fills the view
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,248 @@
+#include "scene3d/scene_view.h"
+
+#include "common/resources.h"
+#include "session/workbench.h"
+
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gw::ui {
+
+SceneView::SceneView(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(160, 120);
+  setFocusPolicy(Qt::ClickFocus);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  if (renderingAvailable()) scene_ = std::make_unique<OffscreenScene>();
+}
+
+SceneView::~SceneView() = default;
+
+void SceneView::setGeometry3D(const SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool reset) {
+  geometry_ = geometry;
+  cameraToBase_ = cameraToBase;
+  rebuild(reset);
+}
+
+void SceneView::rebuild(bool reset) {
+  if (!scene_) return;
+  scene_->setGeometry(geometry_, coloring_, reset, cameraToBase_);
+  scene_->setPicked(picked_);
+  dirty_ = true;
+  update();
+}
+
+void SceneView::setColoring(CloudColoring coloring) {
+  coloring_ = coloring;
+  rebuild(false);
+}
+
+void SceneView::setHighlight(std::optional<Eigen::Vector3d> point, int row) {
+  highlightedRow_ = row;
+  if (scene_) scene_->setHighlight(point);
+  dirty_ = true;
+  update();
+}
+
+void SceneView::resetView() {
+  if (!scene_) return;
+  scene_->resetCamera();
+  dirty_ = true;
+  update();
+}
+
+void SceneView::orbit(double dx, double dy) {
+  if (!scene_) return;
+  scene_->orbit(dx, dy);
+  dirty_ = true;
+  update();
+}
+
+std::optional<Eigen::Vector3d> SceneView::pickAt(QPoint at) {
+  if (!scene_) return std::nullopt;
+  if (dirty_ || frame_.size() != size()) {
+    frame_ = scene_->render(width(), height());
+    dirty_ = false;
+  }
+  picked_ = scene_->pick(at);
+  scene_->setPicked(picked_);
+  dirty_ = true;
+  update();
+  if (picked_) emit pointPicked(*picked_);
+  return picked_;
+}
+
+std::optional<QPointF> SceneView::widgetPosition(const Eigen::Vector3d& base) const {
+  return scene_ ? scene_->project(base) : std::nullopt;
+}
+
+void SceneView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  if (!scene_) {
+    p.fillRect(rect(), QColor(40, 40, 44));
+    p.setPen(QColor(220, 220, 220));
+    p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap,
+               tr("The 3D view needs an X display (VTK renders through GLX).\nRun under xvfb-run when there is no screen."));
+    return;
+  }
+  if (dirty_ || frame_.size() != size()) {
+    frame_ = scene_->render(width(), height());
+    dirty_ = false;
+  }
+  p.drawImage(0, 0, frame_);
+  p.setRenderHint(QPainter::Antialiasing);
+  paintLabels(p);
+  p.setPen(QColor(200, 200, 200));
+  p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom,
+             tr("drag: orbit   right-drag: pan   wheel: zoom   double-click: pick   R: reset"));
+}
+
+// Labels are placed one by one where they overlap none placed before (a leader line ties each
+// to its point); the axes' letters come first, so they keep their places.
+void SceneView::paintLabels(QPainter& p) const {
+  struct Request {
+    Eigen::Vector3d at;
+    QString text;
+    QColor colour;
+  };
+  std::vector<Request> requests = {{{0.21, 0, 0}, QStringLiteral("x"), QColor(255, 110, 110)},
+                                   {{0, 0.21, 0}, QStringLiteral("y"), QColor(120, 230, 120)},
+                                   {{0, 0, 0.21}, QStringLiteral("z"), QColor(130, 170, 255)},
+                                   {{0, 0, 0}, tr("base"), QColor(230, 230, 230)}};
+  for (const auto& m : geometry_.markers)
+    requests.push_back({m.position, QString::fromStdString(m.label), m.corrected ? QColor(255, 170, 60) : QColor(255, 120, 120)});
+  // Steps that end at the same point (the approach above an object and the lift back to it)
+  // share one label.
+  std::vector<std::size_t> groupOf;
+  std::vector<Request> groups;
+  for (const auto& w : geometry_.path) {
+    const QString text = QString::number(w.row + 1) + (w.gripperClosed ? tr(" closed") : tr(" open"));
+    std::size_t g = 0;
+    while (g < groups.size() && (groups[g].at - w.position).norm() > 0.01) ++g;
+    if (g == groups.size()) groups.push_back({w.position, QString(), QColor(150, 225, 255)});
+    groups[g].text += (groups[g].text.isEmpty() ? QString() : QStringLiteral(" | ")) + text;
+    if (w.flagged && groups[g].colour != QColor(255, 235, 59)) groups[g].colour = QColor(255, 90, 90);
+    if (static_cast<int>(w.row) == highlightedRow_) groups[g].colour = QColor(255, 235, 59);
+  }
+  requests.insert(requests.end(), groups.begin(), groups.end());
+  if (picked_)
+    requests.push_back({*picked_,
+                        QStringLiteral("[%1, %2, %3]").arg(picked_->x(), 0, 'f', 3).arg(picked_->y(), 0, 'f', 3).arg(picked_->z(), 0, 'f', 3),
+                        Qt::white});
+  const QFontMetrics fm(p.font());
+  std::vector<QRectF> placed;
+  for (const Request& r : requests) {
+    const auto px = scene_->project(r.at);
+    if (!px) continue;
+    const QSizeF size(fm.horizontalAdvance(r.text) + 8, fm.height() + 4);
+    QRectF box;
+    bool found = false;
+    for (int ring = 0; ring < 4 && !found; ++ring) {
+      const double dy = 6 + ring * (size.height() + 2);
+      for (const QPointF& d : {QPointF(8, -dy - size.height()), QPointF(8, dy), QPointF(-8 - size.width(), -dy - size.height()),
+                               QPointF(-8 - size.width(), dy)}) {
+        box = QRectF(*px + d, size);
+        found = rect().contains(box.toRect()) &&
+                std::none_of(placed.begin(), placed.end(), [&](const QRectF& o) { return o.intersects(box); });
+        if (found) break;
+      }
+    }
+    if (!found) box = QRectF(*px + QPointF(8, -6 - size.height()), size);
+    placed.push_back(box);
+    p.setPen(QPen(QColor(255, 255, 255, 120), 1));
+    p.drawLine(*px, QPointF(std::clamp(px->x(), box.left(), box.right()), std::clamp(px->y(), box.top(), box.bottom())));
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0, 0, 0, 170));
+    p.drawRoundedRect(box, 3, 3);
+    p.setPen(r.colour);
+    p.drawText(box, Qt::AlignCenter, r.text);
+  }
+}
+
+void SceneView::resizeEvent(QResizeEvent*) { dirty_ = true; }
+
+void SceneView::mousePressEvent(QMouseEvent* e) {
+  lastMouse_ = e->pos();
+  dragButton_ = e->button();
+}
+
+void SceneView::mouseMoveEvent(QMouseEvent* e) {
+  if (!scene_ || dragButton_ == Qt::NoButton) return;
+  const QPoint d = e->pos() - lastMouse_;
+  lastMouse_ = e->pos();
+  if (dragButton_ == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) scene_->orbit(-d.x() * 0.4, d.y() * 0.4);
+  else scene_->pan(d.x(), d.y());
+  dirty_ = true;
+  update();
+}
+
+void SceneView::mouseReleaseEvent(QMouseEvent*) { dragButton_ = Qt::NoButton; }
+
+void SceneView::mouseDoubleClickEvent(QMouseEvent* e) { pickAt(e->pos()); }
+
+void SceneView::wheelEvent(QWheelEvent* e) {
+  if (!scene_) return;
+  scene_->zoom(std::pow(1.15, e->angleDelta().y() / 120.0));
+  dirty_ = true;
+  update();
+  e->accept();
+}
+
+void SceneView::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_R) resetView();
+  else QWidget::keyPressEvent(e);
+}
+
+ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(new QLabel(tr("Colour by"), this));
+  coloring_ = new QComboBox(this);
+  coloring_->setObjectName(QStringLiteral("cloudColoring"));
+  coloring_->addItems({tr("RGB"), tr("Confidence"), tr("Height")});
+  bar->addWidget(coloring_);
+  auto* reset = new QToolButton(this);
+  reset->setIcon(icon(QStringLiteral("reset_view")));
+  reset->setText(tr("Reset view"));
+  reset->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  bar->addWidget(reset);
+  bar->addStretch(1);
+  picked_ = new QLabel(this);
+  bar->addWidget(picked_);
+  layout->addLayout(bar);
+  view_ = new SceneView(this);
+  view_->setObjectName(QStringLiteral("sceneView"));
+  layout->addWidget(view_, 1);
+
+  connect(coloring_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { view_->setColoring(static_cast<CloudColoring>(std::clamp(i, 0, 2))); });
+  connect(reset, &QToolButton::clicked, view_, &SceneView::resetView);
+  connect(view_, &SceneView::pointPicked, this, [this](const Eigen::Vector3d& p) {
+    picked_->setText(tr("picked [%1, %2, %3] (base)").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3));
+  });
+  connect(&workbench_, &Workbench::sceneChanged, this, [this](bool newFrame) { follow(newFrame); });
+  connect(&workbench_.editing(), &PlanEditing::draftChanged, this, [this] { follow(false); });
+  connect(&workbench_, &Workbench::stepSelected, this, [this](int row) {
+    const StepTrace t = workbench_.trace(row);
+    view_->setHighlight(t.target, row);
+  });
+  follow(true);
+}
+
+void ScenePanel::follow(bool resetCamera) {
+  const auto scene = workbench_.scene();
+  const SceneGeometry g = sceneGeometry(scene.get(), &workbench_.draft());
+  view_->setGeometry3D(g, scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity(), resetCamera);
+}
+
+}  // namespace gw::ui

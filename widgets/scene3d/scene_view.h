@@ -1,0 +1,87 @@
+// The 3D view widget: paints the offscreen VTK rendering and, over it, the labels (markers, step
+// numbers, axes, the picked point). Mouse: left-drag orbits, right- or middle-drag pans, the
+// wheel zooms, double-click picks a point, R resets. Without an X display it says so instead.
+#pragma once
+
+#include "scene3d/offscreen_scene.h"
+
+#include <QImage>
+#include <QWidget>
+
+#include <memory>
+#include <optional>
+
+class QComboBox;
+class QLabel;
+
+namespace gw::ui {
+
+class Workbench;
+
+class SceneView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit SceneView(QWidget* parent = nullptr);
+  ~SceneView() override;
+
+  void setGeometry3D(const SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool resetCamera);
+  void setColoring(CloudColoring coloring);
+  CloudColoring coloring() const { return coloring_; }
+  void setHighlight(std::optional<Eigen::Vector3d> point, int highlightedRow);
+  void resetView();
+  void orbit(double dxDeg, double dyDeg);  // as a mouse drag would
+  std::optional<Eigen::Vector3d> pickAt(QPoint widgetPos);
+  // Where a base-frame point shows in the last picture; nullopt when off it.
+  std::optional<QPointF> widgetPosition(const Eigen::Vector3d& base) const;
+  bool canRender() const { return scene_ != nullptr; }
+  QSize sizeHint() const override { return {640, 480}; }
+
+ signals:
+  void pointPicked(const Eigen::Vector3d& base);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  std::unique_ptr<OffscreenScene> scene_;
+  SceneGeometry geometry_;
+  Eigen::Isometry3d cameraToBase_ = Eigen::Isometry3d::Identity();
+  CloudColoring coloring_ = CloudColoring::Rgb;
+  std::optional<Eigen::Vector3d> picked_;
+  int highlightedRow_ = -1;
+  QImage frame_;
+  bool dirty_ = true;
+  QPoint lastMouse_;
+  Qt::MouseButton dragButton_ = Qt::NoButton;
+
+  void rebuild(bool resetCamera);
+  void paintLabels(QPainter& p) const;
+};
+
+// The 3D dock: colouring choice and reset above the view, the picked point below; follows the
+// workbench's scene, plan and step selection.
+class ScenePanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ScenePanel(Workbench& workbench, QWidget* parent = nullptr);
+  SceneView& view() { return *view_; }
+
+ private:
+  Workbench& workbench_;
+  SceneView* view_;
+  QComboBox* coloring_;
+  QLabel* picked_;
+
+  void follow(bool resetCamera);
+};
+
+}  // namespace gw::ui

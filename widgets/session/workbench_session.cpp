@@ -1,0 +1,151 @@
+// Session files of the workbench: save and reopen a sitting (input, frame, task, marker
+// corrections, plan draft, recorded dialogue).
+#include "session/workbench.h"
+
+#include "archive/archive.h"
+#include "core/files.h"
+
+#include <QFileInfo>
+
+#include <algorithm>
+
+namespace gw::ui {
+namespace {
+
+constexpr int kSessionVersion = 1;
+constexpr std::uint64_t kMaxSessionBytes = 64ull << 20;
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+}  // namespace
+
+Status Workbench::saveSession(const QString& path) const {
+  if (!input_) return makeError("nothing is open: there is no session to save");
+  nlohmann::json corrections = nlohmann::json::array();
+  if (scene_)
+    for (const auto& [object, px] : scene_->corrections())
+      if (object < scene_->markers().size())
+        corrections.push_back({{"object", object}, {"name", scene_->markers()[object].object.name}, {"px", {px.x, px.y}}});
+  nlohmann::json doc = {{"groundwork_session", kSessionVersion},
+                        {"inputs", input_->paths},
+                        {"frame", frameIndex_},
+                        {"task", task_.toStdString()},
+                        {"marker_corrections", corrections},
+                        {"plan", draft().empty() ? nlohmann::json() : draft().toJson()},
+                        {"dialogue", outcome_ ? loop::sessionJson(*outcome_) : nlohmann::json()}};
+  return writeFile(path.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+Status Workbench::openSession(const QString& path) {
+  const std::string file = path.toStdString();
+  auto text = readFile(file, kMaxSessionBytes);
+  if (!text) return Error{text.error()};
+  const auto doc = nlohmann::json::parse(*text, nullptr, false);
+  if (!doc.is_object() || !doc.contains("groundwork_session"))
+    return makeError(file + ": not a Groundwork session file");
+  if (!doc["groundwork_session"].is_number_integer() || doc["groundwork_session"].get<int>() > kSessionVersion)
+    return makeError(file + ": written by a newer Groundwork");
+  return openSessionDocument(doc, file);
+}
+
+Status Workbench::openSessionDocument(const nlohmann::json& doc, const std::string& file) {
+  const auto inputs = doc.value("inputs", nlohmann::json::array());
+  QStringList paths;
+  if (inputs.is_array())
+    for (const auto& p : inputs)
+      if (p.is_string()) paths << qs(p.get<std::string>());
+  if (paths.isEmpty()) return makeError(file + ": the session names no input");
+  pendingSession_ = doc;
+  if (!open(paths)) {
+    pendingSession_ = nullptr;
+    return makeError(file + ": " + status(Component::Sensor).reason.toStdString());
+  }
+  return {};
+}
+
+QString Workbench::archivePath() const {
+  return qs(settings_.archivePath.empty() ? archive::defaultArchivePath() : settings_.archivePath);
+}
+
+Result<std::vector<std::pair<std::int64_t, QString>>> Workbench::archivedSessions() const {
+  auto store = archive::Archive::open(archivePath().toStdString());
+  if (!store) return Error{store.error()};
+  auto rows = (*store)->sessions();
+  if (!rows) return Error{rows.error()};
+  std::vector<std::pair<std::int64_t, QString>> out;
+  for (const auto& r : *rows)
+    out.emplace_back(r.id, QStringLiteral("%1  %2  %3  (%4)")
+                               .arg(r.id)
+                               .arg(qs(r.createdAt), qs(r.task), qs(r.outcome.empty() ? "unfinished" : r.outcome)));
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+// The archive's rows in the shape of a session file, so that one path replays both.
+Status Workbench::openArchivedSession(std::int64_t id) {
+  auto store = archive::Archive::open(archivePath().toStdString());
+  if (!store) return Error{store.error()};
+  auto session = (*store)->session(id);
+  if (!session) return Error{session.error()};
+  auto rows = (*store)->iterations(id);
+  if (!rows) return Error{rows.error()};
+  nlohmann::json iterations = nlohmann::json::array();
+  for (const auto& r : *rows)
+    iterations.push_back({{"index", r.index},
+                          {"kind", r.kind},
+                          {"prompt", r.prompt},
+                          {"system_prompt", r.systemPrompt},
+                          {"vlm", {{"backend", r.backend}, {"model", r.model}, {"raw", r.rawReply}, {"parsed", r.plan},
+                                   {"latency_ms", r.latencyMs}, {"error", r.error},
+                                   {"usage", {{"prompt_tokens", r.promptTokens}, {"completion_tokens", r.completionTokens}}}}},
+                          {"findings", r.findings},
+                          {"supervisor", r.supervisor}});
+  const nlohmann::json doc = {
+      {"groundwork_session", kSessionVersion},
+      {"inputs", nlohmann::json::array({session->sceneRef})},
+      {"task", session->task},
+      {"plan", session->finalPlan},
+      {"dialogue", {{"iterations", iterations}, {"outcome", session->outcome}, {"reason", session->outcomeReason}}}};
+  const std::string origin = archivePath().toStdString() + ", session " + std::to_string(id);
+  if (session->sceneRef.empty() || !QFileInfo::exists(qs(session->sceneRef)))
+    return makeError(origin + ": its input " + (session->sceneRef.empty() ? "is not recorded" : session->sceneRef + " is gone"));
+  return openSessionDocument(doc, origin);
+}
+
+void Workbench::applyPendingSession() {
+  nlohmann::json doc = std::move(pendingSession_);
+  pendingSession_ = nullptr;
+  const int frame = doc.contains("frame") && doc["frame"].is_number_integer() ? doc["frame"].get<int>() : -1;
+  if (frame >= 0 && frame != frameIndex_ && frame < frameCount()) {
+    pendingSession_ = doc;  // perceive the session's own frame first
+    startPerception(frame);
+    return;
+  }
+  if (doc.contains("task") && doc["task"].is_string()) task_ = qs(doc["task"].get<std::string>());
+  const auto corrections = doc.value("marker_corrections", nlohmann::json::array());
+  if (corrections.is_array() && scene_) {
+    auto next = std::make_shared<SceneState>(*scene_);
+    for (const auto& c : corrections) {
+      if (!c.is_object() || !c.contains("object") || !c["object"].is_number_unsigned() || !c.contains("px") ||
+          !c["px"].is_array() || c["px"].size() != 2 || !c["px"][0].is_number() || !c["px"][1].is_number())
+        continue;
+      const cv::Point px(static_cast<int>(c["px"][0].get<double>()), static_cast<int>(c["px"][1].get<double>()));
+      if (auto st = next->moveMarker(c["object"].get<std::size_t>(), px); !st) emit message(qs(st.error()));
+    }
+    scene_ = next;
+  }
+  if (doc.contains("dialogue") && !doc["dialogue"].is_null()) {
+    if (auto images = scene_ ? scene_->promptImages() : Result<std::vector<ChatImage>>(makeError("no scene")))
+      dialogue_.setImages(*images);
+    if (auto st = dialogue_.applySessionJson(doc["dialogue"]); !st) emit message(qs(st.error()));
+    emit dialogueChanged(-1);
+  }
+  if (doc.contains("plan") && !doc["plan"].is_null()) {
+    auto plan = plan::planFromJson(doc["plan"], "the session's plan");
+    if (plan) editing_.loadPlan(*plan, -1);
+    else emit message(qs(plan.error()));
+  }
+  editing_.draft().markersChanged(makeVerifier());
+}
+
+}  // namespace gw::ui

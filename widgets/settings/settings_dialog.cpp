@@ -1,0 +1,168 @@
+#include "settings/settings_dialog.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QSpinBox>
+#include <QTabWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+
+namespace gw::ui {
+namespace {
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+std::string text(const QLineEdit* e) { return e->text().trimmed().toStdString(); }
+
+QDoubleSpinBox* number(QWidget* parent, double lo, double hi, double value, int decimals, const QString& suffix) {
+  auto* s = new QDoubleSpinBox(parent);
+  s->setRange(lo, hi);
+  s->setDecimals(decimals);
+  s->setValue(value);
+  s->setSuffix(suffix);
+  return s;
+}
+
+QComboBox* kinds(QWidget* parent, const QStringList& items, const std::string& current) {
+  auto* c = new QComboBox(parent);
+  c->addItems(items);
+  c->setCurrentIndex(std::max(0, c->findText(qs(current))));
+  return c;
+}
+
+}  // namespace
+
+SettingsDialog::SettingsDialog(const WorkbenchSettings& s, QWidget* parent) : QDialog(parent), base_(s) {
+  setWindowTitle(tr("Groundwork settings"));
+  auto* layout = new QVBoxLayout(this);
+  auto* tabs = new QTabWidget(this);
+  tabs->addTab(backendsPage(), tr("Backends"));
+  tabs->addTab(robotPage(), tr("Robot constraints"));
+  tabs->addTab(perceptionPage(), tr("Confidence and loop"));
+  layout->addWidget(tabs);
+  error_ = new QLabel(this);
+  error_->setStyleSheet(QStringLiteral("color: #c62828;"));
+  error_->setWordWrap(true);
+  layout->addWidget(error_);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, this);
+  layout->addWidget(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, this, &SettingsDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, this, &SettingsDialog::reject);
+}
+
+QWidget* SettingsDialog::backendsPage() {
+  auto* page = new QWidget(this);
+  auto* f = new QFormLayout(page);
+  vlmKind_ = kinds(page, {QStringLiteral("offline"), QStringLiteral("openai"), QStringLiteral("ollama")}, base_.vlm.kind);
+  vlmUrl_ = new QLineEdit(qs(base_.vlm.baseUrl), page);
+  vlmUrl_->setPlaceholderText(tr("default: $OPENAI_BASE_URL / $OLLAMA_HOST"));
+  vlmModel_ = new QLineEdit(qs(base_.vlm.model), page);
+  vlmKey_ = new QLineEdit(qs(base_.vlm.apiKey), page);
+  vlmKey_->setEchoMode(QLineEdit::Password);
+  vlmKey_->setPlaceholderText(tr("empty: taken from $OPENAI_API_KEY"));
+  rememberKey_ = new QCheckBox(tr("Remember the key (writes it to the settings file)"), page);
+  rememberKey_->setChecked(base_.rememberApiKey);
+  slmKind_ = kinds(page, {QStringLiteral("none"), QStringLiteral("openai"), QStringLiteral("ollama")}, base_.supervisorKind);
+  slmUrl_ = new QLineEdit(qs(base_.slm.baseUrl), page);
+  slmModel_ = new QLineEdit(qs(base_.slm.model), page);
+  f->addRow(tr("VLM backend"), vlmKind_);
+  f->addRow(tr("VLM base URL"), vlmUrl_);
+  f->addRow(tr("VLM model"), vlmModel_);
+  f->addRow(tr("API key"), vlmKey_);
+  f->addRow(QString(), rememberKey_);
+  f->addRow(tr("Supervisor model"), slmKind_);
+  f->addRow(tr("Supervisor base URL"), slmUrl_);
+  f->addRow(tr("Supervisor model name"), slmModel_);
+  return page;
+}
+
+QWidget* SettingsDialog::robotPage() {
+  auto* page = new QWidget(this);
+  auto* f = new QFormLayout(page);
+  const RobotConstraints& c = base_.constraints;
+  maxForce_ = number(page, 0.1, 1000, c.maxGripForceN, 1, tr(" N"));
+  fragileForce_ = number(page, 0.1, 1000, c.fragileGripForceN, 1, tr(" N"));
+  clearance_ = number(page, 0, 2, c.minObstacleDistanceM, 3, tr(" m"));
+  f->addRow(tr("Max grip force"), maxForce_);
+  f->addRow(tr("Fragile grip force"), fragileForce_);
+  f->addRow(tr("Obstacle clearance"), clearance_);
+  for (int a = 0; a < 3; ++a) {
+    auto* row = new QHBoxLayout;
+    safeMin_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeMin[a], 3, tr(" m"));
+    safeMax_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeMax[a], 3, tr(" m"));
+    row->addWidget(safeMin_[static_cast<std::size_t>(a)]);
+    row->addWidget(new QLabel(tr("to"), page));
+    row->addWidget(safeMax_[static_cast<std::size_t>(a)]);
+    f->addRow(tr("Safe zone %1").arg(QChar("xyz"[a])), row);
+  }
+  outbox_ = new QLineEdit(qs(base_.outboxFolder), page);
+  outbox_->setPlaceholderText(tr("default: the user's data folder/outbox"));
+  f->addRow(tr("Outbox for sent plans"), outbox_);
+  return page;
+}
+
+QWidget* SettingsDialog::perceptionPage() {
+  auto* page = new QWidget(this);
+  auto* f = new QFormLayout(page);
+  weights_ = new QLineEdit(qs(base_.weights), page);
+  weights_->setToolTip(tr("default | precision | dynamic | cluttered | l1,l2,l3,l4"));
+  strategy_ = kinds(page, {QStringLiteral("direct"), QStringLiteral("iterative")}, base_.strategy);
+  iterations_ = new QSpinBox(page);
+  iterations_->setRange(1, 50);
+  iterations_->setValue(base_.maxIterations);
+  tau_ = number(page, 0.01, 0.99, base_.tau, 2, QString());
+  prompts_ = new QLineEdit(qs(base_.promptsFolder), page);
+  prompts_->setPlaceholderText(tr("empty: the standard search path"));
+  archive_ = new QLineEdit(qs(base_.archivePath), page);
+  f->addRow(tr("Confidence weights"), weights_);
+  f->addRow(tr("Strategy"), strategy_);
+  f->addRow(tr("Max iterations (N_max)"), iterations_);
+  f->addRow(tr("Accept above (tau)"), tau_);
+  f->addRow(tr("Prompts folder"), prompts_);
+  f->addRow(tr("Archive file"), archive_);
+  return page;
+}
+
+WorkbenchSettings SettingsDialog::settings() const {
+  WorkbenchSettings s = base_;
+  s.vlm.kind = vlmKind_->currentText().toStdString();
+  s.vlm.baseUrl = text(vlmUrl_);
+  s.vlm.model = text(vlmModel_);
+  s.vlm.apiKey = text(vlmKey_);
+  s.rememberApiKey = rememberKey_->isChecked();
+  s.supervisorKind = slmKind_->currentText().toStdString();
+  s.slm.baseUrl = text(slmUrl_);
+  s.slm.model = text(slmModel_);
+  s.slm.apiKey = s.vlm.apiKey;
+  s.constraints.maxGripForceN = maxForce_->value();
+  s.constraints.fragileGripForceN = fragileForce_->value();
+  s.constraints.minObstacleDistanceM = clearance_->value();
+  for (int a = 0; a < 3; ++a) {
+    s.constraints.safeMin[a] = safeMin_[static_cast<std::size_t>(a)]->value();
+    s.constraints.safeMax[a] = safeMax_[static_cast<std::size_t>(a)]->value();
+  }
+  s.outboxFolder = text(outbox_);
+  s.weights = text(weights_);
+  s.strategy = strategy_->currentText().toStdString();
+  s.maxIterations = iterations_->value();
+  s.tau = tau_->value();
+  s.promptsFolder = text(prompts_);
+  s.archivePath = text(archive_);
+  return s;
+}
+
+void SettingsDialog::accept() {
+  if (auto st = settings().validate(); !st) {
+    error_->setText(QString::fromStdString(st.error()));
+    return;
+  }
+  QDialog::accept();
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,46 @@
+// The settings dialog: model and supervisor backends (base URL, model, API key kept in memory
+// unless "remember the key" is ticked), robot constraints (safe zone, max and fragile grip force,
+// clearance), confidence weights, loop limits and the prompts folder.
+#pragma once
+
+#include "session/workbench_settings.h"
+
+#include <QDialog>
+
+#include <array>
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QSpinBox;
+
+namespace gw::ui {
+
+class SettingsDialog : public QDialog {
+  Q_OBJECT
+
+ public:
+  explicit SettingsDialog(const WorkbenchSettings& settings, QWidget* parent = nullptr);
+  // The settings as edited; check validate() before using them.
+  WorkbenchSettings settings() const;
+
+  void accept() override;  // refuses invalid settings, naming the one at fault
+
+ private:
+  WorkbenchSettings base_;
+  QComboBox *vlmKind_, *slmKind_, *strategy_;
+  QLineEdit *vlmUrl_, *vlmModel_, *vlmKey_, *slmUrl_, *slmModel_, *weights_, *prompts_, *archive_, *outbox_;
+  QCheckBox* rememberKey_;
+  QDoubleSpinBox *maxForce_, *fragileForce_, *clearance_, *tau_;
+  std::array<QDoubleSpinBox*, 3> safeMin_{}, safeMax_{};
+  QSpinBox* iterations_;
+  QLabel* error_;
+
+  QWidget* backendsPage();
+  QWidget* robotPage();
+  QWidget* perceptionPage();
+};
+
+}  // namespace gw::ui

@@ -1,0 +1,126 @@
+#include "taskbar/task_bar.h"
+
+#include "common/resources.h"
+#include "session/workbench.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QToolButton>
+
+namespace gw::ui {
+namespace {
+
+QToolButton* buttonFor(QAction* a, QWidget* parent) {
+  auto* b = new QToolButton(parent);
+  b->setDefaultAction(a);
+  b->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  return b;
+}
+
+void selectText(QComboBox* box, const std::string& text) {
+  const int i = box->findText(QString::fromStdString(text));
+  if (i >= 0) box->setCurrentIndex(i);
+  else if (box->isEditable()) box->setEditText(QString::fromStdString(text));
+}
+
+}  // namespace
+
+TaskBar::TaskBar(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+  auto* l = new QHBoxLayout(this);
+  l->setContentsMargins(4, 2, 4, 2);
+  l->addWidget(new QLabel(tr("Task"), this));
+  task_ = new QLineEdit(this);
+  task_->setObjectName(QStringLiteral("taskEdit"));
+  task_->setPlaceholderText(tr("e.g. pick up the mug and place it 20 cm to the left"));
+  task_->setMinimumWidth(260);
+  l->addWidget(task_, 1);
+  strategy_ = new QComboBox(this);
+  strategy_->addItems({QStringLiteral("direct"), QStringLiteral("iterative")});
+  strategy_->setToolTip(tr("Prompt strategy"));
+  backend_ = new QComboBox(this);
+  backend_->setObjectName(QStringLiteral("backendChoice"));
+  backend_->addItems({QStringLiteral("offline"), QStringLiteral("openai"), QStringLiteral("ollama")});
+  backend_->setToolTip(tr("Model backend (offline: the built-in rule-based planner, not a model)"));
+  model_ = new QLineEdit(this);
+  model_->setPlaceholderText(tr("model"));
+  model_->setMaximumWidth(140);
+  weights_ = new QComboBox(this);
+  weights_->setEditable(true);
+  weights_->addItems({QStringLiteral("default"), QStringLiteral("precision"), QStringLiteral("dynamic"),
+                      QStringLiteral("cluttered")});
+  weights_->setToolTip(tr("Confidence weights: a preset or l1,l2,l3,l4"));
+  for (QWidget* w : std::initializer_list<QWidget*>{strategy_, backend_, model_, weights_}) l->addWidget(w);
+  createActions(l);
+  syncFromSettings();
+  connectControls();
+  refresh();
+}
+
+void TaskBar::createActions(QHBoxLayout* l) {
+  run_ = new QAction(icon(QStringLiteral("run")), tr("Run"), this);
+  run_->setObjectName(QStringLiteral("run"));
+  run_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  cancel_ = new QAction(icon(QStringLiteral("cancel")), tr("Cancel"), this);
+  cancel_->setObjectName(QStringLiteral("cancel"));
+  cancel_->setShortcut(QKeySequence(Qt::Key_Escape));
+  stop_ = new QAction(icon(QStringLiteral("stop")), tr("Stop"), this);
+  stop_->setObjectName(QStringLiteral("stop"));
+  stop_->setShortcuts({QKeySequence(Qt::Key_F12), QKeySequence(Qt::Key_Pause)});
+  stop_->setToolTip(tr("Stop: cancel the loop and void every approval (F12)"));
+  for (QAction* a : {run_, cancel_, stop_}) {
+    a->setShortcutContext(Qt::WindowShortcut);
+    addAction(a);
+    l->addWidget(buttonFor(a, this));
+  }
+}
+
+void TaskBar::connectControls() {
+  connect(run_, &QAction::triggered, this, [this] { workbench_.run(task_->text()); });
+  connect(cancel_, &QAction::triggered, &workbench_, &Workbench::cancel);
+  connect(stop_, &QAction::triggered, &workbench_, &Workbench::stop);
+  connect(strategy_, &QComboBox::currentIndexChanged, this, &TaskBar::pushSettings);
+  connect(backend_, &QComboBox::currentIndexChanged, this, &TaskBar::pushSettings);
+  connect(model_, &QLineEdit::editingFinished, this, &TaskBar::pushSettings);
+  connect(weights_, &QComboBox::currentTextChanged, this, [this] {
+    const std::string before = workbench_.settings().weights;
+    pushSettings();
+    if (workbench_.settings().weights != before && workbench_.scene()) workbench_.showFrame(workbench_.frameIndex());
+  });
+  connect(task_, &QLineEdit::textChanged, this, [this](const QString& t) { workbench_.setTask(t); });
+  connect(&workbench_, &Workbench::busyChanged, this, &TaskBar::refresh);
+  connect(&workbench_, &Workbench::sceneChanged, this, [this] {
+    if (task_->text().isEmpty()) task_->setText(workbench_.task());
+    refresh();
+  });
+  connect(&workbench_, &Workbench::inputOpened, this, [this] { task_->setText(workbench_.task()); });
+}
+
+void TaskBar::syncFromSettings() {
+  const WorkbenchSettings& s = workbench_.settings();
+  const QSignalBlocker a(strategy_), b(backend_), c(weights_);
+  selectText(strategy_, s.strategy);
+  selectText(backend_, s.vlm.kind);
+  model_->setText(QString::fromStdString(s.vlm.model));
+  selectText(weights_, s.weights);
+}
+
+void TaskBar::pushSettings() {
+  WorkbenchSettings s = workbench_.settings();
+  s.strategy = strategy_->currentText().toStdString();
+  s.vlm.kind = backend_->currentText().toStdString();
+  s.vlm.model = model_->text().trimmed().toStdString();
+  const std::string weights = weights_->currentText().trimmed().toStdString();
+  if (parseWeights(weights)) s.weights = weights;
+  if (s.validate()) workbench_.setSettings(s);
+}
+
+void TaskBar::refresh() {
+  const bool busy = workbench_.running();
+  run_->setEnabled(!busy && workbench_.scene() != nullptr && !workbench_.perceiving());
+  cancel_->setEnabled(busy);
+}
+
+}  // namespace gw::ui
