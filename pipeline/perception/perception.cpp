@@ -69,7 +69,7 @@ Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Fram
   result.annotated = renderAnnotatedImage(result.frame, result.markers);
   result.heatmap = renderConfidenceHeatmap(result.frame, result.confidence);
   timer.lap("render");
-  result.cloudBase = voxelSample(result.frame, options.cloudLeafM, true);
+  result.cloudBase = removeStatisticalOutliers(voxelSample(result.frame, options.cloudLeafM, true));
   timer.lap("cloud");
   return result;
 }

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <pcl/common/common.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 
 #include <cmath>
@@ -74,6 +75,18 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
   grid.setLeafSize(static_cast<float>(leafM), static_cast<float>(leafM), static_cast<float>(leafM));
   grid.filter(*out);
   return out;
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr removeStatisticalOutliers(
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int neighbours, double sigmas) {
+  if (cloud->size() <= static_cast<size_t>(neighbours) * 2) return cloud;
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(cloud);
+  sor.setMeanK(neighbours);
+  sor.setStddevMulThresh(sigmas);
+  auto kept = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  sor.filter(*kept);
+  return kept;
 }
 
 }  // namespace gw

@@ -26,6 +26,12 @@ int cropToBox(Frame& frame, const Eigen::Vector3d& min, const Eigen::Vector3d& m
 // `inBaseFrame`, else the camera frame.
 pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM, bool inBaseFrame);
 
+// PCL's statistical outlier removal: drops points whose mean distance to their `neighbours`
+// nearest points exceeds the cloud's mean by `sigmas` standard deviations. Used on the exported
+// cloud, where flying pixels at depth edges would stand as phantom obstacles for the verifier.
+pcl::PointCloud<pcl::PointXYZ>::Ptr removeStatisticalOutliers(
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int neighbours = 8, double sigmas = 1.0);
+
 // RANSAC plane (PCL) through `cloud`: unit normal oriented towards the camera (the origin lies on
 // the positive side), `inliers` filled. Fails with fewer than `minInliers` inliers.
 Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,

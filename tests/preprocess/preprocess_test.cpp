@@ -68,6 +68,16 @@ class PreprocessTest : public QObject {
     QVERIFY2(cloud->size() >= 380 && cloud->size() <= 450, qPrintable(QString::number(cloud->size())));
   }
 
+  void outlier_removal_drops_a_flying_point_and_keeps_the_surface() {
+    auto cloud = voxelSample(test::syntheticFrame(60, 60, [](int, int) { return 1.0; }), 0.005, false);
+    const size_t surface = cloud->size();
+    cloud->push_back(pcl::PointXYZ(0.0f, 0.0f, 0.9f));  // 10 cm in front of the plane
+    const auto kept = removeStatisticalOutliers(cloud);
+    QVERIFY(kept->size() < surface + 1);
+    QVERIFY(kept->size() > surface * 8 / 10);
+    for (const auto& p : *kept) QVERIFY(std::abs(p.z - 1.0f) < 1e-3);
+  }
+
   void equalisation_stretches_a_dull_image() {
     cv::Mat dull(50, 50, CV_8UC3);
     for (int v = 0; v < 50; ++v) dull.row(v).setTo(cv::Scalar(100 + v / 5, 100 + v / 5, 100 + v / 5));

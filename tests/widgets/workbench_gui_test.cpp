@@ -275,8 +275,9 @@ void WorkbenchTest::replays_a_run_from_the_archive() {
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
     QVERIFY(wb.run(kTask));
     QVERIFY(wb.waitUntilIdle(120000));
-    QVERIFY2(wb.outcome()->warnings.empty() || !QString::fromStdString(wb.outcome()->warnings.back()).contains(QStringLiteral("archive")),
-             wb.outcome()->warnings.back().c_str());
+    const auto& warnings = wb.outcome()->warnings;
+    const std::string last = warnings.empty() ? std::string() : warnings.back();
+    QVERIFY2(!QString::fromStdString(last).contains(QStringLiteral("archive")), last.c_str());
     entries = wb.dialogue().entries().size();
     steps = wb.draft().size();
   }
