@@ -14,7 +14,7 @@ endfunction()
 # In dependency order: a stage may link only the stages above it.
 set(GW_STAGE_FOLDERS
   core registration sensors preprocess segmentation confidence markers perception
-  models prompts plan loop archive robot
+  models prompts plan loop archive robot link
   CACHE STRING "Pipeline stage folders to build, in dependency order")
 foreach(_folder IN LISTS GW_STAGE_FOLDERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_folder}/CMakeLists.txt)

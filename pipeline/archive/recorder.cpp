@@ -1,7 +1,7 @@
 #include "archive/recorder.h"
 
 #include "archive/feedback_cache.h"
-#include "archive/sha256.h"
+#include "core/sha256.h"
 
 namespace gw::archive {
 

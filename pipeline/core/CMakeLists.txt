@@ -1,4 +1,5 @@
-# core: Result, Frame and the small helpers (bounded file reads, JSON <-> Eigen) every stage shares.
+# core: Result, Frame and the small helpers (bounded file reads, JSON <-> Eigen, SHA-256) every
+# stage shares.
 gw_add_stage(core
-  SOURCES files.cpp json_geometry.cpp
-  LINKS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+  SOURCES files.cpp json_geometry.cpp sha256.cpp
+  LINKS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)

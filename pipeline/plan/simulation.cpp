@@ -37,6 +37,18 @@ void WorldState::grasp(int object) {
     heldOffset = objects[static_cast<std::size_t>(object)].position - *effector;
 }
 
+Eigen::Matrix3d rotationMatrix(const Rotation& r) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  if (r.axisAngle) {
+    const Eigen::Vector3d axis = r.axis.norm() > 0 ? r.axis.normalized() : Eigen::Vector3d::UnitZ();
+    return Eigen::AngleAxisd(r.angleDeg * kDeg, axis).toRotationMatrix();
+  }
+  return (Eigen::AngleAxisd(r.yawDeg * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(r.pitchDeg * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(r.rollDeg * kDeg, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
 void WorldState::release() {
   if (held >= 0 && effector) objects[static_cast<std::size_t>(held)].graspPoint = *effector;
   gripperClosed = false;

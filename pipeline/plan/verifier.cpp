@@ -12,18 +12,38 @@ namespace gw::plan {
 
 namespace {
 
+// The arm must reach the pose: a constraint, and a precondition (the robot would refuse it).
+void checkReach(StepContext& ctx, const Eigen::Vector3d& target, const Eigen::Matrix3d& tool,
+                const VerifierSettings& s) {
+  if (!s.reachable) return;
+  const std::string why = s.reachable(target, tool);
+  if (why.empty()) return;
+  Finding& f = ctx.report(FindingType::Constraint, "unreachable", 4,
+                          "the arm cannot reach the pose of " + ctx.where() + ": " + why,
+                          "choose a target closer to the arm's base or another tool orientation",
+                          true);
+  f.correction = {{"dimension", "position"}, {"target", gw::toJson(target, 4)}};
+}
+
 void runAction(StepContext& ctx, const Action& a, const Scene& scene, WorldState& world,
                const VerifierSettings& s) {
   checkParameters(ctx, a, s);
   switch (a.kind) {
     case ActionKind::MoveTo: {
       const auto target = checkMoveTarget(ctx, a, scene, world, s);
+      if (target) checkReach(ctx, *target, world.toolRotation, s);
       if (target && ctx.applies) world.moveEffector(*target);
       break;
     }
     case ActionKind::Grasp: simulateGrasp(ctx, a, scene, world, s); break;
     case ActionKind::Release: simulateRelease(ctx, a, scene, world); break;
-    case ActionKind::Rotate: break;  // orientation is not simulated; its angles were checked
+    case ActionKind::Rotate: {
+      if (!a.rotation) break;
+      const Eigen::Matrix3d next = world.toolRotation * rotationMatrix(*a.rotation);
+      if (world.effector) checkReach(ctx, *world.effector, next, s);
+      if (ctx.applies) world.toolRotation = next;
+      break;
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,11 @@ struct VerifierSettings {
   double tableBand = 0.015;  // m: cloud points this close to the table plane belong to the table
   double extentMargin = 0.01;  // m, added to object extents when excluding their points
   std::optional<Eigen::Vector3d> home;  // effector position before the first step, when known
+  // The arm's reachability, when an arm model is known (robot/ gives one): "" when the arm reaches
+  // `target` with the tool at `toolRotation` (relative to the top-down grasp), else why not. Each
+  // move_to target and each rotation in place is checked; a failure is a constraint violation.
+  std::function<std::string(const Eigen::Vector3d& target, const Eigen::Matrix3d& toolRotation)>
+      reachable;
 };
 
 // Reads overrides from JSON: {"safe_zone": {"min": [..], "max": [..]}, "max_force": 10, ...};

@@ -3,7 +3,7 @@
 #include "archive/archive.h"
 #include "archive/feedback_cache.h"
 #include "archive/schema.h"
-#include "archive/sha256.h"
+#include "core/sha256.h"
 #include "archive/sqlite.h"
 #include "core/files.h"
 

@@ -4,7 +4,7 @@
 #include "archive/augment.h"
 #include "archive/feedback_cache.h"
 #include "archive/recorder.h"
-#include "archive/sha256.h"
+#include "core/sha256.h"
 #include "archive/slm_dataset.h"
 #include "core/files.h"
 #include "loop/support/scripted.h"
@@ -107,7 +107,7 @@ class DatasetTest : public QObject {
     const archive::IterationRow& first = rows->front();
     QCOMPARE(first.prompt, vlm.requests[0].user);  // the filled template, as sent
     QVERIFY(first.prompt.find("headphone at [0.450, 0.200, 0.070]") != std::string::npos);
-    QCOMPARE(first.imageSha256, archive::sha256Hex(image_));
+    QCOMPARE(first.imageSha256, gw::sha256Hex(image_));
     QCOMPARE(first.findings.size(), std::size_t(1));
     QCOMPARE(first.findings[0]["kind"].get<std::string>(), std::string("force_above_fragile_limit"));
     QCOMPARE(first.supervisor["correction"]["kind"].get<std::string>(), std::string("force_above_fragile_limit"));

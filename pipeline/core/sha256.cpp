@@ -1,10 +1,10 @@
-#include "archive/sha256.h"
+#include "core/sha256.h"
 
 #include <openssl/evp.h>
 
 #include <cstdio>
 
-namespace gw::archive {
+namespace gw {
 
 std::string sha256Hex(const std::string& bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
@@ -20,4 +20,4 @@ std::string sha256Hex(const std::string& bytes) {
   return hex;
 }
 
-}  // namespace gw::archive
+}  // namespace gw
