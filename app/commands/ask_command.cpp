@@ -2,6 +2,7 @@
 // backend (OpenAI-compatible, Ollama, the offline planner, or a recorded session) and writes the
 // request, the raw answer, the parsed plan, latency and token usage to one JSON file.
 #include "commands/commands.h"
+#include "commands/plan_inputs.h"
 
 #include "core/files.h"
 #include "models/backend_factory.h"
@@ -38,17 +39,6 @@ Result<double> number(const std::string& text, const std::string& option, double
   }
   return makeError("--" + option + ": expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) +
                    ", got '" + text + "'");
-}
-
-Result<ChatImage> loadImage(const std::string& path) {
-  auto bytes = readFile(path, 64ull * 1024 * 1024);
-  if (!bytes) return Error{bytes.error()};
-  ChatImage image;
-  image.bytes = std::move(bytes.value());
-  if (image.bytes.rfind("\x89PNG", 0) == 0) image.mimeType = "image/png";
-  else if (image.bytes.rfind("\xFF\xD8", 0) == 0) image.mimeType = "image/jpeg";
-  else return makeError(path + ": not a PNG or JPEG image");
-  return image;
 }
 
 void addOptions(QCommandLineParser& p) {
@@ -108,7 +98,7 @@ Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p) {
   if (!scene) return Error{scene.error()};
   in.scene = std::move(scene.value());
   if (p.isSet("image")) {
-    auto image = loadImage(opt(p, "image"));
+    auto image = loadChatImage(opt(p, "image"));
     if (!image) return Error{image.error()};
     in.images.push_back(std::move(image.value()));
   }

@@ -19,6 +19,8 @@ int runGui(int argc, char** argv);
 int runScreenshot(int argc, char** argv);
 int runPlan(int argc, char** argv);
 int runExportSlmDataset(int argc, char** argv);
+int runApprove(int argc, char** argv);
+int runExecute(int argc, char** argv);
 
 
 inline const auto& commandTable() {
@@ -32,6 +34,8 @@ inline const auto& commandTable() {
       {"screenshot", "render the workbench window to a PNG (screenshot --scene FILE --out FILE.png)", runScreenshot},
       {"plan", "the supervised planning loop, headless -> DIR/session.json and the archive", runPlan},
       {"export-slm-dataset", "supervisor training pairs (JSON lines) from the archive", runExportSlmDataset},
+      {"approve", "record an operator's approval of a verified plan (content hash, scene, operator)", runApprove},
+      {"execute", "run an approved plan: execute --plan F --approval A --robot sim|rosbridge", runExecute},
   };
   return table;
 }

@@ -3,6 +3,7 @@
 #include "archive/slm_dataset.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
+#include "commands/plan_inputs.h"
 #include "core/files.h"
 #include "loop/template_prompts.h"
 
@@ -35,13 +36,8 @@ int runExportSlmDataset(int argc, char** argv) {
   options.seed = p.value("seed").toUInt(&ok);
   if (!ok) return usage("--seed: a whole number");
   if (p.isSet("verifier-settings")) {
-    const std::string path = p.value("verifier-settings").toStdString();
-    auto text = readFile(path, 1024 * 1024);
-    if (!text) return fail(text.error());
-    const auto j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded()) return fail(path + ": not valid JSON");
-    auto parsed = plan::verifierSettingsFromJson(j);
-    if (!parsed) return fail(path + ": " + parsed.error());
+    auto parsed = readVerifierSettingsFile(p.value("verifier-settings").toStdString());
+    if (!parsed) return fail(parsed.error());
     options.verifier = *parsed;
   }
   const std::string path = p.isSet("archive") ? p.value("archive").toStdString() : archive::defaultArchivePath();

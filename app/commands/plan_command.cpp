@@ -3,6 +3,7 @@
 #include "archive/recorder.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
+#include "commands/plan_inputs.h"
 #include "core/files.h"
 #include "loop/template_prompts.h"
 #include "models/backend_factory.h"
@@ -44,11 +45,10 @@ void addOptions(QCommandLineParser& p) {
       {"archive", "The session archive (default: " + QString::fromStdString(archive::defaultArchivePath()) + ").", "FILE"},
       {"no-archive", "Do not archive this session."},
       {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
-      {"verifier-settings", "Verifier settings JSON (safe_zone, max_force, ...).", "FILE"},
-      {"home", "Effector position before the first step, x,y,z in metres.", "X,Y,Z"},
       {"events", "Print every loop event as one JSON line on stdout."},
       {"out", "Output folder for session.json.", "DIR"},
   });
+  addVerifierOptions(p, "verifier-settings");
 }
 
 Result<double> number(const QCommandLineParser& p, const char* name, double lo, double hi) {
@@ -75,39 +75,6 @@ Result<BackendConfig> backendConfig(const QCommandLineParser& p, const std::stri
   return c;
 }
 
-Result<ChatImage> loadImage(const std::string& path) {
-  auto bytes = readFile(path, 64ull * 1024 * 1024);
-  if (!bytes) return Error{bytes.error()};
-  ChatImage image;
-  image.bytes = std::move(bytes.value());
-  if (image.bytes.rfind("\x89PNG", 0) == 0) image.mimeType = "image/png";
-  else if (image.bytes.rfind("\xFF\xD8", 0) == 0) image.mimeType = "image/jpeg";
-  else return makeError(path + ": not a PNG or JPEG image");
-  return image;
-}
-
-Result<plan::VerifierSettings> verifierSettings(const QCommandLineParser& p) {
-  plan::VerifierSettings s;
-  if (p.isSet("verifier-settings")) {
-    auto text = readFile(opt(p, "verifier-settings"), 1024 * 1024);
-    if (!text) return Error{text.error()};
-    const auto j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded()) return makeError(opt(p, "verifier-settings") + ": not valid JSON");
-    auto parsed = plan::verifierSettingsFromJson(j);
-    if (!parsed) return makeError(opt(p, "verifier-settings") + ": " + parsed.error());
-    s = *parsed;
-  }
-  if (p.isSet("home")) {
-    const QStringList parts = p.value("home").split(',');
-    bool ok = parts.size() == 3;
-    Eigen::Vector3d home;
-    for (int i = 0; ok && i < 3; ++i) home[i] = parts[i].trimmed().toDouble(&ok);
-    if (!ok) return makeError("--home: expected x,y,z in metres");
-    s.home = home;
-  }
-  return s;
-}
-
 Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
   loop::LoopSettings s;
   auto iters = number(p, "max-iters", 1, 100);
@@ -123,7 +90,7 @@ Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
   if (s.strategy != "direct" && s.strategy != "iterative")
     return makeError("--strategy: direct or iterative, not '" + s.strategy + "'");
   s.fallback = !p.isSet("no-fallback");
-  auto verifier = verifierSettings(p);
+  auto verifier = readVerifierSettings(p, "verifier-settings");
   if (!verifier) return Error{verifier.error()};
   s.verifier = *verifier;
   return s;
@@ -236,7 +203,7 @@ int runPlan(int argc, char** argv) {
   input.scene = &*scene;
   input.sceneRef = opt(p, "scene");
   if (p.isSet("image")) {
-    auto image = loadImage(opt(p, "image"));
+    auto image = loadChatImage(opt(p, "image"));
     if (!image) return fail(image.error());
     input.images.push_back(std::move(image.value()));
     input.imageRef = opt(p, "image");

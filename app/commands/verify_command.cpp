@@ -2,6 +2,7 @@
 // its findings, executability and task success as JSON. Findings are not failures: exit 0.
 #include "commands/cli.h"
 #include "commands/commands.h"
+#include "commands/plan_inputs.h"
 #include "core/files.h"
 #include "plan/verifier.h"
 
@@ -11,46 +12,6 @@
 
 namespace gw::app {
 
-namespace {
-
-// A plan file is the VLM's answer itself, the output of `groundwork ask` ({"parsed": ...}) or a
-// session.json of `groundwork plan` ({"final_plan": ...}).
-Result<plan::Plan> readPlanFile(const std::string& path) {
-  auto text = readFile(path, 64ull * 1024 * 1024);
-  if (!text) return Error{text.error()};
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return makeError(path + ": not valid JSON");
-  if (j.is_object() && !j.contains("task_steps"))
-    for (const char* key : {"parsed", "final_plan"})
-      if (j.contains(key) && j[key].is_object()) return plan::planFromJson(j[key], path + ": " + key);
-  return plan::planFromJson(j, path);
-}
-
-Result<plan::VerifierSettings> readSettings(const QCommandLineParser& p) {
-  plan::VerifierSettings settings;
-  if (p.isSet("settings")) {
-    const std::string path = p.value("settings").toStdString();
-    auto text = readFile(path, 1024 * 1024);
-    if (!text) return Error{text.error()};
-    nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-    if (j.is_discarded()) return makeError(path + ": not valid JSON");
-    auto parsed = plan::verifierSettingsFromJson(j);
-    if (!parsed) return makeError(path + ": " + parsed.error());
-    settings = *parsed;
-  }
-  if (p.isSet("home")) {
-    const QStringList parts = p.value("home").split(',');
-    bool ok = parts.size() == 3;
-    Eigen::Vector3d home;
-    for (int i = 0; ok && i < 3; ++i) home[i] = parts[i].trimmed().toDouble(&ok);
-    if (!ok) return makeError("--home: expected x,y,z in metres, got '" + p.value("home").toStdString() + "'");
-    settings.home = home;
-  }
-  return settings;
-}
-
-}  // namespace
-
 int runVerify(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({
@@ -58,18 +19,16 @@ int runVerify(int argc, char** argv) {
                "the output of 'groundwork ask' or a session.json of 'groundwork plan'.", "FILE"},
       {"scene", "The scene.json that 'groundwork perceive' wrote.", "FILE"},
       {"task", "The task text; its goal decides task_success.", "TEXT"},
-      {"settings", "Verifier settings JSON (safe_zone, max_force, fragile_force, "
-                   "obstacle_clearance, ...).", "FILE"},
-      {"home", "Effector position before the first step, x,y,z in metres.", "X,Y,Z"},
       {"out", "Also write the report to this file.", "FILE"},
   });
+  addVerifierOptions(p, "settings");
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Checks a plan against a scene: parameter, logic and constraint "
                               "findings, executability and task success."))
     return *code;
   if (!p.isSet("plan")) return usage("--plan is required");
   if (!p.isSet("scene")) return usage("--scene is required");
-  auto settings = readSettings(p);
+  auto settings = readVerifierSettings(p, "settings");
   if (!settings) return fail(settings.error());
   auto scene = plan::loadScene(p.value("scene").toStdString());
   if (!scene) return fail(scene.error());

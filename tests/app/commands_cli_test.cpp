@@ -1,6 +1,7 @@
 // The groundwork executable as a user runs it: perceive, register and bench on the shared data,
 // and every bad-input case ending with a clear message and the documented exit code.
-#include <QProcess>
+#include "support/groundwork_process.h"
+
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
@@ -9,24 +10,10 @@
 
 namespace {
 
-struct Run {
-  int exitCode = -1;
-  QString out, err;
-};
-
-Run groundwork(const QStringList& args) {
-  QProcess p;
-  p.start(QStringLiteral(GW_GROUNDWORK_BIN), args);
-  if (!p.waitForFinished(120000)) p.kill();
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
-          QString::fromLocal8Bit(p.readAllStandardOutput()), QString::fromLocal8Bit(p.readAllStandardError())};
-}
-
-QString data(const char* relative) { return QStringLiteral(GW_DATA_DIR) + "/" + relative; }
-QString tmp(const QString& name) {
-  std::filesystem::create_directories(GW_TEST_TMP);
-  return QStringLiteral(GW_TEST_TMP) + "/" + name;
-}
+using gw::test::groundwork;
+using gw::test::Run;
+QString data(const char* relative) { return gw::test::dataPath(relative); }
+QString tmp(const QString& name) { return gw::test::tmpPath(name); }
 
 }  // namespace
 

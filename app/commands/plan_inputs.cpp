@@ -1,0 +1,92 @@
+#include "commands/plan_inputs.h"
+
+#include "core/files.h"
+
+#include <QStringList>
+
+namespace gw::app {
+
+Result<ChatImage> loadChatImage(const std::string& path) {
+  auto bytes = readFile(path, 64ull * 1024 * 1024);
+  if (!bytes) return Error{bytes.error()};
+  ChatImage image;
+  image.bytes = std::move(bytes.value());
+  if (image.bytes.rfind("\x89PNG", 0) == 0) image.mimeType = "image/png";
+  else if (image.bytes.rfind("\xFF\xD8", 0) == 0) image.mimeType = "image/jpeg";
+  else return makeError(path + ": not a PNG or JPEG image");
+  return image;
+}
+
+Result<plan::Plan> readPlanFile(const std::string& path) {
+  auto text = readFile(path, 64ull * 1024 * 1024);
+  if (!text) return Error{text.error()};
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return makeError(path + ": not valid JSON");
+  if (j.is_object() && !j.contains("task_steps"))
+    for (const char* key : {"parsed", "final_plan"})
+      if (j.contains(key) && j[key].is_object()) return plan::planFromJson(j[key], path + ": " + key);
+  return plan::planFromJson(j, path);
+}
+
+Result<plan::VerifierSettings> readVerifierSettingsFile(const std::string& path) {
+  auto text = readFile(path, 1024 * 1024);
+  if (!text) return Error{text.error()};
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return makeError(path + ": not valid JSON");
+  auto parsed = plan::verifierSettingsFromJson(j);
+  if (!parsed) return makeError(path + ": " + parsed.error());
+  return parsed;
+}
+
+void addVerifierOptions(QCommandLineParser& parser, const char* settingsOption) {
+  parser.addOptions({
+      {settingsOption, "Verifier settings JSON (safe_zone, max_force, fragile_force, "
+                       "obstacle_clearance, ...).", "FILE"},
+      {"home", "Effector position before the first step, x,y,z in metres.", "X,Y,Z"},
+      {"arm", "The arm whose reach is checked: panda, none, or a URDF file (with --base-link "
+              "and --tip-link).", "ARM", "panda"},
+      {"base-link", "URDF link of the robot base frame (--arm FILE.urdf).", "LINK"},
+      {"tip-link", "URDF link of the tool centre point (--arm FILE.urdf).", "LINK"},
+  });
+}
+
+Result<std::shared_ptr<const robot::ArmModel>> readArm(const QCommandLineParser& parser) {
+  const std::string arm = parser.value("arm").toStdString();
+  if (arm == "none") return std::shared_ptr<const robot::ArmModel>();
+  if (arm == "panda" || arm.empty())
+    return std::shared_ptr<const robot::ArmModel>(
+        std::make_shared<robot::ArmModel>(robot::ArmModel::panda()));
+  if (!parser.isSet("base-link") || !parser.isSet("tip-link"))
+    return makeError("--arm " + arm + ": a URDF arm needs --base-link and --tip-link");
+  auto model = robot::ArmModel::fromUrdf(arm, parser.value("base-link").toStdString(),
+                                         parser.value("tip-link").toStdString());
+  if (!model) return Error{model.error()};
+  return std::shared_ptr<const robot::ArmModel>(
+      std::make_shared<robot::ArmModel>(std::move(model.value())));
+}
+
+Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& parser,
+                                                    const char* settingsOption) {
+  plan::VerifierSettings settings;
+  if (parser.isSet(settingsOption)) {
+    auto file = readVerifierSettingsFile(parser.value(settingsOption).toStdString());
+    if (!file) return Error{file.error()};
+    settings = *file;
+  }
+  if (parser.isSet("home")) {
+    const QStringList parts = parser.value("home").split(',');
+    bool ok = parts.size() == 3;
+    Eigen::Vector3d home;
+    for (int i = 0; ok && i < 3; ++i) home[i] = parts[i].trimmed().toDouble(&ok);
+    if (!ok)
+      return makeError("--home: expected x,y,z in metres, got '" +
+                       parser.value("home").toStdString() + "'");
+    settings.home = home;
+  }
+  auto arm = readArm(parser);
+  if (!arm) return Error{arm.error()};
+  if (*arm) settings.reachable = robot::reachabilityCheck(*arm);
+  return settings;
+}
+
+}  // namespace gw::app

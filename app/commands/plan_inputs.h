@@ -1,0 +1,39 @@
+// Inputs shared by the commands that handle plans: the image sent to a model, a plan file in any
+// of the forms groundwork writes, the verifier's settings (with the arm whose reach it checks).
+#pragma once
+
+#include "core/result.h"
+#include "models/backend.h"
+#include "plan/plan.h"
+#include "plan/verifier.h"
+#include "robot/arm_model.h"
+
+#include <QCommandLineParser>
+
+#include <memory>
+#include <string>
+
+namespace gw::app {
+
+// A PNG or JPEG file, its type read from its first bytes.
+Result<ChatImage> loadChatImage(const std::string& path);
+
+// A plan file is the VLM's answer itself, the output of `groundwork ask` ({"parsed": ...}) or a
+// session.json of `groundwork plan` ({"final_plan": ...}).
+Result<plan::Plan> readPlanFile(const std::string& path);
+
+// Verifier settings JSON (see plan::verifierSettingsFromJson).
+Result<plan::VerifierSettings> readVerifierSettingsFile(const std::string& path);
+
+// Adds `settingsOption` (a verifier settings file), --home, --arm, --base-link and --tip-link.
+void addVerifierOptions(QCommandLineParser& parser, const char* settingsOption);
+
+// The arm named by --arm: "panda" (the default), "none" (no reachability check) or a URDF file
+// with --base-link and --tip-link. nullptr for "none".
+Result<std::shared_ptr<const robot::ArmModel>> readArm(const QCommandLineParser& parser);
+
+// The settings file, --home, and the arm's reachability check.
+Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& parser,
+                                                    const char* settingsOption);
+
+}  // namespace gw::app

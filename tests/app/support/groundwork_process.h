@@ -1,0 +1,19 @@
+// Runs the groundwork executable as a user would (QProcess) and finds the shared test data.
+#pragma once
+
+#include <QString>
+#include <QStringList>
+
+namespace gw::test {
+
+struct Run {
+  int exitCode = -1;  // -1 when it crashed or did not end within the limit
+  QString out, err;
+};
+
+Run groundwork(const QStringList& args, int timeoutMs = 120000);
+QString dataPath(const char* relative);  // under ../shared/data
+QString tmpPath(const QString& name);    // under this test's scratch folder
+QString sourcePath(const char* relative);
+
+}  // namespace gw::test
