@@ -3,6 +3,7 @@
 #include "common/resources.h"
 #include "common/status_board.h"
 #include "dialogue/dialogue_panel.h"
+#include "execution/execution_panel.h"
 #include "frames/frames_panel.h"
 #include "image/image_panel.h"
 #include "plan/plan_editor.h"
@@ -26,7 +27,7 @@ namespace gw::app {
 namespace {
 
 // Bumped whenever the set of docks changes, so that an old saved layout is not applied.
-constexpr int kLayoutVersion = 1;
+constexpr int kLayoutVersion = 2;
 
 ui::WorkbenchSettings startupSettings(bool persist) {
   if (!persist) return ui::defaultSettings();
@@ -53,11 +54,14 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
   dialogue_ = new ui::DialoguePanel(*workbench_, this);
   plan_ = new ui::PlanEditor(*workbench_, this);
   frames_ = new ui::FramesPanel(*workbench_, this);
+  execution_ = new ui::ExecutionPanel(*workbench_, this);
   addDock(image_, tr("Image"), QStringLiteral("imageDock"), Qt::LeftDockWidgetArea);
   addDock(scene_, tr("3D view"), QStringLiteral("sceneDock"), Qt::LeftDockWidgetArea);
   addDock(dialogue_, tr("Dialogue"), QStringLiteral("dialogueDock"), Qt::RightDockWidgetArea);
   addDock(plan_, tr("Plan"), QStringLiteral("planDock"), Qt::RightDockWidgetArea);
   addDock(frames_, tr("Sessions and frames"), QStringLiteral("framesDock"), Qt::RightDockWidgetArea);
+  addDock(execution_, tr("Execution"), QStringLiteral("executionDock"), Qt::RightDockWidgetArea);
+  connect(workbench_, &ui::Workbench::planSent, this, [this](const QString&) { docks_[5]->raise(); });
   defaultLayout();
   status_ = new ui::StatusBoard(*workbench_, this);
   statusBar()->addPermanentWidget(status_, 1);
@@ -81,8 +85,8 @@ QDockWidget* MainWindow::addDock(QWidget* panel, const QString& title, const QSt
   return dock;
 }
 
-// Image above the 3D view on the left; dialogue above the plan on the right, frames tabbed with
-// the dialogue.
+// Image above the 3D view on the left; dialogue above the plan on the right, frames and the
+// execution tabbed with the dialogue.
 void MainWindow::defaultLayout() {
   for (QDockWidget* d : docks_) {
     d->setFloating(false);
@@ -93,6 +97,7 @@ void MainWindow::defaultLayout() {
   addDockWidget(Qt::RightDockWidgetArea, docks_[2]);
   splitDockWidget(docks_[2], docks_[3], Qt::Vertical);
   tabifyDockWidget(docks_[2], docks_[4]);
+  tabifyDockWidget(docks_[2], docks_[5]);
   docks_[2]->raise();
   resizeDocks({docks_[0], docks_[2]}, {3, 2}, Qt::Horizontal);
   resizeDocks({docks_[0], docks_[1]}, {1, 1}, Qt::Vertical);

@@ -11,6 +11,7 @@ class QDockWidget;
 
 namespace gw::ui {
 class DialoguePanel;
+class ExecutionPanel;
 class FramesPanel;
 class ImagePanel;
 class PlanEditor;
@@ -47,6 +48,7 @@ class MainWindow : public QMainWindow {
   ui::DialoguePanel* dialogue_;
   ui::PlanEditor* plan_;
   ui::FramesPanel* frames_;
+  ui::ExecutionPanel* execution_;
   ui::StatusBoard* status_;
   QList<QDockWidget*> docks_;
 

@@ -148,8 +148,15 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Approved);
   QVERIFY2(editor.sendAction()->isEnabled(), qPrintable(editor.blockerText()));
   QSignalSpy sent(&wb, &Workbench::planSent);
+  QString asked;
+  editor.setConfirmation([&](const QString& q) { return asked = q, false; });
+  editor.sendAction()->trigger();  // the operator answers Cancel: nothing is sent
+  QCOMPARE(sent.count(), 0);
+  QVERIFY2(asked.contains(QStringLiteral("the simulated arm")), qPrintable(asked));
+  editor.setConfirmation([](const QString&) { return true; });
   editor.sendAction()->trigger();
   QCOMPARE(sent.count(), 1);
+  QVERIFY(wb.execution().running());
   QFile file(wb.lastSentPath());
   QVERIFY(file.open(QIODevice::ReadOnly));
   const auto doc = nlohmann::json::parse(file.readAll().toStdString());
@@ -163,6 +170,9 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Stale);
   QVERIFY(!wb.send());
   QCOMPARE(sent.count(), 1);
+  // ... and the arm, which was still running the plan, stopped before its next step.
+  QTRY_VERIFY(!wb.execution().running());
+  QVERIFY(!wb.execution().authority().current());
 }
 
 void WorkbenchTest::hover_shows_the_3d_point_in_both_frames_and_h1_to_h4() {

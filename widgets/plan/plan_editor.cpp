@@ -10,6 +10,7 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QStyledItemDelegate>
 #include <QTableView>
 #include <QToolButton>
@@ -64,6 +65,11 @@ QAction* makeAction(QObject* parent, const QString& text, const QString& iconNam
 }  // namespace
 
 PlanEditor::PlanEditor(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+  confirm_ = [this](const QString& question) {
+    return QMessageBox::question(this, tr("Send to the robot"), question,
+                                 QMessageBox::Yes | QMessageBox::Cancel,
+                                 QMessageBox::Cancel) == QMessageBox::Yes;
+  };
   model_ = new PlanTableModel(workbench_.editing(), this);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
@@ -159,7 +165,23 @@ void PlanEditor::createActions() {
   connect(redo_, &QAction::triggered, &e.undoStack(), &QUndoStack::redo);
   connect(&e.undoStack(), &QUndoStack::canUndoChanged, undo_, &QAction::setEnabled);
   connect(&e.undoStack(), &QUndoStack::canRedoChanged, redo_, &QAction::setEnabled);
-  connect(send_, &QAction::triggered, this, [this] { workbench_.send(); });
+  connect(send_, &QAction::triggered, this, [this] {
+    const PlanDraft& d = workbench_.draft();
+    const QString question = tr("Send the %1 approved step(s) to %2?\n\nThe arm will move. Stop: F12.")
+                                 .arg(d.size())
+                                 .arg(workbench_.execution().targetDescription());
+    if (confirm_(question)) workbench_.send();
+  });
+  ExecutionController& x = workbench_.execution();
+  connect(&x, &ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
+    if (e.kind == robot::ExecutionEvent::Kind::StepStarted) model_->setExecutingRow(e.step);
+    if (robot::isTerminal(e.kind)) model_->setExecutingRow(-1);
+  });
+  connect(&x, &ExecutionController::runningChanged, this, [this](bool) { refresh(); });
+}
+
+void PlanEditor::setConfirmation(std::function<bool(const QString&)> confirm) {
+  confirm_ = std::move(confirm);
 }
 
 int PlanEditor::currentRow() const {
@@ -181,7 +203,7 @@ void PlanEditor::refresh() {
   add_->setEnabled(idle);
   undo_->setEnabled(workbench_.editing().undoStack().canUndo());
   redo_->setEnabled(workbench_.editing().undoStack().canRedo());
-  send_->setEnabled(idle && d.canSend());
+  send_->setEnabled(idle && !workbench_.execution().running() && d.canSend());
   const std::string why = d.sendBlocker();
   blocker_->setText(why.empty() ? tr("Ready to send: every step approved, the verifier found nothing.")
                                 : tr("Send is disabled: %1").arg(QString::fromStdString(why)));

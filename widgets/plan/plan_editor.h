@@ -1,9 +1,12 @@
 // The plan editor dock: the plan table (cells checked against the plan grammar while typing),
 // add / delete / reorder, approve or reject a step or all, undo / redo, and Send, which is
-// enabled only when the draft allows it. Selecting a row selects that step in the workbench.
+// enabled only when the draft allows it and asks the operator to confirm the target by name.
+// Selecting a row selects that step in the workbench; the step the arm runs is highlighted.
 #pragma once
 
 #include <QWidget>
+
+#include <functional>
 
 class QAction;
 class QLabel;
@@ -31,6 +34,8 @@ class PlanEditor : public QWidget {
   QAction* undoAction() const { return undo_; }
   QAction* redoAction() const { return redo_; }
   QString blockerText() const;
+  // Asks before Send; the default is a Yes/No dialog. Tests answer it themselves.
+  void setConfirmation(std::function<bool(const QString& question)> confirm);
 
  private:
   Workbench& workbench_;
@@ -39,6 +44,7 @@ class PlanEditor : public QWidget {
   QLabel* blocker_;
   QLabel* planFindings_;
   QAction *add_, *delete_, *up_, *down_, *approve_, *reject_, *approveAll_, *send_, *undo_, *redo_;
+  std::function<bool(const QString&)> confirm_;
 
   void createActions();
   void refresh();

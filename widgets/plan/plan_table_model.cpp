@@ -2,6 +2,7 @@
 
 #include <QBrush>
 #include <QColor>
+#include <QFont>
 
 #include <algorithm>
 
@@ -104,12 +105,28 @@ QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
     return tip;
   }
   if (role == Qt::BackgroundRole && index.column() == ApprovalColumn) return QBrush(stateColour(state));
+  if (index.row() == executingRow_) {
+    if (role == Qt::BackgroundRole) return QBrush(QColor(255, 236, 153));
+    if (role == Qt::FontRole) {
+      QFont bold;
+      bold.setBold(true);
+      return bold;
+    }
+  }
   if (role == Qt::ForegroundRole && index.column() == FindingsColumn) {
     int worst = s.parse.ok() ? 0 : 3;
     for (const auto& f : findings) worst = std::max(worst, f.severity);
     if (worst > 0) return QBrush(severityColour(worst));
   }
   return {};
+}
+
+void PlanTableModel::setExecutingRow(int row) {
+  if (row == executingRow_) return;
+  const int old = executingRow_;
+  executingRow_ = row;
+  for (int r : {old, row})
+    if (r >= 0 && r < rowCount()) emit dataChanged(index(r, 0), index(r, ColumnCount - 1));
 }
 
 QString PlanTableModel::composedAction(const QModelIndex& index, const QString& cellText) const {

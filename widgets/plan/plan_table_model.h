@@ -26,8 +26,13 @@ class PlanTableModel : public QAbstractTableModel {
   // The full action text a cell edit would produce, for the editor's live check.
   QString composedAction(const QModelIndex& index, const QString& cellText) const;
 
+  // The step the arm is executing (-1: none), shown bold on a highlighted row.
+  void setExecutingRow(int row);
+  int executingRow() const { return executingRow_; }
+
  private:
   PlanEditing& editing_;
+  int executingRow_ = -1;
   bool resetting_ = false;
 };
 

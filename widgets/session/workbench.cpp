@@ -46,8 +46,41 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     : QObject(parent), settings_(std::move(settings)) {
   statuses_[static_cast<std::size_t>(Component::Sensor)] = {Health::Warn, tr("no input open")};
   statuses_[static_cast<std::size_t>(Component::Supervisor)] = {Health::Ok, tr("idle")};
-  statuses_[static_cast<std::size_t>(Component::Robot)] = {Health::Warn, tr("no robot driver: Send writes the plan to the outbox")};
+  statuses_[static_cast<std::size_t>(Component::Robot)] = {Health::Warn, tr("no robot target yet")};
   modelStatusFromSettings();
+  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) { execution_.draftChanged(draft()); });
+  connect(&execution_, &ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
+    if (!execution_.running()) setStatus(Component::Robot, ok ? Health::Ok : Health::Warn, text);
+  });
+  connect(&execution_, &ExecutionController::event, this,
+          [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
+  applyRobotTarget();
+}
+
+void Workbench::applyRobotTarget() {
+  RobotTarget target;
+  target.kind = settings_.robotTarget == "rosbridge" ? RobotTarget::Kind::Rosbridge : RobotTarget::Kind::Simulated;
+  target.url = settings_.rosbridgeUrl;
+  target.topics.plan = settings_.rosPlanTopic;
+  target.topics.status = settings_.rosStatusTopic;
+  target.topics.stop = settings_.rosStopTopic;
+  if (auto st = execution_.setTarget(target); !st) setStatus(Component::Robot, Health::Error, qs(st.error()));
+}
+
+void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
+  using K = robot::ExecutionEvent::Kind;
+  const QString text = qs(e.message);
+  switch (e.kind) {
+    case K::Started:
+    case K::StepStarted:
+    case K::StepDone: setStatus(Component::Robot, Health::Ok, text); break;
+    case K::Finished: setStatus(Component::Robot, Health::Ok, tr("done: %1").arg(text)); break;
+    case K::Stopped:
+    case K::Refused: setStatus(Component::Robot, Health::Warn, text); break;
+    case K::StepFailed:
+    case K::LinkLost: setStatus(Component::Robot, Health::Error, text); break;
+  }
+  if (robot::isTerminal(e.kind)) emit message(text);
 }
 
 Workbench::~Workbench() {
@@ -64,7 +97,13 @@ void Workbench::modelStatusFromSettings() {
 }
 
 void Workbench::setSettings(const WorkbenchSettings& settings) {
+  const bool targetChanged = settings.robotTarget != settings_.robotTarget ||
+                             settings.rosbridgeUrl != settings_.rosbridgeUrl ||
+                             settings.rosPlanTopic != settings_.rosPlanTopic ||
+                             settings.rosStatusTopic != settings_.rosStatusTopic ||
+                             settings.rosStopTopic != settings_.rosStopTopic;
   settings_ = settings;
+  if (targetChanged) applyRobotTarget();
   modelStatusFromSettings();
   if (scene_) editing_.draft().setVerifier(makeVerifier());
 }
@@ -270,8 +309,16 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
 
 bool Workbench::send() {
   const PlanDraft& d = draft();
-  if (running() || !d.canSend()) {
-    emit message(running() ? tr("the loop is still running") : tr("not sent: %1").arg(qs(d.sendBlocker())));
+  if (running() || !scene_ || !d.canSend()) {
+    emit message(running() ? tr("the loop is still running")
+                 : !scene_ ? tr("no scene to send a plan for")
+                           : tr("not sent: %1").arg(qs(d.sendBlocker())));
+    return false;
+  }
+  auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin());
+  if (!approval) {
+    emit message(qs(approval.error()));
+    setStatus(Component::Robot, Health::Warn, qs(approval.error()));
     return false;
   }
   QString folder = qs(settings_.outboxFolder);
@@ -282,22 +329,21 @@ bool Workbench::send() {
   nlohmann::json doc = {{"task", task_.toStdString()},
                         {"scene", input_ && !input_->paths.empty() ? input_->paths.front() : std::string()},
                         {"frame", frameIndex_},
+                        {"target", execution_.targetDescription().toStdString()},
+                        {"approval", robot::toJson(*approval)},
                         {"plan", d.toJson()},
                         {"verification", plan::toJson(d.verification())},
                         {"approved_revision", d.revision()}};
   Status written = ensureDirectory(folder.toStdString());
   if (written) written = writeFile(path.toStdString(), doc.dump(2) + "\n");
-  if (!written) {
-    setStatus(Component::Robot, Health::Error, qs(written.error()));
-    return false;
-  }
-  lastSent_ = path;
-  setStatus(Component::Robot, Health::Ok, tr("plan of %1 step(s) sent to %2").arg(d.size()).arg(path));
-  emit planSent(path);
+  if (!written) emit message(tr("sent, but the record was not written: %1").arg(qs(written.error())));
+  lastSent_ = written ? path : QString();
+  emit planSent(lastSent_);
   return true;
 }
 
 void Workbench::stop() {
+  execution_.stop(tr("the operator pressed Stop"));
   cancel();
   editing_.draft().revokeApprovals();
   setStatus(Component::Robot, Health::Warn, tr("stopped by the operator: approvals revoked"));

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "dialogue/dialogue_log.h"
+#include "execution/execution_controller.h"
 #include "plan/plan_editing.h"
 #include "session/health.h"
 #include "session/input_source.h"
@@ -68,10 +69,14 @@ class Workbench : public QObject {
 
   PlanEditing& editing() { return editing_; }
   const PlanDraft& draft() const { return editing_.draft(); }
-  // Hands the plan over when (and only when) the draft allows it; writes it to the outbox.
+  // Hands the plan to the robot target (settings: the simulated arm or rosbridge) when, and only
+  // when, the draft allows it, under an approval bound to this frame's scene and the operator;
+  // records the sent plan and its approval in the outbox folder.
   bool send();
   QString lastSentPath() const { return lastSent_; }
-  // The stop key: cancels the loop and voids every approval.
+  ExecutionController& execution() { return execution_; }
+  const ExecutionController& execution() const { return execution_; }
+  // The stop key: stops the arm, cancels the loop and voids every approval.
   void stop();
 
   void selectStep(int row);
@@ -119,6 +124,7 @@ class Workbench : public QObject {
   int selectedStep_ = -1;
   QString lastSent_;
   std::array<ComponentStatus, kComponentCount> statuses_;
+  ExecutionController execution_;
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<CancelFlag> cancel_;
@@ -131,6 +137,8 @@ class Workbench : public QObject {
   void onLoopEvent(const loop::LoopEvent& event);
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();
+  void applyRobotTarget();
+  void onExecutionEvent(const robot::ExecutionEvent& e);
   void applyPendingSession();
   Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
 };

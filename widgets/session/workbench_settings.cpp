@@ -2,6 +2,7 @@
 
 #include "common/resources.h"
 #include "confidence/confidence.h"
+#include "robot/arm_model.h"
 
 #include <QFile>
 
@@ -64,7 +65,15 @@ plan::VerifierSettings WorkbenchSettings::verifierSettings() const {
   v.maxForceN = constraints.maxGripForceN;
   v.fragileForceN = constraints.fragileGripForceN;
   v.obstacleClearance = constraints.minObstacleDistanceM;
+  static const auto panda = std::make_shared<robot::ArmModel>(robot::ArmModel::panda());
+  v.reachable = robot::reachabilityCheck(panda);
   return v;
+}
+
+std::string WorkbenchSettings::operatorOrLogin() const {
+  if (!operatorName.empty()) return operatorName;
+  const QString login = qEnvironmentVariable("USER", qEnvironmentVariable("USERNAME"));
+  return login.isEmpty() ? std::string("operator") : login.toStdString();
 }
 
 loop::LoopSettings WorkbenchSettings::loopSettings() const {
@@ -93,6 +102,13 @@ Status WorkbenchSettings::validate() const {
   if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
   if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");
   if (!(rgbdDepthScale > 0)) return makeError("RGB-D depth scale: expected a positive number");
+  if (robotTarget != "sim" && robotTarget != "rosbridge")
+    return makeError("robot target: expected sim or rosbridge, got '" + robotTarget + "'");
+  if (robotTarget == "rosbridge" && rosbridgeUrl.rfind("ws://", 0) != 0 && rosbridgeUrl.rfind("wss://", 0) != 0)
+    return makeError("rosbridge URL: expected ws://HOST:PORT, got '" + rosbridgeUrl + "'");
+  for (const std::string* topic : {&rosPlanTopic, &rosStatusTopic, &rosStopTopic})
+    if (topic->empty() || (*topic)[0] != '/')
+      return makeError("rosbridge topic: expected a name starting with '/', got '" + *topic + "'");
   return {};
 }
 
@@ -119,6 +135,12 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults) 
   out.tau = readNumber(s, "loop/tau", out.tau);
   out.archivePath = readString(s, "archive/path", out.archivePath);
   out.outboxFolder = readString(s, "robot/outbox", out.outboxFolder);
+  out.robotTarget = readString(s, "robot/target", out.robotTarget);
+  out.rosbridgeUrl = readString(s, "robot/rosbridge_url", out.rosbridgeUrl);
+  out.rosPlanTopic = readString(s, "robot/plan_topic", out.rosPlanTopic);
+  out.rosStatusTopic = readString(s, "robot/status_topic", out.rosStatusTopic);
+  out.rosStopTopic = readString(s, "robot/stop_topic", out.rosStopTopic);
+  out.operatorName = readString(s, "robot/operator", out.operatorName);
   out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
   out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
   if (!out.validate()) return defaults;  // a hand-edited store never leaves nonsense in force
@@ -146,6 +168,12 @@ void saveSettings(QSettings& s, const WorkbenchSettings& in) {
   s.setValue("loop/tau", in.tau);
   s.setValue("archive/path", qs(in.archivePath));
   s.setValue("robot/outbox", qs(in.outboxFolder));
+  s.setValue("robot/target", qs(in.robotTarget));
+  s.setValue("robot/rosbridge_url", qs(in.rosbridgeUrl));
+  s.setValue("robot/plan_topic", qs(in.rosPlanTopic));
+  s.setValue("robot/status_topic", qs(in.rosStatusTopic));
+  s.setValue("robot/stop_topic", qs(in.rosStopTopic));
+  s.setValue("robot/operator", qs(in.operatorName));
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
   s.sync();
@@ -159,6 +187,8 @@ Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const Workbe
     if (j.contains("vlm_model")) s.vlm.model = j.at("vlm_model").get<std::string>();
     if (j.contains("supervisor")) s.supervisorKind = j.at("supervisor").get<std::string>();
     if (j.contains("strategy")) s.strategy = j.at("strategy").get<std::string>();
+    if (j.contains("robot_target")) s.robotTarget = j.at("robot_target").get<std::string>();
+    if (j.contains("rosbridge_url")) s.rosbridgeUrl = j.at("rosbridge_url").get<std::string>();
     if (j.contains("weights")) s.weights = j.at("weights").get<std::string>();
     if (j.contains("max_iterations")) s.maxIterations = j.at("max_iterations").get<int>();
     if (j.contains("tau")) s.tau = j.at("tau").get<double>();

@@ -26,12 +26,19 @@ struct WorkbenchSettings {
   int maxIterations = 5;
   double tau = 0.8;
   std::string archivePath;   // "" = no archive
-  std::string outboxFolder;  // where Send writes approved plans; "" = the user's data folder
+  std::string outboxFolder;  // where Send records each sent plan and its approval; "" = user data
+  std::string robotTarget = "sim";  // "sim" (the simulated arm) or "rosbridge"
+  std::string rosbridgeUrl = "ws://127.0.0.1:9090";
+  std::string rosPlanTopic = "/groundwork/plan";
+  std::string rosStatusTopic = "/groundwork/status";
+  std::string rosStopTopic = "/groundwork/stop";
+  std::string operatorName;  // recorded with every approval; "" = the login name
   double rgbdDepthScale = 5000;
   std::string rgbdIntrinsics = "525,525,319.5,239.5";
 
-  // The verifier's limits follow the constraints the prompt states.
+  // The verifier's limits follow the constraints the prompt states; the Panda's reach is checked.
   plan::VerifierSettings verifierSettings() const;
+  std::string operatorOrLogin() const;
   loop::LoopSettings loopSettings() const;
   // Checks ranges and names; the message names the setting.
   Status validate() const;

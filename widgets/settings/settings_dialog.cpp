@@ -103,7 +103,21 @@ QWidget* SettingsDialog::robotPage() {
   }
   outbox_ = new QLineEdit(qs(base_.outboxFolder), page);
   outbox_->setPlaceholderText(tr("default: the user's data folder/outbox"));
-  f->addRow(tr("Outbox for sent plans"), outbox_);
+  f->addRow(tr("Record of sent plans"), outbox_);
+  robotTarget_ = kinds(page, {QStringLiteral("sim"), QStringLiteral("rosbridge")}, base_.robotTarget);
+  robotTarget_->setToolTip(tr("sim: the simulated arm; rosbridge: a robot behind a rosbridge server"));
+  f->addRow(tr("Send plans to"), robotTarget_);
+  rosUrl_ = new QLineEdit(qs(base_.rosbridgeUrl), page);
+  f->addRow(tr("rosbridge URL"), rosUrl_);
+  rosPlanTopic_ = new QLineEdit(qs(base_.rosPlanTopic), page);
+  f->addRow(tr("Plan topic"), rosPlanTopic_);
+  rosStatusTopic_ = new QLineEdit(qs(base_.rosStatusTopic), page);
+  f->addRow(tr("Status topic"), rosStatusTopic_);
+  rosStopTopic_ = new QLineEdit(qs(base_.rosStopTopic), page);
+  f->addRow(tr("Stop topic"), rosStopTopic_);
+  operator_ = new QLineEdit(qs(base_.operatorName), page);
+  operator_->setPlaceholderText(tr("default: the login name"));
+  f->addRow(tr("Operator (on approvals)"), operator_);
   return page;
 }
 
@@ -148,6 +162,12 @@ WorkbenchSettings SettingsDialog::settings() const {
     s.constraints.safeMax[a] = safeMax_[static_cast<std::size_t>(a)]->value();
   }
   s.outboxFolder = text(outbox_);
+  s.robotTarget = robotTarget_->currentText().toStdString();
+  s.rosbridgeUrl = text(rosUrl_);
+  s.rosPlanTopic = text(rosPlanTopic_);
+  s.rosStatusTopic = text(rosStatusTopic_);
+  s.rosStopTopic = text(rosStopTopic_);
+  s.operatorName = text(operator_);
   s.weights = text(weights_);
   s.strategy = strategy_->currentText().toStdString();
   s.maxIterations = iterations_->value();

@@ -30,8 +30,9 @@ class SettingsDialog : public QDialog {
 
  private:
   WorkbenchSettings base_;
-  QComboBox *vlmKind_, *slmKind_, *strategy_;
+  QComboBox *vlmKind_, *slmKind_, *strategy_, *robotTarget_;
   QLineEdit *vlmUrl_, *vlmModel_, *vlmKey_, *slmUrl_, *slmModel_, *weights_, *prompts_, *archive_, *outbox_;
+  QLineEdit *rosUrl_, *rosPlanTopic_, *rosStatusTopic_, *rosStopTopic_, *operator_;
   QCheckBox* rememberKey_;
   QDoubleSpinBox *maxForce_, *fragileForce_, *clearance_, *tau_;
   std::array<QDoubleSpinBox*, 3> safeMin_{}, safeMax_{};

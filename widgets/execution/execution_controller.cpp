@@ -1,0 +1,161 @@
+#include "execution/execution_controller.h"
+
+#include "core/sha256.h"
+
+namespace gw::ui {
+namespace {
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+constexpr int kSimTickMs = 33;  // ~30 animation frames a second
+
+}  // namespace
+
+ExecutionController::ExecutionController(QObject* parent)
+    : QObject(parent), arm_(std::make_shared<robot::ArmModel>(robot::ArmModel::panda())) {
+  simTimer_.setInterval(kSimTickMs);
+  connect(&simTimer_, &QTimer::timeout, this, [this] { tickSimulation(); });
+}
+
+ExecutionController::~ExecutionController() {
+  if (running_) stop(tr("the workbench closed"));
+}
+
+void ExecutionController::setArmModel(std::shared_ptr<const robot::ArmModel> model) {
+  if (model && !running_) arm_ = std::move(model);
+}
+
+Status ExecutionController::setTarget(const RobotTarget& target) {
+  if (running_) return makeError("a plan is executing: stop it before changing the robot target");
+  target_ = target;
+  executor_.reset();
+  client_.reset();
+  if (target_.kind == RobotTarget::Kind::Rosbridge) {
+    const QUrl url(qs(target_.url));
+    if (!url.isValid() || (url.scheme() != "ws" && url.scheme() != "wss"))
+      return makeError("rosbridge URL: expected ws://HOST:PORT, got '" + target_.url + "'");
+    connectRosbridge();
+  } else {
+    emit linkStatus(true, targetDescription() + tr(": ready"));
+  }
+  return {};
+}
+
+void ExecutionController::connectRosbridge() {
+  client_ = std::make_unique<link::RosbridgeClient>();
+  executor_ = std::make_unique<link::RosbridgeExecutor>(*client_, authority_, target_.topics);
+  connect(executor_.get(), &link::RosbridgeExecutor::event, this,
+          [this](const robot::ExecutionEvent& e) { onEvent(e); });
+  connect(client_.get(), &link::RosbridgeClient::stateChanged, this,
+          [this](link::RosbridgeClient::State s) {
+            using S = link::RosbridgeClient::State;
+            emit linkStatus(s == S::Connected,
+                            s == S::Connected    ? tr("connected to %1").arg(qs(target_.url))
+                            : s == S::Connecting ? tr("connecting to %1 ...").arg(qs(target_.url))
+                                                 : tr("not connected to %1").arg(qs(target_.url)));
+          });
+  connect(client_.get(), &link::RosbridgeClient::linkLost, this, [this](const QString& why) {
+    emit linkStatus(false, tr("link to %1 lost: %2").arg(qs(target_.url), why));
+  });
+  client_->connectTo(QUrl(qs(target_.url)));
+  emit linkStatus(false, tr("connecting to %1 ...").arg(qs(target_.url)));
+}
+
+QString ExecutionController::targetDescription() const {
+  if (target_.kind == RobotTarget::Kind::Rosbridge)
+    return tr("the robot at %1 (rosbridge)").arg(qs(target_.url));
+  return tr("the simulated arm (%1)").arg(qs(arm_->name()));
+}
+
+Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const plan::Scene& scene,
+                                                  const std::string& sceneJson,
+                                                  const std::string& operatorName) {
+  if (running_) return makeError("a plan is executing: stop it or wait for its end");
+  if (!draft.canSend()) return makeError("not sent: " + draft.sendBlocker());
+  const plan::Plan plan = draft.toPlan();
+  auto approval = robot::makeApproval(plan, sha256Hex(sceneJson), scene.path, operatorName);
+  if (!approval) return Error{approval.error()};
+  if (target_.kind == RobotTarget::Kind::Rosbridge && (!client_ || !client_->isConnected()))
+    return makeError("not sent: " + targetDescription().toStdString() + " is not connected");
+  authority_.grant(*approval);
+  grantedRevision_ = draft.revision();
+  grantedHash_ = approval->planSha256;
+  currentStep_ = -1;
+  if (target_.kind == RobotTarget::Kind::Simulated) {
+    sim_ = std::make_unique<robot::SimulatedArm>(arm_, scene, target_.faults);
+    if (auto st = sim_->start(plan, approval->id, authority_); !st) {
+      authority_.revoke("the simulated arm refused the plan");
+      for (const auto& e : sim_->advance(0)) onEvent(e);
+      return makeError(st.error());
+    }
+    setRunning(true);
+    simClock_.start();
+    simTimer_.start();
+    tickSimulation();
+  } else {
+    setRunning(true);
+    executor_->execute(plan, approval->id);
+  }
+  return approval;
+}
+
+void ExecutionController::draftChanged(const PlanDraft& draft) {
+  if (!authority_.current()) return;
+  std::string why;
+  if (draft.revision() != grantedRevision_ ||
+      robot::planContentHash(draft.toPlan()) != grantedHash_)
+    why = "the plan or its scene changed after it was sent";
+  else if (!draft.canSend())
+    why = "a step is no longer approved (" + draft.sendBlocker() + ")";
+  if (why.empty()) return;
+  authority_.revoke(why);
+  if (running_) stop(qs(why));
+}
+
+void ExecutionController::stop(const QString& why) {
+  authority_.revoke(why.toStdString());
+  if (sim_ && sim_->running()) {
+    sim_->stop();
+    tickSimulation();
+  }
+  if (executor_) executor_->stop();  // publishes a stop at once, running or not
+}
+
+std::optional<robot::ArmState> ExecutionController::armState() const {
+  if (!sim_) return std::nullopt;
+  return sim_->state();
+}
+
+void ExecutionController::advanceSimulation(double seconds) {
+  if (!sim_) return;
+  for (const auto& e : sim_->advance(seconds)) onEvent(e);
+  emit armMoved();
+}
+
+void ExecutionController::tickSimulation() {
+  if (!sim_) return;
+  const double dt = simClock_.isValid() ? simClock_.restart() / 1000.0 : 0.0;
+  advanceSimulation(dt * target_.simulationSpeed);
+}
+
+void ExecutionController::onEvent(const robot::ExecutionEvent& e) {
+  using K = robot::ExecutionEvent::Kind;
+  if (e.kind == K::StepStarted) {
+    currentStep_ = e.step;
+    if (sim_) ++simSteps_;
+  }
+  emit event(e);
+  if (robot::isTerminal(e.kind)) {
+    simTimer_.stop();
+    authority_.revoke(std::string("the run ended (") + robot::executionEventName(e.kind) + ")");
+    setRunning(false);
+  }
+}
+
+void ExecutionController::setRunning(bool running) {
+  if (running_ == running) return;
+  running_ = running;
+  emit runningChanged(running);
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,100 @@
+// The robot side of the workbench: sends the operator's fully approved plan to the chosen arm
+// (the simulated arm, or a robot behind rosbridge), follows its progress and stops it. It holds
+// the ExecutionAuthority: Send grants an approval for exactly the plan in the draft, and any later
+// change of the draft (an edit, a rejected step, a new frame, a moved marker) or Stop voids it, so
+// the arm's side refuses every further step. Qt Core only: the GUI and the tests drive it alike.
+#pragma once
+
+#include "link/rosbridge_client.h"
+#include "link/rosbridge_executor.h"
+#include "plan/plan_draft.h"
+#include "robot/approval.h"
+#include "robot/arm_model.h"
+#include "robot/execution.h"
+#include "robot/sim_arm.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QTimer>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace gw::ui {
+
+struct RobotTarget {
+  enum class Kind { Simulated, Rosbridge };
+  Kind kind = Kind::Simulated;
+  std::string url = "ws://127.0.0.1:9090";  // rosbridge only
+  link::RosbridgeTopics topics;
+  robot::SimFaults faults;       // simulated arm only
+  double simulationSpeed = 1.0;  // simulated seconds per wall-clock second
+};
+
+class ExecutionController : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit ExecutionController(QObject* parent = nullptr);
+  ~ExecutionController() override;
+
+  // The arm model the simulated arm uses (and the verifier's reach check); Panda by default.
+  void setArmModel(std::shared_ptr<const robot::ArmModel> model);
+  std::shared_ptr<const robot::ArmModel> armModel() const { return arm_; }
+  // Refused while a plan runs. A rosbridge target connects at once (and keeps reconnecting).
+  Status setTarget(const RobotTarget& target);
+  const RobotTarget& target() const { return target_; }
+  // "the simulated arm (Franka Emika Panda)" or "the robot at ws://host:port (rosbridge)".
+  QString targetDescription() const;
+
+  // Sends the draft's plan if the draft allows it (every step approved at this revision, the
+  // verifier clean), recording the approval under `operatorName` bound to `sceneJson` (the frame's
+  // scene). Returns the approval, or why nothing was sent.
+  Result<robot::Approval> send(const PlanDraft& draft, const plan::Scene& scene,
+                               const std::string& sceneJson, const std::string& operatorName);
+  // The draft changed (after any edit, approval change or scene change): the approval in force
+  // holds only while the draft is still the sent plan, fully approved, at the same revision.
+  void draftChanged(const PlanDraft& draft);
+  // Voids the approval and stops the arm now (rosbridge: a stop is published at once).
+  void stop(const QString& why);
+
+  bool running() const { return running_; }
+  int currentStep() const { return currentStep_; }  // 0-based, -1 when none
+  std::optional<robot::ArmState> armState() const;
+  const robot::ExecutionAuthority& authority() const { return authority_; }
+  // What reached the arm: steps the simulated arm started, messages the rosbridge executor sent.
+  std::uint64_t simulatedStepsStarted() const { return simSteps_; }
+  const link::RosbridgeExecutor* rosbridge() const { return executor_.get(); }
+  const link::RosbridgeClient* client() const { return client_.get(); }
+  // Runs the simulated arm `seconds` further at once (tests; the GUI uses the timer).
+  void advanceSimulation(double seconds);
+
+ signals:
+  void event(const gw::robot::ExecutionEvent& e);
+  void armMoved();                 // armState() changed
+  void runningChanged(bool running);
+  void linkStatus(bool ok, const QString& text);  // the robot link's health, one line
+
+ private:
+  std::shared_ptr<const robot::ArmModel> arm_;
+  RobotTarget target_;
+  robot::ExecutionAuthority authority_;
+  std::uint64_t grantedRevision_ = 0;
+  std::string grantedHash_;
+  std::unique_ptr<robot::SimulatedArm> sim_;
+  std::unique_ptr<link::RosbridgeClient> client_;
+  std::unique_ptr<link::RosbridgeExecutor> executor_;
+  QTimer simTimer_;
+  QElapsedTimer simClock_;
+  bool running_ = false;
+  int currentStep_ = -1;
+  std::uint64_t simSteps_ = 0;
+
+  void connectRosbridge();
+  void onEvent(const robot::ExecutionEvent& e);
+  void tickSimulation();
+  void setRunning(bool running);
+};
+
+}  // namespace gw::ui

@@ -1,0 +1,132 @@
+#include "execution/execution_panel.h"
+
+#include "common/resources.h"
+#include "session/workbench.h"
+
+#include <QColor>
+#include <QDateTime>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace gw::ui {
+namespace {
+
+constexpr int kMaxLogLines = 500;
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+}  // namespace
+
+ExecutionPanel::ExecutionPanel(Workbench& workbench, QWidget* parent)
+    : QWidget(parent), workbench_(workbench) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  target_ = new QLabel(this);
+  target_->setObjectName(QStringLiteral("executionTarget"));
+  link_ = new QLabel(this);
+  link_->setObjectName(QStringLiteral("executionLink"));
+  link_->setWordWrap(true);
+  state_ = new QLabel(tr("Nothing sent yet."), this);
+  state_->setObjectName(QStringLiteral("executionState"));
+  state_->setWordWrap(true);
+  stop_ = new QPushButton(icon(QStringLiteral("stop")), tr("Stop (F12)"), this);
+  stop_->setObjectName(QStringLiteral("executionStop"));
+  stop_->setStyleSheet(QStringLiteral("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 6px 14px; }"));
+  stop_->setToolTip(tr("Stops the arm now and voids the approval"));
+  auto* top = new QHBoxLayout;
+  auto* labels = new QVBoxLayout;
+  labels->addWidget(target_);
+  labels->addWidget(link_);
+  top->addLayout(labels, 1);
+  top->addWidget(stop_);
+  layout->addLayout(top);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  progress_->setFormat(tr("%v / %m steps"));
+  layout->addWidget(progress_);
+  layout->addWidget(state_);
+  steps_ = new QListWidget(this);
+  steps_->setObjectName(QStringLiteral("executionSteps"));
+  layout->addWidget(steps_, 2);
+  log_ = new QPlainTextEdit(this);
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(kMaxLogLines);
+  log_->setObjectName(QStringLiteral("executionLog"));
+  layout->addWidget(log_, 1);
+
+  ExecutionController& x = workbench_.execution();
+  target_->setText(tr("Target: %1").arg(x.targetDescription()));
+  link_->setText(workbench_.status(Component::Robot).reason);
+  connect(stop_, &QPushButton::clicked, &workbench_, &Workbench::stop);
+  connect(&workbench_, &Workbench::planSent, this, [this](const QString&) { onSent(); });
+  connect(&x, &ExecutionController::event, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
+  connect(&x, &ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
+    target_->setText(tr("Target: %1").arg(workbench_.execution().targetDescription()));
+    link_->setText(text);
+    link_->setStyleSheet(ok ? QStringLiteral("color: #2e7d32;") : QStringLiteral("color: #b26a00;"));
+  });
+}
+
+QString ExecutionPanel::linkText() const { return link_->text(); }
+QString ExecutionPanel::stateText() const { return state_->text(); }
+
+void ExecutionPanel::onSent() {
+  const PlanDraft& d = workbench_.draft();
+  steps_->clear();
+  for (std::size_t i = 0; i < d.size(); ++i)
+    steps_->addItem(QStringLiteral("%1  %2  -  pending").arg(i + 1).arg(qs(d.step(i).actionText)));
+  progress_->setRange(0, std::max<int>(1, static_cast<int>(d.size())));
+  progress_->setValue(0);
+  const auto approval = workbench_.execution().authority().current();
+  state_->setText(tr("Sent to %1 under approval %2.")
+                      .arg(workbench_.execution().targetDescription(),
+                           approval ? qs(approval->id) : tr("(none)")));
+  appendLog(state_->text());
+}
+
+void ExecutionPanel::markStep(int row, const QString& state, const QColor& colour) {
+  QListWidgetItem* item = steps_->item(row);
+  if (!item) return;
+  QString text = item->text();
+  const int dash = text.lastIndexOf(QStringLiteral("  -  "));
+  if (dash >= 0) text.truncate(dash);
+  item->setText(text + QStringLiteral("  -  ") + state);
+  item->setBackground(colour);
+  steps_->scrollToItem(item);
+}
+
+void ExecutionPanel::onEvent(const robot::ExecutionEvent& e) {
+  using K = robot::ExecutionEvent::Kind;
+  const QString text = qs(e.message);
+  switch (e.kind) {
+    case K::StepStarted:
+      markStep(e.step, tr("running"), QColor(255, 236, 153));
+      steps_->setCurrentRow(e.step);
+      break;
+    case K::StepDone:
+      markStep(e.step, tr("done"), QColor(200, 230, 201));
+      progress_->setValue(e.step + 1);
+      break;
+    case K::StepFailed: markStep(e.step, tr("FAILED"), QColor(255, 205, 210)); break;
+    case K::Finished: progress_->setValue(progress_->maximum()); break;
+    default: break;
+  }
+  if (robot::isTerminal(e.kind) || e.kind == K::Started) {
+    state_->setText(QStringLiteral("%1: %2").arg(qs(robot::executionEventName(e.kind)), text));
+    const bool bad = e.kind == K::StepFailed || e.kind == K::LinkLost;
+    state_->setStyleSheet(bad ? QStringLiteral("color: #c62828; font-weight: bold;") : QString());
+  }
+  appendLog(text);
+}
+
+void ExecutionPanel::appendLog(const QString& line) {
+  log_->appendPlainText(QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss.zzz  ")) + line);
+}
+
+}  // namespace gw::ui

@@ -1,0 +1,47 @@
+// The execution dock: where the plan goes (the simulated arm or the rosbridge URL) and the link's
+// state, each sent step with its progress (the one the arm runs highlighted), the run's events,
+// and Stop, which stops the arm at once and voids the approval.
+#pragma once
+
+#include "robot/execution.h"
+
+#include <QWidget>
+
+class QLabel;
+class QListWidget;
+class QPlainTextEdit;
+class QProgressBar;
+class QPushButton;
+
+namespace gw::ui {
+
+class Workbench;
+
+class ExecutionPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ExecutionPanel(Workbench& workbench, QWidget* parent = nullptr);
+
+  QListWidget& steps() { return *steps_; }
+  QString linkText() const;
+  QString stateText() const;
+  QPushButton& stopButton() { return *stop_; }
+
+ private:
+  Workbench& workbench_;
+  QLabel* target_;
+  QLabel* link_;
+  QLabel* state_;
+  QListWidget* steps_;
+  QProgressBar* progress_;
+  QPlainTextEdit* log_;
+  QPushButton* stop_;
+
+  void onSent();
+  void onEvent(const robot::ExecutionEvent& e);
+  void markStep(int row, const QString& state, const QColor& colour);
+  void appendLog(const QString& line);
+};
+
+}  // namespace gw::ui
