@@ -12,6 +12,7 @@
 #include <QImage>
 #include <QRegularExpression>
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
@@ -38,6 +39,8 @@ int runScreenshot(int argc, char** argv) {
       {"size", "Window size in pixels (default 1600x1000).", "WxH", "1600x1000"},
       {"out", "The PNG to write.", "FILE"},
       {"timeout", "Seconds allowed for perception and the loop (default 300).", "S", "300"},
+      {"execute-for", "After the loop, approve every step as the operator would, send the plan "
+                      "to the simulated arm and run it this many simulated seconds.", "S"},
   });
   if (auto code = parseOrExit(p, app.arguments(),
                               "Renders the workbench window with FILE opened (and, with --task, the loop run to "
@@ -64,6 +67,15 @@ int runScreenshot(int argc, char** argv) {
   if (p.isSet("task")) {
     if (!wb.run(p.value("task"))) return fail("the loop could not start on " + p.value("scene").toStdString());
     if (!wb.waitUntilIdle(timeoutMs)) return fail("the loop took longer than --timeout");
+  }
+  if (p.isSet("execute-for")) {
+    const double seconds = p.value("execute-for").toDouble(&ok);
+    if (!ok || seconds < 0 || seconds > 3600) return usage("--execute-for: simulated seconds in [0, 3600]");
+    if (wb.execution().target().kind != ui::RobotTarget::Kind::Simulated)
+      return usage("--execute-for runs the simulated arm only");
+    if (!wb.editing().approveAll() || !wb.send())
+      return fail("the plan could not be sent: " + wb.draft().sendBlocker());
+    for (double t = 0; t < seconds; t += 0.05) wb.execution().advanceSimulation(std::min(0.05, seconds - t));
   }
   QApplication::processEvents();
   const QImage shot = window.grab().toImage();

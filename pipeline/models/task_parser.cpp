@@ -33,9 +33,16 @@ const char* kTargetWords[] = {" on top of ", " onto ", " on ", " into ", " insid
 
 bool isWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
 
+// Lower case; '_' and the hyphen of hyphenated words become spaces, but a minus sign before a
+// number stays ("[0.4, -0.2, 0.1]").
 std::string normalizeText(const std::string& s) {
   std::string out;
-  for (unsigned char c : s) out += (c == '_' || c == '-') ? ' ' : static_cast<char>(std::tolower(c));
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const bool minus = c == '-' && i + 1 < s.size() &&
+                       (std::isdigit(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '.');
+    out += (c == '_' || (c == '-' && !minus)) ? ' ' : static_cast<char>(std::tolower(c));
+  }
   return out;
 }
 

@@ -189,6 +189,10 @@ void OfflinePlannerTest::reads_clauses_objects_and_numbers_from_task_text() {
   QCOMPARE(parsed.intents[2].kind, gw::IntentKind::PlaceAt);
   QCOMPARE(parsed.intents[2].object, 1);
   QVERIFY(parsed.intents[2].point.isApprox(Eigen::Vector3d(0.2, 0.1, 0.3)));
+  // A minus sign before a number is a sign, not a hyphen.
+  const auto negative = gw::parseTask("place the red cup at [0.4, -0.2, 0.1]", names);
+  QCOMPARE(negative.intents.size(), std::size_t(1));
+  QVERIFY(negative.intents[0].point.isApprox(Eigen::Vector3d(0.4, -0.2, 0.1)));
   const auto huge = gw::parseTask(std::string(10000, 'a'), names);
   QVERIFY(huge.intents.empty());
   QVERIFY(!huge.problems.empty());

@@ -18,6 +18,8 @@ ExecutionController::ExecutionController(QObject* parent)
 }
 
 ExecutionController::~ExecutionController() {
+  // Nothing may outlive the workbench: the arm is stopped, but no one is told any more.
+  blockSignals(true);
   if (running_) stop(tr("the workbench closed"));
 }
 

@@ -205,8 +205,11 @@ void PlanEditor::refresh() {
   redo_->setEnabled(workbench_.editing().undoStack().canRedo());
   send_->setEnabled(idle && !workbench_.execution().running() && d.canSend());
   const std::string why = d.sendBlocker();
-  blocker_->setText(why.empty() ? tr("Ready to send: every step approved, the verifier found nothing.")
-                                : tr("Send is disabled: %1").arg(QString::fromStdString(why)));
+  if (workbench_.execution().running())
+    blocker_->setText(tr("Executing on %1: Stop with F12.").arg(workbench_.execution().targetDescription()));
+  else
+    blocker_->setText(why.empty() ? tr("Ready to send: every step approved, the verifier found nothing.")
+                                  : tr("Send is disabled: %1").arg(QString::fromStdString(why)));
   QStringList plan;
   if (has)
     for (const auto& f : d.planFindings()) plan << QString::fromStdString(f.message);
