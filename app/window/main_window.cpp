@@ -17,6 +17,8 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QInputDialog>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMimeData>
 #include <QSettings>
@@ -110,6 +112,9 @@ void MainWindow::createMenus() {
   file->addAction(frames_->openSessionAction());
   file->addAction(frames_->saveSessionAction());
   file->addAction(frames_->openArchivedAction());
+  QAction* live = file->addAction(ui::icon(QStringLiteral("open")), tr("Open live stream (rosbridge)..."));
+  live->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+  connect(live, &QAction::triggered, this, &MainWindow::openLiveStream);
   file->addSeparator();
   QAction* settings = file->addAction(ui::icon(QStringLiteral("settings")), tr("Settings..."));
   settings->setShortcut(QKeySequence::Preferences);
@@ -132,6 +137,17 @@ void MainWindow::createMenus() {
   view->addSeparator();
   QAction* reset = view->addAction(tr("Reset layout"));
   connect(reset, &QAction::triggered, this, &MainWindow::defaultLayout);
+}
+
+// Camera topics as a RealSense driver publishes them (RosLiveSourceSettings' defaults); the URL is
+// asked for, starting from the robot link's.
+void MainWindow::openLiveStream() {
+  bool ok = false;
+  const QString url = QInputDialog::getText(
+      this, tr("Open live stream"),
+      tr("rosbridge server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
+      QString::fromStdString(workbench_->settings().rosbridgeUrl), &ok);
+  if (ok) workbench_->openLive(url.trimmed(), link::RosLiveSourceSettings{});
 }
 
 void MainWindow::openSettings() {

@@ -56,6 +56,7 @@ class MainWindow : public QMainWindow {
   void defaultLayout();
   void createMenus();
   void openSettings();
+  void openLiveStream();
 };
 
 }  // namespace gw::app

@@ -98,6 +98,7 @@ const char* inputKindName(InputKind kind) {
     case InputKind::Pcd: return "pcd";
     case InputKind::Rgbd: return "rgbd";
     case InputKind::Kitti: return "kitti";
+    case InputKind::Live: return "live";
   }
   return "pcd";
 }
@@ -132,6 +133,7 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const RgbdD
       opened = std::move(in);
       break;
     }
+    case InputKind::Live: return makeError("a live stream is opened with openLive, not from paths");
   }
   if (opened) opened->paths = paths;
   return opened;

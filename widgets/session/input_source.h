@@ -15,7 +15,7 @@
 
 namespace gw::ui {
 
-enum class InputKind { Scene, Pcd, Rgbd, Kitti };
+enum class InputKind { Scene, Pcd, Rgbd, Kitti, Live };
 const char* inputKindName(InputKind kind);
 
 // What an RGB-D pair needs besides its two files (the TUM defaults).
@@ -34,6 +34,25 @@ struct OpenedInput {
   std::string task;  // the scene file's task; "" when it has none
 
   std::string describe() const { return source ? source->describe() : std::string(); }
+};
+
+// One frame held in memory: the snapshot of a live stream that perception works on, so that the
+// stream (which lives on the GUI thread) is never read from the perception thread.
+class SnapshotSource : public FrameSource {
+ public:
+  SnapshotSource(Frame frame, std::string description)
+      : frame_(std::move(frame)), description_(std::move(description)) {}
+  std::string describe() const override { return description_; }
+  int frameCount() const override { return 1; }
+  double frameRateHz() const override { return 0; }
+  Result<Frame> frame(int index) override {
+    if (index != 0) return makeError(description_ + ": a snapshot has only frame 0");
+    return frame_;
+  }
+
+ private:
+  Frame frame_;
+  std::string description_;
 };
 
 // Which kind `paths` are, without reading them: one .json scene file, one .pcd, a KITTI frame

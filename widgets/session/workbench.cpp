@@ -10,6 +10,8 @@
 #include <QElapsedTimer>
 #include <QStandardPaths>
 #include <QThread>
+#include <QTimer>
+#include <QUrl>
 
 namespace gw::ui {
 namespace {
@@ -48,7 +50,13 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   statuses_[static_cast<std::size_t>(Component::Supervisor)] = {Health::Ok, tr("idle")};
   statuses_[static_cast<std::size_t>(Component::Robot)] = {Health::Warn, tr("no robot target yet")};
   modelStatusFromSettings();
-  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) { execution_.draftChanged(draft()); });
+  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
+    execution_.draftChanged(draft());
+    if (liveSource_ && !perceiving() && !liveHolds()) liveSource_->setBusy(false);
+  });
+  connect(&execution_, &ExecutionController::runningChanged, this, [this](bool) {
+    if (liveSource_ && !perceiving() && !liveHolds()) liveSource_->setBusy(false);
+  });
   connect(&execution_, &ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     if (!execution_.running()) setStatus(Component::Robot, ok ? Health::Ok : Health::Warn, text);
   });
@@ -122,6 +130,7 @@ bool Workbench::open(const QStringList& paths) {
     emit message(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
     return false;
   }
+  closeLive();
   std::vector<std::string> list;
   for (const auto& p : paths) list.push_back(p.toStdString());
   RgbdDefaults rgbd;
@@ -139,6 +148,68 @@ bool Workbench::open(const QStringList& paths) {
   const int count = input_->source->frameCount();
   startPerception(input_->scene && input_->scene->isSequence ? 0 : count - 1);
   return true;
+}
+
+bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& topics) {
+  if (perceiving() || running() || execution_.running()) {
+    emit message(tr("busy: wait for the loop, the perception or the execution to end"));
+    return false;
+  }
+  const QUrl u(url);
+  if (!u.isValid() || (u.scheme() != QStringLiteral("ws") && u.scheme() != QStringLiteral("wss"))) {
+    setStatus(Component::Sensor, Health::Error, tr("live stream: expected ws://HOST:PORT, got '%1'").arg(url));
+    return false;
+  }
+  closeLive();
+  liveClient_ = std::make_unique<link::RosbridgeClient>();
+  liveSource_ = std::make_unique<link::RosLiveSource>(*liveClient_, topics);
+  liveFrames_ = 0;
+  connect(liveSource_.get(), &link::RosLiveSource::frameReady, this, [this] { onLiveFrame(); });
+  connect(liveSource_.get(), &link::RosLiveSource::error, this,
+          [this](const QString& why) { setStatus(Component::Sensor, Health::Warn, why); });
+  connect(liveClient_.get(), &link::RosbridgeClient::linkLost, this, [this, url](const QString& why) {
+    setStatus(Component::Sensor, Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
+  });
+  OpenedInput in;
+  in.kind = InputKind::Live;
+  in.paths = {url.toStdString()};
+  input_ = std::move(in);
+  frameIndex_ = -1;
+  liveClient_->connectTo(u);
+  setStatus(Component::Sensor, Health::Warn, tr("live stream %1: waiting for the first frame").arg(url));
+  emit inputOpened(url);
+  return true;
+}
+
+void Workbench::closeLive() {
+  liveSource_.reset();
+  if (liveClient_) liveClient_->disconnectFromServer();
+  liveClient_.reset();
+}
+
+bool Workbench::liveHolds() const {
+  if (running() || execution_.running()) return true;
+  const PlanDraft& d = draft();
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d.state(i) == StepState::Approved) return true;
+  return false;
+}
+
+void Workbench::onLiveFrame() {
+  if (!liveSource_ || !input_ || input_->kind != InputKind::Live) return;
+  if (perceiving() || liveHolds()) {
+    liveSource_->setBusy(true);  // the newest frame waits; older ones are dropped and counted
+    return;
+  }
+  auto frame = liveSource_->frame(0);
+  if (!frame) return;
+  liveSource_->setBusy(true);
+  ++liveFrames_;
+  input_->source = std::make_shared<SnapshotSource>(
+      std::move(frame).value(),
+      "live " + input_->paths.front() + ", frame " + std::to_string(liveFrames_) + " (" +
+          std::to_string(liveSource_->framesDropped()) + " dropped)");
+  startPerception(0);
 }
 
 bool Workbench::showFrame(int index) {
@@ -167,6 +238,9 @@ void Workbench::startPerception(int index) {
 void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> result) {
   if (perceptionThread_) perceptionThread_->wait();
   perceptionThread_ = nullptr;
+  if (liveSource_) QTimer::singleShot(0, this, [this] {
+    if (liveSource_ && !liveHolds()) liveSource_->setBusy(false);
+  });
   emit busyChanged(running());
   if (!result) {
     setStatus(Component::Sensor, Health::Error, qs(result.error()));

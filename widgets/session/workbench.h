@@ -6,6 +6,7 @@
 
 #include "dialogue/dialogue_log.h"
 #include "execution/execution_controller.h"
+#include "link/ros_frame_source.h"
 #include "plan/plan_editing.h"
 #include "session/health.h"
 #include "session/input_source.h"
@@ -53,6 +54,13 @@ class Workbench : public QObject {
   int frameIndex() const { return frameIndex_; }
   double frameRateHz() const;
   bool showFrame(int index);  // perceives frame `index` of the opened input
+  // Subscribes to camera (or point cloud) topics on a rosbridge server and perceives the newest
+  // frame whenever perception is free. The stream holds (frames are dropped and counted, never
+  // queued) while the loop runs, while any step is approved and while a plan executes, so that
+  // the scene under a plan never changes behind the operator's back.
+  bool openLive(const QString& url, const link::RosLiveSourceSettings& topics);
+  bool live() const { return liveSource_ != nullptr; }
+  const link::RosLiveSource* liveSource() const { return liveSource_.get(); }
   bool perceiving() const { return perceptionThread_ != nullptr; }
   std::shared_ptr<const SceneState> scene() const { return scene_; }
 
@@ -125,6 +133,9 @@ class Workbench : public QObject {
   QString lastSent_;
   std::array<ComponentStatus, kComponentCount> statuses_;
   ExecutionController execution_;
+  std::unique_ptr<link::RosbridgeClient> liveClient_;
+  std::unique_ptr<link::RosLiveSource> liveSource_;
+  int liveFrames_ = 0;
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<CancelFlag> cancel_;
@@ -138,6 +149,9 @@ class Workbench : public QObject {
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();
   void applyRobotTarget();
+  void onLiveFrame();
+  bool liveHolds() const;
+  void closeLive();
   void onExecutionEvent(const robot::ExecutionEvent& e);
   void applyPendingSession();
   Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
