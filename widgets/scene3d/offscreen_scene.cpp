@@ -1,17 +1,23 @@
 #include "scene3d/offscreen_scene.h"
 
 #include <vtkActor.h>
+#include <vtkAssembly.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCubeSource.h>
+#include <vtkCylinderSource.h>
+#include <vtkDiskSource.h>
 #include <vtkLineSource.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPointPicker.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkProp3DCollection.h>
+#include <vtkPropCollection.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -19,8 +25,11 @@
 #include <vtkSphereSource.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace gw::ui {
@@ -106,6 +115,69 @@ std::vector<vtkSmartPointer<vtkActor>> gripper(const Eigen::Vector3d& at, bool c
   return parts;
 }
 
+// Unit shapes shared by every part of the arm: a part is one actor whose matrix places and sizes
+// its shape, so moving the arm only rewrites matrices.
+struct UnitShapes {
+  vtkSmartPointer<vtkPolyDataMapper> cylinder = vtkSmartPointer<vtkPolyDataMapper>::New();
+  vtkSmartPointer<vtkPolyDataMapper> sphere = vtkSmartPointer<vtkPolyDataMapper>::New();
+  vtkSmartPointer<vtkPolyDataMapper> box = vtkSmartPointer<vtkPolyDataMapper>::New();
+
+  UnitShapes() {
+    vtkNew<vtkCylinderSource> c;  // along y from -0.5 to 0.5, radius 1
+    c->SetRadius(1);
+    c->SetHeight(1);
+    c->SetResolution(24);
+    c->Update();
+    cylinder->SetInputData(c->GetOutput());
+    vtkNew<vtkSphereSource> s;
+    s->SetRadius(1);
+    s->SetThetaResolution(20);
+    s->SetPhiResolution(14);
+    s->Update();
+    sphere->SetInputData(s->GetOutput());
+    vtkNew<vtkCubeSource> b;  // unit edges about the origin
+    b->Update();
+    box->SetInputData(b->GetOutput());
+  }
+
+  vtkPolyDataMapper* mapper(ArmSegment::Shape shape) const {
+    return shape == ArmSegment::Shape::Cylinder ? cylinder : shape == ArmSegment::Shape::Sphere ? sphere : box;
+  }
+};
+
+void colourPart(vtkActor* actor, ArmSegment::Part part) {
+  vtkProperty* p = actor->GetProperty();
+  switch (part) {
+    case ArmSegment::Part::Link: p->SetColor(0.74, 0.76, 0.8); break;
+    case ArmSegment::Part::Joint: p->SetColor(0.36, 0.38, 0.43); break;
+    case ArmSegment::Part::Palm: p->SetColor(0.55, 0.57, 0.62); break;
+    case ArmSegment::Part::Finger: p->SetColor(0.93, 0.93, 0.95); break;
+    case ArmSegment::Part::Held: p->SetColor(1.0, 0.55, 0.1); break;
+  }
+  p->SetSpecular(0.25);
+  p->SetSpecularPower(20);
+}
+
+void placePart(const ArmSegment& s, vtkMatrix4x4* m) {
+  Eigen::Affine3d a = Eigen::Affine3d::Identity();
+  if (s.shape == ArmSegment::Shape::Cylinder) {
+    const Eigen::Vector3d axis = s.to - s.from;
+    a.translate((s.from + s.to) / 2);
+    a.rotate(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), axis));
+    a.scale(Eigen::Vector3d(s.radius, axis.norm(), s.radius));
+  } else if (s.shape == ArmSegment::Shape::Sphere) {
+    a.translate(s.from);
+    a.scale(s.radius);
+  } else {
+    a = Eigen::Affine3d(s.pose.matrix());
+    a.scale(s.size);
+  }
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) m->SetElement(i, j, a(i, j));
+}
+
+using ArmLayout = std::vector<std::pair<ArmSegment::Part, ArmSegment::Shape>>;
+
 }  // namespace
 
 struct OffscreenScene::Impl {
@@ -119,6 +191,16 @@ struct OffscreenScene::Impl {
   double workspace[6] = {0, 1, -0.5, 0.5, 0, 0.5};  // what a reset frames: markers, path, base
   bool hasCloud = false;
   int width = 0, height = 0;
+  int cloudBuilds = 0;
+
+  UnitShapes units;
+  vtkNew<vtkAssembly> arm;  // in the renderer while armShown
+  bool armShown = false;
+  std::vector<vtkSmartPointer<vtkActor>> armParts;
+  ArmLayout armLayout;  // what armParts draw, to reuse them while it stays the same
+  std::vector<Waypoint> path;
+  std::optional<std::size_t> currentStep;
+  std::vector<vtkSmartPointer<vtkActor>> stepMarker;
 
   void setMarker(vtkSmartPointer<vtkActor>& slot, const std::optional<Eigen::Vector3d>& p, double r, double g,
                  double b) {
@@ -152,6 +234,7 @@ void OffscreenScene::setGeometry(const SceneGeometry& g, CloudColoring coloring,
   d.picker->InitializePickList();
   d.highlight = d.picked = nullptr;
   d.cloud = cloudActor(g.cloud, coloring);
+  ++d.cloudBuilds;
   d.renderer->AddActor(d.cloud);
   d.picker->AddPickList(d.cloud);
   d.hasCloud = !g.cloud.base.empty();
@@ -181,6 +264,9 @@ void OffscreenScene::setGeometry(const SceneGeometry& g, CloudColoring coloring,
     for (auto& part : gripper(w.position, w.gripperClosed, w.flagged)) d.renderer->AddActor(part);
     previous = w.position;
   }
+  d.path = g.path;
+  if (d.armShown) d.renderer->AddViewProp(d.arm);
+  placeStepMarker();
   if (reset) resetCamera();
 }
 
@@ -214,6 +300,85 @@ void OffscreenScene::setWorkspace(const SceneGeometry& g) {
 
 void OffscreenScene::setHighlight(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->highlight, p, 1, 0.92, 0.23); }
 void OffscreenScene::setPicked(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->picked, p, 1, 1, 1); }
+
+void OffscreenScene::setArm(const std::optional<ArmGlyph>& arm) {
+  Impl& d = *impl_;
+  const std::vector<ArmSegment> segments = arm ? armSegments(*arm) : std::vector<ArmSegment>{};
+  if (segments.empty()) {
+    if (d.armShown) d.renderer->RemoveViewProp(d.arm);
+    d.armShown = false;
+    return;
+  }
+  ArmLayout layout;
+  for (const auto& s : segments) layout.emplace_back(s.part, s.shape);
+  if (layout != d.armLayout) {  // a part came or went (an object was grasped): new actors
+    for (auto& a : d.armParts) d.arm->RemovePart(a);
+    d.armParts.clear();
+    for (const auto& s : segments) {
+      auto actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(d.units.mapper(s.shape));
+      colourPart(actor, s.part);
+      vtkNew<vtkMatrix4x4> m;
+      actor->SetUserMatrix(m);
+      d.arm->AddPart(actor);
+      d.armParts.push_back(actor);
+    }
+    d.armLayout = std::move(layout);
+  }
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    placePart(segments[i], d.armParts[i]->GetUserMatrix());
+    d.armParts[i]->Modified();
+  }
+  d.arm->Modified();  // the group rebuilds its paths to the moved parts
+  if (!d.armShown) d.renderer->AddViewProp(d.arm);
+  d.armShown = true;
+}
+
+void OffscreenScene::setCurrentStep(std::optional<std::size_t> row) {
+  impl_->currentStep = row;
+  placeStepMarker();
+}
+
+// A translucent yellow sphere with a flat ring about it, larger than the path's glyphs.
+void OffscreenScene::placeStepMarker() {
+  Impl& d = *impl_;
+  for (auto& a : d.stepMarker) d.renderer->RemoveActor(a);
+  d.stepMarker.clear();
+  if (!d.currentStep) return;
+  const Waypoint* at = nullptr;
+  for (const auto& w : d.path)
+    if (w.row <= *d.currentStep && (!at || w.row >= at->row)) at = &w;
+  if (!at || !at->position.allFinite()) return;
+  auto glow = sphere(at->position, 0.03, 1, 0.92, 0.23);
+  glow->GetProperty()->SetOpacity(0.35);
+  vtkNew<vtkDiskSource> disk;  // in its z = 0 plane: level with the table
+  disk->SetInnerRadius(0.036);
+  disk->SetOuterRadius(0.048);
+  disk->SetCircumferentialResolution(48);
+  auto ring = actorFor(disk, 1, 0.92, 0.23);
+  ring->SetPosition(at->position.x(), at->position.y(), at->position.z());
+  ring->GetProperty()->LightingOff();
+  d.stepMarker = {glow, ring};
+  for (auto& a : d.stepMarker) d.renderer->AddActor(a);
+}
+
+SceneCounts OffscreenScene::counts() const {
+  const Impl& d = *impl_;
+  SceneCounts c;
+  c.props = d.renderer->GetViewProps()->GetNumberOfItems();
+  c.armParts = d.arm->GetParts()->GetNumberOfItems();
+  c.cloudBuilds = d.cloudBuilds;
+  return c;
+}
+
+CameraPose OffscreenScene::camera() const {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  CameraPose pose;
+  cam->GetPosition(pose.position.data());
+  cam->GetFocalPoint(pose.focalPoint.data());
+  cam->GetViewUp(pose.viewUp.data());
+  return pose;
+}
 
 QImage OffscreenScene::render(int width, int height) {
   Impl& d = *impl_;

@@ -1,6 +1,7 @@
 // The VTK side of the 3D view: an offscreen render window (GLX, PLATFORM.md) holding the cloud,
-// the marker spheres, the base axes, the path polyline and the gripper glyphs, rendered into a
-// QImage. The camera is driven here (orbit, pan, zoom, reset) so that the widget stays thin.
+// the marker spheres, the base axes, the path polyline and the gripper glyphs, and the arm with the
+// step it is on, rendered into a QImage. The camera is driven here (orbit, pan, zoom, reset) so
+// that the widget stays thin.
 #pragma once
 
 #include "scene3d/scene_geometry.h"
@@ -16,6 +17,18 @@ namespace gw::ui {
 // True when an X display can be opened: VTK's GLX window aborts the process without one.
 bool renderingAvailable();
 
+// What the renderer holds, for tests that check what an update rebuilt.
+struct SceneCounts {
+  int props = 0;        // view props in the renderer (the arm's group counts as one)
+  int armParts = 0;     // actors in the arm's group
+  int cloudBuilds = 0;  // times the cloud actor was built
+};
+
+struct CameraPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), focalPoint = Eigen::Vector3d::Zero(),
+                  viewUp = Eigen::Vector3d::Zero();
+};
+
 class OffscreenScene {
  public:
   OffscreenScene();
@@ -28,6 +41,13 @@ class OffscreenScene {
                    const Eigen::Isometry3d& cameraToBase);
   void setHighlight(std::optional<Eigen::Vector3d> point);
   void setPicked(std::optional<Eigen::Vector3d> point);
+  // The arm in its own group of actors: an update moves (or, when its parts change, replaces)
+  // only those, never the cloud, so it can follow a running arm many times a second. Kept over
+  // setGeometry. nullopt hides it.
+  void setArm(const std::optional<ArmGlyph>& arm);
+  // Rings the waypoint of plan row `row` (the last move_to at or before it, so a grasp rings the
+  // point it grasps at); nullopt clears it. Kept over setGeometry, which may move the waypoint.
+  void setCurrentStep(std::optional<std::size_t> row);
 
   QImage render(int width, int height);
   // Where a base-frame point lands in the last rendered image; nullopt when behind the camera or
@@ -41,11 +61,15 @@ class OffscreenScene {
   void zoom(double factor);
   void resetCamera();
 
+  SceneCounts counts() const;
+  CameraPose camera() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 
   void setWorkspace(const SceneGeometry& geometry);
+  void placeStepMarker();
 };
 
 }  // namespace gw::ui

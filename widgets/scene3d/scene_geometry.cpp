@@ -93,4 +93,105 @@ SceneGeometry sceneGeometry(const SceneState* scene, const PlanDraft* draft, std
   return g;
 }
 
+namespace {
+
+bool finite(const Eigen::Isometry3d& f) { return f.matrix().allFinite(); }
+
+// Thick at the base, thinner towards the wrist; the segment ending at the tcp runs between the
+// fingers, so it stays a thin spindle that does not hide them.
+double linkRadius(std::size_t segment, std::size_t segments) {
+  if (segment + 1 == segments) return 0.012;
+  return std::max(0.03, 0.065 - 0.005 * static_cast<double>(segment));
+}
+
+ArmSegment boxSegment(ArmSegment::Part part, const Eigen::Isometry3d& frame, const Eigen::Vector3d& centre,
+                      const Eigen::Vector3d& size) {
+  ArmSegment s;
+  s.part = part;
+  s.shape = ArmSegment::Shape::Box;
+  s.pose = Eigen::Isometry3d::Identity();
+  s.pose.linear() = frame.linear();
+  s.pose.translation() = frame * centre;
+  s.size = size;
+  return s;
+}
+
+void addGripper(const Eigen::Isometry3d& tcp, double opening, std::vector<ArmSegment>& out) {
+  const double t = kFingerThickness, length = kFingerLength, width = 0.02;
+  for (double side : {-1.0, 1.0})
+    out.push_back(boxSegment(ArmSegment::Part::Finger, tcp, {0, side * (opening + t) / 2, -length / 2},
+                             {width, t, length}));
+  out.push_back(boxSegment(ArmSegment::Part::Palm, tcp, {0, 0, -length - 0.01}, {0.05, opening + 2 * t + 0.02, 0.02}));
+}
+
+void addHeld(const ArmGlyph& arm, std::vector<ArmSegment>& out) {
+  if (!arm.heldPosition || !arm.heldPosition->allFinite()) return;
+  const auto& e = arm.heldExtent;
+  const bool boxed = e && e->min.allFinite() && e->max.allFinite() && (e->max - e->min).minCoeff() > 0 &&
+                     (e->max - e->min).maxCoeff() < 2.0;
+  if (!boxed) {
+    ArmSegment s;
+    s.part = ArmSegment::Part::Held;
+    s.shape = ArmSegment::Shape::Sphere;
+    s.from = s.to = *arm.heldPosition;
+    s.radius = 0.03;
+    out.push_back(s);
+    return;
+  }
+  // The extent stays axis-aligned in the base frame: it is the box perception measured, carried.
+  out.push_back(boxSegment(ArmSegment::Part::Held, Eigen::Isometry3d::Identity(),
+                           *arm.heldPosition + (e->min + e->max) / 2, e->max - e->min));
+}
+
+}  // namespace
+
+std::vector<ArmSegment> armSegments(const ArmGlyph& arm) {
+  std::vector<ArmSegment> out;
+  const auto& frames = arm.linkFrames;
+  if (frames.empty() || frames.size() > kMaxArmFrames) return out;
+  const std::size_t segments = frames.size() - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    if (!finite(frames[i]) || !finite(frames[i + 1])) continue;
+    const Eigen::Vector3d a = frames[i].translation(), b = frames[i + 1].translation();
+    if ((b - a).norm() < 1e-6) continue;
+    ArmSegment s;
+    s.from = a;
+    s.to = b;
+    s.radius = linkRadius(i, segments);
+    out.push_back(s);
+  }
+  std::optional<Eigen::Vector3d> lastJoint;
+  for (std::size_t i = 1; i + 1 < frames.size(); ++i) {
+    if (!finite(frames[i])) continue;
+    const Eigen::Vector3d at = frames[i].translation();
+    if (lastJoint && (at - *lastJoint).norm() < 1e-3) continue;  // joints that share an origin
+    ArmSegment s;
+    s.part = ArmSegment::Part::Joint;
+    s.shape = ArmSegment::Shape::Sphere;
+    s.from = s.to = at;
+    s.radius = 1.15 * std::max(linkRadius(i - 1, segments), linkRadius(i, segments));
+    out.push_back(s);
+    lastJoint = at;
+  }
+  const double opening = std::isfinite(arm.gripperOpening) ? std::clamp(arm.gripperOpening, 0.0, 0.3) : 0.0;
+  if (finite(frames.back())) addGripper(frames.back(), opening, out);
+  addHeld(arm, out);
+  return out;
+}
+
+ArmGlyph armGlyph(const robot::ArmState& state, const plan::Scene& scene) {
+  ArmGlyph g;
+  g.linkFrames = state.linkFrames;
+  g.gripperOpening = state.gripperOpening;
+  g.heldPosition = state.heldPosition;
+  if (!state.heldObject.empty()) {
+    const int k = scene.find(state.heldObject);
+    if (k >= 0 && scene.objects[static_cast<std::size_t>(k)].extent) {
+      const auto& o = scene.objects[static_cast<std::size_t>(k)];
+      g.heldExtent = o.extent->shifted(-o.marker);
+    }
+  }
+  return g;
+}
+
 }  // namespace gw::ui

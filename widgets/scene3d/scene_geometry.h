@@ -1,12 +1,16 @@
 // What the 3D view draws, worked out without VTK: the frame's points in the robot base frame with
 // their colour, confidence and height; the markers; the planned path through the move_to targets
-// with step numbers, the gripper state at each target, and the segments the verifier flagged.
+// with step numbers, the gripper state at each target, and the segments the verifier flagged; and
+// the arm as simple shapes (link cylinders, joint spheres, fingers, the held object).
 #pragma once
 
 #include "plan/plan_draft.h"
+#include "plan/scene.h"
+#include "robot/sim_arm.h"
 #include "session/scene_state.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
@@ -51,6 +55,41 @@ struct SceneGeometry {
 CloudPoints cloudPoints(const SceneState& scene, std::size_t maxPoints = 150000);
 std::vector<Waypoint> planPath(const PlanDraft& draft);
 SceneGeometry sceneGeometry(const SceneState* scene, const PlanDraft* draft, std::size_t maxPoints = 150000);
+
+// The arm as the 3D view draws it, every pose in the robot base frame.
+struct ArmGlyph {
+  std::vector<Eigen::Isometry3d> linkFrames;  // base, links..., tcp (robot::ArmModel::linkFrames)
+  double gripperOpening = 0;                  // m between the fingers
+  std::optional<Eigen::Vector3d> heldPosition;  // the held object's marker, now
+  // The held object's box relative to its marker (extent minus marker), so that it can be drawn
+  // wherever the marker has been carried; without it the object shows as a small sphere.
+  std::optional<plan::Box> heldExtent;
+};
+
+// One simple shape of the arm. Cylinders run from `from` to `to`; spheres sit at `from`; boxes
+// are `size` long along the axes of `pose`, centred on its origin.
+struct ArmSegment {
+  enum class Part { Link, Joint, Palm, Finger, Held };
+  enum class Shape { Cylinder, Sphere, Box };
+  Part part = Part::Link;
+  Shape shape = Shape::Cylinder;
+  Eigen::Vector3d from = Eigen::Vector3d::Zero(), to = Eigen::Vector3d::Zero();
+  double radius = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+};
+
+constexpr std::size_t kMaxArmFrames = 64;  // more is not an arm: nothing is drawn
+constexpr double kFingerThickness = 0.012;  // m along the tcp y axis
+constexpr double kFingerLength = 0.045;     // m back from the fingertips along the tcp -z axis
+
+// Cylinders from each frame origin to the next (zero-length ones skipped), spheres at the joints
+// between them, two finger boxes whose inner faces are gripperOpening apart along the tcp y axis
+// on a palm bar, and the held object. Non-finite frames break the chain there; an empty glyph gives nothing.
+std::vector<ArmSegment> armSegments(const ArmGlyph& arm);
+
+// The glyph of a simulated arm's state; the held object's extent comes from `scene` (by name).
+ArmGlyph armGlyph(const robot::ArmState& state, const plan::Scene& scene);
 
 // The colour of point i under a colouring.
 std::array<std::uint8_t, 3> pointColour(const CloudPoints& cloud, std::size_t i, CloudColoring coloring);

@@ -53,6 +53,22 @@ void SceneView::setHighlight(std::optional<Eigen::Vector3d> point, int row) {
   update();
 }
 
+void SceneView::setArm(std::optional<ArmGlyph> arm) {
+  arm_ = std::move(arm);
+  if (!scene_) return;
+  scene_->setArm(arm_);
+  dirty_ = true;
+  update();
+}
+
+void SceneView::setCurrentStep(std::optional<std::size_t> row) {
+  currentStep_ = row;
+  if (!scene_) return;
+  scene_->setCurrentStep(row);
+  dirty_ = true;
+  update();
+}
+
 void SceneView::resetView() {
   if (!scene_) return;
   scene_->resetCamera();
@@ -69,10 +85,7 @@ void SceneView::orbit(double dx, double dy) {
 
 std::optional<Eigen::Vector3d> SceneView::pickAt(QPoint at) {
   if (!scene_) return std::nullopt;
-  if (dirty_ || frame_.size() != size()) {
-    frame_ = scene_->render(width(), height());
-    dirty_ = false;
-  }
+  renderIfDirty();
   picked_ = scene_->pick(at);
   scene_->setPicked(picked_);
   dirty_ = true;
@@ -85,6 +98,13 @@ std::optional<QPointF> SceneView::widgetPosition(const Eigen::Vector3d& base) co
   return scene_ ? scene_->project(base) : std::nullopt;
 }
 
+void SceneView::renderIfDirty() {
+  if (!dirty_ && frame_.size() == size()) return;
+  frame_ = scene_->render(width(), height());
+  dirty_ = false;
+  ++renders_;
+}
+
 void SceneView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   if (!scene_) {
@@ -94,10 +114,7 @@ void SceneView::paintEvent(QPaintEvent*) {
                tr("The 3D view needs an X display (VTK renders through GLX).\nRun under xvfb-run when there is no screen."));
     return;
   }
-  if (dirty_ || frame_.size() != size()) {
-    frame_ = scene_->render(width(), height());
-    dirty_ = false;
-  }
+  renderIfDirty();
   p.drawImage(0, 0, frame_);
   p.setRenderHint(QPainter::Antialiasing);
   paintLabels(p);
@@ -235,6 +252,18 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
   connect(&workbench_, &Workbench::stepSelected, this, [this](int row) {
     const StepTrace t = workbench_.trace(row);
     view_->setHighlight(t.target, row);
+  });
+  // The simulated arm as it moves, and the step it runs.
+  ExecutionController& x = workbench_.execution();
+  connect(&x, &ExecutionController::armMoved, this, [this] {
+    const auto state = workbench_.execution().armState();
+    const auto scene = workbench_.scene();
+    if (state && scene) view_->setArm(armGlyph(*state, scene->planScene()));
+  });
+  connect(&x, &ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
+    if (e.kind == robot::ExecutionEvent::Kind::StepStarted && e.step >= 0)
+      view_->setCurrentStep(static_cast<std::size_t>(e.step));
+    if (robot::isTerminal(e.kind)) view_->setCurrentStep(std::nullopt);
   });
   follow(true);
 }

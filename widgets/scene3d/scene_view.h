@@ -29,12 +29,20 @@ class SceneView : public QWidget {
   void setColoring(CloudColoring coloring);
   CloudColoring coloring() const { return coloring_; }
   void setHighlight(std::optional<Eigen::Vector3d> point, int highlightedRow);
+  // The arm (nullopt hides it) and the plan row it is on (nullopt: none), each drawn by one new
+  // render that leaves the camera and the cloud as they are; both outlast setGeometry3D.
+  void setArm(std::optional<ArmGlyph> arm);
+  void setCurrentStep(std::optional<std::size_t> row);
+  const std::optional<ArmGlyph>& arm() const { return arm_; }
+  std::optional<std::size_t> currentStep() const { return currentStep_; }
   void resetView();
   void orbit(double dxDeg, double dyDeg);  // as a mouse drag would
   std::optional<Eigen::Vector3d> pickAt(QPoint widgetPos);
   // Where a base-frame point shows in the last picture; nullopt when off it.
   std::optional<QPointF> widgetPosition(const Eigen::Vector3d& base) const;
   bool canRender() const { return scene_ != nullptr; }
+  const OffscreenScene* offscreen() const { return scene_.get(); }  // null without a display
+  int renders() const { return renders_; }  // pictures rendered so far
   QSize sizeHint() const override { return {640, 480}; }
 
  signals:
@@ -57,12 +65,16 @@ class SceneView : public QWidget {
   CloudColoring coloring_ = CloudColoring::Rgb;
   std::optional<Eigen::Vector3d> picked_;
   int highlightedRow_ = -1;
+  std::optional<ArmGlyph> arm_;
+  std::optional<std::size_t> currentStep_;
+  int renders_ = 0;
   QImage frame_;
   bool dirty_ = true;
   QPoint lastMouse_;
   Qt::MouseButton dragButton_ = Qt::NoButton;
 
   void rebuild(bool resetCamera);
+  void renderIfDirty();
   void paintLabels(QPainter& p) const;
 };
 

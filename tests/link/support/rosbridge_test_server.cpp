@@ -57,6 +57,8 @@ QUrl RosbridgeTestServer::url() const { return QUrl("ws://127.0.0.1:" + QString:
 // Owning the TCP side lets pause() stop reading for real: the WebSocket then never sees a ping.
 void RosbridgeTestServer::onTcpConnection() {
   while (QTcpSocket* s = tcp_.nextPendingConnection()) {
+    // Nagle's wait for the client's delayed ACK would hold each status back ~40 ms on loopback.
+    s->setSocketOption(QAbstractSocket::LowDelayOption, 1);
     handshaking_.emplace_back(s);
     ws_.handleConnection(s);
   }
