@@ -64,6 +64,7 @@ class WorkbenchTest : public QObject {
   void refuses_bad_inputs_without_crashing_data();
   void refuses_bad_inputs_without_crashing();
   void steps_through_a_frame_sequence_and_each_new_frame_voids_approvals();
+  void robot_link_settings_persist_and_bad_names_are_refused();
   void settings_never_store_the_api_key_unless_asked();
 };
 
@@ -375,6 +376,44 @@ void WorkbenchTest::steps_through_a_frame_sequence_and_each_new_frame_voids_appr
   QCOMPARE(wb.scene()->perception().historyFrames, 1);
   QCOMPARE(wb.draft().state(0), StepState::Stale);
   QVERIFY(!wb.showFrame(5));
+}
+
+void WorkbenchTest::robot_link_settings_persist_and_bad_names_are_refused() {
+  const QString path = test::scratch(QStringLiteral("robot.ini"));
+  QFile::remove(path);
+  ui::WorkbenchSettings s = test::testSettings();
+  s.robotTarget = "rosbridge";
+  s.rosbridgeUrl = "ws://10.0.0.7:9090";
+  s.rosPlanTopic = "/cell/plan";
+  s.rosTargetsTopic = "/cell/targets";
+  s.rosStartService = "/cell/start";
+  s.rosStopService = "/cell/halt";
+  s.operatorName = "alice";
+  QVERIFY(s.validate().ok());
+  {
+    QSettings store(path, QSettings::IniFormat);
+    ui::saveSettings(store, s);
+  }
+  {
+    QSettings store(path, QSettings::IniFormat);
+    const ui::WorkbenchSettings back = ui::loadSettings(store, test::testSettings());
+    QCOMPARE(back.robotTarget, std::string("rosbridge"));
+    QCOMPARE(back.rosbridgeUrl, std::string("ws://10.0.0.7:9090"));
+    QCOMPARE(back.rosPlanTopic, std::string("/cell/plan"));
+    QCOMPARE(back.rosTargetsTopic, std::string("/cell/targets"));
+    QCOMPARE(back.rosStartService, std::string("/cell/start"));
+    QCOMPARE(back.rosStopService, std::string("/cell/halt"));
+    QCOMPARE(back.operatorOrLogin(), std::string("alice"));
+  }
+  ui::WorkbenchSettings bad = s;
+  bad.rosStopService = "halt";
+  QVERIFY(!bad.validate().ok());
+  bad = s;
+  bad.rosbridgeUrl = "http://10.0.0.7:9090";
+  QVERIFY(!bad.validate().ok());
+  bad = s;
+  bad.robotTarget = "ur5";
+  QVERIFY(!bad.validate().ok());
 }
 
 void WorkbenchTest::settings_never_store_the_api_key_unless_asked() {

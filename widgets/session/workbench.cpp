@@ -72,6 +72,9 @@ void Workbench::applyRobotTarget() {
   target.topics.plan = settings_.rosPlanTopic;
   target.topics.status = settings_.rosStatusTopic;
   target.topics.stop = settings_.rosStopTopic;
+  target.topics.targets = settings_.rosTargetsTopic;
+  target.topics.startService = settings_.rosStartService;
+  target.topics.stopService = settings_.rosStopService;
   if (auto st = execution_.setTarget(target); !st) setStatus(Component::Robot, Health::Error, qs(st.error()));
 }
 
@@ -109,7 +112,10 @@ void Workbench::setSettings(const WorkbenchSettings& settings) {
                              settings.rosbridgeUrl != settings_.rosbridgeUrl ||
                              settings.rosPlanTopic != settings_.rosPlanTopic ||
                              settings.rosStatusTopic != settings_.rosStatusTopic ||
-                             settings.rosStopTopic != settings_.rosStopTopic;
+                             settings.rosStopTopic != settings_.rosStopTopic ||
+                             settings.rosTargetsTopic != settings_.rosTargetsTopic ||
+                             settings.rosStartService != settings_.rosStartService ||
+                             settings.rosStopService != settings_.rosStopService;
   settings_ = settings;
   if (targetChanged) applyRobotTarget();
   modelStatusFromSettings();

@@ -106,9 +106,10 @@ Status WorkbenchSettings::validate() const {
     return makeError("robot target: expected sim or rosbridge, got '" + robotTarget + "'");
   if (robotTarget == "rosbridge" && rosbridgeUrl.rfind("ws://", 0) != 0 && rosbridgeUrl.rfind("wss://", 0) != 0)
     return makeError("rosbridge URL: expected ws://HOST:PORT, got '" + rosbridgeUrl + "'");
-  for (const std::string* topic : {&rosPlanTopic, &rosStatusTopic, &rosStopTopic})
+  for (const std::string* topic : {&rosPlanTopic, &rosStatusTopic, &rosStopTopic, &rosTargetsTopic,
+                                   &rosStartService, &rosStopService})
     if (topic->empty() || (*topic)[0] != '/')
-      return makeError("rosbridge topic: expected a name starting with '/', got '" + *topic + "'");
+      return makeError("rosbridge topic or service: expected a name starting with '/', got '" + *topic + "'");
   return {};
 }
 
@@ -140,6 +141,9 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults) 
   out.rosPlanTopic = readString(s, "robot/plan_topic", out.rosPlanTopic);
   out.rosStatusTopic = readString(s, "robot/status_topic", out.rosStatusTopic);
   out.rosStopTopic = readString(s, "robot/stop_topic", out.rosStopTopic);
+  out.rosTargetsTopic = readString(s, "robot/targets_topic", out.rosTargetsTopic);
+  out.rosStartService = readString(s, "robot/start_service", out.rosStartService);
+  out.rosStopService = readString(s, "robot/stop_service", out.rosStopService);
   out.operatorName = readString(s, "robot/operator", out.operatorName);
   out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
   out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
@@ -173,6 +177,9 @@ void saveSettings(QSettings& s, const WorkbenchSettings& in) {
   s.setValue("robot/plan_topic", qs(in.rosPlanTopic));
   s.setValue("robot/status_topic", qs(in.rosStatusTopic));
   s.setValue("robot/stop_topic", qs(in.rosStopTopic));
+  s.setValue("robot/targets_topic", qs(in.rosTargetsTopic));
+  s.setValue("robot/start_service", qs(in.rosStartService));
+  s.setValue("robot/stop_service", qs(in.rosStopService));
   s.setValue("robot/operator", qs(in.operatorName));
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));

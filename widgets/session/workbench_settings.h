@@ -32,6 +32,9 @@ struct WorkbenchSettings {
   std::string rosPlanTopic = "/groundwork/plan";
   std::string rosStatusTopic = "/groundwork/status";
   std::string rosStopTopic = "/groundwork/stop";
+  std::string rosTargetsTopic = "/groundwork/targets";
+  std::string rosStartService = "/groundwork/start";
+  std::string rosStopService = "/groundwork/stop_execution";
   std::string operatorName;  // recorded with every approval; "" = the login name
   double rgbdDepthScale = 5000;
   std::string rgbdIntrinsics = "525,525,319.5,239.5";

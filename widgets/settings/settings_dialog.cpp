@@ -115,6 +115,12 @@ QWidget* SettingsDialog::robotPage() {
   f->addRow(tr("Status topic"), rosStatusTopic_);
   rosStopTopic_ = new QLineEdit(qs(base_.rosStopTopic), page);
   f->addRow(tr("Stop topic"), rosStopTopic_);
+  rosTargetsTopic_ = new QLineEdit(qs(base_.rosTargetsTopic), page);
+  f->addRow(tr("Targets topic (PoseArray)"), rosTargetsTopic_);
+  rosStartService_ = new QLineEdit(qs(base_.rosStartService), page);
+  f->addRow(tr("Start service"), rosStartService_);
+  rosStopService_ = new QLineEdit(qs(base_.rosStopService), page);
+  f->addRow(tr("Stop service"), rosStopService_);
   operator_ = new QLineEdit(qs(base_.operatorName), page);
   operator_->setPlaceholderText(tr("default: the login name"));
   f->addRow(tr("Operator (on approvals)"), operator_);
@@ -167,6 +173,9 @@ WorkbenchSettings SettingsDialog::settings() const {
   s.rosPlanTopic = text(rosPlanTopic_);
   s.rosStatusTopic = text(rosStatusTopic_);
   s.rosStopTopic = text(rosStopTopic_);
+  s.rosTargetsTopic = text(rosTargetsTopic_);
+  s.rosStartService = text(rosStartService_);
+  s.rosStopService = text(rosStopService_);
   s.operatorName = text(operator_);
   s.weights = text(weights_);
   s.strategy = strategy_->currentText().toStdString();
