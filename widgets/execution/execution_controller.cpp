@@ -81,7 +81,6 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
     return makeError("not sent: " + targetDescription().toStdString() + " is not connected");
   authority_.grant(*approval);
   grantedRevision_ = draft.revision();
-  grantedHash_ = approval->planSha256;
   currentStep_ = -1;
   if (target_.kind == RobotTarget::Kind::Simulated) {
     sim_ = std::make_unique<robot::SimulatedArm>(arm_, scene, target_.faults);
@@ -102,10 +101,11 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
 }
 
 void ExecutionController::draftChanged(const PlanDraft& draft) {
-  if (!authority_.current()) return;
+  const auto granted = authority_.current();
+  if (!granted) return;
   std::string why;
   if (draft.revision() != grantedRevision_ ||
-      robot::planContentHash(draft.toPlan()) != grantedHash_)
+      !robot::approvalMismatch(draft.toPlan(), *granted).empty())
     why = "the plan or its scene changed after it was sent";
   else if (!draft.canSend())
     why = "a step is no longer approved (" + draft.sendBlocker() + ")";

@@ -81,7 +81,6 @@ class ExecutionController : public QObject {
   RobotTarget target_;
   robot::ExecutionAuthority authority_;
   std::uint64_t grantedRevision_ = 0;
-  std::string grantedHash_;
   std::unique_ptr<robot::SimulatedArm> sim_;
   std::unique_ptr<link::RosbridgeClient> client_;
   std::unique_ptr<link::RosbridgeExecutor> executor_;

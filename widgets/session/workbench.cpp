@@ -52,11 +52,9 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   modelStatusFromSettings();
   connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
     execution_.draftChanged(draft());
-    if (liveSource_ && !perceiving() && !liveHolds()) liveSource_->setBusy(false);
+    resumeLive();
   });
-  connect(&execution_, &ExecutionController::runningChanged, this, [this](bool) {
-    if (liveSource_ && !perceiving() && !liveHolds()) liveSource_->setBusy(false);
-  });
+  connect(&execution_, &ExecutionController::runningChanged, this, [this](bool) { resumeLive(); });
   connect(&execution_, &ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     if (!execution_.running()) setStatus(Component::Robot, ok ? Health::Ok : Health::Warn, text);
   });
@@ -201,6 +199,10 @@ bool Workbench::liveHolds() const {
   return false;
 }
 
+void Workbench::resumeLive() {
+  if (liveSource_ && !perceiving() && !liveHolds()) liveSource_->setBusy(false);
+}
+
 void Workbench::onLiveFrame() {
   if (!liveSource_ || !input_ || input_->kind != InputKind::Live) return;
   if (perceiving() || liveHolds()) {
@@ -244,9 +246,7 @@ void Workbench::startPerception(int index) {
 void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> result) {
   if (perceptionThread_) perceptionThread_->wait();
   perceptionThread_ = nullptr;
-  if (liveSource_) QTimer::singleShot(0, this, [this] {
-    if (liveSource_ && !liveHolds()) liveSource_->setBusy(false);
-  });
+  if (liveSource_) QTimer::singleShot(0, this, [this] { resumeLive(); });
   emit busyChanged(running());
   if (!result) {
     setStatus(Component::Sensor, Health::Error, qs(result.error()));

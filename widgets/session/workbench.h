@@ -151,6 +151,7 @@ class Workbench : public QObject {
   void applyRobotTarget();
   void onLiveFrame();
   bool liveHolds() const;
+  void resumeLive();  // lets the newest live frame through once nothing holds the stream
   void closeLive();
   void onExecutionEvent(const robot::ExecutionEvent& e);
   void applyPendingSession();
