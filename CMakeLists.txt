@@ -43,7 +43,16 @@ find_package(orocos_kdl REQUIRED)
 
 enable_testing()
 
+# libFuzzer targets (fuzz/, scripts/fuzz.sh): clang only; the sanitizers cover every library.
+option(GW_FUZZ "Build the fuzz targets in fuzz/ with ASan and UBSan (clang only)" OFF)
+if(GW_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  include(fuzz/sanitizers.cmake)
+endif()
+
 add_subdirectory(pipeline)
 add_subdirectory(widgets)
 add_subdirectory(app)
 add_subdirectory(tests)
+if(GW_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
+endif()

@@ -11,6 +11,12 @@ PACKAGES=(
   xvfb xauth libgl1-mesa-dri mesa-utils
 )
 
+# Optional, only with --fuzz (scripts/fuzz.sh asks for it): clang and libFuzzer's runtime with
+# the sanitizers, for the fuzz targets in fuzz/. The normal build and the tests do not need them.
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
+
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
