@@ -121,8 +121,32 @@ Result<pcl::PCLPointCloud2> readPcdBlob(const std::string& path, std::uint64_t m
   return blob;
 }
 
+namespace {
+
+// PCL's PLY reader fails an assertion (and without it writes past its point buffer) when the
+// vertex element has a list property; a scan's vertices are points, so such a file is refused.
+Status refusePlyVertexLists(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  bool inVertex = false;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string keyword, what;
+    if (!(words >> keyword)) continue;
+    if (keyword == "end_header") break;
+    words >> what;
+    if (keyword == "element") inVertex = what == "vertex";
+    if (keyword == "property" && what == "list" && inVertex)
+      return makeError(path + ": PLY vertices with a list property are not supported");
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t maxBytes) {
   if (auto st = checkReadableFile(path, maxBytes); !st) return Error{st.error()};
+  if (auto st = refusePlyVertexLists(path); !st) return Error{st.error()};
   // PCL sizes its buffer from the header's vertex count: bound it by the file size first.
   std::ifstream in(path, std::ios::binary);
   std::string line;
