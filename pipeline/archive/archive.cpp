@@ -3,6 +3,7 @@
 #include "archive/schema.h"
 #include "archive/sqlite.h"
 #include "core/files.h"
+#include "core/json_limits.h"
 
 #include <cctype>
 #include <chrono>
@@ -35,10 +36,12 @@ std::string dumpJson(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+// A JSON column as stored; a row edited by hand into something that is not JSON (or is nested
+// deeper than any row Groundwork writes) reads as its text.
 nlohmann::json parseColumn(const Statement& st, int column) {
   if (st.isNull(column)) return nullptr;
-  nlohmann::json j = nlohmann::json::parse(st.text(column), nullptr, false);
-  return j.is_discarded() ? nlohmann::json(st.text(column)) : j;
+  auto j = parseJsonBounded(st.text(column), "an archive column");
+  return j ? std::move(j).value() : nlohmann::json(st.text(column));
 }
 
 std::string findingText(const nlohmann::json& f, const char* key) {
@@ -274,6 +277,38 @@ Result<std::vector<OperatorDecision>> Archive::operatorDecisions(std::int64_t se
     d.note = st->text(4);
     out.push_back(std::move(d));
   }
+}
+
+Status Archive::consumeApproval(const std::string& approvalId, const std::string& planSha256,
+                                const std::string& operatorName, const std::string& robot) {
+  auto tx = Transaction::begin(*db_);
+  if (!tx) return Error{tx.error()};
+  {
+    auto seen = db_->prepare("SELECT consumed_at, robot FROM consumed_approvals WHERE approval_id = ?");
+    if (!seen) return Error{seen.error()};
+    seen->bind(1, approvalId);
+    auto row = seen->step();
+    if (!row) return Error{row.error()};
+    if (*row)
+      return makeError("approval " + approvalId + " was already used at " + seen->text(0) + " (" +
+                       seen->text(1) + "); an approval runs once, approve the plan again");
+  }
+  auto st = db_->prepare(
+      "INSERT INTO consumed_approvals (approval_id, plan_sha256, operator, robot, consumed_at)"
+      " VALUES (?, ?, ?, ?, ?)");
+  if (!st) return Error{st.error()};
+  st->bind(1, approvalId).bind(2, planSha256).bind(3, operatorName).bind(4, robot).bind(5, nowUtc());
+  if (auto done = st->run(); !done) return done;
+  return (*tx)->commit();
+}
+
+Result<bool> Archive::approvalConsumed(const std::string& approvalId) {
+  auto st = db_->prepare("SELECT 1 FROM consumed_approvals WHERE approval_id = ?");
+  if (!st) return Error{st.error()};
+  st->bind(1, approvalId);
+  auto row = st->step();
+  if (!row) return Error{row.error()};
+  return *row;
 }
 
 std::string defaultArchivePath() {

@@ -66,7 +66,7 @@ struct CachedCorrection {
   double sceneDistance = 0;  // largest marker displacement from the scene it was learnt in, m
 };
 
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 
 class Archive {
  public:
@@ -97,6 +97,12 @@ class Archive {
                                                           const nlohmann::json& signature,
                                                           double maxDistance = 0.05,
                                                           int limit = 8);
+
+  // Records that approval `approvalId` is being executed. Fails, naming when and where it ran,
+  // when the approval was consumed before: an approval runs once.
+  Status consumeApproval(const std::string& approvalId, const std::string& planSha256,
+                         const std::string& operatorName, const std::string& robot);
+  Result<bool> approvalConsumed(const std::string& approvalId);
 
   Database& database();
 

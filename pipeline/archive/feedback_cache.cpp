@@ -2,6 +2,7 @@
 
 #include "archive/archive.h"
 #include "archive/sqlite.h"
+#include "core/json_limits.h"
 
 #include <algorithm>
 #include <chrono>
@@ -32,7 +33,9 @@ double signatureDistance(const nlohmann::json& a, const nlohmann::json& b) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     const auto& x = a[i];
     const auto& y = b[i];
-    if (!x.is_object() || !y.is_object() || x.value("name", "") != y.value("name", "")) return kNever;
+    if (!x.is_object() || !y.is_object() || !x.contains("name") || !x["name"].is_string() ||
+        !y.contains("name") || x["name"] != y["name"])
+      return kNever;
     const auto& p = x.value("marker", nlohmann::json());
     const auto& q = y.value("marker", nlohmann::json());
     if (!p.is_array() || !q.is_array() || p.size() != 3 || q.size() != 3) return kNever;
@@ -77,14 +80,15 @@ Result<std::vector<CachedCorrection>> Archive::lookupCorrections(const std::stri
     auto row = st->step();
     if (!row) return Error{row.error()};
     if (!*row) break;
-    const auto stored = nlohmann::json::parse(st->text(4), nullptr, false);
+    auto parsedSignature = parseJsonBounded(st->text(4), "a stored scene signature");
+    const nlohmann::json stored = parsedSignature ? *parsedSignature : nlohmann::json();
     const double d = signatureDistance(signature, stored);
     if (!(d <= maxDistance)) continue;
     CachedCorrection c;
     c.findingKind = st->text(0);
     c.text = st->text(1);
-    c.correction = nlohmann::json::parse(st->text(2), nullptr, false);
-    if (c.correction.is_discarded()) c.correction = nlohmann::json::object();
+    auto correction = parseJsonBounded(st->text(2), "a stored correction");
+    c.correction = correction && correction->is_object() ? *correction : nlohmann::json::object();
     c.uses = static_cast<int>(st->integer(3));
     c.sceneDistance = d;
     out.push_back(std::move(c));

@@ -90,6 +90,16 @@ CREATE TABLE feedback_cache (
 CREATE UNIQUE INDEX feedback_cache_entry
   ON feedback_cache(task_key, scene_signature, finding_kind, correction_text);
 )sql",
+    // 3: approvals that have been executed; an approval runs once.
+    R"sql(
+CREATE TABLE consumed_approvals (
+  approval_id TEXT PRIMARY KEY,
+  plan_sha256 TEXT NOT NULL,
+  operator TEXT NOT NULL DEFAULT '',
+  robot TEXT NOT NULL DEFAULT '',
+  consumed_at TEXT NOT NULL
+);
+)sql",
 };
 
 constexpr int kMigrationCount = static_cast<int>(sizeof kMigrations / sizeof kMigrations[0]);
@@ -105,23 +115,25 @@ Result<int> userVersion(Database& db) {
   return *row ? static_cast<int>(st->integer(0)) : 0;
 }
 
+// The version check and every migration run in one immediate transaction: a second process
+// opening the same new file waits for the first one's commit, then reads the version it wrote
+// and has nothing left to do.
 Status migrateTo(Database& db, int version) {
+  if (version > kMigrationCount) version = kMigrationCount;
+  auto tx = Transaction::begin(db);
+  if (!tx) return makeError(db.path() + ": cannot lock the archive to check its schema: " + tx.error());
   auto current = userVersion(db);
   if (!current) return Error{current.error()};
   if (*current > kMigrationCount)
     return makeError(db.path() + ": the archive has schema version " + std::to_string(*current) +
                      ", newer than this build knows (" + std::to_string(kMigrationCount) +
                      "); use a newer Groundwork");
-  if (version > kMigrationCount) version = kMigrationCount;
-  for (int v = *current + 1; v <= version; ++v) {
-    auto tx = Transaction::begin(db);
-    if (!tx) return Error{tx.error()};
+  if (*current >= version) return (*tx)->commit();
+  for (int v = *current + 1; v <= version; ++v)
     if (auto st = db.exec(kMigrations[v - 1]); !st)
       return makeError("migrating to schema version " + std::to_string(v) + ": " + st.error());
-    if (auto st = db.exec("PRAGMA user_version = " + std::to_string(v)); !st) return st;
-    if (auto st = (*tx)->commit(); !st) return st;
-  }
-  return {};
+  if (auto st = db.exec("PRAGMA user_version = " + std::to_string(version)); !st) return st;
+  return (*tx)->commit();
 }
 
 }  // namespace gw::archive

@@ -113,16 +113,34 @@ Status augmentedPairs(const SessionRow& s, const plan::Scene& scene, const Datas
 
 }  // namespace
 
+namespace {
+
+// Fields of a stored row read without trusting their types: a row edited by hand into another
+// type reads as the fallback.
+std::string textOr(const nlohmann::json& j, const char* key, const std::string& fallback) {
+  const auto it = j.is_object() ? j.find(key) : j.end();
+  return j.is_object() && it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+double numberOr(const nlohmann::json& j, const char* key, double fallback) {
+  const auto it = j.is_object() ? j.find(key) : j.end();
+  return j.is_object() && it != j.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+}  // namespace
+
 nlohmann::json templateAnswer(const nlohmann::json& stored) {
   nlohmann::json list = nlohmann::json::array();
   int id = 0;
-  for (const auto& s : stored.value("suggestions", nlohmann::json::array()))
-    if (s.is_object())
-      list.push_back({{"id", ++id}, {"text", s.value("text", "")}, {"confidence", s.value("confidence", 0.5)}});
-  return {{"Feedback", stored.value("feedback", "")},
+  const auto suggestions = stored.is_object() ? stored.find("suggestions") : stored.end();
+  if (stored.is_object() && suggestions != stored.end() && suggestions->is_array())
+    for (const auto& s : *suggestions)
+      if (s.is_object())
+        list.push_back({{"id", ++id}, {"text", textOr(s, "text", "")}, {"confidence", numberOr(s, "confidence", 0.5)}});
+  return {{"Feedback", textOr(stored, "feedback", "")},
           {"Suggestions", list},
-          {"Confidence", stored.value("confidence", 0.0)},
-          {"PromptForVLM", stored.value("prompt_for_vlm", "")}};
+          {"Confidence", numberOr(stored, "confidence", 0.0)},
+          {"PromptForVLM", textOr(stored, "prompt_for_vlm", "")}};
 }
 
 nlohmann::json DatasetStats::toJson() const {
