@@ -209,6 +209,9 @@ Result<RosCameraInfo> decodeCameraInfo(const json& msg, const std::string& topic
   if (!width) return Error{width.error()};
   auto height = uintField(msg, "height", topic, kMaxRosImageSide);
   if (!height) return Error{height.error()};
+  if (*width * *height > kMaxRosFramePixels)
+    return makeError(topic + ": CameraInfo declares a " + std::to_string(*width) + "x" + std::to_string(*height) +
+                     " image, more than the " + std::to_string(kMaxRosFramePixels >> 20) + " MP accepted");
   RosCameraInfo info;
   info.header = decodeHeader(msg);
   info.K = Intrinsics{k[0], k[4], k[2], k[5], int(*width), int(*height)};
@@ -401,6 +404,10 @@ Result<Frame> cloudFrame(const pcl::PCLPointCloud2& cloud, const Intrinsics* K,
     return makeError(topic +
                      ": an unorganized cloud (height 1) needs camera info to be "
                      "projected into an image, and none has arrived");
+  if (std::uint64_t(K->width) * std::uint64_t(K->height) > kMaxRosFramePixels)
+    return makeError(topic + ": the camera info declares a " + std::to_string(K->width) + "x" +
+                     std::to_string(K->height) + " image, more than the " +
+                     std::to_string(kMaxRosFramePixels >> 20) + " MP a cloud is projected into");
   Frame frame;
   frame.K = *K;
   frame.bgr = cv::Mat(K->height, K->width, CV_8UC3, cv::Scalar::all(0));

@@ -16,6 +16,9 @@
 namespace gw::link {
 
 constexpr int kMaxRosImageSide = 20000;
+// A frame a cloud is projected into (CameraInfo's width x height): 64 MP at most, so a tiny
+// CameraInfo declaring 20000 x 20000 never makes gigabytes of image buffers.
+constexpr std::uint64_t kMaxRosFramePixels = 64ull << 20;
 constexpr std::uint64_t kMaxRosDataBytes = 512ull << 20;
 // REP 118: 16UC1 depth is millimetres.
 constexpr double kRosDepthScale16U = 1000;

@@ -1,5 +1,7 @@
 #include "link/rosbridge_client.h"
 
+#include "core/json_limits.h"
+
 #include <QWebSocket>
 #include <algorithm>
 #include <utility>
@@ -196,11 +198,12 @@ void RosbridgeClient::onBinary(const QByteArray& bytes) {
 }
 
 void RosbridgeClient::handleFrame(const std::string& text) {
-  const nlohmann::json frame = nlohmann::json::parse(text, nullptr, false);
-  if (frame.is_discarded()) {
-    ignoreFrame("a message that is not JSON (" + QString::number(text.size()) + " bytes)");
+  auto parsed = parseJsonBounded(text, "a message of " + std::to_string(text.size()) + " bytes");
+  if (!parsed) {
+    ignoreFrame(q(parsed.error()));
     return;
   }
+  const nlohmann::json& frame = *parsed;
   if (!frame.is_object() || !frame.contains("op") || !frame["op"].is_string()) {
     ignoreFrame("a JSON message without an \"op\"");
     return;

@@ -1,5 +1,7 @@
 #include "link/rosbridge_executor.h"
 
+#include "core/json_limits.h"
+
 #include <QPointer>
 #include <utility>
 
@@ -37,7 +39,15 @@ nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId
 
 nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId) {
   nlohmann::json steps = nlohmann::json::array();
-  for (const auto& s : plan.steps) steps.push_back({{"step_id", s.id}, {"action", s.actionText}});
+  for (const auto& s : plan.steps) {
+    nlohmann::json step = {{"step_id", s.id}, {"action", s.actionText}};
+    // The resolved target with its step id: the robot never has to look up a name itself.
+    if (s.parse.ok() && s.parse.action->kind == plan::ActionKind::MoveTo && s.parse.action->position) {
+      const Eigen::Vector3d& p = *s.parse.action->position;
+      step["target"] = {p.x(), p.y(), p.z()};
+    }
+    steps.push_back(std::move(step));
+  }
   return stdString({{"approval_id", approvalId},
                     {"plan_sha256", robot::planContentHash(plan)},
                     {"task_steps", steps}});
@@ -188,8 +198,9 @@ void RosbridgeExecutor::sendStop(const std::string& approvalId) {
 
 void RosbridgeExecutor::onStatus(const nlohmann::json& msg) {
   const std::string data = textField(msg, "data");
-  const nlohmann::json status = nlohmann::json::parse(data, nullptr, false);
-  if (status.is_discarded() || !status.is_object()) {
+  const auto parsed = parseJsonBounded(data, "a status");
+  const nlohmann::json status = parsed ? *parsed : nlohmann::json();
+  if (!status.is_object()) {
     ++statusIgnored_;
     report("ignored a status on " + settings_.topics.status + " that is not a JSON object");
     return;
@@ -222,17 +233,34 @@ void RosbridgeExecutor::onRobotState(const std::string& state, int index,
     report("ignored a \"" + state + "\" status without a step_id");
     return;
   }
+  // The steps run in order: the next one may start (or be reported done at once); a report for
+  // any other step, a repeated "done", or "finished" before the last step is done is ignored and
+  // logged, never taken as progress or as the end of the run.
+  const int next = stepDone_ || step_ < 0 ? step_ + 1 : step_;
+  const auto outOfOrder = [&](const std::string& what) {
+    ++statusIgnored_;
+    report("ignored an out-of-order status: " + what + " while " +
+           (step_ < 0 ? std::string("no step has started")
+                      : "step " + stepText(step_) + (stepDone_ ? " is done" : " runs")));
+  };
   if (state == "running") {
-    ackTimer_.stop();
     if (index == step_ && !stepDone_) return;  // a repeated report of the step under way
+    if (index != next) return outOfOrder("step " + stepText(index) + " running");
+    ackTimer_.stop();
     step_ = index;
     stepDone_ = false;
     emitEvent(Kind::StepStarted, index, "step " + stepText(index) + " running", 0);
   } else if (state == "done") {
+    if (index != next || (index == step_ && stepDone_))
+      return outOfOrder("step " + stepText(index) + " done");
     step_ = index;
     stepDone_ = true;
     emitEvent(Kind::StepDone, index, "step " + stepText(index) + " done", 1);
     ackTimer_.start(settings_.ackTimeoutMs);
+  } else if (state == "failed" && index >= 0 && index != next && index != step_) {
+    outOfOrder("step " + stepText(index) + " failed");
+  } else if (state == "finished" && !(stepDone_ && step_ + 1 == int(plan_.steps.size()))) {
+    outOfOrder("finished");
   } else if (state == "failed") {
     finish(Kind::StepFailed,
            "step " + stepText(index < 0 ? step_ : index) + " failed on the robot" +

@@ -52,7 +52,9 @@ struct SentMessage {
 // The PoseArray of a plan's move_to targets that have a position (targets named by object only
 // are left out), tool z pointing down: orientation (x, y, z, w) = (1, 0, 0, 0).
 nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId);
-// {"approval_id", "plan_sha256", "task_steps": [{"step_id", "action"}]} as a std_msgs/String.
+// {"approval_id", "plan_sha256", "task_steps": [{"step_id", "action", "target"?}]} as a
+// std_msgs/String; "target" is [x, y, z] of a move_to with coordinates. `groundwork execute`
+// sends the bound plan (robot/bound_plan.h): canonical texts, named targets already resolved.
 nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId);
 
 class RosbridgeExecutor : public QObject {

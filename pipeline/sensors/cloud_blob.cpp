@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
 #include <sstream>
 
 namespace gw {
@@ -147,21 +149,57 @@ Status refusePlyVertexLists(const std::string& path) {
 Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t maxBytes) {
   if (auto st = checkReadableFile(path, maxBytes); !st) return Error{st.error()};
   if (auto st = refusePlyVertexLists(path); !st) return Error{st.error()};
-  // PCL sizes its buffer from the header's vertex count: bound it by the file size first.
+  // PCL sizes its buffers from the header's element counts: bound them by the file size first.
+  // Each element needs at least its properties' bytes (binary) or two characters per property
+  // (ASCII: a digit and a separator), so count x that minimum must fit in what follows the header.
   std::ifstream in(path, std::ios::binary);
   std::string line;
   const std::uint64_t fileBytes = std::filesystem::file_size(path);
+  static const std::map<std::string, std::uint64_t> typeBytes = {
+      {"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
+      {"int16", 2},  {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+  bool ascii = false;
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0, minBytes = 0;
+  };
+  std::vector<Element> elements;
   for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
     if (line.rfind("end_header", 0) == 0) break;
     std::istringstream words(line);
-    std::string element, name;
-    std::uint64_t count = 0;
-    if (!(words >> element >> name) || element != "element") continue;
-    if (!(words >> count))
-      return makeError(path + ": PLY header line '" + line + "' has no element count");
-    if (count > fileBytes)
-      return makeError(path + ": PLY header declares " + std::to_string(count) + " " + name +
-                       " elements, more than the file can hold (truncated or corrupt)");
+    std::string keyword;
+    if (!(words >> keyword)) continue;
+    if (keyword == "format") {
+      std::string format;
+      words >> format;
+      ascii = format == "ascii";
+    } else if (keyword == "element") {
+      Element e;
+      if (!(words >> e.name)) continue;
+      if (!(words >> e.count))
+        return makeError(path + ": PLY header line '" + line + "' has no element count");
+      if (e.count > fileBytes)
+        return makeError(path + ": PLY header declares " + std::to_string(e.count) + " " + e.name +
+                         " elements, more than the file can hold (truncated or corrupt)");
+      elements.push_back(e);
+    } else if (keyword == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      if (type == "list") words >> type;  // the list's count type: at least that much per element
+      const auto size = typeBytes.find(type);
+      elements.back().minBytes += ascii ? 2 : (size == typeBytes.end() ? 1 : size->second);
+    }
+  }
+  const std::uint64_t headerBytes = in ? std::uint64_t(in.tellg()) : fileBytes;
+  const std::uint64_t bodyBytes = fileBytes > headerBytes ? fileBytes - headerBytes : 0;
+  std::uint64_t needed = 0;
+  for (const auto& e : elements) {
+    needed += e.count * e.minBytes;  // no overflow: count <= file size, minBytes <= 8 x 10,000
+    if (needed > bodyBytes)
+      return makeError(path + ": PLY header declares " + std::to_string(e.count) + " " + e.name +
+                       " elements of " + std::to_string(e.minBytes) + " bytes or more, more than the " +
+                       std::to_string(bodyBytes) + " bytes after the header hold (truncated or corrupt)");
   }
   pcl::PCLPointCloud2 blob;
   try {
