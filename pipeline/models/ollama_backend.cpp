@@ -4,6 +4,7 @@
 #include "models/base64.h"
 #include "models/json_schema.h"
 #include "models/openai_backend.h"
+#include "models/reply_fields.h"
 #include "models/stream_parsers.h"
 
 #include <chrono>
@@ -27,22 +28,32 @@ struct OllamaAnswer {
       error = "a reply line is not a JSON object";
       return false;
     }
-    if (chunk.contains("error")) {
-      error = chunk["error"].is_string() ? chunk["error"].get<std::string>() : chunk["error"].dump();
+    ReplyFields fields;
+    if (chunk.contains("error") && !chunk["error"].is_null()) {
+      const json& e = chunk["error"];
+      error = e.is_string() ? e.get<std::string>() : e.dump(-1, ' ', false, json::error_handler_t::replace);
       return false;
     }
-    if (chunk.contains("model") && chunk["model"].is_string()) model = chunk["model"].get<std::string>();
-    if (auto m = chunk.find("message"); m != chunk.end() && m->is_object() && m->contains("content") &&
-                                        (*m)["content"].is_string()) {
-      const auto& piece = (*m)["content"].get_ref<const std::string&>();
-      text += piece;
-      if (onText && !piece.empty()) onText(piece);
+    const auto name = fields.text(chunk, "model", "model");
+    std::string piece;
+    if (const json* m = fields.object(chunk, "message", "message"))
+      piece = fields.text(*m, "content", "message.content").value_or("");
+    const bool last = fields.flag(chunk, "done", "done").value_or(false);
+    const auto reason = fields.text(chunk, "done_reason", "done_reason");
+    const auto prompt = fields.count(chunk, "prompt_eval_count", "prompt_eval_count");
+    const auto eval = fields.count(chunk, "eval_count", "eval_count");
+    if (!fields.ok()) {
+      error = "not an Ollama chat reply: " + fields.problem();
+      return false;
     }
-    if (chunk.value("done", false)) {
+    if (name) model = *name;
+    text += piece;
+    if (onText && !piece.empty()) onText(piece);
+    if (last) {
       done = true;
-      doneReason = chunk.value("done_reason", std::string());
-      usage.promptTokens = chunk.value("prompt_eval_count", 0);
-      usage.completionTokens = chunk.value("eval_count", 0);
+      doneReason = reason.value_or("");
+      usage.promptTokens = prompt.value_or(0);
+      usage.completionTokens = eval.value_or(0);
     }
     return true;
   }

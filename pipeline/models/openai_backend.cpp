@@ -3,6 +3,7 @@
 #include "models/answer.h"
 #include "models/base64.h"
 #include "models/json_schema.h"
+#include "models/reply_fields.h"
 #include "models/stream_parsers.h"
 
 #include <chrono>
@@ -25,17 +26,71 @@ std::string envOr(const char* name, const std::string& fallback) {
   return value && *value ? std::string(value) : fallback;
 }
 
+// The text of the server's "error" member: a string, or an object with a string "message".
+std::string errorText(const json& reply, ReplyFields& fields) {
+  const json& e = reply["error"];
+  if (e.is_string()) return e.get<std::string>();
+  if (e.is_object()) {
+    if (auto message = fields.text(e, "message", "error.message")) return *message;
+    if (!fields.ok()) return fields.problem();
+    return excerpt(e.dump(-1, ' ', false, json::error_handler_t::replace), 200);
+  }
+  return "error is " + jsonKindPhrase(e) + ": " + excerpt(e.dump(-1, ' ', false, json::error_handler_t::replace), 80);
+}
+
+void readUsage(const json& reply, ReplyFields& fields, Usage& usage) {
+  const json* u = fields.object(reply, "usage", "usage");
+  if (!u) return;
+  if (auto n = fields.count(*u, "prompt_tokens", "usage.prompt_tokens")) usage.promptTokens = *n;
+  if (auto n = fields.count(*u, "completion_tokens", "usage.completion_tokens")) usage.completionTokens = *n;
+}
+
+// The first choice, when the reply has one; a wrong type is a problem in `fields`.
+const json* firstChoice(const json& reply, ReplyFields& fields) {
+  const json* choices = fields.array(reply, "choices", "choices");
+  if (!choices || choices->empty()) return nullptr;
+  const json& choice = (*choices)[0];
+  if (!choice.is_object()) {
+    fields.wrongType("choices[0]", choice, "an object");
+    return nullptr;
+  }
+  return &choice;
+}
+
 // Collects the answer from chat.completion.chunk events.
 struct ChunkCollector {
   std::function<void(const std::string&)> onText;
+  std::string secret;  // never shown, even when a server echoes it split over several events
   std::string text, finishReason, model, error;
   Usage usage;
   bool done = false;
+  std::size_t shown = 0;  // bytes of `text` passed to onText
 
   void reset() {
     text.clear(), finishReason.clear(), model.clear(), error.clear();
     usage = {};
     done = false;
+    shown = 0;
+  }
+  // Passes the text received so far to onText with the key removed. Unless `final`, the last
+  // (key length - 1) bytes wait: they could be the start of a key the next event completes.
+  void show(bool final) {
+    if (!onText) return;
+    const bool redacting = secret.size() >= 4;
+    const std::size_t hold = redacting && !final ? secret.size() - 1 : 0;
+    const std::size_t limit = text.size() > hold ? text.size() - hold : 0;
+    std::string piece;
+    while (shown < limit) {
+      const auto at = redacting ? text.find(secret, shown) : std::string::npos;
+      if (at != std::string::npos && (at < limit || final)) {
+        piece.append(text, shown, at - shown).append("[redacted]");
+        shown = at + secret.size();
+      } else {
+        piece.append(text, shown, limit - shown);
+        shown = limit;
+      }
+    }
+    if (!piece.empty()) onText(piece);
   }
   bool onEvent(const std::string&, const std::string& data) {
     if (data == "[DONE]") {
@@ -44,32 +99,28 @@ struct ChunkCollector {
     }
     const json chunk = json::parse(data, nullptr, false);
     if (!chunk.is_object()) {
-      error = "a stream event is not JSON: '" + excerpt(data, 80) + "'";
+      error = "a stream event is not JSON: '" + excerpt(redactSecret(data, secret), 80) + "'";
       return false;
     }
-    if (chunk.contains("error")) {
-      const auto& e = chunk["error"];
-      error = e.is_object() ? e.value("message", e.dump()) : e.is_string() ? e.get<std::string>() : e.dump();
+    ReplyFields fields;
+    if (chunk.contains("error") && !chunk["error"].is_null()) {
+      error = "reported an error: " + redactSecret(errorText(chunk, fields), secret);
       return false;
     }
-    if (chunk.contains("model") && chunk["model"].is_string()) model = chunk["model"].get<std::string>();
-    if (auto u = chunk.find("usage"); u != chunk.end() && u->is_object()) {
-      usage.promptTokens = u->value("prompt_tokens", 0);
-      usage.completionTokens = u->value("completion_tokens", 0);
+    if (auto m = fields.text(chunk, "model", "model")) model = *m;
+    readUsage(chunk, fields, usage);
+    std::string piece;
+    if (const json* choice = firstChoice(chunk, fields)) {
+      if (auto reason = fields.text(*choice, "finish_reason", "choices[0].finish_reason")) finishReason = *reason;
+      if (const json* delta = fields.object(*choice, "delta", "choices[0].delta"))
+        if (auto content = fields.text(*delta, "content", "choices[0].delta.content")) piece = *content;
     }
-    const auto choices = chunk.find("choices");
-    if (choices == chunk.end() || !choices->is_array() || choices->empty()) return true;
-    const auto& choice = (*choices)[0];
-    if (choice.contains("finish_reason") && choice["finish_reason"].is_string())
-      finishReason = choice["finish_reason"].get<std::string>();
-    if (choice.contains("delta") && choice["delta"].is_object()) {
-      const auto& delta = choice["delta"];
-      if (delta.contains("content") && delta["content"].is_string()) {
-        const auto& piece = delta["content"].get_ref<const std::string&>();
-        text += piece;
-        if (onText && !piece.empty()) onText(piece);
-      }
+    if (!fields.ok()) {
+      error = "has an event that is not a chat.completion.chunk: " + fields.problem();
+      return false;
     }
+    text += piece;
+    show(false);
     return true;
   }
 };
@@ -79,42 +130,52 @@ struct Completion {
   Usage usage;
 };
 
-std::string contentText(const json& content) {
-  if (content.is_string()) return content.get<std::string>();
+std::string contentText(const json& message, ReplyFields& fields) {
+  const auto it = message.find("content");
+  if (it == message.end() || it->is_null()) return {};
+  if (it->is_string()) return it->get<std::string>();
+  if (!it->is_array()) {
+    fields.wrongType("choices[0].message.content", *it, "a string or an array of parts");
+    return {};
+  }
   std::string text;
-  if (content.is_array())
-    for (const auto& part : content)
-      if (part.is_object() && part.value("type", "") == "text" && part.contains("text") && part["text"].is_string())
-        text += part["text"].get<std::string>();
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const json& part = (*it)[i];
+    const std::string path = "choices[0].message.content[" + std::to_string(i) + "]";
+    if (!part.is_object()) {
+      fields.wrongType(path, part, "an object");
+      return {};
+    }
+    const auto type = fields.text(part, "type", path + ".type");
+    const auto partText = fields.text(part, "text", path + ".text");
+    if (!fields.ok()) return {};
+    if (type == "text" && partText) text += *partText;
+  }
   return text;
 }
 
-Result<Completion> parseCompletion(const std::string& body, const std::string& url) {
+Result<Completion> parseCompletion(const std::string& body, const std::string& url, const std::string& secret) {
   const json reply = json::parse(body, nullptr, false);
   const std::string unexpected = "unexpected reply: " + url + " did not answer with a chat completion";
-  if (!reply.is_object()) return makeError(unexpected + " (it begins: '" + excerpt(body, 80) + "')");
-  if (reply.contains("error")) {
-    const auto& e = reply["error"];
-    return makeError(unexpected + ": " + excerpt(e.is_object() ? e.value("message", e.dump()) : e.dump(), 200));
-  }
-  const auto choices = reply.find("choices");
-  if (choices == reply.end() || !choices->is_array() || choices->empty() || !(*choices)[0].is_object())
-    return makeError(unexpected + " (no choices)");
-  const auto& choice = (*choices)[0];
-  const json message = choice.value("message", json::object());
+  if (!reply.is_object())
+    return makeError(unexpected + " (it begins: '" + excerpt(redactSecret(body, secret), 80) + "')");
+  ReplyFields fields;
+  if (reply.contains("error") && !reply["error"].is_null())
+    return makeError(unexpected + ": " + excerpt(redactSecret(errorText(reply, fields), secret), 200));
+  const json* choice = firstChoice(reply, fields);
+  if (!fields.ok()) return makeError(unexpected + ": " + fields.problem());
+  if (!choice) return makeError(unexpected + " (no choices)");
   Completion c;
-  if (message.is_object()) {
-    if (message.contains("content")) c.text = contentText(message["content"]);
-    if (c.text.empty() && message.contains("refusal") && message["refusal"].is_string())
-      return makeError("the model refused: " + excerpt(message["refusal"].get<std::string>(), 200));
+  if (const json* message = fields.object(*choice, "message", "choices[0].message")) {
+    c.text = contentText(*message, fields);
+    const auto refusal = fields.text(*message, "refusal", "choices[0].message.refusal");
+    if (fields.ok() && c.text.empty() && refusal)
+      return makeError("the model refused: " + excerpt(redactSecret(*refusal, secret), 200));
   }
-  if (choice.contains("finish_reason") && choice["finish_reason"].is_string())
-    c.finishReason = choice["finish_reason"].get<std::string>();
-  if (reply.contains("model") && reply["model"].is_string()) c.model = reply["model"].get<std::string>();
-  if (auto u = reply.find("usage"); u != reply.end() && u->is_object()) {
-    c.usage.promptTokens = u->value("prompt_tokens", 0);
-    c.usage.completionTokens = u->value("completion_tokens", 0);
-  }
+  if (auto reason = fields.text(*choice, "finish_reason", "choices[0].finish_reason")) c.finishReason = *reason;
+  if (auto m = fields.text(reply, "model", "model")) c.model = *m;
+  readUsage(reply, fields, c.usage);
+  if (!fields.ok()) return makeError(unexpected + ": " + fields.problem());
   return c;
 }
 
@@ -211,6 +272,7 @@ Result<ChatReply> OpenAiBackend::exchange(const ChatRequest& request, Structured
   if (!options_.apiKey.empty()) http.headers.push_back("Authorization: Bearer " + options_.apiKey);
   ChunkCollector collector;
   collector.onText = options_.onText;
+  collector.secret = options_.apiKey;
   SseParser sse([&collector](const std::string& e, const std::string& d) { return collector.onEvent(e, d); });
   if (options_.stream) {
     http.headers.push_back("Accept: text/event-stream");
@@ -239,9 +301,10 @@ Result<ChatReply> OpenAiBackend::exchange(const ChatRequest& request, Structured
                                     options_.apiKey));
     if (!collector.done && collector.finishReason.empty())
       return makeError("network error: the stream from " + http.url + " ended before the answer was complete");
+    collector.show(true);
     completion = {collector.text, collector.finishReason, collector.model, collector.usage};
   } else {
-    auto parsed = parseCompletion(response->body, http.url);
+    auto parsed = parseCompletion(response->body, http.url, options_.apiKey);
     if (!parsed) return makeError(redactSecret(parsed.error(), options_.apiKey));
     completion = std::move(parsed.value());
   }

@@ -215,6 +215,10 @@ void ScriptedServer::reply(int fd, const ScriptedReply& r) {
     }
     case ScriptedReply::Kind::Truncate:
       sendAll(fd, head(r, true, r.body.size()) + r.body.substr(0, r.truncateAt));
+      if (r.resetAtCut) {
+        linger hard{1, 0};
+        ::setsockopt(fd, SOL_SOCKET, SO_LINGER, &hard, sizeof hard);
+      }
       return;
     case ScriptedReply::Kind::Respond:
       break;

@@ -27,6 +27,7 @@ struct ScriptedReply {
   std::vector<std::size_t> splits;
   int pauseMs = 3;
   std::size_t truncateAt = 0;  // Truncate: bytes of the body sent before closing
+  bool resetAtCut = false;     // Truncate: close with a reset (RST) instead of an orderly close
   int hangMs = 30000;          // Hang: how long to hold the connection without a byte
 };
 
