@@ -11,8 +11,13 @@ set(CMAKE_AUTOMOC ON)  # QtTest and widget classes use Q_OBJECT
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-# Optimised with symbols and with asserts kept: perception loops need -O3's vectorisation.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g" CACHE STRING "" FORCE)
+# Optimised with symbols and with asserts kept. -O3 goes only where it pays (the perception
+# stages, GW_HOT_STAGES in pipeline/CMakeLists.txt); tests build at -O1 (tests/CMakeLists.txt).
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
+find_program(GW_CCACHE ccache)
+if(GW_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GW_CCACHE})  # rebuilds after a clean or in a second tree
+endif()
 
 option(GW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic)

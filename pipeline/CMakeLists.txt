@@ -1,25 +1,32 @@
-# pipeline/: the GUI-free core library. It must never link QtWidgets or VTK: the check at the end
-# of this file stops the configure step if any pipeline target does.
-#
-# Each stage folder builds one static library gw_<stage>; gw::pipeline bundles them all.
+# pipeline/: the GUI-free core library. Each stage folder builds one static library gw_<stage>;
+# gw::pipeline bundles them all. The rules at the end of this file stop the configure step when
+# they are broken:
+#   - a stage links only the stages before it in GW_STAGE_FOLDERS;
+#   - no stage links QtWidgets, QtGui or VTK, directly or through what it links, except for the
+#     VTK libraries that Debian's libpcl_io.so itself depends on, and pcl_io only in the stages
+#     that read or write cloud files (GW_CLOUD_FILE_STAGES).
 
 function(gw_add_stage name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
   add_library(gw_${name} STATIC ${ARG_SOURCES})
   target_include_directories(gw_${name} PUBLIC ${PROJECT_SOURCE_DIR}/pipeline)
   target_link_libraries(gw_${name} PUBLIC ${ARG_LINKS})
+  if(name IN_LIST GW_HOT_STAGES)
+    target_compile_options(gw_${name} PRIVATE -O3)  # per-pixel and per-point loops vectorise
+  endif()
   set_property(GLOBAL APPEND PROPERTY GW_PIPELINE_STAGES gw_${name})
 endfunction()
 
-# In dependency order: a stage may link only the stages above it.
+# In dependency order: a stage may link only the stages before it.
 set(GW_STAGE_FOLDERS
   core registration sensors preprocess segmentation confidence markers perception
-  models prompts plan loop archive robot link
-  CACHE STRING "Pipeline stage folders to build, in dependency order")
+  models prompts plan loop archive robot link document)
+# Stages built at -O3 (the rest at the build type's -O2).
+set(GW_HOT_STAGES registration sensors preprocess segmentation confidence markers perception)
+# Stages that may read or write cloud files through PCL's pcl_io.
+set(GW_CLOUD_FILE_STAGES sensors perception)
 foreach(_folder IN LISTS GW_STAGE_FOLDERS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_folder}/CMakeLists.txt)
-    add_subdirectory(${_folder})
-  endif()
+  add_subdirectory(${_folder})
 endforeach()
 
 get_property(_stages GLOBAL PROPERTY GW_PIPELINE_STAGES)
@@ -27,11 +34,64 @@ add_library(gw_pipeline INTERFACE)
 target_link_libraries(gw_pipeline INTERFACE ${_stages})
 add_library(gw::pipeline ALIAS gw_pipeline)
 
-foreach(_stage IN LISTS _stages)
+# A target's link closure: every library reached through LINK_LIBRARIES and
+# INTERFACE_LINK_LIBRARIES; `via` names the first library on the way (for the message).
+function(gw_link_closure target out)
+  set(_seen "")
+  set(_todo ${target})
+  while(_todo)
+    list(POP_FRONT _todo _t)
+    if(NOT TARGET ${_t})
+      continue()
+    endif()
+    get_target_property(_type ${_t} TYPE)
+    set(_deps "")
+    if(NOT _type STREQUAL "INTERFACE_LIBRARY")
+      get_target_property(_direct ${_t} LINK_LIBRARIES)
+      if(_direct)
+        list(APPEND _deps ${_direct})
+      endif()
+    endif()
+    get_target_property(_iface ${_t} INTERFACE_LINK_LIBRARIES)
+    if(_iface)
+      list(APPEND _deps ${_iface})
+    endif()
+    foreach(_d IN LISTS _deps)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" _d "${_d}")
+      if(_d STREQUAL "" OR _d IN_LIST _seen)
+        continue()
+      endif()
+      list(APPEND _seen ${_d})
+      # pcl_io's own VTK dependencies are allowed (see the top of this file); do not walk them.
+      if(NOT _d STREQUAL "pcl_io")
+        list(APPEND _todo ${_d})
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} ${_seen} PARENT_SCOPE)
+endfunction()
+
+set(_stage_index 0)
+foreach(_folder IN LISTS GW_STAGE_FOLDERS)
+  set(_stage gw_${_folder})
   get_target_property(_links ${_stage} LINK_LIBRARIES)
   foreach(_lib IN LISTS _links)
-    if(_lib MATCHES "Qt6::Widgets|Qt6::OpenGL|VTK::|vtk")
-      message(FATAL_ERROR "${_stage} links ${_lib}: pipeline/ must stay free of QtWidgets and VTK")
+    if(_lib MATCHES "^gw_(.*)$")
+      list(FIND GW_STAGE_FOLDERS ${CMAKE_MATCH_1} _dep_index)
+      if(_dep_index LESS 0 OR NOT _dep_index LESS _stage_index)
+        message(FATAL_ERROR "${_stage} links ${_lib}, which is not a stage before it in GW_STAGE_FOLDERS")
+      endif()
+    endif()
+    if(_lib STREQUAL "pcl_io" AND NOT _folder IN_LIST GW_CLOUD_FILE_STAGES)
+      message(FATAL_ERROR "${_stage} links pcl_io; only ${GW_CLOUD_FILE_STAGES} read or write cloud files")
     endif()
   endforeach()
+  gw_link_closure(${_stage} _closure)
+  foreach(_lib IN LISTS _closure)
+    if(_lib MATCHES "Qt6::Widgets|Qt6::Gui|Qt6::OpenGL|VTK::|^vtk|GUISupportQt")
+      message(FATAL_ERROR "${_stage} links ${_lib} (directly or through what it links): "
+                          "pipeline/ must stay free of QtWidgets, QtGui and VTK")
+    endif()
+  endforeach()
+  math(EXPR _stage_index "${_stage_index} + 1")
 endforeach()

@@ -8,7 +8,7 @@ PACKAGES=(
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-websockets-dev
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev nlohmann-json3-dev libcurl4-openssl-dev
   libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev
-  xvfb xauth libgl1-mesa-dri mesa-utils
+  xvfb xauth libgl1-mesa-dri mesa-utils locales
 )
 
 # Optional, only with --fuzz (scripts/fuzz.sh asks for it): clang and libFuzzer's runtime with
@@ -38,6 +38,16 @@ else
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq "${missing[@]}"
 fi
+
+# The locale tests run the CLI and the workbench on decimal-comma desktops (German, French).
+for loc in de_DE.UTF-8 fr_FR.UTF-8; do
+  if ! locale -a 2>/dev/null | grep -qix "${loc/UTF-8/utf8}"; then
+    echo "install-deps: generating locale ${loc}"
+    $SUDO sed -i "s/^# *${loc} UTF-8/${loc} UTF-8/" /etc/locale.gen
+    grep -q "^${loc} UTF-8" /etc/locale.gen || echo "${loc} UTF-8" | $SUDO tee -a /etc/locale.gen >/dev/null
+    $SUDO locale-gen >/dev/null
+  fi
+done
 
 bash "$(dirname "$0")/install-test-peers.sh"
 echo "install-deps: done"

@@ -3,6 +3,6 @@
 # tests render with VTK through GLX. Expects scripts/install-deps.sh to have run once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-GW_WERROR=1 bash scripts/build.sh
+bash scripts/build.sh
 export QT_QPA_PLATFORM=offscreen
 xvfb-run -a -s "-screen 0 1600x1200x24" ctest --test-dir build --output-on-failure -j 2 "$@"

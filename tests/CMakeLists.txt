@@ -1,28 +1,88 @@
 # tests/: one QtTest executable per tests/<stage>/<unit>_test.cpp, registered with CTest.
-# Tests find the shared sensor data through GW_DATA_DIR and write into their own build folder.
+# Tests find the shared sensor data through GW_DATA_DIR; each writes into its own scratch folder,
+# tmp/<test> under this build folder, given at run time as the environment variable GW_TEST_TMP.
 # A test whose name ends in _gui_test links the widgets library and needs an X display (Xvfb).
+#
+# Build time: the support code of a folder (tests/<stage>/support/*.cpp) compiles once into
+# gw_test_support_<stage>; every test shares one precompiled header of the heavy headers;
+# tests build at -O1 -g (they exercise the code, the optimised pipeline is what they link).
 set(GW_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of shared sensor data")
 set(GW_SPEC_DIR "${PROJECT_SOURCE_DIR}/../shared/spec" CACHE PATH "Folder of shared API specs")
+
+set(_test_flags -O1 -g)
+set(_test_definitions GW_DATA_DIR="${GW_DATA_DIR}" GW_SPEC_DIR="${GW_SPEC_DIR}"
+                      GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Precompiled headers: one for the tests without widgets and one for the _gui_tests (QtTest's
+# headers depend on QT_WIDGETS_LIB, so the two cannot share one).
+foreach(_pch gw_test_pch gw_test_pch_gui)
+  add_library(${_pch} STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/pch.cpp)
+  target_link_libraries(${_pch} PUBLIC gw::pipeline Qt6::Test Qt6::Core)
+  target_compile_options(${_pch} PRIVATE ${_test_flags})
+  target_compile_definitions(${_pch} PRIVATE ${_test_definitions})
+  target_precompile_headers(${_pch} PRIVATE
+    <QtTest/QtTest> <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
+    <string> <vector> <memory> <filesystem> <functional>)
+endforeach()
+target_link_libraries(gw_test_pch_gui PUBLIC gw::widgets)
+
+# Support folders that drive widgets.
+set(_support_uses_widgets widgets)
+
+file(GLOB _support_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*/support)
+foreach(_support IN LISTS _support_dirs)
+  file(GLOB _helpers ${_support}/*.cpp)
+  if(NOT _helpers)
+    continue()
+  endif()
+  get_filename_component(_folder_dir ${_support} DIRECTORY)
+  get_filename_component(_folder ${_folder_dir} NAME)
+  set(_lib gw_test_support_${_folder})
+  add_library(${_lib} STATIC ${_helpers})
+  target_include_directories(${_lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${_folder_dir})
+  target_link_libraries(${_lib} PUBLIC gw::pipeline Qt6::Test Qt6::Core)
+  if(_folder IN_LIST _support_uses_widgets)
+    target_link_libraries(${_lib} PUBLIC gw::widgets)
+  endif()
+  target_compile_options(${_lib} PRIVATE ${_test_flags})
+  target_compile_definitions(${_lib} PUBLIC ${_test_definitions})
+  if(_folder STREQUAL "app")
+    add_dependencies(${_lib} groundwork)
+    target_compile_definitions(${_lib} PUBLIC GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
+  endif()
+endforeach()
 
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
   get_filename_component(_dir ${_src} DIRECTORY)
-  file(GLOB _helpers ${_dir}/support/*.cpp)
-  add_executable(${_name} ${_src} ${_helpers})
+  get_filename_component(_folder ${_dir} NAME)
+  add_executable(${_name} ${_src})
   target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${_dir})
   target_link_libraries(${_name} PRIVATE gw::pipeline Qt6::Test Qt6::Core)
-  if(_name MATCHES "_gui_test$")
-    target_link_libraries(${_name} PRIVATE gw::widgets)
+  target_compile_options(${_name} PRIVATE ${_test_flags})
+  if(TARGET gw_test_support_${_folder})
+    target_link_libraries(${_name} PRIVATE gw_test_support_${_folder})
   endif()
-  target_compile_definitions(${_name} PRIVATE
-    GW_DATA_DIR="${GW_DATA_DIR}" GW_SPEC_DIR="${GW_SPEC_DIR}"
-    GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GW_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp/${_name}")
-  if(_dir MATCHES "/tests/app$")
+  if(_folder STREQUAL "eval")  # the campaign test serves an OpenAI-compatible API locally
+    target_link_libraries(${_name} PRIVATE gw_test_support_models)
+  endif()
+  if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
+    target_link_libraries(${_name} PRIVATE gw_test_support_loop)
+  endif()
+  if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
+    target_link_libraries(${_name} PRIVATE gw::widgets)
+    target_precompile_headers(${_name} REUSE_FROM gw_test_pch_gui)
+  else()
+    target_precompile_headers(${_name} REUSE_FROM gw_test_pch)
+  endif()
+  set(_scratch "${CMAKE_CURRENT_BINARY_DIR}/tmp/${_name}")
+  target_compile_definitions(${_name} PRIVATE ${_test_definitions} GW_TEST_TMP="${_scratch}")
+  if(_folder STREQUAL "app")
     # Command-line tests run the built executable as a user would; they never link it.
     add_dependencies(${_name} groundwork)
     target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
   endif()
   add_test(NAME ${_name} COMMAND ${_name})
-  set_tests_properties(${_name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}")
 endforeach()

@@ -1,10 +1,12 @@
 // `groundwork ask`: fills a prompt template from a scene.json and a task, sends it once to a model
 // backend (OpenAI-compatible, Ollama, the offline planner, or a recorded session) and writes the
 // request, the raw answer, the parsed plan, latency and token usage to one JSON file.
+#include "commands/cli.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
 
 #include "core/files.h"
+#include "core/numbers.h"
 #include "models/backend_factory.h"
 #include "prompts/prompt_builder.h"
 
@@ -18,27 +20,11 @@
 namespace gw::app {
 namespace {
 
-int fail(const std::string& message) {
-  std::fprintf(stderr, "groundwork ask: %s\n", message.c_str());
-  return 1;
-}
-
-int usage(const std::string& message) {
-  std::fprintf(stderr, "groundwork ask: %s (see --help)\n", message.c_str());
-  return 2;
-}
 
 std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
 
 Result<double> number(const std::string& text, const std::string& option, double lo, double hi) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v) && v >= lo && v <= hi) return v;
-  } catch (const std::exception&) {
-  }
-  return makeError("--" + option + ": expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                   ", got '" + text + "'");
+  return numberOption(text, option, lo, hi);
 }
 
 void addOptions(QCommandLineParser& p) {
@@ -164,7 +150,8 @@ int runAsk(int argc, char** argv) {
   const auto text = outputJson(*reply).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   if (auto st = writeFile(out, text); !st) return fail(st.error());
   if (!reply->answerValid()) return fail(reply->answerError + " (the raw answer is in " + out + ")");
-  std::printf("%s: %s answered in %.0f ms (%d + %d tokens)\n", out.c_str(), reply->model.c_str(), reply->latencyMs,
+  std::printf("%s: %s answered in %s ms (%d + %d tokens)\n", out.c_str(), reply->model.c_str(),
+              formatFixed(reply->latencyMs, 0).c_str(),
               reply->usage.promptTokens, reply->usage.completionTokens);
   return 0;
 }

@@ -1,4 +1,5 @@
 #include "commands/cli.h"
+#include "core/numbers.h"
 
 #include "sensors/frame_source.h"
 #include "sensors/intrinsics_io.h"
@@ -30,6 +31,12 @@ std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& ar
   if (!parser.positionalArguments().isEmpty())
     return usage("unexpected argument '" + parser.positionalArguments().first().toStdString() + "'");
   return std::nullopt;
+}
+
+Result<double> numberOption(const std::string& text, const std::string& option, double lo, double hi) {
+  if (const auto v = parseDouble(text); v && *v >= lo && *v <= hi) return *v;
+  return makeError("--" + option + ": expected a number from " + formatGeneral(lo) + " to " + formatGeneral(hi) +
+                   ", got '" + text + "'");
 }
 
 int fail(const std::string& message) {
@@ -70,12 +77,7 @@ Result<Intrinsics> intrinsicsFrom(const std::string& text) {
 }
 
 Result<double> positiveNumber(const std::string& text, const std::string& what) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && v > 0 && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
+  if (const auto v = parseDouble(text); v && *v > 0) return *v;
   return makeError(what + ": expected a positive number, got '" + text + "'");
 }
 

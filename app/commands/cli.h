@@ -26,6 +26,10 @@ QStringList argumentsOf(int argc, char** argv);
 std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& args,
                                const char* description);
 
+// The whole of `text` as a number in [lo, hi] (C locale, whatever the desktop's; "inf", "1e400",
+// "2,5" and "3s" are errors naming --option).
+Result<double> numberOption(const std::string& text, const std::string& option, double lo, double hi);
+
 int fail(const std::string& message);   // prints "groundwork: <message>", returns 1
 int usage(const std::string& message);  // prints it with a --help hint, returns 2
 

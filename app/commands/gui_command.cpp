@@ -44,10 +44,10 @@ int runGui(int argc, char** argv) {
       *once = QObject::connect(&wb, &ui::Workbench::sceneChanged, &wb, [&wb, once](bool newFrame) {
         if (!newFrame) return;
         QObject::disconnect(*once);
-        wb.run(wb.task());
+        (void)wb.run(wb.task());  // a refusal is shown in the status bar
       });
     }
-    wb.open(p.positionalArguments());
+    (void)wb.open(p.positionalArguments());  // a refusal is shown in the status bar
   }
   return QApplication::exec();
 }

@@ -1,5 +1,6 @@
 // groundwork perceive: sensor data -> annotated.png, confidence.png, scene.json, cloud_base.pcd.
 #include "commands/cli.h"
+#include "core/numbers.h"
 #include "commands/commands.h"
 
 #include "perception/perception.h"
@@ -55,8 +56,8 @@ int runPerceive(int argc, char** argv) {
               result->frame.width(), result->frame.height(), history.size(),
               result->segmenterName.c_str());
   for (const auto& m : result->markers)
-    std::printf("  %-36s C=%.3f  mask %d px\n", markerLabel(m).c_str(),
-                m.hasMarker() ? m.marker().confidence : 0.0, m.maskPixels);
+    std::printf("  %-36s C=%s  mask %d px\n", markerLabel(m).c_str(),
+                formatFixed(m.hasMarker() ? m.marker().confidence : 0.0, 3).c_str(), m.maskPixels);
   std::printf("wrote %s/annotated.png, %s/confidence.png, %s/scene.json, %s/cloud_base.pcd\n",
               out.c_str(), out.c_str(), out.c_str(), out.c_str());
   return 0;

@@ -52,12 +52,7 @@ void addOptions(QCommandLineParser& p) {
 }
 
 Result<double> number(const QCommandLineParser& p, const char* name, double lo, double hi) {
-  bool ok = false;
-  const double v = p.value(name).toDouble(&ok);
-  if (!ok || !(v >= lo && v <= hi))
-    return makeError(std::string("--") + name + ": expected a number in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got '" + opt(p, name) + "'");
-  return v;
+  return numberOption(opt(p, name), name, lo, hi);
 }
 
 Result<BackendConfig> backendConfig(const QCommandLineParser& p, const std::string& prefix, double timeout) {

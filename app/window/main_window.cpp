@@ -154,14 +154,12 @@ void MainWindow::openSettings() {
   ui::SettingsDialog dialog(workbench_->settings(), this);
   if (dialog.exec() != QDialog::Accepted) return;
   const ui::WorkbenchSettings s = dialog.settings();
-  const bool weightsChanged = s.weights != workbench_->settings().weights;
-  workbench_->setSettings(s);
+  workbench_->setSettings(s);  // re-perceives the frame when the weights changed
   taskBar_->syncFromSettings();
   if (persist_) {
     QSettings store;
     ui::saveSettings(store, s);
   }
-  if (weightsChanged && workbench_->scene()) workbench_->showFrame(workbench_->frameIndex());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
@@ -182,7 +180,7 @@ void MainWindow::dropEvent(QDropEvent* event) {
   const QStringList paths = ui::droppedPaths(event->mimeData());
   if (paths.isEmpty()) return;
   event->acceptProposedAction();
-  workbench_->open(paths);
+  (void)workbench_->open(paths);  // a refusal reaches the status bar through message()
 }
 
 }  // namespace gw::app

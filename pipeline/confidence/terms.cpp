@@ -1,4 +1,5 @@
 #include "confidence/terms.h"
+#include "core/numbers.h"
 
 #include <cmath>
 #include <limits>
@@ -30,14 +31,9 @@ Result<ConfidenceWeights> parseWeights(const std::string& text) {
     std::string item;
     std::vector<double> values;
     while (std::getline(in, item, ',')) {
-      try {
-        size_t used = 0;
-        const double v = std::stod(item, &used);
-        if (used != item.size() || !std::isfinite(v) || v < 0) throw std::invalid_argument(item);
-        values.push_back(v);
-      } catch (const std::exception&) {
-        return makeError("weights: '" + item + "' is not a non-negative number");
-      }
+      const auto v = parseDouble(item);
+      if (!v || *v < 0) return makeError("weights: '" + item + "' is not a non-negative number");
+      values.push_back(*v);
     }
     if (values.size() != 4)
       return makeError("weights: expected a preset (default, precision, dynamic, cluttered) or "

@@ -1,5 +1,5 @@
-# core: Result, Frame and the small helpers (bounded file reads, JSON <-> Eigen, SHA-256) every
+# core: Result, Frame and the small helpers (bounded file reads, JSON <-> Eigen, locale-free numbers, SHA-256) every
 # stage shares.
 gw_add_stage(core
-  SOURCES files.cpp json_geometry.cpp sha256.cpp
+  SOURCES files.cpp json_geometry.cpp numbers.cpp sha256.cpp
   LINKS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)

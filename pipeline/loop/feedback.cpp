@@ -1,4 +1,5 @@
 #include "loop/feedback.h"
+#include "core/numbers.h"
 
 #include <algorithm>
 #include <cctype>
@@ -116,7 +117,7 @@ nlohmann::json correctionFromText(const std::string& text, std::string* stepId) 
     c["op"] = ">=";
   static const std::regex numberPattern(R"((-?[0-9]+(?:\.[0-9]+)?))");
   if (c.contains("op") && std::regex_search(rest, m, numberPattern))
-    c["value"] = std::strtod(m[1].str().c_str(), nullptr);
+    if (const auto value = parseDouble(m[1].str())) c["value"] = *value;
   return c;
 }
 

@@ -1,4 +1,5 @@
 #include "loop/supervisor.h"
+#include "core/numbers.h"
 
 #include <algorithm>
 #include <cctype>
@@ -34,10 +35,11 @@ std::optional<double> confidenceOf(const nlohmann::json& j) {
   }
   if (j.is_string()) {
     const std::string s = j.get<std::string>();
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || !std::isfinite(v)) return std::nullopt;
-    return std::clamp(*end == '%' || v > 1 ? v / 100 : v, 0.0, 1.0);
+    const auto number = parseDoublePrefix(s);
+    if (!number) return std::nullopt;
+    const double v = number->value;
+    const bool percent = number->length < s.size() && s[number->length] == '%';
+    return std::clamp(percent || v > 1 ? v / 100 : v, 0.0, 1.0);
   }
   if (const auto* inner = member(j, {"value"})) return confidenceOf(*inner);
   return std::nullopt;

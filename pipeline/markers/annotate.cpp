@@ -1,5 +1,6 @@
 // Drawing of the prompt images: red markers with non-overlapping labels, and the heatmap.
 #include "markers/markers.h"
+#include "core/numbers.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -134,9 +135,7 @@ cv::Mat renderConfidenceHeatmap(const Frame& frame, const ConfidenceMap& confide
   for (double tick : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     const int y = bottom - 1 - static_cast<int>(std::lround(tick * (ramp.rows - 1)));
     cv::line(out, cv::Point(x1, y), cv::Point(x1 + 4, y), kWhite, 1);
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "%.2f", tick);
-    cv::putText(out, buf, cv::Point(x1 + 7, y + 5), kFont, scale, kWhite, 1, cv::LINE_AA);
+    cv::putText(out, formatFixed(tick, 2), cv::Point(x1 + 7, y + 5), kFont, scale, kWhite, 1, cv::LINE_AA);
   }
   cv::putText(out, "C", cv::Point(x0 + 2, top - 8), kFont, 0.55, kWhite, 1, cv::LINE_AA);
   return out;

@@ -1,4 +1,5 @@
 #include "markers/markers.h"
+#include "core/numbers.h"
 
 #include <algorithm>
 #include <cmath>
@@ -87,13 +88,9 @@ ObjectMarker repickMarker(const Frame& frame, const Segmentation& segmentation,
 std::string markerLabel(const ObjectMarker& marker) {
   if (!marker.hasMarker()) return marker.object.name + " [no 3D point]";
   const Eigen::Vector3d& p = marker.marker().base;
-  char buf[128];
-  auto tidy = [](double x) {  // no "-0.00"
-    const double r = std::round(x * 100.0) / 100.0;
-    return r == 0.0 ? 0.0 : r;
-  };
-  std::snprintf(buf, sizeof buf, " [%.2f, %.2f, %.2f]", tidy(p.x()), tidy(p.y()), tidy(p.z()));
-  return marker.object.name + buf;
+  // Always '.', whatever the desktop's locale: the VLM reads these numbers off the image.
+  return marker.object.name + " [" + formatFixed(p.x(), 2) + ", " + formatFixed(p.y(), 2) + ", " +
+         formatFixed(p.z(), 2) + "]";
 }
 
 }  // namespace gw

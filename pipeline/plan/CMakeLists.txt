@@ -2,4 +2,4 @@
 gw_add_stage(plan
   SOURCES action.cpp action_syntax.cpp plan.cpp scene.cpp obstacles.cpp finding.cpp goal.cpp
           simulation.cpp format.cpp checks_step.cpp checks_world.cpp constraints.cpp verifier.cpp
-  LINKS gw_core pcl_common pcl_io pcl_kdtree Eigen3::Eigen nlohmann_json::nlohmann_json)
+  LINKS gw_core gw_sensors gw_models pcl_common pcl_kdtree Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,4 +1,5 @@
 #include "plan/action_syntax.h"
+#include "core/numbers.h"
 
 #include <cctype>
 #include <cmath>
@@ -230,7 +231,11 @@ class Parser {
     }
     const std::string literal = s_.substr(start, i_ - start);
     v.type = Value::Type::Number;
-    v.number = std::strtod(literal.c_str(), nullptr);
+    // from_chars, not strtod: under a comma locale strtod stops at the '.' and "0.45" would read
+    // as 0 while the operator approves "0.45".
+    const auto number = parseDouble(literal);
+    if (!number) return fail("the number is out of range", static_cast<int>(start) + 1);
+    v.number = *number;
     if (!std::isfinite(v.number)) return fail("the number is out of range", static_cast<int>(start) + 1);
     parseUnit(v);
     return true;

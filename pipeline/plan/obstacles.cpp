@@ -1,8 +1,7 @@
 #include "plan/obstacles.h"
 
-#include "core/files.h"
+#include "sensors/cloud_blob.h"
 
-#include <pcl/io/pcd_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
@@ -29,37 +28,26 @@ ObstacleCloud::~ObstacleCloud() = default;
 std::size_t ObstacleCloud::size() const { return impl_->cloud->size(); }
 
 Result<std::shared_ptr<ObstacleCloud>> ObstacleCloud::load(const std::string& pcdPath) {
-  if (auto st = checkReadableFile(pcdPath, 1024ull * 1024 * 1024); !st) return Error{st.error()};
-  // PCL's reader dereferences null on a header without points, so the header is checked first.
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, dataType = 0;
-  unsigned int dataIndex = 0;
-  if (reader.readHeader(pcdPath, blob, origin, orientation, version, dataType, dataIndex) < 0)
-    return makeError(pcdPath + ": not a readable PCD file (bad header)");
+  // The sensors stage's bounded reader: header checked before PCL allocates or reads anything.
+  constexpr std::uint64_t kMaxFileBytes = 1024ull * 1024 * 1024;
+  auto header = readPcdHeader(pcdPath, kMaxFileBytes);
+  if (!header) return Error{header.error()};
   bool hasX = false, hasY = false, hasZ = false;
-  for (const auto& f : blob.fields) {
+  for (const auto& f : header->fields) {
     hasX |= f.name == "x";
     hasY |= f.name == "y";
     hasZ |= f.name == "z";
   }
   if (!hasX || !hasY || !hasZ) return makeError(pcdPath + ": the PCD file has no x, y, z fields");
-  const std::size_t count = static_cast<std::size_t>(blob.width) * blob.height;
+  const std::size_t count = static_cast<std::size_t>(header->width) * header->height;
   if (count > kMaxPoints)
     return makeError(pcdPath + ": more than " + std::to_string(kMaxPoints) + " points");
-  std::shared_ptr<ObstacleCloud> out(new ObstacleCloud());
-  if (count == 0) return out;
-  if (reader.read(pcdPath, blob) < 0) return makeError(pcdPath + ": not a readable PCD file");
-  pcl::PointCloud<pcl::PointXYZ> raw;
-  pcl::fromPCLPointCloud2(blob, raw);
-  out->impl_->cloud->reserve(raw.size());
-  for (const auto& p : raw)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
-      out->impl_->cloud->push_back(p);
-  out->impl_->build();
-  return out;
+  if (count == 0) return std::shared_ptr<ObstacleCloud>(new ObstacleCloud());
+  auto blob = readPcdBlob(pcdPath, kMaxFileBytes);
+  if (!blob) return Error{blob.error()};
+  auto columns = extractCloud(*blob, false, pcdPath);
+  if (!columns) return Error{columns.error()};
+  return fromPoints(columns->xyz);
 }
 
 std::shared_ptr<ObstacleCloud> ObstacleCloud::fromPoints(

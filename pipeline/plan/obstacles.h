@@ -1,5 +1,5 @@
 // The scene's point cloud as obstacles: exact point-to-segment clearance of a straight path,
-// found through a PCL kd-tree. PCL stays inside obstacles.cpp.
+// found through a PCL kd-tree. PCL stays inside obstacles.cpp; files are read by the sensors stage.
 #pragma once
 
 #include "core/result.h"

@@ -1,7 +1,7 @@
 #include "prompts/prompt_builder.h"
+#include "core/numbers.h"
 
 #include <cmath>
-#include <cstdio>
 
 using nlohmann::json;
 
@@ -11,16 +11,10 @@ namespace {
 
 std::string fixed(double v, int decimals) {
   if (std::fabs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // never print "-0.000"
-  char text[48];
-  std::snprintf(text, sizeof text, "%.*f", decimals, v);
-  return text;
+  return formatFixed(v, decimals);
 }
 
-std::string shortNumber(double v) {
-  char text[48];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
+std::string shortNumber(double v) { return formatGeneral(v); }
 
 json pointArray(const Eigen::Vector3d& p) {
   return json::array({std::round(p.x() * 1000) / 1000, std::round(p.y() * 1000) / 1000, std::round(p.z() * 1000) / 1000});

@@ -1,4 +1,5 @@
 #include "registration/overlay.h"
+#include "core/numbers.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -48,10 +49,9 @@ cv::Mat drawDepthOverlay(const cv::Mat& bgr, const std::vector<ProjectedPoint>& 
 std::string projectedPointsCsv(const std::vector<ProjectedPoint>& points) {
   std::string csv = "index,u,v,depth\n";
   csv.reserve(csv.size() + points.size() * 32);
-  char line[96];
   for (const auto& p : points) {
-    std::snprintf(line, sizeof line, "%d,%.3f,%.3f,%.4f\n", p.index, p.u, p.v, p.depth);
-    csv += line;
+    csv += std::to_string(p.index) + ',' + formatFixed(p.u, 3) + ',' + formatFixed(p.v, 3) + ',' +
+           formatFixed(p.depth, 4) + '\n';
   }
   return csv;
 }

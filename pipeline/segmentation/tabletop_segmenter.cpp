@@ -3,6 +3,7 @@
 // Work is done on every `sampleStride`-th pixel; the full-resolution masks take each pixel's grid
 // cell cluster when the pixel itself lies in the object band above the table.
 #include "segmentation/segmentation.h"
+#include "core/numbers.h"
 
 #include "preprocess/preprocess.h"
 
@@ -124,7 +125,7 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
                             [&](int i) { return (*s.cloud)[static_cast<size_t>(i)].z > params_.maxDepthM; }),
              kept.end());
   if (kept.empty()) return makeError("tabletop segmenter: nothing stands on the table within " +
-                                         std::to_string(params_.maxDepthM).substr(0, 4) + " m of the camera in " + frame.source);
+                                         formatGeneral(params_.maxDepthM, 3) + " m of the camera in " + frame.source);
 
   const std::vector<Cluster> clusters = clusterObjects(s, above, params_);
   if (clusters.empty()) return makeError("tabletop segmenter: no object cluster is large enough");

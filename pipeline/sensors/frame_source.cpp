@@ -1,4 +1,5 @@
 #include "sensors/frame_source.h"
+#include "core/numbers.h"
 
 #include "sensors/pcd_input.h"
 #include "sensors/rgbd_input.h"
@@ -41,9 +42,9 @@ std::string RgbdSource::describe() const {
   if (frames_.empty()) return "RGB-D sequence with no frames";
   if (frames_.size() == 1)
     return "RGB-D pair " + frames_[0].rgb + " + " + frames_[0].depth + " (depth scale " +
-           std::to_string(depthScale_) + ")";
+           formatGeneral(depthScale_) + ")";
   return "RGB-D sequence of " + std::to_string(frames_.size()) + " frames from " +
-         frames_.front().rgb + " (depth scale " + std::to_string(depthScale_) + ")";
+         frames_.front().rgb + " (depth scale " + formatGeneral(depthScale_) + ")";
 }
 
 Result<Frame> RgbdSource::frame(int index) {

@@ -1,4 +1,5 @@
 #include "sensors/intrinsics_io.h"
+#include "core/numbers.h"
 
 #include "core/files.h"
 
@@ -30,14 +31,12 @@ Result<Intrinsics> parseIntrinsics(const std::string& text) {
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    const char* begin = item.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double d = std::strtod(begin, &end);
-    while (end && (*end == ' ' || *end == '\t')) ++end;
-    if (end == begin || !end || *end != '\0' || errno == ERANGE)
-      return makeError(what + ": '" + item + "' is not a number (expected fx,fy,cx,cy)");
-    values.push_back(d);
+    const auto first = item.find_first_not_of(" \t");
+    const auto last = item.find_last_not_of(" \t");
+    const auto d = first == std::string::npos ? std::nullopt
+                                              : parseDouble(std::string_view(item).substr(first, last - first + 1));
+    if (!d) return makeError(what + ": '" + item + "' is not a number (expected fx,fy,cx,cy)");
+    values.push_back(*d);
   }
   if (values.size() != 4)
     return makeError(what + ": expected 4 numbers fx,fy,cx,cy, got " +

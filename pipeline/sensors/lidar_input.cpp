@@ -1,4 +1,5 @@
 #include "sensors/lidar_input.h"
+#include "core/numbers.h"
 
 #include "core/files.h"
 #include "registration/projection.h"
@@ -41,13 +42,9 @@ Result<std::vector<double>> calibNumbers(const CalibLines& lines, const std::str
   std::istringstream in(it->second);
   std::string token;
   while (in >> token) {
-    errno = 0;
-    char* end = nullptr;
-    const double d = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || errno == ERANGE)
-      return makeError(path + ": key '" + key + "': '" + token + "' is not a number");
-    if (!std::isfinite(d)) return makeError(path + ": key '" + key + "' holds a non-finite value");
-    values.push_back(d);
+    const auto d = parseDouble(token);
+    if (!d) return makeError(path + ": key '" + key + "': '" + token + "' is not a finite number");
+    values.push_back(*d);
   }
   if (values.size() != expected)
     return makeError(path + ": key '" + key + "' has " + std::to_string(values.size()) +

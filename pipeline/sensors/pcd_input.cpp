@@ -1,4 +1,5 @@
 #include "sensors/pcd_input.h"
+#include "core/numbers.h"
 
 #include "sensors/cloud_blob.h"
 
@@ -76,7 +77,7 @@ Result<IntrinsicsFit> recoverIntrinsics(const cv::Mat& xyz, const std::string& w
   fit.points = static_cast<int>(n);
   if (!(fit.K.fx > 0) || !(fit.K.fy > 0))
     return makeError(what + ": the points do not follow a pinhole camera (recovered fx " +
-                     std::to_string(fit.K.fx) + ", fy " + std::to_string(fit.K.fy) + ")");
+                     formatGeneral(fit.K.fx) + ", fy " + formatGeneral(fit.K.fy) + ")");
   double sse = 0;
   forValid([&](double a, double b, double u, double v) {
     const double du = fit.K.fx * a + fit.K.cx - u, dv = fit.K.fy * b + fit.K.cy - v;

@@ -1,4 +1,5 @@
 #include "sensors/scene_description.h"
+#include "core/numbers.h"
 
 #include "core/files.h"
 #include "core/json_geometry.h"
@@ -88,9 +89,7 @@ struct SceneContext {
     std::string text;
     for (const auto& x : *it) {
       if (!x.is_number()) return fail(at, "expected numbers [fx, fy, cx, cy]");
-      char number[40];
-      std::snprintf(number, sizeof number, "%.17g", x.get<double>());  // exact round trip
-      text += (text.empty() ? "" : ",") + std::string(number);
+      text += (text.empty() ? "" : ",") + formatShortest(x.get<double>());  // exact round trip
     }
     auto K = parseIntrinsics(text);
     if (!K) return fail(at, K.error());

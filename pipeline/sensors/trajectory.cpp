@@ -1,4 +1,5 @@
 #include "sensors/trajectory.h"
+#include "core/numbers.h"
 
 #include "core/files.h"
 
@@ -16,10 +17,9 @@ bool numbersOf(const std::string& line, std::vector<double>& out) {
   std::istringstream in(line);
   std::string token;
   while (in >> token) {
-    char* end = nullptr;
-    const double d = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || !std::isfinite(d)) return false;
-    out.push_back(d);
+    const auto d = parseDouble(token);
+    if (!d) return false;
+    out.push_back(*d);
   }
   return true;
 }

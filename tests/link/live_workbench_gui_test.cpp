@@ -49,8 +49,8 @@ class LiveWorkbenchTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return wb.scene() != nullptr && !wb.perceiving(); }, 60000));
     QCOMPARE(scenes.count(), 1);
     QCOMPARE(wb.scene()->markers().size(), std::size_t(1));
-    QVERIFY2(wb.status(ui::Component::Sensor).reason.contains(QStringLiteral("live")),
-             qPrintable(wb.status(ui::Component::Sensor).reason));
+    QVERIFY2(wb.status(document::Component::Sensor).reason.contains(QStringLiteral("live")),
+             qPrintable(wb.status(document::Component::Sensor).reason));
 
     // The operator approves a step: the scene under it must not change.
     QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.2])")));

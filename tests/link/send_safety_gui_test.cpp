@@ -3,8 +3,8 @@
 // send, stop), no unapproved or stale step reaches the arm. An oracle written here, apart from
 // PlanDraft::canSend and the ExecutionAuthority, says what may be sent; the arm's record says what
 // was. Broken wirings of the workbench show that the checks catch a leak.
-#include "execution/execution_controller.h"
-#include "plan/plan_draft.h"
+#include "document/execution_controller.h"
+#include "document/plan_draft.h"
 #include "plan/verifier.h"
 #include "robot/approval.h"
 #include "robot/arm_model.h"
@@ -135,7 +135,7 @@ class World {
   const plan::Scene& scene(int place) const { return scenes_[std::size_t(place)]; }
   const std::string& sceneText(int place) const { return texts_[std::size_t(place)]; }
   std::size_t verified() const { return verified_; }
-  ui::PlanDraft::Verifier verifier(int place) {
+  document::PlanDraft::Verifier verifier(int place) {
     return [this, place](const plan::Plan& p) {
       std::vector<std::string> actions;
       for (const auto& s : p.steps) actions.push_back(s.actionText);
@@ -255,14 +255,14 @@ Op pickOp(std::mt19937& rng) {
 // given and the oracle's view of them, checked at every action and every event.
 class Session {
  public:
-  Session(World& world, ui::ExecutionController& controller, Totals& totals, unsigned seed,
+  Session(World& world, document::ExecutionController& controller, Totals& totals, unsigned seed,
           Wiring wiring, Robot robot)
       : world_(world), controller_(controller), totals_(totals), rng_(seed), seed_(seed),
         wiring_(wiring), robot_(robot) {
     draft_.setListeners({}, [this](bool) {
       if (wiring_.reportDraftChanges) controller_.draftChanged(draft_);
     });
-    events_ = QObject::connect(&controller_, &ui::ExecutionController::event,
+    events_ = QObject::connect(&controller_, &document::ExecutionController::event,
                                [this](const robot::ExecutionEvent& e) { onEvent(e); });
   }
   ~Session() { QObject::disconnect(events_); }
@@ -298,13 +298,13 @@ class Session {
   };
 
   World& world_;
-  ui::ExecutionController& controller_;
+  document::ExecutionController& controller_;
   Totals& totals_;
   std::mt19937 rng_;
   unsigned seed_;
   Wiring wiring_;
   Robot robot_;
-  ui::PlanDraft draft_;
+  document::PlanDraft draft_;
   Oracle oracle_;
   int place_ = 0;
   std::deque<Run> runs_;  // every run the arm was given (a deque keeps run_ valid)
@@ -585,8 +585,8 @@ std::string violations(const Totals& t) {
 }
 
 Totals runSimulated(World& world, int count, Wiring wiring, bool replayable) {
-  ui::ExecutionController controller;
-  ui::RobotTarget target;
+  document::ExecutionController controller;
+  document::RobotTarget target;
   target.simulationSpeed = 0;  // only advanceSimulation moves the arm: a seed replays exactly
   Totals totals;
   if (!controller.setTarget(target)) return totals;
@@ -600,7 +600,7 @@ Totals runSimulated(World& world, int count, Wiring wiring, bool replayable) {
 // A controller connected to the test server, whose arm reports each step as it runs it.
 struct RosbridgeRig {
   test::RosbridgeTestServer server;
-  ui::ExecutionController controller;
+  document::ExecutionController controller;
   std::uint64_t opsReceived = 0;
 
   bool start() {
@@ -611,8 +611,8 @@ struct RosbridgeRig {
                        const std::string op = text(f, "op");
                        if (op == "publish" || op == "call_service") ++opsReceived;
                      });
-    ui::RobotTarget target;
-    target.kind = ui::RobotTarget::Kind::Rosbridge;
+    document::RobotTarget target;
+    target.kind = document::RobotTarget::Kind::Rosbridge;
     target.url = server.url().toString().toStdString();
     if (!controller.setTarget(target)) return false;
     return pumpUntil([&] {

@@ -18,7 +18,7 @@
 #include <memory>
 
 using namespace gw;
-using ui::ArmSegment;
+using document::ArmSegment;
 
 namespace {
 
@@ -83,7 +83,7 @@ class ArmViewTest : public QObject {
 
  private:
   std::unique_ptr<ui::Workbench> wb_;
-  ui::SceneGeometry geometry_;
+  document::SceneGeometry geometry_;
 
   std::unique_ptr<Run> startRun() const;
   // Runs until `done` holds for the arm's state; false (with the reason in the log) when the run
@@ -99,7 +99,7 @@ void ArmViewTest::initTestCase() {
   QVERIFY(wb_->run(kTask));
   QVERIFY(wb_->waitUntilIdle(120000));
   QVERIFY(!wb_->draft().empty());
-  geometry_ = ui::sceneGeometry(wb_->scene().get(), &wb_->draft());
+  geometry_ = document::sceneGeometry(wb_->scene().get(), &wb_->draft());
   QVERIFY(!geometry_.path.empty());
 }
 
@@ -134,9 +134,9 @@ std::unique_ptr<ui::SceneView> ArmViewTest::sceneView() const {
 void ArmViewTest::link_cylinders_run_between_the_panda_link_frame_origins() {
   const auto frames = panda()->linkFrames(panda()->home());
   QCOMPARE(frames.size(), std::size_t(11));  // base, link 1..7, flange, hand, tcp
-  ui::ArmGlyph glyph;
+  document::ArmGlyph glyph;
   glyph.linkFrames = frames;
-  const auto links = partsOf(ui::armSegments(glyph), ArmSegment::Part::Link);
+  const auto links = partsOf(document::armSegments(glyph), ArmSegment::Part::Link);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> expected;
   for (std::size_t i = 0; i + 1 < frames.size(); ++i)
     if ((frames[i + 1].translation() - frames[i].translation()).norm() > 1e-6)
@@ -162,9 +162,9 @@ void ArmViewTest::link_cylinders_run_between_the_panda_link_frame_origins() {
 }
 
 void ArmViewTest::joints_are_spheres_between_links_and_shared_origins_count_once() {
-  ui::ArmGlyph glyph;
+  document::ArmGlyph glyph;
   glyph.linkFrames = panda()->linkFrames(panda()->home());
-  const auto all = ui::armSegments(glyph);
+  const auto all = document::armSegments(glyph);
   const auto joints = partsOf(all, ArmSegment::Part::Joint);
   QCOMPARE(joints.size(), std::size_t(6));  // links 1, 3, 4, 5, 7 and the flange
   const auto links = partsOf(all, ArmSegment::Part::Link);
@@ -190,10 +190,10 @@ void ArmViewTest::fingers_are_the_gripper_opening_apart_data() {
 void ArmViewTest::fingers_are_the_gripper_opening_apart() {
   QFETCH(double, opening);
   QFETCH(double, expectedGap);
-  ui::ArmGlyph glyph;
+  document::ArmGlyph glyph;
   glyph.linkFrames = panda()->linkFrames(panda()->home());
   glyph.gripperOpening = opening;
-  const auto fingers = partsOf(ui::armSegments(glyph), ArmSegment::Part::Finger);
+  const auto fingers = partsOf(document::armSegments(glyph), ArmSegment::Part::Finger);
   QCOMPARE(fingers.size(), std::size_t(2));
   const Eigen::Isometry3d tcp = glyph.linkFrames.back();
   const Eigen::Vector3d y = tcp.linear().col(1), z = tcp.linear().col(2);
@@ -212,10 +212,10 @@ void ArmViewTest::fingers_are_the_gripper_opening_apart() {
 
 void ArmViewTest::the_open_simulated_hand_has_its_fingers_8_cm_apart() {
   const robot::SimulatedArm arm(panda(), wb_->scene()->planScene());
-  const ui::ArmGlyph glyph = ui::armGlyph(arm.state(), arm.scene());
+  const document::ArmGlyph glyph = document::armGlyph(arm.state(), arm.scene());
   QVERIFY(std::fabs(glyph.gripperOpening - 0.08) < 1e-12);
   QVERIFY(!glyph.heldPosition);
-  const auto all = ui::armSegments(glyph);
+  const auto all = document::armSegments(glyph);
   const auto fingers = partsOf(all, ArmSegment::Part::Finger);
   QCOMPARE(fingers.size(), std::size_t(2));
   const double centres = (fingers[0].pose.translation() - fingers[1].pose.translation()).norm();
@@ -234,9 +234,9 @@ void ArmViewTest::a_held_object_is_its_extent_at_the_held_position_or_else_a_sph
   const Eigen::Vector3d size = mug.extent->max - mug.extent->min;
   qInfo("the mug's box: %.3f x %.3f x %.3f m, carried to [%.3f, %.3f, %.3f]", size.x(), size.y(), size.z(),
         s.heldPosition->x(), s.heldPosition->y(), s.heldPosition->z());
-  const ui::ArmGlyph glyph = ui::armGlyph(s, run->arm->scene());
+  const document::ArmGlyph glyph = document::armGlyph(s, run->arm->scene());
   QVERIFY(glyph.heldExtent && glyph.heldPosition);
-  const auto held = partsOf(ui::armSegments(glyph), ArmSegment::Part::Held);
+  const auto held = partsOf(document::armSegments(glyph), ArmSegment::Part::Held);
   QCOMPARE(held.size(), std::size_t(1));
   QCOMPARE(held[0].shape, ArmSegment::Shape::Box);
   // The perceived box, carried by as much as the marker was.
@@ -248,42 +248,42 @@ void ArmViewTest::a_held_object_is_its_extent_at_the_held_position_or_else_a_sph
   QVERIFY(mug.extent->shifted(carried).contains(*s.heldPosition, 0.01));
   QVERIFY(mug.extent->shifted(carried).distanceTo(s.tcp.translation()) < 0.05);
 
-  ui::ArmGlyph noExtent = glyph;
+  document::ArmGlyph noExtent = glyph;
   noExtent.heldExtent.reset();
-  const auto ball = partsOf(ui::armSegments(noExtent), ArmSegment::Part::Held);
+  const auto ball = partsOf(document::armSegments(noExtent), ArmSegment::Part::Held);
   QCOMPARE(ball.size(), std::size_t(1));
   QCOMPARE(ball[0].shape, ArmSegment::Shape::Sphere);
   QVERIFY((ball[0].from - *s.heldPosition).norm() < 1e-12);
   noExtent.heldExtent = plan::Box{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0.1, 0.1)};  // flat: no box
-  QCOMPARE(partsOf(ui::armSegments(noExtent), ArmSegment::Part::Held)[0].shape, ArmSegment::Shape::Sphere);
+  QCOMPARE(partsOf(document::armSegments(noExtent), ArmSegment::Part::Held)[0].shape, ArmSegment::Shape::Sphere);
 }
 
 void ArmViewTest::bad_frames_give_fewer_shapes_and_never_crash() {
-  ui::ArmGlyph glyph;
-  QVERIFY(ui::armSegments(glyph).empty());
+  document::ArmGlyph glyph;
+  QVERIFY(document::armSegments(glyph).empty());
   glyph.linkFrames = panda()->linkFrames(panda()->home());
-  const std::size_t whole = partsOf(ui::armSegments(glyph), ArmSegment::Part::Link).size();
+  const std::size_t whole = partsOf(document::armSegments(glyph), ArmSegment::Part::Link).size();
   glyph.linkFrames[3].translation().x() = std::nan("");
-  const auto broken = ui::armSegments(glyph);
+  const auto broken = document::armSegments(glyph);
   QCOMPARE(partsOf(broken, ArmSegment::Part::Link).size(), whole - 2);  // both links at frame 3
   for (const auto& s : broken) QVERIFY(s.from.allFinite() && s.to.allFinite() && s.pose.matrix().allFinite());
   glyph.linkFrames.back().linear()(0, 0) = INFINITY;
-  QVERIFY(partsOf(ui::armSegments(glyph), ArmSegment::Part::Finger).empty());
+  QVERIFY(partsOf(document::armSegments(glyph), ArmSegment::Part::Finger).empty());
   glyph.linkFrames.assign(ui::kMaxArmFrames + 1, Eigen::Isometry3d::Identity());
-  QVERIFY(ui::armSegments(glyph).empty());
+  QVERIFY(document::armSegments(glyph).empty());
   glyph.linkFrames.assign(1, Eigen::Isometry3d::Identity());  // only a tcp: the fingers alone
-  QCOMPARE(ui::armSegments(glyph).size(), std::size_t(3));
+  QCOMPARE(document::armSegments(glyph).size(), std::size_t(3));
   glyph.heldPosition = Eigen::Vector3d(NAN, 0, 0);
-  QCOMPARE(ui::armSegments(glyph).size(), std::size_t(3));
+  QCOMPARE(document::armSegments(glyph).size(), std::size_t(3));
 }
 
 void ArmViewTest::scene_view_with_the_panda_at_home_matches_its_reference() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   const robot::SimulatedArm arm(panda(), wb_->scene()->planScene());
   auto view = sceneView();
   QVERIFY(view->canRender());
   const QImage without = shot(*view);
-  view->setArm(ui::armGlyph(arm.state(), arm.scene()));
+  view->setArm(document::armGlyph(arm.state(), arm.scene()));
   const QImage image = shot(*view);
   const test::ImageDifference d = test::compareImages(without, image);
   qInfo("the arm at home changes %.1f%% of the picture", d.changedShare * 100);
@@ -300,7 +300,7 @@ void ArmViewTest::scene_view_with_the_panda_at_home_matches_its_reference() {
 }
 
 void ArmViewTest::scene_view_mid_pick_holding_the_mug_matches_its_reference() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   auto run = startRun();
   QVERIFY(run);
   // Half-way from the lift above the mug to the point above where it goes (the fifth step).
@@ -309,7 +309,7 @@ void ArmViewTest::scene_view_mid_pick_holding_the_mug_matches_its_reference() {
   QCOMPARE(s.heldObject, std::string("mug"));
   QVERIFY(s.heldPosition && s.heldPosition->z() > 0.15);
   auto view = sceneView();
-  view->setArm(ui::armGlyph(s, run->arm->scene()));
+  view->setArm(document::armGlyph(s, run->arm->scene()));
   view->setCurrentStep(static_cast<std::size_t>(s.step));
   QVERIFY(view->currentStep() == std::optional<std::size_t>(4));
   const QImage image = shot(*view);
@@ -331,12 +331,12 @@ void ArmViewTest::scene_view_mid_pick_holding_the_mug_matches_its_reference() {
 }
 
 void ArmViewTest::following_the_arm_30_times_keeps_the_cloud_and_the_camera() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   auto run = startRun();
   QVERIFY(run);
   auto view = sceneView();
   view->orbit(20, 10);  // an operator's own view, which following the arm must keep
-  view->setArm(ui::armGlyph(run->arm->state(), run->arm->scene()));
+  view->setArm(document::armGlyph(run->arm->state(), run->arm->scene()));
   const QImage first = shot(*view);
   const ui::OffscreenScene* scene = view->offscreen();
   QVERIFY(scene);
@@ -349,7 +349,7 @@ void ArmViewTest::following_the_arm_30_times_keeps_the_cloud_and_the_camera() {
     const robot::ArmState s = run->arm->state();
     grasped += s.heldObject.empty() ? 0 : 1;
     const int renders = view->renders();
-    view->setArm(ui::armGlyph(s, run->arm->scene()));
+    view->setArm(document::armGlyph(s, run->arm->scene()));
     view->grab();
     view->grab();  // nothing changed in between: no second render
     QCOMPARE(view->renders(), renders + 1);
@@ -371,11 +371,11 @@ void ArmViewTest::following_the_arm_30_times_keeps_the_cloud_and_the_camera() {
 }
 
 void ArmViewTest::the_current_step_rings_its_waypoint_and_survives_new_geometry() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   auto view = sceneView();
   const QImage plain = shot(*view);
   const ui::SceneCounts base = view->offscreen()->counts();
-  const ui::Waypoint& w = geometry_.path.back();
+  const document::Waypoint& w = geometry_.path.back();
   view->setCurrentStep(w.row);
   const QImage ringed = view->grab().toImage();
   QCOMPARE(view->offscreen()->counts().props, base.props + 2);  // the glow and its ring
@@ -392,7 +392,7 @@ void ArmViewTest::the_current_step_rings_its_waypoint_and_survives_new_geometry(
   // A grasp row rings the move it grasps at; a new geometry keeps the ring and the arm.
   view->setCurrentStep(std::size_t(2));
   QCOMPARE(view->offscreen()->counts().props, base.props + 2);
-  view->setArm(ui::armGlyph(robot::SimulatedArm(panda(), wb_->scene()->planScene()).state(), wb_->scene()->planScene()));
+  view->setArm(document::armGlyph(robot::SimulatedArm(panda(), wb_->scene()->planScene()).state(), wb_->scene()->planScene()));
   view->setGeometry3D(geometry_, wb_->scene()->frame().cameraToBase, false);
   QCOMPARE(view->offscreen()->counts().props, base.props + 3);
   view->setCurrentStep(std::nullopt);
@@ -402,7 +402,7 @@ void ArmViewTest::the_current_step_rings_its_waypoint_and_survives_new_geometry(
 
 // A benchmark that prints, never asserts a time: one arm update and its render while a run plays.
 void ArmViewTest::prints_arm_update_figures() {
-  if (!test::displayAvailable()) QSKIP("no X display for the 3D figures");
+  GW_REQUIRE_DISPLAY();
   auto run = startRun();
   QVERIFY(run);
   for (const QSize size : {QSize(640, 480), QSize(1280, 960)}) {
@@ -416,7 +416,7 @@ void ArmViewTest::prints_arm_update_figures() {
     for (int i = 0; i < frames; ++i) {
       run->advance();
       t.start();
-      view.setArm(ui::armGlyph(run->arm->state(), run->arm->scene()));
+      view.setArm(document::armGlyph(run->arm->state(), run->arm->scene()));
       update += t.nsecsElapsed();
       view.grab();
       total += t.nsecsElapsed();

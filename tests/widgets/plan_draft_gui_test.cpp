@@ -10,9 +10,9 @@
 #include <random>
 
 using namespace gw;
-using ui::PlanDraft;
+using document::PlanDraft;
 using ui::PlanEditing;
-using ui::StepState;
+using document::StepState;
 
 namespace {
 
@@ -54,7 +54,7 @@ bool sendAllowed(const PlanDraft& d) {
   if (d.empty() || !d.verified() || !d.verification().clean()) return false;
   for (std::size_t i = 0; i < d.size(); ++i) {
     const auto& s = d.step(i);
-    if (!s.parse.ok() || s.approval != ui::Approval::Approved || s.approvedAt != d.revision()) return false;
+    if (!s.parse.ok() || s.approval != document::Approval::Approved || s.approvedAt != d.revision()) return false;
   }
   return true;
 }
@@ -342,9 +342,9 @@ void PlanDraftTest::splits_and_joins_action_cells() {
   QFETCH(QString, text);
   QFETCH(QString, name);
   QFETCH(QString, parameters);
-  QCOMPARE(QString::fromStdString(ui::actionName(text.toStdString())), name);
-  QCOMPARE(QString::fromStdString(ui::actionParameters(text.toStdString())), parameters);
-  const std::string joined = ui::joinAction(name.toStdString(), parameters.toStdString());
+  QCOMPARE(QString::fromStdString(document::actionName(text.toStdString())), name);
+  QCOMPARE(QString::fromStdString(document::actionParameters(text.toStdString())), parameters);
+  const std::string joined = document::joinAction(name.toStdString(), parameters.toStdString());
   QVERIFY(plan::parseAction(joined).ok());
 }
 

@@ -110,7 +110,7 @@ void ViewsTest::a_changed_view_falls_outside_the_reference_tolerance() {
 }
 
 void ViewsTest::scene_view_with_cloud_markers_and_path_matches_its_reference() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   ui::ScenePanel panel(*wb_);
   panel.resize(720, 560);
   QVERIFY(panel.view().canRender());
@@ -121,15 +121,15 @@ void ViewsTest::scene_view_with_cloud_markers_and_path_matches_its_reference() {
 }
 
 void ViewsTest::scene_view_colourings_differ_and_orbit_and_reset_work() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   ui::ScenePanel panel(*wb_);
   panel.resize(640, 480);
   const QImage rgb = shot(panel);
-  panel.view().setColoring(ui::CloudColoring::Confidence);
+  panel.view().setColoring(document::CloudColoring::Confidence);
   const QImage confidence = shot(panel);
-  panel.view().setColoring(ui::CloudColoring::Height);
+  panel.view().setColoring(document::CloudColoring::Height);
   const QImage height = shot(panel);
-  panel.view().setColoring(ui::CloudColoring::Rgb);
+  panel.view().setColoring(document::CloudColoring::Rgb);
   QVERIFY(test::compareImages(rgb, confidence).meanAbs > 2);
   QVERIFY(test::compareImages(confidence, height).meanAbs > 2);
   panel.view().orbit(35, 15);
@@ -141,7 +141,7 @@ void ViewsTest::scene_view_colourings_differ_and_orbit_and_reset_work() {
 }
 
 void ViewsTest::scene_view_double_click_picks_a_cloud_point() {
-  if (!test::displayAvailable()) QSKIP("no X display: VTK needs one (run under xvfb-run)");
+  GW_REQUIRE_DISPLAY();
   ui::ScenePanel panel(*wb_);
   panel.resize(640, 480);
   shot(panel);
@@ -154,7 +154,7 @@ void ViewsTest::scene_view_double_click_picks_a_cloud_point() {
   QCOMPARE(picks.size(), std::size_t(1));
   const Eigen::Vector3d p = picks.front();
   // The pick is a point of the frame's cloud, in the base frame.
-  const auto cloud = ui::cloudPoints(*wb_->scene());
+  const auto cloud = document::cloudPoints(*wb_->scene());
   double nearest = 1e9;
   for (const auto& q : cloud.base) nearest = std::min(nearest, (q.cast<double>() - p).norm());
   QVERIFY(nearest < 1e-4);
@@ -186,7 +186,7 @@ void ViewsTest::prints_render_and_perception_figures() {
   t.start();
   for (int i = 0; i < 20; ++i) image.view().grab();
   qInfo("image view repaint at 800x600: %.1f ms per frame", t.nsecsElapsed() / 1e6 / 20);
-  if (!test::displayAvailable()) QSKIP("no X display for the 3D figures");
+  GW_REQUIRE_DISPLAY();
   for (const QSize size : {QSize(640, 480), QSize(1280, 960)}) {
     ui::ScenePanel panel(*wb_);
     panel.resize(size);
@@ -201,7 +201,7 @@ void ViewsTest::prints_render_and_perception_figures() {
   }
   t.restart();
   ui::ScenePanel rebuilt(*wb_);
-  qInfo("3D view built from the scene (cloud of %zu points): %.1f ms", ui::cloudPoints(*wb_->scene()).base.size(),
+  qInfo("3D view built from the scene (cloud of %zu points): %.1f ms", document::cloudPoints(*wb_->scene()).base.size(),
         t.nsecsElapsed() / 1e6);
 }
 

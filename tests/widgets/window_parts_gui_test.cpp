@@ -121,30 +121,30 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
   QVERIFY(QTest::qWaitForWindowExposed(&window));
   window.activateWindow();
   QTest::keyClick(&window, Qt::Key_A, Qt::ControlModifier | Qt::ShiftModifier);  // approve all
-  QCOMPARE(wb.draft().state(0), ui::StepState::Approved);
-  QCOMPARE(wb.draft().state(1), ui::StepState::Approved);
+  QCOMPARE(wb.draft().state(0), document::StepState::Approved);
+  QCOMPARE(wb.draft().state(1), document::StepState::Approved);
   QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // undo the approval
-  QCOMPARE(wb.draft().state(0), ui::StepState::Pending);
+  QCOMPARE(wb.draft().state(0), document::StepState::Pending);
   QVERIFY(wb.editing().approveAll());
   QTest::keyClick(&window, Qt::Key_F12);  // the stop key voids every approval
-  QCOMPARE(wb.draft().state(0), ui::StepState::Stale);
-  QVERIFY(wb.status(ui::Component::Robot).reason.contains(QStringLiteral("stopped")));
+  QCOMPARE(wb.draft().state(0), document::StepState::Stale);
+  QVERIFY(wb.status(document::Component::Robot).reason.contains(QStringLiteral("stopped")));
 }
 
 void WindowPartsTest::the_status_bar_shows_each_component_with_its_reason() {
   Workbench wb(test::testSettings());
   ui::StatusBoard board(wb);
-  QVERIFY(board.text(ui::Component::Sensor).startsWith(QStringLiteral("Sensor Warn: no input")));
-  QVERIFY(board.text(ui::Component::Model).startsWith(QStringLiteral("Model Ok: offline planner")));
+  QVERIFY(board.text(document::Component::Sensor).startsWith(QStringLiteral("Sensor Warn: no input")));
+  QVERIFY(board.text(document::Component::Model).startsWith(QStringLiteral("Model Ok: offline planner")));
   QVERIFY(!wb.open({test::scratch(QStringLiteral("missing.pcd"))}));
-  QVERIFY(board.text(ui::Component::Sensor).startsWith(QStringLiteral("Sensor Error: ")));
-  QVERIFY(board.text(ui::Component::Sensor).contains(QStringLiteral("no such file")));
+  QVERIFY(board.text(document::Component::Sensor).startsWith(QStringLiteral("Sensor Error: ")));
+  QVERIFY(board.text(document::Component::Sensor).contains(QStringLiteral("no such file")));
   auto* label = board.findChild<QLabel*>(QStringLiteral("statusSensor"));
   QVERIFY(label);
-  QVERIFY(label->text().contains(ui::healthColor(ui::Health::Error).name()));
+  QVERIFY(label->text().contains(ui::healthColor(document::Health::Error).name()));
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  QVERIFY(board.text(ui::Component::Sensor).startsWith(QStringLiteral("Sensor Ok: ")));
-  QVERIFY(label->text().contains(ui::healthColor(ui::Health::Ok).name()));
+  QVERIFY(board.text(document::Component::Sensor).startsWith(QStringLiteral("Sensor Ok: ")));
+  QVERIFY(label->text().contains(ui::healthColor(document::Health::Ok).name()));
 }
 
 void WindowPartsTest::the_settings_dialog_refuses_invalid_settings() {

@@ -18,14 +18,14 @@
 #include <QtTest/QtTest>
 
 using namespace gw;
-using ui::StepState;
+using document::StepState;
 using ui::Workbench;
 
 namespace {
 
 const QString kTask = QStringLiteral("pick up the mug and place it 20 cm to the left");
 
-int rowOf(const ui::PlanDraft& d, const char* prefix) {
+int rowOf(const document::PlanDraft& d, const char* prefix) {
   for (std::size_t i = 0; i < d.size(); ++i)
     if (d.step(i).actionText.rfind(prefix, 0) == 0) return static_cast<int>(i);
   return -1;
@@ -77,8 +77,8 @@ void WorkbenchTest::opens_the_sample_scene_and_reports_the_sensor_ok() {
   QCOMPARE(changed.count(), 1);
   QVERIFY(wb.scene());
   QCOMPARE(wb.scene()->frame().width(), 640);
-  QCOMPARE(wb.status(ui::Component::Sensor).health, ui::Health::Ok);
-  QVERIFY(wb.status(ui::Component::Sensor).reason.contains(QStringLiteral("1 object")));
+  QCOMPARE(wb.status(document::Component::Sensor).health, document::Health::Ok);
+  QVERIFY(wb.status(document::Component::Sensor).reason.contains(QStringLiteral("1 object")));
   QCOMPARE(wb.task(), kTask);  // the scene file's task
   const auto& markers = wb.scene()->markers();
   QVERIFY(!markers.empty());
@@ -99,7 +99,7 @@ void WorkbenchTest::runs_the_offline_planner_on_a_worker_thread_and_fills_the_di
   QVERIFY(entries.count() >= 4);  // started, asked, answered, checked, supervised ...
   const auto& log = wb.dialogue().entries();
   QVERIFY(!log.empty());
-  const ui::DialogueEntry& first = log.front();
+  const document::DialogueEntry& first = log.front();
   QCOMPARE(first.iteration, 1);
   QVERIFY(!first.prompt.empty());
   QVERIFY(QString::fromStdString(first.prompt).contains(QStringLiteral("mug")));
@@ -188,7 +188,7 @@ void WorkbenchTest::hover_shows_the_3d_point_in_both_frames_and_h1_to_h4() {
   QTest::mouseMove(&panel.view(), at.toPoint());
   QTRY_VERIFY(panel.readoutText().contains(QStringLiteral("base [")));
   const QPointF img = panel.view().toImage(at.toPoint());
-  const ui::PixelReadout r = wb.scene()->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5)));
+  const document::PixelReadout r = wb.scene()->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5)));
   QVERIFY(r.hasPoint);
   QCOMPARE(panel.readoutText(), QString::fromStdString(r.text()));
   for (const char* term : {"camera [", "H1 ", "H2 ", "H3 ", "H4 ", "mug"}) QVERIFY(panel.readoutText().contains(QLatin1String(term)));
@@ -323,10 +323,10 @@ void WorkbenchTest::opens_each_input_form() {
   QFETCH(QString, kind);
   QFETCH(int, width);
   Workbench wb(test::testSettings());
-  QVERIFY2(test::openAndWait(wb, paths), qPrintable(wb.status(ui::Component::Sensor).reason));
-  QCOMPARE(QString::fromLatin1(ui::inputKindName(wb.input()->kind)), kind);
+  QVERIFY2(test::openAndWait(wb, paths), qPrintable(wb.status(document::Component::Sensor).reason));
+  QCOMPARE(QString::fromLatin1(document::inputKindName(wb.input()->kind)), kind);
   QCOMPARE(wb.scene()->frame().width(), width);
-  QVERIFY(wb.status(ui::Component::Sensor).health != ui::Health::Error);
+  QVERIFY(wb.status(document::Component::Sensor).health != document::Health::Error);
 }
 
 void WorkbenchTest::refuses_bad_inputs_without_crashing_data() {
@@ -351,18 +351,18 @@ void WorkbenchTest::refuses_bad_inputs_without_crashing() {
     f.write(contents.toUtf8());
   }
   Workbench wb(test::testSettings());
-  const bool started = wb.open(paths);
+  const bool started = static_cast<bool>(wb.open(paths));
   QVERIFY(wb.waitUntilIdle(60000));
   QVERIFY(!wb.scene());
-  QCOMPARE(wb.status(ui::Component::Sensor).health, ui::Health::Error);
-  QVERIFY(!wb.status(ui::Component::Sensor).reason.isEmpty());
-  qInfo("%s: %s", started ? "perception refused" : "open refused", qPrintable(wb.status(ui::Component::Sensor).reason));
+  QCOMPARE(wb.status(document::Component::Sensor).health, document::Health::Error);
+  QVERIFY(!wb.status(document::Component::Sensor).reason.isEmpty());
+  qInfo("%s: %s", started ? "perception refused" : "open refused", qPrintable(wb.status(document::Component::Sensor).reason));
   QVERIFY(!wb.run(kTask));
 }
 
 void WorkbenchTest::steps_through_a_frame_sequence_and_each_new_frame_voids_approvals() {
   Workbench wb(test::testSettings());
-  QVERIFY2(test::openAndWait(wb, {writeRedwoodSequence()}), qPrintable(wb.status(ui::Component::Sensor).reason));
+  QVERIFY2(test::openAndWait(wb, {writeRedwoodSequence()}), qPrintable(wb.status(document::Component::Sensor).reason));
   QCOMPARE(wb.frameCount(), 5);
   QCOMPARE(wb.frameIndex(), 0);
   QCOMPARE(wb.frameRateHz(), 10.0);

@@ -8,10 +8,8 @@
 
 namespace gw::ui {
 
-// A perceptually ordered scale (turbo-like): 0 dark blue, 0.5 green, 1 dark red. Clamped.
+// The perceptually ordered scale of document/colour_scale.h as a QColor. Clamped.
 QColor scaleColor(double t);
-// The same as RGB bytes, for VTK arrays.
-void scaleRgb(double t, unsigned char rgb[3]);
 
 // CV_8UC3 BGR -> QImage RGB888 (a deep copy); an empty or unsupported Mat gives a null QImage.
 QImage toQImage(const cv::Mat& bgr);

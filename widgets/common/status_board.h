@@ -2,7 +2,7 @@
 // the supervisor and the robot, each with its one-line reason (full text in the tooltip).
 #pragma once
 
-#include "session/health.h"
+#include "document/health.h"
 
 #include <QWidget>
 
@@ -19,15 +19,15 @@ class StatusBoard : public QWidget {
 
  public:
   explicit StatusBoard(Workbench& workbench, QWidget* parent = nullptr);
-  QString text(Component c) const;  // "Sensor Ok: ..." as shown
+  QString text(document::Component c) const;  // "Sensor Ok: ..." as shown
 
  private:
   Workbench& workbench_;
-  std::array<QLabel*, kComponentCount> labels_{};
+  std::array<QLabel*, document::kComponentCount> labels_{};
 
-  void showStatus(Component c);
+  void showStatus(document::Component c);
 };
 
-QColor healthColor(Health h);
+QColor healthColor(document::Health h);
 
 }  // namespace gw::ui

@@ -46,7 +46,7 @@ QColor severityColor(int severity) {
   return QColor(96, 125, 139);
 }
 
-QString notesHtml(const std::vector<DialogueNote>& notes) {
+QString notesHtml(const std::vector<document::DialogueNote>& notes) {
   QString html;
   for (const auto& n : notes) {
     const bool named = n.stepId.empty() || n.text.rfind("step " + n.stepId, 0) == 0;  // "step 2: ..." already
@@ -111,7 +111,7 @@ void DialogueCard::setHighlighted(bool on) {
   setStyleSheet(on ? QStringLiteral("#dialogueCard { border: 2px solid #fbc02d; }") : QString());
 }
 
-void DialogueCard::setEntry(const DialogueEntry& e) {
+void DialogueCard::setEntry(const document::DialogueEntry& e) {
   iteration_ = e.iteration;
   QString head = QStringLiteral("<b>%1 %2</b>").arg(e.kind == "fallback" ? tr("Fallback") : tr("Iteration")).arg(e.iteration);
   head += QStringLiteral(" &middot; %1").arg(qs(e.stage));
@@ -133,7 +133,7 @@ void DialogueCard::setEntry(const DialogueEntry& e) {
   } else {
     image_->setText(tr("no image"));
   }
-  answer_->setPlainText(e.parsed.is_null() ? qs(e.raw) : qs(prettyJson(e.parsed)));
+  answer_->setPlainText(e.parsed.is_null() ? qs(e.raw) : qs(document::prettyJson(e.parsed)));
   QString notes;
   if (!e.error.empty())
     notes += QStringLiteral("<div style=\"color:#b71c1c\"><b>%1</b></div>").arg(qs(e.error).toHtmlEscaped());
@@ -202,7 +202,7 @@ void DialoguePanel::syncCards() {
 }
 
 void DialoguePanel::refresh(int entry) {
-  const DialogueLog& log = workbench_.dialogue();
+  const document::DialogueLog& log = workbench_.dialogue();
   const auto& entries = log.entries();
   const bool grew = cards_.size() < entries.size();
   syncCards();
@@ -224,7 +224,7 @@ void DialoguePanel::refresh(int entry) {
 }
 
 QString DialoguePanel::outcomeText() const {
-  const DialogueLog& log = workbench_.dialogue();
+  const document::DialogueLog& log = workbench_.dialogue();
   if (workbench_.running()) return tr("Running: the model answers, the verifier and the supervisor check each answer.");
   if (log.outcome().empty()) return tr("No run yet: write a task and press Run.");
   QString text = log.outcome() == "accepted" ? tr("<b style=\"color:#2e7d32\">Accepted</b>: %1")

@@ -3,7 +3,7 @@
 // colours, latency and tokens), the confidence chart, a progress indicator and Cancel.
 #pragma once
 
-#include "dialogue/dialogue_log.h"
+#include "document/dialogue_log.h"
 
 #include <QFrame>
 #include <QWidget>
@@ -29,7 +29,7 @@ class DialogueCard : public QFrame {
 
  public:
   explicit DialogueCard(QWidget* parent = nullptr);
-  void setEntry(const DialogueEntry& entry);
+  void setEntry(const document::DialogueEntry& entry);
   void setHighlighted(bool on);
   bool promptExpanded() const;
   void setPromptExpanded(bool on);
@@ -71,7 +71,7 @@ class DialoguePanel : public QWidget {
 };
 
 // Notes in a severity colour, as HTML lines.
-QString notesHtml(const std::vector<DialogueNote>& notes);
+QString notesHtml(const std::vector<document::DialogueNote>& notes);
 QColor severityColor(int severity);
 
 }  // namespace gw::ui

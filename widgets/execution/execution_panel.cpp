@@ -60,13 +60,13 @@ ExecutionPanel::ExecutionPanel(Workbench& workbench, QWidget* parent)
   log_->setObjectName(QStringLiteral("executionLog"));
   layout->addWidget(log_, 1);
 
-  ExecutionController& x = workbench_.execution();
+  document::ExecutionController& x = workbench_.execution();
   target_->setText(tr("Target: %1").arg(x.targetDescription()));
-  link_->setText(workbench_.status(Component::Robot).reason);
+  link_->setText(workbench_.status(document::Component::Robot).reason);
   connect(stop_, &QPushButton::clicked, &workbench_, &Workbench::stop);
   connect(&workbench_, &Workbench::planSent, this, [this](const QString&) { onSent(); });
-  connect(&x, &ExecutionController::event, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
-  connect(&x, &ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
+  connect(&x, &document::ExecutionController::event, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
+  connect(&x, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     target_->setText(tr("Target: %1").arg(workbench_.execution().targetDescription()));
     link_->setText(text);
     link_->setStyleSheet(ok ? QStringLiteral("color: #2e7d32;") : QStringLiteral("color: #b26a00;"));
@@ -77,7 +77,7 @@ QString ExecutionPanel::linkText() const { return link_->text(); }
 QString ExecutionPanel::stateText() const { return state_->text(); }
 
 void ExecutionPanel::onSent() {
-  const PlanDraft& d = workbench_.draft();
+  const document::PlanDraft& d = workbench_.draft();
   steps_->clear();
   for (std::size_t i = 0; i < d.size(); ++i)
     steps_->addItem(QStringLiteral("%1  %2  -  pending").arg(i + 1).arg(qs(d.step(i).actionText)));

@@ -94,7 +94,7 @@ void FramesPanel::chooseInput() {
   const QStringList paths = QFileDialog::getOpenFileNames(
       this, tr("Open a scene, a PCD, a KITTI frame (any of its files) or an RGB-D pair (both images)"), {},
       tr("Inputs (*.json *.pcd *.png *.jpg *.bin *.txt);;All files (*)"));
-  if (!paths.isEmpty()) workbench_.open(paths);
+  if (!paths.isEmpty()) (void)workbench_.open(paths);  // a refusal is shown through message()
 }
 
 void FramesPanel::chooseArchived() {

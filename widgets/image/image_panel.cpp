@@ -52,9 +52,9 @@ ImagePanel::ImagePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
   connect(opacity_, &QSlider::valueChanged, this, &ImagePanel::applyLayers);
   connect(fit, &QToolButton::clicked, view_, &ImageView::fitToWindow);
   connect(view_, &ImageView::hovered, this,
-          [this](const PixelReadout& r) { readout_->setText(QString::fromStdString(r.text())); });
+          [this](const document::PixelReadout& r) { readout_->setText(QString::fromStdString(r.text())); });
   connect(view_, &ImageView::markerMoved, this,
-          [this](int object, QPoint px) { workbench_.moveMarker(object, px); });
+          [this](int object, QPoint px) { (void)workbench_.moveMarker(object, px); });  // errors: message()
   connect(&workbench_, &Workbench::sceneChanged, this, &ImagePanel::followScene);
   connect(&workbench_, &Workbench::loopFinished, this, &ImagePanel::followScene);
   connect(&workbench_, &Workbench::stepSelected, this, &ImagePanel::followSelection);

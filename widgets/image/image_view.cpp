@@ -26,7 +26,7 @@ QColor maskColor(int label) {
   return palette[static_cast<std::size_t>(std::max(0, label - 1)) % (sizeof palette / sizeof palette[0])];
 }
 
-QImage confidenceOverlay(const SceneState& scene) {
+QImage confidenceOverlay(const document::SceneState& scene) {
   const cv::Mat& c = scene.perception().confidence.confidence;
   const Frame& f = scene.frame();
   QImage out(f.width(), f.height(), QImage::Format_ARGB32);
@@ -41,7 +41,7 @@ QImage confidenceOverlay(const SceneState& scene) {
   return out;
 }
 
-QImage maskOverlay(const SceneState& scene) {
+QImage maskOverlay(const document::SceneState& scene) {
   const cv::Mat& labels = scene.perception().segmentation.labels;
   const Frame& f = scene.frame();
   QImage out(f.width(), f.height(), QImage::Format_ARGB32);
@@ -64,7 +64,7 @@ QImage maskOverlay(const SceneState& scene) {
   return out;
 }
 
-QImage depthOverlay(const SceneState& scene, int strideForOrganized) {
+QImage depthOverlay(const document::SceneState& scene, int strideForOrganized) {
   const Frame& f = scene.frame();
   QImage out(f.width(), f.height(), QImage::Format_ARGB32);
   out.fill(Qt::transparent);
@@ -98,7 +98,7 @@ ImageView::ImageView(QWidget* parent) : QWidget(parent) {
   setAttribute(Qt::WA_OpaquePaintEvent);
 }
 
-void ImageView::setScene(std::shared_ptr<const SceneState> scene) {
+void ImageView::setScene(std::shared_ptr<const document::SceneState> scene) {
   const bool sizeChanged = !scene_ || !scene ||
                            scene->frame().width() != scene_->frame().width() ||
                            scene->frame().height() != scene_->frame().height();

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "loop/roi.h"
-#include "session/scene_state.h"
+#include "document/scene_state.h"
 
 #include <QImage>
 #include <QPointF>
@@ -31,7 +31,7 @@ class ImageView : public QWidget {
  public:
   explicit ImageView(QWidget* parent = nullptr);
 
-  void setScene(std::shared_ptr<const SceneState> scene);
+  void setScene(std::shared_ptr<const document::SceneState> scene);
   void setLayers(const ImageLayers& layers);
   const ImageLayers& layers() const { return layers_; }
   void setRegionsOfInterest(std::vector<loop::RoiPoint> rois);
@@ -47,7 +47,7 @@ class ImageView : public QWidget {
   QSize sizeHint() const override { return {640, 480}; }
 
  signals:
-  void hovered(const gw::ui::PixelReadout& readout);
+  void hovered(const gw::document::PixelReadout& readout);
   // The operator dropped object `objectIndex`'s marker on image pixel `pixel`.
   void markerMoved(int objectIndex, QPoint pixel);
 
@@ -61,7 +61,7 @@ class ImageView : public QWidget {
   void mouseDoubleClickEvent(QMouseEvent* event) override;
 
  private:
-  std::shared_ptr<const SceneState> scene_;
+  std::shared_ptr<const document::SceneState> scene_;
   QImage base_, heat_, masks_, depth_;
   ImageLayers layers_;
   std::vector<loop::RoiPoint> rois_;
@@ -82,9 +82,9 @@ class ImageView : public QWidget {
 };
 
 // The overlay images themselves, for tests and the 3D view's legend: ARGB32, frame size.
-QImage confidenceOverlay(const SceneState& scene);
-QImage maskOverlay(const SceneState& scene);
-QImage depthOverlay(const SceneState& scene, int strideForOrganized = 6);
+QImage confidenceOverlay(const document::SceneState& scene);
+QImage maskOverlay(const document::SceneState& scene);
+QImage depthOverlay(const document::SceneState& scene, int strideForOrganized = 6);
 QColor maskColor(int label);
 
 }  // namespace gw::ui

@@ -12,7 +12,7 @@ namespace {
 // plan change, so approvals given in between go stale.
 class SnapshotCommand : public QUndoCommand {
  public:
-  SnapshotCommand(PlanDraft& draft, std::vector<DraftStep> before, std::vector<DraftStep> after,
+  SnapshotCommand(document::PlanDraft& draft, std::vector<document::DraftStep> before, std::vector<document::DraftStep> after,
                   const QString& label)
       : QUndoCommand(label), draft_(draft), before_(std::move(before)), after_(std::move(after)) {}
 
@@ -26,15 +26,15 @@ class SnapshotCommand : public QUndoCommand {
   }
 
  private:
-  PlanDraft& draft_;
-  std::vector<DraftStep> before_, after_;
+  document::PlanDraft& draft_;
+  std::vector<document::DraftStep> before_, after_;
   bool first_ = true;
 };
 
 // An approval or rejection: only the approval marks change, the plan stays as it is.
 class ApprovalCommand : public QUndoCommand {
  public:
-  ApprovalCommand(PlanDraft& draft, std::vector<ApprovalMark> before, std::vector<ApprovalMark> after,
+  ApprovalCommand(document::PlanDraft& draft, std::vector<document::ApprovalMark> before, std::vector<document::ApprovalMark> after,
                   const QString& label)
       : QUndoCommand(label), draft_(draft), before_(std::move(before)), after_(std::move(after)) {}
 
@@ -48,8 +48,8 @@ class ApprovalCommand : public QUndoCommand {
   }
 
  private:
-  PlanDraft& draft_;
-  std::vector<ApprovalMark> before_, after_;
+  document::PlanDraft& draft_;
+  std::vector<document::ApprovalMark> before_, after_;
   bool first_ = true;
 };
 

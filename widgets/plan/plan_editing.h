@@ -2,7 +2,7 @@
 // applied through PlanDraft so that a refused edit never reaches the undo stack.
 #pragma once
 
-#include "plan/plan_draft.h"
+#include "document/plan_draft.h"
 
 #include <QObject>
 #include <QString>
@@ -18,8 +18,8 @@ class PlanEditing : public QObject {
  public:
   explicit PlanEditing(QObject* parent = nullptr);
 
-  PlanDraft& draft() { return draft_; }
-  const PlanDraft& draft() const { return draft_; }
+  document::PlanDraft& draft() { return draft_; }
+  const document::PlanDraft& draft() const { return draft_; }
   QUndoStack& undoStack() { return stack_; }
 
   // Each returns false (and emits editRefused) when the draft refuses the edit.
@@ -47,7 +47,7 @@ class PlanEditing : public QObject {
   bool pushEdit(const QString& label, const std::function<Status()>& edit);
   bool pushApproval(const QString& label, const std::function<Status()>& edit);
 
-  PlanDraft draft_;
+  document::PlanDraft draft_;
   QUndoStack stack_;
 };
 

@@ -166,18 +166,18 @@ void PlanEditor::createActions() {
   connect(&e.undoStack(), &QUndoStack::canUndoChanged, undo_, &QAction::setEnabled);
   connect(&e.undoStack(), &QUndoStack::canRedoChanged, redo_, &QAction::setEnabled);
   connect(send_, &QAction::triggered, this, [this] {
-    const PlanDraft& d = workbench_.draft();
+    const document::PlanDraft& d = workbench_.draft();
     const QString question = tr("Send the %1 approved step(s) to %2?\n\nThe arm will move. Stop: F12.")
                                  .arg(d.size())
                                  .arg(workbench_.execution().targetDescription());
-    if (confirm_(question)) workbench_.send();
+    if (confirm_(question)) (void)workbench_.send();  // a refusal is shown through message()
   });
-  ExecutionController& x = workbench_.execution();
-  connect(&x, &ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
+  document::ExecutionController& x = workbench_.execution();
+  connect(&x, &document::ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted) model_->setExecutingRow(e.step);
     if (robot::isTerminal(e.kind)) model_->setExecutingRow(-1);
   });
-  connect(&x, &ExecutionController::runningChanged, this, [this](bool) { refresh(); });
+  connect(&x, &document::ExecutionController::runningChanged, this, [this](bool) { refresh(); });
 }
 
 void PlanEditor::setConfirmation(std::function<bool(const QString&)> confirm) {
@@ -196,7 +196,7 @@ void PlanEditor::selectRow(int row) {
 QString PlanEditor::blockerText() const { return blocker_->text(); }
 
 void PlanEditor::refresh() {
-  const PlanDraft& d = workbench_.draft();
+  const document::PlanDraft& d = workbench_.draft();
   const bool has = !d.empty();
   const bool idle = !workbench_.running();
   for (QAction* a : {delete_, up_, down_, approve_, reject_, approveAll_}) a->setEnabled(has && idle);

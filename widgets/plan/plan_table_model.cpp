@@ -15,12 +15,12 @@ QColor severityColour(int severity) {
   return QColor(158, 130, 0);
 }
 
-QColor stateColour(StepState s) {
+QColor stateColour(document::StepState s) {
   switch (s) {
-    case StepState::Approved: return QColor(200, 230, 201);
-    case StepState::Stale: return QColor(255, 224, 178);
-    case StepState::Rejected: return QColor(255, 205, 210);
-    case StepState::Pending: return QColor(236, 239, 241);
+    case document::StepState::Approved: return QColor(200, 230, 201);
+    case document::StepState::Stale: return QColor(255, 224, 178);
+    case document::StepState::Rejected: return QColor(255, 205, 210);
+    case document::StepState::Pending: return QColor(236, 239, 241);
   }
   return {};
 }
@@ -72,24 +72,24 @@ Qt::ItemFlags PlanTableModel::flags(const QModelIndex& index) const {
 }
 
 QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
-  const PlanDraft& d = editing_.draft();
+  const document::PlanDraft& d = editing_.draft();
   if (!index.isValid() || index.row() >= static_cast<int>(d.size())) return {};
   const auto row = static_cast<std::size_t>(index.row());
-  const DraftStep& s = d.step(row);
+  const document::DraftStep& s = d.step(row);
   const auto findings = d.findingsFor(row);
-  const StepState state = d.state(row);
+  const document::StepState state = d.state(row);
   if (role == Qt::DisplayRole || role == Qt::EditRole) {
     switch (index.column()) {
-      case StepColumn: return QString::fromStdString(PlanDraft::stepId(row));
-      case ActionColumn: return QString::fromStdString(actionName(s.actionText));
-      case ParametersColumn: return QString::fromStdString(actionParameters(s.actionText));
+      case StepColumn: return QString::fromStdString(document::PlanDraft::stepId(row));
+      case ActionColumn: return QString::fromStdString(document::actionName(s.actionText));
+      case ParametersColumn: return QString::fromStdString(document::actionParameters(s.actionText));
       case FindingsColumn: {
         if (!s.parse.ok()) return tr("not an action: %1").arg(QString::fromStdString(s.parse.error->message));
         QStringList lines;
         for (const auto& f : findings) lines << QString::fromStdString(f.message);
         return lines.join(QStringLiteral("; "));
       }
-      case ApprovalColumn: return QString::fromLatin1(stepStateName(state));
+      case ApprovalColumn: return QString::fromLatin1(document::stepStateName(state));
       default: return {};
     }
   }
@@ -130,15 +130,15 @@ void PlanTableModel::setExecutingRow(int row) {
 }
 
 QString PlanTableModel::composedAction(const QModelIndex& index, const QString& cellText) const {
-  const PlanDraft& d = editing_.draft();
+  const document::PlanDraft& d = editing_.draft();
   if (!index.isValid() || index.row() >= static_cast<int>(d.size())) return cellText;
   const std::string& text = d.step(static_cast<std::size_t>(index.row())).actionText;
   if (index.column() == ActionColumn) {
     if (cellText.contains(QLatin1Char('('))) return cellText;  // a whole action typed into the cell
-    return QString::fromStdString(joinAction(cellText.toStdString(), actionParameters(text)));
+    return QString::fromStdString(document::joinAction(cellText.toStdString(), document::actionParameters(text)));
   }
   if (index.column() == ParametersColumn)
-    return QString::fromStdString(joinAction(actionName(text), cellText.toStdString()));
+    return QString::fromStdString(document::joinAction(document::actionName(text), cellText.toStdString()));
   return cellText;
 }
 

@@ -74,7 +74,7 @@ vtkSmartPointer<vtkActor> line(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   return actor;
 }
 
-vtkSmartPointer<vtkActor> cloudActor(const CloudPoints& cloud, CloudColoring coloring) {
+vtkSmartPointer<vtkActor> cloudActor(const document::CloudPoints& cloud, document::CloudColoring coloring) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToFloat();
   points->SetNumberOfPoints(static_cast<vtkIdType>(cloud.base.size()));
@@ -86,7 +86,7 @@ vtkSmartPointer<vtkActor> cloudActor(const CloudPoints& cloud, CloudColoring col
     const auto id = static_cast<vtkIdType>(i);
     points->SetPoint(id, cloud.base[i].x(), cloud.base[i].y(), cloud.base[i].z());
     verts->InsertNextCell(1, &id);
-    const auto c = pointColour(cloud, i, coloring);
+    const auto c = document::pointColour(cloud, i, coloring);
     colours->SetTypedTuple(id, c.data());
   }
   vtkNew<vtkPolyData> poly;
@@ -140,32 +140,32 @@ struct UnitShapes {
     box->SetInputData(b->GetOutput());
   }
 
-  vtkPolyDataMapper* mapper(ArmSegment::Shape shape) const {
-    return shape == ArmSegment::Shape::Cylinder ? cylinder : shape == ArmSegment::Shape::Sphere ? sphere : box;
+  vtkPolyDataMapper* mapper(document::ArmSegment::Shape shape) const {
+    return shape == document::ArmSegment::Shape::Cylinder ? cylinder : shape == document::ArmSegment::Shape::Sphere ? sphere : box;
   }
 };
 
-void colourPart(vtkActor* actor, ArmSegment::Part part) {
+void colourPart(vtkActor* actor, document::ArmSegment::Part part) {
   vtkProperty* p = actor->GetProperty();
   switch (part) {
-    case ArmSegment::Part::Link: p->SetColor(0.74, 0.76, 0.8); break;
-    case ArmSegment::Part::Joint: p->SetColor(0.36, 0.38, 0.43); break;
-    case ArmSegment::Part::Palm: p->SetColor(0.55, 0.57, 0.62); break;
-    case ArmSegment::Part::Finger: p->SetColor(0.93, 0.93, 0.95); break;
-    case ArmSegment::Part::Held: p->SetColor(1.0, 0.55, 0.1); break;
+    case document::ArmSegment::Part::Link: p->SetColor(0.74, 0.76, 0.8); break;
+    case document::ArmSegment::Part::Joint: p->SetColor(0.36, 0.38, 0.43); break;
+    case document::ArmSegment::Part::Palm: p->SetColor(0.55, 0.57, 0.62); break;
+    case document::ArmSegment::Part::Finger: p->SetColor(0.93, 0.93, 0.95); break;
+    case document::ArmSegment::Part::Held: p->SetColor(1.0, 0.55, 0.1); break;
   }
   p->SetSpecular(0.25);
   p->SetSpecularPower(20);
 }
 
-void placePart(const ArmSegment& s, vtkMatrix4x4* m) {
+void placePart(const document::ArmSegment& s, vtkMatrix4x4* m) {
   Eigen::Affine3d a = Eigen::Affine3d::Identity();
-  if (s.shape == ArmSegment::Shape::Cylinder) {
+  if (s.shape == document::ArmSegment::Shape::Cylinder) {
     const Eigen::Vector3d axis = s.to - s.from;
     a.translate((s.from + s.to) / 2);
     a.rotate(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), axis));
     a.scale(Eigen::Vector3d(s.radius, axis.norm(), s.radius));
-  } else if (s.shape == ArmSegment::Shape::Sphere) {
+  } else if (s.shape == document::ArmSegment::Shape::Sphere) {
     a.translate(s.from);
     a.scale(s.radius);
   } else {
@@ -176,7 +176,7 @@ void placePart(const ArmSegment& s, vtkMatrix4x4* m) {
     for (int j = 0; j < 4; ++j) m->SetElement(i, j, a(i, j));
 }
 
-using ArmLayout = std::vector<std::pair<ArmSegment::Part, ArmSegment::Shape>>;
+using ArmLayout = std::vector<std::pair<document::ArmSegment::Part, document::ArmSegment::Shape>>;
 
 }  // namespace
 
@@ -198,7 +198,7 @@ struct OffscreenScene::Impl {
   bool armShown = false;
   std::vector<vtkSmartPointer<vtkActor>> armParts;
   ArmLayout armLayout;  // what armParts draw, to reuse them while it stays the same
-  std::vector<Waypoint> path;
+  std::vector<document::Waypoint> path;
   std::optional<std::size_t> currentStep;
   std::vector<vtkSmartPointer<vtkActor>> stepMarker;
 
@@ -227,7 +227,7 @@ OffscreenScene::OffscreenScene() : impl_(std::make_unique<Impl>()) {
 
 OffscreenScene::~OffscreenScene() = default;
 
-void OffscreenScene::setGeometry(const SceneGeometry& g, CloudColoring coloring, bool reset,
+void OffscreenScene::setGeometry(const document::SceneGeometry& g, document::CloudColoring coloring, bool reset,
                                  const Eigen::Isometry3d& cameraToBase) {
   Impl& d = *impl_;
   d.renderer->RemoveAllViewProps();
@@ -272,7 +272,7 @@ void OffscreenScene::setGeometry(const SceneGeometry& g, CloudColoring coloring,
 
 // The markers and the path (and the base origin when it is near them), padded; without either, a
 // box around the middle of the cloud.
-void OffscreenScene::setWorkspace(const SceneGeometry& g) {
+void OffscreenScene::setWorkspace(const document::SceneGeometry& g) {
   Impl& d = *impl_;
   std::vector<Eigen::Vector3d> points;
   for (const auto& m : g.markers) points.push_back(m.position);
@@ -301,9 +301,9 @@ void OffscreenScene::setWorkspace(const SceneGeometry& g) {
 void OffscreenScene::setHighlight(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->highlight, p, 1, 0.92, 0.23); }
 void OffscreenScene::setPicked(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->picked, p, 1, 1, 1); }
 
-void OffscreenScene::setArm(const std::optional<ArmGlyph>& arm) {
+void OffscreenScene::setArm(const std::optional<document::ArmGlyph>& arm) {
   Impl& d = *impl_;
-  const std::vector<ArmSegment> segments = arm ? armSegments(*arm) : std::vector<ArmSegment>{};
+  const std::vector<document::ArmSegment> segments = arm ? document::armSegments(*arm) : std::vector<document::ArmSegment>{};
   if (segments.empty()) {
     if (d.armShown) d.renderer->RemoveViewProp(d.arm);
     d.armShown = false;
@@ -345,7 +345,7 @@ void OffscreenScene::placeStepMarker() {
   for (auto& a : d.stepMarker) d.renderer->RemoveActor(a);
   d.stepMarker.clear();
   if (!d.currentStep) return;
-  const Waypoint* at = nullptr;
+  const document::Waypoint* at = nullptr;
   for (const auto& w : d.path)
     if (w.row <= *d.currentStep && (!at || w.row >= at->row)) at = &w;
   if (!at || !at->position.allFinite()) return;

@@ -4,7 +4,7 @@
 // that the widget stays thin.
 #pragma once
 
-#include "scene3d/scene_geometry.h"
+#include "document/scene_geometry.h"
 
 #include <QImage>
 #include <QPointF>
@@ -37,14 +37,14 @@ class OffscreenScene {
   OffscreenScene& operator=(const OffscreenScene&) = delete;
 
   // Rebuilds every actor. `resetCamera` puts the camera where the sensor was.
-  void setGeometry(const SceneGeometry& geometry, CloudColoring coloring, bool resetCamera,
+  void setGeometry(const document::SceneGeometry& geometry, document::CloudColoring coloring, bool resetCamera,
                    const Eigen::Isometry3d& cameraToBase);
   void setHighlight(std::optional<Eigen::Vector3d> point);
   void setPicked(std::optional<Eigen::Vector3d> point);
   // The arm in its own group of actors: an update moves (or, when its parts change, replaces)
   // only those, never the cloud, so it can follow a running arm many times a second. Kept over
   // setGeometry. nullopt hides it.
-  void setArm(const std::optional<ArmGlyph>& arm);
+  void setArm(const std::optional<document::ArmGlyph>& arm);
   // Rings the waypoint of plan row `row` (the last move_to at or before it, so a grasp rings the
   // point it grasps at); nullopt clears it. Kept over setGeometry, which may move the waypoint.
   void setCurrentStep(std::optional<std::size_t> row);
@@ -68,7 +68,7 @@ class OffscreenScene {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 
-  void setWorkspace(const SceneGeometry& geometry);
+  void setWorkspace(const document::SceneGeometry& geometry);
   void placeStepMarker();
 };
 

@@ -27,7 +27,7 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent) {
 
 SceneView::~SceneView() = default;
 
-void SceneView::setGeometry3D(const SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool reset) {
+void SceneView::setGeometry3D(const document::SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool reset) {
   geometry_ = geometry;
   cameraToBase_ = cameraToBase;
   rebuild(reset);
@@ -41,7 +41,7 @@ void SceneView::rebuild(bool reset) {
   update();
 }
 
-void SceneView::setColoring(CloudColoring coloring) {
+void SceneView::setColoring(document::CloudColoring coloring) {
   coloring_ = coloring;
   rebuild(false);
 }
@@ -53,7 +53,7 @@ void SceneView::setHighlight(std::optional<Eigen::Vector3d> point, int row) {
   update();
 }
 
-void SceneView::setArm(std::optional<ArmGlyph> arm) {
+void SceneView::setArm(std::optional<document::ArmGlyph> arm) {
   arm_ = std::move(arm);
   if (!scene_) return;
   scene_->setArm(arm_);
@@ -242,7 +242,7 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
   layout->addWidget(view_, 1);
 
   connect(coloring_, &QComboBox::currentIndexChanged, this,
-          [this](int i) { view_->setColoring(static_cast<CloudColoring>(std::clamp(i, 0, 2))); });
+          [this](int i) { view_->setColoring(static_cast<document::CloudColoring>(std::clamp(i, 0, 2))); });
   connect(reset, &QToolButton::clicked, view_, &SceneView::resetView);
   connect(view_, &SceneView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     picked_->setText(tr("picked [%1, %2, %3] (base)").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3));
@@ -254,13 +254,13 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
     view_->setHighlight(t.target, row);
   });
   // The simulated arm as it moves, and the step it runs.
-  ExecutionController& x = workbench_.execution();
-  connect(&x, &ExecutionController::armMoved, this, [this] {
+  document::ExecutionController& x = workbench_.execution();
+  connect(&x, &document::ExecutionController::armMoved, this, [this] {
     const auto state = workbench_.execution().armState();
     const auto scene = workbench_.scene();
-    if (state && scene) view_->setArm(armGlyph(*state, scene->planScene()));
+    if (state && scene) view_->setArm(document::armGlyph(*state, scene->planScene()));
   });
-  connect(&x, &ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
+  connect(&x, &document::ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted && e.step >= 0)
       view_->setCurrentStep(static_cast<std::size_t>(e.step));
     if (robot::isTerminal(e.kind)) view_->setCurrentStep(std::nullopt);
@@ -270,7 +270,7 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
 
 void ScenePanel::follow(bool resetCamera) {
   const auto scene = workbench_.scene();
-  const SceneGeometry g = sceneGeometry(scene.get(), &workbench_.draft());
+  const document::SceneGeometry g = document::sceneGeometry(scene.get(), &workbench_.draft());
   view_->setGeometry3D(g, scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity(), resetCamera);
 }
 

@@ -25,15 +25,15 @@ class SceneView : public QWidget {
   explicit SceneView(QWidget* parent = nullptr);
   ~SceneView() override;
 
-  void setGeometry3D(const SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool resetCamera);
-  void setColoring(CloudColoring coloring);
-  CloudColoring coloring() const { return coloring_; }
+  void setGeometry3D(const document::SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool resetCamera);
+  void setColoring(document::CloudColoring coloring);
+  document::CloudColoring coloring() const { return coloring_; }
   void setHighlight(std::optional<Eigen::Vector3d> point, int highlightedRow);
   // The arm (nullopt hides it) and the plan row it is on (nullopt: none), each drawn by one new
   // render that leaves the camera and the cloud as they are; both outlast setGeometry3D.
-  void setArm(std::optional<ArmGlyph> arm);
+  void setArm(std::optional<document::ArmGlyph> arm);
   void setCurrentStep(std::optional<std::size_t> row);
-  const std::optional<ArmGlyph>& arm() const { return arm_; }
+  const std::optional<document::ArmGlyph>& arm() const { return arm_; }
   std::optional<std::size_t> currentStep() const { return currentStep_; }
   void resetView();
   void orbit(double dxDeg, double dyDeg);  // as a mouse drag would
@@ -60,12 +60,12 @@ class SceneView : public QWidget {
 
  private:
   std::unique_ptr<OffscreenScene> scene_;
-  SceneGeometry geometry_;
+  document::SceneGeometry geometry_;
   Eigen::Isometry3d cameraToBase_ = Eigen::Isometry3d::Identity();
-  CloudColoring coloring_ = CloudColoring::Rgb;
+  document::CloudColoring coloring_ = document::CloudColoring::Rgb;
   std::optional<Eigen::Vector3d> picked_;
   int highlightedRow_ = -1;
-  std::optional<ArmGlyph> arm_;
+  std::optional<document::ArmGlyph> arm_;
   std::optional<std::size_t> currentStep_;
   int renders_ = 0;
   QImage frame_;

@@ -2,7 +2,9 @@
 
 #include "core/files.h"
 #include "sensors/intrinsics_io.h"
-#include "session/loop_job.h"
+#include "document/loop_job.h"
+#include "document/outbox.h"
+#include "document/worker.h"
 
 #include <QCoreApplication>
 #include <QDateTime>
@@ -16,56 +18,32 @@
 namespace gw::ui {
 namespace {
 
-// Previous frames a sequence's temporal term sees.
-constexpr int kHistoryFrames = 2;
-
 QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-// Reads frame `index` (and the ones before it for the temporal term) and perceives it.
-Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
-                                                  const PerceptionOptions& options) {
-  std::vector<Frame> history;
-  for (int i = std::max(0, index - kHistoryFrames); i < index; ++i) {
-    auto f = input.source->frame(i);
-    if (!f) return Error{f.error()};
-    history.push_back(std::move(f).value());
-  }
-  auto frame = input.source->frame(index);
-  if (!frame) return Error{frame.error()};
-  std::vector<const Frame*> previous;
-  for (const auto& f : history) previous.push_back(&f);
-  ShowAnywaySegmenter segmenter(makeSegmenter(input));
-  auto result = runPerception(std::move(frame).value(), previous, segmenter, options);
-  if (!result) return Error{result.error()};
-  auto state = SceneState::create(std::move(result).value());
-  if (state) state.value()->setSegmentationNote(segmenter.failure());
-  return state;
-}
 
 }  // namespace
 
 Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     : QObject(parent), settings_(std::move(settings)) {
-  statuses_[static_cast<std::size_t>(Component::Sensor)] = {Health::Warn, tr("no input open")};
-  statuses_[static_cast<std::size_t>(Component::Supervisor)] = {Health::Ok, tr("idle")};
-  statuses_[static_cast<std::size_t>(Component::Robot)] = {Health::Warn, tr("no robot target yet")};
+  statuses_[static_cast<std::size_t>(document::Component::Sensor)] = {document::Health::Warn, tr("no input open")};
+  statuses_[static_cast<std::size_t>(document::Component::Supervisor)] = {document::Health::Ok, tr("idle")};
+  statuses_[static_cast<std::size_t>(document::Component::Robot)] = {document::Health::Warn, tr("no robot target yet")};
   modelStatusFromSettings();
   connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
     execution_.draftChanged(draft());
     resumeLive();
   });
-  connect(&execution_, &ExecutionController::runningChanged, this, [this](bool) { resumeLive(); });
-  connect(&execution_, &ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
-    if (!execution_.running()) setStatus(Component::Robot, ok ? Health::Ok : Health::Warn, text);
+  connect(&execution_, &document::ExecutionController::runningChanged, this, [this](bool) { resumeLive(); });
+  connect(&execution_, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
+    if (!execution_.running()) setStatus(document::Component::Robot, ok ? document::Health::Ok : document::Health::Warn, text);
   });
-  connect(&execution_, &ExecutionController::event, this,
+  connect(&execution_, &document::ExecutionController::event, this,
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
   applyRobotTarget();
 }
 
 void Workbench::applyRobotTarget() {
-  RobotTarget target;
-  target.kind = settings_.robotTarget == "rosbridge" ? RobotTarget::Kind::Rosbridge : RobotTarget::Kind::Simulated;
+  document::RobotTarget target;
+  target.kind = settings_.robotTarget == "rosbridge" ? document::RobotTarget::Kind::Rosbridge : document::RobotTarget::Kind::Simulated;
   target.url = settings_.rosbridgeUrl;
   target.topics.plan = settings_.rosPlanTopic;
   target.topics.status = settings_.rosStatusTopic;
@@ -73,7 +51,7 @@ void Workbench::applyRobotTarget() {
   target.topics.targets = settings_.rosTargetsTopic;
   target.topics.startService = settings_.rosStartService;
   target.topics.stopService = settings_.rosStopService;
-  if (auto st = execution_.setTarget(target); !st) setStatus(Component::Robot, Health::Error, qs(st.error()));
+  if (auto st = execution_.setTarget(target); !st) setStatus(document::Component::Robot, document::Health::Error, qs(st.error()));
 }
 
 void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
@@ -82,12 +60,12 @@ void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
   switch (e.kind) {
     case K::Started:
     case K::StepStarted:
-    case K::StepDone: setStatus(Component::Robot, Health::Ok, text); break;
-    case K::Finished: setStatus(Component::Robot, Health::Ok, tr("done: %1").arg(text)); break;
+    case K::StepDone: setStatus(document::Component::Robot, document::Health::Ok, text); break;
+    case K::Finished: setStatus(document::Component::Robot, document::Health::Ok, tr("done: %1").arg(text)); break;
     case K::Stopped:
-    case K::Refused: setStatus(Component::Robot, Health::Warn, text); break;
+    case K::Refused: setStatus(document::Component::Robot, document::Health::Warn, text); break;
     case K::StepFailed:
-    case K::LinkLost: setStatus(Component::Robot, Health::Error, text); break;
+    case K::LinkLost: setStatus(document::Component::Robot, document::Health::Error, text); break;
   }
   if (robot::isTerminal(e.kind)) emit message(text);
 }
@@ -102,7 +80,7 @@ void Workbench::modelStatusFromSettings() {
   const BackendConfig& vlm = settings_.vlm;
   const QString what = vlm.kind == "offline" ? tr("offline planner (rule-based, not a model)")
                                              : qs(vlm.kind + (vlm.model.empty() ? "" : " " + vlm.model));
-  setStatus(Component::Model, Health::Ok, what);
+  setStatus(document::Component::Model, document::Health::Ok, what);
 }
 
 void Workbench::setSettings(const WorkbenchSettings& settings) {
@@ -114,13 +92,16 @@ void Workbench::setSettings(const WorkbenchSettings& settings) {
                              settings.rosTargetsTopic != settings_.rosTargetsTopic ||
                              settings.rosStartService != settings_.rosStartService ||
                              settings.rosStopService != settings_.rosStopService;
+  const bool weightsChanged = settings.weights != settings_.weights;
   settings_ = settings;
   if (targetChanged) applyRobotTarget();
   modelStatusFromSettings();
   if (scene_) editing_.draft().setVerifier(makeVerifier());
+  // New confidence weights change every marker: the frame is perceived again, here and only here.
+  if (weightsChanged && scene_) showFrame(frameIndex_);
 }
 
-void Workbench::setStatus(Component c, Health h, const QString& reason) {
+void Workbench::setStatus(document::Component c, document::Health h, const QString& reason) {
   statuses_[static_cast<std::size_t>(c)] = {h, reason};
   emit statusChanged(c);
 }
@@ -129,29 +110,27 @@ int Workbench::frameCount() const { return input_ && input_->source ? input_->so
 
 double Workbench::frameRateHz() const { return input_ && input_->source ? input_->source->frameRateHz() : 0; }
 
-bool Workbench::open(const QStringList& paths) {
+Status Workbench::open(const QStringList& paths) {
   if (perceiving() || running()) {
-    emit message(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
-    return false;
+    return refuse(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
   }
   closeLive();
   std::vector<std::string> list;
   for (const auto& p : paths) list.push_back(p.toStdString());
-  RgbdDefaults rgbd;
+  document::RgbdDefaults rgbd;
   rgbd.depthScale = settings_.rgbdDepthScale;
   if (auto K = parseIntrinsics(settings_.rgbdIntrinsics)) rgbd.K = *K;
-  auto opened = openInput(list, rgbd);
+  auto opened = document::openInput(list, rgbd);
   if (!opened) {
-    setStatus(Component::Sensor, Health::Error, qs(opened.error()));
-    emit message(qs(opened.error()));
-    return false;
+    setStatus(document::Component::Sensor, document::Health::Error, qs(opened.error()));
+    return refuse(qs(opened.error()));
   }
   input_ = std::move(opened).value();
   if (!input_->task.empty()) task_ = qs(input_->task);
   emit inputOpened(qs(input_->describe()));
   const int count = input_->source->frameCount();
   startPerception(input_->scene && input_->scene->isSequence ? 0 : count - 1);
-  return true;
+  return {};
 }
 
 bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& topics) {
@@ -161,7 +140,7 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
   }
   const QUrl u(url);
   if (!u.isValid() || (u.scheme() != QStringLiteral("ws") && u.scheme() != QStringLiteral("wss"))) {
-    setStatus(Component::Sensor, Health::Error, tr("live stream: expected ws://HOST:PORT, got '%1'").arg(url));
+    setStatus(document::Component::Sensor, document::Health::Error, tr("live stream: expected ws://HOST:PORT, got '%1'").arg(url));
     return false;
   }
   closeLive();
@@ -170,17 +149,17 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
   liveFrames_ = 0;
   connect(liveSource_.get(), &link::RosLiveSource::frameReady, this, [this] { onLiveFrame(); });
   connect(liveSource_.get(), &link::RosLiveSource::error, this,
-          [this](const QString& why) { setStatus(Component::Sensor, Health::Warn, why); });
+          [this](const QString& why) { setStatus(document::Component::Sensor, document::Health::Warn, why); });
   connect(liveClient_.get(), &link::RosbridgeClient::linkLost, this, [this, url](const QString& why) {
-    setStatus(Component::Sensor, Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
+    setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
   });
-  OpenedInput in;
-  in.kind = InputKind::Live;
+  document::OpenedInput in;
+  in.kind = document::InputKind::Live;
   in.paths = {url.toStdString()};
   input_ = std::move(in);
   frameIndex_ = -1;
   liveClient_->connectTo(u);
-  setStatus(Component::Sensor, Health::Warn, tr("live stream %1: waiting for the first frame").arg(url));
+  setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1: waiting for the first frame").arg(url));
   emit inputOpened(url);
   return true;
 }
@@ -191,11 +170,16 @@ void Workbench::closeLive() {
   liveClient_.reset();
 }
 
+Status Workbench::refuse(const QString& why) {
+  emit message(why);
+  return makeError(why.toStdString());
+}
+
 bool Workbench::liveHolds() const {
   if (running() || execution_.running()) return true;
-  const PlanDraft& d = draft();
+  const document::PlanDraft& d = draft();
   for (std::size_t i = 0; i < d.size(); ++i)
-    if (d.state(i) == StepState::Approved) return true;
+    if (d.state(i) == document::StepState::Approved) return true;
   return false;
 }
 
@@ -204,7 +188,7 @@ void Workbench::resumeLive() {
 }
 
 void Workbench::onLiveFrame() {
-  if (!liveSource_ || !input_ || input_->kind != InputKind::Live) return;
+  if (!liveSource_ || !input_ || input_->kind != document::InputKind::Live) return;
   if (perceiving() || liveHolds()) {
     liveSource_->setBusy(true);  // the newest frame waits; older ones are dropped and counted
     return;
@@ -213,7 +197,7 @@ void Workbench::onLiveFrame() {
   if (!frame) return;
   liveSource_->setBusy(true);
   ++liveFrames_;
-  input_->source = std::make_shared<SnapshotSource>(
+  input_->source = std::make_shared<document::SnapshotSource>(
       std::move(frame).value(),
       "live " + input_->paths.front() + ", frame " + std::to_string(liveFrames_) + " (" +
           std::to_string(liveSource_->framesDropped()) + " dropped)");
@@ -229,27 +213,22 @@ bool Workbench::showFrame(int index) {
 void Workbench::startPerception(int index) {
   PerceptionOptions options;
   if (auto w = parseWeights(settings_.weights)) options.confidence.weights = *w;
-  const OpenedInput input = *input_;
-  setStatus(Component::Sensor, Health::Warn,
+  const document::OpenedInput input = *input_;
+  setStatus(document::Component::Sensor, document::Health::Warn,
             tr("perceiving frame %1 of %2").arg(index + 1).arg(input.source->frameCount()));
-  perceptionThread_ = QThread::create([this, input, index, options] {
-    auto result = perceiveFrame(input, index, options);
-    auto shared = std::make_shared<Result<std::shared_ptr<SceneState>>>(std::move(result));
-    QMetaObject::invokeMethod(this, [this, index, shared] { finishPerception(index, std::move(*shared)); },
-                              Qt::QueuedConnection);
-  });
-  connect(perceptionThread_, &QThread::finished, perceptionThread_, &QObject::deleteLater);
-  perceptionThread_->start();
+  perceptionThread_ = document::runInWorker(
+      this, [input, index, options] { return document::perceiveFrame(input, index, options); },
+      [this, index](Result<std::shared_ptr<document::SceneState>> result) { finishPerception(index, std::move(result)); });
   emit busyChanged(true);
 }
 
-void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> result) {
+void Workbench::finishPerception(int index, Result<std::shared_ptr<document::SceneState>> result) {
   if (perceptionThread_) perceptionThread_->wait();
   perceptionThread_ = nullptr;
   if (liveSource_) QTimer::singleShot(0, this, [this] { resumeLive(); });
   emit busyChanged(running());
   if (!result) {
-    setStatus(Component::Sensor, Health::Error, qs(result.error()));
+    setStatus(document::Component::Sensor, document::Health::Error, qs(result.error()));
     emit message(qs(result.error()));
     return;
   }
@@ -258,7 +237,7 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> 
   const Frame& f = scene_->frame();
   int withMarker = 0;
   for (const auto& m : scene_->markers()) withMarker += m.hasMarker() ? 1 : 0;
-  const Health h = withMarker > 0 ? Health::Ok : Health::Warn;
+  const document::Health h = withMarker > 0 ? document::Health::Ok : document::Health::Warn;
   QString reason = tr("%1: %2x%3, frame %4/%5, %6 object(s) with a marker")
                        .arg(qs(input_->describe()))
                        .arg(f.width())
@@ -267,13 +246,13 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<SceneState>> 
                        .arg(frameCount())
                        .arg(withMarker);
   if (!scene_->segmentationNote().empty()) reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
-  setStatus(Component::Sensor, h, reason);
+  setStatus(document::Component::Sensor, h, reason);
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
   emit sceneChanged(true);
 }
 
-PlanDraft::Verifier Workbench::makeVerifier() const {
+document::PlanDraft::Verifier Workbench::makeVerifier() const {
   if (!scene_) return {};
   auto scene = scene_;
   const std::string task = task_.toStdString();
@@ -281,12 +260,12 @@ PlanDraft::Verifier Workbench::makeVerifier() const {
   return [scene, task, vs](const plan::Plan& p) { return plan::verifyPlan(p, scene->planScene(), task, vs); };
 }
 
-bool Workbench::moveMarker(int objectIndex, QPoint pixel) {
-  if (!scene_ || objectIndex < 0) return false;
-  auto next = std::make_shared<SceneState>(*scene_);
+Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
+  if (!scene_) return refuse(tr("no scene: open an input first"));
+  if (objectIndex < 0) return refuse(tr("no object to move the marker of"));
+  auto next = std::make_shared<document::SceneState>(*scene_);
   if (auto st = next->moveMarker(static_cast<std::size_t>(objectIndex), cv::Point(pixel.x(), pixel.y())); !st) {
-    emit message(qs(st.error()));
-    return false;
+    return refuse(qs(st.error()));
   }
   scene_ = next;
   const ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
@@ -294,26 +273,28 @@ bool Workbench::moveMarker(int objectIndex, QPoint pixel) {
                    .arg(qs(m.object.name), qs(markerLabel(m))));
   editing_.draft().markersChanged(makeVerifier());
   emit sceneChanged(false);
-  return true;
+  return {};
 }
 
-bool Workbench::run(const QString& task) {
-  if (running()) return false;
+Status Workbench::run(const QString& task) {
+  if (running()) return refuse(tr("the loop is already running"));
+  if (execution_.running()) {
+    // A new plan would replace the draft the arm is executing under its approval.
+    return refuse(tr("a plan is executing: stop it or wait for it to end before running the loop"));
+  }
   if (!scene_) {
-    emit message(tr("open a scene first"));
-    return false;
+    return refuse(tr("open a scene first"));
   }
   if (task.trimmed().isEmpty()) {
-    emit message(tr("write a task first"));
-    return false;
+    return refuse(tr("write a task first"));
   }
   auto images = scene_->promptImages();
   if (!images) {
-    setStatus(Component::Sensor, Health::Error, qs(images.error()));
-    return false;
+    setStatus(document::Component::Sensor, document::Health::Error, qs(images.error()));
+    return refuse(qs(images.error()));
   }
   task_ = task.trimmed();
-  auto job = std::make_shared<LoopJob>();
+  auto job = std::make_shared<document::LoopJob>();
   job->task = task_.toStdString();
   job->scene = scene_->planScene();
   job->images = *images;
@@ -331,21 +312,18 @@ bool Workbench::run(const QString& task) {
   outcome_.reset();
   cancel_ = std::make_shared<CancelFlag>(false);
   auto cancel = cancel_;
-  setStatus(Component::Model, Health::Warn, tr("asking %1").arg(qs(job->vlm.kind)));
-  setStatus(Component::Supervisor, Health::Warn, tr("checking each answer"));
-  loopThread_ = QThread::create([this, job, cancel] {
-    auto listener = [this](const loop::LoopEvent& ev) {
-      QMetaObject::invokeMethod(this, [this, ev] { onLoopEvent(ev); }, Qt::QueuedConnection);
-    };
-    auto result = std::make_shared<Result<loop::LoopOutcome>>(runLoopJob(*job, listener, cancel.get()));
-    QMetaObject::invokeMethod(this, [this, result] { finishLoop(std::move(*result)); }, Qt::QueuedConnection);
-  });
-  connect(loopThread_, &QThread::finished, loopThread_, &QObject::deleteLater);
-  loopThread_->start();
+  setStatus(document::Component::Model, document::Health::Warn, tr("asking %1").arg(qs(job->vlm.kind)));
+  setStatus(document::Component::Supervisor, document::Health::Warn, tr("checking each answer"));
+  auto listener = [this](const loop::LoopEvent& ev) {
+    QMetaObject::invokeMethod(this, [this, ev] { onLoopEvent(ev); }, Qt::QueuedConnection);
+  };
+  loopThread_ = document::runInWorker(
+      this, [job, cancel, listener] { return document::runLoopJob(*job, listener, cancel.get()); },
+      [this](Result<loop::LoopOutcome> result) { finishLoop(std::move(result)); });
   emit dialogueChanged(-1);
   emit loopStarted();
   emit busyChanged(true);
-  return true;
+  return {};
 }
 
 void Workbench::cancel() {
@@ -364,8 +342,8 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
   loopThread_ = nullptr;
   emit busyChanged(perceiving());
   if (!result) {
-    setStatus(Component::Model, Health::Error, qs(result.error()));
-    setStatus(Component::Supervisor, Health::Warn, tr("no plan to check"));
+    setStatus(document::Component::Model, document::Health::Error, qs(result.error()));
+    setStatus(document::Component::Supervisor, document::Health::Warn, tr("no plan to check"));
     emit message(qs(result.error()));
     emit loopFinished(false);
     return;
@@ -375,9 +353,9 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
   const bool modelFailed = !outcome_->iterations.empty() && !outcome_->iterations.back().error.empty() &&
                            outcome_->iterations.back().reply.raw.empty();
   modelStatusFromSettings();
-  if (modelFailed) setStatus(Component::Model, Health::Error, qs(outcome_->iterations.back().error));
+  if (modelFailed) setStatus(document::Component::Model, document::Health::Error, qs(outcome_->iterations.back().error));
   const QString reason = qs(outcome_->reason);
-  setStatus(Component::Supervisor, outcome_->accepted() ? Health::Ok : Health::Warn,
+  setStatus(document::Component::Supervisor, outcome_->accepted() ? document::Health::Ok : document::Health::Warn,
             outcome_->accepted() ? tr("accepted: %1").arg(reason) : tr("needs the operator: %1").arg(reason));
   if (outcome_->finalIteration >= 0) {
     const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
@@ -387,25 +365,21 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
   emit loopFinished(outcome_->accepted());
 }
 
-bool Workbench::send() {
-  const PlanDraft& d = draft();
+Status Workbench::send() {
+  const document::PlanDraft& d = draft();
   if (running() || !scene_ || !d.canSend()) {
-    emit message(running() ? tr("the loop is still running")
-                 : !scene_ ? tr("no scene to send a plan for")
-                           : tr("not sent: %1").arg(qs(d.sendBlocker())));
-    return false;
+    return refuse(running() ? tr("the loop is still running")
+                  : !scene_ ? tr("no scene to send a plan for")
+                            : tr("not sent: %1").arg(qs(d.sendBlocker())));
   }
   auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin());
   if (!approval) {
-    emit message(qs(approval.error()));
-    setStatus(Component::Robot, Health::Warn, qs(approval.error()));
-    return false;
+    setStatus(document::Component::Robot, document::Health::Warn, qs(approval.error()));
+    return refuse(qs(approval.error()));
   }
   QString folder = qs(settings_.outboxFolder);
   if (folder.isEmpty())
     folder = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/outbox");
-  const QString path = folder + QStringLiteral("/plan-%1.json")
-                                    .arg(QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")));
   nlohmann::json doc = {{"task", task_.toStdString()},
                         {"scene", input_ && !input_->paths.empty() ? input_->paths.front() : std::string()},
                         {"frame", frameIndex_},
@@ -414,19 +388,18 @@ bool Workbench::send() {
                         {"plan", d.toJson()},
                         {"verification", plan::toJson(d.verification())},
                         {"approved_revision", d.revision()}};
-  Status written = ensureDirectory(folder.toStdString());
-  if (written) written = writeFile(path.toStdString(), doc.dump(2) + "\n");
+  const auto written = document::Outbox(folder.toStdString()).record(doc);
   if (!written) emit message(tr("sent, but the record was not written: %1").arg(qs(written.error())));
-  lastSent_ = written ? path : QString();
+  lastSent_ = written ? qs(*written) : QString();
   emit planSent(lastSent_);
-  return true;
+  return {};
 }
 
 void Workbench::stop() {
   execution_.stop(tr("the operator pressed Stop"));
   cancel();
   editing_.draft().revokeApprovals();
-  setStatus(Component::Robot, Health::Warn, tr("stopped by the operator: approvals revoked"));
+  setStatus(document::Component::Robot, document::Health::Warn, tr("stopped by the operator: approvals revoked"));
 }
 
 void Workbench::selectStep(int row) {
@@ -437,10 +410,10 @@ void Workbench::selectStep(int row) {
 
 StepTrace Workbench::trace(int row) const {
   StepTrace t;
-  const PlanDraft& d = draft();
+  const document::PlanDraft& d = draft();
   if (row < 0 || row >= static_cast<int>(d.size())) return t;
   t.row = row;
-  const DraftStep& s = d.step(static_cast<std::size_t>(row));
+  const document::DraftStep& s = d.step(static_cast<std::size_t>(row));
   t.iteration = s.sourceIteration;
   const auto& reports = d.verification().steps;
   if (static_cast<std::size_t>(row) < reports.size()) {

@@ -4,13 +4,13 @@
 // the GUI thread never blocks. Views get this object, not the main window.
 #pragma once
 
-#include "dialogue/dialogue_log.h"
-#include "execution/execution_controller.h"
+#include "document/dialogue_log.h"
+#include "document/execution_controller.h"
 #include "link/ros_frame_source.h"
 #include "plan/plan_editing.h"
-#include "session/health.h"
-#include "session/input_source.h"
-#include "session/scene_state.h"
+#include "document/health.h"
+#include "document/input_source.h"
+#include "document/scene_state.h"
 #include "session/workbench_settings.h"
 
 #include <QObject>
@@ -46,10 +46,10 @@ class Workbench : public QObject {
   const WorkbenchSettings& settings() const { return settings_; }
   void setSettings(const WorkbenchSettings& settings);
 
-  // Opens an input and perceives its last frame (a sequence: its first). False when the paths
-  // cannot be opened (the sensor status says why) or perception is busy.
-  bool open(const QStringList& paths);
-  const OpenedInput* input() const { return input_ ? &*input_ : nullptr; }
+  // Opens an input and perceives its last frame (a sequence: its first). An error when the paths
+  // cannot be opened (the sensor status says why too) or perception is busy.
+  Status open(const QStringList& paths);
+  const document::OpenedInput* input() const { return input_ ? &*input_ : nullptr; }
   int frameCount() const;
   int frameIndex() const { return frameIndex_; }
   double frameRateHz() const;
@@ -62,28 +62,29 @@ class Workbench : public QObject {
   bool live() const { return liveSource_ != nullptr; }
   const link::RosLiveSource* liveSource() const { return liveSource_.get(); }
   bool perceiving() const { return perceptionThread_ != nullptr; }
-  std::shared_ptr<const SceneState> scene() const { return scene_; }
+  std::shared_ptr<const document::SceneState> scene() const { return scene_; }
 
   // The operator dragged a marker (image pixels). Re-picks and marks the object corrected.
-  bool moveMarker(int objectIndex, QPoint pixel);
+  Status moveMarker(int objectIndex, QPoint pixel);
 
   QString task() const { return task_; }
   void setTask(const QString& task) { task_ = task; }
-  bool run(const QString& task);  // starts the loop on the current scene
+  // Starts the loop on the current scene; refused while the loop runs or a plan executes.
+  Status run(const QString& task);
   void cancel();
   bool running() const { return loopThread_ != nullptr; }
-  const DialogueLog& dialogue() const { return dialogue_; }
+  const document::DialogueLog& dialogue() const { return dialogue_; }
   const std::optional<loop::LoopOutcome>& outcome() const { return outcome_; }
 
   PlanEditing& editing() { return editing_; }
-  const PlanDraft& draft() const { return editing_.draft(); }
+  const document::PlanDraft& draft() const { return editing_.draft(); }
   // Hands the plan to the robot target (settings: the simulated arm or rosbridge) when, and only
   // when, the draft allows it, under an approval bound to this frame's scene and the operator;
   // records the sent plan and its approval in the outbox folder.
-  bool send();
+  Status send();
   QString lastSentPath() const { return lastSent_; }
-  ExecutionController& execution() { return execution_; }
-  const ExecutionController& execution() const { return execution_; }
+  document::ExecutionController& execution() { return execution_; }
+  const document::ExecutionController& execution() const { return execution_; }
   // The stop key: stops the arm, cancels the loop and voids every approval.
   void stop();
 
@@ -91,7 +92,7 @@ class Workbench : public QObject {
   int selectedStep() const { return selectedStep_; }
   StepTrace trace(int row) const;
 
-  ComponentStatus status(Component c) const { return statuses_[static_cast<std::size_t>(c)]; }
+  document::ComponentStatus status(document::Component c) const { return statuses_[static_cast<std::size_t>(c)]; }
 
   // A session file: the input, frame, task, the operator's marker corrections, the plan draft
   // (approvals are never stored: they hold for one sitting) and the recorded dialogue.
@@ -115,24 +116,24 @@ class Workbench : public QObject {
   void loopStarted();
   void dialogueChanged(int entry);   // -1: the whole log
   void loopFinished(bool accepted);
-  void statusChanged(gw::ui::Component component);
+  void statusChanged(gw::document::Component component);
   void stepSelected(int row);
   void planSent(const QString& path);
   void message(const QString& text);
 
  private:
   WorkbenchSettings settings_;
-  std::optional<OpenedInput> input_;
+  std::optional<document::OpenedInput> input_;
   int frameIndex_ = -1;
-  std::shared_ptr<const SceneState> scene_;
+  std::shared_ptr<const document::SceneState> scene_;
   QString task_;
-  DialogueLog dialogue_;
+  document::DialogueLog dialogue_;
   std::optional<loop::LoopOutcome> outcome_;
   PlanEditing editing_;
   int selectedStep_ = -1;
   QString lastSent_;
-  std::array<ComponentStatus, kComponentCount> statuses_;
-  ExecutionController execution_;
+  std::array<document::ComponentStatus, document::kComponentCount> statuses_;
+  document::ExecutionController execution_;
   std::unique_ptr<link::RosbridgeClient> liveClient_;
   std::unique_ptr<link::RosLiveSource> liveSource_;
   int liveFrames_ = 0;
@@ -141,10 +142,11 @@ class Workbench : public QObject {
   std::shared_ptr<CancelFlag> cancel_;
   nlohmann::json pendingSession_;  // applied when the session's frame has been perceived
 
-  void setStatus(Component c, Health h, const QString& reason);
-  PlanDraft::Verifier makeVerifier() const;
+  Status refuse(const QString& why);  // emits message(why) and returns it as the error
+  void setStatus(document::Component c, document::Health h, const QString& reason);
+  document::PlanDraft::Verifier makeVerifier() const;
   void startPerception(int index);
-  void finishPerception(int index, Result<std::shared_ptr<SceneState>> result);
+  void finishPerception(int index, Result<std::shared_ptr<document::SceneState>> result);
   void onLoopEvent(const loop::LoopEvent& event);
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();

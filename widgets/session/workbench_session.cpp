@@ -58,7 +58,7 @@ Status Workbench::openSessionDocument(const nlohmann::json& doc, const std::stri
   pendingSession_ = doc;
   if (!open(paths)) {
     pendingSession_ = nullptr;
-    return makeError(file + ": " + status(Component::Sensor).reason.toStdString());
+    return makeError(file + ": " + status(document::Component::Sensor).reason.toStdString());
   }
   return {};
 }
@@ -124,7 +124,7 @@ void Workbench::applyPendingSession() {
   if (doc.contains("task") && doc["task"].is_string()) task_ = qs(doc["task"].get<std::string>());
   const auto corrections = doc.value("marker_corrections", nlohmann::json::array());
   if (corrections.is_array() && scene_) {
-    auto next = std::make_shared<SceneState>(*scene_);
+    auto next = std::make_shared<document::SceneState>(*scene_);
     for (const auto& c : corrections) {
       if (!c.is_object() || !c.contains("object") || !c["object"].is_number_unsigned() || !c.contains("px") ||
           !c["px"].is_array() || c["px"].size() != 2 || !c["px"][0].is_number() || !c["px"][1].is_number())

@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QLocale>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -22,6 +23,7 @@ std::string text(const QLineEdit* e) { return e->text().trimmed().toStdString();
 
 QDoubleSpinBox* number(QWidget* parent, double lo, double hi, double value, int decimals, const QString& suffix) {
   auto* s = new QDoubleSpinBox(parent);
+  s->setLocale(QLocale::c());  // limits read as the plan writes them: 0.5, never 0,5
   s->setRange(lo, hi);
   s->setDecimals(decimals);
   s->setValue(value);

@@ -78,17 +78,13 @@ void TaskBar::createActions(QHBoxLayout* l) {
 }
 
 void TaskBar::connectControls() {
-  connect(run_, &QAction::triggered, this, [this] { workbench_.run(task_->text()); });
+  connect(run_, &QAction::triggered, this, [this] { (void)workbench_.run(task_->text()); });  // errors: message()
   connect(cancel_, &QAction::triggered, &workbench_, &Workbench::cancel);
   connect(stop_, &QAction::triggered, &workbench_, &Workbench::stop);
   connect(strategy_, &QComboBox::currentIndexChanged, this, &TaskBar::pushSettings);
   connect(backend_, &QComboBox::currentIndexChanged, this, &TaskBar::pushSettings);
   connect(model_, &QLineEdit::editingFinished, this, &TaskBar::pushSettings);
-  connect(weights_, &QComboBox::currentTextChanged, this, [this] {
-    const std::string before = workbench_.settings().weights;
-    pushSettings();
-    if (workbench_.settings().weights != before && workbench_.scene()) workbench_.showFrame(workbench_.frameIndex());
-  });
+  connect(weights_, &QComboBox::currentTextChanged, this, &TaskBar::pushSettings);  // re-perceives
   connect(task_, &QLineEdit::textChanged, this, [this](const QString& t) { workbench_.setTask(t); });
   connect(&workbench_, &Workbench::busyChanged, this, &TaskBar::refresh);
   connect(&workbench_, &Workbench::sceneChanged, this, [this] {

@@ -1,4 +1,5 @@
 #include "support/groundwork_process.h"
+#include "support/scratch.h"
 
 #include <QProcess>
 
@@ -6,8 +7,16 @@
 
 namespace gw::test {
 
-Run groundwork(const QStringList& args, int timeoutMs) {
+Run groundwork(const QStringList& args, int timeoutMs) { return groundworkWith({}, args, timeoutMs); }
+
+Run groundworkWith(const QStringList& environment, const QStringList& args, int timeoutMs) {
   QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  for (const QString& entry : environment) {
+    const int eq = entry.indexOf(QLatin1Char('='));
+    env.insert(entry.left(eq), entry.mid(eq + 1));
+  }
+  p.setProcessEnvironment(env);
   p.start(QStringLiteral(GW_GROUNDWORK_BIN), args);
   if (!p.waitForFinished(timeoutMs)) p.kill();
   p.waitForFinished(5000);
@@ -19,8 +28,9 @@ Run groundwork(const QStringList& args, int timeoutMs) {
 QString dataPath(const char* relative) { return QStringLiteral(GW_DATA_DIR) + "/" + relative; }
 
 QString tmpPath(const QString& name) {
-  std::filesystem::create_directories(GW_TEST_TMP);
-  return QStringLiteral(GW_TEST_TMP) + "/" + name;
+  const std::string dir = scratchRoot();
+  std::filesystem::create_directories(dir);
+  return QString::fromStdString(dir) + "/" + name;
 }
 
 QString sourcePath(const char* relative) {

@@ -12,6 +12,8 @@ struct Run {
 };
 
 Run groundwork(const QStringList& args, int timeoutMs = 120000);
+// The same with variables set in its environment ("LC_ALL=de_DE.UTF-8", ...).
+Run groundworkWith(const QStringList& environment, const QStringList& args, int timeoutMs = 120000);
 QString dataPath(const char* relative);  // under ../shared/data
 QString tmpPath(const QString& name);    // under this test's scratch folder
 QString sourcePath(const char* relative);

@@ -1,4 +1,5 @@
 #include "support/test_files.h"
+#include "support/scratch.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,8 +14,9 @@ std::string dataPath(const std::string& relative) {
 }
 
 std::string tmpPath(const std::string& name) {
-  std::filesystem::create_directories(GW_TEST_TMP);
-  return std::string(GW_TEST_TMP) + "/" + name;
+  const std::string dir = scratchRoot();
+  std::filesystem::create_directories(dir);
+  return dir + "/" + name;
 }
 
 void writeBytes(const std::string& path, const std::string& bytes) {

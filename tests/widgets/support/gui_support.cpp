@@ -1,4 +1,5 @@
 #include "support/gui_support.h"
+#include "support/scratch.h"
 
 #include "scene3d/offscreen_scene.h"
 
@@ -16,7 +17,7 @@ QString sampleScene() { return QStringLiteral(GW_SOURCE_DIR "/resources/samples/
 QString dataFile(const char* relative) { return QStringLiteral(GW_DATA_DIR "/") + QString::fromUtf8(relative); }
 
 QString scratch(const QString& name) {
-  const QString dir = QStringLiteral(GW_TEST_TMP);
+  const QString dir = QString::fromStdString(scratchRoot());
   QDir().mkpath(dir);
   const QString path = dir + QLatin1Char('/') + name;
   QDir().mkpath(QFileInfo(path).absolutePath());

@@ -38,3 +38,18 @@ QString matchReference(const QImage& shot, const QString& name, double maxMeanAb
 bool displayAvailable();
 
 }  // namespace gw::test
+
+// Skips a test that needs an X display when none is there, except under CI (CI=true), where a
+// missing Xvfb must fail the run instead of turning the 3D views' tests into silent skips.
+#define GW_REQUIRE_DISPLAY()                                                                  \
+  do {                                                                                        \
+    if (!gw::test::displayAvailable()) {                                                      \
+      if (qEnvironmentVariable("CI") == QLatin1String("true"))                                \
+        QFAIL("no X display under CI: run the tests under xvfb-run (scripts/test.sh does)");   \
+      QSKIP("no X display: VTK needs one (run under xvfb-run)");                              \
+    }                                                                                         \
+  } while (false)
+
+namespace gw::test {
+
+}  // namespace gw::test

@@ -1,9 +1,9 @@
-#include "plan/plan_draft.h"
+#include "document/plan_draft.h"
 
 #include <algorithm>
 #include <cctype>
 
-namespace gw::ui {
+namespace gw::document {
 
 const char* stepStateName(StepState state) {
   switch (state) {
@@ -315,4 +315,4 @@ std::string joinAction(const std::string& name, const std::string& parameters) {
   return trimmed(name) + "(" + trimmed(parameters) + ")";
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

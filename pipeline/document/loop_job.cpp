@@ -1,11 +1,11 @@
-#include "session/loop_job.h"
+#include "document/loop_job.h"
 
 #include "archive/recorder.h"
 #include "loop/template_prompts.h"
 
 #include <memory>
 
-namespace gw::ui {
+namespace gw::document {
 namespace {
 
 // Keeps the last reply's token usage, which the loop's events do not carry.
@@ -89,4 +89,4 @@ Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListene
   return outcome;
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

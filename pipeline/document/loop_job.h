@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::ui {
+namespace gw::document {
 
 struct LoopJob {
   std::string task;
@@ -32,4 +32,4 @@ struct LoopJob {
 Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListener& listener,
                                      const CancelFlag* cancel);
 
-}  // namespace gw::ui
+}  // namespace gw::document

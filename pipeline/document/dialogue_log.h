@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::ui {
+namespace gw::document {
 
 struct DialogueNote {
   std::string text;
@@ -75,4 +75,4 @@ class DialogueLog {
 // Pretty JSON for display: two-space indentation, invalid UTF-8 replaced.
 std::string prettyJson(const nlohmann::json& j);
 
-}  // namespace gw::ui
+}  // namespace gw::document

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::ui {
+namespace gw::document {
 
 enum class Approval { Pending, Approved, Rejected };
 
@@ -120,4 +120,4 @@ std::string actionName(const std::string& text);
 std::string actionParameters(const std::string& text);
 std::string joinAction(const std::string& name, const std::string& parameters);
 
-}  // namespace gw::ui
+}  // namespace gw::document

@@ -1,26 +1,22 @@
-#include "session/scene_state.h"
+#include "document/scene_state.h"
+#include "core/numbers.h"
 
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdio>
 
-namespace gw::ui {
+namespace gw::document {
 
 std::string PixelReadout::text() const {
   if (!inside) return "";
-  char buf[320];
-  if (!hasPoint) {
-    std::snprintf(buf, sizeof buf, "px (%d, %d)  no 3D point%s%s", u, v, object.empty() ? "" : "  ",
-                  object.c_str());
-    return buf;
-  }
-  std::snprintf(buf, sizeof buf,
-                "px (%d, %d)  camera [%.3f, %.3f, %.3f]  base [%.3f, %.3f, %.3f]  C %.3f  "
-                "H1 %.3f  H2 %.3f  H3 %.3f  H4 %.3f%s%s",
-                u, v, camera.x(), camera.y(), camera.z(), base.x(), base.y(), base.z(), confidence,
-                entropy[0], entropy[1], entropy[2], entropy[3], object.empty() ? "" : "  ", object.c_str());
-  return buf;
+  const std::string px = "px (" + std::to_string(u) + ", " + std::to_string(v) + ")";
+  const std::string name = object.empty() ? "" : "  " + object;
+  if (!hasPoint) return px + "  no 3D point" + name;
+  auto f = [](double x) { return formatFixed(x, 3); };
+  auto point = [&](const Eigen::Vector3d& p) { return "[" + f(p.x()) + ", " + f(p.y()) + ", " + f(p.z()) + "]"; };
+  return px + "  camera " + point(camera) + "  base " + point(base) + "  C " + f(confidence) + "  H1 " +
+         f(entropy[0]) + "  H2 " + f(entropy[1]) + "  H3 " + f(entropy[2]) + "  H4 " + f(entropy[3]) + name;
 }
 
 Result<std::shared_ptr<SceneState>> SceneState::create(PerceptionResult perception) {
@@ -152,4 +148,4 @@ int SceneState::objectForStep(const std::string& objectName, const std::optional
   return best;
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

@@ -1,8 +1,8 @@
-#include "execution/execution_controller.h"
+#include "document/execution_controller.h"
 
 #include "core/sha256.h"
 
-namespace gw::ui {
+namespace gw::document {
 namespace {
 
 QString qs(const std::string& s) { return QString::fromStdString(s); }
@@ -160,4 +160,4 @@ void ExecutionController::setRunning(bool running) {
   emit runningChanged(running);
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

@@ -1,11 +1,11 @@
-#include "scene3d/scene_geometry.h"
+#include "document/scene_geometry.h"
 
-#include "common/colormap.h"
+#include "document/colour_scale.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace gw::ui {
+namespace gw::document {
 
 CloudPoints cloudPoints(const SceneState& scene, std::size_t maxPoints) {
   CloudPoints out;
@@ -194,4 +194,4 @@ ArmGlyph armGlyph(const robot::ArmState& state, const plan::Scene& scene) {
   return g;
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

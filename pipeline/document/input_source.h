@@ -4,6 +4,8 @@
 #pragma once
 
 #include "core/result.h"
+#include "document/scene_state.h"
+#include "perception/perception.h"
 #include "segmentation/segmentation.h"
 #include "sensors/frame_source.h"
 #include "sensors/scene_description.h"
@@ -13,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::ui {
+namespace gw::document {
 
 enum class InputKind { Scene, Pcd, Rgbd, Kitti, Live };
 const char* inputKindName(InputKind kind);
@@ -79,4 +81,12 @@ class ShowAnywaySegmenter : public Segmenter {
   std::string failure_;
 };
 
-}  // namespace gw::ui
+// Previous frames a sequence's temporal term sees.
+constexpr int kHistoryFrames = 2;
+
+// Reads frame `index` of `input` (and up to kHistoryFrames before it, for the temporal term) and
+// perceives it; a frame in which no object is found is still a scene, with the segmenter's note.
+Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
+                                                  const PerceptionOptions& options);
+
+}  // namespace gw::document

@@ -4,10 +4,10 @@
 // the arm as simple shapes (link cylinders, joint spheres, fingers, the held object).
 #pragma once
 
-#include "plan/plan_draft.h"
+#include "document/plan_draft.h"
 #include "plan/scene.h"
 #include "robot/sim_arm.h"
-#include "session/scene_state.h"
+#include "document/scene_state.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::ui {
+namespace gw::document {
 
 enum class CloudColoring { Rgb, Confidence, Height };
 
@@ -94,4 +94,4 @@ ArmGlyph armGlyph(const robot::ArmState& state, const plan::Scene& scene);
 // The colour of point i under a colouring.
 std::array<std::uint8_t, 3> pointColour(const CloudPoints& cloud, std::size_t i, CloudColoring coloring);
 
-}  // namespace gw::ui
+}  // namespace gw::document

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::ui {
+namespace gw::document {
 
 // What hovering a pixel shows.
 struct PixelReadout {
@@ -75,4 +75,4 @@ class SceneState {
   Status rebuildScenes();
 };
 
-}  // namespace gw::ui
+}  // namespace gw::document

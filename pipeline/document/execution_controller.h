@@ -7,7 +7,7 @@
 
 #include "link/rosbridge_client.h"
 #include "link/rosbridge_executor.h"
-#include "plan/plan_draft.h"
+#include "document/plan_draft.h"
 #include "robot/approval.h"
 #include "robot/arm_model.h"
 #include "robot/execution.h"
@@ -21,7 +21,7 @@
 #include <optional>
 #include <string>
 
-namespace gw::ui {
+namespace gw::document {
 
 struct RobotTarget {
   enum class Kind { Simulated, Rosbridge };
@@ -96,4 +96,4 @@ class ExecutionController : public QObject {
   void setRunning(bool running);
 };
 
-}  // namespace gw::ui
+}  // namespace gw::document

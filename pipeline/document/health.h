@@ -5,7 +5,7 @@
 #include <QMetaType>
 #include <QString>
 
-namespace gw::ui {
+namespace gw::document {
 
 enum class Component { Sensor = 0, Model = 1, Supervisor = 2, Robot = 3 };
 constexpr int kComponentCount = 4;
@@ -35,4 +35,4 @@ inline const char* healthName(Health h) {
   return "";
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

@@ -1,4 +1,4 @@
-#include "session/input_source.h"
+#include "document/input_source.h"
 
 #include "core/files.h"
 #include "sensors/lidar_input.h"
@@ -9,7 +9,7 @@
 #include <cctype>
 #include <filesystem>
 
-namespace gw::ui {
+namespace gw::document {
 namespace {
 
 namespace fs = std::filesystem;
@@ -155,4 +155,24 @@ Result<Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {
   return none;
 }
 
-}  // namespace gw::ui
+Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
+                                                  const PerceptionOptions& options) {
+  std::vector<Frame> history;
+  for (int i = std::max(0, index - kHistoryFrames); i < index; ++i) {
+    auto f = input.source->frame(i);
+    if (!f) return Error{f.error()};
+    history.push_back(std::move(f).value());
+  }
+  auto frame = input.source->frame(index);
+  if (!frame) return Error{frame.error()};
+  std::vector<const Frame*> previous;
+  for (const auto& f : history) previous.push_back(&f);
+  ShowAnywaySegmenter segmenter(makeSegmenter(input));
+  auto result = runPerception(std::move(frame).value(), previous, segmenter, options);
+  if (!result) return Error{result.error()};
+  auto state = SceneState::create(std::move(result).value());
+  if (state) state.value()->setSegmentationNote(segmenter.failure());
+  return state;
+}
+
+}  // namespace gw::document

@@ -1,6 +1,6 @@
-#include "dialogue/dialogue_log.h"
+#include "document/dialogue_log.h"
 
-namespace gw::ui {
+namespace gw::document {
 namespace {
 
 using nlohmann::json;
@@ -214,4 +214,4 @@ std::vector<std::pair<int, double>> DialogueLog::confidenceSeries() const {
   return out;
 }
 
-}  // namespace gw::ui
+}  // namespace gw::document

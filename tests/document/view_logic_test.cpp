@@ -1,10 +1,9 @@
 // What the views are computed from, without drawing: the 3D view's path (move_to targets, step
 // numbers, gripper state, flagged segments) and sampled cloud, the dialogue log built from loop
 // events and from a recorded run, and how dropped or chosen paths are classified.
-#include "dialogue/dialogue_log.h"
-#include "scene3d/scene_geometry.h"
-#include "session/input_source.h"
-#include "support/gui_support.h"
+#include "document/dialogue_log.h"
+#include "document/scene_geometry.h"
+#include "document/input_source.h"
 
 #include <QtTest/QtTest>
 
@@ -12,6 +11,9 @@ using namespace gw;
 using nlohmann::json;
 
 namespace {
+
+QString sampleScene() { return QStringLiteral(GW_SOURCE_DIR "/resources/samples/mug_scene.json"); }
+QString dataFile(const char* relative) { return QStringLiteral(GW_DATA_DIR "/") + QString::fromUtf8(relative); }
 
 plan::Plan planOf(const std::vector<std::string>& actions) {
   plan::Plan p;
@@ -41,11 +43,11 @@ class ViewLogicTest : public QObject {
 };
 
 void ViewLogicTest::the_path_runs_through_move_to_targets_with_gripper_states() {
-  ui::PlanDraft d;
+  document::PlanDraft d;
   d.load(planOf({"move_to([0.4, 0.1, 0.2])", "move_to([0.4, 0.1, 0.05])", "grasp('mug')", "move_to([0.4, 0.1, 0.2])",
                  "rotate(90)", "move_to([0.3, 0.2, 0.2])", "release()", "move_to([0.3, 0.2, 0.3])", "nonsense("}),
          1);
-  const auto path = ui::planPath(d);
+  const auto path = document::planPath(d);
   QCOMPARE(path.size(), std::size_t(5));
   const std::vector<std::size_t> rows = {0, 1, 3, 5, 7};
   const std::vector<bool> closed = {false, false, true, true, false};
@@ -58,7 +60,7 @@ void ViewLogicTest::the_path_runs_through_move_to_targets_with_gripper_states() 
 }
 
 void ViewLogicTest::path_segments_the_verifier_flags_are_marked() {
-  ui::PlanDraft d;
+  document::PlanDraft d;
   d.setVerifier([](const plan::Plan&) {
     plan::Verification v;
     plan::Finding f;
@@ -73,7 +75,7 @@ void ViewLogicTest::path_segments_the_verifier_flags_are_marked() {
     return v;
   });
   d.load(planOf({"move_to([0.4, 0.1, 0.2])", "move_to([0.4, 0.1, 0.05])", "move_to([0.4, 0.2, 0.05])"}), 1);
-  const auto path = ui::planPath(d);
+  const auto path = document::planPath(d);
   QCOMPARE(path.size(), std::size_t(3));
   QVERIFY(!path[0].flagged);
   QVERIFY(path[1].flagged);
@@ -82,15 +84,17 @@ void ViewLogicTest::path_segments_the_verifier_flags_are_marked() {
 }
 
 void ViewLogicTest::the_cloud_is_sampled_to_its_bound_in_the_base_frame() {
-  ui::Workbench wb(test::testSettings());
-  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  const auto& scene = *wb.scene();
-  const auto small = ui::cloudPoints(scene, 5000);
+  auto input = document::openInput({sampleScene().toStdString()});
+  QVERIFY2(input.ok(), input.error().c_str());
+  auto perceived = document::perceiveFrame(*input, input->source->frameCount() - 1, PerceptionOptions{});
+  QVERIFY2(perceived.ok(), perceived.error().c_str());
+  const auto& scene = **perceived;
+  const auto small = document::cloudPoints(scene, 5000);
   QVERIFY(!small.base.empty());
   QVERIFY(small.base.size() <= 5000);
   QCOMPARE(small.rgb.size(), small.base.size());
   QCOMPARE(small.confidence.size(), small.base.size());
-  const auto full = ui::cloudPoints(scene, 10'000'000);
+  const auto full = document::cloudPoints(scene, 10'000'000);
   QVERIFY(full.base.size() > small.base.size());
   // The first valid pixel's point, moved to the base frame, is the first cloud point.
   const Frame& f = scene.frame();
@@ -102,14 +106,14 @@ void ViewLogicTest::the_cloud_is_sampled_to_its_bound_in_the_base_frame() {
         checked = true;
       }
   QVERIFY(full.minHeight <= full.maxHeight);
-  const auto c = ui::pointColour(full, 0, ui::CloudColoring::Height);
-  const auto c2 = ui::pointColour(full, 0, ui::CloudColoring::Rgb);
+  const auto c = document::pointColour(full, 0, document::CloudColoring::Height);
+  const auto c2 = document::pointColour(full, 0, document::CloudColoring::Rgb);
   QVERIFY(c != c2 || full.rgb[0] == c);
 }
 
 void ViewLogicTest::the_dialogue_log_follows_loop_events() {
   using T = loop::LoopEventType;
-  ui::DialogueLog log;
+  document::DialogueLog log;
   log.setImages({ChatImage{"image/png", "png bytes"}});
   QCOMPARE(log.apply(loopEvent(T::Started, 0, {{"task", "t"}})), -1);
   QVERIFY(log.running());
@@ -161,7 +165,7 @@ void ViewLogicTest::the_dialogue_log_reads_a_recorded_run_and_refuses_garbage() 
   QFETCH(QString, session);
   QFETCH(bool, accepted);
   QFETCH(int, entries);
-  ui::DialogueLog log;
+  document::DialogueLog log;
   const auto j = json::parse(session.toStdString(), nullptr, false);
   QCOMPARE(static_cast<bool>(log.applySessionJson(j)), accepted);
   QCOMPARE(static_cast<int>(log.entries().size()), entries);
@@ -170,16 +174,16 @@ void ViewLogicTest::the_dialogue_log_reads_a_recorded_run_and_refuses_garbage() 
 void ViewLogicTest::classifies_inputs_data() {
   QTest::addColumn<QStringList>("paths");
   QTest::addColumn<QString>("kind");  // "" = refused
-  QTest::newRow("scene") << QStringList{test::sampleScene()} << "scene";
-  QTest::newRow("pcd") << QStringList{test::dataFile("pcd/table_scene_mug_stereo_textured.pcd")} << "pcd";
+  QTest::newRow("scene") << QStringList{sampleScene()} << "scene";
+  QTest::newRow("pcd") << QStringList{dataFile("pcd/table_scene_mug_stereo_textured.pcd")} << "pcd";
   QTest::newRow("PCD in capitals") << QStringList{QStringLiteral("/x/CLOUD.PCD")} << "pcd";
-  QTest::newRow("kitti folder") << QStringList{test::dataFile("kitti/000008")} << "kitti";
-  QTest::newRow("kitti calib file") << QStringList{test::dataFile("kitti/000008/calib.txt")} << "kitti";
-  QTest::newRow("rgbd pair") << QStringList{test::dataFile("tum/TUM_color.png"), test::dataFile("tum/TUM_depth.png")} << "rgbd";
+  QTest::newRow("kitti folder") << QStringList{dataFile("kitti/000008")} << "kitti";
+  QTest::newRow("kitti calib file") << QStringList{dataFile("kitti/000008/calib.txt")} << "kitti";
+  QTest::newRow("rgbd pair") << QStringList{dataFile("tum/TUM_color.png"), dataFile("tum/TUM_depth.png")} << "rgbd";
   QTest::newRow("nothing") << QStringList{} << "";
-  QTest::newRow("one image") << QStringList{test::dataFile("tum/TUM_color.png")} << "";
-  QTest::newRow("a text file") << QStringList{test::dataFile("README.md")} << "";
-  QTest::newRow("a folder that is no KITTI frame") << QStringList{test::dataFile("tum")} << "";
+  QTest::newRow("one image") << QStringList{dataFile("tum/TUM_color.png")} << "";
+  QTest::newRow("a text file") << QStringList{dataFile("README.md")} << "";
+  QTest::newRow("a folder that is no KITTI frame") << QStringList{dataFile("tum")} << "";
 }
 
 void ViewLogicTest::classifies_inputs() {
@@ -187,9 +191,9 @@ void ViewLogicTest::classifies_inputs() {
   QFETCH(QString, kind);
   std::vector<std::string> list;
   for (const auto& p : paths) list.push_back(p.toStdString());
-  const auto k = ui::classifyInput(list);
+  const auto k = document::classifyInput(list);
   QCOMPARE(static_cast<bool>(k), !kind.isEmpty());
-  if (k) QCOMPARE(QString::fromLatin1(ui::inputKindName(*k)), kind);
+  if (k) QCOMPARE(QString::fromLatin1(document::inputKindName(*k)), kind);
   else QVERIFY(!k.error().empty());
 }
 
@@ -199,4 +203,4 @@ int main(int argc, char** argv) {
   return QTest::qExec(&test, argc, argv);
 }
 
-#include "view_logic_gui_test.moc"
+#include "view_logic_test.moc"

@@ -1,0 +1,1 @@
+// Compiles the tests' shared precompiled header (see tests/CMakeLists.txt); it holds no code.
