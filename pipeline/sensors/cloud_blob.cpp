@@ -125,21 +125,47 @@ Result<pcl::PCLPointCloud2> readPcdBlob(const std::string& path, std::uint64_t m
 
 namespace {
 
-// PCL's PLY reader fails an assertion (and without it writes past its point buffer) when the
-// vertex element has a list property; a scan's vertices are points, so such a file is refused.
-Status refusePlyVertexLists(const std::string& path) {
+// PCL's PLY reader fails an assertion (and without it writes past its point buffer) on header
+// layouts it does not expect: a list property in the vertex element, colour properties other
+// than red, green, blue [, alpha] in that order, a property name given twice, obj_info lines.
+// A scan needs only plain vertices, so the header is checked against those first.
+Status refuseUnsafePlyHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   bool inVertex = false;
+  std::vector<std::string> vertexProperties;
+  auto refuse = [&](const std::string& why) { return makeError(path + ": PLY header " + why + " (not supported)"); };
+  auto listed = [](const std::vector<std::string>& names, const std::string& name) {
+    for (const auto& n : names)
+      if (n == name) return true;
+    return false;
+  };
   while (std::getline(in, line)) {
     std::istringstream words(line);
-    std::string keyword, what;
+    std::string keyword, what, name;
     if (!(words >> keyword)) continue;
     if (keyword == "end_header") break;
+    if (keyword == "obj_info") return refuse("has an obj_info line");
     words >> what;
     if (keyword == "element") inVertex = what == "vertex";
-    if (keyword == "property" && what == "list" && inVertex)
-      return makeError(path + ": PLY vertices with a list property are not supported");
+    if (keyword != "property" || !inVertex) continue;
+    if (what == "list") return refuse("gives the vertices a list property");
+    if (!(words >> name)) return refuse("has a property without a name");
+    if (listed(vertexProperties, name))
+      return refuse("names the vertex property '" + name + "' twice");
+    vertexProperties.push_back(name);
+  }
+  // Colour, when present, is red, green, blue (diffuse_ or not) in a row, then optionally alpha.
+  static const std::vector<std::string> colours = {"red", "green", "blue", "alpha", "diffuse_red",
+                                                   "diffuse_green", "diffuse_blue", "diffuse_alpha"};
+  for (std::size_t i = 0; i < vertexProperties.size(); ++i) {
+    if (!listed(colours, vertexProperties[i])) continue;
+    const std::string prefix = vertexProperties[i].rfind("diffuse_", 0) == 0 ? "diffuse_" : "";
+    if (vertexProperties[i] != prefix + "red" || i + 2 >= vertexProperties.size() ||
+        vertexProperties[i + 1] != prefix + "green" || vertexProperties[i + 2] != prefix + "blue")
+      return refuse("has vertex colours other than red, green, blue in that order");
+    i += 2;
+    if (i + 1 < vertexProperties.size() && vertexProperties[i + 1] == prefix + "alpha") ++i;
   }
   return {};
 }
@@ -148,7 +174,7 @@ Status refusePlyVertexLists(const std::string& path) {
 
 Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t maxBytes) {
   if (auto st = checkReadableFile(path, maxBytes); !st) return Error{st.error()};
-  if (auto st = refusePlyVertexLists(path); !st) return Error{st.error()};
+  if (auto st = refuseUnsafePlyHeader(path); !st) return Error{st.error()};
   // PCL sizes its buffers from the header's element counts: bound them by the file size first.
   // Each element needs at least its properties' bytes (binary) or two characters per property
   // (ASCII: a digit and a separator), so count x that minimum must fit in what follows the header.
