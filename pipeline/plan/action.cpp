@@ -258,7 +258,9 @@ class Binder {
     }
     if (!vector3(v, Unit::None, "the axis", axis)) return false;
     if (axis.norm() < 1e-9) return fail("argument_type", v.column, "the axis must not be zero");
-    axis.normalize();
+    // An axis already of unit length to the canonical text's 6 digits is kept as written, so
+    // that formatAction's text parses back to exactly the same text.
+    if (std::abs(axis.norm() - 1.0) > 1e-6) axis.normalize();
     return true;
   }
 
