@@ -1,4 +1,5 @@
 #include "models/answer.h"
+#include "core/numbers.h"
 
 #include "models/json_schema.h"
 
@@ -152,10 +153,9 @@ bool numberFromText(const std::string& text, double& out) {
   bool percent = !s.empty() && s.back() == '%';
   if (percent) s = trim(s.substr(0, s.size() - 1));
   if (s.empty() || s.size() > 64) return false;
-  char* end = nullptr;
-  const double d = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(d)) return false;
-  out = percent ? d / 100.0 : d;
+  const auto d = parseDouble(s);
+  if (!d) return false;
+  out = percent ? *d / 100.0 : *d;
   return true;
 }
 
@@ -174,6 +174,45 @@ void normalizeNumber(json& v, bool wantInteger) {
     d = v.get<double>();
     if (std::floor(d) == d && std::fabs(d) < 1e15) v = static_cast<long long>(d);
   }
+}
+
+// A 0/1 flag written as a word: "complete", "done", "yes", "true" -> 1; their opposites -> 0.
+bool isZeroOneFlag(const json& s) {
+  const auto e = s.find("enum");
+  return e != s.end() && *e == json::array({0, 1});
+}
+
+void normalizeFlagWord(json& v) {
+  if (!v.is_string()) return;
+  const std::string word = canonicalKey(v.get<std::string>());
+  static const std::set<std::string> yes = {"true", "yes", "complete", "completed", "done", "finished", "y"};
+  static const std::set<std::string> no = {"false",   "no",         "incomplete", "notcomplete", "notdone",
+                                           "pending", "inprogress", "continue",   "unfinished",  "n"};
+  if (yes.count(word)) v = 1;
+  else if (no.count(word)) v = 0;
+}
+
+// A coordinate list written as one string: "[0.45, 0.10, 0.30]" or "0.45, 0.10, 0.30".
+void normalizeNumberListText(json& v, const json& s, const json& root) {
+  if (!v.is_string()) return;
+  const auto items = s.find("items");
+  if (items == s.end() || !declaredTypes(resolved(*items, root)).count("number")) return;
+  std::string text = trim(v.get<std::string>());
+  if (text.size() > 256) return;
+  if (text.size() >= 2 && ((text.front() == '[' && text.back() == ']') || (text.front() == '(' && text.back() == ')')))
+    text = text.substr(1, text.size() - 2);
+  json list = json::array();
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    const std::string token = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    double d = 0;
+    if (!numberFromText(token, d)) return;
+    list.push_back(d);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  v = std::move(list);
 }
 
 void renameVariants(json& v, const json& properties) {
@@ -223,6 +262,8 @@ void normalize(json& v, const json& schemaNode, const json& root, int depth) {
         }
       }
   const auto types = declaredTypes(s);
+  if (types.count("integer") && isZeroOneFlag(s)) normalizeFlagWord(v);
+  if (types.count("array") && !types.count("string")) normalizeNumberListText(v, s, root);
   if ((types.count("number") || types.count("integer")) && !types.count("string") && !types.count("object"))
     normalizeNumber(v, types.count("integer") && !types.count("number"));
   if (types.count("boolean") && v.is_string()) {

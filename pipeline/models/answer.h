@@ -25,8 +25,9 @@ Result<nlohmann::json> extractJsonObject(const std::string& raw, const AnswerLim
 // Rewrites `value` towards `schema` where a model used a known variant: a property spelled with
 // other case, spaces or underscores ("Prompt for VLM" -> "PromptForVLM"), a name the schema lists
 // in "x-aliases", a number wrapped as {"Value": 0.8} or written as "0.8" or "80%", a boolean flag
-// where an integer is expected, and a point written as {"x":..,"y":..,"z":..}. Strings (such as
-// actions) are never rewritten.
+// where an integer is expected, a 0/1 flag written as a word ("complete", "done", "incomplete"),
+// a point written as {"x":..,"y":..,"z":..} or as one string "[x, y, z]". Strings the schema
+// wants as strings (such as actions) are never rewritten.
 nlohmann::json normalizeToSchema(nlohmann::json value, const nlohmann::json& schema);
 
 struct AnswerCheck {

@@ -1,5 +1,7 @@
 #include "models/http_client.h"
+#include "core/numbers.h"
 
+#include "core/json_limits.h"
 #include "models/answer.h"
 
 #include <curl/curl.h>
@@ -21,6 +23,14 @@ namespace gw {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A timeout longer than a day (1e7, inf) is taken as a day: the milliseconds curl gets must fit a
+// long, and nobody waits longer for one reply.
+constexpr double kMaxTimeoutS = 86400;
+
+double clampedTimeoutS(double s) { return std::min(s, kMaxTimeoutS); }
+
+long timeoutMs(double s) { return static_cast<long>(std::ceil(clampedTimeoutS(s) * 1000)); }
 
 void initCurlOnce() {
   static std::once_flag once;
@@ -103,8 +113,8 @@ Failure classify(CURLcode code, const Transfer& t, const std::string& url, const
               false};
     case CURLE_OPERATION_TIMEDOUT:
       return {"timed out: " + url + " gave no complete reply within the time limit (" +
-                  std::to_string(static_cast<int>(std::lround(o.totalTimeoutS))) + " s total, " +
-                  std::to_string(static_cast<int>(std::lround(o.connectTimeoutS))) + " s to connect)" + why,
+                  formatGeneral(clampedTimeoutS(o.totalTimeoutS)) + " s total, " +
+                  formatGeneral(clampedTimeoutS(o.connectTimeoutS)) + " s to connect)" + why,
               false};
     case CURLE_COULDNT_CONNECT:
       return {"network error: cannot connect to " + host + " (is the model server running?)" + why, true};
@@ -180,8 +190,8 @@ Attempt performOnce(const HttpRequest& request, const HttpOptions& o, Transfer& 
   curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers.get());
   curl_easy_setopt(h, CURLOPT_USERAGENT, "groundwork/0.1");
   curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
-  curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, static_cast<long>(o.connectTimeoutS * 1000));
-  curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, static_cast<long>(o.totalTimeoutS * 1000));
+  curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, timeoutMs(o.connectTimeoutS));
+  curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, timeoutMs(o.totalTimeoutS));
   curl_easy_setopt(h, CURLOPT_SSL_VERIFYPEER, 1L);
   curl_easy_setopt(h, CURLOPT_SSL_VERIFYHOST, 2L);
   curl_easy_setopt(h, CURLOPT_FOLLOWLOCATION, 0L);  // a redirect must not carry the key elsewhere
@@ -226,7 +236,7 @@ double parseRetryAfter(const std::string& value, double nowEpochS) {
   if (first == std::string::npos) return -1;
   const std::string v = value.substr(first, value.find_last_not_of(" \t\r\n") - first + 1);
   if (std::all_of(v.begin(), v.end(), [](unsigned char c) { return std::isdigit(c); }))
-    return v.size() > 9 ? 1e9 : std::stod(v);
+    return v.size() > 9 ? 1e9 : static_cast<double>(parseInteger(v).value_or(-1));
   const time_t when = curl_getdate(v.c_str(), nullptr);
   if (when < 0) return -1;
   return std::max(0.0, static_cast<double>(when) - nowEpochS);
@@ -241,7 +251,8 @@ std::string joinUrl(const std::string& base, const std::string& path) {
 std::string describeHttpError(const HttpResponse& response, const std::string& url,
                               const std::string& secret) {
   std::string detail;
-  const auto body = nlohmann::json::parse(response.body, nullptr, false);
+  const auto parsed = parseJsonBounded(response.body, "the error body");
+  const nlohmann::json body = parsed ? *parsed : nlohmann::json();
   if (body.is_object()) {
     const auto& err = body.contains("error") ? body["error"] : body;
     if (err.is_string()) detail = err.get<std::string>();
@@ -251,6 +262,7 @@ std::string describeHttpError(const HttpResponse& response, const std::string& u
       detail += (detail.empty() ? "" : ": ") + body["message"].get<std::string>();
   }
   if (detail.empty()) detail = response.body.empty() ? "(empty body)" : response.body;
+  detail = redactSecret(detail, secret);  // before the excerpt cuts a key in two
   std::string hint;
   if (response.status == 401 || response.status == 403) hint = " (check the API key)";
   else if (response.status == 404) hint = " (check the base URL and the model name)";
@@ -267,6 +279,11 @@ std::string describeHttpError(const HttpResponse& response, const std::string& u
 
 Result<HttpResponse> httpPost(const HttpRequest& request, const HttpOptions& options,
                               const CancelFlag* cancel) {
+  for (const auto& [name, value] : {std::pair<const char*, double>{"total", options.totalTimeoutS},
+                                    {"connect", options.connectTimeoutS}})
+    if (!(value > 0))  // also NaN
+      return makeError("bad timeout: the " + std::string(name) + " timeout must be a positive number of seconds, not " +
+                       formatGeneral(value));
   initCurlOnce();
   const auto started = Clock::now();
   std::mt19937 rng(options.jitterSeed ? options.jitterSeed : std::random_device{}());

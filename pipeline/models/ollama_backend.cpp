@@ -1,5 +1,6 @@
 #include "models/ollama_backend.h"
 
+#include "core/json_limits.h"
 #include "models/answer.h"
 #include "models/base64.h"
 #include "models/json_schema.h"
@@ -15,6 +16,12 @@ using nlohmann::json;
 namespace gw {
 
 namespace {
+
+// A reply line or body nested deeper than any Ollama reply reads as no object at all.
+json boundedOrNull(const std::string& text) {
+  auto parsed = parseJsonBounded(text, "the reply");
+  return parsed ? std::move(parsed).value() : json();
+}
 
 struct OllamaAnswer {
   std::string text, model, doneReason, error;
@@ -105,7 +112,7 @@ Result<ChatReply> OllamaBackend::chat(const ChatRequest& request, const CancelFl
   OllamaAnswer answer;
   LineSplitter lines([&](const std::string& line) {
     if (line.find_first_not_of(" \t") == std::string::npos) return true;
-    return answer.take(json::parse(line, nullptr, false), options_.onText);
+    return answer.take(boundedOrNull(line), options_.onText);
   });
   if (options_.stream) {
     http.onData = [&lines](const char* data, std::size_t n) { return lines.feed(data, n); };
@@ -125,7 +132,7 @@ Result<ChatReply> OllamaBackend::chat(const ChatRequest& request, const CancelFl
       return makeError("unexpected reply: the stream from " + http.url + ": " + excerpt(answer.error, 200));
   } else {
     answer.reset();
-    if (!answer.take(json::parse(response->body, nullptr, false), nullptr))
+    if (!answer.take(boundedOrNull(response->body), nullptr))
       return makeError("unexpected reply: " + http.url + " did not answer with an Ollama chat reply (" +
                        excerpt(answer.error, 120) + "; it begins: '" + excerpt(response->body, 80) + "')");
   }

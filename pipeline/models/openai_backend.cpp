@@ -1,5 +1,6 @@
 #include "models/openai_backend.h"
 
+#include "core/json_limits.h"
 #include "models/answer.h"
 #include "models/base64.h"
 #include "models/json_schema.h"
@@ -97,7 +98,8 @@ struct ChunkCollector {
       done = true;
       return true;
     }
-    const json chunk = json::parse(data, nullptr, false);
+    const auto parsed = parseJsonBounded(data, "a stream event");
+    const json chunk = parsed ? *parsed : json();
     if (!chunk.is_object()) {
       error = "a stream event is not JSON: '" + excerpt(redactSecret(data, secret), 80) + "'";
       return false;
@@ -155,7 +157,10 @@ std::string contentText(const json& message, ReplyFields& fields) {
 }
 
 Result<Completion> parseCompletion(const std::string& body, const std::string& url, const std::string& secret) {
-  const json reply = json::parse(body, nullptr, false);
+  const auto parsed = parseJsonBounded(body, "the reply");
+  if (!parsed && parsed.error().find("nested more than") != std::string::npos)
+    return makeError("unexpected reply: " + url + ": " + parsed.error());
+  const json reply = parsed ? *parsed : json();
   const std::string unexpected = "unexpected reply: " + url + " did not answer with a chat completion";
   if (!reply.is_object())
     return makeError(unexpected + " (it begins: '" + excerpt(redactSecret(body, secret), 80) + "')");

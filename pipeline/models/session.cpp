@@ -1,6 +1,7 @@
 #include "models/session.h"
 
 #include "core/files.h"
+#include "core/json_limits.h"
 #include "models/answer.h"
 #include "models/base64.h"
 
@@ -139,7 +140,9 @@ Result<RecordedCall> recordedCallFromJson(const json& j, const std::string& wher
 Result<std::vector<RecordedCall>> loadSession(const std::string& path) {
   auto text = readFile(path, kMaxSessionBytes);
   if (!text) return Error{text.error()};
-  const json doc = json::parse(*text, nullptr, false);
+  auto parsed = parseJsonBounded(*text, path, 256);  // recordings hold request bodies and schemas
+  if (!parsed) return Error{parsed.error()};
+  const json& doc = *parsed;
   if (!doc.is_object()) return makeError(path + ": not a JSON session file");
   if (doc.value("format", "") != kFormat) return makeError(path + ": not a Groundwork session (format is not '" + std::string(kFormat) + "')");
   if (doc.value("version", 0) != kVersion)

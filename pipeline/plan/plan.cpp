@@ -1,6 +1,7 @@
 #include "plan/plan.h"
 
 #include "core/files.h"
+#include "core/json_limits.h"
 
 #include <algorithm>
 #include <cctype>
@@ -45,7 +46,16 @@ std::optional<Eigen::Vector2d> pointFromArray(const nlohmann::json& a) {
 }
 
 std::string stepIdText(const nlohmann::json& id, std::size_t index) {
-  if (id.is_string() && !id.get<std::string>().empty()) return id.get<std::string>().substr(0, 64);
+  if (id.is_string() && !id.get<std::string>().empty()) {
+    // At most 64 bytes, cut before a UTF-8 character rather than inside it.
+    std::string text = id.get<std::string>();
+    if (text.size() > 64) {
+      std::size_t cut = 64;
+      while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+      text.resize(cut);
+    }
+    if (!text.empty()) return text;
+  }
   if (id.is_number_integer()) return std::to_string(id.get<long long>());
   if (id.is_number()) {
     const double d = id.get<double>();
@@ -163,9 +173,9 @@ Result<Plan> planFromJson(const nlohmann::json& j, const std::string& what) {
 Result<Plan> loadPlan(const std::string& path) {
   auto text = readFile(path, 16ull * 1024 * 1024);
   if (!text) return Error{text.error()};
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return makeError(path + ": not valid JSON");
-  return planFromJson(j, path);
+  auto j = parseJsonBounded(*text, path);  // a plan nested 100,000 deep is refused as it is read
+  if (!j) return Error{j.error()};
+  return planFromJson(*j, path);
 }
 
 nlohmann::json planToJson(const Plan& plan) {
