@@ -21,6 +21,7 @@ int runPlan(int argc, char** argv);
 int runExportSlmDataset(int argc, char** argv);
 int runApprove(int argc, char** argv);
 int runExecute(int argc, char** argv);
+int runOperator(int argc, char** argv);
 
 
 inline const auto& commandTable() {
@@ -36,6 +37,7 @@ inline const auto& commandTable() {
       {"export-slm-dataset", "supervisor training pairs (JSON lines) from the archive", runExportSlmDataset},
       {"approve", "record an operator's approval of a verified plan (content hash, scene, operator)", runApprove},
       {"execute", "run an approved plan: execute --plan F --approval A --robot sim|rosbridge", runExecute},
+      {"operator", "operator signing keys: operator init --name NAME (Ed25519)", runOperator},
   };
   return table;
 }

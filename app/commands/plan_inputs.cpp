@@ -1,5 +1,7 @@
 #include "commands/plan_inputs.h"
 
+#include "core/json_limits.h"
+
 #include "core/files.h"
 
 #include <QStringList>
@@ -20,8 +22,10 @@ Result<ChatImage> loadChatImage(const std::string& path) {
 Result<plan::Plan> readPlanFile(const std::string& path) {
   auto text = readFile(path, 64ull * 1024 * 1024);
   if (!text) return Error{text.error()};
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return makeError(path + ": not valid JSON");
+  // Bounded nesting: a plan file nested 100,000 deep is refused while it is read.
+  auto parsed = parseJsonBounded(*text, path);
+  if (!parsed) return Error{parsed.error()};
+  const nlohmann::json& j = *parsed;
   if (j.is_object() && !j.contains("task_steps"))
     for (const char* key : {"parsed", "final_plan"})
       if (j.contains(key) && j[key].is_object()) return plan::planFromJson(j[key], path + ": " + key);
@@ -31,9 +35,9 @@ Result<plan::Plan> readPlanFile(const std::string& path) {
 Result<plan::VerifierSettings> readVerifierSettingsFile(const std::string& path) {
   auto text = readFile(path, 1024 * 1024);
   if (!text) return Error{text.error()};
-  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return makeError(path + ": not valid JSON");
-  auto parsed = plan::verifierSettingsFromJson(j);
+  auto j = parseJsonBounded(*text, path);
+  if (!j) return Error{j.error()};
+  auto parsed = plan::verifierSettingsFromJson(*j);
   if (!parsed) return makeError(path + ": " + parsed.error());
   return parsed;
 }

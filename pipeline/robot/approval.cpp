@@ -1,7 +1,9 @@
 #include "robot/approval.h"
 
+#include "core/json_limits.h"
 #include "core/sha256.h"
 #include "core/files.h"
+#include "robot/bound_plan.h"
 
 #include <chrono>
 #include <ctime>
@@ -9,10 +11,20 @@
 
 namespace gw::robot {
 
+using nlohmann::json;
+
 std::string planContentHash(const plan::Plan& plan) {
   nlohmann::json steps = nlohmann::json::array();
-  for (const auto& s : plan.steps) steps.push_back({s.id, s.actionText});
-  return sha256Hex(steps.dump());
+  std::string raw;
+  for (const auto& s : plan.steps) {
+    steps.push_back({s.id, s.actionText});
+    raw += std::to_string(s.id.size()) + ":" + s.id + std::to_string(s.actionText.size()) + ":" + s.actionText;
+  }
+  // A step id cut inside a UTF-8 character cannot be dumped strictly; its bytes are hashed too so
+  // that two different cuts never share a hash.
+  const std::string text = steps.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return sha256Hex(text == steps.dump(-1, ' ', false, nlohmann::json::error_handler_t::ignore) ? text
+                                                                                                : text + raw);
 }
 
 namespace {
@@ -31,14 +43,15 @@ std::string randomId() {
   return id;
 }
 
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
+std::string utcAt(std::time_t t) {
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
+
+std::string utcNow() { return utcAt(std::time(nullptr)); }
 
 bool isHex(const std::string& s, std::size_t n) {
   if (s.size() != n) return false;
@@ -69,11 +82,85 @@ Result<Approval> makeApproval(const plan::Plan& plan, const std::string& sceneSh
   return a;
 }
 
+Result<Approval> makeBoundApproval(const plan::Plan& plan, const std::string& sceneSha256,
+                                   const std::string& scenePath, const std::string& operatorName,
+                                   const ApprovalBinding& binding) {
+  if (!binding.scene) return makeError("an approval needs the scene to resolve the plan's targets");
+  if (binding.validForS <= 0 || binding.validForS > 7 * 24 * 3600)
+    return makeError("an approval is valid for 1 s to 7 days, not " + std::to_string(binding.validForS) + " s");
+  auto base = makeApproval(plan, sceneSha256, scenePath, operatorName);
+  if (!base) return base;
+  auto bound = bindSteps(plan, *binding.scene);
+  if (!bound) return Error{bound.error()};
+  Approval a = *base;
+  a.version = 2;
+  a.sourceSha256 = a.planSha256;
+  a.planSha256 = planContentHash(boundPlan(plan, *bound));
+  a.boundSteps = toJson(*bound);
+  a.settingsSha256 = binding.settingsSha256;
+  a.arm = binding.arm;
+  const auto approved = parseUtc(a.approvedAt);
+  a.expiresAt = utcAt(static_cast<std::time_t>(approved.value_or(0)) + binding.validForS);
+  return a;
+}
+
+std::string approvalSettingsSha256(const nlohmann::json& settingsJson) {
+  return sha256Hex(settingsJson.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+namespace {
+
+nlohmann::json unsignedJson(const Approval& a) {
+  nlohmann::json j = {{"approval_id", a.id},     {"plan_sha256", a.planSha256},
+                      {"scene_sha256", a.sceneSha256}, {"scene", a.scenePath},
+                      {"operator", a.operatorName},    {"approved_at", a.approvedAt},
+                      {"steps", a.steps}};
+  if (a.version >= 2) {
+    j["format"] = "groundwork-approval";
+    j["version"] = a.version;
+    j["source_sha256"] = a.sourceSha256;
+    j["bound_steps"] = a.boundSteps;
+    j["settings_sha256"] = a.settingsSha256;
+    j["arm"] = a.arm;
+    j["expires_at"] = a.expiresAt;
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string approvalSigningText(const Approval& a) {
+  return "groundwork-approval-signature-v1\n" +
+         unsignedJson(a).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 nlohmann::json toJson(const Approval& a) {
-  return {{"approval_id", a.id},     {"plan_sha256", a.planSha256},
-          {"scene_sha256", a.sceneSha256}, {"scene", a.scenePath},
-          {"operator", a.operatorName},    {"approved_at", a.approvedAt},
-          {"steps", a.steps}};
+  nlohmann::json j = unsignedJson(a);
+  if (!a.signature.empty())
+    j["signature"] = {{"algorithm", "ed25519"}, {"public_key", a.signatureKey}, {"value", a.signature}};
+  return j;
+}
+
+std::optional<double> parseUtc(const std::string& iso) {
+  std::tm tm{};
+  if (iso.size() != 20 || iso[4] != '-' || iso[7] != '-' || iso[10] != 'T' || iso[13] != ':' ||
+      iso[16] != ':' || iso[19] != 'Z')
+    return std::nullopt;
+  const char* end = strptime(iso.c_str(), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  if (!end || *end) return std::nullopt;
+  return static_cast<double>(timegm(&tm));
+}
+
+std::string approvalExpired(const Approval& approval, double nowEpochS) {
+  if (approval.version < 2) return {};
+  const auto expires = parseUtc(approval.expiresAt);
+  const auto approved = parseUtc(approval.approvedAt);
+  if (!expires || !approved) return "approval " + approval.id + " has no readable time of approval or expiry";
+  if (nowEpochS > *expires)
+    return "approval " + approval.id + " expired at " + approval.expiresAt + " (given at " + approval.approvedAt + ")";
+  if (*approved > nowEpochS + 300)
+    return "approval " + approval.id + " is dated " + approval.approvedAt + ", in the future; check the clocks";
+  return {};
 }
 
 Result<Approval> approvalFromJson(const nlohmann::json& j, const std::string& what) {
@@ -97,15 +184,36 @@ Result<Approval> approvalFromJson(const nlohmann::json& j, const std::string& wh
   if (!j.contains("steps") || !j["steps"].is_number_integer())
     return makeError(what + ": \"steps\" is missing or not an integer");
   a.steps = j["steps"].get<int>();
+  if (!j.contains("version")) return a;
+  if (!j["version"].is_number_integer() || j["version"].get<long long>() != 2)
+    return makeError(what + ": \"version\" is not 2, the approval format this build reads");
+  a.version = 2;
+  for (auto [key, out] : {std::pair<const char*, std::string*>{"source_sha256", &a.sourceSha256},
+                          {"settings_sha256", &a.settingsSha256},
+                          {"arm", &a.arm},
+                          {"expires_at", &a.expiresAt}})
+    if (auto s = text(key, *out); !s) return Error{s.error()};
+  if (!isHex(a.sourceSha256, 64)) return makeError(what + ": \"source_sha256\" is not a SHA-256");
+  if (!j.contains("bound_steps") || !j["bound_steps"].is_array())
+    return makeError(what + ": \"bound_steps\" is missing or not a list");
+  a.boundSteps = j["bound_steps"];
+  if (j.contains("signature")) {
+    const auto& sig = j["signature"];
+    if (!sig.is_object() || !sig.contains("public_key") || !sig["public_key"].is_string() ||
+        !sig.contains("value") || !sig["value"].is_string() || sig.value("algorithm", json()) != "ed25519")
+      return makeError(what + ": \"signature\" is not {algorithm: ed25519, public_key, value}");
+    a.signatureKey = sig["public_key"].get<std::string>();
+    a.signature = sig["value"].get<std::string>();
+  }
   return a;
 }
 
 Result<Approval> loadApproval(const std::string& path) {
   auto bytes = readFile(path, 1 << 20);
   if (!bytes) return Error{bytes.error()};
-  const auto j = nlohmann::json::parse(*bytes, nullptr, false);
-  if (j.is_discarded()) return makeError(path + ": not valid JSON");
-  return approvalFromJson(j, path);
+  auto j = parseJsonBounded(*bytes, path);
+  if (!j) return Error{j.error()};
+  return approvalFromJson(*j, path);
 }
 
 Result<std::string> fileSha256(const std::string& path) {

@@ -1,9 +1,12 @@
 // Headless approval and execution as an operator scripts them: perceive the bundled sample, plan
 // it offline, approve, execute on the simulated arm; and every way a plan must be refused (no
-// approval, edited after approval, another scene, a verifier finding, an unreachable target)
-// ends with a message, exit 1 and not one execution event.
+// approval, edited after approval, another scene, other verifier settings or another arm at
+// execute time, an expired or already used approval, an unsigned or forged one where a signature
+// is required, a verifier finding, an unreachable target) ends with a message, exit 1 and not
+// one execution event. Every run uses its own archive and key folder under the scratch folder.
 #include "support/groundwork_process.h"
 
+#include <QDir>
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
@@ -37,6 +40,15 @@ std::vector<nlohmann::json> events(const Run& r) {
 
 const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
 
+QString scratchArchive() { return tmpPath("sample") + "/used_approvals.sqlite"; }
+QString scratchConfig() { return tmpPath("sample") + "/config"; }
+
+// execute with the scratch archive and key folder.
+Run execute(QStringList args) {
+  return groundwork(QStringList{"execute"} + args +
+                    QStringList{"--archive", scratchArchive(), "--config-dir", scratchConfig()});
+}
+
 }  // namespace
 
 class ApproveExecuteTest : public QObject {
@@ -55,10 +67,21 @@ class ApproveExecuteTest : public QObject {
                     "--backend", "offline", "--no-archive", "--out", dir_});
     QVERIFY2(r.exitCode == 0 && r.out.contains("\"accepted\""), qPrintable(r.out + r.err));
     plan_ = dir_ + "/session.json";
-    approval_ = dir_ + "/approval.json";
-    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator",
-                    "alice", "--out", approval_});
-    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QDir(scratchConfig()).removeRecursively();
+    QFile::remove(scratchArchive());
+    approval_ = approve("approval.json");
+    QVERIFY(!approval_.isEmpty());
+  }
+
+  // A fresh approval of the sample plan (approvals are used once); "" when approve failed.
+  QString approve(const QString& name, QStringList extra = {}) {
+    const QString out = dir_ + "/" + name;
+    QFile::remove(out);
+    const Run r = groundwork(QStringList{"approve", "--plan", plan_, "--scene", scene_, "--task", kTask,
+                                         "--operator", "alice", "--out", out, "--config-dir", scratchConfig()} +
+                             extra);
+    if (r.exitCode != 0) qWarning("%s", qPrintable(r.err));
+    return r.exitCode == 0 ? out : QString();
   }
 
   void the_approval_binds_the_plan_hash_the_scene_and_the_operator() {
@@ -71,7 +94,7 @@ class ApproveExecuteTest : public QObject {
   }
 
   void an_approved_plan_runs_to_the_end_on_the_simulated_arm() {
-    const Run r = groundwork({"execute", "--plan", plan_, "--approval", approval_, "--robot", "sim"});
+    const Run r = execute({"--plan", plan_, "--approval", approval_, "--robot", "sim"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto e = events(r);
     QVERIFY(e.size() >= 2);
@@ -89,20 +112,20 @@ class ApproveExecuteTest : public QObject {
     text.replace(at, 19, "0.400, 0.200, 0.050");
     const QString edited = dir_ + "/edited.json";
     writeText(edited, text);
-    const Run r = groundwork({"execute", "--plan", edited, "--approval", approval_, "--robot", "sim"});
+    const Run r = execute({"--plan", edited, "--approval", approval_, "--robot", "sim"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains("the plan changed after approval"), qPrintable(r.err));
     QVERIFY(events(r).empty());
   }
 
   void a_missing_or_forged_approval_is_refused() {
-    Run r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "sim"});
+    Run r = execute({"--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "sim"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY(events(r).empty());
     auto a = nlohmann::json::parse(readText(approval_));
     a["plan_sha256"] = std::string(64, '0');
     writeText(dir_ + "/forged.json", a.dump());
-    r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/forged.json", "--robot", "sim"});
+    r = execute({"--plan", plan_, "--approval", dir_ + "/forged.json", "--robot", "sim"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains("refused"), qPrintable(r.err));
     QVERIFY(events(r).empty());
@@ -112,7 +135,7 @@ class ApproveExecuteTest : public QObject {
     std::string scene = readText(scene_);
     const QString other = dir_ + "/other_scene.json";
     writeText(other, scene + " ");
-    const Run r = groundwork({"execute", "--plan", plan_, "--approval", approval_, "--scene", other,
+    const Run r = execute({"--plan", plan_, "--approval", approval_, "--scene", other,
                               "--robot", "sim"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains("is not the scene"), qPrintable(r.err));
@@ -146,7 +169,7 @@ class ApproveExecuteTest : public QObject {
 
   void an_injected_fault_fails_its_step_and_exits_non_zero() {
     writeText(dir_ + "/faults.json", R"({"missed_grasp_step": "3"})");
-    const Run r = groundwork({"execute", "--plan", plan_, "--approval", approval_, "--robot", "sim",
+    const Run r = execute({"--plan", plan_, "--approval", approve("fault.json"), "--robot", "sim",
                               "--faults", dir_ + "/faults.json"});
     QCOMPARE(r.exitCode, 1);
     const auto e = events(r);
@@ -156,16 +179,158 @@ class ApproveExecuteTest : public QObject {
   }
 
   void an_unreachable_rosbridge_server_ends_in_a_stated_stop() {
-    const Run r = groundwork({"execute", "--plan", plan_, "--approval", approval_, "--robot",
+    const Run r = execute({"--plan", plan_, "--approval", approve("rosbridge.json"), "--robot",
                               "rosbridge", "--url", "ws://127.0.0.1:1", "--timeout", "2"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains("no end of execution"), qPrintable(r.err));
     QVERIFY(events(r).empty());
   }
 
+  void an_approval_runs_once_and_a_replay_is_refused() {
+    const QString once = approve("once.json");
+    Run r = execute({"--plan", plan_, "--approval", once, "--robot", "sim"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = execute({"--plan", plan_, "--approval", once, "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("was already used") && r.err.contains("runs once"), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+  }
+
+  void the_approval_binds_canonical_texts_targets_settings_arm_and_expiry() {
+    const auto a = nlohmann::json::parse(readText(approve("bound.json")));
+    QCOMPARE(a["version"].get<int>(), 2);
+    QCOMPARE(a["bound_steps"].size(), std::size_t(8));
+    for (const auto& step : a["bound_steps"]) {
+      QVERIFY(step["canonical"].is_string() && step["action"].is_string() && step["step_id"].is_string());
+      if (step["canonical"].get<std::string>().rfind("move_to(", 0) == 0) QVERIFY(step["target"].is_array());
+    }
+    QCOMPARE(a["arm"].get<std::string>(), std::string("panda"));
+    QCOMPARE(a["settings_sha256"].get<std::string>().size(), std::size_t(64));
+    QVERIFY(a["expires_at"].get<std::string>() > a["approved_at"].get<std::string>());
+    QVERIFY(!a.contains("signature"));  // no key in the scratch folder
+  }
+
+  void settings_or_arm_other_than_the_approved_ones_are_refused_data() {
+    QTest::addColumn<QStringList>("extra");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("another home") << QStringList{"--home", "0.3,0.0,0.4"} << "verifier settings";
+    QTest::newRow("a settings file") << QStringList{"--settings", tmpPath("sample") + "/looser.json"}
+                                     << "verifier settings";
+    QTest::newRow("no arm") << QStringList{"--arm", "none"} << "is not the arm";
+    QTest::newRow("the Panda as URDF") << QStringList{"--arm", gw::test::sourcePath("resources/robots/panda.urdf"),
+                                                      "--base-link", "panda_link0", "--tip-link", "panda_hand"}
+                                       << "is not the arm";
+  }
+  void settings_or_arm_other_than_the_approved_ones_are_refused() {
+    QFETCH(QStringList, extra);
+    QFETCH(QString, expected);
+    writeText(dir_ + "/looser.json", R"({"max_force": 20})");
+    const Run r = execute(QStringList{"--plan", plan_, "--approval", approve("other.json"), "--robot", "sim"} + extra);
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("refused") && r.err.contains(expected), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+  }
+
+  void an_expired_approval_is_refused() {
+    const QString path = approve("expired.json");
+    auto a = nlohmann::json::parse(readText(path));
+    a["approved_at"] = "2020-01-01T00:00:00Z";
+    a["expires_at"] = "2020-01-01T00:10:00Z";
+    writeText(path, a.dump(2));
+    const Run r = execute({"--plan", plan_, "--approval", path, "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("expired at 2020-01-01T00:10:00Z"), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+  }
+
+  void a_plan_that_reads_differently_than_approved_is_refused() {
+    // The text is unchanged (same source hash) but the approval claims other canonical texts, as
+    // when another build or locale parsed the same text differently.
+    const QString path = approve("reads.json");
+    auto a = nlohmann::json::parse(readText(path));
+    a["bound_steps"][0]["canonical"] = "move_to([0, 0, 0])";
+    writeText(path, a.dump(2));
+    const Run r = execute({"--plan", plan_, "--approval", path, "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("reads differently") && r.err.contains("step 1"), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+  }
+
+  void signed_approvals_run_where_a_signature_is_required_and_forgeries_do_not() {
+    Run r = groundwork({"operator", "init", "--name", "alice", "--config-dir", scratchConfig()});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(QFile::exists(scratchConfig() + "/operators/alice.pub"));
+    QCOMPARE(int(QFile(scratchConfig() + "/operator/ed25519.pem").permissions() &
+                 (QFileDevice::ReadGroup | QFileDevice::ReadOther)),
+             0);
+    const QString signedPath = approve("signed.json");
+    const auto a = nlohmann::json::parse(readText(signedPath));
+    QVERIFY(a.contains("signature"));
+    r = execute({"--plan", plan_, "--approval", signedPath, "--robot", "sim", "--require-signature"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+
+    // Unsigned, where a signature is required.
+    const QString unsignedPath = approve("unsigned.json", {"--no-sign"});
+    r = execute({"--plan", plan_, "--approval", unsignedPath, "--robot", "sim", "--require-signature"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("is not signed"), qPrintable(r.err));
+
+    // A forgery: a fresh approval id and a later expiry with every hash left correct, and the
+    // signature of the real approval copied over.
+    auto forged = nlohmann::json::parse(readText(approve("to_forge.json", {"--no-sign"})));
+    forged["signature"] = a["signature"];
+    writeText(dir_ + "/forged_signed.json", forged.dump(2));
+    r = execute({"--plan", plan_, "--approval", dir_ + "/forged_signed.json", "--robot", "sim",
+                 "--require-signature"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("does not match its contents"), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+
+    // Signed by a key that is not among the trusted ones.
+    const QString otherConfig = dir_ + "/mallory";
+    QDir(otherConfig).removeRecursively();
+    QCOMPARE(groundwork({"operator", "init", "--name", "mallory", "--config-dir", otherConfig}).exitCode, 0);
+    const QString byMallory = dir_ + "/mallory.json";
+    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
+                    "--out", byMallory, "--config-dir", otherConfig});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = execute({"--plan", plan_, "--approval", byMallory, "--robot", "sim", "--require-signature"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("not among the trusted"), qPrintable(r.err));
+    QDir(scratchConfig()).removeRecursively();  // later approvals stay unsigned
+  }
+
+  void a_plan_file_nested_100000_deep_is_refused_with_a_message() {
+    const QString path = dir_ + "/deep_plan.json";
+    writeText(path, "{\"task_steps\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
+    const Run r = groundwork({"approve", "--plan", path, "--scene", scene_, "--operator", "bob", "--out",
+                              dir_ + "/deep_approval.json", "--config-dir", scratchConfig()});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("nested more than"), qPrintable(r.err));
+  }
+
+  void huge_or_infinite_timeouts_are_refused_before_anything_is_sent_data() {
+    QTest::addColumn<QString>("timeout");
+    QTest::newRow("1e7") << "1e7";
+    QTest::newRow("inf") << "inf";
+    QTest::newRow("nan") << "nan";
+    QTest::newRow("negative") << "-1";
+  }
+  void huge_or_infinite_timeouts_are_refused_before_anything_is_sent() {
+    QFETCH(QString, timeout);
+    const QString path = approve("timeout.json");
+    Run r = execute({"--plan", plan_, "--approval", path, "--robot", "rosbridge", "--url",
+                     "ws://127.0.0.1:1", "--timeout", timeout});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--timeout"), qPrintable(r.err));
+    // The approval was not used up by the refused call.
+    r = execute({"--plan", plan_, "--approval", path, "--robot", "sim"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  }
+
   void bad_usage_exits_2() {
-    QCOMPARE(groundwork({"execute", "--plan", plan_, "--approval", approval_}).exitCode, 2);
-    QCOMPARE(groundwork({"execute", "--plan", plan_, "--approval", approval_, "--robot", "ur5"}).exitCode, 2);
+    QCOMPARE(execute({"--plan", plan_, "--approval", approval_}).exitCode, 2);
+    QCOMPARE(execute({"--plan", plan_, "--approval", approval_, "--robot", "ur5"}).exitCode, 2);
     QCOMPARE(groundwork({"approve", "--plan", plan_, "--scene", scene_}).exitCode, 2);
   }
 };
