@@ -21,6 +21,8 @@ int runPlan(int argc, char** argv);
 int runExportSlmDataset(int argc, char** argv);
 int runApprove(int argc, char** argv);
 int runExecute(int argc, char** argv);
+int runWorldgen(int argc, char** argv);
+int runEval(int argc, char** argv);
 int runOperator(int argc, char** argv);
 
 
@@ -37,6 +39,8 @@ inline const auto& commandTable() {
       {"export-slm-dataset", "supervisor training pairs (JSON lines) from the archive", runExportSlmDataset},
       {"approve", "record an operator's approval of a verified plan (content hash, scene, operator)", runApprove},
       {"execute", "run an approved plan: execute --plan F --approval A --robot sim|rosbridge", runExecute},
+      {"worldgen", "a synthetic work cell with exact ground truth (worldgen --task 1..4 --seed S --out DIR)", runWorldgen},
+      {"eval", "the paper's four tasks x systems x trials -> results.json, table.md (eval merge joins shards)", runEval},
       {"operator", "operator signing keys: operator init --name NAME (Ed25519)", runOperator},
   };
   return table;

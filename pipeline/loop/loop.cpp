@@ -283,11 +283,33 @@ Result<LoopOutcome> LoopRun::run() {
     const bool accepted = it.accepted;
     const bool stuck = !accepted && !it.correction && it.flagComplete &&
                        (!it.roi || it.roiConverged) && it.supervisor.slmError.empty();
+    // A VLM that answers no steps but names its issues says it cannot plan the task: asking again
+    // would bring the same answer (the offline planner is deterministic), so the operator is told
+    // at once what it understood. An incomplete answer repeated word for word after "continue"
+    // ends the rounds too (the fallback still gets its one try).
+    const bool givesUp = !accepted && it.hasPlan && it.plan.steps.empty() && it.plan.issues.is_array() &&
+                         !it.plan.issues.empty();
+    const bool repeated = !accepted && !it.flagComplete && !out_.iterations.empty() && !it.reply.raw.empty() &&
+                          out_.iterations.back().reply.raw == it.reply.raw;
+    std::string givesUpWhy;
+    if (it.plan.issues.is_array())
+      for (const auto& issue : it.plan.issues)
+        givesUpWhy += (givesUpWhy.empty() ? "" : "; ") + (issue.is_string() ? issue.get<std::string>() : issue.dump());
     out_.iterations.push_back(std::move(it));
     record(out_.iterations.back());
     if (accepted) {
       finish("accepted", "", static_cast<int>(out_.iterations.size()) - 1);
       return out_;
+    }
+    if (givesUp) {
+      finish("needs_operator", "the VLM could not plan the task: " + givesUpWhy, bestIteration());
+      return out_;
+    }
+    if (repeated) {
+      warn("iteration " + std::to_string(i) + ": the VLM gave the same answer as in iteration " +
+           std::to_string(i - 1));
+      stoppedAt = i;
+      break;
     }
     if (stuck) {
       warn("iteration " + std::to_string(i) + ": every remaining correction was asked before");

@@ -1,4 +1,5 @@
 #include "models/offline_planner.h"
+#include "core/numbers.h"
 
 #include "models/answer.h"
 #include "models/task_parser.h"
@@ -78,9 +79,7 @@ Limits readLimits(const json& context) {
 
 std::string number(double v) {
   if (std::fabs(v) < 0.0005) v = 0;  // never print "-0.000"
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3f", v);
-  return text;
+  return formatFixed(v, 3);
 }
 
 std::string pointText(const Eigen::Vector3d& p) {
@@ -112,10 +111,23 @@ class PlanWriter {
     return a;
   }
   void step(const std::string& action) { steps_.push_back({{"step_id", static_cast<int>(steps_.size()) + 1}, {"action", action}}); }
-  void moveTo(const Eigen::Vector3d& p) { step("move_to(" + pointText(p) + ")"); }
+  void moveTo(const Eigen::Vector3d& p) {
+    step("move_to(" + pointText(p) + ")");
+    last_ = p;
+  }
+  // Travel to `p`, rising first where it lies much higher (more than kRiseFirstM), so that the
+  // path does not climb past what stands under it (a stand's hook on the way up to it).
+  void travelTo(const Eigen::Vector3d& p) {
+    if (last_ && p.z() > last_->z() + kRiseFirstM) moveTo({last_->x(), last_->y(), p.z()});
+    moveTo(p);
+  }
+  static constexpr double kRiseFirstM = 0.05;
   bool reachable(const Eigen::Vector3d& p, const std::string& what, const Intent& intent);
+  Eigen::Vector3d graspPoint(int object) const;
+  Eigen::Vector3d effectorForPlace(int object, const Eigen::Vector3d& point) const;
+  Eigen::Vector3d besidePoint(int object, int neighbour) const;
   bool pick(int object, const Intent& intent);
-  void putDown(int object, const Eigen::Vector3d& markerTarget, const Intent& intent);
+  void putDown(int object, const Eigen::Vector3d& effectorTarget, const Intent& intent);
   void hang(int object, int hook, const Intent& intent);
   void rotate(int object, double degrees, const Intent& intent);
 
@@ -125,6 +137,7 @@ class PlanWriter {
   json steps_ = json::array();
   std::vector<std::string> issues_;
   std::optional<int> held_;
+  std::optional<Eigen::Vector3d> last_;  // where the last move_to went
 };
 
 bool PlanWriter::reachable(const Eigen::Vector3d& p, const std::string& what, const Intent& intent) {
@@ -134,6 +147,40 @@ bool PlanWriter::reachable(const Eigen::Vector3d& p, const std::string& what, co
   return false;
 }
 
+// Things carried by a handle or band on top are grasped 1 cm below their top, over the middle of
+// their extent (the headphone's bridge, the stand's hook); everything else at its marker.
+Eigen::Vector3d PlanWriter::graspPoint(int object) const {
+  const PlanObject& o = objects_[object];
+  if (!o.hasExtent || !graspedAtTop(o.name)) return o.position;
+  return {(o.min.x() + o.max.x()) / 2, (o.min.y() + o.max.y()) / 2, std::max(o.min.z(), o.max.z() - 0.01)};
+}
+
+// "Place X at P": P is where X's grasp point goes, unless P lies at the height of X's bottom (a
+// spot on the table), in which case X is set down with its bottom centre at P.
+Eigen::Vector3d PlanWriter::effectorForPlace(int object, const Eigen::Vector3d& point) const {
+  const PlanObject& o = objects_[object];
+  if (!o.hasExtent || std::fabs(point.z() - o.min.z()) > 0.02) return point;
+  const Eigen::Vector3d bottom((o.min.x() + o.max.x()) / 2, (o.min.y() + o.max.y()) / 2, o.min.z());
+  return point + (graspPoint(object) - bottom) + Eigen::Vector3d(0, 0, options_.placeClearanceM);
+}
+
+// Where the gripper releases X beside Y: to Y's left or right (whichever side lies in the safe
+// zone, left first), 3 cm of air between their extents, X's bottom at Y's bottom.
+Eigen::Vector3d PlanWriter::besidePoint(int object, int neighbour) const {
+  const PlanObject& o = objects_[object];
+  const PlanObject& n = objects_[neighbour];
+  const double halfX = o.hasExtent ? (o.max.y() - o.min.y()) / 2 : 0.04;
+  const double halfN = n.hasExtent ? (n.max.y() - n.min.y()) / 2 : 0.04;
+  const double centreY = n.hasExtent ? (n.min.y() + n.max.y()) / 2 : n.position.y();
+  const double centreX = n.hasExtent ? (n.min.x() + n.max.x()) / 2 : n.position.x();
+  const double gripAboveBottom = graspPoint(object).z() - (o.hasExtent ? o.min.z() : o.position.z());
+  const double floor = n.hasExtent ? n.min.z() : o.hasExtent ? o.min.z() : o.position.z();
+  const double gap = halfX + halfN + 0.03;
+  Eigen::Vector3d target(centreX, centreY + gap, floor + gripAboveBottom + options_.placeClearanceM);
+  if (!inSafeZone(target)) target.y() = centreY - gap;
+  return target;
+}
+
 bool PlanWriter::pick(int object, const Intent& intent) {
   if (held_ && *held_ == object) return true;
   const PlanObject& o = objects_[object];
@@ -141,42 +188,51 @@ bool PlanWriter::pick(int object, const Intent& intent) {
     issue("cannot pick the " + o.name + " while holding the " + objects_[*held_].name + "; skipped '" + intent.clause + "'");
     return false;
   }
-  if (!reachable(o.position, "the " + o.name + " at", intent)) return false;
-  moveTo(above(o.position));
-  moveTo(o.position);
+  const Eigen::Vector3d grip = graspPoint(object);
+  if (!reachable(grip, "the " + o.name + " at", intent)) return false;
+  travelTo(above(grip));
+  moveTo(grip);
   if (o.fragile) {
     // A fragile object gets the gentler force explicitly; grasp('name') leaves it to the gripper.
-    char force[32];
-    std::snprintf(force, sizeof force, "%g", std::min(limits_.fragileForce, limits_.maxForce));
-    step(std::string("grasp(") + force + ")");
+    step("grasp(" + formatGeneral(std::min(limits_.fragileForce, limits_.maxForce)) + ")");
   } else {
     std::string name = o.name;
     name.erase(std::remove(name.begin(), name.end(), '\''), name.end());  // keep the action parseable
     step("grasp('" + name + "')");
   }
-  moveTo(above(o.position));
+  moveTo(above(grip));
   held_ = object;
   return true;
 }
 
-void PlanWriter::putDown(int object, const Eigen::Vector3d& markerTarget, const Intent& intent) {
-  if (!reachable(markerTarget, "the target", intent) || !pick(object, intent)) return;
-  moveTo(above(markerTarget));
-  moveTo(markerTarget);
+void PlanWriter::putDown(int object, const Eigen::Vector3d& effectorTarget, const Intent& intent) {
+  if (!reachable(effectorTarget, "the target", intent)) return;
+  const Eigen::Vector3d grip = graspPoint(object);
+  if (!pick(object, intent)) return;
+  travelTo(above(effectorTarget));
+  moveTo(effectorTarget);
   step("release()");
-  moveTo(above(markerTarget));
+  moveTo(above(effectorTarget));
   held_.reset();
-  const Eigen::Vector3d shift = markerTarget - objects_[object].position;
+  const Eigen::Vector3d shift = effectorTarget - grip;
   objects_[object].position += shift;
   objects_[object].min += shift;
   objects_[object].max += shift;
 }
 
 void PlanWriter::hang(int object, int hook, const Intent& intent) {
-  const Eigen::Vector3d hookPoint = objects_[hook].position;
+  const PlanObject& h = objects_[hook];
+  if (h.hasExtent) {
+    // Release the grasp point (the bridge) 1 cm above the top of the hook, over its middle.
+    const Eigen::Vector3d onHook((h.min.x() + h.max.x()) / 2, (h.min.y() + h.max.y()) / 2,
+                                 h.max.z() + options_.placeClearanceM);
+    putDown(object, onHook, intent);
+    return;
+  }
+  const Eigen::Vector3d hookPoint = h.position;
   const Eigen::Vector3d dropped = hookPoint - Eigen::Vector3d(0, 0, options_.hangDropM);
   if (!reachable(dropped, "the hook point", intent) || !pick(object, intent)) return;
-  moveTo(above(hookPoint));
+  travelTo(above(hookPoint));
   moveTo(hookPoint);
   moveTo(dropped);
   step("release()");
@@ -194,15 +250,14 @@ void PlanWriter::rotate(int object, double degrees, const Intent& intent) {
     issue("a rotation of " + number(degrees) + " degrees is more than a full turn; skipped '" + intent.clause + "'");
     return;
   }
-  char angle[32];
-  std::snprintf(angle, sizeof angle, "%g", degrees);
+  const std::string angle = formatGeneral(degrees);
   if (held_ && *held_ == object) {
-    step(std::string("rotate(") + angle + ")");
+    step("rotate(" + angle + ")");
     return;
   }
   if (!pick(object, intent)) return;
   step(std::string("rotate(") + angle + ")");
-  const Eigen::Vector3d home = objects_[object].position;
+  const Eigen::Vector3d home = graspPoint(object);
   moveTo(home);
   step("release()");
   moveTo(above(home));
@@ -212,8 +267,11 @@ void PlanWriter::rotate(int object, double degrees, const Intent& intent) {
 void PlanWriter::run(const Intent& intent) {
   switch (intent.kind) {
     case IntentKind::Pick: pick(intent.object, intent); break;
-    case IntentKind::PlaceAt: putDown(intent.object, intent.point, intent); break;
-    case IntentKind::MoveBy: putDown(intent.object, objects_[intent.object].position + intent.point, intent); break;
+    case IntentKind::PlaceAt: putDown(intent.object, effectorForPlace(intent.object, intent.point), intent); break;
+    case IntentKind::MoveBy: putDown(intent.object, graspPoint(intent.object) + intent.point, intent); break;
+    case IntentKind::PlaceNear:
+      putDown(intent.object, besidePoint(intent.object, intent.target), intent);
+      break;
     case IntentKind::Hang: hang(intent.object, intent.target, intent); break;
     case IntentKind::Rotate: rotate(intent.object, intent.degrees, intent); break;
     case IntentKind::PutOn: {
@@ -221,7 +279,10 @@ void PlanWriter::run(const Intent& intent) {
       const PlanObject& base = objects_[intent.target];
       const double top = base.hasExtent ? base.max.z() : base.position.z();
       const double markerAboveBottom = o.hasExtent ? o.position.z() - o.min.z() : 0.0;
-      const Eigen::Vector3d target(base.position.x(), base.position.y(), top + markerAboveBottom + options_.placeClearanceM);
+      // Over Y's marker with the grip (for most objects the marker itself), X's bottom just above Y's top.
+      const double markerZ = top + markerAboveBottom + options_.placeClearanceM;
+      const Eigen::Vector3d target(base.position.x(), base.position.y(),
+                                   markerZ + (graspPoint(intent.object).z() - o.position.z()));
       putDown(intent.object, target, intent);
       break;
     }

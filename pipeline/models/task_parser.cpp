@@ -1,7 +1,11 @@
 #include "models/task_parser.h"
+#include "core/numbers.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <regex>
 
 namespace gw {
@@ -26,10 +30,12 @@ const VerbWord kVerbs[] = {
     {"push", IntentKind::PutOn},     {"slide", IntentKind::PutOn},      {"go", IntentKind::MoveTo},
     {"hang", IntentKind::Hang},      {"rotate", IntentKind::Rotate},    {"turn", IntentKind::Rotate},
     {"twist", IntentKind::Rotate},   {"spin", IntentKind::Rotate},      {"release", IntentKind::Release},
+    {"remove", IntentKind::Pick},    {"mount", IntentKind::Hang},
 };
 
-const char* kTargetWords[] = {" on top of ", " onto ", " on ", " into ", " inside ", " in ",
-                              " over ",      " to ",   " at ", " from ", " next to "};
+const char* kTargetWords[] = {" on top of ", " onto ", " on ",   " into ",   " inside ", " in ",
+                              " over ",      " to ",   " at ",   " from ",   " next to ", " beside ",
+                              " near ",      " off of ", " off "};
 
 bool isWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
 
@@ -65,6 +71,8 @@ struct Mention {
 
 class ClauseReader {
  public:
+  const std::string& name(int i) const { return names_[static_cast<std::size_t>(i)]; }
+
   ClauseReader(const std::vector<std::string>& names, const std::vector<int>& labels)
       : labels_(labels) {
     for (const auto& n : names) names_.push_back(normalizeText(n));
@@ -88,7 +96,9 @@ class ClauseReader {
     }
     static const std::regex labelRef(R"((?:object|label|#)\s*#?\s*(\d+))");
     for (std::sregex_iterator it(text.begin(), text.end(), labelRef), end; it != end; ++it) {
-      const int label = std::stoi((*it)[1].str());
+      const auto parsed = parseInteger((*it)[1].str());
+      if (!parsed || *parsed > INT32_MAX) continue;  // no object has such a label
+      const int label = static_cast<int>(*parsed);
       for (std::size_t i = 0; i < labels_.size(); ++i)
         if (labels_[i] == label) found.push_back({static_cast<std::size_t>(it->position()), static_cast<int>(i)});
     }
@@ -105,6 +115,11 @@ class ClauseReader {
   std::vector<int> labels_;
 };
 
+// A number the patterns below matched, in the C locale; NaN when it is out of range.
+double number(const std::ssub_match& m) { return parseDouble(m.str()).value_or(std::nan("")); }
+
+bool finite(const Eigen::Vector3d& p) { return p.allFinite(); }
+
 double unitScale(const std::string& unit) {
   if (unit.rfind("mm", 0) == 0 || unit.rfind("milli", 0) == 0) return 0.001;
   if (unit.rfind("cm", 0) == 0 || unit.rfind("centi", 0) == 0) return 0.01;
@@ -116,13 +131,13 @@ bool parsePoint(const std::string& text, Eigen::Vector3d& point) {
   static const std::regex triple(R"((-?\d*\.?\d+)\s*,\s*(-?\d*\.?\d+)\s*,\s*(-?\d*\.?\d+)\s*[\])]?\s*(mm|cm|m\b)?)");
   std::smatch m;
   if (std::regex_search(text, m, named)) {
-    point = {std::stod(m[1].str()), std::stod(m[2].str()), std::stod(m[3].str())};
-    return true;
+    point = {number(m[1]), number(m[2]), number(m[3])};
+    return finite(point);
   }
   if (std::regex_search(text, m, triple)) {
     const double scale = m[4].matched ? unitScale(m[4].str()) : 1.0;
-    point = Eigen::Vector3d(std::stod(m[1].str()), std::stod(m[2].str()), std::stod(m[3].str())) * scale;
-    return true;
+    point = Eigen::Vector3d(number(m[1]), number(m[2]), number(m[3])) * scale;
+    return finite(point);
   }
   return false;
 }
@@ -139,7 +154,8 @@ bool parseOffset(const std::string& text, Eigen::Vector3d& offset) {
                                   {"down", {0, 0, -1}}};
   std::smatch m;
   if (!std::regex_search(text, m, distance)) return false;
-  const double metres = std::stod(m[1].str()) * unitScale(m[2].str());
+  const double metres = number(m[1]) * unitScale(m[2].str());
+  if (!std::isfinite(metres)) return false;
   for (const auto& d : directions)
     if (findWord(text, d.word) != std::string::npos) {
       offset = d.axis * metres;
@@ -151,7 +167,8 @@ bool parseOffset(const std::string& text, Eigen::Vector3d& offset) {
 double parseDegrees(const std::string& text) {
   static const std::regex angle(R"((-?\d*\.?\d+)\s*(?:degrees|degree|deg|°))");
   std::smatch m;
-  double degrees = std::regex_search(text, m, angle) ? std::stod(m[1].str()) : 90.0;
+  double degrees = std::regex_search(text, m, angle) ? number(m[1]) : 90.0;
+  if (!std::isfinite(degrees)) degrees = HUGE_VAL;  // too large to write: refused as more than a turn
   if (findWord(text, "counterclockwise") == std::string::npos && findWord(text, "anticlockwise") == std::string::npos &&
       findWord(text, "clockwise") != std::string::npos)
     degrees = -degrees;
@@ -175,6 +192,14 @@ std::size_t targetWordEnd(const std::string& text, std::string& word) {
 
 bool isDestinationWord(const std::string& word) {
   return word == " to " || word == " onto " || word == " into " || word == " on top of ";
+}
+
+bool isBesideWord(const std::string& word) { return word == " next to " || word == " beside " || word == " near "; }
+
+bool containsAny(const std::string& text, std::initializer_list<const char*> words) {
+  for (const char* w : words)
+    if (text.find(w) != std::string::npos) return true;
+  return false;
 }
 
 bool startsWithVerb(const std::string& piece) {
@@ -267,11 +292,18 @@ std::optional<Intent> readClause(const std::string& clause, const ClauseReader& 
   } else if (intent.kind == IntentKind::PutOn && parseOffset(rest, offset)) {
     intent.kind = IntentKind::MoveBy;
     intent.point = offset;
+  } else if ((intent.kind == IntentKind::PutOn || intent.kind == IntentKind::Pick) && intent.target >= 0 &&
+             isBesideWord(prepWord)) {
+    intent.kind = IntentKind::PlaceNear;
   } else if (intent.kind == IntentKind::Pick && intent.target >= 0 && isDestinationWord(prepWord)) {
     intent.kind = IntentKind::PutOn;
   }
+  if (intent.kind == IntentKind::PutOn && intent.object >= 0 && intent.target >= 0 &&
+      meansHanging(reader.name(intent.object), reader.name(intent.target), clause))
+    intent.kind = IntentKind::Hang;
   const bool needsObject = intent.kind != IntentKind::Release && intent.kind != IntentKind::MoveTo;
-  const bool needsTarget = intent.kind == IntentKind::PutOn || intent.kind == IntentKind::Hang;
+  const bool needsTarget =
+      intent.kind == IntentKind::PutOn || intent.kind == IntentKind::Hang || intent.kind == IntentKind::PlaceNear;
   if (needsObject && intent.object < 0) return problem = "no known object named in '" + clause + "'", std::nullopt;
   if (needsTarget && intent.target < 0)
     return problem = "no known object to put it on in '" + clause + "'", std::nullopt;
@@ -282,7 +314,42 @@ std::optional<Intent> readClause(const std::string& clause, const ClauseReader& 
 
 std::string supportedTaskPatterns() {
   return "pick X; put X on Y; place X at [x, y, z]; move X left/right/forward/back/up/down by D cm; "
-         "hang X on Y; rotate X by A degrees; release; clauses joined with 'then', 'and' or ','";
+         "put X next to Y; hang X on Y; take X off Y; rotate X by A degrees; release; hand me X; "
+         "I want to listen to music (headphones to the hand); clauses joined with 'then', 'and' or ','";
+}
+
+bool meansHanging(const std::string& objectName, const std::string& targetName, const std::string& clause) {
+  const std::string object = normalizeText(objectName), target = normalizeText(targetName);
+  const std::string text = normalizeText(clause);
+  if (findWord(text, "hook") != std::string::npos || findWord(text, "hang") != std::string::npos) return true;
+  if (containsAny(target, {"hook", "hanger", "peg"})) return true;
+  return containsAny(target, {"stand"}) && containsAny(object, {"headphone", "headset", "earphone"});
+}
+
+bool graspedAtTop(const std::string& objectName) {
+  return containsAny(normalizeText(objectName),
+                     {"headphone", "headset", "earphone", "stand", "bag", "basket", "bucket"});
+}
+
+std::string expandAbstractTask(const std::string& task, const std::vector<std::string>& objectNames) {
+  if (task.size() > kMaxTaskChars) return task;
+  const std::string text = normalizeText(task);
+  auto named = [&](std::initializer_list<const char*> words) {
+    for (const auto& n : objectNames)
+      for (const char* w : words)
+        if (findWord(normalizeText(n), w) != std::string::npos) return n;
+    return std::string();
+  };
+  const std::string hand = named({"hand", "palm"});
+  if (hand.empty()) return task;
+  const std::string listener = named({"headphone", "headset", "earphone", "earbud"});
+  static const std::regex music(R"(\b(listen|listening|music|song|songs|podcast|audio)\b)");
+  if (!listener.empty() && std::regex_search(text, music)) return "put the " + listener + " on the " + hand;
+  static const std::regex toMe(R"(\b(?:hand|give|pass|bring)\s+(.+?)\s+to\s+me\b)");
+  static const std::regex meThe(R"(\b(?:hand|give|pass|bring)\s+me\s+(.+?)[\s.!?]*$)");
+  std::smatch m;
+  if (std::regex_search(text, m, toMe) || std::regex_search(text, m, meThe)) return "put " + m[1].str() + " on the " + hand;
+  return task;
 }
 
 ParsedTask parseTask(const std::string& task, const std::vector<std::string>& objectNames,
@@ -294,7 +361,7 @@ ParsedTask parseTask(const std::string& task, const std::vector<std::string>& ob
   }
   const ClauseReader reader(objectNames, labels);
   int previous = -1;
-  for (const std::string& clauseText : splitClauses(normalizeText(task))) {
+  for (const std::string& clauseText : splitClauses(normalizeText(expandAbstractTask(task, objectNames)))) {
     std::string problem;
     auto intent = readClause(clauseText.substr(clauseText.find_first_not_of(" ,")), reader, previous, problem);
     if (!intent) {

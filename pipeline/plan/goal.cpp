@@ -1,9 +1,12 @@
 #include "plan/goal.h"
+#include "core/numbers.h"
+#include "models/task_parser.h"
 
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -12,10 +15,11 @@ namespace gw::plan {
 namespace {
 
 const std::set<std::string> kHoldVerbs = {"pick", "grab", "grasp", "lift", "take", "hold",
-                                          "raise", "pickup", "fetch"};
+                                          "raise", "pickup", "fetch", "remove", "unhook"};
 const std::set<std::string> kPlaceVerbs = {"put",      "place", "set",   "lay",    "stack",
                                            "move",     "bring", "drop",  "deposit", "transfer",
-                                           "position", "return", "carry", "relocate"};
+                                           "position", "return", "carry", "relocate", "slide",
+                                           "push"};
 const std::set<std::string> kHangVerbs = {"hang", "hook", "mount"};
 const std::set<std::string> kPronouns = {"it", "them", "this", "that", "one"};
 
@@ -33,10 +37,11 @@ bool readPoint(const std::string& s, std::size_t& i, Eigen::Vector3d& p) {
   const char close = s[i] == '[' ? ']' : ')';
   const char* cursor = s.c_str() + i + 1;
   for (int k = 0; k < 3; ++k) {
-    char* end = nullptr;
-    p[k] = std::strtod(cursor, &end);
-    if (end == cursor || !std::isfinite(p[k])) return false;
-    cursor = end;
+    while (*cursor == ' ') ++cursor;
+    const auto number = parseDoublePrefix(std::string_view(cursor));
+    if (!number) return false;
+    p[k] = number->value;
+    cursor += number->length;
     while (*cursor == ' ') ++cursor;
     if (k < 2) {
       if (*cursor != ',') return false;
@@ -62,7 +67,10 @@ Text tokenize(const std::string& task) {
       continue;
     }
     const auto u = static_cast<unsigned char>(c);
-    if (std::isalnum(u)) cleaned += static_cast<char>(std::tolower(u));
+    const bool decimalPoint = c == '.' && i > 0 && i + 1 < task.size() &&
+                              std::isdigit(static_cast<unsigned char>(task[i - 1])) &&
+                              std::isdigit(static_cast<unsigned char>(task[i + 1]));
+    if (std::isalnum(u) || decimalPoint) cleaned += static_cast<char>(std::tolower(u));
     else if (c == ',' || c == ';') cleaned += std::string(" ") + c + " ";
     else cleaned += ' ';
     ++i;
@@ -139,7 +147,7 @@ std::vector<Mention> findMentions(const std::vector<std::string>& clause, const 
   return out;
 }
 
-enum class Relation { None, On, In, Near, To };
+enum class Relation { None, On, In, Near, To, From };
 
 // The relation word(s) between position `from` and `to` in the clause.
 Relation relationBetween(const std::vector<std::string>& c, std::size_t from, std::size_t to) {
@@ -152,8 +160,36 @@ Relation relationBetween(const std::vector<std::string>& c, std::size_t from, st
     if (w == "next" || w == "beside" || w == "near" || w == "by" || w == "besides")
       return Relation::Near;
     if (w == "to" || w == "at" || w == "towards" || w == "toward") return Relation::To;
+    if (w == "off" || w == "from") return Relation::From;
   }
   return Relation::None;
+}
+
+// "20 cm to the left", "10 cm forward", "left by 0.1 m": a displacement in the base frame (x
+// forward, y left, z up); false when the clause has no distance with a unit and a direction.
+bool readOffset(const std::vector<std::string>& c, std::size_t from, Eigen::Vector3d& offset) {
+  static const std::map<std::string, double> units = {
+      {"mm", 0.001},       {"millimeter", 0.001}, {"millimeters", 0.001}, {"millimetre", 0.001},
+      {"millimetres", 0.001}, {"cm", 0.01},       {"centimeter", 0.01},   {"centimeters", 0.01},
+      {"centimetre", 0.01}, {"centimetres", 0.01}, {"m", 1.0},            {"meter", 1.0},
+      {"meters", 1.0},     {"metre", 1.0},        {"metres", 1.0}};
+  static const std::map<std::string, Eigen::Vector3d> directions = {
+      {"left", {0, 1, 0}},      {"right", {0, -1, 0}},    {"forward", {1, 0, 0}},
+      {"forwards", {1, 0, 0}},  {"ahead", {1, 0, 0}},     {"backward", {-1, 0, 0}},
+      {"backwards", {-1, 0, 0}}, {"back", {-1, 0, 0}},    {"up", {0, 0, 1}},
+      {"upwards", {0, 0, 1}},   {"down", {0, 0, -1}},     {"downwards", {0, 0, -1}}};
+  std::optional<double> metres;
+  std::optional<Eigen::Vector3d> axis;
+  for (std::size_t i = from; i < c.size(); ++i) {
+    if (const auto d = directions.find(c[i]); d != directions.end() && !axis) axis = d->second;
+    if (i + 1 >= c.size() || metres) continue;
+    const auto u = units.find(c[i + 1]);
+    const auto value = parseDouble(c[i]);
+    if (u != units.end() && value && std::isfinite(*value)) metres = *value * u->second;
+  }
+  if (!metres || !axis) return false;
+  offset = *axis * *metres;
+  return true;
 }
 
 struct ClauseRead {
@@ -207,11 +243,28 @@ ClauseRead readClause(const std::vector<std::string>& c, const Scene& scene, int
     r.understood = true;
     return r;
   }
+  Eigen::Vector3d offset;
+  if (!kHoldVerbs.count(verb) && readOffset(c, after, offset)) {
+    // Relative to the object itself, or to Y in "20 cm to the left of Y" (at X's height).
+    const auto& self = scene.objects[static_cast<std::size_t>(x->object)];
+    Eigen::Vector3d from = self.marker;
+    if (y && y->at > 0 && c[y->at - 1] == "of") from.head<2>() = scene.objects[static_cast<std::size_t>(y->object)].marker.head<2>();
+    if (y && y->at > 1 && c[y->at - 1] != "of" && c[y->at - 2] == "of")
+      from.head<2>() = scene.objects[static_cast<std::size_t>(y->object)].marker.head<2>();
+    r.clause.kind = GoalKind::At;
+    r.clause.point = from + offset;
+    r.understood = true;
+    return r;
+  }
   if (y) {
     const Relation rel = relationBetween(c, after, y->at);
     r.clause.support = y->object;
     r.understood = true;
+    const std::string& xName = scene.objects[static_cast<std::size_t>(x->object)].name;
+    const std::string& yName = scene.objects[static_cast<std::size_t>(y->object)].name;
     if (kHangVerbs.count(verb)) r.clause.kind = GoalKind::Hang;
+    else if (rel == Relation::From) r.clause.kind = GoalKind::Held, r.clause.support = -1;
+    else if (rel == Relation::On && meansHanging(xName, yName, text)) r.clause.kind = GoalKind::Hang;
     else if (rel == Relation::In) r.clause.kind = GoalKind::In;
     else if (rel == Relation::Near) r.clause.kind = GoalKind::Near;
     else if (rel != Relation::None) r.clause.kind = GoalKind::On;
@@ -240,7 +293,9 @@ std::string fmt(double v, int decimals = 2) {
 Goal parseGoal(const std::string& task, const Scene& scene) {
   Goal goal;
   goal.task = task;
-  const Text t = tokenize(task);
+  std::vector<std::string> names;
+  for (const auto& o : scene.objects) names.push_back(o.name);
+  const Text t = tokenize(gw::expandAbstractTask(task, names));
   if (t.words.empty()) {
     goal.reason = "no task given";
     return goal;

@@ -36,9 +36,18 @@ struct Goal {
 };
 
 // Patterns: put | place | set | lay | stack | move | bring | drop X on | onto | on top of | over |
-// in | into | next to | to Y; hang X on Y; pick (up) | grab | grasp | lift | take | hold X; move |
-// place | put X to | at [x, y, z]. Clauses joined by "then", "and", ";" or ","; "it" / "them"
-// mean the last object named. Object names match the scene's (plurals and articles ignored).
+// in | into | next to | to Y; hang X on Y (and put X on a hook, a hanger, or headphones on a
+// stand); pick (up) | grab | grasp | lift | take | hold | remove X (from | off Y); move | place |
+// put X to | at [x, y, z]; move | place X D cm | mm | m left | right | forward | back | up | down
+// (of Y): X at its marker plus the offset (or at Y's, at X's height). Abstract instructions are
+// read as what they stand for (gw::expandAbstractTask): "I want to listen to music" is the
+// headphone on the hand. Clauses joined by "then", "and", ";" or ","; "it" / "them" mean the last
+// object named. Object names match the scene's (plurals and articles ignored).
+// Predicates: On: X's bottom within [-1 cm, tolerance] of Y's top, X's marker over Y's footprint
+// grown by the tolerance. Hang: X's grasp point (the effector where X was released, e.g. the
+// headphone's bridge) within [-1 cm, tolerance] of Y's top (the hook), over Y's footprint. At: X's
+// marker, grasp point or bottom centre within the tolerance of the position. Held: X in the
+// closed gripper at the end. Near: X released within 0.15 m of Y's footprint.
 Goal parseGoal(const std::string& task, const Scene& scene);
 
 std::string describeClause(const GoalClause& clause, const Scene& scene, double tolerance);

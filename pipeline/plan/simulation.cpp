@@ -132,8 +132,14 @@ ClauseCheck checkPlacement(const GoalClause& c, const Scene& scene, const WorldS
   const std::string& xName = scene.objects[static_cast<std::size_t>(c.object)].name;
   ClauseCheck r;
   if (c.kind == GoalKind::At) {
+    // The marker, the grasp point or, for a spot on the table, the bottom centre of the extent.
     double d = (x.position - c.point).norm();
     if (x.graspPoint) d = std::min(d, (*x.graspPoint - c.point).norm());
+    if (x.extent) {
+      const Eigen::Vector3d bottom((x.extent->min.x() + x.extent->max.x()) / 2,
+                                   (x.extent->min.y() + x.extent->max.y()) / 2, x.extent->min.z());
+      d = std::min(d, (bottom - c.point).norm());
+    }
     r.ok = d <= tol;
     if (!r.ok)
       r.why = xName + " ends " + formatNumber(d) + " m from " + formatPoint(c.point),

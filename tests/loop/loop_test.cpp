@@ -253,6 +253,29 @@ class LoopTest : public QObject {
     QCOMPARE(out->outcome, std::string("needs_operator"));
   }
 
+  void a_planner_that_cannot_read_the_task_ends_the_loop_at_once_saying_why() {
+    LoopFixture f;
+    ScriptedBackend vlm(std::vector<std::string>(
+        6, vlmAnswer({}, {{"flag", 0}, {"issues", {"offline planner: no known object named in 'pick up the banana'"}}})));
+    auto out = f.run(vlm);
+    QVERIFY(out.ok());
+    QCOMPARE(out->outcome, std::string("needs_operator"));
+    QCOMPARE(out->iterations.size(), std::size_t(1));
+    QVERIFY2(out->reason.find("could not plan") != std::string::npos && out->reason.find("banana") != std::string::npos,
+             out->reason.c_str());
+  }
+
+  void an_incomplete_answer_repeated_word_for_word_ends_the_rounds() {
+    LoopFixture f;
+    const auto partial = std::vector<std::string>(kGood.begin(), kGood.begin() + 4);
+    ScriptedBackend vlm(std::vector<std::string>(6, vlmAnswer(partial, {{"flag", 0}, {"issues", {"no target for 'sofa'"}}})));
+    auto out = f.run(vlm);
+    QVERIFY(out.ok());
+    QCOMPARE(out->outcome, std::string("needs_operator"));
+    QCOMPARE(out->iterations.size(), std::size_t(3));  // two rounds and the fallback, not five and one
+    QCOMPARE(out->iterations.back().kind, std::string("fallback"));
+  }
+
   void a_failing_vlm_ends_in_needs_operator_with_its_reason() {
     LoopFixture f;
     ScriptedBackend vlm({vlmAnswer(kForce8)});

@@ -49,7 +49,65 @@ class OfflinePlannerTest : public QObject {
   void answers_through_the_backend_interface_without_claiming_to_be_a_model();
   void refuses_to_supervise_and_needs_a_context();
   void reads_clauses_objects_and_numbers_from_task_text();
+  void plans_the_four_headphone_tasks_data();
+  void plans_the_four_headphone_tasks();
 };
+
+namespace {
+
+// A headphone standing on the table (band top at 0.16), a stand whose hook tops out at 0.33, a
+// hand pad 3 cm high.
+json headphoneContext(const std::string& task) {
+  json c = tabletopContext(task);
+  c["objects"] = {{{"name", "headphone"}, {"label", 1}, {"position", {0.40, 0.10, 0.06}},
+                   {"extent_min", {0.35, 0.02, 0.0}}, {"extent_max", {0.45, 0.18, 0.16}}},
+                  {{"name", "stand"}, {"label", 2}, {"position", {0.50, 0.30, 0.15}},
+                   {"extent_min", {0.43, 0.23, 0.0}}, {"extent_max", {0.57, 0.37, 0.33}}},
+                  {{"name", "hand"}, {"label", 3}, {"position", {0.35, 0.40, 0.03}},
+                   {"extent_min", {0.30, 0.31, 0.0}}, {"extent_max", {0.40, 0.49, 0.03}}}};
+  return c;
+}
+
+}  // namespace
+
+void OfflinePlannerTest::plans_the_four_headphone_tasks_data() {
+  QTest::addColumn<QString>("task");
+  QTest::addColumn<QString>("expected");
+  // The headphone is grasped at its bridge (1 cm under its top), released 1 cm over the hook.
+  const QString pickHeadphone =
+      "move_to([0.400, 0.100, 0.250])\nmove_to([0.400, 0.100, 0.150])\ngrasp('headphone')\nmove_to([0.400, 0.100, 0.250])\n";
+  const QString onHook = "move_to([0.400, 0.100, 0.440])\nmove_to([0.500, 0.300, 0.440])\nmove_to([0.500, 0.300, 0.340])\n"
+                         "release()\nmove_to([0.500, 0.300, 0.440])\n";
+  QTest::newRow("1: hang") << "hang the headphone on the stand" << pickHeadphone + onHook;
+  QTest::newRow("1: put on the stand's hook") << "put the headphones on the stand's hook" << pickHeadphone + onHook;
+  QTest::newRow("2: take off, place at")
+      << "take the headphone off the stand and place it at [0.3, 0.2, 0.16]"
+      << pickHeadphone + "move_to([0.300, 0.200, 0.260])\nmove_to([0.300, 0.200, 0.160])\nrelease()\nmove_to([0.300, 0.200, 0.260])\n";
+  // The stand is carried by its hook; a point on the table is where its base goes.
+  QTest::newRow("3: move the stand, then hang")
+      << "move the stand to [0.6, 0.2, 0.0], then hang the headphone on it"
+      << "move_to([0.500, 0.300, 0.420])\nmove_to([0.500, 0.300, 0.320])\ngrasp('stand')\nmove_to([0.500, 0.300, 0.420])\n"
+         "move_to([0.600, 0.200, 0.430])\nmove_to([0.600, 0.200, 0.330])\nrelease()\nmove_to([0.600, 0.200, 0.430])\n" +
+             pickHeadphone +
+             "move_to([0.400, 0.100, 0.450])\nmove_to([0.600, 0.200, 0.450])\nmove_to([0.600, 0.200, 0.350])\nrelease()\n"
+             "move_to([0.600, 0.200, 0.450])\n";
+  // Its bottom 1 cm over the hand's top: the bridge at 0.03 + 0.15 + 0.01.
+  const QString toHand = "move_to([0.350, 0.400, 0.290])\nmove_to([0.350, 0.400, 0.190])\nrelease()\nmove_to([0.350, 0.400, 0.290])\n";
+  QTest::newRow("4: listen to music") << "I want to listen to music" << pickHeadphone + toHand;
+  QTest::newRow("4: hand me") << "hand me the headphones" << pickHeadphone + toHand;
+  QTest::newRow("next to") << "put the headphone next to the hand"
+                           << pickHeadphone + "move_to([0.350, 0.600, 0.260])\nmove_to([0.350, 0.600, 0.160])\nrelease()\nmove_to([0.350, 0.600, 0.260])\n";
+}
+
+void OfflinePlannerTest::plans_the_four_headphone_tasks() {
+  QFETCH(QString, task);
+  QFETCH(QString, expected);
+  auto plan = gw::planOffline(headphoneContext(task.toStdString()));
+  QVERIFY2(plan.ok(), plan.error().c_str());
+  QVERIFY2((*plan)["issues"].empty(), (*plan)["issues"].dump().c_str());
+  QCOMPARE(QString::fromStdString(actions(*plan)), expected);
+  QCOMPARE((*plan)["flag"].get<int>(), 1);
+}
 
 void OfflinePlannerTest::plans_each_task_pattern_data() {
   QTest::addColumn<QString>("task");
@@ -76,6 +134,7 @@ void OfflinePlannerTest::plans_each_task_pattern_data() {
   QTest::newRow("hang X on Y")
       << "hang the mug on the hook"
       << "move_to([0.410, 0.120, 0.130])\nmove_to([0.410, 0.120, 0.030])\ngrasp('mug')\nmove_to([0.410, 0.120, 0.130])\n"
+         "move_to([0.410, 0.120, 0.500])\n"  // rises first: the hook is far higher
          "move_to([0.700, -0.300, 0.500])\nmove_to([0.700, -0.300, 0.400])\nmove_to([0.700, -0.300, 0.370])\nrelease()\n"
          "move_to([0.600, -0.300, 0.370])\nmove_to([0.600, -0.300, 0.470])\n";
   QTest::newRow("move Y then a second clause with 'it'")

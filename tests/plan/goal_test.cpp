@@ -71,6 +71,21 @@ class GoalTest : public QObject {
     QTest::newRow("position") << "move the plate to [0.5, 0.4, 0.1]" << "at plate 0.5,0.4,0.1";
     QTest::newRow("position in parentheses")
         << "place the box at (0.3, 0.3, 0.05) carefully" << "at box 0.3,0.3,0.05";
+    QTest::newRow("relative: to the left")
+        << "pick up the coffee mug and place it 20 cm to the left" << "at coffee mug 0.24,0.84,0.09";
+    QTest::newRow("relative: forward in metres") << "move the plate 0.1 m forward" << "at plate 0.78,0.1,0.015";
+    QTest::newRow("relative: left of another object")
+        << "put the box 10 cm to the left of the plate" << "at box 0.68,0.2,0.05";
+    QTest::newRow("next to") << "put the plate next to the coffee mug" << "near plate coffee mug";
+    QTest::newRow("put headphones on a stand is hanging") << "put the headphones on the stand" << "hang headphones stand";
+    QTest::newRow("the stand's hook") << "place the headphone onto the stand's hook" << "hang headphones stand";
+    QTest::newRow("take off, then place")
+        << "take the headphones off the stand and place them at [0.3, 0.4, 0.16]" << "at headphones 0.3,0.4,0.16";
+    QTest::newRow("remove from")
+        << "remove the headphone from the stand, then put it at [0.3, 0.4, 0.16]" << "at headphones 0.3,0.4,0.16";
+    QTest::newRow("move the stand, then hang on it")
+        << "move the stand to [0.5, 0.3, 0], then hang the headphones on it" << "at stand 0.5,0.3,0; hang headphones stand";
+    QTest::newRow("music without a hand in the scene") << "I want to listen to music" << "";
     QTest::newRow("unknown object") << "put the banana on the plate" << "";
     QTest::newRow("no verb") << "the mug and the plate" << "";
     QTest::newRow("no destination") << "move the plate" << "";
@@ -85,6 +100,19 @@ class GoalTest : public QObject {
     QCOMPARE(g.understood, !goal.isEmpty());
     if (g.understood) QCOMPARE(summary(g, scene), goal);
     else QVERIFY(!g.reason.empty());
+  }
+
+  void abstract_instructions_read_as_the_headphone_on_the_hand() {
+    auto scene = sceneFromJson(nlohmann::json::parse(R"({"objects": [
+        {"name": "headphone", "marker_base": [0.45, 0.20, 0.07]},
+        {"name": "hand", "marker_base": [0.40, 0.40, 0.03]}]})"), "", false).value();
+    for (const char* task : {"I want to listen to music", "I'd like to listen to some music.", "hand me the headphones",
+                             "please give me the headphone", "give the headphones to me"}) {
+      const Goal g = parseGoal(task, scene);
+      QVERIFY2(g.understood, (std::string(task) + ": " + g.reason).c_str());
+      QCOMPARE(summary(g, scene), QString("on headphone hand"));
+    }
+    QVERIFY(!parseGoal("I am hungry", scene).understood);
   }
 
   void hanging_needs_the_grasp_point_within_tolerance_above_the_support() {

@@ -1,0 +1,152 @@
+// `groundwork eval`: the paper's four tasks on generated work cells, per system (row) and backend,
+// scored with mIoU, ROUGE-L, Executability and TSR -> DIR/results.json, DIR/table.md, one session
+// folder per trial; `groundwork eval merge DIR... --out DIR` joins the shards of one campaign.
+#include "commands/cli.h"
+#include "commands/commands.h"
+#include "core/numbers.h"
+#include "eval/campaign.h"
+
+#include <QCommandLineParser>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace gw::app {
+
+namespace {
+
+std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
+
+std::vector<std::string> commaList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string paperTable(const QCommandLineParser& p) {
+  if (p.isSet("paper")) return opt(p, "paper");
+  if (const char* env = std::getenv("GROUNDWORK_PAPER_TABLE")) return env;
+  const std::string guess = "../shared/paper/table.json";
+  return std::filesystem::exists(guess) ? guess : std::string();
+}
+
+void progress(const std::string& line) {
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
+int printSummary(const nlohmann::json& results, const std::string& out) {
+  nlohmann::json summary = {{"results", out + "/results.json"}, {"table", out + "/table.md"},
+                            {"trials", results["trials"].size()}, {"table_values", results["table"]},
+                            {"simulation", results.value("simulation", false)}};
+  if (results.contains("verifier")) summary["verifier"] = results["verifier"];
+  std::printf("%s\n", summary.dump(2).c_str());
+  return 0;
+}
+
+int runMerge(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({{"out", "The merged folder.", "DIR"}, {"paper", "The paper's table.json.", "FILE"}});
+  p.addPositionalArgument("dirs", "Evaluation folders (shards) to merge.", "DIR...");
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv), "Joins the trial files of evaluation shards and summarises them."))
+    return *code;
+  if (!p.isSet("out")) return usage("--out is required");
+  std::vector<std::string> dirs;
+  for (const auto& d : p.positionalArguments()) dirs.push_back(d.toStdString());
+  if (dirs.empty()) return usage("name at least one evaluation folder to merge");
+  auto merged = eval::mergeCampaigns(dirs, opt(p, "out"), paperTable(p));
+  if (!merged) return fail(merged.error());
+  return printSummary(*merged, opt(p, "out"));
+}
+
+}  // namespace
+
+int runEval(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "merge") return runMerge(argc - 1, argv + 1);
+  QCommandLineParser p;
+  p.addOptions({
+      {"tasks", "The paper's tasks to run (default 1,2,3,4).", "LIST", "1,2,3,4"},
+      {"trials", "Trials (work cells) per task (default 1).", "N", "1"},
+      {"systems", "Rows: grounded, no-2d, no-slm, text-llm, text-vlm, text-vlm-cot (default grounded).", "LIST", "grounded"},
+      {"backend", "offline (default), persona, openai, ollama or replay.", "NAME", "offline"},
+      {"persona", "Persona JSON for --backend persona (a SIMULATED planner).", "FILE"},
+      {"model", "The model's name on the server.", "NAME"},
+      {"base-url", "The model server's base URL.", "URL"},
+      {"replay", "Answer the calls from this recorded session (--backend replay).", "FILE"},
+      {"timeout", "Seconds allowed per model call (default 300).", "SECONDS", "300"},
+      {"seed", "Trial t of a task uses the work cell seeded S + t (default 1).", "S", "1"},
+      {"shard", "Run only shard K of N (cells k with k mod N = K - 1).", "K/N", "1/1"},
+      {"noise", "Depth noise of the generated cells: none (default) or kinect.", "none|kinect", "none"},
+      {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
+      {"paper", "The paper's table.json (default ../shared/paper/table.json when present).", "FILE"},
+      {"out", "Output folder (a rerun into it resumes).", "DIR"},
+  });
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Evaluates planners on the paper's four tasks with exact ground truth: "
+                              "DIR/results.json, DIR/table.md, DIR/sessions/. 'eval merge DIR... --out DIR' joins shards."))
+    return *code;
+  if (!p.isSet("out")) return usage("--out is required");
+  eval::CampaignOptions o;
+  o.out = opt(p, "out");
+  o.tasks.clear();
+  for (const auto& t : commaList(opt(p, "tasks"))) {
+    auto n = parseInteger(t);
+    if (!n || *n < 1 || *n > 4) return usage("--tasks: a list of 1, 2, 3, 4, not '" + t + "'");
+    o.tasks.push_back(static_cast<int>(*n));
+  }
+  if (o.tasks.empty()) return usage("--tasks: name at least one task");
+  auto trials = parseInteger(opt(p, "trials"));
+  if (!trials || *trials < 1 || *trials > 100000) return usage("--trials: a whole number in [1, 100000]");
+  o.trials = static_cast<int>(*trials);
+  o.systems = commaList(opt(p, "systems"));
+  if (o.systems.empty()) return usage("--systems: name at least one system");
+  for (const auto& s : o.systems)
+    if (eval::paperRowOf(s).empty()) return usage("--systems: unknown system '" + s + "' (grounded, no-2d, no-slm, text-llm, text-vlm, text-vlm-cot)");
+  o.backend = opt(p, "backend");
+  if (o.backend == "persona") {
+    if (p.isSet("persona")) {
+      auto persona = eval::loadPersona(opt(p, "persona"));
+      if (!persona) return fail(persona.error());
+      o.persona = *persona;
+    } else {
+      o.persona = eval::PersonaSpec{};
+    }
+  } else if (p.isSet("persona")) {
+    return usage("--persona needs --backend persona");
+  } else if (o.backend != "offline") {
+    if (o.backend != "openai" && o.backend != "ollama" && o.backend != "replay")
+      return usage("--backend: offline, persona, openai, ollama or replay, not '" + o.backend + "'");
+    if (o.backend == "replay" && !p.isSet("replay")) return usage("--backend replay needs --replay FILE");
+    o.http.kind = o.backend;
+    o.http.model = opt(p, "model");
+    o.http.baseUrl = opt(p, "base-url");
+    o.http.replayPath = opt(p, "replay");
+    auto timeout = numberOption(opt(p, "timeout"), "timeout", 0.1, 86400);
+    if (!timeout) return usage(timeout.error());
+    o.http.timeoutS = *timeout;
+  }
+  auto seed = parseInteger(opt(p, "seed"));
+  if (!seed || *seed < 0) return usage("--seed: a whole number of at least 0");
+  o.seed = static_cast<std::uint64_t>(*seed);
+  const auto shard = opt(p, "shard");
+  const auto slash = shard.find('/');
+  auto k = parseInteger(shard.substr(0, slash)), n = slash == std::string::npos ? std::nullopt : parseInteger(shard.substr(slash + 1));
+  if (!k || !n || *n < 1 || *k < 1 || *k > *n) return usage("--shard: K/N with 1 <= K <= N, not '" + shard + "'");
+  o.shard = static_cast<int>(*k);
+  o.shards = static_cast<int>(*n);
+  const auto noise = opt(p, "noise");
+  if (noise != "none" && noise != "kinect") return usage("--noise: none or kinect, not '" + noise + "'");
+  o.kinectNoise = noise == "kinect";
+  o.promptsDir = opt(p, "prompts");
+  o.paperTable = paperTable(p);
+  o.progress = progress;
+  auto results = eval::runCampaign(o);
+  if (!results) return fail(results.error());
+  return printSummary(*results, o.out);
+}
+
+}  // namespace gw::app

@@ -1,0 +1,58 @@
+// `groundwork worldgen`: a synthetic work cell for one of the paper's four tasks, rendered by the
+// CPU ray caster into an ordinary scene input (DIR/scene.json and its files) plus DIR/truth.json.
+#include "commands/cli.h"
+#include "commands/commands.h"
+#include "core/numbers.h"
+#include "worldgen/writer.h"
+
+#include <QCommandLineParser>
+
+#include <cstdio>
+
+namespace gw::app {
+
+int runWorldgen(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({
+      {"task", "The paper's task: 1 hang the headphone on the stand, 2 take it off the stand and "
+               "place it, 3 move the stand then hang it, 4 'I want to listen to music'.", "1|2|3|4"},
+      {"seed", "Seed of the poses, distractors, phrasing and noise (default 1): the same seed, the "
+               "same bytes.", "S", "1"},
+      {"noise", "Depth noise: none (default, exact depth) or kinect.", "none|kinect", "none"},
+      {"lidar", "Also write a spinning LiDAR scan (DIR/lidar.bin, DIR/scene_lidar.json)."},
+      {"lidar-beams", "LiDAR beams (default 64).", "N", "64"},
+      {"lidar-columns", "LiDAR azimuth steps over 360 degrees (default 2000).", "N", "2000"},
+      {"out", "Output folder.", "DIR"},
+  });
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Writes a synthetic work cell with exact ground truth: DIR/scene.json "
+                              "(rgb.png, depth.png, labels.png), DIR/truth.json."))
+    return *code;
+  if (!p.isSet("task")) return usage("--task is required");
+  if (!p.isSet("out")) return usage("--out is required");
+  worldgen::WorldgenOptions options;
+  auto task = parseInteger(p.value("task").toStdString());
+  if (!task || *task < 1 || *task > 4) return usage("--task: 1, 2, 3 or 4, not '" + p.value("task").toStdString() + "'");
+  options.task = static_cast<int>(*task);
+  auto seed = parseInteger(p.value("seed").toStdString());
+  if (!seed || *seed < 0) return usage("--seed: a whole number of at least 0, not '" + p.value("seed").toStdString() + "'");
+  options.seed = static_cast<std::uint64_t>(*seed);
+  const std::string noise = p.value("noise").toStdString();
+  if (noise != "none" && noise != "kinect") return usage("--noise: none or kinect, not '" + noise + "'");
+  options.kinectNoise = noise == "kinect";
+  options.lidar = p.isSet("lidar");
+  auto beams = parseInteger(p.value("lidar-beams").toStdString());
+  auto columns = parseInteger(p.value("lidar-columns").toStdString());
+  if (!beams || *beams < 1 || *beams > 512) return usage("--lidar-beams: a whole number in [1, 512]");
+  if (!columns || *columns < 1 || *columns > 20000) return usage("--lidar-columns: a whole number in [1, 20000]");
+  options.lidarSpec.beams = static_cast<int>(*beams);
+  options.lidarSpec.columns = static_cast<int>(*columns);
+  const std::string dir = p.value("out").toStdString();
+  if (auto st = worldgen::writeWorkCell(options, dir); !st) return fail(st.error());
+  const nlohmann::json summary = {{"scene", dir + "/scene.json"}, {"truth", dir + "/truth.json"},
+                                  {"lidar_scene", options.lidar ? nlohmann::json(dir + "/scene_lidar.json") : nlohmann::json()}};
+  std::printf("%s\n", summary.dump().c_str());
+  return 0;
+}
+
+}  // namespace gw::app

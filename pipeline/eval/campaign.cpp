@@ -1,0 +1,317 @@
+#include "eval/campaign.h"
+
+#include "core/files.h"
+#include "core/numbers.h"
+#include "eval/metrics.h"
+#include "eval/truth.h"
+#include "loop/loop.h"
+#include "loop/template_prompts.h"
+#include "models/offline_planner.h"
+#include "perception/perception.h"
+#include "plan/scene.h"
+#include "robot/arm_model.h"
+#include "segmentation/segmentation.h"
+#include "sensors/scene_description.h"
+#include "worldgen/writer.h"
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace gw::eval {
+
+namespace {
+
+struct Cell {
+  int task = 0;
+  std::uint64_t seed = 0;
+  std::string dir;
+  Truth truth;
+  plan::Scene scene;
+  std::string sceneFile, annotated, plainImage;
+  json referenceCheck;  // the verifier on the clean reference plan: false alarms
+};
+
+std::string cellId(int task, std::uint64_t seed) { return "task" + std::to_string(task) + "_seed" + std::to_string(seed); }
+
+Status perceiveCell(const std::string& dir) {
+  auto description = loadSceneDescription(dir + "/scene.json");
+  if (!description) return Error{description.error()};
+  auto source = makeFrameSource(*description);
+  auto frame = source->frame(0);
+  if (!frame) return Error{frame.error()};
+  ObjectNaming naming;
+  for (const auto& o : description->objects) naming.known.push_back({o.label, o.name, o.fragile});
+  MaskFileSegmenter segmenter(description->masksPath, naming);
+  auto result = runPerception(std::move(*frame), {}, segmenter, PerceptionOptions{});
+  if (!result) return Error{dir + ": perception failed: " + result.error()};
+  return writePerceptionOutputs(*result, dir + "/perceived");
+}
+
+Result<Cell> prepareCell(int task, std::uint64_t seed, const CampaignOptions& o, const plan::VerifierSettings& vs) {
+  Cell c;
+  c.task = task;
+  c.seed = seed;
+  c.dir = o.out + "/cells/" + cellId(task, seed);
+  c.sceneFile = c.dir + "/perceived/scene.json";
+  if (!fs::exists(c.sceneFile) || !fs::exists(c.dir + "/truth.json")) {
+    worldgen::WorldgenOptions w;
+    w.task = task;
+    w.seed = seed;
+    w.kinectNoise = o.kinectNoise;
+    if (auto st = worldgen::writeWorkCell(w, c.dir); !st) return Error{st.error()};
+    if (auto st = perceiveCell(c.dir); !st) return Error{st.error()};
+  }
+  auto truth = loadTruth(c.dir + "/truth.json");
+  if (!truth) return Error{truth.error()};
+  c.truth = std::move(truth).value();
+  auto scene = plan::loadScene(c.sceneFile);
+  if (!scene) return Error{scene.error()};
+  c.scene = std::move(scene).value();
+  c.annotated = c.dir + "/perceived/annotated.png";
+  c.plainImage = c.dir + "/rgb.png";
+  auto reference = plan::planFromJson(c.truth.referencePlan, "the reference plan");
+  if (!reference) return Error{c.dir + "/truth.json: " + reference.error()};
+  const auto v = plan::verifyPlan(*reference, c.scene, c.truth.taskText, vs);
+  json kinds = json::array();
+  for (const auto& f : v.findings) kinds.push_back(f.kind);
+  c.referenceCheck = {{"findings", kinds}, {"task_success", v.taskSuccess}};
+  return c;
+}
+
+Result<ChatImage> imageFile(const std::string& path) {
+  auto bytes = readFile(path, 64ull << 20);
+  if (!bytes) return Error{bytes.error()};
+  ChatImage image;
+  image.mimeType = bytes->rfind("\x89PNG", 0) == 0 ? "image/png" : "image/jpeg";
+  image.bytes = std::move(bytes).value();
+  return image;
+}
+
+InformationLevel levelOf(const std::string& system) {
+  if (system == "no-2d") return InformationLevel::Image;
+  if (system.rfind("text-", 0) == 0) return InformationLevel::Text;
+  return InformationLevel::Markers;
+}
+
+// The scene as a system without 2D prompt synthesis sees it: every object named, none located.
+plan::Scene withoutMarkers(const plan::Scene& scene) {
+  plan::Scene s = scene;
+  if (s.raw.contains("objects") && s.raw["objects"].is_array())
+    for (auto& o : s.raw["objects"]) o["marker_base"] = nullptr, o["marker_px"] = nullptr;
+  return s;
+}
+
+std::uint64_t trialSeed(const Cell& c, const std::string& system) {
+  std::uint64_t h = c.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(c.task);
+  for (char ch : system) h = (h ^ static_cast<unsigned char>(ch)) * 0x100000001B3ull;
+  return h;
+}
+
+std::map<std::string, Eigen::Vector3d> predictedPositions(const json& finalPlan) {
+  std::map<std::string, Eigen::Vector3d> out;
+  const json objects = finalPlan.is_object() ? finalPlan.value("scene_description", json::object()).value("objects", json::array())
+                                             : json::array();
+  if (!objects.is_array()) return out;
+  for (const auto& o : objects) {
+    if (!o.is_object() || !o.contains("name") || !o["name"].is_string()) continue;
+    const json p = o.value("position", json());
+    if (p.is_array() && p.size() == 3 && p[0].is_number() && p[1].is_number() && p[2].is_number())
+      out[o["name"].get<std::string>()] = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+  }
+  return out;
+}
+
+Result<json> runTrial(const Cell& cell, const std::string& system, const CampaignOptions& o,
+                      const plan::VerifierSettings& vs, const std::string& id) {
+  loop::LoopSettings settings;
+  settings.verifier = vs;
+  settings.maxIterations = system == "no-slm" ? 1 : 5;
+  settings.fallback = system != "no-slm";
+  settings.strategy = system == "text-vlm-cot" ? "iterative" : "direct";
+  loop::LoopInput input;
+  input.task = cell.truth.taskText;
+  input.scene = &cell.scene;
+  input.sceneRef = cell.sceneFile;
+  const bool annotated = system == "grounded" || system == "no-slm";
+  if (system != "text-llm") {
+    input.imageRef = annotated ? cell.annotated : cell.plainImage;
+    auto image = imageFile(input.imageRef);
+    if (!image) return Error{image.error()};
+    input.images.push_back(std::move(image).value());
+  }
+  std::unique_ptr<ModelBackend> backend;
+  PersonaPlanner* persona = nullptr;
+  if (o.backend == "offline") {
+    backend = std::make_unique<OfflinePlanner>();
+  } else if (o.backend == "persona") {
+    auto p = std::make_unique<PersonaPlanner>(o.persona.value_or(PersonaSpec{}), cell.truth, levelOf(system), trialSeed(cell, system));
+    persona = p.get();
+    backend = std::move(p);
+  } else {
+    auto made = makeBackend(o.http);
+    if (!made) return Error{made.error()};
+    backend = std::move(made).value();
+  }
+  auto builder = loop::templateVlmPrompt(o.promptsDir, vs);
+  if (!builder) return Error{builder.error()};
+  loop::VlmRequestBuilder prompt = *builder;
+  auto hidden = std::make_shared<plan::Scene>(withoutMarkers(cell.scene));
+  auto hiddenInput = std::make_shared<loop::LoopInput>(input);
+  hiddenInput->scene = hidden.get();
+  if (system == "no-2d")
+    prompt = [inner = *builder, hidden, hiddenInput](const loop::VlmTurn& turn) {
+      loop::VlmTurn t = turn;
+      t.input = hiddenInput.get();
+      return inner(t);
+    };
+  loop::LoopCollaborators with;
+  with.vlm = backend.get();
+  with.vlmPrompt = prompt;
+  const auto started = std::chrono::steady_clock::now();
+  auto outcome = loop::runSupervisionLoop(input, settings, with);
+  if (!outcome) return Error{id + ": " + outcome.error()};
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+
+  // Scores of the final plan (the accepted one, or the best round the operator would get).
+  json trial = {{"id", id}, {"task", cell.task}, {"seed", cell.seed}, {"system", system}, {"backend", o.backend},
+                {"model", backend->model()}, {"persona", persona ? json(o.persona.value_or(PersonaSpec{}).name) : json()},
+                {"simulation", persona != nullptr}, {"information", informationLevelName(levelOf(system))},
+                {"task_text", cell.truth.taskText}, {"outcome", outcome->outcome}, {"reason", outcome->reason},
+                {"iterations", outcome->iterations.size()}};
+  double latency = 0;
+  long tokens = 0;
+  for (const auto& it : outcome->iterations) {
+    latency += it.reply.latencyMs;
+    tokens += it.reply.usage.promptTokens + it.reply.usage.completionTokens;
+  }
+  trial["latency_ms"] = latency;
+  trial["wall_ms"] = wallMs;
+  trial["tokens"] = tokens;
+  const auto reference = plan::planFromJson(cell.truth.referencePlan, "the reference plan");
+  const auto referenceTokens = stepTokens(*reference, cell.truth.places);
+  double exec = 0, rouge = 0;
+  bool success = false;
+  std::vector<std::string> tokensOut;
+  if (outcome->finalIteration >= 0) {
+    const auto& final = outcome->iterations[static_cast<std::size_t>(outcome->finalIteration)];
+    exec = executability(final.verification);
+    success = trialSucceeded(final.verification);
+    tokensOut = stepTokens(final.plan, cell.truth.places);
+    rouge = rougeL(tokensOut, referenceTokens);
+  } else {
+    rouge = rougeL({}, referenceTokens);
+  }
+  trial["miou"] = meanIou(cell.truth.taskObjects(), predictedPositions(outcome->finalPlan));
+  trial["rouge_l"] = rouge;
+  trial["executability"] = exec;
+  trial["success"] = success;
+  trial["tokens_plan"] = tokensOut;
+  trial["reference_findings"] = cell.referenceCheck["findings"];
+  if (persona) {
+    json injected = json::array();
+    const auto& first = outcome->iterations.empty() ? nullptr : &outcome->iterations.front();
+    for (const auto& e : persona->injected()) {
+      bool detected = false;
+      if (first)
+        for (const auto& f : first->verification.findings) detected = detected || plan::findingTypeName(f.type) == e.type;
+      injected.push_back({{"type", e.type}, {"kind", e.kind}, {"detected", detected}, {"fixed", e.fixed}});
+    }
+    trial["injected"] = injected;
+    trial["coordinate_fixes"] = persona->coordinateFixes();
+    trial["first_findings"] = first ? first->verification.findings.size() : 0;
+  }
+  // One session folder per trial, as `groundwork plan` writes it.
+  json session = loop::sessionJson(*outcome);
+  session["task"] = input.task;
+  session["scene"] = fs::absolute(input.sceneRef).string();
+  session["image"] = input.imageRef.empty() ? "" : fs::absolute(input.imageRef).string();
+  session["settings"] = settings.toJson();
+  session["evaluation"] = {{"system", system}, {"backend", o.backend}, {"simulation", persona != nullptr},
+                           {"truth", fs::absolute(cell.dir + "/truth.json").string()}};
+  const std::string sessionDir = o.out + "/sessions/" + id;
+  if (auto st = ensureDirectory(sessionDir); !st) return Error{st.error()};
+  if (auto st = writeFile(sessionDir + "/session.json", session.dump(2) + "\n"); !st) return Error{st.error()};
+  trial["session"] = sessionDir + "/session.json";
+  return trial;
+}
+
+std::string duration(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  return std::to_string(s / 60) + "m" + (s % 60 < 10 ? "0" : "") + std::to_string(s % 60) + "s";
+}
+
+}  // namespace
+
+const std::vector<std::string>& knownSystems() {
+  static const std::vector<std::string> systems = {"grounded", "no-2d", "no-slm", "text-llm", "text-vlm", "text-vlm-cot"};
+  return systems;
+}
+
+std::string paperRowOf(const std::string& system) {
+  if (system == "grounded") return "Ours";
+  if (system == "no-2d") return "Ours (-2D Prompt)";
+  if (system == "no-slm") return "Ours (-SLM)";
+  if (system == "text-llm") return "Text-guided LLM";
+  if (system == "text-vlm") return "Text-guided VLM";
+  if (system == "text-vlm-cot") return "Text-guided VLM (COT)";
+  return "";
+}
+
+Result<json> runCampaign(const CampaignOptions& o) {
+  for (int t : o.tasks)
+    if (t < 1 || t > 4) return makeError("eval: tasks are 1, 2, 3 and 4, not " + std::to_string(t));
+  for (const auto& s : o.systems)
+    if (paperRowOf(s).empty()) return makeError("eval: unknown system '" + s + "'");
+  if (o.trials < 1) return makeError("eval: at least one trial per task");
+  if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) return makeError("eval: the shard must be K/N with 1 <= K <= N");
+  if (auto st = ensureDirectory(o.out + "/trials"); !st) return Error{st.error()};
+  plan::VerifierSettings vs;
+  vs.reachable = robot::reachabilityCheck(std::make_shared<robot::ArmModel>(robot::ArmModel::panda()));
+  struct Job {
+    int task;
+    std::uint64_t seed;
+  };
+  std::vector<Job> jobs;
+  long index = 0;
+  for (int task : o.tasks)
+    for (int t = 0; t < o.trials; ++t, ++index)
+      if (index % o.shards == o.shard - 1) jobs.push_back({task, o.seed + static_cast<std::uint64_t>(t)});
+  const std::size_t total = jobs.size() * o.systems.size();
+  std::size_t done = 0, ran = 0;
+  const auto started = std::chrono::steady_clock::now();
+  for (const auto& job : jobs) {
+    std::optional<Cell> cell;
+    for (const auto& system : o.systems) {
+      const std::string id = cellId(job.task, job.seed) + "_" + system;
+      const std::string file = o.out + "/trials/" + id + ".json";
+      ++done;
+      if (fs::exists(file)) {
+        auto text = readFile(file);
+        if (text && !json::parse(*text, nullptr, false).is_discarded()) continue;  // resumed
+      }
+      if (!cell) {
+        auto prepared = prepareCell(job.task, job.seed, o, vs);
+        if (!prepared) return Error{prepared.error()};
+        cell = std::move(prepared).value();
+      }
+      auto trial = runTrial(*cell, system, o, vs, id);
+      if (!trial) return Error{trial.error()};
+      if (auto st = writeFile(file, trial->dump(1) + "\n"); !st) return Error{st.error()};
+      ++ran;
+      if (o.progress) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const double eta = elapsed / static_cast<double>(ran) * static_cast<double>(total - done);
+        o.progress("[" + std::to_string(done) + "/" + std::to_string(total) + "] " + id + ": " +
+                   (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success" : ", failed") +
+                   "; elapsed " + duration(elapsed) + ", ETA " + duration(eta));
+      }
+    }
+  }
+  return summariseCampaign(o.out, o.paperTable);
+}
+
+}  // namespace gw::eval

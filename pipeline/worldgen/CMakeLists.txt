@@ -1,0 +1,7 @@
+# worldgen: synthetic work cells with exact ground truth. Analytic shapes (a table, a headphone, a
+# headphone stand, distractors, a hand) posed from a seed, a CPU ray caster giving RGB, depth and
+# instance labels (optionally with Kinect-like noise, or a spinning LiDAR scan), written as an
+# ordinary scene input plus truth.json. OpenCV only encodes the PNG files; no Qt.
+gw_add_stage(worldgen
+  SOURCES shapes.cpp cell.cpp render.cpp writer.cpp
+  LINKS gw_core opencv_core opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,40 @@
+// Writes a synthetic work cell as an ordinary scene input that `perceive`, `plan` and the
+// workbench open like real data (DIR/scene.json with rgb.png, 16-bit depth.png and its scale,
+// the intrinsics, camera_to_base, labels.png and the object names), optionally a LiDAR scan
+// (DIR/lidar.bin, KITTI layout, and DIR/scene_lidar.json), and DIR/truth.json with the exact
+// ground truth. The same options give the same bytes.
+#pragma once
+
+#include "core/result.h"
+#include "worldgen/cell.h"
+#include "worldgen/render.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace gw::worldgen {
+
+inline constexpr double kDepthScale = 5000.0;   // depth.png value / 5000 = metres (0.2 mm steps)
+inline constexpr double kTruthVoxelM = 0.005;   // truth.json keeps one exact surface point per 5 mm voxel
+
+struct WorldgenOptions {
+  int task = 1;
+  std::uint64_t seed = 0;
+  bool kinectNoise = false;
+  bool lidar = false;
+  LidarSpec lidarSpec = defaultLidar();
+};
+
+// truth.json: {"task", "seed", "task_text", "phrasing", "noise", "objects": [{"name", "label",
+// "fragile", "pose" (4x4, base frame), "points" ([[x, y, z], ...]: the visible surface, one exact
+// point per 5 mm voxel), "reference_point" (the visible surface point nearest the mask's
+// centroid: where a perfect marker lies), "grasp_points", "extent" {"min", "max"} (of the
+// visible points), "pixels"}], "hook" (top of the stand's hook at the start), "destination",
+// "hand", "goal", "reference_plan", "places" [{"name", "point"}], "camera" {...}}.
+nlohmann::json truthJson(const WorkCell& cell, const RenderedView& view, bool noisy);
+
+Status writeWorkCell(const WorldgenOptions& options, const std::string& dir);
+
+}  // namespace gw::worldgen

@@ -1,0 +1,178 @@
+// A small end-to-end campaign: generated cells perceived and planned by the offline planner for
+// the paper's four tasks, the ablation rows, resume, shards and their merge, a persona (a
+// simulated planner) whose injected errors the verifier catches, and the openai backend against a
+// local OpenAI-compatible server.
+#include "eval/campaign.h"
+#include "support/scripted_server.h"
+#include "worldgen/cell.h"
+
+#include <QtTest/QtTest>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using namespace gw;
+using nlohmann::json;
+
+namespace {
+
+std::string scratch(const std::string& name) {
+  const fs::path dir = fs::path(GW_TEST_TMP) / name;
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::string paperTable() { return std::string(GW_DATA_DIR) + "/../paper/table.json"; }
+
+std::size_t trialFiles(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "trials")) n += e.path().extension() == ".json";
+  return n;
+}
+
+}  // namespace
+
+class CampaignTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void the_offline_planner_completes_all_four_tasks_and_the_ablation_without_2d_fails() {
+    eval::CampaignOptions o;
+    o.tasks = {1, 2, 3, 4};
+    o.trials = 2;
+    o.systems = {"grounded", "no-2d", "no-slm"};
+    o.out = scratch("offline");
+    o.paperTable = paperTable();
+    std::vector<std::string> lines;
+    o.progress = [&](const std::string& l) { lines.push_back(l); };
+    auto results = eval::runCampaign(o);
+    QVERIFY2(results.ok(), results.error().c_str());
+    QCOMPARE((*results)["trials"].size(), std::size_t(24));
+    QCOMPARE(lines.size(), std::size_t(24));
+    QVERIFY(lines.back().find("ETA") != std::string::npos);
+    for (int task = 1; task <= 4; ++task) {
+      const std::string key = "task" + std::to_string(task);
+      const json& grounded = (*results)["table"]["grounded"][key];
+      QVERIFY2(grounded["tsr"].get<double>() == 1.0, (*results)["table"].dump().c_str());
+      QCOMPARE(grounded["executability"].get<double>(), 1.0);
+      QVERIFY(grounded["rouge_l"].get<double>() > 0.99);
+      QVERIFY(grounded["miou"].get<double>() > 0.3);
+      QCOMPARE((*results)["table"]["no-2d"][key]["tsr"].get<double>(), 0.0);
+      QCOMPARE((*results)["table"]["no-slm"][key]["tsr"].get<double>(), 1.0);
+    }
+    for (const auto& t : (*results)["trials"]) {
+      QVERIFY(t["model"].get<std::string>().find("not a model") != std::string::npos);
+      QVERIFY(fs::exists(t["session"].get<std::string>()));
+      QVERIFY(t["reference_findings"].empty());
+    }
+    // The ablation without 2D prompt synthesis ends at once: the planner names what it cannot read.
+    const json& blind = (*results)["trials"][1];
+    QCOMPARE(blind["system"].get<std::string>(), std::string("no-2d"));
+    QCOMPARE(blind["iterations"].get<int>(), 1);
+    std::ifstream table(o.out + "/table.md");
+    const std::string md((std::istreambuf_iterator<char>(table)), std::istreambuf_iterator<char>());
+    QVERIFY(md.find("| grounded (measured, offline) |") != std::string::npos);
+    if (fs::exists(paperTable())) QVERIFY(md.find("Ours (reported by the paper)") != std::string::npos);
+    QVERIFY(fs::exists(o.out + "/results.json"));
+    QVERIFY(fs::file_size(o.out + "/table.png") > 1000);
+
+    // A rerun into the same folder runs nothing again.
+    const auto before = fs::last_write_time(fs::path(o.out) / "trials" / "task1_seed1_grounded.json");
+    lines.clear();
+    auto again = eval::runCampaign(o);
+    QVERIFY(again.ok());
+    QVERIFY(lines.empty());
+    QCOMPARE(fs::last_write_time(fs::path(o.out) / "trials" / "task1_seed1_grounded.json"), before);
+    QCOMPARE((*again)["table"], (*results)["table"]);
+  }
+
+  void two_shards_merge_into_the_whole_campaign() {
+    eval::CampaignOptions o;
+    o.tasks = {1, 4};
+    o.trials = 2;
+    o.systems = {"grounded"};
+    o.seed = 40;
+    std::vector<std::string> dirs;
+    for (int k = 1; k <= 2; ++k) {
+      o.shard = k;
+      o.shards = 2;
+      o.out = scratch("shard" + std::to_string(k));
+      QVERIFY(eval::runCampaign(o).ok());
+      QCOMPARE(trialFiles(o.out), std::size_t(2));
+      dirs.push_back(o.out);
+    }
+    auto merged = eval::mergeCampaigns(dirs, scratch("merged"), "");
+    QVERIFY2(merged.ok(), merged.error().c_str());
+    QCOMPARE((*merged)["trials"].size(), std::size_t(4));
+    QCOMPARE((*merged)["table"]["grounded"]["task1"]["n"].get<int>(), 2);
+    QVERIFY(!eval::mergeCampaigns({scratch("not_there")}, scratch("merged2"), "").ok());
+  }
+
+  void the_verifier_catches_every_error_a_persona_injects_and_the_output_says_simulation() {
+    eval::CampaignOptions o;
+    o.tasks = {1, 2, 3, 4};
+    o.trials = 4;
+    o.systems = {"grounded", "no-slm"};
+    o.backend = "persona";
+    eval::PersonaSpec persona;
+    persona.name = "always-wrong";
+    persona.errors = {{"parameter", 1.0 / 3}, {"logic", 1.0 / 3}, {"constraint", 1.0 / 3}};  // one in every plan
+    persona.fixProbability = 1.0;
+    o.persona = persona;
+    o.out = scratch("persona");
+    auto results = eval::runCampaign(o);
+    QVERIFY2(results.ok(), results.error().c_str());
+    const json& v = (*results)["verifier"];
+    for (const char* type : {"parameter", "logic", "constraint"}) QCOMPARE(v["recall"][type].get<double>(), 1.0);
+    QCOMPARE(v["false_alarm_rate"].get<double>(), 0.0);
+    QVERIFY((*results)["simulation"].get<bool>());
+    for (int task = 1; task <= 4; ++task) {
+      const std::string key = "task" + std::to_string(task);
+      QCOMPARE((*results)["table"]["no-slm"][key]["tsr"].get<double>(), 0.0);  // one shot keeps every error
+      QVERIFY((*results)["table"]["grounded"][key]["tsr"].get<double>() > 0.0);
+    }
+    std::ifstream table(o.out + "/table.md");
+    const std::string md((std::istreambuf_iterator<char>(table)), std::istreambuf_iterator<char>());
+    QVERIFY(md.find("SIMULATION") != std::string::npos);
+    for (const auto& t : (*results)["trials"]) QVERIFY(t["model"].get<std::string>().find("SIMULATION") != std::string::npos);
+  }
+
+  void the_openai_backend_runs_against_a_local_server() {
+    // The server answers every call with the reference plan of the cell the campaign generates.
+    const auto cell = worldgen::makeWorkCell(1, 7);
+    const json completion = {{"id", "chatcmpl-1"}, {"object", "chat.completion"}, {"model", "local-test"},
+                             {"choices", {{{"index", 0}, {"finish_reason", "stop"},
+                                           {"message", {{"role", "assistant"}, {"content", cell.referencePlan.dump()}}}}}},
+                             {"usage", {{"prompt_tokens", 100}, {"completion_tokens", 50}, {"total_tokens", 150}}}};
+    test::ScriptedServer server;
+    QVERIFY(server.listening());
+    test::ScriptedReply reply;
+    reply.headers = {{"Content-Type", "application/json"}};
+    reply.body = completion.dump();
+    server.setFallback(reply);
+    eval::CampaignOptions o;
+    o.tasks = {1};
+    o.seed = 7;
+    o.systems = {"grounded"};
+    o.backend = "openai";
+    o.http.kind = "openai";
+    o.http.baseUrl = server.baseUrl() + "/v1";
+    o.http.model = "local-test";
+    o.http.apiKey = "test-key";
+    o.http.timeoutS = 20;
+    o.out = scratch("openai");
+    auto results = eval::runCampaign(o);
+    QVERIFY2(results.ok(), results.error().c_str());
+    const json& trial = (*results)["trials"][0];
+    QCOMPARE(trial["backend"].get<std::string>(), std::string("openai"));
+    QVERIFY2(trial["success"].get<bool>(), trial.dump().c_str());
+    QCOMPARE(trial["tokens"].get<int>(), 150);
+    QVERIFY(server.requestCount() >= 1);
+    const auto body = json::parse(server.requests().front().body);
+    QVERIFY(body.dump().find("image_url") != std::string::npos);  // the annotated image went along
+  }
+};
+
+QTEST_GUILESS_MAIN(CampaignTest)
+#include "campaign_test.moc"
