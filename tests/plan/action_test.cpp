@@ -48,6 +48,8 @@ class ActionTest : public QObject {
     row("case and underscores", "Move_To([0.4, 0.2, 0.3])", "move_to([0.4, 0.2, 0.3])");
     row("speed unit", "move_to([0.4, 0.2, 0.3], speed=50 mm/s)", "move_to([0.4, 0.2, 0.3], speed=0.05)");
     row("exponent", "move_to([4e-1, 2E-1, 0.3])", "move_to([0.4, 0.2, 0.3])");
+    // Found by fuzzing: the axis was normalised again after the round trip through the text.
+    row("axis normalised once", "rotatE(axis=[0, 8, 2],angle= 3)", "rotate([0, 0.970143, 0.242536], 3)");
   }
 
   void accepted_forms_parse_to_the_same_action() {
