@@ -4,6 +4,7 @@
 #include "core/json_limits.h"
 #include "models/answer.h"
 #include "models/base64.h"
+#include "models/reply_fields.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -108,31 +109,41 @@ json recordedCallToJson(const RecordedCall& call) {
   return j;
 }
 
+// Every field read with its type checked: a recording edited by hand into other types is an
+// error naming the field, never an exception.
 Result<RecordedCall> recordedCallFromJson(const json& j, const std::string& where) {
   if (!j.is_object()) return makeError(where + ": a call must be an object");
   RecordedCall call;
-  try {
-    ChatReply& r = call.reply;
-    r.backend = j.at("backend").get<std::string>();
-    r.model = j.at("model").get<std::string>();
-    call.chatRequest = j.at("chat_request");
-    r.request = j.value("request", json());
-    r.parsed = j.value("parsed", json());
-    r.answerError = j.value("answer_error", std::string());
-    r.latencyMs = j.value("latency_ms", 0.0);
-    const json usage = j.value("usage", json::object());
-    r.usage.promptTokens = usage.value("prompt_tokens", 0);
-    r.usage.completionTokens = usage.value("completion_tokens", 0);
-    call.error = j.value("error", std::string());
-    if (j.contains("raw_base64")) {
-      auto bytes = base64Decode(j["raw_base64"].get<std::string>());
-      if (!bytes) return makeError(where + ": raw_base64 is not base64");
-      r.raw = std::move(*bytes);
-    } else {
-      r.raw = j.value("raw", std::string());
-    }
-  } catch (const json::exception& e) {
-    return makeError(where + ": " + e.what());
+  ChatReply& r = call.reply;
+  ReplyFields f;
+  const auto backend = f.text(j, "backend", "backend");
+  const auto model = f.text(j, "model", "model");
+  if (f.ok() && (!backend || !model || !j.contains("chat_request")))
+    return makeError(where + ": a call needs \"backend\", \"model\" and \"chat_request\"");
+  r.backend = backend.value_or("");
+  r.model = model.value_or("");
+  if (j.contains("chat_request")) call.chatRequest = j["chat_request"];
+  r.request = j.value("request", json());
+  r.parsed = j.value("parsed", json());
+  r.answerError = f.text(j, "answer_error", "answer_error").value_or("");
+  if (const auto it = j.find("latency_ms"); it != j.end() && !it->is_null()) {
+    if (it->is_number()) r.latencyMs = it->get<double>();
+    else f.wrongType("latency_ms", *it, "a number");
+  }
+  if (const json* usage = f.object(j, "usage", "usage")) {
+    r.usage.promptTokens = f.count(*usage, "prompt_tokens", "usage.prompt_tokens").value_or(0);
+    r.usage.completionTokens = f.count(*usage, "completion_tokens", "usage.completion_tokens").value_or(0);
+  }
+  call.error = f.text(j, "error", "error").value_or("");
+  const auto encoded = f.text(j, "raw_base64", "raw_base64");
+  const auto raw = f.text(j, "raw", "raw");
+  if (!f.ok()) return makeError(where + ": " + f.problem());
+  if (encoded) {
+    auto bytes = base64Decode(*encoded);
+    if (!bytes) return makeError(where + ": raw_base64 is not base64");
+    r.raw = std::move(*bytes);
+  } else {
+    r.raw = raw.value_or("");
   }
   return call;
 }
@@ -141,8 +152,8 @@ Result<std::vector<RecordedCall>> loadSession(const std::string& path) {
   auto text = readFile(path, kMaxSessionBytes);
   if (!text) return Error{text.error()};
   auto parsed = parseJsonBounded(*text, path, 256);  // recordings hold request bodies and schemas
-  if (!parsed) return Error{parsed.error()};
-  const json& doc = *parsed;
+  if (!parsed && parsed.error().find("nested more than") != std::string::npos) return Error{parsed.error()};
+  const json doc = parsed ? std::move(parsed).value() : json();
   if (!doc.is_object()) return makeError(path + ": not a JSON session file");
   if (doc.value("format", "") != kFormat) return makeError(path + ": not a Groundwork session (format is not '" + std::string(kFormat) + "')");
   if (doc.value("version", 0) != kVersion)

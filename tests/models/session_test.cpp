@@ -11,6 +11,8 @@
 
 #include <QtTest/QtTest>
 
+#include <algorithm>
+
 #include <filesystem>
 
 using gw::test::ScriptedServer;
@@ -224,6 +226,26 @@ void SessionTest::broken_session_files_are_refused_with_a_reason_data() {
   QTest::newRow("bad base64")
       << R"({"format":"groundwork-session","version":1,"calls":[{"backend":"o","model":"m","chat_request":{},"raw_base64":"!!"}]})"
       << "not base64";
+  // A recording edited by hand: each field of a call given another type names the field.
+  const std::string call = R"({"backend":"o","model":"m","chat_request":{},"raw":"{}","usage":{"prompt_tokens":1}})";
+  const std::vector<std::pair<std::string, std::string>> wrong = {
+      {"/backend", "5"},          {"/model", "[1]"},           {"/answer_error", "5"},
+      {"/latency_ms", "\"slow\""}, {"/usage", "\"many\""},       {"/usage/prompt_tokens", "\"x\""},
+      {"/usage/completion_tokens", "-3"}, {"/error", "{}"},     {"/raw", "true"},
+      {"/raw_base64", "7"}};
+  for (const auto& [pointer, value] : wrong) {
+    nlohmann::json c = nlohmann::json::parse(call);
+    c[nlohmann::json::json_pointer(pointer)] = nlohmann::json::parse(value);
+    const nlohmann::json doc = {{"format", "groundwork-session"}, {"version", 1}, {"calls", {c}}};
+    std::string field = pointer.substr(1);
+    std::replace(field.begin(), field.end(), '/', '.');
+    QTest::addRow("%s is %s", field.c_str(), value.c_str())
+        << QString::fromStdString(doc.dump()) << QString::fromStdString(field + " is ");
+  }
+  QTest::newRow("nested 100000 deep")
+      << QString::fromStdString(R"({"format":"groundwork-session","version":1,"calls":)" + std::string(100000, '[') +
+                                std::string(100000, ']') + "}")
+      << "nested more than";
 }
 
 void SessionTest::broken_session_files_are_refused_with_a_reason() {
