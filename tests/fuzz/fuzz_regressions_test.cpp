@@ -1,0 +1,124 @@
+// Every input a fuzz target ever crashed on (fuzz/regressions/<target>/*) goes through the same
+// harness again in the normal build: the parser must now return, with its result or an error,
+// and the harness's own checks (round trips, chunking independence) must hold. The harnesses are
+// compiled in here with their libFuzzer entry points renamed, so they also stay buildable with g++.
+
+// First: this harness opens the rosbridge classes' private members to itself (see the file).
+#define LLVMFuzzerTestOneInput fuzzRosStatus
+#include "../../fuzz/fuzz_ros_status.cpp"
+#undef LLVMFuzzerTestOneInput
+
+#define GW_FUZZ_SEEDS GW_SOURCE_DIR "/fuzz/seeds"
+#define GW_FUZZ_PROMPTS GW_SOURCE_DIR "/prompts"
+
+#define LLVMFuzzerTestOneInput fuzzAction
+#include "../../fuzz/fuzz_action.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzPlanJson
+#include "../../fuzz/fuzz_plan_json.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzSettings
+#include "../../fuzz/fuzz_settings.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzAnswer
+#include "../../fuzz/fuzz_answer.cpp"
+#undef LLVMFuzzerTestOneInput
+// Qt's `emit` keyword macro would eat the stream parsers' emit() member; Qt code after this
+// file's includes does not use it.
+#undef emit
+#define LLVMFuzzerTestOneInput fuzzSse
+#include "../../fuzz/fuzz_sse.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzNdjson
+#include "../../fuzz/fuzz_ndjson.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzPcd
+#define LLVMFuzzerInitialize initPcd
+#include "../../fuzz/fuzz_pcd.cpp"
+#undef LLVMFuzzerInitialize
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzPly
+#define LLVMFuzzerInitialize initPly
+#include "../../fuzz/fuzz_ply.cpp"
+#undef LLVMFuzzerInitialize
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzKittiBin
+#include "../../fuzz/fuzz_kitti_bin.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzKittiCalib
+#include "../../fuzz/fuzz_kitti_calib.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzScene
+#define LLVMFuzzerInitialize initScene
+#include "../../fuzz/fuzz_scene.cpp"
+#undef LLVMFuzzerInitialize
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzRosMessages
+#include "../../fuzz/fuzz_ros_messages.cpp"
+#undef LLVMFuzzerTestOneInput
+
+#include <QtTest>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+
+namespace {
+
+using Entry = int (*)(const std::uint8_t*, std::size_t);
+
+const std::map<std::string, Entry>& targets() {
+  static const std::map<std::string, Entry> all = {
+      {"action", fuzzAction},       {"plan_json", fuzzPlanJson},       {"settings", fuzzSettings},
+      {"answer", fuzzAnswer},       {"sse", fuzzSse},                  {"ndjson", fuzzNdjson},
+      {"pcd", fuzzPcd},             {"ply", fuzzPly},                  {"kitti_bin", fuzzKittiBin},
+      {"kitti_calib", fuzzKittiCalib}, {"scene", fuzzScene},          {"ros_messages", fuzzRosMessages},
+      {"ros_status", fuzzRosStatus}};
+  return all;
+}
+
+std::string readAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+class FuzzRegressionsTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    initPcd(nullptr, nullptr);
+    initPly(nullptr, nullptr);
+    initScene(nullptr, nullptr);
+  }
+
+  void every_input_that_crashed_a_parser_is_now_handled_data() {
+    QTest::addColumn<QString>("target");
+    QTest::addColumn<QString>("file");
+    const std::filesystem::path root = std::filesystem::path(GW_SOURCE_DIR) / "fuzz" / "regressions";
+    for (const auto& [name, entry] : targets()) {
+      QTest::newRow((name + "/(empty input)").c_str()) << QString::fromStdString(name) << QString();
+      const auto dir = root / name;
+      if (!std::filesystem::is_directory(dir)) continue;
+      for (const auto& file : std::filesystem::directory_iterator(dir))
+        QTest::newRow((name + "/" + file.path().filename().string()).c_str())
+            << QString::fromStdString(name) << QString::fromStdString(file.path().string());
+    }
+  }
+
+  void every_input_that_crashed_a_parser_is_now_handled() {
+    QFETCH(QString, target);
+    QFETCH(QString, file);
+    const std::string bytes = file.isEmpty() ? std::string() : readAll(file.toStdString());
+    // A parser that still fails its harness's checks aborts here, naming the row.
+    QCOMPARE(targets().at(target.toStdString())(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                               bytes.size()),
+             0);
+  }
+};
+
+QTEST_GUILESS_MAIN(FuzzRegressionsTest)
+#include "fuzz_regressions_test.moc"
