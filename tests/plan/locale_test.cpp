@@ -5,6 +5,7 @@
 // the C locale. The code is tested here without any process-wide locale pinning (the groundwork
 // executable also pins LC_NUMERIC to "C", which the command-line tests cover).
 #include "core/files.h"
+#include "core/numbers.h"
 #include "markers/markers.h"
 #include "models/offline_planner.h"
 #include "plan/action.h"
