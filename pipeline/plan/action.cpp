@@ -257,10 +257,12 @@ class Binder {
       return true;
     }
     if (!vector3(v, Unit::None, "the axis", axis)) return false;
-    if (axis.norm() < 1e-9) return fail("argument_type", v.column, "the axis must not be zero");
+    // stableNorm: a component near the double range (1e308) must not overflow the length.
+    const double length = axis.stableNorm();
+    if (!(length >= 1e-9)) return fail("argument_type", v.column, "the axis must not be zero");
     // An axis already of unit length to the canonical text's 6 digits is kept as written, so
     // that formatAction's text parses back to exactly the same text.
-    if (std::abs(axis.norm() - 1.0) > 1e-6) axis.normalize();
+    if (std::abs(length - 1.0) > 1e-6) axis /= length;
     return true;
   }
 
