@@ -91,18 +91,33 @@ Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t
   if (auto st = checkReadableFile(path, maxBytes); !st) return Error{st.error()};
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, dataType = 0;
+  unsigned int dataIndex = 0;
   try {
-    if (reader.readHeader(path, header) < 0 || header.fields.empty())
+    if (reader.readHeader(path, header, origin, orientation, version, dataType, dataIndex) < 0 ||
+        header.fields.empty())
       return makeError(path + ": not a readable PCD file (bad or missing header)");
   } catch (const std::exception& e) {
     return makeError(path + ": not a readable PCD file (" + e.what() + ")");
   }
-  const std::uint64_t bytes =
-      std::uint64_t(header.width) * header.height * std::max<std::uint32_t>(header.point_step, 1);
+  const std::uint64_t points = std::uint64_t(header.width) * header.height;
+  const std::uint64_t bytes = points * std::max<std::uint32_t>(header.point_step, 1);
   if (bytes > maxBytes)
     return makeError(path + ": header declares " + std::to_string(header.width) + "x" +
                      std::to_string(header.height) +
                      " points, more than this reader accepts (corrupt header?)");
+  // The points must fit the file before PCL allocates and parses them: binary data as it is,
+  // ASCII at two characters a point at least, binary_compressed at LZF's best ratio (under 100:1).
+  const std::uint64_t fileBytes = std::filesystem::file_size(path);
+  const bool fits = dataType == 0   ? points * 2 <= fileBytes
+                    : dataType == 1 ? bytes <= fileBytes - std::min<std::uint64_t>(dataIndex, fileBytes)
+                                    : bytes <= fileBytes * 100;
+  if (!fits)
+    return makeError(path + ": header declares " + std::to_string(header.width) + "x" +
+                     std::to_string(header.height) + " points, more than the " +
+                     std::to_string(fileBytes) + "-byte file holds (truncated or corrupt)");
   return header;
 }
 
