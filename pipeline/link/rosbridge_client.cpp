@@ -198,9 +198,11 @@ void RosbridgeClient::onBinary(const QByteArray& bytes) {
 }
 
 void RosbridgeClient::handleFrame(const std::string& text) {
-  auto parsed = parseJsonBounded(text, "a message of " + std::to_string(text.size()) + " bytes");
+  auto parsed = parseJsonBounded(text, "a message");
   if (!parsed) {
-    ignoreFrame(q(parsed.error()));
+    const bool deep = parsed.error().find("nested more than") != std::string::npos;
+    ignoreFrame("a message that is not JSON (" + QString::number(text.size()) + " bytes" +
+                (deep ? QString(", nested more than %1 levels deep").arg(kMaxJsonDepth) : QString()) + ")");
     return;
   }
   const nlohmann::json& frame = *parsed;

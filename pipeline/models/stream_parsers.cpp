@@ -2,7 +2,7 @@
 
 namespace gw {
 
-bool LineSplitter::emit() {
+bool LineSplitter::emitLine() {
   std::string line;
   line.swap(line_);
   return onLine_(line);
@@ -17,7 +17,7 @@ bool LineSplitter::feed(const char* data, std::size_t size) {
     }
     if (c == '\n' || c == '\r') {
       pendingCr_ = c == '\r';
-      if (!emit()) return false;
+      if (!emitLine()) return false;
       continue;
     }
     if (line_.size() >= maxLine_) {
@@ -31,7 +31,7 @@ bool LineSplitter::feed(const char* data, std::size_t size) {
 
 bool LineSplitter::finish() {
   if (line_.empty()) return true;
-  return emit();
+  return emitLine();
 }
 
 SseParser::SseParser(EventHandler onEvent)

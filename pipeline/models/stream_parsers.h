@@ -22,7 +22,7 @@ class LineSplitter {
   void reset() { line_.clear(), pendingCr_ = false, overflowed_ = false; }
 
  private:
-  bool emit();
+  bool emitLine();  // not emit(): Qt defines that word as a macro
   LineHandler onLine_;
   std::size_t maxLine_;
   std::string line_;
