@@ -110,6 +110,11 @@ class RosbridgeExecutorTest : public QObject {
     QCOMPARE(planJson["task_steps"].size(), std::size_t(4));
     QCOMPARE(planJson["task_steps"][1]["action"].get<std::string>(),
              std::string("grasp('mug', force=5)"));
+    // Each move_to carries its resolved target with its step id; other steps carry none.
+    QCOMPARE(planJson["task_steps"][0]["step_id"].get<std::string>(), std::string("1"));
+    QCOMPARE(planJson["task_steps"][0]["target"], nlohmann::json::array({0.40, 0.10, 0.20}));
+    QCOMPARE(planJson["task_steps"][2]["target"], nlohmann::json::array({0.30, -0.20, 0.25}));
+    QVERIFY(!planJson["task_steps"][1].contains("target"));
 
     const auto targets = rig.server.published("/groundwork/targets");
     QCOMPARE(int(targets.size()), 1);
