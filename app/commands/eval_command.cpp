@@ -82,6 +82,7 @@ int runEval(int argc, char** argv) {
       {"shard", "Run only shard K of N (cells k with k mod N = K - 1).", "K/N", "1/1"},
       {"noise", "Depth noise of the generated cells: none (default) or kinect.", "none|kinect", "none"},
       {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
+      {"jobs", "Work cells generated and run at once (default 0: one per core).", "N", "0"},
       {"paper", "The paper's table.json (default ../shared/paper/table.json when present).", "FILE"},
       {"out", "Output folder (a rerun into it resumes).", "DIR"},
   });
@@ -142,6 +143,9 @@ int runEval(int argc, char** argv) {
   if (noise != "none" && noise != "kinect") return usage("--noise: none or kinect, not '" + noise + "'");
   o.kinectNoise = noise == "kinect";
   o.promptsDir = opt(p, "prompts");
+  auto jobs = parseInteger(opt(p, "jobs"));
+  if (!jobs || *jobs < 0 || *jobs > 256) return usage("--jobs: a whole number in [0, 256]");
+  o.jobs = static_cast<int>(*jobs);
   o.paperTable = paperTable(p);
   o.progress = progress;
   auto results = eval::runCampaign(o);

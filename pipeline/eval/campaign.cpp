@@ -14,7 +14,10 @@
 #include "sensors/scene_description.h"
 #include "worldgen/writer.h"
 
+#include <atomic>
 #include <chrono>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <memory>
 
@@ -268,9 +271,8 @@ Result<json> runCampaign(const CampaignOptions& o) {
     if (paperRowOf(s).empty()) return makeError("eval: unknown system '" + s + "'");
   if (o.trials < 1) return makeError("eval: at least one trial per task");
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) return makeError("eval: the shard must be K/N with 1 <= K <= N");
+  if (o.jobs < 0 || o.jobs > 256) return makeError("eval: the number of jobs must be between 0 (one per core) and 256");
   if (auto st = ensureDirectory(o.out + "/trials"); !st) return Error{st.error()};
-  plan::VerifierSettings vs;
-  vs.reachable = robot::reachabilityCheck(std::make_shared<robot::ArmModel>(robot::ArmModel::panda()));
   struct Job {
     int task;
     std::uint64_t seed;
@@ -281,36 +283,70 @@ Result<json> runCampaign(const CampaignOptions& o) {
     for (int t = 0; t < o.trials; ++t, ++index)
       if (index % o.shards == o.shard - 1) jobs.push_back({task, o.seed + static_cast<std::uint64_t>(t)});
   const std::size_t total = jobs.size() * o.systems.size();
+  std::atomic<std::size_t> nextJob{0};
   std::size_t done = 0, ran = 0;
+  std::mutex lock;  // guards done, ran, failure and the progress callback
+  std::string failure;
   const auto started = std::chrono::steady_clock::now();
-  for (const auto& job : jobs) {
-    std::optional<Cell> cell;
-    for (const auto& system : o.systems) {
-      const std::string id = cellId(job.task, job.seed) + "_" + system;
-      const std::string file = o.out + "/trials/" + id + ".json";
-      ++done;
-      if (fs::exists(file)) {
-        auto text = readFile(file);
-        if (text && !json::parse(*text, nullptr, false).is_discarded()) continue;  // resumed
+  // One work cell at a time per worker: generate, perceive, then every system's trial on it.
+  auto worker = [&]() {
+    plan::VerifierSettings vs;  // each worker its own arm model: the IK solver keeps state
+    vs.reachable = robot::reachabilityCheck(std::make_shared<robot::ArmModel>(robot::ArmModel::panda()));
+    for (std::size_t j = nextJob++; j < jobs.size(); j = nextJob++) {
+      {
+        std::lock_guard<std::mutex> guard(lock);
+        if (!failure.empty()) return;
       }
-      if (!cell) {
-        auto prepared = prepareCell(job.task, job.seed, o, vs);
-        if (!prepared) return Error{prepared.error()};
-        cell = std::move(prepared).value();
-      }
-      auto trial = runTrial(*cell, system, o, vs, id);
-      if (!trial) return Error{trial.error()};
-      if (auto st = writeFile(file, trial->dump(1) + "\n"); !st) return Error{st.error()};
-      ++ran;
-      if (o.progress) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        const double eta = elapsed / static_cast<double>(ran) * static_cast<double>(total - done);
-        o.progress("[" + std::to_string(done) + "/" + std::to_string(total) + "] " + id + ": " +
-                   (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success" : ", failed") +
-                   "; elapsed " + duration(elapsed) + ", ETA " + duration(eta));
+      std::optional<Cell> cell;
+      for (const auto& system : o.systems) {
+        const std::string id = cellId(jobs[j].task, jobs[j].seed) + "_" + system;
+        const std::string file = o.out + "/trials/" + id + ".json";
+        bool resumed = false;
+        if (fs::exists(file)) {
+          auto text = readFile(file);
+          resumed = text && !json::parse(*text, nullptr, false).is_discarded();
+        }
+        Result<json> trial = json();
+        if (!resumed) {
+          if (!cell) {
+            auto prepared = prepareCell(jobs[j].task, jobs[j].seed, o, vs);
+            if (!prepared) {
+              std::lock_guard<std::mutex> guard(lock);
+              failure = prepared.error();
+              return;
+            }
+            cell = std::move(prepared).value();
+          }
+          trial = runTrial(*cell, system, o, vs, id);
+          if (trial) {
+            if (auto st = writeFile(file, trial->dump(1) + "\n"); !st) trial = Error{st.error()};
+          }
+        }
+        std::lock_guard<std::mutex> guard(lock);
+        ++done;
+        if (!trial) {
+          failure = trial.error();
+          return;
+        }
+        if (resumed) continue;
+        ++ran;
+        if (o.progress) {
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+          const double eta = elapsed / static_cast<double>(ran) * static_cast<double>(total - done);
+          o.progress("[" + std::to_string(done) + "/" + std::to_string(total) + "] " + id + ": " +
+                     (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success" : ", failed") +
+                     "; elapsed " + duration(elapsed) + ", ETA " + duration(eta));
+        }
       }
     }
-  }
+  };
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers = std::min<std::size_t>(jobs.size(), o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores);
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (!failure.empty()) return makeError(failure);
   return summariseCampaign(o.out, o.paperTable);
 }
 

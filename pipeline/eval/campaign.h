@@ -41,6 +41,7 @@ struct CampaignOptions {
   bool kinectNoise = false;
   std::string promptsDir;
   std::string out;
+  int jobs = 0;            // work cells prepared at once; 0: one per core
   std::string paperTable;  // the paper's table.json; empty: no "reported by the paper" rows
   std::function<void(const std::string& line)> progress;  // one line per trial, with an ETA
 };

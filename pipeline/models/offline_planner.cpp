@@ -115,10 +115,12 @@ class PlanWriter {
     step("move_to(" + pointText(p) + ")");
     last_ = p;
   }
-  // Travel to `p`, rising first where it lies much higher (more than kRiseFirstM), so that the
-  // path does not climb past what stands under it (a stand's hook on the way up to it).
+  // Travel to `p` level: rise first where it lies much higher (more than kRiseFirstM), and go
+  // over at the current height before descending where it lies much lower, so that no path
+  // climbs or dives past what stands under it (a stand's hook next to where the arm is).
   void travelTo(const Eigen::Vector3d& p) {
     if (last_ && p.z() > last_->z() + kRiseFirstM) moveTo({last_->x(), last_->y(), p.z()});
+    if (last_ && p.z() < last_->z() - kRiseFirstM) moveTo({p.x(), p.y(), last_->z()});
     moveTo(p);
   }
   static constexpr double kRiseFirstM = 0.05;

@@ -43,8 +43,8 @@ struct Goal {
 // read as what they stand for (gw::expandAbstractTask): "I want to listen to music" is the
 // headphone on the hand. Clauses joined by "then", "and", ";" or ","; "it" / "them" mean the last
 // object named. Object names match the scene's (plurals and articles ignored).
-// Predicates: On: X's bottom within [-1 cm, tolerance] of Y's top, X's marker over Y's footprint
-// grown by the tolerance. Hang: X's grasp point (the effector where X was released, e.g. the
+// Predicates: On: X's bottom within [-1 cm, tolerance] of Y's top, X's marker or the middle of
+// its extent over Y's footprint grown by the tolerance. Hang: X's grasp point (the effector where X was released, e.g. the
 // headphone's bridge) within [-1 cm, tolerance] of Y's top (the hook), over Y's footprint. At: X's
 // marker, grasp point or bottom centre within the tolerance of the position. Held: X in the
 // closed gripper at the end. Near: X released within 0.15 m of Y's footprint.

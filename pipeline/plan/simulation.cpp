@@ -151,7 +151,10 @@ ClauseCheck checkPlacement(const GoalClause& c, const Scene& scene, const WorldS
   const Support s = supportOf(y, c.kind == GoalKind::In ? 0.01 : tol);
   const Eigen::Vector3d ref = c.kind == GoalKind::Hang && x.graspPoint ? *x.graspPoint : x.position;
   const double height = c.kind == GoalKind::Hang ? ref.z() - s.top : bottomOf(x) - s.top;
-  const bool horizontal = over(s, x.position) || (c.kind == GoalKind::Hang && over(s, ref));
+  // Over the support with its marker, or with the middle of its extent (a marker can sit at an
+  // end of a long object), or for hanging with its grasp point.
+  const bool centred = x.extent && over(s, (x.extent->min + x.extent->max) / 2);
+  const bool horizontal = over(s, x.position) || centred || (c.kind == GoalKind::Hang && over(s, ref));
   if (c.kind == GoalKind::Near) {
     const Eigen::Vector2d p = x.position.head<2>();
     const double d = (p - p.cwiseMax(s.lo).cwiseMin(s.hi)).norm();

@@ -173,10 +173,11 @@ class ReferencePlan {
     step("move_to(" + pointText(p) + ")");
     last_ = p;
   }
-  // Rise first where the next point lies more than 5 cm higher: the path never climbs past the
-  // hook it goes to.
+  // Rise first where the next point lies more than 5 cm higher, go over level first where it lies
+  // more than 5 cm lower: no path climbs or dives past the stand's hook.
   void travel(const Eigen::Vector3d& p) {
     if (last_ && p.z() > last_->z() + 0.05) move({last_->x(), last_->y(), p.z()});
+    if (last_ && p.z() < last_->z() - 0.05) move({p.x(), p.y(), last_->z()});
     move(p);
   }
 

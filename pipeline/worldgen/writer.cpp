@@ -31,7 +31,7 @@ nlohmann::json matrixJson(const Eigen::Isometry3d& t) {
 
 Status writePng(const std::string& path, const cv::Mat& image) {
   try {
-    if (!cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 6})) return makeError(path + ": could not write the PNG file");
+    if (!cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 3})) return makeError(path + ": could not write the PNG file");
   } catch (const cv::Exception& e) {
     return makeError(path + ": could not write the PNG file: " + e.what());
   }

@@ -93,6 +93,7 @@ class CampaignTest : public QObject {
     o.trials = 2;
     o.systems = {"grounded"};
     o.seed = 40;
+    o.jobs = 1;
     std::vector<std::string> dirs;
     for (int k = 1; k <= 2; ++k) {
       o.shard = k;
@@ -105,6 +106,13 @@ class CampaignTest : public QObject {
     auto merged = eval::mergeCampaigns(dirs, scratch("merged"), "");
     QVERIFY2(merged.ok(), merged.error().c_str());
     QCOMPARE((*merged)["trials"].size(), std::size_t(4));
+    // The same campaign in one go, two cells at a time, gives the same table.
+    o.shard = o.shards = 1;
+    o.jobs = 2;
+    o.out = scratch("whole");
+    auto whole = eval::runCampaign(o);
+    QVERIFY(whole.ok());
+    QCOMPARE((*whole)["table"], (*merged)["table"]);
     QCOMPARE((*merged)["table"]["grounded"]["task1"]["n"].get<int>(), 2);
     QVERIFY(!eval::mergeCampaigns({scratch("not_there")}, scratch("merged2"), "").ok());
   }

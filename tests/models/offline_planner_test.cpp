@@ -87,7 +87,8 @@ void OfflinePlannerTest::plans_the_four_headphone_tasks_data() {
   QTest::newRow("3: move the stand, then hang")
       << "move the stand to [0.6, 0.2, 0.0], then hang the headphone on it"
       << "move_to([0.500, 0.300, 0.420])\nmove_to([0.500, 0.300, 0.320])\ngrasp('stand')\nmove_to([0.500, 0.300, 0.420])\n"
-         "move_to([0.600, 0.200, 0.430])\nmove_to([0.600, 0.200, 0.330])\nrelease()\nmove_to([0.600, 0.200, 0.430])\n" +
+         "move_to([0.600, 0.200, 0.430])\nmove_to([0.600, 0.200, 0.330])\nrelease()\nmove_to([0.600, 0.200, 0.430])\n"
+         "move_to([0.400, 0.100, 0.430])\n" +  // over level first, then down to the headphone
              pickHeadphone +
              "move_to([0.400, 0.100, 0.450])\nmove_to([0.600, 0.200, 0.450])\nmove_to([0.600, 0.200, 0.350])\nrelease()\n"
              "move_to([0.600, 0.200, 0.450])\n";
