@@ -115,9 +115,10 @@ Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t
                     : dataType == 1 ? bytes <= fileBytes - std::min<std::uint64_t>(dataIndex, fileBytes)
                                     : bytes <= fileBytes * 100;
   if (!fits)
-    return makeError(path + ": header declares " + std::to_string(header.width) + "x" +
-                     std::to_string(header.height) + " points, more than the " +
-                     std::to_string(fileBytes) + "-byte file holds (truncated or corrupt)");
+    return makeError(path + ": cannot read the point data (header declares " +
+                     std::to_string(header.width) + "x" + std::to_string(header.height) +
+                     " points, more than the " + std::to_string(fileBytes) +
+                     "-byte file holds): file truncated or corrupt");
   return header;
 }
 
