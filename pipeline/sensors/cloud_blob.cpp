@@ -1,10 +1,12 @@
 #include "sensors/cloud_blob.h"
 
 #include "core/files.h"
+#include "core/numbers.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -87,8 +89,53 @@ Result<CloudColumns> extractCloud(const pcl::PCLPointCloud2& blob, bool needColo
   return out;
 }
 
+namespace {
+
+// PCL's readHeader already allocates the cloud its header declares (a 300-byte file can ask for
+// gigabytes), so the declared size is bounded first: by maxBytes and by what the file can hold
+// (binary_compressed at LZF's best ratio, under 100:1).
+Status checkPcdDeclaredSize(const std::string& path, std::uint64_t maxBytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  double width = 0, height = 1, points = 0, pointBytes = 0;
+  std::vector<double> sizes, counts;
+  for (int lines = 0; std::getline(in, line) && lines < 1000; ++lines) {
+    std::istringstream words(line);
+    std::string key;
+    if (!(words >> key) || key[0] == '#') continue;
+    std::vector<double> values;
+    for (std::string word; words >> word;) values.push_back(parseDouble(word).value_or(0.0));
+    const double first = values.empty() ? 0.0 : values.front();
+    if (key == "SIZE") {
+      sizes = values;
+    } else if (key == "COUNT") {
+      counts = values;
+    } else if (key == "WIDTH") {
+      width = first;
+    } else if (key == "HEIGHT") {
+      height = first;
+    } else if (key == "POINTS") {
+      points = first;
+    } else if (key == "DATA") {
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    pointBytes += std::abs(sizes[i]) * (i < counts.size() ? std::max(1.0, std::abs(counts[i])) : 1.0);
+  const double declared = std::max(std::abs(width * height), std::abs(points)) * std::max(pointBytes, 1.0);
+  const double fileBytes = double(std::filesystem::file_size(path));
+  if (!(declared <= double(maxBytes) && declared <= fileBytes * 100))
+    return makeError(path + ": cannot read the point data (the header declares " +
+                     std::to_string(declared / 1e6) + " MB in a " + std::to_string(std::uint64_t(fileBytes)) +
+                     "-byte file): file truncated or corrupt");
+  return {};
+}
+
+}  // namespace
+
 Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t maxBytes) {
   if (auto st = checkReadableFile(path, maxBytes); !st) return Error{st.error()};
+  if (auto st = checkPcdDeclaredSize(path, maxBytes); !st) return Error{st.error()};
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
