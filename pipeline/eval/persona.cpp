@@ -202,8 +202,16 @@ std::vector<PersonaPlanner::Step> PersonaPlanner::build() const {
       const Eigen::Vector3d centre = obstacle->pose.translation();
       const Eigen::Vector3d across = standCarried ? Eigen::Vector3d(obstacle->pose.linear().col(0)) : Eigen::Vector3d::UnitX();
       const double height = 0.15;  // the band's bridge, or the middle of the post
-      const Eigen::Vector3d a = centre - 0.25 * across + Eigen::Vector3d(0, 0, height);
-      const Eigen::Vector3d b = centre + 0.25 * across + Eigen::Vector3d(0, 0, height);
+      // As long as both ends stay in the safe zone (else the error would be a parameter one).
+      auto inside = [](const Eigen::Vector3d& p) { return (p.array() >= 0.01).all() && (p.array() <= 0.99).all(); };
+      double half = 0.25;
+      for (double h = 0.25; h >= 0.18 - 1e-9; h -= 0.01)
+        if (inside(centre - h * across + Eigen::Vector3d(0, 0, height)) && inside(centre + h * across + Eigen::Vector3d(0, 0, height))) {
+          half = h;
+          break;
+        }
+      const Eigen::Vector3d a = centre - half * across + Eigen::Vector3d(0, 0, height);
+      const Eigen::Vector3d b = centre + half * across + Eigen::Vector3d(0, 0, height);
       const auto at = steps.begin() + std::min<std::ptrdiff_t>(grasp + 2, static_cast<std::ptrdiff_t>(steps.size()));
       steps.insert(at, {Step{moveText(a), tag, -1}, Step{moveText(b), tag, -1}});
     } else if (kind == "grasp_release_swapped" && grasp >= 0 && release >= 0) {
