@@ -105,7 +105,7 @@ struct Search {
     json value;
     try {
       value = json::parse(candidate);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
       note(std::string("its JSON does not parse (") + e.what() + ")");
       return false;
     }
