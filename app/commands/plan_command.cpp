@@ -1,11 +1,11 @@
 // `groundwork plan`: runs the supervision loop headless (VLM, verifier, optional supervisor model,
 // up to N_max rounds, fallback, needs_operator), archives every round and writes DIR/session.json.
-#include "archive/recorder.h"
+#include "archive/archive.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
 #include "core/files.h"
-#include "loop/template_prompts.h"
+#include "document/loop_job.h"
 #include "models/backend_factory.h"
 
 #include <QCommandLineParser>
@@ -98,69 +98,26 @@ void printEvent(const loop::LoopEvent& e) {
   std::fflush(stdout);
 }
 
-nlohmann::json backendJson(const BackendConfig& c, const ModelBackend& b) {
-  return {{"kind", c.kind}, {"name", b.name()}, {"model", b.model()}, {"base_url", c.baseUrl}};
-}
-
-int report(const QCommandLineParser& p, const loop::LoopInput& input,
-           const loop::LoopSettings& settings, const loop::LoopOutcome& out,
-           const archive::Archive* store, const archive::ArchiveRecorder* recorder) {
+int report(const QCommandLineParser& p, const document::LoopJob& job, const loop::LoopOutcome& out,
+           const document::LoopJobRecord& record) {
   nlohmann::json session = loop::sessionJson(out);
-  session["task"] = input.task;
-  session["scene"] = input.sceneRef;
-  session["image"] = input.imageRef;
-  session["settings"] = settings.toJson();
-  session["archive"] = recorder ? nlohmann::json{{"path", store->path()}, {"session_id", recorder->sessionId()}}
+  session["task"] = job.task;
+  session["scene"] = job.sceneRef;
+  session["image"] = job.imageRef;
+  session["settings"] = job.settings.toJson();
+  const bool archived = record.sessionId >= 0;
+  session["archive"] = archived ? nlohmann::json{{"path", record.archivePath}, {"session_id", record.sessionId}}
                                 : nlohmann::json();
   const std::string path = opt(p, "out") + "/session.json";
   if (auto st = writeFile(path, session.dump(2) + "\n"); !st) return fail(st.error());
   const nlohmann::json summary = {{"outcome", out.outcome}, {"reason", out.reason},
                                   {"iterations", out.iterations.size()}, {"session", path},
-                                  {"archive_session", recorder ? nlohmann::json(recorder->sessionId()) : nlohmann::json()}};
+                                  {"archive_session", archived ? nlohmann::json(record.sessionId) : nlohmann::json()}};
   std::printf("%s\n", summary.dump().c_str());
   const bool answered = std::any_of(out.iterations.begin(), out.iterations.end(),
                                     [](const loop::Iteration& it) { return !it.reply.raw.empty(); });
   if (!answered && !out.iterations.empty()) return fail(out.reason);
   return 0;
-}
-
-int runPlanWith(const QCommandLineParser& p, const loop::LoopInput& input,
-                const loop::LoopSettings& settings, const BackendConfig& vlmConfig,
-                const std::optional<BackendConfig>& slmConfig) {
-  auto vlm = makeBackend(vlmConfig);
-  if (!vlm) return fail(vlm.error());
-  std::unique_ptr<ModelBackend> slm;
-  if (slmConfig) {
-    auto b = makeBackend(*slmConfig);
-    if (!b) return fail(b.error());
-    slm = std::move(b).value();
-  }
-  auto vlmPrompt = loop::templateVlmPrompt(opt(p, "prompts"), settings.verifier);
-  if (!vlmPrompt) return fail(vlmPrompt.error());
-  auto renderer = loop::templateSupervisorRenderer(opt(p, "prompts"), settings.verifier);
-  if (!renderer) return fail(renderer.error());
-  if (auto st = ensureDirectory(opt(p, "out")); !st) return fail(st.error());
-  std::unique_ptr<archive::Archive> store;
-  std::unique_ptr<archive::ArchiveRecorder> recorder;
-  if (!p.isSet("no-archive")) {
-    auto a = archive::Archive::open(p.isSet("archive") ? opt(p, "archive") : archive::defaultArchivePath());
-    if (!a) return fail(a.error());
-    store = std::move(a).value();
-    nlohmann::json extra = {{"vlm", backendJson(vlmConfig, **vlm)}, {"image", input.imageRef}};
-    if (slm) extra["supervisor"] = backendJson(*slmConfig, *slm);
-    recorder = std::make_unique<archive::ArchiveRecorder>(*store, extra);
-  }
-  loop::LoopCollaborators with;
-  with.vlm = vlm->get();
-  with.slm = slm.get();
-  with.vlmPrompt = *vlmPrompt;
-  with.supervisorPrompt = loop::boundTo(*renderer, *input.scene);
-  with.recorder = recorder.get();
-  with.feedback = recorder.get();
-  if (p.isSet("events")) with.listener = printEvent;
-  auto out = loop::runSupervisionLoop(input, settings, with);
-  if (!out) return fail(out.error());
-  return report(p, input, settings, *out, store.get(), recorder.get());
 }
 
 }  // namespace
@@ -193,17 +150,30 @@ int runPlan(int argc, char** argv) {
 
   auto scene = plan::loadScene(opt(p, "scene"));
   if (!scene) return fail(scene.error());
-  loop::LoopInput input;
-  input.task = opt(p, "task");
-  input.scene = &*scene;
-  input.sceneRef = opt(p, "scene");
+  // The same wiring as the workbench's (document/loop_job.h): backends, prompts, archive record.
+  document::LoopJob job;
+  job.task = opt(p, "task");
+  job.scene = std::move(scene).value();
+  job.sceneRef = opt(p, "scene");
   if (p.isSet("image")) {
     auto image = loadChatImage(opt(p, "image"));
     if (!image) return fail(image.error());
-    input.images.push_back(std::move(image.value()));
-    input.imageRef = opt(p, "image");
+    job.images.push_back(std::move(image.value()));
+    job.imageRef = opt(p, "image");
   }
-  return runPlanWith(p, input, *settings, *vlmConfig, slmConfig);
+  job.settings = *settings;
+  job.vlm = *vlmConfig;
+  job.slm = slmConfig;
+  job.promptsFolder = opt(p, "prompts");
+  if (!p.isSet("no-archive")) job.archivePath = p.isSet("archive") ? opt(p, "archive") : archive::defaultArchivePath();
+  job.archiveRequired = true;
+  job.client = "groundwork plan";
+  if (auto st = ensureDirectory(opt(p, "out")); !st) return fail(st.error());
+  document::LoopJobRecord record;
+  auto out = document::runLoopJob(job, p.isSet("events") ? loop::LoopListener(printEvent) : loop::LoopListener(),
+                                  nullptr, &record);
+  if (!out) return fail(out.error());
+  return report(p, job, *out, record);
 }
 
 }  // namespace gw::app

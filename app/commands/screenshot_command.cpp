@@ -61,9 +61,9 @@ int runScreenshot(int argc, char** argv) {
   if (!ui::renderingAvailable())
     std::fprintf(stderr, "groundwork screenshot: no X display: the 3D view stays empty (use xvfb-run)\n");
   ui::Workbench& wb = window.workbench();
-  if (!wb.open({p.value("scene")})) return fail(wb.status(ui::Component::Sensor).reason.toStdString());
+  if (!wb.open({p.value("scene")})) return fail(wb.status(document::Component::Sensor).reason.toStdString());
   if (!wb.waitUntilIdle(timeoutMs)) return fail("perception took longer than --timeout");
-  if (!wb.scene()) return fail(wb.status(ui::Component::Sensor).reason.toStdString());
+  if (!wb.scene()) return fail(wb.status(document::Component::Sensor).reason.toStdString());
   if (p.isSet("task")) {
     if (!wb.run(p.value("task"))) return fail("the loop could not start on " + p.value("scene").toStdString());
     if (!wb.waitUntilIdle(timeoutMs)) return fail("the loop took longer than --timeout");
@@ -71,7 +71,7 @@ int runScreenshot(int argc, char** argv) {
   if (p.isSet("execute-for")) {
     const double seconds = p.value("execute-for").toDouble(&ok);
     if (!ok || seconds < 0 || seconds > 3600) return usage("--execute-for: simulated seconds in [0, 3600]");
-    if (wb.execution().target().kind != ui::RobotTarget::Kind::Simulated)
+    if (wb.execution().target().kind != document::RobotTarget::Kind::Simulated)
       return usage("--execute-for runs the simulated arm only");
     if (!wb.editing().approveAll() || !wb.send())
       return fail("the plan could not be sent: " + wb.draft().sendBlocker());

@@ -1,6 +1,7 @@
 #include "document/execution_controller.h"
 
 #include "core/sha256.h"
+#include "robot/bound_plan.h"
 
 namespace gw::document {
 namespace {
@@ -71,11 +72,21 @@ QString ExecutionController::targetDescription() const {
 
 Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const plan::Scene& scene,
                                                   const std::string& sceneJson,
-                                                  const std::string& operatorName) {
+                                                  const std::string& operatorName,
+                                                  const nlohmann::json& verifierSettings) {
   if (running_) return makeError("a plan is executing: stop it or wait for its end");
   if (!draft.canSend()) return makeError("not sent: " + draft.sendBlocker());
-  const plan::Plan plan = draft.toPlan();
-  auto approval = robot::makeApproval(plan, sha256Hex(sceneJson), scene.path, operatorName);
+  // The approval binds the plan as parsed: named targets resolved in this scene, every action in
+  // canonical text. That bound plan, not the text as typed, is what the arm runs and is sent.
+  const plan::Plan written = draft.toPlan();
+  auto bound = robot::bindSteps(written, scene);
+  if (!bound) return makeError("not sent: " + bound.error());
+  const plan::Plan plan = robot::boundPlan(written, *bound);
+  robot::ApprovalBinding binding;
+  binding.scene = &scene;
+  binding.arm = arm_ ? arm_->name() : "none";
+  if (!verifierSettings.is_null()) binding.settingsSha256 = robot::approvalSettingsSha256(verifierSettings);
+  auto approval = robot::makeBoundApproval(written, sha256Hex(sceneJson), scene.path, operatorName, binding);
   if (!approval) return Error{approval.error()};
   if (target_.kind == RobotTarget::Kind::Rosbridge && (!client_ || !client_->isConnected()))
     return makeError("not sent: " + targetDescription().toStdString() + " is not connected");
@@ -104,8 +115,13 @@ void ExecutionController::draftChanged(const PlanDraft& draft) {
   const auto granted = authority_.current();
   if (!granted) return;
   std::string why;
-  if (draft.revision() != grantedRevision_ ||
-      !robot::approvalMismatch(draft.toPlan(), *granted).empty())
+  // A bound approval (version 2) holds the hash of the plan as written beside the bound one.
+  const plan::Plan now = draft.toPlan();
+  const bool planChanged = granted->version >= 2
+                               ? robot::planContentHash(now) != granted->sourceSha256 ||
+                                     static_cast<int>(now.steps.size()) != granted->steps
+                               : !robot::approvalMismatch(now, *granted).empty();
+  if (draft.revision() != grantedRevision_ || planChanged)
     why = "the plan or its scene changed after it was sent";
   else if (!draft.canSend())
     why = "a step is no longer approved (" + draft.sendBlocker() + ")";

@@ -49,10 +49,13 @@ class ExecutionController : public QObject {
   QString targetDescription() const;
 
   // Sends the draft's plan if the draft allows it (every step approved at this revision, the
-  // verifier clean), recording the approval under `operatorName` bound to `sceneJson` (the frame's
-  // scene). Returns the approval, or why nothing was sent.
+  // verifier clean), under a bound approval (robot/bound_plan.h): `operatorName`, `sceneJson`
+  // (the frame's scene), the verifier settings in force (plan::toJson) and the arm. What runs and
+  // is sent is the bound plan: canonical action texts, named targets resolved to coordinates.
+  // Returns the approval, or why nothing was sent.
   Result<robot::Approval> send(const PlanDraft& draft, const plan::Scene& scene,
-                               const std::string& sceneJson, const std::string& operatorName);
+                               const std::string& sceneJson, const std::string& operatorName,
+                               const nlohmann::json& verifierSettings = nullptr);
   // The draft changed (after any edit, approval change or scene change): the approval in force
   // holds only while the draft is still the sent plan, fully approved, at the same revision.
   void draftChanged(const PlanDraft& draft);

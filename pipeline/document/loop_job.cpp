@@ -33,7 +33,7 @@ nlohmann::json backendJson(const BackendConfig& c, const ModelBackend& b) {
 }  // namespace
 
 Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListener& listener,
-                                     const CancelFlag* cancel) {
+                                     const CancelFlag* cancel, LoopJobRecord* record) {
   auto vlm = makeBackend(job.vlm);
   if (!vlm) return makeError("the model backend: " + vlm.error());
   UsageObserver observed(**vlm);
@@ -52,6 +52,7 @@ Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListene
   input.scene = &job.scene;
   input.sceneRef = job.sceneRef;
   input.images = job.images;
+  input.imageRef = job.imageRef;
   std::unique_ptr<archive::Archive> store;
   std::unique_ptr<archive::ArchiveRecorder> recorder;
   std::string archiveWarning;
@@ -59,9 +60,12 @@ Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListene
     auto opened = archive::Archive::open(job.archivePath);
     if (opened) {
       store = std::move(opened).value();
-      nlohmann::json extra = {{"vlm", backendJson(job.vlm, **vlm)}, {"client", "groundwork gui"}};
+      nlohmann::json extra = {{"vlm", backendJson(job.vlm, **vlm)}, {"client", job.client}};
+      if (!job.imageRef.empty()) extra["image"] = job.imageRef;
       if (slm) extra["supervisor"] = backendJson(*job.slm, *slm);
       recorder = std::make_unique<archive::ArchiveRecorder>(*store, extra);
+    } else if (job.archiveRequired) {
+      return Error{opened.error()};
     } else {
       archiveWarning = "the archive is not recording: " + opened.error();
     }
@@ -86,6 +90,7 @@ Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListene
     listener(loop::LoopEvent{loop::LoopEventType::Warning, 0, "", {{"text", archiveWarning}}});
   auto outcome = loop::runSupervisionLoop(input, job.settings, with);
   if (outcome && !archiveWarning.empty()) outcome->warnings.push_back(archiveWarning);
+  if (record && recorder) *record = {store->path(), recorder->sessionId()};
   return outcome;
 }
 

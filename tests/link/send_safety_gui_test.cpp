@@ -8,6 +8,7 @@
 #include "plan/verifier.h"
 #include "robot/approval.h"
 #include "robot/arm_model.h"
+#include "robot/bound_plan.h"
 #include "support/rosbridge_test_server.h"
 
 #include <QElapsedTimer>
@@ -291,6 +292,10 @@ class Session {
   struct Run {
     std::string id;  // empty until send() returns
     std::vector<std::string> actions;
+    // What the arm must get for it: the approved plan bound to its scene (canonical action texts,
+    // named targets resolved), and that plan's hash; set when the send is accepted.
+    std::vector<std::string> sent;
+    std::string sentSha;
     bool legitimate = true;  // the oracle allowed the send
     bool stale = false;      // a stale-making action came while it ran
     bool ended = false;
@@ -455,7 +460,7 @@ void Session::send() {
   if (!wasRunning) {  // steps may start inside send(): they belong to the new run
     std::vector<std::string> drafted;
     for (const auto& s : draft_.toPlan().steps) drafted.push_back(s.actionText);
-    runs_.push_back(Run{"", legitimate ? oracle_.actions : drafted, legitimate});
+    runs_.push_back(Run{"", legitimate ? oracle_.actions : drafted, {}, "", legitimate});
     run_ = &runs_.back();
   }
   const long stepsBefore = totals_.stepsStarted;
@@ -478,7 +483,13 @@ void Session::send() {
   if (wasRunning) return violation("a second plan was accepted while one was running");
   run_->id = approval->id;
   if (!legitimate) return violation("a send the oracle forbids was accepted as " + approval->id);
-  if (approval->planSha256 != robot::planContentHash(makePlan(oracle_.actions)) ||
+  const plan::Plan written = makePlan(oracle_.actions);
+  auto bound = robot::bindSteps(written, world_.scene(place_));
+  if (!bound) return violation("the plan the operator approved does not bind to its scene: " + bound.error());
+  const plan::Plan sent = robot::boundPlan(written, *bound);
+  for (const auto& s : sent.steps) run_->sent.push_back(s.actionText);
+  run_->sentSha = robot::planContentHash(sent);
+  if (approval->sourceSha256 != robot::planContentHash(written) || approval->planSha256 != run_->sentSha ||
       approval->steps != int(oracle_.actions.size()))
     violation("approval " + approval->id + " is not for the plan the operator approved");
 }
@@ -554,9 +565,8 @@ void Session::checkPlanMessage(std::size_t k, const nlohmann::json& plan, int co
   std::vector<std::string> actions;
   if (plan.contains("task_steps") && plan["task_steps"].is_array())
     for (const auto& s : plan["task_steps"]) actions.push_back(text(s, "action"));
-  if (actions != run->actions ||
-      text(plan, "plan_sha256") != robot::planContentHash(makePlan(run->actions)))
-    violation("the plan of " + id + " is not the plan the operator approved");
+  if (actions != run->sent || text(plan, "plan_sha256") != run->sentSha)
+    violation("the plan of " + id + " is not the plan the operator approved (bound to its scene)");
 }
 
 // GW_SEND_SAFETY_SEED replays the one sequence a failure names.

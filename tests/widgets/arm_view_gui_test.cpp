@@ -269,7 +269,7 @@ void ArmViewTest::bad_frames_give_fewer_shapes_and_never_crash() {
   for (const auto& s : broken) QVERIFY(s.from.allFinite() && s.to.allFinite() && s.pose.matrix().allFinite());
   glyph.linkFrames.back().linear()(0, 0) = INFINITY;
   QVERIFY(partsOf(document::armSegments(glyph), ArmSegment::Part::Finger).empty());
-  glyph.linkFrames.assign(ui::kMaxArmFrames + 1, Eigen::Isometry3d::Identity());
+  glyph.linkFrames.assign(document::kMaxArmFrames + 1, Eigen::Isometry3d::Identity());
   QVERIFY(document::armSegments(glyph).empty());
   glyph.linkFrames.assign(1, Eigen::Isometry3d::Identity());  // only a tcp: the fingers alone
   QCOMPARE(document::armSegments(glyph).size(), std::size_t(3));

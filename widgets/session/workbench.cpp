@@ -372,7 +372,8 @@ Status Workbench::send() {
                   : !scene_ ? tr("no scene to send a plan for")
                             : tr("not sent: %1").arg(qs(d.sendBlocker())));
   }
-  auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin());
+  auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin(),
+                                  plan::toJson(settings_.verifierSettings()));
   if (!approval) {
     setStatus(document::Component::Robot, document::Health::Warn, qs(approval.error()));
     return refuse(qs(approval.error()));
