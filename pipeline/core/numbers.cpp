@@ -22,6 +22,16 @@ std::optional<NumberPrefix> parseDoublePrefix(std::string_view text) {
   return NumberPrefix{value, static_cast<std::size_t>(r.ptr - text.data())};
 }
 
+bool namesNonFinite(std::string_view text) {
+  while (!text.empty() && (text.front() == '+' || text.front() == '-')) text.remove_prefix(1);
+  auto starts = [&](const char* word) {
+    for (std::size_t i = 0; word[i]; ++i)
+      if (i >= text.size() || (text[i] | 0x20) != word[i]) return false;
+    return true;
+  };
+  return starts("nan") || starts("inf");
+}
+
 std::optional<double> parseDouble(std::string_view text) {
   const auto prefix = parseDoublePrefix(text);
   if (!prefix || prefix->length != text.size()) return std::nullopt;

@@ -19,6 +19,10 @@ std::optional<double> parseDouble(std::string_view text);
 // The whole of `text` as an integer in [INT64_MIN, INT64_MAX]; nullopt otherwise.
 std::optional<long long> parseInteger(std::string_view text);
 
+// True for a token that strtod would read as infinite or NaN ("nan", "-Inf", "infinity"), so that
+// an error can say "not finite" rather than "not a number".
+bool namesNonFinite(std::string_view text);
+
 // The longest number at the start of `text` (like strtod, but always with '.'): its value and how
 // many characters it used, or nullopt when `text` does not start with a number.
 struct NumberPrefix {

@@ -35,6 +35,8 @@ Result<Intrinsics> parseIntrinsics(const std::string& text) {
     const auto last = item.find_last_not_of(" \t");
     const auto d = first == std::string::npos ? std::nullopt
                                               : parseDouble(std::string_view(item).substr(first, last - first + 1));
+    if (!d && first != std::string::npos && namesNonFinite(std::string_view(item).substr(first, last - first + 1)))
+      return makeError(what + ": intrinsics must be finite numbers, not '" + item + "'");
     if (!d) return makeError(what + ": '" + item + "' is not a number (expected fx,fy,cx,cy)");
     values.push_back(*d);
   }

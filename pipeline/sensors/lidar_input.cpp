@@ -44,10 +44,7 @@ Result<std::vector<double>> calibNumbers(const CalibLines& lines, const std::str
   while (in >> token) {
     const auto d = parseDouble(token);
     if (!d) {
-      std::string word = token.substr(token.find_first_not_of("+-") == std::string::npos ? 0 : token.find_first_not_of("+-"));
-      for (auto& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (word.rfind("nan", 0) == 0 || word.rfind("inf", 0) == 0)
-        return makeError(path + ": key '" + key + "' holds a non-finite value");
+      if (namesNonFinite(token)) return makeError(path + ": key '" + key + "' holds a non-finite value");
       return makeError(path + ": key '" + key + "': '" + token + "' is not a number");
     }
     values.push_back(*d);

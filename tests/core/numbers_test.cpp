@@ -72,6 +72,11 @@ class NumbersTest : public QObject {
     QVERIFY(!parseInteger("12a").has_value());
   }
 
+  void names_the_tokens_strtod_reads_as_not_finite() {
+    for (const char* t : {"nan", "NaN", "-inf", "+Infinity", "inf5"}) QVERIFY2(namesNonFinite(t), t);
+    for (const char* t : {"", "1e400", "abc", "0.5", "in", "-"}) QVERIFY2(!namesNonFinite(t), t);
+  }
+
   void a_number_prefix_stops_where_the_number_does() {
     const auto p = parseDoublePrefix("0.25, 0.5]");
     QVERIFY(p.has_value());
