@@ -1,5 +1,8 @@
 #include "archive/sqlite.h"
 
+#include <chrono>
+#include <thread>
+
 #include <sqlite3.h>
 
 #include <limits>
@@ -94,13 +97,26 @@ Result<std::unique_ptr<Database>> Database::open(const std::string& path) {
   std::unique_ptr<Database> db(new Database(raw, path));
   sqlite3_busy_timeout(raw, 5000);
   sqlite3_extended_result_codes(raw, 1);
-  auto mode = db->prepare("PRAGMA journal_mode=WAL");
-  if (!mode) return Error{mode.error()};
-  auto row = mode->step();
-  if (!row) return Error{row.error()};
-  if (!*row || mode->text(0) != "wal")
-    return makeError(path + ": the database refuses write-ahead logging (journal mode '" +
-                     (*row ? mode->text(0) : std::string()) + "')");
+  // Switching a new file to WAL needs a lock the busy handler does not wait for: when another
+  // connection opens the same new archive at that moment, SQLite answers "locked" at once, so the
+  // switch is retried for up to 5 s.
+  auto switchToWal = [&]() -> Result<std::string> {
+    auto mode = db->prepare("PRAGMA journal_mode=WAL");
+    if (!mode) return Error{mode.error()};
+    auto row = mode->step();
+    if (!row) return Error{row.error()};
+    return *row ? mode->text(0) : std::string();
+  };
+  auto journal = switchToWal();
+  for (int attempt = 0; !journal && attempt < 100 &&
+                        (journal.error().find("locked") != std::string::npos || journal.error().find("busy") != std::string::npos);
+       ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    journal = switchToWal();
+  }
+  if (!journal) return Error{journal.error()};
+  if (*journal != "wal")
+    return makeError(path + ": the database refuses write-ahead logging (journal mode '" + *journal + "')");
   if (auto st = db->exec("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;"); !st)
     return Error{st.error()};
   return db;
