@@ -49,32 +49,33 @@ std::optional<long long> parseInteger(std::string_view text) {
   return value;
 }
 
-std::string formatFixed(double value, int decimals) {
-  if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+namespace {
+
+std::string nonFiniteText(double value) { return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf"); }
+
+// std::to_chars in `format` with `precision` (< 0: the shortest exact text).
+std::string toChars(double value, std::chars_format format, int precision) {
+  if (!std::isfinite(value)) return nonFiniteText(value);
   char buffer[512];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed,
-                               decimals < 0 ? 0 : decimals);
-  if (r.ec != std::errc()) return formatShortest(value);
-  std::string out(buffer, r.ptr);
+  auto r = precision < 0 ? std::to_chars(buffer, buffer + sizeof buffer, value)
+                         : std::to_chars(buffer, buffer + sizeof buffer, value, format, precision);
+  if (r.ec != std::errc()) r = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, r.ptr);
+}
+
+}  // namespace
+
+std::string formatFixed(double value, int decimals) {
+  std::string out = toChars(value, std::chars_format::fixed, decimals < 0 ? 0 : decimals);
   if (out.size() > 1 && out[0] == '-' && out.find_first_not_of("-0.") == std::string::npos)
     out.erase(0, 1);  // "-0.00" reads as a sign the value does not have
   return out;
 }
 
 std::string formatGeneral(double value, int precision) {
-  if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
-  char buffer[512];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general,
-                               precision < 1 ? 1 : precision);
-  if (r.ec != std::errc()) return formatShortest(value);
-  return std::string(buffer, r.ptr);
+  return toChars(value, std::chars_format::general, precision < 1 ? 1 : precision);
 }
 
-std::string formatShortest(double value) {
-  if (!std::isfinite(value)) return std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, r.ptr);
-}
+std::string formatShortest(double value) { return toChars(value, std::chars_format::general, -1); }
 
 }  // namespace gw
