@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-websockets-dev
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev nlohmann-json3-dev libcurl4-openssl-dev
-  libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev
+  libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev libyaml-cpp-dev
   xvfb xauth libgl1-mesa-dri mesa-utils locales
 )
 

@@ -55,7 +55,7 @@ void addInputOptions(QCommandLineParser& p) {
       {"rgb", "Colour image of an RGB-D pair.", "FILE"},
       {"depth", "16-bit depth image of an RGB-D pair.", "FILE"},
       {"depth-scale", "Depth units per metre (TUM 5000, Redwood 1000).", "S"},
-      {"intrinsics", "fx,fy,cx,cy, or an Open3D intrinsics JSON file.", "K"},
+      {"intrinsics", "fx,fy,cx,cy, an Open3D intrinsics JSON file or a ROS camera_info YAML.", "K"},
       {"image", "Camera image for a LiDAR scan.", "FILE"},
       {"lidar", "LiDAR scan: KITTI .bin, PCD or PLY.", "FILE"},
       {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
@@ -73,7 +73,7 @@ std::string opt(const QCommandLineParser& p, const char* name) {
 
 Result<Intrinsics> intrinsicsFrom(const std::string& text) {
   if (text.find(',') != std::string::npos) return parseIntrinsics(text);
-  return loadIntrinsicsJson(text);
+  return loadIntrinsicsFile(text);
 }
 
 Result<double> positiveNumber(const std::string& text, const std::string& what) {

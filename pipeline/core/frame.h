@@ -10,13 +10,27 @@
 
 namespace gw {
 
+// Lens distortion models of ROS's camera_info (and OpenCV's): plumb_bob is k1 k2 p1 p2 k3,
+// rational_polynomial adds k4 k5 k6.
+enum class DistortionModel { None, PlumbBob, RationalPolynomial };
+
 // Pinhole intrinsics in pixels. Pixel (u, v) has its centre at integer coordinates, so a point
-// projects to pixel (round(u), round(v)).
+// projects to pixel (round(u), round(v)). `distortion` describes the raw image of a calibrated
+// camera (OpenCV's coefficient order); the loaders undistort such images
+// (registration/distortion.h), so a Frame's K is always pinhole (model None) and project() /
+// backProject() are exact for it.
 struct Intrinsics {
   double fx = 0, fy = 0, cx = 0, cy = 0;
   int width = 0, height = 0;
+  DistortionModel distortionModel = DistortionModel::None;
+  std::vector<double> distortion{};  // 5 (plumb_bob) or 8 (rational_polynomial) coefficients
 
   bool valid() const { return fx > 0 && fy > 0 && width > 0 && height > 0; }
+  bool distorted() const {
+    for (double d : distortion)
+      if (d != 0) return distortionModel != DistortionModel::None;
+    return false;
+  }
   Eigen::Vector2d project(const Eigen::Vector3d& p) const {
     return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
   }

@@ -118,13 +118,6 @@ void RosLiveSource::pair(const RosImage& colour, const RosImage& depth) {
 void RosLiveSource::onCameraInfo(const nlohmann::json& msg) {
   auto info = decodeCameraInfo(msg, settings_.cameraInfoTopic);
   if (!info) return fail(info.error());
-  if (info->distorted && !warnedDistortion_) {
-    warnedDistortion_ = true;
-    emit statusLine(QString::fromStdString(
-        settings_.cameraInfoTopic +
-        ": the camera info has lens distortion; frames use the pinhole model only, so subscribe "
-        "to rectified images"));
-  }
   cameraInfo_ = info->K;
 }
 

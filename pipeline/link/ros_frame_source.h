@@ -83,7 +83,7 @@ class RosLiveSource : public QObject, public FrameSource {
   std::optional<Intrinsics> cameraInfo_;
   std::optional<Frame> latest_, pending_;
   bool busy_ = false;
-  bool warnedDistortion_ = false, warnedNoInfo_ = false;
+  bool warnedNoInfo_ = false;
   std::uint64_t received_ = 0, dropped_ = 0, unpaired_ = 0, errors_ = 0;
   QString lastError_;
   QElapsedTimer sinceLastFrame_;

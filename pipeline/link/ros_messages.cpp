@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "registration/distortion.h"
 #include "registration/projection.h"
 #include "sensors/cloud_blob.h"
 #include "sensors/intrinsics_io.h"
@@ -222,8 +223,17 @@ Result<RosCameraInfo> decodeCameraInfo(const json& msg, const std::string& topic
                      ": K is not a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0 "
                      "and a non-zero image size");
   const char* dKey = msg.contains("d") ? "d" : "D";
+  std::vector<double> d;
   if (msg.contains(dKey) && msg[dKey].is_array())
-    for (const auto& d : msg[dKey]) info.distorted = info.distorted || (d.is_number() && d != 0);
+    for (const auto& x : msg[dKey]) {
+      if (!x.is_number()) return makeError(topic + ": CameraInfo's D holds a non-number");
+      d.push_back(x.get<double>());
+    }
+  const auto model = msg.find("distortion_model");
+  if (auto st = setDistortion(info.K, model != msg.end() && model->is_string() ? model->get<std::string>() : "",
+                              d, topic + ": CameraInfo");
+      !st)
+    return Error{st.error()};
   return info;
 }
 
@@ -355,6 +365,7 @@ Result<Frame> rgbdFrame(const RosImage& colour, const RosImage& depth, Intrinsic
   if (!K.valid()) return makeError(what + ": no valid camera info for this colour/depth pair");
   Frame frame;
   frame.bgr = *bgr;
+  undistortImages(frame.bgr, &*metres, K);
   frame.xyz = backProjectDepth(*metres, K);
   frame.K = K;
   frame.timestampS = colour.header.stampS;

@@ -38,8 +38,7 @@ struct RosImage {
 
 struct RosCameraInfo {
   RosHeader header;
-  Intrinsics K;            // width and height from the message
-  bool distorted = false;  // D has a non-zero term: the pinhole model is only approximate
+  Intrinsics K;  // width and height from the message; D and its model as given (undone on frames)
 };
 
 RosHeader decodeHeader(const nlohmann::json& msg);

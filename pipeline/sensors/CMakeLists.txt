@@ -4,4 +4,4 @@ gw_add_stage(sensors
   SOURCES cloud_blob.cpp intrinsics_io.cpp pcd_input.cpp rgbd_input.cpp lidar_input.cpp
           trajectory.cpp frame_source.cpp scene_description.cpp
   LINKS gw_core gw_registration pcl_common pcl_io opencv_core opencv_imgcodecs
-        Eigen3::Eigen nlohmann_json::nlohmann_json)
+        Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp)

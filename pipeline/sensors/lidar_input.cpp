@@ -2,6 +2,7 @@
 #include "core/numbers.h"
 
 #include "core/files.h"
+#include "registration/distortion.h"
 #include "registration/projection.h"
 #include "sensors/cloud_blob.h"
 #include "sensors/intrinsics_io.h"
@@ -109,7 +110,9 @@ Result<LidarScan> loadLidarScan(const std::string& path) {
   return scan;
 }
 
-Result<LidarCalibration> loadKittiCalib(const std::string& path) {
+namespace {
+
+Result<CalibLines> readCalibLines(const std::string& path) {
   auto text = readFile(path, kMaxCalibBytes);
   if (!text) return Error{text.error()};
   CalibLines lines;
@@ -123,20 +126,20 @@ Result<LidarCalibration> loadKittiCalib(const std::string& path) {
     key.erase(key.find_last_not_of(" \t\r") + 1);
     lines[key] = line.substr(colon + 1);
   }
-  auto p2 = calibNumbers(lines, "P2", 12, path);
-  if (!p2) return Error{p2.error()};
-  auto r0 = calibNumbers(lines, "R0_rect", 9, path);
-  if (!r0) return Error{r0.error()};
-  auto tr = calibNumbers(lines, "Tr_velo_to_cam", 12, path);
-  if (!tr) return Error{tr.error()};
+  return lines;
+}
 
-  const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> P(p2->data());
-  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R0(r0->data());
-  const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> Tr(tr->data());
+// image point = P * R0 * Tr * X, as the calibration of the camera and the scan.
+Result<LidarCalibration> calibrationOf(const std::vector<double>& p, const std::vector<double>& r0,
+                                       const std::vector<double>& tr, const std::string& pKey,
+                                       const std::string& path) {
+  const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> P(p.data());
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R0(r0.data());
+  const Eigen::Matrix<double, 3, 4, Eigen::RowMajor> Tr(tr.data());
   if (P(0, 1) != 0 || P(1, 0) != 0 || P(2, 0) != 0 || P(2, 1) != 0 || P(2, 2) <= 0 ||
       P(0, 0) <= 0 || P(1, 1) <= 0)
-    return makeError(path +
-                     ": key 'P2' is not a pinhole projection without skew "
+    return makeError(path + ": key '" + pKey +
+                     "' is not a pinhole projection without skew "
                      "([fx 0 cx tx; 0 fy cy ty; 0 0 1 tz])");
   // Scaling P2 by 1/P(2,2) leaves every projected pixel unchanged and makes K(2,2) = 1.
   const Eigen::Matrix<double, 3, 4> Pn = P / P(2, 2);
@@ -153,6 +156,63 @@ Result<LidarCalibration> loadKittiCalib(const std::string& path) {
   calib.lidarToCamera.matrix() = T;
   calib.source = path;
   return calib;
+}
+
+bool isDirectory(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+// KITTI raw: calib_cam_to_cam.txt (P_rect_02, R_rect_00, S_rect_02) and calib_velo_to_cam.txt
+// (R, T) in one folder.
+Result<LidarCalibration> loadKittiRawCalib(const std::string& folder) {
+  const std::string camPath = (std::filesystem::path(folder) / "calib_cam_to_cam.txt").string();
+  const std::string veloPath = (std::filesystem::path(folder) / "calib_velo_to_cam.txt").string();
+  auto cam = readCalibLines(camPath);
+  if (!cam) return Error{cam.error()};
+  auto velo = readCalibLines(veloPath);
+  if (!velo) return Error{velo.error()};
+  auto p = calibNumbers(*cam, "P_rect_02", 12, camPath);
+  if (!p) return Error{p.error()};
+  auto r0 = calibNumbers(*cam, "R_rect_00", 9, camPath);
+  if (!r0) return Error{r0.error()};
+  auto size = calibNumbers(*cam, "S_rect_02", 2, camPath);
+  if (!size) return Error{size.error()};
+  if (!((*size)[0] >= 1 && (*size)[0] <= 100000 && (*size)[1] >= 1 && (*size)[1] <= 100000))
+    return makeError(camPath + ": key 'S_rect_02' must be the image size in pixels (width height)");
+  auto r = calibNumbers(*velo, "R", 9, veloPath);
+  if (!r) return Error{r.error()};
+  auto t = calibNumbers(*velo, "T", 3, veloPath);
+  if (!t) return Error{t.error()};
+  const std::vector<double> tr = {(*r)[0], (*r)[1], (*r)[2], (*t)[0], (*r)[3], (*r)[4],
+                                  (*r)[5], (*t)[1], (*r)[6], (*r)[7], (*r)[8], (*t)[2]};
+  auto calib = calibrationOf(*p, *r0, tr, "P_rect_02", camPath);
+  if (!calib) return calib;
+  calib->K.width = static_cast<int>(std::lround((*size)[0]));
+  calib->K.height = static_cast<int>(std::lround((*size)[1]));
+  calib->source = camPath + " + " + veloPath;
+  return calib;
+}
+
+}  // namespace
+
+Result<LidarCalibration> loadKittiCalib(const std::string& path) {
+  if (isDirectory(path)) {
+    const std::string object = (std::filesystem::path(path) / "calib.txt").string();
+    if (std::filesystem::exists(object)) return loadKittiCalib(object);
+    return loadKittiRawCalib(path);
+  }
+  if (std::filesystem::path(path).filename() == "calib_cam_to_cam.txt")
+    return loadKittiRawCalib(std::filesystem::path(path).parent_path().string());
+  auto lines = readCalibLines(path);
+  if (!lines) return Error{lines.error()};
+  auto p2 = calibNumbers(*lines, "P2", 12, path);
+  if (!p2) return Error{p2.error()};
+  auto r0 = calibNumbers(*lines, "R0_rect", 9, path);
+  if (!r0) return Error{r0.error()};
+  auto tr = calibNumbers(*lines, "Tr_velo_to_cam", 12, path);
+  if (!tr) return Error{tr.error()};
+  return calibrationOf(*p2, *r0, *tr, "P2", path);
 }
 
 Result<LidarCalibration> makeLidarCalibration(const Intrinsics& K,
@@ -178,6 +238,7 @@ Result<Frame> loadLidarCamera(const std::string& imagePath, const std::string& l
   if (auto st = fitIntrinsicsToImage(frame.K, bgr->cols, bgr->rows, imagePath); !st)
     return Error{st.error()};
   frame.bgr = std::move(*bgr);
+  undistortImages(frame.bgr, nullptr, frame.K);  // a distorted camera: the image made pinhole first
   const int filled =
       registerCameraPoints(frame, transformPoints(scan->points, calib.lidarToCamera));
   if (filled == 0)

@@ -37,6 +37,9 @@ Result<LidarScan> loadLidarScan(const std::string& path);
 // KITTI object calib.txt: P2 (3x4), R0_rect (3x3), Tr_velo_to_cam (3x4). K comes from P2's left
 // 3x3 and P2's 4th column is folded into the transform (K^-1 * P2[:,3]), so that
 // K * (T * X) / Z equals P2 * R0_rect * Tr_velo_to_cam * X exactly.
+// Also KITTI raw calibration: `path` is calib_cam_to_cam.txt (P_rect_02, R_rect_00, S_rect_02:
+// camera 2's rectified image) with calib_velo_to_cam.txt (R, T) beside it, or their folder (a
+// folder with calib.txt is read as the object benchmark's). Raw calibration fixes K's image size.
 Result<LidarCalibration> loadKittiCalib(const std::string& path);
 // An explicit LiDAR-to-camera matrix (from a scene file) with pinhole intrinsics.
 Result<LidarCalibration> makeLidarCalibration(const Intrinsics& K,

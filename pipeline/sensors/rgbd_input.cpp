@@ -1,6 +1,7 @@
 #include "sensors/rgbd_input.h"
 
 #include "core/files.h"
+#include "registration/distortion.h"
 #include "registration/projection.h"
 #include "sensors/intrinsics_io.h"
 
@@ -85,6 +86,7 @@ Result<Frame> loadRgbd(const std::string& rgbPath, const std::string& depthPath,
   if (!K.valid()) return makeError(rgbPath + ": no valid intrinsics given for this RGB-D pair");
   Frame frame;
   frame.bgr = std::move(*bgr);
+  undistortImages(frame.bgr, &*depth, K);  // a distorted camera: images made pinhole first
   frame.xyz = backProjectDepth(*depth, K);
   frame.K = K;
   frame.source = rgbPath + " + " + depthPath;

@@ -80,7 +80,7 @@ struct SceneContext {
     if (it->is_string()) {
       auto f = file(obj, "intrinsics", where);
       if (!f) return Error{f.error()};
-      auto K = loadIntrinsicsJson(*f);
+      auto K = loadIntrinsicsFile(*f);
       if (!K) return fail(at, K.error());
       return K;
     }
@@ -204,7 +204,7 @@ Status parseSequence(const SceneContext& ctx, const json& seq, SceneDescription&
   if (seq.contains("trajectory")) {
     auto file = ctx.file(seq, "trajectory", "sequence");
     if (!file) return Error{file.error()};
-    auto poses = loadTrajectoryLog(*file);
+    auto poses = loadTrajectory(*file, *rgb);
     if (!poses) return ctx.fail("sequence.trajectory", poses.error());
     if (poses->size() < rgb->size())
       return ctx.fail("sequence.trajectory", *file + ": has " + std::to_string(poses->size()) +
