@@ -61,7 +61,9 @@ void addInputOptions(QCommandLineParser& p) {
       {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
       {"scene", "Scene description JSON (see README).", "FILE"},
       {"frame", "Frame of a scene sequence to perceive (default: the last).", "N"},
-      {"masks", "Object masks: a label image (PNG, 0 = background, k = object k) or KITTI label_2.txt.", "FILE"},
+      {"masks", "Object masks: a label image (PNG, 0 = background, k = object k), a COCO-style JSON "
+                "(RLE or polygons, category names), a folder of one PNG per object (file name = "
+                "name) or KITTI label_2.txt.", "FILE"},
   });
 }
 

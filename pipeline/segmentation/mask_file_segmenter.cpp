@@ -1,26 +1,65 @@
+// Masks from files: a label image, a COCO-style JSON file or a folder of one PNG per object.
 #include "core/files.h"
+#include "segmentation/mask_formats.h"
 #include "segmentation/segmentation.h"
 
-#include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
+#include <filesystem>
 #include <map>
+#include <numeric>
 
 namespace gw {
 namespace {
 constexpr int kMaxLabels = 1000;  // more distinct labels than this is not an object mask
+
+bool endsWithJson(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".json";
 }
+
+// The image file a frame came from ("a.png + b.png" -> "a.png"), to pick it in a COCO file.
+std::string imageFileOf(const Frame& frame) { return frame.source.substr(0, frame.source.find(" + ")); }
+
+// Named masks -> labels 1..K in file order. Where masks overlap, the smaller one wins (it is
+// usually the object in front of, or lying on, the larger). A scene file's entry for label k
+// replaces the name and sets fragile.
+Segmentation fromNamedMasks(const std::vector<NamedMask>& masks, const ObjectNaming& naming, cv::Size size) {
+  Segmentation out;
+  out.labels = cv::Mat(size, CV_32S, cv::Scalar(0));
+  std::vector<size_t> order(masks.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> area;
+  for (const auto& m : masks) area.push_back(cv::countNonZero(m.mask));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return area[a] > area[b]; });
+  for (size_t i : order) out.labels.setTo(cv::Scalar(static_cast<int>(i) + 1), masks[i].mask);
+  for (size_t i = 0; i < masks.size(); ++i) {
+    const int k = static_cast<int>(i) + 1;
+    ObjectInfo info{k, masks[i].name, false};
+    for (const auto& known : naming.known)
+      if (known.label == k) info = {k, known.name, known.fragile};
+    out.objects.push_back(info);
+  }
+  return out;
+}
+
+}  // namespace
 
 MaskFileSegmenter::MaskFileSegmenter(std::string path, ObjectNaming naming)
     : path_(std::move(path)), naming_(std::move(naming)) {}
 
 Result<Segmentation> MaskFileSegmenter::segment(const Frame& frame) {
-  if (auto st = checkReadableFile(path_); !st) return Error{st.error()};
-  cv::Mat raw;
-  try {
-    raw = cv::imread(path_, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    raw.release();
+  std::error_code ec;
+  const bool folder = std::filesystem::is_directory(path_, ec);
+  if (folder || endsWithJson(path_)) {
+    auto masks = folder ? readMaskFolder(path_, frame.width(), frame.height())
+                        : readCocoMasks(path_, frame.width(), frame.height(), imageFileOf(frame));
+    if (!masks) return Error{masks.error()};
+    return fromNamedMasks(*masks, naming_, frame.bgr.size());
   }
+  if (auto st = checkReadableFile(path_); !st) return Error{st.error()};
+  const cv::Mat raw = readMaskImage(path_, false);
   if (raw.empty()) return makeError(path_ + ": not a readable image (expected a PNG label image)");
   if (raw.channels() != 1)
     return makeError(path_ + ": label image must have one channel, it has " +

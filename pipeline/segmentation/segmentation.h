@@ -43,7 +43,9 @@ struct ObjectNaming {
   ObjectInfo infoFor(int label) const;
 };
 
-// Reads a PNG label image (8- or 16-bit, one channel; 0 = background, k = object k).
+// Reads masks from a file: a PNG label image (8- or 16-bit, one channel; 0 = background,
+// k = object k), a COCO-style JSON file or a folder of one PNG per object (mask_formats.h; the
+// names come from the file).
 class MaskFileSegmenter : public Segmenter {
  public:
   MaskFileSegmenter(std::string path, ObjectNaming naming);
