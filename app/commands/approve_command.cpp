@@ -44,6 +44,8 @@ int runApprove(int argc, char** argv) {
   auto settings = readVerifierSettings(p, "settings");
   if (!settings) return fail(settings.error());
   const std::string scenePath = p.value("scene").toStdString();
+  // The approval binds the scene file's hash, which execute checks again: it must be a file.
+  if (isSceneDescription(scenePath)) return fail(sceneDescriptionRefusal(scenePath));
   auto scene = plan::loadScene(scenePath);
   if (!scene) return fail(scene.error());
   auto sceneHash = robot::fileSha256(scenePath);

@@ -12,6 +12,7 @@
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
+#include <QTemporaryDir>
 
 #include <cmath>
 #include <cstdio>
@@ -29,7 +30,8 @@ Result<double> number(const std::string& text, const std::string& option, double
 
 void addOptions(QCommandLineParser& p) {
   p.addOptions({
-      {"scene", "scene.json written by `groundwork perceive`.", "FILE"},
+      {"scene", "scene.json written by `groundwork perceive`, or a scene description (perceived "
+                "first; its annotated image is sent unless --image is given).", "FILE"},
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
       {"task", "The task, e.g. \"put the mug on the plate\".", "TEXT"},
       {"strategy", "Prompt strategy: direct (default) or iterative.", "NAME", "direct"},
@@ -75,16 +77,19 @@ Result<BackendConfig> backendConfig(const QCommandLineParser& p) {
   return c;
 }
 
-Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p) {
+Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p, const std::string& perceiveDir) {
   VlmPromptInputs in;
   in.strategy = opt(p, "strategy");
   in.task = opt(p, "task");
   in.feedback = opt(p, "feedback");
-  auto scene = loadPromptScene(opt(p, "scene"));
+  auto planScene = resolvePlanScene(opt(p, "scene"), perceiveDir);
+  if (!planScene) return Error{planScene.error()};
+  auto scene = loadPromptScene(planScene->scenePath);
   if (!scene) return Error{scene.error()};
   in.scene = std::move(scene.value());
-  if (p.isSet("image")) {
-    auto image = loadChatImage(opt(p, "image"));
+  const std::string imagePath = p.isSet("image") ? opt(p, "image") : planScene->imagePath;
+  if (!imagePath.empty()) {
+    auto image = loadChatImage(imagePath);
     if (!image) return Error{image.error()};
     in.images.push_back(std::move(image.value()));
   }
@@ -133,7 +138,8 @@ int runAsk(int argc, char** argv) {
   if (strategy != "direct" && strategy != "iterative") return usage("--strategy must be direct or iterative");
   auto config = backendConfig(parser);
   if (!config) return usage(config.error());
-  auto inputs = promptInputs(parser);
+  QTemporaryDir perceived;
+  auto inputs = promptInputs(parser, perceived.path().toStdString());
   if (!inputs) return fail(inputs.error());
   if (inputs->images.empty() && (config->kind == "openai" || config->kind == "ollama"))
     std::fprintf(stderr, "groundwork ask: note: no --image, the model sees the text only\n");

@@ -22,7 +22,8 @@ std::string opt(const QCommandLineParser& p, const char* name) { return p.value(
 
 void addOptions(QCommandLineParser& p) {
   p.addOptions({
-      {"scene", "scene.json written by 'groundwork perceive'.", "FILE"},
+      {"scene", "scene.json written by 'groundwork perceive', or a scene description (perceived "
+                "first into DIR/perceived).", "FILE"},
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
       {"task", "The task, e.g. \"hang the headphones on the stand\".", "TEXT"},
       {"strategy", "Prompt strategy: direct (default) or iterative.", "NAME", "direct"},
@@ -145,21 +146,25 @@ int runPlan(int argc, char** argv) {
       return usage("--supervisor-backend offline: the offline planner plans, it cannot supervise");
     slmConfig = *c;
   }
-  if (!p.isSet("image") && (vlmConfig->kind == "openai" || vlmConfig->kind == "ollama"))
+  if (!p.isSet("image") && (vlmConfig->kind == "openai" || vlmConfig->kind == "ollama") &&
+      !isSceneDescription(opt(p, "scene")))
     return usage("--image is required with --backend " + vlmConfig->kind);
 
-  auto scene = plan::loadScene(opt(p, "scene"));
+  auto planScene = resolvePlanScene(opt(p, "scene"), opt(p, "out") + "/perceived");
+  if (!planScene) return fail(planScene.error());
+  auto scene = plan::loadScene(planScene->scenePath);
   if (!scene) return fail(scene.error());
   // The same wiring as the workbench's (document/loop_job.h): backends, prompts, archive record.
   document::LoopJob job;
   job.task = opt(p, "task");
   job.scene = std::move(scene).value();
-  job.sceneRef = opt(p, "scene");
-  if (p.isSet("image")) {
-    auto image = loadChatImage(opt(p, "image"));
+  job.sceneRef = planScene->scenePath;
+  const std::string imagePath = p.isSet("image") ? opt(p, "image") : planScene->imagePath;
+  if (!imagePath.empty()) {
+    auto image = loadChatImage(imagePath);
     if (!image) return fail(image.error());
     job.images.push_back(std::move(image.value()));
-    job.imageRef = opt(p, "image");
+    job.imageRef = imagePath;
   }
   job.settings = *settings;
   job.vlm = *vlmConfig;

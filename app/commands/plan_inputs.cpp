@@ -1,12 +1,47 @@
+// Inputs of the plan commands: the scene (perceived first when it is a scene description), the
+// image for the model, plan files in every form groundwork writes, and the verifier settings.
 #include "commands/plan_inputs.h"
 
+#include "commands/cli.h"
 #include "core/json_limits.h"
-
 #include "core/files.h"
+#include "perception/perception.h"
 
 #include <QStringList>
 
+#include <cstdio>
+
 namespace gw::app {
+
+bool isSceneDescription(const std::string& path) {
+  auto text = readFile(path, 64ull * 1024 * 1024);
+  if (!text) return false;
+  auto j = parseJsonBounded(*text, path);
+  return j && j->is_object() && (j->contains("input") || j->contains("sequence")) && !j->contains("image_size");
+}
+
+Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& perceiveDir) {
+  if (!isSceneDescription(path)) return PlanScene{path, ""};
+  // The same input handling as `groundwork perceive --scene FILE`.
+  QCommandLineParser p;
+  addInputOptions(p);
+  p.parse({"groundwork", "--scene", QString::fromStdString(path)});
+  auto loaded = loadInput(p);
+  if (auto* e = std::get_if<InputError>(&loaded)) return makeError(e->message);
+  LoadedInput& input = std::get<LoadedInput>(loaded);
+  auto segmenter = makeSegmenter(input);
+  auto result = runPerception(input.frame, historyPointers(input), *segmenter, PerceptionOptions{});
+  if (!result) return makeError(path + ": perceiving the scene description failed: " + result.error());
+  if (auto st = writePerceptionOutputs(*result, perceiveDir); !st) return Error{st.error()};
+  std::fprintf(stderr, "groundwork: %s is a scene description, perceived it first: %s/scene.json (%zu objects)\n",
+               path.c_str(), perceiveDir.c_str(), result->markers.size());
+  return PlanScene{perceiveDir + "/scene.json", perceiveDir + "/annotated.png"};
+}
+
+std::string sceneDescriptionRefusal(const std::string& path) {
+  return path + " is a scene description, not a perceived scene.json: run 'groundwork perceive --scene " + path +
+         " --out DIR' and use DIR/scene.json";
+}
 
 Result<ChatImage> loadChatImage(const std::string& path) {
   auto bytes = readFile(path, 64ull * 1024 * 1024);

@@ -1,5 +1,6 @@
-// Inputs shared by the commands that handle plans: the image sent to a model, a plan file in any
-// of the forms groundwork writes, the verifier's settings (with the arm whose reach it checks).
+// Inputs shared by the commands that handle plans: the scene (a perceived scene.json, or a scene
+// description perceived first), the image sent to a model, a plan file in any of the forms
+// groundwork writes, the verifier's settings (with the arm whose reach it checks).
 #pragma once
 
 #include "core/result.h"
@@ -14,6 +15,24 @@
 #include <string>
 
 namespace gw::app {
+
+// True when `path` is a scene description (the JSON that names sensor inputs: "input" or
+// "sequence", see README) rather than the scene.json that `groundwork perceive` writes.
+bool isSceneDescription(const std::string& path);
+
+// The scene a plan command works on. `scenePath` is the perceived scene.json; `imagePath` its
+// annotated image when it was perceived here (empty otherwise).
+struct PlanScene {
+  std::string scenePath;
+  std::string imagePath;
+};
+
+// A perceived scene.json is used as it is. A scene description is perceived first (default
+// options, as `groundwork perceive --scene`) into `perceiveDir`, and a line on stderr says so.
+Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& perceiveDir);
+
+// The one-line refusal for commands that must bind a perceived scene file (approve).
+std::string sceneDescriptionRefusal(const std::string& path);
 
 // A PNG or JPEG file, its type read from its first bytes.
 Result<ChatImage> loadChatImage(const std::string& path);

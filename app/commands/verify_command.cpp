@@ -7,6 +7,7 @@
 #include "plan/verifier.h"
 
 #include <QCommandLineParser>
+#include <QTemporaryDir>
 
 #include <cstdio>
 
@@ -17,7 +18,8 @@ int runVerify(int argc, char** argv) {
   p.addOptions({
       {"plan", "The plan: JSON in the VLM output format (task_steps with step_id and action), "
                "the output of 'groundwork ask' or a session.json of 'groundwork plan'.", "FILE"},
-      {"scene", "The scene.json that 'groundwork perceive' wrote.", "FILE"},
+      {"scene", "The scene.json that 'groundwork perceive' wrote, or a scene description "
+                "(perceived first).", "FILE"},
       {"task", "The task text; its goal decides task_success.", "TEXT"},
       {"out", "Also write the report to this file.", "FILE"},
   });
@@ -30,7 +32,10 @@ int runVerify(int argc, char** argv) {
   if (!p.isSet("scene")) return usage("--scene is required");
   auto settings = readVerifierSettings(p, "settings");
   if (!settings) return fail(settings.error());
-  auto scene = plan::loadScene(p.value("scene").toStdString());
+  QTemporaryDir perceived;
+  auto planScene = resolvePlanScene(p.value("scene").toStdString(), perceived.path().toStdString());
+  if (!planScene) return fail(planScene.error());
+  auto scene = plan::loadScene(planScene->scenePath);
   if (!scene) return fail(scene.error());
   auto planned = readPlanFile(p.value("plan").toStdString());
   if (!planned) return fail(planned.error());
