@@ -109,6 +109,35 @@ Status SceneState::moveMarker(std::size_t index, cv::Point px) {
   return {};
 }
 
+Status SceneState::renameObject(std::size_t index, const std::string& name, bool fragile) {
+  if (index >= perception_.markers.size())
+    return makeError("there is no object " + std::to_string(index + 1) + " to name");
+  const auto first = name.find_first_not_of(" \t");
+  const std::string trimmed = first == std::string::npos ? "" : name.substr(first, name.find_last_not_of(" \t") - first + 1);
+  if (trimmed.empty()) return makeError("an object needs a name");
+  if (trimmed.size() > 64) return makeError("'" + trimmed.substr(0, 64) + "...' is longer than 64 characters");
+  for (unsigned char c : trimmed)
+    if (c < 0x20 || c == 0x7f) return makeError("an object's name cannot hold control characters");
+  for (std::size_t i = 0; i < perception_.markers.size(); ++i)
+    if (i != index && perception_.markers[i].object.name == trimmed)
+      return makeError("another object is already called '" + trimmed + "'");
+  ObjectMarker& m = perception_.markers[index];
+  const ObjectInfo before = m.object;
+  auto apply = [&](const ObjectInfo& info) {
+    m.object.name = info.name;
+    m.object.fragile = info.fragile;
+    for (auto& o : perception_.segmentation.objects)
+      if (o.label == m.object.label) o.name = info.name, o.fragile = info.fragile;
+    perception_.annotated = renderAnnotatedImage(perception_.frame, perception_.markers);
+    return rebuildScenes();
+  };
+  if (auto st = apply({before.label, trimmed, fragile}); !st) {
+    (void)apply(before);
+    return st;
+  }
+  return {};
+}
+
 Result<std::vector<ChatImage>> SceneState::promptImages() const {
   std::vector<uchar> png;
   try {

@@ -1,6 +1,6 @@
 // One perceived frame as the workbench holds it: the perception result and what is derived from
 // it (the verifier's scene, its scene.json, the image sent to the VLM), kept consistent when
-// the operator moves a marker. No widgets: the views read it, the tests drive it.
+// the operator moves a marker or names an object. No widgets: the views read it, the tests drive it.
 #pragma once
 
 #include "core/result.h"
@@ -55,6 +55,11 @@ class SceneState {
   // The operator dragged object `index`'s marker to `px`: re-picks the most confident 3D point
   // there (repickMarker), marks the object operator-corrected and rebuilds the derived scenes.
   Status moveMarker(std::size_t index, cv::Point px);
+
+  // The operator names object `index` (and marks it fragile or not): the name goes into the
+  // segmentation, the marker, the annotated image and the derived scenes. Refused for an empty
+  // name, one over 64 characters or with control characters, and one another object has.
+  Status renameObject(std::size_t index, const std::string& name, bool fragile);
 
   // The annotated image as PNG, for the VLM.
   Result<std::vector<ChatImage>> promptImages() const;

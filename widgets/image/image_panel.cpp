@@ -1,5 +1,6 @@
 #include "image/image_panel.h"
 
+#include "image/object_name_dialog.h"
 #include "session/workbench.h"
 
 #include <QCheckBox>
@@ -55,6 +56,7 @@ ImagePanel::ImagePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
           [this](const document::PixelReadout& r) { readout_->setText(QString::fromStdString(r.text())); });
   connect(view_, &ImageView::markerMoved, this,
           [this](int object, QPoint px) { (void)workbench_.moveMarker(object, px); });  // errors: message()
+  connect(view_, &ImageView::objectEditRequested, this, [this](int object) { editObjectName(this, workbench_, object); });
   connect(&workbench_, &Workbench::sceneChanged, this, &ImagePanel::followScene);
   connect(&workbench_, &Workbench::loopFinished, this, &ImagePanel::followScene);
   connect(&workbench_, &Workbench::stepSelected, this, &ImagePanel::followSelection);

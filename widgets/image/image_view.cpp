@@ -2,6 +2,8 @@
 
 #include "common/colormap.h"
 
+#include <QContextMenuEvent>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -271,13 +273,19 @@ void ImageView::wheelEvent(QWheelEvent* e) {
   e->accept();
 }
 
+int ImageView::markerAt(QPointF widgetPos) const {
+  if (!scene_ || !layers_.markers) return -1;
+  const QPointF img = toImage(widgetPos);
+  return scene_->markerNear(cv::Point2d(img.x(), img.y()), kMarkerGrabPx / scale_);
+}
+
 void ImageView::mousePressEvent(QMouseEvent* e) {
   lastMouse_ = e->position();
-  if (e->button() == Qt::LeftButton && scene_ && layers_.markers) {
-    const QPointF img = toImage(e->position());
-    dragging_ = scene_->markerNear(cv::Point2d(img.x(), img.y()), kMarkerGrabPx / scale_);
+  pressPos_ = e->position();
+  if (e->button() == Qt::LeftButton) {
+    dragging_ = markerAt(e->position());
     if (dragging_ >= 0) {
-      dragImagePos_ = img;
+      dragImagePos_ = toImage(e->position());
       setCursor(Qt::ClosedHandCursor);
       return;
     }
@@ -310,9 +318,24 @@ void ImageView::mouseReleaseEvent(QMouseEvent* e) {
   dragging_ = -1;
   const QPointF img = toImage(e->position());
   update();
+  const QPointF moved = e->position() - pressPos_;
+  if (std::abs(moved.x()) + std::abs(moved.y()) < 3) return;  // a click, or half a double click
   emit markerMoved(object, QPoint(static_cast<int>(std::lround(img.x())), static_cast<int>(std::lround(img.y()))));
 }
 
-void ImageView::mouseDoubleClickEvent(QMouseEvent*) { fitToWindow(); }
+void ImageView::mouseDoubleClickEvent(QMouseEvent* e) {
+  const int object = markerAt(e->position());
+  if (object >= 0) emit objectEditRequested(object);
+  else fitToWindow();
+}
+
+void ImageView::contextMenuEvent(QContextMenuEvent* e) {
+  const int object = markerAt(e->pos());
+  if (object < 0) return;
+  QMenu menu(this);
+  const auto& info = scene_->markers()[static_cast<std::size_t>(object)].object;
+  QAction* name = menu.addAction(tr("Name / fragile: %1...").arg(QString::fromStdString(info.name)));
+  if (menu.exec(e->globalPos()) == name) emit objectEditRequested(object);
+}
 
 }  // namespace gw::ui

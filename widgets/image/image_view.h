@@ -1,6 +1,7 @@
 // The image view: the RGB frame with toggled overlays (confidence heatmap with its opacity and
 // colour bar, object masks, markers with labels, depth / LiDAR points coloured by depth, the
-// VLM's regions of interest), zoom and pan, a hover readout, and marker dragging.
+// VLM's regions of interest), zoom and pan, a hover readout, marker dragging, and naming an
+// object from its marker (double click or the context menu).
 #pragma once
 
 #include "loop/roi.h"
@@ -50,6 +51,8 @@ class ImageView : public QWidget {
   void hovered(const gw::document::PixelReadout& readout);
   // The operator dropped object `objectIndex`'s marker on image pixel `pixel`.
   void markerMoved(int objectIndex, QPoint pixel);
+  // The operator asked to name object `objectIndex` (double click or context menu on its marker).
+  void objectEditRequested(int objectIndex);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -59,6 +62,7 @@ class ImageView : public QWidget {
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void contextMenuEvent(QContextMenuEvent* event) override;
 
  private:
   std::shared_ptr<const document::SceneState> scene_;
@@ -73,6 +77,9 @@ class ImageView : public QWidget {
   QPointF lastMouse_;
   int dragging_ = -1;    // the object whose marker is being dragged
   QPointF dragImagePos_;
+  QPointF pressPos_;     // where the button went down: a click without a drag moves nothing
+
+  int markerAt(QPointF widgetPos) const;  // the object whose marker is under the mouse, -1: none
 
   void rebuildLayers();
   void paintMarkers(QPainter& p) const;

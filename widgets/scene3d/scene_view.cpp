@@ -1,12 +1,15 @@
 #include "scene3d/scene_view.h"
 
 #include "common/resources.h"
+#include "image/object_name_dialog.h"
 #include "session/workbench.h"
 
 #include <QComboBox>
+#include <QContextMenuEvent>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolButton>
@@ -204,7 +207,32 @@ void SceneView::mouseMoveEvent(QMouseEvent* e) {
 
 void SceneView::mouseReleaseEvent(QMouseEvent*) { dragButton_ = Qt::NoButton; }
 
-void SceneView::mouseDoubleClickEvent(QMouseEvent* e) { pickAt(e->pos()); }
+int SceneView::markerAt(QPoint widgetPos) const {
+  constexpr double kGrabPx = 12;
+  int best = -1;
+  double bestD = kGrabPx;
+  for (const auto& m : geometry_.markers) {
+    const auto at = widgetPosition(m.position);
+    if (!at || m.objectIndex < 0) continue;
+    const double d = std::hypot(at->x() - widgetPos.x(), at->y() - widgetPos.y());
+    if (d <= bestD) bestD = d, best = m.objectIndex;
+  }
+  return best;
+}
+
+void SceneView::mouseDoubleClickEvent(QMouseEvent* e) {
+  const int object = markerAt(e->pos());
+  if (object >= 0) emit objectEditRequested(object);
+  else pickAt(e->pos());
+}
+
+void SceneView::contextMenuEvent(QContextMenuEvent* e) {
+  const int object = markerAt(e->pos());
+  if (object < 0) return;
+  QMenu menu(this);
+  QAction* name = menu.addAction(tr("Name / fragile..."));
+  if (menu.exec(e->globalPos()) == name) emit objectEditRequested(object);
+}
 
 void SceneView::wheelEvent(QWheelEvent* e) {
   if (!scene_) return;
@@ -244,6 +272,7 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
   connect(coloring_, &QComboBox::currentIndexChanged, this,
           [this](int i) { view_->setColoring(static_cast<document::CloudColoring>(std::clamp(i, 0, 2))); });
   connect(reset, &QToolButton::clicked, view_, &SceneView::resetView);
+  connect(view_, &SceneView::objectEditRequested, this, [this](int object) { editObjectName(this, workbench_, object); });
   connect(view_, &SceneView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     picked_->setText(tr("picked [%1, %2, %3] (base)").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3));
   });
@@ -260,7 +289,7 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
     const auto scene = workbench_.scene();
     if (state && scene) view_->setArm(document::armGlyph(*state, scene->planScene()));
   });
-  connect(&x, &document::ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
+  connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted && e.step >= 0)
       view_->setCurrentStep(static_cast<std::size_t>(e.step));
     if (robot::isTerminal(e.kind)) view_->setCurrentStep(std::nullopt);

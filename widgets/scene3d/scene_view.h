@@ -1,6 +1,7 @@
 // The 3D view widget: paints the offscreen VTK rendering and, over it, the labels (markers, step
 // numbers, axes, the picked point). Mouse: left-drag orbits, right- or middle-drag pans, the
-// wheel zooms, double-click picks a point, R resets. Without an X display it says so instead.
+// wheel zooms, double-click picks a point (on a marker: names its object, as the context menu
+// does), R resets. Without an X display it says so instead.
 #pragma once
 
 #include "scene3d/offscreen_scene.h"
@@ -47,6 +48,8 @@ class SceneView : public QWidget {
 
  signals:
   void pointPicked(const Eigen::Vector3d& base);
+  // The operator asked to name object `objectIndex` (double click or context menu on its marker).
+  void objectEditRequested(int objectIndex);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -57,6 +60,7 @@ class SceneView : public QWidget {
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
+  void contextMenuEvent(QContextMenuEvent* event) override;
 
  private:
   std::unique_ptr<OffscreenScene> scene_;
@@ -76,6 +80,7 @@ class SceneView : public QWidget {
   void rebuild(bool resetCamera);
   void renderIfDirty();
   void paintLabels(QPainter& p) const;
+  int markerAt(QPoint widgetPos) const;  // the object whose marker sphere shows there, -1: none
 };
 
 // The 3D dock: colouring choice and reset above the view, the picked point below; follows the

@@ -13,12 +13,32 @@
 #include <QStandardPaths>
 #include <QThread>
 #include <QTimer>
+#include <QUndoCommand>
 #include <QUrl>
+
+#include <functional>
 
 namespace gw::ui {
 namespace {
 
 QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+// An edit of the scene on the plan editor's undo stack: `apply(true)` redoes it, `apply(false)`
+// undoes it. The first redo is the edit itself, already applied when it is pushed.
+class SceneEditCommand : public QUndoCommand {
+ public:
+  SceneEditCommand(const QString& label, std::function<void(bool)> apply)
+      : QUndoCommand(label), apply_(std::move(apply)) {}
+  void undo() override { apply_(false); }
+  void redo() override {
+    if (!first_) apply_(true);
+    first_ = false;
+  }
+
+ private:
+  std::function<void(bool)> apply_;
+  bool first_ = true;
+};
 
 }  // namespace
 
@@ -273,6 +293,34 @@ Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
                    .arg(qs(m.object.name), qs(markerLabel(m))));
   editing_.draft().markersChanged(makeVerifier());
   emit sceneChanged(false);
+  return {};
+}
+
+Status Workbench::renameObject(int objectIndex, const QString& name, bool fragile) {
+  if (!scene_) return refuse(tr("no scene: open an input first"));
+  if (running()) return refuse(tr("the loop is running: name the object when it ends"));
+  if (objectIndex < 0 || objectIndex >= static_cast<int>(scene_->markers().size()))
+    return refuse(tr("no object to name"));
+  const auto index = static_cast<std::size_t>(objectIndex);
+  const ObjectInfo before = scene_->markers()[index].object;
+  // Applies a name to the object, provided it still carries `expected` (a newer frame may have
+  // replaced the scene since the edit).
+  auto apply = [this, index](const ObjectInfo& info, const std::string& expected) -> Status {
+    if (!scene_ || index >= scene_->markers().size() || scene_->markers()[index].object.name != expected)
+      return refuse(tr("the object is gone from the scene: nothing to undo"));
+    auto next = std::make_shared<document::SceneState>(*scene_);
+    if (auto st = next->renameObject(index, info.name, info.fragile); !st) return refuse(qs(st.error()));
+    scene_ = next;
+    emit message(tr("object %1 is now %2%3").arg(index + 1).arg(qs(info.name), info.fragile ? tr(" (fragile)") : QString()));
+    editing_.draft().markersChanged(makeVerifier());
+    emit sceneChanged(false);
+    return {};
+  };
+  if (auto st = apply({before.label, name.toStdString(), fragile}, before.name); !st) return st;
+  const ObjectInfo after = scene_->markers()[index].object;
+  editing_.undoStack().push(new SceneEditCommand(tr("name %1").arg(qs(after.name)), [apply, before, after](bool redo) {
+    (void)(redo ? apply(after, before.name) : apply(before, after.name));
+  }));
   return {};
 }
 

@@ -66,6 +66,9 @@ class Workbench : public QObject {
 
   // The operator dragged a marker (image pixels). Re-picks and marks the object corrected.
   Status moveMarker(int objectIndex, QPoint pixel);
+  // The operator names object `objectIndex` and marks it fragile or not: one undo step on the
+  // plan editor's stack (Ctrl+Z); the name reaches the scene, the next prompt and the archive.
+  Status renameObject(int objectIndex, const QString& name, bool fragile);
 
   QString task() const { return task_; }
   void setTask(const QString& task) { task_ = task; }
