@@ -98,6 +98,16 @@ class ObjectNamingTest : public QObject {
     wb.editing().undoStack().redo();
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("red mug"));
     QVERIFY(firstObject(wb).fragile);
+
+    // a saved session keeps the names
+    const QString session = test::scratch(QStringLiteral("named.session.json"));
+    QVERIFY(wb.saveSession(session));
+    Workbench again(settings);
+    QVERIFY(again.openSession(session));
+    QVERIFY(again.waitUntilIdle(120000));
+    QVERIFY(again.scene());
+    QCOMPARE(QString::fromStdString(firstObject(again).name), QStringLiteral("red mug"));
+    QVERIFY(firstObject(again).fragile);
   }
 
   void bad_names_and_cancel_leave_the_scene_as_it_was_data() {

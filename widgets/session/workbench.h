@@ -97,8 +97,8 @@ class Workbench : public QObject {
 
   document::ComponentStatus status(document::Component c) const { return statuses_[static_cast<std::size_t>(c)]; }
 
-  // A session file: the input, frame, task, the operator's marker corrections, the plan draft
-  // (approvals are never stored: they hold for one sitting) and the recorded dialogue.
+  // A session file: the input, frame, task, the operator's marker corrections and object names,
+  // the plan draft (approvals are never stored: they hold for one sitting) and the recorded dialogue.
   Status saveSession(const QString& path) const;
   // Opens the session's input; markers, plan and dialogue follow once its frame is perceived.
   Status openSession(const QString& path);

@@ -26,11 +26,15 @@ Status Workbench::saveSession(const QString& path) const {
     for (const auto& [object, px] : scene_->corrections())
       if (object < scene_->markers().size())
         corrections.push_back({{"object", object}, {"name", scene_->markers()[object].object.name}, {"px", {px.x, px.y}}});
+  nlohmann::json objectNames = nlohmann::json::array();  // as the operator named them
+  if (scene_)
+    for (const auto& m : scene_->markers()) objectNames.push_back({{"name", m.object.name}, {"fragile", m.object.fragile}});
   nlohmann::json doc = {{"groundwork_session", kSessionVersion},
                         {"inputs", input_->paths},
                         {"frame", frameIndex_},
                         {"task", task_.toStdString()},
                         {"marker_corrections", corrections},
+                        {"object_names", objectNames},
                         {"plan", draft().empty() ? nlohmann::json() : draft().toJson()},
                         {"dialogue", outcome_ ? loop::sessionJson(*outcome_) : nlohmann::json()}};
   return writeFile(path.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
@@ -131,6 +135,15 @@ void Workbench::applyPendingSession() {
         continue;
       const cv::Point px(static_cast<int>(c["px"][0].get<double>()), static_cast<int>(c["px"][1].get<double>()));
       if (auto st = next->moveMarker(c["object"].get<std::size_t>(), px); !st) emit message(qs(st.error()));
+    }
+    const auto names = doc.value("object_names", nlohmann::json::array());
+    for (std::size_t i = 0; names.is_array() && i < names.size() && i < next->markers().size(); ++i) {
+      const auto& n = names[i];
+      if (!n.is_object() || !n.contains("name") || !n["name"].is_string() || !n.contains("fragile") || !n["fragile"].is_boolean())
+        continue;
+      const ObjectInfo& now = next->markers()[i].object;
+      if (now.name == n["name"].get<std::string>() && now.fragile == n["fragile"].get<bool>()) continue;
+      if (auto st = next->renameObject(i, n["name"].get<std::string>(), n["fragile"].get<bool>()); !st) emit message(qs(st.error()));
     }
     scene_ = next;
   }
