@@ -9,6 +9,11 @@ PACKAGES=(
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev nlohmann-json3-dev libcurl4-openssl-dev
   libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev libyaml-cpp-dev
   xvfb xauth libgl1-mesa-dri mesa-utils locales
+  # recordings: ROS 1 bags (rosbag_storage's headers include ROS 2's pluginlib, class_loader,
+  # rcpputils and ament_index headers) and MCAP chunks; the tests write bags with Debian's rosbag
+  librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev pluginlib-dev libclass-loader-dev
+  librcpputils-dev libament-index-cpp-dev libzstd-dev liblz4-dev zlib1g-dev
+  python3-rosbag python3-sensor-msgs python3-tf2-msgs python3-numpy python3-opencv
 )
 
 # Optional, only with --fuzz (scripts/fuzz.sh asks for it): clang and libFuzzer's runtime with

@@ -52,6 +52,9 @@ foreach(_support IN LISTS _support_dirs)
   endif()
 endforeach()
 
+# The recordings tests run the npm MCAP writer as the model tests run their npm peers.
+target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
+
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)

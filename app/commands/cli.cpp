@@ -1,12 +1,14 @@
 #include "commands/cli.h"
 #include "core/numbers.h"
 
+#include "document/input_source.h"
 #include "sensors/frame_source.h"
 #include "sensors/intrinsics_io.h"
 #include "sensors/lidar_input.h"
 #include "sensors/pcd_input.h"
 #include "sensors/rgbd_input.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <variant>
@@ -60,7 +62,13 @@ void addInputOptions(QCommandLineParser& p) {
       {"lidar", "LiDAR scan: KITTI .bin, PCD or PLY.", "FILE"},
       {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
       {"scene", "Scene description JSON (see README).", "FILE"},
-      {"frame", "Frame of a scene sequence to perceive (default: the last).", "N"},
+      {"frame", "Frame to perceive (default: a scene sequence's last, a recording's first).", "N"},
+      {"bag", "A recording: ROS 1 bag (.bag) or ROS 2 MCAP (.mcap).", "FILE"},
+      {"rgb-topic", "Recording: the colour image topic (default: chosen by message type).", "T"},
+      {"depth-topic", "Recording: the depth image topic.", "T"},
+      {"info-topic", "Recording: the CameraInfo topic.", "T"},
+      {"cloud-topic", "Recording: a PointCloud2 topic, instead of colour and depth.", "T"},
+      {"time", "Recording: perceive the frame nearest this many seconds from its first.", "T"},
       {"masks", "Object masks: a label image (PNG, 0 = background, k = object k), a COCO-style JSON "
                 "(RLE or polygons, category names), a folder of one PNG per object (file name = "
                 "name) or KITTI label_2.txt.", "FILE"},
@@ -108,18 +116,54 @@ std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
   return in;
 }
 
+// A recording through the format registry; --frame N or --time T picks the frame, and up to
+// document::kHistoryFrames before it are the temporal term's history.
+std::variant<LoadedInput, InputError> fromRecording(const QCommandLineParser& p) {
+  if (p.isSet("frame") && p.isSet("time")) return InputError{"give --frame or --time, not both", true};
+  FormatOptions options;
+  options.topics = {opt(p, "rgb-topic"), opt(p, "depth-topic"), opt(p, "info-topic"), opt(p, "cloud-topic")};
+  auto opened = document::openInput({opt(p, "bag")}, options);
+  if (!opened) return InputError{opened.error()};
+  const int count = opened->source->frameCount();
+  int index = 0;
+  if (p.isSet("frame")) {
+    bool ok = false;
+    index = p.value("frame").toInt(&ok);
+    if (!ok || index < 0 || index >= count)
+      return InputError{"--frame: expected 0.." + std::to_string(count - 1), true};
+  } else if (p.isSet("time")) {
+    auto t = numberOption(opt(p, "time"), "time", 0, 1e9);
+    if (!t) return InputError{t.error(), true};
+    for (int i = 1; i < count; ++i)
+      if (std::abs(opened->source->frameTimeS(i) - *t) < std::abs(opened->source->frameTimeS(index) - *t))
+        index = i;
+  }
+  LoadedInput in;
+  for (int i = std::max(0, index - document::kHistoryFrames); i <= index; ++i) {
+    auto frame = opened->source->frame(i);
+    if (!frame) return InputError{frame.error()};
+    if (i < index) in.history.push_back(std::move(*frame));
+    else in.frame = std::move(*frame);
+  }
+  return in;
+}
+
 }  // namespace
 
 std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
   const int forms = (p.isSet("pcd") ? 1 : 0) + (p.isSet("rgb") || p.isSet("depth") ? 1 : 0) +
-                    (p.isSet("image") || p.isSet("lidar") ? 1 : 0) + (p.isSet("scene") ? 1 : 0);
+                    (p.isSet("image") || p.isSet("lidar") ? 1 : 0) + (p.isSet("scene") ? 1 : 0) +
+                    (p.isSet("bag") ? 1 : 0);
   if (forms != 1)
     return InputError{"give exactly one input: --pcd FILE | --rgb FILE --depth FILE --depth-scale S "
-                      "--intrinsics K | --image FILE --lidar FILE --kitti-calib FILE | --scene FILE",
+                      "--intrinsics K | --image FILE --lidar FILE --kitti-calib FILE | --scene FILE | "
+                      "--bag FILE",
                       true};
   std::variant<LoadedInput, InputError> result;
   if (p.isSet("scene")) {
     result = fromScene(p);
+  } else if (p.isSet("bag")) {
+    result = fromRecording(p);
   } else {
     LoadedInput in;
     Result<Frame> frame = makeError("no input");

@@ -34,7 +34,8 @@ int fail(const std::string& message);   // prints "groundwork: <message>", retur
 int usage(const std::string& message);  // prints it with a --help hint, returns 2
 
 // Adds --pcd, --rgb, --depth, --depth-scale, --intrinsics, --image, --lidar, --kitti-calib,
-// --scene, --frame, --masks.
+// --scene, --frame, --masks, and a recording's --bag, --rgb-topic, --depth-topic, --info-topic,
+// --cloud-topic, --time.
 void addInputOptions(QCommandLineParser& parser);
 
 // The frames that one input form gives: the frame to perceive, the previous frames (for the

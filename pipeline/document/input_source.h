@@ -1,12 +1,15 @@
 // What the workbench opens (a scene description, an organized PCD, an RGB-D pair, a KITTI frame
-// folder), each made into a FrameSource with the segmenter and object names that go with it.
-// Knows no widgets: the file dialog, drag and drop and `groundwork screenshot` all come here.
+// folder, a ROS 1 bag or ROS 2 MCAP recording), each made into a FrameSource, with the segmenter
+// and object names that go with it, by the format registry (sensors/frame_format.h) that this
+// file fills. Knows no widgets: the file dialog, drag and drop and `groundwork screenshot` all
+// come here.
 #pragma once
 
 #include "core/result.h"
 #include "document/scene_state.h"
 #include "perception/perception.h"
 #include "segmentation/segmentation.h"
+#include "sensors/frame_format.h"
 #include "sensors/frame_source.h"
 #include "sensors/scene_description.h"
 
@@ -17,23 +20,19 @@
 
 namespace gw::document {
 
-enum class InputKind { Scene, Pcd, Rgbd, Kitti, Live };
-const char* inputKindName(InputKind kind);
-
-// What an RGB-D pair needs besides its two files (the TUM defaults).
-struct RgbdDefaults {
-  double depthScale = 5000;
-  Intrinsics K{525.0, 525.0, 319.5, 239.5, 0, 0};
-};
+// The kind of a live stream's input (the formats name the others: "scene", "pcd", ...).
+inline constexpr const char* kLiveKind = "live";
 
 struct OpenedInput {
   std::vector<std::string> paths;  // as given
-  InputKind kind = InputKind::Pcd;
+  std::string kind;                // the format's name, or kLiveKind
   std::shared_ptr<FrameSource> source;
   std::optional<SceneDescription> scene;
   std::string masksPath;  // a label image, or KITTI's label_2.txt
   ObjectNaming naming;
-  std::string task;  // the scene file's task; "" when it has none
+  std::string task;                // the scene file's task; "" when it has none
+  std::vector<TopicInfo> topics;   // a recording's topics; empty for files
+  TopicChoice chosen;              // the topics a recording's frames are made from
 
   std::string describe() const { return source ? source->describe() : std::string(); }
 };
@@ -57,12 +56,16 @@ class SnapshotSource : public FrameSource {
   std::string description_;
 };
 
-// Which kind `paths` are, without reading them: one .json scene file, one .pcd, a KITTI frame
-// folder (or one of its files), or two images (colour and depth, in either order).
-Result<InputKind> classifyInput(const std::vector<std::string>& paths);
+// Every format Groundwork opens, in the order they are tried.
+const FormatRegistry& inputFormats();
+
+// The name of the format that takes `paths`, without reading them (from names and folder
+// contents): "scene", "pcd", "rgbd", "kitti", "recording".
+Result<std::string> classifyInput(const std::vector<std::string>& paths);
 
 // Opens and checks the input (a scene file is parsed whole; the first frame is not read yet).
-Result<OpenedInput> openInput(const std::vector<std::string>& paths, const RgbdDefaults& rgbd = {});
+Result<OpenedInput> openInput(const std::vector<std::string>& paths,
+                              const FormatOptions& options = {});
 
 // The mask-file or KITTI-label segmenter when masks are named, else the tabletop segmenter.
 std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input);

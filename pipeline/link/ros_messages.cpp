@@ -2,6 +2,7 @@
 
 #include <QByteArray>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -9,8 +10,11 @@
 #include "registration/distortion.h"
 #include "registration/projection.h"
 #include "sensors/cloud_blob.h"
+#include "sensors/image_decode.h"
 #include "sensors/intrinsics_io.h"
 #include "sensors/pcd_input.h"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace gw::link {
 namespace {
@@ -182,57 +186,120 @@ Result<RosImage> decodeImage(const json& msg, const std::string& topic) {
     return Error{st.error()};
   auto data = decodeByteField(msg, "data", topic, *step * (*height + 1));
   if (!data) return Error{data.error()};
-  if (auto st = checkImageData(topic, *width, *height, *step, pixelBytes, encoding, data->size());
+  return imageFromFields({*width, *height, *step, encoding, flagField(msg, "is_bigendian")},
+                         *data, decodeHeader(msg), topic);
+}
+
+Result<RosImage> imageFromFields(const ImageFields& f, const std::string& data, RosHeader header,
+                                 const std::string& topic) {
+  const Encoding* enc = findEncoding(f.encoding);
+  if (!enc)
+    return makeError(topic + ": unknown image encoding '" + f.encoding.substr(0, 40) +
+                     "' (accepted: " + encodingList() + ")");
+  if (f.width == 0 || f.height == 0) return makeError(topic + ": the image is empty (0 pixels)");
+  if (f.width > kMaxRosImageSide || f.height > kMaxRosImageSide)
+    return makeError(topic + ": the image is " + std::to_string(f.width) + "x" +
+                     std::to_string(f.height) + ", larger than this reader accepts");
+  if (auto st = checkImageData(topic, f.width, f.height, f.step, CV_ELEM_SIZE(enc->rawType),
+                               f.encoding, data.size());
       !st)
     return Error{st.error()};
-  cv::Mat view(int(*height), int(*width), enc->rawType, data->data(), std::size_t(*step));
+  cv::Mat view(int(f.height), int(f.width), enc->rawType, const_cast<char*>(data.data()),
+               std::size_t(f.step));
   cv::Mat raw = view.clone();
-  if (enc->bytesPerChannel > 1 && flagField(msg, "is_bigendian"))
+  if (enc->bytesPerChannel > 1 && f.bigEndian)
     swapSamples(raw.data, raw.total(), enc->bytesPerChannel);
   RosImage out;
-  out.header = decodeHeader(msg);
-  out.encoding = encoding;
-  out.image = toBgr(raw, encoding);
+  out.header = std::move(header);
+  out.encoding = f.encoding;
+  out.image = toBgr(raw, f.encoding);
+  return out;
+}
+
+Result<RosImage> compressedImageFromFields(const std::string& format, const std::string& data,
+                                           RosHeader header, const std::string& topic) {
+  // image_transport writes "jpeg", "png", or "<encoding>; <codec> compressed <encoding>";
+  // compressedDepth's extra header is not supported.
+  std::string codec = format;
+  if (const auto semi = format.find(';'); semi != std::string::npos) {
+    codec = format.substr(semi + 1);
+    if (codec.find("compressedDepth") != std::string::npos)
+      return makeError(topic + ": CompressedImage format '" + format.substr(0, 60) +
+                       "' (compressedDepth) is not supported; accepted: jpeg, png");
+  }
+  std::transform(codec.begin(), codec.end(), codec.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  const bool png = codec.find("png") != std::string::npos;
+  const bool jpeg = codec.find("jpeg") != std::string::npos || codec.find("jpg") != std::string::npos;
+  if (!png && !jpeg)
+    return makeError(topic + ": unknown CompressedImage format '" + format.substr(0, 60) +
+                     "' (accepted: jpeg, png)");
+  auto image = decodeImageBytes(data, cv::IMREAD_UNCHANGED, topic);
+  if (!image) return Error{image.error()};
+  RosImage out;
+  out.header = std::move(header);
+  if (image->type() == CV_8UC4) {
+    cv::Mat bgr(image->size(), CV_8UC3);
+    const int fromTo[] = {0, 0, 1, 1, 2, 2};
+    cv::mixChannels(&*image, 1, &bgr, 1, fromTo, 3);
+    *image = bgr;
+  }
+  switch (image->type()) {
+    case CV_8UC3: out.encoding = "bgr8"; break;
+    case CV_8UC1: out.encoding = "mono8"; break;
+    case CV_16UC1: out.encoding = "16UC1"; break;
+    default:
+      return makeError(topic + ": the " + (png ? "PNG" : "JPEG") +
+                       " decodes to an image of a type this reader does not take");
+  }
+  out.image = std::move(*image);
   return out;
 }
 
 Result<RosCameraInfo> decodeCameraInfo(const json& msg, const std::string& topic) {
   if (!msg.is_object()) return makeError(topic + ": a CameraInfo message must be a JSON object");
+  CameraInfoFields f;
   const char* kKey = msg.contains("k") ? "k" : "K";
   if (!msg.contains(kKey) || !msg[kKey].is_array() || msg[kKey].size() != 9)
     return makeError(topic + ": CameraInfo has no 3x3 K (9 numbers)");
-  double k[9];
   for (int i = 0; i < 9; ++i) {
     if (!msg[kKey][size_t(i)].is_number()) return makeError(topic + ": K holds a non-number");
-    k[i] = msg[kKey][size_t(i)].get<double>();
+    f.k[i] = msg[kKey][size_t(i)].get<double>();
   }
   auto width = uintField(msg, "width", topic, kMaxRosImageSide);
   if (!width) return Error{width.error()};
   auto height = uintField(msg, "height", topic, kMaxRosImageSide);
   if (!height) return Error{height.error()};
-  if (*width * *height > kMaxRosFramePixels)
-    return makeError(topic + ": CameraInfo declares a " + std::to_string(*width) + "x" + std::to_string(*height) +
-                     " image, more than the " + std::to_string(kMaxRosFramePixels >> 20) + " MP accepted");
+  f.width = *width, f.height = *height;
+  const char* dKey = msg.contains("d") ? "d" : "D";
+  if (msg.contains(dKey) && msg[dKey].is_array())
+    for (const auto& x : msg[dKey]) {
+      if (!x.is_number()) return makeError(topic + ": CameraInfo's D holds a non-number");
+      f.d.push_back(x.get<double>());
+    }
+  const auto model = msg.find("distortion_model");
+  if (model != msg.end() && model->is_string()) f.distortionModel = model->get<std::string>();
+  return cameraInfoFromFields(f, decodeHeader(msg), topic);
+}
+
+Result<RosCameraInfo> cameraInfoFromFields(const CameraInfoFields& f, RosHeader header,
+                                           const std::string& topic) {
+  if (f.width > kMaxRosImageSide || f.height > kMaxRosImageSide ||
+      f.width * f.height > kMaxRosFramePixels)
+    return makeError(topic + ": CameraInfo declares a " + std::to_string(f.width) + "x" +
+                     std::to_string(f.height) + " image, more than the " +
+                     std::to_string(kMaxRosFramePixels >> 20) + " MP accepted");
+  const double* k = f.k;
   RosCameraInfo info;
-  info.header = decodeHeader(msg);
-  info.K = Intrinsics{k[0], k[4], k[2], k[5], int(*width), int(*height)};
+  info.header = std::move(header);
+  info.K = Intrinsics{k[0], k[4], k[2], k[5], int(f.width), int(f.height)};
   if (!info.K.valid() || !std::isfinite(info.K.fx) || !std::isfinite(info.K.fy) ||
       !std::isfinite(info.K.cx) || !std::isfinite(info.K.cy) || std::abs(k[8] - 1) > 1e-9 ||
       k[1] != 0 || k[3] != 0 || k[6] != 0 || k[7] != 0)
     return makeError(topic +
                      ": K is not a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0 "
                      "and a non-zero image size");
-  const char* dKey = msg.contains("d") ? "d" : "D";
-  std::vector<double> d;
-  if (msg.contains(dKey) && msg[dKey].is_array())
-    for (const auto& x : msg[dKey]) {
-      if (!x.is_number()) return makeError(topic + ": CameraInfo's D holds a non-number");
-      d.push_back(x.get<double>());
-    }
-  const auto model = msg.find("distortion_model");
-  if (auto st = setDistortion(info.K, model != msg.end() && model->is_string() ? model->get<std::string>() : "",
-                              d, topic + ": CameraInfo");
-      !st)
+  if (auto st = setDistortion(info.K, f.distortionModel, f.d, topic + ": CameraInfo"); !st)
     return Error{st.error()};
   return info;
 }
@@ -303,19 +370,41 @@ Result<pcl::PCLPointCloud2> decodePointCloud2(const json& msg, const std::string
   if (!fields) return Error{fields.error()};
   auto data = decodeByteField(msg, "data", topic, *rowStep * *height + 1);
   if (!data) return Error{data.error()};
-  if (data->size() != *rowStep * *height)
-    return makeError(topic + ": data has " + std::to_string(data->size()) +
-                     " bytes, but row_step " + std::to_string(*rowStep) + " x height " +
-                     std::to_string(*height) + " is " + std::to_string(*rowStep * *height) +
-                     (data->size() < *rowStep * *height ? " (truncated)" : " (too long)"));
   pcl::PCLPointCloud2 cloud;
   cloud.header.frame_id = decodeHeader(msg).frameId;
   cloud.width = std::uint32_t(*width), cloud.height = std::uint32_t(*height);
   cloud.point_step = std::uint32_t(*pointStep), cloud.row_step = std::uint32_t(*rowStep);
   cloud.fields = std::move(*fields);
   cloud.is_dense = flagField(msg, "is_dense");
-  cloud.data.assign(data->begin(), data->end());
-  if (flagField(msg, "is_bigendian")) swapCloud(cloud);
+  cloud.is_bigendian = flagField(msg, "is_bigendian");
+  return checkedCloud(std::move(cloud), *data, topic);
+}
+
+Result<pcl::PCLPointCloud2> checkedCloud(pcl::PCLPointCloud2 cloud, const std::string& data,
+                                         const std::string& topic) {
+  const std::uint64_t width = cloud.width, height = cloud.height;
+  const std::uint64_t pointStep = cloud.point_step, rowStep = cloud.row_step;
+  if (width * height == 0) return makeError(topic + ": empty cloud (0 points)");
+  if (rowStep < width * pointStep)
+    return makeError(topic + ": row_step " + std::to_string(rowStep) + " is less than width " +
+                     std::to_string(width) + " x point_step " + std::to_string(pointStep));
+  if (rowStep * height > kMaxRosDataBytes)
+    return makeError(topic + ": row_step x height is more than this reader accepts");
+  for (const auto& f : cloud.fields) {
+    if (datatypeBytes(f.datatype) == 0)
+      return makeError(topic + ": field '" + f.name + "' has an unknown datatype");
+    if (f.offset + std::uint64_t(datatypeBytes(f.datatype)) * std::max<std::uint32_t>(1, f.count) >
+        pointStep)
+      return makeError(topic + ": field '" + f.name + "' at offset " + std::to_string(f.offset) +
+                       " lies outside point_step " + std::to_string(pointStep));
+  }
+  if (data.size() != rowStep * height)
+    return makeError(topic + ": data has " + std::to_string(data.size()) + " bytes, but row_step " +
+                     std::to_string(rowStep) + " x height " + std::to_string(height) + " is " +
+                     std::to_string(rowStep * height) +
+                     (data.size() < rowStep * height ? " (truncated)" : " (too long)"));
+  cloud.data.assign(data.begin(), data.end());
+  if (cloud.is_bigendian) swapCloud(cloud);
   return cloud;
 }
 
@@ -330,25 +419,10 @@ Result<cv::Mat> colourOf(const RosImage& image, const std::string& topic) {
 }
 
 Result<cv::Mat> depthOf(const RosImage& image, double depthScale16U, const std::string& topic) {
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  cv::Mat depth;
-  // The same conversion the sensors stage applies to depth files.
-  if (image.image.type() == CV_16UC1) {
-    if (!(depthScale16U > 0) || !std::isfinite(depthScale16U))
-      return makeError(topic + ": the depth scale for 16-bit depth must be positive");
-    image.image.convertTo(depth, CV_32F, 1.0 / depthScale16U);
-    depth.setTo(nan, image.image == 0);
-  } else if (image.image.type() == CV_32FC1) {
-    depth = image.image.clone();
-    depth.setTo(nan, ~(depth > 0));
-    depth.setTo(nan, depth == std::numeric_limits<float>::infinity());
-  } else {
+  if (image.image.type() != CV_16UC1 && image.image.type() != CV_32FC1)
     return makeError(topic + ": encoding " + image.encoding +
                      " is not depth (16UC1 millimetres or 32FC1 metres)");
-  }
-  if (cv::countNonZero(depth == depth) == 0)
-    return makeError(topic + ": no valid depth: no pixel has a reading");
-  return depth;
+  return depthToMetres(image.image, depthScale16U, topic);
 }
 
 Result<Frame> rgbdFrame(const RosImage& colour, const RosImage& depth, Intrinsics K,
@@ -380,29 +454,6 @@ bool hasField(const pcl::PCLPointCloud2& cloud, const char* name) {
                      [name](const auto& f) { return f.name == name; });
 }
 
-// The per-pixel layout organized PCD files get in the sensors stage.
-Result<Frame> organizedFrame(const CloudColumns& cloud, bool colour, const std::string& topic) {
-  const int w = int(cloud.width), h = int(cloud.height);
-  Frame frame;
-  frame.bgr = cv::Mat(h, w, CV_8UC3, cv::Scalar::all(128));
-  frame.xyz = cv::Mat(h, w, CV_32FC3);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = std::size_t(v) * w + u;
-      const Eigen::Vector3f& p = cloud.xyz[i];
-      if (colour) frame.bgr.at<cv::Vec3b>(v, u) = cloud.bgr[i];
-      const bool valid = p.allFinite() && p.z() > 0;
-      frame.xyz.at<cv::Vec3f>(v, u) =
-          valid ? cv::Vec3f(p.x(), p.y(), p.z()) : cv::Vec3f(nan, nan, nan);
-    }
-  auto fit = recoverIntrinsics(frame.xyz, topic);
-  if (!fit) return Error{fit.error()};
-  frame.K = fit->K;
-  frame.source = topic;
-  return frame;
-}
-
 }  // namespace
 
 Result<Frame> cloudFrame(const pcl::PCLPointCloud2& cloud, const Intrinsics* K,
@@ -410,7 +461,7 @@ Result<Frame> cloudFrame(const pcl::PCLPointCloud2& cloud, const Intrinsics* K,
   const bool colour = hasField(cloud, "rgb") || hasField(cloud, "rgba");
   auto columns = extractCloud(cloud, colour, topic);
   if (!columns) return Error{columns.error()};
-  if (columns->height > 1) return organizedFrame(*columns, colour, topic);
+  if (columns->height > 1) return organizedCloudFrame(*columns, colour, topic);
   if (!K || !K->valid())
     return makeError(topic +
                      ": an unorganized cloud (height 1) needs camera info to be "

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "core/frame.h"
 #include "core/result.h"
@@ -48,6 +49,32 @@ Result<std::string> decodeByteField(const nlohmann::json& msg, const char* key,
                                     std::uint64_t maxBytes = kMaxRosDataBytes);
 
 Result<RosImage> decodeImage(const nlohmann::json& msg, const std::string& topic);
+
+// The same messages however they travelled (JSON, ROS 1 serialization, CDR): the decoded fields
+// and the raw `data` bytes, checked as above.
+struct ImageFields {
+  std::uint64_t width = 0, height = 0, step = 0;
+  std::string encoding;
+  bool bigEndian = false;
+};
+Result<RosImage> imageFromFields(const ImageFields& fields, const std::string& data,
+                                 RosHeader header, const std::string& topic);
+// sensor_msgs/CompressedImage: `format` "jpeg" or "png" (or image_transport's "<enc>; png
+// compressed ..."); colour decodes to bgr8, grey to mono8, a 16-bit PNG to 16UC1.
+Result<RosImage> compressedImageFromFields(const std::string& format, const std::string& data,
+                                           RosHeader header, const std::string& topic);
+struct CameraInfoFields {
+  std::uint64_t width = 0, height = 0;
+  double k[9] = {};
+  std::string distortionModel;
+  std::vector<double> d;
+};
+Result<RosCameraInfo> cameraInfoFromFields(const CameraInfoFields& fields, RosHeader header,
+                                           const std::string& topic);
+// `cloud` with its header fields set (no data yet): checks fields, steps and the size of
+// `data`, then takes the data (big-endian swapped).
+Result<pcl::PCLPointCloud2> checkedCloud(pcl::PCLPointCloud2 cloud, const std::string& data,
+                                         const std::string& topic);
 Result<RosCameraInfo> decodeCameraInfo(const nlohmann::json& msg, const std::string& topic);
 // The PointCloud2 as PCL's blob (fields, steps and data checked; big-endian data swapped).
 Result<pcl::PCLPointCloud2> decodePointCloud2(const nlohmann::json& msg, const std::string& topic);

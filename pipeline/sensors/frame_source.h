@@ -23,6 +23,10 @@ class FrameSource {
   virtual double frameRateHz() const = 0;
   // Frame i (0 <= i < frameCount()), read and registered now; errors name the file at fault.
   virtual Result<Frame> frame(int index) = 0;
+  // When frame i was taken, in seconds from the first frame (i / rate for a sequence).
+  virtual double frameTimeS(int index) const {
+    return frameRateHz() > 0 ? index / frameRateHz() : 0.0;
+  }
 };
 
 // One organized colour PCD.

@@ -97,26 +97,29 @@ Result<Frame> loadOrganizedPcd(const std::string& path) {
   if (!cloud) return Error{cloud.error()};
   if (cloud->height <= 1 || cloud->width != header->width)
     return makeError(path + ": point data does not match the organized header (corrupt)");
+  return organizedCloudFrame(*cloud, true, path);
+}
 
-  const int w = static_cast<int>(cloud->width), h = static_cast<int>(cloud->height);
+Result<Frame> organizedCloudFrame(const CloudColumns& cloud, bool colour, const std::string& what) {
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   Frame frame;
-  frame.bgr = cv::Mat(h, w, CV_8UC3);
+  frame.bgr = cv::Mat(h, w, CV_8UC3, cv::Scalar::all(128));
   frame.xyz = cv::Mat(h, w, CV_32FC3);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const std::size_t i = std::size_t(v) * w + u;
-      const Eigen::Vector3f& p = cloud->xyz[i];
-      frame.bgr.at<cv::Vec3b>(v, u) = cloud->bgr[i];
+      const Eigen::Vector3f& p = cloud.xyz[i];
+      if (colour) frame.bgr.at<cv::Vec3b>(v, u) = cloud.bgr[i];
       const bool valid = p.allFinite() && p.z() > 0;
       frame.xyz.at<cv::Vec3f>(v, u) =
           valid ? cv::Vec3f(p.x(), p.y(), p.z()) : cv::Vec3f(nan, nan, nan);
     }
   }
-  auto fit = recoverIntrinsics(frame.xyz, path);
+  auto fit = recoverIntrinsics(frame.xyz, what);
   if (!fit) return Error{fit.error()};
   frame.K = fit->K;
-  frame.source = path;
+  frame.source = what;
   return frame;
 }
 

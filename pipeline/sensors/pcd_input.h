@@ -4,6 +4,7 @@
 
 #include "core/frame.h"
 #include "core/result.h"
+#include "sensors/cloud_blob.h"
 
 #include <opencv2/core.hpp>
 
@@ -28,5 +29,9 @@ Result<IntrinsicsFit> recoverIntrinsics(const cv::Mat& xyz, const std::string& w
 // An organized PCD (height > 1) with fields x y z and rgb or rgba (float-packed or uint32):
 // bgr CV_8UC3, xyz CV_32FC3 (NaN where there is no depth), K from recoverIntrinsics.
 Result<Frame> loadOrganizedPcd(const std::string& path);
+
+// The per-pixel layout of an organized cloud (height > 1), from a PCD or a PointCloud2 message:
+// one pixel per point, NaN where a point has no depth, mid grey without colour, K recovered.
+Result<Frame> organizedCloudFrame(const CloudColumns& cloud, bool colour, const std::string& what);
 
 }  // namespace gw

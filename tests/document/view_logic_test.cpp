@@ -180,6 +180,8 @@ void ViewLogicTest::classifies_inputs_data() {
   QTest::newRow("kitti folder") << QStringList{dataFile("kitti/000008")} << "kitti";
   QTest::newRow("kitti calib file") << QStringList{dataFile("kitti/000008/calib.txt")} << "kitti";
   QTest::newRow("rgbd pair") << QStringList{dataFile("tum/TUM_color.png"), dataFile("tum/TUM_depth.png")} << "rgbd";
+  QTest::newRow("ROS 1 bag") << QStringList{QStringLiteral("/x/run.bag")} << "recording";
+  QTest::newRow("MCAP recording") << QStringList{QStringLiteral("/x/run.MCAP")} << "recording";
   QTest::newRow("nothing") << QStringList{} << "";
   QTest::newRow("one image") << QStringList{dataFile("tum/TUM_color.png")} << "";
   QTest::newRow("a text file") << QStringList{dataFile("README.md")} << "";
@@ -193,7 +195,7 @@ void ViewLogicTest::classifies_inputs() {
   for (const auto& p : paths) list.push_back(p.toStdString());
   const auto k = document::classifyInput(list);
   QCOMPARE(static_cast<bool>(k), !kind.isEmpty());
-  if (k) QCOMPARE(QString::fromLatin1(document::inputKindName(*k)), kind);
+  if (k) QCOMPARE(QString::fromStdString(*k), kind);
   else QVERIFY(!k.error().empty());
 }
 

@@ -324,7 +324,7 @@ void WorkbenchTest::opens_each_input_form() {
   QFETCH(int, width);
   Workbench wb(test::testSettings());
   QVERIFY2(test::openAndWait(wb, paths), qPrintable(wb.status(document::Component::Sensor).reason));
-  QCOMPARE(QString::fromLatin1(document::inputKindName(wb.input()->kind)), kind);
+  QCOMPARE(QString::fromStdString(wb.input()->kind), kind);
   QCOMPARE(wb.scene()->frame().width(), width);
   QVERIFY(wb.status(document::Component::Sensor).health != document::Health::Error);
 }

@@ -1,10 +1,13 @@
 #include "frames/frames_panel.h"
 
 #include "common/resources.h"
+#include "recordings/recording.h"
 #include "session/workbench.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QFileDialog>
+#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QInputDialog>
 #include <QLabel>
@@ -16,7 +19,9 @@
 #include <QUrl>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace gw::ui {
 
@@ -60,6 +65,19 @@ FramesPanel::FramesPanel(Workbench& workbench, QWidget* parent) : QWidget(parent
   source_->setWordWrap(true);
   source_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(source_);
+  topicsBox_ = new QWidget(this);
+  auto* topics = new QFormLayout(topicsBox_);
+  topics->setContentsMargins(0, 0, 0, 0);
+  for (auto [combo, label, name] : {std::tuple{&rgbTopic_, tr("Colour"), "rgbTopic"}, {&depthTopic_, tr("Depth"), "depthTopic"},
+                                    {&infoTopic_, tr("Camera info"), "infoTopic"}, {&cloudTopic_, tr("Cloud"), "cloudTopic"}}) {
+    *combo = new QComboBox(topicsBox_);
+    (*combo)->setObjectName(QString::fromLatin1(name));
+    topics->addRow(label, *combo);
+    QComboBox* c = *combo;
+    connect(c, &QComboBox::activated, this, [this, c] { pickTopics(c); });
+  }
+  topicsBox_->setVisible(false);
+  layout->addWidget(topicsBox_);
   layout->addStretch(1);
   timer_ = new QTimer(this);
   for (QAction* a : {open_, saveSession_}) {
@@ -84,7 +102,10 @@ FramesPanel::FramesPanel(Workbench& workbench, QWidget* parent) : QWidget(parent
   connect(stepForward_, &QAction::triggered, this, [this] { step(1); });
   connect(slider_, &QSlider::sliderReleased, this, [this] { workbench_.showFrame(slider_->value()); });
   connect(timer_, &QTimer::timeout, this, &FramesPanel::tick);
-  connect(&workbench_, &Workbench::inputOpened, this, [this](const QString& d) { source_->setText(d); });
+  connect(&workbench_, &Workbench::inputOpened, this, [this](const QString& d) {
+    source_->setText(d);
+    showTopics();
+  });
   connect(&workbench_, &Workbench::sceneChanged, this, &FramesPanel::refresh);
   connect(&workbench_, &Workbench::busyChanged, this, &FramesPanel::refresh);
   refresh();
@@ -92,9 +113,46 @@ FramesPanel::FramesPanel(Workbench& workbench, QWidget* parent) : QWidget(parent
 
 void FramesPanel::chooseInput() {
   const QStringList paths = QFileDialog::getOpenFileNames(
-      this, tr("Open a scene, a PCD, a KITTI frame (any of its files) or an RGB-D pair (both images)"), {},
-      tr("Inputs (*.json *.pcd *.png *.jpg *.bin *.txt);;All files (*)"));
+      this, tr("Open a scene, a PCD, a KITTI frame (any of its files), an RGB-D pair (both images) or a recording"), {},
+      tr("Inputs (*.json *.pcd *.png *.jpg *.bin *.txt *.bag *.mcap);;All files (*)"));
   if (!paths.isEmpty()) (void)workbench_.open(paths);  // a refusal is shown through message()
+}
+
+// Each role lists the topics of its message types; the cloud and the colour/depth pair exclude
+// each other, so both offer "(none)".
+void FramesPanel::showTopics() {
+  const document::OpenedInput* in = workbench_.input();
+  topicsBox_->setVisible(in && !in->topics.empty());
+  if (!in || in->topics.empty()) return;
+  using recordings::MessageKind;
+  auto fill = [&](QComboBox* combo, std::initializer_list<MessageKind> kinds, const std::string& chosen) {
+    const QSignalBlocker block(combo);
+    combo->clear();
+    combo->addItem(tr("(none)"), QString());
+    for (const auto& t : in->topics) {
+      const MessageKind k = recordings::kindOfType(t.type);
+      if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) continue;
+      combo->addItem(tr("%1 (%2, %n message(s))", nullptr, t.messages).arg(QString::fromStdString(t.topic), QString::fromStdString(t.type)),
+                     QString::fromStdString(t.topic));
+    }
+    combo->setCurrentIndex(std::max(0, combo->findData(QString::fromStdString(chosen))));
+  };
+  fill(rgbTopic_, {MessageKind::Image, MessageKind::CompressedImage}, in->chosen.rgb);
+  fill(depthTopic_, {MessageKind::Image, MessageKind::CompressedImage}, in->chosen.depth);
+  fill(infoTopic_, {MessageKind::CameraInfo}, in->chosen.info);
+  fill(cloudTopic_, {MessageKind::PointCloud2}, in->chosen.cloud);
+}
+
+void FramesPanel::pickTopics(QComboBox* changed) {
+  const document::OpenedInput* in = workbench_.input();
+  if (!in) return;
+  auto topic = [](QComboBox* c) { return c->currentData().toString().toStdString(); };
+  TopicChoice choice{topic(rgbTopic_), topic(depthTopic_), topic(infoTopic_), topic(cloudTopic_)};
+  if (changed == cloudTopic_ && !choice.cloud.empty()) choice.rgb.clear(), choice.depth.clear();
+  if (changed != cloudTopic_) choice.cloud.clear();
+  QStringList paths;
+  for (const auto& p : in->paths) paths << QString::fromStdString(p);
+  if (!workbench_.open(paths, choice)) showTopics();  // refused: the panel shows what is open
 }
 
 void FramesPanel::chooseArchived() {

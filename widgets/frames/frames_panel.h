@@ -1,11 +1,14 @@
 // The sessions and frames dock: open an input (file dialog or drag and drop on the window), play,
-// pause and step through a frame sequence at its recorded rate, open and save a session.
+// pause and step through a frame sequence at its recorded rate, open and save a session. For a
+// recording (a ROS 1 bag or an MCAP file) it lists the topics by role (colour, depth, camera info,
+// cloud), preset to the defaults the recording was opened with; picking another reopens it.
 #pragma once
 
 #include <QStringList>
 #include <QWidget>
 
 class QAction;
+class QComboBox;
 class QLabel;
 class QMimeData;
 class QSlider;
@@ -35,11 +38,15 @@ class FramesPanel : public QWidget {
   QSlider* slider_;
   QLabel *source_, *frame_;
   QTimer* timer_;
+  QWidget* topicsBox_;
+  QComboBox *rgbTopic_, *depthTopic_, *infoTopic_, *cloudTopic_;
 
   void refresh();
   void tick();
   void chooseInput();
   void chooseArchived();
+  void showTopics();
+  void pickTopics(QComboBox* changed);
 };
 
 // The paths a drop names, local files only; empty when none can be opened.

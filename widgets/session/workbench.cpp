@@ -130,17 +130,18 @@ int Workbench::frameCount() const { return input_ && input_->source ? input_->so
 
 double Workbench::frameRateHz() const { return input_ && input_->source ? input_->source->frameRateHz() : 0; }
 
-Status Workbench::open(const QStringList& paths) {
+Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
   if (perceiving() || running()) {
     return refuse(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
   }
   closeLive();
   std::vector<std::string> list;
   for (const auto& p : paths) list.push_back(p.toStdString());
-  document::RgbdDefaults rgbd;
-  rgbd.depthScale = settings_.rgbdDepthScale;
-  if (auto K = parseIntrinsics(settings_.rgbdIntrinsics)) rgbd.K = *K;
-  auto opened = document::openInput(list, rgbd);
+  FormatOptions options;
+  options.depthScale = settings_.rgbdDepthScale;
+  if (auto K = parseIntrinsics(settings_.rgbdIntrinsics)) options.K = *K;
+  options.topics = topics;
+  auto opened = document::openInput(list, options);
   if (!opened) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(opened.error()));
     return refuse(qs(opened.error()));
@@ -174,7 +175,7 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
     setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
   });
   document::OpenedInput in;
-  in.kind = document::InputKind::Live;
+  in.kind = document::kLiveKind;
   in.paths = {url.toStdString()};
   input_ = std::move(in);
   frameIndex_ = -1;
@@ -208,7 +209,7 @@ void Workbench::resumeLive() {
 }
 
 void Workbench::onLiveFrame() {
-  if (!liveSource_ || !input_ || input_->kind != document::InputKind::Live) return;
+  if (!liveSource_ || !input_ || input_->kind != document::kLiveKind) return;
   if (perceiving() || liveHolds()) {
     liveSource_->setBusy(true);  // the newest frame waits; older ones are dropped and counted
     return;

@@ -48,7 +48,8 @@ class Workbench : public QObject {
 
   // Opens an input and perceives its last frame (a sequence: its first). An error when the paths
   // cannot be opened (the sensor status says why too) or perception is busy.
-  Status open(const QStringList& paths);
+  // A recording's frames come from `topics` (the defaults where they are empty).
+  Status open(const QStringList& paths, const TopicChoice& topics = {});
   const document::OpenedInput* input() const { return input_ ? &*input_ : nullptr; }
   int frameCount() const;
   int frameIndex() const { return frameIndex_; }
