@@ -14,6 +14,7 @@ PACKAGES=(
   librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev pluginlib-dev libclass-loader-dev
   librcpputils-dev libament-index-cpp-dev libzstd-dev liblz4-dev zlib1g-dev
   python3-rosbag python3-sensor-msgs python3-tf2-msgs python3-numpy python3-opencv
+  libopen3d-dev  # bench only: groundwork bench perceive --peers runs Open3D beside Groundwork
 )
 
 # Optional, only with --fuzz (scripts/fuzz.sh asks for it): clang and libFuzzer's runtime with
