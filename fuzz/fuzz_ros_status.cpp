@@ -2,7 +2,7 @@
 // decoding (publish, service_response, status, anything else) and the executor's handling of the
 // robot's status messages (std_msgs/String JSON: approval_id, state, step_id, message) while an
 // approved three-step plan runs. Neither class has a public way to feed a frame without a
-// WebSocket server, so this harness opens their private members to itself.
+// WebSocket server, so both classes befriend gw::link::FuzzAccess, defined here.
 #include <QCoreApplication>
 #include <QObject>
 #include <QPointer>
@@ -24,13 +24,32 @@
 #include <string>
 #include <vector>
 
-#define private public
 #include "link/rosbridge_client.h"
 #include "link/rosbridge_executor.h"
-#undef private
 
 #include "plan/plan.h"
 #include "robot/approval.h"
+
+namespace gw::link {
+
+// As execute() leaves an executor once the plan was sent (the client is never connected here).
+struct FuzzAccess {
+  static void startRun(RosbridgeExecutor& e, const plan::Plan& plan, const std::string& approvalId,
+                       std::uint64_t generation) {
+    e.ackTimer_.stop();
+    e.approvalTimer_.stop();
+    e.executing_ = true;
+    e.plan_ = plan;
+    e.approvalId_ = e.lastApprovalId_ = approvalId;
+    e.step_ = -1;
+    e.stepDone_ = false;
+    e.generation_ = generation;
+    e.sent_.clear();
+  }
+  static void handleFrame(RosbridgeClient& c, const std::string& text) { c.handleFrame(text); }
+};
+
+}  // namespace gw::link
 
 namespace {
 
@@ -69,30 +88,16 @@ RosWorld& rosWorld() {
   return *w;
 }
 
-// As execute() leaves it once the plan was sent (the client is never connected here).
-void startRosRun(RosWorld& w) {
-  auto& e = *w.executor;
-  e.ackTimer_.stop();
-  e.approvalTimer_.stop();
-  e.executing_ = true;
-  e.plan_ = w.plan;
-  e.approvalId_ = e.lastApprovalId_ = kRosApprovalId;
-  e.step_ = -1;
-  e.stepDone_ = false;
-  e.generation_ = w.authority.generation();
-  e.sent_.clear();
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   RosWorld& w = rosWorld();
-  startRosRun(w);
+  gw::link::FuzzAccess::startRun(*w.executor, w.plan, kRosApprovalId, w.authority.generation());
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::size_t at = 0;
   while (at <= text.size()) {
     const std::size_t end = std::min(text.find('\n', at), text.size());
-    w.client->handleFrame(text.substr(at, end - at));
+    gw::link::FuzzAccess::handleFrame(*w.client, text.substr(at, end - at));
     at = end + 1;
   }
   // A status never makes the executor run a step the plan does not have.

@@ -6,10 +6,15 @@
 # A crashing input is left in build-fuzz/crashes/<target>/; make it a regression test
 # (fuzz/regressions/<target>/, see fuzz/README.md).
 #
-#   scripts/fuzz.sh [SECONDS]              every target
+#   scripts/fuzz.sh [SECONDS]              explore: every target, a new random seed each run
 #   GW_FUZZ_ONLY="action sse" scripts/fuzz.sh 300
+#   scripts/fuzz.sh --smoke                CI: seed 1 and a fixed number of inputs per target
+#                                          (the same inputs on every machine, so a CI run is
+#                                          reproducible: exploring finds bugs, CI guards fixes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+SMOKE=0
+if [ "${1:-}" = "--smoke" ]; then SMOKE=1; shift; fi
 SECONDS_PER_TARGET=${1:-60}
 BUILD=build-fuzz
 JOBS=${GW_FUZZ_JOBS:-$(nproc)}
@@ -27,7 +32,10 @@ CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithD
   >"$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 2; }
 ninja -C "$BUILD" -j "$JOBS" $(for t in $TARGETS; do echo "fuzz_$t"; done)
 echo "fuzz: configured and built in $(( $(date +%s) - started )) s"
-bash fuzz/make-corpus.sh "$BUILD/corpus" >/dev/null
+# The smoke starts from the committed seeds alone (a fresh corpus), exploring from the grown one.
+CORPUS=$BUILD/corpus
+if [ "$SMOKE" = 1 ]; then CORPUS=$BUILD/corpus-smoke; rm -rf "$CORPUS"; fi
+bash fuzz/make-corpus.sh "$CORPUS" >/dev/null
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -41,11 +49,17 @@ for t in $TARGETS; do
     ros_status) dict=fuzz/dicts/ros_status.dict ;;
     plan_json|settings|answer|scene|ros_messages) dict=fuzz/dicts/json.dict ;;
   esac
-  mkdir -p "$BUILD/crashes/$t" "$BUILD/corpus/$t" "$BUILD/logs"
+  mkdir -p "$BUILD/crashes/$t" "$CORPUS/$t" "$BUILD/logs"
   log="$BUILD/logs/$t.log"
   before=$(ls "$BUILD/crashes/$t" | wc -l)
+  budget=(-max_total_time="$SECONDS_PER_TARGET")
+  if [ "$SMOKE" = 1 ]; then
+    # Inputs per target: the parsers that go through files (PCL, images) are about 50x slower.
+    case $t in pcd|ply|scene) inputs=1500 ;; answer) inputs=5000 ;; *) inputs=30000 ;; esac
+    budget=(-seed=1 -runs="$inputs" -max_total_time=600)
+  fi
   rc=0
-  "$BUILD/fuzz/fuzz_$t" "$BUILD/corpus/$t" ${dict:+-dict=$dict} -max_total_time="$SECONDS_PER_TARGET" \
+  "$BUILD/fuzz/fuzz_$t" "$CORPUS/$t" ${dict:+-dict=$dict} "${budget[@]}" \
     -artifact_prefix="$BUILD/crashes/$t/" -print_final_stats=1 -timeout=10 -rss_limit_mb=2560 \
     -max_len=65536 -close_fd_mask=1 >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -194,7 +194,7 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
   link::RosbridgeExecutor executor(client, authority, settings);
   int code = 1;
   bool started = false;
-  QObject::connect(&executor, &link::RosbridgeExecutor::event, &app,
+  QObject::connect(&executor, &link::RosbridgeExecutor::progressed, &app,
                    [&](const robot::ExecutionEvent& e) {
                      printEvent(e);
                      if (robot::isTerminal(e.kind)) {

@@ -47,7 +47,7 @@ Status ExecutionController::setTarget(const RobotTarget& target) {
 void ExecutionController::connectRosbridge() {
   client_ = std::make_unique<link::RosbridgeClient>();
   executor_ = std::make_unique<link::RosbridgeExecutor>(*client_, authority_, target_.topics);
-  connect(executor_.get(), &link::RosbridgeExecutor::event, this,
+  connect(executor_.get(), &link::RosbridgeExecutor::progressed, this,
           [this](const robot::ExecutionEvent& e) { onEvent(e); });
   connect(client_.get(), &link::RosbridgeClient::stateChanged, this,
           [this](link::RosbridgeClient::State s) {
@@ -162,7 +162,7 @@ void ExecutionController::onEvent(const robot::ExecutionEvent& e) {
     currentStep_ = e.step;
     if (sim_) ++simSteps_;
   }
-  emit event(e);
+  emit progressed(e);
   if (robot::isTerminal(e.kind)) {
     simTimer_.stop();
     authority_.revoke(std::string("the run ended (") + robot::executionEventName(e.kind) + ")");

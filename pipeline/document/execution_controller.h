@@ -74,7 +74,7 @@ class ExecutionController : public QObject {
   void advanceSimulation(double seconds);
 
  signals:
-  void event(const gw::robot::ExecutionEvent& e);
+  void progressed(const gw::robot::ExecutionEvent& e);
   void armMoved();                 // armState() changed
   void runningChanged(bool running);
   void linkStatus(bool ok, const QString& text);  // the robot link's health, one line

@@ -89,6 +89,8 @@ class RosbridgeClient : public QObject {
   void statusLine(const QString& line);
 
  private:
+  // The fuzz harness (fuzz/fuzz_ros_status.cpp) feeds frames and sets up a run without a server.
+  friend struct FuzzAccess;
   struct Subscription {
     std::string type;
     int throttleRateMs = 0, queueLength = 0;

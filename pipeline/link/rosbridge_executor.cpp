@@ -328,7 +328,7 @@ void RosbridgeExecutor::emitEvent(Kind kind, int step, const std::string& messag
   e.message = message;
   e.progress = progress;
   report(std::string(robot::executionEventName(kind)) + ": " + message);
-  emit event(e);
+  emit progressed(e);
 }
 
 int RosbridgeExecutor::stepIndex(const std::string& stepId) const {

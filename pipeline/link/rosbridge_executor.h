@@ -67,7 +67,7 @@ class RosbridgeExecutor : public QObject {
                     RosbridgeTopics topics, QObject* parent = nullptr);
 
   // Refused (and nothing sent) unless authority.refusal(plan, approvalId) is empty, the client is
-  // connected and nothing else runs. Progress comes as event() signals.
+  // connected and nothing else runs. Progress comes as progressed() signals.
   void execute(const plan::Plan& plan, const std::string& approvalId);
   // Publishes a stop (and calls the stop service) now, whether or not a plan runs.
   void stop();
@@ -83,10 +83,12 @@ class RosbridgeExecutor : public QObject {
   static constexpr std::size_t kMaxLog = 1000;
 
  signals:
-  void event(const gw::robot::ExecutionEvent& e);
+  void progressed(const gw::robot::ExecutionEvent& e);
   void statusLine(const QString& line);
 
  private:
+  // The fuzz harness (fuzz/fuzz_ros_status.cpp) feeds frames and sets up a run without a server.
+  friend struct FuzzAccess;
   bool guardedPublish(const std::string& topic, const nlohmann::json& msg);
   bool guardedStart();
   bool stillApproved(const char* when);

@@ -131,6 +131,32 @@ Status checkPcdDeclaredSize(const std::string& path, std::uint64_t maxBytes) {
   return {};
 }
 
+// binary_compressed data starts with two little-endian uint32: the compressed and the
+// uncompressed size. PCL resizes the cloud to the second without checking it, so both are checked
+// here: the compressed bytes must lie in the file, the uncompressed size must be what the header
+// declares (PCL's writer always makes them equal).
+Status checkCompressedSizes(const std::string& path, std::uint64_t dataIndex, std::uint64_t fileBytes,
+                            std::uint64_t declaredBytes) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char sizes[8] = {};
+  if (dataIndex + 8 > fileBytes || !in.seekg(std::streamoff(dataIndex)) ||
+      !in.read(reinterpret_cast<char*>(sizes), 8))
+    return makeError(path + ": binary_compressed data has no size record (file truncated)");
+  auto u32 = [&](int at) {
+    return std::uint64_t(sizes[at]) | std::uint64_t(sizes[at + 1]) << 8 |
+           std::uint64_t(sizes[at + 2]) << 16 | std::uint64_t(sizes[at + 3]) << 24;
+  };
+  const std::uint64_t compressed = u32(0), uncompressed = u32(4);
+  if (dataIndex + 8 + compressed > fileBytes)
+    return makeError(path + ": binary_compressed data declares " + std::to_string(compressed) +
+                     " compressed bytes, more than the file holds (truncated or corrupt)");
+  if (uncompressed != declaredBytes)
+    return makeError(path + ": binary_compressed data unpacks to " + std::to_string(uncompressed) +
+                     " bytes, but the header declares " + std::to_string(declaredBytes) +
+                     " (corrupt)");
+  return {};
+}
+
 }  // namespace
 
 Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t maxBytes) {
@@ -166,6 +192,8 @@ Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t
                      std::to_string(header.width) + "x" + std::to_string(header.height) +
                      " points, more than the " + std::to_string(fileBytes) +
                      "-byte file holds): file truncated or corrupt");
+  if (dataType == 2)
+    if (auto st = checkCompressedSizes(path, dataIndex, fileBytes, bytes); !st) return Error{st.error()};
   return header;
 }
 

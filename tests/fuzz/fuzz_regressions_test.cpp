@@ -3,7 +3,7 @@
 // and the harness's own checks (round trips, chunking independence) must hold. The harnesses are
 // compiled in here with their libFuzzer entry points renamed, so they also stay buildable with g++.
 
-// First: this harness opens the rosbridge classes' private members to itself (see the file).
+// First: the rosbridge harness, whose FuzzAccess the rosbridge classes befriend (see the file).
 #define LLVMFuzzerTestOneInput fuzzRosStatus
 #include "../../fuzz/fuzz_ros_status.cpp"
 #undef LLVMFuzzerTestOneInput

@@ -52,7 +52,7 @@ struct Rig {
     cs.initialBackoffMs = 50;
     client = std::make_unique<RosbridgeClient>(cs);
     executor = std::make_unique<RosbridgeExecutor>(*client, authority, settings);
-    QObject::connect(executor.get(), &RosbridgeExecutor::event,
+    QObject::connect(executor.get(), &RosbridgeExecutor::progressed,
                      [this](const ExecutionEvent& e) { events.push_back(e); });
     client->connectTo(server.url());
     if (!QTest::qWaitFor([&] { return client->isConnected(); }, 5000)) return false;
@@ -174,7 +174,7 @@ class RosbridgeExecutorTest : public QObject {
     std::unique_ptr<RosbridgeExecutor> unapproved;
     if (change == "never_approved") {
       unapproved = std::make_unique<RosbridgeExecutor>(*rig.client, fresh);
-      QObject::connect(unapproved.get(), &RosbridgeExecutor::event,
+      QObject::connect(unapproved.get(), &RosbridgeExecutor::progressed,
                        [&](const ExecutionEvent& e) { rig.events.push_back(e); });
     } else if (change == "revoked") {
       rig.authority.revoke("the scene changed");
@@ -334,7 +334,7 @@ class RosbridgeExecutorTest : public QObject {
     Rig rig;
     QVERIFY(rig.start());
     rig.server.stepMs = 100;
-    QObject::connect(rig.executor.get(), &RosbridgeExecutor::event, [&](const ExecutionEvent& e) {
+    QObject::connect(rig.executor.get(), &RosbridgeExecutor::progressed, [&](const ExecutionEvent& e) {
       if (e.kind == Kind::StepDone && e.step == 0) rig.authority.revoke("a marker was moved");
     });
     rig.executor->execute(rig.plan, rig.approval.id);

@@ -52,7 +52,7 @@ struct Rig {
     cs.initialBackoffMs = 50;
     client = std::make_unique<RosbridgeClient>(cs);
     executor = std::make_unique<RosbridgeExecutor>(*client, authority, settings);
-    QObject::connect(executor.get(), &RosbridgeExecutor::event, [this](const ExecutionEvent& e) { events.push_back(e); });
+    QObject::connect(executor.get(), &RosbridgeExecutor::progressed, [this](const ExecutionEvent& e) { events.push_back(e); });
     QObject::connect(executor.get(), &RosbridgeExecutor::statusLine, [this](const QString& l) { lines.push_back(l); });
     QObject::connect(client.get(), &RosbridgeClient::statusLine, [this](const QString& l) { lines.push_back(l); });
     client->connectTo(server.url());

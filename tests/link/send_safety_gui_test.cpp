@@ -263,7 +263,7 @@ class Session {
     draft_.setListeners({}, [this](bool) {
       if (wiring_.reportDraftChanges) controller_.draftChanged(draft_);
     });
-    events_ = QObject::connect(&controller_, &document::ExecutionController::event,
+    events_ = QObject::connect(&controller_, &document::ExecutionController::progressed,
                                [this](const robot::ExecutionEvent& e) { onEvent(e); });
   }
   ~Session() { QObject::disconnect(events_); }

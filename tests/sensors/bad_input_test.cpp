@@ -64,6 +64,10 @@ void writePcdFiles() {
   const size_t dataLine = milk.find("DATA binary_compressed\n");
   writeBytes(tmpPath("header_only.pcd"), milk.substr(0, dataLine + 23));
   writeBytes(tmpPath("truncated.pcd"), milk.substr(0, 200000));
+  // The compressed block's own size record claims 3 GB unpacked (PCL would allocate it).
+  std::string unpacksTo3gb = milk;
+  unpacksTo3gb.replace(dataLine + 23 + 4, 4, std::string("\x07\x20\x08\xbc", 4));
+  writeBytes(tmpPath("unpacks_to_3gb.pcd"), unpacksTo3gb);
   writeBytes(tmpPath("empty_cloud.pcd"),
              "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
              "WIDTH 0\nHEIGHT 0\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
@@ -185,6 +189,8 @@ void addPcdRows() {
       tmpPath("ascii_header_only.pcd"), "cannot read the point data");
   row("pcd_truncated", "pcd", tmpPath("truncated.pcd"), "", tmpPath("truncated.pcd"),
       "truncated or corrupt");
+  row("pcd_compressed_block_claims_3gb", "pcd", tmpPath("unpacks_to_3gb.pcd"), "",
+      tmpPath("unpacks_to_3gb.pcd"), "binary_compressed data unpacks to 3154649095 bytes");
   row("pcd_not_a_pcd", "pcd", tmpPath("garbage.pcd"), "", tmpPath("garbage.pcd"),
       "not a readable PCD file");
   row("pcd_empty_cloud", "pcd", tmpPath("empty_cloud.pcd"), "", tmpPath("empty_cloud.pcd"),

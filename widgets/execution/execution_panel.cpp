@@ -65,7 +65,7 @@ ExecutionPanel::ExecutionPanel(Workbench& workbench, QWidget* parent)
   link_->setText(workbench_.status(document::Component::Robot).reason);
   connect(stop_, &QPushButton::clicked, &workbench_, &Workbench::stop);
   connect(&workbench_, &Workbench::planSent, this, [this](const QString&) { onSent(); });
-  connect(&x, &document::ExecutionController::event, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
+  connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
   connect(&x, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     target_->setText(tr("Target: %1").arg(workbench_.execution().targetDescription()));
     link_->setText(text);

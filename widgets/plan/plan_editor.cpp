@@ -173,7 +173,7 @@ void PlanEditor::createActions() {
     if (confirm_(question)) (void)workbench_.send();  // a refusal is shown through message()
   });
   document::ExecutionController& x = workbench_.execution();
-  connect(&x, &document::ExecutionController::event, this, [this](const robot::ExecutionEvent& e) {
+  connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted) model_->setExecutingRow(e.step);
     if (robot::isTerminal(e.kind)) model_->setExecutingRow(-1);
   });

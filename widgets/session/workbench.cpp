@@ -56,7 +56,7 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   connect(&execution_, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     if (!execution_.running()) setStatus(document::Component::Robot, ok ? document::Health::Ok : document::Health::Warn, text);
   });
-  connect(&execution_, &document::ExecutionController::event, this,
+  connect(&execution_, &document::ExecutionController::progressed, this,
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
   applyRobotTarget();
 }
