@@ -4,6 +4,7 @@
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersSources
                                      RenderingCore RenderingOpenGL2)
 find_package(X11 REQUIRED)  # to ask whether a display is there before VTK aborts without one
+find_package(Qt6Keychain REQUIRED)  # a remembered API key goes to the desktop keyring
 
 file(GLOB_RECURSE _widget_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(_widget_sources)
@@ -13,7 +14,7 @@ if(_widget_sources)
   target_link_libraries(gw_widgets PUBLIC gw::pipeline Qt6::Widgets Qt6::Charts)
   target_link_libraries(gw_widgets PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms
                                            VTK::FiltersSources VTK::RenderingCore
-                                           VTK::RenderingOpenGL2 X11::X11)
+                                           VTK::RenderingOpenGL2 X11::X11 Qt6Keychain::Qt6Keychain)
   vtk_module_autoinit(TARGETS gw_widgets MODULES VTK::RenderingOpenGL2)
   add_library(gw::widgets ALIAS gw_widgets)
 endif()

@@ -135,7 +135,7 @@ int runAsk(int argc, char** argv) {
   for (const char* required : {"scene", "task", "out"})
     if (!parser.isSet(required)) return usage(std::string("--") + required + " is required");
   const std::string strategy = opt(parser, "strategy");
-  if (strategy != "direct" && strategy != "iterative") return usage("--strategy must be direct or iterative");
+  if (!isVlmStrategy(strategy)) return usage("--strategy must be " + vlmStrategyList());
   auto config = backendConfig(parser);
   if (!config) return usage(config.error());
   QTemporaryDir perceived;

@@ -4,6 +4,7 @@
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "core/numbers.h"
+#include "eval/authored_case.h"
 #include "eval/campaign.h"
 
 #include <QCommandLineParser>
@@ -85,6 +86,8 @@ int runEval(int argc, char** argv) {
       {"jobs", "Work cells generated and run at once (default 0: one per core).", "N", "0"},
       {"paper", "The paper's table.json (default ../shared/paper/table.json when present).", "FILE"},
       {"out", "Output folder (a rerun into it resumes).", "DIR"},
+      {"cases", "Also run the evaluation cases authored in the workbench in DIR (File > Save as evaluation "
+                "case); without --tasks, only those.", "DIR"},
   });
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Evaluates planners on the paper's four tasks with exact ground truth: "
@@ -99,7 +102,13 @@ int runEval(int argc, char** argv) {
     if (!n || *n < 1 || *n > 4) return usage("--tasks: a list of 1, 2, 3, 4, not '" + t + "'");
     o.tasks.push_back(static_cast<int>(*n));
   }
-  if (o.tasks.empty()) return usage("--tasks: name at least one task");
+  for (const auto& dir : p.values("cases")) {
+    auto found = eval::findAuthoredCases(dir.toStdString());
+    if (!found) return fail(found.error());
+    o.cases.insert(o.cases.end(), found->begin(), found->end());
+  }
+  if (!o.cases.empty() && !p.isSet("tasks")) o.tasks.clear();
+  if (o.tasks.empty() && o.cases.empty()) return usage("--tasks: name at least one task");
   auto trials = parseInteger(opt(p, "trials"));
   if (!trials || *trials < 1 || *trials > 100000) return usage("--trials: a whole number in [1, 100000]");
   o.trials = static_cast<int>(*trials);

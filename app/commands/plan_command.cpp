@@ -7,6 +7,7 @@
 #include "core/files.h"
 #include "document/loop_job.h"
 #include "models/backend_factory.h"
+#include "prompts/prompt_builder.h"
 
 #include <QCommandLineParser>
 
@@ -83,8 +84,8 @@ Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
   s.tau = *tau;
   s.roiEpsilonPx = *eps;
   s.strategy = opt(p, "strategy");
-  if (s.strategy != "direct" && s.strategy != "iterative")
-    return makeError("--strategy: direct or iterative, not '" + s.strategy + "'");
+  if (!isVlmStrategy(s.strategy))
+    return makeError("--strategy: " + vlmStrategyList() + ", not '" + s.strategy + "'");
   s.fallback = !p.isSet("no-fallback");
   auto verifier = readVerifierSettings(p, "verifier-settings");
   if (!verifier) return Error{verifier.error()};

@@ -12,11 +12,14 @@
 #include "taskbar/task_bar.h"
 #include "workbench/dock_layout.h"
 
+#include "eval/authored_case.h"
+
 #include <QAction>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QFileDialog>
 #include <QInputDialog>
 #include <QLineEdit>
 #include <QMenuBar>
@@ -34,7 +37,8 @@ constexpr int kLayoutVersion = 2;
 ui::WorkbenchSettings startupSettings(bool persist) {
   if (!persist) return ui::defaultSettings();
   QSettings store;
-  return ui::loadSettings(store, ui::defaultSettings());
+  ui::ApiKeyStore keys = ui::keyStoreBeside(store);
+  return ui::loadSettings(store, ui::defaultSettings(), &keys);
 }
 
 }  // namespace
@@ -65,7 +69,8 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
   addDock(execution_, tr("Execution"), QStringLiteral("executionDock"), Qt::RightDockWidgetArea);
   connect(workbench_, &ui::Workbench::planSent, this, [this](const QString&) { docks_[5]->raise(); });
   defaultLayout();
-  status_ = new ui::StatusBoard(*workbench_, this);
+  status_ = new ui::StatusBoard([wb = workbench_](document::Component c) { return wb->status(c); }, this);
+  connect(workbench_, &ui::Workbench::statusChanged, status_, &ui::StatusBoard::showStatus);
   statusBar()->addPermanentWidget(status_, 1);
   connect(workbench_, &ui::Workbench::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   createMenus();
@@ -115,6 +120,10 @@ void MainWindow::createMenus() {
   QAction* live = file->addAction(ui::icon(QStringLiteral("open")), tr("Open live stream (rosbridge)..."));
   live->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
   connect(live, &QAction::triggered, this, &MainWindow::openLiveStream);
+  QAction* saveCase = file->addAction(tr("Save as evaluation case..."));
+  saveCase->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E));
+  saveCase->setToolTip(tr("The frame, the task and the plan in the editor (as the reference) for 'groundwork eval --cases'"));
+  connect(saveCase, &QAction::triggered, this, &MainWindow::askEvaluationCaseFolder);
   file->addSeparator();
   QAction* settings = file->addAction(ui::icon(QStringLiteral("settings")), tr("Settings..."));
   settings->setShortcut(QKeySequence::Preferences);
@@ -158,8 +167,33 @@ void MainWindow::openSettings() {
   taskBar_->syncFromSettings();
   if (persist_) {
     QSettings store;
-    ui::saveSettings(store, s);
+    ui::ApiKeyStore keys = ui::keyStoreBeside(store);
+    if (auto st = ui::saveSettings(store, s, &keys); !st)
+      statusBar()->showMessage(tr("Settings saved, but %1").arg(QString::fromStdString(st.error())));
+    else if (s.rememberApiKey && !s.vlm.apiKey.empty())
+      statusBar()->showMessage(tr("API key kept in %1").arg(keys.lastLocation()), 8000);
   }
+}
+
+Status MainWindow::saveEvaluationCase(const QString& dir) {
+  const auto scene = workbench_->scene();
+  if (!scene) return makeError("open and perceive a frame first: an evaluation case is a perceived scene");
+  eval::AuthoredCase c;
+  c.taskText = workbench_->task().trimmed().toStdString();
+  c.reference = workbench_->draft().toPlan();
+  auto st = eval::writeAuthoredCase(dir.toStdString(), c, scene->perception(), scene->planScene(),
+                                    workbench_->settings().verifierSettings());
+  statusBar()->showMessage(st ? tr("Evaluation case saved to %1 (run it: groundwork eval --cases %1 --out DIR)").arg(dir)
+                              : tr("Evaluation case not saved: %1").arg(QString::fromStdString(st.error())),
+                           12000);
+  return st;
+}
+
+void MainWindow::askEvaluationCaseFolder() {
+  const QString dir = QFileDialog::getSaveFileName(this, tr("Save as evaluation case (a new folder)"),
+                                                   QStringLiteral("case"), QString(), nullptr,
+                                                   QFileDialog::ShowDirsOnly);
+  if (!dir.isEmpty()) (void)saveEvaluationCase(dir);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
@@ -167,7 +201,8 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   if (persist_) {
     QSettings store;
     ui::saveWindowLayout(store, *this, kLayoutVersion);
-    ui::saveSettings(store, workbench_->settings());
+    ui::ApiKeyStore keys = ui::keyStoreBeside(store);
+    (void)ui::saveSettings(store, workbench_->settings(), &keys);  // closing: nowhere to report
   }
   event->accept();
 }

@@ -33,6 +33,9 @@ class MainWindow : public QMainWindow {
 
   ui::Workbench& workbench() { return *workbench_; }
   ui::TaskBar& taskBar() { return *taskBar_; }
+  // File > Save as evaluation case: the frame as perceived (with the operator's marker moves),
+  // the task and the plan in the editor (the reference) into `dir`, for `eval --cases`.
+  Status saveEvaluationCase(const QString& dir);
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -57,6 +60,7 @@ class MainWindow : public QMainWindow {
   void createMenus();
   void openSettings();
   void openLiveStream();
+  void askEvaluationCaseFolder();
 };
 
 }  // namespace gw::app

@@ -40,6 +40,12 @@ struct Cell {
 
 std::string cellId(int task, std::uint64_t seed) { return "task" + std::to_string(task) + "_seed" + std::to_string(seed); }
 
+std::string caseId(const std::string& dir) {
+  fs::path p = fs::path(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return "case_" + p.filename().string();
+}
+
 Status perceiveCell(const std::string& dir) {
   auto description = loadSceneDescription(dir + "/scene.json");
   if (!description) return Error{description.error()};
@@ -54,12 +60,17 @@ Status perceiveCell(const std::string& dir) {
   return writePerceptionOutputs(*result, dir + "/perceived");
 }
 
-Result<Cell> prepareCell(int task, std::uint64_t seed, const CampaignOptions& o, const plan::VerifierSettings& vs) {
+// A generated cell (caseDir empty) is made in DIR/cells on first use; an authored case is read
+// where it is.
+Result<Cell> prepareCell(int task, std::uint64_t seed, const std::string& caseDir, const CampaignOptions& o,
+                         const plan::VerifierSettings& vs) {
   Cell c;
   c.task = task;
   c.seed = seed;
-  c.dir = o.out + "/cells/" + cellId(task, seed);
+  c.dir = caseDir.empty() ? o.out + "/cells/" + cellId(task, seed) : caseDir;
   c.sceneFile = c.dir + "/perceived/scene.json";
+  if (!caseDir.empty() && (!fs::exists(c.sceneFile) || !fs::exists(c.dir + "/truth.json")))
+    return makeError(caseDir + ": not an evaluation case (perceived/scene.json and truth.json expected)");
   if (!fs::exists(c.sceneFile) || !fs::exists(c.dir + "/truth.json")) {
     worldgen::WorldgenOptions w;
     w.task = task;
@@ -134,7 +145,7 @@ Result<json> runTrial(const Cell& cell, const std::string& system, const Campaig
   settings.verifier = vs;
   settings.maxIterations = system == "no-slm" ? 1 : 5;
   settings.fallback = system != "no-slm";
-  settings.strategy = system == "text-vlm-cot" ? "iterative" : "direct";
+  settings.strategy = system == "text-vlm-cot" ? "cot" : "direct";
   loop::LoopInput input;
   input.task = cell.truth.taskText;
   input.scene = &cell.scene;
@@ -276,12 +287,20 @@ Result<json> runCampaign(const CampaignOptions& o) {
   struct Job {
     int task;
     std::uint64_t seed;
+    std::string caseDir, id;  // caseDir: an authored case; id: the cell's name in trial ids
   };
   std::vector<Job> jobs;
   long index = 0;
   for (int task : o.tasks)
     for (int t = 0; t < o.trials; ++t, ++index)
-      if (index % o.shards == o.shard - 1) jobs.push_back({task, o.seed + static_cast<std::uint64_t>(t)});
+      if (index % o.shards == o.shard - 1) {
+        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(t);
+        jobs.push_back({task, seed, "", cellId(task, seed)});
+      }
+  for (std::size_t k = 0; k < o.cases.size(); ++k, ++index)
+    if (index % o.shards == o.shard - 1)
+      jobs.push_back({0, k, o.cases[k], caseId(o.cases[k])});
+  if (jobs.empty() && o.tasks.empty() && o.cases.empty()) return makeError("eval: no tasks and no cases to run");
   const std::size_t total = jobs.size() * o.systems.size();
   std::atomic<std::size_t> nextJob{0};
   std::size_t done = 0, ran = 0;
@@ -299,7 +318,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
       }
       std::optional<Cell> cell;
       for (const auto& system : o.systems) {
-        const std::string id = cellId(jobs[j].task, jobs[j].seed) + "_" + system;
+        const std::string id = jobs[j].id + "_" + system;
         const std::string file = o.out + "/trials/" + id + ".json";
         bool resumed = false;
         if (fs::exists(file)) {
@@ -309,7 +328,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
         Result<json> trial = json();
         if (!resumed) {
           if (!cell) {
-            auto prepared = prepareCell(jobs[j].task, jobs[j].seed, o, vs);
+            auto prepared = prepareCell(jobs[j].task, jobs[j].seed, jobs[j].caseDir, o, vs);
             if (!prepared) {
               std::lock_guard<std::mutex> guard(lock);
               failure = prepared.error();

@@ -25,7 +25,7 @@ namespace gw::eval {
 //   no-slm        the annotated image, one shot: findings are not fed back (the ablation "-SLM")
 //   text-llm      no image, object positions as text ("Text-guided LLM")
 //   text-vlm      the plain image, positions as text ("Text-guided VLM")
-//   text-vlm-cot  the same with the iterative (step-by-step) template ("Text-guided VLM (COT)")
+//   text-vlm-cot  the same with the chain-of-thought template, prompts/cot.prompt ("Text-guided VLM (COT)")
 const std::vector<std::string>& knownSystems();
 std::string paperRowOf(const std::string& system);  // "Ours", "Ours (-2D Prompt)", ...
 
@@ -41,6 +41,9 @@ struct CampaignOptions {
   bool kinectNoise = false;
   std::string promptsDir;
   std::string out;
+  // Authored evaluation cases (eval/authored_case.h), run beside the generated cells; their
+  // trials are task 0 ("authored") in the table.
+  std::vector<std::string> cases;
   int jobs = 0;            // work cells prepared at once; 0: one per core
   std::string paperTable;  // the paper's table.json; empty: no "reported by the paper" rows
   std::function<void(const std::string& line)> progress;  // one line per trial, with an ETA

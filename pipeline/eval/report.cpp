@@ -68,8 +68,8 @@ std::string tableMarkdown(const json& results, const json& paper, bool simulated
   md += "| System |";
   std::string rule = "|---|";
   for (int t : tasks) {
-    md += " T" + std::to_string(t) + " mIoU | T" + std::to_string(t) + " ROUGE-L | T" + std::to_string(t) +
-          " Exec. | T" + std::to_string(t) + " TSR |";
+    const std::string T = t == 0 ? std::string("Authored") : "T" + std::to_string(t);  // task 0: authored cases
+    md += " " + T + " mIoU | " + T + " ROUGE-L | " + T + " Exec. | " + T + " TSR |";
     rule += "---|---|---|---|";
   }
   md += "\n" + rule + "\n";
@@ -89,6 +89,9 @@ std::string tableMarkdown(const json& results, const json& paper, bool simulated
       md += "\n";
     }
   }
+  if (tasks.count(0))
+    md += "\nAuthored: the cases authored in the workbench (`eval --cases`), scored against the perception and "
+          "the reference plan the operator accepted, not against an exact ground truth.\n";
   md += "\nTrials per cell: see results.json (`n`). mIoU: 1 cm voxels, localisation error under 0.2 of the object's size "
         "(pipeline/eval/metrics.h). The offline backend is the built-in rule-based planner, not a model.\n";
   if (results.contains("verifier")) {

@@ -109,7 +109,7 @@ void LoopRun::evaluate(Iteration& it) {
     it.verification.findings.push_back(std::move(f));
   }
   emit(LoopEventType::Findings, &it, plan::toJson(it.verification));
-  it.flagComplete = it.plan.flagComplete.value_or(s_.strategy == "direct") && it.hasPlan;
+  it.flagComplete = it.plan.flagComplete.value_or(s_.strategy != "iterative") && it.hasPlan;
   if (it.hasPlan && it.plan.roi) {
     it.roi = mapRoi(*it.plan.roi, *in_.scene, s_.roiRadiusPx);
     it.roiConverged = lastRoi_ && (*it.plan.roi - *lastRoi_).norm() < s_.roiEpsilonPx;

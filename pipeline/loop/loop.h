@@ -21,7 +21,7 @@ namespace gw::loop {
 struct LoopSettings {
   int maxIterations = 5;     // N_max
   double tau = 0.8;          // accept only when the confidence exceeds this
-  std::string strategy = "direct";  // "direct" or "iterative": only direct takes a missing flag as complete
+  std::string strategy = "direct";  // prompts' vlmStrategies(); all but "iterative" take a missing flag as complete
   double roiEpsilonPx = 5;   // the ROI has settled when it moves less than this
   double roiRadiusPx = 40;   // how far from the ROI a measured point may be
   bool fallback = true;

@@ -144,9 +144,22 @@ json supervisorTemplateContext(const SupervisorPromptInputs& in) {
   return context;
 }
 
+const std::vector<std::string>& vlmStrategies() {
+  static const std::vector<std::string> all = {"direct", "iterative", "cot"};
+  return all;
+}
+
+bool isVlmStrategy(const std::string& name) {
+  for (const auto& s : vlmStrategies())
+    if (s == name) return true;
+  return false;
+}
+
+std::string vlmStrategyList() { return "direct, iterative or cot"; }
+
 Result<ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromptInputs& inputs) {
-  if (inputs.strategy != "direct" && inputs.strategy != "iterative")
-    return makeError("unknown strategy '" + inputs.strategy + "' (direct or iterative)");
+  if (!isVlmStrategy(inputs.strategy))
+    return makeError("unknown strategy '" + inputs.strategy + "' (" + vlmStrategyList() + ")");
   if (inputs.task.find_first_not_of(" \t\r\n") == std::string::npos) return makeError("the task text is empty");
   auto request = fill(library, inputs.strategy, vlmTemplateContext(inputs));
   if (!request) return request;

@@ -8,6 +8,8 @@
 #include "prompts/prompt_scene.h"
 
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace gw {
 
@@ -37,8 +39,15 @@ struct RegionOfInterest {
   double confidence = 0;
 };
 
+// The VLM strategies, each a template of the same name in prompts/: "direct" (the whole plan at
+// once), "iterative" (rounds with issues, flag and region of interest), "cot" (direct, reasoning
+// step by step first).
+const std::vector<std::string>& vlmStrategies();
+bool isVlmStrategy(const std::string& name);
+std::string vlmStrategyList();  // "direct, iterative or cot", for messages
+
 struct VlmPromptInputs {
-  std::string strategy = "direct";  // the template name: "direct" or "iterative"
+  std::string strategy = "direct";  // the template name, one of vlmStrategies()
   std::string task;
   PromptScene scene;
   RobotConstraints constraints;

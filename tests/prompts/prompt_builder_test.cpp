@@ -209,9 +209,11 @@ void PromptBuilderTest::refuses_unknown_strategies_and_empty_tasks() {
 }
 
 void PromptBuilderTest::a_built_request_drives_the_offline_planner_end_to_end() {
-  for (const char* strategy : {"direct", "iterative"}) {
+  for (const auto& strategy : gw::vlmStrategies()) {
     auto request = gw::buildVlmRequest(builtin(), inputs(strategy));
     QVERIFY(request.ok());
+    // The chain-of-thought template asks for the reasoning first, in its own field.
+    QCOMPARE(has(request->user, "Think step by step") && has(request->user, "\"reasoning\""), strategy == "cot");
     gw::OfflinePlanner planner;
     auto reply = planner.chat(*request);
     QVERIFY2(reply.ok(), reply.error().c_str());

@@ -45,6 +45,7 @@ void PromptLibraryTest::shipped_templates_load_with_their_schemas_data() {
   QTest::addColumn<QString>("schema");
   QTest::newRow("direct") << "direct" << "vlm_direct.schema.json";
   QTest::newRow("iterative") << "iterative" << "vlm_iterative.schema.json";
+  QTest::newRow("cot") << "cot" << "vlm_cot.schema.json";
   QTest::newRow("supervisor") << "supervisor" << "supervisor.schema.json";
 }
 
@@ -55,7 +56,8 @@ void PromptLibraryTest::shipped_templates_load_with_their_schemas() {
   auto t = library.loadTemplate(name.toStdString());
   QVERIFY2(t.ok(), t.error().c_str());
   QCOMPARE(QString::fromStdString(t->schemaFile), schema);
-  QVERIFY(!t->system.names().empty() || name == "direct" || name == "iterative" || name == "supervisor");
+  QVERIFY(!t->system.names().empty() || name == "direct" || name == "iterative" || name == "cot" ||
+          name == "supervisor");
   QVERIFY(!t->user.names().empty());
   auto s = library.loadSchema(t->schemaFile);
   QVERIFY2(s.ok(), s.error().c_str());

@@ -133,7 +133,8 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
 
 void WindowPartsTest::the_status_bar_shows_each_component_with_its_reason() {
   Workbench wb(test::testSettings());
-  ui::StatusBoard board(wb);
+  ui::StatusBoard board([&wb](document::Component c) { return wb.status(c); });
+  QObject::connect(&wb, &Workbench::statusChanged, &board, &ui::StatusBoard::showStatus);
   QVERIFY(board.text(document::Component::Sensor).startsWith(QStringLiteral("Sensor Warn: no input")));
   QVERIFY(board.text(document::Component::Model).startsWith(QStringLiteral("Model Ok: offline planner")));
   QVERIFY(!wb.open({test::scratch(QStringLiteral("missing.pcd"))}));

@@ -65,7 +65,7 @@ class WorkbenchTest : public QObject {
   void refuses_bad_inputs_without_crashing();
   void steps_through_a_frame_sequence_and_each_new_frame_voids_approvals();
   void robot_link_settings_persist_and_bad_names_are_refused();
-  void settings_never_store_the_api_key_unless_asked();
+  void settings_never_store_the_api_key();
 };
 
 void WorkbenchTest::opens_the_sample_scene_and_reports_the_sensor_ok() {
@@ -392,7 +392,7 @@ void WorkbenchTest::robot_link_settings_persist_and_bad_names_are_refused() {
   QVERIFY(s.validate().ok());
   {
     QSettings store(path, QSettings::IniFormat);
-    ui::saveSettings(store, s);
+    QVERIFY(ui::saveSettings(store, s).ok());
   }
   {
     QSettings store(path, QSettings::IniFormat);
@@ -416,7 +416,7 @@ void WorkbenchTest::robot_link_settings_persist_and_bad_names_are_refused() {
   QVERIFY(!bad.validate().ok());
 }
 
-void WorkbenchTest::settings_never_store_the_api_key_unless_asked() {
+void WorkbenchTest::settings_never_store_the_api_key() {
   const QString path = test::scratch(QStringLiteral("settings.ini"));
   QFile::remove(path);
   ui::WorkbenchSettings s = test::testSettings();
@@ -425,7 +425,7 @@ void WorkbenchTest::settings_never_store_the_api_key_unless_asked() {
   s.constraints.maxGripForceN = 8;
   {
     QSettings store(path, QSettings::IniFormat);
-    ui::saveSettings(store, s);
+    QVERIFY(ui::saveSettings(store, s).ok());
   }
   QFile raw(path);
   QVERIFY(raw.open(QIODevice::ReadOnly));
@@ -443,10 +443,10 @@ void WorkbenchTest::settings_never_store_the_api_key_unless_asked() {
   s.rememberApiKey = true;
   {
     QSettings store(path, QSettings::IniFormat);
-    ui::saveSettings(store, s);
+    QVERIFY(ui::saveSettings(store, s).ok());
   }
   QVERIFY(raw.open(QIODevice::ReadOnly));
-  QVERIFY(raw.readAll().contains("sk-test-secret-key"));
+  QVERIFY(!raw.readAll().contains("sk-test-secret-key"));  // a remembered key goes to the key store
   raw.close();
   {  // a hand-edited, contradictory store falls back to the defaults
     QSettings store(path, QSettings::IniFormat);

@@ -1,7 +1,5 @@
 #include "common/status_board.h"
 
-#include "session/workbench.h"
-
 #include <QHBoxLayout>
 #include <QLabel>
 
@@ -16,7 +14,7 @@ QColor healthColor(document::Health h) {
   return {};
 }
 
-StatusBoard::StatusBoard(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+StatusBoard::StatusBoard(StatusOf statusOf, QWidget* parent) : QWidget(parent), statusOf_(std::move(statusOf)) {
   auto* l = new QHBoxLayout(this);
   l->setContentsMargins(0, 0, 0, 0);
   for (int i = 0; i < document::kComponentCount; ++i) {
@@ -28,11 +26,10 @@ StatusBoard::StatusBoard(Workbench& workbench, QWidget* parent) : QWidget(parent
     l->addWidget(label);
     showStatus(static_cast<document::Component>(i));
   }
-  connect(&workbench_, &Workbench::statusChanged, this, &StatusBoard::showStatus);
 }
 
 void StatusBoard::showStatus(document::Component c) {
-  const document::ComponentStatus s = workbench_.status(c);
+  const document::ComponentStatus s = statusOf_(c);
   QLabel* label = labels_[static_cast<std::size_t>(c)];
   const QString reason = label->fontMetrics().elidedText(s.reason, Qt::ElideRight, 240);
   label->setText(QStringLiteral("<span style=\"color:%1\">&#9679;</span> <b>%2</b> %3: %4")
@@ -42,7 +39,7 @@ void StatusBoard::showStatus(document::Component c) {
 }
 
 QString StatusBoard::text(document::Component c) const {
-  const document::ComponentStatus s = workbench_.status(c);
+  const document::ComponentStatus s = statusOf_(c);
   return QStringLiteral("%1 %2: %3").arg(QString::fromLatin1(document::componentName(c)), QString::fromLatin1(document::healthName(s.health)), s.reason);
 }
 

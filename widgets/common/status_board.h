@@ -1,5 +1,7 @@
 // The status bar's component lights: Ok / Warn / Error for the sensor source, the model server,
-// the supervisor and the robot, each with its one-line reason (full text in the tooltip).
+// the supervisor and the robot, each with its one-line reason (full text in the tooltip). It
+// reads the statuses through a function and is told when one changed (showStatus), so it needs
+// nothing of the Workbench that holds them.
 #pragma once
 
 #include "document/health.h"
@@ -7,25 +9,24 @@
 #include <QWidget>
 
 #include <array>
+#include <functional>
 
 class QLabel;
 
 namespace gw::ui {
 
-class Workbench;
-
 class StatusBoard : public QWidget {
   Q_OBJECT
 
  public:
-  explicit StatusBoard(Workbench& workbench, QWidget* parent = nullptr);
+  using StatusOf = std::function<document::ComponentStatus(document::Component)>;
+  explicit StatusBoard(StatusOf statusOf, QWidget* parent = nullptr);
   QString text(document::Component c) const;  // "Sensor Ok: ..." as shown
+  void showStatus(document::Component c);     // c's status changed
 
  private:
-  Workbench& workbench_;
+  StatusOf statusOf_;
   std::array<QLabel*, document::kComponentCount> labels_{};
-
-  void showStatus(document::Component c);
 };
 
 QColor healthColor(document::Health h);

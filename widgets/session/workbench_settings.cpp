@@ -5,6 +5,7 @@
 #include "robot/arm_model.h"
 
 #include <QFile>
+#include <QFileInfo>
 
 #include <cmath>
 
@@ -31,20 +32,32 @@ void readBackend(QSettings& s, const char* group, BackendConfig& c) {
   c.kind = readString(s, "kind", c.kind);
   c.baseUrl = readString(s, "base_url", c.baseUrl);
   c.model = readString(s, "model", c.model);
-  c.apiKey = readString(s, "api_key", c.apiKey);
   c.timeoutS = readNumber(s, "timeout_s", c.timeoutS);
   s.endGroup();
 }
 
-void writeBackend(QSettings& s, const char* group, const BackendConfig& c, bool withKey) {
+void writeBackend(QSettings& s, const char* group, const BackendConfig& c) {
   s.beginGroup(group);
   s.setValue("kind", qs(c.kind));
   s.setValue("base_url", qs(c.baseUrl));
   s.setValue("model", qs(c.model));
   s.setValue("timeout_s", c.timeoutS);
-  if (withKey && !c.apiKey.empty()) s.setValue("api_key", qs(c.apiKey));
-  else s.remove("api_key");
+  s.remove("api_key");  // older versions kept a remembered key here
   s.endGroup();
+}
+
+// The key of one backend ("vlm", "slm"): from the key store, or moved there from the settings
+// file, where versions before the key store kept it.
+std::string readKey(QSettings& s, const char* account, ApiKeyStore* keys, const std::string& fallback) {
+  const std::string legacyKey = std::string(account) + "/api_key";
+  const std::string legacy = readString(s, legacyKey.c_str(), "");
+  if (!keys) return legacy.empty() ? fallback : legacy;
+  if (!legacy.empty() && keys->save(account, legacy)) {
+    s.remove(QString::fromStdString(legacyKey));
+    return legacy;
+  }
+  auto stored = keys->load(account);
+  return stored && *stored ? **stored : fallback;
 }
 
 Result<Eigen::Vector3d> vec3(const nlohmann::json& j, const std::string& key) {
@@ -98,7 +111,7 @@ Status WorkbenchSettings::validate() const {
   for (int a = 0; a < 3; ++a)
     if (!(c.safeMin[a] < c.safeMax[a])) return makeError("safe zone: min must be below max on every axis");
   if (auto w = parseWeights(weights); !w) return makeError("confidence weights: " + w.error());
-  if (strategy != "direct" && strategy != "iterative") return makeError("strategy: expected direct or iterative");
+  if (!isVlmStrategy(strategy)) return makeError("strategy: expected " + vlmStrategyList());
   if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
   if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");
   if (!(rgbdDepthScale > 0)) return makeError("RGB-D depth scale: expected a positive number");
@@ -113,13 +126,16 @@ Status WorkbenchSettings::validate() const {
   return {};
 }
 
-WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults) {
+WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults, ApiKeyStore* keys) {
   WorkbenchSettings out = defaults;
   readBackend(s, "vlm", out.vlm);
   readBackend(s, "slm", out.slm);
   out.supervisorKind = readString(s, "supervisor/kind", out.supervisorKind);
   out.rememberApiKey = s.value("remember_api_key", out.rememberApiKey).toBool();
-  if (!out.rememberApiKey) out.vlm.apiKey = out.slm.apiKey = defaults.vlm.apiKey;
+  if (out.rememberApiKey) {
+    out.vlm.apiKey = readKey(s, "vlm", keys, defaults.vlm.apiKey);
+    out.slm.apiKey = readKey(s, "slm", keys, defaults.slm.apiKey);
+  }
   RobotConstraints& c = out.constraints;
   c.maxGripForceN = readNumber(s, "robot/max_grip_force_n", c.maxGripForceN);
   c.fragileGripForceN = readNumber(s, "robot/fragile_grip_force_n", c.fragileGripForceN);
@@ -151,9 +167,9 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults) 
   return out;
 }
 
-void saveSettings(QSettings& s, const WorkbenchSettings& in) {
-  writeBackend(s, "vlm", in.vlm, in.rememberApiKey);
-  writeBackend(s, "slm", in.slm, in.rememberApiKey);
+Status saveSettings(QSettings& s, const WorkbenchSettings& in, ApiKeyStore* keys) {
+  writeBackend(s, "vlm", in.vlm);
+  writeBackend(s, "slm", in.slm);
   s.setValue("supervisor/kind", qs(in.supervisorKind));
   s.setValue("remember_api_key", in.rememberApiKey);
   const RobotConstraints& c = in.constraints;
@@ -184,6 +200,18 @@ void saveSettings(QSettings& s, const WorkbenchSettings& in) {
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
   s.sync();
+  if (!keys) return {};
+  for (const auto& [account, config] : {std::pair{"vlm", &in.vlm}, std::pair{"slm", &in.slm}}) {
+    const bool keep = in.rememberApiKey && !config->apiKey.empty();
+    if (auto st = keep ? keys->save(account, config->apiKey) : keys->forget(account); !st)
+      return makeError(std::string("API key of the ") + account + ": " + st.error());
+  }
+  return {};
+}
+
+ApiKeyStore keyStoreBeside(const QSettings& store) {
+  return ApiKeyStore(QStringLiteral("Groundwork"),
+                     QFileInfo(store.fileName()).absolutePath() + QStringLiteral("/keys"));
 }
 
 Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const WorkbenchSettings& base) {

@@ -1,12 +1,14 @@
 // The workbench's settings: model backends, robot constraints, confidence weights, prompts
-// folder, loop limits. Stored with QSettings; an API key is never written unless the operator
-// ticks "remember the key" (otherwise it comes from the environment, as the backends read it).
+// folder, loop limits. Stored with QSettings; an API key never goes into that file: it is kept
+// only when the operator ticks "remember the key", and then in the ApiKeyStore (the desktop
+// keyring, else a file only the user can read); otherwise it comes from the environment.
 #pragma once
 
 #include "core/result.h"
 #include "loop/loop.h"
 #include "models/backend_factory.h"
 #include "prompts/prompt_builder.h"
+#include "session/api_key_store.h"
 
 #include <QSettings>
 
@@ -47,9 +49,16 @@ struct WorkbenchSettings {
   Status validate() const;
 };
 
-// Reads what is stored over `defaults`; a missing or malformed value keeps its default.
-WorkbenchSettings loadSettings(QSettings& store, const WorkbenchSettings& defaults = {});
-void saveSettings(QSettings& store, const WorkbenchSettings& settings);
+// Reads what is stored over `defaults`; a missing or malformed value keeps its default. A
+// remembered key comes from `keys` (none without it); a key an older version left in the
+// settings file moves into `keys` and out of the file.
+WorkbenchSettings loadSettings(QSettings& store, const WorkbenchSettings& defaults = {},
+                               ApiKeyStore* keys = nullptr);
+// Writes everything but the keys to `store`; a remembered key goes to `keys`, a key no longer
+// remembered is removed from it. The error says where a key could not be kept.
+Status saveSettings(QSettings& store, const WorkbenchSettings& settings, ApiKeyStore* keys = nullptr);
+// The application's key store: service "Groundwork", the fallback folder "keys" beside `store`.
+ApiKeyStore keyStoreBeside(const QSettings& store);
 
 // The defaults shipped in resources/settings/defaults.json (compiled in), over the built-in ones.
 WorkbenchSettings defaultSettings();

@@ -1,5 +1,7 @@
 #include "settings/settings_dialog.h"
 
+#include "prompts/prompt_builder.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
@@ -68,7 +70,9 @@ QWidget* SettingsDialog::backendsPage() {
   vlmKey_ = new QLineEdit(qs(base_.vlm.apiKey), page);
   vlmKey_->setEchoMode(QLineEdit::Password);
   vlmKey_->setPlaceholderText(tr("empty: taken from $OPENAI_API_KEY"));
-  rememberKey_ = new QCheckBox(tr("Remember the key (writes it to the settings file)"), page);
+  rememberKey_ = new QCheckBox(tr("Remember the key (in the desktop keyring, else a file only you can read)"), page);
+  rememberKey_->setToolTip(tr("Never written to the settings file. Without a keyring the key goes to the "
+                              "folder 'keys' beside the settings file, readable only by you."));
   rememberKey_->setChecked(base_.rememberApiKey);
   slmKind_ = kinds(page, {QStringLiteral("none"), QStringLiteral("openai"), QStringLiteral("ollama")}, base_.supervisorKind);
   slmUrl_ = new QLineEdit(qs(base_.slm.baseUrl), page);
@@ -134,7 +138,9 @@ QWidget* SettingsDialog::perceptionPage() {
   auto* f = new QFormLayout(page);
   weights_ = new QLineEdit(qs(base_.weights), page);
   weights_->setToolTip(tr("default | precision | dynamic | cluttered | l1,l2,l3,l4"));
-  strategy_ = kinds(page, {QStringLiteral("direct"), QStringLiteral("iterative")}, base_.strategy);
+  QStringList strategies;
+  for (const auto& s : vlmStrategies()) strategies << QString::fromStdString(s);
+  strategy_ = kinds(page, strategies, base_.strategy);
   iterations_ = new QSpinBox(page);
   iterations_->setRange(1, 50);
   iterations_->setValue(base_.maxIterations);

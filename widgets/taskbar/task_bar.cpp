@@ -1,5 +1,7 @@
 #include "taskbar/task_bar.h"
 
+#include "prompts/prompt_builder.h"
+
 #include "common/resources.h"
 #include "session/workbench.h"
 
@@ -38,7 +40,7 @@ TaskBar::TaskBar(Workbench& workbench, QWidget* parent) : QWidget(parent), workb
   task_->setMinimumWidth(260);
   l->addWidget(task_, 1);
   strategy_ = new QComboBox(this);
-  strategy_->addItems({QStringLiteral("direct"), QStringLiteral("iterative")});
+  for (const auto& s : vlmStrategies()) strategy_->addItem(QString::fromStdString(s));
   strategy_->setToolTip(tr("Prompt strategy"));
   backend_ = new QComboBox(this);
   backend_->setObjectName(QStringLiteral("backendChoice"));
