@@ -1,12 +1,11 @@
 // Evaluation cases authored from a perceived scene: what the case folder holds, the cases that
 // are refused (a task whose goal cannot be read, a reference that fails the verifier or misses the
 // goal), and `eval --cases` running an authored case through the loop beside generated cells.
+#include "document/input_source.h"
+#include "document/scene_state.h"
 #include "eval/authored_case.h"
 #include "eval/campaign.h"
-#include "perception/perception.h"
 #include "plan/plan.h"
-#include "segmentation/segmentation.h"
-#include "sensors/scene_description.h"
 #include "worldgen/writer.h"
 
 #include <QtTest/QtTest>
@@ -38,25 +37,19 @@ struct Perceived {
   json truth;
 };
 
+// As the workbench perceives it: opened through the input registry, perceived by perceiveFrame.
 Perceived perceiveCell(int task, const std::string& dir) {
   worldgen::WorldgenOptions w;
   w.task = task;
   w.seed = 7;
   if (auto st = worldgen::writeWorkCell(w, dir); !st) qFatal("%s", st.error().c_str());
-  auto description = loadSceneDescription(dir + "/scene.json");
-  if (!description) qFatal("%s", description.error().c_str());
-  auto frame = makeFrameSource(*description)->frame(0);
-  if (!frame) qFatal("%s", frame.error().c_str());
-  ObjectNaming naming;
-  for (const auto& o : description->objects) naming.known.push_back({o.label, o.name, o.fragile});
-  MaskFileSegmenter segmenter(description->masksPath, naming);
-  auto result = runPerception(std::move(*frame), {}, segmenter, PerceptionOptions{});
-  if (!result) qFatal("%s", result.error().c_str());
+  auto input = document::openInput({dir + "/scene.json"});
+  if (!input) qFatal("%s", input.error().c_str());
+  auto state = document::perceiveFrame(*input, 0, PerceptionOptions{});
+  if (!state) qFatal("%s", state.error().c_str());
   Perceived p;
-  auto scene = plan::sceneFromJson(sceneJson(*result, ""), dir + "/scene.json", /*loadCloud=*/false);
-  if (!scene) qFatal("%s", scene.error().c_str());
-  p.scene = std::move(scene).value();
-  p.result = std::move(result).value();
+  p.result = (*state)->perception();
+  p.scene = (*state)->planScene();
   p.truth = readJson(dir + "/truth.json");
   return p;
 }
