@@ -11,6 +11,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QElapsedTimer>
+#include <QLineF>
 #include <QSlider>
 #include <QtTest/QtTest>
 
@@ -148,7 +149,17 @@ void ViewsTest::scene_view_double_click_picks_a_cloud_point() {
   ui::SceneView& view = panel.view();
   std::vector<Eigen::Vector3d> picks;
   connect(&view, &ui::SceneView::pointPicked, this, [&picks](const Eigen::Vector3d& q) { picks.push_back(q); });
-  const auto at = view.widgetPosition(wb_->scene()->markers()[0].marker().base);  // on the mug's surface
+  // A cloud point well away from the marker (a double click on a marker edits the object).
+  const auto marker = view.widgetPosition(wb_->scene()->markers()[0].marker().base);
+  QVERIFY(marker.has_value());
+  std::optional<QPointF> at;
+  for (const auto& q : document::cloudPoints(*wb_->scene()).base) {
+    const auto w = view.widgetPosition(q.cast<double>());
+    if (w && QLineF(*w, *marker).length() > 60 && view.rect().adjusted(40, 40, -40, -40).contains(w->toPoint())) {
+      at = w;
+      break;
+    }
+  }
   QVERIFY(at.has_value());
   QTest::mouseDClick(&view, Qt::LeftButton, Qt::NoModifier, at->toPoint());
   QCOMPARE(picks.size(), std::size_t(1));
