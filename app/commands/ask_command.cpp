@@ -1,6 +1,7 @@
 // `groundwork ask`: fills a prompt template from a scene.json and a task, sends it once to a model
 // backend (OpenAI-compatible, Ollama, the offline planner, or a recorded session) and writes the
 // request, the raw answer, the parsed plan, latency and token usage to one JSON file.
+#include "commands/backend_options.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
@@ -28,65 +29,43 @@ Result<double> number(const std::string& text, const std::string& option, double
   return numberOption(text, option, lo, hi);
 }
 
+ModelOptions modelOptions() {
+  ModelOptions m;
+  m.role = "the VLM";
+  m.kinds = "openai, ollama, offline (default) or replay.";
+  m.attempts = m.stream = m.structured = true;
+  return m;
+}
+
 void addOptions(QCommandLineParser& p) {
   p.addOptions({
       {"scene", "scene.json written by `groundwork perceive`, or a scene description (perceived "
                 "first; its annotated image is sent unless --image is given).", "FILE"},
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
       {"task", "The task, e.g. \"put the mug on the plate\".", "TEXT"},
-      {"strategy", "Prompt strategy: direct (default) or iterative.", "NAME", "direct"},
-      {"backend", "openai, ollama, offline (default) or replay.", "NAME"},
-      {"base-url", "Server base URL (openai: up to /v1, default $OPENAI_BASE_URL or "
-                   "https://api.openai.com/v1; ollama: default $OLLAMA_HOST or http://127.0.0.1:11434).", "URL"},
-      {"model", "Model name on the server (openai and ollama).", "NAME"},
-      {"timeout", "Seconds allowed per attempt (default 300).", "SECONDS", "300"},
-      {"attempts", "Attempts on connection errors, 429 and 5xx (default 4).", "N", "4"},
-      {"stream", "Stream the answer (server-sent events / Ollama chunks) and echo it to stderr."},
-      {"structured", "How the schema reaches the server: auto (default), json_schema, json_object, "
-                     "instruction.", "MODE", "auto"},
+      {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + " (default direct)."), "NAME", "direct"},
       {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
       {"feedback", "Supervisor feedback to include in the prompt.", "TEXT"},
       {"max-tokens", "Token limit of the answer (default 2048).", "N", "2048"},
       {"temperature", "Sampling temperature (default 0).", "T", "0"},
-      {"record", "Record the call into this session file.", "FILE"},
-      {"replay", "Answer from this recorded session (implies --backend replay).", "FILE"},
       {"out", "Output JSON file.", "FILE"},
   });
+  addModelOptions(p, modelOptions());
 }
 
-Result<BackendConfig> backendConfig(const QCommandLineParser& p) {
-  BackendConfig c;
-  c.kind = p.isSet("backend") ? opt(p, "backend") : p.isSet("replay") ? "replay" : "offline";
-  if (p.isSet("replay") && c.kind != "replay") return makeError("--replay goes with --backend replay only");
-  if (c.kind == "replay" && !p.isSet("replay")) return makeError("--backend replay needs --replay FILE");
-  c.replayPath = opt(p, "replay");
-  c.baseUrl = opt(p, "base-url");
-  c.model = opt(p, "model");
-  c.recordPath = opt(p, "record");
-  c.stream = p.isSet("stream");
-  auto timeout = number(opt(p, "timeout"), "timeout", 0.1, 86400);
-  if (!timeout) return Error{timeout.error()};
-  c.timeoutS = *timeout;
-  auto attempts = number(opt(p, "attempts"), "attempts", 1, 20);
-  if (!attempts) return Error{attempts.error()};
-  c.maxAttempts = static_cast<int>(*attempts);
-  auto structured = structuredOutputFromName(opt(p, "structured"));
-  if (!structured) return Error{structured.error()};
-  c.structured = *structured;
-  if (c.stream) c.onText = [](const std::string& text) { std::fputs(text.c_str(), stderr); };
-  return c;
-}
-
-Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p, const std::string& perceiveDir) {
+// `scene` receives the perceived scene the inputs point at.
+Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p, const std::string& perceiveDir,
+                                     plan::Scene& scene) {
   VlmPromptInputs in;
   in.strategy = opt(p, "strategy");
   in.task = opt(p, "task");
   in.feedback = opt(p, "feedback");
   auto planScene = resolvePlanScene(opt(p, "scene"), perceiveDir);
   if (!planScene) return Error{planScene.error()};
-  auto scene = loadPromptScene(planScene->scenePath);
-  if (!scene) return Error{scene.error()};
-  in.scene = std::move(scene.value());
+  auto loaded = plan::loadScene(planScene->scenePath, false);
+  if (!loaded) return Error{loaded.error()};
+  scene = std::move(loaded).value();
+  in.scene = &scene;
   const std::string imagePath = p.isSet("image") ? opt(p, "image") : planScene->imagePath;
   if (!imagePath.empty()) {
     auto image = loadChatImage(imagePath);
@@ -136,10 +115,11 @@ int runAsk(int argc, char** argv) {
     if (!parser.isSet(required)) return usage(std::string("--") + required + " is required");
   const std::string strategy = opt(parser, "strategy");
   if (!isVlmStrategy(strategy)) return usage("--strategy must be " + vlmStrategyList());
-  auto config = backendConfig(parser);
+  auto config = modelConfig(parser, modelOptions());
   if (!config) return usage(config.error());
   QTemporaryDir perceived;
-  auto inputs = promptInputs(parser, perceived.path().toStdString());
+  plan::Scene scene;
+  auto inputs = promptInputs(parser, perceived.path().toStdString(), scene);
   if (!inputs) return fail(inputs.error());
   if (inputs->images.empty() && (config->kind == "openai" || config->kind == "ollama"))
     std::fprintf(stderr, "groundwork ask: note: no --image, the model sees the text only\n");

@@ -1,6 +1,7 @@
 // `groundwork eval`: the paper's four tasks on generated work cells, per system (row) and backend,
 // scored with mIoU, ROUGE-L, Executability and TSR -> DIR/results.json, DIR/table.md, one session
 // folder per trial; `groundwork eval merge DIR... --out DIR` joins the shards of one campaign.
+#include "commands/backend_options.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "core/numbers.h"
@@ -64,6 +65,15 @@ int runMerge(int argc, char** argv) {
   return printSummary(*merged, opt(p, "out"));
 }
 
+ModelOptions modelOptions() {
+  ModelOptions m;
+  m.role = "the planner";
+  m.kinds = "offline (default), persona, openai, ollama or replay.";
+  m.defaultKind = "offline";
+  m.record = false;
+  return m;
+}
+
 }  // namespace
 
 int runEval(int argc, char** argv) {
@@ -73,12 +83,7 @@ int runEval(int argc, char** argv) {
       {"tasks", "The paper's tasks to run (default 1,2,3,4).", "LIST", "1,2,3,4"},
       {"trials", "Trials (work cells) per task (default 1).", "N", "1"},
       {"systems", "Rows: grounded, no-2d, no-slm, text-llm, text-vlm, text-vlm-cot (default grounded).", "LIST", "grounded"},
-      {"backend", "offline (default), persona, openai, ollama or replay.", "NAME", "offline"},
       {"persona", "Persona JSON for --backend persona (a SIMULATED planner).", "FILE"},
-      {"model", "The model's name on the server.", "NAME"},
-      {"base-url", "The model server's base URL.", "URL"},
-      {"replay", "Answer the calls from this recorded session (--backend replay).", "FILE"},
-      {"timeout", "Seconds allowed per model call (default 300).", "SECONDS", "300"},
       {"seed", "Trial t of a task uses the work cell seeded S + t (default 1).", "S", "1"},
       {"shard", "Run only shard K of N (cells k with k mod N = K - 1).", "K/N", "1/1"},
       {"noise", "Depth noise of the generated cells: none (default) or kinect.", "none|kinect", "none"},
@@ -89,6 +94,7 @@ int runEval(int argc, char** argv) {
       {"cases", "Also run the evaluation cases authored in the workbench in DIR (File > Save as evaluation "
                 "case); without --tasks, only those.", "DIR"},
   });
+  addModelOptions(p, modelOptions());
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Evaluates planners on the paper's four tasks with exact ground truth: "
                               "DIR/results.json, DIR/table.md, DIR/sessions/. 'eval merge DIR... --out DIR' joins shards."))
@@ -130,14 +136,9 @@ int runEval(int argc, char** argv) {
   } else if (o.backend != "offline") {
     if (o.backend != "openai" && o.backend != "ollama" && o.backend != "replay")
       return usage("--backend: offline, persona, openai, ollama or replay, not '" + o.backend + "'");
-    if (o.backend == "replay" && !p.isSet("replay")) return usage("--backend replay needs --replay FILE");
-    o.http.kind = o.backend;
-    o.http.model = opt(p, "model");
-    o.http.baseUrl = opt(p, "base-url");
-    o.http.replayPath = opt(p, "replay");
-    auto timeout = numberOption(opt(p, "timeout"), "timeout", 0.1, 86400);
-    if (!timeout) return usage(timeout.error());
-    o.http.timeoutS = *timeout;
+    auto http = modelConfig(p, modelOptions());
+    if (!http) return usage(http.error());
+    o.http = *http;
   }
   auto seed = parseInteger(opt(p, "seed"));
   if (!seed || *seed < 0) return usage("--seed: a whole number of at least 0");

@@ -1,6 +1,7 @@
 // `groundwork plan`: runs the supervision loop headless (VLM, verifier, optional supervisor model,
 // up to N_max rounds, fallback, needs_operator), archives every round and writes DIR/session.json.
 #include "archive/archive.h"
+#include "commands/backend_options.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
@@ -21,25 +22,29 @@ namespace {
 
 std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
 
+ModelOptions vlmOptions() {
+  ModelOptions m;
+  m.role = "the VLM";
+  m.kinds = "The VLM: offline (default), openai, ollama or replay.";
+  m.defaultKind = "offline";
+  return m;
+}
+
+ModelOptions supervisorOptions() {
+  ModelOptions m;
+  m.prefix = "supervisor-";
+  m.role = "the supervisor";
+  m.kinds = "The supervisor model (SLM): openai, ollama or replay; none (default) leaves the verifier alone.";
+  return m;
+}
+
 void addOptions(QCommandLineParser& p) {
   p.addOptions({
       {"scene", "scene.json written by 'groundwork perceive', or a scene description (perceived "
                 "first into DIR/perceived).", "FILE"},
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
       {"task", "The task, e.g. \"hang the headphones on the stand\".", "TEXT"},
-      {"strategy", "Prompt strategy: direct (default) or iterative.", "NAME", "direct"},
-      {"backend", "The VLM: offline (default), openai, ollama or replay.", "NAME", "offline"},
-      {"base-url", "The VLM server's base URL.", "URL"},
-      {"model", "The VLM's model name on the server.", "NAME"},
-      {"replay", "Answer the VLM's calls from this recorded session (--backend replay).", "FILE"},
-      {"record", "Record the VLM's calls into this session file.", "FILE"},
-      {"supervisor-backend", "The supervisor model (SLM): openai, ollama or replay; none "
-                             "(default) leaves the verifier alone.", "NAME"},
-      {"supervisor-base-url", "The supervisor server's base URL.", "URL"},
-      {"supervisor-model", "The supervisor's model name.", "NAME"},
-      {"supervisor-replay", "Answer the supervisor's calls from this recorded session.", "FILE"},
-      {"supervisor-record", "Record the supervisor's calls into this session file.", "FILE"},
-      {"timeout", "Seconds allowed per model call (default 300).", "SECONDS", "300"},
+      {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + " (default direct)."), "NAME", "direct"},
       {"max-iters", "N_max, the rounds before the fallback (default 5).", "N", "5"},
       {"tau", "Accept only above this confidence (default 0.8).", "T", "0.8"},
       {"eps", "The ROI has settled when it moves less than this (default 5).", "PX", "5"},
@@ -51,25 +56,12 @@ void addOptions(QCommandLineParser& p) {
       {"out", "Output folder for session.json.", "DIR"},
   });
   addVerifierOptions(p, "verifier-settings");
+  addModelOptions(p, vlmOptions());
+  addModelOptions(p, supervisorOptions());
 }
 
 Result<double> number(const QCommandLineParser& p, const char* name, double lo, double hi) {
   return numberOption(opt(p, name), name, lo, hi);
-}
-
-Result<BackendConfig> backendConfig(const QCommandLineParser& p, const std::string& prefix, double timeout) {
-  BackendConfig c;
-  auto get = [&](const char* name) { return opt(p, (prefix + name).c_str()); };
-  auto has = [&](const char* name) { return p.isSet(QString::fromStdString(prefix + name)); };
-  c.kind = get("backend");
-  if (prefix.empty() && !has("backend") && has("replay")) c.kind = "replay";
-  if (c.kind == "replay" && !has("replay")) return makeError("--" + prefix + "backend replay needs --" + prefix + "replay FILE");
-  c.baseUrl = get("base-url");
-  c.model = get("model");
-  c.replayPath = get("replay");
-  c.recordPath = get("record");
-  c.timeoutS = timeout;
-  return c;
 }
 
 Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
@@ -135,13 +127,11 @@ int runPlan(int argc, char** argv) {
     if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
   auto settings = loopSettings(p);
   if (!settings) return usage(settings.error());
-  auto timeout = number(p, "timeout", 0.1, 86400);
-  if (!timeout) return usage(timeout.error());
-  auto vlmConfig = backendConfig(p, "", *timeout);
+  auto vlmConfig = modelConfig(p, vlmOptions());
   if (!vlmConfig) return usage(vlmConfig.error());
   std::optional<BackendConfig> slmConfig;
   if (p.isSet("supervisor-backend")) {
-    auto c = backendConfig(p, "supervisor-", *timeout);
+    auto c = modelConfig(p, supervisorOptions());
     if (!c) return usage(c.error());
     if (c->kind == "offline")
       return usage("--supervisor-backend offline: the offline planner plans, it cannot supervise");

@@ -1,5 +1,6 @@
 #include "commands/window_options.h"
 
+#include "prompts/prompt_builder.h"
 #include "taskbar/task_bar.h"
 #include "window/main_window.h"
 
@@ -13,7 +14,7 @@ void addWindowOptions(QCommandLineParser& p) {
       {"backend", "Model backend: offline (the built-in rule-based planner), openai or ollama.", "NAME"},
       {"model", "Model name on the server (openai, ollama).", "NAME"},
       {"base-url", "Server base URL (default $OPENAI_BASE_URL / $OLLAMA_HOST).", "URL"},
-      {"strategy", "Prompt strategy: direct or iterative.", "NAME"},
+      {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + "."), "NAME"},
   });
 }
 

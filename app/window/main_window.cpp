@@ -177,12 +177,14 @@ void MainWindow::openSettings() {
 
 Status MainWindow::saveEvaluationCase(const QString& dir) {
   const auto scene = workbench_->scene();
-  if (!scene) return makeError("open and perceive a frame first: an evaluation case is a perceived scene");
-  eval::AuthoredCase c;
-  c.taskText = workbench_->task().trimmed().toStdString();
-  c.reference = workbench_->draft().toPlan();
-  auto st = eval::writeAuthoredCase(dir.toStdString(), c, scene->perception(), scene->planScene(),
-                                    workbench_->settings().verifierSettings());
+  Status st = makeError("open and perceive a frame first: an evaluation case is a perceived scene");
+  if (scene) {
+    eval::AuthoredCase c;
+    c.taskText = workbench_->task().trimmed().toStdString();
+    c.reference = workbench_->draft().toPlan();
+    st = eval::writeAuthoredCase(dir.toStdString(), c, scene->perception(), scene->planScene(),
+                                 workbench_->settings().verifierSettings());
+  }
   statusBar()->showMessage(st ? tr("Evaluation case saved to %1 (run it: groundwork eval --cases %1 --out DIR)").arg(dir)
                               : tr("Evaluation case not saved: %1").arg(QString::fromStdString(st.error())),
                            12000);

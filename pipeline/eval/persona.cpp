@@ -202,16 +202,21 @@ std::vector<PersonaPlanner::Step> PersonaPlanner::build() const {
       const Eigen::Vector3d centre = obstacle->pose.translation();
       const Eigen::Vector3d across = standCarried ? Eigen::Vector3d(obstacle->pose.linear().col(0)) : Eigen::Vector3d::UnitX();
       const double height = 0.15;  // the band's bridge, or the middle of the post
-      // As long as both ends stay in the safe zone (else the error would be a parameter one).
+      // As long as both ends stay in the safe zone (else the error would be a parameter one):
+      // the longest half-length from 25 cm down to 12 cm, turning the line about the vertical
+      // through the obstacle when it is near the zone's edge.
       auto inside = [](const Eigen::Vector3d& p) { return (p.array() >= 0.01).all() && (p.array() <= 0.99).all(); };
-      double half = 0.25;
-      for (double h = 0.25; h >= 0.18 - 1e-9; h -= 0.01)
-        if (inside(centre - h * across + Eigen::Vector3d(0, 0, height)) && inside(centre + h * across + Eigen::Vector3d(0, 0, height))) {
-          half = h;
-          break;
+      const Eigen::Vector3d up(0, 0, height);
+      double half = 0;
+      Eigen::Vector3d dir = across;
+      for (double h = 0.25; h >= 0.12 - 1e-9 && half == 0; h -= 0.01)
+        for (int turn = 0; turn < 16 && half == 0; ++turn) {
+          const Eigen::Vector3d d = Eigen::AngleAxisd(turn * M_PI / 16, Eigen::Vector3d::UnitZ()) * across;
+          if (inside(centre - h * d + up) && inside(centre + h * d + up)) half = h, dir = d;
         }
-      const Eigen::Vector3d a = centre - half * across + Eigen::Vector3d(0, 0, height);
-      const Eigen::Vector3d b = centre + half * across + Eigen::Vector3d(0, 0, height);
+      if (half == 0) continue;  // an obstacle in a corner of the zone: no detour without a second error
+      const Eigen::Vector3d a = centre - half * dir + up;
+      const Eigen::Vector3d b = centre + half * dir + up;
       const auto at = steps.begin() + std::min<std::ptrdiff_t>(grasp + 2, static_cast<std::ptrdiff_t>(steps.size()));
       steps.insert(at, {Step{moveText(a), tag, -1}, Step{moveText(b), tag, -1}});
     } else if (kind == "grasp_release_swapped" && grasp >= 0 && release >= 0) {

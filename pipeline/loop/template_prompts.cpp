@@ -8,28 +8,6 @@ namespace gw::loop {
 
 namespace {
 
-RobotConstraints constraintsOf(const plan::VerifierSettings& s) {
-  RobotConstraints c;
-  c.maxGripForceN = s.maxForceN;
-  c.fragileGripForceN = s.fragileForceN;
-  c.minObstacleDistanceM = s.obstacleClearance;
-  c.safeMin = s.safeZone.min;
-  c.safeMax = s.safeZone.max;
-  return c;
-}
-
-// The prompts stage refuses objects without a marker; the verifier's scene has skipped them.
-Result<PromptScene> promptSceneOf(const plan::Scene& scene) {
-  nlohmann::json raw = scene.raw;
-  if (raw.is_object() && raw.contains("objects") && raw["objects"].is_array()) {
-    nlohmann::json kept = nlohmann::json::array();
-    for (const auto& o : raw["objects"])
-      if (o.is_object() && o.contains("marker_base") && !o["marker_base"].is_null()) kept.push_back(o);
-    raw["objects"] = kept;
-  }
-  return promptSceneFromJson(raw, scene.path.empty() ? std::string("scene") : scene.path);
-}
-
 Result<std::shared_ptr<const PromptLibrary>> libraryAt(const std::string& folder) {
   auto library = PromptLibrary::standard(folder);
   if (!library) return Error{library.error()};
@@ -42,16 +20,13 @@ Result<VlmRequestBuilder> templateVlmPrompt(const std::string& promptsFolder,
                                             const plan::VerifierSettings& limits) {
   auto library = libraryAt(promptsFolder);
   if (!library) return Error{library.error()};
-  const RobotConstraints constraints = constraintsOf(limits);
-  return VlmRequestBuilder([library = *library, constraints](const VlmTurn& turn) -> Result<ChatRequest> {
+  return VlmRequestBuilder([library = *library, limits](const VlmTurn& turn) -> Result<ChatRequest> {
     if (!turn.input || !turn.input->scene) return makeError("a VLM turn without its scene");
-    auto scene = promptSceneOf(*turn.input->scene);
-    if (!scene) return Error{scene.error()};
     VlmPromptInputs in;
     in.strategy = turn.strategy;
     in.task = turn.input->task;
-    in.scene = std::move(scene).value();
-    in.constraints = constraints;
+    in.scene = turn.input->scene;
+    in.limits = limits;
     for (const auto& h : turn.history) in.history.push_back({h.iteration, h.output, h.feedback, h.confidence});
     in.feedback = turn.feedback;
     if (!turn.knownCorrections.empty()) {
@@ -77,17 +52,14 @@ Result<SupervisorRenderer> templateSupervisorRenderer(const std::string& prompts
                                                       const plan::VerifierSettings& limits) {
   auto library = libraryAt(promptsFolder);
   if (!library) return Error{library.error()};
-  const RobotConstraints constraints = constraintsOf(limits);
-  return SupervisorRenderer([library = *library, constraints](const SupervisorTurn& turn,
-                                                               const plan::Scene& sceneIn) -> Result<ChatRequest> {
-    auto scene = promptSceneOf(sceneIn);
-    if (!scene) return Error{scene.error()};
+  return SupervisorRenderer([library = *library, limits](const SupervisorTurn& turn,
+                                                          const plan::Scene& scene) -> Result<ChatRequest> {
     SupervisorPromptInputs in;
     in.task = turn.task;
     in.vlmOutput = turn.plan;
     in.vlmRaw = turn.raw;
-    in.scene = std::move(scene).value();
-    in.constraints = constraints;
+    in.scene = &scene;
+    in.limits = limits;
     in.feedbackHistory = turn.feedbackHistory;
     in.iteration = turn.iteration;
     return buildSupervisorRequest(*library, in);

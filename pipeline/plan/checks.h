@@ -34,6 +34,12 @@ void checkParameters(StepContext& ctx, const Action& action, const VerifierSetti
 std::optional<Eigen::Vector3d> checkMoveTarget(StepContext& ctx, const Action& action,
                                                const Scene& scene, const WorldState& world,
                                                const VerifierSettings& settings);
+// A literal target outside the settings' safe zone (a parameter error).
+void checkSafeZone(StepContext& ctx, const Eigen::Vector3d& target, const VerifierSettings& settings);
+// The grip force of a grasp against the gripper maximum and, when `object` (an index into the
+// scene, -1 none) is fragile, the fragile-object limit.
+void checkForce(StepContext& ctx, const Action& action, const Scene& scene, int object,
+                const VerifierSettings& settings);
 void checkConstraints(StepContext& ctx, const Eigen::Vector3d& target, const Scene& scene,
                       const WorldState& world, const VerifierSettings& settings);
 void simulateGrasp(StepContext& ctx, const Action& action, const Scene& scene, WorldState& world,

@@ -165,6 +165,12 @@ std::optional<Eigen::Vector3d> checkMoveTarget(StepContext& ctx, const Action& a
     }
     target = world.objects[static_cast<std::size_t>(i)].position;
   }
+  checkSafeZone(ctx, target, s);
+  checkConstraints(ctx, target, scene, world, s);
+  return target;
+}
+
+void checkSafeZone(StepContext& ctx, const Eigen::Vector3d& target, const VerifierSettings& s) {
   const Box& zone = s.safeZone;
   if (!zone.contains(target)) {
     static const char* axes[] = {"x", "y", "z"};
@@ -193,8 +199,6 @@ std::optional<Eigen::Vector3d> checkMoveTarget(StepContext& ctx, const Action& a
                          {"op", low ? ">=" : "<="},
                          {"value", low ? zone.min[first] : zone.max[first]}});
   }
-  checkConstraints(ctx, target, scene, world, s);
-  return target;
 }
 
 }  // namespace gw::plan

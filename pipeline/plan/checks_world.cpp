@@ -74,6 +74,8 @@ int graspTarget(StepContext& ctx, const Action& a, const Scene& scene, const Wor
   return -1;
 }
 
+}  // namespace
+
 void checkForce(StepContext& ctx, const Action& a, const Scene& scene, int object,
                 const VerifierSettings& s) {
   const bool fragile = object >= 0 && scene.objects[static_cast<std::size_t>(object)].fragile;
@@ -116,8 +118,6 @@ void checkForce(StepContext& ctx, const Action& a, const Scene& scene, int objec
     f.correction.update({{"dimension", "force"}, {"op", "<="}, {"value", s.maxForceN}});
   }
 }
-
-}  // namespace
 
 void simulateGrasp(StepContext& ctx, const Action& a, const Scene& scene, WorldState& world,
                    const VerifierSettings& s) {

@@ -158,6 +158,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, 
   Scene scene;
   scene.path = anchor;
   scene.raw = j;
+  if (j.contains("source") && j["source"].is_string()) scene.source = j["source"].get<std::string>();
   if (j.contains("image_size") && j["image_size"].is_array() && j["image_size"].size() == 2 &&
       j["image_size"][0].is_number_integer() && j["image_size"][1].is_number_integer()) {
     scene.width = j["image_size"][0].get<int>();
@@ -172,6 +173,9 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, 
     const auto& o = (*objects)[i];
     if (o.is_object() && (!o.contains("marker_base") || o["marker_base"].is_null())) {
       scene.notes.push_back(what + ": objects[" + std::to_string(i) + "] has no 3D marker; skipped");
+      if (o.contains("name") && o["name"].is_string() && !o["name"].get<std::string>().empty())
+        scene.unmarked.push_back({o["name"].get<std::string>().substr(0, 200),
+                                  o.contains("label") && o["label"].is_number_integer() ? o["label"].get<int>() : 0});
       continue;
     }
     auto obj = readObject(o, what + ": objects[" + std::to_string(i) + "]");

@@ -1,5 +1,7 @@
-// The scene a plan is checked against, read from the scene.json that `groundwork perceive` writes:
-// objects with their markers, candidates, extents and fragility, the table plane and the cloud.
+// The scene, read from the scene.json that `groundwork perceive` writes: objects with their
+// markers, candidates, extents and fragility, the table plane and the cloud. The one model of a
+// perceived scene: the verifier checks plans against it and the prompts stage states it to the
+// models (their markers, the objects without one, the table height).
 #pragma once
 
 #include "core/result.h"
@@ -42,10 +44,19 @@ struct SceneObject {
   std::vector<ScenePoint> candidates;
 };
 
+// An object perceive named but could not place: no valid 3D point in its mask (marker_base is
+// null). The prompts name it; no motion can be grounded on it, so the verifier never sees it.
+struct UnmarkedObject {
+  std::string name;
+  int label = 0;
+};
+
 struct Scene {
-  std::string path;  // the scene.json it came from, empty when built in memory
+  std::string path;    // the scene.json it came from, empty when built in memory
+  std::string source;  // the sensor data perceive read
   int width = 0, height = 0;
   std::vector<SceneObject> objects;
+  std::vector<UnmarkedObject> unmarked;
   std::optional<Eigen::Vector4d> tablePlane;  // a x + b y + c z + d = 0, unit normal up
   std::string cloudPath;                      // resolved; empty when the scene has none
   std::shared_ptr<const ObstacleCloud> cloud;

@@ -47,6 +47,23 @@ void runAction(StepContext& ctx, const Action& a, const Scene& scene, WorldState
   }
 }
 
+// The checks a step gets when an earlier one stops the robot: what the step says alone (its
+// parameters, a literal target outside the safe zone, a grip force over the limit for the object
+// it names, a call the plan language lacks) does not depend on the world the arm never reaches,
+// so it is reported now and the model can fix everything in one answer instead of one halt at
+// a time.
+void checkAfterHalt(StepContext& ctx, const Scene& scene, const WorldState& world,
+                    const VerifierSettings& s) {
+  if (!ctx.step.parse.ok()) {
+    reportParseError(ctx, world);
+    return;
+  }
+  const Action& a = *ctx.step.parse.action;
+  checkParameters(ctx, a, s);
+  if (a.kind == ActionKind::MoveTo && a.position) checkSafeZone(ctx, *a.position, s);
+  if (a.kind == ActionKind::Grasp) checkForce(ctx, a, scene, a.object.empty() ? -1 : scene.find(a.object), s);
+}
+
 void reportAfterHalt(StepContext& ctx, const Plan& plan, std::size_t index,
                      const std::string& haltedBy) {
   const std::size_t rest = plan.steps.size() - index;
@@ -89,6 +106,8 @@ Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string&
       ctx.executable = false;
       if (!reportedHalt) reportAfterHalt(ctx, plan, i, world.haltedBy);
       reportedHalt = true;
+      checkAfterHalt(ctx, scene, world, s);
+      ctx.executable = false;
     } else if (!step.parse.ok()) {
       reportParseError(ctx, world);
     } else {

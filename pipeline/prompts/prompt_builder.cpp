@@ -20,42 +20,41 @@ json pointArray(const Eigen::Vector3d& p) {
   return json::array({std::round(p.x() * 1000) / 1000, std::round(p.y() * 1000) / 1000, std::round(p.z() * 1000) / 1000});
 }
 
-json markersJson(const PromptScene& scene) {
+json markersJson(const plan::Scene& scene) {
   json markers = json::array();
   int index = 1;
   for (const auto& o : scene.objects)
-    if (o.hasMarker)
-      markers.push_back({{"index", index++},
+    markers.push_back({{"index", index++},
                        {"name", o.name},
                        {"label", o.label},
                        {"fragile", o.fragile},
-                       {"position", formatPoint(o.markerBase)},
+                       {"position", formatPoint(o.marker)},
                        {"pixel", formatPixel(o.markerPx)},
                        {"confidence", fixed(o.confidence, 2)}});
   return markers;
 }
 
-json objectsJson(const PromptScene& scene) {
+json objectsJson(const plan::Scene& scene) {
   json objects = json::array();
   for (const auto& o : scene.objects) {
-    if (!o.hasMarker) continue;
-    json j = {{"name", o.name}, {"label", o.label}, {"fragile", o.fragile}, {"position", pointArray(o.markerBase)}};
-    if (o.hasExtent) j["extent_min"] = pointArray(o.extentMin), j["extent_max"] = pointArray(o.extentMax);
+    json j = {{"name", o.name}, {"label", o.label}, {"fragile", o.fragile}, {"position", pointArray(o.marker)}};
+    if (o.extent) j["extent_min"] = pointArray(o.extent->min), j["extent_max"] = pointArray(o.extent->max);
     objects.push_back(j);
   }
   return objects;
 }
 
-void addSceneFacts(json& context, const PromptScene& scene) {
+void addSceneFacts(json& context, const plan::Scene* given) {
+  static const plan::Scene kEmpty;
+  const plan::Scene& scene = given ? *given : kEmpty;
   context["markers"] = markersJson(scene);
   context["objects"] = objectsJson(scene);
   json unmarked = json::array();
-  for (const auto& o : scene.objects)
-    if (!o.hasMarker) unmarked.push_back({{"name", o.name}, {"label", o.label}});
+  for (const auto& o : scene.unmarked) unmarked.push_back({{"name", o.name}, {"label", o.label}});
   context["unmarked"] = unmarked;
   context["image"] = {{"width", scene.width}, {"height", scene.height}};
-  if (scene.tablePlaneBase) {
-    const Eigen::Vector4d& p = *scene.tablePlaneBase;
+  if (scene.tablePlane) {
+    const Eigen::Vector4d& p = *scene.tablePlane;
     // A horizontal table (normal along z) is easier to state as a height.
     if (std::fabs(p[2]) > 0.9 * p.head<3>().norm() && p.head<3>().norm() > 0)
       context["table_height_m"] = fixed(-p[3] / p[2], 3);
@@ -93,15 +92,17 @@ std::string formatPixel(const Eigen::Vector2d& px) {
   return "[" + fixed(px.x(), 0) + ", " + fixed(px.y(), 0) + "]";
 }
 
-json RobotConstraints::toJson() const {
+json limitsJson(const plan::VerifierSettings& limits) {
   auto range = [](double lo, double hi) { return "[" + shortNumber(lo) + ", " + shortNumber(hi) + "]"; };
-  return {{"max_grip_force_n", maxGripForceN},
-          {"fragile_grip_force_n", fragileGripForceN},
-          {"min_obstacle_distance_m", minObstacleDistanceM},
-          {"safe_zone", {{"min", pointArray(safeMin)}, {"max", pointArray(safeMax)}}},
-          {"safe_x", range(safeMin.x(), safeMax.x())},
-          {"safe_y", range(safeMin.y(), safeMax.y())},
-          {"safe_z", range(safeMin.z(), safeMax.z())}};
+  const Eigen::Vector3d& lo = limits.safeZone.min;
+  const Eigen::Vector3d& hi = limits.safeZone.max;
+  return {{"max_grip_force_n", limits.maxForceN},
+          {"fragile_grip_force_n", limits.fragileForceN},
+          {"min_obstacle_distance_m", limits.obstacleClearance},
+          {"safe_zone", {{"min", pointArray(lo)}, {"max", pointArray(hi)}}},
+          {"safe_x", range(lo.x(), hi.x())},
+          {"safe_y", range(lo.y(), hi.y())},
+          {"safe_z", range(lo.z(), hi.z())}};
 }
 
 json vlmTemplateContext(const VlmPromptInputs& in) {
@@ -109,7 +110,7 @@ json vlmTemplateContext(const VlmPromptInputs& in) {
                   {"strategy", in.strategy},
                   {"task", in.task},
                   {"iteration", in.iteration},
-                  {"constraints", in.constraints.toJson()},
+                  {"constraints", limitsJson(in.limits)},
                   {"feedback", in.feedback}};
   addSceneFacts(context, in.scene);
   json history = json::array();
@@ -132,7 +133,7 @@ json supervisorTemplateContext(const SupervisorPromptInputs& in) {
   json context = {{"kind", "supervisor"},
                   {"task", in.task},
                   {"iteration", in.iteration},
-                  {"constraints", in.constraints.toJson()}};
+                  {"constraints", limitsJson(in.limits)}};
   context["vlm_output"] = in.vlmOutput.is_null() ? in.vlmRaw
                                                  : in.vlmOutput.dump(2, ' ', false, json::error_handler_t::replace);
   addSceneFacts(context, in.scene);

@@ -5,7 +5,8 @@
 
 #include "models/backend.h"
 #include "prompts/prompt_library.h"
-#include "prompts/prompt_scene.h"
+#include "plan/scene.h"
+#include "plan/verifier.h"
 
 #include <optional>
 #include <string>
@@ -13,14 +14,10 @@
 
 namespace gw {
 
-// The limits every prompt states (DESIGN.md step 6) and the supervisor checks.
-struct RobotConstraints {
-  double maxGripForceN = 10;
-  double fragileGripForceN = 5;
-  double minObstacleDistanceM = 0.1;
-  Eigen::Vector3d safeMin{0, 0, 0}, safeMax{1, 1, 1};
-  nlohmann::json toJson() const;
-};
+// The limits every prompt states (DESIGN.md step 6), from the verifier's settings, so that what
+// the model is told is what the plan is checked against: {"max_grip_force_n",
+// "fragile_grip_force_n", "min_obstacle_distance_m", "safe_zone", "safe_x", "safe_y", "safe_z"}.
+nlohmann::json limitsJson(const plan::VerifierSettings& limits);
 
 // One earlier round of the iterative loop, as the next prompt shows it.
 struct IterationRecord {
@@ -49,8 +46,8 @@ std::string vlmStrategyList();  // "direct, iterative or cot", for messages
 struct VlmPromptInputs {
   std::string strategy = "direct";  // the template name, one of vlmStrategies()
   std::string task;
-  PromptScene scene;
-  RobotConstraints constraints;
+  const plan::Scene* scene = nullptr;  // not owned; null states an empty scene
+  plan::VerifierSettings limits;
   std::vector<IterationRecord> history;
   std::string feedback;  // the supervisor's prompt for the VLM, "" on the first round
   std::optional<RegionOfInterest> roi;
@@ -64,8 +61,8 @@ struct SupervisorPromptInputs {
   std::string task;
   nlohmann::json vlmOutput;  // the parsed plan; null to show vlmRaw instead
   std::string vlmRaw;
-  PromptScene scene;
-  RobotConstraints constraints;
+  const plan::Scene* scene = nullptr;  // not owned; null states an empty scene
+  plan::VerifierSettings limits;
   std::vector<std::string> feedbackHistory;  // earlier feedback, oldest first
   int iteration = 1;
   double temperature = 0;

@@ -69,7 +69,8 @@ std::string everything() {
   VlmPromptInputs in;
   in.strategy = "direct";
   in.task = "put the mug on the plate";
-  in.scene = loadPromptScene(kPromptScene).value();
+  const plan::Scene promptScene = plan::loadScene(kPromptScene, false).value();
+  in.scene = &promptScene;
   auto request = buildVlmRequest(PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}), in);
   if (!request) return "prompt failed: " + request.error();
   out += request->system + "\n" + request->user + "\n";

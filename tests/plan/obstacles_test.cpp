@@ -143,6 +143,12 @@ class ObstaclesTest : public QObject {
         << R"({"objects": [{"name": "a", "marker_base": [0, 0, 0], "extent_base": {"min": [1, 1, 1], "max": [0, 0, 0]}}]})"
         << "min is above max";
     QTest::newRow("zero plane") << R"({"objects": [], "table_plane_base": [0, 0, 0, 1]})" << "zero normal";
+    QTest::newRow("short plane") << R"({"objects": [], "table_plane_base": [0, 0, 1]})" << "[a, b, c, d]";
+    QTest::newRow("short extent") << R"({"objects": [{"name": "m", "marker_base": [0, 0, 0], "extent_base": {"min": [0, 0]}}]})"
+                                  << "extent_base.min";
+    QString many = R"({"objects": [)";
+    for (int i = 0; i < 300; ++i) many += QString(i ? "," : "") + R"({"name": "o", "marker_base": [0, 0, 0]})";
+    QTest::newRow("too many objects") << many + "]}" << "more than 256 objects";
     QTest::newRow("missing cloud") << R"({"objects": [], "cloud": "nowhere.pcd"})" << "nowhere.pcd";
   }
 
@@ -154,7 +160,7 @@ class ObstaclesTest : public QObject {
     QVERIFY2(QString::fromStdString(scene.error()).contains(mentions), scene.error().c_str());
   }
 
-  void objects_without_a_marker_are_skipped_and_names_match_loosely() {
+  void objects_without_a_marker_are_set_apart_and_names_match_loosely() {
     auto scene = sceneFromJson(nlohmann::json::parse(R"({"objects": [
         {"name": "Headphones", "marker_base": [0.1, 0.2, 0.3], "fragile": true},
         {"name": "coffee_mug", "marker_base": null},
@@ -164,6 +170,8 @@ class ObstaclesTest : public QObject {
     QVERIFY2(scene.ok(), scene.error().c_str());
     QCOMPARE(scene->objects.size(), std::size_t(2));
     QCOMPARE(scene->notes.size(), std::size_t(1));
+    QCOMPARE(scene->unmarked.size(), std::size_t(1));  // named in the prompts, never planned on
+    QCOMPARE(scene->unmarked[0].name, std::string("coffee_mug"));
     QCOMPARE(scene->find("the headphone"), 0);
     QCOMPARE(scene->find("headphones"), 0);
     QCOMPARE(scene->find("box"), 1);

@@ -1,8 +1,11 @@
 // The prompt builder: a hand-written scene.json (the shape `groundwork perceive` writes) fills
 // the shipped templates with the task, every marker's 3D position, the constraints, history,
-// feedback and region of interest; the request carries image and schema; bad scenes are refused.
+// feedback and region of interest; the request carries image and schema. The scene is the
+// verifier's own (plan::Scene, whose parsing tests/plan/obstacles_test checks), so the prompt
+// states what the plan is checked against.
 #include "core/files.h"
 #include "models/offline_planner.h"
+#include "plan/scene.h"
 #include "prompts/prompt_builder.h"
 
 #include <QtTest/QtTest>
@@ -15,11 +18,16 @@ const std::string kScene = std::string(GW_SOURCE_DIR) + "/tests/models/data/tabl
 
 gw::PromptLibrary builtin() { return gw::PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}); }
 
+const gw::plan::Scene& tabletop() {
+  static const gw::plan::Scene scene = gw::plan::loadScene(kScene, false).value();
+  return scene;
+}
+
 gw::VlmPromptInputs inputs(const std::string& strategy = "direct") {
   gw::VlmPromptInputs in;
   in.strategy = strategy;
   in.task = "put the mug on the plate";
-  in.scene = gw::loadPromptScene(kScene).value();
+  in.scene = &tabletop();
   in.images.push_back({"image/png", "\x89PNG fake bytes"});
   return in;
 }
@@ -33,8 +41,7 @@ class PromptBuilderTest : public QObject {
 
  private slots:
   void reads_the_scene_that_perceive_writes();
-  void refuses_bad_scenes_data();
-  void refuses_bad_scenes();
+  void the_limits_stated_are_the_verifiers();
   void direct_prompt_states_task_markers_and_constraints();
   void feedback_appears_only_when_given();
   void iterative_prompt_shows_history_and_region_of_interest();
@@ -46,46 +53,32 @@ class PromptBuilderTest : public QObject {
 };
 
 void PromptBuilderTest::reads_the_scene_that_perceive_writes() {
-  auto scene = gw::loadPromptScene(kScene);
+  auto scene = gw::plan::loadScene(kScene, false);
   QVERIFY2(scene.ok(), scene.error().c_str());
   QCOMPARE(scene->objects.size(), std::size_t(4));
   QCOMPARE(scene->width, 640);
   QCOMPARE(scene->objects[2].name, std::string("wine_glass"));
   QVERIFY(scene->objects[2].fragile);
-  QVERIFY(!scene->objects[2].hasExtent);
-  QVERIFY(scene->objects[0].hasExtent);
-  QVERIFY(scene->objects[1].markerBase.isApprox(Eigen::Vector3d(0.55, 0.35, 0.01)));
+  QVERIFY(!scene->objects[2].extent);
+  QVERIFY(scene->objects[0].extent);
+  QVERIFY(scene->objects[1].marker.isApprox(Eigen::Vector3d(0.55, 0.35, 0.01)));
   QCOMPARE(scene->objects[0].confidence, 0.91);
-  QVERIFY(scene->tablePlaneBase.has_value());
+  QVERIFY(scene->tablePlane.has_value());
 }
 
-void PromptBuilderTest::refuses_bad_scenes_data() {
-  QTest::addColumn<QString>("scene");
-  QTest::addColumn<QString>("error");
-  QTest::newRow("not an object") << "[]" << "must be a JSON object";
-  QTest::newRow("no objects") << R"({"source":"x"})" << "no 'objects' list";
-  QTest::newRow("object without name") << R"({"objects":[{"marker_base":[0,0,0]}]})" << "object 0: no name";
-  QTest::newRow("object without marker key") << R"({"objects":[{"name":"mug"}]})" << "object 0 marker_base";
-  QTest::newRow("marker with text") << R"({"objects":[{"name":"mug","marker_base":[0,"a",0]}]})" << "marker_base";
-  QTest::newRow("bad image size") << R"({"image_size":[640],"objects":[]})" << "image_size";
-  QTest::newRow("bad extent") << R"({"objects":[{"name":"m","marker_base":[0,0,0],"extent_base":{"min":[0,0]}}]})"
-                              << "extent_base.min";
-  QTest::newRow("bad plane") << R"({"objects":[],"table_plane_base":[0,0,1]})" << "table_plane_base";
-  QTest::newRow("name too long") << QString(R"({"objects":[{"name":"%1","marker_base":[0,0,0]}]})").arg(QString(200, 'n'))
-                                 << "longer than 128";
-}
-
-void PromptBuilderTest::refuses_bad_scenes() {
-  QFETCH(QString, scene);
-  QFETCH(QString, error);
-  auto parsed = gw::promptSceneFromJson(json::parse(scene.toStdString()), "scene.json");
-  QVERIFY(!parsed.ok());
-  QVERIFY2(parsed.error().rfind("scene.json", 0) == 0, parsed.error().c_str());
-  QVERIFY2(has(parsed.error(), error.toStdString()), parsed.error().c_str());
-  json many = {{"objects", json::array()}};
-  for (int i = 0; i < 600; ++i) many["objects"].push_back({{"name", "o"}, {"marker_base", {0, 0, 0}}});
-  QVERIFY(has(gw::promptSceneFromJson(many, "big.json").error(), "more than the limit"));
-  QVERIFY(has(gw::loadPromptScene(std::string(GW_TEST_TMP) + "/none.json").error(), "no such file"));
+void PromptBuilderTest::the_limits_stated_are_the_verifiers() {
+  auto in = inputs();
+  in.limits.maxForceN = 12;
+  in.limits.fragileForceN = 2.5;
+  in.limits.obstacleClearance = 0.04;
+  in.limits.safeZone = {{0.1, -0.5, 0}, {0.9, 0.5, 0.8}};
+  auto request = gw::buildVlmRequest(builtin(), in);
+  QVERIFY2(request.ok(), request.error().c_str());
+  const std::string& u = request->user;
+  QVERIFY2(has(u, "grip force at most 12 N, and at most 2.5 N on a fragile object"), u.c_str());
+  QVERIFY(has(u, "keep at least 0.04 m from obstacles"));
+  QVERIFY(has(u, "x in [0.1, 0.9], y in [-0.5, 0.5], z in [0, 0.8]"));
+  QCOMPARE(request->context["constraints"]["safe_zone"]["max"], json({0.9, 0.5, 0.8}));
 }
 
 void PromptBuilderTest::direct_prompt_states_task_markers_and_constraints() {
@@ -149,7 +142,7 @@ void PromptBuilderTest::iterative_prompt_shows_history_and_region_of_interest() 
 void PromptBuilderTest::supervisor_prompt_shows_the_plan_and_earlier_feedback() {
   gw::SupervisorPromptInputs in;
   in.task = "put the mug on the plate";
-  in.scene = gw::loadPromptScene(kScene).value();
+  in.scene = &tabletop();
   in.vlmOutput = {{"task_steps", {{{"step_id", 1}, {"action", "release()"}}}}};
   in.feedbackHistory = {"Approach from above.", "Lift before moving."};
   in.iteration = 2;
@@ -172,8 +165,10 @@ void PromptBuilderTest::supervisor_prompt_shows_the_plan_and_earlier_feedback() 
 
 void PromptBuilderTest::an_empty_scene_says_so() {
   auto in = inputs();
-  in.scene.objects.clear();
-  in.scene.tablePlaneBase.reset();
+  gw::plan::Scene empty = tabletop();
+  empty.objects.clear();
+  empty.tablePlane.reset();
+  in.scene = &empty;
   auto request = gw::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   QVERIFY(has(request->user, "- none: no object has a measured position"));
@@ -185,10 +180,10 @@ void PromptBuilderTest::an_object_without_a_marker_is_named_but_not_offered() {
   raw["objects"][3]["marker_base"] = nullptr;  // what perceive writes for a mask without depth
   raw["objects"][3]["marker_px"] = nullptr;
   auto in = inputs();
-  auto scene = gw::promptSceneFromJson(raw, "scene.json");
+  auto scene = gw::plan::sceneFromJson(raw, "scene.json", false);
   QVERIFY2(scene.ok(), scene.error().c_str());
-  QVERIFY(!scene->objects[3].hasMarker);
-  in.scene = *scene;
+  QCOMPARE(scene->unmarked.size(), std::size_t(1));
+  in.scene = &*scene;
   auto request = gw::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   QVERIFY(has(request->user, "- hook is in the image but has no measured position: do not plan a motion to it"));

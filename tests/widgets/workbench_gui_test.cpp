@@ -124,7 +124,7 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   // 0.10 m clearance the verifier flags the approach and nothing may be sent (the views test
   // shows those findings). Here the operator's clearance setting is 0.04 m.
   ui::WorkbenchSettings settings = test::testSettings();
-  settings.constraints.minObstacleDistanceM = 0.04;
+  settings.limits.obstacleClearance = 0.04;
   Workbench wb(settings);
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
   ui::PlanEditor editor(wb);
@@ -422,7 +422,7 @@ void WorkbenchTest::settings_never_store_the_api_key() {
   ui::WorkbenchSettings s = test::testSettings();
   s.vlm.kind = "openai";
   s.vlm.apiKey = "sk-test-secret-key";
-  s.constraints.maxGripForceN = 8;
+  s.limits.maxForceN = 8;
   {
     QSettings store(path, QSettings::IniFormat);
     QVERIFY(ui::saveSettings(store, s).ok());
@@ -436,7 +436,7 @@ void WorkbenchTest::settings_never_store_the_api_key() {
   {
     QSettings store(path, QSettings::IniFormat);
     const ui::WorkbenchSettings back = ui::loadSettings(store, test::testSettings());
-    QCOMPARE(back.constraints.maxGripForceN, 8.0);
+    QCOMPARE(back.limits.maxForceN, 8.0);
     QVERIFY(back.vlm.apiKey.empty());
     QCOMPARE(QString::fromStdString(back.vlm.kind), QStringLiteral("openai"));
   }
@@ -452,8 +452,8 @@ void WorkbenchTest::settings_never_store_the_api_key() {
     QSettings store(path, QSettings::IniFormat);
     store.setValue("robot/fragile_grip_force_n", 50);
     store.sync();
-    QCOMPARE(ui::loadSettings(store, test::testSettings()).constraints.fragileGripForceN,
-             test::testSettings().constraints.fragileGripForceN);
+    QCOMPARE(ui::loadSettings(store, test::testSettings()).limits.fragileForceN,
+             test::testSettings().limits.fragileForceN);
   }
 }
 

@@ -73,11 +73,7 @@ Result<Eigen::Vector3d> vec3(const nlohmann::json& j, const std::string& key) {
 }  // namespace
 
 plan::VerifierSettings WorkbenchSettings::verifierSettings() const {
-  plan::VerifierSettings v;
-  v.safeZone = {constraints.safeMin, constraints.safeMax};
-  v.maxForceN = constraints.maxGripForceN;
-  v.fragileForceN = constraints.fragileGripForceN;
-  v.obstacleClearance = constraints.minObstacleDistanceM;
+  plan::VerifierSettings v = limits;
   static const auto panda = std::make_shared<robot::ArmModel>(robot::ArmModel::panda());
   v.reachable = robot::reachabilityCheck(panda);
   return v;
@@ -103,13 +99,13 @@ Status WorkbenchSettings::validate() const {
   if (supervisorKind != "none" && !knownKind(supervisorKind))
     return makeError("supervisor: expected none, openai or ollama, got '" + supervisorKind + "'");
   if (supervisorKind == "offline") return makeError("supervisor: the offline planner cannot supervise");
-  const RobotConstraints& c = constraints;
-  if (!(c.maxGripForceN > 0 && c.maxGripForceN <= 1000)) return makeError("max grip force: expected 0 < F <= 1000 N");
-  if (!(c.fragileGripForceN > 0 && c.fragileGripForceN <= c.maxGripForceN))
+  const plan::VerifierSettings& c = limits;
+  if (!(c.maxForceN > 0 && c.maxForceN <= 1000)) return makeError("max grip force: expected 0 < F <= 1000 N");
+  if (!(c.fragileForceN > 0 && c.fragileForceN <= c.maxForceN))
     return makeError("fragile grip force: expected 0 < F <= the max grip force");
-  if (!(c.minObstacleDistanceM >= 0 && c.minObstacleDistanceM <= 2)) return makeError("clearance: expected 0 to 2 m");
+  if (!(c.obstacleClearance >= 0 && c.obstacleClearance <= 2)) return makeError("clearance: expected 0 to 2 m");
   for (int a = 0; a < 3; ++a)
-    if (!(c.safeMin[a] < c.safeMax[a])) return makeError("safe zone: min must be below max on every axis");
+    if (!(c.safeZone.min[a] < c.safeZone.max[a])) return makeError("safe zone: min must be below max on every axis");
   if (auto w = parseWeights(weights); !w) return makeError("confidence weights: " + w.error());
   if (!isVlmStrategy(strategy)) return makeError("strategy: expected " + vlmStrategyList());
   if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
@@ -136,14 +132,14 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults, 
     out.vlm.apiKey = readKey(s, "vlm", keys, defaults.vlm.apiKey);
     out.slm.apiKey = readKey(s, "slm", keys, defaults.slm.apiKey);
   }
-  RobotConstraints& c = out.constraints;
-  c.maxGripForceN = readNumber(s, "robot/max_grip_force_n", c.maxGripForceN);
-  c.fragileGripForceN = readNumber(s, "robot/fragile_grip_force_n", c.fragileGripForceN);
-  c.minObstacleDistanceM = readNumber(s, "robot/min_obstacle_distance_m", c.minObstacleDistanceM);
+  plan::VerifierSettings& c = out.limits;
+  c.maxForceN = readNumber(s, "robot/max_grip_force_n", c.maxForceN);
+  c.fragileForceN = readNumber(s, "robot/fragile_grip_force_n", c.fragileForceN);
+  c.obstacleClearance = readNumber(s, "robot/min_obstacle_distance_m", c.obstacleClearance);
   for (int a = 0; a < 3; ++a) {
     const std::string axis(1, "xyz"[a]);
-    c.safeMin[a] = readNumber(s, ("robot/safe_min_" + axis).c_str(), c.safeMin[a]);
-    c.safeMax[a] = readNumber(s, ("robot/safe_max_" + axis).c_str(), c.safeMax[a]);
+    c.safeZone.min[a] = readNumber(s, ("robot/safe_min_" + axis).c_str(), c.safeZone.min[a]);
+    c.safeZone.max[a] = readNumber(s, ("robot/safe_max_" + axis).c_str(), c.safeZone.max[a]);
   }
   out.weights = readString(s, "confidence/weights", out.weights);
   out.promptsFolder = readString(s, "prompts/folder", out.promptsFolder);
@@ -172,14 +168,14 @@ Status saveSettings(QSettings& s, const WorkbenchSettings& in, ApiKeyStore* keys
   writeBackend(s, "slm", in.slm);
   s.setValue("supervisor/kind", qs(in.supervisorKind));
   s.setValue("remember_api_key", in.rememberApiKey);
-  const RobotConstraints& c = in.constraints;
-  s.setValue("robot/max_grip_force_n", c.maxGripForceN);
-  s.setValue("robot/fragile_grip_force_n", c.fragileGripForceN);
-  s.setValue("robot/min_obstacle_distance_m", c.minObstacleDistanceM);
+  const plan::VerifierSettings& c = in.limits;
+  s.setValue("robot/max_grip_force_n", c.maxForceN);
+  s.setValue("robot/fragile_grip_force_n", c.fragileForceN);
+  s.setValue("robot/min_obstacle_distance_m", c.obstacleClearance);
   for (int a = 0; a < 3; ++a) {
     const QString axis(QChar("xyz"[a]));
-    s.setValue("robot/safe_min_" + axis, c.safeMin[a]);
-    s.setValue("robot/safe_max_" + axis, c.safeMax[a]);
+    s.setValue("robot/safe_min_" + axis, c.safeZone.min[a]);
+    s.setValue("robot/safe_max_" + axis, c.safeZone.max[a]);
   }
   s.setValue("confidence/weights", qs(in.weights));
   s.setValue("prompts/folder", qs(in.promptsFolder));
@@ -227,18 +223,18 @@ Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const Workbe
     if (j.contains("weights")) s.weights = j.at("weights").get<std::string>();
     if (j.contains("max_iterations")) s.maxIterations = j.at("max_iterations").get<int>();
     if (j.contains("tau")) s.tau = j.at("tau").get<double>();
-    if (j.contains("max_grip_force_n")) s.constraints.maxGripForceN = j.at("max_grip_force_n").get<double>();
+    if (j.contains("max_grip_force_n")) s.limits.maxForceN = j.at("max_grip_force_n").get<double>();
     if (j.contains("fragile_grip_force_n"))
-      s.constraints.fragileGripForceN = j.at("fragile_grip_force_n").get<double>();
+      s.limits.fragileForceN = j.at("fragile_grip_force_n").get<double>();
     if (j.contains("min_obstacle_distance_m"))
-      s.constraints.minObstacleDistanceM = j.at("min_obstacle_distance_m").get<double>();
+      s.limits.obstacleClearance = j.at("min_obstacle_distance_m").get<double>();
     if (j.contains("safe_zone")) {
       auto lo = vec3(j.at("safe_zone").value("min", nlohmann::json()), "safe_zone.min");
       auto hi = vec3(j.at("safe_zone").value("max", nlohmann::json()), "safe_zone.max");
       if (!lo) return Error{lo.error()};
       if (!hi) return Error{hi.error()};
-      s.constraints.safeMin = *lo;
-      s.constraints.safeMax = *hi;
+      s.limits.safeZone.min = *lo;
+      s.limits.safeZone.max = *hi;
     }
     if (j.contains("rgbd_depth_scale")) s.rgbdDepthScale = j.at("rgbd_depth_scale").get<double>();
     if (j.contains("rgbd_intrinsics")) s.rgbdIntrinsics = j.at("rgbd_intrinsics").get<std::string>();

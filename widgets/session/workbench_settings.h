@@ -21,7 +21,9 @@ struct WorkbenchSettings {
   std::string supervisorKind = "none";   // "none" (the verifier alone) or a backend kind
   BackendConfig slm;
   bool rememberApiKey = false;
-  RobotConstraints constraints;
+  // The limits the operator sets (safe zone, grip forces, clearance); the prompts state them
+  // and the verifier checks them (verifierSettings() adds the arm's reach).
+  plan::VerifierSettings limits;
   std::string weights = "default";  // a preset name or "l1,l2,l3,l4"
   std::string promptsFolder;        // "" = the standard search path
   std::string strategy = "direct";

@@ -91,17 +91,17 @@ QWidget* SettingsDialog::backendsPage() {
 QWidget* SettingsDialog::robotPage() {
   auto* page = new QWidget(this);
   auto* f = new QFormLayout(page);
-  const RobotConstraints& c = base_.constraints;
-  maxForce_ = number(page, 0.1, 1000, c.maxGripForceN, 1, tr(" N"));
-  fragileForce_ = number(page, 0.1, 1000, c.fragileGripForceN, 1, tr(" N"));
-  clearance_ = number(page, 0, 2, c.minObstacleDistanceM, 3, tr(" m"));
+  const plan::VerifierSettings& c = base_.limits;
+  maxForce_ = number(page, 0.1, 1000, c.maxForceN, 1, tr(" N"));
+  fragileForce_ = number(page, 0.1, 1000, c.fragileForceN, 1, tr(" N"));
+  clearance_ = number(page, 0, 2, c.obstacleClearance, 3, tr(" m"));
   f->addRow(tr("Max grip force"), maxForce_);
   f->addRow(tr("Fragile grip force"), fragileForce_);
   f->addRow(tr("Obstacle clearance"), clearance_);
   for (int a = 0; a < 3; ++a) {
     auto* row = new QHBoxLayout;
-    safeMin_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeMin[a], 3, tr(" m"));
-    safeMax_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeMax[a], 3, tr(" m"));
+    safeMin_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeZone.min[a], 3, tr(" m"));
+    safeMax_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeZone.max[a], 3, tr(" m"));
     row->addWidget(safeMin_[static_cast<std::size_t>(a)]);
     row->addWidget(new QLabel(tr("to"), page));
     row->addWidget(safeMax_[static_cast<std::size_t>(a)]);
@@ -168,12 +168,12 @@ WorkbenchSettings SettingsDialog::settings() const {
   s.slm.baseUrl = text(slmUrl_);
   s.slm.model = text(slmModel_);
   s.slm.apiKey = s.vlm.apiKey;
-  s.constraints.maxGripForceN = maxForce_->value();
-  s.constraints.fragileGripForceN = fragileForce_->value();
-  s.constraints.minObstacleDistanceM = clearance_->value();
+  s.limits.maxForceN = maxForce_->value();
+  s.limits.fragileForceN = fragileForce_->value();
+  s.limits.obstacleClearance = clearance_->value();
   for (int a = 0; a < 3; ++a) {
-    s.constraints.safeMin[a] = safeMin_[static_cast<std::size_t>(a)]->value();
-    s.constraints.safeMax[a] = safeMax_[static_cast<std::size_t>(a)]->value();
+    s.limits.safeZone.min[a] = safeMin_[static_cast<std::size_t>(a)]->value();
+    s.limits.safeZone.max[a] = safeMax_[static_cast<std::size_t>(a)]->value();
   }
   s.outboxFolder = text(outbox_);
   s.robotTarget = robotTarget_->currentText().toStdString();
