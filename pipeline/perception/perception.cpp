@@ -1,25 +1,41 @@
+// One frame through the perception stages, each timed (wall clock and thread CPU time).
 #include "perception/perception.h"
 
 #include "preprocess/preprocess.h"
 #include "registration/lookup.h"
 
 #include <chrono>
+#include <ctime>
 
 namespace gw {
 namespace {
 
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
+
+// Wall-clock and thread CPU time per stage: CPU time is what `bench` reports, since on a shared
+// machine wall time also counts the time other processes held the core.
 class StageTimer {
  public:
-  explicit StageTimer(std::vector<std::pair<std::string, double>>& out) : out_(out) {}
+  StageTimer(std::vector<std::pair<std::string, double>>& wall, std::vector<std::pair<std::string, double>>& cpu)
+      : wall_(wall), cpu_(cpu) {}
   void lap(const std::string& stage) {
     const auto now = std::chrono::steady_clock::now();
-    out_.emplace_back(stage, std::chrono::duration<double, std::milli>(now - last_).count());
+    const double cpuNow = threadCpuMs();
+    wall_.emplace_back(stage, std::chrono::duration<double, std::milli>(now - last_).count());
+    cpu_.emplace_back(stage, cpuNow - lastCpu_);
     last_ = now;
+    lastCpu_ = cpuNow;
   }
 
  private:
-  std::vector<std::pair<std::string, double>>& out_;
+  std::vector<std::pair<std::string, double>>& wall_;
+  std::vector<std::pair<std::string, double>>& cpu_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double lastCpu_ = threadCpuMs();
 };
 
 }  // namespace
@@ -39,7 +55,7 @@ void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const F
 Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Frame*>& history,
                                        Segmenter& segmenter, const PerceptionOptions& options) {
   PerceptionResult result;
-  StageTimer timer(result.timingsMs);
+  StageTimer timer(result.timingsMs, result.cpuTimingsMs);
   if (options.equalizeColour) frame.bgr = equalizeColour(frame.bgr);
   filterDepth(frame, options.minDepthM, options.maxDepthM > 0 ? options.maxDepthM : 1e9);
   if (validPointCount(frame) == 0)
@@ -69,7 +85,7 @@ Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Fram
   result.annotated = renderAnnotatedImage(result.frame, result.markers);
   result.heatmap = renderConfidenceHeatmap(result.frame, result.confidence);
   timer.lap("render");
-  result.cloudBase = removeStatisticalOutliers(voxelSample(result.frame, options.cloudLeafM, true));
+  result.cloudBase = exportCloud(result.frame, options.cloudLeafM);
   timer.lap("cloud");
   return result;
 }

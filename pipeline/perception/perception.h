@@ -38,6 +38,7 @@ struct PerceptionResult {
   cv::Mat heatmap;    // confidence heatmap with colour bar
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloudBase;  // voxel-sampled points, robot base frame
   std::vector<std::pair<std::string, double>> timingsMs;  // stage -> milliseconds, in order
+  std::vector<std::pair<std::string, double>> cpuTimingsMs;  // the same, this thread's CPU time
   std::string segmenterName;
   ConfidenceParams confidenceParams;  // as used for `confidence`
   int historyFrames = 0;              // previous frames the temporal term saw

@@ -1,6 +1,6 @@
 # preprocess: optional clean-up before segmentation: ground/table removal, voxel sampling, depth
 # filtering and cropping, colour histogram equalisation.
 gw_add_stage(preprocess
-  SOURCES preprocess.cpp ground_removal.cpp
+  SOURCES preprocess.cpp ground_removal.cpp cloud_export.cpp
   LINKS gw_core opencv_core opencv_imgproc pcl_common pcl_filters pcl_segmentation
         pcl_sample_consensus)

@@ -1,9 +1,7 @@
 #include "preprocess/preprocess.h"
 
 #include <opencv2/imgproc.hpp>
-#include <pcl/common/common.h>
 #include <pcl/filters/statistical_outlier_removal.h>
-#include <pcl/filters/voxel_grid.h>
 
 #include <cmath>
 #include <limits>
@@ -50,31 +48,6 @@ int cropToBox(Frame& frame, const Eigen::Vector3d& min, const Eigen::Vector3d& m
     const Eigen::Vector3d p = frame.pointBase(u, v);
     return (p.array() < min.array()).any() || (p.array() > max.array()).any();
   });
-}
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM, bool inBaseFrame) {
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (int v = 0; v < frame.height(); ++v)
-    for (int u = 0; u < frame.width(); ++u) {
-      if (!frame.hasPoint(u, v)) continue;
-      const Eigen::Vector3d p = inBaseFrame ? frame.pointBase(u, v) : frame.pointCamera(u, v);
-      cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                     static_cast<float>(p.z())));
-    }
-  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  if (cloud->empty()) return out;
-  // PCL's grid indexes voxels with one int: grow the leaf for large scenes (LiDAR) until it fits.
-  pcl::PointXYZ lo, hi;
-  pcl::getMinMax3D(*cloud, lo, hi);
-  const auto voxels = [&](double leaf) {
-    return ((hi.x - lo.x) / leaf + 1) * ((hi.y - lo.y) / leaf + 1) * ((hi.z - lo.z) / leaf + 1);
-  };
-  while (voxels(leafM) > 1e9) leafM *= 2;
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  grid.setInputCloud(cloud);
-  grid.setLeafSize(static_cast<float>(leafM), static_cast<float>(leafM), static_cast<float>(leafM));
-  grid.filter(*out);
-  return out;
 }
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr removeStatisticalOutliers(

@@ -22,15 +22,35 @@ int filterDepth(Frame& frame, double minZ, double maxZ);
 // Points outside the axis-aligned box [min, max] in the robot base frame become NaN.
 int cropToBox(Frame& frame, const Eigen::Vector3d& min, const Eigen::Vector3d& max);
 
-// Voxel-grid sampling (PCL VoxelGrid) of the frame's valid points, in the base frame when
-// `inBaseFrame`, else the camera frame.
-pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM, bool inBaseFrame);
+// Voxel-grid sampling of the frame's valid points (those set in `keep`, CV_8U, when given): one
+// point per occupied voxel of side `leafM`, the mean of its points, voxels aligned to multiples of
+// the leaf as PCL's VoxelGrid has them (the same points, in another order), in the base frame
+// when `inBaseFrame`, else the camera frame. A hash of the voxel keys, one pass over the image.
+pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM, bool inBaseFrame,
+                                                const cv::Mat& keep = cv::Mat());
 
 // PCL's statistical outlier removal: drops points whose mean distance to their `neighbours`
-// nearest points exceeds the cloud's mean by `sigmas` standard deviations. Used on the exported
-// cloud, where flying pixels at depth edges would stand as phantom obstacles for the verifier.
+// nearest points exceeds the cloud's mean by `sigmas` standard deviations (a k-d tree search per
+// point). Used on LiDAR clouds, where the image grid holds no neighbourhood.
 pcl::PointCloud<pcl::PointXYZ>::Ptr removeStatisticalOutliers(
     const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int neighbours = 8, double sigmas = 1.0);
+
+// Flying pixels of an organized frame: depth sensors interpolate between foreground and
+// background at depth edges, and those points would stand as phantom obstacles for the verifier.
+// A point is kept when at least `minAgreeing` of the 8 pixels `ringPixels` away (the ring around
+// it) have a depth within toleranceM + slopePixels * z / fx of its own: a surface continues
+// through its neighbours, a point floating between two surfaces has few.
+struct FlyingPixelParams {
+  int ringPixels = 2;
+  int minAgreeing = 3;
+  double toleranceM = 0.005;
+  double slopePixels = 8;  // the depth change over this many pixel footprints still agrees (tilt)
+};
+cv::Mat flyingPixelInliers(const Frame& frame, const FlyingPixelParams& params = {});
+
+// The cloud that perception exports (robot base frame): organized frames drop flying pixels and
+// then voxel-sample; LiDAR frames voxel-sample and then remove statistical outliers.
+pcl::PointCloud<pcl::PointXYZ>::Ptr exportCloud(const Frame& frame, double leafM);
 
 // RANSAC plane (PCL) through `cloud`: unit normal oriented towards the camera (the origin lies on
 // the positive side), `inliers` filled. Fails with fewer than `minInliers` inliers.

@@ -1,6 +1,6 @@
 // Segmentation: which pixels belong to which object (the paper's masks M_k), and the Segmenter
-// interface with its two implementations: masks read from a label image, and a built-in tabletop
-// segmenter (table plane removed, the rest clustered).
+// interface with its implementations: masks read from a label image or from KITTI labels, and the
+// built-in tabletop segmenters (table plane removed, the rest clustered).
 #pragma once
 
 #include "core/frame.h"
@@ -79,15 +79,39 @@ struct TabletopParams {
   int minClusterPoints = 1000;     // smaller clusters are noise, counted at full resolution
   int sampleStride = 2;            // cluster every stride-th pixel, then grow masks back
   int maxObjects = 16;
+  // The organized segmenter's edges between neighbouring grid cells (see TabletopSegmenter).
+  int creaseSpanCells = 4;          // how far along the grid the crease test looks each way
+  double creaseDepthM = 0.005;      // a valley this deep (beyond the chord) is a concave crease
+  double colourStepM = 0.008;       // a depth step at least this large ...
+  double colourDistance = 60;       // ... with this RGB distance between the cells cuts too
 };
 
-// The classic tabletop pipeline on an organized frame: RANSAC table plane, points above it inside
-// the table's convex hull, Euclidean clusters, each projected back to a pixel mask. Objects are
-// numbered left to right by their centroid in the image.
+// The organized tabletop segmenter, on the image grid of every `sampleStride`-th pixel: RANSAC
+// table plane, the cells above it inside the table's convex hull, then PCL's organized connected
+// components (OrganizedConnectedComponentSegmentation) with an edge comparator. Two neighbouring
+// cells belong together when they are within `clusterToleranceM`, are not on a concave crease
+// (the surface folds away from the camera between them by more than `creaseDepthM` over
+// `creaseSpanCells` either side: where a leaning object meets the one it leans on; the convex
+// edges of one box do not cut), and are not on a colour edge that is also a depth step. Masks
+// are grown back to full resolution; objects are numbered left to right by their image centroid.
 class TabletopSegmenter : public Segmenter {
  public:
   explicit TabletopSegmenter(TabletopParams params = {}, ObjectNaming naming = {});
   std::string name() const override { return "tabletop"; }
+  Result<Segmentation> segment(const Frame& frame) override;
+
+ private:
+  TabletopParams params_;
+  ObjectNaming naming_;
+};
+
+// The classic unorganized pipeline (PCL): RANSAC table plane, the points in the prism over the
+// table's convex hull, Euclidean clusters from a k-d tree. The reference `bench perceive` times
+// and compares the organized segmenter against.
+class EuclideanTabletopSegmenter : public Segmenter {
+ public:
+  explicit EuclideanTabletopSegmenter(TabletopParams params = {}, ObjectNaming naming = {});
+  std::string name() const override { return "tabletop-euclidean"; }
   Result<Segmentation> segment(const Frame& frame) override;
 
  private:

@@ -1,97 +1,176 @@
-// Tabletop segmentation, the classic PCL pipeline: RANSAC plane for the table, the points above it
-// inside the prism over the table's convex hull, Euclidean clusters, masks back in the image.
-// Work is done on every `sampleStride`-th pixel; the full-resolution masks take each pixel's grid
-// cell cluster when the pixel itself lies in the object band above the table.
+// The organized tabletop segmenter: table plane by RANSAC, the grid cells above the table, and
+// PCL's OrganizedConnectedComponentSegmentation on the image grid with an edge comparator that
+// keeps touching objects apart where their surfaces meet in a concave crease or a colour edge.
+// Work is done on every `sampleStride`-th pixel; masks are grown back to full resolution.
 #include "segmentation/segmentation.h"
+#include "segmentation/tabletop_table.h"
+
 #include "core/numbers.h"
 
-#include "preprocess/preprocess.h"
-
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-#include <pcl/segmentation/extract_polygonal_prism_data.h>
-#include <opencv2/imgproc.hpp>
+#include <pcl/segmentation/comparator.h>
+#include <pcl/segmentation/organized_connected_component_segmentation.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 namespace gw {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using tabletop_detail::Cloud;
+using tabletop_detail::Table;
 
-struct Sampled {
-  Cloud::Ptr cloud = pcl::make_shared<Cloud>();
-  std::vector<cv::Point> pixel;  // pixel of each cloud point
+// The sampled grid: one cell per `stride`-th pixel; points outside the object band are NaN.
+struct Grid {
+  int width = 0, height = 0, stride = 1;
+  Cloud::Ptr cells = pcl::make_shared<Cloud>();
+  std::vector<cv::Vec3f> colour;  // mean BGR over the cell's pixels, band cells only
+  int bandCells = 0;
 };
 
-Sampled samplePoints(const Frame& frame, int stride) {
-  Sampled s;
-  for (int v = 0; v < frame.height(); v += stride)
-    for (int u = 0; u < frame.width(); u += stride) {
-      if (!frame.hasPoint(u, v)) continue;
-      const cv::Vec3f& p = frame.xyz.at<cv::Vec3f>(v, u);
-      s.cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
-      s.pixel.emplace_back(u, v);
+cv::Vec3f cellColour(const cv::Mat& bgr, int u0, int v0, int stride) {
+  cv::Vec3f sum(0, 0, 0);
+  int n = 0;
+  for (int v = v0; v < std::min(v0 + stride, bgr.rows); ++v)
+    for (int u = u0; u < std::min(u0 + stride, bgr.cols); ++u, ++n) {
+      const cv::Vec3b& c = bgr.at<cv::Vec3b>(v, u);
+      sum += cv::Vec3f(c[0], c[1], c[2]);
     }
-  return s;
+  return sum / static_cast<float>(std::max(n, 1));
 }
 
-struct Cluster {
-  std::vector<int> points;  // indices into the sampled cloud
-  double meanU = 0;
+Grid objectBand(const Frame& frame, const Table& table, const TabletopParams& params, int stride) {
+  Grid g;
+  g.stride = stride;
+  g.width = (frame.width() + stride - 1) / stride;
+  g.height = (frame.height() + stride - 1) / stride;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  g.cells->resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height), pcl::PointXYZ(nan, nan, nan));
+  g.cells->width = static_cast<std::uint32_t>(g.width);
+  g.cells->height = static_cast<std::uint32_t>(g.height);
+  g.cells->is_dense = false;
+  g.colour.assign(g.cells->size(), cv::Vec3f(0, 0, 0));
+  for (int y = 0; y < g.height; ++y) {
+    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(y * stride);
+    for (int x = 0; x < g.width; ++x) {
+      const cv::Vec3f& p = row[x * stride];
+      if (!(p[2] <= params.maxDepthM)) continue;  // also skips NaN
+      const Eigen::Vector3d q(p[0], p[1], p[2]);
+      const double h = table.height(q);
+      if (h < params.minHeightM || h > params.maxHeightM || !table.overTable(q)) continue;
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(g.width) + static_cast<size_t>(x);
+      (*g.cells)[i] = pcl::PointXYZ(p[0], p[1], p[2]);
+      g.colour[i] = cellColour(frame.bgr, x * stride, y * stride, stride);
+      ++g.bandCells;
+    }
+  }
+  return g;
+}
+
+// Whether two 4-neighbouring band cells belong to the same object (see TabletopSegmenter).
+class ObjectEdgeComparator : public pcl::Comparator<pcl::PointXYZ> {
+ public:
+  ObjectEdgeComparator(const Grid& grid, const TabletopParams& params)
+      : grid_(grid), points_(*grid.cells), tolerance2_(params.clusterToleranceM * params.clusterToleranceM),
+        step2_(params.colourStepM * params.colourStepM), colour2_(params.colourDistance * params.colourDistance),
+        span_(std::max(1, params.creaseSpanCells)), creaseDepth_(params.creaseDepthM),
+        spanReach_(params.clusterToleranceM * std::max(1, params.creaseSpanCells)) {}
+
+  bool compare(int a, int b) const override {
+    const double d2 = distance2(a, b);
+    if (d2 > tolerance2_) return false;
+    if (d2 > step2_ && colourDistance2(a, b) > colour2_) return false;
+    return !concaveCrease(a, b);
+  }
+
+ private:
+  double distance2(int a, int b) const {
+    const auto& p = points_[static_cast<size_t>(a)];
+    const auto& q = points_[static_cast<size_t>(b)];
+    const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
+    return dx * dx + dy * dy + dz * dz;
+  }
+  double colourDistance2(int a, int b) const {
+    const cv::Vec3f d = grid_.colour[static_cast<size_t>(a)] - grid_.colour[static_cast<size_t>(b)];
+    return static_cast<double>(d.dot(d));
+  }
+  // The cell `k` steps beyond `from` in the direction `step` (-1: left, -width: up, and their
+  // negatives), when it exists, is a band cell, and lies on the same surface run.
+  bool usable(int from, int step, int k, int& out) const {
+    const int x = from % grid_.width, y = from / grid_.width;
+    const int dx = step == 1 ? k : step == -1 ? -k : 0;
+    const int dy = step == grid_.width ? k : step == -grid_.width ? -k : 0;
+    if (x + dx < 0 || x + dx >= grid_.width || y + dy < 0 || y + dy >= grid_.height) return false;
+    out = from + step * k;
+    const auto& p = points_[static_cast<size_t>(out)];
+    return p.z == p.z && distance2(from, out) <= spanReach_ * spanReach_;
+  }
+  // a and b are neighbours; the chord runs from `span` cells beyond b to `span` cells beyond a
+  // (or fewer, where the surface ends sooner).
+  // Along a line of pixels a plane's inverse depth is affine, so the chord's depth over the
+  // junction is the mean of its ends' inverse depths; the junction lying farther than the chord
+  // by more than creaseDepthM is a valley: a concave crease.
+  bool concaveCrease(int a, int b) const {
+    const int step = b - a;
+    for (int k = span_; k >= 1; k /= 2) {
+      int farA = 0, farB = 0;
+      if (!usable(a, -step, k, farA) || !usable(b, step, k, farB)) continue;
+      const double chord = 0.5 * (1.0 / points_[static_cast<size_t>(farA)].z + 1.0 / points_[static_cast<size_t>(farB)].z);
+      const double junction = 0.5 * (1.0 / points_[static_cast<size_t>(a)].z + 1.0 / points_[static_cast<size_t>(b)].z);
+      // Near an object's border the full span may not exist: a shorter chord is held to a
+      // proportionally shallower valley, so that a crease does not leak round its ends.
+      return 1.0 / junction - 1.0 / chord > creaseDepth_ * k / span_;
+    }
+    return false;  // no surface on both sides to judge by
+  }
+
+  const Grid& grid_;
+  const Cloud& points_;
+  double tolerance2_, step2_, colour2_;
+  int span_;
+  double creaseDepth_, spanReach_;
 };
 
-std::vector<Cluster> clusterObjects(const Sampled& s, const pcl::PointIndices::Ptr& candidates,
-                                    const TabletopParams& params) {
-  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(s.cloud, pcl::make_shared<const pcl::Indices>(candidates->indices));
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(params.clusterToleranceM);
-  const int strideArea = params.sampleStride * params.sampleStride;
-  ec.setMinClusterSize(std::max(10, params.minClusterPoints / strideArea));
-  ec.setMaxClusterSize(static_cast<int>(s.cloud->size()));
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(s.cloud);
-  ec.setIndices(candidates);
-  std::vector<pcl::PointIndices> found;
-  ec.extract(found);  // sorted by size, largest first
-  std::vector<Cluster> clusters;
-  for (const auto& f : found) {
-    if (static_cast<int>(clusters.size()) >= params.maxObjects) break;
-    Cluster c;
-    c.points.assign(f.indices.begin(), f.indices.end());
-    for (int i : c.points) c.meanU += s.pixel[static_cast<size_t>(i)].x;
-    c.meanU /= static_cast<double>(c.points.size());
-    clusters.push_back(std::move(c));
+// Components of at least `minCells` are objects. A smaller one (a strip along a crease, a handle
+// cut off by its concave junction) joins the object it touches along most cell edges within the
+// cluster tolerance, so that masks keep the pixels the crease test cut off; one that touches no
+// object is noise and dropped. Returns the objects' cell indices, largest first.
+std::vector<std::vector<int>> attachFragments(const Grid& grid, const pcl::PointCloud<pcl::Label>& labels,
+                                              const std::vector<pcl::PointIndices>& components,
+                                              size_t minCells, double toleranceM) {
+  const auto isObject = [&](std::uint32_t c) { return c < components.size() && components[c].indices.size() >= minCells; };
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> touching;  // (fragment, object) -> edges
+  const double tolerance2 = toleranceM * toleranceM;
+  const auto& cells = *grid.cells;
+  const auto visit = [&](size_t a, size_t b) {
+    const std::uint32_t ca = labels[a].label, cb = labels[b].label;
+    if (ca == cb || ca >= components.size() || cb >= components.size() || isObject(ca) == isObject(cb)) return;
+    const Eigen::Vector3f d = cells[a].getVector3fMap() - cells[b].getVector3fMap();
+    if (d.squaredNorm() > tolerance2) return;
+    ++touching[isObject(ca) ? std::make_pair(cb, ca) : std::make_pair(ca, cb)];
+  };
+  const size_t w = static_cast<size_t>(grid.width);
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (i % w > 0) visit(i, i - 1);
+    if (i >= w) visit(i, i - w);
   }
-  std::sort(clusters.begin(), clusters.end(),
-            [](const Cluster& a, const Cluster& b) { return a.meanU < b.meanU; });
-  return clusters;
-}
-
-// Convex hull of the table's inliers, computed in 2D in the plane (OpenCV) and lifted back.
-Cloud::Ptr tableHull(const Cloud& cloud, const pcl::Indices& inliers, const Eigen::Vector4d& plane) {
-  const Eigen::Vector3d n = plane.head<3>();
-  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  const Eigen::Vector3d origin = -plane[3] * n;
-  std::vector<cv::Point2f> flat;
-  flat.reserve(inliers.size());
-  for (int i : inliers) {
-    const auto& p = cloud[static_cast<size_t>(i)];
-    const Eigen::Vector3d d = Eigen::Vector3d(p.x, p.y, p.z) - origin;
-    flat.emplace_back(static_cast<float>(d.dot(e1)), static_cast<float>(d.dot(e2)));
+  std::map<std::uint32_t, std::pair<std::uint32_t, int>> owner;  // fragment -> (object, edges)
+  for (const auto& [pair, edges] : touching) {
+    auto& best = owner.try_emplace(pair.first, pair.second, 0).first->second;
+    if (edges > best.second) best = {pair.second, edges};
   }
-  std::vector<cv::Point2f> hull2d;
-  if (flat.size() >= 3) cv::convexHull(flat, hull2d);
-  auto hull = pcl::make_shared<Cloud>();
-  for (const auto& q : hull2d) {
-    const Eigen::Vector3d p = origin + e1 * q.x + e2 * q.y;
-    hull->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                  static_cast<float>(p.z())));
+  std::map<std::uint32_t, std::vector<int>> objects;
+  for (std::uint32_t c = 0; c < components.size(); ++c)
+    if (isObject(c)) objects[c] = components[c].indices;
+  for (const auto& [fragment, best] : owner) {
+    auto& members = objects[best.first];
+    members.insert(members.end(), components[fragment].indices.begin(), components[fragment].indices.end());
   }
-  return hull;
+  std::vector<std::vector<int>> out;
+  for (auto& [c, members] : objects) out.push_back(std::move(members));
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return out;
 }
 
 }  // namespace
@@ -100,55 +179,31 @@ TabletopSegmenter::TabletopSegmenter(TabletopParams params, ObjectNaming naming)
     : params_(params), naming_(std::move(naming)) {}
 
 Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
-  if (frame.fromLidar())
-    return makeError("tabletop segmenter: needs an organized RGB-D frame, " + frame.source +
-                     " is a LiDAR scan; give object masks with --masks");
+  auto scene = tabletop_detail::findTable(frame, params_);
+  if (!scene) return Error{scene.error()};
+  const Table& table = scene->table;
   const int stride = std::max(1, params_.sampleStride);
-  Sampled s = samplePoints(frame, stride);
-  if (s.cloud->size() < 200) return makeError("tabletop segmenter: too few 3D points in " + frame.source);
+  const Grid grid = objectBand(frame, table, params_, stride);
+  if (grid.bandCells == 0)
+    return makeError("tabletop segmenter: nothing stands on the table within " +
+                     formatGeneral(params_.maxDepthM, 3) + " m of the camera in " + frame.source);
 
-  pcl::PointIndices::Ptr tableInliers = pcl::make_shared<pcl::PointIndices>();
-  auto plane = fitSupportPlane(s.cloud, params_.planeDistanceM, tableInliers->indices);
-  if (!plane) return makeError("tabletop segmenter: found no supporting plane (table) in " + frame.source);
+  auto comparator = pcl::make_shared<ObjectEdgeComparator>(grid, params_);
+  comparator->setInputCloud(grid.cells);
+  pcl::OrganizedConnectedComponentSegmentation<pcl::PointXYZ, pcl::Label> components(comparator);
+  components.setInputCloud(grid.cells);
+  pcl::PointCloud<pcl::Label> labels;
+  std::vector<pcl::PointIndices> found;
+  components.segment(labels, found);
 
-  Cloud::Ptr hull = tableHull(*s.cloud, tableInliers->indices, *plane);
-  if (hull->size() < 3) return makeError("tabletop segmenter: the table plane has no extent");
-
-  pcl::PointIndices::Ptr above = pcl::make_shared<pcl::PointIndices>();
-  pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
-  prism.setInputCloud(s.cloud);
-  prism.setInputPlanarHull(hull);
-  prism.setHeightLimits(params_.minHeightM, params_.maxHeightM);
-  prism.segment(*above);
-  auto& kept = above->indices;
-  kept.erase(std::remove_if(kept.begin(), kept.end(),
-                            [&](int i) { return (*s.cloud)[static_cast<size_t>(i)].z > params_.maxDepthM; }),
-             kept.end());
-  if (kept.empty()) return makeError("tabletop segmenter: nothing stands on the table within " +
-                                         formatGeneral(params_.maxDepthM, 3) + " m of the camera in " + frame.source);
-
-  const std::vector<Cluster> clusters = clusterObjects(s, above, params_);
-  if (clusters.empty()) return makeError("tabletop segmenter: no object cluster is large enough");
-
-  Segmentation out;
-  out.tablePlaneCamera = *plane;
-  cv::Mat grid(frame.height(), frame.width(), CV_32S, cv::Scalar(0));  // labels at sampled pixels
-  for (size_t k = 0; k < clusters.size(); ++k) {
-    ObjectInfo info = naming_.infoFor(static_cast<int>(k) + 1);
-    info.label = static_cast<int>(k) + 1;
-    out.objects.push_back(info);
-    for (int i : clusters[k].points) grid.at<int>(s.pixel[static_cast<size_t>(i)]) = info.label;
+  const size_t minCells = static_cast<size_t>(std::max(10, params_.minClusterPoints / (stride * stride)));
+  std::vector<std::vector<cv::Point>> clusters;
+  for (const auto& members : attachFragments(grid, labels, found, minCells, params_.clusterToleranceM)) {
+    clusters.emplace_back();
+    for (int i : members) clusters.back().emplace_back((i % grid.width) * stride, (i / grid.width) * stride);
   }
-  out.labels = cv::Mat(frame.height(), frame.width(), CV_32S, cv::Scalar(0));
-  const Eigen::Vector3d n = plane->head<3>();
-  for (int v = 0; v < frame.height(); ++v)
-    for (int u = 0; u < frame.width(); ++u) {
-      const int k = grid.at<int>(v - v % stride, u - u % stride);
-      if (k == 0 || !frame.hasPoint(u, v) || frame.xyz.at<cv::Vec3f>(v, u)[2] > params_.maxDepthM) continue;
-      const double height = n.dot(frame.pointCamera(u, v)) + (*plane)[3];
-      if (height >= params_.minHeightM && height <= params_.maxHeightM) out.labels.at<int>(v, u) = k;
-    }
-  return out;
+  if (clusters.empty()) return makeError("tabletop segmenter: no object cluster is large enough");
+  return tabletop_detail::labelObjects(frame, std::move(clusters), table, params_, naming_);
 }
 
 }  // namespace gw

@@ -1,0 +1,76 @@
+// PCL's unorganized pipeline for `bench perceive`: the Euclidean tabletop segmenter, VoxelGrid
+// and StatisticalOutlierRemoval on the frame's points (camera frame), as perception did before the
+// organized segmenter and the flying-pixel filter.
+#include "bench/peer.h"
+
+#include "preprocess/preprocess.h"
+
+#include <pcl/filters/voxel_grid.h>
+
+namespace gw::bench {
+
+std::vector<Eigen::Vector3d> maskCentroids3d(const Frame& frame, const Segmentation& segmentation) {
+  std::vector<Eigen::Vector3d> sum(segmentation.objects.size(), Eigen::Vector3d::Zero());
+  std::vector<double> n(segmentation.objects.size(), 0);
+  for (int v = 0; v < frame.height(); ++v)
+    for (int u = 0; u < frame.width(); ++u) {
+      const int k = segmentation.labels.at<int>(v, u);
+      if (k <= 0 || static_cast<size_t>(k) > sum.size() || !frame.hasPoint(u, v)) continue;
+      sum[static_cast<size_t>(k - 1)] += frame.pointCamera(u, v);
+      n[static_cast<size_t>(k - 1)] += 1;
+    }
+  for (size_t k = 0; k < sum.size(); ++k) sum[k] /= std::max(1.0, n[k]);
+  return sum;
+}
+
+namespace {
+
+class PclPeer : public PeerPipeline {
+ public:
+  PclPeer(const Frame& frame, const TabletopParams& params, double leafM)
+      : frame_(frame), segmenter_(params), leafM_(leafM) {}
+
+  std::vector<PeerStage> stages() override {
+    return {
+        {"EuclideanClusterExtraction", "segmentation",
+         [this] {
+           auto s = segmenter_.segment(frame_);
+           if (s) segmentation_ = std::move(*s);
+         }},
+        {"VoxelGrid", "cloud",
+         [this] {
+           auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+           for (int v = 0; v < frame_.height(); ++v)
+             for (int u = 0; u < frame_.width(); ++u)
+               if (frame_.hasPoint(u, v)) {
+                 const cv::Vec3f& p = frame_.xyz.at<cv::Vec3f>(v, u);
+                 points->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+               }
+           pcl::VoxelGrid<pcl::PointXYZ> grid;
+           const float leaf = static_cast<float>(leafM_);
+           grid.setInputCloud(points);
+           grid.setLeafSize(leaf, leaf, leaf);
+           voxels_ = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+           grid.filter(*voxels_);
+         }},
+        {"StatisticalOutlierRemoval", "cloud", [this] { cloud_ = removeStatisticalOutliers(voxels_); }},
+    };
+  }
+  std::vector<Eigen::Vector3d> objectCentroids() const override { return maskCentroids3d(frame_, segmentation_); }
+  size_t cloudPoints() const override { return cloud_ ? cloud_->size() : 0; }
+
+ private:
+  const Frame& frame_;
+  EuclideanTabletopSegmenter segmenter_;
+  double leafM_;
+  Segmentation segmentation_;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr voxels_, cloud_;
+};
+
+}  // namespace
+
+std::unique_ptr<PeerPipeline> makePclPeer(const Frame& frame, const TabletopParams& params, double leafM) {
+  return std::make_unique<PclPeer>(frame, params, leafM);
+}
+
+}  // namespace gw::bench

@@ -1,0 +1,93 @@
+// groundwork bench lidar: a LiDAR scan projected into the camera image (registration) and scored
+// (the confidence map's 16-nearest-neighbour terms for every scan point drawn), one thread.
+#include "commands/bench.h"
+#include "commands/cli.h"
+
+#include "bench/timing.h"
+#include "confidence/confidence.h"
+#include "registration/projection.h"
+#include "sensors/lidar_input.h"
+#include "sensors/scene_description.h"
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+
+namespace gw::app {
+
+int benchLidar(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({{"bin", "LiDAR scan (KITTI .bin, .pcd or .ply).", "FILE"},
+                {"calib", "KITTI calib.txt (with --image).", "FILE"},
+                {"image", "Camera image the scan is projected into (with --calib).", "FILE"},
+                {"scene", "A scene file whose input is an image with a LiDAR scan (worldgen's "
+                          "scene_lidar.json): its image and calibration.", "FILE"},
+                {"repeats", "Timed runs (median reported).", "N", "7"},
+                {"out", "Also write the JSON line to this file.", "FILE", "bench_lidar.json"}});
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Benchmarks projecting a LiDAR scan into the image and scoring it (one thread)."))
+    return *code;
+  bool ok = false;
+  const int repeats = p.value("repeats").toInt(&ok);
+  if (!ok || repeats < 1 || repeats > 1000) return usage("--repeats: expected 1..1000");
+  if (!p.isSet("bin")) return usage("--bin FILE is required");
+  if (p.isSet("scene") == p.isSet("calib")) return usage("give either --calib FILE --image FILE or --scene FILE");
+
+  std::string imagePath;
+  LidarCalibration calib;
+  if (p.isSet("scene")) {
+    auto scene = loadSceneDescription(p.value("scene").toStdString());
+    if (!scene) return fail(scene.error());
+    if (scene->kind != SceneInputKind::LidarCamera)
+      return fail(p.value("scene").toStdString() + ": its input is not an image with a LiDAR scan");
+    imagePath = scene->imagePath;
+    calib = scene->lidarCalibration;
+  } else {
+    if (!p.isSet("image")) return usage("--calib needs --image FILE");
+    auto c = loadKittiCalib(p.value("calib").toStdString());
+    if (!c) return fail(c.error());
+    calib = *c;
+    imagePath = p.value("image").toStdString();
+  }
+  cv::setNumThreads(1);
+  auto frame = loadLidarCamera(imagePath, p.value("bin").toStdString(), calib);  // checks it all once
+  if (!frame) return fail(frame.error());
+  auto scan = loadLidarScan(p.value("bin").toStdString());
+  if (!scan) return fail(scan.error());
+
+  Frame projected;
+  const bench::Timing projection = bench::medianMs(repeats, [&] {
+    projected = Frame{};
+    projected.bgr = frame->bgr;
+    projected.K = frame->K;
+    registerCameraPoints(projected, transformPoints(scan->points, calib.lidarToCamera));
+  });
+  Segmentation none;
+  none.labels = cv::Mat(projected.height(), projected.width(), CV_32S, cv::Scalar(0));
+  ConfidenceParams params;
+  ConfidenceMap map;
+  computeConfidenceInto(projected, none, {}, params, map);  // warm
+  const bench::Timing scoring =
+      bench::medianMs(repeats, [&] { computeConfidenceInto(projected, none, {}, params, map); });
+  int scored = 0;
+  for (int v = 0; v < map.confidence.rows; ++v)
+    for (int u = 0; u < map.confidence.cols; ++u) scored += std::isnan(map.confidence.at<double>(v, u)) ? 0 : 1;
+
+  const nlohmann::json line = {{"bin", p.value("bin").toStdString()},
+                               {"scan_points", scan->points.size()},
+                               {"camera_points", projected.lidarCamera.size()},
+                               {"pixels_scored", scored},
+                               {"knn", params.knn},
+                               {"projection_ms", projection.cpuMs},
+                               {"scoring_ms", scoring.cpuMs},
+                               {"total_ms", projection.cpuMs + scoring.cpuMs},
+                               {"projection_wall_ms", projection.wallMs},
+                               {"scoring_wall_ms", scoring.wallMs},
+                               {"image", {projected.width(), projected.height()}},
+                               {"threads", 1},
+                               {"repeats", repeats},
+                               {"clock", "thread CPU time, medians"}};
+  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+}
+
+}  // namespace gw::app

@@ -1,0 +1,114 @@
+// groundwork bench loop: the supervision loop's own cost per iteration, outside the model call:
+// the prompt and request build, the reply's parse, the verifier, the supervisor and the archive
+// write (the loop with the offline planner, timed without its calls), plus the request body an
+// HTTP backend sends (OpenAI chat completions with the image as a data URL). The image is encoded
+// once per frame, PNG or JPEG by --image-format, and that encoding is timed on its own.
+#include "commands/bench.h"
+#include "commands/cli.h"
+
+#include "bench/timing.h"
+#include "document/loop_job.h"
+#include "models/openai_backend.h"
+#include "perception/perception.h"
+#include "plan/scene.h"
+#include "sensors/pcd_input.h"
+
+#include <QTemporaryDir>
+#include <opencv2/imgcodecs.hpp>
+
+#include <chrono>
+
+namespace gw::app {
+
+int benchLoop(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({{"pcd", "Organized colour PCD perceived for the scene and the image.", "FILE",
+                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                {"task", "The task.", "TEXT", "pick up the mug"},
+                {"iterations", "Loop rounds per run (no plan is accepted, so every round runs).", "N", "5"},
+                {"image-format", "How the image is encoded for the model: png or jpeg.", "F", "png"},
+                {"repeats", "Timed runs (median reported).", "N", "5"},
+                {"out", "Also write the JSON line to this file.", "FILE", "bench_loop.json"}});
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Benchmarks the supervision loop's overhead per iteration outside the model call."))
+    return *code;
+  bool ok = false, ok2 = false;
+  const int iterations = p.value("iterations").toInt(&ok), repeats = p.value("repeats").toInt(&ok2);
+  if (!ok || iterations < 1 || iterations > 50) return usage("--iterations: expected 1..50");
+  if (!ok2 || repeats < 1 || repeats > 100) return usage("--repeats: expected 1..100");
+  const std::string format = p.value("image-format").toStdString();
+  if (format != "png" && format != "jpeg") return usage("--image-format: expected png or jpeg");
+
+  cv::setNumThreads(1);
+  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  if (!frame) return fail(frame.error());
+  TabletopSegmenter segmenter;
+  auto perceived = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+  if (!perceived) return fail(perceived.error());
+  QTemporaryDir dir;
+  if (!dir.isValid()) return fail("cannot make a temporary folder");
+  const std::string folder = dir.path().toStdString();
+  if (auto st = writePerceptionOutputs(*perceived, folder); !st) return fail(st.error());
+  auto scene = plan::loadScene(folder + "/scene.json");
+  if (!scene) return fail(scene.error());
+
+  ChatImage image;
+  image.mimeType = format == "png" ? "image/png" : "image/jpeg";
+  const bench::Timing encode = bench::medianMs(repeats, [&] {
+    std::vector<uchar> bytes;
+    cv::imencode(format == "png" ? ".png" : ".jpg", perceived->annotated, bytes);
+    image.bytes.assign(bytes.begin(), bytes.end());
+  });
+
+  document::LoopJob job;
+  job.task = p.value("task").toStdString();
+  job.scene = *scene;
+  job.images = {image};
+  job.sceneRef = folder + "/scene.json";
+  job.settings.maxIterations = iterations;
+  job.settings.tau = 1.0;  // confidence never exceeds 1: every round runs
+  job.settings.fallback = false;
+  job.archivePath = folder + "/archive.sqlite";
+  job.client = "groundwork bench loop";
+
+  std::vector<double> perIterationCpu, perIterationWall, modelMs, bodyMs;
+  int rounds = 0;
+  for (int run = 0; run <= repeats; ++run) {  // the first run opens the archive and warms up
+    const double cpu0 = bench::threadCpuMs();
+    const auto start = std::chrono::steady_clock::now();
+    auto outcome = document::runLoopJob(job, {}, nullptr);
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double cpu = bench::threadCpuMs() - cpu0;
+    if (!outcome) return fail(outcome.error());
+    double model = 0;
+    for (const auto& it : outcome->iterations) model += it.reply.latencyMs;
+    rounds = static_cast<int>(outcome->iterations.size());
+    if (run == 0 || rounds == 0) continue;
+    perIterationCpu.push_back((cpu - model) / rounds);
+    perIterationWall.push_back((wall - model) / rounds);
+    modelMs.push_back(model / rounds);
+    // What an HTTP backend adds per call: the request body with the image as a data URL.
+    const auto& request = outcome->iterations.back().request;
+    bodyMs.push_back(bench::medianMs(3, [&] {
+      (void)openAiRequestBody(request, OpenAiOptions{}, StructuredOutput::JsonSchema).dump();
+    }).cpuMs);
+  }
+  const double loopCpu = bench::median(perIterationCpu), loopWall = bench::median(perIterationWall);
+  const double body = bench::median(bodyMs);
+  const nlohmann::json line = {{"iterations", rounds},
+                               {"image_format", format},
+                               {"image_bytes", image.bytes.size()},
+                               {"encode_ms_per_frame", encode.cpuMs},
+                               {"loop_ms_per_iteration", loopCpu},
+                               {"loop_wall_ms_per_iteration", loopWall},
+                               {"request_body_ms_per_iteration", body},
+                               {"overhead_ms_per_iteration", loopCpu + body},
+                               {"overhead_wall_ms_per_iteration", loopWall + body},
+                               {"model_ms_per_iteration", bench::median(modelMs)},
+                               {"threads", 1},
+                               {"repeats", repeats},
+                               {"clock", "thread CPU time (wall where named), medians; model calls excluded"}};
+  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+}
+
+}  // namespace gw::app

@@ -1,0 +1,181 @@
+// groundwork bench perceive: the whole frame after decoding (everything `perceive` does after
+// reading the file), stage by stage, on one thread; the confidence map against the plain
+// reference; and, on the same frame in the same process, the peer pipelines (PCL's unorganized
+// one, today's reference, and Open3D's when built with it), with ratios and whether the objects
+// found agree.
+#include "commands/bench.h"
+#include "commands/cli.h"
+
+#include "bench/peer.h"
+#include "bench/timing.h"
+#include "perception/perception.h"
+#include "sensors/pcd_input.h"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+namespace gw::app {
+namespace {
+
+using nlohmann::json;
+
+// Same count, and every object has one in the other list within `toleranceM` (greedy, nearest).
+bool objectsAgree(const std::vector<Eigen::Vector3d>& ours, std::vector<Eigen::Vector3d> theirs, double toleranceM) {
+  if (ours.size() != theirs.size()) return false;
+  for (const auto& c : ours) {
+    auto best = std::min_element(theirs.begin(), theirs.end(), [&](const auto& a, const auto& b) {
+      return (a - c).norm() < (b - c).norm();
+    });
+    if (best == theirs.end() || (*best - c).norm() > toleranceM) return false;
+    theirs.erase(best);
+  }
+  return true;
+}
+
+json centroidsJson(const std::vector<Eigen::Vector3d>& centroids) {
+  json out = json::array();
+  for (const auto& c : centroids) out.push_back({c.x(), c.y(), c.z()});
+  return out;
+}
+
+struct GroundworkFigures {
+  double frameMs = 0;
+  std::map<std::string, double> stagesMs;
+  PerceptionResult last;
+};
+
+GroundworkFigures timeGroundwork(const Frame& frame, int repeats) {
+  GroundworkFigures g;
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<double> frames;
+  TabletopSegmenter segmenter;
+  for (int i = 0; i <= repeats; ++i) {  // the first run warms caches and is not counted
+    Frame copy = frame;
+    const double cpu0 = bench::threadCpuMs();
+    auto result = runPerception(std::move(copy), {}, segmenter, PerceptionOptions{});
+    if (!result) continue;
+    const json scene = sceneJson(*result, "cloud_base.pcd");
+    const double total = bench::threadCpuMs() - cpu0;
+    if (i == 0) continue;
+    frames.push_back(total);
+    for (const auto& [stage, ms] : result->cpuTimingsMs) stages[stage].push_back(ms);
+    if (i == repeats) g.last = std::move(*result);
+  }
+  g.frameMs = bench::median(frames);
+  for (auto& [stage, values] : stages) g.stagesMs[stage] = bench::median(values);
+  return g;
+}
+
+// One peer: each stage's median, the groups' sums, the frame (its segmentation and cloud plus
+// Groundwork's confidence, markers and render, which the peers have no counterpart for).
+json timePeer(bench::PeerPipeline& peer, int repeats, const GroundworkFigures& g,
+              const std::vector<Eigen::Vector3d>& ourObjects) {
+  json stages = json::object(), groups = {{"segmentation", 0.0}, {"cloud", 0.0}};
+  for (auto& stage : peer.stages()) {
+    stage.run();  // warm
+    const double ms = bench::medianMs(repeats, stage.run).cpuMs;
+    stages[stage.name] = ms;
+    groups[stage.group] = groups[stage.group].get<double>() + ms;
+  }
+  double shared = 0;
+  for (const char* s : {"preprocess", "confidence", "markers", "render"})
+    if (g.stagesMs.count(s)) shared += g.stagesMs.at(s);
+  groups["confidence"] = g.stagesMs.count("confidence") ? g.stagesMs.at("confidence") : 0.0;
+  const std::vector<Eigen::Vector3d> found = peer.objectCentroids();
+  const double frameMs = shared + groups["segmentation"].get<double>() + groups["cloud"].get<double>();
+  return {{"frame_ms", frameMs},
+          {"stages_ms", groups},
+          {"calls_ms", stages},
+          {"objects", found.size()},
+          {"centroids_camera", centroidsJson(found)},
+          {"cloud_points", peer.cloudPoints()},
+          {"agree", objectsAgree(ourObjects, found, 0.01)},
+          {"ratio_frame", frameMs / std::max(g.frameMs, 1e-9)}};
+}
+
+}  // namespace
+
+int benchPerceive(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({{"pcd", "Organized colour PCD to perceive.", "FILE"},
+                {"repeats", "Timed runs per implementation (median reported).", "N", "7"},
+                {"weights", "Confidence weights preset or l1,l2,l3,l4.", "W", "default"},
+                {"peers", "Also run PCL's unorganized pipeline and Open3D's on the same frame."},
+                {"out", "Also write the JSON line to this file.", "FILE", "bench_perceive.json"}});
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Benchmarks one frame's perception stage by stage (one thread), the "
+                              "confidence map against its reference and, with --peers, PCL and Open3D."))
+    return *code;
+  if (!p.isSet("pcd")) return usage("--pcd FILE is required");
+  bool ok = false;
+  const int repeats = p.value("repeats").toInt(&ok);
+  if (!ok || repeats < 1 || repeats > 1000) return usage("--repeats: expected 1..1000");
+  auto weights = parseWeights(p.value("weights").toStdString());
+  if (!weights) return usage(weights.error());
+
+  cv::setNumThreads(1);  // the targets are for one thread
+  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  if (!frame) return fail(frame.error());
+
+  GroundworkFigures g = timeGroundwork(*frame, repeats);
+  if (g.last.segmentation.labels.empty()) {
+    TabletopSegmenter segmenter;
+    auto s = segmenter.segment(*frame);
+    return fail(s ? "perception failed on " + frame->source : s.error());
+  }
+
+  // The confidence map alone, fast (buffers reused, as in a stream) against the plain reference.
+  ConfidenceParams params;
+  params.weights = *weights;
+  const std::vector<const Frame*> noHistory;
+  ConfidenceMap fast, reference;
+  const Frame& f = g.last.frame;
+  computeConfidenceInto(f, g.last.segmentation, noHistory, params, fast);
+  const bench::Timing fastT =
+      bench::medianMs(repeats, [&] { computeConfidenceInto(f, g.last.segmentation, noHistory, params, fast); });
+  const bench::Timing referenceT = bench::medianMs(
+      std::max(1, repeats / 2), [&] { reference = computeConfidenceReference(f, g.last.segmentation, noHistory, params); });
+  const double diff = maxAbsDifference(fast.confidence, reference.confidence);
+
+  const std::vector<Eigen::Vector3d> ours = bench::maskCentroids3d(f, g.last.segmentation);
+  json stages = json::object();
+  for (const auto& [stage, ms] : g.stagesMs) stages[stage] = ms;
+  json line = {{"pcd", frame->source},
+               {"frame_ms", g.frameMs},
+               {"stages_ms", stages},
+               {"confidence_ms", fastT.cpuMs},
+               {"fast_ms", fastT.cpuMs},
+               {"reference_ms", referenceT.cpuMs},
+               {"ratio", referenceT.cpuMs / std::max(fastT.cpuMs, 1e-9)},
+               {"max_abs_diff", diff},
+               {"confidence_wall_ms", fastT.wallMs},
+               {"reference_wall_ms", referenceT.wallMs},
+               {"objects", ours.size()},
+               {"centroids_camera", centroidsJson(ours)},
+               {"cloud_points", g.last.cloudBase ? g.last.cloudBase->size() : 0},
+               {"pixels", frame->width() * frame->height()},
+               {"threads", 1},
+               {"repeats", repeats},
+               {"clock", "thread CPU time, medians"}};
+  if (p.isSet("peers")) {
+    const TabletopParams tabletop;
+    const double leaf = PerceptionOptions{}.cloudLeafM;
+    json peers = json::object();
+    auto pcl = bench::makePclPeer(*frame, tabletop, leaf);
+    peers["pcl"] = timePeer(*pcl, repeats, g, ours);
+#ifdef GW_HAVE_OPEN3D
+    auto open3d = bench::makeOpen3dPeer(*frame, tabletop, leaf);
+    peers["open3d"] = timePeer(*open3d, repeats, g, ours);
+#else
+    peers["open3d"] = {{"skipped", "built without Open3D (install libopen3d-dev and reconfigure)"}};
+    std::fprintf(stderr, "bench perceive: the Open3D peer is skipped: built without Open3D\n");
+#endif
+    line["peers"] = peers;
+  }
+  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+}
+
+}  // namespace gw::app

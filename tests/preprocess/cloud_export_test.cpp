@@ -1,0 +1,142 @@
+// The exported cloud's two steps: voxel sampling gives exactly PCL VoxelGrid's points (same
+// voxels, same means to 0.1 mm) on real and transformed frames; the flying-pixel filter drops points that
+// float between a foreground and a background surface and keeps the surfaces and their edges.
+#include "preprocess/preprocess.h"
+#include "sensors/pcd_input.h"
+#include "support/synthetic_frames.h"
+
+#include <QtTest>
+#include <pcl/filters/voxel_grid.h>
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+using namespace gw;
+
+namespace {
+
+using Key = std::tuple<long, long, long>;
+
+Key keyOf(const pcl::PointXYZ& p, double leaf) {
+  return {static_cast<long>(std::floor(p.x / leaf)), static_cast<long>(std::floor(p.y / leaf)),
+          static_cast<long>(std::floor(p.z / leaf))};
+}
+
+// PCL's VoxelGrid on the frame's points, in the base frame.
+pcl::PointCloud<pcl::PointXYZ> pclVoxels(const Frame& frame, double leaf) {
+  auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int v = 0; v < frame.height(); ++v)
+    for (int u = 0; u < frame.width(); ++u)
+      if (frame.hasPoint(u, v)) {
+        const Eigen::Vector3d p = frame.pointBase(u, v);
+        points->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+      }
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setInputCloud(points);
+  grid.setLeafSize(static_cast<float>(leaf), static_cast<float>(leaf), static_cast<float>(leaf));
+  pcl::PointCloud<pcl::PointXYZ> out;
+  grid.filter(out);
+  return out;
+}
+
+}  // namespace
+
+class CloudExportTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void voxel_sampling_gives_pcl_voxelgrids_points_data() {
+    QTest::addColumn<double>("leaf");
+    QTest::addColumn<bool>("moved");
+    QTest::newRow("1 cm, camera at the base") << 0.01 << false;
+    QTest::newRow("1 cm, camera moved and turned") << 0.01 << true;
+    QTest::newRow("3 cm") << 0.03 << false;
+  }
+  void voxel_sampling_gives_pcl_voxelgrids_points() {
+    QFETCH(double, leaf);
+    QFETCH(bool, moved);
+    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    if (moved)
+      frame->cameraToBase = Eigen::Translation3d(0.3, -0.2, 0.9) * Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 1, 0).normalized());
+    const auto ours = voxelSample(*frame, leaf, true);
+    const auto theirs = pclVoxels(*frame, leaf);
+    QCOMPARE(ours->size(), theirs.size());
+    std::map<Key, pcl::PointXYZ> byVoxel;
+    for (const auto& p : theirs) byVoxel[keyOf(p, leaf)] = p;
+    int mismatched = 0;
+    for (const auto& p : *ours) {
+      // A mean lies in its voxel: PCL's mean of the same voxel is in this key's cell or, for a
+      // mean on a boundary, a neighbouring one.
+      const auto [x, y, z] = keyOf(p, leaf);
+      float best = 1e9f;
+      for (long dx = -1; dx <= 1; ++dx)
+        for (long dy = -1; dy <= 1; ++dy)
+          for (long dz = -1; dz <= 1; ++dz) {
+            const auto it = byVoxel.find({x + dx, y + dy, z + dz});
+            if (it != byVoxel.end()) best = std::min(best, (p.getVector3fMap() - it->second.getVector3fMap()).norm());
+          }
+      if (best > 1e-4f) ++mismatched;  // PCL sums in single precision: 0.1 mm over ~100 points
+    }
+    // A point on a voxel boundary can fall on the other side in PCL's single-precision index
+    // arithmetic: at most one voxel in a thousand differs.
+    QVERIFY2(mismatched <= static_cast<int>(ours->size() / 1000), qPrintable(QString("%1 of %2 voxels differ").arg(mismatched).arg(ours->size())));
+  }
+
+  void voxel_sampling_keeps_only_the_kept_pixels() {
+    const Frame f = test::syntheticFrame(100, 100, [](int, int) { return 1.0; });
+    cv::Mat keep(100, 100, CV_8U, cv::Scalar(0));
+    keep(cv::Rect(0, 0, 50, 100)).setTo(255);
+    const auto all = voxelSample(f, 0.01, true), half = voxelSample(f, 0.01, true, keep);
+    QVERIFY(half->size() > all->size() * 4 / 10 && half->size() < all->size() * 6 / 10);
+    for (const auto& p : *half) QVERIFY(p.x < 0.001f);  // the left half: x < 0
+  }
+
+  void flying_pixels_between_two_surfaces_are_dropped_data() {
+    QTest::addColumn<int>("bandWidth");
+    QTest::newRow("one pixel wide") << 1;
+    QTest::newRow("two pixels wide") << 2;
+  }
+  void flying_pixels_between_two_surfaces_are_dropped() {
+    // A wall at 1.2 m, a box at 0.7 m over columns 40..79, and between them a band of pixels
+    // whose depth is mixed from both (a stereo or time-of-flight sensor at the box's edge).
+    QFETCH(int, bandWidth);
+    const Frame f = test::syntheticFrame(120, 80, [&](int u, int v) {
+      if (u >= 40 && u < 80) return 0.7;
+      if (u >= 80 && u < 80 + bandWidth) return 0.7 + 0.5 * (0.3 + 0.4 * ((u + v) % 2));
+      return 1.2;
+    });
+    const cv::Mat keep = flyingPixelInliers(f);
+    int bandKept = 0, surfaceDropped = 0, surface = 0;
+    for (int v = 2; v < 78; ++v)
+      for (int u = 2; u < 118; ++u) {
+        const bool band = u >= 80 && u < 80 + bandWidth;
+        if (band) bandKept += keep.at<uchar>(v, u) ? 1 : 0;
+        else ++surface, surfaceDropped += keep.at<uchar>(v, u) ? 0 : 1;
+      }
+    QCOMPARE(bandKept, 0);
+    QVERIFY2(surfaceDropped == 0, qPrintable(QString("%1 of %2 surface points dropped").arg(surfaceDropped).arg(surface)));
+  }
+
+  void a_tilted_surface_and_its_border_are_kept() {
+    // A floor seen at a grazing angle (depth grows fast down the image) and the image border.
+    const Frame f = test::syntheticFrame(100, 100, [](int, int v) { return 0.8 + 0.004 * v; });
+    const cv::Mat keep = flyingPixelInliers(f);
+    QCOMPARE(cv::countNonZero(keep), 100 * 100);
+  }
+
+  void the_exported_cloud_has_no_point_between_box_and_wall() {
+    const Frame f = test::syntheticFrame(120, 80, [](int u, int v) {
+      if (u >= 40 && u < 80) return 0.7;
+      if (u == 80) return 0.75 + 0.1 * (v % 4);
+      return 1.2;
+    });
+    const auto cloud = exportCloud(f, 0.01);
+    QVERIFY(cloud->size() > 100);
+    for (const auto& p : *cloud) QVERIFY2(std::abs(p.z - 0.7f) < 0.01f || std::abs(p.z - 1.2f) < 0.01f, qPrintable(QString::number(p.z)));
+  }
+};
+
+QTEST_APPLESS_MAIN(CloudExportTest)
+#include "cloud_export_test.moc"
