@@ -66,7 +66,7 @@ int benchLoop(int argc, char** argv) {
   job.images = {image};
   job.sceneRef = folder + "/scene.json";
   job.settings.maxIterations = iterations;
-  job.settings.tau = 1.0;  // confidence never exceeds 1: every round runs
+  job.settings.tau = 0.9999;  // (tau < 1) a plan is hardly ever this sure: every round runs
   job.settings.fallback = false;
   job.archivePath = folder + "/archive.sqlite";
   job.client = "groundwork bench loop";
