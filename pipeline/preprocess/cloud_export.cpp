@@ -1,5 +1,6 @@
-// The exported cloud: flying-pixel removal on the image grid (organized frames), voxel-grid
-// sampling by a hash of voxel keys, and the choice between the two outlier filters.
+// The exported cloud: flying-pixel removal and small isolated pieces dropped on the image grid
+// (organized frames), voxel-grid sampling by a hash of voxel keys, and the choice between the
+// grid filters and the statistical one (LiDAR).
 #include "preprocess/preprocess.h"
 
 #include <algorithm>
@@ -139,9 +140,84 @@ cv::Mat flyingPixelInliers(const Frame& frame, const FlyingPixelParams& params) 
   return keep;
 }
 
+int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPieceParams& params) {
+  const int rows = frame.height(), cols = frame.width();
+  if (rows == 0 || cols == 0 || keep.size() != frame.xyz.size() || keep.type() != CV_8U) return 0;
+  const float a = static_cast<float>(params.toleranceM);
+  const float b = static_cast<float>(params.slopePixels / (frame.K.fx > 0 ? frame.K.fx : 525.0));
+  // Union-find over pixel indices, in raster order: a pixel joins its kept neighbours to the left
+  // and in the row above, so every set's root is the set's first pixel.
+  std::vector<std::int32_t> parent(static_cast<size_t>(rows) * static_cast<size_t>(cols), -1);
+  const auto root = [&parent](std::int32_t i) {
+    while (parent[static_cast<size_t>(i)] != i) {
+      const std::int32_t up = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+      parent[static_cast<size_t>(i)] = up;  // path halving
+      i = up;
+    }
+    return i;
+  };
+  const auto join = [&](std::int32_t i, std::int32_t j) {
+    const std::int32_t ri = root(i), rj = root(j);
+    if (ri < rj) parent[static_cast<size_t>(rj)] = ri;
+    else if (rj < ri) parent[static_cast<size_t>(ri)] = rj;
+  };
+  const auto depth = [&frame](int v, int u) { return frame.xyz.ptr<cv::Vec3f>(v)[u][2]; };
+  for (int v = 0; v < rows; ++v) {
+    const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
+    const std::uint8_t* keptAbove = v > 0 ? keep.ptr<std::uint8_t>(v - 1) : nullptr;
+    for (int u = 0; u < cols; ++u) {
+      if (!kept[u]) continue;
+      const std::int32_t i = v * cols + u;
+      parent[static_cast<size_t>(i)] = i;
+      const float z = depth(v, u), limit = a + b * z;
+      const auto agrees = [&](int nv, int nu) { return std::abs(depth(nv, nu) - z) <= limit; };
+      if (u > 0 && kept[u - 1] && agrees(v, u - 1)) join(i, i - 1);
+      if (!keptAbove) continue;
+      for (int du = -1; du <= 1; ++du) {
+        const int nu = u + du;
+        if (nu >= 0 && nu < cols && keptAbove[nu] && agrees(v - 1, nu)) join(i, i - cols + du);
+      }
+    }
+  }
+  // Each piece's area, summed at its root; then the small pieces' pixels are dropped.
+  const double fx = frame.K.fx > 0 ? frame.K.fx : 525.0, fy = frame.K.fy > 0 ? frame.K.fy : fx;
+  const float perDepth2 = static_cast<float>(1.0 / (fx * fy));
+  std::vector<float> area(parent.size(), 0.0f);
+  for (int v = 0; v < rows; ++v) {
+    const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
+    for (int u = 0; u < cols; ++u) {
+      if (!kept[u]) continue;
+      const float z = depth(v, u);
+      const std::int32_t i = v * cols + u, r = root(i);
+      parent[static_cast<size_t>(i)] = r;  // so that the last pass reads the root directly
+      area[static_cast<size_t>(r)] += z * z * perDepth2;
+    }
+  }
+  const float minArea = static_cast<float>(params.minAreaM2);
+  int dropped = 0;
+  for (int v = 0; v < rows; ++v) {
+    std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
+    for (int u = 0; u < cols; ++u) {
+      if (!kept[u]) continue;
+      const std::int32_t i = v * cols + u;
+      if (area[static_cast<size_t>(parent[static_cast<size_t>(i)])] < minArea) {
+        kept[u] = 0;
+        ++dropped;
+      }
+    }
+  }
+  return dropped;
+}
+
+cv::Mat exportInliers(const Frame& frame) {
+  cv::Mat keep = flyingPixelInliers(frame);
+  dropIsolatedPieces(frame, keep);
+  return keep;
+}
+
 pcl::PointCloud<pcl::PointXYZ>::Ptr exportCloud(const Frame& frame, double leafM) {
   if (frame.fromLidar()) return removeStatisticalOutliers(voxelSample(frame, leafM, true));
-  return voxelSample(frame, leafM, true, flyingPixelInliers(frame));
+  return voxelSample(frame, leafM, true, exportInliers(frame));
 }
 
 }  // namespace gw

@@ -48,8 +48,27 @@ struct FlyingPixelParams {
 };
 cv::Mat flyingPixelInliers(const Frame& frame, const FlyingPixelParams& params = {});
 
-// The cloud that perception exports (robot base frame): organized frames drop flying pixels and
-// then voxel-sample; LiDAR frames voxel-sample and then remove statistical outliers.
+// Small isolated pieces of surface: what is left of flying pixels after the ring test (a blob of
+// mixed depths a few pixels across agrees with itself), speckle of the stereo matcher, single
+// points behind a hole. The kept pixels of `keep` (CV_8U, changed in place) fall into connected
+// pieces on the image grid, two 8-neighbours joined when their depths agree (toleranceM +
+// slopePixels * z / fx, as in the flying-pixel test); a piece whose points cover less than
+// `minAreaM2` of surface, each pixel counted as the (z / fx) * (z / fy) square it sees, is
+// dropped: a real obstacle is that large wherever it stands, a floating blob is not. Returns how
+// many pixels were dropped.
+struct IsolatedPieceParams {
+  double minAreaM2 = 2e-4;  // 2 cm², a 1.4 cm square
+  double toleranceM = 0.005;
+  double slopePixels = 8;
+};
+int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPieceParams& params = {});
+
+// The pixels of an organized frame that go into the exported cloud: flying-pixel inliers less
+// the small isolated pieces (CV_8U, 255 = kept).
+cv::Mat exportInliers(const Frame& frame);
+
+// The cloud that perception exports (robot base frame): organized frames keep exportInliers and
+// voxel-sample them; LiDAR frames voxel-sample and then remove statistical outliers.
 pcl::PointCloud<pcl::PointXYZ>::Ptr exportCloud(const Frame& frame, double leafM);
 
 // RANSAC plane (PCL) through `cloud`: unit normal oriented towards the camera (the origin lies on

@@ -1,6 +1,7 @@
-// The exported cloud's two steps: voxel sampling gives exactly PCL VoxelGrid's points (same
-// voxels, same means to 0.1 mm) on real and transformed frames; the flying-pixel filter drops points that
-// float between a foreground and a background surface and keeps the surfaces and their edges.
+// The exported cloud's steps: voxel sampling gives exactly PCL VoxelGrid's points (same voxels,
+// same means to 0.1 mm) on real and transformed frames; the flying-pixel filter drops points that
+// float between a foreground and a background surface and keeps the surfaces and their edges;
+// the piece test drops the clumps of flying pixels the ring test keeps, and keeps small objects.
 #include "preprocess/preprocess.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
@@ -135,6 +136,62 @@ class CloudExportTest : public QObject {
     const auto cloud = exportCloud(f, 0.01);
     QVERIFY(cloud->size() > 100);
     for (const auto& p : *cloud) QVERIFY2(std::abs(p.z - 0.7f) < 0.01f || std::abs(p.z - 1.2f) < 0.01f, qPrintable(QString::number(p.z)));
+  }
+
+  void isolated_blobs_beside_an_object_are_dropped_and_the_object_stays() {
+    // A wall at 1.2 m, a box at 0.7 m (columns 40..79, rows 20..59) and, beside it, three blobs
+    // floating at 0.9 m whose pixels agree with one another (flying pixels a stereo matcher left
+    // in clumps): the ring test keeps their inner pixels. A lone 12-pixel square at 0.7 m (1.7 cm,
+    // 2.8 cm² of surface) is a small real object and stays.
+    const auto blob = [](int u, int v) {
+      return (u >= 84 && u < 89 && v >= 25 && v < 30) || (u >= 86 && u < 90 && v >= 40 && v < 44) ||
+             (u >= 84 && u < 90 && v >= 50 && v < 53);
+    };
+    const auto box = [](int u, int v) { return u >= 40 && u < 80 && v >= 20 && v < 60; };
+    const auto small = [](int u, int v) { return u >= 120 && u < 132 && v >= 30 && v < 42; };
+    const Frame f = test::syntheticFrame(160, 100, [&](int u, int v) {
+      if (box(u, v) || small(u, v)) return 0.7;
+      if (blob(u, v)) return 0.9 + 0.002 * ((u + v) % 2);
+      return 1.2;
+    });
+    const cv::Mat ring = flyingPixelInliers(f);
+    cv::Mat kept = ring.clone();
+    const int dropped = dropIsolatedPieces(f, kept);
+    QVERIFY(dropped > 0);
+    int blobRing = 0, blobKept = 0, boxRing = 0, boxKept = 0, smallKept = 0, wallLost = 0;
+    for (int v = 0; v < f.height(); ++v)
+      for (int u = 0; u < f.width(); ++u) {
+        const bool r = ring.at<uchar>(v, u) != 0, k = kept.at<uchar>(v, u) != 0;
+        if (blob(u, v)) blobRing += r, blobKept += k;
+        else if (box(u, v)) boxRing += r, boxKept += k;
+        else if (small(u, v)) smallKept += k;
+        else wallLost += r && !k;
+      }
+    QVERIFY2(blobRing > 0, "the ring test alone keeps part of the blobs");
+    QCOMPARE(blobKept, 0);
+    QCOMPARE(boxKept, boxRing);
+    QCOMPARE(boxKept, 40 * 40);
+    QCOMPARE(smallKept, 12 * 12);
+    QCOMPARE(wallLost, 0);
+    QCOMPARE(cv::countNonZero(exportInliers(f)), cv::countNonZero(kept));
+    const auto cloud = exportCloud(f, 0.01);
+    int nearBox = 0;
+    for (const auto& p : *cloud) {
+      QVERIFY2(std::abs(p.z - 0.7f) < 0.01f || std::abs(p.z - 1.2f) < 0.01f, qPrintable(QString::number(p.z)));
+      nearBox += std::abs(p.z - 0.7f) < 0.01f ? 1 : 0;
+    }
+    QVERIFY(nearBox >= 25);  // the box's 5.6 cm square and the small one, in 1 cm voxels
+  }
+
+  void a_lone_point_and_an_empty_mask_are_handled() {
+    const Frame f = test::syntheticFrame(20, 20, [](int u, int v) { return u == 10 && v == 10 ? 1.0 : 0.0; });
+    cv::Mat keep(20, 20, CV_8U, cv::Scalar(0));
+    keep.at<uchar>(10, 10) = 255;
+    QCOMPARE(dropIsolatedPieces(f, keep), 1);
+    QCOMPARE(cv::countNonZero(keep), 0);
+    QCOMPARE(dropIsolatedPieces(f, keep), 0);
+    cv::Mat wrongSize(10, 10, CV_8U, cv::Scalar(255));
+    QCOMPARE(dropIsolatedPieces(f, wrongSize), 0);
   }
 };
 
