@@ -147,7 +147,8 @@ int benchPerceive(int argc, char** argv) {
                {"frame_ms", g.frameMs},
                {"stages_ms", stages},
                {"confidence_ms", fastT.cpuMs},
-               {"fast_ms", fastT.cpuMs},
+               {"fast_ms", fastT.cpuMs},  // the earlier name of confidence_ms
+               {"segmentation_ms", g.stagesMs.count("segmentation") ? g.stagesMs.at("segmentation") : 0.0},
                {"reference_ms", referenceT.cpuMs},
                {"ratio", referenceT.cpuMs / std::max(fastT.cpuMs, 1e-9)},
                {"max_abs_diff", diff},

@@ -57,11 +57,23 @@ class CommandsCliTest : public QObject {
   }
 
   void bench_prints_one_json_line_with_the_figures() {
-    const Run r = groundwork({"bench", "perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"), "--repeats", "1"});
+    const QString file = tmp("bench_perceive.json");
+    const Run r = groundwork({"bench", "perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"),
+                              "--repeats", "1", "--out", file});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto line = nlohmann::json::parse(r.out.trimmed().toStdString());
-    for (const char* key : {"fast_ms", "reference_ms", "ratio", "max_abs_diff", "segmentation_ms"}) QVERIFY(line.contains(key));
+    for (const char* key : {"frame_ms", "stages_ms", "confidence_ms", "reference_ms", "ratio", "max_abs_diff", "objects",
+                            "fast_ms", "segmentation_ms"})  // the last two: the earlier names, kept
+      QVERIFY2(line.contains(key), key);
+    for (const char* stage : {"segmentation", "confidence", "markers", "render", "cloud"})
+      QVERIFY2(line["stages_ms"].contains(stage), stage);
+    QCOMPARE(line["fast_ms"], line["confidence_ms"]);
+    QCOMPARE(line["segmentation_ms"], line["stages_ms"]["segmentation"]);
+    QCOMPARE(line["objects"].get<int>(), 1);
     QVERIFY(line["max_abs_diff"].get<double>() <= 1e-5);
+    std::ifstream written(file.toStdString());
+    QVERIFY2(written.good(), qPrintable(file));
+    QCOMPARE(nlohmann::json::parse(written), line);
   }
 
   void bad_input_fails_with_a_message_data() {
