@@ -8,13 +8,13 @@
 
 #include "bench/timing.h"
 #include "document/loop_job.h"
+#include "document/prompt_image.h"
 #include "models/openai_backend.h"
 #include "perception/perception.h"
 #include "plan/scene.h"
 #include "sensors/pcd_input.h"
 
 #include <QTemporaryDir>
-#include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
 
@@ -36,8 +36,9 @@ int benchLoop(int argc, char** argv) {
   const int iterations = p.value("iterations").toInt(&ok), repeats = p.value("repeats").toInt(&ok2);
   if (!ok || iterations < 1 || iterations > 50) return usage("--iterations: expected 1..50");
   if (!ok2 || repeats < 1 || repeats > 100) return usage("--repeats: expected 1..100");
-  const std::string format = p.value("image-format").toStdString();
-  if (format != "png" && format != "jpeg") return usage("--image-format: expected png or jpeg");
+  const auto imageFormat = document::parseImageFormat(p.value("image-format").toStdString());
+  if (!imageFormat) return usage("--image-format: " + imageFormat.error());
+  const std::string format = document::imageFormatName(*imageFormat);
 
   cv::setNumThreads(1);
   auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
@@ -52,13 +53,13 @@ int benchLoop(int argc, char** argv) {
   auto scene = plan::loadScene(folder + "/scene.json");
   if (!scene) return fail(scene.error());
 
+  // As the workbench and `plan` encode it (document/prompt_image.h), once per frame.
   ChatImage image;
-  image.mimeType = format == "png" ? "image/png" : "image/jpeg";
   const bench::Timing encode = bench::medianMs(repeats, [&] {
-    std::vector<uchar> bytes;
-    cv::imencode(format == "png" ? ".png" : ".jpg", perceived->annotated, bytes);
-    image.bytes.assign(bytes.begin(), bytes.end());
+    auto encoded = document::encodeChatImage(perceived->annotated, *imageFormat);
+    if (encoded) image = std::move(*encoded);
   });
+  if (image.bytes.empty()) return fail("the annotated image cannot be encoded as " + format);
 
   document::LoopJob job;
   job.task = p.value("task").toStdString();

@@ -7,6 +7,7 @@
 #include "commands/plan_inputs.h"
 #include "core/files.h"
 #include "document/loop_job.h"
+#include "document/prompt_image.h"
 #include "models/backend_factory.h"
 #include "prompts/prompt_builder.h"
 
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 namespace gw::app {
 
@@ -43,6 +45,7 @@ void addOptions(QCommandLineParser& p) {
       {"scene", "scene.json written by 'groundwork perceive', or a scene description (perceived "
                 "first into DIR/perceived).", "FILE"},
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
+      {"image-format", "Send the image as png or jpeg (encoded once; default: as the file is).", "FORMAT"},
       {"task", "The task, e.g. \"hang the headphones on the stand\".", "TEXT"},
       {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + " (default direct)."), "NAME", "direct"},
       {"max-iters", "N_max, the rounds before the fallback (default 5).", "N", "5"},
@@ -141,6 +144,13 @@ int runPlan(int argc, char** argv) {
       !isSceneDescription(opt(p, "scene")))
     return usage("--image is required with --backend " + vlmConfig->kind);
 
+  std::optional<document::ImageFormat> imageFormat;
+  if (p.isSet("image-format")) {
+    auto f = document::parseImageFormat(opt(p, "image-format"));
+    if (!f) return usage("--image-format: " + f.error());
+    imageFormat = *f;
+  }
+
   auto planScene = resolvePlanScene(opt(p, "scene"), opt(p, "out") + "/perceived");
   if (!planScene) return fail(planScene.error());
   auto scene = plan::loadScene(planScene->scenePath);
@@ -154,6 +164,10 @@ int runPlan(int argc, char** argv) {
   if (!imagePath.empty()) {
     auto image = loadChatImage(imagePath);
     if (!image) return fail(image.error());
+    if (imageFormat) {
+      image = document::convertChatImage(*image, *imageFormat);
+      if (!image) return fail(imagePath + ": " + image.error());
+    }
     job.images.push_back(std::move(image.value()));
     job.imageRef = imagePath;
   }

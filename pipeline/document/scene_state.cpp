@@ -1,7 +1,6 @@
 #include "document/scene_state.h"
 #include "core/numbers.h"
 
-#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -34,6 +33,7 @@ Result<std::shared_ptr<SceneState>> SceneState::create(PerceptionResult percepti
 }
 
 Status SceneState::rebuildScenes() {
+  encoded_.clear();  // the annotated image was drawn anew
   sceneJson_ = gw::sceneJson(perception_, "");
   const std::string origin = perception_.frame.source.empty() ? "the perceived frame" : perception_.frame.source;
   auto scene = plan::sceneFromJson(sceneJson_, "", false);
@@ -138,18 +138,14 @@ Status SceneState::renameObject(std::size_t index, const std::string& name, bool
   return {};
 }
 
-Result<std::vector<ChatImage>> SceneState::promptImages() const {
-  std::vector<uchar> png;
-  try {
-    if (perception_.annotated.empty() || !cv::imencode(".png", perception_.annotated, png))
-      return makeError("the annotated image cannot be encoded as PNG");
-  } catch (const cv::Exception& e) {
-    return makeError(std::string("the annotated image cannot be encoded: ") + e.what());
+Result<std::vector<ChatImage>> SceneState::promptImages(ImageFormat format) const {
+  auto cached = encoded_.find(format);
+  if (cached == encoded_.end()) {
+    auto image = encodeChatImage(perception_.annotated, format);
+    if (!image) return makeError("the annotated image: " + image.error());
+    cached = encoded_.emplace(format, std::move(*image)).first;
   }
-  ChatImage image;
-  image.mimeType = "image/png";
-  image.bytes.assign(png.begin(), png.end());
-  return std::vector<ChatImage>{std::move(image)};
+  return std::vector<ChatImage>{cached->second};
 }
 
 int SceneState::objectForStep(const std::string& objectName, const std::optional<Eigen::Vector3d>& target,

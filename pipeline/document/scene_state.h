@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/result.h"
+#include "document/prompt_image.h"
 #include "models/backend.h"
 #include "perception/perception.h"
 #include "plan/scene.h"
@@ -61,8 +62,9 @@ class SceneState {
   // name, one over 64 characters or with control characters, and one another object has.
   Status renameObject(std::size_t index, const std::string& name, bool fragile);
 
-  // The annotated image as PNG, for the VLM.
-  Result<std::vector<ChatImage>> promptImages() const;
+  // The annotated image for the VLM, in `format`: encoded once for this frame and kept until the
+  // image changes (a moved marker, a named object).
+  Result<std::vector<ChatImage>> promptImages(ImageFormat format = ImageFormat::Png) const;
 
   // The object a plan step refers to: the one it names, else the one whose marker is nearest (in
   // the base frame's x-y plane) to the step's target within `radiusM`; -1 when none.
@@ -76,6 +78,7 @@ class SceneState {
   std::shared_ptr<const plan::ObstacleCloud> cloud_;
   std::string segmentationNote_;
   std::map<std::size_t, cv::Point> corrections_;
+  mutable std::map<ImageFormat, ChatImage> encoded_;  // promptImages' encodings of `annotated`
 
   Status rebuildScenes();
 };

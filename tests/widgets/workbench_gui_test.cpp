@@ -389,6 +389,7 @@ void WorkbenchTest::robot_link_settings_persist_and_bad_names_are_refused() {
   s.rosStartService = "/cell/start";
   s.rosStopService = "/cell/halt";
   s.operatorName = "alice";
+  s.imageFormat = "jpeg";
   QVERIFY(s.validate().ok());
   {
     QSettings store(path, QSettings::IniFormat);
@@ -397,6 +398,7 @@ void WorkbenchTest::robot_link_settings_persist_and_bad_names_are_refused() {
   {
     QSettings store(path, QSettings::IniFormat);
     const ui::WorkbenchSettings back = ui::loadSettings(store, test::testSettings());
+    QCOMPARE(back.imageFormat, std::string("jpeg"));
     QCOMPARE(back.robotTarget, std::string("rosbridge"));
     QCOMPARE(back.rosbridgeUrl, std::string("ws://10.0.0.7:9090"));
     QCOMPARE(back.rosPlanTopic, std::string("/cell/plan"));

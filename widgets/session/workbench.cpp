@@ -337,7 +337,9 @@ Status Workbench::run(const QString& task) {
   if (task.trimmed().isEmpty()) {
     return refuse(tr("write a task first"));
   }
-  auto images = scene_->promptImages();
+  auto format = document::parseImageFormat(settings_.imageFormat);
+  if (!format) return refuse(qs(format.error()));
+  auto images = scene_->promptImages(*format);
   if (!images) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(images.error()));
     return refuse(qs(images.error()));

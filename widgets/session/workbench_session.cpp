@@ -148,7 +148,9 @@ void Workbench::applyPendingSession() {
     scene_ = next;
   }
   if (doc.contains("dialogue") && !doc["dialogue"].is_null()) {
-    if (auto images = scene_ ? scene_->promptImages() : Result<std::vector<ChatImage>>(makeError("no scene")))
+    const auto format = document::parseImageFormat(settings_.imageFormat);
+    if (auto images = scene_ ? scene_->promptImages(format ? *format : document::ImageFormat::Png)
+                             : Result<std::vector<ChatImage>>(makeError("no scene")))
       dialogue_.setImages(*images);
     if (auto st = dialogue_.applySessionJson(doc["dialogue"]); !st) emit message(qs(st.error()));
     emit dialogueChanged(-1);

@@ -2,6 +2,7 @@
 
 #include "common/resources.h"
 #include "confidence/confidence.h"
+#include "document/prompt_image.h"
 #include "robot/arm_model.h"
 
 #include <QFile>
@@ -111,6 +112,7 @@ Status WorkbenchSettings::validate() const {
   if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
   if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");
   if (!(rgbdDepthScale > 0)) return makeError("RGB-D depth scale: expected a positive number");
+  if (auto f = document::parseImageFormat(imageFormat); !f) return Error{f.error()};
   if (robotTarget != "sim" && robotTarget != "rosbridge")
     return makeError("robot target: expected sim or rosbridge, got '" + robotTarget + "'");
   if (robotTarget == "rosbridge" && rosbridgeUrl.rfind("ws://", 0) != 0 && rosbridgeUrl.rfind("wss://", 0) != 0)
@@ -159,6 +161,7 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults, 
   out.operatorName = readString(s, "robot/operator", out.operatorName);
   out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
   out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
+  out.imageFormat = readString(s, "vlm/image_format", out.imageFormat);
   if (!out.validate()) return defaults;  // a hand-edited store never leaves nonsense in force
   return out;
 }
@@ -195,6 +198,7 @@ Status saveSettings(QSettings& s, const WorkbenchSettings& in, ApiKeyStore* keys
   s.setValue("robot/operator", qs(in.operatorName));
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
+  s.setValue("vlm/image_format", qs(in.imageFormat));
   s.sync();
   if (!keys) return {};
   for (const auto& [account, config] : {std::pair{"vlm", &in.vlm}, std::pair{"slm", &in.slm}}) {
@@ -221,6 +225,7 @@ Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const Workbe
     if (j.contains("robot_target")) s.robotTarget = j.at("robot_target").get<std::string>();
     if (j.contains("rosbridge_url")) s.rosbridgeUrl = j.at("rosbridge_url").get<std::string>();
     if (j.contains("weights")) s.weights = j.at("weights").get<std::string>();
+    if (j.contains("image_format")) s.imageFormat = j.at("image_format").get<std::string>();
     if (j.contains("max_iterations")) s.maxIterations = j.at("max_iterations").get<int>();
     if (j.contains("tau")) s.tau = j.at("tau").get<double>();
     if (j.contains("max_grip_force_n")) s.limits.maxForceN = j.at("max_grip_force_n").get<double>();

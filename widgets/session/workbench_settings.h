@@ -1,5 +1,5 @@
 // The workbench's settings: model backends, robot constraints, confidence weights, prompts
-// folder, loop limits. Stored with QSettings; an API key never goes into that file: it is kept
+// folder, loop limits, the prompt image's format. Stored with QSettings; an API key never goes into that file: it is kept
 // only when the operator ticks "remember the key", and then in the ApiKeyStore (the desktop
 // keyring, else a file only the user can read); otherwise it comes from the environment.
 #pragma once
@@ -42,6 +42,7 @@ struct WorkbenchSettings {
   std::string operatorName;  // recorded with every approval; "" = the login name
   double rgbdDepthScale = 5000;
   std::string rgbdIntrinsics = "525,525,319.5,239.5";
+  std::string imageFormat = "png";  // how the annotated image goes to the VLM: "png" or "jpeg"
 
   // The verifier's limits follow the constraints the prompt states; the Panda's reach is checked.
   plan::VerifierSettings verifierSettings() const;
