@@ -54,6 +54,9 @@ endforeach()
 
 # The recordings tests run the npm MCAP writer as the model tests run their npm peers.
 target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
+# The Foxglove tests run an npm server on the shared frames, compared as the recordings tests do;
+# the workbench one drives the widgets.
+target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)
 
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)

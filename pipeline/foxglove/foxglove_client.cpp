@@ -1,0 +1,256 @@
+#include "foxglove/foxglove_client.h"
+
+#include <QWebSocket>
+#include <QWebSocketHandshakeOptions>
+
+#include <algorithm>
+#include <utility>
+
+namespace gw::foxglove {
+namespace {
+
+QString q(const std::string& s) { return QString::fromStdString(s); }
+
+}  // namespace
+
+FoxgloveClient::FoxgloveClient(FoxgloveClientSettings settings, QObject* parent)
+    : QObject(parent), settings_(settings) {
+  qRegisterMetaType<gw::foxglove::FoxgloveClient::State>();
+  settings_.initialBackoffMs = std::max(1, settings_.initialBackoffMs);
+  settings_.maxBackoffMs = std::max(settings_.initialBackoffMs, settings_.maxBackoffMs);
+  backoffMs_ = settings_.initialBackoffMs;
+  reconnectTimer_.setSingleShot(true);
+  connect(&reconnectTimer_, &QTimer::timeout, this, [this] {
+    if (wanted_) open();
+  });
+}
+
+FoxgloveClient::~FoxgloveClient() {
+  if (socket_) {
+    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
+    socket_->abort();
+  }
+}
+
+void FoxgloveClient::connectTo(const QUrl& url) {
+  wanted_ = true;
+  url_ = url;
+  backoffMs_ = settings_.initialBackoffMs;
+  connectAttempts_ = 0;
+  unreachableReported_ = false;
+  reconnectTimer_.stop();
+  open();
+}
+
+void FoxgloveClient::disconnectFromServer() {
+  wanted_ = false;
+  reconnectTimer_.stop();
+  if (socket_) {
+    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
+    socket_->close();
+    socket_.release()->deleteLater();
+  }
+  dropConnectionState();
+  setState(State::Disconnected);
+}
+
+void FoxgloveClient::open() {
+  if (socket_) {
+    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
+    socket_->abort();
+    socket_.release()->deleteLater();
+  }
+  socket_ = std::make_unique<QWebSocket>();
+  QWebSocket* s = socket_.get();
+  s->setMaxAllowedIncomingMessageSize(settings_.maxMessageBytes);
+  s->setMaxAllowedIncomingFrameSize(settings_.maxMessageBytes);
+  connect(s, &QWebSocket::connected, this, [this] { onConnected(); });
+  connect(s, &QWebSocket::disconnected, this, [this] { onSocketClosed(); });
+  connect(s, QOverload<QAbstractSocket::SocketError>::of(&QWebSocket::error), this,
+          [this](QAbstractSocket::SocketError) {
+            // A refused connection reports here and may never say "disconnected".
+            if (socket_ && socket_->state() == QAbstractSocket::UnconnectedState) onSocketClosed();
+          });
+  connect(s, &QWebSocket::textMessageReceived, this, [this](const QString& t) { onText(t); });
+  connect(s, &QWebSocket::binaryMessageReceived, this,
+          [this](const QByteArray& b) { onBinary(b); });
+  ++connectAttempts_;
+  setState(State::Connecting);
+  QWebSocketHandshakeOptions options;
+  options.setSubprotocols({QString::fromLatin1(kSubprotocol)});
+  s->open(url_, options);
+}
+
+void FoxgloveClient::onConnected() {
+  if (socket_->subprotocol() != QLatin1String(kSubprotocol)) {
+    const QString answered = socket_->subprotocol().isEmpty()
+                                 ? QStringLiteral("it answered without a subprotocol")
+                                 : "it answered '" + socket_->subprotocol().left(80) + "'";
+    const QString why = urlText() + " does not speak the Foxglove WebSocket protocol: asked for the "
+                        "subprotocol " + QLatin1String(kSubprotocol) + ", " + answered +
+                        " (a rosbridge server is opened as a rosbridge stream instead)";
+    wanted_ = false;  // retrying would get the same answer
+    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
+    socket_->close();
+    socket_.release()->deleteLater();
+    setState(State::Disconnected);
+    emit statusLine(why);
+    emit error(why);
+    return;
+  }
+  backoffMs_ = settings_.initialBackoffMs;
+  connectAttempts_ = 0;
+  unreachableReported_ = false;
+  setState(State::Connected);
+  emit statusLine("connected to " + urlText() + " (" + QLatin1String(kSubprotocol) + ")");
+  emit connected();
+}
+
+void FoxgloveClient::onSocketClosed() {
+  if (!socket_) return;
+  const bool wasConnected = state_ == State::Connected;
+  QString why;
+  if (wasConnected) {
+    why = "the server " + urlText() + " closed the connection";
+    if (socket_->closeCode() != QWebSocketProtocol::CloseCodeNormal || !socket_->closeReason().isEmpty())
+      why += " (code " + QString::number(int(socket_->closeCode())) +
+             (socket_->closeReason().isEmpty() ? "" : ": " + socket_->closeReason()) + ")";
+  } else {
+    why = "cannot connect to " + urlText() + ": " + socket_->errorString();
+  }
+  QObject::disconnect(socket_.get(), nullptr, this, nullptr);
+  socket_.release()->deleteLater();
+  setState(State::Disconnected);
+  dropConnectionState();
+  emit statusLine(why);
+  if (wasConnected) {
+    emit linkLost(why);
+  } else if (!unreachableReported_) {
+    unreachableReported_ = true;  // once until a connection succeeds; the retries go on
+    emit error(why);
+  }
+  if (wanted_ && settings_.reconnect) scheduleReconnect();
+}
+
+void FoxgloveClient::scheduleReconnect() {
+  if (!wanted_ || reconnectTimer_.isActive()) return;
+  const int delay = backoffMs_;
+  emit statusLine("reconnecting to " + urlText() + " in " + QString::number(delay) + " ms (attempt " +
+                  QString::number(connectAttempts_ + 1) + ")");
+  reconnectTimer_.start(delay);
+  backoffMs_ = std::min(settings_.maxBackoffMs, 2 * backoffMs_);
+}
+
+void FoxgloveClient::dropConnectionState() {
+  const bool had = !channels_.empty() || !subscriptions_.empty();
+  channels_.clear();
+  subscriptions_.clear();
+  serverInfo_ = {};
+  if (had) emit channelsChanged();
+}
+
+void FoxgloveClient::onText(const QString& text) {
+  if (std::uint64_t(text.size()) > settings_.maxMessageBytes) {
+    ignore("a text message of " + QString::number(text.size()) + " characters");
+    return;
+  }
+  handleText(text.toStdString());
+}
+
+void FoxgloveClient::handleText(const std::string& text) {
+  auto parsed = parseServerText(text);
+  if (!parsed) return ignore(q(parsed.error()));
+  ServerMessage& m = *parsed;
+  using K = ServerMessage::Kind;
+  if (m.kind == K::ServerInfo) {
+    serverInfo_ = std::move(m.info);
+    emit statusLine("server " + q(serverInfo_.name) + " at " + urlText());
+  } else if (m.kind == K::Status) {
+    static const char* levels[] = {"info", "warning", "error"};
+    const int level = std::clamp(m.statusLevel, 0, 2);
+    emit statusLine(urlText() + " says (" + levels[level] + "): " + q(m.statusText.substr(0, 400)));
+  } else if (m.kind == K::Advertise) {
+    for (const std::string& problem : m.problems) ignore(q(problem));
+    for (Channel& c : m.channels) channels_[c.id] = std::move(c);
+    emit channelsChanged();
+  } else if (m.kind == K::Unadvertise) {
+    for (std::uint64_t id : m.channelIds) {
+      channels_.erase(id);
+      for (auto it = subscriptions_.begin(); it != subscriptions_.end();)
+        it = it->second == id ? subscriptions_.erase(it) : std::next(it);
+    }
+    emit channelsChanged();
+  }
+  // Other operations (advertiseServices, parameterValues, ...) are not used by a frame source.
+}
+
+void FoxgloveClient::onBinary(const QByteArray& bytes) { handleBinary(bytes); }
+
+void FoxgloveClient::handleBinary(const QByteArray& bytes) {
+  const std::string_view view(bytes.constData(), std::size_t(bytes.size()));
+  const std::uint8_t opcode = binaryOpcode(view);
+  if (opcode == std::uint8_t(BinaryOpcode::Time)) return;  // the server's clock; frames carry stamps
+  auto data = parseMessageData(view);
+  if (!data) {
+    QString why = urlText() + ": " + q(data.error());
+    if (opcode == std::uint8_t(BinaryOpcode::MessageData) && view.size() >= 5) {
+      std::uint32_t sub = 0;
+      for (int i = 3; i >= 0; --i) sub = sub << 8 | std::uint8_t(view[1 + std::size_t(i)]);
+      if (const Channel* c = channelOfSubscription(sub))
+        why += " (subscription " + QString::number(sub) + ", channel " + q(c->topic) + ")";
+    }
+    ++ignored_;
+    emit error(why);
+    return;
+  }
+  const auto sub = subscriptions_.find(data->subscriptionId);
+  if (sub == subscriptions_.end()) return;  // a message sent before an unsubscribe arrived
+  const auto channel = channels_.find(sub->second);
+  if (channel == channels_.end()) return;
+  const QByteArray payload = QByteArray::fromRawData(data->payload.data(), qsizetype(data->payload.size()));
+  emit message(channel->second, data->logTimeNs, payload);
+}
+
+const Channel* FoxgloveClient::channelOfTopic(const std::string& topic) const {
+  for (const auto& [id, c] : channels_)
+    if (c.topic == topic) return &c;
+  return nullptr;
+}
+
+const Channel* FoxgloveClient::channelOfSubscription(std::uint32_t subscriptionId) const {
+  const auto sub = subscriptions_.find(subscriptionId);
+  if (sub == subscriptions_.end()) return nullptr;
+  const auto channel = channels_.find(sub->second);
+  return channel == channels_.end() ? nullptr : &channel->second;
+}
+
+std::uint32_t FoxgloveClient::subscribe(std::uint64_t channelId) {
+  if (!isConnected() || !channels_.count(channelId)) return 0;
+  const std::uint32_t id = nextSubscription_++;
+  if (nextSubscription_ == 0) nextSubscription_ = 1;
+  subscriptions_[id] = channelId;
+  send(subscribeText({{id, channelId}}));
+  return id;
+}
+
+void FoxgloveClient::unsubscribe(std::uint32_t subscriptionId) {
+  if (subscriptions_.erase(subscriptionId) && isConnected()) send(unsubscribeText({subscriptionId}));
+}
+
+bool FoxgloveClient::send(const std::string& text) {
+  if (!socket_ || state_ != State::Connected) return false;
+  return socket_->sendTextMessage(QString::fromStdString(text)) >= 0;
+}
+
+void FoxgloveClient::setState(State s) {
+  if (s == state_) return;
+  state_ = s;
+  emit stateChanged(s);
+}
+
+void FoxgloveClient::ignore(const QString& why) {
+  ++ignored_;
+  emit statusLine("ignored from " + urlText() + ": " + why);
+}
+
+}  // namespace gw::foxglove
