@@ -120,6 +120,9 @@ void MainWindow::createMenus() {
   QAction* live = file->addAction(ui::icon(QStringLiteral("open")), tr("Open live stream (rosbridge)..."));
   live->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
   connect(live, &QAction::triggered, this, &MainWindow::openLiveStream);
+  QAction* foxglove = file->addAction(ui::icon(QStringLiteral("open")), tr("Open live stream (Foxglove WebSocket)..."));
+  foxglove->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_L));
+  connect(foxglove, &QAction::triggered, this, &MainWindow::openFoxgloveStream);
   QAction* saveCase = file->addAction(tr("Save as evaluation case..."));
   saveCase->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E));
   saveCase->setToolTip(tr("The frame, the task and the plan in the editor (as the reference) for 'groundwork eval --cases'"));
@@ -157,6 +160,17 @@ void MainWindow::openLiveStream() {
       tr("rosbridge server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
       QString::fromStdString(workbench_->settings().rosbridgeUrl), &ok);
   if (ok) workbench_->openLive(url.trimmed(), link::RosLiveSourceSettings{});
+}
+
+// The same camera topics from a Foxglove WebSocket server (foxglove_bridge's default port 8765):
+// their channels are subscribed once advertised, in cdr, ros1 or json.
+void MainWindow::openFoxgloveStream() {
+  bool ok = false;
+  const QString url = QInputDialog::getText(
+      this, tr("Open live stream"),
+      tr("Foxglove WebSocket server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
+      QStringLiteral("ws://127.0.0.1:8765"), &ok);
+  if (ok) workbench_->openLive(url.trimmed(), link::RosLiveSourceSettings{}, ui::LiveProtocol::Foxglove);
 }
 
 void MainWindow::openSettings() {

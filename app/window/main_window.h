@@ -60,6 +60,7 @@ class MainWindow : public QMainWindow {
   void createMenus();
   void openSettings();
   void openLiveStream();
+  void openFoxgloveStream();
   void askEvaluationCaseFolder();
 };
 

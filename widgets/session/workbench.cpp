@@ -1,6 +1,7 @@
 #include "session/workbench.h"
 
 #include "core/files.h"
+#include "foxglove/foxglove_source.h"
 #include "sensors/intrinsics_io.h"
 #include "document/loop_job.h"
 #include "document/outbox.h"
@@ -154,7 +155,8 @@ Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
   return {};
 }
 
-bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& topics) {
+bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& topics,
+                         LiveProtocol protocol) {
   if (perceiving() || running() || execution_.running()) {
     emit message(tr("busy: wait for the loop, the perception or the execution to end"));
     return false;
@@ -165,13 +167,27 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
     return false;
   }
   closeLive();
-  liveClient_ = std::make_unique<link::RosbridgeClient>();
-  liveSource_ = std::make_unique<link::RosLiveSource>(*liveClient_, topics);
+  if (protocol == LiveProtocol::Foxglove) {
+    foxgloveClient_ = std::make_unique<foxglove::FoxgloveClient>();
+    liveSource_ = std::make_unique<foxglove::FoxgloveLiveSource>(*foxgloveClient_, topics);
+    // Until a frame arrives, what the server said (a topic not advertised yet) is the status.
+    connect(liveSource_.get(), &link::LiveFrameSource::statusLine, this, [this](const QString& line) {
+      if (liveFrames_ == 0) setStatus(document::Component::Sensor, document::Health::Warn, line);
+    });
+    // No server there, or not a Foxglove one: an error until a connection succeeds.
+    connect(foxgloveClient_.get(), &foxglove::FoxgloveClient::error, this, [this](const QString& why) {
+      if (foxgloveClient_ && !foxgloveClient_->isConnected())
+        setStatus(document::Component::Sensor, document::Health::Error, why);
+    });
+  } else {
+    liveClient_ = std::make_unique<link::RosbridgeClient>();
+    liveSource_ = std::make_unique<link::RosLiveSource>(*liveClient_, topics);
+  }
   liveFrames_ = 0;
-  connect(liveSource_.get(), &link::RosLiveSource::frameReady, this, [this] { onLiveFrame(); });
-  connect(liveSource_.get(), &link::RosLiveSource::error, this,
+  connect(liveSource_.get(), &link::LiveFrameSource::frameReady, this, [this] { onLiveFrame(); });
+  connect(liveSource_.get(), &link::LiveFrameSource::error, this,
           [this](const QString& why) { setStatus(document::Component::Sensor, document::Health::Warn, why); });
-  connect(liveClient_.get(), &link::RosbridgeClient::linkLost, this, [this, url](const QString& why) {
+  connect(liveSource_.get(), &link::LiveFrameSource::linkLost, this, [this, url](const QString& why) {
     setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
   });
   document::OpenedInput in;
@@ -179,8 +195,11 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
   in.paths = {url.toStdString()};
   input_ = std::move(in);
   frameIndex_ = -1;
-  liveClient_->connectTo(u);
   setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1: waiting for the first frame").arg(url));
+  if (foxgloveClient_)
+    foxgloveClient_->connectTo(u);
+  else
+    liveClient_->connectTo(u);
   emit inputOpened(url);
   return true;
 }
@@ -189,6 +208,8 @@ void Workbench::closeLive() {
   liveSource_.reset();
   if (liveClient_) liveClient_->disconnectFromServer();
   liveClient_.reset();
+  if (foxgloveClient_) foxgloveClient_->disconnectFromServer();
+  foxgloveClient_.reset();
 }
 
 Status Workbench::refuse(const QString& why) {

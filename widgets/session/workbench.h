@@ -6,6 +6,7 @@
 
 #include "document/dialogue_log.h"
 #include "document/execution_controller.h"
+#include "foxglove/foxglove_client.h"
 #include "link/ros_frame_source.h"
 #include "plan/plan_editing.h"
 #include "document/health.h"
@@ -26,6 +27,10 @@
 class QThread;
 
 namespace gw::ui {
+
+// What carries a live stream: a rosbridge v2 server, or a Foxglove WebSocket server
+// (foxglove_bridge).
+enum class LiveProtocol { Rosbridge, Foxglove };
 
 // Where a plan step leads back to: its marker, its target point and the dialogue entry.
 struct StepTrace {
@@ -55,13 +60,15 @@ class Workbench : public QObject {
   int frameIndex() const { return frameIndex_; }
   double frameRateHz() const;
   bool showFrame(int index);  // perceives frame `index` of the opened input
-  // Subscribes to camera (or point cloud) topics on a rosbridge server and perceives the newest
+  // Subscribes to camera (or point cloud) topics on a rosbridge or Foxglove server (the Foxglove
+  // channels of those topics, once advertised) and perceives the newest
   // frame whenever perception is free. The stream holds (frames are dropped and counted, never
   // queued) while the loop runs, while any step is approved and while a plan executes, so that
   // the scene under a plan never changes behind the operator's back.
-  bool openLive(const QString& url, const link::RosLiveSourceSettings& topics);
+  bool openLive(const QString& url, const link::RosLiveSourceSettings& topics,
+                LiveProtocol protocol = LiveProtocol::Rosbridge);
   bool live() const { return liveSource_ != nullptr; }
-  const link::RosLiveSource* liveSource() const { return liveSource_.get(); }
+  const link::LiveFrameSource* liveSource() const { return liveSource_.get(); }
   bool perceiving() const { return perceptionThread_ != nullptr; }
   std::shared_ptr<const document::SceneState> scene() const { return scene_; }
 
@@ -139,7 +146,8 @@ class Workbench : public QObject {
   std::array<document::ComponentStatus, document::kComponentCount> statuses_;
   document::ExecutionController execution_;
   std::unique_ptr<link::RosbridgeClient> liveClient_;
-  std::unique_ptr<link::RosLiveSource> liveSource_;
+  std::unique_ptr<foxglove::FoxgloveClient> foxgloveClient_;
+  std::unique_ptr<link::LiveFrameSource> liveSource_;
   int liveFrames_ = 0;
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
