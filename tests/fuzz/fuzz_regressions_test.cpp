@@ -3,9 +3,14 @@
 // and the harness's own checks (round trips, chunking independence) must hold. The harnesses are
 // compiled in here with their libFuzzer entry points renamed, so they also stay buildable with g++.
 
-// First: the rosbridge harness, whose FuzzAccess the rosbridge classes befriend (see the file).
+// First: the rosbridge and Foxglove harnesses, whose FuzzAccess the client classes befriend (see
+// the files).
 #define LLVMFuzzerTestOneInput fuzzRosStatus
 #include "../../fuzz/fuzz_ros_status.cpp"
+#undef LLVMFuzzerTestOneInput
+// The Foxglove harness, whose FuzzAccess the Foxglove client befriends.
+#define LLVMFuzzerTestOneInput fuzzFoxglove
+#include "../../fuzz/fuzz_foxglove.cpp"
 #undef LLVMFuzzerTestOneInput
 
 #define GW_FUZZ_SEEDS GW_SOURCE_DIR "/fuzz/seeds"
@@ -74,7 +79,7 @@ const std::map<std::string, Entry>& targets() {
       {"answer", fuzzAnswer},       {"sse", fuzzSse},                  {"ndjson", fuzzNdjson},
       {"pcd", fuzzPcd},             {"ply", fuzzPly},                  {"kitti_bin", fuzzKittiBin},
       {"kitti_calib", fuzzKittiCalib}, {"scene", fuzzScene},          {"ros_messages", fuzzRosMessages},
-      {"ros_status", fuzzRosStatus}};
+      {"ros_status", fuzzRosStatus}, {"foxglove", fuzzFoxglove}};
   return all;
 }
 
