@@ -112,8 +112,12 @@ InformationLevel levelOf(const std::string& system) {
 }
 
 // The scene as a system without 2D prompt synthesis sees it: every object named, none located.
+// Only the prompts read it: every object moves to `unmarked`, as perceive writes an object it
+// could not place.
 plan::Scene withoutMarkers(const plan::Scene& scene) {
   plan::Scene s = scene;
+  for (const auto& o : s.objects) s.unmarked.push_back({o.name, o.label});
+  s.objects.clear();
   if (s.raw.contains("objects") && s.raw["objects"].is_array())
     for (auto& o : s.raw["objects"]) o["marker_base"] = nullptr, o["marker_px"] = nullptr;
   return s;
