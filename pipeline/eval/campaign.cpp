@@ -118,8 +118,6 @@ plan::Scene withoutMarkers(const plan::Scene& scene) {
   plan::Scene s = scene;
   for (const auto& o : s.objects) s.unmarked.push_back({o.name, o.label});
   s.objects.clear();
-  if (s.raw.contains("objects") && s.raw["objects"].is_array())
-    for (auto& o : s.raw["objects"]) o["marker_base"] = nullptr, o["marker_px"] = nullptr;
   return s;
 }
 
