@@ -2,7 +2,7 @@
 // decoding (publish, service_response, status, anything else) and the executor's handling of the
 // robot's status messages (std_msgs/String JSON: approval_id, state, step_id, message) while an
 // approved three-step plan runs. Neither class has a public way to feed a frame without a
-// WebSocket server, so both classes befriend gw::link::FuzzAccess, defined here.
+// WebSocket server, so both classes befriend gw::rosbridge::FuzzAccess, defined here.
 #include <QCoreApplication>
 #include <QObject>
 #include <QPointer>
@@ -24,13 +24,13 @@
 #include <string>
 #include <vector>
 
-#include "link/rosbridge_client.h"
-#include "link/rosbridge_executor.h"
+#include "rosbridge/rosbridge_client.h"
+#include "rosbridge/rosbridge_executor.h"
 
 #include "plan/plan.h"
 #include "robot/approval.h"
 
-namespace gw::link {
+namespace gw::rosbridge {
 
 // As execute() leaves an executor once the plan was sent (the client is never connected here).
 struct FuzzAccess {
@@ -49,7 +49,7 @@ struct FuzzAccess {
   static void handleFrame(RosbridgeClient& c, const std::string& text) { c.handleFrame(text); }
 };
 
-}  // namespace gw::link
+}  // namespace gw::rosbridge
 
 namespace {
 
@@ -59,8 +59,8 @@ struct RosWorld {
   gw::plan::Plan plan;
   gw::robot::ExecutionAuthority authority;
   gw::robot::Approval approval;
-  std::unique_ptr<gw::link::RosbridgeClient> client;
-  std::unique_ptr<gw::link::RosbridgeExecutor> executor;
+  std::unique_ptr<gw::rosbridge::RosbridgeClient> client;
+  std::unique_ptr<gw::rosbridge::RosbridgeExecutor> executor;
 };
 
 RosWorld& rosWorld() {
@@ -81,8 +81,8 @@ RosWorld& rosWorld() {
     w->approval = *approval;
     w->approval.id = kRosApprovalId;
     w->authority.grant(w->approval);
-    w->client = std::make_unique<gw::link::RosbridgeClient>();
-    w->executor = std::make_unique<gw::link::RosbridgeExecutor>(*w->client, w->authority);
+    w->client = std::make_unique<gw::rosbridge::RosbridgeClient>();
+    w->executor = std::make_unique<gw::rosbridge::RosbridgeExecutor>(*w->client, w->authority);
     return w;
   }();
   return *w;
@@ -92,12 +92,12 @@ RosWorld& rosWorld() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   RosWorld& w = rosWorld();
-  gw::link::FuzzAccess::startRun(*w.executor, w.plan, kRosApprovalId, w.authority.generation());
+  gw::rosbridge::FuzzAccess::startRun(*w.executor, w.plan, kRosApprovalId, w.authority.generation());
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::size_t at = 0;
   while (at <= text.size()) {
     const std::size_t end = std::min(text.find('\n', at), text.size());
-    gw::link::FuzzAccess::handleFrame(*w.client, text.substr(at, end - at));
+    gw::rosbridge::FuzzAccess::handleFrame(*w.client, text.substr(at, end - at));
     at = end + 1;
   }
   // A status never makes the executor run a step the plan does not have.

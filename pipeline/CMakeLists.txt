@@ -19,10 +19,10 @@ endfunction()
 
 # In dependency order: a stage may link only the stages before it.
 set(GW_STAGE_FOLDERS
-  core registration sensors preprocess segmentation confidence markers perception worldgen
-  models plan prompts loop archive robot link recordings foxglove document eval)
+  core projection sensors preprocess segmentation confidence markers perception worldgen
+  models plan prompts loop archive robot rosbridge recordings foxglove document eval)
 # Stages built at -O3 (the rest at the build type's -O2).
-set(GW_HOT_STAGES registration sensors preprocess segmentation confidence markers perception)
+set(GW_HOT_STAGES projection sensors preprocess segmentation confidence markers perception)
 # Stages that may read or write cloud files through PCL's pcl_io.
 set(GW_CLOUD_FILE_STAGES sensors perception)
 foreach(_folder IN LISTS GW_STAGE_FOLDERS)

@@ -1,11 +1,11 @@
-// groundwork bench lidar: a LiDAR scan projected into the camera image (registration) and scored
+// groundwork bench lidar: a LiDAR scan projected into the camera image (projection stage) and scored
 // (the confidence map's 16-nearest-neighbour terms for every scan point drawn), one thread.
 #include "commands/bench.h"
 #include "commands/cli.h"
 
 #include "bench/timing.h"
 #include "confidence/confidence.h"
-#include "registration/projection.h"
+#include "projection/projection.h"
 #include "sensors/lidar_input.h"
 #include "sensors/scene_description.h"
 

@@ -12,8 +12,8 @@
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
 #include "core/files.h"
-#include "link/rosbridge_client.h"
-#include "link/rosbridge_executor.h"
+#include "rosbridge/rosbridge_client.h"
+#include "rosbridge/rosbridge_executor.h"
 #include "robot/approval.h"
 #include "robot/bound_plan.h"
 #include "robot/operator_keys.h"
@@ -188,13 +188,13 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
   char name[] = "groundwork";
   char* argv[] = {name, nullptr};
   QCoreApplication app(argc, argv);
-  link::RosbridgeClient client;
-  link::RosbridgeExecutorSettings settings;
+  rosbridge::RosbridgeClient client;
+  rosbridge::RosbridgeExecutorSettings settings;
   if (p.isSet("topic")) settings.topics.plan = p.value("topic").toStdString();
-  link::RosbridgeExecutor executor(client, authority, settings);
+  rosbridge::RosbridgeExecutor executor(client, authority, settings);
   int code = 1;
   bool started = false;
-  QObject::connect(&executor, &link::RosbridgeExecutor::progressed, &app,
+  QObject::connect(&executor, &rosbridge::RosbridgeExecutor::progressed, &app,
                    [&](const robot::ExecutionEvent& e) {
                      printEvent(e);
                      if (robot::isTerminal(e.kind)) {
@@ -202,12 +202,12 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
                        app.quit();
                      }
                    });
-  QObject::connect(&client, &link::RosbridgeClient::connected, &app, [&] {
+  QObject::connect(&client, &rosbridge::RosbridgeClient::connected, &app, [&] {
     if (started) return;  // never resume after a reconnect
     started = true;
     executor.execute(c.plan, c.approval.id);
   });
-  QObject::connect(&client, &link::RosbridgeClient::statusLine, &app, [](const QString& line) {
+  QObject::connect(&client, &rosbridge::RosbridgeClient::statusLine, &app, [](const QString& line) {
     std::fprintf(stderr, "rosbridge: %s\n", line.toStdString().c_str());
   });
   QTimer::singleShot(static_cast<int>(std::ceil(timeoutS * 1000)), &app, [&] {

@@ -4,8 +4,8 @@
 #include "commands/commands.h"
 
 #include "core/files.h"
-#include "registration/overlay.h"
-#include "registration/projection.h"
+#include "projection/overlay.h"
+#include "projection/projection.h"
 #include "sensors/intrinsics_io.h"
 #include "sensors/lidar_input.h"
 #include "sensors/rgbd_input.h"

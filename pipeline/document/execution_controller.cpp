@@ -45,19 +45,19 @@ Status ExecutionController::setTarget(const RobotTarget& target) {
 }
 
 void ExecutionController::connectRosbridge() {
-  client_ = std::make_unique<link::RosbridgeClient>();
-  executor_ = std::make_unique<link::RosbridgeExecutor>(*client_, authority_, target_.topics);
-  connect(executor_.get(), &link::RosbridgeExecutor::progressed, this,
+  client_ = std::make_unique<rosbridge::RosbridgeClient>();
+  executor_ = std::make_unique<rosbridge::RosbridgeExecutor>(*client_, authority_, target_.topics);
+  connect(executor_.get(), &rosbridge::RosbridgeExecutor::progressed, this,
           [this](const robot::ExecutionEvent& e) { onEvent(e); });
-  connect(client_.get(), &link::RosbridgeClient::stateChanged, this,
-          [this](link::RosbridgeClient::State s) {
-            using S = link::RosbridgeClient::State;
+  connect(client_.get(), &rosbridge::RosbridgeClient::stateChanged, this,
+          [this](rosbridge::RosbridgeClient::State s) {
+            using S = rosbridge::RosbridgeClient::State;
             emit linkStatus(s == S::Connected,
                             s == S::Connected    ? tr("connected to %1").arg(qs(target_.url))
                             : s == S::Connecting ? tr("connecting to %1 ...").arg(qs(target_.url))
                                                  : tr("not connected to %1").arg(qs(target_.url)));
           });
-  connect(client_.get(), &link::RosbridgeClient::linkLost, this, [this](const QString& why) {
+  connect(client_.get(), &rosbridge::RosbridgeClient::linkLost, this, [this](const QString& why) {
     emit linkStatus(false, tr("link to %1 lost: %2").arg(qs(target_.url), why));
   });
   client_->connectTo(QUrl(qs(target_.url)));

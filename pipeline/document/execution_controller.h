@@ -5,8 +5,8 @@
 // the arm's side refuses every further step. Qt Core only: the GUI and the tests drive it alike.
 #pragma once
 
-#include "link/rosbridge_client.h"
-#include "link/rosbridge_executor.h"
+#include "rosbridge/rosbridge_client.h"
+#include "rosbridge/rosbridge_executor.h"
 #include "document/plan_draft.h"
 #include "robot/approval.h"
 #include "robot/arm_model.h"
@@ -27,7 +27,7 @@ struct RobotTarget {
   enum class Kind { Simulated, Rosbridge };
   Kind kind = Kind::Simulated;
   std::string url = "ws://127.0.0.1:9090";  // rosbridge only
-  link::RosbridgeTopics topics;
+  rosbridge::RosbridgeTopics topics;
   robot::SimFaults faults;       // simulated arm only
   double simulationSpeed = 1.0;  // simulated seconds per wall-clock second
 };
@@ -68,8 +68,8 @@ class ExecutionController : public QObject {
   const robot::ExecutionAuthority& authority() const { return authority_; }
   // What reached the arm: steps the simulated arm started, messages the rosbridge executor sent.
   std::uint64_t simulatedStepsStarted() const { return simSteps_; }
-  const link::RosbridgeExecutor* rosbridge() const { return executor_.get(); }
-  const link::RosbridgeClient* client() const { return client_.get(); }
+  const rosbridge::RosbridgeExecutor* rosbridge() const { return executor_.get(); }
+  const rosbridge::RosbridgeClient* client() const { return client_.get(); }
   // Runs the simulated arm `seconds` further at once (tests; the GUI uses the timer).
   void advanceSimulation(double seconds);
 
@@ -85,8 +85,8 @@ class ExecutionController : public QObject {
   robot::ExecutionAuthority authority_;
   std::uint64_t grantedRevision_ = 0;
   std::unique_ptr<robot::SimulatedArm> sim_;
-  std::unique_ptr<link::RosbridgeClient> client_;
-  std::unique_ptr<link::RosbridgeExecutor> executor_;
+  std::unique_ptr<rosbridge::RosbridgeClient> client_;
+  std::unique_ptr<rosbridge::RosbridgeExecutor> executor_;
   QTimer simTimer_;
   QElapsedTimer simClock_;
   bool running_ = false;

@@ -3,5 +3,5 @@
 # recordings' codecs, its json ones by link's. QtCore and QtWebSockets only, never QtWidgets.
 gw_add_stage(foxglove
   SOURCES foxglove_protocol.cpp foxglove_client.cpp foxglove_source.cpp
-  LINKS gw_core gw_link gw_recordings Qt6::Core Qt6::WebSockets nlohmann_json::nlohmann_json)
+  LINKS gw_core gw_rosbridge gw_recordings Qt6::Core Qt6::WebSockets nlohmann_json::nlohmann_json)
 set_target_properties(gw_foxglove PROPERTIES AUTOMOC ON)

@@ -2,5 +2,5 @@
 # the outputs of `groundwork perceive`: annotated.png, confidence.png, scene.json, cloud_base.pcd.
 gw_add_stage(perception
   SOURCES perception.cpp scene_json.cpp
-  LINKS gw_core gw_registration gw_sensors gw_preprocess gw_segmentation gw_confidence gw_markers
+  LINKS gw_core gw_projection gw_sensors gw_preprocess gw_segmentation gw_confidence gw_markers
         opencv_imgcodecs pcl_io nlohmann_json::nlohmann_json)

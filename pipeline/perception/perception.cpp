@@ -2,7 +2,7 @@
 #include "perception/perception.h"
 
 #include "preprocess/preprocess.h"
-#include "registration/lookup.h"
+#include "projection/lookup.h"
 
 #include <chrono>
 #include <ctime>

@@ -28,6 +28,6 @@ find_package(ZLIB REQUIRED)
 gw_add_stage(recordings
   SOURCES bag_reader.cpp mcap_reader.cpp message_codecs.cpp recording.cpp recording_format.cpp
           recording_source.cpp
-  LINKS gw_core gw_sensors gw_link ${_gw_ros_libs} ${GW_ZSTD} ${GW_LZ4} ZLIB::ZLIB Eigen3::Eigen)
+  LINKS gw_core gw_sensors gw_rosbridge ${_gw_ros_libs} ${GW_ZSTD} ${GW_LZ4} ZLIB::ZLIB Eigen3::Eigen)
 target_include_directories(gw_recordings SYSTEM PRIVATE ${_gw_ros_includes}
                            ${GW_SENSOR_MSGS_INCLUDE} ${GW_TF2_MSGS_INCLUDE})

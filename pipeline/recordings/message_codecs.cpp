@@ -1,5 +1,5 @@
 // Sensor messages from ROS 1 serialization (roscpp_serialization with the sensor_msgs and
-// tf2_msgs types) and from ROS 2 CDR (the reader below), into the link stage's decoded forms.
+// tf2_msgs types) and from ROS 2 CDR (the reader below), into the rosbridge stage's decoded forms.
 #include "recordings/message_codecs.h"
 
 #include <ros/serialization.h>
@@ -18,7 +18,7 @@ namespace {
 
 // Sequences longer than this in one message are corrupt (the data of an image or a cloud is
 // checked against its declared size afterwards).
-constexpr std::uint32_t kMaxSequence = std::uint32_t(link::kMaxRosDataBytes);
+constexpr std::uint32_t kMaxSequence = std::uint32_t(rosbridge::kMaxRosDataBytes);
 
 template <class Message>
 Result<Message> fromRos1(const std::string& bytes, const char* type, const std::string& what) {
@@ -36,7 +36,7 @@ Result<Message> fromRos1(const std::string& bytes, const char* type, const std::
   return msg;
 }
 
-link::RosHeader headerOf(const std_msgs::Header& h) {
+rosbridge::RosHeader headerOf(const std_msgs::Header& h) {
   return {h.stamp.sec + 1e-9 * h.stamp.nsec, h.frame_id};
 }
 
@@ -122,8 +122,8 @@ class CdrReader {
   bool failed_ = false;
 };
 
-link::RosHeader cdrHeader(CdrReader& r) {
-  link::RosHeader h;
+rosbridge::RosHeader cdrHeader(CdrReader& r) {
+  rosbridge::RosHeader h;
   const auto sec = r.number<std::int32_t>();
   const auto nanosec = r.number<std::uint32_t>();
   h.stampS = sec + 1e-9 * nanosec;
@@ -137,18 +137,18 @@ Status checkEncoding(const std::string& encoding, const std::string& what) {
                    "' (accepted: cdr, ros1)");
 }
 
-Result<link::RosImage> imageFromCdr(bool compressed, const std::string& bytes,
+Result<rosbridge::RosImage> imageFromCdr(bool compressed, const std::string& bytes,
                                     const std::string& what) {
   CdrReader r(bytes, what);
   if (auto st = r.begin(); !st) return Error{st.error()};
-  link::RosHeader header = cdrHeader(r);
+  rosbridge::RosHeader header = cdrHeader(r);
   if (compressed) {
     const std::string format = r.string();
     const std::string data = r.bytes();
     if (auto st = r.status("CompressedImage"); !st) return Error{st.error()};
-    return link::compressedImageFromFields(format, data, std::move(header), what);
+    return rosbridge::compressedImageFromFields(format, data, std::move(header), what);
   }
-  link::ImageFields f;
+  rosbridge::ImageFields f;
   f.height = r.number<std::uint32_t>();
   f.width = r.number<std::uint32_t>();
   f.encoding = r.string();
@@ -156,32 +156,32 @@ Result<link::RosImage> imageFromCdr(bool compressed, const std::string& bytes,
   f.step = r.number<std::uint32_t>();
   const std::string data = r.bytes();
   if (auto st = r.status("Image"); !st) return Error{st.error()};
-  return link::imageFromFields(f, data, std::move(header), what);
+  return rosbridge::imageFromFields(f, data, std::move(header), what);
 }
 
 }  // namespace
 
-Result<link::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
+Result<rosbridge::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
                                           const std::string& bytes, const std::string& what) {
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   if (encoding == "cdr") return imageFromCdr(compressed, bytes, what);
   if (compressed) {
     auto m = fromRos1<sensor_msgs::CompressedImage>(bytes, "CompressedImage", what);
     if (!m) return Error{m.error()};
-    return link::compressedImageFromFields(m->format, bytesOf(m->data), headerOf(m->header), what);
+    return rosbridge::compressedImageFromFields(m->format, bytesOf(m->data), headerOf(m->header), what);
   }
   auto m = fromRos1<sensor_msgs::Image>(bytes, "Image", what);
   if (!m) return Error{m.error()};
-  return link::imageFromFields({m->width, m->height, m->step, m->encoding, m->is_bigendian != 0},
+  return rosbridge::imageFromFields({m->width, m->height, m->step, m->encoding, m->is_bigendian != 0},
                                bytesOf(m->data), headerOf(m->header), what);
 }
 
-Result<link::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
+Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
                                                     const std::string& bytes,
                                                     const std::string& what) {
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
-  link::CameraInfoFields f;
-  link::RosHeader header;
+  rosbridge::CameraInfoFields f;
+  rosbridge::RosHeader header;
   if (encoding == "cdr") {
     CdrReader r(bytes, what);
     if (auto st = r.begin(); !st) return Error{st.error()};
@@ -202,7 +202,7 @@ Result<link::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
     f.d = m->D;
     std::copy(m->K.begin(), m->K.end(), f.k);
   }
-  return link::cameraInfoFromFields(f, std::move(header), what);
+  return rosbridge::cameraInfoFromFields(f, std::move(header), what);
 }
 
 Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
@@ -210,7 +210,7 @@ Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   pcl::PCLPointCloud2 cloud;
   std::string data;
-  link::RosHeader header;
+  rosbridge::RosHeader header;
   if (encoding == "cdr") {
     CdrReader r(bytes, what);
     if (auto st = r.begin(); !st) return Error{st.error()};
@@ -249,7 +249,7 @@ Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
   }
   cloud.header.frame_id = header.frameId;
   cloud.header.stamp = std::uint64_t(std::max(0.0, header.stampS) * 1e6);
-  return link::checkedCloud(std::move(cloud), data, what);
+  return rosbridge::checkedCloud(std::move(cloud), data, what);
 }
 
 Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encoding,
@@ -257,7 +257,7 @@ Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encodi
                                                        const std::string& what) {
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   std::vector<Transform> out;
-  auto add = [&](link::RosHeader h, std::string child, const double t[3], const double q[4]) {
+  auto add = [&](rosbridge::RosHeader h, std::string child, const double t[3], const double q[4]) {
     Transform tf;
     tf.parent = std::move(h.frameId), tf.child = std::move(child), tf.stampS = h.stampS;
     Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
@@ -271,7 +271,7 @@ Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encodi
     if (auto st = r.begin(); !st) return Error{st.error()};
     const std::uint32_t n = r.count();
     for (std::uint32_t i = 0; i < n; ++i) {
-      link::RosHeader h = cdrHeader(r);
+      rosbridge::RosHeader h = cdrHeader(r);
       std::string child = r.string();
       double t[3], q[4];
       for (double& v : t) v = r.number<double>();

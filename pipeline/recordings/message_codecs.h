@@ -1,11 +1,11 @@
 // The sensor messages of a recording decoded from their serialized bytes: ROS 1 serialization
 // (through Debian's roscpp_serialization and the sensor_msgs / tf2_msgs types) or ROS 2 CDR
-// (read here, little- or big-endian), into the link stage's decoded forms, so that a recorded
+// (read here, little- or big-endian), into the rosbridge stage's decoded forms, so that a recorded
 // image becomes a frame exactly as a live one does.
 #pragma once
 
 #include "core/result.h"
-#include "link/ros_messages.h"
+#include "rosbridge/ros_messages.h"
 
 #include <Eigen/Geometry>
 
@@ -23,9 +23,9 @@ struct Transform {
 
 // `encoding` is "ros1" or "cdr"; `what` names the file and the record in errors.
 // Image and CompressedImage (jpeg, png) alike.
-Result<link::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
+Result<rosbridge::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
                                           const std::string& bytes, const std::string& what);
-Result<link::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
+Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
                                                     const std::string& bytes,
                                                     const std::string& what);
 // The cloud with its header's frame id and stamp (in header.stamp, microseconds as PCL keeps it).

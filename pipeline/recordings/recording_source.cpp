@@ -222,7 +222,7 @@ Result<Frame> RecordingSource::readFrame(const Plan& p) {
   };
   const RecordedTopic& main = rec_->topics()[mainTopic_];
   const std::string mainName = rec_->recordName(mainTopic_, p.main);
-  std::optional<link::RosCameraInfo> info;
+  std::optional<rosbridge::RosCameraInfo> info;
   if (p.info != kNone) {
     auto bytes = read(infoTopic_, p.info);
     if (!bytes) return Error{bytes.error()};
@@ -238,7 +238,7 @@ Result<Frame> RecordingSource::readFrame(const Plan& p) {
   if (cloudMode_) {
     auto cloud = decodeCloudMessage(main.encoding, *bytes, mainName);
     if (!cloud) return Error{cloud.error()};
-    frame = link::cloudFrame(*cloud, info ? &info->K : nullptr, mainName);
+    frame = rosbridge::cloudFrame(*cloud, info ? &info->K : nullptr, mainName);
     if (frame) frame->timestampS = cloud->header.stamp * 1e-6;
     frameId = cloud->header.frame_id;
   } else {
@@ -252,7 +252,7 @@ Result<Frame> RecordingSource::readFrame(const Plan& p) {
                                     depthTopic.kind == MessageKind::CompressedImage, *depthBytes,
                                     rec_->recordName(depthTopic_, p.depth));
     if (!depth) return Error{depth.error()};
-    frame = link::rgbdFrame(*colour, *depth, info->K, link::kRosDepthScale16U, mainName);
+    frame = rosbridge::rgbdFrame(*colour, *depth, info->K, rosbridge::kRosDepthScale16U, mainName);
     frameId = colour->header.frameId;
   }
   if (!frame) return frame;

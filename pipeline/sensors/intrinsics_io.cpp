@@ -3,7 +3,7 @@
 #include "core/numbers.h"
 
 #include "core/files.h"
-#include "registration/distortion.h"
+#include "projection/distortion.h"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>

@@ -2,8 +2,8 @@
 #include "core/numbers.h"
 
 #include "core/files.h"
-#include "registration/distortion.h"
-#include "registration/projection.h"
+#include "projection/distortion.h"
+#include "projection/projection.h"
 #include "sensors/cloud_blob.h"
 #include "sensors/intrinsics_io.h"
 #include "sensors/rgbd_input.h"

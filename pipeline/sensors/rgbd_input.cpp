@@ -1,7 +1,7 @@
 #include "sensors/rgbd_input.h"
 
-#include "registration/distortion.h"
-#include "registration/projection.h"
+#include "projection/distortion.h"
+#include "projection/projection.h"
 #include "sensors/image_decode.h"
 #include "sensors/intrinsics_io.h"
 

@@ -21,8 +21,8 @@ ui::WorkbenchSettings quietSettings() {
   return s;
 }
 
-link::RosLiveSourceSettings redwoodTopics() {
-  link::RosLiveSourceSettings topics;
+rosbridge::RosLiveSourceSettings redwoodTopics() {
+  rosbridge::RosLiveSourceSettings topics;
   topics.colourTopic = "/camera/color/image_raw";
   topics.depthTopic = "/camera/depth/image_rect_raw";
   topics.cameraInfoTopic = "/camera/color/camera_info";

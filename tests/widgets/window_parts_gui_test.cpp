@@ -7,7 +7,7 @@
 #include "settings/settings_dialog.h"
 #include "support/gui_support.h"
 #include "taskbar/task_bar.h"
-#include "workbench/dock_layout.h"
+#include "layout/dock_layout.h"
 
 #include <QAction>
 #include <QApplication>

@@ -155,7 +155,7 @@ Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
   return {};
 }
 
-bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& topics,
+bool Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
                          LiveProtocol protocol) {
   if (perceiving() || running() || execution_.running()) {
     emit message(tr("busy: wait for the loop, the perception or the execution to end"));
@@ -171,7 +171,7 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
     foxgloveClient_ = std::make_unique<foxglove::FoxgloveClient>();
     liveSource_ = std::make_unique<foxglove::FoxgloveLiveSource>(*foxgloveClient_, topics);
     // Until a frame arrives, what the server said (a topic not advertised yet) is the status.
-    connect(liveSource_.get(), &link::LiveFrameSource::statusLine, this, [this](const QString& line) {
+    connect(liveSource_.get(), &rosbridge::LiveFrameSource::statusLine, this, [this](const QString& line) {
       if (liveFrames_ == 0) setStatus(document::Component::Sensor, document::Health::Warn, line);
     });
     // No server there, or not a Foxglove one: an error until a connection succeeds.
@@ -180,14 +180,14 @@ bool Workbench::openLive(const QString& url, const link::RosLiveSourceSettings& 
         setStatus(document::Component::Sensor, document::Health::Error, why);
     });
   } else {
-    liveClient_ = std::make_unique<link::RosbridgeClient>();
-    liveSource_ = std::make_unique<link::RosLiveSource>(*liveClient_, topics);
+    liveClient_ = std::make_unique<rosbridge::RosbridgeClient>();
+    liveSource_ = std::make_unique<rosbridge::RosLiveSource>(*liveClient_, topics);
   }
   liveFrames_ = 0;
-  connect(liveSource_.get(), &link::LiveFrameSource::frameReady, this, [this] { onLiveFrame(); });
-  connect(liveSource_.get(), &link::LiveFrameSource::error, this,
+  connect(liveSource_.get(), &rosbridge::LiveFrameSource::frameReady, this, [this] { onLiveFrame(); });
+  connect(liveSource_.get(), &rosbridge::LiveFrameSource::error, this,
           [this](const QString& why) { setStatus(document::Component::Sensor, document::Health::Warn, why); });
-  connect(liveSource_.get(), &link::LiveFrameSource::linkLost, this, [this, url](const QString& why) {
+  connect(liveSource_.get(), &rosbridge::LiveFrameSource::linkLost, this, [this, url](const QString& why) {
     setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
   });
   document::OpenedInput in;

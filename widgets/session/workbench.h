@@ -7,7 +7,7 @@
 #include "document/dialogue_log.h"
 #include "document/execution_controller.h"
 #include "foxglove/foxglove_client.h"
-#include "link/ros_frame_source.h"
+#include "rosbridge/ros_frame_source.h"
 #include "plan/plan_editing.h"
 #include "document/health.h"
 #include "document/input_source.h"
@@ -65,10 +65,10 @@ class Workbench : public QObject {
   // frame whenever perception is free. The stream holds (frames are dropped and counted, never
   // queued) while the loop runs, while any step is approved and while a plan executes, so that
   // the scene under a plan never changes behind the operator's back.
-  bool openLive(const QString& url, const link::RosLiveSourceSettings& topics,
+  bool openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
                 LiveProtocol protocol = LiveProtocol::Rosbridge);
   bool live() const { return liveSource_ != nullptr; }
-  const link::LiveFrameSource* liveSource() const { return liveSource_.get(); }
+  const rosbridge::LiveFrameSource* liveSource() const { return liveSource_.get(); }
   bool perceiving() const { return perceptionThread_ != nullptr; }
   std::shared_ptr<const document::SceneState> scene() const { return scene_; }
 
@@ -145,9 +145,9 @@ class Workbench : public QObject {
   QString lastSent_;
   std::array<document::ComponentStatus, document::kComponentCount> statuses_;
   document::ExecutionController execution_;
-  std::unique_ptr<link::RosbridgeClient> liveClient_;
+  std::unique_ptr<rosbridge::RosbridgeClient> liveClient_;
   std::unique_ptr<foxglove::FoxgloveClient> foxgloveClient_;
-  std::unique_ptr<link::LiveFrameSource> liveSource_;
+  std::unique_ptr<rosbridge::LiveFrameSource> liveSource_;
   int liveFrames_ = 0;
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;

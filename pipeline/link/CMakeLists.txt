@@ -1,8 +1,0 @@
-# link: the rosbridge v2 client (JSON over Qt WebSockets) that carries approved plans to a robot
-# and live sensor topics back as a frame source. QtCore and QtWebSockets only, never QtWidgets.
-file(GLOB _link_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-gw_add_stage(link
-  SOURCES ${_link_sources}
-  LINKS gw_core gw_sensors gw_plan gw_robot Qt6::Core Qt6::WebSockets Eigen3::Eigen
-        nlohmann_json::nlohmann_json)
-set_target_properties(gw_link PROPERTIES AUTOMOC ON)

@@ -1,0 +1,37 @@
+// Live frames from ROS camera topics through rosbridge: colour + depth images paired by stamp
+// with their camera info, or PointCloud2 clouds, under the live sources' hold-and-drop policy
+// (link/live_source.h).
+#pragma once
+
+#include <QObject>
+#include <string>
+
+#include "rosbridge/live_source.h"
+#include "rosbridge/rosbridge_client.h"
+
+namespace gw::rosbridge {
+
+struct RosLiveSourceSettings : LiveTopics {
+  int throttleRateMs = 0;  // asks rosbridge to send at most one message per this interval
+};
+
+class RosLiveSource : public LiveFrameSource {
+  Q_OBJECT
+
+ public:
+  // `client` must outlive the source.
+  explicit RosLiveSource(RosbridgeClient& client, RosLiveSourceSettings settings = {},
+                         QObject* parent = nullptr);
+  ~RosLiveSource() override;
+
+  std::string describe() const override;
+  const RosLiveSourceSettings& settings() const { return settings_; }
+
+ private:
+  void onMessage(const std::string& topic, const nlohmann::json& msg);
+
+  RosbridgeClient& client_;
+  RosLiveSourceSettings settings_;
+};
+
+}  // namespace gw::rosbridge

@@ -1,0 +1,138 @@
+// A client of the rosbridge v2 protocol (JSON over WebSocket): topics, service calls, heartbeats
+// and reconnection with backoff. The executor and the live frame source talk to a robot through it.
+#pragma once
+
+#include <QElapsedTimer>
+#include <QMetaType>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+#include <QUrl>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+class QWebSocket;
+
+namespace gw::rosbridge {
+
+struct RosbridgeClientSettings {
+  int initialBackoffMs = 500;  // first reconnect delay; doubles after each failed attempt
+  int maxBackoffMs = 10000;
+  bool reconnect = true;
+  int heartbeatMs = 1000;         // a WebSocket ping this often while connected
+  int heartbeatTimeoutMs = 3000;  // no pong for this long: the link is lost
+  int serviceTimeoutMs = 5000;    // default for callService
+  // Messages above this are dropped and reported; above twice this the socket itself refuses
+  // them and the connection closes (their bytes would have to be held to skip them).
+  std::uint64_t maxMessageBytes = 64ull << 20;
+};
+
+// The outcome of one call_service: `ok` when a service_response came with result true.
+struct ServiceReply {
+  bool ok = false;
+  bool answered = false;  // a service_response arrived (false: timeout or lost connection)
+  nlohmann::json values;  // the response's values (rosbridge puts an error text here on failure)
+  std::string error;      // why not ok, one line naming the service and the server
+};
+
+class RosbridgeClient : public QObject {
+  Q_OBJECT
+
+ public:
+  enum class State { Disconnected, Connecting, Connected };
+  Q_ENUM(State)
+  using ServiceCallback = std::function<void(const ServiceReply&)>;
+
+  explicit RosbridgeClient(RosbridgeClientSettings settings = {}, QObject* parent = nullptr);
+  ~RosbridgeClient() override;
+
+  // Connects (ws://host:port) and keeps reconnecting after losses until disconnectFromServer().
+  void connectTo(const QUrl& url);
+  void disconnectFromServer();
+
+  State state() const { return state_; }
+  bool isConnected() const { return state_ == State::Connected; }
+  QUrl url() const { return url_; }
+  QString urlText() const { return url_.toString(); }
+  const RosbridgeClientSettings& settings() const { return settings_; }
+
+  // Topics stay advertised / subscribed across reconnects: they are sent again on each connect.
+  void advertise(const std::string& topic, const std::string& type);
+  void unadvertise(const std::string& topic);
+  void subscribe(const std::string& topic, const std::string& type, int throttleRateMs = 0,
+                 int queueLength = 0);
+  void unsubscribe(const std::string& topic);
+  // False (and a statusLine) when not connected: nothing is queued for later.
+  bool publish(const std::string& topic, const nlohmann::json& msg);
+  // Calls `done` exactly once, later (never inside this call): on the matching service_response,
+  // on timeout (timeoutMs < 0: the settings' default), or when the connection drops first.
+  // Returns the call's id.
+  std::string callService(const std::string& service, const nlohmann::json& args,
+                          ServiceCallback done, int timeoutMs = -1);
+
+  // For tests and the GUI's log.
+  int framesIgnored() const { return framesIgnored_; }
+  int connectAttempts() const { return connectAttempts_; }  // since the last success
+  int nextBackoffMs() const { return backoffMs_; }
+
+ signals:
+  void stateChanged(gw::rosbridge::RosbridgeClient::State state);
+  void connected();
+  void linkLost(const QString& why);
+  void reconnectScheduled(int delayMs, int attempt);
+  void topicMessage(const QString& topic, const nlohmann::json& msg);
+  void statusLine(const QString& line);
+
+ private:
+  // The fuzz harness (fuzz/fuzz_ros_status.cpp) feeds frames and sets up a run without a server.
+  friend struct FuzzAccess;
+  struct Subscription {
+    std::string type;
+    int throttleRateMs = 0, queueLength = 0;
+  };
+  struct PendingCall {
+    std::string service;
+    ServiceCallback done;
+    std::unique_ptr<QTimer> timer;
+  };
+
+  void open();
+  void onConnected();
+  void onSocketClosed();
+  void onText(const QString& text);
+  void onBinary(const QByteArray& bytes);
+  void handleFrame(const std::string& text);
+  void handleServiceResponse(const nlohmann::json& frame);
+  void onHeartbeat();
+  void loseLink(const QString& why);
+  void scheduleReconnect();
+  void failPendingCalls(const std::string& why);
+  void finishCall(const std::string& id, ServiceReply reply);
+  bool send(const nlohmann::json& frame);
+  void setState(State s);
+  void report(const QString& line);
+  void ignoreFrame(const QString& why);
+
+  RosbridgeClientSettings settings_;
+  std::unique_ptr<QWebSocket> socket_;
+  QUrl url_;
+  State state_ = State::Disconnected;
+  bool wanted_ = false;  // connectTo was called and disconnectFromServer was not
+  bool lossReported_ = false;
+  QTimer reconnectTimer_, heartbeatTimer_;
+  QElapsedTimer sinceLastPong_;
+  int backoffMs_ = 0, connectAttempts_ = 0, framesIgnored_ = 0;
+  std::uint64_t nextCallId_ = 1;
+  std::map<std::string, std::string> advertised_;  // topic -> type
+  std::map<std::string, Subscription> subscribed_;
+  std::map<std::string, PendingCall> pending_;
+};
+
+}  // namespace gw::rosbridge
+
+Q_DECLARE_METATYPE(nlohmann::json)

@@ -1,0 +1,385 @@
+// The rosbridge executor against a scripted robot on 127.0.0.1: approved plans run to the end with
+// the approval id on every message; unapproved, stale or edited plans send nothing; lost links,
+// refusals, silent robots and operator stops end the run with a stop published.
+#include "rosbridge/rosbridge_executor.h"
+
+#include <QSignalSpy>
+#include <QtTest>
+#include <memory>
+#include <vector>
+
+#include "plan/plan.h"
+#include "robot/approval.h"
+#include "support/rosbridge_test_server.h"
+
+using namespace gw;
+using rosbridge::RosbridgeClient;
+using rosbridge::RosbridgeExecutor;
+using rosbridge::RosbridgeExecutorSettings;
+using robot::ExecutionEvent;
+using Kind = robot::ExecutionEvent::Kind;
+
+namespace {
+
+plan::Plan pickAndPlace() {
+  const nlohmann::json j = {{"task_steps",
+                             {{{"step_id", "1"}, {"action", "move_to([0.40, 0.10, 0.20])"}},
+                              {{"step_id", "2"}, {"action", "grasp('mug', force=5)"}},
+                              {{"step_id", "3"}, {"action", "move_to([30cm, -20cm, 25cm])"}},
+                              {{"step_id", "4"}, {"action", "release()"}}}}};
+  auto p = plan::planFromJson(j);
+  return std::move(p.value());
+}
+
+std::string payloadApproval(const nlohmann::json& stringMsg) {
+  const auto j = nlohmann::json::parse(stringMsg.value("data", ""), nullptr, false);
+  return j.is_object() ? j.value("approval_id", "") : "";
+}
+
+// A connected client, an executor on it and the events it emits.
+struct Rig {
+  test::RosbridgeTestServer server;
+  robot::ExecutionAuthority authority;
+  std::unique_ptr<RosbridgeClient> client;
+  std::unique_ptr<RosbridgeExecutor> executor;
+  std::vector<ExecutionEvent> events;
+  plan::Plan plan = pickAndPlace();
+  robot::Approval approval;
+
+  bool start(RosbridgeExecutorSettings settings = {}) {
+    if (!server.listen()) return false;
+    rosbridge::RosbridgeClientSettings cs;
+    cs.initialBackoffMs = 50;
+    client = std::make_unique<RosbridgeClient>(cs);
+    executor = std::make_unique<RosbridgeExecutor>(*client, authority, settings);
+    QObject::connect(executor.get(), &RosbridgeExecutor::progressed,
+                     [this](const ExecutionEvent& e) { events.push_back(e); });
+    client->connectTo(server.url());
+    if (!QTest::qWaitFor([&] { return client->isConnected(); }, 5000)) return false;
+    if (!QTest::qWaitFor([&] { return server.isSubscribed("/groundwork/status"); }, 5000))
+      return false;
+    auto a = robot::makeApproval(plan, std::string(64, 'a'), "scene.json", "tester");
+    if (!a) return false;
+    approval = *a;
+    authority.grant(approval);
+    return true;
+  }
+  bool waitTerminal(int ms = 5000) {
+    return QTest::qWaitFor([&] { return !events.empty() && robot::isTerminal(events.back().kind); },
+                           ms);
+  }
+  Kind last() const { return events.empty() ? Kind::Started : events.back().kind; }
+  QString lastMessage() const {
+    return events.empty() ? QString() : QString::fromStdString(events.back().message);
+  }
+  int robotMessages() const {
+    return server.count("publish", "/groundwork/plan") +
+           server.count("publish", "/groundwork/targets") + server.count("call_service");
+  }
+};
+
+}  // namespace
+
+class RosbridgeExecutorTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void approved_plan_runs_to_finished_with_the_approval_id_on_every_message() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Finished);
+    std::vector<Kind> kinds;
+    for (const auto& e : rig.events) kinds.push_back(e.kind);
+    std::vector<Kind> expected = {Kind::Started};
+    for (int i = 0; i < 4; ++i) {
+      expected.push_back(Kind::StepStarted);
+      expected.push_back(Kind::StepDone);
+    }
+    expected.push_back(Kind::Finished);
+    QCOMPARE(kinds, expected);
+    QCOMPARE(rig.events[1].stepId, std::string("1"));
+    QCOMPARE(rig.events[7].step, 3);
+
+    const auto plans = rig.server.published("/groundwork/plan");
+    QCOMPARE(int(plans.size()), 1);
+    const auto planJson = nlohmann::json::parse(plans[0]["data"].get<std::string>());
+    QCOMPARE(planJson["approval_id"].get<std::string>(), rig.approval.id);
+    QCOMPARE(planJson["plan_sha256"].get<std::string>(), robot::planContentHash(rig.plan));
+    QCOMPARE(planJson["task_steps"].size(), std::size_t(4));
+    QCOMPARE(planJson["task_steps"][1]["action"].get<std::string>(),
+             std::string("grasp('mug', force=5)"));
+    // Each move_to carries its resolved target with its step id; other steps carry none.
+    QCOMPARE(planJson["task_steps"][0]["step_id"].get<std::string>(), std::string("1"));
+    QCOMPARE(planJson["task_steps"][0]["target"], nlohmann::json::array({0.40, 0.10, 0.20}));
+    QCOMPARE(planJson["task_steps"][2]["target"], nlohmann::json::array({0.30, -0.20, 0.25}));
+    QVERIFY(!planJson["task_steps"][1].contains("target"));
+
+    const auto targets = rig.server.published("/groundwork/targets");
+    QCOMPARE(int(targets.size()), 1);
+    QCOMPARE(targets[0]["header"]["frame_id"].get<std::string>(), std::string("base"));
+    QCOMPARE(targets[0]["poses"].size(), std::size_t(2));
+    const auto& second = targets[0]["poses"][1];
+    QCOMPARE(second["position"]["x"].get<double>(), 0.30);
+    QCOMPARE(second["position"]["y"].get<double>(), -0.20);
+    QCOMPARE(second["position"]["z"].get<double>(), 0.25);
+    QCOMPARE(second["orientation"]["x"].get<double>(), 1.0);
+    QCOMPARE(second["orientation"]["w"].get<double>(), 0.0);
+
+    // Every std_msgs/String and every service call names the approval. The PoseArray is a
+    // standard message with no field for it: it goes out right after the plan that does.
+    int checked = 0;
+    const auto& received = rig.server.received();
+    for (std::size_t i = 0; i < received.size(); ++i) {
+      const auto& f = received[i].frame;
+      if (f["op"] == "publish" && f["topic"] != "/groundwork/targets") {
+        QCOMPARE(payloadApproval(f["msg"]), rig.approval.id);
+        ++checked;
+      } else if (f["op"] == "publish") {
+        QVERIFY(i > 0 && received[i - 1].frame["topic"] == "/groundwork/plan");
+      } else if (f["op"] == "call_service") {
+        QCOMPARE(f["args"]["approval_id"].get<std::string>(), rig.approval.id);
+        ++checked;
+      }
+    }
+    QCOMPARE(checked, 2);  // the plan and the start call
+    QCOMPARE(rig.server.serviceCalls("/groundwork/start").size(), std::size_t(1));
+    QCOMPARE(rig.executor->sentCount(), std::uint64_t(3));
+    QCOMPARE(rig.executor->sent()[0].name, std::string("/groundwork/plan"));
+    QCOMPARE(rig.executor->sent()[2].op, std::string("call_service"));
+    QVERIFY(!rig.executor->isExecuting());
+  }
+
+  void nothing_is_sent_unless_the_plan_is_approved_data() {
+    QTest::addColumn<QString>("change");
+    QTest::addColumn<QString>("reason");
+    QTest::newRow("never_approved") << "never_approved"
+                                    << "nothing has been approved";
+    QTest::newRow("approval_revoked") << "revoked"
+                                      << "is stale: the scene changed";
+    QTest::newRow("plan_hash_differs") << "edited"
+                                       << "the plan changed after approval";
+    QTest::newRow("another_approval_id") << "other_id"
+                                         << "is not the one in force";
+  }
+  void nothing_is_sent_unless_the_plan_is_approved() {
+    QFETCH(QString, change);
+    QFETCH(QString, reason);
+    Rig rig;
+    QVERIFY(rig.start());
+    plan::Plan plan = rig.plan;
+    std::string id = rig.approval.id;
+    robot::ExecutionAuthority fresh;
+    std::unique_ptr<RosbridgeExecutor> unapproved;
+    if (change == "never_approved") {
+      unapproved = std::make_unique<RosbridgeExecutor>(*rig.client, fresh);
+      QObject::connect(unapproved.get(), &RosbridgeExecutor::progressed,
+                       [&](const ExecutionEvent& e) { rig.events.push_back(e); });
+    } else if (change == "revoked") {
+      rig.authority.revoke("the scene changed");
+    } else if (change == "edited") {
+      plan.steps[2].actionText = "move_to([0.30, -0.20, 0.05])";
+      plan.steps[2].parse = plan::parseAction(plan.steps[2].actionText);
+    } else {
+      id = std::string(32, 'f');
+    }
+    RosbridgeExecutor& executor = unapproved ? *unapproved : *rig.executor;
+    executor.execute(plan, id);
+    QCOMPARE(int(rig.events.size()), 1);
+    QCOMPARE(rig.last(), Kind::Refused);
+    QVERIFY2(rig.lastMessage().contains(reason), qPrintable(rig.lastMessage()));
+    QTest::qWait(200);
+    QCOMPARE(rig.robotMessages(), 0);
+    QCOMPARE(rig.server.count("publish"), 0);
+    QCOMPARE(executor.sentCount(), std::uint64_t(0));
+    QVERIFY(!executor.isExecuting());
+  }
+
+  void nothing_is_sent_while_disconnected() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.client->disconnectFromServer();
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QCOMPARE(rig.last(), Kind::Refused);
+    QVERIFY(rig.lastMessage().contains("not connected"));
+    QCOMPARE(rig.robotMessages(), 0);
+  }
+
+  void lost_link_mid_plan_is_reported_and_never_resumed() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.server.setArm(test::ArmScript::DropAfterStep, 2);
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::LinkLost);
+    QVERIFY2(rig.lastMessage().contains("was lost after step 2 was done"),
+             qPrintable(rig.lastMessage()));
+    QVERIFY(rig.lastMessage().contains(rig.server.url().toString()));
+    QVERIFY(rig.lastMessage().contains("the arm's state is unknown"));
+    QVERIFY(!rig.executor->isExecuting());
+
+    QVERIFY(QTest::qWaitFor([&] { return rig.client->isConnected(); }, 5000));
+    QVERIFY(QTest::qWaitFor([&] { return rig.server.isSubscribed("/groundwork/status"); }, 5000));
+    const std::size_t events = rig.events.size();
+    rig.server.publishStatus(rig.approval.id, "3", "running");
+    QTest::qWait(300);
+    QCOMPARE(rig.events.size(), events);  // a robot still talking about it changes nothing
+    QVERIFY(rig.executor->statusIgnored() >= 1);
+    QCOMPARE(rig.server.count("publish", "/groundwork/plan"), 1);
+    QCOMPARE(rig.server.count("call_service", "/groundwork/start"), 1);
+  }
+
+  void robot_refusing_the_plan_ends_the_run() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.server.setArm(test::ArmScript::RefusePlan);
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Refused);
+    QVERIFY2(rig.lastMessage().contains("the robot refused approval " +
+                                        QString::fromStdString(rig.approval.id)),
+             qPrintable(rig.lastMessage()));
+    QVERIFY(rig.lastMessage().contains("outside the workspace"));
+  }
+
+  void slow_acknowledgement_stops_the_run_and_publishes_a_stop() {
+    Rig rig;
+    RosbridgeExecutorSettings settings;
+    settings.ackTimeoutMs = 200;
+    QVERIFY(rig.start(settings));
+    rig.server.setArm(test::ArmScript::SlowAck);
+    rig.server.slowAckMs = 2000;
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Stopped);
+    QVERIFY2(rig.lastMessage().contains("no acknowledgement from the robot"),
+             qPrintable(rig.lastMessage()));
+    QTRY_COMPARE(rig.server.count("publish", "/groundwork/stop"), 1);
+    const auto stop = rig.server.published("/groundwork/stop")[0];
+    QCOMPARE(payloadApproval(stop), rig.approval.id);
+    QVERIFY(stop["data"].get<std::string>().find("\"command\":\"stop\"") != std::string::npos);
+    QTRY_COMPARE(rig.server.count("call_service", "/groundwork/stop_execution"), 1);
+  }
+
+  void robot_that_does_not_start_is_not_run_data() {
+    QTest::addColumn<int>("script");
+    QTest::addColumn<QString>("reason");
+    QTest::newRow("no_services") << int(test::ArmScript::NoServices) << "does not exist";
+    QTest::newRow("start_call_times_out")
+        << int(test::ArmScript::IgnoreCalls) << "no answer from service /groundwork/start";
+  }
+  void robot_that_does_not_start_is_not_run() {
+    QFETCH(int, script);
+    QFETCH(QString, reason);
+    Rig rig;
+    RosbridgeExecutorSettings settings;
+    settings.serviceTimeoutMs = 200;
+    QVERIFY(rig.start(settings));
+    rig.server.setArm(test::ArmScript(script));
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Stopped);
+    QVERIFY2(rig.lastMessage().contains("did not start"), qPrintable(rig.lastMessage()));
+    QVERIFY2(rig.lastMessage().contains(reason), qPrintable(rig.lastMessage()));
+    for (const auto& e : rig.events) QVERIFY(e.kind != Kind::Started);
+    QTRY_COMPARE(rig.server.count("publish", "/groundwork/stop"), 1);
+  }
+
+  void without_services_the_robot_runs_the_plan_it_receives() {
+    Rig rig;
+    RosbridgeExecutorSettings settings;
+    settings.useServices = false;
+    QVERIFY(rig.start(settings));
+    rig.server.setArm(test::ArmScript::NoServices);
+    rig.server.setStartOnPlan(true);
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Finished);
+    QCOMPARE(rig.server.count("call_service"), 0);
+  }
+
+  void stop_publishes_a_stop_at_once_data() {
+    QTest::addColumn<bool>("running");
+    QTest::newRow("while_running") << true;
+    QTest::newRow("while_idle") << false;
+  }
+  void stop_publishes_a_stop_at_once() {
+    QFETCH(bool, running);
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.server.stepMs = 300;
+    if (running) {
+      rig.executor->execute(rig.plan, rig.approval.id);
+      QVERIFY(QTest::qWaitFor([&] { return rig.last() == Kind::StepStarted; }, 5000));
+    }
+    const std::uint64_t before = rig.executor->sentCount();
+    rig.executor->stop();
+    // Sent before stop() returns, not on a later turn of the event loop.
+    QCOMPARE(rig.executor->sentCount(), before + 2);
+    QCOMPARE(rig.executor->sent()[rig.executor->sent().size() - 2].name,
+             std::string("/groundwork/stop"));
+    QCOMPARE(rig.executor->sent().back().name, std::string("/groundwork/stop_execution"));
+    QTRY_COMPARE(rig.server.count("publish", "/groundwork/stop"), 1);
+    QCOMPARE(payloadApproval(rig.server.published("/groundwork/stop")[0]), rig.approval.id);
+    QTRY_COMPARE(rig.server.stopsReceived(), 2);  // the topic and the service
+    QCOMPARE(rig.last() == Kind::Stopped, running);
+    QVERIFY(!rig.executor->isExecuting());
+    const std::size_t events = rig.events.size();
+    QTest::qWait(400);
+    QCOMPARE(rig.events.size(), events);
+  }
+
+  void approval_going_stale_mid_run_sends_a_stop() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.server.stepMs = 100;
+    QObject::connect(rig.executor.get(), &RosbridgeExecutor::progressed, [&](const ExecutionEvent& e) {
+      if (e.kind == Kind::StepDone && e.step == 0) rig.authority.revoke("a marker was moved");
+    });
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Stopped);
+    QVERIFY2(
+        rig.lastMessage().contains("stale") && rig.lastMessage().contains("a marker was moved"),
+        qPrintable(rig.lastMessage()));
+    QTRY_COMPARE(rig.server.count("publish", "/groundwork/stop"), 1);
+    for (const auto& e : rig.events) QVERIFY(!(e.kind == Kind::StepStarted && e.step > 1));
+  }
+
+  void status_for_another_approval_is_ignored() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.server.stepMs = 60;
+    QSignalSpy lines(rig.executor.get(), &RosbridgeExecutor::statusLine);
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(QTest::qWaitFor([&] { return rig.last() == Kind::StepStarted; }, 5000));
+    rig.server.publishStatus(std::string(32, 'e'), "1", "failed", "not ours");
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Finished);
+    QCOMPARE(rig.executor->statusIgnored(), 1);
+    bool reported = false;
+    for (const auto& l : lines)
+      reported = reported || l[0].toString().contains("ignored a status for approval eeee");
+    QVERIFY(reported);
+  }
+
+  void a_second_plan_is_refused_while_one_runs() {
+    Rig rig;
+    QVERIFY(rig.start());
+    rig.server.stepMs = 200;
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QVERIFY(rig.executor->isExecuting());
+    rig.executor->execute(rig.plan, rig.approval.id);
+    QCOMPARE(rig.last(), Kind::Refused);
+    QVERIFY(rig.lastMessage().contains("still running"));
+    QVERIFY(rig.executor->isExecuting());
+    QTRY_COMPARE(rig.server.count("call_service", "/groundwork/start"), 1);
+    QTest::qWait(100);
+    QCOMPARE(rig.server.count("publish", "/groundwork/plan"), 1);
+    rig.executor->stop();
+  }
+};
+
+QTEST_GUILESS_MAIN(RosbridgeExecutorTest)
+#include "rosbridge_executor_test.moc"
