@@ -2,7 +2,7 @@
 
 #include "core/json_limits.h"
 #include "models/answer.h"
-#include "models/base64.h"
+#include "core/encoding.h"
 #include "models/json_schema.h"
 #include "models/openai_backend.h"
 #include "models/reply_fields.h"

@@ -3,7 +3,7 @@
 #include "core/files.h"
 #include "core/json_limits.h"
 #include "models/answer.h"
-#include "models/base64.h"
+#include "core/encoding.h"
 #include "models/reply_fields.h"
 
 #include <cstdio>

@@ -1,12 +1,12 @@
 #include "rosbridge/ros_messages.h"
 
-#include <QByteArray>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
+#include "core/encoding.h"
 #include "projection/distortion.h"
 #include "projection/projection.h"
 #include "sensors/cloud_blob.h"
@@ -139,11 +139,9 @@ Result<std::string> decodeByteField(const json& msg, const char* key, const std:
     if (text.size() / 4 * 3 > maxBytes + 3)
       return makeError(topic + ": \"" + key + "\" holds more than " + std::to_string(maxBytes) +
                        " bytes");
-    const auto decoded =
-        QByteArray::fromBase64Encoding(QByteArray::fromRawData(text.data(), qsizetype(text.size())),
-                                       QByteArray::AbortOnBase64DecodingErrors);
+    auto decoded = base64Decode(text);
     if (!decoded) return makeError(topic + ": \"" + key + "\" is not valid base64 text");
-    return std::string(decoded.decoded.constData(), std::size_t(decoded.decoded.size()));
+    return std::move(*decoded);
   }
   if (!field.is_array())
     return makeError(topic + ": \"" + key + "\" is neither base64 text nor an array of bytes");
@@ -498,9 +496,7 @@ json encodeHeader(double stampS, const std::string& frameId) {
 namespace {
 
 std::string base64(const void* data, std::size_t size) {
-  const QByteArray b64 =
-      QByteArray::fromRawData(static_cast<const char*>(data), qsizetype(size)).toBase64();
-  return std::string(b64.constData(), std::size_t(b64.size()));
+  return base64Encode(std::string_view(static_cast<const char*>(data), size));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The Ollama native client against a scripted local server: the /api/chat body (raw base64
 // images, the schema in "format"), plain and line-delimited streamed replies cut at every byte,
 // and Ollama's own error replies.
-#include "models/base64.h"
+#include "core/encoding.h"
 #include "models/ollama_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/scripted_server.h"

@@ -1,7 +1,7 @@
 // The OpenAI-compatible client against a scripted local server: answers in every wrapping, bad
 // answers classed, image parts and structured output in the request, streaming split at every
 // byte, fallbacks, environment settings, and the API key kept out of everything but the header.
-#include "models/base64.h"
+#include "core/encoding.h"
 #include "models/openai_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/scripted_server.h"

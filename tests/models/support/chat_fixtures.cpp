@@ -1,7 +1,7 @@
 #include "support/chat_fixtures.h"
 
 #include "core/files.h"
-#include "models/base64.h"
+#include "core/encoding.h"
 
 namespace gw::test {
 
