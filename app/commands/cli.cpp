@@ -192,14 +192,6 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
   return result;
 }
 
-std::unique_ptr<Segmenter> makeSegmenter(const LoadedInput& input) {
-  const std::string& masks = input.masksPath;
-  if (masks.size() > 4 && masks.compare(masks.size() - 4, 4, ".txt") == 0)
-    return std::make_unique<KittiLabelSegmenter>(masks);
-  if (!masks.empty()) return std::make_unique<MaskFileSegmenter>(masks, input.naming);
-  return std::make_unique<TabletopSegmenter>(TabletopParams{}, input.naming);
-}
-
 std::vector<const Frame*> historyPointers(const LoadedInput& input) {
   std::vector<const Frame*> out;
   for (const auto& f : input.history) out.push_back(&f);

@@ -55,9 +55,6 @@ struct InputError {
 };
 std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& parser);
 
-// The mask-file segmenter when masks are named, else the built-in tabletop segmenter.
-std::unique_ptr<Segmenter> makeSegmenter(const LoadedInput& input);
-
 std::vector<const Frame*> historyPointers(const LoadedInput& input);
 
 }  // namespace gw::app

@@ -3,6 +3,7 @@
 #include "core/numbers.h"
 #include "commands/commands.h"
 
+#include "document/input_source.h"
 #include "perception/perception.h"
 
 #include <cstdio>
@@ -45,7 +46,7 @@ int runPerceive(int argc, char** argv) {
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
-  auto segmenter = makeSegmenter(input);
+  auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
   const std::vector<const Frame*> history = historyPointers(input);
   auto result = runPerception(input.frame, history, *segmenter, options);
   if (!result) return fail(result.error());

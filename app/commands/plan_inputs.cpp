@@ -5,6 +5,7 @@
 #include "commands/cli.h"
 #include "core/json_limits.h"
 #include "core/files.h"
+#include "document/input_source.h"
 #include "perception/perception.h"
 
 #include <QStringList>
@@ -29,7 +30,7 @@ Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& p
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return makeError(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
-  auto segmenter = makeSegmenter(input);
+  auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
   auto result = runPerception(input.frame, historyPointers(input), *segmenter, PerceptionOptions{});
   if (!result) return makeError(path + ": perceiving the scene description failed: " + result.error());
   if (auto st = writePerceptionOutputs(*result, perceiveDir); !st) return Error{st.error()};

@@ -45,11 +45,10 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const Forma
   return in;
 }
 
-std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input) {
-  const std::string& masks = input.masksPath;
-  if (lowerExtension(masks) == ".txt") return std::make_unique<KittiLabelSegmenter>(masks);
-  if (!masks.empty()) return std::make_unique<MaskFileSegmenter>(masks, input.naming);
-  return std::make_unique<TabletopSegmenter>(TabletopParams{}, input.naming);
+std::unique_ptr<Segmenter> makeSegmenter(const std::string& masksPath, const ObjectNaming& naming) {
+  if (lowerExtension(masksPath) == ".txt") return std::make_unique<KittiLabelSegmenter>(masksPath);
+  if (!masksPath.empty()) return std::make_unique<MaskFileSegmenter>(masksPath, naming);
+  return std::make_unique<TabletopSegmenter>(TabletopParams{}, naming);
 }
 
 Result<Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {

@@ -67,8 +67,13 @@ Result<std::string> classifyInput(const std::vector<std::string>& paths);
 Result<OpenedInput> openInput(const std::vector<std::string>& paths,
                               const FormatOptions& options = {});
 
-// The mask-file or KITTI-label segmenter when masks are named, else the tabletop segmenter.
-std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input);
+// The segmenter for an input, the one choice the workbench and every command make: KITTI's
+// label_2.txt, else the mask file (label PNG, COCO JSON, folder of PNGs) when masks are named,
+// else the built-in tabletop segmenter.
+std::unique_ptr<Segmenter> makeSegmenter(const std::string& masksPath, const ObjectNaming& naming);
+inline std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input) {
+  return makeSegmenter(input.masksPath, input.naming);
+}
 
 // A frame in which the segmenter finds no object is still worth showing: this one answers with
 // no objects when the inner segmenter fails, and keeps the inner one's reason.
