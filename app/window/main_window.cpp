@@ -159,7 +159,7 @@ void MainWindow::openLiveStream() {
       this, tr("Open live stream"),
       tr("rosbridge server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
       QString::fromStdString(workbench_->settings().rosbridgeUrl), &ok);
-  if (ok) workbench_->openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{});
+  if (ok) (void)workbench_->openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{});
 }
 
 // The same camera topics from a Foxglove WebSocket server (foxglove_bridge's default port 8765):
@@ -170,7 +170,7 @@ void MainWindow::openFoxgloveStream() {
       this, tr("Open live stream"),
       tr("Foxglove WebSocket server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
       QStringLiteral("ws://127.0.0.1:8765"), &ok);
-  if (ok) workbench_->openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{}, ui::LiveProtocol::Foxglove);
+  if (ok) (void)workbench_->openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{}, ui::LiveProtocol::Foxglove);
 }
 
 void MainWindow::openSettings() {

@@ -1,12 +1,13 @@
 # document: the workbench's document and its rules, Qt Core only (no widgets, no GUI, no VTK): the
-# opened input and its frames, the perceived scene state, the plan draft (the one place that
-# decides whether a plan may be sent), the dialogue log, the 3D view's geometry, one loop run as a
-# job, the execution controller holding the approval authority, and the component statuses.
+# opened input and its frames, the live input and its hold policy, the perceived scene state, the
+# plan draft (the one place that decides whether a plan may be sent), the dialogue log, the 3D
+# view's geometry, one loop run as a job, the execution controller holding the approval
+# authority, and the component statuses.
 # widgets/ draws these; the tests drive them without a display.
 gw_add_stage(document
   SOURCES colour_scale.cpp dialogue_log.cpp execution_controller.cpp input_source.cpp loop_job.cpp
-          outbox.cpp plan_draft.cpp prompt_image.cpp scene_geometry.cpp scene_state.cpp
+          live_input.cpp outbox.cpp plan_draft.cpp prompt_image.cpp scene_geometry.cpp scene_state.cpp
   LINKS gw_core gw_sensors gw_segmentation gw_perception gw_models gw_prompts gw_plan gw_loop
-        gw_archive gw_robot gw_rosbridge gw_recordings Qt6::Core opencv_imgcodecs Eigen3::Eigen
-        nlohmann_json::nlohmann_json)
+        gw_archive gw_robot gw_rosbridge gw_recordings gw_foxglove Qt6::Core opencv_imgcodecs
+        Eigen3::Eigen nlohmann_json::nlohmann_json)
 set_target_properties(gw_document PROPERTIES AUTOMOC ON)

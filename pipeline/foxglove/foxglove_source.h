@@ -2,7 +2,7 @@
 // protocol): the channels of the asked topics are subscribed as soon as they are advertised,
 // their messages (cdr, ros1 or json encoded sensor_msgs Image, CompressedImage, CameraInfo,
 // PointCloud2) decoded as recordings' and rosbridge's are, and made into frames under the live
-// sources' pairing and hold-and-drop policy (link/live_source.h).
+// sources' pairing and hold-and-drop policy (rosbridge/live_source.h).
 #pragma once
 
 #include "foxglove/foxglove_client.h"

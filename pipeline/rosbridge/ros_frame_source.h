@@ -1,6 +1,6 @@
 // Live frames from ROS camera topics through rosbridge: colour + depth images paired by stamp
 // with their camera info, or PointCloud2 clouds, under the live sources' hold-and-drop policy
-// (link/live_source.h).
+// (rosbridge/live_source.h).
 #pragma once
 
 #include <QObject>

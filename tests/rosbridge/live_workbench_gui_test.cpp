@@ -57,7 +57,9 @@ class LiveWorkbenchTest : public QObject {
     QVERIFY(wb.editing().approve(0));
     const auto held = wb.scene();
     for (int i = 0; i < 5; ++i) server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 2.0 + i, "camera"));
-    QTest::qWait(1500);
+    // All five have arrived (decoding them takes a while on a loaded machine), then a moment more.
+    QVERIFY(QTest::qWaitFor([&] { return wb.liveSource()->framesReceived() >= 6; }, 60000));
+    QTest::qWait(300);
     QCOMPARE(wb.scene(), held);
     QVERIFY(!wb.perceiving());
     QVERIFY2(wb.liveSource()->framesDropped() >= 3,

@@ -44,16 +44,21 @@ class SceneEditCommand : public QUndoCommand {
 }  // namespace
 
 Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
-    : QObject(parent), settings_(std::move(settings)) {
+    : QObject(parent), settings_(std::move(settings)), live_([this] { return perceiving() || liveHolds(); }) {
   statuses_[static_cast<std::size_t>(document::Component::Sensor)] = {document::Health::Warn, tr("no input open")};
   statuses_[static_cast<std::size_t>(document::Component::Supervisor)] = {document::Health::Ok, tr("idle")};
   statuses_[static_cast<std::size_t>(document::Component::Robot)] = {document::Health::Warn, tr("no robot target yet")};
   modelStatusFromSettings();
   connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
     execution_.draftChanged(draft());
-    resumeLive();
+    live_.resume();
   });
-  connect(&execution_, &document::ExecutionController::runningChanged, this, [this](bool) { resumeLive(); });
+  connect(&execution_, &document::ExecutionController::runningChanged, this, [this](bool) { live_.resume(); });
+  connect(&live_, &document::LiveInput::frameTaken, this,
+          [this](const Frame& frame, const QString& description) { onLiveFrame(frame, description); });
+  connect(&live_, &document::LiveInput::status, this, [this](document::Health h, const QString& reason) {
+    setStatus(document::Component::Sensor, h, reason);
+  });
   connect(&execution_, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     if (!execution_.running()) setStatus(document::Component::Robot, ok ? document::Health::Ok : document::Health::Warn, text);
   });
@@ -135,7 +140,7 @@ Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
   if (perceiving() || running()) {
     return refuse(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
   }
-  closeLive();
+  live_.close();
   std::vector<std::string> list;
   for (const auto& p : paths) list.push_back(p.toStdString());
   FormatOptions options;
@@ -155,61 +160,21 @@ Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
   return {};
 }
 
-bool Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
-                         LiveProtocol protocol) {
-  if (perceiving() || running() || execution_.running()) {
-    emit message(tr("busy: wait for the loop, the perception or the execution to end"));
-    return false;
+Status Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
+                           LiveProtocol protocol) {
+  if (perceiving() || running() || execution_.running())
+    return refuse(tr("busy: wait for the loop, the perception or the execution to end"));
+  if (auto st = live_.open(url, topics, protocol); !st) {
+    setStatus(document::Component::Sensor, document::Health::Error, qs(st.error()));
+    return st;
   }
-  const QUrl u(url);
-  if (!u.isValid() || (u.scheme() != QStringLiteral("ws") && u.scheme() != QStringLiteral("wss"))) {
-    setStatus(document::Component::Sensor, document::Health::Error, tr("live stream: expected ws://HOST:PORT, got '%1'").arg(url));
-    return false;
-  }
-  closeLive();
-  if (protocol == LiveProtocol::Foxglove) {
-    foxgloveClient_ = std::make_unique<foxglove::FoxgloveClient>();
-    liveSource_ = std::make_unique<foxglove::FoxgloveLiveSource>(*foxgloveClient_, topics);
-    // Until a frame arrives, what the server said (a topic not advertised yet) is the status.
-    connect(liveSource_.get(), &rosbridge::LiveFrameSource::statusLine, this, [this](const QString& line) {
-      if (liveFrames_ == 0) setStatus(document::Component::Sensor, document::Health::Warn, line);
-    });
-    // No server there, or not a Foxglove one: an error until a connection succeeds.
-    connect(foxgloveClient_.get(), &foxglove::FoxgloveClient::error, this, [this](const QString& why) {
-      if (foxgloveClient_ && !foxgloveClient_->isConnected())
-        setStatus(document::Component::Sensor, document::Health::Error, why);
-    });
-  } else {
-    liveClient_ = std::make_unique<rosbridge::RosbridgeClient>();
-    liveSource_ = std::make_unique<rosbridge::RosLiveSource>(*liveClient_, topics);
-  }
-  liveFrames_ = 0;
-  connect(liveSource_.get(), &rosbridge::LiveFrameSource::frameReady, this, [this] { onLiveFrame(); });
-  connect(liveSource_.get(), &rosbridge::LiveFrameSource::error, this,
-          [this](const QString& why) { setStatus(document::Component::Sensor, document::Health::Warn, why); });
-  connect(liveSource_.get(), &rosbridge::LiveFrameSource::linkLost, this, [this, url](const QString& why) {
-    setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url, why));
-  });
   document::OpenedInput in;
   in.kind = document::kLiveKind;
   in.paths = {url.toStdString()};
   input_ = std::move(in);
   frameIndex_ = -1;
-  setStatus(document::Component::Sensor, document::Health::Warn, tr("live stream %1: waiting for the first frame").arg(url));
-  if (foxgloveClient_)
-    foxgloveClient_->connectTo(u);
-  else
-    liveClient_->connectTo(u);
   emit inputOpened(url);
-  return true;
-}
-
-void Workbench::closeLive() {
-  liveSource_.reset();
-  if (liveClient_) liveClient_->disconnectFromServer();
-  liveClient_.reset();
-  if (foxgloveClient_) foxgloveClient_->disconnectFromServer();
-  foxgloveClient_.reset();
+  return {};
 }
 
 Status Workbench::refuse(const QString& why) {
@@ -225,24 +190,9 @@ bool Workbench::liveHolds() const {
   return false;
 }
 
-void Workbench::resumeLive() {
-  if (liveSource_ && !perceiving() && !liveHolds()) liveSource_->setBusy(false);
-}
-
-void Workbench::onLiveFrame() {
-  if (!liveSource_ || !input_ || input_->kind != document::kLiveKind) return;
-  if (perceiving() || liveHolds()) {
-    liveSource_->setBusy(true);  // the newest frame waits; older ones are dropped and counted
-    return;
-  }
-  auto frame = liveSource_->frame(0);
-  if (!frame) return;
-  liveSource_->setBusy(true);
-  ++liveFrames_;
-  input_->source = std::make_shared<document::SnapshotSource>(
-      std::move(frame).value(),
-      "live " + input_->paths.front() + ", frame " + std::to_string(liveFrames_) + " (" +
-          std::to_string(liveSource_->framesDropped()) + " dropped)");
+void Workbench::onLiveFrame(const Frame& frame, const QString& description) {
+  if (!input_ || input_->kind != document::kLiveKind) return;
+  input_->source = std::make_shared<document::SnapshotSource>(frame, description.toStdString());
   startPerception(0);
 }
 
@@ -267,7 +217,7 @@ void Workbench::startPerception(int index) {
 void Workbench::finishPerception(int index, Result<std::shared_ptr<document::SceneState>> result) {
   if (perceptionThread_) perceptionThread_->wait();
   perceptionThread_ = nullptr;
-  if (liveSource_) QTimer::singleShot(0, this, [this] { resumeLive(); });
+  if (live_.isOpen()) QTimer::singleShot(0, this, [this] { live_.resume(); });
   emit busyChanged(running());
   if (!result) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(result.error()));

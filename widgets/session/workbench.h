@@ -6,12 +6,11 @@
 
 #include "document/dialogue_log.h"
 #include "document/execution_controller.h"
-#include "foxglove/foxglove_client.h"
-#include "rosbridge/ros_frame_source.h"
-#include "plan/plan_editing.h"
 #include "document/health.h"
 #include "document/input_source.h"
+#include "document/live_input.h"
 #include "document/scene_state.h"
+#include "plan/plan_editing.h"
 #include "session/workbench_settings.h"
 
 #include <QObject>
@@ -28,9 +27,7 @@ class QThread;
 
 namespace gw::ui {
 
-// What carries a live stream: a rosbridge v2 server, or a Foxglove WebSocket server
-// (foxglove_bridge).
-enum class LiveProtocol { Rosbridge, Foxglove };
+using document::LiveProtocol;
 
 // Where a plan step leads back to: its marker, its target point and the dialogue entry.
 struct StepTrace {
@@ -61,14 +58,14 @@ class Workbench : public QObject {
   double frameRateHz() const;
   bool showFrame(int index);  // perceives frame `index` of the opened input
   // Subscribes to camera (or point cloud) topics on a rosbridge or Foxglove server (the Foxglove
-  // channels of those topics, once advertised) and perceives the newest
-  // frame whenever perception is free. The stream holds (frames are dropped and counted, never
-  // queued) while the loop runs, while any step is approved and while a plan executes, so that
-  // the scene under a plan never changes behind the operator's back.
-  bool openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
-                LiveProtocol protocol = LiveProtocol::Rosbridge);
-  bool live() const { return liveSource_ != nullptr; }
-  const rosbridge::LiveFrameSource* liveSource() const { return liveSource_.get(); }
+  // channels of those topics, once advertised) and perceives the newest frame whenever
+  // perception is free (document/live_input.h). The stream holds (frames are dropped and
+  // counted, never queued) while the loop runs, while any step is approved and while a plan
+  // executes, so that the scene under a plan never changes behind the operator's back.
+  Status openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
+                  LiveProtocol protocol = LiveProtocol::Rosbridge);
+  bool live() const { return live_.isOpen(); }
+  const rosbridge::LiveFrameSource* liveSource() const { return live_.source(); }
   bool perceiving() const { return perceptionThread_ != nullptr; }
   std::shared_ptr<const document::SceneState> scene() const { return scene_; }
 
@@ -145,10 +142,7 @@ class Workbench : public QObject {
   QString lastSent_;
   std::array<document::ComponentStatus, document::kComponentCount> statuses_;
   document::ExecutionController execution_;
-  std::unique_ptr<rosbridge::RosbridgeClient> liveClient_;
-  std::unique_ptr<foxglove::FoxgloveClient> foxgloveClient_;
-  std::unique_ptr<rosbridge::LiveFrameSource> liveSource_;
-  int liveFrames_ = 0;
+  document::LiveInput live_;
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<CancelFlag> cancel_;
@@ -163,10 +157,8 @@ class Workbench : public QObject {
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();
   void applyRobotTarget();
-  void onLiveFrame();
+  void onLiveFrame(const Frame& frame, const QString& description);
   bool liveHolds() const;
-  void resumeLive();  // lets the newest live frame through once nothing holds the stream
-  void closeLive();
   void onExecutionEvent(const robot::ExecutionEvent& e);
   void applyPendingSession();
   Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
