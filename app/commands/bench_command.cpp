@@ -13,10 +13,14 @@ int runBench(int argc, char** argv) {
   if (what == "perceive") return benchPerceive(argc - 1, argv + 1);
   if (what == "lidar") return benchLidar(argc - 1, argv + 1);
   if (what == "loop") return benchLoop(argc - 1, argv + 1);
+  if (what == "live") return benchLive(argc - 1, argv + 1);
+  if (what == "view") return benchView(argc - 1, argv + 1);
   std::fprintf(stderr,
                "usage: groundwork bench perceive --pcd FILE [--peers] [--repeats N] [--out FILE]\n"
                "       groundwork bench lidar --bin FILE (--calib FILE --image FILE | --scene FILE)\n"
-               "       groundwork bench loop [--iterations N] [--image-format png|jpeg]\n");
+               "       groundwork bench loop [--iterations N] [--image-format png|jpeg]\n"
+               "       groundwork bench live [--pcd FILE] [--rate HZ] [--seconds S]\n"
+               "       groundwork bench view [--pcd FILE] [--points N] [--size WxH] [--frames N]\n");
   return 2;
 }
 

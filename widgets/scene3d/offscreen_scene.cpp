@@ -405,6 +405,20 @@ QImage OffscreenScene::render(int width, int height) {
   return out;
 }
 
+std::string OffscreenScene::rendererName() const {
+  Impl& d = *impl_;
+  if (d.width <= 0) return {};
+  const char* report = d.window->ReportCapabilities();
+  const std::string text = report ? report : "";
+  const std::string key = "OpenGL renderer string:";
+  const auto at = text.find(key);
+  if (at == std::string::npos) return {};
+  auto begin = text.find_first_not_of(' ', at + key.size());
+  const auto end = text.find('\n', at);
+  if (begin == std::string::npos || begin > end) return {};
+  return text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+
 std::optional<QPointF> OffscreenScene::project(const Eigen::Vector3d& p) const {
   Impl& d = *impl_;
   if (d.width <= 0 || !p.allFinite()) return std::nullopt;

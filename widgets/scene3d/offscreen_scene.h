@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace gw::ui {
 
@@ -63,6 +64,9 @@ class OffscreenScene {
 
   SceneCounts counts() const;
   CameraPose camera() const;
+  // The OpenGL renderer that draws (for example "llvmpipe (LLVM 15.0.6, 256 bits)"); empty before
+  // the first render.
+  std::string rendererName() const;
 
  private:
   struct Impl;

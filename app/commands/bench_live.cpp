@@ -1,0 +1,267 @@
+// groundwork bench live: the workbench on a live rosbridge stream at sensor rate. A rosbridge v2
+// peer in this process, on its own thread (a QWebSocketServer on 127.0.0.1), publishes the colour
+// and depth images (16UC1, mm) and the camera info of an organized PCD's frame at --rate Hz, each
+// with its own stamp; the workbench (widgets/session/workbench.h, the same object the window
+// drives) subscribes through its live input, perceives the newest frame whenever perception is
+// free and drops the rest (document/live_input.h). Printed: the rate published and perceived,
+// frames dropped, and publish-to-markers latency (the publish call to the workbench holding the
+// perceived scene with its markers), median and 95th percentile. Wall time: several threads work.
+#include "commands/bench.h"
+#include "commands/cli.h"
+
+#include "bench/timing.h"
+#include "rosbridge/ros_messages.h"
+#include "sensors/pcd_input.h"
+#include "session/workbench.h"
+
+#include <QCoreApplication>
+#include <QHostAddress>
+#include <QTemporaryDir>
+#include <QThread>
+#include <QTimer>
+#include <QWebSocket>
+#include <QWebSocketServer>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace gw::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Frame k carries the stamp kStampBase + k seconds (always 7 digits, k < 9,000,000), so a
+// perceived scene's stamp names the publish it came from.
+constexpr double kStampBase = 1000000;
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+// The peer: answers subscriptions and, once the colour topic is subscribed, publishes the three
+// topics every tick. Lives on its own thread. Each topic's publish frame is written as text once;
+// a tick only rewrites the 7 digits of its stamp's seconds, so the peer itself keeps up with the
+// rate and what is measured is the workbench's side.
+class Publisher : public QObject {
+ public:
+  Publisher(const std::vector<std::pair<std::string, nlohmann::json>>& topics, double rateHz, int frames,
+            std::vector<std::atomic<std::int64_t>>& sentNs)
+      : rateHz_(rateHz), frames_(frames), sentNs_(sentNs) {
+    for (const auto& [topic, msg] : topics) {
+      nlohmann::json m = msg;
+      m["header"] = rosbridge::encodeHeader(kStampBase, "camera_color_optical_frame");
+      const nlohmann::json frame = {{"op", "publish"}, {"topic", topic}, {"msg", m}};
+      Message out;
+      out.text = QString::fromStdString(frame.dump());
+      out.stampAt = out.text.indexOf(QStringLiteral("\"sec\":%1").arg(qlonglong(kStampBase)));
+      if (out.stampAt >= 0) out.stampAt += 6;  // past "sec":
+      messages_.push_back(std::move(out));
+    }
+  }
+
+  quint16 start() {  // on the publisher's thread
+    server_ = std::make_unique<QWebSocketServer>(QStringLiteral("bench"), QWebSocketServer::NonSecureMode);
+    if (!server_->listen(QHostAddress::LocalHost, 0)) return 0;
+    connect(server_.get(), &QWebSocketServer::newConnection, this, [this] {
+      while (QWebSocket* s = server_->nextPendingConnection()) {
+        client_ = s;
+        connect(s, &QWebSocket::textMessageReceived, this, [this](const QString& text) { onText(text); });
+      }
+    });
+    timer_ = std::make_unique<QTimer>();
+    timer_->setTimerType(Qt::PreciseTimer);
+    connect(timer_.get(), &QTimer::timeout, this, [this] { tick(); });
+    return server_->serverPort();
+  }
+  void stop() {  // on the publisher's thread
+    if (timer_) timer_->stop();
+    if (server_) server_->close();
+    timer_.reset();
+    server_.reset();
+  }
+  int published() const { return published_.load(); }
+  double publishMs() const { return published_ ? publishMsTotal_ / published_ : 0; }
+  bool stampsFound() const {
+    for (const auto& m : messages_)
+      if (m.stampAt < 0) return false;
+    return true;
+  }
+
+ private:
+  struct Message {
+    QString text;
+    qsizetype stampAt = -1;  // the stamp's seconds: 7 digits
+  };
+
+  void onText(const QString& text) {
+    const auto op = nlohmann::json::parse(text.toStdString(), nullptr, false);
+    if (!op.is_object() || op.value("op", "") != "subscribe") return;
+    if (op.value("topic", "") == "/camera/color/image_raw" && !timer_->isActive())
+      timer_->start(std::max(1, int(std::lround(1000.0 / rateHz_))));
+  }
+  void tick() {
+    const int k = published_.load();
+    if (!client_ || k >= frames_) {
+      timer_->stop();
+      return;
+    }
+    const auto t0 = Clock::now();
+    const QString secs = QString::number(qlonglong(kStampBase) + k);
+    sentNs_[std::size_t(k)].store(nowNs());
+    for (auto& m : messages_) {
+      m.text.replace(m.stampAt, secs.size(), secs);
+      client_->sendTextMessage(m.text);
+    }
+    client_->flush();
+    publishMsTotal_ += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    published_.store(k + 1);
+  }
+
+  std::vector<Message> messages_;
+  double rateHz_;
+  int frames_;
+  std::vector<std::atomic<std::int64_t>>& sentNs_;
+  std::unique_ptr<QWebSocketServer> server_;
+  std::unique_ptr<QTimer> timer_;
+  QWebSocket* client_ = nullptr;
+  std::atomic<int> published_{0};
+  double publishMsTotal_ = 0;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(std::floor(q * double(v.size() - 1) + 0.5)))];
+}
+
+}  // namespace
+
+int benchLive(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  QCommandLineParser p;
+  p.addOptions({{"pcd", "Organized colour PCD whose colour and depth are published.", "FILE",
+                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                {"rate", "Publish rate in Hz.", "HZ", "30"},
+                {"seconds", "How long the stream runs.", "S", "10"},
+                {"out", "Also write the JSON line to this file.", "FILE", "bench_live.json"}});
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Benchmarks the workbench on a live rosbridge stream (rate, drops, latency)."))
+    return *code;
+  auto rate = numberOption(p.value("rate").toStdString(), "rate", 1, 120);
+  if (!rate) return usage(rate.error());
+  auto seconds = numberOption(p.value("seconds").toStdString(), "seconds", 1, 600);
+  if (!seconds) return usage(seconds.error());
+  const int frames = int(std::lround(*rate * *seconds));
+
+  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  if (!frame) return fail(frame.error());
+  cv::Mat depthMm(frame->height(), frame->width(), CV_16UC1);
+  for (int v = 0; v < frame->height(); ++v)
+    for (int u = 0; u < frame->width(); ++u) {
+      const float z = frame->xyz.at<cv::Vec3f>(v, u)[2];
+      depthMm.at<std::uint16_t>(v, u) = std::isfinite(z) && z > 0 && z < 65 ? std::uint16_t(std::lround(z * 1000)) : 0;
+    }
+  auto colour = rosbridge::encodeImage(frame->bgr, "bgr8", 0, "camera_color_optical_frame");
+  if (!colour) return fail(colour.error());
+  auto depth = rosbridge::encodeImage(depthMm, "16UC1", 0, "camera_color_optical_frame");
+  if (!depth) return fail(depth.error());
+  const nlohmann::json info = rosbridge::encodeCameraInfo(frame->K, 0, "camera_color_optical_frame");
+
+  std::vector<std::atomic<std::int64_t>> sentNs(std::size_t(frames) + 1);
+  QThread peerThread;
+  Publisher publisher({{"/camera/color/camera_info", info},
+                       {"/camera/color/image_raw", *colour},
+                       {"/camera/aligned_depth_to_color/image_raw", *depth}},
+                      *rate, frames, sentNs);
+  if (!publisher.stampsFound()) return fail("bench live: the header's stamp was not found in the message text");
+  publisher.moveToThread(&peerThread);
+  peerThread.start();
+  quint16 port = 0;
+  QMetaObject::invokeMethod(&publisher, [&] { port = publisher.start(); }, Qt::BlockingQueuedConnection);
+  if (port == 0) {
+    peerThread.quit();
+    peerThread.wait();
+    return fail("bench live: cannot listen on 127.0.0.1");
+  }
+
+  QTemporaryDir scratch;
+  ui::WorkbenchSettings settings = ui::defaultSettings();
+  settings.archivePath.clear();
+  settings.outboxFolder = scratch.path().toStdString() + "/outbox";
+  ui::Workbench workbench(settings);
+  std::vector<double> latencyMs, perceivedAtS;
+  int withMarkers = 0;
+  const auto start = Clock::now();
+  QObject::connect(&workbench, &ui::Workbench::sceneChanged, &app, [&](bool newFrame) {
+    if (!newFrame || !workbench.scene()) return;
+    const auto& scene = *workbench.scene();
+    const long k = std::lround(scene.frame().timestampS - kStampBase);
+    if (k < 0 || k >= frames) return;
+    latencyMs.push_back(double(nowNs() - sentNs[std::size_t(k)].load()) / 1e6);
+    perceivedAtS.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    for (const auto& m : scene.markers()) withMarkers += m.hasMarker() ? 1 : 0;
+  });
+  // What the sensor status said on the way (a lost link, a refused message), on stderr.
+  int statusLines = 0;
+  QString lastReason;
+  QObject::connect(&workbench, &ui::Workbench::statusChanged, &app, [&](document::Component c) {
+    if (c != document::Component::Sensor) return;
+    const auto st = workbench.status(c);
+    if (st.health == document::Health::Ok || st.reason == lastReason || st.reason.startsWith(QStringLiteral("perceiving")))
+      return;
+    lastReason = st.reason;
+    if (++statusLines <= 20) std::fprintf(stderr, "sensor: %s\n", qPrintable(st.reason));
+  });
+  const QString url = QStringLiteral("ws://127.0.0.1:%1").arg(port);
+  if (auto st = workbench.openLive(url, rosbridge::RosLiveSourceSettings{}); !st) {
+    QMetaObject::invokeMethod(&publisher, [&] { publisher.stop(); }, Qt::BlockingQueuedConnection);
+    peerThread.quit();
+    peerThread.wait();
+    return fail("bench live: " + st.error());
+  }
+  // Until every frame is published and received, and nothing is pending or being perceived any
+  // more (or a generous limit, when frames were lost on the way).
+  const double limitS = *seconds * 3 + 30;
+  auto settled = [&] {
+    const auto* live = workbench.liveSource();
+    return publisher.published() >= frames && live && live->framesReceived() >= std::uint64_t(frames) &&
+           !live->hasPending() && !workbench.perceiving();
+  };
+  int settledChecks = 0;
+  while (settledChecks < 5 && std::chrono::duration<double>(Clock::now() - start).count() < limitS) {
+    app.processEvents(QEventLoop::AllEvents, 20);
+    settledChecks = settled() ? settledChecks + 1 : 0;
+    if (settledChecks > 0) QThread::msleep(20);
+  }
+  QMetaObject::invokeMethod(&publisher, [&] { publisher.stop(); }, Qt::BlockingQueuedConnection);
+  peerThread.quit();
+  peerThread.wait();
+
+  const auto* live = workbench.liveSource();
+  const std::size_t perceived = latencyMs.size();
+  // The perceived rate over the stream's span: from the first perceived scene to the last.
+  const double spanS = perceived > 1 ? perceivedAtS.back() - perceivedAtS.front() : 0;
+  nlohmann::json line = {{"bench", "live"},
+                         {"rate_hz", *rate},
+                         {"published", publisher.published()},
+                         {"publish_ms", publisher.publishMs()},
+                         {"received", live ? live->framesReceived() : 0},
+                         {"dropped", live ? live->framesDropped() : 0},
+                         {"unpaired", live ? live->imagesUnpaired() : 0},
+                         {"perceived", perceived},
+                         {"perceived_hz", spanS > 0 ? double(perceived - 1) / spanS : 0.0},
+                         {"latency_ms", bench::median(latencyMs)},
+                         {"latency_p95_ms", percentile(latencyMs, 0.95)},
+                         {"markers_per_scene", perceived ? double(withMarkers) / double(perceived) : 0.0},
+                         {"target_hz", 30},
+                         {"target_latency_ms", 50},
+                         {"note", "the loop does not run: every drop is perception (or decoding) being slower "
+                                  "than the stream"}};
+  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+}
+
+}  // namespace gw::app

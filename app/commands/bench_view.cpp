@@ -1,0 +1,117 @@
+// groundwork bench view: the 3D view's frame rate with a large cloud, as the operator orbits it:
+// the cloud of a perceived frame (copies of its points, each shifted 2 mm, until --points), drawn
+// by the view's own VTK scene (widgets/scene3d/offscreen_scene.h) at the dock's size, the camera
+// turned 2 degrees per picture as a mouse drag turns it. Wall time per picture: the renderer
+// (llvmpipe under Xvfb) draws on its own threads, so this thread's CPU time would miss it. Needs
+// an X display (run it under xvfb-run).
+#include "commands/bench.h"
+#include "commands/cli.h"
+
+#include "bench/timing.h"
+#include "document/scene_geometry.h"
+#include "document/scene_state.h"
+#include "perception/perception.h"
+#include "scene3d/offscreen_scene.h"
+#include "sensors/pcd_input.h"
+
+#include <opencv2/core.hpp>
+
+#include <chrono>
+
+namespace gw::app {
+
+namespace {
+
+// Copies of the frame's points, each copy shifted 2 mm along x, until there are `wanted`.
+void growTo(document::CloudPoints& cloud, std::size_t wanted) {
+  const std::size_t original = cloud.base.size();
+  if (original == 0) return;
+  for (std::size_t copy = 1; cloud.base.size() < wanted; ++copy)
+    for (std::size_t i = 0; i < original && cloud.base.size() < wanted; ++i) {
+      cloud.base.push_back(cloud.base[i] + Eigen::Vector3f(0.002f * float(copy), 0, 0));
+      cloud.rgb.push_back(cloud.rgb[i]);
+      cloud.confidence.push_back(cloud.confidence[i]);
+    }
+  cloud.base.resize(std::min(cloud.base.size(), wanted));
+  cloud.rgb.resize(cloud.base.size());
+  cloud.confidence.resize(cloud.base.size());
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int benchView(int argc, char** argv) {
+  QCommandLineParser p;
+  p.addOptions({{"pcd", "Organized colour PCD whose perceived cloud is drawn.", "FILE",
+                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                {"points", "Points drawn (the frame's, copied until there are this many).", "N", "300000"},
+                {"size", "Picture size, WIDTHxHEIGHT (default: the 3D dock's size hint).", "WxH", "640x480"},
+                {"frames", "Pictures rendered while orbiting (median reported).", "N", "60"},
+                {"out", "Also write the JSON line to this file.", "FILE", "bench_view.json"}});
+  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+                              "Benchmarks the 3D view's frame rate with a large cloud (needs an X display)."))
+    return *code;
+  bool ok = false, ok2 = false;
+  const long points = p.value("points").toLong(&ok);
+  const int frames = p.value("frames").toInt(&ok2);
+  if (!ok || points < 1 || points > 5'000'000) return usage("--points: expected 1..5000000");
+  if (!ok2 || frames < 1 || frames > 10000) return usage("--frames: expected 1..10000");
+  const QStringList size = p.value("size").split(QLatin1Char('x'));
+  int width = 0, height = 0;
+  if (size.size() == 2) width = size[0].toInt(&ok), height = size[1].toInt(&ok2);
+  if (size.size() != 2 || !ok || !ok2 || width < 16 || height < 16 || width > 4096 || height > 4096)
+    return usage("--size: expected WIDTHxHEIGHT, each 16..4096");
+  if (!ui::renderingAvailable())
+    return fail("bench view needs an X display for the 3D view's renderer: run it under "
+                "xvfb-run -a -s \"-screen 0 1600x1200x24\"");
+
+  cv::setNumThreads(1);
+  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  if (!frame) return fail(frame.error());
+  TabletopSegmenter segmenter;
+  auto perceived = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+  if (!perceived) return fail(perceived.error());
+  auto state = document::SceneState::create(std::move(perceived).value());
+  if (!state) return fail(state.error());
+  document::SceneGeometry geometry = document::sceneGeometry(state->get(), nullptr, std::size_t(points));
+  const std::size_t framePoints = geometry.cloud.base.size();
+  growTo(geometry.cloud, std::size_t(points));
+
+  ui::OffscreenScene scene;
+  auto t0 = std::chrono::steady_clock::now();
+  scene.setGeometry(geometry, document::CloudColoring::Rgb, true, (*state)->frame().cameraToBase);
+  const double buildMs = msSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  (void)scene.render(width, height);
+  const double firstMs = msSince(t0);
+  std::vector<double> wall;
+  const double cpu0 = bench::threadCpuMs();
+  const auto all0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i) {
+    scene.orbit(2.0, 0.0);
+    t0 = std::chrono::steady_clock::now();
+    (void)scene.render(width, height);
+    wall.push_back(msSince(t0));
+  }
+  const double totalMs = msSince(all0), cpuMs = (bench::threadCpuMs() - cpu0) / frames;
+  const double medianMs = bench::median(wall);
+  nlohmann::json line = {{"bench", "view"},
+                         {"points", geometry.cloud.base.size()},
+                         {"frame_points", framePoints},
+                         {"size", std::to_string(width) + "x" + std::to_string(height)},
+                         {"renderer", scene.rendererName()},
+                         {"build_ms", buildMs},
+                         {"first_render_ms", firstMs},
+                         {"render_ms", medianMs},
+                         {"fps", medianMs > 0 ? 1000.0 / medianMs : 0.0},
+                         {"fps_overall", totalMs > 0 ? 1000.0 * frames / totalMs : 0.0},
+                         {"thread_cpu_ms_per_picture", cpuMs},
+                         {"target_fps", 20},
+                         {"frames", frames}};
+  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+}
+
+}  // namespace gw::app
