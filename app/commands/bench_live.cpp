@@ -15,6 +15,7 @@
 #include "session/workbench.h"
 
 #include <QCoreApplication>
+#include <QEventLoop>
 #include <QHostAddress>
 #include <QTemporaryDir>
 #include <QThread>
@@ -232,11 +233,14 @@ int benchLive(int argc, char** argv) {
            !live->hasPending() && !workbench.perceiving();
   };
   int settledChecks = 0;
-  while (settledChecks < 5 && std::chrono::duration<double>(Clock::now() - start).count() < limitS) {
-    app.processEvents(QEventLoop::AllEvents, 20);
+  QEventLoop wait;
+  QTimer poll;  // the event loop sleeps between checks: a busy loop would take a core from the stream
+  QObject::connect(&poll, &QTimer::timeout, &app, [&] {
     settledChecks = settled() ? settledChecks + 1 : 0;
-    if (settledChecks > 0) QThread::msleep(20);
-  }
+    if (settledChecks >= 5 || std::chrono::duration<double>(Clock::now() - start).count() > limitS) wait.quit();
+  });
+  poll.start(50);
+  wait.exec();
   QMetaObject::invokeMethod(&publisher, [&] { publisher.stop(); }, Qt::BlockingQueuedConnection);
   peerThread.quit();
   peerThread.wait();

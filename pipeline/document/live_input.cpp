@@ -30,7 +30,9 @@ Status LiveInput::open(const QString& url, const rosbridge::RosLiveSourceSetting
       if (foxglove_ && !foxglove_->isConnected()) emit status(Health::Error, why);
     });
   } else {
-    rosbridge_ = std::make_unique<rosbridge::RosbridgeClient>();
+    rosbridge::RosbridgeClientSettings link;
+    link.trafficKeepsAlive = true;  // a stream read slower than it comes still proves the link up
+    rosbridge_ = std::make_unique<rosbridge::RosbridgeClient>(link);
     source_ = std::make_unique<rosbridge::RosLiveSource>(*rosbridge_, topics);
   }
   taken_ = 0;

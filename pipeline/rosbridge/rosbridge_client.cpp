@@ -173,6 +173,7 @@ void RosbridgeClient::scheduleReconnect() {
 }
 
 void RosbridgeClient::onText(const QString& text) {
+  if (settings_.trafficKeepsAlive) sinceLastPong_.restart();
   // Each UTF-16 unit is at least one UTF-8 byte, so this bounds the size before converting.
   if (std::uint64_t(text.size()) > settings_.maxMessageBytes) {
     ignoreFrame("a message of " + QString::number(text.size()) + " characters, more than the " +
@@ -189,6 +190,7 @@ void RosbridgeClient::onText(const QString& text) {
 }
 
 void RosbridgeClient::onBinary(const QByteArray& bytes) {
+  if (settings_.trafficKeepsAlive) sinceLastPong_.restart();
   // rosbridge sends binary only for CBOR or PNG compression, which this client never asks for.
   if (std::uint64_t(bytes.size()) > settings_.maxMessageBytes) {
     ignoreFrame("a binary message of " + QString::number(bytes.size()) + " bytes");

@@ -26,6 +26,11 @@ struct RosbridgeClientSettings {
   bool reconnect = true;
   int heartbeatMs = 1000;         // a WebSocket ping this often while connected
   int heartbeatTimeoutMs = 3000;  // no pong for this long: the link is lost
+  // A stream's client: any message received also proves the link alive. A client that reads a
+  // fast sensor stream more slowly than it arrives sees the server's pongs late, queued behind
+  // the data, and would drop a working link. Off for the robot link: there a pong is what proves
+  // that the server still reads what it is sent (a stop, a plan).
+  bool trafficKeepsAlive = false;
   int serviceTimeoutMs = 5000;    // default for callService
   // Messages above this are dropped and reported; above twice this the socket itself refuses
   // them and the connection closes (their bytes would have to be held to skip them).

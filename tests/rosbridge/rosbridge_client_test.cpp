@@ -237,6 +237,40 @@ class RosbridgeClientTest : public QObject {
     QCOMPARE(lost.count(), 2);
   }
 
+  // A server that stops reading (no pongs) while it still publishes: a stream's client takes the
+  // messages as proof of life until they stop too; the robot link's client (the default) does not.
+  void a_streams_client_takes_messages_as_proof_of_life_the_robot_link_does_not() {
+    test::RosbridgeTestServer server;
+    QVERIFY(server.listen());
+    RosbridgeClientSettings settings;
+    settings.heartbeatMs = 100;
+    settings.heartbeatTimeoutMs = 800;
+    settings.reconnect = false;
+    RosbridgeClient strict(settings);
+    settings.trafficKeepsAlive = true;
+    RosbridgeClient stream(settings);
+    QSignalSpy strictLost(&strict, &RosbridgeClient::linkLost), streamLost(&stream, &RosbridgeClient::linkLost);
+    for (RosbridgeClient* c : {&strict, &stream}) {
+      c->subscribe("/chatter", "std_msgs/String");
+      c->connectTo(server.url());
+      QVERIFY(waitConnected(*c));
+    }
+    QTRY_COMPARE_WITH_TIMEOUT(server.count("subscribe", "/chatter"), 2, 5000);
+    server.pause();
+    for (int i = 0; i < 20; ++i) {  // 2 s of messages, 2.5 times the timeout
+      server.publish("/chatter", {{"data", "tick " + std::to_string(i)}});
+      QTest::qWait(100);
+    }
+    QCOMPARE(streamLost.count(), 0);
+    QVERIFY(stream.isConnected());
+    QVERIFY(strictLost.count() >= 1);
+    QVERIFY2(strictLost[0][0].toString().contains("no answer to heartbeats"), qPrintable(strictLost[0][0].toString()));
+    // The messages stop too: now the stream's client loses the link as well.
+    QVERIFY(streamLost.wait(5000));
+    QVERIFY2(streamLost[0][0].toString().contains("no answer to heartbeats"), qPrintable(streamLost[0][0].toString()));
+    server.resume();
+  }
+
   void heartbeat_timeout_is_detected_when_the_server_stops_reading() {
     test::RosbridgeTestServer server;
     QVERIFY(server.listen());
