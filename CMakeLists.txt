@@ -19,6 +19,31 @@ if(GW_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GW_CCACHE})  # rebuilds after a clean or in a second tree
 endif()
 
+# Build time (README, Development): the libraries compile their sources in batches (CMake unity
+# builds, see gw_unity_build below), and links go through LLVM's lld (Debian's lld,
+# scripts/install-deps.sh) when it is installed: the ~90 executables with their debug info link
+# several times faster than with GNU ld. GW_UNITY_BUILD=OFF compiles file by file (quicker when
+# editing one file of a library over and over).
+option(GW_UNITY_BUILD "Compile each library's sources in batches (CMake unity build)" ON)
+set(GW_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per batch of a unity build")
+option(GW_FAST_LINKER "Link with lld when it is installed" ON)
+if(GW_FAST_LINKER)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=lld" GW_HAVE_LLD)
+  if(GW_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+# Batches the sources of `target` (a library of several files). A file that cannot share a
+# translation unit with the others of its library (two files defining the same helper in an
+# anonymous namespace) is marked with SKIP_UNITY_BUILD_INCLUSION where the library is defined.
+function(gw_unity_build target)
+  if(GW_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON
+                                               UNITY_BUILD_BATCH_SIZE ${GW_UNITY_BATCH_SIZE})
+  endif()
+endfunction()
+
 option(GW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(GW_WARNINGS_AS_ERRORS)

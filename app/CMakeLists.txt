@@ -5,6 +5,11 @@ file(GLOB _window_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/window/*
 add_executable(groundwork main.cpp ${_command_sources} ${_window_sources})
 target_include_directories(groundwork PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(groundwork PRIVATE gw::pipeline gw::widgets Qt6::Core)
+# Unity build: the ask, plan and eval commands each define opt(), number(), addOptions() or
+# modelOptions() in an anonymous namespace, as cli.cpp does; each compiles on its own.
+gw_unity_build(groundwork)
+set_source_files_properties(commands/ask_command.cpp commands/plan_command.cpp
+                            commands/eval_command.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # bench/: the peer pipelines and timing of `groundwork bench`, linked only by the executable.
 # Open3D is a bench-only dependency: without it the build works and the Open3D peer is skipped.

@@ -14,6 +14,7 @@ function(gw_add_stage name)
   if(name IN_LIST GW_HOT_STAGES)
     target_compile_options(gw_${name} PRIVATE -O3)  # per-pixel and per-point loops vectorise
   endif()
+  gw_unity_build(gw_${name})  # the stage's sources compile in batches (root CMakeLists.txt)
   set_property(GLOBAL APPEND PROPERTY GW_PIPELINE_STAGES gw_${name})
 endfunction()
 

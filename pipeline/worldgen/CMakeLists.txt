@@ -5,3 +5,5 @@
 gw_add_stage(worldgen
   SOURCES shapes.cpp cell.cpp render.cpp writer.cpp
   LINKS gw_core opencv_core opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Unity build: render.cpp defines kPi in an anonymous namespace as cell.cpp does.
+set_source_files_properties(render.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
