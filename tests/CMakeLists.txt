@@ -5,11 +5,14 @@
 #
 # Build time: the support code of a folder (tests/<stage>/support/*.cpp) compiles once into
 # gw_test_support_<stage>; every test shares one precompiled header of the heavy headers;
-# tests build at -O1 -g (they exercise the code, the optimised pipeline is what they link).
+# tests build at -O1 with line tables only (-g1: backtraces name file and line; a test TU
+# compiles in about half the CPU time of -g and its object is a fifth of the size, which the
+# ~80 test links feel too). GW_TEST_DEBUG_INFO=-g gives gdb the tests' locals back.
 set(GW_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of shared sensor data")
 set(GW_SPEC_DIR "${PROJECT_SOURCE_DIR}/../shared/spec" CACHE PATH "Folder of shared API specs")
 
-set(_test_flags -O1 -g)
+set(GW_TEST_DEBUG_INFO "-g1" CACHE STRING "Debug-info flag of the tests (-g1 line tables, -g full)")
+set(_test_flags -O1 ${GW_TEST_DEBUG_INFO})
 set(_test_definitions GW_DATA_DIR="${GW_DATA_DIR}" GW_SPEC_DIR="${GW_SPEC_DIR}"
                       GW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
