@@ -52,17 +52,17 @@ GroundworkFigures timeGroundwork(const Frame& frame, int repeats) {
   std::map<std::string, std::vector<double>> stages;
   std::vector<double> frames;
   TabletopSegmenter segmenter;
+  PerceptionResult result;  // one per stream: each frame reuses the previous frame's buffers
   for (int i = 0; i <= repeats; ++i) {  // the first run warms caches and is not counted
     Frame copy = frame;
     const double cpu0 = bench::threadCpuMs();
-    auto result = runPerception(std::move(copy), {}, segmenter, PerceptionOptions{});
-    if (!result) continue;
-    const json scene = sceneJson(*result, "cloud_base.pcd");
+    if (!runPerceptionInto(std::move(copy), {}, segmenter, PerceptionOptions{}, result)) continue;
+    const json scene = sceneJson(result, "cloud_base.pcd");
     const double total = bench::threadCpuMs() - cpu0;
     if (i == 0) continue;
     frames.push_back(total);
-    for (const auto& [stage, ms] : result->cpuTimingsMs) stages[stage].push_back(ms);
-    if (i == repeats) g.last = std::move(*result);
+    for (const auto& [stage, ms] : result.cpuTimingsMs) stages[stage].push_back(ms);
+    if (i == repeats) g.last = result;
   }
   g.frameMs = bench::median(frames);
   for (auto& [stage, values] : stages) g.stagesMs[stage] = bench::median(values);
@@ -117,6 +117,7 @@ int benchPerceive(int argc, char** argv) {
   if (!weights) return usage(weights.error());
 
   cv::setNumThreads(1);  // the targets are for one thread
+  const bool retained = retainFreedMemoryForStreams();  // frames of a stream, as the workbench runs them
   auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
 
@@ -159,6 +160,8 @@ int benchPerceive(int argc, char** argv) {
                {"cloud_points", g.last.cloudBase ? g.last.cloudBase->size() : 0},
                {"pixels", frame->width() * frame->height()},
                {"threads", 1},
+               {"memory", retained ? "freed memory kept for the next frame (retainFreedMemoryForStreams)"
+                                   : "allocator defaults"},
                {"repeats", repeats},
                {"clock", "thread CPU time, medians"}};
   if (p.isSet("peers")) {

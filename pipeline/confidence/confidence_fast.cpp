@@ -336,11 +336,16 @@ void computeConfidenceInto(const Frame& frame, const Segmentation& segmentation,
                            const std::vector<const Frame*>& history, const ConfidenceParams& params,
                            ConfidenceMap& map) {
   if (frame.fromLidar()) {
-    map = confidence_detail::computeConfidenceLidar(frame, segmentation, history, params);
+    confidence_detail::computeConfidenceLidar(frame, segmentation, history, params, map);
     return;
   }
-  map.confidence.create(frame.height(), frame.width(), CV_64F);
-  for (auto& h : map.entropy) h.create(frame.height(), frame.width(), CV_64F);
+  // A buffer someone else still holds (a previous frame's map handed on) is not overwritten.
+  const auto reuse = [&](cv::Mat& m) {
+    if (m.u && m.u->refcount > 1) m.release();
+    m.create(frame.height(), frame.width(), CV_64F);
+  };
+  reuse(map.confidence);
+  for (auto& h : map.entropy) reuse(h);
   organizedFast(frame, segmentation, history, params, map);
 }
 

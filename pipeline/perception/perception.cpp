@@ -6,6 +6,9 @@
 
 #include <chrono>
 #include <ctime>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace gw {
 namespace {
@@ -40,6 +43,15 @@ class StageTimer {
 
 }  // namespace
 
+bool retainFreedMemoryForStreams() {
+#if defined(__GLIBC__)
+  // Setting the thresholds also turns off glibc's own adjustment of them.
+  return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 512 << 20) == 1;
+#else
+  return false;
+#endif
+}
+
 void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const Frame*>& history,
                              const ConfidenceParams& params, bool reference) {
   result.confidenceParams = params;
@@ -52,9 +64,10 @@ void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const F
   result.annotated = renderAnnotatedImage(result.frame, result.markers);
 }
 
-Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Frame*>& history,
-                                       Segmenter& segmenter, const PerceptionOptions& options) {
-  PerceptionResult result;
+Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, Segmenter& segmenter,
+                         const PerceptionOptions& options, PerceptionResult& result) {
+  result.timingsMs.clear();
+  result.cpuTimingsMs.clear();
   StageTimer timer(result.timingsMs, result.cpuTimingsMs);
   if (options.equalizeColour) frame.bgr = equalizeColour(frame.bgr);
   filterDepth(frame, options.minDepthM, options.maxDepthM > 0 ? options.maxDepthM : 1e9);
@@ -78,7 +91,7 @@ Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Fram
   result.frame = std::move(frame);
   result.confidenceParams = options.confidence;
   result.historyFrames = static_cast<int>(history.size());
-  result.confidence = computeConfidence(result.frame, result.segmentation, history, options.confidence);
+  computeConfidenceInto(result.frame, result.segmentation, history, options.confidence, result.confidence);
   timer.lap("confidence");
   result.markers = synthesizeMarkers(result.frame, result.segmentation, result.confidence);
   timer.lap("markers");
@@ -87,6 +100,14 @@ Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Fram
   timer.lap("render");
   result.cloudBase = exportCloud(result.frame, options.cloudLeafM);
   timer.lap("cloud");
+  return {};
+}
+
+Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Frame*>& history,
+                                       Segmenter& segmenter, const PerceptionOptions& options) {
+  PerceptionResult result;
+  auto status = runPerceptionInto(std::move(frame), history, segmenter, options, result);
+  if (!status) return Error{status.error()};
   return result;
 }
 

@@ -48,6 +48,19 @@ struct PerceptionResult {
 Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Frame*>& history,
                                        Segmenter& segmenter, const PerceptionOptions& options);
 
+// The same for the next frame of a stream, into `result`: the confidence map's five frame-size
+// buffers (12 MB at 640x480) are reused when the size is unchanged and no one else holds them, as
+// fresh ones would cost a page fault per 4 KiB on every frame. On error `result` is unspecified.
+Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, Segmenter& segmenter,
+                         const PerceptionOptions& options, PerceptionResult& result);
+
+// Keeps the memory that a frame frees for the next one (glibc: freed blocks of any size up to
+// 32 MiB stay in the heap instead of going back to the system). Otherwise every frame's fresh
+// multi-megabyte images and buffers cost a page fault per 4 KiB, about half of a 640x480 frame's
+// CPU time on a virtual machine. For a process that perceives a stream (the workbench, the
+// benchmarks); the heap then stays at its peak size. Returns false where it is not supported.
+bool retainFreedMemoryForStreams();
+
 // The part after segmentation (confidence map, markers, annotated image): what `bench perceive`
 // times. `reference` selects the plain reference confidence computation.
 void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const Frame*>& history,
