@@ -8,6 +8,7 @@
 #include <pcl/ModelCoefficients.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <cmath>
@@ -42,19 +43,40 @@ struct CellStats {
 }  // namespace
 
 Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                                        double thresholdM, pcl::Indices& inliers, size_t minInliers) {
+                                        double thresholdM, pcl::Indices& inliers, size_t minInliers,
+                                        int ransacEvery) {
+  pcl::PointCloud<pcl::PointXYZ>::ConstPtr hypotheses = cloud;
+  if (ransacEvery > 1) {
+    auto every = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    every->reserve(cloud->size() / static_cast<size_t>(ransacEvery) + 1);
+    for (size_t i = 0; i < cloud->size(); i += static_cast<size_t>(ransacEvery)) every->push_back((*cloud)[i]);
+    hypotheses = every;
+  }
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(true);
   seg.setModelType(pcl::SACMODEL_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
   seg.setDistanceThreshold(thresholdM);
   seg.setMaxIterations(300);
-  seg.setInputCloud(cloud);
+  seg.setInputCloud(hypotheses);
   pcl::PointIndices found;
   pcl::ModelCoefficients c;
   seg.segment(found, c);
+  if (c.values.size() != 4) return makeError("no supporting plane found");
   inliers = found.indices;
-  if (inliers.size() < minInliers || c.values.size() != 4) return makeError("no supporting plane found");
+  if (ransacEvery > 1) {
+    // The winner refit by least squares to its inliers among all the points, as SACSegmentation
+    // refits it to the sampled ones, and the inliers taken again from the refit plane.
+    if (inliers.size() * static_cast<size_t>(ransacEvery) < minInliers) return makeError("no supporting plane found");
+    pcl::SampleConsensusModelPlane<pcl::PointXYZ> model(cloud);
+    Eigen::VectorXf coefficients(4), refined(4);
+    coefficients << c.values[0], c.values[1], c.values[2], c.values[3];
+    model.selectWithinDistance(coefficients, thresholdM, inliers);
+    model.optimizeModelCoefficients(inliers, coefficients, refined);
+    model.selectWithinDistance(refined, thresholdM, inliers);
+    for (int k = 0; k < 4; ++k) c.values[static_cast<size_t>(k)] = refined[k];
+  }
+  if (inliers.size() < minInliers) return makeError("no supporting plane found");
   Eigen::Vector4d plane(c.values[0], c.values[1], c.values[2], c.values[3]);
   plane /= plane.head<3>().norm();
   if (plane[3] < 0) plane = -plane;

@@ -72,10 +72,13 @@ cv::Mat exportInliers(const Frame& frame);
 pcl::PointCloud<pcl::PointXYZ>::Ptr exportCloud(const Frame& frame, double leafM);
 
 // RANSAC plane (PCL) through `cloud`: unit normal oriented towards the camera (the origin lies on
-// the positive side), `inliers` filled. Fails with fewer than `minInliers` inliers.
+// the positive side), `inliers` filled. Fails with fewer than `minInliers` inliers. With
+// `ransacEvery` > 1 the hypotheses are drawn and scored on every `ransacEvery`-th point only (a
+// dominant plane wins as surely, at that fraction of the cost) and the winner is refit by least
+// squares to its inliers among all the points.
 Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                                         double thresholdM, pcl::Indices& inliers,
-                                        size_t minInliers = 100);
+                                        size_t minInliers = 100, int ransacEvery = 1);
 
 struct GroundRemovalParams {
   // Cone-shaped cells: the frustum is cut into cells by the direction of each point from the

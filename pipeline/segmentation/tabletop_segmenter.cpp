@@ -78,6 +78,9 @@ class ObjectEdgeComparator : public pcl::Comparator<pcl::PointXYZ> {
         spanReach_(params.clusterToleranceM * std::max(1, params.creaseSpanCells)) {}
 
   bool compare(int a, int b) const override {
+    // PCL asks about neighbours outside the band too. Every test below is false for a NaN
+    // neighbour, so the answer is "together", which PCL then ignores: give it at once.
+    if (!(points_[static_cast<size_t>(b)].z == points_[static_cast<size_t>(b)].z)) return true;
     const double d2 = distance2(a, b);
     if (d2 > tolerance2_) return false;
     if (d2 > step2_ && colourDistance2(a, b) > colour2_) return false;

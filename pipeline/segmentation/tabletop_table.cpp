@@ -38,7 +38,10 @@ Result<TableScene> findTable(const Frame& frame, const TabletopParams& params) {
   const Cloud::Ptr& points = scene.points.cloud;
   if (points->size() < 200) return makeError("tabletop segmenter: too few 3D points in " + frame.source);
   pcl::Indices inliers;
-  auto plane = fitSupportPlane(points, params.planeDistanceM, inliers);
+  // RANSAC scores its hypotheses on every 4th sampled point, and the winner is refit to all: the
+  // table is by far the largest plane in view, and it costs a quarter.
+  constexpr int kRansacEvery = 4;
+  auto plane = fitSupportPlane(points, params.planeDistanceM, inliers, 100, kRansacEvery);
   if (!plane) return makeError("tabletop segmenter: found no supporting plane (table) in " + frame.source);
   Table& t = scene.table;
   t.plane = *plane;
