@@ -66,10 +66,15 @@ class VoxelSums {
 
 // A voxel index that fits the key, or false (a coordinate too far out or not finite). In single
 // precision, as PCL's VoxelGrid computes it, so that points on a voxel boundary fall alike.
-bool voxelIndex(double c, float inverseLeaf, std::int32_t& out) {
-  const float i = std::floor(static_cast<float>(c) * inverseLeaf);
-  if (!(std::abs(i) < 2e9)) return false;
-  out = static_cast<std::int32_t>(i);
+// The floor by truncation and a step down for negative fractions: std::floor is a library call on
+// the baseline x86-64 target (no SSE4.1 round), three per point. The same value for every float.
+inline bool voxelIndex(double c, float inverseLeaf, std::int32_t& out) {
+  const float x = static_cast<float>(c) * inverseLeaf;
+  if (!(std::abs(x) < 2e9f)) return false;  // also NaN; |floor(x)| < 2^31 below
+  std::int32_t i = static_cast<std::int32_t>(x);
+  i -= x < static_cast<float>(i) ? 1 : 0;
+  if (!(std::abs(static_cast<float>(i)) < 2e9)) return false;
+  out = i;
   return true;
 }
 
@@ -156,26 +161,30 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
     }
     return i;
   };
-  const auto join = [&](std::int32_t i, std::int32_t j) {
-    const std::int32_t ri = root(i), rj = root(j);
+  // `ri` is the root of pixel i's set so far (i's own set is new, so no walk is needed for it);
+  // the smaller root wins every join, so each set's root ends as its first pixel whatever the order.
+  const auto join = [&](std::int32_t& ri, std::int32_t j) {
+    const std::int32_t rj = root(j);
     if (ri < rj) parent[static_cast<size_t>(rj)] = ri;
-    else if (rj < ri) parent[static_cast<size_t>(ri)] = rj;
+    else if (rj < ri) parent[static_cast<size_t>(ri)] = rj, ri = rj;
   };
   const auto depth = [&frame](int v, int u) { return frame.xyz.ptr<cv::Vec3f>(v)[u][2]; };
   for (int v = 0; v < rows; ++v) {
     const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
     const std::uint8_t* keptAbove = v > 0 ? keep.ptr<std::uint8_t>(v - 1) : nullptr;
+    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
+    const cv::Vec3f* above = v > 0 ? frame.xyz.ptr<cv::Vec3f>(v - 1) : nullptr;
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
       const std::int32_t i = v * cols + u;
+      std::int32_t ri = i;
       parent[static_cast<size_t>(i)] = i;
-      const float z = depth(v, u), limit = a + b * z;
-      const auto agrees = [&](int nv, int nu) { return std::abs(depth(nv, nu) - z) <= limit; };
-      if (u > 0 && kept[u - 1] && agrees(v, u - 1)) join(i, i - 1);
+      const float z = row[u][2], limit = a + b * z;
+      if (u > 0 && kept[u - 1] && std::abs(row[u - 1][2] - z) <= limit) join(ri, i - 1);
       if (!keptAbove) continue;
       for (int du = -1; du <= 1; ++du) {
         const int nu = u + du;
-        if (nu >= 0 && nu < cols && keptAbove[nu] && agrees(v - 1, nu)) join(i, i - cols + du);
+        if (nu >= 0 && nu < cols && keptAbove[nu] && std::abs(above[nu][2] - z) <= limit) join(ri, i - cols + du);
       }
     }
   }
