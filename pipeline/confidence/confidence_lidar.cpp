@@ -14,6 +14,10 @@ namespace gw::confidence_detail {
 namespace {
 
 constexpr double kTrackGateM = 0.5;  // a nearest neighbour farther than this is another point
+// Points per k-d tree leaf: for 16 neighbours among 10^5 points larger leaves than nanoflann's
+// usual 10 build faster and search as fast (fewer nodes, each leaf a short linear scan).
+// Measured on worldgen's 128,000-point scan: 24 scores it about 10% faster than 10.
+constexpr int kLeafSize = 24;
 
 struct PointsAdaptor {
   const std::vector<Eigen::Vector3f>* points;
@@ -33,7 +37,7 @@ struct IndexedScan {
   std::unique_ptr<Tree> tree;
 
   explicit IndexedScan(std::vector<Eigen::Vector3f> p) : points(std::move(p)) {
-    if (!points.empty()) tree = std::make_unique<Tree>(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    if (!points.empty()) tree = std::make_unique<Tree>(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   }
   IndexedScan(const IndexedScan&) = delete;
   IndexedScan& operator=(const IndexedScan&) = delete;
@@ -72,18 +76,18 @@ double temporalTerm(const Eigen::Vector3d& start, const std::vector<std::unique_
 
 }  // namespace
 
-ConfidenceMap computeConfidenceLidar(const Frame& frame, const Segmentation& segmentation,
-                                     const std::vector<const Frame*>& history,
-                                     const ConfidenceParams& params) {
-  ConfidenceMap map = emptyMap(frame);
-  map.entropy[0] = spatialEntropy(frame, segmentation);
+void computeConfidenceLidar(const Frame& frame, const Segmentation& segmentation,
+                            const std::vector<const Frame*>& history, const ConfidenceParams& params,
+                            ConfidenceMap& map) {
+  resetMap(frame, map);
+  spatialEntropyInto(frame, segmentation, map.entropy[0]);
   const std::vector<Eigen::Vector3f>& points = frame.lidarCamera;
   if (points.empty()) {
     combineInto(map, params.weights);
-    return map;
+    return;
   }
   const PointsAdaptor adaptor{&points};
-  const Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  const Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
 
   // The previous scans in the base frame, oldest first; a frame without a scan ends every track
   // there, so only the scans after the last empty one are kept.
@@ -119,7 +123,6 @@ ConfidenceMap computeConfidenceLidar(const Frame& frame, const Segmentation& seg
     }
   }
   combineInto(map, params.weights);
-  return map;
 }
 
 }  // namespace gw::confidence_detail

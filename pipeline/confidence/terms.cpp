@@ -70,9 +70,25 @@ ConfidenceMap emptyMap(const Frame& frame) {
   return map;
 }
 
+void resetMap(const Frame& frame, ConfidenceMap& map) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto reset = [&](cv::Mat& m) {
+    if (m.u && m.u->refcount > 1) m.release();
+    m.create(frame.height(), frame.width(), CV_64F);
+    m.setTo(cv::Scalar(nan));
+  };
+  reset(map.confidence);
+  for (auto& h : map.entropy) reset(h);
+}
+
 cv::Mat spatialEntropy(const Frame& frame, const Segmentation& segmentation) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   cv::Mat h1(frame.height(), frame.width(), CV_64F, cv::Scalar(nan));
+  spatialEntropyInto(frame, segmentation, h1);
+  return h1;
+}
+
+void spatialEntropyInto(const Frame& frame, const Segmentation& segmentation, cv::Mat& h1) {
   const std::vector<cv::Point2d> centroids = maskCentroids(segmentation);
   const bool haveLabels = !segmentation.labels.empty();
   for (int v = 0; v < frame.height(); ++v) {
@@ -91,7 +107,6 @@ cv::Mat spatialEntropy(const Frame& frame, const Segmentation& segmentation) {
       out[u] = entropyTerm(1.0 / (1.0 + d));
     }
   }
-  return h1;
 }
 
 cv::Mat temporalEntropyOrganized(const Frame& frame, const std::vector<const Frame*>& history,
