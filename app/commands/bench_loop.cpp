@@ -10,6 +10,7 @@
 #include "document/loop_job.h"
 #include "document/prompt_image.h"
 #include "models/openai_backend.h"
+#include "models/session.h"
 #include "perception/perception.h"
 #include "plan/scene.h"
 #include "sensors/pcd_input.h"
@@ -19,12 +20,42 @@
 #include <chrono>
 
 namespace gw::app {
+namespace {
+
+// The offline planner answers the same complete plan every time, and the loop rightly stops after
+// a round that leaves nothing to correct: one round, whatever --iterations says. So that every
+// requested round runs, the model is a replay of the offline planner's answer, one call per round,
+// each marked incomplete (flag 0, "more steps follow") with an issue naming its round, so that no
+// round is accepted, stuck or a repeat of the one before. The replay's latency is recorded as 0:
+// its own cost (summarising the request) stays in the overhead.
+Result<std::string> writeRoundsReplay(const ChatRequest& request, const ChatReply& offline, int rounds,
+                                      const std::string& folder) {
+  if (!offline.parsed.is_object()) return makeError("the offline planner gave no plan to replay");
+  std::vector<RecordedCall> calls;
+  for (int round = 1; round <= rounds; ++round) {
+    RecordedCall call;
+    call.chatRequest = summarizeChatRequest(request);
+    call.reply = offline;
+    call.reply.parsed["flag"] = 0;
+    call.reply.parsed["issues"] = {"bench round " + std::to_string(round) + " of " + std::to_string(rounds) +
+                                   ": more steps follow"};
+    call.reply.raw = call.reply.parsed.dump();
+    call.reply.latencyMs = 0;
+    call.reply.answerError.clear();
+    calls.push_back(std::move(call));
+  }
+  const std::string path = folder + "/rounds_replay.json";
+  if (auto st = saveSession(path, calls); !st) return Error{st.error()};
+  return path;
+}
+
+}  // namespace
 
 int benchLoop(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD perceived for the scene and the image.", "FILE",
                  "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
-                {"task", "The task.", "TEXT", "pick up the mug"},
+                {"task", "The task (default: pick the scene's first object, by the name perceive gave it).", "TEXT"},
                 {"iterations", "Loop rounds per run (no plan is accepted, so every round runs).", "N", "5"},
                 {"image-format", "How the image is encoded for the model: png or jpeg.", "F", "png"},
                 {"repeats", "Timed runs (median reported).", "N", "5"},
@@ -62,18 +93,37 @@ int benchLoop(int argc, char** argv) {
   if (image.bytes.empty()) return fail("the annotated image cannot be encoded as " + format);
 
   document::LoopJob job;
-  job.task = p.value("task").toStdString();
+  // The tabletop segmenter names objects object_1, ...: "the mug" is no object the planner knows,
+  // and a task it cannot plan ends the loop in its first round.
+  if (p.isSet("task")) job.task = p.value("task").toStdString();
+  else if (!scene->objects.empty()) job.task = "pick " + scene->objects.front().name;
+  else return fail("the scene has no object to pick; give --task");
   job.scene = *scene;
   job.images = {image};
   job.sceneRef = folder + "/scene.json";
   job.settings.maxIterations = iterations;
-  job.settings.tau = 0.9999;  // (tau < 1) a plan is hardly ever this sure: every round runs
+  job.settings.tau = 0.9999;  // (tau < 1) and every answer incomplete: no round is accepted
   job.settings.fallback = false;
   job.archivePath = folder + "/archive.sqlite";
   job.client = "groundwork bench loop";
+  {
+    document::LoopJob once = job;
+    once.settings.maxIterations = 1;
+    once.archivePath.clear();
+    auto first = document::runLoopJob(once, {}, nullptr);
+    if (!first) return fail(first.error());
+    if (first->iterations.empty()) return fail("the offline planner was not asked");
+    auto replay = writeRoundsReplay(first->iterations.front().request, first->iterations.front().reply,
+                                    iterations, folder);
+    if (!replay) return fail(replay.error());
+    job.vlm.kind = "replay";
+    job.vlm.replayPath = *replay;
+    job.vlm.replayStrict = false;  // later rounds' prompts carry the feedback of the one before
+  }
 
   std::vector<double> perIterationCpu, perIterationWall, modelMs, bodyMs;
   int rounds = 0;
+  std::string stopped;
   for (int run = 0; run <= repeats; ++run) {  // the first run opens the archive and warms up
     const double cpu0 = bench::threadCpuMs();
     const auto start = std::chrono::steady_clock::now();
@@ -84,6 +134,7 @@ int benchLoop(int argc, char** argv) {
     double model = 0;
     for (const auto& it : outcome->iterations) model += it.reply.latencyMs;
     rounds = static_cast<int>(outcome->iterations.size());
+    stopped = outcome->outcome + ": " + outcome->reason;
     if (run == 0 || rounds == 0) continue;
     perIterationCpu.push_back((cpu - model) / rounds);
     perIterationWall.push_back((wall - model) / rounds);
@@ -96,7 +147,11 @@ int benchLoop(int argc, char** argv) {
   }
   const double loopCpu = bench::median(perIterationCpu), loopWall = bench::median(perIterationWall);
   const double body = bench::median(bodyMs);
-  const nlohmann::json line = {{"iterations", rounds},
+  const nlohmann::json line = {{"task", job.task},
+                               {"iterations", rounds},
+                               {"iterations_requested", iterations},
+                               {"loop_outcome", stopped},
+                               {"model", "replay of the offline planner's plan, incomplete each round"},
                                {"image_format", format},
                                {"image_bytes", image.bytes.size()},
                                {"encode_ms_per_frame", encode.cpuMs},
