@@ -76,6 +76,19 @@ class CommandsCliTest : public QObject {
     QCOMPARE(nlohmann::json::parse(written), line);
   }
 
+  void bench_loop_runs_every_requested_round() {
+    const QString file = tmp("bench_loop.json");
+    const Run r = groundwork({"bench", "loop", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"),
+                              "--iterations", "3", "--repeats", "1", "--image-format", "jpeg", "--out", file});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto line = nlohmann::json::parse(r.out.trimmed().toStdString());
+    QCOMPARE(line["iterations_requested"].get<int>(), 3);
+    QCOMPARE(line["iterations"].get<int>(), 3);
+    QCOMPARE(line["image_format"].get<std::string>(), std::string("jpeg"));
+    for (const char* key : {"encode_ms_per_frame", "loop_ms_per_iteration", "overhead_ms_per_iteration", "task"})
+      QVERIFY2(line.contains(key), key);
+  }
+
   void bad_input_fails_with_a_message_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<int>("exitCode");

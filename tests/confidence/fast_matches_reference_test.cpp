@@ -71,6 +71,38 @@ class FastMatchesReferenceTest : public QObject {
     QCOMPARE(withConfidence, withPoint);
     QCOMPARE(mismatched, 0);
   }
+
+  // A stream computes every frame into one map: the result equals a fresh map's, whatever the map
+  // held before (another frame, another kind of frame), and a map handed on is never overwritten.
+  void a_reused_map_equals_a_fresh_one() {
+    auto mug = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    QVERIFY2(mug.ok(), mug.error().c_str());
+    auto calib = loadKittiCalib(test::sharedData("kitti/000008/calib.txt"));
+    QVERIFY2(calib.ok(), calib.error().c_str());
+    auto scan = loadLidarCamera(test::sharedData("kitti/000008/image_2.png"),
+                                test::sharedData("kitti/000008/velodyne.bin"), *calib);
+    QVERIFY2(scan.ok(), scan.error().c_str());
+    const auto noMask = [](const Frame& f) {
+      return test::syntheticSegmentation(f.width(), f.height(), 0, [](int, int) { return 0; });
+    };
+    const Segmentation sm = noMask(*mug), ss = noMask(*scan);
+    const ConfidenceMap freshMug = computeConfidence(*mug, sm, {}, ConfidenceParams{});
+    const ConfidenceMap freshScan = computeConfidence(*scan, ss, {}, ConfidenceParams{});
+    ConfidenceMap reused;
+    const std::vector<const Frame*> frames = {&*scan, &*mug, &*mug, &*scan, &*scan, &*mug, &*mug};
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const Frame* f = frames[i];
+      const bool isScan = f == &*scan;
+      ConfidenceMap held;  // in rounds 4 and 6 the previous frame's map is handed on
+      if (i == 4 || i == 6) held = reused;
+      const cv::Mat heldCopy = held.confidence.clone();
+      computeConfidenceInto(*f, isScan ? ss : sm, {}, ConfidenceParams{}, reused);
+      const ConfidenceMap& fresh = isScan ? freshScan : freshMug;
+      QCOMPARE(maxAbsDifference(reused.confidence, fresh.confidence), 0.0);
+      for (size_t n = 0; n < 4; ++n) QCOMPARE(maxAbsDifference(reused.entropy[n], fresh.entropy[n]), 0.0);
+      if (!heldCopy.empty()) QCOMPARE(maxAbsDifference(held.confidence, heldCopy), 0.0);
+    }
+  }
 };
 
 QTEST_APPLESS_MAIN(FastMatchesReferenceTest)
