@@ -5,6 +5,7 @@
 
 #include "bench/timing.h"
 #include "confidence/confidence.h"
+#include "perception/perception.h"
 #include "projection/projection.h"
 #include "sensors/lidar_input.h"
 #include "sensors/scene_description.h"
@@ -50,6 +51,7 @@ int benchLidar(int argc, char** argv) {
     imagePath = p.value("image").toStdString();
   }
   cv::setNumThreads(1);
+  const bool retained = retainFreedMemoryForStreams();  // scans of a stream, as bench perceive has it
   auto frame = loadLidarCamera(imagePath, p.value("bin").toStdString(), calib);  // checks it all once
   if (!frame) return fail(frame.error());
   auto scan = loadLidarScan(p.value("bin").toStdString());
@@ -85,6 +87,8 @@ int benchLidar(int argc, char** argv) {
                                {"scoring_wall_ms", scoring.wallMs},
                                {"image", {projected.width(), projected.height()}},
                                {"threads", 1},
+                               {"memory", retained ? "freed memory kept for the next scan (retainFreedMemoryForStreams)"
+                                                   : "allocator defaults"},
                                {"repeats", repeats},
                                {"clock", "thread CPU time, medians"}};
   return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
