@@ -33,8 +33,10 @@ if ! echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { r
 fi
 
 started=$(date +%s)
+# File by file (no unity batches): the fuzz build compiles only the stages its targets link, with
+# clang and the sanitizers; the unity batches are the gcc build's speed-up.
 CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGW_FUZZ=ON \
-  >"$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 2; }
+  -DGW_UNITY_BUILD=OFF >"$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 2; }
 ninja -C "$BUILD" -j "$JOBS" $(for t in $TARGETS; do echo "fuzz_$t"; done)
 echo "fuzz: configured and built in $(( $(date +%s) - started )) s"
 # The smoke starts from the committed seeds alone (a fresh corpus), exploring from the grown one.

@@ -10,6 +10,7 @@
 #include "commands/cli.h"
 
 #include "bench/timing.h"
+#include "perception/perception.h"
 #include "rosbridge/ros_messages.h"
 #include "sensors/pcd_input.h"
 #include "session/workbench.h"
@@ -142,6 +143,7 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 int benchLive(int argc, char** argv) {
+  (void)retainFreedMemoryForStreams();  // as `groundwork gui` runs the workbench
   QCoreApplication app(argc, argv);
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD whose colour and depth are published.", "FILE",

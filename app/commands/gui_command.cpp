@@ -3,6 +3,7 @@
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "commands/window_options.h"
+#include "perception/perception.h"
 
 #include "window/main_window.h"
 
@@ -15,6 +16,7 @@
 namespace gw::app {
 
 int runGui(int argc, char** argv) {
+  (void)retainFreedMemoryForStreams();  // the workbench perceives frame after frame of a stream
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("groundwork"));
   QApplication::setApplicationName(QStringLiteral("groundwork"));
