@@ -19,12 +19,6 @@ SECONDS_PER_TARGET=${1:-60}
 BUILD=build-fuzz
 JOBS=${GW_FUZZ_JOBS:-$(nproc)}
 ALL_TARGETS="action plan_json settings answer sse ndjson pcd ply kitti_bin kitti_calib scene ros_messages ros_status foxglove"
-# The smoke leaves out the targets whose smoke run under ASan still finds a defect: foxglove's
-# (seed 1, about 23,000 inputs in) hits an out-of-memory in ROS 1 decoding, a 4 GB uint8[] length
-# that ros::serialization allocates before it finds the message too short. Its seeds pass in
-# fuzz_regressions_test; GW_FUZZ_ONLY=foxglove runs it.
-SMOKE_TARGETS="action plan_json settings answer sse ndjson pcd ply kitti_bin kitti_calib scene ros_messages ros_status"
-if [ "$SMOKE" = 1 ]; then ALL_TARGETS=$SMOKE_TARGETS; fi
 TARGETS=${GW_FUZZ_ONLY:-$ALL_TARGETS}
 
 # clang with libFuzzer's runtime: Debian's clang and libclang-rt-14-dev (install-deps.sh --fuzz).

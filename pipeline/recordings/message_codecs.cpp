@@ -20,24 +20,65 @@ namespace {
 // checked against its declared size afterwards).
 constexpr std::uint32_t kMaxSequence = std::uint32_t(rosbridge::kMaxRosDataBytes);
 
+// ros::serialization resizes a vector to the length a message declares before it checks that the
+// bytes are there, so a corrupt length (4 G elements of a uint8[]) would allocate gigabytes and
+// only then find the message too short. The ROS 1 types are therefore decoded with an allocator
+// that, while a message is decoded, refuses any one allocation larger than the message could
+// fill: every element of a sequence takes at least one serialized byte, and no decoded element of
+// these types is more than four times its serialized size (a PointField: 13 bytes serialized, 48
+// in memory). The refusal is a bad_alloc, answered below as a corrupt length.
+thread_local std::size_t tAllocationLimit = 0;  // 0: not decoding, no limit
+
+template <class T>
+struct BoundedAllocator {
+  using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = BoundedAllocator<U>;
+  };
+  BoundedAllocator() noexcept = default;
+  template <class U>
+  BoundedAllocator(const BoundedAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (tAllocationLimit != 0 && n > tAllocationLimit / sizeof(T)) throw std::bad_alloc();
+    return std::allocator<T>().allocate(n);
+  }
+  void deallocate(T* p, std::size_t n) noexcept { std::allocator<T>().deallocate(p, n); }
+  template <class U>
+  bool operator==(const BoundedAllocator<U>&) const noexcept { return true; }
+  template <class U>
+  bool operator!=(const BoundedAllocator<U>&) const noexcept { return false; }
+};
+using Bounded = BoundedAllocator<void>;
+
 template <class Message>
 Result<Message> fromRos1(const std::string& bytes, const char* type, const std::string& what) {
   Message msg;
+  struct Limit {
+    explicit Limit(std::size_t bytes) { tAllocationLimit = 8 * bytes + 4096; }
+    ~Limit() { tAllocationLimit = 0; }
+  } limit(bytes.size());
   try {
     ros::serialization::IStream stream(
         reinterpret_cast<std::uint8_t*>(const_cast<char*>(bytes.data())),
         std::uint32_t(bytes.size()));
     ros::serialization::deserialize(stream, msg);
   } catch (const std::bad_alloc&) {
-    return makeError(what + ": not a valid ROS 1 " + type + " (a length in it is corrupt)");
+    return makeError(what + ": not a valid ROS 1 " + type +
+                     " (a sequence in it declares more elements than the message holds bytes)");
   } catch (const std::exception& e) {
     return makeError(what + ": not a valid ROS 1 " + type + " (" + e.what() + ")");
   }
   return msg;
 }
 
-rosbridge::RosHeader headerOf(const std_msgs::Header& h) {
-  return {h.stamp.sec + 1e-9 * h.stamp.nsec, h.frame_id};
+template <class String>
+std::string text(const String& s) {
+  return std::string(s.data(), s.size());
+}
+
+rosbridge::RosHeader headerOf(const std_msgs::Header_<Bounded>& h) {
+  return {h.stamp.sec + 1e-9 * h.stamp.nsec, text(h.frame_id)};
 }
 
 template <class Bytes>
@@ -166,13 +207,13 @@ Result<rosbridge::RosImage> decodeImageMessage(const std::string& encoding, bool
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   if (encoding == "cdr") return imageFromCdr(compressed, bytes, what);
   if (compressed) {
-    auto m = fromRos1<sensor_msgs::CompressedImage>(bytes, "CompressedImage", what);
+    auto m = fromRos1<sensor_msgs::CompressedImage_<Bounded>>(bytes, "CompressedImage", what);
     if (!m) return Error{m.error()};
-    return rosbridge::compressedImageFromFields(m->format, bytesOf(m->data), headerOf(m->header), what);
+    return rosbridge::compressedImageFromFields(text(m->format), bytesOf(m->data), headerOf(m->header), what);
   }
-  auto m = fromRos1<sensor_msgs::Image>(bytes, "Image", what);
+  auto m = fromRos1<sensor_msgs::Image_<Bounded>>(bytes, "Image", what);
   if (!m) return Error{m.error()};
-  return rosbridge::imageFromFields({m->width, m->height, m->step, m->encoding, m->is_bigendian != 0},
+  return rosbridge::imageFromFields({m->width, m->height, m->step, text(m->encoding), m->is_bigendian != 0},
                                bytesOf(m->data), headerOf(m->header), what);
 }
 
@@ -194,12 +235,12 @@ Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& enco
     for (double& k : f.k) k = r.number<double>();
     if (auto st = r.status("CameraInfo"); !st) return Error{st.error()};
   } else {
-    auto m = fromRos1<sensor_msgs::CameraInfo>(bytes, "CameraInfo", what);
+    auto m = fromRos1<sensor_msgs::CameraInfo_<Bounded>>(bytes, "CameraInfo", what);
     if (!m) return Error{m.error()};
     header = headerOf(m->header);
     f.height = m->height, f.width = m->width;
-    f.distortionModel = m->distortion_model;
-    f.d = m->D;
+    f.distortionModel = text(m->distortion_model);
+    f.d.assign(m->D.begin(), m->D.end());
     std::copy(m->K.begin(), m->K.end(), f.k);
   }
   return rosbridge::cameraInfoFromFields(f, std::move(header), what);
@@ -234,13 +275,13 @@ Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
     cloud.is_dense = r.number<std::uint8_t>() != 0;
     if (auto st = r.status("PointCloud2"); !st) return Error{st.error()};
   } else {
-    auto m = fromRos1<sensor_msgs::PointCloud2>(bytes, "PointCloud2", what);
+    auto m = fromRos1<sensor_msgs::PointCloud2_<Bounded>>(bytes, "PointCloud2", what);
     if (!m) return Error{m.error()};
     header = headerOf(m->header);
     cloud.height = m->height, cloud.width = m->width;
     for (const auto& mf : m->fields) {
       pcl::PCLPointField f;
-      f.name = mf.name, f.offset = mf.offset, f.datatype = mf.datatype, f.count = mf.count;
+      f.name = text(mf.name), f.offset = mf.offset, f.datatype = mf.datatype, f.count = mf.count;
       cloud.fields.push_back(f);
     }
     cloud.is_bigendian = m->is_bigendian, cloud.point_step = m->point_step;
@@ -282,14 +323,14 @@ Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encodi
     }
     return out;
   }
-  auto m = fromRos1<tf2_msgs::TFMessage>(bytes, "TFMessage", what);
+  auto m = fromRos1<tf2_msgs::TFMessage_<Bounded>>(bytes, "TFMessage", what);
   if (!m) return Error{m.error()};
   for (const auto& ts : m->transforms) {
     const auto& tr = ts.transform;
     const double t[3] = {tr.translation.x, tr.translation.y, tr.translation.z};
     const double q[4] = {tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w};
-    if (!add(headerOf(ts.header), ts.child_frame_id, t, q))
-      return makeError(what + ": the transform to " + ts.child_frame_id + " has a zero quaternion");
+    if (!add(headerOf(ts.header), text(ts.child_frame_id), t, q))
+      return makeError(what + ": the transform to " + text(ts.child_frame_id) + " has a zero quaternion");
   }
   return out;
 }
