@@ -1,5 +1,5 @@
-// rosbridge frames as the robot side sends them, one per input line, through the client's frame
-// decoding (publish, service_response, status, anything else) and the executor's handling of the
+// rosbridge frames as the robot side sends them, one per input line (and the whole input once as
+// a binary CBOR frame), through the client's frame decoding (publish, service_response, status, anything else) and the executor's handling of the
 // robot's status messages (std_msgs/String JSON: approval_id, state, step_id, message) while an
 // approved three-step plan runs. Neither class has a public way to feed a frame without a
 // WebSocket server, so both classes befriend gw::rosbridge::FuzzAccess, defined here.
@@ -47,6 +47,7 @@ struct FuzzAccess {
     e.sent_.clear();
   }
   static void handleFrame(RosbridgeClient& c, const std::string& text) { c.handleFrame(text); }
+  static void handleCbor(RosbridgeClient& c, const QByteArray& bytes) { c.handleCbor(bytes); }
 };
 
 }  // namespace gw::rosbridge
@@ -100,6 +101,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     gw::rosbridge::FuzzAccess::handleFrame(*w.client, text.substr(at, end - at));
     at = end + 1;
   }
+  gw::rosbridge::FuzzAccess::handleCbor(*w.client, QByteArray(reinterpret_cast<const char*>(data), qsizetype(size)));
   // A status never makes the executor run a step the plan does not have.
   const int step = w.executor->currentStep();
   if (step < -1 || step >= static_cast<int>(w.plan.steps.size())) __builtin_trap();

@@ -1,8 +1,8 @@
 // groundwork bench live: the workbench on a live rosbridge stream at sensor rate. A rosbridge v2
 // peer in this process, on its own thread (a QWebSocketServer on 127.0.0.1), publishes the colour
-// and depth images (16UC1, mm) and the camera info of an organized PCD's frame at --rate Hz, each
-// with its own stamp; the workbench (widgets/session/workbench.h, the same object the window
-// drives) subscribes through its live input, perceives the newest frame whenever perception is
+// and depth images (16UC1, mm; as CBOR to a CBOR subscription, as rosbridge does) and the camera
+// info of an organized PCD's frame at --rate Hz, each with its own stamp; the workbench
+// (widgets/session/workbench.h, the same object the window drives) subscribes through its live input, perceives the newest frame whenever perception is
 // free and drops the rest (document/live_input.h). Printed: the rate published and perceived,
 // frames dropped, and publish-to-markers latency (the publish call to the workbench holding the
 // perceived scene with its markers), median and 95th percentile. Wall time: several threads work.
@@ -10,6 +10,7 @@
 #include "commands/cli.h"
 
 #include "bench/timing.h"
+#include "core/encoding.h"
 #include "perception/perception.h"
 #include "rosbridge/ros_messages.h"
 #include "sensors/pcd_input.h"
@@ -56,11 +57,24 @@ class Publisher : public QObject {
     for (const auto& [topic, msg] : topics) {
       nlohmann::json m = msg;
       m["header"] = rosbridge::encodeHeader(kStampBase, "camera_color_optical_frame");
-      const nlohmann::json frame = {{"op", "publish"}, {"topic", topic}, {"msg", m}};
+      nlohmann::json frame = {{"op", "publish"}, {"topic", topic}, {"msg", m}};
       Message out;
+      out.topic = topic;
       out.text = QString::fromStdString(frame.dump());
       out.stampAt = out.text.indexOf(QStringLiteral("\"sec\":%1").arg(qlonglong(kStampBase)));
       if (out.stampAt >= 0) out.stampAt += 6;  // past "sec":
+      // The CBOR form rosbridge sends to a CBOR subscription: uint8[] data as bytes.
+      if (m.contains("data") && m["data"].is_string())
+        if (auto bytes = base64Decode(m["data"].get<std::string>()))
+          frame["msg"]["data"] = nlohmann::json::binary(std::vector<std::uint8_t>(bytes->begin(), bytes->end()));
+      const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(frame);
+      out.cbor = QByteArray(reinterpret_cast<const char*>(cbor.data()), qsizetype(cbor.size()));
+      // The key "sec", then the seconds as a 4-byte unsigned (1,000,000 + k always takes 4 bytes).
+      const std::uint32_t base = std::uint32_t(kStampBase);
+      const char key[] = {char(0x63), 's', 'e', 'c', char(0x1a), char(base >> 24), char(base >> 16 & 0xff),
+                          char(base >> 8 & 0xff), char(base & 0xff)};
+      out.cborStampAt = out.cbor.indexOf(QByteArray(key, sizeof key));
+      if (out.cborStampAt >= 0) out.cborStampAt += 5;  // past the key and the integer's head
       messages_.push_back(std::move(out));
     }
   }
@@ -89,20 +103,31 @@ class Publisher : public QObject {
   double publishMs() const { return published_ ? publishMsTotal_ / published_ : 0; }
   bool stampsFound() const {
     for (const auto& m : messages_)
-      if (m.stampAt < 0) return false;
+      if (m.stampAt < 0 || m.cborStampAt < 0) return false;
     return true;
   }
+  int cborTopics() const { return cborTopics_.load(); }
 
  private:
   struct Message {
+    std::string topic;
     QString text;
     qsizetype stampAt = -1;  // the stamp's seconds: 7 digits
+    QByteArray cbor;
+    qsizetype cborStampAt = -1;  // the stamp's seconds: 4 bytes, big-endian
+    bool asCbor = false;         // the topic was subscribed with CBOR compression
   };
 
   void onText(const QString& text) {
     const auto op = nlohmann::json::parse(text.toStdString(), nullptr, false);
     if (!op.is_object() || op.value("op", "") != "subscribe") return;
-    if (op.value("topic", "") == "/camera/color/image_raw" && !timer_->isActive())
+    const std::string topic = op.value("topic", "");
+    for (auto& m : messages_)
+      if (m.topic == topic) {
+        m.asCbor = op.value("compression", "") == "cbor";
+        if (m.asCbor) ++cborTopics_;
+      }
+    if (topic == "/camera/color/image_raw" && !timer_->isActive())
       timer_->start(std::max(1, int(std::lround(1000.0 / rateHz_))));
   }
   void tick() {
@@ -114,7 +139,13 @@ class Publisher : public QObject {
     const auto t0 = Clock::now();
     const QString secs = QString::number(qlonglong(kStampBase) + k);
     sentNs_[std::size_t(k)].store(nowNs());
+    const std::uint32_t stamp = std::uint32_t(kStampBase) + std::uint32_t(k);
     for (auto& m : messages_) {
+      if (m.asCbor) {
+        for (int i = 0; i < 4; ++i) m.cbor[m.cborStampAt + i] = char(stamp >> (24 - 8 * i) & 0xff);
+        client_->sendBinaryMessage(m.cbor);
+        continue;
+      }
       m.text.replace(m.stampAt, secs.size(), secs);
       client_->sendTextMessage(m.text);
     }
@@ -131,6 +162,7 @@ class Publisher : public QObject {
   std::unique_ptr<QTimer> timer_;
   QWebSocket* client_ = nullptr;
   std::atomic<int> published_{0};
+  std::atomic<int> cborTopics_{0};
   double publishMsTotal_ = 0;
 };
 
@@ -150,6 +182,8 @@ int benchLive(int argc, char** argv) {
                  "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
                 {"rate", "Publish rate in Hz.", "HZ", "30"},
                 {"seconds", "How long the stream runs.", "S", "10"},
+                {"transport", "How the images travel: cbor (rosbridge's CBOR compression, raw bytes; "
+                              "the workbench's default) or json (base64 text).", "cbor|json", "cbor"},
                 {"out", "Also write the JSON line to this file.", "FILE", "bench_live.json"}});
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the workbench on a live rosbridge stream (rate, drops, latency)."))
@@ -159,6 +193,8 @@ int benchLive(int argc, char** argv) {
   auto seconds = numberOption(p.value("seconds").toStdString(), "seconds", 1, 600);
   if (!seconds) return usage(seconds.error());
   const int frames = int(std::lround(*rate * *seconds));
+  const QString transport = p.value("transport");
+  if (transport != "cbor" && transport != "json") return usage("--transport is cbor or json, not " + transport.toStdString());
 
   auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
@@ -220,7 +256,9 @@ int benchLive(int argc, char** argv) {
     if (++statusLines <= 20) std::fprintf(stderr, "sensor: %s\n", qPrintable(st.reason));
   });
   const QString url = QStringLiteral("ws://127.0.0.1:%1").arg(port);
-  if (auto st = workbench.openLive(url, rosbridge::RosLiveSourceSettings{}); !st) {
+  rosbridge::RosLiveSourceSettings topics;
+  topics.cbor = transport == "cbor";
+  if (auto st = workbench.openLive(url, topics); !st) {
     QMetaObject::invokeMethod(&publisher, [&] { publisher.stop(); }, Qt::BlockingQueuedConnection);
     peerThread.quit();
     peerThread.wait();
@@ -253,6 +291,8 @@ int benchLive(int argc, char** argv) {
   const double spanS = perceived > 1 ? perceivedAtS.back() - perceivedAtS.front() : 0;
   nlohmann::json line = {{"bench", "live"},
                          {"rate_hz", *rate},
+                         {"transport", transport.toStdString()},
+                         {"topics_as_cbor", publisher.cborTopics()},
                          {"published", publisher.published()},
                          {"publish_ms", publisher.publishMs()},
                          {"received", live ? live->framesReceived() : 0},

@@ -14,14 +14,15 @@ RosLiveSource::RosLiveSource(RosbridgeClient& client, RosLiveSourceSettings sett
   connect(&client_, &RosbridgeClient::linkLost, this, [this](const QString& why) { emit linkLost(why); });
   // queue_length 1: rosbridge itself keeps only the newest message for a slow link.
   const int throttle = settings_.throttleRateMs;
+  const auto bulk = settings_.cbor ? RosbridgeClient::Compression::Cbor : RosbridgeClient::Compression::None;
   if (!settings_.colourTopic.empty())
-    client_.subscribe(settings_.colourTopic, "sensor_msgs/Image", throttle, 1);
+    client_.subscribe(settings_.colourTopic, "sensor_msgs/Image", throttle, 1, bulk);
   if (!settings_.depthTopic.empty())
-    client_.subscribe(settings_.depthTopic, "sensor_msgs/Image", throttle, 1);
+    client_.subscribe(settings_.depthTopic, "sensor_msgs/Image", throttle, 1, bulk);
   if (!settings_.cameraInfoTopic.empty())
     client_.subscribe(settings_.cameraInfoTopic, "sensor_msgs/CameraInfo", throttle, 1);
   if (!settings_.cloudTopic.empty())
-    client_.subscribe(settings_.cloudTopic, "sensor_msgs/PointCloud2", throttle, 1);
+    client_.subscribe(settings_.cloudTopic, "sensor_msgs/PointCloud2", throttle, 1, bulk);
 }
 
 RosLiveSource::~RosLiveSource() {

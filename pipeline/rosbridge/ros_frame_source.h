@@ -13,6 +13,11 @@ namespace gw::rosbridge {
 
 struct RosLiveSourceSettings : LiveTopics {
   int throttleRateMs = 0;  // asks rosbridge to send at most one message per this interval
+  // Images and clouds come as CBOR (their bytes raw; see RosbridgeClient::Compression): a
+  // 640x480 colour and depth pair is 1.5 MB of bytes instead of 2 MB of base64 JSON text that
+  // must be converted, lexed and decoded. Off for a rosbridge older than 0.11 (2018). Camera
+  // info always comes as JSON (rosbridge's CBOR conversion has no case for its fixed arrays).
+  bool cbor = true;
 };
 
 class RosLiveSource : public LiveFrameSource {

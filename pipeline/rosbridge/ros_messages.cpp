@@ -143,8 +143,15 @@ Result<std::string> decodeByteField(const json& msg, const char* key, const std:
     if (!decoded) return makeError(topic + ": \"" + key + "\" is not valid base64 text");
     return std::move(*decoded);
   }
+  if (field.is_binary()) {  // a CBOR byte string (rosbridge's CBOR compression)
+    const auto& bytes = field.get_binary();
+    if (bytes.size() > maxBytes)
+      return makeError(topic + ": \"" + key + "\" holds more than " + std::to_string(maxBytes) +
+                       " bytes");
+    return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  }
   if (!field.is_array())
-    return makeError(topic + ": \"" + key + "\" is neither base64 text nor an array of bytes");
+    return makeError(topic + ": \"" + key + "\" is neither base64 text, bytes nor an array of bytes");
   if (field.size() > maxBytes)
     return makeError(topic + ": \"" + key + "\" holds more than " + std::to_string(maxBytes) +
                      " bytes");

@@ -43,7 +43,8 @@ struct RosCameraInfo {
 };
 
 RosHeader decodeHeader(const nlohmann::json& msg);
-// The bytes of a uint8[] field: base64 text (what rosbridge sends) or an array of 0..255.
+// The bytes of a uint8[] field: base64 text (what rosbridge sends as JSON), CBOR bytes (what it
+// sends with CBOR compression) or an array of 0..255.
 Result<std::string> decodeByteField(const nlohmann::json& msg, const char* key,
                                     const std::string& topic,
                                     std::uint64_t maxBytes = kMaxRosDataBytes);

@@ -102,12 +102,7 @@ void RosbridgeClient::onConnected() {
   report("connected to " + urlText());
   for (const auto& [topic, type] : advertised_)
     send({{"op", "advertise"}, {"topic", topic}, {"type", type}});
-  for (const auto& [topic, sub] : subscribed_) {
-    nlohmann::json frame = {{"op", "subscribe"}, {"topic", topic}, {"type", sub.type}};
-    if (sub.throttleRateMs > 0) frame["throttle_rate"] = sub.throttleRateMs;
-    if (sub.queueLength > 0) frame["queue_length"] = sub.queueLength;
-    send(frame);
-  }
+  for (const auto& [topic, sub] : subscribed_) send(subscribeFrame(topic, sub));
   emit connected();
 }
 
@@ -191,12 +186,25 @@ void RosbridgeClient::onText(const QString& text) {
 
 void RosbridgeClient::onBinary(const QByteArray& bytes) {
   if (settings_.trafficKeepsAlive) sinceLastPong_.restart();
-  // rosbridge sends binary only for CBOR or PNG compression, which this client never asks for.
+  // rosbridge sends binary frames for the topics subscribed with CBOR compression.
   if (std::uint64_t(bytes.size()) > settings_.maxMessageBytes) {
-    ignoreFrame("a binary message of " + QString::number(bytes.size()) + " bytes");
+    ignoreFrame("a binary message of " + QString::number(bytes.size()) + " bytes, more than the " +
+                QString::number(settings_.maxMessageBytes) + " accepted");
     return;
   }
-  handleFrame(bytes.toStdString());
+  handleCbor(bytes);
+}
+
+void RosbridgeClient::handleCbor(const QByteArray& bytes) {
+  auto parsed = parseCborBounded(reinterpret_cast<const std::uint8_t*>(bytes.constData()),
+                                 std::size_t(bytes.size()), "a binary message");
+  if (!parsed) {
+    const bool deep = parsed.error().find("nested more than") != std::string::npos;
+    ignoreFrame("a binary message that is not CBOR (" + QString::number(bytes.size()) + " bytes" +
+                (deep ? QString(", nested more than %1 levels deep").arg(kMaxJsonDepth) : QString()) + ")");
+    return;
+  }
+  handleMessage(*parsed);
 }
 
 void RosbridgeClient::handleFrame(const std::string& text) {
@@ -207,7 +215,10 @@ void RosbridgeClient::handleFrame(const std::string& text) {
                 (deep ? QString(", nested more than %1 levels deep").arg(kMaxJsonDepth) : QString()) + ")");
     return;
   }
-  const nlohmann::json& frame = *parsed;
+  handleMessage(*parsed);
+}
+
+void RosbridgeClient::handleMessage(const nlohmann::json& frame) {
   if (!frame.is_object() || !frame.contains("op") || !frame["op"].is_string()) {
     ignoreFrame("a JSON message without an \"op\"");
     return;
@@ -270,13 +281,18 @@ void RosbridgeClient::unadvertise(const std::string& topic) {
 }
 
 void RosbridgeClient::subscribe(const std::string& topic, const std::string& type,
-                                int throttleRateMs, int queueLength) {
-  subscribed_[topic] = Subscription{type, std::max(0, throttleRateMs), std::max(0, queueLength)};
-  if (!isConnected()) return;
-  nlohmann::json frame = {{"op", "subscribe"}, {"topic", topic}, {"type", type}};
-  if (throttleRateMs > 0) frame["throttle_rate"] = throttleRateMs;
-  if (queueLength > 0) frame["queue_length"] = queueLength;
-  send(frame);
+                                int throttleRateMs, int queueLength, Compression compression) {
+  const Subscription sub{type, std::max(0, throttleRateMs), std::max(0, queueLength), compression};
+  subscribed_[topic] = sub;
+  if (isConnected()) send(subscribeFrame(topic, sub));
+}
+
+nlohmann::json RosbridgeClient::subscribeFrame(const std::string& topic, const Subscription& sub) {
+  nlohmann::json frame = {{"op", "subscribe"}, {"topic", topic}, {"type", sub.type}};
+  if (sub.throttleRateMs > 0) frame["throttle_rate"] = sub.throttleRateMs;
+  if (sub.queueLength > 0) frame["queue_length"] = sub.queueLength;
+  if (sub.compression == Compression::Cbor) frame["compression"] = "cbor";
+  return frame;
 }
 
 void RosbridgeClient::unsubscribe(const std::string& topic) {

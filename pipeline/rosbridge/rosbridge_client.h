@@ -1,5 +1,5 @@
-// A client of the rosbridge v2 protocol (JSON over WebSocket): topics, service calls, heartbeats
-// and reconnection with backoff. The executor and the live frame source talk to a robot through it.
+// A client of the rosbridge v2 protocol (JSON over WebSocket; a topic's messages as CBOR when it
+// is subscribed so): topics, service calls, heartbeats and reconnection with backoff. The executor and the live frame source talk to a robot through it.
 #pragma once
 
 #include <QElapsedTimer>
@@ -51,6 +51,10 @@ class RosbridgeClient : public QObject {
  public:
   enum class State { Disconnected, Connecting, Connected };
   Q_ENUM(State)
+  // How rosbridge sends a subscribed topic's messages: JSON text (uint8[] fields as base64), or
+  // CBOR in binary frames ("compression": "cbor", rosbridge 0.11 and later; uint8[] fields as
+  // raw bytes), which spares an image stream the base64 and the JSON text.
+  enum class Compression { None, Cbor };
   using ServiceCallback = std::function<void(const ServiceReply&)>;
 
   explicit RosbridgeClient(RosbridgeClientSettings settings = {}, QObject* parent = nullptr);
@@ -70,7 +74,7 @@ class RosbridgeClient : public QObject {
   void advertise(const std::string& topic, const std::string& type);
   void unadvertise(const std::string& topic);
   void subscribe(const std::string& topic, const std::string& type, int throttleRateMs = 0,
-                 int queueLength = 0);
+                 int queueLength = 0, Compression compression = Compression::None);
   void unsubscribe(const std::string& topic);
   // False (and a statusLine) when not connected: nothing is queued for later.
   bool publish(const std::string& topic, const nlohmann::json& msg);
@@ -99,6 +103,7 @@ class RosbridgeClient : public QObject {
   struct Subscription {
     std::string type;
     int throttleRateMs = 0, queueLength = 0;
+    Compression compression = Compression::None;
   };
   struct PendingCall {
     std::string service;
@@ -111,7 +116,10 @@ class RosbridgeClient : public QObject {
   void onSocketClosed();
   void onText(const QString& text);
   void onBinary(const QByteArray& bytes);
-  void handleFrame(const std::string& text);
+  void handleFrame(const std::string& text);  // a text frame: JSON
+  void handleCbor(const QByteArray& bytes);    // a binary frame: CBOR
+  void handleMessage(const nlohmann::json& frame);
+  static nlohmann::json subscribeFrame(const std::string& topic, const Subscription& sub);
   void handleServiceResponse(const nlohmann::json& frame);
   void onHeartbeat();
   void loseLink(const QString& why);

@@ -115,16 +115,24 @@ class LiveSensorTest : public QObject {
     QTest::addColumn<QString>("colourEncoding");
     QTest::addColumn<QString>("depthEncoding");
     QTest::addColumn<double>("topicScale");
+    QTest::addColumn<bool>("cbor");  // the images as CBOR bytes (the default) or base64 JSON
     QTest::newRow("tum_16UC1_scale_5000") << "tum/TUM_color.png"
                                           << "tum/TUM_depth.png" << 5000.0 << "rgb8"
-                                          << "16UC1" << 5000.0;
+                                          << "16UC1" << 5000.0 << true;
+    QTest::newRow("tum_16UC1_scale_5000_as_json") << "tum/TUM_color.png"
+                                                  << "tum/TUM_depth.png" << 5000.0 << "rgb8"
+                                                  << "16UC1" << 5000.0 << false;
     QTest::newRow("tum_32FC1_metres") << "tum/TUM_color.png"
                                       << "tum/TUM_depth.png" << 5000.0 << "bgra8"
-                                      << "32FC1" << 1000.0;
+                                      << "32FC1" << 1000.0 << true;
     QTest::newRow("redwood_16UC1_millimetres")
         << "redwood_livingroom/color/00003.jpg"
         << "redwood_livingroom/depth/00003.png" << 1000.0 << "bgr8"
-        << "16UC1" << 1000.0;
+        << "16UC1" << 1000.0 << true;
+    QTest::newRow("redwood_16UC1_millimetres_as_json")
+        << "redwood_livingroom/color/00003.jpg"
+        << "redwood_livingroom/depth/00003.png" << 1000.0 << "bgr8"
+        << "16UC1" << 1000.0 << false;
   }
   void rgbd_topics_give_the_file_source_frame() {
     QFETCH(QString, rgb);
@@ -133,6 +141,7 @@ class LiveSensorTest : public QObject {
     QFETCH(QString, colourEncoding);
     QFETCH(QString, depthEncoding);
     QFETCH(double, topicScale);
+    QFETCH(bool, cbor);
     const Eigen::Isometry3d T = someCameraToBase();
     RgbdSource files({{dataPath(rgb), dataPath(depth)}}, fileScale, kinect(), {T});
     auto expected = files.frame(0);
@@ -142,7 +151,13 @@ class LiveSensorTest : public QObject {
     RosLiveSourceSettings settings = rgbdSettings();
     settings.depthScale16U = topicScale;
     settings.cameraToBase = T;
+    settings.cbor = cbor;
     QVERIFY(rig.start(settings));
+    // Images are asked for as CBOR (or not), camera info always as JSON.
+    for (const auto& r : rig.server.received())
+      if (r.frame.value("op", "") == "subscribe")
+        QCOMPARE(r.frame.value("compression", "none"),
+                 std::string(cbor && r.frame.value("topic", "") != kInfo ? "cbor" : "none"));
     QSignalSpy ready(rig.source.get(), &RosLiveSource::frameReady);
     QSignalSpy errors(rig.source.get(), &RosLiveSource::error);
 
@@ -294,7 +309,9 @@ class LiveSensorTest : public QObject {
     QFETCH(QString, message);
     QFETCH(QString, problem);
     Rig rig;
-    QVERIFY(rig.start(rgbdSettings()));
+    RosLiveSourceSettings settings = rgbdSettings();
+    settings.cbor = false;  // the messages are JSON as they are written here (bad base64 included)
+    QVERIFY(rig.start(settings));
     QSignalSpy errors(rig.source.get(), &RosLiveSource::error);
     rig.server.publish(topic.toStdString(), nlohmann::json::parse(message.toStdString()));
     QVERIFY(errors.wait(5000));

@@ -1,6 +1,7 @@
 // The rosbridge client against a real WebSocket peer on 127.0.0.1: topic and service round trips,
 // malformed frames ignored, reconnection with exponential backoff, heartbeat loss detection.
 #include "rosbridge/rosbridge_client.h"
+#include "rosbridge/ros_messages.h"
 
 #include <QSignalSpy>
 #include <QtTest>
@@ -188,6 +189,73 @@ class RosbridgeClientTest : public QObject {
     QTRY_COMPARE(messages.count(), 1);
     QCOMPARE(client.framesIgnored(), 1);
     QCOMPARE(lost.count(), 0);
+    QVERIFY(client.isConnected());
+    bool said = false;
+    for (const auto& args : lines) said = said || args[0].toString().contains(reported);
+    QVERIFY2(said, qPrintable(lines.isEmpty() ? "no status line" : lines.last()[0].toString()));
+  }
+
+  // CBOR written by hand after RFC 8949 (not by the library that reads it), as rosbridge sends a
+  // publish of a topic subscribed with "compression": "cbor": the uint8[] data as a byte string.
+  void a_cbor_publish_reaches_its_topic_with_its_bytes_raw() {
+    test::RosbridgeTestServer server;
+    QVERIFY(server.listen());
+    RosbridgeClient client;
+    client.connectTo(server.url());
+    QVERIFY(waitConnected(client));
+    client.subscribe("/t", "sensor_msgs/Image", 0, 1, RosbridgeClient::Compression::Cbor);
+    QTRY_VERIFY(server.isSubscribed("/t"));
+    bool asked = false;
+    for (const auto& r : server.received())
+      asked = asked || (r.frame.value("op", "") == "subscribe" && r.frame.value("compression", "") == "cbor");
+    QVERIFY(asked);
+    QSignalSpy messages(&client, &RosbridgeClient::topicMessage);
+    // {"op": "publish", "topic": "/t", "msg": {"data": h'0102ff', "step": 3}}
+    const char cbor[] = "\xa3\x62op\x67publish\x65topic\x62/t\x63msg\xa2\x64" "data\x43\x01\x02\xff\x64step\x03";
+    server.sendRawBinary(QByteArray(cbor, sizeof cbor - 1));
+    QTRY_COMPARE(messages.count(), 1);
+    QCOMPARE(messages[0][0].toString(), QStringLiteral("/t"));
+    const auto msg = messages[0][1].value<nlohmann::json>();
+    auto bytes = rosbridge::decodeByteField(msg, "data", "/t");
+    QVERIFY2(bytes, bytes ? "" : bytes.error().c_str());
+    QCOMPARE(*bytes, std::string("\x01\x02\xff", 3));
+    QCOMPARE(msg["step"].get<int>(), 3);
+    QCOMPARE(client.framesIgnored(), 0);
+  }
+
+  void malformed_binary_frames_are_reported_and_ignored_data() {
+    QTest::addColumn<QByteArray>("frame");
+    QTest::addColumn<QString>("reported");
+    QTest::newRow("cut_short") << QByteArray("\xa3\x62op\x67pub", 9) << "not CBOR";
+    QTest::newRow("bytes_after_the_document") << QByteArray("\xa0\x00", 2) << "not CBOR";
+    QTest::newRow("a_tag") << QByteArray("\xc6\xa0", 2) << "not CBOR";
+    QTest::newRow("byte_string_declaring_2_63_bytes")
+        << QByteArray("\xa1\x61x\x5b\x7f\xff\xff\xff\xff\xff\xff\xff", 12) << "not CBOR";
+    QTest::newRow("map_declaring_2_64_entries")
+        << QByteArray("\xbb\xff\xff\xff\xff\xff\xff\xff\xff", 9) << "not CBOR";
+    QTest::newRow("nested_100000_deep") << QByteArray(100000, '\x81') << "nested more than";
+    QTest::newRow("an_array") << QByteArray("\x83\x01\x02\x03", 4) << "without an \"op\"";
+    QTest::newRow("huge") << QByteArray(1100 * 1024, '\0') << "more than the";
+  }
+  void malformed_binary_frames_are_reported_and_ignored() {
+    QFETCH(QByteArray, frame);
+    QFETCH(QString, reported);
+    test::RosbridgeTestServer server;
+    QVERIFY(server.listen());
+    RosbridgeClientSettings settings;
+    settings.maxMessageBytes = 1 << 20;
+    RosbridgeClient client(settings);
+    client.connectTo(server.url());
+    QVERIFY(waitConnected(client));
+    client.subscribe("/chatter", "std_msgs/String");
+    QTRY_VERIFY(server.isSubscribed("/chatter"));
+    QSignalSpy lines(&client, &RosbridgeClient::statusLine);
+    QSignalSpy messages(&client, &RosbridgeClient::topicMessage);
+
+    server.sendRawBinary(frame);
+    server.publish("/chatter", {{"data", "after"}});
+    QTRY_COMPARE(messages.count(), 1);
+    QCOMPARE(client.framesIgnored(), 1);
     QVERIFY(client.isConnected());
     bool said = false;
     for (const auto& args : lines) said = said || args[0].toString().contains(reported);

@@ -108,8 +108,13 @@ void RosbridgeTestServer::onText(Connection& c, const QString& t) {
   const std::string op = text(frame, "op");
   if (op == "subscribe") {
     c.subscriptions.insert(text(frame, "topic"));
+    if (text(frame, "compression") == "cbor")
+      c.cborTopics[text(frame, "topic")] = text(frame, "type");
+    else
+      c.cborTopics.erase(text(frame, "topic"));
   } else if (op == "unsubscribe") {
     c.subscriptions.erase(text(frame, "topic"));
+    c.cborTopics.erase(text(frame, "topic"));
   } else if (op == "publish") {
     onPublish(frame);
   } else if (op == "call_service") {
@@ -254,8 +259,29 @@ void RosbridgeTestServer::sendRaw(const QString& t) {
   for (auto& c : connections_) c->ws->sendTextMessage(t);
 }
 
+void RosbridgeTestServer::sendRawBinary(const QByteArray& bytes) {
+  for (auto& c : connections_) c->ws->sendBinaryMessage(bytes);
+}
+
 void RosbridgeTestServer::sendTo(Connection& c, const nlohmann::json& frame) {
-  c.ws->sendTextMessage(QString::fromStdString(frame.dump()));
+  const auto cbor = c.cborTopics.find(text(frame, "topic"));
+  if (text(frame, "op") != "publish" || cbor == c.cborTopics.end()) {
+    c.ws->sendTextMessage(QString::fromStdString(frame.dump()));
+    return;
+  }
+  // The messages here carry their uint8[] data as base64 text, as rosbridge's JSON does; the
+  // CBOR form carries the bytes.
+  nlohmann::json out = frame;
+  const std::string& type = cbor->second;
+  const bool hasBytes = type.find("Image") != std::string::npos || type.find("PointCloud2") != std::string::npos;
+  nlohmann::json& msg = out["msg"];
+  if (hasBytes && msg.is_object() && msg.contains("data") && msg["data"].is_string()) {
+    const auto text = QByteArray::fromStdString(msg["data"].get<std::string>());
+    const auto bytes = QByteArray::fromBase64Encoding(text, QByteArray::AbortOnBase64DecodingErrors);
+    if (bytes) msg["data"] = nlohmann::json::binary(std::vector<std::uint8_t>(bytes.decoded.begin(), bytes.decoded.end()));
+  }
+  const std::vector<std::uint8_t> encoded = nlohmann::json::to_cbor(out);
+  c.ws->sendBinaryMessage(QByteArray(reinterpret_cast<const char*>(encoded.data()), qsizetype(encoded.size())));
 }
 
 void RosbridgeTestServer::dropConnections() {

@@ -1,5 +1,5 @@
 // A rosbridge v2 peer on 127.0.0.1 for the link tests: records every op it receives, forwards
-// publishes to subscribers as rosbridge does, answers test services, publishes sensor topics,
+// publishes to subscribers as rosbridge does (as JSON text, or CBOR for a CBOR subscription), answers test services, publishes sensor topics,
 // and plays an arm that runs (or refuses, drops, stalls on) the plans the executor sends.
 #pragma once
 
@@ -63,6 +63,7 @@ class RosbridgeTestServer : public QObject {
   // To the connections subscribed to `topic`; returns how many got it.
   int publish(const std::string& topic, const nlohmann::json& msg);
   void sendRaw(const QString& text);  // to every connection, as it is
+  void sendRawBinary(const QByteArray& bytes);  // a binary frame to every connection
   void dropConnections();             // aborts every connection (no close handshake)
   // Stops reading from every connection (so pings go unanswered) until resume().
   void pause();
@@ -91,6 +92,9 @@ class RosbridgeTestServer : public QObject {
     QWebSocket* ws = nullptr;
     QPointer<QTcpSocket> tcp;
     std::set<std::string> subscriptions;
+    // Topics subscribed with "compression": "cbor", and their types: their publishes go as CBOR
+    // in binary frames, uint8[] data as bytes, as rosbridge's cbor_conversion sends them.
+    std::map<std::string, std::string> cborTopics;
   };
 
   void onTcpConnection();
