@@ -15,6 +15,18 @@ function(gw_add_stage name)
     target_compile_options(gw_${name} PRIVATE -O3)  # per-pixel and per-point loops vectorise
   endif()
   gw_unity_build(gw_${name})  # the stage's sources compile in batches (root CMakeLists.txt)
+  # moc runs only for a stage whose files declare a Qt meta-object; the others skip the autogen
+  # step and its empty compile (most stages have no Qt at all).
+  file(GLOB _stage_files ${CMAKE_CURRENT_SOURCE_DIR}/*.h ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  set(_moc OFF)
+  foreach(_f IN LISTS _stage_files)
+    file(STRINGS ${_f} _hit REGEX "Q_OBJECT|Q_GADGET|Q_NAMESPACE" LIMIT_COUNT 1)
+    if(_hit)
+      set(_moc ON)
+      break()
+    endif()
+  endforeach()
+  set_target_properties(gw_${name} PROPERTIES AUTOMOC ${_moc})
   set_property(GLOBAL APPEND PROPERTY GW_PIPELINE_STAGES gw_${name})
 endfunction()
 

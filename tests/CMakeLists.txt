@@ -88,6 +88,10 @@ foreach(_src IN LISTS _tests)
   else()
     target_precompile_headers(${_name} REUSE_FROM gw_test_pch)
   endif()
+  # The test's moc output is included by the test file itself, so its mocs_compilation.cpp is an
+  # empty file: without this it would load the precompiled header (hundreds of MB) for nothing.
+  set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/${_name}_autogen/mocs_compilation.cpp
+                              TARGET_DIRECTORY ${_name} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
   set(_scratch "${CMAKE_CURRENT_BINARY_DIR}/tmp/${_name}")
   target_compile_definitions(${_name} PRIVATE ${_test_definitions} GW_TEST_TMP="${_scratch}")
   if(_folder STREQUAL "app")

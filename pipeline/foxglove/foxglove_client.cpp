@@ -1,7 +1,6 @@
 #include "foxglove/foxglove_client.h"
 
 #include <QWebSocket>
-#include <QWebSocketHandshakeOptions>
 
 #include <algorithm>
 #include <utility>
@@ -11,134 +10,74 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
+rosbridge::WebSocketLinkSettings linkSettings(const FoxgloveClientSettings& s) {
+  rosbridge::WebSocketLinkSettings link;
+  link.initialBackoffMs = s.initialBackoffMs, link.maxBackoffMs = s.maxBackoffMs;
+  link.reconnect = s.reconnect;
+  link.maxIncomingBytes = s.maxMessageBytes;
+  link.subprotocols = {QString::fromLatin1(kSubprotocol)};
+  return link;
+}
+
 }  // namespace
 
 FoxgloveClient::FoxgloveClient(FoxgloveClientSettings settings, QObject* parent)
-    : QObject(parent), settings_(settings) {
+    : QObject(parent), settings_(settings), link_(linkSettings(settings)) {
   qRegisterMetaType<gw::foxglove::FoxgloveClient::State>();
-  settings_.initialBackoffMs = std::max(1, settings_.initialBackoffMs);
-  settings_.maxBackoffMs = std::max(settings_.initialBackoffMs, settings_.maxBackoffMs);
-  backoffMs_ = settings_.initialBackoffMs;
-  reconnectTimer_.setSingleShot(true);
-  connect(&reconnectTimer_, &QTimer::timeout, this, [this] {
-    if (wanted_) open();
+  using rosbridge::WebSocketLink;
+  connect(&link_, &WebSocketLink::connecting, this, [this] { setState(State::Connecting); });
+  connect(&link_, &WebSocketLink::opened, this, [this] { onConnected(); });
+  connect(&link_, &WebSocketLink::closed, this, [this](const QString& why, bool wasOpen) {
+    setState(State::Disconnected);
+    dropConnectionState();
+    emit statusLine(why);
+    if (wasOpen) {
+      emit linkLost(why);
+    } else if (!unreachableReported_) {
+      unreachableReported_ = true;  // once until a connection succeeds; the retries go on
+      emit error(why);
+    }
   });
+  connect(&link_, &WebSocketLink::retryScheduled, this, [this](int delay, int attempt) {
+    emit statusLine("reconnecting to " + urlText() + " in " + QString::number(delay) + " ms (attempt " +
+                    QString::number(attempt) + ")");
+  });
+  connect(&link_, &WebSocketLink::textReceived, this, [this](const QString& t) { onText(t); });
+  connect(&link_, &WebSocketLink::binaryReceived, this, [this](const QByteArray& b) { onBinary(b); });
 }
 
-FoxgloveClient::~FoxgloveClient() {
-  if (socket_) {
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->abort();
-  }
-}
+FoxgloveClient::~FoxgloveClient() = default;
 
 void FoxgloveClient::connectTo(const QUrl& url) {
-  wanted_ = true;
-  url_ = url;
-  backoffMs_ = settings_.initialBackoffMs;
-  connectAttempts_ = 0;
   unreachableReported_ = false;
-  reconnectTimer_.stop();
-  open();
+  link_.open(url);
 }
 
 void FoxgloveClient::disconnectFromServer() {
-  wanted_ = false;
-  reconnectTimer_.stop();
-  if (socket_) {
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->close();
-    socket_.release()->deleteLater();
-  }
+  link_.close();
   dropConnectionState();
   setState(State::Disconnected);
 }
 
-void FoxgloveClient::open() {
-  if (socket_) {
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->abort();
-    socket_.release()->deleteLater();
-  }
-  socket_ = std::make_unique<QWebSocket>();
-  QWebSocket* s = socket_.get();
-  s->setMaxAllowedIncomingMessageSize(settings_.maxMessageBytes);
-  s->setMaxAllowedIncomingFrameSize(settings_.maxMessageBytes);
-  connect(s, &QWebSocket::connected, this, [this] { onConnected(); });
-  connect(s, &QWebSocket::disconnected, this, [this] { onSocketClosed(); });
-  connect(s, QOverload<QAbstractSocket::SocketError>::of(&QWebSocket::error), this,
-          [this](QAbstractSocket::SocketError) {
-            // A refused connection reports here and may never say "disconnected".
-            if (socket_ && socket_->state() == QAbstractSocket::UnconnectedState) onSocketClosed();
-          });
-  connect(s, &QWebSocket::textMessageReceived, this, [this](const QString& t) { onText(t); });
-  connect(s, &QWebSocket::binaryMessageReceived, this,
-          [this](const QByteArray& b) { onBinary(b); });
-  ++connectAttempts_;
-  setState(State::Connecting);
-  QWebSocketHandshakeOptions options;
-  options.setSubprotocols({QString::fromLatin1(kSubprotocol)});
-  s->open(url_, options);
-}
-
 void FoxgloveClient::onConnected() {
-  if (socket_->subprotocol() != QLatin1String(kSubprotocol)) {
-    const QString answered = socket_->subprotocol().isEmpty()
+  QWebSocket* socket = link_.socket();
+  if (socket->subprotocol() != QLatin1String(kSubprotocol)) {
+    const QString answered = socket->subprotocol().isEmpty()
                                  ? QStringLiteral("it answered without a subprotocol")
-                                 : "it answered '" + socket_->subprotocol().left(80) + "'";
+                                 : "it answered '" + socket->subprotocol().left(80) + "'";
     const QString why = urlText() + " does not speak the Foxglove WebSocket protocol: asked for the "
                         "subprotocol " + QLatin1String(kSubprotocol) + ", " + answered +
                         " (a rosbridge server is opened as a rosbridge stream instead)";
-    wanted_ = false;  // retrying would get the same answer
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->close();
-    socket_.release()->deleteLater();
+    link_.close();  // retrying would get the same answer
     setState(State::Disconnected);
     emit statusLine(why);
     emit error(why);
     return;
   }
-  backoffMs_ = settings_.initialBackoffMs;
-  connectAttempts_ = 0;
   unreachableReported_ = false;
   setState(State::Connected);
   emit statusLine("connected to " + urlText() + " (" + QLatin1String(kSubprotocol) + ")");
   emit connected();
-}
-
-void FoxgloveClient::onSocketClosed() {
-  if (!socket_) return;
-  const bool wasConnected = state_ == State::Connected;
-  QString why;
-  if (wasConnected) {
-    why = "the server " + urlText() + " closed the connection";
-    if (socket_->closeCode() != QWebSocketProtocol::CloseCodeNormal || !socket_->closeReason().isEmpty())
-      why += " (code " + QString::number(int(socket_->closeCode())) +
-             (socket_->closeReason().isEmpty() ? "" : ": " + socket_->closeReason()) + ")";
-  } else {
-    why = "cannot connect to " + urlText() + ": " + socket_->errorString();
-  }
-  QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-  socket_.release()->deleteLater();
-  setState(State::Disconnected);
-  dropConnectionState();
-  emit statusLine(why);
-  if (wasConnected) {
-    emit linkLost(why);
-  } else if (!unreachableReported_) {
-    unreachableReported_ = true;  // once until a connection succeeds; the retries go on
-    emit error(why);
-  }
-  if (wanted_ && settings_.reconnect) scheduleReconnect();
-}
-
-void FoxgloveClient::scheduleReconnect() {
-  if (!wanted_ || reconnectTimer_.isActive()) return;
-  const int delay = backoffMs_;
-  emit statusLine("reconnecting to " + urlText() + " in " + QString::number(delay) + " ms (attempt " +
-                  QString::number(connectAttempts_ + 1) + ")");
-  reconnectTimer_.start(delay);
-  backoffMs_ = std::min(settings_.maxBackoffMs, 2 * backoffMs_);
 }
 
 void FoxgloveClient::dropConnectionState() {
@@ -238,8 +177,8 @@ void FoxgloveClient::unsubscribe(std::uint32_t subscriptionId) {
 }
 
 bool FoxgloveClient::send(const std::string& text) {
-  if (!socket_ || state_ != State::Connected) return false;
-  return socket_->sendTextMessage(QString::fromStdString(text)) >= 0;
+  if (!link_.socket() || state_ != State::Connected) return false;
+  return link_.socket()->sendTextMessage(QString::fromStdString(text)) >= 0;
 }
 
 void FoxgloveClient::setState(State s) {

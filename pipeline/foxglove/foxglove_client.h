@@ -1,10 +1,12 @@
 // A client of the Foxglove WebSocket protocol (foxglove.websocket.v1, what foxglove_bridge serves):
 // connects with the subprotocol, keeps the server's info and its advertised channels, subscribes
 // to channels and hands each messageData on with its channel. Reconnects with backoff after a
-// loss; a server that does not speak the subprotocol is refused once, without retrying.
+// loss (rosbridge/websocket_link.h, shared with the rosbridge client); a server that does not
+// speak the subprotocol is refused once, without retrying.
 #pragma once
 
 #include "foxglove/foxglove_protocol.h"
+#include "rosbridge/websocket_link.h"
 
 #include <QByteArray>
 #include <QObject>
@@ -43,7 +45,7 @@ class FoxgloveClient : public QObject {
 
   State state() const { return state_; }
   bool isConnected() const { return state_ == State::Connected; }
-  QString urlText() const { return url_.toString(); }
+  QString urlText() const { return link_.urlText(); }
   const ServerInfo& serverInfo() const { return serverInfo_; }
   const std::map<std::uint64_t, Channel>& channels() const { return channels_; }
   const Channel* channelOfTopic(const std::string& topic) const;
@@ -71,27 +73,20 @@ class FoxgloveClient : public QObject {
 
  private:
   friend struct FuzzAccess;  // fuzz/fuzz_foxglove.cpp feeds messages without a server
-  void open();
   void onConnected();
-  void onSocketClosed();
   void onText(const QString& text);
   void onBinary(const QByteArray& bytes);
   void handleText(const std::string& text);
   void handleBinary(const QByteArray& bytes);
-  void scheduleReconnect();
   void dropConnectionState();
   bool send(const std::string& text);
   void setState(State s);
   void ignore(const QString& why);
 
   FoxgloveClientSettings settings_;
-  std::unique_ptr<QWebSocket> socket_;
-  QUrl url_;
+  rosbridge::WebSocketLink link_;  // the socket, reconnected with backoff
   State state_ = State::Disconnected;
-  bool wanted_ = false;
   bool unreachableReported_ = false;
-  QTimer reconnectTimer_;
-  int backoffMs_ = 0, connectAttempts_ = 0;
   ServerInfo serverInfo_;
   std::map<std::uint64_t, Channel> channels_;
   std::map<std::uint32_t, std::uint64_t> subscriptions_;  // subscription id -> channel id

@@ -18,84 +18,63 @@ QString q(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 
+namespace {
+
+WebSocketLinkSettings linkSettings(const RosbridgeClientSettings& s) {
+  WebSocketLinkSettings link;
+  link.initialBackoffMs = s.initialBackoffMs, link.maxBackoffMs = s.maxBackoffMs;
+  link.reconnect = s.reconnect;
+  // Up to twice the accepted size the socket takes a message (and this client reports it as too
+  // large); above that the socket refuses it and the connection closes.
+  link.maxIncomingBytes = 2 * s.maxMessageBytes;
+  return link;
+}
+
+}  // namespace
+
 RosbridgeClient::RosbridgeClient(RosbridgeClientSettings settings, QObject* parent)
-    : QObject(parent), settings_(settings) {
+    : QObject(parent), settings_(settings), link_(linkSettings(settings)) {
   qRegisterMetaType<nlohmann::json>();
   qRegisterMetaType<gw::rosbridge::RosbridgeClient::State>();
-  settings_.initialBackoffMs = std::max(1, settings_.initialBackoffMs);
-  settings_.maxBackoffMs = std::max(settings_.initialBackoffMs, settings_.maxBackoffMs);
   settings_.heartbeatMs = std::max(10, settings_.heartbeatMs);
   settings_.heartbeatTimeoutMs = std::max(settings_.heartbeatMs, settings_.heartbeatTimeoutMs);
-  backoffMs_ = settings_.initialBackoffMs;
-  reconnectTimer_.setSingleShot(true);
-  connect(&reconnectTimer_, &QTimer::timeout, this, [this] {
-    if (wanted_) open();
-  });
   connect(&heartbeatTimer_, &QTimer::timeout, this, [this] { onHeartbeat(); });
+  connect(&link_, &WebSocketLink::connecting, this, [this] {
+    lossReported_ = false;
+    setState(State::Connecting);
+  });
+  connect(&link_, &WebSocketLink::opened, this, [this] { onConnected(); });
+  connect(&link_, &WebSocketLink::closed, this, [this](const QString& why, bool wasOpen) {
+    if (wasOpen) return loseLink(why);
+    report(why);
+    setState(State::Disconnected);
+  });
+  connect(&link_, &WebSocketLink::retryScheduled, this, [this](int delay, int attempt) {
+    report("reconnecting to " + urlText() + " in " + QString::number(delay) + " ms (attempt " +
+           QString::number(attempt) + ")");
+    emit reconnectScheduled(delay, attempt);
+  });
+  connect(&link_, &WebSocketLink::textReceived, this, [this](const QString& t) { onText(t); });
+  connect(&link_, &WebSocketLink::binaryReceived, this, [this](const QByteArray& b) { onBinary(b); });
+  connect(&link_, &WebSocketLink::pong, this, [this] { sinceLastPong_.restart(); });
 }
 
-RosbridgeClient::~RosbridgeClient() {
-  if (socket_) {
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->abort();
-  }
-}
+RosbridgeClient::~RosbridgeClient() = default;
 
 void RosbridgeClient::connectTo(const QUrl& url) {
-  wanted_ = true;
-  url_ = url;
-  backoffMs_ = settings_.initialBackoffMs;
-  connectAttempts_ = 0;
-  reconnectTimer_.stop();
-  open();
+  if (link_.socket()) failPendingCalls("the client reconnects to " + url.toString().toStdString());
+  heartbeatTimer_.stop();
+  link_.open(url);
 }
 
 void RosbridgeClient::disconnectFromServer() {
-  wanted_ = false;
-  reconnectTimer_.stop();
   heartbeatTimer_.stop();
-  if (socket_) {
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->close();
-    socket_.release()->deleteLater();
-  }
+  link_.close();
   failPendingCalls("the client disconnected from " + urlText().toStdString());
   setState(State::Disconnected);
 }
 
-void RosbridgeClient::open() {
-  heartbeatTimer_.stop();
-  if (socket_) {
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->abort();
-    socket_.release()->deleteLater();
-    failPendingCalls("the client reconnects to " + url_.toString().toStdString());
-  }
-  socket_ = std::make_unique<QWebSocket>();
-  QWebSocket* s = socket_.get();
-  s->setMaxAllowedIncomingMessageSize(2 * settings_.maxMessageBytes);
-  s->setMaxAllowedIncomingFrameSize(2 * settings_.maxMessageBytes);
-  connect(s, &QWebSocket::connected, this, [this] { onConnected(); });
-  connect(s, &QWebSocket::disconnected, this, [this] { onSocketClosed(); });
-  connect(s, QOverload<QAbstractSocket::SocketError>::of(&QWebSocket::error), this,
-          [this](QAbstractSocket::SocketError) {
-            // A refused connection reports here and may never say "disconnected".
-            if (socket_ && socket_->state() == QAbstractSocket::UnconnectedState) onSocketClosed();
-          });
-  connect(s, &QWebSocket::textMessageReceived, this, [this](const QString& t) { onText(t); });
-  connect(s, &QWebSocket::binaryMessageReceived, this,
-          [this](const QByteArray& b) { onBinary(b); });
-  connect(s, &QWebSocket::pong, this,
-          [this](quint64, const QByteArray&) { sinceLastPong_.restart(); });
-  ++connectAttempts_;
-  lossReported_ = false;
-  setState(State::Connecting);
-  s->open(url_);
-}
-
 void RosbridgeClient::onConnected() {
-  backoffMs_ = settings_.initialBackoffMs;
-  connectAttempts_ = 0;
   sinceLastPong_.start();
   heartbeatTimer_.start(settings_.heartbeatMs);
   setState(State::Connected);
@@ -106,42 +85,19 @@ void RosbridgeClient::onConnected() {
   emit connected();
 }
 
-void RosbridgeClient::onSocketClosed() {
-  if (!socket_) return;
-  const bool wasConnected = state_ == State::Connected;
-  QString why;
-  if (wasConnected) {
-    why = "the server " + urlText() + " closed the connection";
-    if (socket_->closeCode() != QWebSocketProtocol::CloseCodeNormal ||
-        !socket_->closeReason().isEmpty())
-      why += " (code " + QString::number(int(socket_->closeCode())) +
-             (socket_->closeReason().isEmpty() ? "" : ": " + socket_->closeReason()) + ")";
-  } else {
-    why = "cannot connect to " + urlText() + ": " + socket_->errorString();
-  }
-  QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-  socket_.release()->deleteLater();
-  if (wasConnected) {
-    loseLink(why);
-    return;
-  }
-  report(why);
-  setState(State::Disconnected);
-  if (wanted_ && settings_.reconnect) scheduleReconnect();
-}
-
 void RosbridgeClient::onHeartbeat() {
-  if (state_ != State::Connected || !socket_) return;
+  if (state_ != State::Connected || !link_.socket()) return;
   if (sinceLastPong_.elapsed() > settings_.heartbeatTimeoutMs) {
     const QString why = "no answer to heartbeats from " + urlText() + " for " +
                         QString::number(sinceLastPong_.elapsed()) + " ms";
-    QObject::disconnect(socket_.get(), nullptr, this, nullptr);
-    socket_->abort();
-    socket_.release()->deleteLater();
-    loseLink(why);
+    heartbeatTimer_.stop();
+    setState(State::Disconnected);
+    failPendingCalls(why.toStdString());
+    reportLoss(why);
+    link_.drop();  // reconnects when wanted
     return;
   }
-  socket_->ping();
+  link_.socket()->ping();
 }
 
 // A connection that was up is gone: every caller waiting on it hears why, once.
@@ -149,22 +105,14 @@ void RosbridgeClient::loseLink(const QString& why) {
   heartbeatTimer_.stop();
   setState(State::Disconnected);
   failPendingCalls(why.toStdString());
-  if (!lossReported_) {
-    lossReported_ = true;
-    report("link lost: " + why);
-    emit linkLost(why);
-  }
-  if (wanted_ && settings_.reconnect) scheduleReconnect();
+  reportLoss(why);
 }
 
-void RosbridgeClient::scheduleReconnect() {
-  if (!wanted_ || reconnectTimer_.isActive()) return;
-  const int delay = backoffMs_;
-  report("reconnecting to " + urlText() + " in " + QString::number(delay) + " ms (attempt " +
-         QString::number(connectAttempts_ + 1) + ")");
-  emit reconnectScheduled(delay, connectAttempts_ + 1);
-  reconnectTimer_.start(delay);
-  backoffMs_ = std::min(settings_.maxBackoffMs, 2 * backoffMs_);
+void RosbridgeClient::reportLoss(const QString& why) {
+  if (lossReported_) return;
+  lossReported_ = true;
+  report("link lost: " + why);
+  emit linkLost(why);
 }
 
 void RosbridgeClient::onText(const QString& text) {
@@ -196,22 +144,20 @@ void RosbridgeClient::onBinary(const QByteArray& bytes) {
 }
 
 void RosbridgeClient::handleCbor(const QByteArray& bytes) {
-  auto parsed = parseCborBounded(reinterpret_cast<const std::uint8_t*>(bytes.constData()),
-                                 std::size_t(bytes.size()), "a binary message");
-  if (!parsed) {
-    const bool deep = parsed.error().find("nested more than") != std::string::npos;
-    ignoreFrame("a binary message that is not CBOR (" + QString::number(bytes.size()) + " bytes" +
-                (deep ? QString(", nested more than %1 levels deep").arg(kMaxJsonDepth) : QString()) + ")");
-    return;
-  }
-  handleMessage(*parsed);
+  handleParsed(parseCborBounded(reinterpret_cast<const std::uint8_t*>(bytes.constData()),
+                                std::size_t(bytes.size()), "a binary message"),
+               "a binary message that is not CBOR", std::size_t(bytes.size()));
 }
 
 void RosbridgeClient::handleFrame(const std::string& text) {
-  auto parsed = parseJsonBounded(text, "a message");
+  handleParsed(parseJsonBounded(text, "a message"), "a message that is not JSON", text.size());
+}
+
+void RosbridgeClient::handleParsed(const Result<nlohmann::json>& parsed, const char* notParsed,
+                                   std::size_t bytes) {
   if (!parsed) {
     const bool deep = parsed.error().find("nested more than") != std::string::npos;
-    ignoreFrame("a message that is not JSON (" + QString::number(text.size()) + " bytes" +
+    ignoreFrame(QString(notParsed) + " (" + QString::number(bytes) + " bytes" +
                 (deep ? QString(", nested more than %1 levels deep").arg(kMaxJsonDepth) : QString()) + ")");
     return;
   }
@@ -361,9 +307,9 @@ void RosbridgeClient::failPendingCalls(const std::string& why) {
 }
 
 bool RosbridgeClient::send(const nlohmann::json& frame) {
-  if (!socket_ || state_ != State::Connected) return false;
+  if (!link_.socket() || state_ != State::Connected) return false;
   const std::string text = dumpJson(frame);
-  return socket_->sendTextMessage(QString::fromUtf8(text.data(), qsizetype(text.size()))) >= 0;
+  return link_.socket()->sendTextMessage(QString::fromUtf8(text.data(), qsizetype(text.size()))) >= 0;
 }
 
 void RosbridgeClient::setState(State s) {

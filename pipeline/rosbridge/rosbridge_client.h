@@ -2,6 +2,9 @@
 // is subscribed so): topics, service calls, heartbeats and reconnection with backoff. The executor and the live frame source talk to a robot through it.
 #pragma once
 
+#include "core/result.h"
+#include "rosbridge/websocket_link.h"
+
 #include <QElapsedTimer>
 #include <QMetaType>
 #include <QObject>
@@ -66,8 +69,8 @@ class RosbridgeClient : public QObject {
 
   State state() const { return state_; }
   bool isConnected() const { return state_ == State::Connected; }
-  QUrl url() const { return url_; }
-  QString urlText() const { return url_.toString(); }
+  QUrl url() const { return link_.url(); }
+  QString urlText() const { return link_.urlText(); }
   const RosbridgeClientSettings& settings() const { return settings_; }
 
   // Topics stay advertised / subscribed across reconnects: they are sent again on each connect.
@@ -86,8 +89,8 @@ class RosbridgeClient : public QObject {
 
   // For tests and the GUI's log.
   int framesIgnored() const { return framesIgnored_; }
-  int connectAttempts() const { return connectAttempts_; }  // since the last success
-  int nextBackoffMs() const { return backoffMs_; }
+  int connectAttempts() const { return link_.attempts(); }  // since the last success
+  int nextBackoffMs() const { return link_.nextBackoffMs(); }
 
  signals:
   void stateChanged(gw::rosbridge::RosbridgeClient::State state);
@@ -111,19 +114,18 @@ class RosbridgeClient : public QObject {
     std::unique_ptr<QTimer> timer;
   };
 
-  void open();
   void onConnected();
-  void onSocketClosed();
   void onText(const QString& text);
   void onBinary(const QByteArray& bytes);
   void handleFrame(const std::string& text);  // a text frame: JSON
   void handleCbor(const QByteArray& bytes);    // a binary frame: CBOR
+  void handleParsed(const Result<nlohmann::json>& parsed, const char* notParsed, std::size_t bytes);
   void handleMessage(const nlohmann::json& frame);
   static nlohmann::json subscribeFrame(const std::string& topic, const Subscription& sub);
   void handleServiceResponse(const nlohmann::json& frame);
   void onHeartbeat();
   void loseLink(const QString& why);
-  void scheduleReconnect();
+  void reportLoss(const QString& why);
   void failPendingCalls(const std::string& why);
   void finishCall(const std::string& id, ServiceReply reply);
   bool send(const nlohmann::json& frame);
@@ -132,14 +134,12 @@ class RosbridgeClient : public QObject {
   void ignoreFrame(const QString& why);
 
   RosbridgeClientSettings settings_;
-  std::unique_ptr<QWebSocket> socket_;
-  QUrl url_;
+  WebSocketLink link_;  // the socket, reconnected with backoff
   State state_ = State::Disconnected;
-  bool wanted_ = false;  // connectTo was called and disconnectFromServer was not
   bool lossReported_ = false;
-  QTimer reconnectTimer_, heartbeatTimer_;
+  QTimer heartbeatTimer_;
   QElapsedTimer sinceLastPong_;
-  int backoffMs_ = 0, connectAttempts_ = 0, framesIgnored_ = 0;
+  int framesIgnored_ = 0;
   std::uint64_t nextCallId_ = 1;
   std::map<std::string, std::string> advertised_;  // topic -> type
   std::map<std::string, Subscription> subscribed_;

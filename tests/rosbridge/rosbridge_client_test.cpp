@@ -5,6 +5,7 @@
 
 #include <QSignalSpy>
 #include <QtTest>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -21,6 +22,33 @@ bool waitConnected(RosbridgeClient& client, int ms = 5000) {
   if (client.isConnected()) return true;
   QSignalSpy spy(&client, &RosbridgeClient::connected);
   return spy.wait(ms) || client.isConnected();
+}
+
+// A frame the server sends (`send`) is ignored, counted and reported with `reported`; the link
+// stays up and the next message arrives.
+void expectIgnored(const std::function<void(test::RosbridgeTestServer&)>& send, const QString& reported) {
+  test::RosbridgeTestServer server;
+  QVERIFY(server.listen());
+  RosbridgeClientSettings settings;
+  settings.maxMessageBytes = 1 << 20;
+  RosbridgeClient client(settings);
+  client.connectTo(server.url());
+  QVERIFY(waitConnected(client));
+  client.subscribe("/chatter", "std_msgs/String");
+  QTRY_VERIFY(server.isSubscribed("/chatter"));
+  QSignalSpy lines(&client, &RosbridgeClient::statusLine);
+  QSignalSpy messages(&client, &RosbridgeClient::topicMessage);
+  QSignalSpy lost(&client, &RosbridgeClient::linkLost);
+
+  send(server);
+  server.publish("/chatter", {{"data", "after"}});
+  QTRY_COMPARE(messages.count(), 1);
+  QCOMPARE(client.framesIgnored(), 1);
+  QCOMPARE(lost.count(), 0);
+  QVERIFY(client.isConnected());
+  bool said = false;
+  for (const auto& args : lines) said = said || args[0].toString().contains(reported);
+  QVERIFY2(said, qPrintable(lines.isEmpty() ? "no status line" : lines.last()[0].toString()));
 }
 
 }  // namespace
@@ -171,28 +199,7 @@ class RosbridgeClientTest : public QObject {
   void malformed_server_frames_are_reported_and_ignored() {
     QFETCH(QString, frame);
     QFETCH(QString, reported);
-    test::RosbridgeTestServer server;
-    QVERIFY(server.listen());
-    RosbridgeClientSettings settings;
-    settings.maxMessageBytes = 1 << 20;
-    RosbridgeClient client(settings);
-    client.connectTo(server.url());
-    QVERIFY(waitConnected(client));
-    client.subscribe("/chatter", "std_msgs/String");
-    QTRY_VERIFY(server.isSubscribed("/chatter"));
-    QSignalSpy lines(&client, &RosbridgeClient::statusLine);
-    QSignalSpy messages(&client, &RosbridgeClient::topicMessage);
-    QSignalSpy lost(&client, &RosbridgeClient::linkLost);
-
-    server.sendRaw(frame);
-    server.publish("/chatter", {{"data", "after"}});
-    QTRY_COMPARE(messages.count(), 1);
-    QCOMPARE(client.framesIgnored(), 1);
-    QCOMPARE(lost.count(), 0);
-    QVERIFY(client.isConnected());
-    bool said = false;
-    for (const auto& args : lines) said = said || args[0].toString().contains(reported);
-    QVERIFY2(said, qPrintable(lines.isEmpty() ? "no status line" : lines.last()[0].toString()));
+    expectIgnored([&](test::RosbridgeTestServer& server) { server.sendRaw(frame); }, reported);
   }
 
   // CBOR written by hand after RFC 8949 (not by the library that reads it), as rosbridge sends a
@@ -240,26 +247,7 @@ class RosbridgeClientTest : public QObject {
   void malformed_binary_frames_are_reported_and_ignored() {
     QFETCH(QByteArray, frame);
     QFETCH(QString, reported);
-    test::RosbridgeTestServer server;
-    QVERIFY(server.listen());
-    RosbridgeClientSettings settings;
-    settings.maxMessageBytes = 1 << 20;
-    RosbridgeClient client(settings);
-    client.connectTo(server.url());
-    QVERIFY(waitConnected(client));
-    client.subscribe("/chatter", "std_msgs/String");
-    QTRY_VERIFY(server.isSubscribed("/chatter"));
-    QSignalSpy lines(&client, &RosbridgeClient::statusLine);
-    QSignalSpy messages(&client, &RosbridgeClient::topicMessage);
-
-    server.sendRawBinary(frame);
-    server.publish("/chatter", {{"data", "after"}});
-    QTRY_COMPARE(messages.count(), 1);
-    QCOMPARE(client.framesIgnored(), 1);
-    QVERIFY(client.isConnected());
-    bool said = false;
-    for (const auto& args : lines) said = said || args[0].toString().contains(reported);
-    QVERIFY2(said, qPrintable(lines.isEmpty() ? "no status line" : lines.last()[0].toString()));
+    expectIgnored([&](test::RosbridgeTestServer& server) { server.sendRawBinary(frame); }, reported);
   }
 
   void reconnects_with_doubling_backoff_and_restores_topics() {
