@@ -63,10 +63,9 @@ int runApprove(int argc, char** argv) {
                    f.kind.empty() ? "" : (" [" + f.kind + "]").c_str(), f.message.c_str());
     return 1;
   }
-  bool validOk = false;
-  const double validFor = p.value("valid-for").toDouble(&validOk);
-  if (!validOk || !(validFor >= 1) || validFor > 7 * 24 * 3600)
-    return usage("--valid-for: seconds from 1 to 604800, not '" + p.value("valid-for").toStdString() + "'");
+  const auto validForOption = numberOption(p.value("valid-for").toStdString(), "valid-for", 1, 7 * 24 * 3600);
+  if (!validForOption) return usage(validForOption.error());
+  const double validFor = *validForOption;
   auto arm = armBinding(p);
   if (!arm) return fail(arm.error());
   robot::ApprovalBinding binding;

@@ -28,9 +28,8 @@ int benchLidar(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks projecting a LiDAR scan into the image and scoring it (one thread)."))
     return *code;
-  bool ok = false;
-  const int repeats = p.value("repeats").toInt(&ok);
-  if (!ok || repeats < 1 || repeats > 1000) return usage("--repeats: expected 1..1000");
+  const auto repeats = integerOption(p.value("repeats").toStdString(), "repeats", 1, 1000);
+  if (!repeats) return usage(repeats.error());
   if (!p.isSet("bin")) return usage("--bin FILE is required");
   if (p.isSet("scene") == p.isSet("calib")) return usage("give either --calib FILE --image FILE or --scene FILE");
 
@@ -58,7 +57,7 @@ int benchLidar(int argc, char** argv) {
   if (!scan) return fail(scan.error());
 
   Frame projected;
-  const bench::Timing projection = bench::medianMs(repeats, [&] {
+  const bench::Timing projection = bench::medianMs(int(*repeats), [&] {
     projected = Frame{};
     projected.bgr = frame->bgr;
     projected.K = frame->K;
@@ -70,7 +69,7 @@ int benchLidar(int argc, char** argv) {
   ConfidenceMap map;
   computeConfidenceInto(projected, none, {}, params, map);  // warm
   const bench::Timing scoring =
-      bench::medianMs(repeats, [&] { computeConfidenceInto(projected, none, {}, params, map); });
+      bench::medianMs(int(*repeats), [&] { computeConfidenceInto(projected, none, {}, params, map); });
   int scored = 0;
   for (int v = 0; v < map.confidence.rows; ++v)
     for (int u = 0; u < map.confidence.cols; ++u) scored += std::isnan(map.confidence.at<double>(v, u)) ? 0 : 1;
@@ -89,7 +88,7 @@ int benchLidar(int argc, char** argv) {
                                {"threads", 1},
                                {"memory", retained ? "freed memory kept for the next scan (retainFreedMemoryForStreams)"
                                                    : "allocator defaults"},
-                               {"repeats", repeats},
+                               {"repeats", *repeats},
                                {"clock", "thread CPU time, medians"}};
   return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
 }

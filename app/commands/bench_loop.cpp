@@ -63,10 +63,11 @@ int benchLoop(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the supervision loop's overhead per iteration outside the model call."))
     return *code;
-  bool ok = false, ok2 = false;
-  const int iterations = p.value("iterations").toInt(&ok), repeats = p.value("repeats").toInt(&ok2);
-  if (!ok || iterations < 1 || iterations > 50) return usage("--iterations: expected 1..50");
-  if (!ok2 || repeats < 1 || repeats > 100) return usage("--repeats: expected 1..100");
+  const auto iterationsOption = integerOption(p.value("iterations").toStdString(), "iterations", 1, 50);
+  if (!iterationsOption) return usage(iterationsOption.error());
+  const auto repeatsOption = integerOption(p.value("repeats").toStdString(), "repeats", 1, 100);
+  if (!repeatsOption) return usage(repeatsOption.error());
+  const int iterations = int(*iterationsOption), repeats = int(*repeatsOption);
   const auto imageFormat = document::parseImageFormat(p.value("image-format").toStdString());
   if (!imageFormat) return usage("--image-format: " + imageFormat.error());
   const std::string format = document::imageFormatName(*imageFormat);

@@ -54,16 +54,18 @@ int benchView(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the 3D view's frame rate with a large cloud (needs an X display)."))
     return *code;
-  bool ok = false, ok2 = false;
-  const long points = p.value("points").toLong(&ok);
-  const int frames = p.value("frames").toInt(&ok2);
-  if (!ok || points < 1 || points > 5'000'000) return usage("--points: expected 1..5000000");
-  if (!ok2 || frames < 1 || frames > 10000) return usage("--frames: expected 1..10000");
+  const auto pointsOption = integerOption(p.value("points").toStdString(), "points", 1, 5'000'000);
+  if (!pointsOption) return usage(pointsOption.error());
+  const auto framesOption = integerOption(p.value("frames").toStdString(), "frames", 1, 10000);
+  if (!framesOption) return usage(framesOption.error());
+  const long points = long(*pointsOption);
+  const int frames = int(*framesOption);
   const QStringList size = p.value("size").split(QLatin1Char('x'));
-  int width = 0, height = 0;
-  if (size.size() == 2) width = size[0].toInt(&ok), height = size[1].toInt(&ok2);
-  if (size.size() != 2 || !ok || !ok2 || width < 16 || height < 16 || width > 4096 || height > 4096)
-    return usage("--size: expected WIDTHxHEIGHT, each 16..4096");
+  const auto side = [&](int i) {
+    return integerOption(size.size() == 2 ? size[i].toStdString() : "", "size", 16, 4096);
+  };
+  if (!side(0) || !side(1)) return usage("--size: expected WIDTHxHEIGHT, each 16..4096");
+  const int width = int(*side(0)), height = int(*side(1));
   if (!ui::renderingAvailable())
     return fail("bench view needs an X display for the 3D view's renderer: run it under "
                 "xvfb-run -a -s \"-screen 0 1600x1200x24\"");

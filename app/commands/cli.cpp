@@ -9,6 +9,7 @@
 #include "sensors/rgbd_input.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <variant>
@@ -39,6 +40,15 @@ Result<double> numberOption(const std::string& text, const std::string& option, 
   if (const auto v = parseDouble(text); v && *v >= lo && *v <= hi) return *v;
   return makeError("--" + option + ": expected a number from " + formatGeneral(lo) + " to " + formatGeneral(hi) +
                    ", got '" + text + "'");
+}
+
+Result<long long> integerOption(const std::string& text, const std::string& option, long long lo, long long hi) {
+  long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [at, ec] = std::from_chars(text.data(), end, v);
+  if (!text.empty() && ec == std::errc() && at == end && v >= lo && v <= hi) return v;
+  return makeError("--" + option + ": expected a whole number from " + std::to_string(lo) + " to " +
+                   std::to_string(hi) + ", got '" + text + "'");
 }
 
 int fail(const std::string& message) {
@@ -98,10 +108,9 @@ std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
   const int count = source->frameCount();
   int index = count - 1;
   if (p.isSet("frame")) {
-    bool ok = false;
-    index = p.value("frame").toInt(&ok);
-    if (!ok || index < 0 || index >= count)
-      return InputError{"--frame: expected 0.." + std::to_string(count - 1), true};
+    auto picked = integerOption(opt(p, "frame"), "frame", 0, count - 1);
+    if (!picked) return InputError{picked.error(), true};
+    index = int(*picked);
   }
   LoadedInput in;
   for (int i = 0; i <= index; ++i) {
@@ -127,10 +136,9 @@ std::variant<LoadedInput, InputError> fromRecording(const QCommandLineParser& p)
   const int count = opened->source->frameCount();
   int index = 0;
   if (p.isSet("frame")) {
-    bool ok = false;
-    index = p.value("frame").toInt(&ok);
-    if (!ok || index < 0 || index >= count)
-      return InputError{"--frame: expected 0.." + std::to_string(count - 1), true};
+    auto picked = integerOption(opt(p, "frame"), "frame", 0, count - 1);
+    if (!picked) return InputError{picked.error(), true};
+    index = int(*picked);
   } else if (p.isSet("time")) {
     auto t = numberOption(opt(p, "time"), "time", 0, 1e9);
     if (!t) return InputError{t.error(), true};

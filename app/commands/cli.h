@@ -29,6 +29,8 @@ std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& ar
 // The whole of `text` as a number in [lo, hi] (C locale, whatever the desktop's; "inf", "1e400",
 // "2,5" and "3s" are errors naming --option).
 Result<double> numberOption(const std::string& text, const std::string& option, double lo, double hi);
+// The whole of `text` as a whole number in [lo, hi] ("1.5", "1e3" and "7 " are errors naming --option).
+Result<long long> integerOption(const std::string& text, const std::string& option, long long lo, long long hi);
 
 int fail(const std::string& message);   // prints "groundwork: <message>", returns 1
 int usage(const std::string& message);  // prints it with a --help hint, returns 2

@@ -178,12 +178,10 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
   const QUrl url(p.value("url"));
   if (!url.isValid() || (url.scheme() != "ws" && url.scheme() != "wss"))
     return usage("--url: expected ws://HOST:PORT, got '" + p.value("url").toStdString() + "'");
-  bool ok = false;
-  const double timeoutS = p.value("timeout").toDouble(&ok);
   // QTimer takes int milliseconds: more than a day (1e7, inf) would overflow it.
-  if (!ok || !(timeoutS > 0) || timeoutS > 86400)
-    return usage("--timeout: seconds, a positive number of at most 86400, not '" + p.value("timeout").toStdString() +
-                 "'");
+  const auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400);
+  if (!timeout) return usage(timeout.error());
+  const double timeoutS = *timeout;
   int argc = 1;
   char name[] = "groundwork";
   char* argv[] = {name, nullptr};
@@ -253,11 +251,8 @@ int runExecute(int argc, char** argv) {
   if (kind != "sim" && kind != "rosbridge")
     return usage("--robot: sim or rosbridge, not '" + kind + "'");
   if (kind == "rosbridge") {  // refused before the approval is used up
-    bool ok = false;
-    const double timeoutS = p.value("timeout").toDouble(&ok);
-    if (!ok || !(timeoutS > 0) || timeoutS > 86400)
-      return usage("--timeout: seconds, a positive number of at most 86400, not '" +
-                   p.value("timeout").toStdString() + "'");
+    if (auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400); !timeout)
+      return usage(timeout.error());
   }
   auto checked = checkInputs(p);
   if (!checked) return fail(checked.error());

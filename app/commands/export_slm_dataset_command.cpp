@@ -29,12 +29,13 @@ int runExportSlmDataset(int argc, char** argv) {
                               "and output) from archived sessions, for LoRA fine-tuning."))
     return *code;
   if (!p.isSet("out")) return usage("--out is required");
-  bool ok = false;
   archive::DatasetOptions options;
-  options.augment = p.value("augment").toInt(&ok);
-  if (!ok || options.augment < 0 || options.augment > 1000) return usage("--augment: a whole number in [0, 1000]");
-  options.seed = p.value("seed").toUInt(&ok);
-  if (!ok) return usage("--seed: a whole number");
+  const auto augment = integerOption(p.value("augment").toStdString(), "augment", 0, 1000);
+  if (!augment) return usage(augment.error());
+  options.augment = int(*augment);
+  const auto seed = integerOption(p.value("seed").toStdString(), "seed", 0, 0xffffffffLL);
+  if (!seed) return usage(seed.error());
+  options.seed = static_cast<decltype(options.seed)>(*seed);
   if (p.isSet("verifier-settings")) {
     auto parsed = readVerifierSettingsFile(p.value("verifier-settings").toStdString());
     if (!parsed) return fail(parsed.error());

@@ -38,9 +38,9 @@ int runPerceive(int argc, char** argv) {
   else if (ground != "none") return usage("--ground: expected none, cone-cells or ransac");
   options.equalizeColour = p.isSet("equalize");
   if (p.isSet("max-depth")) {
-    bool ok = false;
-    options.maxDepthM = p.value("max-depth").toDouble(&ok);
-    if (!ok || options.maxDepthM <= 0) return usage("--max-depth: expected a positive number");
+    const auto maxDepth = numberOption(p.value("max-depth").toStdString(), "max-depth", 0.01, 1000);
+    if (!maxDepth) return usage(maxDepth.error());
+    options.maxDepthM = *maxDepth;
   }
 
   auto loaded = loadInput(p);

@@ -117,7 +117,11 @@ Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& pa
     const QStringList parts = parser.value("home").split(',');
     bool ok = parts.size() == 3;
     Eigen::Vector3d home;
-    for (int i = 0; ok && i < 3; ++i) home[i] = parts[i].trimmed().toDouble(&ok);
+    for (int i = 0; ok && i < 3; ++i) {
+      const auto v = numberOption(parts[i].trimmed().toStdString(), "home", -100, 100);  // finite metres
+      ok = bool(v);
+      if (ok) home[i] = *v;
+    }
     if (!ok)
       return makeError("--home: expected x,y,z in metres, got '" +
                        parser.value("home").toStdString() + "'");

@@ -103,6 +103,16 @@ class CommandsCliTest : public QObject {
     QTest::newRow("lidar without masks") << QStringList{"perceive", "--image", data("kitti/000008/image_2.png"), "--lidar", data("kitti/000008/velodyne.bin"), "--kitti-calib", data("kitti/000008/calib.txt"), "--out", out} << 1 << "--masks";
     QTest::newRow("unknown command") << QStringList{"percieve"} << 2 << "unknown command";
     QTest::newRow("bench without pcd") << QStringList{"bench", "perceive"} << 2 << "--pcd";
+    // Numbers are parsed whole and in the C locale, and each refusal names its option.
+    const QString mug = data("pcd/table_scene_mug_stereo_textured.pcd");
+    QTest::newRow("fractional repeats") << QStringList{"bench", "loop", "--repeats", "1.5"} << 2
+                                        << "--repeats: expected a whole number from 1 to 100, got '1.5'";
+    QTest::newRow("frames with a unit") << QStringList{"bench", "view", "--frames", "60f"} << 2 << "--frames: expected a whole number";
+    QTest::newRow("size not WxH") << QStringList{"bench", "view", "--size", "640x"} << 2 << "--size: expected WIDTHxHEIGHT";
+    QTest::newRow("infinite max depth") << QStringList{"perceive", "--pcd", mug, "--max-depth", "inf", "--out", out} << 2
+                                        << "--max-depth: expected a number from 0.01 to 1000, got 'inf'";
+    QTest::newRow("decimal comma") << QStringList{"perceive", "--pcd", mug, "--max-depth", "2,5", "--out", out} << 2 << "--max-depth";
+    QTest::newRow("negative augment") << QStringList{"export-slm-dataset", "--out", out, "--augment", "-1"} << 2 << "--augment";
   }
   void bad_input_fails_with_a_message() {
     QFETCH(QStringList, args);
