@@ -1,9 +1,12 @@
 // Fast confidence for organized frames: the window's point count, first and second moments come
-// from unnormalised box filters (running sums, constant time per pixel), so H2 and H3 cost the
-// same for any window radius. Coordinates are centred on the frame's mean point first, which
-// keeps E[xx^T] - mu mu^T well conditioned. Each row then goes through plain loops over arrays
-// (structure of arrays, branch-free selects, a polynomial log/exp in single precision) that the
-// compiler vectorises; the hot loops are also built for AVX2 and picked at run time.
+// from box sums, so H2 and H3 cost nearly the same for any window radius. Coordinates are
+// centred on the frame's mean point first, which keeps E[xx^T] - mu mu^T well conditioned. Each
+// image row's per-pixel moments are computed once and box-summed along the row (by doubling
+// block sums); the window sums of an output row are a running sum down the image of those row
+// sums (plus the entering row, minus the leaving one, kept in a ring of 2r + 2 rows). Each row
+// then goes through plain loops over arrays (structure of arrays, branch-free selects, a
+// polynomial log/exp in single precision) that the compiler vectorises; the hot loops are also
+// built for AVX-512 and AVX2 and picked at run time.
 #include "confidence/terms.h"
 
 #include <opencv2/imgproc.hpp>
@@ -14,82 +17,218 @@
 #include <cstdint>
 #include <limits>
 
+// The row loops, compiled for AVX-512 (x86-64-v4), AVX2 and the baseline, chosen at load time.
+#define GW_ROW_LOOP __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+
 namespace gw {
 namespace {
 
+constexpr int kMoments = 10;  // count; x, y, z; xx, xy, xz, yy, yz, zz
 
+// The mean of the valid points of every 4th row: the centre only has to lie among the points
+// for the moments to stay well conditioned, and a quarter of the rows find it as well.
 Eigen::Vector3d meanPoint(const Frame& frame) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double n = 0;
-  for (int v = 0; v < frame.height(); ++v) {
+  double sx = 0, sy = 0, sz = 0, n = 0;
+  for (int v = 0; v < frame.height(); v += 4) {
     const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
     for (int u = 0; u < frame.width(); ++u)
-      if (!std::isnan(p[u][2])) {
-        sum += Eigen::Vector3d(p[u][0], p[u][1], p[u][2]);
-        n += 1;
-      }
+      if (p[u][2] == p[u][2]) sx += p[u][0], sy += p[u][1], sz += p[u][2], n += 1;
   }
-  return n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Zero();
+  return n > 0 ? Eigen::Vector3d(sx / n, sy / n, sz / n) : Eigen::Vector3d::Zero();
 }
 
-// Adds (sign 1) or removes (sign -1) one image row's points to the column moment sums `c`
-// (count; x, y, z; xx, xy, xz, yy, yz, zz of the centred coordinates). Branch-free so that the
-// compiler vectorises it: an invalid point adds zeros.
-__attribute__((target_clones("avx2", "default")))
-void accumulateRow(const cv::Vec3f* p, int cols, double sign, double ox, double oy, double oz,
-                   double* const c[10]) {
-  double *__restrict c0 = c[0], *__restrict c1 = c[1], *__restrict c2 = c[2],
-         *__restrict c3 = c[3], *__restrict c4 = c[4], *__restrict c5 = c[5],
-         *__restrict c6 = c[6], *__restrict c7 = c[7], *__restrict c8 = c[8],
-         *__restrict c9 = c[9];
+// The loops below take their arrays as restrict parameters: GCC 12 vectorises none of them with
+// the arrays reached through restrict locals, nor an array-of-structures load feeding a select
+// on its comparison, hence the split into small passes.
+
+// One image row's x, y, z as three arrays.
+GW_ROW_LOOP
+void deinterleave(const float* __restrict p, int cols, float* __restrict x, float* __restrict y,
+                  float* __restrict z) {
+  for (int u = 0; u < cols; ++u) x[u] = p[3 * u], y[u] = p[3 * u + 1], z[u] = p[3 * u + 2];
+}
+
+// 1 where the pixel has a point (z not NaN), else 0.
+GW_ROW_LOOP
+void pointWeights(const float* __restrict z, int cols, double* __restrict w) {
   for (int u = 0; u < cols; ++u) {
-    const double px = p[u][0], py = p[u][1], pz = p[u][2];
-    const bool valid = pz == pz;
-    const double w = valid ? sign : 0.0;
-    const double x = valid ? px - ox : 0.0, y = valid ? py - oy : 0.0, z = valid ? pz - oz : 0.0;
-    const double wx = w * x, wy = w * y, wz = w * z;
-    c0[u] += w;
-    c1[u] += wx, c2[u] += wy, c3[u] += wz;
-    c4[u] += wx * x, c5[u] += wx * y, c6[u] += wx * z;
-    c7[u] += wy * y, c8[u] += wy * z, c9[u] += wz * z;
+    const double d = z[u];
+    w[u] = d == d ? 1.0 : 0.0;
   }
 }
 
-// Window sums of the 10 moments (count; x, y, z; xx, xy, xz, yy, yz, zz) by running sums: a
-// column sum per moment slides down the image (one array per moment, so the update vectorises),
-// and each row's window sums are differences of prefix sums along the row, so every pixel costs
-// the same whatever the radius.
+// The coordinate centred on `origin` where the pixel has a point, else 0.
+GW_ROW_LOOP
+void centred(const float* __restrict c, const float* __restrict z, int cols, double origin,
+             double* __restrict out) {
+  for (int u = 0; u < cols; ++u) {
+    const double value = c[u], depth = z[u];
+    out[u] = depth == depth ? value - origin : 0.0;
+  }
+}
+
+// A column sum of a first moment (or the count) slides down a row: plus the entering value,
+// minus the leaving one.
+GW_ROW_LOOP
+void slideSum(const double* __restrict in, const double* __restrict out, int cols, double* __restrict c) {
+  for (int u = 0; u < cols; ++u) c[u] += in[u] - out[u];
+}
+
+// The same for a second moment: plus the entering product, minus the leaving one.
+GW_ROW_LOOP
+void slideProduct(const double* __restrict inA, const double* __restrict inB, const double* __restrict outA,
+                  const double* __restrict outB, int cols, double* __restrict c) {
+  for (int u = 0; u < cols; ++u) c[u] += inA[u] * inB[u] - outA[u] * outB[u];
+}
+
+inline void copyShifted(const double* __restrict in, int n, double* __restrict out) {
+  for (int u = 0; u < n; ++u) out[u] = in[u];
+}
+inline void addShifted(const double* __restrict in, int n, double* __restrict out) {
+  for (int u = 0; u < n; ++u) out[u] += in[u];
+}
+inline void pairSums(const double* __restrict in, int s, int n, double* __restrict out) {
+  for (int u = 0; u < n; ++u) out[u] = in[u] + in[u + s];
+}
+
+// out[u] = in[u] + ... + in[u + W - 1] in one pass (the window widths of small radii: one store
+// per value instead of one per doubling step).
+template <int W>
+inline void boxSumDirect(const double* __restrict in, int cols, double* __restrict out) {
+  for (int u = 0; u < cols; ++u) {
+    double s = in[u];
+    for (int j = 1; j < W; ++j) s += in[u + j];
+    out[u] = s;
+  }
+}
+
+// out[u] = in[u] + ... + in[u + width - 1] for u in [0, cols): `in` holds cols + width - 1
+// values (the row with zeros on both sides). Small widths sum directly; wider ones build blocks
+// of 1, 2, 4, ... values by pairing the previous ones, and the binary digits of `width` pick the
+// blocks that tile the window. `scratch` holds two arrays of cols + width values.
+GW_ROW_LOOP
+void boxSumRow(const double* in, int cols, int width, double* out, double* const scratch[2]) {
+  switch (width) {
+    case 3: return boxSumDirect<3>(in, cols, out);
+    case 5: return boxSumDirect<5>(in, cols, out);
+    case 7: return boxSumDirect<7>(in, cols, out);
+    case 9: return boxSumDirect<9>(in, cols, out);
+    case 11: return boxSumDirect<11>(in, cols, out);
+    default: break;
+  }
+  const int n = cols + width - 1;
+  const double* block = in;
+  int size = 1, offset = 0, rest = width, which = 0;
+  bool first = true;
+  for (;;) {
+    if (rest & 1) {
+      if (first) copyShifted(block + offset, cols, out);
+      else addShifted(block + offset, cols, out);
+      first = false;
+      offset += size;
+    }
+    rest >>= 1;
+    if (rest == 0) break;
+    double* next = scratch[which];
+    which ^= 1;
+    pairSums(block, size, n - 2 * size + 1, next);
+    block = next;
+    size *= 2;
+  }
+}
+
+// A zeroed array of doubles whose start is 64-byte aligned, so that rows of it start on a cache
+// line and an AVX-512 vector never straddles two lines.
+class AlignedDoubles {
+ public:
+  void assign(size_t n) {
+    storage_.assign(n + 8, 0.0);
+    const auto address = reinterpret_cast<std::uintptr_t>(storage_.data());
+    data_ = storage_.data() + (64 - address % 64) % 64 / sizeof(double);
+  }
+  double* data() { return data_; }
+  const double* data() const { return data_; }
+
+ private:
+  std::vector<double> storage_;
+  double* data_ = nullptr;
+};
+
+inline size_t roundUpTo8(size_t n) { return (n + 7) / 8 * 8; }
+
+// Window sums of the 10 moments for each output row: a column sum per moment slides down the
+// image (one array per moment, so the update vectorises; the point entering the window is added
+// and the one leaving it subtracted), and each row's window sums are box sums of the column sums
+// along the row.
 class MomentWindow {
  public:
-  static constexpr int kMoments = 10;
-
   MomentWindow(const Frame& frame, int radius)
-      : frame_(frame), radius_(radius), origin_(meanPoint(frame)) {
-    for (auto& c : columns_) c.assign(static_cast<size_t>(frame.width()), 0.0);
-    for (int v = 0; v < radius_ && v < frame.height(); ++v) addRow(v, 1.0);
+      : frame_(frame), radius_(radius), cols_(frame.width()),
+        stride_(roundUpTo8(static_cast<size_t>(cols_))),
+        lead_(roundUpTo8(static_cast<size_t>(radius_))),
+        paddedStride_(roundUpTo8(lead_ + stride_ + static_cast<size_t>(radius_))),
+        origin_(meanPoint(frame)),
+        noPoints_(static_cast<size_t>(cols_), cv::Vec3f(std::nanf(""), std::nanf(""), std::nanf(""))) {
+    columns_.assign(kMoments * paddedStride_);  // the pads stay zero
+    split_.assign(8 * stride_);
+    coordinates_.assign(3 * stride_, 0.0f);
+    scratch_.assign(2 * paddedStride_);
+    sums_.assign(kMoments * stride_);
+    for (int v = 0; v < radius_ && v < frame.height(); ++v) slide(v, -1);
   }
 
-  // Moves the column sums to the window rows of output row v.
+  // Moves the window sums to the window rows of output row v.
   void enterRow(int v) {
-    if (v + radius_ < frame_.height()) addRow(v + radius_, 1.0);
-    if (v - radius_ - 1 >= 0) addRow(v - radius_ - 1, -1.0);
+    slide(v + radius_ < frame_.height() ? v + radius_ : -1, v - radius_ - 1);
+    double* const scratch[2] = {scratch_.data(), scratch_.data() + paddedStride_};
+    for (int k = 0; k < kMoments; ++k)
+      boxSumRow(column(k) - radius_, cols_, 2 * radius_ + 1,
+                sums_.data() + static_cast<size_t>(k) * stride_, scratch);
   }
 
-  const double* column(int moment) const { return columns_[static_cast<size_t>(moment)].data(); }
+  const double* sums(int moment) const { return sums_.data() + static_cast<size_t>(moment) * stride_; }
   const Eigen::Vector3d& origin() const { return origin_; }
 
  private:
-  void addRow(int v, double sign) {
-    double* c[kMoments];
-    for (int k = 0; k < kMoments; ++k) c[k] = columns_[static_cast<size_t>(k)].data();
-    accumulateRow(frame_.xyz.ptr<cv::Vec3f>(v), frame_.width(), sign, origin_.x(), origin_.y(),
-                  origin_.z(), c);
+  // Each moment's column sums start on a cache line, with r zeros before and after them.
+  double* column(int k) { return columns_.data() + static_cast<size_t>(k) * paddedStride_ + lead_; }
+  // The column sums gain the entering row's moments and lose the leaving row's (-1: no row).
+  void slide(int entering, int leaving) {
+    double* in[4];  // weight, x, y, z (centred), each a row
+    double* out[4];
+    for (int k = 0; k < 4; ++k)
+      in[k] = split_.data() + static_cast<size_t>(k) * stride_,
+      out[k] = split_.data() + static_cast<size_t>(k + 4) * stride_;
+    split(entering, in);
+    split(leaving, out);
+    for (int k = 0; k < 4; ++k) slideSum(in[k], out[k], cols_, column(k));
+    // xx, xy, xz, yy, yz, zz: moments 4..9
+    constexpr int kPairs[6][2] = {{1, 1}, {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}};
+    for (int k = 0; k < 6; ++k) {
+      const int a = kPairs[k][0], b = kPairs[k][1];
+      slideProduct(in[a], in[b], out[a], out[b], cols_, column(4 + k));
+    }
+  }
+
+  void split(int v, double* const arrays[4]) {
+    const cv::Vec3f* p = v >= 0 ? frame_.xyz.ptr<cv::Vec3f>(v) : noPoints_.data();
+    float* xyz[3];
+    for (int k = 0; k < 3; ++k) xyz[k] = coordinates_.data() + static_cast<size_t>(k) * stride_;
+    deinterleave(reinterpret_cast<const float*>(p), cols_, xyz[0], xyz[1], xyz[2]);
+    pointWeights(xyz[2], cols_, arrays[0]);
+    for (int k = 0; k < 3; ++k) centred(xyz[k], xyz[2], cols_, origin_[k], arrays[k + 1]);
   }
 
   const Frame& frame_;
-  int radius_;
+  int radius_, cols_;
+  size_t stride_, lead_, paddedStride_;  // row lengths (whole cache lines), the zeros before a row
   Eigen::Vector3d origin_;
-  std::array<std::vector<double>, kMoments> columns_;  // per moment, one value per image column
+  std::vector<cv::Vec3f> noPoints_;  // a row without points, for rows outside the image
+  AlignedDoubles split_;    // split()'s arrays of the entering row, then of the leaving one
+  std::vector<float> coordinates_;  // a row's x, y, z
+  AlignedDoubles columns_;  // per moment, the column sums with r zeros each side
+  AlignedDoubles scratch_;  // the box sum's two block arrays
+  AlignedDoubles sums_;     // per moment, the window sums of the current output row
 };
 
 // Branch-free single-precision log and exp (Cephes' polynomials, relative error ~1e-7) that the
@@ -149,53 +288,28 @@ constexpr float kNoEvidence = -1.0f;
 // Per-row buffers, structure of arrays so that every pass below is a plain vectorisable loop.
 struct RowBuffers {
   explicit RowBuffers(int cols) : cols(cols) {
-    for (auto& m : sums) m.assign(static_cast<size_t>(cols), 0.0);
-    for (auto& m : prefix) m.assign(static_cast<size_t>(cols) + 1, 0.0);
     for (auto* v : {&dist2, &z, &p1, &p2, &p3, &h1, &h2, &h3, &h4, &c})
       v->assign(static_cast<size_t>(cols), 0.0f);
   }
   int cols;
-  std::array<std::vector<double>, MomentWindow::kMoments> sums;  // window sums per moment
-  std::array<std::vector<double>, MomentWindow::kMoments> prefix;  // prefix sums along the row
+  const double* sums[kMoments] = {};  // the window sums per moment (MomentWindow's)
   std::vector<float> dist2;  // squared pixel distance to the mask centroid, < 0 outside masks
   std::vector<float> z;      // camera z, NaN where the pixel has no 3D point
   std::vector<float> p1, p2, p3, h1, h2, h3, h4, c;
 };
 
-// The window sums of every pixel of the row: prefix sums of the column sums along the row (ten
-// independent chains in one loop), then one difference per pixel and moment.
-__attribute__((target_clones("avx2", "default")))
-void windowSums(const MomentWindow& window, int cols, int r, RowBuffers& b) {
-  constexpr int M = MomentWindow::kMoments;
-  const double* c[M];
-  double* prefix[M];
-  for (int k = 0; k < M; ++k) c[k] = window.column(k), prefix[k] = b.prefix[static_cast<size_t>(k)].data();
-  double run[M] = {};
-  for (int k = 0; k < M; ++k) prefix[k][0] = 0.0;
-  for (int u = 0; u < cols; ++u)
-    for (int k = 0; k < M; ++k) prefix[k][u + 1] = run[k] += c[k][u];
-  for (int k = 0; k < M; ++k) {
-    const double* __restrict P = prefix[k];
-    double* __restrict S = b.sums[static_cast<size_t>(k)].data();
-    const int lo = std::min(r, cols), hi = std::max(lo, cols - r);  // [lo, hi): full windows
-    for (int u = 0; u < lo; ++u) S[u] = P[std::min(u + r + 1, cols)] - P[0];
-    for (int u = lo; u < hi; ++u) S[u] = P[u + r + 1] - P[u - r];
-    for (int u = hi; u < cols; ++u) S[u] = P[cols] - P[std::max(u - r, 0)];
-  }
-}
-
 // P2 and P3 from the window sums (centred coordinates), the same arithmetic as
 // confidence_detail::windowTerms: P3 = var_z / sigma_max, P2 = sqrt(d^T Sigma^-1 d) / D_max with
 // Sigma^-1 by the adjugate. Too few neighbours or a singular covariance: no evidence.
-__attribute__((target_clones("avx2", "default")))
+GW_ROW_LOOP
 void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
                       const ConfidenceParams& params, RowBuffers& b) {
-  const double* __restrict s0 = b.sums[0].data();
-  const double *__restrict s1 = b.sums[1].data(), *__restrict s2 = b.sums[2].data(),
-               *__restrict s3 = b.sums[3].data(), *__restrict s4 = b.sums[4].data(),
-               *__restrict s5 = b.sums[5].data(), *__restrict s6 = b.sums[6].data(),
-               *__restrict s7 = b.sums[7].data(), *__restrict s8 = b.sums[8].data(),
-               *__restrict s9 = b.sums[9].data();
+  const double* __restrict s0 = b.sums[0];
+  const double *__restrict s1 = b.sums[1], *__restrict s2 = b.sums[2],
+               *__restrict s3 = b.sums[3], *__restrict s4 = b.sums[4],
+               *__restrict s5 = b.sums[5], *__restrict s6 = b.sums[6],
+               *__restrict s7 = b.sums[7], *__restrict s8 = b.sums[8],
+               *__restrict s9 = b.sums[9];
   float* __restrict p2 = b.p2.data();
   float* __restrict p3 = b.p3.data();
   float* __restrict zs = b.z.data();
@@ -226,12 +340,11 @@ void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
 }
 
 // One entropy per loop: GCC 12 vectorises each of these, but not a loop with two logarithms.
-__attribute__((target_clones("avx2", "default")))
-void entropies(const float* __restrict p, float* __restrict h, int cols) {
+inline void entropies(const float* __restrict p, float* __restrict h, int cols) {
   for (int u = 0; u < cols; ++u) h[u] = entropyOf(p[u]);
 }
 
-__attribute__((target_clones("avx2", "default")))
+GW_ROW_LOOP
 void rowEntropies(RowBuffers& b) {
   float* __restrict p1 = b.p1.data();
   const float* __restrict d2 = b.dist2.data();
@@ -243,7 +356,7 @@ void rowEntropies(RowBuffers& b) {
 }
 
 // C = exp(-sum lambda_n H_n) for the row, in single precision.
-__attribute__((target_clones("avx2", "default")))
+GW_ROW_LOOP
 void rowConfidence(const std::array<double, 4>& lambda, RowBuffers& b) {
   const float l1 = static_cast<float>(lambda[0]), l2 = static_cast<float>(lambda[1]),
               l3 = static_cast<float>(lambda[2]), l4 = static_cast<float>(lambda[3]);
@@ -254,71 +367,84 @@ void rowConfidence(const std::array<double, 4>& lambda, RowBuffers& b) {
     c[u] = expNonPositive(-(l1 * h1[u] + l2 * h2[u] + l3 * h3[u] + l4 * h4[u]));
 }
 
-// Widens a row of values into the map's double row, NaN where the pixel has no 3D point.
-__attribute__((target_clones("avx2", "default")))
-void storeRow(const float* __restrict values, const float* __restrict z, int cols,
-              double* __restrict out) {
+// A single-precision value widened for the map; the maximum entropy (no evidence) is stored
+// exactly, as the reference has it.
+inline double widened(float value) {
+  return value == static_cast<float>(confidence_detail::kMaxEntropy) ? confidence_detail::kMaxEntropy
+                                                                    : static_cast<double>(value);
+}
+
+// The row's H1..H4 and C into the map's double rows in one pass, NaN where the pixel has no 3D
+// point.
+GW_ROW_LOOP
+void storeRow(const RowBuffers& b, double* const out[5]) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const float maxFloat = static_cast<float>(confidence_detail::kMaxEntropy);
-  for (int u = 0; u < cols; ++u) {
-    // The maximum entropy (no evidence) is stored exactly, as the reference has it.
-    const double value = values[u] == maxFloat ? confidence_detail::kMaxEntropy
-                                               : static_cast<double>(values[u]);
-    out[u] = z[u] == z[u] ? value : nan;
+  const float *__restrict h1 = b.h1.data(), *__restrict h2 = b.h2.data(), *__restrict h3 = b.h3.data(),
+              *__restrict h4 = b.h4.data(), *__restrict c = b.c.data(), *__restrict z = b.z.data();
+  double *__restrict o1 = out[0], *__restrict o2 = out[1], *__restrict o3 = out[2],
+         *__restrict o4 = out[3], *__restrict oc = out[4];
+  for (int u = 0; u < b.cols; ++u) {
+    const bool point = z[u] == z[u];
+    o1[u] = point ? widened(h1[u]) : nan;
+    o2[u] = point ? widened(h2[u]) : nan;
+    o3[u] = point ? widened(h3[u]) : nan;
+    o4[u] = point ? widened(h4[u]) : nan;
+    oc[u] = point ? widened(c[u]) : nan;
   }
 }
 
-// Squared pixel distance of each pixel to the centroid of its mask (a gather, kept scalar).
-void rowCentroidDistances(int v, const int* labels, const std::vector<cv::Point2d>& centroids,
+// Squared pixel distance of each pixel to the centroid of its mask, -1 outside every mask.
+// `centreU`, `centreV` hold the centroids at index label (index 0 unused).
+GW_ROW_LOOP
+void rowCentroidDistances(int v, const int* labels, const double* centreU, const double* centreV, int masks,
                           RowBuffers& b) {
+  float* __restrict d2 = b.dist2.data();
   for (int u = 0; u < b.cols; ++u) {
-    const int label = labels ? labels[u] : 0;
-    if (label > 0 && static_cast<size_t>(label) <= centroids.size()) {
-      const cv::Point2d& c = centroids[static_cast<size_t>(label - 1)];
-      const double du = u - c.x, dv = v - c.y;
-      b.dist2[static_cast<size_t>(u)] = static_cast<float>(du * du + dv * dv);
-    } else {
-      b.dist2[static_cast<size_t>(u)] = -1.0f;
-    }
+    const int label = labels[u];
+    const bool inMask = label > 0 && label <= masks;
+    const int k = inMask ? label : 0;
+    const double du = u - centreU[k], dv = v - centreV[k];
+    d2[u] = inMask ? static_cast<float>(du * du + dv * dv) : -1.0f;
   }
 }
 
 // The whole organized map, one row at a time: the window moments slide down the image, and each
 // row goes through the passes above: H1 (mask centroid distance), H2 and H3 (window moments), H4
-// (precomputed by reprojection when there is history) and C. Every value is written, NaN where
-// the pixel has no 3D point.
+// (precomputed by reprojection when there is history, else 0) and C. Every value is written, NaN
+// where the pixel has no 3D point.
 void organizedFast(const Frame& frame, const Segmentation& segmentation,
                    const std::vector<const Frame*>& history, const ConfidenceParams& params,
                    ConfidenceMap& map) {
   const int rows = frame.height(), cols = frame.width(), r = params.windowRadius;
   const std::vector<cv::Point2d> centroids = maskCentroids(segmentation);
+  std::vector<double> centreU(centroids.size() + 1, 0.0), centreV(centroids.size() + 1, 0.0);
+  for (size_t k = 0; k < centroids.size(); ++k) centreU[k + 1] = centroids[k].x, centreV[k + 1] = centroids[k].y;
   const bool haveLabels = !segmentation.labels.empty();
   cv::Mat temporal;
   if (!history.empty()) temporal = confidence_detail::temporalEntropyOrganized(frame, history, params);
 
   MomentWindow window(frame, r);
   RowBuffers buffers(cols);
+  for (int k = 0; k < kMoments; ++k) buffers.sums[k] = window.sums(k);
   for (int v = 0; v < rows; ++v) {
     window.enterRow(v);
-    windowSums(window, cols, r, buffers);
     const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
-    rowCentroidDistances(v, haveLabels ? segmentation.labels.ptr<int>(v) : nullptr, centroids,
-                         buffers);
+    if (haveLabels)
+      rowCentroidDistances(v, segmentation.labels.ptr<int>(v), centreU.data(), centreV.data(),
+                           static_cast<int>(centroids.size()), buffers);
+    else
+      std::fill(buffers.dist2.begin(), buffers.dist2.end(), -1.0f);
     rowProbabilities(p, window.origin(), params, buffers);
     rowEntropies(buffers);
-    if (temporal.empty()) {
-      std::fill(buffers.h4.begin(), buffers.h4.end(), 0.0f);
-    } else {
+    if (!temporal.empty()) {
       const double* h4 = temporal.ptr<double>(v);
       for (int u = 0; u < cols; ++u) buffers.h4[static_cast<size_t>(u)] = static_cast<float>(h4[u]);
-    }
+    }  // else h4 stays 0
     rowConfidence(params.weights.lambda, buffers);
-    const float* values[5] = {buffers.h1.data(), buffers.h2.data(), buffers.h3.data(),
-                              buffers.h4.data(), buffers.c.data()};
     double* const out[5] = {map.entropy[0].ptr<double>(v), map.entropy[1].ptr<double>(v),
                             map.entropy[2].ptr<double>(v), map.entropy[3].ptr<double>(v),
                             map.confidence.ptr<double>(v)};
-    for (int k = 0; k < 5; ++k) storeRow(values[k], buffers.z.data(), cols, out[k]);
+    storeRow(buffers, out);
   }
 }
 
