@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace gw {
@@ -64,18 +65,76 @@ class VoxelSums {
   size_t used_ = 0;
 };
 
-// A voxel index that fits the key, or false (a coordinate too far out or not finite). In single
-// precision, as PCL's VoxelGrid computes it, so that points on a voxel boundary fall alike.
-// The floor by truncation and a step down for negative fractions: std::floor is a library call on
-// the baseline x86-64 target (no SSE4.1 round), three per point. The same value for every float.
-inline bool voxelIndex(double c, float inverseLeaf, std::int32_t& out) {
+// A voxel index that fits the key; for a coordinate too far out or not finite, 0 with `inside`
+// cleared (no branch, so that a row's loop vectorises). In single precision, as PCL's VoxelGrid
+// computes it, so that points on a voxel boundary fall alike. The floor by truncation and a step
+// down for negative fractions: std::floor is a library call on the baseline x86-64 target (no
+// SSE4.1 round), three per point. The same value for every float.
+inline std::int32_t voxelIndex(double c, float inverseLeaf, bool& inside) {
   const float x = static_cast<float>(c) * inverseLeaf;
-  if (!(std::abs(x) < 2e9f)) return false;  // also NaN; |floor(x)| < 2^31 below
-  std::int32_t i = static_cast<std::int32_t>(x);
-  i -= x < static_cast<float>(i) ? 1 : 0;
-  if (!(std::abs(static_cast<float>(i)) < 2e9)) return false;
-  out = i;
-  return true;
+  const bool fits = std::abs(x) < 2e9f;  // also false for NaN; then |floor(x)| < 2^31
+  const float safe = fits ? x : 0.0f;
+  std::int32_t i = static_cast<std::int32_t>(safe);
+  i -= safe < static_cast<float>(i) ? 1 : 0;
+  inside = inside && fits;
+  return i;
+}
+
+// One image row's points moved into the output frame and their voxel indices, in a loop without
+// branches or calls that the compiler vectorises; the hash table is then filled in a scalar pass.
+// The same arithmetic as one point at a time: p = R c + t in double precision, each coordinate
+// as in voxelIndex.
+struct RowVoxels {
+  explicit RowVoxels(int cols)
+      : px(static_cast<size_t>(cols)), py(px.size()), pz(px.size()), ix(px.size()), iy(px.size()),
+        iz(px.size()), valid(px.size()) {}
+
+  void compute(const cv::Vec3f* c, const std::uint8_t* kept, const Eigen::Matrix3d& R,
+               const Eigen::Vector3d& t, float inverseLeaf) {
+    const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
+                 r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+    const double t0 = t.x(), t1 = t.y(), t2 = t.z();
+    double *__restrict x = px.data(), *__restrict y = py.data(), *__restrict z = pz.data();
+    std::int32_t *__restrict i = ix.data(), *__restrict j = iy.data(), *__restrict k = iz.data();
+    std::uint8_t* __restrict ok = valid.data();
+    const int cols = static_cast<int>(px.size());
+    for (int u = 0; u < cols; ++u) {
+      const double cx = c[u][0], cy = c[u][1], cz = c[u][2];
+      x[u] = r00 * cx + r01 * cy + r02 * cz + t0;
+      y[u] = r10 * cx + r11 * cy + r12 * cz + t1;
+      z[u] = r20 * cx + r21 * cy + r22 * cz + t2;
+      bool inside = true;
+      i[u] = voxelIndex(x[u], inverseLeaf, inside);
+      j[u] = voxelIndex(y[u], inverseLeaf, inside);
+      k[u] = voxelIndex(z[u], inverseLeaf, inside);
+      const bool wanted = cz == cz && (!kept || kept[u] != 0);
+      ok[u] = wanted && inside ? 1 : 0;
+    }
+  }
+
+  std::vector<double> px, py, pz;
+  std::vector<std::int32_t> ix, iy, iz;
+  std::vector<std::uint8_t> valid;
+};
+
+// Which neighbours each kept pixel of a row joins for dropIsolatedPieces: its left one and the
+// three above it, each when kept and its depth within a + b z of the pixel's (z the pixel's own
+// depth; NaN compares false). A loop over the row without branches, which the compiler vectorises.
+constexpr std::uint8_t kJoinLeft = 1, kJoinAboveLeft = 2, kJoinAbove = 4, kJoinAboveRight = 8;
+constexpr std::uint8_t kJoinsAbove = kJoinAboveLeft | kJoinAbove | kJoinAboveRight;
+
+void pixelJoins(const cv::Vec3f* row, const cv::Vec3f* above, const std::uint8_t* kept,
+                const std::uint8_t* keptAbove, int cols, float a, float b, std::uint8_t* __restrict joins) {
+  const auto agree = [&](int u, const cv::Vec3f* other, int ou, const std::uint8_t* keptOther) {
+    const float z = row[u][2], limit = a + b * z;
+    return keptOther[ou] != 0 && std::abs(other[ou][2] - z) <= limit;
+  };
+  joins[0] = 0;
+  for (int u = 1; u < cols; ++u) joins[u] = agree(u, row, u - 1, kept) ? kJoinLeft : 0;
+  if (!above) return;
+  for (int u = 1; u < cols; ++u) joins[u] |= agree(u, above, u - 1, keptAbove) ? kJoinAboveLeft : 0;
+  for (int u = 0; u < cols; ++u) joins[u] |= agree(u, above, u, keptAbove) ? kJoinAbove : 0;
+  for (int u = 0; u + 1 < cols; ++u) joins[u] |= agree(u, above, u + 1, keptAbove) ? kJoinAboveRight : 0;
 }
 
 }  // namespace
@@ -91,22 +150,21 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
   VoxelSums sums(static_cast<size_t>(frame.width()) * static_cast<size_t>(frame.height()) / 64);
   VoxelSums::Slot* last = nullptr;
   std::int32_t lx = 0, ly = 0, lz = 0;
+  RowVoxels row(frame.width());
   for (int v = 0; v < frame.height(); ++v) {
-    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
-    const std::uint8_t* kept = keep.empty() ? nullptr : keep.ptr<std::uint8_t>(v);
+    row.compute(frame.xyz.ptr<cv::Vec3f>(v), keep.empty() ? nullptr : keep.ptr<std::uint8_t>(v), R, t, inverse);
     for (int u = 0; u < frame.width(); ++u) {
-      const cv::Vec3f& c = row[u];
-      if (!(c[2] == c[2]) || (kept && !kept[u])) continue;
-      const Eigen::Vector3d p = R * Eigen::Vector3d(c[0], c[1], c[2]) + t;
-      std::int32_t x, y, z;
-      if (!voxelIndex(p.x(), inverse, x) || !voxelIndex(p.y(), inverse, y) || !voxelIndex(p.z(), inverse, z)) continue;
+      if (!row.valid[static_cast<size_t>(u)]) continue;
+      const std::int32_t x = row.ix[static_cast<size_t>(u)], y = row.iy[static_cast<size_t>(u)],
+                         z = row.iz[static_cast<size_t>(u)];
       if (!last || x != lx || y != ly || z != lz) {
         last = &sums.slot(x, y, z);
         lx = x, ly = y, lz = z;
       }
       sums.markUsed(*last);
       ++last->count;
-      last->sx += p.x(), last->sy += p.y(), last->sz += p.z();
+      last->sx += row.px[static_cast<size_t>(u)], last->sy += row.py[static_cast<size_t>(u)],
+          last->sz += row.pz[static_cast<size_t>(u)];
     }
   }
   out->reserve(sums.used());
@@ -150,9 +208,14 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
   if (rows == 0 || cols == 0 || keep.size() != frame.xyz.size() || keep.type() != CV_8U) return 0;
   const float a = static_cast<float>(params.toleranceM);
   const float b = static_cast<float>(params.slopePixels / (frame.K.fx > 0 ? frame.K.fx : 525.0));
-  // Union-find over pixel indices, in raster order: a pixel joins its kept neighbours to the left
-  // and in the row above, so every set's root is the set's first pixel.
-  std::vector<std::int32_t> parent(static_cast<size_t>(rows) * static_cast<size_t>(cols), -1);
+  // Connected pieces by runs: a run is a stretch of a row whose pixels each join their left
+  // neighbour, so it lies in one piece; the pieces are a union-find over runs (far fewer than
+  // pixels), each run joined to the runs above that its pixels join. The pieces, and so each
+  // piece's area summed pixel by pixel in raster order, are the same as a union-find over pixels.
+  const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  std::unique_ptr<std::int32_t[]> runOf(new std::int32_t[pixels]);  // read only where kept
+  std::vector<std::int32_t> parent;  // per run; a root is its own parent, every parent <= its run
+  parent.reserve(pixels / 16);
   const auto root = [&parent](std::int32_t i) {
     while (parent[static_cast<size_t>(i)] != i) {
       const std::int32_t up = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
@@ -161,55 +224,62 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
     }
     return i;
   };
-  // `ri` is the root of pixel i's set so far (i's own set is new, so no walk is needed for it);
-  // the smaller root wins every join, so each set's root ends as its first pixel whatever the order.
-  const auto join = [&](std::int32_t& ri, std::int32_t j) {
-    const std::int32_t rj = root(j);
-    if (ri < rj) parent[static_cast<size_t>(rj)] = ri;
-    else if (rj < ri) parent[static_cast<size_t>(ri)] = rj, ri = rj;
+  const auto unite = [&](std::int32_t x, std::int32_t y) {
+    x = root(x), y = root(y);
+    if (x < y) parent[static_cast<size_t>(y)] = x;
+    else if (y < x) parent[static_cast<size_t>(x)] = y;
   };
-  const auto depth = [&frame](int v, int u) { return frame.xyz.ptr<cv::Vec3f>(v)[u][2]; };
+  std::vector<std::uint8_t> joins(static_cast<size_t>(cols));
   for (int v = 0; v < rows; ++v) {
     const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
     const std::uint8_t* keptAbove = v > 0 ? keep.ptr<std::uint8_t>(v - 1) : nullptr;
     const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
     const cv::Vec3f* above = v > 0 ? frame.xyz.ptr<cv::Vec3f>(v - 1) : nullptr;
+    pixelJoins(row, above, kept, keptAbove, cols, a, b, joins.data());
+    std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
+    const std::int32_t* runsAbove = runs - cols;
+    std::int32_t run = -1, lastAbove = -1;  // the current run; the run above it last joined
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
-      const std::int32_t i = v * cols + u;
-      std::int32_t ri = i;
-      parent[static_cast<size_t>(i)] = i;
-      const float z = row[u][2], limit = a + b * z;
-      if (u > 0 && kept[u - 1] && std::abs(row[u - 1][2] - z) <= limit) join(ri, i - 1);
-      if (!keptAbove) continue;
+      const std::uint8_t j = joins[static_cast<size_t>(u)];
+      if (!(j & kJoinLeft)) {
+        run = static_cast<std::int32_t>(parent.size());
+        parent.push_back(run);
+        lastAbove = -1;
+      }
+      runs[u] = run;
+      if (!(j & kJoinsAbove)) continue;
       for (int du = -1; du <= 1; ++du) {
-        const int nu = u + du;
-        if (nu >= 0 && nu < cols && keptAbove[nu] && std::abs(above[nu][2] - z) <= limit) join(ri, i - cols + du);
+        if (!(j & (kJoinAboveLeft << (du + 1)))) continue;
+        const std::int32_t other = runsAbove[u + du];
+        if (other != lastAbove) unite(run, other), lastAbove = other;
       }
     }
   }
-  // Each piece's area, summed at its root; then the small pieces' pixels are dropped.
+  // Each run's piece (parents precede their runs, so one pass in order finds every root), each
+  // piece's area summed at its root in raster order; then the small pieces' pixels are dropped.
+  for (size_t r = 0; r < parent.size(); ++r) parent[r] = parent[static_cast<size_t>(parent[r])];
   const double fx = frame.K.fx > 0 ? frame.K.fx : 525.0, fy = frame.K.fy > 0 ? frame.K.fy : fx;
   const float perDepth2 = static_cast<float>(1.0 / (fx * fy));
   std::vector<float> area(parent.size(), 0.0f);
   for (int v = 0; v < rows; ++v) {
     const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
+    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
+    const std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
-      const float z = depth(v, u);
-      const std::int32_t i = v * cols + u, r = root(i);
-      parent[static_cast<size_t>(i)] = r;  // so that the last pass reads the root directly
-      area[static_cast<size_t>(r)] += z * z * perDepth2;
+      const float z = row[u][2];
+      area[static_cast<size_t>(parent[static_cast<size_t>(runs[u])])] += z * z * perDepth2;
     }
   }
   const float minArea = static_cast<float>(params.minAreaM2);
   int dropped = 0;
   for (int v = 0; v < rows; ++v) {
     std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
+    const std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
-      const std::int32_t i = v * cols + u;
-      if (area[static_cast<size_t>(parent[static_cast<size_t>(i)])] < minArea) {
+      if (area[static_cast<size_t>(parent[static_cast<size_t>(runs[u])])] < minArea) {
         kept[u] = 0;
         ++dropped;
       }
