@@ -5,6 +5,7 @@
 #include "sensors/file_formats.h"
 
 #include <algorithm>
+#include <mutex>
 
 namespace gw::document {
 
@@ -60,6 +61,53 @@ Result<Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {
   return none;
 }
 
+namespace {
+
+// The confidence maps that the workbench's frames are perceived into, so that a stream's frame
+// reuses the five frame-size buffers (12 MB at 640x480) of a frame before it instead of faulting
+// fresh pages in. A map stays shared with the SceneState that shows it; runPerceptionInto gives a
+// frame whose map is still held fresh buffers instead of overwriting them. The pool keeps a few
+// maps, so that while one scene is shown the next frame takes an older, released one.
+class ConfidenceMapPool {
+ public:
+  // A map no scene holds any more, when there is one (else an empty map).
+  ConfidenceMap take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = maps_.begin(); it != maps_.end(); ++it)
+      if (!heldElsewhere(*it)) {
+        ConfidenceMap map = std::move(*it);
+        maps_.erase(it);
+        return map;
+      }
+    return {};
+  }
+
+  // Keeps `map` (sharing its buffers with the scene that shows it) for a later frame.
+  void give(const ConfidenceMap& map) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    maps_.push_back(map);
+    if (maps_.size() > kMaps) maps_.erase(maps_.begin());  // the oldest
+  }
+
+  static ConfidenceMapPool& instance() {
+    static ConfidenceMapPool pool;
+    return pool;
+  }
+
+ private:
+  static constexpr size_t kMaps = 3;
+  static bool heldElsewhere(const ConfidenceMap& map) {
+    const auto held = [](const cv::Mat& m) { return m.u && m.u->refcount > 1; };
+    if (held(map.confidence)) return true;
+    return std::any_of(map.entropy.begin(), map.entropy.end(), held);
+  }
+
+  std::mutex mutex_;
+  std::vector<ConfidenceMap> maps_;
+};
+
+}  // namespace
+
 Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
                                                   const PerceptionOptions& options) {
   std::vector<Frame> history;
@@ -73,9 +121,12 @@ Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int 
   std::vector<const Frame*> previous;
   for (const auto& f : history) previous.push_back(&f);
   ShowAnywaySegmenter segmenter(makeSegmenter(input));
-  auto result = runPerception(std::move(frame).value(), previous, segmenter, options);
-  if (!result) return Error{result.error()};
-  auto state = SceneState::create(std::move(result).value());
+  PerceptionResult result;
+  result.confidence = ConfidenceMapPool::instance().take();
+  auto status = runPerceptionInto(std::move(frame).value(), previous, segmenter, options, result);
+  if (!status) return Error{status.error()};
+  ConfidenceMapPool::instance().give(result.confidence);
+  auto state = SceneState::create(std::move(result));
   if (state) state.value()->setSegmentationNote(segmenter.failure());
   return state;
 }

@@ -94,6 +94,8 @@ constexpr int kHistoryFrames = 2;
 
 // Reads frame `index` of `input` (and up to kHistoryFrames before it, for the temporal term) and
 // perceives it; a frame in which no object is found is still a scene, with the segmenter's note.
+// The confidence map reuses the buffers of an earlier frame's map once no scene holds it any more
+// (a pool of a few maps, shared by every caller); a map a scene still holds is never overwritten.
 Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
                                                   const PerceptionOptions& options);
 

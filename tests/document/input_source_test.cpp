@@ -1,0 +1,68 @@
+// The workbench's frames (perceiveFrame) reuse the confidence map buffers of an earlier frame once
+// no scene holds them, never overwrite a map a scene still shows, and perceive every frame as a
+// fresh map would.
+#include "document/input_source.h"
+#include "document/scene_state.h"
+
+#include <QtTest/QtTest>
+
+using namespace gw;
+
+namespace {
+
+std::string mugPcd() { return GW_DATA_DIR "/pcd/table_scene_mug_stereo_textured.pcd"; }
+
+std::shared_ptr<document::SceneState> perceive(const document::OpenedInput& input) {
+  auto state = document::perceiveFrame(input, 0, PerceptionOptions{});
+  if (!state) qFatal("perceiveFrame: %s", state.error().c_str());
+  return *state;
+}
+
+const double* confidenceData(const document::SceneState& s) {
+  return s.perception().confidence.confidence.ptr<double>(0);
+}
+
+}  // namespace
+
+class InputSourceTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void a_shown_map_is_kept_and_a_released_one_is_reused() {
+    auto input = document::openInput({mugPcd()});
+    QVERIFY2(input.ok(), input.error().c_str());
+    // The same frame perceived on its own, for comparison.
+    TabletopSegmenter segmenter;
+    auto frame = input->source->frame(0);
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    auto fresh = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+    QVERIFY2(fresh.ok(), fresh.error().c_str());
+
+    auto first = perceive(*input);
+    const cv::Mat shown = first->perception().confidence.confidence.clone();
+    auto second = perceive(*input);  // `first` is still shown: its map must stay as it was
+    QVERIFY(confidenceData(*second) != confidenceData(*first));
+    QCOMPARE(maxAbsDifference(first->perception().confidence.confidence, shown), 0.0);
+
+    // Once `first` is released, a later frame perceives into its buffers, with the same result.
+    const double* released = confidenceData(*first);
+    first.reset();
+    auto third = perceive(*input);
+    QCOMPARE(confidenceData(*third), released);
+    QVERIFY(confidenceData(*third) != confidenceData(*second));
+    for (const auto* s : {second.get(), third.get()}) {
+      const ConfidenceMap& m = s->perception().confidence;
+      QCOMPARE(maxAbsDifference(m.confidence, fresh->confidence.confidence), 0.0);
+      for (size_t n = 0; n < 4; ++n) QCOMPARE(maxAbsDifference(m.entropy[n], fresh->confidence.entropy[n]), 0.0);
+      QCOMPARE(s->markers().size(), fresh->markers.size());
+    }
+  }
+};
+
+int main(int argc, char** argv) {
+  QCoreApplication app(argc, argv);
+  InputSourceTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "input_source_test.moc"
