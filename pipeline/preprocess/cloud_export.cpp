@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -29,9 +30,21 @@ class VoxelSums {
   }
 
   Slot& slot(std::int32_t x, std::int32_t y, std::int32_t z) {
-    if ((used_ + 1) * 2 > slots_.size()) grow();
+    growIfFull();
     return find(slots_, x, y, z);
   }
+  // slot() in two steps, for a caller that may know the slot already: the table grows exactly
+  // when slot() would grow it (true then: every slot index changes), and the lookup.
+  bool growIfFull() {
+    if ((used_ + 1) * 2 <= slots_.size()) return false;
+    grow();
+    ++generation_;
+    return true;
+  }
+  Slot& lookUp(std::int32_t x, std::int32_t y, std::int32_t z) { return find(slots_, x, y, z); }
+  Slot& at(size_t index) { return slots_[index]; }
+  size_t indexOf(const Slot& s) const { return static_cast<size_t>(&s - slots_.data()); }
+  size_t generation() const { return generation_; }  // how many times the table grew
   void markUsed(Slot& s) {
     if (s.count == 0) ++used_;
   }
@@ -63,6 +76,7 @@ class VoxelSums {
 
   std::vector<Slot> slots_;
   size_t used_ = 0;
+  size_t generation_ = 0;
 };
 
 // A voxel index that fits the key; for a coordinate too far out or not finite, 0 with `inside`
@@ -119,22 +133,27 @@ struct RowVoxels {
 
 // Which neighbours each kept pixel of a row joins for dropIsolatedPieces: its left one and the
 // three above it, each when kept and its depth within a + b z of the pixel's (z the pixel's own
-// depth; NaN compares false). A loop over the row without branches, which the compiler vectorises.
-constexpr std::uint8_t kJoinLeft = 1, kJoinAboveLeft = 2, kJoinAbove = 4, kJoinAboveRight = 8;
-constexpr std::uint8_t kJoinsAbove = kJoinAboveLeft | kJoinAbove | kJoinAboveRight;
+// depth). `depth` and `depthAbove` hold the rows' kept depths, NaN where a pixel is not kept
+// (NaN compares false): plain float loops, which the compiler vectorises.
+constexpr std::uint32_t kJoinLeft = 1, kJoinAboveLeft = 2, kJoinAbove = 4, kJoinAboveRight = 8;
+constexpr std::uint32_t kJoinsAbove = kJoinAboveLeft | kJoinAbove | kJoinAboveRight;
 
-void pixelJoins(const cv::Vec3f* row, const cv::Vec3f* above, const std::uint8_t* kept,
-                const std::uint8_t* keptAbove, int cols, float a, float b, std::uint8_t* __restrict joins) {
-  const auto agree = [&](int u, const cv::Vec3f* other, int ou, const std::uint8_t* keptOther) {
-    const float z = row[u][2], limit = a + b * z;
-    return keptOther[ou] != 0 && std::abs(other[ou][2] - z) <= limit;
-  };
+void keptDepths(const cv::Vec3f* row, const std::uint8_t* kept, int cols, float* depth) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int u = 0; u < cols; ++u) depth[u] = kept[u] ? row[u][2] : nan;
+}
+
+void pixelJoins(const float* __restrict depth, const float* __restrict depthAbove, int cols, float a, float b,
+                float* __restrict limit, std::uint32_t* __restrict joins) {
+  for (int u = 0; u < cols; ++u) limit[u] = a + b * depth[u];
   joins[0] = 0;
-  for (int u = 1; u < cols; ++u) joins[u] = agree(u, row, u - 1, kept) ? kJoinLeft : 0;
-  if (!above) return;
-  for (int u = 1; u < cols; ++u) joins[u] |= agree(u, above, u - 1, keptAbove) ? kJoinAboveLeft : 0;
-  for (int u = 0; u < cols; ++u) joins[u] |= agree(u, above, u, keptAbove) ? kJoinAbove : 0;
-  for (int u = 0; u + 1 < cols; ++u) joins[u] |= agree(u, above, u + 1, keptAbove) ? kJoinAboveRight : 0;
+  for (int u = 1; u < cols; ++u) joins[u] = std::abs(depth[u - 1] - depth[u]) <= limit[u] ? kJoinLeft : 0;
+  if (!depthAbove) return;
+  for (int u = 1; u < cols; ++u)
+    joins[u] |= std::abs(depthAbove[u - 1] - depth[u]) <= limit[u] ? kJoinAboveLeft : 0;
+  for (int u = 0; u < cols; ++u) joins[u] |= std::abs(depthAbove[u] - depth[u]) <= limit[u] ? kJoinAbove : 0;
+  for (int u = 0; u + 1 < cols; ++u)
+    joins[u] |= std::abs(depthAbove[u + 1] - depth[u]) <= limit[u] ? kJoinAboveRight : 0;
 }
 
 }  // namespace
@@ -151,21 +170,39 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
   VoxelSums::Slot* last = nullptr;
   std::int32_t lx = 0, ly = 0, lz = 0;
   RowVoxels row(frame.width());
+  // The slot of each pixel of the row above (-1: none): a pixel mostly falls in the voxel of the
+  // one above it, found there without hashing; valid while the table has not grown since.
+  std::vector<std::int32_t> slotAbove(static_cast<size_t>(frame.width()), -1), slotHere(slotAbove);
+  constexpr size_t kNoRow = ~size_t{0};
+  size_t aboveGeneration = kNoRow;
   for (int v = 0; v < frame.height(); ++v) {
     row.compute(frame.xyz.ptr<cv::Vec3f>(v), keep.empty() ? nullptr : keep.ptr<std::uint8_t>(v), R, t, inverse);
+    std::fill(slotHere.begin(), slotHere.end(), -1);
+    const size_t rowGeneration = sums.generation();
     for (int u = 0; u < frame.width(); ++u) {
       if (!row.valid[static_cast<size_t>(u)]) continue;
       const std::int32_t x = row.ix[static_cast<size_t>(u)], y = row.iy[static_cast<size_t>(u)],
                          z = row.iz[static_cast<size_t>(u)];
       if (!last || x != lx || y != ly || z != lz) {
-        last = &sums.slot(x, y, z);
+        // Where the one-step sums.slot(x, y, z) would be called: the same growth, the same slot.
+        const bool grew = sums.growIfFull();
+        const std::int32_t above = slotAbove[static_cast<size_t>(u)];
+        VoxelSums::Slot* known = nullptr;
+        if (!grew && above >= 0 && aboveGeneration == sums.generation()) {
+          VoxelSums::Slot& s = sums.at(static_cast<size_t>(above));
+          if (s.x == x && s.y == y && s.z == z) known = &s;
+        }
+        last = known ? known : &sums.lookUp(x, y, z);
         lx = x, ly = y, lz = z;
       }
+      slotHere[static_cast<size_t>(u)] = static_cast<std::int32_t>(sums.indexOf(*last));
       sums.markUsed(*last);
       ++last->count;
       last->sx += row.px[static_cast<size_t>(u)], last->sy += row.py[static_cast<size_t>(u)],
           last->sz += row.pz[static_cast<size_t>(u)];
     }
+    slotAbove.swap(slotHere);
+    aboveGeneration = sums.generation() == rowGeneration ? rowGeneration : kNoRow;  // grown: stale
   }
   out->reserve(sums.used());
   for (const auto& s : sums.slots())
@@ -229,19 +266,21 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
     if (x < y) parent[static_cast<size_t>(y)] = x;
     else if (y < x) parent[static_cast<size_t>(x)] = y;
   };
-  std::vector<std::uint8_t> joins(static_cast<size_t>(cols));
+  std::vector<std::uint32_t> joins(static_cast<size_t>(cols));
+  std::vector<float> depths(2 * static_cast<size_t>(cols)), limits(static_cast<size_t>(cols));
+  float* depth = depths.data();
+  float* depthAbove = depths.data() + cols;
   for (int v = 0; v < rows; ++v) {
     const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
-    const std::uint8_t* keptAbove = v > 0 ? keep.ptr<std::uint8_t>(v - 1) : nullptr;
-    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
-    const cv::Vec3f* above = v > 0 ? frame.xyz.ptr<cv::Vec3f>(v - 1) : nullptr;
-    pixelJoins(row, above, kept, keptAbove, cols, a, b, joins.data());
+    std::swap(depth, depthAbove);
+    keptDepths(frame.xyz.ptr<cv::Vec3f>(v), kept, cols, depth);
+    pixelJoins(depth, v > 0 ? depthAbove : nullptr, cols, a, b, limits.data(), joins.data());
     std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
     const std::int32_t* runsAbove = runs - cols;
     std::int32_t run = -1, lastAbove = -1;  // the current run; the run above it last joined
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
-      const std::uint8_t j = joins[static_cast<size_t>(u)];
+      const std::uint32_t j = joins[static_cast<size_t>(u)];
       if (!(j & kJoinLeft)) {
         run = static_cast<std::int32_t>(parent.size());
         parent.push_back(run);
@@ -261,17 +300,28 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
   for (size_t r = 0; r < parent.size(); ++r) parent[r] = parent[static_cast<size_t>(parent[r])];
   const double fx = frame.K.fx > 0 ? frame.K.fx : 525.0, fy = frame.K.fy > 0 ? frame.K.fy : fx;
   const float perDepth2 = static_cast<float>(1.0 / (fx * fy));
+  // The running sum of the current piece stays in a register while the pixels stay in it: the
+  // same additions in the same order as adding each pixel to area[] itself.
   std::vector<float> area(parent.size(), 0.0f);
+  std::int32_t piece = -1;
+  float sum = 0.0f;
   for (int v = 0; v < rows; ++v) {
     const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
     const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
     const std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
+      const std::int32_t p = parent[static_cast<size_t>(runs[u])];
+      if (p != piece) {
+        if (piece >= 0) area[static_cast<size_t>(piece)] = sum;
+        piece = p;
+        sum = area[static_cast<size_t>(piece)];
+      }
       const float z = row[u][2];
-      area[static_cast<size_t>(parent[static_cast<size_t>(runs[u])])] += z * z * perDepth2;
+      sum += z * z * perDepth2;
     }
   }
+  if (piece >= 0) area[static_cast<size_t>(piece)] = sum;
   const float minArea = static_cast<float>(params.minAreaM2);
   int dropped = 0;
   for (int v = 0; v < rows; ++v) {
