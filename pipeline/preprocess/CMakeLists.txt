@@ -4,3 +4,6 @@ gw_add_stage(preprocess
   SOURCES preprocess.cpp ground_removal.cpp cloud_export.cpp
   LINKS gw_core opencv_core opencv_imgproc pcl_common pcl_filters pcl_segmentation
         pcl_sample_consensus)
+# The exported cloud's row loops vectorise only when selects between floating-point values may be
+# computed on both sides (nothing here reads FP flags or traps on them; the values are the same).
+set_source_files_properties(cloud_export.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -79,56 +79,71 @@ class VoxelSums {
   size_t generation_ = 0;
 };
 
-// A voxel index that fits the key; for a coordinate too far out or not finite, 0 with `inside`
-// cleared (no branch, so that a row's loop vectorises). In single precision, as PCL's VoxelGrid
-// computes it, so that points on a voxel boundary fall alike. The floor by truncation and a step
-// down for negative fractions: std::floor is a library call on the baseline x86-64 target (no
-// SSE4.1 round), three per point. The same value for every float.
-inline std::int32_t voxelIndex(double c, float inverseLeaf, bool& inside) {
-  const float x = static_cast<float>(c) * inverseLeaf;
-  const bool fits = std::abs(x) < 2e9f;  // also false for NaN; then |floor(x)| < 2^31
-  const float safe = fits ? x : 0.0f;
-  std::int32_t i = static_cast<std::int32_t>(safe);
-  i -= safe < static_cast<float>(i) ? 1 : 0;
-  inside = inside && fits;
-  return i;
-}
-
-// One image row's points moved into the output frame and their voxel indices, in a loop without
-// branches or calls that the compiler vectorises; the hash table is then filled in a scalar pass.
-// The same arithmetic as one point at a time: p = R c + t in double precision, each coordinate
-// as in voxelIndex.
+// One image row's points moved into the output frame and their voxel indices, in plain loops
+// that the compiler vectorises (each loop keeps to values of one width: GCC 12 vectorises no
+// select across widths); the hash table is then filled in a scalar pass. The same arithmetic as
+// one point at a time: p = R c + t in double precision; each index in single precision, as PCL's
+// VoxelGrid computes it, so that points on a voxel boundary fall alike, the floor by truncation
+// and a step down for negative fractions (std::floor is a library call on the baseline x86-64
+// target, no SSE4.1 round). A coordinate too far out or not finite leaves the point out.
 struct RowVoxels {
   explicit RowVoxels(int cols)
-      : px(static_cast<size_t>(cols)), py(px.size()), pz(px.size()), ix(px.size()), iy(px.size()),
-        iz(px.size()), valid(px.size()) {}
+      : cx(static_cast<size_t>(cols)), cy(cx.size()), cz(cx.size()), scaled(cx.size()), px(cx.size()),
+        py(cx.size()), pz(cx.size()), ix(cx.size()), iy(cx.size()), iz(cx.size()), valid(cx.size()) {}
 
   void compute(const cv::Vec3f* c, const std::uint8_t* kept, const Eigen::Matrix3d& R,
                const Eigen::Vector3d& t, float inverseLeaf) {
-    const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
-                 r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
-    const double t0 = t.x(), t1 = t.y(), t2 = t.z();
-    double *__restrict x = px.data(), *__restrict y = py.data(), *__restrict z = pz.data();
-    std::int32_t *__restrict i = ix.data(), *__restrict j = iy.data(), *__restrict k = iz.data();
-    std::uint8_t* __restrict ok = valid.data();
-    const int cols = static_cast<int>(px.size());
-    for (int u = 0; u < cols; ++u) {
-      const double cx = c[u][0], cy = c[u][1], cz = c[u][2];
-      x[u] = r00 * cx + r01 * cy + r02 * cz + t0;
-      y[u] = r10 * cx + r11 * cy + r12 * cz + t1;
-      z[u] = r20 * cx + r21 * cy + r22 * cz + t2;
-      bool inside = true;
-      i[u] = voxelIndex(x[u], inverseLeaf, inside);
-      j[u] = voxelIndex(y[u], inverseLeaf, inside);
-      k[u] = voxelIndex(z[u], inverseLeaf, inside);
-      const bool wanted = cz == cz && (!kept || kept[u] != 0);
-      ok[u] = wanted && inside ? 1 : 0;
-    }
+    const int cols = static_cast<int>(cx.size());
+    deinterleave(reinterpret_cast<const float*>(c), cols, cx.data(), cy.data(), cz.data());
+    transform(R.row(0), t.x(), px.data());
+    transform(R.row(1), t.y(), py.data());
+    transform(R.row(2), t.z(), pz.data());
+    pointsWanted(kept, cols, cz.data(), valid.data());
+    index(px.data(), inverseLeaf, ix.data());
+    index(py.data(), inverseLeaf, iy.data());
+    index(pz.data(), inverseLeaf, iz.data());
   }
 
+  std::vector<float> cx, cy, cz, scaled;
   std::vector<double> px, py, pz;
   std::vector<std::int32_t> ix, iy, iz;
-  std::vector<std::uint8_t> valid;
+  std::vector<std::uint32_t> valid;  // 1: a point that goes in
+
+ private:
+  static void deinterleave(const float* __restrict p, int cols, float* __restrict x, float* __restrict y,
+                           float* __restrict z) {
+    for (int u = 0; u < cols; ++u) x[u] = p[3 * u], y[u] = p[3 * u + 1], z[u] = p[3 * u + 2];
+  }
+  static void pointsWanted(const std::uint8_t* __restrict kept, int cols, const float* __restrict z,
+                           std::uint32_t* __restrict out) {
+    if (kept) for (int u = 0; u < cols; ++u) out[u] = kept[u] != 0 ? 1u : 0u;
+    else for (int u = 0; u < cols; ++u) out[u] = 1u;
+    for (int u = 0; u < cols; ++u) out[u] &= z[u] == z[u] ? 1u : 0u;
+  }
+  void transform(const Eigen::RowVector3d& r, double t, double* __restrict out) const {
+    const double r0 = r[0], r1 = r[1], r2 = r[2];
+    const float *__restrict x = cx.data(), *__restrict y = cy.data(), *__restrict z = cz.data();
+    const int cols = static_cast<int>(cx.size());
+    for (int u = 0; u < cols; ++u) {
+      const double a = x[u], b = y[u], c = z[u];
+      out[u] = r0 * a + r1 * b + r2 * c + t;
+    }
+  }
+  void index(const double* __restrict p, float inverseLeaf, std::int32_t* __restrict out) {
+    const int cols = static_cast<int>(cx.size());
+    float* __restrict f = scaled.data();
+    std::uint32_t* __restrict ok = valid.data();
+    for (int u = 0; u < cols; ++u) f[u] = static_cast<float>(p[u]) * inverseLeaf;
+    for (int u = 0; u < cols; ++u) {
+      const float x = f[u];
+      const bool fits = std::abs(x) < 2e9f;  // also false for NaN; then |floor(x)| < 2^31
+      const float safe = fits ? x : 0.0f;
+      std::int32_t i = static_cast<std::int32_t>(safe);
+      i -= safe < static_cast<float>(i) ? 1 : 0;
+      out[u] = i;
+      ok[u] &= fits ? 1u : 0u;
+    }
+  }
 };
 
 // Which neighbours each kept pixel of a row joins for dropIsolatedPieces: its left one and the
