@@ -1,12 +1,12 @@
 // Fast confidence for organized frames: the window's point count, first and second moments come
-// from box sums, so H2 and H3 cost nearly the same for any window radius. Coordinates are
-// centred on the frame's mean point first, which keeps E[xx^T] - mu mu^T well conditioned. Each
-// image row's per-pixel moments are computed once and box-summed along the row (by doubling
-// block sums); the window sums of an output row are a running sum down the image of those row
-// sums (plus the entering row, minus the leaving one, kept in a ring of 2r + 2 rows). Each row
-// then goes through plain loops over arrays (structure of arrays, branch-free selects, a
-// polynomial log/exp in single precision) that the compiler vectorises; the hot loops are also
-// built for AVX-512 and AVX2 and picked at run time.
+// from running sums, so H2 and H3 cost nearly the same for any window radius. Coordinates are
+// centred on the frame's mean point first, which keeps E[xx^T] - mu mu^T well conditioned. A
+// column sum per moment slides down the image (the row entering the window added, the row
+// leaving it subtracted), and each output row's window sums are box sums of the column sums
+// along the row (direct for small radii, by doubling block sums for larger ones). Each row then
+// goes through plain loops over arrays (structure of arrays, branch-free selects, a polynomial
+// log/exp in single precision) that the compiler vectorises; the hot loops are also built for
+// AVX-512 and AVX2 and picked at run time.
 #include "confidence/terms.h"
 
 #include <opencv2/imgproc.hpp>
