@@ -235,9 +235,9 @@ int benchLive(int argc, char** argv) {
   std::vector<double> latencyMs, perceivedAtS;
   int withMarkers = 0;
   const auto start = Clock::now();
-  QObject::connect(&workbench, &ui::Workbench::sceneChanged, &app, [&](bool newFrame) {
-    if (!newFrame || !workbench.scene()) return;
-    const auto& scene = *workbench.scene();
+  QObject::connect(&workbench.scene(), &ui::SceneFacet::sceneChanged, &app, [&](bool newFrame) {
+    if (!newFrame || !workbench.scene().current()) return;
+    const auto& scene = *workbench.scene().current();
     const long k = std::lround(scene.frame().timestampS - kStampBase);
     if (k < 0 || k >= frames) return;
     latencyMs.push_back(double(nowNs() - sentNs[std::size_t(k)].load()) / 1e6);
@@ -247,9 +247,9 @@ int benchLive(int argc, char** argv) {
   // What the sensor status said on the way (a lost link, a refused message), on stderr.
   int statusLines = 0;
   QString lastReason;
-  QObject::connect(&workbench, &ui::Workbench::statusChanged, &app, [&](document::Component c) {
+  QObject::connect(&workbench.statuses(), &ui::StatusFacet::statusChanged, &app, [&](document::Component c) {
     if (c != document::Component::Sensor) return;
-    const auto st = workbench.status(c);
+    const auto st = workbench.statuses().status(c);
     if (st.health == document::Health::Ok || st.reason == lastReason || st.reason.startsWith(QStringLiteral("perceiving")))
       return;
     lastReason = st.reason;
@@ -258,7 +258,7 @@ int benchLive(int argc, char** argv) {
   const QString url = QStringLiteral("ws://127.0.0.1:%1").arg(port);
   rosbridge::RosLiveSourceSettings topics;
   topics.cbor = transport == "cbor";
-  if (auto st = workbench.openLive(url, topics); !st) {
+  if (auto st = workbench.input().openLive(url, topics); !st) {
     QMetaObject::invokeMethod(&publisher, [&] { publisher.stop(); }, Qt::BlockingQueuedConnection);
     peerThread.quit();
     peerThread.wait();
@@ -268,9 +268,9 @@ int benchLive(int argc, char** argv) {
   // more (or a generous limit, when frames were lost on the way).
   const double limitS = *seconds * 3 + 30;
   auto settled = [&] {
-    const auto* live = workbench.liveSource();
+    const auto* live = workbench.input().liveSource();
     return publisher.published() >= frames && live && live->framesReceived() >= std::uint64_t(frames) &&
-           !live->hasPending() && !workbench.perceiving();
+           !live->hasPending() && !workbench.input().perceiving();
   };
   int settledChecks = 0;
   QEventLoop wait;
@@ -285,7 +285,7 @@ int benchLive(int argc, char** argv) {
   peerThread.quit();
   peerThread.wait();
 
-  const auto* live = workbench.liveSource();
+  const auto* live = workbench.input().liveSource();
   const std::size_t perceived = latencyMs.size();
   // The perceived rate over the stream's span: from the first perceived scene to the last.
   const double spanS = perceived > 1 ? perceivedAtS.back() - perceivedAtS.front() : 0;

@@ -43,13 +43,13 @@ int runGui(int argc, char** argv) {
   if (!p.positionalArguments().isEmpty()) {
     if (p.isSet("run")) {
       auto once = std::make_shared<QMetaObject::Connection>();
-      *once = QObject::connect(&wb, &ui::Workbench::sceneChanged, &wb, [&wb, once](bool newFrame) {
+      *once = QObject::connect(&wb.scene(), &ui::SceneFacet::sceneChanged, &wb, [&wb, once](bool newFrame) {
         if (!newFrame) return;
         QObject::disconnect(*once);
-        (void)wb.run(wb.task());  // a refusal is shown in the status bar
+        (void)wb.loop().run(wb.loop().task());  // a refusal is shown in the status bar
       });
     }
-    (void)wb.open(p.positionalArguments());  // a refusal is shown in the status bar
+    (void)wb.input().open(p.positionalArguments());  // a refusal is shown in the status bar
   }
   return QApplication::exec();
 }

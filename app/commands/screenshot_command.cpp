@@ -61,29 +61,31 @@ int runScreenshot(int argc, char** argv) {
   if (!ui::renderingAvailable())
     std::fprintf(stderr, "groundwork screenshot: no X display: the 3D view stays empty (use xvfb-run)\n");
   ui::Workbench& wb = window.workbench();
-  if (!wb.open({p.value("scene")})) return fail(wb.status(document::Component::Sensor).reason.toStdString());
+  const auto sensorReason = [&wb] { return wb.statuses().status(document::Component::Sensor).reason.toStdString(); };
+  if (!wb.input().open({p.value("scene")})) return fail(sensorReason());
   if (!wb.waitUntilIdle(timeoutMs)) return fail("perception took longer than --timeout");
-  if (!wb.scene()) return fail(wb.status(document::Component::Sensor).reason.toStdString());
+  if (!wb.scene().current()) return fail(sensorReason());
   if (p.isSet("task")) {
-    if (!wb.run(p.value("task"))) return fail("the loop could not start on " + p.value("scene").toStdString());
+    if (!wb.loop().run(p.value("task"))) return fail("the loop could not start on " + p.value("scene").toStdString());
     if (!wb.waitUntilIdle(timeoutMs)) return fail("the loop took longer than --timeout");
   }
   if (p.isSet("execute-for")) {
     const double seconds = p.value("execute-for").toDouble(&ok);
     if (!ok || seconds < 0 || seconds > 3600) return usage("--execute-for: simulated seconds in [0, 3600]");
-    if (wb.execution().target().kind != document::RobotTarget::Kind::Simulated)
+    if (wb.plan().execution().target().kind != document::RobotTarget::Kind::Simulated)
       return usage("--execute-for runs the simulated arm only");
-    if (!wb.editing().approveAll() || !wb.send())
-      return fail("the plan could not be sent: " + wb.draft().sendBlocker());
-    for (double t = 0; t < seconds; t += 0.05) wb.execution().advanceSimulation(std::min(0.05, seconds - t));
+    if (!wb.plan().editing().approveAll() || !wb.plan().send())
+      return fail("the plan could not be sent: " + wb.plan().draft().sendBlocker());
+    for (double t = 0; t < seconds; t += 0.05) wb.plan().execution().advanceSimulation(std::min(0.05, seconds - t));
   }
   QApplication::processEvents();
   const QImage shot = window.grab().toImage();
   const QString out = p.value("out");
   if (shot.isNull() || !shot.save(out, "PNG")) return fail(out.toStdString() + ": cannot write the PNG");
   std::printf("%s: %dx%d, %s\n", qPrintable(out), shot.width(), shot.height(),
-              qPrintable(wb.dialogue().outcome().empty() ? QStringLiteral("no loop run")
-                                                         : QString::fromStdString("loop " + wb.dialogue().outcome())));
+              qPrintable(wb.loop().dialogue().outcome().empty()
+                             ? QStringLiteral("no loop run")
+                             : QString::fromStdString("loop " + wb.loop().dialogue().outcome())));
   return 0;
 }
 

@@ -19,16 +19,16 @@ void addWindowOptions(QCommandLineParser& p) {
 }
 
 Status applyWindowOptions(const QCommandLineParser& p, MainWindow& window) {
-  ui::WorkbenchSettings s = window.workbench().settings();
+  ui::WorkbenchSettings s = window.workbench().settings().get();
   if (p.isSet("backend")) s.vlm.kind = p.value("backend").toStdString();
   if (p.isSet("model")) s.vlm.model = p.value("model").toStdString();
   if (p.isSet("base-url")) s.vlm.baseUrl = p.value("base-url").toStdString();
   if (p.isSet("strategy")) s.strategy = p.value("strategy").toStdString();
   if (auto st = s.validate(); !st) return st;
-  window.workbench().setSettings(s);
+  window.workbench().settings().set(s);
   window.taskBar().syncFromSettings();
   if (p.isSet("task")) {
-    window.workbench().setTask(p.value("task"));
+    window.workbench().loop().setTask(p.value("task"));
     window.taskBar().taskEdit().setText(p.value("task"));
   }
   return {};

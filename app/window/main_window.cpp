@@ -50,29 +50,31 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
   setAcceptDrops(true);
   setDockNestingEnabled(true);
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks | QMainWindow::AllowTabbedDocks);
-  taskBar_ = new ui::TaskBar(*workbench_, this);
+  ui::Workbench& wb = *workbench_;
+  taskBar_ = new ui::TaskBar(wb.loop(), wb.plan(), wb.scene(), wb.input(), wb.statuses(), wb.settings(), this);
   auto* bar = addToolBar(tr("Task"));
   bar->setObjectName(QStringLiteral("taskToolBar"));
   bar->setMovable(false);
   bar->addWidget(taskBar_);
-  image_ = new ui::ImagePanel(*workbench_, this);
-  scene_ = new ui::ScenePanel(*workbench_, this);
-  dialogue_ = new ui::DialoguePanel(*workbench_, this);
-  plan_ = new ui::PlanEditor(*workbench_, this);
-  frames_ = new ui::FramesPanel(*workbench_, this);
-  execution_ = new ui::ExecutionPanel(*workbench_, this);
+  image_ = new ui::ImagePanel(wb.scene(), wb.loop(), wb.plan(), this);
+  scene_ = new ui::ScenePanel(wb.scene(), wb.plan(), this);
+  dialogue_ = new ui::DialoguePanel(wb.loop(), wb.plan(), wb.settings(), this);
+  plan_ = new ui::PlanEditor(wb.plan(), wb.loop(), wb.statuses(), this);
+  frames_ = new ui::FramesPanel(wb.input(), wb.scene(), wb.loop(), wb.statuses(), this);
+  execution_ = new ui::ExecutionPanel(wb.plan(), wb.statuses(), this);
   addDock(image_, tr("Image"), QStringLiteral("imageDock"), Qt::LeftDockWidgetArea);
   addDock(scene_, tr("3D view"), QStringLiteral("sceneDock"), Qt::LeftDockWidgetArea);
   addDock(dialogue_, tr("Dialogue"), QStringLiteral("dialogueDock"), Qt::RightDockWidgetArea);
   addDock(plan_, tr("Plan"), QStringLiteral("planDock"), Qt::RightDockWidgetArea);
   addDock(frames_, tr("Sessions and frames"), QStringLiteral("framesDock"), Qt::RightDockWidgetArea);
   addDock(execution_, tr("Execution"), QStringLiteral("executionDock"), Qt::RightDockWidgetArea);
-  connect(workbench_, &ui::Workbench::planSent, this, [this](const QString&) { docks_[5]->raise(); });
+  connect(&wb.plan(), &ui::PlanFacet::planSent, this, [this](const QString&) { docks_[5]->raise(); });
   defaultLayout();
-  status_ = new ui::StatusBoard([wb = workbench_](document::Component c) { return wb->status(c); }, this);
-  connect(workbench_, &ui::Workbench::statusChanged, status_, &ui::StatusBoard::showStatus);
+  status_ = new ui::StatusBoard([s = &wb.statuses()](document::Component c) { return s->status(c); }, this);
+  connect(&wb.statuses(), &ui::StatusFacet::statusChanged, status_, &ui::StatusBoard::showStatus);
   statusBar()->addPermanentWidget(status_, 1);
-  connect(workbench_, &ui::Workbench::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(&wb.statuses(), &ui::StatusFacet::message, this,
+          [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   createMenus();
   if (persist_) {
     QSettings store;
@@ -158,8 +160,8 @@ void MainWindow::openLiveStream() {
   const QString url = QInputDialog::getText(
       this, tr("Open live stream"),
       tr("rosbridge server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
-      QString::fromStdString(workbench_->settings().rosbridgeUrl), &ok);
-  if (ok) (void)workbench_->openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{});
+      QString::fromStdString(workbench_->settings().get().rosbridgeUrl), &ok);
+  if (ok) (void)workbench_->input().openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{});
 }
 
 // The same camera topics from a Foxglove WebSocket server (foxglove_bridge's default port 8765):
@@ -170,14 +172,15 @@ void MainWindow::openFoxgloveStream() {
       this, tr("Open live stream"),
       tr("Foxglove WebSocket server (colour, aligned depth and camera info of /camera/...):"), QLineEdit::Normal,
       QStringLiteral("ws://127.0.0.1:8765"), &ok);
-  if (ok) (void)workbench_->openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{}, ui::LiveProtocol::Foxglove);
+  if (ok)
+    (void)workbench_->input().openLive(url.trimmed(), rosbridge::RosLiveSourceSettings{}, ui::LiveProtocol::Foxglove);
 }
 
 void MainWindow::openSettings() {
-  ui::SettingsDialog dialog(workbench_->settings(), this);
+  ui::SettingsDialog dialog(workbench_->settings().get(), this);
   if (dialog.exec() != QDialog::Accepted) return;
   const ui::WorkbenchSettings s = dialog.settings();
-  workbench_->setSettings(s);  // re-perceives the frame when the weights changed
+  workbench_->settings().set(s);  // re-perceives the frame when the weights changed (Workbench::setSettings)
   taskBar_->syncFromSettings();
   if (persist_) {
     QSettings store;
@@ -190,14 +193,14 @@ void MainWindow::openSettings() {
 }
 
 Status MainWindow::saveEvaluationCase(const QString& dir) {
-  const auto scene = workbench_->scene();
+  const auto scene = workbench_->scene().current();
   Status st = makeError("open and perceive a frame first: an evaluation case is a perceived scene");
   if (scene) {
     eval::AuthoredCase c;
-    c.taskText = workbench_->task().trimmed().toStdString();
-    c.reference = workbench_->draft().toPlan();
+    c.taskText = workbench_->loop().task().trimmed().toStdString();
+    c.reference = workbench_->plan().draft().toPlan();
     st = eval::writeAuthoredCase(dir.toStdString(), c, scene->perception(), scene->planScene(),
-                                 workbench_->settings().verifierSettings());
+                                 workbench_->settings().get().verifierSettings());
   }
   statusBar()->showMessage(st ? tr("Evaluation case saved to %1 (run it: groundwork eval --cases %1 --out DIR)").arg(dir)
                               : tr("Evaluation case not saved: %1").arg(QString::fromStdString(st.error())),
@@ -213,12 +216,12 @@ void MainWindow::askEvaluationCaseFolder() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  workbench_->cancel();
+  workbench_->loop().cancel();
   if (persist_) {
     QSettings store;
     ui::saveWindowLayout(store, *this, kLayoutVersion);
     ui::ApiKeyStore keys = ui::keyStoreBeside(store);
-    (void)ui::saveSettings(store, workbench_->settings(), &keys);  // closing: nowhere to report
+    (void)ui::saveSettings(store, workbench_->settings().get(), &keys);  // closing: nowhere to report
   }
   event->accept();
 }
@@ -231,7 +234,7 @@ void MainWindow::dropEvent(QDropEvent* event) {
   const QStringList paths = ui::droppedPaths(event->mimeData());
   if (paths.isEmpty()) return;
   event->acceptProposedAction();
-  (void)workbench_->open(paths);  // a refusal reaches the status bar through message()
+  (void)workbench_->input().open(paths);  // a refusal reaches the status bar through message()
 }
 
 }  // namespace gw::app

@@ -47,23 +47,23 @@ class FoxgloveWorkbenchTest : public QObject {
     const std::string error = peer.start(raw_);
     QVERIFY2(error.empty(), error.c_str());
     ui::Workbench wb(quietSettings());
-    QVERIFY(wb.openLive(peer.url().toString(), redwoodTopics(), ui::LiveProtocol::Foxglove));
-    QVERIFY(wb.live());
+    QVERIFY(wb.input().openLive(peer.url().toString(), redwoodTopics(), ui::LiveProtocol::Foxglove));
+    QVERIFY(wb.input().live());
     // The source's last line before a frame: the camera info channel is subscribed.
     QVERIFY(QTest::qWaitFor([&] {
-      return wb.status(document::Component::Sensor).reason.contains(QStringLiteral("subscribed to")) &&
-             wb.status(document::Component::Sensor).reason.contains(QStringLiteral("camera_info"));
+      return wb.statuses().status(document::Component::Sensor).reason.contains(QStringLiteral("subscribed to")) &&
+             wb.statuses().status(document::Component::Sensor).reason.contains(QStringLiteral("camera_info"));
     }, test::kWaitMs));
     QVERIFY(peer.command(QStringLiteral("subscribed 3")));
     QVERIFY(peer.command(QStringLiteral("publish 3")));
-    QVERIFY2(QTest::qWaitFor([&] { return wb.scene() != nullptr && !wb.perceiving(); }, 60000),
-             qPrintable(wb.status(document::Component::Sensor).reason));
-    const Frame& frame = wb.scene()->frame();
+    QVERIFY2(QTest::qWaitFor([&] { return wb.scene().current() != nullptr && !wb.input().perceiving(); }, 60000),
+             qPrintable(wb.statuses().status(document::Component::Sensor).reason));
+    const Frame& frame = wb.scene().current()->frame();
     const Frame expected = test::redwoodFrame(3);
     QCOMPARE(test::maxColourGap(frame, expected), 0.0);
     QCOMPARE(test::maxPointGap(frame, expected), 0.0);
     QVERIFY(std::abs(frame.timestampS - (10 + 3 / 30.0)) < 1e-6);
-    QCOMPARE(wb.liveSource()->framesReceived(), std::uint64_t(1));
+    QCOMPARE(wb.input().liveSource()->framesReceived(), std::uint64_t(1));
   }
 
   void a_server_without_the_protocol_is_an_error_naming_it() {
@@ -71,11 +71,11 @@ class FoxgloveWorkbenchTest : public QObject {
     const std::string error = peer.start(raw_, {QStringLiteral("--no-subprotocol")});
     QVERIFY2(error.empty(), error.c_str());
     ui::Workbench wb(quietSettings());
-    QVERIFY(wb.openLive(peer.url().toString(), redwoodTopics(), ui::LiveProtocol::Foxglove));
+    QVERIFY(wb.input().openLive(peer.url().toString(), redwoodTopics(), ui::LiveProtocol::Foxglove));
     QVERIFY(QTest::qWaitFor([&] {
-      return wb.status(document::Component::Sensor).health == document::Health::Error;
+      return wb.statuses().status(document::Component::Sensor).health == document::Health::Error;
     }, test::kWaitMs));
-    const QString reason = wb.status(document::Component::Sensor).reason;
+    const QString reason = wb.statuses().status(document::Component::Sensor).reason;
     QVERIFY2(reason.contains(peer.url().toString()) && reason.contains(QStringLiteral("foxglove.websocket.v1")),
              qPrintable(reason));
   }

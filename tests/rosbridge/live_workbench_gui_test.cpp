@@ -40,39 +40,39 @@ class LiveWorkbenchTest : public QObject {
     rosbridge::RosLiveSourceSettings topics;
     topics.colourTopic = topics.depthTopic = topics.cameraInfoTopic = "";
     topics.cloudTopic = kCloud;
-    QVERIFY(wb.openLive(server.url().toString(), topics));
+    QVERIFY(wb.input().openLive(server.url().toString(), topics));
     QVERIFY(QTest::qWaitFor([&] { return server.isSubscribed(kCloud); }, 5000));
-    QVERIFY(!wb.openLive(QStringLiteral("http://not-a-websocket"), topics));
+    QVERIFY(!wb.input().openLive(QStringLiteral("http://not-a-websocket"), topics));
 
-    QSignalSpy scenes(&wb, &ui::Workbench::sceneChanged);
+    QSignalSpy scenes(&wb.scene(), &ui::SceneFacet::sceneChanged);
     QCOMPARE(server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 1.0, "camera")), 1);
-    QVERIFY(QTest::qWaitFor([&] { return wb.scene() != nullptr && !wb.perceiving(); }, 60000));
+    QVERIFY(QTest::qWaitFor([&] { return wb.scene().current() != nullptr && !wb.input().perceiving(); }, 60000));
     QCOMPARE(scenes.count(), 1);
-    QCOMPARE(wb.scene()->markers().size(), std::size_t(1));
-    QVERIFY2(wb.status(document::Component::Sensor).reason.contains(QStringLiteral("live")),
-             qPrintable(wb.status(document::Component::Sensor).reason));
+    QCOMPARE(wb.scene().current()->markers().size(), std::size_t(1));
+    QVERIFY2(wb.statuses().status(document::Component::Sensor).reason.contains(QStringLiteral("live")),
+             qPrintable(wb.statuses().status(document::Component::Sensor).reason));
 
     // The operator approves a step: the scene under it must not change.
-    QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.2])")));
-    QVERIFY(wb.editing().approve(0));
-    const auto held = wb.scene();
+    QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.2])")));
+    QVERIFY(wb.plan().editing().approve(0));
+    const auto held = wb.scene().current();
     for (int i = 0; i < 5; ++i) server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 2.0 + i, "camera"));
     // All five have arrived (decoding them takes a while on a loaded machine), then a moment more.
-    QVERIFY(QTest::qWaitFor([&] { return wb.liveSource()->framesReceived() >= 6; }, 60000));
+    QVERIFY(QTest::qWaitFor([&] { return wb.input().liveSource()->framesReceived() >= 6; }, 60000));
     QTest::qWait(300);
-    QCOMPARE(wb.scene(), held);
-    QVERIFY(!wb.perceiving());
-    QVERIFY2(wb.liveSource()->framesDropped() >= 3,
-             qPrintable(QString::number(wb.liveSource()->framesDropped())));
+    QCOMPARE(wb.scene().current(), held);
+    QVERIFY(!wb.input().perceiving());
+    QVERIFY2(wb.input().liveSource()->framesDropped() >= 3,
+             qPrintable(QString::number(wb.input().liveSource()->framesDropped())));
     qInfo("held one scene while 5 frames arrived: %llu dropped, 1 kept pending",
-          static_cast<unsigned long long>(wb.liveSource()->framesDropped()));
+          static_cast<unsigned long long>(wb.input().liveSource()->framesDropped()));
 
     // Nothing approved any more: the newest frame (stamp 6) is perceived, and only that one.
-    QVERIFY(wb.editing().reject(0));
-    QVERIFY(QTest::qWaitFor([&] { return wb.scene() != held && !wb.perceiving(); }, 60000));
-    QCOMPARE(wb.scene()->frame().timestampS, 6.0);
+    QVERIFY(wb.plan().editing().reject(0));
+    QVERIFY(QTest::qWaitFor([&] { return wb.scene().current() != held && !wb.input().perceiving(); }, 60000));
+    QCOMPARE(wb.scene().current()->frame().timestampS, 6.0);
     QTest::qWait(300);
-    QVERIFY(!wb.perceiving());
+    QVERIFY(!wb.input().perceiving());
   }
 };
 

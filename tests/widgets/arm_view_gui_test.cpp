@@ -96,20 +96,20 @@ class ArmViewTest : public QObject {
 void ArmViewTest::initTestCase() {
   wb_ = std::make_unique<ui::Workbench>(test::testSettings());
   QVERIFY(test::openAndWait(*wb_, {test::sampleScene()}));
-  QVERIFY(wb_->run(kTask));
+  QVERIFY(wb_->loop().run(kTask));
   QVERIFY(wb_->waitUntilIdle(120000));
-  QVERIFY(!wb_->draft().empty());
-  geometry_ = document::sceneGeometry(wb_->scene().get(), &wb_->draft());
+  QVERIFY(!wb_->plan().draft().empty());
+  geometry_ = document::sceneGeometry(wb_->scene().current().get(), &wb_->plan().draft());
   QVERIFY(!geometry_.path.empty());
 }
 
 std::unique_ptr<Run> ArmViewTest::startRun() const {
   auto run = std::make_unique<Run>();
-  run->plan = wb_->draft().toPlan();
+  run->plan = wb_->plan().draft().toPlan();
   auto approval = robot::makeApproval(run->plan, "mug scene", test::sampleScene().toStdString(), "tester");
   if (!approval) return nullptr;
   run->authority.grant(approval.value());
-  run->arm = std::make_unique<robot::SimulatedArm>(panda(), wb_->scene()->planScene());
+  run->arm = std::make_unique<robot::SimulatedArm>(panda(), wb_->scene().current()->planScene());
   if (!run->arm->start(run->plan, approval.value().id, run->authority)) return nullptr;
   return run;
 }
@@ -127,7 +127,7 @@ bool ArmViewTest::runUntil(Run& run, Done done) const {
 std::unique_ptr<ui::SceneView> ArmViewTest::sceneView() const {
   auto view = std::make_unique<ui::SceneView>();
   view->resize(720, 560);
-  view->setGeometry3D(geometry_, wb_->scene()->frame().cameraToBase, true);
+  view->setGeometry3D(geometry_, wb_->scene().current()->frame().cameraToBase, true);
   return view;
 }
 
@@ -211,7 +211,7 @@ void ArmViewTest::fingers_are_the_gripper_opening_apart() {
 }
 
 void ArmViewTest::the_open_simulated_hand_has_its_fingers_8_cm_apart() {
-  const robot::SimulatedArm arm(panda(), wb_->scene()->planScene());
+  const robot::SimulatedArm arm(panda(), wb_->scene().current()->planScene());
   const document::ArmGlyph glyph = document::armGlyph(arm.state(), arm.scene());
   QVERIFY(std::fabs(glyph.gripperOpening - 0.08) < 1e-12);
   QVERIFY(!glyph.heldPosition);
@@ -279,7 +279,7 @@ void ArmViewTest::bad_frames_give_fewer_shapes_and_never_crash() {
 
 void ArmViewTest::scene_view_with_the_panda_at_home_matches_its_reference() {
   GW_REQUIRE_DISPLAY();
-  const robot::SimulatedArm arm(panda(), wb_->scene()->planScene());
+  const robot::SimulatedArm arm(panda(), wb_->scene().current()->planScene());
   auto view = sceneView();
   QVERIFY(view->canRender());
   const QImage without = shot(*view);
@@ -392,8 +392,9 @@ void ArmViewTest::the_current_step_rings_its_waypoint_and_survives_new_geometry(
   // A grasp row rings the move it grasps at; a new geometry keeps the ring and the arm.
   view->setCurrentStep(std::size_t(2));
   QCOMPARE(view->offscreen()->counts().props, base.props + 2);
-  view->setArm(document::armGlyph(robot::SimulatedArm(panda(), wb_->scene()->planScene()).state(), wb_->scene()->planScene()));
-  view->setGeometry3D(geometry_, wb_->scene()->frame().cameraToBase, false);
+  const plan::Scene& planScene = wb_->scene().current()->planScene();
+  view->setArm(document::armGlyph(robot::SimulatedArm(panda(), planScene).state(), planScene));
+  view->setGeometry3D(geometry_, wb_->scene().current()->frame().cameraToBase, false);
   QCOMPARE(view->offscreen()->counts().props, base.props + 3);
   view->setCurrentStep(std::nullopt);
   QCOMPARE(view->offscreen()->counts().props, base.props + 1);
@@ -408,7 +409,7 @@ void ArmViewTest::prints_arm_update_figures() {
   for (const QSize size : {QSize(640, 480), QSize(1280, 960)}) {
     ui::SceneView view;
     view.resize(size);
-    view.setGeometry3D(geometry_, wb_->scene()->frame().cameraToBase, true);
+    view.setGeometry3D(geometry_, wb_->scene().current()->frame().cameraToBase, true);
     shot(view);
     QElapsedTimer t;
     qint64 update = 0, total = 0;

@@ -31,16 +31,16 @@ RunResult runSample() {
   RunResult r;
   ui::Workbench wb(test::testSettings());
   if (!test::openAndWait(wb, {test::sampleScene()})) return r;
-  QSignalSpy finished(&wb, &ui::Workbench::loopFinished);
-  if (!wb.run(kTask) || !finished.wait(120000)) return r;
-  for (std::size_t i = 0; i < wb.draft().size(); ++i) r.actions << QString::fromStdString(wb.draft().step(i).actionText);
-  ui::PlanTableModel model(wb.editing());
+  QSignalSpy finished(&wb.loop(), &ui::LoopFacet::loopFinished);
+  if (!wb.loop().run(kTask) || !finished.wait(120000)) return r;
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) r.actions << QString::fromStdString(wb.plan().draft().step(i).actionText);
+  ui::PlanTableModel model(wb.plan().editing());
   for (int row = 0; row < model.rowCount(); ++row)
     r.cells << model.data(model.index(row, ui::PlanTableModel::ParametersColumn)).toString();
-  if (wb.outcome()) r.outcome = QString::fromStdString(wb.outcome()->outcome);
-  const auto& log = wb.dialogue().entries();
+  if (wb.loop().outcome()) r.outcome = QString::fromStdString(wb.loop().outcome()->outcome);
+  const auto& log = wb.loop().dialogue().entries();
   if (!log.empty() && !log.front().images.empty()) r.image = log.front().images.front().bytes;
-  const auto scene = wb.scene();
+  const auto scene = wb.scene().current();
   if (scene && !scene->markers().empty() && scene->markers()[0].hasMarker()) {
     const cv::Point px = scene->markers()[0].marker().px;
     r.readout = QString::fromStdString(scene->readout(px.x, px.y).text());

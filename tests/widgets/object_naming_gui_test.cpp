@@ -35,7 +35,7 @@ void answerNameDialog(const QString& name, bool fragile) {
   });
 }
 
-const ObjectInfo& firstObject(const Workbench& wb) { return wb.scene()->markers()[0].object; }
+const ObjectInfo& firstObject(const Workbench& wb) { return wb.scene().current()->markers()[0].object; }
 
 }  // namespace
 
@@ -49,38 +49,38 @@ class ObjectNamingTest : public QObject {
     QFile::remove(QString::fromStdString(settings.archivePath));
     Workbench wb(settings);
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-    ui::ImagePanel panel(wb);
-    ui::PlanEditor editor(wb);
+    ui::ImagePanel panel(wb.scene(), wb.loop(), wb.plan());
+    ui::PlanEditor editor(wb.plan(), wb.loop(), wb.statuses());
     panel.resize(800, 640);
     panel.show();
     QVERIFY(QTest::qWaitForWindowExposed(&panel));
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("mug"));
     QVERIFY(firstObject(wb).fragile);
-    const cv::Point px = wb.scene()->markers()[0].marker().px;
+    const cv::Point px = wb.scene().current()->markers()[0].marker().px;
     const QPoint at = panel.view().toWidget(QPointF(px.x, px.y)).toPoint();
 
-    QSignalSpy changed(&wb, &Workbench::sceneChanged);
+    QSignalSpy changed(&wb.scene(), &ui::SceneFacet::sceneChanged);
     answerNameDialog(QStringLiteral("blue coffee mug"), false);
     QTest::mouseDClick(&panel.view(), Qt::LeftButton, Qt::NoModifier, at);
     QTRY_COMPARE(changed.count(), 1);
     QCOMPARE(changed.at(0).at(0).toBool(), false);  // the same frame
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("blue coffee mug"));
     QVERIFY(!firstObject(wb).fragile);
-    QVERIFY(!wb.scene()->markers()[0].operatorCorrected);  // naming does not move the marker
-    QVERIFY(wb.scene()->markers()[0].marker().px == px);
+    QVERIFY(!wb.scene().current()->markers()[0].operatorCorrected);  // naming does not move the marker
+    QVERIFY(wb.scene().current()->markers()[0].marker().px == px);
     // the verifier's scene and its scene.json
-    QCOMPARE(QString::fromStdString(wb.scene()->planScene().objects[0].name), QStringLiteral("blue coffee mug"));
-    QVERIFY(wb.scene()->sceneJson()["objects"][0]["name"] == "blue coffee mug");
-    QVERIFY(wb.scene()->sceneJson()["objects"][0]["fragile"] == false);
+    QCOMPARE(QString::fromStdString(wb.scene().current()->planScene().objects[0].name), QStringLiteral("blue coffee mug"));
+    QVERIFY(wb.scene().current()->sceneJson()["objects"][0]["name"] == "blue coffee mug");
+    QVERIFY(wb.scene().current()->sceneJson()["objects"][0]["fragile"] == false);
     const QImage shot = panel.grab().toImage();
     QVERIFY(shot.save(test::scratch(QStringLiteral("renamed_on_image.png"))));
 
     // the prompt of the next run and the archive's copy of the scene
-    QVERIFY(wb.run(QStringLiteral("pick up the blue coffee mug")));
+    QVERIFY(wb.loop().run(QStringLiteral("pick up the blue coffee mug")));
     QVERIFY(wb.waitUntilIdle(120000));
-    QVERIFY(!wb.dialogue().entries().empty());
-    QVERIFY(QString::fromStdString(wb.dialogue().entries().front().prompt).contains(QStringLiteral("blue coffee mug")));
-    auto archive = archive::Archive::open(wb.archivePath().toStdString());
+    QVERIFY(!wb.loop().dialogue().entries().empty());
+    QVERIFY(QString::fromStdString(wb.loop().dialogue().entries().front().prompt).contains(QStringLiteral("blue coffee mug")));
+    auto archive = archive::Archive::open(wb.input().archivePath().toStdString());
     QVERIFY2(archive, archive ? "" : archive.error().c_str());
     auto sessions = (*archive)->sessions();
     QVERIFY(sessions && sessions->size() == 1);
@@ -88,24 +88,24 @@ class ObjectNamingTest : public QObject {
 
     // a new plan from the loop starts the undo history again: name once more, then undo it
     answerNameDialog(QStringLiteral("red mug"), true);
-    QVERIFY(ui::editObjectName(&panel, wb, 0));
+    QVERIFY(ui::editObjectName(&panel, wb.scene(), 0));
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("red mug"));
     QVERIFY(editor.undoAction()->isEnabled());
     editor.undoAction()->trigger();
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("blue coffee mug"));
     QVERIFY(!firstObject(wb).fragile);
-    QCOMPARE(QString::fromStdString(wb.scene()->planScene().objects[0].name), QStringLiteral("blue coffee mug"));
-    wb.editing().undoStack().redo();
+    QCOMPARE(QString::fromStdString(wb.scene().current()->planScene().objects[0].name), QStringLiteral("blue coffee mug"));
+    wb.plan().editing().undoStack().redo();
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("red mug"));
     QVERIFY(firstObject(wb).fragile);
 
     // a saved session keeps the names
     const QString session = test::scratch(QStringLiteral("named.session.json"));
-    QVERIFY(wb.saveSession(session));
+    QVERIFY(wb.input().saveSession(session));
     Workbench again(settings);
-    QVERIFY(again.openSession(session));
+    QVERIFY(again.input().openSession(session));
     QVERIFY(again.waitUntilIdle(120000));
-    QVERIFY(again.scene());
+    QVERIFY(again.scene().current());
     QCOMPARE(QString::fromStdString(firstObject(again).name), QStringLiteral("red mug"));
     QVERIFY(firstObject(again).fragile);
   }
@@ -120,12 +120,12 @@ class ObjectNamingTest : public QObject {
     QFETCH(QString, name);
     Workbench wb(test::testSettings());
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-    const auto before = wb.scene();
-    QSignalSpy messages(&wb, &Workbench::message);
+    const auto before = wb.scene().current();
+    QSignalSpy messages(&wb.statuses(), &ui::StatusFacet::message);
     answerNameDialog(name, false);
-    QVERIFY(!ui::editObjectName(nullptr, wb, 0));
-    QVERIFY(wb.scene() == before);
-    QCOMPARE(wb.editing().undoStack().count(), 0);
+    QVERIFY(!ui::editObjectName(nullptr, wb.scene(), 0));
+    QVERIFY(wb.scene().current() == before);
+    QCOMPARE(wb.plan().editing().undoStack().count(), 0);
     if (!name.isEmpty()) QVERIFY(!messages.isEmpty());
   }
 
@@ -133,21 +133,21 @@ class ObjectNamingTest : public QObject {
     GW_REQUIRE_DISPLAY();
     Workbench wb(test::testSettings());
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-    ui::ScenePanel panel(wb);
+    ui::ScenePanel panel(wb.scene(), wb.plan());
     panel.resize(800, 640);
     panel.show();
     QVERIFY(QTest::qWaitForWindowExposed(&panel));
     QTRY_VERIFY(panel.view().renders() > 0);
-    const auto at = panel.view().widgetPosition(wb.scene()->planScene().objects[0].marker);
+    const auto at = panel.view().widgetPosition(wb.scene().current()->planScene().objects[0].marker);
     QVERIFY(at.has_value());
-    QSignalSpy changed(&wb, &Workbench::sceneChanged);
+    QSignalSpy changed(&wb.scene(), &ui::SceneFacet::sceneChanged);
     answerNameDialog(QStringLiteral("cup"), true);
     QTest::mouseDClick(&panel.view(), Qt::LeftButton, Qt::NoModifier, at->toPoint());
     QTRY_COMPARE(changed.count(), 1);
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("cup"));
     QTRY_VERIFY(panel.view().renders() > 1);
     QVERIFY(panel.grab().toImage().save(test::scratch(QStringLiteral("renamed_in_3d.png"))));
-    wb.editing().undoStack().undo();
+    wb.plan().editing().undoStack().undo();
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("mug"));
   }
 };

@@ -66,13 +66,13 @@ class ViewsTest : public QObject {
 void ViewsTest::initTestCase() {
   wb_ = std::make_unique<Workbench>(test::testSettings());
   QVERIFY(test::openAndWait(*wb_, {test::sampleScene()}));
-  QVERIFY(wb_->run(kTask));
+  QVERIFY(wb_->loop().run(kTask));
   QVERIFY(wb_->waitUntilIdle(120000));
-  QVERIFY(!wb_->draft().empty());
+  QVERIFY(!wb_->plan().draft().empty());
 }
 
 void ViewsTest::image_view_with_masks_markers_and_heatmap_matches_its_reference() {
-  ui::ImagePanel panel(*wb_);
+  ui::ImagePanel panel(wb_->scene(), wb_->loop(), wb_->plan());
   panel.resize(720, 600);
   panel.heatmapToggle().setChecked(true);
   panel.opacitySlider().setValue(50);
@@ -83,7 +83,7 @@ void ViewsTest::image_view_with_masks_markers_and_heatmap_matches_its_reference(
 }
 
 void ViewsTest::heatmap_toggle_and_opacity_change_the_picture() {
-  ui::ImagePanel panel(*wb_);
+  ui::ImagePanel panel(wb_->scene(), wb_->loop(), wb_->plan());
   panel.resize(720, 600);
   const QImage plain = shot(panel);
   panel.heatmapToggle().setChecked(true);
@@ -100,7 +100,7 @@ void ViewsTest::heatmap_toggle_and_opacity_change_the_picture() {
 // The comparison can fail: the image view without its heatmap is not the reference with it.
 void ViewsTest::a_changed_view_falls_outside_the_reference_tolerance() {
   if (qEnvironmentVariable("GW_UPDATE_REFERENCES") == QLatin1String("1")) QSKIP("references are being written");
-  ui::ImagePanel panel(*wb_);
+  ui::ImagePanel panel(wb_->scene(), wb_->loop(), wb_->plan());
   panel.resize(720, 600);
   const QImage plain = shot(panel);
   const QImage reference(QStringLiteral(GW_SOURCE_DIR "/tests/widgets/references/image_view.png"));
@@ -112,7 +112,7 @@ void ViewsTest::a_changed_view_falls_outside_the_reference_tolerance() {
 
 void ViewsTest::scene_view_with_cloud_markers_and_path_matches_its_reference() {
   GW_REQUIRE_DISPLAY();
-  ui::ScenePanel panel(*wb_);
+  ui::ScenePanel panel(wb_->scene(), wb_->plan());
   panel.resize(720, 560);
   QVERIFY(panel.view().canRender());
   const QImage image = shot(panel);
@@ -123,7 +123,7 @@ void ViewsTest::scene_view_with_cloud_markers_and_path_matches_its_reference() {
 
 void ViewsTest::scene_view_colourings_differ_and_orbit_and_reset_work() {
   GW_REQUIRE_DISPLAY();
-  ui::ScenePanel panel(*wb_);
+  ui::ScenePanel panel(wb_->scene(), wb_->plan());
   panel.resize(640, 480);
   const QImage rgb = shot(panel);
   panel.view().setColoring(document::CloudColoring::Confidence);
@@ -143,17 +143,17 @@ void ViewsTest::scene_view_colourings_differ_and_orbit_and_reset_work() {
 
 void ViewsTest::scene_view_double_click_picks_a_cloud_point() {
   GW_REQUIRE_DISPLAY();
-  ui::ScenePanel panel(*wb_);
+  ui::ScenePanel panel(wb_->scene(), wb_->plan());
   panel.resize(640, 480);
   shot(panel);
   ui::SceneView& view = panel.view();
   std::vector<Eigen::Vector3d> picks;
   connect(&view, &ui::SceneView::pointPicked, this, [&picks](const Eigen::Vector3d& q) { picks.push_back(q); });
   // A cloud point well away from the marker (a double click on a marker edits the object).
-  const auto marker = view.widgetPosition(wb_->scene()->markers()[0].marker().base);
+  const auto marker = view.widgetPosition(wb_->scene().current()->markers()[0].marker().base);
   QVERIFY(marker.has_value());
   std::optional<QPointF> at;
-  for (const auto& q : document::cloudPoints(*wb_->scene()).base) {
+  for (const auto& q : document::cloudPoints(*wb_->scene().current()).base) {
     const auto w = view.widgetPosition(q.cast<double>());
     if (w && QLineF(*w, *marker).length() > 60 && view.rect().adjusted(40, 40, -40, -40).contains(w->toPoint())) {
       at = w;
@@ -165,14 +165,14 @@ void ViewsTest::scene_view_double_click_picks_a_cloud_point() {
   QCOMPARE(picks.size(), std::size_t(1));
   const Eigen::Vector3d p = picks.front();
   // The pick is a point of the frame's cloud, in the base frame.
-  const auto cloud = document::cloudPoints(*wb_->scene());
+  const auto cloud = document::cloudPoints(*wb_->scene().current());
   double nearest = 1e9;
   for (const auto& q : cloud.base) nearest = std::min(nearest, (q.cast<double>() - p).norm());
   QVERIFY(nearest < 1e-4);
 }
 
 void ViewsTest::dialogue_panel_matches_its_reference() {
-  ui::DialoguePanel panel(*wb_);
+  ui::DialoguePanel panel(wb_->loop(), wb_->plan(), wb_->settings());
   panel.resize(640, 720);
   QVERIFY(panel.cardCount() >= 1);
   const QString why = test::matchReference(shot(panel), QStringLiteral("dialogue_panel"));
@@ -180,7 +180,7 @@ void ViewsTest::dialogue_panel_matches_its_reference() {
 }
 
 void ViewsTest::plan_editor_matches_its_reference() {
-  ui::PlanEditor editor(*wb_);
+  ui::PlanEditor editor(wb_->plan(), wb_->loop(), wb_->statuses());
   editor.resize(760, 420);
   const QString why = test::matchReference(shot(editor), QStringLiteral("plan_editor"));
   QVERIFY2(why.isEmpty(), qPrintable(why));
@@ -189,8 +189,8 @@ void ViewsTest::plan_editor_matches_its_reference() {
 // A benchmark that prints, never asserts a time: perception of the sample, the 3D view's render
 // and read-back per frame while orbiting, and the image view's repaint.
 void ViewsTest::prints_render_and_perception_figures() {
-  for (const auto& [stage, ms] : wb_->scene()->perception().timingsMs) qInfo("perception %-24s %8.1f ms", stage.c_str(), ms);
-  ui::ImagePanel image(*wb_);
+  for (const auto& [stage, ms] : wb_->scene().current()->perception().timingsMs) qInfo("perception %-24s %8.1f ms", stage.c_str(), ms);
+  ui::ImagePanel image(wb_->scene(), wb_->loop(), wb_->plan());
   image.resize(800, 600);
   shot(image);
   QElapsedTimer t;
@@ -199,7 +199,7 @@ void ViewsTest::prints_render_and_perception_figures() {
   qInfo("image view repaint at 800x600: %.1f ms per frame", t.nsecsElapsed() / 1e6 / 20);
   GW_REQUIRE_DISPLAY();
   for (const QSize size : {QSize(640, 480), QSize(1280, 960)}) {
-    ui::ScenePanel panel(*wb_);
+    ui::ScenePanel panel(wb_->scene(), wb_->plan());
     panel.resize(size);
     shot(panel);
     t.restart();
@@ -211,8 +211,8 @@ void ViewsTest::prints_render_and_perception_figures() {
           t.nsecsElapsed() / 1e6 / 20);
   }
   t.restart();
-  ui::ScenePanel rebuilt(*wb_);
-  qInfo("3D view built from the scene (cloud of %zu points): %.1f ms", document::cloudPoints(*wb_->scene()).base.size(),
+  ui::ScenePanel rebuilt(wb_->scene(), wb_->plan());
+  qInfo("3D view built from the scene (cloud of %zu points): %.1f ms", document::cloudPoints(*wb_->scene().current()).base.size(),
         t.nsecsElapsed() / 1e6);
 }
 

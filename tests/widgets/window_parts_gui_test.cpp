@@ -99,9 +99,9 @@ void WindowPartsTest::a_layout_saved_for_other_docks_is_ignored() {
 void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
   Workbench wb(test::testSettings());
   QWidget window;
-  auto* task = new ui::TaskBar(wb, &window);
-  auto* plan = new ui::PlanEditor(wb, &window);
-  auto* frames = new ui::FramesPanel(wb, &window);
+  auto* task = new ui::TaskBar(wb.loop(), wb.plan(), wb.scene(), wb.input(), wb.statuses(), wb.settings(), &window);
+  auto* plan = new ui::PlanEditor(wb.plan(), wb.loop(), wb.statuses(), &window);
+  auto* frames = new ui::FramesPanel(wb.input(), wb.scene(), wb.loop(), wb.statuses(), &window);
   const QList<QAction*> actions = {task->runAction(),          task->cancelAction(),      task->stopAction(),
                                    plan->approveAction(),      plan->rejectAction(),      plan->approveAllAction(),
                                    plan->sendAction(),         plan->undoAction(),        plan->redoAction(),
@@ -115,29 +115,29 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
     }
   }
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.3])")));
-  QVERIFY(wb.editing().insertStep(1, QStringLiteral("release()")));
+  QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.3])")));
+  QVERIFY(wb.plan().editing().insertStep(1, QStringLiteral("release()")));
   window.show();
   QVERIFY(QTest::qWaitForWindowExposed(&window));
   window.activateWindow();
   QTest::keyClick(&window, Qt::Key_A, Qt::ControlModifier | Qt::ShiftModifier);  // approve all
-  QCOMPARE(wb.draft().state(0), document::StepState::Approved);
-  QCOMPARE(wb.draft().state(1), document::StepState::Approved);
+  QCOMPARE(wb.plan().draft().state(0), document::StepState::Approved);
+  QCOMPARE(wb.plan().draft().state(1), document::StepState::Approved);
   QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // undo the approval
-  QCOMPARE(wb.draft().state(0), document::StepState::Pending);
-  QVERIFY(wb.editing().approveAll());
+  QCOMPARE(wb.plan().draft().state(0), document::StepState::Pending);
+  QVERIFY(wb.plan().editing().approveAll());
   QTest::keyClick(&window, Qt::Key_F12);  // the stop key voids every approval
-  QCOMPARE(wb.draft().state(0), document::StepState::Stale);
-  QVERIFY(wb.status(document::Component::Robot).reason.contains(QStringLiteral("stopped")));
+  QCOMPARE(wb.plan().draft().state(0), document::StepState::Stale);
+  QVERIFY(wb.statuses().status(document::Component::Robot).reason.contains(QStringLiteral("stopped")));
 }
 
 void WindowPartsTest::the_status_bar_shows_each_component_with_its_reason() {
   Workbench wb(test::testSettings());
-  ui::StatusBoard board([&wb](document::Component c) { return wb.status(c); });
-  QObject::connect(&wb, &Workbench::statusChanged, &board, &ui::StatusBoard::showStatus);
+  ui::StatusBoard board([&wb](document::Component c) { return wb.statuses().status(c); });
+  QObject::connect(&wb.statuses(), &ui::StatusFacet::statusChanged, &board, &ui::StatusBoard::showStatus);
   QVERIFY(board.text(document::Component::Sensor).startsWith(QStringLiteral("Sensor Warn: no input")));
   QVERIFY(board.text(document::Component::Model).startsWith(QStringLiteral("Model Ok: offline planner")));
-  QVERIFY(!wb.open({test::scratch(QStringLiteral("missing.pcd"))}));
+  QVERIFY(!wb.input().open({test::scratch(QStringLiteral("missing.pcd"))}));
   QVERIFY(board.text(document::Component::Sensor).startsWith(QStringLiteral("Sensor Error: ")));
   QVERIFY(board.text(document::Component::Sensor).contains(QStringLiteral("no such file")));
   auto* label = board.findChild<QLabel*>(QStringLiteral("statusSensor"));

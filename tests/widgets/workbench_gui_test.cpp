@@ -70,17 +70,17 @@ class WorkbenchTest : public QObject {
 
 void WorkbenchTest::opens_the_sample_scene_and_reports_the_sensor_ok() {
   Workbench wb(test::testSettings());
-  QSignalSpy changed(&wb, &Workbench::sceneChanged);
-  QVERIFY(wb.open({test::sampleScene()}));
-  QVERIFY(wb.perceiving());
+  QSignalSpy changed(&wb.scene(), &ui::SceneFacet::sceneChanged);
+  QVERIFY(wb.input().open({test::sampleScene()}));
+  QVERIFY(wb.input().perceiving());
   QVERIFY(wb.waitUntilIdle(120000));
   QCOMPARE(changed.count(), 1);
-  QVERIFY(wb.scene());
-  QCOMPARE(wb.scene()->frame().width(), 640);
-  QCOMPARE(wb.status(document::Component::Sensor).health, document::Health::Ok);
-  QVERIFY(wb.status(document::Component::Sensor).reason.contains(QStringLiteral("1 object")));
-  QCOMPARE(wb.task(), kTask);  // the scene file's task
-  const auto& markers = wb.scene()->markers();
+  QVERIFY(wb.scene().current());
+  QCOMPARE(wb.scene().current()->frame().width(), 640);
+  QCOMPARE(wb.statuses().status(document::Component::Sensor).health, document::Health::Ok);
+  QVERIFY(wb.statuses().status(document::Component::Sensor).reason.contains(QStringLiteral("1 object")));
+  QCOMPARE(wb.loop().task(), kTask);  // the scene file's task
+  const auto& markers = wb.scene().current()->markers();
   QVERIFY(!markers.empty());
   QCOMPARE(QString::fromStdString(markers[0].object.name), QStringLiteral("mug"));
   QVERIFY(markers[0].hasMarker());
@@ -89,15 +89,15 @@ void WorkbenchTest::opens_the_sample_scene_and_reports_the_sensor_ok() {
 void WorkbenchTest::runs_the_offline_planner_on_a_worker_thread_and_fills_the_dialogue() {
   Workbench wb(test::testSettings());
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  ui::DialoguePanel panel(wb);
-  QSignalSpy entries(&wb, &Workbench::dialogueChanged);
-  QSignalSpy finished(&wb, &Workbench::loopFinished);
-  QVERIFY(wb.run(kTask));
-  QVERIFY(wb.running());  // run() returned while the loop goes on elsewhere
+  ui::DialoguePanel panel(wb.loop(), wb.plan(), wb.settings());
+  QSignalSpy entries(&wb.loop(), &ui::LoopFacet::dialogueChanged);
+  QSignalSpy finished(&wb.loop(), &ui::LoopFacet::loopFinished);
+  QVERIFY(wb.loop().run(kTask));
+  QVERIFY(wb.loop().running());  // run() returned while the loop goes on elsewhere
   QVERIFY(finished.wait(120000));
-  QVERIFY(!wb.running());
+  QVERIFY(!wb.loop().running());
   QVERIFY(entries.count() >= 4);  // started, asked, answered, checked, supervised ...
-  const auto& log = wb.dialogue().entries();
+  const auto& log = wb.loop().dialogue().entries();
   QVERIFY(!log.empty());
   const document::DialogueEntry& first = log.front();
   QCOMPARE(first.iteration, 1);
@@ -113,10 +113,10 @@ void WorkbenchTest::runs_the_offline_planner_on_a_worker_thread_and_fills_the_di
   QCOMPARE(panel.cardCount(), static_cast<int>(log.size()));
   QCOMPARE(panel.chart().pointCount(), static_cast<int>(log.size()));
   QVERIFY(!panel.card(0)->promptExpanded());  // collapsed by default
-  QVERIFY(wb.outcome().has_value());
-  qInfo("outcome %s after %zu iteration(s): %s", wb.outcome()->outcome.c_str(), log.size(), wb.outcome()->reason.c_str());
-  QVERIFY(!wb.draft().empty());
-  QVERIFY(wb.draft().step(0).sourceIteration >= 1);
+  QVERIFY(wb.loop().outcome().has_value());
+  qInfo("outcome %s after %zu iteration(s): %s", wb.loop().outcome()->outcome.c_str(), log.size(), wb.loop().outcome()->reason.c_str());
+  QVERIFY(!wb.plan().draft().empty());
+  QVERIFY(wb.plan().draft().step(0).sourceIteration >= 1);
 }
 
 void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale() {
@@ -127,28 +127,28 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   settings.limits.obstacleClearance = 0.04;
   Workbench wb(settings);
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  ui::PlanEditor editor(wb);
-  QVERIFY(wb.run(kTask));
+  ui::PlanEditor editor(wb.plan(), wb.loop(), wb.statuses());
+  QVERIFY(wb.loop().run(kTask));
   QVERIFY(wb.waitUntilIdle(120000));
-  QVERIFY(!wb.draft().empty());
-  QVERIFY2(wb.draft().verification().clean(), wb.draft().sendBlocker().c_str());
-  const std::string original = wb.draft().step(0).actionText;
+  QVERIFY(!wb.plan().draft().empty());
+  QVERIFY2(wb.plan().draft().verification().clean(), wb.plan().draft().sendBlocker().c_str());
+  const std::string original = wb.plan().draft().step(0).actionText;
 
   // Edit the first step's parameters through the table, as the delegate would commit them.
   ui::PlanTableModel& model = editor.model();
   const QModelIndex params = model.index(0, ui::PlanTableModel::ParametersColumn);
   QVERIFY(model.setData(params, QStringLiteral("[0.30, 0.10, 0.40]")));
-  QCOMPARE(QString::fromStdString(wb.draft().step(0).actionText), QStringLiteral("move_to([0.30, 0.10, 0.40])"));
+  QCOMPARE(QString::fromStdString(wb.plan().draft().step(0).actionText), QStringLiteral("move_to([0.30, 0.10, 0.40])"));
   QVERIFY(!model.setData(params, QStringLiteral("[0.30, 0.10")));  // refused on the spot
-  QCOMPARE(wb.editing().undoStack().count(), 1);
+  QCOMPARE(wb.plan().editing().undoStack().count(), 1);
   editor.undoAction()->trigger();
-  QCOMPARE(wb.draft().step(0).actionText, original);
+  QCOMPARE(wb.plan().draft().step(0).actionText, original);
 
   QVERIFY(!editor.sendAction()->isEnabled());
   editor.approveAllAction()->trigger();
-  for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Approved);
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QCOMPARE(wb.plan().draft().state(i), StepState::Approved);
   QVERIFY2(editor.sendAction()->isEnabled(), qPrintable(editor.blockerText()));
-  QSignalSpy sent(&wb, &Workbench::planSent);
+  QSignalSpy sent(&wb.plan(), &ui::PlanFacet::planSent);
   QString asked;
   editor.setConfirmation([&](const QString& q) { return asked = q, false; });
   editor.sendAction()->trigger();  // the operator answers Cancel: nothing is sent
@@ -157,89 +157,89 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   editor.setConfirmation([](const QString&) { return true; });
   editor.sendAction()->trigger();
   QCOMPARE(sent.count(), 1);
-  QVERIFY(wb.execution().running());
-  QFile file(wb.lastSentPath());
+  QVERIFY(wb.plan().execution().running());
+  QFile file(wb.plan().lastSentPath());
   QVERIFY(file.open(QIODevice::ReadOnly));
   const auto doc = nlohmann::json::parse(file.readAll().toStdString());
-  QCOMPARE(doc["plan"]["task_steps"].size(), wb.draft().size());
+  QCOMPARE(doc["plan"]["task_steps"].size(), wb.plan().draft().size());
   QCOMPARE(doc["task"].get<std::string>(), kTask.toStdString());
 
   // The operator moves the mug's marker: every approval is stale, Send disables.
-  const cv::Point px = wb.scene()->markers()[0].marker().px;
-  QVERIFY(wb.moveMarker(0, QPoint(px.x + 6, px.y + 4)));
+  const cv::Point px = wb.scene().current()->markers()[0].marker().px;
+  QVERIFY(wb.scene().moveMarker(0, QPoint(px.x + 6, px.y + 4)));
   QVERIFY(!editor.sendAction()->isEnabled());
-  for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Stale);
-  QVERIFY(!wb.send());
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QCOMPARE(wb.plan().draft().state(i), StepState::Stale);
+  QVERIFY(!wb.plan().send());
   QCOMPARE(sent.count(), 1);
   // ... and the arm, which was still running the plan, stopped before its next step.
-  QTRY_VERIFY(!wb.execution().running());
-  QVERIFY(!wb.execution().authority().current());
+  QTRY_VERIFY(!wb.plan().execution().running());
+  QVERIFY(!wb.plan().execution().authority().current());
 }
 
 void WorkbenchTest::hover_shows_the_3d_point_in_both_frames_and_h1_to_h4() {
   Workbench wb(test::testSettings());
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  ui::ImagePanel panel(wb);
+  ui::ImagePanel panel(wb.scene(), wb.loop(), wb.plan());
   panel.resize(800, 640);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));
-  const cv::Point px = wb.scene()->markers()[0].marker().px;
+  const cv::Point px = wb.scene().current()->markers()[0].marker().px;
   const QPointF at = panel.view().toWidget(QPointF(px.x, px.y));
   QTest::mouseMove(&panel.view(), at.toPoint());
   QTRY_VERIFY(panel.readoutText().contains(QStringLiteral("base [")));
   const QPointF img = panel.view().toImage(at.toPoint());
-  const document::PixelReadout r = wb.scene()->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5)));
+  const document::PixelReadout r = wb.scene().current()->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5)));
   QVERIFY(r.hasPoint);
   QCOMPARE(panel.readoutText(), QString::fromStdString(r.text()));
   for (const char* term : {"camera [", "H1 ", "H2 ", "H3 ", "H4 ", "mug"}) QVERIFY(panel.readoutText().contains(QLatin1String(term)));
-  QVERIFY((r.base - wb.scene()->frame().cameraToBase * r.camera).norm() < 1e-9);
+  QVERIFY((r.base - wb.scene().current()->frame().cameraToBase * r.camera).norm() < 1e-9);
 }
 
 void WorkbenchTest::dragging_a_marker_repicks_it_and_marks_it_operator_corrected() {
   Workbench wb(test::testSettings());
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  ui::ImagePanel panel(wb);
+  ui::ImagePanel panel(wb.scene(), wb.loop(), wb.plan());
   panel.resize(800, 640);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));
-  const ObjectMarker before = wb.scene()->markers()[0];
+  const ObjectMarker before = wb.scene().current()->markers()[0];
   const QPointF from = panel.view().toWidget(QPointF(before.marker().px.x, before.marker().px.y));
   const QPoint target(before.marker().px.x - 12, before.marker().px.y + 10);
   const QPointF to = panel.view().toWidget(QPointF(target));
-  QSignalSpy changed(&wb, &Workbench::sceneChanged);
+  QSignalSpy changed(&wb.scene(), &ui::SceneFacet::sceneChanged);
   QTest::mousePress(&panel.view(), Qt::LeftButton, Qt::NoModifier, from.toPoint());
   QTest::mouseMove(&panel.view(), ((from + to) / 2).toPoint());
   QTest::mouseMove(&panel.view(), to.toPoint());
   QTest::mouseRelease(&panel.view(), Qt::LeftButton, Qt::NoModifier, to.toPoint());
   QCOMPARE(changed.count(), 1);
   QCOMPARE(changed.at(0).at(0).toBool(), false);  // the markers changed, not the frame
-  const ObjectMarker& after = wb.scene()->markers()[0];
+  const ObjectMarker& after = wb.scene().current()->markers()[0];
   QVERIFY(after.operatorCorrected);
   QVERIFY(after.hasMarker());
   QVERIFY(std::hypot(after.marker().px.x - target.x(), after.marker().px.y - target.y()) < 15);
   QVERIFY(after.marker().px != before.marker().px);
   // The verifier's scene follows the corrected marker.
-  QVERIFY((wb.scene()->planScene().objects[0].marker - after.marker().base).norm() < 1e-3);
+  QVERIFY((wb.scene().current()->planScene().objects[0].marker - after.marker().base).norm() < 1e-3);
 }
 
 void WorkbenchTest::selecting_a_step_highlights_its_marker_and_dialogue_entry() {
   Workbench wb(test::testSettings());
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  ui::PlanEditor editor(wb);
-  ui::DialoguePanel dialogue(wb);
-  QVERIFY(wb.run(kTask));
+  ui::PlanEditor editor(wb.plan(), wb.loop(), wb.statuses());
+  ui::DialoguePanel dialogue(wb.loop(), wb.plan(), wb.settings());
+  QVERIFY(wb.loop().run(kTask));
   QVERIFY(wb.waitUntilIdle(120000));
-  const int grasp = rowOf(wb.draft(), "grasp");
+  const int grasp = rowOf(wb.plan().draft(), "grasp");
   QVERIFY(grasp >= 0);
-  QSignalSpy selected(&wb, &Workbench::stepSelected);
+  QSignalSpy selected(&wb.plan(), &ui::PlanFacet::stepSelected);
   editor.table().setCurrentIndex(editor.model().index(grasp, ui::PlanTableModel::ActionColumn));
   QCOMPARE(selected.count(), 1);
-  QCOMPARE(wb.selectedStep(), grasp);
-  const ui::StepTrace t = wb.trace(grasp);
+  QCOMPARE(wb.plan().selectedStep(), grasp);
+  const ui::StepTrace t = wb.plan().trace(grasp);
   QCOMPARE(t.objectIndex, 0);  // the mug
   QVERIFY(t.target.has_value());
   QVERIFY(t.closedAfter);
-  QCOMPARE(t.iteration, wb.draft().step(static_cast<std::size_t>(grasp)).sourceIteration);
+  QCOMPARE(t.iteration, wb.plan().draft().step(static_cast<std::size_t>(grasp)).sourceIteration);
   bool highlighted = false;
   for (int i = 0; i < dialogue.cardCount(); ++i)
     highlighted |= dialogue.card(i)->iteration() == t.iteration && !dialogue.card(i)->styleSheet().isEmpty();
@@ -253,26 +253,26 @@ void WorkbenchTest::saves_and_reopens_a_session_without_its_approvals() {
   {
     Workbench wb(test::testSettings());
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-    QVERIFY(wb.run(kTask));
+    QVERIFY(wb.loop().run(kTask));
     QVERIFY(wb.waitUntilIdle(120000));
-    const cv::Point px = wb.scene()->markers()[0].marker().px;
-    QVERIFY(wb.moveMarker(0, QPoint(px.x + 5, px.y)));
-    moved = wb.scene()->markers()[0].marker().px;
-    QVERIFY(wb.editing().approveAll());
-    steps = wb.draft().size();
-    entries = wb.dialogue().entries().size();
-    QVERIFY(wb.saveSession(path));
+    const cv::Point px = wb.scene().current()->markers()[0].marker().px;
+    QVERIFY(wb.scene().moveMarker(0, QPoint(px.x + 5, px.y)));
+    moved = wb.scene().current()->markers()[0].marker().px;
+    QVERIFY(wb.plan().editing().approveAll());
+    steps = wb.plan().draft().size();
+    entries = wb.loop().dialogue().entries().size();
+    QVERIFY(wb.input().saveSession(path));
   }
   Workbench wb(test::testSettings());
-  QVERIFY(wb.openSession(path));
+  QVERIFY(wb.input().openSession(path));
   QVERIFY(wb.waitUntilIdle(120000));
-  QCOMPARE(wb.draft().size(), steps);
-  QCOMPARE(wb.dialogue().entries().size(), entries);
-  QVERIFY(wb.scene()->markers()[0].operatorCorrected);
-  QCOMPARE(wb.scene()->markers()[0].marker().px, moved);
-  for (std::size_t i = 0; i < wb.draft().size(); ++i) QCOMPARE(wb.draft().state(i), StepState::Pending);
-  QVERIFY(!wb.draft().canSend());
-  QVERIFY(!wb.openSession(test::sampleScene()));  // a scene is not a session
+  QCOMPARE(wb.plan().draft().size(), steps);
+  QCOMPARE(wb.loop().dialogue().entries().size(), entries);
+  QVERIFY(wb.scene().current()->markers()[0].operatorCorrected);
+  QCOMPARE(wb.scene().current()->markers()[0].marker().px, moved);
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QCOMPARE(wb.plan().draft().state(i), StepState::Pending);
+  QVERIFY(!wb.plan().draft().canSend());
+  QVERIFY(!wb.input().openSession(test::sampleScene()));  // a scene is not a session
 }
 
 void WorkbenchTest::replays_a_run_from_the_archive() {
@@ -284,26 +284,26 @@ void WorkbenchTest::replays_a_run_from_the_archive() {
   {
     Workbench wb(s);
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-    QVERIFY(wb.run(kTask));
+    QVERIFY(wb.loop().run(kTask));
     QVERIFY(wb.waitUntilIdle(120000));
-    const auto& warnings = wb.outcome()->warnings;
+    const auto& warnings = wb.loop().outcome()->warnings;
     const std::string last = warnings.empty() ? std::string() : warnings.back();
     QVERIFY2(!QString::fromStdString(last).contains(QStringLiteral("archive")), last.c_str());
-    entries = wb.dialogue().entries().size();
-    steps = wb.draft().size();
+    entries = wb.loop().dialogue().entries().size();
+    steps = wb.plan().draft().size();
   }
   Workbench wb(s);
-  auto sessions = wb.archivedSessions();
+  auto sessions = wb.input().archivedSessions();
   QVERIFY2(sessions, sessions ? "" : sessions.error().c_str());
   QCOMPARE(sessions->size(), std::size_t(1));
   QVERIFY(sessions->front().second.contains(kTask));
-  QVERIFY(wb.openArchivedSession(sessions->front().first));
+  QVERIFY(wb.input().openArchivedSession(sessions->front().first));
   QVERIFY(wb.waitUntilIdle(120000));
-  QCOMPARE(wb.dialogue().entries().size(), entries);
-  QVERIFY(!wb.dialogue().entries().front().prompt.empty());
-  QCOMPARE(wb.draft().size(), steps);
-  QCOMPARE(wb.task(), kTask);
-  QVERIFY(!wb.openArchivedSession(sessions->front().first + 100));
+  QCOMPARE(wb.loop().dialogue().entries().size(), entries);
+  QVERIFY(!wb.loop().dialogue().entries().front().prompt.empty());
+  QCOMPARE(wb.plan().draft().size(), steps);
+  QCOMPARE(wb.loop().task(), kTask);
+  QVERIFY(!wb.input().openArchivedSession(sessions->front().first + 100));
 }
 
 void WorkbenchTest::opens_each_input_form_data() {
@@ -323,10 +323,10 @@ void WorkbenchTest::opens_each_input_form() {
   QFETCH(QString, kind);
   QFETCH(int, width);
   Workbench wb(test::testSettings());
-  QVERIFY2(test::openAndWait(wb, paths), qPrintable(wb.status(document::Component::Sensor).reason));
-  QCOMPARE(QString::fromStdString(wb.input()->kind), kind);
-  QCOMPARE(wb.scene()->frame().width(), width);
-  QVERIFY(wb.status(document::Component::Sensor).health != document::Health::Error);
+  QVERIFY2(test::openAndWait(wb, paths), qPrintable(wb.statuses().status(document::Component::Sensor).reason));
+  QCOMPARE(QString::fromStdString(wb.input().opened()->kind), kind);
+  QCOMPARE(wb.scene().current()->frame().width(), width);
+  QVERIFY(wb.statuses().status(document::Component::Sensor).health != document::Health::Error);
 }
 
 void WorkbenchTest::refuses_bad_inputs_without_crashing_data() {
@@ -351,31 +351,31 @@ void WorkbenchTest::refuses_bad_inputs_without_crashing() {
     f.write(contents.toUtf8());
   }
   Workbench wb(test::testSettings());
-  const bool started = static_cast<bool>(wb.open(paths));
+  const bool started = static_cast<bool>(wb.input().open(paths));
   QVERIFY(wb.waitUntilIdle(60000));
-  QVERIFY(!wb.scene());
-  QCOMPARE(wb.status(document::Component::Sensor).health, document::Health::Error);
-  QVERIFY(!wb.status(document::Component::Sensor).reason.isEmpty());
-  qInfo("%s: %s", started ? "perception refused" : "open refused", qPrintable(wb.status(document::Component::Sensor).reason));
-  QVERIFY(!wb.run(kTask));
+  QVERIFY(!wb.scene().current());
+  QCOMPARE(wb.statuses().status(document::Component::Sensor).health, document::Health::Error);
+  QVERIFY(!wb.statuses().status(document::Component::Sensor).reason.isEmpty());
+  qInfo("%s: %s", started ? "perception refused" : "open refused", qPrintable(wb.statuses().status(document::Component::Sensor).reason));
+  QVERIFY(!wb.loop().run(kTask));
 }
 
 void WorkbenchTest::steps_through_a_frame_sequence_and_each_new_frame_voids_approvals() {
   Workbench wb(test::testSettings());
-  QVERIFY2(test::openAndWait(wb, {writeRedwoodSequence()}), qPrintable(wb.status(document::Component::Sensor).reason));
-  QCOMPARE(wb.frameCount(), 5);
-  QCOMPARE(wb.frameIndex(), 0);
-  QCOMPARE(wb.frameRateHz(), 10.0);
-  QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.4, 0.0, 0.5])")));
-  QVERIFY(wb.editing().approveAll());
-  QCOMPARE(wb.draft().state(0), StepState::Approved);
-  QVERIFY(wb.showFrame(1));
-  QVERIFY(!wb.showFrame(2));  // one frame at a time
+  QVERIFY2(test::openAndWait(wb, {writeRedwoodSequence()}), qPrintable(wb.statuses().status(document::Component::Sensor).reason));
+  QCOMPARE(wb.input().frameCount(), 5);
+  QCOMPARE(wb.input().frameIndex(), 0);
+  QCOMPARE(wb.input().frameRateHz(), 10.0);
+  QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.4, 0.0, 0.5])")));
+  QVERIFY(wb.plan().editing().approveAll());
+  QCOMPARE(wb.plan().draft().state(0), StepState::Approved);
+  QVERIFY(wb.input().showFrame(1));
+  QVERIFY(!wb.input().showFrame(2));  // one frame at a time
   QVERIFY(wb.waitUntilIdle(120000));
-  QCOMPARE(wb.frameIndex(), 1);
-  QCOMPARE(wb.scene()->perception().historyFrames, 1);
-  QCOMPARE(wb.draft().state(0), StepState::Stale);
-  QVERIFY(!wb.showFrame(5));
+  QCOMPARE(wb.input().frameIndex(), 1);
+  QCOMPARE(wb.scene().current()->perception().historyFrames, 1);
+  QCOMPARE(wb.plan().draft().state(0), StepState::Stale);
+  QVERIFY(!wb.input().showFrame(5));
 }
 
 void WorkbenchTest::robot_link_settings_persist_and_bad_names_are_refused() {

@@ -2,7 +2,9 @@
 
 #include "common/resources.h"
 #include "dialogue/confidence_chart.h"
-#include "session/workbench.h"
+#include "session/loop_facet.h"
+#include "session/plan_facet.h"
+#include "session/settings_facet.h"
 
 #include <QHBoxLayout>
 #include <QLabel>
@@ -148,7 +150,8 @@ void DialogueCard::setEntry(const document::DialogueEntry& e) {
   notes_->setText(notes);
 }
 
-DialoguePanel::DialoguePanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+DialoguePanel::DialoguePanel(LoopFacet& loop, const PlanFacet& plan, const SettingsFacet& settings, QWidget* parent)
+    : QWidget(parent), loop_(loop), settings_(settings) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* bar = new QHBoxLayout;
@@ -181,15 +184,15 @@ DialoguePanel::DialoguePanel(Workbench& workbench, QWidget* parent) : QWidget(pa
   split->setSizes({500, 160});
   layout->addWidget(split, 1);
 
-  connect(cancel_, &QPushButton::clicked, &workbench_, &Workbench::cancel);
-  connect(&workbench_, &Workbench::dialogueChanged, this, &DialoguePanel::refresh);
-  connect(&workbench_, &Workbench::stepSelected, this,
-          [this](int row) { highlightIteration(workbench_.trace(row).iteration); });
+  connect(cancel_, &QPushButton::clicked, &loop_, &LoopFacet::cancel);
+  connect(&loop_, &LoopFacet::dialogueChanged, this, &DialoguePanel::refresh);
+  connect(&plan, &PlanFacet::stepSelected, this,
+          [this, p = &plan](int row) { highlightIteration(p->trace(row).iteration); });
   refresh(-1);
 }
 
 void DialoguePanel::syncCards() {
-  const auto& entries = workbench_.dialogue().entries();
+  const auto& entries = loop_.dialogue().entries();
   while (cards_.size() > entries.size()) {
     delete cards_.back();
     cards_.pop_back();
@@ -202,14 +205,14 @@ void DialoguePanel::syncCards() {
 }
 
 void DialoguePanel::refresh(int entry) {
-  const document::DialogueLog& log = workbench_.dialogue();
+  const document::DialogueLog& log = loop_.dialogue();
   const auto& entries = log.entries();
   const bool grew = cards_.size() < entries.size();
   syncCards();
   for (std::size_t i = 0; i < entries.size(); ++i)
     if (entry < 0 || static_cast<int>(i) == entry) cards_[i]->setEntry(entries[i]);
-  const int maxIt = workbench_.settings().maxIterations;
-  const bool running = workbench_.running();
+  const int maxIt = settings_.get().maxIterations;
+  const bool running = loop_.running();
   progress_->setRange(0, running && entries.empty() ? 0 : maxIt);  // busy indicator until the first answer
   progress_->setValue(std::min(maxIt, static_cast<int>(entries.size())));
   progress_->setFormat(running ? tr("iteration %v of at most %m") : tr("%v iteration(s)"));
@@ -218,14 +221,14 @@ void DialoguePanel::refresh(int entry) {
   QStringList warnings;
   for (const auto& w : log.warnings()) warnings << qs(w);
   outcome_->setToolTip(warnings.join(QStringLiteral("\n")));
-  chart_->setSeries(log.confidenceSeries(), workbench_.settings().tau, maxIt);
+  chart_->setSeries(log.confidenceSeries(), settings_.get().tau, maxIt);
   if (grew && !cards_.empty())  // the newest card's top, once it is laid out
     QTimer::singleShot(0, cards_.back(), [this, card = cards_.back()] { scroll_->verticalScrollBar()->setValue(card->y()); });
 }
 
 QString DialoguePanel::outcomeText() const {
-  const document::DialogueLog& log = workbench_.dialogue();
-  if (workbench_.running()) return tr("Running: the model answers, the verifier and the supervisor check each answer.");
+  const document::DialogueLog& log = loop_.dialogue();
+  if (loop_.running()) return tr("Running: the model answers, the verifier and the supervisor check each answer.");
   if (log.outcome().empty()) return tr("No run yet: write a task and press Run.");
   QString text = log.outcome() == "accepted" ? tr("<b style=\"color:#2e7d32\">Accepted</b>: %1")
                                              : tr("<b style=\"color:#ef6c00\">Needs the operator</b>: %1");

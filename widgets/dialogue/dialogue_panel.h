@@ -21,7 +21,9 @@ class QVBoxLayout;
 namespace gw::ui {
 
 class ConfidenceChart;
-class Workbench;
+class LoopFacet;
+class PlanFacet;
+class SettingsFacet;
 
 // One iteration's card.
 class DialogueCard : public QFrame {
@@ -47,7 +49,9 @@ class DialoguePanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit DialoguePanel(Workbench& workbench, QWidget* parent = nullptr);
+  // Reads the loop and its dialogue, the plan's step selection (to highlight the step's iteration)
+  // and the loop limits in the settings; Cancel cancels the loop.
+  DialoguePanel(LoopFacet& loop, const PlanFacet& plan, const SettingsFacet& settings, QWidget* parent = nullptr);
 
   int cardCount() const { return static_cast<int>(cards_.size()); }
   DialogueCard* card(int i) const { return cards_.at(static_cast<std::size_t>(i)); }
@@ -56,7 +60,8 @@ class DialoguePanel : public QWidget {
   QString outcomeText() const;
 
  private:
-  Workbench& workbench_;
+  LoopFacet& loop_;
+  const SettingsFacet& settings_;
   QScrollArea* scroll_;
   QWidget* list_;
   QVBoxLayout* listLayout_;

@@ -1,7 +1,8 @@
 #include "execution/execution_panel.h"
 
 #include "common/resources.h"
-#include "session/workbench.h"
+#include "session/plan_facet.h"
+#include "session/status_facet.h"
 
 #include <QColor>
 #include <QDateTime>
@@ -22,8 +23,8 @@ QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 
-ExecutionPanel::ExecutionPanel(Workbench& workbench, QWidget* parent)
-    : QWidget(parent), workbench_(workbench) {
+ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWidget* parent)
+    : QWidget(parent), plan_(plan) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   target_ = new QLabel(this);
@@ -60,14 +61,14 @@ ExecutionPanel::ExecutionPanel(Workbench& workbench, QWidget* parent)
   log_->setObjectName(QStringLiteral("executionLog"));
   layout->addWidget(log_, 1);
 
-  document::ExecutionController& x = workbench_.execution();
+  document::ExecutionController& x = plan_.execution();
   target_->setText(tr("Target: %1").arg(x.targetDescription()));
-  link_->setText(workbench_.status(document::Component::Robot).reason);
-  connect(stop_, &QPushButton::clicked, &workbench_, &Workbench::stop);
-  connect(&workbench_, &Workbench::planSent, this, [this](const QString&) { onSent(); });
+  link_->setText(statuses.status(document::Component::Robot).reason);
+  connect(stop_, &QPushButton::clicked, &plan_, &PlanFacet::stop);
+  connect(&plan_, &PlanFacet::planSent, this, [this](const QString&) { onSent(); });
   connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
   connect(&x, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
-    target_->setText(tr("Target: %1").arg(workbench_.execution().targetDescription()));
+    target_->setText(tr("Target: %1").arg(plan_.execution().targetDescription()));
     link_->setText(text);
     link_->setStyleSheet(ok ? QStringLiteral("color: #2e7d32;") : QStringLiteral("color: #b26a00;"));
   });
@@ -77,15 +78,15 @@ QString ExecutionPanel::linkText() const { return link_->text(); }
 QString ExecutionPanel::stateText() const { return state_->text(); }
 
 void ExecutionPanel::onSent() {
-  const document::PlanDraft& d = workbench_.draft();
+  const document::PlanDraft& d = plan_.draft();
   steps_->clear();
   for (std::size_t i = 0; i < d.size(); ++i)
     steps_->addItem(QStringLiteral("%1  %2  -  pending").arg(i + 1).arg(qs(d.step(i).actionText)));
   progress_->setRange(0, std::max<int>(1, static_cast<int>(d.size())));
   progress_->setValue(0);
-  const auto approval = workbench_.execution().authority().current();
+  const auto approval = plan_.execution().authority().current();
   state_->setText(tr("Sent to %1 under approval %2.")
-                      .arg(workbench_.execution().targetDescription(),
+                      .arg(plan_.execution().targetDescription(),
                            approval ? qs(approval->id) : tr("(none)")));
   appendLog(state_->text());
 }

@@ -15,13 +15,15 @@ class QPushButton;
 
 namespace gw::ui {
 
-class Workbench;
+class PlanFacet;
+class StatusFacet;
 
 class ExecutionPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit ExecutionPanel(Workbench& workbench, QWidget* parent = nullptr);
+  // Reads the plan as sent and its execution, and the robot's status; Stop is the plan's stop key.
+  ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWidget* parent = nullptr);
 
   QListWidget& steps() { return *steps_; }
   QString linkText() const;
@@ -29,7 +31,7 @@ class ExecutionPanel : public QWidget {
   QPushButton& stopButton() { return *stop_; }
 
  private:
-  Workbench& workbench_;
+  PlanFacet& plan_;
   QLabel* target_;
   QLabel* link_;
   QLabel* state_;

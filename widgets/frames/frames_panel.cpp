@@ -2,7 +2,10 @@
 
 #include "common/resources.h"
 #include "recordings/recording.h"
-#include "session/workbench.h"
+#include "session/input_facet.h"
+#include "session/loop_facet.h"
+#include "session/scene_facet.h"
+#include "session/status_facet.h"
 
 #include <QAction>
 #include <QComboBox>
@@ -34,7 +37,9 @@ QStringList droppedPaths(const QMimeData* mime) {
   return paths;
 }
 
-FramesPanel::FramesPanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+FramesPanel::FramesPanel(InputFacet& input, const SceneFacet& scene, const LoopFacet& loop,
+                         const StatusFacet& statuses, QWidget* parent)
+    : QWidget(parent), input_(input), loop_(loop) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* bar = new QToolBar(this);
@@ -89,25 +94,25 @@ FramesPanel::FramesPanel(Workbench& workbench, QWidget* parent) : QWidget(parent
   connect(openSession_, &QAction::triggered, this, [this] {
     const QString path = QFileDialog::getOpenFileName(this, tr("Open a session"), {}, tr("Sessions (*.gwsession.json *.json)"));
     if (path.isEmpty()) return;
-    if (auto st = workbench_.openSession(path); !st) QMessageBox::warning(this, tr("Open session"), QString::fromStdString(st.error()));
+    if (auto st = input_.openSession(path); !st) QMessageBox::warning(this, tr("Open session"), QString::fromStdString(st.error()));
   });
   connect(saveSession_, &QAction::triggered, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, tr("Save the session"), QStringLiteral("session.gwsession.json"));
     if (path.isEmpty()) return;
-    if (auto st = workbench_.saveSession(path); !st) QMessageBox::warning(this, tr("Save session"), QString::fromStdString(st.error()));
+    if (auto st = input_.saveSession(path); !st) QMessageBox::warning(this, tr("Save session"), QString::fromStdString(st.error()));
   });
   connect(openArchived_, &QAction::triggered, this, &FramesPanel::chooseArchived);
   connect(play_, &QAction::toggled, this, &FramesPanel::setPlaying);
   connect(stepBack_, &QAction::triggered, this, [this] { step(-1); });
   connect(stepForward_, &QAction::triggered, this, [this] { step(1); });
-  connect(slider_, &QSlider::sliderReleased, this, [this] { workbench_.showFrame(slider_->value()); });
+  connect(slider_, &QSlider::sliderReleased, this, [this] { input_.showFrame(slider_->value()); });
   connect(timer_, &QTimer::timeout, this, &FramesPanel::tick);
-  connect(&workbench_, &Workbench::inputOpened, this, [this](const QString& d) {
+  connect(&input_, &InputFacet::inputOpened, this, [this](const QString& d) {
     source_->setText(d);
     showTopics();
   });
-  connect(&workbench_, &Workbench::sceneChanged, this, &FramesPanel::refresh);
-  connect(&workbench_, &Workbench::busyChanged, this, &FramesPanel::refresh);
+  connect(&scene, &SceneFacet::sceneChanged, this, &FramesPanel::refresh);
+  connect(&statuses, &StatusFacet::busyChanged, this, &FramesPanel::refresh);
   refresh();
 }
 
@@ -115,13 +120,13 @@ void FramesPanel::chooseInput() {
   const QStringList paths = QFileDialog::getOpenFileNames(
       this, tr("Open a scene, a PCD, a KITTI frame (any of its files), an RGB-D pair (both images) or a recording"), {},
       tr("Inputs (*.json *.pcd *.png *.jpg *.bin *.txt *.bag *.mcap);;All files (*)"));
-  if (!paths.isEmpty()) (void)workbench_.open(paths);  // a refusal is shown through message()
+  if (!paths.isEmpty()) (void)input_.open(paths);  // a refusal is shown through message()
 }
 
 // Each role lists the topics of its message types; the cloud and the colour/depth pair exclude
 // each other, so both offer "(none)".
 void FramesPanel::showTopics() {
-  const document::OpenedInput* in = workbench_.input();
+  const document::OpenedInput* in = input_.opened();
   topicsBox_->setVisible(in && !in->topics.empty());
   if (!in || in->topics.empty()) return;
   using recordings::MessageKind;
@@ -144,7 +149,7 @@ void FramesPanel::showTopics() {
 }
 
 void FramesPanel::pickTopics(QComboBox* changed) {
-  const document::OpenedInput* in = workbench_.input();
+  const document::OpenedInput* in = input_.opened();
   if (!in) return;
   auto topic = [](QComboBox* c) { return c->currentData().toString().toStdString(); };
   TopicChoice choice{topic(rgbTopic_), topic(depthTopic_), topic(infoTopic_), topic(cloudTopic_)};
@@ -152,30 +157,30 @@ void FramesPanel::pickTopics(QComboBox* changed) {
   if (changed != cloudTopic_) choice.cloud.clear();
   QStringList paths;
   for (const auto& p : in->paths) paths << QString::fromStdString(p);
-  if (!workbench_.open(paths, choice)) showTopics();  // refused: the panel shows what is open
+  if (!input_.open(paths, choice)) showTopics();  // refused: the panel shows what is open
 }
 
 void FramesPanel::chooseArchived() {
-  auto sessions = workbench_.archivedSessions();
+  auto sessions = input_.archivedSessions();
   if (!sessions || sessions->empty()) {
-    QMessageBox::information(this, tr("Archive"), sessions ? tr("%1 holds no session yet.").arg(workbench_.archivePath())
+    QMessageBox::information(this, tr("Archive"), sessions ? tr("%1 holds no session yet.").arg(input_.archivePath())
                                                            : QString::fromStdString(sessions.error()));
     return;
   }
   QStringList items;
   for (const auto& s : *sessions) items << s.second;
   bool ok = false;
-  const QString choice = QInputDialog::getItem(this, tr("Replay from the archive"), workbench_.archivePath(), items, 0, false, &ok);
+  const QString choice = QInputDialog::getItem(this, tr("Replay from the archive"), input_.archivePath(), items, 0, false, &ok);
   if (!ok) return;
   const auto id = (*sessions)[static_cast<std::size_t>(items.indexOf(choice))].first;
-  if (auto st = workbench_.openArchivedSession(id); !st) QMessageBox::warning(this, tr("Archive"), QString::fromStdString(st.error()));
+  if (auto st = input_.openArchivedSession(id); !st) QMessageBox::warning(this, tr("Archive"), QString::fromStdString(st.error()));
 }
 
 bool FramesPanel::playing() const { return timer_->isActive(); }
 
 void FramesPanel::setPlaying(bool on) {
-  const double rate = workbench_.frameRateHz();
-  if (on && rate > 0 && workbench_.frameCount() > 1) {
+  const double rate = input_.frameRateHz();
+  if (on && rate > 0 && input_.frameCount() > 1) {
     timer_->start(static_cast<int>(std::lround(1000.0 / rate)));
   } else {
     timer_->stop();
@@ -188,31 +193,31 @@ void FramesPanel::setPlaying(bool on) {
 
 // At the recorded rate when perception keeps up; a frame is skipped rather than queued when not.
 void FramesPanel::tick() {
-  if (workbench_.perceiving() || workbench_.running()) return;
-  const int next = workbench_.frameIndex() + 1;
-  if (next >= workbench_.frameCount()) return setPlaying(false);
-  workbench_.showFrame(next);
+  if (input_.perceiving() || loop_.running()) return;
+  const int next = input_.frameIndex() + 1;
+  if (next >= input_.frameCount()) return setPlaying(false);
+  input_.showFrame(next);
 }
 
 void FramesPanel::step(int delta) {
   setPlaying(false);
-  workbench_.showFrame(workbench_.frameIndex() + delta);
+  input_.showFrame(input_.frameIndex() + delta);
 }
 
 void FramesPanel::refresh() {
-  const int count = workbench_.frameCount();
-  const int index = workbench_.frameIndex();
-  const bool busy = workbench_.perceiving();
+  const int count = input_.frameCount();
+  const int index = input_.frameIndex();
+  const bool busy = input_.perceiving();
   slider_->setRange(0, std::max(0, count - 1));
   if (!slider_->isSliderDown()) slider_->setValue(std::max(0, index));
   slider_->setEnabled(count > 1 && !busy);
   frame_->setText(count > 0 ? tr("frame %1 / %2%3").arg(index + 1).arg(count)
-                                 .arg(workbench_.frameRateHz() > 0 ? tr(" at %1 Hz").arg(workbench_.frameRateHz()) : QString())
+                                 .arg(input_.frameRateHz() > 0 ? tr(" at %1 Hz").arg(input_.frameRateHz()) : QString())
                             : tr("no input"));
   stepBack_->setEnabled(count > 1 && index > 0);
   stepForward_->setEnabled(count > 1 && index + 1 < count);
-  play_->setEnabled(count > 1 && workbench_.frameRateHz() > 0);
-  saveSession_->setEnabled(workbench_.input() != nullptr);
+  play_->setEnabled(count > 1 && input_.frameRateHz() > 0);
+  saveSession_->setEnabled(input_.opened() != nullptr);
 }
 
 }  // namespace gw::ui

@@ -16,13 +16,19 @@ class QTimer;
 
 namespace gw::ui {
 
-class Workbench;
+class InputFacet;
+class LoopFacet;
+class SceneFacet;
+class StatusFacet;
 
 class FramesPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit FramesPanel(Workbench& workbench, QWidget* parent = nullptr);
+  // Opens and steps through the input and its session files; follows the scene (a new frame), the
+  // busy state and the loop (no frame is played while it runs).
+  FramesPanel(InputFacet& input, const SceneFacet& scene, const LoopFacet& loop, const StatusFacet& statuses,
+              QWidget* parent = nullptr);
 
   QAction* openAction() const { return open_; }
   QAction* openSessionAction() const { return openSession_; }
@@ -33,7 +39,8 @@ class FramesPanel : public QWidget {
   void step(int delta);
 
  private:
-  Workbench& workbench_;
+  InputFacet& input_;
+  const LoopFacet& loop_;
   QAction *open_, *openSession_, *saveSession_, *openArchived_, *play_, *stepBack_, *stepForward_;
   QSlider* slider_;
   QLabel *source_, *frame_;

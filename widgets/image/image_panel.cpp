@@ -1,7 +1,9 @@
 #include "image/image_panel.h"
 
 #include "image/object_name_dialog.h"
-#include "session/workbench.h"
+#include "session/loop_facet.h"
+#include "session/plan_facet.h"
+#include "session/scene_facet.h"
 
 #include <QCheckBox>
 #include <QHBoxLayout>
@@ -12,7 +14,8 @@
 
 namespace gw::ui {
 
-ImagePanel::ImagePanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+ImagePanel::ImagePanel(SceneFacet& scene, const LoopFacet& loop, const PlanFacet& plan, QWidget* parent)
+    : QWidget(parent), scene_(scene), loop_(loop), plan_(plan) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* bar = new QHBoxLayout;
@@ -55,11 +58,11 @@ ImagePanel::ImagePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
   connect(view_, &ImageView::hovered, this,
           [this](const document::PixelReadout& r) { readout_->setText(QString::fromStdString(r.text())); });
   connect(view_, &ImageView::markerMoved, this,
-          [this](int object, QPoint px) { (void)workbench_.moveMarker(object, px); });  // errors: message()
-  connect(view_, &ImageView::objectEditRequested, this, [this](int object) { editObjectName(this, workbench_, object); });
-  connect(&workbench_, &Workbench::sceneChanged, this, &ImagePanel::followScene);
-  connect(&workbench_, &Workbench::loopFinished, this, &ImagePanel::followScene);
-  connect(&workbench_, &Workbench::stepSelected, this, &ImagePanel::followSelection);
+          [this](int object, QPoint px) { (void)scene_.moveMarker(object, px); });  // errors: message()
+  connect(view_, &ImageView::objectEditRequested, this, [this](int object) { editObjectName(this, scene_, object); });
+  connect(&scene_, &SceneFacet::sceneChanged, this, &ImagePanel::followScene);
+  connect(&loop_, &LoopFacet::loopFinished, this, &ImagePanel::followScene);
+  connect(&plan_, &PlanFacet::stepSelected, this, &ImagePanel::followSelection);
   applyLayers();
   followScene();
 }
@@ -79,14 +82,14 @@ void ImagePanel::applyLayers() {
 }
 
 void ImagePanel::followScene() {
-  view_->setScene(workbench_.scene());
+  view_->setScene(scene_.current());
   std::vector<loop::RoiPoint> rois;
-  if (const auto& outcome = workbench_.outcome())
+  if (const auto& outcome = loop_.outcome())
     for (const auto& it : outcome->iterations)
       if (it.roi) rois.push_back(*it.roi);
   view_->setRegionsOfInterest(std::move(rois));
 }
 
-void ImagePanel::followSelection(int row) { view_->setHighlightedObject(workbench_.trace(row).objectIndex); }
+void ImagePanel::followSelection(int row) { view_->setHighlightedObject(plan_.trace(row).objectIndex); }
 
 }  // namespace gw::ui

@@ -12,20 +12,26 @@ class QSlider;
 
 namespace gw::ui {
 
-class Workbench;
+class LoopFacet;
+class PlanFacet;
+class SceneFacet;
 
 class ImagePanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit ImagePanel(Workbench& workbench, QWidget* parent = nullptr);
+  // Shows the scene and lets the operator move its markers and name its objects; shows the loop's
+  // regions of interest and highlights the selected step's object.
+  ImagePanel(SceneFacet& scene, const LoopFacet& loop, const PlanFacet& plan, QWidget* parent = nullptr);
   ImageView& view() { return *view_; }
   QCheckBox& heatmapToggle() { return *heatmap_; }
   QSlider& opacitySlider() { return *opacity_; }
   QString readoutText() const;
 
  private:
-  Workbench& workbench_;
+  SceneFacet& scene_;
+  const LoopFacet& loop_;
+  const PlanFacet& plan_;
   ImageView* view_;
   QCheckBox *heatmap_, *masks_, *markers_, *depth_, *rois_;
   QSlider* opacity_;

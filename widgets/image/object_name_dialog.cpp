@@ -1,7 +1,7 @@
 // The name-and-fragile dialog and the one call both views make to rename an object.
 #include "image/object_name_dialog.h"
 
-#include "session/workbench.h"
+#include "session/scene_facet.h"
 
 #include <QCheckBox>
 #include <QDialogButtonBox>
@@ -32,13 +32,13 @@ ObjectNameDialog::ObjectNameDialog(const QString& name, bool fragile, QWidget* p
 QString ObjectNameDialog::name() const { return name_->text().trimmed(); }
 bool ObjectNameDialog::fragile() const { return fragile_->isChecked(); }
 
-bool editObjectName(QWidget* parent, Workbench& workbench, int objectIndex) {
-  const auto scene = workbench.scene();
+bool editObjectName(QWidget* parent, SceneFacet& edits, int objectIndex) {
+  const auto scene = edits.current();
   if (!scene || objectIndex < 0 || objectIndex >= static_cast<int>(scene->markers().size())) return false;
   const ObjectInfo& object = scene->markers()[static_cast<std::size_t>(objectIndex)].object;
   ObjectNameDialog dialog(QString::fromStdString(object.name), object.fragile, parent);
   if (dialog.exec() != QDialog::Accepted) return false;
-  return static_cast<bool>(workbench.renameObject(objectIndex, dialog.name(), dialog.fragile()));
+  return static_cast<bool>(edits.renameObject(objectIndex, dialog.name(), dialog.fragile()));
 }
 
 }  // namespace gw::ui

@@ -9,7 +9,7 @@ class QLineEdit;
 
 namespace gw::ui {
 
-class Workbench;
+class SceneFacet;
 
 class ObjectNameDialog : public QDialog {
   Q_OBJECT
@@ -27,7 +27,7 @@ class ObjectNameDialog : public QDialog {
 };
 
 // Opens the dialog for object `objectIndex` of the workbench's scene and applies the answer
-// (Workbench::renameObject); false when cancelled or refused (the workbench says why).
-bool editObjectName(QWidget* parent, Workbench& workbench, int objectIndex);
+// (SceneFacet::renameObject); false when cancelled or refused (the workbench says why).
+bool editObjectName(QWidget* parent, SceneFacet& scene, int objectIndex);
 
 }  // namespace gw::ui

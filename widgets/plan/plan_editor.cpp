@@ -2,7 +2,9 @@
 
 #include "common/resources.h"
 #include "plan/plan_table_model.h"
-#include "session/workbench.h"
+#include "session/loop_facet.h"
+#include "session/plan_facet.h"
+#include "session/status_facet.h"
 
 #include <QAction>
 #include <QHBoxLayout>
@@ -64,13 +66,14 @@ QAction* makeAction(QObject* parent, const QString& text, const QString& iconNam
 
 }  // namespace
 
-PlanEditor::PlanEditor(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet& statuses, QWidget* parent)
+    : QWidget(parent), plan_(plan), loop_(loop) {
   confirm_ = [this](const QString& question) {
     return QMessageBox::question(this, tr("Send to the robot"), question,
                                  QMessageBox::Yes | QMessageBox::Cancel,
                                  QMessageBox::Cancel) == QMessageBox::Yes;
   };
-  model_ = new PlanTableModel(workbench_.editing(), this);
+  model_ = new PlanTableModel(plan_.editing(), this);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   createActions();
@@ -115,16 +118,16 @@ PlanEditor::PlanEditor(Workbench& workbench, QWidget* parent) : QWidget(parent),
   layout->addLayout(bottom);
 
   connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this,
-          [this](const QModelIndex& current) { workbench_.selectStep(current.isValid() ? current.row() : -1); });
-  connect(&workbench_.editing(), &PlanEditing::draftChanged, this, &PlanEditor::refresh);
-  connect(&workbench_.editing(), &PlanEditing::editRefused, blocker_,
+          [this](const QModelIndex& current) { plan_.selectStep(current.isValid() ? current.row() : -1); });
+  connect(&plan_.editing(), &PlanEditing::draftChanged, this, &PlanEditor::refresh);
+  connect(&plan_.editing(), &PlanEditing::editRefused, blocker_,
           [this](const QString& m) { blocker_->setText(QStringLiteral("<b>%1</b>").arg(m.toHtmlEscaped())); });
-  connect(&workbench_, &Workbench::busyChanged, this, &PlanEditor::refresh);
+  connect(&statuses, &StatusFacet::busyChanged, this, &PlanEditor::refresh);
   refresh();
 }
 
 void PlanEditor::createActions() {
-  PlanEditing& e = workbench_.editing();
+  PlanEditing& e = plan_.editing();
   add_ = makeAction(this, tr("Add"), QStringLiteral("add"), QKeySequence(Qt::CTRL | Qt::Key_Plus), QStringLiteral("addStep"));
   delete_ = makeAction(this, tr("Delete"), QStringLiteral("delete"), QKeySequence(Qt::CTRL | Qt::Key_Delete), QStringLiteral("deleteStep"));
   up_ = makeAction(this, tr("Up"), QStringLiteral("up"), QKeySequence(Qt::ALT | Qt::Key_Up), QStringLiteral("moveStepUp"));
@@ -166,13 +169,13 @@ void PlanEditor::createActions() {
   connect(&e.undoStack(), &QUndoStack::canUndoChanged, undo_, &QAction::setEnabled);
   connect(&e.undoStack(), &QUndoStack::canRedoChanged, redo_, &QAction::setEnabled);
   connect(send_, &QAction::triggered, this, [this] {
-    const document::PlanDraft& d = workbench_.draft();
+    const document::PlanDraft& d = plan_.draft();
     const QString question = tr("Send the %1 approved step(s) to %2?\n\nThe arm will move. Stop: F12.")
                                  .arg(d.size())
-                                 .arg(workbench_.execution().targetDescription());
-    if (confirm_(question)) (void)workbench_.send();  // a refusal is shown through message()
+                                 .arg(plan_.execution().targetDescription());
+    if (confirm_(question)) (void)plan_.send();  // a refusal is shown through message()
   });
-  document::ExecutionController& x = workbench_.execution();
+  document::ExecutionController& x = plan_.execution();
   connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted) model_->setExecutingRow(e.step);
     if (robot::isTerminal(e.kind)) model_->setExecutingRow(-1);
@@ -196,17 +199,17 @@ void PlanEditor::selectRow(int row) {
 QString PlanEditor::blockerText() const { return blocker_->text(); }
 
 void PlanEditor::refresh() {
-  const document::PlanDraft& d = workbench_.draft();
+  const document::PlanDraft& d = plan_.draft();
   const bool has = !d.empty();
-  const bool idle = !workbench_.running();
+  const bool idle = !loop_.running();
   for (QAction* a : {delete_, up_, down_, approve_, reject_, approveAll_}) a->setEnabled(has && idle);
   add_->setEnabled(idle);
-  undo_->setEnabled(workbench_.editing().undoStack().canUndo());
-  redo_->setEnabled(workbench_.editing().undoStack().canRedo());
-  send_->setEnabled(idle && !workbench_.execution().running() && d.canSend());
+  undo_->setEnabled(plan_.editing().undoStack().canUndo());
+  redo_->setEnabled(plan_.editing().undoStack().canRedo());
+  send_->setEnabled(idle && !plan_.execution().running() && d.canSend());
   const std::string why = d.sendBlocker();
-  if (workbench_.execution().running())
-    blocker_->setText(tr("Executing on %1: Stop with F12.").arg(workbench_.execution().targetDescription()));
+  if (plan_.execution().running())
+    blocker_->setText(tr("Executing on %1: Stop with F12.").arg(plan_.execution().targetDescription()));
   else
     blocker_->setText(why.empty() ? tr("Ready to send: every step approved, the verifier found nothing.")
                                   : tr("Send is disabled: %1").arg(QString::fromStdString(why)));

@@ -15,13 +15,16 @@ class QTableView;
 namespace gw::ui {
 
 class PlanTableModel;
-class Workbench;
+class LoopFacet;
+class PlanFacet;
+class StatusFacet;
 
 class PlanEditor : public QWidget {
   Q_OBJECT
 
  public:
-  explicit PlanEditor(Workbench& workbench, QWidget* parent = nullptr);
+  // Edits, selects and sends the plan; follows the busy state and whether the loop runs (no edits then).
+  PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet& statuses, QWidget* parent = nullptr);
 
   QTableView& table() { return *table_; }
   PlanTableModel& model() { return *model_; }
@@ -38,7 +41,8 @@ class PlanEditor : public QWidget {
   void setConfirmation(std::function<bool(const QString& question)> confirm);
 
  private:
-  Workbench& workbench_;
+  PlanFacet& plan_;
+  const LoopFacet& loop_;
   PlanTableModel* model_;
   QTableView* table_;
   QLabel* blocker_;

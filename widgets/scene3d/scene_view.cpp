@@ -2,7 +2,8 @@
 
 #include "common/resources.h"
 #include "image/object_name_dialog.h"
-#include "session/workbench.h"
+#include "session/plan_facet.h"
+#include "session/scene_facet.h"
 
 #include <QComboBox>
 #include <QContextMenuEvent>
@@ -247,7 +248,8 @@ void SceneView::keyPressEvent(QKeyEvent* e) {
   else QWidget::keyPressEvent(e);
 }
 
-ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent)
+    : QWidget(parent), scene_(scene), plan_(plan) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* bar = new QHBoxLayout;
@@ -272,21 +274,21 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
   connect(coloring_, &QComboBox::currentIndexChanged, this,
           [this](int i) { view_->setColoring(static_cast<document::CloudColoring>(std::clamp(i, 0, 2))); });
   connect(reset, &QToolButton::clicked, view_, &SceneView::resetView);
-  connect(view_, &SceneView::objectEditRequested, this, [this](int object) { editObjectName(this, workbench_, object); });
+  connect(view_, &SceneView::objectEditRequested, this, [this](int object) { editObjectName(this, scene_, object); });
   connect(view_, &SceneView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     picked_->setText(tr("picked [%1, %2, %3] (base)").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3));
   });
-  connect(&workbench_, &Workbench::sceneChanged, this, [this](bool newFrame) { follow(newFrame); });
-  connect(&workbench_.editing(), &PlanEditing::draftChanged, this, [this] { follow(false); });
-  connect(&workbench_, &Workbench::stepSelected, this, [this](int row) {
-    const StepTrace t = workbench_.trace(row);
+  connect(&scene_, &SceneFacet::sceneChanged, this, [this](bool newFrame) { follow(newFrame); });
+  connect(&plan_.editing(), &PlanEditing::draftChanged, this, [this] { follow(false); });
+  connect(&plan_, &PlanFacet::stepSelected, this, [this](int row) {
+    const StepTrace t = plan_.trace(row);
     view_->setHighlight(t.target, row);
   });
   // The simulated arm as it moves, and the step it runs.
-  document::ExecutionController& x = workbench_.execution();
+  const document::ExecutionController& x = plan_.execution();
   connect(&x, &document::ExecutionController::armMoved, this, [this] {
-    const auto state = workbench_.execution().armState();
-    const auto scene = workbench_.scene();
+    const auto state = plan_.execution().armState();
+    const auto scene = scene_.current();
     if (state && scene) view_->setArm(document::armGlyph(*state, scene->planScene()));
   });
   connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) {
@@ -298,8 +300,8 @@ ScenePanel::ScenePanel(Workbench& workbench, QWidget* parent) : QWidget(parent),
 }
 
 void ScenePanel::follow(bool resetCamera) {
-  const auto scene = workbench_.scene();
-  const document::SceneGeometry g = document::sceneGeometry(scene.get(), &workbench_.draft());
+  const auto scene = scene_.current();
+  const document::SceneGeometry g = document::sceneGeometry(scene.get(), &plan_.draft());
   view_->setGeometry3D(g, scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity(), resetCamera);
 }
 

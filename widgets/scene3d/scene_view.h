@@ -17,7 +17,8 @@ class QLabel;
 
 namespace gw::ui {
 
-class Workbench;
+class PlanFacet;
+class SceneFacet;
 
 class SceneView : public QWidget {
   Q_OBJECT
@@ -89,11 +90,14 @@ class ScenePanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit ScenePanel(Workbench& workbench, QWidget* parent = nullptr);
+  // Shows the scene (its objects named from the view), the plan and its selected step, and the arm
+  // as the plan executes.
+  ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent = nullptr);
   SceneView& view() { return *view_; }
 
  private:
-  Workbench& workbench_;
+  SceneFacet& scene_;
+  const PlanFacet& plan_;
   SceneView* view_;
   QComboBox* coloring_;
   QLabel* picked_;

@@ -93,7 +93,7 @@ void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
     case K::StepFailed:
     case K::LinkLost: setStatus(document::Component::Robot, document::Health::Error, text); break;
   }
-  if (robot::isTerminal(e.kind)) emit message(text);
+  if (robot::isTerminal(e.kind)) say(text);
 }
 
 Workbench::~Workbench() {
@@ -129,7 +129,7 @@ void Workbench::setSettings(const WorkbenchSettings& settings) {
 
 void Workbench::setStatus(document::Component c, document::Health h, const QString& reason) {
   statuses_[static_cast<std::size_t>(c)] = {h, reason};
-  emit statusChanged(c);
+  emit statusFacet_.statusChanged(c);
 }
 
 int Workbench::frameCount() const { return input_ && input_->source ? input_->source->frameCount() : 0; }
@@ -154,7 +154,7 @@ Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
   }
   input_ = std::move(opened).value();
   if (!input_->task.empty()) task_ = qs(input_->task);
-  emit inputOpened(qs(input_->describe()));
+  emit inputFacet_.inputOpened(qs(input_->describe()));
   const int count = input_->source->frameCount();
   startPerception(input_->scene && input_->scene->isSequence ? 0 : count - 1);
   return {};
@@ -173,12 +173,12 @@ Status Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSet
   in.paths = {url.toStdString()};
   input_ = std::move(in);
   frameIndex_ = -1;
-  emit inputOpened(url);
+  emit inputFacet_.inputOpened(url);
   return {};
 }
 
 Status Workbench::refuse(const QString& why) {
-  emit message(why);
+  say(why);
   return makeError(why.toStdString());
 }
 
@@ -211,17 +211,17 @@ void Workbench::startPerception(int index) {
   perceptionThread_ = document::runInWorker(
       this, [input, index, options] { return document::perceiveFrame(input, index, options); },
       [this, index](Result<std::shared_ptr<document::SceneState>> result) { finishPerception(index, std::move(result)); });
-  emit busyChanged(true);
+  setBusy(true);
 }
 
 void Workbench::finishPerception(int index, Result<std::shared_ptr<document::SceneState>> result) {
   if (perceptionThread_) perceptionThread_->wait();
   perceptionThread_ = nullptr;
   if (live_.isOpen()) QTimer::singleShot(0, this, [this] { live_.resume(); });
-  emit busyChanged(running());
+  setBusy(running());
   if (!result) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(result.error()));
-    emit message(qs(result.error()));
+    say(qs(result.error()));
     return;
   }
   scene_ = std::move(result).value();
@@ -241,7 +241,7 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   setStatus(document::Component::Sensor, h, reason);
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
-  emit sceneChanged(true);
+  emit sceneFacet_.sceneChanged(true);
 }
 
 document::PlanDraft::Verifier Workbench::makeVerifier() const {
@@ -261,10 +261,10 @@ Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
   }
   scene_ = next;
   const ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
-  emit message(tr("%1 re-picked by the operator: %2; run again to re-query the model")
+  say(tr("%1 re-picked by the operator: %2; run again to re-query the model")
                    .arg(qs(m.object.name), qs(markerLabel(m))));
   editing_.draft().markersChanged(makeVerifier());
-  emit sceneChanged(false);
+  emit sceneFacet_.sceneChanged(false);
   return {};
 }
 
@@ -283,9 +283,9 @@ Status Workbench::renameObject(int objectIndex, const QString& name, bool fragil
     auto next = std::make_shared<document::SceneState>(*scene_);
     if (auto st = next->renameObject(index, info.name, info.fragile); !st) return refuse(qs(st.error()));
     scene_ = next;
-    emit message(tr("object %1 is now %2%3").arg(index + 1).arg(qs(info.name), info.fragile ? tr(" (fragile)") : QString()));
+    say(tr("object %1 is now %2%3").arg(index + 1).arg(qs(info.name), info.fragile ? tr(" (fragile)") : QString()));
     editing_.draft().markersChanged(makeVerifier());
-    emit sceneChanged(false);
+    emit sceneFacet_.sceneChanged(false);
     return {};
   };
   if (auto st = apply({before.label, name.toStdString(), fragile}, before.name); !st) return st;
@@ -342,32 +342,32 @@ Status Workbench::run(const QString& task) {
   loopThread_ = document::runInWorker(
       this, [job, cancel, listener] { return document::runLoopJob(*job, listener, cancel.get()); },
       [this](Result<loop::LoopOutcome> result) { finishLoop(std::move(result)); });
-  emit dialogueChanged(-1);
-  emit loopStarted();
-  emit busyChanged(true);
+  emit loopFacet_.dialogueChanged(-1);
+  emit loopFacet_.loopStarted();
+  setBusy(true);
   return {};
 }
 
 void Workbench::cancel() {
   if (cancel_) cancel_->store(true);
-  if (running()) emit message(tr("cancelling after the call in flight"));
+  if (running()) say(tr("cancelling after the call in flight"));
 }
 
 void Workbench::onLoopEvent(const loop::LoopEvent& event) {
   const int entry = dialogue_.apply(event);
-  if (event.type == loop::LoopEventType::Warning) emit message(qs(event.data.value("text", std::string())));
-  emit dialogueChanged(entry);
+  if (event.type == loop::LoopEventType::Warning) say(qs(event.data.value("text", std::string())));
+  emit loopFacet_.dialogueChanged(entry);
 }
 
 void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
   if (loopThread_) loopThread_->wait();
   loopThread_ = nullptr;
-  emit busyChanged(perceiving());
+  setBusy(perceiving());
   if (!result) {
     setStatus(document::Component::Model, document::Health::Error, qs(result.error()));
     setStatus(document::Component::Supervisor, document::Health::Warn, tr("no plan to check"));
-    emit message(qs(result.error()));
-    emit loopFinished(false);
+    say(qs(result.error()));
+    emit loopFacet_.loopFinished(false);
     return;
   }
   outcome_ = std::move(result).value();
@@ -383,8 +383,8 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
     const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
     editing_.loadPlan(it.plan, it.index);
   }
-  emit dialogueChanged(-1);
-  emit loopFinished(outcome_->accepted());
+  emit loopFacet_.dialogueChanged(-1);
+  emit loopFacet_.loopFinished(outcome_->accepted());
 }
 
 Status Workbench::send() {
@@ -412,9 +412,9 @@ Status Workbench::send() {
                         {"verification", plan::toJson(d.verification())},
                         {"approved_revision", d.revision()}};
   const auto written = document::Outbox(folder.toStdString()).record(doc);
-  if (!written) emit message(tr("sent, but the record was not written: %1").arg(qs(written.error())));
+  if (!written) say(tr("sent, but the record was not written: %1").arg(qs(written.error())));
   lastSent_ = written ? qs(*written) : QString();
-  emit planSent(lastSent_);
+  emit planFacet_.planSent(lastSent_);
   return {};
 }
 
@@ -428,7 +428,7 @@ void Workbench::stop() {
 void Workbench::selectStep(int row) {
   if (row >= static_cast<int>(draft().size())) row = -1;
   selectedStep_ = row;
-  emit stepSelected(row);
+  emit planFacet_.stepSelected(row);
 }
 
 StepTrace Workbench::trace(int row) const {

@@ -60,7 +60,7 @@ Status Workbench::openSessionDocument(const nlohmann::json& doc, const std::stri
       if (p.is_string()) paths << qs(p.get<std::string>());
   if (paths.isEmpty()) return makeError(file + ": the session names no input");
   pendingSession_ = doc;
-  if (!open(paths)) {
+  if (!open(paths, {})) {
     pendingSession_ = nullptr;
     return makeError(file + ": " + status(document::Component::Sensor).reason.toStdString());
   }
@@ -134,7 +134,7 @@ void Workbench::applyPendingSession() {
           !c["px"].is_array() || c["px"].size() != 2 || !c["px"][0].is_number() || !c["px"][1].is_number())
         continue;
       const cv::Point px(static_cast<int>(c["px"][0].get<double>()), static_cast<int>(c["px"][1].get<double>()));
-      if (auto st = next->moveMarker(c["object"].get<std::size_t>(), px); !st) emit message(qs(st.error()));
+      if (auto st = next->moveMarker(c["object"].get<std::size_t>(), px); !st) say(qs(st.error()));
     }
     const auto names = doc.value("object_names", nlohmann::json::array());
     for (std::size_t i = 0; names.is_array() && i < names.size() && i < next->markers().size(); ++i) {
@@ -143,7 +143,7 @@ void Workbench::applyPendingSession() {
         continue;
       const ObjectInfo& now = next->markers()[i].object;
       if (now.name == n["name"].get<std::string>() && now.fragile == n["fragile"].get<bool>()) continue;
-      if (auto st = next->renameObject(i, n["name"].get<std::string>(), n["fragile"].get<bool>()); !st) emit message(qs(st.error()));
+      if (auto st = next->renameObject(i, n["name"].get<std::string>(), n["fragile"].get<bool>()); !st) say(qs(st.error()));
     }
     scene_ = next;
   }
@@ -152,13 +152,13 @@ void Workbench::applyPendingSession() {
     if (auto images = scene_ ? scene_->promptImages(format ? *format : document::ImageFormat::Png)
                              : Result<std::vector<ChatImage>>(makeError("no scene")))
       dialogue_.setImages(*images);
-    if (auto st = dialogue_.applySessionJson(doc["dialogue"]); !st) emit message(qs(st.error()));
-    emit dialogueChanged(-1);
+    if (auto st = dialogue_.applySessionJson(doc["dialogue"]); !st) say(qs(st.error()));
+    emit loopFacet_.dialogueChanged(-1);
   }
   if (doc.contains("plan") && !doc["plan"].is_null()) {
     auto plan = plan::planFromJson(doc["plan"], "the session's plan");
     if (plan) editing_.loadPlan(*plan, -1);
-    else emit message(qs(plan.error()));
+    else say(qs(plan.error()));
   }
   editing_.draft().markersChanged(makeVerifier());
 }

@@ -3,7 +3,12 @@
 #include "prompts/prompt_builder.h"
 
 #include "common/resources.h"
-#include "session/workbench.h"
+#include "session/input_facet.h"
+#include "session/loop_facet.h"
+#include "session/plan_facet.h"
+#include "session/scene_facet.h"
+#include "session/settings_facet.h"
+#include "session/status_facet.h"
 
 #include <QAction>
 #include <QComboBox>
@@ -30,7 +35,15 @@ void selectText(QComboBox* box, const std::string& text) {
 
 }  // namespace
 
-TaskBar::TaskBar(Workbench& workbench, QWidget* parent) : QWidget(parent), workbench_(workbench) {
+TaskBar::TaskBar(LoopFacet& loop, PlanFacet& plan, const SceneFacet& scene, const InputFacet& input,
+                 const StatusFacet& statuses, SettingsFacet& settings, QWidget* parent)
+    : QWidget(parent),
+      loop_(loop),
+      plan_(plan),
+      scene_(scene),
+      input_(input),
+      statuses_(statuses),
+      settings_(settings) {
   auto* l = new QHBoxLayout(this);
   l->setContentsMargins(4, 2, 4, 2);
   l->addWidget(new QLabel(tr("Task"), this));
@@ -80,24 +93,24 @@ void TaskBar::createActions(QHBoxLayout* l) {
 }
 
 void TaskBar::connectControls() {
-  connect(run_, &QAction::triggered, this, [this] { (void)workbench_.run(task_->text()); });  // errors: message()
-  connect(cancel_, &QAction::triggered, &workbench_, &Workbench::cancel);
-  connect(stop_, &QAction::triggered, &workbench_, &Workbench::stop);
+  connect(run_, &QAction::triggered, this, [this] { (void)loop_.run(task_->text()); });  // errors: message()
+  connect(cancel_, &QAction::triggered, &loop_, &LoopFacet::cancel);
+  connect(stop_, &QAction::triggered, &plan_, &PlanFacet::stop);
   connect(strategy_, &QComboBox::currentIndexChanged, this, &TaskBar::pushSettings);
   connect(backend_, &QComboBox::currentIndexChanged, this, &TaskBar::pushSettings);
   connect(model_, &QLineEdit::editingFinished, this, &TaskBar::pushSettings);
   connect(weights_, &QComboBox::currentTextChanged, this, &TaskBar::pushSettings);  // re-perceives
-  connect(task_, &QLineEdit::textChanged, this, [this](const QString& t) { workbench_.setTask(t); });
-  connect(&workbench_, &Workbench::busyChanged, this, &TaskBar::refresh);
-  connect(&workbench_, &Workbench::sceneChanged, this, [this] {
-    if (task_->text().isEmpty()) task_->setText(workbench_.task());
+  connect(task_, &QLineEdit::textChanged, this, [this](const QString& t) { loop_.setTask(t); });
+  connect(&statuses_, &StatusFacet::busyChanged, this, &TaskBar::refresh);
+  connect(&scene_, &SceneFacet::sceneChanged, this, [this] {
+    if (task_->text().isEmpty()) task_->setText(loop_.task());
     refresh();
   });
-  connect(&workbench_, &Workbench::inputOpened, this, [this] { task_->setText(workbench_.task()); });
+  connect(&input_, &InputFacet::inputOpened, this, [this] { task_->setText(loop_.task()); });
 }
 
 void TaskBar::syncFromSettings() {
-  const WorkbenchSettings& s = workbench_.settings();
+  const WorkbenchSettings& s = settings_.get();
   const QSignalBlocker a(strategy_), b(backend_), c(weights_);
   selectText(strategy_, s.strategy);
   selectText(backend_, s.vlm.kind);
@@ -106,18 +119,18 @@ void TaskBar::syncFromSettings() {
 }
 
 void TaskBar::pushSettings() {
-  WorkbenchSettings s = workbench_.settings();
+  WorkbenchSettings s = settings_.get();
   s.strategy = strategy_->currentText().toStdString();
   s.vlm.kind = backend_->currentText().toStdString();
   s.vlm.model = model_->text().trimmed().toStdString();
   const std::string weights = weights_->currentText().trimmed().toStdString();
   if (parseWeights(weights)) s.weights = weights;
-  if (s.validate()) workbench_.setSettings(s);
+  if (s.validate()) settings_.set(s);
 }
 
 void TaskBar::refresh() {
-  const bool busy = workbench_.running();
-  run_->setEnabled(!busy && workbench_.scene() != nullptr && !workbench_.perceiving());
+  const bool busy = loop_.running();
+  run_->setEnabled(!busy && scene_.current() != nullptr && !input_.perceiving());
   cancel_->setEnabled(busy);
 }
 

@@ -11,13 +11,22 @@ class QLineEdit;
 
 namespace gw::ui {
 
-class Workbench;
+class InputFacet;
+class LoopFacet;
+class PlanFacet;
+class SceneFacet;
+class SettingsFacet;
+class StatusFacet;
 
 class TaskBar : public QWidget {
   Q_OBJECT
 
  public:
-  explicit TaskBar(Workbench& workbench, QWidget* parent = nullptr);
+  // Runs and cancels the loop on its task; Stop is the plan's stop key; the strategy, backend, model
+  // and weights are settings. Run is enabled once a scene is perceived and nothing is busy; the
+  // task text follows an opened input's task.
+  TaskBar(LoopFacet& loop, PlanFacet& plan, const SceneFacet& scene, const InputFacet& input,
+          const StatusFacet& statuses, SettingsFacet& settings, QWidget* parent = nullptr);
 
   QLineEdit& taskEdit() { return *task_; }
   QAction* runAction() const { return run_; }
@@ -27,7 +36,12 @@ class TaskBar : public QWidget {
   void syncFromSettings();
 
  private:
-  Workbench& workbench_;
+  LoopFacet& loop_;
+  PlanFacet& plan_;
+  const SceneFacet& scene_;
+  const InputFacet& input_;
+  const StatusFacet& statuses_;
+  SettingsFacet& settings_;
   QLineEdit *task_, *model_;
   QComboBox *strategy_, *backend_, *weights_;
   QAction *run_, *cancel_, *stop_;

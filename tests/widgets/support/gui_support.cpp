@@ -34,9 +34,9 @@ ui::WorkbenchSettings testSettings() {
 }
 
 bool openAndWait(ui::Workbench& wb, const QStringList& paths, int timeoutMs) {
-  if (!wb.open(paths)) return false;
+  if (!wb.input().open(paths)) return false;
   if (!wb.waitUntilIdle(timeoutMs)) return false;
-  return wb.scene() != nullptr;
+  return wb.scene().current() != nullptr;
 }
 
 ImageDifference compareImages(const QImage& a0, const QImage& b0) {

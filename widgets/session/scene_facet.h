@@ -1,0 +1,37 @@
+// The workbench's perceived scene as panels see it: the current SceneState (markers, masks,
+// confidence, the frame) and the operator's edits of it, moving a marker and naming an object.
+#pragma once
+
+#include "core/result.h"
+#include "document/scene_state.h"
+
+#include <QObject>
+#include <QPoint>
+
+#include <memory>
+
+namespace gw::ui {
+
+class Workbench;
+
+class SceneFacet : public QObject {
+  Q_OBJECT
+
+ public:
+  std::shared_ptr<const document::SceneState> current() const;  // null before a frame is perceived
+  // The operator dragged a marker (image pixels). Re-picks and marks the object corrected.
+  Status moveMarker(int objectIndex, QPoint pixel);
+  // The operator names object `objectIndex` and marks it fragile or not: one undo step on the
+  // plan editor's stack (Ctrl+Z); the name reaches the scene, the next prompt and the archive.
+  Status renameObject(int objectIndex, const QString& name, bool fragile);
+
+ signals:
+  void sceneChanged(bool newFrame);  // false: only markers moved or objects were named
+
+ private:
+  friend class Workbench;
+  explicit SceneFacet(Workbench& wb) : wb_(wb) {}
+  Workbench& wb_;
+};
+
+}  // namespace gw::ui
