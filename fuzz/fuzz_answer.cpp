@@ -34,17 +34,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // The first byte picks the schema and small limits, so the limits' edges are reached too.
   const std::uint8_t pick = data[0];
   const std::string raw(reinterpret_cast<const char*>(data + 1), size - 1);
-  gw::AnswerLimits limits;
+  gw::models::AnswerLimits limits;
   if (pick & 0x10) {
     limits.maxChars = 256;
     limits.maxDepth = 3;
     limits.maxCandidates = 2;
   }
-  (void)gw::excerpt(raw, pick & 0x20 ? 7 : 160);
-  const auto extracted = gw::extractJsonObject(raw, limits);
+  (void)gw::models::excerpt(raw, pick & 0x20 ? 7 : 160);
+  const auto extracted = gw::models::extractJsonObject(raw, limits);
   const auto& schema = schemas[pick % schemas.size()];
-  if (extracted && !schema.is_null()) (void)gw::normalizeToSchema(*extracted, schema);
-  const gw::AnswerCheck check = gw::interpretAnswer(raw, schema, "fuzz", limits);
+  if (extracted && !schema.is_null()) (void)gw::models::normalizeToSchema(*extracted, schema);
+  const gw::models::AnswerCheck check = gw::models::interpretAnswer(raw, schema, "fuzz", limits);
   if (check.error.empty() && !schema.is_null() && check.parsed.is_null()) __builtin_trap();
   return 0;
 }

@@ -8,7 +8,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = gw::fuzz::scratchPath("calib.txt");
   gw::fuzz::writeFile(path, data, size);
-  (void)gw::loadKittiCalib(path);
-  if (size < 256) (void)gw::parseIntrinsics(std::string(reinterpret_cast<const char*>(data), size));
+  (void)gw::sensors::loadKittiCalib(path);
+  if (size < 256) (void)gw::sensors::parseIntrinsics(std::string(reinterpret_cast<const char*>(data), size));
   return 0;
 }

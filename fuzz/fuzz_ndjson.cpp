@@ -21,7 +21,7 @@ struct LineRun {
 LineRun splitLines(const std::string& stream, const std::vector<std::size_t>& cuts, std::size_t maxLine,
           std::size_t stopAfter) {
   LineRun run;
-  gw::LineSplitter splitter(
+  gw::models::LineSplitter splitter(
       [&](const std::string& line) {
         run.lines.push_back(line);
         return run.lines.size() < stopAfter;

@@ -11,6 +11,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = gw::fuzz::scratchPath("input.ply");
   gw::fuzz::writeFile(path, data, size);
-  (void)gw::loadLidarScan(path);
+  (void)gw::sensors::loadLidarScan(path);
   return 0;
 }

@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = gw::fuzz::scratchPath("scene.json");
   gw::fuzz::writeFile(path, data, size);
-  (void)gw::loadSceneDescription(path);
+  (void)gw::sensors::loadSceneDescription(path);
   const auto j = nlohmann::json::parse(data, data + size, nullptr, false);
   if (!j.is_discarded()) (void)gw::plan::sceneFromJson(j, path, true);
   return 0;

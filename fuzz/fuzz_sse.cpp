@@ -23,7 +23,7 @@ struct SseRun {
 // Chunk sizes come from `cuts`, cycling; empty means one chunk.
 SseRun parseSse(const std::string& stream, const std::vector<std::size_t>& cuts, std::size_t stopAfter) {
   SseRun run;
-  gw::SseParser parser([&](const std::string& event, const std::string& data) {
+  gw::models::SseParser parser([&](const std::string& event, const std::string& data) {
     run.events.emplace_back(event, data);
     return run.events.size() < stopAfter;
   });

@@ -43,7 +43,7 @@ void addOptions(QCommandLineParser& p) {
                 "first; its annotated image is sent unless --image is given).", "FILE"},
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
       {"task", "The task, e.g. \"put the mug on the plate\".", "TEXT"},
-      {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + " (default direct)."), "NAME", "direct"},
+      {"strategy", QString::fromStdString("Prompt strategy: " + prompts::vlmStrategyList() + " (default direct)."), "NAME", "direct"},
       {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
       {"feedback", "Supervisor feedback to include in the prompt.", "TEXT"},
       {"max-tokens", "Token limit of the answer (default 2048).", "N", "2048"},
@@ -54,9 +54,9 @@ void addOptions(QCommandLineParser& p) {
 }
 
 // `scene` receives the perceived scene the inputs point at.
-Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p, const std::string& perceiveDir,
+Result<prompts::VlmPromptInputs> promptInputs(const QCommandLineParser& p, const std::string& perceiveDir,
                                      plan::Scene& scene) {
-  VlmPromptInputs in;
+  prompts::VlmPromptInputs in;
   in.strategy = opt(p, "strategy");
   in.task = opt(p, "task");
   in.feedback = opt(p, "feedback");
@@ -81,7 +81,7 @@ Result<VlmPromptInputs> promptInputs(const QCommandLineParser& p, const std::str
   return in;
 }
 
-nlohmann::json outputJson(const ChatReply& reply) {
+nlohmann::json outputJson(const models::ChatReply& reply) {
   nlohmann::json out = {{"backend", reply.backend},
                         {"model", reply.model},
                         {"request", reply.request},
@@ -114,7 +114,7 @@ int runAsk(int argc, char** argv) {
   for (const char* required : {"scene", "task", "out"})
     if (!parser.isSet(required)) return usage(std::string("--") + required + " is required");
   const std::string strategy = opt(parser, "strategy");
-  if (!isVlmStrategy(strategy)) return usage("--strategy must be " + vlmStrategyList());
+  if (!prompts::isVlmStrategy(strategy)) return usage("--strategy must be " + prompts::vlmStrategyList());
   auto config = modelConfig(parser, modelOptions());
   if (!config) return usage(config.error());
   QTemporaryDir perceived;
@@ -123,11 +123,11 @@ int runAsk(int argc, char** argv) {
   if (!inputs) return fail(inputs.error());
   if (inputs->images.empty() && (config->kind == "openai" || config->kind == "ollama"))
     std::fprintf(stderr, "groundwork ask: note: no --image, the model sees the text only\n");
-  auto library = PromptLibrary::standard(opt(parser, "prompts"));
+  auto library = prompts::PromptLibrary::standard(opt(parser, "prompts"));
   if (!library) return fail(library.error());
-  auto request = buildVlmRequest(*library, *inputs);
+  auto request = prompts::buildVlmRequest(*library, *inputs);
   if (!request) return fail(request.error());
-  auto backend = makeBackend(*config);
+  auto backend = models::makeBackend(*config);
   if (!backend) return fail(backend.error());
   auto reply = (*backend)->chat(*request);
   if (config->stream) std::fputs("\n", stderr);

@@ -37,8 +37,8 @@ void addModelOptions(QCommandLineParser& p, const ModelOptions& o) {
                  "instruction.", "MODE", "auto"});
 }
 
-Result<BackendConfig> modelConfig(const QCommandLineParser& p, const ModelOptions& o) {
-  BackendConfig c;
+Result<models::BackendConfig> modelConfig(const QCommandLineParser& p, const ModelOptions& o) {
+  models::BackendConfig c;
   const bool kindSet = p.isSet(name(o, "backend"));
   const bool replaySet = p.isSet(name(o, "replay"));
   c.kind = kindSet ? value(p, o, "backend") : replaySet ? "replay" : o.defaultKind.empty() ? "offline" : o.defaultKind;
@@ -59,7 +59,7 @@ Result<BackendConfig> modelConfig(const QCommandLineParser& p, const ModelOption
     c.maxAttempts = static_cast<int>(*attempts);
   }
   if (o.structured) {
-    auto structured = structuredOutputFromName(p.value("structured").toStdString());
+    auto structured = models::structuredOutputFromName(p.value("structured").toStdString());
     if (!structured) return Error{structured.error()};
     c.structured = *structured;
   }

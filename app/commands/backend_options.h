@@ -27,6 +27,6 @@ void addModelOptions(QCommandLineParser& parser, const ModelOptions& options);
 
 // The backend the options name. --PREFIXreplay alone implies --PREFIXbackend replay; replay
 // without a file, a file with another kind, and numbers out of range are errors naming the option.
-Result<BackendConfig> modelConfig(const QCommandLineParser& parser, const ModelOptions& options);
+Result<models::BackendConfig> modelConfig(const QCommandLineParser& parser, const ModelOptions& options);
 
 }  // namespace gw::app

@@ -34,26 +34,26 @@ int benchLidar(int argc, char** argv) {
   if (p.isSet("scene") == p.isSet("calib")) return usage("give either --calib FILE --image FILE or --scene FILE");
 
   std::string imagePath;
-  LidarCalibration calib;
+  sensors::LidarCalibration calib;
   if (p.isSet("scene")) {
-    auto scene = loadSceneDescription(p.value("scene").toStdString());
+    auto scene = sensors::loadSceneDescription(p.value("scene").toStdString());
     if (!scene) return fail(scene.error());
-    if (scene->kind != SceneInputKind::LidarCamera)
+    if (scene->kind != sensors::SceneInputKind::LidarCamera)
       return fail(p.value("scene").toStdString() + ": its input is not an image with a LiDAR scan");
     imagePath = scene->imagePath;
     calib = scene->lidarCalibration;
   } else {
     if (!p.isSet("image")) return usage("--calib needs --image FILE");
-    auto c = loadKittiCalib(p.value("calib").toStdString());
+    auto c = sensors::loadKittiCalib(p.value("calib").toStdString());
     if (!c) return fail(c.error());
     calib = *c;
     imagePath = p.value("image").toStdString();
   }
   cv::setNumThreads(1);
   const bool retained = retainFreedMemoryForStreams();  // scans of a stream, as bench perceive has it
-  auto frame = loadLidarCamera(imagePath, p.value("bin").toStdString(), calib);  // checks it all once
+  auto frame = sensors::loadLidarCamera(imagePath, p.value("bin").toStdString(), calib);  // checks it all once
   if (!frame) return fail(frame.error());
-  auto scan = loadLidarScan(p.value("bin").toStdString());
+  auto scan = sensors::loadLidarScan(p.value("bin").toStdString());
   if (!scan) return fail(scan.error());
 
   Frame projected;
@@ -61,7 +61,7 @@ int benchLidar(int argc, char** argv) {
     projected = Frame{};
     projected.bgr = frame->bgr;
     projected.K = frame->K;
-    registerCameraPoints(projected, transformPoints(scan->points, calib.lidarToCamera));
+    projection::registerCameraPoints(projected, projection::transformPoints(scan->points, calib.lidarToCamera));
   });
   Segmentation none;
   none.labels = cv::Mat(projected.height(), projected.width(), CV_32S, cv::Scalar(0));

@@ -196,7 +196,7 @@ int benchLive(int argc, char** argv) {
   const QString transport = p.value("transport");
   if (transport != "cbor" && transport != "json") return usage("--transport is cbor or json, not " + transport.toStdString());
 
-  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
   cv::Mat depthMm(frame->height(), frame->width(), CV_16UC1);
   for (int v = 0; v < frame->height(); ++v)

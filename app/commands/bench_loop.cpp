@@ -28,13 +28,13 @@ namespace {
 // each marked incomplete (flag 0, "more steps follow") with an issue naming its round, so that no
 // round is accepted, stuck or a repeat of the one before. The replay's latency is recorded as 0:
 // its own cost (summarising the request) stays in the overhead.
-Result<std::string> writeRoundsReplay(const ChatRequest& request, const ChatReply& offline, int rounds,
+Result<std::string> writeRoundsReplay(const models::ChatRequest& request, const models::ChatReply& offline, int rounds,
                                       const std::string& folder) {
   if (!offline.parsed.is_object()) return makeError("the offline planner gave no plan to replay");
-  std::vector<RecordedCall> calls;
+  std::vector<models::RecordedCall> calls;
   for (int round = 1; round <= rounds; ++round) {
-    RecordedCall call;
-    call.chatRequest = summarizeChatRequest(request);
+    models::RecordedCall call;
+    call.chatRequest = models::summarizeChatRequest(request);
     call.reply = offline;
     call.reply.parsed["flag"] = 0;
     call.reply.parsed["issues"] = {"bench round " + std::to_string(round) + " of " + std::to_string(rounds) +
@@ -73,7 +73,7 @@ int benchLoop(int argc, char** argv) {
   const std::string format = document::imageFormatName(*imageFormat);
 
   cv::setNumThreads(1);
-  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
   TabletopSegmenter segmenter;
   auto perceived = runPerception(*frame, {}, segmenter, PerceptionOptions{});
@@ -86,7 +86,7 @@ int benchLoop(int argc, char** argv) {
   if (!scene) return fail(scene.error());
 
   // As the workbench and `plan` encode it (document/prompt_image.h), once per frame.
-  ChatImage image;
+  models::ChatImage image;
   const bench::Timing encode = bench::medianMs(repeats, [&] {
     auto encoded = document::encodeChatImage(perceived->annotated, *imageFormat);
     if (encoded) image = std::move(*encoded);
@@ -143,7 +143,7 @@ int benchLoop(int argc, char** argv) {
     // What an HTTP backend adds per call: the request body with the image as a data URL.
     const auto& request = outcome->iterations.back().request;
     bodyMs.push_back(bench::medianMs(3, [&] {
-      (void)openAiRequestBody(request, OpenAiOptions{}, StructuredOutput::JsonSchema).dump();
+      (void)models::openAiRequestBody(request, models::OpenAiOptions{}, models::StructuredOutput::JsonSchema).dump();
     }).cpuMs);
   }
   const double loopCpu = bench::median(perIterationCpu), loopWall = bench::median(perIterationWall);

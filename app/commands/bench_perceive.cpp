@@ -118,7 +118,7 @@ int benchPerceive(int argc, char** argv) {
 
   cv::setNumThreads(1);  // the targets are for one thread
   const bool retained = retainFreedMemoryForStreams();  // frames of a stream, as the workbench runs them
-  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
 
   GroundworkFigures g = timeGroundwork(*frame, repeats);

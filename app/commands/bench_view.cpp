@@ -71,7 +71,7 @@ int benchView(int argc, char** argv) {
                 "xvfb-run -a -s \"-screen 0 1600x1200x24\"");
 
   cv::setNumThreads(1);
-  auto frame = loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
   TabletopSegmenter segmenter;
   auto perceived = runPerception(*frame, {}, segmenter, PerceptionOptions{});

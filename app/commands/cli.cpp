@@ -92,8 +92,8 @@ std::string opt(const QCommandLineParser& p, const char* name) {
 }
 
 Result<Intrinsics> intrinsicsFrom(const std::string& text) {
-  if (text.find(',') != std::string::npos) return parseIntrinsics(text);
-  return loadIntrinsicsFile(text);
+  if (text.find(',') != std::string::npos) return sensors::parseIntrinsics(text);
+  return sensors::loadIntrinsicsFile(text);
 }
 
 Result<double> positiveNumber(const std::string& text, const std::string& what) {
@@ -102,9 +102,9 @@ Result<double> positiveNumber(const std::string& text, const std::string& what) 
 }
 
 std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
-  auto scene = loadSceneDescription(opt(p, "scene"));
+  auto scene = sensors::loadSceneDescription(opt(p, "scene"));
   if (!scene) return InputError{scene.error()};
-  auto source = makeFrameSource(*scene);
+  auto source = sensors::makeFrameSource(*scene);
   const int count = source->frameCount();
   int index = count - 1;
   if (p.isSet("frame")) {
@@ -129,7 +129,7 @@ std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
 // document::kHistoryFrames before it are the temporal term's history.
 std::variant<LoadedInput, InputError> fromRecording(const QCommandLineParser& p) {
   if (p.isSet("frame") && p.isSet("time")) return InputError{"give --frame or --time, not both", true};
-  FormatOptions options;
+  sensors::FormatOptions options;
   options.topics = {opt(p, "rgb-topic"), opt(p, "depth-topic"), opt(p, "info-topic"), opt(p, "cloud-topic")};
   auto opened = document::openInput({opt(p, "bag")}, options);
   if (!opened) return InputError{opened.error()};
@@ -176,7 +176,7 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
     LoadedInput in;
     Result<Frame> frame = makeError("no input");
     if (p.isSet("pcd")) {
-      frame = loadOrganizedPcd(opt(p, "pcd"));
+      frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
     } else if (p.isSet("rgb")) {
       if (!p.isSet("depth") || !p.isSet("depth-scale") || !p.isSet("intrinsics"))
         return InputError{"--rgb needs --depth, --depth-scale and --intrinsics", true};
@@ -184,13 +184,13 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
       if (!scale) return InputError{scale.error(), true};
       auto K = intrinsicsFrom(opt(p, "intrinsics"));
       if (!K) return InputError{K.error()};
-      frame = loadRgbd(opt(p, "rgb"), opt(p, "depth"), *scale, *K);
+      frame = sensors::loadRgbd(opt(p, "rgb"), opt(p, "depth"), *scale, *K);
     } else {
       if (!p.isSet("image") || !p.isSet("lidar") || !p.isSet("kitti-calib"))
         return InputError{"--image needs --lidar and --kitti-calib", true};
-      auto calib = loadKittiCalib(opt(p, "kitti-calib"));
+      auto calib = sensors::loadKittiCalib(opt(p, "kitti-calib"));
       if (!calib) return InputError{calib.error()};
-      frame = loadLidarCamera(opt(p, "image"), opt(p, "lidar"), *calib);
+      frame = sensors::loadLidarCamera(opt(p, "image"), opt(p, "lidar"), *calib);
     }
     if (!frame) return InputError{frame.error()};
     in.frame = std::move(*frame);

@@ -45,7 +45,7 @@ void addInputOptions(QCommandLineParser& parser);
 struct LoadedInput {
   Frame frame;
   std::vector<Frame> history;  // oldest first
-  std::optional<SceneDescription> scene;
+  std::optional<sensors::SceneDescription> scene;
   std::string masksPath;
   ObjectNaming naming;
 };

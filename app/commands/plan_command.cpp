@@ -47,7 +47,7 @@ void addOptions(QCommandLineParser& p) {
       {"image", "The annotated image (PNG or JPEG) sent to the VLM.", "FILE"},
       {"image-format", "Send the image as png or jpeg (encoded once; default: as the file is).", "FORMAT"},
       {"task", "The task, e.g. \"hang the headphones on the stand\".", "TEXT"},
-      {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + " (default direct)."), "NAME", "direct"},
+      {"strategy", QString::fromStdString("Prompt strategy: " + prompts::vlmStrategyList() + " (default direct)."), "NAME", "direct"},
       {"max-iters", "N_max, the rounds before the fallback (default 5).", "N", "5"},
       {"tau", "Accept only above this confidence (default 0.8).", "T", "0.8"},
       {"eps", "The ROI has settled when it moves less than this (default 5).", "PX", "5"},
@@ -79,8 +79,8 @@ Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
   s.tau = *tau;
   s.roiEpsilonPx = *eps;
   s.strategy = opt(p, "strategy");
-  if (!isVlmStrategy(s.strategy))
-    return makeError("--strategy: " + vlmStrategyList() + ", not '" + s.strategy + "'");
+  if (!prompts::isVlmStrategy(s.strategy))
+    return makeError("--strategy: " + prompts::vlmStrategyList() + ", not '" + s.strategy + "'");
   s.fallback = !p.isSet("no-fallback");
   auto verifier = readVerifierSettings(p, "verifier-settings");
   if (!verifier) return Error{verifier.error()};
@@ -132,7 +132,7 @@ int runPlan(int argc, char** argv) {
   if (!settings) return usage(settings.error());
   auto vlmConfig = modelConfig(p, vlmOptions());
   if (!vlmConfig) return usage(vlmConfig.error());
-  std::optional<BackendConfig> slmConfig;
+  std::optional<models::BackendConfig> slmConfig;
   if (p.isSet("supervisor-backend")) {
     auto c = modelConfig(p, supervisorOptions());
     if (!c) return usage(c.error());

@@ -44,10 +44,10 @@ std::string sceneDescriptionRefusal(const std::string& path) {
          " --out DIR' and use DIR/scene.json";
 }
 
-Result<ChatImage> loadChatImage(const std::string& path) {
+Result<models::ChatImage> loadChatImage(const std::string& path) {
   auto bytes = readFile(path, 64ull * 1024 * 1024);
   if (!bytes) return Error{bytes.error()};
-  ChatImage image;
+  models::ChatImage image;
   image.bytes = std::move(bytes.value());
   if (image.bytes.rfind("\x89PNG", 0) == 0) image.mimeType = "image/png";
   else if (image.bytes.rfind("\xFF\xD8", 0) == 0) image.mimeType = "image/jpeg";

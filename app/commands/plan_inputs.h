@@ -35,7 +35,7 @@ Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& p
 std::string sceneDescriptionRefusal(const std::string& path);
 
 // A PNG or JPEG file, its type read from its first bytes.
-Result<ChatImage> loadChatImage(const std::string& path);
+Result<models::ChatImage> loadChatImage(const std::string& path);
 
 // A plan file is the VLM's answer itself, the output of `groundwork ask` ({"parsed": ...}) or a
 // session.json of `groundwork plan` ({"final_plan": ...}).

@@ -49,24 +49,24 @@ int runRegister(int argc, char** argv) {
   const std::string lidarPath = p.value("lidar").toStdString();
   const std::string outDir = p.value("out").toStdString();
 
-  auto calib = loadKittiCalib(p.value("kitti-calib").toStdString());
+  auto calib = sensors::loadKittiCalib(p.value("kitti-calib").toStdString());
   if (!calib) return fail(calib.error());
-  auto image = loadColorImage(imagePath);
+  auto image = sensors::loadColorImage(imagePath);
   if (!image) return fail(image.error());
-  auto scan = loadLidarScan(lidarPath);
+  auto scan = sensors::loadLidarScan(lidarPath);
   if (!scan) return fail(scan.error());
   Intrinsics K = calib->K;
-  if (auto st = fitIntrinsicsToImage(K, image->cols, image->rows, imagePath); !st)
+  if (auto st = sensors::fitIntrinsicsToImage(K, image->cols, image->rows, imagePath); !st)
     return fail(st.error());
 
-  const auto points = projectPoints(scan->points, calib->lidarToCamera, K);
+  const auto points = projection::projectPoints(scan->points, calib->lidarToCamera, K);
   if (points.empty())
     return fail(lidarPath + ": no LiDAR point lands in " + imagePath + " (wrong calibration?)");
   if (auto st = ensureDirectory(outDir); !st) return fail(st.error());
   const std::string csvPath = (std::filesystem::path(outDir) / "projected.csv").string();
   const std::string pngPath = (std::filesystem::path(outDir) / "overlay.png").string();
-  if (auto st = writeFile(csvPath, projectedPointsCsv(points)); !st) return fail(st.error());
-  if (auto st = writePng(pngPath, drawDepthOverlay(*image, points)); !st) return fail(st.error());
+  if (auto st = writeFile(csvPath, projection::projectedPointsCsv(points)); !st) return fail(st.error());
+  if (auto st = writePng(pngPath, projection::drawDepthOverlay(*image, points)); !st) return fail(st.error());
   std::printf("%zu of %zu LiDAR points project into the %dx%d image\n", points.size(),
               scan->points.size(), K.width, K.height);
   std::printf("wrote %s\nwrote %s\n", csvPath.c_str(), pngPath.c_str());

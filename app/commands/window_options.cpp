@@ -14,7 +14,7 @@ void addWindowOptions(QCommandLineParser& p) {
       {"backend", "Model backend: offline (the built-in rule-based planner), openai or ollama.", "NAME"},
       {"model", "Model name on the server (openai, ollama).", "NAME"},
       {"base-url", "Server base URL (default $OPENAI_BASE_URL / $OLLAMA_HOST).", "URL"},
-      {"strategy", QString::fromStdString("Prompt strategy: " + vlmStrategyList() + "."), "NAME"},
+      {"strategy", QString::fromStdString("Prompt strategy: " + prompts::vlmStrategyList() + "."), "NAME"},
   });
 }
 

@@ -26,7 +26,7 @@ class Writer {
  public:
   Writer(const std::string& path, DatasetStats& stats) : path_(path), stats_(stats), out_(path + ".part") {}
   bool ok() const { return static_cast<bool>(out_); }
-  void add(const ChatRequest& input, const nlohmann::json& answer, const std::vector<std::string>& types,
+  void add(const models::ChatRequest& input, const nlohmann::json& answer, const std::vector<std::string>& types,
            const std::string& source, const std::string& recipe, std::int64_t session, int iteration) {
     nlohmann::json line = {{"instruction", input.system}, {"input", input.user},
                            {"output", answer.dump()},     {"error_types", types},

@@ -31,7 +31,7 @@ struct DatasetStats {
 
 // Fills the supervisor template for one plan: the training input (system + user text).
 using SupervisorInputRenderer =
-    std::function<Result<ChatRequest>(const loop::SupervisorTurn& turn, const plan::Scene& scene)>;
+    std::function<Result<models::ChatRequest>(const loop::SupervisorTurn& turn, const plan::Scene& scene)>;
 
 // Each line: {"instruction": system prompt, "input": user prompt, "output": the answer as JSON
 // text in the template's format, "error_types": ["parameter", ...] or ["none"], "source":

@@ -112,7 +112,7 @@ int DialogueLog::apply(const loop::LoopEvent& ev) {
     e.latencyMs = num(d, "latency_ms", 0);
     if (e.error.empty()) e.error = str(d, "answer_error");
     if (d.contains("usage") && d["usage"].is_object())
-      e.usage = Usage{static_cast<int>(num(d["usage"], "prompt_tokens", 0)),
+      e.usage = models::Usage{static_cast<int>(num(d["usage"], "prompt_tokens", 0)),
                       static_cast<int>(num(d["usage"], "completion_tokens", 0))};
   } else if (ev.type == T::Findings) {
     e.stage = "checked";
@@ -180,7 +180,7 @@ Status DialogueLog::applySessionJson(const nlohmann::json& j) {
       e.latencyMs = num(vlm, "latency_ms", 0);
       e.error = str(vlm, "error");
       if (vlm.contains("usage") && vlm["usage"].is_object())
-        e.usage = Usage{static_cast<int>(num(vlm["usage"], "prompt_tokens", 0)),
+        e.usage = models::Usage{static_cast<int>(num(vlm["usage"], "prompt_tokens", 0)),
                         static_cast<int>(num(vlm["usage"], "completion_tokens", 0))};
     }
     e.findings = findingNotes(it.value("findings", json::array()));

@@ -23,13 +23,13 @@ struct DialogueEntry {
   std::string kind = "iteration";  // or "fallback"
   std::string stage = "asking";    // "asking", "answered", "checked", "done"
   std::string system, prompt;
-  std::vector<ChatImage> images;
+  std::vector<models::ChatImage> images;
   std::string backend, model;
   std::string raw;
   nlohmann::json parsed;
   std::string error;  // the call failed or the answer is no plan
   double latencyMs = 0;
-  std::optional<Usage> usage;
+  std::optional<models::Usage> usage;
   std::vector<DialogueNote> findings;
   double executability = -1;  // -1 until checked
   std::string supervisorFeedback;
@@ -43,7 +43,7 @@ class DialogueLog {
  public:
   void clear();
   // The images every round sends (the loop's events do not carry them).
-  void setImages(std::vector<ChatImage> images) { images_ = std::move(images); }
+  void setImages(std::vector<models::ChatImage> images) { images_ = std::move(images); }
 
   // Returns the index of the entry the event changed, -1 when it changed none.
   int apply(const loop::LoopEvent& event);
@@ -64,7 +64,7 @@ class DialogueLog {
 
  private:
   std::vector<DialogueEntry> entries_;
-  std::vector<ChatImage> images_;
+  std::vector<models::ChatImage> images_;
   std::string outcome_, reason_;
   std::vector<std::string> warnings_;
   bool running_ = false;

@@ -9,13 +9,13 @@
 
 namespace gw::document {
 
-const FormatRegistry& inputFormats() {
-  static const FormatRegistry registry = [] {
-    FormatRegistry r;
-    r.add(std::make_unique<KittiFrameFormat>());
-    r.add(std::make_unique<SceneFileFormat>());
-    r.add(std::make_unique<PcdFormat>());
-    r.add(std::make_unique<RgbdPairFormat>());
+const sensors::FormatRegistry& inputFormats() {
+  static const sensors::FormatRegistry registry = [] {
+    sensors::FormatRegistry r;
+    r.add(std::make_unique<sensors::KittiFrameFormat>());
+    r.add(std::make_unique<sensors::SceneFileFormat>());
+    r.add(std::make_unique<sensors::PcdFormat>());
+    r.add(std::make_unique<sensors::RgbdPairFormat>());
     r.add(std::make_unique<recordings::RecordingFormat>());
     return r;
   }();
@@ -28,7 +28,7 @@ Result<std::string> classifyInput(const std::vector<std::string>& paths) {
   return (*format)->name();
 }
 
-Result<OpenedInput> openInput(const std::vector<std::string>& paths, const FormatOptions& options) {
+Result<OpenedInput> openInput(const std::vector<std::string>& paths, const sensors::FormatOptions& options) {
   auto format = inputFormats().find(paths);
   if (!format) return Error{format.error()};
   auto opened = (*format)->open(paths, options);
@@ -47,7 +47,7 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const Forma
 }
 
 std::unique_ptr<Segmenter> makeSegmenter(const std::string& masksPath, const ObjectNaming& naming) {
-  if (lowerExtension(masksPath) == ".txt") return std::make_unique<KittiLabelSegmenter>(masksPath);
+  if (sensors::lowerExtension(masksPath) == ".txt") return std::make_unique<KittiLabelSegmenter>(masksPath);
   if (!masksPath.empty()) return std::make_unique<MaskFileSegmenter>(masksPath, naming);
   return std::make_unique<TabletopSegmenter>(TabletopParams{}, naming);
 }

@@ -26,20 +26,20 @@ inline constexpr const char* kLiveKind = "live";
 struct OpenedInput {
   std::vector<std::string> paths;  // as given
   std::string kind;                // the format's name, or kLiveKind
-  std::shared_ptr<FrameSource> source;
-  std::optional<SceneDescription> scene;
+  std::shared_ptr<sensors::FrameSource> source;
+  std::optional<sensors::SceneDescription> scene;
   std::string masksPath;  // a label image, or KITTI's label_2.txt
   ObjectNaming naming;
   std::string task;                // the scene file's task; "" when it has none
-  std::vector<TopicInfo> topics;   // a recording's topics; empty for files
-  TopicChoice chosen;              // the topics a recording's frames are made from
+  std::vector<sensors::TopicInfo> topics;   // a recording's topics; empty for files
+  sensors::TopicChoice chosen;              // the topics a recording's frames are made from
 
   std::string describe() const { return source ? source->describe() : std::string(); }
 };
 
 // One frame held in memory: the snapshot of a live stream that perception works on, so that the
 // stream (which lives on the GUI thread) is never read from the perception thread.
-class SnapshotSource : public FrameSource {
+class SnapshotSource : public sensors::FrameSource {
  public:
   SnapshotSource(Frame frame, std::string description)
       : frame_(std::move(frame)), description_(std::move(description)) {}
@@ -57,7 +57,7 @@ class SnapshotSource : public FrameSource {
 };
 
 // Every format Groundwork opens, in the order they are tried.
-const FormatRegistry& inputFormats();
+const sensors::FormatRegistry& inputFormats();
 
 // The name of the format that takes `paths`, without reading them (from names and folder
 // contents): "scene", "pcd", "rgbd", "kitti", "recording".
@@ -65,7 +65,7 @@ Result<std::string> classifyInput(const std::vector<std::string>& paths);
 
 // Opens and checks the input (a scene file is parsed whole; the first frame is not read yet).
 Result<OpenedInput> openInput(const std::vector<std::string>& paths,
-                              const FormatOptions& options = {});
+                              const sensors::FormatOptions& options = {});
 
 // The segmenter for an input, the one choice the workbench and every command make: KITTI's
 // label_2.txt, else the mask file (label PNG, COCO JSON, folder of PNGs) when masks are named,

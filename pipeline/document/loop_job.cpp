@@ -9,37 +9,37 @@ namespace gw::document {
 namespace {
 
 // Keeps the last reply's token usage, which the loop's events do not carry.
-class UsageObserver : public ModelBackend {
+class UsageObserver : public models::ModelBackend {
  public:
-  explicit UsageObserver(ModelBackend& inner) : inner_(inner) {}
+  explicit UsageObserver(models::ModelBackend& inner) : inner_(inner) {}
   std::string name() const override { return inner_.name(); }
   std::string model() const override { return inner_.model(); }
-  Result<ChatReply> chat(const ChatRequest& request, const CancelFlag* cancel) override {
+  Result<models::ChatReply> chat(const models::ChatRequest& request, const models::CancelFlag* cancel) override {
     auto reply = inner_.chat(request, cancel);
-    last_ = reply ? reply->usage : Usage{};
+    last_ = reply ? reply->usage : models::Usage{};
     return reply;
   }
-  const Usage& lastUsage() const { return last_; }
+  const models::Usage& lastUsage() const { return last_; }
 
  private:
-  ModelBackend& inner_;
-  Usage last_;
+  models::ModelBackend& inner_;
+  models::Usage last_;
 };
 
-nlohmann::json backendJson(const BackendConfig& c, const ModelBackend& b) {
+nlohmann::json backendJson(const models::BackendConfig& c, const models::ModelBackend& b) {
   return {{"kind", c.kind}, {"base_url", c.baseUrl}, {"model", b.model()}};  // never the key
 }
 
 }  // namespace
 
 Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListener& listener,
-                                     const CancelFlag* cancel, LoopJobRecord* record) {
-  auto vlm = makeBackend(job.vlm);
+                                     const models::CancelFlag* cancel, LoopJobRecord* record) {
+  auto vlm = models::makeBackend(job.vlm);
   if (!vlm) return makeError("the model backend: " + vlm.error());
   UsageObserver observed(**vlm);
-  std::unique_ptr<ModelBackend> slm;
+  std::unique_ptr<models::ModelBackend> slm;
   if (job.slm) {
-    auto made = makeBackend(*job.slm);
+    auto made = models::makeBackend(*job.slm);
     if (!made) return makeError("the supervisor backend: " + made.error());
     slm = std::move(made).value();
   }

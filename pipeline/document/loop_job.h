@@ -19,12 +19,12 @@ namespace gw::document {
 struct LoopJob {
   std::string task;
   plan::Scene scene;
-  std::vector<ChatImage> images;
+  std::vector<models::ChatImage> images;
   std::string sceneRef;  // the opened file, for the record
   std::string imageRef;  // the image file, when one was given, for the record
   loop::LoopSettings settings;
-  BackendConfig vlm;
-  std::optional<BackendConfig> slm;  // none: the verifier alone supervises
+  models::BackendConfig vlm;
+  std::optional<models::BackendConfig> slm;  // none: the verifier alone supervises
   std::string promptsFolder;
   std::string archivePath;  // "" = the run is not archived
   // Whether an archive that cannot be opened stops the run (the command line, where the operator
@@ -43,6 +43,6 @@ struct LoopJobRecord {
 // ("usage": {"prompt_tokens", "completion_tokens"}). An archive that cannot be opened is a
 // warning, never a stop.
 Result<loop::LoopOutcome> runLoopJob(const LoopJob& job, const loop::LoopListener& listener,
-                                     const CancelFlag* cancel, LoopJobRecord* record = nullptr);
+                                     const models::CancelFlag* cancel, LoopJobRecord* record = nullptr);
 
 }  // namespace gw::document

@@ -15,7 +15,7 @@ Result<ImageFormat> parseImageFormat(const std::string& text) {
 
 std::string imageFormatName(ImageFormat format) { return format == ImageFormat::Png ? "png" : "jpeg"; }
 
-Result<ChatImage> encodeChatImage(const cv::Mat& bgr, ImageFormat format, int jpegQuality) {
+Result<models::ChatImage> encodeChatImage(const cv::Mat& bgr, ImageFormat format, int jpegQuality) {
   const std::string name = format == ImageFormat::Png ? "PNG" : "JPEG";
   if (bgr.empty()) return makeError("there is no image to encode as " + name);
   std::vector<uchar> bytes;
@@ -27,13 +27,13 @@ Result<ChatImage> encodeChatImage(const cv::Mat& bgr, ImageFormat format, int jp
   } catch (const cv::Exception& e) {
     return makeError("the image cannot be encoded as " + name + ": " + e.what());
   }
-  ChatImage image;
+  models::ChatImage image;
   image.mimeType = format == ImageFormat::Png ? "image/png" : "image/jpeg";
   image.bytes.assign(bytes.begin(), bytes.end());
   return image;
 }
 
-Result<ChatImage> convertChatImage(const ChatImage& image, ImageFormat format) {
+Result<models::ChatImage> convertChatImage(const models::ChatImage& image, ImageFormat format) {
   if (image.mimeType == (format == ImageFormat::Png ? "image/png" : "image/jpeg")) return image;
   cv::Mat decoded;
   try {

@@ -18,9 +18,9 @@ Result<ImageFormat> parseImageFormat(const std::string& text);
 std::string imageFormatName(ImageFormat format);  // "png" | "jpeg"
 
 // Encodes a BGR image; JPEG at `jpegQuality` (1..100, the markers' thin lines stay legible at 90).
-Result<ChatImage> encodeChatImage(const cv::Mat& bgr, ImageFormat format, int jpegQuality = 90);
+Result<models::ChatImage> encodeChatImage(const cv::Mat& bgr, ImageFormat format, int jpegQuality = 90);
 
 // `image` in `format`: as it is when already so, else decoded and encoded once.
-Result<ChatImage> convertChatImage(const ChatImage& image, ImageFormat format);
+Result<models::ChatImage> convertChatImage(const models::ChatImage& image, ImageFormat format);
 
 }  // namespace gw::document

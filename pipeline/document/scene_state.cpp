@@ -138,14 +138,14 @@ Status SceneState::renameObject(std::size_t index, const std::string& name, bool
   return {};
 }
 
-Result<std::vector<ChatImage>> SceneState::promptImages(ImageFormat format) const {
+Result<std::vector<models::ChatImage>> SceneState::promptImages(ImageFormat format) const {
   auto cached = encoded_.find(format);
   if (cached == encoded_.end()) {
     auto image = encodeChatImage(perception_.annotated, format);
     if (!image) return makeError("the annotated image: " + image.error());
     cached = encoded_.emplace(format, std::move(*image)).first;
   }
-  return std::vector<ChatImage>{cached->second};
+  return std::vector<models::ChatImage>{cached->second};
 }
 
 int SceneState::objectForStep(const std::string& objectName, const std::optional<Eigen::Vector3d>& target,

@@ -64,7 +64,7 @@ class SceneState {
 
   // The annotated image for the VLM, in `format`: encoded once for this frame and kept until the
   // image changes (a moved marker, a named object).
-  Result<std::vector<ChatImage>> promptImages(ImageFormat format = ImageFormat::Png) const;
+  Result<std::vector<models::ChatImage>> promptImages(ImageFormat format = ImageFormat::Png) const;
 
   // The object a plan step refers to: the one it names, else the one whose marker is nearest (in
   // the base frame's x-y plane) to the step's target within `radiusM`; -1 when none.
@@ -78,7 +78,7 @@ class SceneState {
   std::shared_ptr<const plan::ObstacleCloud> cloud_;
   std::string segmentationNote_;
   std::map<std::size_t, cv::Point> corrections_;
-  mutable std::map<ImageFormat, ChatImage> encoded_;  // promptImages' encodings of `annotated`
+  mutable std::map<ImageFormat, models::ChatImage> encoded_;  // promptImages' encodings of `annotated`
 
   Status rebuildScenes();
 };

@@ -47,9 +47,9 @@ std::string caseId(const std::string& dir) {
 }
 
 Status perceiveCell(const std::string& dir) {
-  auto description = loadSceneDescription(dir + "/scene.json");
+  auto description = sensors::loadSceneDescription(dir + "/scene.json");
   if (!description) return Error{description.error()};
-  auto source = makeFrameSource(*description);
+  auto source = sensors::makeFrameSource(*description);
   auto frame = source->frame(0);
   if (!frame) return Error{frame.error()};
   ObjectNaming naming;
@@ -96,10 +96,10 @@ Result<Cell> prepareCell(int task, std::uint64_t seed, const std::string& caseDi
   return c;
 }
 
-Result<ChatImage> imageFile(const std::string& path) {
+Result<models::ChatImage> imageFile(const std::string& path) {
   auto bytes = readFile(path, 64ull << 20);
   if (!bytes) return Error{bytes.error()};
-  ChatImage image;
+  models::ChatImage image;
   image.mimeType = bytes->rfind("\x89PNG", 0) == 0 ? "image/png" : "image/jpeg";
   image.bytes = std::move(bytes).value();
   return image;
@@ -159,16 +159,16 @@ Result<json> runTrial(const Cell& cell, const std::string& system, const Campaig
     if (!image) return Error{image.error()};
     input.images.push_back(std::move(image).value());
   }
-  std::unique_ptr<ModelBackend> backend;
+  std::unique_ptr<models::ModelBackend> backend;
   PersonaPlanner* persona = nullptr;
   if (o.backend == "offline") {
-    backend = std::make_unique<OfflinePlanner>();
+    backend = std::make_unique<models::OfflinePlanner>();
   } else if (o.backend == "persona") {
     auto p = std::make_unique<PersonaPlanner>(o.persona.value_or(PersonaSpec{}), cell.truth, levelOf(system), trialSeed(cell, system));
     persona = p.get();
     backend = std::move(p);
   } else {
-    auto made = makeBackend(o.http);
+    auto made = models::makeBackend(o.http);
     if (!made) return Error{made.error()};
     backend = std::move(made).value();
   }

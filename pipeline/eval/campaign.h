@@ -34,7 +34,7 @@ struct CampaignOptions {
   int trials = 1;
   std::vector<std::string> systems{"grounded"};
   std::string backend = "offline";  // offline | persona | openai | ollama | replay
-  BackendConfig http;               // for openai, ollama, replay
+  models::BackendConfig http;               // for openai, ollama, replay
   std::optional<PersonaSpec> persona;
   std::uint64_t seed = 1;  // trial t of a task uses the work cell seeded seed + t
   int shard = 1, shards = 1;

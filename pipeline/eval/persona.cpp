@@ -270,7 +270,7 @@ void PersonaPlanner::readFeedback(const std::string& feedback) {
   }
 }
 
-Result<ChatReply> PersonaPlanner::chat(const ChatRequest& request, const CancelFlag* cancel) {
+Result<models::ChatReply> PersonaPlanner::chat(const models::ChatRequest& request, const models::CancelFlag* cancel) {
   const auto started = std::chrono::steady_clock::now();
   if (cancel && cancel->load()) return makeError("cancelled: the persona was cancelled");
   if (request.context.is_object() && request.context.value("kind", "") == "supervisor")
@@ -290,12 +290,12 @@ Result<ChatReply> PersonaPlanner::chat(const ChatRequest& request, const CancelF
   }
   const nlohmann::json answer = {{"scene_description", {{"objects", objects}}}, {"task_steps", steps},
                                  {"issues", nlohmann::json::array()}, {"flag", 1}};
-  ChatReply reply;
+  models::ChatReply reply;
   reply.backend = name();
   reply.model = model();
   reply.request = request.context;
   reply.raw = answer.dump(2);
-  auto check = interpretAnswer(reply.raw, request.responseSchema, "the persona");
+  auto check = models::interpretAnswer(reply.raw, request.responseSchema, "the persona");
   reply.parsed = std::move(check.parsed);
   reply.answerError = std::move(check.error);
   reply.latencyMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

@@ -54,12 +54,12 @@ struct InjectedError {
 
 inline constexpr const char* kPersonaModelPrefix = "persona (SIMULATION, not a model): ";
 
-class PersonaPlanner : public ModelBackend {
+class PersonaPlanner : public models::ModelBackend {
  public:
   PersonaPlanner(PersonaSpec spec, const Truth& truth, InformationLevel level, std::uint64_t seed);
   std::string name() const override { return "persona"; }
   std::string model() const override { return kPersonaModelPrefix + spec_.name; }
-  Result<ChatReply> chat(const ChatRequest& request, const CancelFlag* cancel = nullptr) override;
+  Result<models::ChatReply> chat(const models::ChatRequest& request, const models::CancelFlag* cancel = nullptr) override;
 
   const std::vector<InjectedError>& injected() const { return errors_; }
   int coordinateFixes() const { return coordinateFixes_; }

@@ -34,7 +34,7 @@ struct LoopInput {
   std::string task;
   const plan::Scene* scene = nullptr;
   std::string sceneRef;  // the scene file, for the archive
-  std::vector<ChatImage> images;
+  std::vector<models::ChatImage> images;
   std::string imageRef;  // the image file, for the archive
 };
 
@@ -58,13 +58,13 @@ struct VlmTurn {
   nlohmann::json revertTo;                    // the fallback's starting plan; null otherwise
 };
 
-using VlmRequestBuilder = std::function<Result<ChatRequest>(const VlmTurn&)>;
+using VlmRequestBuilder = std::function<Result<models::ChatRequest>(const VlmTurn&)>;
 
 struct Iteration {
   int index = 0;
   std::string kind = "iteration";
-  ChatRequest request;
-  ChatReply reply;
+  models::ChatRequest request;
+  models::ChatReply reply;
   std::string error;  // the VLM call failed or its answer was no plan
   bool hasPlan = false;
   plan::Plan plan;
@@ -124,14 +124,14 @@ class FeedbackStore {
 };
 
 struct LoopCollaborators {
-  ModelBackend* vlm = nullptr;  // required
-  ModelBackend* slm = nullptr;  // optional supervisor model
+  models::ModelBackend* vlm = nullptr;  // required
+  models::ModelBackend* slm = nullptr;  // optional supervisor model
   VlmRequestBuilder vlmPrompt;  // required
   SupervisorRequestBuilder supervisorPrompt;  // required with an slm
   SessionRecorder* recorder = nullptr;
   FeedbackStore* feedback = nullptr;
   LoopListener listener;
-  const CancelFlag* cancel = nullptr;
+  const models::CancelFlag* cancel = nullptr;
 };
 
 // Fails only when it cannot start (no backend, no scene, no prompt builder, a prompt that cannot

@@ -122,7 +122,7 @@ Status readSlmAnswer(const nlohmann::json& parsed, SupervisorAnswer& a) {
 
 SupervisorAnswer Supervisor::review(const SupervisorTurn& turn,
                                     const plan::Verification& verification,
-                                    const CancelFlag* cancel) const {
+                                    const models::CancelFlag* cancel) const {
   SupervisorAnswer a = answerFromVerification(verification);
   if (!slm_) return a;
   a.slmAsked = true;

@@ -22,7 +22,7 @@ struct SupervisorTurn {
   std::vector<std::string> feedbackHistory;  // earlier corrections, oldest first
 };
 
-using SupervisorRequestBuilder = std::function<Result<ChatRequest>(const SupervisorTurn&)>;
+using SupervisorRequestBuilder = std::function<Result<models::ChatRequest>(const SupervisorTurn&)>;
 
 struct SupervisorAnswer {
   std::string feedback;
@@ -34,8 +34,8 @@ struct SupervisorAnswer {
   bool slmAsked = false;
   std::string slmError;  // non-empty: the SLM failed, so this round cannot be accepted
   std::optional<double> slmConfidence;
-  ChatRequest slmRequest;
-  ChatReply slmReply;
+  models::ChatRequest slmRequest;
+  models::ChatReply slmReply;
 
   std::string slmPrompt;  // the SLM's own PromptForVLM, kept as advice
 
@@ -57,15 +57,15 @@ Status readSlmAnswer(const nlohmann::json& parsed, SupervisorAnswer& answer);
 class Supervisor {
  public:
   // `slm` may be null: the verifier alone supervises.
-  Supervisor(ModelBackend* slm, SupervisorRequestBuilder buildRequest)
+  Supervisor(models::ModelBackend* slm, SupervisorRequestBuilder buildRequest)
       : slm_(slm), build_(std::move(buildRequest)) {}
 
   SupervisorAnswer review(const SupervisorTurn& turn, const plan::Verification& verification,
-                          const CancelFlag* cancel = nullptr) const;
+                          const models::CancelFlag* cancel = nullptr) const;
   bool hasSlm() const { return slm_ != nullptr; }
 
  private:
-  ModelBackend* slm_;
+  models::ModelBackend* slm_;
   SupervisorRequestBuilder build_;
 };
 

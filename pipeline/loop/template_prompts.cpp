@@ -8,10 +8,10 @@ namespace gw::loop {
 
 namespace {
 
-Result<std::shared_ptr<const PromptLibrary>> libraryAt(const std::string& folder) {
-  auto library = PromptLibrary::standard(folder);
+Result<std::shared_ptr<const prompts::PromptLibrary>> libraryAt(const std::string& folder) {
+  auto library = prompts::PromptLibrary::standard(folder);
   if (!library) return Error{library.error()};
-  return std::make_shared<const PromptLibrary>(std::move(library).value());
+  return std::make_shared<const prompts::PromptLibrary>(std::move(library).value());
 }
 
 }  // namespace
@@ -20,9 +20,9 @@ Result<VlmRequestBuilder> templateVlmPrompt(const std::string& promptsFolder,
                                             const plan::VerifierSettings& limits) {
   auto library = libraryAt(promptsFolder);
   if (!library) return Error{library.error()};
-  return VlmRequestBuilder([library = *library, limits](const VlmTurn& turn) -> Result<ChatRequest> {
+  return VlmRequestBuilder([library = *library, limits](const VlmTurn& turn) -> Result<models::ChatRequest> {
     if (!turn.input || !turn.input->scene) return makeError("a VLM turn without its scene");
-    VlmPromptInputs in;
+    prompts::VlmPromptInputs in;
     in.strategy = turn.strategy;
     in.task = turn.input->task;
     in.scene = turn.input->scene;
@@ -34,7 +34,7 @@ Result<VlmRequestBuilder> templateVlmPrompt(const std::string& promptsFolder,
       for (const auto& k : turn.knownCorrections) in.feedback += " " + k + ";";
     }
     if (turn.roi) {
-      RegionOfInterest roi;
+      prompts::RegionOfInterest roi;
       roi.centerPx = turn.roi->requestedPx;
       roi.radiusPx = turn.roi->radiusPx;
       roi.measured = turn.roi->measured;
@@ -44,7 +44,7 @@ Result<VlmRequestBuilder> templateVlmPrompt(const std::string& promptsFolder,
     }
     in.images = turn.input->images;
     in.iteration = turn.iteration;
-    return buildVlmRequest(*library, in);
+    return prompts::buildVlmRequest(*library, in);
   });
 }
 
@@ -53,8 +53,8 @@ Result<SupervisorRenderer> templateSupervisorRenderer(const std::string& prompts
   auto library = libraryAt(promptsFolder);
   if (!library) return Error{library.error()};
   return SupervisorRenderer([library = *library, limits](const SupervisorTurn& turn,
-                                                          const plan::Scene& scene) -> Result<ChatRequest> {
-    SupervisorPromptInputs in;
+                                                          const plan::Scene& scene) -> Result<models::ChatRequest> {
+    prompts::SupervisorPromptInputs in;
     in.task = turn.task;
     in.vlmOutput = turn.plan;
     in.vlmRaw = turn.raw;
@@ -62,7 +62,7 @@ Result<SupervisorRenderer> templateSupervisorRenderer(const std::string& prompts
     in.limits = limits;
     in.feedbackHistory = turn.feedbackHistory;
     in.iteration = turn.iteration;
-    return buildSupervisorRequest(*library, in);
+    return prompts::buildSupervisorRequest(*library, in);
   });
 }
 

@@ -10,7 +10,7 @@
 namespace gw::loop {
 
 using SupervisorRenderer =
-    std::function<Result<ChatRequest>(const SupervisorTurn& turn, const plan::Scene& scene)>;
+    std::function<Result<models::ChatRequest>(const SupervisorTurn& turn, const plan::Scene& scene)>;
 
 // `promptsFolder` overrides the built-in templates (empty: the standard search path). The robot
 // constraints stated in the prompts come from `limits`, so prompt and verifier agree.

@@ -12,7 +12,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -364,4 +364,4 @@ AnswerCheck interpretAnswer(const std::string& raw, const json& schema, const st
   return check;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace gw {
+namespace gw::models {
 
 struct AnswerLimits {
   std::size_t maxChars = 1u << 20;  // replies longer than this are not searched
@@ -43,4 +43,4 @@ AnswerCheck interpretAnswer(const std::string& raw, const nlohmann::json& schema
 // A short single-line excerpt of untrusted text for messages (control characters replaced).
 std::string excerpt(const std::string& text, std::size_t maxChars = 160);
 
-}  // namespace gw
+}  // namespace gw::models

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::models {
 
 // Set from any thread (the GUI's Cancel); a backend checks it while it waits.
 using CancelFlag = std::atomic<bool>;
@@ -63,4 +63,4 @@ class ModelBackend {
   virtual Result<ChatReply> chat(const ChatRequest& request, const CancelFlag* cancel = nullptr) = 0;
 };
 
-}  // namespace gw
+}  // namespace gw::models

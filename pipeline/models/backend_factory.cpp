@@ -4,7 +4,7 @@
 #include "models/ollama_backend.h"
 #include "models/session.h"
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -65,4 +65,4 @@ Result<std::unique_ptr<ModelBackend>> makeBackend(const BackendConfig& config) {
   return std::unique_ptr<ModelBackend>(std::move(recorder.value()));
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -8,7 +8,7 @@
 #include <functional>
 #include <memory>
 
-namespace gw {
+namespace gw::models {
 
 struct BackendConfig {
   std::string kind = "offline";  // "openai", "ollama", "offline" or "replay"
@@ -32,4 +32,4 @@ const char* backendKinds();
 
 Result<std::unique_ptr<ModelBackend>> makeBackend(const BackendConfig& config);
 
-}  // namespace gw
+}  // namespace gw::models

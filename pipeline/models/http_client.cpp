@@ -18,7 +18,7 @@
 #include <random>
 #include <thread>
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -323,4 +323,4 @@ Result<HttpResponse> httpPost(const HttpRequest& request, const HttpOptions& opt
   return response;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::models {
 
 struct HttpOptions {
   double connectTimeoutS = 10;
@@ -67,4 +67,4 @@ double parseRetryAfter(const std::string& value, double nowEpochS);
 // Joins a base URL and a path without doubling or dropping the slash.
 std::string joinUrl(const std::string& base, const std::string& path);
 
-}  // namespace gw
+}  // namespace gw::models

@@ -7,7 +7,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -308,4 +308,4 @@ json schemaForServer(const json& schema) {
   return copy;
 }
 
-}  // namespace gw
+}  // namespace gw::models

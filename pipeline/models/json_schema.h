@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::models {
 
 // Keywords understood: $ref (local "#/..." pointers), type (a name or a list), nullable (OpenAPI),
 // enum, const, properties, required, additionalProperties, items, minItems, maxItems, minLength,
@@ -46,4 +46,4 @@ const nlohmann::json* resolveSchemaRef(const nlohmann::json& root, const std::st
 // A short description of a JSON value's type for messages: "string", "integer", "null", ...
 std::string jsonTypeName(const nlohmann::json& value);
 
-}  // namespace gw
+}  // namespace gw::models

@@ -12,7 +12,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -346,4 +346,4 @@ Result<ChatReply> OfflinePlanner::chat(const ChatRequest& request, const CancelF
   return reply;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -5,7 +5,7 @@
 
 #include "models/backend.h"
 
-namespace gw {
+namespace gw::models {
 
 // The model name the planner reports, so no record can mistake it for a VLM.
 inline constexpr const char* kOfflinePlannerModel = "rule-based-planner (not a model)";
@@ -39,4 +39,4 @@ class OfflinePlanner : public ModelBackend {
   OfflinePlannerOptions options_;
 };
 
-}  // namespace gw
+}  // namespace gw::models

@@ -13,7 +13,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -153,4 +153,4 @@ Result<ChatReply> OllamaBackend::chat(const ChatRequest& request, const CancelFl
   return reply;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -7,7 +7,7 @@
 
 #include <functional>
 
-namespace gw {
+namespace gw::models {
 
 struct OllamaOptions {
   std::string baseUrl;  // e.g. http://127.0.0.1:11434 (no /api)
@@ -38,4 +38,4 @@ class OllamaBackend : public ModelBackend {
   OllamaOptions options_;
 };
 
-}  // namespace gw
+}  // namespace gw::models

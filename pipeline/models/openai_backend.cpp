@@ -12,7 +12,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -343,4 +343,4 @@ Result<ChatReply> OpenAiBackend::chat(const ChatRequest& request, const CancelFl
   return reply;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -9,7 +9,7 @@
 #include <atomic>
 #include <functional>
 
-namespace gw {
+namespace gw::models {
 
 // How the answer's JSON Schema reaches the server. Auto sends response_format json_schema and
 // falls back to Instruction for good when a server refuses it with HTTP 400.
@@ -61,4 +61,4 @@ class OpenAiBackend : public ModelBackend {
   std::atomic<int> mode_;
 };
 
-}  // namespace gw
+}  // namespace gw::models

@@ -5,7 +5,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 std::string jsonKindPhrase(const json& value) {
   switch (value.type()) {
@@ -88,4 +88,4 @@ std::optional<bool> ReplyFields::flag(const json& parent, const std::string& key
   return v->get<bool>();
 }
 
-}  // namespace gw
+}  // namespace gw::models

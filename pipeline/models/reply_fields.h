@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-namespace gw {
+namespace gw::models {
 
 class ReplyFields {
  public:
@@ -42,4 +42,4 @@ class ReplyFields {
 // "a number", "a string", "an object", "null", ... for messages about a wrong type.
 std::string jsonKindPhrase(const nlohmann::json& value);
 
-}  // namespace gw
+}  // namespace gw::models

@@ -12,7 +12,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -257,4 +257,4 @@ Result<ChatReply> ReplayBackend::chat(const ChatRequest& request, const CancelFl
   return reply;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -9,7 +9,7 @@
 #include <mutex>
 #include <vector>
 
-namespace gw {
+namespace gw::models {
 
 // One call as recorded. `error` is set for a call that failed (its Result's message).
 struct RecordedCall {
@@ -78,4 +78,4 @@ class ReplayBackend : public ModelBackend {
 // Where two JSON values first differ, as "at /user: recorded '...' but now '...'"; empty when equal.
 std::string firstDifference(const nlohmann::json& recorded, const nlohmann::json& now, const std::string& path = "");
 
-}  // namespace gw
+}  // namespace gw::models

@@ -1,6 +1,6 @@
 #include "models/stream_parsers.h"
 
-namespace gw {
+namespace gw::models {
 
 bool LineSplitter::emitLine() {
   std::string line;
@@ -71,4 +71,4 @@ bool SseParser::finish() {
   return onLine("");
 }
 
-}  // namespace gw
+}  // namespace gw::models

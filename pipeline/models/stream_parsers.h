@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-namespace gw {
+namespace gw::models {
 
 // Splits a byte stream into lines ending in "\n", "\r\n" or "\r". Refuses (returns false from
 // feed) once a single line grows beyond `maxLineBytes`.
@@ -51,4 +51,4 @@ class SseParser {
   bool hasData_ = false;
 };
 
-}  // namespace gw
+}  // namespace gw::models

@@ -8,7 +8,7 @@
 #include <initializer_list>
 #include <regex>
 
-namespace gw {
+namespace gw::models {
 
 namespace {
 
@@ -375,4 +375,4 @@ ParsedTask parseTask(const std::string& task, const std::vector<std::string>& ob
   return parsed;
 }
 
-}  // namespace gw
+}  // namespace gw::models

@@ -71,7 +71,7 @@ Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, 
   StageTimer timer(result.timingsMs, result.cpuTimingsMs);
   if (options.equalizeColour) frame.bgr = equalizeColour(frame.bgr);
   filterDepth(frame, options.minDepthM, options.maxDepthM > 0 ? options.maxDepthM : 1e9);
-  if (validPointCount(frame) == 0)
+  if (projection::validPointCount(frame) == 0)
     return makeError(frame.source + ": no 3D point left within the depth limits");
   timer.lap("preprocess");
 

@@ -30,7 +30,7 @@ std::size_t ObstacleCloud::size() const { return impl_->cloud->size(); }
 Result<std::shared_ptr<ObstacleCloud>> ObstacleCloud::load(const std::string& pcdPath) {
   // The sensors stage's bounded reader: header checked before PCL allocates or reads anything.
   constexpr std::uint64_t kMaxFileBytes = 1024ull * 1024 * 1024;
-  auto header = readPcdHeader(pcdPath, kMaxFileBytes);
+  auto header = sensors::readPcdHeader(pcdPath, kMaxFileBytes);
   if (!header) return Error{header.error()};
   bool hasX = false, hasY = false, hasZ = false;
   for (const auto& f : header->fields) {
@@ -43,9 +43,9 @@ Result<std::shared_ptr<ObstacleCloud>> ObstacleCloud::load(const std::string& pc
   if (count > kMaxPoints)
     return makeError(pcdPath + ": more than " + std::to_string(kMaxPoints) + " points");
   if (count == 0) return std::shared_ptr<ObstacleCloud>(new ObstacleCloud());
-  auto blob = readPcdBlob(pcdPath, kMaxFileBytes);
+  auto blob = sensors::readPcdBlob(pcdPath, kMaxFileBytes);
   if (!blob) return Error{blob.error()};
-  auto columns = extractCloud(*blob, false, pcdPath);
+  auto columns = sensors::extractCloud(*blob, false, pcdPath);
   if (!columns) return Error{columns.error()};
   return fromPoints(columns->xyz);
 }

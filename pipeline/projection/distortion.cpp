@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gw {
+namespace gw::projection {
 namespace {
 
 cv::Matx33d cameraMatrix(const Intrinsics& K) { return {K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1}; }
@@ -99,4 +99,4 @@ void undistortImages(cv::Mat& bgr, cv::Mat* depthM, Intrinsics& K) {
   K.distortion.clear();
 }
 
-}  // namespace gw
+}  // namespace gw::projection

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::projection {
 
 // Sets K's model from its ROS name ("plumb_bob", "rational_polynomial"; "" or "none" with all-zero
 // or no coefficients means none) and checks the coefficient count (5 or 8) and that every one is
@@ -34,4 +34,4 @@ Eigen::Vector3d backProjectDistorted(const Intrinsics& K, double u, double v, do
 // cleared. Nothing happens when K has no distortion.
 void undistortImages(cv::Mat& bgr, cv::Mat* depthM, Intrinsics& K);
 
-}  // namespace gw
+}  // namespace gw::projection

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gw {
+namespace gw::projection {
 namespace {
 
 bool inside(const Frame& frame, int u, int v) {
@@ -49,4 +49,4 @@ int validPointCount(const Frame& frame) {
   return n;
 }
 
-}  // namespace gw
+}  // namespace gw::projection

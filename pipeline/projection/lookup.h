@@ -8,7 +8,7 @@
 
 #include <optional>
 
-namespace gw {
+namespace gw::projection {
 
 struct PixelPoint {
   int u = 0, v = 0;
@@ -28,4 +28,4 @@ std::optional<PixelPoint> nearestPoint(const Frame& frame, double u, double v, i
 // Number of pixels that carry a 3D point.
 int validPointCount(const Frame& frame);
 
-}  // namespace gw
+}  // namespace gw::projection

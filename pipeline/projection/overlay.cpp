@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <numeric>
 
-namespace gw {
+namespace gw::projection {
 
 cv::Mat drawDepthOverlay(const cv::Mat& bgr, const std::vector<ProjectedPoint>& points,
                          int radiusPx) {
@@ -56,4 +56,4 @@ std::string projectedPointsCsv(const std::vector<ProjectedPoint>& points) {
   return csv;
 }
 
-}  // namespace gw
+}  // namespace gw::projection

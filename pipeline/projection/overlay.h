@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::projection {
 
 // A copy of `bgr` with one small filled circle per point, coloured by depth with the turbo colour
 // map (near = blue, far = red, over the 2nd..98th depth percentile), far points drawn first.
@@ -19,4 +19,4 @@ cv::Mat drawDepthOverlay(const cv::Mat& bgr, const std::vector<ProjectedPoint>& 
 // "index,u,v,depth\n" then one line per point, u and v with 3 decimals, depth with 4.
 std::string projectedPointsCsv(const std::vector<ProjectedPoint>& points);
 
-}  // namespace gw
+}  // namespace gw::projection

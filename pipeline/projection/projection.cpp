@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gw {
+namespace gw::projection {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -97,4 +97,4 @@ cv::Mat backProjectDepth(const cv::Mat& depthM, const Intrinsics& K) {
   return xyz;
 }
 
-}  // namespace gw
+}  // namespace gw::projection

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-namespace gw {
+namespace gw::projection {
 
 // Points closer than this along the optical axis are behind or on the lens: never projected.
 constexpr double kMinProjectionDepthM = 0.01;
@@ -41,4 +41,4 @@ int registerCameraPoints(Frame& frame, std::vector<Eigen::Vector3f> cameraPoints
 // NaN where there is no depth. Pixel (u, v) back-projects through its centre.
 cv::Mat backProjectDepth(const cv::Mat& depthM, const Intrinsics& K);
 
-}  // namespace gw
+}  // namespace gw::projection

@@ -5,7 +5,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::prompts {
 
 namespace {
 
@@ -61,10 +61,10 @@ void addSceneFacts(json& context, const plan::Scene* given) {
   }
 }
 
-Result<ChatRequest> fill(const PromptLibrary& library, const std::string& templateName, const json& context) {
+Result<models::ChatRequest> fill(const PromptLibrary& library, const std::string& templateName, const json& context) {
   auto tmpl = library.loadTemplate(templateName);
   if (!tmpl) return Error{tmpl.error()};
-  ChatRequest request;
+  models::ChatRequest request;
   auto system = tmpl->system.render(context);
   if (!system) return Error{system.error()};
   auto user = tmpl->user.render(context);
@@ -158,7 +158,7 @@ bool isVlmStrategy(const std::string& name) {
 
 std::string vlmStrategyList() { return "direct, iterative or cot"; }
 
-Result<ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromptInputs& inputs) {
+Result<models::ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromptInputs& inputs) {
   if (!isVlmStrategy(inputs.strategy))
     return makeError("unknown strategy '" + inputs.strategy + "' (" + vlmStrategyList() + ")");
   if (inputs.task.find_first_not_of(" \t\r\n") == std::string::npos) return makeError("the task text is empty");
@@ -170,7 +170,7 @@ Result<ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromp
   return request;
 }
 
-Result<ChatRequest> buildSupervisorRequest(const PromptLibrary& library, const SupervisorPromptInputs& inputs) {
+Result<models::ChatRequest> buildSupervisorRequest(const PromptLibrary& library, const SupervisorPromptInputs& inputs) {
   if (inputs.vlmOutput.is_null() && inputs.vlmRaw.empty()) return makeError("there is no VLM output to supervise");
   auto request = fill(library, "supervisor", supervisorTemplateContext(inputs));
   if (!request) return request;
@@ -179,4 +179,4 @@ Result<ChatRequest> buildSupervisorRequest(const PromptLibrary& library, const S
   return request;
 }
 
-}  // namespace gw
+}  // namespace gw::prompts

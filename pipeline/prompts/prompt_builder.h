@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::prompts {
 
 // The limits every prompt states (DESIGN.md step 6), from the verifier's settings, so that what
 // the model is told is what the plan is checked against: {"max_grip_force_n",
@@ -51,7 +51,7 @@ struct VlmPromptInputs {
   std::vector<IterationRecord> history;
   std::string feedback;  // the supervisor's prompt for the VLM, "" on the first round
   std::optional<RegionOfInterest> roi;
-  std::vector<ChatImage> images;  // the annotated image
+  std::vector<models::ChatImage> images;  // the annotated image
   int iteration = 1;
   double temperature = 0;
   int maxTokens = 2048;
@@ -73,11 +73,11 @@ struct SupervisorPromptInputs {
 nlohmann::json vlmTemplateContext(const VlmPromptInputs& inputs);
 nlohmann::json supervisorTemplateContext(const SupervisorPromptInputs& inputs);
 
-Result<ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromptInputs& inputs);
-Result<ChatRequest> buildSupervisorRequest(const PromptLibrary& library, const SupervisorPromptInputs& inputs);
+Result<models::ChatRequest> buildVlmRequest(const PromptLibrary& library, const VlmPromptInputs& inputs);
+Result<models::ChatRequest> buildSupervisorRequest(const PromptLibrary& library, const SupervisorPromptInputs& inputs);
 
 // Formats for prompts: "[0.412, 0.120, 0.030]" (millimetre precision), "[320, 240]".
 std::string formatPoint(const Eigen::Vector3d& p);
 std::string formatPixel(const Eigen::Vector2d& px);
 
-}  // namespace gw
+}  // namespace gw::prompts

@@ -15,7 +15,7 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace gw {
+namespace gw::prompts {
 
 namespace {
 
@@ -148,9 +148,9 @@ Result<PromptTemplate> PromptLibrary::loadTemplate(const std::string& name) cons
 Result<json> PromptLibrary::loadSchema(const std::string& file) const {
   const std::string path = locate(file);
   if (path.empty()) return makeError("no answer schema " + file + " in the prompt folders");
-  auto schema = JsonSchema::load(path);
+  auto schema = models::JsonSchema::load(path);
   if (!schema) return Error{schema.error()};
   return schema->document();
 }
 
-}  // namespace gw
+}  // namespace gw::prompts

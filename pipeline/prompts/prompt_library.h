@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::prompts {
 
 // A template file: directive lines "@@ schema FILE", "@@ system" and "@@ user" split it into the
 // system prompt, the user prompt, and the schema the answer must match (prompts/README.md).
@@ -44,4 +44,4 @@ class PromptLibrary {
   std::vector<std::string> folders_;
 };
 
-}  // namespace gw
+}  // namespace gw::prompts

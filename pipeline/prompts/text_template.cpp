@@ -5,7 +5,7 @@
 
 using nlohmann::json;
 
-namespace gw {
+namespace gw::prompts {
 
 namespace {
 constexpr int kMaxNesting = 32;
@@ -225,4 +225,4 @@ std::vector<std::string> TextTemplate::names() const {
   return out;
 }
 
-}  // namespace gw
+}  // namespace gw::prompts

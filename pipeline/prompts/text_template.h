@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::prompts {
 
 // Syntax:
 //   {{name}}, {{a.b}}   the value (strings as they are, numbers, lists as compact JSON);
@@ -36,4 +36,4 @@ class TextTemplate {
   std::string origin_;
 };
 
-}  // namespace gw
+}  // namespace gw::prompts

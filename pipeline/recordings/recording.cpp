@@ -30,7 +30,7 @@ std::string Recording::recordName(std::size_t topic, std::size_t index) const {
 }
 
 Result<std::unique_ptr<Recording>> openRecording(const std::string& path) {
-  const std::string ext = lowerExtension(path);
+  const std::string ext = sensors::lowerExtension(path);
   if (ext == ".bag") return openBag(path);
   if (ext == ".mcap") return openMcap(path);
   return makeError(path + ": not a recording (.bag or .mcap)");

@@ -20,7 +20,7 @@ enum class MessageKind { Image, CompressedImage, CameraInfo, PointCloud2, Transf
 MessageKind kindOfType(const std::string& type);
 
 struct RecordedTopic {
-  TopicInfo info;
+  sensors::TopicInfo info;
   MessageKind kind = MessageKind::Other;
   std::string encoding;              // "ros1" or "cdr" (an MCAP channel may hold others)
   std::vector<std::int64_t> timesNs;  // the recording's time of each message, in file order

@@ -8,18 +8,18 @@ namespace gw::recordings {
 
 bool RecordingFormat::supports(const std::vector<std::string>& paths) const {
   if (paths.size() != 1) return false;
-  const std::string ext = lowerExtension(paths[0]);
+  const std::string ext = sensors::lowerExtension(paths[0]);
   return ext == ".bag" || ext == ".mcap";
 }
 
-Result<OpenedFrames> RecordingFormat::open(const std::vector<std::string>& paths,
-                                           const FormatOptions& options) const {
+Result<sensors::OpenedFrames> RecordingFormat::open(const std::vector<std::string>& paths,
+                                           const sensors::FormatOptions& options) const {
   auto recording = openRecording(paths[0]);
   if (!recording) return Error{recording.error()};
   std::shared_ptr<Recording> shared = std::move(*recording);
   auto source = RecordingSource::create(shared, options.topics);
   if (!source) return Error{source.error()};
-  OpenedFrames in;
+  sensors::OpenedFrames in;
   for (const auto& t : shared->topics()) in.topics.push_back(t.info);
   in.chosen = (*source)->chosen();
   in.source = std::move(*source);

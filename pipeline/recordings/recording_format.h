@@ -7,13 +7,13 @@
 
 namespace gw::recordings {
 
-class RecordingFormat : public FrameFormat {
+class RecordingFormat : public sensors::FrameFormat {
  public:
   std::string name() const override { return "recording"; }
   std::string description() const override { return "a recording (.bag, .mcap)"; }
   bool supports(const std::vector<std::string>& paths) const override;
-  Result<OpenedFrames> open(const std::vector<std::string>& paths,
-                            const FormatOptions& options) const override;
+  Result<sensors::OpenedFrames> open(const std::vector<std::string>& paths,
+                            const sensors::FormatOptions& options) const override;
 };
 
 }  // namespace gw::recordings

@@ -86,7 +86,7 @@ std::size_t nearest(const RecordedTopic& t, const std::vector<std::size_t>& orde
 
 }  // namespace
 
-Result<TopicChoice> chooseTopics(const Recording& r, const TopicChoice& asked) {
+Result<sensors::TopicChoice> chooseTopics(const Recording& r, const sensors::TopicChoice& asked) {
   auto imageKind = [](MessageKind k) { return isImage(k); };
   if (auto st = checkAsked(r, asked.rgb, "colour", imageKind, "an image"); !st) return Error{st.error()};
   if (auto st = checkAsked(r, asked.depth, "depth", imageKind, "an image"); !st) return Error{st.error()};
@@ -100,7 +100,7 @@ Result<TopicChoice> chooseTopics(const Recording& r, const TopicChoice& asked) {
                            "sensor_msgs/PointCloud2");
       !st)
     return Error{st.error()};
-  TopicChoice c = asked;
+  sensors::TopicChoice c = asked;
   const bool wantsCloud = !asked.cloud.empty() && asked.rgb.empty() && asked.depth.empty();
   if (!wantsCloud) {
     // Raw images before compressed ones, then by name, so that the choice does not depend on
@@ -147,11 +147,11 @@ Result<TopicChoice> chooseTopics(const Recording& r, const TopicChoice& asked) {
   return c;
 }
 
-RecordingSource::RecordingSource(std::shared_ptr<Recording> recording, TopicChoice chosen)
+RecordingSource::RecordingSource(std::shared_ptr<Recording> recording, sensors::TopicChoice chosen)
     : rec_(std::move(recording)), chosen_(std::move(chosen)) {}
 
 Result<std::unique_ptr<RecordingSource>> RecordingSource::create(
-    std::shared_ptr<Recording> recording, const TopicChoice& asked) {
+    std::shared_ptr<Recording> recording, const sensors::TopicChoice& asked) {
   auto chosen = chooseTopics(*recording, asked);
   if (!chosen) return Error{chosen.error()};
   std::unique_ptr<RecordingSource> source(new RecordingSource(std::move(recording), *chosen));

@@ -26,19 +26,19 @@ constexpr double kPairToleranceS = 0.02;
 // that does, camera info = the one
 // sharing the longest name prefix with the colour topic; a cloud topic when asked for, or when
 // the recording has no colour and depth pair.
-Result<TopicChoice> chooseTopics(const Recording& recording, const TopicChoice& asked);
+Result<sensors::TopicChoice> chooseTopics(const Recording& recording, const sensors::TopicChoice& asked);
 
-class RecordingSource : public FrameSource {
+class RecordingSource : public sensors::FrameSource {
  public:
   static Result<std::unique_ptr<RecordingSource>> create(std::shared_ptr<Recording> recording,
-                                                         const TopicChoice& asked);
+                                                         const sensors::TopicChoice& asked);
 
   std::string describe() const override;
   int frameCount() const override { return int(frames_.size()); }
   double frameRateHz() const override;
   Result<Frame> frame(int index) override;
   double frameTimeS(int index) const override;
-  const TopicChoice& chosen() const { return chosen_; }
+  const sensors::TopicChoice& chosen() const { return chosen_; }
 
  private:
   static constexpr std::size_t kNone = std::size_t(-1);
@@ -46,13 +46,13 @@ class RecordingSource : public FrameSource {
     std::size_t main = 0, depth = kNone, info = kNone;  // message indices
     std::int64_t timeNs = 0;
   };
-  RecordingSource(std::shared_ptr<Recording> recording, TopicChoice chosen);
+  RecordingSource(std::shared_ptr<Recording> recording, sensors::TopicChoice chosen);
   Status plan();
   Result<Frame> readFrame(const Plan& p);
   Result<Eigen::Isometry3d> cameraToBase(const std::string& frameId, double stampS);
 
   std::shared_ptr<Recording> rec_;
-  TopicChoice chosen_;
+  sensors::TopicChoice chosen_;
   std::size_t mainTopic_ = kNone, depthTopic_ = kNone, infoTopic_ = kNone;
   bool cloudMode_ = false;
   std::vector<Plan> frames_;

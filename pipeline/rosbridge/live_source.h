@@ -35,7 +35,7 @@ struct LiveTopics {
 };
 
 // Lives in one thread (its connection's); frame() is called from that thread too.
-class LiveFrameSource : public QObject, public FrameSource {
+class LiveFrameSource : public QObject, public sensors::FrameSource {
   Q_OBJECT
 
  public:

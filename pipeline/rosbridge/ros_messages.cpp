@@ -239,7 +239,7 @@ Result<RosImage> compressedImageFromFields(const std::string& format, const std:
   if (!png && !jpeg)
     return makeError(topic + ": unknown CompressedImage format '" + format.substr(0, 60) +
                      "' (accepted: jpeg, png)");
-  auto image = decodeImageBytes(data, cv::IMREAD_UNCHANGED, topic);
+  auto image = sensors::decodeImageBytes(data, cv::IMREAD_UNCHANGED, topic);
   if (!image) return Error{image.error()};
   RosImage out;
   out.header = std::move(header);
@@ -304,7 +304,7 @@ Result<RosCameraInfo> cameraInfoFromFields(const CameraInfoFields& f, RosHeader 
     return makeError(topic +
                      ": K is not a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0 "
                      "and a non-zero image size");
-  if (auto st = setDistortion(info.K, f.distortionModel, f.d, topic + ": CameraInfo"); !st)
+  if (auto st = projection::setDistortion(info.K, f.distortionModel, f.d, topic + ": CameraInfo"); !st)
     return Error{st.error()};
   return info;
 }
@@ -427,7 +427,7 @@ Result<cv::Mat> depthOf(const RosImage& image, double depthScale16U, const std::
   if (image.image.type() != CV_16UC1 && image.image.type() != CV_32FC1)
     return makeError(topic + ": encoding " + image.encoding +
                      " is not depth (16UC1 millimetres or 32FC1 metres)");
-  return depthToMetres(image.image, depthScale16U, topic);
+  return sensors::depthToMetres(image.image, depthScale16U, topic);
 }
 
 Result<Frame> rgbdFrame(const RosImage& colour, const RosImage& depth, Intrinsics K,
@@ -440,12 +440,12 @@ Result<Frame> rgbdFrame(const RosImage& colour, const RosImage& depth, Intrinsic
     return makeError(what + ": depth is " + std::to_string(metres->cols) + "x" +
                      std::to_string(metres->rows) + " but colour is " + std::to_string(bgr->cols) +
                      "x" + std::to_string(bgr->rows) + ": sizes must match");
-  if (auto st = fitIntrinsicsToImage(K, bgr->cols, bgr->rows, what); !st) return Error{st.error()};
+  if (auto st = sensors::fitIntrinsicsToImage(K, bgr->cols, bgr->rows, what); !st) return Error{st.error()};
   if (!K.valid()) return makeError(what + ": no valid camera info for this colour/depth pair");
   Frame frame;
   frame.bgr = *bgr;
-  undistortImages(frame.bgr, &*metres, K);
-  frame.xyz = backProjectDepth(*metres, K);
+  projection::undistortImages(frame.bgr, &*metres, K);
+  frame.xyz = projection::backProjectDepth(*metres, K);
   frame.K = K;
   frame.timestampS = colour.header.stampS;
   frame.source = what;
@@ -464,9 +464,9 @@ bool hasField(const pcl::PCLPointCloud2& cloud, const char* name) {
 Result<Frame> cloudFrame(const pcl::PCLPointCloud2& cloud, const Intrinsics* K,
                          const std::string& topic) {
   const bool colour = hasField(cloud, "rgb") || hasField(cloud, "rgba");
-  auto columns = extractCloud(cloud, colour, topic);
+  auto columns = sensors::extractCloud(cloud, colour, topic);
   if (!columns) return Error{columns.error()};
-  if (columns->height > 1) return organizedCloudFrame(*columns, colour, topic);
+  if (columns->height > 1) return sensors::organizedCloudFrame(*columns, colour, topic);
   if (!K || !K->valid())
     return makeError(topic +
                      ": an unorganized cloud (height 1) needs camera info to be "
@@ -478,7 +478,7 @@ Result<Frame> cloudFrame(const pcl::PCLPointCloud2& cloud, const Intrinsics* K,
   Frame frame;
   frame.K = *K;
   frame.bgr = cv::Mat(K->height, K->width, CV_8UC3, cv::Scalar::all(0));
-  if (registerCameraPoints(frame, columns->xyz) == 0)
+  if (projection::registerCameraPoints(frame, columns->xyz) == 0)
     return makeError(topic + ": no point of the cloud lands in the " + std::to_string(K->width) +
                      "x" + std::to_string(K->height) +
                      " image (is the cloud in the camera's optical frame?)");

@@ -14,7 +14,7 @@
 #include <vector>
 #include <sstream>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 using pcl::PCLPointField;
@@ -327,4 +327,4 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
   return blob;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

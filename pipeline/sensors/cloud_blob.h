@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 
 struct CloudColumns {
   std::uint32_t width = 0, height = 0;
@@ -33,4 +33,4 @@ Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t
 Result<pcl::PCLPointCloud2> readPcdBlob(const std::string& path, std::uint64_t maxBytes);
 Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t maxBytes);
 
-}  // namespace gw
+}  // namespace gw::sensors

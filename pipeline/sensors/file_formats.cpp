@@ -9,7 +9,7 @@
 
 #include <filesystem>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 namespace fs = std::filesystem;
@@ -113,4 +113,4 @@ Result<OpenedFrames> KittiFrameFormat::open(const std::vector<std::string>& path
   return in;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

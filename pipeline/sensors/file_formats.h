@@ -4,7 +4,7 @@
 
 #include "sensors/frame_format.h"
 
-namespace gw {
+namespace gw::sensors {
 
 class SceneFileFormat : public FrameFormat {
  public:
@@ -45,4 +45,4 @@ class KittiFrameFormat : public FrameFormat {
                             const FormatOptions& options) const override;
 };
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -5,7 +5,7 @@
 #include <cctype>
 #include <filesystem>
 
-namespace gw {
+namespace gw::sensors {
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -33,4 +33,4 @@ const FrameFormat* FormatRegistry::named(const std::string& name) const {
   return nullptr;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 
 // The streams of a recording the frames are made from ("" = the format's default choice).
 struct TopicChoice {
@@ -81,4 +81,4 @@ class FormatRegistry {
 // The lower-cased extension of a path, with its dot (".pcd").
 std::string lowerExtension(const std::string& path);
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -6,7 +6,7 @@
 
 #include <utility>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 Status checkIndex(int index, int count, const std::string& what) {
@@ -79,4 +79,4 @@ Result<Frame> LidarCameraSource::frame(int index) {
   return f;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 
 class FrameSource {
  public:
@@ -84,4 +84,4 @@ class LidarCameraSource : public FrameSource {
   Eigen::Isometry3d cameraToBase_;
 };
 
-}  // namespace gw
+}  // namespace gw::sensors

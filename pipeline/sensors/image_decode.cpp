@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 Result<cv::Mat> checked(cv::Mat img, const std::string& what) {
@@ -77,4 +77,4 @@ Result<cv::Mat> depthToMetres(const cv::Mat& raw, double depthScale16U, const st
   return depth;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

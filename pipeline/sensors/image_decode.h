@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-namespace gw {
+namespace gw::sensors {
 
 constexpr std::uint64_t kMaxImageBytes = 512ull * 1024 * 1024;
 constexpr int kMaxImageSide = 20000;
@@ -27,4 +27,4 @@ Result<cv::Mat> depthToMetres(const cv::Mat& raw, double depthScale16U, const st
 
 std::string sizeText(const cv::Mat& m);  // "640x480"
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -16,7 +16,7 @@
 #include <sstream>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 constexpr std::uint64_t kMaxIntrinsicsJsonBytes = 1 << 20;
@@ -179,7 +179,7 @@ Result<Intrinsics> loadCameraInfoYaml(const std::string& path) {
     if (!model) return Error{model.error()};
     auto d = yaml.matrix("distortion_coefficients", 1, 0, !model->empty());
     if (!d) return Error{d.error()};
-    if (auto st = setDistortion(K, *model, *d, path + ": key 'distortion_model'/'distortion_coefficients'"); !st)
+    if (auto st = projection::setDistortion(K, *model, *d, path + ": key 'distortion_model'/'distortion_coefficients'"); !st)
       return Error{st.error()};
     if (auto r = yaml.matrix("rectification_matrix", 3, 3, false); !r) return Error{r.error()};
     if (auto p = yaml.matrix("projection_matrix", 3, 4, false); !p) return Error{p.error()};
@@ -206,4 +206,4 @@ Status fitIntrinsicsToImage(Intrinsics& K, int width, int height, const std::str
   return {};
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

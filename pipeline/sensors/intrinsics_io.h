@@ -8,7 +8,7 @@
 
 #include <string>
 
-namespace gw {
+namespace gw::sensors {
 
 // "fx,fy,cx,cy" (spaces allowed). Width and height stay 0: the loader takes them from the image.
 Result<Intrinsics> parseIntrinsics(const std::string& text);
@@ -28,4 +28,4 @@ Result<Intrinsics> loadIntrinsicsFile(const std::string& path);
 // Checks a K against the image size it is used with; fills width/height when they are 0.
 Status fitIntrinsicsToImage(Intrinsics& K, int width, int height, const std::string& imagePath);
 
-}  // namespace gw
+}  // namespace gw::sensors

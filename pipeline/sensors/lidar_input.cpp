@@ -18,7 +18,7 @@
 #include <map>
 #include <sstream>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 constexpr std::uint64_t kMaxScanBytes = 1ull << 30;
@@ -238,9 +238,9 @@ Result<Frame> loadLidarCamera(const std::string& imagePath, const std::string& l
   if (auto st = fitIntrinsicsToImage(frame.K, bgr->cols, bgr->rows, imagePath); !st)
     return Error{st.error()};
   frame.bgr = std::move(*bgr);
-  undistortImages(frame.bgr, nullptr, frame.K);  // a distorted camera: the image made pinhole first
+  projection::undistortImages(frame.bgr, nullptr, frame.K);  // a distorted camera: the image made pinhole first
   const int filled =
-      registerCameraPoints(frame, transformPoints(scan->points, calib.lidarToCamera));
+      projection::registerCameraPoints(frame, projection::transformPoints(scan->points, calib.lidarToCamera));
   if (filled == 0)
     return makeError(lidarPath + ": no LiDAR point lands in " + imagePath + " (wrong calibration " +
                      calib.source + ", or a scan from another frame?)");
@@ -248,4 +248,4 @@ Result<Frame> loadLidarCamera(const std::string& imagePath, const std::string& l
   return frame;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

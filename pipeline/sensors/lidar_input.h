@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 
 struct LidarScan {
   std::vector<Eigen::Vector3f> points;  // scan frame, in file order (index = row in the file)
@@ -52,4 +52,4 @@ Result<LidarCalibration> makeLidarCalibration(const Intrinsics& K,
 Result<Frame> loadLidarCamera(const std::string& imagePath, const std::string& lidarPath,
                               const LidarCalibration& calib);
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 // A point cloud larger than this is corrupt or not a camera frame.
@@ -123,4 +123,4 @@ Result<Frame> organizedCloudFrame(const CloudColumns& cloud, bool colour, const 
   return frame;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -10,7 +10,7 @@
 
 #include <string>
 
-namespace gw {
+namespace gw::sensors {
 
 // Fewer valid points than this cannot pin the intrinsics down reliably.
 constexpr int kMinPointsForIntrinsics = 100;
@@ -34,4 +34,4 @@ Result<Frame> loadOrganizedPcd(const std::string& path);
 // one pixel per point, NaN where a point has no depth, mid grey without colour, K recovered.
 Result<Frame> organizedCloudFrame(const CloudColumns& cloud, bool colour, const std::string& what);
 
-}  // namespace gw
+}  // namespace gw::sensors

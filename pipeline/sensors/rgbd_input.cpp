@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 
-namespace gw {
+namespace gw::sensors {
 
 Result<cv::Mat> loadColorImage(const std::string& path) {
   return decodeImageFile(path, cv::IMREAD_COLOR);
@@ -34,11 +34,11 @@ Result<Frame> loadRgbd(const std::string& rgbPath, const std::string& depthPath,
   if (!K.valid()) return makeError(rgbPath + ": no valid intrinsics given for this RGB-D pair");
   Frame frame;
   frame.bgr = std::move(*bgr);
-  undistortImages(frame.bgr, &*depth, K);  // a distorted camera: images made pinhole first
-  frame.xyz = backProjectDepth(*depth, K);
+  projection::undistortImages(frame.bgr, &*depth, K);  // a distorted camera: images made pinhole first
+  frame.xyz = projection::backProjectDepth(*depth, K);
   frame.K = K;
   frame.source = rgbPath + " + " + depthPath;
   return frame;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

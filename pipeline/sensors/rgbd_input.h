@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace gw {
+namespace gw::sensors {
 
 // Any image OpenCV decodes (PNG, JPEG, ...), as CV_8UC3 BGR.
 Result<cv::Mat> loadColorImage(const std::string& path);
@@ -24,4 +24,4 @@ Result<cv::Mat> loadDepthImage(const std::string& path, double depthScale);
 Result<Frame> loadRgbd(const std::string& rgbPath, const std::string& depthPath, double depthScale,
                        Intrinsics K);
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <set>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 using nlohmann::json;
@@ -335,4 +335,4 @@ std::unique_ptr<FrameSource> makeFrameSource(const SceneDescription& scene) {
   return nullptr;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 
 enum class SceneInputKind { Pcd, Rgbd, LidarCamera };
 
@@ -55,4 +55,4 @@ Result<SceneDescription> loadSceneDescription(const std::string& path);
 // The FrameSource that plays the scene's frames (with their camera-to-base transforms).
 std::unique_ptr<FrameSource> makeFrameSource(const SceneDescription& scene);
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <sstream>
 
-namespace gw {
+namespace gw::sensors {
 namespace {
 
 constexpr std::uint64_t kMaxTrajectoryBytes = 64ull << 20;
@@ -147,4 +147,4 @@ Result<std::vector<Eigen::Isometry3d>> loadTrajectory(const std::string& path,
   return poses;
 }
 
-}  // namespace gw
+}  // namespace gw::sensors

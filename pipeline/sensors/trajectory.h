@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::sensors {
 
 // Poses in file order. Every matrix must be rigid (orthonormal rotation, last row 0 0 0 1).
 Result<std::vector<Eigen::Isometry3d>> loadTrajectoryLog(const std::string& path);
@@ -29,4 +29,4 @@ Result<std::vector<TimedPose>> loadTumTrajectory(const std::string& path);
 Result<std::vector<Eigen::Isometry3d>> loadTrajectory(const std::string& path,
                                                       const std::vector<std::string>& frameFiles);
 
-}  // namespace gw
+}  // namespace gw::sensors

@@ -57,7 +57,7 @@ class DatasetTest : public QObject {
     input.task = kTask;
     input.scene = &scene_;
     input.sceneRef = scene_.path;
-    input.images = {ChatImage{"image/png", image_}};
+    input.images = {models::ChatImage{"image/png", image_}};
     input.imageRef = "TUM_color.png";
     loop::LoopSettings settings;
     auto prompt = loop::templateVlmPrompt("", settings.verifier);

@@ -25,7 +25,7 @@ class FastMatchesReferenceTest : public QObject {
     QFETCH(QString, file);
     QFETCH(QString, weights);
     QFETCH(int, radius);
-    auto frame = loadOrganizedPcd(test::sharedData(file.toStdString()));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData(file.toStdString()));
     QVERIFY2(frame.ok(), frame.error().c_str());
     // A mask over the middle of the image so that H1 is exercised as well.
     const Segmentation s = test::syntheticSegmentation(frame->width(), frame->height(), 1, [](int u, int v) {
@@ -50,9 +50,9 @@ class FastMatchesReferenceTest : public QObject {
   }
 
   void lidar_frame_has_confidence_only_where_scan_points_landed() {
-    auto calib = loadKittiCalib(test::sharedData("kitti/000008/calib.txt"));
+    auto calib = sensors::loadKittiCalib(test::sharedData("kitti/000008/calib.txt"));
     QVERIFY2(calib.ok(), calib.error().c_str());
-    auto frame = loadLidarCamera(test::sharedData("kitti/000008/image_2.png"),
+    auto frame = sensors::loadLidarCamera(test::sharedData("kitti/000008/image_2.png"),
                                  test::sharedData("kitti/000008/velodyne.bin"), *calib);
     QVERIFY2(frame.ok(), frame.error().c_str());
     const Segmentation s = test::syntheticSegmentation(frame->width(), frame->height(), 0, [](int, int) { return 0; });
@@ -75,11 +75,11 @@ class FastMatchesReferenceTest : public QObject {
   // A stream computes every frame into one map: the result equals a fresh map's, whatever the map
   // held before (another frame, another kind of frame), and a map handed on is never overwritten.
   void a_reused_map_equals_a_fresh_one() {
-    auto mug = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    auto mug = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(mug.ok(), mug.error().c_str());
-    auto calib = loadKittiCalib(test::sharedData("kitti/000008/calib.txt"));
+    auto calib = sensors::loadKittiCalib(test::sharedData("kitti/000008/calib.txt"));
     QVERIFY2(calib.ok(), calib.error().c_str());
-    auto scan = loadLidarCamera(test::sharedData("kitti/000008/image_2.png"),
+    auto scan = sensors::loadLidarCamera(test::sharedData("kitti/000008/image_2.png"),
                                 test::sharedData("kitti/000008/velodyne.bin"), *calib);
     QVERIFY2(scan.ok(), scan.error().c_str());
     const auto noMask = [](const Frame& f) {

@@ -39,7 +39,7 @@ class LiveInputTest : public QObject {
   void frames_are_handed_over_unless_held_and_only_the_newest_after_a_hold() {
     test::RosbridgeTestServer server;
     QVERIFY(server.listen());
-    auto blob = readPcdBlob(std::string(GW_DATA_DIR) + "/pcd/table_scene_mug_stereo_textured.pcd", 1ull << 30);
+    auto blob = sensors::readPcdBlob(std::string(GW_DATA_DIR) + "/pcd/table_scene_mug_stereo_textured.pcd", 1ull << 30);
     QVERIFY2(blob.ok(), blob.error().c_str());
 
     bool holding = false;

@@ -14,7 +14,7 @@ using namespace gw;
 namespace {
 
 std::shared_ptr<document::SceneState> mugScene() {
-  auto frame = loadOrganizedPcd(GW_DATA_DIR "/pcd/table_scene_mug_stereo_textured.pcd");
+  auto frame = sensors::loadOrganizedPcd(GW_DATA_DIR "/pcd/table_scene_mug_stereo_textured.pcd");
   if (!frame) return nullptr;
   TabletopSegmenter segmenter;
   auto perceived = runPerception(std::move(*frame), {}, segmenter, PerceptionOptions{});
@@ -23,7 +23,7 @@ std::shared_ptr<document::SceneState> mugScene() {
   return state ? *state : nullptr;
 }
 
-cv::Mat decoded(const ChatImage& image) {
+cv::Mat decoded(const models::ChatImage& image) {
   const std::vector<uchar> bytes(image.bytes.begin(), image.bytes.end());
   return cv::imdecode(bytes, cv::IMREAD_COLOR);
 }
@@ -81,7 +81,7 @@ class PromptImageTest : public QObject {
     QVERIFY(jpeg.ok());
     QCOMPARE(jpeg->mimeType, std::string("image/jpeg"));
     QCOMPARE(decoded(*jpeg).size(), bgr.size());
-    ChatImage broken;
+    models::ChatImage broken;
     broken.mimeType = "image/png";
     broken.bytes = "not an image";
     QVERIFY(!document::convertChatImage(broken, document::ImageFormat::Jpeg).ok());

@@ -114,7 +114,7 @@ void ViewLogicTest::the_cloud_is_sampled_to_its_bound_in_the_base_frame() {
 void ViewLogicTest::the_dialogue_log_follows_loop_events() {
   using T = loop::LoopEventType;
   document::DialogueLog log;
-  log.setImages({ChatImage{"image/png", "png bytes"}});
+  log.setImages({models::ChatImage{"image/png", "png bytes"}});
   QCOMPARE(log.apply(loopEvent(T::Started, 0, {{"task", "t"}})), -1);
   QVERIFY(log.running());
   QCOMPARE(log.apply(loopEvent(T::IterationStarted, 1, {{"prompt", "the prompt"}, {"system", "sys"}})), 0);

@@ -51,7 +51,7 @@ class LoopFixture {
     collaborators.listener = [this](const LoopEvent& e) { events.push_back(e); };
     collaborators.recorder = &recorder;
   }
-  Result<LoopOutcome> run(ModelBackend& vlm, ModelBackend* slm = nullptr) {
+  Result<LoopOutcome> run(models::ModelBackend& vlm, models::ModelBackend* slm = nullptr) {
     collaborators.vlm = &vlm;
     collaborators.slm = slm;
     return runSupervisionLoop(input, settings, collaborators);
@@ -347,7 +347,7 @@ class LoopTest : public QObject {
 
   void a_cancel_ends_the_loop_before_the_next_call() {
     LoopFixture f;
-    CancelFlag cancel{true};
+    models::CancelFlag cancel{true};
     f.collaborators.cancel = &cancel;
     ScriptedBackend vlm({vlmAnswer(kGood)});
     auto out = f.run(vlm);

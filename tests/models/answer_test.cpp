@@ -47,7 +47,7 @@ void AnswerTest::finds_the_json_object_data() {
 
 void AnswerTest::finds_the_json_object() {
   QFETCH(QString, raw);
-  auto parsed = gw::extractJsonObject(raw.toStdString());
+  auto parsed = gw::models::extractJsonObject(raw.toStdString());
   QVERIFY2(parsed.ok(), parsed.error().c_str());
   QCOMPARE(parsed->value("a", 0), 1);
 }
@@ -67,7 +67,7 @@ void AnswerTest::refuses_replies_without_a_usable_object_data() {
 void AnswerTest::refuses_replies_without_a_usable_object() {
   QFETCH(QString, raw);
   QFETCH(QString, reason);
-  auto parsed = gw::extractJsonObject(raw.toStdString());
+  auto parsed = gw::models::extractJsonObject(raw.toStdString());
   QVERIFY(!parsed.ok());
   QVERIFY2(parsed.error().find(reason.toStdString()) != std::string::npos, parsed.error().c_str());
 }
@@ -89,7 +89,7 @@ void AnswerTest::maps_supervisor_spelling_variants_onto_the_schema_data() {
 void AnswerTest::maps_supervisor_spelling_variants_onto_the_schema() {
   QFETCH(QString, raw);
   QFETCH(double, confidence);
-  const auto check = gw::interpretAnswer(raw.toStdString(), schemaFile("supervisor.schema.json"), "the SLM");
+  const auto check = gw::models::interpretAnswer(raw.toStdString(), schemaFile("supervisor.schema.json"), "the SLM");
   QVERIFY2(check.error.empty(), check.error.c_str());
   QCOMPARE(check.parsed["PromptForVLM"].get<std::string>(), std::string("p"));
   QCOMPARE(check.parsed["Confidence"].get<double>(), confidence);
@@ -101,7 +101,7 @@ void AnswerTest::maps_plan_variants_but_keeps_action_text_as_written() {
  "steps": [{"id": 1, "action": "moveTo(0.4, 0.1, 0.15)"}, {"step_id": "2", "action": "grasp('mug')"}],
  "issues": [], "complete": true}
 ```)RAW";
-  const auto check = gw::interpretAnswer(raw, schemaFile("vlm_iterative.schema.json"), "the VLM");
+  const auto check = gw::models::interpretAnswer(raw, schemaFile("vlm_iterative.schema.json"), "the VLM");
   QVERIFY2(check.error.empty(), check.error.c_str());
   QCOMPARE(check.parsed["task_steps"][0]["action"].get<std::string>(), std::string("moveTo(0.4, 0.1, 0.15)"));
   QCOMPARE(check.parsed["task_steps"][1]["step_id"].get<int>(), 2);
@@ -111,11 +111,11 @@ void AnswerTest::maps_plan_variants_but_keeps_action_text_as_written() {
 
 void AnswerTest::classes_an_unparsable_answer_and_a_schema_violation() {
   const json schema = schemaFile("vlm_direct.schema.json");
-  const auto prose = gw::interpretAnswer("I would move the mug.", schema, "the model 'x'");
+  const auto prose = gw::models::interpretAnswer("I would move the mug.", schema, "the model 'x'");
   QVERIFY(prose.parsed.is_null());
   QVERIFY2(prose.error.rfind("unparsable answer: the model 'x'", 0) == 0, prose.error.c_str());
   QVERIFY(prose.error.find("I would move the mug.") != std::string::npos);
-  const auto wrong = gw::interpretAnswer(R"({"scene_description":{"objects":[]},"task_steps":[{"step_id":1,"action":7}]})",
+  const auto wrong = gw::models::interpretAnswer(R"({"scene_description":{"objects":[]},"task_steps":[{"step_id":1,"action":7}]})",
                                          schema, "the model 'x'");
   QVERIFY(!wrong.parsed.is_null());
   QVERIFY2(wrong.error.rfind("schema violation:", 0) == 0, wrong.error.c_str());
@@ -123,20 +123,20 @@ void AnswerTest::classes_an_unparsable_answer_and_a_schema_violation() {
 }
 
 void AnswerTest::accepts_free_text_when_no_schema_is_asked() {
-  const auto check = gw::interpretAnswer("just words", nullptr, "m");
+  const auto check = gw::models::interpretAnswer("just words", nullptr, "m");
   QVERIFY(check.error.empty());
   QVERIFY(check.parsed.is_null());
-  const auto withJson = gw::interpretAnswer("x {\"k\": true} y", nullptr, "m");
+  const auto withJson = gw::models::interpretAnswer("x {\"k\": true} y", nullptr, "m");
   QVERIFY(withJson.parsed["k"].get<bool>());
 }
 
 void AnswerTest::excerpts_are_single_line_and_bounded() {
-  const std::string e = gw::excerpt("line one\nline\ttwo\x01 and a long tail " + std::string(500, 'x'), 40);
+  const std::string e = gw::models::excerpt("line one\nline\ttwo\x01 and a long tail " + std::string(500, 'x'), 40);
   QVERIFY(e.find('\n') == std::string::npos);
   QVERIFY(e.find('\x01') == std::string::npos);
   QVERIFY(e.size() <= 43);
   QVERIFY(e.size() >= 3 && e.compare(e.size() - 3, 3, "...") == 0);
-  QVERIFY(gw::excerpt("\xC3\xA9\xC3\xA9\xC3\xA9", 3).find("\xC3...") == std::string::npos);
+  QVERIFY(gw::models::excerpt("\xC3\xA9\xC3\xA9\xC3\xA9", 3).find("\xC3...") == std::string::npos);
 }
 
 QTEST_GUILESS_MAIN(AnswerTest)

@@ -125,7 +125,7 @@ void HttpFaultMatrixTest::each_fault_is_handled_as_its_row_says() {
   QFETCH(double, firstWaitS);
   ScriptedServer server;
   for (auto& r : script(fault)) server.push(r);
-  gw::OpenAiOptions o;
+  gw::models::OpenAiOptions o;
   o.baseUrl = (fault == Fault::ConnectRefused ? "http://127.0.0.1:" + std::to_string(closedPort()) : server.baseUrl()) + "/v1";
   o.model = "test-vlm";
   o.apiKey = "sk-fault-matrix-key";
@@ -133,11 +133,11 @@ void HttpFaultMatrixTest::each_fault_is_handled_as_its_row_says() {
   o.http.totalTimeoutS = 1.5;
   o.http.connectTimeoutS = 1;
   std::vector<double> waits;
-  o.http.sleep = [&](double s, const gw::CancelFlag*) {
+  o.http.sleep = [&](double s, const gw::models::CancelFlag*) {
     waits.push_back(s);
     return true;
   };
-  gw::OpenAiBackend backend(o);
+  gw::models::OpenAiBackend backend(o);
   const auto reply = backend.chat(gw::test::planRequest());
   if (recovers) {
     QVERIFY2(reply.ok(), reply.ok() ? "" : reply.error().c_str());

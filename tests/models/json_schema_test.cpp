@@ -65,14 +65,14 @@ void JsonSchemaTest::keyword_accepts_or_refuses() {
   QFETCH(QString, schema);
   QFETCH(QString, value);
   QFETCH(bool, valid);
-  auto s = gw::JsonSchema::fromJson(json::parse(schema.toStdString()), "test");
+  auto s = gw::models::JsonSchema::fromJson(json::parse(schema.toStdString()), "test");
   QVERIFY2(s.ok(), s.error().c_str());
   const auto problems = s->validate(json::parse(value.toStdString()));
   QVERIFY2(problems.empty() == valid, problems.empty() ? "accepted" : problems.front().c_str());
 }
 
 void JsonSchemaTest::problems_name_the_path_of_the_bad_value() {
-  auto s = gw::JsonSchema::fromJson(json::parse(R"({"type":"object","properties":{"task_steps":{"type":"array",
+  auto s = gw::models::JsonSchema::fromJson(json::parse(R"({"type":"object","properties":{"task_steps":{"type":"array",
       "items":{"type":"object","properties":{"action":{"type":"string"}}}}}})"), "plan");
   const auto problems = s->validate(json::parse(R"({"task_steps":[{"action":"a"},{"action":"b"},{"action":3}]})"));
   QCOMPARE(problems.size(), std::size_t(1));
@@ -80,27 +80,27 @@ void JsonSchemaTest::problems_name_the_path_of_the_bad_value() {
 }
 
 void JsonSchemaTest::refs_resolve_through_defs_and_cycles_stay_bounded() {
-  auto s = gw::JsonSchema::fromJson(json::parse(R"({"$ref":"#/$defs/Node","$defs":{"Node":{"type":"object",
+  auto s = gw::models::JsonSchema::fromJson(json::parse(R"({"$ref":"#/$defs/Node","$defs":{"Node":{"type":"object",
       "properties":{"next":{"$ref":"#/$defs/Node"},"v":{"type":"integer"}}}}})"), "list");
   QVERIFY(s->accepts(json::parse(R"({"v":1,"next":{"v":2,"next":{"v":3}}})")));
   QVERIFY(!s->accepts(json::parse(R"({"v":1,"next":{"v":"two"}})")));
-  auto loop = gw::JsonSchema::fromJson(json::parse(R"({"$ref":"#/$defs/A","$defs":{"A":{"$ref":"#/$defs/A"}}})"), "loop");
+  auto loop = gw::models::JsonSchema::fromJson(json::parse(R"({"$ref":"#/$defs/A","$defs":{"A":{"$ref":"#/$defs/A"}}})"), "loop");
   const auto problems = loop->validate(1);
   QVERIFY(!problems.empty());
   QVERIFY(problems[0].find("nested deeper") != std::string::npos);
-  auto dangling = gw::JsonSchema::fromJson(json::parse(R"({"$ref":"#/$defs/Missing"})"), "dangling");
+  auto dangling = gw::models::JsonSchema::fromJson(json::parse(R"({"$ref":"#/$defs/Missing"})"), "dangling");
   QVERIFY(dangling->validate(1).at(0).find("unresolved reference") != std::string::npos);
 }
 
 void JsonSchemaTest::one_of_refuses_a_value_matching_two_forms() {
-  auto s = gw::JsonSchema::fromJson(json::parse(R"({"oneOf":[{"type":"number"},{"type":"integer"}]})"), "t");
+  auto s = gw::models::JsonSchema::fromJson(json::parse(R"({"oneOf":[{"type":"number"},{"type":"integer"}]})"), "t");
   const auto problems = s->validate(3);
   QCOMPARE(problems.size(), std::size_t(1));
   QVERIFY(problems[0].find("exactly one") != std::string::npos);
 }
 
 void JsonSchemaTest::none_of_any_of_reports_the_closest_form() {
-  auto s = gw::JsonSchema::fromJson(json::parse(R"({"properties":{"content":{"anyOf":[{"type":"string"},
+  auto s = gw::models::JsonSchema::fromJson(json::parse(R"({"properties":{"content":{"anyOf":[{"type":"string"},
       {"type":"array","items":{"type":"object","properties":{"type":{"enum":["text","image_url"]}}}}]}}})"), "t");
   const auto problems = s->validate(json::parse(R"({"content":[{"type":"img"}]})"));
   QCOMPARE(problems.size(), std::size_t(1));
@@ -110,7 +110,7 @@ void JsonSchemaTest::none_of_any_of_reports_the_closest_form() {
 void JsonSchemaTest::server_copy_drops_extension_keys() {
   const json schema = json::parse(R"({"$schema":"x","type":"object","x-aliases":["a"],
       "properties":{"a":{"type":"string","x-aliases":["b"]}}})");
-  const json sent = gw::schemaForServer(schema);
+  const json sent = gw::models::schemaForServer(schema);
   QVERIFY(!sent.contains("x-aliases"));
   QVERIFY(!sent.contains("$schema"));
   QVERIFY(!sent["properties"]["a"].contains("x-aliases"));
@@ -118,14 +118,14 @@ void JsonSchemaTest::server_copy_drops_extension_keys() {
 }
 
 void JsonSchemaTest::a_schema_that_is_not_an_object_is_refused() {
-  QVERIFY(!gw::JsonSchema::fromJson(json::array(), "list").ok());
-  const auto missing = gw::JsonSchema::load(std::string(GW_TEST_TMP) + "/no-such.schema.json");
+  QVERIFY(!gw::models::JsonSchema::fromJson(json::array(), "list").ok());
+  const auto missing = gw::models::JsonSchema::load(std::string(GW_TEST_TMP) + "/no-such.schema.json");
   QVERIFY(!missing.ok());
   QVERIFY(missing.error().find("no such file") != std::string::npos);
 }
 
 void JsonSchemaTest::problems_stop_at_the_limit() {
-  auto s = gw::JsonSchema::fromJson(json::parse(R"({"type":"array","items":{"type":"string"}})"), "t");
+  auto s = gw::models::JsonSchema::fromJson(json::parse(R"({"type":"array","items":{"type":"string"}})"), "t");
   json many = json::array();
   for (int i = 0; i < 1000; ++i) many.push_back(i);
   QCOMPARE(s->validate(many, 5).size(), std::size_t(5));

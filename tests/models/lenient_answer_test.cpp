@@ -62,7 +62,7 @@ void LenientAnswerTest::answers_in_the_shapes_models_write_are_read() {
   QFETCH(int, expectedFlag);
   const json plan = planWith(json::parse(flag.toStdString()), json::parse(stepId.toStdString()),
                              json::parse(position.toStdString()), "move_to([0.45, 0.10, 0.30])");
-  const auto check = gw::interpretAnswer(plan.dump(), gw::test::promptSchema("vlm_direct.schema.json"), "test");
+  const auto check = gw::models::interpretAnswer(plan.dump(), gw::test::promptSchema("vlm_direct.schema.json"), "test");
   QVERIFY2(check.error.empty(), check.error.c_str());
   QCOMPARE(check.parsed["flag"].get<int>(), expectedFlag);
   QVERIFY(check.parsed["task_steps"][0]["step_id"].is_number_integer());
@@ -89,7 +89,7 @@ void LenientAnswerTest::action_texts_and_unknown_flag_words_stay_strict() {
   QFETCH(QString, expected);
   const json plan = planWith(json::parse(flag.toStdString()), 1, json::array({0.4, 0.1, 0.3}),
                              json::parse(action.toStdString()));
-  const auto check = gw::interpretAnswer(plan.dump(), gw::test::promptSchema("vlm_direct.schema.json"), "test");
+  const auto check = gw::models::interpretAnswer(plan.dump(), gw::test::promptSchema("vlm_direct.schema.json"), "test");
   QVERIFY2(check.error.rfind("schema violation:", 0) == 0, check.error.c_str());
   QVERIFY2(QString::fromStdString(check.error).contains(expected), check.error.c_str());
   // An action that was a string is passed on exactly as written.

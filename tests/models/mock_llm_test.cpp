@@ -56,8 +56,8 @@ json rules() {
   return {{"streaming", {{"chunkSize", 7}, {"chunkIntervalMs", 1}}}, {"rules", list}};
 }
 
-gw::ChatRequest tagged(const std::string& tag) {
-  gw::ChatRequest r = gw::test::planRequest();
+gw::models::ChatRequest tagged(const std::string& tag) {
+  gw::models::ChatRequest r = gw::test::planRequest();
   r.user += "\n" + tag;
   return r;
 }
@@ -78,15 +78,15 @@ class MockLlmTest : public QObject {
   void keeps_the_key_out_of_the_answer_the_peer_echoes();
 
  private:
-  gw::OpenAiBackend backend(bool stream = false) const {
-    gw::OpenAiOptions o;
+  gw::models::OpenAiBackend backend(bool stream = false) const {
+    gw::models::OpenAiOptions o;
     o.baseUrl = mock_ ? mock_->baseUrl() : "";
     o.model = "mock-vlm";
     o.apiKey = kKey;
     o.stream = stream;
     o.http.totalTimeoutS = 20;
-    o.http.sleep = [](double, const gw::CancelFlag*) { return true; };
-    return gw::OpenAiBackend(o);
+    o.http.sleep = [](double, const gw::models::CancelFlag*) { return true; };
+    return gw::models::OpenAiBackend(o);
   }
   std::unique_ptr<gw::test::MockLlm> mock_;
   std::string missing_;
@@ -133,7 +133,7 @@ void MockLlmTest::streams_the_answer_in_small_chunks() {
   GW_REQUIRE_PEER(missing_);
   int pieces = 0;
   std::string text;
-  gw::OpenAiOptions o;
+  gw::models::OpenAiOptions o;
   o.baseUrl = mock_->baseUrl();
   o.model = "mock-vlm";
   o.stream = true;
@@ -141,7 +141,7 @@ void MockLlmTest::streams_the_answer_in_small_chunks() {
     ++pieces;
     text += piece;
   };
-  gw::OpenAiBackend withCallback(o);
+  gw::models::OpenAiBackend withCallback(o);
   auto reply = withCallback.chat(tagged("case:plan"));
   QVERIFY2(reply.ok(), reply.error().c_str());
   QVERIFY2(reply->answerValid(), reply->answerError.c_str());
@@ -170,7 +170,7 @@ void MockLlmTest::reports_an_injected_401_plain_and_streamed() {
 
 void MockLlmTest::keeps_the_key_out_of_the_answer_the_peer_echoes() {
   GW_REQUIRE_PEER(missing_);
-  gw::ChatRequest request = tagged("case:echo-key");
+  gw::models::ChatRequest request = tagged("case:echo-key");
   request.responseSchema = nullptr;
   auto reply = backend().chat(request);
   QVERIFY2(reply.ok(), reply.error().c_str());

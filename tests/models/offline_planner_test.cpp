@@ -103,7 +103,7 @@ void OfflinePlannerTest::plans_the_four_headphone_tasks_data() {
 void OfflinePlannerTest::plans_the_four_headphone_tasks() {
   QFETCH(QString, task);
   QFETCH(QString, expected);
-  auto plan = gw::planOffline(headphoneContext(task.toStdString()));
+  auto plan = gw::models::planOffline(headphoneContext(task.toStdString()));
   QVERIFY2(plan.ok(), plan.error().c_str());
   QVERIFY2((*plan)["issues"].empty(), (*plan)["issues"].dump().c_str());
   QCOMPARE(QString::fromStdString(actions(*plan)), expected);
@@ -153,7 +153,7 @@ void OfflinePlannerTest::plans_each_task_pattern_data() {
 void OfflinePlannerTest::plans_each_task_pattern() {
   QFETCH(QString, task);
   QFETCH(QString, expected);
-  auto plan = gw::planOffline(tabletopContext(task.toStdString()));
+  auto plan = gw::models::planOffline(tabletopContext(task.toStdString()));
   QVERIFY2(plan.ok(), plan.error().c_str());
   QCOMPARE(QString::fromStdString(actions(*plan)), expected);
   QVERIFY2((*plan)["issues"].empty(), (*plan)["issues"].dump().c_str());
@@ -178,7 +178,7 @@ void OfflinePlannerTest::refuses_what_it_cannot_do_safely() {
   QFETCH(QString, task);
   QFETCH(QString, issue);
   QFETCH(int, steps);
-  auto plan = gw::planOffline(tabletopContext(task.toStdString()));
+  auto plan = gw::models::planOffline(tabletopContext(task.toStdString()));
   QVERIFY2(plan.ok(), plan.error().c_str());
   QCOMPARE((*plan)["flag"].get<int>(), 0);
   QCOMPARE(static_cast<int>((*plan)["task_steps"].size()), steps);
@@ -187,21 +187,21 @@ void OfflinePlannerTest::refuses_what_it_cannot_do_safely() {
 
 void OfflinePlannerTest::answers_satisfy_both_vlm_schemas() {
   for (const char* file : {"vlm_direct.schema.json", "vlm_iterative.schema.json"}) {
-    auto schema = gw::JsonSchema::fromJson(gw::test::promptSchema(file), file);
+    auto schema = gw::models::JsonSchema::fromJson(gw::test::promptSchema(file), file);
     for (const char* task : {"put the mug on the plate", "pick up the banana", "hang the mug on the hook"}) {
-      auto plan = gw::planOffline(tabletopContext(task));
+      auto plan = gw::models::planOffline(tabletopContext(task));
       const auto problems = schema->validate(*plan);
       QVERIFY2(problems.empty(), (std::string(file) + ": " + (problems.empty() ? "" : problems[0])).c_str());
     }
   }
-  auto plan = gw::planOffline(tabletopContext("pick up the mug"));
+  auto plan = gw::models::planOffline(tabletopContext("pick up the mug"));
   QCOMPARE((*plan)["scene_description"]["objects"].size(), std::size_t(4));
   QCOMPARE((*plan)["scene_description"]["objects"][2]["position"], json({0.6, 0.0, 0.08}));
 }
 
 void OfflinePlannerTest::answers_through_the_backend_interface_without_claiming_to_be_a_model() {
-  gw::OfflinePlanner planner;
-  gw::ChatRequest request;
+  gw::models::OfflinePlanner planner;
+  gw::models::ChatRequest request;
   request.context = tabletopContext("put the mug on the plate");
   request.responseSchema = gw::test::promptSchema("vlm_direct.schema.json");
   auto reply = planner.chat(request);
@@ -217,43 +217,43 @@ void OfflinePlannerTest::answers_through_the_backend_interface_without_claiming_
 }
 
 void OfflinePlannerTest::refuses_to_supervise_and_needs_a_context() {
-  gw::OfflinePlanner planner;
-  gw::ChatRequest supervise;
+  gw::models::OfflinePlanner planner;
+  gw::models::ChatRequest supervise;
   supervise.context = {{"kind", "supervisor"}, {"task", "x"}};
   auto refused = planner.chat(supervise);
   QVERIFY(!refused.ok());
   QVERIFY(refused.error().find("cannot supervise") != std::string::npos);
-  auto empty = planner.chat(gw::ChatRequest{});
+  auto empty = planner.chat(gw::models::ChatRequest{});
   QVERIFY(!empty.ok());
   QVERIFY(empty.error().find("request context") != std::string::npos);
   json badObject = tabletopContext("pick up the mug");
   badObject["objects"][0].erase("position");
-  QVERIFY(!gw::planOffline(badObject).ok());
-  gw::CancelFlag cancel{true};
-  gw::ChatRequest request;
+  QVERIFY(!gw::models::planOffline(badObject).ok());
+  gw::models::CancelFlag cancel{true};
+  gw::models::ChatRequest request;
   request.context = tabletopContext("pick up the mug");
   QVERIFY(planner.chat(request, &cancel).error().find("cancelled") != std::string::npos);
 }
 
 void OfflinePlannerTest::reads_clauses_objects_and_numbers_from_task_text() {
   const std::vector<std::string> names{"red cup", "cup", "table_mat"};
-  auto parsed = gw::parseTask("First pick up the red cup and place it on the table mat. Then move the cup to x=0.2, y=0.1, z=0.3",
+  auto parsed = gw::models::parseTask("First pick up the red cup and place it on the table mat. Then move the cup to x=0.2, y=0.1, z=0.3",
                               names, {7, 8, 9});
   QVERIFY2(parsed.problems.empty(), parsed.problems.empty() ? "" : parsed.problems[0].c_str());
   QCOMPARE(parsed.intents.size(), std::size_t(3));
-  QCOMPARE(parsed.intents[0].kind, gw::IntentKind::Pick);
+  QCOMPARE(parsed.intents[0].kind, gw::models::IntentKind::Pick);
   QCOMPARE(parsed.intents[0].object, 0);
-  QCOMPARE(parsed.intents[1].kind, gw::IntentKind::PutOn);
+  QCOMPARE(parsed.intents[1].kind, gw::models::IntentKind::PutOn);
   QCOMPARE(parsed.intents[1].object, 0);
   QCOMPARE(parsed.intents[1].target, 2);
-  QCOMPARE(parsed.intents[2].kind, gw::IntentKind::PlaceAt);
+  QCOMPARE(parsed.intents[2].kind, gw::models::IntentKind::PlaceAt);
   QCOMPARE(parsed.intents[2].object, 1);
   QVERIFY(parsed.intents[2].point.isApprox(Eigen::Vector3d(0.2, 0.1, 0.3)));
   // A minus sign before a number is a sign, not a hyphen.
-  const auto negative = gw::parseTask("place the red cup at [0.4, -0.2, 0.1]", names);
+  const auto negative = gw::models::parseTask("place the red cup at [0.4, -0.2, 0.1]", names);
   QCOMPARE(negative.intents.size(), std::size_t(1));
   QVERIFY(negative.intents[0].point.isApprox(Eigen::Vector3d(0.4, -0.2, 0.1)));
-  const auto huge = gw::parseTask(std::string(10000, 'a'), names);
+  const auto huge = gw::models::parseTask(std::string(10000, 'a'), names);
   QVERIFY(huge.intents.empty());
   QVERIFY(!huge.problems.empty());
 }

@@ -17,12 +17,12 @@ using nlohmann::json;
 
 namespace {
 
-gw::OllamaOptions optionsFor(const ScriptedServer& server) {
-  gw::OllamaOptions o;
+gw::models::OllamaOptions optionsFor(const ScriptedServer& server) {
+  gw::models::OllamaOptions o;
   o.baseUrl = server.baseUrl();
   o.model = "llava:13b";
   o.http.totalTimeoutS = 5;
-  o.http.sleep = [](double, const gw::CancelFlag*) { return true; };
+  o.http.sleep = [](double, const gw::models::CancelFlag*) { return true; };
   return o;
 }
 
@@ -53,7 +53,7 @@ class OllamaBackendTest : public QObject {
 void OllamaBackendTest::sends_images_as_raw_base64_and_the_schema_as_format() {
   ScriptedServer server;
   server.push(jsonReply(200, ollamaChat(gw::test::validPlanJson())));
-  gw::OllamaBackend backend(optionsFor(server));
+  gw::models::OllamaBackend backend(optionsFor(server));
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY2(reply.ok(), reply.error().c_str());
   const auto req = server.requests().at(0);
@@ -73,7 +73,7 @@ void OllamaBackendTest::sends_images_as_raw_base64_and_the_schema_as_format() {
 void OllamaBackendTest::parses_a_plain_reply_with_token_counts() {
   ScriptedServer server;
   server.push(jsonReply(200, ollamaChat("```json\n" + gw::test::validPlanJson() + "\n```", 640, 88)));
-  gw::OllamaBackend backend(optionsFor(server));
+  gw::models::OllamaBackend backend(optionsFor(server));
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY2(reply.ok(), reply.error().c_str());
   QVERIFY2(reply->answerValid(), reply->answerError.c_str());
@@ -91,7 +91,7 @@ void OllamaBackendTest::streams_lines_split_at_every_byte_boundary() {
   for (std::size_t cut = 1; cut < stream.size(); ++cut) server.push(ndjson(stream, {cut}));
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OllamaBackend backend(options);
+  gw::models::OllamaBackend backend(options);
   for (std::size_t cut = 1; cut < stream.size(); ++cut) {
     auto reply = backend.chat(gw::test::planRequest());
     QVERIFY2(reply.ok(), (std::to_string(cut) + ": " + reply.error()).c_str());
@@ -104,7 +104,7 @@ void OllamaBackendTest::streams_lines_split_at_every_byte_boundary() {
 void OllamaBackendTest::reports_a_missing_model() {
   ScriptedServer server;
   server.push(jsonReply(404, R"({"error":"model \"llava:13b\" not found, try pulling it first"})"));
-  gw::OllamaBackend backend(optionsFor(server));
+  gw::models::OllamaBackend backend(optionsFor(server));
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY(!reply.ok());
   QVERIFY2(reply.error().find("HTTP 404") != std::string::npos, reply.error().c_str());
@@ -116,7 +116,7 @@ void OllamaBackendTest::reports_an_error_line_in_the_stream() {
   server.push(ndjson(R"({"message":{"content":"{"},"done":false})" "\n" R"({"error":"out of memory"})" "\n"));
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OllamaBackend backend(options);
+  gw::models::OllamaBackend backend(options);
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY(!reply.ok());
   QVERIFY2(reply.error().find("out of memory") != std::string::npos, reply.error().c_str());
@@ -127,7 +127,7 @@ void OllamaBackendTest::reports_a_stream_without_its_final_line() {
   server.push(ndjson(R"({"message":{"content":"{\"scene"},"done":false})" "\n"));
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OllamaBackend backend(options);
+  gw::models::OllamaBackend backend(options);
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY(!reply.ok());
   QVERIFY2(reply.error().find("ended before the answer was complete") != std::string::npos, reply.error().c_str());
@@ -138,7 +138,7 @@ void OllamaBackendTest::without_schema_format_asks_for_json_and_states_the_schem
   server.push(jsonReply(200, ollamaChat(gw::test::validPlanJson())));
   auto options = optionsFor(server);
   options.schemaFormat = false;
-  gw::OllamaBackend backend(options);
+  gw::models::OllamaBackend backend(options);
   QVERIFY(backend.chat(gw::test::planRequest()).ok());
   const json body = json::parse(server.requests().at(0).body);
   QCOMPARE(body["format"].get<std::string>(), std::string("json"));
@@ -147,11 +147,11 @@ void OllamaBackendTest::without_schema_format_asks_for_json_and_states_the_schem
 
 void OllamaBackendTest::takes_the_host_from_ollama_host() {
   qputenv("OLLAMA_HOST", "0.0.0.0:11500");
-  QCOMPARE(gw::withOllamaEnvironment({}).baseUrl, std::string("http://127.0.0.1:11500"));
+  QCOMPARE(gw::models::withOllamaEnvironment({}).baseUrl, std::string("http://127.0.0.1:11500"));
   qputenv("OLLAMA_HOST", "https://ollama.example:443");
-  QCOMPARE(gw::withOllamaEnvironment({}).baseUrl, std::string("https://ollama.example:443"));
+  QCOMPARE(gw::models::withOllamaEnvironment({}).baseUrl, std::string("https://ollama.example:443"));
   qunsetenv("OLLAMA_HOST");
-  QCOMPARE(gw::withOllamaEnvironment({}).baseUrl, std::string("http://127.0.0.1:11434"));
+  QCOMPARE(gw::models::withOllamaEnvironment({}).baseUrl, std::string("http://127.0.0.1:11434"));
 }
 
 QTEST_GUILESS_MAIN(OllamaBackendTest)

@@ -20,12 +20,12 @@ using nlohmann::json;
 
 namespace {
 
-gw::OpenAiOptions optionsFor(const ScriptedServer& server) {
-  gw::OpenAiOptions o;
+gw::models::OpenAiOptions optionsFor(const ScriptedServer& server) {
+  gw::models::OpenAiOptions o;
   o.baseUrl = server.baseUrl() + "/v1";
   o.model = "test-vlm";
   o.http.totalTimeoutS = 5;
-  o.http.sleep = [](double, const gw::CancelFlag*) { return true; };
+  o.http.sleep = [](double, const gw::models::CancelFlag*) { return true; };
   return o;
 }
 
@@ -69,7 +69,7 @@ void OpenAiBackendTest::parses_the_answer_however_it_is_wrapped() {
   QFETCH(QString, content);
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(content.toStdString(), 321, 54)));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY2(reply.ok(), reply.error().c_str());
   QVERIFY2(reply->answerValid(), reply->answerError.c_str());
@@ -99,7 +99,7 @@ void OpenAiBackendTest::keeps_raw_and_classes_an_invalid_answer() {
   QFETCH(QString, error);
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(content.toStdString())));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY2(reply.ok(), reply.error().c_str());
   QVERIFY(!reply->answerValid());
@@ -110,7 +110,7 @@ void OpenAiBackendTest::keeps_raw_and_classes_an_invalid_answer() {
 void OpenAiBackendTest::sends_the_image_as_a_data_url_and_the_schema_as_response_format() {
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   QVERIFY(backend.chat(gw::test::planRequest()).ok());
   const json body = sentBody(server);
   QCOMPARE(server.requests().at(0).path, std::string("/v1/chat/completions"));
@@ -134,11 +134,11 @@ void OpenAiBackendTest::falls_back_to_a_json_instruction_when_the_server_refuses
   server.push(jsonReply(400, R"({"error":{"message":"response_format json_schema is not supported by this model"}})"));
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   auto reply = backend.chat(gw::test::planRequest());
   QVERIFY2(reply.ok(), reply.error().c_str());
   QVERIFY(reply->answerValid());
-  QCOMPARE(backend.structuredMode(), gw::StructuredOutput::Instruction);
+  QCOMPARE(backend.structuredMode(), gw::models::StructuredOutput::Instruction);
   const json retried = sentBody(server, 1);
   QVERIFY(!retried.contains("response_format"));
   QVERIFY(retried["messages"][0]["content"].get<std::string>().find("JSON Schema") != std::string::npos);
@@ -152,8 +152,8 @@ void OpenAiBackendTest::json_object_mode_asks_for_json_and_states_the_schema() {
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   auto options = optionsFor(server);
-  options.structured = gw::StructuredOutput::JsonObject;
-  gw::OpenAiBackend backend(options);
+  options.structured = gw::models::StructuredOutput::JsonObject;
+  gw::models::OpenAiBackend backend(options);
   QVERIFY(backend.chat(gw::test::planRequest()).ok());
   const json body = sentBody(server);
   QCOMPARE(body["response_format"], json({{"type", "json_object"}}));
@@ -169,7 +169,7 @@ void OpenAiBackendTest::streams_events_split_at_every_byte_boundary() {
   options.stream = true;
   std::string streamed;
   options.onText = [&](const std::string& text) { streamed += text; };
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   for (std::size_t cut = 1; cut < stream.size(); ++cut) {
     streamed.clear();
     auto reply = backend.chat(gw::test::planRequest());
@@ -195,7 +195,7 @@ void OpenAiBackendTest::streams_one_byte_per_network_write() {
   server.push(reply);
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY2(r.ok(), r.error().c_str());
   QCOMPARE(r->raw, plan);
@@ -207,7 +207,7 @@ void OpenAiBackendTest::reports_an_error_event_inside_the_stream() {
                        "data: {\"error\":{\"message\":\"the model crashed\"}}\n\n"));
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY(!r.ok());
   QVERIFY2(r.error().find("the model crashed") != std::string::npos, r.error().c_str());
@@ -218,7 +218,7 @@ void OpenAiBackendTest::reports_a_stream_that_ends_before_it_is_complete() {
   server.push(sseReply("data: {\"choices\":[{\"delta\":{\"content\":\"{\\\"scene\"}}]}\n\n"));
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY(!r.ok());
   QVERIFY2(r.error().find("ended before the answer was complete") != std::string::npos, r.error().c_str());
@@ -229,7 +229,7 @@ void OpenAiBackendTest::understands_a_plain_reply_to_a_streaming_request() {
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   auto options = optionsFor(server);
   options.stream = true;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY2(r.ok(), r.error().c_str());
   QVERIFY(r->answerValid());
@@ -238,7 +238,7 @@ void OpenAiBackendTest::understands_a_plain_reply_to_a_streaming_request() {
 void OpenAiBackendTest::explains_an_answer_cut_off_at_the_token_limit() {
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(R"({"scene_description": {"objects": [{"na)", 10, 512, "length")));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY(r.ok());
   QVERIFY2(r->answerError.find("cut off at the token limit of 512") != std::string::npos, r->answerError.c_str());
@@ -248,7 +248,7 @@ void OpenAiBackendTest::retries_500_then_answers() {
   ScriptedServer server;
   server.push(jsonReply(500, R"({"error":{"message":"busy"}})"));
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY2(r.ok(), r.error().c_str());
   QVERIFY(r->answerValid());
@@ -261,7 +261,7 @@ void OpenAiBackendTest::reports_http_errors_without_the_key() {
   server.push(jsonReply(401, R"({"error":{"message":"Incorrect API key provided: )" + key + R"(."}})"));
   auto options = optionsFor(server);
   options.apiKey = key;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY(!r.ok());
   QVERIFY2(r.error().rfind("HTTP 401 from " + server.baseUrl(), 0) == 0, r.error().c_str());
@@ -276,7 +276,7 @@ void OpenAiBackendTest::keeps_the_key_out_of_request_and_raw_even_when_echoed() 
   server.push(jsonReply(200, openAiCompletion(echoed)));
   auto options = optionsFor(server);
   options.apiKey = key;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto r = backend.chat(gw::test::planRequest());
   QVERIFY2(r.ok(), r.error().c_str());
   QCOMPARE(server.requests().at(0).headers.at("authorization"), "Bearer " + key);
@@ -291,23 +291,23 @@ void OpenAiBackendTest::takes_base_url_and_key_from_the_environment() {
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   qputenv("OPENAI_BASE_URL", QByteArray::fromStdString(server.baseUrl() + "/v1/"));
   qputenv("OPENAI_API_KEY", "sk-from-environment");
-  gw::OpenAiOptions options;
+  gw::models::OpenAiOptions options;
   options.model = "env-model";
-  options = gw::withOpenAiEnvironment(options);
+  options = gw::models::withOpenAiEnvironment(options);
   qunsetenv("OPENAI_BASE_URL");
   qunsetenv("OPENAI_API_KEY");
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   QVERIFY(backend.chat(gw::test::planRequest()).ok());
   QCOMPARE(server.requests().at(0).path, std::string("/v1/chat/completions"));
   QCOMPARE(server.requests().at(0).headers.at("authorization"), std::string("Bearer sk-from-environment"));
-  QCOMPARE(gw::withOpenAiEnvironment({}).baseUrl, std::string("https://api.openai.com/v1"));
+  QCOMPARE(gw::models::withOpenAiEnvironment({}).baseUrl, std::string("https://api.openai.com/v1"));
 }
 
 void OpenAiBackendTest::reports_a_reply_that_is_not_a_chat_completion() {
   ScriptedServer server;
   server.push(jsonReply(200, "<html>proxy login</html>", {{"Content-Type", "text/html"}}));
   server.push(jsonReply(200, R"({"choices":[]})"));
-  gw::OpenAiBackend backend(optionsFor(server));
+  gw::models::OpenAiBackend backend(optionsFor(server));
   auto html = backend.chat(gw::test::planRequest());
   QVERIFY(!html.ok());
   QVERIFY2(html.error().find("did not answer with a chat completion") != std::string::npos, html.error().c_str());

@@ -24,7 +24,7 @@ class RequestSchemaTest : public QObject {
   void the_check_refuses_malformed_requests();
 
  private:
-  std::optional<gw::JsonSchema> schema_;
+  std::optional<gw::models::JsonSchema> schema_;
   std::string missing_;
 };
 
@@ -34,7 +34,7 @@ void RequestSchemaTest::initTestCase() {
   std::string error;
   const std::string path = gw::test::extractOpenApiSchema("CreateChatCompletionRequest", GW_TEST_TMP, error);
   QVERIFY2(!path.empty(), error.c_str());
-  auto schema = gw::JsonSchema::load(path);
+  auto schema = gw::models::JsonSchema::load(path);
   QVERIFY2(schema.ok(), schema.error().c_str());
   schema_ = schema.value();
 }
@@ -62,17 +62,17 @@ void RequestSchemaTest::client_requests_conform_to_the_openapi_schema() {
   QFETCH(bool, completionTokens);
   ScriptedServer server;
   server.push(gw::test::jsonReply(200, gw::test::openAiCompletion(gw::test::validPlanJson())));
-  gw::OpenAiOptions options;
+  gw::models::OpenAiOptions options;
   options.baseUrl = server.baseUrl() + "/v1";
   options.model = "gpt-4o";
   options.stream = stream;
-  options.structured = gw::structuredOutputFromName(mode.toStdString()).value();
+  options.structured = gw::models::structuredOutputFromName(mode.toStdString()).value();
   options.maxCompletionTokens = completionTokens;
   options.imageDetail = image ? "high" : "";
-  gw::ChatRequest request = gw::test::planRequest();
+  gw::models::ChatRequest request = gw::test::planRequest();
   if (!image) request.images.clear();
   if (!schema) request.responseSchema = nullptr;
-  gw::OpenAiBackend backend(options);
+  gw::models::OpenAiBackend backend(options);
   auto reply = backend.chat(request);
   QVERIFY2(reply.ok(), reply.error().c_str());
   const json sent = json::parse(server.requests().at(0).body);

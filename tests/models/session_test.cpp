@@ -29,17 +29,17 @@ std::string tmp(const std::string& name) {
   return std::string(GW_TEST_TMP) + "/" + name;
 }
 
-std::unique_ptr<gw::ModelBackend> openAi(const ScriptedServer& server) {
-  gw::OpenAiOptions o;
+std::unique_ptr<gw::models::ModelBackend> openAi(const ScriptedServer& server) {
+  gw::models::OpenAiOptions o;
   o.baseUrl = server.baseUrl() + "/v1";
   o.model = "test-vlm";
   o.apiKey = kKey;
   o.http.maxAttempts = 1;
-  return std::make_unique<gw::OpenAiBackend>(o);
+  return std::make_unique<gw::models::OpenAiBackend>(o);
 }
 
-gw::ChatRequest variant(int i) {
-  gw::ChatRequest r = gw::test::planRequest();
+gw::models::ChatRequest variant(int i) {
+  gw::models::ChatRequest r = gw::test::planRequest();
   r.user += "\nround " + std::to_string(i);
   return r;
 }
@@ -69,20 +69,20 @@ void SessionTest::replay_reproduces_a_recorded_session_exactly() {
                                  "\\u00ff\"}}]}"));
   server.push(jsonReply(503, R"({"error":{"message":"gone"}})"));
   const std::string path = tmp("exact.session.json");
-  auto recorder = gw::RecordingBackend::create(openAi(server), path);
+  auto recorder = gw::models::RecordingBackend::create(openAi(server), path);
   QVERIFY2(recorder.ok(), recorder.error().c_str());
-  std::vector<gw::Result<gw::ChatReply>> live;
+  std::vector<gw::Result<gw::models::ChatReply>> live;
   for (int i = 0; i < 3; ++i) live.push_back((*recorder)->chat(variant(i)));
   QCOMPARE((*recorder)->callCount(), std::size_t(3));
   QVERIFY(live[0].ok() && live[1].ok() && !live[2].ok());
 
   // A raw answer that is not UTF-8 must come back byte for byte too.
-  auto calls = gw::loadSession(path);
+  auto calls = gw::models::loadSession(path);
   QVERIFY2(calls.ok(), calls.error().c_str());
   (*calls)[1].reply.raw = invalidUtf8;
-  QVERIFY(gw::saveSession(path, *calls).ok());
+  QVERIFY(gw::models::saveSession(path, *calls).ok());
 
-  auto replay = gw::ReplayBackend::open(path);
+  auto replay = gw::models::ReplayBackend::open(path);
   QVERIFY2(replay.ok(), replay.error().c_str());
   for (int i = 0; i < 3; ++i) {
     auto again = (*replay)->chat(variant(i));
@@ -110,15 +110,15 @@ void SessionTest::replay_reports_a_request_that_differs_from_the_recording() {
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   const std::string path = tmp("mismatch.session.json");
-  auto recorder = gw::RecordingBackend::create(openAi(server), path);
+  auto recorder = gw::models::RecordingBackend::create(openAi(server), path);
   QVERIFY((*recorder)->chat(variant(1)).ok());
-  auto replay = gw::ReplayBackend::open(path);
+  auto replay = gw::models::ReplayBackend::open(path);
   auto changed = (*replay)->chat(variant(2));
   QVERIFY(!changed.ok());
   QVERIFY2(changed.error().find("differs from the recorded one at /user line 3: recorded 'round 1' but now 'round 2'") !=
                std::string::npos,
            changed.error().c_str());
-  gw::ChatRequest otherImage = variant(1);
+  gw::models::ChatRequest otherImage = variant(1);
   otherImage.images[0].bytes += "x";
   QVERIFY((*replay)->chat(otherImage).error().find("/images/0/bytes") != std::string::npos);
   QVERIFY((*replay)->chat(variant(1)).ok());
@@ -128,10 +128,10 @@ void SessionTest::lenient_replay_answers_and_keeps_the_difference() {
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   const std::string path = tmp("lenient.session.json");
-  auto recorder = gw::RecordingBackend::create(openAi(server), path);
+  auto recorder = gw::models::RecordingBackend::create(openAi(server), path);
   QVERIFY((*recorder)->chat(variant(1)).ok());
-  auto replay = gw::ReplayBackend::open(path, gw::ReplayOptions{false});
-  gw::ChatRequest warmer = variant(1);
+  auto replay = gw::models::ReplayBackend::open(path, gw::models::ReplayOptions{false});
+  gw::models::ChatRequest warmer = variant(1);
   warmer.temperature = 0.7;
   auto reply = (*replay)->chat(warmer);
   QVERIFY2(reply.ok(), reply.error().c_str());
@@ -143,9 +143,9 @@ void SessionTest::replay_reports_calls_beyond_the_recording() {
   ScriptedServer server;
   server.push(jsonReply(200, openAiCompletion(gw::test::validPlanJson())));
   const std::string path = tmp("short.session.json");
-  auto recorder = gw::RecordingBackend::create(openAi(server), path);
+  auto recorder = gw::models::RecordingBackend::create(openAi(server), path);
   QVERIFY((*recorder)->chat(variant(1)).ok());
-  auto replay = gw::ReplayBackend::open(path);
+  auto replay = gw::models::ReplayBackend::open(path);
   QVERIFY((*replay)->chat(variant(1)).ok());
   auto beyond = (*replay)->chat(variant(1));
   QVERIFY(!beyond.ok());
@@ -157,7 +157,7 @@ void SessionTest::recording_never_contains_the_api_key() {
   server.push(jsonReply(200, openAiCompletion(R"({"scene_description":{"objects":[]},"task_steps":[],"echo":")" + kKey + "\"}")));
   server.push(jsonReply(401, R"({"error":{"message":"Incorrect API key provided: )" + kKey + R"("}})"));
   const std::string path = tmp("secret.session.json");
-  auto recorder = gw::RecordingBackend::create(openAi(server), path);
+  auto recorder = gw::models::RecordingBackend::create(openAi(server), path);
   QVERIFY((*recorder)->chat(variant(1)).ok());
   QVERIFY(!(*recorder)->chat(variant(2)).ok());
   QCOMPARE(server.requests().at(0).headers.at("authorization"), "Bearer " + kKey);
@@ -170,48 +170,48 @@ void SessionTest::recording_never_contains_the_api_key() {
 
 void SessionTest::recording_appends_when_asked_and_survives_each_call() {
   const std::string path = tmp("append.session.json");
-  gw::ChatRequest request;
+  gw::models::ChatRequest request;
   request.context = {{"kind", "vlm"}, {"task", "pick up the mug"},
                      {"objects", {{{"name", "mug"}, {"position", {0.4, 0.1, 0.03}}}}}};
   {
-    auto recorder = gw::RecordingBackend::create(std::make_unique<gw::OfflinePlanner>(), path);
+    auto recorder = gw::models::RecordingBackend::create(std::make_unique<gw::models::OfflinePlanner>(), path);
     QVERIFY((*recorder)->chat(request).ok());
-    QCOMPARE(gw::loadSession(path)->size(), std::size_t(1));  // written after the call, not at the end
+    QCOMPARE(gw::models::loadSession(path)->size(), std::size_t(1));  // written after the call, not at the end
   }
-  auto appending = gw::RecordingBackend::create(std::make_unique<gw::OfflinePlanner>(), path, true);
+  auto appending = gw::models::RecordingBackend::create(std::make_unique<gw::models::OfflinePlanner>(), path, true);
   QVERIFY((*appending)->chat(request).ok());
-  QCOMPARE(gw::loadSession(path)->size(), std::size_t(2));
-  auto fresh = gw::RecordingBackend::create(std::make_unique<gw::OfflinePlanner>(), path, false);
-  QCOMPARE(gw::loadSession(path)->size(), std::size_t(0));
+  QCOMPARE(gw::models::loadSession(path)->size(), std::size_t(2));
+  auto fresh = gw::models::RecordingBackend::create(std::make_unique<gw::models::OfflinePlanner>(), path, false);
+  QCOMPARE(gw::models::loadSession(path)->size(), std::size_t(0));
 }
 
 void SessionTest::the_factory_records_and_replays_any_backend() {
   const std::string path = tmp("factory.session.json");
-  gw::BackendConfig record;
+  gw::models::BackendConfig record;
   record.kind = "offline";
   record.recordPath = path;
-  auto recorder = gw::makeBackend(record);
+  auto recorder = gw::models::makeBackend(record);
   QVERIFY2(recorder.ok(), recorder.error().c_str());
-  gw::ChatRequest request;
+  gw::models::ChatRequest request;
   request.context = {{"kind", "vlm"}, {"task", "pick up the mug"},
                      {"objects", {{{"name", "mug"}, {"position", {0.4, 0.1, 0.03}}}}}};
   auto live = (*recorder)->chat(request);
   QVERIFY(live.ok());
-  gw::BackendConfig play;
+  gw::models::BackendConfig play;
   play.kind = "replay";
   play.replayPath = path;
-  auto replay = gw::makeBackend(play);
+  auto replay = gw::models::makeBackend(play);
   QVERIFY2(replay.ok(), replay.error().c_str());
   auto again = (*replay)->chat(request);
   QVERIFY(again.ok());
   QCOMPARE(again->raw, live->raw);
-  QCOMPARE(again->model, std::string(gw::kOfflinePlannerModel));
-  gw::BackendConfig unknown;
+  QCOMPARE(again->model, std::string(gw::models::kOfflinePlannerModel));
+  gw::models::BackendConfig unknown;
   unknown.kind = "gpt";
-  QVERIFY(gw::makeBackend(unknown).error().find("unknown backend 'gpt'") != std::string::npos);
-  gw::BackendConfig noModel;
+  QVERIFY(gw::models::makeBackend(unknown).error().find("unknown backend 'gpt'") != std::string::npos);
+  gw::models::BackendConfig noModel;
   noModel.kind = "ollama";
-  QVERIFY(gw::makeBackend(noModel).error().find("needs a model name") != std::string::npos);
+  QVERIFY(gw::models::makeBackend(noModel).error().find("needs a model name") != std::string::npos);
 }
 
 void SessionTest::broken_session_files_are_refused_with_a_reason_data() {
@@ -253,7 +253,7 @@ void SessionTest::broken_session_files_are_refused_with_a_reason() {
   QFETCH(QString, reason);
   const std::string path = tmp("broken.session.json");
   QVERIFY(gw::writeFile(path, content.toStdString()).ok());
-  auto replay = gw::ReplayBackend::open(path);
+  auto replay = gw::models::ReplayBackend::open(path);
   QVERIFY(!replay.ok());
   QVERIFY2(replay.error().find(reason.toStdString()) != std::string::npos, replay.error().c_str());
   QVERIFY(replay.error().find(path) != std::string::npos);

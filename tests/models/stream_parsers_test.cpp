@@ -22,7 +22,7 @@ namespace {
 
 std::vector<std::string> parseSse(const std::string& body, std::size_t cut) {
   std::vector<std::string> events;
-  gw::SseParser parser([&](const std::string& event, const std::string& data) {
+  gw::models::SseParser parser([&](const std::string& event, const std::string& data) {
     events.push_back(event + "|" + data);
     return true;
   });
@@ -48,7 +48,7 @@ void StreamParsersTest::sse_events_are_the_same_at_every_split_point() {
   QVERIFY(!whole.empty());
   for (std::size_t cut = 0; cut <= bytes.size(); ++cut) QCOMPARE(parseSse(bytes, cut), whole);
   std::vector<std::string> byteByByte;
-  gw::SseParser parser([&](const std::string& e, const std::string& d) {
+  gw::models::SseParser parser([&](const std::string& e, const std::string& d) {
     byteByByte.push_back(e + "|" + d);
     return true;
   });
@@ -68,7 +68,7 @@ void StreamParsersTest::sse_dispatches_a_last_event_without_blank_line() {
 
 void StreamParsersTest::lines_split_on_cr_lf_even_when_cut_between_them() {
   std::vector<std::string> lines;
-  gw::LineSplitter splitter([&](const std::string& line) {
+  gw::models::LineSplitter splitter([&](const std::string& line) {
     lines.push_back(line);
     return true;
   });
@@ -79,7 +79,7 @@ void StreamParsersTest::lines_split_on_cr_lf_even_when_cut_between_them() {
 }
 
 void StreamParsersTest::an_overlong_line_stops_the_stream() {
-  gw::LineSplitter splitter([](const std::string&) { return true; }, 8);
+  gw::models::LineSplitter splitter([](const std::string&) { return true; }, 8);
   const std::string big(20, 'x');
   QVERIFY(!splitter.feed(big.data(), big.size()));
   QVERIFY(splitter.overflowed());
@@ -87,7 +87,7 @@ void StreamParsersTest::an_overlong_line_stops_the_stream() {
 
 void StreamParsersTest::a_handler_can_stop_the_stream() {
   int seen = 0;
-  gw::SseParser parser([&](const std::string&, const std::string&) { return ++seen < 2; });
+  gw::models::SseParser parser([&](const std::string&, const std::string&) { return ++seen < 2; });
   const std::string body = "data: 1\n\ndata: 2\n\ndata: 3\n\n";
   QVERIFY(!parser.feed(body.data(), body.size()));
   QCOMPARE(seen, 2);

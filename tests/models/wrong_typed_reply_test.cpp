@@ -141,15 +141,15 @@ ScriptedReply replyFor(ReplyKind kind, const json& body) {
   return r;
 }
 
-gw::Result<gw::ChatReply> ask(ReplyKind kind, const ScriptedServer& server, gw::OpenAiOptions openAi = {}) {
+gw::Result<gw::models::ChatReply> ask(ReplyKind kind, const ScriptedServer& server, gw::models::OpenAiOptions openAi = {}) {
   if (kind == ReplyKind::OllamaReply || kind == ReplyKind::OllamaStreamLine) {
-    gw::OllamaOptions o;
+    gw::models::OllamaOptions o;
     o.baseUrl = server.baseUrl();
     o.model = "llava:13b";
     o.stream = kind == ReplyKind::OllamaStreamLine;
     o.http.totalTimeoutS = 5;
     o.http.maxAttempts = 1;
-    gw::OllamaBackend backend(o);
+    gw::models::OllamaBackend backend(o);
     return backend.chat(gw::test::planRequest());
   }
   openAi.baseUrl = server.baseUrl() + "/v1";
@@ -157,7 +157,7 @@ gw::Result<gw::ChatReply> ask(ReplyKind kind, const ScriptedServer& server, gw::
   openAi.stream = kind == ReplyKind::OpenAiStreamEvent;
   openAi.http.totalTimeoutS = 5;
   openAi.http.maxAttempts = 1;
-  gw::OpenAiBackend backend(openAi);
+  gw::models::OpenAiBackend backend(openAi);
   return backend.chat(gw::test::planRequest());
 }
 
@@ -267,7 +267,7 @@ void WrongTypedReplyTest::the_key_is_redacted_in_streamed_text_even_when_split_o
   const std::string plan = gw::test::validPlanJson();
   // The key echoed across three events, cut inside it twice.
   server.push(gw::test::sseReply(gw::test::openAiStream({"note: sk-te", "st-01234567", "89abcdef end ", plan})));
-  gw::OpenAiOptions o;
+  gw::models::OpenAiOptions o;
   std::string shown;
   o.onText = [&](const std::string& piece) { shown += piece; };
   o.apiKey = key;
@@ -284,7 +284,7 @@ void WrongTypedReplyTest::the_key_is_redacted_before_an_error_body_is_cut_short(
   ScriptedServer server;
   // The excerpt of an error keeps 200 characters: the key straddles that cut.
   server.push(gw::test::jsonReply(401, std::string(190, 'x') + key + " trailing text"));
-  gw::OpenAiOptions o;
+  gw::models::OpenAiOptions o;
   o.apiKey = key;
   const auto reply = ask(ReplyKind::OpenAiCompletion, server, o);
   QVERIFY(!reply.ok());
@@ -303,13 +303,13 @@ void WrongTypedReplyTest::huge_and_infinite_timeouts_are_clamped_and_still_work(
   QFETCH(double, seconds);
   ScriptedServer server;
   server.push(gw::test::jsonReply(200, R"({"ok": true})"));
-  gw::HttpRequest request;
+  gw::models::HttpRequest request;
   request.url = server.baseUrl() + "/v1/chat/completions";
   request.body = "{}";
-  gw::HttpOptions options;
+  gw::models::HttpOptions options;
   options.totalTimeoutS = seconds;
   options.connectTimeoutS = seconds;
-  const auto response = gw::httpPost(request, options);
+  const auto response = gw::models::httpPost(request, options);
   QVERIFY2(response.ok(), response.ok() ? "" : response.error().c_str());
   QCOMPARE(response->status, 200L);
 }
@@ -327,12 +327,12 @@ void WrongTypedReplyTest::nan_zero_and_negative_timeouts_are_refused() {
   QFETCH(double, total);
   QFETCH(double, connect);
   ScriptedServer server;
-  gw::HttpRequest request;
+  gw::models::HttpRequest request;
   request.url = server.baseUrl() + "/v1/chat/completions";
-  gw::HttpOptions options;
+  gw::models::HttpOptions options;
   options.totalTimeoutS = total;
   options.connectTimeoutS = connect;
-  const auto response = gw::httpPost(request, options);
+  const auto response = gw::models::httpPost(request, options);
   QVERIFY(!response.ok());
   QVERIFY2(response.error().rfind("bad timeout:", 0) == 0, response.error().c_str());
   QCOMPARE(server.requestCount(), std::size_t(0));
@@ -349,20 +349,20 @@ void WrongTypedReplyTest::a_retry_after_that_is_garbage_is_ignored_data() {
 
 void WrongTypedReplyTest::a_retry_after_that_is_garbage_is_ignored() {
   QFETCH(QString, retryAfter);
-  QVERIFY(gw::parseRetryAfter(retryAfter.toStdString(), 1.7e9) < 0);
+  QVERIFY(gw::models::parseRetryAfter(retryAfter.toStdString(), 1.7e9) < 0);
   ScriptedServer server;
   server.push(gw::test::jsonReply(429, R"({"error": {"message": "slow down"}})",
                                   {{"Retry-After", retryAfter.toStdString()}}));
   server.push(gw::test::jsonReply(200, R"({"ok": true})"));
-  gw::HttpRequest request;
+  gw::models::HttpRequest request;
   request.url = server.baseUrl() + "/v1/chat/completions";
-  gw::HttpOptions options;
+  gw::models::HttpOptions options;
   std::vector<double> waits;
-  options.sleep = [&](double s, const gw::CancelFlag*) {
+  options.sleep = [&](double s, const gw::models::CancelFlag*) {
     waits.push_back(s);
     return true;
   };
-  const auto response = gw::httpPost(request, options);
+  const auto response = gw::models::httpPost(request, options);
   QVERIFY2(response.ok(), response.ok() ? "" : response.error().c_str());
   QCOMPARE(response->status, 200L);
   QCOMPARE(waits.size(), std::size_t(1));

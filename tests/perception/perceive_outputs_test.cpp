@@ -21,7 +21,7 @@ class PerceiveOutputsTest : public QObject {
 
  private slots:
   void perception_of_the_mug_scene_writes_every_output() {
-    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
     TabletopSegmenter segmenter(TabletopParams{}, ObjectNaming{{{1, "mug", true}}});
     auto result = runPerception(*frame, {}, segmenter, PerceptionOptions{});
@@ -70,9 +70,9 @@ class PerceiveOutputsTest : public QObject {
       seq["depth"].push_back(data + "/depth/" + name + ".png");
     }
     std::ofstream(dir + "/scene.json") << nlohmann::json{{"sequence", seq}}.dump(2);
-    auto scene = loadSceneDescription(dir + "/scene.json");
+    auto scene = sensors::loadSceneDescription(dir + "/scene.json");
     QVERIFY2(scene.ok(), scene.error().c_str());
-    auto source = makeFrameSource(*scene);
+    auto source = sensors::makeFrameSource(*scene);
     std::vector<Frame> frames;
     for (int i = 0; i < source->frameCount(); ++i) {
       auto f = source->frame(i);
@@ -108,7 +108,7 @@ class PerceiveOutputsTest : public QObject {
   }
 
   void depth_limits_that_remove_every_point_are_an_error() {
-    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY(frame.ok());
     PerceptionOptions options;
     options.maxDepthM = 0.06;

@@ -62,16 +62,16 @@ std::string everything() {
       {"objects", {{{"name", "mug"}, {"label", 1}, {"fragile", true}, {"position", {0.4125, 0.1175, 0.0325}}}}},
       {"constraints", {{"max_grip_force_n", 10}, {"fragile_grip_force_n", 2.5}, {"min_obstacle_distance_m", 0.1},
                        {"safe_zone", {{"min", {0, -1, 0}}, {"max", {1, 1, 1}}}}}}};
-  auto offline = planOffline(context);
+  auto offline = models::planOffline(context);
   if (!offline) return "offline planner failed: " + offline.error();
   out += (*offline)["task_steps"].dump() + "\n";
 
-  VlmPromptInputs in;
+  prompts::VlmPromptInputs in;
   in.strategy = "direct";
   in.task = "put the mug on the plate";
   const plan::Scene promptScene = plan::loadScene(kPromptScene, false).value();
   in.scene = &promptScene;
-  auto request = buildVlmRequest(PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}), in);
+  auto request = prompts::buildVlmRequest(prompts::PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}), in);
   if (!request) return "prompt failed: " + request.error();
   out += request->system + "\n" + request->user + "\n";
 

@@ -57,7 +57,7 @@ class CloudExportTest : public QObject {
   void voxel_sampling_gives_pcl_voxelgrids_points() {
     QFETCH(double, leaf);
     QFETCH(bool, moved);
-    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
     if (moved)
       frame->cameraToBase = Eigen::Translation3d(0.3, -0.2, 0.9) * Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 1, 0).normalized());

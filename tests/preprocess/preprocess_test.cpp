@@ -30,7 +30,7 @@ class PreprocessTest : public QObject {
   }
   void ground_removal_takes_the_table_and_keeps_the_mug() {
     QFETCH(bool, coneCells);
-    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
     TabletopSegmenter segmenter;
     auto seg = segmenter.segment(*frame);

@@ -29,7 +29,7 @@ class BackprojectionTest : public QObject {
 
  private slots:
   void tum_pair_round_trips_to_the_same_pixel() {
-    auto frame = loadRgbd(kTum + "TUM_color.png", kTum + "TUM_depth.png", 5000, tumCamera());
+    auto frame = sensors::loadRgbd(kTum + "TUM_color.png", kTum + "TUM_depth.png", 5000, tumCamera());
     QVERIFY2(frame.ok(), frame.error().c_str());
     const cv::Mat raw = cv::imread(kTum + "TUM_depth.png", cv::IMREAD_ANYDEPTH);
     QCOMPARE(raw.type(), CV_16UC1);
@@ -50,17 +50,17 @@ class BackprojectionTest : public QObject {
     qInfo("TUM: %d pixels with depth, worst round-trip error %.3g px", valid, worst);
     QVERIFY(valid > 100000);
     QVERIFY(worst < 1e-3);
-    QCOMPARE(validPointCount(*frame), valid);
+    QCOMPARE(projection::validPointCount(*frame), valid);
   }
 
   void projection_of_back_projected_points_fills_the_same_pixels() {
-    auto frame = loadRgbd(kTum + "TUM_color.png", kTum + "TUM_depth.png", 5000, tumCamera());
+    auto frame = sensors::loadRgbd(kTum + "TUM_color.png", kTum + "TUM_depth.png", 5000, tumCamera());
     QVERIFY2(frame.ok(), frame.error().c_str());
     std::vector<Eigen::Vector3f> points;
     for (int v = 0; v < frame->height(); v += 7)
       for (int u = 0; u < frame->width(); u += 7)
         if (frame->hasPoint(u, v)) points.push_back(frame->pointCamera(u, v).cast<float>());
-    const auto projected = projectPoints(points, Eigen::Affine3d::Identity(), frame->K);
+    const auto projected = projection::projectPoints(points, Eigen::Affine3d::Identity(), frame->K);
     QCOMPARE(projected.size(), points.size());
     for (const auto& p : projected) {
       QCOMPARE(int(std::lround(p.u)) % 7, 0);
@@ -74,29 +74,29 @@ class BackprojectionTest : public QObject {
     frame.K.width = 640, frame.K.height = 480;
     cv::Mat depth(480, 640, CV_32F, cv::Scalar(std::nanf("")));
     depth.at<float>(100, 200) = 2.0f;
-    frame.xyz = backProjectDepth(depth, frame.K);
+    frame.xyz = projection::backProjectDepth(depth, frame.K);
     frame.bgr = cv::Mat(480, 640, CV_8UC3);
     frame.cameraToBase =
         Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
 
-    const auto cam = pointInCamera(frame, 200, 100);
+    const auto cam = projection::pointInCamera(frame, 200, 100);
     QVERIFY(cam.has_value());
     QVERIFY((*cam - Eigen::Vector3d((200 - 319.5) * 2 / 525, (100 - 239.5) * 2 / 525, 2)).norm() <
             1e-6);
-    const auto base = pointInBase(frame, 200, 100);
+    const auto base = projection::pointInBase(frame, 200, 100);
     QVERIFY(base.has_value());
     QVERIFY((*base - Eigen::Vector3d(1 - cam->y(), 2 + cam->x(), 3 + cam->z())).norm() < 1e-9);
 
-    QVERIFY(!pointInCamera(frame, 201, 100).has_value());  // no depth there
-    QVERIFY(!pointInBase(frame, -1, 100).has_value());     // outside the image
-    QVERIFY(!pointInCamera(frame, 640, 0).has_value());
+    QVERIFY(!projection::pointInCamera(frame, 201, 100).has_value());  // no depth there
+    QVERIFY(!projection::pointInBase(frame, -1, 100).has_value());     // outside the image
+    QVERIFY(!projection::pointInCamera(frame, 640, 0).has_value());
 
-    const auto near = nearestPoint(frame, 203.2, 101.0, 5);
+    const auto near = projection::nearestPoint(frame, 203.2, 101.0, 5);
     QVERIFY(near.has_value());
     QCOMPARE(near->u, 200);
     QCOMPARE(near->v, 100);
     QVERIFY((near->base - *base).norm() < 1e-12);
-    QVERIFY(!nearestPoint(frame, 210, 100, 5).has_value());  // 10 px away: outside the radius
+    QVERIFY(!projection::nearestPoint(frame, 210, 100, 5).has_value());  // 10 px away: outside the radius
   }
 
   void depth_without_reading_stays_empty_data() {
@@ -112,7 +112,7 @@ class BackprojectionTest : public QObject {
     QFETCH(float, depth);
     QFETCH(bool, valid);
     Intrinsics K = tumCamera();
-    const cv::Mat xyz = backProjectDepth(cv::Mat(2, 2, CV_32F, cv::Scalar(depth)), K);
+    const cv::Mat xyz = projection::backProjectDepth(cv::Mat(2, 2, CV_32F, cv::Scalar(depth)), K);
     QCOMPARE(xyz.type(), CV_32FC3);
     const cv::Vec3f p = xyz.at<cv::Vec3f>(1, 1);
     QCOMPARE(std::isfinite(p[2]), valid);

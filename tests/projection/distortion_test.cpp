@@ -83,11 +83,11 @@ class DistortionTest : public QObject {
     for (int v = 0; v < K.height; v += 16)
       for (int u = 0; u < K.width; u += 16) {
         // back-project the raw pixel at 1.7 m, then project the point again through the lens
-        const Eigen::Vector3d p = gw::backProjectDistorted(K, u, v, 1.7);
+        const Eigen::Vector3d p = gw::projection::backProjectDistorted(K, u, v, 1.7);
         QCOMPARE(p.z(), 1.7);
-        const Eigen::Vector2d again = gw::projectDistorted(K, p);
+        const Eigen::Vector2d again = gw::projection::projectDistorted(K, p);
         worst = std::max(worst, (again - Eigen::Vector2d(u, v)).norm());
-        largestShift = std::max(largestShift, (gw::undistortPixel(K, u, v) - Eigen::Vector2d(u, v)).norm());
+        largestShift = std::max(largestShift, (gw::projection::undistortPixel(K, u, v) - Eigen::Vector2d(u, v)).norm());
       }
     qInfo("worst round trip %.2e px; the lens moves pixels by up to %.1f px", worst, largestShift);
     QVERIFY2(worst < 0.01, qPrintable(QString("worst round trip %1 px").arg(worst)));
@@ -99,11 +99,11 @@ class DistortionTest : public QObject {
     for (double x : {-0.5, -0.1, 0.0, 0.3, 0.55})
       for (double y : {-0.4, 0.0, 0.35}) {
         const Eigen::Vector3d p(x, y, 1.2);
-        const Eigen::Vector2d raw = gw::projectDistorted(K, p);
+        const Eigen::Vector2d raw = gw::projection::projectDistorted(K, p);
         const Eigen::Vector2d pinhole = K.project(p);
         QVERIFY((raw - pinhole).norm() > 0 || (x == 0 && y == 0));
-        const Eigen::Vector3d back = gw::backProjectDistorted(K, raw.x(), raw.y(), p.z());
-        const Eigen::Vector2d reprojected = gw::projectDistorted(K, back);
+        const Eigen::Vector3d back = gw::projection::backProjectDistorted(K, raw.x(), raw.y(), p.z());
+        const Eigen::Vector2d reprojected = gw::projection::projectDistorted(K, back);
         QVERIFY2((reprojected - raw).norm() < 0.01, qPrintable(QString("%1 px").arg((reprojected - raw).norm())));
         QVERIFY((back - p).norm() < 1e-4);
       }
@@ -117,11 +117,11 @@ class DistortionTest : public QObject {
     cv::Mat raw(K.height, K.width, CV_8UC3);
     for (int v = 0; v < K.height; ++v)
       for (int u = 0; u < K.width; ++u) {
-        const Eigen::Vector2d p = gw::undistortPixel(K, u, v);
+        const Eigen::Vector2d p = gw::projection::undistortPixel(K, u, v);
         raw.at<cv::Vec3b>(v, u) = cv::Vec3b::all(cv::saturate_cast<uchar>(f(p.x(), p.y())));
       }
     cv::Mat depth(K.height, K.width, CV_32FC1, cv::Scalar(1.25f));
-    gw::undistortImages(raw, &depth, K);
+    gw::projection::undistortImages(raw, &depth, K);
     QVERIFY(!K.distorted());
     QCOMPARE(K.distortionModel, DistortionModel::None);
     double sum = 0;
@@ -136,7 +136,7 @@ class DistortionTest : public QObject {
   }
 
   void a_camera_calibration_yaml_is_read_with_its_distortion() {
-    auto K = gw::loadCameraInfoYaml(scratchFile("ost.yaml", kOstYaml));
+    auto K = gw::sensors::loadCameraInfoYaml(scratchFile("ost.yaml", kOstYaml));
     QVERIFY2(K, K ? "" : K.error().c_str());
     QCOMPARE(K->fx, 517.3);
     QCOMPARE(K->fy, 516.5);
@@ -146,12 +146,12 @@ class DistortionTest : public QObject {
     QCOMPARE(K->height, 480);
     QCOMPARE(K->distortionModel, DistortionModel::PlumbBob);
     QCOMPARE(K->distortion, (std::vector<double>{0.2624, -0.9531, -0.0054, 0.0026, 1.1633}));
-    auto byExtension = gw::loadIntrinsicsFile(scratchFile("ost.yml", kOstYaml));
+    auto byExtension = gw::sensors::loadIntrinsicsFile(scratchFile("ost.yml", kOstYaml));
     QVERIFY(byExtension && byExtension->distorted());
   }
 
   void the_bundled_sample_calibration_reads() {
-    auto K = gw::loadIntrinsicsFile(std::string(GW_SOURCE_DIR) + "/resources/samples/tum_fr1_camera_info.yaml");
+    auto K = gw::sensors::loadIntrinsicsFile(std::string(GW_SOURCE_DIR) + "/resources/samples/tum_fr1_camera_info.yaml");
     QVERIFY2(K, K ? "" : K.error().c_str());
     QVERIFY(K->distorted());
   }
@@ -186,7 +186,7 @@ class DistortionTest : public QObject {
     QVERIFY(at != std::string::npos);
     text.replace(at, size_t(from.size()), to.toStdString());
     const std::string path = scratchFile("bad.yaml", text);
-    auto K = gw::loadCameraInfoYaml(path);
+    auto K = gw::sensors::loadCameraInfoYaml(path);
     QVERIFY(!K);
     QVERIFY2(QString::fromStdString(K.error()).startsWith(QString::fromStdString(path + ": ")), K.error().c_str());
     QVERIFY2(QString::fromStdString(K.error()).contains(expected), K.error().c_str());
@@ -217,12 +217,12 @@ class DistortionTest : public QObject {
 
   void camera_info_models_are_checked() {
     Intrinsics K = camera(DistortionModel::None, {});
-    QVERIFY(gw::setDistortion(K, "rational_polynomial", {1, 2, 3, 4, 5, 6, 7, 8}, "t"));
+    QVERIFY(gw::projection::setDistortion(K, "rational_polynomial", {1, 2, 3, 4, 5, 6, 7, 8}, "t"));
     QCOMPARE(K.distortionModel, DistortionModel::RationalPolynomial);
-    QVERIFY(gw::setDistortion(K, "", {0, 0, 0, 0, 0}, "t"));
+    QVERIFY(gw::projection::setDistortion(K, "", {0, 0, 0, 0, 0}, "t"));
     QVERIFY(!K.distorted());
-    QVERIFY(!gw::setDistortion(K, "", {0.1, 0, 0, 0, 0}, "t"));
-    QVERIFY(!gw::setDistortion(K, "plumb_bob", {0.1, std::nan(""), 0, 0, 0}, "t"));
+    QVERIFY(!gw::projection::setDistortion(K, "", {0.1, 0, 0, 0, 0}, "t"));
+    QVERIFY(!gw::projection::setDistortion(K, "plumb_bob", {0.1, std::nan(""), 0, 0, 0}, "t"));
   }
 };
 

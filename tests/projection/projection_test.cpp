@@ -31,9 +31,9 @@ class ProjectionTest : public QObject {
  private slots:
   void kitti_projection_equals_P2_R0_Tr_for_every_point() {
     const auto ref = test::loadKittiReference();
-    auto calib = loadKittiCalib(kKitti + "calib.txt");
+    auto calib = sensors::loadKittiCalib(kKitti + "calib.txt");
     QVERIFY2(calib.ok(), calib.error().c_str());
-    auto scan = loadKittiBin(kKitti + "velodyne.bin");
+    auto scan = sensors::loadKittiBin(kKitti + "velodyne.bin");
     QVERIFY2(scan.ok(), scan.error().c_str());
     QCOMPARE(scan->points.size(), ref.points.size());
     Intrinsics K = calib->K;
@@ -48,7 +48,7 @@ class ProjectionTest : public QObject {
           std::round(v) < 375)
         expected[int(i)] = {u, v, h.z()};
     }
-    const auto projected = projectPoints(scan->points, calib->lidarToCamera, K);
+    const auto projected = projection::projectPoints(scan->points, calib->lidarToCamera, K);
     QCOMPARE(projected.size(), expected.size());
     QVERIFY(projected.size() > 15000);  // the scan is cropped to the camera's field of view
     double worst = 0;
@@ -64,14 +64,14 @@ class ProjectionTest : public QObject {
   }
 
   void registered_kitti_frame_keeps_the_nearest_point_per_pixel() {
-    auto calib = loadKittiCalib(kKitti + "calib.txt");
+    auto calib = sensors::loadKittiCalib(kKitti + "calib.txt");
     QVERIFY2(calib.ok(), calib.error().c_str());
-    auto frame = loadLidarCamera(kKitti + "image_2.png", kKitti + "velodyne.bin", *calib);
+    auto frame = sensors::loadLidarCamera(kKitti + "image_2.png", kKitti + "velodyne.bin", *calib);
     QVERIFY2(frame.ok(), frame.error().c_str());
     QCOMPARE(frame->width(), 1242);
     QCOMPARE(frame->lidarCamera.size(), size_t(17238));
-    auto scan = loadKittiBin(kKitti + "velodyne.bin");
-    const auto projected = projectPoints(scan->points, calib->lidarToCamera, frame->K);
+    auto scan = sensors::loadKittiBin(kKitti + "velodyne.bin");
+    const auto projected = projection::projectPoints(scan->points, calib->lidarToCamera, frame->K);
     int filled = 0;
     for (const auto& p : projected) {
       const int u = int(std::lround(p.u)), v = int(std::lround(p.v));
@@ -98,7 +98,7 @@ class ProjectionTest : public QObject {
       frame.bgr = cv::Mat(20, 40, CV_8UC3, cv::Scalar::all(0));
       std::vector<Eigen::Vector3f> pts{{0.0f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}};
       if (nearFirst) std::swap(pts[0], pts[1]);
-      QCOMPARE(registerCameraPoints(frame, pts), 1);
+      QCOMPARE(projection::registerCameraPoints(frame, pts), 1);
       QCOMPARE(frame.pointCamera(20, 10).z(), 1.0);
       QCOMPARE(frame.lidarIndex.at<int>(10, 20), nearFirst ? 0 : 1);
       QVERIFY(!frame.hasPoint(0, 0));
@@ -127,23 +127,23 @@ class ProjectionTest : public QObject {
     QFETCH(float, y);
     QFETCH(float, z);
     QFETCH(bool, kept);
-    const auto out = projectPoints({{x, y, z}}, Eigen::Affine3d::Identity(), smallCamera());
+    const auto out = projection::projectPoints({{x, y, z}}, Eigen::Affine3d::Identity(), smallCamera());
     QCOMPARE(out.size(), size_t(kept ? 1 : 0));
     Frame frame;
     frame.K = smallCamera();
     frame.bgr = cv::Mat(20, 40, CV_8UC3);
-    QCOMPARE(registerCameraPoints(frame, {{x, y, z}}), kept ? 1 : 0);
+    QCOMPARE(projection::registerCameraPoints(frame, {{x, y, z}}), kept ? 1 : 0);
   }
 
   void csv_lists_index_u_v_depth_with_fixed_decimals() {
-    const std::string csv = projectedPointsCsv({{7, 1.23456, 2.5, 3.14159}, {12, 0, 0, 10}});
+    const std::string csv = projection::projectedPointsCsv({{7, 1.23456, 2.5, 3.14159}, {12, 0, 0, 10}});
     QCOMPARE(QString::fromStdString(csv),
              QString("index,u,v,depth\n7,1.235,2.500,3.1416\n12,0.000,0.000,10.0000\n"));
   }
 
   void overlay_colours_points_by_depth_over_the_image() {
     const cv::Mat grey(20, 40, CV_8UC3, cv::Scalar::all(128));
-    const cv::Mat out = drawDepthOverlay(grey, {{0, 5, 5, 1.0}, {1, 30, 12, 9.0}}, 2);
+    const cv::Mat out = projection::drawDepthOverlay(grey, {{0, 5, 5, 1.0}, {1, 30, 12, 9.0}}, 2);
     QCOMPARE(out.size(), grey.size());
     const cv::Vec3b nearColour = out.at<cv::Vec3b>(5, 5), farColour = out.at<cv::Vec3b>(12, 30);
     QVERIFY(nearColour != cv::Vec3b(128, 128, 128));

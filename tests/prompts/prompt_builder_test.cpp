@@ -16,15 +16,15 @@ namespace {
 
 const std::string kScene = std::string(GW_SOURCE_DIR) + "/tests/models/data/tabletop_scene.json";
 
-gw::PromptLibrary builtin() { return gw::PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}); }
+gw::prompts::PromptLibrary builtin() { return gw::prompts::PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}); }
 
 const gw::plan::Scene& tabletop() {
   static const gw::plan::Scene scene = gw::plan::loadScene(kScene, false).value();
   return scene;
 }
 
-gw::VlmPromptInputs inputs(const std::string& strategy = "direct") {
-  gw::VlmPromptInputs in;
+gw::prompts::VlmPromptInputs inputs(const std::string& strategy = "direct") {
+  gw::prompts::VlmPromptInputs in;
   in.strategy = strategy;
   in.task = "put the mug on the plate";
   in.scene = &tabletop();
@@ -72,7 +72,7 @@ void PromptBuilderTest::the_limits_stated_are_the_verifiers() {
   in.limits.fragileForceN = 2.5;
   in.limits.obstacleClearance = 0.04;
   in.limits.safeZone = {{0.1, -0.5, 0}, {0.9, 0.5, 0.8}};
-  auto request = gw::buildVlmRequest(builtin(), in);
+  auto request = gw::prompts::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   const std::string& u = request->user;
   QVERIFY2(has(u, "grip force at most 12 N, and at most 2.5 N on a fragile object"), u.c_str());
@@ -82,7 +82,7 @@ void PromptBuilderTest::the_limits_stated_are_the_verifiers() {
 }
 
 void PromptBuilderTest::direct_prompt_states_task_markers_and_constraints() {
-  auto request = gw::buildVlmRequest(builtin(), inputs());
+  auto request = gw::prompts::buildVlmRequest(builtin(), inputs());
   QVERIFY2(request.ok(), request.error().c_str());
   const std::string& u = request->user;
   QVERIFY(has(request->system, "robot base frame"));
@@ -108,7 +108,7 @@ void PromptBuilderTest::direct_prompt_states_task_markers_and_constraints() {
 void PromptBuilderTest::feedback_appears_only_when_given() {
   auto in = inputs();
   in.feedback = "Step 3 grasps before reaching the mug; move down to z = 0.03 first.";
-  auto request = gw::buildVlmRequest(builtin(), in);
+  auto request = gw::prompts::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   QVERIFY(has(request->user, "The supervisor checked your previous plan and says:\n" + in.feedback + "\n"));
 }
@@ -118,14 +118,14 @@ void PromptBuilderTest::iterative_prompt_shows_history_and_region_of_interest() 
   in.iteration = 3;
   in.history = {{1, R"({"task_steps":[]})", "The plan is empty.", 0.2}, {2, R"({"task_steps":[1]})", "", -1}};
   in.feedback = "Add the release step.";
-  gw::RegionOfInterest roi;
+  gw::prompts::RegionOfInterest roi;
   roi.centerPx = {400, 310};
   roi.radiusPx = 25;
   roi.measured = true;
   roi.pointBase = {0.551, -0.149, 0.012};
   roi.confidence = 0.8;
   in.roi = roi;
-  auto request = gw::buildVlmRequest(builtin(), in);
+  auto request = gw::prompts::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   const std::string& u = request->user;
   QVERIFY(has(u, "Round 3. Task: put the mug on the plate"));
@@ -136,17 +136,17 @@ void PromptBuilderTest::iterative_prompt_shows_history_and_region_of_interest() 
   QVERIFY(has(u, "\"region_of_interest\""));
   QCOMPARE(request->schemaName, std::string("vlm_iterative"));
   in.roi->measured = false;
-  QVERIFY(has(gw::buildVlmRequest(builtin(), in)->user, "No reliable 3D point was measured there"));
+  QVERIFY(has(gw::prompts::buildVlmRequest(builtin(), in)->user, "No reliable 3D point was measured there"));
 }
 
 void PromptBuilderTest::supervisor_prompt_shows_the_plan_and_earlier_feedback() {
-  gw::SupervisorPromptInputs in;
+  gw::prompts::SupervisorPromptInputs in;
   in.task = "put the mug on the plate";
   in.scene = &tabletop();
   in.vlmOutput = {{"task_steps", {{{"step_id", 1}, {"action", "release()"}}}}};
   in.feedbackHistory = {"Approach from above.", "Lift before moving."};
   in.iteration = 2;
-  auto request = gw::buildSupervisorRequest(builtin(), in);
+  auto request = gw::prompts::buildSupervisorRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   const std::string& u = request->user;
   QVERIFY(has(request->system, "logical errors"));
@@ -158,9 +158,9 @@ void PromptBuilderTest::supervisor_prompt_shows_the_plan_and_earlier_feedback() 
   QCOMPARE(request->context["kind"].get<std::string>(), std::string("supervisor"));
   QCOMPARE(request->maxTokens, 1024);
   in.feedbackHistory.clear();
-  QVERIFY(!has(gw::buildSupervisorRequest(builtin(), in)->user, "earlier rounds"));
+  QVERIFY(!has(gw::prompts::buildSupervisorRequest(builtin(), in)->user, "earlier rounds"));
   in.vlmOutput = nullptr;
-  QVERIFY(has(gw::buildSupervisorRequest(builtin(), in).error(), "no VLM output"));
+  QVERIFY(has(gw::prompts::buildSupervisorRequest(builtin(), in).error(), "no VLM output"));
 }
 
 void PromptBuilderTest::an_empty_scene_says_so() {
@@ -169,7 +169,7 @@ void PromptBuilderTest::an_empty_scene_says_so() {
   empty.objects.clear();
   empty.tablePlane.reset();
   in.scene = &empty;
-  auto request = gw::buildVlmRequest(builtin(), in);
+  auto request = gw::prompts::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   QVERIFY(has(request->user, "- none: no object has a measured position"));
   QVERIFY(!has(request->user, "table surface"));
@@ -184,32 +184,32 @@ void PromptBuilderTest::an_object_without_a_marker_is_named_but_not_offered() {
   QVERIFY2(scene.ok(), scene.error().c_str());
   QCOMPARE(scene->unmarked.size(), std::size_t(1));
   in.scene = &*scene;
-  auto request = gw::buildVlmRequest(builtin(), in);
+  auto request = gw::prompts::buildVlmRequest(builtin(), in);
   QVERIFY2(request.ok(), request.error().c_str());
   QVERIFY(has(request->user, "- hook is in the image but has no measured position: do not plan a motion to it"));
   QVERIFY(!has(request->user, "- hook at"));
   QCOMPARE(request->context["objects"].size(), std::size_t(3));
   in.task = "hang the mug on the hook";
-  auto reply = gw::OfflinePlanner().chat(*gw::buildVlmRequest(builtin(), in));
+  auto reply = gw::models::OfflinePlanner().chat(*gw::prompts::buildVlmRequest(builtin(), in));
   QVERIFY(reply.ok());
   QCOMPARE(reply->parsed["flag"].get<int>(), 0);
 }
 
 void PromptBuilderTest::refuses_unknown_strategies_and_empty_tasks() {
   auto in = inputs("zero_shot");
-  QVERIFY(has(gw::buildVlmRequest(builtin(), in).error(), "unknown strategy 'zero_shot'"));
+  QVERIFY(has(gw::prompts::buildVlmRequest(builtin(), in).error(), "unknown strategy 'zero_shot'"));
   in = inputs();
   in.task = "  \n";
-  QVERIFY(has(gw::buildVlmRequest(builtin(), in).error(), "task text is empty"));
+  QVERIFY(has(gw::prompts::buildVlmRequest(builtin(), in).error(), "task text is empty"));
 }
 
 void PromptBuilderTest::a_built_request_drives_the_offline_planner_end_to_end() {
-  for (const auto& strategy : gw::vlmStrategies()) {
-    auto request = gw::buildVlmRequest(builtin(), inputs(strategy));
+  for (const auto& strategy : gw::prompts::vlmStrategies()) {
+    auto request = gw::prompts::buildVlmRequest(builtin(), inputs(strategy));
     QVERIFY(request.ok());
     // The chain-of-thought template asks for the reasoning first, in its own field.
     QCOMPARE(has(request->user, "Think step by step") && has(request->user, "\"reasoning\""), strategy == "cot");
-    gw::OfflinePlanner planner;
+    gw::models::OfflinePlanner planner;
     auto reply = planner.chat(*request);
     QVERIFY2(reply.ok(), reply.error().c_str());
     QVERIFY2(reply->answerValid(), reply->answerError.c_str());

@@ -20,7 +20,7 @@ std::string freshFolder(const std::string& name) {
   return dir;
 }
 
-gw::PromptLibrary builtin() { return gw::PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}); }
+gw::prompts::PromptLibrary builtin() { return gw::prompts::PromptLibrary({std::string(GW_SOURCE_DIR) + "/prompts"}); }
 
 }  // namespace
 
@@ -62,12 +62,12 @@ void PromptLibraryTest::shipped_templates_load_with_their_schemas() {
   auto s = library.loadSchema(t->schemaFile);
   QVERIFY2(s.ok(), s.error().c_str());
   QCOMPARE((*s)["type"].get<std::string>(), std::string("object"));
-  QVERIFY(gw::JsonSchema::fromJson(*s, t->schemaFile).ok());
+  QVERIFY(gw::models::JsonSchema::fromJson(*s, t->schemaFile).ok());
 }
 
 void PromptLibraryTest::the_builtin_folder_is_found_without_configuration() {
   qunsetenv("GROUNDWORK_PROMPTS_DIR");
-  auto library = gw::PromptLibrary::standard();
+  auto library = gw::prompts::PromptLibrary::standard();
   QVERIFY2(library.ok(), library.error().c_str());
   QVERIFY(fs::exists(library->folders().back() + "/direct.prompt"));
   QVERIFY(library->loadTemplate("direct").ok());
@@ -76,7 +76,7 @@ void PromptLibraryTest::the_builtin_folder_is_found_without_configuration() {
 void PromptLibraryTest::an_override_folder_replaces_one_template_and_keeps_the_rest() {
   const std::string dir = freshFolder("override");
   QVERIFY(gw::writeFile(dir + "/direct.prompt", "@@ schema vlm_direct.schema.json\n@@ user\nOPERATOR: {{task}}\n").ok());
-  auto library = gw::PromptLibrary::standard(dir);
+  auto library = gw::prompts::PromptLibrary::standard(dir);
   QVERIFY2(library.ok(), library.error().c_str());
   auto direct = library->loadTemplate("direct");
   QVERIFY2(direct.ok(), direct.error().c_str());
@@ -92,14 +92,14 @@ void PromptLibraryTest::the_environment_names_an_override_folder() {
   const std::string dir = freshFolder("environment");
   QVERIFY(gw::writeFile(dir + "/supervisor.prompt", "@@ user\nENV {{task}}\n").ok());
   qputenv("GROUNDWORK_PROMPTS_DIR", QByteArray::fromStdString(dir));
-  auto library = gw::PromptLibrary::standard();
+  auto library = gw::prompts::PromptLibrary::standard();
   qunsetenv("GROUNDWORK_PROMPTS_DIR");
   QVERIFY2(library.ok(), library.error().c_str());
   QCOMPARE(library->loadTemplate("supervisor")->path, dir + "/supervisor.prompt");
 }
 
 void PromptLibraryTest::a_missing_override_folder_is_an_error() {
-  auto library = gw::PromptLibrary::standard(std::string(GW_TEST_TMP) + "/no-such-folder");
+  auto library = gw::prompts::PromptLibrary::standard(std::string(GW_TEST_TMP) + "/no-such-folder");
   QVERIFY(!library.ok());
   QVERIFY(library.error().find("prompt folder does not exist") != std::string::npos);
 }
@@ -125,7 +125,7 @@ void PromptLibraryTest::bad_template_files_are_refused_with_the_line_data() {
 void PromptLibraryTest::bad_template_files_are_refused_with_the_line() {
   QFETCH(QString, text);
   QFETCH(QString, error);
-  auto t = gw::parsePromptTemplate(text.toStdString(), "bad", "bad.prompt");
+  auto t = gw::prompts::parsePromptTemplate(text.toStdString(), "bad", "bad.prompt");
   QVERIFY(!t.ok());
   QVERIFY2(t.error().find(error.toStdString()) != std::string::npos, t.error().c_str());
 }

@@ -49,7 +49,7 @@ void TextTemplateTest::renders() {
   QFETCH(QString, text);
   QFETCH(QString, context);
   QFETCH(QString, expected);
-  auto t = gw::TextTemplate::parse(text.toStdString(), "test.prompt");
+  auto t = gw::prompts::TextTemplate::parse(text.toStdString(), "test.prompt");
   QVERIFY2(t.ok(), t.error().c_str());
   auto out = t->render(json::parse(context.toStdString()));
   QVERIFY2(out.ok(), out.error().c_str());
@@ -71,7 +71,7 @@ void TextTemplateTest::reports_mistakes_with_file_and_line_data() {
 void TextTemplateTest::reports_mistakes_with_file_and_line() {
   QFETCH(QString, text);
   QFETCH(QString, error);
-  auto t = gw::TextTemplate::parse(text.toStdString(), "prompts/direct.prompt", 10);
+  auto t = gw::prompts::TextTemplate::parse(text.toStdString(), "prompts/direct.prompt", 10);
   std::string message;
   if (!t) {
     message = t.error();
@@ -84,13 +84,13 @@ void TextTemplateTest::reports_mistakes_with_file_and_line() {
 }
 
 void TextTemplateTest::lists_the_names_it_uses() {
-  auto t = gw::TextTemplate::parse("{{task}} {{#markers}}{{name}}{{/markers}} {{task}}", "t");
+  auto t = gw::prompts::TextTemplate::parse("{{task}} {{#markers}}{{name}}{{/markers}} {{task}}", "t");
   QCOMPARE(t->names(), (std::vector<std::string>{"task", "markers", "name"}));
 }
 
 void TextTemplateTest::refuses_oversized_templates_and_output() {
-  QVERIFY(!gw::TextTemplate::parse(std::string(2u << 20, 'x'), "big").ok());
-  auto t = gw::TextTemplate::parse("{{#xs}}{{big}}{{/xs}}", "t");
+  QVERIFY(!gw::prompts::TextTemplate::parse(std::string(2u << 20, 'x'), "big").ok());
+  auto t = gw::prompts::TextTemplate::parse("{{#xs}}{{big}}{{/xs}}", "t");
   json context = {{"big", std::string(1u << 20, 'y')}, {"xs", json::array()}};
   for (int i = 0; i < 10; ++i) context["xs"].push_back(i);
   auto out = t->render(context);
@@ -98,7 +98,7 @@ void TextTemplateTest::refuses_oversized_templates_and_output() {
   QVERIFY(out.error().find("larger than") != std::string::npos);
   std::string deep;
   for (int i = 0; i < 40; ++i) deep += "{{#a}}";
-  QVERIFY(gw::TextTemplate::parse(deep, "t").error().find("nested deeper") != std::string::npos);
+  QVERIFY(gw::prompts::TextTemplate::parse(deep, "t").error().find("nested deeper") != std::string::npos);
 }
 
 QTEST_GUILESS_MAIN(TextTemplateTest)

@@ -113,7 +113,7 @@ void HostileInputTest::a_ply_header_claiming_more_than_the_file_holds_is_refused
     body.assign(std::size_t(bodyBytes), '\0');
   }
   const std::string path = write("hostile.ply", header + body);
-  const auto blob = readPlyBlob(path, 1u << 30);
+  const auto blob = sensors::readPlyBlob(path, 1u << 30);
   if (refused) {
     QVERIFY(!blob.ok());
     QVERIFY2(blob.error().find("after the header hold") != std::string::npos, blob.error().c_str());

@@ -143,7 +143,7 @@ class LiveSensorTest : public QObject {
     QFETCH(double, topicScale);
     QFETCH(bool, cbor);
     const Eigen::Isometry3d T = someCameraToBase();
-    RgbdSource files({{dataPath(rgb), dataPath(depth)}}, fileScale, kinect(), {T});
+    sensors::RgbdSource files({{dataPath(rgb), dataPath(depth)}}, fileScale, kinect(), {T});
     auto expected = files.frame(0);
     QVERIFY2(expected.ok(), expected.error().c_str());
 
@@ -161,11 +161,11 @@ class LiveSensorTest : public QObject {
     QSignalSpy ready(rig.source.get(), &RosLiveSource::frameReady);
     QSignalSpy errors(rig.source.get(), &RosLiveSource::error);
 
-    auto colour = loadColorImage(dataPath(rgb));
+    auto colour = sensors::loadColorImage(dataPath(rgb));
     QVERIFY(colour.ok());
     cv::Mat depthImage = depthEncoding == "16UC1"
                              ? cv::imread(dataPath(depth), cv::IMREAD_UNCHANGED)
-                             : loadDepthImage(dataPath(depth), fileScale).value();
+                             : sensors::loadDepthImage(dataPath(depth), fileScale).value();
     auto colourMsg = rosbridge::encodeImage(*colour, colourEncoding.toStdString(), 1700000000.25, "cam");
     auto depthMsg =
         rosbridge::encodeImage(depthImage, depthEncoding.toStdString(), 1700000000.262, "cam");
@@ -194,10 +194,10 @@ class LiveSensorTest : public QObject {
   void organized_point_cloud_gives_the_pcd_source_frame() {
     const std::string pcd = dataPath("pcd/table_scene_mug_stereo_textured.pcd");
     const Eigen::Isometry3d T = someCameraToBase();
-    PcdSource file(pcd, T);
+    sensors::PcdSource file(pcd, T);
     auto expected = file.frame(0);
     QVERIFY2(expected.ok(), expected.error().c_str());
-    auto blob = readPcdBlob(pcd, 1ull << 30);
+    auto blob = sensors::readPcdBlob(pcd, 1ull << 30);
     QVERIFY2(blob.ok(), blob.error().c_str());
 
     Rig rig;
@@ -217,7 +217,7 @@ class LiveSensorTest : public QObject {
 
   void unorganized_cloud_is_projected_with_the_camera_info() {
     auto tum =
-        loadRgbd(dataPath("tum/TUM_color.png"), dataPath("tum/TUM_depth.png"), 5000, kinect());
+        sensors::loadRgbd(dataPath("tum/TUM_color.png"), dataPath("tum/TUM_depth.png"), 5000, kinect());
     QVERIFY(tum.ok());
     // Every 7th valid pixel of the TUM frame as an x y z rgb cloud of height 1.
     std::vector<float> points;

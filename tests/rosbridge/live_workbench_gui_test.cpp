@@ -32,7 +32,7 @@ class LiveWorkbenchTest : public QObject {
   void live_frames_are_perceived_and_held_while_a_plan_is_approved() {
     test::RosbridgeTestServer server;
     QVERIFY(server.listen());
-    auto blob = readPcdBlob(std::string(GW_DATA_DIR) + "/pcd/table_scene_mug_stereo_textured.pcd",
+    auto blob = sensors::readPcdBlob(std::string(GW_DATA_DIR) + "/pcd/table_scene_mug_stereo_textured.pcd",
                             1ull << 30);
     QVERIFY2(blob.ok(), blob.error().c_str());
 

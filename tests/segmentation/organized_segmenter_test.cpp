@@ -143,7 +143,7 @@ class OrganizedSegmenterTest : public QObject {
   void organized_and_euclidean_agree_on_the_real_scenes() {
     QFETCH(QString, file);
     QFETCH(int, objects);
-    auto frame = loadOrganizedPcd(test::sharedData(file.toStdString()));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData(file.toStdString()));
     QVERIFY2(frame.ok(), frame.error().c_str());
     TabletopSegmenter organized;
     EuclideanTabletopSegmenter euclidean;

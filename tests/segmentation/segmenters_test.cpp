@@ -24,7 +24,7 @@ class SegmentersTest : public QObject {
 
  private slots:
   void tabletop_finds_carton_and_bottles_as_separate_objects() {
-    auto frame = loadOrganizedPcd(test::sharedData("pcd/milk_cartoon_all_small_clorox.pcd"));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/milk_cartoon_all_small_clorox.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
     TabletopSegmenter segmenter;
     auto seg = segmenter.segment(*frame);
@@ -43,7 +43,7 @@ class SegmentersTest : public QObject {
   }
 
   void tabletop_finds_the_mug() {
-    auto frame = loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
+    auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
     TabletopSegmenter segmenter(TabletopParams{}, ObjectNaming{{{1, "mug", true}}});
     auto seg = segmenter.segment(*frame);

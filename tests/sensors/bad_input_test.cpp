@@ -154,17 +154,17 @@ void writeSceneFiles() {
 std::string errorOf(const QString& loader, const std::string& a, const std::string& b) {
   Intrinsics K;
   K.fx = K.fy = 525, K.cx = 319.5, K.cy = 239.5;
-  if (loader == "pcd") return loadOrganizedPcd(a).error();
-  if (loader == "rgbd") return loadRgbd(a, b, 5000, K).error();
-  if (loader == "lidar") return loadLidarScan(a).error();
-  if (loader == "kitti_calib") return loadKittiCalib(a).error();
+  if (loader == "pcd") return sensors::loadOrganizedPcd(a).error();
+  if (loader == "rgbd") return sensors::loadRgbd(a, b, 5000, K).error();
+  if (loader == "lidar") return sensors::loadLidarScan(a).error();
+  if (loader == "kitti_calib") return sensors::loadKittiCalib(a).error();
   if (loader == "lidar_camera") {
-    auto calib = loadKittiCalib(dataPath("kitti/000008/calib.txt"));
-    return calib ? loadLidarCamera(a, b, *calib).error() : calib.error();
+    auto calib = sensors::loadKittiCalib(dataPath("kitti/000008/calib.txt"));
+    return calib ? sensors::loadLidarCamera(a, b, *calib).error() : calib.error();
   }
-  if (loader == "scene") return loadSceneDescription(a).error();
-  if (loader == "intrinsics_json") return loadIntrinsicsJson(a).error();
-  if (loader == "trajectory") return loadTrajectoryLog(a).error();
+  if (loader == "scene") return sensors::loadSceneDescription(a).error();
+  if (loader == "intrinsics_json") return sensors::loadIntrinsicsJson(a).error();
+  if (loader == "trajectory") return sensors::loadTrajectoryLog(a).error();
   return "unknown loader in the test table";
 }
 

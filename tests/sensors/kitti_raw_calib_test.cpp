@@ -26,9 +26,9 @@ class KittiRawCalibTest : public QObject {
   }
   void raw_calibration_projects_like_the_object_calib_txt() {
     QFETCH(QString, path);
-    auto raw = gw::loadKittiCalib(path.toStdString());
+    auto raw = gw::sensors::loadKittiCalib(path.toStdString());
     QVERIFY2(raw, raw ? "" : raw.error().c_str());
-    auto object = gw::loadKittiCalib(gw::test::dataPath("kitti/000008/calib.txt"));
+    auto object = gw::sensors::loadKittiCalib(gw::test::dataPath("kitti/000008/calib.txt"));
     QVERIFY(object);
     QCOMPARE(raw->K.fx, object->K.fx);
     QCOMPARE(raw->K.cx, object->K.cx);
@@ -40,9 +40,9 @@ class KittiRawCalibTest : public QObject {
   }
 
   void the_raw_calibration_registers_the_shared_scan() {
-    auto calib = gw::loadKittiCalib(kRaw);
+    auto calib = gw::sensors::loadKittiCalib(kRaw);
     QVERIFY(calib);
-    auto frame = gw::loadLidarCamera(gw::test::dataPath("kitti/000008/image_2.png"),
+    auto frame = gw::sensors::loadLidarCamera(gw::test::dataPath("kitti/000008/image_2.png"),
                                      gw::test::dataPath("kitti/000008/velodyne.bin"), *calib);
     QVERIFY2(frame, frame ? "" : frame.error().c_str());
     QVERIFY(frame->lidarCamera.size() > 17000);
@@ -69,7 +69,7 @@ class KittiRawCalibTest : public QObject {
       for (std::string line; std::getline(in, line);)
         if (line.rfind(drop.toStdString() + ":", 0) != 0) out << line << "\n";
     }
-    auto calib = gw::loadKittiCalib(dir);
+    auto calib = gw::sensors::loadKittiCalib(dir);
     QVERIFY(!calib);
     QVERIFY2(QString::fromStdString(calib.error()).contains(expected), calib.error().c_str());
   }

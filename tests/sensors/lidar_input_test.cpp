@@ -29,7 +29,7 @@ class LidarInputTest : public QObject {
  private slots:
   void kitti_bin_holds_every_point_in_file_order() {
     const std::string path = test::dataPath(kKitti + "velodyne.bin");
-    auto scan = loadKittiBin(path);
+    auto scan = sensors::loadKittiBin(path);
     QVERIFY2(scan.ok(), scan.error().c_str());
     QCOMPARE(scan->points.size(), size_t(17238));
     QCOMPARE(scan->intensity.size(), size_t(17238));
@@ -42,7 +42,7 @@ class LidarInputTest : public QObject {
   }
 
   void kitti_calibration_reproduces_P2_R0_Tr_exactly() {
-    auto calib = loadKittiCalib(test::dataPath(kKitti + "calib.txt"));
+    auto calib = sensors::loadKittiCalib(test::dataPath(kKitti + "calib.txt"));
     QVERIFY2(calib.ok(), calib.error().c_str());
     QCOMPARE(calib->K.fx, 721.5377);
     QCOMPARE(calib->K.fy, 721.5377);
@@ -79,7 +79,7 @@ class LidarInputTest : public QObject {
   }
   void pcd_and_ply_scans_round_trip_through_pcl() {
     QFETCH(QString, name);
-    auto kitti = loadKittiBin(test::dataPath(kKitti + "velodyne.bin"));
+    auto kitti = sensors::loadKittiBin(test::dataPath(kKitti + "velodyne.bin"));
     QVERIFY2(kitti.ok(), kitti.error().c_str());
     pcl::PointCloud<pcl::PointXYZ> cloud;
     for (const auto& p : kitti->points) cloud.push_back({p.x(), p.y(), p.z()});
@@ -90,7 +90,7 @@ class LidarInputTest : public QObject {
       QCOMPARE(pcl::io::savePCDFileBinary(path, cloud), 0);
     else
       QCOMPARE(pcl::io::savePLYFileBinary(path, cloud), 0);
-    auto scan = loadLidarScan(path);
+    auto scan = sensors::loadLidarScan(path);
     QVERIFY2(scan.ok(), scan.error().c_str());
     QCOMPARE(scan->points.size(), kitti->points.size());
     const float tol = name == "scan_ascii.pcd" ? 1e-4f : 0.0f;  // ASCII keeps 8 digits
@@ -99,14 +99,14 @@ class LidarInputTest : public QObject {
   }
 
   void explicit_calibration_registers_like_the_kitti_file() {
-    auto calib = loadKittiCalib(test::dataPath(kKitti + "calib.txt"));
+    auto calib = sensors::loadKittiCalib(test::dataPath(kKitti + "calib.txt"));
     QVERIFY2(calib.ok(), calib.error().c_str());
-    auto manual = makeLidarCalibration(calib->K, calib->lidarToCamera, "hand-entered");
+    auto manual = sensors::makeLidarCalibration(calib->K, calib->lidarToCamera, "hand-entered");
     QVERIFY2(manual.ok(), manual.error().c_str());
     const Eigen::Isometry3d toBase(Eigen::Translation3d(0, 0, 1.65));
-    LidarCameraSource kittiSource(test::dataPath(kKitti + "image_2.png"),
+    sensors::LidarCameraSource kittiSource(test::dataPath(kKitti + "image_2.png"),
                                   test::dataPath(kKitti + "velodyne.bin"), *calib, toBase);
-    LidarCameraSource manualSource(test::dataPath(kKitti + "image_2.png"),
+    sensors::LidarCameraSource manualSource(test::dataPath(kKitti + "image_2.png"),
                                    test::dataPath(kKitti + "velodyne.bin"), *manual);
     QCOMPARE(kittiSource.frameCount(), 1);
     auto a = kittiSource.frame(0);
@@ -124,11 +124,11 @@ class LidarInputTest : public QObject {
   }
 
   void a_calibration_that_misses_the_image_is_an_error() {
-    auto calib = loadKittiCalib(test::dataPath(kKitti + "calib.txt"));
+    auto calib = sensors::loadKittiCalib(test::dataPath(kKitti + "calib.txt"));
     QVERIFY2(calib.ok(), calib.error().c_str());
     calib->lidarToCamera.pretranslate(Eigen::Vector3d(0, 0, -500));  // everything behind
     const std::string bin = test::dataPath(kKitti + "velodyne.bin");
-    auto frame = loadLidarCamera(test::dataPath(kKitti + "image_2.png"), bin, *calib);
+    auto frame = sensors::loadLidarCamera(test::dataPath(kKitti + "image_2.png"), bin, *calib);
     QVERIFY(!frame.ok());
     QVERIFY2(frame.error().find(bin + ": no LiDAR point lands in") == 0, frame.error().c_str());
   }
@@ -138,7 +138,7 @@ class LidarInputTest : public QObject {
     K.fx = K.fy = 500;
     Eigen::Affine3d T = Eigen::Affine3d::Identity();
     T(0, 3) = std::nan("");
-    auto calib = makeLidarCalibration(K, T, "scene.json");
+    auto calib = sensors::makeLidarCalibration(K, T, "scene.json");
     QVERIFY(!calib.ok());
     QVERIFY2(calib.error() == "scene.json: LiDAR-to-camera matrix holds a non-finite value",
              calib.error().c_str());

@@ -40,7 +40,7 @@ class PcdInputTest : public QObject {
     QFETCH(double, tolerance);
     QFETCH(int, minPoints);
     const std::string path = test::dataPath(file.toStdString());
-    auto frame = loadOrganizedPcd(path);
+    auto frame = sensors::loadOrganizedPcd(path);
     QVERIFY2(frame.ok(), frame.error().c_str());
     QCOMPARE(frame->bgr.type(), CV_8UC3);
     QCOMPARE(frame->xyz.type(), CV_32FC3);
@@ -48,7 +48,7 @@ class PcdInputTest : public QObject {
     QCOMPARE(frame->height(), 480);
     QCOMPARE(frame->K.width, 640);
     QCOMPARE(frame->source, path);
-    auto fit = recoverIntrinsics(frame->xyz, path);
+    auto fit = sensors::recoverIntrinsics(frame->xyz, path);
     QVERIFY2(fit.ok(), fit.error().c_str());
     qInfo("%s: %d points, fx %.4f fy %.4f cx %.4f cy %.4f, rms %.4f px", qPrintable(file),
           fit->points, fit->K.fx, fit->K.fy, fit->K.cx, fit->K.cy, fit->rmsPx);
@@ -77,7 +77,7 @@ class PcdInputTest : public QObject {
     }
     const std::string path = test::tmpPath("packed_rgb.pcd");
     QCOMPARE(pcl::io::savePCDFileBinary(path, cloud), 0);
-    auto frame = loadOrganizedPcd(path);
+    auto frame = sensors::loadOrganizedPcd(path);
     QVERIFY2(frame.ok(), frame.error().c_str());
     QVERIFY(std::abs(frame->K.fx - fx) < 1e-3 && std::abs(frame->K.fy - fy) < 1e-3);
     QVERIFY(std::abs(frame->K.cx - cx) < 1e-3 && std::abs(frame->K.cy - cy) < 1e-3);

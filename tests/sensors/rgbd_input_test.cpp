@@ -41,7 +41,7 @@ class RgbdInputTest : public QObject {
     QFETCH(QString, depth);
     QFETCH(double, scale);
     const std::string depthPath = test::dataPath(depth.toStdString());
-    auto frame = loadRgbd(test::dataPath(rgb.toStdString()), depthPath, scale, kinect());
+    auto frame = sensors::loadRgbd(test::dataPath(rgb.toStdString()), depthPath, scale, kinect());
     QVERIFY2(frame.ok(), frame.error().c_str());
     QCOMPARE(frame->K.width, 640);
     QCOMPARE(frame->K.height, 480);
@@ -72,7 +72,7 @@ class RgbdInputTest : public QObject {
     QVERIFY(cv::imwrite(rgbPath, cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3))));
     Intrinsics K = kinect();
     K.cx = 31.5, K.cy = 23.5;
-    auto frame = loadRgbd(rgbPath, depthPath, 1000, K);  // the scale does not apply to metres
+    auto frame = sensors::loadRgbd(rgbPath, depthPath, 1000, K);  // the scale does not apply to metres
     QVERIFY2(frame.ok(), frame.error().c_str());
     QVERIFY(!frame->hasPoint(0, 0));
     QVERIFY(!frame->hasPoint(1, 0));
@@ -96,7 +96,7 @@ class RgbdInputTest : public QObject {
     QFETCH(QString, text);
     QFETCH(bool, ok);
     QFETCH(QString, problem);
-    auto K = parseIntrinsics(text.toStdString());
+    auto K = sensors::parseIntrinsics(text.toStdString());
     QCOMPARE(K.ok(), ok);
     if (ok) {
       QCOMPARE(K->fx, 525.0);
@@ -107,7 +107,7 @@ class RgbdInputTest : public QObject {
   }
 
   void open3d_intrinsics_json_is_column_major() {
-    auto K = loadIntrinsicsJson(test::dataPath("redwood_livingroom/camera_primesense.json"));
+    auto K = sensors::loadIntrinsicsJson(test::dataPath("redwood_livingroom/camera_primesense.json"));
     QVERIFY2(K.ok(), K.error().c_str());
     QCOMPARE(K->fx, 525.0);
     QCOMPARE(K->fy, 525.0);
@@ -121,7 +121,7 @@ class RgbdInputTest : public QObject {
     Intrinsics K = kinect();
     K.width = 320, K.height = 240;
     const std::string rgb = test::dataPath("tum/TUM_color.png");
-    auto frame = loadRgbd(rgb, test::dataPath("tum/TUM_depth.png"), 5000, K);
+    auto frame = sensors::loadRgbd(rgb, test::dataPath("tum/TUM_depth.png"), 5000, K);
     QVERIFY(!frame.ok());
     QVERIFY2(QString::fromStdString(frame.error()).contains("intrinsics are for 320x240"),
              frame.error().c_str());
@@ -130,7 +130,7 @@ class RgbdInputTest : public QObject {
 
   void single_pair_source_has_one_frame_with_its_transform() {
     const Eigen::Isometry3d T(Eigen::Translation3d(0.5, 0, 1));
-    RgbdSource source({{test::dataPath("tum/TUM_color.png"), test::dataPath("tum/TUM_depth.png")}},
+    sensors::RgbdSource source({{test::dataPath("tum/TUM_color.png"), test::dataPath("tum/TUM_depth.png")}},
                       5000, kinect(), {T});
     QCOMPARE(source.frameCount(), 1);
     QCOMPARE(source.frameRateHz(), 0.0);

@@ -58,14 +58,14 @@ class SceneDescriptionTest : public QObject {
     const std::string path = writeScene("redwood.json", {{"name", "living room"},
                                                          {"camera_to_base", cameraToBase()},
                                                          {"sequence", redwoodSequence(true)}});
-    auto scene = loadSceneDescription(path);
+    auto scene = sensors::loadSceneDescription(path);
     QVERIFY2(scene.ok(), scene.error().c_str());
     QCOMPARE(scene->name, std::string("living room"));
     QVERIFY(scene->isSequence);
-    auto source = makeFrameSource(*scene);
+    auto source = sensors::makeFrameSource(*scene);
     QCOMPARE(source->frameCount(), 5);
     QCOMPARE(source->frameRateHz(), 30.0);
-    auto poses = loadTrajectoryLog(test::dataPath("redwood_livingroom/trajectory.log"));
+    auto poses = sensors::loadTrajectoryLog(test::dataPath("redwood_livingroom/trajectory.log"));
     QVERIFY2(poses.ok(), poses.error().c_str());
     Eigen::Isometry3d C = Eigen::Isometry3d::Identity();
     C.matrix() << 0, 0, 1, 0.1, -1, 0, 0, 0.2, 0, -1, 0, 0.9, 0, 0, 0, 1;
@@ -107,7 +107,7 @@ class SceneDescriptionTest : public QObject {
   void sequence_without_trajectory_keeps_camera_to_base_for_every_frame() {
     const std::string path = writeScene(
         "still.json", {{"camera_to_base", cameraToBase()}, {"sequence", redwoodSequence(false)}});
-    auto scene = loadSceneDescription(path);
+    auto scene = sensors::loadSceneDescription(path);
     QVERIFY2(scene.ok(), scene.error().c_str());
     QCOMPARE(scene->frameCameraToBase.size(), size_t(5));
     for (const auto& T : scene->frameCameraToBase) QVERIFY(T.isApprox(scene->cameraToBase));
@@ -157,7 +157,7 @@ class SceneDescriptionTest : public QObject {
          {{{"label", 1}, {"name", "mug"}, {"fragile", true}}, {{"label", 2}, {"name", "box"}}}},
         {"masks", dataFromTmp("tum/TUM_depth.png")},
         {"task", "put the mug in the box"}};
-    auto scene = loadSceneDescription(writeScene("form.json", j));
+    auto scene = sensors::loadSceneDescription(writeScene("form.json", j));
     QVERIFY2(scene.ok(), scene.error().c_str());
     QCOMPARE(scene->objects.size(), size_t(2));
     QVERIFY(scene->object(1) && scene->object(1)->fragile && scene->object(1)->name == "mug");
@@ -165,7 +165,7 @@ class SceneDescriptionTest : public QObject {
     QVERIFY(scene->object(3) == nullptr);
     QCOMPARE(scene->task, std::string("put the mug in the box"));
     QVERIFY(std::filesystem::exists(scene->masksPath));
-    auto source = makeFrameSource(*scene);
+    auto source = sensors::makeFrameSource(*scene);
     QCOMPARE(source->frameCount(), 1);
     auto frame = source->frame(0);
     QVERIFY2(frame.ok(), frame.error().c_str());

@@ -34,32 +34,32 @@ class TrajectoryFormatsTest : public QObject {
 
  private slots:
   void a_tum_trajectory_gives_the_same_poses_as_the_log_file() {
-    auto log = gw::loadTrajectoryLog(dataPath("redwood_livingroom/trajectory.log"));
+    auto log = gw::sensors::loadTrajectoryLog(dataPath("redwood_livingroom/trajectory.log"));
     QVERIFY2(log, log ? "" : log.error().c_str());
     const std::string path = tmpPath("redwood.tum.txt");
     gw::test::writeBytes(path, tumText(*log, 1305031102.175304));
-    auto tum = gw::loadTrajectory(path, {"color/00000.jpg", "color/00001.jpg"});
+    auto tum = gw::sensors::loadTrajectory(path, {"color/00000.jpg", "color/00001.jpg"});
     QVERIFY2(tum, tum ? "" : tum.error().c_str());
     QCOMPARE(tum->size(), log->size());
     for (size_t i = 0; i < log->size(); ++i)
       QVERIFY2(((*tum)[i].matrix() - (*log)[i].matrix()).norm() < 1e-9, qPrintable(QString("pose %1").arg(i)));
-    auto same = gw::loadTrajectory(dataPath("redwood_livingroom/trajectory.log"), {});
+    auto same = gw::sensors::loadTrajectory(dataPath("redwood_livingroom/trajectory.log"), {});
     QVERIFY(same && same->size() == log->size());
   }
 
   void tum_poses_are_matched_to_frames_named_by_their_timestamps() {
-    auto log = gw::loadTrajectoryLog(dataPath("redwood_livingroom/trajectory.log"));
+    auto log = gw::sensors::loadTrajectoryLog(dataPath("redwood_livingroom/trajectory.log"));
     QVERIFY(log);
     const std::string path = tmpPath("timed.txt");
     gw::test::writeBytes(path, tumText(*log, 100.0));  // poses at 100.0000, 100.0333, ...
     // frames 4, 1 and 2 (by time), 5 ms off the poses' stamps
-    auto poses = gw::loadTrajectory(path, {"rgb/100.138300.png", "rgb/100.038300.png", "rgb/100.071700.png"});
+    auto poses = gw::sensors::loadTrajectory(path, {"rgb/100.138300.png", "rgb/100.038300.png", "rgb/100.071700.png"});
     QVERIFY2(poses, poses ? "" : poses.error().c_str());
     QCOMPARE(poses->size(), size_t(3));
     QVERIFY(((*poses)[0].matrix() - (*log)[4].matrix()).norm() < 1e-9);
     QVERIFY(((*poses)[1].matrix() - (*log)[1].matrix()).norm() < 1e-9);
     QVERIFY(((*poses)[2].matrix() - (*log)[2].matrix()).norm() < 1e-9);
-    auto far = gw::loadTrajectory(path, {"rgb/101.5.png"});
+    auto far = gw::sensors::loadTrajectory(path, {"rgb/101.5.png"});
     QVERIFY(!far);
     QVERIFY2(QString::fromStdString(far.error()).contains("no pose within 20 ms of frame rgb/101.5.png"), far.error().c_str());
   }
@@ -77,7 +77,7 @@ class TrajectoryFormatsTest : public QObject {
     QFETCH(QString, expected);
     const std::string path = tmpPath("bad.tum");
     gw::test::writeBytes(path, "0.5 0 0 0 0 0 0 1\n" + line.toStdString() + "\n");
-    auto poses = gw::loadTumTrajectory(path);
+    auto poses = gw::sensors::loadTumTrajectory(path);
     QVERIFY(!poses);
     QVERIFY2(QString::fromStdString(poses.error()).startsWith(QString::fromStdString(path + ": ")), poses.error().c_str());
     QVERIFY2(QString::fromStdString(poses.error()).contains(expected), poses.error().c_str());

@@ -43,7 +43,7 @@ plan::Plan offlinePlan() {
                     {"extent_min", {0.37, 0.08, 0.0}}, {"extent_max", {0.45, 0.16, 0.10}}}}},
       {"constraints", {{"max_grip_force_n", 10}, {"fragile_grip_force_n", 5}, {"min_obstacle_distance_m", 0.1},
                        {"safe_zone", {{"min", {0, -1, 0}}, {"max", {1, 1, 1}}}}}}};
-  auto answer = planOffline(context);
+  auto answer = models::planOffline(context);
   if (!answer) return {};
   auto p = plan::planFromJson(*answer);
   return p ? *p : plan::Plan{};

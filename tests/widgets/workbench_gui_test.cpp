@@ -109,7 +109,7 @@ void WorkbenchTest::runs_the_offline_planner_on_a_worker_thread_and_fills_the_di
   QVERIFY(first.latencyMs >= 0);
   QVERIFY(first.confidence >= 0);
   QCOMPARE(first.images.size(), std::size_t(1));
-  QCOMPARE(QString::fromStdString(first.model), QString::fromLatin1(kOfflinePlannerModel));
+  QCOMPARE(QString::fromStdString(first.model), QString::fromLatin1(models::kOfflinePlannerModel));
   QCOMPARE(panel.cardCount(), static_cast<int>(log.size()));
   QCOMPARE(panel.chart().pointCount(), static_cast<int>(log.size()));
   QVERIFY(!panel.card(0)->promptExpanded());  // collapsed by default

@@ -34,9 +34,9 @@ std::string scratch(const std::string& name) {
 }
 
 PerceptionResult perceive(const std::string& dir) {
-  auto description = loadSceneDescription(dir + "/scene.json");
+  auto description = sensors::loadSceneDescription(dir + "/scene.json");
   if (!description) qFatal("%s", description.error().c_str());
-  auto frame = makeFrameSource(*description)->frame(0);
+  auto frame = sensors::makeFrameSource(*description)->frame(0);
   if (!frame) qFatal("%s", frame.error().c_str());
   ObjectNaming naming;
   for (const auto& o : description->objects) naming.known.push_back({o.label, o.name, o.fragile});

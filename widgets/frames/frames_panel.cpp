@@ -152,7 +152,7 @@ void FramesPanel::pickTopics(QComboBox* changed) {
   const document::OpenedInput* in = input_.opened();
   if (!in) return;
   auto topic = [](QComboBox* c) { return c->currentData().toString().toStdString(); };
-  TopicChoice choice{topic(rgbTopic_), topic(depthTopic_), topic(infoTopic_), topic(cloudTopic_)};
+  sensors::TopicChoice choice{topic(rgbTopic_), topic(depthTopic_), topic(infoTopic_), topic(cloudTopic_)};
   if (changed == cloudTopic_ && !choice.cloud.empty()) choice.rgb.clear(), choice.depth.clear();
   if (changed != cloudTopic_) choice.cloud.clear();
   QStringList paths;

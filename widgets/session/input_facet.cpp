@@ -6,7 +6,7 @@
 
 namespace gw::ui {
 
-Status InputFacet::open(const QStringList& paths, const TopicChoice& topics) { return wb_.open(paths, topics); }
+Status InputFacet::open(const QStringList& paths, const sensors::TopicChoice& topics) { return wb_.open(paths, topics); }
 const document::OpenedInput* InputFacet::opened() const { return wb_.input_ ? &*wb_.input_ : nullptr; }
 int InputFacet::frameCount() const { return wb_.frameCount(); }
 int InputFacet::frameIndex() const { return wb_.frameIndex_; }

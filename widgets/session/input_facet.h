@@ -26,7 +26,7 @@ class InputFacet : public QObject {
   // Opens an input and perceives its last frame (a sequence: its first). An error when the paths
   // cannot be opened (the sensor status says why too) or perception is busy.
   // A recording's frames come from `topics` (the defaults where they are empty).
-  Status open(const QStringList& paths, const TopicChoice& topics = {});
+  Status open(const QStringList& paths, const sensors::TopicChoice& topics = {});
   const document::OpenedInput* opened() const;
   int frameCount() const;
   int frameIndex() const;

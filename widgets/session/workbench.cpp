@@ -103,7 +103,7 @@ Workbench::~Workbench() {
 }
 
 void Workbench::modelStatusFromSettings() {
-  const BackendConfig& vlm = settings_.vlm;
+  const models::BackendConfig& vlm = settings_.vlm;
   const QString what = vlm.kind == "offline" ? tr("offline planner (rule-based, not a model)")
                                              : qs(vlm.kind + (vlm.model.empty() ? "" : " " + vlm.model));
   setStatus(document::Component::Model, document::Health::Ok, what);
@@ -136,16 +136,16 @@ int Workbench::frameCount() const { return input_ && input_->source ? input_->so
 
 double Workbench::frameRateHz() const { return input_ && input_->source ? input_->source->frameRateHz() : 0; }
 
-Status Workbench::open(const QStringList& paths, const TopicChoice& topics) {
+Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& topics) {
   if (perceiving() || running()) {
     return refuse(perceiving() ? tr("still reading the previous input") : tr("the loop is running: cancel it first"));
   }
   live_.close();
   std::vector<std::string> list;
   for (const auto& p : paths) list.push_back(p.toStdString());
-  FormatOptions options;
+  sensors::FormatOptions options;
   options.depthScale = settings_.rgbdDepthScale;
-  if (auto K = parseIntrinsics(settings_.rgbdIntrinsics)) options.K = *K;
+  if (auto K = sensors::parseIntrinsics(settings_.rgbdIntrinsics)) options.K = *K;
   options.topics = topics;
   auto opened = document::openInput(list, options);
   if (!opened) {
@@ -332,7 +332,7 @@ Status Workbench::run(const QString& task) {
   dialogue_.clear();
   dialogue_.setImages(*images);
   outcome_.reset();
-  cancel_ = std::make_shared<CancelFlag>(false);
+  cancel_ = std::make_shared<models::CancelFlag>(false);
   auto cancel = cancel_;
   setStatus(document::Component::Model, document::Health::Warn, tr("asking %1").arg(qs(job->vlm.kind)));
   setStatus(document::Component::Supervisor, document::Health::Warn, tr("checking each answer"));

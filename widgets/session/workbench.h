@@ -87,12 +87,12 @@ class Workbench : public QObject {
   document::LiveInput live_;
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
-  std::shared_ptr<CancelFlag> cancel_;
+  std::shared_ptr<models::CancelFlag> cancel_;
   nlohmann::json pendingSession_;  // applied when the session's frame has been perceived
 
   // The facets' work (their methods forward here).
   void setSettings(const WorkbenchSettings& settings);
-  Status open(const QStringList& paths, const TopicChoice& topics);
+  Status open(const QStringList& paths, const sensors::TopicChoice& topics);
   Status openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics, LiveProtocol protocol);
   int frameCount() const;
   double frameRateHz() const;

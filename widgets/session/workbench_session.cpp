@@ -150,7 +150,7 @@ void Workbench::applyPendingSession() {
   if (doc.contains("dialogue") && !doc["dialogue"].is_null()) {
     const auto format = document::parseImageFormat(settings_.imageFormat);
     if (auto images = scene_ ? scene_->promptImages(format ? *format : document::ImageFormat::Png)
-                             : Result<std::vector<ChatImage>>(makeError("no scene")))
+                             : Result<std::vector<models::ChatImage>>(makeError("no scene")))
       dialogue_.setImages(*images);
     if (auto st = dialogue_.applySessionJson(doc["dialogue"]); !st) say(qs(st.error()));
     emit loopFacet_.dialogueChanged(-1);

@@ -28,7 +28,7 @@ double readNumber(QSettings& s, const char* key, double fallback) {
   return ok && std::isfinite(v) ? v : fallback;
 }
 
-void readBackend(QSettings& s, const char* group, BackendConfig& c) {
+void readBackend(QSettings& s, const char* group, models::BackendConfig& c) {
   s.beginGroup(group);
   c.kind = readString(s, "kind", c.kind);
   c.baseUrl = readString(s, "base_url", c.baseUrl);
@@ -37,7 +37,7 @@ void readBackend(QSettings& s, const char* group, BackendConfig& c) {
   s.endGroup();
 }
 
-void writeBackend(QSettings& s, const char* group, const BackendConfig& c) {
+void writeBackend(QSettings& s, const char* group, const models::BackendConfig& c) {
   s.beginGroup(group);
   s.setValue("kind", qs(c.kind));
   s.setValue("base_url", qs(c.baseUrl));
@@ -108,7 +108,7 @@ Status WorkbenchSettings::validate() const {
   for (int a = 0; a < 3; ++a)
     if (!(c.safeZone.min[a] < c.safeZone.max[a])) return makeError("safe zone: min must be below max on every axis");
   if (auto w = parseWeights(weights); !w) return makeError("confidence weights: " + w.error());
-  if (!isVlmStrategy(strategy)) return makeError("strategy: expected " + vlmStrategyList());
+  if (!prompts::isVlmStrategy(strategy)) return makeError("strategy: expected " + prompts::vlmStrategyList());
   if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
   if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");
   if (!(rgbdDepthScale > 0)) return makeError("RGB-D depth scale: expected a positive number");

@@ -17,9 +17,9 @@
 namespace gw::ui {
 
 struct WorkbenchSettings {
-  BackendConfig vlm;                     // kind "offline" unless changed
+  models::BackendConfig vlm;                     // kind "offline" unless changed
   std::string supervisorKind = "none";   // "none" (the verifier alone) or a backend kind
-  BackendConfig slm;
+  models::BackendConfig slm;
   bool rememberApiKey = false;
   // The limits the operator sets (safe zone, grip forces, clearance); the prompts state them
   // and the verifier checks them (verifierSettings() adds the arm's reach).

@@ -139,7 +139,7 @@ QWidget* SettingsDialog::perceptionPage() {
   weights_ = new QLineEdit(qs(base_.weights), page);
   weights_->setToolTip(tr("default | precision | dynamic | cluttered | l1,l2,l3,l4"));
   QStringList strategies;
-  for (const auto& s : vlmStrategies()) strategies << QString::fromStdString(s);
+  for (const auto& s : prompts::vlmStrategies()) strategies << QString::fromStdString(s);
   strategy_ = kinds(page, strategies, base_.strategy);
   iterations_ = new QSpinBox(page);
   iterations_->setRange(1, 50);

@@ -53,7 +53,7 @@ TaskBar::TaskBar(LoopFacet& loop, PlanFacet& plan, const SceneFacet& scene, cons
   task_->setMinimumWidth(260);
   l->addWidget(task_, 1);
   strategy_ = new QComboBox(this);
-  for (const auto& s : vlmStrategies()) strategy_->addItem(QString::fromStdString(s));
+  for (const auto& s : prompts::vlmStrategies()) strategy_->addItem(QString::fromStdString(s));
   strategy_->setToolTip(tr("Prompt strategy"));
   backend_ = new QComboBox(this);
   backend_->setObjectName(QStringLiteral("backendChoice"));

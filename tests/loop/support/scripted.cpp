@@ -2,13 +2,13 @@
 
 namespace gw::test {
 
-Result<ChatReply> ScriptedBackend::chat(const ChatRequest& request, const CancelFlag*) {
+Result<models::ChatReply> ScriptedBackend::chat(const models::ChatRequest& request, const models::CancelFlag*) {
   requests.push_back(request);
   const int call = static_cast<int>(requests.size());
   if (failOn.count(call)) return makeError("connection refused (scripted failure of call " + std::to_string(call) + ")");
   if (call > static_cast<int>(replies_.size()))
     return makeError("the script has no reply for call " + std::to_string(call));
-  ChatReply reply;
+  models::ChatReply reply;
   reply.backend = name_;
   reply.model = "script";
   reply.raw = replies_[static_cast<std::size_t>(call - 1)];
@@ -57,9 +57,9 @@ Status MemoryRecorder::finish(const loop::LoopOutcome& outcome) {
 }
 
 loop::VlmRequestBuilder echoVlmPrompt(std::vector<loop::VlmTurn>* turns) {
-  return [turns](const loop::VlmTurn& t) -> Result<ChatRequest> {
+  return [turns](const loop::VlmTurn& t) -> Result<models::ChatRequest> {
     if (turns) turns->push_back(t);
-    ChatRequest r;
+    models::ChatRequest r;
     r.system = "You plan robot actions.";
     r.user = "Task: " + t.input->task + "\nRound " + std::to_string(t.iteration) + " (" + t.kind +
              ")\nFeedback: " + t.feedback;
@@ -69,9 +69,9 @@ loop::VlmRequestBuilder echoVlmPrompt(std::vector<loop::VlmTurn>* turns) {
 }
 
 loop::SupervisorRequestBuilder echoSupervisorPrompt(std::vector<loop::SupervisorTurn>* turns) {
-  return [turns](const loop::SupervisorTurn& t) -> Result<ChatRequest> {
+  return [turns](const loop::SupervisorTurn& t) -> Result<models::ChatRequest> {
     if (turns) turns->push_back(t);
-    ChatRequest r;
+    models::ChatRequest r;
     r.system = "You supervise.";
     r.user = "Task: " + t.task + "\nPlan: " + t.raw;
     for (const auto& h : t.feedbackHistory) r.user += "\nEarlier: " + h;

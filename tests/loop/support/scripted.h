@@ -12,15 +12,15 @@
 namespace gw::test {
 
 // Answers call k with replies[k - 1]; calls listed in failOn fail as a network error would.
-class ScriptedBackend : public ModelBackend {
+class ScriptedBackend : public models::ModelBackend {
  public:
   explicit ScriptedBackend(std::vector<std::string> replies, std::string name = "scripted")
       : replies_(std::move(replies)), name_(std::move(name)) {}
   std::string name() const override { return name_; }
   std::string model() const override { return "script"; }
-  Result<ChatReply> chat(const ChatRequest& request, const CancelFlag* cancel) override;
+  Result<models::ChatReply> chat(const models::ChatRequest& request, const models::CancelFlag* cancel) override;
 
-  std::vector<ChatRequest> requests;
+  std::vector<models::ChatRequest> requests;
   std::set<int> failOn;
 
  private:

@@ -14,8 +14,8 @@ nlohmann::json promptSchema(const std::string& file) {
   return nlohmann::json::parse(text.value());
 }
 
-ChatRequest planRequest() {
-  ChatRequest r;
+models::ChatRequest planRequest() {
+  models::ChatRequest r;
   r.system = "You plan motions for a robot arm.";
   r.user = "Task: pick up the mug\n- mug at [0.412, 0.120, 0.030]";
   r.images.push_back({"image/png", tinyPng()});

@@ -42,13 +42,13 @@ std::string redwoodFile(const char* folder, int index, const char* ext) {
 
 std::string scratch(const std::string& name) { return scratchRoot() + "/" + name; }
 
-Result<document::OpenedInput> openRecording(const std::string& path, TopicChoice topics) {
-  FormatOptions options;
+Result<document::OpenedInput> openRecording(const std::string& path, sensors::TopicChoice topics) {
+  sensors::FormatOptions options;
   options.topics = std::move(topics);
   return document::openInput({path}, options);
 }
 
-std::string firstError(const std::string& path, TopicChoice topics) {
+std::string firstError(const std::string& path, sensors::TopicChoice topics) {
   auto in = openRecording(path, std::move(topics));
   if (!in) return in.error();
   auto frame = in->source->frame(0);
@@ -90,11 +90,11 @@ std::string writeMcap(const std::string& out, const std::string& compression) {
 }
 
 Frame tumFrame() {
-  return loadRgbd(GW_DATA_DIR "/tum/TUM_color.png", GW_DATA_DIR "/tum/TUM_depth.png", 5000, kK).value();
+  return sensors::loadRgbd(GW_DATA_DIR "/tum/TUM_color.png", GW_DATA_DIR "/tum/TUM_depth.png", 5000, kK).value();
 }
 
 Frame redwoodFrame(int index) {
-  return loadRgbd(redwoodFile("color", index, "jpg"), redwoodFile("depth", index, "png"), 1000, kK).value();
+  return sensors::loadRgbd(redwoodFile("color", index, "jpg"), redwoodFile("depth", index, "png"), 1000, kK).value();
 }
 
 std::vector<Eigen::Isometry3d> redwoodPoses() {

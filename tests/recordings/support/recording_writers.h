@@ -17,9 +17,9 @@ namespace gw::test {
 std::string scratch(const std::string& name);  // in the running test's scratch folder
 
 // The recording opened through the format registry with these topics.
-Result<document::OpenedInput> openRecording(const std::string& path, TopicChoice topics);
+Result<document::OpenedInput> openRecording(const std::string& path, sensors::TopicChoice topics);
 // The error of opening it, or of reading its frame 0 when it opens ("" when both succeed).
-std::string firstError(const std::string& path, TopicChoice topics);
+std::string firstError(const std::string& path, sensors::TopicChoice topics);
 
 // Writes a bag (write_bag.py KIND OUT DATA_DIR EXTRA...); "" on success, else what went wrong.
 std::string writeBag(const std::string& kind, const std::string& out, const QStringList& extra = {});
