@@ -13,7 +13,7 @@ namespace {
 
 class Open3dPeer : public PeerPipeline {
  public:
-  Open3dPeer(const Frame& frame, const TabletopParams& params, double leafM) : params_(params), leafM_(leafM) {
+  Open3dPeer(const Frame& frame, const segmentation::TabletopParams& params, double leafM) : params_(params), leafM_(leafM) {
     omp_set_num_threads(1);
     open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
     const int stride = std::max(1, params.sampleStride);
@@ -65,7 +65,7 @@ class Open3dPeer : public PeerPipeline {
   size_t cloudPoints() const override { return cloud_ ? cloud_->points_.size() : 0; }
 
  private:
-  TabletopParams params_;
+  segmentation::TabletopParams params_;
   double leafM_;
   open3d::geometry::PointCloud all_, sampled_;
   Eigen::Vector4d plane_ = Eigen::Vector4d::Zero();
@@ -75,7 +75,7 @@ class Open3dPeer : public PeerPipeline {
 
 }  // namespace
 
-std::unique_ptr<PeerPipeline> makeOpen3dPeer(const Frame& frame, const TabletopParams& params, double leafM) {
+std::unique_ptr<PeerPipeline> makeOpen3dPeer(const Frame& frame, const segmentation::TabletopParams& params, double leafM) {
   return std::make_unique<Open3dPeer>(frame, params, leafM);
 }
 

@@ -9,7 +9,7 @@
 
 namespace gw::bench {
 
-std::vector<Eigen::Vector3d> maskCentroids3d(const Frame& frame, const Segmentation& segmentation) {
+std::vector<Eigen::Vector3d> maskCentroids3d(const Frame& frame, const segmentation::Segmentation& segmentation) {
   std::vector<Eigen::Vector3d> sum(segmentation.objects.size(), Eigen::Vector3d::Zero());
   std::vector<double> n(segmentation.objects.size(), 0);
   for (int v = 0; v < frame.height(); ++v)
@@ -27,7 +27,7 @@ namespace {
 
 class PclPeer : public PeerPipeline {
  public:
-  PclPeer(const Frame& frame, const TabletopParams& params, double leafM)
+  PclPeer(const Frame& frame, const segmentation::TabletopParams& params, double leafM)
       : frame_(frame), segmenter_(params), leafM_(leafM) {}
 
   std::vector<PeerStage> stages() override {
@@ -53,7 +53,7 @@ class PclPeer : public PeerPipeline {
            voxels_ = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
            grid.filter(*voxels_);
          }},
-        {"StatisticalOutlierRemoval", "cloud", [this] { cloud_ = removeStatisticalOutliers(voxels_); }},
+        {"StatisticalOutlierRemoval", "cloud", [this] { cloud_ = preprocess::removeStatisticalOutliers(voxels_); }},
     };
   }
   std::vector<Eigen::Vector3d> objectCentroids() const override { return maskCentroids3d(frame_, segmentation_); }
@@ -61,15 +61,15 @@ class PclPeer : public PeerPipeline {
 
  private:
   const Frame& frame_;
-  EuclideanTabletopSegmenter segmenter_;
+  segmentation::EuclideanTabletopSegmenter segmenter_;
   double leafM_;
-  Segmentation segmentation_;
+  segmentation::Segmentation segmentation_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr voxels_, cloud_;
 };
 
 }  // namespace
 
-std::unique_ptr<PeerPipeline> makePclPeer(const Frame& frame, const TabletopParams& params, double leafM) {
+std::unique_ptr<PeerPipeline> makePclPeer(const Frame& frame, const segmentation::TabletopParams& params, double leafM) {
   return std::make_unique<PclPeer>(frame, params, leafM);
 }
 

@@ -33,14 +33,14 @@ class PeerPipeline {
 
 // The same job in PCL's unorganized style, today's approach before the organized segmenter:
 // EuclideanTabletopSegmenter (k-d tree clusters), PCL VoxelGrid, StatisticalOutlierRemoval.
-std::unique_ptr<PeerPipeline> makePclPeer(const Frame& frame, const TabletopParams& params, double leafM);
+std::unique_ptr<PeerPipeline> makePclPeer(const Frame& frame, const segmentation::TabletopParams& params, double leafM);
 
 // What an Open3D 0.16 user writes for the job: VoxelDownSample and RemoveStatisticalOutliers
 // for the cloud; SegmentPlane, the points above the plane, ClusterDBSCAN for the objects, on the
 // same sampled points as the tabletop segmenter. One OpenMP thread.
-std::unique_ptr<PeerPipeline> makeOpen3dPeer(const Frame& frame, const TabletopParams& params, double leafM);
+std::unique_ptr<PeerPipeline> makeOpen3dPeer(const Frame& frame, const segmentation::TabletopParams& params, double leafM);
 
 // The 3D centroid (camera frame) of each object's mask.
-std::vector<Eigen::Vector3d> maskCentroids3d(const Frame& frame, const Segmentation& segmentation);
+std::vector<Eigen::Vector3d> maskCentroids3d(const Frame& frame, const segmentation::Segmentation& segmentation);
 
 }  // namespace gw::bench

@@ -50,7 +50,7 @@ int benchLidar(int argc, char** argv) {
     imagePath = p.value("image").toStdString();
   }
   cv::setNumThreads(1);
-  const bool retained = retainFreedMemoryForStreams();  // scans of a stream, as bench perceive has it
+  const bool retained = perception::retainFreedMemoryForStreams();  // scans of a stream, as bench perceive has it
   auto frame = sensors::loadLidarCamera(imagePath, p.value("bin").toStdString(), calib);  // checks it all once
   if (!frame) return fail(frame.error());
   auto scan = sensors::loadLidarScan(p.value("bin").toStdString());
@@ -63,13 +63,13 @@ int benchLidar(int argc, char** argv) {
     projected.K = frame->K;
     projection::registerCameraPoints(projected, projection::transformPoints(scan->points, calib.lidarToCamera));
   });
-  Segmentation none;
+  segmentation::Segmentation none;
   none.labels = cv::Mat(projected.height(), projected.width(), CV_32S, cv::Scalar(0));
-  ConfidenceParams params;
-  ConfidenceMap map;
-  computeConfidenceInto(projected, none, {}, params, map);  // warm
+  confidence::ConfidenceParams params;
+  confidence::ConfidenceMap map;
+  confidence::computeConfidenceInto(projected, none, {}, params, map);  // warm
   const bench::Timing scoring =
-      bench::medianMs(int(*repeats), [&] { computeConfidenceInto(projected, none, {}, params, map); });
+      bench::medianMs(int(*repeats), [&] { confidence::computeConfidenceInto(projected, none, {}, params, map); });
   int scored = 0;
   for (int v = 0; v < map.confidence.rows; ++v)
     for (int u = 0; u < map.confidence.cols; ++u) scored += std::isnan(map.confidence.at<double>(v, u)) ? 0 : 1;

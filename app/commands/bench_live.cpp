@@ -175,7 +175,7 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 int benchLive(int argc, char** argv) {
-  (void)retainFreedMemoryForStreams();  // as `groundwork gui` runs the workbench
+  (void)perception::retainFreedMemoryForStreams();  // as `groundwork gui` runs the workbench
   QCoreApplication app(argc, argv);
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD whose colour and depth are published.", "FILE",

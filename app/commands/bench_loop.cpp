@@ -75,13 +75,13 @@ int benchLoop(int argc, char** argv) {
   cv::setNumThreads(1);
   auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
-  TabletopSegmenter segmenter;
-  auto perceived = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+  segmentation::TabletopSegmenter segmenter;
+  auto perceived = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
   if (!perceived) return fail(perceived.error());
   QTemporaryDir dir;
   if (!dir.isValid()) return fail("cannot make a temporary folder");
   const std::string folder = dir.path().toStdString();
-  if (auto st = writePerceptionOutputs(*perceived, folder); !st) return fail(st.error());
+  if (auto st = perception::writePerceptionOutputs(*perceived, folder); !st) return fail(st.error());
   auto scene = plan::loadScene(folder + "/scene.json");
   if (!scene) return fail(scene.error());
 

@@ -44,20 +44,20 @@ json centroidsJson(const std::vector<Eigen::Vector3d>& centroids) {
 struct GroundworkFigures {
   double frameMs = 0;
   std::map<std::string, double> stagesMs;
-  PerceptionResult last;
+  perception::PerceptionResult last;
 };
 
 GroundworkFigures timeGroundwork(const Frame& frame, int repeats) {
   GroundworkFigures g;
   std::map<std::string, std::vector<double>> stages;
   std::vector<double> frames;
-  TabletopSegmenter segmenter;
-  PerceptionResult result;  // one per stream: each frame reuses the previous frame's buffers
+  segmentation::TabletopSegmenter segmenter;
+  perception::PerceptionResult result;  // one per stream: each frame reuses the previous frame's buffers
   for (int i = 0; i <= repeats; ++i) {  // the first run warms caches and is not counted
     Frame copy = frame;
     const double cpu0 = bench::threadCpuMs();
-    if (!runPerceptionInto(std::move(copy), {}, segmenter, PerceptionOptions{}, result)) continue;
-    const json scene = sceneJson(result, "cloud_base.pcd");
+    if (!perception::runPerceptionInto(std::move(copy), {}, segmenter, perception::PerceptionOptions{}, result)) continue;
+    const json scene = perception::sceneJson(result, "cloud_base.pcd");
     const double total = bench::threadCpuMs() - cpu0;
     if (i == 0) continue;
     frames.push_back(total);
@@ -113,33 +113,33 @@ int benchPerceive(int argc, char** argv) {
   bool ok = false;
   const int repeats = p.value("repeats").toInt(&ok);
   if (!ok || repeats < 1 || repeats > 1000) return usage("--repeats: expected 1..1000");
-  auto weights = parseWeights(p.value("weights").toStdString());
+  auto weights = confidence::parseWeights(p.value("weights").toStdString());
   if (!weights) return usage(weights.error());
 
   cv::setNumThreads(1);  // the targets are for one thread
-  const bool retained = retainFreedMemoryForStreams();  // frames of a stream, as the workbench runs them
+  const bool retained = perception::retainFreedMemoryForStreams();  // frames of a stream, as the workbench runs them
   auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
 
   GroundworkFigures g = timeGroundwork(*frame, repeats);
   if (g.last.segmentation.labels.empty()) {
-    TabletopSegmenter segmenter;
+    segmentation::TabletopSegmenter segmenter;
     auto s = segmenter.segment(*frame);
     return fail(s ? "perception failed on " + frame->source : s.error());
   }
 
   // The confidence map alone, fast (buffers reused, as in a stream) against the plain reference.
-  ConfidenceParams params;
+  confidence::ConfidenceParams params;
   params.weights = *weights;
   const std::vector<const Frame*> noHistory;
-  ConfidenceMap fast, reference;
+  confidence::ConfidenceMap fast, reference;
   const Frame& f = g.last.frame;
-  computeConfidenceInto(f, g.last.segmentation, noHistory, params, fast);
+  confidence::computeConfidenceInto(f, g.last.segmentation, noHistory, params, fast);
   const bench::Timing fastT =
-      bench::medianMs(repeats, [&] { computeConfidenceInto(f, g.last.segmentation, noHistory, params, fast); });
+      bench::medianMs(repeats, [&] { confidence::computeConfidenceInto(f, g.last.segmentation, noHistory, params, fast); });
   const bench::Timing referenceT = bench::medianMs(
-      std::max(1, repeats / 2), [&] { reference = computeConfidenceReference(f, g.last.segmentation, noHistory, params); });
-  const double diff = maxAbsDifference(fast.confidence, reference.confidence);
+      std::max(1, repeats / 2), [&] { reference = confidence::computeConfidenceReference(f, g.last.segmentation, noHistory, params); });
+  const double diff = confidence::maxAbsDifference(fast.confidence, reference.confidence);
 
   const std::vector<Eigen::Vector3d> ours = bench::maskCentroids3d(f, g.last.segmentation);
   json stages = json::object();
@@ -165,8 +165,8 @@ int benchPerceive(int argc, char** argv) {
                {"repeats", repeats},
                {"clock", "thread CPU time, medians"}};
   if (p.isSet("peers")) {
-    const TabletopParams tabletop;
-    const double leaf = PerceptionOptions{}.cloudLeafM;
+    const segmentation::TabletopParams tabletop;
+    const double leaf = perception::PerceptionOptions{}.cloudLeafM;
     json peers = json::object();
     auto pcl = bench::makePclPeer(*frame, tabletop, leaf);
     peers["pcl"] = timePeer(*pcl, repeats, g, ours);

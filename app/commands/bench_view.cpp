@@ -73,8 +73,8 @@ int benchView(int argc, char** argv) {
   cv::setNumThreads(1);
   auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
-  TabletopSegmenter segmenter;
-  auto perceived = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+  segmentation::TabletopSegmenter segmenter;
+  auto perceived = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
   if (!perceived) return fail(perceived.error());
   auto state = document::SceneState::create(std::move(perceived).value());
   if (!state) return fail(state.error());

@@ -47,7 +47,7 @@ struct LoadedInput {
   std::vector<Frame> history;  // oldest first
   std::optional<sensors::SceneDescription> scene;
   std::string masksPath;
-  ObjectNaming naming;
+  segmentation::ObjectNaming naming;
 };
 
 // Fails with a usage message (isUsageError set) when not exactly one input form is given.

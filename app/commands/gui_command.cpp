@@ -16,7 +16,7 @@
 namespace gw::app {
 
 int runGui(int argc, char** argv) {
-  (void)retainFreedMemoryForStreams();  // the workbench perceives frame after frame of a stream
+  (void)perception::retainFreedMemoryForStreams();  // the workbench perceives frame after frame of a stream
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("groundwork"));
   QApplication::setApplicationName(QStringLiteral("groundwork"));

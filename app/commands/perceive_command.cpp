@@ -28,13 +28,13 @@ int runPerceive(int argc, char** argv) {
     return *code;
   if (!p.isSet("out")) return usage("--out DIR is required");
 
-  PerceptionOptions options;
-  auto weights = parseWeights(p.value("weights").toStdString());
+  perception::PerceptionOptions options;
+  auto weights = confidence::parseWeights(p.value("weights").toStdString());
   if (!weights) return usage(weights.error());
   options.confidence.weights = *weights;
   const QString ground = p.value("ground");
-  if (ground == "cone-cells") options.ground = GroundRemoval::ConeCells;
-  else if (ground == "ransac") options.ground = GroundRemoval::Ransac;
+  if (ground == "cone-cells") options.ground = perception::GroundRemoval::ConeCells;
+  else if (ground == "ransac") options.ground = perception::GroundRemoval::Ransac;
   else if (ground != "none") return usage("--ground: expected none, cone-cells or ransac");
   options.equalizeColour = p.isSet("equalize");
   if (p.isSet("max-depth")) {
@@ -48,16 +48,16 @@ int runPerceive(int argc, char** argv) {
   LoadedInput& input = std::get<LoadedInput>(loaded);
   auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
   const std::vector<const Frame*> history = historyPointers(input);
-  auto result = runPerception(input.frame, history, *segmenter, options);
+  auto result = perception::runPerception(input.frame, history, *segmenter, options);
   if (!result) return fail(result.error());
   const std::string out = p.value("out").toStdString();
-  if (auto st = writePerceptionOutputs(*result, out); !st) return fail(st.error());
+  if (auto st = perception::writePerceptionOutputs(*result, out); !st) return fail(st.error());
 
   std::printf("perceived %s (%dx%d, %zu previous frames, segmenter %s)\n", result->frame.source.c_str(),
               result->frame.width(), result->frame.height(), history.size(),
               result->segmenterName.c_str());
   for (const auto& m : result->markers)
-    std::printf("  %-36s C=%s  mask %d px\n", markerLabel(m).c_str(),
+    std::printf("  %-36s C=%s  mask %d px\n", markers::markerLabel(m).c_str(),
                 formatFixed(m.hasMarker() ? m.marker().confidence : 0.0, 3).c_str(), m.maskPixels);
   std::printf("wrote %s/annotated.png, %s/confidence.png, %s/scene.json, %s/cloud_base.pcd\n",
               out.c_str(), out.c_str(), out.c_str(), out.c_str());

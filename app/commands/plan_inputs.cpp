@@ -31,9 +31,9 @@ Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& p
   if (auto* e = std::get_if<InputError>(&loaded)) return makeError(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
   auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
-  auto result = runPerception(input.frame, historyPointers(input), *segmenter, PerceptionOptions{});
+  auto result = perception::runPerception(input.frame, historyPointers(input), *segmenter, perception::PerceptionOptions{});
   if (!result) return makeError(path + ": perceiving the scene description failed: " + result.error());
-  if (auto st = writePerceptionOutputs(*result, perceiveDir); !st) return Error{st.error()};
+  if (auto st = perception::writePerceptionOutputs(*result, perceiveDir); !st) return Error{st.error()};
   std::fprintf(stderr, "groundwork: %s is a scene description, perceived it first: %s/scene.json (%zu objects)\n",
                path.c_str(), perceiveDir.c_str(), result->markers.size());
   return PlanScene{perceiveDir + "/scene.json", perceiveDir + "/annotated.png"};

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::confidence {
 
 struct ConfidenceWeights {
   std::array<double, 4> lambda{1.0, 1.0, 1.0, 1.0};
@@ -59,19 +59,19 @@ double combineConfidence(const std::array<double, 4>& entropy, const ConfidenceW
 
 // `history` holds the previous frames of the sequence, oldest first (empty for a single frame).
 // The fast path: windowed sums by box filters (organized) or a kd-tree (LiDAR).
-ConfidenceMap computeConfidence(const Frame& frame, const Segmentation& segmentation,
+ConfidenceMap computeConfidence(const Frame& frame, const segmentation::Segmentation& segmentation,
                                 const std::vector<const Frame*>& history,
                                 const ConfidenceParams& params);
 
 // The same, into `map`, reusing its buffers when the frame size is unchanged (for streams and
 // benchmarks: fresh multi-megabyte maps per frame cost page faults).
-void computeConfidenceInto(const Frame& frame, const Segmentation& segmentation,
+void computeConfidenceInto(const Frame& frame, const segmentation::Segmentation& segmentation,
                            const std::vector<const Frame*>& history, const ConfidenceParams& params,
                            ConfidenceMap& map);
 
 // The same definitions computed the plain way, a window loop per pixel: the benchmark's and the
 // tests' reference. Organized frames only.
-ConfidenceMap computeConfidenceReference(const Frame& frame, const Segmentation& segmentation,
+ConfidenceMap computeConfidenceReference(const Frame& frame, const segmentation::Segmentation& segmentation,
                                          const std::vector<const Frame*>& history,
                                          const ConfidenceParams& params);
 
@@ -82,4 +82,4 @@ cv::Mat meanDisplacement(const Frame& frame, const std::vector<const Frame*>& hi
 
 double maxAbsDifference(const cv::Mat& a, const cv::Mat& b);  // NaN == NaN; NaN vs number = inf
 
-}  // namespace gw
+}  // namespace gw::confidence

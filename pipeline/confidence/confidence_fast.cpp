@@ -20,7 +20,7 @@
 // The row loops, compiled for AVX-512 (x86-64-v4), AVX2 and the baseline, chosen at load time.
 #define GW_ROW_LOOP __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 
-namespace gw {
+namespace gw::confidence {
 namespace {
 
 constexpr int kMoments = 10;  // count; x, y, z; xx, xy, xz, yy, yz, zz
@@ -280,7 +280,7 @@ inline float entropyOf(float p) {
   const float safe = inside ? p : 0.5f;
   const float h = -safe * logPositive(safe);
   const float inRange = inside ? h : 0.0f;
-  return p < 0.0f ? static_cast<float>(confidence_detail::kMaxEntropy) : inRange;
+  return p < 0.0f ? static_cast<float>(detail::kMaxEntropy) : inRange;
 }
 
 constexpr float kNoEvidence = -1.0f;
@@ -299,7 +299,7 @@ struct RowBuffers {
 };
 
 // P2 and P3 from the window sums (centred coordinates), the same arithmetic as
-// confidence_detail::windowTerms: P3 = var_z / sigma_max, P2 = sqrt(d^T Sigma^-1 d) / D_max with
+// detail::windowTerms: P3 = var_z / sigma_max, P2 = sqrt(d^T Sigma^-1 d) / D_max with
 // Sigma^-1 by the adjugate. Too few neighbours or a singular covariance: no evidence.
 GW_ROW_LOOP
 void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
@@ -370,7 +370,7 @@ void rowConfidence(const std::array<double, 4>& lambda, RowBuffers& b) {
 // A single-precision value widened for the map; the maximum entropy (no evidence) is stored
 // exactly, as the reference has it.
 inline double widened(float value) {
-  return value == static_cast<float>(confidence_detail::kMaxEntropy) ? confidence_detail::kMaxEntropy
+  return value == static_cast<float>(detail::kMaxEntropy) ? detail::kMaxEntropy
                                                                     : static_cast<double>(value);
 }
 
@@ -412,16 +412,16 @@ void rowCentroidDistances(int v, const int* labels, const double* centreU, const
 // row goes through the passes above: H1 (mask centroid distance), H2 and H3 (window moments), H4
 // (precomputed by reprojection when there is history, else 0) and C. Every value is written, NaN
 // where the pixel has no 3D point.
-void organizedFast(const Frame& frame, const Segmentation& segmentation,
+void organizedFast(const Frame& frame, const segmentation::Segmentation& segmentation,
                    const std::vector<const Frame*>& history, const ConfidenceParams& params,
                    ConfidenceMap& map) {
   const int rows = frame.height(), cols = frame.width(), r = params.windowRadius;
-  const std::vector<cv::Point2d> centroids = maskCentroids(segmentation);
+  const std::vector<cv::Point2d> centroids = segmentation::maskCentroids(segmentation);
   std::vector<double> centreU(centroids.size() + 1, 0.0), centreV(centroids.size() + 1, 0.0);
   for (size_t k = 0; k < centroids.size(); ++k) centreU[k + 1] = centroids[k].x, centreV[k + 1] = centroids[k].y;
   const bool haveLabels = !segmentation.labels.empty();
   cv::Mat temporal;
-  if (!history.empty()) temporal = confidence_detail::temporalEntropyOrganized(frame, history, params);
+  if (!history.empty()) temporal = detail::temporalEntropyOrganized(frame, history, params);
 
   MomentWindow window(frame, r);
   RowBuffers buffers(cols);
@@ -450,7 +450,7 @@ void organizedFast(const Frame& frame, const Segmentation& segmentation,
 
 }  // namespace
 
-ConfidenceMap computeConfidence(const Frame& frame, const Segmentation& segmentation,
+ConfidenceMap computeConfidence(const Frame& frame, const segmentation::Segmentation& segmentation,
                                 const std::vector<const Frame*>& history,
                                 const ConfidenceParams& params) {
   ConfidenceMap map;
@@ -458,11 +458,11 @@ ConfidenceMap computeConfidence(const Frame& frame, const Segmentation& segmenta
   return map;
 }
 
-void computeConfidenceInto(const Frame& frame, const Segmentation& segmentation,
+void computeConfidenceInto(const Frame& frame, const segmentation::Segmentation& segmentation,
                            const std::vector<const Frame*>& history, const ConfidenceParams& params,
                            ConfidenceMap& map) {
   if (frame.fromLidar()) {
-    confidence_detail::computeConfidenceLidar(frame, segmentation, history, params, map);
+    detail::computeConfidenceLidar(frame, segmentation, history, params, map);
     return;
   }
   // A buffer someone else still holds (a previous frame's map handed on) is not overwritten.
@@ -475,4 +475,4 @@ void computeConfidenceInto(const Frame& frame, const Segmentation& segmentation,
   organizedFast(frame, segmentation, history, params, map);
 }
 
-}  // namespace gw
+}  // namespace gw::confidence

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <memory>
 
-namespace gw::confidence_detail {
+namespace gw::confidence::detail {
 namespace {
 
 constexpr double kTrackGateM = 0.5;  // a nearest neighbour farther than this is another point
@@ -76,7 +76,7 @@ double temporalTerm(const Eigen::Vector3d& start, const std::vector<std::unique_
 
 }  // namespace
 
-void computeConfidenceLidar(const Frame& frame, const Segmentation& segmentation,
+void computeConfidenceLidar(const Frame& frame, const segmentation::Segmentation& segmentation,
                             const std::vector<const Frame*>& history, const ConfidenceParams& params,
                             ConfidenceMap& map) {
   resetMap(frame, map);
@@ -125,4 +125,4 @@ void computeConfidenceLidar(const Frame& frame, const Segmentation& segmentation
   combineInto(map, params.weights);
 }
 
-}  // namespace gw::confidence_detail
+}  // namespace gw::confidence::detail

@@ -8,15 +8,15 @@
 #include <cmath>
 #include <vector>
 
-namespace gw {
+namespace gw::confidence {
 
-ConfidenceMap computeConfidenceReference(const Frame& frame, const Segmentation& segmentation,
+ConfidenceMap computeConfidenceReference(const Frame& frame, const segmentation::Segmentation& segmentation,
                                          const std::vector<const Frame*>& history,
                                          const ConfidenceParams& params) {
-  using confidence_detail::kMaxEntropy;
-  ConfidenceMap map = confidence_detail::emptyMap(frame);
-  map.entropy[0] = confidence_detail::spatialEntropy(frame, segmentation);
-  map.entropy[3] = confidence_detail::temporalEntropyOrganized(frame, history, params);
+  using detail::kMaxEntropy;
+  ConfidenceMap map = detail::emptyMap(frame);
+  map.entropy[0] = detail::spatialEntropy(frame, segmentation);
+  map.entropy[3] = detail::temporalEntropyOrganized(frame, history, params);
   const int r = params.windowRadius;
   std::vector<Eigen::Vector3d> window;
   for (int v = 0; v < frame.height(); ++v) {
@@ -49,8 +49,8 @@ ConfidenceMap computeConfidenceReference(const Frame& frame, const Segmentation&
       h2 = entropyTerm(std::sqrt(std::max(quad, 0.0)) / params.mahalanobisMax);
     }
   }
-  confidence_detail::combineInto(map, params.weights);
+  detail::combineInto(map, params.weights);
   return map;
 }
 
-}  // namespace gw
+}  // namespace gw::confidence

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-namespace gw {
+namespace gw::confidence {
 
 double entropyTerm(double p) {
   if (!(p > 0.0)) return 0.0;  // also NaN
@@ -60,7 +60,7 @@ double maxAbsDifference(const cv::Mat& a, const cv::Mat& b) {
   return worst;
 }
 
-namespace confidence_detail {
+namespace detail {
 
 ConfidenceMap emptyMap(const Frame& frame) {
   ConfidenceMap map;
@@ -81,15 +81,15 @@ void resetMap(const Frame& frame, ConfidenceMap& map) {
   for (auto& h : map.entropy) reset(h);
 }
 
-cv::Mat spatialEntropy(const Frame& frame, const Segmentation& segmentation) {
+cv::Mat spatialEntropy(const Frame& frame, const segmentation::Segmentation& segmentation) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   cv::Mat h1(frame.height(), frame.width(), CV_64F, cv::Scalar(nan));
   spatialEntropyInto(frame, segmentation, h1);
   return h1;
 }
 
-void spatialEntropyInto(const Frame& frame, const Segmentation& segmentation, cv::Mat& h1) {
-  const std::vector<cv::Point2d> centroids = maskCentroids(segmentation);
+void spatialEntropyInto(const Frame& frame, const segmentation::Segmentation& segmentation, cv::Mat& h1) {
+  const std::vector<cv::Point2d> centroids = segmentation::maskCentroids(segmentation);
   const bool haveLabels = !segmentation.labels.empty();
   for (int v = 0; v < frame.height(); ++v) {
     const cv::Vec3f* xyz = frame.xyz.ptr<cv::Vec3f>(v);
@@ -127,7 +127,7 @@ cv::Mat temporalEntropyOrganized(const Frame& frame, const std::vector<const Fra
   return h4;
 }
 
-}  // namespace confidence_detail
+}  // namespace detail
 
 cv::Mat meanDisplacement(const Frame& frame, const std::vector<const Frame*>& history) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -160,7 +160,7 @@ cv::Mat meanDisplacement(const Frame& frame, const std::vector<const Frame*>& hi
   return out;
 }
 
-namespace confidence_detail {
+namespace detail {
 
 void windowTerms(double count, const Eigen::Vector3d& offset, const Eigen::Matrix3d& covariance,
                  const ConfidenceParams& params, double& h2, double& h3) {
@@ -199,5 +199,5 @@ void combineInto(ConfidenceMap& map, const ConfidenceWeights& weights) {
   }
 }
 
-}  // namespace confidence_detail
-}  // namespace gw
+}  // namespace detail
+}  // namespace gw::confidence

@@ -4,14 +4,14 @@
 
 #include "confidence/confidence.h"
 
-namespace gw::confidence_detail {
+namespace gw::confidence::detail {
 
 constexpr double kMaxEntropy = 0.36787944117144233;  // e^-1 = max of -P log P
 
 // H1 for every pixel that has a 3D point (NaN elsewhere).
-cv::Mat spatialEntropy(const Frame& frame, const Segmentation& segmentation);
+cv::Mat spatialEntropy(const Frame& frame, const segmentation::Segmentation& segmentation);
 // The same into `h1`, which already holds NaN wherever no value is written.
-void spatialEntropyInto(const Frame& frame, const Segmentation& segmentation, cv::Mat& h1);
+void spatialEntropyInto(const Frame& frame, const segmentation::Segmentation& segmentation, cv::Mat& h1);
 // H4 for organized frames: each point tracked back through `history` by reprojection.
 cv::Mat temporalEntropyOrganized(const Frame& frame, const std::vector<const Frame*>& history,
                                  const ConfidenceParams& params);
@@ -26,8 +26,8 @@ void combineInto(ConfidenceMap& map, const ConfidenceWeights& weights);
 
 // The whole map for a LiDAR frame: neighbourhoods are the k nearest scan points (kd-tree), the
 // temporal term tracks each point to its nearest neighbour in the previous scans.
-void computeConfidenceLidar(const Frame& frame, const Segmentation& segmentation,
+void computeConfidenceLidar(const Frame& frame, const segmentation::Segmentation& segmentation,
                             const std::vector<const Frame*>& history, const ConfidenceParams& params,
                             ConfidenceMap& map);
 
-}  // namespace gw::confidence_detail
+}  // namespace gw::confidence::detail

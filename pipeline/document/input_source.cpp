@@ -46,17 +46,17 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const senso
   return in;
 }
 
-std::unique_ptr<Segmenter> makeSegmenter(const std::string& masksPath, const ObjectNaming& naming) {
-  if (sensors::lowerExtension(masksPath) == ".txt") return std::make_unique<KittiLabelSegmenter>(masksPath);
-  if (!masksPath.empty()) return std::make_unique<MaskFileSegmenter>(masksPath, naming);
-  return std::make_unique<TabletopSegmenter>(TabletopParams{}, naming);
+std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming) {
+  if (sensors::lowerExtension(masksPath) == ".txt") return std::make_unique<segmentation::KittiLabelSegmenter>(masksPath);
+  if (!masksPath.empty()) return std::make_unique<segmentation::MaskFileSegmenter>(masksPath, naming);
+  return std::make_unique<segmentation::TabletopSegmenter>(segmentation::TabletopParams{}, naming);
 }
 
-Result<Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {
+Result<segmentation::Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {
   auto result = inner_->segment(frame);
   if (result) return result;
   failure_ = result.error();
-  Segmentation none;
+  segmentation::Segmentation none;
   none.labels = cv::Mat::zeros(frame.height(), frame.width(), CV_32S);
   return none;
 }
@@ -71,11 +71,11 @@ namespace {
 class ConfidenceMapPool {
  public:
   // A map no scene holds any more, when there is one (else an empty map).
-  ConfidenceMap take() {
+  confidence::ConfidenceMap take() {
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto it = maps_.begin(); it != maps_.end(); ++it)
       if (!heldElsewhere(*it)) {
-        ConfidenceMap map = std::move(*it);
+        confidence::ConfidenceMap map = std::move(*it);
         maps_.erase(it);
         return map;
       }
@@ -83,7 +83,7 @@ class ConfidenceMapPool {
   }
 
   // Keeps `map` (sharing its buffers with the scene that shows it) for a later frame.
-  void give(const ConfidenceMap& map) {
+  void give(const confidence::ConfidenceMap& map) {
     std::lock_guard<std::mutex> lock(mutex_);
     maps_.push_back(map);
     if (maps_.size() > kMaps) maps_.erase(maps_.begin());  // the oldest
@@ -96,20 +96,20 @@ class ConfidenceMapPool {
 
  private:
   static constexpr size_t kMaps = 3;
-  static bool heldElsewhere(const ConfidenceMap& map) {
+  static bool heldElsewhere(const confidence::ConfidenceMap& map) {
     const auto held = [](const cv::Mat& m) { return m.u && m.u->refcount > 1; };
     if (held(map.confidence)) return true;
     return std::any_of(map.entropy.begin(), map.entropy.end(), held);
   }
 
   std::mutex mutex_;
-  std::vector<ConfidenceMap> maps_;
+  std::vector<confidence::ConfidenceMap> maps_;
 };
 
 }  // namespace
 
 Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
-                                                  const PerceptionOptions& options) {
+                                                  const perception::PerceptionOptions& options) {
   std::vector<Frame> history;
   for (int i = std::max(0, index - kHistoryFrames); i < index; ++i) {
     auto f = input.source->frame(i);
@@ -121,9 +121,9 @@ Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int 
   std::vector<const Frame*> previous;
   for (const auto& f : history) previous.push_back(&f);
   ShowAnywaySegmenter segmenter(makeSegmenter(input));
-  PerceptionResult result;
+  perception::PerceptionResult result;
   result.confidence = ConfidenceMapPool::instance().take();
-  auto status = runPerceptionInto(std::move(frame).value(), previous, segmenter, options, result);
+  auto status = perception::runPerceptionInto(std::move(frame).value(), previous, segmenter, options, result);
   if (!status) return Error{status.error()};
   ConfidenceMapPool::instance().give(result.confidence);
   auto state = SceneState::create(std::move(result));

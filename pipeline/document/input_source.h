@@ -29,7 +29,7 @@ struct OpenedInput {
   std::shared_ptr<sensors::FrameSource> source;
   std::optional<sensors::SceneDescription> scene;
   std::string masksPath;  // a label image, or KITTI's label_2.txt
-  ObjectNaming naming;
+  segmentation::ObjectNaming naming;
   std::string task;                // the scene file's task; "" when it has none
   std::vector<sensors::TopicInfo> topics;   // a recording's topics; empty for files
   sensors::TopicChoice chosen;              // the topics a recording's frames are made from
@@ -70,22 +70,22 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths,
 // The segmenter for an input, the one choice the workbench and every command make: KITTI's
 // label_2.txt, else the mask file (label PNG, COCO JSON, folder of PNGs) when masks are named,
 // else the built-in tabletop segmenter.
-std::unique_ptr<Segmenter> makeSegmenter(const std::string& masksPath, const ObjectNaming& naming);
-inline std::unique_ptr<Segmenter> makeSegmenter(const OpenedInput& input) {
+std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming);
+inline std::unique_ptr<segmentation::Segmenter> makeSegmenter(const OpenedInput& input) {
   return makeSegmenter(input.masksPath, input.naming);
 }
 
 // A frame in which the segmenter finds no object is still worth showing: this one answers with
 // no objects when the inner segmenter fails, and keeps the inner one's reason.
-class ShowAnywaySegmenter : public Segmenter {
+class ShowAnywaySegmenter : public segmentation::Segmenter {
  public:
-  explicit ShowAnywaySegmenter(std::unique_ptr<Segmenter> inner) : inner_(std::move(inner)) {}
+  explicit ShowAnywaySegmenter(std::unique_ptr<segmentation::Segmenter> inner) : inner_(std::move(inner)) {}
   std::string name() const override { return inner_->name(); }
-  Result<Segmentation> segment(const Frame& frame) override;
+  Result<segmentation::Segmentation> segment(const Frame& frame) override;
   const std::string& failure() const { return failure_; }
 
  private:
-  std::unique_ptr<Segmenter> inner_;
+  std::unique_ptr<segmentation::Segmenter> inner_;
   std::string failure_;
 };
 
@@ -97,6 +97,6 @@ constexpr int kHistoryFrames = 2;
 // The confidence map reuses the buffers of an earlier frame's map once no scene holds it any more
 // (a pool of a few maps, shared by every caller); a map a scene still holds is never overwritten.
 Result<std::shared_ptr<SceneState>> perceiveFrame(const OpenedInput& input, int index,
-                                                  const PerceptionOptions& options);
+                                                  const perception::PerceptionOptions& options);
 
 }  // namespace gw::document

@@ -85,7 +85,7 @@ SceneGeometry sceneGeometry(const SceneState* scene, const PlanDraft* draft, std
     const auto& markers = scene->markers();
     for (std::size_t i = 0; i < markers.size(); ++i) {
       if (!markers[i].hasMarker()) continue;
-      g.markers.push_back({markers[i].marker().base, markerLabel(markers[i]), markers[i].operatorCorrected,
+      g.markers.push_back({markers[i].marker().base, markers::markerLabel(markers[i]), markers[i].operatorCorrected,
                            static_cast<int>(i)});
     }
   }

@@ -18,7 +18,7 @@ std::string PixelReadout::text() const {
          f(entropy[0]) + "  H2 " + f(entropy[1]) + "  H3 " + f(entropy[2]) + "  H4 " + f(entropy[3]) + name;
 }
 
-Result<std::shared_ptr<SceneState>> SceneState::create(PerceptionResult perception) {
+Result<std::shared_ptr<SceneState>> SceneState::create(perception::PerceptionResult perception) {
   auto state = std::make_shared<SceneState>();
   state->perception_ = std::move(perception);
   std::vector<Eigen::Vector3f> points;
@@ -34,7 +34,7 @@ Result<std::shared_ptr<SceneState>> SceneState::create(PerceptionResult percepti
 
 Status SceneState::rebuildScenes() {
   encoded_.clear();  // the annotated image was drawn anew
-  sceneJson_ = gw::sceneJson(perception_, "");
+  sceneJson_ = gw::perception::sceneJson(perception_, "");
   const std::string origin = perception_.frame.source.empty() ? "the perceived frame" : perception_.frame.source;
   auto scene = plan::sceneFromJson(sceneJson_, "", false);
   if (!scene) return makeError(origin + ": " + scene.error());
@@ -61,7 +61,7 @@ PixelReadout SceneState::readout(int u, int v) const {
   if (!r.hasPoint) return r;
   r.camera = f.pointCamera(u, v);
   r.base = f.pointBase(u, v);
-  const ConfidenceMap& c = perception_.confidence;
+  const confidence::ConfidenceMap& c = perception_.confidence;
   if (!c.confidence.empty()) r.confidence = c.confidence.at<double>(v, u);
   for (std::size_t k = 0; k < 4; ++k)
     if (!c.entropy[k].empty()) r.entropy[k] = c.entropy[k].at<double>(v, u);
@@ -72,7 +72,7 @@ int SceneState::markerNear(const cv::Point2d& px, double radiusPx) const {
   int best = -1;
   double bestD = radiusPx;
   for (std::size_t i = 0; i < perception_.markers.size(); ++i) {
-    const ObjectMarker& m = perception_.markers[i];
+    const markers::ObjectMarker& m = perception_.markers[i];
     if (!m.hasMarker()) continue;
     const cv::Point2d d = cv::Point2d(m.marker().px) - px;
     const double dist = std::hypot(d.x, d.y);
@@ -90,18 +90,18 @@ Status SceneState::moveMarker(std::size_t index, cv::Point px) {
   const Frame& f = perception_.frame;
   if (px.x < 0 || px.y < 0 || px.x >= f.width() || px.y >= f.height())
     return makeError("pixel (" + std::to_string(px.x) + ", " + std::to_string(px.y) + ") is outside the image");
-  ObjectMarker moved = repickMarker(f, perception_.segmentation, perception_.confidence,
+  markers::ObjectMarker moved = markers::repickMarker(f, perception_.segmentation, perception_.confidence,
                                     perception_.markers[index], px);
   if (!moved.hasMarker())
     return makeError("no 3D point near (" + std::to_string(px.x) + ", " + std::to_string(px.y) +
                      "): the marker of " + moved.object.name + " stays where it was");
   moved.operatorCorrected = true;
-  const ObjectMarker previous = perception_.markers[index];
+  const markers::ObjectMarker previous = perception_.markers[index];
   perception_.markers[index] = std::move(moved);
-  perception_.annotated = renderAnnotatedImage(f, perception_.markers);
+  perception_.annotated = markers::renderAnnotatedImage(f, perception_.markers);
   if (auto st = rebuildScenes(); !st) {
     perception_.markers[index] = previous;
-    perception_.annotated = renderAnnotatedImage(f, perception_.markers);
+    perception_.annotated = markers::renderAnnotatedImage(f, perception_.markers);
     (void)rebuildScenes();
     return st;
   }
@@ -121,14 +121,14 @@ Status SceneState::renameObject(std::size_t index, const std::string& name, bool
   for (std::size_t i = 0; i < perception_.markers.size(); ++i)
     if (i != index && perception_.markers[i].object.name == trimmed)
       return makeError("another object is already called '" + trimmed + "'");
-  ObjectMarker& m = perception_.markers[index];
-  const ObjectInfo before = m.object;
-  auto apply = [&](const ObjectInfo& info) {
+  markers::ObjectMarker& m = perception_.markers[index];
+  const segmentation::ObjectInfo before = m.object;
+  auto apply = [&](const segmentation::ObjectInfo& info) {
     m.object.name = info.name;
     m.object.fragile = info.fragile;
     for (auto& o : perception_.segmentation.objects)
       if (o.label == m.object.label) o.name = info.name, o.fragile = info.fragile;
-    perception_.annotated = renderAnnotatedImage(perception_.frame, perception_.markers);
+    perception_.annotated = markers::renderAnnotatedImage(perception_.frame, perception_.markers);
     return rebuildScenes();
   };
   if (auto st = apply({before.label, trimmed, fragile}); !st) {

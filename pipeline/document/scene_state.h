@@ -34,11 +34,11 @@ struct PixelReadout {
 class SceneState {
  public:
   // Builds the verifier's scene (with the voxel-sampled cloud as obstacles) from the result.
-  static Result<std::shared_ptr<SceneState>> create(PerceptionResult perception);
+  static Result<std::shared_ptr<SceneState>> create(perception::PerceptionResult perception);
 
-  const PerceptionResult& perception() const { return perception_; }
+  const perception::PerceptionResult& perception() const { return perception_; }
   const Frame& frame() const { return perception_.frame; }
-  const std::vector<ObjectMarker>& markers() const { return perception_.markers; }
+  const std::vector<markers::ObjectMarker>& markers() const { return perception_.markers; }
   const plan::Scene& planScene() const { return planScene_; }
   const nlohmann::json& sceneJson() const { return sceneJson_; }
   // Why the segmenter found no object, when it failed and the frame is shown without any.
@@ -72,7 +72,7 @@ class SceneState {
                     double radiusM = 0.05) const;
 
  private:
-  PerceptionResult perception_;
+  perception::PerceptionResult perception_;
   plan::Scene planScene_;
   nlohmann::json sceneJson_;
   std::shared_ptr<const plan::ObstacleCloud> cloud_;

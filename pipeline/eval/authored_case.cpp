@@ -52,7 +52,7 @@ json goalJson(const plan::Goal& goal, const plan::Scene& scene) {
 }
 
 // Each object's mask as base-frame points, one per 5 mm voxel.
-json objectPoints(const PerceptionResult& p, int label) {
+json objectPoints(const perception::PerceptionResult& p, int label) {
   json points = json::array();
   std::set<std::tuple<long, long, long>> voxels;
   const cv::Mat& labels = p.segmentation.labels;
@@ -69,7 +69,7 @@ json objectPoints(const PerceptionResult& p, int label) {
 
 }  // namespace
 
-Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const PerceptionResult& perception,
+Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const perception::PerceptionResult& perception,
                          const plan::Scene& scene, const plan::VerifierSettings& settings) {
   if (c.taskText.empty()) return makeError("an evaluation case needs a task");
   if (c.reference.steps.empty()) return makeError("an evaluation case needs a plan (it becomes the reference)");
@@ -116,7 +116,7 @@ Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const Pe
                       {"places", places}};
 
   if (auto st = ensureDirectory(dir); !st) return st;
-  if (auto st = writePerceptionOutputs(perception, dir + "/perceived"); !st) return st;
+  if (auto st = perception::writePerceptionOutputs(perception, dir + "/perceived"); !st) return st;
   try {
     if (!cv::imwrite(dir + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
   } catch (const cv::Exception& e) {

@@ -28,7 +28,7 @@ struct AuthoredCase {
 
 // Writes the case into `dir` (created; an existing case there is replaced). `scene` is the
 // verifier's scene of `perception` (with the operator's marker corrections).
-Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const PerceptionResult& perception,
+Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const perception::PerceptionResult& perception,
                          const plan::Scene& scene, const plan::VerifierSettings& settings = {});
 
 // The case folders in `dir` (its subfolders that hold a truth.json), sorted by name; `dir`

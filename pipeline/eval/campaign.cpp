@@ -52,12 +52,12 @@ Status perceiveCell(const std::string& dir) {
   auto source = sensors::makeFrameSource(*description);
   auto frame = source->frame(0);
   if (!frame) return Error{frame.error()};
-  ObjectNaming naming;
+  segmentation::ObjectNaming naming;
   for (const auto& o : description->objects) naming.known.push_back({o.label, o.name, o.fragile});
-  MaskFileSegmenter segmenter(description->masksPath, naming);
-  auto result = runPerception(std::move(*frame), {}, segmenter, PerceptionOptions{});
+  segmentation::MaskFileSegmenter segmenter(description->masksPath, naming);
+  auto result = perception::runPerception(std::move(*frame), {}, segmenter, perception::PerceptionOptions{});
   if (!result) return Error{dir + ": perception failed: " + result.error()};
-  return writePerceptionOutputs(*result, dir + "/perceived");
+  return perception::writePerceptionOutputs(*result, dir + "/perceived");
 }
 
 // A generated cell (caseDir empty) is made in DIR/cells on first use; an authored case is read

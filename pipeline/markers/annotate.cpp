@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace gw {
+namespace gw::markers {
 namespace {
 
 const cv::Scalar kRed(0, 0, 230);
@@ -91,7 +91,7 @@ cv::Mat renderAnnotatedImage(const Frame& frame, const std::vector<ObjectMarker>
   return out;
 }
 
-cv::Mat renderConfidenceHeatmap(const Frame& frame, const ConfidenceMap& confidence) {
+cv::Mat renderConfidenceHeatmap(const Frame& frame, const confidence::ConfidenceMap& confidence) {
   cv::Mat grey, dimmed;
   cv::cvtColor(frame.bgr, grey, cv::COLOR_BGR2GRAY);
   cv::cvtColor(grey, dimmed, cv::COLOR_GRAY2BGR);
@@ -141,4 +141,4 @@ cv::Mat renderConfidenceHeatmap(const Frame& frame, const ConfidenceMap& confide
   return out;
 }
 
-}  // namespace gw
+}  // namespace gw::markers

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <cstdio>
 
-namespace gw {
+namespace gw::markers {
 namespace {
 
 // Up to `count` pixels nearest to `centre` among those that have a confidence value, restricted
 // to label `label` when label > 0. Keeps a small sorted list instead of sorting every pixel.
 std::vector<MarkerCandidate> nearestCandidates(const Frame& frame, const cv::Mat& labels, int label,
-                                               const ConfidenceMap& confidence,
+                                               const confidence::ConfidenceMap& confidence,
                                                cv::Point2d centre, int count, cv::Rect area) {
   std::vector<MarkerCandidate> best;
   if (count <= 0) return best;
@@ -52,9 +52,9 @@ int mostConfident(const std::vector<MarkerCandidate>& candidates) {
 
 }  // namespace
 
-std::vector<ObjectMarker> synthesizeMarkers(const Frame& frame, const Segmentation& segmentation,
-                                            const ConfidenceMap& confidence, int candidates) {
-  const MaskStatistics masks = maskStatistics(segmentation);
+std::vector<ObjectMarker> synthesizeMarkers(const Frame& frame, const segmentation::Segmentation& segmentation,
+                                            const confidence::ConfidenceMap& confidence, int candidates) {
+  const segmentation::MaskStatistics masks = segmentation::maskStatistics(segmentation);
   std::vector<ObjectMarker> markers;
   for (size_t i = 0; i < segmentation.objects.size(); ++i) {
     ObjectMarker m;
@@ -70,8 +70,8 @@ std::vector<ObjectMarker> synthesizeMarkers(const Frame& frame, const Segmentati
   return markers;
 }
 
-ObjectMarker repickMarker(const Frame& frame, const Segmentation& segmentation,
-                          const ConfidenceMap& confidence, const ObjectMarker& marker,
+ObjectMarker repickMarker(const Frame& frame, const segmentation::Segmentation& segmentation,
+                          const confidence::ConfidenceMap& confidence, const ObjectMarker& marker,
                           cv::Point pixel, int candidates) {
   ObjectMarker out = marker;
   const bool inside = pixel.x >= 0 && pixel.y >= 0 && pixel.x < frame.width() &&
@@ -93,4 +93,4 @@ std::string markerLabel(const ObjectMarker& marker) {
          formatFixed(p.z(), 2) + "]";
 }
 
-}  // namespace gw
+}  // namespace gw::markers

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::markers {
 
 struct MarkerCandidate {
   cv::Point px;
@@ -23,7 +23,7 @@ struct MarkerCandidate {
 };
 
 struct ObjectMarker {
-  ObjectInfo object;
+  segmentation::ObjectInfo object;
   int maskPixels = 0;
   cv::Point2d centroid;
   std::vector<MarkerCandidate> candidates;  // nearest first
@@ -36,15 +36,15 @@ struct ObjectMarker {
 
 constexpr int kMarkerCandidates = 4;
 
-std::vector<ObjectMarker> synthesizeMarkers(const Frame& frame, const Segmentation& segmentation,
-                                            const ConfidenceMap& confidence,
+std::vector<ObjectMarker> synthesizeMarkers(const Frame& frame, const segmentation::Segmentation& segmentation,
+                                            const confidence::ConfidenceMap& confidence,
                                             int candidates = kMarkerCandidates);
 
 // The operator moved an object's marker to `pixel`: take the `candidates` valid points nearest to
 // it (inside the object's mask when the pixel is in it, anywhere otherwise), keep the most
 // confident, and mark the object as operator-corrected.
-ObjectMarker repickMarker(const Frame& frame, const Segmentation& segmentation,
-                          const ConfidenceMap& confidence, const ObjectMarker& marker,
+ObjectMarker repickMarker(const Frame& frame, const segmentation::Segmentation& segmentation,
+                          const confidence::ConfidenceMap& confidence, const ObjectMarker& marker,
                           cv::Point pixel, int candidates = kMarkerCandidates);
 
 // "mug [0.12, -0.05, 0.43]": name and robot-base metres with 2 decimals.
@@ -58,6 +58,6 @@ cv::Mat renderAnnotatedImage(const Frame& frame, const std::vector<ObjectMarker>
 
 // The confidence map as a colour heatmap over a dimmed grey image, with a colour bar on the right
 // (0 at the bottom, 1 at the top). Pixels with no 3D point stay grey.
-cv::Mat renderConfidenceHeatmap(const Frame& frame, const ConfidenceMap& confidence);
+cv::Mat renderConfidenceHeatmap(const Frame& frame, const confidence::ConfidenceMap& confidence);
 
-}  // namespace gw
+}  // namespace gw::markers

@@ -10,7 +10,7 @@
 #include <malloc.h>
 #endif
 
-namespace gw {
+namespace gw::perception {
 namespace {
 
 double threadCpuMs() {
@@ -53,24 +53,24 @@ bool retainFreedMemoryForStreams() {
 }
 
 void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const Frame*>& history,
-                             const ConfidenceParams& params, bool reference) {
+                             const confidence::ConfidenceParams& params, bool reference) {
   result.confidenceParams = params;
   result.historyFrames = static_cast<int>(history.size());
   if (reference && !result.frame.fromLidar())
-    result.confidence = computeConfidenceReference(result.frame, result.segmentation, history, params);
+    result.confidence = confidence::computeConfidenceReference(result.frame, result.segmentation, history, params);
   else
-    computeConfidenceInto(result.frame, result.segmentation, history, params, result.confidence);
-  result.markers = synthesizeMarkers(result.frame, result.segmentation, result.confidence);
-  result.annotated = renderAnnotatedImage(result.frame, result.markers);
+    confidence::computeConfidenceInto(result.frame, result.segmentation, history, params, result.confidence);
+  result.markers = markers::synthesizeMarkers(result.frame, result.segmentation, result.confidence);
+  result.annotated = markers::renderAnnotatedImage(result.frame, result.markers);
 }
 
-Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, Segmenter& segmenter,
+Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, segmentation::Segmenter& segmenter,
                          const PerceptionOptions& options, PerceptionResult& result) {
   result.timingsMs.clear();
   result.cpuTimingsMs.clear();
   StageTimer timer(result.timingsMs, result.cpuTimingsMs);
-  if (options.equalizeColour) frame.bgr = equalizeColour(frame.bgr);
-  filterDepth(frame, options.minDepthM, options.maxDepthM > 0 ? options.maxDepthM : 1e9);
+  if (options.equalizeColour) frame.bgr = preprocess::equalizeColour(frame.bgr);
+  preprocess::filterDepth(frame, options.minDepthM, options.maxDepthM > 0 ? options.maxDepthM : 1e9);
   if (projection::validPointCount(frame) == 0)
     return makeError(frame.source + ": no 3D point left within the depth limits");
   timer.lap("preprocess");
@@ -82,8 +82,8 @@ Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, 
   timer.lap("segmentation");
 
   if (options.ground != GroundRemoval::None) {
-    auto ground = options.ground == GroundRemoval::ConeCells ? removeGroundConeCells(frame)
-                                                             : removeGroundRansac(frame);
+    auto ground = options.ground == GroundRemoval::ConeCells ? preprocess::removeGroundConeCells(frame)
+                                                             : preprocess::removeGroundRansac(frame);
     if (!ground) return Error{ground.error()};
     timer.lap("ground_removal");
   }
@@ -91,24 +91,24 @@ Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, 
   result.frame = std::move(frame);
   result.confidenceParams = options.confidence;
   result.historyFrames = static_cast<int>(history.size());
-  computeConfidenceInto(result.frame, result.segmentation, history, options.confidence, result.confidence);
+  confidence::computeConfidenceInto(result.frame, result.segmentation, history, options.confidence, result.confidence);
   timer.lap("confidence");
-  result.markers = synthesizeMarkers(result.frame, result.segmentation, result.confidence);
+  result.markers = markers::synthesizeMarkers(result.frame, result.segmentation, result.confidence);
   timer.lap("markers");
-  result.annotated = renderAnnotatedImage(result.frame, result.markers);
-  result.heatmap = renderConfidenceHeatmap(result.frame, result.confidence);
+  result.annotated = markers::renderAnnotatedImage(result.frame, result.markers);
+  result.heatmap = markers::renderConfidenceHeatmap(result.frame, result.confidence);
   timer.lap("render");
-  result.cloudBase = exportCloud(result.frame, options.cloudLeafM);
+  result.cloudBase = preprocess::exportCloud(result.frame, options.cloudLeafM);
   timer.lap("cloud");
   return {};
 }
 
 Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Frame*>& history,
-                                       Segmenter& segmenter, const PerceptionOptions& options) {
+                                       segmentation::Segmenter& segmenter, const PerceptionOptions& options) {
   PerceptionResult result;
   auto status = runPerceptionInto(std::move(frame), history, segmenter, options, result);
   if (!status) return Error{status.error()};
   return result;
 }
 
-}  // namespace gw
+}  // namespace gw::perception

@@ -16,12 +16,12 @@
 #include <utility>
 #include <vector>
 
-namespace gw {
+namespace gw::perception {
 
 enum class GroundRemoval { None, ConeCells, Ransac };
 
 struct PerceptionOptions {
-  ConfidenceParams confidence;
+  confidence::ConfidenceParams confidence;
   bool equalizeColour = false;        // histogram-equalise the image sent to the model
   double minDepthM = 0.05;            // points nearer than this, or
   double maxDepthM = 0;               // farther than this (0 = no limit), are dropped
@@ -31,27 +31,27 @@ struct PerceptionOptions {
 
 struct PerceptionResult {
   Frame frame;
-  Segmentation segmentation;
-  ConfidenceMap confidence;
-  std::vector<ObjectMarker> markers;
+  segmentation::Segmentation segmentation;
+  confidence::ConfidenceMap confidence;
+  std::vector<markers::ObjectMarker> markers;
   cv::Mat annotated;  // the image for the VLM
   cv::Mat heatmap;    // confidence heatmap with colour bar
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloudBase;  // voxel-sampled points, robot base frame
   std::vector<std::pair<std::string, double>> timingsMs;  // stage -> milliseconds, in order
   std::vector<std::pair<std::string, double>> cpuTimingsMs;  // the same, this thread's CPU time
   std::string segmenterName;
-  ConfidenceParams confidenceParams;  // as used for `confidence`
+  confidence::ConfidenceParams confidenceParams;  // as used for `confidence`
   int historyFrames = 0;              // previous frames the temporal term saw
 };
 
 // `history` holds the previous frames of a sequence, oldest first, for the temporal term.
 Result<PerceptionResult> runPerception(Frame frame, const std::vector<const Frame*>& history,
-                                       Segmenter& segmenter, const PerceptionOptions& options);
+                                       segmentation::Segmenter& segmenter, const PerceptionOptions& options);
 
 // The same for the next frame of a stream, into `result`: the confidence map's five frame-size
 // buffers (12 MB at 640x480) are reused when the size is unchanged and no one else holds them, as
 // fresh ones would cost a page fault per 4 KiB on every frame. On error `result` is unspecified.
-Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, Segmenter& segmenter,
+Status runPerceptionInto(Frame frame, const std::vector<const Frame*>& history, segmentation::Segmenter& segmenter,
                          const PerceptionOptions& options, PerceptionResult& result);
 
 // Keeps the memory that a frame frees for the next one (glibc: freed blocks of any size up to
@@ -64,7 +64,7 @@ bool retainFreedMemoryForStreams();
 // The part after segmentation (confidence map, markers, annotated image): what `bench perceive`
 // times. `reference` selects the plain reference confidence computation.
 void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const Frame*>& history,
-                             const ConfidenceParams& params, bool reference = false);
+                             const confidence::ConfidenceParams& params, bool reference = false);
 
 // scene.json: weights, objects with markers, candidates and entropy terms, frames, timings.
 nlohmann::json sceneJson(const PerceptionResult& result, const std::string& cloudFileName);
@@ -72,4 +72,4 @@ nlohmann::json sceneJson(const PerceptionResult& result, const std::string& clou
 // Writes annotated.png, confidence.png, scene.json and cloud_base.pcd into `dir`.
 Status writePerceptionOutputs(const PerceptionResult& result, const std::string& dir);
 
-}  // namespace gw
+}  // namespace gw::perception

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
-namespace gw {
+namespace gw::perception {
 namespace {
 
 using nlohmann::json;
@@ -23,7 +23,7 @@ json entropyJson(const std::array<double, 4>& h) {
 
 // Robust extent of an object's points in the base frame: 2nd to 98th percentile per axis, so a
 // few stray depth pixels at the mask border do not inflate it.
-json extentJson(const Frame& frame, const Segmentation& seg, int label) {
+json extentJson(const Frame& frame, const segmentation::Segmentation& seg, int label) {
   std::array<std::vector<double>, 3> axes;
   for (int v = 0; v < frame.height(); ++v)
     for (int u = 0; u < frame.width(); ++u)
@@ -42,7 +42,7 @@ json extentJson(const Frame& frame, const Segmentation& seg, int label) {
   return {{"min", toJson(lo, 4)}, {"max", toJson(hi, 4)}};
 }
 
-json objectJson(const PerceptionResult& r, const ObjectMarker& m) {
+json objectJson(const PerceptionResult& r, const markers::ObjectMarker& m) {
   json o = {{"name", m.object.name},
             {"label", m.object.label},
             {"fragile", m.object.fragile},
@@ -59,7 +59,7 @@ json objectJson(const PerceptionResult& r, const ObjectMarker& m) {
                           {"distance_px", roundTo(c.distancePx, 3)}});
   o["candidates"] = candidates;
   if (m.hasMarker()) {
-    const MarkerCandidate& best = m.marker();
+    const markers::MarkerCandidate& best = m.marker();
     o["marker_px"] = pixelJson(best.px);
     o["marker_camera"] = toJson(best.camera, 4);
     o["marker_base"] = toJson(best.base, 4);
@@ -76,7 +76,7 @@ json objectJson(const PerceptionResult& r, const ObjectMarker& m) {
 }  // namespace
 
 json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
-  const ConfidenceParams& params = r.confidenceParams;
+  const confidence::ConfidenceParams& params = r.confidenceParams;
   json scene;
   scene["source"] = r.frame.source;
   scene["image_size"] = json::array({r.frame.width(), r.frame.height()});
@@ -133,4 +133,4 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
   return writeFile(path("scene.json"), sceneJson(r, cloudName).dump(2) + "\n");
 }
 
-}  // namespace gw
+}  // namespace gw::perception

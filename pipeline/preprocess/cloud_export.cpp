@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-namespace gw {
+namespace gw::preprocess {
 namespace {
 
 // Open-addressing hash table from voxel key to the sum of its points (linear probing, grown at
@@ -364,4 +364,4 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr exportCloud(const Frame& frame, double leafM
   return voxelSample(frame, leafM, true, exportInliers(frame));
 }
 
-}  // namespace gw
+}  // namespace gw::preprocess

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gw {
+namespace gw::preprocess {
 namespace {
 
 Result<Eigen::Vector4d> ransacPlane(const Frame& frame, double threshold) {
@@ -160,4 +160,4 @@ Result<GroundResult> removeGroundConeCells(Frame& frame, const GroundRemovalPara
   return out;
 }
 
-}  // namespace gw
+}  // namespace gw::preprocess

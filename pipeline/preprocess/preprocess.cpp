@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace gw {
+namespace gw::preprocess {
 
 cv::Mat equalizeColour(const cv::Mat& bgr) {
   cv::Mat ycrcb;
@@ -62,4 +62,4 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr removeStatisticalOutliers(
   return kept;
 }
 
-}  // namespace gw
+}  // namespace gw::preprocess

@@ -11,7 +11,7 @@
 
 #include <optional>
 
-namespace gw {
+namespace gw::preprocess {
 
 // Equalises the luminance histogram (YCrCb's Y), leaving hue alone.
 cv::Mat equalizeColour(const cv::Mat& bgr);
@@ -104,4 +104,4 @@ Result<GroundResult> removeGroundConeCells(Frame& frame, const GroundRemovalPara
 // The alternative: one RANSAC plane (PCL), its inliers removed.
 Result<GroundResult> removeGroundRansac(Frame& frame, double thresholdM = 0.012);
 
-}  // namespace gw
+}  // namespace gw::preprocess

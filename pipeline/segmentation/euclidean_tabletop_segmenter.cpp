@@ -13,7 +13,7 @@
 
 #include <algorithm>
 
-namespace gw {
+namespace gw::segmentation {
 namespace {
 
 using tabletop_detail::Cloud;
@@ -84,4 +84,4 @@ Result<Segmentation> EuclideanTabletopSegmenter::segment(const Frame& frame) {
   return tabletop_detail::labelObjects(frame, pixels, table, params_, naming_);
 }
 
-}  // namespace gw
+}  // namespace gw::segmentation

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-namespace gw {
+namespace gw::segmentation {
 namespace {
 
 struct KittiBox {
@@ -74,4 +74,4 @@ Result<Segmentation> KittiLabelSegmenter::segment(const Frame& frame) {
   return out;
 }
 
-}  // namespace gw
+}  // namespace gw::segmentation

@@ -9,7 +9,7 @@
 #include <map>
 #include <numeric>
 
-namespace gw {
+namespace gw::segmentation {
 namespace {
 constexpr int kMaxLabels = 1000;  // more distinct labels than this is not an object mask
 
@@ -100,4 +100,4 @@ Result<Segmentation> MaskFileSegmenter::segment(const Frame& frame) {
   return out;
 }
 
-}  // namespace gw
+}  // namespace gw::segmentation

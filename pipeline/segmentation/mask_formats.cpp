@@ -13,7 +13,7 @@
 #include <map>
 #include <set>
 
-namespace gw {
+namespace gw::segmentation {
 namespace {
 
 using json = nlohmann::json;
@@ -231,4 +231,4 @@ Result<std::vector<NamedMask>> readMaskFolder(const std::string& folder, int wid
   return out;
 }
 
-}  // namespace gw
+}  // namespace gw::segmentation

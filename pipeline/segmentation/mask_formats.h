@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::segmentation {
 
 // One object's mask (CV_8U, non-zero = the object) and its name.
 struct NamedMask {
@@ -42,4 +42,4 @@ cv::Mat readMaskImage(const std::string& path, bool grey);
 // file name without .png its name. Each must be width x height.
 Result<std::vector<NamedMask>> readMaskFolder(const std::string& folder, int width, int height);
 
-}  // namespace gw
+}  // namespace gw::segmentation

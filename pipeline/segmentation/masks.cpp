@@ -4,7 +4,7 @@
 #include <climits>
 #include <limits>
 
-namespace gw {
+namespace gw::segmentation {
 
 ObjectInfo ObjectNaming::infoFor(int label) const {
   for (const auto& o : known)
@@ -68,4 +68,4 @@ std::vector<int> maskPixelCounts(const Segmentation& segmentation) {
   return counts;
 }
 
-}  // namespace gw
+}  // namespace gw::segmentation

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace gw {
+namespace gw::segmentation {
 
 struct ObjectInfo {
   int label = 0;  // the value of this object's pixels in Segmentation::labels
@@ -132,4 +132,4 @@ MaskStatistics maskStatistics(const Segmentation& segmentation);
 std::vector<cv::Point2d> maskCentroids(const Segmentation& segmentation);
 std::vector<int> maskPixelCounts(const Segmentation& segmentation);
 
-}  // namespace gw
+}  // namespace gw::segmentation

@@ -15,7 +15,7 @@
 #include <limits>
 #include <map>
 
-namespace gw {
+namespace gw::segmentation {
 namespace {
 
 using tabletop_detail::Cloud;
@@ -209,4 +209,4 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   return tabletop_detail::labelObjects(frame, std::move(clusters), table, params_, naming_);
 }
 
-}  // namespace gw
+}  // namespace gw::segmentation

@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-namespace gw::tabletop_detail {
+namespace gw::segmentation::tabletop_detail {
 
 SampledPoints samplePoints(const Frame& frame, int stride) {
   SampledPoints s;
@@ -41,7 +41,7 @@ Result<TableScene> findTable(const Frame& frame, const TabletopParams& params) {
   // RANSAC scores its hypotheses on every 4th sampled point, and the winner is refit to all: the
   // table is by far the largest plane in view, and it costs a quarter.
   constexpr int kRansacEvery = 4;
-  auto plane = fitSupportPlane(points, params.planeDistanceM, inliers, 100, kRansacEvery);
+  auto plane = preprocess::fitSupportPlane(points, params.planeDistanceM, inliers, 100, kRansacEvery);
   if (!plane) return makeError("tabletop segmenter: found no supporting plane (table) in " + frame.source);
   Table& t = scene.table;
   t.plane = *plane;
@@ -104,4 +104,4 @@ Segmentation labelObjects(const Frame& frame, std::vector<std::vector<cv::Point>
   return out;
 }
 
-}  // namespace gw::tabletop_detail
+}  // namespace gw::segmentation::tabletop_detail

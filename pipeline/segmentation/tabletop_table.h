@@ -13,7 +13,7 @@
 
 #include <vector>
 
-namespace gw::tabletop_detail {
+namespace gw::segmentation::tabletop_detail {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
@@ -55,4 +55,4 @@ Result<TableScene> findTable(const Frame& frame, const TabletopParams& params);
 Segmentation labelObjects(const Frame& frame, std::vector<std::vector<cv::Point>> clusters,
                           const Table& table, const TabletopParams& params, const ObjectNaming& naming);
 
-}  // namespace gw::tabletop_detail
+}  // namespace gw::segmentation::tabletop_detail

@@ -28,25 +28,25 @@ class FastMatchesReferenceTest : public QObject {
     auto frame = sensors::loadOrganizedPcd(test::sharedData(file.toStdString()));
     QVERIFY2(frame.ok(), frame.error().c_str());
     // A mask over the middle of the image so that H1 is exercised as well.
-    const Segmentation s = test::syntheticSegmentation(frame->width(), frame->height(), 1, [](int u, int v) {
+    const segmentation::Segmentation s = test::syntheticSegmentation(frame->width(), frame->height(), 1, [](int u, int v) {
       return u > 200 && u < 400 && v > 150 && v < 300 ? 1 : 0;
     });
-    ConfidenceParams params;
-    params.weights = *parseWeights(weights.toStdString());
+    confidence::ConfidenceParams params;
+    params.weights = *confidence::parseWeights(weights.toStdString());
     params.windowRadius = radius;
-    const ConfidenceMap fast = computeConfidence(*frame, s, {}, params);
-    const ConfidenceMap ref = computeConfidenceReference(*frame, s, {}, params);
-    QVERIFY(maxAbsDifference(fast.confidence, ref.confidence) <= 1e-5);
-    for (int n = 0; n < 4; ++n) QVERIFY(maxAbsDifference(fast.entropy[static_cast<size_t>(n)], ref.entropy[static_cast<size_t>(n)]) <= 1e-5);
+    const confidence::ConfidenceMap fast = confidence::computeConfidence(*frame, s, {}, params);
+    const confidence::ConfidenceMap ref = confidence::computeConfidenceReference(*frame, s, {}, params);
+    QVERIFY(confidence::maxAbsDifference(fast.confidence, ref.confidence) <= 1e-5);
+    for (int n = 0; n < 4; ++n) QVERIFY(confidence::maxAbsDifference(fast.entropy[static_cast<size_t>(n)], ref.entropy[static_cast<size_t>(n)]) <= 1e-5);
   }
 
   void fast_equals_reference_with_a_frame_history() {
     const Frame a = test::syntheticFrame(64, 48, [](int u, int v) { return 1.0 + 0.001 * ((u * 7 + v * 3) % 11); });
     const Frame b = test::syntheticFrame(64, 48, [](int u, int v) { return 1.002 + 0.001 * ((u * 5 + v * 3) % 13); });
-    const Segmentation s = test::syntheticSegmentation(64, 48, 1, [](int u, int) { return u > 30 ? 1 : 0; });
-    const ConfidenceMap fast = computeConfidence(b, s, {&a}, ConfidenceParams{});
-    const ConfidenceMap ref = computeConfidenceReference(b, s, {&a}, ConfidenceParams{});
-    QVERIFY(maxAbsDifference(fast.confidence, ref.confidence) <= 1e-5);
+    const segmentation::Segmentation s = test::syntheticSegmentation(64, 48, 1, [](int u, int) { return u > 30 ? 1 : 0; });
+    const confidence::ConfidenceMap fast = confidence::computeConfidence(b, s, {&a}, confidence::ConfidenceParams{});
+    const confidence::ConfidenceMap ref = confidence::computeConfidenceReference(b, s, {&a}, confidence::ConfidenceParams{});
+    QVERIFY(confidence::maxAbsDifference(fast.confidence, ref.confidence) <= 1e-5);
   }
 
   void lidar_frame_has_confidence_only_where_scan_points_landed() {
@@ -55,8 +55,8 @@ class FastMatchesReferenceTest : public QObject {
     auto frame = sensors::loadLidarCamera(test::sharedData("kitti/000008/image_2.png"),
                                  test::sharedData("kitti/000008/velodyne.bin"), *calib);
     QVERIFY2(frame.ok(), frame.error().c_str());
-    const Segmentation s = test::syntheticSegmentation(frame->width(), frame->height(), 0, [](int, int) { return 0; });
-    const ConfidenceMap m = computeConfidence(*frame, s, {}, ConfidenceParams{});
+    const segmentation::Segmentation s = test::syntheticSegmentation(frame->width(), frame->height(), 0, [](int, int) { return 0; });
+    const confidence::ConfidenceMap m = confidence::computeConfidence(*frame, s, {}, confidence::ConfidenceParams{});
     int withPoint = 0, withConfidence = 0, mismatched = 0;
     for (int v = 0; v < frame->height(); ++v)
       for (int u = 0; u < frame->width(); ++u) {
@@ -85,22 +85,22 @@ class FastMatchesReferenceTest : public QObject {
     const auto noMask = [](const Frame& f) {
       return test::syntheticSegmentation(f.width(), f.height(), 0, [](int, int) { return 0; });
     };
-    const Segmentation sm = noMask(*mug), ss = noMask(*scan);
-    const ConfidenceMap freshMug = computeConfidence(*mug, sm, {}, ConfidenceParams{});
-    const ConfidenceMap freshScan = computeConfidence(*scan, ss, {}, ConfidenceParams{});
-    ConfidenceMap reused;
+    const segmentation::Segmentation sm = noMask(*mug), ss = noMask(*scan);
+    const confidence::ConfidenceMap freshMug = confidence::computeConfidence(*mug, sm, {}, confidence::ConfidenceParams{});
+    const confidence::ConfidenceMap freshScan = confidence::computeConfidence(*scan, ss, {}, confidence::ConfidenceParams{});
+    confidence::ConfidenceMap reused;
     const std::vector<const Frame*> frames = {&*scan, &*mug, &*mug, &*scan, &*scan, &*mug, &*mug};
     for (size_t i = 0; i < frames.size(); ++i) {
       const Frame* f = frames[i];
       const bool isScan = f == &*scan;
-      ConfidenceMap held;  // in rounds 4 and 6 the previous frame's map is handed on
+      confidence::ConfidenceMap held;  // in rounds 4 and 6 the previous frame's map is handed on
       if (i == 4 || i == 6) held = reused;
       const cv::Mat heldCopy = held.confidence.clone();
-      computeConfidenceInto(*f, isScan ? ss : sm, {}, ConfidenceParams{}, reused);
-      const ConfidenceMap& fresh = isScan ? freshScan : freshMug;
-      QCOMPARE(maxAbsDifference(reused.confidence, fresh.confidence), 0.0);
-      for (size_t n = 0; n < 4; ++n) QCOMPARE(maxAbsDifference(reused.entropy[n], fresh.entropy[n]), 0.0);
-      if (!heldCopy.empty()) QCOMPARE(maxAbsDifference(held.confidence, heldCopy), 0.0);
+      confidence::computeConfidenceInto(*f, isScan ? ss : sm, {}, confidence::ConfidenceParams{}, reused);
+      const confidence::ConfidenceMap& fresh = isScan ? freshScan : freshMug;
+      QCOMPARE(confidence::maxAbsDifference(reused.confidence, fresh.confidence), 0.0);
+      for (size_t n = 0; n < 4; ++n) QCOMPARE(confidence::maxAbsDifference(reused.entropy[n], fresh.entropy[n]), 0.0);
+      if (!heldCopy.empty()) QCOMPARE(confidence::maxAbsDifference(held.confidence, heldCopy), 0.0);
     }
   }
 };

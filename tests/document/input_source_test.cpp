@@ -13,7 +13,7 @@ namespace {
 std::string mugPcd() { return GW_DATA_DIR "/pcd/table_scene_mug_stereo_textured.pcd"; }
 
 std::shared_ptr<document::SceneState> perceive(const document::OpenedInput& input) {
-  auto state = document::perceiveFrame(input, 0, PerceptionOptions{});
+  auto state = document::perceiveFrame(input, 0, perception::PerceptionOptions{});
   if (!state) qFatal("perceiveFrame: %s", state.error().c_str());
   return *state;
 }
@@ -32,17 +32,17 @@ class InputSourceTest : public QObject {
     auto input = document::openInput({mugPcd()});
     QVERIFY2(input.ok(), input.error().c_str());
     // The same frame perceived on its own, for comparison.
-    TabletopSegmenter segmenter;
+    segmentation::TabletopSegmenter segmenter;
     auto frame = input->source->frame(0);
     QVERIFY2(frame.ok(), frame.error().c_str());
-    auto fresh = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+    auto fresh = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
     QVERIFY2(fresh.ok(), fresh.error().c_str());
 
     auto first = perceive(*input);
     const cv::Mat shown = first->perception().confidence.confidence.clone();
     auto second = perceive(*input);  // `first` is still shown: its map must stay as it was
     QVERIFY(confidenceData(*second) != confidenceData(*first));
-    QCOMPARE(maxAbsDifference(first->perception().confidence.confidence, shown), 0.0);
+    QCOMPARE(confidence::maxAbsDifference(first->perception().confidence.confidence, shown), 0.0);
 
     // Once `first` is released, a later frame perceives into its buffers, with the same result.
     const double* released = confidenceData(*first);
@@ -51,9 +51,9 @@ class InputSourceTest : public QObject {
     QCOMPARE(confidenceData(*third), released);
     QVERIFY(confidenceData(*third) != confidenceData(*second));
     for (const auto* s : {second.get(), third.get()}) {
-      const ConfidenceMap& m = s->perception().confidence;
-      QCOMPARE(maxAbsDifference(m.confidence, fresh->confidence.confidence), 0.0);
-      for (size_t n = 0; n < 4; ++n) QCOMPARE(maxAbsDifference(m.entropy[n], fresh->confidence.entropy[n]), 0.0);
+      const confidence::ConfidenceMap& m = s->perception().confidence;
+      QCOMPARE(confidence::maxAbsDifference(m.confidence, fresh->confidence.confidence), 0.0);
+      for (size_t n = 0; n < 4; ++n) QCOMPARE(confidence::maxAbsDifference(m.entropy[n], fresh->confidence.entropy[n]), 0.0);
       QCOMPARE(s->markers().size(), fresh->markers.size());
     }
   }

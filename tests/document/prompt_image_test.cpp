@@ -16,8 +16,8 @@ namespace {
 std::shared_ptr<document::SceneState> mugScene() {
   auto frame = sensors::loadOrganizedPcd(GW_DATA_DIR "/pcd/table_scene_mug_stereo_textured.pcd");
   if (!frame) return nullptr;
-  TabletopSegmenter segmenter;
-  auto perceived = runPerception(std::move(*frame), {}, segmenter, PerceptionOptions{});
+  segmentation::TabletopSegmenter segmenter;
+  auto perceived = perception::runPerception(std::move(*frame), {}, segmenter, perception::PerceptionOptions{});
   if (!perceived) return nullptr;
   auto state = document::SceneState::create(std::move(*perceived));
   return state ? *state : nullptr;

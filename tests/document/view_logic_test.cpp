@@ -86,7 +86,7 @@ void ViewLogicTest::path_segments_the_verifier_flags_are_marked() {
 void ViewLogicTest::the_cloud_is_sampled_to_its_bound_in_the_base_frame() {
   auto input = document::openInput({sampleScene().toStdString()});
   QVERIFY2(input.ok(), input.error().c_str());
-  auto perceived = document::perceiveFrame(*input, input->source->frameCount() - 1, PerceptionOptions{});
+  auto perceived = document::perceiveFrame(*input, input->source->frameCount() - 1, perception::PerceptionOptions{});
   QVERIFY2(perceived.ok(), perceived.error().c_str());
   const auto& scene = **perceived;
   const auto small = document::cloudPoints(scene, 5000);

@@ -32,7 +32,7 @@ json readJson(const std::string& path) {
 
 // A generated work cell of `task`, perceived as the workbench would hold it.
 struct Perceived {
-  PerceptionResult result;
+  perception::PerceptionResult result;
   plan::Scene scene;
   json truth;
 };
@@ -45,7 +45,7 @@ Perceived perceiveCell(int task, const std::string& dir) {
   if (auto st = worldgen::writeWorkCell(w, dir); !st) qFatal("%s", st.error().c_str());
   auto input = document::openInput({dir + "/scene.json"});
   if (!input) qFatal("%s", input.error().c_str());
-  auto state = document::perceiveFrame(*input, 0, PerceptionOptions{});
+  auto state = document::perceiveFrame(*input, 0, perception::PerceptionOptions{});
   if (!state) qFatal("%s", state.error().c_str());
   Perceived p;
   p.result = (*state)->perception();

@@ -25,14 +25,14 @@ class MarkersTest : public QObject {
     // Punch a hole at the centroid: the nearest valid points are then around it.
     for (int v = 18; v <= 21; ++v)
       for (int u = 28; u <= 31; ++u) f.xyz.at<cv::Vec3f>(v, u) = cv::Vec3f(NAN, NAN, NAN);
-    const Segmentation s = test::syntheticSegmentation(60, 40, 1, [](int u, int v) {
+    const segmentation::Segmentation s = test::syntheticSegmentation(60, 40, 1, [](int u, int v) {
       return u >= 10 && u < 50 && v >= 5 && v < 35 ? 1 : 0;
     });
-    const ConfidenceMap c = computeConfidence(f, s, {}, ConfidenceParams{});
-    const auto markers = synthesizeMarkers(f, s, c);
+    const confidence::ConfidenceMap c = confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{});
+    const auto markers = markers::synthesizeMarkers(f, s, c);
     QCOMPARE(static_cast<int>(markers.size()), 1);
-    const ObjectMarker& m = markers[0];
-    QCOMPARE(static_cast<int>(m.candidates.size()), kMarkerCandidates);
+    const markers::ObjectMarker& m = markers[0];
+    QCOMPARE(static_cast<int>(m.candidates.size()), markers::kMarkerCandidates);
     QVERIFY(m.hasMarker());
     // Brute force: the 4 nearest valid mask pixels.
     std::vector<std::pair<double, cv::Point>> all;
@@ -48,35 +48,35 @@ class MarkersTest : public QObject {
   void marker_positions_are_in_the_base_frame() {
     Frame f = bumpyFrame(30, 30);
     f.cameraToBase.translation() = Eigen::Vector3d(0.5, -0.25, 1.0);
-    const Segmentation s = test::syntheticSegmentation(30, 30, 1, [](int u, int) { return u > 15 ? 1 : 0; });
-    const auto markers = synthesizeMarkers(f, s, computeConfidence(f, s, {}, ConfidenceParams{}));
-    const MarkerCandidate& p = markers[0].marker();
+    const segmentation::Segmentation s = test::syntheticSegmentation(30, 30, 1, [](int u, int) { return u > 15 ? 1 : 0; });
+    const auto markers = markers::synthesizeMarkers(f, s, confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{}));
+    const markers::MarkerCandidate& p = markers[0].marker();
     QVERIFY((p.base - (p.camera + Eigen::Vector3d(0.5, -0.25, 1.0))).norm() < 1e-12);
     char expected[96];
     std::snprintf(expected, sizeof expected, "object_1 [%.2f, %.2f, %.2f]", p.base.x(), p.base.y(), p.base.z());
-    QCOMPARE(markerLabel(markers[0]), std::string(expected));
+    QCOMPARE(markers::markerLabel(markers[0]), std::string(expected));
   }
 
   void object_without_any_point_has_no_marker() {
     const Frame f = test::syntheticFrame(20, 20, [](int u, int) { return u < 10 ? 1.0 : std::nan(""); });
-    const Segmentation s = test::syntheticSegmentation(20, 20, 1, [](int u, int) { return u >= 12 ? 1 : 0; });
-    const auto markers = synthesizeMarkers(f, s, computeConfidence(f, s, {}, ConfidenceParams{}));
+    const segmentation::Segmentation s = test::syntheticSegmentation(20, 20, 1, [](int u, int) { return u >= 12 ? 1 : 0; });
+    const auto markers = markers::synthesizeMarkers(f, s, confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{}));
     QVERIFY(!markers[0].hasMarker());
-    QCOMPARE(markerLabel(markers[0]), std::string("object_1 [no 3D point]"));
-    const cv::Mat image = renderAnnotatedImage(f, markers);  // draws nothing for it, no crash
+    QCOMPARE(markers::markerLabel(markers[0]), std::string("object_1 [no 3D point]"));
+    const cv::Mat image = markers::renderAnnotatedImage(f, markers);  // draws nothing for it, no crash
     QCOMPARE(image.size(), f.bgr.size());
   }
 
   void labels_never_overlap_even_for_crowded_objects() {
     const Frame f = bumpyFrame(640, 480);
     // Eight small objects packed in the middle of the image.
-    const Segmentation s = test::syntheticSegmentation(640, 480, 8, [](int u, int v) {
+    const segmentation::Segmentation s = test::syntheticSegmentation(640, 480, 8, [](int u, int v) {
       if (v < 200 || v >= 260 || u < 240 || u >= 400) return 0;
       return (u - 240) / 20 + 1;
     });
-    const auto markers = synthesizeMarkers(f, s, computeConfidence(f, s, {}, ConfidenceParams{}));
+    const auto markers = markers::synthesizeMarkers(f, s, confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{}));
     std::vector<cv::Rect> boxes;
-    const cv::Mat image = renderAnnotatedImage(f, markers, &boxes);
+    const cv::Mat image = markers::renderAnnotatedImage(f, markers, &boxes);
     QCOMPARE(static_cast<int>(boxes.size()), 8);
     const cv::Rect all(0, 0, image.cols, image.rows);
     for (size_t i = 0; i < boxes.size(); ++i) {
@@ -90,10 +90,10 @@ class MarkersTest : public QObject {
 
   void repick_takes_the_most_confident_point_near_the_new_pixel() {
     const Frame f = bumpyFrame(60, 40);
-    const Segmentation s = test::syntheticSegmentation(60, 40, 1, [](int u, int) { return u >= 10 ? 1 : 0; });
-    const ConfidenceMap c = computeConfidence(f, s, {}, ConfidenceParams{});
-    const auto markers = synthesizeMarkers(f, s, c);
-    const ObjectMarker moved = repickMarker(f, s, c, markers[0], cv::Point(50, 30));
+    const segmentation::Segmentation s = test::syntheticSegmentation(60, 40, 1, [](int u, int) { return u >= 10 ? 1 : 0; });
+    const confidence::ConfidenceMap c = confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{});
+    const auto markers = markers::synthesizeMarkers(f, s, c);
+    const markers::ObjectMarker moved = markers::repickMarker(f, s, c, markers[0], cv::Point(50, 30));
     QVERIFY(moved.operatorCorrected);
     QVERIFY(moved.hasMarker());
     QVERIFY(cv::norm(moved.marker().px - cv::Point(50, 30)) <= 1.5);
@@ -102,8 +102,8 @@ class MarkersTest : public QObject {
 
   void heatmap_has_a_colour_bar_beside_the_image() {
     const Frame f = bumpyFrame(320, 240);
-    const Segmentation s = test::syntheticSegmentation(320, 240, 0, [](int, int) { return 0; });
-    const cv::Mat heat = renderConfidenceHeatmap(f, computeConfidence(f, s, {}, ConfidenceParams{}));
+    const segmentation::Segmentation s = test::syntheticSegmentation(320, 240, 0, [](int, int) { return 0; });
+    const cv::Mat heat = markers::renderConfidenceHeatmap(f, confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{}));
     QCOMPARE(heat.rows, 240);
     QVERIFY(heat.cols >= 320 + 60);
     // The bar runs from red-ish (1.0, top) to blue-ish (0.0, bottom) in TURBO.

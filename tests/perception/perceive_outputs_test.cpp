@@ -23,11 +23,11 @@ class PerceiveOutputsTest : public QObject {
   void perception_of_the_mug_scene_writes_every_output() {
     auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
-    TabletopSegmenter segmenter(TabletopParams{}, ObjectNaming{{{1, "mug", true}}});
-    auto result = runPerception(*frame, {}, segmenter, PerceptionOptions{});
+    segmentation::TabletopSegmenter segmenter(segmentation::TabletopParams{}, segmentation::ObjectNaming{{{1, "mug", true}}});
+    auto result = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
     QVERIFY2(result.ok(), result.error().c_str());
     const std::string dir = std::string(GW_TEST_TMP) + "/mug";
-    QVERIFY(writePerceptionOutputs(*result, dir).ok());
+    QVERIFY(perception::writePerceptionOutputs(*result, dir).ok());
 
     const cv::Mat annotated = cv::imread(dir + "/annotated.png");
     QCOMPARE(annotated.cols, 640);
@@ -94,26 +94,26 @@ class PerceiveOutputsTest : public QObject {
       std::sort(values.begin(), values.end());
       return std::make_pair(values.empty() ? -1.0 : values[values.size() / 2], values.size());
     };
-    const auto [withPoses, tracked] = median(meanDisplacement(frames[4], history));
-    const auto [withoutPoses, trackedStill] = median(meanDisplacement(still[4], stillHistory));
+    const auto [withPoses, tracked] = median(confidence::meanDisplacement(frames[4], history));
+    const auto [withoutPoses, trackedStill] = median(confidence::meanDisplacement(still[4], stillHistory));
     QVERIFY(tracked > 5000 && trackedStill > 5000);
     QVERIFY2(withPoses < 0.008, qPrintable(QString::number(withPoses)));
     QVERIFY2(withoutPoses > 1.5 * withPoses, qPrintable(QString("%1 vs %2").arg(withoutPoses).arg(withPoses)));
     // And the confidence map of the last frame uses that history.
-    const Segmentation none = test::syntheticSegmentation(frames[4].width(), frames[4].height(), 0,
+    const segmentation::Segmentation none = test::syntheticSegmentation(frames[4].width(), frames[4].height(), 0,
                                                           [](int, int) { return 0; });
-    const ConfidenceMap m = computeConfidence(frames[4], none, history, ConfidenceParams{});
-    const ConfidenceMap single = computeConfidence(frames[4], none, {}, ConfidenceParams{});
-    QVERIFY(maxAbsDifference(m.entropy[3], single.entropy[3]) > 0.1);
+    const confidence::ConfidenceMap m = confidence::computeConfidence(frames[4], none, history, confidence::ConfidenceParams{});
+    const confidence::ConfidenceMap single = confidence::computeConfidence(frames[4], none, {}, confidence::ConfidenceParams{});
+    QVERIFY(confidence::maxAbsDifference(m.entropy[3], single.entropy[3]) > 0.1);
   }
 
   void depth_limits_that_remove_every_point_are_an_error() {
     auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY(frame.ok());
-    PerceptionOptions options;
+    perception::PerceptionOptions options;
     options.maxDepthM = 0.06;
-    TabletopSegmenter segmenter;
-    auto result = runPerception(*frame, {}, segmenter, options);
+    segmentation::TabletopSegmenter segmenter;
+    auto result = perception::runPerception(*frame, {}, segmenter, options);
     QVERIFY(!result.ok());
     QVERIFY2(result.error().find("no 3D point left") != std::string::npos, result.error().c_str());
   }

@@ -75,13 +75,13 @@ std::string everything() {
   if (!request) return "prompt failed: " + request.error();
   out += request->system + "\n" + request->user + "\n";
 
-  ObjectMarker marker;
+  markers::ObjectMarker marker;
   marker.object.name = "mug";
-  MarkerCandidate c;
+  markers::MarkerCandidate c;
   c.base = Eigen::Vector3d(0.5, 0.3, 0.0915);
   marker.candidates.push_back(c);
   marker.best = 0;
-  out += markerLabel(marker) + "\n";
+  out += markers::markerLabel(marker) + "\n";
   return out;
 }
 

@@ -61,7 +61,7 @@ class CloudExportTest : public QObject {
     QVERIFY2(frame.ok(), frame.error().c_str());
     if (moved)
       frame->cameraToBase = Eigen::Translation3d(0.3, -0.2, 0.9) * Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 1, 0).normalized());
-    const auto ours = voxelSample(*frame, leaf, true);
+    const auto ours = preprocess::voxelSample(*frame, leaf, true);
     const auto theirs = pclVoxels(*frame, leaf);
     QCOMPARE(ours->size(), theirs.size());
     std::map<Key, pcl::PointXYZ> byVoxel;
@@ -89,7 +89,7 @@ class CloudExportTest : public QObject {
     const Frame f = test::syntheticFrame(100, 100, [](int, int) { return 1.0; });
     cv::Mat keep(100, 100, CV_8U, cv::Scalar(0));
     keep(cv::Rect(0, 0, 50, 100)).setTo(255);
-    const auto all = voxelSample(f, 0.01, true), half = voxelSample(f, 0.01, true, keep);
+    const auto all = preprocess::voxelSample(f, 0.01, true), half = preprocess::voxelSample(f, 0.01, true, keep);
     QVERIFY(half->size() > all->size() * 4 / 10 && half->size() < all->size() * 6 / 10);
     for (const auto& p : *half) QVERIFY(p.x < 0.001f);  // the left half: x < 0
   }
@@ -108,7 +108,7 @@ class CloudExportTest : public QObject {
       if (u >= 80 && u < 80 + bandWidth) return 0.7 + 0.5 * (0.3 + 0.4 * ((u + v) % 2));
       return 1.2;
     });
-    const cv::Mat keep = flyingPixelInliers(f);
+    const cv::Mat keep = preprocess::flyingPixelInliers(f);
     int bandKept = 0, surfaceDropped = 0, surface = 0;
     for (int v = 2; v < 78; ++v)
       for (int u = 2; u < 118; ++u) {
@@ -123,7 +123,7 @@ class CloudExportTest : public QObject {
   void a_tilted_surface_and_its_border_are_kept() {
     // A floor seen at a grazing angle (depth grows fast down the image) and the image border.
     const Frame f = test::syntheticFrame(100, 100, [](int, int v) { return 0.8 + 0.004 * v; });
-    const cv::Mat keep = flyingPixelInliers(f);
+    const cv::Mat keep = preprocess::flyingPixelInliers(f);
     QCOMPARE(cv::countNonZero(keep), 100 * 100);
   }
 
@@ -133,7 +133,7 @@ class CloudExportTest : public QObject {
       if (u == 80) return 0.75 + 0.1 * (v % 4);
       return 1.2;
     });
-    const auto cloud = exportCloud(f, 0.01);
+    const auto cloud = preprocess::exportCloud(f, 0.01);
     QVERIFY(cloud->size() > 100);
     for (const auto& p : *cloud) QVERIFY2(std::abs(p.z - 0.7f) < 0.01f || std::abs(p.z - 1.2f) < 0.01f, qPrintable(QString::number(p.z)));
   }
@@ -154,9 +154,9 @@ class CloudExportTest : public QObject {
       if (blob(u, v)) return 0.9 + 0.002 * ((u + v) % 2);
       return 1.2;
     });
-    const cv::Mat ring = flyingPixelInliers(f);
+    const cv::Mat ring = preprocess::flyingPixelInliers(f);
     cv::Mat kept = ring.clone();
-    const int dropped = dropIsolatedPieces(f, kept);
+    const int dropped = preprocess::dropIsolatedPieces(f, kept);
     QVERIFY(dropped > 0);
     int blobRing = 0, blobKept = 0, boxRing = 0, boxKept = 0, smallKept = 0, wallLost = 0;
     for (int v = 0; v < f.height(); ++v)
@@ -173,8 +173,8 @@ class CloudExportTest : public QObject {
     QCOMPARE(boxKept, 40 * 40);
     QCOMPARE(smallKept, 12 * 12);
     QCOMPARE(wallLost, 0);
-    QCOMPARE(cv::countNonZero(exportInliers(f)), cv::countNonZero(kept));
-    const auto cloud = exportCloud(f, 0.01);
+    QCOMPARE(cv::countNonZero(preprocess::exportInliers(f)), cv::countNonZero(kept));
+    const auto cloud = preprocess::exportCloud(f, 0.01);
     int nearBox = 0;
     for (const auto& p : *cloud) {
       QVERIFY2(std::abs(p.z - 0.7f) < 0.01f || std::abs(p.z - 1.2f) < 0.01f, qPrintable(QString::number(p.z)));
@@ -187,11 +187,11 @@ class CloudExportTest : public QObject {
     const Frame f = test::syntheticFrame(20, 20, [](int u, int v) { return u == 10 && v == 10 ? 1.0 : 0.0; });
     cv::Mat keep(20, 20, CV_8U, cv::Scalar(0));
     keep.at<uchar>(10, 10) = 255;
-    QCOMPARE(dropIsolatedPieces(f, keep), 1);
+    QCOMPARE(preprocess::dropIsolatedPieces(f, keep), 1);
     QCOMPARE(cv::countNonZero(keep), 0);
-    QCOMPARE(dropIsolatedPieces(f, keep), 0);
+    QCOMPARE(preprocess::dropIsolatedPieces(f, keep), 0);
     cv::Mat wrongSize(10, 10, CV_8U, cv::Scalar(255));
-    QCOMPARE(dropIsolatedPieces(f, wrongSize), 0);
+    QCOMPARE(preprocess::dropIsolatedPieces(f, wrongSize), 0);
   }
 };
 

@@ -32,12 +32,12 @@ class PreprocessTest : public QObject {
     QFETCH(bool, coneCells);
     auto frame = sensors::loadOrganizedPcd(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd"));
     QVERIFY2(frame.ok(), frame.error().c_str());
-    TabletopSegmenter segmenter;
+    segmentation::TabletopSegmenter segmenter;
     auto seg = segmenter.segment(*frame);
     QVERIFY(seg.ok());
-    const int mugPixels = maskPixelCounts(*seg)[0];
+    const int mugPixels = segmentation::maskPixelCounts(*seg)[0];
     Frame f = *frame;
-    auto ground = coneCells ? removeGroundConeCells(f) : removeGroundRansac(f);
+    auto ground = coneCells ? preprocess::removeGroundConeCells(f) : preprocess::removeGroundRansac(f);
     QVERIFY2(ground.ok(), ground.error().c_str());
     const int objectRemoved = countIn(ground->removed, seg->labels, true);
     const int tableRemoved = countIn(ground->removed, seg->labels, false);
@@ -54,8 +54,8 @@ class PreprocessTest : public QObject {
   void depth_filter_and_crop_clear_points_outside() {
     QFETCH(bool, crop);
     Frame f = test::syntheticFrame(20, 10, [](int u, int) { return 0.5 + 0.1 * u; });
-    const int removed = crop ? cropToBox(f, Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 1.0))
-                             : filterDepth(f, 0.0, 1.0);
+    const int removed = crop ? preprocess::cropToBox(f, Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 1.0))
+                             : preprocess::filterDepth(f, 0.0, 1.0);
     QCOMPARE(removed, 14 * 10);  // depths 1.1 .. 2.4 m
     QVERIFY(f.hasPoint(5, 5));
     QVERIFY(!f.hasPoint(6, 5));
@@ -63,16 +63,16 @@ class PreprocessTest : public QObject {
 
   void voxel_sampling_keeps_one_point_per_voxel() {
     const Frame f = test::syntheticFrame(100, 100, [](int, int) { return 1.0; });
-    const auto cloud = voxelSample(f, 0.01, true);
+    const auto cloud = preprocess::voxelSample(f, 0.01, true);
     // The plane spans 0.2 m x 0.2 m at 1 m: about 20 x 20 voxels of 1 cm.
     QVERIFY2(cloud->size() >= 380 && cloud->size() <= 450, qPrintable(QString::number(cloud->size())));
   }
 
   void outlier_removal_drops_a_flying_point_and_keeps_the_surface() {
-    auto cloud = voxelSample(test::syntheticFrame(60, 60, [](int, int) { return 1.0; }), 0.005, false);
+    auto cloud = preprocess::voxelSample(test::syntheticFrame(60, 60, [](int, int) { return 1.0; }), 0.005, false);
     const size_t surface = cloud->size();
     cloud->push_back(pcl::PointXYZ(0.0f, 0.0f, 0.9f));  // 10 cm in front of the plane
-    const auto kept = removeStatisticalOutliers(cloud);
+    const auto kept = preprocess::removeStatisticalOutliers(cloud);
     QVERIFY(kept->size() < surface + 1);
     QVERIFY(kept->size() > surface * 8 / 10);
     for (const auto& p : *kept) QVERIFY(std::abs(p.z - 1.0f) < 1e-3);
@@ -81,7 +81,7 @@ class PreprocessTest : public QObject {
   void equalisation_stretches_a_dull_image() {
     cv::Mat dull(50, 50, CV_8UC3);
     for (int v = 0; v < 50; ++v) dull.row(v).setTo(cv::Scalar(100 + v / 5, 100 + v / 5, 100 + v / 5));
-    const cv::Mat eq = equalizeColour(dull);
+    const cv::Mat eq = preprocess::equalizeColour(dull);
     QCOMPARE(eq.size(), dull.size());
     double lo, hi;
     cv::minMaxLoc(eq.reshape(1), &lo, &hi);

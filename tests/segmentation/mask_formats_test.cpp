@@ -30,7 +30,7 @@ gw::Frame frame() {
 cv::Mat truth(const char* name) { return cv::imread(dir() + "/" + name + ".pgm", cv::IMREAD_GRAYSCALE) > 0; }
 
 // Pixels of label k in the segmentation, as a 0/255 mask.
-cv::Mat maskOf(const gw::Segmentation& s, int k) { return s.labels == k; }
+cv::Mat maskOf(const gw::segmentation::Segmentation& s, int k) { return s.labels == k; }
 
 double iou(const cv::Mat& a, const cv::Mat& b) {
   return double(cv::countNonZero(a & b)) / std::max(1, cv::countNonZero(a | b));
@@ -58,7 +58,7 @@ class MaskFormatsTest : public QObject {
   }
 
   void a_coco_file_gives_every_object_with_its_category_name() {
-    gw::MaskFileSegmenter segmenter(dir() + "/coco.json", {});
+    gw::segmentation::MaskFileSegmenter segmenter(dir() + "/coco.json", {});
     auto s = segmenter.segment(frame());
     QVERIFY2(s, s ? "" : s.error().c_str());
     QCOMPARE(s->objects.size(), size_t(3));
@@ -75,7 +75,7 @@ class MaskFormatsTest : public QObject {
   }
 
   void a_sam_mask_list_without_names_numbers_its_objects() {
-    auto masks = gw::readCocoMasks(dir() + "/sam.json", kWidth, kHeight, "frame.png");
+    auto masks = gw::segmentation::readCocoMasks(dir() + "/sam.json", kWidth, kHeight, "frame.png");
     QVERIFY2(masks, masks ? "" : masks.error().c_str());
     QCOMPARE(masks->size(), size_t(2));
     QCOMPARE((*masks)[0].name, std::string("object_1"));
@@ -84,7 +84,7 @@ class MaskFormatsTest : public QObject {
   }
 
   void a_folder_of_pngs_names_objects_by_file_name() {
-    gw::MaskFileSegmenter segmenter(dir() + "/folder", {});
+    gw::segmentation::MaskFileSegmenter segmenter(dir() + "/folder", {});
     auto s = segmenter.segment(frame());
     QVERIFY2(s, s ? "" : s.error().c_str());
     QCOMPARE(s->objects.size(), size_t(3));
@@ -96,9 +96,9 @@ class MaskFormatsTest : public QObject {
   }
 
   void a_scene_files_entry_makes_an_object_fragile() {
-    gw::ObjectNaming naming;
+    gw::segmentation::ObjectNaming naming;
     naming.known.push_back({2, "dinner plate", true});
-    gw::MaskFileSegmenter segmenter(dir() + "/coco.json", naming);
+    gw::segmentation::MaskFileSegmenter segmenter(dir() + "/coco.json", naming);
     auto s = segmenter.segment(frame());
     QVERIFY(s);
     QCOMPARE(s->objects[1].name, std::string("dinner plate"));
@@ -113,7 +113,7 @@ class MaskFormatsTest : public QObject {
     cup(cv::Rect(10, 10, 20, 20)).setTo(cv::Scalar(255));
     QVERIFY(cv::imwrite(folder + "/cup.png", cup));
     QVERIFY(cv::imwrite(folder + "/table.png", table));
-    gw::MaskFileSegmenter segmenter(folder, {});
+    gw::segmentation::MaskFileSegmenter segmenter(folder, {});
     auto s = segmenter.segment(frame());
     QVERIFY(s);
     QCOMPARE(s->objects[0].name, std::string("cup"));
@@ -136,7 +136,7 @@ class MaskFormatsTest : public QObject {
   void compressed_counts_decode_as_documented() {
     QFETCH(QString, counts);
     QFETCH(QList<int>, runs);
-    auto decoded = gw::decodeCocoCountsString(counts.toStdString());
+    auto decoded = gw::segmentation::decodeCocoCountsString(counts.toStdString());
     QVERIFY2(decoded, decoded ? "" : decoded.error().c_str());
     QList<int> got;
     for (auto c : *decoded) got << int(c);
@@ -167,7 +167,7 @@ class MaskFormatsTest : public QObject {
     QFETCH(QString, text);
     QFETCH(QString, expected);
     const std::string path = writeText("bad.json", text.toStdString());
-    gw::MaskFileSegmenter segmenter(path, {});
+    gw::segmentation::MaskFileSegmenter segmenter(path, {});
     auto s = segmenter.segment(frame());
     QVERIFY(!s);
     QVERIFY2(QString::fromStdString(s.error()).startsWith(QString::fromStdString(path)), s.error().c_str());
@@ -177,7 +177,7 @@ class MaskFormatsTest : public QObject {
   void an_empty_folder_says_what_it_expected() {
     const std::string folder = dir() + "/empty";
     std::filesystem::create_directories(folder);
-    gw::MaskFileSegmenter segmenter(folder, {});
+    gw::segmentation::MaskFileSegmenter segmenter(folder, {});
     auto s = segmenter.segment(frame());
     QVERIFY(!s);
     QVERIFY2(QString::fromStdString(s.error()).contains("no .png mask in the folder"), s.error().c_str());

@@ -100,16 +100,16 @@ class OrganizedSegmenterTest : public QObject {
       quads.push_back(face(geometry[i], geometry[i + 1], geometry[i + 2], geometry[i + 3],
                            geometry[i + 4] > 0 ? kBlue : kRed));
     const Frame frame = rayCast(quads);
-    TabletopSegmenter organized;
+    segmentation::TabletopSegmenter organized;
     auto seg = organized.segment(frame);
     QVERIFY2(seg.ok(), seg.error().c_str());
     QCOMPARE(static_cast<int>(seg->objects.size()), objects);
-    EuclideanTabletopSegmenter euclidean;
+    segmentation::EuclideanTabletopSegmenter euclidean;
     auto reference = euclidean.segment(frame);
     QVERIFY2(reference.ok(), reference.error().c_str());
     QCOMPARE(static_cast<int>(reference->objects.size()), euclideanObjects);
     // Split or not, the masks cover the same object pixels as the reference's.
-    const auto counts = maskPixelCounts(*seg), referenceCounts = maskPixelCounts(*reference);
+    const auto counts = segmentation::maskPixelCounts(*seg), referenceCounts = segmentation::maskPixelCounts(*reference);
     const int total = std::accumulate(counts.begin(), counts.end(), 0);
     const int referenceTotal = std::accumulate(referenceCounts.begin(), referenceCounts.end(), 0);
     QVERIFY2(std::abs(total - referenceTotal) < referenceTotal / 20, qPrintable(QString("%1 vs %2").arg(total).arg(referenceTotal)));
@@ -117,7 +117,7 @@ class OrganizedSegmenterTest : public QObject {
 
   void a_split_follows_the_crease() {
     const Frame frame = rayCast({face(-0.15, 0.8, 0.0, 0.8, kRed), face(0.0, 0.8, 0.12, 0.66, kRed)});
-    TabletopSegmenter segmenter;
+    segmentation::TabletopSegmenter segmenter;
     auto seg = segmenter.segment(frame);
     QVERIFY2(seg.ok(), seg.error().c_str());
     QCOMPARE(static_cast<int>(seg->objects.size()), 2);
@@ -145,15 +145,15 @@ class OrganizedSegmenterTest : public QObject {
     QFETCH(int, objects);
     auto frame = sensors::loadOrganizedPcd(test::sharedData(file.toStdString()));
     QVERIFY2(frame.ok(), frame.error().c_str());
-    TabletopSegmenter organized;
-    EuclideanTabletopSegmenter euclidean;
+    segmentation::TabletopSegmenter organized;
+    segmentation::EuclideanTabletopSegmenter euclidean;
     auto a = organized.segment(*frame);
     auto b = euclidean.segment(*frame);
     QVERIFY2(a.ok() && b.ok(), a.ok() ? b.error().c_str() : a.error().c_str());
     QCOMPARE(static_cast<int>(a->objects.size()), objects);
     QCOMPARE(static_cast<int>(b->objects.size()), objects);
-    const auto ca = maskCentroids(*a), cb = maskCentroids(*b);
-    const auto na = maskPixelCounts(*a), nb = maskPixelCounts(*b);
+    const auto ca = segmentation::maskCentroids(*a), cb = segmentation::maskCentroids(*b);
+    const auto na = segmentation::maskPixelCounts(*a), nb = segmentation::maskPixelCounts(*b);
     for (size_t k = 0; k < ca.size(); ++k) {
       QVERIFY2(cv::norm(ca[k] - cb[k]) < 3.0, qPrintable(QString("object %1 moved %2 px").arg(k + 1).arg(cv::norm(ca[k] - cb[k]))));
       QVERIFY2(std::abs(na[k] - nb[k]) < nb[k] / 20, qPrintable(QString("object %1: %2 vs %3 px").arg(k + 1).arg(na[k]).arg(nb[k])));

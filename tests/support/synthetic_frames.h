@@ -39,9 +39,9 @@ inline Frame syntheticFrame(int width, int height, const std::function<double(in
 }
 
 // A segmentation whose object k covers the pixels where inObject(u, v) == k.
-inline Segmentation syntheticSegmentation(int width, int height, int objects,
+inline segmentation::Segmentation syntheticSegmentation(int width, int height, int objects,
                                           const std::function<int(int, int)>& inObject) {
-  Segmentation s;
+  segmentation::Segmentation s;
   s.labels = cv::Mat(height, width, CV_32S, cv::Scalar(0));
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) s.labels.at<int>(v, u) = inObject(u, v);

@@ -35,7 +35,7 @@ void answerNameDialog(const QString& name, bool fragile) {
   });
 }
 
-const ObjectInfo& firstObject(const Workbench& wb) { return wb.scene().current()->markers()[0].object; }
+const segmentation::ObjectInfo& firstObject(const Workbench& wb) { return wb.scene().current()->markers()[0].object; }
 
 }  // namespace
 

@@ -202,7 +202,7 @@ void WorkbenchTest::dragging_a_marker_repicks_it_and_marks_it_operator_corrected
   panel.resize(800, 640);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));
-  const ObjectMarker before = wb.scene().current()->markers()[0];
+  const markers::ObjectMarker before = wb.scene().current()->markers()[0];
   const QPointF from = panel.view().toWidget(QPointF(before.marker().px.x, before.marker().px.y));
   const QPoint target(before.marker().px.x - 12, before.marker().px.y + 10);
   const QPointF to = panel.view().toWidget(QPointF(target));
@@ -213,7 +213,7 @@ void WorkbenchTest::dragging_a_marker_repicks_it_and_marks_it_operator_corrected
   QTest::mouseRelease(&panel.view(), Qt::LeftButton, Qt::NoModifier, to.toPoint());
   QCOMPARE(changed.count(), 1);
   QCOMPARE(changed.at(0).at(0).toBool(), false);  // the markers changed, not the frame
-  const ObjectMarker& after = wb.scene().current()->markers()[0];
+  const markers::ObjectMarker& after = wb.scene().current()->markers()[0];
   QVERIFY(after.operatorCorrected);
   QVERIFY(after.hasMarker());
   QVERIFY(std::hypot(after.marker().px.x - target.x(), after.marker().px.y - target.y()) < 15);

@@ -33,15 +33,15 @@ std::string scratch(const std::string& name) {
   return dir.string();
 }
 
-PerceptionResult perceive(const std::string& dir) {
+perception::PerceptionResult perceive(const std::string& dir) {
   auto description = sensors::loadSceneDescription(dir + "/scene.json");
   if (!description) qFatal("%s", description.error().c_str());
   auto frame = sensors::makeFrameSource(*description)->frame(0);
   if (!frame) qFatal("%s", frame.error().c_str());
-  ObjectNaming naming;
+  segmentation::ObjectNaming naming;
   for (const auto& o : description->objects) naming.known.push_back({o.label, o.name, o.fragile});
-  MaskFileSegmenter segmenter(description->masksPath, naming);
-  auto result = runPerception(std::move(*frame), {}, segmenter, PerceptionOptions{});
+  segmentation::MaskFileSegmenter segmenter(description->masksPath, naming);
+  auto result = perception::runPerception(std::move(*frame), {}, segmenter, perception::PerceptionOptions{});
   if (!result) qFatal("%s", result.error().c_str());
   return std::move(result).value();
 }
@@ -148,7 +148,7 @@ class WorldgenTest : public QObject {
         o.seed = seed;
         const std::string dir = scratch("reference_" + std::to_string(task) + "_" + std::to_string(seed));
         QVERIFY(worldgen::writeWorkCell(o, dir).ok());
-        QVERIFY(writePerceptionOutputs(perceive(dir), dir + "/perceived").ok());
+        QVERIFY(perception::writePerceptionOutputs(perceive(dir), dir + "/perceived").ok());
         auto scene = plan::loadScene(dir + "/perceived/scene.json");
         QVERIFY2(scene.ok(), scene.error().c_str());
         const auto cell = worldgen::makeWorkCell(task, seed);

@@ -192,7 +192,7 @@ void ImageView::paintMarkers(QPainter& p) const {
   const QFontMetricsF fm(font());
   const auto& markers = scene_->markers();
   for (std::size_t i = 0; i < markers.size(); ++i) {
-    const ObjectMarker& m = markers[i];
+    const markers::ObjectMarker& m = markers[i];
     if (!m.hasMarker()) continue;
     const bool dragged = dragging_ == static_cast<int>(i);
     const QPointF at = toWidget(dragged ? dragImagePos_ : QPointF(m.marker().px.x, m.marker().px.y));
@@ -205,7 +205,7 @@ void ImageView::paintMarkers(QPainter& p) const {
     p.setPen(QPen(Qt::white, 2));
     p.setBrush(m.operatorCorrected ? QColor(255, 152, 0) : QColor(229, 20, 20));
     p.drawEllipse(at, 6, 6);
-    const QString label = QString::fromStdString(markerLabel(m)) + (m.operatorCorrected ? tr(" (operator)") : QString());
+    const QString label = QString::fromStdString(markers::markerLabel(m)) + (m.operatorCorrected ? tr(" (operator)") : QString());
     const QSizeF size(fm.horizontalAdvance(label) + 10, fm.height() + 6);
     QRectF box = labelBox(at, size, placed);
     placed.push_back(box);

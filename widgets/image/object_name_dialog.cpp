@@ -35,7 +35,7 @@ bool ObjectNameDialog::fragile() const { return fragile_->isChecked(); }
 bool editObjectName(QWidget* parent, SceneFacet& edits, int objectIndex) {
   const auto scene = edits.current();
   if (!scene || objectIndex < 0 || objectIndex >= static_cast<int>(scene->markers().size())) return false;
-  const ObjectInfo& object = scene->markers()[static_cast<std::size_t>(objectIndex)].object;
+  const segmentation::ObjectInfo& object = scene->markers()[static_cast<std::size_t>(objectIndex)].object;
   ObjectNameDialog dialog(QString::fromStdString(object.name), object.fragile, parent);
   if (dialog.exec() != QDialog::Accepted) return false;
   return static_cast<bool>(edits.renameObject(objectIndex, dialog.name(), dialog.fragile()));

@@ -203,8 +203,8 @@ bool Workbench::showFrame(int index) {
 }
 
 void Workbench::startPerception(int index) {
-  PerceptionOptions options;
-  if (auto w = parseWeights(settings_.weights)) options.confidence.weights = *w;
+  perception::PerceptionOptions options;
+  if (auto w = confidence::parseWeights(settings_.weights)) options.confidence.weights = *w;
   const document::OpenedInput input = *input_;
   setStatus(document::Component::Sensor, document::Health::Warn,
             tr("perceiving frame %1 of %2").arg(index + 1).arg(input.source->frameCount()));
@@ -260,9 +260,9 @@ Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
     return refuse(qs(st.error()));
   }
   scene_ = next;
-  const ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
+  const markers::ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
   say(tr("%1 re-picked by the operator: %2; run again to re-query the model")
-                   .arg(qs(m.object.name), qs(markerLabel(m))));
+                   .arg(qs(m.object.name), qs(markers::markerLabel(m))));
   editing_.draft().markersChanged(makeVerifier());
   emit sceneFacet_.sceneChanged(false);
   return {};
@@ -274,10 +274,10 @@ Status Workbench::renameObject(int objectIndex, const QString& name, bool fragil
   if (objectIndex < 0 || objectIndex >= static_cast<int>(scene_->markers().size()))
     return refuse(tr("no object to name"));
   const auto index = static_cast<std::size_t>(objectIndex);
-  const ObjectInfo before = scene_->markers()[index].object;
+  const segmentation::ObjectInfo before = scene_->markers()[index].object;
   // Applies a name to the object, provided it still carries `expected` (a newer frame may have
   // replaced the scene since the edit).
-  auto apply = [this, index](const ObjectInfo& info, const std::string& expected) -> Status {
+  auto apply = [this, index](const segmentation::ObjectInfo& info, const std::string& expected) -> Status {
     if (!scene_ || index >= scene_->markers().size() || scene_->markers()[index].object.name != expected)
       return refuse(tr("the object is gone from the scene: nothing to undo"));
     auto next = std::make_shared<document::SceneState>(*scene_);
@@ -289,7 +289,7 @@ Status Workbench::renameObject(int objectIndex, const QString& name, bool fragil
     return {};
   };
   if (auto st = apply({before.label, name.toStdString(), fragile}, before.name); !st) return st;
-  const ObjectInfo after = scene_->markers()[index].object;
+  const segmentation::ObjectInfo after = scene_->markers()[index].object;
   editing_.undoStack().push(new SceneEditCommand(tr("name %1").arg(qs(after.name)), [apply, before, after](bool redo) {
     (void)(redo ? apply(after, before.name) : apply(before, after.name));
   }));

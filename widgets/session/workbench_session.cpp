@@ -141,7 +141,7 @@ void Workbench::applyPendingSession() {
       const auto& n = names[i];
       if (!n.is_object() || !n.contains("name") || !n["name"].is_string() || !n.contains("fragile") || !n["fragile"].is_boolean())
         continue;
-      const ObjectInfo& now = next->markers()[i].object;
+      const segmentation::ObjectInfo& now = next->markers()[i].object;
       if (now.name == n["name"].get<std::string>() && now.fragile == n["fragile"].get<bool>()) continue;
       if (auto st = next->renameObject(i, n["name"].get<std::string>(), n["fragile"].get<bool>()); !st) say(qs(st.error()));
     }

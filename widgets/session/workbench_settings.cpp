@@ -107,7 +107,7 @@ Status WorkbenchSettings::validate() const {
   if (!(c.obstacleClearance >= 0 && c.obstacleClearance <= 2)) return makeError("clearance: expected 0 to 2 m");
   for (int a = 0; a < 3; ++a)
     if (!(c.safeZone.min[a] < c.safeZone.max[a])) return makeError("safe zone: min must be below max on every axis");
-  if (auto w = parseWeights(weights); !w) return makeError("confidence weights: " + w.error());
+  if (auto w = confidence::parseWeights(weights); !w) return makeError("confidence weights: " + w.error());
   if (!prompts::isVlmStrategy(strategy)) return makeError("strategy: expected " + prompts::vlmStrategyList());
   if (maxIterations < 1 || maxIterations > 50) return makeError("iterations: expected 1 to 50");
   if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");

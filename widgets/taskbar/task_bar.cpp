@@ -124,7 +124,7 @@ void TaskBar::pushSettings() {
   s.vlm.kind = backend_->currentText().toStdString();
   s.vlm.model = model_->text().trimmed().toStdString();
   const std::string weights = weights_->currentText().trimmed().toStdString();
-  if (parseWeights(weights)) s.weights = weights;
+  if (confidence::parseWeights(weights)) s.weights = weights;
   if (s.validate()) settings_.set(s);
 }
 
