@@ -110,9 +110,9 @@ int benchPerceive(int argc, char** argv) {
                               "confidence map against its reference and, with --peers, PCL and Open3D."))
     return *code;
   if (!p.isSet("pcd")) return usage("--pcd FILE is required");
-  bool ok = false;
-  const int repeats = p.value("repeats").toInt(&ok);
-  if (!ok || repeats < 1 || repeats > 1000) return usage("--repeats: expected 1..1000");
+  const auto repeatsOption = integerOption(p.value("repeats").toStdString(), "repeats", 1, 1000);
+  if (!repeatsOption) return usage(repeatsOption.error());
+  const int repeats = int(*repeatsOption);
   auto weights = confidence::parseWeights(p.value("weights").toStdString());
   if (!weights) return usage(weights.error());
 

@@ -50,9 +50,10 @@ int runScreenshot(int argc, char** argv) {
   if (!p.isSet("out")) return usage("--out FILE.png is required");
   const auto size = parseSize(p.value("size"));
   if (!size) return usage("--size: expected WxH between 320x240 and 7680x4320, e.g. 1600x1000");
-  bool ok = false;
-  const int timeoutMs = static_cast<int>(p.value("timeout").toDouble(&ok) * 1000);
-  if (!ok || timeoutMs <= 0) return usage("--timeout: expected a positive number of seconds");
+  // In whole milliseconds for the wait: "inf" or 1e300 seconds would not fit an int.
+  const auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400);
+  if (!timeout) return usage(timeout.error());
+  const int timeoutMs = static_cast<int>(*timeout * 1000);
 
   MainWindow window(false);
   if (auto st = applyWindowOptions(p, window); !st) return usage(st.error());
@@ -70,13 +71,13 @@ int runScreenshot(int argc, char** argv) {
     if (!wb.waitUntilIdle(timeoutMs)) return fail("the loop took longer than --timeout");
   }
   if (p.isSet("execute-for")) {
-    const double seconds = p.value("execute-for").toDouble(&ok);
-    if (!ok || seconds < 0 || seconds > 3600) return usage("--execute-for: simulated seconds in [0, 3600]");
+    const auto seconds = numberOption(p.value("execute-for").toStdString(), "execute-for", 0, 3600);
+    if (!seconds) return usage(seconds.error());
     if (wb.plan().execution().target().kind != document::RobotTarget::Kind::Simulated)
       return usage("--execute-for runs the simulated arm only");
     if (!wb.plan().editing().approveAll() || !wb.plan().send())
       return fail("the plan could not be sent: " + wb.plan().draft().sendBlocker());
-    for (double t = 0; t < seconds; t += 0.05) wb.plan().execution().advanceSimulation(std::min(0.05, seconds - t));
+    for (double t = 0; t < *seconds; t += 0.05) wb.plan().execution().advanceSimulation(std::min(0.05, *seconds - t));
   }
   QApplication::processEvents();
   const QImage shot = window.grab().toImage();

@@ -112,6 +112,8 @@ class CommandsCliTest : public QObject {
     QTest::newRow("infinite max depth") << QStringList{"perceive", "--pcd", mug, "--max-depth", "inf", "--out", out} << 2
                                         << "--max-depth: expected a number from 0.01 to 1000, got 'inf'";
     QTest::newRow("decimal comma") << QStringList{"perceive", "--pcd", mug, "--max-depth", "2,5", "--out", out} << 2 << "--max-depth";
+    QTest::newRow("zero repeats") << QStringList{"bench", "perceive", "--pcd", mug, "--repeats", "0"} << 2
+                                  << "--repeats: expected a whole number from 1 to 1000, got '0'";
     QTest::newRow("negative augment") << QStringList{"export-slm-dataset", "--out", out, "--augment", "-1"} << 2 << "--augment";
   }
   void bad_input_fails_with_a_message() {
