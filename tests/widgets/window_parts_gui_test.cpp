@@ -10,6 +10,7 @@
 #include "layout/dock_layout.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QApplication>
 #include <QDockWidget>
 #include <QFile>
@@ -18,6 +19,7 @@
 #include <QMainWindow>
 #include <QMimeData>
 #include <QSet>
+#include <QSettings>
 #include <QUrl>
 #include <QtTest/QtTest>
 
@@ -54,6 +56,7 @@ class WindowPartsTest : public QObject {
   void shortcuts_are_set_distinct_and_reach_their_actions();
   void the_status_bar_shows_each_component_with_its_reason();
   void the_settings_dialog_refuses_invalid_settings();
+  void the_settings_dialog_edits_the_image_format_sent_to_the_vlm();
   void drops_of_local_files_only_are_accepted();
 };
 
@@ -165,6 +168,30 @@ void WindowPartsTest::the_settings_dialog_refuses_invalid_settings() {
   dialog.accept();
   QCOMPARE(dialog.result(), int(QDialog::Accepted));
   QCOMPARE(QString::fromStdString(dialog.settings().weights), QStringLiteral("precision"));
+}
+
+void WindowPartsTest::the_settings_dialog_edits_the_image_format_sent_to_the_vlm() {
+  ui::WorkbenchSettings s = test::testSettings();
+  s.imageFormat = "jpeg";
+  ui::SettingsDialog dialog(s);
+  auto* format = dialog.findChild<QComboBox*>(QStringLiteral("imageFormat"));
+  QVERIFY(format);
+  QCOMPARE(format->currentText(), QStringLiteral("jpeg"));  // the setting as saved is shown
+  QCOMPARE(format->count(), 2);
+  format->setCurrentIndex(format->findText(QStringLiteral("png")));
+  dialog.accept();
+  QCOMPARE(dialog.result(), int(QDialog::Accepted));
+  QCOMPARE(dialog.settings().imageFormat, std::string("png"));
+  // Persisted with the other settings, under vlm/image_format.
+  const QString file = test::scratch(QStringLiteral("image_format_settings.ini"));
+  QFile::remove(file);
+  {
+    QSettings store(file, QSettings::IniFormat);
+    QVERIFY(ui::saveSettings(store, dialog.settings()).ok());
+  }
+  QSettings store(file, QSettings::IniFormat);
+  QCOMPARE(store.value(QStringLiteral("vlm/image_format")).toString(), QStringLiteral("png"));
+  QCOMPARE(ui::loadSettings(store, test::testSettings()).imageFormat, std::string("png"));
 }
 
 void WindowPartsTest::drops_of_local_files_only_are_accepted() {

@@ -74,6 +74,9 @@ QWidget* SettingsDialog::backendsPage() {
   rememberKey_->setToolTip(tr("Never written to the settings file. Without a keyring the key goes to the "
                               "folder 'keys' beside the settings file, readable only by you."));
   rememberKey_->setChecked(base_.rememberApiKey);
+  imageFormat_ = kinds(page, {QStringLiteral("png"), QStringLiteral("jpeg")}, base_.imageFormat);
+  imageFormat_->setObjectName(QStringLiteral("imageFormat"));
+  imageFormat_->setToolTip(tr("png: lossless, larger requests; jpeg: smaller requests. Encoded once per frame."));
   slmKind_ = kinds(page, {QStringLiteral("none"), QStringLiteral("openai"), QStringLiteral("ollama")}, base_.supervisorKind);
   slmUrl_ = new QLineEdit(qs(base_.slm.baseUrl), page);
   slmModel_ = new QLineEdit(qs(base_.slm.model), page);
@@ -82,6 +85,7 @@ QWidget* SettingsDialog::backendsPage() {
   f->addRow(tr("VLM model"), vlmModel_);
   f->addRow(tr("API key"), vlmKey_);
   f->addRow(QString(), rememberKey_);
+  f->addRow(tr("Image sent as"), imageFormat_);
   f->addRow(tr("Supervisor model"), slmKind_);
   f->addRow(tr("Supervisor base URL"), slmUrl_);
   f->addRow(tr("Supervisor model name"), slmModel_);
@@ -164,6 +168,7 @@ WorkbenchSettings SettingsDialog::settings() const {
   s.vlm.model = text(vlmModel_);
   s.vlm.apiKey = text(vlmKey_);
   s.rememberApiKey = rememberKey_->isChecked();
+  s.imageFormat = imageFormat_->currentText().toStdString();
   s.supervisorKind = slmKind_->currentText().toStdString();
   s.slm.baseUrl = text(slmUrl_);
   s.slm.model = text(slmModel_);

@@ -1,6 +1,7 @@
 // The settings dialog: model and supervisor backends (base URL, model, API key kept in memory
 // unless "remember the key" is ticked), robot constraints (safe zone, max and fragile grip force,
-// clearance), confidence weights, loop limits and the prompts folder.
+// clearance), confidence weights, loop limits, the prompts folder and the image format sent to
+// the VLM (png or jpeg, encoded once per frame).
 #pragma once
 
 #include "session/workbench_settings.h"
@@ -30,7 +31,7 @@ class SettingsDialog : public QDialog {
 
  private:
   WorkbenchSettings base_;
-  QComboBox *vlmKind_, *slmKind_, *strategy_, *robotTarget_;
+  QComboBox *vlmKind_, *slmKind_, *strategy_, *robotTarget_, *imageFormat_;
   QLineEdit *vlmUrl_, *vlmModel_, *vlmKey_, *slmUrl_, *slmModel_, *weights_, *prompts_, *archive_, *outbox_;
   QLineEdit *rosUrl_, *rosPlanTopic_, *rosStatusTopic_, *rosStopTopic_, *operator_;
   QLineEdit *rosTargetsTopic_, *rosStartService_, *rosStopService_;
