@@ -6,6 +6,8 @@
 // free and drops the rest (document/live_input.h). Printed: the rate published and perceived,
 // frames dropped, and publish-to-markers latency (the publish call to the workbench holding the
 // perceived scene with its markers), median and 95th percentile. Wall time: several threads work.
+// With --window the workbench is the main window's, shown (an X display is needed), so the image
+// and 3D docks draw every scene as `groundwork gui` does; the 3D view's pictures are counted.
 #include "commands/bench.h"
 #include "commands/cli.h"
 
@@ -14,8 +16,11 @@
 #include "perception/perception.h"
 #include "rosbridge/ros_messages.h"
 #include "sensors/pcd_input.h"
+#include "scene3d/scene_view.h"
 #include "session/workbench.h"
+#include "window/main_window.h"
 
+#include <QApplication>
 #include <QCoreApplication>
 #include <QEventLoop>
 #include <QHostAddress>
@@ -25,10 +30,12 @@
 #include <QWebSocket>
 #include <QWebSocketServer>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 namespace gw::app {
@@ -176,7 +183,12 @@ double percentile(std::vector<double> v, double q) {
 
 int benchLive(int argc, char** argv) {
   (void)perception::retainFreedMemoryForStreams();  // as `groundwork gui` runs the workbench
-  QCoreApplication app(argc, argv);
+  // The window needs a QApplication, which needs a display; known before the options are parsed.
+  const bool windowAsked = std::any_of(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--window") == 0; });
+  std::unique_ptr<QCoreApplication> application;
+  if (windowAsked) application = std::make_unique<QApplication>(argc, argv);
+  else application = std::make_unique<QCoreApplication>(argc, argv);
+  QCoreApplication* app = application.get();
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD whose colour and depth are published.", "FILE",
                  "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
@@ -184,6 +196,8 @@ int benchLive(int argc, char** argv) {
                 {"seconds", "How long the stream runs.", "S", "10"},
                 {"transport", "How the images travel: cbor (rosbridge's CBOR compression, raw bytes; "
                               "the workbench's default) or json (base64 text).", "cbor|json", "cbor"},
+                {"window", "Show the main window (needs an X display): its image and 3D docks draw every "
+                           "scene as in 'groundwork gui'."},
                 {"out", "Also write the JSON line to this file.", "FILE", "bench_live.json"}});
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the workbench on a live rosbridge stream (rate, drops, latency)."))
@@ -195,6 +209,9 @@ int benchLive(int argc, char** argv) {
   const int frames = int(std::lround(*rate * *seconds));
   const QString transport = p.value("transport");
   if (transport != "cbor" && transport != "json") return usage("--transport is cbor or json, not " + transport.toStdString());
+  const bool withWindow = p.isSet("window");
+  if (withWindow && !ui::renderingAvailable())
+    return fail("bench live --window needs an X display: run it under xvfb-run -a -s \"-screen 0 1600x1200x24\"");
 
   auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
   if (!frame) return fail(frame.error());
@@ -231,11 +248,24 @@ int benchLive(int argc, char** argv) {
   ui::WorkbenchSettings settings = ui::defaultSettings();
   settings.archivePath.clear();
   settings.outboxFolder = scratch.path().toStdString() + "/outbox";
-  ui::Workbench workbench(settings);
+  std::unique_ptr<MainWindow> window;
+  std::unique_ptr<ui::Workbench> headless;
+  if (withWindow) {
+    window = std::make_unique<MainWindow>(false);
+    window->workbench().settings().set(settings);
+    window->resize(1600, 1000);
+    window->show();
+    QCoreApplication::processEvents();
+  } else {
+    headless = std::make_unique<ui::Workbench>(settings);
+  }
+  ui::Workbench& workbench = window ? window->workbench() : *headless;
+  ui::SceneView* view = window ? window->findChild<ui::SceneView*>(QStringLiteral("sceneView")) : nullptr;
+  const int rendersBefore = view ? view->renders() : 0;
   std::vector<double> latencyMs, perceivedAtS;
   int withMarkers = 0;
   const auto start = Clock::now();
-  QObject::connect(&workbench.scene(), &ui::SceneFacet::sceneChanged, &app, [&](bool newFrame) {
+  QObject::connect(&workbench.scene(), &ui::SceneFacet::sceneChanged, app, [&](bool newFrame) {
     if (!newFrame || !workbench.scene().current()) return;
     const auto& scene = *workbench.scene().current();
     const long k = std::lround(scene.frame().timestampS - kStampBase);
@@ -247,7 +277,7 @@ int benchLive(int argc, char** argv) {
   // What the sensor status said on the way (a lost link, a refused message), on stderr.
   int statusLines = 0;
   QString lastReason;
-  QObject::connect(&workbench.statuses(), &ui::StatusFacet::statusChanged, &app, [&](document::Component c) {
+  QObject::connect(&workbench.statuses(), &ui::StatusFacet::statusChanged, app, [&](document::Component c) {
     if (c != document::Component::Sensor) return;
     const auto st = workbench.statuses().status(c);
     if (st.health == document::Health::Ok || st.reason == lastReason || st.reason.startsWith(QStringLiteral("perceiving")))
@@ -275,7 +305,7 @@ int benchLive(int argc, char** argv) {
   int settledChecks = 0;
   QEventLoop wait;
   QTimer poll;  // the event loop sleeps between checks: a busy loop would take a core from the stream
-  QObject::connect(&poll, &QTimer::timeout, &app, [&] {
+  QObject::connect(&poll, &QTimer::timeout, app, [&] {
     settledChecks = settled() ? settledChecks + 1 : 0;
     if (settledChecks >= 5 || std::chrono::duration<double>(Clock::now() - start).count() > limitS) wait.quit();
   });
@@ -287,6 +317,7 @@ int benchLive(int argc, char** argv) {
 
   const auto* live = workbench.input().liveSource();
   const std::size_t perceived = latencyMs.size();
+  const int pictures = view ? view->renders() - rendersBefore : 0;
   // The perceived rate over the stream's span: from the first perceived scene to the last.
   const double spanS = perceived > 1 ? perceivedAtS.back() - perceivedAtS.front() : 0;
   nlohmann::json line = {{"bench", "live"},
@@ -303,6 +334,9 @@ int benchLive(int argc, char** argv) {
                          {"latency_ms", bench::median(latencyMs)},
                          {"latency_p95_ms", percentile(latencyMs, 0.95)},
                          {"markers_per_scene", perceived ? double(withMarkers) / double(perceived) : 0.0},
+                         {"window", withWindow},
+                         {"view_pictures", pictures},
+                         {"view_fps", spanS > 0 && view ? double(pictures) / spanS : 0.0},
                          {"target_hz", 30},
                          {"target_latency_ms", 50},
                          {"note", "the loop does not run: every drop is perception (or decoding) being slower "

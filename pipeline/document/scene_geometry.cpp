@@ -19,6 +19,10 @@ CloudPoints cloudPoints(const SceneState& scene, std::size_t maxPoints) {
   const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(valid) / maxPoints))));
   out.minHeight = INFINITY;
   out.maxHeight = -INFINITY;
+  const std::size_t expected = valid / (std::size_t(stride) * std::size_t(stride)) + std::size_t(f.width());
+  out.base.reserve(expected);
+  out.rgb.reserve(expected);
+  out.confidence.reserve(expected);
   for (int v = 0; v < f.height(); v += stride)
     for (int u = 0; u < f.width(); u += stride) {
       if (!f.hasPoint(u, v)) continue;

@@ -79,6 +79,7 @@ class ArmViewTest : public QObject {
   void scene_view_mid_pick_holding_the_mug_matches_its_reference();
   void following_the_arm_30_times_keeps_the_cloud_and_the_camera();
   void the_current_step_rings_its_waypoint_and_survives_new_geometry();
+  void a_burst_of_scenes_builds_the_cloud_once_for_the_picture_that_shows_the_last();
   void prints_arm_update_figures();
 
  private:
@@ -399,6 +400,37 @@ void ArmViewTest::the_current_step_rings_its_waypoint_and_survives_new_geometry(
   view->setCurrentStep(std::nullopt);
   QCOMPARE(view->offscreen()->counts().props, base.props + 1);
   QVERIFY(test::compareImages(plain, view->grab().toImage()).changedShare > 0.01);  // the arm
+}
+
+// A live stream delivers scenes faster than the view draws: only the newest is built, once, when
+// a picture needs it.
+void ArmViewTest::a_burst_of_scenes_builds_the_cloud_once_for_the_picture_that_shows_the_last() {
+  GW_REQUIRE_DISPLAY();
+  auto view = sceneView();
+  const QImage reference = shot(*view);
+  const ui::SceneCounts before = view->offscreen()->counts();
+  document::SceneGeometry other = geometry_;
+  other.cloud.base.resize(other.cloud.base.size() / 3);
+  other.cloud.rgb.resize(other.cloud.base.size());
+  other.cloud.confidence.resize(other.cloud.base.size());
+  other.markers.clear();
+  const Eigen::Isometry3d pose = wb_->scene().current()->frame().cameraToBase;
+  const int renders = view->renders();
+  for (int i = 0; i < 9; ++i) view->setGeometry3D(other, pose, i == 0);
+  view->setGeometry3D(geometry_, pose, false);
+  QCOMPARE(view->renders(), renders);  // nothing drawn yet
+  const QImage shown = view->grab().toImage();
+  QCOMPARE(view->renders(), renders + 1);
+  QCOMPARE(view->offscreen()->counts().cloudBuilds, before.cloudBuilds + 1);
+  // The picture is the last scene's, with the camera reset the first one asked for.
+  const test::ImageDifference d = test::compareImages(reference, shown);
+  QVERIFY2(d.meanAbs < 0.5, qPrintable(QStringLiteral("mean abs difference %1").arg(d.meanAbs)));
+  // The scenes reach the VTK scene in order: the arm set after a pending scene is kept by it.
+  view->setGeometry3D(other, pose, false);
+  view->setArm(document::armGlyph(robot::SimulatedArm(panda(), wb_->scene().current()->planScene()).state(),
+                                  wb_->scene().current()->planScene()));
+  QCOMPARE(view->offscreen()->counts().cloudBuilds, before.cloudBuilds + 2);
+  QVERIFY(view->offscreen()->counts().armParts > 10);
 }
 
 // A benchmark that prints, never asserts a time: one arm update and its render while a run plays.

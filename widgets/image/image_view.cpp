@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace gw::ui {
 namespace {
@@ -29,6 +30,13 @@ QColor maskColor(int label) {
 }
 
 QImage confidenceOverlay(const document::SceneState& scene) {
+  // The scale sampled finely enough that a neighbouring entry differs by at most one level.
+  constexpr int kSteps = 4096;
+  static const std::vector<QRgb> table = [] {
+    std::vector<QRgb> t(kSteps + 1);
+    for (int i = 0; i <= kSteps; ++i) t[std::size_t(i)] = scaleColor(double(i) / kSteps).rgb();
+    return t;
+  }();
   const cv::Mat& c = scene.perception().confidence.confidence;
   const Frame& f = scene.frame();
   QImage out(f.width(), f.height(), QImage::Format_ARGB32);
@@ -38,7 +46,7 @@ QImage confidenceOverlay(const document::SceneState& scene) {
     auto* line = reinterpret_cast<QRgb*>(out.scanLine(v));
     const double* row = c.ptr<double>(v);
     for (int u = 0; u < c.cols; ++u)
-      if (std::isfinite(row[u])) line[u] = scaleColor(row[u]).rgb();
+      if (std::isfinite(row[u])) line[u] = table[std::size_t(std::lround(std::clamp(row[u], 0.0, 1.0) * kSteps))];
   }
   return out;
 }
@@ -116,16 +124,19 @@ void ImageView::rebuildLayers() {
     return;
   }
   base_ = toQImage(scene_->frame().bgr);
-  heat_ = confidenceOverlay(*scene_);
-  masks_ = maskOverlay(*scene_);
-  depth_ = layers_.depthPoints ? depthOverlay(*scene_) : QImage();
+  heatStale_ = masksStale_ = depthStale_ = true;
+}
+
+void ImageView::makeShownLayers() {
+  if (!scene_) return;
+  if (layers_.heatmap && heatStale_) heat_ = confidenceOverlay(*scene_), heatStale_ = false;
+  if (layers_.masks && masksStale_) masks_ = maskOverlay(*scene_), masksStale_ = false;
+  if (layers_.depthPoints && depthStale_) depth_ = depthOverlay(*scene_), depthStale_ = false;
 }
 
 void ImageView::setLayers(const ImageLayers& layers) {
-  const bool needDepth = layers.depthPoints && depth_.isNull() && scene_;
   layers_ = layers;
   layers_.heatmapOpacity = std::clamp(layers_.heatmapOpacity, 0.0, 1.0);
-  if (needDepth) depth_ = depthOverlay(*scene_);
   update();
 }
 
@@ -171,6 +182,7 @@ void ImageView::paintEvent(QPaintEvent*) {
     p.drawText(rect(), Qt::AlignCenter, tr("Open a scene, a PCD, an RGB-D pair or a KITTI frame\n(File > Open, or drop it here)"));
     return;
   }
+  makeShownLayers();
   const QRectF target(offset_, QSizeF(base_.width() * scale_, base_.height() * scale_));
   p.setRenderHint(QPainter::SmoothPixmapTransform, scale_ < 1);
   p.drawImage(target, base_);

@@ -67,6 +67,9 @@ class ImageView : public QWidget {
  private:
   std::shared_ptr<const document::SceneState> scene_;
   QImage base_, heat_, masks_, depth_;
+  // Overlays are made when a picture shows them, so scenes arriving faster than the view draws
+  // (a live stream) cost one set of overlays per picture, and a hidden layer costs nothing.
+  bool heatStale_ = true, masksStale_ = true, depthStale_ = true;
   ImageLayers layers_;
   std::vector<loop::RoiPoint> rois_;
   int highlighted_ = -1;
@@ -82,6 +85,7 @@ class ImageView : public QWidget {
   int markerAt(QPointF widgetPos) const;  // the object whose marker is under the mouse, -1: none
 
   void rebuildLayers();
+  void makeShownLayers();
   void paintMarkers(QPainter& p) const;
   QRectF labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const;
   void paintRois(QPainter& p) const;

@@ -27,6 +27,8 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent) {
   setFocusPolicy(Qt::ClickFocus);
   setAttribute(Qt::WA_OpaquePaintEvent);
   if (renderingAvailable()) scene_ = std::make_unique<OffscreenScene>();
+  geometryDue_.setSingleShot(true);
+  connect(&geometryDue_, &QTimer::timeout, this, [this] { update(); });
 }
 
 SceneView::~SceneView() = default;
@@ -34,15 +36,40 @@ SceneView::~SceneView() = default;
 void SceneView::setGeometry3D(const document::SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool reset) {
   geometry_ = geometry;
   cameraToBase_ = cameraToBase;
+  makeGeometry_ = nullptr;
+  rebuild(reset);
+}
+
+void SceneView::requestGeometry(std::function<Geometry()> make, bool reset) {
+  makeGeometry_ = std::move(make);
   rebuild(reset);
 }
 
 void SceneView::rebuild(bool reset) {
-  if (!scene_) return;
-  scene_->setGeometry(geometry_, coloring_, reset, cameraToBase_);
+  geometryPending_ = true;
+  resetPending_ = resetPending_ || reset;
+  if (geometryDue_.isActive()) return;  // the scene before it was not drawn yet: this one will be
+  const qint64 since = sinceBuilt_.isValid() ? sinceBuilt_.elapsed() : lastBuildCostMs_;
+  geometryDue_.start(int(std::clamp<qint64>(lastBuildCostMs_ - since, 0, 1000)));
+}
+
+void SceneView::buildPendingGeometry() {
+  if (!scene_ || !geometryPending_) return;
+  if (makeGeometry_) {
+    Geometry made = makeGeometry_();
+    geometry_ = std::move(made.geometry);
+    cameraToBase_ = made.cameraToBase;
+    makeGeometry_ = nullptr;
+  }
+  scene_->setGeometry(geometry_, coloring_, resetPending_, cameraToBase_);
   scene_->setPicked(picked_);
+  geometryPending_ = resetPending_ = false;
   dirty_ = true;
-  update();
+}
+
+const OffscreenScene* SceneView::offscreen() {
+  buildPendingGeometry();
+  return scene_.get();
 }
 
 void SceneView::setColoring(document::CloudColoring coloring) {
@@ -52,6 +79,7 @@ void SceneView::setColoring(document::CloudColoring coloring) {
 
 void SceneView::setHighlight(std::optional<Eigen::Vector3d> point, int row) {
   highlightedRow_ = row;
+  buildPendingGeometry();
   if (scene_) scene_->setHighlight(point);
   dirty_ = true;
   update();
@@ -60,6 +88,7 @@ void SceneView::setHighlight(std::optional<Eigen::Vector3d> point, int row) {
 void SceneView::setArm(std::optional<document::ArmGlyph> arm) {
   arm_ = std::move(arm);
   if (!scene_) return;
+  buildPendingGeometry();
   scene_->setArm(arm_);
   dirty_ = true;
   update();
@@ -68,6 +97,7 @@ void SceneView::setArm(std::optional<document::ArmGlyph> arm) {
 void SceneView::setCurrentStep(std::optional<std::size_t> row) {
   currentStep_ = row;
   if (!scene_) return;
+  buildPendingGeometry();
   scene_->setCurrentStep(row);
   dirty_ = true;
   update();
@@ -75,6 +105,7 @@ void SceneView::setCurrentStep(std::optional<std::size_t> row) {
 
 void SceneView::resetView() {
   if (!scene_) return;
+  buildPendingGeometry();
   scene_->resetCamera();
   dirty_ = true;
   update();
@@ -82,6 +113,7 @@ void SceneView::resetView() {
 
 void SceneView::orbit(double dx, double dy) {
   if (!scene_) return;
+  buildPendingGeometry();
   scene_->orbit(dx, dy);
   dirty_ = true;
   update();
@@ -89,7 +121,7 @@ void SceneView::orbit(double dx, double dy) {
 
 std::optional<Eigen::Vector3d> SceneView::pickAt(QPoint at) {
   if (!scene_) return std::nullopt;
-  renderIfDirty();
+  renderIfDirty();  // builds pending geometry: the pick is in what is shown
   picked_ = scene_->pick(at);
   scene_->setPicked(picked_);
   dirty_ = true;
@@ -103,10 +135,18 @@ std::optional<QPointF> SceneView::widgetPosition(const Eigen::Vector3d& base) co
 }
 
 void SceneView::renderIfDirty() {
-  if (!dirty_ && frame_.size() == size()) return;
+  if (!dirty_ && !geometryPending_ && frame_.size() == size()) return;
+  QElapsedTimer cost;
+  cost.start();
+  const bool building = geometryPending_;
+  buildPendingGeometry();
   frame_ = scene_->render(width(), height());
   dirty_ = false;
   ++renders_;
+  if (building) {
+    lastBuildCostMs_ = cost.elapsed();
+    sinceBuilt_.start();
+  }
 }
 
 void SceneView::paintEvent(QPaintEvent*) {
@@ -200,6 +240,7 @@ void SceneView::mouseMoveEvent(QMouseEvent* e) {
   if (!scene_ || dragButton_ == Qt::NoButton) return;
   const QPoint d = e->pos() - lastMouse_;
   lastMouse_ = e->pos();
+  buildPendingGeometry();  // a reset it asks for comes before the drag, not after
   if (dragButton_ == Qt::LeftButton && !(e->modifiers() & Qt::ShiftModifier)) scene_->orbit(-d.x() * 0.4, d.y() * 0.4);
   else scene_->pan(d.x(), d.y());
   dirty_ = true;
@@ -237,6 +278,7 @@ void SceneView::contextMenuEvent(QContextMenuEvent* e) {
 
 void SceneView::wheelEvent(QWheelEvent* e) {
   if (!scene_) return;
+  buildPendingGeometry();
   scene_->zoom(std::pow(1.15, e->angleDelta().y() / 120.0));
   dirty_ = true;
   update();
@@ -300,9 +342,13 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent
 }
 
 void ScenePanel::follow(bool resetCamera) {
-  const auto scene = scene_.current();
-  const document::SceneGeometry g = document::sceneGeometry(scene.get(), &plan_.draft());
-  view_->setGeometry3D(g, scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity(), resetCamera);
+  view_->requestGeometry(
+      [this] {
+        const auto scene = scene_.current();
+        return SceneView::Geometry{document::sceneGeometry(scene.get(), &plan_.draft()),
+                                   scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity()};
+      },
+      resetCamera);
 }
 
 }  // namespace gw::ui

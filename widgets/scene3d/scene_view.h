@@ -1,14 +1,21 @@
 // The 3D view widget: paints the offscreen VTK rendering and, over it, the labels (markers, step
 // numbers, axes, the picked point). Mouse: left-drag orbits, right- or middle-drag pans, the
 // wheel zooms, double-click picks a point (on a marker: names its object, as the context menu
-// does), R resets. Without an X display it says so instead.
+// does), R resets. Without an X display it says so instead. A new scene is kept and built into the
+// VTK scene only when a picture (or a pick) needs it, so a live stream's frames arriving faster
+// than the view draws cost one cloud build per picture, not one per frame, and none while the
+// dock is hidden; and a new scene is drawn no sooner than the last one's build and picture took
+// after it, so a stream leaves the GUI thread at least half its time for everything else.
 #pragma once
 
 #include "scene3d/offscreen_scene.h"
 
+#include <QElapsedTimer>
 #include <QImage>
+#include <QTimer>
 #include <QWidget>
 
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -27,7 +34,15 @@ class SceneView : public QWidget {
   explicit SceneView(QWidget* parent = nullptr);
   ~SceneView() override;
 
+  // Kept until the next picture; a camera reset asked for by any scene of a burst is kept too.
   void setGeometry3D(const document::SceneGeometry& geometry, const Eigen::Isometry3d& cameraToBase, bool resetCamera);
+  // The same, with the geometry made by `make` only when it is built (so from the newest scene at
+  // that time, and only once for a burst of calls).
+  struct Geometry {
+    document::SceneGeometry geometry;
+    Eigen::Isometry3d cameraToBase = Eigen::Isometry3d::Identity();
+  };
+  void requestGeometry(std::function<Geometry()> make, bool resetCamera);
   void setColoring(document::CloudColoring coloring);
   document::CloudColoring coloring() const { return coloring_; }
   void setHighlight(std::optional<Eigen::Vector3d> point, int highlightedRow);
@@ -43,7 +58,8 @@ class SceneView : public QWidget {
   // Where a base-frame point shows in the last picture; nullopt when off it.
   std::optional<QPointF> widgetPosition(const Eigen::Vector3d& base) const;
   bool canRender() const { return scene_ != nullptr; }
-  const OffscreenScene* offscreen() const { return scene_.get(); }  // null without a display
+  // The VTK scene with any pending geometry built in; null without a display.
+  const OffscreenScene* offscreen();
   int renders() const { return renders_; }  // pictures rendered so far
   QSize sizeHint() const override { return {640, 480}; }
 
@@ -75,10 +91,16 @@ class SceneView : public QWidget {
   int renders_ = 0;
   QImage frame_;
   bool dirty_ = true;
+  bool geometryPending_ = false, resetPending_ = false;  // geometry_ not yet built into scene_
+  std::function<Geometry()> makeGeometry_;             // set: what geometry_ is to be, made on building
+  QTimer geometryDue_;          // when the pending geometry may be drawn
+  QElapsedTimer sinceBuilt_;    // since geometry was last built and drawn
+  qint64 lastBuildCostMs_ = 0;  // what that build and its picture took
   QPoint lastMouse_;
   Qt::MouseButton dragButton_ = Qt::NoButton;
 
   void rebuild(bool resetCamera);
+  void buildPendingGeometry();
   void renderIfDirty();
   void paintLabels(QPainter& p) const;
   int markerAt(QPoint widgetPos) const;  // the object whose marker sphere shows there, -1: none
