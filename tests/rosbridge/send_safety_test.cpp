@@ -708,4 +708,4 @@ class SendSafetyTest : public QObject {
 };
 
 QTEST_GUILESS_MAIN(SendSafetyTest)
-#include "send_safety_gui_test.moc"
+#include "send_safety_test.moc"
