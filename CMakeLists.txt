@@ -11,9 +11,13 @@ set(CMAKE_AUTOMOC ON)  # QtTest and widget classes use Q_OBJECT
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-# Optimised with symbols and with asserts kept. -O3 goes only where it pays (the perception
-# stages, GW_HOT_STAGES in pipeline/CMakeLists.txt); tests build at -O1 (tests/CMakeLists.txt).
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
+# Optimised, with asserts kept and line tables for symbols (-g1: a backtrace or a profile names
+# file and line; full -g made a compile take about 1.5 times the CPU time and an object six times
+# the size). -DGW_DEBUG_INFO=-g gives gdb the locals back. -O3 goes only where it pays (the
+# perception stages, GW_HOT_STAGES in pipeline/CMakeLists.txt); tests build at -O1
+# (tests/CMakeLists.txt).
+set(GW_DEBUG_INFO "-g1" CACHE STRING "Debug-info flag of the libraries and the executable (-g1 line tables, -g full)")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 ${GW_DEBUG_INFO}" CACHE STRING "" FORCE)
 find_program(GW_CCACHE ccache)
 if(GW_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GW_CCACHE})  # rebuilds after a clean or in a second tree
