@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 
 namespace gw::segmentation::tabletop_detail {
 
@@ -23,6 +25,49 @@ SampledPoints samplePoints(const Frame& frame, int stride) {
     }
   }
   return s;
+}
+
+std::vector<cv::Point2f> hullCandidates(const std::vector<cv::Point2f>& points) {
+  if (points.size() < 64) return points;
+  // The extreme points in the directions 0, 45, ..., 315 degrees, in that (counter-clockwise) order.
+  std::array<size_t, 8> extreme{};
+  std::array<double, 8> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const double x = points[i].x, y = points[i].y;
+    const double along[8] = {x, x + y, y, y - x, -x, -x - y, -y, x - y};
+    for (size_t k = 0; k < 8; ++k)
+      if (along[k] > best[k]) best[k] = along[k], extreme[k] = i;
+  }
+  std::vector<cv::Point2d> corner;
+  for (size_t k = 0; k < 8; ++k) {
+    const cv::Point2d c(points[extreme[k]].x, points[extreme[k]].y);
+    if (corner.empty() || c != corner.back()) corner.push_back(c);
+  }
+  while (corner.size() > 1 && corner.front() == corner.back()) corner.pop_back();
+  if (corner.size() < 3) return points;
+  // Edge k from corner k to k + 1: p is strictly inside when ex (py - ay) - ey (px - ax) > 0 for
+  // every edge. A margin far above the rounding of these products (the coordinates are metres)
+  // keeps every point on or near an edge.
+  constexpr double kMargin = 1e-9;
+  struct Edge {
+    double ex, ey, c;
+  };
+  std::vector<Edge> edges;
+  for (size_t k = 0; k < corner.size(); ++k) {
+    const cv::Point2d& a = corner[k];
+    const cv::Point2d& b = corner[(k + 1) % corner.size()];
+    const double ex = b.x - a.x, ey = b.y - a.y;
+    edges.push_back({ex, ey, ex * a.y - ey * a.x + kMargin});
+  }
+  std::vector<cv::Point2f> out;
+  for (const cv::Point2f& p : points) {
+    const double x = p.x, y = p.y;
+    bool inside = true;
+    for (const Edge& e : edges) inside = inside && e.ex * y - e.ey * x > e.c;
+    if (!inside) out.push_back(p);
+  }
+  return out;
 }
 
 bool Table::overTable(const Eigen::Vector3d& p) const {
@@ -55,7 +100,9 @@ Result<TableScene> findTable(const Frame& frame, const TabletopParams& params) {
     const auto& p = (*points)[static_cast<size_t>(i)];
     flat.push_back(t.inPlane(Eigen::Vector3d(p.x, p.y, p.z)));
   }
-  if (flat.size() >= 3) cv::convexHull(flat, t.hull);
+  // The hull of the points that can lie on it: the same hull, without sorting the table's
+  // interior (cv::convexHull sorts all the points it is given).
+  if (flat.size() >= 3) cv::convexHull(hullCandidates(flat), t.hull);
   if (t.hull.size() < 3) return makeError("tabletop segmenter: the table plane has no extent");
   return scene;
 }

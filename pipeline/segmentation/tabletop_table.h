@@ -40,6 +40,11 @@ struct Table {
   bool overTable(const Eigen::Vector3d& p) const;
 };
 
+// The points that can be vertices of the convex hull of `points` or lie on its boundary: all
+// but those strictly inside the octagon of the extreme points in eight directions (Akl and
+// Toussaint's heuristic). cv::convexHull of them equals cv::convexHull of all the points.
+std::vector<cv::Point2f> hullCandidates(const std::vector<cv::Point2f>& points);
+
 // The frame's every `sampleStride`-th point and the table under them: RANSAC plane through the
 // points and the hull of its inliers. Errors (a LiDAR frame, too few points, no plane) name the
 // frame's source.
