@@ -42,6 +42,28 @@ struct CellStats {
 
 }  // namespace
 
+void planeInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::VectorXf& plane, double thresholdM,
+                  pcl::Indices& inliers) {
+  // PCL 1.13's SampleConsensusModelPlane::selectWithinDistance computes the distance with a
+  // packed product of (x, y, z, 1) and the plane and the sum (xa + zc) + (yb + d), in single
+  // precision, compared in double: the same operations in the same order, so the same inliers,
+  // without its per-point bookkeeping (a vector of distances) and in a loop over the points alone.
+  inliers.clear();
+  if (plane.size() != 4) return;
+  const float a = plane[0], b = plane[1], c = plane[2], d = plane[3];
+  const size_t n = cloud.size();
+  inliers.resize(n);
+  const pcl::PointXYZ* __restrict p = cloud.points.data();
+  int* __restrict out = inliers.data();
+  size_t kept = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float s = (p[i].x * a + p[i].z * c) + (p[i].y * b + d);
+    out[kept] = static_cast<int>(i);
+    kept += static_cast<double>(std::abs(s)) < thresholdM ? 1 : 0;
+  }
+  inliers.resize(kept);
+}
+
 Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                                         double thresholdM, pcl::Indices& inliers, size_t minInliers,
                                         int ransacEvery) {
@@ -71,9 +93,9 @@ Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::Co
     pcl::SampleConsensusModelPlane<pcl::PointXYZ> model(cloud);
     Eigen::VectorXf coefficients(4), refined(4);
     coefficients << c.values[0], c.values[1], c.values[2], c.values[3];
-    model.selectWithinDistance(coefficients, thresholdM, inliers);
+    planeInliers(*cloud, coefficients, thresholdM, inliers);
     model.optimizeModelCoefficients(inliers, coefficients, refined);
-    model.selectWithinDistance(refined, thresholdM, inliers);
+    planeInliers(*cloud, refined, thresholdM, inliers);
     for (int k = 0; k < 4; ++k) c.values[static_cast<size_t>(k)] = refined[k];
   }
   if (inliers.size() < minInliers) return makeError("no supporting plane found");

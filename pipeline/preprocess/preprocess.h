@@ -80,6 +80,11 @@ Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::Co
                                         double thresholdM, pcl::Indices& inliers,
                                         size_t minInliers = 100, int ransacEvery = 1);
 
+// The points of `cloud` within `thresholdM` of `plane` (a, b, c, d: a x + b y + c z + d, unit
+// normal), exactly as PCL's SampleConsensusModelPlane::selectWithinDistance selects them.
+void planeInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::VectorXf& plane, double thresholdM,
+                  pcl::Indices& inliers);
+
 struct GroundRemovalParams {
   // Cone-shaped cells: the frustum is cut into cells by the direction of each point from the
   // camera centre (angle bins around the optical axis), so every cell is a cone from the camera.

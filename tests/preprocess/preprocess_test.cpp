@@ -6,6 +6,9 @@
 #include "support/synthetic_frames.h"
 
 #include <QtTest>
+#include <pcl/sample_consensus/sac_model_plane.h>
+
+#include <random>
 
 using namespace gw;
 
@@ -76,6 +79,50 @@ class PreprocessTest : public QObject {
     QVERIFY(kept->size() < surface + 1);
     QVERIFY(kept->size() > surface * 8 / 10);
     for (const auto& p : *kept) QVERIFY(std::abs(p.z - 1.0f) < 1e-3);
+  }
+
+  void plane_inliers_are_pcls_selection_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::newRow("mug") << "pcd/table_scene_mug_stereo_textured.pcd";
+    QTest::newRow("milk") << "pcd/milk_cartoon_all_small_clorox.pcd";
+  }
+  void plane_inliers_are_pcls_selection() {
+    // The table plane and planes turned and moved about it, on every valid point of the real
+    // scenes: exactly PCL's selectWithinDistance, point for point.
+    QFETCH(QString, scene);
+    auto frame = sensors::loadOrganizedPcd(test::sharedData(scene.toStdString()));
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (int v = 0; v < frame->height(); ++v)
+      for (int u = 0; u < frame->width(); ++u)
+        if (frame->hasPoint(u, v)) {
+          const cv::Vec3f& p = frame->xyz.at<cv::Vec3f>(v, u);
+          cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+        }
+    pcl::Indices tableInliers;
+    auto table = preprocess::fitSupportPlane(cloud, 0.015, tableInliers);
+    QVERIFY(table.ok());
+    pcl::SampleConsensusModelPlane<pcl::PointXYZ> model(cloud);
+    std::mt19937 random(7);
+    std::normal_distribution<float> turn(0.0f, 0.05f), shift(0.0f, 0.02f);
+    size_t selected = 0;
+    for (int k = 0; k < 20; ++k) {
+      Eigen::Vector3f n = table->head<3>().cast<float>();
+      float d = static_cast<float>((*table)[3]);
+      if (k > 0) n = (n + Eigen::Vector3f(turn(random), turn(random), turn(random))).normalized(), d += shift(random);
+      Eigen::VectorXf plane(4);
+      plane << n, d;
+      for (const double threshold : {0.015, 0.005}) {
+        pcl::Indices ours, theirs;
+        preprocess::planeInliers(*cloud, plane, threshold, ours);
+        model.selectWithinDistance(plane, threshold, theirs);
+        QCOMPARE(ours.size(), theirs.size());
+        QVERIFY(ours == theirs);
+        selected += ours.size();
+      }
+    }
+    QVERIFY(selected > cloud->size());  // the planes do cut the scene
+    QCOMPARE(tableInliers.size() > cloud->size() / 3, true);
   }
 
   void equalisation_stretches_a_dull_image() {
