@@ -13,43 +13,44 @@
 namespace gw::preprocess {
 namespace {
 
-// Open-addressing hash table from voxel key to the sum of its points (linear probing, grown at
-// half load). Consecutive pixels mostly fall in the same voxel, so the caller caches the last slot.
+// The voxels met so far, in the order first met, with the sum of their points; found by key
+// through an open-addressing table of their indices (linear probing, grown at half load). The
+// voxels stay where they are when the table grows, so a caller may keep a voxel's index.
 class VoxelSums {
  public:
-  struct Slot {
+  struct Voxel {
     std::int32_t x = 0, y = 0, z = 0;
-    std::uint32_t count = 0;  // 0: empty
+    std::uint32_t count = 0;
     double sx = 0, sy = 0, sz = 0;
   };
 
   explicit VoxelSums(size_t expected) {
     size_t cap = 1024;
     while (cap < expected * 2) cap *= 2;
-    slots_.resize(cap);
+    table_.assign(cap, -1);
+    voxels_.reserve(expected);
   }
 
-  Slot& slot(std::int32_t x, std::int32_t y, std::int32_t z) {
-    growIfFull();
-    return find(slots_, x, y, z);
+  // The index of voxel (x, y, z), a new empty one when not met before.
+  std::int32_t find(std::int32_t x, std::int32_t y, std::int32_t z) {
+    const size_t mask = table_.size() - 1;
+    for (size_t i = hash(x, y, z) & mask;; i = (i + 1) & mask) {
+      const std::int32_t k = table_[i];
+      if (k < 0) {
+        const std::int32_t added = static_cast<std::int32_t>(voxels_.size());
+        table_[i] = added;
+        Voxel v;
+        v.x = x, v.y = y, v.z = z;
+        voxels_.push_back(v);
+        if (voxels_.size() * 2 > table_.size()) grow();
+        return added;
+      }
+      const Voxel& v = voxels_[static_cast<size_t>(k)];
+      if (v.x == x && v.y == y && v.z == z) return k;
+    }
   }
-  // slot() in two steps, for a caller that may know the slot already: the table grows exactly
-  // when slot() would grow it (true then: every slot index changes), and the lookup.
-  bool growIfFull() {
-    if ((used_ + 1) * 2 <= slots_.size()) return false;
-    grow();
-    ++generation_;
-    return true;
-  }
-  Slot& lookUp(std::int32_t x, std::int32_t y, std::int32_t z) { return find(slots_, x, y, z); }
-  Slot& at(size_t index) { return slots_[index]; }
-  size_t indexOf(const Slot& s) const { return static_cast<size_t>(&s - slots_.data()); }
-  size_t generation() const { return generation_; }  // how many times the table grew
-  void markUsed(Slot& s) {
-    if (s.count == 0) ++used_;
-  }
-  const std::vector<Slot>& slots() const { return slots_; }
-  size_t used() const { return used_; }
+  Voxel& at(std::int32_t index) { return voxels_[static_cast<size_t>(index)]; }
+  const std::vector<Voxel>& voxels() const { return voxels_; }
 
  private:
   static size_t hash(std::int32_t x, std::int32_t y, std::int32_t z) {
@@ -57,26 +58,19 @@ class VoxelSums {
                                static_cast<std::uint32_t>(y) * 19349663u ^
                                static_cast<std::uint32_t>(z) * 83492791u);
   }
-  static Slot& find(std::vector<Slot>& table, std::int32_t x, std::int32_t y, std::int32_t z) {
-    const size_t mask = table.size() - 1;
-    for (size_t i = hash(x, y, z) & mask;; i = (i + 1) & mask) {
-      Slot& s = table[i];
-      if (s.count == 0 || (s.x == x && s.y == y && s.z == z)) {
-        s.x = x, s.y = y, s.z = z;
-        return s;
-      }
+  void grow() {
+    table_.assign(table_.size() * 2, -1);
+    const size_t mask = table_.size() - 1;
+    for (size_t k = 0; k < voxels_.size(); ++k) {
+      const Voxel& v = voxels_[k];
+      size_t i = hash(v.x, v.y, v.z) & mask;
+      while (table_[i] >= 0) i = (i + 1) & mask;
+      table_[i] = static_cast<std::int32_t>(k);
     }
   }
-  void grow() {
-    std::vector<Slot> bigger(slots_.size() * 2);
-    for (const Slot& s : slots_)
-      if (s.count > 0) find(bigger, s.x, s.y, s.z) = s;
-    slots_.swap(bigger);
-  }
 
-  std::vector<Slot> slots_;
-  size_t used_ = 0;
-  size_t generation_ = 0;
+  std::vector<std::int32_t> table_;
+  std::vector<Voxel> voxels_;
 };
 
 // One image row's points moved into the output frame and their voxel indices, in plain loops
@@ -153,9 +147,14 @@ struct RowVoxels {
 constexpr std::uint32_t kJoinLeft = 1, kJoinAboveLeft = 2, kJoinAbove = 4, kJoinAboveRight = 8;
 constexpr std::uint32_t kJoinsAbove = kJoinAboveLeft | kJoinAbove | kJoinAboveRight;
 
-void keptDepths(const cv::Vec3f* row, const std::uint8_t* kept, int cols, float* depth) {
+// A row's depths where kept, NaN elsewhere; in passes of one value width each (`wanted` scratch).
+void keptDepths(const cv::Vec3f* row, const std::uint8_t* __restrict kept, int cols, float* __restrict depth,
+                std::uint32_t* __restrict wanted) {
+  const float* __restrict xyz = reinterpret_cast<const float*>(row);
+  for (int u = 0; u < cols; ++u) wanted[u] = kept[u];
+  for (int u = 0; u < cols; ++u) depth[u] = xyz[3 * u + 2];
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int u = 0; u < cols; ++u) depth[u] = kept[u] ? row[u][2] : nan;
+  for (int u = 0; u < cols; ++u) depth[u] = wanted[u] != 0 ? depth[u] : nan;
 }
 
 void pixelJoins(const float* __restrict depth, const float* __restrict depthAbove, int cols, float a, float b,
@@ -181,49 +180,58 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
   const Eigen::Isometry3d T = inBaseFrame ? frame.cameraToBase : Eigen::Isometry3d::Identity();
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
-  VoxelSums sums(static_cast<size_t>(frame.width()) * static_cast<size_t>(frame.height()) / 64);
-  VoxelSums::Slot* last = nullptr;
-  std::int32_t lx = 0, ly = 0, lz = 0;
+  // A 640x480 frame at 1 cm has some 10,000-30,000 voxels: a table of 64k indices (256 KiB).
+  VoxelSums sums(static_cast<size_t>(frame.width()) * static_cast<size_t>(frame.height()) / 16);
   RowVoxels row(frame.width());
-  // The slot of each pixel of the row above (-1: none): a pixel mostly falls in the voxel of the
-  // one above it, found there without hashing; valid while the table has not grown since.
-  std::vector<std::int32_t> slotAbove(static_cast<size_t>(frame.width()), -1), slotHere(slotAbove);
-  constexpr size_t kNoRow = ~size_t{0};
-  size_t aboveGeneration = kNoRow;
+  // The voxel of each pixel of the row above (-1: none): on the image grid a pixel mostly falls
+  // in the voxel of its left neighbour or of the one above it, found there without hashing.
+  std::vector<std::int32_t> voxelAbove(static_cast<size_t>(frame.width()), -1), voxelHere(voxelAbove);
   for (int v = 0; v < frame.height(); ++v) {
     row.compute(frame.xyz.ptr<cv::Vec3f>(v), keep.empty() ? nullptr : keep.ptr<std::uint8_t>(v), R, t, inverse);
-    std::fill(slotHere.begin(), slotHere.end(), -1);
-    const size_t rowGeneration = sums.generation();
+    std::fill(voxelHere.begin(), voxelHere.end(), -1);
+    // The current voxel's count and sums stay in registers while the row stays in it: the same
+    // additions in the same order as adding each point to the voxel's sums in memory.
+    std::int32_t current = -1;
+    std::int32_t lx = 0, ly = 0, lz = 0;
+    std::uint32_t count = 0;
+    double sx = 0, sy = 0, sz = 0;
+    const auto store = [&] {
+      if (current < 0) return;
+      VoxelSums::Voxel& s = sums.at(current);
+      s.count = count, s.sx = sx, s.sy = sy, s.sz = sz;
+    };
     for (int u = 0; u < frame.width(); ++u) {
-      if (!row.valid[static_cast<size_t>(u)]) continue;
-      const std::int32_t x = row.ix[static_cast<size_t>(u)], y = row.iy[static_cast<size_t>(u)],
-                         z = row.iz[static_cast<size_t>(u)];
-      if (!last || x != lx || y != ly || z != lz) {
-        // Where the one-step sums.slot(x, y, z) would be called: the same growth, the same slot.
-        const bool grew = sums.growIfFull();
-        const std::int32_t above = slotAbove[static_cast<size_t>(u)];
-        VoxelSums::Slot* known = nullptr;
-        if (!grew && above >= 0 && aboveGeneration == sums.generation()) {
-          VoxelSums::Slot& s = sums.at(static_cast<size_t>(above));
-          if (s.x == x && s.y == y && s.z == z) known = &s;
+      const size_t i = static_cast<size_t>(u);
+      if (!row.valid[i]) continue;
+      const std::int32_t x = row.ix[i], y = row.iy[i], z = row.iz[i];
+      if (current < 0 || x != lx || y != ly || z != lz) {
+        store();
+        const std::int32_t above = voxelAbove[i];
+        if (above >= 0) {
+          const VoxelSums::Voxel& a = sums.at(above);
+          current = a.x == x && a.y == y && a.z == z ? above : sums.find(x, y, z);
+        } else {
+          current = sums.find(x, y, z);
         }
-        last = known ? known : &sums.lookUp(x, y, z);
+        const VoxelSums::Voxel& s = sums.at(current);
+        count = s.count, sx = s.sx, sy = s.sy, sz = s.sz;
         lx = x, ly = y, lz = z;
       }
-      slotHere[static_cast<size_t>(u)] = static_cast<std::int32_t>(sums.indexOf(*last));
-      sums.markUsed(*last);
-      ++last->count;
-      last->sx += row.px[static_cast<size_t>(u)], last->sy += row.py[static_cast<size_t>(u)],
-          last->sz += row.pz[static_cast<size_t>(u)];
+      voxelHere[i] = current;
+      ++count;
+      sx += row.px[i], sy += row.py[i], sz += row.pz[i];
     }
-    slotAbove.swap(slotHere);
-    aboveGeneration = sums.generation() == rowGeneration ? rowGeneration : kNoRow;  // grown: stale
+    store();
+    voxelAbove.swap(voxelHere);
   }
-  out->reserve(sums.used());
-  for (const auto& s : sums.slots())
-    if (s.count > 0)
-      out->push_back(pcl::PointXYZ(static_cast<float>(s.sx / s.count), static_cast<float>(s.sy / s.count),
-                                   static_cast<float>(s.sz / s.count)));
+  // The voxels' means in the order their voxels were first met (raster order of the pixels).
+  const auto& voxels = sums.voxels();
+  out->resize(voxels.size());
+  for (size_t k = 0; k < voxels.size(); ++k) {
+    const VoxelSums::Voxel& s = voxels[k];
+    (*out)[k] = pcl::PointXYZ(static_cast<float>(s.sx / s.count), static_cast<float>(s.sy / s.count),
+                              static_cast<float>(s.sz / s.count));
+  }
   return out;
 }
 
@@ -264,10 +272,13 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
   // neighbour, so it lies in one piece; the pieces are a union-find over runs (far fewer than
   // pixels), each run joined to the runs above that its pixels join. The pieces, and so each
   // piece's area summed pixel by pixel in raster order, are the same as a union-find over pixels.
-  const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(cols);
-  std::unique_ptr<std::int32_t[]> runOf(new std::int32_t[pixels]);  // read only where kept
+  struct Run {
+    std::int32_t v, begin, end;  // row, columns [begin, end)
+  };
+  std::vector<Run> runs;
+  runs.reserve(static_cast<size_t>(rows) * 8);
   std::vector<std::int32_t> parent;  // per run; a root is its own parent, every parent <= its run
-  parent.reserve(pixels / 16);
+  parent.reserve(static_cast<size_t>(rows) * 8);
   const auto root = [&parent](std::int32_t i) {
     while (parent[static_cast<size_t>(i)] != i) {
       const std::int32_t up = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
@@ -281,17 +292,20 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
     if (x < y) parent[static_cast<size_t>(y)] = x;
     else if (y < x) parent[static_cast<size_t>(x)] = y;
   };
-  std::vector<std::uint32_t> joins(static_cast<size_t>(cols));
+  std::vector<std::uint32_t> joins(static_cast<size_t>(cols)), wanted(static_cast<size_t>(cols));
   std::vector<float> depths(2 * static_cast<size_t>(cols)), limits(static_cast<size_t>(cols));
+  // Each kept pixel's run in this row and the row above (read only where kept).
+  std::vector<std::int32_t> runRows(2 * static_cast<size_t>(cols));
   float* depth = depths.data();
   float* depthAbove = depths.data() + cols;
+  std::int32_t* runsHere = runRows.data();
+  std::int32_t* runsAbove = runRows.data() + cols;
   for (int v = 0; v < rows; ++v) {
     const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
     std::swap(depth, depthAbove);
-    keptDepths(frame.xyz.ptr<cv::Vec3f>(v), kept, cols, depth);
+    std::swap(runsHere, runsAbove);
+    keptDepths(frame.xyz.ptr<cv::Vec3f>(v), kept, cols, depth, wanted.data());
     pixelJoins(depth, v > 0 ? depthAbove : nullptr, cols, a, b, limits.data(), joins.data());
-    std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
-    const std::int32_t* runsAbove = runs - cols;
     std::int32_t run = -1, lastAbove = -1;  // the current run; the run above it last joined
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
@@ -299,9 +313,11 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
       if (!(j & kJoinLeft)) {
         run = static_cast<std::int32_t>(parent.size());
         parent.push_back(run);
+        runs.push_back({v, u, u});
         lastAbove = -1;
       }
-      runs[u] = run;
+      runs.back().end = u + 1;
+      runsHere[u] = run;
       if (!(j & kJoinsAbove)) continue;
       for (int du = -1; du <= 1; ++du) {
         if (!(j & (kJoinAboveLeft << (du + 1)))) continue;
@@ -316,22 +332,20 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
   const double fx = frame.K.fx > 0 ? frame.K.fx : 525.0, fy = frame.K.fy > 0 ? frame.K.fy : fx;
   const float perDepth2 = static_cast<float>(1.0 / (fx * fy));
   // The running sum of the current piece stays in a register while the pixels stay in it: the
-  // same additions in the same order as adding each pixel to area[] itself.
+  // same additions in the same order as adding each pixel to area[] itself. The runs are in
+  // raster order and cover exactly the kept pixels.
   std::vector<float> area(parent.size(), 0.0f);
   std::int32_t piece = -1;
   float sum = 0.0f;
-  for (int v = 0; v < rows; ++v) {
-    const std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
-    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(v);
-    const std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
-    for (int u = 0; u < cols; ++u) {
-      if (!kept[u]) continue;
-      const std::int32_t p = parent[static_cast<size_t>(runs[u])];
-      if (p != piece) {
-        if (piece >= 0) area[static_cast<size_t>(piece)] = sum;
-        piece = p;
-        sum = area[static_cast<size_t>(piece)];
-      }
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const std::int32_t p = parent[r];
+    if (p != piece) {
+      if (piece >= 0) area[static_cast<size_t>(piece)] = sum;
+      piece = p;
+      sum = area[static_cast<size_t>(piece)];
+    }
+    const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(runs[r].v);
+    for (std::int32_t u = runs[r].begin; u < runs[r].end; ++u) {
       const float z = row[u][2];
       sum += z * z * perDepth2;
     }
@@ -339,16 +353,11 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
   if (piece >= 0) area[static_cast<size_t>(piece)] = sum;
   const float minArea = static_cast<float>(params.minAreaM2);
   int dropped = 0;
-  for (int v = 0; v < rows; ++v) {
-    std::uint8_t* kept = keep.ptr<std::uint8_t>(v);
-    const std::int32_t* runs = runOf.get() + static_cast<size_t>(v) * static_cast<size_t>(cols);
-    for (int u = 0; u < cols; ++u) {
-      if (!kept[u]) continue;
-      if (area[static_cast<size_t>(parent[static_cast<size_t>(runs[u])])] < minArea) {
-        kept[u] = 0;
-        ++dropped;
-      }
-    }
+  for (size_t r = 0; r < runs.size(); ++r) {
+    if (!(area[static_cast<size_t>(parent[r])] < minArea)) continue;
+    std::uint8_t* kept = keep.ptr<std::uint8_t>(runs[r].v);
+    std::fill(kept + runs[r].begin, kept + runs[r].end, std::uint8_t{0});
+    dropped += runs[r].end - runs[r].begin;
   }
   return dropped;
 }
