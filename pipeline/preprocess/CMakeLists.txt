@@ -6,4 +6,6 @@ gw_add_stage(preprocess
         pcl_sample_consensus)
 # The exported cloud's row loops vectorise only when selects between floating-point values may be
 # computed on both sides (nothing here reads FP flags or traps on them; the values are the same).
-set_source_files_properties(cloud_export.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# Its loops are cloned for AVX2 and AVX-512: no multiply-add fused, so each clone gives the
+# baseline's values exactly.
+set_source_files_properties(cloud_export.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")

@@ -10,12 +10,18 @@
 #include <memory>
 #include <vector>
 
+// The row loops, compiled for AVX-512 (x86-64-v4), AVX2 and the baseline, chosen at load time.
+// The file is compiled with -ffp-contract=off: no clone fuses a multiply and an add, so every
+// clone computes the same values, bit for bit, as the baseline.
+#define GW_ROW_LOOP __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+
 namespace gw::preprocess {
 namespace {
 
 // The voxels met so far, in the order first met, with the sum of their points; found by key
-// through an open-addressing table of their indices (linear probing, grown at half load). The
-// voxels stay where they are when the table grows, so a caller may keep a voxel's index.
+// through an open-addressing table of their indices, each with its key's hash so that a probe
+// reads a voxel only when the hashes match (linear probing, grown at half load). The voxels stay
+// where they are when the table grows, so a caller may keep a voxel's index.
 class VoxelSums {
  public:
   struct Voxel {
@@ -27,49 +33,55 @@ class VoxelSums {
   explicit VoxelSums(size_t expected) {
     size_t cap = 1024;
     while (cap < expected * 2) cap *= 2;
-    table_.assign(cap, -1);
+    table_.assign(cap, Entry{});
     voxels_.reserve(expected);
   }
 
   // The index of voxel (x, y, z), a new empty one when not met before.
   std::int32_t find(std::int32_t x, std::int32_t y, std::int32_t z) {
+    const std::uint32_t h = hash(x, y, z);
     const size_t mask = table_.size() - 1;
-    for (size_t i = hash(x, y, z) & mask;; i = (i + 1) & mask) {
-      const std::int32_t k = table_[i];
-      if (k < 0) {
+    for (size_t i = h & mask;; i = (i + 1) & mask) {
+      Entry& e = table_[i];
+      if (e.index < 0) {
         const std::int32_t added = static_cast<std::int32_t>(voxels_.size());
-        table_[i] = added;
+        e = {added, h};
         Voxel v;
         v.x = x, v.y = y, v.z = z;
         voxels_.push_back(v);
         if (voxels_.size() * 2 > table_.size()) grow();
         return added;
       }
-      const Voxel& v = voxels_[static_cast<size_t>(k)];
-      if (v.x == x && v.y == y && v.z == z) return k;
+      if (e.hash != h) continue;
+      const Voxel& v = voxels_[static_cast<size_t>(e.index)];
+      if (v.x == x && v.y == y && v.z == z) return e.index;
     }
   }
   Voxel& at(std::int32_t index) { return voxels_[static_cast<size_t>(index)]; }
   const std::vector<Voxel>& voxels() const { return voxels_; }
 
  private:
-  static size_t hash(std::int32_t x, std::int32_t y, std::int32_t z) {
-    return static_cast<size_t>(static_cast<std::uint32_t>(x) * 73856093u ^
-                               static_cast<std::uint32_t>(y) * 19349663u ^
-                               static_cast<std::uint32_t>(z) * 83492791u);
+  struct Entry {
+    std::int32_t index = -1;  // -1: empty
+    std::uint32_t hash = 0;
+  };
+  static std::uint32_t hash(std::int32_t x, std::int32_t y, std::int32_t z) {
+    return static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u ^
+           static_cast<std::uint32_t>(z) * 83492791u;
   }
   void grow() {
-    table_.assign(table_.size() * 2, -1);
-    const size_t mask = table_.size() - 1;
-    for (size_t k = 0; k < voxels_.size(); ++k) {
-      const Voxel& v = voxels_[k];
-      size_t i = hash(v.x, v.y, v.z) & mask;
-      while (table_[i] >= 0) i = (i + 1) & mask;
-      table_[i] = static_cast<std::int32_t>(k);
+    std::vector<Entry> bigger(table_.size() * 2);
+    const size_t mask = bigger.size() - 1;
+    for (const Entry& e : table_) {
+      if (e.index < 0) continue;
+      size_t i = e.hash & mask;
+      while (bigger[i].index >= 0) i = (i + 1) & mask;
+      bigger[i] = e;
     }
+    table_.swap(bigger);
   }
 
-  std::vector<std::int32_t> table_;
+  std::vector<Entry> table_;
   std::vector<Voxel> voxels_;
 };
 
@@ -86,59 +98,64 @@ struct RowVoxels {
         py(cx.size()), pz(cx.size()), ix(cx.size()), iy(cx.size()), iz(cx.size()), valid(cx.size()) {}
 
   void compute(const cv::Vec3f* c, const std::uint8_t* kept, const Eigen::Matrix3d& R,
-               const Eigen::Vector3d& t, float inverseLeaf) {
-    const int cols = static_cast<int>(cx.size());
-    deinterleave(reinterpret_cast<const float*>(c), cols, cx.data(), cy.data(), cz.data());
-    transform(R.row(0), t.x(), px.data());
-    transform(R.row(1), t.y(), py.data());
-    transform(R.row(2), t.z(), pz.data());
-    pointsWanted(kept, cols, cz.data(), valid.data());
-    index(px.data(), inverseLeaf, ix.data());
-    index(py.data(), inverseLeaf, iy.data());
-    index(pz.data(), inverseLeaf, iz.data());
-  }
+               const Eigen::Vector3d& t, float inverseLeaf);
 
   std::vector<float> cx, cy, cz, scaled;
   std::vector<double> px, py, pz;
   std::vector<std::int32_t> ix, iy, iz;
   std::vector<std::uint32_t> valid;  // 1: a point that goes in
-
- private:
-  static void deinterleave(const float* __restrict p, int cols, float* __restrict x, float* __restrict y,
-                           float* __restrict z) {
-    for (int u = 0; u < cols; ++u) x[u] = p[3 * u], y[u] = p[3 * u + 1], z[u] = p[3 * u + 2];
-  }
-  static void pointsWanted(const std::uint8_t* __restrict kept, int cols, const float* __restrict z,
-                           std::uint32_t* __restrict out) {
-    if (kept) for (int u = 0; u < cols; ++u) out[u] = kept[u] != 0 ? 1u : 0u;
-    else for (int u = 0; u < cols; ++u) out[u] = 1u;
-    for (int u = 0; u < cols; ++u) out[u] &= z[u] == z[u] ? 1u : 0u;
-  }
-  void transform(const Eigen::RowVector3d& r, double t, double* __restrict out) const {
-    const double r0 = r[0], r1 = r[1], r2 = r[2];
-    const float *__restrict x = cx.data(), *__restrict y = cy.data(), *__restrict z = cz.data();
-    const int cols = static_cast<int>(cx.size());
-    for (int u = 0; u < cols; ++u) {
-      const double a = x[u], b = y[u], c = z[u];
-      out[u] = r0 * a + r1 * b + r2 * c + t;
-    }
-  }
-  void index(const double* __restrict p, float inverseLeaf, std::int32_t* __restrict out) {
-    const int cols = static_cast<int>(cx.size());
-    float* __restrict f = scaled.data();
-    std::uint32_t* __restrict ok = valid.data();
-    for (int u = 0; u < cols; ++u) f[u] = static_cast<float>(p[u]) * inverseLeaf;
-    for (int u = 0; u < cols; ++u) {
-      const float x = f[u];
-      const bool fits = std::abs(x) < 2e9f;  // also false for NaN; then |floor(x)| < 2^31
-      const float safe = fits ? x : 0.0f;
-      std::int32_t i = static_cast<std::int32_t>(safe);
-      i -= safe < static_cast<float>(i) ? 1 : 0;
-      out[u] = i;
-      ok[u] &= fits ? 1u : 0u;
-    }
-  }
 };
+
+inline void deinterleave(const float* __restrict p, int cols, float* __restrict x, float* __restrict y,
+                         float* __restrict z) {
+  for (int u = 0; u < cols; ++u) x[u] = p[3 * u], y[u] = p[3 * u + 1], z[u] = p[3 * u + 2];
+}
+inline void pointsWanted(const std::uint8_t* __restrict kept, int cols, const float* __restrict z,
+                         std::uint32_t* __restrict out) {
+  if (kept) for (int u = 0; u < cols; ++u) out[u] = kept[u] != 0 ? 1u : 0u;
+  else for (int u = 0; u < cols; ++u) out[u] = 1u;
+  for (int u = 0; u < cols; ++u) out[u] &= z[u] == z[u] ? 1u : 0u;
+}
+inline void transform(const float* __restrict x, const float* __restrict y, const float* __restrict z, int cols,
+                      double r0, double r1, double r2, double t, double* __restrict out) {
+  for (int u = 0; u < cols; ++u) {
+    const double a = x[u], b = y[u], c = z[u];
+    out[u] = r0 * a + r1 * b + r2 * c + t;
+  }
+}
+inline void index(const double* __restrict p, int cols, float inverseLeaf, float* __restrict f,
+                  std::int32_t* __restrict out, std::uint32_t* __restrict ok) {
+  for (int u = 0; u < cols; ++u) f[u] = static_cast<float>(p[u]) * inverseLeaf;
+  for (int u = 0; u < cols; ++u) {
+    const float x = f[u];
+    const bool fits = std::abs(x) < 2e9f;  // also false for NaN; then |floor(x)| < 2^31
+    const float safe = fits ? x : 0.0f;
+    std::int32_t i = static_cast<std::int32_t>(safe);
+    i -= safe < static_cast<float>(i) ? 1 : 0;
+    out[u] = i;
+    ok[u] &= fits ? 1u : 0u;
+  }
+}
+
+GW_ROW_LOOP void rowVoxels(const float* c, const std::uint8_t* kept, int cols, const double* R, const double* t,
+                           float inverseLeaf, RowVoxels& row) {
+  deinterleave(c, cols, row.cx.data(), row.cy.data(), row.cz.data());
+  for (int k = 0; k < 3; ++k) {
+    double* out = k == 0 ? row.px.data() : k == 1 ? row.py.data() : row.pz.data();
+    transform(row.cx.data(), row.cy.data(), row.cz.data(), cols, R[3 * k], R[3 * k + 1], R[3 * k + 2], t[k], out);
+  }
+  pointsWanted(kept, cols, row.cz.data(), row.valid.data());
+  index(row.px.data(), cols, inverseLeaf, row.scaled.data(), row.ix.data(), row.valid.data());
+  index(row.py.data(), cols, inverseLeaf, row.scaled.data(), row.iy.data(), row.valid.data());
+  index(row.pz.data(), cols, inverseLeaf, row.scaled.data(), row.iz.data(), row.valid.data());
+}
+
+void RowVoxels::compute(const cv::Vec3f* c, const std::uint8_t* kept, const Eigen::Matrix3d& R,
+                        const Eigen::Vector3d& t, float inverseLeaf) {
+  const double rows[9] = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
+  const double shift[3] = {t.x(), t.y(), t.z()};
+  rowVoxels(reinterpret_cast<const float*>(c), kept, static_cast<int>(cx.size()), rows, shift, inverseLeaf, *this);
+}
 
 // Which neighbours each kept pixel of a row joins for dropIsolatedPieces: its left one and the
 // three above it, each when kept and its depth within a + b z of the pixel's (z the pixel's own
@@ -148,7 +165,7 @@ constexpr std::uint32_t kJoinLeft = 1, kJoinAboveLeft = 2, kJoinAbove = 4, kJoin
 constexpr std::uint32_t kJoinsAbove = kJoinAboveLeft | kJoinAbove | kJoinAboveRight;
 
 // A row's depths where kept, NaN elsewhere; in passes of one value width each (`wanted` scratch).
-void keptDepths(const cv::Vec3f* row, const std::uint8_t* __restrict kept, int cols, float* __restrict depth,
+GW_ROW_LOOP void keptDepths(const cv::Vec3f* row, const std::uint8_t* __restrict kept, int cols, float* __restrict depth,
                 std::uint32_t* __restrict wanted) {
   const float* __restrict xyz = reinterpret_cast<const float*>(row);
   for (int u = 0; u < cols; ++u) wanted[u] = kept[u];
@@ -157,7 +174,7 @@ void keptDepths(const cv::Vec3f* row, const std::uint8_t* __restrict kept, int c
   for (int u = 0; u < cols; ++u) depth[u] = wanted[u] != 0 ? depth[u] : nan;
 }
 
-void pixelJoins(const float* __restrict depth, const float* __restrict depthAbove, int cols, float a, float b,
+GW_ROW_LOOP void pixelJoins(const float* __restrict depth, const float* __restrict depthAbove, int cols, float a, float b,
                 float* __restrict limit, std::uint32_t* __restrict joins) {
   for (int u = 0; u < cols; ++u) limit[u] = a + b * depth[u];
   joins[0] = 0;
@@ -168,6 +185,25 @@ void pixelJoins(const float* __restrict depth, const float* __restrict depthAbov
   for (int u = 0; u < cols; ++u) joins[u] |= std::abs(depthAbove[u] - depth[u]) <= limit[u] ? kJoinAbove : 0;
   for (int u = 0; u + 1 < cols; ++u)
     joins[u] |= std::abs(depthAbove[u + 1] - depth[u]) <= limit[u] ? kJoinAboveRight : 0;
+}
+
+// One row of flyingPixelInliers: 255 where at least `minAgreeing` of the eight ring neighbours
+// lie within a + b z of the pixel's depth z (NaN on either side compares false).
+inline void countAgreeing(const float* __restrict n, const float* __restrict centre, const float* __restrict limit,
+                          int cols, std::uint32_t* __restrict count) {
+  for (int u = 0; u < cols; ++u) count[u] += std::abs(n[u] - centre[u]) <= limit[u] ? 1u : 0u;
+}
+
+// The counts are 32-bit, the width of the depths: GCC 12 vectorises no select across widths.
+GW_ROW_LOOP void ringAgreement(const float* __restrict centre, const float* const* neighbours, int cols, float a,
+                               float b, int minAgreeing, float* __restrict limit, std::uint32_t* __restrict count,
+                               std::uint8_t* __restrict out) {
+  for (int u = 0; u < cols; ++u) limit[u] = a + b * centre[u];
+  for (int u = 0; u < cols; ++u) count[u] = 0;
+  for (int k = 0; k < 8; ++k) countAgreeing(neighbours[k], centre, limit, cols, count);
+  const std::uint32_t least = static_cast<std::uint32_t>(std::max(minAgreeing, 0));
+  for (int u = 0; u < cols; ++u) count[u] = count[u] >= least ? 255u : 0u;
+  for (int u = 0; u < cols; ++u) out[u] = static_cast<std::uint8_t>(count[u]);
 }
 
 }  // namespace
@@ -246,19 +282,14 @@ cv::Mat flyingPixelInliers(const Frame& frame, const FlyingPixelParams& params) 
   const float a = static_cast<float>(params.toleranceM);
   const float b = static_cast<float>(params.slopePixels / (frame.K.fx > 0 ? frame.K.fx : 525.0));
   cv::Mat keep(rows, cols, CV_8U);
-  std::vector<std::uint8_t> agreeing(static_cast<size_t>(cols));
+  std::vector<std::uint32_t> agreeing(static_cast<size_t>(cols));
+  std::vector<float> limit(static_cast<size_t>(cols));
   const int ring[8][2] = {{-r, -r}, {0, -r}, {r, -r}, {-r, 0}, {r, 0}, {-r, r}, {0, r}, {r, r}};
+  const float* neighbours[8];
   for (int v = 0; v < rows; ++v) {
-    const float* centre = z.ptr<float>(v + r) + r;
-    std::fill(agreeing.begin(), agreeing.end(), 0);
-    for (const auto& o : ring) {
-      const float* n = z.ptr<float>(v + r + o[1]) + r + o[0];
-      std::uint8_t* __restrict count = agreeing.data();
-      for (int u = 0; u < cols; ++u)  // NaN on either side compares false
-        count[u] += std::abs(n[u] - centre[u]) <= a + b * centre[u] ? 1 : 0;
-    }
-    std::uint8_t* out = keep.ptr<std::uint8_t>(v);
-    for (int u = 0; u < cols; ++u) out[u] = agreeing[static_cast<size_t>(u)] >= params.minAgreeing ? 255 : 0;
+    for (int k = 0; k < 8; ++k) neighbours[k] = z.ptr<float>(v + r + ring[k][1]) + r + ring[k][0];
+    ringAgreement(z.ptr<float>(v + r) + r, neighbours, cols, a, b, params.minAgreeing, limit.data(), agreeing.data(),
+                  keep.ptr<std::uint8_t>(v));
   }
   return keep;
 }
