@@ -19,9 +19,12 @@ namespace gw::preprocess {
 namespace {
 
 // The voxels met so far, in the order first met, with the sum of their points; found by key
-// through an open-addressing table of their indices, each with its key's hash so that a probe
-// reads a voxel only when the hashes match (linear probing, grown at half load). The voxels stay
-// where they are when the table grows, so a caller may keep a voxel's index.
+// through an open-addressing table of their indices (linear probing, grown at half load). The
+// table is laid out in bricks: the 4x4x4 voxels of a brick have neighbouring entries (a brick
+// is hashed to a block of 64 entries, its voxels take their offsets in the block), so the voxels
+// a row of pixels meets one after another mostly share the table's cache lines; each entry
+// carries its key's hash, so that a probe reads a voxel only when the hashes match. The voxels
+// stay where they are when the table grows, so a caller may keep a voxel's index.
 class VoxelSums {
  public:
   struct Voxel {
@@ -30,18 +33,19 @@ class VoxelSums {
     double sx = 0, sy = 0, sz = 0;
   };
 
-  explicit VoxelSums(size_t expected) {
+  // Room for `room` voxels; the table first sized for `expected` (it grows past them).
+  VoxelSums(size_t expected, size_t room) {
     size_t cap = 1024;
     while (cap < expected * 2) cap *= 2;
     table_.assign(cap, Entry{});
-    voxels_.reserve(expected);
+    voxels_.reserve(room);
   }
 
   // The index of voxel (x, y, z), a new empty one when not met before.
   std::int32_t find(std::int32_t x, std::int32_t y, std::int32_t z) {
     const std::uint32_t h = hash(x, y, z);
     const size_t mask = table_.size() - 1;
-    for (size_t i = h & mask;; i = (i + 1) & mask) {
+    for (size_t i = slot(x, y, z) & mask;; i = (i + 1) & mask) {
       Entry& e = table_[i];
       if (e.index < 0) {
         const std::int32_t added = static_cast<std::int32_t>(voxels_.size());
@@ -69,12 +73,23 @@ class VoxelSums {
     return static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u ^
            static_cast<std::uint32_t>(z) * 83492791u;
   }
+  // The brick's block (the hash of the key divided by 4, floored), then the offset in it.
+  static size_t slot(std::int32_t x, std::int32_t y, std::int32_t z) {
+    const std::uint32_t bx = static_cast<std::uint32_t>(x) >> 2 | (x < 0 ? 0xc0000000u : 0u);
+    const std::uint32_t by = static_cast<std::uint32_t>(y) >> 2 | (y < 0 ? 0xc0000000u : 0u);
+    const std::uint32_t bz = static_cast<std::uint32_t>(z) >> 2 | (z < 0 ? 0xc0000000u : 0u);
+    const std::uint32_t block = bx * 73856093u ^ by * 19349663u ^ bz * 83492791u;
+    const std::uint32_t offset = (static_cast<std::uint32_t>(x) & 3u) | (static_cast<std::uint32_t>(y) & 3u) << 2 |
+                                 (static_cast<std::uint32_t>(z) & 3u) << 4;
+    return static_cast<size_t>(block) << 6 | offset;
+  }
   void grow() {
     std::vector<Entry> bigger(table_.size() * 2);
     const size_t mask = bigger.size() - 1;
     for (const Entry& e : table_) {
       if (e.index < 0) continue;
-      size_t i = e.hash & mask;
+      const Voxel& v = voxels_[static_cast<size_t>(e.index)];
+      size_t i = slot(v.x, v.y, v.z) & mask;
       while (bigger[i].index >= 0) i = (i + 1) & mask;
       bigger[i] = e;
     }
@@ -216,36 +231,45 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
   const Eigen::Isometry3d T = inBaseFrame ? frame.cameraToBase : Eigen::Isometry3d::Identity();
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
-  // A 640x480 frame at 1 cm has some 10,000-30,000 voxels: a table of 64k indices (256 KiB).
-  VoxelSums sums(static_cast<size_t>(frame.width()) * static_cast<size_t>(frame.height()) / 16);
+  // A 640x480 frame at 1 cm has some 10,000-30,000 voxels: room for 38,400 of them, a table of
+  // 64k entries (512 KiB) first.
+  const size_t pixels = static_cast<size_t>(frame.width()) * static_cast<size_t>(frame.height());
+  VoxelSums sums(pixels / 16, pixels / 8);
   RowVoxels row(frame.width());
   // The voxel of each pixel of the row above (-1: none): on the image grid a pixel mostly falls
   // in the voxel of its left neighbour or of the one above it, found there without hashing.
   std::vector<std::int32_t> voxelAbove(static_cast<size_t>(frame.width()), -1), voxelHere(voxelAbove);
+  const int cols = frame.width();
   for (int v = 0; v < frame.height(); ++v) {
     row.compute(frame.xyz.ptr<cv::Vec3f>(v), keep.empty() ? nullptr : keep.ptr<std::uint8_t>(v), R, t, inverse);
-    std::fill(voxelHere.begin(), voxelHere.end(), -1);
+    // The row's arrays through local pointers: the stores into the voxels below cannot then
+    // make the compiler read the vectors' pointers again for every pixel.
+    const std::uint32_t* __restrict valid = row.valid.data();
+    const std::int32_t *__restrict ix = row.ix.data(), *__restrict iy = row.iy.data(), *__restrict iz = row.iz.data();
+    const double *__restrict px = row.px.data(), *__restrict py = row.py.data(), *__restrict pz = row.pz.data();
+    const std::int32_t* __restrict above = voxelAbove.data();
+    std::int32_t* __restrict here = voxelHere.data();
     // The current voxel's count and sums stay in registers while the row stays in it: the same
     // additions in the same order as adding each point to the voxel's sums in memory.
     std::int32_t current = -1;
     std::int32_t lx = 0, ly = 0, lz = 0;
     std::uint32_t count = 0;
     double sx = 0, sy = 0, sz = 0;
-    const auto store = [&] {
-      if (current < 0) return;
-      VoxelSums::Voxel& s = sums.at(current);
-      s.count = count, s.sx = sx, s.sy = sy, s.sz = sz;
-    };
-    for (int u = 0; u < frame.width(); ++u) {
-      const size_t i = static_cast<size_t>(u);
-      if (!row.valid[i]) continue;
-      const std::int32_t x = row.ix[i], y = row.iy[i], z = row.iz[i];
+    for (int u = 0; u < cols; ++u) {
+      if (!valid[u]) {
+        here[u] = -1;
+        continue;
+      }
+      const std::int32_t x = ix[u], y = iy[u], z = iz[u];
       if (current < 0 || x != lx || y != ly || z != lz) {
-        store();
-        const std::int32_t above = voxelAbove[i];
-        if (above >= 0) {
-          const VoxelSums::Voxel& a = sums.at(above);
-          current = a.x == x && a.y == y && a.z == z ? above : sums.find(x, y, z);
+        if (current >= 0) {
+          VoxelSums::Voxel& s = sums.at(current);
+          s.count = count, s.sx = sx, s.sy = sy, s.sz = sz;
+        }
+        const std::int32_t a = above[u];
+        if (a >= 0) {
+          const VoxelSums::Voxel& s = sums.at(a);
+          current = s.x == x && s.y == y && s.z == z ? a : sums.find(x, y, z);
         } else {
           current = sums.find(x, y, z);
         }
@@ -253,11 +277,14 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
         count = s.count, sx = s.sx, sy = s.sy, sz = s.sz;
         lx = x, ly = y, lz = z;
       }
-      voxelHere[i] = current;
+      here[u] = current;
       ++count;
-      sx += row.px[i], sy += row.py[i], sz += row.pz[i];
+      sx += px[u], sy += py[u], sz += pz[u];
     }
-    store();
+    if (current >= 0) {
+      VoxelSums::Voxel& s = sums.at(current);
+      s.count = count, s.sx = sx, s.sy = sy, s.sz = sz;
+    }
     voxelAbove.swap(voxelHere);
   }
   // The voxels' means in the order their voxels were first met (raster order of the pixels).
@@ -337,25 +364,37 @@ int dropIsolatedPieces(const Frame& frame, cv::Mat& keep, const IsolatedPiecePar
     std::swap(runsHere, runsAbove);
     keptDepths(frame.xyz.ptr<cv::Vec3f>(v), kept, cols, depth, wanted.data());
     pixelJoins(depth, v > 0 ? depthAbove : nullptr, cols, a, b, limits.data(), joins.data());
-    std::int32_t run = -1, lastAbove = -1;  // the current run; the run above it last joined
+    // The current run (its first column), the run above it last joined (a second union with
+    // it changes nothing: the pieces do not depend on which unions are made twice or in which
+    // order, and each root is the piece's first run).
+    std::int32_t run = -1, begin = 0, end = 0, lastAbove = -1;
+    const std::uint32_t* __restrict j = joins.data();
     for (int u = 0; u < cols; ++u) {
       if (!kept[u]) continue;
-      const std::uint32_t j = joins[static_cast<size_t>(u)];
-      if (!(j & kJoinLeft)) {
+      if (!(j[u] & kJoinLeft)) {
+        if (run >= 0 && end > begin) runs.push_back({v, begin, end});
         run = static_cast<std::int32_t>(parent.size());
         parent.push_back(run);
-        runs.push_back({v, u, u});
+        begin = u;
         lastAbove = -1;
       }
-      runs.back().end = u + 1;
+      end = u + 1;
       runsHere[u] = run;
-      if (!(j & kJoinsAbove)) continue;
-      for (int du = -1; du <= 1; ++du) {
-        if (!(j & (kJoinAboveLeft << (du + 1)))) continue;
-        const std::int32_t other = runsAbove[u + du];
+      if (!(j[u] & kJoinsAbove)) continue;
+      if (j[u] & kJoinAboveLeft) {
+        const std::int32_t other = runsAbove[u - 1];
+        if (other != lastAbove) unite(run, other), lastAbove = other;
+      }
+      if (j[u] & kJoinAbove) {
+        const std::int32_t other = runsAbove[u];
+        if (other != lastAbove) unite(run, other), lastAbove = other;
+      }
+      if (j[u] & kJoinAboveRight) {
+        const std::int32_t other = runsAbove[u + 1];
         if (other != lastAbove) unite(run, other), lastAbove = other;
       }
     }
+    if (run >= 0 && end > begin) runs.push_back({v, begin, end});
   }
   // Each run's piece (parents precede their runs, so one pass in order finds every root), each
   // piece's area summed at its root in raster order; then the small pieces' pixels are dropped.
