@@ -202,6 +202,11 @@ GW_ROW_LOOP void pixelJoins(const float* __restrict depth, const float* __restri
     joins[u] |= std::abs(depthAbove[u + 1] - depth[u]) <= limit[u] ? kJoinAboveRight : 0;
 }
 
+// A row's depths out of its interleaved points.
+GW_ROW_LOOP void depthRow(const float* __restrict xyz, int cols, float* __restrict depth) {
+  for (int u = 0; u < cols; ++u) depth[u] = xyz[3 * u + 2];
+}
+
 // One row of flyingPixelInliers: 255 where at least `minAgreeing` of the eight ring neighbours
 // lie within a + b z of the pixel's depth z (NaN on either side compares false).
 inline void countAgreeing(const float* __restrict n, const float* __restrict centre, const float* __restrict limit,
@@ -300,11 +305,18 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
 
 cv::Mat flyingPixelInliers(const Frame& frame, const FlyingPixelParams& params) {
   const int rows = frame.height(), cols = frame.width(), r = std::max(1, params.ringPixels);
-  cv::Mat z(rows + 2 * r, cols + 2 * r, CV_32F, cv::Scalar(std::nanf("")));  // depth with a NaN border
+  // The depths with a NaN border r pixels wide (only the border filled with NaN).
+  cv::Mat z(rows + 2 * r, cols + 2 * r, CV_32F);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < r; ++v) {
+    z.row(v).setTo(cv::Scalar(nan));
+    z.row(rows + r + v).setTo(cv::Scalar(nan));
+  }
   for (int v = 0; v < rows; ++v) {
-    const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
-    float* out = z.ptr<float>(v + r) + r;
-    for (int u = 0; u < cols; ++u) out[u] = p[u][2];
+    float* out = z.ptr<float>(v + r);
+    std::fill(out, out + r, nan);
+    std::fill(out + r + cols, out + 2 * r + cols, nan);
+    depthRow(frame.xyz.ptr<float>(v), cols, out + r);
   }
   const float a = static_cast<float>(params.toleranceM);
   const float b = static_cast<float>(params.slopePixels / (frame.K.fx > 0 ? frame.K.fx : 525.0));
