@@ -108,19 +108,25 @@ Result<TableScene> findTable(const Frame& frame, const TabletopParams& params) {
 }
 
 namespace {
+// `grid` holds a label per sampled pixel (cell (x, y) for pixel (x stride, y stride)); each
+// labelled cell's pixels take its label where their points lie in the object band. Cells without
+// a label (most of the frame) are skipped whole.
 cv::Mat growLabels(const Frame& frame, const cv::Mat& grid, int stride, const Table& table,
                    const TabletopParams& params) {
   cv::Mat labels(frame.height(), frame.width(), CV_32S, cv::Scalar(0));
   const double a = table.plane[0], b = table.plane[1], c = table.plane[2], d = table.plane[3];
   for (int v = 0; v < frame.height(); ++v) {
-    const int* cells = grid.ptr<int>(v - v % stride);
+    const int* cells = grid.ptr<int>(v / stride);
     const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
     int* out = labels.ptr<int>(v);
-    for (int u = 0; u < frame.width(); ++u) {
-      const int k = cells[u - u % stride];
-      if (k == 0 || !(p[u][2] <= params.maxDepthM)) continue;  // also false for NaN
-      const double height = a * p[u][0] + b * p[u][1] + c * p[u][2] + d;
-      if (height >= params.minHeightM && height <= params.maxHeightM) out[u] = k;
+    for (int x = 0; x < grid.cols; ++x) {
+      const int k = cells[x];
+      if (k == 0) continue;
+      for (int u = x * stride; u < std::min(frame.width(), x * stride + stride); ++u) {
+        if (!(p[u][2] <= params.maxDepthM)) continue;  // also false for NaN
+        const double height = a * p[u][0] + b * p[u][1] + c * p[u][2] + d;
+        if (height >= params.minHeightM && height <= params.maxHeightM) out[u] = k;
+      }
     }
   }
   return labels;
@@ -140,14 +146,20 @@ Segmentation labelObjects(const Frame& frame, std::vector<std::vector<cv::Point>
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   Segmentation out;
   out.tablePlaneCamera = table.plane;
-  cv::Mat grid(frame.height(), frame.width(), CV_32S, cv::Scalar(0));  // labels at sampled pixels
+  // Labels at the sampled pixels, one cell per sampled pixel (a pixel off the sampling grid,
+  // which no segmenter gives, would have no cell and is left out).
+  const int stride = std::max(1, params.sampleStride);
+  cv::Mat grid((frame.height() + stride - 1) / stride, (frame.width() + stride - 1) / stride, CV_32S, cv::Scalar(0));
   for (size_t k = 0; k < order.size(); ++k) {
     ObjectInfo info = naming.infoFor(static_cast<int>(k) + 1);
     info.label = static_cast<int>(k) + 1;
     out.objects.push_back(info);
-    for (const auto& px : clusters[order[k].second]) grid.at<int>(px) = info.label;
+    for (const auto& px : clusters[order[k].second])
+      if (px.x % stride == 0 && px.y % stride == 0 && px.x >= 0 && px.y >= 0 && px.x < frame.width() &&
+          px.y < frame.height())
+        grid.at<int>(px.y / stride, px.x / stride) = info.label;
   }
-  out.labels = growLabels(frame, grid, std::max(1, params.sampleStride), table, params);
+  out.labels = growLabels(frame, grid, stride, table, params);
   return out;
 }
 
