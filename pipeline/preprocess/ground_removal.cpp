@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -38,6 +39,33 @@ struct CellStats {
   Eigen::Matrix3d sumOuter = Eigen::Matrix3d::Zero();
   bool ground = false;
   Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+};
+
+// How many of the model's points lie within `threshold` of a plane: PCL 1.13's
+// countWithinDistance (its Standard variant, which Debian's library runs), the arithmetic of
+// planeInliers, in a loop the compiler keeps free of PCL's per-call indirections.
+size_t countPlaneInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& indices,
+                         const Eigen::VectorXf& plane, double threshold) {
+  const float a = plane[0], b = plane[1], c = plane[2], d = plane[3];
+  const pcl::PointXYZ* __restrict p = cloud.points.data();
+  const int* __restrict index = indices.data();
+  size_t n = 0;
+  for (size_t i = 0; i < indices.size(); ++i) {
+    const pcl::PointXYZ& q = p[index[i]];
+    const float s = (q.x * a + q.z * c) + (q.y * b + d);
+    n += static_cast<double>(std::abs(s)) < threshold ? 1 : 0;
+  }
+  return n;
+}
+
+// PCL's plane model, scoring RANSAC's hypotheses with countPlaneInliers.
+class PlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
+ public:
+  using pcl::SampleConsensusModelPlane<pcl::PointXYZ>::SampleConsensusModelPlane;
+  std::size_t countWithinDistance(const Eigen::VectorXf& plane, const double threshold) const override {
+    if (!isModelValid(plane)) return 0;
+    return countPlaneInliers(*input_, *indices_, plane, threshold);
+  }
 };
 
 }  // namespace
@@ -74,18 +102,22 @@ Result<Eigen::Vector4d> fitSupportPlane(const pcl::PointCloud<pcl::PointXYZ>::Co
     for (size_t i = 0; i < cloud->size(); i += static_cast<size_t>(ransacEvery)) every->push_back((*cloud)[i]);
     hypotheses = every;
   }
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(thresholdM);
-  seg.setMaxIterations(300);
-  seg.setInputCloud(hypotheses);
-  pcl::PointIndices found;
+  // What pcl::SACSegmentation (plane, RANSAC, 300 iterations, coefficients optimised) does,
+  // step by step, with the plane model's scoring of each hypothesis in a plain loop.
+  pcl::Indices all(hypotheses->size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  auto scored = pcl::make_shared<PlaneModel>(hypotheses, all, false);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(scored, thresholdM);
+  ransac.setMaxIterations(300);
+  if (!ransac.computeModel(0)) return makeError("no supporting plane found");
+  ransac.getInliers(inliers);
+  Eigen::VectorXf best(4), optimised(4);
+  ransac.getModelCoefficients(best);
+  if (best.size() != 4) return makeError("no supporting plane found");
+  scored->optimizeModelCoefficients(inliers, best, optimised);
+  planeInliers(*hypotheses, optimised, thresholdM, inliers);
   pcl::ModelCoefficients c;
-  seg.segment(found, c);
-  if (c.values.size() != 4) return makeError("no supporting plane found");
-  inliers = found.indices;
+  c.values.assign(optimised.data(), optimised.data() + 4);
   if (ransacEvery > 1) {
     // The winner refit by least squares to its inliers among all the points, as SACSegmentation
     // refits it to the sampled ones, and the inliers taken again from the refit plane.

@@ -6,7 +6,10 @@
 #include "support/synthetic_frames.h"
 
 #include <QtTest>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include <random>
 
@@ -123,6 +126,50 @@ class PreprocessTest : public QObject {
     }
     QVERIFY(selected > cloud->size());  // the planes do cut the scene
     QCOMPARE(tableInliers.size() > cloud->size() / 3, true);
+  }
+
+  void the_support_plane_is_pcls_sacsegmentation_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::addColumn<int>("stride");
+    QTest::newRow("mug, every point") << "pcd/table_scene_mug_stereo_textured.pcd" << 1;
+    QTest::newRow("mug, every 3rd point") << "pcd/table_scene_mug_stereo_textured.pcd" << 3;
+    QTest::newRow("milk, every point") << "pcd/milk_cartoon_all_small_clorox.pcd" << 1;
+    QTest::newRow("milk, every 3rd point") << "pcd/milk_cartoon_all_small_clorox.pcd" << 3;
+  }
+  void the_support_plane_is_pcls_sacsegmentation() {
+    // fitSupportPlane runs RANSAC with its own scoring loop: the same plane and inliers as
+    // pcl::SACSegmentation (plane, RANSAC, 300 iterations, optimised), bit for bit.
+    QFETCH(QString, scene);
+    QFETCH(int, stride);
+    auto frame = sensors::loadOrganizedPcd(test::sharedData(scene.toStdString()));
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    int k = 0;
+    for (int v = 0; v < frame->height(); ++v)
+      for (int u = 0; u < frame->width(); ++u)
+        if (frame->hasPoint(u, v) && k++ % stride == 0) {
+          const cv::Vec3f& p = frame->xyz.at<cv::Vec3f>(v, u);
+          cloud->push_back(pcl::PointXYZ(p[0], p[1], p[2]));
+        }
+    pcl::Indices ours;
+    auto plane = preprocess::fitSupportPlane(cloud, 0.015, ours);
+    QVERIFY(plane.ok());
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setOptimizeCoefficients(true);
+    seg.setModelType(pcl::SACMODEL_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setDistanceThreshold(0.015);
+    seg.setMaxIterations(300);
+    seg.setInputCloud(cloud);
+    pcl::PointIndices theirs;
+    pcl::ModelCoefficients c;
+    seg.segment(theirs, c);
+    QCOMPARE(c.values.size(), size_t{4});
+    QVERIFY(ours == theirs.indices);
+    Eigen::Vector4d expected(c.values[0], c.values[1], c.values[2], c.values[3]);
+    expected /= expected.head<3>().norm();
+    if (expected[3] < 0) expected = -expected;
+    QCOMPARE((*plane - expected).cwiseAbs().maxCoeff(), 0.0);
   }
 
   void equalisation_stretches_a_dull_image() {
