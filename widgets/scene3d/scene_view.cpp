@@ -50,7 +50,7 @@ void SceneView::rebuild(bool reset) {
   resetPending_ = resetPending_ || reset;
   if (geometryDue_.isActive()) return;  // the scene before it was not drawn yet: this one will be
   const qint64 since = sinceBuilt_.isValid() ? sinceBuilt_.elapsed() : lastBuildCostMs_;
-  geometryDue_.start(int(std::clamp<qint64>(lastBuildCostMs_ - since, 0, 1000)));
+  geometryDue_.start(int(std::clamp<qint64>(2 * lastBuildCostMs_ - since, 0, 1000)));
 }
 
 void SceneView::buildPendingGeometry() {

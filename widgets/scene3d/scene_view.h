@@ -4,8 +4,10 @@
 // does), R resets. Without an X display it says so instead. A new scene is kept and built into the
 // VTK scene only when a picture (or a pick) needs it, so a live stream's frames arriving faster
 // than the view draws cost one cloud build per picture, not one per frame, and none while the
-// dock is hidden; and a new scene is drawn no sooner than the last one's build and picture took
-// after it, so a stream leaves the GUI thread at least half its time for everything else.
+// dock is hidden; and a new scene is drawn no sooner than twice what the last one's build and
+// picture took after it, so a stream leaves the GUI thread at least two thirds of its time for
+// taking frames and showing their markers (bench live --window: 30 Hz, median 36 ms to the
+// markers, the view following at 16 fps; with once what it took, 29 Hz, 59 ms, 24 fps).
 #pragma once
 
 #include "scene3d/offscreen_scene.h"
