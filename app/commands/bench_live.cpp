@@ -4,8 +4,9 @@
 // info of an organized PCD's frame at --rate Hz, each with its own stamp; the workbench
 // (widgets/session/workbench.h, the same object the window drives) subscribes through its live input, perceives the newest frame whenever perception is
 // free and drops the rest (document/live_input.h). Printed: the rate published and perceived,
-// frames dropped, and publish-to-markers latency (the publish call to the workbench holding the
-// perceived scene with its markers), median and 95th percentile. Wall time: several threads work.
+// frames dropped (and how many before the 10th perceived frame, while perception warms up), and
+// publish-to-markers latency (the publish call to the workbench holding the perceived scene with
+// its markers), median and 95th percentile. Wall time: several threads work.
 // With --window the workbench is the main window's, shown (an X display is needed), so the image
 // and 3D docks draw every scene as `groundwork gui` does; the 3D view's pictures are counted.
 #include "commands/bench.h"
@@ -264,6 +265,8 @@ int benchLive(int argc, char** argv) {
   const int rendersBefore = view ? view->renders() : 0;
   std::vector<double> latencyMs, perceivedAtS;
   int withMarkers = 0;
+  constexpr std::size_t kWarmUpFrames = 10;
+  std::uint64_t droppedInWarmUp = 0;
   const auto start = Clock::now();
   QObject::connect(&workbench.scene(), &ui::SceneFacet::sceneChanged, app, [&](bool newFrame) {
     if (!newFrame || !workbench.scene().current()) return;
@@ -273,6 +276,9 @@ int benchLive(int argc, char** argv) {
     latencyMs.push_back(double(nowNs() - sentNs[std::size_t(k)].load()) / 1e6);
     perceivedAtS.push_back(std::chrono::duration<double>(Clock::now() - start).count());
     for (const auto& m : scene.markers()) withMarkers += m.hasMarker() ? 1 : 0;
+    // Drops while the first frames warm perception up (first allocations, caches) are told apart.
+    if (latencyMs.size() == kWarmUpFrames && workbench.input().liveSource())
+      droppedInWarmUp = workbench.input().liveSource()->framesDropped();
   });
   // What the sensor status said on the way (a lost link, a refused message), on stderr.
   int statusLines = 0;
@@ -328,6 +334,7 @@ int benchLive(int argc, char** argv) {
                          {"publish_ms", publisher.publishMs()},
                          {"received", live ? live->framesReceived() : 0},
                          {"dropped", live ? live->framesDropped() : 0},
+                         {"dropped_in_first_10_perceived", droppedInWarmUp},
                          {"unpaired", live ? live->imagesUnpaired() : 0},
                          {"perceived", perceived},
                          {"perceived_hz", spanS > 0 ? double(perceived - 1) / spanS : 0.0},
