@@ -41,20 +41,24 @@ struct CellStats {
   Eigen::Vector4d plane = Eigen::Vector4d::Zero();
 };
 
+// Whether `q` lies within `threshold` of the plane (a, b, c, d), as PCL 1.13's plane model
+// decides it in selectWithinDistance and countWithinDistance: a packed product of (x, y, z, 1)
+// and the plane, summed as (xa + zc) + (yb + d) in single precision, compared in double.
+inline bool nearPlane(const pcl::PointXYZ& q, float a, float b, float c, float d, double threshold) {
+  const float s = (q.x * a + q.z * c) + (q.y * b + d);
+  return static_cast<double>(std::abs(s)) < threshold;
+}
+
 // How many of the model's points lie within `threshold` of a plane: PCL 1.13's
-// countWithinDistance (its Standard variant, which Debian's library runs), the arithmetic of
-// planeInliers, in a loop the compiler keeps free of PCL's per-call indirections.
+// countWithinDistance (its Standard variant, which Debian's library runs), in a loop the
+// compiler keeps free of PCL's per-call indirections.
 size_t countPlaneInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& indices,
                          const Eigen::VectorXf& plane, double threshold) {
   const float a = plane[0], b = plane[1], c = plane[2], d = plane[3];
   const pcl::PointXYZ* __restrict p = cloud.points.data();
   const int* __restrict index = indices.data();
   size_t n = 0;
-  for (size_t i = 0; i < indices.size(); ++i) {
-    const pcl::PointXYZ& q = p[index[i]];
-    const float s = (q.x * a + q.z * c) + (q.y * b + d);
-    n += static_cast<double>(std::abs(s)) < threshold ? 1 : 0;
-  }
+  for (size_t i = 0; i < indices.size(); ++i) n += nearPlane(p[index[i]], a, b, c, d, threshold) ? 1 : 0;
   return n;
 }
 
@@ -72,10 +76,8 @@ class PlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
 
 void planeInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::VectorXf& plane, double thresholdM,
                   pcl::Indices& inliers) {
-  // PCL 1.13's SampleConsensusModelPlane::selectWithinDistance computes the distance with a
-  // packed product of (x, y, z, 1) and the plane and the sum (xa + zc) + (yb + d), in single
-  // precision, compared in double: the same operations in the same order, so the same inliers,
-  // without its per-point bookkeeping (a vector of distances) and in a loop over the points alone.
+  // PCL 1.13's SampleConsensusModelPlane::selectWithinDistance's test (nearPlane): the same
+  // inliers, without its per-point bookkeeping (a vector of distances), in a loop over the points.
   inliers.clear();
   if (plane.size() != 4) return;
   const float a = plane[0], b = plane[1], c = plane[2], d = plane[3];
@@ -85,9 +87,8 @@ void planeInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Vect
   int* __restrict out = inliers.data();
   size_t kept = 0;
   for (size_t i = 0; i < n; ++i) {
-    const float s = (p[i].x * a + p[i].z * c) + (p[i].y * b + d);
     out[kept] = static_cast<int>(i);
-    kept += static_cast<double>(std::abs(s)) < thresholdM ? 1 : 0;
+    kept += nearPlane(p[i], a, b, c, d, thresholdM) ? 1 : 0;
   }
   inliers.resize(kept);
 }
