@@ -8,6 +8,7 @@
 // log/exp in single precision) that the compiler vectorises; the hot loops are also built for
 // AVX-512 and AVX2 and picked at run time.
 #include "confidence/terms.h"
+#include "core/row_loop.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -17,8 +18,6 @@
 #include <cstdint>
 #include <limits>
 
-// The row loops, compiled for AVX-512 (x86-64-v4), AVX2 and the baseline, chosen at load time.
-#define GW_ROW_LOOP __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 
 namespace gw::confidence {
 namespace {

@@ -3,6 +3,8 @@
 // grid filters and the statistical one (LiDAR).
 #include "preprocess/preprocess.h"
 
+#include "core/row_loop.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,10 +12,8 @@
 #include <memory>
 #include <vector>
 
-// The row loops, compiled for AVX-512 (x86-64-v4), AVX2 and the baseline, chosen at load time.
-// The file is compiled with -ffp-contract=off: no clone fuses a multiply and an add, so every
-// clone computes the same values, bit for bit, as the baseline.
-#define GW_ROW_LOOP __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+// The row loops (GW_ROW_LOOP) are cloned per instruction set; this file is compiled with
+// -ffp-contract=off, so every clone computes the baseline's values bit for bit.
 
 namespace gw::preprocess {
 namespace {
