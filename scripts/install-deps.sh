@@ -16,6 +16,9 @@ PACKAGES=(
   librcpputils-dev libament-index-cpp-dev libzstd-dev liblz4-dev zlib1g-dev
   python3-rosbag python3-sensor-msgs python3-tf2-msgs python3-numpy python3-opencv
   libnanoflann-dev  # the k-d tree of the LiDAR confidence (header only)
+  # geometry: FCL (the collision library under MoveIt) for the verifier's swept hand and held
+  # object against the cloud; Bullet for the evaluation's physics simulation of the true cell
+  libfcl-dev libbullet-dev
   libopen3d-dev  # bench only: groundwork bench perceive --peers runs Open3D beside Groundwork
   # the API key store: QtKeychain, and for its test a real Secret Service on a private D-Bus bus
   qtkeychain-qt6-dev gnome-keyring libsecret-tools dbus-daemon dbus-bin

@@ -1,5 +1,7 @@
 #include "robot/arm_model.h"
 
+#include "plan/gripper.h"
+
 #include "plan/format.h"
 
 #include <kdl/chain.hpp>
@@ -287,11 +289,8 @@ Result<Eigen::VectorXd> ArmModel::inverse(const Eigen::Isometry3d& target,
 }
 
 Eigen::Isometry3d toolPose(const Eigen::Vector3d& p, const Eigen::Matrix3d& toolRotation) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   // Top-down: the tool turned half a turn about base x, so its z points down and its x forward.
-  t.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal() * toolRotation;
-  t.translation() = p;
-  return t;
+  return plan::gripper::toolPose(p, toolRotation);
 }
 
 ReachabilityCheck reachabilityCheck(std::shared_ptr<const ArmModel> model) {
