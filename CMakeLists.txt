@@ -75,6 +75,7 @@ find_package(CURL REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(orocos_kdl REQUIRED)
+find_package(fcl 0.7 REQUIRED)  # the verifier's collision checks (pipeline/plan/collision.cpp)
 
 enable_testing()
 

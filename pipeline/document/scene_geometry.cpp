@@ -1,5 +1,8 @@
 #include "document/scene_geometry.h"
 
+#include "plan/format.h"
+#include "plan/gripper.h"
+
 #include "document/colour_scale.h"
 
 #include <algorithm>
@@ -72,11 +75,28 @@ std::vector<Waypoint> planPath(const PlanDraft& draft) {
     w.position = *at;
     w.row = i;
     w.gripperClosed = closed;
+    bool collision = false;
     for (const auto& f : draft.findingsFor(i))
       if (f.kind == "obstacle_clearance" || f.kind == "path_collision") {
         w.flagged = true;
         w.finding = f.message;
+        collision |= f.kind == "path_collision";
       }
+    if (i < reports.size() && reports[i].clearance) {
+      const auto& c = *reports[i].clearance;
+      w.clearanceM = c.distance;
+      w.clearance = plan::formatNumber(c.distance) + " m: " + reports[i].clearancePart + " to " +
+                    reports[i].clearanceBody;
+    }
+    // The swept volume of a colliding motion: from where the step before left the effector.
+    if (collision && i > 0 && i - 1 < reports.size() && reports[i - 1].effector) {
+      const Eigen::Vector3d from = *reports[i - 1].effector;
+      const Eigen::Matrix3d tool = reports[i - 1].toolRotation;
+      w.opening = reports[i - 1].opening;
+      const int samples = std::max(1, static_cast<int>(std::ceil((*at - from).norm() / 0.02)));
+      for (int k = 0; k <= samples && k <= 200; ++k)
+        w.swept.push_back(plan::gripper::toolPose(from + (*at - from) * (static_cast<double>(k) / samples), tool));
+    }
     path.push_back(std::move(w));
   }
   return path;

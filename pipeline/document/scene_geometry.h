@@ -42,6 +42,14 @@ struct Waypoint {
   bool gripperClosed = false;
   bool flagged = false;      // the verifier found the path into it too close to an obstacle
   std::string finding;       // that finding's message
+  // The nearest obstacle the motion into it passes (the verifier's swept hand and held object),
+  // when one lies within the clearance: "0.034 m: gripper's palm to stand".
+  std::optional<double> clearanceM;
+  std::string clearance;
+  // A collision on the motion into it: the tool poses along that motion, 2 cm apart, so that the
+  // view can draw the hand's swept volume (plan/gripper.h's boxes at `opening`).
+  std::vector<Eigen::Isometry3d> swept;
+  double opening = 0.08;
 };
 
 struct SceneGeometry {

@@ -69,7 +69,9 @@ void runConfidenceAndMarkers(PerceptionResult& result, const std::vector<const F
 // scene.json: weights, objects with markers, candidates and entropy terms, frames, timings.
 nlohmann::json sceneJson(const PerceptionResult& result, const std::string& cloudFileName);
 
-// Writes annotated.png, confidence.png, scene.json and cloud_base.pcd into `dir`.
+// Writes annotated.png, confidence.png, scene.json, cloud_base.pcd and objects_base.pcd (each
+// object's mask points, voxel-sampled, labelled with its label; scene.json names it as
+// object_points) into `dir`.
 Status writePerceptionOutputs(const PerceptionResult& result, const std::string& dir);
 
 }  // namespace gw::perception

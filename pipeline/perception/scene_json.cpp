@@ -7,12 +7,16 @@
 #include <pcl/io/pcd_io.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <unordered_set>
 
 namespace gw::perception {
 namespace {
 
 using nlohmann::json;
+
+constexpr double kObjectPointLeafM = 0.01;  // voxel of objects_base.pcd, as the exported cloud's
 
 json pixelJson(cv::Point p) { return json::array({p.x, p.y}); }
 
@@ -73,6 +77,44 @@ json objectJson(const PerceptionResult& r, const markers::ObjectMarker& m) {
   return o;
 }
 
+// Every object's mask points in the base frame, voxel-sampled per object (the first point met
+// in each voxel of `leaf`), labelled with the object's label: the surface the verifier's
+// collision checks and grasp, place and hang conditions judge (plan/collision.h).
+pcl::PointCloud<pcl::PointXYZL> objectPoints(const PerceptionResult& r, double leaf) {
+  pcl::PointCloud<pcl::PointXYZL> out;
+  const cv::Mat& labels = r.segmentation.labels;
+  if (labels.empty() || labels.type() != CV_32S || labels.rows != r.frame.height() ||
+      labels.cols != r.frame.width())
+    return out;
+  std::unordered_set<std::uint64_t> seen;
+  for (int v = 0; v < labels.rows; ++v) {
+    const int* row = labels.ptr<int>(v);
+    for (int u = 0; u < labels.cols; ++u) {
+      const int label = row[u];
+      if (label <= 0 || label > 0xFFFF || !r.frame.hasPoint(u, v)) continue;
+      const Eigen::Vector3d p = r.frame.pointBase(u, v);
+      if (!p.allFinite()) continue;
+      const Eigen::Vector3d k = (p / leaf).array().floor();
+      if ((k.array().abs() > 1e6).any()) continue;
+      // 16 bits of label and 16 bits per voxel coordinate (+-327 m at 1 cm) make the key.
+      const auto coord = [](double c) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(c) & 0xFFFF); };
+      const std::uint64_t key = (static_cast<std::uint64_t>(label) << 48) | (coord(k.x()) << 32) |
+                                (coord(k.y()) << 16) | coord(k.z());
+      if (!seen.insert(key).second) continue;
+      pcl::PointXYZL q;
+      q.x = static_cast<float>(p.x());
+      q.y = static_cast<float>(p.y());
+      q.z = static_cast<float>(p.z());
+      q.label = static_cast<std::uint32_t>(label);
+      out.push_back(q);
+    }
+  }
+  out.width = static_cast<std::uint32_t>(out.size());
+  out.height = 1;
+  out.is_dense = true;
+  return out;
+}
+
 }  // namespace
 
 json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
@@ -130,7 +172,14 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
     if (pcl::io::savePCDFileBinary(path("cloud_base.pcd"), *r.cloudBase) != 0)
       return makeError(path("cloud_base.pcd") + ": cannot write point cloud");
   }
-  return writeFile(path("scene.json"), sceneJson(r, cloudName).dump(2) + "\n");
+  json scene = sceneJson(r, cloudName);
+  const pcl::PointCloud<pcl::PointXYZL> objects = objectPoints(r, kObjectPointLeafM);
+  if (!objects.empty()) {
+    if (pcl::io::savePCDFileBinary(path("objects_base.pcd"), objects) != 0)
+      return makeError(path("objects_base.pcd") + ": cannot write point cloud");
+    scene["object_points"] = "objects_base.pcd";
+  }
+  return writeFile(path("scene.json"), scene.dump(2) + "\n");
 }
 
 }  // namespace gw::perception

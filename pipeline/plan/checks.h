@@ -2,6 +2,7 @@
 // (logic, via the simulation) or the scene geometry (constraints). Internal to the plan stage.
 #pragma once
 
+#include "plan/collision.h"
 #include "plan/verifier.h"
 
 #include <string>
@@ -20,6 +21,11 @@ struct StepContext {
   // (nothing to grasp, a collision) leaves the world as it was.
   bool applies = true;
   bool halts = false;  // a collision: later steps never run
+  // The scene's collision geometry (null when it has no points) and the contacts this step may
+  // make; the nearest obstacle its motion passes, once swept.
+  const CollisionWorld* collision = nullptr;
+  AllowedContacts allowed;
+  std::optional<Proximity> clearance;
 
   StepContext(const PlanStep& s, std::vector<Finding>& f) : step(s), findings(f) {}
   // Adds a finding for this step; `blocks` marks a failed precondition (see `applies`).
@@ -42,6 +48,11 @@ void checkForce(StepContext& ctx, const Action& action, const Scene& scene, int 
                 const VerifierSettings& settings);
 void checkConstraints(StepContext& ctx, const Eigen::Vector3d& target, const Scene& scene,
                       const WorldState& world, const VerifierSettings& settings);
+// Sweeps the hand and what it holds from the world's pose to `target` with the tool turning
+// from the world's orientation to `tool`, against the collision geometry (FCL), sampled at most
+// settings.sweepStep apart; a contact the step is not allowed is a collision that halts.
+void sweepMotion(StepContext& ctx, const Eigen::Vector3d& target, const Eigen::Matrix3d& tool,
+                 const Scene& scene, const WorldState& world, const VerifierSettings& settings);
 void simulateGrasp(StepContext& ctx, const Action& action, const Scene& scene, WorldState& world,
                    const VerifierSettings& settings);
 void simulateRelease(StepContext& ctx, const Action& action, const Scene& scene,

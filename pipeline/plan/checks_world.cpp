@@ -2,6 +2,8 @@
 #include "plan/checks.h"
 
 #include "plan/format.h"
+#include "plan/gripper.h"
+#include "plan/physical.h"
 
 #include <cmath>
 #include <limits>
@@ -29,8 +31,46 @@ int nearestObject(const WorldState& world, const Eigen::Vector3d& p, double* dis
 }
 
 // Which object this grasp closes on, reporting why none when it cannot; -1 then.
+// The grasp as a physical condition: the named (or any) object's points between the pads.
+int physicalGraspTarget(StepContext& ctx, const Action& a, const Scene& scene,
+                        const WorldState& world, int named, double* opening) {
+  const Eigen::Isometry3d tool = gripper::toolPose(*world.effector, world.toolRotation);
+  const GraspContact g = graspContact(scene, world, *ctx.collision, tool, named);
+  if (named >= 0 && g.namedPoints > 0) {
+    *opening = g.opening;
+    return named;
+  }
+  if (named < 0 && g.object >= 0) {
+    *opening = g.opening;
+    return g.object;
+  }
+  const int shown = named >= 0 ? named : -1;
+  const std::string what =
+      shown >= 0 ? "no point of " + scene.objects[static_cast<std::size_t>(shown)].name +
+                       " lies between the fingers (its nearest point is " +
+                       formatNumber(g.namedDistance) + " m from the fingers' centre)"
+                 : "no object lies between the fingers";
+  const std::string where = shown >= 0 ? " at " + scene.objects[static_cast<std::size_t>(shown)].name + "'s marker" : "";
+  Finding& f = ctx.report(
+      FindingType::Logic, "grasp_far_from_object", 3,
+      (a.object.empty() ? std::string("grasp") : "grasp('" + a.object + "')") + " with the gripper at " +
+          formatPoint(*world.effector) + ": " + what + " (they open " +
+          formatNumber(gripper::kMaxOpening) + " m, pads " + formatNumber(gripper::kPadWidth) + " m wide)",
+      shown >= 0 ? "move_to " + formatPoint(world.objects[static_cast<std::size_t>(shown)].position) +
+                       " (" + scene.objects[static_cast<std::size_t>(shown)].name + "'s marker)" +
+                       " before the grasp, so the object is between the fingers"
+                 : "move_to an object's marker before the grasp" + where,
+      true);
+  f.correction["dimension"] = "order";
+  if (shown >= 0) {
+    const Eigen::Vector3d& p = world.objects[static_cast<std::size_t>(shown)].position;
+    f.correction.update({{"insert_before", "move_to"}, {"value", {p.x(), p.y(), p.z()}}});
+  }
+  return -1;
+}
+
 int graspTarget(StepContext& ctx, const Action& a, const Scene& scene, const WorldState& world,
-                const VerifierSettings& s, int* named) {
+                const VerifierSettings& s, int* named, double* opening) {
   const Eigen::Vector3d& ee = *world.effector;
   *named = -1;
   if (!a.object.empty()) {
@@ -43,6 +83,8 @@ int graspTarget(StepContext& ctx, const Action& a, const Scene& scene, const Wor
       return -1;
     }
     *named = i;
+    if (ctx.collision && ctx.collision->hasObject(i) && !world.gripperClosed)
+      return physicalGraspTarget(ctx, a, scene, world, i, opening);
     const double d = distanceToObject(world.objects[static_cast<std::size_t>(i)], ee);
     if (d <= s.graspReach) return i;
     const ObjectState& o = world.objects[static_cast<std::size_t>(i)];
@@ -55,6 +97,11 @@ int graspTarget(StepContext& ctx, const Action& a, const Scene& scene, const Wor
     f.correction.update({{"dimension", "order"}, {"insert_before", "move_to"},
                          {"value", {o.position.x(), o.position.y(), o.position.z()}}});
     return -1;
+  }
+  if (ctx.collision && !world.gripperClosed) {
+    bool anyPoints = false;
+    for (std::size_t k = 0; k < scene.objects.size(); ++k) anyPoints |= ctx.collision->hasObject(static_cast<int>(k));
+    if (anyPoints) return physicalGraspTarget(ctx, a, scene, world, -1, opening);
   }
   double d = 0;
   const int i = nearestObject(world, ee, &d);
@@ -139,9 +186,19 @@ void simulateGrasp(StepContext& ctx, const Action& a, const Scene& scene, WorldS
     f.correction["dimension"] = "order";
   }
   int named = -1;
-  const int target = graspTarget(ctx, a, scene, world, s, &named);
+  double opening = 0;
+  const int target = graspTarget(ctx, a, scene, world, s, &named, &opening);
   checkForce(ctx, a, scene, target >= 0 ? target : named, s);
-  if (ctx.applies) world.grasp(target);
+  if (!ctx.applies) return;
+  // What it rested on before it was lifted: the held object may touch it on the way up.
+  int support = kBodyNone;
+  if (target >= 0 && ctx.collision) {
+    const ObjectState& o = world.objects[static_cast<std::size_t>(target)];
+    support = o.rest ? o.rest->body : restOf(target, scene, world, *ctx.collision).body;
+  }
+  world.grasp(target);
+  world.opening = target >= 0 ? opening : 0.0;
+  world.heldSupport = support;
 }
 
 void simulateRelease(StepContext& ctx, const Action& a, const Scene& scene, WorldState& world) {
@@ -159,7 +216,31 @@ void simulateRelease(StepContext& ctx, const Action& a, const Scene& scene, Worl
                             "write release() or name the held object", false);
     f.correction["dimension"] = "object";
   }
-  if (ctx.applies) world.release();
+  if (!ctx.applies) return;
+  const int object = world.held;
+  if (object >= 0 && ctx.collision && ctx.collision->hasObject(object)) {
+    const Rest rest = restOf(object, scene, world, *ctx.collision);
+    const std::string& name = scene.objects[static_cast<std::size_t>(object)].name;
+    if (rest.known && !rest.supported) {
+      const std::string why =
+          rest.body == kBodyNone
+              ? "nothing lies under it"
+          : rest.drop > kRestReach
+              ? "its lowest point is " + formatNumber(rest.drop) + " m above " + bodyName(scene, rest.body) +
+                    " (it rests only within " + formatNumber(kRestReach) + " m)"
+              : std::string("its centre is not over what it touches on ") + bodyName(scene, rest.body) +
+                    (rest.hung ? " (it hangs past the end of the hook)" : "");
+      Finding& f = ctx.report(FindingType::Constraint, "release_unsupported", 4,
+                              "release() lets go of " + name + " where it would not stay: " + why +
+                                  "; it would fall",
+                              "lower it until it rests on a surface, its centre over the support, "
+                              "then release",
+                              false);
+      f.correction.update({{"dimension", "position.z"}, {"op", "support"}, {"object", name}});
+    }
+    world.objects[static_cast<std::size_t>(object)].rest = rest;
+  }
+  world.release();
 }
 
 }  // namespace gw::plan

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace gw::plan {
 
@@ -70,10 +71,22 @@ std::string obstacleName(const Scene& scene, const Eigen::Vector3d& p, double ma
                       : scene.objects[static_cast<std::size_t>(near.front())].name;
 }
 
+// The route over an obstacle at `top` (its highest point near the path) from a to b.
+std::pair<Eigen::Vector3d, std::string> routeOver(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                  double top, const VerifierSettings& s) {
+  const double via = std::ceil(std::max({a.z(), b.z(), top + s.obstacleClearance + 0.02}) * 100) / 100;
+  const Eigen::Vector3d up(a.x(), a.y(), std::min(via, s.safeZone.max.z()));
+  const Eigen::Vector3d over(b.x(), b.y(), up.z());
+  return {up, "go over it: move_to(" + formatPoint(up) + "), move_to(" + formatPoint(over) +
+                  "), then down to " + formatPoint(b)};
+}
+
 void checkPath(StepContext& ctx, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                const Scene& scene, const WorldState& world, const VerifierSettings& s) {
-  // Points that are not obstacles for this segment: the table, the held object and every moved
-  // object where the scene saw them, and the objects at the segment's start and end.
+  // The paper's clearance rule, a warning on the TCP's path (the hand's and the held object's
+  // collisions are swept with FCL in sweepMotion). Points that do not count here: the table, the
+  // held object and every moved object where the scene saw them, and the objects the segment
+  // starts or ends at (a grasp or a placement is meant to come close to them).
   std::vector<int> skip = objectsNear(scene, a, s.obstacleClearance);
   for (int i : objectsNear(scene, b, s.obstacleClearance)) skip.push_back(i);
   for (std::size_t i = 0; i < world.objects.size(); ++i)
@@ -91,23 +104,7 @@ void checkPath(StepContext& ctx, const Eigen::Vector3d& a, const Eigen::Vector3d
   const auto minPoints = static_cast<std::size_t>(std::max(1, s.minObstaclePoints));
   if (c.pointsWithin < minPoints) return;
   const std::string name = obstacleName(scene, c.closest, s.extentMargin);
-  const double via =
-      std::ceil(std::max({a.z(), b.z(), c.closest.z() + s.obstacleClearance + 0.02}) * 100) / 100;
-  const Eigen::Vector3d up(a.x(), a.y(), std::min(via, s.safeZone.max.z()));
-  const Eigen::Vector3d over(b.x(), b.y(), up.z());
-  const std::string route = "go over it: move_to(" + formatPoint(up) + "), move_to(" +
-                            formatPoint(over) + "), then down to " + formatPoint(b);
-  if (c.pointsColliding >= minPoints) {
-    Finding& f = ctx.report(FindingType::Constraint, "path_collision", 5,
-                            "the path " + formatPoint(a) + " -> " + formatPoint(b) +
-                                " runs through " + name + " (" +
-                                std::to_string(c.pointsColliding) + " points closer than " +
-                                formatNumber(s.collisionDistance) + " m)",
-                            route, true);
-    f.correction.update({{"dimension", "path"}, {"op", "via"}, {"value", {up.x(), up.y(), up.z()}}});
-    ctx.halts = true;
-    return;
-  }
+  const auto [up, route] = routeOver(a, b, c.closest.z(), s);
   Finding& f = ctx.report(FindingType::Constraint, "obstacle_clearance", 4,
                           "the path " + formatPoint(a) + " -> " + formatPoint(b) + " passes " +
                               formatNumber(c.minDistance) + " m from " + name + " at " +
@@ -123,8 +120,68 @@ void checkPath(StepContext& ctx, const Eigen::Vector3d& a, const Eigen::Vector3d
 void checkConstraints(StepContext& ctx, const Eigen::Vector3d& target, const Scene& scene,
                       const WorldState& world, const VerifierSettings& s) {
   if (scene.tablePlane) checkTable(ctx, target, scene, world);
+  // A step refused already (a parameter out of range) does not move: nothing to sweep.
+  if (world.effector && !ctx.halts && ctx.executable)
+    sweepMotion(ctx, target, world.toolRotation, scene, world, s);
   if (scene.cloud && world.effector && !ctx.halts)
     checkPath(ctx, *world.effector, target, scene, world, s);
+}
+
+void sweepMotion(StepContext& ctx, const Eigen::Vector3d& target, const Eigen::Matrix3d& tool,
+                 const Scene& scene, const WorldState& world, const VerifierSettings& s) {
+  if (!ctx.collision || !world.effector) return;
+  const Eigen::Vector3d a = *world.effector;
+  const Eigen::Quaterniond r0(world.toolRotation), r1(tool);
+  // Samples no farther apart than sweepStep at any point of the hand or the held object: the
+  // TCP's travel, and a turn's travel at the farthest point from the TCP.
+  double reach = 0.15;  // the palm's far corners
+  const bool holds = world.held >= 0 && ctx.collision->hasObject(world.held);
+  const Eigen::Isometry3d start = gripper::toolPose(a, world.toolRotation);
+  std::vector<Eigen::Isometry3d> motions = world.motions();
+  const Eigen::Isometry3d heldStart = holds ? motions[static_cast<std::size_t>(world.held)]
+                                            : Eigen::Isometry3d::Identity();
+  if (holds)
+    for (const auto& p : scene.objects[static_cast<std::size_t>(world.held)].points)
+      reach = std::max(reach, (heldStart * p - a).norm());
+  const double travel = std::max((target - a).norm(), r0.angularDistance(r1) * reach);
+  const double step = s.sweepStep > 0 ? s.sweepStep : 0.01;
+  const int samples = std::max(1, static_cast<int>(std::ceil(travel / step)));
+  HandState hand;
+  hand.opening = world.opening;
+  hand.held = holds ? world.held : -1;
+  Proximity nearest;
+  Eigen::Vector3d at = a;
+  for (int i = 1; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    const Eigen::Vector3d p = a + t * (target - a);
+    hand.tool = gripper::toolPose(p, r0.slerp(t, r1).toRotationMatrix());
+    if (holds) motions[static_cast<std::size_t>(world.held)] = hand.tool * start.inverse() * heldStart;
+    const Proximity q = ctx.collision->nearest(hand, motions, ctx.allowed, s.obstacleClearance);
+    if (q.found() && q.distance < nearest.distance) nearest = q, at = p;
+    if (q.contact()) break;
+  }
+  ctx.clearance = nearest;
+  if (!nearest.contact()) return;
+  const std::string part = nearest.part == HandPart::Held && world.held >= 0
+                               ? "held " + scene.objects[static_cast<std::size_t>(world.held)].name
+                               : std::string("gripper's ") + handPartName(nearest.part);
+  const std::string body = bodyName(scene, nearest.body);
+  const bool turning = (target - a).norm() < 1e-9;
+  const std::string motion = turning ? "turning the tool at " + formatPoint(a)
+                                     : "on the path " + formatPoint(a) + " -> " + formatPoint(target);
+  const auto [up, route] = routeOver(a, target, nearest.point.z(), s);
+  Finding& f = ctx.report(FindingType::Constraint, "path_collision", 5,
+                          "the " + part + " hits " + body + " at " + formatPoint(nearest.point) + " " +
+                              motion + " (the TCP at " + formatPoint(at) + ")",
+                          turning ? "turn the tool before going down, or farther from " + body
+                                  : route,
+                          true);
+  f.correction.update({{"dimension", "path"},
+                       {"op", "via"},
+                       {"value", {up.x(), up.y(), up.z()}},
+                       {"bodies", {part, body}},
+                       {"clearance", 0.0}});
+  ctx.halts = true;
 }
 
 }  // namespace gw::plan

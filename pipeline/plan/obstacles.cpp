@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace gw::plan {
 
@@ -26,6 +27,49 @@ ObstacleCloud::ObstacleCloud() : impl_(std::make_unique<Impl>()) {}
 ObstacleCloud::~ObstacleCloud() = default;
 
 std::size_t ObstacleCloud::size() const { return impl_->cloud->size(); }
+
+std::vector<Eigen::Vector3d> ObstacleCloud::points() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(impl_->cloud->size());
+  for (const auto& p : *impl_->cloud) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+Result<std::vector<LabelledPoint>> loadLabelledPoints(const std::string& pcdPath) {
+  constexpr std::uint64_t kMaxFileBytes = 512ull * 1024 * 1024;
+  auto header = sensors::readPcdHeader(pcdPath, kMaxFileBytes);
+  if (!header) return Error{header.error()};
+  const std::size_t count = static_cast<std::size_t>(header->width) * header->height;
+  if (count > ObstacleCloud::kMaxPoints)
+    return makeError(pcdPath + ": more than " + std::to_string(ObstacleCloud::kMaxPoints) + " points");
+  std::vector<LabelledPoint> out;
+  if (count == 0) return out;
+  auto blob = sensors::readPcdBlob(pcdPath, kMaxFileBytes);
+  if (!blob) return Error{blob.error()};
+  auto columns = sensors::extractCloud(*blob, false, pcdPath);
+  if (!columns) return Error{columns.error()};
+  // The label column, checked as extractCloud checks x, y and z: inside point_step, and the
+  // data as large as width x height points.
+  const pcl::PCLPointField* label = nullptr;
+  for (const auto& f : blob->fields)
+    if (f.name == "label") label = &f;
+  if (!label || label->count != 1 ||
+      (label->datatype != pcl::PCLPointField::UINT32 && label->datatype != pcl::PCLPointField::INT32))
+    return makeError(pcdPath + ": the PCD file has no 32-bit integer label field");
+  const std::size_t points = columns->xyz.size();
+  if (static_cast<std::uint64_t>(label->offset) + 4 > blob->point_step ||
+      static_cast<std::uint64_t>(blob->point_step) * points > blob->data.size())
+    return makeError(pcdPath + ": the label field lies outside the point data");
+  out.reserve(points);
+  for (std::size_t i = 0; i < points; ++i) {
+    const Eigen::Vector3f& p = columns->xyz[i];
+    if (!p.allFinite()) continue;
+    std::uint32_t l = 0;
+    std::memcpy(&l, blob->data.data() + i * blob->point_step + label->offset, 4);
+    out.push_back({l, p.cast<double>()});
+  }
+  return out;
+}
 
 Result<std::shared_ptr<ObstacleCloud>> ObstacleCloud::load(const std::string& pcdPath) {
   // The sensors stage's bounded reader: header checked before PCL allocates or reads anything.

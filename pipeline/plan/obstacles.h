@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -34,6 +35,7 @@ class ObstacleCloud {
   ObstacleCloud& operator=(const ObstacleCloud&) = delete;
 
   std::size_t size() const;
+  std::vector<Eigen::Vector3d> points() const;  // every point, in the order stored
   // Every point within `clearance` of the segment a-b that `excluded` does not reject is counted.
   SegmentClearance clearance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance,
                              double collision,
@@ -46,6 +48,15 @@ class ObstacleCloud {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Reads a PCD file of labelled points (x, y, z and an unsigned `label` field, as PCL's
+// PointXYZL writes them), in the robot base frame: what perceive writes as objects_base.pcd.
+// Points with NaN coordinates are dropped.
+struct LabelledPoint {
+  std::uint32_t label = 0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
+Result<std::vector<LabelledPoint>> loadLabelledPoints(const std::string& pcdPath);
 
 // Distance from p to the segment a-b, and the segment parameter of the nearest point.
 double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,

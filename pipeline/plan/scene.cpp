@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <map>
 
 namespace gw::plan {
 
@@ -150,6 +151,37 @@ Status readTable(const nlohmann::json& j, Scene& scene, const std::string& what)
   return {};
 }
 
+constexpr double kExtentPointMargin = 0.01;  // m: cloud points this far outside an extent count
+constexpr double kTablePointBand = 0.01;     // m: and points this close to the table do not
+
+// Each object's surface points: from the object_points file by label, else the cloud's points
+// inside its extent (grown by a centimetre) that are not on the table.
+Status loadObjectPoints(Scene& scene, const std::string& what) {
+  if (!scene.objectPointsPath.empty()) {
+    auto labelled = loadLabelledPoints(scene.objectPointsPath);
+    if (!labelled) return makeError(what + ": its object points: " + labelled.error());
+    std::map<std::uint32_t, std::size_t> byLabel;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+      if (scene.objects[i].label > 0) byLabel[static_cast<std::uint32_t>(scene.objects[i].label)] = i;
+    for (const auto& lp : *labelled) {
+      const auto it = byLabel.find(lp.label);
+      if (it != byLabel.end()) scene.objects[it->second].points.push_back(lp.p);
+    }
+    return {};
+  }
+  if (!scene.cloud) return {};
+  const std::vector<Eigen::Vector3d> cloud = scene.cloud->points();
+  for (auto& o : scene.objects) {
+    if (!o.extent) continue;
+    for (const auto& p : cloud) {
+      if (!o.extent->contains(p, kExtentPointMargin)) continue;
+      if (const auto h = scene.heightAboveTable(p); h && *h < kTablePointBand) continue;
+      o.points.push_back(p);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, bool loadCloud) {
@@ -192,6 +224,14 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, 
       if (!cloud) return makeError(what + ": its cloud: " + cloud.error());
       scene.cloud = *cloud;
     }
+  }
+  if (j.contains("object_points") && !j["object_points"].is_null()) {
+    if (!j["object_points"].is_string() || j["object_points"].get<std::string>().empty())
+      return makeError(what + ": object_points must be a file name");
+    scene.objectPointsPath = resolveRelativeTo(anchor, j["object_points"].get<std::string>());
+  }
+  if (loadCloud) {
+    if (auto st = loadObjectPoints(scene, what); !st) return Error{st.error()};
   }
   return scene;
 }

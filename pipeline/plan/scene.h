@@ -42,6 +42,11 @@ struct SceneObject {
   double confidence = 0;
   std::optional<Box> extent;
   std::vector<ScenePoint> candidates;
+  // Its surface points in the base frame, what the collision checks and the grasp, place and hang
+  // conditions judge: the scene's object_points file (perceive writes objects_base.pcd, the
+  // mask's points voxel-sampled per object) or, without one, the cloud's points inside the
+  // extent above the table. Empty when the scene has neither.
+  std::vector<Eigen::Vector3d> points;
 };
 
 // An object perceive named but could not place: no valid 3D point in its mask (marker_base is
@@ -60,6 +65,7 @@ struct Scene {
   std::optional<Eigen::Vector4d> tablePlane;  // a x + b y + c z + d = 0, unit normal up
   std::string cloudPath;                      // resolved; empty when the scene has none
   std::shared_ptr<const ObstacleCloud> cloud;
+  std::string objectPointsPath;  // resolved object_points file; empty when the scene has none
   nlohmann::json raw;
   std::vector<std::string> notes;  // objects skipped and why
 

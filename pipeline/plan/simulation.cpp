@@ -1,6 +1,7 @@
 #include "plan/simulation.h"
 
 #include "plan/format.h"
+#include "plan/gripper.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,15 +25,56 @@ void WorldState::moveEffector(const Eigen::Vector3d& p) {
     ObjectState& o = objects[static_cast<std::size_t>(held)];
     const Eigen::Vector3d next = p + heldOffset;
     if (o.extent) o.extent = o.extent->shifted(next - o.position);
+    if (effector) o.motion.pretranslate(p - *effector);
     o.position = next;
     o.moved = true;
   }
   effector = p;
 }
 
+void WorldState::rotateTool(const Eigen::Matrix3d& next) {
+  if (held >= 0 && effector) {
+    // The held object turns with the tool about the TCP: base-frame rotation R1 R0^-1 of the
+    // tool pose (plan/gripper.h's toolPose, whose fixed part cancels out).
+    ObjectState& o = objects[static_cast<std::size_t>(held)];
+    const Eigen::Matrix3d flip = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    const Eigen::Matrix3d turn = flip * next * toolRotation.transpose() * flip.transpose();
+    Eigen::Isometry3d about = Eigen::Isometry3d::Identity();
+    about.translate(*effector);
+    about.rotate(turn);
+    about.translate(-*effector);
+    o.motion = about * o.motion;
+    o.position = about * o.position;
+    heldOffset = o.position - *effector;
+    if (o.extent) {
+      // The extent stays axis-aligned: the box around its turned corners.
+      Box b{Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Constant(-1e9)};
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner((c & 1) ? o.extent->max.x() : o.extent->min.x(),
+                                     (c & 2) ? o.extent->max.y() : o.extent->min.y(),
+                                     (c & 4) ? o.extent->max.z() : o.extent->min.z());
+        const Eigen::Vector3d q = about * corner;
+        b.min = b.min.cwiseMin(q);
+        b.max = b.max.cwiseMax(q);
+      }
+      o.extent = b;
+    }
+    o.moved = true;
+  }
+  toolRotation = next;
+}
+
+std::vector<Eigen::Isometry3d> WorldState::motions() const {
+  std::vector<Eigen::Isometry3d> out;
+  out.reserve(objects.size());
+  for (const auto& o : objects) out.push_back(o.motion);
+  return out;
+}
+
 void WorldState::grasp(int object) {
   gripperClosed = true;
   held = object;
+  if (object >= 0) objects[static_cast<std::size_t>(object)].rest.reset();
   if (object >= 0 && effector)
     heldOffset = objects[static_cast<std::size_t>(object)].position - *effector;
 }
@@ -53,6 +95,8 @@ void WorldState::release() {
   if (held >= 0 && effector) objects[static_cast<std::size_t>(held)].graspPoint = *effector;
   gripperClosed = false;
   held = -1;
+  opening = gripper::kMaxOpening;
+  heldSupport = -3;
   heldOffset.setZero();
 }
 
@@ -126,10 +170,52 @@ ClauseCheck checkClause(const GoalClause& c, const Scene& scene, const WorldStat
   return r;
 }
 
+// The placement judged on the points (plan/physical.h): where the object came to rest at its
+// last release. Empty when it was never released or has no points, so that the clause is judged
+// on markers and extents as before.
+std::optional<ClauseCheck> checkRest(const GoalClause& c, const Scene& scene, const WorldState& w) {
+  const ObjectState& x = w.objects[static_cast<std::size_t>(c.object)];
+  if (!x.rest || !x.rest->known) return std::nullopt;
+  const Rest& rest = *x.rest;
+  const std::string& xName = scene.objects[static_cast<std::size_t>(c.object)].name;
+  const auto where = [&](int body) {
+    return body >= 0 ? scene.objects[static_cast<std::size_t>(body)].name
+                     : body == -1 ? std::string("the table") : std::string("scene points");
+  };
+  ClauseCheck r;
+  if (!rest.supported) {
+    r.why = xName + " would not stay where it is released (" +
+            (rest.body == -3 ? std::string("nothing under it")
+             : rest.drop > 0.015 ? formatNumber(rest.drop) + " m above " + where(rest.body)
+                                 : "its centre is not over " + where(rest.body)) +
+            "): it would fall";
+    r.hint = "lower " + xName + " until it rests on its support, its centre over it, then release";
+    return r;
+  }
+  if (c.kind == GoalKind::Hang || c.kind == GoalKind::On) {
+    const std::string& yName = scene.objects[static_cast<std::size_t>(c.support)].name;
+    if (rest.body != c.support) {
+      r.why = xName + " rests on " + where(rest.body) + ", not on " + yName;
+    } else if (c.kind == GoalKind::Hang && !rest.hung) {
+      r.why = xName + " rests on " + yName + " but does not hang from its hook (its top)";
+    } else {
+      r.ok = true;
+      return r;
+    }
+    const ObjectState& y = w.objects[static_cast<std::size_t>(c.support)];
+    r.hint = "release " + xName + " with the gripper where it " +
+             (c.kind == GoalKind::Hang ? "hangs from the top of " : "rests on top of ") + yName +
+             " (its marker " + formatPoint(y.position) + ")";
+    return r;
+  }
+  return std::nullopt;  // At, Near, In: judged on where it is, below; it rests, as required
+}
+
 ClauseCheck checkPlacement(const GoalClause& c, const Scene& scene, const WorldState& w,
                            double tol) {
   const ObjectState& x = w.objects[static_cast<std::size_t>(c.object)];
   const std::string& xName = scene.objects[static_cast<std::size_t>(c.object)].name;
+  if (auto physical = checkRest(c, scene, w)) return *physical;
   ClauseCheck r;
   if (c.kind == GoalKind::At) {
     // The marker, the grasp point or, for a spot on the table, the bottom centre of the extent.

@@ -3,6 +3,8 @@
 #include "core/json_geometry.h"
 #include "plan/checks.h"
 #include "plan/format.h"
+#include "plan/gripper.h"
+#include "plan/physical.h"
 
 #include <cmath>
 #include <functional>
@@ -41,7 +43,8 @@ void runAction(StepContext& ctx, const Action& a, const Scene& scene, WorldState
       if (!a.rotation) break;
       const Eigen::Matrix3d next = world.toolRotation * rotationMatrix(*a.rotation);
       if (world.effector) checkReach(ctx, *world.effector, next, s);
-      if (ctx.applies) world.toolRotation = next;
+      if (world.effector && !ctx.halts && ctx.executable) sweepMotion(ctx, *world.effector, next, scene, world, s);
+      if (ctx.applies) world.rotateTool(next);
       break;
     }
   }
@@ -91,17 +94,73 @@ void reportGoal(Verification& v) {
   v.findings.push_back(std::move(f));
 }
 
+const Action* parsedAction(const Plan& plan, std::size_t i) {
+  if (i >= plan.steps.size() || !plan.steps[i].parse.ok()) return nullptr;
+  return &*plan.steps[i].parse.action;
+}
+
+// The contacts step i may make (MoveIt's allowed collision matrix, one step at a time): the
+// move into a grasp lets the fingers touch what they close on; the move after a grasp lets the
+// held object touch what it rested on; the move into a release lets it touch what it will rest
+// on; the move after a release lets the fingers touch what they let go of.
+AllowedContacts allowedFor(const Plan& plan, std::size_t i, const Scene& scene,
+                           const WorldState& world, const CollisionWorld& cw, int released) {
+  AllowedContacts allowed;
+  const Action* a = parsedAction(plan, i);
+  if (!a || a->kind != ActionKind::MoveTo) return allowed;
+  const Action* before = i > 0 ? parsedAction(plan, i - 1) : nullptr;
+  const Action* after = parsedAction(plan, i + 1);
+  if (before && before->kind == ActionKind::Grasp && world.held >= 0)
+    allowed.held.push_back(world.heldSupport);
+  if (before && before->kind == ActionKind::Release) allowed.fingers = released;
+  if (!after || !world.effector) return allowed;
+  // Where the move ends (a target the verifier cannot resolve allows nothing).
+  std::optional<Eigen::Vector3d> target = a->position;
+  if (!target && !a->object.empty()) {
+    const int k = scene.find(a->object);
+    if (k >= 0) target = world.objects[static_cast<std::size_t>(k)].position;
+  }
+  if (!target) return allowed;
+  if (after->kind == ActionKind::Grasp && world.held < 0) {
+    int named = after->object.empty() ? -1 : scene.find(after->object);
+    if (named < 0) {
+      const GraspContact g = graspContact(scene, world, cw, gripper::toolPose(*target, world.toolRotation), -1);
+      named = g.object;
+    }
+    if (named >= 0) allowed.fingers = named;
+  }
+  if (after->kind == ActionKind::Release && world.held >= 0) {
+    WorldState there = world;
+    there.moveEffector(*target);
+    const Rest rest = restOf(world.held, scene, there, cw);
+    if (rest.body != kBodyNone) allowed.held.push_back(rest.body);
+  }
+  return allowed;
+}
+
 }  // namespace
 
 Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string& task,
                         const VerifierSettings& s) {
   Verification v;
   WorldState world = WorldState::initial(scene, s.home);
+  // The collision geometry, when the scene has points: everything the hand can reach (the safe
+  // zone and the hand's length around it).
+  std::shared_ptr<const CollisionWorld> collision;
+  bool anyPoints = scene.cloud != nullptr;
+  for (const auto& o : scene.objects) anyPoints |= !o.points.empty();
+  if (anyPoints)
+    collision = CollisionWorld::build(scene, s.safeZone.grown(0.3), s.voxel, s.tableBand);
+  if (collision && !world.effector) world.opening = gripper::kMaxOpening;
   std::size_t executable = 0;
   bool reportedHalt = false;
+  int released = kBodyNone;  // the object the last release let go of
   for (std::size_t i = 0; i < plan.steps.size(); ++i) {
     const PlanStep& step = plan.steps[i];
     StepContext ctx(step, v.findings);
+    ctx.collision = collision.get();
+    if (collision) ctx.allowed = allowedFor(plan, i, scene, world, *collision, released);
+    const int heldBefore = world.held;
     if (world.halted) {
       ctx.executable = false;
       if (!reportedHalt) reportAfterHalt(ctx, plan, i, world.haltedBy);
@@ -117,11 +176,21 @@ Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string&
         world.haltedBy = "step " + step.id;
       }
     }
+    if (heldBefore >= 0 && world.held < 0) released = heldBefore;
     StepReport report;
     report.id = step.id;
     report.parsed = step.parse.ok();
     report.executable = ctx.executable;
     report.effector = world.effector;
+    report.toolRotation = world.toolRotation;
+    report.opening = world.opening;
+    if (ctx.clearance && ctx.clearance->found()) {
+      report.clearance = ctx.clearance;
+      report.clearancePart = ctx.clearance->part == HandPart::Held && heldBefore >= 0
+                                 ? scene.objects[static_cast<std::size_t>(heldBefore)].name
+                                 : std::string("gripper's ") + handPartName(ctx.clearance->part);
+      report.clearanceBody = bodyName(scene, ctx.clearance->body);
+    }
     if (world.held >= 0) report.held = scene.objects[static_cast<std::size_t>(world.held)].name;
     executable += ctx.executable ? 1 : 0;
     v.steps.push_back(std::move(report));
@@ -156,7 +225,11 @@ nlohmann::json toJson(const Verification& v) {
                      {"parsed", s.parsed},
                      {"executable", s.executable},
                      {"effector", s.effector ? gw::toJson(*s.effector, 4) : nlohmann::json()},
-                     {"held", s.held.empty() ? nlohmann::json() : nlohmann::json(s.held)}});
+                     {"held", s.held.empty() ? nlohmann::json() : nlohmann::json(s.held)},
+                     {"clearance", s.clearance ? nlohmann::json{{"distance_m", std::round(s.clearance->distance * 1e4) / 1e4},
+                                                                {"part", s.clearancePart},
+                                                                {"body", s.clearanceBody}}
+                                               : nlohmann::json()}});
   return {{"executability", std::round(v.executability * 10000) / 10000},
           {"findings", toJson(v.findings)},
           {"task_success", v.taskSuccess},
@@ -194,6 +267,8 @@ const std::map<std::string, Reader>& readers() {
       {"goal_tolerance", number(&VerifierSettings::goalTolerance, 0, 10)},
       {"table_band", number(&VerifierSettings::tableBand, 0, 10)},
       {"extent_margin", number(&VerifierSettings::extentMargin, 0, 10)},
+      {"voxel", number(&VerifierSettings::voxel, 0.001, 0.1)},
+      {"sweep_step", number(&VerifierSettings::sweepStep, 0.001, 0.1)},
       {"min_obstacle_points",
        [](const nlohmann::json& j, VerifierSettings& s) -> Status {
          if (!j.is_number_integer() || j.get<int>() < 1 || j.get<int>() > 100000)
@@ -253,6 +328,8 @@ nlohmann::json toJson(const VerifierSettings& s) {
           {"goal_tolerance", s.goalTolerance},
           {"table_band", s.tableBand},
           {"extent_margin", s.extentMargin},
+          {"voxel", s.voxel},
+          {"sweep_step", s.sweepStep},
           {"home", s.home ? gw::toJson(*s.home, 4) : nlohmann::json()}};
 }
 

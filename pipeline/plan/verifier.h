@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/result.h"
+#include "plan/collision.h"
 #include "plan/finding.h"
 #include "plan/plan.h"
 #include "plan/scene.h"
@@ -33,6 +34,8 @@ struct VerifierSettings {
   double goalTolerance = 0.03;      // m, for goal predicates
   double tableBand = 0.015;  // m: cloud points this close to the table plane belong to the table
   double extentMargin = 0.01;  // m, added to object extents when excluding their points
+  double voxel = 0.01;      // m: each scene point is a cube this size for the collision checks
+  double sweepStep = 0.01;  // m: motions are checked at poses no farther apart than this
   std::optional<Eigen::Vector3d> home;  // effector position before the first step, when known
   // The arm's reachability, when an arm model is known (robot/ gives one): "" when the arm reaches
   // `target` with the tool at `toolRotation` (relative to the top-down grasp), else why not. Each
@@ -52,6 +55,12 @@ struct StepReport {
   bool executable = false;  // parsed and its preconditions held, so the robot would run it
   std::optional<Eigen::Vector3d> effector;  // after the step
   std::string held;                         // the held object's name after the step
+  // The nearest obstacle the step's motion passes (hand or held object to a body it may not
+  // touch), when the scene has collision geometry and one lies within the clearance.
+  std::optional<Proximity> clearance;
+  std::string clearancePart, clearanceBody;  // named for the reader: "gripper's palm", "stand"
+  Eigen::Matrix3d toolRotation = Eigen::Matrix3d::Identity();  // after the step (WorldState's)
+  double opening = 0.08;  // m between the finger pads after the step
 };
 
 struct Verification {

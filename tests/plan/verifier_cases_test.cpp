@@ -102,7 +102,8 @@ class VerifierCasesTest : public QObject {
         "release_without_grasp", "release_other_object", "grasp_while_holding",
         "grasp_far_from_object", "grasp_unknown_object", "grasp_position_unknown",
         "move_to_unknown_object", "empty_plan", "goal_not_reached", "after_irrecoverable",
-        "obstacle_clearance", "path_collision", "target_inside_table", "held_object_into_table"};
+        "obstacle_clearance", "path_collision", "target_inside_table", "held_object_into_table",
+        "release_unsupported"};
     for (const char* k : kinds) QVERIFY2(covered.count(k), (std::string("no case for ") + k).c_str());
   }
 

@@ -1,5 +1,7 @@
 #include "scene3d/offscreen_scene.h"
 
+#include "plan/gripper.h"
+
 #include <vtkActor.h>
 #include <vtkAssembly.h>
 #include <vtkCamera.h>
@@ -113,6 +115,42 @@ std::vector<vtkSmartPointer<vtkActor>> gripper(const Eigen::Vector3d& at, bool c
   parts.push_back(box(at + Eigen::Vector3d(0, 0, finger + t / 2), {gap + 2 * t, t, t}, r, g, b));
   parts.push_back(line(at + Eigen::Vector3d(0, 0, finger + t), at + Eigen::Vector3d(0, 0, finger + 0.03), r, g, b, 2));
   return parts;
+}
+
+// The hand's swept volume along a colliding motion: the palm and finger boxes of
+// plan/gripper.h at every pose, translucent red, one actor.
+vtkSmartPointer<vtkActor> sweptVolume(const document::Waypoint& w) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> quads;
+  static constexpr int kFaces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                                       {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  const auto fingers = plan::gripper::fingers(w.opening);
+  for (const auto& tool : w.swept)
+    for (const auto& part : {plan::gripper::palm(), fingers[0], fingers[1]}) {
+      const vtkIdType first = points->GetNumberOfPoints();
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner =
+            tool * (part.centre + Eigen::Vector3d((c & 1) ? part.half.x() : -part.half.x(),
+                                                  (c & 2) ? part.half.y() : -part.half.y(),
+                                                  (c & 4) ? part.half.z() : -part.half.z()));
+        points->InsertNextPoint(corner.x(), corner.y(), corner.z());
+      }
+      for (const auto& f : kFaces) {
+        const vtkIdType ids[4] = {first + f[0], first + f[1], first + f[2], first + f[3]};
+        quads->InsertNextCell(4, ids);
+      }
+    }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetPolys(quads);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(1.0, 0.15, 0.15);
+  actor->GetProperty()->SetOpacity(0.18);
+  actor->GetProperty()->LightingOff();
+  return actor;
 }
 
 // Unit shapes shared by every part of the arm: a part is one actor whose matrix places and sizes
@@ -262,6 +300,7 @@ void OffscreenScene::setGeometry(const document::SceneGeometry& g, document::Clo
       d.renderer->AddActor(w.flagged ? line(*previous, w.position, 1.0, 0.15, 0.15, 5)
                                      : line(*previous, w.position, 0.3, 0.85, 1.0, 3));
     for (auto& part : gripper(w.position, w.gripperClosed, w.flagged)) d.renderer->AddActor(part);
+    if (!w.swept.empty()) d.renderer->AddActor(sweptVolume(w));
     previous = w.position;
   }
   d.path = g.path;

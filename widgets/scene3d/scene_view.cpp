@@ -14,6 +14,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolButton>
+#include <QToolTip>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
@@ -26,6 +27,7 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent) {
   setMinimumSize(160, 120);
   setFocusPolicy(Qt::ClickFocus);
   setAttribute(Qt::WA_OpaquePaintEvent);
+  setMouseTracking(true);  // hovering a path segment shows its clearance
   if (renderingAvailable()) scene_ = std::make_unique<OffscreenScene>();
   geometryDue_.setSingleShot(true);
   connect(&geometryDue_, &QTimer::timeout, this, [this] { update(); });
@@ -236,8 +238,44 @@ void SceneView::mousePressEvent(QMouseEvent* e) {
   dragButton_ = e->button();
 }
 
+QString SceneView::segmentTextAt(QPoint pos) const {
+  constexpr double kGrabPx = 8;
+  double bestD = kGrabPx;
+  QString best;
+  std::optional<Eigen::Vector3d> previous = geometry_.start;
+  for (const auto& w : geometry_.path) {
+    QPointF a, b;
+    bool both = false;
+    if (previous) {
+      const auto pa = widgetPosition(*previous), pb = widgetPosition(w.position);
+      if (pa && pb) a = pa.value(), b = pb.value(), both = true;
+    }
+    previous = w.position;
+    if (!both) continue;
+    const QPointF ab = b - a, ap = QPointF(pos) - a;
+    const double len2 = QPointF::dotProduct(ab, ab);
+    const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(ap, ab) / len2, 0.0, 1.0) : 0.0;
+    const QPointF nearest = a + t * ab;
+    const double d = std::hypot(nearest.x() - pos.x(), nearest.y() - pos.y());
+    if (d > bestD) continue;
+    bestD = d;
+    best = tr("Step %1: ").arg(w.row + 1) +
+           (w.clearanceM ? tr("nearest obstacle %1").arg(QString::fromStdString(w.clearance))
+                         : tr("no obstacle within the clearance"));
+    if (w.flagged) best += QStringLiteral("\n") + QString::fromStdString(w.finding);
+  }
+  return best;
+}
+
 void SceneView::mouseMoveEvent(QMouseEvent* e) {
-  if (!scene_ || dragButton_ == Qt::NoButton) return;
+  if (!scene_) return;
+  if (dragButton_ == Qt::NoButton) {
+    // Hovering a path segment shows its clearance (the verifier's swept hand and held object).
+    const QString text = segmentTextAt(e->pos());
+    if (text.isEmpty()) QToolTip::hideText();
+    else QToolTip::showText(e->globalPosition().toPoint(), text, this);
+    return;
+  }
   const QPoint d = e->pos() - lastMouse_;
   lastMouse_ = e->pos();
   buildPendingGeometry();  // a reset it asks for comes before the drag, not after

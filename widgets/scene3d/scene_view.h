@@ -33,6 +33,8 @@ class SceneView : public QWidget {
   Q_OBJECT
 
  public:
+  // The step and clearance of the path segment drawn there (within a few pixels), "" for none.
+  QString segmentTextAt(QPoint widgetPos) const;
   explicit SceneView(QWidget* parent = nullptr);
   ~SceneView() override;
 
