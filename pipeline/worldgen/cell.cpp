@@ -141,13 +141,39 @@ class ReferencePlan {
     move(grip);
     step("grasp('" + name + "')");
     move(above(grip));
+    held_ = cell_.find(name);
+    heldGrip_ = grip;
   }
+  // The approach to the release carries the held object's lowest point kCarryClearance over the
+  // tallest other object, so that nothing it carries sweeps through what stands on the way (the
+  // headphone hangs 16 cm below its bridge, the stand 32 cm below its hook).
   void putDown(const std::string& placeName, const Eigen::Vector3d& at) {
-    place(placeName, at);
-    travel(above(at));
+    Eigen::Vector3d approach = above(at);
+    if (held_ >= 0) {
+      double depth = 0, tallest = 0;
+      for (const auto& s : cell_.objects[static_cast<std::size_t>(held_)].shapes) depth = std::max(depth, heldGrip_.z() - s.minZ());
+      for (std::size_t i = 0; i < cell_.objects.size(); ++i)
+        if (static_cast<int>(i) != held_)
+          for (const auto& s : cell_.objects[i].shapes) tallest = std::max(tallest, s.maxZ());
+      approach.z() = std::min(1.0, std::max(approach.z(), tallest + depth + kCarryClearance));
+    }
+    place(placeName, at, approach);
+    travel(approach);
     move(at);
     step("release()");
     move(above(at));
+    held_ = -1;
+  }
+  // Turns the held object about the vertical so that its x axis lies along `yaw` (mod 180
+  // degrees): a headphone's band then crosses the stand's hook bar square and hangs on it. The
+  // tool's z points down, so rotate(a) turns what it holds by -a about the base's z.
+  void alignYaw(const Eigen::Isometry3d& heldPose, double yaw) {
+    const Eigen::Vector3d x = heldPose.linear().col(0);
+    double delta = yaw - std::atan2(x.y(), x.x());
+    while (delta > kPi / 2) delta -= kPi;
+    while (delta <= -kPi / 2) delta += kPi;
+    if (std::fabs(delta) < 1e-3) return;
+    step("rotate(" + formatFixed(-delta * 180 / kPi, 1) + ")");
   }
   nlohmann::json json() const {
     nlohmann::json objects = nlohmann::json::array();
@@ -160,11 +186,16 @@ class ReferencePlan {
   static Eigen::Vector3d above(const Eigen::Vector3d& p) {
     return {p.x(), p.y(), std::min(1.0, p.z() + kApproachHeight)};
   }
-  void place(const std::string& name, const Eigen::Vector3d& p) {
-    for (auto& existing : cell_.places)
-      if (existing.name == name) return void(existing.point = p);
+  void place(const std::string& name, const Eigen::Vector3d& p) { place(name, p, above(p)); }
+  void place(const std::string& name, const Eigen::Vector3d& p, const Eigen::Vector3d& approach) {
+    for (std::size_t i = 0; i + 1 < cell_.places.size(); ++i)
+      if (cell_.places[i].name == name) {
+        cell_.places[i].point = p;
+        cell_.places[i + 1].point = approach;
+        return;
+      }
     cell_.places.push_back({name, p});
-    cell_.places.push_back({"above " + name, above(p)});
+    cell_.places.push_back({"above " + name, approach});
   }
   void step(const std::string& action) {
     steps_.push_back({{"step_id", static_cast<int>(steps_.size()) + 1}, {"action", action}});
@@ -184,6 +215,8 @@ class ReferencePlan {
   WorkCell& cell_;
   nlohmann::json steps_ = nlohmann::json::array();
   std::optional<Eigen::Vector3d> last_;
+  int held_ = -1;  // the object carried, -1 when the gripper is empty
+  Eigen::Vector3d heldGrip_ = Eigen::Vector3d::Zero();
 };
 
 std::string fill(std::string text, const Eigen::Vector3d& p) {
@@ -313,6 +346,7 @@ WorkCell makeWorkCell(int task, std::uint64_t seed) {
   switch (task) {
     case 1:
       plan.pick("headphone", bridge);
+      plan.alignYaw(headphonePose, standYaw);
       plan.putDown("hook", cell.hook + release);
       cell.goal = json::array({{{"kind", "hang"}, {"object", "headphone"}, {"support", "stand"}}});
       break;
@@ -327,6 +361,7 @@ WorkCell makeWorkCell(int task, std::uint64_t seed) {
       plan.pick("stand", grip);
       plan.putDown("destination", standAt);
       plan.pick("headphone", bridge);
+      plan.alignYaw(headphonePose, standYaw);
       plan.putDown("hook", cell.hook + (standAt - grip) + release);
       cell.goal = json::array({{{"kind", "at"}, {"object", "stand"}, {"point", pointJson(*cell.destination)}},
                                {{"kind", "hang"}, {"object", "headphone"}, {"support", "stand"}}});

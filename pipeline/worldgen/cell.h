@@ -67,5 +67,6 @@ WorkCell makeWorkCell(int task, std::uint64_t seed);
 // Geometry constants the reference plan and the tests share.
 inline constexpr double kApproachHeight = 0.10;  // above an object before going down to it
 inline constexpr double kPlaceClearance = 0.01;  // released this far above where it rests
+inline constexpr double kCarryClearance = 0.03;  // a carried object's lowest point over the tallest other object
 
 }  // namespace gw::worldgen
