@@ -37,6 +37,23 @@ void addModelOptions(QCommandLineParser& p, const ModelOptions& o) {
                  "instruction.", "MODE", "auto"});
 }
 
+ModelOptions supervisorModelOptions() {
+  ModelOptions m;
+  m.prefix = "supervisor-";
+  m.role = "the supervisor";
+  m.kinds = "The supervisor model (SLM): openai, ollama or replay; none (default) leaves the verifier alone.";
+  return m;
+}
+
+Result<std::optional<models::BackendConfig>> supervisorConfig(const QCommandLineParser& p) {
+  const ModelOptions o = supervisorModelOptions();
+  if (!p.isSet("supervisor-backend") && !p.isSet("supervisor-replay")) return std::optional<models::BackendConfig>();
+  auto c = modelConfig(p, o);
+  if (!c) return Error{c.error()};
+  if (c->kind == "offline") return makeError("--supervisor-backend offline: the offline planner plans, it cannot supervise");
+  return std::optional<models::BackendConfig>(*c);
+}
+
 Result<models::BackendConfig> modelConfig(const QCommandLineParser& p, const ModelOptions& o) {
   models::BackendConfig c;
   const bool kindSet = p.isSet(name(o, "backend"));

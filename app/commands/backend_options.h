@@ -9,6 +9,7 @@
 
 #include <QCommandLineParser>
 
+#include <optional>
 #include <string>
 
 namespace gw::app {
@@ -24,6 +25,14 @@ struct ModelOptions {
 };
 
 void addModelOptions(QCommandLineParser& parser, const ModelOptions& options);
+
+// The supervisor model's options (--supervisor-backend, --supervisor-base-url, ...), the same for
+// every command that runs the supervision loop (`plan`, `eval`).
+ModelOptions supervisorModelOptions();
+
+// The supervisor model the options name; none when --supervisor-backend is not given. The
+// offline planner cannot supervise.
+Result<std::optional<models::BackendConfig>> supervisorConfig(const QCommandLineParser& parser);
 
 // The backend the options name. --PREFIXreplay alone implies --PREFIXbackend replay; replay
 // without a file, a file with another kind, and numbers out of range are errors naming the option.

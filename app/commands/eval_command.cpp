@@ -10,6 +10,7 @@
 
 #include <QCommandLineParser>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -41,11 +42,13 @@ void progress(const std::string& line) {
   std::fflush(stderr);
 }
 
-int printSummary(const nlohmann::json& results, const std::string& out) {
+int printSummary(const nlohmann::json& results, const std::string& out, std::optional<double> wallS = std::nullopt) {
   nlohmann::json summary = {{"results", out + "/results.json"}, {"table", out + "/table.md"},
                             {"trials", results["trials"].size()}, {"table_values", results["table"]},
-                            {"simulation", results.value("simulation", false)}};
+                            {"simulation", results.value("simulation", false)},
+                            {"tsr_source", "SIMULATION: Bullet physics of the final plan on the generator's exact shapes"}};
   if (results.contains("verifier")) summary["verifier"] = results["verifier"];
+  if (wallS) summary["wall_s"] = *wallS;
   std::printf("%s\n", summary.dump(2).c_str());
   return 0;
 }
@@ -54,8 +57,14 @@ int runMerge(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({{"out", "The merged folder.", "DIR"}, {"paper", "The paper's table.json.", "FILE"}});
   p.addPositionalArgument("dirs", "Evaluation folders (shards) to merge.", "DIR...");
-  if (auto code = parseOrExit(p, argumentsOf(argc, argv), "Joins the trial files of evaluation shards and summarises them."))
-    return *code;
+  // The folders are positional arguments, which parseOrExit refuses: parsed here.
+  p.setApplicationDescription("Joins the trial files of evaluation shards and summarises them.");
+  p.addHelpOption();
+  if (!p.parse(argumentsOf(argc, argv))) return usage(p.errorText().toStdString());
+  if (p.isSet("help")) {
+    std::printf("%s", p.helpText().toLocal8Bit().constData());
+    return 0;
+  }
   if (!p.isSet("out")) return usage("--out is required");
   std::vector<std::string> dirs;
   for (const auto& d : p.positionalArguments()) dirs.push_back(d.toStdString());
@@ -93,8 +102,12 @@ int runEval(int argc, char** argv) {
       {"out", "Output folder (a rerun into it resumes).", "DIR"},
       {"cases", "Also run the evaluation cases authored in the workbench in DIR (File > Save as evaluation "
                 "case); without --tasks, only those.", "DIR"},
+      {"masks", "How the cells are perceived: segmenter (default: the built-in tabletop segmenter on the rendered "
+                "frame, objects named by best mask overlap with the generator's labels) or oracle (the generator's "
+                "exact masks).", "segmenter|oracle", "segmenter"},
   });
   addModelOptions(p, modelOptions());
+  addModelOptions(p, supervisorModelOptions());
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Evaluates planners on the paper's four tasks with exact ground truth: "
                               "DIR/results.json, DIR/table.md, DIR/sessions/. 'eval merge DIR... --out DIR' joins shards."))
@@ -156,11 +169,19 @@ int runEval(int argc, char** argv) {
   auto jobs = parseInteger(opt(p, "jobs"));
   if (!jobs || *jobs < 0 || *jobs > 256) return usage("--jobs: a whole number in [0, 256]");
   o.jobs = static_cast<int>(*jobs);
+  o.masks = opt(p, "masks");
+  if (o.masks != "segmenter" && o.masks != "oracle") return usage("--masks: segmenter or oracle, not '" + o.masks + "'");
+  auto supervisor = supervisorConfig(p);
+  if (!supervisor) return usage(supervisor.error());
+  o.supervisor = *supervisor;
   o.paperTable = paperTable(p);
   o.progress = progress;
+  const auto started = std::chrono::steady_clock::now();
   auto results = eval::runCampaign(o);
   if (!results) return fail(results.error());
-  return printSummary(*results, o.out);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::fprintf(stderr, "eval: %zu trials in %.1f s wall time (physics included)\n", (*results)["trials"].size(), wall);
+  return printSummary(*results, o.out, wall);
 }
 
 }  // namespace gw::app

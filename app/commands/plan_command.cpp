@@ -32,13 +32,7 @@ ModelOptions vlmOptions() {
   return m;
 }
 
-ModelOptions supervisorOptions() {
-  ModelOptions m;
-  m.prefix = "supervisor-";
-  m.role = "the supervisor";
-  m.kinds = "The supervisor model (SLM): openai, ollama or replay; none (default) leaves the verifier alone.";
-  return m;
-}
+ModelOptions supervisorOptions() { return supervisorModelOptions(); }
 
 void addOptions(QCommandLineParser& p) {
   p.addOptions({

@@ -3,11 +3,14 @@
 #include "core/files.h"
 #include "core/numbers.h"
 #include "eval/metrics.h"
+#include "eval/overlap_naming.h"
 #include "eval/truth.h"
 #include "loop/loop.h"
+#include "loop/redact.h"
 #include "loop/template_prompts.h"
 #include "models/offline_planner.h"
 #include "perception/perception.h"
+#include "physics/truth_simulation.h"
 #include "plan/scene.h"
 #include "robot/arm_model.h"
 #include "segmentation/segmentation.h"
@@ -36,6 +39,8 @@ struct Cell {
   plan::Scene scene;
   std::string sceneFile, annotated, plainImage;
   json referenceCheck;  // the verifier on the clean reference plan: false alarms
+  std::optional<worldgen::WorkCell> world;  // the exact shapes; none for an authored case
+  std::map<std::string, json> truthVerdicts;  // the simulation's verdict per final plan (the systems often agree)
 };
 
 std::string cellId(int task, std::uint64_t seed) { return "task" + std::to_string(task) + "_seed" + std::to_string(seed); }
@@ -46,18 +51,30 @@ std::string caseId(const std::string& dir) {
   return "case_" + p.filename().string();
 }
 
-Status perceiveCell(const std::string& dir) {
+std::string perceivedFolder(const std::string& masks) { return masks == "oracle" ? "perceived_oracle" : "perceived"; }
+
+// The built-in segmenter on the rendered frame, its masks named by best overlap with the
+// generator's labels (overlap_naming.h); with masks "oracle", the generator's exact masks.
+Status perceiveCell(const std::string& dir, const std::string& masks) {
   auto description = sensors::loadSceneDescription(dir + "/scene.json");
   if (!description) return Error{description.error()};
   auto source = sensors::makeFrameSource(*description);
   auto frame = source->frame(0);
   if (!frame) return Error{frame.error()};
-  segmentation::ObjectNaming naming;
-  for (const auto& o : description->objects) naming.known.push_back({o.label, o.name, o.fragile});
-  segmentation::MaskFileSegmenter segmenter(description->masksPath, naming);
-  auto result = perception::runPerception(std::move(*frame), {}, segmenter, perception::PerceptionOptions{});
+  std::vector<segmentation::ObjectInfo> truthObjects;
+  for (const auto& o : description->objects) truthObjects.push_back({o.label, o.name, o.fragile});
+  std::unique_ptr<segmentation::Segmenter> segmenter;
+  if (masks == "oracle") {
+    segmentation::ObjectNaming naming;
+    naming.known = truthObjects;
+    segmenter = std::make_unique<segmentation::MaskFileSegmenter>(description->masksPath, naming);
+  } else {
+    segmenter = std::make_unique<OverlapNamedSegmenter>(std::make_unique<segmentation::TabletopSegmenter>(),
+                                                        description->masksPath, truthObjects);
+  }
+  auto result = perception::runPerception(std::move(*frame), {}, *segmenter, perception::PerceptionOptions{});
   if (!result) return Error{dir + ": perception failed: " + result.error()};
-  return perception::writePerceptionOutputs(*result, dir + "/perceived");
+  return perception::writePerceptionOutputs(*result, dir + "/" + perceivedFolder(masks));
 }
 
 // A generated cell (caseDir empty) is made in DIR/cells on first use; an authored case is read
@@ -68,16 +85,19 @@ Result<Cell> prepareCell(int task, std::uint64_t seed, const std::string& caseDi
   c.task = task;
   c.seed = seed;
   c.dir = caseDir.empty() ? o.out + "/cells/" + cellId(task, seed) : caseDir;
-  c.sceneFile = c.dir + "/perceived/scene.json";
+  const std::string perceived = caseDir.empty() ? perceivedFolder(o.masks) : std::string("perceived");
+  c.sceneFile = c.dir + "/" + perceived + "/scene.json";
   if (!caseDir.empty() && (!fs::exists(c.sceneFile) || !fs::exists(c.dir + "/truth.json")))
     return makeError(caseDir + ": not an evaluation case (perceived/scene.json and truth.json expected)");
+  if (caseDir.empty()) c.world = worldgen::makeWorkCell(task, seed);
   if (!fs::exists(c.sceneFile) || !fs::exists(c.dir + "/truth.json")) {
     worldgen::WorldgenOptions w;
     w.task = task;
     w.seed = seed;
     w.kinectNoise = o.kinectNoise;
-    if (auto st = worldgen::writeWorkCell(w, c.dir); !st) return Error{st.error()};
-    if (auto st = perceiveCell(c.dir); !st) return Error{st.error()};
+    if (!fs::exists(c.dir + "/truth.json"))
+      if (auto st = worldgen::writeWorkCell(w, c.dir); !st) return Error{st.error()};
+    if (auto st = perceiveCell(c.dir, o.masks); !st) return Error{st.error()};
   }
   auto truth = loadTruth(c.dir + "/truth.json");
   if (!truth) return Error{truth.error()};
@@ -85,7 +105,7 @@ Result<Cell> prepareCell(int task, std::uint64_t seed, const std::string& caseDi
   auto scene = plan::loadScene(c.sceneFile);
   if (!scene) return Error{scene.error()};
   c.scene = std::move(scene).value();
-  c.annotated = c.dir + "/perceived/annotated.png";
+  c.annotated = c.dir + "/" + perceived + "/annotated.png";
   c.plainImage = c.dir + "/rgb.png";
   auto reference = plan::planFromJson(c.truth.referencePlan, "the reference plan");
   if (!reference) return Error{c.dir + "/truth.json: " + reference.error()};
@@ -141,7 +161,20 @@ std::map<std::string, Eigen::Vector3d> predictedPositions(const json& finalPlan)
   return out;
 }
 
-Result<json> runTrial(const Cell& cell, const std::string& system, const CampaignOptions& o,
+// The truth simulation's verdict on the final plan (physics/truth_simulation.h), once per plan
+// and cell.
+json truthVerdict(Cell& cell, const plan::Plan& final, const plan::VerifierSettings& vs) {
+  const std::string key = plan::planToJson(final).dump();
+  const auto known = cell.truthVerdicts.find(key);
+  if (known != cell.truthVerdicts.end()) return known->second;
+  physics::TruthSettings settings;
+  settings.reachable = vs.reachable;
+  json verdict = physics::simulatePlan(*cell.world, final, settings).toJson();
+  cell.truthVerdicts.emplace(key, verdict);
+  return verdict;
+}
+
+Result<json> runTrial(Cell& cell, const std::string& system, const CampaignOptions& o,
                       const plan::VerifierSettings& vs, const std::string& id) {
   loop::LoopSettings settings;
   settings.verifier = vs;
@@ -175,18 +208,32 @@ Result<json> runTrial(const Cell& cell, const std::string& system, const Campaig
   auto builder = loop::templateVlmPrompt(o.promptsDir, vs);
   if (!builder) return Error{builder.error()};
   loop::VlmRequestBuilder prompt = *builder;
+  // Without 2D prompt synthesis the model gets no coordinate of an object from anywhere: not in
+  // the prompt, and not in the feedback, corrections and suggestions of later rounds (loop/redact.h).
   auto hidden = std::make_shared<plan::Scene>(withoutMarkers(cell.scene));
   auto hiddenInput = std::make_shared<loop::LoopInput>(input);
   hiddenInput->scene = hidden.get();
-  if (system == "no-2d")
-    prompt = [inner = *builder, hidden, hiddenInput](const loop::VlmTurn& turn) {
+  const bool blind = system == "no-2d";
+  if (blind)
+    prompt = [inner = *builder, hidden, hiddenInput, points = loop::hiddenPoints(cell.scene)](const loop::VlmTurn& turn) {
       loop::VlmTurn t = turn;
       t.input = hiddenInput.get();
+      loop::redactTurn(t, points);
       return inner(t);
     };
   loop::LoopCollaborators with;
   with.vlm = backend.get();
   with.vlmPrompt = prompt;
+  std::unique_ptr<models::ModelBackend> supervisor;
+  if (o.supervisor) {
+    auto made = models::makeBackend(*o.supervisor);
+    if (!made) return Error{"the supervisor model: " + made.error()};
+    supervisor = std::move(made).value();
+    auto renderer = loop::templateSupervisorRenderer(o.promptsDir, vs);
+    if (!renderer) return Error{renderer.error()};
+    with.slm = supervisor.get();
+    with.supervisorPrompt = loop::boundTo(*renderer, blind ? *hidden : cell.scene);
+  }
   const auto started = std::chrono::steady_clock::now();
   auto outcome = loop::runSupervisionLoop(input, settings, with);
   if (!outcome) return Error{id + ": " + outcome.error()};
@@ -197,7 +244,8 @@ Result<json> runTrial(const Cell& cell, const std::string& system, const Campaig
                 {"model", backend->model()}, {"persona", persona ? json(o.persona.value_or(PersonaSpec{}).name) : json()},
                 {"simulation", persona != nullptr}, {"information", informationLevelName(levelOf(system))},
                 {"task_text", cell.truth.taskText}, {"outcome", outcome->outcome}, {"reason", outcome->reason},
-                {"iterations", outcome->iterations.size()}};
+                {"iterations", outcome->iterations.size()}, {"masks", cell.world ? o.masks : std::string("authored")},
+                {"supervisor", supervisor ? json(supervisor->model()) : json()}};
   double latency = 0;
   long tokens = 0;
   for (const auto& it : outcome->iterations) {
@@ -210,21 +258,37 @@ Result<json> runTrial(const Cell& cell, const std::string& system, const Campaig
   const auto reference = plan::planFromJson(cell.truth.referencePlan, "the reference plan");
   const auto referenceTokens = stepTokens(*reference, cell.truth.places);
   double exec = 0, rouge = 0;
-  bool success = false;
+  bool accepted = false;
   std::vector<std::string> tokensOut;
+  plan::Plan finalPlan;
   if (outcome->finalIteration >= 0) {
     const auto& final = outcome->iterations[static_cast<std::size_t>(outcome->finalIteration)];
     exec = executability(final.verification);
-    success = trialSucceeded(final.verification);
+    accepted = trialSucceeded(final.verification);
+    finalPlan = final.plan;
     tokensOut = stepTokens(final.plan, cell.truth.places);
     rouge = rougeL(tokensOut, referenceTokens);
   } else {
     rouge = rougeL({}, referenceTokens);
   }
+  // Success is what the plan does in the true cell (a SIMULATION on the exact shapes), not what
+  // the verifier says of it on the perceived scene; an authored case has no exact shapes, so
+  // there the verifier's word is all there is, and the trial says so.
+  bool success = accepted;
+  if (cell.world) {
+    const json verdict = truthVerdict(cell, finalPlan, vs);
+    success = verdict.value("success", false);
+    trial["truth"] = verdict;
+    trial["success_source"] = "simulation";
+  } else {
+    trial["success_source"] = "verifier (an authored case has no exact shapes)";
+  }
   trial["miou"] = meanIou(cell.truth.taskObjects(), predictedPositions(outcome->finalPlan));
   trial["rouge_l"] = rouge;
   trial["executability"] = exec;
   trial["success"] = success;
+  trial["verifier_accepted"] = accepted;
+  trial["agreement"] = success == accepted;
   trial["tokens_plan"] = tokensOut;
   trial["reference_findings"] = cell.referenceCheck["findings"];
   if (persona) {
@@ -285,6 +349,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
   if (o.trials < 1) return makeError("eval: at least one trial per task");
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) return makeError("eval: the shard must be K/N with 1 <= K <= N");
   if (o.jobs < 0 || o.jobs > 256) return makeError("eval: the number of jobs must be between 0 (one per core) and 256");
+  if (o.masks != "segmenter" && o.masks != "oracle") return makeError("eval: masks are 'segmenter' or 'oracle', not '" + o.masks + "'");
   if (auto st = ensureDirectory(o.out + "/trials"); !st) return Error{st.error()};
   struct Job {
     int task;
@@ -324,8 +389,17 @@ Result<json> runCampaign(const CampaignOptions& o) {
         const std::string file = o.out + "/trials/" + id + ".json";
         bool resumed = false;
         if (fs::exists(file)) {
+          // A file that does not parse was cut off mid-write and runs again; one that parses
+          // but is no trial record stops the campaign with its name.
           auto text = readFile(file);
-          resumed = text && !json::parse(*text, nullptr, false).is_discarded();
+          const json kept = text ? json::parse(*text, nullptr, false) : json(nullptr);
+          resumed = text && !kept.is_discarded();
+          if (resumed)
+            if (auto st = checkTrialRecord(kept, file); !st) {
+              std::lock_guard<std::mutex> guard(lock);
+              failure = st.error() + " (remove it to run the trial again)";
+              return;
+            }
         }
         Result<json> trial = json();
         if (!resumed) {

@@ -1,6 +1,7 @@
 // An evaluation campaign: the paper's tasks x trials x systems on generated work cells, each
 // trial run through the supervision loop with the chosen backend and scored with the paper's
-// metrics against the cell's exact truth. Trials are files (DIR/trials/<id>.json), so a rerun
+// metrics against the cell's exact truth; task success is a physics simulation of the final
+// plan on the cell's exact shapes (physics/truth_simulation.h), not the verifier's verdict. Trials are files (DIR/trials/<id>.json), so a rerun
 // into the same folder resumes, shards of one campaign can run on different machines, and a merge
 // is a union of their trial files.
 #pragma once
@@ -35,6 +36,11 @@ struct CampaignOptions {
   std::vector<std::string> systems{"grounded"};
   std::string backend = "offline";  // offline | persona | openai | ollama | replay
   models::BackendConfig http;               // for openai, ollama, replay
+  std::optional<models::BackendConfig> supervisor;  // the supervisor model (SLM); none: the verifier alone
+  // How the cells are perceived: "segmenter", the built-in tabletop segmenter on the rendered
+  // frame with object names by best mask overlap with the generator's labels; "oracle", the
+  // generator's exact masks.
+  std::string masks = "segmenter";
   std::optional<PersonaSpec> persona;
   std::uint64_t seed = 1;  // trial t of a task uses the work cell seeded seed + t
   int shard = 1, shards = 1;
@@ -51,7 +57,13 @@ struct CampaignOptions {
 
 Result<nlohmann::json> runCampaign(const CampaignOptions& options);
 
+// Whether `trial` (read from `origin`) is a trial record this version reads: the fields the
+// summary uses, with their types. The error names the file and the field.
+Status checkTrialRecord(const nlohmann::json& trial, const std::string& origin);
+
 // Reads DIR/trials/*.json and writes DIR/results.json and DIR/table.md; returns results.json.
+// A trial's `success` is the truth simulation's verdict; results.json's verifier.soundness says
+// how often the verifier accepted a plan that fails in the true cell and refused one that works.
 Result<nlohmann::json> summariseCampaign(const std::string& dir, const std::string& paperTable);
 
 // Copies the trial files of each folder into `out` and summarises them there.

@@ -3,6 +3,7 @@
 
 #include "core/files.h"
 #include "core/numbers.h"
+#include "physics/truth_simulation.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -25,6 +26,10 @@ struct Sums {
   int n = 0;
 };
 
+Status fieldError(const std::string& origin, const std::string& field, const char* expected) {
+  return makeError(origin + ": not a trial record: '" + field + "' must be " + expected);
+}
+
 Result<std::vector<json>> readTrials(const std::string& dir) {
   std::vector<json> trials;
   const fs::path folder = fs::path(dir) / "trials";
@@ -37,8 +42,8 @@ Result<std::vector<json>> readTrials(const std::string& dir) {
     auto text = readFile(f.string());
     if (!text) return Error{text.error()};
     json j = json::parse(*text, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("system") || !j.contains("task"))
-      return makeError(f.string() + ": not a trial record");
+    if (j.is_discarded()) return makeError(f.string() + ": not a trial record: not valid JSON");
+    if (auto st = checkTrialRecord(j, f.string()); !st) return Error{st.error()};
     trials.push_back(std::move(j));
   }
   return trials;
@@ -47,7 +52,7 @@ Result<std::vector<json>> readTrials(const std::string& dir) {
 std::string cell(double v) { return formatFixed(v, 3); }
 
 std::string paperCell(const json& row, const std::string& task, const char* metric) {
-  if (!row.is_object() || !row.contains(task)) return "";
+  if (!row.is_object() || !row.contains(task) || !row[task].is_object()) return "";
   const json v = row[task].value(metric, json());
   return v.is_number() ? formatFixed(v.get<double>(), 3) : "--";
 }
@@ -94,7 +99,31 @@ std::string tableMarkdown(const json& results, const json& paper, bool simulated
           "the reference plan the operator accepted, not against an exact ground truth.\n";
   md += "\nTrials per cell: see results.json (`n`). mIoU: 1 cm voxels, localisation error under 0.2 of the object's size "
         "(pipeline/eval/metrics.h). The offline backend is the built-in rule-based planner, not a model.\n";
-  if (results.contains("verifier")) {
+  md += "\nTSR is task success in the true cell: a SIMULATION of the final plan with Bullet physics on the generator's exact "
+        "shapes (pipeline/physics), the gripper moved along the plan, grasps decided by what lies between the fingers, the "
+        "released object left to settle for 2 s; a trial succeeds when nothing collides on the way and the goal holds where "
+        "things come to rest. It is independent of the verifier, whose verdict each trial records as `verifier_accepted`.\n";
+  const std::string masks = results.value("masks", "");
+  if (masks == "segmenter")
+    md += "\nPerception: the built-in tabletop segmenter on the rendered frame, as a user's cell would be perceived. The "
+          "objects' names come from the best mask overlap with the generator's labels: the one use of the truth before "
+          "scoring.\n";
+  else if (masks == "oracle")
+    md += "\nPerception: the generator's exact masks (`--masks oracle`), not a segmenter.\n";
+  else if (masks == "mixed")
+    md += "\nPerception: the trials mix the built-in segmenter and the generator's exact masks (see each trial's `masks`).\n";
+  if (results.contains("verifier") && results["verifier"].contains("soundness")) {
+    const json& sound = results["verifier"]["soundness"];
+    md += "\n## Verifier against the truth simulation\n\n| System | Trials | Verifier accepted | Accepted but failed | "
+          "Refused but would succeed | Agreement |\n|---|---|---|---|---|---|\n";
+    for (const auto& [system, r] : sound["by_system"].items())
+      md += "| " + system + " | " + std::to_string(r["trials"].get<int>()) + " | " + std::to_string(r["accepted"].get<int>()) +
+            " | " + cell(r["accepted_but_failed"].get<double>()) + " | " + cell(r["refused_but_would_succeed"].get<double>()) +
+            " | " + cell(r["agreement"].get<double>()) + " |\n";
+    md += "\nAccepted but failed: the share of the plans the verifier accepted that fail in the true cell; refused but "
+          "would succeed: the share of the plans it did not accept that would succeed there.\n";
+  }
+  if (results.contains("verifier") && results["verifier"].contains("recall")) {
     const json& v = results["verifier"];
     md += "\n## Verifier and loop against injected errors (SIMULATION)\n\n| Error type | Injected | Recall |\n|---|---|---|\n";
     for (const auto& [type, r] : v["recall"].items())
@@ -161,6 +190,52 @@ Status tablePng(const json& results, const json& paper, bool simulated, const st
 
 }  // namespace
 
+Status checkTrialRecord(const json& t, const std::string& origin) {
+  if (!t.is_object()) return makeError(origin + ": not a trial record: expected a JSON object");
+  struct Field {
+    const char* name;
+    bool required;
+    bool (*ok)(const json&);
+    const char* expected;
+  };
+  static const Field fields[] = {
+      {"system", true, [](const json& v) { return v.is_string() && !paperRowOf(v.get<std::string>()).empty(); },
+       "one of the systems (grounded, no-2d, no-slm, text-llm, text-vlm, text-vlm-cot)"},
+      {"task", true, [](const json& v) { return v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() <= 4; },
+       "a task number from 0 to 4"},
+      {"seed", true, [](const json& v) { return v.is_number_unsigned(); }, "a whole number of at least 0"},
+      {"success", true, [](const json& v) { return v.is_boolean(); }, "true or false"},
+      {"verifier_accepted", false, [](const json& v) { return v.is_boolean(); }, "true or false"},
+      {"simulation", false, [](const json& v) { return v.is_boolean(); }, "true or false"},
+      {"id", false, [](const json& v) { return v.is_string(); }, "a string"},
+      {"backend", false, [](const json& v) { return v.is_string(); }, "a string"},
+      {"model", false, [](const json& v) { return v.is_string(); }, "a string"},
+      {"masks", false, [](const json& v) { return v.is_string(); }, "a string"},
+      {"outcome", false, [](const json& v) { return v.is_string(); }, "a string"},
+      {"success_source", false, [](const json& v) { return v.is_string(); }, "a string"},
+      {"iterations", false, [](const json& v) { return v.is_number_unsigned(); }, "a whole number of at least 0"},
+      {"miou", false, [](const json& v) { return v.is_number(); }, "a number"},
+      {"rouge_l", false, [](const json& v) { return v.is_number(); }, "a number"},
+      {"executability", false, [](const json& v) { return v.is_number(); }, "a number"},
+      {"reference_findings", false, [](const json& v) { return v.is_array(); }, "a list"},
+      {"injected", false, [](const json& v) {
+         for (const auto& e : v)
+           if (!e.is_object() || !e.value("type", json()).is_string() || !e.value("detected", json(false)).is_boolean() ||
+               !e.value("fixed", json(false)).is_boolean())
+             return false;
+         return v.is_array();
+       }, "a list of {type, detected, fixed}"},
+  };
+  for (const auto& f : fields) {
+    if (!t.contains(f.name)) {
+      if (f.required) return makeError(origin + ": not a trial record: '" + f.name + "' is missing");
+      continue;
+    }
+    if (!f.ok(t[f.name])) return fieldError(origin, f.name, f.expected);
+  }
+  return {};
+}
+
 Result<json> summariseCampaign(const std::string& dir, const std::string& paperTable) {
   auto trials = readTrials(dir);
   if (!trials) return Error{trials.error()};
@@ -170,7 +245,23 @@ Result<json> summariseCampaign(const std::string& dir, const std::string& paperT
   std::map<std::string, bool> cleanReference;  // per cell
   bool simulated = false;
   std::string backend, model;
+  std::set<std::string> masks;
+  struct Soundness {
+    int trials = 0, accepted = 0, acceptedFailed = 0, refused = 0, refusedWouldSucceed = 0, agree = 0;
+  };
+  std::map<std::string, Soundness> sound;  // per system; "" for all
   for (const auto& t : *trials) {
+    if (t.contains("masks")) masks.insert(t["masks"].get<std::string>());
+    if (t.contains("verifier_accepted") && t.value("success_source", "") == "simulation") {
+      const bool ok = t["success"].get<bool>(), acceptedByVerifier = t["verifier_accepted"].get<bool>();
+      for (const std::string& key : {std::string(), t["system"].get<std::string>()}) {
+        Soundness& v = sound[key];
+        ++v.trials;
+        v.agree += ok == acceptedByVerifier;
+        if (acceptedByVerifier) ++v.accepted, v.acceptedFailed += !ok;
+        else ++v.refused, v.refusedWouldSucceed += ok;
+      }
+    }
     Sums& s = sums[t["system"].get<std::string>()][t["task"].get<int>()];
     s.miou += t.value("miou", 0.0), s.rouge += t.value("rouge_l", 0.0), s.exec += t.value("executability", 0.0);
     s.success += t.value("success", false) ? 1 : 0;
@@ -209,6 +300,24 @@ Result<json> summariseCampaign(const std::string& dir, const std::string& paperT
         {"note", "SIMULATION: personas inject errors into reference plans; these figures measure the verifier and the loop"}};
   }
   results["reference_plans_with_findings"] = falseAlarms;
+  masks.erase("authored");
+  results["masks"] = masks.empty() ? "" : masks.size() == 1 ? *masks.begin() : "mixed";
+  if (!sound.empty()) {
+    auto rates = [](const Soundness& v) {
+      return json{{"trials", v.trials}, {"accepted", v.accepted}, {"refused", v.refused},
+                  {"accepted_but_failed", v.accepted ? static_cast<double>(v.acceptedFailed) / v.accepted : 0.0},
+                  {"refused_but_would_succeed", v.refused ? static_cast<double>(v.refusedWouldSucceed) / v.refused : 0.0},
+                  {"accepted_but_failed_count", v.acceptedFailed}, {"refused_but_would_succeed_count", v.refusedWouldSucceed},
+                  {"agreement", v.trials ? static_cast<double>(v.agree) / v.trials : 0.0}};
+    };
+    json soundness = rates(sound[""]);
+    json bySystem = json::object();
+    for (const auto& [system, v] : sound)
+      if (!system.empty()) bySystem[system] = rates(v);
+    soundness["by_system"] = bySystem;
+    soundness["note"] = std::string("against the truth simulation (") + physics::kSimulationLabel + ")";
+    results["verifier"]["soundness"] = soundness;
+  }
   json paper;
   if (!paperTable.empty() && fs::exists(paperTable)) {
     auto text = readFile(paperTable);

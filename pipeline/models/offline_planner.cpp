@@ -124,6 +124,8 @@ class PlanWriter {
     moveTo(p);
   }
   static constexpr double kRiseFirstM = 0.05;
+  static constexpr double kCarryClearanceM = 0.03;
+  Eigen::Vector3d carryApproach(int object, const Eigen::Vector3d& target) const;
   bool reachable(const Eigen::Vector3d& p, const std::string& what, const Intent& intent);
   Eigen::Vector3d graspPoint(int object) const;
   Eigen::Vector3d effectorForPlace(int object, const Eigen::Vector3d& point) const;
@@ -183,6 +185,34 @@ Eigen::Vector3d PlanWriter::besidePoint(int object, int neighbour) const {
   return target;
 }
 
+// Where the gripper comes down to a release from: the approach height above the target, or
+// higher, so that the carried object's lowest point (from its measured extent, which the prompt
+// states) passes kCarryClearanceM over every other object near the way there.
+Eigen::Vector3d PlanWriter::carryApproach(int object, const Eigen::Vector3d& target) const {
+  Eigen::Vector3d a = above(target);
+  const PlanObject& o = objects_[object];
+  if (!o.hasExtent) return a;
+  const Eigen::Vector3d grip = graspPoint(object);
+  const double depth = std::max(0.0, grip.z() - o.min.z());
+  auto centre = [](const PlanObject& p) -> Eigen::Vector2d {
+    return p.hasExtent ? Eigen::Vector2d((p.min + p.max).head<2>() / 2) : Eigen::Vector2d(p.position.head<2>());
+  };
+  auto radius = [](const PlanObject& p) { return p.hasExtent ? (p.max - p.min).head<2>().norm() / 2 : 0.05; };
+  const double reach = (centre(o) - grip.head<2>()).norm() + radius(o);
+  const Eigen::Vector2d from = grip.head<2>(), to = target.head<2>();
+  double tallest = 0;
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    if (static_cast<int>(i) == object) continue;
+    const PlanObject& other = objects_[i];
+    const Eigen::Vector2d c = centre(other), ab = to - from;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((c - from).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    if ((c - (from + t * ab)).norm() >= reach + radius(other) + kCarryClearanceM) continue;
+    tallest = std::max(tallest, other.hasExtent ? other.max.z() : other.position.z());
+  }
+  a.z() = std::min(limits_.safeMax.z(), std::max(a.z(), tallest + depth + kCarryClearanceM));
+  return a;
+}
+
 bool PlanWriter::pick(int object, const Intent& intent) {
   if (held_ && *held_ == object) return true;
   const PlanObject& o = objects_[object];
@@ -210,8 +240,9 @@ bool PlanWriter::pick(int object, const Intent& intent) {
 void PlanWriter::putDown(int object, const Eigen::Vector3d& effectorTarget, const Intent& intent) {
   if (!reachable(effectorTarget, "the target", intent)) return;
   const Eigen::Vector3d grip = graspPoint(object);
+  const Eigen::Vector3d approach = carryApproach(object, effectorTarget);
   if (!pick(object, intent)) return;
-  travelTo(above(effectorTarget));
+  travelTo(approach);
   moveTo(effectorTarget);
   step("release()");
   moveTo(above(effectorTarget));
@@ -233,8 +264,9 @@ void PlanWriter::hang(int object, int hook, const Intent& intent) {
   }
   const Eigen::Vector3d hookPoint = h.position;
   const Eigen::Vector3d dropped = hookPoint - Eigen::Vector3d(0, 0, options_.hangDropM);
+  const Eigen::Vector3d approach = carryApproach(object, hookPoint);
   if (!reachable(dropped, "the hook point", intent) || !pick(object, intent)) return;
-  travelTo(above(hookPoint));
+  travelTo(approach);
   moveTo(hookPoint);
   moveTo(dropped);
   step("release()");

@@ -22,7 +22,8 @@ struct OfflinePlannerOptions {
 //                 "extent_min": [x,y,z], "extent_max": [x,y,z]}],         (extents optional)
 //    "constraints": {"max_grip_force_n", "fragile_grip_force_n", "min_obstacle_distance_m",
 //                    "safe_zone": {"min": [x,y,z], "max": [x,y,z]}}}
-// The answer: {scene_description: {objects: [{name, position}]}, task_steps: [{step_id, action}],
+// Every number it plans with is one the prompt states (markers with their measured extents,
+// the constraints). The answer: {scene_description: {objects: [{name, position}]}, task_steps: [{step_id, action}],
 // issues: [...], flag: 1 when the plan is complete, else 0}. Positions are in the robot base
 // frame, metres. Fails only when the context is malformed.
 Result<nlohmann::json> planOffline(const nlohmann::json& context, const OfflinePlannerOptions& options = {});

@@ -23,14 +23,19 @@ json pointArray(const Eigen::Vector3d& p) {
 json markersJson(const plan::Scene& scene) {
   json markers = json::array();
   int index = 1;
-  for (const auto& o : scene.objects)
-    markers.push_back({{"index", index++},
-                       {"name", o.name},
-                       {"label", o.label},
-                       {"fragile", o.fragile},
-                       {"position", formatPoint(o.marker)},
-                       {"pixel", formatPixel(o.markerPx)},
-                       {"confidence", fixed(o.confidence, 2)}});
+  for (const auto& o : scene.objects) {
+    json m = {{"index", index++},
+              {"name", o.name},
+              {"label", o.label},
+              {"fragile", o.fragile},
+              {"position", formatPoint(o.marker)},
+              {"pixel", formatPixel(o.markerPx)},
+              {"confidence", fixed(o.confidence, 2)}};
+    // The box the object's measured points fill: stated to every backend, since the offline
+    // planner plans with it (context "objects" carries the same numbers).
+    if (o.extent) m["extent"] = "from " + formatPoint(o.extent->min) + " to " + formatPoint(o.extent->max);
+    markers.push_back(std::move(m));
+  }
   return markers;
 }
 

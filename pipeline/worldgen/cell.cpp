@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace gw::worldgen {
 
@@ -144,18 +145,30 @@ class ReferencePlan {
     held_ = cell_.find(name);
     heldGrip_ = grip;
   }
-  // The approach to the release carries the held object's lowest point kCarryClearance over the
-  // tallest other object, so that nothing it carries sweeps through what stands on the way (the
-  // headphone hangs 16 cm below its bridge, the stand 32 cm below its hook).
+  // The approach to the release carries the held object's lowest point kCarryClearance over
+  // every other object near the way from the grasp to the release, so that nothing it carries
+  // sweeps through what stands there (the headphone hangs 16 cm below its bridge, the stand 32 cm
+  // below its hook).
   void putDown(const std::string& placeName, const Eigen::Vector3d& at) {
     Eigen::Vector3d approach = above(at);
     if (held_ >= 0) {
-      double depth = 0, tallest = 0;
-      for (const auto& s : cell_.objects[static_cast<std::size_t>(held_)].shapes) depth = std::max(depth, heldGrip_.z() - s.minZ());
-      for (std::size_t i = 0; i < cell_.objects.size(); ++i)
-        if (static_cast<int>(i) != held_)
-          for (const auto& s : cell_.objects[i].shapes) tallest = std::max(tallest, s.maxZ());
+      double depth = 0, reach = 0;
+      for (const auto& s : cell_.objects[static_cast<std::size_t>(held_)].shapes) {
+        depth = std::max(depth, heldGrip_.z() - s.minZ());
+        reach = std::max(reach, (s.boundCentre() - heldGrip_).head<2>().norm() + xyRadius(s));
+      }
+      double tallest = 0;
+      for (std::size_t i = 0; i < cell_.objects.size(); ++i) {
+        if (static_cast<int>(i) == held_) continue;
+        const Eigen::Vector3d shift = shifts_.count(static_cast<int>(i)) ? shifts_.at(static_cast<int>(i)) : Eigen::Vector3d::Zero();
+        for (const auto& s : cell_.objects[i].shapes) {
+          const Eigen::Vector2d c = (s.boundCentre() + shift).head<2>();
+          if (segmentDistance2D(c, heldGrip_.head<2>(), at.head<2>()) < reach + xyRadius(s) + kCarryClearance)
+            tallest = std::max(tallest, s.maxZ() + shift.z());
+        }
+      }
       approach.z() = std::min(1.0, std::max(approach.z(), tallest + depth + kCarryClearance));
+      shifts_[held_] = at - heldGrip_;
     }
     place(placeName, at, approach);
     travel(approach);
@@ -215,6 +228,19 @@ class ReferencePlan {
   WorkCell& cell_;
   nlohmann::json steps_ = nlohmann::json::array();
   std::optional<Eigen::Vector3d> last_;
+  // How far a shape reaches from its bound centre in the horizontal.
+  static double xyRadius(const Shape& s) {
+    switch (s.kind) {
+      case ShapeKind::Box: {
+        const Eigen::Matrix3d r = s.pose.linear();
+        return (r.topRows<2>().cwiseAbs() * s.half).norm();
+      }
+      case ShapeKind::Cylinder: return s.halfLength * s.pose.linear().col(2).head<2>().norm() + s.radius;
+      case ShapeKind::Capsule: return (s.b - s.a).head<2>().norm() / 2 + s.radius;
+    }
+    return s.boundRadius();
+  }
+  std::map<int, Eigen::Vector3d> shifts_;  // where the plan has moved an object to, by index
   int held_ = -1;  // the object carried, -1 when the gripper is empty
   Eigen::Vector3d heldGrip_ = Eigen::Vector3d::Zero();
 };
