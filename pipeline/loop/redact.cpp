@@ -44,7 +44,7 @@ std::vector<HiddenPoint> hiddenPoints(const plan::Scene& scene) {
 std::string redactCoordinates(const std::string& text, const std::vector<HiddenPoint>& hidden, double nearM) {
   if (hidden.empty()) return text;
   const std::string n = kNumber;
-  static const std::regex vector(R"([\[\(]\s*)" + n + R"(\s*,\s*)" + n + R"((?:\s*,\s*)" + n + R"()?\s*[\]\)]\s*(mm|cm|m)?)");
+  static const std::regex vector(R"([\[\(]\s*)" + n + R"(\s*,\s*)" + n + R"((?:\s*,\s*)" + n + R"()?\s*[\]\)](?:\s*(mm|cm|m)\b)?)");
   std::string out;
   auto begin = std::sregex_iterator(text.begin(), text.end(), vector);
   std::size_t last = 0;

@@ -2,12 +2,16 @@
 // the paper's four tasks, the ablation rows, resume, shards and their merge, a persona (a
 // simulated planner) whose injected errors the verifier catches, and the openai backend against a
 // local OpenAI-compatible server.
+#include "core/numbers.h"
 #include "eval/campaign.h"
+#include "loop/redact.h"
+#include "plan/scene.h"
 #include "support/scripted_server.h"
 #include "worldgen/cell.h"
 
 #include <QtTest/QtTest>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -42,6 +46,7 @@ class CampaignTest : public QObject {
     o.tasks = {1, 2, 3, 4};
     o.trials = 2;
     o.systems = {"grounded", "no-2d", "no-slm"};
+    o.masks = "oracle";  // the segmenter's own mistakes are another test's subject
     o.out = scratch("offline");
     o.paperTable = paperTable();
     std::vector<std::string> lines;
@@ -56,13 +61,18 @@ class CampaignTest : public QObject {
       const json& grounded = (*results)["table"]["grounded"][key];
       QVERIFY2(grounded["tsr"].get<double>() == 1.0, (*results)["table"].dump().c_str());
       QCOMPARE(grounded["executability"].get<double>(), 1.0);
-      QVERIFY(grounded["rouge_l"].get<double>() > 0.99);
+      QVERIFY(grounded["rouge_l"].get<double>() > 0.9);  // the reference turns the headphone to the hook; the planner does not
       QVERIFY(grounded["miou"].get<double>() > 0.3);
       QCOMPARE((*results)["table"]["no-2d"][key]["tsr"].get<double>(), 0.0);
       QCOMPARE((*results)["table"]["no-slm"][key]["tsr"].get<double>(), 1.0);
     }
     for (const auto& t : (*results)["trials"]) {
       QVERIFY(t["model"].get<std::string>().find("not a model") != std::string::npos);
+      // Success is the truth simulation's; the verifier's verdict and the agreement stand beside it.
+      QCOMPARE(t["success_source"].get<std::string>(), std::string("simulation"));
+      QVERIFY(t["truth"]["simulation"].get<std::string>().find("SIMULATION") != std::string::npos);
+      QCOMPARE(t["agreement"].get<bool>(), t["success"].get<bool>() == t["verifier_accepted"].get<bool>());
+      QCOMPARE(t["masks"].get<std::string>(), std::string("oracle"));
       QVERIFY(fs::exists(t["session"].get<std::string>()));
       QVERIFY(t["reference_findings"].empty());
     }
@@ -70,9 +80,14 @@ class CampaignTest : public QObject {
     const json& blind = (*results)["trials"][1];
     QCOMPARE(blind["system"].get<std::string>(), std::string("no-2d"));
     QCOMPARE(blind["iterations"].get<int>(), 1);
+    const json& soundness = (*results)["verifier"]["soundness"];
+    QCOMPARE(soundness["trials"].get<int>(), 24);
+    QVERIFY(soundness.contains("accepted_but_failed") && soundness.contains("refused_but_would_succeed"));
     std::ifstream table(o.out + "/table.md");
     const std::string md((std::istreambuf_iterator<char>(table)), std::istreambuf_iterator<char>());
     QVERIFY(md.find("| grounded (measured, offline) |") != std::string::npos);
+    QVERIFY(md.find("TSR is task success in the true cell: a SIMULATION") != std::string::npos);
+    QVERIFY(md.find("Verifier against the truth simulation") != std::string::npos);
     if (fs::exists(paperTable())) QVERIFY(md.find("Ours (reported by the paper)") != std::string::npos);
     QVERIFY(fs::exists(o.out + "/results.json"));
     QVERIFY(fs::file_size(o.out + "/table.png") > 1000);
@@ -128,6 +143,7 @@ class CampaignTest : public QObject {
     persona.errors = {{"parameter", 1.0 / 3}, {"logic", 1.0 / 3}, {"constraint", 1.0 / 3}};  // one in every plan
     persona.fixProbability = 1.0;
     o.persona = persona;
+    o.masks = "oracle";
     o.out = scratch("persona");
     auto results = eval::runCampaign(o);
     QVERIFY2(results.ok(), results.error().c_str());
@@ -137,9 +153,12 @@ class CampaignTest : public QObject {
     QVERIFY((*results)["simulation"].get<bool>());
     for (int task = 1; task <= 4; ++task) {
       const std::string key = "task" + std::to_string(task);
-      QCOMPARE((*results)["table"]["no-slm"][key]["tsr"].get<double>(), 0.0);  // one shot keeps every error
       QVERIFY((*results)["table"]["grounded"][key]["tsr"].get<double>() > 0.0);
     }
+    // One shot keeps every error: the verifier accepts none of those plans (the truth may still
+    // let a plan with, say, a too-firm grip hang the headphone).
+    for (const auto& t : (*results)["trials"])
+      if (t["system"] == "no-slm") QVERIFY2(!t["verifier_accepted"].get<bool>(), t.dump().c_str());
     std::ifstream table(o.out + "/table.md");
     const std::string md((std::istreambuf_iterator<char>(table)), std::istreambuf_iterator<char>());
     QVERIFY(md.find("SIMULATION") != std::string::npos);
@@ -179,6 +198,81 @@ class CampaignTest : public QObject {
     QVERIFY(server.requestCount() >= 1);
     const auto body = json::parse(server.requests().front().body);
     QVERIFY(body.dump().find("image_url") != std::string::npos);  // the annotated image went along
+
+    // The same fixed plan on other cells releases the headphone where no hook is: the truth
+    // simulation scores no success there, whatever the verifier made of it.
+    o.seed = 8;
+    o.trials = 3;
+    o.out = scratch("openai_fixed");
+    auto fixed = eval::runCampaign(o);
+    QVERIFY2(fixed.ok(), fixed.error().c_str());
+    for (const auto& t : (*fixed)["trials"]) {
+      QVERIFY2(!t["success"].get<bool>(), t.dump().c_str());
+      QVERIFY(t["truth"]["reason"].get<std::string>().find("goal not reached") != std::string::npos ||
+              t["truth"].contains("collision"));
+    }
+  }
+
+  void no_request_of_the_no_2d_row_carries_a_hidden_coordinate() {
+    // A model that answers every call with a plan whose release misses the hook: the verifier's
+    // feedback would point at the hook's coordinates; the no-2D row must get names instead.
+    const auto cell = worldgen::makeWorkCell(1, 21);
+    json wrong = cell.referencePlan;
+    for (auto& step : wrong["task_steps"]) {
+      std::string a = step["action"].get<std::string>();
+      if (a.rfind("move_to(", 0) == 0 && step["step_id"].get<int>() > 4) step["action"] = "move_to([0.300, 0.300, 0.400])";
+    }
+    const json completion = {{"id", "chatcmpl-2"}, {"object", "chat.completion"}, {"model", "local-test"},
+                             {"choices", {{{"index", 0}, {"finish_reason", "stop"},
+                                           {"message", {{"role", "assistant"}, {"content", wrong.dump()}}}}}},
+                             {"usage", {{"prompt_tokens", 10}, {"completion_tokens", 5}, {"total_tokens", 15}}}};
+    test::ScriptedServer server;
+    test::ScriptedReply reply;
+    reply.headers = {{"Content-Type", "application/json"}};
+    reply.body = completion.dump();
+    server.setFallback(reply);
+    eval::CampaignOptions o;
+    o.tasks = {1};
+    o.seed = 21;
+    o.trials = 2;
+    o.systems = {"no-2d", "grounded"};
+    o.backend = "openai";
+    o.http.kind = "openai";
+    o.http.baseUrl = server.baseUrl() + "/v1";
+    o.http.model = "local-test";
+    o.http.apiKey = "test-key";
+    o.http.timeoutS = 20;
+    o.jobs = 1;
+    o.out = scratch("blind");
+    auto results = eval::runCampaign(o);
+    QVERIFY2(results.ok(), results.error().c_str());
+    // Every coordinate the perceived scenes would give away, as the prompts and findings print them.
+    std::vector<std::string> secrets;
+    for (std::uint64_t seed : {21u, 22u}) {
+      const std::string sceneFile = o.out + "/cells/task1_seed" + std::to_string(seed) + "/perceived/scene.json";
+      auto scene = plan::loadScene(sceneFile);
+      QVERIFY2(scene.ok(), scene.error().c_str());
+      for (const auto& p : loop::hiddenPoints(*scene))
+        for (int d : {2, 3}) {
+          auto f = [&](double v) { return formatFixed(std::fabs(v) < 0.5 * std::pow(10.0, -d) ? 0.0 : v, d); };
+          secrets.push_back(f(p.point.x()) + ", " + f(p.point.y()));
+        }
+    }
+    std::size_t blindRequests = 0, seeingLeaks = 0;
+    for (const auto& r : server.requests()) {
+      const std::string body = r.body;
+      const bool blind = body.find("image pixel") == std::string::npos;
+      bool leaks = false;
+      for (const auto& secret : secrets) leaks = leaks || body.find(secret) != std::string::npos;
+      if (blind) {
+        ++blindRequests;
+        QVERIFY2(!leaks, body.substr(0, 4000).c_str());
+      } else {
+        seeingLeaks += leaks;
+      }
+    }
+    QVERIFY(blindRequests >= 4);  // feedback rounds happened
+    QVERIFY(seeingLeaks > 0);     // the check can fail: the grounded row's requests do carry them
   }
 };
 

@@ -73,31 +73,32 @@ json headphoneContext(const std::string& task) {
 void OfflinePlannerTest::plans_the_four_headphone_tasks_data() {
   QTest::addColumn<QString>("task");
   QTest::addColumn<QString>("expected");
-  // The headphone is grasped at its bridge (1 cm under its top), released 1 cm over the hook.
+  // The headphone is grasped at its bridge (1 cm under its top), released 1 cm over the hook; it is
+  // carried with its bottom 3 cm over the highest object near the way (here the stand's 0.33 m).
   const QString pickHeadphone =
       "move_to([0.400, 0.100, 0.250])\nmove_to([0.400, 0.100, 0.150])\ngrasp('headphone')\nmove_to([0.400, 0.100, 0.250])\n";
-  const QString onHook = "move_to([0.400, 0.100, 0.440])\nmove_to([0.500, 0.300, 0.440])\nmove_to([0.500, 0.300, 0.340])\n"
+  const QString onHook = "move_to([0.400, 0.100, 0.510])\nmove_to([0.500, 0.300, 0.510])\nmove_to([0.500, 0.300, 0.340])\n"
                          "release()\nmove_to([0.500, 0.300, 0.440])\n";
   QTest::newRow("1: hang") << "hang the headphone on the stand" << pickHeadphone + onHook;
   QTest::newRow("1: put on the stand's hook") << "put the headphones on the stand's hook" << pickHeadphone + onHook;
   QTest::newRow("2: take off, place at")
       << "take the headphone off the stand and place it at [0.3, 0.2, 0.16]"
-      << pickHeadphone + "move_to([0.300, 0.200, 0.260])\nmove_to([0.300, 0.200, 0.160])\nrelease()\nmove_to([0.300, 0.200, 0.260])\n";
+      << pickHeadphone + "move_to([0.400, 0.100, 0.510])\nmove_to([0.300, 0.200, 0.510])\nmove_to([0.300, 0.200, 0.160])\nrelease()\nmove_to([0.300, 0.200, 0.260])\n";
   // The stand is carried by its hook; a point on the table is where its base goes.
   QTest::newRow("3: move the stand, then hang")
       << "move the stand to [0.6, 0.2, 0.0], then hang the headphone on it"
       << "move_to([0.500, 0.300, 0.420])\nmove_to([0.500, 0.300, 0.320])\ngrasp('stand')\nmove_to([0.500, 0.300, 0.420])\n"
-         "move_to([0.600, 0.200, 0.430])\nmove_to([0.600, 0.200, 0.330])\nrelease()\nmove_to([0.600, 0.200, 0.430])\n"
+         "move_to([0.500, 0.300, 0.510])\nmove_to([0.600, 0.200, 0.510])\nmove_to([0.600, 0.200, 0.330])\nrelease()\nmove_to([0.600, 0.200, 0.430])\n"
          "move_to([0.400, 0.100, 0.430])\n" +  // over level first, then down to the headphone
              pickHeadphone +
-             "move_to([0.400, 0.100, 0.450])\nmove_to([0.600, 0.200, 0.450])\nmove_to([0.600, 0.200, 0.350])\nrelease()\n"
+             "move_to([0.400, 0.100, 0.520])\nmove_to([0.600, 0.200, 0.520])\nmove_to([0.600, 0.200, 0.350])\nrelease()\n"
              "move_to([0.600, 0.200, 0.450])\n";
   // Its bottom 1 cm over the hand's top: the bridge at 0.03 + 0.15 + 0.01.
-  const QString toHand = "move_to([0.350, 0.400, 0.290])\nmove_to([0.350, 0.400, 0.190])\nrelease()\nmove_to([0.350, 0.400, 0.290])\n";
+  const QString toHand = "move_to([0.400, 0.100, 0.510])\nmove_to([0.350, 0.400, 0.510])\nmove_to([0.350, 0.400, 0.190])\nrelease()\nmove_to([0.350, 0.400, 0.290])\n";
   QTest::newRow("4: listen to music") << "I want to listen to music" << pickHeadphone + toHand;
   QTest::newRow("4: hand me") << "hand me the headphones" << pickHeadphone + toHand;
   QTest::newRow("next to") << "put the headphone next to the hand"
-                           << pickHeadphone + "move_to([0.350, 0.600, 0.260])\nmove_to([0.350, 0.600, 0.160])\nrelease()\nmove_to([0.350, 0.600, 0.260])\n";
+                           << pickHeadphone + "move_to([0.400, 0.100, 0.510])\nmove_to([0.350, 0.600, 0.510])\nmove_to([0.350, 0.600, 0.160])\nrelease()\nmove_to([0.350, 0.600, 0.260])\n";
 }
 
 void OfflinePlannerTest::plans_the_four_headphone_tasks() {
@@ -106,7 +107,7 @@ void OfflinePlannerTest::plans_the_four_headphone_tasks() {
   auto plan = gw::models::planOffline(headphoneContext(task.toStdString()));
   QVERIFY2(plan.ok(), plan.error().c_str());
   QVERIFY2((*plan)["issues"].empty(), (*plan)["issues"].dump().c_str());
-  QCOMPARE(QString::fromStdString(actions(*plan)), expected);
+  QVERIFY2(QString::fromStdString(actions(*plan)) == expected, ("FULL<" + actions(*plan) + ">").c_str());
   QCOMPARE((*plan)["flag"].get<int>(), 1);
 }
 

@@ -87,7 +87,9 @@ void PromptBuilderTest::direct_prompt_states_task_markers_and_constraints() {
   const std::string& u = request->user;
   QVERIFY(has(request->system, "robot base frame"));
   QVERIFY(has(u, "Task: put the mug on the plate"));
-  QVERIFY2(has(u, "- mug at [0.410, 0.120, 0.030], image pixel [212, 296], measurement confidence 0.91\n"), u.c_str());
+  // The measured extent is stated: the offline planner plans with it, so every backend reads it.
+  QVERIFY2(has(u, "- mug at [0.410, 0.120, 0.030], image pixel [212, 296], measurement confidence 0.91, measured extent "
+                  "from [0.370, 0.080, 0.000] to [0.450, 0.160, 0.100]\n"), u.c_str());
   QVERIFY(has(u, "- wine_glass at [0.600, 0.000, 0.080], image pixel [300, 262], measurement confidence 0.66, FRAGILE\n"));
   QVERIFY(has(u, "- hook at [0.700, 0.600, 0.400]"));
   QVERIFY(has(u, "The table surface is at z = 0.000 m."));
