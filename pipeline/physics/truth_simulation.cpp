@@ -18,6 +18,7 @@ namespace gw::physics {
 namespace {
 
 constexpr int kGripper = -2;  // body index of the hand in contacts
+constexpr double kMaxFallM = 0.03;  // m an object may sink after its release (it was let go 1 cm up)
 constexpr double kFriction = 0.8;
 constexpr double kRollingFriction = 0.01;  // m: ear pads and rubber feet squash; they do not roll like wheels
 
@@ -310,6 +311,12 @@ void TruthSim::release(const plan::PlanStep& step) {
   v_.events.push_back("step " + step.id + ": released the " + b.name + "; after " + formatFixed(s_.settleS, 1) + " s it " +
                       (b.atRest ? std::string("rests") : "is still moving (" + formatFixed(b.speed, 3) + " m/s, " + formatFixed(b.spin, 2) + " rad/s)") + " " + formatFixed((b.frame.translation() - before).norm() * 100, 1) +
                       " cm from where it was let go, touching " + (on.empty() ? std::string("nothing") : on));
+  // Set down, not dropped: an object let go in the air (or that tips off what it was put on)
+  // falls; a task that needs it put somewhere does not count a fall as the placement.
+  const double fall = before.z() - b.frame.translation().z();
+  if (fall > kMaxFallM)
+    fail("step " + step.id + ": the " + b.name + " fell " + formatFixed(fall * 100, 1) +
+         " cm after the release: dropped, not set down");
 }
 
 // The released object alone is dynamic; everything else is static where it is now.

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <unordered_set>
 
@@ -173,6 +174,34 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::build(const Scene& scene, 
     m.clutter.bounds = boundsOf(m.clutter.points, m.voxel / 2);
   }
   return w;
+}
+
+struct CollisionCache {
+  std::mutex mutex;
+  std::shared_ptr<const CollisionWorld> world;
+  std::vector<double> key;
+};
+
+std::shared_ptr<CollisionCache> makeCollisionCache() { return std::make_shared<CollisionCache>(); }
+
+std::shared_ptr<const CollisionWorld> collisionWorldFor(const Scene& scene, const Box& region,
+                                                        double voxel, double tableBand) {
+  if (!scene.collisionCache) return CollisionWorld::build(scene, region, voxel, tableBand);
+  // What the geometry depends on: the parameters, the cloud and the objects' points.
+  std::vector<double> key = {voxel, tableBand, region.min.x(), region.min.y(), region.min.z(),
+                             region.max.x(), region.max.y(), region.max.z(),
+                             static_cast<double>(reinterpret_cast<std::uintptr_t>(scene.cloud.get())),
+                             static_cast<double>(scene.objects.size())};
+  for (const auto& o : scene.objects) {
+    key.push_back(static_cast<double>(o.points.size()));
+    if (!o.points.empty()) key.push_back(o.points.front().sum() + o.points.back().sum());
+  }
+  std::lock_guard<std::mutex> lock(scene.collisionCache->mutex);
+  if (!scene.collisionCache->world || scene.collisionCache->key != key) {
+    scene.collisionCache->world = CollisionWorld::build(scene, region, voxel, tableBand);
+    scene.collisionCache->key = std::move(key);
+  }
+  return scene.collisionCache->world;
 }
 
 bool CollisionWorld::hasObject(int object) const {

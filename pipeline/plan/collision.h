@@ -79,6 +79,11 @@ class CollisionWorld {
   std::unique_ptr<Impl> impl_;
 };
 
+// The collision world of `scene` for these parameters: built once and kept with the scene (its
+// copies share it; safe from several threads), or built anew when the scene has no cache.
+std::shared_ptr<const CollisionWorld> collisionWorldFor(const Scene& scene, const Box& region,
+                                                        double voxel, double tableBand);
+
 // The name of a body for a finding: the object's name, "the table" or "scene points".
 std::string bodyName(const Scene& scene, int body);
 

@@ -233,6 +233,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, 
   if (loadCloud) {
     if (auto st = loadObjectPoints(scene, what); !st) return Error{st.error()};
   }
+  scene.collisionCache = makeCollisionCache();
   return scene;
 }
 

@@ -56,6 +56,11 @@ struct UnmarkedObject {
   int label = 0;
 };
 
+// The scene's collision geometry, built on first use and shared by the copies of a scene
+// (plan/collision.h, collisionWorldFor); opaque here.
+struct CollisionCache;
+std::shared_ptr<CollisionCache> makeCollisionCache();
+
 struct Scene {
   std::string path;    // the scene.json it came from, empty when built in memory
   std::string source;  // the sensor data perceive read
@@ -66,6 +71,7 @@ struct Scene {
   std::string cloudPath;                      // resolved; empty when the scene has none
   std::shared_ptr<const ObstacleCloud> cloud;
   std::string objectPointsPath;  // resolved object_points file; empty when the scene has none
+  std::shared_ptr<CollisionCache> collisionCache;  // set by the loader; null: built per use
   nlohmann::json raw;
   std::vector<std::string> notes;  // objects skipped and why
 

@@ -150,7 +150,7 @@ Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string&
   bool anyPoints = scene.cloud != nullptr;
   for (const auto& o : scene.objects) anyPoints |= !o.points.empty();
   if (anyPoints)
-    collision = CollisionWorld::build(scene, s.safeZone.grown(0.3), s.voxel, s.tableBand);
+    collision = collisionWorldFor(scene, s.safeZone.grown(0.3), s.voxel, s.tableBand);
   if (collision && !world.effector) world.opening = gripper::kMaxOpening;
   std::size_t executable = 0;
   bool reportedHalt = false;

@@ -395,6 +395,8 @@ WorkCell makeWorkCell(int task, std::uint64_t seed) {
     }
     case 4:
       plan.pick("headphone", bridge);
+      // Both ear cups on the palm: the headphone's cups along the hand's length.
+      plan.alignYaw(headphonePose, std::atan2(cell.objects[2].pose.linear()(1, 0), cell.objects[2].pose.linear()(0, 0)));
       plan.putDown("hand", *cell.hand + Eigen::Vector3d(0, 0, kBridge.z()));  // resting on the palm
       cell.goal = json::array({{{"kind", "on"}, {"object", "headphone"}, {"support", "hand"}}});
       break;

@@ -80,7 +80,9 @@ class TruthSimulationTest : public QObject {
       const auto cell = worldgen::makeWorkCell(1, static_cast<std::uint64_t>(seed));
       const auto v = physics::simulatePlan(cell, planOf(shiftedRelease(cell.referencePlan, 0, {0.0, 0.11, 0.0})));
       QVERIFY2(!v.success, why(v).c_str());
-      QVERIFY2(v.reason.find("goal not reached") != std::string::npos || v.collision, why(v).c_str());
+      QVERIFY2(v.reason.find("goal not reached") != std::string::npos || v.reason.find("dropped") != std::string::npos ||
+                   v.collision,
+               why(v).c_str());
     }
   }
 
@@ -91,7 +93,7 @@ class TruthSimulationTest : public QObject {
       const Eigen::Vector3d beside = Eigen::Vector3d(-0.20, 0, 0.15);
       const auto v = physics::simulatePlan(cell, planOf(shiftedRelease(cell.referencePlan, 0, beside)));
       QVERIFY2(!v.success, why(v).c_str());
-      QVERIFY2(v.reason.find("goal not reached") != std::string::npos, why(v).c_str());
+      QVERIFY2(v.reason.find("dropped, not set down") != std::string::npos, why(v).c_str());
     }
   }
 

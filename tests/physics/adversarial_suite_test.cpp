@@ -1,10 +1,12 @@
 // The adversarial suite (issue 21): generated work cells with seeds of their own, rendered and
 // perceived as a user's would be, their reference plans and variants with one physical error
-// each (tests/plan/physical_suite.json), judged by the verifier on the perceived scene. Every
-// variant is built from the cell's exact geometry (worldgen), so "through the post" really goes
-// through the post, whatever the seed put where.
+// each (tests/physics/adversarial_suite.json), judged twice: by the verifier on the perceived
+// scene, and by the physics simulation of the true cell (pipeline/physics, Bullet). Every variant
+// is built from the cell's exact geometry (worldgen), so "through the post" really goes through
+// the post, whatever the seed put where.
 #include "core/files.h"
 #include "perception/perception.h"
+#include "physics/truth_simulation.h"
 #include "plan/gripper.h"
 #include "plan/plan.h"
 #include "plan/scene.h"
@@ -27,7 +29,7 @@ using nlohmann::json;
 namespace {
 
 const std::string kTmp = GW_TEST_TMP;
-const std::string kSuite = std::string(GW_SOURCE_DIR) + "/tests/plan/physical_suite.json";
+const std::string kSuite = std::string(GW_SOURCE_DIR) + "/tests/physics/adversarial_suite.json";
 
 // The stand's geometry in its own frame (pipeline/worldgen/cell.cpp): base 1.5 cm, post 30 cm.
 constexpr double kPostMid = 0.015 + 0.15;
@@ -219,7 +221,7 @@ std::string describe(const plan::Verification& v) {
 
 }  // namespace
 
-class PhysicalSuiteTest : public QObject {
+class AdversarialSuiteTest : public QObject {
   Q_OBJECT
 
  private slots:
@@ -248,16 +250,20 @@ class PhysicalSuiteTest : public QObject {
           auto p = plan::planFromJson(*planJson, name);
           QVERIFY2(p.ok(), p.ok() ? "" : p.error().c_str());
           const plan::Verification v = plan::verifyPlan(*p, *scene, cell.taskText);
-          const std::string where = "task " + taskKey + " seed " + std::to_string(seed) + " " + name + ": " + describe(v);
+          const physics::TruthVerdict truth = physics::simulatePlan(cell, *p);
+          const std::string where = "task " + taskKey + " seed " + std::to_string(seed) + " " + name + ": " +
+                                    describe(v) + "; simulation: " + (truth.success ? "success" : truth.reason);
           const std::string expect = spec.at("expect").get<std::string>();
           if (expect == "clean") {
             QVERIFY2(v.findings.empty() && v.taskSuccess, where.c_str());
+            QVERIFY2(truth.success, where.c_str());
             ++references;
           } else {
             bool found = false;
             for (const auto& f : v.findings) found |= f.kind == expect;
             QVERIFY2(found, where.c_str());
             QVERIFY2(!v.taskSuccess, where.c_str());
+            QVERIFY2(!truth.success, where.c_str());
           }
           ++judged;
         }
@@ -268,5 +274,5 @@ class PhysicalSuiteTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(PhysicalSuiteTest)
-#include "physical_suite_test.moc"
+QTEST_GUILESS_MAIN(AdversarialSuiteTest)
+#include "adversarial_suite_test.moc"
