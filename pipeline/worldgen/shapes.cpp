@@ -73,8 +73,10 @@ double Shape::maxZ() const {
 namespace {
 
 std::optional<Hit> hitBox(const Shape& s, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double tMin) {
-  const Eigen::Isometry3d inv = s.pose.inverse();
-  const Eigen::Vector3d o = inv * origin, d = inv.linear() * dir;
+  // The ray in the shape's frame, as pose.inverse() * origin computes it without building the
+  // inverse transform per ray (the renderer's hottest line).
+  const Eigen::Matrix3d rt = s.pose.linear().transpose();
+  const Eigen::Vector3d o = rt * origin + (-(rt * s.pose.translation())), d = rt * dir;
   double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
   int axis0 = 0, axis1 = 0;
   for (int i = 0; i < 3; ++i) {
@@ -99,8 +101,10 @@ std::optional<Hit> hitBox(const Shape& s, const Eigen::Vector3d& origin, const E
 }
 
 std::optional<Hit> hitCylinder(const Shape& s, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double tMin) {
-  const Eigen::Isometry3d inv = s.pose.inverse();
-  const Eigen::Vector3d o = inv * origin, d = inv.linear() * dir;
+  // The ray in the shape's frame, as pose.inverse() * origin computes it without building the
+  // inverse transform per ray (the renderer's hottest line).
+  const Eigen::Matrix3d rt = s.pose.linear().transpose();
+  const Eigen::Vector3d o = rt * origin + (-(rt * s.pose.translation())), d = rt * dir;
   std::optional<Hit> best;
   auto keep = [&](double t, const Eigen::Vector3d& nLocal) {
     if (t > tMin && (!best || t < best->t)) best = Hit{t, s.pose.linear() * nLocal};
