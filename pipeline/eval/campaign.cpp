@@ -429,7 +429,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
           const double eta = elapsed / static_cast<double>(ran) * static_cast<double>(total - done);
           o.progress("[" + std::to_string(done) + "/" + std::to_string(total) + "] " + id + ": " +
-                     (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success" : ", failed") +
+                     (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success (truth simulation)" : ", failed (truth simulation)") +
                      "; elapsed " + duration(elapsed) + ", ETA " + duration(eta));
         }
       }

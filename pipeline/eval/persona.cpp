@@ -139,8 +139,9 @@ void PersonaPlanner::chooseOffsets(const nlohmann::json& context) {
     bool marked = false;
     if (context.is_object() && context.contains("objects") && context["objects"].is_array())
       for (const auto& o : context["objects"])
-        if (o.value("name", "") == t.truth.name && o.contains("position") && o["position"].is_array() &&
-            o["position"].size() == 3) {
+        if (o.is_object() && o.contains("name") && o["name"].is_string() && o["name"].get<std::string>() == t.truth.name &&
+            o.contains("position") && o["position"].is_array() && o["position"].size() == 3 &&
+            o["position"][0].is_number() && o["position"][1].is_number() && o["position"][2].is_number()) {
           markerOffsets_[i] = Eigen::Vector3d(o["position"][0].get<double>(), o["position"][1].get<double>(),
                                               o["position"][2].get<double>()) - t.truth.reference;
           marked = true;
@@ -152,8 +153,15 @@ void PersonaPlanner::chooseOffsets(const nlohmann::json& context) {
 
 std::vector<PersonaPlanner::Step> PersonaPlanner::build() const {
   std::vector<Step> steps;
-  for (const auto& s : truth_.referencePlan.value("task_steps", nlohmann::json::array())) {
-    Step step{s.value("action", ""), -1, -1};
+  // truth.json is a file from outside: a step that is not {"action": "..."} is skipped.
+  const nlohmann::json none = nlohmann::json::array();
+  const nlohmann::json& listed = truth_.referencePlan.is_object() && truth_.referencePlan.contains("task_steps") &&
+                                         truth_.referencePlan["task_steps"].is_array()
+                                     ? truth_.referencePlan["task_steps"]
+                                     : none;
+  for (const auto& s : listed) {
+    if (!s.is_object() || !s.contains("action") || !s["action"].is_string()) continue;
+    Step step{s["action"].get<std::string>(), -1, -1};
     if (const auto p = targetOf(step.action)) {
       double best = 1e9;
       std::string place;
