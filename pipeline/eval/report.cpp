@@ -343,6 +343,14 @@ Result<json> mergeCampaigns(const std::vector<std::string>& dirs, const std::str
       std::error_code ec;
       fs::copy_file(entry.path(), target, fs::copy_options::overwrite_existing, ec);
       if (ec) return makeError(target.string() + ": could not copy the trial: " + ec.message());
+      // The trial's session folder comes along, so the merged folder stands on its own.
+      const fs::path session = fs::path(dir) / "sessions" / entry.path().stem();
+      if (fs::is_directory(session)) {
+        const fs::path to = fs::path(out) / "sessions" / entry.path().stem();
+        fs::create_directories(to, ec);
+        if (!ec) fs::copy(session, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+        if (ec) return makeError(to.string() + ": could not copy the trial's session: " + ec.message());
+      }
     }
   }
   return summariseCampaign(out, paperTable);

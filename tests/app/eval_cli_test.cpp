@@ -46,6 +46,7 @@ class EvalCliTest : public QObject {
     const std::string table = slurp(merged + "/table.md");
     QVERIFY(table.find("TSR is task success in the true cell: a SIMULATION") != std::string::npos);
     QCOMPARE(table, slurp(whole + "/table.md"));
+    QVERIFY(QFile::exists(merged + "/sessions/task2_seed12_no-slm/session.json"));
     QCOMPARE(groundwork({"eval", "merge", "--out", tmp("none")}).exitCode, 2);  // no folders named
   }
 
