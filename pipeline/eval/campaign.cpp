@@ -393,6 +393,8 @@ Result<json> runCampaign(const CampaignOptions& o) {
           // but is no trial record stops the campaign with its name.
           auto text = readFile(file);
           const json kept = text ? json::parse(*text, nullptr, false) : json(nullptr);
+          // A record written before success meant the truth simulation's verdict (no
+          // success_source) runs again too, so one table never mixes the two meanings.
           resumed = text && !kept.is_discarded();
           if (resumed)
             if (auto st = checkTrialRecord(kept, file); !st) {
@@ -400,6 +402,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
               failure = st.error() + " (remove it to run the trial again)";
               return;
             }
+          if (resumed && !kept.contains("success_source")) resumed = false;
         }
         Result<json> trial = json();
         if (!resumed) {
