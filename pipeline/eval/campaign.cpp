@@ -393,6 +393,8 @@ Result<json> runCampaign(const CampaignOptions& o) {
           // but is no trial record stops the campaign with its name.
           auto text = readFile(file);
           const json kept = text ? json::parse(*text, nullptr, false) : json(nullptr);
+          // A record written before success meant the truth simulation's verdict (no
+          // success_source) runs again too, so one table never mixes the two meanings.
           resumed = text && !kept.is_discarded();
           if (resumed)
             if (auto st = checkTrialRecord(kept, file); !st) {
@@ -400,6 +402,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
               failure = st.error() + " (remove it to run the trial again)";
               return;
             }
+          if (resumed && !kept.contains("success_source")) resumed = false;
         }
         Result<json> trial = json();
         if (!resumed) {
@@ -429,7 +432,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
           const double eta = elapsed / static_cast<double>(ran) * static_cast<double>(total - done);
           o.progress("[" + std::to_string(done) + "/" + std::to_string(total) + "] " + id + ": " +
-                     (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success" : ", failed") +
+                     (*trial)["outcome"].get<std::string>() + (trial->value("success", false) ? ", success (truth simulation)" : ", failed (truth simulation)") +
                      "; elapsed " + duration(elapsed) + ", ETA " + duration(eta));
         }
       }
