@@ -1,5 +1,6 @@
 // Medians of CPU and wall time for the bench subcommands, and their JSON report.
 #include "bench/timing.h"
+#include "core/json_limits.h"
 
 #include <algorithm>
 #include <chrono>
@@ -34,7 +35,7 @@ Timing medianMs(int repeats, const std::function<void()>& work) {
 }
 
 bool report(const nlohmann::json& line, const std::string& path) {
-  const std::string text = line.dump();
+  const std::string text = dumpLenient(line);
   std::printf("%s\n", text.c_str());
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text << "\n";

@@ -10,6 +10,7 @@
 // With --window the workbench is the main window's, shown (an X display is needed), so the image
 // and 3D docks draw every scene as `groundwork gui` does; the 3D view's pictures are counted.
 #include "commands/bench.h"
+#include "core/json_limits.h"
 #include "commands/cli.h"
 
 #include "bench/timing.h"
@@ -68,7 +69,7 @@ class Publisher : public QObject {
       nlohmann::json frame = {{"op", "publish"}, {"topic", topic}, {"msg", m}};
       Message out;
       out.topic = topic;
-      out.text = QString::fromStdString(frame.dump());
+      out.text = QString::fromStdString(dumpLenient(frame));
       out.stampAt = out.text.indexOf(QStringLiteral("\"sec\":%1").arg(qlonglong(kStampBase)));
       if (out.stampAt >= 0) out.stampAt += 6;  // past "sec":
       // The CBOR form rosbridge sends to a CBOR subscription: uint8[] data as bytes.
@@ -127,7 +128,7 @@ class Publisher : public QObject {
   };
 
   void onText(const QString& text) {
-    const auto op = nlohmann::json::parse(text.toStdString(), nullptr, false);
+    const auto op = parseJsonOrDiscarded(text.toStdString(), "a rosbridge op");
     if (!op.is_object() || op.value("op", "") != "subscribe") return;
     const std::string topic = op.value("topic", "");
     for (auto& m : messages_)

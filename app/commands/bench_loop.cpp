@@ -4,6 +4,7 @@
 // HTTP backend sends (OpenAI chat completions with the image as a data URL). The image is encoded
 // once per frame, PNG or JPEG by --image-format, and that encoding is timed on its own.
 #include "commands/bench.h"
+#include "core/json_limits.h"
 #include "commands/cli.h"
 
 #include "bench/timing.h"
@@ -39,7 +40,7 @@ Result<std::string> writeRoundsReplay(const models::ChatRequest& request, const 
     call.reply.parsed["flag"] = 0;
     call.reply.parsed["issues"] = {"bench round " + std::to_string(round) + " of " + std::to_string(rounds) +
                                    ": more steps follow"};
-    call.reply.raw = call.reply.parsed.dump();
+    call.reply.raw = dumpLenient(call.reply.parsed);
     call.reply.latencyMs = 0;
     call.reply.answerError.clear();
     calls.push_back(std::move(call));
@@ -143,7 +144,7 @@ int benchLoop(int argc, char** argv) {
     // What an HTTP backend adds per call: the request body with the image as a data URL.
     const auto& request = outcome->iterations.back().request;
     bodyMs.push_back(bench::medianMs(3, [&] {
-      (void)models::openAiRequestBody(request, models::OpenAiOptions{}, models::StructuredOutput::JsonSchema).dump();
+      (void)dumpLenient(models::openAiRequestBody(request, models::OpenAiOptions{}, models::StructuredOutput::JsonSchema));
     }).cpuMs);
   }
   const double loopCpu = bench::median(perIterationCpu), loopWall = bench::median(perIterationWall);

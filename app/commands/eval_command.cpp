@@ -2,6 +2,7 @@
 // scored with mIoU, ROUGE-L, Executability and TSR -> DIR/results.json, DIR/table.md, one session
 // folder per trial; `groundwork eval merge DIR... --out DIR` joins the shards of one campaign.
 #include "commands/backend_options.h"
+#include "core/json_limits.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "core/numbers.h"
@@ -46,7 +47,7 @@ int printSummary(const nlohmann::json& results, const std::string& out) {
                             {"trials", results["trials"].size()}, {"table_values", results["table"]},
                             {"simulation", results.value("simulation", false)}};
   if (results.contains("verifier")) summary["verifier"] = results["verifier"];
-  std::printf("%s\n", summary.dump(2).c_str());
+  std::printf("%s\n", dumpLenient(summary, 2).c_str());
   return 0;
 }
 

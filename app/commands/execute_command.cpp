@@ -6,6 +6,7 @@
 // --require-signature), and the verifier still passes the plan; every refusal names its reason
 // and exits 1. What runs and is sent is the bound plan: canonical texts, coordinates for names.
 #include "archive/archive.h"
+#include "core/json_limits.h"
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "core/numbers.h"
@@ -35,7 +36,7 @@ void printEvent(const robot::ExecutionEvent& e) {
   nlohmann::json line = {{"event", robot::executionEventName(e.kind)}, {"message", e.message}};
   if (e.step >= 0) line["step"] = e.step + 1;
   if (!e.stepId.empty()) line["step_id"] = e.stepId;
-  std::printf("%s\n", line.dump().c_str());
+  std::printf("%s\n", dumpLenient(line).c_str());
   std::fflush(stdout);
 }
 
@@ -156,7 +157,7 @@ int runSimulated(const QCommandLineParser& p, const Checked& c,
   if (p.isSet("faults")) {
     auto text = readFile(p.value("faults").toStdString(), 1 << 20);
     if (!text) return fail(text.error());
-    const auto j = nlohmann::json::parse(*text, nullptr, false);
+    const auto j = parseJsonOrDiscarded(*text, p.value("faults").toStdString());
     if (j.is_discarded()) return fail(p.value("faults").toStdString() + ": not valid JSON");
     auto parsed = robot::simFaultsFromJson(j);
     if (!parsed) return fail(p.value("faults").toStdString() + ": " + parsed.error());

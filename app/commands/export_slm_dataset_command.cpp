@@ -1,6 +1,7 @@
 // `groundwork export-slm-dataset`: supervisor training pairs from the archive as JSON lines
 // (instruction, input, output, error_types), plus augmented broken variants of accepted plans.
 #include "archive/slm_dataset.h"
+#include "core/json_limits.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
@@ -51,7 +52,7 @@ int runExportSlmDataset(int argc, char** argv) {
   if (!stats) return fail(stats.error());
   nlohmann::json summary = stats->toJson();
   summary["out"] = p.value("out").toStdString();
-  std::printf("%s\n", summary.dump(2).c_str());
+  std::printf("%s\n", dumpLenient(summary, 2).c_str());
   return 0;
 }
 

@@ -1,6 +1,7 @@
 // `groundwork plan`: runs the supervision loop headless (VLM, verifier, optional supervisor model,
 // up to N_max rounds, fallback, needs_operator), archives every round and writes DIR/session.json.
 #include "archive/archive.h"
+#include "core/json_limits.h"
 #include "commands/backend_options.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
@@ -106,11 +107,11 @@ int report(const QCommandLineParser& p, const document::LoopJob& job, const loop
   session["archive"] = archived ? nlohmann::json{{"path", record.archivePath}, {"session_id", record.sessionId}}
                                 : nlohmann::json();
   const std::string path = opt(p, "out") + "/session.json";
-  if (auto st = writeFile(path, session.dump(2) + "\n"); !st) return fail(st.error());
+  if (auto st = writeFile(path, dumpLenient(session, 2) + "\n"); !st) return fail(st.error());
   const nlohmann::json summary = {{"outcome", out.outcome}, {"reason", out.reason},
                                   {"iterations", out.iterations.size()}, {"session", path},
                                   {"archive_session", archived ? nlohmann::json(record.sessionId) : nlohmann::json()}};
-  std::printf("%s\n", summary.dump().c_str());
+  std::printf("%s\n", dumpLenient(summary).c_str());
   const bool answered = std::any_of(out.iterations.begin(), out.iterations.end(),
                                     [](const loop::Iteration& it) { return !it.reply.raw.empty(); });
   if (!answered && !out.iterations.empty()) return fail(out.reason);

@@ -1,6 +1,7 @@
 // `groundwork verify`: runs the deterministic verifier on one plan against one scene and prints
 // its findings, executability and task success as JSON. Findings are not failures: exit 0.
 #include "commands/cli.h"
+#include "core/json_limits.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
 #include "core/files.h"
@@ -43,7 +44,7 @@ int runVerify(int argc, char** argv) {
       plan::verifyPlan(*planned, *scene, p.value("task").toStdString(), *settings);
   nlohmann::json report = plan::toJson(v);
   if (!planned->notes.empty()) report["notes"] = planned->notes;
-  const std::string text = report.dump(2) + "\n";
+  const std::string text = dumpLenient(report, 2) + "\n";
   if (p.isSet("out"))
     if (auto st = writeFile(p.value("out").toStdString(), text); !st) return fail(st.error());
   std::fwrite(text.data(), 1, text.size(), stdout);

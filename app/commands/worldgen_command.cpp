@@ -1,6 +1,7 @@
 // `groundwork worldgen`: a synthetic work cell for one of the paper's four tasks, rendered by the
 // CPU ray caster into an ordinary scene input (DIR/scene.json and its files) plus DIR/truth.json.
 #include "commands/cli.h"
+#include "core/json_limits.h"
 #include "commands/commands.h"
 #include "core/numbers.h"
 #include "worldgen/writer.h"
@@ -51,7 +52,7 @@ int runWorldgen(int argc, char** argv) {
   if (auto st = worldgen::writeWorkCell(options, dir); !st) return fail(st.error());
   const nlohmann::json summary = {{"scene", dir + "/scene.json"}, {"truth", dir + "/truth.json"},
                                   {"lidar_scene", options.lidar ? nlohmann::json(dir + "/scene_lidar.json") : nlohmann::json()}};
-  std::printf("%s\n", summary.dump().c_str());
+  std::printf("%s\n", dumpLenient(summary).c_str());
   return 0;
 }
 

@@ -60,8 +60,8 @@ Status Archive::rememberCorrection(const std::string& task, const nlohmann::json
       " ON CONFLICT(task_key, scene_signature, finding_kind, correction_text) DO UPDATE SET"
       " uses = uses + 1, last_used_at = excluded.last_used_at, session_id = excluded.session_id");
   if (!st) return Error{st.error()};
-  st->bind(1, taskKey(task)).bind(2, signature.dump()).bind(3, c.findingKind).bind(4, c.text);
-  st->bind(5, c.correction.is_null() ? std::string("{}") : c.correction.dump());
+  st->bind(1, taskKey(task)).bind(2, dumpLenient(signature)).bind(3, c.findingKind).bind(4, c.text);
+  st->bind(5, c.correction.is_null() ? std::string("{}") : dumpLenient(c.correction));
   if (session > 0) st->bind(6, session);
   else st->bindNull(6);
   return st->run();

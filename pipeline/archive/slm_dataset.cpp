@@ -1,4 +1,5 @@
 #include "archive/slm_dataset.h"
+#include "core/json_limits.h"
 
 #include "archive/augment.h"
 #include "loop/ranking.h"
@@ -29,7 +30,7 @@ class Writer {
   void add(const models::ChatRequest& input, const nlohmann::json& answer, const std::vector<std::string>& types,
            const std::string& source, const std::string& recipe, std::int64_t session, int iteration) {
     nlohmann::json line = {{"instruction", input.system}, {"input", input.user},
-                           {"output", answer.dump()},     {"error_types", types},
+                           {"output", dumpLenient(answer)},     {"error_types", types},
                            {"source", source},            {"recipe", recipe},
                            {"session", session},          {"iteration", iteration}};
     out_ << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';

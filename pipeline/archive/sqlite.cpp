@@ -1,4 +1,5 @@
 #include "archive/sqlite.h"
+#include "core/encoding.h"
 
 #include <chrono>
 #include <thread>
@@ -130,7 +131,7 @@ Result<Statement> Database::prepare(const std::string& sql) {
   sqlite3_stmt* stmt = nullptr;
   if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
     sqlite3_finalize(stmt);
-    return makeError(errorText("cannot prepare '" + sql.substr(0, 60) + "'"));
+    return makeError(errorText("cannot prepare '" + truncateUtf8(sql, 60) + "'"));
   }
   return Statement(*this, stmt);
 }

@@ -81,4 +81,15 @@ bool isValidUtf8(std::string_view text) {
   return true;
 }
 
+std::string truncateUtf8(std::string_view text, std::size_t maxBytes) {
+  if (text.size() <= maxBytes) return std::string(text);
+  auto continuation = [&](std::size_t i) { return (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80; };
+  // text[cut] is the first byte left out: when it continues a character, that character started
+  // before the cut and goes too (a character is at most 4 bytes, so 3 steps back at most).
+  std::size_t cut = maxBytes;
+  for (int back = 0; back < 3 && cut > 0 && continuation(cut); ++back) --cut;
+  if (continuation(cut)) cut = maxBytes;  // stray continuation bytes: not a character to keep whole
+  return std::string(text.substr(0, cut));
+}
+
 }  // namespace gw

@@ -15,6 +15,9 @@ constexpr std::uint64_t kDefaultMaxFileBytes = 256ull * 1024 * 1024;
 // Fails with "<path>: no such file" / "is a directory" / "is empty" / "is larger than ...".
 Status checkReadableFile(const std::string& path, std::uint64_t maxBytes = kDefaultMaxFileBytes);
 Result<std::string> readFile(const std::string& path, std::uint64_t maxBytes = kDefaultMaxFileBytes);
+// Written to a temporary file of a unique name beside `path`, fsynced, then renamed over `path`
+// (and the folder fsynced): a crash leaves the old file or the new one, and two writers of one
+// file never share a temporary.
 Status writeFile(const std::string& path, const std::string& contents);
 Status ensureDirectory(const std::string& path);
 // `relative` resolved against the folder of `anchorFile`; absolute paths pass through.

@@ -1,4 +1,5 @@
 #include "document/dialogue_log.h"
+#include "core/json_limits.h"
 
 namespace gw::document {
 namespace {
@@ -86,7 +87,7 @@ int DialogueLog::apply(const loop::LoopEvent& ev) {
   const json& d = ev.data;
   switch (ev.type) {
     case T::Started: clear(); running_ = true; return -1;
-    case T::Warning: warnings_.push_back(d.is_object() ? str(d, "text") : d.dump()); return -1;
+    case T::Warning: warnings_.push_back(d.is_object() ? str(d, "text") : dumpLenient(d)); return -1;
     case T::FallbackStarted: return -1;
     case T::Accepted:
     case T::NeedsOperator:

@@ -1,4 +1,5 @@
 #include "document/plan_draft.h"
+#include "core/encoding.h"
 
 #include <algorithm>
 #include <cctype>
@@ -75,7 +76,7 @@ void PlanDraft::load(const plan::Plan& plan, int sourceIteration) {
   for (const auto& s : plan.steps) {
     if (steps_.size() >= plan::kMaxPlanSteps) break;
     DraftStep d;
-    d.actionText = s.actionText.substr(0, plan::kMaxActionChars);
+    d.actionText = truncateUtf8(s.actionText, plan::kMaxActionChars);
     d.description = s.description;
     d.parse = s.parse;
     d.sourceIteration = sourceIteration;

@@ -1,4 +1,5 @@
 #include "document/scene_state.h"
+#include "core/encoding.h"
 #include "core/numbers.h"
 
 
@@ -115,7 +116,7 @@ Status SceneState::renameObject(std::size_t index, const std::string& name, bool
   const auto first = name.find_first_not_of(" \t");
   const std::string trimmed = first == std::string::npos ? "" : name.substr(first, name.find_last_not_of(" \t") - first + 1);
   if (trimmed.empty()) return makeError("an object needs a name");
-  if (trimmed.size() > 64) return makeError("'" + trimmed.substr(0, 64) + "...' is longer than 64 characters");
+  if (trimmed.size() > 64) return makeError("'" + truncateUtf8(trimmed, 64) + "...' is longer than 64 characters");
   for (unsigned char c : trimmed)
     if (c < 0x20 || c == 0x7f) return makeError("an object's name cannot hold control characters");
   for (std::size_t i = 0; i < perception_.markers.size(); ++i)

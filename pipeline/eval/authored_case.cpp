@@ -1,4 +1,5 @@
 #include "eval/authored_case.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/json_geometry.h"
@@ -122,7 +123,7 @@ Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const pe
   } catch (const cv::Exception& e) {
     return makeError(dir + "/rgb.png: " + e.what());
   }
-  return writeFile(dir + "/truth.json", truth.dump(1) + "\n");
+  return writeFile(dir + "/truth.json", dumpLenient(truth, 1) + "\n");
 }
 
 Result<std::vector<std::string>> findAuthoredCases(const std::string& dir) {

@@ -1,4 +1,5 @@
 #include "eval/campaign.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/numbers.h"
@@ -250,7 +251,7 @@ Result<json> runTrial(const Cell& cell, const std::string& system, const Campaig
                            {"truth", fs::absolute(cell.dir + "/truth.json").string()}};
   const std::string sessionDir = o.out + "/sessions/" + id;
   if (auto st = ensureDirectory(sessionDir); !st) return Error{st.error()};
-  if (auto st = writeFile(sessionDir + "/session.json", session.dump(2) + "\n"); !st) return Error{st.error()};
+  if (auto st = writeFile(sessionDir + "/session.json", dumpLenient(session, 2) + "\n"); !st) return Error{st.error()};
   trial["session"] = sessionDir + "/session.json";
   return trial;
 }
@@ -325,7 +326,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
         bool resumed = false;
         if (fs::exists(file)) {
           auto text = readFile(file);
-          resumed = text && !json::parse(*text, nullptr, false).is_discarded();
+          resumed = text && !parseJsonOrDiscarded(*text, file).is_discarded();
         }
         Result<json> trial = json();
         if (!resumed) {

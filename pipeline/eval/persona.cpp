@@ -1,4 +1,5 @@
 #include "eval/persona.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/numbers.h"
@@ -105,7 +106,7 @@ Result<PersonaSpec> personaFromJson(const nlohmann::json& j, const std::string& 
 Result<PersonaSpec> loadPersona(const std::string& path) {
   auto text = readFile(path, 1 << 20);
   if (!text) return Error{text.error()};
-  const auto j = nlohmann::json::parse(*text, nullptr, false);
+  const auto j = parseJsonOrDiscarded(*text, path);
   if (j.is_discarded()) return makeError(path + ": not valid JSON");
   return personaFromJson(j, path);
 }
@@ -294,7 +295,7 @@ Result<models::ChatReply> PersonaPlanner::chat(const models::ChatRequest& reques
   reply.backend = name();
   reply.model = model();
   reply.request = request.context;
-  reply.raw = answer.dump(2);
+  reply.raw = dumpLenient(answer, 2);
   auto check = models::interpretAnswer(reply.raw, request.responseSchema, "the persona");
   reply.parsed = std::move(check.parsed);
   reply.answerError = std::move(check.error);

@@ -1,5 +1,6 @@
 // results.json and table.md from a campaign's trial files, and the merge of shards.
 #include "eval/campaign.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/numbers.h"
@@ -36,7 +37,7 @@ Result<std::vector<json>> readTrials(const std::string& dir) {
   for (const auto& f : files) {
     auto text = readFile(f.string());
     if (!text) return Error{text.error()};
-    json j = json::parse(*text, nullptr, false);
+    json j = parseJsonOrDiscarded(*text, f.string());
     if (j.is_discarded() || !j.is_object() || !j.contains("system") || !j.contains("task"))
       return makeError(f.string() + ": not a trial record");
     trials.push_back(std::move(j));
@@ -212,10 +213,10 @@ Result<json> summariseCampaign(const std::string& dir, const std::string& paperT
   json paper;
   if (!paperTable.empty() && fs::exists(paperTable)) {
     auto text = readFile(paperTable);
-    if (text) paper = json::parse(*text, nullptr, false);
+    if (text) paper = parseJsonOrDiscarded(*text, paperTable);
     if (paper.is_discarded()) return makeError(paperTable + ": not valid JSON");
   }
-  if (auto st = writeFile(dir + "/results.json", results.dump(1) + "\n"); !st) return Error{st.error()};
+  if (auto st = writeFile(dir + "/results.json", dumpLenient(results, 1) + "\n"); !st) return Error{st.error()};
   if (auto st = writeFile(dir + "/table.md", tableMarkdown(results, paper, simulated, backend, model)); !st) return Error{st.error()};
   if (auto st = tablePng(results, paper, simulated, dir + "/table.png"); !st) return Error{st.error()};
   return results;

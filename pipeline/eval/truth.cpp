@@ -1,4 +1,5 @@
 #include "eval/truth.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/json_geometry.h"
@@ -33,7 +34,7 @@ const TruthObject* Truth::find(const std::string& name) const {
 
 std::vector<ObjectTruth> Truth::taskObjects() const {
   std::vector<ObjectTruth> out;
-  const std::string goalText = goal.dump();
+  const std::string goalText = dumpLenient(goal);
   for (const auto& o : objects)
     if (goalText.find("\"" + o.truth.name + "\"") != std::string::npos) out.push_back(o.truth);
   return out;
@@ -85,7 +86,7 @@ Result<Truth> truthFromJson(const nlohmann::json& j, const std::string& origin) 
 Result<Truth> loadTruth(const std::string& path) {
   auto text = readFile(path);
   if (!text) return Error{text.error()};
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  nlohmann::json j = parseJsonOrDiscarded(*text, path);
   if (j.is_discarded()) return makeError(path + ": not valid JSON");
   return truthFromJson(j, path);
 }

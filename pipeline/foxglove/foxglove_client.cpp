@@ -1,4 +1,5 @@
 #include "foxglove/foxglove_client.h"
+#include "core/encoding.h"
 
 #include <QWebSocket>
 
@@ -107,7 +108,7 @@ void FoxgloveClient::handleText(const std::string& text) {
   } else if (m.kind == K::Status) {
     static const char* levels[] = {"info", "warning", "error"};
     const int level = std::clamp(m.statusLevel, 0, 2);
-    emit statusLine(urlText() + " says (" + levels[level] + "): " + q(m.statusText.substr(0, 400)));
+    emit statusLine(urlText() + " says (" + levels[level] + "): " + q(truncateUtf8(m.statusText, 400)));
   } else if (m.kind == K::Advertise) {
     for (const std::string& problem : m.problems) ignore(q(problem));
     for (Channel& c : m.channels) channels_[c.id] = std::move(c);

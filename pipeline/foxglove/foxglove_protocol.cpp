@@ -117,11 +117,11 @@ std::string subscribeText(const std::vector<std::pair<std::uint32_t, std::uint64
   json subs = json::array();
   for (const auto& [sub, channel] : subscriptionToChannel)
     subs.push_back({{"id", sub}, {"channelId", channel}});
-  return json{{"op", "subscribe"}, {"subscriptions", subs}}.dump();
+  return dumpLenient(json{{"op", "subscribe"}, {"subscriptions", subs}});
 }
 
 std::string unsubscribeText(const std::vector<std::uint32_t>& subscriptionIds) {
-  return json{{"op", "unsubscribe"}, {"subscriptionIds", subscriptionIds}}.dump();
+  return dumpLenient(json{{"op", "unsubscribe"}, {"subscriptionIds", subscriptionIds}});
 }
 
 }  // namespace gw::foxglove

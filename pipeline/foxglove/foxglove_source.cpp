@@ -1,4 +1,5 @@
 #include "foxglove/foxglove_source.h"
+#include "core/encoding.h"
 
 #include "core/json_limits.h"
 #include "recordings/message_codecs.h"
@@ -62,7 +63,7 @@ std::string FoxgloveLiveSource::channelName(const Channel& channel) const {
 Status FoxgloveLiveSource::usable(const Channel& channel, Role role) const {
   const std::string& enc = channel.encoding;
   if (enc != "cdr" && enc != "ros1" && enc != "json")
-    return makeError(channelName(channel) + ": unknown message encoding '" + enc.substr(0, 40) +
+    return makeError(channelName(channel) + ": unknown message encoding '" + truncateUtf8(enc, 40) +
                      "' (accepted: cdr, ros1, json)");
   const MessageKind kind = recordings::kindOfType(channel.schemaName);
   bool fits = false;
@@ -83,7 +84,7 @@ Status FoxgloveLiveSource::usable(const Channel& channel, Role role) const {
       break;
   }
   if (!fits)
-    return makeError(channelName(channel) + ": its schema '" + channel.schemaName.substr(0, 80) +
+    return makeError(channelName(channel) + ": its schema '" + truncateUtf8(channel.schemaName, 80) +
                      "' is not one a " + roleName(int(role)) + " topic carries (" + expected + ")");
   return {};
 }

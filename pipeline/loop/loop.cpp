@@ -1,4 +1,5 @@
 #include "loop/loop.h"
+#include "core/json_limits.h"
 
 #include "plan/format.h"
 
@@ -63,7 +64,7 @@ VlmTurn LoopRun::turnFor(int index, const std::string& kind, const std::string& 
   t.strategy = s_.strategy;
   t.feedback = feedback;
   for (const auto& it : out_.iterations)
-    t.history.push_back({it.index, it.hasPlan ? plan::planToJson(it.plan).dump() : it.reply.raw,
+    t.history.push_back({it.index, it.hasPlan ? dumpLenient(plan::planToJson(it.plan)) : it.reply.raw,
                          it.supervisor.promptForVlm, it.supervisor.confidence});
   if (!out_.iterations.empty()) t.roi = out_.iterations.back().roi;
   if (index == 1)
@@ -233,7 +234,7 @@ Result<bool> LoopRun::fallback() {
        {{"best_iteration", from.index}, {"step_id", least->stepId}, {"confidence", least->confidence},
         {"reason", least->reason}});
   std::string feedback = "Start again from the best plan so far (iteration " + std::to_string(from.index) +
-                         "): " + plan::planToJson(from.plan).dump() + ". Correct only step " +
+                         "): " + dumpLenient(plan::planToJson(from.plan)) + ". Correct only step " +
                          least->stepId + " (" + action + "), the least certain one" +
                          (least->reason.empty() ? std::string(".") : ": " + least->reason + ".");
   for (const auto& line : history_.lines()) feedback += " Keep: " + line + ";";
@@ -294,7 +295,7 @@ Result<LoopOutcome> LoopRun::run() {
     std::string givesUpWhy;
     if (it.plan.issues.is_array())
       for (const auto& issue : it.plan.issues)
-        givesUpWhy += (givesUpWhy.empty() ? "" : "; ") + (issue.is_string() ? issue.get<std::string>() : issue.dump());
+        givesUpWhy += (givesUpWhy.empty() ? "" : "; ") + (issue.is_string() ? issue.get<std::string>() : dumpLenient(issue));
     out_.iterations.push_back(std::move(it));
     record(out_.iterations.back());
     if (accepted) {

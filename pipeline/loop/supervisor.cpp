@@ -1,4 +1,5 @@
 #include "loop/supervisor.h"
+#include "core/encoding.h"
 #include "core/numbers.h"
 
 #include <algorithm>
@@ -46,7 +47,7 @@ std::optional<double> confidenceOf(const nlohmann::json& j) {
 }
 
 std::string text(const nlohmann::json* j) {
-  return j && j->is_string() ? j->get<std::string>().substr(0, 4000) : std::string();
+  return j && j->is_string() ? truncateUtf8(j->get<std::string>(), 4000) : std::string();
 }
 
 Suggestion slmSuggestion(const nlohmann::json& s, std::size_t index) {
@@ -57,7 +58,7 @@ Suggestion slmSuggestion(const nlohmann::json& s, std::size_t index) {
   out.confidence = 0.5;
   out.id = "s" + std::to_string(index + 1);
   if (s.is_string()) {
-    out.text = s.get<std::string>().substr(0, 2000);
+    out.text = truncateUtf8(s.get<std::string>(), 2000);
   } else {
     out.text = text(member(s, {"text", "suggestion", "description"}));
     if (const auto* c = member(s, {"confidence"}))

@@ -1,4 +1,5 @@
 #include "models/answer.h"
+#include "core/json_limits.h"
 #include "core/numbers.h"
 
 #include "models/json_schema.h"
@@ -102,13 +103,14 @@ struct Search {
            std::to_string(limits.maxDepth));
       return false;
     }
-    json value;
-    try {
-      value = json::parse(candidate);
-    } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
-      note(std::string("its JSON does not parse (") + e.what() + ")");
+    auto parsed = parseJsonBounded(candidate, "its JSON");  // a number like 1e400 is an error too
+    if (!parsed) {  // "its JSON is not valid JSON (where and why)", or nested too deep
+      const std::string& e = parsed.error();
+      const std::string invalid = "its JSON is not valid JSON";
+      note(e.rfind(invalid, 0) == 0 ? "its JSON does not parse" + e.substr(invalid.size()) : e);
       return false;
     }
+    json value = std::move(parsed).value();
     if (!value.is_object()) return false;
     out = std::move(value);
     return true;

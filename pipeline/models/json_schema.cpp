@@ -1,4 +1,6 @@
 #include "models/json_schema.h"
+#include "core/encoding.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 
@@ -34,7 +36,7 @@ std::size_t utf8Length(const std::string& s) {
 
 std::string shortJson(const json& v, std::size_t limit = 40) {
   std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
-  if (text.size() > limit) text = text.substr(0, limit) + "...";
+  if (text.size() > limit) text = truncateUtf8(text, limit) + "...";
   return text;
 }
 
@@ -289,9 +291,9 @@ Result<JsonSchema> JsonSchema::fromJson(json schema, std::string origin) {
 Result<JsonSchema> JsonSchema::load(const std::string& path) {
   auto text = readFile(path, 64ull * 1024 * 1024);
   if (!text) return Error{text.error()};
-  json schema = json::parse(*text, nullptr, false);
-  if (schema.is_discarded()) return makeError(path + ": not valid JSON");
-  return fromJson(std::move(schema), path);
+  auto schema = parseJsonBounded(*text, path);
+  if (!schema) return Error{schema.error()};
+  return fromJson(std::move(schema).value(), path);
 }
 
 std::vector<std::string> JsonSchema::validate(const json& value, std::size_t maxProblems) const {

@@ -90,7 +90,7 @@ std::string firstDifference(const json& recorded, const json& now, const std::st
   }
   if (recorded == now) return {};
   if (recorded.is_string()) return lineDifference(recorded.get<std::string>(), now.get<std::string>(), path);
-  return "at " + where + ": recorded " + excerpt(recorded.dump(), 60) + " but now " + excerpt(now.dump(), 60);
+  return "at " + where + ": recorded " + excerpt(dumpLenient(recorded), 60) + " but now " + excerpt(dumpLenient(now), 60);
 }
 
 json recordedCallToJson(const RecordedCall& call) {
@@ -157,7 +157,7 @@ Result<std::vector<RecordedCall>> loadSession(const std::string& path) {
   if (!doc.is_object()) return makeError(path + ": not a JSON session file");
   if (doc.value("format", "") != kFormat) return makeError(path + ": not a Groundwork session (format is not '" + std::string(kFormat) + "')");
   if (doc.value("version", 0) != kVersion)
-    return makeError(path + ": session version " + doc.value("version", json(0)).dump() + " is not supported");
+    return makeError(path + ": session version " + dumpLenient(doc.value("version", json(0))) + " is not supported");
   const auto calls = doc.find("calls");
   if (calls == doc.end() || !calls->is_array()) return makeError(path + ": no 'calls' list");
   std::vector<RecordedCall> out;

@@ -1,5 +1,6 @@
 // scene.json and the other files of `groundwork perceive`.
 #include "core/files.h"
+#include "core/json_limits.h"
 #include "core/json_geometry.h"
 #include "perception/perception.h"
 
@@ -130,7 +131,7 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
     if (pcl::io::savePCDFileBinary(path("cloud_base.pcd"), *r.cloudBase) != 0)
       return makeError(path("cloud_base.pcd") + ": cannot write point cloud");
   }
-  return writeFile(path("scene.json"), sceneJson(r, cloudName).dump(2) + "\n");
+  return writeFile(path("scene.json"), dumpLenient(sceneJson(r, cloudName), 2) + "\n");
 }
 
 }  // namespace gw::perception

@@ -1,5 +1,6 @@
 // Checks that need only the step itself: parse errors and parameter ranges.
 #include "plan/checks.h"
+#include "core/encoding.h"
 
 #include "plan/format.h"
 
@@ -80,7 +81,7 @@ const char* usageOf(const std::string& function) {
 void reportParseError(StepContext& ctx, const WorldState& world) {
   const ParseError& e = *ctx.step.parse.error;
   const std::string at = " (column " + std::to_string(e.column) + " of \"" +
-                         ctx.step.actionText.substr(0, 120) + "\")";
+                         truncateUtf8(ctx.step.actionText, 120) + "\")";
   const std::string function = ctx.step.actionText.substr(
       0, std::min(ctx.step.actionText.find('('), std::size_t{80}));
   if (e.kind == "unknown_function") {

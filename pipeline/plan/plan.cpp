@@ -1,4 +1,5 @@
 #include "plan/plan.h"
+#include "core/encoding.h"
 
 #include "core/files.h"
 #include "core/json_limits.h"
@@ -77,14 +78,14 @@ Result<PlanStep> readStep(const nlohmann::json& s, std::size_t index, const std:
     step.id = stepIdText(id ? *id : nlohmann::json(), index);
     if (!id) notes.push_back(where + " has no step_id; using " + step.id);
     if (const auto* d = field(s, {"description", "desc", "explanation"}); d && d->is_string())
-      step.description = d->get<std::string>().substr(0, 4000);
+      step.description = truncateUtf8(d->get<std::string>(), 4000);
     const nlohmann::json* a = field(s, {"action", "command", "code"});
     if (!a) {
       step.parse.error = ParseError{"syntax", 1, "the step has no action"};
       return step;
     }
     if (!a->is_string()) {
-      step.actionText = a->dump().substr(0, kMaxActionChars);
+      step.actionText = truncateUtf8(dumpLenient(*a), kMaxActionChars);
       step.parse.error = ParseError{"syntax", 1, "the action must be a string such as "
                                                  "\"move_to([0.4, 0.2, 0.3])\""};
       return step;
@@ -164,7 +165,7 @@ Result<Plan> planFromJson(const nlohmann::json& j, const std::string& what) {
   }
   if (const auto* r = field(j, {"roi", "ROI", "region_of_interest", "regionOfInterest"})) {
     plan.roi = roiFromJson(*r);
-    if (!plan.roi) plan.notes.push_back(what + ": the region of interest " + r->dump().substr(0, 80) +
+    if (!plan.roi) plan.notes.push_back(what + ": the region of interest " + truncateUtf8(dumpLenient(*r), 80) +
                                         " is not a pixel position or box");
   }
   return plan;

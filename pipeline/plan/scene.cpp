@@ -1,4 +1,6 @@
 #include "plan/scene.h"
+#include "core/encoding.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/json_geometry.h"
@@ -96,7 +98,7 @@ Result<SceneObject> readObject(const nlohmann::json& o, const std::string& what)
   SceneObject obj;
   if (!o.contains("name") || !o["name"].is_string() || o["name"].get<std::string>().empty())
     return makeError(what + ": needs a name");
-  obj.name = o["name"].get<std::string>().substr(0, 200);
+  obj.name = truncateUtf8(o["name"].get<std::string>(), 200);
   if (o.contains("label") && o["label"].is_number_integer()) obj.label = o["label"].get<int>();
   if (o.contains("fragile")) {
     if (!o["fragile"].is_boolean()) return makeError(what + ".fragile: expected true or false");
@@ -174,7 +176,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, 
     if (o.is_object() && (!o.contains("marker_base") || o["marker_base"].is_null())) {
       scene.notes.push_back(what + ": objects[" + std::to_string(i) + "] has no 3D marker; skipped");
       if (o.contains("name") && o["name"].is_string() && !o["name"].get<std::string>().empty())
-        scene.unmarked.push_back({o["name"].get<std::string>().substr(0, 200),
+        scene.unmarked.push_back({truncateUtf8(o["name"].get<std::string>(), 200),
                                   o.contains("label") && o["label"].is_number_integer() ? o["label"].get<int>() : 0});
       continue;
     }
@@ -199,9 +201,9 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, 
 Result<Scene> loadScene(const std::string& path, bool loadCloud) {
   auto text = readFile(path, 64ull * 1024 * 1024);
   if (!text) return Error{text.error()};
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return makeError(path + ": not valid JSON");
-  return sceneFromJson(j, path, loadCloud);
+  auto j = parseJsonBounded(*text, path);  // a scene nested a million deep is refused as it is read
+  if (!j) return Error{j.error()};
+  return sceneFromJson(*j, path, loadCloud);
 }
 
 }  // namespace gw::plan

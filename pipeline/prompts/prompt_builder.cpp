@@ -1,4 +1,5 @@
 #include "prompts/prompt_builder.h"
+#include "core/encoding.h"
 #include "core/numbers.h"
 
 #include <cmath>
@@ -76,7 +77,7 @@ Result<models::ChatRequest> fill(const PromptLibrary& library, const std::string
     if (!schema) return Error{schema.error()};
     request.responseSchema = std::move(schema.value());
     std::string name = tmpl->schemaFile.substr(0, tmpl->schemaFile.find('.'));
-    request.schemaName = name.substr(0, 64);
+    request.schemaName = truncateUtf8(name, 64);
   }
   request.context = context;
   return request;

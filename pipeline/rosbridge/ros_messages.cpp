@@ -178,7 +178,7 @@ Result<RosImage> decodeImage(const json& msg, const std::string& topic) {
                                    : std::string();
   const Encoding* enc = findEncoding(encoding);
   if (!enc)
-    return makeError(topic + ": unknown image encoding '" + encoding.substr(0, 40) +
+    return makeError(topic + ": unknown image encoding '" + truncateUtf8(encoding, 40) +
                      "' (accepted: " + encodingList() + ")");
   auto step = uintField(msg, "step", topic, kMaxRosDataBytes);
   if (!step) return Error{step.error()};
@@ -199,7 +199,7 @@ Result<RosImage> imageFromFields(const ImageFields& f, const std::string& data, 
                                  const std::string& topic) {
   const Encoding* enc = findEncoding(f.encoding);
   if (!enc)
-    return makeError(topic + ": unknown image encoding '" + f.encoding.substr(0, 40) +
+    return makeError(topic + ": unknown image encoding '" + truncateUtf8(f.encoding, 40) +
                      "' (accepted: " + encodingList() + ")");
   if (f.width == 0 || f.height == 0) return makeError(topic + ": the image is empty (0 pixels)");
   if (f.width > kMaxRosImageSide || f.height > kMaxRosImageSide)
@@ -229,7 +229,7 @@ Result<RosImage> compressedImageFromFields(const std::string& format, const std:
   if (const auto semi = format.find(';'); semi != std::string::npos) {
     codec = format.substr(semi + 1);
     if (codec.find("compressedDepth") != std::string::npos)
-      return makeError(topic + ": CompressedImage format '" + format.substr(0, 60) +
+      return makeError(topic + ": CompressedImage format '" + truncateUtf8(format, 60) +
                        "' (compressedDepth) is not supported; accepted: jpeg, png");
   }
   std::transform(codec.begin(), codec.end(), codec.begin(),
@@ -237,7 +237,7 @@ Result<RosImage> compressedImageFromFields(const std::string& format, const std:
   const bool png = codec.find("png") != std::string::npos;
   const bool jpeg = codec.find("jpeg") != std::string::npos || codec.find("jpg") != std::string::npos;
   if (!png && !jpeg)
-    return makeError(topic + ": unknown CompressedImage format '" + format.substr(0, 60) +
+    return makeError(topic + ": unknown CompressedImage format '" + truncateUtf8(format, 60) +
                      "' (accepted: jpeg, png)");
   auto image = sensors::decodeImageBytes(data, cv::IMREAD_UNCHANGED, topic);
   if (!image) return Error{image.error()};

@@ -1,4 +1,5 @@
 #include "rosbridge/rosbridge_client.h"
+#include "core/encoding.h"
 
 #include "core/json_limits.h"
 
@@ -188,7 +189,7 @@ void RosbridgeClient::handleMessage(const nlohmann::json& frame) {
                            : std::string("info");
     report("rosbridge " + q(level) + " from " + urlText() + ": " + q(text));
   } else {
-    ignoreFrame("an op this client does not handle: \"" + q(op.substr(0, 64)) + "\"");
+    ignoreFrame("an op this client does not handle: \"" + q(truncateUtf8(op, 64)) + "\"");
   }
 }
 
@@ -200,7 +201,7 @@ void RosbridgeClient::handleServiceResponse(const nlohmann::json& frame) {
   const std::string id = frame["id"].get<std::string>();
   const auto it = pending_.find(id);
   if (it == pending_.end()) {
-    ignoreFrame("a service_response for no pending call (id " + q(id.substr(0, 80)) + ")");
+    ignoreFrame("a service_response for no pending call (id " + q(truncateUtf8(id, 80)) + ")");
     return;
   }
   ServiceReply reply;
@@ -210,7 +211,7 @@ void RosbridgeClient::handleServiceResponse(const nlohmann::json& frame) {
       frame.contains("result") && frame["result"].is_boolean() && frame["result"].get<bool>();
   if (!reply.ok) {
     std::string detail = reply.values.is_string() ? reply.values.get<std::string>()
-                                                  : dumpJson(reply.values).substr(0, 200);
+                                                  : truncateUtf8(dumpJson(reply.values), 200);
     reply.error = "service " + it->second.service + " on " + urlText().toStdString() +
                   " answered with a failure" + (detail.empty() ? "" : ": " + detail);
   }

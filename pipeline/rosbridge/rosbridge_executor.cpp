@@ -1,4 +1,5 @@
 #include "rosbridge/rosbridge_executor.h"
+#include "core/encoding.h"
 
 #include "core/json_limits.h"
 
@@ -273,7 +274,7 @@ void RosbridgeExecutor::onRobotState(const std::string& state, int index,
            "the robot refused approval " + approvalId_ + (message.empty() ? "" : ": " + message));
   } else {
     ++statusIgnored_;
-    report("ignored a status with the unknown state \"" + state.substr(0, 40) + "\"");
+    report("ignored a status with the unknown state \"" + truncateUtf8(state, 40) + "\"");
   }
 }
 

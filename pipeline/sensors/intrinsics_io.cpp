@@ -1,5 +1,6 @@
 // Intrinsics readers: "fx,fy,cx,cy" text, Open3D JSON and ROS camera_info YAML (yaml-cpp).
 #include "sensors/intrinsics_io.h"
+#include "core/json_limits.h"
 #include "core/numbers.h"
 
 #include "core/files.h"
@@ -116,12 +117,9 @@ Result<Intrinsics> parseIntrinsics(const std::string& text) {
 Result<Intrinsics> loadIntrinsicsJson(const std::string& path) {
   auto text = readFile(path, kMaxIntrinsicsJsonBytes);
   if (!text) return Error{text.error()};
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(*text);
-  } catch (const nlohmann::json::exception& e) {
-    return makeError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  auto parsed = parseJsonBounded(*text, path);
+  if (!parsed) return Error{parsed.error()};
+  const nlohmann::json j = std::move(parsed).value();
   if (!j.is_object()) return makeError(path + ": expected a JSON object with intrinsic_matrix");
   const auto m = j.find("intrinsic_matrix");
   if (m == j.end() || !m->is_array() || m->size() != 9)

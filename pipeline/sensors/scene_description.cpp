@@ -1,4 +1,5 @@
 #include "sensors/scene_description.h"
+#include "core/json_limits.h"
 #include "core/numbers.h"
 
 #include "core/files.h"
@@ -304,12 +305,9 @@ const SceneObject* SceneDescription::object(int label) const {
 Result<SceneDescription> loadSceneDescription(const std::string& path) {
   auto text = readFile(path, kMaxSceneBytes);
   if (!text) return Error{text.error()};
-  json j;
-  try {
-    j = json::parse(*text);
-  } catch (const json::exception& e) {
-    return makeError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  auto parsed = parseJsonBounded(*text, path);
+  if (!parsed) return Error{parsed.error()};
+  const json j = std::move(parsed).value();
   SceneContext ctx{path};
   SceneDescription scene;
   scene.path = path;

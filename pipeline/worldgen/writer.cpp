@@ -1,4 +1,5 @@
 #include "worldgen/writer.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/json_geometry.h"
@@ -129,7 +130,7 @@ Status writeWorkCell(const WorldgenOptions& options, const std::string& dir) {
                 {"masks", "labels.png"},
                 {"objects", objects},
                 {"task", cell.taskText}};
-  if (auto st = writeFile(dir + "/scene.json", scene.dump(2) + "\n"); !st) return st;
+  if (auto st = writeFile(dir + "/scene.json", dumpLenient(scene, 2) + "\n"); !st) return st;
   json truth = truthJson(cell, view, options.kinectNoise);
   if (options.lidar) {
     const LidarScan scan = scanLidar(cell, options.lidarSpec);
@@ -141,13 +142,13 @@ Status writeWorkCell(const WorldgenOptions& options, const std::string& dir) {
     lidarScene["name"] = name + " (lidar)";
     lidarScene["input"] = {{"image", "rgb.png"}, {"lidar", "lidar.bin"}, {"intrinsics", {c.fx, c.fy, c.cx, c.cy}},
                            {"lidar_to_camera", matrixJson(lidarToCamera)}};
-    if (auto st = writeFile(dir + "/scene_lidar.json", lidarScene.dump(2) + "\n"); !st) return st;
+    if (auto st = writeFile(dir + "/scene_lidar.json", dumpLenient(lidarScene, 2) + "\n"); !st) return st;
     truth["lidar"] = {{"file", "lidar.bin"}, {"points", scan.points.size()}, {"beams", options.lidarSpec.beams},
                       {"columns", options.lidarSpec.columns},
                       {"elevation_deg", {options.lidarSpec.minElevationDeg, options.lidarSpec.maxElevationDeg}},
                       {"sensor_to_base", matrixJson(options.lidarSpec.sensorToBase)}};
   }
-  return writeFile(dir + "/truth.json", truth.dump(1) + "\n");
+  return writeFile(dir + "/truth.json", dumpLenient(truth, 1) + "\n");
 }
 
 }  // namespace gw::worldgen

@@ -76,6 +76,29 @@ class EncodingTest : public QObject {
     QVERIFY(!isValidUtf8("\xed\xa0\x80"));      // a surrogate
     QVERIFY(!isValidUtf8("\xf4\x90\x80\x80"));  // above U+10FFFF
   }
+
+  // Issue 23, rows 3 and 4: a name of 199 'a' and an accented letter cut at 200 bytes.
+  void truncation_never_cuts_inside_a_character() {
+    const std::string name = std::string(199, 'a') + "\xc3\xa9";  // 199 'a' and é: 201 bytes
+    const std::string cut = truncateUtf8(name, 200);
+    QCOMPARE(cut, std::string(199, 'a'));
+    QVERIFY(isValidUtf8(cut));
+    QCOMPARE(truncateUtf8(name, 201), name);
+    QCOMPARE(truncateUtf8("short", 200), std::string("short"));
+    // Every cut of a text of 1-, 2-, 3- and 4-byte characters is valid UTF-8 and as long as it can be.
+    const std::string mixed = "a\xc3\xa9\xe2\x82\xac\xf0\x9f\xa4\x96z\xf0\x9f\xa4\x96\xe2\x82\xac";
+    const std::size_t starts[] = {0, 1, 3, 6, 10, 11, 15, 18};  // where each character begins
+    for (std::size_t n = 0; n <= mixed.size(); ++n) {
+      const std::string c = truncateUtf8(mixed, n);
+      QVERIFY2(isValidUtf8(c), qPrintable(QString::number(n)));
+      std::size_t best = 0;
+      for (std::size_t s : starts)
+        if (s <= n) best = s;
+      QCOMPARE(c.size(), n == mixed.size() ? n : best);
+    }
+    // Bytes that are not UTF-8 are cut where asked, not searched back without end.
+    QCOMPARE(truncateUtf8(std::string(10, '\x80'), 4).size(), std::size_t(4));
+  }
 };
 
 QTEST_GUILESS_MAIN(EncodingTest)

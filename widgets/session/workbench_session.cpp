@@ -1,6 +1,7 @@
 // Session files of the workbench: save and reopen a sitting (input, frame, task, marker
 // corrections, plan draft, recorded dialogue).
 #include "session/workbench.h"
+#include "core/json_limits.h"
 
 #include "archive/archive.h"
 #include "core/files.h"
@@ -44,7 +45,9 @@ Status Workbench::openSession(const QString& path) {
   const std::string file = path.toStdString();
   auto text = readFile(file, kMaxSessionBytes);
   if (!text) return Error{text.error()};
-  const auto doc = nlohmann::json::parse(*text, nullptr, false);
+  auto parsed = parseJsonBounded(*text, file, 256);  // a session nested a million deep is refused as it is read
+  if (!parsed) return Error{parsed.error()};
+  const nlohmann::json doc = std::move(parsed).value();
   if (!doc.is_object() || !doc.contains("groundwork_session"))
     return makeError(file + ": not a Groundwork session file");
   if (!doc["groundwork_session"].is_number_integer() || doc["groundwork_session"].get<int>() > kSessionVersion)

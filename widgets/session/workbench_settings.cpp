@@ -1,4 +1,5 @@
 #include "session/workbench_settings.h"
+#include "core/json_limits.h"
 
 #include "common/resources.h"
 #include "confidence/confidence.h"
@@ -256,7 +257,7 @@ WorkbenchSettings defaultSettings() {
   QFile file(QStringLiteral(":/groundwork/settings/defaults.json"));
   if (!file.open(QIODevice::ReadOnly)) return base;
   const QByteArray bytes = file.read(1 << 20);
-  const auto j = nlohmann::json::parse(bytes.constData(), bytes.constData() + bytes.size(), nullptr, false);
+  const auto j = parseJsonOrDiscarded(std::string_view(bytes.constData(), std::size_t(bytes.size())), "the default settings");
   auto s = settingsFromJson(j, base);
   return s ? *s : base;
 }
