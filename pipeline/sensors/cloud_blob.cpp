@@ -7,7 +7,9 @@
 #include <pcl/io/ply_io.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -91,43 +93,157 @@ Result<CloudColumns> extractCloud(const pcl::PCLPointCloud2& blob, bool needColo
 
 namespace {
 
-// PCL's readHeader already allocates the cloud its header declares (a 300-byte file can ask for
-// gigabytes), so the declared size is bounded first: by maxBytes and by what the file can hold
-// (binary_compressed at LZF's best ratio, under 100:1).
+// The lines of a header as std::getline reads them, with at most kMaxHeaderLine bytes of each kept
+// and the rest skipped: a header line is short, and a file of one 1 GB line costs no 1 GB string.
+constexpr std::size_t kMaxHeaderLine = 64 * 1024;
+
+class HeaderLines {
+ public:
+  explicit HeaderLines(const std::string& path) : file_(std::fopen(path.c_str(), "rb")) {}
+  ~HeaderLines() {
+    if (file_) std::fclose(file_);
+  }
+  HeaderLines(const HeaderLines&) = delete;
+  HeaderLines& operator=(const HeaderLines&) = delete;
+  bool opened() const { return file_ != nullptr; }
+  // The next line without its '\n'; false at the end of the file. `longer`: bytes were skipped.
+  bool next(std::string& line, bool& longer) {
+    line.clear();
+    longer = false;
+    bool any = false;
+    for (int c; (c = getc_unlocked(file_)) != EOF;) {
+      ++offset_, any = true;
+      if (c == '\n') return true;
+      if (line.size() < kMaxHeaderLine) line.push_back(char(c));
+      else longer = true;
+    }
+    return any;
+  }
+  // Bytes consumed so far: where the next line starts.
+  std::uint64_t offset() const { return offset_; }
+
+ private:
+  std::FILE* file_;
+  std::uint64_t offset_ = 0;
+};
+
+// a * b, or the largest uint64 when that overflows.
+std::uint64_t saturatingProduct(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) return std::numeric_limits<std::uint64_t>::max();
+  return a * b;
+}
+
+// PCL's readHeader allocates the cloud its header declares (`POINTS n` resizes the data to n times
+// the point size at once: a 300-byte file can ask for 4 GB), so the header is read first here as
+// PCL reads it, and every size it declares is compared with what the file can hold before PCL is
+// called. As in PCL: empty lines are skipped and count for nothing; a key is recognised by its
+// first letters (WIDTHX is WIDTH, POINTSX is POINTS); '#' lines and VERSION are skipped; the
+// header ends at the first line that is none of these, which PCL reads even after DATA. Headers
+// PCL would misread (FIELDS, SIZE, TYPE or COUNT twice, field sizes other than 1, 2, 4 or 8,
+// negative counts) are refused, so the sizes below are the ones PCL computes.
 Status checkPcdDeclaredSize(const std::string& path, std::uint64_t maxBytes) {
-  std::ifstream in(path, std::ios::binary);
+  HeaderLines lines(path);
+  if (!lines.opened()) return makeError(path + ": cannot open for reading");
+  auto refuse = [&](const std::string& why) { return makeError(path + ": PCD header " + why + " (corrupt)"); };
+  std::size_t fields = 0;
+  bool sawFields = false, sawSize = false, sawType = false, sawCount = false, sawData = false;
+  std::vector<std::int64_t> sizes;
+  std::uint64_t pointStep = 0, allocated = 0;
+  std::uint32_t width = 0, height = 0, points = 0;  // PCL's types, read as PCL reads them
+  bool sawWidth = false, sawHeight = false;
+  int dataType = 0;
+  std::uint64_t dataIndex = 0;
   std::string line;
-  double width = 0, height = 1, points = 0, pointBytes = 0;
-  std::vector<double> sizes, counts;
-  for (int lines = 0; std::getline(in, line) && lines < 1000; ++lines) {
+  bool longer = false;
+  while (lines.next(line, longer)) {
+    if (line.empty()) continue;
     std::istringstream words(line);
+    words.imbue(std::locale::classic());
     std::string key;
-    if (!(words >> key) || key[0] == '#') continue;
-    std::vector<double> values;
-    for (std::string word; words >> word;) values.push_back(parseDouble(word).value_or(0.0));
-    const double first = values.empty() ? 0.0 : values.front();
-    if (key == "SIZE") {
-      sizes = values;
-    } else if (key == "COUNT") {
-      counts = values;
-    } else if (key == "WIDTH") {
-      width = first;
-    } else if (key == "HEIGHT") {
-      height = first;
-    } else if (key == "POINTS") {
-      points = first;
-    } else if (key == "DATA") {
-      break;
+    words >> key;
+    if (!key.empty() && key[0] == '#') continue;
+    // A key cut off by the line limit is still decided when its first 9 bytes (VIEWPOINT's length,
+    // the longest key) are there.
+    if (longer && (key.empty() || (words.eof() && key.size() < 9)))
+      return refuse("has a line of more than " + std::to_string(kMaxHeaderLine) + " bytes");
+    auto is = [&](const char* name) { return key.compare(0, std::strlen(name), name) == 0; };
+    if (is("VERSION")) continue;
+    const bool known = is("FIELDS") || is("COLUMNS") || is("SIZE") || is("TYPE") || is("COUNT") ||
+                       is("WIDTH") || is("HEIGHT") || is("VIEWPOINT") || is("POINTS") || is("DATA");
+    if (!known) break;  // PCL's header ends here
+    if (longer) return refuse("line '" + key + "' is longer than " + std::to_string(kMaxHeaderLine) + " bytes");
+    std::vector<std::string> tokens;  // PCL splits on tab, CR and space
+    for (std::size_t at = line.find_first_not_of("\t\r "); at != std::string::npos;) {
+      const std::size_t end = line.find_first_of("\t\r ", at);
+      tokens.push_back(line.substr(at, end == std::string::npos ? std::string::npos : end - at));
+      at = end == std::string::npos ? end : line.find_first_not_of("\t\r ", end);
+    }
+    const std::size_t values = tokens.empty() ? 0 : tokens.size() - 1;
+    auto once = [](bool& seen) {
+      const bool first = !seen;
+      seen = true;
+      return first;
+    };
+    if (is("FIELDS") || is("COLUMNS")) {
+      if (!once(sawFields)) return refuse("gives FIELDS twice");
+      fields = values;
+      pointStep = 4 * fields;  // PCL's default: float32 fields
+    } else if (is("SIZE")) {
+      if (!once(sawSize)) return refuse("gives SIZE twice");
+      if (!sawFields || values != fields) return refuse("has a SIZE line that does not match its FIELDS");
+      pointStep = 0;
+      for (std::size_t i = 0; i < fields; ++i) {
+        int size = 0;
+        words >> size;
+        if (size != 1 && size != 2 && size != 4 && size != 8)
+          return refuse("gives a field the size " + std::to_string(size) + " (1, 2, 4 or 8 bytes are read)");
+        sizes.push_back(size);
+        pointStep += std::uint64_t(size);
+      }
+    } else if (is("TYPE")) {
+      if (!once(sawType)) return refuse("gives TYPE twice");
+      if (!sawSize || values != fields) return refuse("has a TYPE line that does not match its FIELDS and SIZE");
+    } else if (is("COUNT")) {
+      if (!once(sawCount)) return refuse("gives COUNT twice");
+      if (!sawType || values != fields) return refuse("has a COUNT line that does not match its FIELDS, SIZE and TYPE");
+      pointStep = 0;
+      for (std::size_t i = 0; i < fields; ++i) {
+        int count = 0;
+        words >> count;
+        if (count < 0) return refuse("gives a field the count " + std::to_string(count));
+        pointStep += std::uint64_t(count) * std::uint64_t(sizes[i]);
+      }
+      if (pointStep > std::uint64_t(std::numeric_limits<std::int32_t>::max()))
+        return refuse("declares points of " + std::to_string(pointStep) + " bytes each");
+    } else if (is("WIDTH")) {
+      if (!(words >> width)) return refuse("has a WIDTH that is not a number");
+      sawWidth = true;
+    } else if (is("HEIGHT")) {
+      if (!(words >> height)) return refuse("has a HEIGHT that is not a number");
+      sawHeight = true;
+    } else if (is("POINTS")) {
+      if (pointStep == 0) return refuse("gives POINTS before the fields");
+      words >> points;
+      allocated = std::max(allocated, saturatingProduct(points, pointStep));  // PCL resizes here
+    } else if (is("DATA")) {
+      if (values < 1) return refuse("has a DATA line without a format");
+      dataType = tokens[1].compare(0, 17, "binary_compressed") == 0 ? 2 : tokens[1].compare(0, 6, "binary") == 0 ? 1 : 0;
+      dataIndex = lines.offset();
+      sawData = true;
     }
   }
-  for (std::size_t i = 0; i < sizes.size(); ++i)
-    pointBytes += std::abs(sizes[i]) * (i < counts.size() ? std::max(1.0, std::abs(counts[i])) : 1.0);
-  const double declared = std::max(std::abs(width * height), std::abs(points)) * std::max(pointBytes, 1.0);
-  const double fileBytes = double(std::filesystem::file_size(path));
-  if (!(declared <= double(maxBytes) && declared <= fileBytes * 100))
-    return makeError(path + ": cannot read the point data (the header declares " +
-                     std::to_string(declared / 1e6) + " MB in a " + std::to_string(std::uint64_t(fileBytes)) +
-                     "-byte file): file truncated or corrupt");
+  if (!sawData) return makeError(path + ": not a readable PCD file (its header has no DATA line)");
+  const std::uint64_t cells = saturatingProduct(sawWidth || sawHeight ? width : points, sawHeight ? height : 1);
+  const std::uint64_t declared = std::max(allocated, saturatingProduct(cells, pointStep));
+  const std::uint64_t fileBytes = std::filesystem::file_size(path);
+  const std::uint64_t body = fileBytes > dataIndex ? fileBytes - dataIndex : 0;
+  // Binary data as it is; ASCII at two characters a value at least (a digit and a separator) for
+  // at most 8 bytes; binary_compressed at LZF's best ratio, under 100:1.
+  const std::uint64_t holds = dataType == 1 ? body : dataType == 2 ? saturatingProduct(body, 100) : saturatingProduct(body, 4);
+  if (declared > maxBytes || declared > holds)
+    return makeError(path + ": cannot read the point data (the header declares " + std::to_string(declared) +
+                     " bytes of points, more than the " + std::to_string(body) + " bytes after it can hold" +
+                     (declared > maxBytes ? " and more than this reader accepts" : "") + "): file truncated or corrupt");
   return {};
 }
 
@@ -221,8 +337,10 @@ namespace {
 // than red, green, blue [, alpha] in that order, a property name given twice, obj_info lines.
 // A scan needs only plain vertices, so the header is checked against those first.
 Status refuseUnsafePlyHeader(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  HeaderLines lines(path);
+  if (!lines.opened()) return makeError(path + ": cannot open for reading");
   std::string line;
+  bool longer = false;
   bool inVertex = false;
   std::vector<std::string> vertexProperties;
   auto refuse = [&](const std::string& why) { return makeError(path + ": PLY header " + why + " (not supported)"); };
@@ -231,7 +349,8 @@ Status refuseUnsafePlyHeader(const std::string& path) {
       if (n == name) return true;
     return false;
   };
-  while (std::getline(in, line)) {
+  while (lines.next(line, longer)) {
+    if (longer) return refuse("has a line of more than " + std::to_string(kMaxHeaderLine) + " bytes");
     std::istringstream words(line);
     std::string keyword, what, name;
     if (!(words >> keyword)) continue;
@@ -269,8 +388,10 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
   // PCL sizes its buffers from the header's element counts: bound them by the file size first.
   // Each element needs at least its properties' bytes (binary) or two characters per property
   // (ASCII: a digit and a separator), so count x that minimum must fit in what follows the header.
-  std::ifstream in(path, std::ios::binary);
+  HeaderLines lines(path);
+  if (!lines.opened()) return makeError(path + ": cannot open for reading");
   std::string line;
+  bool longer = false, ended = false;
   const std::uint64_t fileBytes = std::filesystem::file_size(path);
   static const std::map<std::string, std::uint64_t> typeBytes = {
       {"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
@@ -282,8 +403,13 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
     std::uint64_t count = 0, minBytes = 0;
   };
   std::vector<Element> elements;
-  for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
-    if (line.rfind("end_header", 0) == 0) break;
+  // Every header line up to end_header, however many comments come first (PCL reads them all).
+  while (lines.next(line, longer)) {
+    if (longer) return makeError(path + ": PLY header has a line of more than " + std::to_string(kMaxHeaderLine) + " bytes (corrupt)");
+    if (line.rfind("end_header", 0) == 0) {
+      ended = true;
+      break;
+    }
     std::istringstream words(line);
     std::string keyword;
     if (!(words >> keyword)) continue;
@@ -306,13 +432,16 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
       if (type == "list") words >> type;  // the list's count type: at least that much per element
       const auto size = typeBytes.find(type);
       elements.back().minBytes += ascii ? 2 : (size == typeBytes.end() ? 1 : size->second);
+      if (elements.back().minBytes > 8 * kMaxHeaderLine * 16)  // keeps count x minBytes in 64 bits
+        return makeError(path + ": PLY header gives one element too many properties (corrupt)");
     }
   }
-  const std::uint64_t headerBytes = in ? std::uint64_t(in.tellg()) : fileBytes;
+  if (!ended) return makeError(path + ": not a readable PLY file (its header has no end_header line)");
+  const std::uint64_t headerBytes = lines.offset();
   const std::uint64_t bodyBytes = fileBytes > headerBytes ? fileBytes - headerBytes : 0;
   std::uint64_t needed = 0;
   for (const auto& e : elements) {
-    needed += e.count * e.minBytes;  // no overflow: count <= file size, minBytes <= 8 x 10,000
+    needed += e.count * e.minBytes;  // no overflow: count <= file size, minBytes <= 2^23
     if (needed > bodyBytes)
       return makeError(path + ": PLY header declares " + std::to_string(e.count) + " " + e.name +
                        " elements of " + std::to_string(e.minBytes) + " bytes or more, more than the " +
