@@ -5,6 +5,7 @@
 // section on open indexes every message (where it lies, not its bytes); a message is read when
 // a frame needs it, the last chunk decompressed kept for the next.
 #include "recordings/recording.h"
+#include "core/encoding.h"
 
 #include "core/files.h"
 
@@ -229,19 +230,15 @@ class McapRecording : public Recording {
     if (compression.empty()) {
       records.assign(data, recordsLength);
     } else if (compression == "zstd") {
-      records.resize(uncompressedSize);
-      const std::size_t n =
-          ZSTD_decompress(records.data(), records.size(), data, std::size_t(recordsLength));
-      if (ZSTD_isError(n) || n != uncompressedSize)
-        return makeError(name + ": the zstd data does not decompress to the " +
-                         std::to_string(uncompressedSize) + " bytes declared (" +
-                         (ZSTD_isError(n) ? ZSTD_getErrorName(n) : "wrong size") + ")");
+      auto zstd = decompressZstd(data, recordsLength, uncompressedSize);
+      if (!zstd) return makeError(name + ": " + zstd.error());
+      records = std::move(*zstd);
     } else if (compression == "lz4") {
       auto lz4 = decompressLz4(data, recordsLength, uncompressedSize);
       if (!lz4) return makeError(name + ": " + lz4.error());
       records = std::move(*lz4);
     } else {
-      return makeError(name + ": unknown chunk compression '" + compression.substr(0, 40) +
+      return makeError(name + ": unknown chunk compression '" + truncateUtf8(compression, 40) +
                        "' (accepted: none, zstd, lz4)");
     }
     if (records.size() != uncompressedSize)
@@ -255,16 +252,57 @@ class McapRecording : public Recording {
     return records;
   }
 
+  // The output buffer of a decompression: it starts near the compressed size and grows (up to
+  // what the chunk declares) only as bytes come out, so a chunk of a few bytes that declares a
+  // gigabyte allocates a gigabyte only if its data really unpacks to it.
+  // One byte more than declared at most: room for the decoder to finish, and to show a chunk that
+  // unpacks to more than it declares.
+  static std::size_t firstCapacity(std::uint64_t compressed, std::uint64_t expected) {
+    return std::size_t(std::min<std::uint64_t>(expected + 1, std::max<std::uint64_t>(1 << 16, 8 * compressed)));
+  }
+  static bool grow(std::string& out, std::uint64_t expected) {
+    if (out.size() >= expected + 1) return false;
+    out.resize(std::size_t(std::min<std::uint64_t>(expected + 1, 2 * std::uint64_t(out.size()))));
+    return true;
+  }
+
+  static Result<std::string> decompressZstd(const char* data, std::uint64_t size, std::uint64_t expected) {
+    ZSTD_DStream* stream = ZSTD_createDStream();
+    if (!stream) return makeError("cannot start zstd decompression");
+    std::string out(firstCapacity(size, expected), '\0');
+    ZSTD_inBuffer in{data, std::size_t(size), 0};
+    ZSTD_outBuffer target{out.data(), out.size(), 0};
+    std::size_t result = 1;
+    while (true) {
+      result = ZSTD_decompressStream(stream, &target, &in);
+      if (ZSTD_isError(result) || (result == 0 && in.pos == in.size)) break;  // an error, or every frame read
+      if (target.pos == target.size) {  // more may come: grow, up to the declared size
+        if (!grow(out, expected)) break;
+        target.dst = out.data(), target.size = out.size();
+      } else if (in.pos == in.size) {
+        break;  // the data ends inside a frame
+      }
+    }
+    ZSTD_freeDStream(stream);
+    if (ZSTD_isError(result))
+      return makeError(std::string("the zstd data is corrupt (") + ZSTD_getErrorName(result) + ")");
+    if (result != 0 || target.pos != expected || in.pos != in.size)
+      return makeError("the zstd data does not decompress to the " + std::to_string(expected) + " bytes declared");
+    out.resize(target.pos);
+    return out;
+  }
+
   static Result<std::string> decompressLz4(const char* data, std::uint64_t size,
                                            std::uint64_t expected) {
     LZ4F_dctx* ctx = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
       return makeError("cannot start lz4 decompression");
-    std::string out(expected, '\0');
+    std::string out(firstCapacity(size, expected), '\0');
     std::size_t inPos = 0, outPos = 0;
     std::size_t result = 1;
     while (result != 0 && inPos < size && outPos <= expected) {
-      std::size_t outSize = expected - outPos, inSize = std::size_t(size - inPos);
+      if (outPos == out.size() && !grow(out, expected)) break;
+      std::size_t outSize = out.size() - outPos, inSize = std::size_t(size - inPos);
       result = LZ4F_decompress(ctx, out.data() + outPos, &outSize, data + inPos, &inSize, nullptr);
       if (LZ4F_isError(result)) break;
       inPos += inSize, outPos += outSize;
@@ -273,9 +311,10 @@ class McapRecording : public Recording {
     LZ4F_freeDecompressionContext(ctx);
     if (LZ4F_isError(result))
       return makeError(std::string("the lz4 data is corrupt (") + LZ4F_getErrorName(result) + ")");
-    if (outPos != expected)
-      return makeError("the lz4 data decompresses to " + std::to_string(outPos) +
-                       " bytes, not the " + std::to_string(expected) + " declared");
+    if (outPos != expected || result != 0)
+      return makeError("the lz4 data decompresses to " + std::string(result != 0 ? "more than " : "") +
+                       std::to_string(outPos) + " bytes, not the " + std::to_string(expected) + " declared");
+    out.resize(outPos);
     return out;
   }
 

@@ -1,6 +1,7 @@
 // Sensor messages from ROS 1 serialization (roscpp_serialization with the sensor_msgs and
 // tf2_msgs types) and from ROS 2 CDR (the reader below), into the rosbridge stage's decoded forms.
 #include "recordings/message_codecs.h"
+#include "core/encoding.h"
 
 #include <ros/serialization.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -125,9 +126,11 @@ class CdrReader {
     if (n > kMaxSequence || !take(n)) return {};
     return b_.substr(pos_ - n, n);
   }
-  std::uint32_t count() {
+  // A sequence's length, refused when its elements (of at least `elementBytes` each) could not
+  // fit in what is left of the message.
+  std::uint32_t count(std::size_t elementBytes = 1) {
     const auto n = number<std::uint32_t>();
-    if (n > b_.size()) fail();  // every element takes at least a byte
+    if (!failed_ && std::uint64_t(n) * elementBytes > b_.size() - pos_) fail();
     return failed_ ? 0 : n;
   }
   Status status(const char* type) const {
@@ -174,7 +177,7 @@ rosbridge::RosHeader cdrHeader(CdrReader& r) {
 
 Status checkEncoding(const std::string& encoding, const std::string& what) {
   if (encoding == "ros1" || encoding == "cdr") return {};
-  return makeError(what + ": unknown message encoding '" + encoding.substr(0, 40) +
+  return makeError(what + ": unknown message encoding '" + truncateUtf8(encoding, 40) +
                    "' (accepted: cdr, ros1)");
 }
 
@@ -230,7 +233,9 @@ Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& enco
     f.height = r.number<std::uint32_t>();
     f.width = r.number<std::uint32_t>();
     f.distortionModel = r.string();
-    const std::uint32_t n = std::min<std::uint32_t>(r.count(), 64);
+    const std::uint32_t n = r.count(8);
+    if (n > 64)  // no distortion model has more; reading only some would misplace K
+      return makeError(what + ": the CameraInfo declares " + std::to_string(n) + " distortion coefficients");
     for (std::uint32_t i = 0; i < n; ++i) f.d.push_back(r.number<double>());
     for (double& k : f.k) k = r.number<double>();
     if (auto st = r.status("CameraInfo"); !st) return Error{st.error()};
@@ -240,6 +245,8 @@ Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& enco
     header = headerOf(m->header);
     f.height = m->height, f.width = m->width;
     f.distortionModel = text(m->distortion_model);
+    if (m->D.size() > 64)
+      return makeError(what + ": the CameraInfo declares " + std::to_string(m->D.size()) + " distortion coefficients");
     f.d.assign(m->D.begin(), m->D.end());
     std::copy(m->K.begin(), m->K.end(), f.k);
   }
