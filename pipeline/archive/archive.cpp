@@ -11,6 +11,11 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <unistd.h>
 
 namespace gw::archive {
 
@@ -71,6 +76,75 @@ Status insertFindings(Database& db, std::int64_t iteration, const nlohmann::json
 
 }  // namespace
 
+namespace {
+
+// The process that runs a session, as the sessions table keeps it: this host's name, a pid and
+// that process's start time (field 22 of /proc/<pid>/stat, clock ticks since boot), so that a pid
+// the system reused for another process is not mistaken for the session's own.
+struct ProcessId {
+  std::string host, start;
+  std::int64_t pid = 0;
+};
+
+std::string hostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return {};
+  return name;
+}
+
+// "" when there is no such process.
+std::string processStart(std::int64_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return {};
+  const auto close = stat.rfind(')');  // the command name may hold spaces and parentheses
+  if (close == std::string::npos) return {};
+  std::istringstream fields(stat.substr(close + 1));
+  std::string field;
+  for (int i = 3; i <= 22 && fields >> field; ++i)
+    if (i == 22) return field;
+  return {};
+}
+
+ProcessId thisProcess() {
+  ProcessId p;
+  p.host = hostName();
+  p.pid = ::getpid();
+  p.start = processStart(p.pid);
+  return p;
+}
+
+// Sessions without an outcome whose process, on this host, is gone: outcome "interrupted". A
+// session of another host, or of an older build that did not record its process, is left alone.
+Status markInterruptedSessions(Database& db) {
+  auto st = db.prepare("SELECT id, owner_pid, owner_start FROM sessions WHERE outcome IS NULL AND owner_pid > 0"
+                       " AND owner_host = ?");
+  if (!st) return Error{st.error()};
+  st->bind(1, hostName());
+  std::vector<std::int64_t> dead;
+  for (;;) {
+    auto row = st->step();
+    if (!row) return Error{row.error()};
+    if (!*row) break;
+    const std::int64_t pid = st->integer(1);
+    const std::string start = processStart(pid);
+    if (start.empty() || start != st->text(2)) dead.push_back(st->integer(0));
+  }
+  for (std::int64_t id : dead) {
+    auto mark = db.prepare(
+        "UPDATE sessions SET outcome = 'interrupted', outcome_reason = ?, updated_at = ?"
+        " WHERE id = ? AND outcome IS NULL");
+    if (!mark) return Error{mark.error()};
+    mark->bind(1, std::string("the process running the session ended before it finished (killed or crashed)"))
+        .bind(2, nowUtc())
+        .bind(3, id);
+    if (auto r = mark->run(); !r) return r;
+  }
+  return {};
+}
+
+}  // namespace
+
 Archive::Archive(std::unique_ptr<Database> db) : db_(std::move(db)) {}
 Archive::~Archive() = default;
 
@@ -85,6 +159,8 @@ Result<std::unique_ptr<Archive>> Archive::open(const std::string& path) {
   auto db = Database::open(path);
   if (!db) return Error{db.error()};
   if (auto st = migrateTo(**db, kSchemaVersion); !st) return Error{st.error()};
+  if (auto st = markInterruptedSessions(**db); !st)
+    return makeError(path + ": cannot mark the sessions of ended processes as interrupted: " + st.error());
   return std::unique_ptr<Archive>(new Archive(std::move(db).value()));
 }
 
@@ -105,14 +181,16 @@ Result<std::string> Archive::integrityCheck() {
 
 Result<std::int64_t> Archive::beginSession(const SessionInfo& info) {
   auto st = db_->prepare(
-      "INSERT INTO sessions(created_at, updated_at, task, scene_ref, scene_json, settings_json)"
-      " VALUES(?, ?, ?, ?, ?, ?)");
+      "INSERT INTO sessions(created_at, updated_at, task, scene_ref, scene_json, settings_json,"
+      " owner_host, owner_pid, owner_start) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!st) return Error{st.error()};
   const std::string now = nowUtc();
   st->bind(1, now).bind(2, now).bind(3, info.task).bind(4, info.sceneRef);
   st->bindOptional(5, info.scene.is_null() ? std::nullopt
                                            : std::optional<std::string>(dumpJson(info.scene)));
   st->bind(6, info.settings.is_null() ? std::string("{}") : dumpJson(info.settings));
+  static const ProcessId self = thisProcess();
+  st->bind(7, self.host).bind(8, self.pid).bind(9, self.start);
   if (auto r = st->run(); !r) return Error{r.error()};
   return db_->lastInsertId();
 }

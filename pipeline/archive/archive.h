@@ -52,7 +52,7 @@ struct SessionRow {
   std::int64_t id = 0;
   std::string createdAt, task, sceneRef;
   nlohmann::json scene, settings;
-  std::string outcome, outcomeReason;  // "" while running
+  std::string outcome, outcomeReason;  // "" while running; "interrupted" when its process died first
   nlohmann::json finalPlan;
   int iterations = 0;
 };
@@ -66,12 +66,14 @@ struct CachedCorrection {
   double sceneDistance = 0;  // largest marker displacement from the scene it was learnt in, m
 };
 
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 
 class Archive {
  public:
   // Creates the file and its folder when missing and migrates older schemas; refuses a file
   // written by a newer schema or one that is not an SQLite database.
+  // Opening marks the sessions whose process (on this host) ended before they finished as
+  // outcome "interrupted"; sessions of processes still running are left as they are.
   static Result<std::unique_ptr<Archive>> open(const std::string& path);
   ~Archive();
 

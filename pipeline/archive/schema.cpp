@@ -100,6 +100,34 @@ CREATE TABLE consumed_approvals (
   consumed_at TEXT NOT NULL
 );
 )sql",
+    // 4: a session knows the process that runs it (host, pid, that process's start time), so that
+    // one whose process died before it finished is marked 'interrupted' when the archive is next
+    // opened. The outcome's CHECK gains 'interrupted': SQLite changes a CHECK only by rebuilding
+    // the table (foreign keys are off while migrations run, so nothing cascades).
+    R"sql(
+CREATE TABLE sessions_v4 (
+  id INTEGER PRIMARY KEY,
+  created_at TEXT NOT NULL,
+  updated_at TEXT NOT NULL,
+  task TEXT NOT NULL,
+  scene_ref TEXT NOT NULL DEFAULT '',
+  scene_json TEXT,
+  settings_json TEXT NOT NULL DEFAULT '{}',
+  outcome TEXT CHECK (outcome IN ('accepted', 'needs_operator', 'failed', 'interrupted')),
+  outcome_reason TEXT,
+  final_plan_json TEXT,
+  owner_host TEXT NOT NULL DEFAULT '',
+  owner_pid INTEGER NOT NULL DEFAULT 0,
+  owner_start TEXT NOT NULL DEFAULT ''
+);
+INSERT INTO sessions_v4(id, created_at, updated_at, task, scene_ref, scene_json, settings_json, outcome,
+                        outcome_reason, final_plan_json)
+  SELECT id, created_at, updated_at, task, scene_ref, scene_json, settings_json, outcome, outcome_reason,
+         final_plan_json FROM sessions;
+DROP TABLE sessions;
+ALTER TABLE sessions_v4 RENAME TO sessions;
+CREATE INDEX sessions_running ON sessions(outcome) WHERE outcome IS NULL;
+)sql",
 };
 
 constexpr int kMigrationCount = static_cast<int>(sizeof kMigrations / sizeof kMigrations[0]);
@@ -120,6 +148,14 @@ Result<int> userVersion(Database& db) {
 // and has nothing left to do.
 Status migrateTo(Database& db, int version) {
   if (version > kMigrationCount) version = kMigrationCount;
+  // A migration that rebuilds a table must not cascade deletes into the tables that refer to it;
+  // SQLite lets foreign keys be switched only outside a transaction. They are checked before the
+  // commit and switched back on however this returns.
+  if (auto st = db.exec("PRAGMA foreign_keys=OFF"); !st) return st;
+  struct ForeignKeysBackOn {
+    Database& db;
+    ~ForeignKeysBackOn() { (void)db.exec("PRAGMA foreign_keys=ON"); }
+  } backOn{db};
   auto tx = Transaction::begin(db);
   if (!tx) return makeError(db.path() + ": cannot lock the archive to check its schema: " + tx.error());
   auto current = userVersion(db);
@@ -133,6 +169,12 @@ Status migrateTo(Database& db, int version) {
     if (auto st = db.exec(kMigrations[v - 1]); !st)
       return makeError("migrating to schema version " + std::to_string(v) + ": " + st.error());
   if (auto st = db.exec("PRAGMA user_version = " + std::to_string(version)); !st) return st;
+  auto dangling = db.prepare("PRAGMA foreign_key_check");
+  if (!dangling) return Error{dangling.error()};
+  auto row = dangling->step();
+  if (!row) return Error{row.error()};
+  if (*row) return makeError(db.path() + ": migrating to schema version " + std::to_string(version) +
+                             " left rows of '" + dangling->text(0) + "' without their parent");
   return (*tx)->commit();
 }
 

@@ -1,8 +1,11 @@
 // A writer process killed (SIGKILL) while it writes iterations into the archive: afterwards the
 // database opens, checks sound, every iteration the writer saw committed is there and intact,
-// and no iteration is half written. The writer is this executable, started again with
-// --write-until-killed.
+// no iteration is half written, and the killed writer's session is marked 'interrupted' while
+// the sessions of this (living) process stay running (issue 23). The writer is this executable,
+// started again with --write-until-killed. An archive of schema version 3 migrates with its
+// sessions and iterations.
 #include "archive/archive.h"
+#include "archive/schema.h"
 #include "archive/sqlite.h"
 #include "core/files.h"
 
@@ -140,6 +143,11 @@ class CrashTest : public QObject {
       auto sessions = (*archive)->sessions();
       QVERIFY(sessions.ok());
       QCOMPARE(sessions->size(), std::size_t(2 * round + 1));  // plus one written after each crash
+      for (const auto& s : *sessions) {  // the killed writers' sessions end; this process's do not
+        const bool killedWriter = s.task.rfind("crash round", 0) == 0;
+        QVERIFY2(s.outcome == (killedWriter ? "interrupted" : ""), (s.task + ": outcome '" + s.outcome + "'").c_str());
+        if (killedWriter) QVERIFY2(s.outcomeReason.find("ended before it finished") != std::string::npos, s.outcomeReason.c_str());
+      }
       std::set<std::pair<long long, int>> present;
       for (const auto& s : *sessions) {
         auto rows = (*archive)->iterations(s.id);
@@ -166,6 +174,31 @@ class CrashTest : public QObject {
     }
     qInfo("%d of 6 kills landed while an iteration was being written", inFlight);
     QVERIFY2(inFlight >= 1, "no kill interrupted a write: the test proved nothing");
+  }
+
+  void an_archive_of_version_3_migrates_with_its_sessions_and_iterations() {
+    const std::string path = kTmp + "/version3.sqlite";
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+    {
+      auto db = Database::open(path);
+      QVERIFY(db.ok());
+      QVERIFY(migrateTo(**db, 3).ok());
+      QVERIFY((*db)->exec("INSERT INTO sessions(id, created_at, updated_at, task, outcome) VALUES"
+                          " (1, 't', 't', 'finished', 'accepted'), (2, 't', 't', 'of an older build', NULL);"
+                          "INSERT INTO iterations(session_id, idx, created_at, prompt) VALUES (1, 1, 't', 'p1'), (2, 1, 't', 'p2');")
+                  .ok());
+    }
+    auto archive = Archive::open(path);
+    QVERIFY2(archive.ok(), archive.error().c_str());
+    QCOMPARE(*(*archive)->schemaVersion(), kSchemaVersion);
+    auto sessions = (*archive)->sessions();
+    QVERIFY(sessions.ok());
+    QCOMPARE(sessions->size(), std::size_t(2));
+    QCOMPARE((*sessions)[0].outcome, std::string("accepted"));
+    QCOMPARE((*sessions)[1].outcome, std::string());  // its process is not known: left as it is
+    for (const auto& s : *sessions) QCOMPARE(s.iterations, 1);  // nothing cascaded away
+    QVERIFY((*archive)->finishSession(2, "interrupted", "marked by hand", nullptr).ok());
+    QCOMPARE(*(*archive)->integrityCheck(), std::string("ok"));
   }
 };
 
