@@ -16,6 +16,7 @@
 #include <QCommandLineParser>
 #include <QFile>
 
+#include <cmath>
 #include <cstdio>
 
 namespace gw::app {
@@ -66,6 +67,8 @@ int runApprove(int argc, char** argv) {
   const auto validForOption = numberOption(p.value("valid-for").toStdString(), "valid-for", 1, 7 * 24 * 3600);
   if (!validForOption) return usage(validForOption.error());
   const double validFor = *validForOption;
+  if (validFor != std::floor(validFor))  // an approval expires on a whole second: 1.9 is not cut to 1
+    return usage("--valid-for takes whole seconds, not " + p.value("valid-for").toStdString());
   auto arm = armBinding(p);
   if (!arm) return fail(arm.error());
   robot::ApprovalBinding binding;
