@@ -5,7 +5,8 @@ set(GW_FUZZ_TARGETS
   action:gw_plan plan_json:gw_plan settings:gw_plan
   answer:gw_models sse:gw_models ndjson:gw_models
   pcd:gw_sensors ply:gw_sensors kitti_bin:gw_sensors kitti_calib:gw_sensors scene:gw_plan
-  ros_messages:gw_rosbridge ros_status:gw_rosbridge foxglove:gw_foxglove)
+  ros_messages:gw_rosbridge ros_status:gw_rosbridge foxglove:gw_foxglove
+  bag:gw_recordings mcap:gw_recordings message_codecs:gw_recordings json_bounded:gw_core)
 add_custom_target(gw_fuzzers)
 foreach(_entry IN LISTS GW_FUZZ_TARGETS)
   string(REPLACE ":" ";" _parts ${_entry})

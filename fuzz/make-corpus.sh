@@ -22,7 +22,10 @@ copy_seeds() {  # copy_seeds TARGET [FOLDER]: every committed seed of FOLDER (de
 prefix() {  # prefix TARGET NAME FILE BYTES: the first BYTES of FILE, when FILE exists
   [ -f "$3" ] && head -c "$4" "$3" | seed "$1" "$2" || true
 }
-for t in pcd ply scene settings ros_messages ros_status sse ndjson foxglove; do copy_seeds "$t"; done
+for t in pcd ply scene settings ros_messages ros_status sse ndjson foxglove bag mcap message_codecs json_bounded; do
+  copy_seeds "$t"
+done
+prefix bag sample_prefix resources/samples/redwood_livingroom.bag 8192
 
 # Plan grammar: every action text the plan cases use, and the accepted forms of the action test.
 n=0

@@ -18,7 +18,7 @@ if [ "${1:-}" = "--smoke" ]; then SMOKE=1; shift; fi
 SECONDS_PER_TARGET=${1:-60}
 BUILD=build-fuzz
 JOBS=${GW_FUZZ_JOBS:-$(nproc)}
-ALL_TARGETS="action plan_json settings answer sse ndjson pcd ply kitti_bin kitti_calib scene ros_messages ros_status foxglove"
+ALL_TARGETS="action plan_json settings answer sse ndjson pcd ply kitti_bin kitti_calib scene ros_messages ros_status foxglove bag mcap message_codecs json_bounded"
 TARGETS=${GW_FUZZ_ONLY:-$ALL_TARGETS}
 
 # clang with libFuzzer's runtime: Debian's clang and libclang-rt-14-dev (install-deps.sh --fuzz).

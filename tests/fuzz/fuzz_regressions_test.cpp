@@ -1,4 +1,5 @@
-// Every input a fuzz target ever crashed on (fuzz/regressions/<target>/*) goes through the same
+// Every input a fuzz target ever crashed on (fuzz/regressions/<target>/*), and the seeds of the
+// recording and JSON targets, go through the same
 // harness again in the normal build: the parser must now return, with its result or an error,
 // and the harness's own checks (round trips, chunking independence) must hold. The harnesses are
 // compiled in here with their libFuzzer entry points renamed, so they also stay buildable with g++.
@@ -61,6 +62,18 @@
 #define LLVMFuzzerTestOneInput fuzzRosMessages
 #include "../../fuzz/fuzz_ros_messages.cpp"
 #undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzBag
+#include "../../fuzz/fuzz_bag.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzMcap
+#include "../../fuzz/fuzz_mcap.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzMessageCodecs
+#include "../../fuzz/fuzz_message_codecs.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzJsonBounded
+#include "../../fuzz/fuzz_json_bounded.cpp"
+#undef LLVMFuzzerTestOneInput
 
 #include <QtTest>
 
@@ -79,7 +92,8 @@ const std::map<std::string, Entry>& targets() {
       {"answer", fuzzAnswer},       {"sse", fuzzSse},                  {"ndjson", fuzzNdjson},
       {"pcd", fuzzPcd},             {"ply", fuzzPly},                  {"kitti_bin", fuzzKittiBin},
       {"kitti_calib", fuzzKittiCalib}, {"scene", fuzzScene},          {"ros_messages", fuzzRosMessages},
-      {"ros_status", fuzzRosStatus}, {"foxglove", fuzzFoxglove}};
+      {"ros_status", fuzzRosStatus}, {"foxglove", fuzzFoxglove},     {"bag", fuzzBag},
+      {"mcap", fuzzMcap},           {"message_codecs", fuzzMessageCodecs}, {"json_bounded", fuzzJsonBounded}};
   return all;
 }
 
@@ -112,6 +126,22 @@ class FuzzRegressionsTest : public QObject {
         QTest::newRow((name + "/" + file.path().filename().string()).c_str())
             << QString::fromStdString(name) << QString::fromStdString(file.path().string());
     }
+  }
+
+  // The committed seeds of the newest targets go through their harnesses too: the seeds must be
+  // inputs the parsers take, and the harnesses' own checks must hold on them.
+  void the_seeds_of_the_recording_and_json_targets_pass_their_harnesses() {
+    const std::filesystem::path root = std::filesystem::path(GW_SOURCE_DIR) / "fuzz" / "seeds";
+    int seeds = 0;
+    for (const char* name : {"bag", "mcap", "message_codecs", "json_bounded"}) {
+      QVERIFY2(std::filesystem::is_directory(root / name), name);
+      for (const auto& file : std::filesystem::directory_iterator(root / name)) {
+        const std::string bytes = readAll(file.path());
+        QCOMPARE(targets().at(name)(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), 0);
+        ++seeds;
+      }
+    }
+    QVERIFY(seeds >= 10);
   }
 
   void every_input_that_crashed_a_parser_is_now_handled() {
