@@ -1,4 +1,5 @@
 #include "eval/campaign.h"
+#include "core/json_limits.h"
 
 #include "core/files.h"
 #include "core/numbers.h"
@@ -314,7 +315,7 @@ Result<json> runTrial(Cell& cell, const std::string& system, const CampaignOptio
                            {"truth", fs::absolute(cell.dir + "/truth.json").string()}};
   const std::string sessionDir = o.out + "/sessions/" + id;
   if (auto st = ensureDirectory(sessionDir); !st) return Error{st.error()};
-  if (auto st = writeFile(sessionDir + "/session.json", session.dump(2) + "\n"); !st) return Error{st.error()};
+  if (auto st = writeFile(sessionDir + "/session.json", dumpLenient(session, 2) + "\n"); !st) return Error{st.error()};
   trial["session"] = sessionDir + "/session.json";
   return trial;
 }
@@ -392,7 +393,7 @@ Result<json> runCampaign(const CampaignOptions& o) {
           // A file that does not parse was cut off mid-write and runs again; one that parses
           // but is no trial record stops the campaign with its name.
           auto text = readFile(file);
-          const json kept = text ? json::parse(*text, nullptr, false) : json(nullptr);
+          const json kept = text ? parseJsonOrDiscarded(*text, file) : json(nullptr);
           // A record written before success meant the truth simulation's verdict (no
           // success_source) runs again too, so one table never mixes the two meanings.
           resumed = text && !kept.is_discarded();

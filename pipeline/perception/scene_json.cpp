@@ -1,5 +1,6 @@
 // scene.json and the other files of `groundwork perceive`.
 #include "core/files.h"
+#include "core/json_limits.h"
 #include "core/json_geometry.h"
 #include "perception/perception.h"
 
@@ -179,7 +180,7 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
       return makeError(path("objects_base.pcd") + ": cannot write point cloud");
     scene["object_points"] = "objects_base.pcd";
   }
-  return writeFile(path("scene.json"), scene.dump(2) + "\n");
+  return writeFile(path("scene.json"), dumpLenient(scene, 2) + "\n");
 }
 
 }  // namespace gw::perception
