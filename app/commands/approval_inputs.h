@@ -1,6 +1,6 @@
 // What `approve` binds and `execute` checks besides the plan: the arm named on the command line
-// as one text, the verifier settings as one hash, and where operator keys and the archive of
-// consumed approvals live.
+// as one text, the verifier settings as one hash, and where operator keys live (the ledger of used
+// approvals is the user's, robot/approval_ledger.h: no option names it).
 #pragma once
 
 #include "core/result.h"

@@ -1,7 +1,8 @@
 // `groundwork operator init`: creates the operator's Ed25519 signing key. The private key goes to
 // CONFIG/operator/ed25519.pem (mode 0600), the public key to CONFIG/operators/NAME.pub, the folder
-// of trusted keys that `execute --require-signature` checks; copy that file to the machine that
-// executes to trust this operator there.
+// of trusted keys that `execute` and the workbench check approvals against (once one exists, an
+// unsigned approval is refused unless --allow-unsigned); copy that file to the machine that
+// executes to trust this operator there. The key signs only for NAME.
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "commands/commands.h"

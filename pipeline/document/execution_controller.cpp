@@ -1,7 +1,7 @@
 #include "document/execution_controller.h"
 
-#include "core/sha256.h"
 #include "robot/bound_plan.h"
+#include "robot/operator_keys.h"
 
 namespace gw::document {
 namespace {
@@ -73,23 +73,52 @@ QString ExecutionController::targetDescription() const {
 Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const plan::Scene& scene,
                                                   const std::string& sceneJson,
                                                   const std::string& operatorName,
-                                                  const nlohmann::json& verifierSettings) {
+                                                  const SendOptions& options) {
   if (running_) return makeError("a plan is executing: stop it or wait for its end");
   if (!draft.canSend()) return makeError("not sent: " + draft.sendBlocker());
-  // The approval binds the plan as parsed: named targets resolved in this scene, every action in
-  // canonical text. That bound plan, not the text as typed, is what the arm runs and is sent.
-  const plan::Plan written = draft.toPlan();
-  auto bound = robot::bindSteps(written, scene);
-  if (!bound) return makeError("not sent: " + bound.error());
-  const plan::Plan plan = robot::boundPlan(written, *bound);
-  robot::ApprovalBinding binding;
-  binding.scene = &scene;
-  binding.arm = arm_ ? arm_->name() : "none";
-  if (!verifierSettings.is_null()) binding.settingsSha256 = robot::approvalSettingsSha256(verifierSettings);
-  auto approval = robot::makeBoundApproval(written, sha256Hex(sceneJson), scene.path, operatorName, binding);
-  if (!approval) return Error{approval.error()};
+  // Refused before the approval is given and used up.
   if (target_.kind == RobotTarget::Kind::Rosbridge && (!client_ || !client_->isConnected()))
     return makeError("not sent: " + targetDescription().toStdString() + " is not connected");
+  const plan::Plan written = draft.toPlan();
+  const robot::BoundScene bound = robot::boundSceneInMemory(scene, sceneJson, options.cloudSha256);
+  plan::VerifierSettings settings;
+  if (options.settings) settings = *options.settings;
+  else if (arm_) settings.reachable = robot::reachabilityCheck(arm_);
+  const std::string configDir = options.configDir.empty() ? robot::defaultConfigDir() : options.configDir;
+  const std::string armName = arm_ ? arm_->name() : "none";
+
+  robot::ApprovalRequest request;
+  request.plan = &written;
+  request.scene = &bound;
+  request.task = options.task;
+  request.settings = settings;
+  request.arm = armName;
+  request.operatorName = operatorName;
+  request.configDir = configDir;
+  request.signing = robot::Signing::IfKeyExists;  // the workbench signs when the operator has a key
+  auto approval = robot::approvePlan(request);
+  if (!approval) return makeError("not sent: " + approval.error());
+
+  const std::string ledgerPath = options.ledgerPath.empty() ? robot::defaultLedgerPath() : options.ledgerPath;
+  if (!ledger_ || ledger_->path() != ledgerPath) {
+    auto opened = robot::ApprovalLedger::open(ledgerPath);
+    if (!opened) return makeError("not sent: " + opened.error());
+    ledger_ = std::move(opened).value();
+  }
+  robot::ExecutionRequest check;
+  check.plan = &written;
+  check.approval = &*approval;
+  check.scene = &bound;
+  check.settings = settings;
+  check.arm = armName;
+  check.operatorsDir = configDir + "/operators";
+  check.allowUnsigned = options.allowUnsigned;
+  check.ledger = ledger_.get();
+  check.robot = target_.kind == RobotTarget::Kind::Rosbridge ? "rosbridge " + target_.url : "sim";
+  auto checked = robot::checkForExecution(check);
+  if (!checked) return makeError("not sent: " + checked.error());
+  const plan::Plan& plan = checked->plan;
+
   authority_.grant(*approval);
   grantedRevision_ = draft.revision();
   currentStep_ = -1;
@@ -123,8 +152,8 @@ void ExecutionController::draftChanged(const PlanDraft& draft) {
                                : !robot::approvalMismatch(now, *granted).empty();
   if (draft.revision() != grantedRevision_ || planChanged)
     why = "the plan or its scene changed after it was sent";
-  else if (!draft.canSend())
-    why = "a step is no longer approved (" + draft.sendBlocker() + ")";
+  else if (const std::string blocker = draft.holdBlocker(); !blocker.empty())
+    why = "a step is no longer approved (" + blocker + ")";
   if (why.empty()) return;
   authority_.revoke(why);
   if (running_) stop(qs(why));

@@ -9,6 +9,7 @@
 #include "rosbridge/rosbridge_executor.h"
 #include "document/plan_draft.h"
 #include "robot/approval.h"
+#include "robot/approval_unit.h"
 #include "robot/arm_model.h"
 #include "robot/execution.h"
 #include "robot/sim_arm.h"
@@ -32,6 +33,17 @@ struct RobotTarget {
   double simulationSpeed = 1.0;  // simulated seconds per wall-clock second
 };
 
+// What a Send binds besides the draft and the scene.
+struct SendOptions {
+  // The verifier settings in force; none: no limits but the arm's reach (the arm model's).
+  std::optional<plan::VerifierSettings> settings;
+  std::string task;         // when not empty, its goal must be reached
+  std::string cloudSha256;  // of the scene's obstacle cloud (SceneState::cloudSha256)
+  std::string configDir;    // the operator's key and the trusted keys; "" = robot::defaultConfigDir()
+  bool allowUnsigned = false;  // the workbench setting, off by default
+  std::string ledgerPath;      // "" = robot::defaultLedgerPath(), the user's ledger
+};
+
 class ExecutionController : public QObject {
   Q_OBJECT
 
@@ -49,13 +61,15 @@ class ExecutionController : public QObject {
   QString targetDescription() const;
 
   // Sends the draft's plan if the draft allows it (every step approved at this revision, the
-  // verifier clean), under a bound approval (robot/bound_plan.h): `operatorName`, `sceneJson`
-  // (the frame's scene), the verifier settings in force (plan::toJson) and the arm. What runs and
-  // is sent is the bound plan: canonical action texts, named targets resolved to coordinates.
-  // Returns the approval, or why nothing was sent.
+  // verifier clean), through the approval unit as `approve` and `execute` do: approvePlan binds
+  // it (`operatorName`, `sceneJson` (the frame's scene) and its cloud, the settings, the arm) and
+  // signs it when the operator has a key; checkForExecution checks it (a signature once operators'
+  // keys exist, unless allowUnsigned) and records it in the user's ledger of used approvals. What
+  // runs and is sent is the bound plan: canonical action texts, named targets resolved to
+  // coordinates. Returns the approval, or why nothing was sent.
   Result<robot::Approval> send(const PlanDraft& draft, const plan::Scene& scene,
                                const std::string& sceneJson, const std::string& operatorName,
-                               const nlohmann::json& verifierSettings = nullptr);
+                               const SendOptions& options = {});
   // The draft changed (after any edit, approval change or scene change): the approval in force
   // holds only while the draft is still the sent plan, fully approved, at the same revision.
   void draftChanged(const PlanDraft& draft);
@@ -84,6 +98,7 @@ class ExecutionController : public QObject {
   RobotTarget target_;
   robot::ExecutionAuthority authority_;
   std::uint64_t grantedRevision_ = 0;
+  std::unique_ptr<robot::ApprovalLedger> ledger_;
   std::unique_ptr<robot::SimulatedArm> sim_;
   std::unique_ptr<rosbridge::RosbridgeClient> client_;
   std::unique_ptr<rosbridge::RosbridgeExecutor> executor_;

@@ -11,6 +11,7 @@ const char* stepStateName(StepState state) {
     case StepState::Approved: return "approved";
     case StepState::Stale: return "stale";
     case StepState::Rejected: return "rejected";
+    case StepState::Used: return "used";
   }
   return "pending";
 }
@@ -97,6 +98,7 @@ StepState PlanDraft::state(std::size_t i) const {
     case Approval::Pending: return StepState::Pending;
     case Approval::Rejected: return StepState::Rejected;
     case Approval::Approved: return s.approvedAt == revision_ ? StepState::Approved : StepState::Stale;
+    case Approval::Used: return StepState::Used;
   }
   return StepState::Pending;
 }
@@ -221,31 +223,18 @@ void PlanDraft::revokeApprovals() {
   if (changed_) changed_(false);
 }
 
+void PlanDraft::markSent() {
+  begin(false);
+  for (auto& s : steps_)
+    if (s.approval == Approval::Approved) s.approval = Approval::Used;
+  if (changed_) changed_(false);
+}
+
 void PlanDraft::restore(std::vector<DraftStep> steps) {
   if (steps.size() > plan::kMaxPlanSteps) steps.resize(plan::kMaxPlanSteps);
   begin(true);
   steps_ = std::move(steps);
   planChanged(true);
-}
-
-std::vector<ApprovalMark> PlanDraft::approvalMarks() const {
-  std::vector<ApprovalMark> marks;
-  for (const auto& s : steps_) marks.push_back({s.approval, s.approvedAt});
-  return marks;
-}
-
-Status PlanDraft::restoreApprovals(const std::vector<ApprovalMark>& marks) {
-  if (marks.size() != steps_.size())
-    return makeError("the approvals are for a plan of " + std::to_string(marks.size()) + " steps, this one has " +
-                     std::to_string(steps_.size()));
-  begin(false);
-  for (std::size_t i = 0; i < marks.size(); ++i) {
-    steps_[i].approval = marks[i].approval;
-    // An approval never outlives a later revision, whatever the mark says.
-    steps_[i].approvedAt = std::min(marks[i].approvedAt, revision_);
-  }
-  if (changed_) changed_(false);
-  return {};
 }
 
 plan::Plan PlanDraft::toPlan() const {
@@ -276,22 +265,33 @@ std::vector<plan::Finding> PlanDraft::planFindings() const {
   return out;
 }
 
-std::string PlanDraft::sendBlocker() const {
+std::string PlanDraft::sendBlocker() const { return blocker(false); }
+
+std::string PlanDraft::holdBlocker() const { return blocker(true); }
+
+std::string PlanDraft::blocker(bool usedCounts) const {
   if (steps_.empty()) return "there is no plan to send";
   if (!verified_) return "no scene to verify the plan against";
-  std::size_t pending = 0, stale = 0, rejected = 0;
+  std::size_t pending = 0, stale = 0, rejected = 0, used = 0;
   for (std::size_t i = 0; i < steps_.size(); ++i) {
     if (!steps_[i].parse.ok()) return "step " + stepId(i) + " is not an action";
     switch (state(i)) {
       case StepState::Pending: ++pending; break;
       case StepState::Stale: ++stale; break;
       case StepState::Rejected: ++rejected; break;
+      case StepState::Used:
+        if (!usedCounts) ++used;
+        else if (steps_[i].approvedAt != revision_) ++stale;
+        break;
       case StepState::Approved: break;
     }
   }
   if (rejected) return std::to_string(rejected) + " step(s) rejected";
   if (stale) return std::to_string(stale) + " approval(s) stale: the scene or the plan changed after them";
   if (pending) return std::to_string(pending) + " step(s) not approved";
+  if (used)
+    return std::to_string(used) +
+           " approval(s) already used by a Send (the plan ran, was stopped or went stale): approve again to send again";
   if (!verification_.clean())
     return "the verifier found " + std::to_string(verification_.findings.size()) + " problem(s)";
   return "";

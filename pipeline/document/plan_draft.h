@@ -14,10 +14,13 @@
 
 namespace gw::document {
 
-enum class Approval { Pending, Approved, Rejected };
+// Used: the step was approved and that approval went out with a Send. Whatever became of the run
+// (it ran to its end, was stopped, went stale), the approval never enables Send again: the
+// operator approves again to send again.
+enum class Approval { Pending, Approved, Rejected, Used };
 
-// What a step shows: an approval counts only at the revision it was given at.
-enum class StepState { Pending, Approved, Stale, Rejected };
+// What a step shows: an approval counts only at the revision it was given at, and only once.
+enum class StepState { Pending, Approved, Stale, Rejected, Used };
 const char* stepStateName(StepState state);
 
 struct DraftStep {
@@ -28,12 +31,6 @@ struct DraftStep {
   std::uint64_t approvedAt = 0;  // the draft's revision when the operator approved it
   int sourceIteration = -1;      // the loop iteration it came from; -1 when the operator wrote it
   std::string sourceStepId;      // its step_id in that iteration's answer
-};
-
-// The approval fields of every step, for undoing an approval without touching the plan.
-struct ApprovalMark {
-  Approval approval = Approval::Pending;
-  std::uint64_t approvedAt = 0;
 };
 
 class PlanDraft {
@@ -80,13 +77,14 @@ class PlanDraft {
   void markersChanged(Verifier verifier = {});
   // The operator stopped everything: every approval is void.
   void revokeApprovals();
+  // The plan was sent: every approval in force is used up (Approval::Used). The revision stays,
+  // so the run the approvals went out with is not stopped by it (holdBlocker()).
+  void markSent();
 
-  // Undo support: a whole-plan snapshot (restoring it is a plan change, so approvals go stale)
-  // and the approval marks alone (restoring those changes no plan).
+  // Undo support: a whole-plan snapshot. Restoring it is a plan change, so approvals go stale;
+  // approvals themselves are never undo steps (an undo or redo never gives or restores one).
   std::vector<DraftStep> snapshot() const { return steps_; }
   void restore(std::vector<DraftStep> steps);
-  std::vector<ApprovalMark> approvalMarks() const;
-  Status restoreApprovals(const std::vector<ApprovalMark>& marks);
 
   plan::Plan toPlan() const;
   nlohmann::json toJson() const;  // the VLM output format, steps numbered by position
@@ -98,6 +96,9 @@ class PlanDraft {
   bool canSend() const { return sendBlocker().empty(); }
   // Why Send is disabled, in one line; "" when it is enabled.
   std::string sendBlocker() const;
+  // Why a plan already sent must stop: as sendBlocker(), but approvals used by that send count
+  // (at the same revision). "" while the run may go on.
+  std::string holdBlocker() const;
   std::uint64_t revision() const { return revision_; }
 
  private:
@@ -112,6 +113,7 @@ class PlanDraft {
   void begin(bool structural) const;
   void planChanged(bool structural);  // bump, re-verify, notify
   void reverify();
+  std::string blocker(bool usedCounts) const;
 };
 
 // The action's function name and the text between its outer parentheses, for the table's

@@ -1,9 +1,11 @@
 #include "document/scene_state.h"
 #include "core/numbers.h"
+#include "core/sha256.h"
 
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace gw::document {
 
@@ -27,7 +29,16 @@ Result<std::shared_ptr<SceneState>> SceneState::create(perception::PerceptionRes
     for (const auto& p : cloud->points)
       if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) points.emplace_back(p.x, p.y, p.z);
   }
-  if (!points.empty()) state->cloud_ = plan::ObstacleCloud::fromPoints(points);
+  if (!points.empty()) {
+    state->cloud_ = plan::ObstacleCloud::fromPoints(points);
+    std::string bytes(points.size() * 3 * sizeof(float), '\0');
+    for (std::size_t i = 0; i < points.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const float v = points[i][k];
+        std::memcpy(&bytes[(i * 3 + static_cast<std::size_t>(k)) * sizeof(float)], &v, sizeof(float));
+      }
+    state->cloudSha256_ = sha256Hex(bytes);
+  }
   if (auto st = state->rebuildScenes(); !st) return Error{st.error()};
   return state;
 }

@@ -41,6 +41,9 @@ class SceneState {
   const std::vector<markers::ObjectMarker>& markers() const { return perception_.markers; }
   const plan::Scene& planScene() const { return planScene_; }
   const nlohmann::json& sceneJson() const { return sceneJson_; }
+  // SHA-256 of the obstacle cloud's points (x, y, z as 32-bit floats, in order); "" without one.
+  // An approval binds it beside the scene.
+  const std::string& cloudSha256() const { return cloudSha256_; }
   // Why the segmenter found no object, when it failed and the frame is shown without any.
   const std::string& segmentationNote() const { return segmentationNote_; }
   void setSegmentationNote(std::string note) { segmentationNote_ = std::move(note); }
@@ -76,6 +79,7 @@ class SceneState {
   plan::Scene planScene_;
   nlohmann::json sceneJson_;
   std::shared_ptr<const plan::ObstacleCloud> cloud_;
+  std::string cloudSha256_;
   std::string segmentationNote_;
   std::map<std::size_t, cv::Point> corrections_;
   mutable std::map<ImageFormat, models::ChatImage> encoded_;  // promptImages' encodings of `annotated`

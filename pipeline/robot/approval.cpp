@@ -99,6 +99,7 @@ Result<Approval> makeBoundApproval(const plan::Plan& plan, const std::string& sc
   a.boundSteps = toJson(*bound);
   a.settingsSha256 = binding.settingsSha256;
   a.arm = binding.arm;
+  a.cloudSha256 = binding.cloudSha256;
   const auto approved = parseUtc(a.approvedAt);
   a.expiresAt = utcAt(static_cast<std::time_t>(approved.value_or(0)) + binding.validForS);
   return a;
@@ -123,6 +124,7 @@ nlohmann::json unsignedJson(const Approval& a) {
     j["settings_sha256"] = a.settingsSha256;
     j["arm"] = a.arm;
     j["expires_at"] = a.expiresAt;
+    j["cloud_sha256"] = a.cloudSha256;
   }
   return j;
 }
@@ -194,6 +196,13 @@ Result<Approval> approvalFromJson(const nlohmann::json& j, const std::string& wh
                           {"expires_at", &a.expiresAt}})
     if (auto s = text(key, *out); !s) return Error{s.error()};
   if (!isHex(a.sourceSha256, 64)) return makeError(what + ": \"source_sha256\" is not a SHA-256");
+  // The obstacle cloud is bound too: an approval written before it was has no "cloud_sha256".
+  if (!j.contains("cloud_sha256") || !j["cloud_sha256"].is_string())
+    return makeError(what + ": \"cloud_sha256\" is missing or not a string (an approval from an older build: "
+                     "approve the plan again)");
+  a.cloudSha256 = j["cloud_sha256"].get<std::string>();
+  if (!a.cloudSha256.empty() && !isHex(a.cloudSha256, 64))
+    return makeError(what + ": \"cloud_sha256\" is not a SHA-256");
   if (!j.contains("bound_steps") || !j["bound_steps"].is_array())
     return makeError(what + ": \"bound_steps\" is missing or not a list");
   a.boundSteps = j["bound_steps"];

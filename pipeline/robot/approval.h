@@ -25,6 +25,7 @@ struct Approval {
   std::string id;            // 32 hex digits, random
   std::string planSha256;    // planContentHash of the approved plan (version 2: of the bound plan)
   std::string sceneSha256;   // SHA-256 of the scene file's bytes: the frame it was planned on
+  std::string cloudSha256;   // version 2: SHA-256 of the scene's obstacle cloud ("" when it has none)
   std::string scenePath;
   std::string operatorName;
   std::string approvedAt;    // UTC, ISO 8601
@@ -53,6 +54,7 @@ struct ApprovalBinding {
   const plan::Scene* scene = nullptr;  // resolves named targets; required
   std::string settingsSha256;
   std::string arm;
+  std::string cloudSha256;  // the scene's obstacle cloud, "" when it has none
   int validForS = kDefaultApprovalValidityS;
 };
 

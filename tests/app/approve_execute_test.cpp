@@ -3,7 +3,9 @@
 // approval, edited after approval, another scene, other verifier settings or another arm at
 // execute time, an expired or already used approval, an unsigned or forged one where a signature
 // is required, a verifier finding, an unreachable target) ends with a message, exit 1 and not
-// one execution event. Every run uses its own archive and key folder under the scratch folder.
+// one execution event. Every run uses its own key folder under the scratch folder, and the ledger
+// of used approvals is the per-user one, here under the scratch folder's XDG_DATA_HOME: no
+// command-line option names it (issue 23, row 1).
 #include "support/groundwork_process.h"
 
 #include <QDir>
@@ -40,13 +42,13 @@ std::vector<nlohmann::json> events(const Run& r) {
 
 const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
 
-QString scratchArchive() { return tmpPath("sample") + "/used_approvals.sqlite"; }
+QString scratchData() { return tmpPath("xdg_data"); }
+QString scratchLedger() { return scratchData() + "/groundwork/approvals.sqlite"; }
 QString scratchConfig() { return tmpPath("sample") + "/config"; }
 
-// execute with the scratch archive and key folder.
+// execute with the scratch key folder (the ledger is the user's: XDG_DATA_HOME is the scratch one).
 Run execute(QStringList args) {
-  return groundwork(QStringList{"execute"} + args +
-                    QStringList{"--archive", scratchArchive(), "--config-dir", scratchConfig()});
+  return groundwork(QStringList{"execute"} + args + QStringList{"--config-dir", scratchConfig()});
 }
 
 }  // namespace
@@ -58,6 +60,9 @@ class ApproveExecuteTest : public QObject {
 
  private slots:
   void initTestCase() {
+    QDir(scratchData()).removeRecursively();
+    qputenv("XDG_DATA_HOME", scratchData().toUtf8());  // every groundwork run below inherits it
+    qputenv("XDG_CONFIG_HOME", tmpPath("xdg_config").toUtf8());
     dir_ = tmpPath("sample");
     Run r = groundwork({"perceive", "--scene", gw::test::sourcePath("resources/samples/mug_scene.json"),
                         "--out", dir_});
@@ -68,7 +73,6 @@ class ApproveExecuteTest : public QObject {
     QVERIFY2(r.exitCode == 0 && r.out.contains("\"accepted\""), qPrintable(r.out + r.err));
     plan_ = dir_ + "/session.json";
     QDir(scratchConfig()).removeRecursively();
-    QFile::remove(scratchArchive());
     approval_ = approve("approval.json");
     QVERIFY(!approval_.isEmpty());
   }
@@ -127,8 +131,68 @@ class ApproveExecuteTest : public QObject {
     writeText(dir_ + "/forged.json", a.dump());
     r = execute({"--plan", plan_, "--approval", dir_ + "/forged.json", "--robot", "sim"});
     QCOMPARE(r.exitCode, 1);
-    QVERIFY2(r.err.contains("refused"), qPrintable(r.err));
+    // Refused on the hash itself, whatever ran before (the approval may have been used already).
+    QVERIFY2(r.err.contains("bound plan's content hash"), qPrintable(r.err));
     QVERIFY(events(r).empty());
+    // A fresh approval forged the same way: still the hash, and the honest one is not used up.
+    const QString fresh = approve("fresh_to_forge.json");
+    auto b = nlohmann::json::parse(readText(fresh));
+    b["plan_sha256"] = std::string(64, '0');
+    writeText(dir_ + "/forged_fresh.json", b.dump());
+    r = execute({"--plan", plan_, "--approval", dir_ + "/forged_fresh.json", "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("bound plan's content hash") && !r.err.contains("already used"), qPrintable(r.err));
+    r = execute({"--plan", plan_, "--approval", fresh, "--robot", "sim"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  }
+
+  void the_ledger_is_the_users_whatever_archive_is_named() {
+    const QString once = approve("ledger.json");
+    Run r = execute({"--plan", plan_, "--approval", once, "--robot", "sim"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(QFile::exists(scratchLedger()));
+    // No option names another ledger: --archive is gone from execute (exit 2, nothing runs) ...
+    r = execute({"--plan", plan_, "--approval", once, "--robot", "sim", "--archive", dir_ + "/b.sqlite"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(events(r).empty());
+    // ... and a second run is refused, naming the user's ledger.
+    r = execute({"--plan", plan_, "--approval", once, "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("was already used") && r.err.contains(scratchLedger()), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+  }
+
+  void another_cloud_beside_the_approved_scene_is_refused() {
+    // A copy of the perceived folder: the same scene.json, byte for byte, beside another cloud.
+    const QString copy = dir_ + "/cloud_copy";
+    QDir(copy).removeRecursively();
+    QDir().mkpath(copy);
+    QVERIFY(QFile::copy(scene_, copy + "/scene.json"));
+    QVERIFY(QFile::copy(dir_ + "/cloud_base.pcd", copy + "/cloud_base.pcd"));
+    const QString out = copy + "/approval.json";
+    Run r = groundwork({"approve", "--plan", plan_, "--scene", copy + "/scene.json", "--task", kTask, "--operator",
+                        "alice", "--out", out, "--config-dir", scratchConfig()});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto a = nlohmann::json::parse(readText(out));
+    QCOMPARE(QString::fromStdString(a["cloud_sha256"].get<std::string>()).size(), 64);
+    // Another valid cloud, one point far from every path: only its hash tells it apart.
+    writeText(copy + "/cloud_base.pcd",
+              "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+              "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n-0.9 -0.9 0\n");
+    r = execute({"--plan", plan_, "--approval", out, "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("is not the cloud approval"), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+  }
+
+  void a_fractional_validity_is_refused_not_cut() {
+    const QString out = dir_ + "/fraction.json";
+    QFile::remove(out);
+    const Run r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
+                              "--out", out, "--valid-for", "1.9", "--config-dir", scratchConfig()});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("whole seconds"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(out));
   }
 
   void another_scene_than_the_approved_one_is_refused() {
@@ -286,12 +350,65 @@ class ApproveExecuteTest : public QObject {
     QVERIFY2(r.err.contains("does not match its contents"), qPrintable(r.err));
     QVERIFY(events(r).empty());
 
+    // Once a key exists, an unsigned approval is refused without --allow-unsigned (row 9) ...
+    r = execute({"--plan", plan_, "--approval", approve("unsigned2.json", {"--no-sign"}), "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("is not signed, and operators' keys exist") && r.err.contains("--allow-unsigned"),
+             qPrintable(r.err));
+    r = execute({"--plan", plan_, "--approval", approve("unsigned3.json", {"--no-sign"}), "--robot", "sim",
+                 "--allow-unsigned"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    // ... and so is a signed one whose signature was removed or whose expiry was edited.
+    auto stripped = nlohmann::json::parse(readText(approve("to_strip.json")));
+    QVERIFY(stripped.contains("signature"));
+    stripped.erase("signature");
+    writeText(dir_ + "/stripped.json", stripped.dump(2));
+    r = execute({"--plan", plan_, "--approval", dir_ + "/stripped.json", "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("is not signed"), qPrintable(r.err));
+    auto later = nlohmann::json::parse(readText(approve("to_extend.json")));
+    later["expires_at"] = "2099-01-01T00:00:00Z";
+    writeText(dir_ + "/extended.json", later.dump(2));
+    r = execute({"--plan", plan_, "--approval", dir_ + "/extended.json", "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("does not match its contents"), qPrintable(r.err));
+    QVERIFY(events(r).empty());
+
+    // A key signs only for its own operator: bob's key cannot approve for alice (row 10).
+    const QString bobConfig = dir_ + "/bob";
+    QDir(bobConfig).removeRecursively();
+    QCOMPARE(groundwork({"operator", "init", "--name", "bob", "--config-dir", bobConfig}).exitCode, 0);
+    QVERIFY(QFile::copy(bobConfig + "/operators/bob.pub", scratchConfig() + "/operators/bob.pub"));
+    const QString byBob = dir_ + "/bob_for_alice.json";
+    QFile::remove(byBob);
+    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
+                    "--out", byBob, "--config-dir", bobConfig});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("is bob's, not alice's"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(byBob));
+    // bob approving as bob is fine, and runs where bob's key is trusted.
+    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "bob",
+                    "--out", byBob, "--config-dir", bobConfig});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = execute({"--plan", plan_, "--approval", byBob, "--robot", "sim", "--require-signature"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    // Renamed to alice after signing: the signature no longer matches.
+    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "bob",
+                    "--out", byBob, "--config-dir", bobConfig});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    auto renamed = nlohmann::json::parse(readText(byBob));
+    renamed["operator"] = "alice";
+    writeText(byBob, renamed.dump(2));
+    r = execute({"--plan", plan_, "--approval", byBob, "--robot", "sim"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("does not match its contents"), qPrintable(r.err));
+
     // Signed by a key that is not among the trusted ones.
     const QString otherConfig = dir_ + "/mallory";
     QDir(otherConfig).removeRecursively();
     QCOMPARE(groundwork({"operator", "init", "--name", "mallory", "--config-dir", otherConfig}).exitCode, 0);
     const QString byMallory = dir_ + "/mallory.json";
-    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
+    r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "mallory",
                     "--out", byMallory, "--config-dir", otherConfig});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     r = execute({"--plan", plan_, "--approval", byMallory, "--robot", "sim", "--require-signature"});

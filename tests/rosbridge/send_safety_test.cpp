@@ -15,6 +15,8 @@
 #include <QEventLoop>
 #include <QtTest>
 
+#include <filesystem>
+
 #include <cstdint>
 #include <cstdlib>
 #include <deque>
@@ -645,6 +647,15 @@ class SendSafetyTest : public QObject {
   Q_OBJECT
 
  private slots:
+  void initTestCase() {
+    // Every send goes through the approval unit, which records each approval in the user's
+    // ledger and looks for operator keys: this test's own folders, never the real ones.
+    const std::string tmp = GW_TEST_TMP;
+    std::filesystem::remove_all(tmp + "/xdg_data");
+    qputenv("XDG_DATA_HOME", QByteArray::fromStdString(tmp + "/xdg_data"));
+    qputenv("XDG_CONFIG_HOME", QByteArray::fromStdString(tmp + "/xdg_config"));
+  }
+
   void the_plan_pool_is_clean_where_the_arm_reaches_the_cube() {
     World world;
     for (const auto& p : kPlanPool) {

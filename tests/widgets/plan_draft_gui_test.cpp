@@ -1,5 +1,6 @@
 // The plan draft and its undoable edits: every edit is checked against the plan grammar and is
-// one undo step, approvals go stale on any change of plan, frame or marker, and Send is enabled
+// one undo step, approvals are never undo steps (an undo or redo never gives one back), approvals
+// go stale on any change of plan, frame or marker and are used up by a Send, and Send is enabled
 // only when every step is approved at the current revision and the real verifier finds nothing.
 #include "models/offline_planner.h"
 #include "plan/plan_editing.h"
@@ -77,7 +78,8 @@ class PlanDraftTest : public QObject {
   void no_verifier_means_no_send();
   void rejected_steps_block_send();
   void approve_all_refuses_a_plan_with_an_unparsable_step();
-  void undoing_an_approval_restores_the_marks_and_redo_never_revives_a_stale_one();
+  void approving_is_never_an_undo_step_and_redo_never_reapproves();
+  void a_sent_plan_needs_approving_again_to_be_sent_again();
   void reorder_renumbers_and_findings_follow_positions();
   void refuses_out_of_range_rows_and_oversized_plans();
   void splits_and_joins_action_cells_data();
@@ -174,6 +176,7 @@ void PlanDraftTest::any_plan_change_makes_approvals_stale() {
   e.draft().setVerifier(realVerifier());
   e.loadPlan(offlinePlan(), 1);
   if (change == 4) QVERIFY(e.setAction(0, QStringLiteral("move_to([0.41, 0.12, 0.16])")));
+  const int undoSteps = e.undoStack().count();
   QVERIFY(e.approveAll());
   QVERIFY(e.draft().canSend());
   switch (change) {
@@ -181,8 +184,9 @@ void PlanDraftTest::any_plan_change_makes_approvals_stale() {
     case 1: QVERIFY(e.insertStep(0, QStringLiteral("move_to([0.41, 0.12, 0.3])"))); break;
     case 2: QVERIFY(e.removeStep(static_cast<int>(e.draft().size()) - 1)); break;
     case 3: QVERIFY(e.moveStep(0, 1)); break;
-    case 4: e.undoStack().undo(); e.undoStack().undo(); break;  // the approval, then the edit
+    case 4: e.undoStack().undo(); break;  // the edit (the approval is no undo step)
   }
+  QCOMPARE(e.undoStack().count(), undoSteps + (change == 4 ? 0 : 1));
   QVERIFY(!e.draft().canSend());
   for (std::size_t i = 0; i < e.draft().size(); ++i)
     QVERIFY(e.draft().state(i) == StepState::Stale || e.draft().state(i) == StepState::Pending);
@@ -273,22 +277,64 @@ void PlanDraftTest::approve_all_refuses_a_plan_with_an_unparsable_step() {
   QCOMPARE(e.undoStack().count(), 0);
 }
 
-void PlanDraftTest::undoing_an_approval_restores_the_marks_and_redo_never_revives_a_stale_one() {
+void PlanDraftTest::approving_is_never_an_undo_step_and_redo_never_reapproves() {
   PlanEditing e;
   e.draft().setVerifier(realVerifier());
   e.loadPlan(offlinePlan(), 1);
   QVERIFY(e.approve(0));
-  QCOMPARE(e.draft().state(0), StepState::Approved);
+  QCOMPARE(e.undoStack().count(), 0);  // an approval is no undo step ...
   e.undoStack().undo();
-  QCOMPARE(e.draft().state(0), StepState::Pending);
-  e.undoStack().redo();
-  QCOMPARE(e.draft().state(0), StepState::Approved);  // nothing changed in between
+  QCOMPARE(e.draft().state(0), StepState::Approved);  // ... so undo does not touch it
+  QVERIFY(e.reject(0));
+  QCOMPARE(e.undoStack().count(), 0);
+  // Edit, approve all, undo the edit, redo it: the approvals are stale (a plan change) and redo
+  // never brings them back, though the plan is again the one that was approved.
+  QVERIFY(e.setAction(0, QStringLiteral("move_to([0.41, 0.12, 0.16])")));
   QVERIFY(e.approveAll());
-  e.draft().markersChanged(realVerifier());
+  QVERIFY(e.draft().canSend());
   e.undoStack().undo();
+  for (std::size_t i = 0; i < e.draft().size(); ++i) QVERIFY(e.draft().state(i) != StepState::Approved);
   e.undoStack().redo();
+  QCOMPARE(e.draft().step(0).actionText, std::string("move_to([0.41, 0.12, 0.16])"));
   for (std::size_t i = 0; i < e.draft().size(); ++i) QVERIFY(e.draft().state(i) != StepState::Approved);
   QVERIFY(!e.draft().canSend());
+  QVERIFY(!sendAllowed(e.draft()));
+  // Every decision is announced (for the archive): the approval, the edit, its undo and redo.
+  std::vector<std::pair<std::string, std::string>> decided;
+  e.setDecisionListener([&](const std::string& d, const std::string& note, const nlohmann::json&, const nlohmann::json&) {
+    decided.emplace_back(d, note);
+  });
+  QVERIFY(e.approveAll());
+  QVERIFY(e.reject(1));
+  QVERIFY(e.setAction(0, QStringLiteral("move_to([0.41, 0.12, 0.17])")));
+  e.undoStack().undo();
+  QCOMPARE(decided.size(), std::size_t(4));
+  QCOMPARE(decided[0].first, std::string("approve"));
+  QCOMPARE(decided[1].first, std::string("reject"));
+  QCOMPARE(decided[2].first, std::string("edit"));
+  QCOMPARE(decided[3].first, std::string("edit"));
+  QVERIFY(decided[3].second.rfind("undo: ", 0) == 0);
+}
+
+void PlanDraftTest::a_sent_plan_needs_approving_again_to_be_sent_again() {
+  PlanEditing e;
+  e.draft().setVerifier(realVerifier());
+  e.loadPlan(offlinePlan(), 1);
+  QVERIFY(e.approveAll());
+  QVERIFY(e.draft().canSend());
+  const auto revision = e.draft().revision();
+  e.draft().markSent();
+  QCOMPARE(e.draft().revision(), revision);  // the run the approvals went out with goes on ...
+  QVERIFY(e.draft().holdBlocker().empty());
+  QVERIFY(!e.draft().canSend());  // ... but they never enable Send again
+  QCOMPARE(e.draft().state(0), StepState::Used);
+  QVERIFY2(QString::fromStdString(e.draft().sendBlocker()).contains(QStringLiteral("already used")),
+           e.draft().sendBlocker().c_str());
+  e.draft().revokeApprovals();  // Stop: the run must end, and Send stays off
+  QVERIFY(!e.draft().holdBlocker().empty());
+  QVERIFY(!e.draft().canSend());
+  QVERIFY(e.approveAll());  // the operator's new approval
+  QVERIFY(e.draft().canSend());
 }
 
 void PlanDraftTest::reorder_renumbers_and_findings_follow_positions() {
@@ -372,12 +418,16 @@ void PlanDraftTest::random_edit_sequences_never_enable_send_wrongly() {
       case 6: e.reject(row); break;
       case 7: e.undoStack().undo(); break;
       case 8: e.undoStack().redo(); break;
-      case 9: if (rng() % 4 == 0) e.draft().markersChanged(); break;
+      case 9:
+        if (rng() % 4 == 0) e.draft().markersChanged();
+        else if (rng() % 2 == 0) e.draft().markSent();
+        break;
     }
     QCOMPARE(e.draft().canSend(), sendAllowed(e.draft()));
     sendable += e.draft().canSend() ? 1 : 0;
   }
   qInfo("Send was enabled after %d of 1000 random operations", sendable);
+  QVERIFY2(sendable > 0, "the sequence never reached a sendable draft: the property was never tested");
 }
 
 QTEST_GUILESS_MAIN(PlanDraftTest)

@@ -126,8 +126,16 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
   QTest::keyClick(&window, Qt::Key_A, Qt::ControlModifier | Qt::ShiftModifier);  // approve all
   QCOMPARE(wb.plan().draft().state(0), document::StepState::Approved);
   QCOMPARE(wb.plan().draft().state(1), document::StepState::Approved);
-  QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // undo the approval
-  QCOMPARE(wb.plan().draft().state(0), document::StepState::Pending);
+  // Ctrl+Z undoes the last edit, not the approval (approving is no undo step): a plan change, so
+  // the approvals go stale; Ctrl+Shift+Z redoes the edit and never approves again (issue 23, row 13).
+  QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);
+  QCOMPARE(wb.plan().draft().size(), std::size_t(1));
+  QCOMPARE(wb.plan().draft().state(0), document::StepState::Stale);
+  QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  QCOMPARE(wb.plan().draft().size(), std::size_t(2));
+  QVERIFY(wb.plan().draft().state(0) != document::StepState::Approved);
+  QVERIFY(wb.plan().draft().state(1) != document::StepState::Approved);
+  QVERIFY(!plan->sendAction()->isEnabled());
   QVERIFY(wb.plan().editing().approveAll());
   QTest::keyClick(&window, Qt::Key_F12);  // the stop key voids every approval
   QCOMPARE(wb.plan().draft().state(0), document::StepState::Stale);

@@ -7,7 +7,10 @@
 #include "image/image_panel.h"
 #include "models/offline_planner.h"
 #include "plan/plan_editor.h"
+#include "archive/archive.h"
 #include "plan/plan_table_model.h"
+#include "robot/approval_ledger.h"
+#include "robot/operator_keys.h"
 #include "support/gui_support.h"
 
 #include <QAction>
@@ -54,6 +57,8 @@ class WorkbenchTest : public QObject {
   void opens_the_sample_scene_and_reports_the_sensor_ok();
   void runs_the_offline_planner_on_a_worker_thread_and_fills_the_dialogue();
   void edit_undo_approve_all_send_then_a_marker_move_makes_it_stale();
+  void a_plan_that_ran_or_was_stopped_never_enables_send_again_and_decisions_are_archived();
+  void send_signs_with_the_operators_key_and_refuses_unsigned_once_keys_exist();
   void hover_shows_the_3d_point_in_both_frames_and_h1_to_h4();
   void dragging_a_marker_repicks_it_and_marks_it_operator_corrected();
   void selecting_a_step_highlights_its_marker_and_dialogue_entry();
@@ -174,6 +179,116 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   // ... and the arm, which was still running the plan, stopped before its next step.
   QTRY_VERIFY(!wb.plan().execution().running());
   QVERIFY(!wb.plan().execution().authority().current());
+}
+
+void WorkbenchTest::a_plan_that_ran_or_was_stopped_never_enables_send_again_and_decisions_are_archived() {
+  ui::WorkbenchSettings settings = test::testSettings();
+  settings.limits.obstacleClearance = 0.04;  // as above: the sample mug's stray points
+  settings.operatorName = "alice";
+  const QString archivePath = test::scratch(QStringLiteral("decisions/archive.sqlite"));
+  QFile::remove(archivePath);
+  settings.archivePath = archivePath.toStdString();
+  Workbench wb(settings);
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  ui::PlanEditor editor(wb.plan(), wb.loop(), wb.statuses());
+  editor.setConfirmation([](const QString&) { return true; });
+  QVERIFY(wb.loop().run(kTask));
+  QVERIFY(wb.waitUntilIdle(120000));
+  QVERIFY2(wb.plan().draft().verification().clean(), wb.plan().draft().sendBlocker().c_str());
+
+  editor.approveAllAction()->trigger();
+  QSignalSpy sent(&wb.plan(), &ui::PlanFacet::planSent);
+  editor.sendAction()->trigger();
+  QCOMPARE(sent.count(), 1);
+  const auto first = wb.plan().execution().authority().current();
+  QVERIFY(first);
+  // The approval went into the user's ledger before anything moved.
+  auto ledger = robot::ApprovalLedger::open(robot::defaultLedgerPath());
+  QVERIFY(ledger.ok());
+  QVERIFY(*(*ledger)->used(first->id));
+  QVERIFY(wb.plan().execution().running());
+  QVERIFY(!editor.sendAction()->isEnabled());
+  wb.plan().execution().advanceSimulation(3600);  // the run to its end
+  QVERIFY(!wb.plan().execution().running());
+  // The plan ran: the same approvals never enable Send again (issue 23, row 12).
+  QVERIFY(!editor.sendAction()->isEnabled());
+  QVERIFY2(editor.blockerText().contains(QStringLiteral("already used")), qPrintable(editor.blockerText()));
+  QVERIFY(!wb.plan().send());
+  QCOMPARE(sent.count(), 1);
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QCOMPARE(wb.plan().draft().state(i), StepState::Used);
+
+  // A new approval is a new decision: it sends, under another id; Stop ends it and Send stays off.
+  editor.approveAllAction()->trigger();
+  QVERIFY(editor.sendAction()->isEnabled());
+  editor.sendAction()->trigger();
+  QCOMPARE(sent.count(), 2);
+  const auto second = wb.plan().execution().authority().current();
+  QVERIFY(second && second->id != first->id);
+  wb.plan().stop();
+  QTRY_VERIFY(!wb.plan().execution().running());
+  QVERIFY(!editor.sendAction()->isEnabled());
+  QVERIFY(!wb.plan().send());
+
+  // Every decision reached the archive, with the loop's session.
+  auto store = archive::Archive::open(archivePath.toStdString());
+  QVERIFY(store.ok());
+  auto sessions = (*store)->sessions();
+  QVERIFY(sessions.ok());
+  QCOMPARE(sessions->size(), std::size_t(1));
+  auto decisions = (*store)->operatorDecisions(sessions->front().id);
+  QVERIFY(decisions.ok());
+  QStringList seen;
+  for (const auto& d : *decisions) seen << QString::fromStdString(d.decision + " " + d.note);
+  QCOMPARE(decisions->size(), std::size_t(5));  // approve, send, approve, send, stop
+  QVERIFY2(seen[0].startsWith(QStringLiteral("approve Approve all steps")), qPrintable(seen.join('\n')));
+  QVERIFY2(seen[1].startsWith(QStringLiteral("approve send: approval ") + QString::fromStdString(first->id)),
+           qPrintable(seen.join('\n')));
+  QVERIFY2(seen[3].startsWith(QStringLiteral("approve send: approval ") + QString::fromStdString(second->id)),
+           qPrintable(seen.join('\n')));
+  QVERIFY2(seen[4].startsWith(QStringLiteral("reject stop: ")) && seen[4].contains(QString::fromStdString(second->id)),
+           qPrintable(seen.join('\n')));
+  QVERIFY(seen[4].contains(QStringLiteral("(by alice)")));
+  QVERIFY((*decisions)[1].after.contains("approval"));
+  QVERIFY((*decisions)[1].iteration.has_value());
+}
+
+void WorkbenchTest::send_signs_with_the_operators_key_and_refuses_unsigned_once_keys_exist() {
+  ui::WorkbenchSettings settings = test::testSettings();
+  settings.limits.obstacleClearance = 0.04;
+  settings.operatorName = "alice";
+  const std::string config = robot::defaultConfigDir();  // the test's XDG_CONFIG_HOME
+  QVERIFY(QString::fromStdString(config).startsWith(test::scratch(QStringLiteral("xdg_config"))));
+  std::filesystem::remove_all(config);
+  QVERIFY(robot::createOperatorKey(config, "alice").ok());
+  Workbench wb(settings);
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  QVERIFY(wb.loop().run(kTask));
+  QVERIFY(wb.waitUntilIdle(120000));
+  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.plan().send());
+  auto signedOne = wb.plan().execution().authority().current();
+  QVERIFY(signedOne && !signedOne->signature.empty());  // the workbench signs when it has the key
+  QVERIFY(robot::verifySignature({signedOne->signatureKey, signedOne->signature}, robot::approvalSigningText(*signedOne)));
+  wb.plan().stop();
+  QTRY_VERIFY(!wb.plan().execution().running());
+
+  // The private key gone, alice.pub still trusted: an unsigned Send is refused ...
+  std::filesystem::remove(robot::operatorKeyFiles(config, "alice").privateKey);
+  QVERIFY(wb.plan().editing().approveAll());
+  const Status refused = wb.plan().send();
+  QVERIFY(!refused);
+  QVERIFY2(refused.error().find("is not signed, and operators' keys exist") != std::string::npos, refused.error().c_str());
+  QVERIFY(!wb.plan().execution().running());
+  // ... unless the operator's setting allows it (off by default).
+  QVERIFY(!ui::defaultSettings().allowUnsignedApprovals);
+  settings.allowUnsignedApprovals = true;
+  wb.settings().set(settings);
+  QVERIFY(wb.plan().editing().approveAll());
+  const Status allowed = wb.plan().send();
+  QVERIFY2(allowed.ok(), allowed.ok() ? "" : allowed.error().c_str());
+  QVERIFY(wb.plan().execution().authority().current()->signature.empty());
+  wb.plan().stop();
+  std::filesystem::remove_all(config);
 }
 
 void WorkbenchTest::hover_shows_the_3d_point_in_both_frames_and_h1_to_h4() {

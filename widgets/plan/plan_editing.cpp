@@ -6,52 +6,38 @@
 #include <vector>
 
 namespace gw::ui {
-namespace {
 
 // A plan edit: the whole draft before and after. Undo and redo restore a snapshot, which is a
-// plan change, so approvals given in between go stale.
+// plan change, so approvals given in between go stale (a snapshot's approvals are from an earlier
+// revision: restoring one never puts an approval back into force).
 class SnapshotCommand : public QUndoCommand {
  public:
-  SnapshotCommand(document::PlanDraft& draft, std::vector<document::DraftStep> before, std::vector<document::DraftStep> after,
+  SnapshotCommand(PlanEditing& editing, std::vector<document::DraftStep> before, std::vector<document::DraftStep> after,
                   const QString& label)
-      : QUndoCommand(label), draft_(draft), before_(std::move(before)), after_(std::move(after)) {}
+      : QUndoCommand(label), editing_(editing), before_(std::move(before)), after_(std::move(after)) {}
 
-  void undo() override { draft_.restore(before_); }
+  void undo() override { apply(before_, QStringLiteral("undo: ")); }
   void redo() override {
     if (first_) {  // pushEdit applied the edit already, through the draft's own checks
       first_ = false;
       return;
     }
-    draft_.restore(after_);
+    apply(after_, QStringLiteral("redo: "));
   }
 
  private:
-  document::PlanDraft& draft_;
+  void apply(const std::vector<document::DraftStep>& steps, const QString& what) {
+    const nlohmann::json was = editing_.draft_.toJson();
+    editing_.draft_.restore(steps);
+    editing_.decided(QStringLiteral("edit"), what + text(), was, editing_.draft_.toJson());
+  }
+
+  PlanEditing& editing_;
   std::vector<document::DraftStep> before_, after_;
   bool first_ = true;
 };
 
-// An approval or rejection: only the approval marks change, the plan stays as it is.
-class ApprovalCommand : public QUndoCommand {
- public:
-  ApprovalCommand(document::PlanDraft& draft, std::vector<document::ApprovalMark> before, std::vector<document::ApprovalMark> after,
-                  const QString& label)
-      : QUndoCommand(label), draft_(draft), before_(std::move(before)), after_(std::move(after)) {}
-
-  void undo() override { (void)draft_.restoreApprovals(before_); }
-  void redo() override {
-    if (first_) {
-      first_ = false;
-      return;
-    }
-    (void)draft_.restoreApprovals(after_);
-  }
-
- private:
-  document::PlanDraft& draft_;
-  std::vector<document::ApprovalMark> before_, after_;
-  bool first_ = true;
-};
+namespace {
 
 std::string text(const QString& s) { return s.toStdString(); }
 std::size_t index(int row) { return row < 0 ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(row); }
@@ -66,21 +52,23 @@ PlanEditing::PlanEditing(QObject* parent) : QObject(parent) {
 
 bool PlanEditing::pushEdit(const QString& label, const std::function<Status()>& edit) {
   auto before = draft_.snapshot();
+  const nlohmann::json was = draft_.toJson();
   if (auto st = edit(); !st) {
     emit editRefused(QString::fromStdString(st.error()));
     return false;
   }
-  stack_.push(new SnapshotCommand(draft_, std::move(before), draft_.snapshot(), label));
+  stack_.push(new SnapshotCommand(*this, std::move(before), draft_.snapshot(), label));
+  decided(QStringLiteral("edit"), label, was, draft_.toJson());
   return true;
 }
 
-bool PlanEditing::pushApproval(const QString& label, const std::function<Status()>& edit) {
-  auto before = draft_.approvalMarks();
+bool PlanEditing::applyApproval(const QString& decision, const QString& label, const std::function<Status()>& edit) {
+  const nlohmann::json plan = draft_.toJson();
   if (auto st = edit(); !st) {
     emit editRefused(QString::fromStdString(st.error()));
     return false;
   }
-  stack_.push(new ApprovalCommand(draft_, std::move(before), draft_.approvalMarks(), label));
+  decided(decision, label, plan, plan);
   return true;
 }
 
@@ -109,19 +97,21 @@ bool PlanEditing::moveStep(int from, int to) {
 }
 
 bool PlanEditing::approve(int row) {
-  return pushApproval(tr("Approve step %1").arg(row + 1), [&] { return draft_.approve(index(row)); });
+  return applyApproval(QStringLiteral("approve"), tr("Approve step %1").arg(row + 1),
+                       [&] { return draft_.approve(index(row)); });
 }
 
 bool PlanEditing::reject(int row) {
-  return pushApproval(tr("Reject step %1").arg(row + 1), [&] { return draft_.reject(index(row)); });
+  return applyApproval(QStringLiteral("reject"), tr("Reject step %1").arg(row + 1),
+                       [&] { return draft_.reject(index(row)); });
 }
 
 bool PlanEditing::approveAll() {
-  return pushApproval(tr("Approve all steps"), [&] { return draft_.approveAll(); });
+  return applyApproval(QStringLiteral("approve"), tr("Approve all steps"), [&] { return draft_.approveAll(); });
 }
 
 bool PlanEditing::rejectAll() {
-  return pushApproval(tr("Reject all steps"), [&] { return draft_.rejectAll(); });
+  return applyApproval(QStringLiteral("reject"), tr("Reject all steps"), [&] { return draft_.rejectAll(); });
 }
 
 void PlanEditing::loadPlan(const plan::Plan& plan, int sourceIteration) {

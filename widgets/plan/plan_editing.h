@@ -1,8 +1,13 @@
 // The operator's edits of the plan draft as undoable commands: one QUndoCommand per edit, each
-// applied through PlanDraft so that a refused edit never reaches the undo stack.
+// applied through PlanDraft so that a refused edit never reaches the undo stack. Approving and
+// rejecting are never undo steps: an undo cannot take an approval back into force, a redo cannot
+// give one the operator did not give again (reject a step to take its approval back). Every
+// decision (an edit, its undo or redo, an approval, a rejection) goes to the decision listener.
 #pragma once
 
 #include "document/plan_draft.h"
+
+#include <nlohmann/json.hpp>
 
 #include <QObject>
 #include <QString>
@@ -33,6 +38,12 @@ class PlanEditing : public QObject {
   bool approveAll();
   bool rejectAll();
 
+  // Told of every operator decision: "edit", "approve" or "reject" (the archive's kinds), what it
+  // was ("Edit step 2", "undo: Edit step 2"), and the plan before and after (VLM output format).
+  using DecisionListener = std::function<void(const std::string& decision, const std::string& note,
+                                              const nlohmann::json& before, const nlohmann::json& after)>;
+  void setDecisionListener(DecisionListener listener) { decided_ = std::move(listener); }
+
   // A new plan from the loop: not an operator edit, so the undo history starts again.
   void loadPlan(const plan::Plan& plan, int sourceIteration);
   void clearPlan();
@@ -44,8 +55,14 @@ class PlanEditing : public QObject {
   void draftAboutToChange(bool structural);
 
  private:
+  friend class SnapshotCommand;
   bool pushEdit(const QString& label, const std::function<Status()>& edit);
-  bool pushApproval(const QString& label, const std::function<Status()>& edit);
+  bool applyApproval(const QString& decision, const QString& label, const std::function<Status()>& edit);
+  void decided(const QString& decision, const QString& note, const nlohmann::json& before,
+               const nlohmann::json& after) const {
+    if (decided_) decided_(decision.toStdString(), note.toStdString(), before, after);
+  }
+  DecisionListener decided_;
 
   document::PlanDraft draft_;
   QUndoStack stack_;

@@ -21,6 +21,7 @@ QColor stateColour(document::StepState s) {
     case document::StepState::Stale: return QColor(255, 224, 178);
     case document::StepState::Rejected: return QColor(255, 205, 210);
     case document::StepState::Pending: return QColor(236, 239, 241);
+    case document::StepState::Used: return QColor(207, 216, 220);
   }
   return {};
 }

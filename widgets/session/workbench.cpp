@@ -1,5 +1,6 @@
 #include "session/workbench.h"
 
+#include "archive/archive.h"
 #include "core/files.h"
 #include "foxglove/foxglove_source.h"
 #include "sensors/intrinsics_io.h"
@@ -52,6 +53,10 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
     execution_.draftChanged(draft());
     live_.resume();
+  });
+  editing_.setDecisionListener([this](const std::string& decision, const std::string& note,
+                                      const nlohmann::json& before, const nlohmann::json& after) {
+    recordDecision(decision, note, before, after);
   });
   connect(&execution_, &document::ExecutionController::runningChanged, this, [this](bool) { live_.resume(); });
   connect(&live_, &document::LiveInput::frameTaken, this,
@@ -153,6 +158,7 @@ Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& top
     return refuse(qs(opened.error()));
   }
   input_ = std::move(opened).value();
+  archiveSession_ = -1;  // decisions about this input start their own session
   if (!input_->task.empty()) task_ = qs(input_->task);
   emit inputFacet_.inputOpened(qs(input_->describe()));
   const int count = input_->source->frameCount();
@@ -339,8 +345,10 @@ Status Workbench::run(const QString& task) {
   auto listener = [this](const loop::LoopEvent& ev) {
     QMetaObject::invokeMethod(this, [this, ev] { onLoopEvent(ev); }, Qt::QueuedConnection);
   };
+  auto record = std::make_shared<document::LoopJobRecord>();
+  loopRecord_ = record;
   loopThread_ = document::runInWorker(
-      this, [job, cancel, listener] { return document::runLoopJob(*job, listener, cancel.get()); },
+      this, [job, cancel, listener, record] { return document::runLoopJob(*job, listener, cancel.get(), record.get()); },
       [this](Result<loop::LoopOutcome> result) { finishLoop(std::move(result)); });
   emit loopFacet_.dialogueChanged(-1);
   emit loopFacet_.loopStarted();
@@ -363,6 +371,8 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
   if (loopThread_) loopThread_->wait();
   loopThread_ = nullptr;
   setBusy(perceiving());
+  if (loopRecord_ && loopRecord_->sessionId >= 0) archiveSession_ = loopRecord_->sessionId;
+  loopRecord_.reset();
   if (!result) {
     setStatus(document::Component::Model, document::Health::Error, qs(result.error()));
     setStatus(document::Component::Supervisor, document::Health::Warn, tr("no plan to check"));
@@ -394,12 +404,24 @@ Status Workbench::send() {
                   : !scene_ ? tr("no scene to send a plan for")
                             : tr("not sent: %1").arg(qs(d.sendBlocker())));
   }
-  auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin(),
-                                  plan::toJson(settings_.verifierSettings()));
+  // The approval unit decides, as for `approve` and `execute` (document::ExecutionController::send).
+  document::SendOptions options;
+  options.settings = settings_.verifierSettings();
+  options.task = task_.toStdString();
+  options.cloudSha256 = scene_->cloudSha256();
+  options.allowUnsigned = settings_.allowUnsignedApprovals;
+  const nlohmann::json planJson = d.toJson();
+  auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin(), options);
   if (!approval) {
     setStatus(document::Component::Robot, document::Health::Warn, qs(approval.error()));
     return refuse(qs(approval.error()));
   }
+  // The approvals went out with this send: whatever becomes of the run, they never enable Send
+  // again (the run goes on: the draft's revision is unchanged).
+  editing_.draft().markSent();
+  recordDecision("approve", "send: approval " + approval->id + " to " + execution_.targetDescription().toStdString() +
+                                (approval->signature.empty() ? " (unsigned)" : " (signed)"),
+                 planJson, {{"plan", planJson}, {"approval", robot::toJson(*approval)}});
   QString folder = qs(settings_.outboxFolder);
   if (folder.isEmpty())
     folder = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/outbox");
@@ -408,7 +430,7 @@ Status Workbench::send() {
                         {"frame", frameIndex_},
                         {"target", execution_.targetDescription().toStdString()},
                         {"approval", robot::toJson(*approval)},
-                        {"plan", d.toJson()},
+                        {"plan", planJson},
                         {"verification", plan::toJson(d.verification())},
                         {"approved_revision", d.revision()}};
   const auto written = document::Outbox(folder.toStdString()).record(doc);
@@ -419,10 +441,42 @@ Status Workbench::send() {
 }
 
 void Workbench::stop() {
+  const auto inForce = execution_.authority().current();
   execution_.stop(tr("the operator pressed Stop"));
   cancel();
+  const nlohmann::json planJson = draft().empty() ? nlohmann::json() : draft().toJson();
   editing_.draft().revokeApprovals();
+  recordDecision("reject", std::string("stop: the operator pressed Stop") +
+                               (inForce ? "; approval " + inForce->id + " revoked" : std::string("; approvals revoked")),
+                 planJson, planJson);
   setStatus(document::Component::Robot, document::Health::Warn, tr("stopped by the operator: approvals revoked"));
+}
+
+void Workbench::recordDecision(const std::string& decision, const std::string& note, const nlohmann::json& before,
+                               const nlohmann::json& after) {
+  if (settings_.archivePath.empty()) return;  // no archive set
+  auto store = archive::Archive::open(settings_.archivePath);
+  if (!store) return say(tr("the decision was not archived: %1").arg(qs(store.error())));
+  if (archiveSession_ < 0) {
+    archive::SessionInfo info;
+    info.task = task_.toStdString();
+    info.sceneRef = input_ && !input_->paths.empty() ? input_->paths.front() : std::string();
+    info.scene = scene_ ? scene_->sceneJson() : nlohmann::json();
+    info.settings = {{"client", "groundwork gui"}, {"operator", settings_.operatorOrLogin()}};
+    auto session = (*store)->beginSession(info);
+    if (!session) return say(tr("the decision was not archived: %1").arg(qs(session.error())));
+    archiveSession_ = *session;
+  }
+  archive::OperatorDecision d;
+  const document::PlanDraft& plan = draft();
+  for (std::size_t i = 0; i < plan.size() && !d.iteration; ++i)
+    if (plan.step(i).sourceIteration >= 0) d.iteration = plan.step(i).sourceIteration;
+  d.decision = decision;
+  d.before = before;
+  d.after = after;
+  d.note = note + " (by " + settings_.operatorOrLogin() + ")";
+  if (auto st = (*store)->addOperatorDecision(archiveSession_, d); !st)
+    say(tr("the decision was not archived: %1").arg(qs(st.error())));
 }
 
 void Workbench::selectStep(int row) {

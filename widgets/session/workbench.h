@@ -10,6 +10,7 @@
 #include "document/health.h"
 #include "document/input_source.h"
 #include "document/live_input.h"
+#include "document/loop_job.h"
 #include "document/scene_state.h"
 #include "plan/plan_editing.h"
 #include "session/input_facet.h"
@@ -89,6 +90,9 @@ class Workbench : public QObject {
   QThread* loopThread_ = nullptr;
   std::shared_ptr<models::CancelFlag> cancel_;
   nlohmann::json pendingSession_;  // applied when the session's frame has been perceived
+  // The archive session the operator's decisions go to: the loop run's, else one begun for them.
+  std::int64_t archiveSession_ = -1;
+  std::shared_ptr<document::LoopJobRecord> loopRecord_;
 
   // The facets' work (their methods forward here).
   void setSettings(const WorkbenchSettings& settings);
@@ -129,6 +133,11 @@ class Workbench : public QObject {
   void onLiveFrame(const Frame& frame, const QString& description);
   bool liveHolds() const;
   void onExecutionEvent(const robot::ExecutionEvent& e);
+  // An operator decision to the archive (when one is set), with the session: "approve", "edit",
+  // "reject" (the archive's kinds; a Send is an "approve" noted "send: ...", a Stop a "reject"
+  // noted "stop: ..."). A failure is said, never in the way.
+  void recordDecision(const std::string& decision, const std::string& note, const nlohmann::json& before,
+                      const nlohmann::json& after);
   void applyPendingSession();
   Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
 };

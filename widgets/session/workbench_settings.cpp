@@ -159,6 +159,7 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults, 
   out.rosStartService = readString(s, "robot/start_service", out.rosStartService);
   out.rosStopService = readString(s, "robot/stop_service", out.rosStopService);
   out.operatorName = readString(s, "robot/operator", out.operatorName);
+  out.allowUnsignedApprovals = s.value("robot/allow_unsigned_approvals", out.allowUnsignedApprovals).toBool();
   out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
   out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
   out.imageFormat = readString(s, "vlm/image_format", out.imageFormat);
@@ -196,6 +197,7 @@ Status saveSettings(QSettings& s, const WorkbenchSettings& in, ApiKeyStore* keys
   s.setValue("robot/start_service", qs(in.rosStartService));
   s.setValue("robot/stop_service", qs(in.rosStopService));
   s.setValue("robot/operator", qs(in.operatorName));
+  s.setValue("robot/allow_unsigned_approvals", in.allowUnsignedApprovals);
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
   s.setValue("vlm/image_format", qs(in.imageFormat));

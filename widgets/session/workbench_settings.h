@@ -40,6 +40,9 @@ struct WorkbenchSettings {
   std::string rosStartService = "/groundwork/start";
   std::string rosStopService = "/groundwork/stop_execution";
   std::string operatorName;  // recorded with every approval; "" = the login name
+  // Once operators' public keys exist (CONFIG/operators/*.pub), Send refuses an approval this
+  // workbench could not sign (no key, or the key is not the operator's) unless this is set.
+  bool allowUnsignedApprovals = false;
   double rgbdDepthScale = 5000;
   std::string rgbdIntrinsics = "525,525,319.5,239.5";
   std::string imageFormat = "png";  // how the annotated image goes to the VLM: "png" or "jpeg"

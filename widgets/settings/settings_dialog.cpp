@@ -134,6 +134,10 @@ QWidget* SettingsDialog::robotPage() {
   operator_ = new QLineEdit(qs(base_.operatorName), page);
   operator_->setPlaceholderText(tr("default: the login name"));
   f->addRow(tr("Operator (on approvals)"), operator_);
+  allowUnsigned_ = new QCheckBox(tr("Allow unsigned approvals although operators' keys exist"), page);
+  allowUnsigned_->setChecked(base_.allowUnsignedApprovals);
+  allowUnsigned_->setToolTip(tr("Off: once CONFIG/operators/*.pub exist, Send needs the operator's own signing key."));
+  f->addRow(QString(), allowUnsigned_);
   return page;
 }
 
@@ -190,6 +194,7 @@ WorkbenchSettings SettingsDialog::settings() const {
   s.rosStartService = text(rosStartService_);
   s.rosStopService = text(rosStopService_);
   s.operatorName = text(operator_);
+  s.allowUnsignedApprovals = allowUnsigned_->isChecked();
   s.weights = text(weights_);
   s.strategy = strategy_->currentText().toStdString();
   s.maxIterations = iterations_->value();

@@ -36,6 +36,7 @@ class SettingsDialog : public QDialog {
   QLineEdit *rosUrl_, *rosPlanTopic_, *rosStatusTopic_, *rosStopTopic_, *operator_;
   QLineEdit *rosTargetsTopic_, *rosStartService_, *rosStopService_;
   QCheckBox* rememberKey_;
+  QCheckBox* allowUnsigned_;
   QDoubleSpinBox *maxForce_, *fragileForce_, *clearance_, *tau_;
   std::array<QDoubleSpinBox*, 3> safeMin_{}, safeMax_{};
   QSpinBox* iterations_;

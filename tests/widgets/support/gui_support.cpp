@@ -25,6 +25,9 @@ QString scratch(const QString& name) {
 }
 
 ui::WorkbenchSettings testSettings() {
+  // The user's ledger of used approvals and operator keys: the test's own, never the real ones.
+  qputenv("XDG_DATA_HOME", scratch(QStringLiteral("xdg_data")).toUtf8());
+  qputenv("XDG_CONFIG_HOME", scratch(QStringLiteral("xdg_config")).toUtf8());
   ui::WorkbenchSettings s = ui::defaultSettings();
   s.vlm.kind = "offline";
   s.supervisorKind = "none";
