@@ -126,12 +126,13 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
   QTest::keyClick(&window, Qt::Key_A, Qt::ControlModifier | Qt::ShiftModifier);  // approve all
   QCOMPARE(wb.plan().draft().state(0), document::StepState::Approved);
   QCOMPARE(wb.plan().draft().state(1), document::StepState::Approved);
-  // Ctrl+Z undoes the last edit, not the approval (approving is no undo step): a plan change, so
-  // the approvals go stale; Ctrl+Shift+Z redoes the edit and never approves again (issue 23, row 13).
+  // Ctrl+Z undoes the last edit, not the approval (approving is no undo step): the plan as it was
+  // before that edit, unapproved as it was then; Ctrl+Shift+Z redoes the edit and never approves
+  // again (issue 23, row 13).
   QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);
   QCOMPARE(wb.plan().draft().size(), std::size_t(1));
-  QCOMPARE(wb.plan().draft().state(0), document::StepState::Stale);
-  QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+  QCOMPARE(wb.plan().draft().state(0), document::StepState::Pending);
+  QTest::keySequence(&window, plan->redoAction()->shortcut());  // Ctrl+Shift+Z or Ctrl+Y, as the platform has it
   QCOMPARE(wb.plan().draft().size(), std::size_t(2));
   QVERIFY(wb.plan().draft().state(0) != document::StepState::Approved);
   QVERIFY(wb.plan().draft().state(1) != document::StepState::Approved);

@@ -169,11 +169,13 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   QCOMPARE(doc["plan"]["task_steps"].size(), wb.plan().draft().size());
   QCOMPARE(doc["task"].get<std::string>(), kTask.toStdString());
 
-  // The operator moves the mug's marker: every approval is stale, Send disables.
+  // The approvals went out with the send: used up, whatever becomes of the run.
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QCOMPARE(wb.plan().draft().state(i), StepState::Used);
+  // The operator moves the mug's marker: the approval in force is stale, Send stays disabled.
   const cv::Point px = wb.scene().current()->markers()[0].marker().px;
   QVERIFY(wb.scene().moveMarker(0, QPoint(px.x + 6, px.y + 4)));
   QVERIFY(!editor.sendAction()->isEnabled());
-  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QCOMPARE(wb.plan().draft().state(i), StepState::Stale);
+  for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) QVERIFY(wb.plan().draft().state(i) != StepState::Approved);
   QVERIFY(!wb.plan().send());
   QCOMPARE(sent.count(), 1);
   // ... and the arm, which was still running the plan, stopped before its next step.
