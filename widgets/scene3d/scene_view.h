@@ -33,8 +33,6 @@ class SceneView : public QWidget {
   Q_OBJECT
 
  public:
-  // The step and clearance of the path segment drawn there (within a few pixels), "" for none.
-  QString segmentTextAt(QPoint widgetPos) const;
   explicit SceneView(QWidget* parent = nullptr);
   ~SceneView() override;
 
@@ -62,6 +60,9 @@ class SceneView : public QWidget {
   // Where a base-frame point shows in the last picture; nullopt when off it.
   std::optional<QPointF> widgetPosition(const Eigen::Vector3d& base) const;
   bool canRender() const { return scene_ != nullptr; }
+  // The step and clearance of the path segment drawn there (within a few pixels), "" for none.
+  QString segmentTextAt(QPoint widgetPos) const;
+
   // The VTK scene with any pending geometry built in; null without a display.
   const OffscreenScene* offscreen();
   int renders() const { return renders_; }  // pictures rendered so far
