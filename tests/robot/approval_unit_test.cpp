@@ -81,6 +81,7 @@ struct Fixture {
 
   explicit Fixture(const std::string& name) {
     dir = kTmp + "/" + name;
+    std::filesystem::remove_all(dir);  // keys and scenes of an earlier run are gone: the test reruns
     scenePath = writeScene(dir + "/scene");
     config = dir + "/config";
     auto s = robot::readBoundScene(scenePath);
