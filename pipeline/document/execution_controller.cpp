@@ -99,7 +99,7 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
   auto approval = robot::approvePlan(request);
   if (!approval) return makeError("not sent: " + approval.error());
 
-  const std::string ledgerPath = options.ledgerPath.empty() ? robot::defaultLedgerPath() : options.ledgerPath;
+  const std::string ledgerPath = robot::defaultLedgerPath();  // the user's: no caller chooses another
   if (!ledger_ || ledger_->path() != ledgerPath) {
     auto opened = robot::ApprovalLedger::open(ledgerPath);
     if (!opened) return makeError("not sent: " + opened.error());

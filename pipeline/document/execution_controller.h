@@ -41,7 +41,6 @@ struct SendOptions {
   std::string cloudSha256;  // of the scene's obstacle cloud (SceneState::cloudSha256)
   std::string configDir;    // the operator's key and the trusted keys; "" = robot::defaultConfigDir()
   bool allowUnsigned = false;  // the workbench setting, off by default
-  std::string ledgerPath;      // "" = robot::defaultLedgerPath(), the user's ledger
 };
 
 class ExecutionController : public QObject {

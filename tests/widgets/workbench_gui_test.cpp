@@ -59,6 +59,7 @@ class WorkbenchTest : public QObject {
   void edit_undo_approve_all_send_then_a_marker_move_makes_it_stale();
   void a_plan_that_ran_or_was_stopped_never_enables_send_again_and_decisions_are_archived();
   void send_signs_with_the_operators_key_and_refuses_unsigned_once_keys_exist();
+  void edits_and_marker_moves_are_autosaved_and_restored();
   void hover_shows_the_3d_point_in_both_frames_and_h1_to_h4();
   void dragging_a_marker_repicks_it_and_marks_it_operator_corrected();
   void selecting_a_step_highlights_its_marker_and_dialogue_entry();
@@ -291,6 +292,50 @@ void WorkbenchTest::send_signs_with_the_operators_key_and_refuses_unsigned_once_
   QVERIFY(wb.plan().execution().authority().current()->signature.empty());
   wb.plan().stop();
   std::filesystem::remove_all(config);
+}
+
+void WorkbenchTest::edits_and_marker_moves_are_autosaved_and_restored() {
+  const QString path = test::scratch(QStringLiteral("recovery/session.json"));
+  const QString kept = test::scratch(QStringLiteral("recovery/kept.json"));
+  QFile::remove(path);
+  QFile::remove(kept);
+  cv::Point moved;
+  {
+    Workbench wb(test::testSettings());
+    wb.enableRecovery(path);
+    QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+    QVERIFY(wb.loop().run(kTask));
+    QVERIFY(wb.waitUntilIdle(120000));
+    QVERIFY(wb.plan().editing().setAction(0, QStringLiteral("move_to([0.31, 0.11, 0.41])")));
+    QVERIFY(wb.plan().editing().approveAll());
+    const cv::Point px = wb.scene().current()->markers()[0].marker().px;
+    moved = {px.x + 6, px.y + 4};
+    QVERIFY(wb.scene().moveMarker(0, QPoint(moved.x, moved.y)));
+    // Written shortly after the last change, without any save by the operator.
+    auto hasEdits = [&] {
+      QFile f(path);
+      if (!f.open(QIODevice::ReadOnly)) return false;
+      auto doc = nlohmann::json::parse(f.readAll().toStdString(), nullptr, false);  // not const: [] on a gap is null
+      return doc.is_object() && doc["plan"]["task_steps"][0]["action"] == "move_to([0.31, 0.11, 0.41])" &&
+             doc["marker_corrections"].size() == 1 && doc["task"] == kTask.toStdString();
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(hasEdits(), 5000);
+    QVERIFY(QFile::copy(path, kept));  // what a crash would leave
+  }
+  QVERIFY2(!QFile::exists(path), "a clean end left the recovery file behind");
+  Workbench again(test::testSettings());
+  QVERIFY(again.restoreRecovery(kept));
+  QVERIFY(again.waitUntilIdle(120000));
+  QTRY_VERIFY(!again.plan().draft().empty());
+  QCOMPARE(again.plan().draft().step(0).actionText, std::string("move_to([0.31, 0.11, 0.41])"));
+  QCOMPARE(again.loop().task(), kTask);
+  const auto& corrections = again.scene().current()->corrections();
+  QCOMPARE(corrections.size(), std::size_t(1));
+  QCOMPARE(corrections.begin()->second, moved);
+  // Restored approvals are never in force: the operator approves again.
+  for (std::size_t i = 0; i < again.plan().draft().size(); ++i)
+    QVERIFY(again.plan().draft().state(i) != StepState::Approved);
+  QVERIFY(!again.plan().draft().canSend());
 }
 
 void WorkbenchTest::hover_shows_the_3d_point_in_both_frames_and_h1_to_h4() {

@@ -54,6 +54,16 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     execution_.draftChanged(draft());
     live_.resume();
   });
+  recoveryTimer_.setInterval(5000);
+  connect(&recoveryTimer_, &QTimer::timeout, this, [this] {
+    if (recoveryDirty_) (void)writeRecovery();
+  });
+  recoveryDebounce_.setSingleShot(true);
+  recoveryDebounce_.setInterval(250);
+  connect(&recoveryDebounce_, &QTimer::timeout, this, [this] { (void)writeRecovery(); });
+  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) { scheduleRecovery(); });
+  connect(&sceneFacet_, &SceneFacet::sceneChanged, this, [this](bool) { scheduleRecovery(); });
+  connect(&loopFacet_, &LoopFacet::loopFinished, this, [this](bool) { scheduleRecovery(); });
   editing_.setDecisionListener([this](const std::string& decision, const std::string& note,
                                       const nlohmann::json& before, const nlohmann::json& after) {
     recordDecision(decision, note, before, after);
@@ -102,6 +112,7 @@ void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
 }
 
 Workbench::~Workbench() {
+  discardRecovery();  // a clean end: nothing to recover
   if (cancel_) cancel_->store(true);
   for (QThread* t : {perceptionThread_, loopThread_})
     if (t) t->wait();

@@ -24,6 +24,7 @@
 #include <QObject>
 #include <QPoint>
 #include <QStringList>
+#include <QTimer>
 
 #include <array>
 #include <atomic>
@@ -57,6 +58,17 @@ class Workbench : public QObject {
 
   // Spins the event loop until no perception and no loop runs; false on timeout.
   bool waitUntilIdle(int timeoutMs);
+
+  // Crash recovery: once enabled, the session (input, frame, task, plan draft with its edits,
+  // marker moves and names, dialogue; the approval states for the record) is written to `path`
+  // after each change and every 5 s; a clean end removes it (discardRecovery, the destructor).
+  // A file still there at the next start is a crash's: restoreRecovery opens it as a session
+  // (never with an approval in force).
+  static QString defaultRecoveryPath();
+  void enableRecovery(const QString& path);
+  Status restoreRecovery(const QString& path);
+  Status writeRecovery();
+  void discardRecovery();
 
  private:
   friend class InputFacet;
@@ -93,6 +105,10 @@ class Workbench : public QObject {
   // The archive session the operator's decisions go to: the loop run's, else one begun for them.
   std::int64_t archiveSession_ = -1;
   std::shared_ptr<document::LoopJobRecord> loopRecord_;
+  QString recoveryPath_;
+  QTimer recoveryTimer_;     // every 5 s while something changed
+  QTimer recoveryDebounce_;  // shortly after each change
+  bool recoveryDirty_ = false;
 
   // The facets' work (their methods forward here).
   void setSettings(const WorkbenchSettings& settings);
@@ -113,6 +129,8 @@ class Workbench : public QObject {
   void selectStep(int row);
   StepTrace trace(int row) const;
   Status saveSession(const QString& path) const;
+  nlohmann::json sessionDocument() const;
+  void scheduleRecovery();
   Status openSession(const QString& path);
   Status openArchivedSession(std::int64_t sessionId);
   Result<std::vector<std::pair<std::int64_t, QString>>> archivedSessions() const;

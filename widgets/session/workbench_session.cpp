@@ -4,8 +4,12 @@
 
 #include "archive/archive.h"
 #include "core/files.h"
+#include "core/json_limits.h"
 
+#include <QDateTime>
+#include <QFile>
 #include <QFileInfo>
+#include <QStandardPaths>
 
 #include <algorithm>
 
@@ -21,6 +25,10 @@ QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 Status Workbench::saveSession(const QString& path) const {
   if (!input_) return makeError("nothing is open: there is no session to save");
+  return writeFile(path.toStdString(), sessionDocument().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+nlohmann::json Workbench::sessionDocument() const {
   nlohmann::json corrections = nlohmann::json::array();
   if (scene_)
     for (const auto& [object, px] : scene_->corrections())
@@ -37,14 +45,50 @@ Status Workbench::saveSession(const QString& path) const {
                         {"object_names", objectNames},
                         {"plan", draft().empty() ? nlohmann::json() : draft().toJson()},
                         {"dialogue", outcome_ ? loop::sessionJson(*outcome_) : nlohmann::json()}};
-  return writeFile(path.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return doc;
+}
+
+QString Workbench::defaultRecoveryPath() {
+  return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/recovery/session.json");
+}
+
+void Workbench::enableRecovery(const QString& path) {
+  recoveryPath_ = path;
+  recoveryTimer_.start();
+}
+
+void Workbench::scheduleRecovery() {
+  if (recoveryPath_.isEmpty()) return;
+  recoveryDirty_ = true;
+  if (!recoveryDebounce_.isActive()) recoveryDebounce_.start();
+}
+
+Status Workbench::writeRecovery() {
+  if (recoveryPath_.isEmpty() || !input_ || !pendingSession_.is_null()) return {};
+  nlohmann::json doc = sessionDocument();
+  // The approval states as they were, for the record: a recovered plan is never approved (the
+  // operator approves it again).
+  nlohmann::json states = nlohmann::json::array();
+  for (std::size_t i = 0; i < draft().size(); ++i) states.push_back(document::stepStateName(draft().state(i)));
+  doc["recovery"] = {{"approval_states", states}, {"saved_at", QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString()}};
+  recoveryDirty_ = false;
+  if (auto st = ensureDirectory(QFileInfo(recoveryPath_).absolutePath().toStdString()); !st) return st;
+  return writeFile(recoveryPath_.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+Status Workbench::restoreRecovery(const QString& path) { return openSession(path); }
+
+void Workbench::discardRecovery() {
+  if (!recoveryPath_.isEmpty()) QFile::remove(recoveryPath_);
 }
 
 Status Workbench::openSession(const QString& path) {
   const std::string file = path.toStdString();
   auto text = readFile(file, kMaxSessionBytes);
   if (!text) return Error{text.error()};
-  const auto doc = nlohmann::json::parse(*text, nullptr, false);
+  auto parsed = parseJsonBounded(*text, file);
+  if (!parsed) return Error{parsed.error()};
+  const nlohmann::json doc = std::move(parsed).value();
   if (!doc.is_object() || !doc.contains("groundwork_session"))
     return makeError(file + ": not a Groundwork session file");
   if (!doc["groundwork_session"].is_number_integer() || doc["groundwork_session"].get<int>() > kSessionVersion)
