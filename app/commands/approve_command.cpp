@@ -53,7 +53,7 @@ int runApprove(int argc, char** argv) {
   const auto validFor = numberOption(p.value("valid-for").toStdString(), "valid-for", 1, 7 * 24 * 3600);
   if (!validFor) return usage(validFor.error());
   if (*validFor != static_cast<double>(static_cast<int>(*validFor)))
-    return usage("--valid-for: whole seconds, not " + p.value("valid-for").toStdString());
+    return usage("--valid-for takes whole seconds, not " + p.value("valid-for").toStdString());
   if (p.isSet("sign") && p.isSet("no-sign")) return usage("--sign and --no-sign exclude each other");
   auto arm = armBinding(p);
   if (!arm) return fail(arm.error());

@@ -1,4 +1,6 @@
 #include "document/scene_state.h"
+
+#include "perception/object_points.h"
 #include "core/encoding.h"
 #include "core/numbers.h"
 #include "core/sha256.h"
@@ -52,6 +54,12 @@ Status SceneState::rebuildScenes() {
   if (!scene) return makeError(origin + ": " + scene.error());
   planScene_ = std::move(scene).value();
   planScene_.cloud = cloud_;
+  // Each object's points, as perceive writes them to objects_base.pcd: what the verifier's
+  // collision, grasp and support checks judge.
+  const auto objects = gw::perception::objectPoints(perception_);
+  for (auto& o : planScene_.objects)
+    for (const auto& p : objects.points)
+      if (o.label > 0 && p.label == static_cast<std::uint32_t>(o.label)) o.points.emplace_back(p.x, p.y, p.z);
   return {};
 }
 

@@ -2,6 +2,7 @@
 #include "core/files.h"
 #include "core/json_limits.h"
 #include "core/json_geometry.h"
+#include "perception/object_points.h"
 #include "perception/perception.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -17,7 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kObjectPointLeafM = 0.01;  // voxel of objects_base.pcd, as the exported cloud's
 
 json pixelJson(cv::Point p) { return json::array({p.x, p.y}); }
 
@@ -78,6 +78,8 @@ json objectJson(const PerceptionResult& r, const markers::ObjectMarker& m) {
   return o;
 }
 
+}  // namespace
+
 // Every object's mask points in the base frame, voxel-sampled per object (the first point met
 // in each voxel of `leaf`), labelled with the object's label: the surface the verifier's
 // collision checks and grasp, place and hang conditions judge (plan/collision.h).
@@ -116,7 +118,6 @@ pcl::PointCloud<pcl::PointXYZL> objectPoints(const PerceptionResult& r, double l
   return out;
 }
 
-}  // namespace
 
 json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
   const confidence::ConfidenceParams& params = r.confidenceParams;

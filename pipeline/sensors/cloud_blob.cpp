@@ -1,5 +1,7 @@
 #include "sensors/cloud_blob.h"
 
+#include <locale.h>
+
 #include "core/files.h"
 #include "core/numbers.h"
 
@@ -18,6 +20,27 @@
 
 namespace gw::sensors {
 namespace {
+
+// PCL's ASCII readers fall back to atof (a stream whose end was reached once fails every later
+// read), and atof reads the thread's LC_NUMERIC: under a decimal-comma locale 0.45 became 0. The
+// PCL reads run with the C numeric locale in this thread only (uselocale), whatever the process's.
+class CNumericLocale {
+ public:
+  CNumericLocale() : c_(newlocale(LC_NUMERIC_MASK, "C", static_cast<locale_t>(nullptr))) {
+    if (c_) old_ = uselocale(c_);
+  }
+  ~CNumericLocale() {
+    if (!c_) return;
+    uselocale(old_);
+    freelocale(c_);
+  }
+  CNumericLocale(const CNumericLocale&) = delete;
+  CNumericLocale& operator=(const CNumericLocale&) = delete;
+
+ private:
+  locale_t c_;
+  locale_t old_ = static_cast<locale_t>(nullptr);
+};
 
 using pcl::PCLPointField;
 
@@ -320,6 +343,7 @@ Result<pcl::PCLPointCloud2> readPcdBlob(const std::string& path, std::uint64_t m
     return makeError(path + ": empty cloud (0 points)");
   pcl::PCLPointCloud2 blob;
   try {
+    const CNumericLocale cNumbers;
     if (pcl::PCDReader().read(path, blob) < 0)
       return makeError(path + ": cannot read the point data (header declares " +
                        std::to_string(header->width) + "x" + std::to_string(header->height) +
@@ -449,6 +473,7 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
   }
   pcl::PCLPointCloud2 blob;
   try {
+    const CNumericLocale cNumbers;
     if (pcl::PLYReader().read(path, blob) < 0) return makeError(path + ": not a readable PLY file");
   } catch (const std::exception& e) {
     return makeError(path + ": not a readable PLY file (" + e.what() + ")");

@@ -25,7 +25,7 @@ const std::string kTmp = GW_TEST_TMP;
 const std::string kTask = "Hang the headphones on the stand";
 const std::vector<std::string> kGood = {
     "move_to([0.45, 0.20, 0.20])", "move_to([0.45, 0.20, 0.07])", "grasp('headphone', force=4)",
-    "move_to([0.45, 0.20, 0.45])", "move_to([0.70, 0.50, 0.45])", "move_to([0.70, 0.50, 0.30])",
+    "move_to([0.45, 0.20, 0.45])", "move_to([0.70, 0.50, 0.45])", "move_to([0.70, 0.50, 0.29])",
     "release()",                   "move_to([0.70, 0.50, 0.45])"};
 
 std::vector<std::string> force8() {
