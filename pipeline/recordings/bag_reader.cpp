@@ -123,8 +123,38 @@ class BagStructure {
     return std::uint64_t(in_.gcount()) == n;
   }
 
+  // `bytes` as a ROS header: fields of a 4-byte length and "name=value" that fill it exactly.
+  static Result<std::map<std::string, std::string>> headerFields(const std::string& bytes, const std::string& name) {
+    std::map<std::string, std::string> fields;
+    for (std::size_t pos = 0; pos < bytes.size();) {
+      std::uint32_t fieldLength = 0;
+      if (bytes.size() - pos < 4) return makeError(name + " has a header field cut short (corrupt)");
+      std::memcpy(&fieldLength, bytes.data() + pos, 4);
+      pos += 4;
+      if (fieldLength > bytes.size() - pos) return makeError(name + " has a header field longer than its header (corrupt)");
+      const std::string field = bytes.substr(pos, fieldLength);
+      pos += fieldLength;
+      const auto eq = field.find('=');
+      if (eq == std::string::npos) return makeError(name + " has a header field without '=' (corrupt)");
+      fields[field.substr(0, eq)] = field.substr(eq + 1);
+    }
+    return fields;
+  }
+
+  // A connection record's data is a ROS header too (topic, type, md5sum, message_definition),
+  // which rosbag parses without checking its field lengths.
+  Status checkConnectionData(const BagRecord& r, const std::string& name) {
+    if (r.dataLength > kMaxRecordHeader)
+      return makeError(name + ": a connection header of " + std::to_string(r.dataLength) + " bytes (corrupt)");
+    std::string data(r.dataLength, '\0');
+    if (!readAt(r.dataAt, data.data(), data.size())) return makeError(name + " cannot be read");
+    auto fields = headerFields(data, name + "'s connection header");
+    if (!fields) return Error{fields.error()};
+    return {};
+  }
+
   // The record at `at`, which must end by `limit`: its header length, header fields and data
-  // length read and checked, its data not read.
+  // length read and checked, its data not read (a connection record's data is checked too).
   Result<BagRecord> readRecord(std::uint64_t at, std::uint64_t limit, const std::string& what) {
     const std::string name = path_ + ": " + what;
     BagRecord r;
@@ -138,18 +168,9 @@ class BagStructure {
                        " (truncated or corrupt)");
     std::string header(headerLength, '\0');
     if (!readAt(at + 4, header.data(), headerLength)) return makeError(name + " cannot be read");
-    for (std::size_t pos = 0; pos < header.size();) {
-      std::uint32_t fieldLength = 0;
-      if (header.size() - pos < 4) return makeError(name + " has a header field cut short (corrupt)");
-      std::memcpy(&fieldLength, header.data() + pos, 4);
-      pos += 4;
-      if (fieldLength > header.size() - pos) return makeError(name + " has a header field longer than its header (corrupt)");
-      const std::string field = header.substr(pos, fieldLength);
-      pos += fieldLength;
-      const auto eq = field.find('=');
-      if (eq == std::string::npos) return makeError(name + " has a header field without '=' (corrupt)");
-      r.fields[field.substr(0, eq)] = field.substr(eq + 1);
-    }
+    auto fields = headerFields(header, name);
+    if (!fields) return Error{fields.error()};
+    r.fields = std::move(fields).value();
     const std::uint64_t lengthAt = at + 4 + headerLength;
     if (limit - lengthAt < 4 || !readAt(lengthAt, reinterpret_cast<char*>(&r.dataLength), 4))
       return makeError(name + " is cut short before its data length (truncated or corrupt)");
@@ -157,6 +178,8 @@ class BagStructure {
     if (r.dataLength > limit - r.dataAt)
       return makeError(name + " declares " + std::to_string(r.dataLength) + " bytes of data, but only " +
                        std::to_string(limit - r.dataAt) + " are left where it lies (truncated or corrupt)");
+    if (r.op() == 0x07)
+      if (auto st = checkConnectionData(r, name); !st) return Error{st.error()};
     return r;
   }
 

@@ -390,6 +390,8 @@ Result<pcl::PCLPointCloud2> checkedCloud(pcl::PCLPointCloud2 cloud, const std::s
   const std::uint64_t width = cloud.width, height = cloud.height;
   const std::uint64_t pointStep = cloud.point_step, rowStep = cloud.row_step;
   if (width * height == 0) return makeError(topic + ": empty cloud (0 points)");
+  // A point of no bytes would let width x height pass every size check below and be looped over.
+  if (pointStep == 0) return makeError(topic + ": point_step is 0 (corrupt)");
   if (rowStep < width * pointStep)
     return makeError(topic + ": row_step " + std::to_string(rowStep) + " is less than width " +
                      std::to_string(width) + " x point_step " + std::to_string(pointStep));
