@@ -72,6 +72,15 @@ void writePcdFiles() {
              "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
              "WIDTH 0\nHEIGHT 0\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
   writeBytes(tmpPath("garbage.pcd"), "this is not a point cloud\n");
+  // Issue 23: headers PCL reads differently from an exact-key, 1,000-line pre-check. A size of -4
+  // wraps PCL's point step to 4 GB; FIELDS given twice makes PCL read field sizes it never kept.
+  const std::string points = "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n";
+  writeBytes(tmpPath("negative_size.pcd"), "FIELDS x y z rgb\nSIZE 4 4 4 -4\nTYPE F F F F\nCOUNT 1 1 1 1\n" + points);
+  writeBytes(tmpPath("fields_twice.pcd"),
+             "FIELDS x\nSIZE 4\nTYPE F\nFIELDS x y z rgb\nCOUNT 1 1 1 1\n" + points);
+  writeBytes(tmpPath("heightx_lines.pcd"), std::string(5000, '\n') +
+             "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTHS 640\nHEIGHTS 480\n"
+             "POINTSS 307200\nDATA binary\n" + std::string(100, '\0'));
   writeBytes(tmpPath("ascii_header_only.pcd"),
              "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
              "WIDTH 64\nHEIGHT 48\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3072\nDATA ascii\n");
@@ -193,6 +202,12 @@ void addPcdRows() {
       tmpPath("unpacks_to_3gb.pcd"), "binary_compressed data unpacks to 3154649095 bytes");
   row("pcd_not_a_pcd", "pcd", tmpPath("garbage.pcd"), "", tmpPath("garbage.pcd"),
       "not a readable PCD file");
+  row("pcd_negative_field_size", "pcd", tmpPath("negative_size.pcd"), "", tmpPath("negative_size.pcd"),
+      "PCD header gives a field the size -4");
+  row("pcd_fields_twice", "pcd", tmpPath("fields_twice.pcd"), "", tmpPath("fields_twice.pcd"),
+      "PCD header gives FIELDS twice");
+  row("pcd_prefixed_keys_after_5000_blank_lines", "pcd", tmpPath("heightx_lines.pcd"), "",
+      tmpPath("heightx_lines.pcd"), "the header declares 4915200 bytes of points, more than the 100 bytes");
   row("pcd_empty_cloud", "pcd", tmpPath("empty_cloud.pcd"), "", tmpPath("empty_cloud.pcd"),
       "empty cloud");
   row("pcd_unorganized", "pcd", tmpPath("unorganized.pcd"), "", tmpPath("unorganized.pcd"),
