@@ -17,8 +17,6 @@
 
 namespace gw::plan {
 
-constexpr double kEdgeMargin = 0.02;  // m around an object's extent where unowned points are its
-
 using Model = fcl::BVHModel<fcl::OBBRSSd>;
 
 namespace {
@@ -149,6 +147,9 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::build(const Scene& scene, 
     b.tag = static_cast<int>(i);
     for (const auto& p : scene.objects[i].points)
       if (p.allFinite()) b.points.push_back(p);
+    if (b.points.empty()) continue;
+    b.model = cubeModel(b.points, m.voxel);
+    b.bounds = boundsOf(b.points, m.voxel / 2);
     for (const auto& p : b.points) owned.insert(keyOf(p, m.voxel));
   }
   if (scene.cloud) {
@@ -164,23 +165,8 @@ std::shared_ptr<const CollisionWorld> CollisionWorld::build(const Scene& scene, 
         for (std::int64_t dy = -1; dy <= 1 && !mine; ++dy)
           for (std::int64_t dz = -1; dz <= 1 && !mine; ++dz)
             mine = owned.count({k.x + dx, k.y + dy, k.z + dz}) > 0;
-      if (mine) continue;
-      // A mask rarely reaches its object's silhouette: a point just outside it, within the
-      // object's extent grown by kEdgeMargin, is that object's (the first such object with
-      // points), not clutter the fingers could never be allowed to touch.
-      Impl::Body* edgeOf = nullptr;
-      for (std::size_t i = 0; i < scene.objects.size() && !edgeOf; ++i)
-        if (!m.objects[i].points.empty() && scene.objects[i].extent &&
-            scene.objects[i].extent->contains(p, kEdgeMargin))
-          edgeOf = &m.objects[i];
-      if (edgeOf) edgeOf->points.push_back(p);
-      else m.clutter.points.push_back(p);
+      if (!mine) m.clutter.points.push_back(p);
     }
-  }
-  for (Impl::Body& b : m.objects) {
-    if (b.points.empty()) continue;
-    b.model = cubeModel(b.points, m.voxel);
-    b.bounds = boundsOf(b.points, m.voxel / 2);
   }
   m.clutter.tag = kBodyClutter;
   if (!m.clutter.points.empty()) {
@@ -224,12 +210,6 @@ bool CollisionWorld::hasObject(int object) const {
 }
 
 const std::vector<Eigen::Vector3d>& CollisionWorld::clutter() const { return impl_->clutter.points; }
-
-const std::vector<Eigen::Vector3d>& CollisionWorld::objectPoints(int object) const {
-  static const std::vector<Eigen::Vector3d> kNone;
-  if (object < 0 || static_cast<std::size_t>(object) >= impl_->objects.size()) return kNone;
-  return impl_->objects[static_cast<std::size_t>(object)].points;
-}
 double CollisionWorld::voxel() const { return impl_->voxel; }
 
 Proximity CollisionWorld::nearest(const HandState& hand,

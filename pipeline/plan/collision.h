@@ -71,9 +71,6 @@ class CollisionWorld {
 
   bool hasObject(int object) const;  // the object has points, so it is a body
   const std::vector<Eigen::Vector3d>& clutter() const;  // the clutter's points
-  // An object's points as a body: its own, and the unowned cloud points at its silhouette
-  // (within 2 cm of its extent). Scene frame; empty for an object without points.
-  const std::vector<Eigen::Vector3d>& objectPoints(int object) const;
   double voxel() const;
 
  private:

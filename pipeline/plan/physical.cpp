@@ -18,9 +18,9 @@ constexpr double kHookBand = 0.03;       // m below a support's highest point: i
 constexpr double kHangBelow = 0.02;      // m: a hung object's centre lies this far below the contact
 constexpr double kUnseenBottom = 0.03;   // m: a seen object this close to the table stands on it
 
-std::vector<Eigen::Vector3d> movedPoints(const CollisionWorld& cw, const WorldState& world, int k) {
+std::vector<Eigen::Vector3d> movedPoints(const Scene& scene, const WorldState& world, int k) {
   std::vector<Eigen::Vector3d> out;
-  const auto& pts = cw.objectPoints(k);
+  const auto& pts = scene.objects[static_cast<std::size_t>(k)].points;
   const Eigen::Isometry3d& m = world.objects[static_cast<std::size_t>(k)].motion;
   out.reserve(pts.size());
   for (const auto& p : pts) out.push_back(m * p);
@@ -103,7 +103,7 @@ GraspContact graspContact(const Scene& scene, const WorldState& world, const Col
     const Eigen::Isometry3d m = inv * world.objects[k].motion;
     int count = 0;
     double maxY = 0;
-    for (const auto& p : cw.objectPoints(static_cast<int>(k))) {
+    for (const auto& p : scene.objects[k].points) {
       const Eigen::Vector3d q = m * p;
       const Eigen::Vector3d rel = q - box.centre;
       if (static_cast<int>(k) == named) g.namedDistance = std::min(g.namedDistance, rel.norm());
@@ -129,10 +129,10 @@ GraspContact graspContact(const Scene& scene, const WorldState& world, const Col
 
 Rest restOf(int object, const Scene& scene, const WorldState& world, const CollisionWorld& cw) {
   Rest r;
-  if (object < 0 || cw.objectPoints(object).empty()) return r;
+  if (object < 0 || scene.objects[static_cast<std::size_t>(object)].points.empty()) return r;
   r.known = true;
   const double v = cw.voxel();
-  const std::vector<Eigen::Vector3d> held = movedPoints(cw, world, object);
+  const std::vector<Eigen::Vector3d> held = movedPoints(scene, world, object);
 
   // Everything else, by column of the voxel grid.
   std::unordered_map<CellKey, std::vector<Top>, CellHash> columns;
@@ -142,7 +142,7 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
   };
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
     if (static_cast<int>(k) == object) continue;
-    for (const auto& p : movedPoints(cw, world, static_cast<int>(k)))
+    for (const auto& p : movedPoints(scene, world, static_cast<int>(k)))
       columns[cellOf(p)].push_back({p, static_cast<int>(k)});
   }
   for (const auto& p : cw.clutter()) columns[cellOf(p)].push_back({p, kBodyClutter});
@@ -174,7 +174,7 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
   // points is that much lower than seen.
   if (scene.tablePlane) {
     double low = std::numeric_limits<double>::infinity(), seenLow = low;
-    for (const auto& p : cw.objectPoints(object))
+    for (const auto& p : scene.objects[static_cast<std::size_t>(object)].points)
       low = std::min(low, scene.tablePlane->head<3>().dot(p) + (*scene.tablePlane)[3]);
     for (const auto& q : held) seenLow = std::min(seenLow, q.z());
     const double sink = low - v / 2;
@@ -204,7 +204,7 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
   // swings about the hook until its centre is under it; it falls off only past the hook's ends,
   // so the centre is measured along the hook's length only.
   if (r.body >= 0) {
-    const std::vector<Eigen::Vector3d> support = movedPoints(cw, world, r.body);
+    const std::vector<Eigen::Vector3d> support = movedPoints(scene, world, r.body);
     double top = -std::numeric_limits<double>::infinity();
     for (const auto& p : support) top = std::max(top, p.z());
     if (r.contact.z() >= top - kHookBand && centre.z() < r.contact.z() - kHangBelow) {

@@ -1,4 +1,6 @@
 #include "plan/scene.h"
+
+#include "plan/object_points.h"
 #include "core/encoding.h"
 #include "core/json_limits.h"
 
@@ -8,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 namespace gw::plan {
@@ -156,9 +159,17 @@ Status readTable(const nlohmann::json& j, Scene& scene, const std::string& what)
 constexpr double kExtentPointMargin = 0.01;  // m: cloud points this far outside an extent count
 constexpr double kTablePointBand = 0.01;     // m: and points this close to the table do not
 
+}  // namespace
+
 // Each object's surface points: from the object_points file by label, else the cloud's points
 // inside its extent (grown by a centimetre) that are not on the table.
 Status loadObjectPoints(Scene& scene, const std::string& what) {
+  if (!scene.objectPointsPath.empty() && !std::filesystem::exists(scene.objectPointsPath)) {
+    // A scene copied without its object points still checks: on the cloud inside the extents.
+    scene.notes.push_back(what + ": its object points " + scene.objectPointsPath +
+                          " are missing; the objects' points are the cloud's inside their extents");
+    scene.objectPointsPath.clear();
+  }
   if (!scene.objectPointsPath.empty()) {
     auto labelled = loadLabelledPoints(scene.objectPointsPath);
     if (!labelled) return makeError(what + ": its object points: " + labelled.error());
@@ -184,7 +195,6 @@ Status loadObjectPoints(Scene& scene, const std::string& what) {
   return {};
 }
 
-}  // namespace
 
 Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& anchor, bool loadCloud) {
   const std::string what = anchor.empty() ? std::string("scene") : anchor;

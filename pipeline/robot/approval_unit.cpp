@@ -2,6 +2,7 @@
 
 #include "core/files.h"
 #include "core/json_limits.h"
+#include "plan/object_points.h"
 #include "core/sha256.h"
 #include "plan/obstacles.h"
 #include "robot/bound_plan.h"
@@ -114,6 +115,9 @@ Result<BoundScene> readBoundScene(const std::string& path) {
     out.scene.cloud = *loaded;
     out.cloudSha256 = hash;
   }
+  // The objects' points the verifier's geometry checks judge (objects_base.pcd, or the cloud's
+  // points inside their extents), as loadScene gives them.
+  if (auto st = plan::loadObjectPoints(out.scene, path); !st) return Error{st.error()};
   return out;
 }
 
