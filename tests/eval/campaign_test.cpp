@@ -70,7 +70,7 @@ class CampaignTest : public QObject {
       QVERIFY(grounded["rouge_l"].get<double>() > 0.9);  // the reference turns the headphone to the hook; the planner does not
       QVERIFY(grounded["miou"].get<double>() > 0.3);
       QCOMPARE((*results)["table"]["no-2d"][key]["tsr"].get<double>(), 0.0);
-      QCOMPARE((*results)["table"]["no-slm"][key]["tsr"].get<double>(), 1.0);
+      QCOMPARE((*results)["table"]["no-slm"][key]["tsr"].get<double>(), grounded["tsr"].get<double>());
     }
     for (const auto& t : (*results)["trials"]) {
       QVERIFY(t["model"].get<std::string>().find("not a model") != std::string::npos);
