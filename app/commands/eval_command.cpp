@@ -181,7 +181,8 @@ int runEval(int argc, char** argv) {
   auto results = eval::runCampaign(o);
   if (!results) return fail(results.error());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::fprintf(stderr, "eval: %zu trials in %.1f s wall time (physics included)\n", (*results)["trials"].size(), wall);
+  std::fprintf(stderr, "eval: %zu trials in %s s wall time (physics included)\n", (*results)["trials"].size(),
+               formatFixed(wall, 1).c_str());
   return printSummary(*results, o.out, wall);
 }
 

@@ -7,6 +7,7 @@
 
 
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <cstring>
 
@@ -56,10 +57,11 @@ Status SceneState::rebuildScenes() {
   planScene_.cloud = cloud_;
   // Each object's points, as perceive writes them to objects_base.pcd: what the verifier's
   // collision, grasp and support checks judge.
-  const auto objects = gw::perception::objectPoints(perception_);
+  std::map<std::uint32_t, plan::SceneObject*> byLabel;
   for (auto& o : planScene_.objects)
-    for (const auto& p : objects.points)
-      if (o.label > 0 && p.label == static_cast<std::uint32_t>(o.label)) o.points.emplace_back(p.x, p.y, p.z);
+    if (o.label > 0) byLabel[static_cast<std::uint32_t>(o.label)] = &o;
+  for (const auto& p : gw::perception::objectPoints(perception_).points)
+    if (const auto it = byLabel.find(p.label); it != byLabel.end()) it->second->points.emplace_back(p.x, p.y, p.z);
   return {};
 }
 
