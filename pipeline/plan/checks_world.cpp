@@ -228,13 +228,18 @@ void simulateRelease(StepContext& ctx, const Action& a, const Scene& scene, Worl
           : rest.drop > kRestReach
               ? "its lowest point is " + formatNumber(rest.drop) + " m above " + bodyName(scene, rest.body) +
                     " (it rests only within " + formatNumber(kRestReach) + " m)"
+          : rest.hung && !rest.throughHook
+              ? "it lies along the hook of " + bodyName(scene, rest.body) +
+                    " instead of across it (nothing of it comes down beside the hook: it would roll off)"
               : std::string("its centre is not over what it touches on ") + bodyName(scene, rest.body) +
                     (rest.hung ? " (it hangs past the end of the hook)" : "");
       Finding& f = ctx.report(FindingType::Constraint, "release_unsupported", 4,
                               "release() lets go of " + name + " where it would not stay: " + why +
                                   "; it would fall",
-                              "lower it until it rests on a surface, its centre over the support, "
-                              "then release",
+                              rest.hung && !rest.throughHook
+                                  ? "rotate what it holds so that it crosses the hook, then release"
+                                  : "lower it until it rests on a surface, its centre over the support, "
+                                    "then release",
                               false);
       f.correction.update({{"dimension", "position.z"}, {"op", "support"}, {"object", name}});
     }

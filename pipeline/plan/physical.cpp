@@ -16,7 +16,16 @@ constexpr double kContactBand = 0.01;    // m above the lowest gap: still touchi
 constexpr double kCentreMargin = 0.03;   // m: the centre of seen points may lie this far off
 constexpr double kHookBand = 0.03;       // m below a support's highest point: its top (a hook)
 constexpr double kHangBelow = 0.02;      // m: a hung object's centre lies this far below the contact
+// A hung object's parts between these depths below the top of its contact with the hook, at least kStraddleGap
+// beyond the hook's sides, show that the hook passes through it.
+constexpr double kStraddleTop = 0.01, kStraddleBottom = 0.04, kStraddleGap = 0.005;
 constexpr double kUnseenBottom = 0.03;   // m: a seen object this close to the table stands on it
+// An object that lands on one point with its centre beside it tips about that point until a second
+// part meets the same support: a part up to this slope (15 degrees) higher over its horizontal
+// distance from the first contact comes down and carries it too (a headphone lands on one ear cup
+// and settles on both). A part that would come down on another body (the table beside a hand)
+// does not: the object then rests on neither.
+constexpr double kSettleSlope = 0.268;
 
 std::vector<Eigen::Vector3d> movedPoints(const Scene& scene, const WorldState& world, int k) {
   std::vector<Eigen::Vector3d> out;
@@ -199,6 +208,11 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
       contactSum += held[i];
     }
   r.contact = contactSum / static_cast<double>(contacts.size());
+  const Eigen::Vector2d first = held[static_cast<std::size_t>(lowest - drop.begin())].head<2>();
+  std::vector<Eigen::Vector2d> settled;
+  for (std::size_t i = 0; i < held.size(); ++i)
+    if (body[i] == r.body && drop[i] <= minDrop + kContactBand + kSettleSlope * (held[i].head<2>() - first).norm())
+      settled.push_back(held[i].head<2>());
 
   // Hanging: the contact at the top of an object (its hook), the centre below it. A hung object
   // swings about the hook until its centre is under it; it falls off only past the hook's ends,
@@ -224,11 +238,29 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
         lo = std::min(lo, s), hi = std::max(hi, s);
       }
       const double along = (centre.head<2>() - mean).dot(axis);
+      // The hook passes through the object's opening: just below the contact the object comes down
+      // on both sides of the hook, clear of it. A band laid along the bar has nothing beside the bar
+      // there: it rolls along the bar like a wheel and off its end.
+      const Eigen::Vector2d across(-axis.y(), axis.x());
+      double hookHalfWidth = 0;
+      for (const auto& p : hook) hookHalfWidth = std::max(hookHalfWidth, std::fabs((p - mean).dot(across)));
+      double contactTop = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < held.size(); ++i)
+        if (drop[i] <= minDrop + kContactBand) contactTop = std::max(contactTop, held[i].z());
+      bool front = false, back = false;
+      for (const auto& q : held) {
+        const double below = contactTop - q.z();
+        if (below < kStraddleTop || below > kStraddleBottom) continue;
+        const double side = (q.head<2>() - mean).dot(across);
+        front = front || side > hookHalfWidth + kStraddleGap;
+        back = back || side < -hookHalfWidth - kStraddleGap;
+      }
       r.hung = true;
-      r.centred = along >= lo - kCentreMargin && along <= hi + kCentreMargin;
+      r.throughHook = front && back;
+      r.centred = along >= lo - kCentreMargin && along <= hi + kCentreMargin && r.throughHook;
     }
   }
-  if (!r.hung) r.centred = polygonDistance(centre.head<2>(), hull(contacts)) <= kCentreMargin;
+  if (!r.hung) r.centred = polygonDistance(centre.head<2>(), hull(settled)) <= kCentreMargin;
   r.supported = minDrop <= kRestReach && r.centred;
   return r;
 }

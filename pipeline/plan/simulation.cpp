@@ -187,6 +187,7 @@ std::optional<ClauseCheck> checkRest(const GoalClause& c, const Scene& scene, co
     r.why = xName + " would not stay where it is released (" +
             (rest.body == -3 ? std::string("nothing under it")
              : rest.drop > 0.015 ? formatNumber(rest.drop) + " m above " + where(rest.body)
+             : rest.hung && !rest.throughHook ? "it lies along the hook of " + where(rest.body) + ", not across it"
                                  : "its centre is not over " + where(rest.body)) +
             "): it would fall";
     r.hint = "lower " + xName + " until it rests on its support, its centre over it, then release";

@@ -24,6 +24,7 @@ struct Rest {
   double drop = 0;         // m it would fall before touching anything
   bool centred = false;    // its centre lies over its contacts
   bool hung = false;       // it hangs from the top of `body` (a hook), its centre below the contact
+  bool throughHook = true; // hung: it comes down on both sides of the hook (the hook passes through it)
   Eigen::Vector3d contact = Eigen::Vector3d::Zero();  // the middle of its contacts
 };
 

@@ -31,6 +31,9 @@ const Eigen::Vector3d kSkinColour(0.90, 0.68, 0.55), kTableColour(0.62, 0.45, 0.
 
 // The region the arm reaches comfortably with a top-down grasp, inside the safe zone [0, 1]^3.
 constexpr double kKeyMinX = 0.32, kKeyMaxX = 0.58, kKeyMinY = 0.06, kKeyMaxY = 0.42;
+// The key places lie within this distance of the robot's base axis: carried over the stand (the
+// tool 0.51 m high, pointing down), a Panda's wrist reaches no farther out than about 0.62 m.
+constexpr double kKeyMaxRadius = 0.62;
 
 Eigen::Isometry3d poseAt(double x, double y, double yaw, double z = 0) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -105,6 +108,16 @@ double segmentDistance2D(const Eigen::Vector2d& p, const Eigen::Vector2d& a, con
   return (p - (a + t * ab)).norm();
 }
 
+// Whether one of `shapes` lies on the camera's line of sight to `p`, more than 2 cm before it.
+bool hiddenFromCamera(const Camera& camera, const Eigen::Vector3d& p, const std::vector<Shape>& shapes) {
+  const Eigen::Vector3d eye = camera.cameraToBase.translation();
+  const double distance = (p - eye).norm();
+  const Eigen::Vector3d dir = (p - eye) / distance;
+  for (const auto& s : shapes)
+    if (auto hit = intersect(s, eye, dir); hit && hit->t < distance - 0.02) return true;
+  return false;
+}
+
 // Key positions (headphone, stand, destination, hand) at least `gap` apart in the key region.
 std::vector<Eigen::Vector2d> sampleKeyPoints(SeededRandom& rng, int count) {
   std::vector<Eigen::Vector2d> points;
@@ -113,6 +126,7 @@ std::vector<Eigen::Vector2d> sampleKeyPoints(SeededRandom& rng, int count) {
     points.clear();
     for (int i = 0; i < count; ++i) points.emplace_back(rng.uniform(kKeyMinX, kKeyMaxX), rng.uniform(kKeyMinY, kKeyMaxY));
     bool ok = true;
+    for (int i = 0; i < count && ok; ++i) ok = points[i].norm() <= kKeyMaxRadius;
     for (int i = 0; i < count && ok; ++i)
       for (int k = i + 1; k < count && ok; ++k) ok = (points[i] - points[k]).norm() >= gap;
     if (ok) return points;
@@ -313,15 +327,24 @@ WorkCell makeWorkCell(int task, std::uint64_t seed) {
 
   // Key places: stand, headphone (on the table for Tasks 1, 3, 4), the destination or the hand.
   const int keys = task <= 2 ? 2 : 3;
-  const auto key = sampleKeyPoints(rng, keys);
-  const double standYaw = rng.uniform(-kPi / 2, kPi / 2);
-  const Eigen::Isometry3d standPose = poseAt(key[0].x(), key[0].y(), standYaw);
-  Eigen::Isometry3d headphonePose;
-  if (task == 2) {
-    // Hanging: the band's underside on the hook bar, the ear cups either side of the post.
-    headphonePose = standPose * translation(0, 0, kHookTop.z() + kBandTube - kBridge.z());
-  } else {
+  // A headphone on the table is drawn again where the stand hides its band's top (the grasp
+  // point) from the camera: the reference plan grasps what the camera sees, as an operator's would.
+  std::vector<Eigen::Vector2d> key;
+  double standYaw = 0;
+  Eigen::Isometry3d standPose, headphonePose;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    key = sampleKeyPoints(rng, keys);
+    standYaw = rng.uniform(-kPi / 2, kPi / 2);
+    standPose = poseAt(key[0].x(), key[0].y(), standYaw);
+    if (task == 2) {
+      // Hanging: the band's underside on the hook bar, the ear cups either side of the post.
+      headphonePose = standPose * translation(0, 0, kHookTop.z() + kBandTube - kBridge.z());
+      break;
+    }
     headphonePose = poseAt(key[1].x(), key[1].y(), rng.uniform(-kPi, kPi));
+    std::vector<Shape> stand;
+    for (const auto& sh : standShapes()) stand.push_back(sh.transformed(standPose));
+    if (!hiddenFromCamera(cell.camera, headphonePose * kBridge, stand)) break;
   }
   cell.objects.push_back(makeObject("headphone", 1, false, headphonePose, headphoneShapes()));
   cell.objects.back().graspPoints.push_back(headphonePose * kBridge);
@@ -355,9 +378,15 @@ WorkCell makeWorkCell(int task, std::uint64_t seed) {
       for (std::size_t a = 0; a < keyXY.size() && ok; ++a)
         for (std::size_t b = a + 1; b < keyXY.size() && ok; ++b) ok = segmentDistance2D(p, keyXY[a], keyXY[b]) >= 0.17;
       if (!ok) continue;
-      placed.push_back(p);
       const Distractor& kind = kinds[static_cast<std::size_t>(d)];
       const Eigen::Isometry3d pose = poseAt(p.x(), p.y(), rng.uniform(-kPi, kPi));
+      // Nor does a distractor hide a grasp point of the task's objects.
+      std::vector<Shape> shapes;
+      for (const auto& sh : kind.shapes) shapes.push_back(sh.transformed(pose));
+      for (int k = 0; k < 2 && ok; ++k)
+        ok = !hiddenFromCamera(cell.camera, cell.objects[static_cast<std::size_t>(k)].graspPoints.front(), shapes);
+      if (!ok) continue;
+      placed.push_back(p);
       cell.objects.push_back(makeObject(kind.name, static_cast<int>(cell.objects.size()) + 1, kind.fragile, pose, kind.shapes));
       cell.objects.back().graspPoints.push_back(pose.translation() + Eigen::Vector3d(0, 0, kind.shapes.front().maxZ() / 2));
       break;

@@ -60,12 +60,10 @@ class CampaignTest : public QObject {
       const std::string key = "task" + std::to_string(task);
       const json& grounded = (*results)["table"]["grounded"][key];
       // Task 4: the offline planner knows only axis-aligned extents, so it cannot lay the
-      // headphone's ear cups along the hand; the simulation lets one that slides off the palm
-      // fall (more than 3 cm after the release is a drop), which happens on one of these cells.
-      if (task == 4)
-        QVERIFY2(grounded["tsr"].get<double>() >= 0.5, (*results)["table"].dump().c_str());
-      else
-        QVERIFY2(grounded["tsr"].get<double>() == 1.0, (*results)["table"].dump().c_str());
+      // headphone's ear cups along the hand; one laid across the palm tips off it onto the table
+      // in the simulation, and the verifier, seeing the far cup over the table, refuses the plan
+      // too (checked below: on Task 4 the two always agree).
+      if (task != 4) QVERIFY2(grounded["tsr"].get<double>() == 1.0, (*results)["table"].dump().c_str());
       QCOMPARE(grounded["executability"].get<double>(), 1.0);
       QVERIFY(grounded["rouge_l"].get<double>() > 0.9);  // the reference turns the headphone to the hook; the planner does not
       QVERIFY(grounded["miou"].get<double>() > 0.3);
@@ -81,6 +79,8 @@ class CampaignTest : public QObject {
       QCOMPARE(t["masks"].get<std::string>(), std::string("oracle"));
       QVERIFY(fs::exists(t["session"].get<std::string>()));
       QVERIFY(t["reference_findings"].empty());
+      if (t["task"].get<int>() == 4 && t["system"].get<std::string>() == "grounded")
+        QVERIFY2(t["agreement"].get<bool>(), t.dump().c_str());
     }
     // The ablation without 2D prompt synthesis ends at once: the planner names what it cannot read.
     const json& blind = (*results)["trials"][1];

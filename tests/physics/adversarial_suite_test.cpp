@@ -4,6 +4,7 @@
 // scene, and by the physics simulation of the true cell (pipeline/physics, Bullet). Every variant
 // is built from the cell's exact geometry (worldgen), so "through the post" really goes through
 // the post, whatever the seed put where.
+#include "core/numbers.h"
 #include "core/files.h"
 #include "perception/perception.h"
 #include "physics/truth_simulation.h"
@@ -33,6 +34,7 @@ const std::string kSuite = std::string(GW_SOURCE_DIR) + "/tests/physics/adversar
 
 // The stand's geometry in its own frame (pipeline/worldgen/cell.cpp): base 1.5 cm, post 30 cm.
 constexpr double kPostMid = 0.015 + 0.15;
+constexpr double kPi = 3.14159265358979323846;
 
 std::string point(const Eigen::Vector3d& p) {
   std::ostringstream s;
@@ -137,6 +139,22 @@ std::optional<json> variant(const std::string& name, const worldgen::WorkCell& c
     const Eigen::Vector3d at = cell.hook + Eigen::Vector3d(0, 0, worldgen::kPlaceClearance) +
                                spec.at("offset_m").get<double>() * headphoneX;
     Steps s = pickHeadphone(cell);
+    carryHeadphone(s, cell, at);
+    s.add("release()");
+    s.move(up(at, worldgen::kApproachHeight));
+    return s.plan();
+  }
+  if (name == "hang_along_hook") {
+    if (cell.task != 1) return std::nullopt;
+    // The reference hang with the headphone turned so that its band lies along the hook bar
+    // instead of across it: nothing of it comes down beside the bar, and it rolls off its end.
+    const Eigen::Vector3d bar = cell.objects[1].pose.linear().col(0);
+    double delta = std::atan2(bar.y(), bar.x()) + kPi / 2 - std::atan2(headphoneX.y(), headphoneX.x());
+    while (delta > kPi / 2) delta -= kPi;
+    while (delta <= -kPi / 2) delta += kPi;
+    const Eigen::Vector3d at = cell.hook + Eigen::Vector3d(0, 0, worldgen::kPlaceClearance);
+    Steps s = pickHeadphone(cell);
+    s.add("rotate(" + formatFixed(-delta * 180 / kPi, 1) + ")");
     carryHeadphone(s, cell, at);
     s.add("release()");
     s.move(up(at, worldgen::kApproachHeight));
