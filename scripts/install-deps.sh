@@ -15,6 +15,7 @@ PACKAGES=(
   librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev pluginlib-dev libclass-loader-dev
   librcpputils-dev libament-index-cpp-dev libzstd-dev liblz4-dev zlib1g-dev
   python3-rosbag python3-sensor-msgs python3-tf2-msgs python3-numpy python3-opencv
+  python3-onnx  # the ONNX segmenter's tests build their YOLOv8-seg-layout network with onnx.helper
   libnanoflann-dev  # the k-d tree of the LiDAR confidence (header only)
   # geometry: FCL (the collision library under MoveIt) for the verifier's swept hand and held
   # object against the cloud; Bullet for the evaluation's physics simulation of the true cell

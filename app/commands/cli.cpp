@@ -82,6 +82,9 @@ void addInputOptions(QCommandLineParser& p) {
       {"masks", "Object masks: a label image (PNG, 0 = background, k = object k), a COCO-style JSON "
                 "(RLE or polygons, category names), a folder of one PNG per object (file name = "
                 "name) or KITTI label_2.txt.", "FILE"},
+      {"segmenter", "Segment with onnx:MODEL.onnx[:CLASSES.txt], a YOLOv8-seg instance-segmentation "
+                    "network exported to ONNX (object names from CLASSES.txt, one a line; else "
+                    "class_K), instead of the masks or the built-in tabletop segmenter.", "S"},
   });
 }
 
@@ -167,6 +170,7 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
                       "--intrinsics K | --image FILE --lidar FILE --kitti-calib FILE | --scene FILE | "
                       "--bag FILE",
                       true};
+  if (p.isSet("masks") && p.isSet("segmenter")) return InputError{"give --masks or --segmenter, not both", true};
   std::variant<LoadedInput, InputError> result;
   if (p.isSet("scene")) {
     result = fromScene(p);
@@ -197,6 +201,7 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
     result = std::move(in);
   }
   if (auto* in = std::get_if<LoadedInput>(&result); in && p.isSet("masks")) in->masksPath = opt(p, "masks");
+  if (auto* in = std::get_if<LoadedInput>(&result); in && p.isSet("segmenter")) in->segmenter = opt(p, "segmenter");
   return result;
 }
 

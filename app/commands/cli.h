@@ -36,7 +36,7 @@ int fail(const std::string& message);   // prints "groundwork: <message>", retur
 int usage(const std::string& message);  // prints it with a --help hint, returns 2
 
 // Adds --pcd, --rgb, --depth, --depth-scale, --intrinsics, --image, --lidar, --kitti-calib,
-// --scene, --frame, --masks, and a recording's --bag, --rgb-topic, --depth-topic, --info-topic,
+// --scene, --frame, --masks, --segmenter, and a recording's --bag, --rgb-topic, --depth-topic, --info-topic,
 // --cloud-topic, --time.
 void addInputOptions(QCommandLineParser& parser);
 
@@ -48,6 +48,7 @@ struct LoadedInput {
   std::optional<sensors::SceneDescription> scene;
   std::string masksPath;
   segmentation::ObjectNaming naming;
+  std::string segmenter;  // --segmenter (document::makeSegmenter's choice); "" = by the masks
 };
 
 // Fails with a usage message (isUsageError set) when not exactly one input form is given.

@@ -46,9 +46,10 @@ int runPerceive(int argc, char** argv) {
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
-  auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
+  auto segmenter = document::makeSegmenter(input.segmenter, input.masksPath, input.naming);
+  if (!segmenter) return fail(segmenter.error());
   const std::vector<const Frame*> history = historyPointers(input);
-  auto result = perception::runPerception(input.frame, history, *segmenter, options);
+  auto result = perception::runPerception(input.frame, history, **segmenter, options);
   if (!result) return fail(result.error());
   const std::string out = p.value("out").toStdString();
   if (auto st = perception::writePerceptionOutputs(*result, out); !st) return fail(st.error());

@@ -2,6 +2,7 @@
 #include "document/input_source.h"
 
 #include "recordings/recording_format.h"
+#include "segmentation/onnx_segmenter.h"
 #include "sensors/file_formats.h"
 
 #include <algorithm>
@@ -50,6 +51,19 @@ std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksP
   if (sensors::lowerExtension(masksPath) == ".txt") return std::make_unique<segmentation::KittiLabelSegmenter>(masksPath);
   if (!masksPath.empty()) return std::make_unique<segmentation::MaskFileSegmenter>(masksPath, naming);
   return std::make_unique<segmentation::TabletopSegmenter>(segmentation::TabletopParams{}, naming);
+}
+
+Result<std::unique_ptr<segmentation::Segmenter>> makeSegmenter(const std::string& choice, const std::string& masksPath,
+                                                               const segmentation::ObjectNaming& naming) {
+  if (choice.empty()) return makeSegmenter(masksPath, naming);
+  if (choice.rfind("onnx:", 0) == 0) {
+    auto spec = segmentation::parseOnnxSpec(choice.substr(5));
+    if (!spec) return Error{spec.error()};
+    auto onnx = segmentation::OnnxSegmenter::open(*spec);
+    if (!onnx) return Error{onnx.error()};
+    return std::unique_ptr<segmentation::Segmenter>(std::move(onnx).value());
+  }
+  return makeError("--segmenter: expected onnx:MODEL.onnx[:CLASSES.txt], got '" + choice + "'");
 }
 
 Result<segmentation::Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {

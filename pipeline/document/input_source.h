@@ -74,6 +74,11 @@ std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksP
 inline std::unique_ptr<segmentation::Segmenter> makeSegmenter(const OpenedInput& input) {
   return makeSegmenter(input.masksPath, input.naming);
 }
+// The same with the user's choice of segmenter (`--segmenter`): "onnx:MODEL.onnx[:CLASSES.txt]",
+// a YOLOv8-seg network (segmentation/onnx_segmenter.h), loaded and checked here; "" = the choice
+// above. An unknown choice, a missing model or a network of another layout is an error.
+Result<std::unique_ptr<segmentation::Segmenter>> makeSegmenter(const std::string& choice, const std::string& masksPath,
+                                                               const segmentation::ObjectNaming& naming);
 
 // A frame in which the segmenter finds no object is still worth showing: this one answers with
 // no objects when the inner segmenter fails, and keeps the inner one's reason.
