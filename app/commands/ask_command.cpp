@@ -51,6 +51,7 @@ void addOptions(QCommandLineParser& p) {
       {"out", "Output JSON file.", "FILE"},
   });
   addModelOptions(p, modelOptions());
+  addSceneSegmenterOption(p);
 }
 
 // `scene` receives the perceived scene the inputs point at.
@@ -60,7 +61,7 @@ Result<prompts::VlmPromptInputs> promptInputs(const QCommandLineParser& p, const
   in.strategy = opt(p, "strategy");
   in.task = opt(p, "task");
   in.feedback = opt(p, "feedback");
-  auto planScene = resolvePlanScene(opt(p, "scene"), perceiveDir);
+  auto planScene = resolvePlanScene(opt(p, "scene"), perceiveDir, opt(p, "segmenter"));
   if (!planScene) return Error{planScene.error()};
   auto loaded = plan::loadScene(planScene->scenePath, false);
   if (!loaded) return Error{loaded.error()};

@@ -56,6 +56,7 @@ void addOptions(QCommandLineParser& p) {
   addVerifierOptions(p, "verifier-settings");
   addModelOptions(p, vlmOptions());
   addModelOptions(p, supervisorOptions());
+  addSceneSegmenterOption(p);
 }
 
 Result<double> number(const QCommandLineParser& p, const char* name, double lo, double hi) {
@@ -146,7 +147,7 @@ int runPlan(int argc, char** argv) {
     imageFormat = *f;
   }
 
-  auto planScene = resolvePlanScene(opt(p, "scene"), opt(p, "out") + "/perceived");
+  auto planScene = resolvePlanScene(opt(p, "scene"), opt(p, "out") + "/perceived", opt(p, "segmenter"));
   if (!planScene) return fail(planScene.error());
   auto scene = plan::loadScene(planScene->scenePath);
   if (!scene) return fail(scene.error());

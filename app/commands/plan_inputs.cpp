@@ -21,22 +21,35 @@ bool isSceneDescription(const std::string& path) {
   return j && j->is_object() && (j->contains("input") || j->contains("sequence")) && !j->contains("image_size");
 }
 
-Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& perceiveDir) {
-  if (!isSceneDescription(path)) return PlanScene{path, ""};
-  // The same input handling as `groundwork perceive --scene FILE`.
+Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& perceiveDir,
+                                   const std::string& segmenterChoice) {
+  if (!isSceneDescription(path)) {
+    if (!segmenterChoice.empty())
+      return makeError("--segmenter: " + path + " is a perceived scene.json, not a scene description to segment");
+    return PlanScene{path, ""};
+  }
+  // The same input handling as `groundwork perceive --scene FILE [--segmenter S]`.
   QCommandLineParser p;
   addInputOptions(p);
-  p.parse({"groundwork", "--scene", QString::fromStdString(path)});
+  QStringList args{"groundwork", "--scene", QString::fromStdString(path)};
+  if (!segmenterChoice.empty()) args << "--segmenter" << QString::fromStdString(segmenterChoice);
+  p.parse(args);
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return makeError(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
-  auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
-  auto result = perception::runPerception(input.frame, historyPointers(input), *segmenter, perception::PerceptionOptions{});
+  auto segmenter = document::makeSegmenter(input.segmenter, input.masksPath, input.naming);
+  if (!segmenter) return Error{segmenter.error()};
+  auto result = perception::runPerception(input.frame, historyPointers(input), **segmenter, perception::PerceptionOptions{});
   if (!result) return makeError(path + ": perceiving the scene description failed: " + result.error());
   if (auto st = perception::writePerceptionOutputs(*result, perceiveDir); !st) return Error{st.error()};
   std::fprintf(stderr, "groundwork: %s is a scene description, perceived it first: %s/scene.json (%zu objects)\n",
                path.c_str(), perceiveDir.c_str(), result->markers.size());
   return PlanScene{perceiveDir + "/scene.json", perceiveDir + "/annotated.png"};
+}
+
+void addSceneSegmenterOption(QCommandLineParser& parser) {
+  parser.addOption({"segmenter", "For a scene description: segment it with onnx:MODEL.onnx[:CLASSES.txt] "
+                                 "(as 'groundwork perceive --segmenter').", "S"});
 }
 
 std::string sceneDescriptionRefusal(const std::string& path) {

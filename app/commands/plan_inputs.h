@@ -28,8 +28,14 @@ struct PlanScene {
 };
 
 // A perceived scene.json is used as it is. A scene description is perceived first (default
-// options, as `groundwork perceive --scene`) into `perceiveDir`, and a line on stderr says so.
-Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& perceiveDir);
+// options, as `groundwork perceive --scene`, with `segmenter` as its --segmenter) into
+// `perceiveDir`, and a line on stderr says so. A segmenter given for a perceived scene.json is an
+// error: there is nothing left to segment.
+Result<PlanScene> resolvePlanScene(const std::string& path, const std::string& perceiveDir,
+                                   const std::string& segmenter = "");
+
+// --segmenter S, for a scene description that is perceived first (as perceive's option).
+void addSceneSegmenterOption(QCommandLineParser& parser);
 
 // The one-line refusal for commands that must bind a perceived scene file (approve).
 std::string sceneDescriptionRefusal(const std::string& path);

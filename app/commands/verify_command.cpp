@@ -25,6 +25,7 @@ int runVerify(int argc, char** argv) {
       {"out", "Also write the report to this file.", "FILE"},
   });
   addVerifierOptions(p, "settings");
+  addSceneSegmenterOption(p);
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Checks a plan against a scene: parameter, logic and constraint "
                               "findings, executability and task success."))
@@ -34,7 +35,8 @@ int runVerify(int argc, char** argv) {
   auto settings = readVerifierSettings(p, "settings");
   if (!settings) return fail(settings.error());
   QTemporaryDir perceived;
-  auto planScene = resolvePlanScene(p.value("scene").toStdString(), perceived.path().toStdString());
+  auto planScene = resolvePlanScene(p.value("scene").toStdString(), perceived.path().toStdString(),
+                                    p.value("segmenter").toStdString());
   if (!planScene) return fail(planScene.error());
   auto scene = plan::loadScene(planScene->scenePath);
   if (!scene) return fail(scene.error());

@@ -101,6 +101,27 @@ class OnnxSegmenterCliTest : public QObject {
     QVERIFY2(unknown.err.contains("--segmenter: expected onnx:MODEL.onnx[:CLASSES.txt], got 'maskrcnn'"), qPrintable(unknown.err));
   }
 
+  void verify_perceives_a_scene_description_with_the_network_first() {
+    // the RGB-D pair as a scene description, whose objects the network names
+    std::ofstream(tmp("squares.json").toStdString()) << R"({"input": {"rgb": "rgb.png", "depth": "depth.png",
+        "depth_scale": 1000, "intrinsics": [525, 525, 319.5, 239.5]}})";
+    std::ofstream(tmp("plan.json").toStdString()) << R"json({"task_steps": [
+        {"step_id": "1", "action": "move_to([-0.14, -0.14, 0.8])"}]})json";
+    const QStringList verify{"verify", "--plan", tmp("plan.json"), "--scene", tmp("squares.json"), "--task",
+                             "touch the red block", "--arm", "none"};
+    const Run r = groundwork(QStringList(verify) << "--segmenter" << "onnx:" + tmp("net/seg.onnx") + ":" + tmp("net/classes.txt"));
+    QVERIFY2(r.err.contains("is a scene description, perceived it first") && r.err.contains("(3 objects)"), qPrintable(r.err));
+    QVERIFY2(r.exitCode == 0 || r.exitCode == 1, qPrintable(r.err));  // the report, whatever it finds
+    const auto report = nlohmann::json::parse(r.out.toStdString(), nullptr, false);
+    QVERIFY2(report.is_object(), qPrintable(r.out));
+
+    // a perceived scene.json has nothing left to segment
+    const Run perceived = groundwork({"verify", "--plan", tmp("plan.json"), "--scene", tmp("perceived/scene.json"), "--task",
+                                      "touch the red block", "--segmenter", "onnx:" + tmp("net/seg.onnx")});
+    QCOMPARE(perceived.exitCode, 1);
+    QVERIFY2(perceived.err.contains("is a perceived scene.json, not a scene description to segment"), qPrintable(perceived.err));
+  }
+
   void masks_beside_a_segmenter_is_a_usage_error() {
     const Run both = groundwork(rgbdArgs() << "--masks" << tmp("rgb.png") << "--segmenter" << "onnx:" + tmp("net/seg.onnx")
                                            << "--out" << tmp("x"));
