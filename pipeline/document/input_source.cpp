@@ -59,7 +59,7 @@ Result<std::unique_ptr<segmentation::Segmenter>> makeSegmenter(const std::string
   if (choice.rfind("onnx:", 0) == 0) {
     auto spec = segmentation::parseOnnxSpec(choice.substr(5));
     if (!spec) return Error{spec.error()};
-    auto onnx = segmentation::OnnxSegmenter::open(*spec);
+    auto onnx = segmentation::OnnxSegmenter::open(*spec, naming);
     if (!onnx) return Error{onnx.error()};
     return std::unique_ptr<segmentation::Segmenter>(std::move(onnx).value());
   }

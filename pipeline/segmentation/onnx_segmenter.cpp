@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -20,6 +21,7 @@ namespace {
 
 constexpr std::uint64_t kMaxModelBytes = 2ull * 1024 * 1024 * 1024;
 constexpr int kDefaultInputSide = 640;  // ultralytics' export size, for a model with dynamic input
+constexpr int kMaxInputSide = 8192;
 
 std::string shapeText(const std::vector<int>& shape) {
   std::string s = "[";
@@ -239,12 +241,14 @@ Result<OnnxModelSpec> parseOnnxSpec(const std::string& text) {
   return spec;
 }
 
-Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& spec, OnnxSegmenterParams params) {
+Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& spec, ObjectNaming naming,
+                                                          OnnxSegmenterParams params) {
   auto bytes = readFile(spec.modelPath, kMaxModelBytes);
   if (!bytes) return makeError("onnx segmenter: " + bytes.error());
   std::unique_ptr<OnnxSegmenter> s(new OnnxSegmenter);
   s->modelPath_ = spec.modelPath;
   s->params_ = params;
+  s->naming_ = std::move(naming);
   try {
     s->net_ = cv::dnn::readNetFromONNX(bytes->data(), bytes->size());
     s->net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
@@ -252,6 +256,8 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
     s->outputNames_ = s->net_.getUnconnectedOutLayersNames();
   } catch (const cv::Exception& e) {
     return makeError(spec.modelPath + ": OpenCV's ONNX importer cannot load it: " + trimmed(e.err));
+  } catch (const std::exception& e) {
+    return makeError(spec.modelPath + ": OpenCV's ONNX importer cannot load it: " + e.what());
   }
   if (s->net_.empty()) return makeError(spec.modelPath + ": OpenCV's ONNX importer loaded no network");
 
@@ -261,8 +267,11 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
     return makeError(spec.modelPath + ": not a YOLOv8-seg network: " + kExpectedLayout + "; its input " + input->name +
                      " has " + std::to_string(input->dims.size()) + " dimensions" +
                      (input->dims.size() > 1 ? ", " + std::to_string(input->dims[1]) + " channels" : ""));
-  const auto side = [](long long d) { return d > 0 ? int(d) : kDefaultInputSide; };
+  const auto side = [](long long d) { return d > 0 ? int(std::min<long long>(d, kMaxInputSide + 1)) : kDefaultInputSide; };
   s->inputSize_ = cv::Size(side(input->dims[3]), side(input->dims[2]));
+  if (s->inputSize_.width > kMaxInputSide || s->inputSize_.height > kMaxInputSide)
+    return makeError(spec.modelPath + ": its input " + input->name + " is " + std::to_string(input->dims[3]) + " x " +
+                     std::to_string(input->dims[2]) + " pixels, more than " + std::to_string(kMaxInputSide) + " a side");
 
   // The outputs' shapes for that input, without running the network.
   std::vector<std::vector<int>> shapes;
@@ -275,6 +284,8 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
     }
   } catch (const cv::Exception& e) {
     return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + trimmed(e.err));
+  } catch (const std::exception& e) {
+    return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + e.what());
   }
   auto layout = checkLayout(shapes, s->outputNames_);
   if (!layout) return makeError(spec.modelPath + ": " + layout.error());
@@ -312,6 +323,8 @@ Result<std::vector<NetworkInstance>> OnnxSegmenter::detect(const cv::Mat& bgr) {
     net_.forward(outs, outputNames_);
   } catch (const cv::Exception& e) {
     return makeError(modelPath_ + ": running the network failed: " + trimmed(e.err));
+  } catch (const std::exception& e) {
+    return makeError(modelPath_ + ": running the network failed: " + e.what());
   }
   std::vector<std::vector<int>> shapes;
   for (const auto& o : outs) shapes.push_back(shapeOf(o));
@@ -425,6 +438,8 @@ Result<Segmentation> OnnxSegmenter::segment(const Frame& frame) {
     info.label = int(k) + 1;
     info.name = inst.className;
     if (perClass[inst.classId] > 1) info.name += "_" + std::to_string(++seen[inst.classId]);
+    for (const ObjectInfo& known : naming_.known)
+      if (!known.name.empty() && (known.name == info.name || known.name == inst.className)) info.fragile = known.fragile;
     seg.objects.push_back(info);
   }
   for (int y = 0; y < owner.rows; ++y) {

@@ -48,8 +48,11 @@ struct NetworkInstance {
 
 class OnnxSegmenter : public Segmenter {
  public:
-  // Loads the network and the class names and checks the network's layout.
-  static Result<std::unique_ptr<OnnxSegmenter>> open(const OnnxModelSpec& spec, OnnxSegmenterParams params = {});
+  // Loads the network and the class names and checks the network's layout. An object whose
+  // name ("cup_2") or class ("cup") is a name in `naming` takes its `fragile` flag (a scene
+  // file's objects); labels play no part, the network numbers its own objects.
+  static Result<std::unique_ptr<OnnxSegmenter>> open(const OnnxModelSpec& spec, ObjectNaming naming = {},
+                                                     OnnxSegmenterParams params = {});
 
   std::string name() const override { return "onnx"; }
   // Objects numbered left to right by their box centre, named by class ("cup"; "cup_1",
@@ -68,6 +71,7 @@ class OnnxSegmenter : public Segmenter {
 
   std::string modelPath_;
   OnnxSegmenterParams params_;
+  ObjectNaming naming_;
   cv::dnn::Net net_;
   std::vector<std::string> outputNames_;
   cv::Size inputSize_;

@@ -160,6 +160,20 @@ class OnnxSegmenterTest : public QObject {
     QCOMPARE(seg->labels.at<int>(5, 80), 0);
   }
 
+  void a_scene_files_object_names_set_fragile() {
+    gw::segmentation::ObjectNaming naming;
+    naming.known = {{1, "red block", true}, {2, "blue block_7", true}, {3, "green block", false}};
+    auto s = OnnxSegmenter::open({path("seg.onnx"), path("classes.txt")}, naming);
+    QVERIFY2(s, s ? "" : s.error().c_str());
+    auto seg = (*s)->segment(frameWith({kRed, kGreen, kBlue, kSecondRed}));
+    QVERIFY2(seg, seg ? "" : seg.error().c_str());
+    QCOMPARE(seg->objects.size(), size_t(4));
+    QCOMPARE(seg->objects[0].fragile, false);  // blue block: no name matches
+    QCOMPARE(seg->objects[1].fragile, true);   // red block_1, by its class
+    QCOMPARE(seg->objects[2].fragile, false);  // green block
+    QCOMPARE(seg->objects[3].fragile, true);   // red block_2
+  }
+
   void without_a_classes_file_classes_are_numbered() {
     auto s = open(path("seg.onnx"));
     QVERIFY(s);
@@ -193,6 +207,9 @@ class OnnxSegmenterTest : public QObject {
     const std::string few = openError(path("few_channels.onnx"));
     QVERIFY2(contains(few, "20 values per candidate leave no class scores"), few.c_str());
     QVERIFY2(contains(few, "output0 [1, 20, 16], output1 [1, 32, 32, 32]"), few.c_str());
+
+    const std::string huge = openError(path("huge_input.onnx"));
+    QVERIFY2(contains(huge, "its input images is 100000 x 100000 pixels, more than 8192 a side"), huge.c_str());
   }
 
   void missing_broken_and_mismatched_files_are_named() {

@@ -20,9 +20,10 @@ and its mask (sigmoid(coefficients . prototypes) > 0.5) is the square.
 
 Also writes networks whose outputs do not have that layout, for the refusal tests:
   detect_only.onnx: one output [1, 39, 32] (a detection model: no prototypes);
-  few_channels.onnx: output0 [1, 20, 32] with prototypes [1, 32, 32, 32] (20 < 4 + 32).
+  few_channels.onnx: output0 [1, 20, 32] with prototypes [1, 32, 32, 32] (20 < 4 + 32);
+  huge_input.onnx: an input declared [1, 3, 100000, 100000] (refused before anything is allocated).
 
-usage: make_yolo_seg_onnx.py OUT_DIR   (writes OUT_DIR/seg.onnx, classes.txt and the two others)
+usage: make_yolo_seg_onnx.py OUT_DIR   (writes OUT_DIR/seg.onnx, classes.txt and the three others)
 Needs python3-onnx (Debian) and numpy; uses only Conv, Add, Relu, Concat and Reshape, which
 OpenCV 4.6's ONNX importer runs.
 """
@@ -96,9 +97,9 @@ def prototypes(nodes, inits, name="output1"):
     return name
 
 
-def model(nodes, inits, outputs):
+def model(nodes, inits, outputs, side=SIZE):
     graph = helper.make_graph(nodes, "yolo_seg_test",
-                              [helper.make_tensor_value_info("images", TensorProto.FLOAT, [1, 3, SIZE, SIZE])],
+                              [helper.make_tensor_value_info("images", TensorProto.FLOAT, [1, 3, side, side])],
                               outputs, initializer=inits)
     m = helper.make_model(graph, producer_name="groundwork-tests", opset_imports=[helper.make_opsetid("", 12)])
     m.ir_version = 7
@@ -137,6 +138,13 @@ def few_channels_model():
         helper.make_tensor_value_info("output1", TensorProto.FLOAT, [1, NM, PROTO, PROTO])])
 
 
+def huge_input_model():
+    nodes, inits = [], []
+    prototypes(nodes, inits)
+    side = 100000
+    return model(nodes, inits, [helper.make_tensor_value_info("output1", TensorProto.FLOAT, [1, NM, side // 4, side // 4])], side)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -145,6 +153,7 @@ def main():
     onnx.save(seg_model(), os.path.join(out, "seg.onnx"))
     onnx.save(detect_only_model(), os.path.join(out, "detect_only.onnx"))
     onnx.save(few_channels_model(), os.path.join(out, "few_channels.onnx"))
+    onnx.save(huge_input_model(), os.path.join(out, "huge_input.onnx"))
     with open(os.path.join(out, "classes.txt"), "w") as f:
         f.write("red block\ngreen block\nblue block\n")
 
