@@ -4,6 +4,7 @@
 #include "core/files.h"
 #include "core/numbers.h"
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -180,6 +181,19 @@ std::string trimmed(std::string s) {
   return s;
 }
 
+// An OpenCV exception's text on one line: its nested messages start lines with "> ".
+std::string oneLine(const std::string& text) {
+  std::string out;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    line = trimmed(line);
+    while (line.rfind(">", 0) == 0) line = trimmed(line.substr(1));
+    if (!line.empty()) out += (out.empty() ? "" : " ") + line;
+  }
+  return out;
+}
+
 Result<std::vector<std::string>> readClassNames(const std::string& path) {
   auto text = readFile(path, 16ull * 1024 * 1024);
   if (!text) return Error{text.error()};
@@ -249,13 +263,26 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
   s->modelPath_ = spec.modelPath;
   s->params_ = params;
   s->naming_ = std::move(naming);
+  // The importer's failure comes back as the error; its own log line on stderr would say it twice.
+  const auto logLevel = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  struct RestoreLog {
+    cv::utils::logging::LogLevel level;
+    ~RestoreLog() { cv::utils::logging::setLogLevel(level); }
+  } restore{logLevel};
   try {
     s->net_ = cv::dnn::readNetFromONNX(bytes->data(), bytes->size());
     s->net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
     s->net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
     s->outputNames_ = s->net_.getUnconnectedOutLayersNames();
   } catch (const cv::Exception& e) {
-    return makeError(spec.modelPath + ": OpenCV's ONNX importer cannot load it: " + trimmed(e.err));
+    // OpenCV 4.6 cannot add two constants of different shapes (parseBias) nor take some Reshape
+    // masks; an unsimplified YOLOv8 export has both in its head, which constant folding removes.
+    const bool exportProblem = e.err.find("parseBias") != std::string::npos ||
+                               e.err.find("computeShapeByReshapeMask") != std::string::npos;
+    return makeError(spec.modelPath + ": OpenCV " CV_VERSION "'s ONNX importer cannot load it: " + oneLine(e.err) +
+                     (exportProblem ? " (a YOLOv8 model: export it again with opset=12 simplify=True, which folds "
+                                      "the constants this importer cannot handle)"
+                                    : ""));
   } catch (const std::exception& e) {
     return makeError(spec.modelPath + ": OpenCV's ONNX importer cannot load it: " + e.what());
   }
@@ -283,7 +310,7 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
       shapes.push_back(out.empty() ? std::vector<int>{} : std::vector<int>(out[0].begin(), out[0].end()));
     }
   } catch (const cv::Exception& e) {
-    return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + trimmed(e.err));
+    return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + oneLine(e.err));
   } catch (const std::exception& e) {
     return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + e.what());
   }
@@ -322,7 +349,7 @@ Result<std::vector<NetworkInstance>> OnnxSegmenter::detect(const cv::Mat& bgr) {
     net_.setInput(cv::dnn::blobFromImage(boxed, 1.0 / 255, cv::Size(), cv::Scalar(), /*swapRB=*/true, false));
     net_.forward(outs, outputNames_);
   } catch (const cv::Exception& e) {
-    return makeError(modelPath_ + ": running the network failed: " + trimmed(e.err));
+    return makeError(modelPath_ + ": running the network failed: " + oneLine(e.err));
   } catch (const std::exception& e) {
     return makeError(modelPath_ + ": running the network failed: " + e.what());
   }

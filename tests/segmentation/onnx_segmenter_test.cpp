@@ -218,7 +218,7 @@ class OnnxSegmenterTest : public QObject {
 
     std::ofstream(path("garbage.onnx")) << "this is not a protobuf, let alone an ONNX model\n";
     const std::string garbage = openError(path("garbage.onnx"));
-    QVERIFY2(contains(garbage, path("garbage.onnx") + ": OpenCV's ONNX importer cannot load it"), garbage.c_str());
+    QVERIFY2(contains(garbage, path("garbage.onnx") + ": OpenCV " CV_VERSION "'s ONNX importer cannot load it"), garbage.c_str());
 
     std::ofstream(path("two.txt")) << "red block\ngreen block\n";
     const std::string two = openError(path("seg.onnx"), path("two.txt"));
