@@ -7,3 +7,6 @@ gw_add_stage(segmentation
           onnx_segmenter.cpp
   LINKS gw_core gw_preprocess nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn
         pcl_common pcl_kdtree pcl_search pcl_filters pcl_segmentation pcl_sample_consensus)
+# The network segmenter compiles on its own: its file-local helpers (a protobuf reader, string
+# trimming) keep clear of the other segmenters' and only it needs OpenCV's DNN headers.
+set_source_files_properties(onnx_segmenter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
