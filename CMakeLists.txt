@@ -67,7 +67,7 @@ foreach(_pcl_target pcl_io pcl_surface)
   set_property(TARGET ${_pcl_target} PROPERTY INTERFACE_LINK_LIBRARIES "${_pcl_libs}")
 endforeach()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)  # ROS camera_info YAML

@@ -32,7 +32,7 @@ endfunction()
 
 # In dependency order: a stage may link only the stages before it.
 set(GW_STAGE_FOLDERS
-  core projection sensors preprocess segmentation confidence markers perception worldgen
+  core projection sensors preprocess segmentation confidence markers perception calibration worldgen
   models plan physics prompts loop archive robot rosbridge recordings foxglove document eval)
 # Stages built at -O3 (the rest at the build type's -O2).
 set(GW_HOT_STAGES projection sensors preprocess segmentation confidence markers perception)

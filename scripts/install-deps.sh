@@ -8,6 +8,7 @@ PACKAGES=(
   lld  # the linker CMake picks when it is there: the tests and the executable link several times faster
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-websockets-dev
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev nlohmann-json3-dev libcurl4-openssl-dev
+  libopencv-contrib-dev  # the aruco module: ChArUco boards for camera-to-base calibration
   libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev libyaml-cpp-dev
   xvfb xauth libgl1-mesa-dri mesa-utils locales
   # recordings: ROS 1 bags (rosbag_storage's headers include ROS 2's pluginlib, class_loader,

@@ -1,9 +1,11 @@
 # worldgen: synthetic work cells with exact ground truth. Analytic shapes (a table, a headphone, a
 # headphone stand, distractors, a hand) posed from a seed, a CPU ray caster giving RGB, depth and
 # instance labels (optionally with Kinect-like noise, or a spinning LiDAR scan), written as an
-# ordinary scene input plus truth.json. OpenCV only encodes the PNG files; no Qt.
+# ordinary scene input plus truth.json; a ChArUco board traced into the view at an exactly known
+# pose for the calibration tests. OpenCV only encodes the PNG files and draws the board; no Qt.
 gw_add_stage(worldgen
-  SOURCES shapes.cpp cell.cpp render.cpp writer.cpp
-  LINKS gw_core opencv_core opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json)
-# Unity build: render.cpp defines kPi in an anonymous namespace as cell.cpp does.
-set_source_files_properties(render.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  SOURCES shapes.cpp cell.cpp render.cpp writer.cpp board_scene.cpp
+  LINKS gw_core gw_calibration opencv_core opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Unity build: render.cpp defines kPi in an anonymous namespace as cell.cpp does; board_scene.cpp
+# defines writePng as writer.cpp does.
+set_source_files_properties(render.cpp board_scene.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
