@@ -24,6 +24,7 @@ int runExecute(int argc, char** argv);
 int runWorldgen(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runOperator(int argc, char** argv);
+int runCalibrate(int argc, char** argv);
 
 
 inline const auto& commandTable() {
@@ -41,6 +42,7 @@ inline const auto& commandTable() {
       {"execute", "run an approved plan: execute --plan F --approval A --robot sim|rosbridge", runExecute},
       {"worldgen", "a synthetic work cell with exact ground truth (worldgen --task 1..4 --seed S --out DIR)", runWorldgen},
       {"eval", "the paper's four tasks x systems x trials -> results.json, table.md (eval merge joins shards)", runEval},
+      {"calibrate", "camera to robot base: a ChArUco board at a known pose, hand-eye pairs, or a table-frame guess", runCalibrate},
       {"operator", "operator signing keys: operator init --name NAME (Ed25519)", runOperator},
   };
   return table;

@@ -5,6 +5,7 @@
 
 #include "document/input_source.h"
 #include "perception/perception.h"
+#include "sensors/camera_to_base_file.h"
 
 #include <cstdio>
 #include <variant>
@@ -20,6 +21,8 @@ int runPerceive(int argc, char** argv) {
       {"ground", "Ground removal after segmentation: none|cone-cells|ransac.", "M", "none"},
       {"equalize", "Histogram-equalise the colour image first."},
       {"max-depth", "Drop points farther than this many metres.", "M"},
+      {"camera-to-base", "The camera-to-base transform from this file (what groundwork calibrate writes, "
+                         "or a 4x4 matrix) instead of the input's.", "FILE.json"},
       {"out", "Output folder (created).", "DIR"},
   });
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
@@ -46,6 +49,19 @@ int runPerceive(int argc, char** argv) {
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
+  if (input.scene && input.scene->cameraToBaseGuess && !p.isSet("camera-to-base"))
+    std::printf("camera_to_base from the scene's camera_to_base_file is a GUESS (a table frame, not a calibration)\n");
+  if (p.isSet("camera-to-base")) {
+    auto calibrated = sensors::loadCameraToBaseFile(p.value("camera-to-base").toStdString());
+    if (!calibrated) return fail(calibrated.error());
+    // The earlier frames keep their motion relative to this one (a sequence's trajectory).
+    const Eigen::Isometry3d correction = calibrated->cameraToBase * input.frame.cameraToBase.inverse();
+    for (Frame& f : input.history) f.cameraToBase = correction * f.cameraToBase;
+    input.frame.cameraToBase = calibrated->cameraToBase;
+    if (calibrated->guess)
+      std::printf("camera_to_base from %s is a GUESS%s\n", p.value("camera-to-base").toStdString().c_str(),
+                  calibrated->note.empty() ? "" : (": " + calibrated->note).c_str());
+  }
   auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
   const std::vector<const Frame*> history = historyPointers(input);
   auto result = perception::runPerception(input.frame, history, *segmenter, options);

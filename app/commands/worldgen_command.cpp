@@ -4,11 +4,13 @@
 #include "core/json_limits.h"
 #include "commands/commands.h"
 #include "core/numbers.h"
+#include "worldgen/board_scene.h"
 #include "worldgen/writer.h"
 
 #include <QCommandLineParser>
 
 #include <cstdio>
+#include <optional>
 
 namespace gw::app {
 
@@ -23,6 +25,11 @@ int runWorldgen(int argc, char** argv) {
       {"lidar", "Also write a spinning LiDAR scan (DIR/lidar.bin, DIR/scene_lidar.json)."},
       {"lidar-beams", "LiDAR beams (default 64).", "N", "64"},
       {"lidar-columns", "LiDAR azimuth steps over 360 degrees (default 2000).", "N", "2000"},
+      {"board", "Also a ChArUco board on the table at an exactly known pose: DIR/board.png, "
+                "DIR/intrinsics.json, DIR/board_to_base.json, DIR/board_truth.json.",
+       "charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT"},
+      {"hand-eye-views", "With --board: also N views of the board from a camera on the arm's wrist, "
+                         "DIR/hand_eye/ (view<i>.png, poses.json for calibrate --hand-eye, truth.json).", "N"},
       {"out", "Output folder.", "DIR"},
   });
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
@@ -48,10 +55,35 @@ int runWorldgen(int argc, char** argv) {
   if (!columns || *columns < 1 || *columns > 20000) return usage("--lidar-columns: a whole number in [1, 20000]");
   options.lidarSpec.beams = static_cast<int>(*beams);
   options.lidarSpec.columns = static_cast<int>(*columns);
+  std::optional<calibration::BoardSpec> board;
+  if (p.isSet("board")) {
+    auto spec = calibration::parseBoardSpec(p.value("board").toStdString());
+    if (!spec) return usage("--board: " + spec.error());
+    board = *spec;
+  }
+  int handEyeViews = 0;
+  if (p.isSet("hand-eye-views")) {
+    auto n = parseInteger(p.value("hand-eye-views").toStdString());
+    if (!n || *n < 3 || *n > 100) return usage("--hand-eye-views: a whole number in [3, 100]");
+    if (!board) return usage("--hand-eye-views needs --board");
+    handEyeViews = static_cast<int>(*n);
+  }
   const std::string dir = p.value("out").toStdString();
   if (auto st = worldgen::writeWorkCell(options, dir); !st) return fail(st.error());
-  const nlohmann::json summary = {{"scene", dir + "/scene.json"}, {"truth", dir + "/truth.json"},
-                                  {"lidar_scene", options.lidar ? nlohmann::json(dir + "/scene_lidar.json") : nlohmann::json()}};
+  if (handEyeViews > 0)
+    if (auto st = worldgen::writeHandEyeViews(worldgen::makeWorkCell(options.task, options.seed), *board, handEyeViews,
+                                              dir + "/hand_eye");
+        !st)
+      return fail(st.error());
+  if (board)
+    if (auto st = worldgen::writeBoardCell(worldgen::makeWorkCell(options.task, options.seed), *board, dir); !st)
+      return fail(st.error());
+  nlohmann::json summary = {{"scene", dir + "/scene.json"}, {"truth", dir + "/truth.json"},
+                            {"lidar_scene", options.lidar ? nlohmann::json(dir + "/scene_lidar.json") : nlohmann::json()}};
+  if (board)
+    summary["board"] = {{"image", dir + "/board.png"}, {"intrinsics", dir + "/intrinsics.json"},
+                        {"board_to_base", dir + "/board_to_base.json"}, {"truth", dir + "/board_truth.json"}};
+  if (handEyeViews > 0) summary["hand_eye"] = {{"poses", dir + "/hand_eye/poses.json"}, {"views", handEyeViews}};
   std::printf("%s\n", dumpLenient(summary).c_str());
   return 0;
 }

@@ -1,4 +1,6 @@
 #include "sensors/scene_description.h"
+
+#include "sensors/camera_to_base_file.h"
 #include "core/json_limits.h"
 #include "core/numbers.h"
 
@@ -259,7 +261,7 @@ void placeFrames(SceneDescription& scene) {
 }
 
 Status parseScene(const SceneContext& ctx, const json& j, SceneDescription& scene) {
-  const std::set<std::string> keys{"name",  "camera_to_base", "input", "sequence",
+  const std::set<std::string> keys{"name",  "camera_to_base", "camera_to_base_file", "input", "sequence",
                                    "masks", "objects",        "task"};
   if (auto st = ctx.checkKeys(j, keys, ""); !st) return st;
   scene.name = std::filesystem::path(ctx.path).stem().string();
@@ -272,6 +274,16 @@ Status parseScene(const SceneContext& ctx, const json& j, SceneDescription& scen
     auto T = transformFromJson(j["camera_to_base"], "camera_to_base");
     if (!T) return ctx.fail("", T.error());
     scene.cameraToBase = *T;
+  }
+  if (j.contains("camera_to_base_file")) {
+    if (j.contains("camera_to_base"))
+      return ctx.fail("camera_to_base_file", "give camera_to_base or camera_to_base_file, not both");
+    auto file = ctx.file(j, "camera_to_base_file", "");
+    if (!file) return Error{file.error()};
+    auto calibrated = loadCameraToBaseFile(*file);
+    if (!calibrated) return ctx.fail("camera_to_base_file", calibrated.error());
+    scene.cameraToBase = calibrated->cameraToBase;
+    scene.cameraToBaseGuess = calibrated->guess;
   }
   if (j.contains("input") == j.contains("sequence"))
     return ctx.fail("", "give exactly one of 'input' and 'sequence'");

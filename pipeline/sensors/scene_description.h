@@ -27,6 +27,7 @@ struct SceneDescription {
   std::string path;  // the scene file itself
   std::string name;  // "name", or the file's stem
   Eigen::Isometry3d cameraToBase = Eigen::Isometry3d::Identity();
+  bool cameraToBaseGuess = false;  // camera_to_base_file holds a table-frame guess, not a calibration
   SceneInputKind kind = SceneInputKind::Pcd;
   bool isSequence = false;  // "sequence" rather than "input"
 

@@ -195,6 +195,55 @@ BoardInCell placeBoardInCell(const WorkCell& cell, const calibration::BoardSpec&
   return best;
 }
 
+namespace {
+
+Eigen::Isometry3d wristCamera() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(1.55, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.08, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.03, -0.015, 0.06);  // 6 cm ahead of the flange, a little aside
+  return T;
+}
+
+}  // namespace
+
+const Eigen::Isometry3d kWristCameraToGripper = wristCamera();
+
+Status writeHandEyeViews(const WorkCell& cell, const calibration::BoardSpec& spec, int views, const std::string& dir) {
+  if (auto st = ensureDirectory(dir); !st) return st;
+  const BoardInCell board = placeBoardInCell(cell, spec);
+  if (board.visibleCorners == 0)
+    return makeError(dir + ": no place on the table where the camera sees the board " + calibration::boardSpecText(spec));
+  SeededRandom rng(cell.seed * 0x9E3779B97F4A7C15ull + 0x4A2D);
+  nlohmann::json poses = nlohmann::json::array();
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  for (int i = 0; i < views; ++i) {
+    const double distance = rng.uniform(0.45, 0.65);
+    const Eigen::Vector3d axis = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 0).normalized();
+    Eigen::Isometry3d boardToCamera = Eigen::Isometry3d::Identity();
+    boardToCamera.linear() = (Eigen::AngleAxisd(rng.uniform(10, 40) * kDeg, axis) *
+                              Eigen::AngleAxisd(rng.uniform(-180, 180) * kDeg, Eigen::Vector3d::UnitZ()))
+                                 .toRotationMatrix();
+    boardToCamera.translation() = Eigen::Vector3d(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), distance) -
+                                  boardToCamera.linear() * Eigen::Vector3d(spec.widthM() / 2, spec.heightM() / 2, 0);
+    WorkCell seen = cell;
+    seen.camera.cameraToBase = board.boardToBase * boardToCamera.inverse();
+    RenderedView view = renderView(seen);
+    drawBoard(view.bgr, view.trueDepth, seen.camera, spec, boardToCamera);
+    const std::string name = "view" + std::to_string(i) + ".png";
+    if (auto st = writePng(dir + "/" + name, view.bgr); !st) return st;
+    const Eigen::Isometry3d gripperToBase = seen.camera.cameraToBase * kWristCameraToGripper.inverse();
+    poses.push_back({{"image", name}, {"gripper_to_base", toJson(gripperToBase)}});
+  }
+  const nlohmann::json file = {{"mode", "eye-in-hand"}, {"poses", poses}};
+  if (auto st = writeFile(dir + "/poses.json", dumpLenient(file, 2) + "\n"); !st) return st;
+  const nlohmann::json truth = {{"camera_to_gripper", toJson(kWristCameraToGripper)},
+                                {"board_to_base", toJson(board.boardToBase)},
+                                {"board", calibration::boardSpecText(spec)}};
+  return writeFile(dir + "/truth.json", dumpLenient(truth, 2) + "\n");
+}
+
 Status writeBoardCell(const WorkCell& cell, const calibration::BoardSpec& spec, const std::string& dir) {
   if (auto st = ensureDirectory(dir); !st) return st;
   const BoardInCell board = placeBoardInCell(cell, spec);

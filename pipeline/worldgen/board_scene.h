@@ -43,4 +43,12 @@ BoardInCell placeBoardInCell(const WorkCell& cell, const calibration::BoardSpec&
 // "board_to_camera", "board_to_base", "board", "visible_corners"}: the exact answer).
 Status writeBoardCell(const WorkCell& cell, const calibration::BoardSpec& spec, const std::string& dir);
 
+// A camera on the arm's wrist (kWristCameraToGripper) looking at the board on the cell's table
+// from `views` poses (0.45-0.65 m away, tilted 10-40 degrees about different axes, from the
+// seed): DIR/view<i>.png (the cell rendered from there, with the board), DIR/poses.json
+// ({"mode": "eye-in-hand", "poses": [{"image", "gripper_to_base"}]}, what calibrate --hand-eye
+// reads) and DIR/truth.json ({"camera_to_gripper", "board_to_base", "board"}).
+extern const Eigen::Isometry3d kWristCameraToGripper;
+Status writeHandEyeViews(const WorkCell& cell, const calibration::BoardSpec& spec, int views, const std::string& dir);
+
 }  // namespace gw::worldgen
