@@ -103,9 +103,34 @@ Result<BoardObservation> observeBoard(const cv::Mat& image, const Intrinsics& K,
     for (int id : ids) object.push_back(board->chessboardCorners[static_cast<std::size_t>(id)]);
     cv::Mat r(rvec), t(tvec);
     cv::solvePnPRefineLM(object, corners, A, D, r, t);
+    // A corner that an edge in front of the board (an object standing on it, its shadow) pulled
+    // off lies far from where the others put it: such corners are dropped once and the pose
+    // refined on the rest.
+    std::vector<cv::Point2f> projected;
+    cv::projectPoints(object, r, t, A, D, projected);
+    std::vector<double> residuals;
+    for (std::size_t i = 0; i < corners.size(); ++i) residuals.push_back(cv::norm(corners[i] - projected[i]));
+    std::vector<double> sorted = residuals;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    const double limit = std::max(0.25, 3.0 * sorted[sorted.size() / 2]);
+    std::vector<cv::Point3f> keptObject;
+    std::vector<cv::Point2f> keptCorners;
+    std::vector<int> keptIds;
+    for (std::size_t i = 0; i < corners.size(); ++i)
+      if (residuals[i] <= limit) {
+        keptObject.push_back(object[i]);
+        keptCorners.push_back(corners[i]);
+        keptIds.push_back(ids[i]);
+      }
+    if (static_cast<int>(keptIds.size()) >= kMinCorners && keptIds.size() < ids.size() &&
+        !cv::aruco::testCharucoCornersCollinear(board, keptIds)) {
+      object = std::move(keptObject);
+      corners = std::move(keptCorners);
+      ids = std::move(keptIds);
+      cv::solvePnPRefineLM(object, corners, A, D, r, t);
+    }
     rvec = cv::Vec3d(r);
     tvec = cv::Vec3d(t);
-    std::vector<cv::Point2f> projected;
     cv::projectPoints(object, rvec, tvec, A, D, projected);
     double sum = 0;
     for (std::size_t i = 0; i < corners.size(); ++i) {

@@ -165,9 +165,12 @@ BoardInCell placeBoardInCell(const WorkCell& cell, const calibration::BoardSpec&
   const Eigen::Vector3d y = z.cross(x);
   BoardInCell best;
   best.visibleCorners = -1;
-  // Candidate centres: the table points seen at these image positions (the lower half first,
-  // nearest the camera, where the objects stand least).
-  const double candidates[][2] = {{0.50, 0.78}, {0.35, 0.80}, {0.65, 0.80}, {0.50, 0.66}, {0.30, 0.66}, {0.70, 0.66}};
+  // Candidate centres: the table points seen at these image positions, nearest the camera first
+  // (where the board looks largest); the first with every corner in view wins, else the one
+  // with the most.
+  const double candidates[][2] = {{0.50, 0.80}, {0.30, 0.80}, {0.70, 0.80}, {0.40, 0.74}, {0.60, 0.74},
+                                  {0.22, 0.74}, {0.78, 0.74}, {0.50, 0.68}, {0.30, 0.68}, {0.70, 0.68},
+                                  {0.50, 0.60}, {0.30, 0.60}, {0.70, 0.60}};
   for (const auto& at : candidates) {
     const int u = static_cast<int>(at[0] * cam.width), v = static_cast<int>(at[1] * cam.height);
     const Eigen::Vector3d& p = view.basePoints[static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width) +

@@ -129,7 +129,7 @@ class BoardCalibrationTest : public QObject {
           worstDeg, worstPx);
   }
 
-  // The board on the table of generated cells (tasks 1-4, several seeds), partly hidden where
+  // The board on the table of 24 generated cells (tasks 1-4, seeds 1-6), partly hidden where
   // objects stand on it: camera_to_base = board_to_base * inverse(board_to_camera) within 3 mm
   // and 0.3 degrees of the cell's true camera pose.
   void a_board_on_the_cell_table_gives_camera_to_base_within_3_mm_and_0_3_degrees() {
@@ -137,7 +137,7 @@ class BoardCalibrationTest : public QObject {
     double worstMm = 0, worstDeg = 0, worstPx = 0;
     int cells = 0;
     for (int task = 1; task <= 4; ++task)
-      for (std::uint64_t seed : {1u, 2u, 5u}) {
+      for (std::uint64_t seed = 1; seed <= 6; ++seed) {
         const worldgen::WorkCell cell = worldgen::makeWorkCell(task, seed);
         const worldgen::BoardInCell board = worldgen::placeBoardInCell(cell, s);
         QVERIFY(board.visibleCorners >= calibration::kMinCorners);
