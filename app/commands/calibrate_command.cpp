@@ -33,16 +33,6 @@ Result<Intrinsics> calibrationIntrinsics(const std::string& text) {
   return sensors::loadIntrinsicsFile(text);
 }
 
-Result<Eigen::Isometry3d> loadBoardToBase(const std::string& path) {
-  auto text = readFile(path, 16ull << 20);
-  if (!text) return Error{text.error()};
-  auto j = parseJsonBounded(*text, path);
-  if (!j) return Error{j.error()};
-  if (!j->is_object() || !j->contains("board_to_base"))
-    return makeError(path + ": expected {\"board_to_base\": 4x4} (the board's pose in the robot base frame)");
-  return transformFromJson((*j)["board_to_base"], path + ": board_to_base");
-}
-
 struct Observed {
   calibration::BoardObservation observation;
   cv::Mat image;
@@ -78,7 +68,7 @@ std::string vectorText(const Eigen::Vector3d& v) {
 int boardCalibration(const QCommandLineParser& p, const calibration::BoardSpec& spec, const Intrinsics& K,
                      const std::string& out) {
   if (!p.isSet("board-in-base")) return usage("--image needs --board-in-base FILE.json ({\"board_to_base\": 4x4})");
-  auto boardToBase = loadBoardToBase(calibrateOption(p, "board-in-base"));
+  auto boardToBase = calibration::loadBoardToBase(calibrateOption(p, "board-in-base"));
   if (!boardToBase) return fail(boardToBase.error());
   const std::string imagePath = calibrateOption(p, "image");
   auto seen = observeFile(imagePath, K, spec);

@@ -1,5 +1,6 @@
 #include "window/main_window.h"
 
+#include "calibration/calibrate_dialog.h"
 #include "common/resources.h"
 #include "common/status_board.h"
 #include "dialogue/dialogue_panel.h"
@@ -137,6 +138,13 @@ void MainWindow::createMenus() {
   QAction* quit = file->addAction(tr("Quit"));
   quit->setShortcut(QKeySequence::Quit);
   connect(quit, &QAction::triggered, this, &QWidget::close);
+  QMenu* sceneMenu = menuBar()->addMenu(tr("&Scene"));
+  QAction* calibrate = sceneMenu->addAction(tr("Calibrate camera..."));
+  calibrate->setToolTip(tr("camera_to_base from a ChArUco board at a known pose, or a table-frame guess"));
+  connect(calibrate, &QAction::triggered, this, [this] {
+    ui::CalibrateDialog dialog(workbench_->scene(), this);
+    dialog.exec();
+  });
   QMenu* run = menuBar()->addMenu(tr("&Run"));
   for (QAction* a : {taskBar_->runAction(), taskBar_->cancelAction(), taskBar_->stopAction()}) run->addAction(a);
   QMenu* plan = menuBar()->addMenu(tr("&Plan"));

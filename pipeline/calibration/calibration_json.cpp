@@ -1,6 +1,8 @@
 #include "calibration/calibration_json.h"
 
+#include "core/files.h"
 #include "core/json_geometry.h"
+#include "core/json_limits.h"
 
 namespace gw::calibration {
 namespace {
@@ -8,6 +10,16 @@ namespace {
 nlohmann::json pixel(const cv::Point2f& p) { return {roundTo(p.x, 3), roundTo(p.y, 3)}; }
 
 }  // namespace
+
+Result<Eigen::Isometry3d> loadBoardToBase(const std::string& path) {
+  auto text = readFile(path, 16ull << 20);
+  if (!text) return Error{text.error()};
+  auto j = parseJsonBounded(*text, path);
+  if (!j) return Error{j.error()};
+  if (!j->is_object() || !j->contains("board_to_base"))
+    return makeError(path + ": expected {\"board_to_base\": 4x4} (the board's pose in the robot base frame)");
+  return transformFromJson((*j)["board_to_base"], path + ": board_to_base");
+}
 
 nlohmann::json boardCalibrationJson(const BoardCalibration& c, const BoardSpec& spec, const std::string& image) {
   nlohmann::json corners = nlohmann::json::array();

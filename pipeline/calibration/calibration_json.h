@@ -23,6 +23,9 @@ nlohmann::json boardCalibrationJson(const BoardCalibration& c, const BoardSpec& 
 //  "pairs", "method", "reprojection_error_px" (mean over the views), "board", "guess": false}
 nlohmann::json handEyeJson(const HandEyeResult& r, const BoardSpec& spec, int pairs, double meanReprojectionPx);
 
+// {"board_to_base": 4x4}: where the board lies in the robot base frame (errors name the file).
+Result<Eigen::Isometry3d> loadBoardToBase(const std::string& path);
+
 // {"camera_to_base", "guess": true, "note", "plane_camera", "camera_height_m", "source"}
 nlohmann::json tableFrameJson(const TableFrame& t, const std::string& source);
 

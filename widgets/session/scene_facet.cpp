@@ -8,6 +8,10 @@ namespace gw::ui {
 
 std::shared_ptr<const document::SceneState> SceneFacet::current() const { return wb_.scene_; }
 Status SceneFacet::moveMarker(int objectIndex, QPoint pixel) { return wb_.moveMarker(objectIndex, pixel); }
+Status SceneFacet::applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label) {
+  return wb_.applyCameraToBase(cameraToBase, label);
+}
+
 Status SceneFacet::renameObject(int objectIndex, const QString& name, bool fragile) {
   return wb_.renameObject(objectIndex, name, fragile);
 }

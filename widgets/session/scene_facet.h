@@ -5,8 +5,11 @@
 #include "core/result.h"
 #include "document/scene_state.h"
 
+#include <Eigen/Geometry>
+
 #include <QObject>
 #include <QPoint>
+#include <QString>
 
 #include <memory>
 
@@ -24,6 +27,11 @@ class SceneFacet : public QObject {
   // The operator names object `objectIndex` and marks it fragile or not: one undo step on the
   // plan editor's stack (Ctrl+Z); the name reaches the scene, the next prompt and the archive.
   Status renameObject(int objectIndex, const QString& name, bool fragile);
+  // A calibration applied to the input: every frame's camera_to_base moves so that the frame
+  // shown sits at `cameraToBase`, and the frame is perceived again. One undo step on the plan
+  // editor's stack. `label` ("calibrated from board.png", "table frame: a GUESS") joins the
+  // input's description, so the sensor status says what the base frame is.
+  Status applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label);
 
  signals:
   void sceneChanged(bool newFrame);  // false: only markers moved or objects were named

@@ -1,6 +1,7 @@
 #include "session/workbench.h"
 
 #include "archive/archive.h"
+#include "calibration/rebased_source.h"
 #include "core/files.h"
 #include "foxglove/foxglove_source.h"
 #include "sensors/intrinsics_io.h"
@@ -18,6 +19,7 @@
 #include <QUndoCommand>
 #include <QUrl>
 
+#include <algorithm>
 #include <functional>
 
 namespace gw::ui {
@@ -309,6 +311,33 @@ Status Workbench::renameObject(int objectIndex, const QString& name, bool fragil
   const segmentation::ObjectInfo after = scene_->markers()[index].object;
   editing_.undoStack().push(new SceneEditCommand(tr("name %1").arg(qs(after.name)), [apply, before, after](bool redo) {
     (void)(redo ? apply(after, before.name) : apply(before, after.name));
+  }));
+  return {};
+}
+
+Status Workbench::applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label) {
+  if (!scene_ || !input_ || !input_->source) return refuse(tr("open and perceive a frame first"));
+  if (input_->kind == document::kLiveKind)
+    return refuse(tr("a live stream's frames carry their own camera pose: calibrate a recorded frame"));
+  if (perceiving() || running() || execution_.running())
+    return refuse(tr("busy: wait for the perception, the loop or the execution to end"));
+  const std::shared_ptr<sensors::FrameSource> before = input_->source;
+  const std::shared_ptr<sensors::FrameSource> after =
+      calibration::rebaseSource(before, scene_->frame().cameraToBase, cameraToBase, label.toStdString());
+  const std::vector<std::string> paths = input_->paths;
+  // Puts `source` in place and perceives the frame again, provided the input is still the one
+  // calibrated (another opened since has nothing to undo).
+  auto apply = [this, paths](const std::shared_ptr<sensors::FrameSource>& source, const QString& what) -> Status {
+    if (!input_ || input_->paths != paths) return refuse(tr("the calibrated input is no longer open: nothing to undo"));
+    if (perceiving() || running()) return refuse(tr("busy: wait for the perception or the loop to end"));
+    input_->source = source;
+    say(what);
+    startPerception(std::max(0, frameIndex_));
+    return {};
+  };
+  if (auto st = apply(after, tr("camera_to_base: %1").arg(label)); !st) return st;
+  editing_.undoStack().push(new SceneEditCommand(tr("calibrate (%1)").arg(label), [apply, before, after, label](bool redo) {
+    (void)(redo ? apply(after, tr("camera_to_base: %1").arg(label)) : apply(before, tr("calibration undone: %1").arg(label)));
   }));
   return {};
 }

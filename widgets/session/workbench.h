@@ -120,6 +120,7 @@ class Workbench : public QObject {
   bool perceiving() const { return perceptionThread_ != nullptr; }
   Status moveMarker(int objectIndex, QPoint pixel);
   Status renameObject(int objectIndex, const QString& name, bool fragile);
+  Status applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label);
   Status run(const QString& task);
   void cancel();
   bool running() const { return loopThread_ != nullptr; }
