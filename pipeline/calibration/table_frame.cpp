@@ -31,7 +31,7 @@ Result<TableFrame> tableFrameFromPlane(const Eigen::Vector4d& planeCamera) {
   baseToCamera.col(0) = x;
   baseToCamera.col(1) = y;
   baseToCamera.col(2) = n;
-  const Eigen::Vector3d origin = -d * n;  // the foot of the camera on the plane
+  const Eigen::Vector3d origin = -d * n - kTableFrameCameraY * y;  // right of the camera's foot on the plane
   Eigen::Isometry3d baseInCamera = Eigen::Isometry3d::Identity();
   baseInCamera.linear() = baseToCamera;
   baseInCamera.translation() = origin;

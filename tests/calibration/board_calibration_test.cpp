@@ -226,8 +226,9 @@ class BoardCalibrationTest : public QObject {
     }
   }
 
-  // The guess: the frame's support plane becomes z = 0, the camera sits straight above the
-  // origin at its height, x points where the camera looks; the JSON says it is a guess.
+  // The guess: the frame's support plane becomes z = 0, the camera sits at x 0, y 0.5 at its
+  // height, x points where the camera looks (the table point it looks at lands in the safe zone's
+  // x, y in [0, 1]); the JSON says it is a guess.
   void the_table_frame_puts_the_support_plane_at_z_0_under_the_camera() {
     const worldgen::WorkCell cell = worldgen::makeWorkCell(1, 3);
     // The cell's table in the camera frame: z = 0 in the base frame.
@@ -238,14 +239,15 @@ class BoardCalibrationTest : public QObject {
     QVERIFY2(t, t ? "" : t.error().c_str());
     QVERIFY(std::abs(t->cameraHeightM - 0.80) < 1e-9);  // the camera is 0.8 m above the table
     const Eigen::Vector3d camera = t->cameraToBase.translation();
-    QVERIFY(camera.head<2>().norm() < 1e-9);
+    QVERIFY(std::abs(camera.x()) < 1e-9 && std::abs(camera.y() - calibration::kTableFrameCameraY) < 1e-9);
     QVERIFY(std::abs(camera.z() - 0.80) < 1e-9);
     for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.45, 0.24, 0), Eigen::Vector3d(1.0, -0.3, 0)}) {
       const Eigen::Vector3d inGuess = t->cameraToBase * (baseToCamera * p);
       QVERIFY(std::abs(inGuess.z()) < 1e-9);
     }
     const Eigen::Vector3d ahead = t->cameraToBase * (baseToCamera * Eigen::Vector3d(0.45, 0.24, 0));
-    QVERIFY(ahead.x() > 0.5);  // the table point the camera looks at lies ahead, along x
+    QVERIFY(ahead.x() > 0.5 && ahead.x() < 1.0);  // the table point the camera looks at lies ahead, along x
+    QVERIFY(std::abs(ahead.y() - calibration::kTableFrameCameraY) < 0.1);
     const nlohmann::json j = calibration::tableFrameJson(*t, "cell");
     QCOMPARE(j["guess"].get<bool>(), true);
     QVERIFY(j["note"].get<std::string>().find("a guess") != std::string::npos);

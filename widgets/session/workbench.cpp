@@ -257,6 +257,8 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
                        .arg(frameCount())
                        .arg(withMarker);
   if (!scene_->segmentationNote().empty()) reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
+  if (input_->scene && input_->scene->cameraToBaseGuess && !dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
+    reason += tr(" (camera_to_base: a GUESS from the scene's camera_to_base_file)");
   setStatus(document::Component::Sensor, h, reason);
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
