@@ -20,11 +20,14 @@ int runPerceive(int argc, char** argv) {
       {"ground", "Ground removal after segmentation: none|cone-cells|ransac.", "M", "none"},
       {"equalize", "Histogram-equalise the colour image first."},
       {"max-depth", "Drop points farther than this many metres.", "M"},
+      {"workspace", "Objects only inside this box of the robot base frame (metres; default: the arm's "
+                    "reach above the support plane with camera_to_base, else all the sensor sees).",
+       "xmin,ymin,zmin,xmax,ymax,zmax"},
       {"out", "Output folder (created).", "DIR"},
   });
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Runs the perception stages on one frame and writes DIR/annotated.png, "
-                              "DIR/confidence.png, DIR/scene.json and DIR/cloud_base.pcd."))
+                              "DIR/confidence.png, DIR/scene.json, DIR/labels.png and DIR/cloud_base.pcd."))
     return *code;
   if (!p.isSet("out")) return usage("--out DIR is required");
 
@@ -43,10 +46,17 @@ int runPerceive(int argc, char** argv) {
     options.maxDepthM = *maxDepth;
   }
 
+  segmentation::TabletopParams segmenterParams;
+  if (p.isSet("workspace")) {
+    auto box = segmentation::parseWorkspace(p.value("workspace").toStdString());
+    if (!box) return usage("--workspace: " + box.error());
+    segmenterParams.workspace = *box;
+  }
+
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
   LoadedInput& input = std::get<LoadedInput>(loaded);
-  auto segmenter = document::makeSegmenter(input.masksPath, input.naming);
+  auto segmenter = document::makeSegmenter(input.masksPath, input.naming, segmenterParams);
   const std::vector<const Frame*> history = historyPointers(input);
   auto result = perception::runPerception(input.frame, history, *segmenter, options);
   if (!result) return fail(result.error());
@@ -59,8 +69,8 @@ int runPerceive(int argc, char** argv) {
   for (const auto& m : result->markers)
     std::printf("  %-36s C=%s  mask %d px\n", markers::markerLabel(m).c_str(),
                 formatFixed(m.hasMarker() ? m.marker().confidence : 0.0, 3).c_str(), m.maskPixels);
-  std::printf("wrote %s/annotated.png, %s/confidence.png, %s/scene.json, %s/cloud_base.pcd\n",
-              out.c_str(), out.c_str(), out.c_str(), out.c_str());
+  std::printf("wrote %s/annotated.png, %s/confidence.png, %s/scene.json, %s/labels.png, %s/cloud_base.pcd\n",
+              out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
   return 0;
 }
 

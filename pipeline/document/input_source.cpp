@@ -46,10 +46,11 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const senso
   return in;
 }
 
-std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming) {
+std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming,
+                                                       const segmentation::TabletopParams& params) {
   if (sensors::lowerExtension(masksPath) == ".txt") return std::make_unique<segmentation::KittiLabelSegmenter>(masksPath);
   if (!masksPath.empty()) return std::make_unique<segmentation::MaskFileSegmenter>(masksPath, naming);
-  return std::make_unique<segmentation::TabletopSegmenter>(segmentation::TabletopParams{}, naming);
+  return std::make_unique<segmentation::TabletopSegmenter>(params, naming);
 }
 
 Result<segmentation::Segmentation> ShowAnywaySegmenter::segment(const Frame& frame) {

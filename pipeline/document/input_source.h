@@ -33,6 +33,7 @@ struct OpenedInput {
   std::string task;                // the scene file's task; "" when it has none
   std::vector<sensors::TopicInfo> topics;   // a recording's topics; empty for files
   sensors::TopicChoice chosen;              // the topics a recording's frames are made from
+  std::optional<segmentation::WorkspaceBox> workspace;  // the built-in segmenter's, when set
 
   std::string describe() const { return source ? source->describe() : std::string(); }
 };
@@ -69,10 +70,13 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths,
 
 // The segmenter for an input, the one choice the workbench and every command make: KITTI's
 // label_2.txt, else the mask file (label PNG, COCO JSON, folder of PNGs) when masks are named,
-// else the built-in tabletop segmenter.
-std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming);
+// else the built-in segmenter (tables and rooms; LiDAR clusters) with `params`.
+std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming,
+                                                       const segmentation::TabletopParams& params = {});
 inline std::unique_ptr<segmentation::Segmenter> makeSegmenter(const OpenedInput& input) {
-  return makeSegmenter(input.masksPath, input.naming);
+  segmentation::TabletopParams params;
+  params.workspace = input.workspace;
+  return makeSegmenter(input.masksPath, input.naming, params);
 }
 
 // A frame in which the segmenter finds no object is still worth showing: this one answers with

@@ -149,6 +149,25 @@ json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
     scene["table_plane_base"] = json::array({roundTo(n.x(), 6), roundTo(n.y(), 6),
                                              roundTo(n.z(), 6), roundTo(d, 6)});
   }
+  // Every large plane the segmenter found, in the base frame: the supports (table, floor,
+  // shelves; "main" is table_plane_base's) and the walls and fronts it took as scene.
+  if (!r.segmentation.planes.empty()) {
+    json planes = json::array();
+    for (const auto& plane : r.segmentation.planes) {
+      const Eigen::Vector3d n = r.frame.cameraToBase.linear() * plane.planeCamera.head<3>();
+      const double d = plane.planeCamera[3] - n.dot(r.frame.cameraToBase.translation());
+      const bool main = r.segmentation.tablePlaneCamera && plane.planeCamera.isApprox(*r.segmentation.tablePlaneCamera);
+      planes.push_back({{"kind", plane.support ? "support" : "other"},
+                        {"plane_base", json::array({roundTo(n.x(), 6), roundTo(n.y(), 6), roundTo(n.z(), 6), roundTo(d, 6)})},
+                        {"area_m2", roundTo(plane.areaM2, 3)},
+                        {"objects", plane.objects},
+                        {"main", main}});
+    }
+    scene["scene_planes"] = planes;
+  }
+  if (r.segmentation.workspace)
+    scene["workspace_base"] = {{"min", toJson(r.segmentation.workspace->min, 4)},
+                               {"max", toJson(r.segmentation.workspace->max, 4)}};
   if (!cloudFileName.empty()) scene["cloud"] = cloudFileName;
   json timing = json::object();
   for (const auto& [stage, ms] : r.timingsMs) timing[stage] = roundTo(ms, 3);
@@ -165,6 +184,22 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
       return makeError(path("annotated.png") + ": cannot write image");
     if (!r.heatmap.empty() && !cv::imwrite(path("confidence.png"), r.heatmap))
       return makeError(path("confidence.png") + ": cannot write image");
+    // The objects' masks as a 16-bit label image: pixel = the object's label in scene.json.
+    cv::Mat labels(r.frame.height(), r.frame.width(), CV_16U, cv::Scalar(0));
+    const cv::Mat& seg = r.segmentation.labels;
+    if (seg.type() == CV_32S && seg.size() == labels.size()) {
+      std::vector<bool> listed(r.segmentation.objects.size() + 1, false);
+      for (const auto& m : r.markers)
+        if (m.object.label > 0 && static_cast<size_t>(m.object.label) < listed.size()) listed[static_cast<size_t>(m.object.label)] = true;
+      for (int v = 0; v < labels.rows; ++v) {
+        const int* in = seg.ptr<int>(v);
+        std::uint16_t* out = labels.ptr<std::uint16_t>(v);
+        for (int u = 0; u < labels.cols; ++u)
+          if (in[u] > 0 && static_cast<size_t>(in[u]) < listed.size() && listed[static_cast<size_t>(in[u])])
+            out[u] = static_cast<std::uint16_t>(in[u]);
+      }
+    }
+    if (!cv::imwrite(path("labels.png"), labels)) return makeError(path("labels.png") + ": cannot write image");
   } catch (const cv::Exception& e) {
     return makeError(dir + ": cannot write images (" + e.what() + ")");
   }

@@ -22,12 +22,38 @@ struct ObjectInfo {
   bool fragile = false;
 };
 
+// A large plane the segmenter found (camera frame, unit normal towards the camera): a support
+// (table, floor, shelf: its normal points up) or a wall, cabinet front or other large face, whose
+// points are scene, not objects.
+struct ScenePlane {
+  Eigen::Vector4d planeCamera = Eigen::Vector4d::Zero();
+  bool support = false;
+  int cells = 0;          // grid cells on it
+  double areaM2 = 0;      // the surface those cells see
+  int objects = 0;        // objects standing on it (supports only)
+};
+
+// An axis-aligned box in the robot base frame (metres).
+struct WorkspaceBox {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
+  bool contains(const Eigen::Vector3d& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+};
+
+// "xmin,ymin,zmin,xmax,ymax,zmax" (metres, C locale); an error names what is wrong.
+Result<WorkspaceBox> parseWorkspace(const std::string& text);
+
 struct Segmentation {
   cv::Mat labels;                   // CV_32S, frame size; 0 = background, k = objects[k-1]
   std::vector<ObjectInfo> objects;  // objects[i].label == i + 1
-  // The supporting plane (a x + b y + c z + d = 0, camera frame, unit normal towards the camera),
-  // when the segmenter found one.
+  // The main supporting plane (a x + b y + c z + d = 0, camera frame, unit normal towards the
+  // camera), when the segmenter found one: the table, or the floor where no table holds objects.
   std::optional<Eigen::Vector4d> tablePlaneCamera;
+  // Every large plane found (the main support among them), largest first: scene context.
+  std::vector<ScenePlane> planes;
+  // The workspace the objects were looked for in (base frame), when the segmenter used one.
+  std::optional<WorkspaceBox> workspace;
 };
 
 class Segmenter {
@@ -74,7 +100,7 @@ struct TabletopParams {
   double planeDistanceM = 0.015;   // RANSAC inlier threshold for the table
   double minHeightM = 0.012;       // object points sit at least this far above the table
   double maxHeightM = 0.5;         // and at most this far
-  double maxDepthM = 1.3;          // the workspace: farther points are background, not objects
+  double maxDepthM = 1.3;          // the tabletop reference pipelines' workspace (Euclidean, peers)
   double clusterToleranceM = 0.03; // Euclidean clustering distance
   int minClusterPoints = 1000;     // smaller clusters are noise, counted at full resolution
   int sampleStride = 2;            // cluster every stride-th pixel, then grow masks back
@@ -84,20 +110,57 @@ struct TabletopParams {
   double creaseDepthM = 0.005;      // a valley this deep (beyond the chord) is a concave crease
   double colourStepM = 0.008;       // a depth step at least this large ...
   double colourDistance = 60;       // ... with this RGB distance between the cells cuts too
+  // Rooms as well as tables (the organized segmenter):
+  double maxRangeM = 0;             // farther points are ignored; 0 = the sensor's range
+  std::optional<WorkspaceBox> workspace;  // objects only inside it (base frame); see TabletopSegmenter
+  double reachM = 1.0;              // the default workspace: this far around the base, this high above the support
+  double maxHeightAboveFloorM = 2.0;  // objects on the lowest support (a floor) reach this high
+  double minPlaneAreaM2 = 0.3;      // a plane covering less is an object's face, not scene
+  int maxPlanes = 5;
+  double supportTiltDeg = 30;       // a support's normal is this close to up
+  // LiDAR scans (no image grid): ground removed, the rest clustered by PCL's k-d tree.
+  double lidarClusterToleranceM = 0.5;
+  int lidarMinClusterPoints = 25;
+  double lidarGroundM = 0.25;       // points this close above the local ground are ground
 };
 
-// The organized tabletop segmenter, on the image grid of every `sampleStride`-th pixel: RANSAC
-// table plane, the cells above it inside the table's convex hull, then PCL's organized connected
+// The built-in segmenter, for tables and rooms. Organized frames, on the image grid of every
+// `sampleStride`-th pixel: large planes one after another (RANSAC, then the plane's connected
+// regions on the grid of at least `minPlaneAreaM2`): supports (normal within `supportTiltDeg` of
+// up: the base frame's z when camera_to_base is known, else the largest plane's normal when it is
+// near the camera's up, else the camera's up) and walls; their cells are scene. The cells
+// standing above a support, inside its convex hull and within the workspace, then PCL's organized connected
 // components (OrganizedConnectedComponentSegmentation) with an edge comparator. Two neighbouring
 // cells belong together when they are within `clusterToleranceM`, are not on a concave crease
 // (the surface folds away from the camera between them by more than `creaseDepthM` over
 // `creaseSpanCells` either side: where a leaning object meets the one it leans on; the convex
 // edges of one box do not cut), and are not on a colour edge that is also a depth step. Masks
 // are grown back to full resolution; objects are numbered left to right by their image centroid.
+// A component must stand on its support (its lowest cells near the plane). The workspace: the
+// `workspace` box when given; else, with camera_to_base known (not the identity), `reachM` around
+// the base and from the main support up to `reachM` above it; else everything within
+// `maxRangeM`, up to `maxHeightM` above a table (a support with another below it) and
+// `maxHeightAboveFloorM` above the lowest support. Thresholds grow with depth as a Kinect's noise
+// does (unchanged within 1.3 m). LiDAR scans go to LidarClusterSegmenter.
 class TabletopSegmenter : public Segmenter {
  public:
   explicit TabletopSegmenter(TabletopParams params = {}, ObjectNaming naming = {});
   std::string name() const override { return "tabletop"; }
+  Result<Segmentation> segment(const Frame& frame) override;
+
+ private:
+  TabletopParams params_;
+  ObjectNaming naming_;
+};
+
+// LiDAR scans without masks: the ground removed (a RANSAC plane near the camera's up, refined per
+// 4 m cell of it), the rest clustered by PCL's Euclidean cluster extraction (k-d tree,
+// `lidarClusterToleranceM`); each cluster's projection into the image (the convex hull of its
+// points' pixels, nearer clusters painted over farther ones) is its mask.
+class LidarClusterSegmenter : public Segmenter {
+ public:
+  explicit LidarClusterSegmenter(TabletopParams params = {}, ObjectNaming naming = {});
+  std::string name() const override { return "lidar-clusters"; }
   Result<Segmentation> segment(const Frame& frame) override;
 
  private:

@@ -3,6 +3,7 @@
 // keeps touching objects apart where their surfaces meet in a concave crease or a colour edge.
 // Work is done on every `sampleStride`-th pixel; masks are grown back to full resolution.
 #include "segmentation/segmentation.h"
+#include "segmentation/scene_planes.h"
 #include "segmentation/tabletop_table.h"
 
 #include "core/numbers.h"
@@ -11,6 +12,9 @@
 #include <pcl/segmentation/organized_connected_component_segmentation.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -19,9 +23,13 @@ namespace gw::segmentation {
 namespace {
 
 using tabletop_detail::Cloud;
+using tabletop_detail::noiseScale;
+using tabletop_detail::ScenePlaneSet;
+using tabletop_detail::spacingScale;
+using tabletop_detail::StandingCells;
 using tabletop_detail::Table;
 
-// The sampled grid: one cell per `stride`-th pixel; points outside the object band are NaN.
+// The sampled grid: one cell per `stride`-th pixel; cells that stand on no support are NaN.
 struct Grid {
   int width = 0, height = 0, stride = 1;
   Cloud::Ptr cells = pcl::make_shared<Cloud>();
@@ -40,11 +48,11 @@ cv::Vec3f cellColour(const cv::Mat& bgr, int u0, int v0, int stride) {
   return sum / static_cast<float>(std::max(n, 1));
 }
 
-Grid objectBand(const Frame& frame, const Table& table, const TabletopParams& params, int stride) {
+Grid objectBand(const Frame& frame, const StandingCells& standing, int stride) {
   Grid g;
   g.stride = stride;
-  g.width = (frame.width() + stride - 1) / stride;
-  g.height = (frame.height() + stride - 1) / stride;
+  g.width = standing.support.cols;
+  g.height = standing.support.rows;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   g.cells->resize(static_cast<size_t>(g.width) * static_cast<size_t>(g.height), pcl::PointXYZ(nan, nan, nan));
   g.cells->width = static_cast<std::uint32_t>(g.width);
@@ -52,13 +60,11 @@ Grid objectBand(const Frame& frame, const Table& table, const TabletopParams& pa
   g.cells->is_dense = false;
   g.colour.assign(g.cells->size(), cv::Vec3f(0, 0, 0));
   for (int y = 0; y < g.height; ++y) {
+    const int* support = standing.support.ptr<int>(y);
     const cv::Vec3f* row = frame.xyz.ptr<cv::Vec3f>(y * stride);
     for (int x = 0; x < g.width; ++x) {
+      if (support[x] < 0) continue;
       const cv::Vec3f& p = row[x * stride];
-      if (!(p[2] <= params.maxDepthM)) continue;  // also skips NaN
-      const Eigen::Vector3d q(p[0], p[1], p[2]);
-      const double h = table.height(q);
-      if (h < params.minHeightM || h > params.maxHeightM || !table.overTable(q)) continue;
       const size_t i = static_cast<size_t>(y) * static_cast<size_t>(g.width) + static_cast<size_t>(x);
       (*g.cells)[i] = pcl::PointXYZ(p[0], p[1], p[2]);
       g.colour[i] = cellColour(frame.bgr, x * stride, y * stride, stride);
@@ -81,10 +87,14 @@ class ObjectEdgeComparator : public pcl::Comparator<pcl::PointXYZ> {
     // PCL asks about neighbours outside the band too. Every test below is false for a NaN
     // neighbour, so the answer is "together", which PCL then ignores: give it at once.
     if (!(points_[static_cast<size_t>(b)].z == points_[static_cast<size_t>(b)].z)) return true;
+    // Farther away the cells lie farther apart and the depth is noisier: the thresholds grow
+    // with depth beyond 1.3 m (spacingScale, noiseScale).
+    const double z = points_[static_cast<size_t>(a)].z;
+    const double spacing = spacingScale(z);
     const double d2 = distance2(a, b);
-    if (d2 > tolerance2_) return false;
-    if (d2 > step2_ && colourDistance2(a, b) > colour2_) return false;
-    return !concaveCrease(a, b);
+    if (d2 > tolerance2_ * spacing * spacing) return false;
+    if (d2 > step2_ * spacing * spacing && colourDistance2(a, b) > colour2_) return false;
+    return !concaveCrease(a, b, spacing, noiseScale(z));
   }
 
  private:
@@ -100,30 +110,30 @@ class ObjectEdgeComparator : public pcl::Comparator<pcl::PointXYZ> {
   }
   // The cell `k` steps beyond `from` in the direction `step` (-1: left, -width: up, and their
   // negatives), when it exists, is a band cell, and lies on the same surface run.
-  bool usable(int from, int step, int k, int& out) const {
+  bool usable(int from, int step, int k, double spacing, int& out) const {
     const int x = from % grid_.width, y = from / grid_.width;
     const int dx = step == 1 ? k : step == -1 ? -k : 0;
     const int dy = step == grid_.width ? k : step == -grid_.width ? -k : 0;
     if (x + dx < 0 || x + dx >= grid_.width || y + dy < 0 || y + dy >= grid_.height) return false;
     out = from + step * k;
     const auto& p = points_[static_cast<size_t>(out)];
-    return p.z == p.z && distance2(from, out) <= spanReach_ * spanReach_;
+    return p.z == p.z && distance2(from, out) <= spanReach_ * spanReach_ * spacing * spacing;
   }
   // a and b are neighbours; the chord runs from `span` cells beyond b to `span` cells beyond a
   // (or fewer, where the surface ends sooner).
   // Along a line of pixels a plane's inverse depth is affine, so the chord's depth over the
   // junction is the mean of its ends' inverse depths; the junction lying farther than the chord
   // by more than creaseDepthM is a valley: a concave crease.
-  bool concaveCrease(int a, int b) const {
+  bool concaveCrease(int a, int b, double spacing, double noise) const {
     const int step = b - a;
     for (int k = span_; k >= 1; k /= 2) {
       int farA = 0, farB = 0;
-      if (!usable(a, -step, k, farA) || !usable(b, step, k, farB)) continue;
+      if (!usable(a, -step, k, spacing, farA) || !usable(b, step, k, spacing, farB)) continue;
       const double chord = 0.5 * (1.0 / points_[static_cast<size_t>(farA)].z + 1.0 / points_[static_cast<size_t>(farB)].z);
       const double junction = 0.5 * (1.0 / points_[static_cast<size_t>(a)].z + 1.0 / points_[static_cast<size_t>(b)].z);
       // Near an object's border the full span may not exist: a shorter chord is held to a
       // proportionally shallower valley, so that a crease does not leak round its ends.
-      return 1.0 / junction - 1.0 / chord > creaseDepth_ * k / span_;
+      return 1.0 / junction - 1.0 / chord > creaseDepth_ * noise * k / span_;
     }
     return false;  // no surface on both sides to judge by
   }
@@ -150,7 +160,8 @@ std::vector<std::vector<int>> attachFragments(const Grid& grid, const pcl::Point
     const std::uint32_t ca = labels[a].label, cb = labels[b].label;
     if (ca == cb || ca >= components.size() || cb >= components.size() || isObject(ca) == isObject(cb)) return;
     const Eigen::Vector3f d = cells[a].getVector3fMap() - cells[b].getVector3fMap();
-    if (d.squaredNorm() > tolerance2) return;
+    const double spacing = spacingScale(cells[a].z);
+    if (d.squaredNorm() > tolerance2 * spacing * spacing) return;
     ++touching[isObject(ca) ? std::make_pair(cb, ca) : std::make_pair(ca, cb)];
   };
   const size_t w = static_cast<size_t>(grid.width);
@@ -181,15 +192,73 @@ std::vector<std::vector<int>> attachFragments(const Grid& grid, const pcl::Point
 TabletopSegmenter::TabletopSegmenter(TabletopParams params, ObjectNaming naming)
     : params_(params), naming_(std::move(naming)) {}
 
+namespace {
+
+// The segmentation from the objects' cells (largest first): the `maxObjects` largest, numbered
+// left to right by mean column; a pixel of a labelled cell takes its label when its own point
+// stands in the band above the cell's support.
+Segmentation labelCells(const Frame& frame, std::vector<std::vector<int>> objects, const Grid& grid,
+                        const StandingCells& standing, const ScenePlaneSet& planes, const TabletopParams& params,
+                        const ObjectNaming& naming) {
+  if (static_cast<int>(objects.size()) > params.maxObjects) objects.resize(static_cast<size_t>(params.maxObjects));
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t k = 0; k < objects.size(); ++k) {
+    double sum = 0;
+    for (int i : objects[k]) sum += i % grid.width;
+    order.emplace_back(sum / static_cast<double>(objects[k].size()), k);
+  }
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  Segmentation out;
+  cv::Mat cellLabel(grid.height, grid.width, CV_32S, cv::Scalar(0));
+  for (size_t k = 0; k < order.size(); ++k) {
+    ObjectInfo info = naming.infoFor(static_cast<int>(k) + 1);
+    info.label = static_cast<int>(k) + 1;
+    out.objects.push_back(info);
+    for (int i : objects[order[k].second]) cellLabel.at<int>(i / grid.width, i % grid.width) = info.label;
+  }
+  const int stride = grid.stride;
+  out.labels = cv::Mat(frame.height(), frame.width(), CV_32S, cv::Scalar(0));
+  for (int v = 0; v < frame.height(); ++v) {
+    const int* cells = cellLabel.ptr<int>(v / stride);
+    const int* support = standing.support.ptr<int>(v / stride);
+    const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
+    int* labels = out.labels.ptr<int>(v);
+    for (int x = 0; x < grid.width; ++x) {
+      const int k = cells[x];
+      if (k == 0) continue;
+      const size_t s = static_cast<size_t>(support[x]);
+      const Eigen::Vector4d& plane = planes.planes[s].plane;
+      for (int u = x * stride; u < std::min(frame.width(), x * stride + stride); ++u) {
+        if (!(p[u][2] == p[u][2])) continue;
+        if (params.maxRangeM > 0 && cv::norm(p[u]) > params.maxRangeM) continue;
+        const double height = plane[0] * p[u][0] + plane[1] * p[u][1] + plane[2] * p[u][2] + plane[3];
+        if (height >= params.minHeightM * noiseScale(p[u][2]) && height <= standing.maxHeight[s]) labels[u] = k;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
-  auto scene = tabletop_detail::findTable(frame, params_);
-  if (!scene) return Error{scene.error()};
-  const Table& table = scene->table;
-  const int stride = std::max(1, params_.sampleStride);
-  const Grid grid = objectBand(frame, table, params_, stride);
+  if (frame.fromLidar()) return LidarClusterSegmenter(params_, naming_).segment(frame);
+  auto T0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* what) { if (std::getenv("GW_SEG_PROFILE")) { auto n = std::chrono::steady_clock::now(); std::fprintf(stderr, "%s %.2f ms\n", what, std::chrono::duration<double, std::milli>(n - T0).count()); T0 = n; } };
+  auto planes = tabletop_detail::findScenePlanes(frame, params_);
+  lap("planes");
+  if (!planes) return Error{planes.error()};
+  bool anySupport = false;
+  for (const auto& p : planes->info) anySupport = anySupport || p.support;
+  if (!anySupport)
+    return makeError("tabletop segmenter: found no supporting plane (table, floor, shelf) in " + frame.source);
+  const StandingCells standing = tabletop_detail::standingCells(frame, *planes, params_);
+  const int stride = planes->stride;
+  lap("standing");
+  const Grid grid = objectBand(frame, standing, stride);
   if (grid.bandCells == 0)
-    return makeError("tabletop segmenter: nothing stands on the table within " +
-                     formatGeneral(params_.maxDepthM, 3) + " m of the camera in " + frame.source);
+    return makeError("tabletop segmenter: nothing stands on a support plane (table, floor, shelf)" +
+                     std::string(standing.workspace ? " inside the workspace" : "") + " in " + frame.source);
 
   auto comparator = pcl::make_shared<ObjectEdgeComparator>(grid, params_);
   comparator->setInputCloud(grid.cells);
@@ -198,15 +267,40 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   pcl::PointCloud<pcl::Label> labels;
   std::vector<pcl::PointIndices> found;
   components.segment(labels, found);
+  lap("components");
 
   const size_t minCells = static_cast<size_t>(std::max(10, params_.minClusterPoints / (stride * stride)));
-  std::vector<std::vector<cv::Point>> clusters;
-  for (const auto& members : attachFragments(grid, labels, found, minCells, params_.clusterToleranceM)) {
-    clusters.emplace_back();
-    for (int i : members) clusters.back().emplace_back((i % grid.width) * stride, (i / grid.width) * stride);
+  // An object stands on its support: its lowest cell lies near the plane (a piece floating in
+  // the air above a support, a lamp on a wall, is not one).
+  std::vector<std::vector<int>> objects;
+  std::vector<int> objectsOn(planes->planes.size(), 0);
+  std::vector<int> supportOf;
+  for (auto& members : attachFragments(grid, labels, found, minCells, params_.clusterToleranceM)) {
+    int lowest = -1;
+    float lowestHeight = std::numeric_limits<float>::infinity();
+    for (int i : members) {
+      const float h = standing.height.at<float>(i / grid.width, i % grid.width);
+      if (h < lowestHeight) lowestHeight = h, lowest = i;
+    }
+    if (lowest < 0) continue;
+    const double z = (*grid.cells)[static_cast<size_t>(lowest)].z;
+    if (lowestHeight > std::max(0.1, 4 * params_.minHeightM * noiseScale(z))) continue;
+    ++objectsOn[static_cast<size_t>(standing.support.at<int>(lowest / grid.width, lowest % grid.width))];
+    objects.push_back(std::move(members));
   }
-  if (clusters.empty()) return makeError("tabletop segmenter: no object cluster is large enough");
-  return tabletop_detail::labelObjects(frame, std::move(clusters), table, params_, naming_);
+  if (objects.empty()) return makeError("tabletop segmenter: no object cluster is large enough");
+  lap("objects");
+  Segmentation out = labelCells(frame, std::move(objects), grid, standing, *planes, params_, naming_);
+  // The main support: the one most objects stand on (the first found of those, the largest).
+  size_t main = 0;
+  for (size_t s = 0; s < objectsOn.size(); ++s)
+    if (objectsOn[s] > objectsOn[main]) main = s;
+  out.tablePlaneCamera = planes->planes[main].plane;
+  out.planes = planes->info;
+  for (size_t s = 0; s < out.planes.size(); ++s) out.planes[s].objects = objectsOn[s];
+  out.workspace = standing.workspace;
+  lap("labels");
+  return out;
 }
 
 }  // namespace gw::segmentation

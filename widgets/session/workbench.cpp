@@ -222,7 +222,9 @@ bool Workbench::showFrame(int index) {
 void Workbench::startPerception(int index) {
   perception::PerceptionOptions options;
   if (auto w = confidence::parseWeights(settings_.weights)) options.confidence.weights = *w;
-  const document::OpenedInput input = *input_;
+  document::OpenedInput input = *input_;
+  if (!settings_.workspace.empty())
+    if (auto box = segmentation::parseWorkspace(settings_.workspace)) input.workspace = *box;
   setStatus(document::Component::Sensor, document::Health::Warn,
             tr("perceiving frame %1 of %2").arg(index + 1).arg(input.source->frameCount()));
   perceptionThread_ = document::runInWorker(

@@ -5,6 +5,7 @@
 #include "confidence/confidence.h"
 #include "document/prompt_image.h"
 #include "robot/arm_model.h"
+#include "segmentation/segmentation.h"
 
 #include <QFile>
 #include <QFileInfo>
@@ -114,6 +115,8 @@ Status WorkbenchSettings::validate() const {
   if (!(tau > 0 && tau < 1)) return makeError("acceptance confidence: expected 0 < tau < 1");
   if (!(rgbdDepthScale > 0)) return makeError("RGB-D depth scale: expected a positive number");
   if (auto f = document::parseImageFormat(imageFormat); !f) return Error{f.error()};
+  if (!workspace.empty())
+    if (auto box = segmentation::parseWorkspace(workspace); !box) return Error{box.error()};
   if (robotTarget != "sim" && robotTarget != "rosbridge")
     return makeError("robot target: expected sim or rosbridge, got '" + robotTarget + "'");
   if (robotTarget == "rosbridge" && rosbridgeUrl.rfind("ws://", 0) != 0 && rosbridgeUrl.rfind("wss://", 0) != 0)
@@ -164,6 +167,7 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults, 
   out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
   out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
   out.imageFormat = readString(s, "vlm/image_format", out.imageFormat);
+  out.workspace = readString(s, "perception/workspace", out.workspace);
   if (!out.validate()) return defaults;  // a hand-edited store never leaves nonsense in force
   return out;
 }
@@ -202,6 +206,7 @@ Status saveSettings(QSettings& s, const WorkbenchSettings& in, ApiKeyStore* keys
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
   s.setValue("vlm/image_format", qs(in.imageFormat));
+  s.setValue("perception/workspace", qs(in.workspace));
   s.sync();
   if (!keys) return {};
   for (const auto& [account, config] : {std::pair{"vlm", &in.vlm}, std::pair{"slm", &in.slm}}) {
@@ -246,6 +251,7 @@ Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const Workbe
     }
     if (j.contains("rgbd_depth_scale")) s.rgbdDepthScale = j.at("rgbd_depth_scale").get<double>();
     if (j.contains("rgbd_intrinsics")) s.rgbdIntrinsics = j.at("rgbd_intrinsics").get<std::string>();
+    if (j.contains("workspace")) s.workspace = j.at("workspace").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     return makeError(std::string("settings: ") + e.what());
   }

@@ -46,6 +46,10 @@ struct WorkbenchSettings {
   double rgbdDepthScale = 5000;
   std::string rgbdIntrinsics = "525,525,319.5,239.5";
   std::string imageFormat = "png";  // how the annotated image goes to the VLM: "png" or "jpeg"
+  // Where the built-in segmenter looks for objects: "xmin,ymin,zmin,xmax,ymax,zmax" in the robot
+  // base frame (metres); "" = the default (the arm's reach above the support plane when the
+  // camera is calibrated, else everything the sensor sees).
+  std::string workspace;
 
   // The verifier's limits follow the constraints the prompt states; the Panda's reach is checked.
   plan::VerifierSettings verifierSettings() const;

@@ -111,6 +111,13 @@ QWidget* SettingsDialog::robotPage() {
     row->addWidget(safeMax_[static_cast<std::size_t>(a)]);
     f->addRow(tr("Safe zone %1").arg(QChar("xyz"[a])), row);
   }
+  workspace_ = new QLineEdit(qs(base_.workspace), page);
+  workspace_->setObjectName(QStringLiteral("workspace"));
+  workspace_->setPlaceholderText(tr("xmin,ymin,zmin,xmax,ymax,zmax; empty: the arm's reach above the support"));
+  workspace_->setToolTip(tr("The box of the robot base frame (metres) the built-in segmenter looks for objects in. "
+                            "Empty: the arm's reach above the support plane when the camera is calibrated, "
+                            "else everything the sensor sees."));
+  f->addRow(tr("Workspace"), workspace_);
   outbox_ = new QLineEdit(qs(base_.outboxFolder), page);
   outbox_->setPlaceholderText(tr("default: the user's data folder/outbox"));
   f->addRow(tr("Record of sent plans"), outbox_);
@@ -184,6 +191,7 @@ WorkbenchSettings SettingsDialog::settings() const {
     s.limits.safeZone.min[a] = safeMin_[static_cast<std::size_t>(a)]->value();
     s.limits.safeZone.max[a] = safeMax_[static_cast<std::size_t>(a)]->value();
   }
+  s.workspace = text(workspace_);
   s.outboxFolder = text(outbox_);
   s.robotTarget = robotTarget_->currentText().toStdString();
   s.rosbridgeUrl = text(rosUrl_);

@@ -34,7 +34,7 @@ class SettingsDialog : public QDialog {
   QComboBox *vlmKind_, *slmKind_, *strategy_, *robotTarget_, *imageFormat_;
   QLineEdit *vlmUrl_, *vlmModel_, *vlmKey_, *slmUrl_, *slmModel_, *weights_, *prompts_, *archive_, *outbox_;
   QLineEdit *rosUrl_, *rosPlanTopic_, *rosStatusTopic_, *rosStopTopic_, *operator_;
-  QLineEdit *rosTargetsTopic_, *rosStartService_, *rosStopService_;
+  QLineEdit *rosTargetsTopic_, *rosStartService_, *rosStopService_, *workspace_;
   QCheckBox* rememberKey_;
   QCheckBox* allowUnsigned_;
   QDoubleSpinBox *maxForce_, *fragileForce_, *clearance_, *tau_;

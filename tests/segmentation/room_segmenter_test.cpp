@@ -1,0 +1,262 @@
+// The built-in segmenter beyond the tabletop: room-scale cells ray-cast by worldgen's renderer with
+// Kinect-like noise (a box and a chair on an office floor 2.5-3 m away, five people in a corridor
+// 2-4 m away, a laptop beside a box on a floor), with and without camera_to_base; the objects come
+// apart, the floor is found as the main support and the walls as scene planes. And the real
+// frames the tabletop segmenter gave up on: the TUM desk at 2.4 m and the Redwood living room.
+#include "projection/projection.h"
+#include "segmentation/segmentation.h"
+#include "sensors/file_formats.h"
+#include "support/synthetic_frames.h"
+#include "worldgen/render.h"
+
+#include <QtTest>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <map>
+
+using namespace gw;
+
+namespace {
+
+using worldgen::Shape;
+
+Eigen::Isometry3d at(double x, double y, double z, double yawDeg = 0) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  t.linear() = Eigen::AngleAxisd(yawDeg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+// A camera `height` m above the floor at the base origin, looking along +x, pitched down.
+Eigen::Isometry3d cameraPose(double height, double pitchDeg) {
+  const double s = std::sin(pitchDeg * M_PI / 180), c = std::cos(pitchDeg * M_PI / 180);
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(0, -1, 0);   // image right
+  r.col(1) = Eigen::Vector3d(-s, 0, -c);  // image down
+  r.col(2) = Eigen::Vector3d(c, 0, -s);   // ahead
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = r;
+  t.translation() = Eigen::Vector3d(0, 0, height);
+  return t;
+}
+
+worldgen::WorkCell room(double cameraHeight, double pitchDeg) {
+  worldgen::WorkCell cell;
+  cell.camera.cameraToBase = cameraPose(cameraHeight, pitchDeg);
+  cell.table.push_back(Shape::box(at(5, 0, -0.01), {20, 20, 0.02}, {0.55, 0.5, 0.45}));  // the floor
+  return cell;
+}
+
+void addObject(worldgen::WorkCell& cell, const std::string& name, std::vector<Shape> shapes) {
+  worldgen::CellObject o;
+  o.name = name;
+  o.label = static_cast<int>(cell.objects.size()) + 1;
+  o.shapes = std::move(shapes);
+  cell.objects.push_back(std::move(o));
+}
+
+struct Rendered {
+  Frame frame;
+  cv::Mat truth;  // CV_8U, 0 background, k = cell.objects[k-1]
+};
+
+Rendered render(const worldgen::WorkCell& cell, bool calibrated, std::uint64_t seed = 3) {
+  const auto view = worldgen::renderView(cell, {true, seed});
+  Rendered r;
+  r.frame.K = Intrinsics{cell.camera.fx, cell.camera.fy, cell.camera.cx, cell.camera.cy, cell.camera.width, cell.camera.height};
+  r.frame.bgr = view.bgr.clone();
+  r.frame.xyz = projection::backProjectDepth(view.depth, r.frame.K);
+  if (calibrated) r.frame.cameraToBase = cell.camera.cameraToBase;
+  r.frame.source = "rendered room";
+  r.truth = view.labels.clone();
+  return r;
+}
+
+// How many true objects the segmentation gives apart: a true object is found when one segmented
+// object holds most of its visible pixels and that object is mostly this one (each segmented
+// object counts for one true object at most).
+int objectsApart(const segmentation::Segmentation& seg, const cv::Mat& truth, int trueObjects, QString* detail) {
+  std::map<std::pair<int, int>, int> overlap;  // (true, segmented) -> pixels
+  std::map<int, int> trueSize, segSize;
+  for (int v = 0; v < truth.rows; ++v)
+    for (int u = 0; u < truth.cols; ++u) {
+      const int t = truth.at<uchar>(v, u), s = seg.labels.at<int>(v, u);
+      if (t > 0) ++trueSize[t];
+      if (s > 0) ++segSize[s];
+      if (t > 0 && s > 0) ++overlap[{t, s}];
+    }
+  std::map<int, int> claimed;
+  int apart = 0;
+  for (int t = 1; t <= trueObjects; ++t) {
+    int best = 0, bestPixels = 0;
+    for (const auto& [key, n] : overlap)
+      if (key.first == t && n > bestPixels) best = key.second, bestPixels = n;
+    const bool found = best > 0 && bestPixels * 2 > trueSize[t] && bestPixels * 2 > segSize[best] && !claimed.count(best);
+    if (found) claimed[best] = t, ++apart;
+    if (detail)
+      *detail += QString(" [true %1: %2 px, best %3 holds %4 of its %5]").arg(t).arg(trueSize[t]).arg(best).arg(bestPixels).arg(segSize[best]);
+  }
+  return apart;
+}
+
+worldgen::WorkCell office() {
+  worldgen::WorkCell cell = room(1.0, 20);
+  cell.table.push_back(Shape::box(at(4.6, 0, 1.5), {0.1, 8, 3}, {0.8, 0.8, 0.75}));  // the back wall
+  // A storage box 2.6 m ahead, a chair 2.9 m ahead to its left.
+  addObject(cell, "box", {Shape::box(at(2.6, 0.45, 0.2, 15), {0.5, 0.4, 0.4}, {0.6, 0.45, 0.25})});
+  std::vector<Shape> chair;
+  const Eigen::Vector3d grey(0.2, 0.2, 0.25);
+  chair.push_back(Shape::box(at(2.9, -0.5, 0.45), {0.45, 0.45, 0.05}, grey));  // seat
+  chair.push_back(Shape::box(at(3.1, -0.5, 0.7), {0.05, 0.45, 0.45}, grey));   // backrest
+  for (double dx : {-0.2, 0.2})
+    for (double dy : {-0.2, 0.2}) chair.push_back(Shape::capsule({2.9 + dx, -0.5 + dy, 0.02}, {2.9 + dx, -0.5 + dy, 0.43}, 0.02, grey));
+  addObject(cell, "chair", chair);
+  return cell;
+}
+
+worldgen::WorkCell corridor() {
+  worldgen::WorkCell cell = room(1.5, 12);
+  for (double y : {-1.6, 1.6}) cell.table.push_back(Shape::box(at(5, y, 1.5), {20, 0.1, 3}, {0.75, 0.75, 0.7}));
+  const double xs[] = {2.0, 2.5, 3.0, 3.5, 4.0}, ys[] = {-0.9, 0.6, -0.2, 1.0, 0.3};
+  const Eigen::Vector3d colours[] = {{0.7, 0.2, 0.2}, {0.2, 0.5, 0.7}, {0.3, 0.6, 0.3}, {0.6, 0.5, 0.2}, {0.4, 0.3, 0.6}};
+  for (int i = 0; i < 5; ++i)
+    addObject(cell, "person_" + std::to_string(i + 1),
+              {Shape::capsule({xs[i], ys[i], 0.22}, {xs[i], ys[i], 1.5}, 0.22, colours[i])});
+  return cell;
+}
+
+worldgen::WorkCell laptopBesideBox() {
+  worldgen::WorkCell cell = room(1.2, 35);
+  addObject(cell, "box", {Shape::box(at(1.9, 0.3, 0.15), {0.4, 0.3, 0.3}, {0.6, 0.45, 0.25})});
+  Eigen::Isometry3d screen = at(1.83, -0.25, 0.13);
+  screen.linear() = Eigen::AngleAxisd(-15 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d dark(0.15, 0.15, 0.17);
+  addObject(cell, "laptop", {Shape::box(at(1.95, -0.25, 0.01), {0.23, 0.33, 0.02}, dark),
+                             Shape::box(screen, {0.01, 0.33, 0.22}, dark)});
+  return cell;
+}
+
+}  // namespace
+
+class RoomSegmenterTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void room_scale_objects_come_apart_data() {
+    QTest::addColumn<int>("scene");
+    QTest::addColumn<bool>("calibrated");
+    QTest::addColumn<int>("needed");
+    QTest::newRow("office: box and chair, uncalibrated") << 0 << false << 2;
+    QTest::newRow("office: box and chair, calibrated") << 0 << true << 2;
+    QTest::newRow("corridor: five people, uncalibrated") << 1 << false << 4;
+    QTest::newRow("corridor: five people, calibrated") << 1 << true << 4;
+    QTest::newRow("laptop beside a box, uncalibrated") << 2 << false << 2;
+    QTest::newRow("laptop beside a box, calibrated") << 2 << true << 2;
+  }
+  void room_scale_objects_come_apart() {
+    QFETCH(int, scene);
+    QFETCH(bool, calibrated);
+    QFETCH(int, needed);
+    const worldgen::WorkCell cell = scene == 0 ? office() : scene == 1 ? corridor() : laptopBesideBox();
+    const Rendered r = render(cell, calibrated);
+    segmentation::TabletopSegmenter segmenter;
+    auto seg = segmenter.segment(r.frame);
+    QVERIFY2(seg.ok(), seg.error().c_str());
+    QString detail;
+    const int apart = objectsApart(*seg, r.truth, static_cast<int>(cell.objects.size()), &detail);
+    QVERIFY2(apart >= needed, qPrintable(QString("%1 of %2 apart, %3 segmented:").arg(apart).arg(cell.objects.size()).arg(seg->objects.size()) + detail));
+    // The floor is the main support, and it is in the scene context.
+    QVERIFY(seg->tablePlaneCamera.has_value());
+    const Eigen::Vector3d upCamera = cell.camera.cameraToBase.linear().transpose() * Eigen::Vector3d::UnitZ();
+    QVERIFY2(seg->tablePlaneCamera->head<3>().dot(upCamera) > 0.98, "the main support is not the floor");
+    const double floorFromCamera = (*seg->tablePlaneCamera)[3];
+    QVERIFY2(std::abs(floorFromCamera - cell.camera.cameraToBase.translation().z()) < 0.05,
+             qPrintable(QString("floor %1 m below the camera").arg(floorFromCamera)));
+    bool floorListed = false;
+    for (const auto& p : seg->planes) floorListed = floorListed || (p.support && p.objects > 0);
+    QVERIFY(floorListed);
+    QCOMPARE(seg->workspace.has_value(), calibrated);
+  }
+
+  void walls_are_scene_planes_not_objects() {
+    const Rendered r = render(corridor(), false);
+    segmentation::TabletopSegmenter segmenter;
+    auto seg = segmenter.segment(r.frame);
+    QVERIFY2(seg.ok(), seg.error().c_str());
+    int walls = 0;
+    for (const auto& p : seg->planes) walls += p.support ? 0 : 1;
+    QVERIFY2(walls >= 2, qPrintable(QString("%1 walls among %2 planes").arg(walls).arg(seg->planes.size())));
+    // No segmented pixel lies on a wall or the floor (truth 0 there).
+    int onScene = 0, labelled = 0;
+    for (int v = 0; v < r.truth.rows; ++v)
+      for (int u = 0; u < r.truth.cols; ++u)
+        if (seg->labels.at<int>(v, u) > 0) ++labelled, onScene += r.truth.at<uchar>(v, u) == 0;
+    QVERIFY2(onScene < labelled / 10, qPrintable(QString("%1 of %2 labelled pixels are walls or floor").arg(onScene).arg(labelled)));
+  }
+
+  void a_workspace_box_keeps_only_what_is_inside() {
+    const worldgen::WorkCell cell = office();
+    const Rendered r = render(cell, true);
+    segmentation::TabletopParams params;
+    // The base frame: the box stands at y = +0.45, the chair at y = -0.5.
+    params.workspace = segmentation::WorkspaceBox{{2.0, 0.0, -0.1}, {3.5, 1.0, 1.5}};
+    segmentation::TabletopSegmenter segmenter(params);
+    auto seg = segmenter.segment(r.frame);
+    QVERIFY2(seg.ok(), seg.error().c_str());
+    QCOMPARE(static_cast<int>(seg->objects.size()), 1);
+    QVERIFY(objectsApart(*seg, r.truth, 2, nullptr) == 1);
+    params.workspace = segmentation::WorkspaceBox{{-1, -1, -0.1}, {1, 1, 1}};
+    auto none = segmentation::TabletopSegmenter(params).segment(r.frame);
+    QVERIFY(!none.ok());
+    QVERIFY2(none.error().find("inside the workspace") != std::string::npos, none.error().c_str());
+  }
+
+  void parse_workspace() {
+    auto box = segmentation::parseWorkspace("-0.5,-0.6,0,0.5,0.6,1.2");
+    QVERIFY2(box.ok(), box.error().c_str());
+    QCOMPARE(box->min.y(), -0.6);
+    QCOMPARE(box->max.z(), 1.2);
+    QVERIFY(!segmentation::parseWorkspace("1,2,3").ok());
+    QVERIFY(!segmentation::parseWorkspace("0,0,0,1,1,x").ok());
+    auto inverted = segmentation::parseWorkspace("1,0,0,0,1,1");
+    QVERIFY(!inverted.ok());
+    QVERIFY2(inverted.error().find("minimum") != std::string::npos, inverted.error().c_str());
+  }
+
+  // The real frames the tabletop segmenter refused ("nothing stands on the table within 1.3 m").
+  void real_rooms_give_objects_data() {
+    QTest::addColumn<QString>("colour");
+    QTest::addColumn<QString>("depth");
+    QTest::addColumn<double>("scale");
+    QTest::addColumn<int>("minObjects");
+    QTest::newRow("TUM desk") << "tum/TUM_color.png" << "tum/TUM_depth.png" << 5000.0 << 2;
+    QTest::newRow("Redwood living room") << "redwood_livingroom/color/00000.jpg" << "redwood_livingroom/depth/00000.png" << 1000.0 << 2;
+  }
+  void real_rooms_give_objects() {
+    QFETCH(QString, colour);
+    QFETCH(QString, depth);
+    QFETCH(double, scale);
+    QFETCH(int, minObjects);
+    const cv::Mat bgr = cv::imread(test::sharedData(colour.toStdString()), cv::IMREAD_COLOR);
+    const cv::Mat raw = cv::imread(test::sharedData(depth.toStdString()), cv::IMREAD_UNCHANGED);
+    QVERIFY(!bgr.empty() && !raw.empty());
+    cv::Mat metres;
+    raw.convertTo(metres, CV_32F, 1.0 / scale);
+    Frame f;
+    f.K = Intrinsics{525, 525, 319.5, 239.5, bgr.cols, bgr.rows};
+    f.bgr = bgr;
+    f.xyz = projection::backProjectDepth(metres, f.K);
+    f.source = colour.toStdString();
+    segmentation::TabletopSegmenter segmenter;
+    auto seg = segmenter.segment(f);
+    QVERIFY2(seg.ok(), seg.error().c_str());
+    QVERIFY2(static_cast<int>(seg->objects.size()) >= minObjects, qPrintable(QString("%1 objects").arg(seg->objects.size())));
+    QVERIFY(seg->tablePlaneCamera.has_value());
+    for (int n : segmentation::maskPixelCounts(*seg)) QVERIFY(n > 0);
+  }
+};
+
+QTEST_APPLESS_MAIN(RoomSegmenterTest)
+#include "room_segmenter_test.moc"
