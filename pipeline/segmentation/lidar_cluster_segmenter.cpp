@@ -24,6 +24,7 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 constexpr double kGroundCellM = 4.0;       // the ground's height is refined per cell of this side
 constexpr double kMaxObjectHeightM = 3.5;  // taller clusters are buildings, trees: scene
 constexpr double kMaxObjectSideM = 8.0;    // and so are longer ones (walls, fences)
+constexpr double kDenseRangeM = 15.0;
 
 // The ground: RANSAC plane whose normal is within 20 degrees of `up` (unit normal towards up).
 Result<Eigen::Vector4d> groundPlane(const Cloud::Ptr& cloud, const Eigen::Vector3d& up) {
@@ -73,7 +74,7 @@ Result<Segmentation> LidarClusterSegmenter::segment(const Frame& frame) {
   const Eigen::Vector3d n = plane->head<3>();
   const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
 
-  // The ground's height per cell: the median height of the points near the plane there.
+  // The ground's height per cell: the 10th percentile of the heights near the plane there.
   const auto cellOf = [&](const Eigen::Vector3d& p) {
     return std::make_pair(static_cast<int>(std::floor(p.dot(e1) / kGroundCellM)),
                           static_cast<int>(std::floor(p.dot(e2) / kGroundCellM)));
@@ -83,13 +84,15 @@ Result<Segmentation> LidarClusterSegmenter::segment(const Frame& frame) {
   for (size_t i = 0; i < cloud->size(); ++i) {
     const Eigen::Vector3d p = (*cloud)[i].getVector3fMap().cast<double>();
     height[i] = n.dot(p) + (*plane)[3];
-    if (std::abs(height[i]) < 0.4) nearGround[cellOf(p)].push_back(height[i]);
+    if (std::abs(height[i]) < 1.0) nearGround[cellOf(p)].push_back(height[i]);
   }
   std::map<std::pair<int, int>, double> groundHeight;
   for (auto& [cell, hs] : nearGround) {
     if (hs.size() < 10) continue;
-    std::nth_element(hs.begin(), hs.begin() + static_cast<long>(hs.size() / 2), hs.end());
-    groundHeight[cell] = hs[hs.size() / 2];
+    // The ground is the low end of what lies near the plane there (the road under a car).
+    const size_t low = hs.size() / 10;
+    std::nth_element(hs.begin(), hs.begin() + static_cast<long>(low), hs.end());
+    groundHeight[cell] = hs[low];
   }
   pcl::PointIndices::Ptr above = pcl::make_shared<pcl::PointIndices>();
   for (size_t i = 0; i < cloud->size(); ++i) {
@@ -100,17 +103,65 @@ Result<Segmentation> LidarClusterSegmenter::segment(const Frame& frame) {
   }
   if (above->indices.empty()) return makeError("lidar segmenter: nothing stands above the ground in " + frame.source);
 
+  // A scan thins out with range: beyond kDenseRangeM the points are drawn towards the sensor by
+  // sqrt(kDenseRangeM / range) before clustering, so that the tolerance grows with range there (a car at
+  // 33 m stays one piece) while two objects side by side stay apart.
+  auto clustered = pcl::make_shared<Cloud>(*cloud);
+  for (auto& p : clustered->points) {
+    const float r = p.getVector3fMap().norm();
+    if (r > kDenseRangeM) p.getVector3fMap() *= static_cast<float>(std::sqrt(kDenseRangeM / r));
+  }
   auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(cloud, pcl::make_shared<const pcl::Indices>(above->indices));
+  tree->setInputCloud(clustered, pcl::make_shared<const pcl::Indices>(above->indices));
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
   ec.setClusterTolerance(params_.lidarClusterToleranceM);
   ec.setMinClusterSize(std::max(3, params_.lidarMinClusterPoints));
   ec.setMaxClusterSize(static_cast<int>(cloud->size()));
   ec.setSearchMethod(tree);
-  ec.setInputCloud(cloud);
+  ec.setInputCloud(clustered);
   ec.setIndices(above);
   std::vector<pcl::PointIndices> found;
   ec.extract(found);  // largest first
+  // A cluster longer than an object (a car parked against a hedge, a row of them) is clustered
+  // again at half the tolerance, and again, down to a fifth; its pieces of an object's size are kept.
+  const Eigen::Vector3d n0 = plane->head<3>();
+  const Eigen::Vector3d u1 = n0.unitOrthogonal(), u2 = n0.cross(u1);
+  const auto tooLong = [&](const pcl::PointIndices& f) {
+    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+    for (int i : f.indices) {
+      const Eigen::Vector3d p = (*cloud)[static_cast<size_t>(i)].getVector3fMap().cast<double>();
+      const Eigen::Vector2d q(p.dot(u1), p.dot(u2));
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    return (hi - lo).maxCoeff() > kMaxObjectSideM;
+  };
+  std::vector<pcl::PointIndices> split;
+  std::vector<std::pair<pcl::PointIndices, double>> todo;
+  for (const auto& f : found) todo.emplace_back(f, params_.lidarClusterToleranceM / 2);
+  while (!todo.empty()) {
+    auto [f, tolerance] = std::move(todo.back());
+    todo.pop_back();
+    if (!tooLong(f) || tolerance < params_.lidarClusterToleranceM / 5) {
+      split.push_back(std::move(f));
+      continue;
+    }
+    auto members = pcl::make_shared<pcl::PointIndices>(f);
+    auto subtree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+    subtree->setInputCloud(clustered, pcl::make_shared<const pcl::Indices>(members->indices));
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> finer;
+    finer.setClusterTolerance(tolerance);
+    finer.setMinClusterSize(std::max(3, params_.lidarMinClusterPoints));
+    finer.setMaxClusterSize(static_cast<int>(cloud->size()));
+    finer.setSearchMethod(subtree);
+    finer.setInputCloud(clustered);
+    finer.setIndices(members);
+    std::vector<pcl::PointIndices> pieces;
+    finer.extract(pieces);
+    for (auto& piece : pieces) todo.emplace_back(std::move(piece), tolerance / 2);
+  }
+  std::stable_sort(split.begin(), split.end(), [](const auto& a, const auto& b) { return a.indices.size() > b.indices.size(); });
+  found = std::move(split);
 
   // Clusters of an object's size, their pixels (every point that projects into the image).
   struct Cluster {
@@ -141,8 +192,11 @@ Result<Segmentation> LidarClusterSegmenter::segment(const Frame& frame) {
     if (static_cast<int>(c.pixels.size()) < std::max(3, params_.lidarMinClusterPoints)) continue;
     c.distance = distance / static_cast<double>(f.indices.size());
     clusters.push_back(std::move(c));
-    if (static_cast<int>(clusters.size()) >= params_.maxObjects) break;
   }
+  // A street holds more objects than a table: the 2 * `maxObjects` nearest (what is reached first).
+  std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
+  const size_t cap = static_cast<size_t>(std::max(1, 2 * params_.maxObjects));
+  if (clusters.size() > cap) clusters.resize(cap);
   if (clusters.empty()) return makeError("lidar segmenter: no cluster of an object's size in " + frame.source);
 
   // Numbered left to right by mean column; painted far to near, so the nearer object keeps the

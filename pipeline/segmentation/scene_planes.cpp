@@ -3,12 +3,10 @@
 
 #include "preprocess/preprocess.h"
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -18,6 +16,7 @@ namespace {
 // RANSAC scores its hypotheses on every 4th point, and the winner is refit to all: a plane large
 // enough to matter wins as surely, at a quarter of the cost.
 constexpr int kRansacEvery = 4;
+constexpr double kMinPlaneWidthM = 0.6;  // a chair's back, a box's top are narrower
 
 Table tableOf(const Eigen::Vector4d& plane) {
   Table t;
@@ -67,24 +66,29 @@ Result<ScenePlaneSet> findScenePlanes(const Frame& frame, const TabletopParams& 
   if (calibrated) set.up = frame.cameraToBase.linear().transpose() * Eigen::Vector3d::UnitZ();
   const double cosTilt = std::cos(params.supportTiltDeg * M_PI / 180.0);
 
+  // `remaining`: the points on no plane yet; `pool`: those RANSAC still draws from (less the
+  // cells of planes that proved to be no more than small pieces).
   std::vector<int> remaining(all.size());
   for (size_t i = 0; i < remaining.size(); ++i) remaining[i] = static_cast<int>(i);
+  std::vector<int> pool = remaining;
+  int tries = 0, rejected = 0;  // attempts, and those in a row that gave no plane
   cv::Mat mask(set.height, set.width, CV_8U), regions;
   std::vector<double> regionArea;
-  for (int k = 0; k < std::max(1, params.maxPlanes) && k < 250; ++k) {
-    if (remaining.size() < 200) break;
+  for (int k = 0; k < std::max(1, params.maxPlanes) && k < 250 && tries < params.maxPlanes + 2; ++tries) {
+    if (pool.size() < 200 || (k > 0 && pool.size() * 20 < all.size())) break;  // little left for a plane
     Cloud::Ptr cloud;
-    if (k == 0) {
+    if (k == 0 && tries == 0) {
       cloud = set.points.cloud;  // as the tabletop segmenter always fitted its table
     } else {
       cloud = pcl::make_shared<Cloud>();
-      cloud->reserve(remaining.size());
-      for (int i : remaining) cloud->push_back(all[static_cast<size_t>(i)]);
+      cloud->reserve(pool.size());
+      for (int i : pool) cloud->push_back(all[static_cast<size_t>(i)]);
     }
     pcl::Indices inliers;
-    auto T0 = std::chrono::steady_clock::now();
-    auto plane = preprocess::fitSupportPlane(cloud, params.planeDistanceM, inliers, 100, kRansacEvery);
-    if (std::getenv("GW_SEG_PROFILE")) std::fprintf(stderr, " ransac %d: %.2f ms, %zu pts\n", k, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - T0).count(), cloud->size());
+    // After the first plane RANSAC scores on every 16th point: what is left is a few planes
+    // and the objects, and a plane worth keeping holds thousands of cells.
+    auto plane = preprocess::fitSupportPlane(cloud, params.planeDistanceM, inliers, 100,
+                                             cloud == set.points.cloud ? kRansacEvery : 4 * kRansacEvery);
     if (!plane) break;
     const Eigen::Vector3d n = plane->head<3>();
     // The plane's cells (depth-scaled distance) among those on no plane yet, in regions.
@@ -100,10 +104,28 @@ Result<ScenePlaneSet> findScenePlanes(const Frame& frame, const TabletopParams& 
     }
     const int count = cv::connectedComponents(mask, regions, 8, CV_32S);
     regionArea.assign(static_cast<size_t>(count), 0.0);
+    // Per region the moments of its cells' coordinates in the plane: a region narrower than
+    // kMinPlaneWidthM across (a strip of a curved surface, a person, a post) is no plane.
+    Table t = tableOf(*plane);
+    std::vector<Eigen::Matrix<double, 6, 1>> moments(static_cast<size_t>(count), Eigen::Matrix<double, 6, 1>::Zero());
     for (int i : remaining) {
       const cv::Point& px = set.points.pixel[static_cast<size_t>(i)];
       const int r = regions.at<int>(px.y / set.stride, px.x / set.stride);
-      if (r > 0) regionArea[static_cast<size_t>(r)] += cellArea(all[static_cast<size_t>(i)], n, fx, fy, set.stride);
+      if (r == 0) continue;
+      const auto& p = all[static_cast<size_t>(i)];
+      regionArea[static_cast<size_t>(r)] += cellArea(p, n, fx, fy, set.stride);
+      if (k == 0) continue;  // the first plane keeps every region: no width needed
+      const cv::Point2f q = t.inPlane(Eigen::Vector3d(p.x, p.y, p.z));
+      moments[static_cast<size_t>(r)] += (Eigen::Matrix<double, 6, 1>() << 1, q.x, q.y, double(q.x) * q.x, double(q.x) * q.y, double(q.y) * q.y).finished();
+    }
+    for (size_t r = 1; r < regionArea.size() && k > 0; ++r) {
+      const auto& m = moments[r];
+      if (m[0] < 3) { regionArea[r] = 0; continue; }
+      const double mu = m[1] / m[0], mv = m[2] / m[0];
+      Eigen::Matrix2d cov;
+      cov << m[3] / m[0] - mu * mu, m[4] / m[0] - mu * mv, m[4] / m[0] - mu * mv, m[5] / m[0] - mv * mv;
+      const double narrow = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0]));
+      if (std::sqrt(12.0) * narrow < kMinPlaneWidthM) regionArea[r] = 0;  // a uniform strip of width w: sigma w / sqrt(12)
     }
     ScenePlane info;
     info.planeCamera = *plane;
@@ -117,21 +139,31 @@ Result<ScenePlaneSet> findScenePlanes(const Frame& frame, const TabletopParams& 
       if (r > 0 && (k == 0 || regionArea[static_cast<size_t>(r)] >= params.minPlaneAreaM2)) {
         set.owner.at<uchar>(px.y / set.stride, px.x / set.stride) = static_cast<uchar>(k + 1);
         ++info.cells;
-        info.areaM2 += cellArea(all[static_cast<size_t>(i)], n, fx, fy, set.stride);
       } else {
         kept.push_back(i);
       }
     }
-    if (info.cells == 0) break;  // only small pieces lie on it: no plane of the scene
+    for (size_t r = 1; r < regionArea.size(); ++r)
+      if (k == 0 || regionArea[r] >= params.minPlaneAreaM2) info.areaM2 += regionArea[r];
+    if (info.cells == 0) {
+      // Only small pieces lie on it: no plane of the scene. RANSAC looks elsewhere next.
+      std::vector<int> rest;
+      for (int i : pool) {
+        const cv::Point& px = set.points.pixel[static_cast<size_t>(i)];
+        if (mask.at<uchar>(px.y / set.stride, px.x / set.stride) == 0) rest.push_back(i);
+      }
+      if (rest.size() == pool.size() || ++rejected == 2) break;
+      pool = std::move(rest);
+      continue;
+    }
     if (k == 0 && !calibrated && n.dot(Eigen::Vector3d(0, -1, 0)) > std::cos(60.0 * M_PI / 180.0)) set.up = n;
     info.support = n.dot(set.up) > cosTilt;
     // The hull of the plane's inliers: for the first plane all of them (the table as the tabletop
     // segmenter always had it), for the others those on its surface.
-    Table t = tableOf(*plane);
     std::vector<cv::Point2f> flat;
     flat.reserve(inliers.size());
     for (int i : inliers) {
-      const size_t j = k == 0 ? static_cast<size_t>(i) : static_cast<size_t>(remaining[static_cast<size_t>(i)]);
+      const size_t j = cloud == set.points.cloud ? static_cast<size_t>(i) : static_cast<size_t>(pool[static_cast<size_t>(i)]);
       const cv::Point& px = set.points.pixel[j];
       if (k > 0 && set.owner.at<uchar>(px.y / set.stride, px.x / set.stride) != k + 1) continue;
       const auto& p = all[j];
@@ -142,6 +174,14 @@ Result<ScenePlaneSet> findScenePlanes(const Frame& frame, const TabletopParams& 
     set.planes.push_back(std::move(t));
     set.info.push_back(info);
     remaining = std::move(kept);
+    std::vector<int> rest;
+    for (int i : pool) {
+      const cv::Point& px = set.points.pixel[static_cast<size_t>(i)];
+      if (set.owner.at<uchar>(px.y / set.stride, px.x / set.stride) == 0) rest.push_back(i);
+    }
+    pool = std::move(rest);
+    rejected = 0;
+    ++k;
   }
   if (set.planes.empty()) return makeError("tabletop segmenter: found no supporting plane (table) in " + frame.source);
   return set;

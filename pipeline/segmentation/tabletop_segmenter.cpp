@@ -12,9 +12,6 @@
 #include <pcl/segmentation/organized_connected_component_segmentation.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -194,6 +191,8 @@ TabletopSegmenter::TabletopSegmenter(TabletopParams params, ObjectNaming naming)
 
 namespace {
 
+constexpr double kJoinGapM = 0.1;
+
 // The segmentation from the objects' cells (largest first): the `maxObjects` largest, numbered
 // left to right by mean column; a pixel of a labelled cell takes its label when its own point
 // stands in the band above the cell's support.
@@ -243,10 +242,7 @@ Segmentation labelCells(const Frame& frame, std::vector<std::vector<int>> object
 
 Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   if (frame.fromLidar()) return LidarClusterSegmenter(params_, naming_).segment(frame);
-  auto T0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) { if (std::getenv("GW_SEG_PROFILE")) { auto n = std::chrono::steady_clock::now(); std::fprintf(stderr, "%s %.2f ms\n", what, std::chrono::duration<double, std::milli>(n - T0).count()); T0 = n; } };
   auto planes = tabletop_detail::findScenePlanes(frame, params_);
-  lap("planes");
   if (!planes) return Error{planes.error()};
   bool anySupport = false;
   for (const auto& p : planes->info) anySupport = anySupport || p.support;
@@ -254,7 +250,6 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
     return makeError("tabletop segmenter: found no supporting plane (table, floor, shelf) in " + frame.source);
   const StandingCells standing = tabletop_detail::standingCells(frame, *planes, params_);
   const int stride = planes->stride;
-  lap("standing");
   const Grid grid = objectBand(frame, standing, stride);
   if (grid.bandCells == 0)
     return makeError("tabletop segmenter: nothing stands on a support plane (table, floor, shelf)" +
@@ -267,29 +262,86 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   pcl::PointCloud<pcl::Label> labels;
   std::vector<pcl::PointIndices> found;
   components.segment(labels, found);
-  lap("components");
 
   const size_t minCells = static_cast<size_t>(std::max(10, params_.minClusterPoints / (stride * stride)));
-  // An object stands on its support: its lowest cell lies near the plane (a piece floating in
-  // the air above a support, a lamp on a wall, is not one).
+  // An object stands on its support: its lowest cell lies near the plane. A piece that does not
+  // (a box's top cut off its front at a colour edge, a chair's seat above its legs) belongs to the
+  // object it touches along most cell edges, once that one stands; a piece touching none that
+  // stands (a lamp on a wall) is not an object.
+  std::vector<std::vector<int>> pieces = attachFragments(grid, labels, found, minCells, params_.clusterToleranceM);
+  const size_t n = pieces.size();
+  std::vector<int> pieceOf(grid.cells->size(), -1), lowestCell(n, -1), group(n, -1);
+  for (size_t k = 0; k < n; ++k) {
+    float lowestHeight = std::numeric_limits<float>::infinity();
+    for (int i : pieces[k]) {
+      pieceOf[static_cast<size_t>(i)] = static_cast<int>(k);
+      const float h = standing.height.at<float>(i / grid.width, i % grid.width);
+      if (h < lowestHeight) lowestHeight = h, lowestCell[k] = i;
+    }
+    const double z = (*grid.cells)[static_cast<size_t>(lowestCell[k])].z;
+    if (lowestHeight <= std::max(0.1, 4 * params_.minHeightM * noiseScale(z))) group[k] = static_cast<int>(k);
+  }
+  std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> box(n, {Eigen::Vector3f::Constant(1e9f), Eigen::Vector3f::Constant(-1e9f)});
+  for (size_t k = 0; k < n; ++k)
+    for (int i : pieces[k]) {
+      const Eigen::Vector3f p = (*grid.cells)[static_cast<size_t>(i)].getVector3fMap();
+      box[k].first = box[k].first.cwiseMin(p);
+      box[k].second = box[k].second.cwiseMax(p);
+    }
+  std::map<std::pair<int, int>, int> touching;  // (piece, piece), first < second -> cell edges
+  {
+    const auto& cells = *grid.cells;
+    const double tolerance2 = params_.clusterToleranceM * params_.clusterToleranceM;
+    const auto visit = [&](size_t a, size_t b) {
+      const int pa = pieceOf[a], pb = pieceOf[b];
+      if (pa < 0 || pb < 0 || pa == pb) return;
+      const double spacing = spacingScale(cells[a].z);
+      if ((cells[a].getVector3fMap() - cells[b].getVector3fMap()).squaredNorm() > tolerance2 * spacing * spacing) return;
+      ++touching[{std::min(pa, pb), std::max(pa, pb)}];
+    };
+    const size_t w = static_cast<size_t>(grid.width);
+    for (size_t i = 0; i < cells.size(); ++i) {
+      if (pieceOf[i] < 0) continue;
+      if (i % w > 0) visit(i, i - 1);
+      if (i >= w) visit(i, i - w);
+    }
+  }
+  for (bool changed = true; changed;) {  // floating pieces join, nearest the ground first
+    changed = false;
+    for (size_t k = 0; k < n; ++k) {
+      if (group[k] >= 0) continue;
+      int best = -1, bestEdges = 0;
+      for (const auto& [pair, edges] : touching) {
+        const int other = pair.first == static_cast<int>(k) ? pair.second : pair.second == static_cast<int>(k) ? pair.first : -1;
+        if (other < 0 || group[static_cast<size_t>(other)] < 0 || edges <= bestEdges) continue;
+        best = group[static_cast<size_t>(other)], bestEdges = edges;
+      }
+      if (best < 0) {
+        // Touching none (the surface between them unseen: a chair's seat at a grazing angle
+        // between its back and its legs): the nearest one whose box is within kJoinGapM.
+        double nearest = kJoinGapM * spacingScale(box[k].first.z());
+        for (size_t j = 0; j < n; ++j) {
+          if (j == k || group[j] < 0) continue;
+          const Eigen::Vector3f gap = (box[j].first - box[k].second).cwiseMax(box[k].first - box[j].second).cwiseMax(0.0f);
+          if (gap.norm() < nearest) nearest = gap.norm(), best = group[j];
+        }
+      }
+      if (best >= 0) group[k] = best, changed = true;
+    }
+  }
   std::vector<std::vector<int>> objects;
   std::vector<int> objectsOn(planes->planes.size(), 0);
-  std::vector<int> supportOf;
-  for (auto& members : attachFragments(grid, labels, found, minCells, params_.clusterToleranceM)) {
-    int lowest = -1;
-    float lowestHeight = std::numeric_limits<float>::infinity();
-    for (int i : members) {
-      const float h = standing.height.at<float>(i / grid.width, i % grid.width);
-      if (h < lowestHeight) lowestHeight = h, lowest = i;
-    }
-    if (lowest < 0) continue;
-    const double z = (*grid.cells)[static_cast<size_t>(lowest)].z;
-    if (lowestHeight > std::max(0.1, 4 * params_.minHeightM * noiseScale(z))) continue;
+  for (size_t k = 0; k < n; ++k) {
+    if (group[k] != static_cast<int>(k)) continue;
+    std::vector<int> members = pieces[k];
+    for (size_t j = 0; j < n; ++j)
+      if (j != k && group[j] == static_cast<int>(k)) members.insert(members.end(), pieces[j].begin(), pieces[j].end());
+    const int lowest = lowestCell[k];
     ++objectsOn[static_cast<size_t>(standing.support.at<int>(lowest / grid.width, lowest % grid.width))];
     objects.push_back(std::move(members));
   }
+  std::stable_sort(objects.begin(), objects.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   if (objects.empty()) return makeError("tabletop segmenter: no object cluster is large enough");
-  lap("objects");
   Segmentation out = labelCells(frame, std::move(objects), grid, standing, *planes, params_, naming_);
   // The main support: the one most objects stand on (the first found of those, the largest).
   size_t main = 0;
@@ -299,7 +351,6 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
   out.planes = planes->info;
   for (size_t s = 0; s < out.planes.size(); ++s) out.planes[s].objects = objectsOn[s];
   out.workspace = standing.workspace;
-  lap("labels");
   return out;
 }
 

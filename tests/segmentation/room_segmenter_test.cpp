@@ -3,6 +3,7 @@
 // 2-4 m away, a laptop beside a box on a floor), with and without camera_to_base; the objects come
 // apart, the floor is found as the main support and the walls as scene planes. And the real
 // frames the tabletop segmenter gave up on: the TUM desk at 2.4 m and the Redwood living room.
+#include "perception/perception.h"
 #include "projection/projection.h"
 #include "segmentation/segmentation.h"
 #include "sensors/file_formats.h"
@@ -13,7 +14,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <ctime>
+#include <cstdlib>
 #include <map>
 
 using namespace gw;
@@ -21,6 +25,22 @@ using namespace gw;
 namespace {
 
 using worldgen::Shape;
+
+// The median thread CPU time of five more runs (a stream's frames: caches and heap warm).
+template <class F>
+double medianCpuMs(F run) {
+  std::vector<double> t;
+  for (int i = 0; i < 5; ++i) {
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    run();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    t.push_back((b.tv_sec - a.tv_sec) * 1e3 + (b.tv_nsec - a.tv_nsec) / 1e6);
+  }
+  std::sort(t.begin(), t.end());
+  return t[2];
+}
+
 
 Eigen::Isometry3d at(double x, double y, double z, double yawDeg = 0) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -68,7 +88,15 @@ Rendered render(const worldgen::WorkCell& cell, bool calibrated, std::uint64_t s
   r.frame.K = Intrinsics{cell.camera.fx, cell.camera.fy, cell.camera.cx, cell.camera.cy, cell.camera.width, cell.camera.height};
   r.frame.bgr = view.bgr.clone();
   r.frame.xyz = projection::backProjectDepth(view.depth, r.frame.K);
-  if (calibrated) r.frame.cameraToBase = cell.camera.cameraToBase;
+  if (calibrated) {
+    // The robot stands among the objects: its base on the floor under their centre.
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& o : cell.objects) centre += o.shapes.front().boundCentre();
+    centre /= static_cast<double>(cell.objects.size());
+    Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+    shift.translation() = Eigen::Vector3d(-centre.x(), -centre.y(), 0);
+    r.frame.cameraToBase = shift * cell.camera.cameraToBase;
+  }
   r.frame.source = "rendered room";
   r.truth = view.labels.clone();
   return r;
@@ -148,24 +176,45 @@ class RoomSegmenterTest : public QObject {
     QTest::addColumn<int>("scene");
     QTest::addColumn<bool>("calibrated");
     QTest::addColumn<int>("needed");
-    QTest::newRow("office: box and chair, uncalibrated") << 0 << false << 2;
-    QTest::newRow("office: box and chair, calibrated") << 0 << true << 2;
-    QTest::newRow("corridor: five people, uncalibrated") << 1 << false << 4;
-    QTest::newRow("corridor: five people, calibrated") << 1 << true << 4;
-    QTest::newRow("laptop beside a box, uncalibrated") << 2 << false << 2;
-    QTest::newRow("laptop beside a box, calibrated") << 2 << true << 2;
+    QTest::addColumn<double>("reach");  // the arm's, for the default workspace when calibrated
+    QTest::newRow("office: box and chair, uncalibrated") << 0 << false << 2 << 1.0;
+    QTest::newRow("office: box and chair, calibrated") << 0 << true << 2 << 1.0;
+    QTest::newRow("corridor: five people, uncalibrated") << 1 << false << 4 << 1.0;
+    QTest::newRow("corridor: five people, calibrated, 1.5 m reach") << 1 << true << 4 << 1.5;
+    QTest::newRow("laptop beside a box, uncalibrated") << 2 << false << 2 << 1.0;
+    QTest::newRow("laptop beside a box, calibrated") << 2 << true << 2 << 1.0;
   }
   void room_scale_objects_come_apart() {
     QFETCH(int, scene);
     QFETCH(bool, calibrated);
     QFETCH(int, needed);
+    QFETCH(double, reach);
     const worldgen::WorkCell cell = scene == 0 ? office() : scene == 1 ? corridor() : laptopBesideBox();
     const Rendered r = render(cell, calibrated);
-    segmentation::TabletopSegmenter segmenter;
+    segmentation::TabletopParams params;
+    params.reachM = reach;
+    segmentation::TabletopSegmenter segmenter(params);
     auto seg = segmenter.segment(r.frame);
+    qInfo("segmentation %.1f ms (thread CPU time, median of 5 warm runs), %zu objects",
+          medianCpuMs([&] { (void)segmenter.segment(r.frame); }), seg.ok() ? seg->objects.size() : size_t(0));
     QVERIFY2(seg.ok(), seg.error().c_str());
+    if (std::getenv("GW_TEST_DUMP")) {
+      cv::Mat a, b;
+      seg->labels.convertTo(a, CV_8U, 40);
+      r.truth.convertTo(b, CV_8U, 40);
+      cv::imwrite(std::string(std::getenv("GW_TEST_DUMP")) + "/seg" + std::to_string(scene) + ".png", a);
+      cv::imwrite(std::string(std::getenv("GW_TEST_DUMP")) + "/truth" + std::to_string(scene) + ".png", b);
+      cv::imwrite(std::string(std::getenv("GW_TEST_DUMP")) + "/rgb" + std::to_string(scene) + ".png", r.frame.bgr);
+    }
     QString detail;
     const int apart = objectsApart(*seg, r.truth, static_cast<int>(cell.objects.size()), &detail);
+    if (scene == 1) {
+      perception::retainFreedMemoryForStreams();
+      perception::PerceptionResult result;
+      const auto frameRun = [&] { QVERIFY(perception::runPerceptionInto(r.frame, {}, segmenter, perception::PerceptionOptions{}, result).ok()); };
+      frameRun();
+      qInfo("whole frame %.1f ms (thread CPU time, median of 5 warm runs)", medianCpuMs(frameRun));
+    }
     QVERIFY2(apart >= needed, qPrintable(QString("%1 of %2 apart, %3 segmented:").arg(apart).arg(cell.objects.size()).arg(seg->objects.size()) + detail));
     // The floor is the main support, and it is in the scene context.
     QVERIFY(seg->tablePlaneCamera.has_value());
@@ -200,14 +249,14 @@ class RoomSegmenterTest : public QObject {
     const worldgen::WorkCell cell = office();
     const Rendered r = render(cell, true);
     segmentation::TabletopParams params;
-    // The base frame: the box stands at y = +0.45, the chair at y = -0.5.
-    params.workspace = segmentation::WorkspaceBox{{2.0, 0.0, -0.1}, {3.5, 1.0, 1.5}};
+    // The base frame (under the objects' centre): the box stands at y = +0.47, the chair at y = -0.47.
+    params.workspace = segmentation::WorkspaceBox{{-1.0, 0.1, -0.1}, {1.0, 1.0, 1.5}};
     segmentation::TabletopSegmenter segmenter(params);
     auto seg = segmenter.segment(r.frame);
     QVERIFY2(seg.ok(), seg.error().c_str());
     QCOMPARE(static_cast<int>(seg->objects.size()), 1);
     QVERIFY(objectsApart(*seg, r.truth, 2, nullptr) == 1);
-    params.workspace = segmentation::WorkspaceBox{{-1, -1, -0.1}, {1, 1, 1}};
+    params.workspace = segmentation::WorkspaceBox{{-3, -3, -0.1}, {-2, -2, 1}};
     auto none = segmentation::TabletopSegmenter(params).segment(r.frame);
     QVERIFY(!none.ok());
     QVERIFY2(none.error().find("inside the workspace") != std::string::npos, none.error().c_str());
@@ -251,10 +300,20 @@ class RoomSegmenterTest : public QObject {
     f.source = colour.toStdString();
     segmentation::TabletopSegmenter segmenter;
     auto seg = segmenter.segment(f);
+    qInfo("segmentation %.1f ms (thread CPU time, median of 5 warm runs), %zu objects",
+          medianCpuMs([&] { (void)segmenter.segment(f); }), seg.ok() ? seg->objects.size() : size_t(0));
     QVERIFY2(seg.ok(), seg.error().c_str());
     QVERIFY2(static_cast<int>(seg->objects.size()) >= minObjects, qPrintable(QString("%1 objects").arg(seg->objects.size())));
     QVERIFY(seg->tablePlaneCamera.has_value());
     for (int n : segmentation::maskPixelCounts(*seg)) QVERIFY(n > 0);
+    // The whole frame as perceive runs it (what bench perceive times on a PCD).
+    perception::retainFreedMemoryForStreams();
+    perception::PerceptionResult result;
+    const auto frameRun = [&] {
+      QVERIFY(perception::runPerceptionInto(f, {}, segmenter, perception::PerceptionOptions{}, result).ok());
+    };
+    frameRun();
+    qInfo("whole frame %.1f ms (thread CPU time, median of 5 warm runs), %zu markers", medianCpuMs(frameRun), result.markers.size());
   }
 };
 
