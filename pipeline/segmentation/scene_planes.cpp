@@ -184,6 +184,16 @@ Result<ScenePlaneSet> findScenePlanes(const Frame& frame, const TabletopParams& 
     ++k;
   }
   if (set.planes.empty()) return makeError("tabletop segmenter: found no supporting plane (table) in " + frame.source);
+  // A camera_to_base whose z is not up (a world frame with y up, as ICL-NUIM's): no plane lies
+  // level in it, and up is taken from the view as for an uncalibrated frame.
+  bool anySupport = false;
+  for (const auto& info : set.info) anySupport = anySupport || info.support;
+  if (!anySupport && calibrated) {
+    const Eigen::Vector3d first = set.planes.front().plane.head<3>();
+    set.up = first.dot(Eigen::Vector3d(0, -1, 0)) > std::cos(60.0 * M_PI / 180.0) ? first : Eigen::Vector3d(0, -1, 0);
+    for (size_t k = 0; k < set.planes.size(); ++k)
+      set.info[k].support = set.planes[k].hull.size() >= 3 && set.planes[k].plane.head<3>().dot(set.up) > cosTilt;
+  }
   return set;
 }
 

@@ -115,7 +115,7 @@ struct TabletopParams {
   std::optional<WorkspaceBox> workspace;  // objects only inside it (base frame); see TabletopSegmenter
   double reachM = 1.0;              // the default workspace: this far around the base, this high above the support
   double maxHeightAboveFloorM = 2.0;  // objects on the lowest support (a floor) reach this high
-  double minPlaneAreaM2 = 0.3;      // a plane covering less is an object's face, not scene
+  double minPlaneAreaM2 = 0.3;      // a plane covering less (or under 0.6 m across) is an object's face, not scene
   int maxPlanes = 5;
   double supportTiltDeg = 30;       // a support's normal is this close to up
   // LiDAR scans (no image grid): ground removed, the rest clustered by PCL's k-d tree.
@@ -136,7 +136,9 @@ struct TabletopParams {
 // `creaseSpanCells` either side: where a leaning object meets the one it leans on; the convex
 // edges of one box do not cut), and are not on a colour edge that is also a depth step. Masks
 // are grown back to full resolution; objects are numbered left to right by their image centroid.
-// A component must stand on its support (its lowest cells near the plane). The workspace: the
+// A component must stand on its support (its lowest cells near the plane), or touch (or lie
+// within 10 cm of) one that does, which it then joins. Planes after the first must be 0.6 m
+// across and `minPlaneAreaM2` large to be scene. The workspace: the
 // `workspace` box when given; else, with camera_to_base known (not the identity), `reachM` around
 // the base and from the main support up to `reachM` above it; else everything within
 // `maxRangeM`, up to `maxHeightM` above a table (a support with another below it) and
@@ -153,10 +155,14 @@ class TabletopSegmenter : public Segmenter {
   ObjectNaming naming_;
 };
 
-// LiDAR scans without masks: the ground removed (a RANSAC plane near the camera's up, refined per
-// 4 m cell of it), the rest clustered by PCL's Euclidean cluster extraction (k-d tree,
-// `lidarClusterToleranceM`); each cluster's projection into the image (the convex hull of its
-// points' pixels, nearer clusters painted over farther ones) is its mask.
+// LiDAR scans without masks: the ground removed (a RANSAC plane near up, its height per 4 m cell
+// taken from the low end of the heights there), the rest clustered by PCL's Euclidean cluster
+// extraction (k-d tree, `lidarClusterToleranceM`, the tolerance growing beyond 15 m as the scan
+// thins out; a cluster longer than 8 m is clustered again at finer tolerances); clusters of an
+// object's size (at most 8 m long, 3.5 m high), the 2 * `maxObjects` nearest, numbered left to
+// right. Each cluster's projection into the image (the convex hull of its points' pixels, nearer
+// clusters painted over farther ones; a pixel whose drawn point is another's goes to that one) is
+// its mask.
 class LidarClusterSegmenter : public Segmenter {
  public:
   explicit LidarClusterSegmenter(TabletopParams params = {}, ObjectNaming naming = {});

@@ -25,7 +25,7 @@ class CommandsCliTest : public QObject {
     const QString out = tmp("milk");
     const Run r = groundwork({"perceive", "--pcd", data("pcd/milk_cartoon_all_small_clorox.pcd"), "--out", out});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    for (const char* f : {"annotated.png", "confidence.png", "scene.json", "cloud_base.pcd"})
+    for (const char* f : {"annotated.png", "confidence.png", "scene.json", "labels.png", "cloud_base.pcd"})
       QVERIFY2(QFile::exists(out + "/" + f), f);
     QVERIFY(r.out.contains(out + "/scene.json"));
   }
@@ -40,6 +40,18 @@ class CommandsCliTest : public QObject {
     const auto scene = nlohmann::json::parse(in);
     QCOMPARE(scene["objects"].size(), size_t(6));
     for (const auto& o : scene["objects"]) QVERIFY(!o["marker_base"].is_null());
+  }
+
+  void perceive_on_kitti_without_masks_clusters_the_scan() {
+    const QString out = tmp("kitti-clusters");
+    const Run r = groundwork({"perceive", "--image", data("kitti/000008/image_2.png"), "--lidar",
+                              data("kitti/000008/velodyne.bin"), "--kitti-calib", data("kitti/000008/calib.txt"),
+                              "--out", out});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    std::ifstream in((out + "/scene.json").toStdString());
+    const auto scene = nlohmann::json::parse(in);
+    QVERIFY(scene["objects"].size() >= 6);
+    QVERIFY(QFile::exists(out + "/labels.png"));
   }
 
   void register_writes_every_projected_point() {
@@ -100,7 +112,7 @@ class CommandsCliTest : public QObject {
     QTest::newRow("missing pcd") << QStringList{"perceive", "--pcd", "/nonexistent/x.pcd", "--out", out} << 1 << "/nonexistent/x.pcd: no such file";
     QTest::newRow("bad weights") << QStringList{"perceive", "--pcd", "x.pcd", "--weights", "1,2", "--out", out} << 2 << "weights";
     QTest::newRow("rgb without scale") << QStringList{"perceive", "--rgb", data("tum/TUM_color.png"), "--depth", data("tum/TUM_depth.png"), "--out", out} << 2 << "--depth-scale";
-    QTest::newRow("lidar without masks") << QStringList{"perceive", "--image", data("kitti/000008/image_2.png"), "--lidar", data("kitti/000008/velodyne.bin"), "--kitti-calib", data("kitti/000008/calib.txt"), "--out", out} << 1 << "--masks";
+    QTest::newRow("workspace of five numbers") << QStringList{"perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"), "--workspace", "0,0,0,1,1", "--out", out} << 2 << "--workspace";
     QTest::newRow("unknown command") << QStringList{"percieve"} << 2 << "unknown command";
     QTest::newRow("bench without pcd") << QStringList{"bench", "perceive"} << 2 << "--pcd";
     // Numbers are parsed whole and in the C locale, and each refusal names its option.
