@@ -47,15 +47,17 @@ Result<OpenedInput> openInput(const std::vector<std::string>& paths, const senso
   return in;
 }
 
-std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming) {
+std::unique_ptr<segmentation::Segmenter> makeSegmenter(const std::string& masksPath, const segmentation::ObjectNaming& naming,
+                                                       const segmentation::TabletopParams& params) {
   if (sensors::lowerExtension(masksPath) == ".txt") return std::make_unique<segmentation::KittiLabelSegmenter>(masksPath);
   if (!masksPath.empty()) return std::make_unique<segmentation::MaskFileSegmenter>(masksPath, naming);
-  return std::make_unique<segmentation::TabletopSegmenter>(segmentation::TabletopParams{}, naming);
+  return std::make_unique<segmentation::TabletopSegmenter>(params, naming);
 }
 
 Result<std::unique_ptr<segmentation::Segmenter>> makeSegmenter(const std::string& choice, const std::string& masksPath,
-                                                               const segmentation::ObjectNaming& naming) {
-  if (choice.empty()) return makeSegmenter(masksPath, naming);
+                                                               const segmentation::ObjectNaming& naming,
+                                                               const segmentation::TabletopParams& params) {
+  if (choice.empty()) return makeSegmenter(masksPath, naming, params);
   if (choice.rfind("onnx:", 0) == 0) {
     auto spec = segmentation::parseOnnxSpec(choice.substr(5));
     if (!spec) return Error{spec.error()};
