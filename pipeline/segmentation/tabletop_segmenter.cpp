@@ -279,7 +279,12 @@ Result<Segmentation> TabletopSegmenter::segment(const Frame& frame) {
       if (h < lowestHeight) lowestHeight = h, lowestCell[k] = i;
     }
     const double z = (*grid.cells)[static_cast<size_t>(lowestCell[k])].z;
-    if (lowestHeight <= std::max(0.1, 4 * params_.minHeightM * noiseScale(z))) group[k] = static_cast<int>(k);
+    // A piece standing on the support is an object. So is one that floats within the near range
+    // (1.3 m, where the thresholds are the tabletop's and a depth edge is an object's boundary):
+    // a headphone hanging on its stand, a mug on a shelf bracket. Farther out, noise cuts objects
+    // into pieces, and a floating one joins what it belongs to (below).
+    if (lowestHeight <= std::max(0.1, 4 * params_.minHeightM * noiseScale(z)) || spacingScale(z) <= 1.0)
+      group[k] = static_cast<int>(k);
   }
   std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> box(n, {Eigen::Vector3f::Constant(1e9f), Eigen::Vector3f::Constant(-1e9f)});
   for (size_t k = 0; k < n; ++k)
