@@ -6,6 +6,7 @@
 #include "models/json_schema.h"
 #include "models/openai_backend.h"
 #include "models/reply_fields.h"
+#include "models/reply_parsers.h"
 #include "models/stream_parsers.h"
 
 #include <chrono>
@@ -15,58 +16,47 @@ using nlohmann::json;
 
 namespace gw::models {
 
-namespace {
-
-// A reply line or body nested deeper than any Ollama reply reads as no object at all.
-json boundedOrNull(const std::string& text) {
+json ollamaReplyJson(const std::string& text) {
   auto parsed = parseJsonBounded(text, "the reply");
   return parsed ? std::move(parsed).value() : json();
 }
 
-struct OllamaAnswer {
-  std::string text, model, doneReason, error;
-  Usage usage;
-  bool done = false;
+void OllamaAnswer::reset() { *this = OllamaAnswer{}; }
 
-  void reset() { *this = OllamaAnswer{}; }
-  // One reply object: the whole answer (stream: false) or one streamed chunk.
-  bool take(const json& chunk, const std::function<void(const std::string&)>& onText) {
-    if (!chunk.is_object()) {
-      error = "a reply line is not a JSON object";
-      return false;
-    }
-    ReplyFields fields;
-    if (chunk.contains("error") && !chunk["error"].is_null()) {
-      const json& e = chunk["error"];
-      error = e.is_string() ? e.get<std::string>() : e.dump(-1, ' ', false, json::error_handler_t::replace);
-      return false;
-    }
-    const auto name = fields.text(chunk, "model", "model");
-    std::string piece;
-    if (const json* m = fields.object(chunk, "message", "message"))
-      piece = fields.text(*m, "content", "message.content").value_or("");
-    const bool last = fields.flag(chunk, "done", "done").value_or(false);
-    const auto reason = fields.text(chunk, "done_reason", "done_reason");
-    const auto prompt = fields.count(chunk, "prompt_eval_count", "prompt_eval_count");
-    const auto eval = fields.count(chunk, "eval_count", "eval_count");
-    if (!fields.ok()) {
-      error = "not an Ollama chat reply: " + fields.problem();
-      return false;
-    }
-    if (name) model = *name;
-    text += piece;
-    if (onText && !piece.empty()) onText(piece);
-    if (last) {
-      done = true;
-      doneReason = reason.value_or("");
-      usage.promptTokens = prompt.value_or(0);
-      usage.completionTokens = eval.value_or(0);
-    }
-    return true;
+bool OllamaAnswer::take(const json& chunk, const std::function<void(const std::string&)>& onText) {
+  if (!chunk.is_object()) {
+    error = "a reply line is not a JSON object";
+    return false;
   }
-};
-
-}  // namespace
+  ReplyFields fields;
+  if (chunk.contains("error") && !chunk["error"].is_null()) {
+    const json& e = chunk["error"];
+    error = e.is_string() ? e.get<std::string>() : e.dump(-1, ' ', false, json::error_handler_t::replace);
+    return false;
+  }
+  const auto name = fields.text(chunk, "model", "model");
+  std::string piece;
+  if (const json* m = fields.object(chunk, "message", "message"))
+    piece = fields.text(*m, "content", "message.content").value_or("");
+  const bool last = fields.flag(chunk, "done", "done").value_or(false);
+  const auto reason = fields.text(chunk, "done_reason", "done_reason");
+  const auto prompt = fields.count(chunk, "prompt_eval_count", "prompt_eval_count");
+  const auto eval = fields.count(chunk, "eval_count", "eval_count");
+  if (!fields.ok()) {
+    error = "not an Ollama chat reply: " + fields.problem();
+    return false;
+  }
+  if (name) model = *name;
+  text += piece;
+  if (onText && !piece.empty()) onText(piece);
+  if (last) {
+    done = true;
+    doneReason = reason.value_or("");
+    usage.promptTokens = prompt.value_or(0);
+    usage.completionTokens = eval.value_or(0);
+  }
+  return true;
+}
 
 OllamaOptions withOllamaEnvironment(OllamaOptions options) {
   if (!options.baseUrl.empty()) return options;
@@ -112,7 +102,7 @@ Result<ChatReply> OllamaBackend::chat(const ChatRequest& request, const CancelFl
   OllamaAnswer answer;
   LineSplitter lines([&](const std::string& line) {
     if (line.find_first_not_of(" \t") == std::string::npos) return true;
-    return answer.take(boundedOrNull(line), options_.onText);
+    return answer.take(ollamaReplyJson(line), options_.onText);
   });
   if (options_.stream) {
     http.onData = [&lines](const char* data, std::size_t n) { return lines.feed(data, n); };
@@ -132,7 +122,7 @@ Result<ChatReply> OllamaBackend::chat(const ChatRequest& request, const CancelFl
       return makeError("unexpected reply: the stream from " + http.url + ": " + excerpt(answer.error, 200));
   } else {
     answer.reset();
-    if (!answer.take(boundedOrNull(response->body), nullptr))
+    if (!answer.take(ollamaReplyJson(response->body), nullptr))
       return makeError("unexpected reply: " + http.url + " did not answer with an Ollama chat reply (" +
                        excerpt(answer.error, 120) + "; it begins: '" + excerpt(response->body, 80) + "')");
   }

@@ -5,6 +5,7 @@
 #include "core/encoding.h"
 #include "models/json_schema.h"
 #include "models/reply_fields.h"
+#include "models/reply_parsers.h"
 #include "models/stream_parsers.h"
 
 #include <chrono>
@@ -58,80 +59,6 @@ const json* firstChoice(const json& reply, ReplyFields& fields) {
   return &choice;
 }
 
-// Collects the answer from chat.completion.chunk events.
-struct ChunkCollector {
-  std::function<void(const std::string&)> onText;
-  std::string secret;  // never shown, even when a server echoes it split over several events
-  std::string text, finishReason, model, error;
-  Usage usage;
-  bool done = false;
-  std::size_t shown = 0;  // bytes of `text` passed to onText
-
-  void reset() {
-    text.clear(), finishReason.clear(), model.clear(), error.clear();
-    usage = {};
-    done = false;
-    shown = 0;
-  }
-  // Passes the text received so far to onText with the key removed. Unless `final`, the last
-  // (key length - 1) bytes wait: they could be the start of a key the next event completes.
-  void show(bool final) {
-    if (!onText) return;
-    const bool redacting = secret.size() >= 4;
-    const std::size_t hold = redacting && !final ? secret.size() - 1 : 0;
-    const std::size_t limit = text.size() > hold ? text.size() - hold : 0;
-    std::string piece;
-    while (shown < limit) {
-      const auto at = redacting ? text.find(secret, shown) : std::string::npos;
-      if (at != std::string::npos && (at < limit || final)) {
-        piece.append(text, shown, at - shown).append("[redacted]");
-        shown = at + secret.size();
-      } else {
-        piece.append(text, shown, limit - shown);
-        shown = limit;
-      }
-    }
-    if (!piece.empty()) onText(piece);
-  }
-  bool onEvent(const std::string&, const std::string& data) {
-    if (data == "[DONE]") {
-      done = true;
-      return true;
-    }
-    const auto parsed = parseJsonBounded(data, "a stream event");
-    const json chunk = parsed ? *parsed : json();
-    if (!chunk.is_object()) {
-      error = "a stream event is not JSON: '" + excerpt(redactSecret(data, secret), 80) + "'";
-      return false;
-    }
-    ReplyFields fields;
-    if (chunk.contains("error") && !chunk["error"].is_null()) {
-      error = "reported an error: " + redactSecret(errorText(chunk, fields), secret);
-      return false;
-    }
-    if (auto m = fields.text(chunk, "model", "model")) model = *m;
-    readUsage(chunk, fields, usage);
-    std::string piece;
-    if (const json* choice = firstChoice(chunk, fields)) {
-      if (auto reason = fields.text(*choice, "finish_reason", "choices[0].finish_reason")) finishReason = *reason;
-      if (const json* delta = fields.object(*choice, "delta", "choices[0].delta"))
-        if (auto content = fields.text(*delta, "content", "choices[0].delta.content")) piece = *content;
-    }
-    if (!fields.ok()) {
-      error = "has an event that is not a chat.completion.chunk: " + fields.problem();
-      return false;
-    }
-    text += piece;
-    show(false);
-    return true;
-  }
-};
-
-struct Completion {
-  std::string text, finishReason, model;
-  Usage usage;
-};
-
 std::string contentText(const json& message, ReplyFields& fields) {
   const auto it = message.find("content");
   if (it == message.end() || it->is_null()) return {};
@@ -155,6 +82,14 @@ std::string contentText(const json& message, ReplyFields& fields) {
   }
   return text;
 }
+
+bool mentionsStructuredOutput(const std::string& body) {
+  for (const char* word : {"response_format", "json_schema", "schema", "structured"})
+    if (body.find(word) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
 
 Result<Completion> parseCompletion(const std::string& body, const std::string& url, const std::string& secret) {
   const auto parsed = parseJsonBounded(body, "the reply");
@@ -184,13 +119,62 @@ Result<Completion> parseCompletion(const std::string& body, const std::string& u
   return c;
 }
 
-bool mentionsStructuredOutput(const std::string& body) {
-  for (const char* word : {"response_format", "json_schema", "schema", "structured"})
-    if (body.find(word) != std::string::npos) return true;
-  return false;
+void ChunkCollector::reset() {
+  text.clear(), finishReason.clear(), model.clear(), error.clear();
+  usage = {};
+  done = false;
+  shown = 0;
 }
-
-}  // namespace
+void ChunkCollector::show(bool final) {
+  if (!onText) return;
+  const bool redacting = secret.size() >= 4;
+  const std::size_t hold = redacting && !final ? secret.size() - 1 : 0;
+  const std::size_t limit = text.size() > hold ? text.size() - hold : 0;
+  std::string piece;
+  while (shown < limit) {
+    const auto at = redacting ? text.find(secret, shown) : std::string::npos;
+    if (at != std::string::npos && (at < limit || final)) {
+      piece.append(text, shown, at - shown).append("[redacted]");
+      shown = at + secret.size();
+    } else {
+      piece.append(text, shown, limit - shown);
+      shown = limit;
+    }
+  }
+  if (!piece.empty()) onText(piece);
+}
+bool ChunkCollector::onEvent(const std::string&, const std::string& data) {
+  if (data == "[DONE]") {
+    done = true;
+    return true;
+  }
+  const auto parsed = parseJsonBounded(data, "a stream event");
+  const json chunk = parsed ? *parsed : json();
+  if (!chunk.is_object()) {
+    error = "a stream event is not JSON: '" + excerpt(redactSecret(data, secret), 80) + "'";
+    return false;
+  }
+  ReplyFields fields;
+  if (chunk.contains("error") && !chunk["error"].is_null()) {
+    error = "reported an error: " + redactSecret(errorText(chunk, fields), secret);
+    return false;
+  }
+  if (auto m = fields.text(chunk, "model", "model")) model = *m;
+  readUsage(chunk, fields, usage);
+  std::string piece;
+  if (const json* choice = firstChoice(chunk, fields)) {
+    if (auto reason = fields.text(*choice, "finish_reason", "choices[0].finish_reason")) finishReason = *reason;
+    if (const json* delta = fields.object(*choice, "delta", "choices[0].delta"))
+      if (auto content = fields.text(*delta, "content", "choices[0].delta.content")) piece = *content;
+  }
+  if (!fields.ok()) {
+    error = "has an event that is not a chat.completion.chunk: " + fields.problem();
+    return false;
+  }
+  text += piece;
+  show(false);
+  return true;
+}
 
 Result<StructuredOutput> structuredOutputFromName(const std::string& name) {
   if (name == "auto") return StructuredOutput::Auto;
