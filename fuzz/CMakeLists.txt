@@ -6,7 +6,14 @@ set(GW_FUZZ_TARGETS
   answer:gw_models sse:gw_models ndjson:gw_models
   pcd:gw_sensors ply:gw_sensors kitti_bin:gw_sensors kitti_calib:gw_sensors scene:gw_plan
   ros_messages:gw_rosbridge ros_status:gw_rosbridge foxglove:gw_foxglove
-  bag:gw_recordings mcap:gw_recordings message_codecs:gw_recordings json_bounded:gw_core)
+  bag:gw_recordings mcap:gw_recordings message_codecs:gw_recordings json_bounded:gw_core
+  intrinsics:gw_sensors trajectory:gw_sensors image_decode:gw_sensors
+  coco_masks:gw_segmentation mask_images:gw_segmentation kitti_labels:gw_segmentation
+  scene_file:gw_robot task_goal:gw_plan
+  completion:gw_models ollama:gw_models http_headers:gw_models session:gw_models
+  approval:gw_robot operator_keys:gw_robot urdf:gw_robot sim_faults:gw_robot
+  archive:gw_archive feedback_cache:gw_archive eval_files:gw_eval prompt_template:gw_loop
+  recording_topics:gw_recordings)
 add_custom_target(gw_fuzzers)
 foreach(_entry IN LISTS GW_FUZZ_TARGETS)
   string(REPLACE ":" ";" _parts ${_entry})

@@ -74,6 +74,72 @@
 #define LLVMFuzzerTestOneInput fuzzJsonBounded
 #include "../../fuzz/fuzz_json_bounded.cpp"
 #undef LLVMFuzzerTestOneInput
+// The targets of the second round (issue 23): files, replies, approvals, archives, recordings.
+#define LLVMFuzzerTestOneInput fuzzIntrinsics
+#include "../../fuzz/fuzz_intrinsics.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzTrajectory
+#include "../../fuzz/fuzz_trajectory.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzImageDecode
+#include "../../fuzz/fuzz_image_decode.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzCocoMasks
+#include "../../fuzz/fuzz_coco_masks.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzMaskImages
+#include "../../fuzz/fuzz_mask_images.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzKittiLabels
+#include "../../fuzz/fuzz_kitti_labels.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzSceneFile
+#define LLVMFuzzerInitialize initSceneFile
+#include "../../fuzz/fuzz_scene_file.cpp"
+#undef LLVMFuzzerInitialize
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzTaskGoal
+#include "../../fuzz/fuzz_task_goal.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzCompletion
+#include "../../fuzz/fuzz_completion.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzOllama
+#include "../../fuzz/fuzz_ollama.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzHttpHeaders
+#include "../../fuzz/fuzz_http_headers.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzSession
+#include "../../fuzz/fuzz_session.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzApproval
+#include "../../fuzz/fuzz_approval.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzOperatorKeys
+#include "../../fuzz/fuzz_operator_keys.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzUrdf
+#include "../../fuzz/fuzz_urdf.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzSimFaults
+#include "../../fuzz/fuzz_sim_faults.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzArchive
+#include "../../fuzz/fuzz_archive.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzFeedbackCache
+#include "../../fuzz/fuzz_feedback_cache.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzEvalFiles
+#include "../../fuzz/fuzz_eval_files.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzPromptTemplate
+#include "../../fuzz/fuzz_prompt_template.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzRecordingTopics
+#include "../../fuzz/fuzz_recording_topics.cpp"
+#undef LLVMFuzzerTestOneInput
 
 #include <QtTest>
 
@@ -93,7 +159,28 @@ const std::map<std::string, Entry>& targets() {
       {"pcd", fuzzPcd},             {"ply", fuzzPly},                  {"kitti_bin", fuzzKittiBin},
       {"kitti_calib", fuzzKittiCalib}, {"scene", fuzzScene},          {"ros_messages", fuzzRosMessages},
       {"ros_status", fuzzRosStatus}, {"foxglove", fuzzFoxglove},     {"bag", fuzzBag},
-      {"mcap", fuzzMcap},           {"message_codecs", fuzzMessageCodecs}, {"json_bounded", fuzzJsonBounded}};
+      {"mcap", fuzzMcap},           {"message_codecs", fuzzMessageCodecs}, {"json_bounded", fuzzJsonBounded},
+      {"intrinsics", fuzzIntrinsics},
+      {"trajectory", fuzzTrajectory},
+      {"image_decode", fuzzImageDecode},
+      {"coco_masks", fuzzCocoMasks},
+      {"mask_images", fuzzMaskImages},
+      {"kitti_labels", fuzzKittiLabels},
+      {"scene_file", fuzzSceneFile},
+      {"task_goal", fuzzTaskGoal},
+      {"completion", fuzzCompletion},
+      {"ollama", fuzzOllama},
+      {"http_headers", fuzzHttpHeaders},
+      {"session", fuzzSession},
+      {"approval", fuzzApproval},
+      {"operator_keys", fuzzOperatorKeys},
+      {"urdf", fuzzUrdf},
+      {"sim_faults", fuzzSimFaults},
+      {"archive", fuzzArchive},
+      {"feedback_cache", fuzzFeedbackCache},
+      {"eval_files", fuzzEvalFiles},
+      {"prompt_template", fuzzPromptTemplate},
+      {"recording_topics", fuzzRecordingTopics}};
   return all;
 }
 
@@ -112,6 +199,7 @@ class FuzzRegressionsTest : public QObject {
     initPcd(nullptr, nullptr);
     initPly(nullptr, nullptr);
     initScene(nullptr, nullptr);
+    initSceneFile(nullptr, nullptr);
   }
 
   void every_input_that_crashed_a_parser_is_now_handled_data() {
@@ -142,6 +230,26 @@ class FuzzRegressionsTest : public QObject {
       }
     }
     QVERIFY(seeds >= 10);
+  }
+
+  // The committed seeds of the second round's targets (real files: camera infos, images, masks,
+  // model replies, a recorded session, approvals, keys, trial records, recordings described
+  // byte by byte) pass their harnesses too.
+  void the_seeds_of_the_file_and_reply_targets_pass_their_harnesses() {
+    const std::filesystem::path root = std::filesystem::path(GW_SOURCE_DIR) / "fuzz" / "seeds";
+    int seeds = 0;
+    for (const char* name : {"image_decode", "mask_images", "completion", "ollama", "http_headers", "sim_faults",
+                             "task_goal", "session", "approval", "operator_keys", "eval_files", "archive",
+                             "feedback_cache", "recording_topics"}) {
+      QVERIFY2(std::filesystem::is_directory(root / name), name);
+      for (const auto& file : std::filesystem::directory_iterator(root / name)) {
+        const std::string bytes = readAll(file.path());
+        QVERIFY2(targets().at(name)(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()) == 0,
+                 file.path().string().c_str());
+        ++seeds;
+      }
+    }
+    QVERIFY(seeds >= 50);
   }
 
   void every_input_that_crashed_a_parser_is_now_handled() {
