@@ -166,6 +166,13 @@ Status RecordingSource::plan() {
   depthTopic_ = cloudMode_ ? kNone : findTopic(r, chosen_.depth);
   infoTopic_ = chosen_.info.empty() ? kNone : findTopic(r, chosen_.info);
   const RecordedTopic& main = r.topics()[mainTopic_];
+  // A colour and depth frame is back-projected with the camera info's K: without one (no
+  // CameraInfo topic, or one with no message) there is no frame to make.
+  if (!cloudMode_ && (infoTopic_ == kNone || r.topics()[infoTopic_].timesNs.empty()))
+    return makeError(r.path() + ": " + chosen_.rgb + " and " + chosen_.depth + " have no camera info " +
+                     (infoTopic_ == kNone ? std::string("topic (sensor_msgs/CameraInfo)")
+                                          : "message (" + chosen_.info + " is empty)") +
+                     ", so their pixels cannot be placed in 3D");
   const auto depthOrder = depthTopic_ == kNone ? std::vector<std::size_t>() : byTime(r.topics()[depthTopic_]);
   const auto infoOrder = infoTopic_ == kNone ? std::vector<std::size_t>() : byTime(r.topics()[infoTopic_]);
   const auto toleranceNs = std::int64_t(kPairToleranceS * 1e9);
