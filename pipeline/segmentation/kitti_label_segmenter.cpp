@@ -65,10 +65,14 @@ Result<Segmentation> KittiLabelSegmenter::segment(const Frame& frame) {
     out.objects.push_back({static_cast<int>(i) + 1, b.type + "_" + std::to_string(++perType[b.type]), false});
   }
   const cv::Rect image(0, 0, frame.width(), frame.height());
+  // Box corners are clamped to the image before they become pixels: a label file's coordinates
+  // can be any finite number (7e11 does not fit an int).
+  const auto pixel = [](double v, int size) { return static_cast<int>(std::clamp(v, 0.0, double(size))); };
   for (size_t i : order) {
     const auto& b = (*boxes)[i];
-    const cv::Rect box(cv::Point(static_cast<int>(std::floor(b.left)), static_cast<int>(std::floor(b.top))),
-                       cv::Point(static_cast<int>(std::ceil(b.right)) + 1, static_cast<int>(std::ceil(b.bottom)) + 1));
+    const cv::Rect box(cv::Point(pixel(std::floor(b.left), frame.width()), pixel(std::floor(b.top), frame.height())),
+                       cv::Point(pixel(std::ceil(b.right) + 1, frame.width()),
+                                 pixel(std::ceil(b.bottom) + 1, frame.height())));
     out.labels(box & image).setTo(static_cast<int>(i) + 1);
   }
   return out;
