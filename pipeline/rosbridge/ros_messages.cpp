@@ -209,6 +209,10 @@ Result<RosImage> imageFromFields(const ImageFields& f, const std::string& data, 
                                f.encoding, data.size());
       !st)
     return Error{st.error()};
+  // Rows start on a whole sample (OpenCV refuses, by throwing, a step that is not a multiple of it).
+  if (const std::uint64_t sample = CV_ELEM_SIZE1(enc->rawType); f.step % sample != 0)
+    return makeError(topic + ": step " + std::to_string(f.step) + " is not a multiple of the " +
+                     std::to_string(sample) + " bytes of one " + f.encoding + " sample");
   cv::Mat view(int(f.height), int(f.width), enc->rawType, const_cast<char*>(data.data()),
                std::size_t(f.step));
   cv::Mat raw = view.clone();
