@@ -118,12 +118,14 @@ fuzz_one() {  # fuzz_one TARGET: runs it, writes "target runs exec/s seconds cra
   # urdfdom's parseURDF leaks the links of a URDF it refuses when the joints form a loop (a
   # shared_ptr cycle inside the library; the product reports the file as not a URDF): no leak
   # check for that target (see fuzz/README.md).
-  local extra=()
-  [ "$t" = urdf ] && extra=(-detect_leaks=0)
+  local extra=() asan=$ASAN_OPTIONS
+  # It also reports each refused file on stderr (console_bridge): closed for it (libFuzzer and
+  # the sanitizers keep their own copy of stderr for their reports).
+  if [ "$t" = urdf ]; then extra=(-detect_leaks=0 -close_fd_mask=3); asan=$asan:detect_leaks=0; fi
   t0=$(date +%s.%N)
-  nice -n "$NICE" "$BUILD/fuzz/fuzz_$t" "$CORPUS/$t" ${dict:+-dict=$dict} "${budget[@]}" "${extra[@]}" \
+  ASAN_OPTIONS=$asan nice -n "$NICE" "$BUILD/fuzz/fuzz_$t" "$CORPUS/$t" ${dict:+-dict=$dict} "${budget[@]}" \
     -artifact_prefix="$BUILD/crashes/$t/" -print_final_stats=1 -timeout=10 -rss_limit_mb=2560 \
-    -max_len="$(max_len_of "$t")" -close_fd_mask=1 >"$log" 2>&1 || rc=$?
+    -max_len="$(max_len_of "$t")" -close_fd_mask=1 "${extra[@]}" >"$log" 2>&1 || rc=$?
   t1=$(date +%s.%N)
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   [ -n "$runs" ] || runs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
