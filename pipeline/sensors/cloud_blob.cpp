@@ -430,13 +430,15 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
   // Every header line up to end_header, however many comments come first (PCL reads them all).
   while (lines.next(line, longer)) {
     if (longer) return makeError(path + ": PLY header has a line of more than " + std::to_string(kMaxHeaderLine) + " bytes (corrupt)");
-    if (line.rfind("end_header", 0) == 0) {
-      ended = true;
-      break;
-    }
+    // The header ends where PCL's does: at a line whose first word is end_header
+    // ("end_header\0..." is not one, and PCL reads on past it).
     std::istringstream words(line);
     std::string keyword;
     if (!(words >> keyword)) continue;
+    if (keyword == "end_header") {
+      ended = true;
+      break;
+    }
     if (keyword == "format") {
       std::string format;
       words >> format;
