@@ -239,7 +239,7 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
       }
       const double along = (centre.head<2>() - mean).dot(axis);
       // The hook passes through the object's opening: just below the contact the object comes down
-      // on both sides of the hook, clear of it. A band laid along the bar has nothing beside the bar
+      // beside the hook, clear of it. A band laid along the bar has nothing beside the bar
       // there: it rolls along the bar like a wheel and off its end.
       const Eigen::Vector2d across(-axis.y(), axis.x());
       double hookHalfWidth = 0;
@@ -256,7 +256,9 @@ Rest restOf(int object, const Scene& scene, const WorldState& world, const Colli
         back = back || side < -hookHalfWidth - kStraddleGap;
       }
       r.hung = true;
-      r.throughHook = front && back;
+      // One side is enough: the camera often sees the band come down on its own side of the
+      // hook only, the far side hidden behind the hook and the post.
+      r.throughHook = front || back;
       r.centred = along >= lo - kCentreMargin && along <= hi + kCentreMargin && r.throughHook;
     }
   }
