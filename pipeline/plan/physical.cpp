@@ -18,7 +18,7 @@ constexpr double kHookBand = 0.03;       // m below a support's highest point: i
 constexpr double kHangBelow = 0.02;      // m: a hung object's centre lies this far below the contact
 // A hung object's parts between these depths below the top of its contact with the hook, at least kStraddleGap
 // beyond the hook's sides, show that the hook passes through it.
-constexpr double kStraddleTop = 0.01, kStraddleBottom = 0.04, kStraddleGap = 0.005;
+constexpr double kStraddleTop = 0.01, kStraddleBottom = 0.04, kStraddleGap = 0.02;
 constexpr double kUnseenBottom = 0.03;   // m: a seen object this close to the table stands on it
 // An object that lands on one point with its centre beside it tips about that point until a second
 // part meets the same support: a part up to this slope (15 degrees) higher over its horizontal
