@@ -1,6 +1,7 @@
 #include "eval/truth.h"
 #include "core/json_limits.h"
 
+#include "core/encoding.h"
 #include "core/files.h"
 #include "core/json_geometry.h"
 
@@ -44,8 +45,15 @@ Result<Truth> truthFromJson(const nlohmann::json& j, const std::string& origin) 
   if (!j.is_object()) return makeError(origin + ": truth must be a JSON object");
   Truth t;
   try {
-    t.task = j.at("task").get<int>();
-    t.seed = j.at("seed").get<std::uint64_t>();
+    // Whole numbers only: a double such as 7e34 converted to an integer is undefined behaviour.
+    const nlohmann::json& task = j.at("task");
+    const nlohmann::json& seed = j.at("seed");
+    if (!task.is_number_integer() || task.get<std::int64_t>() < 0 || task.get<std::int64_t>() > 1000000)
+      return makeError(origin + ": task must be a whole number from 0 (an authored case), not " + truncateUtf8(task.dump(), 40));
+    if (!seed.is_number_unsigned())
+      return makeError(origin + ": seed must be a whole number of 0 or more, not " + truncateUtf8(seed.dump(), 40));
+    t.task = static_cast<int>(task.get<std::int64_t>());
+    t.seed = seed.get<std::uint64_t>();
     t.taskText = j.at("task_text").get<std::string>();
     t.goal = j.at("goal");
     t.referencePlan = j.at("reference_plan");
