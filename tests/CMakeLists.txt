@@ -102,3 +102,8 @@ foreach(_src IN LISTS _tests)
   add_test(NAME ${_name} COMMAND ${_name})
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}")
 endforeach()
+
+# The room segmenter's planes are measured against PCL's OrganizedMultiPlaneSegmentation, whose
+# normals come from pcl_features' integral images (linked by file: the target's interface drags
+# Debian's Qt5 VTK module in, and the rest of PCL it needs comes with the pipeline).
+target_link_libraries(room_segmenter_test PRIVATE $<TARGET_FILE:pcl_features>)

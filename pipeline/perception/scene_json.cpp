@@ -8,9 +8,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <pcl/io/pcd_io.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <unordered_set>
 
 namespace gw::perception {
@@ -26,28 +29,47 @@ json entropyJson(const std::array<double, 4>& h) {
           {"H4", roundTo(h[3], 6)}};
 }
 
-// Robust extent of an object's points in the base frame: 2nd to 98th percentile per axis, so a
-// few stray depth pixels at the mask border do not inflate it.
-json extentJson(const Frame& frame, const segmentation::Segmentation& seg, int label) {
-  std::array<std::vector<double>, 3> axes;
-  for (int v = 0; v < frame.height(); ++v)
-    for (int u = 0; u < frame.width(); ++u)
-      if (seg.labels.at<int>(v, u) == label && frame.hasPoint(u, v)) {
+// Robust extent of each object's points in the base frame: 2nd to 98th percentile per axis, so a
+// few stray depth pixels at the mask border do not inflate it. One pass over the label image
+// gathers every object's points; each percentile is an order statistic (nth_element gives the
+// value a full sort would put at that rank, in linear time).
+std::map<int, json> extentsJson(const Frame& frame, const segmentation::Segmentation& seg,
+                                const std::vector<markers::ObjectMarker>& objects) {
+  std::map<int, std::array<std::vector<double>, 3>> axes;
+  for (const auto& m : objects) axes[m.object.label];
+  std::map<int, json> out;
+  if (seg.labels.type() == CV_32S && seg.labels.rows == frame.height() && seg.labels.cols == frame.width()) {
+    for (int v = 0; v < frame.height(); ++v) {
+      const int* row = seg.labels.ptr<int>(v);
+      for (int u = 0; u < frame.width(); ++u) {
+        if (row[u] <= 0) continue;
+        const auto it = axes.find(row[u]);
+        if (it == axes.end() || !frame.hasPoint(u, v)) continue;
         const Eigen::Vector3d p = frame.pointBase(u, v);
-        for (int a = 0; a < 3; ++a) axes[static_cast<size_t>(a)].push_back(p[a]);
+        for (size_t a = 0; a < 3; ++a) it->second[a].push_back(p[static_cast<Eigen::Index>(a)]);
       }
-  if (axes[0].empty()) return nullptr;
-  Eigen::Vector3d lo, hi;
-  for (int a = 0; a < 3; ++a) {
-    auto& values = axes[static_cast<size_t>(a)];
-    std::sort(values.begin(), values.end());
-    lo[a] = values[static_cast<size_t>(0.02 * static_cast<double>(values.size() - 1))];
-    hi[a] = values[static_cast<size_t>(0.98 * static_cast<double>(values.size() - 1))];
+    }
   }
-  return {{"min", toJson(lo, 4)}, {"max", toJson(hi, 4)}};
+  for (auto& [label, values] : axes) {
+    if (values[0].empty()) {
+      out[label] = nullptr;
+      continue;
+    }
+    Eigen::Vector3d lo, hi;
+    for (size_t a = 0; a < 3; ++a) {
+      auto& x = values[a];
+      const auto rank = [&](double q) { return x.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(x.size() - 1)); };
+      std::nth_element(x.begin(), rank(0.02), x.end());
+      lo[static_cast<Eigen::Index>(a)] = *rank(0.02);
+      std::nth_element(rank(0.02), rank(0.98), x.end());
+      hi[static_cast<Eigen::Index>(a)] = *rank(0.98);
+    }
+    out[label] = {{"min", toJson(lo, 4)}, {"max", toJson(hi, 4)}};
+  }
+  return out;
 }
 
-json objectJson(const PerceptionResult& r, const markers::ObjectMarker& m) {
+json objectJson(const markers::ObjectMarker& m, json extent) {
   json o = {{"name", m.object.name},
             {"label", m.object.label},
             {"fragile", m.object.fragile},
@@ -74,7 +96,7 @@ json objectJson(const PerceptionResult& r, const markers::ObjectMarker& m) {
     o["marker_px"] = nullptr;  // the mask has no valid 3D point: nothing to ground a command on
     o["marker_base"] = nullptr;
   }
-  o["extent_base"] = extentJson(r.frame, r.segmentation, m.object.label);
+  o["extent_base"] = std::move(extent);
   return o;
 }
 
@@ -140,7 +162,8 @@ json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
                                 {"history_frames", r.historyFrames}};
   scene["segmenter"] = r.segmenterName;
   scene["objects"] = json::array();
-  for (const auto& m : r.markers) scene["objects"].push_back(objectJson(r, m));
+  std::map<int, json> extents = extentsJson(r.frame, r.segmentation, r.markers);
+  for (const auto& m : r.markers) scene["objects"].push_back(objectJson(m, extents[m.object.label]));
   if (r.segmentation.tablePlaneCamera) {
     // Plane n.x + d = 0 moved into the base frame: n' = R n, d' = d - n'.t
     const Eigen::Vector4d& pc = *r.segmentation.tablePlaneCamera;

@@ -23,8 +23,9 @@ namespace {
 // table is laid out in bricks: the 4x4x4 voxels of a brick have neighbouring entries (a brick
 // is hashed to a block of 64 entries, its voxels take their offsets in the block), so the voxels
 // a row of pixels meets one after another mostly share the table's cache lines; each entry
-// carries its key's hash, so that a probe reads a voxel only when the hashes match. The voxels
-// stay where they are when the table grows, so a caller may keep a voxel's index.
+// carries its key, so that a probe never reads the voxels (one cache miss a lookup where every
+// pixel is a voxel of its own, as far out in a room). The voxels stay where they are when the
+// table grows, so a caller may keep a voxel's index.
 class VoxelSums {
  public:
   struct Voxel {
@@ -43,22 +44,19 @@ class VoxelSums {
 
   // The index of voxel (x, y, z), a new empty one when not met before.
   std::int32_t find(std::int32_t x, std::int32_t y, std::int32_t z) {
-    const std::uint32_t h = hash(x, y, z);
     const size_t mask = table_.size() - 1;
     for (size_t i = slot(x, y, z) & mask;; i = (i + 1) & mask) {
       Entry& e = table_[i];
       if (e.index < 0) {
         const std::int32_t added = static_cast<std::int32_t>(voxels_.size());
-        e = {added, h};
+        e = {x, y, z, added};
         Voxel v;
         v.x = x, v.y = y, v.z = z;
         voxels_.push_back(v);
         if (voxels_.size() * 2 > table_.size()) grow();
         return added;
       }
-      if (e.hash != h) continue;
-      const Voxel& v = voxels_[static_cast<size_t>(e.index)];
-      if (v.x == x && v.y == y && v.z == z) return e.index;
+      if (e.x == x && e.y == y && e.z == z) return e.index;
     }
   }
   Voxel& at(std::int32_t index) { return voxels_[static_cast<size_t>(index)]; }
@@ -66,13 +64,9 @@ class VoxelSums {
 
  private:
   struct Entry {
+    std::int32_t x = 0, y = 0, z = 0;
     std::int32_t index = -1;  // -1: empty
-    std::uint32_t hash = 0;
   };
-  static std::uint32_t hash(std::int32_t x, std::int32_t y, std::int32_t z) {
-    return static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u ^
-           static_cast<std::uint32_t>(z) * 83492791u;
-  }
   // The brick's block (the hash of the key divided by 4, floored), then the offset in it.
   static size_t slot(std::int32_t x, std::int32_t y, std::int32_t z) {
     const std::uint32_t bx = static_cast<std::uint32_t>(x) >> 2 | (x < 0 ? 0xc0000000u : 0u);
@@ -88,8 +82,7 @@ class VoxelSums {
     const size_t mask = bigger.size() - 1;
     for (const Entry& e : table_) {
       if (e.index < 0) continue;
-      const Voxel& v = voxels_[static_cast<size_t>(e.index)];
-      size_t i = slot(v.x, v.y, v.z) & mask;
+      size_t i = slot(e.x, e.y, e.z) & mask;
       while (bigger[i].index >= 0) i = (i + 1) & mask;
       bigger[i] = e;
     }
@@ -236,10 +229,27 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr voxelSample(const Frame& frame, double leafM
   const Eigen::Isometry3d T = inBaseFrame ? frame.cameraToBase : Eigen::Isometry3d::Identity();
   const Eigen::Matrix3d R = T.linear();
   const Eigen::Vector3d t = T.translation();
-  // A 640x480 frame at 1 cm has some 10,000-30,000 voxels: room for 38,400 of them, a table of
-  // 64k entries (512 KiB) first.
+  // A 640x480 tabletop frame at 1 cm has some 10,000-30,000 voxels; a room seen to 5 m and beyond
+  // has a voxel for nearly every pixel (a pixel there spans more than the leaf). The table is sized
+  // for the voxels a sparse sample of the pixels foretells, so that it seldom grows (each growth
+  // rehashes every voxel): a pixel of depth z spans z / f on a side, so a surface facing the
+  // camera has about (z / f / leaf)^2 voxels per pixel where that is under one, and a floor or a
+  // wall seen at a slant about twice as many (the rendered corridor of room_segmenter_test:
+  // 73,000 foretold facing the camera, 159,000 met).
   const size_t pixels = static_cast<size_t>(frame.width()) * static_cast<size_t>(frame.height());
-  VoxelSums sums(pixels / 16, pixels / 8);
+  const double f = frame.K.fx > 0 ? frame.K.fx : 525.0;
+  double foretold = 0;
+  int sampled = 0;
+  for (int v = 0; v < frame.height(); v += 8) {
+    const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < frame.width(); u += 8, ++sampled) {
+      const double side = static_cast<double>(p[u][2]) / (f * leafM);
+      if (side > 0) foretold += std::min(1.0, side * side);  // false for NaN
+    }
+  }
+  const size_t expected =
+      sampled > 0 ? std::min(pixels, static_cast<size_t>(2.0 * foretold / sampled * static_cast<double>(pixels))) : 0;
+  VoxelSums sums(std::max(pixels / 16, expected), std::max(pixels / 8, expected));
   RowVoxels row(frame.width());
   // The voxel of each pixel of the row above (-1: none): on the image grid a pixel mostly falls
   // in the voxel of its left neighbour or of the one above it, found there without hashing.

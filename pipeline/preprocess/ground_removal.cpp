@@ -12,6 +12,7 @@
 #include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,24 +53,43 @@ inline bool nearPlane(const pcl::PointXYZ& q, float a, float b, float c, float d
 // How many of the model's points lie within `threshold` of a plane: PCL 1.13's
 // countWithinDistance (its Standard variant, which Debian's library runs), in a loop the
 // compiler keeps free of PCL's per-call indirections.
+// `step` > 1 counts every step-th of the indices only.
 size_t countPlaneInliers(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& indices,
-                         const Eigen::VectorXf& plane, double threshold) {
+                         const Eigen::VectorXf& plane, double threshold, size_t step = 1) {
   const float a = plane[0], b = plane[1], c = plane[2], d = plane[3];
   const pcl::PointXYZ* __restrict p = cloud.points.data();
   const int* __restrict index = indices.data();
   size_t n = 0;
-  for (size_t i = 0; i < indices.size(); ++i) n += nearPlane(p[index[i]], a, b, c, d, threshold) ? 1 : 0;
+  for (size_t i = 0; i < indices.size(); i += step) n += nearPlane(p[index[i]], a, b, c, d, threshold) ? 1 : 0;
   return n;
 }
 
-// PCL's plane model, scoring RANSAC's hypotheses with countPlaneInliers.
+// PCL's plane model, scoring RANSAC's hypotheses with countPlaneInliers, and a preemptive test
+// first: once a hypothesis holds kPreemptAfter points, each later one is counted on every
+// kPreemptStep-th point, and one whose estimate from that count is under half the best count so
+// far loses at once (RANSAC keeps a hypothesis only when it beats the best, so the estimate it
+// returns, under the best, changes nothing). Where the plane is a small part of the view (a floor
+// seen across a room, 24 % of it) RANSAC runs all its iterations, and most hypotheses are
+// hopeless: they cost a sixteenth. A hypothesis near the best is counted in full, so the winner
+// and its count are those of the plain count but for a hypothesis whose sample holds less than
+// half its share of inliers: for the thousands of points a plane worth finding has, never seen.
 class PlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
  public:
   using pcl::SampleConsensusModelPlane<pcl::PointXYZ>::SampleConsensusModelPlane;
   std::size_t countWithinDistance(const Eigen::VectorXf& plane, const double threshold) const override {
     if (!isModelValid(plane)) return 0;
-    return countPlaneInliers(*input_, *indices_, plane, threshold);
+    if (best_ >= kPreemptAfter) {
+      const size_t estimate = countPlaneInliers(*input_, *indices_, plane, threshold, kPreemptStep) * kPreemptStep;
+      if (2 * estimate < best_) return estimate;
+    }
+    const size_t n = countPlaneInliers(*input_, *indices_, plane, threshold);
+    best_ = std::max(best_, n);
+    return n;
   }
+
+ private:
+  static constexpr size_t kPreemptAfter = 320, kPreemptStep = 16;
+  mutable size_t best_ = 0;  // RANSAC in PCL 1.13 scores on one thread unless given threads
 };
 
 }  // namespace

@@ -107,18 +107,25 @@ Result<ScenePlaneSet> findScenePlanes(const Frame& frame, const TabletopParams& 
     // Per region the moments of its cells' coordinates in the plane: a region narrower than
     // kMinPlaneWidthM across (a strip of a curved surface, a person, a post) is no plane.
     Table t = tableOf(*plane);
-    std::vector<Eigen::Matrix<double, 6, 1>> moments(static_cast<size_t>(count), Eigen::Matrix<double, 6, 1>::Zero());
     for (int i : remaining) {
       const cv::Point& px = set.points.pixel[static_cast<size_t>(i)];
       const int r = regions.at<int>(px.y / set.stride, px.x / set.stride);
-      if (r == 0) continue;
-      const auto& p = all[static_cast<size_t>(i)];
-      regionArea[static_cast<size_t>(r)] += cellArea(p, n, fx, fy, set.stride);
-      if (k == 0) continue;  // the first plane keeps every region: no width needed
+      if (r > 0) regionArea[static_cast<size_t>(r)] += cellArea(all[static_cast<size_t>(i)], n, fx, fy, set.stride);
+    }
+    // The width only of the regions large enough to keep (the first plane keeps every region).
+    std::vector<Eigen::Matrix<double, 6, 1>> moments(static_cast<size_t>(count), Eigen::Matrix<double, 6, 1>::Zero());
+    bool anyLarge = false;
+    for (size_t r = 1; r < regionArea.size(); ++r) anyLarge = anyLarge || regionArea[r] >= params.minPlaneAreaM2;
+    for (size_t i = 0; k > 0 && anyLarge && i < remaining.size(); ++i) {
+      const cv::Point& px = set.points.pixel[static_cast<size_t>(remaining[i])];
+      const int r = regions.at<int>(px.y / set.stride, px.x / set.stride);
+      if (r == 0 || regionArea[static_cast<size_t>(r)] < params.minPlaneAreaM2) continue;
+      const auto& p = all[static_cast<size_t>(remaining[i])];
       const cv::Point2f q = t.inPlane(Eigen::Vector3d(p.x, p.y, p.z));
       moments[static_cast<size_t>(r)] += (Eigen::Matrix<double, 6, 1>() << 1, q.x, q.y, double(q.x) * q.x, double(q.x) * q.y, double(q.y) * q.y).finished();
     }
     for (size_t r = 1; r < regionArea.size() && k > 0; ++r) {
+      if (regionArea[r] < params.minPlaneAreaM2) continue;  // too small whatever its width
       const auto& m = moments[r];
       if (m[0] < 3) { regionArea[r] = 0; continue; }
       const double mu = m[1] / m[0], mv = m[2] / m[0];

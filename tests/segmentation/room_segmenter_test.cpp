@@ -11,6 +11,8 @@
 #include "worldgen/render.h"
 
 #include <QtTest>
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/segmentation/organized_multi_plane_segmentation.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -166,6 +168,69 @@ worldgen::WorkCell laptopBesideBox() {
   return cell;
 }
 
+// A shared RGB-D frame (Kinect intrinsics, as the TUM and Redwood sets give); empty when unreadable.
+Frame realFrame(const QString& colour, const QString& depth, double scale) {
+  const cv::Mat bgr = cv::imread(test::sharedData(colour.toStdString()), cv::IMREAD_COLOR);
+  const cv::Mat raw = cv::imread(test::sharedData(depth.toStdString()), cv::IMREAD_UNCHANGED);
+  Frame f;
+  if (bgr.empty() || raw.empty()) return f;
+  cv::Mat metres;
+  raw.convertTo(metres, CV_32F, 1.0 / scale);
+  f.K = Intrinsics{525, 525, 319.5, 239.5, bgr.cols, bgr.rows};
+  f.bgr = bgr;
+  f.xyz = projection::backProjectDepth(metres, f.K);
+  f.source = colour.toStdString();
+  return f;
+}
+
+// PCL's organized multi-plane segmentation of a frame (integral-image normals, then planar regions
+// of at least `minInliers` points, refined), as PCL's organized segmentation demo runs it.
+struct PclPlane {
+  Eigen::Vector4d plane;  // unit normal towards the camera, n.p + d = 0
+  Eigen::Vector3d centroid;
+  size_t inliers = 0;
+};
+std::vector<PclPlane> pclPlanes(const Frame& f, unsigned minInliers) {
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(static_cast<std::uint32_t>(f.width()),
+                                                                static_cast<std::uint32_t>(f.height()));
+  cloud->is_dense = false;
+  for (int v = 0; v < f.height(); ++v)
+    for (int u = 0; u < f.width(); ++u) {
+      const cv::Vec3f& p = f.xyz.at<cv::Vec3f>(v, u);
+      (*cloud)(static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(v)) = pcl::PointXYZ(p[0], p[1], p[2]);
+    }
+  auto normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
+  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setNormalEstimationMethod(ne.COVARIANCE_MATRIX);
+  ne.setMaxDepthChangeFactor(0.02f);
+  ne.setNormalSmoothingSize(20.0f);
+  ne.setInputCloud(cloud);
+  ne.compute(*normals);
+  pcl::OrganizedMultiPlaneSegmentation<pcl::PointXYZ, pcl::Normal, pcl::Label> mps;
+  mps.setMinInliers(minInliers);
+  mps.setAngularThreshold(3.0 * M_PI / 180.0);
+  mps.setDistanceThreshold(0.03);
+  mps.setInputNormals(normals);
+  mps.setInputCloud(cloud);
+  std::vector<pcl::PlanarRegion<pcl::PointXYZ>, Eigen::aligned_allocator<pcl::PlanarRegion<pcl::PointXYZ>>> regions;
+  mps.segmentAndRefine(regions);
+  std::vector<PclPlane> out;
+  for (const auto& r : regions) {
+    Eigen::Vector4d c = r.getCoefficients().cast<double>();
+    c /= c.head<3>().norm();
+    if (c[3] < 0) c = -c;
+    out.push_back({c, r.getCentroid().cast<double>(), r.getCount()});
+  }
+  return out;
+}
+
+// The angle (degrees) between PCL's plane and ours, and how far PCL's region's centroid lies from
+// ours (where the regions are, rather than at the camera, whose distances a small tilt changes).
+std::pair<double, double> planeGap(const PclPlane& theirs, const Eigen::Vector4d& ours) {
+  const double cosine = std::clamp(theirs.plane.head<3>().dot(ours.head<3>()), -1.0, 1.0);
+  return {std::acos(cosine) * 180 / M_PI, std::abs(ours.head<3>().dot(theirs.centroid) + ours[3])};
+}
+
 }  // namespace
 
 class RoomSegmenterTest : public QObject {
@@ -288,16 +353,8 @@ class RoomSegmenterTest : public QObject {
     QFETCH(QString, depth);
     QFETCH(double, scale);
     QFETCH(int, minObjects);
-    const cv::Mat bgr = cv::imread(test::sharedData(colour.toStdString()), cv::IMREAD_COLOR);
-    const cv::Mat raw = cv::imread(test::sharedData(depth.toStdString()), cv::IMREAD_UNCHANGED);
-    QVERIFY(!bgr.empty() && !raw.empty());
-    cv::Mat metres;
-    raw.convertTo(metres, CV_32F, 1.0 / scale);
-    Frame f;
-    f.K = Intrinsics{525, 525, 319.5, 239.5, bgr.cols, bgr.rows};
-    f.bgr = bgr;
-    f.xyz = projection::backProjectDepth(metres, f.K);
-    f.source = colour.toStdString();
+    const Frame f = realFrame(colour, depth, scale);
+    QVERIFY(!f.xyz.empty());
     segmentation::TabletopSegmenter segmenter;
     auto seg = segmenter.segment(f);
     qInfo("segmentation %.1f ms (thread CPU time, median of 5 warm runs), %zu objects",
@@ -314,6 +371,68 @@ class RoomSegmenterTest : public QObject {
     };
     frameRun();
     qInfo("whole frame %.1f ms (thread CPU time, median of 5 warm runs), %zu markers", medianCpuMs(frameRun), result.markers.size());
+  }
+
+  // Our planes measured against PCL's OrganizedMultiPlaneSegmentation on the same frames: every
+  // large plane PCL finds (a twentieth of the frame's points or more: floors, walls, a desk) is
+  // one of ours (normals within 5 degrees, PCL's region's centroid within 4 cm of our plane).
+  // PCL misses some of ours (its normals fail on a floor seen at a grazing angle 2-4 m away, a
+  // cluttered desk breaks into small regions): printed with the counts and both times.
+  void planes_match_pcl_organized_multi_plane_segmentation_data() {
+    QTest::addColumn<int>("scene");  // 0, 1: the rendered office and corridor; 2, 3: TUM desk, Redwood
+    QTest::newRow("office (rendered)") << 0;
+    QTest::newRow("corridor (rendered)") << 1;
+    QTest::newRow("TUM desk") << 2;
+    QTest::newRow("Redwood living room") << 3;
+  }
+  void planes_match_pcl_organized_multi_plane_segmentation() {
+    QFETCH(int, scene);
+    const Frame f = scene == 0 ? render(office(), false).frame
+                    : scene == 1 ? render(corridor(), false).frame
+                    : scene == 2 ? realFrame("tum/TUM_color.png", "tum/TUM_depth.png", 5000.0)
+                                 : realFrame("redwood_livingroom/color/00000.jpg", "redwood_livingroom/depth/00000.png", 1000.0);
+    QVERIFY(!f.xyz.empty());
+    int valid = 0;
+    for (int v = 0; v < f.height(); ++v)
+      for (int u = 0; u < f.width(); ++u) valid += f.xyz.at<cv::Vec3f>(v, u)[2] == f.xyz.at<cv::Vec3f>(v, u)[2] ? 1 : 0;
+    const unsigned large = static_cast<unsigned>(valid / 20);
+    segmentation::TabletopSegmenter segmenter;
+    auto seg = segmenter.segment(f);
+    QVERIFY2(seg.ok(), seg.error().c_str());
+    const std::vector<PclPlane> theirs = pclPlanes(f, large);
+    const double oursMs = medianCpuMs([&] { (void)segmenter.segment(f); });
+    const double theirsMs = medianCpuMs([&] { (void)pclPlanes(f, large); });
+    QString report;
+    for (const auto& o : seg->planes)
+      report += QString(" [ours: %1 %2 cells %3 m2, n %4 %5 %6 d %7]").arg(o.support ? "support" : "other").arg(o.cells).arg(o.areaM2, 0, 'f', 2)
+                    .arg(o.planeCamera[0], 0, 'f', 2).arg(o.planeCamera[1], 0, 'f', 2).arg(o.planeCamera[2], 0, 'f', 2).arg(o.planeCamera[3], 0, 'f', 2);
+    for (const auto& t : theirs)
+      report += QString(" [PCL: %1 points, n %2 %3 %4 d %5]").arg(t.inliers)
+                    .arg(t.plane[0], 0, 'f', 2).arg(t.plane[1], 0, 'f', 2).arg(t.plane[2], 0, 'f', 2).arg(t.plane[3], 0, 'f', 2);
+    for (const auto& t : theirs) {
+      double bestAngle = 180, bestDistance = 1e9;
+      for (const auto& o : seg->planes) {
+        const auto [angle, distance] = planeGap(t, o.planeCamera);
+        if (angle < 5 && distance < bestDistance) bestAngle = angle, bestDistance = distance;
+      }
+      report += QString(" [PCL's plane of %1 points: ours within %2 deg, %3 m]").arg(t.inliers).arg(bestAngle, 0, 'f', 1).arg(bestDistance, 0, 'f', 3);
+      QVERIFY2(bestAngle < 5 && bestDistance < 0.04, qPrintable("a large PCL plane we miss:" + report));
+    }
+    int onlyOurs = 0;
+    for (const auto& o : seg->planes) {
+      bool found = false;
+      for (const auto& t : theirs) {
+        const auto [angle, distance] = planeGap(t, o.planeCamera);
+        found = found || (angle < 5 && distance < 0.04);
+      }
+      onlyOurs += found ? 0 : 1;
+    }
+    report += QString(" [%1 of ours not among PCL's]").arg(onlyOurs);
+    qInfo("PCL OrganizedMultiPlaneSegmentation: %zu planes of >= %u points in %.1f ms; ours: %zu planes (%d supports) in %.1f ms "
+          "(whole segmenter, thread CPU, median of 5)%s",
+          theirs.size(), large, theirsMs, seg->planes.size(),
+          static_cast<int>(std::count_if(seg->planes.begin(), seg->planes.end(), [](const auto& p) { return p.support; })),
+          oursMs, qPrintable(report));
   }
 };
 
