@@ -1,4 +1,4 @@
-// groundwork bench perceive: the whole frame after decoding (everything `perceive` does after
+// groundwork bench perceive: the whole frame of any input perceive opens, after decoding (everything `perceive` does after
 // reading the file), stage by stage, on one thread; the confidence map against the plain
 // reference; and, on the same frame in the same process, the peer pipelines (PCL's unorganized
 // one, today's reference, and Open3D's when built with it), with ratios and whether the objects
@@ -8,14 +8,15 @@
 
 #include "bench/peer.h"
 #include "bench/timing.h"
+#include "document/input_source.h"
 #include "perception/perception.h"
-#include "sensors/pcd_input.h"
 
 #include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <variant>
 
 namespace gw::app {
 namespace {
@@ -47,11 +48,10 @@ struct GroundworkFigures {
   perception::PerceptionResult last;
 };
 
-GroundworkFigures timeGroundwork(const Frame& frame, int repeats) {
+GroundworkFigures timeGroundwork(const Frame& frame, int repeats, segmentation::Segmenter& segmenter) {
   GroundworkFigures g;
   std::map<std::string, std::vector<double>> stages;
   std::vector<double> frames;
-  segmentation::TabletopSegmenter segmenter;
   perception::PerceptionResult result;  // one per stream: each frame reuses the previous frame's buffers
   for (int i = 0; i <= repeats; ++i) {  // the first run warms caches and is not counted
     Frame copy = frame;
@@ -100,8 +100,8 @@ json timePeer(bench::PeerPipeline& peer, int repeats, const GroundworkFigures& g
 
 int benchPerceive(int argc, char** argv) {
   QCommandLineParser p;
-  p.addOptions({{"pcd", "Organized colour PCD to perceive.", "FILE"},
-                {"repeats", "Timed runs per implementation (median reported).", "N", "7"},
+  addInputOptions(p);  // any input perceive opens, with its masks or segmenter
+  p.addOptions({{"repeats", "Timed runs per implementation (median reported).", "N", "7"},
                 {"weights", "Confidence weights preset or l1,l2,l3,l4.", "W", "default"},
                 {"peers", "Also run PCL's unorganized pipeline and Open3D's on the same frame."},
                 {"out", "Also write the JSON line to this file.", "FILE", "bench_perceive.json"}});
@@ -109,7 +109,6 @@ int benchPerceive(int argc, char** argv) {
                               "Benchmarks one frame's perception stage by stage (one thread), the "
                               "confidence map against its reference and, with --peers, PCL and Open3D."))
     return *code;
-  if (!p.isSet("pcd")) return usage("--pcd FILE is required");
   const auto repeatsOption = integerOption(p.value("repeats").toStdString(), "repeats", 1, 1000);
   if (!repeatsOption) return usage(repeatsOption.error());
   const int repeats = int(*repeatsOption);
@@ -118,13 +117,18 @@ int benchPerceive(int argc, char** argv) {
 
   cv::setNumThreads(1);  // the targets are for one thread
   const bool retained = perception::retainFreedMemoryForStreams();  // frames of a stream, as the workbench runs them
-  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
-  if (!frame) return fail(frame.error());
+  auto loaded = loadInput(p);
+  if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
+  const LoadedInput& input = std::get<LoadedInput>(loaded);
+  const Frame* frame = &input.frame;
+  if (p.isSet("peers") && frame->fromLidar())
+    return usage("--peers compares segmenters of an organized RGB-D frame; " + frame->source + " is a LiDAR scan");
+  auto segmenter = document::makeSegmenter(input.segmenter, input.masksPath, input.naming, {});
+  if (!segmenter) return fail(segmenter.error());
 
-  GroundworkFigures g = timeGroundwork(*frame, repeats);
+  GroundworkFigures g = timeGroundwork(*frame, repeats, **segmenter);
   if (g.last.segmentation.labels.empty()) {
-    segmentation::TabletopSegmenter segmenter;
-    auto s = segmenter.segment(*frame);
+    auto s = (*segmenter)->segment(*frame);
     return fail(s ? "perception failed on " + frame->source : s.error());
   }
 
@@ -144,7 +148,8 @@ int benchPerceive(int argc, char** argv) {
   const std::vector<Eigen::Vector3d> ours = bench::maskCentroids3d(f, g.last.segmentation);
   json stages = json::object();
   for (const auto& [stage, ms] : g.stagesMs) stages[stage] = ms;
-  json line = {{"pcd", frame->source},
+  json line = {{"input", frame->source},
+               {"pcd", frame->source},  // the earlier name of input
                {"frame_ms", g.frameMs},
                {"stages_ms", stages},
                {"confidence_ms", fastT.cpuMs},
