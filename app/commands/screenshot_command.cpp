@@ -5,10 +5,12 @@
 #include "commands/commands.h"
 #include "commands/window_options.h"
 
+#include "core/files.h"
 #include "scene3d/offscreen_scene.h"
 #include "window/main_window.h"
 
 #include <QApplication>
+#include <QFileInfo>
 #include <QImage>
 #include <QRegularExpression>
 
@@ -82,6 +84,10 @@ int runScreenshot(int argc, char** argv) {
   QApplication::processEvents();
   const QImage shot = window.grab().toImage();
   const QString out = p.value("out");
+  // Its folder is made as perceive and calibrate make theirs, so `--out out/workbench.png` works
+  // in a fresh clone.
+  if (const Status folder = ensureDirectory(QFileInfo(out).absolutePath().toStdString()); !folder)
+    return fail(folder.error());
   if (shot.isNull() || !shot.save(out, "PNG")) return fail(out.toStdString() + ": cannot write the PNG");
   std::printf("%s: %dx%d, %s\n", qPrintable(out), shot.width(), shot.height(),
               qPrintable(wb.loop().dialogue().outcome().empty()
