@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 
 namespace gw::bench {
@@ -37,6 +38,10 @@ Timing medianMs(int repeats, const std::function<void()>& work) {
 bool report(const nlohmann::json& line, const std::string& path) {
   const std::string text = dumpLenient(line);
   std::printf("%s\n", text.c_str());
+  // The file's folder is made, as perceive makes its own (`--out out/bench_loop.json` in a fresh clone).
+  std::error_code ec;
+  if (const auto folder = std::filesystem::path(path).parent_path(); !folder.empty())
+    std::filesystem::create_directories(folder, ec);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text << "\n";
   if (!out) {
