@@ -1,7 +1,7 @@
 # Groundwork: a Qt6 workbench for robot task planning with 3D-grounded vision-language models.
 # pipeline/ is the GUI-free core, widgets/ the Qt6 + VTK views on it, app/ the executable.
 cmake_minimum_required(VERSION 3.22)
-project(Groundwork VERSION 0.1.0 LANGUAGES C CXX)  # C: VTK's MPI module needs it (PLATFORM.md)
+project(Groundwork VERSION 0.1.0 LANGUAGES C CXX)  # C: VTK's MPI module needs it (docs/architecture.md)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,7 +23,7 @@ if(GW_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GW_CCACHE})  # rebuilds after a clean or in a second tree
 endif()
 
-# Build time (README, Development): the libraries compile their sources in batches (CMake unity
+# Build time (docs/architecture.md): the libraries compile their sources in batches (CMake unity
 # builds, see gw_unity_build below), and links go through LLVM's lld (Debian's lld,
 # scripts/install-deps.sh) when it is installed: the ~90 executables with their debug info link
 # several times faster than with GNU ld. GW_UNITY_BUILD=OFF compiles file by file (quicker when

@@ -1,6 +1,6 @@
 # widgets/: Qt6 widgets and the VTK 3D view of the workbench, on top of gw::pipeline.
 # VTK is linked module by module (never VTK::GUISupportQt, which Debian builds against Qt5): the
-# 3D view renders offscreen through GLX and paints the read-back image (PLATFORM.md).
+# 3D view renders offscreen through GLX and paints the read-back image (docs/architecture.md).
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersSources
                                      RenderingCore RenderingOpenGL2)
 find_package(X11 REQUIRED)  # to ask whether a display is there before VTK aborts without one

@@ -71,7 +71,7 @@ void addInputOptions(QCommandLineParser& p) {
       {"image", "Camera image for a LiDAR scan.", "FILE"},
       {"lidar", "LiDAR scan: KITTI .bin, PCD or PLY.", "FILE"},
       {"kitti-calib", "KITTI calib.txt (P2, R0_rect, Tr_velo_to_cam).", "FILE"},
-      {"scene", "Scene description JSON (see README).", "FILE"},
+      {"scene", "Scene description JSON (see docs/formats.md).", "FILE"},
       {"frame", "Frame to perceive (default: a scene sequence's last, a recording's first).", "N"},
       {"bag", "A recording: ROS 1 bag (.bag) or ROS 2 MCAP (.mcap).", "FILE"},
       {"rgb-topic", "Recording: the colour image topic (default: chosen by message type).", "T"},

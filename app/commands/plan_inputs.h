@@ -17,7 +17,7 @@
 namespace gw::app {
 
 // True when `path` is a scene description (the JSON that names sensor inputs: "input" or
-// "sequence", see README) rather than the scene.json that `groundwork perceive` writes.
+// "sequence", see docs/formats.md) rather than the scene.json that `groundwork perceive` writes.
 bool isSceneDescription(const std::string& path);
 
 // The scene a plan command works on. `scenePath` is the perceived scene.json; `imagePath` its

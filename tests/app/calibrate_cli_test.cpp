@@ -1,4 +1,4 @@
-// `groundwork calibrate` end to end, as the README runs it: a work cell with a ChArUco board on
+// `groundwork calibrate` end to end, as docs/cli.md runs it: a work cell with a ChArUco board on
 // its table (worldgen --board), calibrated from its image to within 3 mm and 0.3 degrees of the
 // cell's true camera pose, the file fed to perceive (--camera-to-base and a scene file's
 // camera_to_base_file); hand-eye views from a wrist camera (worldgen --hand-eye-views) giving the
