@@ -21,6 +21,7 @@ PACKAGES=(
   # geometry: FCL (the collision library under MoveIt) for the verifier's swept hand and held
   # object against the cloud; Bullet for the evaluation's physics simulation of the true cell
   libfcl-dev libbullet-dev
+  gcovr  # scripts/coverage.sh: line and branch coverage per stage of a --coverage build
   libopen3d-dev  # bench only: groundwork bench perceive --peers runs Open3D beside Groundwork
   # the API key store: QtKeychain, and for its test a real Secret Service on a private D-Bus bus
   qtkeychain-qt6-dev gnome-keyring libsecret-tools dbus-daemon dbus-bin
