@@ -76,6 +76,23 @@ class MetricsTest : public QObject {
     QCOMPARE(tokens, expected);
   }
 
+  void of_two_places_within_the_radius_the_nearer_names_the_step() {
+    // Both places lie within 5 cm of each target; the nearer one must win whichever comes first
+    // in the list: [0.42, 0.2, 0.2] is 0.5 cm from "cup" and 3.5 cm from "cup rim".
+    const std::vector<NamedPlace> cupFirst = {{"cup", {0.42, 0.2, 0.195}}, {"cup rim", {0.42, 0.2, 0.235}}};
+    const std::vector<NamedPlace> rimFirst = {cupFirst[1], cupFirst[0]};
+    const plan::Plan p = planOf({"move_to([0.42, 0.2, 0.2])", "move_to([0.42, 0.2, 0.23])"});
+    const std::vector<std::string> expected = {"move_to:cup", "move_to:cup rim"};
+    QCOMPARE(stepTokens(p, cupFirst), expected);
+    QCOMPARE(stepTokens(p, rimFirst), expected);
+    // Exactly on the radius still names the place; just past it, the move is "free".
+    const std::vector<NamedPlace> one = {{"cup", {0.42, 0.2, 0.25}}};
+    QCOMPARE(stepTokens(planOf({"move_to([0.42, 0.2, 0.2])"}), one, 0.05 + 1e-9),
+             std::vector<std::string>{"move_to:cup"});
+    QCOMPARE(stepTokens(planOf({"move_to([0.42, 0.2, 0.19])"}), one),
+             std::vector<std::string>{"move_to:free"});
+  }
+
   void executability_and_success_follow_the_verifier() {
     plan::Verification v;
     QCOMPARE(executability(v), 0.0);

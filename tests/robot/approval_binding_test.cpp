@@ -60,6 +60,7 @@ class ApprovalBindingTest : public QObject {
   void a_signed_approval_verifies_and_any_edit_breaks_it();
   void a_forged_approval_with_correct_hashes_is_refused();
   void the_private_key_is_readable_only_by_the_user();
+  void the_authority_refuses_each_change_with_its_reason();
 };
 
 void ApprovalBindingTest::canonical_text_reads_back_as_the_same_action_data() {
@@ -224,6 +225,51 @@ void ApprovalBindingTest::the_private_key_is_readable_only_by_the_user() {
   QVERIFY(!sig.ok());
   QVERIFY2(sig.error().find("other users") != std::string::npos, sig.error().c_str());
   QVERIFY(!robot::createOperatorKey(dir, "../evil").ok());
+}
+
+// The authority every executor asks before each message: one fresh authority per case, so no
+// case passes on what an earlier one left (a revoked or replaced approval).
+void ApprovalBindingTest::the_authority_refuses_each_change_with_its_reason() {
+  const plan::Plan approved = planOf({{1, "move_to([0.4, 0.2, 0.3])"}, {2, "grasp('mug', force=5)"}});
+  const auto a = robot::makeApproval(approved, std::string(64, 'e'), "scene.json", "alice");
+  QVERIFY2(a.ok(), a.ok() ? "" : a.error().c_str());
+  QCOMPARE(a->planSha256, robot::planContentHash(approved));
+  QCOMPARE(robot::ExecutionAuthority().refusal(approved, a->id), std::string("nothing has been approved"));
+  {
+    robot::ExecutionAuthority authority;
+    authority.grant(*a);
+    QCOMPARE(authority.refusal(approved, a->id), std::string());
+    QCOMPARE(robot::approvalMismatch(approved, *a), std::string());
+  }
+  {
+    // Same step count, same ids, one action edited: only the content hash tells them apart.
+    const plan::Plan edited = planOf({{1, "move_to([0.4, 0.2, 0.01])"}, {2, "grasp('mug', force=5)"}});
+    QCOMPARE(edited.steps.size(), approved.steps.size());
+    robot::ExecutionAuthority authority;
+    authority.grant(*a);
+    const std::string why = authority.refusal(edited, a->id);
+    QVERIFY2(why.find("the plan changed after approval " + a->id + " was given (by alice at ") == 0, why.c_str());
+    QCOMPARE(robot::approvalMismatch(edited, *a), why);
+    // A step id renamed changes the hash too.
+    const plan::Plan renamed = planOf({{1, "move_to([0.4, 0.2, 0.3])"}, {3, "grasp('mug', force=5)"}});
+    QVERIFY(authority.refusal(renamed, a->id).find("the plan changed after approval") == 0);
+  }
+  {
+    robot::ExecutionAuthority authority;
+    authority.grant(*a);
+    const std::string other(32, 'f');
+    QCOMPARE(authority.refusal(approved, other),
+             "approval " + other + " is not the one in force (" + a->id + ")");
+  }
+  {
+    robot::ExecutionAuthority authority;
+    authority.grant(*a);
+    const auto before = authority.generation();
+    authority.revoke("the mug was moved");
+    QVERIFY(authority.generation() > before);
+    QVERIFY(!authority.current());
+    QCOMPARE(authority.refusal(approved, a->id), "approval " + a->id + " is stale: the mug was moved");
+  }
 }
 
 QTEST_GUILESS_MAIN(ApprovalBindingTest)

@@ -78,6 +78,35 @@ struct Rig {
   }
 };
 
+// The robot's statuses scripted one by one (no services, the test server does not run the plan):
+// each is sent and waited for until the executor took it as an event or ignored it.
+struct Driven {
+  Rig rig;
+  QStringList lines;
+  bool start() {
+    RosbridgeExecutorSettings settings;
+    settings.useServices = false;
+    settings.ackTimeoutMs = 20000;  // the statuses below come when the test sends them
+    if (!rig.start(settings)) return false;
+    QObject::connect(rig.executor.get(), &RosbridgeExecutor::statusLine,
+                     [this](const QString& l) { lines << l; });
+    rig.executor->execute(rig.plan, rig.approval.id);
+    return rig.last() == Kind::Started;
+  }
+  bool say(const std::string& step, const std::string& state, const std::string& message = "") {
+    const std::size_t before = rig.events.size() + std::size_t(rig.executor->statusIgnored());
+    rig.server.publishStatus(rig.approval.id, step, state, message);
+    return QTest::qWaitFor([&] {
+      return rig.events.size() + std::size_t(rig.executor->statusIgnored()) > before;
+    }, 5000);
+  }
+  bool reported(const QString& text) const {
+    for (const auto& l : lines)
+      if (l.contains(text)) return true;
+    return false;
+  }
+};
+
 }  // namespace
 
 class RosbridgeExecutorTest : public QObject {
@@ -362,6 +391,104 @@ class RosbridgeExecutorTest : public QObject {
     for (const auto& l : lines)
       reported = reported || l[0].toString().contains("ignored a status for approval eeee");
     QVERIFY(reported);
+  }
+
+  void finished_while_the_last_step_runs_is_ignored() {
+    Driven d;
+    QVERIFY(d.start());
+    for (const char* s : {"1", "2", "3"}) {
+      QVERIFY(d.say(s, "running"));
+      QVERIFY(d.say(s, "done"));
+    }
+    QVERIFY(d.say("4", "running"));
+    QCOMPARE(d.rig.last(), Kind::StepStarted);
+    QVERIFY(d.say("", "finished"));  // step 4 is still under way
+    QCOMPARE(d.rig.executor->statusIgnored(), 1);
+    QVERIFY(d.rig.executor->isExecuting());
+    QCOMPARE(d.rig.last(), Kind::StepStarted);
+    QVERIFY2(d.reported("ignored an out-of-order status: finished while step 4 runs"),
+             qPrintable(d.lines.join('\n')));
+    QVERIFY(d.say("4", "done"));
+    QVERIFY(d.say("", "finished"));
+    QCOMPARE(d.rig.last(), Kind::Finished);
+    QVERIFY(!d.rig.executor->isExecuting());
+    QCOMPARE(d.rig.executor->statusIgnored(), 1);
+  }
+
+  void finished_before_any_step_or_after_a_middle_step_is_ignored() {
+    Driven d;
+    QVERIFY(d.start());
+    QVERIFY(d.say("", "finished"));
+    QVERIFY2(d.reported("ignored an out-of-order status: finished while no step has started"),
+             qPrintable(d.lines.join('\n')));
+    QVERIFY(d.say("1", "running"));
+    QVERIFY(d.say("1", "done"));
+    QVERIFY(d.say("", "finished"));
+    QVERIFY(d.reported("ignored an out-of-order status: finished while step 1 is done"));
+    QCOMPARE(d.rig.executor->statusIgnored(), 2);
+    QVERIFY(d.rig.executor->isExecuting());
+    d.rig.executor->stop();
+  }
+
+  void robot_failing_a_step_of_our_approval_ends_the_run_with_its_reason() {
+    Driven d;
+    QVERIFY(d.start());
+    QVERIFY(d.say("1", "running"));
+    QVERIFY(d.say("1", "done"));
+    QVERIFY(d.say("2", "running"));
+    QVERIFY(d.say("2", "failed", "gripper jammed"));
+    QCOMPARE(d.rig.last(), Kind::StepFailed);
+    QCOMPARE(d.rig.events.back().step, 1);
+    QCOMPARE(d.rig.events.back().stepId, std::string("2"));
+    QCOMPARE(d.rig.lastMessage(), QString("step 2 failed on the robot: gripper jammed"));
+    QVERIFY(!d.rig.executor->isExecuting());
+    QCOMPARE(d.rig.executor->statusIgnored(), 0);
+    // A failure without a step names the step under way.
+    Driven e;
+    QVERIFY(e.start());
+    QVERIFY(e.say("1", "running"));
+    QVERIFY(e.say("", "failed"));
+    QCOMPARE(e.rig.last(), Kind::StepFailed);
+    QCOMPARE(e.rig.lastMessage(), QString("step 1 failed on the robot"));
+  }
+
+  void a_failure_reported_for_another_step_is_ignored() {
+    Driven d;
+    QVERIFY(d.start());
+    QVERIFY(d.say("1", "running"));
+    QVERIFY(d.say("3", "failed", "not this one"));
+    QCOMPARE(d.rig.executor->statusIgnored(), 1);
+    QVERIFY(d.reported("ignored an out-of-order status: step 3 failed while step 1 runs"));
+    QVERIFY(d.rig.executor->isExecuting());
+    d.rig.executor->stop();
+  }
+
+  void statuses_with_an_unknown_state_or_step_are_ignored_with_their_reason() {
+    Driven d;
+    QVERIFY(d.start());
+    QVERIFY(d.say("1", "running"));
+    QVERIFY(d.say("1", "paused"));
+    QVERIFY2(d.reported("ignored a status with the unknown state \"paused\""), qPrintable(d.lines.join('\n')));
+    QVERIFY(d.say("9", "done"));
+    QVERIFY(d.reported("ignored a status for step 9, which the plan does not have"));
+    QVERIFY(d.say("", "running"));
+    QVERIFY(d.reported("ignored a \"running\" status without a step_id"));
+    QVERIFY(d.say("3", "running"));  // a step that is not next
+    QVERIFY(d.reported("ignored an out-of-order status: step 3 running while step 1 runs"));
+    QVERIFY(d.say("1", "done"));
+    QVERIFY(d.say("1", "done"));  // the same step reported done twice
+    QVERIFY(d.reported("ignored an out-of-order status: step 1 done while step 1 is done"));
+    QCOMPARE(d.rig.executor->statusIgnored(), 5);
+    QVERIFY(d.rig.executor->isExecuting());
+    // None of them was taken as progress: step 1 started and was done, nothing more.
+    int started = 0, done = 0;
+    for (const auto& e : d.rig.events) {
+      started += e.kind == Kind::StepStarted;
+      done += e.kind == Kind::StepDone;
+    }
+    QCOMPARE(started, 1);
+    QCOMPARE(done, 1);
+    d.rig.executor->stop();
   }
 
   void a_second_plan_is_refused_while_one_runs() {

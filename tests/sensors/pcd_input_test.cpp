@@ -85,6 +85,40 @@ class PcdInputTest : public QObject {
     QVERIFY(!frame->hasPoint(3, 4));
     QVERIFY(frame->hasPoint(4, 4));
   }
+
+  // Depth sensors that write "no return" as 0 instead of NaN (OpenNI's organized clouds): a point
+  // at z = 0 (or behind the camera) is no point; it must not become a 3D point at the camera's
+  // centre, and the intrinsics come from the valid points alone.
+  void zero_and_negative_depth_points_are_invalid() {
+    const int w = 40, h = 30;
+    const double fx = 250, fy = 260, cx = 19.5, cy = 14.5;
+    pcl::PointCloud<pcl::PointXYZRGB> cloud(w, h);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        auto& p = cloud.at(u, v);
+        const float z = 0.8f + 0.005f * float(u);
+        p.x = float((u - cx) * z / fx), p.y = float((v - cy) * z / fy), p.z = z;
+        p.r = p.g = p.b = 100;
+        if (v == 5 && u < 10) p.x = p.y = p.z = 0.0f;  // ten zero-depth points in a row
+        if (v == 6 && u == 7) p.z = -p.z;                 // one behind the camera
+      }
+    }
+    const std::string path = test::tmpPath("zero_depth.pcd");
+    QCOMPARE(pcl::io::savePCDFileBinary(path, cloud), 0);
+    auto frame = sensors::loadOrganizedPcd(path);
+    QVERIFY2(frame.ok(), frame.error().c_str());
+    for (int u = 0; u < 10; ++u) QVERIFY2(!frame->hasPoint(u, 5), std::to_string(u).c_str());
+    QVERIFY(!frame->hasPoint(7, 6));
+    QVERIFY(frame->hasPoint(10, 5));
+    QVERIFY(frame->hasPoint(6, 6));
+    QVERIFY(std::isnan(frame->xyz.at<cv::Vec3f>(5, 0)[0]));
+    int valid = 0;
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) valid += frame->hasPoint(u, v);
+    QCOMPARE(valid, w * h - 11);
+    QVERIFY(std::abs(frame->K.fx - fx) < 1e-2 && std::abs(frame->K.fy - fy) < 1e-2);
+    QVERIFY(std::abs(frame->K.cx - cx) < 1e-2 && std::abs(frame->K.cy - cy) < 1e-2);
+  }
 };
 
 QTEST_APPLESS_MAIN(PcdInputTest)
