@@ -3,10 +3,9 @@ time and reports which the tests kill. Called by scripts/mutate.sh (see there fo
 
 A mutant is one exact text of one pipeline source file and its replacement. Nothing in the source
 tree or the warm build is changed: the mutated file is written to the scratch folder and compiled
-there (with its own folder on the quote-include path, so its `#include "x.h"` still resolve), the
-other files of its unity batch are compiled one by one (once; kept in the scratch folder while the
-warm build's batch object is older), the stage's archive is copied with that batch swapped for
-those objects, and each test of the mutant's regex is relinked against the copy and run as ctest
+there (with its own folder on the quote-include path, so its `#include "x.h"` still resolve) as
+the unity batch it belongs to, that batch's include pointed at the copy; the stage's archive is
+copied with that batch's object replaced, and each test of the mutant's regex is relinked against the copy and run as ctest
 would run it. A mutant is killed when a test fails or times out, survives when all pass, and
 counts as no-compile when the mutated file does not compile (such a mutant should be rewritten)."""
 import argparse
@@ -67,40 +66,37 @@ class Overlay:
         return p.returncode == 0, p.stdout + p.stderr
 
     def mutant_archive(self, rel_file, mutated_text, tag):
-        """Builds the stage archive holding the mutant; returns (archive or None, compiler output)."""
+        """Builds the stage archive holding the mutant; returns (archive or None, compiler output).
+        A file of a unity batch is compiled as that batch again, its include pointed at the
+        mutated copy (one compile with the headers parsed once; ccache answers a rerun)."""
         stage = rel_file.split('/')[1]
         base_obj, batch = self.object_of(rel_file)
         if not os.path.exists(os.path.join(self.build, base_obj)):
             raise RuntimeError(f'{base_obj} is not in the warm build {self.build}')
         cmd = self.compile_command(base_obj)
-        base_mtime = os.path.getmtime(os.path.join(self.build, base_obj))
-        objs = []
         src = os.path.join(self.root, rel_file)
-        for mate in batch:
-            if mate == src:
-                continue
-            out = os.path.join(self.scratch, 'mates', stage, os.path.basename(mate) + '.o')
-            if not (os.path.exists(out) and os.path.getmtime(out) > base_mtime and
-                    os.path.getmtime(out) > os.path.getmtime(mate)):
-                ok, log = self.compile(cmd, mate, out)
-                if not ok:
-                    raise RuntimeError(f'{mate} does not compile alone:\n{log[-2000:]}')
-            objs.append(out)
         msrc = os.path.join(self.scratch, 'src', rel_file)
         os.makedirs(os.path.dirname(msrc), exist_ok=True)
         with open(msrc, 'w') as f:
             f.write(mutated_text)
-        mobj = os.path.join(self.scratch, 'obj', tag, os.path.basename(rel_file) + '.o')
-        ok, log = self.compile(cmd, msrc, mobj, ['-iquote', os.path.dirname(src)])
+        unit = msrc
+        if len(batch) > 1 or base_obj.endswith('.cxx.o'):
+            unity = os.path.join(self.build, base_obj[:-2])
+            text = open(unity).read().replace(f'#include "{src}"', f'#include "{msrc}"', 1)
+            unit = os.path.join(self.scratch, 'src', 'unity', tag, os.path.basename(unity))
+            os.makedirs(os.path.dirname(unit), exist_ok=True)
+            with open(unit, 'w') as f:
+                f.write(text)
+        mobj = os.path.join(self.scratch, 'obj', tag, os.path.basename(base_obj))
+        ok, log = self.compile(cmd, unit, mobj, ['-iquote', os.path.dirname(src)])
         if not ok:
             return None, log
-        objs.append(mobj)
         lib_rel = f'pipeline/{stage}/libgw_{stage}.a'
         lib = os.path.join(self.scratch, 'lib', lib_rel)
         os.makedirs(os.path.dirname(lib), exist_ok=True)
         shutil.copyfile(os.path.join(self.build, lib_rel), lib)
-        subprocess.run(['ar', 'd', lib, os.path.basename(base_obj)], check=True)
-        subprocess.run(['ar', 'rs', lib] + objs, check=True, capture_output=True)
+        # The member of the same name is replaced by the mutant's object.
+        subprocess.run(['ar', 'rs', lib, mobj], check=True, capture_output=True)
         return lib, ''
 
 

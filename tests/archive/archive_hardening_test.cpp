@@ -10,7 +10,11 @@
 #include <QProcess>
 #include <QtTest>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -41,6 +45,9 @@ class ArchiveHardeningTest : public QObject {
   void rows_edited_by_hand_read_back_without_an_exception_data();
   void rows_edited_by_hand_read_back_without_an_exception();
   void an_approval_is_consumed_once();
+  void two_processes_writing_at_once_both_land_every_row();
+  void a_writer_waits_for_another_connections_lock();
+  void a_lock_held_past_the_busy_timeout_fails_with_its_reason();
 };
 
 void ArchiveHardeningTest::many_connections_opening_a_new_archive_at_once_all_succeed() {
@@ -166,6 +173,107 @@ void ArchiveHardeningTest::an_approval_is_consumed_once() {
   QVERIFY((*again)->consumeApproval(std::string(32, 'c'), std::string(64, 'b'), "alice", "sim").ok());
 }
 
+// Two real processes (this executable, --write-sessions) append sessions with iterations to one
+// archive at the same moment: every write waits for the other's lock (SQLite's busy handler), so
+// both finish and every row lands.
+void ArchiveHardeningTest::two_processes_writing_at_once_both_land_every_row() {
+  const std::string path = fresh("two_writers.sqlite");
+  {
+    auto a = Archive::open(path);  // created and migrated before the race
+    QVERIFY2(a.ok(), a.ok() ? "" : a.error().c_str());
+  }
+  constexpr int kSessions = 40;
+  QProcess first, second;
+  const QStringList args = {"--write-sessions", QString::fromStdString(path), QString::number(kSessions)};
+  first.start(QCoreApplication::applicationFilePath(), args);
+  second.start(QCoreApplication::applicationFilePath(), args);
+  QVERIFY(first.waitForFinished(120000));
+  QVERIFY(second.waitForFinished(120000));
+  QVERIFY2(first.exitCode() == 0, first.readAllStandardError().constData());
+  QVERIFY2(second.exitCode() == 0, second.readAllStandardError().constData());
+  auto a = Archive::open(path);
+  QVERIFY(a.ok());
+  const auto sessions = (*a)->sessions();
+  QVERIFY(sessions.ok());
+  QCOMPARE(int(sessions->size()), 2 * kSessions);
+  int iterations = 0;
+  for (const auto& s : *sessions) {
+    auto rows = (*a)->iterations(s.id);
+    QVERIFY2(rows.ok(), rows.ok() ? "" : rows.error().c_str());
+    iterations += int(rows->size());
+  }
+  QCOMPARE(iterations, 2 * kSessions * 2);
+  QCOMPARE(*(*a)->integrityCheck(), std::string("ok"));
+}
+
+// A second real connection holds the write lock (BEGIN IMMEDIATE) for 400 ms: the archive's write
+// waits for it instead of failing with SQLITE_BUSY, and lands once the lock is released.
+void ArchiveHardeningTest::a_writer_waits_for_another_connections_lock() {
+  const std::string path = fresh("held_lock.sqlite");
+  auto a = Archive::open(path);
+  QVERIFY(a.ok());
+  auto other = Database::open(path);
+  QVERIFY2(other.ok(), other.ok() ? "" : other.error().c_str());
+  QVERIFY((*other)->exec("BEGIN IMMEDIATE").ok());
+  std::thread release([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    (void)(*other)->exec("COMMIT");
+  });
+  const auto start = std::chrono::steady_clock::now();
+  auto id = (*a)->beginSession({"waits for the lock", "scene.json", nullptr, {}});
+  const auto waited = std::chrono::steady_clock::now() - start;
+  release.join();
+  QVERIFY2(id.ok(), id.ok() ? "" : id.error().c_str());
+  QVERIFY(waited >= std::chrono::milliseconds(300));
+  QCOMPARE(int((*a)->sessions()->size()), 1);
+}
+
+// Held longer than the 5 s busy timeout, the write fails, and says where and why.
+void ArchiveHardeningTest::a_lock_held_past_the_busy_timeout_fails_with_its_reason() {
+  const std::string path = fresh("lock_past_timeout.sqlite");
+  auto a = Archive::open(path);
+  QVERIFY(a.ok());
+  auto other = Database::open(path);
+  QVERIFY(other.ok());
+  QVERIFY((*other)->exec("BEGIN IMMEDIATE").ok());
+  const auto start = std::chrono::steady_clock::now();
+  auto id = (*a)->beginSession({"times out", "scene.json", nullptr, {}});
+  const auto waited = std::chrono::steady_clock::now() - start;
+  QVERIFY((*other)->exec("ROLLBACK").ok());
+  QVERIFY(!id.ok());
+  QVERIFY2(id.error().find(path) != std::string::npos, id.error().c_str());
+  QVERIFY2(id.error().find("database is locked") != std::string::npos, id.error().c_str());
+  QVERIFY(waited >= std::chrono::milliseconds(4500));
+  // Released, the same archive writes again.
+  QVERIFY((*a)->beginSession({"after the lock", "scene.json", nullptr, {}}).ok());
+}
+
+// `--write-sessions PATH N`: a writer of the race above; N sessions of two iterations each.
+int writeSessions(const std::string& path, int n) {
+  auto a = Archive::open(path);
+  if (!a) {
+    std::fprintf(stderr, "%s\n", a.error().c_str());
+    return 1;
+  }
+  for (int i = 0; i < n; ++i) {
+    auto id = (*a)->beginSession({"writer " + std::to_string(::getpid()), "scene.json", nullptr, {}});
+    if (!id) {
+      std::fprintf(stderr, "session %d: %s\n", i, id.error().c_str());
+      return 1;
+    }
+    for (int k = 1; k <= 2; ++k) {
+      IterationRow row;
+      row.index = k;
+      row.prompt = "prompt " + std::to_string(k);
+      if (auto st = (*a)->addIteration(*id, row); !st) {
+        std::fprintf(stderr, "session %d iteration %d: %s\n", i, k, st.error().c_str());
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
 // `--open-archive PATH`: the second process of the race above; opens, writes a session, exits.
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--open-archive") {
@@ -181,6 +289,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (argc == 4 && std::string(argv[1]) == "--write-sessions") return writeSessions(argv[2], std::atoi(argv[3]));
   QCoreApplication app(argc, argv);
   ArchiveHardeningTest test;
   return QTest::qExec(&test, argc, argv);
