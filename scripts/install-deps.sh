@@ -11,6 +11,7 @@ PACKAGES=(
   libopencv-contrib-dev  # the aruco module: ChArUco boards for camera-to-base calibration
   libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev libyaml-cpp-dev
   xvfb xauth libgl1-mesa-dri mesa-utils locales
+  openssl  # the HTTP client test runs a real TLS server (openssl s_server) with a self-signed certificate
   # recordings: ROS 1 bags (rosbag_storage's headers include ROS 2's pluginlib, class_loader,
   # rcpputils and ament_index headers) and MCAP chunks; the tests write bags with Debian's rosbag
   librosbag-storage-dev libsensor-msgs-dev libtf2-msgs-dev pluginlib-dev libclass-loader-dev

@@ -61,6 +61,14 @@ target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
 # the workbench one drives the widgets.
 target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)
 
+# Skips show: CTest has no state per test function, so an executable is reported Skipped when
+# none of its functions failed and at least one skipped (QSKIP); its output says which and why,
+# and QtTest's totals line counts them. The rule reads that totals line ("Totals: 7 passed,
+# 0 failed, 1 skipped, ..."), not the exit status: CTest's skip rule wins over a failing exit
+# status, so it must not match when a function failed (", 0 failed" is not in ", 10 failed"), and
+# a crash prints no totals line at all. Under CI nothing skips (tests/support/under_ci.h).
+set(_skipped_totals "Totals: [0-9]+ passed, 0 failed, [1-9][0-9]* skipped")
+
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
@@ -82,6 +90,10 @@ foreach(_src IN LISTS _tests)
   if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
     target_link_libraries(${_name} PRIVATE gw_test_support_loop)
   endif()
+  if(_name STREQUAL "main_window_gui_test")  # the executable's main window, compiled in here
+    target_sources(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp)
+    target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  endif()
   if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
     target_link_libraries(${_name} PRIVATE gw::widgets)
     target_precompile_headers(${_name} REUSE_FROM gw_test_pch_gui)
@@ -100,5 +112,6 @@ foreach(_src IN LISTS _tests)
     target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
   endif()
   add_test(NAME ${_name} COMMAND ${_name})
-  set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}")
+  set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}"
+                                           SKIP_REGULAR_EXPRESSION "${_skipped_totals}")
 endforeach()

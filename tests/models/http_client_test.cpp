@@ -3,6 +3,7 @@
 // thread, the reply-size cap, and messages that never show the API key.
 #include "models/http_client.h"
 #include "support/scripted_server.h"
+#include "support/under_ci.h"
 
 #include <QDir>
 #include <QProcess>
@@ -315,7 +316,7 @@ void HttpClientTest::never_sends_loopback_requests_through_a_proxy() {
 // A real TLS server (openssl s_server) with a self-signed certificate: verification must refuse it.
 void HttpClientTest::refuses_a_server_whose_certificate_cannot_be_verified() {
   const QString openssl = QStandardPaths::findExecutable("openssl");
-  if (openssl.isEmpty()) QSKIP("openssl is not installed");
+  if (openssl.isEmpty()) GW_SKIP_OR_FAIL_UNDER_CI("openssl is not installed (apt-get install openssl)");
   const QString dir = QString(GW_TEST_TMP);
   QDir().mkpath(dir);
   QProcess make;

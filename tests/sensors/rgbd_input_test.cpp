@@ -4,6 +4,7 @@
 #include "sensors/frame_source.h"
 #include "sensors/intrinsics_io.h"
 #include "support/test_files.h"
+#include "support/under_ci.h"
 
 #include <QtTest>
 
@@ -62,7 +63,7 @@ class RgbdInputTest : public QObject {
   }
 
   void float_depth_images_are_metres_already() {
-    if (!cv::haveImageWriter("x.tiff")) QSKIP("this OpenCV cannot write TIFF");
+    if (!cv::haveImageWriter("x.tiff")) GW_SKIP_OR_FAIL_UNDER_CI("this OpenCV cannot write TIFF (built without libtiff)");
     cv::Mat depth(48, 64, CV_32F, cv::Scalar(1.25f));
     depth.at<float>(0, 0) = std::nanf("");
     depth.at<float>(0, 1) = -2.0f;

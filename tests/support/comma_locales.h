@@ -1,9 +1,12 @@
 // The comma-decimal locales the locale tests switch the C library to (de_DE.UTF-8, fr_FR.UTF-8;
-// .ci/run generates both). Under CI a missing locale fails the test instead of skipping it, so a
-// machine without them cannot turn the locale tests into silent passes.
+// scripts/install-deps.sh generates both). Under CI a missing locale fails the test instead of
+// skipping it (support/under_ci.h), so a machine without them cannot turn the locale tests into
+// silent passes.
 #pragma once
 
 #include <QtTest/QtTest>
+
+#include "support/under_ci.h"
 
 #include <clocale>
 #include <cstdlib>
@@ -25,7 +28,7 @@ inline bool useLocale(const char* name) {
   }
   std::setlocale(LC_ALL, "C");
   const std::string why = std::string("locale ") + name + " is not installed (locale-gen " + name + ")";
-  if (std::getenv("CI")) QTest::qFail(why.c_str(), __FILE__, __LINE__);
+  if (underCi()) QTest::qFail(why.c_str(), __FILE__, __LINE__);
   else QTest::qSkip(why.c_str(), __FILE__, __LINE__);
   return false;
 }

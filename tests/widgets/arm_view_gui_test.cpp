@@ -10,7 +10,6 @@
 #include "support/gui_support.h"
 
 #include <QApplication>
-#include <QElapsedTimer>
 #include <QtTest/QtTest>
 
 #include <algorithm>
@@ -80,7 +79,6 @@ class ArmViewTest : public QObject {
   void following_the_arm_30_times_keeps_the_cloud_and_the_camera();
   void the_current_step_rings_its_waypoint_and_survives_new_geometry();
   void a_burst_of_scenes_builds_the_cloud_once_for_the_picture_that_shows_the_last();
-  void prints_arm_update_figures();
 
  private:
   std::unique_ptr<ui::Workbench> wb_;
@@ -431,32 +429,6 @@ void ArmViewTest::a_burst_of_scenes_builds_the_cloud_once_for_the_picture_that_s
                                   wb_->scene().current()->planScene()));
   QCOMPARE(view->offscreen()->counts().cloudBuilds, before.cloudBuilds + 2);
   QVERIFY(view->offscreen()->counts().armParts > 10);
-}
-
-// A benchmark that prints, never asserts a time: one arm update and its render while a run plays.
-void ArmViewTest::prints_arm_update_figures() {
-  GW_REQUIRE_DISPLAY();
-  auto run = startRun();
-  QVERIFY(run);
-  for (const QSize size : {QSize(640, 480), QSize(1280, 960)}) {
-    ui::SceneView view;
-    view.resize(size);
-    view.setGeometry3D(geometry_, wb_->scene().current()->frame().cameraToBase, true);
-    shot(view);
-    QElapsedTimer t;
-    qint64 update = 0, total = 0;
-    const int frames = 60;
-    for (int i = 0; i < frames; ++i) {
-      run->advance();
-      t.start();
-      view.setArm(document::armGlyph(run->arm->state(), run->arm->scene()));
-      update += t.nsecsElapsed();
-      view.grab();
-      total += t.nsecsElapsed();
-    }
-    qInfo("arm update %.2f ms, update + render + read-back %.1f ms per frame at %dx%d (cloud of %zu points)",
-          update / 1e6 / frames, total / 1e6 / frames, size.width(), size.height(), geometry_.cloud.base.size());
-  }
 }
 
 int main(int argc, char** argv) {

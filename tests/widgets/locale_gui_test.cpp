@@ -58,10 +58,7 @@ class LocaleGuiTest : public QObject {
     // The test process was started under de_DE (see main): prove the locale is active.
     char probe[16];
     std::snprintf(probe, sizeof probe, "%.1f", 0.5);
-    if (std::strcmp(probe, "0,5") != 0) {
-      if (std::getenv("CI")) QFAIL("de_DE.UTF-8 is not installed (locale-gen de_DE.UTF-8)");
-      QSKIP("de_DE.UTF-8 is not installed");
-    }
+    if (std::strcmp(probe, "0,5") != 0) GW_SKIP_OR_FAIL_UNDER_CI("de_DE.UTF-8 is not installed (locale-gen de_DE.UTF-8)");
     QCOMPARE(QLocale().decimalPoint(), QStringLiteral(","));
     const RunResult german = runSample();
     QVERIFY2(!german.actions.isEmpty(), "the loop gave no plan under de_DE");

@@ -10,7 +10,6 @@
 
 #include <QApplication>
 #include <QCheckBox>
-#include <QElapsedTimer>
 #include <QLineF>
 #include <QSlider>
 #include <QtTest/QtTest>
@@ -57,7 +56,6 @@ class ViewsTest : public QObject {
   void scene_view_double_click_picks_a_cloud_point();
   void dialogue_panel_matches_its_reference();
   void plan_editor_matches_its_reference();
-  void prints_render_and_perception_figures();
 
  private:
   std::unique_ptr<Workbench> wb_;
@@ -99,7 +97,7 @@ void ViewsTest::heatmap_toggle_and_opacity_change_the_picture() {
 
 // The comparison can fail: the image view without its heatmap is not the reference with it.
 void ViewsTest::a_changed_view_falls_outside_the_reference_tolerance() {
-  if (qEnvironmentVariable("GW_UPDATE_REFERENCES") == QLatin1String("1")) QSKIP("references are being written");
+  if (qEnvironmentVariable("GW_UPDATE_REFERENCES") == QLatin1String("1")) GW_SKIP_OR_FAIL_UNDER_CI("references are being written (GW_UPDATE_REFERENCES=1)");
   ui::ImagePanel panel(wb_->scene(), wb_->loop(), wb_->plan());
   panel.resize(720, 600);
   const QImage plain = shot(panel);
@@ -184,36 +182,6 @@ void ViewsTest::plan_editor_matches_its_reference() {
   editor.resize(760, 420);
   const QString why = test::matchReference(shot(editor), QStringLiteral("plan_editor"));
   QVERIFY2(why.isEmpty(), qPrintable(why));
-}
-
-// A benchmark that prints, never asserts a time: perception of the sample, the 3D view's render
-// and read-back per frame while orbiting, and the image view's repaint.
-void ViewsTest::prints_render_and_perception_figures() {
-  for (const auto& [stage, ms] : wb_->scene().current()->perception().timingsMs) qInfo("perception %-24s %8.1f ms", stage.c_str(), ms);
-  ui::ImagePanel image(wb_->scene(), wb_->loop(), wb_->plan());
-  image.resize(800, 600);
-  shot(image);
-  QElapsedTimer t;
-  t.start();
-  for (int i = 0; i < 20; ++i) image.view().grab();
-  qInfo("image view repaint at 800x600: %.1f ms per frame", t.nsecsElapsed() / 1e6 / 20);
-  GW_REQUIRE_DISPLAY();
-  for (const QSize size : {QSize(640, 480), QSize(1280, 960)}) {
-    ui::ScenePanel panel(wb_->scene(), wb_->plan());
-    panel.resize(size);
-    shot(panel);
-    t.restart();
-    for (int i = 0; i < 20; ++i) {
-      panel.view().orbit(3, 0);
-      panel.view().grab();
-    }
-    qInfo("3D view orbit + render + read-back at %dx%d: %.1f ms per frame", panel.view().width(), panel.view().height(),
-          t.nsecsElapsed() / 1e6 / 20);
-  }
-  t.restart();
-  ui::ScenePanel rebuilt(wb_->scene(), wb_->plan());
-  qInfo("3D view built from the scene (cloud of %zu points): %.1f ms", document::cloudPoints(*wb_->scene().current()).base.size(),
-        t.nsecsElapsed() / 1e6);
 }
 
 int main(int argc, char** argv) {

@@ -20,8 +20,6 @@ std::string peersDir() {
 
 std::string nodeExecutable() { return QStandardPaths::findExecutable(QStringLiteral("node")).toStdString(); }
 
-bool runningInCi() { return qEnvironmentVariableIsSet("CI"); }
-
 std::string missingPeer(const std::string& package) {
   if (nodeExecutable().empty()) return "node is not on PATH (apt-get install nodejs)";
   const std::string manifest = peersDir() + "/node_modules/" + package + "/package.json";

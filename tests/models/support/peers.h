@@ -1,11 +1,13 @@
 // The npm peers of the model-client tests (installed by scripts/install-test-peers.sh): the
 // @dwmkerr/mock-llm server and the js-yaml package that extracts a schema from the OpenAPI file.
-// A test that needs a missing peer fails under CI (CI set) and is skipped elsewhere.
+// A test that needs a missing peer fails under CI and is skipped elsewhere (support/under_ci.h).
 #pragma once
 
 #include <QProcess>
 #include <QString>
 #include <QtTest/QtTest>
+
+#include "support/under_ci.h"
 
 #include <memory>
 #include <string>
@@ -15,7 +17,6 @@ namespace gw::test {
 // build-peers/ in the source tree, or $GW_TEST_PEERS_DIR.
 std::string peersDir();
 std::string nodeExecutable();  // "" when node is not on PATH
-bool runningInCi();
 
 // Why the peer `package` (e.g. "@dwmkerr/mock-llm") cannot be used, "" when it can.
 std::string missingPeer(const std::string& package);
@@ -42,11 +43,8 @@ int freeLoopbackPort();
 }  // namespace gw::test
 
 // Skips, or under CI fails, the current test when `why` is not empty.
-#define GW_REQUIRE_PEER(why)                                                  \
-  do {                                                                        \
-    const std::string gwWhy = (why);                                          \
-    if (!gwWhy.empty()) {                                                     \
-      if (gw::test::runningInCi()) QFAIL(("test peer missing under CI: " + gwWhy).c_str()); \
-      QSKIP(("test peer missing: " + gwWhy).c_str());                         \
-    }                                                                         \
+#define GW_REQUIRE_PEER(why)                                                   \
+  do {                                                                         \
+    const std::string gwWhy = (why);                                           \
+    if (!gwWhy.empty()) GW_SKIP_OR_FAIL_UNDER_CI("test peer missing: " + gwWhy); \
   } while (false)

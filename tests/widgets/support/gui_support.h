@@ -4,6 +4,7 @@
 #pragma once
 
 #include "session/workbench.h"
+#include "support/under_ci.h"
 
 #include <QImage>
 #include <QString>
@@ -39,17 +40,11 @@ bool displayAvailable();
 
 }  // namespace gw::test
 
-// Skips a test that needs an X display when none is there, except under CI (CI=true), where a
-// missing Xvfb must fail the run instead of turning the 3D views' tests into silent skips.
-#define GW_REQUIRE_DISPLAY()                                                                  \
-  do {                                                                                        \
-    if (!gw::test::displayAvailable()) {                                                      \
-      if (qEnvironmentVariable("CI") == QLatin1String("true"))                                \
-        QFAIL("no X display under CI: run the tests under xvfb-run (scripts/test.sh does)");   \
-      QSKIP("no X display: VTK needs one (run under xvfb-run)");                              \
-    }                                                                                         \
+// Skips a test that needs an X display when none is there; under CI a missing Xvfb fails the run
+// instead of turning the 3D views' tests into silent skips (support/under_ci.h).
+#define GW_REQUIRE_DISPLAY()                                                                      \
+  do {                                                                                            \
+    if (!gw::test::displayAvailable())                                                            \
+      GW_SKIP_OR_FAIL_UNDER_CI("no X display: VTK needs one (run under xvfb-run; scripts/test.sh does)"); \
   } while (false)
 
-namespace gw::test {
-
-}  // namespace gw::test
