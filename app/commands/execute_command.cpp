@@ -6,14 +6,20 @@
 // been used before (the per-user ledger records it, whatever archive is named), its signature
 // holds and is its operator's (required once operators' keys exist, unless --allow-unsigned), and
 // the verifier still passes the plan; every refusal names its reason and exits 1. What runs and is
-// sent is the bound plan: canonical texts, coordinates for names.
+// sent is the bound plan: canonical texts, coordinates for names. --watch takes a newer view of the
+// cell after K steps and stops the simulated arm before its next step when the change matters to
+// the rest of the plan (plan/scene_change.h), with a scene_changed event and exit code 3.
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "core/numbers.h"
 #include "commands/commands.h"
 #include "commands/plan_inputs.h"
 #include "core/files.h"
+#include "core/json_geometry.h"
 #include "core/json_limits.h"
+#include "document/input_source.h"
+#include "document/scene_state.h"
+#include "plan/scene_change.h"
 #include "rosbridge/rosbridge_client.h"
 #include "rosbridge/rosbridge_executor.h"
 #include "robot/approval_unit.h"
@@ -106,15 +112,61 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
   return c;
 }
 
-int runSimulated(const Checked& c,
-                 const robot::ExecutionAuthority& authority) {
+// --watch SCENE --watch-after-step K: SCENE is the newest view of the cell once K steps are done.
+struct Watch {
+  std::string path;
+  int afterStep = -1;  // -1: no watch
+};
+
+// The newest view as a plan scene: a perceived scene.json as it is, or a scene input file (or any
+// input the workbench opens) perceived here.
+Result<plan::Scene> watchedScene(const std::string& path) {
+  if (auto text = readFile(path, kMaxJsonBytes)) {
+    const nlohmann::json j = parseJsonOrDiscarded(*text, path);
+    if (j.is_object() && j.contains("objects") && j.contains("image_size")) return plan::loadScene(path);
+  }
+  auto input = document::openInput({path});
+  if (!input) return makeError("--watch: " + input.error());
+  auto state = document::perceiveFrame(*input, -1, perception::PerceptionOptions{});
+  if (!state) return makeError("--watch: " + state.error());
+  return (*state)->planScene();
+}
+
+int runSimulated(const Checked& c, const robot::ExecutionAuthority& authority, const Watch& watch) {
   robot::SimulatedArm arm(c.arm, c.scene, c.faults);
+  bool sceneChanged = false;
+  std::string changeLine;
+  if (watch.afterStep >= 0)
+    arm.setStepGate([&](int next) -> std::string {
+      if (next != watch.afterStep) return "";
+      auto now = watchedScene(watch.path);
+      if (!now) {  // a view that cannot be read proves nothing safe: stop
+        sceneChanged = true;
+        return "the newest view of the cell cannot be read: " + now.error();
+      }
+      const plan::SceneChange change = plan::compareScenes(c.scene, *now, c.plan, static_cast<size_t>(next));
+      for (const std::string& note : change.notes) std::fprintf(stderr, "watch: %s\n", note.c_str());
+      if (!change.matters()) return "";
+      nlohmann::json moved = nlohmann::json::array();
+      for (const auto& m : change.moved) moved.push_back({{"name", m.name}, {"by_m", roundTo(m.byM, 4)}});
+      nlohmann::json line = {{"event", "scene_changed"},
+                             {"moved", moved},
+                             {"gone", change.gone},
+                             {"new_obstacles", change.newObstacles},
+                             {"affected_steps", change.affectedSteps}};
+      changeLine = dumpLenient(line);  // printed with the stop, after the events before it
+      sceneChanged = true;
+      std::string why = "the scene changed under the plan (";
+      for (size_t k = 0; k < change.affectedSteps.size(); ++k) why += (k ? ", " : "step ") + change.affectedSteps[k];
+      return why + (change.affectedSteps.empty() ? "" : " affected") + (change.newObstacles ? ", new obstacles" : "") + ")";
+    });
   (void)arm.start(c.plan, c.approval.id, authority);  // a refusal comes as an event
   constexpr double kTick = 0.02;                       // simulated seconds per advance
   for (int tick = 0; tick < 360000; ++tick)             // two simulated hours at most
     for (const auto& e : arm.advance(kTick)) {
+      if (e.kind == robot::ExecutionEvent::Kind::Stopped && !changeLine.empty()) std::printf("%s\n", changeLine.c_str());
       printEvent(e);
-      if (robot::isTerminal(e.kind)) return exitCodeFor(e.kind);
+      if (robot::isTerminal(e.kind)) return sceneChanged && e.kind == robot::ExecutionEvent::Kind::Stopped ? 3 : exitCodeFor(e.kind);
     }
   return fail("the simulated run did not end within two simulated hours");
 }
@@ -179,6 +231,10 @@ int runExecute(int argc, char** argv) {
       {"timeout", "Seconds before a rosbridge run is stopped (default 600).", "SECONDS", "600"},
       {"faults", "Faults to inject into the simulated arm (JSON: unreachable_step, "
                  "missed_grasp_step, stall_step).", "FILE"},
+      {"watch", "The newest view of the cell (a perceived scene.json, or a scene file it perceives), "
+                "taken after --watch-after-step steps: a change that matters to the rest of the plan "
+                "stops the arm before its next step (exit 3); --robot sim.", "SCENE"},
+      {"watch-after-step", "How many steps are done when the --watch view is taken.", "K"},
   });
   p.addOptions({
       {"require-signature", "Refuse an approval not signed by a trusted operator's key, even when no "
@@ -202,6 +258,15 @@ int runExecute(int argc, char** argv) {
     if (auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400); !timeout)
       return usage(timeout.error());
   }
+  Watch watch;
+  if (p.isSet("watch") != p.isSet("watch-after-step")) return usage("--watch and --watch-after-step go together");
+  if (p.isSet("watch")) {
+    if (kind != "sim") return usage("--watch: only with --robot sim for now (the simulated arm stops before its next step)");
+    const auto k = integerOption(p.value("watch-after-step").toStdString(), "watch-after-step", 0, 200);
+    if (!k) return usage(k.error());
+    watch.path = p.value("watch").toStdString();
+    watch.afterStep = static_cast<int>(*k);
+  }
   if (p.isSet("require-signature") && p.isSet("allow-unsigned"))
     return usage("--require-signature and --allow-unsigned exclude each other");
   auto checked = checkInputs(p, kind);  // the approval unit; it records the approval as used last
@@ -211,7 +276,7 @@ int runExecute(int argc, char** argv) {
   std::fprintf(stderr, "executing approval %s (%s, %d steps) on %s\n", checked->approval.id.c_str(),
                checked->approval.operatorName.c_str(), checked->approval.steps,
                kind == "sim" ? "the simulated arm" : p.value("url").toStdString().c_str());
-  return kind == "sim" ? runSimulated(*checked, authority)
+  return kind == "sim" ? runSimulated(*checked, authority, watch)
                        : runRosbridge(p, *checked, authority);
 }
 

@@ -2,7 +2,7 @@
 gw_add_stage(plan
   SOURCES action.cpp action_syntax.cpp plan.cpp scene.cpp obstacles.cpp finding.cpp goal.cpp
           simulation.cpp format.cpp checks_step.cpp checks_world.cpp constraints.cpp verifier.cpp
-          collision.cpp physical.cpp
+          collision.cpp physical.cpp scene_change.cpp
   LINKS gw_core gw_sensors gw_models pcl_common pcl_kdtree fcl Eigen3::Eigen nlohmann_json::nlohmann_json)
 # Unity build: plan.cpp defines lower() in an anonymous namespace as checks_step.cpp does.
 set_source_files_properties(plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -154,7 +154,9 @@ bool SimulatedArm::beginStep(std::vector<ExecutionEvent>& out) {
     return false;
   }
   const plan::PlanStep& s = plan_.steps[next];
-  if (const std::string why = authority_->refusal(plan_, approvalId_); !why.empty()) {
+  std::string why = authority_->refusal(plan_, approvalId_);
+  if (why.empty() && gate_) why = gate_(static_cast<int>(next));
+  if (!why.empty()) {
     ExecutionEvent e = event(ExecutionEvent::Kind::Stopped,
                              "stopped before step " + s.id + ": " + why, 0);
     e.step = static_cast<int>(next);

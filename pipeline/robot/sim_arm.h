@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -74,6 +75,10 @@ class SimulatedArm {
 
   // The motion halts where it is; the next advance() reports Stopped.
   void stop();
+  // Asked before each step, after the authority, with the step's 0-based index: a non-empty answer
+  // stops the run before that step moves anything, with that reason (a watch of the cell that saw
+  // the scene change under the plan).
+  void setStepGate(std::function<std::string(int nextStep)> gate) { gate_ = std::move(gate); }
   bool running() const { return running_; }
 
   ArmState state() const;
@@ -106,6 +111,7 @@ class SimulatedArm {
   plan::Plan plan_;
   std::string approvalId_;
   const ExecutionAuthority* authority_ = nullptr;
+  std::function<std::string(int)> gate_;
   bool running_ = false;
   bool stopRequested_ = false;
   int step_ = -1;

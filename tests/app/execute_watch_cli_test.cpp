@@ -1,0 +1,165 @@
+// `groundwork execute --robot sim --watch SCENE --watch-after-step K`, as a scripted run uses it:
+// the mug sample perceived, planned offline and approved; then a newer view of the cell taken
+// after step K. The mug moved 5 cm: a scene_changed event names it and the steps it affects, the
+// arm stops before step K+1 (no later step starts) and the run exits 3. The same view unchanged,
+// or with a new object far from every path, lets the run finish. A view that cannot be read stops
+// the run. --watch without --robot sim, or without its step, is a usage error.
+#include "support/groundwork_process.h"
+
+#include <QDir>
+#include <QFile>
+#include <QtTest>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace {
+
+using gw::test::groundwork;
+using gw::test::Run;
+using gw::test::tmpPath;
+using nlohmann::json;
+
+const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
+
+std::vector<json> events(const QString& out) {
+  std::vector<json> lines;
+  for (const QString& line : out.split('\n', Qt::SkipEmptyParts)) {
+    json j = json::parse(line.toStdString(), nullptr, false);
+    if (j.is_object()) lines.push_back(std::move(j));
+  }
+  return lines;
+}
+
+json readJson(const QString& path) {
+  std::ifstream in(path.toStdString());
+  return json::parse(in, nullptr, false);
+}
+
+void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
+
+// The scene with `name` moved by d in the base frame (marker, candidates and extent).
+json movedObject(json scene, const std::string& name, double dx) {
+  for (auto& o : scene["objects"]) {
+    if (o["name"] != name) continue;
+    o["marker_base"][0] = o["marker_base"][0].get<double>() + dx;
+    for (auto& c : o["candidates"]) c["base"][0] = c["base"][0].get<double>() + dx;
+    o["extent_base"]["min"][0] = o["extent_base"]["min"][0].get<double>() + dx;
+    o["extent_base"]["max"][0] = o["extent_base"]["max"][0].get<double>() + dx;
+  }
+  scene.erase("object_points");  // the mask points stayed where they were: judge by the extent
+  return scene;
+}
+
+}  // namespace
+
+class ExecuteWatchCliTest : public QObject {
+  Q_OBJECT
+
+  QString dir_, scene_, plan_;
+  int approvals_ = 0;
+
+  QString approve() {
+    const QString out = dir_ + QString("/approval_%1.json").arg(++approvals_);
+    const Run r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
+                              "--out", out, "--config-dir", dir_ + "/config"});
+    return r.exitCode == 0 ? out : QString();
+  }
+  Run execute(const QStringList& extra) {
+    const QString approval = approve();
+    if (approval.isEmpty()) return Run{};
+    return groundwork(QStringList{"execute", "--plan", plan_, "--approval", approval, "--robot", "sim",
+                                  "--config-dir", dir_ + "/config"} +
+                      extra);
+  }
+
+ private slots:
+  void initTestCase() {
+    QDir(tmpPath("xdg_data")).removeRecursively();
+    qputenv("XDG_DATA_HOME", tmpPath("xdg_data").toUtf8());
+    qputenv("XDG_CONFIG_HOME", tmpPath("xdg_config").toUtf8());
+    dir_ = tmpPath("mug");
+    Run r = groundwork({"perceive", "--scene", gw::test::sourcePath("resources/samples/mug_scene.json"), "--out", dir_});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    scene_ = dir_ + "/scene.json";
+    r = groundwork({"plan", "--scene", scene_, "--image", dir_ + "/annotated.png", "--task", kTask, "--backend",
+                    "offline", "--no-archive", "--out", dir_});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+    plan_ = dir_ + "/session.json";
+    const json scene = readJson(scene_);
+    QVERIFY(scene.is_object());
+    writeJson(dir_ + "/moved.json", movedObject(scene, "mug", 0.05));
+    json withBox = scene;
+    json box = scene["objects"][0];
+    box["name"] = "box";
+    box["label"] = 99;
+    for (int a = 0; a < 3; ++a) {  // a metre behind the robot's base, far from every path
+      const double shift = a == 0 ? -1.2 : 0.0;
+      box["marker_base"][a] = box["marker_base"][a].get<double>() + shift;
+      box["extent_base"]["min"][a] = box["extent_base"]["min"][a].get<double>() + shift;
+      box["extent_base"]["max"][a] = box["extent_base"]["max"][a].get<double>() + shift;
+      for (auto& c : box["candidates"]) c["base"][a] = c["base"][a].get<double>() + shift;
+    }
+    withBox["objects"].push_back(box);
+    writeJson(dir_ + "/with_box.json", withBox);
+  }
+
+  void a_moved_target_stops_the_arm_before_its_next_step() {
+    const Run r = execute({"--watch", dir_ + "/moved.json", "--watch-after-step", "1"});
+    QVERIFY2(r.exitCode == 3, qPrintable(r.out + r.err));
+    const auto lines = events(r.out);
+    int changed = -1, stopped = -1, started = 0;
+    for (size_t k = 0; k < lines.size(); ++k) {
+      const std::string e = lines[k].value("event", "");
+      if (e == "scene_changed") changed = static_cast<int>(k);
+      if (e == "stopped") stopped = static_cast<int>(k);
+      if (e == "step_started") ++started;
+    }
+    QVERIFY2(changed >= 0 && stopped > changed, qPrintable(r.out));
+    const json& c = lines[static_cast<size_t>(changed)];
+    QCOMPARE(c["moved"].size(), size_t(1));
+    QCOMPARE(c["moved"][0]["name"].get<std::string>(), std::string("mug"));
+    QVERIFY(std::abs(c["moved"][0]["by_m"].get<double>() - 0.05) < 1e-3);
+    QVERIFY(!c["affected_steps"].empty());
+    QCOMPARE(c["new_obstacles"].get<int>(), 0);
+    QCOMPARE(started, 1);  // step 1 ran; step 2 never started
+    QCOMPARE(lines[static_cast<size_t>(stopped)]["step"].get<int>(), 2);
+    QVERIFY(r.err.contains("mug moved 5.0 cm"));
+  }
+
+  void an_unchanged_view_or_a_far_new_object_lets_the_run_finish() {
+    for (const QString& view : {scene_, dir_ + "/with_box.json"}) {
+      const Run r = execute({"--watch", view, "--watch-after-step", "2"});
+      QVERIFY2(r.exitCode == 0, qPrintable(view + ": " + r.out + r.err));
+      QVERIFY(!r.out.contains("scene_changed"));
+      QVERIFY(r.out.contains("\"finished\""));
+    }
+  }
+
+  void a_view_that_cannot_be_read_stops_the_run() {
+    const QString broken = dir_ + "/broken.json";
+    QFile f(broken);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("{\"objects\": [");
+    f.close();
+    const Run r = execute({"--watch", broken, "--watch-after-step", "1"});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.out.contains("cannot be read"), qPrintable(r.out));
+  }
+
+  void watch_options_are_checked_before_the_approval_is_used() {
+    Run r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "sim", "--watch", scene_});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--watch-after-step"), qPrintable(r.err));
+    r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "rosbridge", "--watch",
+                    scene_, "--watch-after-step", "1"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--robot sim"), qPrintable(r.err));
+    r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "sim", "--watch", scene_,
+                    "--watch-after-step", "x"});
+    QCOMPARE(r.exitCode, 2);
+  }
+};
+
+QTEST_APPLESS_MAIN(ExecuteWatchCliTest)
+#include "execute_watch_cli_test.moc"
