@@ -99,6 +99,13 @@ foreach(_src IN LISTS _tests)
     add_dependencies(${_name} groundwork)
     target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
   endif()
+  if(_name STREQUAL "workbench_state_gui_test")
+    # The state rules seen in the composed window (its title, the dock titles, the refusal box):
+    # the window's sources are compiled in, as the executable compiles them.
+    file(GLOB _window_sources ${PROJECT_SOURCE_DIR}/app/window/*.cpp)
+    target_sources(${_name} PRIVATE ${_window_sources})
+    target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  endif()
   add_test(NAME ${_name} COMMAND ${_name})
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}")
 endforeach()

@@ -12,12 +12,16 @@
 #include "settings/settings_dialog.h"
 #include "taskbar/task_bar.h"
 #include "layout/dock_layout.h"
+#include "session/file_dialogs.h"
 
 #include "eval/authored_case.h"
 
 #include <QAction>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
+#include <QFileInfo>
+#include <QMessageBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
@@ -70,6 +74,20 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
   addDock(frames_, tr("Sessions and frames"), QStringLiteral("framesDock"), Qt::RightDockWidgetArea);
   addDock(execution_, tr("Execution"), QStringLiteral("executionDock"), Qt::RightDockWidgetArea);
   connect(&wb.plan(), &ui::PlanFacet::planSent, this, [this](const QString&) { docks_[5]->raise(); });
+  connect(&wb.loop(), &ui::LoopFacet::loopStarted, this, [this] { docks_[2]->raise(); });  // the dialogue as it grows
+  connect(&wb.input(), &ui::InputFacet::inputOpened, this, &MainWindow::updateTitle);
+  connect(&wb.input(), &ui::InputFacet::sessionFileChanged, this, &MainWindow::updateTitle);
+  connect(&wb.scene(), &ui::SceneFacet::sceneChanged, this, [this] {
+    // Until a calibration is applied, the 3D view's "base" is the camera: its title says so.
+    docks_[1]->setWindowTitle(workbench_->scene().baseIsCamera()
+                                  ? tr("3D view: base frame = camera (no camera_to_base; Scene > Calibrate camera)")
+                                  : tr("3D view"));
+  });
+  connect(&wb.input(), &ui::InputFacet::openRefused, this, &MainWindow::showOpenRefused);
+  wb.input().setDiscardConfirmation([this](const QString& question) {
+    return QMessageBox::question(this, tr("Open another input"), question, QMessageBox::Open | QMessageBox::Cancel,
+                                 QMessageBox::Cancel) == QMessageBox::Open;
+  });
   defaultLayout();
   status_ = new ui::StatusBoard([s = &wb.statuses()](document::Component c) { return s->status(c); }, this);
   connect(&wb.statuses(), &ui::StatusFacet::statusChanged, status_, &ui::StatusBoard::showStatus);
@@ -84,6 +102,29 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
 }
 
 MainWindow::~MainWindow() = default;
+
+// "Groundwork - session.gwsession.json (folder)" once a session is saved or opened, else the input.
+void MainWindow::updateTitle() {
+  const QString session = workbench_->input().sessionFile();
+  const document::OpenedInput* in = workbench_->input().opened();
+  if (!session.isEmpty()) {
+    const QFileInfo info(session);
+    setWindowTitle(tr("Groundwork - %1 (%2)").arg(info.fileName(), QDir::toNativeSeparators(info.absolutePath())));
+  } else if (in && !in->paths.empty()) {
+    setWindowTitle(tr("Groundwork - %1 (no session file)").arg(QFileInfo(QString::fromStdString(in->paths.front())).fileName()));
+  } else {
+    setWindowTitle(tr("Groundwork"));
+  }
+}
+
+// The whole message and what opens, in a box the operator closes (the status bar's line is cut).
+void MainWindow::showOpenRefused(const QString& message) {
+  auto* box = new QMessageBox(QMessageBox::Warning, tr("Not an input Groundwork opens"), message, QMessageBox::Ok, this);
+  box->setObjectName(QStringLiteral("openRefusedBox"));
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  box->open();
+}
 
 QDockWidget* MainWindow::addDock(QWidget* panel, const QString& title, const QString& name, Qt::DockWidgetArea area) {
   auto* dock = new QDockWidget(title, this);
@@ -203,7 +244,14 @@ void MainWindow::openSettings() {
 Status MainWindow::saveEvaluationCase(const QString& dir) {
   const auto scene = workbench_->scene().current();
   Status st = makeError("open and perceive a frame first: an evaluation case is a perceived scene");
-  if (scene) {
+  const document::PlanDraft& draft = workbench_->plan().draft();
+  std::string moved;  // the workbench's own findings: steps aimed where a moved marker was
+  for (const auto& f : draft.verification().findings)
+    if (f.kind == "target_of_moved_marker") moved += (moved.empty() ? "" : "; ") + f.message;
+  if (scene && !moved.empty()) {
+    st = makeError("the reference plan was made before a marker moved, so it would not reach the goal the case "
+                   "computes from the moved marker (" + moved + "): run the loop again or edit the steps, then save the case");
+  } else if (scene) {
     eval::AuthoredCase c;
     c.taskText = workbench_->loop().task().trimmed().toStdString();
     c.reference = workbench_->plan().draft().toPlan();
@@ -218,9 +266,12 @@ Status MainWindow::saveEvaluationCase(const QString& dir) {
 
 void MainWindow::askEvaluationCaseFolder() {
   const QString dir = QFileDialog::getSaveFileName(this, tr("Save as evaluation case (a new folder)"),
-                                                   QStringLiteral("case"), QString(), nullptr,
-                                                   QFileDialog::ShowDirsOnly);
-  if (!dir.isEmpty()) (void)saveEvaluationCase(dir);
+                                                   ui::dialogFolder(QStringLiteral("cases")) + QStringLiteral("/case"),
+                                                   tr("Evaluation case folders (*)"), nullptr, QFileDialog::ShowDirsOnly);
+  if (dir.isEmpty()) return;
+  ui::rememberDialogFolder(QStringLiteral("cases"), QFileInfo(dir).absolutePath());
+  if (auto st = saveEvaluationCase(dir); !st)  // the refusal says why in full: the status line is cut
+    QMessageBox::warning(this, tr("Evaluation case not saved"), QString::fromStdString(st.error()));
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -62,6 +62,8 @@ class MainWindow : public QMainWindow {
   void openLiveStream();
   void openFoxgloveStream();
   void askEvaluationCaseFolder();
+  void updateTitle();
+  void showOpenRefused(const QString& message);
 };
 
 }  // namespace gw::app

@@ -24,6 +24,7 @@ class RebasedSource : public sensors::FrameSource {
 
   const std::shared_ptr<sensors::FrameSource>& inner() const { return inner_; }
   const Eigen::Isometry3d& correction() const { return correction_; }
+  const std::string& label() const { return label_; }
 
  private:
   std::shared_ptr<sensors::FrameSource> inner_;

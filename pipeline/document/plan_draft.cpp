@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <set>
 
 namespace gw::document {
 
@@ -58,8 +59,23 @@ void PlanDraft::reverify() {
   verification_ = verified_ ? verifier_(toPlan()) : plan::Verification{};
 }
 
-void PlanDraft::planChanged(bool structural) {
+void PlanDraft::bump(const std::string& cause) {
   ++revision_;
+  constexpr std::size_t kMaxChanges = 256;
+  if (changes_.size() >= kMaxChanges) changes_.erase(changes_.begin(), changes_.begin() + kMaxChanges / 2);
+  changes_.emplace_back(revision_, cause);
+}
+
+std::vector<std::string> PlanDraft::causesSince(std::uint64_t revision) const {
+  std::vector<std::string> out;
+  for (const auto& [r, cause] : changes_)
+    if (r > revision && std::find(out.begin(), out.end(), cause) == out.end()) out.push_back(cause);
+  if (out.empty()) out.push_back("the scene or the plan changed");  // older than the record kept
+  return out;
+}
+
+void PlanDraft::planChanged(bool structural, const char* cause) {
+  bump(cause);
   reverify();
   if (changed_) changed_(structural);
 }
@@ -73,6 +89,7 @@ void PlanDraft::setVerifier(Verifier verifier) {
 
 void PlanDraft::load(const plan::Plan& plan, int sourceIteration) {
   begin(true);
+  changes_.clear();
   steps_.clear();
   for (const auto& s : plan.steps) {
     if (steps_.size() >= plan::kMaxPlanSteps) break;
@@ -213,14 +230,18 @@ Status PlanDraft::rejectAll() {
 void PlanDraft::frameChanged(Verifier verifier) {
   begin(false);
   if (verifier) verifier_ = std::move(verifier);
-  planChanged(false);
+  planChanged(false, "a frame was perceived since (the scene changed)");
 }
 
-void PlanDraft::markersChanged(Verifier verifier) { frameChanged(std::move(verifier)); }
-
-void PlanDraft::revokeApprovals() {
+void PlanDraft::markersChanged(Verifier verifier) {
   begin(false);
-  ++revision_;
+  if (verifier) verifier_ = std::move(verifier);
+  planChanged(false, "a marker was moved or an object named since");
+}
+
+void PlanDraft::revokeApprovals(const std::string& why) {
+  begin(false);
+  bump(why);
   if (changed_) changed_(false);
 }
 
@@ -235,7 +256,7 @@ void PlanDraft::restore(std::vector<DraftStep> steps) {
   if (steps.size() > plan::kMaxPlanSteps) steps.resize(plan::kMaxPlanSteps);
   begin(true);
   steps_ = std::move(steps);
-  planChanged(true);
+  planChanged(true, "the plan was edited (undo or redo)");
 }
 
 plan::Plan PlanDraft::toPlan() const {
@@ -266,36 +287,89 @@ std::vector<plan::Finding> PlanDraft::planFindings() const {
   return out;
 }
 
-std::string PlanDraft::sendBlocker() const { return blocker(false); }
+namespace {
 
-std::string PlanDraft::holdBlocker() const { return blocker(true); }
+std::string joined(const std::vector<std::string>& parts, const char* separator) {
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : separator) + p;
+  return out;
+}
 
-std::string PlanDraft::blocker(bool usedCounts) const {
-  if (steps_.empty()) return "there is no plan to send";
-  if (!verified_) return "no scene to verify the plan against";
-  std::size_t pending = 0, stale = 0, rejected = 0, used = 0;
+std::string stepList(const std::vector<std::size_t>& rows) {
+  std::vector<std::string> ids;
+  for (std::size_t r : rows) ids.push_back(PlanDraft::stepId(r));
+  return joined(ids, ", ");
+}
+
+std::string counted(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace
+
+std::vector<std::string> PlanDraft::sendBlockers() const { return blockers(false); }
+
+std::string PlanDraft::sendBlocker() const { return joined(blockers(false), "; "); }
+
+std::string PlanDraft::holdBlocker() const { return joined(blockers(true), "; "); }
+
+std::vector<std::string> PlanDraft::blockers(bool usedCounts) const {
+  if (steps_.empty()) return {"there is no plan to send"};
+  std::vector<std::string> out;
+  if (!verified_) out.push_back("no scene to verify the plan against");
+  std::vector<std::size_t> notActions, pending, stale, rejected, used;
+  std::uint64_t oldestStale = revision_, oldestUsed = revision_;
   for (std::size_t i = 0; i < steps_.size(); ++i) {
-    if (!steps_[i].parse.ok()) return "step " + stepId(i) + " is not an action";
+    if (!steps_[i].parse.ok()) {
+      notActions.push_back(i);
+      continue;
+    }
     switch (state(i)) {
-      case StepState::Pending: ++pending; break;
-      case StepState::Stale: ++stale; break;
-      case StepState::Rejected: ++rejected; break;
+      case StepState::Pending: pending.push_back(i); break;
+      case StepState::Stale:
+        stale.push_back(i);
+        oldestStale = std::min(oldestStale, steps_[i].approvedAt);
+        break;
+      case StepState::Rejected: rejected.push_back(i); break;
       case StepState::Used:
-        if (!usedCounts) ++used;
-        else if (steps_[i].approvedAt != revision_) ++stale;
+        if (!usedCounts) {
+          used.push_back(i);
+          oldestUsed = std::min(oldestUsed, steps_[i].approvedAt);
+        } else if (steps_[i].approvedAt != revision_) {
+          stale.push_back(i);
+          oldestStale = std::min(oldestStale, steps_[i].approvedAt);
+        }
         break;
       case StepState::Approved: break;
     }
   }
-  if (rejected) return std::to_string(rejected) + " step(s) rejected";
-  if (stale) return std::to_string(stale) + " approval(s) stale: the scene or the plan changed after them";
-  if (pending) return std::to_string(pending) + " step(s) not approved";
-  if (used)
-    return std::to_string(used) +
-           " approval(s) already used by a Send (the plan ran, was stopped or went stale): approve again to send again";
-  if (!verification_.clean())
-    return "the verifier found " + std::to_string(verification_.findings.size()) + " problem(s)";
-  return "";
+  if (!notActions.empty())
+    out.push_back(counted(notActions.size(), "step is", "steps are") + " not an action (" + stepList(notActions) +
+                  "): edit or delete them");
+  if (!rejected.empty()) out.push_back(counted(rejected.size(), "step", "steps") + " rejected (" + stepList(rejected) + ")");
+  std::set<std::size_t> withFindings;
+  std::size_t planLevel = 0;
+  for (const auto& f : verification_.findings) {
+    bool named = false;
+    for (std::size_t i = 0; i < steps_.size() && !named; ++i)
+      if (f.stepId == stepId(i)) withFindings.insert(i), named = true;
+    if (!named) ++planLevel;
+  }
+  if (!withFindings.empty())
+    out.push_back("the verifier found problems on " + counted(withFindings.size(), "step", "steps") + " (" +
+                  stepList({withFindings.begin(), withFindings.end()}) + ")");
+  if (planLevel) out.push_back("the verifier found " + counted(planLevel, "problem", "problems") + " with the whole plan");
+  if (!stale.empty())
+    out.push_back(counted(stale.size(), "approval", "approvals") + " stale (" + stepList(stale) +
+                  "): " + joined(causesSince(oldestStale), ", ") + ": approve again");
+  if (!pending.empty()) out.push_back(counted(pending.size(), "step", "steps") + " not approved (" + stepList(pending) + ")");
+  if (!used.empty()) {
+    std::string why = counted(used.size(), "approval", "approvals") + " (" + stepList(used) +
+                      ") already used by a Send (the plan ran, was stopped or went stale)";
+    if (oldestUsed != revision_) why += "; since then " + joined(causesSince(oldestUsed), ", ");
+    out.push_back(why + ": approve again to send again");
+  }
+  return out;
 }
 
 std::string actionName(const std::string& text) {

@@ -75,8 +75,9 @@ class PlanDraft {
   // verifier for the new scene first (or passes it here).
   void frameChanged(Verifier verifier = {});
   void markersChanged(Verifier verifier = {});
-  // The operator stopped everything: every approval is void.
-  void revokeApprovals();
+  // The operator stopped everything: every approval is void. `why` is what Send's blocker names
+  // as the cause of the stale approvals.
+  void revokeApprovals(const std::string& why = "the operator pressed Stop");
   // The plan was sent: every approval in force is used up (Approval::Used). The revision stays,
   // so the run the approvals went out with is not stopped by it (holdBlocker()).
   void markSent();
@@ -93,8 +94,11 @@ class PlanDraft {
   std::vector<plan::Finding> findingsFor(std::size_t i) const;
   std::vector<plan::Finding> planFindings() const;  // those that name no step
 
-  bool canSend() const { return sendBlocker().empty(); }
-  // Why Send is disabled, in one line; "" when it is enabled.
+  bool canSend() const { return sendBlockers().empty(); }
+  // Every reason Send is disabled (rejected, not actions, stale with what made them stale, not
+  // approved, used by a Send, the verifier's findings by step); empty when it is enabled.
+  std::vector<std::string> sendBlockers() const;
+  // The same in one line, joined by "; "; "" when Send is enabled.
   std::string sendBlocker() const;
   // Why a plan already sent must stop: as sendBlocker(), but approvals used by that send count
   // (at the same revision). "" while the run may go on.
@@ -108,12 +112,17 @@ class PlanDraft {
   plan::Verification verification_;
   bool verified_ = false;
   Listener aboutToChange_, changed_;
+  // What each revision bump was (the revision it made, the cause), for the stale approvals'
+  // reason; the oldest are dropped past a bound.
+  std::vector<std::pair<std::uint64_t, std::string>> changes_;
 
   Status checkIndex(std::size_t i, const char* what) const;
   void begin(bool structural) const;
-  void planChanged(bool structural);  // bump, re-verify, notify
+  void planChanged(bool structural, const char* cause = "the plan was edited");  // bump, re-verify, notify
+  void bump(const std::string& cause);
+  std::vector<std::string> causesSince(std::uint64_t revision) const;
   void reverify();
-  std::string blocker(bool usedCounts) const;
+  std::vector<std::string> blockers(bool usedCounts) const;
 };
 
 // The action's function name and the text between its outer parentheses, for the table's

@@ -131,6 +131,24 @@ Status SceneState::moveMarker(std::size_t index, cv::Point px) {
   return {};
 }
 
+Status SceneState::restoreMarker(std::size_t index, const markers::ObjectMarker& marker,
+                                 std::optional<cv::Point> correction) {
+  if (index >= perception_.markers.size())
+    return makeError("there is no object " + std::to_string(index + 1) + " to put the marker of back");
+  const markers::ObjectMarker previous = perception_.markers[index];
+  perception_.markers[index] = marker;
+  perception_.annotated = markers::renderAnnotatedImage(perception_.frame, perception_.markers);
+  if (auto st = rebuildScenes(); !st) {
+    perception_.markers[index] = previous;
+    perception_.annotated = markers::renderAnnotatedImage(perception_.frame, perception_.markers);
+    (void)rebuildScenes();
+    return st;
+  }
+  if (correction) corrections_[index] = *correction;
+  else corrections_.erase(index);
+  return {};
+}
+
 Status SceneState::renameObject(std::size_t index, const std::string& name, bool fragile) {
   if (index >= perception_.markers.size())
     return makeError("there is no object " + std::to_string(index + 1) + " to name");

@@ -12,6 +12,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,9 @@ class SceneState {
   // The operator dragged object `index`'s marker to `px`: re-picks the most confident 3D point
   // there (repickMarker), marks the object operator-corrected and rebuilds the derived scenes.
   Status moveMarker(std::size_t index, cv::Point px);
+  // Puts object `index`'s marker back as it was (an undone or redone move): the marker and its
+  // correction (none: the marker the perception picked).
+  Status restoreMarker(std::size_t index, const markers::ObjectMarker& marker, std::optional<cv::Point> correction);
 
   // The operator names object `index` (and marks it fragile or not): the name goes into the
   // segmentation, the marker, the annotated image and the derived scenes. Refused for an empty

@@ -3,6 +3,7 @@
 
 #include "core/files.h"
 #include "core/json_geometry.h"
+#include "plan/format.h"
 #include "plan/goal.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -10,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -68,6 +71,21 @@ json objectPoints(const perception::PerceptionResult& p, int label) {
   return points;
 }
 
+// A case's truth puts each object at its marker (its reference point) with the points of its mask,
+// so the marker must lie on those points: one dragged off the object (onto the table beside it)
+// would give a truth whose object is not where its points are, and a reference plan made before
+// the drag that misses the goal computed from the moved marker. The distance when it is off, else
+// nothing.
+std::optional<double> markerOffItsPoints(const Eigen::Vector3d& marker, const json& points) {
+  constexpr double kOnObjectM = 0.03;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& p : points)
+    if (p.is_array() && p.size() == 3)
+      nearest = std::min(nearest, (Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) - marker).norm());
+  if (points.empty() || nearest <= kOnObjectM) return std::nullopt;
+  return nearest;
+}
+
 }  // namespace
 
 Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const perception::PerceptionResult& perception,
@@ -96,6 +114,13 @@ Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const pe
     for (const auto& m : perception.markers)
       if (m.object.label == info.label && m.hasMarker()) {
         const Eigen::Vector3d p = m.marker().base;
+        if (const auto off = markerOffItsPoints(p, entry["points"]))
+          return makeError("the marker of " + info.name + " " + plan::formatPoint(p) + " lies " +
+                           plan::formatNumber(*off * 100, 1) + " cm from " + info.name +
+                           "'s own points (moved off the object), so the case's truth would put " + info.name +
+                           " where it is not, and a reference plan made before the move misses the goal computed "
+                           "from the moved marker: put the marker back on the object (Ctrl+Z) or run the loop "
+                           "again, then save the case");
         entry["reference_point"] = pointJson(p);
         places.push_back({{"name", info.name}, {"point", pointJson(p)}});
         places.push_back({{"name", "above " + info.name}, {"point", pointJson(p + Eigen::Vector3d(0, 0, kAboveM))}});
@@ -116,14 +141,47 @@ Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const pe
                       {"reference_plan", plan::planToJson(c.reference)},
                       {"places", places}};
 
-  if (auto st = ensureDirectory(dir); !st) return st;
-  if (auto st = perception::writePerceptionOutputs(perception, dir + "/perceived"); !st) return st;
-  try {
-    if (!cv::imwrite(dir + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
-  } catch (const cv::Exception& e) {
-    return makeError(dir + "/rgb.png: " + e.what());
+  // Written beside `dir` first and checked as `eval --cases` will read it: the reference plan
+  // must reach its goal on the scene the case saves (perceived/scene.json), not only on the
+  // workbench's. A marker the operator dragged away from the points the plan was made for gives
+  // a case whose own reference fails; it is refused and nothing is left behind.
+  std::error_code ec;
+  if (fs::exists(dir, ec) && (!fs::is_directory(dir, ec) ||
+                              (!fs::is_empty(dir, ec) && !fs::exists(fs::path(dir) / "truth.json", ec))))
+    return makeError(dir + ": holds other files than an evaluation case; choose a new folder");
+  const std::string staging = dir + ".writing";
+  fs::remove_all(staging, ec);
+  auto written = [&]() -> Status {
+    if (auto st = ensureDirectory(staging); !st) return st;
+    if (auto st = perception::writePerceptionOutputs(perception, staging + "/perceived"); !st) return st;
+    try {
+      if (!cv::imwrite(staging + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
+    } catch (const cv::Exception& e) {
+      return makeError(dir + "/rgb.png: " + e.what());
+    }
+    if (auto st = writeFile(staging + "/truth.json", dumpLenient(truth, 1) + "\n"); !st) return st;
+    auto saved = plan::loadScene(staging + "/perceived/scene.json");
+    if (!saved) return makeError("the case's scene cannot be read back: " + saved.error());
+    const plan::Verification back = plan::verifyPlan(c.reference, *saved, c.taskText, settings);
+    if (!back.taskSuccess || !back.clean()) {
+      std::string why;
+      for (const auto& u : back.goal.unmet) why += (why.empty() ? "" : "; ") + u;
+      for (const auto& f : back.findings) why += (why.empty() ? "" : "; ") + f.message;
+      return makeError("the reference plan does not reach its goal on the scene the case saves" +
+                       (why.empty() ? std::string() : " (" + why + ")") +
+                       "; a marker moved after the plan was made is the usual cause (the steps still aim at the "
+                       "old point): run the loop again or edit the plan to the moved markers, then save the case");
+    }
+    return {};
+  }();
+  if (!written) {
+    fs::remove_all(staging, ec);
+    return written;
   }
-  return writeFile(dir + "/truth.json", dumpLenient(truth, 1) + "\n");
+  fs::remove_all(dir, ec);
+  fs::rename(staging, dir, ec);
+  if (ec) return makeError(dir + ": the case could not be put in place: " + ec.message());
+  return {};
 }
 
 Result<std::vector<std::string>> findAuthoredCases(const std::string& dir) {

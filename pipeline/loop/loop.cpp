@@ -122,6 +122,15 @@ void LoopRun::evaluate(Iteration& it) {
   it.steps = stepConfidences(it.plan, it.verification, it.supervisor, *in_.scene);
 }
 
+// Why an accepted round was accepted, in one line: what the outcome's reason says.
+static std::string acceptedWhy(const Iteration& it, double tau) {
+  std::string why = "iteration " + std::to_string(it.index) + ": the verifier found no problem";
+  if (it.verification.goal.known) why += " (the goal, " + it.verification.goal.description + ", would be reached)";
+  why += " and the supervisor's confidence " + plan::formatNumber(it.supervisor.confidence) + " is above " +
+         plan::formatNumber(tau);
+  return why;
+}
+
 bool LoopRun::acceptable(const Iteration& it) const {
   return it.hasPlan && it.verification.clean() && it.supervisor.slmError.empty() &&
          it.supervisor.confidence > s_.tau && it.flagComplete && (!it.roi || it.roiConverged);
@@ -299,7 +308,7 @@ Result<LoopOutcome> LoopRun::run() {
     out_.iterations.push_back(std::move(it));
     record(out_.iterations.back());
     if (accepted) {
-      finish("accepted", "", static_cast<int>(out_.iterations.size()) - 1);
+      finish("accepted", acceptedWhy(out_.iterations.back(), s_.tau), static_cast<int>(out_.iterations.size()) - 1);
       return out_;
     }
     if (givesUp) {
@@ -322,7 +331,8 @@ Result<LoopOutcome> LoopRun::run() {
     auto fixed = fallback();
     if (!fixed) return Error{fixed.error()};
     if (*fixed) {
-      finish("accepted", "accepted after the fallback", static_cast<int>(out_.iterations.size()) - 1);
+      finish("accepted", "after the fallback, " + acceptedWhy(out_.iterations.back(), s_.tau),
+             static_cast<int>(out_.iterations.size()) - 1);
       return out_;
     }
   }

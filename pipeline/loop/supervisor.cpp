@@ -91,7 +91,7 @@ SupervisorAnswer answerFromVerification(const plan::Verification& v) {
   if (v.findings.empty()) {
     a.verifierConfidence = v.goal.known ? 1.0 : 0.85;
     a.feedback = "The verifier found no problem" +
-                 (v.goal.known ? "; the goal (" + v.goal.description + ") is reached."
+                 (v.goal.known ? "; the goal (" + v.goal.description + ") would be reached (simulated: nothing has executed)."
                                : std::string("; the task's goal could not be checked (") +
                                      v.goal.description + ").");
   } else {

@@ -213,9 +213,17 @@ void DialoguePanel::refresh(int entry) {
     if (entry < 0 || static_cast<int>(i) == entry) cards_[i]->setEntry(entries[i]);
   const int maxIt = settings_.get().maxIterations;
   const bool running = loop_.running();
-  progress_->setRange(0, running && entries.empty() ? 0 : maxIt);  // busy indicator until the first answer
-  progress_->setValue(std::min(maxIt, static_cast<int>(entries.size())));
-  progress_->setFormat(running ? tr("iteration %v of at most %m") : tr("%v iteration(s)"));
+  const int done = static_cast<int>(entries.size());
+  if (running) {
+    progress_->setRange(0, entries.empty() ? 0 : std::max(maxIt, done));  // busy indicator until the first answer
+    progress_->setValue(std::min(std::max(maxIt, done), done));
+    progress_->setFormat(tr("iteration %v of at most %m"));
+  } else {
+    // The loop is over: the bar is full, however few rounds it took (empty when none ran).
+    progress_->setRange(0, std::max(1, done));
+    progress_->setValue(done);
+    progress_->setFormat(done == 0 ? tr("no run yet") : tr("done: %n iteration(s)", "", done));
+  }
   cancel_->setEnabled(running);
   outcome_->setText(outcomeText());
   QStringList warnings;
@@ -232,7 +240,12 @@ QString DialoguePanel::outcomeText() const {
   if (log.outcome().empty()) return tr("No run yet: write a task and press Run.");
   QString text = log.outcome() == "accepted" ? tr("<b style=\"color:#2e7d32\">Accepted</b>: %1")
                                              : tr("<b style=\"color:#ef6c00\">Needs the operator</b>: %1");
-  text = text.arg(qs(log.reason()).toHtmlEscaped());
+  const QString reason = log.reason().empty()
+                             ? (log.outcome() == "accepted"
+                                    ? tr("the verifier found no problem and the supervisor's confidence was above the threshold")
+                                    : tr("the loop ended without an accepted plan"))
+                             : qs(log.reason());
+  text = text.arg(reason.toHtmlEscaped());
   if (!log.warnings().empty())
     text += QStringLiteral(" <span style=\"color:#8d6e63\">(%1)</span>").arg(tr("%n warning(s), see the tooltip", "", static_cast<int>(log.warnings().size())));
   return text;

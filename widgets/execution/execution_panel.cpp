@@ -66,6 +66,16 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
   link_->setText(statuses.status(document::Component::Robot).reason);
   connect(stop_, &QPushButton::clicked, &plan_, &PlanFacet::stop);
   connect(&plan_, &PlanFacet::planSent, this, [this](const QString&) { onSent(); });
+  connect(&plan_, &PlanFacet::startedAfresh, this, [this](const QString& why) {
+    // The steps and the log were about the old input's plan.
+    steps_->clear();
+    progress_->setRange(0, 1);
+    progress_->setValue(0);
+    state_->setText(tr("Nothing sent for this input yet."));
+    state_->setStyleSheet(QString());
+    log_->clear();
+    appendLog(why);
+  });
   connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
   connect(&x, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
     target_->setText(tr("Target: %1").arg(plan_.execution().targetDescription()));
@@ -76,6 +86,7 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
 
 QString ExecutionPanel::linkText() const { return link_->text(); }
 QString ExecutionPanel::stateText() const { return state_->text(); }
+QString ExecutionPanel::logText() const { return log_->toPlainText(); }
 
 void ExecutionPanel::onSent() {
   const document::PlanDraft& d = plan_.draft();

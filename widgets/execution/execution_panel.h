@@ -29,6 +29,7 @@ class ExecutionPanel : public QWidget {
   QString linkText() const;
   QString stateText() const;
   QPushButton& stopButton() { return *stop_; }
+  QString logText() const;
 
  private:
   PlanFacet& plan_;

@@ -2,6 +2,7 @@
 
 #include "common/resources.h"
 #include "recordings/recording.h"
+#include "session/file_dialogs.h"
 #include "session/input_facet.h"
 #include "session/loop_facet.h"
 #include "session/scene_facet.h"
@@ -92,13 +93,21 @@ FramesPanel::FramesPanel(InputFacet& input, const SceneFacet& scene, const LoopF
 
   connect(open_, &QAction::triggered, this, &FramesPanel::chooseInput);
   connect(openSession_, &QAction::triggered, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open a session"), {}, tr("Sessions (*.gwsession.json *.json)"));
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open a session"), dialogFolder(QStringLiteral("sessions")),
+                                                      sessionFileFilter());
     if (path.isEmpty()) return;
+    rememberDialogFolder(QStringLiteral("sessions"), path);
     if (auto st = input_.openSession(path); !st) QMessageBox::warning(this, tr("Open session"), QString::fromStdString(st.error()));
   });
   connect(saveSession_, &QAction::triggered, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save the session"), QStringLiteral("session.gwsession.json"));
+    const QString current = input_.sessionFile();
+    const QString suggested = !current.isEmpty() ? current
+                                                 : dialogFolder(QStringLiteral("sessions")) + QStringLiteral("/session.gwsession.json");
+    QString path = QFileDialog::getSaveFileName(this, tr("Save the session"), suggested, sessionFileFilter());
     if (path.isEmpty()) return;
+    if (!path.endsWith(QStringLiteral(".json"))) path += QStringLiteral(".gwsession.json");
+    rememberDialogFolder(QStringLiteral("sessions"), path);
+    // Saved: the status bar says where (Workbench::saveSession) and the window title shows it.
     if (auto st = input_.saveSession(path); !st) QMessageBox::warning(this, tr("Save session"), QString::fromStdString(st.error()));
   });
   connect(openArchived_, &QAction::triggered, this, &FramesPanel::chooseArchived);
@@ -118,9 +127,11 @@ FramesPanel::FramesPanel(InputFacet& input, const SceneFacet& scene, const LoopF
 
 void FramesPanel::chooseInput() {
   const QStringList paths = QFileDialog::getOpenFileNames(
-      this, tr("Open a scene, a PCD, a KITTI frame (any of its files), an RGB-D pair (both images) or a recording"), {},
-      tr("Inputs (*.json *.pcd *.png *.jpg *.bin *.txt *.bag *.mcap);;All files (*)"));
-  if (!paths.isEmpty()) (void)input_.open(paths);  // a refusal is shown through message()
+      this, tr("Open a scene, a PCD, a KITTI frame (any of its files), an RGB-D pair (both images) or a recording"),
+      dialogFolder(QStringLiteral("inputs")), inputFileFilter());
+  if (paths.isEmpty()) return;
+  rememberDialogFolder(QStringLiteral("inputs"), paths.front());
+  (void)input_.open(paths);  // a refusal is shown through openRefused() and message()
 }
 
 // Each role lists the topics of its message types; the cloud and the colour/depth pair exclude

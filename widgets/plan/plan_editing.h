@@ -26,6 +26,7 @@ class PlanEditing : public QObject {
   document::PlanDraft& draft() { return draft_; }
   const document::PlanDraft& draft() const { return draft_; }
   QUndoStack& undoStack() { return stack_; }
+  const QUndoStack& undoStack() const { return stack_; }
 
   // Each returns false (and emits editRefused) when the draft refuses the edit.
   bool setAction(int row, const QString& text);

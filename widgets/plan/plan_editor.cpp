@@ -207,12 +207,22 @@ void PlanEditor::refresh() {
   undo_->setEnabled(plan_.editing().undoStack().canUndo());
   redo_->setEnabled(plan_.editing().undoStack().canRedo());
   send_->setEnabled(idle && !plan_.execution().running() && d.canSend());
-  const std::string why = d.sendBlocker();
-  if (plan_.execution().running())
+  const std::vector<std::string> why = d.sendBlockers();
+  if (plan_.execution().running()) {
     blocker_->setText(tr("Executing on %1: Stop with F12.").arg(plan_.execution().targetDescription()));
-  else
-    blocker_->setText(why.empty() ? tr("Ready to send: every step approved, the verifier found nothing.")
-                                  : tr("Send is disabled: %1").arg(QString::fromStdString(why)));
+  } else if (why.empty()) {
+    blocker_->setText(tr("Ready to send: every step approved, the verifier found nothing."));
+  } else {
+    // Every reason, one a line, so that fixing one does not reveal the next only afterwards.
+    QStringList lines;
+    for (const auto& w : why) lines << QStringLiteral("&bull; ") + QString::fromStdString(w).toHtmlEscaped();
+    if (!idle) lines.prepend(QStringLiteral("&bull; ") + tr("the loop is running"));
+    blocker_->setText(tr("Send is disabled:") + QStringLiteral("<br>") + lines.join(QStringLiteral("<br>")));
+  }
+  send_->setToolTip(why.empty() ? tr("Send the plan to %1 (%2)")
+                                      .arg(plan_.execution().targetDescription(),
+                                           send_->shortcut().toString(QKeySequence::NativeText))
+                                : tr("Send is disabled: %1").arg(QString::fromStdString(d.sendBlocker())));
   QStringList plan;
   if (has)
     for (const auto& f : d.planFindings()) plan << QString::fromStdString(f.message);

@@ -74,6 +74,12 @@ const OffscreenScene* SceneView::offscreen() {
   return scene_.get();
 }
 
+void SceneView::clearPicked() {
+  if (!picked_) return;
+  picked_.reset();
+  rebuild(false);
+}
+
 void SceneView::setColoring(document::CloudColoring coloring) {
   coloring_ = coloring;
   rebuild(false);
@@ -358,7 +364,13 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent
   connect(view_, &SceneView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     picked_->setText(tr("picked [%1, %2, %3] (base)").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3));
   });
-  connect(&scene_, &SceneFacet::sceneChanged, this, [this](bool newFrame) { follow(newFrame); });
+  connect(&scene_, &SceneFacet::sceneChanged, this, [this](bool newFrame) {
+    if (newFrame) {
+      view_->clearPicked();
+      picked_->clear();
+    }
+    follow(newFrame);
+  });
   connect(&plan_.editing(), &PlanEditing::draftChanged, this, [this] { follow(false); });
   connect(&plan_, &PlanFacet::stepSelected, this, [this](int row) {
     const StepTrace t = plan_.trace(row);

@@ -57,6 +57,8 @@ class SceneView : public QWidget {
   void resetView();
   void orbit(double dxDeg, double dyDeg);  // as a mouse drag would
   std::optional<Eigen::Vector3d> pickAt(QPoint widgetPos);
+  void clearPicked();  // a new frame: the point picked in the old one is gone
+  const std::optional<Eigen::Vector3d>& picked() const { return picked_; }
   // Where a base-frame point shows in the last picture; nullopt when off it.
   std::optional<QPointF> widgetPosition(const Eigen::Vector3d& base) const;
   bool canRender() const { return scene_ != nullptr; }

@@ -18,7 +18,12 @@ Status InputFacet::openLive(const QString& url, const rosbridge::RosLiveSourceSe
 }
 bool InputFacet::live() const { return wb_.live_.isOpen(); }
 const rosbridge::LiveFrameSource* InputFacet::liveSource() const { return wb_.live_.source(); }
-Status InputFacet::saveSession(const QString& path) const { return wb_.saveSession(path); }
+Status InputFacet::saveSession(const QString& path) { return wb_.saveSession(path); }
+QString InputFacet::sessionFile() const { return wb_.sessionFile_; }
+void InputFacet::setDiscardConfirmation(std::function<bool(const QString&)> confirm) {
+  wb_.confirmDiscard_ = std::move(confirm);
+}
+bool InputFacet::hasUnsentEdits() const { return wb_.hasUnsentEdits(); }
 Status InputFacet::openSession(const QString& path) { return wb_.openSession(path); }
 Status InputFacet::openArchivedSession(std::int64_t sessionId) { return wb_.openArchivedSession(sessionId); }
 Result<std::vector<std::pair<std::int64_t, QString>>> InputFacet::archivedSessions() const {

@@ -11,6 +11,7 @@
 #include <QStringList>
 
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -26,7 +27,16 @@ class InputFacet : public QObject {
   // Opens an input and perceives its last frame (a sequence: its first). An error when the paths
   // cannot be opened (the sensor status says why too) or perception is busy.
   // A recording's frames come from `topics` (the defaults where they are empty).
+  // Another input than the one open starts a clean draft: the plan (archived when it has steps),
+  // the dialogue, the execution log and the picked point are cleared. When the draft holds
+  // edits not sent, the discard confirmation is asked first (none set: it goes ahead); a "no"
+  // keeps everything. A refused input changes nothing and emits openRefused with the full
+  // message and the formats that open.
   Status open(const QStringList& paths, const sensors::TopicChoice& topics = {});
+  void setDiscardConfirmation(std::function<bool(const QString& question)> confirm);
+  // The draft holds operator edits (plan edits, marker moves, names) made since it was loaded
+  // or last sent.
+  bool hasUnsentEdits() const;
   const document::OpenedInput* opened() const;
   int frameCount() const;
   int frameIndex() const;
@@ -45,7 +55,9 @@ class InputFacet : public QObject {
 
   // A session file: the input, frame, task, the operator's marker corrections and object names,
   // the plan draft (approvals are never stored: they hold for one sitting) and the recorded dialogue.
-  Status saveSession(const QString& path) const;
+  Status saveSession(const QString& path);
+  // The session file last saved or opened; "" when the sitting has none (a new input clears it).
+  QString sessionFile() const;
   // Opens the session's input; markers, plan and dialogue follow once its frame is perceived.
   Status openSession(const QString& path);
   // A past run from the archive (settings' archive, else the default one): its input reopened
@@ -57,6 +69,8 @@ class InputFacet : public QObject {
 
  signals:
   void inputOpened(const QString& description);
+  void openRefused(const QString& message);  // the whole message, for a dialog
+  void sessionFileChanged(const QString& path);
 
  private:
   friend class Workbench;

@@ -50,6 +50,8 @@ class PlanFacet : public QObject {
  signals:
   void stepSelected(int row);
   void planSent(const QString& path);
+  // A new input cleared the draft, the dialogue and the execution (`why` says so).
+  void startedAfresh(const QString& why);
 
  private:
   friend class Workbench;

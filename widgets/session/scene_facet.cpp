@@ -7,6 +7,7 @@
 namespace gw::ui {
 
 std::shared_ptr<const document::SceneState> SceneFacet::current() const { return wb_.scene_; }
+bool SceneFacet::baseIsCamera() const { return wb_.baseIsCamera(); }
 Status SceneFacet::moveMarker(int objectIndex, QPoint pixel) { return wb_.moveMarker(objectIndex, pixel); }
 Status SceneFacet::applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label) {
   return wb_.applyCameraToBase(cameraToBase, label);

@@ -22,6 +22,9 @@ class SceneFacet : public QObject {
 
  public:
   std::shared_ptr<const document::SceneState> current() const;  // null before a frame is perceived
+  // The frame has no camera_to_base (a raw PCD, a TUM pair) and no calibration was applied: the
+  // base frame is the camera's, which the sensor status and the 3D view say.
+  bool baseIsCamera() const;
   // The operator dragged a marker (image pixels). Re-picks and marks the object corrected.
   Status moveMarker(int objectIndex, QPoint pixel);
   // The operator names object `objectIndex` and marks it fragile or not: one undo step on the

@@ -8,11 +8,13 @@
 #include "document/loop_job.h"
 #include "document/outbox.h"
 #include "document/worker.h"
+#include "plan/format.h"
 
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QStandardPaths>
 #include <QThread>
 #include <QTimer>
@@ -63,7 +65,10 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   recoveryDebounce_.setSingleShot(true);
   recoveryDebounce_.setInterval(250);
   connect(&recoveryDebounce_, &QTimer::timeout, this, [this] { (void)writeRecovery(); });
-  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) { scheduleRecovery(); });
+  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
+    scheduleRecovery();
+    recomputeSupervisorStatus();
+  });
   connect(&sceneFacet_, &SceneFacet::sceneChanged, this, [this](bool) { scheduleRecovery(); });
   connect(&loopFacet_, &LoopFacet::loopFinished, this, [this](bool) { scheduleRecovery(); });
   editing_.setDecisionListener([this](const std::string& decision, const std::string& note,
@@ -77,7 +82,8 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     setStatus(document::Component::Sensor, h, reason);
   });
   connect(&execution_, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
-    if (!execution_.running()) setStatus(document::Component::Robot, ok ? document::Health::Ok : document::Health::Warn, text);
+    lastLink_ = {ok ? document::Health::Ok : document::Health::Warn, text};
+    if (!execution_.running()) setStatus(document::Component::Robot, lastLink_.health, text);
   });
   connect(&execution_, &document::ExecutionController::progressed, this,
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
@@ -167,11 +173,36 @@ Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& top
   options.topics = topics;
   auto opened = document::openInput(list, options);
   if (!opened) {
-    setStatus(document::Component::Sensor, document::Health::Error, qs(opened.error()));
-    return refuse(qs(opened.error()));
+    // A refused input changes nothing: what was open stays open, under its own status (an Error
+    // over a scene that is fine would say the scene is wrong); with nothing open the sensor says why.
+    if (!input_) setStatus(document::Component::Sensor, document::Health::Error, qs(opened.error()));
+    QStringList formats;
+    for (const auto& f : document::inputFormats().formats()) formats << QStringLiteral("  - ") + qs(f->description());
+    emit inputFacet_.openRefused(tr("%1\n\n%2\n\nGroundwork opens:\n%3")
+                                     .arg(qs(opened.error()),
+                                          input_ ? tr("Nothing changed: %1 stays open.").arg(qs(input_->describe()))
+                                                 : tr("Nothing is open."),
+                                          formats.join(QLatin1Char('\n'))));
+    return refuse(tr("not opened: %1").arg(qs(opened.error())));
   }
+  const bool another = !input_ || input_->paths != list || !pendingSession_.is_null();
+  if (another && pendingSession_.is_null() && hasUnsentEdits() && confirmDiscard_ &&
+      !confirmDiscard_(tr("The plan draft holds edits that were not sent. Open %1 and set the draft aside "
+                          "(it is archived)?")
+                           .arg(paths.join(QStringLiteral(", ")))))
+    return refuse(tr("not opened: the draft and its unsent edits are kept"));
+  if (another) startAfresh(tr("a new input was opened: %1").arg(paths.join(QStringLiteral(", "))));
   input_ = std::move(opened).value();
-  archiveSession_ = -1;  // decisions about this input start their own session
+  if (pendingCalibration_) {
+    input_->source = std::make_shared<calibration::RebasedSource>(input_->source, pendingCalibration_->first,
+                                                                  pendingCalibration_->second);
+    pendingCalibration_.reset();
+  }
+  if (another) {
+    archiveSession_ = -1;  // decisions about this input start their own session
+    scene_.reset();        // the old scene is not this input's, even while this one is perceived
+    movedFrom_.clear();
+  }
   if (!input_->task.empty()) task_ = qs(input_->task);
   emit inputFacet_.inputOpened(qs(input_->describe()));
   const int count = input_->source->frameCount();
@@ -194,6 +225,70 @@ Status Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSet
   frameIndex_ = -1;
   emit inputFacet_.inputOpened(url);
   return {};
+}
+
+bool Workbench::hasUnsentEdits() const {
+  return !editing_.undoStack().isClean() && !draft().empty();
+}
+
+bool Workbench::baseIsCamera() const {
+  if (!scene_ || !input_ || !input_->source) return false;
+  if (dynamic_cast<const calibration::RebasedSource*>(input_->source.get())) return false;
+  return scene_->frame().cameraToBase.isApprox(Eigen::Isometry3d::Identity(), 1e-9);
+}
+
+void Workbench::startAfresh(const QString& why) {
+  if (!draft().empty()) {
+    const nlohmann::json planJson = draft().toJson();
+    recordDecision("reject", "set aside: " + why.toStdString(), planJson, nlohmann::json());
+  }
+  if (execution_.running()) execution_.stop(tr("a new input was opened"));
+  editing_.clearPlan();
+  dialogue_.clear();
+  outcome_.reset();
+  lastSent_.clear();
+  selectStep(-1);
+  setSessionFile(QString());
+  emit loopFacet_.dialogueChanged(-1);
+  emit planFacet_.startedAfresh(why);
+  // What the last run, execution or model error said was about the old input.
+  modelStatusFromSettings();
+  if (!lastLink_.reason.isEmpty()) setStatus(document::Component::Robot, lastLink_.health, lastLink_.reason);
+  recomputeSupervisorStatus();
+}
+
+void Workbench::setSessionFile(const QString& path) {
+  if (sessionFile_ == path) return;
+  sessionFile_ = path;
+  emit inputFacet_.sessionFileChanged(path);
+}
+
+// The supervisor's status says what the loop decided and whether the draft in the editor is
+// still that plan: an edit that brings findings turns an "accepted" into a warning.
+void Workbench::recomputeSupervisorStatus() {
+  if (running()) return;
+  const document::PlanDraft& d = draft();
+  const QString findings = d.verification().findings.empty()
+                               ? QString()
+                               : tr("the plan in the editor has %n verifier finding(s)", "",
+                                    static_cast<int>(d.verification().findings.size()));
+  const std::string outcome = dialogue_.outcome();
+  QString reason = qs(dialogue_.reason());
+  if (outcome.empty()) {
+    if (d.empty()) setStatus(document::Component::Supervisor, document::Health::Ok, tr("idle: no run yet"));
+    else
+      setStatus(document::Component::Supervisor, findings.isEmpty() ? document::Health::Ok : document::Health::Warn,
+                findings.isEmpty() ? tr("no run checked this plan; the verifier finds nothing") : findings);
+    return;
+  }
+  if (outcome == "accepted") {
+    if (reason.isEmpty()) reason = tr("the verifier found no problem and the supervisor's confidence was above the threshold");
+    if (findings.isEmpty()) setStatus(document::Component::Supervisor, document::Health::Ok, tr("accepted: %1").arg(reason));
+    else setStatus(document::Component::Supervisor, document::Health::Warn, tr("accepted by the loop, but %1 since").arg(findings));
+    return;
+  }
+  if (reason.isEmpty()) reason = tr("the loop ended without an accepted plan");
+  setStatus(document::Component::Supervisor, document::Health::Warn, tr("needs the operator: %1").arg(reason));
 }
 
 Status Workbench::refuse(const QString& why) {
@@ -243,9 +338,12 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   if (!result) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(result.error()));
     say(qs(result.error()));
+    if (!scene_) emit sceneFacet_.sceneChanged(true);  // a new input's first frame failed: the views show none
     return;
   }
+  const bool sameFrame = scene_ && index == frameIndex_;
   scene_ = std::move(result).value();
+  if (!sameFrame) movedFrom_.clear();
   frameIndex_ = index;
   const Frame& f = scene_->frame();
   int withMarker = 0;
@@ -258,10 +356,20 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
                        .arg(index + 1)
                        .arg(frameCount())
                        .arg(withMarker);
-  if (!scene_->segmentationNote().empty()) reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
+  if (scene_->markers().empty())
+    reason = tr("the scene has no objects%1; %2")
+                 .arg(scene_->segmentationNote().empty() ? QString() : QStringLiteral(": ") + qs(scene_->segmentationNote()),
+                      reason);
+  else if (!scene_->segmentationNote().empty())
+    reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
   if (input_->scene && input_->scene->cameraToBaseGuess && !dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
     reason += tr(" (camera_to_base: a GUESS from the scene's camera_to_base_file)");
-  setStatus(document::Component::Sensor, h, reason);
+  document::Health health = h;
+  if (baseIsCamera()) {
+    reason = tr("no camera_to_base: the base frame is the camera's (Scene > Calibrate camera); ") + reason;
+    health = document::Health::Warn;
+  }
+  setStatus(document::Component::Sensor, health, reason);
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
   emit sceneFacet_.sceneChanged(true);
@@ -272,22 +380,80 @@ document::PlanDraft::Verifier Workbench::makeVerifier() const {
   auto scene = scene_;
   const std::string task = task_.toStdString();
   const plan::VerifierSettings vs = settings_.verifierSettings();
-  return [scene, task, vs](const plan::Plan& p) { return plan::verifyPlan(p, scene->planScene(), task, vs); };
+  // A marker the operator moved: a step still aimed (in x-y, within 3 cm) where it was, and not
+  // where it is now, is flagged, since the plan was made for the old point.
+  struct Moved {
+    std::string name;
+    Eigen::Vector3d from, to;
+  };
+  std::vector<Moved> moved;
+  for (const auto& [index, from] : movedFrom_)
+    if (index < scene->markers().size() && scene->markers()[index].hasMarker()) {
+      const Eigen::Vector3d to = scene->markers()[index].marker().base;
+      if ((to - from).head<2>().norm() > 0.02) moved.push_back({scene->markers()[index].object.name, from, to});
+    }
+  return [scene, task, vs, moved](const plan::Plan& p) {
+    plan::Verification v = plan::verifyPlan(p, scene->planScene(), task, vs);
+    for (const auto& step : p.steps) {
+      if (!step.parse.ok() || !step.parse.action->position) continue;
+      const Eigen::Vector3d at = *step.parse.action->position;
+      for (const auto& m : moved) {
+        if ((at - m.from).head<2>().norm() > 0.03 || (at - m.to).head<2>().norm() <= 0.03) continue;
+        plan::Finding f;
+        f.type = plan::FindingType::Parameter;
+        f.kind = "target_of_moved_marker";
+        f.stepId = step.id;
+        f.message = "step " + step.id + " aims at " + plan::formatPoint(at) + ", where " + m.name +
+                    "'s marker was before the operator moved it to " + plan::formatPoint(m.to);
+        f.suggestion = "set the step's coordinates to the moved marker, or run the loop again";
+        f.severity = 4;
+        v.findings.push_back(std::move(f));
+        v.taskSuccess = false;
+      }
+    }
+    return v;
+  };
 }
 
 Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
   if (!scene_) return refuse(tr("no scene: open an input first"));
-  if (objectIndex < 0) return refuse(tr("no object to move the marker of"));
+  if (running()) return refuse(tr("the loop is running: move the marker when it ends"));
+  if (objectIndex < 0 || objectIndex >= static_cast<int>(scene_->markers().size()))
+    return refuse(tr("no object to move the marker of"));
+  const auto index = static_cast<std::size_t>(objectIndex);
+  const markers::ObjectMarker before = scene_->markers()[index];
+  std::optional<cv::Point> beforePx;
+  if (auto c = scene_->corrections().find(index); c != scene_->corrections().end()) beforePx = c->second;
   auto next = std::make_shared<document::SceneState>(*scene_);
-  if (auto st = next->moveMarker(static_cast<std::size_t>(objectIndex), cv::Point(pixel.x(), pixel.y())); !st) {
-    return refuse(qs(st.error()));
-  }
+  if (auto st = next->moveMarker(index, cv::Point(pixel.x(), pixel.y())); !st) return refuse(qs(st.error()));
+  if (before.hasMarker() && !movedFrom_.count(index)) movedFrom_[index] = before.marker().base;
   scene_ = next;
-  const markers::ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
-  say(tr("%1 re-picked by the operator: %2; run again to re-query the model")
-                   .arg(qs(m.object.name), qs(markers::markerLabel(m))));
+  const markers::ObjectMarker after = scene_->markers()[index];
+  const std::optional<cv::Point> afterPx = cv::Point(pixel.x(), pixel.y());
+  say(tr("%1 re-picked by the operator: %2; run again to re-query the model (Ctrl+Z undoes the move)")
+          .arg(qs(after.object.name), qs(markers::markerLabel(after))));
   editing_.draft().markersChanged(makeVerifier());
   emit sceneFacet_.sceneChanged(false);
+  // Undo and redo put the marker back as it was, provided the object is still the one moved
+  // (a newer frame may have replaced the scene since).
+  const int frame = frameIndex_;
+  auto restore = [this, index, frame](const markers::ObjectMarker& m, std::optional<cv::Point> px, const QString& what) {
+    if (!scene_ || frame != frameIndex_ || index >= scene_->markers().size() ||
+        scene_->markers()[index].object.label != m.object.label)
+      return say(tr("the moved marker's frame is gone: nothing to undo"));
+    auto state = std::make_shared<document::SceneState>(*scene_);
+    if (auto st = state->restoreMarker(index, m, px); !st) return say(qs(st.error()));
+    scene_ = state;
+    say(what.arg(qs(m.object.name), qs(markers::markerLabel(m))));
+    editing_.draft().markersChanged(makeVerifier());
+    emit sceneFacet_.sceneChanged(false);
+  };
+  editing_.undoStack().push(new SceneEditCommand(
+      tr("move the marker of %1").arg(qs(after.object.name)),
+      [restore, before, beforePx, after, afterPx](bool redo) {
+        if (redo) restore(after, afterPx, tr("%1's marker moved again: %2"));
+        else restore(before, beforePx, tr("%1's marker is back: %2"));
+      }));
   return {};
 }
 
@@ -357,6 +523,12 @@ Status Workbench::run(const QString& task) {
   }
   if (task.trimmed().isEmpty()) {
     return refuse(tr("write a task first"));
+  }
+  if (scene_->markers().empty()) {
+    return refuse(tr("the scene has no objects%1: the model would have nothing to name. Open another frame, "
+                     "give object masks, or set the workspace (Settings)")
+                      .arg(scene_->segmentationNote().empty() ? QString()
+                                                               : QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")")));
   }
   auto format = document::parseImageFormat(settings_.imageFormat);
   if (!format) return refuse(qs(format.error()));
@@ -430,13 +602,11 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
                            outcome_->iterations.back().reply.raw.empty();
   modelStatusFromSettings();
   if (modelFailed) setStatus(document::Component::Model, document::Health::Error, qs(outcome_->iterations.back().error));
-  const QString reason = qs(outcome_->reason);
-  setStatus(document::Component::Supervisor, outcome_->accepted() ? document::Health::Ok : document::Health::Warn,
-            outcome_->accepted() ? tr("accepted: %1").arg(reason) : tr("needs the operator: %1").arg(reason));
   if (outcome_->finalIteration >= 0) {
     const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
     editing_.loadPlan(it.plan, it.index);
   }
+  recomputeSupervisorStatus();
   emit loopFacet_.dialogueChanged(-1);
   emit loopFacet_.loopFinished(outcome_->accepted());
 }
@@ -463,12 +633,13 @@ Status Workbench::send() {
   // The approvals went out with this send: whatever becomes of the run, they never enable Send
   // again (the run goes on: the draft's revision is unchanged).
   editing_.draft().markSent();
+  editing_.undoStack().setClean();  // the edits went out: a new input need not ask about them
   recordDecision("approve", "send: approval " + approval->id + " to " + execution_.targetDescription().toStdString() +
                                 (approval->signature.empty() ? " (unsigned)" : " (signed)"),
                  planJson, {{"plan", planJson}, {"approval", robot::toJson(*approval)}});
   QString folder = qs(settings_.outboxFolder);
-  if (folder.isEmpty())
-    folder = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/outbox");
+  if (folder.isEmpty())  // beside the archive: ~/.local/share/groundwork/outbox
+    folder = QFileInfo(qs(archive::defaultArchivePath())).absolutePath() + QStringLiteral("/outbox");
   nlohmann::json doc = {{"task", task_.toStdString()},
                         {"scene", input_ && !input_->paths.empty() ? input_->paths.front() : std::string()},
                         {"frame", frameIndex_},

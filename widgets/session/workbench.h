@@ -27,6 +27,8 @@
 #include <QTimer>
 
 #include <array>
+#include <functional>
+#include <map>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -105,6 +107,14 @@ class Workbench : public QObject {
   // The archive session the operator's decisions go to: the loop run's, else one begun for them.
   std::int64_t archiveSession_ = -1;
   std::shared_ptr<document::LoopJobRecord> loopRecord_;
+  std::function<bool(const QString&)> confirmDiscard_;
+  QString sessionFile_;
+  document::ComponentStatus lastLink_;  // the robot link's last word, for a fresh start
+  // Where each marker the operator moved in this frame was before its first move (base frame):
+  // steps still aimed there are flagged.
+  std::map<std::size_t, Eigen::Vector3d> movedFrom_;
+  // A session's calibration, put on its input as it opens (new_base <- old_base, its label).
+  std::optional<std::pair<Eigen::Isometry3d, std::string>> pendingCalibration_;
   QString recoveryPath_;
   QTimer recoveryTimer_;     // every 5 s while something changed
   QTimer recoveryDebounce_;  // shortly after each change
@@ -129,7 +139,14 @@ class Workbench : public QObject {
   void stop();
   void selectStep(int row);
   StepTrace trace(int row) const;
-  Status saveSession(const QString& path) const;
+  Status saveSession(const QString& path);
+  bool hasUnsentEdits() const;
+  bool baseIsCamera() const;
+  // A new input: the draft (archived first), the dialogue and the execution start again.
+  void startAfresh(const QString& why);
+  // Every status from the document as it is now (after a session opens, a loop ends, an edit).
+  void recomputeSupervisorStatus();
+  void setSessionFile(const QString& path);
   nlohmann::json sessionDocument() const;
   void scheduleRecovery();
   Status openSession(const QString& path);

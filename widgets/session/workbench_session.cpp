@@ -4,6 +4,7 @@
 #include "core/json_limits.h"
 
 #include "archive/archive.h"
+#include "calibration/rebased_source.h"
 #include "core/files.h"
 #include "core/json_limits.h"
 
@@ -13,6 +14,7 @@
 #include <QStandardPaths>
 
 #include <algorithm>
+#include <cmath>
 
 namespace gw::ui {
 namespace {
@@ -24,10 +26,52 @@ QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 
-Status Workbench::saveSession(const QString& path) const {
+Status Workbench::saveSession(const QString& path) {
   if (!input_) return makeError("nothing is open: there is no session to save");
-  return writeFile(path.toStdString(), sessionDocument().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  const QString file = QFileInfo(path).absoluteFilePath();
+  if (auto st = writeFile(file.toStdString(), sessionDocument().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+      !st)
+    return st;
+  setSessionFile(file);
+  say(tr("Session saved to %1").arg(file));
+  return {};
 }
+
+namespace {
+
+nlohmann::json matrixJson(const Eigen::Isometry3d& t) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(t.matrix()(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A rigid 4x4 (rows of numbers, an orthonormal rotation, last row 0 0 0 1), else an error.
+Result<Eigen::Isometry3d> matrixFromJson(const nlohmann::json& j, const std::string& what) {
+  Eigen::Matrix4d m;
+  if (!j.is_array() || j.size() != 4) return makeError(what + ": not a 4x4 matrix");
+  for (int r = 0; r < 4; ++r) {
+    const auto& row = j[static_cast<std::size_t>(r)];
+    if (!row.is_array() || row.size() != 4) return makeError(what + ": not a 4x4 matrix");
+    for (int c = 0; c < 4; ++c) {
+      if (!row[static_cast<std::size_t>(c)].is_number()) return makeError(what + ": a matrix entry is not a number");
+      m(r, c) = row[static_cast<std::size_t>(c)].get<double>();
+      if (!std::isfinite(m(r, c))) return makeError(what + ": a matrix entry is not finite");
+    }
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0 ||
+      !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
+    return makeError(what + ": not a rigid transform");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.matrix() = m;
+  return t;
+}
+
+}  // namespace
 
 nlohmann::json Workbench::sessionDocument() const {
   nlohmann::json corrections = nlohmann::json::array();
@@ -46,6 +90,12 @@ nlohmann::json Workbench::sessionDocument() const {
                         {"object_names", objectNames},
                         {"plan", draft().empty() ? nlohmann::json() : draft().toJson()},
                         {"dialogue", outcome_ ? loop::sessionJson(*outcome_) : nlohmann::json()}};
+  // A calibration applied in the workbench (the Calibrate dialog): every frame's camera_to_base
+  // moved by one correction, which a reopened session puts back on its input.
+  if (const auto* rebased = dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
+    doc["calibration"] = {{"correction", matrixJson(rebased->correction())},
+                          {"label", rebased->label()},
+                          {"camera_to_base", scene_ ? matrixJson(scene_->frame().cameraToBase) : nlohmann::json()}};
   return doc;
 }
 
@@ -77,7 +127,11 @@ Status Workbench::writeRecovery() {
   return writeFile(recoveryPath_.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
-Status Workbench::restoreRecovery(const QString& path) { return openSession(path); }
+Status Workbench::restoreRecovery(const QString& path) {
+  auto st = openSession(path);
+  if (st) setSessionFile(QString());  // a crash's file is no session of the operator's
+  return st;
+}
 
 void Workbench::discardRecovery() {
   if (!recoveryPath_.isEmpty()) QFile::remove(recoveryPath_);
@@ -94,20 +148,32 @@ Status Workbench::openSession(const QString& path) {
     return makeError(file + ": not a Groundwork session file");
   if (!doc["groundwork_session"].is_number_integer() || doc["groundwork_session"].get<int>() > kSessionVersion)
     return makeError(file + ": written by a newer Groundwork");
-  return openSessionDocument(doc, file);
+  if (auto st = openSessionDocument(doc, file); !st) return st;
+  if (path != recoveryPath_) setSessionFile(QFileInfo(path).absoluteFilePath());
+  return {};
 }
 
-Status Workbench::openSessionDocument(const nlohmann::json& doc, const std::string& file) {
+Status Workbench::openSessionDocument(const nlohmann::json& doc, const std::string& origin) {
+  const std::string& file = origin;
   const auto inputs = doc.value("inputs", nlohmann::json::array());
   QStringList paths;
   if (inputs.is_array())
     for (const auto& p : inputs)
       if (p.is_string()) paths << qs(p.get<std::string>());
   if (paths.isEmpty()) return makeError(file + ": the session names no input");
+  pendingCalibration_.reset();
+  if (doc.contains("calibration") && doc["calibration"].is_object()) {
+    const nlohmann::json& c = doc["calibration"];
+    auto correction = matrixFromJson(c.value("correction", nlohmann::json()), file + ": calibration.correction");
+    if (!correction) return Error{correction.error()};
+    const nlohmann::json label = c.value("label", nlohmann::json("calibrated"));
+    pendingCalibration_.emplace(*correction, label.is_string() ? label.get<std::string>() : std::string("calibrated"));
+  }
   pendingSession_ = doc;
-  if (!open(paths, {})) {
+  if (auto st = open(paths, {}); !st) {
     pendingSession_ = nullptr;
-    return makeError(file + ": " + status(document::Component::Sensor).reason.toStdString());
+    pendingCalibration_.reset();
+    return makeError(file + ": " + st.error());
   }
   return {};
 }
@@ -179,7 +245,10 @@ void Workbench::applyPendingSession() {
           !c["px"].is_array() || c["px"].size() != 2 || !c["px"][0].is_number() || !c["px"][1].is_number())
         continue;
       const cv::Point px(static_cast<int>(c["px"][0].get<double>()), static_cast<int>(c["px"][1].get<double>()));
-      if (auto st = next->moveMarker(c["object"].get<std::size_t>(), px); !st) say(qs(st.error()));
+      const auto index = c["object"].get<std::size_t>();
+      if (index < next->markers().size() && next->markers()[index].hasMarker() && !movedFrom_.count(index))
+        movedFrom_[index] = next->markers()[index].marker().base;
+      if (auto st = next->moveMarker(index, px); !st) say(qs(st.error()));
     }
     const auto names = doc.value("object_names", nlohmann::json::array());
     for (std::size_t i = 0; names.is_array() && i < names.size() && i < next->markers().size(); ++i) {
@@ -206,6 +275,9 @@ void Workbench::applyPendingSession() {
     else say(qs(plan.error()));
   }
   editing_.draft().markersChanged(makeVerifier());
+  emit sceneFacet_.sceneChanged(false);  // the session's marker moves and names
+  recomputeSupervisorStatus();
+  say(tr("Session restored: %1").arg(qs(doc.value("task", std::string()))));
 }
 
 }  // namespace gw::ui
