@@ -71,6 +71,7 @@ class WorkbenchStateTest : public QObject {
   void a_raw_pcd_says_its_base_frame_is_the_camera_until_calibrated();
   void an_applied_calibration_is_saved_in_the_session_and_the_recovery_file();
   void a_frame_without_objects_says_so_and_run_refuses_with_the_reason();
+  void the_default_outbox_sits_beside_the_archive_without_a_doubled_folder();
   void a_marker_drag_is_an_undo_step_and_flags_steps_aimed_at_the_old_point();
   void an_evaluation_case_whose_reference_misses_its_goal_is_refused();
   void the_window_raises_the_dialogue_on_run_and_titles_the_session();
@@ -317,6 +318,34 @@ void WorkbenchStateTest::a_frame_without_objects_says_so_and_run_refuses_with_th
   QVERIFY(!st);
   QVERIFY2(QString::fromStdString(st.error()).startsWith(QStringLiteral("the scene has no objects")), st.error().c_str());
   QVERIFY(!wb.loop().running());
+
+  // The TUM desk (2.4 m away): the segmenter's reason is in the status itself, not a tooltip.
+  ui::WorkbenchSettings tum = test::testSettings();
+  tum.rgbdDepthScale = 5000;
+  tum.rgbdIntrinsics = "525,525,319.5,239.5";
+  Workbench desk(tum);
+  QVERIFY(test::openAndWait(desk, {test::dataFile("tum/TUM_color.png"), test::dataFile("tum/TUM_depth.png")}));
+  const QString sensor = statusText(desk, Component::Sensor);
+  if (desk.scene().current()->markers().empty()) {
+    QVERIFY2(sensor.startsWith(QStringLiteral("the scene has no objects: ")), qPrintable(sensor));
+    QVERIFY2(sensor.contains(QStringLiteral("segmenter")), qPrintable(sensor));
+  }
+  QVERIFY2(sensor.contains(QStringLiteral("no camera_to_base")), qPrintable(sensor));
+}
+
+void WorkbenchStateTest::the_default_outbox_sits_beside_the_archive_without_a_doubled_folder() {
+  ui::WorkbenchSettings settings = acceptingSettings();
+  settings.outboxFolder.clear();
+  Workbench wb(settings);
+  QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
+  QVERIFY(runAndWait(wb));
+  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY2(wb.plan().send(), wb.plan().draft().sendBlocker().c_str());
+  const QString sent = wb.plan().lastSentPath();
+  const QString expected = qEnvironmentVariable("XDG_DATA_HOME") + QStringLiteral("/groundwork/outbox/");
+  QVERIFY2(sent.startsWith(expected), qPrintable(sent));
+  QVERIFY2(!sent.contains(QStringLiteral("groundwork/groundwork")), qPrintable(sent));
+  wb.plan().stop();
 }
 
 void WorkbenchStateTest::a_marker_drag_is_an_undo_step_and_flags_steps_aimed_at_the_old_point() {

@@ -186,7 +186,7 @@ Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& top
     return refuse(tr("not opened: %1").arg(qs(opened.error())));
   }
   const bool another = !input_ || input_->paths != list || !pendingSession_.is_null();
-  if (another && pendingSession_.is_null() && hasUnsentEdits() && confirmDiscard_ &&
+  if (another && hasUnsentEdits() && confirmDiscard_ &&
       !confirmDiscard_(tr("The plan draft holds edits that were not sent. Open %1 and set the draft aside "
                           "(it is archived)?")
                            .arg(paths.join(QStringLiteral(", ")))))
@@ -365,8 +365,9 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   if (input_->scene && input_->scene->cameraToBaseGuess && !dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
     reason += tr(" (camera_to_base: a GUESS from the scene's camera_to_base_file)");
   document::Health health = h;
-  if (baseIsCamera()) {
-    reason = tr("no camera_to_base: the base frame is the camera's (Scene > Calibrate camera); ") + reason;
+  if (baseIsCamera()) {  // first, unless the scene has no objects, which matters more
+    const QString uncalibrated = tr("no camera_to_base: the base frame is the camera's (Scene > Calibrate camera)");
+    reason = scene_->markers().empty() ? reason + QStringLiteral("; ") + uncalibrated : uncalibrated + QStringLiteral("; ") + reason;
     health = document::Health::Warn;
   }
   setStatus(document::Component::Sensor, health, reason);
