@@ -21,7 +21,7 @@ if(_widget_sources)
   # (None, Status, ...) break the Qt headers after it; offscreen_scene.cpp, whose Impl holds a type
   # from its anonymous namespace (-Wsubobject-linkage outside the main file).
   gw_unity_build(gw_widgets)
-  foreach(_own dialogue/dialogue_panel settings/settings_dialog session/workbench_session
+  foreach(_own dialogue/dialogue_panel settings/settings_dialog session/workbench_session session/workbench_edits
                session/workbench_settings execution/execution_panel scene3d/display_probe
                scene3d/offscreen_scene)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_own}.cpp
