@@ -167,6 +167,8 @@ Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& top
     return refuse(tr("not opened: %1").arg(qs(opened.error())));
   }
   const bool another = !input_ || input_->paths != list || !pendingSession_.is_null();
+  if (another && execution_.running())
+    return refuse(tr("a plan is executing: stop it (F12) or let it end before opening another input"));
   if (another && hasUnsentEdits() && confirmDiscard_ &&
       !confirmDiscard_(tr("The plan draft holds edits that were not sent. Open %1 and set the draft aside "
                           "(it is archived)?")

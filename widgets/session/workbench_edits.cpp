@@ -52,7 +52,6 @@ void Workbench::startAfresh(const QString& why) {
     const nlohmann::json planJson = draft().toJson();
     recordDecision("reject", "set aside: " + why.toStdString(), planJson, nlohmann::json());
   }
-  if (execution_.running()) execution_.stop(tr("a new input was opened"));
   editing_.clearPlan();
   dialogue_.clear();
   outcome_.reset();
