@@ -197,10 +197,17 @@ Status Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSet
                            LiveProtocol protocol) {
   if (perceiving() || running() || execution_.running())
     return refuse(tr("busy: wait for the loop, the perception or the execution to end"));
+  if (hasUnsentEdits() && confirmDiscard_ &&
+      !confirmDiscard_(tr("The plan draft holds edits that were not sent. Open the stream %1 and set the draft "
+                          "aside (it is archived)?").arg(url)))
+    return refuse(tr("not opened: the draft and its unsent edits are kept"));
   if (auto st = live_.open(url, topics, protocol); !st) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(st.error()));
     return st;
   }
+  startAfresh(tr("a live stream was opened: %1").arg(url));
+  scene_.reset();
+  movedFrom_.clear();
   document::OpenedInput in;
   in.kind = document::kLiveKind;
   in.paths = {url.toStdString()};
