@@ -34,7 +34,6 @@ class SceneEditCommand : public QUndoCommand {
   bool first_ = true;
 };
 
-
 }  // namespace
 
 bool Workbench::hasUnsentEdits() const {
