@@ -13,10 +13,10 @@
 #include <QDateTime>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QStandardPaths>
 #include <QThread>
 #include <QTimer>
-#include <QUndoCommand>
 #include <QUrl>
 
 #include <algorithm>
@@ -26,23 +26,6 @@ namespace gw::ui {
 namespace {
 
 QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-// An edit of the scene on the plan editor's undo stack: `apply(true)` redoes it, `apply(false)`
-// undoes it. The first redo is the edit itself, already applied when it is pushed.
-class SceneEditCommand : public QUndoCommand {
- public:
-  SceneEditCommand(const QString& label, std::function<void(bool)> apply)
-      : QUndoCommand(label), apply_(std::move(apply)) {}
-  void undo() override { apply_(false); }
-  void redo() override {
-    if (!first_) apply_(true);
-    first_ = false;
-  }
-
- private:
-  std::function<void(bool)> apply_;
-  bool first_ = true;
-};
 
 }  // namespace
 
@@ -63,7 +46,10 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   recoveryDebounce_.setSingleShot(true);
   recoveryDebounce_.setInterval(250);
   connect(&recoveryDebounce_, &QTimer::timeout, this, [this] { (void)writeRecovery(); });
-  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) { scheduleRecovery(); });
+  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
+    scheduleRecovery();
+    recomputeSupervisorStatus();
+  });
   connect(&sceneFacet_, &SceneFacet::sceneChanged, this, [this](bool) { scheduleRecovery(); });
   connect(&loopFacet_, &LoopFacet::loopFinished, this, [this](bool) { scheduleRecovery(); });
   editing_.setDecisionListener([this](const std::string& decision, const std::string& note,
@@ -77,7 +63,8 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     setStatus(document::Component::Sensor, h, reason);
   });
   connect(&execution_, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
-    if (!execution_.running()) setStatus(document::Component::Robot, ok ? document::Health::Ok : document::Health::Warn, text);
+    lastLink_ = {ok ? document::Health::Ok : document::Health::Warn, text};
+    if (!execution_.running()) setStatus(document::Component::Robot, lastLink_.health, text);
   });
   connect(&execution_, &document::ExecutionController::progressed, this,
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
@@ -167,11 +154,38 @@ Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& top
   options.topics = topics;
   auto opened = document::openInput(list, options);
   if (!opened) {
-    setStatus(document::Component::Sensor, document::Health::Error, qs(opened.error()));
-    return refuse(qs(opened.error()));
+    // A refused input changes nothing: what was open stays open, under its own status (an Error
+    // over a scene that is fine would say the scene is wrong); with nothing open the sensor says why.
+    if (!input_) setStatus(document::Component::Sensor, document::Health::Error, qs(opened.error()));
+    QStringList formats;
+    for (const auto& f : document::inputFormats().formats()) formats << QStringLiteral("  - ") + qs(f->description());
+    emit inputFacet_.openRefused(tr("%1\n\n%2\n\nGroundwork opens:\n%3")
+                                     .arg(qs(opened.error()),
+                                          input_ ? tr("Nothing changed: %1 stays open.").arg(qs(input_->describe()))
+                                                 : tr("Nothing is open."),
+                                          formats.join(QLatin1Char('\n'))));
+    return refuse(tr("not opened: %1").arg(qs(opened.error())));
   }
+  const bool another = !input_ || input_->paths != list || !pendingSession_.is_null();
+  if (another && execution_.running())
+    return refuse(tr("a plan is executing: stop it (F12) or let it end before opening another input"));
+  if (another && hasUnsentEdits() && confirmDiscard_ &&
+      !confirmDiscard_(tr("The plan draft holds edits that were not sent. Open %1 and set the draft aside "
+                          "(it is archived)?")
+                           .arg(paths.join(QStringLiteral(", ")))))
+    return refuse(tr("not opened: the draft and its unsent edits are kept"));
+  if (another) startAfresh(tr("a new input was opened: %1").arg(paths.join(QStringLiteral(", "))));
   input_ = std::move(opened).value();
-  archiveSession_ = -1;  // decisions about this input start their own session
+  if (pendingCalibration_) {
+    input_->source = std::make_shared<calibration::RebasedSource>(input_->source, pendingCalibration_->first,
+                                                                  pendingCalibration_->second);
+    pendingCalibration_.reset();
+  }
+  if (another) {
+    archiveSession_ = -1;  // decisions about this input start their own session
+    scene_.reset();        // the old scene is not this input's, even while this one is perceived
+    movedFrom_.clear();
+  }
   if (!input_->task.empty()) task_ = qs(input_->task);
   emit inputFacet_.inputOpened(qs(input_->describe()));
   const int count = input_->source->frameCount();
@@ -183,10 +197,17 @@ Status Workbench::openLive(const QString& url, const rosbridge::RosLiveSourceSet
                            LiveProtocol protocol) {
   if (perceiving() || running() || execution_.running())
     return refuse(tr("busy: wait for the loop, the perception or the execution to end"));
+  if (hasUnsentEdits() && confirmDiscard_ &&
+      !confirmDiscard_(tr("The plan draft holds edits that were not sent. Open the stream %1 and set the draft "
+                          "aside (it is archived)?").arg(url)))
+    return refuse(tr("not opened: the draft and its unsent edits are kept"));
   if (auto st = live_.open(url, topics, protocol); !st) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(st.error()));
     return st;
   }
+  startAfresh(tr("a live stream was opened: %1").arg(url));
+  scene_.reset();
+  movedFrom_.clear();
   document::OpenedInput in;
   in.kind = document::kLiveKind;
   in.paths = {url.toStdString()};
@@ -243,9 +264,12 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   if (!result) {
     setStatus(document::Component::Sensor, document::Health::Error, qs(result.error()));
     say(qs(result.error()));
+    if (!scene_) emit sceneFacet_.sceneChanged(true);  // a new input's first frame failed: the views show none
     return;
   }
+  const bool sameFrame = scene_ && index == frameIndex_;
   scene_ = std::move(result).value();
+  if (!sameFrame) movedFrom_.clear();
   frameIndex_ = index;
   const Frame& f = scene_->frame();
   int withMarker = 0;
@@ -258,92 +282,24 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
                        .arg(index + 1)
                        .arg(frameCount())
                        .arg(withMarker);
-  if (!scene_->segmentationNote().empty()) reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
+  if (scene_->markers().empty())
+    reason = tr("the scene has no objects%1; %2")
+                 .arg(scene_->segmentationNote().empty() ? QString() : QStringLiteral(": ") + qs(scene_->segmentationNote()),
+                      reason);
+  else if (!scene_->segmentationNote().empty())
+    reason += QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")");
   if (input_->scene && input_->scene->cameraToBaseGuess && !dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
     reason += tr(" (camera_to_base: a GUESS from the scene's camera_to_base_file)");
-  setStatus(document::Component::Sensor, h, reason);
+  document::Health health = h;
+  if (baseIsCamera()) {  // first, unless the scene has no objects, which matters more
+    const QString uncalibrated = tr("no camera_to_base: the base frame is the camera's (Scene > Calibrate camera)");
+    reason = scene_->markers().empty() ? reason + QStringLiteral("; ") + uncalibrated : uncalibrated + QStringLiteral("; ") + reason;
+    health = document::Health::Warn;
+  }
+  setStatus(document::Component::Sensor, health, reason);
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
   emit sceneFacet_.sceneChanged(true);
-}
-
-document::PlanDraft::Verifier Workbench::makeVerifier() const {
-  if (!scene_) return {};
-  auto scene = scene_;
-  const std::string task = task_.toStdString();
-  const plan::VerifierSettings vs = settings_.verifierSettings();
-  return [scene, task, vs](const plan::Plan& p) { return plan::verifyPlan(p, scene->planScene(), task, vs); };
-}
-
-Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
-  if (!scene_) return refuse(tr("no scene: open an input first"));
-  if (objectIndex < 0) return refuse(tr("no object to move the marker of"));
-  auto next = std::make_shared<document::SceneState>(*scene_);
-  if (auto st = next->moveMarker(static_cast<std::size_t>(objectIndex), cv::Point(pixel.x(), pixel.y())); !st) {
-    return refuse(qs(st.error()));
-  }
-  scene_ = next;
-  const markers::ObjectMarker& m = scene_->markers()[static_cast<std::size_t>(objectIndex)];
-  say(tr("%1 re-picked by the operator: %2; run again to re-query the model")
-                   .arg(qs(m.object.name), qs(markers::markerLabel(m))));
-  editing_.draft().markersChanged(makeVerifier());
-  emit sceneFacet_.sceneChanged(false);
-  return {};
-}
-
-Status Workbench::renameObject(int objectIndex, const QString& name, bool fragile) {
-  if (!scene_) return refuse(tr("no scene: open an input first"));
-  if (running()) return refuse(tr("the loop is running: name the object when it ends"));
-  if (objectIndex < 0 || objectIndex >= static_cast<int>(scene_->markers().size()))
-    return refuse(tr("no object to name"));
-  const auto index = static_cast<std::size_t>(objectIndex);
-  const segmentation::ObjectInfo before = scene_->markers()[index].object;
-  // Applies a name to the object, provided it still carries `expected` (a newer frame may have
-  // replaced the scene since the edit).
-  auto apply = [this, index](const segmentation::ObjectInfo& info, const std::string& expected) -> Status {
-    if (!scene_ || index >= scene_->markers().size() || scene_->markers()[index].object.name != expected)
-      return refuse(tr("the object is gone from the scene: nothing to undo"));
-    auto next = std::make_shared<document::SceneState>(*scene_);
-    if (auto st = next->renameObject(index, info.name, info.fragile); !st) return refuse(qs(st.error()));
-    scene_ = next;
-    say(tr("object %1 is now %2%3").arg(index + 1).arg(qs(info.name), info.fragile ? tr(" (fragile)") : QString()));
-    editing_.draft().markersChanged(makeVerifier());
-    emit sceneFacet_.sceneChanged(false);
-    return {};
-  };
-  if (auto st = apply({before.label, name.toStdString(), fragile}, before.name); !st) return st;
-  const segmentation::ObjectInfo after = scene_->markers()[index].object;
-  editing_.undoStack().push(new SceneEditCommand(tr("name %1").arg(qs(after.name)), [apply, before, after](bool redo) {
-    (void)(redo ? apply(after, before.name) : apply(before, after.name));
-  }));
-  return {};
-}
-
-Status Workbench::applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label) {
-  if (!scene_ || !input_ || !input_->source) return refuse(tr("open and perceive a frame first"));
-  if (input_->kind == document::kLiveKind)
-    return refuse(tr("a live stream's frames carry their own camera pose: calibrate a recorded frame"));
-  if (perceiving() || running() || execution_.running())
-    return refuse(tr("busy: wait for the perception, the loop or the execution to end"));
-  const std::shared_ptr<sensors::FrameSource> before = input_->source;
-  const std::shared_ptr<sensors::FrameSource> after =
-      calibration::rebaseSource(before, scene_->frame().cameraToBase, cameraToBase, label.toStdString());
-  const std::vector<std::string> paths = input_->paths;
-  // Puts `source` in place and perceives the frame again, provided the input is still the one
-  // calibrated (another opened since has nothing to undo).
-  auto apply = [this, paths](const std::shared_ptr<sensors::FrameSource>& source, const QString& what) -> Status {
-    if (!input_ || input_->paths != paths) return refuse(tr("the calibrated input is no longer open: nothing to undo"));
-    if (perceiving() || running()) return refuse(tr("busy: wait for the perception or the loop to end"));
-    input_->source = source;
-    say(what);
-    startPerception(std::max(0, frameIndex_));
-    return {};
-  };
-  if (auto st = apply(after, tr("camera_to_base: %1").arg(label)); !st) return st;
-  editing_.undoStack().push(new SceneEditCommand(tr("calibrate (%1)").arg(label), [apply, before, after, label](bool redo) {
-    (void)(redo ? apply(after, tr("camera_to_base: %1").arg(label)) : apply(before, tr("calibration undone: %1").arg(label)));
-  }));
-  return {};
 }
 
 Status Workbench::run(const QString& task) {
@@ -357,6 +313,12 @@ Status Workbench::run(const QString& task) {
   }
   if (task.trimmed().isEmpty()) {
     return refuse(tr("write a task first"));
+  }
+  if (scene_->markers().empty()) {
+    return refuse(tr("the scene has no objects%1: the model would have nothing to name. Open another frame, "
+                     "give object masks, or set the workspace (Settings)")
+                      .arg(scene_->segmentationNote().empty() ? QString()
+                                                               : QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")")));
   }
   auto format = document::parseImageFormat(settings_.imageFormat);
   if (!format) return refuse(qs(format.error()));
@@ -430,13 +392,11 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
                            outcome_->iterations.back().reply.raw.empty();
   modelStatusFromSettings();
   if (modelFailed) setStatus(document::Component::Model, document::Health::Error, qs(outcome_->iterations.back().error));
-  const QString reason = qs(outcome_->reason);
-  setStatus(document::Component::Supervisor, outcome_->accepted() ? document::Health::Ok : document::Health::Warn,
-            outcome_->accepted() ? tr("accepted: %1").arg(reason) : tr("needs the operator: %1").arg(reason));
   if (outcome_->finalIteration >= 0) {
     const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
     editing_.loadPlan(it.plan, it.index);
   }
+  recomputeSupervisorStatus();
   emit loopFacet_.dialogueChanged(-1);
   emit loopFacet_.loopFinished(outcome_->accepted());
 }
@@ -463,12 +423,13 @@ Status Workbench::send() {
   // The approvals went out with this send: whatever becomes of the run, they never enable Send
   // again (the run goes on: the draft's revision is unchanged).
   editing_.draft().markSent();
+  editing_.undoStack().setClean();  // the edits went out: a new input need not ask about them
   recordDecision("approve", "send: approval " + approval->id + " to " + execution_.targetDescription().toStdString() +
                                 (approval->signature.empty() ? " (unsigned)" : " (signed)"),
                  planJson, {{"plan", planJson}, {"approval", robot::toJson(*approval)}});
   QString folder = qs(settings_.outboxFolder);
-  if (folder.isEmpty())
-    folder = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/outbox");
+  if (folder.isEmpty())  // beside the archive: ~/.local/share/groundwork/outbox
+    folder = QFileInfo(qs(archive::defaultArchivePath())).absolutePath() + QStringLiteral("/outbox");
   nlohmann::json doc = {{"task", task_.toStdString()},
                         {"scene", input_ && !input_->paths.empty() ? input_->paths.front() : std::string()},
                         {"frame", frameIndex_},
