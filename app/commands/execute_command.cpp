@@ -30,6 +30,7 @@
 #include <QTimer>
 #include <QUrl>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -127,7 +128,8 @@ Result<plan::Scene> watchedScene(const std::string& path) {
   }
   auto input = document::openInput({path});
   if (!input) return makeError("--watch: " + input.error());
-  auto state = document::perceiveFrame(*input, -1, perception::PerceptionOptions{});
+  const int last = input->source ? std::max(0, input->source->frameCount() - 1) : 0;  // a sequence's newest
+  auto state = document::perceiveFrame(*input, last, perception::PerceptionOptions{});
   if (!state) return makeError("--watch: " + state.error());
   return (*state)->planScene();
 }

@@ -1,5 +1,6 @@
 // `groundwork worldgen`: a synthetic work cell for one of the paper's four tasks, rendered by the
-// CPU ray caster into an ordinary scene input (DIR/scene.json and its files) plus DIR/truth.json.
+// CPU ray caster into an ordinary scene input (DIR/scene.json and its files) plus DIR/truth.json;
+// --change also writes the cell with one object moved (DIR/changed/), for scenes that change.
 #include "commands/cli.h"
 #include "core/json_limits.h"
 #include "commands/commands.h"
@@ -10,7 +11,9 @@
 #include <QCommandLineParser>
 
 #include <cstdio>
+#include <algorithm>
 #include <optional>
+#include <utility>
 
 namespace gw::app {
 
@@ -30,6 +33,9 @@ int runWorldgen(int argc, char** argv) {
        "charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT"},
       {"hand-eye-views", "With --board: also N views of the board from a camera on the arm's wrist, "
                          "DIR/hand_eye/ (view<i>.png, poses.json for calibrate --hand-eye, truth.json).", "N"},
+      {"change", "Also DIR/changed/: the same cell with OBJECT moved by DX, DY[, DZ] metres in the "
+                 "base frame, rendered, with its truth (the goal kept; no reference plan: it was made "
+                 "for the cell before the move).", "OBJECT:DX,DY[,DZ]"},
       {"out", "Output folder.", "DIR"},
   });
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
@@ -68,8 +74,33 @@ int runWorldgen(int argc, char** argv) {
     if (!board) return usage("--hand-eye-views needs --board");
     handEyeViews = static_cast<int>(*n);
   }
+  std::optional<std::pair<std::string, Eigen::Vector3d>> change;
+  if (p.isSet("change")) {
+    const std::string text = p.value("change").toStdString();
+    const auto colon = text.find(':');
+    if (colon == std::string::npos || colon == 0) return usage("--change: OBJECT:DX,DY[,DZ], not '" + text + "'");
+    Eigen::Vector3d by = Eigen::Vector3d::Zero();
+    const std::string numbers = text.substr(colon + 1);
+    size_t start = 0;
+    int n = 0;
+    for (; start <= numbers.size() && n < 4; ++n) {
+      const size_t comma = std::min(numbers.find(',', start), numbers.size());
+      auto v = numberOption(numbers.substr(start, comma - start), "change", -10, 10);
+      if (!v) return usage(v.error() + " (OBJECT:DX,DY[,DZ] in metres)");
+      if (n < 3) by[n] = *v;
+      start = comma + 1;
+    }
+    if (n < 2 || n > 3) return usage("--change: two or three offsets in metres after OBJECT:, not '" + numbers + "'");
+    change = std::make_pair(text.substr(0, colon), by);
+  }
   const std::string dir = p.value("out").toStdString();
   if (auto st = worldgen::writeWorkCell(options, dir); !st) return fail(st.error());
+  if (change) {
+    auto moved = worldgen::cellWithObjectMoved(worldgen::makeWorkCell(options.task, options.seed), change->first,
+                                               change->second);
+    if (!moved) return usage("--change: " + moved.error());
+    if (auto st = worldgen::writeCell(*moved, options, dir + "/changed"); !st) return fail(st.error());
+  }
   if (handEyeViews > 0)
     if (auto st = worldgen::writeHandEyeViews(worldgen::makeWorkCell(options.task, options.seed), *board, handEyeViews,
                                               dir + "/hand_eye");
@@ -83,6 +114,10 @@ int runWorldgen(int argc, char** argv) {
   if (board)
     summary["board"] = {{"image", dir + "/board.png"}, {"intrinsics", dir + "/intrinsics.json"},
                         {"board_to_base", dir + "/board_to_base.json"}, {"truth", dir + "/board_truth.json"}};
+  if (change)
+    summary["changed"] = {{"scene", dir + "/changed/scene.json"}, {"truth", dir + "/changed/truth.json"},
+                          {"object", change->first},
+                          {"by_m", {change->second.x(), change->second.y(), change->second.z()}}};
   if (handEyeViews > 0) summary["hand_eye"] = {{"poses", dir + "/hand_eye/poses.json"}, {"views", handEyeViews}};
   std::printf("%s\n", dumpLenient(summary).c_str());
   return 0;

@@ -106,8 +106,32 @@ nlohmann::json truthJson(const WorkCell& cell, const RenderedView& view, bool no
 Status writeWorkCell(const WorldgenOptions& options, const std::string& dir) {
   using nlohmann::json;
   if (options.task < 1 || options.task > 4) return makeError("worldgen: the task must be 1, 2, 3 or 4, not " + std::to_string(options.task));
+  return writeCell(makeWorkCell(options.task, options.seed), options, dir);
+}
+
+Result<WorkCell> cellWithObjectMoved(WorkCell cell, const std::string& object, const Eigen::Vector3d& by) {
+  const int k = cell.find(object);
+  if (k < 0) {
+    std::string names;
+    for (const auto& o : cell.objects) names += (names.empty() ? "" : ", ") + o.name;
+    return makeError("worldgen: no object named '" + object + "' in the cell (it has " + names + ")");
+  }
+  if (!by.allFinite()) return makeError("worldgen: the move of '" + object + "' is not a finite vector");
+  Eigen::Isometry3d move = Eigen::Isometry3d::Identity();
+  move.translation() = by;
+  CellObject& o = cell.objects[static_cast<size_t>(k)];
+  for (Shape& s : o.shapes) s = s.transformed(move);
+  o.pose = move * o.pose;
+  for (Eigen::Vector3d& g : o.graspPoints) g += by;
+  if (o.name == "stand") cell.hook += by;
+  cell.referencePlan = nullptr;  // made for the cell before the move
+  cell.places.clear();            // some are about the moved object
+  return cell;
+}
+
+Status writeCell(const WorkCell& cell, const WorldgenOptions& options, const std::string& dir) {
+  using nlohmann::json;
   if (auto st = ensureDirectory(dir); !st) return st;
-  const WorkCell cell = makeWorkCell(options.task, options.seed);
   const RenderedView view = renderView(cell, {options.kinectNoise, options.seed});
   cv::Mat depth16(view.depth.rows, view.depth.cols, CV_16U);
   for (int v = 0; v < view.depth.rows; ++v)

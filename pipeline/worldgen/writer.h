@@ -36,5 +36,13 @@ struct WorldgenOptions {
 nlohmann::json truthJson(const WorkCell& cell, const RenderedView& view, bool noisy);
 
 Status writeWorkCell(const WorldgenOptions& options, const std::string& dir);
+// The same for a cell given whole (options.task and options.seed then only name it).
+Status writeCell(const WorkCell& cell, const WorldgenOptions& options, const std::string& dir);
+
+// The cell with `object` moved by `by` in the base frame (its shapes, pose and grasp points; the
+// stand's hook with the stand), for scenes that change under a plan. The goal stays; the reference
+// plan and the named places were made for the cell before the move, so they are left out (null,
+// none): a re-plan derives new ones. An unknown name is an error that lists the cell's objects.
+Result<WorkCell> cellWithObjectMoved(WorkCell cell, const std::string& object, const Eigen::Vector3d& by);
 
 }  // namespace gw::worldgen

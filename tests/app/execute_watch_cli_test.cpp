@@ -3,7 +3,9 @@
 // after step K. The mug moved 5 cm: a scene_changed event names it and the steps it affects, the
 // arm stops before step K+1 (no later step starts) and the run exits 3. The same view unchanged,
 // or with a new object far from every path, lets the run finish. A view that cannot be read stops
-// the run. --watch without --robot sim, or without its step, is a usage error.
+// the run. On generated cells (worldgen --change) at unseen seeds, the moved target stops the run
+// and a bystander far from every motion does not. --watch without --robot sim, or without its
+// step, is a usage error.
 #include "support/groundwork_process.h"
 
 #include <QDir>
@@ -11,6 +13,10 @@
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 
 namespace {
@@ -145,6 +151,70 @@ class ExecuteWatchCliTest : public QObject {
     const Run r = execute({"--watch", broken, "--watch-after-step", "1"});
     QCOMPARE(r.exitCode, 3);
     QVERIFY2(r.out.contains("cannot be read"), qPrintable(r.out));
+  }
+
+  // Generated cells (worldgen --change) at seeds no other test uses: the headphone, the plan's
+  // target, moved 5 cm stops the run before step 2; a distractor that lies far from every motion
+  // of the reference plan, moved 5 cm, lets it finish.
+  void generated_cells_stop_for_a_moved_target_and_not_for_a_far_bystander() {
+    for (const char* seed : {"4242", "9191"}) {
+      const QString cell = tmpPath(QString("cell_%1").arg(seed));
+      Run r = groundwork({"worldgen", "--task", "1", "--seed", seed, "--out", cell});
+      QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+      const json truth = readJson(cell + "/truth.json");
+      // The reference plan's path and the distractor farthest from it.
+      std::vector<Eigen::Vector3d> path;
+      for (const auto& step : truth["reference_plan"]["task_steps"]) {
+        const std::string a = step["action"];
+        if (a.rfind("move_to([", 0) != 0) continue;
+        double x = 0, y = 0, z = 0;
+        if (std::sscanf(a.c_str(), "move_to([%lf, %lf, %lf])", &x, &y, &z) == 3) path.emplace_back(x, y, z);
+      }
+      QVERIFY(path.size() >= 2);
+      std::string bystander;
+      double farthest = 0;
+      for (const auto& o : truth["objects"]) {
+        const std::string name = o["name"];
+        if (name == "headphone" || name == "stand") continue;
+        Eigen::Vector3d lo, hi;
+        for (int a = 0; a < 3; ++a) lo[a] = o["extent"]["min"][a], hi[a] = o["extent"]["max"][a];
+        double nearest = 1e9;
+        for (size_t k = 0; k + 1 < path.size(); ++k)
+          for (int s = 0; s <= 100; ++s) {
+            const Eigen::Vector3d q = path[k] + (path[k + 1] - path[k]) * (s / 100.0);
+            nearest = std::min(nearest, (q.cwiseMax(lo).cwiseMin(hi) - q).norm());
+          }
+        if (nearest > farthest) farthest = nearest, bystander = name;
+      }
+      for (const auto& [object, stops] : {std::pair<std::string, bool>{"headphone", true}, {bystander, false}}) {
+        if (object.empty() || (!stops && farthest < 0.2)) continue;  // no distractor far enough off the path
+        const QString dir = tmpPath(QString("cell_%1_%2").arg(seed, QString::fromStdString(object)));
+        r = groundwork({"worldgen", "--task", "1", "--seed", seed, "--change", QString::fromStdString(object) + ":0.04,0.03",
+                        "--out", dir});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QString task = QString::fromStdString(readJson(dir + "/scene.json")["task"].get<std::string>());
+        r = groundwork({"perceive", "--scene", dir + "/scene.json", "--out", dir + "/p"});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        r = groundwork({"plan", "--scene", dir + "/p/scene.json", "--image", dir + "/p/annotated.png", "--task", task,
+                        "--backend", "offline", "--no-archive", "--out", dir + "/p"});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QString approval = dir + "/approval.json";
+        r = groundwork({"approve", "--plan", dir + "/p/session.json", "--scene", dir + "/p/scene.json", "--task", task,
+                        "--operator", "alice", "--out", approval, "--config-dir", dir_ + "/config"});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        r = groundwork({"execute", "--plan", dir + "/p/session.json", "--approval", approval, "--robot", "sim",
+                        "--config-dir", dir_ + "/config", "--watch", dir + "/changed/scene.json", "--watch-after-step", "1"});
+        const QString what = QString("seed %1, %2 moved 5 cm: ").arg(seed, QString::fromStdString(object));
+        if (stops) {
+          QVERIFY2(r.exitCode == 3, qPrintable(what + r.out + r.err));
+          QVERIFY2(r.out.contains("\"scene_changed\"") && r.out.contains("\"headphone\""), qPrintable(what + r.out));
+          QVERIFY2(!r.out.contains("\"step\":2,\"step_id\":\"2\"}") || r.out.contains("stopped before step 2"), qPrintable(r.out));
+        } else {
+          QVERIFY2(r.exitCode == 0, qPrintable(what + r.out + r.err));
+          QVERIFY2(r.err.contains(QString::fromStdString("watch: " + object + " moved")), qPrintable(what + r.err));
+        }
+      }
+    }
   }
 
   void watch_options_are_checked_before_the_approval_is_used() {
