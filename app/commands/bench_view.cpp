@@ -1,7 +1,9 @@
 // groundwork bench view: the 3D view's frame rate with a large cloud, as the operator orbits it:
 // the cloud of a perceived frame (copies of its points, each shifted 2 mm, until --points), drawn
 // by the view's own VTK scene (widgets/scene3d/offscreen_scene.h) at the dock's size, the camera
-// turned 2 degrees per picture as a mouse drag turns it. Wall time per picture: the renderer
+// turned 2 degrees per picture as a mouse drag turns it; then the simulated Panda moving in that
+// view (one arm update, and the update with its picture, as while a run plays); and the image
+// view's repaint of the perceived frame at 800x600. Wall time per picture: the renderer
 // (llvmpipe under Xvfb) draws on its own threads, so this thread's CPU time would miss it. Needs
 // an X display (run it under xvfb-run).
 #include "commands/bench.h"
@@ -10,9 +12,14 @@
 #include "bench/timing.h"
 #include "document/scene_geometry.h"
 #include "document/scene_state.h"
+#include "image/image_view.h"
 #include "perception/perception.h"
+#include "robot/arm_model.h"
+#include "robot/sim_arm.h"
 #include "scene3d/offscreen_scene.h"
 #include "sensors/pcd_input.h"
+
+#include <QApplication>
 
 #include <opencv2/core.hpp>
 
@@ -39,6 +46,46 @@ void growTo(document::CloudPoints& cloud, std::size_t wanted) {
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct ArmFigures {
+  double updateMs = 0;  // median of one arm update (the glyph handed to the scene)
+  double frameMs = 0;   // median of the update and the picture after it
+};
+
+// The Panda swinging its first joint 1 degree per picture, its gripper closing, drawn in `scene`.
+ArmFigures timeArm(ui::OffscreenScene& scene, const plan::Scene& planScene, int width, int height, int frames) {
+  const robot::ArmModel panda = robot::ArmModel::panda();
+  std::vector<double> update, frame;
+  for (int i = 0; i < frames; ++i) {
+    robot::ArmState state;
+    state.joints = panda.home();
+    state.joints[0] += 0.0174533 * i;
+    state.linkFrames = panda.linkFrames(state.joints);
+    state.tcp = state.linkFrames.back();
+    state.gripperOpening = 0.08 * (1.0 - double(i % 20) / 20.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    scene.setArm(document::armGlyph(state, planScene));
+    update.push_back(msSince(t0));
+    (void)scene.render(width, height);
+    frame.push_back(msSince(t0));
+  }
+  return {bench::median(update), bench::median(frame)};
+}
+
+// The image view's repaint of the perceived frame with its default layers, at 800x600.
+double timeImageView(std::shared_ptr<const document::SceneState> state, int frames) {
+  ui::ImageView view;
+  view.resize(800, 600);
+  view.setScene(std::move(state));
+  (void)view.grab();  // the first paint builds the scaled image
+  std::vector<double> wall;
+  for (int i = 0; i < frames; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)view.grab();
+    wall.push_back(msSince(t0));
+  }
+  return bench::median(wall);
 }
 
 }  // namespace
@@ -69,6 +116,7 @@ int benchView(int argc, char** argv) {
   if (!ui::renderingAvailable())
     return fail("bench view needs an X display for the 3D view's renderer: run it under "
                 "xvfb-run -a -s \"-screen 0 1600x1200x24\"");
+  QApplication application(argc, argv);  // the image view is a widget
 
   cv::setNumThreads(1);
   auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
@@ -100,6 +148,8 @@ int benchView(int argc, char** argv) {
   }
   const double totalMs = msSince(all0), cpuMs = (bench::threadCpuMs() - cpu0) / frames;
   const double medianMs = bench::median(wall);
+  const ArmFigures arm = timeArm(scene, (*state)->planScene(), width, height, frames);
+  const double imageViewMs = timeImageView(*state, frames);
   nlohmann::json line = {{"bench", "view"},
                          {"points", geometry.cloud.base.size()},
                          {"frame_points", framePoints},
@@ -111,6 +161,9 @@ int benchView(int argc, char** argv) {
                          {"fps", medianMs > 0 ? 1000.0 / medianMs : 0.0},
                          {"fps_overall", totalMs > 0 ? 1000.0 * frames / totalMs : 0.0},
                          {"thread_cpu_ms_per_picture", cpuMs},
+                         {"arm_update_ms", arm.updateMs},
+                         {"arm_frame_ms", arm.frameMs},
+                         {"image_view_ms", imageViewMs},
                          {"target_fps", 20},
                          {"frames", frames}};
   return bench::report(line, p.value("out").toStdString()) ? 0 : 1;

@@ -1,8 +1,10 @@
 // `groundwork bench live` and `bench view` as a user runs them: each prints one JSON line with its
 // figures and writes it to --out. live: a short stream from the in-process rosbridge peer is
-// received and perceived, the mug marked in each perceived scene; view: pictures of a large cloud
-// are rendered (it needs an X display: a missing one fails under CI, else skips).
+// received and perceived, the mug marked in each perceived scene; view: pictures of a large cloud,
+// then of the moving arm, and the image view's repaints are timed (it needs an X display: a
+// missing one fails under CI, else skips).
 #include "support/groundwork_process.h"
+#include "support/under_ci.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
@@ -48,11 +50,8 @@ class BenchCliTest : public QObject {
   }
 
   void view_renders_a_large_cloud_and_reports_its_frame_rate() {
-    if (qEnvironmentVariableIsEmpty("DISPLAY")) {
-      if (qEnvironmentVariable("CI") == QLatin1String("true"))
-        QFAIL("no X display under CI: run the tests under xvfb-run (scripts/test.sh does)");
-      QSKIP("no X display: the 3D view's renderer needs one (run under xvfb-run)");
-    }
+    if (qEnvironmentVariableIsEmpty("DISPLAY"))
+      GW_SKIP_OR_FAIL_UNDER_CI("no X display: the 3D view's renderer needs one (run under xvfb-run)");
     const QString file = tmp("bench_view.json");
     const Run r = groundwork({"bench", "view", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"), "--points",
                               "400000", "--frames", "3", "--size", "320x240", "--out", file});
@@ -63,6 +62,10 @@ class BenchCliTest : public QObject {
     QVERIFY(line["render_ms"].get<double>() > 0);
     QVERIFY(line["fps"].get<double>() > 0);
     QVERIFY2(!line["renderer"].get<std::string>().empty(), r.out.toUtf8().constData());
+    // The moving arm and the image view's repaint, as the workbench draws them while a run plays.
+    QVERIFY(line["arm_update_ms"].get<double>() > 0);
+    QVERIFY(line["arm_frame_ms"].get<double>() > line["arm_update_ms"].get<double>());
+    QVERIFY(line["image_view_ms"].get<double>() > 0);
     QCOMPARE(lineWrittenTo(file), line);
   }
 
