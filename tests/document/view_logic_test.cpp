@@ -7,6 +7,10 @@
 
 #include <QtTest/QtTest>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 using namespace gw;
 using nlohmann::json;
 
@@ -35,6 +39,7 @@ class ViewLogicTest : public QObject {
   void the_path_runs_through_move_to_targets_with_gripper_states();
   void path_segments_the_verifier_flags_are_marked();
   void the_cloud_is_sampled_to_its_bound_in_the_base_frame();
+  void height_and_confidence_colour_points_along_the_scale();
   void the_dialogue_log_follows_loop_events();
   void the_dialogue_log_reads_a_recorded_run_and_refuses_garbage_data();
   void the_dialogue_log_reads_a_recorded_run_and_refuses_garbage();
@@ -96,19 +101,64 @@ void ViewLogicTest::the_cloud_is_sampled_to_its_bound_in_the_base_frame() {
   QCOMPARE(small.confidence.size(), small.base.size());
   const auto full = document::cloudPoints(scene, 10'000'000);
   QVERIFY(full.base.size() > small.base.size());
-  // The first valid pixel's point, moved to the base frame, is the first cloud point.
+  // The first valid pixel's point, moved to the base frame, is the first cloud point, and its RGB
+  // colouring is that pixel's colour (the frame stores BGR).
   const Frame& f = scene.frame();
   bool checked = false;
   for (int v = 0; v < f.height() && !checked; ++v)
     for (int u = 0; u < f.width() && !checked; ++u)
       if (f.hasPoint(u, v)) {
         QVERIFY((full.base[0].cast<double>() - f.pointBase(u, v)).norm() < 1e-5);
+        const cv::Vec3b bgr = f.bgr.at<cv::Vec3b>(v, u);
+        const std::array<std::uint8_t, 3> rgb{bgr[2], bgr[1], bgr[0]};
+        QCOMPARE(document::pointColour(full, 0, document::CloudColoring::Rgb), rgb);
         checked = true;
       }
-  QVERIFY(full.minHeight <= full.maxHeight);
-  const auto c = document::pointColour(full, 0, document::CloudColoring::Height);
-  const auto c2 = document::pointColour(full, 0, document::CloudColoring::Rgb);
-  QVERIFY(c != c2 || full.rgb[0] == c);
+  QVERIFY(checked);
+  // The height range is the cloud's own lowest and highest point; under height colouring the
+  // lowest is the scale's 0 end (dark blue 48,18,59) and the highest its 1 end (dark red 122,4,3).
+  const auto byHeight = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); };
+  const auto lowest = std::min_element(full.base.begin(), full.base.end(), byHeight);
+  const auto highest = std::max_element(full.base.begin(), full.base.end(), byHeight);
+  QCOMPARE(full.minHeight, lowest->z());
+  QCOMPARE(full.maxHeight, highest->z());
+  QVERIFY(full.maxHeight - full.minHeight > 0.05f);  // a table with a mug on it
+  using Rgb = std::array<std::uint8_t, 3>;
+  QCOMPARE(document::pointColour(full, std::size_t(lowest - full.base.begin()), document::CloudColoring::Height),
+           (Rgb{48, 18, 59}));
+  QCOMPARE(document::pointColour(full, std::size_t(highest - full.base.begin()), document::CloudColoring::Height),
+           (Rgb{122, 4, 3}));
+}
+
+// Height and confidence colouring on a cloud made by hand, against the colour scale's nine
+// control points evenly spaced over [0, 1] (document/colour_scale.cpp) interpolated by hand.
+void ViewLogicTest::height_and_confidence_colour_points_along_the_scale() {
+  using Rgb = std::array<std::uint8_t, 3>;
+  document::CloudPoints cloud;
+  for (const float z : {-0.2f, 0.3f, 0.05f, -0.075f, 0.175f}) {  // heights 0, 1, 0.5, 0.25 and 0.75 of the span
+    cloud.base.emplace_back(0.4f, 0.1f, z);
+    cloud.rgb.push_back({1, 2, 3});
+  }
+  cloud.confidence = {0.0f, 1.0f, NAN, 0.0625f, 0.5f};
+  cloud.minHeight = -0.2f;
+  cloud.maxHeight = 0.3f;
+  const auto height = [&](std::size_t i) { return document::pointColour(cloud, i, document::CloudColoring::Height); };
+  QCOMPARE(height(0), (Rgb{48, 18, 59}));     // stop 0
+  QCOMPARE(height(1), (Rgb{122, 4, 3}));      // stop 8
+  QCOMPARE(height(2), (Rgb{120, 230, 60}));   // 0.5 * 8 = stop 4
+  QCOMPARE(height(3), (Rgb{30, 170, 240}));   // 0.25 * 8 = stop 2
+  QCOMPARE(height(4), (Rgb{250, 160, 30}));   // 0.75 * 8 = stop 6
+  const auto confidence = [&](std::size_t i) { return document::pointColour(cloud, i, document::CloudColoring::Confidence); };
+  QCOMPARE(confidence(0), (Rgb{48, 18, 59}));
+  QCOMPARE(confidence(1), (Rgb{122, 4, 3}));
+  QCOMPARE(confidence(2), (Rgb{110, 110, 110}));  // no confidence: grey
+  QCOMPARE(confidence(3), (Rgb{57, 62, 142}));    // halfway from stop 0 to stop 1: (48+65)/2, (18+105)/2, (59+225)/2, rounded
+  QCOMPARE(confidence(4), (Rgb{120, 230, 60}));
+  for (std::size_t i = 0; i < cloud.base.size(); ++i)
+    QCOMPARE(document::pointColour(cloud, i, document::CloudColoring::Rgb), (Rgb{1, 2, 3}));
+  // A flat cloud has no height span: every point is the scale's 0 end.
+  cloud.maxHeight = cloud.minHeight;
+  QCOMPARE(height(1), (Rgb{48, 18, 59}));
 }
 
 void ViewLogicTest::the_dialogue_log_follows_loop_events() {

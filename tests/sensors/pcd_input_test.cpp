@@ -16,30 +16,47 @@ class PcdInputTest : public QObject {
   Q_OBJECT
 
  private slots:
-  void shared_pcd_scenes_load_with_plausible_intrinsics_data() {
+  // The expected camera comes from a second reader: PCL loads the same file, and a least-squares
+  // fit of each pixel's column against x/z (and row against y/z) over its finite points, done
+  // here, gives fx, cx (fy, cy). The Kinect scene must also be the OpenNI default camera that
+  // recorded it (fx = fy = 525, principal point at the image centre 319.5, 239.5).
+  void shared_pcd_scenes_load_with_the_camera_of_their_points_data() {
     QTest::addColumn<QString>("file");
-    QTest::addColumn<double>("fx");
-    QTest::addColumn<double>("fy");
-    QTest::addColumn<double>("cx");
-    QTest::addColumn<double>("cy");
-    QTest::addColumn<double>("tolerance");
-    QTest::addColumn<int>("minPoints");
-    // Measured with this loader: the Kinect scene is the familiar fx = fy = 525 camera (fit
-    // residual 0), the stereo rig a narrower lens (fx = fy = 964.36, residual 0.004 px).
-    QTest::newRow("kinect_milk_carton") << "pcd/milk_cartoon_all_small_clorox.pcd" << 525.0 << 525.0
-                                        << 319.5 << 239.5 << 0.01 << 240000;
-    QTest::newRow("stereo_mug") << "pcd/table_scene_mug_stereo_textured.pcd" << 964.3587 << 964.3586
-                                << 319.8071 << 223.3641 << 0.01 << 200000;
+    QTest::addColumn<bool>("openNiDefault");
+    QTest::newRow("kinect_milk_carton") << "pcd/milk_cartoon_all_small_clorox.pcd" << true;
+    QTest::newRow("stereo_mug") << "pcd/table_scene_mug_stereo_textured.pcd" << false;
   }
-  void shared_pcd_scenes_load_with_plausible_intrinsics() {
+  void shared_pcd_scenes_load_with_the_camera_of_their_points() {
     QFETCH(QString, file);
-    QFETCH(double, fx);
-    QFETCH(double, fy);
-    QFETCH(double, cx);
-    QFETCH(double, cy);
-    QFETCH(double, tolerance);
-    QFETCH(int, minPoints);
+    QFETCH(bool, openNiDefault);
     const std::string path = test::dataPath(file.toStdString());
+    pcl::PointCloud<pcl::PointXYZRGBA> cloud;
+    QCOMPARE(pcl::io::loadPCDFile(path, cloud), 0);
+    QCOMPARE(int(cloud.width), 640);
+    QCOMPARE(int(cloud.height), 480);
+    // Sums of the two linear fits u = fx * (x/z) + cx and v = fy * (y/z) + cy.
+    double su = 0, sa = 0, saa = 0, sau = 0, sv = 0, sb = 0, sbb = 0, sbv = 0;
+    int n = 0;
+    double r = 0, g = 0, b = 0;
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u) {
+        const auto& p = cloud.at(u, v);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || p.z <= 0) continue;
+        const double a = double(p.x) / p.z, c = double(p.y) / p.z;
+        su += u, sa += a, saa += a * a, sau += a * u;
+        sv += v, sb += c, sbb += c * c, sbv += c * v;
+        r += p.r, g += p.g, b += p.b;
+        ++n;
+      }
+    QVERIFY(n > 100000);
+    const double fx = (n * sau - sa * su) / (n * saa - sa * sa), cx = (su - fx * sa) / n;
+    const double fy = (n * sbv - sb * sv) / (n * sbb - sb * sb), cy = (sv - fy * sb) / n;
+    qInfo("%s: %d finite points, PCL + fit: fx %.4f fy %.4f cx %.4f cy %.4f", qPrintable(file), n, fx, fy, cx, cy);
+    if (openNiDefault) {
+      QVERIFY(std::abs(fx - 525) < 0.01 && std::abs(fy - 525) < 0.01);
+      QVERIFY(std::abs(cx - 319.5) < 0.01 && std::abs(cy - 239.5) < 0.01);
+    }
+
     auto frame = sensors::loadOrganizedPcd(path);
     QVERIFY2(frame.ok(), frame.error().c_str());
     QCOMPARE(frame->bgr.type(), CV_8UC3);
@@ -50,16 +67,25 @@ class PcdInputTest : public QObject {
     QCOMPARE(frame->source, path);
     auto fit = sensors::recoverIntrinsics(frame->xyz, path);
     QVERIFY2(fit.ok(), fit.error().c_str());
-    qInfo("%s: %d points, fx %.4f fy %.4f cx %.4f cy %.4f, rms %.4f px", qPrintable(file),
-          fit->points, fit->K.fx, fit->K.fy, fit->K.cx, fit->K.cy, fit->rmsPx);
-    QVERIFY(fit->points >= minPoints);
-    QVERIFY(std::abs(frame->K.fx - fx) < tolerance);
-    QVERIFY(std::abs(frame->K.fy - fy) < tolerance);
-    QVERIFY(std::abs(frame->K.cx - cx) < tolerance);
-    QVERIFY(std::abs(frame->K.cy - cy) < tolerance);
+    QCOMPARE(fit->points, n);
+    QVERIFY2(std::abs(frame->K.fx - fx) < 0.01, qPrintable(QString::number(frame->K.fx, 'f', 4)));
+    QVERIFY2(std::abs(frame->K.fy - fy) < 0.01, qPrintable(QString::number(frame->K.fy, 'f', 4)));
+    QVERIFY2(std::abs(frame->K.cx - cx) < 0.01, qPrintable(QString::number(frame->K.cx, 'f', 4)));
+    QVERIFY2(std::abs(frame->K.cy - cy) < 0.01, qPrintable(QString::number(frame->K.cy, 'f', 4)));
     QVERIFY(fit->rmsPx < 0.1);
-    const cv::Scalar mean = cv::mean(frame->bgr);
-    QVERIFY(mean[0] + mean[1] + mean[2] > 30);  // colour came through, not a black image
+    // The colours are PCL's, channel for channel (the frame stores BGR): their means agree.
+    double fr = 0, fg = 0, fb = 0;
+    int nf = 0;
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u) {
+        if (!frame->hasPoint(u, v)) continue;
+        const cv::Vec3b c = frame->bgr.at<cv::Vec3b>(v, u);
+        fb += c[0], fg += c[1], fr += c[2];
+        ++nf;
+      }
+    QCOMPARE(nf, n);
+    QVERIFY(std::abs(fr / n - r / n) < 0.5 && std::abs(fg / n - g / n) < 0.5 && std::abs(fb / n - b / n) < 0.5);
+    QVERIFY(r / n + g / n + b / n > 30);  // colour came through, not a black image
   }
 
   void float_packed_rgb_cloud_gives_back_its_camera_and_colours() {

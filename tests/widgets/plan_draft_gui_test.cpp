@@ -394,7 +394,8 @@ void PlanDraftTest::splits_and_joins_action_cells() {
   QVERIFY(plan::parseAction(joined).ok());
 }
 
-// A thousand random operations: after each, Send is enabled exactly when the rule says so.
+// A thousand random operations: after each, Send is enabled exactly when the rule says so. The
+// loop's next plan and Approve all come often enough that both answers of the rule are reached.
 void PlanDraftTest::random_edit_sequences_never_enable_send_wrongly() {
   PlanEditing e;
   e.draft().setVerifier(realVerifier());
@@ -403,12 +404,13 @@ void PlanDraftTest::random_edit_sequences_never_enable_send_wrongly() {
   const QStringList texts = {QStringLiteral("move_to([0.41, 0.12, 0.15])"), QStringLiteral("grasp('mug')"),
                              QStringLiteral("release()"), QStringLiteral("grasp('mug', force=50)"),
                              QStringLiteral("move_to([3, 3, 3])"), QStringLiteral("nonsense(")};
-  int sendable = 0;
+  int sendable = 0, enabled = 0;  // operations after which Send was allowed; times it became allowed
+  bool before = e.draft().canSend();
   for (int i = 0; i < 1000; ++i) {
     const int n = static_cast<int>(e.draft().size());
     const int row = n > 0 ? static_cast<int>(rng() % static_cast<unsigned>(n)) : 0;
     const QString& text = texts[static_cast<int>(rng() % static_cast<unsigned>(texts.size()))];
-    switch (rng() % 10) {
+    switch (rng() % 12) {
       case 0: e.setAction(row, text); break;
       case 1: if (n < 12) e.insertStep(row, text); break;
       case 2: if (n > 2) e.removeStep(row); break;
@@ -422,12 +424,19 @@ void PlanDraftTest::random_edit_sequences_never_enable_send_wrongly() {
         if (rng() % 4 == 0) e.draft().markersChanged();
         else if (rng() % 2 == 0) e.draft().markSent();
         break;
+      case 10: e.loadPlan(offlinePlan(), i + 2); break;  // the loop's next answer replaces the plan
+      case 11: e.approveAll(); break;
     }
     QCOMPARE(e.draft().canSend(), sendAllowed(e.draft()));
     sendable += e.draft().canSend() ? 1 : 0;
+    enabled += e.draft().canSend() && !before ? 1 : 0;
+    before = e.draft().canSend();
   }
-  qInfo("Send was enabled after %d of 1000 random operations", sendable);
-  QVERIFY2(sendable > 0, "the sequence never reached a sendable draft: the property was never tested");
+  qInfo("Send was enabled after %d of 1000 random operations, and became enabled %d times", sendable, enabled);
+  // Both answers of the rule were reached many times, and Send was enabled again and again after
+  // being disabled: a sequence stuck on one side would test nothing.
+  QVERIFY2(enabled >= 10, qPrintable(QString::number(enabled)));
+  QVERIFY2(sendable >= 50 && sendable <= 950, qPrintable(QString::number(sendable)));
 }
 
 QTEST_GUILESS_MAIN(PlanDraftTest)

@@ -11,6 +11,8 @@
 
 #include <QtTest/QtTest>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -131,12 +133,37 @@ class WorldgenTest : public QObject {
     QVERIFY2(mean > 0.0005 && mean < 0.01, std::to_string(mean).c_str());
   }
 
-  void the_default_lidar_gives_about_120000_points() {
+  // The default LiDAR (render.h: 64 beams over -24.9..+2 degrees, 2000 columns of 0.18 degrees)
+  // inside the cell's closed room (floor, ceiling and four walls, all within its 30 m range): every
+  // one of the 128,000 rays returns a point, in ray order (beam by beam), on its own ray.
+  void the_default_lidar_returns_one_point_on_each_of_its_128000_rays() {
     const auto cell = worldgen::makeWorkCell(4, 2);
-    const auto scan = worldgen::scanLidar(cell, worldgen::defaultLidar());
-    QCOMPARE(64 * 2000, 128000);
-    QVERIFY2(scan.points.size() > 110000 && scan.points.size() <= 128000, std::to_string(scan.points.size()).c_str());
+    const auto spec = worldgen::defaultLidar();
+    QCOMPARE(spec.beams, 64);
+    QCOMPARE(spec.columns, 2000);
+    const auto scan = worldgen::scanLidar(cell, spec);
+    QCOMPARE(scan.points.size(), std::size_t(128000));
     QCOMPARE(scan.labels.size(), scan.points.size());
+    const double beamStepDeg = (2.0 - -24.9) / 63, columnStepDeg = 360.0 / 2000;
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      const Eigen::Vector3d p = scan.points[i].head<3>().cast<double>();
+      const double elevation = std::asin(p.z() / p.norm()) * 180 / M_PI;
+      const double azimuth = std::atan2(p.y(), p.x()) * 180 / M_PI;
+      const double wantElevation = -24.9 + beamStepDeg * double(i / 2000), wantAzimuth = columnStepDeg * double(i % 2000);
+      const double azimuthOff = std::remainder(azimuth - wantAzimuth, 360.0);
+      if (std::abs(elevation - wantElevation) > 1e-3 || std::abs(azimuthOff) > 1e-3)
+        QFAIL(qPrintable(QStringLiteral("point %1 (elevation %2, azimuth %3) is off its ray").arg(i).arg(elevation).arg(azimuth)));
+    }
+    // Two rays by hand. The sensor stands at (0.45, 1.05, 0.35) in the base frame, its x axis along
+    // the base's -y. The top beam (+2 degrees) rises over everything on the table: at azimuth 0
+    // (base -y) it meets the wall whose inner face is y = -2.75, 3.8 m away across the floor; at
+    // azimuth 90 degrees (base +x) the wall whose inner face is x = 3.35, 2.9 m away.
+    const double rise = std::tan(2.0 * M_PI / 180);
+    const auto near = [&](std::size_t ray, const Eigen::Vector3d& want) {
+      return (scan.points[ray].head<3>().cast<double>() - want).norm() < 1e-4 && scan.labels[ray] == 0;
+    };
+    QVERIFY(near(63 * 2000, Eigen::Vector3d(3.8, 0, 3.8 * rise)));
+    QVERIFY(near(63 * 2000 + 500, Eigen::Vector3d(0, 2.9, 2.9 * rise)));
     QVERIFY(std::count_if(scan.labels.begin(), scan.labels.end(), [](int l) { return l == 1; }) > 50);
   }
 
