@@ -13,8 +13,9 @@
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   gw::fuzz::quietPcl();
+  // recursive: with overwrite_existing alone, copying a folder copies nothing (std::filesystem)
   std::filesystem::copy(std::string(GW_FUZZ_SEEDS) + "/scene_files", gw::fuzz::scratchDir(),
-                        std::filesystem::copy_options::overwrite_existing);
+                        std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
   return 0;
 }
 

@@ -12,7 +12,7 @@
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   gw::fuzz::quietPcl();
   std::filesystem::copy(std::string(GW_FUZZ_SEEDS) + "/scene_files", gw::fuzz::scratchDir(),
-                        std::filesystem::copy_options::overwrite_existing);
+                        std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
   return 0;
 }
 

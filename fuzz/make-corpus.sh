@@ -22,7 +22,7 @@ copy_seeds() {  # copy_seeds TARGET [FOLDER]: every committed seed of FOLDER (de
 prefix() {  # prefix TARGET NAME FILE BYTES: the first BYTES of FILE, when FILE exists
   [ -f "$3" ] && head -c "$4" "$3" | seed "$1" "$2" || true
 }
-for t in pcd ply scene settings ros_messages ros_status sse ndjson foxglove bag mcap message_codecs json_bounded \
+for t in action plan_json answer kitti_bin kitti_calib pcd ply scene settings ros_messages ros_status sse ndjson foxglove bag mcap message_codecs json_bounded \
     image_decode mask_images completion ollama http_headers sim_faults task_goal session approval operator_keys \
     eval_files archive feedback_cache recording_topics; do
   copy_seeds "$t"
