@@ -84,6 +84,13 @@ void ExecutionPanel::onSent() {
     steps_->addItem(QStringLiteral("%1  %2  -  pending").arg(i + 1).arg(qs(d.step(i).actionText)));
   progress_->setRange(0, std::max<int>(1, static_cast<int>(d.size())));
   progress_->setValue(0);
+  // Sending starts the arm on its first step before planSent reaches this panel: that step's
+  // event came when the list was still empty.
+  const document::ExecutionController& x = plan_.execution();
+  if (x.running() && x.currentStep() >= 0) {
+    markStep(x.currentStep(), tr("running"), QColor(255, 236, 153));
+    steps_->setCurrentRow(x.currentStep());
+  }
   const auto approval = plan_.execution().authority().current();
   state_->setText(tr("Sent to %1 under approval %2.")
                       .arg(plan_.execution().targetDescription(),
