@@ -124,6 +124,7 @@ cv::Mat renderConfidenceHeatmap(const Frame& frame, const confidence::Confidence
   cv::Mat out(frame.height(), frame.width() + barWidth, CV_8UC3, cv::Scalar(40, 40, 40));
   dimmed.copyTo(out(cv::Rect(0, 0, frame.width(), frame.height())));
   const int top = 24, bottom = frame.height() - 24, x0 = frame.width() + 12, x1 = x0 + 18;
+  if (bottom - top < 8) return out;  // a frame under 56 px tall has no room for the bar's ramp
   cv::Mat ramp(bottom - top, 1, CV_8U);
   for (int i = 0; i < ramp.rows; ++i)
     ramp.at<uchar>(i) = cv::saturate_cast<uchar>(255.0 * (ramp.rows - 1 - i) / std::max(1, ramp.rows - 1));

@@ -111,6 +111,17 @@ class MarkersTest : public QObject {
     QVERIFY(top[2] > top[0]);
     QVERIFY(bottom[0] > bottom[2]);
   }
+
+  // A frame too short for the bar's ramp (12x10, as the fuzz seeds' organized cloud) gets the
+  // heatmap and an empty bar area; it once asked OpenCV for a ramp of -38 rows, which threw.
+  void a_frame_too_short_for_the_colour_bar_gets_the_heatmap_without_it() {
+    const Frame f = bumpyFrame(12, 10);
+    const segmentation::Segmentation s = test::syntheticSegmentation(12, 10, 0, [](int, int) { return 0; });
+    const cv::Mat heat = markers::renderConfidenceHeatmap(f, confidence::computeConfidence(f, s, {}, confidence::ConfidenceParams{}));
+    QCOMPARE(heat.rows, 10);
+    QCOMPARE(heat.cols, 12 + 70);
+    QCOMPARE(heat.at<cv::Vec3b>(5, 12 + 30), cv::Vec3b(40, 40, 40));
+  }
 };
 
 QTEST_APPLESS_MAIN(MarkersTest)
