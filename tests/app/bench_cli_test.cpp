@@ -46,6 +46,10 @@ class BenchCliTest : public QObject {
     QVERIFY(line["latency_ms"].get<double>() > 0);
     QVERIFY(line["latency_p95_ms"].get<double>() >= line["latency_ms"].get<double>());
     QCOMPARE(line["markers_per_scene"].get<double>(), 1.0);  // the mug, in every perceived scene
+    // Perceived frames are some of those published 0.2 s apart: between the first and the last
+    // perceived one they come at no more than the 5 Hz they were sent at (a little over: jitter).
+    if (line["perceived"].get<int>() >= 2)
+      QVERIFY2(line["perceived_hz"].get<double>() > 0 && line["perceived_hz"].get<double>() <= 5 * 1.25, r.out.toUtf8().constData());
     QCOMPARE(lineWrittenTo(file), line);
   }
 
