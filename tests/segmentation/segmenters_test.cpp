@@ -1,11 +1,20 @@
-// The tabletop segmenter on the two real PCD scenes (object counts and centroids as measured,
-// with tolerance) and the mask-file segmenter's renumbering and error cases.
+// The tabletop segmenter on the two real PCD scenes (the objects the scenes hold, each where PCL's
+// own plane-and-clusters pipeline, run here on the same file, finds it) and the mask-file
+// segmenter's renumbering and error cases.
 #include "segmentation/segmentation.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
 
 #include <QtTest>
 #include <opencv2/imgcodecs.hpp>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +26,86 @@ std::string tmp(const std::string& name) {
   std::filesystem::create_directories(GW_TEST_TMP);
   return std::string(GW_TEST_TMP) + "/" + name;
 }
+
+struct PclCluster {
+  cv::Point2d centroid;  // mean pixel of its points (the organized cloud's index is the pixel)
+  std::size_t points = 0;
+};
+
+// PCL's own tabletop pipeline on the file, as a second opinion: the dominant plane by RANSAC
+// (1 cm), the points 1.5 to 40 cm above it on the camera's side, Euclidean clusters of those
+// (2 cm, at least 500 points).
+std::vector<PclCluster> pclClusters(const std::string& path) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  if (pcl::io::loadPCDFile(path, *cloud) != 0 || cloud->width < 2) return {};
+  pcl::PointCloud<pcl::PointXYZ>::Ptr finite(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<int> pixelOf;
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    if (std::isfinite((*cloud)[i].z)) finite->push_back((*cloud)[i]), pixelOf.push_back(int(i));
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setModelType(pcl::SACMODEL_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setDistanceThreshold(0.01);
+  sac.setMaxIterations(500);
+  pcl::ModelCoefficients plane;
+  pcl::PointIndices onPlane;
+  sac.setInputCloud(finite);
+  sac.segment(onPlane, plane);
+  if (plane.values.size() != 4) return {};
+  Eigen::Vector4f n(plane.values[0], plane.values[1], plane.values[2], plane.values[3]);
+  if (n[3] < 0) n = -n;  // the camera (the origin) on the positive side
+  pcl::PointCloud<pcl::PointXYZ>::Ptr above(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<int> abovePixel;
+  for (std::size_t i = 0; i < finite->size(); ++i) {
+    const auto& p = (*finite)[i];
+    const float h = n[0] * p.x + n[1] * p.y + n[2] * p.z + n[3];
+    if (h > 0.015f && h < 0.4f) above->push_back(p), abovePixel.push_back(pixelOf[i]);
+  }
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(above);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(0.02);
+  ec.setMinClusterSize(500);
+  ec.setMaxClusterSize(int(above->size()));
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(above);
+  ec.extract(clusters);
+  std::vector<PclCluster> out;
+  for (const auto& c : clusters) {
+    PclCluster k;
+    for (int i : c.indices) {
+      const int pixel = abovePixel[std::size_t(i)];
+      k.centroid += cv::Point2d(pixel % int(cloud->width), pixel / int(cloud->width));
+    }
+    k.points = c.indices.size();
+    k.centroid /= double(k.points);
+    out.push_back(k);
+  }
+  return out;
+}
+
+// Each of the segmenter's objects has a PCL cluster within 5 px of its mask centroid and with
+// between 0.8 and 1.25 times its pixels.
+QString disagreement(const segmentation::Segmentation& seg, const std::vector<PclCluster>& clusters) {
+  const auto centroids = segmentation::maskCentroids(seg);
+  const auto counts = segmentation::maskPixelCounts(seg);
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    bool found = false;
+    for (const auto& c : clusters)
+      if (cv::norm(c.centroid - centroids[k]) < 5.0 && double(c.points) > 0.8 * double(counts[k]) &&
+          double(c.points) < 1.25 * double(counts[k])) {
+        qInfo("object %zu: mask centroid (%.1f, %.1f), %d px; PCL cluster (%.1f, %.1f), %zu points", k + 1,
+              centroids[k].x, centroids[k].y, counts[k], c.centroid.x, c.centroid.y, c.points);
+        found = true;
+      }
+    if (!found)
+      return QStringLiteral("object %1 at (%2, %3) with %4 px has no PCL cluster near it (%5 clusters)")
+          .arg(k + 1).arg(centroids[k].x).arg(centroids[k].y).arg(counts[k]).arg(clusters.size());
+  }
+  return {};
+}
+
 }  // namespace
 
 class SegmentersTest : public QObject {
@@ -29,16 +118,12 @@ class SegmentersTest : public QObject {
     segmentation::TabletopSegmenter segmenter;
     auto seg = segmenter.segment(*frame);
     QVERIFY2(seg.ok(), seg.error().c_str());
-    // Measured: the detergent bottle (139.7, 224.1), the milk carton (281.4, 143.7) and the
-    // Clorox bottle (447.0, 177.2), numbered left to right.
+    // The scene holds a detergent bottle, the milk carton and a Clorox bottle, numbered left to right.
     QCOMPARE(static_cast<int>(seg->objects.size()), 3);
     const auto centroids = segmentation::maskCentroids(*seg);
-    const auto counts = segmentation::maskPixelCounts(*seg);
-    const cv::Point2d expected[] = {{139.7, 224.1}, {281.4, 143.7}, {447.0, 177.2}};
-    for (int k = 0; k < 3; ++k) {
-      QVERIFY2(cv::norm(centroids[static_cast<size_t>(k)] - expected[k]) < 8.0, qPrintable(QString("object %1").arg(k + 1)));
-      QVERIFY(counts[static_cast<size_t>(k)] > 8000 && counts[static_cast<size_t>(k)] < 16000);
-    }
+    QVERIFY(centroids[0].x < centroids[1].x && centroids[1].x < centroids[2].x);
+    const QString why = disagreement(*seg, pclClusters(test::sharedData("pcd/milk_cartoon_all_small_clorox.pcd")));
+    QVERIFY2(why.isEmpty(), qPrintable(why));
     QVERIFY(seg->tablePlaneCamera.has_value());
   }
 
@@ -51,9 +136,8 @@ class SegmentersTest : public QObject {
     QCOMPARE(static_cast<int>(seg->objects.size()), 1);
     QCOMPARE(seg->objects[0].name, std::string("mug"));
     QVERIFY(seg->objects[0].fragile);
-    const cv::Point2d c = segmentation::maskCentroids(*seg)[0];
-    // Measured: centroid (401.3, 306.1) with 15,078 pixels.
-    QVERIFY2(std::abs(c.x - 401.3) < 8 && std::abs(c.y - 306.1) < 8, qPrintable(QString("%1 %2").arg(c.x).arg(c.y)));
+    const QString why = disagreement(*seg, pclClusters(test::sharedData("pcd/table_scene_mug_stereo_textured.pcd")));
+    QVERIFY2(why.isEmpty(), qPrintable(why));
     QVERIFY(segmentation::maskPixelCounts(*seg)[0] > 10000);
   }
 
