@@ -102,3 +102,10 @@ foreach(_src IN LISTS _tests)
   add_test(NAME ${_name} COMMAND ${_name})
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}")
 endforeach()
+
+# The window size test composes the real main window, as the groundwork executable does.
+if(TARGET window_size_gui_test)
+  target_sources(window_size_gui_test PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp
+                                              ${PROJECT_SOURCE_DIR}/app/window/main_window.h)
+  target_include_directories(window_size_gui_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
+endif()

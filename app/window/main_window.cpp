@@ -58,7 +58,7 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
   bar->setMovable(false);
   bar->addWidget(taskBar_);
   image_ = new ui::ImagePanel(wb.scene(), wb.loop(), wb.plan(), this);
-  scene_ = new ui::ScenePanel(wb.scene(), wb.plan(), this);
+  scene_ = new ui::ScenePanel(wb.scene(), wb.plan(), wb.settings(), this);
   dialogue_ = new ui::DialoguePanel(wb.loop(), wb.plan(), wb.settings(), this);
   plan_ = new ui::PlanEditor(wb.plan(), wb.loop(), wb.statuses(), this);
   frames_ = new ui::FramesPanel(wb.input(), wb.scene(), wb.loop(), wb.statuses(), this);

@@ -61,18 +61,27 @@ std::vector<Waypoint> planPath(const PlanDraft& draft) {
   std::vector<Waypoint> path;
   const auto& reports = draft.verification().steps;
   bool closed = false;
+  bool halted = false;  // an earlier step stops the robot: this one and the rest never run
   for (std::size_t i = 0; i < draft.size(); ++i) {
     const DraftStep& s = draft.step(i);
+    for (const auto& f : draft.findingsFor(i)) halted |= f.kind == "after_irrecoverable";
     if (!s.parse.ok()) continue;
     const plan::Action& a = *s.parse.action;
     if (a.kind == plan::ActionKind::Grasp) closed = true;
     if (a.kind == plan::ActionKind::Release) closed = false;
     if (a.kind != plan::ActionKind::MoveTo) continue;
     std::optional<Eigen::Vector3d> at = a.position;
-    if (i < reports.size() && reports[i].effector) at = reports[i].effector;
+    // Where the simulated arm is after the step, unless it never got there: then the planned
+    // target (so that later labels do not all pile up at the last pose reached).
+    const std::optional<Eigen::Vector3d> effector = i < reports.size() ? reports[i].effector : std::nullopt;
+    const bool refused = i < reports.size() && !reports[i].executable && a.position && effector &&
+                         (*effector - *a.position).norm() > 1e-3;
+    const bool reached = !halted && !refused;
+    if (reached && effector) at = effector;
     if (!at || !at->allFinite()) continue;
     Waypoint w;
     w.position = *at;
+    w.reached = reached;
     w.row = i;
     w.gripperClosed = closed;
     bool collision = false;
@@ -114,6 +123,7 @@ SceneGeometry sceneGeometry(const SceneState* scene, const PlanDraft* draft, std
     }
   }
   if (draft) g.path = planPath(*draft);
+  if (scene) g.workspace = scene->perception().segmentation.workspace;
   return g;
 }
 

@@ -50,6 +50,9 @@ struct Waypoint {
   // view can draw the hand's swept volume (plan/gripper.h's boxes at `opening`).
   std::vector<Eigen::Isometry3d> swept;
   double opening = 0.08;
+  // False for a move_to the simulated robot never gets to (an earlier step stops it, or this one
+  // is refused): drawn at its planned target, marked so, instead of where the arm last was.
+  bool reached = true;
 };
 
 struct SceneGeometry {
@@ -57,6 +60,8 @@ struct SceneGeometry {
   std::vector<MarkerGlyph> markers;
   std::vector<Waypoint> path;
   std::optional<Eigen::Vector3d> start;  // the effector before the first move, when known
+  // The box the segmenter looked for objects in (base frame), when it used one.
+  std::optional<segmentation::WorkspaceBox> workspace;
 };
 
 // At most `maxPoints` points, taken on a regular pixel grid.

@@ -13,6 +13,7 @@
 #include <QComboBox>
 #include <QApplication>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
@@ -164,16 +165,24 @@ void WindowPartsTest::the_settings_dialog_refuses_invalid_settings() {
   ui::WorkbenchSettings s = test::testSettings();
   ui::SettingsDialog dialog(s);
   QVERIFY(dialog.settings().validate());
-  auto edits = dialog.findChildren<QLineEdit*>();
-  QLineEdit* weights = nullptr;
-  for (QLineEdit* e : edits)
-    if (e->text() == QString::fromStdString(s.weights)) weights = e;
-  QVERIFY(weights);
-  weights->setText(QStringLiteral("1,2,banana,4"));
+  // The weights are a preset or four spin boxes now, so an invalid safe zone stands for what the
+  // settings refuse: its minimum above its maximum.
+  auto* lo = dialog.findChild<QDoubleSpinBox*>(QStringLiteral("safeMinx"));
+  auto* hi = dialog.findChild<QDoubleSpinBox*>(QStringLiteral("safeMaxx"));
+  QVERIFY(lo && hi);
+  const double was = lo->value();
+  lo->setValue(hi->value() + 0.5);
   QVERIFY(!dialog.settings().validate());
   dialog.accept();
   QCOMPARE(dialog.result(), int(QDialog::Rejected));  // still open: accept() refused
-  weights->setText(QStringLiteral("precision"));
+  const auto labels = dialog.findChildren<QLabel*>();
+  bool named = false;
+  for (QLabel* l : labels) named |= l->text().contains(QStringLiteral("safe zone"));
+  QVERIFY2(named, "the refusal names the setting at fault");
+  lo->setValue(was);
+  auto* preset = dialog.findChild<QComboBox*>(QStringLiteral("weightsPreset"));
+  QVERIFY(preset);
+  preset->setCurrentIndex(preset->findText(QStringLiteral("precision")));
   dialog.accept();
   QCOMPARE(dialog.result(), int(QDialog::Accepted));
   QCOMPARE(QString::fromStdString(dialog.settings().weights), QStringLiteral("precision"));

@@ -69,6 +69,8 @@ DialogueCard::DialogueCard(QWidget* parent) : QFrame(parent) {
   header_ = new QLabel(this);
   header_->setTextFormat(Qt::RichText);
   header_->setWordWrap(true);
+  header_->setToolTip(tr("plan confidence: the supervisor's confidence in this iteration's plan (the chart below).\n"
+                         "measurement confidence (in the prompt): each marker's C, from its depth data."));
   layout->addWidget(header_);
   promptToggle_ = new QToolButton(this);
   promptToggle_->setCheckable(true);
@@ -120,7 +122,9 @@ void DialogueCard::setEntry(const document::DialogueEntry& e) {
   if (!e.model.empty()) head += QStringLiteral(" &middot; %1").arg(qs(e.model).toHtmlEscaped());
   if (e.latencyMs > 0 || e.stage != "asking") head += tr(" &middot; %1 ms").arg(e.latencyMs, 0, 'f', 0);
   if (e.usage) head += tr(" &middot; %1 + %2 tokens").arg(e.usage->promptTokens).arg(e.usage->completionTokens);
-  if (e.confidence >= 0) head += tr(" &middot; confidence %1").arg(e.confidence, 0, 'f', 2);
+  // The supervisor's confidence in the plan; the prompt's "measurement confidence" is each
+  // marker's C, a different number.
+  if (e.confidence >= 0) head += tr(" &middot; plan confidence %1").arg(e.confidence, 0, 'f', 2);
   if (e.executability >= 0) head += tr(" &middot; executability %1").arg(e.executability, 0, 'f', 2);
   if (e.accepted) head += QStringLiteral(" &middot; <span style=\"color:#2e7d32\"><b>%1</b></span>").arg(tr("accepted"));
   header_->setText(head);

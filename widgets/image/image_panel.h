@@ -1,5 +1,6 @@
 // The image dock: the layer toggles and heatmap opacity above the image view, the hover readout
-// (3D point in camera and base frame, C and H1..H4) below it. Follows the workbench's scene.
+// (3D point in camera and base frame, C and H1..H4) below it, two lines high and as wide as the
+// dock, so that it never resizes the dock; it clears when the mouse leaves the image. Follows the workbench's scene.
 #pragma once
 
 #include "image/image_view.h"
@@ -26,18 +27,24 @@ class ImagePanel : public QWidget {
   ImageView& view() { return *view_; }
   QCheckBox& heatmapToggle() { return *heatmap_; }
   QSlider& opacitySlider() { return *opacity_; }
+  QCheckBox& noDepthToggle() { return *noDepth_; }
+  QCheckBox& depthToggle() { return *depth_; }
+  QCheckBox& roiToggle() { return *rois_; }
   QString readoutText() const;
+  QLabel& readout() { return *readout_; }
 
  private:
   SceneFacet& scene_;
   const LoopFacet& loop_;
   const PlanFacet& plan_;
   ImageView* view_;
-  QCheckBox *heatmap_, *masks_, *markers_, *depth_, *rois_;
+  QCheckBox *heatmap_, *masks_, *markers_, *depth_, *rois_, *noDepth_;
+  QLabel* opacityLabel_;
   QSlider* opacity_;
   QLabel* readout_;
 
   void applyLayers();
+  void showReadout(const QString& text);
   void followScene();
   void followSelection(int row);
 };

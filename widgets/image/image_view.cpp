@@ -74,7 +74,31 @@ QImage maskOverlay(const document::SceneState& scene) {
   return out;
 }
 
-QImage depthOverlay(const document::SceneState& scene, int strideForOrganized) {
+const QColor kNoDepthColour(128, 134, 146);
+
+QImage noDepthOverlay(const document::SceneState& scene, int* count) {
+  const Frame& f = scene.frame();
+  QImage out(f.width(), f.height(), QImage::Format_ARGB32);
+  out.fill(Qt::transparent);
+  int n = 0;
+  if (!f.fromLidar()) {
+    QColor fill = kNoDepthColour, hatch = kNoDepthColour.lighter(135);
+    fill.setAlpha(240);  // a hint of the recording's own colour shows through
+    hatch.setAlpha(245);
+    for (int v = 0; v < f.height(); ++v) {
+      auto* line = reinterpret_cast<QRgb*>(out.scanLine(v));
+      for (int u = 0; u < f.width(); ++u)
+        if (!f.hasPoint(u, v)) {
+          line[u] = ((u + v) % 8 < 2 ? hatch : fill).rgba();
+          ++n;
+        }
+    }
+  }
+  if (count) *count = n;
+  return out;
+}
+
+QImage depthOverlay(const document::SceneState& scene, int strideForOrganized, std::pair<double, double>* range) {
   const Frame& f = scene.frame();
   QImage out(f.width(), f.height(), QImage::Format_ARGB32);
   out.fill(Qt::transparent);
@@ -87,7 +111,9 @@ QImage depthOverlay(const document::SceneState& scene, int strideForOrganized) {
         lo = std::min(lo, f.pointCamera(u, v).z());
         hi = std::max(hi, f.pointCamera(u, v).z());
       }
+  if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (!(hi > lo)) hi = lo + 1;
+  if (range) *range = {lo, hi};
   for (int v = 0; v < f.height(); v += stride)
     for (int u = 0; u < f.width(); u += stride) {
       if (!f.hasPoint(u, v) || (lidar && f.lidarIndex.at<int>(v, u) < 0)) continue;
@@ -120,18 +146,19 @@ void ImageView::setScene(std::shared_ptr<const document::SceneState> scene) {
 
 void ImageView::rebuildLayers() {
   if (!scene_) {
-    base_ = heat_ = masks_ = depth_ = QImage();
+    base_ = heat_ = masks_ = depth_ = noDepth_ = QImage();
     return;
   }
   base_ = toQImage(scene_->frame().bgr);
-  heatStale_ = masksStale_ = depthStale_ = true;
+  heatStale_ = masksStale_ = depthStale_ = noDepthStale_ = true;
 }
 
 void ImageView::makeShownLayers() {
   if (!scene_) return;
   if (layers_.heatmap && heatStale_) heat_ = confidenceOverlay(*scene_), heatStale_ = false;
   if (layers_.masks && masksStale_) masks_ = maskOverlay(*scene_), masksStale_ = false;
-  if (layers_.depthPoints && depthStale_) depth_ = depthOverlay(*scene_), depthStale_ = false;
+  if (layers_.depthPoints && depthStale_) depth_ = depthOverlay(*scene_, 6, &depthRange_), depthStale_ = false;
+  if (layers_.noDepth && noDepthStale_) noDepth_ = noDepthOverlay(*scene_, &noDepthPixels_), noDepthStale_ = false;
 }
 
 void ImageView::setLayers(const ImageLayers& layers) {
@@ -186,6 +213,7 @@ void ImageView::paintEvent(QPaintEvent*) {
   const QRectF target(offset_, QSizeF(base_.width() * scale_, base_.height() * scale_));
   p.setRenderHint(QPainter::SmoothPixmapTransform, scale_ < 1);
   p.drawImage(target, base_);
+  if (layers_.noDepth && !noDepth_.isNull()) p.drawImage(target, noDepth_);
   if (layers_.heatmap) {
     p.setOpacity(layers_.heatmapOpacity);
     p.drawImage(target, heat_);
@@ -197,6 +225,49 @@ void ImageView::paintEvent(QPaintEvent*) {
   if (layers_.rois) paintRois(p);
   if (layers_.markers) paintMarkers(p);
   if (layers_.heatmap) paintColourBar(p);
+  paintLegend(p);
+}
+
+// Bottom left: what the no-depth grey means, and the depth points' colours in metres.
+void ImageView::paintLegend(QPainter& p) const {
+  const bool noDepth = layers_.noDepth && noDepthPixels_ > 0;
+  const bool depth = layers_.depthPoints && !depth_.isNull();
+  if (!noDepth && !depth) return;
+  const QFontMetrics fm(font());
+  const int line = fm.height() + 4, barW = 90;
+  const QString near = tr("%1 m").arg(depthRange_.first, 0, 'f', 2), far = tr("%1 m").arg(depthRange_.second, 0, 'f', 2);
+  const QString depthTitle = tr("depth points");
+  const QString noDepthText = tr("no depth (no 3D point)");
+  int w = 0;
+  if (noDepth) w = std::max(w, 18 + fm.horizontalAdvance(noDepthText));
+  if (depth) w = std::max({w, fm.horizontalAdvance(depthTitle), fm.horizontalAdvance(near) + barW + fm.horizontalAdvance(far) + 12});
+  const int h = (noDepth ? line : 0) + (depth ? 2 * line : 0);
+  QRect box(8, height() - h - 14, w + 20, h + 6);
+  p.save();
+  p.setRenderHint(QPainter::Antialiasing, false);
+  p.fillRect(box, QColor(0, 0, 0, 160));
+  p.setPen(Qt::white);
+  int y = box.top() + 3;
+  if (noDepth) {
+    const QRect swatch(box.left() + 6, y + (line - 12) / 2, 12, 12);
+    p.fillRect(swatch, kNoDepthColour);
+    p.setPen(kNoDepthColour.lighter(135));
+    p.drawLine(swatch.bottomLeft() + QPoint(3, 0), swatch.topLeft() + QPoint(3 + 11, 0));
+    p.setPen(Qt::white);
+    p.drawText(QRect(swatch.right() + 6, y, w, line), Qt::AlignLeft | Qt::AlignVCenter, noDepthText);
+    y += line;
+  }
+  if (depth) {
+    p.drawText(QRect(box.left() + 6, y, w, line), Qt::AlignLeft | Qt::AlignVCenter, depthTitle);
+    y += line;
+    int x = box.left() + 6;
+    p.drawText(QRect(x, y, fm.horizontalAdvance(near), line), Qt::AlignLeft | Qt::AlignVCenter, near);
+    x += fm.horizontalAdvance(near) + 6;
+    for (int i = 0; i < barW; ++i) p.fillRect(QRect(x + i, y + 3, 1, line - 6), scaleColor(double(i) / (barW - 1)));
+    x += barW + 6;
+    p.drawText(QRect(x, y, fm.horizontalAdvance(far), line), Qt::AlignLeft | Qt::AlignVCenter, far);
+  }
+  p.restore();
 }
 
 void ImageView::paintMarkers(QPainter& p) const {
@@ -320,6 +391,11 @@ void ImageView::mouseMoveEvent(QMouseEvent* e) {
     const QPointF img = toImage(e->position());
     emit hovered(scene_->readout(static_cast<int>(std::floor(img.x() + 0.5)), static_cast<int>(std::floor(img.y() + 0.5))));
   }
+}
+
+void ImageView::leaveEvent(QEvent* e) {
+  emit hovered(document::PixelReadout{});  // outside: an empty readout
+  QWidget::leaveEvent(e);
 }
 
 void ImageView::mouseReleaseEvent(QMouseEvent* e) {

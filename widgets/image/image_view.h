@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace gw::ui {
@@ -24,6 +25,9 @@ struct ImageLayers {
   bool markers = true;
   bool depthPoints = false;
   bool rois = true;
+  // Pixels without a 3D point, in a neutral hatched grey (never a colour of the heatmap's scale),
+  // with a legend entry; organized (RGB-D) frames only: a LiDAR scan leaves most pixels empty.
+  bool noDepth = true;
 };
 
 class ImageView : public QWidget {
@@ -63,13 +67,16 @@ class ImageView : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void contextMenuEvent(QContextMenuEvent* event) override;
+  void leaveEvent(QEvent* event) override;  // the hover readout clears
 
  private:
   std::shared_ptr<const document::SceneState> scene_;
-  QImage base_, heat_, masks_, depth_;
+  QImage base_, heat_, masks_, depth_, noDepth_;
   // Overlays are made when a picture shows them, so scenes arriving faster than the view draws
   // (a live stream) cost one set of overlays per picture, and a hidden layer costs nothing.
-  bool heatStale_ = true, masksStale_ = true, depthStale_ = true;
+  bool heatStale_ = true, masksStale_ = true, depthStale_ = true, noDepthStale_ = true;
+  std::pair<double, double> depthRange_{0, 0};  // metres, of the depth points drawn
+  int noDepthPixels_ = 0;
   ImageLayers layers_;
   std::vector<loop::RoiPoint> rois_;
   int highlighted_ = -1;
@@ -90,12 +97,19 @@ class ImageView : public QWidget {
   QRectF labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const;
   void paintRois(QPainter& p) const;
   void paintColourBar(QPainter& p) const;
+  void paintLegend(QPainter& p) const;
 };
 
 // The overlay images themselves, for tests and the 3D view's legend: ARGB32, frame size.
 QImage confidenceOverlay(const document::SceneState& scene);
 QImage maskOverlay(const document::SceneState& scene);
-QImage depthOverlay(const document::SceneState& scene, int strideForOrganized = 6);
+// `range`, when given, gets the nearest and farthest depth (camera z, metres) the colours span.
+QImage depthOverlay(const document::SceneState& scene, int strideForOrganized = 6,
+                    std::pair<double, double>* range = nullptr);
+// The pixels without a 3D point in kNoDepthColour (a lighter hatch every few pixels); transparent
+// elsewhere and for LiDAR frames. `count`, when given, gets how many pixels it covers.
+QImage noDepthOverlay(const document::SceneState& scene, int* count = nullptr);
+extern const QColor kNoDepthColour;
 QColor maskColor(int label);
 
 }  // namespace gw::ui

@@ -85,6 +85,10 @@ PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet
   for (QAction* a : {approve_, reject_, approveAll_}) bar->addAction(a);
   bar->addSeparator();
   for (QAction* a : {undo_, redo_}) bar->addAction(a);
+  // Icons alone for the moves and undo/redo (their tooltips name them and their keys), so that
+  // the whole bar fits the dock of a 1366 px wide window with no overflow menu.
+  for (QAction* a : {up_, down_, undo_, redo_})
+    if (auto* b = qobject_cast<QToolButton*>(bar->widgetForAction(a))) b->setToolButtonStyle(Qt::ToolButtonIconOnly);
   layout->addWidget(bar);
   table_ = new QTableView(this);
   table_->setObjectName(QStringLiteral("planTable"));
@@ -97,7 +101,9 @@ PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet
   table_->horizontalHeader()->setSectionResizeMode(PlanTableModel::FindingsColumn, QHeaderView::Stretch);
   table_->horizontalHeader()->setSectionResizeMode(PlanTableModel::ParametersColumn, QHeaderView::ResizeToContents);
   table_->verticalHeader()->hide();
-  table_->setWordWrap(false);
+  // Findings wrap in their column, each row as high as its text, instead of ending in "...".
+  table_->setWordWrap(true);
+  table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(table_, 1);
   planFindings_ = new QLabel(this);
   planFindings_->setWordWrap(true);

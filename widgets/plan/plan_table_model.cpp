@@ -1,5 +1,7 @@
 #include "plan/plan_table_model.h"
 
+#include "common/action_units.h"
+
 #include <QBrush>
 #include <QColor>
 #include <QFont>
@@ -83,7 +85,9 @@ QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
     switch (index.column()) {
       case StepColumn: return QString::fromStdString(document::PlanDraft::stepId(row));
       case ActionColumn: return QString::fromStdString(document::actionName(s.actionText));
-      case ParametersColumn: return QString::fromStdString(document::actionParameters(s.actionText));
+      case ParametersColumn:  // shown with units ("5 N"); edited as the plan writes it
+        if (role == Qt::DisplayRole && s.parse.ok()) return parametersWithUnits(*s.parse.action);
+        return QString::fromStdString(document::actionParameters(s.actionText));
       case FindingsColumn: {
         if (!s.parse.ok()) return tr("not an action: %1").arg(QString::fromStdString(s.parse.error->message));
         QStringList lines;

@@ -104,17 +104,30 @@ vtkSmartPointer<vtkActor> cloudActor(const document::CloudPoints& cloud, documen
   return actor;
 }
 
-// An open or closed two-finger gripper standing on the target, fingers pointing down.
-std::vector<vtkSmartPointer<vtkActor>> gripper(const Eigen::Vector3d& at, bool closed, bool flagged) {
+// An open or closed two-finger gripper standing on the target, fingers pointing down; grey and
+// translucent where the robot never gets (an earlier step stops it).
+std::vector<vtkSmartPointer<vtkActor>> gripper(const Eigen::Vector3d& at, bool closed, bool flagged, bool reached) {
   const double gap = closed ? 0.014 : 0.05, finger = 0.035, t = 0.007;
-  const double r = flagged ? 0.95 : closed ? 1.0 : 0.55, g = flagged ? 0.2 : closed ? 0.6 : 0.9,
-               b = flagged ? 0.2 : closed ? 0.1 : 0.45;
+  double r = flagged ? 0.95 : closed ? 1.0 : 0.55, g = flagged ? 0.2 : closed ? 0.6 : 0.9,
+         b = flagged ? 0.2 : closed ? 0.1 : 0.45;
+  if (!reached) r = g = b = 0.6;
   std::vector<vtkSmartPointer<vtkActor>> parts;
   for (double side : {-1.0, 1.0})
     parts.push_back(box(at + Eigen::Vector3d(side * (gap + t) / 2, 0, finger / 2), {t, t, finger}, r, g, b));
   parts.push_back(box(at + Eigen::Vector3d(0, 0, finger + t / 2), {gap + 2 * t, t, t}, r, g, b));
   parts.push_back(line(at + Eigen::Vector3d(0, 0, finger + t), at + Eigen::Vector3d(0, 0, finger + 0.03), r, g, b, 2));
+  if (!reached)
+    for (auto& p : parts) p->GetProperty()->SetOpacity(0.45);
   return parts;
+}
+
+// The segmenter's workspace as an amber wireframe box.
+vtkSmartPointer<vtkActor> workspaceBox(const segmentation::WorkspaceBox& w) {
+  auto actor = box((w.min + w.max) / 2, w.max - w.min, 1.0, 0.72, 0.2);
+  actor->GetProperty()->SetRepresentationToWireframe();
+  actor->GetProperty()->SetLineWidth(2);
+  actor->GetProperty()->LightingOff();
+  return actor;
 }
 
 // The hand's swept volume along a colliding motion: the palm and finger boxes of
@@ -226,8 +239,13 @@ struct OffscreenScene::Impl {
   Eigen::Isometry3d cameraToBase = Eigen::Isometry3d::Identity();
   Eigen::Vector3d centre = Eigen::Vector3d(0.4, 0, 0.1);
   double depth = 1.0;
-  double workspace[6] = {0, 1, -0.5, 0.5, 0, 0.5};  // what a reset frames: markers, path, base
+  double workspace[6] = {0, 1, -0.5, 0.5, 0, 0.5};  // what a reset frames: cloud, markers, path, base
   bool hasCloud = false;
+  bool fitPending = false, fitOnResize = false;  // see resetCamera
+  std::vector<Eigen::Vector3d> frameCloud, frameMust;  // what fitFramedBox frames
+  std::vector<Eigen::Vector3d> armPoints;  // the shown arm's joints and tip, framed too
+  Eigen::Vector3d cloudLo = Eigen::Vector3d::Zero(), cloudHi = Eigen::Vector3d::Zero();  // 2nd-98th percentiles
+  vtkSmartPointer<vtkActor> segmenterBox;  // the segmenter's workspace, when it used one
   int width = 0, height = 0;
   int cloudBuilds = 0;
 
@@ -280,14 +298,20 @@ void OffscreenScene::setGeometry(const document::SceneGeometry& g, document::Clo
   if (d.hasCloud) {
     std::vector<float> xs, ys, zs;
     for (const auto& p : g.cloud.base) xs.push_back(p.x()), ys.push_back(p.y()), zs.push_back(p.z());
-    auto median = [](std::vector<float>& v) {
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      return static_cast<double>(v[v.size() / 2]);
+    auto quantile = [](std::vector<float>& v, double q) {
+      const auto k = static_cast<std::ptrdiff_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      return static_cast<double>(v[static_cast<std::size_t>(k)]);
     };
-    d.centre = {median(xs), median(ys), median(zs)};
+    d.centre = {quantile(xs, 0.5), quantile(ys, 0.5), quantile(zs, 0.5)};
+    // The cloud's extent without its few stray points far off, for the reset to frame.
+    d.cloudLo = {quantile(xs, 0.02), quantile(ys, 0.02), quantile(zs, 0.02)};
+    d.cloudHi = {quantile(xs, 0.98), quantile(ys, 0.98), quantile(zs, 0.98)};
     d.depth = std::max(0.2, (d.centre - cameraToBase.translation()).norm());
   }
   setWorkspace(g);
+  d.segmenterBox = g.workspace ? workspaceBox(*g.workspace) : nullptr;
+  if (d.segmenterBox) d.renderer->AddActor(d.segmenterBox);
   const double axis = 0.2;
   d.renderer->AddActor(line({0, 0, 0}, {axis, 0, 0}, 0.9, 0.2, 0.2, 4));
   d.renderer->AddActor(line({0, 0, 0}, {0, axis, 0}, 0.2, 0.85, 0.2, 4));
@@ -297,9 +321,10 @@ void OffscreenScene::setGeometry(const document::SceneGeometry& g, document::Clo
   std::optional<Eigen::Vector3d> previous = g.start;
   for (const auto& w : g.path) {
     if (previous)
-      d.renderer->AddActor(w.flagged ? line(*previous, w.position, 1.0, 0.15, 0.15, 5)
-                                     : line(*previous, w.position, 0.3, 0.85, 1.0, 3));
-    for (auto& part : gripper(w.position, w.gripperClosed, w.flagged)) d.renderer->AddActor(part);
+      d.renderer->AddActor(!w.reached  ? line(*previous, w.position, 0.55, 0.55, 0.58, 1.5f)
+                           : w.flagged ? line(*previous, w.position, 1.0, 0.15, 0.15, 5)
+                                       : line(*previous, w.position, 0.3, 0.85, 1.0, 3));
+    for (auto& part : gripper(w.position, w.gripperClosed, w.flagged, w.reached)) d.renderer->AddActor(part);
     if (!w.swept.empty()) d.renderer->AddActor(sweptVolume(w));
     previous = w.position;
   }
@@ -309,14 +334,15 @@ void OffscreenScene::setGeometry(const document::SceneGeometry& g, document::Clo
   if (reset) resetCamera();
 }
 
-// The markers and the path (and the base origin when it is near them), padded; without either, a
-// box around the middle of the cloud.
+// The cloud (without its few stray points), the markers and the path (and the base origin when it
+// is near them), padded; without any, a box around the origin.
 void OffscreenScene::setWorkspace(const document::SceneGeometry& g) {
   Impl& d = *impl_;
   std::vector<Eigen::Vector3d> points;
+  if (d.hasCloud) points.insert(points.end(), {d.cloudLo, d.cloudHi});
   for (const auto& m : g.markers) points.push_back(m.position);
   for (const auto& w : g.path) points.push_back(w.position);
-  double pad = 0.12;
+  double pad = 0.05;
   if (points.empty()) {
     points.push_back(d.centre);
     pad = 0.35;
@@ -335,6 +361,14 @@ void OffscreenScene::setWorkspace(const document::SceneGeometry& g) {
     d.workspace[2 * a + 1] = hi[a] + pad;
   }
   d.centre = (lo + hi) / 2;
+  d.frameCloud.clear();
+  d.frameMust.clear();
+  const std::size_t step = std::max<std::size_t>(1, g.cloud.base.size() / 3000);
+  for (std::size_t i = 0; i < g.cloud.base.size(); i += step) d.frameCloud.push_back(g.cloud.base[i].cast<double>());
+  for (const auto& m : g.markers) d.frameMust.push_back(m.position);
+  for (const auto& w : g.path) d.frameMust.push_back(w.position);
+  if (lo.cwiseMin(Eigen::Vector3d::Zero()) == lo && hi.cwiseMax(Eigen::Vector3d::Zero()) == hi)
+    d.frameMust.push_back(Eigen::Vector3d::Zero());  // the base, when the box took it in
 }
 
 void OffscreenScene::setHighlight(std::optional<Eigen::Vector3d> p) { impl_->setMarker(impl_->highlight, p, 1, 0.92, 0.23); }
@@ -347,6 +381,11 @@ void OffscreenScene::setArm(const std::optional<document::ArmGlyph>& arm) {
     if (d.armShown) d.renderer->RemoveViewProp(d.arm);
     d.armShown = false;
     return;
+  }
+  d.armPoints.clear();
+  for (const auto& s : segments) {
+    d.armPoints.push_back(s.shape == document::ArmSegment::Shape::Box ? s.pose.translation() : s.from);
+    if (s.shape == document::ArmSegment::Shape::Cylinder) d.armPoints.push_back(s.to);
   }
   ArmLayout layout;
   for (const auto& s : segments) layout.emplace_back(s.part, s.shape);
@@ -370,6 +409,8 @@ void OffscreenScene::setArm(const std::optional<document::ArmGlyph>& arm) {
   }
   d.arm->Modified();  // the group rebuilds its paths to the moved parts
   if (!d.armShown) d.renderer->AddViewProp(d.arm);
+  // The arm coming into a view nobody moved since its reset: framed in at the next picture.
+  if (!d.armShown && d.fitOnResize) d.fitPending = true;
   d.armShown = true;
 }
 
@@ -423,9 +464,12 @@ QImage OffscreenScene::render(int width, int height) {
   Impl& d = *impl_;
   width = std::clamp(width, 16, 4096);
   height = std::clamp(height, 16, 4096);
+  const bool resized = width != d.width || height != d.height;
   d.width = width;
   d.height = height;
   d.window->SetSize(width, height);
+  if (d.fitPending || (resized && d.fitOnResize)) fitFramedBox();
+  d.fitPending = false;
   d.renderer->ResetCameraClippingRange();
   d.window->Render();
   vtkNew<vtkUnsignedCharArray> pixels;
@@ -486,6 +530,7 @@ std::optional<Eigen::Vector3d> OffscreenScene::pick(QPointF at) {
 }
 
 void OffscreenScene::orbit(double dx, double dy) {
+  impl_->fitOnResize = impl_->fitPending = false;
   vtkCamera* cam = impl_->renderer->GetActiveCamera();
   cam->Azimuth(dx);
   cam->Elevation(std::clamp(dy, -80.0, 80.0));
@@ -493,6 +538,7 @@ void OffscreenScene::orbit(double dx, double dy) {
 }
 
 void OffscreenScene::pan(double dxPx, double dyPx) {
+  impl_->fitOnResize = impl_->fitPending = false;
   Impl& d = *impl_;
   vtkCamera* cam = d.renderer->GetActiveCamera();
   double pos[3], focal[3], up[3], dir[3];
@@ -510,6 +556,7 @@ void OffscreenScene::pan(double dxPx, double dyPx) {
 }
 
 void OffscreenScene::zoom(double factor) {
+  impl_->fitOnResize = impl_->fitPending = false;
   if (factor > 0 && std::isfinite(factor)) impl_->renderer->GetActiveCamera()->Dolly(std::clamp(factor, 0.1, 10.0));
 }
 
@@ -538,6 +585,86 @@ void OffscreenScene::resetCamera() {
   }
   d.renderer->ResetCamera(d.workspace);  // keeps the direction, fits the distance
   cam->Dolly(1.2);  // the fit is to the box's bounding sphere: closer fills the view
+  d.fitPending = true;  // tightened at the next picture, whose size it needs
+  d.fitOnResize = true;  // and again when the picture changes size, until the operator moves it
+}
+
+// Pans and moves the camera along its view direction until what a reset frames fills about 90 %
+// of the picture's width or height: the cloud's points (all but the 2 % at each edge, so that a few
+// stray points far off do not shrink it) and every marker, waypoint and the base when it belongs.
+// The bounding-sphere fit before it leaves a small cloud in a large view. Needs the picture's size,
+// so it runs at the next picture.
+void OffscreenScene::fitFramedBox() {
+  Impl& d = *impl_;
+  if (d.width <= 0 || d.height <= 0 || (d.frameCloud.empty() && d.frameMust.empty())) return;
+  vtkCamera* cam = d.renderer->GetActiveCamera();
+  const double aspect = static_cast<double>(d.width) / d.height;
+  std::vector<double> xs, ys;
+  for (int round = 0; round < 14; ++round) {
+    vtkMatrix4x4* m = cam->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
+    auto ndc = [m](const Eigen::Vector3d& p, double& x, double& y) {
+      const double in[4] = {p.x(), p.y(), p.z(), 1};
+      double out[4];
+      m->MultiplyPoint(in, out);
+      if (out[3] <= 1e-9) return false;
+      x = out[0] / out[3], y = out[1] / out[3];
+      return true;
+    };
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    bool behind = false;
+    xs.clear();
+    ys.clear();
+    for (const auto& p : d.frameCloud) {
+      double x = 0, y = 0;
+      if (!ndc(p, x, y)) continue;  // behind the camera: the others decide
+      xs.push_back(x), ys.push_back(y);
+    }
+    if (!xs.empty()) {
+      auto at = [](std::vector<double>& v, double q) {
+        const auto k = static_cast<std::ptrdiff_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+        std::nth_element(v.begin(), v.begin() + k, v.end());
+        return v[static_cast<std::size_t>(k)];
+      };
+      x0 = at(xs, 0.02), x1 = at(xs, 0.98), y0 = at(ys, 0.02), y1 = at(ys, 0.98);
+    }
+    for (const auto& p : d.armShown ? d.armPoints : std::vector<Eigen::Vector3d>{}) {
+      double x = 0, y = 0;
+      if (ndc(p, x, y)) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    for (const auto& p : d.frameMust) {
+      double x = 0, y = 0;
+      if (!ndc(p, x, y)) {
+        behind = true;
+        break;
+      }
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    if (behind) {
+      cam->Dolly(0.7);  // something behind the camera: step back and look again
+      continue;
+    }
+    if (!(x1 > x0) && !(y1 > y0)) break;
+    // Centre it: a pan at the focal distance.
+    double pos[3], focal[3], up[3], dir[3];
+    cam->GetPosition(pos);
+    cam->GetFocalPoint(focal);
+    cam->GetViewUp(up);
+    cam->GetDirectionOfProjection(dir);
+    const Eigen::Vector3d u(up[0], up[1], up[2]), f(dir[0], dir[1], dir[2]);
+    const Eigen::Vector3d right = f.cross(u).normalized();
+    const double halfH = cam->GetDistance() * std::tan(cam->GetViewAngle() * 3.14159265358979323846 / 360);
+    // Half the offset at a time, for the same reason as the damped distance below.
+    const Eigen::Vector3d shift = 0.5 * (((x0 + x1) / 2) * halfH * aspect * right + ((y0 + y1) / 2) * halfH * u);
+    cam->SetPosition(pos[0] + shift.x(), pos[1] + shift.y(), pos[2] + shift.z());
+    cam->SetFocalPoint(focal[0] + shift.x(), focal[1] + shift.y(), focal[2] + shift.z());
+    const double extent = std::max((x1 - x0) / 2, (y1 - y0) / 2);
+    // Damped: the cloud reaches towards the camera, so coming closer grows its near part faster
+    // than the rest; small steps, looked at again, settle instead of overshooting.
+    const double factor = extent > 0 ? std::clamp(std::pow(0.85 / extent, 0.5), 0.75, 1.35) : 1.0;
+    if (std::abs(factor - 1) < 0.03 && std::abs(x0 + x1) < 0.08 && std::abs(y0 + y1) < 0.08) break;
+    cam->Dolly(factor);
+  }
+  d.renderer->ResetCameraClippingRange();
 }
 
 }  // namespace gw::ui

@@ -73,6 +73,7 @@ class OffscreenScene {
   std::unique_ptr<Impl> impl_;
 
   void setWorkspace(const document::SceneGeometry& geometry);
+  void fitFramedBox();
   void placeStepMarker();
 };
 

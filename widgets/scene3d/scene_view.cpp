@@ -4,6 +4,8 @@
 #include "image/object_name_dialog.h"
 #include "session/plan_facet.h"
 #include "session/scene_facet.h"
+#include "session/settings_facet.h"
+#include "settings/workspace_editor.h"
 
 #include <QComboBox>
 #include <QContextMenuEvent>
@@ -72,6 +74,11 @@ void SceneView::buildPendingGeometry() {
 const OffscreenScene* SceneView::offscreen() {
   buildPendingGeometry();
   return scene_.get();
+}
+
+const document::SceneGeometry& SceneView::shownGeometry() {
+  buildPendingGeometry();
+  return geometry_;
 }
 
 void SceneView::setColoring(document::CloudColoring coloring) {
@@ -188,15 +195,17 @@ void SceneView::paintLabels(QPainter& p) const {
   std::vector<std::size_t> groupOf;
   std::vector<Request> groups;
   for (const auto& w : geometry_.path) {
-    const QString text = QString::number(w.row + 1) + (w.gripperClosed ? tr(" closed") : tr(" open"));
+    const QString text = QString::number(w.row + 1) + (w.gripperClosed ? tr(" closed") : tr(" open")) +
+                         (w.reached ? QString() : tr(" (not reached)"));
     std::size_t g = 0;
     while (g < groups.size() && (groups[g].at - w.position).norm() > 0.01) ++g;
-    if (g == groups.size()) groups.push_back({w.position, QString(), QColor(150, 225, 255)});
+    if (g == groups.size()) groups.push_back({w.position, QString(), w.reached ? QColor(150, 225, 255) : QColor(170, 170, 176)});
     groups[g].text += (groups[g].text.isEmpty() ? QString() : QStringLiteral(" | ")) + text;
     if (w.flagged && groups[g].colour != QColor(255, 235, 59)) groups[g].colour = QColor(255, 90, 90);
     if (static_cast<int>(w.row) == highlightedRow_) groups[g].colour = QColor(255, 235, 59);
   }
   requests.insert(requests.end(), groups.begin(), groups.end());
+  if (geometry_.workspace) requests.push_back({geometry_.workspace->max, tr("workspace"), QColor(255, 184, 51)});
   if (picked_)
     requests.push_back({*picked_,
                         QStringLiteral("[%1, %2, %3]").arg(picked_->x(), 0, 'f', 3).arg(picked_->y(), 0, 'f', 3).arg(picked_->z(), 0, 'f', 3),
@@ -329,7 +338,13 @@ void SceneView::keyPressEvent(QKeyEvent* e) {
 }
 
 ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent)
-    : QWidget(parent), scene_(scene), plan_(plan) {
+    : ScenePanel(scene, plan, nullptr, parent) {}
+
+ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet& settings, QWidget* parent)
+    : ScenePanel(scene, plan, &settings, parent) {}
+
+ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet* settings, QWidget* parent)
+    : QWidget(parent), scene_(scene), plan_(plan), settings_(settings) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* bar = new QHBoxLayout;
@@ -342,7 +357,14 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent
   reset->setIcon(icon(QStringLiteral("reset_view")));
   reset->setText(tr("Reset view"));
   reset->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  reset->setToolTip(tr("Frame the cloud, the markers and the path, seen the way the sensor looks (R)"));
   bar->addWidget(reset);
+  workspace_ = new QToolButton(this);
+  workspace_->setObjectName(QStringLiteral("editWorkspace"));
+  workspace_->setText(tr("Workspace..."));
+  workspace_->setToolTip(tr("The box the segmenter looks for objects in (amber in the view): edit it and perceive again"));
+  workspace_->setVisible(settings_ != nullptr);
+  bar->addWidget(workspace_);
   bar->addStretch(1);
   picked_ = new QLabel(this);
   bar->addWidget(picked_);
@@ -354,6 +376,7 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent
   connect(coloring_, &QComboBox::currentIndexChanged, this,
           [this](int i) { view_->setColoring(static_cast<document::CloudColoring>(std::clamp(i, 0, 2))); });
   connect(reset, &QToolButton::clicked, view_, &SceneView::resetView);
+  connect(workspace_, &QToolButton::clicked, this, [this] { editWorkspace(); });
   connect(view_, &SceneView::objectEditRequested, this, [this](int object) { editObjectName(this, scene_, object); });
   connect(view_, &SceneView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     picked_->setText(tr("picked [%1, %2, %3] (base)").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3));
@@ -379,12 +402,30 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent
   follow(true);
 }
 
+bool ScenePanel::editWorkspace(const std::function<void(WorkspaceDialog&)>& beforeExec) {
+  if (!settings_) return false;
+  const auto scene = scene_.current();
+  WorkspaceDialog dialog(settings_->get().workspace,
+                         scene ? scene->perception().segmentation.workspace : std::nullopt, this);
+  if (beforeExec) beforeExec(dialog);
+  if (dialog.exec() != QDialog::Accepted) return false;
+  WorkbenchSettings s = settings_->get();
+  if (s.workspace == dialog.text()) return false;
+  s.workspace = dialog.text();
+  settings_->set(s);  // the frame is perceived again with it (Workbench::setSettings)
+  return true;
+}
+
 void ScenePanel::follow(bool resetCamera) {
   view_->requestGeometry(
       [this] {
         const auto scene = scene_.current();
-        return SceneView::Geometry{document::sceneGeometry(scene.get(), &plan_.draft()),
-                                   scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity()};
+        SceneView::Geometry g{document::sceneGeometry(scene.get(), &plan_.draft()),
+                              scene ? scene->frame().cameraToBase : Eigen::Isometry3d::Identity()};
+        // A segmenter that takes its objects from masks uses no box: the setting's is drawn.
+        if (!g.geometry.workspace && settings_ && !settings_->get().workspace.empty())
+          if (auto box = segmentation::parseWorkspace(settings_->get().workspace)) g.geometry.workspace = *box;
+        return g;
       },
       resetCamera);
 }

@@ -23,11 +23,14 @@
 
 class QComboBox;
 class QLabel;
+class QToolButton;
 
 namespace gw::ui {
 
 class PlanFacet;
 class SceneFacet;
+class SettingsFacet;
+class WorkspaceDialog;
 
 class SceneView : public QWidget {
   Q_OBJECT
@@ -66,6 +69,8 @@ class SceneView : public QWidget {
   // The VTK scene with any pending geometry built in; null without a display.
   const OffscreenScene* offscreen();
   int renders() const { return renders_; }  // pictures rendered so far
+  // What the view draws, with any pending geometry made first.
+  const document::SceneGeometry& shownGeometry();
   QSize sizeHint() const override { return {640, 480}; }
 
  signals:
@@ -111,8 +116,8 @@ class SceneView : public QWidget {
   int markerAt(QPoint widgetPos) const;  // the object whose marker sphere shows there, -1: none
 };
 
-// The 3D dock: colouring choice and reset above the view, the picked point below; follows the
-// workbench's scene, plan and step selection.
+// The 3D dock: colouring choice, reset and the workspace above the view, the picked point beside
+// them; follows the workbench's scene, plan and step selection.
 class ScenePanel : public QWidget {
   Q_OBJECT
 
@@ -120,13 +125,21 @@ class ScenePanel : public QWidget {
   // Shows the scene (its objects named from the view), the plan and its selected step, and the arm
   // as the plan executes.
   ScenePanel(SceneFacet& scene, const PlanFacet& plan, QWidget* parent = nullptr);
+  // The same with the "Workspace..." button, which edits the settings' workspace box.
+  ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet& settings, QWidget* parent = nullptr);
   SceneView& view() { return *view_; }
+  // Opens the workspace dialog (`beforeExec` sees it first, for tests); true when the workspace
+  // setting changed, so that the frame is perceived again and the amber box follows.
+  bool editWorkspace(const std::function<void(WorkspaceDialog&)>& beforeExec = {});
 
  private:
+  ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet* settings, QWidget* parent);
   SceneFacet& scene_;
   const PlanFacet& plan_;
+  SettingsFacet* settings_;
   SceneView* view_;
   QComboBox* coloring_;
+  QToolButton* workspace_;
   QLabel* picked_;
 
   void follow(bool resetCamera);

@@ -136,12 +136,13 @@ void Workbench::setSettings(const WorkbenchSettings& settings) {
                              settings.rosTargetsTopic != settings_.rosTargetsTopic ||
                              settings.rosStartService != settings_.rosStartService ||
                              settings.rosStopService != settings_.rosStopService;
-  const bool weightsChanged = settings.weights != settings_.weights;
+  const bool weightsChanged = settings.weights != settings_.weights || settings.workspace != settings_.workspace;
   settings_ = settings;
   if (targetChanged) applyRobotTarget();
   modelStatusFromSettings();
   if (scene_) editing_.draft().setVerifier(makeVerifier());
-  // New confidence weights change every marker: the frame is perceived again, here and only here.
+  // New confidence weights change every marker, a new workspace the objects: the frame is
+  // perceived again, here and only here.
   if (weightsChanged && scene_) showFrame(frameIndex_);
 }
 

@@ -1,9 +1,15 @@
 #include "settings/settings_dialog.h"
 
 #include "prompts/prompt_builder.h"
+#include "settings/weights_editor.h"
+#include "settings/workspace_editor.h"
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QGroupBox>
+#include <QPushButton>
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QLocale>
@@ -46,8 +52,10 @@ SettingsDialog::SettingsDialog(const WorkbenchSettings& s, QWidget* parent) : QD
   setWindowTitle(tr("Groundwork settings"));
   auto* layout = new QVBoxLayout(this);
   auto* tabs = new QTabWidget(this);
+  tabs->setObjectName(QStringLiteral("settingsTabs"));
   tabs->addTab(backendsPage(), tr("Backends"));
-  tabs->addTab(robotPage(), tr("Robot constraints"));
+  tabs->addTab(robotPage(), tr("Robot limits"));
+  tabs->addTab(linkPage(), tr("Robot link and operator"));
   tabs->addTab(perceptionPage(), tr("Confidence and loop"));
   layout->addWidget(tabs);
   error_ = new QLabel(this);
@@ -92,67 +100,117 @@ QWidget* SettingsDialog::backendsPage() {
   return page;
 }
 
+// What the verifier holds a plan to: grip forces, clearance, the safe zone; and the box the
+// segmenter looks for objects in.
 QWidget* SettingsDialog::robotPage() {
   auto* page = new QWidget(this);
-  auto* f = new QFormLayout(page);
+  auto* layout = new QVBoxLayout(page);
+  auto* limits = new QGroupBox(tr("Limits every plan is checked against"), page);
+  auto* f = new QFormLayout(limits);
   const plan::VerifierSettings& c = base_.limits;
-  maxForce_ = number(page, 0.1, 1000, c.maxForceN, 1, tr(" N"));
-  fragileForce_ = number(page, 0.1, 1000, c.fragileForceN, 1, tr(" N"));
-  clearance_ = number(page, 0, 2, c.obstacleClearance, 3, tr(" m"));
+  maxForce_ = number(limits, 0.1, 1000, c.maxForceN, 1, tr(" N"));
+  fragileForce_ = number(limits, 0.1, 1000, c.fragileForceN, 1, tr(" N"));
+  clearance_ = number(limits, 0, 2, c.obstacleClearance, 3, tr(" m"));
   f->addRow(tr("Max grip force"), maxForce_);
   f->addRow(tr("Fragile grip force"), fragileForce_);
   f->addRow(tr("Obstacle clearance"), clearance_);
   for (int a = 0; a < 3; ++a) {
     auto* row = new QHBoxLayout;
-    safeMin_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeZone.min[a], 3, tr(" m"));
-    safeMax_[static_cast<std::size_t>(a)] = number(page, -10, 10, c.safeZone.max[a], 3, tr(" m"));
+    safeMin_[static_cast<std::size_t>(a)] = number(limits, -10, 10, c.safeZone.min[a], 3, tr(" m"));
+    safeMax_[static_cast<std::size_t>(a)] = number(limits, -10, 10, c.safeZone.max[a], 3, tr(" m"));
+    safeMin_[static_cast<std::size_t>(a)]->setObjectName(QStringLiteral("safeMin%1").arg(QChar("xyz"[a])));
+    safeMax_[static_cast<std::size_t>(a)]->setObjectName(QStringLiteral("safeMax%1").arg(QChar("xyz"[a])));
     row->addWidget(safeMin_[static_cast<std::size_t>(a)]);
-    row->addWidget(new QLabel(tr("to"), page));
+    row->addWidget(new QLabel(tr("to"), limits));
     row->addWidget(safeMax_[static_cast<std::size_t>(a)]);
     f->addRow(tr("Safe zone %1").arg(QChar("xyz"[a])), row);
   }
-  workspace_ = new QLineEdit(qs(base_.workspace), page);
+  layout->addWidget(limits);
+  auto* box = new QGroupBox(tr("Workspace (where the segmenter looks for objects; amber in the 3D view)"), page);
+  auto* boxLayout = new QVBoxLayout(box);
+  workspace_ = new WorkspaceEditor(box);
   workspace_->setObjectName(QStringLiteral("workspace"));
-  workspace_->setPlaceholderText(tr("xmin,ymin,zmin,xmax,ymax,zmax; empty: the arm's reach above the support"));
-  workspace_->setToolTip(tr("The box of the robot base frame (metres) the built-in segmenter looks for objects in. "
-                            "Empty: the arm's reach above the support plane when the camera is calibrated, "
-                            "else everything the sensor sees."));
-  f->addRow(tr("Workspace"), workspace_);
-  outbox_ = new QLineEdit(qs(base_.outboxFolder), page);
-  outbox_->setPlaceholderText(tr("default: the user's data folder/outbox"));
-  f->addRow(tr("Record of sent plans"), outbox_);
-  robotTarget_ = kinds(page, {QStringLiteral("sim"), QStringLiteral("rosbridge")}, base_.robotTarget);
+  workspace_->setText(base_.workspace);
+  boxLayout->addWidget(workspace_);
+  layout->addWidget(box);
+  layout->addStretch(1);
+  return page;
+}
+
+// Where plans go (the simulated arm or a rosbridge robot, and the record of what was sent), and
+// who approves them.
+QWidget* SettingsDialog::linkPage() {
+  auto* page = new QWidget(this);
+  auto* layout = new QVBoxLayout(page);
+  auto* link = new QGroupBox(tr("Robot link"), page);
+  link->setObjectName(QStringLiteral("robotLinkGroup"));
+  auto* f = new QFormLayout(link);
+  robotTarget_ = kinds(link, {QStringLiteral("sim"), QStringLiteral("rosbridge")}, base_.robotTarget);
   robotTarget_->setToolTip(tr("sim: the simulated arm; rosbridge: a robot behind a rosbridge server"));
   f->addRow(tr("Send plans to"), robotTarget_);
-  rosUrl_ = new QLineEdit(qs(base_.rosbridgeUrl), page);
+  rosUrl_ = new QLineEdit(qs(base_.rosbridgeUrl), link);
   f->addRow(tr("rosbridge URL"), rosUrl_);
-  rosPlanTopic_ = new QLineEdit(qs(base_.rosPlanTopic), page);
+  rosPlanTopic_ = new QLineEdit(qs(base_.rosPlanTopic), link);
   f->addRow(tr("Plan topic"), rosPlanTopic_);
-  rosStatusTopic_ = new QLineEdit(qs(base_.rosStatusTopic), page);
+  rosStatusTopic_ = new QLineEdit(qs(base_.rosStatusTopic), link);
   f->addRow(tr("Status topic"), rosStatusTopic_);
-  rosStopTopic_ = new QLineEdit(qs(base_.rosStopTopic), page);
+  rosStopTopic_ = new QLineEdit(qs(base_.rosStopTopic), link);
   f->addRow(tr("Stop topic"), rosStopTopic_);
-  rosTargetsTopic_ = new QLineEdit(qs(base_.rosTargetsTopic), page);
+  rosTargetsTopic_ = new QLineEdit(qs(base_.rosTargetsTopic), link);
   f->addRow(tr("Targets topic (PoseArray)"), rosTargetsTopic_);
-  rosStartService_ = new QLineEdit(qs(base_.rosStartService), page);
+  rosStartService_ = new QLineEdit(qs(base_.rosStartService), link);
   f->addRow(tr("Start service"), rosStartService_);
-  rosStopService_ = new QLineEdit(qs(base_.rosStopService), page);
+  rosStopService_ = new QLineEdit(qs(base_.rosStopService), link);
   f->addRow(tr("Stop service"), rosStopService_);
-  operator_ = new QLineEdit(qs(base_.operatorName), page);
+  outbox_ = new QLineEdit(qs(base_.outboxFolder), link);
+  outbox_->setObjectName(QStringLiteral("outboxFolder"));
+  outbox_->setPlaceholderText(tr("default: the user's data folder/outbox"));
+  f->addRow(tr("Record of sent plans"), withBrowse(outbox_, PathKind::Folder, tr("Folder for the record of sent plans"), QString()));
+  layout->addWidget(link);
+  auto* people = new QGroupBox(tr("Operator and approvals"), page);
+  people->setObjectName(QStringLiteral("operatorGroup"));
+  auto* g = new QFormLayout(people);
+  operator_ = new QLineEdit(qs(base_.operatorName), people);
   operator_->setPlaceholderText(tr("default: the login name"));
-  f->addRow(tr("Operator (on approvals)"), operator_);
-  allowUnsigned_ = new QCheckBox(tr("Allow unsigned approvals although operators' keys exist"), page);
+  g->addRow(tr("Operator (on approvals)"), operator_);
+  allowUnsigned_ = new QCheckBox(tr("Allow unsigned approvals although operators' keys exist"), people);
   allowUnsigned_->setChecked(base_.allowUnsignedApprovals);
   allowUnsigned_->setToolTip(tr("Off: once CONFIG/operators/*.pub exist, Send needs the operator's own signing key."));
-  f->addRow(QString(), allowUnsigned_);
+  g->addRow(QString(), allowUnsigned_);
+  layout->addWidget(people);
+  layout->addStretch(1);
   return page;
+}
+
+// A path field with a Browse button beside it that opens a file dialog where the field points
+// (or the home folder), with the filter given.
+QWidget* SettingsDialog::withBrowse(QLineEdit* field, PathKind kind, const QString& caption, const QString& filter) {
+  auto* row = new QWidget(field->parentWidget());
+  auto* l = new QHBoxLayout(row);
+  l->setContentsMargins(0, 0, 0, 0);
+  field->setParent(row);
+  l->addWidget(field, 1);
+  auto* browse = new QPushButton(tr("Browse..."), row);
+  browse->setObjectName(field->objectName() + QStringLiteral("Browse"));
+  browse->setAutoDefault(false);
+  l->addWidget(browse);
+  connect(browse, &QPushButton::clicked, this, [this, field, kind, caption, filter] {
+    const QString current = field->text().trimmed();
+    const QString start = current.isEmpty() ? QDir::homePath() : current;
+    const QString chosen = kind == PathKind::Folder ? QFileDialog::getExistingDirectory(this, caption, start)
+                                                    : QFileDialog::getSaveFileName(this, caption, start, filter, nullptr,
+                                                                                   QFileDialog::DontConfirmOverwrite);
+    if (!chosen.isEmpty()) field->setText(QDir::toNativeSeparators(chosen));
+  });
+  return row;
 }
 
 QWidget* SettingsDialog::perceptionPage() {
   auto* page = new QWidget(this);
   auto* f = new QFormLayout(page);
-  weights_ = new QLineEdit(qs(base_.weights), page);
-  weights_->setToolTip(tr("default | precision | dynamic | cluttered | l1,l2,l3,l4"));
+  weights_ = new WeightsEditor(page);
+  weights_->setObjectName(QStringLiteral("weights"));
+  weights_->setText(base_.weights);
   QStringList strategies;
   for (const auto& s : prompts::vlmStrategies()) strategies << QString::fromStdString(s);
   strategy_ = kinds(page, strategies, base_.strategy);
@@ -161,14 +219,17 @@ QWidget* SettingsDialog::perceptionPage() {
   iterations_->setValue(base_.maxIterations);
   tau_ = number(page, 0.01, 0.99, base_.tau, 2, QString());
   prompts_ = new QLineEdit(qs(base_.promptsFolder), page);
+  prompts_->setObjectName(QStringLiteral("promptsFolder"));
   prompts_->setPlaceholderText(tr("empty: the standard search path"));
   archive_ = new QLineEdit(qs(base_.archivePath), page);
+  archive_->setObjectName(QStringLiteral("archiveFile"));
   f->addRow(tr("Confidence weights"), weights_);
   f->addRow(tr("Strategy"), strategy_);
   f->addRow(tr("Max iterations (N_max)"), iterations_);
   f->addRow(tr("Accept above (tau)"), tau_);
-  f->addRow(tr("Prompts folder"), prompts_);
-  f->addRow(tr("Archive file"), archive_);
+  f->addRow(tr("Prompts folder"), withBrowse(prompts_, PathKind::Folder, tr("Prompts folder"), QString()));
+  f->addRow(tr("Archive file"), withBrowse(archive_, PathKind::File, tr("Archive file"),
+                                           tr("SQLite archives (*.sqlite *.sqlite3 *.db);;All files (*)")));
   return page;
 }
 
@@ -191,7 +252,7 @@ WorkbenchSettings SettingsDialog::settings() const {
     s.limits.safeZone.min[a] = safeMin_[static_cast<std::size_t>(a)]->value();
     s.limits.safeZone.max[a] = safeMax_[static_cast<std::size_t>(a)]->value();
   }
-  s.workspace = text(workspace_);
+  s.workspace = workspace_->text();
   s.outboxFolder = text(outbox_);
   s.robotTarget = robotTarget_->currentText().toStdString();
   s.rosbridgeUrl = text(rosUrl_);
@@ -203,7 +264,7 @@ WorkbenchSettings SettingsDialog::settings() const {
   s.rosStopService = text(rosStopService_);
   s.operatorName = text(operator_);
   s.allowUnsignedApprovals = allowUnsigned_->isChecked();
-  s.weights = text(weights_);
+  s.weights = weights_->text();
   s.strategy = strategy_->currentText().toStdString();
   s.maxIterations = iterations_->value();
   s.tau = tau_->value();

@@ -1,7 +1,9 @@
 // The settings dialog: model and supervisor backends (base URL, model, API key kept in memory
-// unless "remember the key" is ticked), robot constraints (safe zone, max and fragile grip force,
-// clearance), confidence weights, loop limits, the prompts folder and the image format sent to
-// the VLM (png or jpeg, encoded once per frame).
+// unless "remember the key" is ticked, the image format sent to the VLM); robot limits (safe
+// zone, max and fragile grip force, clearance) and the segmenter's workspace box; the robot link
+// (sim or rosbridge, its topics, the record of sent plans) apart from the operator and approvals;
+// confidence weights (a preset or four lambdas), loop limits, the prompts folder and the archive.
+// Path fields have a Browse button.
 #pragma once
 
 #include "session/workbench_settings.h"
@@ -19,6 +21,9 @@ class QSpinBox;
 
 namespace gw::ui {
 
+class WeightsEditor;
+class WorkspaceEditor;
+
 class SettingsDialog : public QDialog {
   Q_OBJECT
 
@@ -32,9 +37,11 @@ class SettingsDialog : public QDialog {
  private:
   WorkbenchSettings base_;
   QComboBox *vlmKind_, *slmKind_, *strategy_, *robotTarget_, *imageFormat_;
-  QLineEdit *vlmUrl_, *vlmModel_, *vlmKey_, *slmUrl_, *slmModel_, *weights_, *prompts_, *archive_, *outbox_;
+  QLineEdit *vlmUrl_, *vlmModel_, *vlmKey_, *slmUrl_, *slmModel_, *prompts_, *archive_, *outbox_;
+  WeightsEditor* weights_;
+  WorkspaceEditor* workspace_;
   QLineEdit *rosUrl_, *rosPlanTopic_, *rosStatusTopic_, *rosStopTopic_, *operator_;
-  QLineEdit *rosTargetsTopic_, *rosStartService_, *rosStopService_, *workspace_;
+  QLineEdit *rosTargetsTopic_, *rosStartService_, *rosStopService_;
   QCheckBox* rememberKey_;
   QCheckBox* allowUnsigned_;
   QDoubleSpinBox *maxForce_, *fragileForce_, *clearance_, *tau_;
@@ -43,7 +50,10 @@ class SettingsDialog : public QDialog {
   QLabel* error_;
 
   QWidget* backendsPage();
+  enum class PathKind { Folder, File };
   QWidget* robotPage();
+  QWidget* linkPage();
+  QWidget* withBrowse(QLineEdit* field, PathKind kind, const QString& caption, const QString& filter);
   QWidget* perceptionPage();
 };
 
