@@ -400,6 +400,14 @@ void LegendsTest::the_settings_separate_limits_link_and_operator() {
   QVERIFY(dialog.settings().validate());
   workspace->fixedToggle().setChecked(false);
   QCOMPARE(dialog.settings().workspace, std::string());
+  // Each page, kept for a look.
+  dialog.resize(720, 560);
+  for (int i = 0; i < tabs->count(); ++i) {
+    tabs->setCurrentIndex(i);
+    QVERIFY(shot(dialog).save(test::scratch(QStringLiteral("settings_page_%1.png").arg(i + 1))));
+  }
+  ui::WorkspaceDialog small("0,-0.5,0,1,0.5,0.8", std::nullopt);
+  QVERIFY(shot(small).save(test::scratch(QStringLiteral("workspace_dialog.png"))));
 }
 
 void LegendsTest::the_settings_edit_weights_as_presets_or_four_numbers() {

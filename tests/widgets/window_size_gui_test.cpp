@@ -59,6 +59,14 @@ class WindowSizeTest : public QObject {
           window.minimumSizeHint().height());
     QVERIFY(window.width() <= 1366);
     QVERIFY(window.height() <= 768);
+    QVERIFY(window.grab().save(test::scratch(QStringLiteral("window_1366x768_empty.png"))));
+    // With the sample open and the loop run, as the operator works: the plan fills its table,
+    // the dialogue its cards, the image its layers.
+    QVERIFY(test::openAndWait(window.workbench(), {test::sampleScene()}));
+    QVERIFY(window.workbench().loop().run(QStringLiteral("pick up the mug and place it 20 cm to the left")));
+    QVERIFY(window.workbench().waitUntilIdle(120000));
+    QApplication::processEvents();
+    QVERIFY(window.width() <= 1366);
     QVERIFY(window.grab().save(test::scratch(QStringLiteral("window_1366x768.png"))));
     // Each dock in turn on top of its tab group, and its toolbars as the operator then sees them.
     const QRect inside = window.rect();

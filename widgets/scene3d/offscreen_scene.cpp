@@ -366,7 +366,10 @@ void OffscreenScene::setWorkspace(const document::SceneGeometry& g) {
   const std::size_t step = std::max<std::size_t>(1, g.cloud.base.size() / 3000);
   for (std::size_t i = 0; i < g.cloud.base.size(); i += step) d.frameCloud.push_back(g.cloud.base[i].cast<double>());
   for (const auto& m : g.markers) d.frameMust.push_back(m.position);
-  for (const auto& w : g.path) d.frameMust.push_back(w.position);
+  for (const auto& w : g.path) {
+    d.frameMust.push_back(w.position);
+    d.frameMust.push_back(w.position + Eigen::Vector3d(0, 0, 0.07));  // the gripper glyph's top
+  }
   if (lo.cwiseMin(Eigen::Vector3d::Zero()) == lo && hi.cwiseMax(Eigen::Vector3d::Zero()) == hi)
     d.frameMust.push_back(Eigen::Vector3d::Zero());  // the base, when the box took it in
 }
