@@ -396,7 +396,9 @@ void LegendsTest::the_settings_separate_limits_link_and_operator() {
   auto* workspace = dialog.findChild<ui::WorkspaceEditor*>(QStringLiteral("workspace"));
   QVERIFY(workspace && tabs->widget(limits)->isAncestorOf(workspace));
   workspace->setText("0,-0.5,0,1,0.5,0.8");
-  QCOMPARE(dialog.settings().workspace, std::string("0.000,-0.500,0.000,1.000,0.500,0.800"));
+  QCOMPARE(dialog.settings().workspace, std::string("0,-0.5,0,1,0.5,0.8"));  // unchanged: as given
+  workspace->maxBox(2).setValue(0.9);
+  QCOMPARE(dialog.settings().workspace, std::string("0.000,-0.500,0.000,1.000,0.500,0.900"));
   QVERIFY(dialog.settings().validate());
   workspace->fixedToggle().setChecked(false);
   QCOMPARE(dialog.settings().workspace, std::string());
@@ -434,6 +436,13 @@ void LegendsTest::the_settings_edit_weights_as_presets_or_four_numbers() {
   QCOMPARE(again.presetBox().currentText(), QStringLiteral("custom"));
   QCOMPARE(again.lambdaBox(2).value(), 3.0);
   QCOMPARE(again.text(), std::string("1,0.5,3,0"));
+  // Settings opened and accepted unchanged give back the same texts: no new perception follows.
+  ui::WorkbenchSettings t = test::testSettings();
+  t.weights = "1.0,0.50,3,0";
+  t.workspace = "0,-1,0,1,1,1";
+  ui::SettingsDialog untouched(t);
+  QCOMPARE(untouched.settings().weights, t.weights);
+  QCOMPARE(untouched.settings().workspace, t.workspace);
 }
 
 void LegendsTest::path_fields_have_browse_buttons() {

@@ -56,9 +56,17 @@ void WeightsEditor::setText(const std::string& text) {
   preset_->setCurrentIndex(i >= 0 ? i : preset_->findText(QStringLiteral("custom")));
   for (std::size_t k = 0; k < lambda_.size(); ++k) lambda_[k]->setValue(w->lambda[k]);
   showPreset();
+  original_ = text;
+  originalShown_ = shownText();
 }
 
 std::string WeightsEditor::text() const {
+  // Unchanged: the text as it came ("1.0,1.0,1,1" stays so, and no new perception follows).
+  const std::string shown = shownText();
+  return !original_.empty() && shown == originalShown_ ? original_ : shown;
+}
+
+std::string WeightsEditor::shownText() const {
   if (preset_->currentText() != QLatin1String("custom")) return preset_->currentText().toStdString();
   std::string out;
   for (const QDoubleSpinBox* s : lambda_) out += (out.empty() ? "" : ",") + formatGeneral(s->value(), 6);

@@ -27,7 +27,9 @@ class WeightsEditor : public QWidget {
  private:
   QComboBox* preset_;
   std::array<QDoubleSpinBox*, 4> lambda_{};
+  std::string original_, originalShown_;  // the text set and how the editor showed it
   void showPreset();
+  std::string shownText() const;
 };
 
 }  // namespace gw::ui

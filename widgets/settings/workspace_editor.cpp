@@ -62,6 +62,8 @@ void WorkspaceEditor::setText(const std::string& text) {
   fixed_->setChecked(box.has_value());
   if (box) showBox(*box);
   enableBoxes();
+  original_ = box ? text : std::string();
+  originalShown_ = shownText();
 }
 
 void WorkspaceEditor::setSuggestion(const segmentation::WorkspaceBox& box) {
@@ -70,6 +72,13 @@ void WorkspaceEditor::setSuggestion(const segmentation::WorkspaceBox& box) {
 
 std::string WorkspaceEditor::text() const {
   if (!fixed_->isChecked()) return "";
+  std::string shown = shownText();
+  // Unchanged: the text as it came (so "0,-1,0,1,1,1" does not come back as "0.000,-1.000,..."
+  // and count as a new workspace, which would perceive the frame again).
+  return !original_.empty() && shown == originalShown_ ? original_ : shown;
+}
+
+std::string WorkspaceEditor::shownText() const {
   std::string out;
   for (const auto* list : {&min_, &max_})
     for (const QDoubleSpinBox* s : *list) out += (out.empty() ? "" : ",") + formatFixed(s->value(), 3);

@@ -37,8 +37,10 @@ class WorkspaceEditor : public QWidget {
  private:
   QCheckBox* fixed_;
   std::array<QDoubleSpinBox*, 3> min_{}, max_{};
+  std::string original_, originalShown_;  // the text set and how the boxes showed it
   void showBox(const segmentation::WorkspaceBox& box);
   void enableBoxes();
+  std::string shownText() const;
 };
 
 // A small dialog around a WorkspaceEditor, opened from the 3D view.
