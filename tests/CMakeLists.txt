@@ -127,3 +127,10 @@ endforeach()
 # normals come from pcl_features' integral images (linked by file: the target's interface drags
 # Debian's Qt5 VTK module in, and the rest of PCL it needs comes with the pipeline).
 target_link_libraries(room_segmenter_test PRIVATE $<TARGET_FILE:pcl_features>)
+
+# The window size test composes the real main window, as the groundwork executable does.
+if(TARGET window_size_gui_test)
+  target_sources(window_size_gui_test PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp
+                                              ${PROJECT_SOURCE_DIR}/app/window/main_window.h)
+  target_include_directories(window_size_gui_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
+endif()
