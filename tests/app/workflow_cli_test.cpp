@@ -61,6 +61,7 @@ json planInExample(const std::string& input) {
 
 std::vector<std::string> actionsOf(const json& plan) {
   std::vector<std::string> out;
+  if (!plan.is_object()) return out;  // an autosave before the loop's plan holds none (null)
   for (const auto& s : plan.value("task_steps", json::array())) out.push_back(s.value("action", std::string()));
   return out;
 }
@@ -264,12 +265,12 @@ class WorkflowCliTest : public QObject {
   void screenshot_renders_the_workbench_at_its_size_after_the_loop() {
     const QString out = freshDir("screenshot") + ".png";
     const Run r = groundwork({"screenshot", "--scene", gw::test::sourcePath("resources/samples/mug_scene.json"), "--task",
-                              kMugTask, "--backend", "offline", "--size", "1024x700", "--out", out});
+                              kMugTask, "--backend", "offline", "--size", "1366x768", "--out", out});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    QVERIFY2(r.out.contains(QStringLiteral("1024x700, loop accepted")), qPrintable(r.out));
+    QVERIFY2(r.out.contains(QStringLiteral("1366x768, loop accepted")), qPrintable(r.out));
     const cv::Mat shot = cv::imread(out.toStdString(), cv::IMREAD_COLOR);
-    QCOMPARE(shot.cols, 1024);
-    QCOMPARE(shot.rows, 700);
+    QCOMPARE(shot.cols, 1366);
+    QCOMPARE(shot.rows, 768);
     QSet<int> colours;
     for (int y = 0; y < shot.rows; y += 2)
       for (int x = 0; x < shot.cols; x += 2) {

@@ -79,7 +79,7 @@ class ImageViewGuiTest : public QObject {
     ui::ImageView view;
     view.resize(800, 700);
     view.setScene(scene_);
-    view.setLayers(ui::ImageLayers{false, 0.6, false, false, false, false});
+    view.setLayers(ui::ImageLayers{false, 0.6, false, false, false, false, false});
     const QImage shot = view.grab().toImage();
     QCOMPARE(shot.pixelColor(400, 20), QColor(40, 40, 44));  // the letterbox above the picture
     int checked = 0;
@@ -100,7 +100,7 @@ class ImageViewGuiTest : public QObject {
       ui::ImageView view;
       view.resize(800, 700);
       view.setScene(scene_);
-      view.setLayers(ui::ImageLayers{true, opacity, false, false, false, false});
+      view.setLayers(ui::ImageLayers{true, opacity, false, false, false, false, false});
       const QImage shot = view.grab().toImage();
       int scored = 0, unscored = 0;
       eachSampledPixel(view, [&](int x, int y, int u, int v) {
@@ -132,7 +132,7 @@ class ImageViewGuiTest : public QObject {
     ui::ImageView view;
     view.resize(800, 700);
     view.setScene(scene_);
-    view.setLayers(ui::ImageLayers{false, 0.6, true, false, false, false});
+    view.setLayers(ui::ImageLayers{false, 0.6, true, false, false, false, false});
     const QImage shot = view.grab().toImage();
     int masked = 0, tinted = 0;
     eachSampledPixel(view, [&](int x, int y, int u, int v) {
