@@ -24,6 +24,8 @@ def main():
     ap.add_argument('--full', action='store_true',
                     help='tests were built in the coverage build itself: run its binaries')
     ap.add_argument('--report-only', action='store_true', help='only read the .gcda files again')
+    ap.add_argument('--no-reset', action='store_true',
+                    help='keep the counters of an earlier run (add this run\'s tests to them)')
     ap.add_argument('--jobs', default='2')
     a = ap.parse_args()
 
@@ -38,8 +40,9 @@ def main():
             # The warm build's test objects must be current: build them there (a no-op when so).
             subprocess.run(['nice', '-n', '15', 'cmake', '--build', build, '-j', a.jobs,
                             '--target'] + names, check=True)
-        for g in glob.glob(os.path.join(cov, '**', '*.gcda'), recursive=True):
-            os.remove(g)
+        if not a.no_reset:
+            for g in glob.glob(os.path.join(cov, '**', '*.gcda'), recursive=True):
+                os.remove(g)
         archives = {rel: os.path.join(cov, rel)
                     for rel in gw_overlay.stage_archives(cov).values()}
         start = time.time()

@@ -2,14 +2,15 @@
 # Line and branch coverage per stage (pipeline/<stage>), measured with gcovr (Debian's gcovr,
 # scripts/install-deps.sh). Not a CI step: a second build and a run of the tests.
 #
-#   scripts/coverage.sh [--tests REGEX] [--gui] [--full] [--build-only] [--report-only]
+#   scripts/coverage.sh [--tests REGEX] [--gui] [--full] [--build-only] [--report-only] [--no-reset]
 #
 # build-cov holds the stage libraries compiled with --coverage at -O0 (its own configure, the
 # hot stages keep their -O3). By default the tests are not compiled again: the objects of the warm
 # build (build/, brought up to date first) are relinked against build-cov's libraries, since only
 # the code under pipeline/ is measured. --full builds and runs the tests inside build-cov instead
 # (the whole test build again, an hour or more of CPU). --tests limits the run to a ctest regex;
-# the _gui_tests run only with --gui (under Xvfb). Environment: GW_BUILD (default build),
+# the _gui_tests run only with --gui (under Xvfb); --no-reset adds a run's counts to the last
+# run's (two runs over two regexes give one report). Environment: GW_BUILD (default build),
 # GW_COV_BUILD (default build-cov), JOBS (default 2), all at nice 15.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -21,7 +22,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --build-only) build_only=1 ;;
     --full) full=1; pass+=(--full) ;;
-    --gui|--report-only) pass+=("$1") ;;
+    --gui|--report-only|--no-reset) pass+=("$1") ;;
     --tests) pass+=(--tests "$2"); shift ;;
     *) echo "coverage.sh: unknown option $1" >&2; exit 2 ;;
   esac

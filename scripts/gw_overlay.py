@@ -75,7 +75,7 @@ def relink(build, test, out_path, archives, extra_flags=()):
 
 def run_test(info, binary, scratch_tmp, timeout, extra_env=None):
     """Runs one test executable as ctest would, its scratch folder moved to scratch_tmp.
-    Returns (status, seconds, output tail): status is 'pass', 'fail' or 'timeout'."""
+    Returns (status, seconds, output): status is 'pass', 'fail' or 'timeout'."""
     env = dict(os.environ)
     env.update(info['env'])
     env['GW_TEST_TMP'] = scratch_tmp
@@ -94,13 +94,13 @@ def run_test(info, binary, scratch_tmp, timeout, extra_env=None):
     except subprocess.TimeoutExpired:
         os.killpg(p.pid, signal.SIGKILL)  # the test and the peers it started
         out, _ = p.communicate()
-        return 'timeout', time.time() - start, (out or '')[-2000:]
+        return 'timeout', time.time() - start, out or ''
     try:
         os.killpg(p.pid, signal.SIGKILL)  # peers a test left running
     except ProcessLookupError:
         pass
     status = 'pass' if p.returncode == 0 else 'fail'
-    return status, time.time() - start, out[-3000:]
+    return status, time.time() - start, out
 
 
 def failing_functions(output):

@@ -65,10 +65,12 @@ class Overlay:
         p = subprocess.run(words, cwd=self.build, capture_output=True, text=True)
         return p.returncode == 0, p.stdout + p.stderr
 
-    def mutant_archive(self, rel_file, mutated_text, tag):
+    def mutant_archive(self, rel_file, mutated_text, tag, file_by_file=False):
         """Builds the stage archive holding the mutant; returns (archive or None, compiler output).
-        A file of a unity batch is compiled as that batch again, its include pointed at the
-        mutated copy (one compile with the headers parsed once; ccache answers a rerun)."""
+        A file of a unity batch is compiled either as that batch again, its include pointed at
+        the mutated copy (one compile, the headers parsed once), or, with file_by_file (for a
+        batch many mutants share), alone beside the batch's other files compiled one by one once
+        and kept while the warm build's batch object is older than them. ccache answers reruns."""
         stage = rel_file.split('/')[1]
         base_obj, batch = self.object_of(rel_file)
         if not os.path.exists(os.path.join(self.build, base_obj)):
@@ -79,24 +81,41 @@ class Overlay:
         os.makedirs(os.path.dirname(msrc), exist_ok=True)
         with open(msrc, 'w') as f:
             f.write(mutated_text)
-        unit = msrc
-        if len(batch) > 1 or base_obj.endswith('.cxx.o'):
-            unity = os.path.join(self.build, base_obj[:-2])
-            text = open(unity).read().replace(f'#include "{src}"', f'#include "{msrc}"', 1)
-            unit = os.path.join(self.scratch, 'src', 'unity', tag, os.path.basename(unity))
+        unity = base_obj.endswith('.cxx.o')
+        objs = []
+        unit, mobj = msrc, os.path.join(self.scratch, 'obj', tag, os.path.basename(base_obj))
+        if unity and file_by_file:
+            base_mtime = os.path.getmtime(os.path.join(self.build, base_obj))
+            for mate in batch:
+                if mate == src:
+                    continue
+                out = os.path.join(self.scratch, 'mates', stage, os.path.basename(mate) + '.o')
+                if not (os.path.exists(out) and os.path.getmtime(out) > base_mtime and
+                        os.path.getmtime(out) > os.path.getmtime(mate)):
+                    ok, log = self.compile(cmd, mate, out)
+                    if not ok:
+                        raise RuntimeError(f'{mate} does not compile alone:\n{log[-2000:]}')
+                objs.append(out)
+            mobj = os.path.join(self.scratch, 'obj', tag, os.path.basename(rel_file) + '.o')
+        elif unity:
+            text = open(os.path.join(self.build, base_obj[:-2])).read()
+            text = text.replace(f'#include "{src}"', f'#include "{msrc}"', 1)
+            unit = os.path.join(self.scratch, 'src', 'unity', tag, os.path.basename(base_obj[:-2]))
             os.makedirs(os.path.dirname(unit), exist_ok=True)
             with open(unit, 'w') as f:
                 f.write(text)
-        mobj = os.path.join(self.scratch, 'obj', tag, os.path.basename(base_obj))
         ok, log = self.compile(cmd, unit, mobj, ['-iquote', os.path.dirname(src)])
         if not ok:
             return None, log
+        objs.append(mobj)
         lib_rel = f'pipeline/{stage}/libgw_{stage}.a'
         lib = os.path.join(self.scratch, 'lib', lib_rel)
         os.makedirs(os.path.dirname(lib), exist_ok=True)
         shutil.copyfile(os.path.join(self.build, lib_rel), lib)
-        # The member of the same name is replaced by the mutant's object.
-        subprocess.run(['ar', 'rs', lib, mobj], check=True, capture_output=True)
+        if unity and file_by_file:
+            subprocess.run(['ar', 'd', lib, os.path.basename(base_obj)], check=True)
+        # A member of the same name (the batch, or a file built alone) is replaced.
+        subprocess.run(['ar', 'rs', lib] + objs, check=True, capture_output=True)
         return lib, ''
 
 
@@ -181,13 +200,16 @@ def main():
         return 2
 
     overlay = Overlay(root, build, scratch)
+    # Batches shared by several mutants are rebuilt file by file (see mutant_archive).
+    per_batch = collections.Counter(overlay.object_of(m['file'])[0] for m in mutants)
     results = []
     wall = time.time()
     for i, m in enumerate(mutants, 1):
         t0 = time.time()
         text = open(os.path.join(root, m['file'])).read().replace(m['find'], m['replace'], 1)
         tag = hashlib.sha1(m['id'].encode()).hexdigest()[:10]
-        lib, log = overlay.mutant_archive(m['file'], text, tag)
+        lib, log = overlay.mutant_archive(m['file'], text, tag,
+                                           per_batch[overlay.object_of(m['file'])[0]] >= 4)
         t_build = time.time() - t0
         stage = m['file'].split('/')[1]
         r = {'id': m['id'], 'stage': stage, 'file': m['file']}

@@ -48,12 +48,67 @@ sensor_msgs::Image monoImage() {
 // Where the length of a message's last sequence of `n` bytes starts.
 std::size_t lastSequenceLength(const std::string& bytes, std::size_t n) { return bytes.size() - n - 4; }
 
+// A sensor_msgs/Image in plain CDR as the OMG CDR rules lay it out (encapsulation 0x0000 big-endian,
+// 0x0001 little-endian; each primitive aligned to its size from the end of the 4-byte header;
+// strings as a uint32 length counting the NUL, then the bytes and the NUL).
+struct CdrWriter {
+  bool big = false;
+  std::string out;
+  explicit CdrWriter(bool bigEndian) : big(bigEndian) { out = std::string("\0", 1) + char(bigEndian ? 0 : 1) + std::string(2, '\0'); }
+  void align(std::size_t n) {
+    while ((out.size() - 4) % n) out.push_back('\0');
+  }
+  void u32(std::uint32_t v) {
+    align(4);
+    for (int i = 0; i < 4; ++i) out.push_back(char((v >> (8 * (big ? 3 - i : i))) & 0xff));
+  }
+  void text(const std::string& s) {
+    u32(std::uint32_t(s.size() + 1));
+    out += s;
+    out.push_back('\0');
+  }
+};
+
+std::string cdrMonoImage(bool bigEndian) {
+  CdrWriter w(bigEndian);
+  w.u32(12);           // stamp.sec
+  w.u32(500000000);    // stamp.nanosec
+  w.text("camera");    // frame_id
+  w.u32(3);            // height
+  w.u32(4);            // width
+  w.text("mono8");     // encoding
+  w.out.push_back(0);  // is_bigendian (of the pixel data; mono8 has none)
+  w.u32(4);            // step
+  w.u32(12);           // data: 12 bytes
+  for (int i = 0; i < 12; ++i) w.out.push_back(char(10 * i));
+  return w.out;
+}
+
 }  // namespace
 
 class MessageCodecsTest : public QObject {
   Q_OBJECT
 
  private slots:
+  void a_cdr_image_reads_the_same_in_either_byte_order() {
+    for (const bool big : {false, true}) {
+      const auto m = recordings::decodeImageMessage("cdr", false, cdrMonoImage(big), "image.cdr");
+      QVERIFY2(m.ok(), m.ok() ? "" : m.error().c_str());
+      QCOMPARE(m->header.frameId, std::string("camera"));
+      QVERIFY(std::abs(m->header.stampS - 12.5) < 1e-9);
+      QCOMPARE(m->image.rows, 3);
+      QCOMPARE(m->image.cols, 4);
+      QCOMPARE(int(m->image.at<std::uint8_t>(2, 3)), 110);
+      QCOMPARE(int(m->image.at<std::uint8_t>(1, 0)), 40);
+    }
+    // An encapsulation other than plain CDR is refused with its bytes named.
+    std::string xcdr2 = cdrMonoImage(false);
+    xcdr2[1] = 0x07;
+    const auto bad = recordings::decodeImageMessage("cdr", false, xcdr2, "image.cdr");
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error().find("image.cdr: unknown CDR encapsulation 0x0007") == 0, bad.error().c_str());
+  }
+
   void a_valid_ros1_image_gives_the_pixels_and_header_written() {
     auto image = recordings::decodeImageMessage("ros1", false, serialized(monoImage()), "test.bag #1");
     QVERIFY2(image, image ? "" : image.error().c_str());

@@ -83,10 +83,11 @@ struct Rig {
 struct Driven {
   Rig rig;
   QStringList lines;
-  bool start() {
+  bool start(int approvalPollMs = 100) {
     RosbridgeExecutorSettings settings;
     settings.useServices = false;
     settings.ackTimeoutMs = 20000;  // the statuses below come when the test sends them
+    settings.approvalPollMs = approvalPollMs;
     if (!rig.start(settings)) return false;
     QObject::connect(rig.executor.get(), &RosbridgeExecutor::statusLine,
                      [this](const QString& l) { lines << l; });
@@ -489,6 +490,23 @@ class RosbridgeExecutorTest : public QObject {
     QCOMPARE(started, 1);
     QCOMPARE(done, 1);
     d.rig.executor->stop();
+  }
+
+  // Revoked between two statuses, long before the next poll of the authority: the next status
+  // is not taken as progress; the run stops there with a stop sent.
+  void a_status_after_the_approval_went_stale_stops_the_run() {
+    Driven d;
+    QVERIFY(d.start(60000));
+    QVERIFY(d.say("1", "running"));
+    QVERIFY(d.say("1", "done"));
+    d.rig.authority.revoke("the plan was edited");
+    QVERIFY(d.say("2", "running"));
+    QCOMPARE(d.rig.last(), Kind::Stopped);
+    QVERIFY2(d.rig.lastMessage().contains("approval went stale while the robot ran it") &&
+                 d.rig.lastMessage().contains("the plan was edited"),
+             qPrintable(d.rig.lastMessage()));
+    for (const auto& e : d.rig.events) QVERIFY(!(e.kind == Kind::StepStarted && e.step > 0));
+    QTRY_COMPARE(d.rig.server.count("publish", "/groundwork/stop"), 1);
   }
 
   void a_second_plan_is_refused_while_one_runs() {
