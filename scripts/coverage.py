@@ -68,6 +68,7 @@ def main():
     subprocess.run(['gcovr', '--root', a.root, '--object-directory', cov,
                     '--filter', os.path.join(a.root, 'pipeline') + '/',
                     '--exclude-throw-branches', '--exclude-unreachable-branches',
+                    '--exclude-directories', r'.*/CMakeFiles/[0-9.]+/.*',
                     '-j', a.jobs, '--json-summary', summary, '--json-summary-pretty'],
                    check=True, cwd=a.root)
     per = collections.defaultdict(lambda: [0, 0, 0, 0])

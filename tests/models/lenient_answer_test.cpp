@@ -25,6 +25,24 @@ class LenientAnswerTest : public QObject {
   Q_OBJECT
 
  private slots:
+  // Where the schema wants a whole number, 3.0 (or "3") is taken as 3, but 2.5 stays 2.5 so that
+  // validation refuses it: a fraction is never cut to a whole number behind the model's back.
+  void only_whole_numbers_become_integers() {
+    const json schema = json::parse(R"({"type": "object", "properties": {"n": {"type": "integer"},
+                                        "x": {"type": "number"}}})");
+    const json whole = gw::models::normalizeToSchema(json::parse(R"({"n": 3.0, "x": "2.5"})"), schema);
+    QVERIFY(whole["n"].is_number_integer());
+    QCOMPARE(whole["n"].get<long long>(), 3LL);
+    QCOMPARE(whole["x"].get<double>(), 2.5);
+    const json fraction = gw::models::normalizeToSchema(json::parse(R"({"n": 2.5})"), schema);
+    QVERIFY(fraction["n"].is_number_float());
+    QCOMPARE(fraction["n"].get<double>(), 2.5);
+    const json text = gw::models::normalizeToSchema(json::parse(R"({"n": "2.5"})"), schema);
+    QCOMPARE(text["n"].get<double>(), 2.5);
+    const auto check = gw::models::interpretAnswer(R"({"n": 2.5})", schema, "the model");
+    QVERIFY2(check.error.find("schema violation") == 0, check.error.c_str());
+  }
+
   void answers_in_the_shapes_models_write_are_read_data();
   void answers_in_the_shapes_models_write_are_read();
   void action_texts_and_unknown_flag_words_stay_strict_data();

@@ -213,6 +213,24 @@ class ApprovalUnitTest : public QObject {
     QVERIFY(robot::checkForExecution(f.check(f.approval)).ok());
   }
 
+  // An approval written for a plan the verifier flags (every binding computed right, the way a
+  // hand-made or older build's approval file could be) does not run: the check verifies again.
+  void an_approval_of_a_plan_the_verifier_flags_is_refused() {
+    Fixture f("unverified_plan");
+    f.plan = planOf({"move_to([0.5, 0.3, 0.2], speed=5)", "move_to('mug')"});
+    robot::ApprovalBinding binding;
+    binding.scene = &f.scene.scene;
+    binding.settingsSha256 = robot::approvalSettingsSha256(plan::toJson(plan::VerifierSettings{}));
+    binding.arm = "panda";
+    binding.cloudSha256 = f.scene.cloudSha256;
+    auto a = robot::makeBoundApproval(f.plan, f.scene.sha256, f.scene.path, "alice", binding);
+    QVERIFY2(a.ok(), a.ok() ? "" : a.error().c_str());
+    REFUSED_FOR(robot::checkForExecution(f.check(*a)), "refused: the verifier now reports 1 finding(s), the first: step 1 [speed_out_of_range]");
+    QVERIFY(!f.used(*a));
+    // approvePlan itself never gives it.
+    REFUSED_FOR(robot::approvePlan(f.request()), "not approved: the verifier reports 1 finding(s)");
+  }
+
   void an_edited_plan_is_refused() {
     Fixture f("edited_plan");
     f.plan = planOf({"move_to([0.5, 0.3, 0.25])", "move_to('mug')"});

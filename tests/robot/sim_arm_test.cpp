@@ -235,6 +235,10 @@ class SimArmTest : public QObject {
     QTest::addColumn<QString>("words");
     QTest::newRow("beyond reach") << "move_to([0.9, 0.8, 0.3])" << "beyond the arm's reach";
     QTest::newRow("nothing to grasp") << "grasp()" << "grasp missed: the gripper closed on nothing";
+    // The cube named, but 0.40 m from the gripper: out of its reach, it closes on nothing.
+    QTest::newRow("named object out of reach") << "grasp('cube', force=5)"
+                                               << "grasp missed: the gripper closed on nothing at [0.30, 0.00, 0.30]; "
+                                                  "the nearest object, cube, is 0.40 m away";
     QTest::newRow("unknown object") << "move_to('vase')" << "not in the scene";
   }
 

@@ -1,5 +1,6 @@
 // Organized colour PCDs: both shared scenes load with the intrinsics recovered from their points,
 // and a float-packed `x y z rgb` cloud gives back the camera and colours it was made with.
+#include "sensors/cloud_blob.h"
 #include "sensors/pcd_input.h"
 #include "support/test_files.h"
 
@@ -9,6 +10,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <cstring>
 
 using namespace gw;
 
@@ -84,6 +86,35 @@ class PcdInputTest : public QObject {
     QCOMPARE(frame->bgr.at<cv::Vec3b>(10, 20), cv::Vec3b(200, 50, 80));
     QVERIFY(!frame->hasPoint(3, 4));
     QVERIFY(frame->hasPoint(4, 4));
+  }
+
+  // A blob whose declared fields do not fit its 12-byte point record (as a PointCloud2 message
+  // from a recording or a live topic may declare them) is refused before a byte is read; the
+  // same blob with the fields where they fit gives its points.
+  void a_field_past_the_point_record_is_refused() {
+    pcl::PCLPointCloud2 blob;
+    blob.width = 2, blob.height = 1, blob.point_step = 12, blob.row_step = 24;
+    for (const char* name : {"x", "y", "z"}) {
+      pcl::PCLPointField f;
+      f.name = name, f.datatype = pcl::PCLPointField::FLOAT32, f.count = 1;
+      blob.fields.push_back(f);
+    }
+    const float values[6] = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f};
+    blob.data.resize(sizeof values);
+    std::memcpy(blob.data.data(), values, sizeof values);
+    blob.fields[0].offset = 0, blob.fields[1].offset = 4, blob.fields[2].offset = 8;
+    auto ok = sensors::extractCloud(blob, false, "cloud.msg");
+    QVERIFY2(ok.ok(), ok.ok() ? "" : ok.error().c_str());
+    QCOMPARE(ok->xyz[1], Eigen::Vector3f(0.4f, 0.5f, 0.6f));
+    blob.fields[2].offset = 10;  // bytes 10..13 of a 12-byte record
+    auto past = sensors::extractCloud(blob, false, "cloud.msg");
+    QVERIFY(!past.ok());
+    QCOMPARE(past.error(), std::string("cloud.msg: field 'z' lies outside the point record (corrupt)"));
+    blob.fields[2].offset = 8;
+    blob.fields[2].datatype = pcl::PCLPointField::FLOAT64;  // 8 bytes from offset 8
+    auto wide = sensors::extractCloud(blob, false, "cloud.msg");
+    QVERIFY(!wide.ok());
+    QCOMPARE(wide.error(), std::string("cloud.msg: field 'z' lies outside the point record (corrupt)"));
   }
 
   // Depth sensors that write "no return" as 0 instead of NaN (OpenNI's organized clouds): a point
