@@ -318,6 +318,8 @@ Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encodi
     CdrReader r(bytes, what);
     if (auto st = r.begin(); !st) return Error{st.error()};
     const std::uint32_t n = r.count();
+    // A count past the message ends the read here (count() gives 0 then): an error, not "none".
+    if (auto st = r.status("TFMessage"); !st) return Error{st.error()};
     for (std::uint32_t i = 0; i < n; ++i) {
       rosbridge::RosHeader h = cdrHeader(r);
       std::string child = r.string();

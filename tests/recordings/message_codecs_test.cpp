@@ -90,6 +90,18 @@ class MessageCodecsTest : public QObject {
   Q_OBJECT
 
  private slots:
+  // A CDR sequence declaring more elements than bytes are left is refused at its count, before a
+  // single element is read (the error names the byte where the count ends).
+  void a_cdr_count_past_the_message_is_refused_where_it_is_declared() {
+    CdrWriter w(false);
+    w.u32(100);                      // 100 transforms...
+    w.out += std::string(32, '\0');  // ...in 32 bytes
+    QCOMPARE(w.out.size(), std::size_t(40));
+    const auto tf = recordings::decodeTransformsMessage("cdr", w.out, "tf.cdr");
+    QVERIFY(!tf.ok());
+    QCOMPARE(tf.error(), std::string("tf.cdr: the CDR TFMessage is truncated or corrupt (at byte 8 of 40)"));
+  }
+
   void a_cdr_image_reads_the_same_in_either_byte_order() {
     for (const bool big : {false, true}) {
       const auto m = recordings::decodeImageMessage("cdr", false, cdrMonoImage(big), "image.cdr");
