@@ -56,8 +56,11 @@ def main():
                     print(f'[{i}/{len(names)}] {n}: LINK FAILED\n{out[-1500:]}', flush=True)
                     failed.append(n)
                     continue
+            # -O0 with counters is several times slower: QtTest's 5-minute limit per test
+            # function is raised (the campaign test's shards ran past it).
             status, secs, out = gw_overlay.run_test(tests[n], binary,
-                                                    os.path.join(cov, 'tmp', n), 1800)
+                                                    os.path.join(cov, 'tmp', n), 1800,
+                                                    {'QTEST_FUNCTION_TIMEOUT': '1800000'})
             print(f'[{i}/{len(names)}] {n}: {status} ({secs:.0f} s)', flush=True)
             if status != 'pass':
                 failed.append(n)
