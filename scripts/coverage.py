@@ -24,6 +24,8 @@ def main():
     ap.add_argument('--full', action='store_true',
                     help='tests were built in the coverage build itself: run its binaries')
     ap.add_argument('--report-only', action='store_true', help='only read the .gcda files again')
+    ap.add_argument('--no-reset', action='store_true',
+                    help='keep the counters of an earlier run (add this run\'s tests to them)')
     ap.add_argument('--jobs', default='2')
     a = ap.parse_args()
 
@@ -38,8 +40,9 @@ def main():
             # The warm build's test objects must be current: build them there (a no-op when so).
             subprocess.run(['nice', '-n', '15', 'cmake', '--build', build, '-j', a.jobs,
                             '--target'] + names, check=True)
-        for g in glob.glob(os.path.join(cov, '**', '*.gcda'), recursive=True):
-            os.remove(g)
+        if not a.no_reset:
+            for g in glob.glob(os.path.join(cov, '**', '*.gcda'), recursive=True):
+                os.remove(g)
         archives = {rel: os.path.join(cov, rel)
                     for rel in gw_overlay.stage_archives(cov).values()}
         start = time.time()
@@ -53,8 +56,11 @@ def main():
                     print(f'[{i}/{len(names)}] {n}: LINK FAILED\n{out[-1500:]}', flush=True)
                     failed.append(n)
                     continue
+            # -O0 with counters is several times slower: QtTest's 5-minute limit per test
+            # function is raised (the campaign test's shards ran past it).
             status, secs, out = gw_overlay.run_test(tests[n], binary,
-                                                    os.path.join(cov, 'tmp', n), 1800)
+                                                    os.path.join(cov, 'tmp', n), 1800,
+                                                    {'QTEST_FUNCTION_TIMEOUT': '1800000'})
             print(f'[{i}/{len(names)}] {n}: {status} ({secs:.0f} s)', flush=True)
             if status != 'pass':
                 failed.append(n)
@@ -65,6 +71,7 @@ def main():
     subprocess.run(['gcovr', '--root', a.root, '--object-directory', cov,
                     '--filter', os.path.join(a.root, 'pipeline') + '/',
                     '--exclude-throw-branches', '--exclude-unreachable-branches',
+                    '--exclude-directories', r'.*/CMakeFiles/[0-9.]+/.*',
                     '-j', a.jobs, '--json-summary', summary, '--json-summary-pretty'],
                    check=True, cwd=a.root)
     per = collections.defaultdict(lambda: [0, 0, 0, 0])
