@@ -1,5 +1,5 @@
 # Groundwork: a Qt6 workbench for robot task planning with 3D-grounded vision-language models.
-# pipeline/ is the GUI-free core, widgets/ the Qt6 + VTK views on it, app/ the executable.
+# pipeline/ is the GUI-free core, widgets/ the Qt6 + VTK views on it, app/ the executables.
 cmake_minimum_required(VERSION 3.22)
 project(Groundwork VERSION 0.1.0 LANGUAGES C CXX)  # C: VTK's MPI module needs it (PLATFORM.md)
 
@@ -89,6 +89,7 @@ add_subdirectory(pipeline)
 add_subdirectory(widgets)
 add_subdirectory(app)
 add_subdirectory(tests)
+include(cmake/install.cmake)  # cmake --install and cpack -G DEB (docs/install.md)
 if(GW_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_subdirectory(fuzz)
 endif()

@@ -1,29 +1,76 @@
-# app/: the `groundwork` executable. main.cpp only dispatches; each subcommand lives in commands/.
-# window/ composes the workbench's main window from the widgets library.
+# app/: three executables (docs/install.md, "The executables"):
+#   groundwork              every headless command and the dispatcher; links the pipeline and Qt Core
+#                           only (no QtWidgets, no VTK, no Open3D: it starts in tens of milliseconds)
+#   groundwork-gui          gui, screenshot, bench view and bench live (the widgets library, VTK)
+#   groundwork-bench-peers  bench perceive --peers (PCL's and Open3D's peer pipelines)
+# groundwork hands a command to the other two by exec'ing them from its own folder with the same
+# arguments (commands/locations.h). Each subcommand lives in commands/; window/ composes the
+# workbench's main window from the widgets library.
+set(_gui_commands gui_command screenshot_command window_options bench_view bench_live)
 file(GLOB _command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+set(_headless_sources "")
+set(_gui_sources "")
+foreach(_src IN LISTS _command_sources)
+  get_filename_component(_stem ${_src} NAME_WE)
+  if(_stem IN_LIST _gui_commands)
+    list(APPEND _gui_sources ${_src})
+  elseif(NOT _stem MATCHES "^(cli|plan_inputs|backend_options|approval_inputs|locations)$")
+    list(APPEND _headless_sources ${_src})
+  endif()
+endforeach()
 file(GLOB _window_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/window/*.cpp)
-add_executable(groundwork main.cpp ${_command_sources} ${_window_sources})
-target_include_directories(groundwork PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(groundwork PRIVATE gw::pipeline gw::widgets Qt6::Core)
+
+# What every executable shares: the option and input helpers and where things are found.
+add_library(gw_cli STATIC commands/cli.cpp commands/plan_inputs.cpp commands/backend_options.cpp
+                          commands/approval_inputs.cpp commands/locations.cpp)
+target_include_directories(gw_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gw_cli PUBLIC gw::pipeline Qt6::Core)
+# The data beside the source tree (../shared), for a groundwork run from its build folder.
+target_compile_definitions(gw_cli PRIVATE GW_SOURCE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# bench/: the timing helpers of `groundwork bench`, and the peer pipelines of
+# groundwork-bench-peers. Open3D is a bench-only dependency: without it the build works and the
+# Open3D peer is skipped.
+add_library(gw_bench STATIC bench/timing.cpp bench/centroids.cpp)
+target_include_directories(gw_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gw_bench PUBLIC gw::pipeline)
+
+add_executable(groundwork main.cpp ${_headless_sources})
+target_link_libraries(groundwork PRIVATE gw_cli gw_bench gw::pipeline Qt6::Core)
 # Unity build: the ask, plan and eval commands each define opt(), number(), addOptions() or
 # modelOptions() in an anonymous namespace, as cli.cpp does; each compiles on its own.
 gw_unity_build(groundwork)
 set_source_files_properties(commands/ask_command.cpp commands/plan_command.cpp
                             commands/eval_command.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
-# bench/: the peer pipelines and timing of `groundwork bench`, linked only by the executable.
-# Open3D is a bench-only dependency: without it the build works and the Open3D peer is skipped.
-add_library(gw_bench STATIC bench/timing.cpp bench/pcl_peer.cpp)
-target_include_directories(gw_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gw_bench PUBLIC gw::pipeline)
+add_executable(groundwork-gui gui_main.cpp ${_gui_sources} ${_window_sources})
+target_include_directories(groundwork-gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(groundwork-gui PRIVATE gw_cli gw_bench gw::pipeline gw::widgets Qt6::Core)
+gw_unity_build(groundwork-gui)
+
+add_executable(groundwork-bench-peers bench_peers_main.cpp commands/bench_perceive.cpp bench/pcl_peer.cpp)
+# The PCL peer is PCL as its users link it: the precompiled filters, segmentation and search.
+target_link_libraries(groundwork-bench-peers PRIVATE gw_cli gw_bench gw::pipeline Qt6::Core pcl_filters
+                                                     pcl_segmentation pcl_search pcl_kdtree pcl_sample_consensus)
+target_compile_definitions(groundwork-bench-peers PRIVATE GW_BENCH_PEERS=1)
 find_package(Open3D QUIET)
 find_package(OpenMP QUIET COMPONENTS CXX)
 if(Open3D_FOUND AND OpenMP_CXX_FOUND)
-  target_sources(gw_bench PRIVATE bench/open3d_peer.cpp)
-  target_link_libraries(gw_bench PRIVATE Open3D::Open3D OpenMP::OpenMP_CXX)
-  target_compile_definitions(gw_bench PUBLIC GW_HAVE_OPEN3D=1)
+  target_sources(groundwork-bench-peers PRIVATE bench/open3d_peer.cpp)
+  target_link_libraries(groundwork-bench-peers PRIVATE Open3D::Open3D OpenMP::OpenMP_CXX)
+  target_compile_definitions(groundwork-bench-peers PRIVATE GW_HAVE_OPEN3D=1)
   message(STATUS "groundwork bench: Open3D ${Open3D_VERSION} peer enabled")
 else()
   message(STATUS "groundwork bench: Open3D not found, the Open3D peer is skipped")
 endif()
-target_link_libraries(groundwork PRIVATE gw_bench)
+
+# `groundwork-all` builds the three (scripts/run-sample.sh); the command-line tests depend on all
+# three (tests/CMakeLists.txt). `--target groundwork` alone builds the headless executable
+# without the widgets library.
+add_custom_target(groundwork-all DEPENDS groundwork groundwork-gui groundwork-bench-peers)
+
+# Start-up (docs/install.md): record only the libraries an executable uses, and let the linker
+# optimise the symbol hash tables.
+foreach(_exe groundwork groundwork-gui groundwork-bench-peers)
+  target_link_options(${_exe} PRIVATE -Wl,--as-needed -Wl,-O1)
+endforeach()

@@ -1,32 +1,16 @@
 // groundwork: the command-line entry point. Dispatches to one subcommand; each lives in commands/.
+// The headless commands run in this executable, which links no QtWidgets, VTK or Open3D; the GUI
+// commands (gui, screenshot, bench view and live) and `bench perceive --peers` are handed to
+// groundwork-gui and groundwork-bench-peers beside it (commands/locations.h, docs/install.md).
 #include "commands/commands.h"
+#include "commands/locations.h"
+#include "numbers_locale.h"
 
-#include <QCoreApplication>
-#include <QLocale>
-
-#include <clocale>
 #include <cstdio>
 #include <cstring>
-#include <string>
-
-namespace {
-
-// QCoreApplication adopts the desktop's locale (setlocale(LC_ALL, "")), and a German desktop
-// would make the C library and Qt's default locale write 0,5. Groundwork's own code formats and
-// parses numbers with core/numbers.h whatever the locale; this pins the rest (third-party
-// libraries, spin boxes and table cells) to '.' right after every QCoreApplication is built, so
-// that the numbers an operator reads are the numbers the arm gets. Texts and dates keep the
-// user's language.
-void pinNumbersToCLocale() {
-  std::setlocale(LC_NUMERIC, "C");
-  QLocale::setDefault(QLocale::c());
-}
-
-}  // namespace
-
-Q_COREAPP_STARTUP_FUNCTION(pinNumbersToCLocale)
 
 int main(int argc, char** argv) {
+  gw::app::rememberCommandLine(argc, argv);
   const auto& table = gw::app::commandTable();
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     std::printf("usage: groundwork <command> [options]\n\ncommands:\n");
@@ -35,7 +19,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   for (const auto& c : table)
-    if (std::strcmp(argv[1], c.name) == 0) return c.run(argc - 1, argv + 1);
+    if (std::strcmp(argv[1], c.name) == 0) return c.run ? c.run(argc - 1, argv + 1) : gw::app::handOver(c.helper);
   std::fprintf(stderr, "groundwork: unknown command '%s' (try --help)\n", argv[1]);
   return 2;
 }

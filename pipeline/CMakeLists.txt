@@ -2,9 +2,10 @@
 # gw::pipeline bundles them all. The rules at the end of this file stop the configure step when
 # they are broken:
 #   - a stage links only the stages before it in GW_STAGE_FOLDERS;
-#   - no stage links QtWidgets, QtGui or VTK, directly or through what it links, except for the
-#     VTK libraries that Debian's libpcl_io.so itself depends on, and pcl_io only in the stages
-#     that read or write cloud files (GW_CLOUD_FILE_STAGES).
+#   - no stage links QtWidgets, QtGui, VTK or pcl_io (whose Debian build depends on 30 VTK
+#     libraries), directly or through what it links: the headless commands load none of them
+#     (docs/install.md; tests/app/headless_libraries_test.cpp checks the running process). PCD and
+#     PLY files are read and written by sensors/ itself.
 
 function(gw_add_stage name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
@@ -36,8 +37,6 @@ set(GW_STAGE_FOLDERS
   models plan physics prompts loop archive robot rosbridge recordings foxglove document eval)
 # Stages built at -O3 (the rest at the build type's -O2).
 set(GW_HOT_STAGES projection sensors preprocess segmentation confidence markers perception)
-# Stages that may read or write cloud files through PCL's pcl_io.
-set(GW_CLOUD_FILE_STAGES sensors perception)
 foreach(_folder IN LISTS GW_STAGE_FOLDERS)
   add_subdirectory(${_folder})
 endforeach()
@@ -75,10 +74,7 @@ function(gw_link_closure target out)
         continue()
       endif()
       list(APPEND _seen ${_d})
-      # pcl_io's own VTK dependencies are allowed (see the top of this file); do not walk them.
-      if(NOT _d STREQUAL "pcl_io")
-        list(APPEND _todo ${_d})
-      endif()
+      list(APPEND _todo ${_d})
     endforeach()
   endwhile()
   set(${out} ${_seen} PARENT_SCOPE)
@@ -95,15 +91,12 @@ foreach(_folder IN LISTS GW_STAGE_FOLDERS)
         message(FATAL_ERROR "${_stage} links ${_lib}, which is not a stage before it in GW_STAGE_FOLDERS")
       endif()
     endif()
-    if(_lib STREQUAL "pcl_io" AND NOT _folder IN_LIST GW_CLOUD_FILE_STAGES)
-      message(FATAL_ERROR "${_stage} links pcl_io; only ${GW_CLOUD_FILE_STAGES} read or write cloud files")
-    endif()
   endforeach()
   gw_link_closure(${_stage} _closure)
   foreach(_lib IN LISTS _closure)
-    if(_lib MATCHES "Qt6::Widgets|Qt6::Gui|Qt6::OpenGL|VTK::|^vtk|GUISupportQt")
+    if(_lib MATCHES "Qt6::Widgets|Qt6::Gui|Qt6::OpenGL|VTK::|^vtk|GUISupportQt|^pcl_io|^pcl_visualization")
       message(FATAL_ERROR "${_stage} links ${_lib} (directly or through what it links): "
-                          "pipeline/ must stay free of QtWidgets, QtGui and VTK")
+                          "pipeline/ must stay free of QtWidgets, QtGui, VTK and pcl_io")
     endif()
   endforeach()
   math(EXPR _stage_index "${_stage_index} + 1")

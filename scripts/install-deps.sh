@@ -5,11 +5,12 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
+  dpkg-dev file  # cpack -G DEB: dpkg-shlibdeps computes the package's Depends, file finds the ELF files
   lld  # the linker CMake picks when it is there: the tests and the executable link several times faster
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev qt6-websockets-dev
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev nlohmann-json3-dev libcurl4-openssl-dev
   libopencv-contrib-dev  # the aruco module: ChArUco boards for camera-to-base calibration
-  libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev libyaml-cpp-dev
+  libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libyaml-cpp-dev
   xvfb xauth libgl1-mesa-dri mesa-utils locales
   # recordings: ROS 1 bags (rosbag_storage's headers include ROS 2's pluginlib, class_loader,
   # rcpputils and ament_index headers) and MCAP chunks; the tests write bags with Debian's rosbag

@@ -61,6 +61,7 @@ target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
 # the workbench one drives the widgets.
 target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)
 
+set(_tests_writing_with_pcl_io obstacles_test bad_input_test lidar_input_test pcd_input_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
@@ -82,6 +83,11 @@ foreach(_src IN LISTS _tests)
   if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
     target_link_libraries(${_name} PRIVATE gw_test_support_loop)
   endif()
+  # These write their test clouds with PCL's own writers (pcl_io), which Groundwork's readers must
+  # read as PCL does; the pipeline itself links no pcl_io (pipeline/CMakeLists.txt).
+  if(_name IN_LIST _tests_writing_with_pcl_io)
+    target_link_libraries(${_name} PRIVATE pcl_io)
+  endif()
   if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
     target_link_libraries(${_name} PRIVATE gw::widgets)
     target_precompile_headers(${_name} REUSE_FROM gw_test_pch_gui)
@@ -95,9 +101,13 @@ foreach(_src IN LISTS _tests)
   set(_scratch "${CMAKE_CURRENT_BINARY_DIR}/tmp/${_name}")
   target_compile_definitions(${_name} PRIVATE ${_test_definitions} GW_TEST_TMP="${_scratch}")
   if(_folder STREQUAL "app")
-    # Command-line tests run the built executable as a user would; they never link it.
-    add_dependencies(${_name} groundwork)
+    # Command-line tests run the built executable as a user would; they never link it. groundwork
+    # hands the GUI commands and bench perceive --peers to the other two (app/CMakeLists.txt).
+    add_dependencies(${_name} groundwork groundwork-gui groundwork-bench-peers)
     target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
+  endif()
+  if(_name STREQUAL "install_tree_test")  # runs `cmake --install` of this build into a scratch prefix
+    target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_BUILD_DIR="${PROJECT_BINARY_DIR}")
   endif()
   add_test(NAME ${_name} COMMAND ${_name})
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}")

@@ -12,6 +12,7 @@
 #include "commands/bench.h"
 #include "core/json_limits.h"
 #include "commands/cli.h"
+#include "commands/locations.h"
 
 #include "bench/timing.h"
 #include "core/encoding.h"
@@ -193,7 +194,7 @@ int benchLive(int argc, char** argv) {
   QCoreApplication* app = application.get();
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD whose colour and depth are published.", "FILE",
-                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                 QString::fromStdString(samplePcd())},
                 {"rate", "Publish rate in Hz.", "HZ", "30"},
                 {"seconds", "How long the stream runs.", "S", "10"},
                 {"transport", "How the images travel: cbor (rosbridge's CBOR compression, raw bytes; "

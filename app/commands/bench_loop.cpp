@@ -6,6 +6,7 @@
 #include "commands/bench.h"
 #include "core/json_limits.h"
 #include "commands/cli.h"
+#include "commands/locations.h"
 
 #include "bench/timing.h"
 #include "document/loop_job.h"
@@ -55,7 +56,7 @@ Result<std::string> writeRoundsReplay(const models::ChatRequest& request, const 
 int benchLoop(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD perceived for the scene and the image.", "FILE",
-                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                 QString::fromStdString(samplePcd())},
                 {"task", "The task (default: pick the scene's first object, by the name perceive gave it).", "TEXT"},
                 {"iterations", "Loop rounds per run (no plan is accepted, so every round runs).", "N", "5"},
                 {"image-format", "How the image is encoded for the model: png or jpeg.", "F", "png"},

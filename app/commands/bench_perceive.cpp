@@ -2,9 +2,11 @@
 // reading the file), stage by stage, on one thread; the confidence map against the plain
 // reference; and, on the same frame in the same process, the peer pipelines (PCL's unorganized
 // one, today's reference, and Open3D's when built with it), with ratios and whether the objects
-// found agree.
+// found agree. The peers are compiled only into groundwork-bench-peers (GW_BENCH_PEERS), which the
+// groundwork executable hands `--peers` to: no other command loads Open3D.
 #include "commands/bench.h"
 #include "commands/cli.h"
+#include "commands/locations.h"
 
 #include "bench/peer.h"
 #include "bench/timing.h"
@@ -14,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <map>
 
@@ -22,6 +25,7 @@ namespace {
 
 using nlohmann::json;
 
+#ifdef GW_BENCH_PEERS
 // Same count, and every object has one in the other list within `toleranceM` (greedy, nearest).
 bool objectsAgree(const std::vector<Eigen::Vector3d>& ours, std::vector<Eigen::Vector3d> theirs, double toleranceM) {
   if (ours.size() != theirs.size()) return false;
@@ -34,6 +38,7 @@ bool objectsAgree(const std::vector<Eigen::Vector3d>& ours, std::vector<Eigen::V
   }
   return true;
 }
+#endif
 
 json centroidsJson(const std::vector<Eigen::Vector3d>& centroids) {
   json out = json::array();
@@ -69,6 +74,7 @@ GroundworkFigures timeGroundwork(const Frame& frame, int repeats) {
   return g;
 }
 
+#ifdef GW_BENCH_PEERS
 // One peer: each stage's median, the groups' sums, the frame (its segmentation and cloud plus
 // Groundwork's confidence, markers and render, which the peers have no counterpart for).
 json timePeer(bench::PeerPipeline& peer, int repeats, const GroundworkFigures& g,
@@ -95,12 +101,18 @@ json timePeer(bench::PeerPipeline& peer, int repeats, const GroundworkFigures& g
           {"agree", objectsAgree(ourObjects, found, 0.01)},
           {"ratio_frame", frameMs / std::max(g.frameMs, 1e-9)}};
 }
+#endif
 
 }  // namespace
 
 int benchPerceive(int argc, char** argv) {
+#ifndef GW_BENCH_PEERS
+  if (std::any_of(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--peers") == 0; }))
+    return handOver("groundwork-bench-peers");
+#endif
   QCommandLineParser p;
-  p.addOptions({{"pcd", "Organized colour PCD to perceive.", "FILE"},
+  p.addOptions({{"pcd", "Organized colour PCD to perceive (default: the bundled sample's).", "FILE",
+                 QString::fromStdString(samplePcd())},
                 {"repeats", "Timed runs per implementation (median reported).", "N", "7"},
                 {"weights", "Confidence weights preset or l1,l2,l3,l4.", "W", "default"},
                 {"peers", "Also run PCL's unorganized pipeline and Open3D's on the same frame."},
@@ -109,7 +121,7 @@ int benchPerceive(int argc, char** argv) {
                               "Benchmarks one frame's perception stage by stage (one thread), the "
                               "confidence map against its reference and, with --peers, PCL and Open3D."))
     return *code;
-  if (!p.isSet("pcd")) return usage("--pcd FILE is required");
+  if (p.value("pcd").isEmpty()) return usage("--pcd FILE is required (the bundled sample's PCD is not installed)");
   const auto repeatsOption = integerOption(p.value("repeats").toStdString(), "repeats", 1, 1000);
   if (!repeatsOption) return usage(repeatsOption.error());
   const int repeats = int(*repeatsOption);
@@ -164,6 +176,7 @@ int benchPerceive(int argc, char** argv) {
                                    : "allocator defaults"},
                {"repeats", repeats},
                {"clock", "thread CPU time, medians"}};
+#ifdef GW_BENCH_PEERS
   if (p.isSet("peers")) {
     const segmentation::TabletopParams tabletop;
     const double leaf = perception::PerceptionOptions{}.cloudLeafM;
@@ -179,6 +192,7 @@ int benchPerceive(int argc, char** argv) {
 #endif
     line["peers"] = peers;
   }
+#endif
   return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
 }
 

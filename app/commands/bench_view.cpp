@@ -6,6 +6,7 @@
 // an X display (run it under xvfb-run).
 #include "commands/bench.h"
 #include "commands/cli.h"
+#include "commands/locations.h"
 
 #include "bench/timing.h"
 #include "document/scene_geometry.h"
@@ -46,7 +47,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 int benchView(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD whose perceived cloud is drawn.", "FILE",
-                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                 QString::fromStdString(samplePcd())},
                 {"points", "Points drawn (the frame's, copied until there are this many).", "N", "300000"},
                 {"size", "Picture size, WIDTHxHEIGHT (default: the 3D dock's size hint).", "WxH", "640x480"},
                 {"frames", "Pictures rendered while orbiting (median reported).", "N", "60"},

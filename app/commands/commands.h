@@ -1,5 +1,8 @@
 // The table of groundwork's subcommands. Each entry's run() gets argv starting at the command name
-// and returns the process exit code (0 ok, 1 failed on bad input, 2 bad usage).
+// and returns the process exit code (0 ok, 1 failed on bad input, 2 bad usage). The commands that
+// need QtWidgets and VTK (gui, screenshot) have no run() in the groundwork executable: it hands
+// them to groundwork-gui (`helper`, app/gui_main.cpp), so that the headless commands load none of
+// those libraries (docs/install.md).
 #pragma once
 
 namespace gw::app {
@@ -8,6 +11,7 @@ struct Command {
   const char* name;
   const char* summary;
   int (*run)(int argc, char** argv);
+  const char* helper = nullptr;  // the executable that runs it when run is null
 };
 
 int runPerceive(int argc, char** argv);
@@ -34,8 +38,8 @@ inline const auto& commandTable() {
       {"bench", "benchmarks that print JSON figures (bench perceive --pcd FILE)", runBench},
       {"ask", "one planning request to a model backend -> request, raw and parsed answer", runAsk},
       {"verify", "check a plan against a scene -> findings, executability, task success", runVerify},
-      {"gui", "the operator workbench (gui [FILE] [--task TEXT --backend offline --run])", runGui},
-      {"screenshot", "render the workbench window to a PNG (screenshot --scene FILE --out FILE.png)", runScreenshot},
+      {"gui", "the operator workbench (gui [FILE] [--task TEXT --backend offline --run])", nullptr, "groundwork-gui"},
+      {"screenshot", "render the workbench window to a PNG (screenshot --scene FILE --out FILE.png)", nullptr, "groundwork-gui"},
       {"plan", "the supervised planning loop, headless -> DIR/session.json and the archive", runPlan},
       {"export-slm-dataset", "supervisor training pairs (JSON lines) from the archive", runExportSlmDataset},
       {"approve", "record an operator's approval of a verified plan (content hash, scene, operator)", runApprove},

@@ -5,6 +5,7 @@
 #include "core/json_limits.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
+#include "commands/locations.h"
 #include "core/numbers.h"
 #include "eval/authored_case.h"
 #include "eval/campaign.h"
@@ -34,8 +35,7 @@ std::vector<std::string> commaList(const std::string& text) {
 std::string paperTable(const QCommandLineParser& p) {
   if (p.isSet("paper")) return opt(p, "paper");
   if (const char* env = std::getenv("GROUNDWORK_PAPER_TABLE")) return env;
-  const std::string guess = "../shared/paper/table.json";
-  return std::filesystem::exists(guess) ? guess : std::string();
+  return paperTableFile();  // the installed copy, else ../shared beside the source tree
 }
 
 void progress(const std::string& line) {
@@ -99,7 +99,7 @@ int runEval(int argc, char** argv) {
       {"noise", "Depth noise of the generated cells: none (default) or kinect.", "none|kinect", "none"},
       {"prompts", "Folder whose templates override the built-in prompts/.", "DIR"},
       {"jobs", "Work cells generated and run at once (default 0: one per core).", "N", "0"},
-      {"paper", "The paper's table.json (default ../shared/paper/table.json when present).", "FILE"},
+      {"paper", "The paper's table.json (default: the installed copy, or ../shared/paper/table.json beside the source tree).", "FILE"},
       {"out", "Output folder (a rerun into it resumes).", "DIR"},
       {"cases", "Also run the evaluation cases authored in the workbench in DIR (File > Save as evaluation "
                 "case); without --tasks, only those.", "DIR"},

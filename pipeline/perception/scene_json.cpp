@@ -4,12 +4,13 @@
 #include "core/json_geometry.h"
 #include "perception/object_points.h"
 #include "perception/perception.h"
+#include "sensors/pcd_writer.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <pcl/io/pcd_io.h>
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <unordered_set>
 
@@ -206,14 +207,26 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
   std::string cloudName;
   if (r.cloudBase && !r.cloudBase->empty()) {
     cloudName = "cloud_base.pcd";
-    if (pcl::io::savePCDFileBinary(path("cloud_base.pcd"), *r.cloudBase) != 0)
-      return makeError(path("cloud_base.pcd") + ": cannot write point cloud");
+    std::vector<std::uint8_t> records(r.cloudBase->size() * 12);
+    for (std::size_t i = 0; i < r.cloudBase->size(); ++i)
+      std::memcpy(records.data() + 12 * i, (*r.cloudBase)[i].data, 12);
+    if (auto st = sensors::writePcdBinary(path("cloud_base.pcd"), {{"x"}, {"y"}, {"z"}},
+                                          std::uint32_t(r.cloudBase->size()), records);
+        !st)
+      return Error{st.error()};
   }
   json scene = sceneJson(r, cloudName);
   const pcl::PointCloud<pcl::PointXYZL> objects = objectPoints(r, kObjectPointLeafM);
   if (!objects.empty()) {
-    if (pcl::io::savePCDFileBinary(path("objects_base.pcd"), objects) != 0)
-      return makeError(path("objects_base.pcd") + ": cannot write point cloud");
+    std::vector<std::uint8_t> records(objects.size() * 16);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      std::memcpy(records.data() + 16 * i, objects[i].data, 12);
+      std::memcpy(records.data() + 16 * i + 12, &objects[i].label, 4);
+    }
+    if (auto st = sensors::writePcdBinary(path("objects_base.pcd"), {{"x"}, {"y"}, {"z"}, {"label", 'U', 4}},
+                                          std::uint32_t(objects.size()), records);
+        !st)
+      return Error{st.error()};
     scene["object_points"] = "objects_base.pcd";
   }
   return writeFile(path("scene.json"), dumpLenient(scene, 2) + "\n");

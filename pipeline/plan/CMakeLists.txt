@@ -3,6 +3,8 @@ gw_add_stage(plan
   SOURCES action.cpp action_syntax.cpp plan.cpp scene.cpp obstacles.cpp finding.cpp goal.cpp
           simulation.cpp format.cpp checks_step.cpp checks_world.cpp constraints.cpp verifier.cpp
           collision.cpp physical.cpp
-  LINKS gw_core gw_sensors gw_models pcl_common pcl_kdtree fcl Eigen3::Eigen nlohmann_json::nlohmann_json)
+  LINKS gw_core gw_sensors gw_models pcl_common fcl Eigen3::Eigen nlohmann_json::nlohmann_json)
+# PCL's k-d tree from its headers, not its library (as in preprocess/CMakeLists.txt).
+target_compile_definitions(gw_plan PRIVATE PCL_NO_PRECOMPILE)
 # Unity build: plan.cpp defines lower() in an anonymous namespace as checks_step.cpp does.
 set_source_files_properties(plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -2,8 +2,11 @@
 # filtering and cropping, colour histogram equalisation.
 gw_add_stage(preprocess
   SOURCES preprocess.cpp ground_removal.cpp cloud_export.cpp
-  LINKS gw_core opencv_core opencv_imgproc pcl_common pcl_filters pcl_segmentation
-        pcl_sample_consensus)
+  LINKS gw_core opencv_core opencv_imgproc pcl_common)
+# PCL's filters, segmentation and sample consensus are compiled here from PCL's headers
+# (PCL_NO_PRECOMPILE) instead of linked: their libraries cost the headless commands ~0.1 s of
+# dynamic loading at every start, for the few templates used (docs/install.md, "Start-up").
+target_compile_definitions(gw_preprocess PRIVATE PCL_NO_PRECOMPILE)
 # The exported cloud's row loops vectorise only when selects between floating-point values may be
 # computed on both sides (nothing here reads FP flags or traps on them; the values are the same).
 # Its loops are cloned for AVX2 and AVX-512: no multiply-add fused, so each clone gives the

@@ -1,11 +1,14 @@
-// ArmModel::fromUrdf: an arm read from a URDF file through urdfdom and kdl_parser.
+// ArmModel::fromUrdf: an arm read from a URDF file through urdfdom, its chain built here as
+// kdl_parser builds it (kdl_parser's ROS libraries cost every command ~40 shared libraries at
+// start-up, docs/install.md).
 #include "robot/arm_model.h"
 
 #include "core/files.h"
 
 #include <kdl/chain.hpp>
-#include <kdl/tree.hpp>
-#include <kdl_parser/kdl_parser.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/joint.hpp>
+#include <kdl/segment.hpp>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -47,6 +50,27 @@ std::vector<urdf::JointConstSharedPtr> jointsBetween(const urdf::ModelInterface&
   return joints;
 }
 
+KDL::Frame toKdl(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+// The KDL joint of a URDF joint, as kdl_parser makes it: at the joint's origin in the parent
+// link's frame, about (or along) its axis turned into that frame; fixed joints do not move.
+KDL::Joint toKdl(const urdf::Joint& j) {
+  const KDL::Frame origin = toKdl(j.parent_to_joint_origin_transform);
+  const KDL::Vector axis(j.axis.x, j.axis.y, j.axis.z);
+  switch (j.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      return KDL::Joint(j.name, origin.p, origin.M * axis, KDL::Joint::RotAxis);
+    case urdf::Joint::PRISMATIC:
+      return KDL::Joint(j.name, origin.p, origin.M * axis, KDL::Joint::TransAxis);
+    default:
+      return KDL::Joint(j.name, KDL::Joint::None);
+  }
+}
+
 }  // namespace
 
 Result<ArmModel> ArmModel::fromUrdf(const std::string& path, const std::string& baseLink,
@@ -65,12 +89,11 @@ Result<ArmModel> ArmModel::fromUrdf(const std::string& path, const std::string& 
   if (urdfJoints.empty())
     return makeError(path + ": no chain runs from '" + baseLink + "' down to '" + tipLink +
                      "' (the tip must be a descendant of the base)");
-  KDL::Tree tree;
-  if (!kdl_parser::treeFromUrdfModel(*model, tree))
-    return makeError(path + ": kdl_parser could not build a kinematic tree from it");
+  // One segment per joint from the base down: the child link, moved by the joint, placed at the
+  // joint's origin.
   auto chain = std::make_shared<KDL::Chain>();
-  if (!tree.getChain(baseLink, tipLink, *chain))
-    return makeError(path + ": no chain runs from '" + baseLink + "' to '" + tipLink + "'");
+  for (const auto& j : urdfJoints)
+    chain->addSegment(KDL::Segment(j->child_link_name, toKdl(*j), toKdl(j->parent_to_joint_origin_transform)));
 
   ArmModel m;
   m.name_ = model->getName();

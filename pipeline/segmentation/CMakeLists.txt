@@ -6,7 +6,9 @@ gw_add_stage(segmentation
           euclidean_tabletop_segmenter.cpp kitti_label_segmenter.cpp
           onnx_segmenter.cpp scene_planes.cpp lidar_cluster_segmenter.cpp workspace.cpp
   LINKS gw_core gw_preprocess nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn
-        pcl_common pcl_kdtree pcl_search pcl_filters pcl_segmentation pcl_sample_consensus)
+        pcl_common)
+# PCL's templates from its headers, not its libraries (as in preprocess/CMakeLists.txt).
+target_compile_definitions(gw_segmentation PRIVATE PCL_NO_PRECOMPILE)
 # The network segmenter compiles on its own: its file-local helpers (a protobuf reader, string
 # trimming) keep clear of the other segmenters' and only it needs OpenCV's DNN headers.
 set_source_files_properties(onnx_segmenter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,12 +1,10 @@
 #include "sensors/cloud_blob.h"
 
-#include <locale.h>
-
 #include "core/files.h"
 #include "core/numbers.h"
 
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
+#include <algorithm>
+#include <charconv>
 
 #include <cmath>
 #include <cstdio>
@@ -20,27 +18,6 @@
 
 namespace gw::sensors {
 namespace {
-
-// PCL's ASCII readers fall back to atof (a stream whose end was reached once fails every later
-// read), and atof reads the thread's LC_NUMERIC: under a decimal-comma locale 0.45 became 0. The
-// PCL reads run with the C numeric locale in this thread only (uselocale), whatever the process's.
-class CNumericLocale {
- public:
-  CNumericLocale() : c_(newlocale(LC_NUMERIC_MASK, "C", static_cast<locale_t>(nullptr))) {
-    if (c_) old_ = uselocale(c_);
-  }
-  ~CNumericLocale() {
-    if (!c_) return;
-    uselocale(old_);
-    freelocale(c_);
-  }
-  CNumericLocale(const CNumericLocale&) = delete;
-  CNumericLocale& operator=(const CNumericLocale&) = delete;
-
- private:
-  locale_t c_;
-  locale_t old_ = static_cast<locale_t>(nullptr);
-};
 
 using pcl::PCLPointField;
 
@@ -298,29 +275,283 @@ Status checkCompressedSizes(const std::string& path, std::uint64_t dataIndex, st
 
 }  // namespace
 
+namespace {
+
+// The PCD header as PCL 1.13's PCDReader::readHeader reads it (the rules checkPcdDeclaredSize
+// mirrors): fields default to one float32 each until SIZE, TYPE and COUNT say otherwise; a key is
+// recognised by its first letters; the header ends at the first line that is no key. Groundwork
+// reads PCD files itself (pcl_io would bring its VTK chain into every command, docs/install.md).
+struct PcdLayout {
+  pcl::PCLPointCloud2 header;  // fields, width, height, point_step, row_step; no data
+  int dataType = 0;            // 0 ascii, 1 binary, 2 binary_compressed
+  std::uint64_t dataIndex = 0;
+  std::uint64_t points = 0;
+};
+
+std::uint8_t pcdFieldType(int size, char type) {
+  using F = pcl::PCLPointField;
+  if (type == 'I' && size == 1) return F::INT8;
+  if (type == 'I' && size == 2) return F::INT16;
+  if (type == 'I' && size == 4) return F::INT32;
+  if (type == 'U' && size == 1) return F::UINT8;
+  if (type == 'U' && size == 2) return F::UINT16;
+  if (type == 'U' && size == 4) return F::UINT32;
+  if (type == 'F' && size == 4) return F::FLOAT32;
+  if (type == 'F' && size == 8) return F::FLOAT64;
+  return 0;
+}
+
+std::vector<std::string> splitWords(const std::string& line, const char* separators) {
+  std::vector<std::string> tokens;
+  for (std::size_t at = line.find_first_not_of(separators); at != std::string::npos;) {
+    const std::size_t end = line.find_first_of(separators, at);
+    tokens.push_back(line.substr(at, end == std::string::npos ? std::string::npos : end - at));
+    at = end == std::string::npos ? end : line.find_first_not_of(separators, end);
+  }
+  return tokens;
+}
+
+template <typename T>
+bool wholeNumber(const std::string& text, T& out) {
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, out);
+  return r.ec == std::errc() && r.ptr == end;
+}
+
+Result<PcdLayout> parsePcdHeader(const std::string& path) {
+  HeaderLines lines(path);
+  if (!lines.opened()) return makeError(path + ": cannot open for reading");
+  auto bad = [&](const std::string& why) {
+    return makeError(path + ": not a readable PCD file (" + why + ")");
+  };
+  PcdLayout out;
+  pcl::PCLPointCloud2& h = out.header;
+  std::vector<int> sizes;
+  bool sawWidth = false, sawHeight = false, sawData = false;
+  std::string line;
+  bool longer = false;
+  while (lines.next(line, longer)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> st = splitWords(line, "\t\r ");
+    if (st.empty()) break;  // PCL's key is then empty: no key, the header ends
+    const std::string& key = st[0];
+    if (key[0] == '#') continue;
+    auto is = [&](const char* name) { return key.compare(0, std::strlen(name), name) == 0; };
+    const std::size_t values = st.size() - 1;
+    if (is("VERSION")) continue;
+    if (is("FIELDS") || is("COLUMNS")) {
+      h.fields.assign(values, pcl::PCLPointField());
+      for (std::size_t i = 0; i < values; ++i) {
+        h.fields[i].name = st[i + 1];
+        h.fields[i].offset = std::uint32_t(4 * i);
+        h.fields[i].datatype = pcl::PCLPointField::FLOAT32;
+        h.fields[i].count = 1;
+      }
+      sizes.assign(values, 4);
+      h.point_step = std::uint32_t(4 * values);
+    } else if (is("SIZE")) {
+      if (values != h.fields.size()) return bad("SIZE does not match FIELDS");
+      for (std::size_t i = 0; i < values; ++i)
+        if (!wholeNumber(st[i + 1], sizes[i])) return bad("SIZE '" + st[i + 1] + "' is not a number");
+    } else if (is("TYPE")) {
+      if (values != h.fields.size()) return bad("TYPE does not match FIELDS");
+      for (std::size_t i = 0; i < values; ++i) {
+        h.fields[i].datatype = pcdFieldType(sizes[i], st[i + 1][0]);
+        if (h.fields[i].datatype == 0)
+          return bad("field '" + h.fields[i].name + "' has the unknown type " + st[i + 1] +
+                     " of " + std::to_string(sizes[i]) + " bytes");
+      }
+    } else if (is("COUNT")) {
+      if (values != h.fields.size()) return bad("COUNT does not match FIELDS");
+      for (std::size_t i = 0; i < values; ++i) {
+        int count = 0;
+        if (!wholeNumber(st[i + 1], count) || count < 0) return bad("COUNT '" + st[i + 1] + "' is not a count");
+        h.fields[i].count = std::uint32_t(count);
+      }
+    } else if (is("WIDTH")) {
+      if (values < 1 || !wholeNumber(st[1], h.width)) return bad("WIDTH is not a number");
+      sawWidth = true;
+    } else if (is("HEIGHT")) {
+      if (values < 1 || !wholeNumber(st[1], h.height)) return bad("HEIGHT is not a number");
+      sawHeight = true;
+    } else if (is("VIEWPOINT")) {
+      continue;
+    } else if (is("POINTS")) {
+      std::uint32_t points = 0;
+      if (values < 1 || !wholeNumber(st[1], points)) return bad("POINTS is not a number");
+      out.points = points;
+    } else if (is("DATA")) {
+      if (values < 1) return bad("DATA names no format");
+      out.dataType = st[1].compare(0, 17, "binary_compressed") == 0 ? 2 : st[1].compare(0, 6, "binary") == 0 ? 1 : 0;
+      out.dataIndex = lines.offset();
+      sawData = true;
+    } else {
+      break;
+    }
+  }
+  if (!sawData || h.fields.empty()) return bad("bad or missing header");
+  // Offsets and the point size from the final SIZE and COUNT lines.
+  std::uint64_t offset = 0;
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    h.fields[i].offset = std::uint32_t(offset);
+    offset += std::uint64_t(h.fields[i].count) * std::uint64_t(sizes[i]);
+  }
+  if (offset > std::uint64_t(std::numeric_limits<std::int32_t>::max())) return bad("points too large");
+  h.point_step = std::uint32_t(offset);
+  if (!sawWidth && !sawHeight) h.width = std::uint32_t(out.points);
+  if (!sawHeight) {
+    h.height = 1;
+    if (h.width == 0) h.width = std::uint32_t(out.points);
+  } else if (h.width == 0 && out.points != 0) {
+    return bad("HEIGHT given but no WIDTH");
+  }
+  if (std::uint64_t(h.width) * h.height != out.points)
+    return bad("WIDTH x HEIGHT (" + std::to_string(h.width) + "x" + std::to_string(h.height) +
+               ") is not POINTS (" + std::to_string(out.points) + ")");
+  h.row_step = h.point_step * h.width;
+  h.is_dense = true;
+  return out;
+}
+
+// LZF (the PCD binary_compressed codec): literal runs and back references. Every length is checked
+// against both buffers; a corrupt stream is an error, never a read or a write out of bounds.
+bool lzfDecompress(const std::uint8_t* in, std::size_t inSize, std::uint8_t* out, std::size_t outSize) {
+  std::size_t ip = 0, op = 0;
+  while (ip < inSize) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {  // ctrl + 1 literal bytes
+      const std::size_t n = ctrl + 1;
+      if (ip + n > inSize || op + n > outSize) return false;
+      std::memcpy(out + op, in + ip, n);
+      ip += n, op += n;
+      continue;
+    }
+    std::size_t n = ctrl >> 5;
+    if (n == 7) {
+      if (ip >= inSize) return false;
+      n += in[ip++];
+    }
+    if (ip >= inSize) return false;
+    const std::size_t back = ((ctrl & 0x1f) << 8) + in[ip++] + 1;
+    n += 2;
+    if (back > op || op + n > outSize) return false;
+    for (std::size_t i = 0; i < n; ++i, ++op) out[op] = out[op - back];  // may overlap
+  }
+  return op == outSize;
+}
+
+std::size_t fieldBytes(std::uint8_t type) {
+  using F = pcl::PCLPointField;
+  return type == F::INT8 || type == F::UINT8 ? 1 : type == F::INT16 || type == F::UINT16 ? 2
+         : type == F::FLOAT64 ? 8 : 4;
+}
+
+// One ASCII value into its field's slot; NaN as PCL writes it ("nan"). False when not a number.
+bool storeAscii(const std::string& text, std::uint8_t type, std::uint8_t* at) {
+  using F = pcl::PCLPointField;
+  if (type == F::FLOAT32 || type == F::FLOAT64) {
+    double v = 0;
+    if (text == "nan" || text == "NaN" || text == "-nan") v = std::numeric_limits<double>::quiet_NaN();
+    else if (!wholeNumber(text, v)) return false;
+    if (type == F::FLOAT32) {
+      const float f = static_cast<float>(v);
+      std::memcpy(at, &f, 4);
+    } else {
+      std::memcpy(at, &v, 8);
+    }
+    return true;
+  }
+  std::int64_t v = 0;
+  if (!wholeNumber(text, v)) return false;
+  switch (type) {
+    case F::INT8: { const auto x = static_cast<std::int8_t>(v); std::memcpy(at, &x, 1); break; }
+    case F::UINT8: { const auto x = static_cast<std::uint8_t>(v); std::memcpy(at, &x, 1); break; }
+    case F::INT16: { const auto x = static_cast<std::int16_t>(v); std::memcpy(at, &x, 2); break; }
+    case F::UINT16: { const auto x = static_cast<std::uint16_t>(v); std::memcpy(at, &x, 2); break; }
+    case F::INT32: { const auto x = static_cast<std::int32_t>(v); std::memcpy(at, &x, 4); break; }
+    default: { const auto x = static_cast<std::uint32_t>(v); std::memcpy(at, &x, 4); break; }
+  }
+  return true;
+}
+
+Status readPcdBody(const std::string& path, const PcdLayout& layout, pcl::PCLPointCloud2& blob) {
+  const std::uint64_t bytes = layout.points * blob.point_step;
+  blob.data.assign(bytes, 0);
+  std::ifstream in(path, std::ios::binary);
+  if (!in || !in.seekg(std::streamoff(layout.dataIndex)))
+    return makeError(path + ": cannot read the point data (file truncated)");
+  auto truncated = [&] {
+    return makeError(path + ": cannot read the point data (header declares " + std::to_string(blob.width) +
+                     "x" + std::to_string(blob.height) + " points): file truncated or corrupt");
+  };
+  if (layout.dataType == 1) {
+    if (!in.read(reinterpret_cast<char*>(blob.data.data()), std::streamsize(bytes))) return truncated();
+    return {};
+  }
+  if (layout.dataType == 2) {
+    unsigned char sizes[8] = {};
+    if (!in.read(reinterpret_cast<char*>(sizes), 8)) return truncated();
+    auto u32 = [&](int at) {
+      return std::uint32_t(sizes[at]) | std::uint32_t(sizes[at + 1]) << 8 |
+             std::uint32_t(sizes[at + 2]) << 16 | std::uint32_t(sizes[at + 3]) << 24;
+    };
+    std::vector<std::uint8_t> packed(u32(0)), plain(u32(4));
+    if (!in.read(reinterpret_cast<char*>(packed.data()), std::streamsize(packed.size()))) return truncated();
+    if (!lzfDecompress(packed.data(), packed.size(), plain.data(), plain.size()))
+      return makeError(path + ": binary_compressed data does not unpack (corrupt)");
+    // Field by field (x x x ... y y y ...), PCL's '_' padding fields left out.
+    std::uint64_t at = 0;
+    for (const auto& f : blob.fields) {
+      if (f.name == "_") continue;
+      const std::uint64_t width = std::uint64_t(f.count) * fieldBytes(f.datatype);
+      if (at + width * layout.points > plain.size()) return truncated();
+      for (std::uint64_t i = 0; i < layout.points; ++i)
+        std::memcpy(blob.data.data() + i * blob.point_step + f.offset, plain.data() + at + i * width, width);
+      at += width * layout.points;
+    }
+    return {};
+  }
+  std::size_t valuesPerPoint = 0;
+  for (const auto& f : blob.fields) valuesPerPoint += f.count;
+  std::string line;
+  std::uint64_t point = 0, lineNo = 0;
+  while (point < layout.points && std::getline(in, line)) {
+    ++lineNo;
+    const std::vector<std::string> st = splitWords(line, "\t\r ");
+    if (st.empty()) continue;
+    if (st.size() != valuesPerPoint)
+      return makeError(path + ": data line " + std::to_string(lineNo) + " has " + std::to_string(st.size()) +
+                       " values, the header's fields " + std::to_string(valuesPerPoint) + " (corrupt)");
+    std::size_t k = 0;
+    std::uint8_t* p = blob.data.data() + point * blob.point_step;
+    for (const auto& f : blob.fields)
+      for (std::uint32_t c = 0; c < f.count; ++c, ++k)
+        if (!storeAscii(st[k], f.datatype, p + f.offset + c * fieldBytes(f.datatype)))
+          return makeError(path + ": data line " + std::to_string(lineNo) + ": '" + st[k] +
+                           "' is not a number (field '" + f.name + "')");
+    ++point;
+  }
+  if (point < layout.points) return truncated();
+  return {};
+}
+
+}  // namespace
+
 Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t maxBytes) {
   if (auto st = checkReadableFile(path, maxBytes); !st) return Error{st.error()};
   if (auto st = checkPcdDeclaredSize(path, maxBytes); !st) return Error{st.error()};
-  pcl::PCDReader reader;
-  pcl::PCLPointCloud2 header;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0, dataType = 0;
-  unsigned int dataIndex = 0;
-  try {
-    if (reader.readHeader(path, header, origin, orientation, version, dataType, dataIndex) < 0 ||
-        header.fields.empty())
-      return makeError(path + ": not a readable PCD file (bad or missing header)");
-  } catch (const std::exception& e) {
-    return makeError(path + ": not a readable PCD file (" + e.what() + ")");
-  }
+  auto layout = parsePcdHeader(path);
+  if (!layout) return Error{layout.error()};
+  const pcl::PCLPointCloud2& header = layout->header;
+  const int dataType = layout->dataType;
+  const std::uint64_t dataIndex = layout->dataIndex;
   const std::uint64_t points = std::uint64_t(header.width) * header.height;
   const std::uint64_t bytes = points * std::max<std::uint32_t>(header.point_step, 1);
   if (bytes > maxBytes)
     return makeError(path + ": header declares " + std::to_string(header.width) + "x" +
                      std::to_string(header.height) +
                      " points, more than this reader accepts (corrupt header?)");
-  // The points must fit the file before PCL allocates and parses them: binary data as it is,
+  // The points must fit the file before they are allocated and parsed: binary data as it is,
   // ASCII at two characters a point at least, binary_compressed at LZF's best ratio (under 100:1).
   const std::uint64_t fileBytes = std::filesystem::file_size(path);
   const bool fits = dataType == 0   ? points * 2 <= fileBytes
@@ -341,13 +572,11 @@ Result<pcl::PCLPointCloud2> readPcdBlob(const std::string& path, std::uint64_t m
   if (!header) return header;
   if (std::uint64_t(header->width) * header->height == 0)
     return makeError(path + ": empty cloud (0 points)");
-  pcl::PCLPointCloud2 blob;
+  auto layout = parsePcdHeader(path);
+  if (!layout) return Error{layout.error()};
+  pcl::PCLPointCloud2 blob = layout->header;
   try {
-    const CNumericLocale cNumbers;
-    if (pcl::PCDReader().read(path, blob) < 0)
-      return makeError(path + ": cannot read the point data (header declares " +
-                       std::to_string(header->width) + "x" + std::to_string(header->height) +
-                       " points): file truncated or corrupt");
+    if (auto st = readPcdBody(path, *layout, blob); !st) return Error{st.error()};
   } catch (const std::exception& e) {
     return makeError(path + ": cannot read the point data (" + e.what() + ")");
   }
@@ -402,6 +631,218 @@ Status refuseUnsafePlyHeader(const std::string& path) {
     if (i + 1 < vertexProperties.size() && vertexProperties[i + 1] == prefix + "alpha") ++i;
   }
   return {};
+}
+
+}  // namespace
+
+namespace {
+
+// PLY, read by Groundwork itself: the vertex element's scalar properties become fields (red,
+// green, blue [, alpha] one packed rgb / rgba field, 0x00RRGGBB as PCL packs it); every other
+// element (faces, a camera) is read past. ascii, binary_little_endian and binary_big_endian.
+struct PlyProperty {
+  std::string name;
+  std::string type, countType;  // countType set: a list property
+};
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+std::uint8_t plyFieldType(const std::string& t) {
+  using F = pcl::PCLPointField;
+  if (t == "char" || t == "int8") return F::INT8;
+  if (t == "uchar" || t == "uint8") return F::UINT8;
+  if (t == "short" || t == "int16") return F::INT16;
+  if (t == "ushort" || t == "uint16") return F::UINT16;
+  if (t == "int" || t == "int32") return F::INT32;
+  if (t == "uint" || t == "uint32") return F::UINT32;
+  if (t == "float" || t == "float32") return F::FLOAT32;
+  if (t == "double" || t == "float64") return F::FLOAT64;
+  return 0;
+}
+
+// Reads the PLY body value by value: one token of an ASCII body or one binary number.
+class PlyValues {
+ public:
+  PlyValues(std::istream& in, int format) : in_(in), format_(format) {}
+  // The next value as a double (its type's bytes in binary); false at the end or on a bad token.
+  bool next(std::uint8_t type, double& v) {
+    if (format_ == 0) {
+      std::string token;
+      if (!(in_ >> token)) return false;
+      if (token == "nan" || token == "-nan" || token == "NaN") {
+        v = std::numeric_limits<double>::quiet_NaN();
+        return true;
+      }
+      return wholeNumber(token, v);
+    }
+    const std::size_t n = fieldBytes(type);
+    unsigned char b[8] = {};
+    if (!in_.read(reinterpret_cast<char*>(b), std::streamsize(n))) return false;
+    const bool little = format_ == 1;
+    if (!little) std::reverse(b, b + n);
+    using F = pcl::PCLPointField;
+    switch (type) {
+      case F::INT8: v = static_cast<std::int8_t>(b[0]); break;
+      case F::UINT8: v = b[0]; break;
+      case F::INT16: { std::int16_t x; std::memcpy(&x, b, 2); v = x; break; }
+      case F::UINT16: { std::uint16_t x; std::memcpy(&x, b, 2); v = x; break; }
+      case F::INT32: { std::int32_t x; std::memcpy(&x, b, 4); v = x; break; }
+      case F::UINT32: { std::uint32_t x; std::memcpy(&x, b, 4); v = x; break; }
+      case F::FLOAT32: { float x; std::memcpy(&x, b, 4); v = x; break; }
+      default: { std::memcpy(&v, b, 8); break; }
+    }
+    return true;
+  }
+
+ private:
+  std::istream& in_;
+  int format_;  // 0 ascii, 1 little endian, 2 big endian
+};
+
+void storeValue(double v, std::uint8_t type, std::uint8_t* at) {
+  using F = pcl::PCLPointField;
+  switch (type) {
+    case F::INT8: { const auto x = static_cast<std::int8_t>(v); std::memcpy(at, &x, 1); break; }
+    case F::UINT8: { const auto x = static_cast<std::uint8_t>(v); std::memcpy(at, &x, 1); break; }
+    case F::INT16: { const auto x = static_cast<std::int16_t>(v); std::memcpy(at, &x, 2); break; }
+    case F::UINT16: { const auto x = static_cast<std::uint16_t>(v); std::memcpy(at, &x, 2); break; }
+    case F::INT32: { const auto x = static_cast<std::int32_t>(v); std::memcpy(at, &x, 4); break; }
+    case F::UINT32: { const auto x = static_cast<std::uint32_t>(v); std::memcpy(at, &x, 4); break; }
+    case F::FLOAT32: { const auto x = static_cast<float>(v); std::memcpy(at, &x, 4); break; }
+    default: std::memcpy(at, &v, 8); break;
+  }
+}
+
+// An integer property value (a colour channel, a list count) as an integer in range.
+std::int64_t clampedInteger(double v, std::int64_t lo, std::int64_t hi) {
+  if (!(v >= double(lo))) return lo;  // NaN too
+  if (v > double(hi)) return hi;
+  return static_cast<std::int64_t>(v);
+}
+
+Result<pcl::PCLPointCloud2> parsePly(const std::string& path, std::uint64_t headerBytes,
+                                     std::uint64_t bodyBytes) {
+  HeaderLines lines(path);
+  if (!lines.opened()) return makeError(path + ": cannot open for reading");
+  auto bad = [&](const std::string& why) { return makeError(path + ": not a readable PLY file (" + why + ")"); };
+  std::string line;
+  bool longer = false;
+  if (!lines.next(line, longer) || line.compare(0, 3, "ply") != 0 ||
+      line.find_first_not_of("\r", 3) != std::string::npos)
+    return bad("it does not start with 'ply'");
+  int format = -1;
+  std::vector<PlyElement> elements;
+  while (lines.next(line, longer)) {
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword)) continue;
+    if (keyword == "end_header") break;
+    if (keyword == "format") {
+      std::string name;
+      words >> name;
+      format = name == "ascii" ? 0 : name == "binary_little_endian" ? 1 : name == "binary_big_endian" ? 2 : -1;
+      if (format < 0) return bad("unknown format '" + name + "'");
+    } else if (keyword == "element") {
+      PlyElement e;
+      words >> e.name >> e.count;
+      elements.push_back(e);
+    } else if (keyword == "property") {
+      if (elements.empty()) return bad("a property before any element");
+      PlyProperty p;
+      words >> p.type;
+      if (p.type == "list") {
+        p.countType = p.type;
+        words >> p.countType >> p.type;
+        if (!plyFieldType(p.countType)) return bad("unknown list count type '" + p.countType + "'");
+      }
+      words >> p.name;
+      if (!plyFieldType(p.type)) return bad("unknown property type '" + p.type + "'");
+      elements.back().properties.push_back(p);
+    }
+  }
+  if (format < 0) return bad("no format line");
+  std::ifstream in(path, std::ios::binary);
+  if (!in.seekg(std::streamoff(headerBytes))) return bad("no data after the header");
+  in.imbue(std::locale::classic());
+  PlyValues values(in, format);
+
+  pcl::PCLPointCloud2 blob;
+  std::vector<int> slot;  // per vertex property: its field, or -1 for a colour channel
+  int colourField = -1;
+  const std::vector<std::string> channels = {"red", "green", "blue", "alpha"};
+  for (const auto& e : elements) {
+    if (e.name != "vertex") continue;
+    std::uint32_t offset = 0;
+    for (const auto& p : e.properties) {
+      std::string channel = p.name.rfind("diffuse_", 0) == 0 ? p.name.substr(8) : p.name;
+      if (std::find(channels.begin(), channels.end(), channel) != channels.end()) {
+        if (colourField < 0) {
+          colourField = int(blob.fields.size());
+          pcl::PCLPointField f;
+          f.name = "rgb", f.offset = offset, f.datatype = pcl::PCLPointField::FLOAT32, f.count = 1;
+          blob.fields.push_back(f);
+          offset += 4;
+        }
+        if (channel == "alpha") blob.fields[std::size_t(colourField)].name = "rgba";
+        slot.push_back(-1);
+        continue;
+      }
+      pcl::PCLPointField f;
+      f.name = p.name, f.offset = offset, f.datatype = plyFieldType(p.type), f.count = 1;
+      slot.push_back(int(blob.fields.size()));
+      blob.fields.push_back(f);
+      offset += std::uint32_t(fieldBytes(f.datatype));
+    }
+    blob.point_step = offset;
+    if (e.count > bodyBytes) return bad("more vertices than the file holds");
+    blob.width = std::uint32_t(e.count);
+    blob.height = 1;
+    blob.row_step = blob.point_step * blob.width;
+    blob.data.assign(std::size_t(e.count) * blob.point_step, 0);
+    break;
+  }
+  bool readVertices = false;
+  for (const auto& e : elements) {
+    const bool vertex = e.name == "vertex" && !readVertices;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      std::uint8_t* point = vertex ? blob.data.data() + i * blob.point_step : nullptr;
+      std::uint32_t rgba[4] = {0, 0, 0, 255};
+      for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const PlyProperty& p = e.properties[k];
+        double v = 0;
+        if (!p.countType.empty()) {  // a list: its count, then as many values
+          if (!values.next(plyFieldType(p.countType), v)) return bad("data ends inside element '" + e.name + "'");
+          const std::int64_t n = clampedInteger(v, 0, std::int64_t(bodyBytes));
+          for (std::int64_t j = 0; j < n; ++j)
+            if (!values.next(plyFieldType(p.type), v)) return bad("data ends inside element '" + e.name + "'");
+          continue;
+        }
+        if (!values.next(plyFieldType(p.type), v))
+          return bad("data ends or is not a number in " + e.name + " " + std::to_string(i) + ", property '" + p.name + "'");
+        if (!point) continue;
+        if (slot[k] >= 0) {
+          const pcl::PCLPointField& f = blob.fields[std::size_t(slot[k])];
+          storeValue(v, f.datatype, point + f.offset);
+        } else {
+          const std::string channel = p.name.rfind("diffuse_", 0) == 0 ? p.name.substr(8) : p.name;
+          const auto c = std::size_t(std::find(channels.begin(), channels.end(), channel) - channels.begin());
+          const bool real = plyFieldType(p.type) == pcl::PCLPointField::FLOAT32 ||
+                            plyFieldType(p.type) == pcl::PCLPointField::FLOAT64;
+          rgba[c] = std::uint32_t(clampedInteger(real ? v * 255.0 : v, 0, 255));
+        }
+      }
+      if (point && colourField >= 0) {
+        const std::uint32_t packed = rgba[3] << 24 | rgba[0] << 16 | rgba[1] << 8 | rgba[2];
+        std::memcpy(point + blob.fields[std::size_t(colourField)].offset, &packed, 4);
+      }
+    }
+    if (vertex) readVertices = true;
+  }
+  if (!readVertices) return bad("no vertex element");
+  return blob;
 }
 
 }  // namespace
@@ -473,14 +914,11 @@ Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t m
                        " elements of " + std::to_string(e.minBytes) + " bytes or more, more than the " +
                        std::to_string(bodyBytes) + " bytes after the header hold (truncated or corrupt)");
   }
-  pcl::PCLPointCloud2 blob;
   try {
-    const CNumericLocale cNumbers;
-    if (pcl::PLYReader().read(path, blob) < 0) return makeError(path + ": not a readable PLY file");
+    return parsePly(path, headerBytes, bodyBytes);
   } catch (const std::exception& e) {
     return makeError(path + ": not a readable PLY file (" + e.what() + ")");
   }
-  return blob;
 }
 
 }  // namespace gw::sensors

@@ -1,5 +1,6 @@
-// Bounds-checked reading of the points PCL's file readers return (PCLPointCloud2 blobs), and
-// header checks made before PCL allocates anything: a corrupt file becomes an error, never an
+// Groundwork's own PCD and PLY readers (no pcl_io: its VTK chain stays out of the headless
+// commands) and bounds-checked reading of the PCLPointCloud2 blobs they return, with
+// header checks made before anything is allocated: a corrupt file becomes an error, never an
 // out-of-bounds read or a huge allocation.
 #pragma once
 
@@ -29,7 +30,7 @@ Result<CloudColumns> extractCloud(const pcl::PCLPointCloud2& blob, bool needColo
 // PCD: reads the header only and refuses clouds whose declared size exceeds maxBytes.
 Result<pcl::PCLPointCloud2> readPcdHeader(const std::string& path, std::uint64_t maxBytes);
 // Reads a PCD or PLY file into a blob, after the header checks above (PLY: the declared vertex
-// count must fit the file size). Exceptions from PCL (bad_alloc included) become errors.
+// count must fit the file size). Exceptions (bad_alloc included) become errors.
 Result<pcl::PCLPointCloud2> readPcdBlob(const std::string& path, std::uint64_t maxBytes);
 Result<pcl::PCLPointCloud2> readPlyBlob(const std::string& path, std::uint64_t maxBytes);
 
