@@ -32,8 +32,8 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/app.svg DESTINATION ${CMAKE_
         RENAME groundwork.svg)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/man/groundwork.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/SECURITY.md
-        DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/groundwork)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/groundwork FILES_MATCHING PATTERN "*.md")
 
 # cpack -G DEB in the build folder: groundwork_<version>_<arch>.deb, installed under /usr, its
 # Depends computed by dpkg-shlibdeps from the three executables (dpkg-dev, scripts/install-deps.sh).
