@@ -114,7 +114,9 @@ class CommandsCliTest : public QObject {
     QTest::newRow("rgb without scale") << QStringList{"perceive", "--rgb", data("tum/TUM_color.png"), "--depth", data("tum/TUM_depth.png"), "--out", out} << 2 << "--depth-scale";
     QTest::newRow("workspace of five numbers") << QStringList{"perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"), "--workspace", "0,0,0,1,1", "--out", out} << 2 << "--workspace";
     QTest::newRow("unknown command") << QStringList{"percieve"} << 2 << "unknown command";
-    QTest::newRow("bench without pcd") << QStringList{"bench", "perceive"} << 2 << "--pcd";
+    // Without --pcd, bench perceive takes the bundled sample's frame (headless_libraries_test and
+    // install_tree_test run it so); an empty one is refused.
+    QTest::newRow("bench with an empty pcd") << QStringList{"bench", "perceive", "--pcd", ""} << 2 << "--pcd";
     // Numbers are parsed whole and in the C locale, and each refusal names its option.
     const QString mug = data("pcd/table_scene_mug_stereo_textured.pcd");
     QTest::newRow("fractional repeats") << QStringList{"bench", "loop", "--repeats", "1.5"} << 2
