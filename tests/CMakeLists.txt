@@ -61,7 +61,7 @@ target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
 # the workbench one drives the widgets.
 target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)
 
-set(_tests_writing_with_pcl_io obstacles_test bad_input_test lidar_input_test pcd_input_test)
+set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
@@ -83,10 +83,11 @@ foreach(_src IN LISTS _tests)
   if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
     target_link_libraries(${_name} PRIVATE gw_test_support_loop)
   endif()
-  # These write their test clouds with PCL's own writers (pcl_io), which Groundwork's readers must
-  # read as PCL does; the pipeline itself links no pcl_io (pipeline/CMakeLists.txt).
-  if(_name IN_LIST _tests_writing_with_pcl_io)
-    target_link_libraries(${_name} PRIVATE pcl_io)
+  # These compare with PCL's own code as its users link it: they write their test clouds with
+  # PCL's writers (pcl_io), which Groundwork's readers must read as PCL does, or voxel-sample with
+  # PCL's VoxelGrid (pcl_filters). The pipeline links neither (pipeline/CMakeLists.txt).
+  if(_name IN_LIST _tests_using_pcl_libraries)
+    target_link_libraries(${_name} PRIVATE pcl_io pcl_filters)
   endif()
   if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
     target_link_libraries(${_name} PRIVATE gw::widgets)
