@@ -5,7 +5,8 @@
 #   - no stage links QtWidgets, QtGui, VTK or pcl_io (whose Debian build depends on 30 VTK
 #     libraries), directly or through what it links: the headless commands load none of them
 #     (docs/install.md; tests/app/headless_libraries_test.cpp checks the running process). PCD and
-#     PLY files are read and written by sensors/ itself.
+#     PLY files are read and written by sensors/ itself; OpenCV's imgcodecs is loaded on first use
+#     (core/image_codecs.h), never linked.
 
 function(gw_add_stage name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
@@ -94,9 +95,9 @@ foreach(_folder IN LISTS GW_STAGE_FOLDERS)
   endforeach()
   gw_link_closure(${_stage} _closure)
   foreach(_lib IN LISTS _closure)
-    if(_lib MATCHES "Qt6::Widgets|Qt6::Gui|Qt6::OpenGL|VTK::|^vtk|GUISupportQt|^pcl_io|^pcl_visualization")
+    if(_lib MATCHES "Qt6::Widgets|Qt6::Gui|Qt6::OpenGL|VTK::|^vtk|GUISupportQt|^pcl_io|^pcl_visualization|^opencv_imgcodecs$")
       message(FATAL_ERROR "${_stage} links ${_lib} (directly or through what it links): "
-                          "pipeline/ must stay free of QtWidgets, QtGui, VTK and pcl_io")
+                          "pipeline/ must stay free of QtWidgets, QtGui, VTK, pcl_io and a linked imgcodecs")
     endif()
   endforeach()
   math(EXPR _stage_index "${_stage_index} + 1")

@@ -16,6 +16,8 @@
 #include "sensors/image_decode.h"
 #include "sensors/intrinsics_io.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
@@ -56,7 +58,7 @@ Status writeJson(const std::string& path, const nlohmann::json& j) {
 
 Status writeOverlay(const std::string& path, const cv::Mat& image, const calibration::BoardObservation& obs) {
   std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", calibration::drawObservation(image, obs), bytes))
+  if (!gw::image::imencode(".png", calibration::drawObservation(image, obs), bytes))
     return makeError(path + ": could not encode the PNG image");
   return writeFile(path, std::string(bytes.begin(), bytes.end()));
 }

@@ -10,6 +10,8 @@
 #include "sensors/lidar_input.h"
 #include "sensors/rgbd_input.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
@@ -22,7 +24,7 @@ namespace {
 
 Status writePng(const std::string& path, const cv::Mat& image) {
   std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes)) return makeError(path + ": cannot encode PNG");
+  if (!gw::image::imencode(".png", image, bytes)) return makeError(path + ": cannot encode PNG");
   return writeFile(path, std::string(bytes.begin(), bytes.end()));
 }
 

@@ -5,5 +5,5 @@
 gw_add_stage(calibration
   SOURCES charuco_board.cpp board_pose.cpp hand_eye.cpp table_frame.cpp calibration_json.cpp
           rebased_source.cpp
-  LINKS gw_core gw_sensors gw_preprocess opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
+  LINKS gw_core gw_sensors gw_preprocess opencv_core opencv_imgproc opencv_calib3d
         opencv_aruco Eigen3::Eigen nlohmann_json::nlohmann_json)

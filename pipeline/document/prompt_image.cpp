@@ -1,5 +1,7 @@
 #include "document/prompt_image.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -21,8 +23,8 @@ Result<models::ChatImage> encodeChatImage(const cv::Mat& bgr, ImageFormat format
   std::vector<uchar> bytes;
   try {
     const bool ok = format == ImageFormat::Png
-                        ? cv::imencode(".png", bgr, bytes)
-                        : cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, std::clamp(jpegQuality, 1, 100)});
+                        ? gw::image::imencode(".png", bgr, bytes)
+                        : gw::image::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, std::clamp(jpegQuality, 1, 100)});
     if (!ok) return makeError("the image cannot be encoded as " + name);
   } catch (const cv::Exception& e) {
     return makeError("the image cannot be encoded as " + name + ": " + e.what());
@@ -38,7 +40,7 @@ Result<models::ChatImage> convertChatImage(const models::ChatImage& image, Image
   cv::Mat decoded;
   try {
     const std::vector<uchar> bytes(image.bytes.begin(), image.bytes.end());
-    decoded = cv::imdecode(bytes, cv::IMREAD_COLOR);
+    decoded = gw::image::imdecode(bytes, cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
     return makeError(std::string("the image cannot be decoded: ") + e.what());
   }

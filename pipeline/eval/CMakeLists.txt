@@ -6,4 +6,4 @@
 gw_add_stage(eval
   SOURCES metrics.cpp truth.cpp persona.cpp campaign.cpp report.cpp authored_case.cpp overlap_naming.cpp
   LINKS gw_core gw_sensors gw_segmentation gw_perception gw_worldgen gw_models gw_plan gw_physics gw_loop
-        gw_robot opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json)
+        gw_robot opencv_core opencv_imgproc Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -5,6 +5,8 @@
 #include "core/json_geometry.h"
 #include "plan/goal.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -119,7 +121,7 @@ Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const pe
   if (auto st = ensureDirectory(dir); !st) return st;
   if (auto st = perception::writePerceptionOutputs(perception, dir + "/perceived"); !st) return st;
   try {
-    if (!cv::imwrite(dir + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
+    if (!gw::image::imwrite(dir + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
   } catch (const cv::Exception& e) {
     return makeError(dir + "/rgb.png: " + e.what());
   }

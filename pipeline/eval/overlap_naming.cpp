@@ -1,5 +1,7 @@
 #include "eval/overlap_naming.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <map>
@@ -47,7 +49,7 @@ Result<segmentation::Segmentation> OverlapNamedSegmenter::segment(const Frame& f
   if (!s) return s;
   cv::Mat labels;
   try {
-    labels = cv::imread(labelsPath_, cv::IMREAD_UNCHANGED);
+    labels = gw::image::imread(labelsPath_, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     return makeError(labelsPath_ + ": could not read the label image: " + e.what());
   }

@@ -6,6 +6,8 @@
 #include "core/numbers.h"
 #include "physics/truth_simulation.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -182,7 +184,7 @@ Status tablePng(const json& results, const json& paper, bool simulated, const st
       }
   }
   try {
-    if (!cv::imwrite(path, img)) return makeError(path + ": could not write the table image");
+    if (!gw::image::imwrite(path, img)) return makeError(path + ": could not write the table image");
   } catch (const cv::Exception& e) {
     return makeError(path + ": could not write the table image: " + e.what());
   }

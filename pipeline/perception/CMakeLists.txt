@@ -3,4 +3,4 @@
 gw_add_stage(perception
   SOURCES perception.cpp scene_json.cpp
   LINKS gw_core gw_projection gw_sensors gw_preprocess gw_segmentation gw_confidence gw_markers
-        opencv_imgcodecs nlohmann_json::nlohmann_json)
+        nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@
 #include "perception/perception.h"
 #include "sensors/pcd_writer.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -181,9 +183,9 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
   namespace fs = std::filesystem;
   const auto path = [&](const char* name) { return (fs::path(dir) / name).string(); };
   try {
-    if (!cv::imwrite(path("annotated.png"), r.annotated))
+    if (!gw::image::imwrite(path("annotated.png"), r.annotated))
       return makeError(path("annotated.png") + ": cannot write image");
-    if (!r.heatmap.empty() && !cv::imwrite(path("confidence.png"), r.heatmap))
+    if (!r.heatmap.empty() && !gw::image::imwrite(path("confidence.png"), r.heatmap))
       return makeError(path("confidence.png") + ": cannot write image");
     // The objects' masks as a 16-bit label image: pixel = the object's label in scene.json.
     cv::Mat labels(r.frame.height(), r.frame.width(), CV_16U, cv::Scalar(0));
@@ -200,7 +202,7 @@ Status writePerceptionOutputs(const PerceptionResult& r, const std::string& dir)
             out[u] = static_cast<std::uint16_t>(in[u]);
       }
     }
-    if (!cv::imwrite(path("labels.png"), labels)) return makeError(path("labels.png") + ": cannot write image");
+    if (!gw::image::imwrite(path("labels.png"), labels)) return makeError(path("labels.png") + ": cannot write image");
   } catch (const cv::Exception& e) {
     return makeError(dir + ": cannot write images (" + e.what() + ")");
   }

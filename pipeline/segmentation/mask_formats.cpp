@@ -4,6 +4,8 @@
 #include "core/files.h"
 #include "core/json_limits.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -199,7 +201,7 @@ Result<std::vector<NamedMask>> readCocoMasks(const std::string& path, int width,
 
 cv::Mat readMaskImage(const std::string& path, bool grey) {
   try {
-    return cv::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
+    return gw::image::imread(path, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     return cv::Mat();
   }

@@ -4,6 +4,8 @@
 #include "core/files.h"
 #include "core/numbers.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -30,7 +32,7 @@ std::string sizeText(const cv::Mat& m) {
 Result<cv::Mat> decodeImageFile(const std::string& path, int flags) {
   if (auto st = checkReadableFile(path, kMaxImageBytes); !st) return Error{st.error()};
   try {
-    return checked(cv::imread(path, flags), path);
+    return checked(gw::image::imread(path, flags), path);
   } catch (const cv::Exception& e) {
     return makeError(path + ": cannot decode the image (" + e.what() + ")");
   }
@@ -42,7 +44,7 @@ Result<cv::Mat> decodeImageBytes(const std::string& bytes, int flags, const std:
     return makeError(what + ": the compressed image is larger than this reader accepts");
   try {
     const cv::Mat buffer(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-    return checked(cv::imdecode(buffer, flags), what);
+    return checked(gw::image::imdecode(buffer, flags), what);
   } catch (const cv::Exception& e) {
     return makeError(what + ": cannot decode the image (" + e.what() + ")");
   }

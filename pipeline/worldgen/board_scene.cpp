@@ -6,6 +6,8 @@
 #include "worldgen/random.h"
 #include "worldgen/render.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -95,7 +97,7 @@ int visibleCorners(const Camera& camera, const calibration::BoardSpec& spec, con
 Status writePng(const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
   try {
-    if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3}))
+    if (!gw::image::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3}))
       return makeError(path + ": could not encode the PNG image");
   } catch (const cv::Exception& e) {
     return makeError(path + ": could not encode the PNG image: " + e.what());

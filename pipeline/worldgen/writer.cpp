@@ -4,6 +4,8 @@
 #include "core/files.h"
 #include "core/json_geometry.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -32,7 +34,7 @@ nlohmann::json matrixJson(const Eigen::Isometry3d& t) {
 
 Status writePng(const std::string& path, const cv::Mat& image) {
   try {
-    if (!cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 3})) return makeError(path + ": could not write the PNG file");
+    if (!gw::image::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 3})) return makeError(path + ": could not write the PNG file");
   } catch (const cv::Exception& e) {
     return makeError(path + ": could not write the PNG file: " + e.what());
   }

@@ -1,6 +1,7 @@
 // The headless commands load no VTK, no Open3D and no QtWidgets (docs/install.md, "The
 // executables"): the dynamic loader's own record of what a run loaded (LD_DEBUG=libs) is read for
-// --help, perceive, verify, plan, worldgen and bench perceive. As a check that the record is read
+// --help, perceive, verify, plan, worldgen and bench perceive; --help and verify also load no
+// imgcodecs (loaded with the first image, core/image_codecs.h). As a check that the record is read
 // right, the same record of `groundwork gui --help` (handed to groundwork-gui) must name
 // QtWidgets and VTK, and every record must name QtCore... or the test would pass on empty output.
 // A structural check, not a timing: nothing here depends on the machine's load.
@@ -17,10 +18,11 @@ namespace {
 
 // The libraries the loader was asked for or initialised, by file name ("libvtkCommonCore-9.1.so.1"),
 // from the lines LD_DEBUG=libs writes: "  12345:	find library=libfoo.so.1 [0]; searching" (a
-// library needed by another, or dlopen'ed) and "  12345:	calling init: /usr/lib/.../libfoo.so.1".
+// library needed by another), "  12345:	file=/path/libfoo.so [0];  dynamically loaded by ..." (dlopen)
+// and "  12345:	calling init: /usr/lib/.../libfoo.so.1".
 QSet<QString> loadedLibraries(const QString& loaderLog) {
   QSet<QString> out;
-  static const QRegularExpression line(QStringLiteral("(?:calling init: |find library=)(\\S+)"));
+  static const QRegularExpression line(QStringLiteral("(?:calling init: |find library=|\\tfile=)(\\S+)"));
   for (auto it = line.globalMatch(loaderLog); it.hasNext();) {
     const QString path = it.next().captured(1);
     out.insert(path.mid(path.lastIndexOf(QLatin1Char('/')) + 1));
@@ -77,6 +79,15 @@ class HeadlessLibrariesTest : public QObject {
     QVERIFY2(libs.contains(QStringLiteral("libQt6Core.so.6")), "the loader's record names no QtCore: not read right");
     const QStringList bad = forbidden(libs);
     QVERIFY2(bad.isEmpty(), qPrintable(QStringLiteral("loaded ") + bad.join(QStringLiteral(", "))));
+    // OpenCV's imgcodecs (and Debian's GDAL chain under it) comes only with the first image read
+    // or written (core/image_codecs.h): --help and verify touch none.
+    const QString command = args.first();
+    if (command == QLatin1String("--help") || command == QLatin1String("verify")) {
+      QVERIFY2(!libs.contains(QStringLiteral("libopencv_imgcodecs.so.406")) && !libs.contains(QStringLiteral("libgdal.so.32")),
+               "loaded imgcodecs without reading or writing an image");
+    } else if (command == QLatin1String("perceive")) {
+      QVERIFY2(libs.contains(QStringLiteral("libgw_image_codecs.so")), "perceive wrote its images without the image module?");
+    }
   }
 
   // The record does show the GUI libraries where they are used: the workbench is handed to
