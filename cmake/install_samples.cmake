@@ -3,9 +3,11 @@
 # themselves ("../../../shared/data/pcd/x.pcd"); the installed copies name samples/data/ instead
 # ("data/pcd/x.pcd"), and each file they name is copied there, so the installed samples need
 # nothing outside the install tree. A file the samples name that is missing stops the install.
+# file(INSTALL) puts $DESTDIR (cpack's staging folder) in front by itself; file(WRITE) does not.
 set(_dest "${CMAKE_INSTALL_PREFIX}/${GW_SAMPLES_DESTINATION}")
+set(_written "${_dest}")
 if(DEFINED ENV{DESTDIR})
-  set(_dest "$ENV{DESTDIR}${_dest}")
+  set(_written "$ENV{DESTDIR}${_dest}")
 endif()
 set(_prefix "../../../shared/data/")
 file(GLOB_RECURSE _files RELATIVE ${GW_SAMPLES_SOURCE} ${GW_SAMPLES_SOURCE}/*)
@@ -21,8 +23,8 @@ foreach(_f IN LISTS _files)
       list(APPEND _named ${_r})
     endforeach()
     string(REPLACE "\"${_prefix}" "\"data/" _text "${_text}")
-    message(STATUS "Installing: ${_dest}/${_f}")
-    file(WRITE ${_dest}/${_f} "${_text}")
+    message(STATUS "Installing: ${_written}/${_f}")
+    file(WRITE ${_written}/${_f} "${_text}")
   else()
     file(INSTALL ${GW_SAMPLES_SOURCE}/${_f} DESTINATION ${_dest}/${_dir})
   endif()
