@@ -43,7 +43,7 @@ foreach(_support IN LISTS _support_dirs)
   set(_lib gw_test_support_${_folder})
   add_library(${_lib} STATIC ${_helpers})
   target_include_directories(${_lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${_folder_dir})
-  target_link_libraries(${_lib} PUBLIC gw::pipeline Qt6::Test Qt6::Core)
+  target_link_libraries(${_lib} PUBLIC gw::pipeline Qt6::Test Qt6::Core opencv_imgcodecs)
   if(_folder IN_LIST _support_uses_widgets)
     target_link_libraries(${_lib} PUBLIC gw::widgets)
   endif()
@@ -69,6 +69,7 @@ target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings
 # a crash prints no totals line at all. Under CI nothing skips (tests/support/under_ci.h).
 set(_skipped_totals "Totals: [0-9]+ passed, 0 failed, [1-9][0-9]* skipped")
 
+set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
@@ -76,7 +77,9 @@ foreach(_src IN LISTS _tests)
   get_filename_component(_folder ${_dir} NAME)
   add_executable(${_name} ${_src})
   target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${_dir})
-  target_link_libraries(${_name} PRIVATE gw::pipeline Qt6::Test Qt6::Core)
+  # opencv_imgcodecs: tests write and read their images with OpenCV directly (the pipeline loads
+  # it on first use, core/image_codecs.h).
+  target_link_libraries(${_name} PRIVATE gw::pipeline Qt6::Test Qt6::Core opencv_imgcodecs)
   target_compile_options(${_name} PRIVATE ${_test_flags})
   if(TARGET gw_test_support_${_folder})
     target_link_libraries(${_name} PRIVATE gw_test_support_${_folder})
@@ -93,6 +96,11 @@ foreach(_src IN LISTS _tests)
   if(_name STREQUAL "main_window_gui_test")  # the executable's main window, compiled in here
     target_sources(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp)
     target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  # These compare with PCL's own code as its users link it: they write their test clouds with
+  # PCL's writers (pcl_io), which Groundwork's readers must read as PCL does, or voxel-sample with
+  # PCL's VoxelGrid (pcl_filters). The pipeline links neither (pipeline/CMakeLists.txt).
+  if(_name IN_LIST _tests_using_pcl_libraries)
+    target_link_libraries(${_name} PRIVATE pcl_io pcl_filters)
   endif()
   if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
     target_link_libraries(${_name} PRIVATE gw::widgets)
@@ -107,8 +115,9 @@ foreach(_src IN LISTS _tests)
   set(_scratch "${CMAKE_CURRENT_BINARY_DIR}/tmp/${_name}")
   target_compile_definitions(${_name} PRIVATE ${_test_definitions} GW_TEST_TMP="${_scratch}")
   if(_folder STREQUAL "app")
-    # Command-line tests run the built executable as a user would; they never link it.
-    add_dependencies(${_name} groundwork)
+    # Command-line tests run the built executable as a user would; they never link it. groundwork
+    # hands the GUI commands and bench perceive --peers to the other two (app/CMakeLists.txt).
+    add_dependencies(${_name} groundwork groundwork-gui groundwork-bench-peers)
     target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
   endif()
   if(_name STREQUAL "workbench_state_gui_test")
@@ -117,6 +126,8 @@ foreach(_src IN LISTS _tests)
     file(GLOB _window_sources ${PROJECT_SOURCE_DIR}/app/window/*.cpp)
     target_sources(${_name} PRIVATE ${_window_sources})
     target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  if(_name STREQUAL "install_tree_test")  # runs `cmake --install` of this build into a scratch prefix
+    target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_BUILD_DIR="${PROJECT_BINARY_DIR}")
   endif()
   add_test(NAME ${_name} COMMAND ${_name})
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}"

@@ -2,9 +2,11 @@
 // reading the file), stage by stage, on one thread; the confidence map against the plain
 // reference; and, on the same frame in the same process, the peer pipelines (PCL's unorganized
 // one, today's reference, and Open3D's when built with it), with ratios and whether the objects
-// found agree.
+// found agree. The peers are compiled only into groundwork-bench-peers (GW_BENCH_PEERS), which the
+// groundwork executable hands `--peers` to: no other command loads Open3D.
 #include "commands/bench.h"
 #include "commands/cli.h"
+#include "commands/locations.h"
 
 #include "bench/peer.h"
 #include "bench/timing.h"
@@ -14,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <variant>
@@ -23,6 +26,7 @@ namespace {
 
 using nlohmann::json;
 
+#ifdef GW_BENCH_PEERS
 // Same count, and every object has one in the other list within `toleranceM` (greedy, nearest).
 bool objectsAgree(const std::vector<Eigen::Vector3d>& ours, std::vector<Eigen::Vector3d> theirs, double toleranceM) {
   if (ours.size() != theirs.size()) return false;
@@ -35,6 +39,7 @@ bool objectsAgree(const std::vector<Eigen::Vector3d>& ours, std::vector<Eigen::V
   }
   return true;
 }
+#endif
 
 json centroidsJson(const std::vector<Eigen::Vector3d>& centroids) {
   json out = json::array();
@@ -69,6 +74,7 @@ GroundworkFigures timeGroundwork(const Frame& frame, int repeats, segmentation::
   return g;
 }
 
+#ifdef GW_BENCH_PEERS
 // One peer: each stage's median, the groups' sums, the frame (its segmentation and cloud plus
 // Groundwork's confidence, markers and render, which the peers have no counterpart for).
 json timePeer(bench::PeerPipeline& peer, int repeats, const GroundworkFigures& g,
@@ -95,17 +101,29 @@ json timePeer(bench::PeerPipeline& peer, int repeats, const GroundworkFigures& g
           {"agree", objectsAgree(ourObjects, found, 0.01)},
           {"ratio_frame", frameMs / std::max(g.frameMs, 1e-9)}};
 }
+#endif
 
 }  // namespace
 
 int benchPerceive(int argc, char** argv) {
+#ifndef GW_BENCH_PEERS
+  if (std::any_of(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--peers") == 0; }))
+    return handOver("groundwork-bench-peers");
+#endif
   QCommandLineParser p;
   addInputOptions(p);  // any input perceive opens, with its masks or segmenter
   p.addOptions({{"repeats", "Timed runs per implementation (median reported).", "N", "7"},
                 {"weights", "Confidence weights preset or l1,l2,l3,l4.", "W", "default"},
                 {"peers", "Also run PCL's unorganized pipeline and Open3D's on the same frame."},
                 {"out", "Also write the JSON line to this file.", "FILE", "bench_perceive.json"}});
-  if (auto code = parseOrExit(p, argumentsOf(argc, argv),
+  // Without an input: the bundled sample's PCD (installed with Groundwork, or the source tree's).
+  QStringList args = argumentsOf(argc, argv);
+  static const QStringList kInputs = {"--pcd", "--rgb", "--scene", "--bag", "--lidar", "--image"};
+  const bool anyInput = std::any_of(args.begin(), args.end(), [](const QString& a) {
+    return std::any_of(kInputs.begin(), kInputs.end(), [&](const QString& i) { return a == i || a.startsWith(i + "="); });
+  });
+  if (!anyInput && !samplePcd().empty()) args << "--pcd" << QString::fromStdString(samplePcd());
+  if (auto code = parseOrExit(p, args,
                               "Benchmarks one frame's perception stage by stage (one thread), the "
                               "confidence map against its reference and, with --peers, PCL and Open3D."))
     return *code;
@@ -169,6 +187,7 @@ int benchPerceive(int argc, char** argv) {
                                    : "allocator defaults"},
                {"repeats", repeats},
                {"clock", "thread CPU time, medians"}};
+#ifdef GW_BENCH_PEERS
   if (p.isSet("peers")) {
     const segmentation::TabletopParams tabletop;
     const double leaf = perception::PerceptionOptions{}.cloudLeafM;
@@ -184,6 +203,7 @@ int benchPerceive(int argc, char** argv) {
 #endif
     line["peers"] = peers;
   }
+#endif
   return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
 }
 

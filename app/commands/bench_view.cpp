@@ -8,6 +8,7 @@
 // an X display (run it under xvfb-run).
 #include "commands/bench.h"
 #include "commands/cli.h"
+#include "commands/locations.h"
 
 #include "bench/timing.h"
 #include "document/scene_geometry.h"
@@ -93,7 +94,7 @@ double timeImageView(std::shared_ptr<const document::SceneState> state, int fram
 int benchView(int argc, char** argv) {
   QCommandLineParser p;
   p.addOptions({{"pcd", "Organized colour PCD whose perceived cloud is drawn.", "FILE",
-                 "../shared/data/pcd/table_scene_mug_stereo_textured.pcd"},
+                 QString::fromStdString(samplePcd())},
                 {"points", "Points drawn (the frame's, copied until there are this many).", "N", "300000"},
                 {"size", "Picture size, WIDTHxHEIGHT (default: the 3D dock's size hint).", "WxH", "640x480"},
                 {"frames", "Pictures rendered while orbiting (median reported).", "N", "60"},

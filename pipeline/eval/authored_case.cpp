@@ -6,6 +6,8 @@
 #include "plan/format.h"
 #include "plan/goal.h"
 
+#include "core/image_codecs.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -155,7 +157,7 @@ Status writeAuthoredCase(const std::string& dir, const AuthoredCase& c, const pe
     if (auto st = ensureDirectory(staging); !st) return st;
     if (auto st = perception::writePerceptionOutputs(perception, staging + "/perceived"); !st) return st;
     try {
-      if (!cv::imwrite(staging + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
+      if (!gw::image::imwrite(staging + "/rgb.png", perception.frame.bgr)) return makeError(dir + "/rgb.png: cannot write the image");
     } catch (const cv::Exception& e) {
       return makeError(dir + "/rgb.png: " + e.what());
     }

@@ -1,7 +1,7 @@
 // `groundwork bench perceive` on any input perceive opens: the TUM desk pair (a room-scale frame,
 // not a PCD) gives the same objects as `groundwork perceive` of the same files writes in its
-// scene.json; a LiDAR scan with --peers is refused with the reason; a missing input names the
-// input forms.
+// scene.json; a LiDAR scan with --peers is refused with the reason; without an input it times the
+// bundled sample; two inputs are refused naming them.
 #include "support/groundwork_process.h"
 
 #include <QtTest>
@@ -54,10 +54,21 @@ class BenchPerceiveCliTest : public QObject {
     QVERIFY2(r.err.contains("LiDAR scan"), qPrintable(r.err));
   }
 
-  void no_input_names_the_input_forms() {
-    const Run r = groundwork({"bench", "perceive", "--out", gw::test::tmpPath("bench_none.json")});
+  void without_an_input_the_bundled_sample_is_timed() {
+    const Run r = groundwork({"bench", "perceive", "--repeats", "1", "--out", gw::test::tmpPath("bench_sample.json")}, 240000);
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto line = nlohmann::json::parse(r.out.trimmed().toStdString(), nullptr, false);
+    QVERIFY2(line.is_object(), qPrintable(r.out));
+    QVERIFY(line["input"].get<std::string>().find("table_scene_mug_stereo_textured.pcd") != std::string::npos);
+    QCOMPARE(line["objects"].get<int>(), 1);  // the mug
+  }
+
+  void two_inputs_are_refused_naming_the_forms() {
+    const Run r = groundwork({"bench", "perceive", "--pcd", data("pcd/table_scene_mug_stereo_textured.pcd"), "--scene",
+                              gw::test::sourcePath("resources/samples/mug_scene.json"), "--out",
+                              gw::test::tmpPath("bench_two.json")});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("--pcd") && r.err.contains("--rgb"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("--pcd") && r.err.contains("--scene"), qPrintable(r.err));
   }
 };
 
