@@ -96,6 +96,7 @@ foreach(_src IN LISTS _tests)
   if(_name STREQUAL "main_window_gui_test")  # the executable's main window, compiled in here
     target_sources(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp)
     target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  endif()
   # These compare with PCL's own code as its users link it: they write their test clouds with
   # PCL's writers (pcl_io), which Groundwork's readers must read as PCL does, or voxel-sample with
   # PCL's VoxelGrid (pcl_filters). The pipeline links neither (pipeline/CMakeLists.txt).
@@ -126,6 +127,7 @@ foreach(_src IN LISTS _tests)
     file(GLOB _window_sources ${PROJECT_SOURCE_DIR}/app/window/*.cpp)
     target_sources(${_name} PRIVATE ${_window_sources})
     target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  endif()
   if(_name STREQUAL "install_tree_test")  # runs `cmake --install` of this build into a scratch prefix
     target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_BUILD_DIR="${PROJECT_BINARY_DIR}")
   endif()
