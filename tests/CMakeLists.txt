@@ -139,7 +139,9 @@ endforeach()
 # The room segmenter's planes are measured against PCL's OrganizedMultiPlaneSegmentation, whose
 # normals come from pcl_features' integral images (linked by file: the target's interface drags
 # Debian's Qt5 VTK module in, and the rest of PCL it needs comes with the pipeline).
+# The pipeline compiles PCL's algorithms from their headers (PCL_NO_PRECOMPILE): so does this test.
 target_link_libraries(room_segmenter_test PRIVATE $<TARGET_FILE:pcl_features>)
+target_compile_definitions(room_segmenter_test PRIVATE PCL_NO_PRECOMPILE)
 
 # The window size test composes the real main window, as the groundwork executable does.
 if(TARGET window_size_gui_test)

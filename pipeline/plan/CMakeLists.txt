@@ -6,5 +6,6 @@ gw_add_stage(plan
   LINKS gw_core gw_sensors gw_models pcl_common fcl Eigen3::Eigen nlohmann_json::nlohmann_json)
 # PCL's k-d tree from its headers, not its library (as in preprocess/CMakeLists.txt).
 target_compile_definitions(gw_plan PRIVATE PCL_NO_PRECOMPILE)
+target_link_libraries(gw_plan PUBLIC ${GW_LZ4})  # FLANN's headers call liblz4 (preprocess/CMakeLists.txt)
 # Unity build: plan.cpp defines lower() in an anonymous namespace as checks_step.cpp does.
 set_source_files_properties(plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
