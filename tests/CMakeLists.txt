@@ -69,7 +69,8 @@ target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings
 # a crash prints no totals line at all. Under CI nothing skips (tests/support/under_ci.h).
 set(_skipped_totals "Totals: [0-9]+ passed, 0 failed, [1-9][0-9]* skipped")
 
-set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test)
+set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test
+                                segmenters_test preprocess_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
@@ -99,9 +100,10 @@ foreach(_src IN LISTS _tests)
   endif()
   # These compare with PCL's own code as its users link it: they write their test clouds with
   # PCL's writers (pcl_io), which Groundwork's readers must read as PCL does, or voxel-sample with
-  # PCL's VoxelGrid (pcl_filters). The pipeline links neither (pipeline/CMakeLists.txt).
+  # PCL's VoxelGrid (pcl_filters), or run PCL's own plane fit and clustering as references. The
+  # pipeline links none of them (pipeline/CMakeLists.txt).
   if(_name IN_LIST _tests_using_pcl_libraries)
-    target_link_libraries(${_name} PRIVATE pcl_io pcl_filters)
+    target_link_libraries(${_name} PRIVATE pcl_io pcl_filters pcl_segmentation pcl_sample_consensus pcl_search pcl_kdtree)
   endif()
   if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
     target_link_libraries(${_name} PRIVATE gw::widgets)
