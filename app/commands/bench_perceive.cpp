@@ -135,6 +135,7 @@ int benchPerceive(int argc, char** argv) {
 
   cv::setNumThreads(1);  // the targets are for one thread
   const bool retained = perception::retainFreedMemoryForStreams();  // frames of a stream, as the workbench runs them
+  if (p.isSet("pcd") && p.value("pcd").isEmpty()) return usage("--pcd FILE: the file name is empty");
   auto loaded = loadInput(p);
   if (auto* e = std::get_if<InputError>(&loaded)) return e->isUsageError ? usage(e->message) : fail(e->message);
   const LoadedInput& input = std::get<LoadedInput>(loaded);
