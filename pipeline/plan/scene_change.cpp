@@ -99,10 +99,11 @@ Walk walk(const Scene& scene, const Plan& plan, std::size_t firstRemaining) {
   Walk w;
   w.uses.resize(plan.steps.size());
   std::vector<Eigen::Vector3d> shift(scene.objects.size(), Eigen::Vector3d::Zero());
+  // An object where the steps so far put it: its marker and extent only (no copy of its points).
   const auto shifted = [&](size_t k) {
-    SceneObject o = scene.objects[k];
-    o.marker += shift[k];
-    if (o.extent) o.extent = o.extent->shifted(shift[k]);
+    SceneObject o;
+    o.marker = scene.objects[k].marker + shift[k];
+    if (scene.objects[k].extent) o.extent = scene.objects[k].extent->shifted(shift[k]);
     return o;
   };
   std::optional<Eigen::Vector3d> effector;
