@@ -1,5 +1,5 @@
 // Per-point reliability C_i = exp(-sum_n lambda_n H_n(x_i)) with four entropy terms, each
-// H = -P log P, P clamped to [0, 1] (DESIGN.md, step 4). Definitions used here:
+// H = -P log P, P clamped to [0, 1] (docs/architecture.md step 4). Definitions used here:
 //
 //   H1 spatial   P1 = 1 / (1 + d2D), d2D = pixel distance from the centroid of the pixel's mask.
 //                Pixels outside every mask have no spatial evidence: H1 = e^-1 (the maximum).

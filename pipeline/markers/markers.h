@@ -1,4 +1,4 @@
-// 2D prompt synthesis (DESIGN.md step 5): per object mask the centroid c_k, the 4 valid 3D points
+// 2D prompt synthesis (docs/architecture.md step 5): per object mask the centroid c_k, the 4 valid 3D points
 // nearest to it in the image, and the most confident of them p*_k, drawn as a red marker labelled
 // with the object's name and its robot-base position. Also renders the confidence heatmap.
 #pragma once

@@ -1,4 +1,4 @@
-// Preprocessing (DESIGN.md step 2), each step optional and applied in place to a Frame: ground or
+// Preprocessing (docs/architecture.md step 2), each step optional and applied in place to a Frame: ground or
 // table removal, depth filtering and cropping, colour histogram equalisation; and redundancy
 // (voxel) sampling of the frame's points into a cloud.
 #pragma once

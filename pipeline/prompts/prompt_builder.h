@@ -14,7 +14,7 @@
 
 namespace gw::prompts {
 
-// The limits every prompt states (DESIGN.md step 6), from the verifier's settings, so that what
+// The limits every prompt states (docs/architecture.md step 6), from the verifier's settings, so that what
 // the model is told is what the plan is checked against: {"max_grip_force_n",
 // "fragile_grip_force_n", "min_obstacle_distance_m", "safe_zone", "safe_x", "safe_y", "safe_z"}.
 nlohmann::json limitsJson(const plan::VerifierSettings& limits);

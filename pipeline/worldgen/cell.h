@@ -59,7 +59,7 @@ struct WorkCell {
 // The task's phrasings; `makeWorkCell` picks one per seed.
 std::vector<std::string> taskPhrasings(int task);
 
-// Tasks 1-4 (see the README): 1 hang the headphone on the stand; 2 take it off the stand and
+// Tasks 1-4 (docs/evaluation.md): 1 hang the headphone on the stand; 2 take it off the stand and
 // place it at a location; 3 move the stand, then hang the headphone on it; 4 "I want to listen to
 // music": the headphone into the user's hand. The same task and seed give the same cell.
 WorkCell makeWorkCell(int task, std::uint64_t seed);

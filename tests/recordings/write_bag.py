@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes ROS 1 bags from the shared frames with Debian's python3-rosbag and python3-sensor-msgs,
-an independent writer for the recordings tests (and the README's sample bag).
+an independent writer for the recordings tests (and resources/samples/redwood_livingroom.bag).
 
   write_bag.py tum OUT.bag DATA_DIR      one TUM frame on every topic form the reader takes:
       Image rgb8 / bgr8 / mono8, CompressedImage jpeg / png, depth 32FC1 (metres) and 16UC1

@@ -1,4 +1,4 @@
-// The VTK side of the 3D view: an offscreen render window (GLX, PLATFORM.md) holding the cloud,
+// The VTK side of the 3D view: an offscreen render window (GLX, docs/architecture.md) holding the cloud,
 // the marker spheres, the base axes, the path polyline and the gripper glyphs, and the arm with the
 // step it is on, rendered into a QImage. The camera is driven here (orbit, pan, zoom, reset) so
 // that the widget stays thin.
