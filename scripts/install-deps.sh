@@ -11,6 +11,7 @@ PACKAGES=(
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev nlohmann-json3-dev libcurl4-openssl-dev
   libopencv-contrib-dev  # the aruco module: ChArUco boards for camera-to-base calibration
   libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libyaml-cpp-dev
+  libpng-dev  # PNG files are read and written through libpng (core/png_codec.h), not imgcodecs
   xvfb xauth libgl1-mesa-dri mesa-utils locales
   openssl  # the HTTP client test runs a real TLS server (openssl s_server) with a self-signed certificate
   # recordings: ROS 1 bags (rosbag_storage's headers include ROS 2's pluginlib, class_loader,

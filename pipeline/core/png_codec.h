@@ -1,17 +1,18 @@
-// PNG files read and written here over zlib, without OpenCV's imgcodecs (docs/install.md,
+// PNG files read and written here through libpng, without OpenCV's imgcodecs (docs/install.md,
 // "Start-up"): loading imgcodecs brings Debian's GDAL, GDCM, OpenEXR, libheif ... chain, 139
 // shared libraries and about 150 ms, into a process that writes one PNG. image_codecs.cpp tries
 // these first and loads the imgcodecs module only for what they decline.
 //
-// Written: 8-bit and 16-bit images of 1, 3 or 4 channels (grey, BGR, BGRA as OpenCV's imwrite
-// takes them), non-interlaced, with OpenCV's choices: by default the Sub filter, zlib level 1 and
-// the run-length strategy; with IMWRITE_PNG_COMPRESSION given, that level, the default strategy and
-// a filter chosen per row. Read: non-interlaced grey, grey+alpha, RGB and RGBA files of 8 or 16
-// bits, as cv::imread gives them for IMREAD_UNCHANGED, IMREAD_COLOR (8-bit BGR) and
-// IMREAD_GRAYSCALE (of a grey file) and IMREAD_ANYDEPTH (of a grey file). Anything else (palette,
-// interlaced, fewer than 8 bits, other flags or parameters) is declined: std::nullopt, and the
-// caller hands it to imgcodecs. A PNG that is declared in a supported form but is broken
-// (bad CRC, truncated data, a bad filter byte) gives an empty cv::Mat, as cv::imdecode does.
+// The same libpng calls as OpenCV's PNG codec, so the results are OpenCV's: read, every PNG form
+// (grey, grey+alpha, RGB, RGBA, palette, transparency, 1 to 16 bits, interlaced) for
+// IMREAD_UNCHANGED and any mix of IMREAD_COLOR, IMREAD_ANYDEPTH and IMREAD_ANYCOLOR (grey when
+// none); written, 8-bit and 16-bit images of 1, 3 or 4 channels (grey, BGR, BGRA) with OpenCV's
+// defaults (Sub filter, zlib level 1, run-length strategy) or the IMWRITE_PNG_COMPRESSION and
+// IMWRITE_PNG_STRATEGY given. Declined (std::nullopt, the caller hands them to imgcodecs): files
+// with an eXIf chunk (imread turns the image by its orientation), other flags (reduced sizes),
+// bilevel writing and other parameters, other image types. A broken file of a PNG signature
+// (bad CRC, truncated data, a bad filter byte, sizes past imread's limits) gives an empty cv::Mat,
+// as cv::imdecode does; libpng's messages are not printed.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -1,7 +1,9 @@
 // core/png_codec.h against OpenCV's imgcodecs (linked into this test, as libpng's PNG): what one
 // writes the other reads back to the same pixels, for each image type and reading flag the
-// project uses; broken files give an empty image; forms not handled here are declined, and
-// gw::image's functions then give what imgcodecs gives.
+// project uses, and every PNG form libpng writes (palette, transparency, 1 to 16 bits, interlaced)
+// reads as OpenCV reads it; written files are OpenCV's byte for byte; broken files give an empty
+// image; forms not handled here are declined, and gw::image's functions then give what imgcodecs
+// gives.
 #include "core/image_codecs.h"
 #include "core/png_codec.h"
 
@@ -12,7 +14,9 @@
 
 #include <cstring>
 
-#include <zlib.h>
+#include <png.h>
+
+#include <csetjmp>
 
 namespace {
 
@@ -34,6 +38,60 @@ std::vector<uchar> openCvPng(const cv::Mat& m, const std::vector<int>& params = 
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", m, bytes, params)) qFatal("OpenCV could not encode the reference PNG");
   return bytes;
+}
+
+struct Written {
+  std::vector<uchar> bytes;
+};
+void appendWritten(png_structp png, png_bytep data, png_size_t n) {
+  auto* w = static_cast<Written*>(png_get_io_ptr(png));
+  w->bytes.insert(w->bytes.end(), data, data + n);
+}
+void noFlush(png_structp) {}
+
+// A 29 x 19 file of the given PNG form, written by libpng (pixels from a fixed pattern).
+std::vector<uchar> libpngFile(int colourType, int bitDepth, bool interlaced, bool transparency) {
+  const int w = 29, h = 19;
+  const int samples = colourType == PNG_COLOR_TYPE_GRAY || colourType == PNG_COLOR_TYPE_PALETTE ? 1
+                      : colourType == PNG_COLOR_TYPE_GRAY_ALPHA                                 ? 2
+                      : colourType == PNG_COLOR_TYPE_RGB                                        ? 3
+                                                                                                : 4;
+  const std::size_t rowBytes = (std::size_t(w) * samples * bitDepth + 7) / 8;
+  std::vector<std::vector<uchar>> rows(h, std::vector<uchar>(rowBytes));
+  cv::RNG rng(uint64(colourType * 100 + bitDepth));
+  for (auto& row : rows)
+    for (auto& b : row) b = uchar(rng.uniform(0, 256));
+  Written out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return {};
+  }
+  png_set_write_fn(png, &out, appendWritten, noFlush);
+  png_set_IHDR(png, info, w, h, bitDepth, colourType, interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_color palette[256];
+  png_byte alpha[256];
+  for (int i = 0; i < 256; ++i) {
+    palette[i] = png_color{png_byte(i), png_byte(255 - i), png_byte(i * 7)};
+    alpha[i] = png_byte(i * 3);
+  }
+  if (colourType == PNG_COLOR_TYPE_PALETTE) png_set_PLTE(png, info, palette, 1 << bitDepth);
+  if (transparency) {
+    png_color_16 key{};
+    key.gray = png_uint_16(1);
+    key.red = key.green = key.blue = png_uint_16(1);
+    png_set_tRNS(png, info, alpha, colourType == PNG_COLOR_TYPE_PALETTE ? (1 << bitDepth) : 0,
+                 colourType == PNG_COLOR_TYPE_PALETTE ? nullptr : &key);
+  }
+  png_write_info(png, info);
+  std::vector<png_bytep> pointers;
+  for (auto& row : rows) pointers.push_back(row.data());
+  png_write_image(png, pointers.data());
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return out.bytes;
 }
 
 }  // namespace
@@ -112,21 +170,66 @@ class PngCodecTest : public QObject {
     QVERIFY(!gw::image::png::isPng(reinterpret_cast<const uchar*>(text), sizeof text));
   }
 
+  void everyPngFormReadAsOpenCvReadsIt_data() {
+    QTest::addColumn<int>("colourType");
+    QTest::addColumn<int>("bitDepth");
+    QTest::addColumn<bool>("interlaced");
+    QTest::addColumn<bool>("transparency");
+    struct Form {
+      int colourType, bitDepth;
+    };
+    for (const Form f : {Form{PNG_COLOR_TYPE_GRAY, 1}, Form{PNG_COLOR_TYPE_GRAY, 4}, Form{PNG_COLOR_TYPE_GRAY, 8},
+                         Form{PNG_COLOR_TYPE_GRAY, 16}, Form{PNG_COLOR_TYPE_GRAY_ALPHA, 8},
+                         Form{PNG_COLOR_TYPE_GRAY_ALPHA, 16}, Form{PNG_COLOR_TYPE_PALETTE, 2},
+                         Form{PNG_COLOR_TYPE_PALETTE, 8}, Form{PNG_COLOR_TYPE_RGB, 8}, Form{PNG_COLOR_TYPE_RGB_ALPHA, 16}})
+      for (bool interlaced : {false, true})
+        for (bool transparency : {false, true}) {
+          if (transparency && (f.colourType & PNG_COLOR_MASK_ALPHA)) continue;
+          QTest::addRow("type %d depth %d%s%s", f.colourType, f.bitDepth, interlaced ? " interlaced" : "",
+                        transparency ? " tRNS" : "")
+              << f.colourType << f.bitDepth << interlaced << transparency;
+        }
+  }
+  void everyPngFormReadAsOpenCvReadsIt() {
+    // OpenCV writes none of these forms; libpng (which OpenCV reads them with) writes them here.
+    QFETCH(int, colourType);
+    QFETCH(int, bitDepth);
+    QFETCH(bool, interlaced);
+    QFETCH(bool, transparency);
+    const auto bytes = libpngFile(colourType, bitDepth, interlaced, transparency);
+    QVERIFY(!bytes.empty());
+    for (int flags : {int(cv::IMREAD_UNCHANGED), int(cv::IMREAD_COLOR), int(cv::IMREAD_GRAYSCALE),
+                      int(cv::IMREAD_ANYDEPTH), int(cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR), int(cv::IMREAD_ANYCOLOR)}) {
+      const cv::Mat expected = cv::imdecode(bytes, flags);
+      QVERIFY(!expected.empty());
+      const auto mine = gw::image::png::decode(bytes.data(), bytes.size(), flags);
+      QVERIFY2(mine, "a PNG form was declined");
+      QVERIFY2(same(*mine, expected), qPrintable(QStringLiteral("flags %1: decoded differently from OpenCV").arg(flags)));
+    }
+  }
+
   void formsNotHandledHereAreDeclined() {
-    // Interlaced and palette files come from OpenCV only as it writes them (no interlacing, no
-    // palette), so they are built here from a written file: IHDR's interlace byte set.
-    auto bytes = openCvPng(randomImage(CV_8UC1));
-    bytes[8 + 8 + 12] = 1;  // signature, length and type, then width, height, depth, colour type, methods
-    const uLong crc = crc32(0L, bytes.data() + 12, 4 + 13);
-    for (int k = 0; k < 4; ++k) bytes[29 + k] = uchar(crc >> (24 - 8 * k));
-    QVERIFY(!gw::image::png::decode(bytes.data(), bytes.size(), cv::IMREAD_UNCHANGED));
-    // imgcodecs decides (here: the rows are not laid out as interlaced ones, so both refuse it).
-    QCOMPARE(gw::image::imdecode(bytes, cv::IMREAD_UNCHANGED).empty(), cv::imdecode(bytes, cv::IMREAD_UNCHANGED).empty());
+    // Reduced sizes are imgcodecs' (declined, and gw::image gives what imgcodecs gives).
+    const auto bytes = openCvPng(randomImage(CV_8UC3));
+    QVERIFY(!gw::image::png::decode(bytes.data(), bytes.size(), cv::IMREAD_REDUCED_COLOR_2));
+    QVERIFY(same(gw::image::imdecode(bytes, cv::IMREAD_REDUCED_COLOR_2), cv::imdecode(bytes, cv::IMREAD_REDUCED_COLOR_2)));
     // Bilevel writing and other parameters, float and two-channel images go to imgcodecs.
     QVERIFY(!gw::image::png::encode(randomImage(CV_8UC1), {cv::IMWRITE_PNG_BILEVEL, 1}));
     QVERIFY(!gw::image::png::encode(cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)), {}));
     QVERIFY(!gw::image::png::encode(cv::Mat(4, 4, CV_8UC2, cv::Scalar(1)), {}));
     QVERIFY(!gw::image::png::encode(cv::Mat(), {}));
+  }
+
+  void writtenBytesAreOpenCvs() {
+    // The same libpng settings as OpenCV's encoder: the same file, byte for byte.
+    for (int type : {CV_8UC1, CV_8UC3, CV_8UC4, CV_16UC1, CV_16UC3})
+      for (const std::vector<int>& params : {std::vector<int>{}, std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 6},
+                                             std::vector<int>{cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_FILTERED}}) {
+        const cv::Mat image = randomImage(type);
+        const auto mine = gw::image::png::encode(image, params);
+        QVERIFY(mine);
+        QVERIFY(*mine == openCvPng(image, params));
+      }
   }
 
   void filesWrittenAndReadThroughGwImage() {
