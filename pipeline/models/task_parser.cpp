@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <initializer_list>
 #include <regex>
 
@@ -41,15 +42,32 @@ bool isWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 
 
 // Lower case; '_' and the hyphen of hyphenated words become spaces, but a minus sign before a
 // number stays ("[0.4, -0.2, 0.1]").
+// Lower case, '_' and a '-' that is no minus sign as spaces, and every run of white space as one
+// space (so that no pattern below meets a long run of blanks to backtrack over).
 std::string normalizeText(const std::string& s) {
   std::string out;
+  out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
     const bool minus = c == '-' && i + 1 < s.size() &&
                        (std::isdigit(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '.');
-    out += (c == '_' || (c == '-' && !minus)) ? ' ' : static_cast<char>(std::tolower(c));
+    const char mapped = (c == '_' || (c == '-' && !minus) || std::isspace(c)) ? ' ' : static_cast<char>(std::tolower(c));
+    if (mapped == ' ' && !out.empty() && out.back() == ' ') continue;
+    out += mapped;
   }
   return out;
+}
+
+// The longest run of digits in the text. A longer run than kMaxDigits is no quantity anyone means,
+// and the number patterns below would spend time quadratic in it.
+constexpr std::size_t kMaxDigits = 24;
+std::size_t longestDigitRun(const std::string& s) {
+  std::size_t longest = 0, run = 0;
+  for (const char c : s) {
+    run = std::isdigit(static_cast<unsigned char>(c)) ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return longest;
 }
 
 // Position of `word` in `text` as a whole word (or phrase), npos when absent.
@@ -127,8 +145,12 @@ double unitScale(const std::string& unit) {
 }
 
 bool parsePoint(const std::string& text, Eigen::Vector3d& point) {
-  static const std::regex named(R"(x\s*[=:]?\s*(-?\d*\.?\d+)[\s,]+y\s*[=:]?\s*(-?\d*\.?\d+)[\s,]+z\s*[=:]?\s*(-?\d*\.?\d+))");
-  static const std::regex triple(R"((-?\d*\.?\d+)\s*,\s*(-?\d*\.?\d+)\s*,\s*(-?\d*\.?\d+)\s*[\])]?\s*(mm|cm|m\b)?)");
+  // A number is written -?(?:\d+(?:\.\d+)?|\.\d+) throughout: one way to match each number (the
+  // spelling \d*\.?\d+ splits a run of digits every way there is and backtracks exponentially).
+  static const std::regex named(
+      R"(x\s*[=:]?\s*(-?(?:\d+(?:\.\d+)?|\.\d+))[\s,]+y\s*[=:]?\s*(-?(?:\d+(?:\.\d+)?|\.\d+))[\s,]+z\s*[=:]?\s*(-?(?:\d+(?:\.\d+)?|\.\d+)))");
+  static const std::regex triple(
+      R"((-?(?:\d+(?:\.\d+)?|\.\d+))\s*,\s*(-?(?:\d+(?:\.\d+)?|\.\d+))\s*,\s*(-?(?:\d+(?:\.\d+)?|\.\d+))\s*[\])]?\s*(mm|cm|m\b)?)");
   std::smatch m;
   if (std::regex_search(text, m, named)) {
     point = {number(m[1]), number(m[2]), number(m[3])};
@@ -144,7 +166,7 @@ bool parsePoint(const std::string& text, Eigen::Vector3d& point) {
 
 // "left by 10 cm", "5 cm up": a displacement in the base frame (x forward, y left, z up).
 bool parseOffset(const std::string& text, Eigen::Vector3d& offset) {
-  static const std::regex distance(R"((\d*\.?\d+)\s*(mm|millimet\w*|cm|centimet\w*|m\b|met\w*))");
+  static const std::regex distance(R"(((?:\d+(?:\.\d+)?|\.\d+))\s*(mm|millimet\w*|cm|centimet\w*|m\b|met\w*))");
   struct Direction {
     const char* word;
     Eigen::Vector3d axis;
@@ -165,7 +187,7 @@ bool parseOffset(const std::string& text, Eigen::Vector3d& offset) {
 }
 
 double parseDegrees(const std::string& text) {
-  static const std::regex angle(R"((-?\d*\.?\d+)\s*(?:degrees|degree|deg|°))");
+  static const std::regex angle(R"((-?(?:\d+(?:\.\d+)?|\.\d+))\s*(?:degrees|degree|deg|°))");
   std::smatch m;
   double degrees = std::regex_search(text, m, angle) ? number(m[1]) : 90.0;
   if (!std::isfinite(degrees)) degrees = HUGE_VAL;  // too large to write: refused as more than a turn
@@ -332,7 +354,7 @@ bool graspedAtTop(const std::string& objectName) {
 }
 
 std::string expandAbstractTask(const std::string& task, const std::vector<std::string>& objectNames) {
-  if (task.size() > kMaxTaskChars) return task;
+  if (task.size() > kMaxTaskChars || longestDigitRun(task) > kMaxDigits) return task;
   const std::string text = normalizeText(task);
   auto named = [&](std::initializer_list<const char*> words) {
     for (const auto& n : objectNames)
@@ -346,9 +368,16 @@ std::string expandAbstractTask(const std::string& task, const std::vector<std::s
   static const std::regex music(R"(\b(listen|listening|music|song|songs|podcast|audio)\b)");
   if (!listener.empty() && std::regex_search(text, music)) return "put the " + listener + " on the " + hand;
   static const std::regex toMe(R"(\b(?:hand|give|pass|bring)\s+(.+?)\s+to\s+me\b)");
-  static const std::regex meThe(R"(\b(?:hand|give|pass|bring)\s+me\s+(.+?)[\s.!?]*$)");
+  static const std::regex meThe(R"(\b(?:hand|give|pass|bring)\s+me\s+(.+)$)");
   std::smatch m;
-  if (std::regex_search(text, m, toMe) || std::regex_search(text, m, meThe)) return "put " + m[1].str() + " on the " + hand;
+  if (std::regex_search(text, m, toMe)) return "put " + m[1].str() + " on the " + hand;
+  if (std::regex_search(text, m, meThe)) {
+    // What is handed over, without the sentence's closing marks (trimmed here: a lazy match before
+    // [\s.!?]*$ would try every split of a long run of them).
+    std::string what = m[1].str();
+    while (!what.empty() && std::strchr(" .!?", what.back())) what.pop_back();
+    if (!what.empty()) return "put " + what + " on the " + hand;
+  }
   return task;
 }
 
@@ -357,6 +386,10 @@ ParsedTask parseTask(const std::string& task, const std::vector<std::string>& ob
   ParsedTask parsed;
   if (task.size() > kMaxTaskChars) {
     parsed.problems.push_back("the task text is longer than " + std::to_string(kMaxTaskChars) + " characters");
+    return parsed;
+  }
+  if (longestDigitRun(task) > kMaxDigits) {
+    parsed.problems.push_back("the task text has a number of more than " + std::to_string(kMaxDigits) + " digits");
     return parsed;
   }
   const ClauseReader reader(objectNames, labels);
