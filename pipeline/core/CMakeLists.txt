@@ -1,8 +1,11 @@
 # core: Result, Frame and the small helpers (bounded file reads, JSON <-> Eigen, locale-free numbers, SHA-256,
 # base64 and UTF-8) every stage shares.
+# PNG files are read and written over zlib here (png_codec.h).
+find_package(ZLIB REQUIRED)
 gw_add_stage(core
   SOURCES encoding.cpp files.cpp json_geometry.cpp json_limits.cpp numbers.cpp sha256.cpp image_codecs.cpp
-  LINKS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto)
+          png_codec.cpp
+  LINKS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto ZLIB::ZLIB)
 # OpenCV's imgcodecs (with Debian's GDAL, GDCM, OpenEXR ... chain, 139 libraries) is loaded by the
 # first image read or written, from this module (image_codecs.h): no stage links it.
 add_library(gw_image_codecs MODULE image_codecs_module.cpp)

@@ -1,11 +1,18 @@
 #include "core/image_codecs.h"
 
+#include "core/png_codec.h"
+
 #include <dlfcn.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
+#include <optional>
 #include <system_error>
 
 #ifndef GW_IMAGE_CODECS_MODULE
@@ -52,24 +59,57 @@ const Codecs* load() {
   return codecs;
 }
 
+bool isPngName(std::string ext) {
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+  return ext == ".png" || ext == "png";
+}
+
+// PNG files are read and written by png_codec.h without the module (its 139 libraries and about
+// 150 ms); the module gets what that declines and every other format.
+std::optional<cv::Mat> readPng(const std::string& path, int flags) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[8] = {};
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head) || !png::isPng(head, sizeof head)) return std::nullopt;
+  std::vector<unsigned char> bytes(head, head + sizeof head);
+  bytes.insert(bytes.end(), std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return png::decode(bytes.data(), bytes.size(), flags);
+}
+
 }  // namespace
 
 cv::Mat imread(const std::string& path, int flags) {
+  if (auto png = readPng(path, flags)) return *png;
   const Codecs* c = load();
   return c ? c->imread(path, flags) : cv::Mat();
 }
 
 bool imwrite(const std::string& path, cv::InputArray image, const std::vector<int>& params) {
+  if (isPngName(fs::path(path).extension().string())) {
+    if (auto file = png::encode(image.getMat(), params)) {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      out.write(reinterpret_cast<const char*>(file->data()), std::streamsize(file->size()));
+      return bool(out.flush());
+    }
+  }
   const Codecs* c = load();
   return c && c->imwrite(path, image, params);
 }
 
 cv::Mat imdecode(cv::InputArray bytes, int flags) {
+  const cv::Mat buffer = bytes.getMat();
+  if (buffer.isContinuous() && buffer.depth() == CV_8U && !buffer.empty())
+    if (auto png = png::decode(buffer.ptr<unsigned char>(), buffer.total() * buffer.elemSize(), flags)) return *png;
   const Codecs* c = load();
   return c ? c->imdecode(bytes, flags) : cv::Mat();
 }
 
 bool imencode(const std::string& ext, cv::InputArray image, std::vector<uchar>& bytes, const std::vector<int>& params) {
+  if (isPngName(ext)) {
+    if (auto file = png::encode(image.getMat(), params)) {
+      bytes = std::move(*file);
+      return true;
+    }
+  }
   const Codecs* c = load();
   return c && c->imencode(ext, image, bytes, params);
 }
