@@ -11,9 +11,10 @@ include(GNUInstallDirs)
 set(GW_INSTALL_DATA "${CMAKE_INSTALL_DATADIR}/groundwork")
 
 install(TARGETS groundwork groundwork-gui groundwork-bench-peers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The image module the executables load on first use (pipeline/core/image_codecs.h), found as
-# ../lib/groundwork from bin/.
-install(TARGETS gw_image_codecs LIBRARY DESTINATION lib/groundwork)
+# The modules the executables load on first use (pipeline/core/modules.h): images of formats other
+# than PNG (core/image_codecs.h), ROS 1 bags (recordings/bag_module.h), ONNX networks
+# (segmentation/dnn_module.h); found as ../lib/groundwork from bin/.
+install(TARGETS gw_image_codecs gw_rosbag gw_dnn LIBRARY DESTINATION lib/groundwork)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/prompts/ DESTINATION ${GW_INSTALL_DATA}/prompts
         FILES_MATCHING PATTERN "*.prompt" PATTERN "*.schema.json" PATTERN "README.md")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robots/ DESTINATION ${GW_INSTALL_DATA}/robots)

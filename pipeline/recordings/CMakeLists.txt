@@ -8,7 +8,7 @@
 # name. rosbag/bag.h includes ROS 2's pluginlib, class_loader, rcpputils, rcutils and
 # ament_index_cpp headers, each installed in a folder of its own under /usr/include.
 set(_gw_ros_libs "")
-foreach(_lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge)
+foreach(_lib roscpp_serialization rostime cpp_common console_bridge)
   find_library(GW_ROS_${_lib} NAMES ${_lib} REQUIRED)
   list(APPEND _gw_ros_libs ${GW_ROS_${_lib}})
 endforeach()
@@ -31,3 +31,15 @@ gw_add_stage(recordings
   LINKS gw_core gw_sensors gw_rosbridge ${_gw_ros_libs} ${GW_ZSTD} ${GW_LZ4} ZLIB::ZLIB Eigen3::Eigen)
 target_include_directories(gw_recordings SYSTEM PRIVATE ${_gw_ros_includes}
                            ${GW_SENSOR_MSGS_INCLUDE} ${GW_TF2_MSGS_INCLUDE})
+# rosbag_storage (with class_loader, rospack, Boost and libpython3.11 under it) is loaded by the
+# first bag opened, from this module (bag_module.h, core/modules.h): the stage links only the
+# message serialization the codecs use.
+find_library(GW_ROS_rosbag_storage NAMES rosbag_storage REQUIRED)
+add_library(gw_rosbag MODULE bag_module.cpp)
+target_include_directories(gw_rosbag PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+target_include_directories(gw_rosbag SYSTEM PRIVATE ${_gw_ros_includes})
+target_link_libraries(gw_rosbag PRIVATE ${GW_ROS_rosbag_storage} ${_gw_ros_libs})
+target_link_options(gw_rosbag PRIVATE -Wl,--as-needed -Wl,-O1)
+add_dependencies(gw_recordings gw_rosbag)
+set_source_files_properties(bag_reader.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+                            COMPILE_DEFINITIONS "GW_ROSBAG_MODULE=\"$<TARGET_FILE:gw_rosbag>\"")

@@ -1,14 +1,13 @@
-// ROS 1 bags through Debian's rosbag_storage: the bag's index gives every connection and the
-// time of every message; a message's bytes are read when a frame needs them. Every exception
-// rosbag throws (a truncated or unindexed bag, a bad chunk) becomes an error naming the file.
+// ROS 1 bags through Debian's rosbag_storage, loaded with the first bag (bag_module.h): the bag's
+// index gives every connection and the time of every message; a message's bytes are read when a
+// frame needs them. Every exception rosbag throws (a truncated or unindexed bag, a bad chunk)
+// becomes an error naming the file.
+#include "recordings/bag_module.h"
 #include "recordings/recording.h"
 
 #include "core/encoding.h"
 #include "core/files.h"
-
-#include <ros/serialization.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
+#include "core/modules.h"
 
 #include <algorithm>
 #include <cstring>
@@ -246,35 +245,40 @@ class BagStructure {
 };
 
 
+// The bag as rosbag reads it, through the module (bag_module.h).
+const BagModule* bagModule(std::string& error) {
+  static std::string loadError;
+  static const BagModule* module = static_cast<const BagModule*>(
+      modules::load("libgw_rosbag.so", GW_ROSBAG_MODULE, "gw_rosbag_module", kBagModuleVersion, loadError));
+  error = loadError;
+  return module;
+}
+
 class BagRecording : public Recording {
  public:
-  BagRecording(std::string path, std::uint64_t maxMessageBytes)
-      : path_(std::move(path)), maxMessageBytes_(maxMessageBytes) {}
+  BagRecording(const BagModule* module, std::string path, std::uint64_t maxMessageBytes)
+      : module_(module), path_(std::move(path)), maxMessageBytes_(maxMessageBytes) {}
+  ~BagRecording() override {
+    if (bag_) module_->close(bag_);
+  }
+  BagRecording(const BagRecording&) = delete;
+  BagRecording& operator=(const BagRecording&) = delete;
 
   Status open() {
-    try {
-      bag_.open(path_, rosbag::bagmode::Read);
-      view_ = std::make_unique<rosbag::View>(bag_);
-      std::map<std::string, std::size_t> byTopic;
-      for (const rosbag::MessageInstance& m : *view_) {
-        auto [it, added] = byTopic.emplace(m.getTopic(), topics_.size());
-        if (added) {
-          RecordedTopic t;
-          t.info.topic = m.getTopic();
-          t.info.type = m.getDataType();
-          t.kind = kindOfType(t.info.type);
-          t.encoding = "ros1";
-          topics_.push_back(std::move(t));
-          messages_.emplace_back();
-        }
-        RecordedTopic& t = topics_[it->second];
-        t.timesNs.push_back(std::int64_t(m.getTime().toNSec()));
-        t.info.messages = int(t.timesNs.size());
-        messages_[it->second].push_back(m);
-      }
-    } catch (const std::exception& e) {
-      return makeError(path_ + ": not a readable ROS 1 bag (" + std::string(e.what()) +
-                       "; a bag cut short has no index)");
+    BagIndex index;
+    std::string error;
+    bag_ = module_->open(path_, index, error);
+    if (!bag_)
+      return makeError(path_ + ": not a readable ROS 1 bag (" + error + "; a bag cut short has no index)");
+    for (auto& topic : index.topics) {
+      RecordedTopic t;
+      t.info.topic = std::move(topic.name);
+      t.info.type = std::move(topic.type);
+      t.kind = kindOfType(t.info.type);
+      t.encoding = "ros1";
+      t.timesNs = std::move(topic.timesNs);
+      t.info.messages = int(t.timesNs.size());
+      topics_.push_back(std::move(t));
     }
     if (topics_.empty()) return makeError(path_ + ": the bag holds no messages");
     return {};
@@ -285,30 +289,19 @@ class BagRecording : public Recording {
   const std::vector<RecordedTopic>& topics() const override { return topics_; }
 
   Result<std::string> message(std::size_t topic, std::size_t index) override {
-    if (topic >= messages_.size() || index >= messages_[topic].size())
-      return makeError(path_ + ": no such message");
-    const rosbag::MessageInstance& m = messages_[topic][index];
-    try {
-      const std::uint32_t size = m.size();
-      if (size > maxMessageBytes_)  // a compressed chunk's message, longer than any chunk
-        return makeError(recordName(topic, index) + ": declares " + std::to_string(size) +
-                         " bytes, more than any chunk of the bag holds (corrupt)");
-      std::string bytes(size, '\0');
-      ros::serialization::OStream stream(reinterpret_cast<std::uint8_t*>(bytes.data()), size);
-      m.write(stream);
-      return bytes;
-    } catch (const std::exception& e) {
-      return makeError(recordName(topic, index) + ": cannot be read (" + e.what() + ")");
-    }
+    if (topic >= topics_.size() || index >= topics_[topic].timesNs.size()) return makeError(path_ + ": no such message");
+    std::string bytes, error;
+    if (!module_->message(bag_, topic, index, maxMessageBytes_, bytes, error))
+      return makeError(recordName(topic, index) + ": " + error);
+    return bytes;
   }
 
  private:
+  const BagModule* module_;
   std::string path_;
   std::uint64_t maxMessageBytes_;
-  rosbag::Bag bag_;
-  std::unique_ptr<rosbag::View> view_;
+  void* bag_ = nullptr;
   std::vector<RecordedTopic> topics_;
-  std::vector<std::vector<rosbag::MessageInstance>> messages_;
 };
 
 }  // namespace
@@ -321,7 +314,10 @@ Result<std::unique_ptr<Recording>> openBag(const std::string& path) {
     const std::string why = e.rfind(path + ": ", 0) == 0 ? e.substr(path.size() + 2) : e;
     return makeError(path + ": not a readable ROS 1 bag (" + why + ")");
   }
-  auto bag = std::make_unique<BagRecording>(path, structure.maxMessageBytes());
+  std::string error;
+  const BagModule* module = bagModule(error);
+  if (!module) return makeError(path + ": cannot read ROS 1 bags: " + error);
+  auto bag = std::make_unique<BagRecording>(module, path, structure.maxMessageBytes());
   if (auto st = bag->open(); !st) return Error{st.error()};
   return std::unique_ptr<Recording>(std::move(bag));
 }

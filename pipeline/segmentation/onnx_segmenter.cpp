@@ -1,7 +1,10 @@
 // The YOLOv8-seg network segmenter (see the header): letterbox, forward, threshold, NMS, masks.
 #include "segmentation/onnx_segmenter.h"
 
+#include "segmentation/dnn_module.h"
+
 #include "core/files.h"
+#include "core/modules.h"
 #include "core/numbers.h"
 
 #include <opencv2/core/utils/logger.hpp>
@@ -269,24 +272,27 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
     cv::utils::logging::LogLevel level;
     ~RestoreLog() { cv::utils::logging::setLogLevel(level); }
   } restore{logLevel};
-  try {
-    s->net_ = cv::dnn::readNetFromONNX(bytes->data(), bytes->size());
-    s->net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-    s->net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
-    s->outputNames_ = s->net_.getUnconnectedOutLayersNames();
-  } catch (const cv::Exception& e) {
+  static std::string loadError;
+  static const DnnModule* module = static_cast<const DnnModule*>(
+      modules::load("libgw_dnn.so", GW_DNN_MODULE, "gw_dnn_module", kDnnModuleVersion, loadError));
+  if (!module) return makeError(spec.modelPath + ": cannot run ONNX networks: " + loadError);
+  s->dnn_ = module;
+  DnnFailure failure = DnnFailure::None;
+  std::string error;
+  void* net = module->load(*bytes, s->outputNames_, failure, error);
+  if (failure == DnnFailure::OpenCv) {
     // OpenCV 4.6 cannot add two constants of different shapes (parseBias) nor take some Reshape
     // masks; an unsimplified YOLOv8 export has both in its head, which constant folding removes.
-    const bool exportProblem = e.err.find("parseBias") != std::string::npos ||
-                               e.err.find("computeShapeByReshapeMask") != std::string::npos;
-    return makeError(spec.modelPath + ": OpenCV " CV_VERSION "'s ONNX importer cannot load it: " + oneLine(e.err) +
+    const bool exportProblem = error.find("parseBias") != std::string::npos ||
+                               error.find("computeShapeByReshapeMask") != std::string::npos;
+    return makeError(spec.modelPath + ": OpenCV " CV_VERSION "'s ONNX importer cannot load it: " + oneLine(error) +
                      (exportProblem ? " (a YOLOv8 model: export it again with opset=12 simplify=True, which folds "
                                       "the constants this importer cannot handle)"
                                     : ""));
-  } catch (const std::exception& e) {
-    return makeError(spec.modelPath + ": OpenCV's ONNX importer cannot load it: " + e.what());
   }
-  if (s->net_.empty()) return makeError(spec.modelPath + ": OpenCV's ONNX importer loaded no network");
+  if (failure == DnnFailure::Other) return makeError(spec.modelPath + ": OpenCV's ONNX importer cannot load it: " + error);
+  if (!net) return makeError(spec.modelPath + ": OpenCV's ONNX importer loaded no network");
+  s->net_ = std::shared_ptr<void>(net, module->release);
 
   const auto input = declaredInput(*bytes);
   if (!input) return makeError(spec.modelPath + ": the ONNX graph declares no input");
@@ -302,18 +308,10 @@ Result<std::unique_ptr<OnnxSegmenter>> OnnxSegmenter::open(const OnnxModelSpec& 
 
   // The outputs' shapes for that input, without running the network.
   std::vector<std::vector<int>> shapes;
-  try {
-    const auto ids = s->net_.getUnconnectedOutLayers();
-    for (int id : ids) {
-      std::vector<cv::dnn::MatShape> in, out;
-      s->net_.getLayerShapes(cv::dnn::MatShape{1, 3, s->inputSize_.height, s->inputSize_.width}, id, in, out);
-      shapes.push_back(out.empty() ? std::vector<int>{} : std::vector<int>(out[0].begin(), out[0].end()));
-    }
-  } catch (const cv::Exception& e) {
-    return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + oneLine(e.err));
-  } catch (const std::exception& e) {
-    return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " + e.what());
-  }
+  failure = module->outputShapes(s->net_.get(), s->inputSize_.height, s->inputSize_.width, shapes, error);
+  if (failure != DnnFailure::None)
+    return makeError(spec.modelPath + ": OpenCV cannot work out the network's output shapes: " +
+                     (failure == DnnFailure::OpenCv ? oneLine(error) : error));
   auto layout = checkLayout(shapes, s->outputNames_);
   if (!layout) return makeError(spec.modelPath + ": " + layout.error());
   s->classCount_ = layout->nc;
@@ -345,14 +343,9 @@ Result<std::vector<NetworkInstance>> OnnxSegmenter::detect(const cv::Mat& bgr) {
                      cv::BORDER_CONSTANT, cv::Scalar(114, 114, 114));
 
   std::vector<cv::Mat> outs;
-  try {
-    net_.setInput(cv::dnn::blobFromImage(boxed, 1.0 / 255, cv::Size(), cv::Scalar(), /*swapRB=*/true, false));
-    net_.forward(outs, outputNames_);
-  } catch (const cv::Exception& e) {
-    return makeError(modelPath_ + ": running the network failed: " + oneLine(e.err));
-  } catch (const std::exception& e) {
-    return makeError(modelPath_ + ": running the network failed: " + e.what());
-  }
+  std::string error;
+  if (const DnnFailure failure = dnn_->forward(net_.get(), boxed, outputNames_, outs, error); failure != DnnFailure::None)
+    return makeError(modelPath_ + ": running the network failed: " + (failure == DnnFailure::OpenCv ? oneLine(error) : error));
   std::vector<std::vector<int>> shapes;
   for (const auto& o : outs) shapes.push_back(shapeOf(o));
   auto layout = checkLayout(shapes, outputNames_);
@@ -389,7 +382,7 @@ Result<std::vector<NetworkInstance>> OnnxSegmenter::detect(const cv::Mat& bgr) {
     nmsBoxes.emplace_back(box.x + cls * offset, box.y + cls * offset, box.width, box.height);
   }
   std::vector<int> kept;
-  cv::dnn::NMSBoxes(nmsBoxes, scores, params_.confidenceThreshold, params_.nmsIou, kept, 1.f, params_.maxObjects);
+  dnn_->nms(nmsBoxes, scores, params_.confidenceThreshold, params_.nmsIou, kept, 1.f, params_.maxObjects);
   std::sort(kept.begin(), kept.end(), [&](int a, int b) { return scores[a] > scores[b]; });
 
   // Masks: sigmoid(coefficients . prototypes), sampled at the box's frame pixels. The affine

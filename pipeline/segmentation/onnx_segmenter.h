@@ -1,5 +1,6 @@
-// An instance-segmentation network the user brings, run through OpenCV's DNN module: the
-// segmenter behind `--segmenter onnx:MODEL.onnx[:CLASSES.txt]`.
+// An instance-segmentation network the user brings, run through OpenCV's DNN module (loaded with
+// the first network opened, dnn_module.h): the segmenter behind
+// `--segmenter onnx:MODEL.onnx[:CLASSES.txt]`.
 //
 // The network must have YOLOv8-seg's exported layout (ultralytics `yolo export format=onnx`):
 //   input   [1, 3, H, W]          RGB, 0..1, the frame letterboxed to W x H (grey 114 borders);
@@ -15,7 +16,6 @@
 #include "segmentation/segmentation.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/dnn.hpp>
 
 #include <memory>
 #include <string>
@@ -46,6 +46,8 @@ struct NetworkInstance {
   cv::Mat mask;  // CV_8U, box size, 255 = the object's pixel
 };
 
+struct DnnModule;  // dnn_module.h
+
 class OnnxSegmenter : public Segmenter {
  public:
   // Loads the network and the class names and checks the network's layout. An object whose
@@ -72,7 +74,8 @@ class OnnxSegmenter : public Segmenter {
   std::string modelPath_;
   OnnxSegmenterParams params_;
   ObjectNaming naming_;
-  cv::dnn::Net net_;
+  const DnnModule* dnn_ = nullptr;
+  std::shared_ptr<void> net_;  // the module's network
   std::vector<std::string> outputNames_;
   cv::Size inputSize_;
   int classCount_ = 0;  // nc, known once the layout is checked
