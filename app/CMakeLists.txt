@@ -1,10 +1,12 @@
-# app/: three executables (docs/install.md, "The executables"):
-#   groundwork              every headless command and the dispatcher; links the pipeline and Qt Core
-#                           only (no QtWidgets, no VTK, no Open3D: it starts in tens of milliseconds)
+# app/: four executables (docs/install.md, "The executables"; docs/architecture.md, "Start-up"):
+#   groundwork              the front: links only the C library; prints --help itself and hands
+#                           every other command line to groundwork-headless beside it
+#   groundwork-headless     every headless command and the dispatcher; links the pipeline and Qt Core
+#                           only (no QtWidgets, no VTK, no Open3D)
 #   groundwork-gui          gui, screenshot, bench view and bench live (the widgets library, VTK)
 #   groundwork-bench-peers  bench perceive --peers (PCL's and Open3D's peer pipelines)
-# groundwork hands a command to the other two by exec'ing them from its own folder with the same
-# arguments (commands/locations.h). Each subcommand lives in commands/; window/ composes the
+# groundwork-headless hands a command to the last two by exec'ing them from its own folder with the
+# same arguments (commands/locations.h). Each subcommand lives in commands/; window/ composes the
 # workbench's main window from the widgets library.
 set(_gui_commands gui_command screenshot_command window_options bench_view bench_live)
 file(GLOB _command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
@@ -35,11 +37,11 @@ add_library(gw_bench STATIC bench/timing.cpp bench/centroids.cpp)
 target_include_directories(gw_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gw_bench PUBLIC gw::pipeline)
 
-add_executable(groundwork main.cpp ${_headless_sources})
-target_link_libraries(groundwork PRIVATE gw_cli gw_bench gw::pipeline Qt6::Core)
+add_executable(groundwork-headless main.cpp ${_headless_sources})
+target_link_libraries(groundwork-headless PRIVATE gw_cli gw_bench gw::pipeline Qt6::Core)
 # Unity build: the ask, plan and eval commands each define opt(), number(), addOptions() or
 # modelOptions() in an anonymous namespace, as cli.cpp does; each compiles on its own.
-gw_unity_build(groundwork)
+gw_unity_build(groundwork-headless)
 set_source_files_properties(commands/ask_command.cpp commands/plan_command.cpp
                             commands/eval_command.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
@@ -64,13 +66,24 @@ else()
   message(STATUS "groundwork bench: Open3D not found, the Open3D peer is skipped")
 endif()
 
-# `groundwork-all` builds the three (scripts/run-sample.sh); the command-line tests depend on all
-# three (tests/CMakeLists.txt). `--target groundwork` alone builds the headless executable
-# without the widgets library.
-add_custom_target(groundwork-all DEPENDS groundwork groundwork-gui groundwork-bench-peers)
+# The front: its --help text is groundwork-headless --help, written into front_help.cpp after each
+# build of groundwork-headless (cmake/front_help.cmake), so the two cannot differ.
+set(_front_help ${CMAKE_CURRENT_BINARY_DIR}/front_help.cpp)
+add_custom_command(OUTPUT ${_front_help}
+                   COMMAND ${CMAKE_COMMAND} -DHEADLESS=$<TARGET_FILE:groundwork-headless> -DOUT=${_front_help}
+                           -P ${PROJECT_SOURCE_DIR}/cmake/front_help.cmake
+                   DEPENDS groundwork-headless ${PROJECT_SOURCE_DIR}/cmake/front_help.cmake
+                   COMMENT "groundwork --help from groundwork-headless --help" VERBATIM)
+add_executable(groundwork front_main.cpp ${_front_help})
+add_dependencies(groundwork groundwork-headless)
+
+# `groundwork-all` builds the four (scripts/run-sample.sh); the command-line tests depend on all
+# of them (tests/CMakeLists.txt). `--target groundwork` alone builds the front and the headless
+# executable without the widgets library.
+add_custom_target(groundwork-all DEPENDS groundwork groundwork-headless groundwork-gui groundwork-bench-peers)
 
 # Start-up (docs/install.md): record only the libraries an executable uses, and let the linker
 # optimise the symbol hash tables.
-foreach(_exe groundwork groundwork-gui groundwork-bench-peers)
+foreach(_exe groundwork groundwork-headless groundwork-gui groundwork-bench-peers)
   target_link_options(${_exe} PRIVATE -Wl,--as-needed -Wl,-O1)
 endforeach()

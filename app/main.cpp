@@ -1,4 +1,5 @@
-// groundwork: the command-line entry point. Dispatches to one subcommand; each lives in commands/.
+// groundwork-headless: the command-line entry point behind the front (front_main.cpp), which hands it
+// every command line but --help. Dispatches to one subcommand; each lives in commands/.
 // The headless commands run in this executable, which links no QtWidgets, VTK or Open3D; the GUI
 // commands (gui, screenshot, bench view and live) and `bench perceive --peers` are handed to
 // groundwork-gui and groundwork-bench-peers beside it (commands/locations.h, docs/install.md).

@@ -1,5 +1,5 @@
 # `cmake --install build --prefix P` and `cpack -G DEB` (docs/install.md): a relocatable tree
-#   P/bin/groundwork, groundwork-gui, groundwork-bench-peers
+#   P/bin/groundwork (the front), groundwork-headless, groundwork-gui, groundwork-bench-peers
 #   P/share/groundwork/{prompts,samples,robots,settings,paper}
 #   P/share/applications/groundwork.desktop, P/share/icons/hicolor/scalable/apps/groundwork.svg
 #   P/share/man/man1/groundwork.1, P/share/doc/groundwork/
@@ -10,7 +10,7 @@
 include(GNUInstallDirs)
 set(GW_INSTALL_DATA "${CMAKE_INSTALL_DATADIR}/groundwork")
 
-install(TARGETS groundwork groundwork-gui groundwork-bench-peers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS groundwork groundwork-headless groundwork-gui groundwork-bench-peers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The modules the executables load on first use (pipeline/core/modules.h): images of formats other
 # than PNG (core/image_codecs.h), ROS 1 bags (recordings/bag_module.h), ONNX networks
 # (segmentation/dnn_module.h); found as ../lib/groundwork from bin/.
