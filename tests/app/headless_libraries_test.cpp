@@ -1,10 +1,14 @@
 // The headless commands load no VTK, no Open3D and no QtWidgets (docs/install.md, "The
-// executables"): the dynamic loader's own record of what a run loaded (LD_DEBUG=libs) is read for
-// --help, perceive, verify, plan, worldgen and bench perceive; --help and verify also load no
-// imgcodecs (loaded with the first image, core/image_codecs.h). As a check that the record is read
-// right, the same record of `groundwork gui --help` (handed to groundwork-gui) must name
-// QtWidgets and VTK, and every record must name QtCore... or the test would pass on empty output.
-// A structural check, not a timing: nothing here depends on the machine's load.
+// executables"), and only what they use (docs/architecture.md, "Start-up"): the dynamic loader's
+// own record of what a run loaded (LD_DEBUG=libs) is read for perceive, verify, plan, worldgen and
+// bench perceive. None of them loads rosbag_storage, OpenCV's dnn, protobuf or libpython (modules
+// loaded with the first bag or network, core/modules.h); verify and perceive load no imgcodecs
+// (PNG files are read and written by core/png_codec.h; the module comes with the first JPEG).
+// `groundwork --help` is printed by the front, which loads the C library and nothing else. As a
+// check that the record is read right, the same record of `groundwork gui --help` (handed to
+// groundwork-gui) must name QtWidgets and VTK, a perceive of the sample bag must name the bag
+// module and rosbag_storage, and every headless record must name QtCore... or the test would pass
+// on empty output. A structural check, not a timing: nothing here depends on the machine's load.
 #include "support/groundwork_process.h"
 
 #include <QRegularExpression>
@@ -28,6 +32,16 @@ QSet<QString> loadedLibraries(const QString& loaderLog) {
     out.insert(path.mid(path.lastIndexOf(QLatin1Char('/')) + 1));
   }
   return out;
+}
+
+// What a command loads only when it reads a bag or runs a network (core/modules.h).
+QStringList onDemandOnly(const QSet<QString>& libs) {
+  QStringList bad;
+  static const QRegularExpression heavy(QStringLiteral("^lib(gw_rosbag|rosbag_storage|gw_dnn|opencv_dnn|protobuf|python3)"));
+  for (const QString& l : libs)
+    if (heavy.match(l).hasMatch()) bad << l;
+  bad.sort();
+  return bad;
 }
 
 QStringList forbidden(const QSet<QString>& libs) {
@@ -61,7 +75,6 @@ class HeadlessLibrariesTest : public QObject {
     QTest::addColumn<QStringList>("args");
     const QString scene = gw::test::sourcePath("resources/samples/mug_scene.json");
     const QString plan = gw::test::sourcePath("resources/samples/mug_plan.json");
-    QTest::newRow("help") << QStringList{"--help"};
     QTest::newRow("perceive") << QStringList{"perceive", "--scene", scene, "--out", gw::test::tmpPath("again")};
     QTest::newRow("verify") << QStringList{"verify", "--plan", plan, "--scene", perceived_ + "/scene.json"};
     QTest::newRow("plan") << QStringList{"plan", "--scene", perceived_ + "/scene.json", "--task", "pick up the mug",
@@ -77,17 +90,41 @@ class HeadlessLibrariesTest : public QObject {
     QVERIFY2(r.exitCode == 0, qPrintable(r.err.right(2000)));
     const QSet<QString> libs = loadedLibraries(r.err);
     QVERIFY2(libs.contains(QStringLiteral("libQt6Core.so.6")), "the loader's record names no QtCore: not read right");
-    const QStringList bad = forbidden(libs);
+    const QStringList bad = forbidden(libs) + onDemandOnly(libs);
     QVERIFY2(bad.isEmpty(), qPrintable(QStringLiteral("loaded ") + bad.join(QStringLiteral(", "))));
-    // OpenCV's imgcodecs (and Debian's GDAL chain under it) comes only with the first image read
-    // or written (core/image_codecs.h): --help and verify touch none.
+    // OpenCV's imgcodecs (and Debian's GDAL chain under it) comes only with the first image of a
+    // format other than PNG (core/image_codecs.h): verify reads no image, perceive of the sample
+    // writes three PNGs.
     const QString command = args.first();
-    if (command == QLatin1String("--help") || command == QLatin1String("verify")) {
-      QVERIFY2(!libs.contains(QStringLiteral("libopencv_imgcodecs.so.406")) && !libs.contains(QStringLiteral("libgdal.so.32")),
-               "loaded imgcodecs without reading or writing an image");
-    } else if (command == QLatin1String("perceive")) {
-      QVERIFY2(libs.contains(QStringLiteral("libgw_image_codecs.so")), "perceive wrote its images without the image module?");
+    if (command == QLatin1String("verify") || command == QLatin1String("perceive")) {
+      QVERIFY2(!libs.contains(QStringLiteral("libgw_image_codecs.so")) &&
+                   !libs.contains(QStringLiteral("libopencv_imgcodecs.so.406")) && !libs.contains(QStringLiteral("libgdal.so.32")),
+               "loaded imgcodecs for PNG files or none");
     }
+  }
+
+  // The front prints the command list itself: nothing but the C library is loaded.
+  void helpLoadsOnlyTheCLibrary() {
+    const Run r = traced({"--help"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err.right(2000)));
+    QVERIFY2(r.out.contains(QStringLiteral("verify")) && r.out.contains(QStringLiteral("perceive")), qPrintable(r.out));
+    QSet<QString> libs = loadedLibraries(r.err);
+    QVERIFY2(libs.contains(QStringLiteral("libc.so.6")), "the loader's record names no libc: not read right");
+    libs.remove(QStringLiteral("libc.so.6"));
+    libs.remove(QStringLiteral("ld-linux-x86-64.so.2"));
+    QVERIFY2(libs.isEmpty(), qPrintable(QStringLiteral("--help loaded ") + QStringList(libs.values()).join(QStringLiteral(", "))));
+  }
+
+  // The modules do come when used: a perceive of the sample bag loads rosbag_storage through
+  // libgw_rosbag.so.
+  void bagLoadsTheBagModule() {
+    const Run r = traced({"perceive", "--bag", gw::test::sourcePath("resources/samples/redwood_livingroom.bag"), "--out",
+                          gw::test::tmpPath("bag")});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err.right(2000)));
+    const QSet<QString> libs = loadedLibraries(r.err);
+    QVERIFY2(libs.contains(QStringLiteral("libgw_rosbag.so")) && libs.contains(QStringLiteral("librosbag_storage.so.4d")),
+             "read a bag without the bag module?");
+    QVERIFY2(!libs.contains(QStringLiteral("libopencv_dnn.so.406")), "loaded OpenCV's dnn for a bag");
   }
 
   // The record does show the GUI libraries where they are used: the workbench is handed to

@@ -62,22 +62,25 @@ class InstallTreeTest : public QObject {
   }
 
   void treeHoldsWhatIsInstalled() {
-    for (const char* f : {"bin/groundwork", "bin/groundwork-gui", "bin/groundwork-bench-peers",
+    for (const char* f : {"bin/groundwork", "bin/groundwork-headless", "bin/groundwork-gui", "bin/groundwork-bench-peers",
                           "share/groundwork/prompts/direct.prompt", "share/groundwork/prompts/vlm_direct.schema.json",
                           "share/groundwork/samples/mug_scene.json", "share/groundwork/samples/mug_plan.json",
                           "share/groundwork/samples/data/pcd/table_scene_mug_stereo_textured.pcd",
                           "share/groundwork/samples/data/redwood_livingroom/color/00000.jpg",
                           "share/groundwork/robots/panda.urdf", "share/groundwork/settings/defaults.json",
                           "share/applications/groundwork.desktop", "share/icons/hicolor/scalable/apps/groundwork.svg",
-                          "share/man/man1/groundwork.1", "lib/groundwork/libgw_image_codecs.so"})
+                          "share/man/man1/groundwork.1", "lib/groundwork/libgw_image_codecs.so",
+                          "lib/groundwork/libgw_rosbag.so", "lib/groundwork/libgw_dnn.so"})
       QVERIFY2(QFileInfo::exists(prefix_.filePath(f)), f);
     QVERIFY2(textOf(prefix_.filePath("share/applications/groundwork.desktop")).contains("Exec=groundwork gui"), "desktop entry");
     // The installed scene names its frame under samples/data, not ../shared.
     QVERIFY(sourceMention(textOf(prefix_.filePath("share/groundwork/samples/mug_scene.json"))).isEmpty());
     // No RPATH into the build machine: the executables are found and linked the same anywhere.
-    const Ran elf = run(QStringLiteral("readelf"), {"-d", prefix_.filePath("bin/groundwork")}, work_.path());
-    QVERIFY2(elf.code == 0, qPrintable(elf.err));
-    QVERIFY2(!elf.out.contains("RPATH") && !elf.out.contains("RUNPATH"), qPrintable(elf.out));
+    for (const char* exe : {"bin/groundwork", "bin/groundwork-headless"}) {
+      const Ran elf = run(QStringLiteral("readelf"), {"-d", prefix_.filePath(exe)}, work_.path());
+      QVERIFY2(elf.code == 0, qPrintable(elf.err));
+      QVERIFY2(!elf.out.contains("RPATH") && !elf.out.contains("RUNPATH"), qPrintable(elf.out));
+    }
   }
 
   // From an empty folder: no ../shared, no source tree around.
