@@ -7,10 +7,18 @@
 #include "commands/locations.h"
 #include "numbers_locale.h"
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 
 int main(int argc, char** argv) {
+  // A frame's buffers (a 640x480 image is 0.9 MB, its cloud 5 MB) come from the heap and go back to
+  // it, instead of one fresh mmap each that the kernel zeroes page by page (glibc's default for
+  // anything over 128 KB): perceive of the sample takes about 10 000 page faults fewer. Freed memory
+  // over 64 MB is still returned to the system (docs/architecture.md, "Start-up").
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   gw::app::rememberCommandLine(argc, argv);
   const auto& table = gw::app::commandTable();
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {

@@ -13,8 +13,8 @@ set(GW_INSTALL_DATA "${CMAKE_INSTALL_DATADIR}/groundwork")
 install(TARGETS groundwork groundwork-headless groundwork-gui groundwork-bench-peers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The modules the executables load on first use (pipeline/core/modules.h): images of formats other
 # than PNG (core/image_codecs.h), ROS 1 bags (recordings/bag_module.h), ONNX networks
-# (segmentation/dnn_module.h); found as ../lib/groundwork from bin/.
-install(TARGETS gw_image_codecs gw_rosbag gw_dnn LIBRARY DESTINATION lib/groundwork)
+# (segmentation/dnn_module.h), HTTP (models/curl_module.h); found as ../lib/groundwork from bin/.
+install(TARGETS gw_image_codecs gw_rosbag gw_dnn gw_curl LIBRARY DESTINATION lib/groundwork)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/prompts/ DESTINATION ${GW_INSTALL_DATA}/prompts
         FILES_MATCHING PATTERN "*.prompt" PATTERN "*.schema.json" PATTERN "README.md")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robots/ DESTINATION ${GW_INSTALL_DATA}/robots)

@@ -5,6 +5,16 @@ gw_add_stage(models
   SOURCES answer.cpp backend_factory.cpp http_client.cpp json_schema.cpp
           offline_planner.cpp ollama_backend.cpp openai_backend.cpp reply_fields.cpp session.cpp
           stream_parsers.cpp task_parser.cpp
-  LINKS gw_core CURL::libcurl Eigen3::Eigen nlohmann_json::nlohmann_json)
+  LINKS gw_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+# libcurl (with GnuTLS, Kerberos, LDAP, libssh2 ... under it) is loaded by the first request, from
+# this module (curl_module.h, core/modules.h): the stage uses its headers only.
+add_library(gw_curl MODULE curl_module.cpp)
+target_include_directories(gw_curl PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+target_link_libraries(gw_curl PRIVATE CURL::libcurl)
+target_link_options(gw_curl PRIVATE -Wl,--as-needed -Wl,-O1)
+add_dependencies(gw_models gw_curl)
+target_include_directories(gw_models PRIVATE $<TARGET_PROPERTY:CURL::libcurl,INTERFACE_INCLUDE_DIRECTORIES>)
+set_source_files_properties(http_client.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+                            COMPILE_DEFINITIONS "GW_CURL_MODULE=\"$<TARGET_FILE:gw_curl>\"")
 # Unity build: session.cpp defines pointerToken() in an anonymous namespace as json_schema.cpp does.
 set_source_files_properties(session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

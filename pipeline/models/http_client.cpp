@@ -2,9 +2,9 @@
 #include "core/numbers.h"
 
 #include "core/json_limits.h"
+#include "core/modules.h"
 #include "models/answer.h"
-
-#include <curl/curl.h>
+#include "models/curl_module.h"
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -32,10 +32,19 @@ double clampedTimeoutS(double s) { return std::min(s, kMaxTimeoutS); }
 
 long timeoutMs(double s) { return static_cast<long>(std::ceil(clampedTimeoutS(s) * 1000)); }
 
-void initCurlOnce() {
-  static std::once_flag once;
-  std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
+// libcurl, loaded with the first request (curl_module.h); nullptr and `error` when it cannot be.
+const CurlModule* curlModule(std::string* error = nullptr) {
+  static std::string loadError;
+  static const CurlModule* module = [] {
+    auto* m = static_cast<const CurlModule*>(
+        modules::load("libgw_curl.so", GW_CURL_MODULE, "gw_curl_module", kCurlModuleVersion, loadError));
+    if (m) m->global_init(CURL_GLOBAL_DEFAULT);
+    return m;
+  }();
+  if (error) *error = loadError;
+  return module;
 }
+const CurlModule& curl() { return *curlModule(); }  // only once httpPost has it loaded
 
 bool defaultSleep(double seconds, const CancelFlag* cancel) {
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -66,7 +75,7 @@ std::size_t onBody(char* data, std::size_t size, std::size_t count, void* user) 
   }
   t->body.append(data, n);
   long status = 0;
-  curl_easy_getinfo(t->handle, CURLINFO_RESPONSE_CODE, &status);
+  curl().easy_getinfo(t->handle, CURLINFO_RESPONSE_CODE, &status);
   if (t->request->onData && status >= 200 && status < 300 && !t->request->onData(data, n)) {
     t->readerStopped = true;
     return 0;
@@ -80,10 +89,10 @@ int onProgress(void* user, curl_off_t, curl_off_t, curl_off_t, curl_off_t) {
 }
 
 struct CurlDeleter {
-  void operator()(CURL* h) const { curl_easy_cleanup(h); }
+  void operator()(CURL* h) const { curl().easy_cleanup(h); }
 };
 struct SlistDeleter {
-  void operator()(curl_slist* l) const { curl_slist_free_all(l); }
+  void operator()(curl_slist* l) const { curl().slist_free_all(l); }
 };
 
 std::string hostOf(const std::string& url) {
@@ -137,7 +146,7 @@ Failure classify(CURLcode code, const Transfer& t, const std::string& url, const
       return {"network error: TLS with " + host + " failed; its certificate could not be verified" + why,
               false};
     default:
-      return {"network error: " + url + ": " + curl_easy_strerror(code) + why, true};
+      return {"network error: " + url + ": " + curl().easy_strerror(code) + why, true};
   }
 }
 
@@ -170,48 +179,48 @@ struct Attempt {
 
 Attempt performOnce(const HttpRequest& request, const HttpOptions& o, Transfer& t) {
   Attempt a;
-  std::unique_ptr<CURL, CurlDeleter> handle(curl_easy_init());
+  std::unique_ptr<CURL, CurlDeleter> handle(curl().easy_init());
   if (!handle) {
     a.code = CURLE_FAILED_INIT;
     return a;
   }
   CURL* h = handle.get();
   t.handle = h;
-  curl_slist* raw = curl_slist_append(nullptr, "Content-Type: application/json");
-  raw = curl_slist_append(raw, "Expect:");  // no 100-continue round trip for large images
-  for (const auto& header : request.headers) raw = curl_slist_append(raw, header.c_str());
+  curl_slist* raw = curl().slist_append(nullptr, "Content-Type: application/json");
+  raw = curl().slist_append(raw, "Expect:");  // no 100-continue round trip for large images
+  for (const auto& header : request.headers) raw = curl().slist_append(raw, header.c_str());
   std::unique_ptr<curl_slist, SlistDeleter> headers(raw);
   char errors[CURL_ERROR_SIZE] = {0};
-  curl_easy_setopt(h, CURLOPT_URL, request.url.c_str());
-  curl_easy_setopt(h, CURLOPT_PROTOCOLS_STR, "http,https");
-  curl_easy_setopt(h, CURLOPT_POST, 1L);
-  curl_easy_setopt(h, CURLOPT_POSTFIELDS, request.body.data());
-  curl_easy_setopt(h, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(request.body.size()));
-  curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers.get());
-  curl_easy_setopt(h, CURLOPT_USERAGENT, "groundwork/0.1");
-  curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
-  curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, timeoutMs(o.connectTimeoutS));
-  curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, timeoutMs(o.totalTimeoutS));
-  curl_easy_setopt(h, CURLOPT_SSL_VERIFYPEER, 1L);
-  curl_easy_setopt(h, CURLOPT_SSL_VERIFYHOST, 2L);
-  curl_easy_setopt(h, CURLOPT_FOLLOWLOCATION, 0L);  // a redirect must not carry the key elsewhere
-  curl_easy_setopt(h, CURLOPT_ACCEPT_ENCODING, "");
+  curl().easy_setopt(h, CURLOPT_URL, request.url.c_str());
+  curl().easy_setopt(h, CURLOPT_PROTOCOLS_STR, "http,https");
+  curl().easy_setopt(h, CURLOPT_POST, 1L);
+  curl().easy_setopt(h, CURLOPT_POSTFIELDS, request.body.data());
+  curl().easy_setopt(h, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(request.body.size()));
+  curl().easy_setopt(h, CURLOPT_HTTPHEADER, headers.get());
+  curl().easy_setopt(h, CURLOPT_USERAGENT, "groundwork/0.1");
+  curl().easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
+  curl().easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, timeoutMs(o.connectTimeoutS));
+  curl().easy_setopt(h, CURLOPT_TIMEOUT_MS, timeoutMs(o.totalTimeoutS));
+  curl().easy_setopt(h, CURLOPT_SSL_VERIFYPEER, 1L);
+  curl().easy_setopt(h, CURLOPT_SSL_VERIFYHOST, 2L);
+  curl().easy_setopt(h, CURLOPT_FOLLOWLOCATION, 0L);  // a redirect must not carry the key elsewhere
+  curl().easy_setopt(h, CURLOPT_ACCEPT_ENCODING, "");
   const std::string noProxy = loopbackNoProxy();
-  curl_easy_setopt(h, CURLOPT_NOPROXY, noProxy.c_str());
-  curl_easy_setopt(h, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(o.maxResponseBytes));
-  curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, onBody);
-  curl_easy_setopt(h, CURLOPT_WRITEDATA, &t);
-  curl_easy_setopt(h, CURLOPT_NOPROGRESS, 0L);
-  curl_easy_setopt(h, CURLOPT_XFERINFOFUNCTION, onProgress);
-  curl_easy_setopt(h, CURLOPT_XFERINFODATA, &t);
-  curl_easy_setopt(h, CURLOPT_ERRORBUFFER, errors);
-  a.code = curl_easy_perform(h);
+  curl().easy_setopt(h, CURLOPT_NOPROXY, noProxy.c_str());
+  curl().easy_setopt(h, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(o.maxResponseBytes));
+  curl().easy_setopt(h, CURLOPT_WRITEFUNCTION, onBody);
+  curl().easy_setopt(h, CURLOPT_WRITEDATA, &t);
+  curl().easy_setopt(h, CURLOPT_NOPROGRESS, 0L);
+  curl().easy_setopt(h, CURLOPT_XFERINFOFUNCTION, onProgress);
+  curl().easy_setopt(h, CURLOPT_XFERINFODATA, &t);
+  curl().easy_setopt(h, CURLOPT_ERRORBUFFER, errors);
+  a.code = curl().easy_perform(h);
   a.detail = errors;
-  curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &a.status);
+  curl().easy_getinfo(h, CURLINFO_RESPONSE_CODE, &a.status);
   char* type = nullptr;
-  if (curl_easy_getinfo(h, CURLINFO_CONTENT_TYPE, &type) == CURLE_OK && type) a.contentType = type;
+  if (curl().easy_getinfo(h, CURLINFO_CONTENT_TYPE, &type) == CURLE_OK && type) a.contentType = type;
   curl_header* retry = nullptr;
-  if (curl_easy_header(h, "Retry-After", 0, CURLH_HEADER, -1, &retry) == CURLHE_OK && retry && retry->value)
+  if (curl().easy_header(h, "Retry-After", 0, CURLH_HEADER, -1, &retry) == CURLHE_OK && retry && retry->value)
     a.retryAfter = retry->value;
   return a;
 }
@@ -237,7 +246,9 @@ double parseRetryAfter(const std::string& value, double nowEpochS) {
   const std::string v = value.substr(first, value.find_last_not_of(" \t\r\n") - first + 1);
   if (std::all_of(v.begin(), v.end(), [](unsigned char c) { return std::isdigit(c); }))
     return v.size() > 9 ? 1e9 : static_cast<double>(parseInteger(v).value_or(-1));
-  const time_t when = curl_getdate(v.c_str(), nullptr);
+  const CurlModule* c = curlModule();  // an HTTP date is read by libcurl's own parser
+  if (!c) return -1;
+  const time_t when = c->getdate(v.c_str(), nullptr);
   if (when < 0) return -1;
   return std::max(0.0, static_cast<double>(when) - nowEpochS);
 }
@@ -284,7 +295,8 @@ Result<HttpResponse> httpPost(const HttpRequest& request, const HttpOptions& opt
     if (!(value > 0))  // also NaN
       return makeError("bad timeout: the " + std::string(name) + " timeout must be a positive number of seconds, not " +
                        formatGeneral(value));
-  initCurlOnce();
+  std::string curlError;
+  if (!curlModule(&curlError)) return makeError("network error: " + request.url + ": " + curlError);
   const auto started = Clock::now();
   std::mt19937 rng(options.jitterSeed ? options.jitterSeed : std::random_device{}());
   auto sleep = options.sleep ? options.sleep : defaultSleep;

@@ -1,8 +1,9 @@
 // The headless commands load no VTK, no Open3D and no QtWidgets (docs/install.md, "The
 // executables"), and only what they use (docs/architecture.md, "Start-up"): the dynamic loader's
 // own record of what a run loaded (LD_DEBUG=libs) is read for perceive, verify, plan, worldgen and
-// bench perceive. None of them loads rosbag_storage, OpenCV's dnn, protobuf or libpython (modules
-// loaded with the first bag or network, core/modules.h); verify and perceive load no imgcodecs
+// bench perceive. None of them loads rosbag_storage, OpenCV's dnn, protobuf, libpython or libcurl
+// (modules loaded with the first bag, network or HTTP request, core/modules.h; the plan here uses
+// the offline planner); verify and perceive load no imgcodecs
 // (PNG files are read and written by core/png_codec.h; the module comes with the first JPEG).
 // `groundwork --help` is printed by the front, which loads the C library and nothing else. As a
 // check that the record is read right, the same record of `groundwork gui --help` (handed to
@@ -37,7 +38,8 @@ QSet<QString> loadedLibraries(const QString& loaderLog) {
 // What a command loads only when it reads a bag or runs a network (core/modules.h).
 QStringList onDemandOnly(const QSet<QString>& libs) {
   QStringList bad;
-  static const QRegularExpression heavy(QStringLiteral("^lib(gw_rosbag|rosbag_storage|gw_dnn|opencv_dnn|protobuf|python3)"));
+  static const QRegularExpression heavy(
+      QStringLiteral("^lib(gw_rosbag|rosbag_storage|gw_dnn|opencv_dnn|protobuf|python3|gw_curl|curl|gnutls|ldap|ssh2|rtmp)"));
   for (const QString& l : libs)
     if (heavy.match(l).hasMatch()) bad << l;
   bad.sort();

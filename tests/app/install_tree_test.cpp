@@ -70,7 +70,7 @@ class InstallTreeTest : public QObject {
                           "share/groundwork/robots/panda.urdf", "share/groundwork/settings/defaults.json",
                           "share/applications/groundwork.desktop", "share/icons/hicolor/scalable/apps/groundwork.svg",
                           "share/man/man1/groundwork.1", "lib/groundwork/libgw_image_codecs.so",
-                          "lib/groundwork/libgw_rosbag.so", "lib/groundwork/libgw_dnn.so"})
+                          "lib/groundwork/libgw_rosbag.so", "lib/groundwork/libgw_dnn.so", "lib/groundwork/libgw_curl.so"})
       QVERIFY2(QFileInfo::exists(prefix_.filePath(f)), f);
     QVERIFY2(textOf(prefix_.filePath("share/applications/groundwork.desktop")).contains("Exec=groundwork gui"), "desktop entry");
     // The installed scene names its frame under samples/data, not ../shared.
