@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh groundwork-all  # the three executables (docs/install.md); test.sh builds the rest
+bash scripts/build.sh groundwork-all  # the four executables (docs/install.md); test.sh builds the rest
 OUT="${1:-out/sample}"
 SCENE=resources/samples/mug_scene.json
 TASK="pick up the mug and place it 20 cm to the left"
