@@ -8,9 +8,10 @@
 # fail: the machine's load moves them (the first line says what uptime reported).
 #
 # Usage: scripts/bench-startup.sh [--runs N] [BINARY [BASELINE_BINARY]]
-#   BINARY defaults to build/app/groundwork; BASELINE_BINARY (another build, e.g. a copy of an
-#   older groundwork) is measured the same way, alternating run by run with BINARY, so that both
-#   see the same load. The sample is the installed one when BINARY sits in P/bin with
+#   BINARY defaults to build/app/groundwork (the front, which execs groundwork-headless beside it:
+#   both are part of every figure but help's); BASELINE_BINARY (another build, e.g. a copy of an
+#   older groundwork with what it execs beside it) is measured the same way, alternating run by
+#   run with BINARY, so that both see the same load. The sample is the installed one when BINARY sits in P/bin with
 #   P/share/groundwork/samples beside it, else resources/samples/ of this source tree.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
