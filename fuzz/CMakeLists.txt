@@ -5,7 +5,7 @@ set(GW_FUZZ_TARGETS
   action:gw_plan plan_json:gw_plan settings:gw_plan
   answer:gw_models sse:gw_models ndjson:gw_models
   pcd:gw_sensors ply:gw_sensors kitti_bin:gw_sensors kitti_calib:gw_sensors scene:gw_plan
-  ros_messages:gw_rosbridge ros_status:gw_rosbridge foxglove:gw_foxglove
+  ros_messages:gw_transport ros_status:gw_rosbridge foxglove:gw_foxglove
   bag:gw_recordings mcap:gw_recordings message_codecs:gw_recordings json_bounded:gw_core
   intrinsics:gw_sensors trajectory:gw_sensors image_decode:gw_sensors
   coco_masks:gw_segmentation mask_images:gw_segmentation kitti_labels:gw_segmentation

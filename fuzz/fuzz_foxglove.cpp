@@ -51,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   gw::foxglove::FoxgloveClient client;
   gw::foxglove::FuzzAccess::pretendConnected(client);
-  gw::rosbridge::LiveTopics topics;
+  gw::transport::LiveTopics topics;
   topics.colourTopic = "/c", topics.depthTopic = "/d", topics.cameraInfoTopic = "/i";
   topics.cloudTopic = "/p";
   topics.pairToleranceS = 1e9;  // any colour pairs with any depth: the frame code runs too

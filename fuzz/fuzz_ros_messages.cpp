@@ -2,7 +2,7 @@
 // array) decoded and turned into frames. The input is one message, tried as each type, or an
 // object {"colour", "depth", "camera_info", "cloud"} of messages that are combined: an RGB-D
 // frame, and a cloud projected with the camera info (a tiny info may declare a huge image).
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,7 +22,7 @@ const nlohmann::json& messagePart(const nlohmann::json& j, const char* key) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace gw::rosbridge;
+  using namespace gw::transport;
   const auto j = nlohmann::json::parse(data, data + size, nullptr, false);
   if (j.is_discarded()) return 0;
   const bool combined = j.is_object() && (j.contains("colour") || j.contains("depth") ||

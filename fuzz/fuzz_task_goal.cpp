@@ -3,7 +3,7 @@
 // on a scene of the objects the tabletop sample has (mug, bowl, box, headphone, stand, hand).
 // The first byte, when below 0x20, cuts the scene's object list (tasks about no scene).
 #include "fuzz_support.h"
-#include "models/task_parser.h"
+#include "task/task_parser.h"
 #include "plan/goal.h"
 #include "plan/scene.h"
 
@@ -42,8 +42,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     names.push_back(scene.objects[i].name);
     labels.push_back(static_cast<int>(i) + 1);
   }
-  const std::string expanded = gw::models::expandAbstractTask(task, names);
-  (void)gw::models::parseTask(expanded, names, labels);
+  const std::string expanded = gw::task::expandAbstractTask(task, names);
+  (void)gw::task::parseTask(expanded, names, labels);
   const auto goal = gw::plan::parseGoal(task, scene);
   for (const auto& clause : goal.clauses) (void)gw::plan::describeClause(clause, scene, 0.03);
   return 0;

@@ -1,48 +1,33 @@
 # pipeline/: the GUI-free core library. Each stage folder builds one static library gw_<stage>;
 # gw::pipeline bundles them all. The rules at the end of this file stop the configure step when
 # they are broken:
-#   - a stage links only the stages before it in GW_STAGE_FOLDERS;
+#   - a stage links only the stages it declares in USES, the uses form no cycle, and a stage's
+#     files include only itself and the stages it uses (cmake/stages.cmake);
+#   - the plan stage (the verifier) links no libcurl, directly or through what it links;
 #   - no stage links QtWidgets, QtGui, VTK or pcl_io (whose Debian build depends on 30 VTK
 #     libraries), directly or through what it links: the headless commands load none of them
 #     (docs/install.md; tests/app/headless_libraries_test.cpp checks the running process). PCD and
 #     PLY files are read and written by sensors/ itself; OpenCV's imgcodecs is loaded on first use
 #     (core/image_codecs.h), never linked.
 
-function(gw_add_stage name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINKS" ${ARGN})
-  add_library(gw_${name} STATIC ${ARG_SOURCES})
-  target_include_directories(gw_${name} PUBLIC ${PROJECT_SOURCE_DIR}/pipeline)
-  target_link_libraries(gw_${name} PUBLIC ${ARG_LINKS})
-  if(name IN_LIST GW_HOT_STAGES)
-    target_compile_options(gw_${name} PRIVATE -O3)  # per-pixel and per-point loops vectorise
-  endif()
-  gw_unity_build(gw_${name})  # the stage's sources compile in batches (root CMakeLists.txt)
-  # moc runs only for a stage whose files declare a Qt meta-object; the others skip the autogen
-  # step and its empty compile (most stages have no Qt at all).
-  file(GLOB _stage_files ${CMAKE_CURRENT_SOURCE_DIR}/*.h ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-  set(_moc OFF)
-  foreach(_f IN LISTS _stage_files)
-    file(STRINGS ${_f} _hit REGEX "Q_OBJECT|Q_GADGET|Q_NAMESPACE" LIMIT_COUNT 1)
-    if(_hit)
-      set(_moc ON)
-      break()
-    endif()
-  endforeach()
-  set_target_properties(gw_${name} PROPERTIES AUTOMOC ${_moc})
-  set_property(GLOBAL APPEND PROPERTY GW_PIPELINE_STAGES gw_${name})
-endfunction()
+include(${PROJECT_SOURCE_DIR}/cmake/stages.cmake)  # gw_add_stage, gw_check_stages
+set(GW_STAGES_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
-# In dependency order: a stage may link only the stages before it.
-set(GW_STAGE_FOLDERS
-  core projection sensors preprocess segmentation confidence markers perception calibration worldgen
-  models plan physics prompts loop archive robot rosbridge recordings foxglove document eval)
+# Every folder here with a CMakeLists.txt is a stage; each declares the stages it uses
+# (gw_add_stage(<name> USES ...)): no total order, the graph is checked below.
 # Stages built at -O3 (the rest at the build type's -O2).
 set(GW_HOT_STAGES projection sensors preprocess segmentation confidence markers perception)
+gw_stage_folders(${CMAKE_CURRENT_SOURCE_DIR} GW_STAGE_FOLDERS)
 foreach(_folder IN LISTS GW_STAGE_FOLDERS)
   add_subdirectory(${_folder})
 endforeach()
+# Stops on an unknown or cyclic use, a stage in LINKS, or an include of a stage not used; the
+# include rule runs again as a build step before any stage compiles (cmake/stages.cmake).
+gw_check_stages(GW_STAGE_ORDER)
 
-get_property(_stages GLOBAL PROPERTY GW_PIPELINE_STAGES)
+# The whole pipeline, each stage after the stages it uses.
+set(_stages ${GW_STAGE_ORDER})
+list(TRANSFORM _stages PREPEND gw_)
 add_library(gw_pipeline INTERFACE)
 target_link_libraries(gw_pipeline INTERFACE ${_stages})
 add_library(gw::pipeline ALIAS gw_pipeline)
@@ -81,18 +66,8 @@ function(gw_link_closure target out)
   set(${out} ${_seen} PARENT_SCOPE)
 endfunction()
 
-set(_stage_index 0)
-foreach(_folder IN LISTS GW_STAGE_FOLDERS)
+foreach(_folder IN LISTS GW_STAGE_ORDER)
   set(_stage gw_${_folder})
-  get_target_property(_links ${_stage} LINK_LIBRARIES)
-  foreach(_lib IN LISTS _links)
-    if(_lib MATCHES "^gw_(.*)$")
-      list(FIND GW_STAGE_FOLDERS ${CMAKE_MATCH_1} _dep_index)
-      if(_dep_index LESS 0 OR NOT _dep_index LESS _stage_index)
-        message(FATAL_ERROR "${_stage} links ${_lib}, which is not a stage before it in GW_STAGE_FOLDERS")
-      endif()
-    endif()
-  endforeach()
   gw_link_closure(${_stage} _closure)
   foreach(_lib IN LISTS _closure)
     if(_lib MATCHES "Qt6::Widgets|Qt6::Gui|Qt6::OpenGL|VTK::|^vtk|GUISupportQt|^pcl_io|^pcl_visualization|^opencv_imgcodecs$")
@@ -100,5 +75,13 @@ foreach(_folder IN LISTS GW_STAGE_FOLDERS)
                           "pipeline/ must stay free of QtWidgets, QtGui, VTK, pcl_io and a linked imgcodecs")
     endif()
   endforeach()
-  math(EXPR _stage_index "${_stage_index} + 1")
+endforeach()
+# The verifier reads goals and plans as text: the plan stage (and so every command that only
+# verifies) links no HTTP client.
+gw_link_closure(gw_plan _closure)
+foreach(_lib IN LISTS _closure)
+  if(_lib MATCHES "CURL|curl|^gw_models$")
+    message(FATAL_ERROR "gw_plan links ${_lib} (directly or through what it links): the verifier "
+                        "must not link libcurl (the task text is read by the task stage, not models)")
+  endif()
 endforeach()

@@ -34,8 +34,8 @@ if [ ! -f "$cov/build.ninja" ]; then
     "-DCMAKE_CXX_FLAGS=-O0 --coverage" "-DCMAKE_C_FLAGS=-O0 --coverage" \
     -DCMAKE_EXE_LINKER_FLAGS=--coverage -DGW_WARNINGS_AS_ERRORS=OFF -DGW_TEST_DEBUG_INFO=-g0
 fi
-stages=$(sed -n '/^set(GW_STAGE_FOLDERS/,/)/p' "$root/pipeline/CMakeLists.txt" |
-         tr -d '()' | sed 's/set//; s/GW_STAGE_FOLDERS//')
+# Every folder of pipeline/ with a CMakeLists.txt is a stage (cmake/stages.cmake).
+stages=$(for f in "$root"/pipeline/*/CMakeLists.txt; do basename "$(dirname "$f")"; done)
 targets=()
 for s in $stages; do targets+=("gw_$s"); done
 start=$(date +%s)

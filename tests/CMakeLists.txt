@@ -130,6 +130,9 @@ foreach(_src IN LISTS _tests)
     target_sources(${_name} PRIVATE ${_window_sources})
     target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
   endif()
+  if(_name STREQUAL "stage_rules_test")  # configures and builds a tiny project on cmake/stages.cmake
+    target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_CMAKE_GENERATOR="${CMAKE_GENERATOR}")
+  endif()
   if(_name STREQUAL "install_tree_test")  # runs `cmake --install` of this build into a scratch prefix
     target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_BUILD_DIR="${PROJECT_BINARY_DIR}")
   endif()

@@ -17,7 +17,7 @@
 #include "bench/timing.h"
 #include "core/encoding.h"
 #include "perception/perception.h"
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "sensors/pcd_input.h"
 #include "scene3d/scene_view.h"
 #include "session/workbench.h"
@@ -66,7 +66,7 @@ class Publisher : public QObject {
       : rateHz_(rateHz), frames_(frames), sentNs_(sentNs) {
     for (const auto& [topic, msg] : topics) {
       nlohmann::json m = msg;
-      m["header"] = rosbridge::encodeHeader(kStampBase, "camera_color_optical_frame");
+      m["header"] = transport::encodeHeader(kStampBase, "camera_color_optical_frame");
       nlohmann::json frame = {{"op", "publish"}, {"topic", topic}, {"msg", m}};
       Message out;
       out.topic = topic;
@@ -224,11 +224,11 @@ int benchLive(int argc, char** argv) {
       const float z = frame->xyz.at<cv::Vec3f>(v, u)[2];
       depthMm.at<std::uint16_t>(v, u) = std::isfinite(z) && z > 0 && z < 65 ? std::uint16_t(std::lround(z * 1000)) : 0;
     }
-  auto colour = rosbridge::encodeImage(frame->bgr, "bgr8", 0, "camera_color_optical_frame");
+  auto colour = transport::encodeImage(frame->bgr, "bgr8", 0, "camera_color_optical_frame");
   if (!colour) return fail(colour.error());
-  auto depth = rosbridge::encodeImage(depthMm, "16UC1", 0, "camera_color_optical_frame");
+  auto depth = transport::encodeImage(depthMm, "16UC1", 0, "camera_color_optical_frame");
   if (!depth) return fail(depth.error());
-  const nlohmann::json info = rosbridge::encodeCameraInfo(frame->K, 0, "camera_color_optical_frame");
+  const nlohmann::json info = transport::encodeCameraInfo(frame->K, 0, "camera_color_optical_frame");
 
   std::vector<std::atomic<std::int64_t>> sentNs(std::size_t(frames) + 1);
   QThread peerThread;

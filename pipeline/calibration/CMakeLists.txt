@@ -3,7 +3,8 @@
 # arm poses and board views (cv::calibrateHandEye), and a quick "table frame" guess on the
 # support plane under the camera. No Qt.
 gw_add_stage(calibration
+  USES core sensors preprocess
   SOURCES charuco_board.cpp board_pose.cpp hand_eye.cpp table_frame.cpp calibration_json.cpp
           rebased_source.cpp
-  LINKS gw_core gw_sensors gw_preprocess opencv_core opencv_imgproc opencv_calib3d
+  LINKS opencv_core opencv_imgproc opencv_calib3d
         opencv_aruco Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -22,7 +22,7 @@ Status LiveInput::open(const QString& url, const rosbridge::RosLiveSourceSetting
     foxglove_ = std::make_unique<foxglove::FoxgloveClient>();
     source_ = std::make_unique<foxglove::FoxgloveLiveSource>(*foxglove_, topics);
     // Until a frame arrives, what the server said (a topic not advertised yet) is the status.
-    connect(source_.get(), &rosbridge::LiveFrameSource::statusLine, this, [this](const QString& line) {
+    connect(source_.get(), &transport::LiveFrameSource::statusLine, this, [this](const QString& line) {
       if (taken_ == 0) emit status(Health::Warn, line);
     });
     // No server there, or not a Foxglove one: an error until a connection succeeds.
@@ -36,10 +36,10 @@ Status LiveInput::open(const QString& url, const rosbridge::RosLiveSourceSetting
     source_ = std::make_unique<rosbridge::RosLiveSource>(*rosbridge_, topics);
   }
   taken_ = 0;
-  connect(source_.get(), &rosbridge::LiveFrameSource::frameReady, this, [this] { onFrameReady(); });
-  connect(source_.get(), &rosbridge::LiveFrameSource::error, this,
+  connect(source_.get(), &transport::LiveFrameSource::frameReady, this, [this] { onFrameReady(); });
+  connect(source_.get(), &transport::LiveFrameSource::error, this,
           [this](const QString& why) { emit status(Health::Warn, why); });
-  connect(source_.get(), &rosbridge::LiveFrameSource::linkLost, this, [this](const QString& why) {
+  connect(source_.get(), &transport::LiveFrameSource::linkLost, this, [this](const QString& why) {
     emit status(Health::Warn, tr("live stream %1 lost: %2 (reconnecting)").arg(url_, why));
   });
   emit status(Health::Warn, tr("live stream %1: waiting for the first frame").arg(url_));

@@ -8,6 +8,7 @@
 #include "core/frame.h"
 #include "document/health.h"
 #include "rosbridge/ros_frame_source.h"
+#include "transport/live_source.h"
 
 #include <QObject>
 #include <QString>
@@ -42,7 +43,7 @@ class LiveInput : public QObject {
   void close();
   bool isOpen() const { return source_ != nullptr; }
   QString url() const { return url_; }
-  const rosbridge::LiveFrameSource* source() const { return source_.get(); }
+  const transport::LiveFrameSource* source() const { return source_.get(); }
   int framesTaken() const { return taken_; }
 
   // Lets the pending frame through once nothing holds the stream any more.
@@ -61,7 +62,7 @@ class LiveInput : public QObject {
   QString url_;
   std::unique_ptr<rosbridge::RosbridgeClient> rosbridge_;
   std::unique_ptr<foxglove::FoxgloveClient> foxglove_;
-  std::unique_ptr<rosbridge::LiveFrameSource> source_;
+  std::unique_ptr<transport::LiveFrameSource> source_;
   int taken_ = 0;
 };
 

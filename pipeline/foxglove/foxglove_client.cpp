@@ -11,8 +11,8 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
-rosbridge::WebSocketLinkSettings linkSettings(const FoxgloveClientSettings& s) {
-  rosbridge::WebSocketLinkSettings link;
+transport::WebSocketLinkSettings linkSettings(const FoxgloveClientSettings& s) {
+  transport::WebSocketLinkSettings link;
   link.initialBackoffMs = s.initialBackoffMs, link.maxBackoffMs = s.maxBackoffMs;
   link.reconnect = s.reconnect;
   link.maxIncomingBytes = s.maxMessageBytes;
@@ -25,7 +25,7 @@ rosbridge::WebSocketLinkSettings linkSettings(const FoxgloveClientSettings& s) {
 FoxgloveClient::FoxgloveClient(FoxgloveClientSettings settings, QObject* parent)
     : QObject(parent), settings_(settings), link_(linkSettings(settings)) {
   qRegisterMetaType<gw::foxglove::FoxgloveClient::State>();
-  using rosbridge::WebSocketLink;
+  using transport::WebSocketLink;
   connect(&link_, &WebSocketLink::connecting, this, [this] { setState(State::Connecting); });
   connect(&link_, &WebSocketLink::opened, this, [this] { onConnected(); });
   connect(&link_, &WebSocketLink::closed, this, [this](const QString& why, bool wasOpen) {

@@ -6,7 +6,7 @@
 #pragma once
 
 #include "foxglove/foxglove_protocol.h"
-#include "rosbridge/websocket_link.h"
+#include "transport/websocket_link.h"
 
 #include <QByteArray>
 #include <QObject>
@@ -84,7 +84,7 @@ class FoxgloveClient : public QObject {
   void ignore(const QString& why);
 
   FoxgloveClientSettings settings_;
-  rosbridge::WebSocketLink link_;  // the socket, reconnected with backoff
+  transport::WebSocketLink link_;  // the socket, reconnected with backoff
   State state_ = State::Disconnected;
   bool unreachableReported_ = false;
   ServerInfo serverInfo_;

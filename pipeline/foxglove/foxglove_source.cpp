@@ -21,7 +21,7 @@ QString q(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 
-FoxgloveLiveSource::FoxgloveLiveSource(FoxgloveClient& client, rosbridge::LiveTopics topics,
+FoxgloveLiveSource::FoxgloveLiveSource(FoxgloveClient& client, transport::LiveTopics topics,
                                        QObject* parent)
     : LiveFrameSource(topics, parent), client_(client) {
   const std::pair<Role, const std::string*> asked[] = {{Role::Colour, &topics.colourTopic},
@@ -139,33 +139,33 @@ void FoxgloveLiveSource::decode(const Wanted& w, const Channel& channel, const s
   }
   const bool json = channel.encoding == "json";
   if (w.role == Role::Colour || w.role == Role::Depth) {
-    Result<rosbridge::RosImage> image = makeError("");
+    Result<transport::RosImage> image = makeError("");
     if (!json) {
       image = recordings::decodeImageMessage(channel.encoding, kind == MessageKind::CompressedImage,
                                              bytes, what);
     } else if (kind == MessageKind::CompressedImage) {
-      auto data = rosbridge::decodeByteField(msg, "data", what);
+      auto data = transport::decodeByteField(msg, "data", what);
       if (!data) return fail(data.error());
       const auto format = msg.find("format");
-      image = rosbridge::compressedImageFromFields(
+      image = transport::compressedImageFromFields(
           format != msg.end() && format->is_string() ? format->get<std::string>() : std::string(),
-          *data, rosbridge::decodeHeader(msg), what);
+          *data, transport::decodeHeader(msg), what);
     } else {
-      image = rosbridge::decodeImage(msg, what);
+      image = transport::decodeImage(msg, what);
     }
     if (!image) return fail(image.error());
     return takeImage(w.role == Role::Colour, std::move(*image));
   }
   if (w.role == Role::Info) {
-    auto info = json ? rosbridge::decodeCameraInfo(msg, what)
+    auto info = json ? transport::decodeCameraInfo(msg, what)
                      : recordings::decodeCameraInfoMessage(channel.encoding, bytes, what);
     if (!info) return fail(info.error());
     return takeCameraInfo(*info);
   }
-  auto cloud = json ? rosbridge::decodePointCloud2(msg, what)
+  auto cloud = json ? transport::decodePointCloud2(msg, what)
                     : recordings::decodeCloudMessage(channel.encoding, bytes, what);
   if (!cloud) return fail(cloud.error());
-  const double stampS = json ? rosbridge::decodeHeader(msg).stampS : double(cloud->header.stamp) / 1e6;
+  const double stampS = json ? transport::decodeHeader(msg).stampS : double(cloud->header.stamp) / 1e6;
   takeCloud(*cloud, stampS);
 }
 

@@ -6,7 +6,7 @@
 #pragma once
 
 #include "foxglove/foxglove_client.h"
-#include "rosbridge/live_source.h"
+#include "transport/live_source.h"
 
 #include <cstdint>
 #include <set>
@@ -15,12 +15,12 @@
 
 namespace gw::foxglove {
 
-class FoxgloveLiveSource : public rosbridge::LiveFrameSource {
+class FoxgloveLiveSource : public transport::LiveFrameSource {
   Q_OBJECT
 
  public:
   // `client` must outlive the source; it may be connected already or later.
-  explicit FoxgloveLiveSource(FoxgloveClient& client, rosbridge::LiveTopics topics = {},
+  explicit FoxgloveLiveSource(FoxgloveClient& client, transport::LiveTopics topics = {},
                               QObject* parent = nullptr);
   ~FoxgloveLiveSource() override;
 

@@ -3,6 +3,7 @@
 # Collaborators (model backends, prompt builders, the archive) come in through interfaces;
 # template_prompts.cpp is the one adapter that fills them from the prompts stage's templates.
 gw_add_stage(loop
+  USES core models plan prompts
   SOURCES feedback.cpp supervisor.cpp roi.cpp ranking.cpp loop.cpp session_json.cpp
           template_prompts.cpp redact.cpp
-  LINKS gw_core gw_plan gw_prompts nlohmann_json::nlohmann_json)
+  LINKS nlohmann_json::nlohmann_json)

@@ -1,4 +1,5 @@
 # markers: the paper's 2D prompt synthesis: one most-reliable 3D point per object, drawn on the image.
 gw_add_stage(markers
+  USES core segmentation confidence
   SOURCES markers.cpp annotate.cpp
-  LINKS gw_core gw_segmentation gw_confidence opencv_core opencv_imgproc)
+  LINKS opencv_core opencv_imgproc)

@@ -2,7 +2,7 @@
 #include "core/numbers.h"
 
 #include "models/answer.h"
-#include "models/task_parser.h"
+#include "task/task_parser.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +13,14 @@
 using nlohmann::json;
 
 namespace gw::models {
+
+// The task text is read by the task stage (task/task_parser.h).
+using task::graspedAtTop;
+using task::Intent;
+using task::IntentKind;
+using task::ParsedTask;
+using task::parseTask;
+using task::supportedTaskPatterns;
 
 namespace {
 

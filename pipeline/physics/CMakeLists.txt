@@ -5,5 +5,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GW_BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 gw_add_stage(physics
+  USES core worldgen plan
   SOURCES bullet_shapes.cpp truth_simulation.cpp
-  LINKS gw_core gw_worldgen gw_plan PkgConfig::GW_BULLET Eigen3::Eigen nlohmann_json::nlohmann_json)
+  LINKS PkgConfig::GW_BULLET Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,11 +1,13 @@
 # plan: the plan language, its parser, the symbolic simulation and the deterministic verifier.
 gw_add_stage(plan
+  USES core sensors task
   SOURCES action.cpp action_syntax.cpp plan.cpp scene.cpp obstacles.cpp finding.cpp goal.cpp
           simulation.cpp format.cpp checks_step.cpp checks_world.cpp constraints.cpp verifier.cpp
           collision.cpp physical.cpp scene_change.cpp
-  LINKS gw_core gw_sensors gw_models pcl_common fcl Eigen3::Eigen nlohmann_json::nlohmann_json)
+  LINKS pcl_common fcl Eigen3::Eigen nlohmann_json::nlohmann_json)
 # PCL's k-d tree from its headers, not its library (as in preprocess/CMakeLists.txt).
 target_compile_definitions(gw_plan PRIVATE PCL_NO_PRECOMPILE)
+find_library(GW_LZ4 NAMES lz4 REQUIRED)
 target_link_libraries(gw_plan PUBLIC ${GW_LZ4})  # FLANN's headers call liblz4 (preprocess/CMakeLists.txt)
 # Unity build: plan.cpp defines lower() in an anonymous namespace as checks_step.cpp does.
 set_source_files_properties(plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,6 +1,6 @@
 #include "plan/goal.h"
 #include "core/numbers.h"
-#include "models/task_parser.h"
+#include "task/task_parser.h"
 
 #include <cctype>
 #include <cmath>
@@ -264,7 +264,7 @@ ClauseRead readClause(const std::vector<std::string>& c, const Scene& scene, int
     const std::string& yName = scene.objects[static_cast<std::size_t>(y->object)].name;
     if (kHangVerbs.count(verb)) r.clause.kind = GoalKind::Hang;
     else if (rel == Relation::From) r.clause.kind = GoalKind::Held, r.clause.support = -1;
-    else if (rel == Relation::On && models::meansHanging(xName, yName, text)) r.clause.kind = GoalKind::Hang;
+    else if (rel == Relation::On && task::meansHanging(xName, yName, text)) r.clause.kind = GoalKind::Hang;
     else if (rel == Relation::In) r.clause.kind = GoalKind::In;
     else if (rel == Relation::Near) r.clause.kind = GoalKind::Near;
     else if (rel != Relation::None) r.clause.kind = GoalKind::On;
@@ -295,7 +295,7 @@ Goal parseGoal(const std::string& task, const Scene& scene) {
   goal.task = task;
   std::vector<std::string> names;
   for (const auto& o : scene.objects) names.push_back(o.name);
-  const Text t = tokenize(gw::models::expandAbstractTask(task, names));
+  const Text t = tokenize(gw::task::expandAbstractTask(task, names));
   if (t.words.empty()) {
     goal.reason = "no task given";
     return goal;

@@ -40,7 +40,7 @@ struct Goal {
 // stand); pick (up) | grab | grasp | lift | take | hold | remove X (from | off Y); move | place |
 // put X to | at [x, y, z]; move | place X D cm | mm | m left | right | forward | back | up | down
 // (of Y): X at its marker plus the offset (or at Y's, at X's height). Abstract instructions are
-// read as what they stand for (gw::expandAbstractTask): "I want to listen to music" is the
+// read as what they stand for (gw::task::expandAbstractTask): "I want to listen to music" is the
 // headphone on the hand. Clauses joined by "then", "and", ";" or ","; "it" / "them" mean the last
 // object named. Object names match the scene's (plurals and articles ignored).
 // Predicates: On: X's bottom within [-1 cm, tolerance] of Y's top, X's marker or the middle of

@@ -1,8 +1,9 @@
 # preprocess: optional clean-up before segmentation: ground/table removal, voxel sampling, depth
 # filtering and cropping, colour histogram equalisation.
 gw_add_stage(preprocess
+  USES core
   SOURCES preprocess.cpp ground_removal.cpp cloud_export.cpp
-  LINKS gw_core opencv_core opencv_imgproc pcl_common)
+  LINKS opencv_core opencv_imgproc pcl_common)
 # PCL's filters, segmentation and sample consensus are compiled here from PCL's headers
 # (PCL_NO_PRECOMPILE) instead of linked: their libraries cost the headless commands ~0.1 s of
 # dynamic loading at every start, for the few templates used (docs/install.md, "Start-up").

@@ -1,7 +1,8 @@
 # recordings: ROS 1 bags (through Debian's rosbag_storage, with the sensor_msgs and tf2_msgs
 # types and roscpp_serialization) and ROS 2 MCAP files (read here after the MCAP specification,
-# over libzstd and liblz4, CDR decoded here) played as frames. After link: a recorded message
-# becomes a frame through the same decoders as a live rosbridge one. No Qt of its own.
+# over libzstd and liblz4, CDR decoded here) played as frames. A recorded message becomes a
+# frame through the transport stage's ROS message codecs, as a live rosbridge one does; no
+# WebSocket client and no rosbridge client is linked. No Qt of its own.
 #
 # Debian 12's ROS 1 packages ship no usable CMake or pkg-config files (rosbag_storage.pc names a
 # pluginlib.pc that does not exist; the CMake configs need catkin), so the libraries are found by
@@ -26,8 +27,9 @@ find_library(GW_LZ4 NAMES lz4 REQUIRED)
 find_package(ZLIB REQUIRED)
 
 gw_add_stage(recordings
+  USES core sensors transport
   SOURCES bag_reader.cpp mcap_reader.cpp message_codecs.cpp recording.cpp recording_format.cpp
           recording_source.cpp
-  LINKS gw_core gw_sensors gw_rosbridge ${_gw_ros_libs} ${GW_ZSTD} ${GW_LZ4} ZLIB::ZLIB Eigen3::Eigen)
+  LINKS ${_gw_ros_libs} ${GW_ZSTD} ${GW_LZ4} ZLIB::ZLIB Eigen3::Eigen)
 target_include_directories(gw_recordings SYSTEM PRIVATE ${_gw_ros_includes}
                            ${GW_SENSOR_MSGS_INCLUDE} ${GW_TF2_MSGS_INCLUDE})

@@ -19,7 +19,7 @@ namespace {
 
 // Sequences longer than this in one message are corrupt (the data of an image or a cloud is
 // checked against its declared size afterwards).
-constexpr std::uint32_t kMaxSequence = std::uint32_t(rosbridge::kMaxRosDataBytes);
+constexpr std::uint32_t kMaxSequence = std::uint32_t(transport::kMaxRosDataBytes);
 
 // ros::serialization resizes a vector to the length a message declares before it checks that the
 // bytes are there, so a corrupt length (4 G elements of a uint8[]) would allocate gigabytes and
@@ -78,7 +78,7 @@ std::string text(const String& s) {
   return std::string(s.data(), s.size());
 }
 
-rosbridge::RosHeader headerOf(const std_msgs::Header_<Bounded>& h) {
+transport::RosHeader headerOf(const std_msgs::Header_<Bounded>& h) {
   return {h.stamp.sec + 1e-9 * h.stamp.nsec, text(h.frame_id)};
 }
 
@@ -166,8 +166,8 @@ class CdrReader {
   bool failed_ = false;
 };
 
-rosbridge::RosHeader cdrHeader(CdrReader& r) {
-  rosbridge::RosHeader h;
+transport::RosHeader cdrHeader(CdrReader& r) {
+  transport::RosHeader h;
   const auto sec = r.number<std::int32_t>();
   const auto nanosec = r.number<std::uint32_t>();
   h.stampS = sec + 1e-9 * nanosec;
@@ -181,18 +181,18 @@ Status checkEncoding(const std::string& encoding, const std::string& what) {
                    "' (accepted: cdr, ros1)");
 }
 
-Result<rosbridge::RosImage> imageFromCdr(bool compressed, const std::string& bytes,
+Result<transport::RosImage> imageFromCdr(bool compressed, const std::string& bytes,
                                     const std::string& what) {
   CdrReader r(bytes, what);
   if (auto st = r.begin(); !st) return Error{st.error()};
-  rosbridge::RosHeader header = cdrHeader(r);
+  transport::RosHeader header = cdrHeader(r);
   if (compressed) {
     const std::string format = r.string();
     const std::string data = r.bytes();
     if (auto st = r.status("CompressedImage"); !st) return Error{st.error()};
-    return rosbridge::compressedImageFromFields(format, data, std::move(header), what);
+    return transport::compressedImageFromFields(format, data, std::move(header), what);
   }
-  rosbridge::ImageFields f;
+  transport::ImageFields f;
   f.height = r.number<std::uint32_t>();
   f.width = r.number<std::uint32_t>();
   f.encoding = r.string();
@@ -200,32 +200,32 @@ Result<rosbridge::RosImage> imageFromCdr(bool compressed, const std::string& byt
   f.step = r.number<std::uint32_t>();
   const std::string data = r.bytes();
   if (auto st = r.status("Image"); !st) return Error{st.error()};
-  return rosbridge::imageFromFields(f, data, std::move(header), what);
+  return transport::imageFromFields(f, data, std::move(header), what);
 }
 
 }  // namespace
 
-Result<rosbridge::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
+Result<transport::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
                                           const std::string& bytes, const std::string& what) {
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   if (encoding == "cdr") return imageFromCdr(compressed, bytes, what);
   if (compressed) {
     auto m = fromRos1<sensor_msgs::CompressedImage_<Bounded>>(bytes, "CompressedImage", what);
     if (!m) return Error{m.error()};
-    return rosbridge::compressedImageFromFields(text(m->format), bytesOf(m->data), headerOf(m->header), what);
+    return transport::compressedImageFromFields(text(m->format), bytesOf(m->data), headerOf(m->header), what);
   }
   auto m = fromRos1<sensor_msgs::Image_<Bounded>>(bytes, "Image", what);
   if (!m) return Error{m.error()};
-  return rosbridge::imageFromFields({m->width, m->height, m->step, text(m->encoding), m->is_bigendian != 0},
+  return transport::imageFromFields({m->width, m->height, m->step, text(m->encoding), m->is_bigendian != 0},
                                bytesOf(m->data), headerOf(m->header), what);
 }
 
-Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
+Result<transport::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
                                                     const std::string& bytes,
                                                     const std::string& what) {
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
-  rosbridge::CameraInfoFields f;
-  rosbridge::RosHeader header;
+  transport::CameraInfoFields f;
+  transport::RosHeader header;
   if (encoding == "cdr") {
     CdrReader r(bytes, what);
     if (auto st = r.begin(); !st) return Error{st.error()};
@@ -250,7 +250,7 @@ Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& enco
     f.d.assign(m->D.begin(), m->D.end());
     std::copy(m->K.begin(), m->K.end(), f.k);
   }
-  return rosbridge::cameraInfoFromFields(f, std::move(header), what);
+  return transport::cameraInfoFromFields(f, std::move(header), what);
 }
 
 Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
@@ -258,7 +258,7 @@ Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   pcl::PCLPointCloud2 cloud;
   std::string data;
-  rosbridge::RosHeader header;
+  transport::RosHeader header;
   if (encoding == "cdr") {
     CdrReader r(bytes, what);
     if (auto st = r.begin(); !st) return Error{st.error()};
@@ -297,7 +297,7 @@ Result<pcl::PCLPointCloud2> decodeCloudMessage(const std::string& encoding,
   }
   cloud.header.frame_id = header.frameId;
   cloud.header.stamp = std::uint64_t(std::max(0.0, header.stampS) * 1e6);
-  return rosbridge::checkedCloud(std::move(cloud), data, what);
+  return transport::checkedCloud(std::move(cloud), data, what);
 }
 
 Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encoding,
@@ -305,7 +305,7 @@ Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encodi
                                                        const std::string& what) {
   if (auto st = checkEncoding(encoding, what); !st) return Error{st.error()};
   std::vector<Transform> out;
-  auto add = [&](rosbridge::RosHeader h, std::string child, const double t[3], const double q[4]) {
+  auto add = [&](transport::RosHeader h, std::string child, const double t[3], const double q[4]) {
     Transform tf;
     tf.parent = std::move(h.frameId), tf.child = std::move(child), tf.stampS = h.stampS;
     Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
@@ -321,7 +321,7 @@ Result<std::vector<Transform>> decodeTransformsMessage(const std::string& encodi
     // A count past the message ends the read here (count() gives 0 then): an error, not "none".
     if (auto st = r.status("TFMessage"); !st) return Error{st.error()};
     for (std::uint32_t i = 0; i < n; ++i) {
-      rosbridge::RosHeader h = cdrHeader(r);
+      transport::RosHeader h = cdrHeader(r);
       std::string child = r.string();
       double t[3], q[4];
       for (double& v : t) v = r.number<double>();

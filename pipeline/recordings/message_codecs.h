@@ -5,7 +5,7 @@
 #pragma once
 
 #include "core/result.h"
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 
 #include <Eigen/Geometry>
 
@@ -23,9 +23,9 @@ struct Transform {
 
 // `encoding` is "ros1" or "cdr"; `what` names the file and the record in errors.
 // Image and CompressedImage (jpeg, png) alike.
-Result<rosbridge::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
+Result<transport::RosImage> decodeImageMessage(const std::string& encoding, bool compressed,
                                           const std::string& bytes, const std::string& what);
-Result<rosbridge::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
+Result<transport::RosCameraInfo> decodeCameraInfoMessage(const std::string& encoding,
                                                     const std::string& bytes,
                                                     const std::string& what);
 // The cloud with its header's frame id and stamp (in header.stamp, microseconds as PCL keeps it).

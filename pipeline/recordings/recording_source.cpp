@@ -229,7 +229,7 @@ Result<Frame> RecordingSource::readFrame(const Plan& p) {
   };
   const RecordedTopic& main = rec_->topics()[mainTopic_];
   const std::string mainName = rec_->recordName(mainTopic_, p.main);
-  std::optional<rosbridge::RosCameraInfo> info;
+  std::optional<transport::RosCameraInfo> info;
   if (p.info != kNone) {
     auto bytes = read(infoTopic_, p.info);
     if (!bytes) return Error{bytes.error()};
@@ -245,7 +245,7 @@ Result<Frame> RecordingSource::readFrame(const Plan& p) {
   if (cloudMode_) {
     auto cloud = decodeCloudMessage(main.encoding, *bytes, mainName);
     if (!cloud) return Error{cloud.error()};
-    frame = rosbridge::cloudFrame(*cloud, info ? &info->K : nullptr, mainName);
+    frame = transport::cloudFrame(*cloud, info ? &info->K : nullptr, mainName);
     if (frame) frame->timestampS = cloud->header.stamp * 1e-6;
     frameId = cloud->header.frame_id;
   } else {
@@ -259,7 +259,7 @@ Result<Frame> RecordingSource::readFrame(const Plan& p) {
                                     depthTopic.kind == MessageKind::CompressedImage, *depthBytes,
                                     rec_->recordName(depthTopic_, p.depth));
     if (!depth) return Error{depth.error()};
-    frame = rosbridge::rgbdFrame(*colour, *depth, info->K, rosbridge::kRosDepthScale16U, mainName);
+    frame = transport::rgbdFrame(*colour, *depth, info->K, transport::kRosDepthScale16U, mainName);
     frameId = colour->header.frameId;
   }
   if (!frame) return frame;

@@ -6,6 +6,7 @@
 find_library(GW_URDFDOM_MODEL_LIB urdfdom_model REQUIRED)
 file(GLOB _robot_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 gw_add_stage(robot
+  USES core plan archive
   SOURCES ${_robot_sources}
-  LINKS gw_core gw_plan gw_archive orocos-kdl ${GW_URDFDOM_MODEL_LIB}
+  LINKS orocos-kdl ${GW_URDFDOM_MODEL_LIB}
         Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -40,20 +40,20 @@ void RosLiveSource::onMessage(const std::string& topic, const nlohmann::json& ms
   const bool colour = !s.colourTopic.empty() && topic == s.colourTopic;
   const bool depth = !s.depthTopic.empty() && topic == s.depthTopic;
   if (colour || depth) {
-    auto image = decodeImage(msg, topic);
+    auto image = transport::decodeImage(msg, topic);
     if (!image) return fail(image.error());
     if (colour) takeImage(true, *image);
     if (depth) takeImage(false, std::move(*image));
   }
   if (!s.cameraInfoTopic.empty() && topic == s.cameraInfoTopic) {
-    auto info = decodeCameraInfo(msg, topic);
+    auto info = transport::decodeCameraInfo(msg, topic);
     if (!info) return fail(info.error());
     takeCameraInfo(*info);
   }
   if (!s.cloudTopic.empty() && topic == s.cloudTopic) {
-    auto cloud = decodePointCloud2(msg, topic);
+    auto cloud = transport::decodePointCloud2(msg, topic);
     if (!cloud) return fail(cloud.error());
-    takeCloud(*cloud, decodeHeader(msg).stampS);
+    takeCloud(*cloud, transport::decodeHeader(msg).stampS);
   }
 }
 

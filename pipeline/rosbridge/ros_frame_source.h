@@ -6,12 +6,12 @@
 #include <QObject>
 #include <string>
 
-#include "rosbridge/live_source.h"
+#include "transport/live_source.h"
 #include "rosbridge/rosbridge_client.h"
 
 namespace gw::rosbridge {
 
-struct RosLiveSourceSettings : LiveTopics {
+struct RosLiveSourceSettings : transport::LiveTopics {
   int throttleRateMs = 0;  // asks rosbridge to send at most one message per this interval
   // Images and clouds come as CBOR (their bytes raw; see RosbridgeClient::Compression): a
   // 640x480 colour and depth pair is 1.5 MB of bytes instead of 2 MB of base64 JSON text that
@@ -20,7 +20,7 @@ struct RosLiveSourceSettings : LiveTopics {
   bool cbor = true;
 };
 
-class RosLiveSource : public LiveFrameSource {
+class RosLiveSource : public transport::LiveFrameSource {
   Q_OBJECT
 
  public:

@@ -21,8 +21,8 @@ QString q(const std::string& s) { return QString::fromStdString(s); }
 
 namespace {
 
-WebSocketLinkSettings linkSettings(const RosbridgeClientSettings& s) {
-  WebSocketLinkSettings link;
+transport::WebSocketLinkSettings linkSettings(const RosbridgeClientSettings& s) {
+  transport::WebSocketLinkSettings link;
   link.initialBackoffMs = s.initialBackoffMs, link.maxBackoffMs = s.maxBackoffMs;
   link.reconnect = s.reconnect;
   // Up to twice the accepted size the socket takes a message (and this client reports it as too
@@ -40,24 +40,24 @@ RosbridgeClient::RosbridgeClient(RosbridgeClientSettings settings, QObject* pare
   settings_.heartbeatMs = std::max(10, settings_.heartbeatMs);
   settings_.heartbeatTimeoutMs = std::max(settings_.heartbeatMs, settings_.heartbeatTimeoutMs);
   connect(&heartbeatTimer_, &QTimer::timeout, this, [this] { onHeartbeat(); });
-  connect(&link_, &WebSocketLink::connecting, this, [this] {
+  connect(&link_, &transport::WebSocketLink::connecting, this, [this] {
     lossReported_ = false;
     setState(State::Connecting);
   });
-  connect(&link_, &WebSocketLink::opened, this, [this] { onConnected(); });
-  connect(&link_, &WebSocketLink::closed, this, [this](const QString& why, bool wasOpen) {
+  connect(&link_, &transport::WebSocketLink::opened, this, [this] { onConnected(); });
+  connect(&link_, &transport::WebSocketLink::closed, this, [this](const QString& why, bool wasOpen) {
     if (wasOpen) return loseLink(why);
     report(why);
     setState(State::Disconnected);
   });
-  connect(&link_, &WebSocketLink::retryScheduled, this, [this](int delay, int attempt) {
+  connect(&link_, &transport::WebSocketLink::retryScheduled, this, [this](int delay, int attempt) {
     report("reconnecting to " + urlText() + " in " + QString::number(delay) + " ms (attempt " +
            QString::number(attempt) + ")");
     emit reconnectScheduled(delay, attempt);
   });
-  connect(&link_, &WebSocketLink::textReceived, this, [this](const QString& t) { onText(t); });
-  connect(&link_, &WebSocketLink::binaryReceived, this, [this](const QByteArray& b) { onBinary(b); });
-  connect(&link_, &WebSocketLink::pong, this, [this] { sinceLastPong_.restart(); });
+  connect(&link_, &transport::WebSocketLink::textReceived, this, [this](const QString& t) { onText(t); });
+  connect(&link_, &transport::WebSocketLink::binaryReceived, this, [this](const QByteArray& b) { onBinary(b); });
+  connect(&link_, &transport::WebSocketLink::pong, this, [this] { sinceLastPong_.restart(); });
 }
 
 RosbridgeClient::~RosbridgeClient() = default;

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "core/result.h"
-#include "rosbridge/websocket_link.h"
+#include "transport/websocket_link.h"
 
 #include <QElapsedTimer>
 #include <QMetaType>
@@ -134,7 +134,7 @@ class RosbridgeClient : public QObject {
   void ignoreFrame(const QString& why);
 
   RosbridgeClientSettings settings_;
-  WebSocketLink link_;  // the socket, reconnected with backoff
+  transport::WebSocketLink link_;  // the socket, reconnected with backoff
   State state_ = State::Disconnected;
   bool lossReported_ = false;
   QTimer heartbeatTimer_;

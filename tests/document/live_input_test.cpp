@@ -4,7 +4,7 @@
 // (dropped and counted, never queued), and resume() hands over only the newest; a URL that is not
 // a WebSocket opens nothing and says why.
 #include "document/live_input.h"
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "sensors/cloud_blob.h"
 #include "support/rosbridge_test_server.h"
 
@@ -58,7 +58,7 @@ class LiveInputTest : public QObject {
     QVERIFY(statuses.first().at(1).toString().contains(QStringLiteral("waiting for the first frame")));
     QVERIFY(QTest::qWaitFor([&] { return server.isSubscribed(kCloud); }, 5000));
 
-    server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 1.0, "camera"));
+    server.publish(kCloud, transport::encodePointCloud2(*blob, 1.0, "camera"));
     QVERIFY(QTest::qWaitFor([&] { return stamps.size() == 1; }, 10000));
     QCOMPARE(stamps.front(), 1.0);
     QVERIFY2(lastDescription.contains(QStringLiteral("frame 1 (0 dropped)")), qPrintable(lastDescription));
@@ -67,7 +67,7 @@ class LiveInputTest : public QObject {
     // The document perceives frame 1 and then holds (a step approved): 4 frames arrive.
     holding = true;
     live.resume();  // still held: nothing is handed over
-    for (int i = 0; i < 4; ++i) server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 2.0 + i, "camera"));
+    for (int i = 0; i < 4; ++i) server.publish(kCloud, transport::encodePointCloud2(*blob, 2.0 + i, "camera"));
     QVERIFY(QTest::qWaitFor([&] { return live.source()->framesReceived() == 5; }, 10000));
     QTest::qWait(100);
     QCOMPARE(stamps.size(), std::size_t(1));

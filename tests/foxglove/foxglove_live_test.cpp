@@ -28,7 +28,7 @@ struct Rig {
   FoxgloveClient client;
   std::unique_ptr<FoxgloveLiveSource> source;
 
-  void open(const QUrl& url, rosbridge::LiveTopics topics) {
+  void open(const QUrl& url, transport::LiveTopics topics) {
     source = std::make_unique<FoxgloveLiveSource>(client, std::move(topics));
     client.connectTo(url);
   }
@@ -39,8 +39,8 @@ struct Rig {
   }
 };
 
-rosbridge::LiveTopics rgbdTopics(const QString& colour, const QString& depth, const QString& info) {
-  rosbridge::LiveTopics t;
+transport::LiveTopics rgbdTopics(const QString& colour, const QString& depth, const QString& info) {
+  transport::LiveTopics t;
   t.colourTopic = colour.toStdString();
   t.depthTopic = depth.toStdString();
   t.cameraInfoTopic = info.toStdString();
@@ -105,7 +105,7 @@ class FoxgloveLiveTest : public QObject {
     QVERIFY2(error.empty(), error.c_str());
     Rig rig;
     rig.open(peer.url(), rgbdTopics(colour, depth, info));
-    QSignalSpy frames(rig.source.get(), &rosbridge::LiveFrameSource::frameReady);
+    QSignalSpy frames(rig.source.get(), &transport::LiveFrameSource::frameReady);
     QVERIFY(rig.subscribed(peer, 3));
     for (int i = 0; i < 5; ++i) {
       QVERIFY(peer.command(QStringLiteral("publish %1").arg(i)));
@@ -130,10 +130,10 @@ class FoxgloveLiveTest : public QObject {
     const std::string error = peer.start(raw_);
     QVERIFY2(error.empty(), error.c_str());
     Rig rig;
-    rosbridge::LiveTopics topics = rgbdTopics("", "", "");
+    transport::LiveTopics topics = rgbdTopics("", "", "");
     topics.cloudTopic = "/camera/depth/points";
     rig.open(peer.url(), topics);
-    QSignalSpy frames(rig.source.get(), &rosbridge::LiveFrameSource::frameReady);
+    QSignalSpy frames(rig.source.get(), &transport::LiveFrameSource::frameReady);
     QVERIFY(rig.subscribed(peer, 1));
     QVERIFY(peer.command(QStringLiteral("publish 2")));
     QVERIFY2(QTest::qWaitFor([&] { return frames.count() == 1; }, kWaitMs), qPrintable(rig.source->lastError()));
@@ -152,7 +152,7 @@ class FoxgloveLiveTest : public QObject {
     Rig rig;
     rig.open(peer.url(), rgbdTopics("/camera/color/image_raw", "/camera/depth/image_rect_raw",
                                     "/camera/color/camera_info"));
-    QSignalSpy frames(rig.source.get(), &rosbridge::LiveFrameSource::frameReady);
+    QSignalSpy frames(rig.source.get(), &transport::LiveFrameSource::frameReady);
     QVERIFY(rig.subscribed(peer, 3));
     QVERIFY(peer.command(QStringLiteral("publish 0")));
     QVERIFY(QTest::qWaitFor([&] { return frames.count() == 1; }, kWaitMs));
@@ -210,7 +210,7 @@ class FoxgloveLiveTest : public QObject {
     }
     Rig rig;
     rig.open(url, rgbdTopics(colour, "/camera/depth/image_rect_raw", "/camera/color/camera_info"));
-    QSignalSpy errors(rig.source.get(), &rosbridge::LiveFrameSource::error);
+    QSignalSpy errors(rig.source.get(), &transport::LiveFrameSource::error);
     if (!trigger.isEmpty()) {
       QVERIFY(rig.subscribed(peer, 3));
       QVERIFY(peer.command(trigger));

@@ -268,7 +268,7 @@ std::string outcomeOf(const std::string& target, const std::string& bytes) {
     return errorOr(scene, scene ? "scene '" + scene->name + "'" : "");
   }
   if (target == "ros_messages") {
-    const auto image = gw::rosbridge::decodeImage(json(), "/seed");
+    const auto image = gw::transport::decodeImage(json(), "/seed");
     return errorOr(image, image ? image->encoding + " " + std::to_string(image->image.cols) + "x" + std::to_string(image->image.rows) : "");
   }
   return "no outcome check for " + target;

@@ -3,7 +3,7 @@
 // unknown requests become issues with flag 0, and it never presents itself as a model.
 #include "models/json_schema.h"
 #include "models/offline_planner.h"
-#include "models/task_parser.h"
+#include "task/task_parser.h"
 #include "support/chat_fixtures.h"
 
 #include <QtTest/QtTest>
@@ -238,23 +238,23 @@ void OfflinePlannerTest::refuses_to_supervise_and_needs_a_context() {
 
 void OfflinePlannerTest::reads_clauses_objects_and_numbers_from_task_text() {
   const std::vector<std::string> names{"red cup", "cup", "table_mat"};
-  auto parsed = gw::models::parseTask("First pick up the red cup and place it on the table mat. Then move the cup to x=0.2, y=0.1, z=0.3",
+  auto parsed = gw::task::parseTask("First pick up the red cup and place it on the table mat. Then move the cup to x=0.2, y=0.1, z=0.3",
                               names, {7, 8, 9});
   QVERIFY2(parsed.problems.empty(), parsed.problems.empty() ? "" : parsed.problems[0].c_str());
   QCOMPARE(parsed.intents.size(), std::size_t(3));
-  QCOMPARE(parsed.intents[0].kind, gw::models::IntentKind::Pick);
+  QCOMPARE(parsed.intents[0].kind, gw::task::IntentKind::Pick);
   QCOMPARE(parsed.intents[0].object, 0);
-  QCOMPARE(parsed.intents[1].kind, gw::models::IntentKind::PutOn);
+  QCOMPARE(parsed.intents[1].kind, gw::task::IntentKind::PutOn);
   QCOMPARE(parsed.intents[1].object, 0);
   QCOMPARE(parsed.intents[1].target, 2);
-  QCOMPARE(parsed.intents[2].kind, gw::models::IntentKind::PlaceAt);
+  QCOMPARE(parsed.intents[2].kind, gw::task::IntentKind::PlaceAt);
   QCOMPARE(parsed.intents[2].object, 1);
   QVERIFY(parsed.intents[2].point.isApprox(Eigen::Vector3d(0.2, 0.1, 0.3)));
   // A minus sign before a number is a sign, not a hyphen.
-  const auto negative = gw::models::parseTask("place the red cup at [0.4, -0.2, 0.1]", names);
+  const auto negative = gw::task::parseTask("place the red cup at [0.4, -0.2, 0.1]", names);
   QCOMPARE(negative.intents.size(), std::size_t(1));
   QVERIFY(negative.intents[0].point.isApprox(Eigen::Vector3d(0.4, -0.2, 0.1)));
-  const auto huge = gw::models::parseTask(std::string(10000, 'a'), names);
+  const auto huge = gw::task::parseTask(std::string(10000, 'a'), names);
   QVERIFY(huge.intents.empty());
   QVERIFY(!huge.problems.empty());
 }

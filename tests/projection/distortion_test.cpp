@@ -1,7 +1,7 @@
 // Lens distortion: pixels distorted and undistorted through OpenCV round-trip on calibrations with
 // strong distortion, raw images are undistorted the right way round, ROS camera_info YAML (the
 // layout camera_calibration writes) is read with its model, and bad YAML names the file and key.
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "projection/distortion.h"
 #include "sensors/intrinsics_io.h"
 #include "support/scratch.h"
@@ -197,14 +197,14 @@ class DistortionTest : public QObject {
                                 {"width", 64}, {"height", 48}, {"distortion_model", "rational_polynomial"},
                                 {"d", {0.3, -0.1, 0.001, 0.002, 0.01, 0.2, -0.05, 0.01}},
                                 {"k", {60.0, 0.0, 31.5, 0.0, 60.0, 23.5, 0.0, 0.0, 1.0}}};
-    auto info = gw::rosbridge::decodeCameraInfo(msg, "/camera/color/camera_info");
+    auto info = gw::transport::decodeCameraInfo(msg, "/camera/color/camera_info");
     QVERIFY2(info, info ? "" : info.error().c_str());
     QCOMPARE(info->K.distortionModel, DistortionModel::RationalPolynomial);
     QCOMPARE(info->K.distortion.size(), size_t(8));
-    gw::rosbridge::RosImage colour, depth;
+    gw::transport::RosImage colour, depth;
     colour.image = cv::Mat(48, 64, CV_8UC3, cv::Scalar(40, 80, 120));
     depth.image = cv::Mat(48, 64, CV_32FC1, cv::Scalar(2.0f));
-    auto frame = gw::rosbridge::rgbdFrame(colour, depth, info->K, 1000, "topics");
+    auto frame = gw::transport::rgbdFrame(colour, depth, info->K, 1000, "topics");
     QVERIFY2(frame, frame ? "" : frame.error().c_str());
     QVERIFY(!frame->K.distorted());
     // the centre pixel of the undistorted frame sees the point on the optical axis
@@ -212,7 +212,7 @@ class DistortionTest : public QObject {
     QVERIFY(std::abs(frame->pointCamera(31, 23).x() + 0.5 * 2.0 / 60) < 1e-3);
     auto bad = msg;
     bad["distortion_model"] = "fisheye";
-    QVERIFY(!gw::rosbridge::decodeCameraInfo(bad, "/info"));
+    QVERIFY(!gw::transport::decodeCameraInfo(bad, "/info"));
   }
 
   void camera_info_models_are_checked() {

@@ -2,7 +2,7 @@
 // CameraInfo declaring 20000 x 20000 beside a one-point cloud, a PLY header whose element count
 // times its properties' bytes exceeds the file (binary and ASCII), while honest small files still
 // read.
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "sensors/cloud_blob.h"
 
 #include <QtTest>
@@ -61,22 +61,22 @@ class HostileInputTest : public QObject {
 };
 
 void HostileInputTest::a_camera_info_declaring_20000_by_20000_is_refused() {
-  const auto info = rosbridge::decodeCameraInfo(cameraInfo(20000, 20000), "/camera_info");
+  const auto info = transport::decodeCameraInfo(cameraInfo(20000, 20000), "/camera_info");
   QVERIFY(!info.ok());
   QVERIFY2(info.error().find("20000x20000") != std::string::npos, info.error().c_str());
 }
 
 void HostileInputTest::a_one_point_cloud_is_not_projected_into_a_huge_image() {
   Intrinsics K{500, 500, 10000, 10000, 20000, 20000};
-  const auto frame = rosbridge::cloudFrame(onePoint(), &K, "/points");
+  const auto frame = transport::cloudFrame(onePoint(), &K, "/points");
   QVERIFY(!frame.ok());
   QVERIFY2(frame.error().find("more than the 64 MP") != std::string::npos, frame.error().c_str());
 }
 
 void HostileInputTest::an_honest_camera_info_and_cloud_still_make_a_frame() {
-  const auto info = rosbridge::decodeCameraInfo(cameraInfo(64, 48), "/camera_info");
+  const auto info = transport::decodeCameraInfo(cameraInfo(64, 48), "/camera_info");
   QVERIFY2(info.ok(), info.ok() ? "" : info.error().c_str());
-  const auto frame = rosbridge::cloudFrame(onePoint(), &info->K, "/points");
+  const auto frame = transport::cloudFrame(onePoint(), &info->K, "/points");
   QVERIFY2(frame.ok(), frame.ok() ? "" : frame.error().c_str());
   QCOMPARE(frame->bgr.cols, 64);
 }

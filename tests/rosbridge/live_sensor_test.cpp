@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "rosbridge/ros_frame_source.h"
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "sensors/cloud_blob.h"
 #include "sensors/frame_source.h"
 #include "sensors/rgbd_input.h"
@@ -99,7 +99,7 @@ nlohmann::json smallImage(const std::string& encoding, int w = 8, int h = 6) {
     m = cv::Mat(h, w, CV_8UC1, cv::Scalar(77));
   else
     m = cv::Mat(h, w, CV_8UC3, cv::Scalar(10, 20, 30));
-  return rosbridge::encodeImage(m, encoding, 1.0, "camera").value();
+  return transport::encodeImage(m, encoding, 1.0, "camera").value();
 }
 
 }  // namespace
@@ -166,13 +166,13 @@ class LiveSensorTest : public QObject {
     cv::Mat depthImage = depthEncoding == "16UC1"
                              ? cv::imread(dataPath(depth), cv::IMREAD_UNCHANGED)
                              : sensors::loadDepthImage(dataPath(depth), fileScale).value();
-    auto colourMsg = rosbridge::encodeImage(*colour, colourEncoding.toStdString(), 1700000000.25, "cam");
+    auto colourMsg = transport::encodeImage(*colour, colourEncoding.toStdString(), 1700000000.25, "cam");
     auto depthMsg =
-        rosbridge::encodeImage(depthImage, depthEncoding.toStdString(), 1700000000.262, "cam");
+        transport::encodeImage(depthImage, depthEncoding.toStdString(), 1700000000.262, "cam");
     QVERIFY2(colourMsg.ok(), colourMsg.error().c_str());
     QVERIFY2(depthMsg.ok(), depthMsg.error().c_str());
     QCOMPARE(
-        rig.server.publish(kInfo, rosbridge::encodeCameraInfo(kinect(640, 480), 1700000000.25, "cam")),
+        rig.server.publish(kInfo, transport::encodeCameraInfo(kinect(640, 480), 1700000000.25, "cam")),
         1);
     QElapsedTimer clock;
     clock.start();
@@ -207,7 +207,7 @@ class LiveSensorTest : public QObject {
     settings.cameraToBase = T;
     QVERIFY(rig.start(settings));
     QSignalSpy ready(rig.source.get(), &RosLiveSource::frameReady);
-    QCOMPARE(rig.server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 12.5, "camera")), 1);
+    QCOMPARE(rig.server.publish(kCloud, transport::encodePointCloud2(*blob, 12.5, "camera")), 1);
     QVERIFY(ready.wait(10000));
     auto live = rig.source->frame(0);
     QVERIFY2(live.ok(), live.error().c_str());
@@ -252,11 +252,11 @@ class LiveSensorTest : public QObject {
     QVERIFY(rig.start(settings));
     QSignalSpy ready(rig.source.get(), &RosLiveSource::frameReady);
     QSignalSpy errors(rig.source.get(), &RosLiveSource::error);
-    rig.server.publish(kCloud, rosbridge::encodePointCloud2(cloud, 0, "camera"));
+    rig.server.publish(kCloud, transport::encodePointCloud2(cloud, 0, "camera"));
     QVERIFY(errors.wait(5000));  // no camera info yet: nothing to project into
     QVERIFY(errors[0][0].toString().contains("needs camera info"));
-    rig.server.publish(kInfo, rosbridge::encodeCameraInfo(kinect(640, 480), 0, "camera"));
-    rig.server.publish(kCloud, rosbridge::encodePointCloud2(cloud, 0, "camera"));
+    rig.server.publish(kInfo, transport::encodeCameraInfo(kinect(640, 480), 0, "camera"));
+    rig.server.publish(kCloud, transport::encodePointCloud2(cloud, 0, "camera"));
     QVERIFY(ready.wait(5000));
     auto live = rig.source->frame(0);
     QVERIFY2(live.ok(), live.error().c_str());
@@ -286,7 +286,7 @@ class LiveSensorTest : public QObject {
     auto tooBig = smallImage("rgb8");
     tooBig["width"] = 1000000;
     auto depthOnColour = smallImage("16UC1");
-    auto badInfo = rosbridge::encodeCameraInfo(kinect(8, 6), 0, "cam");
+    auto badInfo = transport::encodeCameraInfo(kinect(8, 6), 0, "cam");
     badInfo["k"] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     auto row = [&](const char* name, const std::string& topic, const nlohmann::json& j,
                    const char* problem) {
@@ -345,9 +345,9 @@ class LiveSensorTest : public QObject {
       cloud.fields.push_back(f);
     }
     cloud.data.assign(64, 0);
-    auto msg = rosbridge::encodePointCloud2(cloud, 0, "camera");
+    auto msg = transport::encodePointCloud2(cloud, 0, "camera");
     if (change == "truncated")
-      msg["data"] = rosbridge::encodePointCloud2(
+      msg["data"] = transport::encodePointCloud2(
           [&] {
             auto c = cloud;
             c.data.resize(40);
@@ -374,7 +374,7 @@ class LiveSensorTest : public QObject {
   void byte_arrays_and_big_endian_depth_decode_like_base64() {
     cv::Mat depth(3, 4, CV_16UC1);
     for (int i = 0; i < 12; ++i) depth.at<std::uint16_t>(i / 4, i % 4) = std::uint16_t(i * 257 + 3);
-    auto base64 = rosbridge::encodeImage(depth, "16UC1", 0, "cam").value();
+    auto base64 = transport::encodeImage(depth, "16UC1", 0, "cam").value();
     nlohmann::json array = base64, bigEndian = base64;
     array["data"] = nlohmann::json::array();
     std::string be;
@@ -386,7 +386,7 @@ class LiveSensorTest : public QObject {
     bigEndian["is_bigendian"] = 1;
     bigEndian["data"] = QByteArray::fromStdString(be).toBase64().toStdString();
     for (const auto& msg : {base64, array, bigEndian}) {
-      auto image = rosbridge::decodeImage(msg, "/depth");
+      auto image = transport::decodeImage(msg, "/depth");
       QVERIFY2(image.ok(), image.error().c_str());
       QCOMPARE(cv::norm(image->image, depth, cv::NORM_INF), 0.0);
     }
@@ -399,11 +399,11 @@ class LiveSensorTest : public QObject {
     const cv::Mat colour(24, 32, CV_8UC3, cv::Scalar(1, 2, 3));
     const cv::Mat depth(24, 32, CV_16UC1, cv::Scalar(1500));
     rig.server.publish(kInfo,
-                       rosbridge::encodeCameraInfo(Intrinsics{30, 30, 15.5, 11.5, 32, 24}, 0, ""));
-    rig.server.publish(kColour, rosbridge::encodeImage(colour, "bgr8", 5.000, "").value());
-    rig.server.publish(kDepth, rosbridge::encodeImage(depth, "16UC1", 5.030, "").value());  // 30 ms
+                       transport::encodeCameraInfo(Intrinsics{30, 30, 15.5, 11.5, 32, 24}, 0, ""));
+    rig.server.publish(kColour, transport::encodeImage(colour, "bgr8", 5.000, "").value());
+    rig.server.publish(kDepth, transport::encodeImage(depth, "16UC1", 5.030, "").value());  // 30 ms
     QVERIFY(!ready.wait(300));
-    rig.server.publish(kDepth, rosbridge::encodeImage(depth, "16UC1", 5.015, "").value());  // 15 ms
+    rig.server.publish(kDepth, transport::encodeImage(depth, "16UC1", 5.015, "").value());  // 15 ms
     QVERIFY(ready.wait(5000));
     auto frame = rig.source->frame(0);
     QVERIFY(frame.ok());
@@ -418,15 +418,15 @@ class LiveSensorTest : public QObject {
       if (r.frame["op"] == "subscribe") QCOMPARE(r.frame["queue_length"], nlohmann::json(1));
     QSignalSpy ready(rig.source.get(), &RosLiveSource::frameReady);
     rig.server.publish(kInfo,
-                       rosbridge::encodeCameraInfo(Intrinsics{30, 30, 15.5, 11.5, 32, 24}, 0, ""));
+                       transport::encodeCameraInfo(Intrinsics{30, 30, 15.5, 11.5, 32, 24}, 0, ""));
     rig.source->setBusy(true);
     constexpr int kFrames = 50;
     for (int i = 0; i < kFrames; ++i) {
       const double stamp = 10 + i / 30.0;
       const cv::Mat colour(24, 32, CV_8UC3, cv::Scalar(i, i, i));
       const cv::Mat depth(24, 32, CV_16UC1, cv::Scalar(1000 + i));
-      rig.server.publish(kColour, rosbridge::encodeImage(colour, "rgb8", stamp, "").value());
-      rig.server.publish(kDepth, rosbridge::encodeImage(depth, "16UC1", stamp + 0.004, "").value());
+      rig.server.publish(kColour, transport::encodeImage(colour, "rgb8", stamp, "").value());
+      rig.server.publish(kDepth, transport::encodeImage(depth, "16UC1", stamp + 0.004, "").value());
     }
     QTRY_COMPARE_WITH_TIMEOUT(rig.source->framesReceived(), std::uint64_t(kFrames), 10000);
     QCOMPARE(ready.count(), 0);

@@ -5,7 +5,7 @@
 #include <QSignalSpy>
 #include <QtTest>
 
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "sensors/cloud_blob.h"
 #include "session/workbench.h"
 #include "support/rosbridge_test_server.h"
@@ -45,7 +45,7 @@ class LiveWorkbenchTest : public QObject {
     QVERIFY(!wb.input().openLive(QStringLiteral("http://not-a-websocket"), topics));
 
     QSignalSpy scenes(&wb.scene(), &ui::SceneFacet::sceneChanged);
-    QCOMPARE(server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 1.0, "camera")), 1);
+    QCOMPARE(server.publish(kCloud, transport::encodePointCloud2(*blob, 1.0, "camera")), 1);
     QVERIFY(QTest::qWaitFor([&] { return wb.scene().current() != nullptr && !wb.input().perceiving(); }, 60000));
     QCOMPARE(scenes.count(), 1);
     QCOMPARE(wb.scene().current()->markers().size(), std::size_t(1));
@@ -56,7 +56,7 @@ class LiveWorkbenchTest : public QObject {
     QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.2])")));
     QVERIFY(wb.plan().editing().approve(0));
     const auto held = wb.scene().current();
-    for (int i = 0; i < 5; ++i) server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 2.0 + i, "camera"));
+    for (int i = 0; i < 5; ++i) server.publish(kCloud, transport::encodePointCloud2(*blob, 2.0 + i, "camera"));
     // All five have arrived (decoding them takes a while on a loaded machine), then a moment more.
     QVERIFY(QTest::qWaitFor([&] { return wb.input().liveSource()->framesReceived() >= 6; }, 60000));
     QTest::qWait(300);

@@ -1,7 +1,7 @@
 // The rosbridge client against a real WebSocket peer on 127.0.0.1: topic and service round trips,
 // malformed frames ignored, reconnection with exponential backoff, heartbeat loss detection.
 #include "rosbridge/rosbridge_client.h"
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 
 #include <QSignalSpy>
 #include <QtTest>
@@ -223,7 +223,7 @@ class RosbridgeClientTest : public QObject {
     QTRY_COMPARE(messages.count(), 1);
     QCOMPARE(messages[0][0].toString(), QStringLiteral("/t"));
     const auto msg = messages[0][1].value<nlohmann::json>();
-    auto bytes = rosbridge::decodeByteField(msg, "data", "/t");
+    auto bytes = transport::decodeByteField(msg, "data", "/t");
     QVERIFY2(bytes, bytes ? "" : bytes.error().c_str());
     QCOMPARE(*bytes, std::string("\x01\x02\xff", 3));
     QCOMPARE(msg["step"].get<int>(), 3);

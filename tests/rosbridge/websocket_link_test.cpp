@@ -2,7 +2,7 @@
 // WebSocket server: a refused connection is reported with the URL and retried after doubling
 // delays up to the maximum; a server that drops the connection is reached again and the backoff
 // starts over; close() stops reconnecting; drop() reconnects without a `closed` report.
-#include "rosbridge/websocket_link.h"
+#include "transport/websocket_link.h"
 
 #include <QSignalSpy>
 #include <QTcpServer>
@@ -12,8 +12,8 @@
 
 #include "support/rosbridge_test_server.h"
 
-using gw::rosbridge::WebSocketLink;
-using gw::rosbridge::WebSocketLinkSettings;
+using gw::transport::WebSocketLink;
+using gw::transport::WebSocketLinkSettings;
 
 namespace {
 

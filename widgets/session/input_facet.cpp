@@ -17,7 +17,7 @@ Status InputFacet::openLive(const QString& url, const rosbridge::RosLiveSourceSe
   return wb_.openLive(url, topics, protocol);
 }
 bool InputFacet::live() const { return wb_.live_.isOpen(); }
-const rosbridge::LiveFrameSource* InputFacet::liveSource() const { return wb_.live_.source(); }
+const transport::LiveFrameSource* InputFacet::liveSource() const { return wb_.live_.source(); }
 Status InputFacet::saveSession(const QString& path) { return wb_.saveSession(path); }
 QString InputFacet::sessionFile() const { return wb_.sessionFile_; }
 void InputFacet::setDiscardConfirmation(std::function<bool(const QString&)> confirm) {

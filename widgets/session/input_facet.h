@@ -51,7 +51,7 @@ class InputFacet : public QObject {
   Status openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
                   LiveProtocol protocol = LiveProtocol::Rosbridge);
   bool live() const;
-  const rosbridge::LiveFrameSource* liveSource() const;
+  const transport::LiveFrameSource* liveSource() const;
 
   // A session file: the input, frame, task, the operator's marker corrections and object names,
   // the plan draft (approvals are never stored: they hold for one sitting) and the recorded dialogue.

@@ -16,7 +16,7 @@
 
 class QWebSocket;
 
-namespace gw::rosbridge {
+namespace gw::transport {
 
 struct WebSocketLinkSettings {
   int initialBackoffMs = 500;  // first reconnect delay; doubles after each failed attempt
@@ -75,4 +75,4 @@ class WebSocketLink : public QObject {
   int backoffMs_ = 0, attempts_ = 0;
 };
 
-}  // namespace gw::rosbridge
+}  // namespace gw::transport

@@ -1,11 +1,11 @@
-#include "rosbridge/live_source.h"
+#include "transport/live_source.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 
-namespace gw::rosbridge {
+namespace gw::transport {
 
 LiveFrameSource::LiveFrameSource(LiveTopics topics, QObject* parent)
     : QObject(parent), topics_(std::move(topics)) {
@@ -123,4 +123,4 @@ std::optional<Intrinsics> LiveFrameSource::intrinsics() const {
   return std::nullopt;
 }
 
-}  // namespace gw::rosbridge
+}  // namespace gw::transport

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace gw::models {
+namespace gw::task {
 
 enum class IntentKind { Pick, PutOn, PlaceAt, MoveBy, Hang, Rotate, Release, MoveTo, PlaceNear };
 
@@ -50,4 +50,4 @@ bool meansHanging(const std::string& objectName, const std::string& targetName, 
 // handle or band on top (headphones, a stand by its hook, a bag, a basket, a bucket).
 bool graspedAtTop(const std::string& objectName);
 
-}  // namespace gw::models
+}  // namespace gw::task

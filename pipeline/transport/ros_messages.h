@@ -14,7 +14,7 @@
 #include "core/frame.h"
 #include "core/result.h"
 
-namespace gw::rosbridge {
+namespace gw::transport {
 
 constexpr int kMaxRosImageSide = 20000;
 // A frame a cloud is projected into (CameraInfo's width x height): 64 MP at most, so a tiny
@@ -106,4 +106,4 @@ nlohmann::json encodeCameraInfo(const Intrinsics& K, double stampS, const std::s
 nlohmann::json encodePointCloud2(const pcl::PCLPointCloud2& cloud, double stampS,
                                  const std::string& frameId);
 
-}  // namespace gw::rosbridge
+}  // namespace gw::transport

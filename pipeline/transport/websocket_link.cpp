@@ -1,4 +1,4 @@
-#include "rosbridge/websocket_link.h"
+#include "transport/websocket_link.h"
 
 #include <QWebSocket>
 #include <QWebSocketHandshakeOptions>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <utility>
 
-namespace gw::rosbridge {
+namespace gw::transport {
 
 WebSocketLink::WebSocketLink(WebSocketLinkSettings settings, QObject* parent)
     : QObject(parent), settings_(std::move(settings)) {
@@ -113,4 +113,4 @@ void WebSocketLink::scheduleRetry() {
   backoffMs_ = std::min(settings_.maxBackoffMs, 2 * backoffMs_);
 }
 
-}  // namespace gw::rosbridge
+}  // namespace gw::transport

@@ -15,10 +15,10 @@
 
 #include "core/frame.h"
 #include "core/result.h"
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 #include "sensors/frame_source.h"
 
-namespace gw::rosbridge {
+namespace gw::transport {
 
 // The topics a live source makes frames from, and how.
 struct LiveTopics {
@@ -90,4 +90,4 @@ class LiveFrameSource : public QObject, public sensors::FrameSource {
   double rateHz_ = 0;
 };
 
-}  // namespace gw::rosbridge
+}  // namespace gw::transport

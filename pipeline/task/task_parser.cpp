@@ -1,4 +1,4 @@
-#include "models/task_parser.h"
+#include "task/task_parser.h"
 #include "core/numbers.h"
 
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <initializer_list>
 #include <regex>
 
-namespace gw::models {
+namespace gw::task {
 
 namespace {
 
@@ -375,4 +375,4 @@ ParsedTask parseTask(const std::string& task, const std::vector<std::string>& ob
   return parsed;
 }
 
-}  // namespace gw::models
+}  // namespace gw::task

@@ -1,4 +1,4 @@
-#include "rosbridge/ros_messages.h"
+#include "transport/ros_messages.h"
 
 #include <algorithm>
 #include <cctype>
@@ -16,7 +16,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-namespace gw::rosbridge {
+namespace gw::transport {
 namespace {
 
 using nlohmann::json;
@@ -570,4 +570,4 @@ json encodePointCloud2(const pcl::PCLPointCloud2& cloud, double stampS,
           {"is_dense", bool(cloud.is_dense)}};
 }
 
-}  // namespace gw::rosbridge
+}  // namespace gw::transport
