@@ -71,13 +71,32 @@ set(_skipped_totals "Totals: [0-9]+ passed, 0 failed, [1-9][0-9]* skipped")
 
 set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test
                                 segmenters_test preprocess_test)
+# Tests that compile the window's sources in (below), whose Q_OBJECT classes AUTOMOC handles.
+set(_tests_with_window_sources main_window_gui_test workbench_state_gui_test window_size_gui_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
   get_filename_component(_dir ${_src} DIRECTORY)
   get_filename_component(_folder ${_dir} NAME)
   add_executable(${_name} ${_src})
-  target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${_dir})
+  # moc: the test file includes its own <name>.moc. moc reads that one file alone, without the
+  # include paths: AUTOMOC gives it every include folder, and it then preprocesses the Qt, PCL,
+  # OpenCV ... headers the file includes, about 1.5 s of CPU per test for the same output (the
+  # test classes' meta-objects need nothing from a header). A test that compiles in other Q_OBJECT
+  # sources (the window's) keeps AUTOMOC for those.
+  set(_moc_dir ${CMAKE_CURRENT_BINARY_DIR}/${_name}_autogen/include)
+  add_custom_command(OUTPUT ${_moc_dir}/${_name}.moc
+                     COMMAND Qt6::moc ${_src} -o ${_moc_dir}/${_name}.moc
+                     DEPENDS ${_src} Qt6::moc
+                     COMMENT "moc ${_name}.cpp"
+                     VERBATIM)
+  set_source_files_properties(${_moc_dir}/${_name}.moc PROPERTIES HEADER_FILE_ONLY ON GENERATED ON)
+  set_source_files_properties(${_src} PROPERTIES SKIP_AUTOMOC ON)
+  target_sources(${_name} PRIVATE ${_moc_dir}/${_name}.moc)
+  if(NOT _name IN_LIST _tests_with_window_sources)
+    set_target_properties(${_name} PROPERTIES AUTOMOC OFF)
+  endif()
+  target_include_directories(${_name} PRIVATE ${_moc_dir} ${CMAKE_CURRENT_SOURCE_DIR} ${_dir})
   # opencv_imgcodecs: tests write and read their images with OpenCV directly (the pipeline loads
   # it on first use, core/image_codecs.h).
   target_link_libraries(${_name} PRIVATE gw::pipeline Qt6::Test Qt6::Core opencv_imgcodecs)
