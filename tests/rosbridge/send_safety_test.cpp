@@ -13,6 +13,8 @@
 
 #include <QElapsedTimer>
 #include <QEventLoop>
+#include <QFileInfo>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include <filesystem>
@@ -646,13 +648,21 @@ struct RosbridgeRig {
 class SendSafetyTest : public QObject {
   Q_OBJECT
 
+  QTemporaryDir ledgerFolder_{QStringLiteral("/dev/shm/groundwork-send-safety-XXXXXX")};
+
  private slots:
   void initTestCase() {
     // Every send goes through the approval unit, which records each approval in the user's
-    // ledger and looks for operator keys: this test's own folders, never the real ones.
+    // ledger and looks for operator keys: this test's own folders, never the real ones. The
+    // ledger (XDG_DATA_HOME) is the real SQLite file with synchronous=FULL, in memory-backed
+    // /dev/shm where there is one: every accepted send commits to it, and on disk the fdatasync
+    // of those ~5000 commits was most of this test's wall time (8 s of each 40 s under load).
     const std::string tmp = GW_TEST_TMP;
     std::filesystem::remove_all(tmp + "/xdg_data");
-    qputenv("XDG_DATA_HOME", QByteArray::fromStdString(tmp + "/xdg_data"));
+    std::string data = tmp + "/xdg_data";
+    if (QFileInfo(QStringLiteral("/dev/shm")).isDir() && ledgerFolder_.isValid())
+      data = ledgerFolder_.path().toStdString();
+    qputenv("XDG_DATA_HOME", QByteArray::fromStdString(data));
     qputenv("XDG_CONFIG_HOME", QByteArray::fromStdString(tmp + "/xdg_config"));
   }
 
