@@ -2,10 +2,11 @@
 # interface (OpenAI-compatible HTTP, Ollama, the offline planner, replay), answer parsing and the
 # JSON Schema validator. libcurl does the HTTP; no Qt.
 gw_add_stage(models
+  USES core task
   SOURCES answer.cpp backend_factory.cpp http_client.cpp json_schema.cpp
           offline_planner.cpp ollama_backend.cpp openai_backend.cpp reply_fields.cpp session.cpp
-          stream_parsers.cpp task_parser.cpp
-  LINKS gw_core Eigen3::Eigen nlohmann_json::nlohmann_json)
+          stream_parsers.cpp
+  LINKS Eigen3::Eigen nlohmann_json::nlohmann_json)
 # libcurl (with GnuTLS, Kerberos, LDAP, libssh2 ... under it) is loaded by the first request, from
 # this module (curl_module.h, core/modules.h): the stage uses its headers only.
 add_library(gw_curl MODULE curl_module.cpp)
