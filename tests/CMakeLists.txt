@@ -1,7 +1,8 @@
 # tests/: one QtTest executable per tests/<stage>/<unit>_test.cpp, registered with CTest.
 # Tests find the shared sensor data through GW_DATA_DIR; each writes into its own scratch folder,
 # tmp/<test> under this build folder, given at run time as the environment variable GW_TEST_TMP.
-# A test whose name ends in _gui_test links the widgets library and needs an X display (Xvfb).
+# A test whose name ends in _gui_test links the widgets library and needs an X display (Xvfb);
+# one in tests/session/ links the session library alone (the Workbench without widgets).
 #
 # Build time: the support code of a folder (tests/<stage>/support/*.cpp) compiles once into
 # gw_test_support_<stage>; every test shares one precompiled header of the heavy headers;
@@ -105,7 +106,11 @@ foreach(_src IN LISTS _tests)
   if(_name IN_LIST _tests_using_pcl_libraries)
     target_link_libraries(${_name} PRIVATE pcl_io pcl_filters pcl_segmentation pcl_sample_consensus pcl_search pcl_kdtree)
   endif()
-  if(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
+  if(_folder STREQUAL "session")
+    # The Workbench below the panels: gw_session alone (Qt Core and Gui, no QtWidgets). Neither
+    # precompiled header fits (QT_GUI_LIB without QT_WIDGETS_LIB changes QtTest's headers).
+    target_link_libraries(${_name} PRIVATE gw::session)
+  elseif(_name MATCHES "_gui_test$" OR _folder STREQUAL "widgets")
     target_link_libraries(${_name} PRIVATE gw::widgets)
     target_precompile_headers(${_name} REUSE_FROM gw_test_pch_gui)
   else()

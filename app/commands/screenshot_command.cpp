@@ -75,11 +75,11 @@ int runScreenshot(int argc, char** argv) {
   if (p.isSet("execute-for")) {
     const auto seconds = numberOption(p.value("execute-for").toStdString(), "execute-for", 0, 3600);
     if (!seconds) return usage(seconds.error());
-    if (wb.plan().execution().target().kind != document::RobotTarget::Kind::Simulated)
+    if (wb.execution().target().kind != document::RobotTarget::Kind::Simulated)
       return usage("--execute-for runs the simulated arm only");
-    if (!wb.plan().editing().approveAll()) return fail("the plan could not be sent: " + wb.plan().draft().sendBlocker());
+    if (!wb.plan().approveAll()) return fail("the plan could not be sent: " + wb.plan().draft().sendBlocker());
     if (const Status sent = wb.plan().send(); !sent) return fail("the plan could not be sent: " + sent.error());
-    for (double t = 0; t < *seconds; t += 0.05) wb.plan().execution().advanceSimulation(std::min(0.05, *seconds - t));
+    for (double t = 0; t < *seconds; t += 0.05) wb.execution().advanceSimulation(std::min(0.05, *seconds - t));
   }
   QApplication::processEvents();
   const QImage shot = window.grab().toImage();

@@ -171,7 +171,7 @@ class MainWindowGuiTest : public QObject {
     QApplication::processEvents();
     QVERIFY(executionDock->visibleRegion().isEmpty());
     editor->sendAction()->trigger();
-    QVERIFY(wb.plan().execution().running());
+    QVERIFY(wb.execution().running());
     QApplication::processEvents();
     QVERIFY2(!executionDock->visibleRegion().isEmpty(), "Send did not bring the execution dock to the front");
 
@@ -181,14 +181,14 @@ class MainWindowGuiTest : public QObject {
     for (int i = 0; i < steps; ++i)
       QVERIFY(panel->steps().item(i)->text().contains(QString::fromStdString(wb.plan().draft().step(i).actionText)));
     // Sending started the arm on the first step; the rest wait.
-    QCOMPARE(wb.plan().execution().currentStep(), 0);
+    QCOMPARE(wb.execution().currentStep(), 0);
     QCOMPARE(stepStates(*panel), QStringList{QStringLiteral("running")} + repeated(steps - 1, QStringLiteral("pending")));
-    QVERIFY(panel->stateText().contains(QString::fromStdString(wb.plan().execution().authority().current()->id)));
+    QVERIFY(panel->stateText().contains(QString::fromStdString(wb.execution().authority().current()->id)));
     // Step by step: as each step starts (this runs after the panel's own slot for the event), the
     // steps before it are marked done and it is marked running.
     int lastStep = 0;
     QStringList wrong;
-    connect(&wb.plan().execution(), &document::ExecutionController::progressed, this, [&](const robot::ExecutionEvent& e) {
+    connect(&wb.execution(), &document::ExecutionController::progressed, this, [&](const robot::ExecutionEvent& e) {
       if (e.kind != robot::ExecutionEvent::Kind::StepStarted) return;
       QStringList want = repeated(e.step, QStringLiteral("done")) << QStringLiteral("running");
       want += repeated(steps - e.step - 1, QStringLiteral("pending"));
@@ -196,9 +196,9 @@ class MainWindowGuiTest : public QObject {
         wrong << QStringLiteral("step %1: %2").arg(e.step).arg(stepStates(*panel).join(QStringLiteral(", ")));
       lastStep = e.step;
     });
-    for (int tick = 0; tick < 4000 && wb.plan().execution().running(); ++tick) wb.plan().execution().advanceSimulation(0.05);
+    for (int tick = 0; tick < 4000 && wb.execution().running(); ++tick) wb.execution().advanceSimulation(0.05);
     QVERIFY2(wrong.isEmpty(), qPrintable(wrong.join(QStringLiteral("; "))));
-    QVERIFY(!wb.plan().execution().running());
+    QVERIFY(!wb.execution().running());
     QCOMPARE(lastStep, steps - 1);
     QCOMPARE(stepStates(*panel), repeated(steps, QStringLiteral("done")));
     QVERIFY2(panel->stateText().startsWith(QStringLiteral("finished")), qPrintable(panel->stateText()));
@@ -214,17 +214,17 @@ class MainWindowGuiTest : public QObject {
     editor->setConfirmation([](const QString&) { return true; });
     editor->approveAllAction()->trigger();
     editor->sendAction()->trigger();
-    QVERIFY(wb.plan().execution().running());
-    wb.plan().execution().advanceSimulation(0.5);
-    const std::uint64_t started = wb.plan().execution().simulatedStepsStarted();
+    QVERIFY(wb.execution().running());
+    wb.execution().advanceSimulation(0.5);
+    const std::uint64_t started = wb.execution().simulatedStepsStarted();
     QVERIFY(started >= 1);
     auto* panel = w->findChild<ui::ExecutionPanel*>();
     QTest::mouseClick(&panel->stopButton(), Qt::LeftButton);
-    QVERIFY(!wb.plan().execution().running());
-    QVERIFY(!wb.plan().execution().authority().current());
+    QVERIFY(!wb.execution().running());
+    QVERIFY(!wb.execution().authority().current());
     QVERIFY2(panel->stateText().startsWith(QStringLiteral("stopped")), qPrintable(panel->stateText()));
-    wb.plan().execution().advanceSimulation(5);
-    QCOMPARE(wb.plan().execution().simulatedStepsStarted(), started);  // nothing more reached the arm
+    wb.execution().advanceSimulation(5);
+    QCOMPARE(wb.execution().simulatedStepsStarted(), started);  // nothing more reached the arm
     QVERIFY(!editor->sendAction()->isEnabled());
   }
 

@@ -53,8 +53,8 @@ class LiveWorkbenchTest : public QObject {
              qPrintable(wb.statuses().status(document::Component::Sensor).reason));
 
     // The operator approves a step: the scene under it must not change.
-    QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.2])")));
-    QVERIFY(wb.plan().editing().approve(0));
+    QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.2])")));
+    QVERIFY(wb.editing().approve(0));
     const auto held = wb.scene().current();
     for (int i = 0; i < 5; ++i) server.publish(kCloud, rosbridge::encodePointCloud2(*blob, 2.0 + i, "camera"));
     // All five have arrived (decoding them takes a while on a loaded machine), then a moment more.
@@ -68,7 +68,7 @@ class LiveWorkbenchTest : public QObject {
           static_cast<unsigned long long>(wb.input().liveSource()->framesDropped()));
 
     // Nothing approved any more: the newest frame (stamp 6) is perceived, and only that one.
-    QVERIFY(wb.plan().editing().reject(0));
+    QVERIFY(wb.editing().reject(0));
     QVERIFY(QTest::qWaitFor([&] { return wb.scene().current() != held && !wb.input().perceiving(); }, 60000));
     QCOMPARE(wb.scene().current()->frame().timestampS, 6.0);
     QTest::qWait(300);

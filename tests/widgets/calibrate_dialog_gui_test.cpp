@@ -74,7 +74,7 @@ class CalibrateDialogTest : public QObject {
     QVERIFY(dialog.grab().save(shot));
     qInfo("dialog screenshot: %s", qPrintable(shot));
 
-    QUndoStack& undo = wb.plan().editing().undoStack();
+    QUndoStack& undo = wb.editing().undoStack();
     const int steps = undo.count();
     st = dialog.apply();
     QVERIFY2(st, st ? "" : st.error().c_str());

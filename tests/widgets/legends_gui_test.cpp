@@ -12,7 +12,7 @@
 #include "dialogue/confidence_chart.h"
 #include "dialogue/dialogue_panel.h"
 #include "image/image_panel.h"
-#include "plan/plan_editing.h"
+#include "session/plan_editing.h"
 #include "plan/verifier.h"
 #include "scene3d/scene_view.h"
 #include "settings/settings_dialog.h"

@@ -34,7 +34,7 @@ RunResult runSample() {
   QSignalSpy finished(&wb.loop(), &ui::LoopFacet::loopFinished);
   if (!wb.loop().run(kTask) || !finished.wait(120000)) return r;
   for (std::size_t i = 0; i < wb.plan().draft().size(); ++i) r.actions << QString::fromStdString(wb.plan().draft().step(i).actionText);
-  ui::PlanTableModel model(wb.plan().editing());
+  ui::PlanTableModel model(wb.plan());
   for (int row = 0; row < model.rowCount(); ++row)
     r.cells << model.data(model.index(row, ui::PlanTableModel::ParametersColumn)).toString();
   if (wb.loop().outcome()) r.outcome = QString::fromStdString(wb.loop().outcome()->outcome);

@@ -95,7 +95,7 @@ class ObjectNamingTest : public QObject {
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("blue coffee mug"));
     QVERIFY(!firstObject(wb).fragile);
     QCOMPARE(QString::fromStdString(wb.scene().current()->planScene().objects[0].name), QStringLiteral("blue coffee mug"));
-    wb.plan().editing().undoStack().redo();
+    wb.editing().undoStack().redo();
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("red mug"));
     QVERIFY(firstObject(wb).fragile);
 
@@ -125,7 +125,7 @@ class ObjectNamingTest : public QObject {
     answerNameDialog(name, false);
     QVERIFY(!ui::editObjectName(nullptr, wb.scene(), 0));
     QVERIFY(wb.scene().current() == before);
-    QCOMPARE(wb.plan().editing().undoStack().count(), 0);
+    QCOMPARE(wb.editing().undoStack().count(), 0);
     if (!name.isEmpty()) QVERIFY(!messages.isEmpty());
   }
 
@@ -147,7 +147,7 @@ class ObjectNamingTest : public QObject {
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("cup"));
     QTRY_VERIFY(panel.view().renders() > 1);
     QVERIFY(panel.grab().toImage().save(test::scratch(QStringLiteral("renamed_in_3d.png"))));
-    wb.plan().editing().undoStack().undo();
+    wb.editing().undoStack().undo();
     QCOMPARE(QString::fromStdString(firstObject(wb).name), QStringLiteral("mug"));
   }
 };

@@ -3,7 +3,7 @@
 // go stale on any change of plan, frame or marker and are used up by a Send, and Send is enabled
 // only when every step is approved at the current revision and the real verifier finds nothing.
 #include "models/offline_planner.h"
-#include "plan/plan_editing.h"
+#include "session/plan_editing.h"
 #include "plan/verifier.h"
 
 #include <QtTest/QtTest>

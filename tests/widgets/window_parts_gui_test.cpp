@@ -119,8 +119,8 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
     }
   }
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
-  QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.3])")));
-  QVERIFY(wb.plan().editing().insertStep(1, QStringLiteral("release()")));
+  QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.5, 0.3, 0.3])")));
+  QVERIFY(wb.editing().insertStep(1, QStringLiteral("release()")));
   window.show();
   QVERIFY(QTest::qWaitForWindowExposed(&window));
   window.activateWindow();
@@ -138,7 +138,7 @@ void WindowPartsTest::shortcuts_are_set_distinct_and_reach_their_actions() {
   QVERIFY(wb.plan().draft().state(0) != document::StepState::Approved);
   QVERIFY(wb.plan().draft().state(1) != document::StepState::Approved);
   QVERIFY(!plan->sendAction()->isEnabled());
-  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.editing().approveAll());
   QTest::keyClick(&window, Qt::Key_F12);  // the stop key voids every approval
   QCOMPARE(wb.plan().draft().state(0), document::StepState::Stale);
   QVERIFY(wb.statuses().status(document::Component::Robot).reason.contains(QStringLiteral("stopped")));

@@ -146,7 +146,7 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   QVERIFY(model.setData(params, QStringLiteral("[0.30, 0.10, 0.40]")));
   QCOMPARE(QString::fromStdString(wb.plan().draft().step(0).actionText), QStringLiteral("move_to([0.30, 0.10, 0.40])"));
   QVERIFY(!model.setData(params, QStringLiteral("[0.30, 0.10")));  // refused on the spot
-  QCOMPARE(wb.plan().editing().undoStack().count(), 1);
+  QCOMPARE(wb.editing().undoStack().count(), 1);
   editor.undoAction()->trigger();
   QCOMPARE(wb.plan().draft().step(0).actionText, original);
 
@@ -163,7 +163,7 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   editor.setConfirmation([](const QString&) { return true; });
   editor.sendAction()->trigger();
   QCOMPARE(sent.count(), 1);
-  QVERIFY(wb.plan().execution().running());
+  QVERIFY(wb.execution().running());
   QFile file(wb.plan().lastSentPath());
   QVERIFY(file.open(QIODevice::ReadOnly));
   const auto doc = nlohmann::json::parse(file.readAll().toStdString());
@@ -180,8 +180,8 @@ void WorkbenchTest::edit_undo_approve_all_send_then_a_marker_move_makes_it_stale
   QVERIFY(!wb.plan().send());
   QCOMPARE(sent.count(), 1);
   // ... and the arm, which was still running the plan, stopped before its next step.
-  QTRY_VERIFY(!wb.plan().execution().running());
-  QVERIFY(!wb.plan().execution().authority().current());
+  QTRY_VERIFY(!wb.execution().running());
+  QVERIFY(!wb.execution().authority().current());
 }
 
 void WorkbenchTest::a_plan_that_ran_or_was_stopped_never_enables_send_again_and_decisions_are_archived() {
@@ -203,16 +203,16 @@ void WorkbenchTest::a_plan_that_ran_or_was_stopped_never_enables_send_again_and_
   QSignalSpy sent(&wb.plan(), &ui::PlanFacet::planSent);
   editor.sendAction()->trigger();
   QCOMPARE(sent.count(), 1);
-  const auto first = wb.plan().execution().authority().current();
+  const auto first = wb.execution().authority().current();
   QVERIFY(first);
   // The approval went into the user's ledger before anything moved.
   auto ledger = robot::ApprovalLedger::open(robot::defaultLedgerPath());
   QVERIFY(ledger.ok());
   QVERIFY(*(*ledger)->used(first->id));
-  QVERIFY(wb.plan().execution().running());
+  QVERIFY(wb.execution().running());
   QVERIFY(!editor.sendAction()->isEnabled());
-  wb.plan().execution().advanceSimulation(3600);  // the run to its end
-  QVERIFY(!wb.plan().execution().running());
+  wb.execution().advanceSimulation(3600);  // the run to its end
+  QVERIFY(!wb.execution().running());
   // The plan ran: the same approvals never enable Send again (issue 23, row 12).
   QVERIFY(!editor.sendAction()->isEnabled());
   QVERIFY2(editor.blockerText().contains(QStringLiteral("already used")), qPrintable(editor.blockerText()));
@@ -225,10 +225,10 @@ void WorkbenchTest::a_plan_that_ran_or_was_stopped_never_enables_send_again_and_
   QVERIFY(editor.sendAction()->isEnabled());
   editor.sendAction()->trigger();
   QCOMPARE(sent.count(), 2);
-  const auto second = wb.plan().execution().authority().current();
+  const auto second = wb.execution().authority().current();
   QVERIFY(second && second->id != first->id);
   wb.plan().stop();
-  QTRY_VERIFY(!wb.plan().execution().running());
+  QTRY_VERIFY(!wb.execution().running());
   QVERIFY(!editor.sendAction()->isEnabled());
   QVERIFY(!wb.plan().send());
 
@@ -267,29 +267,29 @@ void WorkbenchTest::send_signs_with_the_operators_key_and_refuses_unsigned_once_
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
   QVERIFY(wb.loop().run(kTask));
   QVERIFY(wb.waitUntilIdle(120000));
-  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.editing().approveAll());
   QVERIFY(wb.plan().send());
-  auto signedOne = wb.plan().execution().authority().current();
+  auto signedOne = wb.execution().authority().current();
   QVERIFY(signedOne && !signedOne->signature.empty());  // the workbench signs when it has the key
   QVERIFY(robot::verifySignature({signedOne->signatureKey, signedOne->signature}, robot::approvalSigningText(*signedOne)));
   wb.plan().stop();
-  QTRY_VERIFY(!wb.plan().execution().running());
+  QTRY_VERIFY(!wb.execution().running());
 
   // The private key gone, alice.pub still trusted: an unsigned Send is refused ...
   std::filesystem::remove(robot::operatorKeyFiles(config, "alice").privateKey);
-  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.editing().approveAll());
   const Status refused = wb.plan().send();
   QVERIFY(!refused);
   QVERIFY2(refused.error().find("is not signed, and operators' keys exist") != std::string::npos, refused.error().c_str());
-  QVERIFY(!wb.plan().execution().running());
+  QVERIFY(!wb.execution().running());
   // ... unless the operator's setting allows it (off by default).
   QVERIFY(!ui::defaultSettings().allowUnsignedApprovals);
   settings.allowUnsignedApprovals = true;
   wb.settings().set(settings);
-  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.editing().approveAll());
   const Status allowed = wb.plan().send();
   QVERIFY2(allowed.ok(), allowed.ok() ? "" : allowed.error().c_str());
-  QVERIFY(wb.plan().execution().authority().current()->signature.empty());
+  QVERIFY(wb.execution().authority().current()->signature.empty());
   wb.plan().stop();
   std::filesystem::remove_all(config);
 }
@@ -306,8 +306,8 @@ void WorkbenchTest::edits_and_marker_moves_are_autosaved_and_restored() {
     QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
     QVERIFY(wb.loop().run(kTask));
     QVERIFY(wb.waitUntilIdle(120000));
-    QVERIFY(wb.plan().editing().setAction(0, QStringLiteral("move_to([0.31, 0.11, 0.41])")));
-    QVERIFY(wb.plan().editing().approveAll());
+    QVERIFY(wb.editing().setAction(0, QStringLiteral("move_to([0.31, 0.11, 0.41])")));
+    QVERIFY(wb.editing().approveAll());
     const cv::Point px = wb.scene().current()->markers()[0].marker().px;
     moved = {px.x + 6, px.y + 4};
     QVERIFY(wb.scene().moveMarker(0, QPoint(moved.x, moved.y)));
@@ -420,7 +420,7 @@ void WorkbenchTest::saves_and_reopens_a_session_without_its_approvals() {
     const cv::Point px = wb.scene().current()->markers()[0].marker().px;
     QVERIFY(wb.scene().moveMarker(0, QPoint(px.x + 5, px.y)));
     moved = wb.scene().current()->markers()[0].marker().px;
-    QVERIFY(wb.plan().editing().approveAll());
+    QVERIFY(wb.editing().approveAll());
     steps = wb.plan().draft().size();
     entries = wb.loop().dialogue().entries().size();
     QVERIFY(wb.input().saveSession(path));
@@ -528,8 +528,8 @@ void WorkbenchTest::steps_through_a_frame_sequence_and_each_new_frame_voids_appr
   QCOMPARE(wb.input().frameCount(), 5);
   QCOMPARE(wb.input().frameIndex(), 0);
   QCOMPARE(wb.input().frameRateHz(), 10.0);
-  QVERIFY(wb.plan().editing().insertStep(0, QStringLiteral("move_to([0.4, 0.0, 0.5])")));
-  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.editing().insertStep(0, QStringLiteral("move_to([0.4, 0.0, 0.5])")));
+  QVERIFY(wb.editing().approveAll());
   QCOMPARE(wb.plan().draft().state(0), StepState::Approved);
   QVERIFY(wb.input().showFrame(1));
   QVERIFY(!wb.input().showFrame(2));  // one frame at a time

@@ -92,7 +92,7 @@ void WorkbenchStateTest::a_new_input_starts_a_clean_draft_and_asks_first_about_u
   QVERIFY(!wb.plan().draft().empty());
   QVERIFY(dialogue.cardCount() > 0);
   QVERIFY(!wb.input().hasUnsentEdits());  // the loop's plan as it came: nothing to ask about
-  QVERIFY(wb.plan().editing().setDescription(0, QStringLiteral("the operator's note")));
+  QVERIFY(wb.editing().setDescription(0, QStringLiteral("the operator's note")));
   QVERIFY(wb.input().hasUnsentEdits());
   scene.view().resize(400, 300);
   (void)scene.view().pickAt(QPoint(200, 150));
@@ -122,7 +122,7 @@ void WorkbenchStateTest::a_new_input_starts_a_clean_draft_and_asks_first_about_u
   QVERIFY2(execution.logText().contains(QStringLiteral("a new input was opened")), qPrintable(execution.logText()));
   QVERIFY(!scene.view().picked());
   QVERIFY2(statusText(wb, Component::Supervisor).startsWith(QStringLiteral("idle")), qPrintable(statusText(wb, Component::Supervisor)));
-  QVERIFY(wb.plan().editing().undoStack().count() == 0);  // the old edits cannot be undone into the new scene
+  QVERIFY(wb.editing().undoStack().count() == 0);  // the old edits cannot be undone into the new scene
 
   // The draft set aside is in the archive, as the operator's "reject".
   auto store = archive::Archive::open(archivePath.toStdString());
@@ -177,11 +177,11 @@ void WorkbenchStateTest::statuses_are_recomputed_after_open_session_and_after_an
   QCOMPARE(wb.input().sessionFile(), QFileInfo(session).absoluteFilePath());
 
   // An edit that brings findings: the supervisor no longer reads "accepted".
-  QVERIFY(wb.plan().editing().setAction(0, QStringLiteral("move_to([3.0, 3.0, 3.0])")));
+  QVERIFY(wb.editing().setAction(0, QStringLiteral("move_to([3.0, 3.0, 3.0])")));
   QVERIFY(!wb.plan().draft().verification().clean());
   QCOMPARE(wb.statuses().status(Component::Supervisor).health, Health::Warn);
   QVERIFY2(statusText(wb, Component::Supervisor).contains(QStringLiteral("finding")), qPrintable(statusText(wb, Component::Supervisor)));
-  wb.plan().editing().undoStack().undo();
+  wb.editing().undoStack().undo();
   QCOMPARE(wb.statuses().status(Component::Supervisor).health, Health::Ok);
 }
 
@@ -190,7 +190,7 @@ void WorkbenchStateTest::the_send_blocker_lists_every_reason_and_names_stop_as_t
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
   ui::PlanEditor editor(wb.plan(), wb.loop(), wb.statuses());
   QVERIFY(runAndWait(wb));
-  ui::PlanEditing& e = wb.plan().editing();
+  ui::PlanEditing& e = wb.editing();
   QVERIFY(wb.plan().draft().size() >= 4);
   QVERIFY(e.approveAll());
   QVERIFY(wb.plan().draft().canSend());
@@ -339,7 +339,7 @@ void WorkbenchStateTest::the_default_outbox_sits_beside_the_archive_without_a_do
   Workbench wb(settings);
   QVERIFY(test::openAndWait(wb, {test::sampleScene()}));
   QVERIFY(runAndWait(wb));
-  QVERIFY(wb.plan().editing().approveAll());
+  QVERIFY(wb.editing().approveAll());
   QVERIFY2(wb.plan().send(), wb.plan().draft().sendBlocker().c_str());
   const QString sent = wb.plan().lastSentPath();
   const QString expected = qEnvironmentVariable("XDG_DATA_HOME") + QStringLiteral("/groundwork/outbox/");
@@ -354,10 +354,10 @@ void WorkbenchStateTest::a_marker_drag_is_an_undo_step_and_flags_steps_aimed_at_
   QVERIFY(runAndWait(wb));
   QVERIFY(wb.plan().draft().verification().clean());
   const markers::ObjectMarker original = wb.scene().current()->markers()[0];
-  const int stack = wb.plan().editing().undoStack().count();
+  const int stack = wb.editing().undoStack().count();
   const cv::Point px = original.marker().px;
   QVERIFY(wb.scene().moveMarker(0, QPoint(px.x + 70, px.y)));
-  QCOMPARE(wb.plan().editing().undoStack().count(), stack + 1);
+  QCOMPARE(wb.editing().undoStack().count(), stack + 1);
   const Eigen::Vector3d moved = wb.scene().current()->markers()[0].marker().base;
   QVERIFY((moved - original.marker().base).head<2>().norm() > 0.03);
   bool flagged = false;
@@ -366,12 +366,12 @@ void WorkbenchStateTest::a_marker_drag_is_an_undo_step_and_flags_steps_aimed_at_
   QVERIFY2(flagged, wb.plan().draft().sendBlocker().c_str());
   QVERIFY(wb.input().hasUnsentEdits());
 
-  wb.plan().editing().undoStack().undo();
+  wb.editing().undoStack().undo();
   QVERIFY(wb.scene().current()->markers()[0].marker().base.isApprox(original.marker().base));
   QVERIFY(!wb.scene().current()->markers()[0].operatorCorrected);
   QVERIFY(wb.scene().current()->corrections().empty());
   for (const auto& f : wb.plan().draft().verification().findings) QVERIFY(f.kind != "target_of_moved_marker");
-  wb.plan().editing().undoStack().redo();
+  wb.editing().undoStack().redo();
   QVERIFY(wb.scene().current()->markers()[0].marker().base.isApprox(moved));
   QVERIFY(wb.scene().current()->markers()[0].operatorCorrected);
 }
@@ -402,7 +402,7 @@ void WorkbenchStateTest::an_evaluation_case_whose_reference_misses_its_goal_is_r
 
   // The rule's own home (eval::writeAuthoredCase): a marker that lies off its object's points
   // gives a truth whose object is not where its points are; refused, nothing left behind.
-  wb.plan().editing().undoStack().undo();  // the marker back
+  wb.editing().undoStack().undo();  // the marker back
   perception::PerceptionResult off = wb.scene().current()->perception();
   auto& m = off.markers[0];
   m.candidates[static_cast<std::size_t>(m.best)].base += Eigen::Vector3d(0.25, 0, 0);

@@ -1,19 +1,6 @@
 #include "common/resources.h"
 
-#include <QtGlobal>
-
-// Q_INIT_RESOURCE must be used outside any namespace.
-static void registerGroundworkResources() { Q_INIT_RESOURCE(groundwork); }
-
 namespace gw::ui {
-
-void initResources() {
-  static const bool once = [] {
-    registerGroundworkResources();
-    return true;
-  }();
-  (void)once;
-}
 
 QIcon icon(const QString& name) {
   initResources();

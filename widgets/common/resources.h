@@ -1,13 +1,13 @@
-// The compiled-in resources of the workbench (icons, default settings): a static library's
-// resources need an explicit first registration before anything reads ":/groundwork/...".
+// The workbench's icons, read from the resources that gw_session compiles in (session/resources.h).
 #pragma once
+
+#include "session/resources.h"
 
 #include <QIcon>
 #include <QString>
 
 namespace gw::ui {
 
-void initResources();                 // idempotent
-QIcon icon(const QString& name);      // ":/groundwork/icons/<name>.svg"
+QIcon icon(const QString& name);  // ":/groundwork/icons/<name>.svg"
 
 }  // namespace gw::ui

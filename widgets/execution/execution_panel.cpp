@@ -61,8 +61,7 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
   log_->setObjectName(QStringLiteral("executionLog"));
   layout->addWidget(log_, 1);
 
-  document::ExecutionController& x = plan_.execution();
-  target_->setText(tr("Target: %1").arg(x.targetDescription()));
+  target_->setText(tr("Target: %1").arg(plan_.targetDescription()));
   link_->setText(statuses.status(document::Component::Robot).reason);
   connect(stop_, &QPushButton::clicked, &plan_, &PlanFacet::stop);
   connect(&plan_, &PlanFacet::planSent, this, [this](const QString&) { onSent(); });
@@ -76,9 +75,9 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
     log_->clear();
     appendLog(why);
   });
-  connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
-  connect(&x, &document::ExecutionController::linkStatus, this, [this](bool ok, const QString& text) {
-    target_->setText(tr("Target: %1").arg(plan_.execution().targetDescription()));
+  connect(&plan_, &PlanFacet::executionProgressed, this, [this](const robot::ExecutionEvent& e) { onEvent(e); });
+  connect(&plan_, &PlanFacet::linkStatus, this, [this](bool ok, const QString& text) {
+    target_->setText(tr("Target: %1").arg(plan_.targetDescription()));
     link_->setText(text);
     link_->setStyleSheet(ok ? QStringLiteral("color: #2e7d32;") : QStringLiteral("color: #b26a00;"));
   });
@@ -97,14 +96,13 @@ void ExecutionPanel::onSent() {
   progress_->setValue(0);
   // Sending starts the arm on its first step before planSent reaches this panel: that step's
   // event came when the list was still empty.
-  const document::ExecutionController& x = plan_.execution();
-  if (x.running() && x.currentStep() >= 0) {
-    markStep(x.currentStep(), tr("running"), QColor(255, 236, 153));
-    steps_->setCurrentRow(x.currentStep());
+  if (plan_.executing() && plan_.executingStep() >= 0) {
+    markStep(plan_.executingStep(), tr("running"), QColor(255, 236, 153));
+    steps_->setCurrentRow(plan_.executingStep());
   }
-  const auto approval = plan_.execution().authority().current();
+  const auto approval = plan_.approvalInForce();
   state_->setText(tr("Sent to %1 under approval %2.")
-                      .arg(plan_.execution().targetDescription(),
+                      .arg(plan_.targetDescription(),
                            approval ? qs(approval->id) : tr("(none)")));
   appendLog(state_->text());
 }

@@ -17,7 +17,6 @@
 #include <QTableView>
 #include <QToolButton>
 #include <QToolBar>
-#include <QUndoStack>
 #include <QVBoxLayout>
 
 namespace gw::ui {
@@ -73,7 +72,7 @@ PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet
                                  QMessageBox::Yes | QMessageBox::Cancel,
                                  QMessageBox::Cancel) == QMessageBox::Yes;
   };
-  model_ = new PlanTableModel(plan_.editing(), this);
+  model_ = new PlanTableModel(plan_, this);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   createActions();
@@ -125,15 +124,15 @@ PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet
 
   connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this,
           [this](const QModelIndex& current) { plan_.selectStep(current.isValid() ? current.row() : -1); });
-  connect(&plan_.editing(), &PlanEditing::draftChanged, this, &PlanEditor::refresh);
-  connect(&plan_.editing(), &PlanEditing::editRefused, blocker_,
+  connect(&plan_, &PlanFacet::draftChanged, this, &PlanEditor::refresh);
+  connect(&plan_, &PlanFacet::editRefused, blocker_,
           [this](const QString& m) { blocker_->setText(QStringLiteral("<b>%1</b>").arg(m.toHtmlEscaped())); });
   connect(&statuses, &StatusFacet::busyChanged, this, &PlanEditor::refresh);
   refresh();
 }
 
 void PlanEditor::createActions() {
-  PlanEditing& e = plan_.editing();
+  PlanFacet& e = plan_;
   add_ = makeAction(this, tr("Add"), QStringLiteral("add"), QKeySequence(Qt::CTRL | Qt::Key_Plus), QStringLiteral("addStep"));
   delete_ = makeAction(this, tr("Delete"), QStringLiteral("delete"), QKeySequence(Qt::CTRL | Qt::Key_Delete), QStringLiteral("deleteStep"));
   up_ = makeAction(this, tr("Up"), QStringLiteral("up"), QKeySequence(Qt::ALT | Qt::Key_Up), QStringLiteral("moveStepUp"));
@@ -170,23 +169,21 @@ void PlanEditor::createActions() {
   });
   connect(reject_, &QAction::triggered, this, [this, &e] { e.reject(currentRow()); });
   connect(approveAll_, &QAction::triggered, this, [&e] { e.approveAll(); });
-  connect(undo_, &QAction::triggered, &e.undoStack(), &QUndoStack::undo);
-  connect(redo_, &QAction::triggered, &e.undoStack(), &QUndoStack::redo);
-  connect(&e.undoStack(), &QUndoStack::canUndoChanged, undo_, &QAction::setEnabled);
-  connect(&e.undoStack(), &QUndoStack::canRedoChanged, redo_, &QAction::setEnabled);
+  connect(undo_, &QAction::triggered, &e, &PlanFacet::undo);
+  connect(redo_, &QAction::triggered, &e, &PlanFacet::redo);
+  connect(&e, &PlanFacet::undoChanged, this, &PlanEditor::refresh);
   connect(send_, &QAction::triggered, this, [this] {
     const document::PlanDraft& d = plan_.draft();
     const QString question = tr("Send the %1 approved step(s) to %2?\n\nThe arm will move. Stop: F12.")
                                  .arg(d.size())
-                                 .arg(plan_.execution().targetDescription());
+                                 .arg(plan_.targetDescription());
     if (confirm_(question)) (void)plan_.send();  // a refusal is shown through message()
   });
-  document::ExecutionController& x = plan_.execution();
-  connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) {
+  connect(&plan_, &PlanFacet::executionProgressed, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted) model_->setExecutingRow(e.step);
     if (robot::isTerminal(e.kind)) model_->setExecutingRow(-1);
   });
-  connect(&x, &document::ExecutionController::runningChanged, this, [this](bool) { refresh(); });
+  connect(&plan_, &PlanFacet::executionRunningChanged, this, [this](bool) { refresh(); });
 }
 
 void PlanEditor::setConfirmation(std::function<bool(const QString&)> confirm) {
@@ -210,12 +207,15 @@ void PlanEditor::refresh() {
   const bool idle = !loop_.running();
   for (QAction* a : {delete_, up_, down_, approve_, reject_, approveAll_}) a->setEnabled(has && idle);
   add_->setEnabled(idle);
-  undo_->setEnabled(plan_.editing().undoStack().canUndo());
-  redo_->setEnabled(plan_.editing().undoStack().canRedo());
-  send_->setEnabled(idle && !plan_.execution().running() && d.canSend());
+  // Undo and redo take back marker moves and names too: never under the running loop's feet.
+  undo_->setEnabled(idle && plan_.canUndo());
+  redo_->setEnabled(idle && plan_.canRedo());
+  undo_->setToolTip(plan_.canUndo() ? tr("Undo: %1 (%2)").arg(plan_.undoText(), undo_->shortcut().toString(QKeySequence::NativeText))
+                                    : tr("Undo (%1)").arg(undo_->shortcut().toString(QKeySequence::NativeText)));
+  send_->setEnabled(idle && !plan_.executing() && d.canSend());
   const std::vector<std::string> why = d.sendBlockers();
-  if (plan_.execution().running()) {
-    blocker_->setText(tr("Executing on %1: Stop with F12.").arg(plan_.execution().targetDescription()));
+  if (plan_.executing()) {
+    blocker_->setText(tr("Executing on %1: Stop with F12.").arg(plan_.targetDescription()));
   } else if (why.empty()) {
     blocker_->setText(tr("Ready to send: every step approved, the verifier found nothing."));
   } else {
@@ -226,7 +226,7 @@ void PlanEditor::refresh() {
     blocker_->setText(tr("Send is disabled:") + QStringLiteral("<br>") + lines.join(QStringLiteral("<br>")));
   }
   send_->setToolTip(why.empty() ? tr("Send the plan to %1 (%2)")
-                                      .arg(plan_.execution().targetDescription(),
+                                      .arg(plan_.targetDescription(),
                                            send_->shortcut().toString(QKeySequence::NativeText))
                                 : tr("Send is disabled: %1").arg(QString::fromStdString(d.sendBlocker())));
   QStringList plan;

@@ -30,15 +30,15 @@ QColor stateColour(document::StepState s) {
 
 }  // namespace
 
-PlanTableModel::PlanTableModel(PlanEditing& editing, QObject* parent)
-    : QAbstractTableModel(parent), editing_(editing) {
-  connect(&editing_, &PlanEditing::draftAboutToChange, this, [this](bool structural) {
+PlanTableModel::PlanTableModel(PlanFacet& plan, QObject* parent)
+    : QAbstractTableModel(parent), plan_(plan) {
+  connect(&plan_, &PlanFacet::draftAboutToChange, this, [this](bool structural) {
     if (structural && !resetting_) {
       resetting_ = true;
       beginResetModel();
     }
   });
-  connect(&editing_, &PlanEditing::draftChanged, this, [this](bool) {
+  connect(&plan_, &PlanFacet::draftChanged, this, [this](bool) {
     if (resetting_) {
       resetting_ = false;
       endResetModel();
@@ -49,7 +49,7 @@ PlanTableModel::PlanTableModel(PlanEditing& editing, QObject* parent)
 }
 
 int PlanTableModel::rowCount(const QModelIndex& parent) const {
-  return parent.isValid() ? 0 : static_cast<int>(editing_.draft().size());
+  return parent.isValid() ? 0 : static_cast<int>(plan_.draft().size());
 }
 
 int PlanTableModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : ColumnCount; }
@@ -75,7 +75,7 @@ Qt::ItemFlags PlanTableModel::flags(const QModelIndex& index) const {
 }
 
 QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
-  const document::PlanDraft& d = editing_.draft();
+  const document::PlanDraft& d = plan_.draft();
   if (!index.isValid() || index.row() >= static_cast<int>(d.size())) return {};
   const auto row = static_cast<std::size_t>(index.row());
   const document::DraftStep& s = d.step(row);
@@ -135,7 +135,7 @@ void PlanTableModel::setExecutingRow(int row) {
 }
 
 QString PlanTableModel::composedAction(const QModelIndex& index, const QString& cellText) const {
-  const document::PlanDraft& d = editing_.draft();
+  const document::PlanDraft& d = plan_.draft();
   if (!index.isValid() || index.row() >= static_cast<int>(d.size())) return cellText;
   const std::string& text = d.step(static_cast<std::size_t>(index.row())).actionText;
   if (index.column() == ActionColumn) {
@@ -149,7 +149,7 @@ QString PlanTableModel::composedAction(const QModelIndex& index, const QString& 
 
 bool PlanTableModel::setData(const QModelIndex& index, const QVariant& value, int role) {
   if (role != Qt::EditRole || !(flags(index) & Qt::ItemIsEditable)) return false;
-  return editing_.setAction(index.row(), composedAction(index, value.toString()));
+  return plan_.setAction(index.row(), composedAction(index, value.toString()));
 }
 
 }  // namespace gw::ui

@@ -1,8 +1,9 @@
 // The plan draft as a table (step, action, parameters, findings, approval). Cell edits go
-// through PlanEditing, so each is validated against the plan grammar and becomes one undo step.
+// through the plan facet (the Workbench's PlanEditing), so each is validated against the plan
+// grammar and becomes one undo step.
 #pragma once
 
-#include "plan/plan_editing.h"
+#include "session/plan_facet.h"
 
 #include <QAbstractTableModel>
 
@@ -14,7 +15,7 @@ class PlanTableModel : public QAbstractTableModel {
  public:
   enum Column { StepColumn, ActionColumn, ParametersColumn, FindingsColumn, ApprovalColumn, ColumnCount };
 
-  explicit PlanTableModel(PlanEditing& editing, QObject* parent = nullptr);
+  explicit PlanTableModel(PlanFacet& plan, QObject* parent = nullptr);
 
   int rowCount(const QModelIndex& parent = {}) const override;
   int columnCount(const QModelIndex& parent = {}) const override;
@@ -31,7 +32,7 @@ class PlanTableModel : public QAbstractTableModel {
   int executingRow() const { return executingRow_; }
 
  private:
-  PlanEditing& editing_;
+  PlanFacet& plan_;
   int executingRow_ = -1;
   bool resetting_ = false;
 };

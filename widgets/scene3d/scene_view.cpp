@@ -394,19 +394,18 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet* 
     }
     follow(newFrame);
   });
-  connect(&plan_.editing(), &PlanEditing::draftChanged, this, [this] { follow(false); });
+  connect(&plan_, &PlanFacet::draftChanged, this, [this] { follow(false); });
   connect(&plan_, &PlanFacet::stepSelected, this, [this](int row) {
     const StepTrace t = plan_.trace(row);
     view_->setHighlight(t.target, row);
   });
   // The simulated arm as it moves, and the step it runs.
-  const document::ExecutionController& x = plan_.execution();
-  connect(&x, &document::ExecutionController::armMoved, this, [this] {
-    const auto state = plan_.execution().armState();
+  connect(&plan_, &PlanFacet::armMoved, this, [this] {
+    const auto state = plan_.armState();
     const auto scene = scene_.current();
     if (state && scene) view_->setArm(document::armGlyph(*state, scene->planScene()));
   });
-  connect(&x, &document::ExecutionController::progressed, this, [this](const robot::ExecutionEvent& e) {
+  connect(&plan_, &PlanFacet::executionProgressed, this, [this](const robot::ExecutionEvent& e) {
     if (e.kind == robot::ExecutionEvent::Kind::StepStarted && e.step >= 0)
       view_->setCurrentStep(static_cast<std::size_t>(e.step));
     if (robot::isTerminal(e.kind)) view_->setCurrentStep(std::nullopt);

@@ -1,6 +1,7 @@
 // The workbench's input as panels see it: open files or a live stream, the opened input and its
 // frames, which frame is perceived (perception runs on a worker thread), and the session files
 // and archived runs that reopen an input with its markers, plan and dialogue.
+// An interface: the Workbench implements it (workbench_facets.h); a panel's test may give a fake.
 #pragma once
 
 #include "core/result.h"
@@ -17,7 +18,6 @@
 
 namespace gw::ui {
 
-class Workbench;
 using document::LiveProtocol;
 
 class InputFacet : public QObject {
@@ -32,50 +32,48 @@ class InputFacet : public QObject {
   // edits not sent, the discard confirmation is asked first (none set: it goes ahead); a "no"
   // keeps everything. A refused input changes nothing and emits openRefused with the full
   // message and the formats that open.
-  Status open(const QStringList& paths, const sensors::TopicChoice& topics = {});
-  void setDiscardConfirmation(std::function<bool(const QString& question)> confirm);
+  virtual Status open(const QStringList& paths, const sensors::TopicChoice& topics = {}) = 0;
+  virtual void setDiscardConfirmation(std::function<bool(const QString& question)> confirm) = 0;
   // The draft holds operator edits (plan edits, marker moves, names) made since it was loaded
   // or last sent.
-  bool hasUnsentEdits() const;
-  const document::OpenedInput* opened() const;
-  int frameCount() const;
-  int frameIndex() const;
-  double frameRateHz() const;
-  bool showFrame(int index);  // perceives frame `index` of the opened input
-  bool perceiving() const;
+  virtual bool hasUnsentEdits() const = 0;
+  virtual const document::OpenedInput* opened() const = 0;
+  virtual int frameCount() const = 0;
+  virtual int frameIndex() const = 0;
+  virtual double frameRateHz() const = 0;
+  virtual bool showFrame(int index) = 0;  // perceives frame `index` of the opened input
+  virtual bool perceiving() const = 0;
   // Subscribes to camera (or point cloud) topics on a rosbridge or Foxglove server (the Foxglove
   // channels of those topics, once advertised) and perceives the newest frame whenever
   // perception is free (document/live_input.h). The stream holds (frames are dropped and
   // counted, never queued) while the loop runs, while any step is approved and while a plan
   // executes, so that the scene under a plan never changes behind the operator's back.
-  Status openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
-                  LiveProtocol protocol = LiveProtocol::Rosbridge);
-  bool live() const;
-  const rosbridge::LiveFrameSource* liveSource() const;
+  virtual Status openLive(const QString& url, const rosbridge::RosLiveSourceSettings& topics,
+                          LiveProtocol protocol = LiveProtocol::Rosbridge) = 0;
+  virtual bool live() const = 0;
+  virtual const rosbridge::LiveFrameSource* liveSource() const = 0;
 
   // A session file: the input, frame, task, the operator's marker corrections and object names,
   // the plan draft (approvals are never stored: they hold for one sitting) and the recorded dialogue.
-  Status saveSession(const QString& path);
+  virtual Status saveSession(const QString& path) = 0;
   // The session file last saved or opened; "" when the sitting has none (a new input clears it).
-  QString sessionFile() const;
+  virtual QString sessionFile() const = 0;
   // Opens the session's input; markers, plan and dialogue follow once its frame is perceived.
-  Status openSession(const QString& path);
+  virtual Status openSession(const QString& path) = 0;
   // A past run from the archive (settings' archive, else the default one): its input reopened
   // when the file is still there, its dialogue replayed, its final plan in the editor.
-  Status openArchivedSession(std::int64_t sessionId);
+  virtual Status openArchivedSession(std::int64_t sessionId) = 0;
   // "id  date  task  (outcome)" per archived session, newest first, for the chooser.
-  Result<std::vector<std::pair<std::int64_t, QString>>> archivedSessions() const;
-  QString archivePath() const;
+  virtual Result<std::vector<std::pair<std::int64_t, QString>>> archivedSessions() const = 0;
+  virtual QString archivePath() const = 0;
 
  signals:
   void inputOpened(const QString& description);
   void openRefused(const QString& message);  // the whole message, for a dialog
   void sessionFileChanged(const QString& path);
 
- private:
-  friend class Workbench;
-  explicit InputFacet(Workbench& wb) : wb_(wb) {}
-  Workbench& wb_;
+ protected:
+  explicit InputFacet(QObject* parent = nullptr) : QObject(parent) {}
 };
 
 }  // namespace gw::ui

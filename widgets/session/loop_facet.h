@@ -1,5 +1,6 @@
 // The workbench's supervision loop as panels see it: the task, running and cancelling the loop
 // on the current scene (on a worker thread), its dialogue as it grows and its outcome.
+// An interface: the Workbench implements it (workbench_facets.h); a panel's test may give a fake.
 #pragma once
 
 #include "core/result.h"
@@ -13,30 +14,26 @@
 
 namespace gw::ui {
 
-class Workbench;
-
 class LoopFacet : public QObject {
   Q_OBJECT
 
  public:
-  QString task() const;
-  void setTask(const QString& task);
+  virtual QString task() const = 0;
+  virtual void setTask(const QString& task) = 0;
   // Starts the loop on the current scene; refused while the loop runs or a plan executes.
-  Status run(const QString& task);
-  void cancel();
-  bool running() const;
-  const document::DialogueLog& dialogue() const;
-  const std::optional<loop::LoopOutcome>& outcome() const;
+  virtual Status run(const QString& task) = 0;
+  virtual void cancel() = 0;
+  virtual bool running() const = 0;
+  virtual const document::DialogueLog& dialogue() const = 0;
+  virtual const std::optional<loop::LoopOutcome>& outcome() const = 0;
 
  signals:
   void loopStarted();
   void dialogueChanged(int entry);  // -1: the whole log
   void loopFinished(bool accepted);
 
- private:
-  friend class Workbench;
-  explicit LoopFacet(Workbench& wb) : wb_(wb) {}
-  Workbench& wb_;
+ protected:
+  explicit LoopFacet(QObject* parent = nullptr) : QObject(parent) {}
 };
 
 }  // namespace gw::ui

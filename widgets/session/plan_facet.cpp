@@ -1,21 +1,39 @@
-// The plan facet's methods: each forwards to the Workbench that owns the facet, where the
-// work and its state live (workbench.cpp, workbench_session.cpp).
+// The Workbench's plan facet: each method forwards to the Workbench that owns the facet, where
+// the work and its state live (workbench_execution.cpp; the edits to its PlanEditing, the reads
+// of the execution to its ExecutionController). The signals are relayed in Workbench's constructor.
 #include "session/plan_facet.h"
 
 #include "session/workbench.h"
 
 namespace gw::ui {
 
-PlanEditing& PlanFacet::editing() { return wb_.editing_; }
-const PlanEditing& PlanFacet::editing() const { return wb_.editing_; }
-const document::PlanDraft& PlanFacet::draft() const { return wb_.draft(); }
-Status PlanFacet::send() { return wb_.send(); }
-QString PlanFacet::lastSentPath() const { return wb_.lastSent_; }
-document::ExecutionController& PlanFacet::execution() { return wb_.execution_; }
-const document::ExecutionController& PlanFacet::execution() const { return wb_.execution_; }
-void PlanFacet::stop() { wb_.stop(); }
-void PlanFacet::selectStep(int row) { wb_.selectStep(row); }
-int PlanFacet::selectedStep() const { return wb_.selectedStep_; }
-StepTrace PlanFacet::trace(int row) const { return wb_.trace(row); }
+const document::PlanDraft& WorkbenchPlanFacet::draft() const { return wb_.draft(); }
+bool WorkbenchPlanFacet::setAction(int row, const QString& text) { return wb_.editing_.setAction(row, text); }
+bool WorkbenchPlanFacet::setDescription(int row, const QString& text) { return wb_.editing_.setDescription(row, text); }
+bool WorkbenchPlanFacet::insertStep(int row, const QString& text) { return wb_.editing_.insertStep(row, text); }
+bool WorkbenchPlanFacet::removeStep(int row) { return wb_.editing_.removeStep(row); }
+bool WorkbenchPlanFacet::moveStep(int from, int to) { return wb_.editing_.moveStep(from, to); }
+bool WorkbenchPlanFacet::approve(int row) { return wb_.editing_.approve(row); }
+bool WorkbenchPlanFacet::reject(int row) { return wb_.editing_.reject(row); }
+bool WorkbenchPlanFacet::approveAll() { return wb_.editing_.approveAll(); }
+bool WorkbenchPlanFacet::rejectAll() { return wb_.editing_.rejectAll(); }
+bool WorkbenchPlanFacet::canUndo() const { return wb_.editing_.undoStack().canUndo(); }
+bool WorkbenchPlanFacet::canRedo() const { return wb_.editing_.undoStack().canRedo(); }
+QString WorkbenchPlanFacet::undoText() const { return wb_.editing_.undoStack().undoText(); }
+void WorkbenchPlanFacet::undo() { wb_.undo(); }
+void WorkbenchPlanFacet::redo() { wb_.redo(); }
+Status WorkbenchPlanFacet::send() { return wb_.send(); }
+QString WorkbenchPlanFacet::lastSentPath() const { return wb_.lastSent_; }
+void WorkbenchPlanFacet::stop() { wb_.stop(); }
+QString WorkbenchPlanFacet::targetDescription() const { return wb_.execution_.targetDescription(); }
+bool WorkbenchPlanFacet::executing() const { return wb_.execution_.running(); }
+int WorkbenchPlanFacet::executingStep() const { return wb_.execution_.currentStep(); }
+std::optional<robot::ArmState> WorkbenchPlanFacet::armState() const { return wb_.execution_.armState(); }
+std::optional<robot::Approval> WorkbenchPlanFacet::approvalInForce() const {
+  return wb_.execution_.authority().current();
+}
+void WorkbenchPlanFacet::selectStep(int row) { wb_.selectStep(row); }
+int WorkbenchPlanFacet::selectedStep() const { return wb_.selectedStep_; }
+StepTrace WorkbenchPlanFacet::trace(int row) const { return wb_.trace(row); }
 
 }  // namespace gw::ui

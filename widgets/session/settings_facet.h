@@ -1,6 +1,7 @@
 // The workbench's settings as panels see them: read them, or replace them as a whole. Replacing
 // them applies them (robot target, model status, verifier, and a new perception of the frame
 // when the confidence weights changed) in Workbench, the one place that does.
+// An interface: the Workbench implements it (workbench_facets.h); a panel's test may give a fake.
 #pragma once
 
 #include "session/workbench_settings.h"
@@ -9,19 +10,15 @@
 
 namespace gw::ui {
 
-class Workbench;
-
 class SettingsFacet : public QObject {
   Q_OBJECT
 
  public:
-  const WorkbenchSettings& get() const;
-  void set(const WorkbenchSettings& settings);
+  virtual const WorkbenchSettings& get() const = 0;
+  virtual void set(const WorkbenchSettings& settings) = 0;
 
- private:
-  friend class Workbench;
-  explicit SettingsFacet(Workbench& wb) : wb_(wb) {}
-  Workbench& wb_;
+ protected:
+  explicit SettingsFacet(QObject* parent = nullptr) : QObject(parent) {}
 };
 
 }  // namespace gw::ui

@@ -1,6 +1,7 @@
 // The workbench's component statuses as panels see them: Ok / Warn / Error with a reason for the
 // sensor, the model, the supervisor and the robot, whether perception or the loop is busy, and
 // the one-line messages (refusals, warnings) meant for the status bar.
+// An interface: the Workbench implements it (workbench_facets.h); a panel's test may give a fake.
 #pragma once
 
 #include "document/health.h"
@@ -9,23 +10,19 @@
 
 namespace gw::ui {
 
-class Workbench;
-
 class StatusFacet : public QObject {
   Q_OBJECT
 
  public:
-  document::ComponentStatus status(document::Component c) const;
+  virtual document::ComponentStatus status(document::Component c) const = 0;
 
  signals:
   void statusChanged(gw::document::Component component);
   void busyChanged(bool busy);  // perception or the loop started or ended
   void message(const QString& text);
 
- private:
-  friend class Workbench;
-  explicit StatusFacet(Workbench& wb) : wb_(wb) {}
-  Workbench& wb_;
+ protected:
+  explicit StatusFacet(QObject* parent = nullptr) : QObject(parent) {}
 };
 
 }  // namespace gw::ui

@@ -1,23 +1,14 @@
 #include "session/workbench.h"
 
-#include "archive/archive.h"
 #include "calibration/rebased_source.h"
-#include "core/files.h"
 #include "foxglove/foxglove_source.h"
 #include "sensors/intrinsics_io.h"
-#include "document/loop_job.h"
-#include "document/outbox.h"
 #include "document/worker.h"
 
 #include <QCoreApplication>
-#include <QDateTime>
-#include <QDir>
 #include <QElapsedTimer>
-#include <QFileInfo>
-#include <QStandardPaths>
 #include <QThread>
 #include <QTimer>
-#include <QUrl>
 
 #include <algorithm>
 #include <functional>
@@ -68,36 +59,25 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   });
   connect(&execution_, &document::ExecutionController::progressed, this,
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
+  relayPlanSignals();
   applyRobotTarget();
 }
 
-void Workbench::applyRobotTarget() {
-  document::RobotTarget target;
-  target.kind = settings_.robotTarget == "rosbridge" ? document::RobotTarget::Kind::Rosbridge : document::RobotTarget::Kind::Simulated;
-  target.url = settings_.rosbridgeUrl;
-  target.topics.plan = settings_.rosPlanTopic;
-  target.topics.status = settings_.rosStatusTopic;
-  target.topics.stop = settings_.rosStopTopic;
-  target.topics.targets = settings_.rosTargetsTopic;
-  target.topics.startService = settings_.rosStartService;
-  target.topics.stopService = settings_.rosStopService;
-  if (auto st = execution_.setTarget(target); !st) setStatus(document::Component::Robot, document::Health::Error, qs(st.error()));
-}
-
-void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
-  using K = robot::ExecutionEvent::Kind;
-  const QString text = qs(e.message);
-  switch (e.kind) {
-    case K::Started:
-    case K::StepStarted:
-    case K::StepDone: setStatus(document::Component::Robot, document::Health::Ok, text); break;
-    case K::Finished: setStatus(document::Component::Robot, document::Health::Ok, tr("done: %1").arg(text)); break;
-    case K::Stopped:
-    case K::Refused: setStatus(document::Component::Robot, document::Health::Warn, text); break;
-    case K::StepFailed:
-    case K::LinkLost: setStatus(document::Component::Robot, document::Health::Error, text); break;
-  }
-  if (robot::isTerminal(e.kind)) say(text);
+// The plan facet's signals come from the owners it does not hand out.
+void Workbench::relayPlanSignals() {
+  PlanFacet* plan = &planFacet_;
+  connect(&editing_, &PlanEditing::draftAboutToChange, plan, &PlanFacet::draftAboutToChange);
+  connect(&editing_, &PlanEditing::draftChanged, plan, &PlanFacet::draftChanged);
+  connect(&editing_, &PlanEditing::editRefused, plan, &PlanFacet::editRefused);
+  QUndoStack* stack = &editing_.undoStack();
+  connect(stack, &QUndoStack::indexChanged, plan, &PlanFacet::undoChanged);
+  connect(stack, &QUndoStack::cleanChanged, plan, &PlanFacet::undoChanged);
+  connect(stack, &QUndoStack::canUndoChanged, plan, &PlanFacet::undoChanged);
+  connect(stack, &QUndoStack::canRedoChanged, plan, &PlanFacet::undoChanged);
+  connect(&execution_, &document::ExecutionController::progressed, plan, &PlanFacet::executionProgressed);
+  connect(&execution_, &document::ExecutionController::runningChanged, plan, &PlanFacet::executionRunningChanged);
+  connect(&execution_, &document::ExecutionController::armMoved, plan, &PlanFacet::armMoved);
+  connect(&execution_, &document::ExecutionController::linkStatus, plan, &PlanFacet::linkStatus);
 }
 
 Workbench::~Workbench() {
@@ -301,215 +281,6 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
   emit sceneFacet_.sceneChanged(true);
-}
-
-Status Workbench::run(const QString& task) {
-  if (running()) return refuse(tr("the loop is already running"));
-  if (execution_.running()) {
-    // A new plan would replace the draft the arm is executing under its approval.
-    return refuse(tr("a plan is executing: stop it or wait for it to end before running the loop"));
-  }
-  if (!scene_) {
-    return refuse(tr("open a scene first"));
-  }
-  if (task.trimmed().isEmpty()) {
-    return refuse(tr("write a task first"));
-  }
-  if (scene_->markers().empty()) {
-    return refuse(tr("the scene has no objects%1: the model would have nothing to name. Open another frame, "
-                     "give object masks, or set the workspace (Settings)")
-                      .arg(scene_->segmentationNote().empty() ? QString()
-                                                               : QStringLiteral(" (") + qs(scene_->segmentationNote()) + QStringLiteral(")")));
-  }
-  auto format = document::parseImageFormat(settings_.imageFormat);
-  if (!format) return refuse(qs(format.error()));
-  auto images = scene_->promptImages(*format);
-  if (!images) {
-    setStatus(document::Component::Sensor, document::Health::Error, qs(images.error()));
-    return refuse(qs(images.error()));
-  }
-  task_ = task.trimmed();
-  auto job = std::make_shared<document::LoopJob>();
-  job->task = task_.toStdString();
-  job->scene = scene_->planScene();
-  job->images = *images;
-  job->sceneRef = input_ && !input_->paths.empty() ? input_->paths.front() : std::string();
-  job->settings = settings_.loopSettings();
-  job->vlm = settings_.vlm;
-  if (settings_.supervisorKind != "none") {
-    job->slm = settings_.slm;
-    job->slm->kind = settings_.supervisorKind;
-  }
-  job->promptsFolder = settings_.promptsFolder;
-  job->archivePath = settings_.archivePath;
-  dialogue_.clear();
-  dialogue_.setImages(*images);
-  outcome_.reset();
-  cancel_ = std::make_shared<models::CancelFlag>(false);
-  auto cancel = cancel_;
-  setStatus(document::Component::Model, document::Health::Warn, tr("asking %1").arg(qs(job->vlm.kind)));
-  setStatus(document::Component::Supervisor, document::Health::Warn, tr("checking each answer"));
-  auto listener = [this](const loop::LoopEvent& ev) {
-    QMetaObject::invokeMethod(this, [this, ev] { onLoopEvent(ev); }, Qt::QueuedConnection);
-  };
-  auto record = std::make_shared<document::LoopJobRecord>();
-  loopRecord_ = record;
-  loopThread_ = document::runInWorker(
-      this, [job, cancel, listener, record] { return document::runLoopJob(*job, listener, cancel.get(), record.get()); },
-      [this](Result<loop::LoopOutcome> result) { finishLoop(std::move(result)); });
-  emit loopFacet_.dialogueChanged(-1);
-  emit loopFacet_.loopStarted();
-  setBusy(true);
-  return {};
-}
-
-void Workbench::cancel() {
-  if (cancel_) cancel_->store(true);
-  if (running()) say(tr("cancelling after the call in flight"));
-}
-
-void Workbench::onLoopEvent(const loop::LoopEvent& event) {
-  const int entry = dialogue_.apply(event);
-  if (event.type == loop::LoopEventType::Warning) say(qs(event.data.value("text", std::string())));
-  emit loopFacet_.dialogueChanged(entry);
-}
-
-void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
-  if (loopThread_) loopThread_->wait();
-  loopThread_ = nullptr;
-  setBusy(perceiving());
-  if (loopRecord_ && loopRecord_->sessionId >= 0) archiveSession_ = loopRecord_->sessionId;
-  loopRecord_.reset();
-  if (!result) {
-    setStatus(document::Component::Model, document::Health::Error, qs(result.error()));
-    setStatus(document::Component::Supervisor, document::Health::Warn, tr("no plan to check"));
-    say(qs(result.error()));
-    emit loopFacet_.loopFinished(false);
-    return;
-  }
-  outcome_ = std::move(result).value();
-  dialogue_.applyOutcome(*outcome_);
-  const bool modelFailed = !outcome_->iterations.empty() && !outcome_->iterations.back().error.empty() &&
-                           outcome_->iterations.back().reply.raw.empty();
-  modelStatusFromSettings();
-  if (modelFailed) setStatus(document::Component::Model, document::Health::Error, qs(outcome_->iterations.back().error));
-  if (outcome_->finalIteration >= 0) {
-    const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
-    editing_.loadPlan(it.plan, it.index);
-  }
-  recomputeSupervisorStatus();
-  emit loopFacet_.dialogueChanged(-1);
-  emit loopFacet_.loopFinished(outcome_->accepted());
-}
-
-Status Workbench::send() {
-  const document::PlanDraft& d = draft();
-  if (running() || !scene_ || !d.canSend()) {
-    return refuse(running() ? tr("the loop is still running")
-                  : !scene_ ? tr("no scene to send a plan for")
-                            : tr("not sent: %1").arg(qs(d.sendBlocker())));
-  }
-  // The approval unit decides, as for `approve` and `execute` (document::ExecutionController::send).
-  document::SendOptions options;
-  options.settings = settings_.verifierSettings();
-  options.task = task_.toStdString();
-  options.cloudSha256 = scene_->cloudSha256();
-  options.allowUnsigned = settings_.allowUnsignedApprovals;
-  const nlohmann::json planJson = d.toJson();
-  auto approval = execution_.send(d, scene_->planScene(), scene_->sceneJson().dump(), settings_.operatorOrLogin(), options);
-  if (!approval) {
-    setStatus(document::Component::Robot, document::Health::Warn, qs(approval.error()));
-    return refuse(qs(approval.error()));
-  }
-  // The approvals went out with this send: whatever becomes of the run, they never enable Send
-  // again (the run goes on: the draft's revision is unchanged).
-  editing_.draft().markSent();
-  editing_.undoStack().setClean();  // the edits went out: a new input need not ask about them
-  recordDecision("approve", "send: approval " + approval->id + " to " + execution_.targetDescription().toStdString() +
-                                (approval->signature.empty() ? " (unsigned)" : " (signed)"),
-                 planJson, {{"plan", planJson}, {"approval", robot::toJson(*approval)}});
-  QString folder = qs(settings_.outboxFolder);
-  if (folder.isEmpty())  // beside the archive: ~/.local/share/groundwork/outbox
-    folder = QFileInfo(qs(archive::defaultArchivePath())).absolutePath() + QStringLiteral("/outbox");
-  nlohmann::json doc = {{"task", task_.toStdString()},
-                        {"scene", input_ && !input_->paths.empty() ? input_->paths.front() : std::string()},
-                        {"frame", frameIndex_},
-                        {"target", execution_.targetDescription().toStdString()},
-                        {"approval", robot::toJson(*approval)},
-                        {"plan", planJson},
-                        {"verification", plan::toJson(d.verification())},
-                        {"approved_revision", d.revision()}};
-  const auto written = document::Outbox(folder.toStdString()).record(doc);
-  if (!written) say(tr("sent, but the record was not written: %1").arg(qs(written.error())));
-  lastSent_ = written ? qs(*written) : QString();
-  emit planFacet_.planSent(lastSent_);
-  return {};
-}
-
-void Workbench::stop() {
-  const auto inForce = execution_.authority().current();
-  execution_.stop(tr("the operator pressed Stop"));
-  cancel();
-  const nlohmann::json planJson = draft().empty() ? nlohmann::json() : draft().toJson();
-  editing_.draft().revokeApprovals();
-  recordDecision("reject", std::string("stop: the operator pressed Stop") +
-                               (inForce ? "; approval " + inForce->id + " revoked" : std::string("; approvals revoked")),
-                 planJson, planJson);
-  setStatus(document::Component::Robot, document::Health::Warn, tr("stopped by the operator: approvals revoked"));
-}
-
-void Workbench::recordDecision(const std::string& decision, const std::string& note, const nlohmann::json& before,
-                               const nlohmann::json& after) {
-  if (settings_.archivePath.empty()) return;  // no archive set
-  auto store = archive::Archive::open(settings_.archivePath);
-  if (!store) return say(tr("the decision was not archived: %1").arg(qs(store.error())));
-  if (archiveSession_ < 0) {
-    archive::SessionInfo info;
-    info.task = task_.toStdString();
-    info.sceneRef = input_ && !input_->paths.empty() ? input_->paths.front() : std::string();
-    info.scene = scene_ ? scene_->sceneJson() : nlohmann::json();
-    info.settings = {{"client", "groundwork gui"}, {"operator", settings_.operatorOrLogin()}};
-    auto session = (*store)->beginSession(info);
-    if (!session) return say(tr("the decision was not archived: %1").arg(qs(session.error())));
-    archiveSession_ = *session;
-  }
-  archive::OperatorDecision d;
-  const document::PlanDraft& plan = draft();
-  for (std::size_t i = 0; i < plan.size() && !d.iteration; ++i)
-    if (plan.step(i).sourceIteration >= 0) d.iteration = plan.step(i).sourceIteration;
-  d.decision = decision;
-  d.before = before;
-  d.after = after;
-  d.note = note + " (by " + settings_.operatorOrLogin() + ")";
-  if (auto st = (*store)->addOperatorDecision(archiveSession_, d); !st)
-    say(tr("the decision was not archived: %1").arg(qs(st.error())));
-}
-
-void Workbench::selectStep(int row) {
-  if (row >= static_cast<int>(draft().size())) row = -1;
-  selectedStep_ = row;
-  emit planFacet_.stepSelected(row);
-}
-
-StepTrace Workbench::trace(int row) const {
-  StepTrace t;
-  const document::PlanDraft& d = draft();
-  if (row < 0 || row >= static_cast<int>(d.size())) return t;
-  t.row = row;
-  const document::DraftStep& s = d.step(static_cast<std::size_t>(row));
-  t.iteration = s.sourceIteration;
-  const auto& reports = d.verification().steps;
-  if (static_cast<std::size_t>(row) < reports.size()) {
-    t.target = reports[static_cast<std::size_t>(row)].effector;
-    t.closedAfter = !reports[static_cast<std::size_t>(row)].held.empty();
-  }
-  if (scene_) {
-    const std::string object = s.parse.ok() ? s.parse.action->object : std::string();
-    std::optional<Eigen::Vector3d> target = s.parse.ok() ? s.parse.action->position : std::nullopt;
-    if (!target) target = t.target;
-    t.objectIndex = scene_->objectForStep(object, target);
-  }
-  return t;
 }
 
 bool Workbench::waitUntilIdle(int timeoutMs) {

@@ -2,7 +2,9 @@
 // dialogue, the plan draft and the component statuses. Long work (reading and perceiving a
 // frame, the supervision loop) runs on worker threads; results come back as queued calls, so
 // the GUI thread never blocks. Panels get the facets they need (as rviz2 displays get a
-// DisplayContext), never this object: each facet is one job's methods and signals.
+// DisplayContext), never this object: each facet is an interface of one job's const reads, its
+// methods and signals (so a panel's test can run the panel on a fake), and none hands out the
+// owners below (the plan editing, the execution controller).
 #pragma once
 
 #include "document/dialogue_log.h"
@@ -12,13 +14,8 @@
 #include "document/live_input.h"
 #include "document/loop_job.h"
 #include "document/scene_state.h"
-#include "plan/plan_editing.h"
-#include "session/input_facet.h"
-#include "session/loop_facet.h"
-#include "session/plan_facet.h"
-#include "session/scene_facet.h"
-#include "session/settings_facet.h"
-#include "session/status_facet.h"
+#include "session/plan_editing.h"
+#include "session/workbench_facets.h"
 #include "session/workbench_settings.h"
 
 #include <QObject>
@@ -58,6 +55,13 @@ class Workbench : public QObject {
   const StatusFacet& statuses() const { return statusFacet_; }
   const SettingsFacet& settings() const { return settingsFacet_; }
 
+  // The owners, for the composition layer (app/) and tests, never for a panel: the plan editing
+  // with its undo stack, and the execution controller (the simulated arm's clock included).
+  PlanEditing& editing() { return editing_; }
+  const PlanEditing& editing() const { return editing_; }
+  document::ExecutionController& execution() { return execution_; }
+  const document::ExecutionController& execution() const { return execution_; }
+
   // Spins the event loop until no perception and no loop runs; false on timeout.
   bool waitUntilIdle(int timeoutMs);
 
@@ -73,19 +77,19 @@ class Workbench : public QObject {
   void discardRecovery();
 
  private:
-  friend class InputFacet;
-  friend class SceneFacet;
-  friend class LoopFacet;
-  friend class PlanFacet;
-  friend class StatusFacet;
-  friend class SettingsFacet;
+  friend class WorkbenchInputFacet;
+  friend class WorkbenchSceneFacet;
+  friend class WorkbenchLoopFacet;
+  friend class WorkbenchPlanFacet;
+  friend class WorkbenchStatusFacet;
+  friend class WorkbenchSettingsFacet;
 
-  InputFacet inputFacet_{*this};
-  SceneFacet sceneFacet_{*this};
-  LoopFacet loopFacet_{*this};
-  PlanFacet planFacet_{*this};
-  StatusFacet statusFacet_{*this};
-  SettingsFacet settingsFacet_{*this};
+  WorkbenchInputFacet inputFacet_{*this};
+  WorkbenchSceneFacet sceneFacet_{*this};
+  WorkbenchLoopFacet loopFacet_{*this};
+  WorkbenchPlanFacet planFacet_{*this};
+  WorkbenchStatusFacet statusFacet_{*this};
+  WorkbenchSettingsFacet settingsFacet_{*this};
 
   WorkbenchSettings settings_;
   std::optional<document::OpenedInput> input_;
@@ -120,6 +124,7 @@ class Workbench : public QObject {
   QTimer recoveryDebounce_;  // shortly after each change
   bool recoveryDirty_ = false;
 
+  void relayPlanSignals();
   // The facets' work (their methods forward here).
   void setSettings(const WorkbenchSettings& settings);
   Status open(const QStringList& paths, const sensors::TopicChoice& topics);
@@ -131,6 +136,10 @@ class Workbench : public QObject {
   Status moveMarker(int objectIndex, QPoint pixel);
   Status renameObject(int objectIndex, const QString& name, bool fragile);
   Status applyCameraToBase(const Eigen::Isometry3d& cameraToBase, const QString& label);
+  // The undo stack's undo and redo, refused while the loop runs (a marker or a name taken back
+  // would change the scene under the loop's feet).
+  void undo();
+  void redo();
   Status run(const QString& task);
   void cancel();
   bool running() const { return loopThread_ != nullptr; }

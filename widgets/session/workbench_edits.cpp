@@ -181,6 +181,16 @@ Status Workbench::moveMarker(int objectIndex, QPoint pixel) {
   return {};
 }
 
+void Workbench::undo() {
+  if (running()) return (void)refuse(tr("the loop is running: undo when it ends"));
+  editing_.undoStack().undo();
+}
+
+void Workbench::redo() {
+  if (running()) return (void)refuse(tr("the loop is running: redo when it ends"));
+  editing_.undoStack().redo();
+}
+
 Status Workbench::renameObject(int objectIndex, const QString& name, bool fragile) {
   if (!scene_) return refuse(tr("no scene: open an input first"));
   if (running()) return refuse(tr("the loop is running: name the object when it ends"));

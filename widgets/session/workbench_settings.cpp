@@ -1,11 +1,11 @@
 #include "session/workbench_settings.h"
 #include "core/json_limits.h"
 
-#include "common/resources.h"
 #include "confidence/confidence.h"
 #include "document/prompt_image.h"
 #include "robot/arm_model.h"
 #include "segmentation/segmentation.h"
+#include "session/resources.h"
 
 #include <QFile>
 #include <QFileInfo>

@@ -1,4 +1,4 @@
-#include "plan/plan_editing.h"
+#include "session/plan_editing.h"
 
 #include <QUndoCommand>
 
