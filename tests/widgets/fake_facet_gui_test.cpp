@@ -145,15 +145,18 @@ void FakeFacetTest::the_plan_editor_reads_and_edits_through_the_facet() {
   editor.setConfirmation([](const QString&) { return true; });
   QCOMPARE(editor.model().rowCount(), 3);
   QCOMPARE(editor.model().data(editor.model().index(1, ui::PlanTableModel::ActionColumn)).toString(),
-           QStringLiteral("grasp(\"mug\")"));
+           QStringLiteral("grasp"));
   QVERIFY(!editor.sendAction()->isEnabled());
   QVERIFY(!editor.undoAction()->isEnabled());
 
   // A cell edit goes to the facet's setAction, the row's change comes back through draftChanged.
-  QVERIFY(editor.model().setData(editor.model().index(2, ui::PlanTableModel::ActionColumn), QStringLiteral("release('mug')")));
-  QCOMPARE(plan.actionsSet.size(), std::size_t(1));
-  QCOMPARE(editor.model().data(editor.model().index(2, ui::PlanTableModel::ActionColumn)).toString(),
-           QStringLiteral("release('mug')"));
+  const QModelIndex cell = editor.model().index(1, ui::PlanTableModel::ActionColumn);
+  const QString composed = editor.model().composedAction(cell, QStringLiteral("release"));
+  QVERIFY2(composed.startsWith(QStringLiteral("release(")), qPrintable(composed));
+  QVERIFY(editor.model().setData(cell, QStringLiteral("release")));
+  QCOMPARE(plan.actionsSet, std::vector<std::string>{composed.toStdString()});
+  QCOMPARE(plan.draft_.step(1).actionText, composed.toStdString());
+  QCOMPARE(editor.model().data(cell).toString(), QStringLiteral("release"));
 
   // Approve asks the facet for the selected row; Approve all makes the draft sendable.
   editor.table().setCurrentIndex(editor.model().index(0, ui::PlanTableModel::ActionColumn));
