@@ -210,8 +210,8 @@ void PlanEditor::refresh() {
   // Undo and redo take back marker moves and names too: never under the running loop's feet.
   undo_->setEnabled(idle && plan_.canUndo());
   redo_->setEnabled(idle && plan_.canRedo());
-  undo_->setToolTip(plan_.canUndo() ? tr("Undo: %1 (%2)").arg(plan_.undoText(), undo_->shortcut().toString(QKeySequence::NativeText))
-                                    : tr("Undo (%1)").arg(undo_->shortcut().toString(QKeySequence::NativeText)));
+  const QString undoKey = undo_->shortcut().toString(QKeySequence::NativeText);
+  undo_->setToolTip(plan_.canUndo() ? tr("Undo: %1 (%2)").arg(plan_.undoText(), undoKey) : tr("Undo (%1)").arg(undoKey));
   send_->setEnabled(idle && !plan_.executing() && d.canSend());
   const std::vector<std::string> why = d.sendBlockers();
   if (plan_.executing()) {
