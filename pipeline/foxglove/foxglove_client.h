@@ -1,7 +1,7 @@
 // A client of the Foxglove WebSocket protocol (foxglove.websocket.v1, what foxglove_bridge serves):
 // connects with the subprotocol, keeps the server's info and its advertised channels, subscribes
 // to channels and hands each messageData on with its channel. Reconnects with backoff after a
-// loss (rosbridge/websocket_link.h, shared with the rosbridge client); a server that does not
+// loss (transport/websocket_link.h, shared with the rosbridge client); a server that does not
 // speak the subprotocol is refused once, without retrying.
 #pragma once
 

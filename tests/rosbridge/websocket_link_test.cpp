@@ -1,4 +1,4 @@
-// The WebSocket link both live clients use (rosbridge/websocket_link.h), against a real local
+// The WebSocket link both live clients use (transport/websocket_link.h), against a real local
 // WebSocket server: a refused connection is reported with the URL and retried after doubling
 // delays up to the maximum; a server that drops the connection is reached again and the backoff
 // starts over; close() stops reconnecting; drop() reconnects without a `closed` report.
