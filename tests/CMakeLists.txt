@@ -91,6 +91,9 @@ foreach(_src IN LISTS _tests)
   if(_folder STREQUAL "document")  # the live input's test streams from the rosbridge test peer
     target_link_libraries(${_name} PRIVATE gw_test_support_rosbridge)
   endif()
+  if(_name STREQUAL "execute_watch_rosbridge_cli_test")  # execute --robot rosbridge --watch, on the test peer
+    target_link_libraries(${_name} PRIVATE gw_test_support_rosbridge)
+  endif()
   if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
     target_link_libraries(${_name} PRIVATE gw_test_support_loop)
   endif()

@@ -7,8 +7,8 @@
 // holds and is its operator's (required once operators' keys exist, unless --allow-unsigned), and
 // the verifier still passes the plan; every refusal names its reason and exits 1. What runs and is
 // sent is the bound plan: canonical texts, coordinates for names. --watch takes a newer view of the
-// cell after K steps and stops the simulated arm before its next step when the change matters to
-// the rest of the plan (plan/scene_change.h), with a scene_changed event and exit code 3.
+// cell after K steps and stops the arm (simulated, or behind rosbridge) before its next step when the
+// change matters to the rest of the plan (plan/scene_change.h), with a scene_changed event and exit code 3.
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "core/numbers.h"
@@ -34,6 +34,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <functional>
 
 namespace gw::app {
 namespace {
@@ -134,47 +135,64 @@ Result<plan::Scene> watchedScene(const std::string& path) {
   return (*state)->planScene();
 }
 
+// What a watch saw: set by its gate, printed with the stop that follows.
+struct WatchOutcome {
+  bool sceneChanged = false;
+  std::string changeLine;  // the scene_changed event, printed right before the stop
+};
+
+// The gate asked before each step (the simulated arm and the rosbridge executor alike): before
+// step K it reads the watched view and compares it with the approved scene; a change that matters
+// stops the run before that step, with the reason.
+std::function<std::string(int)> watchGate(const Checked& c, const Watch& watch, WatchOutcome& outcome) {
+  return [&c, &watch, &outcome](int next) -> std::string {
+    if (next != watch.afterStep) return "";
+    auto now = watchedScene(watch.path);
+    if (!now) {  // a view that cannot be read proves nothing safe: stop
+      outcome.sceneChanged = true;
+      return "the newest view of the cell cannot be read: " + now.error();
+    }
+    const plan::SceneChange change = plan::compareScenes(c.scene, *now, c.plan, static_cast<size_t>(next));
+    for (const std::string& note : change.notes) std::fprintf(stderr, "watch: %s\n", note.c_str());
+    if (!change.matters()) return "";
+    nlohmann::json moved = nlohmann::json::array();
+    for (const auto& m : change.moved) moved.push_back({{"name", m.name}, {"by_m", roundTo(m.byM, 4)}});
+    nlohmann::json line = {{"event", "scene_changed"},
+                           {"moved", moved},
+                           {"gone", change.gone},
+                           {"new_obstacles", change.newObstacles},
+                           {"affected_steps", change.affectedSteps}};
+    outcome.changeLine = dumpLenient(line);  // printed with the stop, after the events before it
+    outcome.sceneChanged = true;
+    std::string why = "the scene changed under the plan (";
+    for (size_t k = 0; k < change.affectedSteps.size(); ++k) why += (k ? ", " : "step ") + change.affectedSteps[k];
+    return why + (change.affectedSteps.empty() ? "" : " affected") + (change.newObstacles ? ", new obstacles" : "") + ")";
+  };
+}
+
+// The exit status of a terminal event: 3 for a stop a watch caused.
+int exitCodeAfterWatch(const robot::ExecutionEvent& e, const WatchOutcome& outcome) {
+  return outcome.sceneChanged && e.kind == robot::ExecutionEvent::Kind::Stopped ? 3 : exitCodeFor(e.kind);
+}
+
 int runSimulated(const Checked& c, const robot::ExecutionAuthority& authority, const Watch& watch) {
   robot::SimulatedArm arm(c.arm, c.scene, c.faults);
-  bool sceneChanged = false;
-  std::string changeLine;
-  if (watch.afterStep >= 0)
-    arm.setStepGate([&](int next) -> std::string {
-      if (next != watch.afterStep) return "";
-      auto now = watchedScene(watch.path);
-      if (!now) {  // a view that cannot be read proves nothing safe: stop
-        sceneChanged = true;
-        return "the newest view of the cell cannot be read: " + now.error();
-      }
-      const plan::SceneChange change = plan::compareScenes(c.scene, *now, c.plan, static_cast<size_t>(next));
-      for (const std::string& note : change.notes) std::fprintf(stderr, "watch: %s\n", note.c_str());
-      if (!change.matters()) return "";
-      nlohmann::json moved = nlohmann::json::array();
-      for (const auto& m : change.moved) moved.push_back({{"name", m.name}, {"by_m", roundTo(m.byM, 4)}});
-      nlohmann::json line = {{"event", "scene_changed"},
-                             {"moved", moved},
-                             {"gone", change.gone},
-                             {"new_obstacles", change.newObstacles},
-                             {"affected_steps", change.affectedSteps}};
-      changeLine = dumpLenient(line);  // printed with the stop, after the events before it
-      sceneChanged = true;
-      std::string why = "the scene changed under the plan (";
-      for (size_t k = 0; k < change.affectedSteps.size(); ++k) why += (k ? ", " : "step ") + change.affectedSteps[k];
-      return why + (change.affectedSteps.empty() ? "" : " affected") + (change.newObstacles ? ", new obstacles" : "") + ")";
-    });
+  WatchOutcome outcome;
+  if (watch.afterStep >= 0) arm.setStepGate(watchGate(c, watch, outcome));
   (void)arm.start(c.plan, c.approval.id, authority);  // a refusal comes as an event
   constexpr double kTick = 0.02;                       // simulated seconds per advance
   for (int tick = 0; tick < 360000; ++tick)             // two simulated hours at most
     for (const auto& e : arm.advance(kTick)) {
-      if (e.kind == robot::ExecutionEvent::Kind::Stopped && !changeLine.empty()) std::printf("%s\n", changeLine.c_str());
+      if (e.kind == robot::ExecutionEvent::Kind::Stopped && !outcome.changeLine.empty())
+        std::printf("%s\n", outcome.changeLine.c_str());
       printEvent(e);
-      if (robot::isTerminal(e.kind)) return sceneChanged && e.kind == robot::ExecutionEvent::Kind::Stopped ? 3 : exitCodeFor(e.kind);
+      if (robot::isTerminal(e.kind)) return exitCodeAfterWatch(e, outcome);
     }
   return fail("the simulated run did not end within two simulated hours");
 }
 
-int runRosbridge(const QCommandLineParser& p, const Checked& c,
-                 const robot::ExecutionAuthority& authority) {
+int runRosbridge(const QCommandLineParser& p, const Checked& c, const robot::ExecutionAuthority& authority,
+                 const Watch& watch) {
   const QUrl url(p.value("url"));
   if (!url.isValid() || (url.scheme() != "ws" && url.scheme() != "wss"))
     return usage("--url: expected ws://HOST:PORT, got '" + p.value("url").toStdString() + "'");
@@ -190,13 +208,17 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
   rosbridge::RosbridgeExecutorSettings settings;
   if (p.isSet("topic")) settings.topics.plan = p.value("topic").toStdString();
   rosbridge::RosbridgeExecutor executor(client, authority, settings);
+  WatchOutcome outcome;
+  if (watch.afterStep >= 0) executor.setStepGate(watchGate(c, watch, outcome));
   int code = 1;
   bool started = false;
   QObject::connect(&executor, &rosbridge::RosbridgeExecutor::progressed, &app,
                    [&](const robot::ExecutionEvent& e) {
+                     if (e.kind == robot::ExecutionEvent::Kind::Stopped && !outcome.changeLine.empty())
+                       std::printf("%s\n", outcome.changeLine.c_str());
                      printEvent(e);
                      if (robot::isTerminal(e.kind)) {
-                       code = exitCodeFor(e.kind);
+                       code = exitCodeAfterWatch(e, outcome);
                        app.quit();
                      }
                    });
@@ -235,7 +257,8 @@ int runExecute(int argc, char** argv) {
                  "missed_grasp_step, stall_step).", "FILE"},
       {"watch", "The newest view of the cell (a perceived scene.json, or a scene file it perceives), "
                 "taken after --watch-after-step steps: a change that matters to the rest of the plan "
-                "stops the arm before its next step (exit 3); --robot sim.", "SCENE"},
+                "stops the arm before its next step (exit 3): the simulated arm, or rosbridge (a stop is sent as "
+                "step K is reported done).", "SCENE"},
       {"watch-after-step", "How many steps are done when the --watch view is taken.", "K"},
   });
   p.addOptions({
@@ -263,7 +286,6 @@ int runExecute(int argc, char** argv) {
   Watch watch;
   if (p.isSet("watch") != p.isSet("watch-after-step")) return usage("--watch and --watch-after-step go together");
   if (p.isSet("watch")) {
-    if (kind != "sim") return usage("--watch: only with --robot sim for now (the simulated arm stops before its next step)");
     const auto k = integerOption(p.value("watch-after-step").toStdString(), "watch-after-step", 0, 200);
     if (!k) return usage(k.error());
     watch.path = p.value("watch").toStdString();
@@ -279,7 +301,7 @@ int runExecute(int argc, char** argv) {
                checked->approval.operatorName.c_str(), checked->approval.steps,
                kind == "sim" ? "the simulated arm" : p.value("url").toStdString().c_str());
   return kind == "sim" ? runSimulated(*checked, authority, watch)
-                       : runRosbridge(p, *checked, authority);
+                       : runRosbridge(p, *checked, authority, watch);
 }
 
 }  // namespace gw::app

@@ -102,6 +102,7 @@ void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& appro
   generation_ = authority_.generation();
   approvalTimer_.start(std::max(10, settings_.approvalPollMs));
   const std::uint64_t run = run_;
+  if (!plan_.steps.empty() && !gateAllows(0)) return;
   if (!guardedPublish(settings_.topics.plan, planMessage(plan_, approvalId_)) || run != run_)
     return;
   if (!guardedPublish(settings_.topics.targets, targetsMessage(plan_, settings_.baseFrame)) ||
@@ -114,6 +115,21 @@ void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& appro
   emitEvent(Kind::Started, -1,
             "approval " + approvalId_ + " sent to " + client_.urlText().toStdString());
   ackTimer_.start(settings_.ackTimeoutMs);
+}
+
+// True when the gate lets step `nextStep` begin; otherwise the arm is told to stop and the run ends.
+bool RosbridgeExecutor::gateAllows(int nextStep) {
+  if (!gate_) return true;
+  const std::string why = gate_(nextStep);
+  if (why.empty()) return true;
+  if (!executing_) return false;  // the gate's work ended the run meanwhile
+  const std::string id = approvalId_;
+  if (step_ >= 0) sendStop(id);  // before the first step nothing was sent: nothing to stop
+  finish(Kind::Stopped,
+         "stopped before step " + stepText(nextStep) + ": " + why +
+             (step_ >= 0 ? "; a stop was sent" : "; nothing was sent"),
+         nextStep);
+  return false;
 }
 
 // True when the approval still holds; otherwise the arm is told to stop and the run ends.
@@ -257,6 +273,7 @@ void RosbridgeExecutor::onRobotState(const std::string& state, int index,
     step_ = index;
     stepDone_ = true;
     emitEvent(Kind::StepDone, index, "step " + stepText(index) + " done", 1);
+    if (!executing_ || (index + 1 < int(plan_.steps.size()) && !gateAllows(index + 1))) return;
     ackTimer_.start(settings_.ackTimeoutMs);
   } else if (state == "failed" && index >= 0 && index != next && index != step_) {
     outOfOrder("step " + stepText(index) + " failed");

@@ -8,6 +8,7 @@
 #include <QTimer>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -71,6 +72,12 @@ class RosbridgeExecutor : public QObject {
   void execute(const plan::Plan& plan, const std::string& approvalId);
   // Publishes a stop (and calls the stop service) now, whether or not a plan runs.
   void stop();
+  // Asked, after the authority, with a step's 0-based index before that step may begin: step 0
+  // before anything is sent, step K+1 the moment the robot reports step K done. A non-empty answer
+  // (a watch of the cell that saw the scene change under the plan) publishes a stop at once and
+  // ends the run Stopped before that step, with that reason. The robot runs the plan it was sent
+  // on its own: the stop reaches it between steps, as fast as the link carries it.
+  void setStepGate(std::function<std::string(int nextStep)> gate) { gate_ = std::move(gate); }
 
   bool isExecuting() const { return executing_; }
   std::string runningApprovalId() const { return executing_ ? approvalId_ : std::string(); }
@@ -92,6 +99,7 @@ class RosbridgeExecutor : public QObject {
   bool guardedPublish(const std::string& topic, const nlohmann::json& msg);
   bool guardedStart();
   bool stillApproved(const char* when);
+  bool gateAllows(int nextStep);
   void sendStop(const std::string& approvalId);
   void onStatus(const nlohmann::json& msg);
   void onRobotState(const std::string& state, int index, const nlohmann::json& status);
@@ -111,6 +119,7 @@ class RosbridgeExecutor : public QObject {
   const robot::ExecutionAuthority& authority_;
   RosbridgeExecutorSettings settings_;
   QTimer ackTimer_, approvalTimer_;
+  std::function<std::string(int)> gate_;
 
   bool executing_ = false;
   plan::Plan plan_;

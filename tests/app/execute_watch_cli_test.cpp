@@ -4,8 +4,8 @@
 // arm stops before step K+1 (no later step starts) and the run exits 3. The same view unchanged,
 // or with a new object far from every path, lets the run finish. A view that cannot be read stops
 // the run. On generated cells (worldgen --change) at unseen seeds, the moved target stops the run
-// and a bystander far from every motion does not. --watch without --robot sim, or without its
-// step, is a usage error.
+// and a bystander far from every motion does not. --watch without its step, or the step without
+// --watch, is a usage error (--robot rosbridge: execute_watch_rosbridge_cli_test).
 #include "support/groundwork_process.h"
 
 #include <QDir>
@@ -221,10 +221,10 @@ class ExecuteWatchCliTest : public QObject {
     Run r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "sim", "--watch", scene_});
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains("--watch-after-step"), qPrintable(r.err));
-    r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "rosbridge", "--watch",
-                    scene_, "--watch-after-step", "1"});
+    r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "rosbridge",
+                    "--watch-after-step", "1"});
     QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("--robot sim"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("go together"), qPrintable(r.err));
     r = groundwork({"execute", "--plan", plan_, "--approval", dir_ + "/none.json", "--robot", "sim", "--watch", scene_,
                     "--watch-after-step", "x"});
     QCOMPARE(r.exitCode, 2);

@@ -1,0 +1,181 @@
+// `groundwork execute --robot rosbridge --watch SCENE --watch-after-step K` against the scripted
+// robot of the rosbridge tests on 127.0.0.1 (a real WebSocket peer in this process): the mug
+// sample perceived, planned offline and approved. A newer view with the mug moved 5 cm gives the
+// scene_changed event, a stop published the moment step K is reported done, no report of step K+1
+// running from the robot, and exit 3; the same view unchanged lets the robot run the plan to the
+// end. A watch before any step (K = 0) sends nothing at all.
+#include "support/groundwork_process.h"
+#include "support/rosbridge_test_server.h"
+
+#include <QDir>
+#include <QProcess>
+#include <QtTest>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <memory>
+
+#include "rosbridge/rosbridge_client.h"
+
+namespace {
+
+using gw::test::groundwork;
+using gw::test::Run;
+using gw::test::tmpPath;
+using nlohmann::json;
+
+const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
+
+json readJson(const QString& path) {
+  std::ifstream in(path.toStdString());
+  return json::parse(in, nullptr, false);
+}
+
+void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
+
+// The scene with `name` moved by dx in the base frame (marker, candidates and extent).
+json movedObject(json scene, const std::string& name, double dx) {
+  for (auto& o : scene["objects"]) {
+    if (o["name"] != name) continue;
+    o["marker_base"][0] = o["marker_base"][0].get<double>() + dx;
+    for (auto& c : o["candidates"]) c["base"][0] = c["base"][0].get<double>() + dx;
+    o["extent_base"]["min"][0] = o["extent_base"]["min"][0].get<double>() + dx;
+    o["extent_base"]["max"][0] = o["extent_base"]["max"][0].get<double>() + dx;
+  }
+  scene.erase("object_points");  // the mask points stayed where they were: judge by the extent
+  return scene;
+}
+
+std::vector<json> events(const QString& out) {
+  std::vector<json> lines;
+  for (const QString& line : out.split('\n', Qt::SkipEmptyParts)) {
+    json j = json::parse(line.toStdString(), nullptr, false);
+    if (j.is_object()) lines.push_back(std::move(j));
+  }
+  return lines;
+}
+
+}  // namespace
+
+class ExecuteWatchRosbridgeCliTest : public QObject {
+  Q_OBJECT
+
+  QString dir_, scene_, plan_;
+  int approvals_ = 0;
+
+  QString approve() {
+    const QString out = dir_ + QString("/approval_%1.json").arg(++approvals_);
+    const Run r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
+                              "--out", out, "--config-dir", dir_ + "/config"});
+    return r.exitCode == 0 ? out : QString();
+  }
+
+  // Runs execute against `server` with the event loop turning (the peer answers in this process),
+  // and records every status the robot published, as a second subscriber sees them.
+  Run executeOn(gw::test::RosbridgeTestServer& server, const QStringList& extra, std::vector<json>& statuses) {
+    const QString approval = approve();
+    if (approval.isEmpty()) return Run{};
+    gw::rosbridge::RosbridgeClient watcher;
+    QObject::connect(&watcher, &gw::rosbridge::RosbridgeClient::topicMessage, &watcher,
+                     [&](const QString& topic, const json& msg) {
+                       if (topic != QStringLiteral("/groundwork/status")) return;
+                       const json j = json::parse(msg.value("data", ""), nullptr, false);
+                       if (j.is_object()) statuses.push_back(j);
+                     });
+    watcher.subscribe("/groundwork/status", "std_msgs/String");
+    watcher.connectTo(server.url());
+    if (!QTest::qWaitFor([&] { return watcher.isConnected() && server.isSubscribed("/groundwork/status"); }, 10000))
+      return Run{};
+    QProcess p;
+    p.start(QStringLiteral(GW_GROUNDWORK_BIN),
+            QStringList{"execute", "--plan", plan_, "--approval", approval, "--robot", "rosbridge", "--url",
+                        server.url().toString(), "--timeout", "60", "--config-dir", dir_ + "/config"} +
+                extra);
+    const bool ended = QTest::qWaitFor([&] { return p.state() == QProcess::NotRunning; }, 120000);
+    if (!ended) p.kill(), p.waitForFinished(5000);
+    QTest::qWait(600);  // a step the robot might still have begun would be reported by now
+    watcher.disconnectFromServer();
+    return {ended && p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
+            QString::fromLocal8Bit(p.readAllStandardOutput()), QString::fromLocal8Bit(p.readAllStandardError())};
+  }
+
+  static int reports(const std::vector<json>& statuses, const std::string& state, const std::string& stepId) {
+    int n = 0;
+    for (const json& s : statuses) n += s.value("state", "") == state && s.value("step_id", "") == stepId ? 1 : 0;
+    return n;
+  }
+
+ private slots:
+  void initTestCase() {
+    QDir(tmpPath("xdg_data")).removeRecursively();
+    qputenv("XDG_DATA_HOME", tmpPath("xdg_data").toUtf8());
+    qputenv("XDG_CONFIG_HOME", tmpPath("xdg_config").toUtf8());
+    dir_ = tmpPath("mug");
+    Run r = groundwork({"perceive", "--scene", gw::test::sourcePath("resources/samples/mug_scene.json"), "--out", dir_});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    scene_ = dir_ + "/scene.json";
+    r = groundwork({"plan", "--scene", scene_, "--image", dir_ + "/annotated.png", "--task", kTask, "--backend",
+                    "offline", "--no-archive", "--out", dir_});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+    plan_ = dir_ + "/session.json";
+    const json scene = readJson(scene_);
+    QVERIFY(scene.is_object());
+    writeJson(dir_ + "/moved.json", movedObject(scene, "mug", 0.05));
+  }
+
+  void a_moved_target_sends_a_stop_before_the_robot_begins_the_next_step() {
+    gw::test::RosbridgeTestServer server;
+    QVERIFY(server.listen());
+    server.stepMs = 400;  // a robot's step takes a while; the stop must come before the next begins
+    std::vector<json> statuses;
+    const Run r = executeOn(server, {"--watch", dir_ + "/moved.json", "--watch-after-step", "1"}, statuses);
+    QVERIFY2(r.exitCode == 3, qPrintable(QString::number(r.exitCode) + "\n" + r.out + r.err));
+    const auto lines = events(r.out);
+    int changed = -1, stopped = -1;
+    for (size_t k = 0; k < lines.size(); ++k) {
+      const std::string e = lines[k].value("event", "");
+      if (e == "scene_changed") changed = static_cast<int>(k);
+      if (e == "stopped") stopped = static_cast<int>(k);
+    }
+    QVERIFY2(changed >= 0 && stopped == changed + 1, qPrintable(r.out));
+    const json& c = lines[static_cast<size_t>(changed)];
+    QCOMPARE(c["moved"].size(), size_t(1));
+    QCOMPARE(c["moved"][0]["name"].get<std::string>(), std::string("mug"));
+    QVERIFY(std::abs(c["moved"][0]["by_m"].get<double>() - 0.05) < 1e-3);
+    QVERIFY(!c["affected_steps"].empty());
+    QVERIFY2(lines[static_cast<size_t>(stopped)].value("message", "").find("stopped before step 2") != std::string::npos,
+             qPrintable(r.out));
+    QVERIFY(server.stopsReceived() >= 1);  // the stop topic and the stop service
+    QCOMPARE(reports(statuses, "done", "1"), 1);
+    QCOMPARE(reports(statuses, "running", "2"), 0);  // the robot never began step 2
+    QVERIFY2(r.err.contains("mug moved 5.0 cm"), qPrintable(r.err));
+  }
+
+  void an_unchanged_view_lets_the_robot_finish() {
+    gw::test::RosbridgeTestServer server;
+    QVERIFY(server.listen());
+    std::vector<json> statuses;
+    const Run r = executeOn(server, {"--watch", scene_, "--watch-after-step", "1"}, statuses);
+    QVERIFY2(r.exitCode == 0, qPrintable(r.out + r.err));
+    QVERIFY(!r.out.contains("scene_changed"));
+    QVERIFY(r.out.contains("\"finished\""));
+    QCOMPARE(server.stopsReceived(), 0);
+    QCOMPARE(reports(statuses, "finished", ""), 1);
+  }
+
+  void a_change_seen_before_the_first_step_sends_nothing() {
+    gw::test::RosbridgeTestServer server;
+    QVERIFY(server.listen());
+    std::vector<json> statuses;
+    const Run r = executeOn(server, {"--watch", dir_ + "/moved.json", "--watch-after-step", "0"}, statuses);
+    QVERIFY2(r.exitCode == 3, qPrintable(r.out + r.err));
+    QVERIFY(r.out.contains("\"scene_changed\""));
+    QVERIFY2(r.out.contains("nothing was sent"), qPrintable(r.out));
+    QCOMPARE(server.count("publish", "/groundwork/plan"), 0);
+    QCOMPARE(server.count("call_service", "/groundwork/start"), 0);
+    QVERIFY(statuses.empty());
+  }
+};
+
+QTEST_GUILESS_MAIN(ExecuteWatchRosbridgeCliTest)
+#include "execute_watch_rosbridge_cli_test.moc"
