@@ -5,7 +5,7 @@
 # authority, and the component statuses.
 # widgets/ draws these; the tests drive them without a display.
 gw_add_stage(document
-  SOURCES colour_scale.cpp dialogue_log.cpp execution_controller.cpp input_source.cpp loop_job.cpp
+  SOURCES colour_scale.cpp dialogue_log.cpp execution_controller.cpp input_source.cpp loop_job.cpp scene_watch.cpp
           live_input.cpp outbox.cpp plan_draft.cpp prompt_image.cpp scene_geometry.cpp scene_state.cpp
   LINKS gw_core gw_sensors gw_segmentation gw_perception gw_models gw_prompts gw_plan gw_loop
         gw_archive gw_robot gw_rosbridge gw_recordings gw_foxglove Qt6::Core

@@ -47,6 +47,7 @@ Status ExecutionController::setTarget(const RobotTarget& target) {
 void ExecutionController::connectRosbridge() {
   client_ = std::make_unique<rosbridge::RosbridgeClient>();
   executor_ = std::make_unique<rosbridge::RosbridgeExecutor>(*client_, authority_, target_.topics);
+  if (gate_) executor_->setStepGate(gate_);
   connect(executor_.get(), &rosbridge::RosbridgeExecutor::progressed, this,
           [this](const robot::ExecutionEvent& e) { onEvent(e); });
   connect(client_.get(), &rosbridge::RosbridgeClient::stateChanged, this,
@@ -122,8 +123,11 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
   authority_.grant(*approval);
   grantedRevision_ = draft.revision();
   currentStep_ = -1;
+  sentPlan_ = plan;
+  sentScene_ = scene;
   if (target_.kind == RobotTarget::Kind::Simulated) {
     sim_ = std::make_unique<robot::SimulatedArm>(arm_, scene, target_.faults);
+    if (gate_) sim_->setStepGate(gate_);
     if (auto st = sim_->start(plan, approval->id, authority_); !st) {
       authority_.revoke("the simulated arm refused the plan");
       for (const auto& e : sim_->advance(0)) onEvent(e);
@@ -171,6 +175,12 @@ void ExecutionController::stop(const QString& why) {
 std::optional<robot::ArmState> ExecutionController::armState() const {
   if (!sim_) return std::nullopt;
   return sim_->state();
+}
+
+void ExecutionController::setStepGate(std::function<std::string(int)> gate) {
+  gate_ = std::move(gate);
+  if (sim_) sim_->setStepGate(gate_);
+  if (executor_) executor_->setStepGate(gate_);
 }
 
 void ExecutionController::advanceSimulation(double seconds) {

@@ -18,6 +18,7 @@
 #include <QObject>
 #include <QTimer>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -85,6 +86,12 @@ class ExecutionController : public QObject {
   const rosbridge::RosbridgeClient* client() const { return client_.get(); }
   // Runs the simulated arm `seconds` further at once (tests; the GUI uses the timer).
   void advanceSimulation(double seconds);
+  // Asked before each step of every run, on the simulated arm and through rosbridge alike, with
+  // the step's 0-based index: a non-empty answer stops the run before that step (a SceneWatch).
+  void setStepGate(std::function<std::string(int nextStep)> gate);
+  // The plan the last Send ran (the bound plan) and the scene it was approved on.
+  const plan::Plan& sentPlan() const { return sentPlan_; }
+  const plan::Scene& sentScene() const { return sentScene_; }
 
  signals:
   void progressed(const gw::robot::ExecutionEvent& e);
@@ -102,6 +109,9 @@ class ExecutionController : public QObject {
   std::unique_ptr<rosbridge::RosbridgeClient> client_;
   std::unique_ptr<rosbridge::RosbridgeExecutor> executor_;
   QTimer simTimer_;
+  std::function<std::string(int)> gate_;
+  plan::Plan sentPlan_;
+  plan::Scene sentScene_;
   QElapsedTimer simClock_;
   bool running_ = false;
   int currentStep_ = -1;

@@ -37,6 +37,7 @@ Status LiveInput::open(const QString& url, const rosbridge::RosLiveSourceSetting
   }
   taken_ = 0;
   connect(source_.get(), &rosbridge::LiveFrameSource::frameReady, this, [this] { onFrameReady(); });
+  connect(source_.get(), &rosbridge::LiveFrameSource::frameHeld, this, [this](const Frame& f) { emit frameHeld(f); });
   connect(source_.get(), &rosbridge::LiveFrameSource::error, this,
           [this](const QString& why) { emit status(Health::Warn, why); });
   connect(source_.get(), &rosbridge::LiveFrameSource::linkLost, this, [this](const QString& why) {
@@ -66,6 +67,7 @@ void LiveInput::onFrameReady() {
   if (!source_) return;
   if (holds_()) {
     source_->setBusy(true);  // the newest frame waits; older ones are dropped and counted
+    if (auto frame = source_->frame(0)) emit frameHeld(*frame);
     return;
   }
   auto frame = source_->frame(0);

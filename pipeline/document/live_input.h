@@ -51,6 +51,9 @@ class LiveInput : public QObject {
  signals:
   // A frame taken from the stream, and its one-line description ("live URL, frame N (D dropped)").
   void frameTaken(const gw::Frame& frame, const QString& description);
+  // A frame that arrived while the stream is held (it waits, and a newer one replaces it): what
+  // a watch of the cell during a run perceives.
+  void frameHeld(const gw::Frame& frame);
   // The stream's health for the sensor status: waiting, reconnecting, a refused message.
   void status(gw::document::Health health, const QString& reason);
 

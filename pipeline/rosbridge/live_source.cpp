@@ -105,6 +105,7 @@ void LiveFrameSource::offer(Frame frame) {
   if (busy_) {
     if (pending_) ++dropped_;
     pending_ = std::move(frame);
+    emit frameHeld(*pending_);
     return;
   }
   latest_ = std::move(frame);

@@ -58,6 +58,8 @@ class LiveFrameSource : public QObject, public sensors::FrameSource {
 
  signals:
   void frameReady();
+  // A frame arrived while busy: it waits as the pending one (a watch of the cell may look at it).
+  void frameHeld(const gw::Frame& frame);
   void error(const QString& message);  // a message that could not be used; names the topic
   void statusLine(const QString& line);
   void linkLost(const QString& why);  // the connection dropped (the source reconnects)
