@@ -5,6 +5,7 @@
 #include "document/scene_state.h"
 #include "document/worker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
@@ -89,13 +90,15 @@ void SceneWatch::end() {
   ++run_;
   watching_ = false;
   pending_.reset();
+  pendingPerceiver_ = nullptr;
   due_.stop();
 }
 
-void SceneWatch::offerFrame(const Frame& frame) {
-  if (!watching_ || !perceive_) return;
+void SceneWatch::offerFrame(const Frame& frame, ScenePerceiver perceive) {
+  if (!watching_ || (!perceive_ && !perceive)) return;
   ++offered_;
   pending_ = frame;
+  pendingPerceiver_ = std::move(perceive);
   takeWhenDue();
 }
 
@@ -109,13 +112,16 @@ void SceneWatch::takeWhenDue() {
   sinceTaken_.start();
   Frame frame = std::move(*pending_);
   pending_.reset();
+  ScenePerceiver perceive = pendingPerceiver_ ? std::move(pendingPerceiver_) : perceive_;
+  pendingPerceiver_ = nullptr;
   const std::uint64_t run = run_;
+  const int takenAt = std::max(0, firstRemaining_);
   thread_ = runInWorker(
-      this, [perceive = perceive_, frame = std::move(frame)] { return perceive(frame); },
-      [this, run](Result<plan::Scene> scene) { finishPerception(run, std::move(scene)); });
+      this, [perceive = std::move(perceive), frame = std::move(frame)] { return perceive(frame); },
+      [this, run, takenAt](Result<plan::Scene> scene) { finishPerception(run, takenAt, std::move(scene)); });
 }
 
-void SceneWatch::finishPerception(std::uint64_t run, Result<plan::Scene> scene) {
+void SceneWatch::finishPerception(std::uint64_t run, int takenAt, Result<plan::Scene> scene) {
   if (thread_) thread_->wait();
   thread_ = nullptr;
   if (run != run_ || !watching_) return;  // the run it was taken for ended
@@ -127,9 +133,9 @@ void SceneWatch::finishPerception(std::uint64_t run, Result<plan::Scene> scene) 
       emit logged(tr("watch: a frame could not be perceived: %1").arg(QString::fromStdString(newestError_)));
   } else {
     newest_ = std::move(scene).value();
+    newestStep_ = takenAt;
     newestError_.clear();
-    plan::SceneChange change = plan::compareScenes(approved_, *newest_, plan_,
-                                                   static_cast<std::size_t>(std::max(0, firstRemaining_)), params());
+    plan::SceneChange change = plan::compareScenes(approved_, *newest_, plan_, static_cast<std::size_t>(takenAt), params());
     for (const std::string& note : change.notes)
       if (noted_.insert(note).second) emit logged(tr("watch: %1").arg(QString::fromStdString(note)));
     lastChange_ = std::move(change);
@@ -167,11 +173,25 @@ std::string SceneWatch::reasonFor(const plan::SceneChange& change) const {
   return why + ")";
 }
 
+plan::SceneChange SceneWatch::changeFor(int nextStep) const {
+  const int from = std::max(0, std::min(newestStep_, nextStep));
+  plan::SceneChange change = plan::compareScenes(approved_, *newest_, plan_, static_cast<std::size_t>(from), params());
+  std::vector<std::string> stillToRun;
+  for (const std::string& id : change.affectedSteps)
+    for (int i = nextStep; i < static_cast<int>(plan_.steps.size()); ++i)
+      if (plan_.steps[static_cast<std::size_t>(i)].id == id) {
+        stillToRun.push_back(id);
+        break;
+      }
+  change.affectedSteps = std::move(stillToRun);
+  return change;
+}
+
 std::string SceneWatch::gate(int nextStep) const {
   if (!watching_) return {};
   if (!newestError_.empty()) return "the newest view of the cell could not be perceived: " + newestError_;
   if (!newest_ || nextStep < 0 || nextStep >= static_cast<int>(plan_.steps.size())) return {};
-  const plan::SceneChange change = plan::compareScenes(approved_, *newest_, plan_, static_cast<std::size_t>(nextStep), params());
+  const plan::SceneChange change = changeFor(nextStep);
   return change.matters() ? reasonFor(change) : std::string();
 }
 

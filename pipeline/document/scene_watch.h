@@ -75,12 +75,15 @@ class SceneWatch : public QObject {
   void setFirstRemaining(int step) { firstRemaining_ = step; }
 
   // A frame of the stream: it replaces one not taken yet; taken at most rateHz times a second,
-  // while a run is watched and no other frame is being perceived.
-  void offerFrame(const Frame& frame);
+  // while a run is watched and no other frame is being perceived. `perceive`, when given, is how
+  // this frame becomes a scene (a view opened from files, with its own masks and names).
+  void offerFrame(const Frame& frame, ScenePerceiver perceive = {});
 
   // The step gate: the reason to stop before step `nextStep` when the newest perceived view of
   // the cell changed what matters to the steps from `nextStep` on (or could not be perceived);
-  // "" when it did not, or while nothing was perceived yet.
+  // "" when it did not, or while nothing was perceived yet. The view is compared with the cell as
+  // the plan left it when the view was taken (a view from before a grasp shows the object on the
+  // table, not in the gripper); of the steps it affects, those already begun are past stopping.
   std::string gate(int nextStep) const;
 
   int framesOffered() const { return offered_; }
@@ -100,7 +103,8 @@ class SceneWatch : public QObject {
 
  private:
   void takeWhenDue();
-  void finishPerception(std::uint64_t run, Result<plan::Scene> scene);
+  void finishPerception(std::uint64_t run, int takenAt, Result<plan::Scene> scene);
+  plan::SceneChange changeFor(int nextStep) const;
   plan::SceneChangeParams params() const;
   std::string reasonFor(const plan::SceneChange& change) const;
 
@@ -112,11 +116,13 @@ class SceneWatch : public QObject {
   plan::Plan plan_;
   int firstRemaining_ = 0;
   std::optional<Frame> pending_;
+  ScenePerceiver pendingPerceiver_;  // empty: perceive_
   QElapsedTimer sinceTaken_;
   QTimer due_;
   QPointer<QThread> thread_;
   QPointer<ExecutionController> controller_;  // whose step gate this is
   std::optional<plan::Scene> newest_;
+  int newestStep_ = 0;  // the first remaining step when the newest view was taken: the cell it shows
   std::string newestError_;  // why the newest frame could not be perceived
   std::optional<plan::SceneChange> lastChange_;
   std::set<std::string> noted_;  // the log lines this run has said already

@@ -2,7 +2,7 @@
 // uses) perceived for real: the frame of the same cell with the plan's target (the headphone)
 // moved 5 cm makes the gate stop before the next step and says so once; the same cell with a
 // bystander far from every motion moved 5 cm is logged and lets the run go on; the cell unchanged
-// lets the steps before the grasp run. Frames are taken at the set rate (the newest replaces one not taken), not after
+// lets every step run. Frames are taken at the set rate (the newest replaces one not taken), not after
 // the run ended; settings out of range are refused naming the setting.
 #include "document/scene_watch.h"
 
@@ -172,7 +172,7 @@ class SceneWatchTest : public QObject {
     QVERIFY2(bystanders > 0, "no seed had a distractor far from every motion");
   }
 
-  void the_cell_unchanged_lets_the_first_steps_run() {
+  void the_cell_unchanged_lets_every_step_run() {
     const std::string dir = std::string(GW_TEST_TMP) + "/watch_unchanged";
     QVERIFY(writeCells(6262, "", {}, dir));
     Cell cell;
@@ -189,9 +189,9 @@ class SceneWatchTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return perceived.count() == 1; }, 120000));
     QVERIFY(watch.lastChange().has_value());
     QVERIFY(watch.lastChange()->moved.empty());
-    // The view is the cell as it was before the run: the steps before the grasp lifts anything
-    // find everything where the plan left it (later steps expect the headphone in the gripper).
-    for (int k = 0; k < 2; ++k)
+    // The view was taken before the first step: it is compared with the cell as it was then, for
+    // every step still to run (later steps expect the headphone in the gripper, not this view).
+    for (int k = 0; k < static_cast<int>(cell.plan.steps.size()); ++k)
       QVERIFY2(watch.gate(k).empty(), qPrintable(QString("step index %1: %2").arg(k).arg(QString::fromStdString(watch.gate(k)))));
     QCOMPARE(stops.count(), 0);
   }

@@ -69,6 +69,7 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
   connect(&execution_, &document::ExecutionController::progressed, this,
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
   applyRobotTarget();
+  watchWhileExecuting();
 }
 
 void Workbench::applyRobotTarget() {
@@ -126,6 +127,7 @@ void Workbench::setSettings(const WorkbenchSettings& settings) {
   const bool weightsChanged = settings.weights != settings_.weights || settings.workspace != settings_.workspace;
   settings_ = settings;
   if (targetChanged) applyRobotTarget();
+  applyWatchSettings();
   modelStatusFromSettings();
   if (scene_) editing_.draft().setVerifier(makeVerifier());
   // New confidence weights change every marker, a new workspace the objects: the frame is

@@ -10,6 +10,7 @@
 #include "document/health.h"
 #include "document/input_source.h"
 #include "document/live_input.h"
+#include "document/scene_watch.h"
 #include "document/loop_job.h"
 #include "document/scene_state.h"
 #include "plan/plan_editing.h"
@@ -58,6 +59,13 @@ class Workbench : public QObject {
   const StatusFacet& statuses() const { return statusFacet_; }
   const SettingsFacet& settings() const { return settingsFacet_; }
 
+  // The watch of the cell while a plan executes (its log goes to the status messages).
+  const document::SceneWatch& sceneWatch() const { return watch_; }
+  // Hands the watch a newer view of the cell opened from files (a scene input, as
+  // `execute --watch SCENE` takes one): its newest frame, perceived with its own masks and names.
+  // Refused while no plan executes, or for an input that does not open.
+  Status watchView(const QStringList& paths);
+
   // Spins the event loop until no perception and no loop runs; false on timeout.
   bool waitUntilIdle(int timeoutMs);
 
@@ -100,6 +108,7 @@ class Workbench : public QObject {
   std::array<document::ComponentStatus, document::kComponentCount> statuses_;
   document::ExecutionController execution_;
   document::LiveInput live_;
+  document::SceneWatch watch_;  // the cell while a plan executes (workbench_watch.cpp)
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<models::CancelFlag> cancel_;
@@ -166,6 +175,9 @@ class Workbench : public QObject {
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();
   void applyRobotTarget();
+  void watchWhileExecuting();  // workbench_watch.cpp
+  void applyWatchSettings();
+  perception::PerceptionOptions watchPerception() const;
   void onLiveFrame(const Frame& frame, const QString& description);
   bool liveHolds() const;
   void onExecutionEvent(const robot::ExecutionEvent& e);

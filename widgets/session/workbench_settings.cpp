@@ -4,6 +4,7 @@
 #include "common/resources.h"
 #include "confidence/confidence.h"
 #include "document/prompt_image.h"
+#include "document/scene_watch.h"
 #include "robot/arm_model.h"
 #include "segmentation/segmentation.h"
 
@@ -117,6 +118,10 @@ Status WorkbenchSettings::validate() const {
   if (auto f = document::parseImageFormat(imageFormat); !f) return Error{f.error()};
   if (!workspace.empty())
     if (auto box = segmentation::parseWorkspace(workspace); !box) return Error{box.error()};
+  document::SceneWatchSettings watch;
+  watch.rateHz = watchRateHz;
+  watch.moveToleranceM = watchToleranceM;
+  if (const std::string why = document::sceneWatchSettingsProblem(watch); !why.empty()) return makeError(why);
   if (robotTarget != "sim" && robotTarget != "rosbridge")
     return makeError("robot target: expected sim or rosbridge, got '" + robotTarget + "'");
   if (robotTarget == "rosbridge" && rosbridgeUrl.rfind("ws://", 0) != 0 && rosbridgeUrl.rfind("wss://", 0) != 0)
@@ -164,6 +169,8 @@ WorkbenchSettings loadSettings(QSettings& s, const WorkbenchSettings& defaults, 
   out.rosStopService = readString(s, "robot/stop_service", out.rosStopService);
   out.operatorName = readString(s, "robot/operator", out.operatorName);
   out.allowUnsignedApprovals = s.value("robot/allow_unsigned_approvals", out.allowUnsignedApprovals).toBool();
+  out.watchRateHz = readNumber(s, "robot/watch_rate_hz", out.watchRateHz);
+  out.watchToleranceM = readNumber(s, "robot/watch_tolerance_m", out.watchToleranceM);
   out.rgbdDepthScale = readNumber(s, "rgbd/depth_scale", out.rgbdDepthScale);
   out.rgbdIntrinsics = readString(s, "rgbd/intrinsics", out.rgbdIntrinsics);
   out.imageFormat = readString(s, "vlm/image_format", out.imageFormat);
@@ -203,6 +210,8 @@ Status saveSettings(QSettings& s, const WorkbenchSettings& in, ApiKeyStore* keys
   s.setValue("robot/stop_service", qs(in.rosStopService));
   s.setValue("robot/operator", qs(in.operatorName));
   s.setValue("robot/allow_unsigned_approvals", in.allowUnsignedApprovals);
+  s.setValue("robot/watch_rate_hz", in.watchRateHz);
+  s.setValue("robot/watch_tolerance_m", in.watchToleranceM);
   s.setValue("rgbd/depth_scale", in.rgbdDepthScale);
   s.setValue("rgbd/intrinsics", qs(in.rgbdIntrinsics));
   s.setValue("vlm/image_format", qs(in.imageFormat));
@@ -252,6 +261,8 @@ Result<WorkbenchSettings> settingsFromJson(const nlohmann::json& j, const Workbe
     if (j.contains("rgbd_depth_scale")) s.rgbdDepthScale = j.at("rgbd_depth_scale").get<double>();
     if (j.contains("rgbd_intrinsics")) s.rgbdIntrinsics = j.at("rgbd_intrinsics").get<std::string>();
     if (j.contains("workspace")) s.workspace = j.at("workspace").get<std::string>();
+    if (j.contains("watch_rate_hz")) s.watchRateHz = j.at("watch_rate_hz").get<double>();
+    if (j.contains("watch_tolerance_m")) s.watchToleranceM = j.at("watch_tolerance_m").get<double>();
   } catch (const nlohmann::json::exception& e) {
     return makeError(std::string("settings: ") + e.what());
   }

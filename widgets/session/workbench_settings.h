@@ -43,6 +43,10 @@ struct WorkbenchSettings {
   // Once operators' public keys exist (CONFIG/operators/*.pub), Send refuses an approval this
   // workbench could not sign (no key, or the key is not the operator's) unless this is set.
   bool allowUnsignedApprovals = false;
+  // While a plan executes the live stream is perceived at this rate and compared with the
+  // approved scene; a target that moved more than the tolerance stops the arm before its next step.
+  double watchRateHz = 5;
+  double watchToleranceM = 0.02;
   double rgbdDepthScale = 5000;
   std::string rgbdIntrinsics = "525,525,319.5,239.5";
   std::string imageFormat = "png";  // how the annotated image goes to the VLM: "png" or "jpeg"

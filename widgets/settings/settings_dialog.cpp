@@ -178,6 +178,18 @@ QWidget* SettingsDialog::linkPage() {
   allowUnsigned_->setToolTip(tr("Off: once CONFIG/operators/*.pub exist, Send needs the operator's own signing key."));
   g->addRow(QString(), allowUnsigned_);
   layout->addWidget(people);
+  auto* watch = new QGroupBox(tr("Watching the cell while a plan executes"), page);
+  watch->setObjectName(QStringLiteral("watchGroup"));
+  auto* w = new QFormLayout(watch);
+  watchRate_ = number(watch, 0.1, 30, base_.watchRateHz, 1, tr(" Hz"));
+  watchRate_->setObjectName(QStringLiteral("watchRate"));
+  watchRate_->setToolTip(tr("How often the live stream is perceived and compared with the approved scene during a run"));
+  w->addRow(tr("Perceive the live stream at"), watchRate_);
+  watchTolerance_ = number(watch, 0.2, 50, base_.watchToleranceM * 100, 1, tr(" cm"));
+  watchTolerance_->setObjectName(QStringLiteral("watchTolerance"));
+  watchTolerance_->setToolTip(tr("A target, grasped or carried object that moved more than this stops the arm before its next step"));
+  w->addRow(tr("Stop when a target moved more than"), watchTolerance_);
+  layout->addWidget(watch);
   layout->addStretch(1);
   return page;
 }
@@ -264,6 +276,8 @@ WorkbenchSettings SettingsDialog::settings() const {
   s.rosStopService = text(rosStopService_);
   s.operatorName = text(operator_);
   s.allowUnsignedApprovals = allowUnsigned_->isChecked();
+  s.watchRateHz = watchRate_->value();
+  s.watchToleranceM = watchTolerance_->value() / 100;
   s.weights = weights_->text();
   s.strategy = strategy_->currentText().toStdString();
   s.maxIterations = iterations_->value();

@@ -45,6 +45,7 @@ class SettingsDialog : public QDialog {
   QCheckBox* rememberKey_;
   QCheckBox* allowUnsigned_;
   QDoubleSpinBox *maxForce_, *fragileForce_, *clearance_, *tau_;
+  QDoubleSpinBox *watchRate_, *watchTolerance_;
   std::array<QDoubleSpinBox*, 3> safeMin_{}, safeMax_{};
   QSpinBox* iterations_;
   QLabel* error_;
