@@ -7,13 +7,17 @@
 // editor and the execution panel after each run go to the scratch folder.
 #include "execution/execution_panel.h"
 #include "plan/plan_editor.h"
+#include "settings/settings_dialog.h"
 #include "support/gui_support.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
 
 #include <QAction>
 #include <QApplication>
+#include <QDoubleSpinBox>
+#include <QGroupBox>
 #include <QSettings>
+#include <QTabWidget>
 #include <QSignalSpy>
 #include <QtTest/QtTest>
 
@@ -158,6 +162,25 @@ class SceneWatchGuiTest : public QObject {
     bad.watchToleranceM = 1;
     QVERIFY2(QString::fromStdString(bad.validate().error()).contains(QStringLiteral("move tolerance")), bad.validate().error().c_str());
     QVERIFY(!wb.watchView({test::sampleScene()}));  // nothing executes: nothing to watch
+    // The settings dialog edits both on the robot link page (the tolerance in cm).
+    ui::SettingsDialog dialog(back);
+    auto* rate = dialog.findChild<QDoubleSpinBox*>(QStringLiteral("watchRate"));
+    auto* tolerance = dialog.findChild<QDoubleSpinBox*>(QStringLiteral("watchTolerance"));
+    QVERIFY(rate && tolerance);
+    QCOMPARE(tolerance->value(), 3.5);
+    rate->setValue(10);
+    tolerance->setValue(1.5);
+    QCOMPARE(dialog.settings().watchRateHz, 10.0);
+    QCOMPARE(dialog.settings().watchToleranceM, 0.015);
+    auto* tabs = dialog.findChild<QTabWidget*>(QStringLiteral("settingsTabs"));
+    auto* group = dialog.findChild<QGroupBox*>(QStringLiteral("watchGroup"));
+    QVERIFY(tabs && group);
+    for (int i = 0; i < tabs->count(); ++i)
+      if (tabs->widget(i)->isAncestorOf(group)) tabs->setCurrentIndex(i);
+    dialog.resize(720, 760);
+    dialog.show();
+    QApplication::processEvents();
+    dialog.grab().save(test::scratch(QStringLiteral("settings_watch_page.png")));
   }
 
   void a_moved_target_stops_the_arm_before_its_next_step() {
