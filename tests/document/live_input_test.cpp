@@ -1,7 +1,8 @@
 // document/live_input: the workbench's live input on a real rosbridge peer (the test server of
 // tests/rosbridge/support) publishing the organized mug cloud: a frame is handed over when
 // nothing holds the stream; while something holds it, newer frames replace the pending one
-// (dropped and counted, never queued), and resume() hands over only the newest; a URL that is not
+// (dropped and counted, never queued) and each is handed on as frameHeld (what the watch of a
+// running plan perceives), and resume() hands over only the newest; a URL that is not
 // a WebSocket opens nothing and says why.
 #include "document/live_input.h"
 #include "rosbridge/ros_messages.h"
@@ -47,6 +48,8 @@ class LiveInputTest : public QObject {
     QSignalSpy statuses(&live, &document::LiveInput::status);
     std::vector<double> stamps;
     QString lastDescription;
+    std::vector<double> heldStamps;  // what a watch of the cell sees while the stream is held
+    connect(&live, &document::LiveInput::frameHeld, this, [&](const Frame& f) { heldStamps.push_back(f.timestampS); });
     connect(&live, &document::LiveInput::frameTaken, this, [&](const Frame& f, const QString& description) {
       stamps.push_back(f.timestampS);
       lastDescription = description;
@@ -72,11 +75,13 @@ class LiveInputTest : public QObject {
     QTest::qWait(100);
     QCOMPARE(stamps.size(), std::size_t(1));
     QCOMPARE(live.source()->framesDropped(), std::uint64_t(3));  // the newest one waits
+    QCOMPARE(heldStamps, (std::vector<double>{2.0, 3.0, 4.0, 5.0}));  // each one held was handed on to look at
 
     holding = false;
     live.resume();
     QVERIFY(QTest::qWaitFor([&] { return stamps.size() == 2; }, 5000));
     QCOMPARE(stamps.back(), 5.0);
+    QCOMPARE(heldStamps.size(), std::size_t(4));  // a frame taken is not also a held one
     QVERIFY2(lastDescription.contains(QStringLiteral("frame 2 (3 dropped)")), qPrintable(lastDescription));
 
     live.close();
