@@ -61,6 +61,7 @@ Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
           [this](const robot::ExecutionEvent& e) { onExecutionEvent(e); });
   relayPlanSignals();
   applyRobotTarget();
+  watchWhileExecuting();
 }
 
 // The plan facet's signals come from the owners it does not hand out.
@@ -106,6 +107,7 @@ void Workbench::setSettings(const WorkbenchSettings& settings) {
   const bool weightsChanged = settings.weights != settings_.weights || settings.workspace != settings_.workspace;
   settings_ = settings;
   if (targetChanged) applyRobotTarget();
+  applyWatchSettings();
   modelStatusFromSettings();
   if (scene_) editing_.draft().setVerifier(makeVerifier());
   // New confidence weights change every marker, a new workspace the objects: the frame is

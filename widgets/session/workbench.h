@@ -12,6 +12,7 @@
 #include "document/health.h"
 #include "document/input_source.h"
 #include "document/live_input.h"
+#include "document/scene_watch.h"
 #include "document/loop_job.h"
 #include "document/scene_state.h"
 #include "session/plan_editing.h"
@@ -62,6 +63,13 @@ class Workbench : public QObject {
   document::ExecutionController& execution() { return execution_; }
   const document::ExecutionController& execution() const { return execution_; }
 
+  // The watch of the cell while a plan executes (its log goes to the status messages).
+  const document::SceneWatch& sceneWatch() const { return watch_; }
+  // Hands the watch a newer view of the cell opened from files (a scene input, as
+  // `execute --watch SCENE` takes one): its newest frame, perceived with its own masks and names.
+  // Refused while no plan executes, or for an input that does not open.
+  Status watchView(const QStringList& paths);
+
   // Spins the event loop until no perception and no loop runs; false on timeout.
   bool waitUntilIdle(int timeoutMs);
 
@@ -104,6 +112,7 @@ class Workbench : public QObject {
   std::array<document::ComponentStatus, document::kComponentCount> statuses_;
   document::ExecutionController execution_;
   document::LiveInput live_;
+  document::SceneWatch watch_;  // the cell while a plan executes (workbench_watch.cpp)
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<models::CancelFlag> cancel_;
@@ -175,6 +184,9 @@ class Workbench : public QObject {
   void finishLoop(Result<loop::LoopOutcome> result);
   void modelStatusFromSettings();
   void applyRobotTarget();
+  void watchWhileExecuting();  // workbench_watch.cpp
+  void applyWatchSettings();
+  perception::PerceptionOptions watchPerception() const;
   void onLiveFrame(const Frame& frame, const QString& description);
   bool liveHolds() const;
   void onExecutionEvent(const robot::ExecutionEvent& e);
