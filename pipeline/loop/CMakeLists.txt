@@ -4,5 +4,5 @@
 # template_prompts.cpp is the one adapter that fills them from the prompts stage's templates.
 gw_add_stage(loop
   SOURCES feedback.cpp supervisor.cpp roi.cpp ranking.cpp loop.cpp session_json.cpp
-          template_prompts.cpp redact.cpp
+          template_prompts.cpp redact.cpp replan.cpp
   LINKS gw_core gw_plan gw_prompts nlohmann_json::nlohmann_json)

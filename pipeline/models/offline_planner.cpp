@@ -98,6 +98,11 @@ class PlanWriter {
       : objects_(std::move(objects)), limits_(limits), options_(options) {}
 
   void run(const Intent& intent);
+  // A re-plan continues executed steps: the arm starts at `effector`, holding `held` (-1: nothing).
+  void startAt(int held, const Eigen::Vector3d& effector) {
+    if (held >= 0) held_ = held;
+    last_ = effector;
+  }
   void issue(std::string text) { issues_.push_back(std::move(text)); }
   json answer(const std::vector<PlanObject>& initial) const;
 
@@ -124,6 +129,7 @@ class PlanWriter {
     moveTo(p);
   }
   static constexpr double kRiseFirstM = 0.05;
+  static constexpr double kSamePlaceM = 0.003;
   static constexpr double kCarryClearanceM = 0.03;
   Eigen::Vector3d carryApproach(int object, const Eigen::Vector3d& target) const;
   bool reachable(const Eigen::Vector3d& p, const std::string& what, const Intent& intent);
@@ -222,8 +228,12 @@ bool PlanWriter::pick(int object, const Intent& intent) {
   }
   const Eigen::Vector3d grip = graspPoint(object);
   if (!reachable(grip, "the " + o.name + " at", intent)) return false;
-  travelTo(above(grip));
-  moveTo(grip);
+  // A re-plan may start where the executed steps left the open gripper: at the grasp point already
+  // (then it only closes), or above it (then it goes straight down).
+  const bool atGrip = last_ && (*last_ - grip).norm() < kSamePlaceM;
+  const bool aboveGrip = last_ && (*last_ - above(grip)).norm() < kSamePlaceM;
+  if (!atGrip && !aboveGrip) travelTo(above(grip));
+  if (!atGrip) moveTo(grip);
   if (o.fragile) {
     // A fragile object gets the gentler force explicitly; grasp('name') leaves it to the gripper.
     step("grasp(" + formatGeneral(std::min(limits_.fragileForce, limits_.maxForce)) + ")");
@@ -353,6 +363,20 @@ Result<json> planOffline(const json& context, const OfflinePlannerOptions& optio
   for (const auto& o : *objects) names.push_back(o.name), labels.push_back(o.label);
   const ParsedTask task = parseTask(context["task"].get<std::string>(), names, labels);
   PlanWriter writer(*objects, readLimits(context), options);
+  const json start = context.value("start_state", json());
+  if (start.is_object()) {
+    Eigen::Vector3d effector;
+    if (!readVector(start.value("effector_position", json()), effector))
+      return makeError("the request context's start_state has no effector_position [x, y, z]");
+    int held = -1;
+    const std::string name = start.value("held", json()).is_string() ? start["held"].get<std::string>() : std::string();
+    if (!name.empty()) {
+      for (std::size_t i = 0; i < objects->size() && held < 0; ++i)
+        if ((*objects)[i].name == name) held = static_cast<int>(i);
+      if (held < 0) return makeError("the request context's start_state holds '" + name + "', which is not among the objects");
+    }
+    writer.startAt(held, effector);
+  }
   for (const auto& intent : task.intents) writer.run(intent);
   for (const auto& problem : task.problems) writer.issue("offline planner: " + problem);
   if (!task.problems.empty()) writer.issue("the offline planner understands: " + supportedTaskPatterns());

@@ -6,6 +6,7 @@
 #include "plan/gripper.h"
 #include "plan/physical.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -138,6 +139,40 @@ AllowedContacts allowedFor(const Plan& plan, std::size_t i, const Scene& scene,
   return allowed;
 }
 
+// A plan that continues an executed prefix starts where the prefix left the arm: the tool turned,
+// the gripper closed on what it holds (which rests on nothing the verifier knows of), the held
+// object carried along from where the scene shows it.
+void startAfterPrefix(const PrefixStart& prefix, const Scene& scene, WorldState& world, Verification& v) {
+  world.toolRotation = prefix.toolRotation;
+  if (prefix.held.empty()) return;
+  const int k = scene.find(prefix.held);
+  if (k < 0 || !world.effector) {
+    Finding f;
+    f.kind = "held_unknown";
+    f.severity = 3;
+    f.message = "the executed steps leave the gripper holding the " + prefix.held + ", which the scene " +
+                (k < 0 ? std::string("does not have") : std::string("has, but the effector position is unknown"));
+    f.suggestion = "perceive the cell again with the held object in view";
+    f.correction = {{"dimension", "steps"}};
+    v.findings.push_back(std::move(f));
+    return;
+  }
+  if (prefix.heldOffset) {
+    ObjectState& o = world.objects[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d shift = *world.effector + *prefix.heldOffset - o.position;
+    o.position += shift;
+    if (o.extent) o.extent = o.extent->shifted(shift);
+    o.motion.pretranslate(shift);
+    o.moved = shift.norm() > 0;
+  }
+  world.grasp(k);
+  const auto& extent = world.objects[static_cast<std::size_t>(k)].extent;
+  world.opening = extent ? std::clamp(std::min(extent->max.x() - extent->min.x(), extent->max.y() - extent->min.y()),
+                                      0.0, gripper::kMaxOpening)
+                         : 0.0;
+  world.heldSupport = kBodyNone;
+}
+
 }  // namespace
 
 Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string& task,
@@ -152,6 +187,7 @@ Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string&
   if (anyPoints)
     collision = collisionWorldFor(scene, s.safeZone.grown(0.3), s.voxel, s.tableBand);
   if (collision && !world.effector) world.opening = gripper::kMaxOpening;
+  if (s.prefix) startAfterPrefix(*s.prefix, scene, world, v);
   std::size_t executable = 0;
   bool reportedHalt = false;
   int released = kBodyNone;  // the object the last release let go of
@@ -161,7 +197,9 @@ Verification verifyPlan(const Plan& plan, const Scene& scene, const std::string&
     ctx.collision = collision.get();
     if (collision) ctx.allowed = allowedFor(plan, i, scene, world, *collision, released);
     const int heldBefore = world.held;
-    if (world.halted) {
+    if (s.prefix && i < s.prefix->skipSteps) {
+      // Executed before the state the verifier starts from: reported as run, not judged again.
+    } else if (world.halted) {
       ctx.executable = false;
       if (!reportedHalt) reportAfterHalt(ctx, plan, i, world.haltedBy);
       reportedHalt = true;
@@ -284,6 +322,39 @@ const std::map<std::string, Reader>& readers() {
          s.home = *p;
          return {};
        }},
+      {"prefix",
+       [](const nlohmann::json& j, VerifierSettings& s) -> Status {
+         if (j.is_null()) return s.prefix.reset(), Status{};
+         if (!j.is_object()) return makeError("must be {\"executed\", \"skip_steps\", \"held\", \"tool_rotation\"}");
+         PrefixStart p;
+         const nlohmann::json executed = j.value("executed", nlohmann::json(0));
+         const nlohmann::json skip = j.value("skip_steps", nlohmann::json(0));
+         if (!executed.is_number_integer() || !skip.is_number_integer() || executed.get<long long>() < 0 ||
+             skip.get<long long>() < 0 || executed.get<long long>() > static_cast<long long>(kMaxPlanSteps) ||
+             skip.get<long long>() > executed.get<long long>())
+           return makeError("executed and skip_steps must be whole numbers, skip_steps at most executed");
+         p.executed = executed.get<std::size_t>();
+         p.skipSteps = skip.get<std::size_t>();
+         const nlohmann::json held = j.value("held", nlohmann::json());
+         if (!held.is_null() && !held.is_string()) return makeError("held must be an object's name or null");
+         if (held.is_string()) p.held = held.get<std::string>();
+         const nlohmann::json offset = j.value("held_offset", nlohmann::json());
+         if (!offset.is_null()) {
+           auto v = vector3FromJson(offset, "prefix.held_offset");
+           if (!v) return Error{v.error()};
+           p.heldOffset = *v;
+         }
+         const nlohmann::json r = j.value("tool_rotation", nlohmann::json());
+         if (!r.is_null()) {
+           if (!r.is_array() || r.size() != 9) return makeError("tool_rotation must be 9 numbers, row by row");
+           for (int k = 0; k < 9; ++k) {
+             if (!r[static_cast<std::size_t>(k)].is_number()) return makeError("tool_rotation must be 9 numbers, row by row");
+             p.toolRotation(k / 3, k % 3) = r[static_cast<std::size_t>(k)].get<double>();
+           }
+         }
+         s.prefix = p;
+         return {};
+       }},
       {"safe_zone",
        [](const nlohmann::json& j, VerifierSettings& s) -> Status {
          if (!j.is_object()) return makeError("must be {\"min\": [x, y, z], \"max\": [x, y, z]}");
@@ -315,7 +386,7 @@ Result<VerifierSettings> verifierSettingsFromJson(const nlohmann::json& j) {
 }
 
 nlohmann::json toJson(const VerifierSettings& s) {
-  return {{"safe_zone", {{"min", gw::toJson(s.safeZone.min, 4)}, {"max", gw::toJson(s.safeZone.max, 4)}}},
+  nlohmann::json j = {{"safe_zone", {{"min", gw::toJson(s.safeZone.min, 4)}, {"max", gw::toJson(s.safeZone.max, 4)}}},
           {"max_force", s.maxForceN},
           {"fragile_force", s.fragileForceN},
           {"max_speed", s.maxSpeed},
@@ -331,6 +402,16 @@ nlohmann::json toJson(const VerifierSettings& s) {
           {"voxel", s.voxel},
           {"sweep_step", s.sweepStep},
           {"home", s.home ? gw::toJson(*s.home, 4) : nlohmann::json()}};
+  if (s.prefix) {  // only then: the settings of a plan from its first step hash as they always did
+    nlohmann::json r = nlohmann::json::array();
+    for (int k = 0; k < 9; ++k) r.push_back(std::round(s.prefix->toolRotation(k / 3, k % 3) * 1e6) / 1e6);
+    j["prefix"] = {{"executed", s.prefix->executed},
+                   {"skip_steps", s.prefix->skipSteps},
+                   {"held", s.prefix->held.empty() ? nlohmann::json() : nlohmann::json(s.prefix->held)},
+                   {"held_offset", s.prefix->heldOffset ? gw::toJson(*s.prefix->heldOffset, 4) : nlohmann::json()},
+                   {"tool_rotation", r}};
+  }
+  return j;
 }
 
 }  // namespace gw::plan

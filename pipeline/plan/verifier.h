@@ -13,12 +13,29 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace gw::plan {
+
+// Where a plan that continues an executed prefix starts (a re-plan, loop/replan.h): the gripper
+// closed on `held` (a scene object's name; "" = open and empty) and the tool turned by
+// `toolRotation`; VerifierSettings::home is where the prefix left the effector.
+struct PrefixStart {
+  std::size_t executed = 0;  // how many steps the prefix ran (what a prompt states)
+  // How many of the plan's first steps are that prefix: 0 when the plan holds only the remaining
+  // steps (a re-plan's loop), `executed` when it is the whole plan (approve/execute --from-step).
+  // They ran: the verifier passes over them (executable, unjudged) and the state is this one.
+  std::size_t skipSteps = 0;
+  std::string held;
+  // The held object's marker minus the effector, when known: the object starts there (the scene
+  // may show it where it was before it was picked up); unknown, it stays where the scene has it.
+  std::optional<Eigen::Vector3d> heldOffset;
+  Eigen::Matrix3d toolRotation = Eigen::Matrix3d::Identity();
+};
 
 struct VerifierSettings {
   Box safeZone{Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()};  // base frame, metres
@@ -37,6 +54,7 @@ struct VerifierSettings {
   double voxel = 0.01;      // m: each scene point is a cube this size for the collision checks
   double sweepStep = 0.01;  // m: motions are checked at poses no farther apart than this
   std::optional<Eigen::Vector3d> home;  // effector position before the first step, when known
+  std::optional<PrefixStart> prefix;    // the plan continues an executed prefix (then home is set)
   // The arm's reachability, when an arm model is known (robot/ gives one): "" when the arm reaches
   // `target` with the tool at `toolRotation` (relative to the top-down grasp), else why not. Each
   // move_to target and each rotation in place is checked; a failure is a constraint violation.

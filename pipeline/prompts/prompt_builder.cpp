@@ -88,6 +88,16 @@ Result<models::ChatRequest> fill(const PromptLibrary& library, const std::string
   return request;
 }
 
+// A plan that continues executed steps (a re-plan): where the arm is and what it holds, so that
+// the model plans only what remains ({"start_state": {"executed", "effector", "held"}}).
+void addPrefixState(json& context, const plan::VerifierSettings& limits) {
+  if (!limits.prefix || !limits.home) return;
+  json state = {{"executed", limits.prefix->executed}, {"effector", formatPoint(*limits.home)},
+                {"effector_position", pointArray(*limits.home)}};
+  state["held"] = limits.prefix->held;  // "" when the gripper is empty (a false section)
+  context["start_state"] = state;
+}
+
 }  // namespace
 
 std::string formatPoint(const Eigen::Vector3d& p) {
@@ -119,6 +129,7 @@ json vlmTemplateContext(const VlmPromptInputs& in) {
                   {"constraints", limitsJson(in.limits)},
                   {"feedback", in.feedback}};
   addSceneFacts(context, in.scene);
+  addPrefixState(context, in.limits);
   json history = json::array();
   for (const auto& h : in.history) {
     json entry = {{"iteration", h.iteration}, {"output", h.output}, {"feedback", h.feedback}};
