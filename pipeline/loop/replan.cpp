@@ -175,7 +175,8 @@ Result<ReplanSetup> prepareReplan(const ReplanRequest& r) {
 }
 
 json PlanDiff::toJson() const {
-  return {{"unchanged", unchanged}, {"changed", changed}, {"added", added}, {"removed", removed}, {"changes", details}};
+  return {{"unchanged", unchanged}, {"changed", changed},   {"added", added},
+          {"removed", removed},     {"changes", details},   {"renumbered", renumbered}};
 }
 
 PlanDiff diffPlans(const json& oldJson, const json& newJson, std::size_t k, double toleranceM) {
@@ -185,27 +186,47 @@ PlanDiff diffPlans(const json& oldJson, const json& newJson, std::size_t k, doub
   const std::vector<plan::PlanStep> none;
   const auto& olds = oldPlan ? oldPlan->steps : none;
   const auto& news = newPlan ? newPlan->steps : none;
-  std::map<std::string, const plan::PlanStep*> oldById;
-  for (std::size_t i = std::min(k, olds.size()); i < olds.size(); ++i) oldById.emplace(olds[i].id, &olds[i]);
-  for (std::size_t i = 0; i < std::min(k, olds.size()); ++i) d.unchanged.push_back(olds[i].id);
-  std::map<std::string, bool> seen;
-  for (std::size_t i = std::min(k, news.size()); i < news.size(); ++i) {
-    const plan::PlanStep& step = news[i];
-    const auto it = oldById.find(step.id);
-    if (it == oldById.end()) {
-      d.added.push_back({{"step_id", step.id}, {"action", step.actionText}});
-      continue;
+  for (std::size_t i = 0; i < std::min(k, news.size()); ++i) d.unchanged.push_back(news[i].id);
+  // The remaining steps aligned: the longest common subsequence of the same actions stays
+  // (renumbered when a step before it was added or removed); between two such anchors, the
+  // old and new steps pair up in order as changed, and what is left over is added or removed.
+  const std::size_t a0 = std::min(k, olds.size()), b0 = std::min(k, news.size());
+  const std::size_t na = olds.size() - a0, nb = news.size() - b0;
+  std::vector<std::vector<std::size_t>> lcs(na + 1, std::vector<std::size_t>(nb + 1, 0));
+  for (std::size_t i = na; i-- > 0;)
+    for (std::size_t j = nb; j-- > 0;)
+      lcs[i][j] = sameStep(olds[a0 + i], news[b0 + j], toleranceM) ? lcs[i + 1][j + 1] + 1
+                                                                   : std::max(lcs[i + 1][j], lcs[i][j + 1]);
+  std::vector<std::size_t> pendingOld, pendingNew;
+  auto flush = [&] {
+    const std::size_t paired = std::min(pendingOld.size(), pendingNew.size());
+    for (std::size_t p = 0; p < paired; ++p) {
+      const plan::PlanStep& o = olds[pendingOld[p]];
+      const plan::PlanStep& n = news[pendingNew[p]];
+      d.changed.push_back(n.id);
+      d.details.push_back({{"step_id", n.id}, {"old_step_id", o.id}, {"old", o.actionText}, {"new", n.actionText}});
     }
-    seen[step.id] = true;
-    if (sameStep(*it->second, step, toleranceM)) {
-      d.unchanged.push_back(step.id);
+    for (std::size_t p = paired; p < pendingNew.size(); ++p)
+      d.added.push_back({{"step_id", news[pendingNew[p]].id}, {"action", news[pendingNew[p]].actionText}});
+    for (std::size_t p = paired; p < pendingOld.size(); ++p) d.removed.push_back(olds[pendingOld[p]].id);
+    pendingOld.clear();
+    pendingNew.clear();
+  };
+  std::size_t i = 0, j = 0;
+  while (i < na || j < nb) {
+    if (i < na && j < nb && sameStep(olds[a0 + i], news[b0 + j], toleranceM) && lcs[i][j] == lcs[i + 1][j + 1] + 1) {
+      flush();
+      d.unchanged.push_back(news[b0 + j].id);
+      if (olds[a0 + i].id != news[b0 + j].id)
+        d.renumbered.push_back({{"old_step_id", olds[a0 + i].id}, {"step_id", news[b0 + j].id}});
+      ++i, ++j;
+    } else if (j < nb && (i == na || lcs[i][j + 1] >= lcs[i + 1][j])) {
+      pendingNew.push_back(b0 + j++);
     } else {
-      d.changed.push_back(step.id);
-      d.details.push_back({{"step_id", step.id}, {"old", it->second->actionText}, {"new", step.actionText}});
+      pendingOld.push_back(a0 + i++);
     }
   }
-  for (std::size_t i = std::min(k, olds.size()); i < olds.size(); ++i)
-    if (!seen.count(olds[i].id)) d.removed.push_back(olds[i].id);
+  flush();
   return d;
 }
 

@@ -75,19 +75,23 @@ struct ReplanSetup {
 
 Result<ReplanSetup> prepareReplan(const ReplanRequest& request);
 
-// The remaining steps of two plans compared by step id (a re-plan numbers its steps on from the
-// prefix, so the i-th step of each carries the same id): the same action (the same kind, object
-// and parameters, positions within `toleranceM`) is unchanged, another is changed; ids only the
-// new plan has are added, ids only the old one has are removed. The first K steps are unchanged.
+// The remaining steps of two plans compared: the same action (the same kind, object and
+// parameters, positions within `toleranceM`) is unchanged; the old and new remaining steps are
+// aligned on the longest run of unchanged ones (so a step added before them leaves them unchanged,
+// renumbered), and between those the old and new steps pair up in order as changed, the rest
+// added or removed. The first K steps are unchanged. Ids are the new plan's, but removed ones
+// (the old plan's).
 struct PlanDiff {
   std::vector<std::string> unchanged, changed, removed;
   nlohmann::json added = nlohmann::json::array();  // [{"step_id", "action"}] of the new plan
-  // Per changed step, {"step_id", "old", "new"} (the two action texts), for the reader.
+  // Per changed step, {"step_id", "old_step_id", "old", "new"} (the two action texts).
   nlohmann::json details = nlohmann::json::array();
+  // Unchanged steps whose id differs: [{"old_step_id", "step_id"}].
+  nlohmann::json renumbered = nlohmann::json::array();
 
   bool identical() const { return changed.empty() && removed.empty() && added.empty(); }
   // diff.json: {"unchanged": [ids], "changed": [ids], "added": [{step_id, action}], "removed":
-  // [ids], "changes": [{step_id, old, new}]}
+  // [ids], "changes": [{step_id, old_step_id, old, new}], "renumbered": [{old_step_id, step_id}]}
   nlohmann::json toJson() const;
 };
 

@@ -272,9 +272,14 @@ class ReplanTest : public QObject {
     QCOMPARE(d.details[0]["new"].get<std::string>(), std::string("grasp('mug', force=3)"));
     const PlanDiff strict = diffPlans(old, *whole, 1, 0.001);
     QCOMPARE(strict.changed, (std::vector<std::string>{"2", "3"}));
+    // Aligned on the same moves: a step added before them leaves them unchanged, renumbered.
     const PlanDiff longer = diffPlans(rest, old, 0);
     QCOMPARE(longer.added.size(), std::size_t(2));
-    QCOMPARE(longer.added[0]["step_id"].get<std::string>(), std::string("3"));
+    QCOMPARE(longer.added[0]["step_id"].get<std::string>(), std::string("1"));
+    QCOMPARE(longer.unchanged, std::vector<std::string>{"2"});
+    QCOMPARE(longer.renumbered[0]["old_step_id"].get<std::string>(), std::string("1"));
+    QCOMPARE(longer.changed, std::vector<std::string>{"3"});
+    QCOMPARE(longer.details[0]["old_step_id"].get<std::string>(), std::string("2"));
     QVERIFY(!splicePlan(old, 1, json("no plan")));
     QVERIFY(!splicePlan(old, 9, rest));
   }
