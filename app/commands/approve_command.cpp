@@ -4,10 +4,11 @@
 // as parsed (canonical texts, named targets resolved to coordinates), the scene file's hash (its
 // frame) and its obstacle cloud's, the verifier settings, the arm and the operator, under a
 // random id, until it expires; with the operator's key (which must be that operator's) it is
-// signed.
+// signed. --from-step N approves a plan whose first N-1 steps have run (commands/from_step.h).
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "commands/commands.h"
+#include "commands/from_step.h"
 #include "commands/plan_inputs.h"
 #include "core/files.h"
 #include "core/json_limits.h"
@@ -32,6 +33,8 @@ int runApprove(int argc, char** argv) {
       {"sign", "Sign with the operator's key (CONFIG/operator/ed25519.pem); refuses without one. "
                "Without --sign the approval is signed when that key exists."},
       {"no-sign", "Do not sign even when a key exists."},
+      {"from-step", "The plan's first N-1 steps have run (a re-plan's executed prefix): the verifier "
+                    "judges steps N.. from the state they left; execute with the same --from-step.", "N"},
   });
   addVerifierOptions(p, "settings");
   addConfigDirOption(p);
@@ -57,6 +60,13 @@ int runApprove(int argc, char** argv) {
   if (p.isSet("sign") && p.isSet("no-sign")) return usage("--sign and --no-sign exclude each other");
   auto arm = armBinding(p);
   if (!arm) return fail(arm.error());
+  if (p.isSet("from-step")) {
+    const auto n = integerOption(p.value("from-step").toStdString(), "from-step", 1, 200);
+    if (!n) return usage(n.error());
+    auto from = settingsFromStep(p.value("plan").toStdString(), *planned, scene->scene, *n, *settings);
+    if (!from) return fail(from.error());
+    settings = std::move(from);
+  }
   robot::ApprovalRequest request;
   request.plan = &*planned;
   request.scene = &*scene;

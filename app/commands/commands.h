@@ -22,6 +22,7 @@ int runVerify(int argc, char** argv);
 int runGui(int argc, char** argv);
 int runScreenshot(int argc, char** argv);
 int runPlan(int argc, char** argv);
+int runReplan(int argc, char** argv);
 int runExportSlmDataset(int argc, char** argv);
 int runApprove(int argc, char** argv);
 int runExecute(int argc, char** argv);
@@ -41,6 +42,7 @@ inline const auto& commandTable() {
       {"gui", "the operator workbench (gui [FILE] [--task TEXT --backend offline --run])", nullptr, "groundwork-gui"},
       {"screenshot", "render the workbench window to a PNG (screenshot --scene FILE --out FILE.png)", nullptr, "groundwork-gui"},
       {"plan", "the supervised planning loop, headless -> DIR/session.json and the archive", runPlan},
+      {"replan", "re-plan what remains after K steps on a newer view -> DIR2/plan.json, DIR2/diff.json", runReplan},
       {"export-slm-dataset", "supervisor training pairs (JSON lines) from the archive", runExportSlmDataset},
       {"approve", "record an operator's approval of a verified plan (content hash, scene, operator)", runApprove},
       {"execute", "run an approved plan: execute --plan F --approval A --robot sim|rosbridge", runExecute},

@@ -9,10 +9,13 @@
 // sent is the bound plan: canonical texts, coordinates for names. --watch takes a newer view of the
 // cell after K steps and stops the simulated arm before its next step when the change matters to
 // the rest of the plan (plan/scene_change.h), with a scene_changed event and exit code 3.
+// --from-step N runs steps N.. of a plan whose first N-1 have run (approved with the same
+// --from-step, commands/from_step.h): the simulated arm starts where they left it.
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "core/numbers.h"
 #include "commands/commands.h"
+#include "commands/from_step.h"
 #include "commands/plan_inputs.h"
 #include "core/files.h"
 #include "core/json_geometry.h"
@@ -57,6 +60,7 @@ struct Checked {
   plan::Scene scene;
   std::shared_ptr<const robot::ArmModel> arm;
   robot::SimFaults faults;
+  plan::VerifierSettings settings;  // with the executed prefix under --from-step
 };
 
 // Read before the approval is checked (and so used up): a bad faults file uses nothing.
@@ -86,6 +90,12 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
   if (!scene) return makeError("refused: the approved scene cannot be read: " + scene.error());
   auto settings = readVerifierSettings(p, "settings");
   if (!settings) return Error{settings.error()};
+  if (p.isSet("from-step")) {  // the same state as approve --from-step derived (commands/from_step.h)
+    const auto n = integerOption(p.value("from-step").toStdString(), "from-step", 1, 200);
+    if (!n) return Error{n.error()};
+    settings = settingsFromStep(p.value("plan").toStdString(), *planned, scene->scene, *n, *settings);
+    if (!settings) return Error{settings.error()};
+  }
   auto armName = armBinding(p);
   if (!armName) return Error{armName.error()};
   auto arm = readArm(p);
@@ -110,6 +120,7 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
   c.approval = std::move(checked->approval);
   c.scene = std::move(scene->scene);
   c.arm = *arm ? *arm : std::make_shared<robot::ArmModel>(robot::ArmModel::panda());
+  c.settings = *settings;
   return c;
 }
 
@@ -136,6 +147,15 @@ Result<plan::Scene> watchedScene(const std::string& path) {
 
 int runSimulated(const Checked& c, const robot::ExecutionAuthority& authority, const Watch& watch) {
   robot::SimulatedArm arm(c.arm, c.scene, c.faults);
+  if (c.settings.prefix && c.settings.home) {  // --from-step: the arm stands where the first steps left it
+    robot::ResumePoint resume;
+    resume.firstStep = c.settings.prefix->skipSteps;
+    resume.effector = *c.settings.home;
+    resume.toolRotation = c.settings.prefix->toolRotation;
+    resume.held = c.settings.prefix->held;
+    resume.heldOffset = c.settings.prefix->heldOffset;
+    if (auto st = arm.resumeAt(resume); !st) return fail(st.error());
+  }
   bool sceneChanged = false;
   std::string changeLine;
   if (watch.afterStep >= 0)
@@ -237,6 +257,8 @@ int runExecute(int argc, char** argv) {
                 "taken after --watch-after-step steps: a change that matters to the rest of the plan "
                 "stops the arm before its next step (exit 3); --robot sim.", "SCENE"},
       {"watch-after-step", "How many steps are done when the --watch view is taken.", "K"},
+      {"from-step", "Run from step N: the first N-1 steps have run (a stopped run, or a re-plan's "
+                    "executed prefix); the approval must be given with the same --from-step; --robot sim.", "N"},
   });
   p.addOptions({
       {"require-signature", "Refuse an approval not signed by a trusted operator's key, even when no "
@@ -268,6 +290,10 @@ int runExecute(int argc, char** argv) {
     if (!k) return usage(k.error());
     watch.path = p.value("watch").toStdString();
     watch.afterStep = static_cast<int>(*k);
+  }
+  if (p.isSet("from-step")) {
+    if (kind != "sim") return usage("--from-step: only with --robot sim for now (the simulated arm starts where the first steps left it)");
+    if (auto n = integerOption(p.value("from-step").toStdString(), "from-step", 1, 200); !n) return usage(n.error());
   }
   if (p.isSet("require-signature") && p.isSet("allow-unsigned"))
     return usage("--require-signature and --allow-unsigned exclude each other");

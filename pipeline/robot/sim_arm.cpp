@@ -110,13 +110,44 @@ Status SimulatedArm::start(const plan::Plan& plan, const std::string& approvalId
   authority_ = &authority;
   running_ = true;
   stopRequested_ = false;
-  step_ = -1;
+  step_ = static_cast<int>(firstStep_) - 1;
   motion_.reset();
   ExecutionEvent e;
   e.kind = ExecutionEvent::Kind::Started;
   e.message = std::to_string(plan.steps.size()) + " steps under approval " + approvalId +
-              " on the simulated " + model_->name();
+              " on the simulated " + model_->name() +
+              (firstStep_ > 0 ? ", from step " + std::to_string(firstStep_ + 1) : std::string());
   pending_.push_back(e);
+  return {};
+}
+
+Status SimulatedArm::resumeAt(const ResumePoint& r) {
+  if (running_) return makeError("the arm is already running a plan");
+  auto q = model_->inverse(toolPose(r.effector, r.toolRotation), model_->home());
+  if (!q) return makeError("the arm cannot stand where the executed steps left it: " + q.error());
+  int held = -1;
+  if (!r.held.empty()) {
+    held = scene_.find(r.held);
+    if (held < 0) return makeError("the executed steps leave the " + r.held + " held, which the scene does not have");
+  }
+  joints_ = *q;
+  world_ = plan::WorldState::initial(scene_, r.effector);
+  world_.toolRotation = r.toolRotation;
+  gripper_ = settings_.gripperOpen;
+  if (held >= 0) {
+    plan::ObjectState& o = world_.objects[static_cast<std::size_t>(held)];
+    if (r.heldOffset) {
+      const Eigen::Vector3d shift = r.effector + *r.heldOffset - o.position;
+      o.position += shift;
+      if (o.extent) o.extent = o.extent->shifted(shift);
+      o.motion.pretranslate(shift);
+    }
+    world_.grasp(held);
+    gripper_ = o.extent ? std::clamp(std::min(o.extent->max.x() - o.extent->min.x(), o.extent->max.y() - o.extent->min.y()),
+                                     0.0, settings_.gripperOpen)
+                        : 0.0;
+  }
+  firstStep_ = r.firstStep;
   return {};
 }
 

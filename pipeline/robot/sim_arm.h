@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -52,6 +53,16 @@ struct ArmState {
   double stepProgress = 0;    // 0..1 within that step
 };
 
+// Where a run that resumes a plan after its first steps starts (execute --from-step): the state
+// those steps left, as plan/verifier.h's PrefixStart and loop/replan.h's PrefixState give it.
+struct ResumePoint {
+  std::size_t firstStep = 0;  // 0-based index of the first step to run
+  Eigen::Vector3d effector = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d toolRotation = Eigen::Matrix3d::Identity();
+  std::string held;                         // "" when the gripper is open and empty
+  std::optional<Eigen::Vector3d> heldOffset;  // the held object's marker minus the effector
+};
+
 class SimulatedArm {
  public:
   // Starts at the model's home pose with the gripper open and the scene's objects where they are.
@@ -67,6 +78,12 @@ class SimulatedArm {
   Status start(const plan::Plan& plan, const std::string& approvalId,
                const ExecutionAuthority& authority);
 
+  // Before start(): the plan's first resume.firstStep steps have run. The arm stands with the tool
+  // at the effector position (the joint solution nearest its home pose), the gripper closed on the
+  // held object (carried from where the scene shows it to the offset) or open; start() then runs
+  // from that step. Fails, changing nothing, when the pose has no joint solution, the held object
+  // is not in the scene, or the arm is running.
+  Status resumeAt(const ResumePoint& resume);
   // Runs `dtSeconds` of simulated time and returns what happened, in order. Before each step the
   // authority is asked again: a stale approval stops the run (Stopped, with the reason) before
   // that step moves anything. A step that cannot be done fails (StepFailed, in words) and ends
@@ -115,6 +132,7 @@ class SimulatedArm {
   bool running_ = false;
   bool stopRequested_ = false;
   int step_ = -1;
+  std::size_t firstStep_ = 0;  // resumeAt's
   std::unique_ptr<Motion> motion_;  // the step in progress; null between steps
   std::vector<ExecutionEvent> pending_;
 };
