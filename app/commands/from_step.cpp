@@ -47,6 +47,7 @@ Result<plan::VerifierSettings> settingsFromStep(const std::string& planPath, con
     if (recorded.value("steps_sha256", std::string()) != prefixStepsSha256(plan, k))
       return makeError("refused: the first " + std::to_string(k) + " steps of " + planPath +
                        " are not the executed steps the re-plan recorded (edited after groundwork replan)");
+    if (k == 0 && recorded.value("effector", nlohmann::json()).is_null()) return settings;  // nothing ran, no home
     auto effector = vector3FromJson(recorded.value("effector", nlohmann::json()), planPath + ": executed_prefix.effector");
     if (!effector) return Error{effector.error()};
     settings.home = *effector;
