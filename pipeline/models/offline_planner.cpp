@@ -228,10 +228,11 @@ bool PlanWriter::pick(int object, const Intent& intent) {
   }
   const Eigen::Vector3d grip = graspPoint(object);
   if (!reachable(grip, "the " + o.name + " at", intent)) return false;
-  // A re-plan may start where the executed steps left the open gripper: at the grasp point already
-  // (then it only closes), or above it (then it goes straight down).
-  const bool atGrip = last_ && (*last_ - grip).norm() < kSamePlaceM;
-  const bool aboveGrip = last_ && (*last_ - above(grip)).norm() < kSamePlaceM;
+  // A re-plan may start where the executed steps left the open gripper (startAt, before any step
+  // of its own): at the grasp point already (then it only closes), or above it (straight down).
+  const bool resumed = last_ && steps_.empty();
+  const bool atGrip = resumed && (*last_ - grip).norm() < kSamePlaceM;
+  const bool aboveGrip = resumed && (*last_ - above(grip)).norm() < kSamePlaceM;
   if (!atGrip && !aboveGrip) travelTo(above(grip));
   if (!atGrip) moveTo(grip);
   if (o.fragile) {
