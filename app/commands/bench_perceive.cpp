@@ -12,6 +12,10 @@
 #include "bench/timing.h"
 #include "document/input_source.h"
 #include "perception/perception.h"
+#include "projection/fusion.h"
+#include "projection/projection.h"
+#include "sensors/fused_input.h"
+#include "sensors/lidar_input.h"
 
 #include <opencv2/core.hpp>
 
@@ -72,6 +76,76 @@ GroundworkFigures timeGroundwork(const Frame& frame, int repeats, segmentation::
   g.frameMs = bench::median(frames);
   for (auto& [stage, values] : stages) g.stagesMs[stage] = bench::median(values);
   return g;
+}
+
+// RGB-D + LiDAR: the scan of a fused input and its extrinsic, from its scene file or from --lidar
+// with --lidar-to-camera or --kitti-calib.
+struct FusedScan {
+  std::vector<Eigen::Vector3f> points;  // scan frame
+  Eigen::Affine3d lidarToCamera = Eigen::Affine3d::Identity();
+};
+
+Result<FusedScan> fusedScan(const QCommandLineParser& p, const LoadedInput& input) {
+  FusedScan out;
+  std::string lidarPath;
+  if (input.scene && input.scene->kind == sensors::SceneInputKind::RgbdLidar) {
+    lidarPath = input.scene->lidarPath;
+    out.lidarToCamera = input.scene->lidarCalibration.lidarToCamera;
+  } else if (p.isSet("kitti-calib")) {
+    auto calib = sensors::loadKittiCalib(p.value("kitti-calib").toStdString());
+    if (!calib) return Error{calib.error()};
+    lidarPath = p.value("lidar").toStdString();
+    out.lidarToCamera = calib->lidarToCamera;
+  } else {
+    auto T = sensors::loadLidarToCameraFile(p.value("lidar-to-camera").toStdString());
+    if (!T) return Error{T.error()};
+    lidarPath = p.value("lidar").toStdString();
+    out.lidarToCamera = *T;
+  }
+  auto scan = sensors::loadLidarScan(lidarPath);
+  if (!scan) return Error{scan.error()};
+  out.points = std::move(scan->points);
+  return out;
+}
+
+int markerCount(const perception::PerceptionResult& r) {
+  return static_cast<int>(std::count_if(r.markers.begin(), r.markers.end(), [](const auto& m) { return m.hasMarker(); }));
+}
+
+// The fused frame against each sensor alone, on the same cell: the fused frame's time is the
+// fusion (the scan moved into the camera frame, projected, filled in and densified) plus its
+// perception; the LiDAR-only frame's the registration plus its perception; the RGB-D-only frame's
+// its perception (back-projecting the depth image is decoding, for it and the fused frame alike).
+json timeFusion(const Frame& fused, const FusedScan& scan, int repeats, segmentation::Segmenter& segmenter,
+                const GroundworkFigures& g) {
+  const Frame depthOnly = projection::depthOnlyFrame(fused);
+  projection::FusionStats stats;
+  const bench::Timing fuse = bench::medianMs(repeats, [&] {
+    Frame f = depthOnly;
+    f.xyz = depthOnly.xyz.clone();
+    stats = projection::fuseLidarIntoDepth(f, projection::transformPoints(scan.points, scan.lidarToCamera));
+  });
+  const bench::Timing registerScan = bench::medianMs(repeats, [&] {
+    const Frame f = projection::lidarOnlyFrame(depthOnly, projection::transformPoints(scan.points, scan.lidarToCamera));
+    static_cast<void>(f);
+  });
+  const GroundworkFigures rgbd = timeGroundwork(depthOnly, repeats, segmenter);
+  const GroundworkFigures lidar = timeGroundwork(
+      projection::lidarOnlyFrame(depthOnly, projection::transformPoints(scan.points, scan.lidarToCamera)), repeats, segmenter);
+  return {{"fused_frame_ms", fuse.cpuMs + g.frameMs},
+          {"fuse_ms", fuse.cpuMs},
+          {"fused_perception_ms", g.frameMs},
+          {"rgbd_only_frame_ms", rgbd.frameMs},
+          {"lidar_only_frame_ms", registerScan.cpuMs + lidar.frameMs},
+          {"lidar_register_ms", registerScan.cpuMs},
+          {"note", "fused_frame_ms = fuse_ms + fused_perception_ms (this line's frame_ms); lidar_only_frame_ms = "
+                   "lidar_register_ms + its perception; rgbd_only_frame_ms = its perception"},
+          {"scan_points", scan.points.size()},
+          {"landed_points", stats.landedPoints},
+          {"pixels", {{"depth", stats.depthPixels}, {"lidar", stats.lidarPixels},
+                      {"lidar_densified", stats.densifiedPixels}, {"occluded_scan_points", stats.occludedPoints}}},
+          {"objects_with_marker", {{"fused", markerCount(g.last)}, {"rgbd_only", markerCount(rgbd.last)},
+                                   {"lidar_only", markerCount(lidar.last)}}}};
 }
 
 #ifdef GW_BENCH_PEERS
@@ -188,6 +262,14 @@ int benchPerceive(int argc, char** argv) {
                                    : "allocator defaults"},
                {"repeats", repeats},
                {"clock", "thread CPU time, medians"}};
+  if (projection::isFusedFrame(*frame)) {
+    // RGB-D + LiDAR: the fused frame beside each sensor alone.
+    auto scan = fusedScan(p, input);
+    if (!scan) return fail(scan.error());
+    line["fusion"] = timeFusion(*frame, *scan, repeats, **segmenter, g);
+    line["max_abs_diff_note"] =
+        "a fused frame's fast map has each sensor's noise in H3, the reference has none: they differ on LiDAR pixels";
+  }
 #ifdef GW_BENCH_PEERS
   if (p.isSet("peers")) {
     const segmentation::TabletopParams tabletop;

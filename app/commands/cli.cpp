@@ -3,6 +3,7 @@
 
 #include "document/input_source.h"
 #include "sensors/frame_source.h"
+#include "sensors/fused_input.h"
 #include "sensors/intrinsics_io.h"
 #include "sensors/lidar_input.h"
 #include "sensors/pcd_input.h"
@@ -86,6 +87,11 @@ void addInputOptions(QCommandLineParser& p) {
                     "network exported to ONNX (object names from CLASSES.txt, one a line; else "
                     "class_K), instead of the masks or the built-in tabletop segmenter.", "S"},
   });
+  // RGB-D + LiDAR in one frame: --rgb --depth --depth-scale --intrinsics with --lidar and its extrinsic.
+  p.addOptions({
+      {"lidar-to-camera", "With --rgb ... --lidar: the LiDAR-to-camera extrinsic, a JSON 4x4 matrix or "
+                          "{\"lidar_to_camera\": matrix} (or give --kitti-calib).", "FILE"},
+  });
 }
 
 namespace {
@@ -102,6 +108,24 @@ Result<Intrinsics> intrinsicsFrom(const std::string& text) {
 Result<double> positiveNumber(const std::string& text, const std::string& what) {
   if (const auto v = parseDouble(text); v && *v > 0) return *v;
   return makeError(what + ": expected a positive number, got '" + text + "'");
+}
+
+// --rgb --depth --depth-scale --intrinsics with --lidar and --lidar-to-camera or --kitti-calib: the
+// scan fused into the RGB-D pair (sensors/fused_input.h).
+Result<Frame> fusedFrom(const QCommandLineParser& p, double depthScale, const Intrinsics& K) {
+  sensors::RgbdLidarPaths paths{opt(p, "rgb"), opt(p, "depth"), opt(p, "lidar"), depthScale, K, {}, {}};
+  if (p.isSet("kitti-calib")) {
+    auto calib = sensors::loadKittiCalib(opt(p, "kitti-calib"));
+    if (!calib) return Error{calib.error()};
+    paths.lidarToCamera = calib->lidarToCamera;
+    paths.calibrationSource = opt(p, "kitti-calib");
+  } else {
+    auto T = sensors::loadLidarToCameraFile(opt(p, "lidar-to-camera"));
+    if (!T) return Error{T.error()};
+    paths.lidarToCamera = *T;
+    paths.calibrationSource = opt(p, "lidar-to-camera");
+  }
+  return sensors::loadRgbdLidar(paths);
 }
 
 std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
@@ -163,11 +187,12 @@ std::variant<LoadedInput, InputError> fromRecording(const QCommandLineParser& p)
 
 std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
   const int forms = (p.isSet("pcd") ? 1 : 0) + (p.isSet("rgb") || p.isSet("depth") ? 1 : 0) +
-                    (p.isSet("image") || p.isSet("lidar") ? 1 : 0) + (p.isSet("scene") ? 1 : 0) +
+                    (p.isSet("image") || (p.isSet("lidar") && !p.isSet("rgb")) ? 1 : 0) + (p.isSet("scene") ? 1 : 0) +
                     (p.isSet("bag") ? 1 : 0);
   if (forms != 1)
     return InputError{"give exactly one input: --pcd FILE | --rgb FILE --depth FILE --depth-scale S "
-                      "--intrinsics K | --image FILE --lidar FILE --kitti-calib FILE | --scene FILE | "
+                      "--intrinsics K [--lidar FILE --lidar-to-camera FILE] | --image FILE --lidar FILE "
+                      "--kitti-calib FILE | --scene FILE | "
                       "--bag FILE",
                       true};
   if (p.isSet("masks") && p.isSet("segmenter")) return InputError{"give --masks or --segmenter, not both", true};
@@ -188,7 +213,16 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
       if (!scale) return InputError{scale.error(), true};
       auto K = intrinsicsFrom(opt(p, "intrinsics"));
       if (!K) return InputError{K.error()};
-      frame = sensors::loadRgbd(opt(p, "rgb"), opt(p, "depth"), *scale, *K);
+      if (p.isSet("lidar")) {
+        if (p.isSet("lidar-to-camera") == p.isSet("kitti-calib"))
+          return InputError{"--rgb with --lidar needs exactly one of --lidar-to-camera FILE.json and --kitti-calib FILE",
+                            true};
+        frame = fusedFrom(p, *scale, *K);
+      } else if (p.isSet("lidar-to-camera")) {
+        return InputError{"--lidar-to-camera goes with --lidar", true};
+      } else {
+        frame = sensors::loadRgbd(opt(p, "rgb"), opt(p, "depth"), *scale, *K);
+      }
     } else {
       if (!p.isSet("image") || !p.isSet("lidar") || !p.isSet("kitti-calib"))
         return InputError{"--image needs --lidar and --kitti-calib", true};

@@ -36,6 +36,9 @@ int runWorldgen(int argc, char** argv) {
       {"change", "Also DIR/changed/: the same cell with OBJECT moved by DX, DY[, DZ] metres in the "
                  "base frame, rendered, with its truth (the goal kept; no reference plan: it was made "
                  "for the cell before the move).", "OBJECT:DX,DY[,DZ]"},
+      {"depth-dropout", "With --lidar: the depth image has no depth on OBJECT (black or shiny to a "
+                        "structured-light camera); DIR/scene_fused.json fuses the scan into the RGB-D "
+                        "pair.", "OBJECT"},
       {"out", "Output folder.", "DIR"},
   });
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
@@ -61,6 +64,17 @@ int runWorldgen(int argc, char** argv) {
   if (!columns || *columns < 1 || *columns > 20000) return usage("--lidar-columns: a whole number in [1, 20000]");
   options.lidarSpec.beams = static_cast<int>(*beams);
   options.lidarSpec.columns = static_cast<int>(*columns);
+  if (p.isSet("depth-dropout")) {
+    if (!options.lidar) return usage("--depth-dropout needs --lidar (the scan is what sees the object)");
+    options.depthDropout = p.value("depth-dropout").toStdString();
+    if (options.depthDropout.empty()) return usage("--depth-dropout: the object name is empty");
+    const worldgen::WorkCell cell = worldgen::makeWorkCell(options.task, options.seed);
+    if (cell.find(options.depthDropout) < 0) {
+      std::string names;
+      for (const auto& o : cell.objects) names += (names.empty() ? "" : ", ") + o.name;
+      return usage("--depth-dropout: no object named '" + options.depthDropout + "' in the cell (it has " + names + ")");
+    }
+  }
   std::optional<calibration::BoardSpec> board;
   if (p.isSet("board")) {
     auto spec = calibration::parseBoardSpec(p.value("board").toStdString());
@@ -110,7 +124,8 @@ int runWorldgen(int argc, char** argv) {
     if (auto st = worldgen::writeBoardCell(worldgen::makeWorkCell(options.task, options.seed), *board, dir); !st)
       return fail(st.error());
   nlohmann::json summary = {{"scene", dir + "/scene.json"}, {"truth", dir + "/truth.json"},
-                            {"lidar_scene", options.lidar ? nlohmann::json(dir + "/scene_lidar.json") : nlohmann::json()}};
+                            {"lidar_scene", options.lidar ? nlohmann::json(dir + "/scene_lidar.json") : nlohmann::json()},
+                            {"fused_scene", options.lidar ? nlohmann::json(dir + "/scene_fused.json") : nlohmann::json()}};
   if (board)
     summary["board"] = {{"image", dir + "/board.png"}, {"intrinsics", dir + "/intrinsics.json"},
                         {"board_to_base", dir + "/board_to_base.json"}, {"truth", dir + "/board_truth.json"}};

@@ -3,7 +3,7 @@
 find_path(GW_NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 gw_add_stage(confidence
   SOURCES terms.cpp confidence_fast.cpp confidence_lidar.cpp confidence_reference.cpp
-  LINKS gw_core gw_segmentation opencv_core opencv_imgproc)
+  LINKS gw_core gw_projection gw_segmentation opencv_core opencv_imgproc)
 target_include_directories(gw_confidence SYSTEM PRIVATE ${GW_NANOFLANN_INCLUDE_DIR})
 # The fast path's row loops vectorise only when sqrt need not set errno and selects between
 # floating-point values may be computed on both sides (nothing here reads errno or FP flags).

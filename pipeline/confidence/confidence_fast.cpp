@@ -9,6 +9,7 @@
 // AVX-512 and AVX2 and picked at run time.
 #include "confidence/terms.h"
 #include "core/row_loop.h"
+#include "projection/fusion.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -300,9 +301,12 @@ struct RowBuffers {
 // P2 and P3 from the window sums (centred coordinates), the same arithmetic as
 // detail::windowTerms: P3 = var_z / sigma_max, P2 = sqrt(d^T Sigma^-1 d) / D_max with
 // Sigma^-1 by the adjugate. Too few neighbours or a singular covariance: no evidence.
+// With kSensorNoise (fused frames), P3's normaliser is sigma_max plus the variance the pixel's
+// sensor would give by itself (`noiseVar`, m^2): P3 = var_z / (sigma_max + sigma_s^2).
+template <bool kSensorNoise>
 GW_ROW_LOOP
 void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
-                      const ConfidenceParams& params, RowBuffers& b) {
+                      const ConfidenceParams& params, RowBuffers& b, const float* __restrict noiseVar = nullptr) {
   const double* __restrict s0 = b.sums[0];
   const double *__restrict s1 = b.sums[1], *__restrict s2 = b.sums[2],
                *__restrict s3 = b.sums[3], *__restrict s4 = b.sums[4],
@@ -331,7 +335,8 @@ void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
     const double quad = (A * x * x + D * y * y + F * z * z + 2.0 * (B * x * y + C * x * z + E * y * z)) /
                         (det > 0 ? det : 1.0);
     const double m2 = std::sqrt(quad > 0 ? quad : 0.0) * invDMax;
-    const double m3 = (varZ > 0 ? varZ : 0.0) * invSigma;
+    const double m3 = kSensorNoise ? (varZ > 0 ? varZ : 0.0) / (params.depthVarianceMax + noiseVar[u])
+                                   : (varZ > 0 ? varZ : 0.0) * invSigma;
     p2[u] = enough && det > 0 ? static_cast<float>(m2) : kNoEvidence;
     p3[u] = enough ? static_cast<float>(m3) : kNoEvidence;
     zs[u] = p[u][2];
@@ -411,16 +416,19 @@ void rowCentroidDistances(int v, const int* labels, const double* centreU, const
 // row goes through the passes above: H1 (mask centroid distance), H2 and H3 (window moments), H4
 // (precomputed by reprojection when there is history, else 0) and C. Every value is written, NaN
 // where the pixel has no 3D point.
+// `noiseVar` (CV_32F, m^2 per pixel) and `temporalH4` (CV_64F) are given for fused frames: the
+// sensor's noise in P3, and H4 computed with it (fusedTemporal).
 void organizedFast(const Frame& frame, const segmentation::Segmentation& segmentation,
                    const std::vector<const Frame*>& history, const ConfidenceParams& params,
-                   ConfidenceMap& map) {
+                   ConfidenceMap& map, const cv::Mat* noiseVar = nullptr, const cv::Mat* temporalH4 = nullptr) {
   const int rows = frame.height(), cols = frame.width(), r = params.windowRadius;
   const std::vector<cv::Point2d> centroids = segmentation::maskCentroids(segmentation);
   std::vector<double> centreU(centroids.size() + 1, 0.0), centreV(centroids.size() + 1, 0.0);
   for (size_t k = 0; k < centroids.size(); ++k) centreU[k + 1] = centroids[k].x, centreV[k + 1] = centroids[k].y;
   const bool haveLabels = !segmentation.labels.empty();
   cv::Mat temporal;
-  if (!history.empty()) temporal = detail::temporalEntropyOrganized(frame, history, params);
+  if (temporalH4) temporal = *temporalH4;
+  else if (!history.empty()) temporal = detail::temporalEntropyOrganized(frame, history, params);
 
   MomentWindow window(frame, r);
   RowBuffers buffers(cols);
@@ -433,7 +441,10 @@ void organizedFast(const Frame& frame, const segmentation::Segmentation& segment
                            static_cast<int>(centroids.size()), buffers);
     else
       std::fill(buffers.dist2.begin(), buffers.dist2.end(), -1.0f);
-    rowProbabilities(p, window.origin(), params, buffers);
+    if (noiseVar)
+      rowProbabilities<true>(p, window.origin(), params, buffers, noiseVar->ptr<float>(v));
+    else
+      rowProbabilities<false>(p, window.origin(), params, buffers);
     rowEntropies(buffers);
     if (!temporal.empty()) {
       const double* h4 = temporal.ptr<double>(v);
@@ -445,6 +456,46 @@ void organizedFast(const Frame& frame, const segmentation::Segmentation& segment
                             map.confidence.ptr<double>(v)};
     storeRow(buffers, out);
   }
+}
+
+// Fused frames: each pixel's sensor noise variance sigma_s(z)^2 (0 where no point).
+cv::Mat sensorNoiseVariance(const Frame& frame, const cv::Mat& sensors) {
+  cv::Mat out(frame.height(), frame.width(), CV_32F, cv::Scalar(0));
+  for (int v = 0; v < frame.height(); ++v) {
+    const std::uint8_t* s = sensors.ptr<std::uint8_t>(v);
+    const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < frame.width(); ++u) {
+      if (s[u] == 0) continue;
+      const double sigma = projection::sensorSigmaM(static_cast<projection::PointSensor>(s[u]), p[u][2]);
+      o[u] = static_cast<float>(sigma * sigma);
+    }
+  }
+  return out;
+}
+
+// H4 of a fused frame: the tracked displacement measured against the motion scale plus the
+// difference of two readings of the pixel's sensor (sqrt(2) sigma_s): a LiDAR point's 1 cm range
+// noise between scans is not motion. NaN where no point, e^-1 where no counterpart.
+cv::Mat fusedTemporal(const Frame& frame, const cv::Mat& sensors, const std::vector<const Frame*>& history,
+                      const ConfidenceParams& params) {
+  cv::Mat h4 = meanDisplacement(frame, history);
+  for (int v = 0; v < h4.rows; ++v) {
+    double* row = h4.ptr<double>(v);
+    const std::uint8_t* s = sensors.ptr<std::uint8_t>(v);
+    const cv::Vec3f* p = frame.xyz.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < h4.cols; ++u) {
+      if (std::isnan(row[u])) continue;
+      if (row[u] < 0) {
+        row[u] = detail::kMaxEntropy;
+        continue;
+      }
+      const double sigma = projection::sensorSigmaM(static_cast<projection::PointSensor>(s[u]), p[u][2]);
+      const double scaled = row[u] / (params.motionScale + std::sqrt(2.0) * sigma);
+      row[u] = entropyTerm(scaled / (scaled + 1.0));
+    }
+  }
+  return h4;
 }
 
 }  // namespace
@@ -460,6 +511,7 @@ ConfidenceMap computeConfidence(const Frame& frame, const segmentation::Segmenta
 void computeConfidenceInto(const Frame& frame, const segmentation::Segmentation& segmentation,
                            const std::vector<const Frame*>& history, const ConfidenceParams& params,
                            ConfidenceMap& map) {
+  const bool fused = projection::isFusedFrame(frame);
   if (frame.fromLidar()) {
     detail::computeConfidenceLidar(frame, segmentation, history, params, map);
     return;
@@ -471,7 +523,17 @@ void computeConfidenceInto(const Frame& frame, const segmentation::Segmentation&
   };
   reuse(map.confidence);
   for (auto& h : map.entropy) reuse(h);
-  organizedFast(frame, segmentation, history, params, map);
+  if (!fused) {
+    organizedFast(frame, segmentation, history, params, map);
+    return;
+  }
+  // A fused frame is organized (depth points, scan points and the points densified around them
+  // share the pixel grid): the window path, with each pixel's sensor noise in H3 and H4.
+  const cv::Mat sensors = projection::sensorMap(frame);
+  const cv::Mat noise = sensorNoiseVariance(frame, sensors);
+  cv::Mat temporal;
+  if (!history.empty()) temporal = fusedTemporal(frame, sensors, history, params);
+  organizedFast(frame, segmentation, history, params, map, &noise, temporal.empty() ? nullptr : &temporal);
 }
 
 }  // namespace gw::confidence

@@ -4,6 +4,7 @@
 #include "core/json_geometry.h"
 #include "perception/object_points.h"
 #include "perception/perception.h"
+#include "projection/fusion.h"
 #include "sensors/pcd_writer.h"
 
 #include "core/image_codecs.h"
@@ -167,6 +168,20 @@ json sceneJson(const PerceptionResult& r, const std::string& cloudFileName) {
   scene["objects"] = json::array();
   std::map<int, json> extents = extentsJson(r.frame, r.segmentation, r.markers);
   for (const auto& m : r.markers) scene["objects"].push_back(objectJson(m, extents[m.object.label]));
+  if (projection::isFusedFrame(r.frame)) {
+    // RGB-D + LiDAR: how many points each sensor gave, and which one each marker's point came from.
+    const cv::Mat sensors = projection::sensorMap(r.frame);
+    int counts[4] = {0, 0, 0, 0};
+    for (int v = 0; v < sensors.rows; ++v)
+      for (int u = 0; u < sensors.cols; ++u) ++counts[sensors.at<std::uint8_t>(v, u) & 3];
+    scene["sensors"] = {{"depth", counts[1]}, {"lidar", counts[2]}, {"lidar_densified", counts[3]}};
+    for (size_t i = 0; i < r.markers.size(); ++i) {
+      const markers::ObjectMarker& m = r.markers[i];
+      scene["objects"][i]["marker_sensor"] =
+          m.hasMarker() ? json(projection::sensorName(projection::sensorAt(r.frame, m.marker().px.x, m.marker().px.y)))
+                        : json();
+    }
+  }
   if (r.segmentation.tablePlaneCamera) {
     // Plane n.x + d = 0 moved into the base frame: n' = R n, d' = d - n'.t
     const Eigen::Vector4d& pc = *r.segmentation.tablePlaneCamera;

@@ -1,5 +1,5 @@
 # projection: LiDAR points projected into the camera image (z-buffer), depth back-projected to
 # 3D, lens distortion undone, and the pixel -> 3D point lookups every later stage uses. Depends only on core.
 gw_add_stage(projection
-  SOURCES projection.cpp lookup.cpp overlay.cpp distortion.cpp
+  SOURCES projection.cpp lookup.cpp overlay.cpp distortion.cpp fusion.cpp
   LINKS gw_core opencv_core opencv_imgproc opencv_calib3d Eigen3::Eigen)

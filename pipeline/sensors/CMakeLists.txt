@@ -4,6 +4,6 @@
 gw_add_stage(sensors
   SOURCES cloud_blob.cpp intrinsics_io.cpp pcd_input.cpp rgbd_input.cpp lidar_input.cpp
           trajectory.cpp frame_source.cpp scene_description.cpp image_decode.cpp
-          frame_format.cpp file_formats.cpp camera_to_base_file.cpp pcd_writer.cpp
+          frame_format.cpp file_formats.cpp camera_to_base_file.cpp pcd_writer.cpp fused_input.cpp
   LINKS gw_core gw_projection pcl_common opencv_core
         Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp)

@@ -1,6 +1,7 @@
 #include "sensors/scene_description.h"
 
 #include "sensors/camera_to_base_file.h"
+#include "sensors/fused_input.h"
 #include "core/json_limits.h"
 #include "core/numbers.h"
 
@@ -117,9 +118,47 @@ struct SceneContext {
   }
 };
 
+// The scan fused into an RGB-D pair: "lidar" with "lidar_to_camera" (a matrix inline, or the name
+// of a JSON file holding one) or "kitti_calib" (its transform; the pair's intrinsics project).
+Status parseFusedLidar(const SceneContext& ctx, const json& in, SceneDescription& scene) {
+  auto lidar = ctx.file(in, "lidar", "input");
+  if (!lidar) return Error{lidar.error()};
+  if (in.contains("kitti_calib") == in.contains("lidar_to_camera"))
+    return ctx.fail("input", "with 'lidar', give exactly one of 'lidar_to_camera' and 'kitti_calib'");
+  LidarCalibration calib;
+  if (in.contains("kitti_calib")) {
+    auto file = ctx.file(in, "kitti_calib", "input");
+    if (!file) return Error{file.error()};
+    auto kitti = loadKittiCalib(*file);
+    if (!kitti) return ctx.fail("input.kitti_calib", kitti.error());
+    calib.lidarToCamera = kitti->lidarToCamera;
+    calib.source = *file;
+  } else if (in["lidar_to_camera"].is_string()) {
+    auto file = ctx.file(in, "lidar_to_camera", "input");
+    if (!file) return Error{file.error()};
+    auto T = loadLidarToCameraFile(*file);
+    if (!T) return ctx.fail("input.lidar_to_camera", T.error());
+    calib.lidarToCamera = *T;
+    calib.source = *file;
+  } else {
+    auto T = transformFromJson(in["lidar_to_camera"], "input.lidar_to_camera");
+    if (!T) return ctx.fail("", T.error());
+    calib.lidarToCamera = Eigen::Affine3d(T->matrix());
+    calib.source = ctx.path;
+  }
+  calib.K = scene.intrinsics;
+  scene.kind = SceneInputKind::RgbdLidar;
+  scene.lidarPath = *lidar;
+  scene.lidarCalibration = calib;
+  return {};
+}
+
 Status parseRgbdInput(const SceneContext& ctx, const json& in, SceneDescription& scene) {
-  if (auto st = ctx.checkKeys(in, {"rgb", "depth", "depth_scale", "intrinsics"}, "input"); !st)
-    return st;
+  const bool fused = in.contains("lidar");
+  const std::set<std::string> keys =
+      fused ? std::set<std::string>{"rgb", "depth", "depth_scale", "intrinsics", "lidar", "lidar_to_camera", "kitti_calib"}
+            : std::set<std::string>{"rgb", "depth", "depth_scale", "intrinsics"};
+  if (auto st = ctx.checkKeys(in, keys, "input"); !st) return st;
   auto rgb = ctx.file(in, "rgb", "input");
   if (!rgb) return Error{rgb.error()};
   auto depth = ctx.file(in, "depth", "input");
@@ -132,6 +171,7 @@ Status parseRgbdInput(const SceneContext& ctx, const json& in, SceneDescription&
   scene.rgbdFrames = {{*rgb, *depth}};
   scene.depthScale = *scale;
   scene.intrinsics = *K;
+  if (fused) return parseFusedLidar(ctx, in, scene);
   return {};
 }
 
@@ -180,7 +220,8 @@ Status parseInput(const SceneContext& ctx, const json& in, SceneDescription& sce
   }
   if (in.contains("rgb") || in.contains("depth")) return parseRgbdInput(ctx, in, scene);
   if (in.contains("image") || in.contains("lidar")) return parseLidarInput(ctx, in, scene);
-  return ctx.fail("input", "names no input: expected 'pcd', 'rgb' + 'depth', or 'image' + 'lidar'");
+  return ctx.fail("input", "names no input: expected 'pcd', 'rgb' + 'depth' (optionally + 'lidar'), or "
+                           "'image' + 'lidar'");
 }
 
 Status parseSequence(const SceneContext& ctx, const json& seq, SceneDescription& scene) {
@@ -341,6 +382,11 @@ std::unique_ptr<FrameSource> makeFrameSource(const SceneDescription& scene) {
     case SceneInputKind::LidarCamera:
       return std::make_unique<LidarCameraSource>(scene.imagePath, scene.lidarPath,
                                                  scene.lidarCalibration, scene.cameraToBase);
+    case SceneInputKind::RgbdLidar:
+      return std::make_unique<RgbdLidarSource>(
+          RgbdLidarPaths{scene.rgbdFrames.front().rgb, scene.rgbdFrames.front().depth, scene.lidarPath, scene.depthScale,
+                         scene.intrinsics, scene.lidarCalibration.lidarToCamera, scene.lidarCalibration.source},
+          scene.cameraToBase);
   }
   return nullptr;
 }

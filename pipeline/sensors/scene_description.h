@@ -1,5 +1,5 @@
-// Scene files: one JSON document naming a scene's inputs (a PCD, an RGB-D pair or sequence, or a
-// camera image with a LiDAR scan), the camera-to-robot-base transform, masks, object names and
+// Scene files: one JSON document naming a scene's inputs (a PCD, an RGB-D pair or sequence, a
+// camera image with a LiDAR scan, or an RGB-D pair with a LiDAR scan fused into it), the camera-to-robot-base transform, masks, object names and
 // the task. Paths inside are relative to the scene file; unknown keys are errors.
 #pragma once
 
@@ -15,7 +15,7 @@
 
 namespace gw::sensors {
 
-enum class SceneInputKind { Pcd, Rgbd, LidarCamera };
+enum class SceneInputKind { Pcd, Rgbd, LidarCamera, RgbdLidar };
 
 struct SceneObject {
   int label = 0;  // value of the object's pixels in the mask image
@@ -38,8 +38,8 @@ struct SceneDescription {
   std::vector<Eigen::Isometry3d> trajectory;         // camera-to-world poses as read; may be empty
   std::vector<Eigen::Isometry3d> frameCameraToBase;  // one per frame (one for single frames)
   double rateHz = 0;                  // sequences: 30 unless "rate_hz" says otherwise
-  std::string imagePath, lidarPath;   // LidarCamera
-  LidarCalibration lidarCalibration;  // LidarCamera
+  std::string imagePath, lidarPath;   // LidarCamera; lidarPath also RgbdLidar
+  LidarCalibration lidarCalibration;  // LidarCamera; RgbdLidar: its lidarToCamera and source
 
   std::string masksPath;  // empty when none
   std::vector<SceneObject> objects;

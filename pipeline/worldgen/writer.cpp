@@ -134,7 +134,18 @@ Result<WorkCell> cellWithObjectMoved(WorkCell cell, const std::string& object, c
 Status writeCell(const WorkCell& cell, const WorldgenOptions& options, const std::string& dir) {
   using nlohmann::json;
   if (auto st = ensureDirectory(dir); !st) return st;
-  const RenderedView view = renderView(cell, {options.kinectNoise, options.seed});
+  RenderedView view = renderView(cell, {options.kinectNoise, options.seed});
+  if (!options.depthDropout.empty()) {
+    const int k = cell.find(options.depthDropout);
+    if (k < 0) {
+      std::string names;
+      for (const auto& o : cell.objects) names += (names.empty() ? "" : ", ") + o.name;
+      return makeError("worldgen: --depth-dropout: no object named '" + options.depthDropout + "' in the cell (it has " +
+                       names + ")");
+    }
+    const int label = cell.objects[static_cast<size_t>(k)].label;
+    view.depth.setTo(0.0f, view.labels == label);
+  }
   cv::Mat depth16(view.depth.rows, view.depth.cols, CV_16U);
   for (int v = 0; v < view.depth.rows; ++v)
     for (int u = 0; u < view.depth.cols; ++u)
@@ -158,6 +169,7 @@ Status writeCell(const WorkCell& cell, const WorldgenOptions& options, const std
                 {"task", cell.taskText}};
   if (auto st = writeFile(dir + "/scene.json", dumpLenient(scene, 2) + "\n"); !st) return st;
   json truth = truthJson(cell, view, options.kinectNoise);
+  truth["depth_dropout"] = options.depthDropout.empty() ? json() : json(options.depthDropout);
   if (options.lidar) {
     const LidarScan scan = scanLidar(cell, options.lidarSpec);
     std::string bytes(scan.points.size() * 4 * sizeof(float), '\0');
@@ -169,6 +181,15 @@ Status writeCell(const WorkCell& cell, const WorldgenOptions& options, const std
     lidarScene["input"] = {{"image", "rgb.png"}, {"lidar", "lidar.bin"}, {"intrinsics", {c.fx, c.fy, c.cx, c.cy}},
                            {"lidar_to_camera", matrixJson(lidarToCamera)}};
     if (auto st = writeFile(dir + "/scene_lidar.json", dumpLenient(lidarScene, 2) + "\n"); !st) return st;
+    if (auto st = writeFile(dir + "/lidar_to_camera.json",
+                            dumpLenient(json{{"lidar_to_camera", matrixJson(lidarToCamera)}}, 2) + "\n");
+        !st)
+      return st;
+    json fusedScene = scene;
+    fusedScene["name"] = name + " (rgb-d + lidar)";
+    fusedScene["input"]["lidar"] = "lidar.bin";
+    fusedScene["input"]["lidar_to_camera"] = matrixJson(lidarToCamera);
+    if (auto st = writeFile(dir + "/scene_fused.json", dumpLenient(fusedScene, 2) + "\n"); !st) return st;
     truth["lidar"] = {{"file", "lidar.bin"}, {"points", scan.points.size()}, {"beams", options.lidarSpec.beams},
                       {"columns", options.lidarSpec.columns},
                       {"elevation_deg", {options.lidarSpec.minElevationDeg, options.lidarSpec.maxElevationDeg}},

@@ -1,7 +1,9 @@
 // Writes a synthetic work cell as an ordinary scene input that `perceive`, `plan` and the
 // workbench open like real data (DIR/scene.json with rgb.png, 16-bit depth.png and its scale,
 // the intrinsics, camera_to_base, labels.png and the object names), optionally a LiDAR scan
-// (DIR/lidar.bin, KITTI layout, and DIR/scene_lidar.json), and DIR/truth.json with the exact
+// (DIR/lidar.bin, KITTI layout, DIR/scene_lidar.json: the image with the scan, and
+// DIR/scene_fused.json: the RGB-D pair with the scan fused in, DIR/lidar_to_camera.json: the
+// extrinsic for perceive --lidar-to-camera), and DIR/truth.json with the exact
 // ground truth. The same options give the same bytes.
 #pragma once
 
@@ -25,6 +27,10 @@ struct WorldgenOptions {
   bool kinectNoise = false;
   bool lidar = false;
   LidarSpec lidarSpec = defaultLidar();
+  // An object the depth camera cannot see (black or shiny to a structured-light camera): depth.png
+  // has no depth on its pixels; its labels, colour and truth stay. With `lidar`, scene_fused.json
+  // names the RGB-D pair and the scan, whose points on it the fused frame keeps.
+  std::string depthDropout;
 };
 
 // truth.json: {"task", "seed", "task_text", "phrasing", "noise", "objects": [{"name", "label",
