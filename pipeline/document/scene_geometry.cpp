@@ -1,4 +1,5 @@
 #include "document/scene_geometry.h"
+#include "projection/fusion.h"
 
 #include "plan/format.h"
 #include "plan/gripper.h"
@@ -25,6 +26,8 @@ CloudPoints cloudPoints(const SceneState& scene, std::size_t maxPoints) {
   const std::size_t expected = valid / (std::size_t(stride) * std::size_t(stride)) + std::size_t(f.width());
   out.base.reserve(expected);
   out.rgb.reserve(expected);
+  out.sensor.reserve(expected);
+  const cv::Mat sensors = projection::sensorMap(f);
   out.confidence.reserve(expected);
   for (int v = 0; v < f.height(); v += stride)
     for (int u = 0; u < f.width(); u += stride) {
@@ -35,6 +38,7 @@ CloudPoints cloudPoints(const SceneState& scene, std::size_t maxPoints) {
       const cv::Vec3b c = f.bgr.at<cv::Vec3b>(v, u);
       out.rgb.push_back({c[2], c[1], c[0]});
       out.confidence.push_back(hasConf ? static_cast<float>(conf.at<double>(v, u)) : NAN);
+      out.sensor.push_back(sensors.at<std::uint8_t>(v, u));
       out.minHeight = std::min(out.minHeight, static_cast<float>(p.z()));
       out.maxHeight = std::max(out.maxHeight, static_cast<float>(p.z()));
     }
@@ -42,8 +46,19 @@ CloudPoints cloudPoints(const SceneState& scene, std::size_t maxPoints) {
   return out;
 }
 
+std::array<std::uint8_t, 3> sensorColour(std::uint8_t sensor) {
+  switch (static_cast<projection::PointSensor>(sensor)) {
+    case projection::PointSensor::DepthCamera: return {70, 130, 230};
+    case projection::PointSensor::Lidar: return {245, 130, 20};
+    case projection::PointSensor::LidarDensified: return {250, 215, 70};
+    case projection::PointSensor::None: break;
+  }
+  return {110, 110, 110};
+}
+
 std::array<std::uint8_t, 3> pointColour(const CloudPoints& cloud, std::size_t i, CloudColoring coloring) {
   if (coloring == CloudColoring::Rgb) return cloud.rgb[i];
+  if (coloring == CloudColoring::Sensor) return sensorColour(i < cloud.sensor.size() ? cloud.sensor[i] : 0);
   double t = 0;
   if (coloring == CloudColoring::Confidence) {
     t = cloud.confidence[i];

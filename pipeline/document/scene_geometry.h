@@ -20,12 +20,14 @@
 
 namespace gw::document {
 
-enum class CloudColoring { Rgb, Confidence, Height };
+// Sensor: which sensor gave each point (RGB-D + LiDAR frames; projection/fusion.h), sensorColour's.
+enum class CloudColoring { Rgb, Confidence, Height, Sensor };
 
 struct CloudPoints {
   std::vector<Eigen::Vector3f> base;
   std::vector<std::array<std::uint8_t, 3>> rgb;
   std::vector<float> confidence;  // NaN where none was computed
+  std::vector<std::uint8_t> sensor;  // projection::PointSensor per point
   float minHeight = 0, maxHeight = 0;
 };
 
@@ -103,6 +105,10 @@ std::vector<ArmSegment> armSegments(const ArmGlyph& arm);
 
 // The glyph of a simulated arm's state; the held object's extent comes from `scene` (by name).
 ArmGlyph armGlyph(const robot::ArmState& state, const plan::Scene& scene);
+
+// The colour of each sensor's points in both views: depth camera blue, LiDAR orange, points
+// densified around LiDAR points yellow, none grey. `sensor` is a projection::PointSensor.
+std::array<std::uint8_t, 3> sensorColour(std::uint8_t sensor);
 
 // The colour of point i under a colouring.
 std::array<std::uint8_t, 3> pointColour(const CloudPoints& cloud, std::size_t i, CloudColoring coloring);

@@ -41,6 +41,10 @@ ImagePanel::ImagePanel(SceneFacet& scene, const LoopFacet& loop, const PlanFacet
   noDepth_->setChecked(true);
   noDepth_->setToolTip(tr("Grey out the pixels without a 3D point (a recording's own colour there, often red, "
                           "says nothing)"));
+  sensors_ = new QCheckBox(tr("Sensor"), this);
+  sensors_->setObjectName(QStringLiteral("sensorToggle"));
+  sensors_->setToolTip(tr("Which sensor each pixel's point came from: depth camera, LiDAR, or densified around LiDAR "
+                          "points (RGB-D + LiDAR frames)"));
   rois_ = new QCheckBox(tr("ROI"), this);
   rois_->setObjectName(QStringLiteral("roiToggle"));
   rois_->setChecked(true);
@@ -48,7 +52,7 @@ ImagePanel::ImagePanel(SceneFacet& scene, const LoopFacet& loop, const PlanFacet
   fit->setText(tr("Fit"));
   fit->setToolTip(tr("Fit the image to the view (double-click does the same)"));
   for (QWidget* w : std::initializer_list<QWidget*>{heatmap_, opacityLabel_, opacity_, masks_, markers_, depth_, noDepth_,
-                                                             rois_, fit})
+                                                             sensors_, rois_, fit})
     bar->addWidget(w);
   bar->addStretch(1);
   layout->addLayout(bar);
@@ -66,7 +70,7 @@ ImagePanel::ImagePanel(SceneFacet& scene, const LoopFacet& loop, const PlanFacet
   readout_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
   layout->addWidget(readout_);
 
-  for (QCheckBox* box : {heatmap_, masks_, markers_, depth_, rois_, noDepth_})
+  for (QCheckBox* box : {heatmap_, masks_, markers_, depth_, rois_, noDepth_, sensors_})
     connect(box, &QCheckBox::toggled, this, &ImagePanel::applyLayers);
   connect(opacity_, &QSlider::valueChanged, this, &ImagePanel::applyLayers);
   connect(fit, &QToolButton::clicked, view_, &ImageView::fitToWindow);
@@ -106,6 +110,7 @@ void ImagePanel::applyLayers() {
   l.depthPoints = depth_->isChecked();
   l.rois = rois_->isChecked();
   l.noDepth = noDepth_->isChecked();
+  l.sensors = sensors_->isChecked();
   opacity_->setEnabled(l.heatmap);
   opacityLabel_->setEnabled(l.heatmap);
   view_->setLayers(l);

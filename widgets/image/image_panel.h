@@ -28,6 +28,7 @@ class ImagePanel : public QWidget {
   QCheckBox& heatmapToggle() { return *heatmap_; }
   QSlider& opacitySlider() { return *opacity_; }
   QCheckBox& noDepthToggle() { return *noDepth_; }
+  QCheckBox& sensorToggle() { return *sensors_; }
   QCheckBox& depthToggle() { return *depth_; }
   QCheckBox& roiToggle() { return *rois_; }
   QString readoutText() const;
@@ -38,7 +39,7 @@ class ImagePanel : public QWidget {
   const LoopFacet& loop_;
   const PlanFacet& plan_;
   ImageView* view_;
-  QCheckBox *heatmap_, *masks_, *markers_, *depth_, *rois_, *noDepth_;
+  QCheckBox *heatmap_, *masks_, *markers_, *depth_, *rois_, *noDepth_, *sensors_;
   QLabel* opacityLabel_;
   QSlider* opacity_;
   QLabel* readout_;

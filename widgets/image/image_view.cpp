@@ -1,6 +1,8 @@
 #include "image/image_view.h"
 
 #include "common/colormap.h"
+#include "document/scene_geometry.h"
+#include "projection/fusion.h"
 
 #include <QContextMenuEvent>
 #include <QMenu>
@@ -98,6 +100,29 @@ QImage noDepthOverlay(const document::SceneState& scene, int* count) {
   return out;
 }
 
+QImage sensorOverlay(const document::SceneState& scene, std::array<int, 4>* counts) {
+  const Frame& f = scene.frame();
+  QImage out(f.width(), f.height(), QImage::Format_ARGB32);
+  out.fill(Qt::transparent);
+  std::array<int, 4> n{};
+  const cv::Mat sensors = projection::sensorMap(f);
+  std::array<QRgb, 4> colours{};
+  for (std::uint8_t s = 0; s < 4; ++s) {
+    const auto c = document::sensorColour(s);
+    colours[s] = qRgba(c[0], c[1], c[2], s == std::uint8_t(projection::PointSensor::DepthCamera) ? 110 : 255);
+  }
+  for (int v = 0; v < f.height(); ++v) {
+    auto* line = reinterpret_cast<QRgb*>(out.scanLine(v));
+    const std::uint8_t* s = sensors.ptr<std::uint8_t>(v);
+    for (int u = 0; u < f.width(); ++u) {
+      ++n[s[u] & 3];
+      if (s[u] != 0) line[u] = colours[s[u] & 3];
+    }
+  }
+  if (counts) *counts = n;
+  return out;
+}
+
 QImage depthOverlay(const document::SceneState& scene, int strideForOrganized, std::pair<double, double>* range) {
   const Frame& f = scene.frame();
   QImage out(f.width(), f.height(), QImage::Format_ARGB32);
@@ -146,11 +171,11 @@ void ImageView::setScene(std::shared_ptr<const document::SceneState> scene) {
 
 void ImageView::rebuildLayers() {
   if (!scene_) {
-    base_ = heat_ = masks_ = depth_ = noDepth_ = QImage();
+    base_ = heat_ = masks_ = depth_ = noDepth_ = sensors_ = QImage();
     return;
   }
   base_ = toQImage(scene_->frame().bgr);
-  heatStale_ = masksStale_ = depthStale_ = noDepthStale_ = true;
+  heatStale_ = masksStale_ = depthStale_ = noDepthStale_ = sensorsStale_ = true;
 }
 
 void ImageView::makeShownLayers() {
@@ -159,6 +184,7 @@ void ImageView::makeShownLayers() {
   if (layers_.masks && masksStale_) masks_ = maskOverlay(*scene_), masksStale_ = false;
   if (layers_.depthPoints && depthStale_) depth_ = depthOverlay(*scene_, 6, &depthRange_), depthStale_ = false;
   if (layers_.noDepth && noDepthStale_) noDepth_ = noDepthOverlay(*scene_, &noDepthPixels_), noDepthStale_ = false;
+  if (layers_.sensors && sensorsStale_) sensors_ = sensorOverlay(*scene_, &sensorPixels_), sensorsStale_ = false;
 }
 
 void ImageView::setLayers(const ImageLayers& layers) {
@@ -220,6 +246,7 @@ void ImageView::paintEvent(QPaintEvent*) {
     p.setOpacity(1);
   }
   if (layers_.masks) p.drawImage(target, masks_);
+  if (layers_.sensors && !sensors_.isNull()) p.drawImage(target, sensors_);
   if (layers_.depthPoints && !depth_.isNull()) p.drawImage(target, depth_);
   p.setRenderHint(QPainter::Antialiasing);
   if (layers_.rois) paintRois(p);
@@ -232,7 +259,21 @@ void ImageView::paintEvent(QPaintEvent*) {
 void ImageView::paintLegend(QPainter& p) const {
   const bool noDepth = layers_.noDepth && noDepthPixels_ > 0;
   const bool depth = layers_.depthPoints && !depth_.isNull();
-  if (!noDepth && !depth) return;
+  const bool sensors = layers_.sensors && !sensors_.isNull();
+  // The sensors present in the frame, each a swatch and a name.
+  std::vector<std::pair<QColor, QString>> sensorRows;
+  if (sensors) {
+    const std::pair<projection::PointSensor, QString> names[] = {
+        {projection::PointSensor::DepthCamera, tr("depth camera")},
+        {projection::PointSensor::Lidar, tr("LiDAR")},
+        {projection::PointSensor::LidarDensified, tr("densified around LiDAR points")}};
+    for (const auto& [sensor, name] : names) {
+      if (sensorPixels_[static_cast<size_t>(sensor)] == 0) continue;
+      const auto c = document::sensorColour(static_cast<std::uint8_t>(sensor));
+      sensorRows.emplace_back(QColor(c[0], c[1], c[2]), name);
+    }
+  }
+  if (!noDepth && !depth && sensorRows.empty()) return;
   const QFontMetrics fm(font());
   const int line = fm.height() + 4, barW = 90;
   const QString near = tr("%1 m").arg(depthRange_.first, 0, 'f', 2), far = tr("%1 m").arg(depthRange_.second, 0, 'f', 2);
@@ -241,7 +282,8 @@ void ImageView::paintLegend(QPainter& p) const {
   int w = 0;
   if (noDepth) w = std::max(w, 18 + fm.horizontalAdvance(noDepthText));
   if (depth) w = std::max({w, fm.horizontalAdvance(depthTitle), fm.horizontalAdvance(near) + barW + fm.horizontalAdvance(far) + 12});
-  const int h = (noDepth ? line : 0) + (depth ? 2 * line : 0);
+  for (const auto& row : sensorRows) w = std::max(w, 18 + fm.horizontalAdvance(row.second));
+  const int h = (noDepth ? line : 0) + (depth ? 2 * line : 0) + line * static_cast<int>(sensorRows.size());
   QRect box(8, height() - h - 14, w + 20, h + 6);
   p.save();
   p.setRenderHint(QPainter::Antialiasing, false);
@@ -255,6 +297,12 @@ void ImageView::paintLegend(QPainter& p) const {
     p.drawLine(swatch.bottomLeft() + QPoint(3, 0), swatch.topLeft() + QPoint(3 + 11, 0));
     p.setPen(Qt::white);
     p.drawText(QRect(swatch.right() + 6, y, w, line), Qt::AlignLeft | Qt::AlignVCenter, noDepthText);
+    y += line;
+  }
+  for (const auto& [colour, name] : sensorRows) {
+    const QRect swatch(box.left() + 6, y + (line - 12) / 2, 12, 12);
+    p.fillRect(swatch, colour);
+    p.drawText(QRect(swatch.right() + 6, y, w, line), Qt::AlignLeft | Qt::AlignVCenter, name);
     y += line;
   }
   if (depth) {

@@ -11,6 +11,7 @@
 #include <QPointF>
 #include <QWidget>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -28,6 +29,8 @@ struct ImageLayers {
   // Pixels without a 3D point, in a neutral hatched grey (never a colour of the heatmap's scale),
   // with a legend entry; organized (RGB-D) frames only: a LiDAR scan leaves most pixels empty.
   bool noDepth = true;
+  // Which sensor each pixel's point came from (RGB-D + LiDAR frames): document::sensorColour's.
+  bool sensors = false;
 };
 
 class ImageView : public QWidget {
@@ -71,10 +74,11 @@ class ImageView : public QWidget {
 
  private:
   std::shared_ptr<const document::SceneState> scene_;
-  QImage base_, heat_, masks_, depth_, noDepth_;
+  QImage base_, heat_, masks_, depth_, noDepth_, sensors_;
   // Overlays are made when a picture shows them, so scenes arriving faster than the view draws
   // (a live stream) cost one set of overlays per picture, and a hidden layer costs nothing.
-  bool heatStale_ = true, masksStale_ = true, depthStale_ = true, noDepthStale_ = true;
+  bool heatStale_ = true, masksStale_ = true, depthStale_ = true, noDepthStale_ = true, sensorsStale_ = true;
+  std::array<int, 4> sensorPixels_{};  // per projection::PointSensor, of the sensor layer
   std::pair<double, double> depthRange_{0, 0};  // metres, of the depth points drawn
   int noDepthPixels_ = 0;
   ImageLayers layers_;
@@ -110,6 +114,10 @@ QImage depthOverlay(const document::SceneState& scene, int strideForOrganized = 
 // elsewhere and for LiDAR frames. `count`, when given, gets how many pixels it covers.
 QImage noDepthOverlay(const document::SceneState& scene, int* count = nullptr);
 extern const QColor kNoDepthColour;
+// Each pixel with a 3D point in its sensor's colour (document::sensorColour), opaque where a LiDAR
+// point or one densified around LiDAR points lies, half transparent over the depth camera's; `counts`
+// (optional) gets the pixels per projection::PointSensor.
+QImage sensorOverlay(const document::SceneState& scene, std::array<int, 4>* counts = nullptr);
 QColor maskColor(int label);
 
 }  // namespace gw::ui

@@ -357,7 +357,9 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet* 
   bar->addWidget(new QLabel(tr("Colour by"), this));
   coloring_ = new QComboBox(this);
   coloring_->setObjectName(QStringLiteral("cloudColoring"));
-  coloring_->addItems({tr("RGB"), tr("Confidence"), tr("Height")});
+  coloring_->addItems({tr("RGB"), tr("Confidence"), tr("Height"), tr("Sensor")});
+  coloring_->setItemData(3, tr("Which sensor gave each point: depth camera blue, LiDAR orange, densified around LiDAR "
+                               "points yellow"), Qt::ToolTipRole);
   bar->addWidget(coloring_);
   auto* reset = new QToolButton(this);
   reset->setIcon(icon(QStringLiteral("reset_view")));
@@ -380,7 +382,7 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet* 
   layout->addWidget(view_, 1);
 
   connect(coloring_, &QComboBox::currentIndexChanged, this,
-          [this](int i) { view_->setColoring(static_cast<document::CloudColoring>(std::clamp(i, 0, 2))); });
+          [this](int i) { view_->setColoring(static_cast<document::CloudColoring>(std::clamp(i, 0, 3))); });
   connect(reset, &QToolButton::clicked, view_, &SceneView::resetView);
   connect(workspace_, &QToolButton::clicked, this, [this] { editWorkspace(); });
   connect(view_, &SceneView::objectEditRequested, this, [this](int object) { editObjectName(this, scene_, object); });
