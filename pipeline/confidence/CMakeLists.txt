@@ -2,7 +2,7 @@
 # LiDAR neighbourhoods come from nanoflann (header only, Debian's libnanoflann-dev).
 find_path(GW_NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 gw_add_stage(confidence
-  USES core segmentation
+  USES core projection segmentation
   SOURCES terms.cpp confidence_fast.cpp confidence_lidar.cpp confidence_reference.cpp
   LINKS opencv_core opencv_imgproc)
 target_include_directories(gw_confidence SYSTEM PRIVATE ${GW_NANOFLANN_INCLUDE_DIR})

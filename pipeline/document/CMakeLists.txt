@@ -5,7 +5,8 @@
 # authority, and the component statuses.
 # widgets/ draws these; the tests drive them without a display.
 gw_add_stage(document
-  USES core sensors segmentation perception models prompts plan loop archive robot transport rosbridge recordings foxglove
+  USES core projection sensors segmentation perception models prompts plan loop archive robot transport rosbridge
+       recordings foxglove
   SOURCES colour_scale.cpp dialogue_log.cpp execution_controller.cpp input_source.cpp loop_job.cpp scene_watch.cpp
           live_input.cpp outbox.cpp plan_draft.cpp prompt_image.cpp scene_geometry.cpp scene_state.cpp
   LINKS Qt6::Core
