@@ -14,14 +14,14 @@ foreach(_src IN LISTS _command_sources)
   get_filename_component(_stem ${_src} NAME_WE)
   if(_stem IN_LIST _gui_commands)
     list(APPEND _gui_sources ${_src})
-  elseif(NOT _stem MATCHES "^(cli|plan_inputs|backend_options|approval_inputs|locations)$")
+  elseif(NOT _stem MATCHES "^(cli|options|plan_inputs|backend_options|approval_inputs|locations)$")
     list(APPEND _headless_sources ${_src})
   endif()
 endforeach()
 file(GLOB _window_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/window/*.cpp)
 
 # What every executable shares: the option and input helpers and where things are found.
-add_library(gw_cli STATIC commands/cli.cpp commands/plan_inputs.cpp commands/backend_options.cpp
+add_library(gw_cli STATIC commands/cli.cpp commands/options.cpp commands/plan_inputs.cpp commands/backend_options.cpp
                           commands/approval_inputs.cpp commands/locations.cpp)
 target_include_directories(gw_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gw_cli PUBLIC gw::pipeline Qt6::Core)
@@ -37,11 +37,7 @@ target_link_libraries(gw_bench PUBLIC gw::pipeline)
 
 add_executable(groundwork main.cpp ${_headless_sources})
 target_link_libraries(groundwork PRIVATE gw_cli gw_bench gw::pipeline Qt6::Core)
-# Unity build: the ask, plan and eval commands each define opt(), number(), addOptions() or
-# modelOptions() in an anonymous namespace, as cli.cpp does; each compiles on its own.
 gw_unity_build(groundwork)
-set_source_files_properties(commands/ask_command.cpp commands/plan_command.cpp
-                            commands/eval_command.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_executable(groundwork-gui gui_main.cpp ${_gui_sources} ${_window_sources})
 target_include_directories(groundwork-gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,4 +1,5 @@
 #include "commands/approval_inputs.h"
+#include "commands/options.h"
 
 #include "robot/approval.h"
 #include "robot/operator_keys.h"
@@ -6,13 +7,13 @@
 namespace gw::app {
 
 Result<std::string> armBinding(const QCommandLineParser& parser) {
-  const std::string arm = parser.value("arm").toStdString();
+  const std::string arm = opt(parser, "arm");
   if (arm.empty() || arm == "panda") return std::string("panda");
   if (arm == "none") return std::string("none");
   auto sha = robot::fileSha256(arm);
   if (!sha) return Error{sha.error()};
-  return "urdf:" + *sha + ":" + parser.value("base-link").toStdString() + ":" +
-         parser.value("tip-link").toStdString();
+  return "urdf:" + *sha + ":" + opt(parser, "base-link") + ":" +
+         opt(parser, "tip-link");
 }
 
 std::string settingsBinding(const plan::VerifierSettings& settings) {
@@ -27,7 +28,7 @@ void addConfigDirOption(QCommandLineParser& parser) {
 }
 
 std::string configDir(const QCommandLineParser& parser) {
-  return parser.isSet("config-dir") ? parser.value("config-dir").toStdString() : robot::defaultConfigDir();
+  return parser.isSet("config-dir") ? opt(parser, "config-dir") : robot::defaultConfigDir();
 }
 
 }  // namespace gw::app

@@ -43,27 +43,27 @@ int runApprove(int argc, char** argv) {
     if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
   auto settings = readVerifierSettings(p, "settings");
   if (!settings) return fail(settings.error());
-  const std::string scenePath = p.value("scene").toStdString();
+  const std::string scenePath = opt(p, "scene");
   // The approval binds the scene file's hash, which execute checks again: it must be a file.
   if (isSceneDescription(scenePath)) return fail(sceneDescriptionRefusal(scenePath));
   auto scene = robot::readBoundScene(scenePath);  // read once: the bytes hashed are the bytes parsed
   if (!scene) return fail(scene.error());
-  auto planned = readPlanFile(p.value("plan").toStdString());
+  auto planned = readPlanFile(opt(p, "plan"));
   if (!planned) return fail(planned.error());
-  const auto validFor = numberOption(p.value("valid-for").toStdString(), "valid-for", 1, 7 * 24 * 3600);
+  const auto validFor = number(p, "valid-for", 1, 7 * 24 * 3600);
   if (!validFor) return usage(validFor.error());
   if (*validFor != static_cast<double>(static_cast<int>(*validFor)))
-    return usage("--valid-for takes whole seconds, not " + p.value("valid-for").toStdString());
+    return usage("--valid-for takes whole seconds, not " + opt(p, "valid-for"));
   if (p.isSet("sign") && p.isSet("no-sign")) return usage("--sign and --no-sign exclude each other");
   auto arm = armBinding(p);
   if (!arm) return fail(arm.error());
   robot::ApprovalRequest request;
   request.plan = &*planned;
   request.scene = &*scene;
-  request.task = p.value("task").toStdString();
+  request.task = opt(p, "task");
   request.settings = *settings;
   request.arm = *arm;
-  request.operatorName = p.value("operator").toStdString();
+  request.operatorName = opt(p, "operator");
   request.validForS = static_cast<int>(*validFor);
   request.configDir = configDir(p);
   request.signing = p.isSet("sign")      ? robot::Signing::Required
@@ -72,11 +72,11 @@ int runApprove(int argc, char** argv) {
   auto approval = robot::approvePlan(request);
   if (!approval) return fail(approval.error());
   const std::string text = dumpLenient(robot::toJson(*approval), 2) + "\n";
-  if (auto st = writeFile(p.value("out").toStdString(), text); !st) return fail(st.error());
+  if (auto st = writeFile(opt(p, "out"), text); !st) return fail(st.error());
   std::printf("approved %d step(s) as %s by %s%s, valid until %s -> %s\n", approval->steps,
               approval->id.c_str(), approval->operatorName.c_str(),
               approval->signature.empty() ? "" : " (signed)", approval->expiresAt.c_str(),
-              p.value("out").toStdString().c_str());
+              opt(p, "out").c_str());
   return 0;
 }
 

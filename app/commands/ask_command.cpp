@@ -23,13 +23,7 @@ namespace gw::app {
 namespace {
 
 
-std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
-
-Result<double> number(const std::string& text, const std::string& option, double lo, double hi) {
-  return numberOption(text, option, lo, hi);
-}
-
-ModelOptions modelOptions() {
+ModelOptions askModelOptions() {
   ModelOptions m;
   m.role = "the VLM";
   m.kinds = "openai, ollama, offline (default) or replay.";
@@ -37,7 +31,7 @@ ModelOptions modelOptions() {
   return m;
 }
 
-void addOptions(QCommandLineParser& p) {
+void addAskOptions(QCommandLineParser& p) {
   p.addOptions({
       {"scene", "scene.json written by `groundwork perceive`, or a scene description (perceived "
                 "first; its annotated image is sent unless --image is given).", "FILE"},
@@ -50,7 +44,7 @@ void addOptions(QCommandLineParser& p) {
       {"temperature", "Sampling temperature (default 0).", "T", "0"},
       {"out", "Output JSON file.", "FILE"},
   });
-  addModelOptions(p, modelOptions());
+  addModelOptions(p, askModelOptions());
   addSceneSegmenterOption(p);
 }
 
@@ -73,10 +67,10 @@ Result<prompts::VlmPromptInputs> promptInputs(const QCommandLineParser& p, const
     if (!image) return Error{image.error()};
     in.images.push_back(std::move(image.value()));
   }
-  auto tokens = number(opt(p, "max-tokens"), "max-tokens", 1, 1e6);
+  auto tokens = number(p, "max-tokens", 1, 1e6);
   if (!tokens) return Error{tokens.error()};
   in.maxTokens = static_cast<int>(*tokens);
-  auto temperature = number(opt(p, "temperature"), "temperature", 0, 2);
+  auto temperature = number(p, "temperature", 0, 2);
   if (!temperature) return Error{temperature.error()};
   in.temperature = *temperature;
   return in;
@@ -104,7 +98,7 @@ int runAsk(int argc, char** argv) {
       "Send one planning request to a model backend and write {request, raw, parsed, latency_ms, "
       "usage} to --out. The API key comes from $OPENAI_API_KEY and is never written anywhere.");
   parser.addHelpOption();
-  addOptions(parser);
+  addAskOptions(parser);
   if (!parser.parse(app.arguments())) return usage(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::printf("%s", qPrintable(parser.helpText()));
@@ -116,7 +110,7 @@ int runAsk(int argc, char** argv) {
     if (!parser.isSet(required)) return usage(std::string("--") + required + " is required");
   const std::string strategy = opt(parser, "strategy");
   if (!prompts::isVlmStrategy(strategy)) return usage("--strategy must be " + prompts::vlmStrategyList());
-  auto config = modelConfig(parser, modelOptions());
+  auto config = modelConfig(parser, askModelOptions());
   if (!config) return usage(config.error());
   QTemporaryDir perceived;
   plan::Scene scene;

@@ -11,7 +11,7 @@ namespace {
 QString name(const ModelOptions& o, const char* option) { return QString::fromStdString(o.prefix + option); }
 
 std::string value(const QCommandLineParser& p, const ModelOptions& o, const char* option) {
-  return p.value(name(o, option)).toStdString();
+  return opt(p, (o.prefix + option).c_str());
 }
 
 }  // namespace
@@ -67,16 +67,16 @@ Result<models::BackendConfig> modelConfig(const QCommandLineParser& p, const Mod
   c.model = value(p, o, "model");
   c.replayPath = value(p, o, "replay");
   if (o.record) c.recordPath = value(p, o, "record");
-  auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.1, 86400);
+  auto timeout = number(p, "timeout", 0.1, 86400);
   if (!timeout) return Error{timeout.error()};
   c.timeoutS = *timeout;
   if (o.attempts) {
-    auto attempts = numberOption(p.value("attempts").toStdString(), "attempts", 1, 20);
+    auto attempts = number(p, "attempts", 1, 20);
     if (!attempts) return Error{attempts.error()};
     c.maxAttempts = static_cast<int>(*attempts);
   }
   if (o.structured) {
-    auto structured = models::structuredOutputFromName(p.value("structured").toStdString());
+    auto structured = models::structuredOutputFromName(opt(p, "structured"));
     if (!structured) return Error{structured.error()};
     c.structured = *structured;
   }

@@ -28,7 +28,7 @@ int benchLidar(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks projecting a LiDAR scan into the image and scoring it (one thread)."))
     return *code;
-  const auto repeats = integerOption(p.value("repeats").toStdString(), "repeats", 1, 1000);
+  const auto repeats = integer(p, "repeats", 1, 1000);
   if (!repeats) return usage(repeats.error());
   if (!p.isSet("bin")) return usage("--bin FILE is required");
   if (p.isSet("scene") == p.isSet("calib")) return usage("give either --calib FILE --image FILE or --scene FILE");
@@ -36,24 +36,24 @@ int benchLidar(int argc, char** argv) {
   std::string imagePath;
   sensors::LidarCalibration calib;
   if (p.isSet("scene")) {
-    auto scene = sensors::loadSceneDescription(p.value("scene").toStdString());
+    auto scene = sensors::loadSceneDescription(opt(p, "scene"));
     if (!scene) return fail(scene.error());
     if (scene->kind != sensors::SceneInputKind::LidarCamera)
-      return fail(p.value("scene").toStdString() + ": its input is not an image with a LiDAR scan");
+      return fail(opt(p, "scene") + ": its input is not an image with a LiDAR scan");
     imagePath = scene->imagePath;
     calib = scene->lidarCalibration;
   } else {
     if (!p.isSet("image")) return usage("--calib needs --image FILE");
-    auto c = sensors::loadKittiCalib(p.value("calib").toStdString());
+    auto c = sensors::loadKittiCalib(opt(p, "calib"));
     if (!c) return fail(c.error());
     calib = *c;
-    imagePath = p.value("image").toStdString();
+    imagePath = opt(p, "image");
   }
   cv::setNumThreads(1);
   const bool retained = perception::retainFreedMemoryForStreams();  // scans of a stream, as bench perceive has it
-  auto frame = sensors::loadLidarCamera(imagePath, p.value("bin").toStdString(), calib);  // checks it all once
+  auto frame = sensors::loadLidarCamera(imagePath, opt(p, "bin"), calib);  // checks it all once
   if (!frame) return fail(frame.error());
-  auto scan = sensors::loadLidarScan(p.value("bin").toStdString());
+  auto scan = sensors::loadLidarScan(opt(p, "bin"));
   if (!scan) return fail(scan.error());
 
   Frame projected;
@@ -74,7 +74,7 @@ int benchLidar(int argc, char** argv) {
   for (int v = 0; v < map.confidence.rows; ++v)
     for (int u = 0; u < map.confidence.cols; ++u) scored += std::isnan(map.confidence.at<double>(v, u)) ? 0 : 1;
 
-  const nlohmann::json line = {{"bin", p.value("bin").toStdString()},
+  const nlohmann::json line = {{"bin", opt(p, "bin")},
                                {"scan_points", scan->points.size()},
                                {"camera_points", projected.lidarCamera.size()},
                                {"pixels_scored", scored},
@@ -90,7 +90,7 @@ int benchLidar(int argc, char** argv) {
                                                    : "allocator defaults"},
                                {"repeats", *repeats},
                                {"clock", "thread CPU time, medians"}};
-  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+  return bench::report(line, opt(p, "out")) ? 0 : 1;
 }
 
 }  // namespace gw::app

@@ -205,9 +205,9 @@ int benchLive(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the workbench on a live rosbridge stream (rate, drops, latency)."))
     return *code;
-  auto rate = numberOption(p.value("rate").toStdString(), "rate", 1, 120);
+  auto rate = number(p, "rate", 1, 120);
   if (!rate) return usage(rate.error());
-  auto seconds = numberOption(p.value("seconds").toStdString(), "seconds", 1, 600);
+  auto seconds = number(p, "seconds", 1, 600);
   if (!seconds) return usage(seconds.error());
   const int frames = int(std::lround(*rate * *seconds));
   const QString transport = p.value("transport");
@@ -216,7 +216,7 @@ int benchLive(int argc, char** argv) {
   if (withWindow && !ui::renderingAvailable())
     return fail("bench live --window needs an X display: run it under xvfb-run -a -s \"-screen 0 1600x1200x24\"");
 
-  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
   if (!frame) return fail(frame.error());
   cv::Mat depthMm(frame->height(), frame->width(), CV_16UC1);
   for (int v = 0; v < frame->height(); ++v)
@@ -350,7 +350,7 @@ int benchLive(int argc, char** argv) {
                          {"target_latency_ms", 50},
                          {"note", "the loop does not run: every drop is perception (or decoding) being slower "
                                   "than the stream"}};
-  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+  return bench::report(line, opt(p, "out")) ? 0 : 1;
 }
 
 }  // namespace gw::app

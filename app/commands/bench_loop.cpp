@@ -65,17 +65,17 @@ int benchLoop(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the supervision loop's overhead per iteration outside the model call."))
     return *code;
-  const auto iterationsOption = integerOption(p.value("iterations").toStdString(), "iterations", 1, 50);
+  const auto iterationsOption = integer(p, "iterations", 1, 50);
   if (!iterationsOption) return usage(iterationsOption.error());
-  const auto repeatsOption = integerOption(p.value("repeats").toStdString(), "repeats", 1, 100);
+  const auto repeatsOption = integer(p, "repeats", 1, 100);
   if (!repeatsOption) return usage(repeatsOption.error());
   const int iterations = int(*iterationsOption), repeats = int(*repeatsOption);
-  const auto imageFormat = document::parseImageFormat(p.value("image-format").toStdString());
+  const auto imageFormat = document::parseImageFormat(opt(p, "image-format"));
   if (!imageFormat) return usage("--image-format: " + imageFormat.error());
   const std::string format = document::imageFormatName(*imageFormat);
 
   cv::setNumThreads(1);
-  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
   if (!frame) return fail(frame.error());
   segmentation::TabletopSegmenter segmenter;
   auto perceived = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
@@ -98,7 +98,7 @@ int benchLoop(int argc, char** argv) {
   document::LoopJob job;
   // The tabletop segmenter names objects object_1, ...: "the mug" is no object the planner knows,
   // and a task it cannot plan ends the loop in its first round.
-  if (p.isSet("task")) job.task = p.value("task").toStdString();
+  if (p.isSet("task")) job.task = opt(p, "task");
   else if (!scene->objects.empty()) job.task = "pick " + scene->objects.front().name;
   else return fail("the scene has no object to pick; give --task");
   job.scene = *scene;
@@ -167,7 +167,7 @@ int benchLoop(int argc, char** argv) {
                                {"threads", 1},
                                {"repeats", repeats},
                                {"clock", "thread CPU time (wall where named), medians; model calls excluded"}};
-  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+  return bench::report(line, opt(p, "out")) ? 0 : 1;
 }
 
 }  // namespace gw::app

@@ -127,10 +127,10 @@ int benchPerceive(int argc, char** argv) {
                               "Benchmarks one frame's perception stage by stage (one thread), the "
                               "confidence map against its reference and, with --peers, PCL and Open3D."))
     return *code;
-  const auto repeatsOption = integerOption(p.value("repeats").toStdString(), "repeats", 1, 1000);
+  const auto repeatsOption = integer(p, "repeats", 1, 1000);
   if (!repeatsOption) return usage(repeatsOption.error());
   const int repeats = int(*repeatsOption);
-  auto weights = confidence::parseWeights(p.value("weights").toStdString());
+  auto weights = confidence::parseWeights(opt(p, "weights"));
   if (!weights) return usage(weights.error());
 
   cv::setNumThreads(1);  // the targets are for one thread
@@ -205,7 +205,7 @@ int benchPerceive(int argc, char** argv) {
     line["peers"] = peers;
   }
 #endif
-  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+  return bench::report(line, opt(p, "out")) ? 0 : 1;
 }
 
 }  // namespace gw::app

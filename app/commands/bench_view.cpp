@@ -102,9 +102,9 @@ int benchView(int argc, char** argv) {
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Benchmarks the 3D view's frame rate with a large cloud (needs an X display)."))
     return *code;
-  const auto pointsOption = integerOption(p.value("points").toStdString(), "points", 1, 5'000'000);
+  const auto pointsOption = integer(p, "points", 1, 5'000'000);
   if (!pointsOption) return usage(pointsOption.error());
-  const auto framesOption = integerOption(p.value("frames").toStdString(), "frames", 1, 10000);
+  const auto framesOption = integer(p, "frames", 1, 10000);
   if (!framesOption) return usage(framesOption.error());
   const long points = long(*pointsOption);
   const int frames = int(*framesOption);
@@ -120,7 +120,7 @@ int benchView(int argc, char** argv) {
   QApplication application(argc, argv);  // the image view is a widget
 
   cv::setNumThreads(1);
-  auto frame = sensors::loadOrganizedPcd(p.value("pcd").toStdString());
+  auto frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
   if (!frame) return fail(frame.error());
   segmentation::TabletopSegmenter segmenter;
   auto perceived = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
@@ -167,7 +167,7 @@ int benchView(int argc, char** argv) {
                          {"image_view_ms", imageViewMs},
                          {"target_fps", 20},
                          {"frames", frames}};
-  return bench::report(line, p.value("out").toStdString()) ? 0 : 1;
+  return bench::report(line, opt(p, "out")) ? 0 : 1;
 }
 
 }  // namespace gw::app

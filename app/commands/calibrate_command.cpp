@@ -26,10 +26,6 @@
 namespace gw::app {
 namespace {
 
-std::string calibrateOption(const QCommandLineParser& p, const char* name) {
-  return p.value(QString::fromLatin1(name)).toStdString();
-}
-
 Result<Intrinsics> calibrationIntrinsics(const std::string& text) {
   if (text.find(',') != std::string::npos) return sensors::parseIntrinsics(text);
   return sensors::loadIntrinsicsFile(text);
@@ -70,15 +66,15 @@ std::string vectorText(const Eigen::Vector3d& v) {
 int boardCalibration(const QCommandLineParser& p, const calibration::BoardSpec& spec, const Intrinsics& K,
                      const std::string& out) {
   if (!p.isSet("board-in-base")) return usage("--image needs --board-in-base FILE.json ({\"board_to_base\": 4x4})");
-  auto boardToBase = calibration::loadBoardToBase(calibrateOption(p, "board-in-base"));
+  auto boardToBase = calibration::loadBoardToBase(opt(p, "board-in-base"));
   if (!boardToBase) return fail(boardToBase.error());
-  const std::string imagePath = calibrateOption(p, "image");
+  const std::string imagePath = opt(p, "image");
   auto seen = observeFile(imagePath, K, spec);
   if (!seen) return fail(seen.error());
   const auto c = calibration::calibrateFromObservation(seen->observation, *boardToBase);
   if (auto st = writeJson(out, calibration::boardCalibrationJson(c, spec, imagePath)); !st) return fail(st.error());
   if (p.isSet("overlay"))
-    if (auto st = writeOverlay(calibrateOption(p, "overlay"), seen->image, seen->observation); !st) return fail(st.error());
+    if (auto st = writeOverlay(opt(p, "overlay"), seen->image, seen->observation); !st) return fail(st.error());
   std::printf("calibrated %s: %zu of %d corners (%d markers), reprojection error %s px\n", imagePath.c_str(),
               c.observation.corners.size(), spec.cornerCount(), c.observation.markers,
               formatFixed(c.observation.reprojectionErrorPx, 3).c_str());
@@ -92,14 +88,14 @@ int boardCalibration(const QCommandLineParser& p, const calibration::BoardSpec& 
 int handEyeCalibration(const QCommandLineParser& p, const calibration::BoardSpec& spec, const Intrinsics& K,
                        const std::string& out) {
   if (!p.isSet("images")) return usage("--hand-eye needs --images DIR (the folder of the board views)");
-  auto poses = calibration::loadHandEyePoses(calibrateOption(p, "hand-eye"));
+  auto poses = calibration::loadHandEyePoses(opt(p, "hand-eye"));
   if (!poses) return fail(poses.error());
   if (p.isSet("mode")) {
-    auto mode = calibration::parseHandEyeMode(calibrateOption(p, "mode"));
+    auto mode = calibration::parseHandEyeMode(opt(p, "mode"));
     if (!mode) return usage("--mode: " + mode.error());
     poses->mode = *mode;
   }
-  const std::string dir = calibrateOption(p, "images");
+  const std::string dir = opt(p, "images");
   std::vector<calibration::HandEyePair> pairs;
   double reprojection = 0;
   for (const auto& view : poses->views) {
@@ -113,7 +109,7 @@ int handEyeCalibration(const QCommandLineParser& p, const calibration::BoardSpec
     reprojection += seen->observation.reprojectionErrorPx;
   }
   auto r = calibration::solveHandEye(pairs, poses->mode);
-  if (!r) return fail(calibrateOption(p, "hand-eye") + ": " + r.error());
+  if (!r) return fail(opt(p, "hand-eye") + ": " + r.error());
   const int n = static_cast<int>(pairs.size());
   if (auto st = writeJson(out, calibration::handEyeJson(*r, spec, n, reprojection / n)); !st) return fail(st.error());
   const bool inHand = r->mode == calibration::HandEyeMode::EyeInHand;
@@ -129,7 +125,7 @@ int handEyeCalibration(const QCommandLineParser& p, const calibration::BoardSpec
 }
 
 int tableFrameGuess(const QCommandLineParser& p, const std::string& out) {
-  const std::string input = calibrateOption(p, "table-frame");
+  const std::string input = opt(p, "table-frame");
   auto opened = document::openInput({input});
   if (!opened) return fail(opened.error());
   const int last = opened->source->frameCount() - 1;
@@ -167,15 +163,15 @@ int runCalibrate(int argc, char** argv) {
                               "hand-eye pairs (--hand-eye), or a table-frame guess (--table-frame)."))
     return *code;
   if (!p.isSet("out")) return usage("--out FILE.json is required");
-  const std::string out = calibrateOption(p, "out");
+  const std::string out = opt(p, "out");
   const int modes = (p.isSet("image") ? 1 : 0) + (p.isSet("hand-eye") ? 1 : 0) + (p.isSet("table-frame") ? 1 : 0);
   if (modes != 1) return usage("give exactly one of --image FILE, --hand-eye POSES.json and --table-frame FILE");
   if (p.isSet("table-frame")) return tableFrameGuess(p, out);
   if (!p.isSet("board")) return usage("--board charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT is required");
   if (!p.isSet("intrinsics")) return usage("--intrinsics fx,fy,cx,cy|FILE is required");
-  auto spec = calibration::parseBoardSpec(calibrateOption(p, "board"));
+  auto spec = calibration::parseBoardSpec(opt(p, "board"));
   if (!spec) return usage("--board: " + spec.error());
-  auto K = calibrationIntrinsics(calibrateOption(p, "intrinsics"));
+  auto K = calibrationIntrinsics(opt(p, "intrinsics"));
   if (!K) return fail(K.error());
   return p.isSet("image") ? boardCalibration(p, *spec, *K, out) : handEyeCalibration(p, *spec, *K, out);
 }

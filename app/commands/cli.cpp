@@ -9,7 +9,6 @@
 #include "sensors/rgbd_input.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <variant>
@@ -34,21 +33,6 @@ std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& ar
   if (!parser.positionalArguments().isEmpty())
     return usage("unexpected argument '" + parser.positionalArguments().first().toStdString() + "'");
   return std::nullopt;
-}
-
-Result<double> numberOption(const std::string& text, const std::string& option, double lo, double hi) {
-  if (const auto v = parseDouble(text); v && *v >= lo && *v <= hi) return *v;
-  return makeError("--" + option + ": expected a number from " + formatGeneral(lo) + " to " + formatGeneral(hi) +
-                   ", got '" + text + "'");
-}
-
-Result<long long> integerOption(const std::string& text, const std::string& option, long long lo, long long hi) {
-  long long v = 0;
-  const char* end = text.data() + text.size();
-  const auto [at, ec] = std::from_chars(text.data(), end, v);
-  if (!text.empty() && ec == std::errc() && at == end && v >= lo && v <= hi) return v;
-  return makeError("--" + option + ": expected a whole number from " + std::to_string(lo) + " to " +
-                   std::to_string(hi) + ", got '" + text + "'");
 }
 
 int fail(const std::string& message) {
@@ -90,10 +74,6 @@ void addInputOptions(QCommandLineParser& p) {
 
 namespace {
 
-std::string opt(const QCommandLineParser& p, const char* name) {
-  return p.value(QString::fromLatin1(name)).toStdString();
-}
-
 Result<Intrinsics> intrinsicsFrom(const std::string& text) {
   if (text.find(',') != std::string::npos) return sensors::parseIntrinsics(text);
   return sensors::loadIntrinsicsFile(text);
@@ -111,7 +91,7 @@ std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
   const int count = source->frameCount();
   int index = count - 1;
   if (p.isSet("frame")) {
-    auto picked = integerOption(opt(p, "frame"), "frame", 0, count - 1);
+    auto picked = integer(p, "frame", 0, count - 1);
     if (!picked) return InputError{picked.error(), true};
     index = int(*picked);
   }
@@ -139,11 +119,11 @@ std::variant<LoadedInput, InputError> fromRecording(const QCommandLineParser& p)
   const int count = opened->source->frameCount();
   int index = 0;
   if (p.isSet("frame")) {
-    auto picked = integerOption(opt(p, "frame"), "frame", 0, count - 1);
+    auto picked = integer(p, "frame", 0, count - 1);
     if (!picked) return InputError{picked.error(), true};
     index = int(*picked);
   } else if (p.isSet("time")) {
-    auto t = numberOption(opt(p, "time"), "time", 0, 1e9);
+    auto t = number(p, "time", 0, 1e9);
     if (!t) return InputError{t.error(), true};
     for (int i = 1; i < count; ++i)
       if (std::abs(opened->source->frameTimeS(i) - *t) < std::abs(opened->source->frameTimeS(index) - *t))

@@ -1,7 +1,8 @@
-// Helpers shared by the subcommands: option parsing on top of QCommandLineParser, the input forms
+// Helpers shared by the subcommands: parsing (the option layer is options.h), the input forms
 // of `perceive` (a PCD, an RGB-D pair, an image with a LiDAR scan, or a scene file) and messages.
 #pragma once
 
+#include "commands/options.h"
 #include "core/frame.h"
 #include "core/result.h"
 #include "segmentation/segmentation.h"
@@ -25,12 +26,6 @@ QStringList argumentsOf(int argc, char** argv);
 // std::nullopt means "go on".
 std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& args,
                                const char* description);
-
-// The whole of `text` as a number in [lo, hi] (C locale, whatever the desktop's; "inf", "1e400",
-// "2,5" and "3s" are errors naming --option).
-Result<double> numberOption(const std::string& text, const std::string& option, double lo, double hi);
-// The whole of `text` as a whole number in [lo, hi] ("1.5", "1e3" and "7 " are errors naming --option).
-Result<long long> integerOption(const std::string& text, const std::string& option, long long lo, long long hi);
 
 int fail(const std::string& message);   // prints "groundwork: <message>", returns 1
 int usage(const std::string& message);  // prints it with a --help hint, returns 2

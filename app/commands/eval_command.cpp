@@ -22,8 +22,6 @@ namespace gw::app {
 
 namespace {
 
-std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
-
 std::vector<std::string> commaList(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream in(text);
@@ -75,7 +73,7 @@ int runMerge(int argc, char** argv) {
   return printSummary(*merged, opt(p, "out"));
 }
 
-ModelOptions modelOptions() {
+ModelOptions evalModelOptions() {
   ModelOptions m;
   m.role = "the planner";
   m.kinds = "offline (default), persona, openai, ollama or replay.";
@@ -107,7 +105,7 @@ int runEval(int argc, char** argv) {
                 "frame, objects named by best mask overlap with the generator's labels) or oracle (the generator's "
                 "exact masks).", "segmenter|oracle", "segmenter"},
   });
-  addModelOptions(p, modelOptions());
+  addModelOptions(p, evalModelOptions());
   addModelOptions(p, supervisorModelOptions());
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Evaluates planners on the paper's four tasks with exact ground truth: "
@@ -150,7 +148,7 @@ int runEval(int argc, char** argv) {
   } else if (o.backend != "offline") {
     if (o.backend != "openai" && o.backend != "ollama" && o.backend != "replay")
       return usage("--backend: offline, persona, openai, ollama or replay, not '" + o.backend + "'");
-    auto http = modelConfig(p, modelOptions());
+    auto http = modelConfig(p, evalModelOptions());
     if (!http) return usage(http.error());
     o.http = *http;
   }

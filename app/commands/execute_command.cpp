@@ -62,7 +62,7 @@ struct Checked {
 // Read before the approval is checked (and so used up): a bad faults file uses nothing.
 Result<robot::SimFaults> readFaults(const QCommandLineParser& p) {
   if (!p.isSet("faults")) return robot::SimFaults{};
-  const std::string path = p.value("faults").toStdString();
+  const std::string path = opt(p, "faults");
   auto text = readFile(path, 1 << 20);
   if (!text) return Error{text.error()};
   auto j = parseJsonBounded(*text, path);
@@ -77,11 +77,11 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
   auto faults = readFaults(p);
   if (!faults) return Error{faults.error()};
   c.faults = *faults;
-  auto planned = readPlanFile(p.value("plan").toStdString());
+  auto planned = readPlanFile(opt(p, "plan"));
   if (!planned) return Error{planned.error()};
-  auto approval = robot::loadApproval(p.value("approval").toStdString());
+  auto approval = robot::loadApproval(opt(p, "approval"));
   if (!approval) return makeError("no valid approval: " + approval.error());
-  const std::string scenePath = p.isSet("scene") ? p.value("scene").toStdString() : approval->scenePath;
+  const std::string scenePath = p.isSet("scene") ? opt(p, "scene") : approval->scenePath;
   auto scene = robot::readBoundScene(scenePath);
   if (!scene) return makeError("refused: the approved scene cannot be read: " + scene.error());
   auto settings = readVerifierSettings(p, "settings");
@@ -99,7 +99,7 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
   request.scene = &*scene;
   request.settings = *settings;
   request.arm = *armName;
-  request.operatorsDir = p.isSet("operators") ? p.value("operators").toStdString() : configDir(p) + "/operators";
+  request.operatorsDir = p.isSet("operators") ? opt(p, "operators") : configDir(p) + "/operators";
   request.allowUnsigned = p.isSet("allow-unsigned");
   request.requireSignature = p.isSet("require-signature");
   request.ledger = ledger->get();
@@ -177,9 +177,9 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
                  const robot::ExecutionAuthority& authority) {
   const QUrl url(p.value("url"));
   if (!url.isValid() || (url.scheme() != "ws" && url.scheme() != "wss"))
-    return usage("--url: expected ws://HOST:PORT, got '" + p.value("url").toStdString() + "'");
+    return usage("--url: expected ws://HOST:PORT, got '" + opt(p, "url") + "'");
   // QTimer takes int milliseconds: more than a day (1e7, inf) would overflow it.
-  const auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400);
+  const auto timeout = number(p, "timeout", 0.001, 86400);
   if (!timeout) return usage(timeout.error());
   const double timeoutS = *timeout;
   int argc = 1;
@@ -188,7 +188,7 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c,
   QCoreApplication app(argc, argv);
   rosbridge::RosbridgeClient client;
   rosbridge::RosbridgeExecutorSettings settings;
-  if (p.isSet("topic")) settings.topics.plan = p.value("topic").toStdString();
+  if (p.isSet("topic")) settings.topics.plan = opt(p, "topic");
   rosbridge::RosbridgeExecutor executor(client, authority, settings);
   int code = 1;
   bool started = false;
@@ -253,20 +253,20 @@ int runExecute(int argc, char** argv) {
     return *code;
   for (const char* required : {"plan", "approval", "robot"})
     if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
-  const std::string kind = p.value("robot").toStdString();
+  const std::string kind = opt(p, "robot");
   if (kind != "sim" && kind != "rosbridge")
     return usage("--robot: sim or rosbridge, not '" + kind + "'");
   if (kind == "rosbridge") {  // refused before the approval is used up
-    if (auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400); !timeout)
+    if (auto timeout = number(p, "timeout", 0.001, 86400); !timeout)
       return usage(timeout.error());
   }
   Watch watch;
   if (p.isSet("watch") != p.isSet("watch-after-step")) return usage("--watch and --watch-after-step go together");
   if (p.isSet("watch")) {
     if (kind != "sim") return usage("--watch: only with --robot sim for now (the simulated arm stops before its next step)");
-    const auto k = integerOption(p.value("watch-after-step").toStdString(), "watch-after-step", 0, 200);
+    const auto k = integer(p, "watch-after-step", 0, 200);
     if (!k) return usage(k.error());
-    watch.path = p.value("watch").toStdString();
+    watch.path = opt(p, "watch");
     watch.afterStep = static_cast<int>(*k);
   }
   if (p.isSet("require-signature") && p.isSet("allow-unsigned"))
@@ -277,7 +277,7 @@ int runExecute(int argc, char** argv) {
   authority.grant(checked->approval);
   std::fprintf(stderr, "executing approval %s (%s, %d steps) on %s\n", checked->approval.id.c_str(),
                checked->approval.operatorName.c_str(), checked->approval.steps,
-               kind == "sim" ? "the simulated arm" : p.value("url").toStdString().c_str());
+               kind == "sim" ? "the simulated arm" : opt(p, "url").c_str());
   return kind == "sim" ? runSimulated(*checked, authority, watch)
                        : runRosbridge(p, *checked, authority);
 }

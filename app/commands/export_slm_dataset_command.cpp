@@ -31,27 +31,27 @@ int runExportSlmDataset(int argc, char** argv) {
     return *code;
   if (!p.isSet("out")) return usage("--out is required");
   archive::DatasetOptions options;
-  const auto augment = integerOption(p.value("augment").toStdString(), "augment", 0, 1000);
+  const auto augment = integer(p, "augment", 0, 1000);
   if (!augment) return usage(augment.error());
   options.augment = int(*augment);
-  const auto seed = integerOption(p.value("seed").toStdString(), "seed", 0, 0xffffffffLL);
+  const auto seed = integer(p, "seed", 0, 0xffffffffLL);
   if (!seed) return usage(seed.error());
   options.seed = static_cast<decltype(options.seed)>(*seed);
   if (p.isSet("verifier-settings")) {
-    auto parsed = readVerifierSettingsFile(p.value("verifier-settings").toStdString());
+    auto parsed = readVerifierSettingsFile(opt(p, "verifier-settings"));
     if (!parsed) return fail(parsed.error());
     options.verifier = *parsed;
   }
-  const std::string path = p.isSet("archive") ? p.value("archive").toStdString() : archive::defaultArchivePath();
+  const std::string path = p.isSet("archive") ? opt(p, "archive") : archive::defaultArchivePath();
   if (auto st = checkReadableFile(path, 1ull << 40); !st) return fail(st.error());
   auto store = archive::Archive::open(path);
   if (!store) return fail(store.error());
-  auto renderer = loop::templateSupervisorRenderer(p.value("prompts").toStdString(), options.verifier);
+  auto renderer = loop::templateSupervisorRenderer(opt(p, "prompts"), options.verifier);
   if (!renderer) return fail(renderer.error());
-  auto stats = archive::exportSlmDataset(**store, p.value("out").toStdString(), options, *renderer);
+  auto stats = archive::exportSlmDataset(**store, opt(p, "out"), options, *renderer);
   if (!stats) return fail(stats.error());
   nlohmann::json summary = stats->toJson();
-  summary["out"] = p.value("out").toStdString();
+  summary["out"] = opt(p, "out");
   std::printf("%s\n", dumpLenient(summary, 2).c_str());
   return 0;
 }

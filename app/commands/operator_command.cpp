@@ -27,7 +27,7 @@ int runOperator(int argc, char** argv) {
     return *code;
   if (!p.isSet("name")) return usage("--name is required");
   const std::string dir = configDir(p);
-  const std::string name = p.value("name").toStdString();
+  const std::string name = opt(p, "name");
   auto key = robot::createOperatorKey(dir, name);
   if (!key) return fail(key.error());
   const auto files = robot::operatorKeyFiles(dir, name);

@@ -35,7 +35,7 @@ int runPerceive(int argc, char** argv) {
   if (!p.isSet("out")) return usage("--out DIR is required");
 
   perception::PerceptionOptions options;
-  auto weights = confidence::parseWeights(p.value("weights").toStdString());
+  auto weights = confidence::parseWeights(opt(p, "weights"));
   if (!weights) return usage(weights.error());
   options.confidence.weights = *weights;
   const QString ground = p.value("ground");
@@ -44,14 +44,14 @@ int runPerceive(int argc, char** argv) {
   else if (ground != "none") return usage("--ground: expected none, cone-cells or ransac");
   options.equalizeColour = p.isSet("equalize");
   if (p.isSet("max-depth")) {
-    const auto maxDepth = numberOption(p.value("max-depth").toStdString(), "max-depth", 0.01, 1000);
+    const auto maxDepth = number(p, "max-depth", 0.01, 1000);
     if (!maxDepth) return usage(maxDepth.error());
     options.maxDepthM = *maxDepth;
   }
 
   segmentation::TabletopParams segmenterParams;
   if (p.isSet("workspace")) {
-    auto box = segmentation::parseWorkspace(p.value("workspace").toStdString());
+    auto box = segmentation::parseWorkspace(opt(p, "workspace"));
     if (!box) return usage("--workspace: " + box.error());
     segmenterParams.workspace = *box;
   }
@@ -62,14 +62,14 @@ int runPerceive(int argc, char** argv) {
   if (input.scene && input.scene->cameraToBaseGuess && !p.isSet("camera-to-base"))
     std::printf("camera_to_base from the scene's camera_to_base_file is a GUESS (a table frame, not a calibration)\n");
   if (p.isSet("camera-to-base")) {
-    auto calibrated = sensors::loadCameraToBaseFile(p.value("camera-to-base").toStdString());
+    auto calibrated = sensors::loadCameraToBaseFile(opt(p, "camera-to-base"));
     if (!calibrated) return fail(calibrated.error());
     // The earlier frames keep their motion relative to this one (a sequence's trajectory).
     const Eigen::Isometry3d correction = calibrated->cameraToBase * input.frame.cameraToBase.inverse();
     for (Frame& f : input.history) f.cameraToBase = correction * f.cameraToBase;
     input.frame.cameraToBase = calibrated->cameraToBase;
     if (calibrated->guess)
-      std::printf("camera_to_base from %s is a GUESS%s\n", p.value("camera-to-base").toStdString().c_str(),
+      std::printf("camera_to_base from %s is a GUESS%s\n", opt(p, "camera-to-base").c_str(),
                   calibrated->note.empty() ? "" : (": " + calibrated->note).c_str());
   }
   auto segmenter = document::makeSegmenter(input.segmenter, input.masksPath, input.naming, segmenterParams);
@@ -77,7 +77,7 @@ int runPerceive(int argc, char** argv) {
   const std::vector<const Frame*> history = historyPointers(input);
   auto result = perception::runPerception(input.frame, history, **segmenter, options);
   if (!result) return fail(result.error());
-  const std::string out = p.value("out").toStdString();
+  const std::string out = opt(p, "out");
   if (auto st = perception::writePerceptionOutputs(*result, out); !st) return fail(st.error());
 
   std::printf("perceived %s (%dx%d, %zu previous frames, segmenter %s)\n", result->frame.source.c_str(),

@@ -23,8 +23,6 @@ namespace gw::app {
 
 namespace {
 
-std::string opt(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
-
 ModelOptions vlmOptions() {
   ModelOptions m;
   m.role = "the VLM";
@@ -35,7 +33,7 @@ ModelOptions vlmOptions() {
 
 ModelOptions supervisorOptions() { return supervisorModelOptions(); }
 
-void addOptions(QCommandLineParser& p) {
+void addPlanOptions(QCommandLineParser& p) {
   p.addOptions({
       {"scene", "scene.json written by 'groundwork perceive', or a scene description (perceived "
                 "first into DIR/perceived).", "FILE"},
@@ -59,10 +57,6 @@ void addOptions(QCommandLineParser& p) {
   addSceneSegmenterOption(p);
 }
 
-Result<double> number(const QCommandLineParser& p, const char* name, double lo, double hi) {
-  return numberOption(opt(p, name), name, lo, hi);
-}
-
 Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
   loop::LoopSettings s;
   auto iters = number(p, "max-iters", 1, 100);
@@ -84,7 +78,7 @@ Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
   return s;
 }
 
-void printEvent(const loop::LoopEvent& e) {
+void printLoopEvent(const loop::LoopEvent& e) {
   const nlohmann::json line = {{"event", loop::eventTypeName(e.type)}, {"iteration", e.iteration},
                                {"kind", e.kind}, {"data", e.data}};
   std::printf("%s\n", line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
@@ -117,7 +111,7 @@ int report(const QCommandLineParser& p, const document::LoopJob& job, const loop
 
 int runPlan(int argc, char** argv) {
   QCommandLineParser p;
-  addOptions(p);
+  addPlanOptions(p);
   if (auto code = parseOrExit(p, argumentsOf(argc, argv),
                               "Plans a task with a VLM under the verifier and an optional "
                               "supervisor model, and writes DIR/session.json."))
@@ -176,7 +170,7 @@ int runPlan(int argc, char** argv) {
   job.client = "groundwork plan";
   if (auto st = ensureDirectory(opt(p, "out")); !st) return fail(st.error());
   document::LoopJobRecord record;
-  auto out = document::runLoopJob(job, p.isSet("events") ? loop::LoopListener(printEvent) : loop::LoopListener(),
+  auto out = document::runLoopJob(job, p.isSet("events") ? loop::LoopListener(printLoopEvent) : loop::LoopListener(),
                                   nullptr, &record);
   if (!out) return fail(out.error());
   return report(p, job, *out, record);

@@ -104,15 +104,15 @@ void addVerifierOptions(QCommandLineParser& parser, const char* settingsOption) 
 }
 
 Result<std::shared_ptr<const robot::ArmModel>> readArm(const QCommandLineParser& parser) {
-  const std::string arm = parser.value("arm").toStdString();
+  const std::string arm = opt(parser, "arm");
   if (arm == "none") return std::shared_ptr<const robot::ArmModel>();
   if (arm == "panda" || arm.empty())
     return std::shared_ptr<const robot::ArmModel>(
         std::make_shared<robot::ArmModel>(robot::ArmModel::panda()));
   if (!parser.isSet("base-link") || !parser.isSet("tip-link"))
     return makeError("--arm " + arm + ": a URDF arm needs --base-link and --tip-link");
-  auto model = robot::ArmModel::fromUrdf(arm, parser.value("base-link").toStdString(),
-                                         parser.value("tip-link").toStdString());
+  auto model = robot::ArmModel::fromUrdf(arm, opt(parser, "base-link"),
+                                         opt(parser, "tip-link"));
   if (!model) return Error{model.error()};
   return std::shared_ptr<const robot::ArmModel>(
       std::make_shared<robot::ArmModel>(std::move(model.value())));
@@ -122,7 +122,7 @@ Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& pa
                                                     const char* settingsOption) {
   plan::VerifierSettings settings;
   if (parser.isSet(settingsOption)) {
-    auto file = readVerifierSettingsFile(parser.value(settingsOption).toStdString());
+    auto file = readVerifierSettingsFile(opt(parser, settingsOption));
     if (!file) return Error{file.error()};
     settings = *file;
   }
@@ -137,7 +137,7 @@ Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& pa
     }
     if (!ok)
       return makeError("--home: expected x,y,z in metres, got '" +
-                       parser.value("home").toStdString() + "'");
+                       opt(parser, "home") + "'");
     settings.home = home;
   }
   auto arm = readArm(parser);

@@ -47,11 +47,11 @@ int runRegister(int argc, char** argv) {
     return *code;
   for (const char* required : {"image", "lidar", "kitti-calib", "out"})
     if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
-  const std::string imagePath = p.value("image").toStdString();
-  const std::string lidarPath = p.value("lidar").toStdString();
-  const std::string outDir = p.value("out").toStdString();
+  const std::string imagePath = opt(p, "image");
+  const std::string lidarPath = opt(p, "lidar");
+  const std::string outDir = opt(p, "out");
 
-  auto calib = sensors::loadKittiCalib(p.value("kitti-calib").toStdString());
+  auto calib = sensors::loadKittiCalib(opt(p, "kitti-calib"));
   if (!calib) return fail(calib.error());
   auto image = sensors::loadColorImage(imagePath);
   if (!image) return fail(image.error());

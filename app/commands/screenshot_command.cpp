@@ -53,7 +53,7 @@ int runScreenshot(int argc, char** argv) {
   const auto size = parseSize(p.value("size"));
   if (!size) return usage("--size: expected WxH between 320x240 and 7680x4320, e.g. 1600x1000");
   // In whole milliseconds for the wait: "inf" or 1e300 seconds would not fit an int.
-  const auto timeout = numberOption(p.value("timeout").toStdString(), "timeout", 0.001, 86400);
+  const auto timeout = number(p, "timeout", 0.001, 86400);
   if (!timeout) return usage(timeout.error());
   const int timeoutMs = static_cast<int>(*timeout * 1000);
 
@@ -69,11 +69,11 @@ int runScreenshot(int argc, char** argv) {
   if (!wb.waitUntilIdle(timeoutMs)) return fail("perception took longer than --timeout");
   if (!wb.scene().current()) return fail(sensorReason());
   if (p.isSet("task")) {
-    if (!wb.loop().run(p.value("task"))) return fail("the loop could not start on " + p.value("scene").toStdString());
+    if (!wb.loop().run(p.value("task"))) return fail("the loop could not start on " + opt(p, "scene"));
     if (!wb.waitUntilIdle(timeoutMs)) return fail("the loop took longer than --timeout");
   }
   if (p.isSet("execute-for")) {
-    const auto seconds = numberOption(p.value("execute-for").toStdString(), "execute-for", 0, 3600);
+    const auto seconds = number(p, "execute-for", 0, 3600);
     if (!seconds) return usage(seconds.error());
     if (wb.plan().execution().target().kind != document::RobotTarget::Kind::Simulated)
       return usage("--execute-for runs the simulated arm only");

@@ -35,20 +35,20 @@ int runVerify(int argc, char** argv) {
   auto settings = readVerifierSettings(p, "settings");
   if (!settings) return fail(settings.error());
   QTemporaryDir perceived;
-  auto planScene = resolvePlanScene(p.value("scene").toStdString(), perceived.path().toStdString(),
-                                    p.value("segmenter").toStdString());
+  auto planScene = resolvePlanScene(opt(p, "scene"), perceived.path().toStdString(),
+                                    opt(p, "segmenter"));
   if (!planScene) return fail(planScene.error());
   auto scene = plan::loadScene(planScene->scenePath);
   if (!scene) return fail(scene.error());
-  auto planned = readPlanFile(p.value("plan").toStdString());
+  auto planned = readPlanFile(opt(p, "plan"));
   if (!planned) return fail(planned.error());
   const plan::Verification v =
-      plan::verifyPlan(*planned, *scene, p.value("task").toStdString(), *settings);
+      plan::verifyPlan(*planned, *scene, opt(p, "task"), *settings);
   nlohmann::json report = plan::toJson(v);
   if (!planned->notes.empty()) report["notes"] = planned->notes;
   const std::string text = dumpLenient(report, 2) + "\n";
   if (p.isSet("out"))
-    if (auto st = writeFile(p.value("out").toStdString(), text); !st) return fail(st.error());
+    if (auto st = writeFile(opt(p, "out"), text); !st) return fail(st.error());
   std::fwrite(text.data(), 1, text.size(), stdout);
   return 0;
 }

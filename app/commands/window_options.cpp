@@ -1,4 +1,5 @@
 #include "commands/window_options.h"
+#include "commands/options.h"
 
 #include "prompts/prompt_builder.h"
 #include "taskbar/task_bar.h"
@@ -20,10 +21,10 @@ void addWindowOptions(QCommandLineParser& p) {
 
 Status applyWindowOptions(const QCommandLineParser& p, MainWindow& window) {
   ui::WorkbenchSettings s = window.workbench().settings().get();
-  if (p.isSet("backend")) s.vlm.kind = p.value("backend").toStdString();
-  if (p.isSet("model")) s.vlm.model = p.value("model").toStdString();
-  if (p.isSet("base-url")) s.vlm.baseUrl = p.value("base-url").toStdString();
-  if (p.isSet("strategy")) s.strategy = p.value("strategy").toStdString();
+  if (p.isSet("backend")) s.vlm.kind = opt(p, "backend");
+  if (p.isSet("model")) s.vlm.model = opt(p, "model");
+  if (p.isSet("base-url")) s.vlm.baseUrl = opt(p, "base-url");
+  if (p.isSet("strategy")) s.strategy = opt(p, "strategy");
   if (auto st = s.validate(); !st) return st;
   window.workbench().settings().set(s);
   window.taskBar().syncFromSettings();

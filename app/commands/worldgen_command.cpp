@@ -45,38 +45,38 @@ int runWorldgen(int argc, char** argv) {
   if (!p.isSet("task")) return usage("--task is required");
   if (!p.isSet("out")) return usage("--out is required");
   worldgen::WorldgenOptions options;
-  auto task = parseInteger(p.value("task").toStdString());
-  if (!task || *task < 1 || *task > 4) return usage("--task: 1, 2, 3 or 4, not '" + p.value("task").toStdString() + "'");
+  auto task = parseInteger(opt(p, "task"));
+  if (!task || *task < 1 || *task > 4) return usage("--task: 1, 2, 3 or 4, not '" + opt(p, "task") + "'");
   options.task = static_cast<int>(*task);
-  auto seed = parseInteger(p.value("seed").toStdString());
-  if (!seed || *seed < 0) return usage("--seed: a whole number of at least 0, not '" + p.value("seed").toStdString() + "'");
+  auto seed = parseInteger(opt(p, "seed"));
+  if (!seed || *seed < 0) return usage("--seed: a whole number of at least 0, not '" + opt(p, "seed") + "'");
   options.seed = static_cast<std::uint64_t>(*seed);
-  const std::string noise = p.value("noise").toStdString();
+  const std::string noise = opt(p, "noise");
   if (noise != "none" && noise != "kinect") return usage("--noise: none or kinect, not '" + noise + "'");
   options.kinectNoise = noise == "kinect";
   options.lidar = p.isSet("lidar");
-  auto beams = parseInteger(p.value("lidar-beams").toStdString());
-  auto columns = parseInteger(p.value("lidar-columns").toStdString());
+  auto beams = parseInteger(opt(p, "lidar-beams"));
+  auto columns = parseInteger(opt(p, "lidar-columns"));
   if (!beams || *beams < 1 || *beams > 512) return usage("--lidar-beams: a whole number in [1, 512]");
   if (!columns || *columns < 1 || *columns > 20000) return usage("--lidar-columns: a whole number in [1, 20000]");
   options.lidarSpec.beams = static_cast<int>(*beams);
   options.lidarSpec.columns = static_cast<int>(*columns);
   std::optional<calibration::BoardSpec> board;
   if (p.isSet("board")) {
-    auto spec = calibration::parseBoardSpec(p.value("board").toStdString());
+    auto spec = calibration::parseBoardSpec(opt(p, "board"));
     if (!spec) return usage("--board: " + spec.error());
     board = *spec;
   }
   int handEyeViews = 0;
   if (p.isSet("hand-eye-views")) {
-    auto n = parseInteger(p.value("hand-eye-views").toStdString());
+    auto n = parseInteger(opt(p, "hand-eye-views"));
     if (!n || *n < 3 || *n > 100) return usage("--hand-eye-views: a whole number in [3, 100]");
     if (!board) return usage("--hand-eye-views needs --board");
     handEyeViews = static_cast<int>(*n);
   }
   std::optional<std::pair<std::string, Eigen::Vector3d>> change;
   if (p.isSet("change")) {
-    const std::string text = p.value("change").toStdString();
+    const std::string text = opt(p, "change");
     const auto colon = text.find(':');
     if (colon == std::string::npos || colon == 0) return usage("--change: OBJECT:DX,DY[,DZ], not '" + text + "'");
     Eigen::Vector3d by = Eigen::Vector3d::Zero();
@@ -93,7 +93,7 @@ int runWorldgen(int argc, char** argv) {
     if (n < 2 || n > 3) return usage("--change: two or three offsets in metres after OBJECT:, not '" + numbers + "'");
     change = std::make_pair(text.substr(0, colon), by);
   }
-  const std::string dir = p.value("out").toStdString();
+  const std::string dir = opt(p, "out");
   if (auto st = worldgen::writeWorkCell(options, dir); !st) return fail(st.error());
   if (change) {
     auto moved = worldgen::cellWithObjectMoved(worldgen::makeWorkCell(options.task, options.seed), change->first,
