@@ -39,8 +39,10 @@ if(GW_FAST_LINKER)
   endif()
 endif()
 # Batches the sources of `target` (a library of several files). A file that cannot share a
-# translation unit with the others of its library (two files defining the same helper in an
-# anonymous namespace) is marked with SKIP_UNITY_BUILD_INCLUSION where the library is defined.
+# translation unit with the others of its library (its own compile definitions, macros that break
+# the headers after it) is marked with SKIP_UNITY_BUILD_INCLUSION where the library is defined, with
+# its reason; never for a name clash: two files' file-local helpers do not share a name (a helper
+# both need lives once in a header: app/commands/options.h, core/qstring.h, core/text.h).
 function(gw_unity_build target)
   if(GW_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON

@@ -94,6 +94,9 @@ foreach(_src IN LISTS _tests)
   if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
     target_link_libraries(${_name} PRIVATE gw_test_support_loop)
   endif()
+  if(_name STREQUAL "options_test")  # the command line's option layer, linked as the executables link it
+    target_link_libraries(${_name} PRIVATE gw_cli)
+  endif()
   if(_name STREQUAL "main_window_gui_test")  # the executable's main window, compiled in here
     target_sources(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp)
     target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)

@@ -16,14 +16,11 @@ if(_widget_sources)
                                            VTK::FiltersSources VTK::RenderingCore
                                            VTK::RenderingOpenGL2 X11::X11 Qt6Keychain::Qt6Keychain)
   vtk_module_autoinit(TARGETS gw_widgets MODULES VTK::RenderingOpenGL2)
-  # Unity build. Compiled on their own: the files that define qs() (or text()) in an anonymous
-  # namespace, as workbench.cpp and plan_editing.cpp do; display_probe.cpp, whose Xlib.h macros
-  # (None, Status, ...) break the Qt headers after it; offscreen_scene.cpp, whose Impl holds a type
-  # from its anonymous namespace (-Wsubobject-linkage outside the main file).
+  # Unity build. Compiled on their own, not for a name clash: display_probe.cpp, whose Xlib.h
+  # macros (None, Status, ...) break the Qt headers after it; offscreen_scene.cpp, whose Impl holds
+  # a type from its anonymous namespace (-Wsubobject-linkage outside the main file).
   gw_unity_build(gw_widgets)
-  foreach(_own dialogue/dialogue_panel settings/settings_dialog session/workbench_session session/workbench_edits
-               session/workbench_settings execution/execution_panel scene3d/display_probe
-               scene3d/offscreen_scene)
+  foreach(_own scene3d/display_probe scene3d/offscreen_scene)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_own}.cpp
                                 PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   endforeach()

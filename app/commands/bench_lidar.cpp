@@ -5,6 +5,7 @@
 
 #include "bench/timing.h"
 #include "confidence/confidence.h"
+#include "document/input_source.h"
 #include "perception/perception.h"
 #include "projection/projection.h"
 #include "sensors/lidar_input.h"
@@ -36,9 +37,11 @@ int benchLidar(int argc, char** argv) {
   std::string imagePath;
   sensors::LidarCalibration calib;
   if (p.isSet("scene")) {
-    auto scene = sensors::loadSceneDescription(opt(p, "scene"));
-    if (!scene) return fail(scene.error());
-    if (scene->kind != sensors::SceneInputKind::LidarCamera)
+    const sensors::FrameFormat* format = document::inputFormats().named("scene");
+    auto opened = format ? format->open({opt(p, "scene")}, {}) : Result<sensors::OpenedFrames>(makeError("no scene format"));
+    if (!opened) return fail(opened.error());
+    const auto& scene = opened->scene;
+    if (!scene || scene->kind != sensors::SceneInputKind::LidarCamera)
       return fail(opt(p, "scene") + ": its input is not an image with a LiDAR scan");
     imagePath = scene->imagePath;
     calib = scene->lidarCalibration;

@@ -18,7 +18,6 @@
 #include "core/encoding.h"
 #include "perception/perception.h"
 #include "rosbridge/ros_messages.h"
-#include "sensors/pcd_input.h"
 #include "scene3d/scene_view.h"
 #include "session/workbench.h"
 #include "window/main_window.h"
@@ -216,7 +215,7 @@ int benchLive(int argc, char** argv) {
   if (withWindow && !ui::renderingAvailable())
     return fail("bench live --window needs an X display: run it under xvfb-run -a -s \"-screen 0 1600x1200x24\"");
 
-  auto frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
+  auto frame = openFrame("pcd", {opt(p, "pcd")});
   if (!frame) return fail(frame.error());
   cv::Mat depthMm(frame->height(), frame->width(), CV_16UC1);
   for (int v = 0; v < frame->height(); ++v)

@@ -15,7 +15,6 @@
 #include "models/session.h"
 #include "perception/perception.h"
 #include "plan/scene.h"
-#include "sensors/pcd_input.h"
 
 #include <QTemporaryDir>
 
@@ -75,7 +74,7 @@ int benchLoop(int argc, char** argv) {
   const std::string format = document::imageFormatName(*imageFormat);
 
   cv::setNumThreads(1);
-  auto frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
+  auto frame = openFrame("pcd", {opt(p, "pcd")});
   if (!frame) return fail(frame.error());
   segmentation::TabletopSegmenter segmenter;
   auto perceived = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});

@@ -18,7 +18,6 @@
 #include "robot/arm_model.h"
 #include "robot/sim_arm.h"
 #include "scene3d/offscreen_scene.h"
-#include "sensors/pcd_input.h"
 
 #include <QApplication>
 
@@ -120,7 +119,7 @@ int benchView(int argc, char** argv) {
   QApplication application(argc, argv);  // the image view is a widget
 
   cv::setNumThreads(1);
-  auto frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
+  auto frame = openFrame("pcd", {opt(p, "pcd")});
   if (!frame) return fail(frame.error());
   segmentation::TabletopSegmenter segmenter;
   auto perceived = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});

@@ -26,11 +26,6 @@
 namespace gw::app {
 namespace {
 
-Result<Intrinsics> calibrationIntrinsics(const std::string& text) {
-  if (text.find(',') != std::string::npos) return sensors::parseIntrinsics(text);
-  return sensors::loadIntrinsicsFile(text);
-}
-
 struct Observed {
   calibration::BoardObservation observation;
   cv::Mat image;
@@ -171,7 +166,7 @@ int runCalibrate(int argc, char** argv) {
   if (!p.isSet("intrinsics")) return usage("--intrinsics fx,fy,cx,cy|FILE is required");
   auto spec = calibration::parseBoardSpec(opt(p, "board"));
   if (!spec) return usage("--board: " + spec.error());
-  auto K = calibrationIntrinsics(opt(p, "intrinsics"));
+  auto K = intrinsicsFrom(opt(p, "intrinsics"));
   if (!K) return fail(K.error());
   return p.isSet("image") ? boardCalibration(p, *spec, *K, out) : handEyeCalibration(p, *spec, *K, out);
 }

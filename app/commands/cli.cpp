@@ -2,11 +2,8 @@
 #include "core/numbers.h"
 
 #include "document/input_source.h"
-#include "sensors/frame_source.h"
+#include "sensors/frame_format.h"
 #include "sensors/intrinsics_io.h"
-#include "sensors/lidar_input.h"
-#include "sensors/pcd_input.h"
-#include "sensors/rgbd_input.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,71 +69,73 @@ void addInputOptions(QCommandLineParser& p) {
   });
 }
 
-namespace {
-
 Result<Intrinsics> intrinsicsFrom(const std::string& text) {
   if (text.find(',') != std::string::npos) return sensors::parseIntrinsics(text);
   return sensors::loadIntrinsicsFile(text);
 }
+
+namespace {
 
 Result<double> positiveNumber(const std::string& text, const std::string& what) {
   if (const auto v = parseDouble(text); v && *v > 0) return *v;
   return makeError(what + ": expected a positive number, got '" + text + "'");
 }
 
-std::variant<LoadedInput, InputError> fromScene(const QCommandLineParser& p) {
-  auto scene = sensors::loadSceneDescription(opt(p, "scene"));
-  if (!scene) return InputError{scene.error()};
-  auto source = sensors::makeFrameSource(*scene);
-  const int count = source->frameCount();
-  int index = count - 1;
-  if (p.isSet("frame")) {
-    auto picked = integer(p, "frame", 0, count - 1);
-    if (!picked) return InputError{picked.error(), true};
-    index = int(*picked);
+// What the input options name: a format of the registry (document/input_source.cpp), the paths
+// it opens and what it needs besides them.
+struct NamedInput {
+  std::string format;
+  std::vector<std::string> paths;
+  sensors::FormatOptions options;
+};
+
+std::variant<NamedInput, InputError> namedInput(const QCommandLineParser& p) {
+  NamedInput in;
+  if (p.isSet("scene")) {
+    in.format = "scene", in.paths = {opt(p, "scene")};
+  } else if (p.isSet("bag")) {
+    if (p.isSet("frame") && p.isSet("time")) return InputError{"give --frame or --time, not both", true};
+    in.format = "recording", in.paths = {opt(p, "bag")};
+    in.options.topics = {opt(p, "rgb-topic"), opt(p, "depth-topic"), opt(p, "info-topic"), opt(p, "cloud-topic")};
+  } else if (p.isSet("pcd")) {
+    in.format = "pcd", in.paths = {opt(p, "pcd")};
+  } else if (p.isSet("rgb") || p.isSet("depth")) {
+    if (!p.isSet("rgb") || !p.isSet("depth") || !p.isSet("depth-scale") || !p.isSet("intrinsics"))
+      return InputError{"--rgb needs --depth, --depth-scale and --intrinsics", true};
+    auto scale = positiveNumber(opt(p, "depth-scale"), "--depth-scale");
+    if (!scale) return InputError{scale.error(), true};
+    auto K = intrinsicsFrom(opt(p, "intrinsics"));
+    if (!K) return InputError{K.error()};
+    in.format = "rgbd", in.paths = {opt(p, "rgb"), opt(p, "depth")};
+    in.options.depthScale = *scale, in.options.K = *K;
+  } else {
+    if (!p.isSet("image") || !p.isSet("lidar") || !p.isSet("kitti-calib"))
+      return InputError{"--image needs --lidar and --kitti-calib", true};
+    in.format = "kitti", in.paths = {opt(p, "image"), opt(p, "lidar"), opt(p, "kitti-calib")};
   }
-  LoadedInput in;
-  for (int i = 0; i <= index; ++i) {
-    auto frame = source->frame(i);
-    if (!frame) return InputError{frame.error()};
-    if (i < index) in.history.push_back(std::move(*frame));
-    else in.frame = std::move(*frame);
-  }
-  in.masksPath = scene->masksPath;
-  for (const auto& o : scene->objects) in.naming.known.push_back({o.label, o.name, o.fragile});
-  in.scene = std::move(*scene);
   return in;
 }
 
-// A recording through the format registry; --frame N or --time T picks the frame, and up to
-// document::kHistoryFrames before it are the temporal term's history.
-std::variant<LoadedInput, InputError> fromRecording(const QCommandLineParser& p) {
-  if (p.isSet("frame") && p.isSet("time")) return InputError{"give --frame or --time, not both", true};
-  sensors::FormatOptions options;
-  options.topics = {opt(p, "rgb-topic"), opt(p, "depth-topic"), opt(p, "info-topic"), opt(p, "cloud-topic")};
-  auto opened = document::openInput({opt(p, "bag")}, options);
-  if (!opened) return InputError{opened.error()};
-  const int count = opened->source->frameCount();
-  int index = 0;
+// The frame to perceive: --frame N (a scene sequence or a recording), --time T (a recording: the
+// frame nearest T seconds from its first); else a scene sequence's last frame, any other's first.
+std::variant<int, InputError> frameIndex(const QCommandLineParser& p, const std::string& format,
+                                         const sensors::FrameSource& source) {
+  const int count = source.frameCount();
+  if (format != "scene" && format != "recording") return 0;
   if (p.isSet("frame")) {
     auto picked = integer(p, "frame", 0, count - 1);
     if (!picked) return InputError{picked.error(), true};
-    index = int(*picked);
-  } else if (p.isSet("time")) {
+    return int(*picked);
+  }
+  if (format == "recording" && p.isSet("time")) {
     auto t = number(p, "time", 0, 1e9);
     if (!t) return InputError{t.error(), true};
+    int index = 0;
     for (int i = 1; i < count; ++i)
-      if (std::abs(opened->source->frameTimeS(i) - *t) < std::abs(opened->source->frameTimeS(index) - *t))
-        index = i;
+      if (std::abs(source.frameTimeS(i) - *t) < std::abs(source.frameTimeS(index) - *t)) index = i;
+    return index;
   }
-  LoadedInput in;
-  for (int i = std::max(0, index - document::kHistoryFrames); i <= index; ++i) {
-    auto frame = opened->source->frame(i);
-    if (!frame) return InputError{frame.error()};
-    if (i < index) in.history.push_back(std::move(*frame));
-    else in.frame = std::move(*frame);
-  }
-  return in;
+  return format == "scene" ? count - 1 : 0;
 }
 
 }  // namespace
@@ -151,38 +150,40 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
                       "--bag FILE",
                       true};
   if (p.isSet("masks") && p.isSet("segmenter")) return InputError{"give --masks or --segmenter, not both", true};
-  std::variant<LoadedInput, InputError> result;
-  if (p.isSet("scene")) {
-    result = fromScene(p);
-  } else if (p.isSet("bag")) {
-    result = fromRecording(p);
-  } else {
-    LoadedInput in;
-    Result<Frame> frame = makeError("no input");
-    if (p.isSet("pcd")) {
-      frame = sensors::loadOrganizedPcd(opt(p, "pcd"));
-    } else if (p.isSet("rgb")) {
-      if (!p.isSet("depth") || !p.isSet("depth-scale") || !p.isSet("intrinsics"))
-        return InputError{"--rgb needs --depth, --depth-scale and --intrinsics", true};
-      auto scale = positiveNumber(opt(p, "depth-scale"), "--depth-scale");
-      if (!scale) return InputError{scale.error(), true};
-      auto K = intrinsicsFrom(opt(p, "intrinsics"));
-      if (!K) return InputError{K.error()};
-      frame = sensors::loadRgbd(opt(p, "rgb"), opt(p, "depth"), *scale, *K);
-    } else {
-      if (!p.isSet("image") || !p.isSet("lidar") || !p.isSet("kitti-calib"))
-        return InputError{"--image needs --lidar and --kitti-calib", true};
-      auto calib = sensors::loadKittiCalib(opt(p, "kitti-calib"));
-      if (!calib) return InputError{calib.error()};
-      frame = sensors::loadLidarCamera(opt(p, "image"), opt(p, "lidar"), *calib);
-    }
+  auto named = namedInput(p);
+  if (auto* e = std::get_if<InputError>(&named)) return *e;
+  const NamedInput& input = std::get<NamedInput>(named);
+  const sensors::FrameFormat* format = document::inputFormats().named(input.format);
+  if (!format) return InputError{"no input format '" + input.format + "' in this build"};
+  auto opened = format->open(input.paths, input.options);
+  if (!opened) return InputError{opened.error()};
+  auto picked = frameIndex(p, input.format, *opened->source);
+  if (auto* e = std::get_if<InputError>(&picked)) return *e;
+  const int index = std::get<int>(picked);
+  // A scene sequence's frames before it are all history; a recording's, the last few.
+  const int first = input.format == "scene" ? 0 : std::max(0, index - document::kHistoryFrames);
+  LoadedInput in;
+  for (int i = first; i <= index; ++i) {
+    auto frame = opened->source->frame(i);
     if (!frame) return InputError{frame.error()};
-    in.frame = std::move(*frame);
-    result = std::move(in);
+    if (i < index) in.history.push_back(std::move(*frame));
+    else in.frame = std::move(*frame);
   }
-  if (auto* in = std::get_if<LoadedInput>(&result); in && p.isSet("masks")) in->masksPath = opt(p, "masks");
-  if (auto* in = std::get_if<LoadedInput>(&result); in && p.isSet("segmenter")) in->segmenter = opt(p, "segmenter");
-  return result;
+  in.masksPath = opened->masksPath;
+  for (const auto& o : opened->objects) in.naming.known.push_back({o.label, o.name, o.fragile});
+  in.scene = std::move(opened->scene);
+  if (p.isSet("masks")) in.masksPath = opt(p, "masks");
+  if (p.isSet("segmenter")) in.segmenter = opt(p, "segmenter");
+  return in;
+}
+
+Result<Frame> openFrame(const std::string& formatName, const std::vector<std::string>& paths,
+                        const sensors::FormatOptions& options) {
+  const sensors::FrameFormat* format = document::inputFormats().named(formatName);
+  if (!format) return makeError("no input format '" + formatName + "' in this build");
+  auto opened = format->open(paths, options);
+  if (!opened) return Error{opened.error()};
+  return opened->source->frame(0);
 }
 
 std::vector<const Frame*> historyPointers(const LoadedInput& input) {

@@ -6,6 +6,7 @@
 #include "core/frame.h"
 #include "core/result.h"
 #include "segmentation/segmentation.h"
+#include "sensors/frame_format.h"
 #include "sensors/scene_description.h"
 
 #include <QCommandLineParser>
@@ -29,6 +30,9 @@ std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& ar
 
 int fail(const std::string& message);   // prints "groundwork: <message>", returns 1
 int usage(const std::string& message);  // prints it with a --help hint, returns 2
+
+// --intrinsics: "fx,fy,cx,cy", or an Open3D intrinsics JSON or ROS camera_info YAML file.
+Result<Intrinsics> intrinsicsFrom(const std::string& text);
 
 // Adds --pcd, --rgb, --depth, --depth-scale, --intrinsics, --image, --lidar, --kitti-calib,
 // --scene, --frame, --masks, --segmenter, and a recording's --bag, --rgb-topic, --depth-topic, --info-topic,
@@ -54,5 +58,11 @@ struct InputError {
 std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& parser);
 
 std::vector<const Frame*> historyPointers(const LoadedInput& input);
+
+// The first frame of `paths` opened as the input format `format` of the FrameFormat registry
+// (document/input_source.cpp: "pcd", "rgbd", "kitti", "scene", "recording"), as loadInput opens
+// them: the benches' inputs.
+Result<Frame> openFrame(const std::string& format, const std::vector<std::string>& paths,
+                        const sensors::FormatOptions& options = {});
 
 }  // namespace gw::app

@@ -37,10 +37,6 @@ std::string nowUtc() {
   return out;
 }
 
-std::string dumpJson(const nlohmann::json& j) {
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
 // A JSON column as stored; a row edited by hand into something that is not JSON (or is nested
 // deeper than any row Groundwork writes) reads as its text.
 nlohmann::json parseColumn(const Statement& st, int column) {
@@ -187,8 +183,8 @@ Result<std::int64_t> Archive::beginSession(const SessionInfo& info) {
   const std::string now = nowUtc();
   st->bind(1, now).bind(2, now).bind(3, info.task).bind(4, info.sceneRef);
   st->bindOptional(5, info.scene.is_null() ? std::nullopt
-                                           : std::optional<std::string>(dumpJson(info.scene)));
-  st->bind(6, info.settings.is_null() ? std::string("{}") : dumpJson(info.settings));
+                                           : std::optional<std::string>(dumpLenient(info.scene)));
+  st->bind(6, info.settings.is_null() ? std::string("{}") : dumpLenient(info.settings));
   static const ProcessId self = thisProcess();
   st->bind(7, self.host).bind(8, self.pid).bind(9, self.start);
   if (auto r = st->run(); !r) return Error{r.error()};
@@ -196,8 +192,8 @@ Result<std::int64_t> Archive::beginSession(const SessionInfo& info) {
 }
 
 Status Archive::addIteration(std::int64_t session, const IterationRow& row) {
-  const std::string request = dumpJson(row.request), plan = dumpJson(row.plan),
-                    findings = dumpJson(row.findings), supervisor = dumpJson(row.supervisor);
+  const std::string request = dumpLenient(row.request), plan = dumpLenient(row.plan),
+                    findings = dumpLenient(row.findings), supervisor = dumpLenient(row.supervisor);
   const std::size_t bytes = row.prompt.size() + row.systemPrompt.size() + row.rawReply.size() +
                             request.size() + plan.size() + findings.size() + supervisor.size();
   if (bytes > kMaxRowBytes)
@@ -238,7 +234,7 @@ Status Archive::finishSession(std::int64_t session, const std::string& outcome,
   if (!st) return Error{st.error()};
   st->bind(1, outcome).bind(2, reason);
   if (finalPlan.is_null()) st->bindNull(3);
-  else st->bind(3, dumpJson(finalPlan));
+  else st->bind(3, dumpLenient(finalPlan));
   st->bind(4, nowUtc()).bind(5, session);
   return st->run();
 }
@@ -251,7 +247,7 @@ Status Archive::addOperatorDecision(std::int64_t session, const OperatorDecision
   st->bind(1, session);
   if (d.iteration) st->bind(2, *d.iteration);
   else st->bindNull(2);
-  st->bind(3, nowUtc()).bind(4, d.decision).bind(5, dumpJson(d.before)).bind(6, dumpJson(d.after));
+  st->bind(3, nowUtc()).bind(4, d.decision).bind(5, dumpLenient(d.before)).bind(6, dumpLenient(d.after));
   st->bind(7, d.note);
   return st->run();
 }

@@ -9,5 +9,7 @@ add_library(gw_image_codecs MODULE image_codecs_module.cpp)
 target_include_directories(gw_image_codecs PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
 target_link_libraries(gw_image_codecs PRIVATE opencv_core opencv_imgcodecs)
 add_dependencies(gw_core gw_image_codecs)
+# image_codecs.cpp compiles on its own, not for a name clash: the module's path is a definition
+# of that file alone, which a unity batch would not pass to it.
 set_source_files_properties(image_codecs.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
                             COMPILE_DEFINITIONS "GW_IMAGE_CODECS_MODULE=\"$<TARGET_FILE:gw_image_codecs>\"")

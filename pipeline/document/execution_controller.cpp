@@ -1,12 +1,11 @@
 #include "document/execution_controller.h"
+#include "core/qstring.h"
 
 #include "robot/bound_plan.h"
 #include "robot/operator_keys.h"
 
 namespace gw::document {
 namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 constexpr int kSimTickMs = 33;  // ~30 animation frames a second
 

@@ -5,5 +5,3 @@ gw_add_stage(foxglove
   SOURCES foxglove_protocol.cpp foxglove_client.cpp foxglove_source.cpp
   LINKS gw_core gw_rosbridge gw_recordings Qt6::Core Qt6::WebSockets nlohmann_json::nlohmann_json)
 set_target_properties(gw_foxglove PROPERTIES AUTOMOC ON)
-# Unity build: foxglove_source.cpp defines q() in an anonymous namespace as foxglove_client.cpp does.
-set_source_files_properties(foxglove_source.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

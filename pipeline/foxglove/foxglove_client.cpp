@@ -1,4 +1,5 @@
 #include "foxglove/foxglove_client.h"
+#include "core/qstring.h"
 #include "core/encoding.h"
 
 #include <QWebSocket>
@@ -8,8 +9,6 @@
 
 namespace gw::foxglove {
 namespace {
-
-QString q(const std::string& s) { return QString::fromStdString(s); }
 
 rosbridge::WebSocketLinkSettings linkSettings(const FoxgloveClientSettings& s) {
   rosbridge::WebSocketLinkSettings link;
@@ -99,18 +98,18 @@ void FoxgloveClient::onText(const QString& text) {
 
 void FoxgloveClient::handleText(const std::string& text) {
   auto parsed = parseServerText(text);
-  if (!parsed) return ignore(q(parsed.error()));
+  if (!parsed) return ignore(qs(parsed.error()));
   ServerMessage& m = *parsed;
   using K = ServerMessage::Kind;
   if (m.kind == K::ServerInfo) {
     serverInfo_ = std::move(m.info);
-    emit statusLine("server " + q(serverInfo_.name) + " at " + urlText());
+    emit statusLine("server " + qs(serverInfo_.name) + " at " + urlText());
   } else if (m.kind == K::Status) {
     static const char* levels[] = {"info", "warning", "error"};
     const int level = std::clamp(m.statusLevel, 0, 2);
-    emit statusLine(urlText() + " says (" + levels[level] + "): " + q(truncateUtf8(m.statusText, 400)));
+    emit statusLine(urlText() + " says (" + levels[level] + "): " + qs(truncateUtf8(m.statusText, 400)));
   } else if (m.kind == K::Advertise) {
-    for (const std::string& problem : m.problems) ignore(q(problem));
+    for (const std::string& problem : m.problems) ignore(qs(problem));
     for (Channel& c : m.channels) channels_[c.id] = std::move(c);
     emit channelsChanged();
   } else if (m.kind == K::Unadvertise) {
@@ -132,12 +131,12 @@ void FoxgloveClient::handleBinary(const QByteArray& bytes) {
   if (opcode == std::uint8_t(BinaryOpcode::Time)) return;  // the server's clock; frames carry stamps
   auto data = parseMessageData(view);
   if (!data) {
-    QString why = urlText() + ": " + q(data.error());
+    QString why = urlText() + ": " + qs(data.error());
     if (opcode == std::uint8_t(BinaryOpcode::MessageData) && view.size() >= 5) {
       std::uint32_t sub = 0;
       for (int i = 3; i >= 0; --i) sub = sub << 8 | std::uint8_t(view[1 + std::size_t(i)]);
       if (const Channel* c = channelOfSubscription(sub))
-        why += " (subscription " + QString::number(sub) + ", channel " + q(c->topic) + ")";
+        why += " (subscription " + QString::number(sub) + ", channel " + qs(c->topic) + ")";
     }
     ++ignored_;
     emit error(why);

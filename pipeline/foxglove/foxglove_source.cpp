@@ -1,4 +1,5 @@
 #include "foxglove/foxglove_source.h"
+#include "core/qstring.h"
 #include "core/encoding.h"
 
 #include "core/json_limits.h"
@@ -16,8 +17,6 @@ const char* roleName(int role) {
   static const char* names[] = {"colour", "depth", "camera info", "cloud"};
   return names[role];
 }
-
-QString q(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 
@@ -100,7 +99,7 @@ void FoxgloveLiveSource::onChannels() {
     const Channel* channel = client_.channelOfTopic(w.topic);
     if (!channel) {
       if (!w.reportedMissing && !client_.channels().empty())
-        emit statusLine(q(client_.urlText().toStdString() + ": waiting for " + roleName(int(w.role)) +
+        emit statusLine(qs(client_.urlText().toStdString() + ": waiting for " + roleName(int(w.role)) +
                           " topic " + w.topic + " to be advertised (advertised now: " + advertised + ")"));
       w.reportedMissing = !client_.channels().empty();
       continue;
@@ -113,7 +112,7 @@ void FoxgloveLiveSource::onChannels() {
     w.subscription = client_.subscribe(channel->id);
     w.reportedMissing = false;
     if (w.subscription)
-      emit statusLine(q("subscribed to " + channelName(*channel) + ", " + channel->schemaName + " in " +
+      emit statusLine(qs("subscribed to " + channelName(*channel) + ", " + channel->schemaName + " in " +
                         channel->encoding));
   }
 }

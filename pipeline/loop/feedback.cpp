@@ -1,4 +1,5 @@
 #include "loop/feedback.h"
+#include "core/text.h"
 #include "core/numbers.h"
 
 #include <algorithm>
@@ -12,15 +13,9 @@ namespace gw::loop {
 
 namespace {
 
-std::string lower(const std::string& s) {
-  std::string out;
-  for (char c : s.substr(0, 4000)) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
 std::string normalizedText(const std::string& s) {
   std::string out;
-  for (char c : lower(s))
+  for (char c : lower(std::string_view(s).substr(0, 4000)))
     if (std::isalnum(static_cast<unsigned char>(c))) out += c;
   return out;
 }
@@ -90,7 +85,7 @@ nlohmann::json Correction::toJson() const {
 }
 
 nlohmann::json correctionFromText(const std::string& text, std::string* stepId) {
-  const std::string t = lower(text);
+  const std::string t = lower(std::string_view(text).substr(0, 4000));
   nlohmann::json c = nlohmann::json::object();
   static const std::regex stepPattern(R"(step\s*(?:id\s*)?#?\s*([0-9]+[a-z]?))");
   std::smatch m;

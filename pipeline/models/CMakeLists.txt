@@ -6,5 +6,3 @@ gw_add_stage(models
           offline_planner.cpp ollama_backend.cpp openai_backend.cpp reply_fields.cpp session.cpp
           stream_parsers.cpp task_parser.cpp
   LINKS gw_core CURL::libcurl Eigen3::Eigen nlohmann_json::nlohmann_json)
-# Unity build: session.cpp defines pointerToken() in an anonymous namespace as json_schema.cpp does.
-set_source_files_properties(session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -11,13 +11,7 @@ using nlohmann::json;
 
 namespace gw::models {
 
-namespace {
-
-// Deep enough for any real schema or answer; a $ref cycle or a hostile value stops here.
-constexpr int kMaxDepth = 128;
-constexpr std::size_t kAlternativeProblems = 8;
-
-std::string pointerToken(const std::string& key) {
+std::string jsonPointerToken(const std::string& key) {
   std::string out;
   for (char c : key) {
     if (c == '~') out += "~0";
@@ -26,6 +20,12 @@ std::string pointerToken(const std::string& key) {
   }
   return out;
 }
+
+namespace {
+
+// Deep enough for any real schema or answer; a $ref cycle or a hostile value stops here.
+constexpr int kMaxDepth = 128;
+constexpr std::size_t kAlternativeProblems = 8;
 
 std::size_t utf8Length(const std::string& s) {
   std::size_t n = 0;
@@ -142,7 +142,7 @@ void Validator::checkObject(const json& v, const json& s, const std::string& pat
   const auto props = s.find("properties");
   const auto extra = s.find("additionalProperties");
   for (auto it = v.begin(); it != v.end() && !full(); ++it) {
-    const std::string childPath = path + "/" + pointerToken(it.key());
+    const std::string childPath = path + "/" + jsonPointerToken(it.key());
     if (props != s.end() && props->is_object() && props->contains(it.key())) {
       check(it.value(), (*props)[it.key()], childPath, depth + 1);
     } else if (extra != s.end()) {

@@ -46,4 +46,7 @@ const nlohmann::json* resolveSchemaRef(const nlohmann::json& root, const std::st
 // A short description of a JSON value's type for messages: "string", "integer", "null", ...
 std::string jsonTypeName(const nlohmann::json& value);
 
+// `key` escaped as one token of a JSON pointer (RFC 6901: "~" as "~0", "/" as "~1").
+std::string jsonPointerToken(const std::string& key);
+
 }  // namespace gw::models

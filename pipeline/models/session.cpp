@@ -3,6 +3,7 @@
 #include "core/files.h"
 #include "core/json_limits.h"
 #include "models/answer.h"
+#include "models/json_schema.h"
 #include "core/encoding.h"
 #include "models/reply_fields.h"
 
@@ -26,12 +27,6 @@ std::string fnv1a64(const std::string& bytes) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
-}
-
-std::string pointerToken(const std::string& key) {
-  std::string out;
-  for (char c : key) out += c == '/' ? std::string("~1") : c == '~' ? std::string("~0") : std::string(1, c);
-  return out;
 }
 
 std::string lineDifference(const std::string& a, const std::string& b, const std::string& path) {
@@ -70,7 +65,7 @@ std::string firstDifference(const json& recorded, const json& now, const std::st
     for (auto it = recorded.begin(); it != recorded.end(); ++it) keys.insert(it.key());
     for (auto it = now.begin(); it != now.end(); ++it) keys.insert(it.key());
     for (const auto& key : keys) {
-      const std::string child = path + "/" + pointerToken(key);
+      const std::string child = path + "/" + jsonPointerToken(key);
       if (!recorded.contains(key)) return "at " + child + ": not in the recording";
       if (!now.contains(key)) return "at " + child + ": recorded but missing now";
       auto diff = firstDifference(recorded[key], now[key], child);

@@ -7,5 +7,3 @@ gw_add_stage(plan
 # PCL's k-d tree from its headers, not its library (as in preprocess/CMakeLists.txt).
 target_compile_definitions(gw_plan PRIVATE PCL_NO_PRECOMPILE)
 target_link_libraries(gw_plan PUBLIC ${GW_LZ4})  # FLANN's headers call liblz4 (preprocess/CMakeLists.txt)
-# Unity build: plan.cpp defines lower() in an anonymous namespace as checks_step.cpp does.
-set_source_files_properties(plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,5 +1,6 @@
 // Checks that need only the step itself: parse errors and parameter ranges.
 #include "plan/checks.h"
+#include "core/text.h"
 #include "core/encoding.h"
 
 #include "plan/format.h"
@@ -30,12 +31,6 @@ Finding& StepContext::report(FindingType type, const std::string& kind, int seve
 }
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 bool mentions(const std::string& haystack, std::initializer_list<const char*> words) {
   for (const char* w : words)

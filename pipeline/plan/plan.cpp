@@ -1,4 +1,5 @@
 #include "plan/plan.h"
+#include "core/text.h"
 #include "core/encoding.h"
 
 #include "core/files.h"
@@ -19,12 +20,6 @@ const nlohmann::json* field(const nlohmann::json& j, std::initializer_list<const
     if (it != j.end() && !it->is_null()) return &*it;
   }
   return nullptr;
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
 }
 
 std::optional<double> finite(const nlohmann::json& j) {

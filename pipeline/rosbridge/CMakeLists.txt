@@ -6,5 +6,3 @@ gw_add_stage(rosbridge
   LINKS gw_core gw_sensors gw_plan gw_robot Qt6::Core Qt6::WebSockets Eigen3::Eigen
         nlohmann_json::nlohmann_json)
 set_target_properties(gw_rosbridge PROPERTIES AUTOMOC ON)
-# Unity build: rosbridge_executor.cpp defines dumpJson() in an anonymous namespace as rosbridge_client.cpp does.
-set_source_files_properties(rosbridge_executor.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,4 +1,5 @@
 #include "rosbridge/rosbridge_client.h"
+#include "core/qstring.h"
 #include "core/encoding.h"
 
 #include "core/json_limits.h"
@@ -8,17 +9,6 @@
 #include <utility>
 
 namespace gw::rosbridge {
-namespace {
-
-// Dumps never throw on strings that are not UTF-8 (they come from plans and file names).
-std::string dumpJson(const nlohmann::json& j) {
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-QString q(const std::string& s) { return QString::fromStdString(s); }
-
-}  // namespace
-
 namespace {
 
 WebSocketLinkSettings linkSettings(const RosbridgeClientSettings& s) {
@@ -177,7 +167,7 @@ void RosbridgeClient::handleMessage(const nlohmann::json& frame) {
       ignoreFrame("a publish without a topic name or a msg object");
       return;
     }
-    emit topicMessage(q(frame["topic"].get<std::string>()), frame["msg"]);
+    emit topicMessage(qs(frame["topic"].get<std::string>()), frame["msg"]);
   } else if (op == "service_response") {
     handleServiceResponse(frame);
   } else if (op == "status") {
@@ -187,9 +177,9 @@ void RosbridgeClient::handleMessage(const nlohmann::json& frame) {
     const auto level = frame.contains("level") && frame["level"].is_string()
                            ? frame["level"].get<std::string>()
                            : std::string("info");
-    report("rosbridge " + q(level) + " from " + urlText() + ": " + q(text));
+    report("rosbridge " + qs(level) + " from " + urlText() + ": " + qs(text));
   } else {
-    ignoreFrame("an op this client does not handle: \"" + q(truncateUtf8(op, 64)) + "\"");
+    ignoreFrame("an op this client does not handle: \"" + qs(truncateUtf8(op, 64)) + "\"");
   }
 }
 
@@ -201,7 +191,7 @@ void RosbridgeClient::handleServiceResponse(const nlohmann::json& frame) {
   const std::string id = frame["id"].get<std::string>();
   const auto it = pending_.find(id);
   if (it == pending_.end()) {
-    ignoreFrame("a service_response for no pending call (id " + q(truncateUtf8(id, 80)) + ")");
+    ignoreFrame("a service_response for no pending call (id " + qs(truncateUtf8(id, 80)) + ")");
     return;
   }
   ServiceReply reply;
@@ -211,7 +201,7 @@ void RosbridgeClient::handleServiceResponse(const nlohmann::json& frame) {
       frame.contains("result") && frame["result"].is_boolean() && frame["result"].get<bool>();
   if (!reply.ok) {
     std::string detail = reply.values.is_string() ? reply.values.get<std::string>()
-                                                  : truncateUtf8(dumpJson(reply.values), 200);
+                                                  : truncateUtf8(dumpLenient(reply.values), 200);
     reply.error = "service " + it->second.service + " on " + urlText().toStdString() +
                   " answered with a failure" + (detail.empty() ? "" : ": " + detail);
   }
@@ -248,7 +238,7 @@ void RosbridgeClient::unsubscribe(const std::string& topic) {
 
 bool RosbridgeClient::publish(const std::string& topic, const nlohmann::json& msg) {
   if (!isConnected()) {
-    report("not published on " + q(topic) + ": not connected to " + urlText());
+    report("not published on " + qs(topic) + ": not connected to " + urlText());
     return false;
   }
   return send({{"op", "publish"}, {"topic", topic}, {"msg", msg}});
@@ -309,7 +299,7 @@ void RosbridgeClient::failPendingCalls(const std::string& why) {
 
 bool RosbridgeClient::send(const nlohmann::json& frame) {
   if (!link_.socket() || state_ != State::Connected) return false;
-  const std::string text = dumpJson(frame);
+  const std::string text = dumpLenient(frame);
   return link_.socket()->sendTextMessage(QString::fromUtf8(text.data(), qsizetype(text.size()))) >= 0;
 }
 

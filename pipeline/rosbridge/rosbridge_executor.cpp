@@ -11,16 +11,12 @@ namespace {
 
 using Kind = robot::ExecutionEvent::Kind;
 
-std::string dumpJson(const nlohmann::json& j) {
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
 std::string textField(const nlohmann::json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
                                                                 : std::string();
 }
 
-nlohmann::json stdString(const nlohmann::json& payload) { return {{"data", dumpJson(payload)}}; }
+nlohmann::json stdString(const nlohmann::json& payload) { return {{"data", dumpLenient(payload)}}; }
 
 }  // namespace
 

@@ -9,6 +9,3 @@ gw_add_stage(segmentation
         pcl_common)
 # PCL's templates from its headers, not its libraries (as in preprocess/CMakeLists.txt).
 target_compile_definitions(gw_segmentation PRIVATE PCL_NO_PRECOMPILE)
-# The network segmenter compiles on its own: its file-local helpers (a protobuf reader, string
-# trimming) keep clear of the other segmenters' and only it needs OpenCV's DNN headers.
-set_source_files_properties(onnx_segmenter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

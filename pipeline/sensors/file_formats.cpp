@@ -19,6 +19,12 @@ bool isImage(const std::string& path) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 
+// A LiDAR scan loadLidarScan reads: KITTI .bin, PCD or PLY.
+bool isScan(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".bin" || ext == ".pcd" || ext == ".ply";
+}
+
 bool isOne(const std::vector<std::string>& paths, const char* extension) {
   return paths.size() == 1 && lowerExtension(paths[0]) == extension;
 }
@@ -97,12 +103,24 @@ Result<OpenedFrames> RgbdPairFormat::open(const std::vector<std::string>& paths,
 }
 
 bool KittiFrameFormat::supports(const std::vector<std::string>& paths) const {
+  if (paths.size() == 3) return isImage(paths[0]) && isScan(paths[1]) && lowerExtension(paths[2]) == ".txt";
   return paths.size() == 1 && kittiFolder(paths[0]).has_value();
 }
 
 Result<OpenedFrames> KittiFrameFormat::open(const std::vector<std::string>& paths,
                                             const FormatOptions&) const {
-  const fs::path dir = *kittiFolder(paths[0]);
+  if (paths.size() == 3) {  // the image, the scan and calib.txt, named one by one
+    auto calib = loadKittiCalib(paths[2]);
+    if (!calib) return Error{calib.error()};
+    OpenedFrames in;
+    in.source = std::make_shared<LidarCameraSource>(paths[0], paths[1], *calib);
+    return in;
+  }
+  const auto folder = paths.size() == 1 ? kittiFolder(paths[0]) : std::nullopt;
+  if (!folder)
+    return makeError((paths.empty() ? std::string("no path") : paths[0]) +
+                     ": not a KITTI frame folder (image_2.png, velodyne.bin and calib.txt)");
+  const fs::path dir = *folder;
   auto calib = loadKittiCalib((dir / "calib.txt").string());
   if (!calib) return Error{calib.error()};
   OpenedFrames in;

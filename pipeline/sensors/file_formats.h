@@ -35,7 +35,8 @@ class RgbdPairFormat : public FrameFormat {
                             const FormatOptions& options) const override;
 };
 
-// image_2.png, velodyne.bin and calib.txt side by side (the folder, or one of its files).
+// image_2.png, velodyne.bin and calib.txt side by side (the folder, or one of its files); or a
+// camera image, a LiDAR scan (.bin, .pcd, .ply) and a KITTI calib.txt given as three paths.
 class KittiFrameFormat : public FrameFormat {
  public:
   std::string name() const override { return "kitti"; }

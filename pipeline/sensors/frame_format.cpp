@@ -1,17 +1,13 @@
 // The format registry: finds the format that takes a set of paths (see the header).
 #include "sensors/frame_format.h"
+#include "core/text.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 namespace gw::sensors {
 
 std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+  return lower(std::filesystem::path(path).extension().string());
 }
 
 Result<const FrameFormat*> FormatRegistry::find(const std::vector<std::string>& paths) const {

@@ -5,6 +5,7 @@
 #include "projection/distortion.h"
 #include "projection/projection.h"
 #include "sensors/cloud_blob.h"
+#include "sensors/frame_format.h"  // lowerExtension
 #include "sensors/intrinsics_io.h"
 #include "sensors/rgbd_input.h"
 
@@ -23,13 +24,6 @@ namespace {
 
 constexpr std::uint64_t kMaxScanBytes = 1ull << 30;
 constexpr std::uint64_t kMaxCalibBytes = 1 << 20;
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 // calib.txt lines are "KEY: n n n ...". Values are kept as text until a key is asked for, so a
 // malformed line only fails when its key matters.

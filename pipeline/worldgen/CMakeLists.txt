@@ -6,6 +6,3 @@
 gw_add_stage(worldgen
   SOURCES shapes.cpp cell.cpp render.cpp writer.cpp board_scene.cpp
   LINKS gw_core gw_calibration opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json)
-# Unity build: render.cpp defines kPi in an anonymous namespace as cell.cpp does; board_scene.cpp
-# defines writePng as writer.cpp does.
-set_source_files_properties(render.cpp board_scene.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -5,6 +5,7 @@
 #include "core/json_limits.h"
 #include "worldgen/random.h"
 #include "worldgen/render.h"
+#include "worldgen/writer.h"
 
 #include "core/image_codecs.h"
 
@@ -92,17 +93,6 @@ int visibleCorners(const Camera& camera, const calibration::BoardSpec& spec, con
       n += hidden ? 0 : 1;
     }
   return n;
-}
-
-Status writePng(const std::string& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  try {
-    if (!gw::image::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3}))
-      return makeError(path + ": could not encode the PNG image");
-  } catch (const cv::Exception& e) {
-    return makeError(path + ": could not encode the PNG image: " + e.what());
-  }
-  return writeFile(path, std::string(bytes.begin(), bytes.end()));
 }
 
 }  // namespace

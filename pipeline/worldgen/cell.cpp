@@ -11,8 +11,6 @@ namespace gw::worldgen {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Headphone (object frame: origin where it stands on the table, ear cups along y, z up).
 constexpr double kCupRadius = 0.045, kCupWidth = 0.03, kCupOffset = 0.075;
 constexpr double kBandCentreZ = 0.07, kBandRadius = 0.08, kBandTube = 0.011;

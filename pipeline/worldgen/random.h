@@ -9,6 +9,8 @@
 
 namespace gw::worldgen {
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 class SeededRandom {
  public:
   explicit SeededRandom(std::uint64_t seed) : engine_(seed) {}
@@ -31,9 +33,9 @@ class SeededRandom {
     while (u <= 0) u = unit();
     const double v = unit();
     const double r = std::sqrt(-2.0 * std::log(u));
-    spare_ = r * std::sin(2.0 * 3.14159265358979323846 * v);
+    spare_ = r * std::sin(2.0 * kPi * v);
     hasSpare_ = true;
-    return r * std::cos(2.0 * 3.14159265358979323846 * v);
+    return r * std::cos(2.0 * kPi * v);
   }
   double normal(double sigma) { return sigma * normal(); }
 

@@ -10,8 +10,6 @@ namespace gw::worldgen {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 struct Body {
   int label = 0;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();

@@ -32,16 +32,18 @@ nlohmann::json matrixJson(const Eigen::Isometry3d& t) {
   return rows;
 }
 
-Status writePng(const std::string& path, const cv::Mat& image) {
-  try {
-    if (!gw::image::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 3})) return makeError(path + ": could not write the PNG file");
-  } catch (const cv::Exception& e) {
-    return makeError(path + ": could not write the PNG file: " + e.what());
-  }
-  return {};
-}
-
 }  // namespace
+
+Status writePng(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  try {
+    if (!gw::image::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3}))
+      return makeError(path + ": could not encode the PNG image");
+  } catch (const cv::Exception& e) {
+    return makeError(path + ": could not encode the PNG image: " + e.what());
+  }
+  return writeFile(path, std::string(bytes.begin(), bytes.end()));
+}
 
 nlohmann::json truthJson(const WorkCell& cell, const RenderedView& view, bool noisy) {
   using nlohmann::json;

@@ -35,6 +35,9 @@ struct WorldgenOptions {
 // "hand", "goal", "reference_plan", "places" [{"name", "point"}], "camera" {...}}.
 nlohmann::json truthJson(const WorkCell& cell, const RenderedView& view, bool noisy);
 
+// `image` as a PNG file (compression 3); an error names the path.
+Status writePng(const std::string& path, const cv::Mat& image);
+
 Status writeWorkCell(const WorldgenOptions& options, const std::string& dir);
 // The same for a cell given whole (options.task and options.seed then only name it).
 Status writeCell(const WorkCell& cell, const WorldgenOptions& options, const std::string& dir);

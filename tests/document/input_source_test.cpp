@@ -3,6 +3,7 @@
 // fresh map would.
 #include "document/input_source.h"
 #include "document/scene_state.h"
+#include "sensors/frame_format.h"
 
 #include <QtTest/QtTest>
 
@@ -28,6 +29,35 @@ class InputSourceTest : public QObject {
   Q_OBJECT
 
  private slots:
+  // The command line names the KITTI frame's three files one by one (--image, --lidar,
+  // --kitti-calib): the registry's kitti format opens them as the folder form does.
+  void a_kitti_frame_opens_from_its_three_files_as_from_its_folder() {
+    const std::string dir = GW_DATA_DIR "/kitti/000008";
+    const sensors::FrameFormat* kitti = document::inputFormats().named("kitti");
+    QVERIFY(kitti);
+    auto files = kitti->open({dir + "/image_2.png", dir + "/velodyne.bin", dir + "/calib.txt"}, {});
+    QVERIFY2(files.ok(), files.error().c_str());
+    auto folder = kitti->open({dir}, {});
+    QVERIFY2(folder.ok(), folder.error().c_str());
+    auto a = files->source->frame(0);
+    QVERIFY2(a.ok(), a.error().c_str());
+    auto b = folder->source->frame(0);
+    QVERIFY2(b.ok(), b.error().c_str());
+    QVERIFY(a->fromLidar() && b->fromLidar());
+    QCOMPARE(a->lidarCamera.size(), b->lidarCamera.size());
+    QVERIFY(a->lidarCamera.size() > 1000);
+    QVERIFY(folder->masksPath.size() > 0);  // the folder's label_2.txt
+    QVERIFY(files->masksPath.empty());      // three files name no labels
+
+    // A bad calibration is an error naming it; a path that is no KITTI folder is refused, not read.
+    auto badCalib = kitti->open({dir + "/image_2.png", dir + "/velodyne.bin", mugPcd()}, {});
+    QVERIFY(!badCalib.ok());
+    QVERIFY2(badCalib.error().find(mugPcd()) != std::string::npos, badCalib.error().c_str());
+    auto notFolder = kitti->open({GW_DATA_DIR "/tum"}, {});
+    QVERIFY(!notFolder.ok());
+    QVERIFY2(notFolder.error().find("not a KITTI frame folder") != std::string::npos, notFolder.error().c_str());
+  }
+
   void a_shown_map_is_kept_and_a_released_one_is_reused() {
     auto input = document::openInput({mugPcd()});
     QVERIFY2(input.ok(), input.error().c_str());

@@ -229,6 +229,8 @@ void ViewLogicTest::classifies_inputs_data() {
   QTest::newRow("PCD in capitals") << QStringList{QStringLiteral("/x/CLOUD.PCD")} << "pcd";
   QTest::newRow("kitti folder") << QStringList{dataFile("kitti/000008")} << "kitti";
   QTest::newRow("kitti calib file") << QStringList{dataFile("kitti/000008/calib.txt")} << "kitti";
+  QTest::newRow("kitti image, scan and calibration") << QStringList{dataFile("kitti/000008/image_2.png"), dataFile("kitti/000008/velodyne.bin"), dataFile("kitti/000008/calib.txt")} << "kitti";
+  QTest::newRow("image, scan and calibration out of order") << QStringList{dataFile("kitti/000008/velodyne.bin"), dataFile("kitti/000008/image_2.png"), dataFile("kitti/000008/calib.txt")} << "";
   QTest::newRow("rgbd pair") << QStringList{dataFile("tum/TUM_color.png"), dataFile("tum/TUM_depth.png")} << "rgbd";
   QTest::newRow("ROS 1 bag") << QStringList{QStringLiteral("/x/run.bag")} << "recording";
   QTest::newRow("MCAP recording") << QStringList{QStringLiteral("/x/run.MCAP")} << "recording";

@@ -1,4 +1,5 @@
 #include "dialogue/dialogue_panel.h"
+#include "core/qstring.h"
 
 #include "common/resources.h"
 #include "dialogue/confidence_chart.h"
@@ -23,8 +24,6 @@
 
 namespace gw::ui {
 namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 QPlainTextEdit* readOnlyText(QWidget* parent, int maxHeight) {
   auto* t = new QPlainTextEdit(parent);

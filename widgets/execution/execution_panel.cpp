@@ -1,4 +1,5 @@
 #include "execution/execution_panel.h"
+#include "core/qstring.h"
 
 #include "common/resources.h"
 #include "session/plan_facet.h"
@@ -18,8 +19,6 @@ namespace gw::ui {
 namespace {
 
 constexpr int kMaxLogLines = 500;
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "session/workbench.h"
+#include "core/qstring.h"
 
 #include "archive/archive.h"
 #include "calibration/rebased_source.h"
@@ -23,11 +24,6 @@
 #include <functional>
 
 namespace gw::ui {
-namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-}  // namespace
 
 Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     : QObject(parent), settings_(std::move(settings)), live_([this] { return perceiving() || liveHolds(); }) {

@@ -3,6 +3,7 @@
 // follows the input: a clean start for a new input, the supervisor's status recomputed from the
 // document, the session file.
 #include "session/workbench.h"
+#include "core/qstring.h"
 
 #include "calibration/rebased_source.h"
 #include "plan/format.h"
@@ -14,8 +15,6 @@
 
 namespace gw::ui {
 namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 // An edit of the scene on the plan editor's undo stack: `apply(true)` redoes it, `apply(false)`
 // undoes it. The first redo is the edit itself, already applied when it is pushed.

@@ -1,6 +1,7 @@
 // Session files of the workbench: save and reopen a sitting (input, frame, task, marker
 // corrections, plan draft, recorded dialogue).
 #include "session/workbench.h"
+#include "core/qstring.h"
 #include "core/json_limits.h"
 
 #include "archive/archive.h"
@@ -21,8 +22,6 @@ namespace {
 
 constexpr int kSessionVersion = 1;
 constexpr std::uint64_t kMaxSessionBytes = 64ull << 20;
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "session/workbench_settings.h"
+#include "core/qstring.h"
 #include "core/json_limits.h"
 
 #include "common/resources.h"
@@ -16,8 +17,6 @@ namespace gw::ui {
 namespace {
 
 bool knownKind(const std::string& k) { return k == "offline" || k == "openai" || k == "ollama"; }
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 
 std::string readString(QSettings& s, const char* key, const std::string& fallback) {
   const QVariant v = s.value(key);

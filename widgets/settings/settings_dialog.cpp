@@ -1,4 +1,5 @@
 #include "settings/settings_dialog.h"
+#include "core/qstring.h"
 
 #include "prompts/prompt_builder.h"
 #include "settings/weights_editor.h"
@@ -26,7 +27,6 @@
 namespace gw::ui {
 namespace {
 
-QString qs(const std::string& s) { return QString::fromStdString(s); }
 std::string text(const QLineEdit* e) { return e->text().trimmed().toStdString(); }
 
 QDoubleSpinBox* number(QWidget* parent, double lo, double hi, double value, int decimals, const QString& suffix) {
