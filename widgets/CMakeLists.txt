@@ -16,12 +16,8 @@ set_target_properties(gw_session PROPERTIES AUTORCC ON)
 target_include_directories(gw_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gw_session PUBLIC gw::pipeline Qt6::Core Qt6::Gui)
 target_link_libraries(gw_session PRIVATE Qt6Keychain::Qt6Keychain)
-# Unity build. Compiled on their own: the files that define qs() or text() in an anonymous namespace.
+# Unity build (qs() is core/qstring.h's, so no file needs compiling on its own).
 gw_unity_build(gw_session)
-foreach(_own workbench workbench_session workbench_edits workbench_settings workbench_loop workbench_execution
-             plan_editing)
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/session/${_own}.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-endforeach()
 add_library(gw::session ALIAS gw_session)
 
 file(GLOB_RECURSE _widget_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -34,13 +30,11 @@ if(_widget_sources)
                                            VTK::FiltersSources VTK::RenderingCore
                                            VTK::RenderingOpenGL2 X11::X11)
   vtk_module_autoinit(TARGETS gw_widgets MODULES VTK::RenderingOpenGL2)
-  # Unity build. Compiled on their own: the files that define qs() (or text()) in an anonymous
-  # namespace; display_probe.cpp, whose Xlib.h macros (None, Status, ...) break the Qt headers
-  # after it; offscreen_scene.cpp, whose Impl holds a type from its anonymous namespace
-  # (-Wsubobject-linkage outside the main file).
+  # Unity build. Compiled on their own, not for a name clash: display_probe.cpp, whose Xlib.h
+  # macros (None, Status, ...) break the Qt headers after it; offscreen_scene.cpp, whose Impl holds
+  # a type from its anonymous namespace (-Wsubobject-linkage outside the main file).
   gw_unity_build(gw_widgets)
-  foreach(_own dialogue/dialogue_panel settings/settings_dialog execution/execution_panel scene3d/display_probe
-               scene3d/offscreen_scene)
+  foreach(_own scene3d/display_probe scene3d/offscreen_scene)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_own}.cpp
                                 PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   endforeach()

@@ -1,10 +1,12 @@
-// Helpers shared by the subcommands: option parsing on top of QCommandLineParser, the input forms
+// Helpers shared by the subcommands: parsing (the option layer is options.h), the input forms
 // of `perceive` (a PCD, an RGB-D pair, an image with a LiDAR scan, or a scene file) and messages.
 #pragma once
 
+#include "commands/options.h"
 #include "core/frame.h"
 #include "core/result.h"
 #include "segmentation/segmentation.h"
+#include "sensors/frame_format.h"
 #include "sensors/scene_description.h"
 
 #include <QCommandLineParser>
@@ -26,14 +28,11 @@ QStringList argumentsOf(int argc, char** argv);
 std::optional<int> parseOrExit(QCommandLineParser& parser, const QStringList& args,
                                const char* description);
 
-// The whole of `text` as a number in [lo, hi] (C locale, whatever the desktop's; "inf", "1e400",
-// "2,5" and "3s" are errors naming --option).
-Result<double> numberOption(const std::string& text, const std::string& option, double lo, double hi);
-// The whole of `text` as a whole number in [lo, hi] ("1.5", "1e3" and "7 " are errors naming --option).
-Result<long long> integerOption(const std::string& text, const std::string& option, long long lo, long long hi);
-
 int fail(const std::string& message);   // prints "groundwork: <message>", returns 1
 int usage(const std::string& message);  // prints it with a --help hint, returns 2
+
+// --intrinsics: "fx,fy,cx,cy", or an Open3D intrinsics JSON or ROS camera_info YAML file.
+Result<Intrinsics> intrinsicsFrom(const std::string& text);
 
 // Adds --pcd, --rgb, --depth, --depth-scale, --intrinsics, --image, --lidar, --kitti-calib,
 // --scene, --frame, --masks, --segmenter, and a recording's --bag, --rgb-topic, --depth-topic, --info-topic,
@@ -59,5 +58,11 @@ struct InputError {
 std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& parser);
 
 std::vector<const Frame*> historyPointers(const LoadedInput& input);
+
+// The first frame of `paths` opened as the input format `format` of the FrameFormat registry
+// (document/input_source.cpp: "pcd", "rgbd", "kitti", "scene", "recording"), as loadInput opens
+// them: the benches' inputs.
+Result<Frame> openFrame(const std::string& format, const std::vector<std::string>& paths,
+                        const sensors::FormatOptions& options = {});
 
 }  // namespace gw::app

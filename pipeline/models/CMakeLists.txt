@@ -17,5 +17,3 @@ add_dependencies(gw_models gw_curl)
 target_include_directories(gw_models PRIVATE $<TARGET_PROPERTY:CURL::libcurl,INTERFACE_INCLUDE_DIRECTORIES>)
 set_source_files_properties(http_client.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
                             COMPILE_DEFINITIONS "GW_CURL_MODULE=\"$<TARGET_FILE:gw_curl>\"")
-# Unity build: session.cpp defines pointerToken() in an anonymous namespace as json_schema.cpp does.
-set_source_files_properties(session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -9,5 +9,3 @@ gw_add_stage(plan
 target_compile_definitions(gw_plan PRIVATE PCL_NO_PRECOMPILE)
 find_library(GW_LZ4 NAMES lz4 REQUIRED)
 target_link_libraries(gw_plan PUBLIC ${GW_LZ4})  # FLANN's headers call liblz4 (preprocess/CMakeLists.txt)
-# Unity build: plan.cpp defines lower() in an anonymous namespace as checks_step.cpp does.
-set_source_files_properties(plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,4 +1,5 @@
 #include "session/workbench.h"
+#include "core/qstring.h"
 
 #include "calibration/rebased_source.h"
 #include "foxglove/foxglove_source.h"
@@ -14,11 +15,6 @@
 #include <functional>
 
 namespace gw::ui {
-namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-}  // namespace
 
 Workbench::Workbench(WorkbenchSettings settings, QObject* parent)
     : QObject(parent), settings_(std::move(settings)), live_([this] { return perceiving() || liveHolds(); }) {

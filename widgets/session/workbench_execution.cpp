@@ -2,6 +2,7 @@
 // the approval unit, recorded in the outbox), Stop, the execution's events as statuses, the
 // operator's decisions to the archive, and the selected step with what it leads back to.
 #include "session/workbench.h"
+#include "core/qstring.h"
 
 #include "archive/archive.h"
 #include "document/outbox.h"
@@ -9,11 +10,6 @@
 #include <QFileInfo>
 
 namespace gw::ui {
-namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-}  // namespace
 
 void Workbench::applyRobotTarget() {
   document::RobotTarget target;

@@ -1,6 +1,7 @@
 // The Workbench's supervision loop: a run on the current scene on a worker thread, its events
 // into the dialogue as they come, cancelling, and its outcome into the plan editor.
 #include "session/workbench.h"
+#include "core/qstring.h"
 
 #include "document/loop_job.h"
 #include "document/worker.h"
@@ -8,11 +9,6 @@
 #include <QThread>
 
 namespace gw::ui {
-namespace {
-
-QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-}  // namespace
 
 Status Workbench::run(const QString& task) {
   if (running()) return refuse(tr("the loop is already running"));
