@@ -97,6 +97,10 @@ for f in tests/sensors/data/*.yaml tests/sensors/data/*intrinsics*.json; do
 done
 printf 'image_width: 4\nimage_height: 3\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [2, 0, 1.5, 0, 2, 1, 0, 0, 1]\ndistortion_model: rational_polynomial\ndistortion_coefficients:\n  rows: 1\n  cols: 8\n  data: [0.1, 0, 0, 0, 0, 0, 0, 0]\n' |
   seed intrinsics rational.yaml
+# LiDAR-to-camera extrinsics of a fused frame: an object with a 4x4, a flat 3x4.
+printf '{"lidar_to_camera": [[0, -1, 0, 0.02], [0, 0, -1, -0.05], [1, 0, 0, -0.08], [0, 0, 0, 1]]}' |
+  seed intrinsics lidar_to_camera.json
+printf '[0, -1, 0, 0.02, 0, 0, -1, -0.05, 1, 0, 0, -0.08]' | seed intrinsics lidar_to_camera_3x4.json
 # Trajectories: Redwood .log and TUM text, prefixes of the real ones.
 cp -f "$SEEDS"/scene_files/trajectory.log "$OUT/trajectory/"
 prefix trajectory redwood_trajectory.log "$DATA/redwood_livingroom/trajectory.log" 2048
