@@ -303,10 +303,12 @@ struct RowBuffers {
 // Sigma^-1 by the adjugate. Too few neighbours or a singular covariance: no evidence.
 // With kSensorNoise (fused frames), P3's normaliser is sigma_max plus the variance the pixel's
 // sensor would give by itself (`noiseVar`, m^2): P3 = var_z / (sigma_max + sigma_s^2).
+// The body is a template inlined into the two cloned row loops below (target_clones takes no
+// template: clang refuses it).
 template <bool kSensorNoise>
-GW_ROW_LOOP
-void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
-                      const ConfidenceParams& params, RowBuffers& b, const float* __restrict noiseVar = nullptr) {
+__attribute__((always_inline)) inline void rowProbabilitiesBody(const cv::Vec3f* p, const Eigen::Vector3d& origin,
+                                                                const ConfidenceParams& params, RowBuffers& b,
+                                                                const float* __restrict noiseVar) {
   const double* __restrict s0 = b.sums[0];
   const double *__restrict s1 = b.sums[1], *__restrict s2 = b.sums[2],
                *__restrict s3 = b.sums[3], *__restrict s4 = b.sums[4],
@@ -341,6 +343,18 @@ void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin,
     p3[u] = enough ? static_cast<float>(m3) : kNoEvidence;
     zs[u] = p[u][2];
   }
+}
+
+GW_ROW_LOOP
+void rowProbabilities(const cv::Vec3f* p, const Eigen::Vector3d& origin, const ConfidenceParams& params,
+                      RowBuffers& b) {
+  rowProbabilitiesBody<false>(p, origin, params, b, nullptr);
+}
+
+GW_ROW_LOOP
+void rowProbabilitiesWithNoise(const cv::Vec3f* p, const Eigen::Vector3d& origin, const ConfidenceParams& params,
+                               RowBuffers& b, const float* __restrict noiseVar) {
+  rowProbabilitiesBody<true>(p, origin, params, b, noiseVar);
 }
 
 // One entropy per loop: GCC 12 vectorises each of these, but not a loop with two logarithms.
@@ -442,9 +456,9 @@ void organizedFast(const Frame& frame, const segmentation::Segmentation& segment
     else
       std::fill(buffers.dist2.begin(), buffers.dist2.end(), -1.0f);
     if (noiseVar)
-      rowProbabilities<true>(p, window.origin(), params, buffers, noiseVar->ptr<float>(v));
+      rowProbabilitiesWithNoise(p, window.origin(), params, buffers, noiseVar->ptr<float>(v));
     else
-      rowProbabilities<false>(p, window.origin(), params, buffers);
+      rowProbabilities(p, window.origin(), params, buffers);
     rowEntropies(buffers);
     if (!temporal.empty()) {
       const double* h4 = temporal.ptr<double>(v);

@@ -266,24 +266,24 @@ void OfflinePlannerTest::reads_hostile_task_text_in_time_linear_in_its_length() 
   // "give me". Each is read (the test's own time limit is the check) and gives its answer.
   const std::vector<std::string> names{"mug", "hand"};
   std::string digits = "put object 2" + std::string(60, '8') + "," + std::string(60, '5') + ", 3";
-  auto parsed = gw::models::parseTask(digits, names);
+  auto parsed = gw::task::parseTask(digits, names);
   QVERIFY(parsed.intents.empty());
   QCOMPARE(QString::fromStdString(parsed.problems.at(0)), QStringLiteral("the task text has a number of more than 24 digits"));
   // Numbers of up to 24 digits still read, whatever surrounds them.
   std::string many = "move the mug to x=0.2, y=0.1, z=0.3";
   for (int i = 0; i < 150; ++i) many += " 12345678901234567890,";
-  parsed = gw::models::parseTask(many, names);
+  parsed = gw::task::parseTask(many, names);
   QVERIFY(!parsed.intents.empty());
   QVERIFY(parsed.intents[0].point.isApprox(Eigen::Vector3d(0.2, 0.1, 0.3)));
   // Blanks: any run of white space reads as one space.
-  parsed = gw::models::parseTask("pick   up\tthe\n\n mug", names);
+  parsed = gw::task::parseTask("pick   up\tthe\n\n mug", names);
   QCOMPARE(parsed.intents.size(), std::size_t(1));
   QCOMPARE(parsed.intents[0].object, 0);
   const std::string blanks = "give me the mug" + std::string(3900, ' ') + "x";
-  QVERIFY(gw::models::parseTask(blanks, names).intents.size() <= 1);
+  QVERIFY(gw::task::parseTask(blanks, names).intents.size() <= 1);
   std::string marks = "give me the mug";
   while (marks.size() < 3990) marks += " .!?";
-  parsed = gw::models::parseTask(marks, names);
+  parsed = gw::task::parseTask(marks, names);
   QCOMPARE(parsed.intents.size(), std::size_t(1));
   QCOMPARE(parsed.intents[0].object, 0);
   QCOMPARE(parsed.intents[0].target, 1);
