@@ -20,8 +20,7 @@ foreach(_entry IN LISTS GW_FUZZ_TARGETS)
   list(GET _parts 0 _name)
   list(GET _parts 1 _stage)
   add_executable(fuzz_${_name} fuzz_${_name}.cpp)
-  # gw_models too: the plan stage's goal reading uses the task parser there.
-  target_link_libraries(fuzz_${_name} PRIVATE ${_stage} gw_models)
+  target_link_libraries(fuzz_${_name} PRIVATE ${_stage})
   target_include_directories(fuzz_${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(fuzz_${_name} PRIVATE
     GW_FUZZ_SEEDS="${CMAKE_CURRENT_SOURCE_DIR}/seeds" GW_FUZZ_PROMPTS="${PROJECT_SOURCE_DIR}/prompts")
