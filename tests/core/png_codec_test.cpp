@@ -13,6 +13,7 @@
 #include <QtTest>
 
 #include <cstring>
+#include <fstream>
 
 #include <png.h>
 
@@ -230,6 +231,23 @@ class PngCodecTest : public QObject {
         QVERIFY(mine);
         QVERIFY(*mine == openCvPng(image, params));
       }
+  }
+
+  void jpegsDeclaringMoreThanTheyHoldAreRefusedBeforeDecoding() {
+    // A JPEG's frame header is believed by imgcodecs, which allocates the whole frame first: a
+    // small file declaring 32768 x 32768 would cost 3 GB. gw::image refuses it as a broken image.
+    std::vector<uchar> jpeg;
+    QVERIFY(cv::imencode(".jpg", randomImage(CV_8UC3), jpeg));
+    QCOMPARE(gw::image::imdecode(jpeg, cv::IMREAD_COLOR).size(), cv::Size(53, 37));
+    std::size_t sof = 2;
+    while (sof + 9 < jpeg.size() && !(jpeg[sof] == 0xFF && jpeg[sof + 1] == 0xC0)) ++sof;
+    QVERIFY(sof + 9 < jpeg.size());
+    jpeg[sof + 5] = 0x80, jpeg[sof + 6] = 0x00, jpeg[sof + 7] = 0x80, jpeg[sof + 8] = 0x00;
+    QVERIFY(gw::image::imdecode(jpeg, cv::IMREAD_COLOR).empty());
+    QTemporaryDir dir;
+    const std::string path = dir.filePath(QStringLiteral("huge.jpg")).toStdString();
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(jpeg.data()), std::streamsize(jpeg.size()));
+    QVERIFY(gw::image::imread(path, cv::IMREAD_COLOR).empty());
   }
 
   void filesWrittenAndReadThroughGwImage() {
