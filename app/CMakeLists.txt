@@ -41,9 +41,15 @@ add_executable(groundwork-headless main.cpp ${_headless_sources})
 target_link_libraries(groundwork-headless PRIVATE gw_cli gw_bench gw::pipeline Qt6::Core)
 gw_unity_build(groundwork-headless)
 
-add_executable(groundwork-gui gui_main.cpp ${_gui_sources} ${_window_sources})
+# window/: the workbench's main window, a library of its own so that the GUI tests that compose the
+# real window (tests/CMakeLists.txt) link the very code the executable links, compiled once.
+add_library(gw_window STATIC ${_window_sources})
+target_include_directories(gw_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gw_window PUBLIC gw::pipeline gw::widgets Qt6::Core)
+
+add_executable(groundwork-gui gui_main.cpp ${_gui_sources})
 target_include_directories(groundwork-gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(groundwork-gui PRIVATE gw_cli gw_bench gw::pipeline gw::widgets Qt6::Core)
+target_link_libraries(groundwork-gui PRIVATE gw_cli gw_bench gw_window gw::pipeline gw::widgets Qt6::Core)
 gw_unity_build(groundwork-gui)
 
 add_executable(groundwork-bench-peers bench_peers_main.cpp commands/bench_perceive.cpp bench/pcl_peer.cpp)

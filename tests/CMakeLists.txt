@@ -70,10 +70,17 @@ target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings
 # a crash prints no totals line at all. Under CI nothing skips (tests/support/under_ci.h).
 set(_skipped_totals "Totals: [0-9]+ passed, 0 failed, [1-9][0-9]* skipped")
 
+# send_safety_test (about 100 s, most of it waiting on the rosbridge peer's replies) runs as three
+# CTest entries, one per kind of robot: PART=its QtTest functions.
+set(_split_send_safety_test
+    "simulated_arm=the_plan_pool_is_clean_where_the_arm_reaches_the_cube random_sessions_never_start_an_unapproved_or_stale_step_on_the_simulated_arm"
+    "rosbridge=random_sessions_never_send_an_unapproved_or_stale_plan_over_rosbridge"
+    "broken_wiring=a_broken_wiring_is_caught")
+
 set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test
                                 segmenters_test preprocess_test)
-# Tests that compile the window's sources in (below), whose Q_OBJECT classes AUTOMOC handles.
-set(_tests_with_window_sources main_window_gui_test workbench_state_gui_test window_size_gui_test)
+# Tests that compose the executable's real main window: they link its library (app/CMakeLists.txt).
+set(_tests_with_window main_window_gui_test workbench_state_gui_test window_size_gui_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(_src IN LISTS _tests)
   get_filename_component(_name ${_src} NAME_WE)
@@ -83,8 +90,7 @@ foreach(_src IN LISTS _tests)
   # moc: the test file includes its own <name>.moc. moc reads that one file alone, without the
   # include paths: AUTOMOC gives it every include folder, and it then preprocesses the Qt, PCL,
   # OpenCV ... headers the file includes, about 1.5 s of CPU per test for the same output (the
-  # test classes' meta-objects need nothing from a header). A test that compiles in other Q_OBJECT
-  # sources (the window's) keeps AUTOMOC for those.
+  # test classes' meta-objects need nothing from a header).
   set(_moc_dir ${CMAKE_CURRENT_BINARY_DIR}/${_name}_autogen/include)
   add_custom_command(OUTPUT ${_moc_dir}/${_name}.moc
                      COMMAND Qt6::moc ${_src} -o ${_moc_dir}/${_name}.moc
@@ -94,8 +100,9 @@ foreach(_src IN LISTS _tests)
   set_source_files_properties(${_moc_dir}/${_name}.moc PROPERTIES HEADER_FILE_ONLY ON GENERATED ON)
   set_source_files_properties(${_src} PROPERTIES SKIP_AUTOMOC ON)
   target_sources(${_name} PRIVATE ${_moc_dir}/${_name}.moc)
-  if(NOT _name IN_LIST _tests_with_window_sources)
-    set_target_properties(${_name} PROPERTIES AUTOMOC OFF)
+  set_target_properties(${_name} PROPERTIES AUTOMOC OFF)
+  if(_name IN_LIST _tests_with_window)
+    target_link_libraries(${_name} PRIVATE gw_window)
   endif()
   target_include_directories(${_name} PRIVATE ${_moc_dir} ${CMAKE_CURRENT_SOURCE_DIR} ${_dir})
   # opencv_imgcodecs: tests write and read their images with OpenCV directly (the pipeline loads
@@ -119,10 +126,6 @@ foreach(_src IN LISTS _tests)
   endif()
   if(_name STREQUAL "options_test")  # the command line's option layer, linked as the executables link it
     target_link_libraries(${_name} PRIVATE gw_cli)
-  endif()
-  if(_name STREQUAL "main_window_gui_test")  # the executable's main window, compiled in here
-    target_sources(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp)
-    target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
   endif()
   # These compare with PCL's own code as its users link it: they write their test clouds with
   # PCL's writers (pcl_io), which Groundwork's readers must read as PCL does, or voxel-sample with
@@ -153,22 +156,29 @@ foreach(_src IN LISTS _tests)
     add_dependencies(${_name} groundwork groundwork-gui groundwork-bench-peers)
     target_compile_definitions(${_name} PRIVATE GW_GROUNDWORK_BIN="$<TARGET_FILE:groundwork>")
   endif()
-  if(_name STREQUAL "workbench_state_gui_test")
-    # The state rules seen in the composed window (its title, the dock titles, the refusal box):
-    # the window's sources are compiled in, as the executable compiles them.
-    file(GLOB _window_sources ${PROJECT_SOURCE_DIR}/app/window/*.cpp)
-    target_sources(${_name} PRIVATE ${_window_sources})
-    target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/app)
-  endif()
   if(_name STREQUAL "stage_rules_test")  # configures and builds a tiny project on cmake/stages.cmake
     target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_CMAKE_GENERATOR="${CMAKE_GENERATOR}")
   endif()
   if(_name STREQUAL "install_tree_test")  # runs `cmake --install` of this build into a scratch prefix
     target_compile_definitions(${_name} PRIVATE GW_CMAKE_COMMAND="${CMAKE_COMMAND}" GW_BUILD_DIR="${PROJECT_BINARY_DIR}")
   endif()
-  add_test(NAME ${_name} COMMAND ${_name})
-  set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}"
-                                           SKIP_REGULAR_EXPRESSION "${_skipped_totals}")
+  if(DEFINED _split_${_name})
+    # A long test whose functions are CTest entries of their own (NAME.PART), so that its parts
+    # run side by side with the rest; each part gets its own scratch folder.
+    foreach(_part IN LISTS _split_${_name})
+      string(REPLACE "=" ";" _part ${_part})
+      list(POP_FRONT _part _label)
+      string(REPLACE " " ";" _functions "${_part}")
+      add_test(NAME ${_name}.${_label} COMMAND ${_name} ${_functions})
+      set_tests_properties(${_name}.${_label} PROPERTIES TIMEOUT 600
+                           ENVIRONMENT "GW_TEST_TMP=${_scratch}/${_label}"
+                           SKIP_REGULAR_EXPRESSION "${_skipped_totals}")
+    endforeach()
+  else()
+    add_test(NAME ${_name} COMMAND ${_name})
+    set_tests_properties(${_name} PROPERTIES TIMEOUT 600 ENVIRONMENT "GW_TEST_TMP=${_scratch}"
+                                             SKIP_REGULAR_EXPRESSION "${_skipped_totals}")
+  endif()
 endforeach()
 
 # The room segmenter's planes are measured against PCL's OrganizedMultiPlaneSegmentation, whose
@@ -178,9 +188,14 @@ endforeach()
 target_link_libraries(room_segmenter_test PRIVATE $<TARGET_FILE:pcl_features>)
 target_compile_definitions(room_segmenter_test PRIVATE PCL_NO_PRECOMPILE)
 
-# The window size test composes the real main window, as the groundwork executable does.
-if(TARGET window_size_gui_test)
-  target_sources(window_size_gui_test PRIVATE ${PROJECT_SOURCE_DIR}/app/window/main_window.cpp
-                                              ${PROJECT_SOURCE_DIR}/app/window/main_window.h)
-  target_include_directories(window_size_gui_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
-endif()
+
+# The longest tests start first (CTest's initial cost; after one run it keeps its own figures in
+# Testing/Temporary/CTestCostData.txt), so on a fresh machine none of them is left running alone at
+# the end of `ctest -j 2`. Seconds of wall time on this project's 2-core machine.
+set_tests_properties(send_safety_test.rosbridge PROPERTIES COST 80)
+set_tests_properties(send_safety_test.simulated_arm PROPERTIES COST 55)
+foreach(_long docs_examples_test campaign_test board_calibration_test)
+  if(TEST ${_long})
+    set_tests_properties(${_long} PROPERTIES COST 25)
+  endif()
+endforeach()

@@ -657,7 +657,9 @@ class SendSafetyTest : public QObject {
     // ledger (XDG_DATA_HOME) is the real SQLite file with synchronous=FULL, in memory-backed
     // /dev/shm where there is one: every accepted send commits to it, and on disk the fdatasync
     // of those ~5000 commits was most of this test's wall time (8 s of each 40 s under load).
-    const std::string tmp = GW_TEST_TMP;
+    // CTest runs this test's parts side by side, each with a scratch folder of its own.
+    const QByteArray part = qgetenv("GW_TEST_TMP");
+    const std::string tmp = part.isEmpty() ? std::string(GW_TEST_TMP) : part.toStdString();
     std::filesystem::remove_all(tmp + "/xdg_data");
     std::string data = tmp + "/xdg_data";
     if (QFileInfo(QStringLiteral("/dev/shm")).isDir() && ledgerFolder_.isValid())
