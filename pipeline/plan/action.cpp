@@ -1,6 +1,7 @@
 // Binds a parsed call to one of the four actions, checking argument count, types and units.
 #include "plan/action.h"
 
+#include "core/text.h"
 #include "plan/action_syntax.h"
 
 #include <algorithm>
@@ -246,9 +247,7 @@ class Binder {
           {"x", Eigen::Vector3d::UnitX()},    {"y", Eigen::Vector3d::UnitY()},
           {"z", Eigen::Vector3d::UnitZ()},    {"roll", Eigen::Vector3d::UnitX()},
           {"pitch", Eigen::Vector3d::UnitY()}, {"yaw", Eigen::Vector3d::UnitZ()}};
-      std::string key = v.text;
-      std::transform(key.begin(), key.end(), key.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      const std::string key = lower(v.text);
       const auto it = axes.find(key);
       if (it == axes.end())
         return fail("argument_type", v.column,

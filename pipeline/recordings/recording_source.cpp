@@ -2,6 +2,7 @@
 #include "recordings/recording_source.h"
 
 #include "core/numbers.h"
+#include "core/text.h"
 
 #include <algorithm>
 #include <cctype>
@@ -22,10 +23,7 @@ bool isImage(MessageKind k) { return k == MessageKind::Image || k == MessageKind
 bool decodable(const RecordedTopic& t) { return t.encoding == "ros1" || t.encoding == "cdr"; }
 
 bool saysDepth(const std::string& topic) {
-  std::string lower = topic;
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return lower.find("depth") != std::string::npos;
+  return lower(topic).find("depth") != std::string::npos;
 }
 
 std::size_t findTopic(const Recording& r, const std::string& name) {

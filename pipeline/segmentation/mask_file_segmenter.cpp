@@ -1,5 +1,6 @@
 // Masks from files: a label image, a COCO-style JSON file or a folder of one PNG per object.
 #include "core/files.h"
+#include "core/text.h"
 #include "preprocess/preprocess.h"
 #include "segmentation/mask_formats.h"
 #include "segmentation/segmentation.h"
@@ -19,9 +20,7 @@ namespace {
 constexpr int kMaxLabels = 1000;  // more distinct labels than this is not an object mask
 
 bool endsWithJson(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".json";
+  return lower(std::filesystem::path(path).extension().string()) == ".json";
 }
 
 // The image file a frame came from ("a.png + b.png" -> "a.png"), to pick it in a COCO file.

@@ -3,6 +3,7 @@
 
 #include "core/files.h"
 #include "core/json_limits.h"
+#include "core/text.h"
 
 #include "core/image_codecs.h"
 
@@ -212,8 +213,7 @@ Result<std::vector<NamedMask>> readMaskFolder(const std::string& folder, int wid
   std::error_code ec;
   std::set<fs::path> files;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    std::string ext = it->path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string ext = lower(it->path().extension().string());
     if (ext == ".png" && it->is_regular_file()) files.insert(it->path());
     if (files.size() > kMaxObjects) return makeError(folder + ": more than " + std::to_string(kMaxObjects) + " mask files");
   }

@@ -2,6 +2,7 @@
 #include "sensors/intrinsics_io.h"
 #include "core/json_limits.h"
 #include "core/numbers.h"
+#include "core/text.h"
 
 #include "core/files.h"
 #include "projection/distortion.h"
@@ -188,8 +189,7 @@ Result<Intrinsics> loadCameraInfoYaml(const std::string& path) {
 }
 
 Result<Intrinsics> loadIntrinsicsFile(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".yaml" || ext == ".yml") return loadCameraInfoYaml(path);
   return loadIntrinsicsJson(path);
 }

@@ -1,5 +1,7 @@
 #include "transport/ros_messages.h"
 
+#include "core/text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -236,8 +238,7 @@ Result<RosImage> compressedImageFromFields(const std::string& format, const std:
       return makeError(topic + ": CompressedImage format '" + truncateUtf8(format, 60) +
                        "' (compressedDepth) is not supported; accepted: jpeg, png");
   }
-  std::transform(codec.begin(), codec.end(), codec.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  codec = lower(codec);
   const bool png = codec.find("png") != std::string::npos;
   const bool jpeg = codec.find("jpeg") != std::string::npos || codec.find("jpg") != std::string::npos;
   if (!png && !jpeg)

@@ -6,6 +6,7 @@
 // the run. On generated cells (worldgen --change) at unseen seeds, the moved target stops the run
 // and a bystander far from every motion does not. --watch without its step, or the step without
 // --watch, is a usage error (--robot rosbridge: execute_watch_rosbridge_cli_test).
+#include "support/changed_cells.h"
 #include "support/groundwork_process.h"
 
 #include <QDir>
@@ -28,15 +29,6 @@ using nlohmann::json;
 
 const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
 
-std::vector<json> events(const QString& out) {
-  std::vector<json> lines;
-  for (const QString& line : out.split('\n', Qt::SkipEmptyParts)) {
-    json j = json::parse(line.toStdString(), nullptr, false);
-    if (j.is_object()) lines.push_back(std::move(j));
-  }
-  return lines;
-}
-
 json readJson(const QString& path) {
   std::ifstream in(path.toStdString());
   return json::parse(in, nullptr, false);
@@ -44,18 +36,6 @@ json readJson(const QString& path) {
 
 void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
 
-// The scene with `name` moved by d in the base frame (marker, candidates and extent).
-json movedObject(json scene, const std::string& name, double dx) {
-  for (auto& o : scene["objects"]) {
-    if (o["name"] != name) continue;
-    o["marker_base"][0] = o["marker_base"][0].get<double>() + dx;
-    for (auto& c : o["candidates"]) c["base"][0] = c["base"][0].get<double>() + dx;
-    o["extent_base"]["min"][0] = o["extent_base"]["min"][0].get<double>() + dx;
-    o["extent_base"]["max"][0] = o["extent_base"]["max"][0].get<double>() + dx;
-  }
-  scene.erase("object_points");  // the mask points stayed where they were: judge by the extent
-  return scene;
-}
 
 }  // namespace
 
@@ -94,7 +74,7 @@ class ExecuteWatchCliTest : public QObject {
     plan_ = dir_ + "/session.json";
     const json scene = readJson(scene_);
     QVERIFY(scene.is_object());
-    writeJson(dir_ + "/moved.json", movedObject(scene, "mug", 0.05));
+    writeJson(dir_ + "/moved.json", gw::test::sceneWithObjectShifted(scene, "mug", 0.05));
     json withBox = scene;
     json box = scene["objects"][0];
     box["name"] = "box";
@@ -113,7 +93,7 @@ class ExecuteWatchCliTest : public QObject {
   void a_moved_target_stops_the_arm_before_its_next_step() {
     const Run r = execute({"--watch", dir_ + "/moved.json", "--watch-after-step", "1"});
     QVERIFY2(r.exitCode == 3, qPrintable(r.out + r.err));
-    const auto lines = events(r.out);
+    const auto lines = gw::test::jsonLines(r.out);
     int changed = -1, stopped = -1, started = 0;
     for (size_t k = 0; k < lines.size(); ++k) {
       const std::string e = lines[k].value("event", "");
@@ -162,30 +142,9 @@ class ExecuteWatchCliTest : public QObject {
       Run r = groundwork({"worldgen", "--task", "1", "--seed", seed, "--out", cell});
       QVERIFY2(r.exitCode == 0, qPrintable(r.err));
       const json truth = readJson(cell + "/truth.json");
-      // The reference plan's path and the distractor farthest from it.
-      std::vector<Eigen::Vector3d> path;
-      for (const auto& step : truth["reference_plan"]["task_steps"]) {
-        const std::string a = step["action"];
-        if (a.rfind("move_to([", 0) != 0) continue;
-        double x = 0, y = 0, z = 0;
-        if (std::sscanf(a.c_str(), "move_to([%lf, %lf, %lf])", &x, &y, &z) == 3) path.emplace_back(x, y, z);
-      }
-      QVERIFY(path.size() >= 2);
-      std::string bystander;
-      double farthest = 0;
-      for (const auto& o : truth["objects"]) {
-        const std::string name = o["name"];
-        if (name == "headphone" || name == "stand") continue;
-        Eigen::Vector3d lo, hi;
-        for (int a = 0; a < 3; ++a) lo[a] = o["extent"]["min"][a], hi[a] = o["extent"]["max"][a];
-        double nearest = 1e9;
-        for (size_t k = 0; k + 1 < path.size(); ++k)
-          for (int s = 0; s <= 100; ++s) {
-            const Eigen::Vector3d q = path[k] + (path[k + 1] - path[k]) * (s / 100.0);
-            nearest = std::min(nearest, (q.cwiseMax(lo).cwiseMin(hi) - q).norm());
-          }
-        if (nearest > farthest) farthest = nearest, bystander = name;
-      }
+      // The distractor farthest from the reference plan's path.
+      const auto [bystander, farthest] = gw::test::farBystander(truth);
+      QVERIFY(gw::test::referencePath(truth).size() >= 2);
       for (const auto& [object, stops] : {std::pair<std::string, bool>{"headphone", true}, {bystander, false}}) {
         if (object.empty() || (!stops && farthest < 0.2)) continue;  // no distractor far enough off the path
         const QString dir = tmpPath(QString("cell_%1_%2").arg(seed, QString::fromStdString(object)));

@@ -4,6 +4,7 @@
 // scene_changed event, a stop published the moment step K is reported done, no report of step K+1
 // running from the robot, and exit 3; the same view unchanged lets the robot run the plan to the
 // end. A watch before any step (K = 0) sends nothing at all.
+#include "support/changed_cells.h"
 #include "support/groundwork_process.h"
 #include "support/rosbridge_test_server.h"
 
@@ -33,27 +34,7 @@ json readJson(const QString& path) {
 
 void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
 
-// The scene with `name` moved by dx in the base frame (marker, candidates and extent).
-json movedObject(json scene, const std::string& name, double dx) {
-  for (auto& o : scene["objects"]) {
-    if (o["name"] != name) continue;
-    o["marker_base"][0] = o["marker_base"][0].get<double>() + dx;
-    for (auto& c : o["candidates"]) c["base"][0] = c["base"][0].get<double>() + dx;
-    o["extent_base"]["min"][0] = o["extent_base"]["min"][0].get<double>() + dx;
-    o["extent_base"]["max"][0] = o["extent_base"]["max"][0].get<double>() + dx;
-  }
-  scene.erase("object_points");  // the mask points stayed where they were: judge by the extent
-  return scene;
-}
 
-std::vector<json> events(const QString& out) {
-  std::vector<json> lines;
-  for (const QString& line : out.split('\n', Qt::SkipEmptyParts)) {
-    json j = json::parse(line.toStdString(), nullptr, false);
-    if (j.is_object()) lines.push_back(std::move(j));
-  }
-  return lines;
-}
 
 }  // namespace
 
@@ -120,7 +101,7 @@ class ExecuteWatchRosbridgeCliTest : public QObject {
     plan_ = dir_ + "/session.json";
     const json scene = readJson(scene_);
     QVERIFY(scene.is_object());
-    writeJson(dir_ + "/moved.json", movedObject(scene, "mug", 0.05));
+    writeJson(dir_ + "/moved.json", gw::test::sceneWithObjectShifted(scene, "mug", 0.05));
   }
 
   void a_moved_target_sends_a_stop_before_the_robot_begins_the_next_step() {
@@ -130,7 +111,7 @@ class ExecuteWatchRosbridgeCliTest : public QObject {
     std::vector<json> statuses;
     const Run r = executeOn(server, {"--watch", dir_ + "/moved.json", "--watch-after-step", "1"}, statuses);
     QVERIFY2(r.exitCode == 3, qPrintable(QString::number(r.exitCode) + "\n" + r.out + r.err));
-    const auto lines = events(r.out);
+    const auto lines = gw::test::jsonLines(r.out);
     int changed = -1, stopped = -1;
     for (size_t k = 0; k < lines.size(); ++k) {
       const std::string e = lines[k].value("event", "");

@@ -8,6 +8,7 @@
 
 #include "document/input_source.h"
 #include "document/scene_state.h"
+#include "support/changed_cells.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
 
@@ -28,45 +29,9 @@ nlohmann::json readJson(const std::string& path) {
   return nlohmann::json::parse(in, nullptr, false);
 }
 
-// A generated cell and the same cell with `object` moved by `by` (DIR/changed).
-bool writeCells(std::uint64_t seed, const std::string& object, const Eigen::Vector3d& by, const std::string& dir) {
-  worldgen::WorldgenOptions options;
-  options.task = 1;
-  options.seed = seed;
-  if (!worldgen::writeWorkCell(options, dir)) return false;
-  if (object.empty()) return true;
-  auto moved = worldgen::cellWithObjectMoved(worldgen::makeWorkCell(options.task, options.seed), object, by);
-  return moved && worldgen::writeCell(*moved, options, dir + "/changed");
-}
 
 Result<Frame> firstFrame(const document::OpenedInput& input) { return input.source->frame(0); }
 
-// The distractor farthest from the reference plan's straight-line path, and how far it is.
-std::pair<std::string, double> farBystander(const nlohmann::json& truth) {
-  std::vector<Eigen::Vector3d> path;
-  for (const auto& step : truth["reference_plan"]["task_steps"]) {
-    const std::string a = step["action"];
-    double x = 0, y = 0, z = 0;
-    if (a.rfind("move_to([", 0) == 0 && std::sscanf(a.c_str(), "move_to([%lf, %lf, %lf])", &x, &y, &z) == 3)
-      path.emplace_back(x, y, z);
-  }
-  std::string best;
-  double farthest = 0;
-  for (const auto& o : truth["objects"]) {
-    const std::string name = o["name"];
-    if (name == "headphone" || name == "stand") continue;
-    Eigen::Vector3d lo, hi;
-    for (int a = 0; a < 3; ++a) lo[a] = o["extent"]["min"][a], hi[a] = o["extent"]["max"][a];
-    double nearest = 1e9;
-    for (size_t k = 0; k + 1 < path.size(); ++k)
-      for (int s = 0; s <= 100; ++s) {
-        const Eigen::Vector3d q = path[k] + (path[k + 1] - path[k]) * (s / 100.0);
-        nearest = std::min(nearest, (q.cwiseMax(lo).cwiseMin(hi) - q).norm());
-      }
-    if (nearest > farthest) farthest = nearest, best = name;
-  }
-  return {best, farthest};
-}
 
 struct Cell {
   std::string dir;
@@ -126,12 +91,12 @@ class SceneWatchTest : public QObject {
     int bystanders = 0;
     for (const std::uint64_t seed : {5151u, 7373u}) {
       const std::string base = std::string(GW_TEST_TMP) + "/watch_" + std::to_string(seed);
-      QVERIFY(writeCells(seed, "", {}, base));
-      const auto [bystander, distance] = farBystander(readJson(base + "/truth.json"));
+      QVERIFY(test::writeChangedCells(seed, "", {}, base));
+      const auto [bystander, distance] = test::farBystander(readJson(base + "/truth.json"));
       for (const auto& [object, stops] : {std::pair<std::string, bool>{"headphone", true}, {bystander, false}}) {
         if (object.empty() || (!stops && distance < 0.2)) continue;  // no distractor far enough off the path
         const std::string dir = base + "_" + object;
-        QVERIFY(writeCells(seed, object, {0.04, 0.03, 0}, dir));
+        QVERIFY(test::writeChangedCells(seed, object, {0.04, 0.03, 0}, dir));
         Cell cell;
         std::string why;
         QVERIFY2(loadCell(dir, cell, why), why.c_str());
@@ -174,7 +139,7 @@ class SceneWatchTest : public QObject {
 
   void the_cell_unchanged_lets_every_step_run() {
     const std::string dir = std::string(GW_TEST_TMP) + "/watch_unchanged";
-    QVERIFY(writeCells(6262, "", {}, dir));
+    QVERIFY(test::writeChangedCells(6262, "", {}, dir));
     Cell cell;
     std::string why;
     QVERIFY2(loadCell(dir, cell, why), why.c_str());

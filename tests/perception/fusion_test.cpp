@@ -200,6 +200,36 @@ class FusionTest : public QObject {
     QVERIFY(!projection::isFusedFrame(lidarOnly));
   }
 
+  // Two scan points on one pixel's ray: the pixel takes the nearer (the one the camera sees),
+  // whichever the scan lists first; a pixel the depth camera has keeps its own point.
+  void a_pixel_keeps_the_nearest_scan_point_and_depth_pixels_stay() {
+    for (const bool nearFirst : {true, false}) {
+      Frame f;
+      f.K.fx = f.K.fy = 50;
+      f.K.cx = 15.5, f.K.cy = 11.5;
+      f.K.width = 32, f.K.height = 24;
+      f.bgr = cv::Mat(24, 32, CV_8UC3, cv::Scalar(90, 90, 90));
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      f.xyz = cv::Mat(24, 32, CV_32FC3, cv::Scalar(nan, nan, nan));
+      f.xyz.at<cv::Vec3f>(5, 5) = cv::Vec3f(0, 0, 0.8f);  // the depth camera's point at (5, 5)
+      const Eigen::Vector3f ray((16 - 15.5f) / 50, (12 - 11.5f) / 50, 1);  // lands on pixel (16, 12)
+      const Eigen::Vector3f nearPoint = 1.0f * ray, farPoint = 2.0f * ray;
+      const Eigen::Vector3f onDepth((5 - 15.5f) / 50 * 1.5f, (5 - 11.5f) / 50 * 1.5f, 1.5f);  // on (5, 5)
+      std::vector<Eigen::Vector3f> scan = nearFirst ? std::vector<Eigen::Vector3f>{nearPoint, farPoint, onDepth}
+                                                    : std::vector<Eigen::Vector3f>{farPoint, nearPoint, onDepth};
+      projection::FusionParams params;
+      params.densifyRadius = 0;
+      const auto stats = projection::fuseLidarIntoDepth(f, scan, params);
+      QCOMPARE(stats.landedPoints, 3);
+      QCOMPARE(stats.lidarPixels, 1);
+      QCOMPARE(projection::sensorAt(f, 16, 12), projection::PointSensor::Lidar);
+      QCOMPARE(f.lidarIndex.at<int>(12, 16), nearFirst ? 0 : 1);
+      QVERIFY(std::abs(f.xyz.at<cv::Vec3f>(12, 16)[2] - 1.0f) < 1e-6f);
+      QCOMPARE(projection::sensorAt(f, 5, 5), projection::PointSensor::DepthCamera);
+      QVERIFY(std::abs(f.xyz.at<cv::Vec3f>(5, 5)[2] - 0.8f) < 1e-6f);
+    }
+  }
+
   void confidence_uses_each_sensors_noise() {
     const Cell c = makeCell(1, 7305, "headphone");
     const Frame fused = frameOf(c.fusedScene);

@@ -8,6 +8,7 @@
 #include "execution/execution_panel.h"
 #include "plan/plan_editor.h"
 #include "settings/settings_dialog.h"
+#include "support/changed_cells.h"
 #include "support/gui_support.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
@@ -33,42 +34,7 @@ nlohmann::json readJson(const std::string& path) {
   return nlohmann::json::parse(in, nullptr, false);
 }
 
-// The generated cell at `seed` with `object` moved 4 cm in x and 3 cm in y (DIR/changed).
-bool writeCells(std::uint64_t seed, const std::string& object, const std::string& dir) {
-  worldgen::WorldgenOptions options;
-  options.task = 1;
-  options.seed = seed;
-  if (!worldgen::writeWorkCell(options, dir)) return false;
-  auto moved = worldgen::cellWithObjectMoved(worldgen::makeWorkCell(1, seed), object, {0.04, 0.03, 0});
-  return moved && worldgen::writeCell(*moved, options, dir + "/changed");
-}
 
-// The distractor farthest from the reference plan's straight-line path, and how far it is.
-std::pair<std::string, double> farBystander(const nlohmann::json& truth) {
-  std::vector<Eigen::Vector3d> path;
-  for (const auto& step : truth["reference_plan"]["task_steps"]) {
-    const std::string a = step["action"];
-    double x = 0, y = 0, z = 0;
-    if (a.rfind("move_to([", 0) == 0 && std::sscanf(a.c_str(), "move_to([%lf, %lf, %lf])", &x, &y, &z) == 3)
-      path.emplace_back(x, y, z);
-  }
-  std::string best;
-  double farthest = 0;
-  for (const auto& o : truth["objects"]) {
-    const std::string name = o["name"];
-    if (name == "headphone" || name == "stand") continue;
-    Eigen::Vector3d lo, hi;
-    for (int a = 0; a < 3; ++a) lo[a] = o["extent"]["min"][a], hi[a] = o["extent"]["max"][a];
-    double nearest = 1e9;
-    for (size_t k = 0; k + 1 < path.size(); ++k)
-      for (int s = 0; s <= 100; ++s) {
-        const Eigen::Vector3d q = path[k] + (path[k + 1] - path[k]) * (s / 100.0);
-        nearest = std::min(nearest, (q.cwiseMax(lo).cwiseMin(hi) - q).norm());
-      }
-    if (nearest > farthest) farthest = nearest, best = name;
-  }
-  return {best, farthest};
-}
 
 struct Outcome {
   std::vector<ExecutionEvent> events;
@@ -185,7 +151,7 @@ class SceneWatchGuiTest : public QObject {
 
   void a_moved_target_stops_the_arm_before_its_next_step() {
     const QString dir = test::scratch(QStringLiteral("cell_6464_headphone"));
-    QVERIFY(writeCells(6464, "headphone", dir.toStdString()));
+    QVERIFY(test::writeChangedCells(6464, "headphone", {0.04, 0.03, 0}, dir.toStdString()));
     Outcome out;
     QVERIFY(runWatched(dir, QStringLiteral("moved_target"), out));
     QVERIFY(!out.events.empty());
@@ -203,10 +169,10 @@ class SceneWatchGuiTest : public QObject {
       worldgen::WorldgenOptions options;
       options.seed = seed;
       QVERIFY(worldgen::writeWorkCell(options, base.toStdString()));
-      const auto [bystander, distance] = farBystander(readJson((base + "/truth.json").toStdString()));
+      const auto [bystander, distance] = test::farBystander(readJson((base + "/truth.json").toStdString()));
       if (bystander.empty() || distance < 0.2) continue;  // no distractor far enough off the path
       const QString dir = base + "_" + QString::fromStdString(bystander);
-      QVERIFY(writeCells(seed, bystander, dir.toStdString()));
+      QVERIFY(test::writeChangedCells(seed, bystander, {0.04, 0.03, 0}, dir.toStdString()));
       Outcome out;
       QVERIFY(runWatched(dir, QStringLiteral("moved_bystander"), out));
       QVERIFY(!out.events.empty());
