@@ -79,6 +79,18 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
   // Refused before the approval is given and used up.
   if (target_.kind == RobotTarget::Kind::Rosbridge && (!client_ || !client_->isConnected()))
     return makeError("not sent: " + targetDescription().toStdString() + " is not connected");
+  if (options.resume && target_.kind == RobotTarget::Kind::Rosbridge)
+    return makeError("not sent: going on from step " + std::to_string(options.resume->firstStep + 1) +
+                     " runs on the simulated arm only (" + targetDescription().toStdString() +
+                     " cannot be told where the executed steps left the arm)");
+  if (options.resume && (!options.settings || !options.settings->prefix ||
+                         options.settings->prefix->skipSteps != options.resume->firstStep))
+    return makeError("not sent: going on from step " + std::to_string(options.resume->firstStep + 1) +
+                     " needs the verifier settings of that start (the executed prefix)");
+  if (options.resume) {  // before the approval is given and used up: can the arm stand there?
+    robot::SimulatedArm probe(arm_, scene, target_.faults);
+    if (auto st = probe.resumeAt(*options.resume); !st) return makeError("not sent: " + st.error());
+  }
   const plan::Plan written = draft.toPlan();
   const robot::BoundScene bound = robot::boundSceneInMemory(scene, sceneJson, options.cloudSha256);
   plan::VerifierSettings settings;
@@ -127,6 +139,12 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
   if (target_.kind == RobotTarget::Kind::Simulated) {
     sim_ = std::make_unique<robot::SimulatedArm>(arm_, scene, target_.faults);
     if (gate_) sim_->setStepGate(gate_);
+    if (options.resume)
+      if (auto st = sim_->resumeAt(*options.resume); !st) {
+        authority_.revoke("the simulated arm cannot stand where the executed steps left it");
+        sim_.reset();
+        return makeError("not sent: " + st.error());
+      }
     if (auto st = sim_->start(plan, approval->id, authority_); !st) {
       authority_.revoke("the simulated arm refused the plan");
       for (const auto& e : sim_->advance(0)) onEvent(e);

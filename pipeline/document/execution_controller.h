@@ -42,6 +42,11 @@ struct SendOptions {
   std::string cloudSha256;  // of the scene's obstacle cloud (SceneState::cloudSha256)
   std::string configDir;    // the operator's key and the trusted keys; "" = robot::defaultConfigDir()
   bool allowUnsigned = false;  // the workbench setting, off by default
+  // A plan whose first steps ran (a re-plan's executed prefix, as `execute --from-step`): the
+  // simulated arm stands where they left it (SimulatedArm::resumeAt) and runs from
+  // resume->firstStep; `settings` must then hold the matching prefix (approve --from-step's).
+  // Refused on rosbridge, which has no way to be told where the arm already is.
+  std::optional<robot::ResumePoint> resume;
 };
 
 class ExecutionController : public QObject {

@@ -5,14 +5,25 @@
 
 #include "session/workbench.h"
 
+#include <algorithm>
+
 namespace gw::ui {
 
 const document::PlanDraft& WorkbenchPlanFacet::draft() const { return wb_.draft(); }
-bool WorkbenchPlanFacet::setAction(int row, const QString& text) { return wb_.editing_.setAction(row, text); }
-bool WorkbenchPlanFacet::setDescription(int row, const QString& text) { return wb_.editing_.setDescription(row, text); }
-bool WorkbenchPlanFacet::insertStep(int row, const QString& text) { return wb_.editing_.insertStep(row, text); }
-bool WorkbenchPlanFacet::removeStep(int row) { return wb_.editing_.removeStep(row); }
-bool WorkbenchPlanFacet::moveStep(int from, int to) { return wb_.editing_.moveStep(from, to); }
+// Under a re-plan's review the executed steps are locked and the rows stay the review's rows.
+bool WorkbenchPlanFacet::setAction(int row, const QString& text) {
+  return !wb_.replanRefusesEdit(row, false) && wb_.editing_.setAction(row, text);
+}
+bool WorkbenchPlanFacet::setDescription(int row, const QString& text) {
+  return !wb_.replanRefusesEdit(row, false) && wb_.editing_.setDescription(row, text);
+}
+bool WorkbenchPlanFacet::insertStep(int row, const QString& text) {
+  return !wb_.replanRefusesEdit(row, true) && wb_.editing_.insertStep(row, text);
+}
+bool WorkbenchPlanFacet::removeStep(int row) { return !wb_.replanRefusesEdit(row, true) && wb_.editing_.removeStep(row); }
+bool WorkbenchPlanFacet::moveStep(int from, int to) {
+  return !wb_.replanRefusesEdit(std::min(from, to), true) && wb_.editing_.moveStep(from, to);
+}
 bool WorkbenchPlanFacet::approve(int row) { return wb_.editing_.approve(row); }
 bool WorkbenchPlanFacet::reject(int row) { return wb_.editing_.reject(row); }
 bool WorkbenchPlanFacet::approveAll() { return wb_.editing_.approveAll(); }
@@ -35,5 +46,19 @@ std::optional<robot::Approval> WorkbenchPlanFacet::approvalInForce() const {
 void WorkbenchPlanFacet::selectStep(int row) { wb_.selectStep(row); }
 int WorkbenchPlanFacet::selectedStep() const { return wb_.selectedStep_; }
 StepTrace WorkbenchPlanFacet::trace(int row) const { return wb_.trace(row); }
+
+}  // namespace gw::ui
+
+namespace gw::ui {
+
+bool WorkbenchPlanFacet::canReplan() const { return wb_.replanBlocker().isEmpty(); }
+QString WorkbenchPlanFacet::replanBlocker() const { return wb_.replanBlocker(); }
+int WorkbenchPlanFacet::replanFromStepNumber() const {
+  return wb_.lastRun_ ? static_cast<int>(wb_.lastRun_->done) + 1 : -1;
+}
+Status WorkbenchPlanFacet::replanFromStep() { return wb_.replanFromStep(); }
+const ReplanReview* WorkbenchPlanFacet::replanReview() const { return wb_.replan_ ? &wb_.replan_->review : nullptr; }
+Status WorkbenchPlanFacet::confirmReplan() { return wb_.confirmReplan(); }
+Status WorkbenchPlanFacet::rejectReplan() { return wb_.rejectReplan(); }
 
 }  // namespace gw::ui

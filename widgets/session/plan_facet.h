@@ -12,6 +12,7 @@
 #include "robot/approval.h"
 #include "robot/execution.h"
 #include "robot/sim_arm.h"
+#include "session/replan_review.h"
 
 #include <Eigen/Core>
 #include <QObject>
@@ -74,6 +75,21 @@ class PlanFacet : public QObject {
   virtual int selectedStep() const = 0;
   virtual StepTrace trace(int row) const = 0;
 
+  // Re-planning after a stopped run (issue 25): the steps after the K that ran are planned again
+  // on the newest view of the cell (the watch's, else a newer frame), in the background as the
+  // loop runs (cancel stops it). The result is a review (session/replan_review.h) shown in the
+  // plan editor as a diff: the operator approves its changed and added steps, confirms the whole,
+  // and Send goes on from step K+1 (the approval unit with `approve --from-step` semantics);
+  // rejecting it restores the plan and the scene from before. A facet without re-planning (a
+  // panel test's fake) keeps these defaults.
+  virtual bool canReplan() const { return false; }
+  virtual QString replanBlocker() const { return tr("re-planning is not available here"); }
+  virtual int replanFromStepNumber() const { return -1; }  // K+1 (1-based), -1 when nothing ran
+  virtual Status replanFromStep() { return makeError("re-planning is not available here"); }
+  virtual const ReplanReview* replanReview() const { return nullptr; }
+  virtual Status confirmReplan() { return makeError("no re-plan to confirm"); }
+  virtual Status rejectReplan() { return makeError("no re-plan to reject"); }
+
  signals:
   void stepSelected(int row);
   void planSent(const QString& path);
@@ -90,6 +106,8 @@ class PlanFacet : public QObject {
   void executionRunningChanged(bool running);
   void armMoved();  // armState() changed
   void linkStatus(bool ok, const QString& text);  // the robot link's health, one line
+  // A re-plan became possible or not, started, arrived, was confirmed, rejected or sent.
+  void replanChanged();
 
  protected:
   explicit PlanFacet(QObject* parent = nullptr) : QObject(parent) {}

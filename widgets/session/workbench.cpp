@@ -279,6 +279,7 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   editing_.draft().frameChanged(makeVerifier());
   if (!pendingSession_.is_null()) applyPendingSession();
   emit sceneFacet_.sceneChanged(true);
+  emit planFacet_.replanChanged();  // a newer frame may be what a re-plan runs on
 }
 
 bool Workbench::waitUntilIdle(int timeoutMs) {

@@ -197,6 +197,40 @@ class Workbench : public QObject {
                       const nlohmann::json& after);
   void applyPendingSession();
   Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
+
+  // Re-planning after a stopped run (workbench_replan.cpp).
+  struct RunRecord {  // the last Send: what ran, on which scene, how far
+    nlohmann::json plan;  // the draft as sent (VLM format, numbered by position)
+    std::shared_ptr<const document::SceneState> scene;
+    std::size_t done = 0;  // steps done (a resumed run counts its executed prefix)
+    bool ended = false, finished = false;
+  };
+  std::optional<RunRecord> lastRun_;
+  // The newest view of the cell handed to the watch (a scene input, or a held live frame).
+  struct WatchedView {
+    document::OpenedInput input;
+    int frame = 0;
+  };
+  std::optional<WatchedView> watchedView_;
+  struct ReplanState {
+    ReplanReview review;
+    std::vector<document::DraftStep> oldSteps;  // the draft before, for a rejection
+    std::shared_ptr<const document::SceneState> oldScene;
+    plan::VerifierSettings settings;  // with the executed prefix (approve --from-step's)
+    std::optional<robot::ResumePoint> resume;  // none when nothing ran (K = 0)
+    bool sent = false;
+  };
+  std::optional<ReplanState> replan_;
+  QString replanBlocker() const;
+  Status replanFromStep();
+  Status confirmReplan();
+  Status rejectReplan();
+  // True (and the refusal said) when the review forbids this edit: an executed row, or a
+  // structural edit while the re-plan is under review.
+  bool replanRefusesEdit(int row, bool structural);
+  struct ReplanOutput;
+  void finishReplan(Result<std::shared_ptr<ReplanOutput>> result);
+  void recordRunEvent(const robot::ExecutionEvent& e);
 };
 
 }  // namespace gw::ui

@@ -50,6 +50,9 @@ void Workbench::startAfresh(const QString& why) {
     const nlohmann::json planJson = draft().toJson();
     recordDecision("reject", "set aside: " + why.toStdString(), planJson, nlohmann::json());
   }
+  replan_.reset();
+  lastRun_.reset();
+  watchedView_.reset();
   editing_.clearPlan();
   dialogue_.clear();
   outcome_.reset();
@@ -58,6 +61,7 @@ void Workbench::startAfresh(const QString& why) {
   setSessionFile(QString());
   emit loopFacet_.dialogueChanged(-1);
   emit planFacet_.startedAfresh(why);
+  emit planFacet_.replanChanged();
   // What the last run, execution or model error said was about the old input.
   modelStatusFromSettings();
   if (!lastLink_.reason.isEmpty()) setStatus(document::Component::Robot, lastLink_.health, lastLink_.reason);
@@ -102,7 +106,8 @@ document::PlanDraft::Verifier Workbench::makeVerifier() const {
   if (!scene_) return {};
   auto scene = scene_;
   const std::string task = task_.toStdString();
-  const plan::VerifierSettings vs = settings_.verifierSettings();
+  // Under a re-plan, the executed prefix's settings (its first K steps ran: approve --from-step's).
+  const plan::VerifierSettings vs = replan_ ? replan_->settings : settings_.verifierSettings();
   // A marker the operator moved: a step still aimed (in x-y, within 3 cm) where it was, and not
   // where it is now, is flagged, since the plan was made for the old point.
   struct Moved {

@@ -38,6 +38,7 @@ void Workbench::onExecutionEvent(const robot::ExecutionEvent& e) {
     case K::LinkLost: setStatus(document::Component::Robot, document::Health::Error, text); break;
   }
   if (robot::isTerminal(e.kind)) say(text);
+  recordRunEvent(e);
 }
 
 Status Workbench::send() {
@@ -47,9 +48,21 @@ Status Workbench::send() {
                   : !scene_ ? tr("no scene to send a plan for")
                             : tr("not sent: %1").arg(qs(d.sendBlocker())));
   }
+  // A re-plan goes on from step K+1 once the operator confirmed it at this revision, with its
+  // executed prefix intact: the approval binds the prefix's state (settings), as
+  // `approve --from-step K+1` does, and the simulated arm resumes where step K left it.
+  if (replan_) {
+    if (replan_->sent)
+      return refuse(tr("not sent: this re-plan went out already; re-plan again from where the run stopped"));
+    if (const std::string p = replan_->review.prefixProblem(d); !p.empty())
+      return refuse(tr("not sent: refused: %1").arg(qs(p)));
+    if (!replan_->review.confirmedAt(d.revision()))
+      return refuse(tr("not sent: confirm the re-plan first (approve its changed and added steps, then Confirm re-plan)"));
+  }
   // The approval unit decides, as for `approve` and `execute` (document::ExecutionController::send).
   document::SendOptions options;
-  options.settings = settings_.verifierSettings();
+  options.settings = replan_ ? replan_->settings : settings_.verifierSettings();
+  if (replan_) options.resume = replan_->resume;
   options.task = task_.toStdString();
   options.cloudSha256 = scene_->cloudSha256();
   options.allowUnsigned = settings_.allowUnsignedApprovals;
@@ -61,6 +74,9 @@ Status Workbench::send() {
   }
   // The approvals went out with this send: whatever becomes of the run, they never enable Send
   // again (the run goes on: the draft's revision is unchanged).
+  lastRun_ = RunRecord{planJson, scene_, replan_ ? replan_->review.executed() : 0, false, false};
+  watchedView_.reset();  // a view from before this run is no newer view of its cell
+  if (replan_) replan_->sent = true;
   editing_.draft().markSent();
   editing_.undoStack().setClean();  // the edits went out: a new input need not ask about them
   recordDecision("approve", "send: approval " + approval->id + " to " + execution_.targetDescription().toStdString() +
@@ -81,6 +97,7 @@ Status Workbench::send() {
   if (!written) say(tr("sent, but the record was not written: %1").arg(qs(written.error())));
   lastSent_ = written ? qs(*written) : QString();
   emit planFacet_.planSent(lastSent_);
+  emit planFacet_.replanChanged();
   return {};
 }
 

@@ -98,6 +98,13 @@ class WorkbenchPlanFacet final : public PlanFacet {
   void selectStep(int row) override;
   int selectedStep() const override;
   StepTrace trace(int row) const override;
+  bool canReplan() const override;
+  QString replanBlocker() const override;
+  int replanFromStepNumber() const override;
+  Status replanFromStep() override;
+  const ReplanReview* replanReview() const override;
+  Status confirmReplan() override;
+  Status rejectReplan() override;
 
  private:
   Workbench& wb_;

@@ -102,11 +102,16 @@ void Workbench::finishLoop(Result<loop::LoopOutcome> result) {
   if (modelFailed) setStatus(document::Component::Model, document::Health::Error, qs(outcome_->iterations.back().error));
   if (outcome_->finalIteration >= 0) {
     const auto& it = outcome_->iterations[static_cast<std::size_t>(outcome_->finalIteration)];
+    if (replan_) {  // a new plan from the loop ends any re-plan's review
+      replan_.reset();
+      editing_.draft().setVerifier(makeVerifier());
+    }
     editing_.loadPlan(it.plan, it.index);
   }
   recomputeSupervisorStatus();
   emit loopFacet_.dialogueChanged(-1);
   emit loopFacet_.loopFinished(outcome_->accepted());
+  emit planFacet_.replanChanged();
 }
 
 }  // namespace gw::ui

@@ -32,6 +32,7 @@ Status Workbench::watchView(const QStringList& paths) {
   auto frame = opened->source->frame(opened->source->frameCount() - 1);
   if (!frame) return refuse(tr("watch: %1").arg(QString::fromStdString(frame.error())));
   watch_.offerFrame(*frame, document::perceiverFor(*opened, watchPerception()));
+  watchedView_ = WatchedView{*opened, opened->source->frameCount() - 1};  // what a re-plan runs on
   return {};
 }
 
@@ -59,7 +60,13 @@ void Workbench::watchWhileExecuting() {
   });
   watch_.attach(execution_);
   connect(&live_, &document::LiveInput::frameHeld, this, [this](const Frame& frame) {
-    if (execution_.running()) watch_.offerFrame(frame);
+    if (!execution_.running()) return;
+    watch_.offerFrame(frame);
+    if (input_ && input_->kind == document::kLiveKind) {  // the newest view, for a re-plan
+      document::OpenedInput view = *input_;
+      view.source = std::make_shared<document::SnapshotSource>(frame, "the watched live frame");
+      watchedView_ = WatchedView{std::move(view), 0};
+    }
   });
   connect(&watch_, &document::SceneWatch::logged, this, [this](const QString& line) { say(line); });
   connect(&watch_, &document::SceneWatch::stopNeeded, this, [this](const QString& why) {
