@@ -61,12 +61,14 @@ MainWindow::MainWindow(bool persist, QWidget* parent)
   bar->setObjectName(QStringLiteral("taskToolBar"));
   bar->setMovable(false);
   bar->addWidget(taskBar_);
+
   image_ = new ui::ImagePanel(wb.scene(), wb.loop(), wb.plan(), this);
   scene_ = new ui::ScenePanel(wb.scene(), wb.plan(), wb.settings(), this);
   dialogue_ = new ui::DialoguePanel(wb.loop(), wb.plan(), wb.settings(), this);
   plan_ = new ui::PlanEditor(wb.plan(), wb.loop(), wb.statuses(), this);
   frames_ = new ui::FramesPanel(wb.input(), wb.scene(), wb.loop(), wb.statuses(), this);
   execution_ = new ui::ExecutionPanel(wb.plan(), wb.statuses(), this);
+
   addDock(image_, tr("Image"), QStringLiteral("imageDock"), Qt::LeftDockWidgetArea);
   addDock(scene_, tr("3D view"), QStringLiteral("sceneDock"), Qt::LeftDockWidgetArea);
   addDock(dialogue_, tr("Dialogue"), QStringLiteral("dialogueDock"), Qt::RightDockWidgetArea);
@@ -193,6 +195,11 @@ void MainWindow::createMenus() {
   plan->addSeparator();
   plan->addAction(plan_->undoAction());
   plan->addAction(plan_->redoAction());
+  plan->addSeparator();
+  // After a stopped run: re-plan the steps left, review the diff, confirm it (issue 25).
+  plan->addAction(execution_->replanAction());
+  plan->addAction(plan_->confirmReplanAction());
+  plan->addAction(plan_->rejectReplanAction());
   plan->addSeparator();
   plan->addAction(plan_->sendAction());
   QMenu* view = menuBar()->addMenu(tr("&View"));

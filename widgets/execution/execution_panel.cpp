@@ -5,6 +5,7 @@
 #include "session/plan_facet.h"
 #include "session/status_facet.h"
 
+#include <QAction>
 #include <QColor>
 #include <QDateTime>
 #include <QHBoxLayout>
@@ -45,6 +46,18 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
   top->addLayout(labels, 1);
   top->addWidget(stop_);
   layout->addLayout(top);
+  replan_ = new QAction(icon(QStringLiteral("run")), tr("Re-plan from step ..."), this);
+  replan_->setObjectName(QStringLiteral("replanFromStep"));
+  replan_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R));
+  replan_->setShortcutContext(Qt::WindowShortcut);
+  addAction(replan_);
+  replanButton_ = new QPushButton(this);
+  replanButton_->setObjectName(QStringLiteral("replanButton"));
+  layout->addWidget(replanButton_);
+  connect(replanButton_, &QPushButton::clicked, replan_, &QAction::trigger);
+  connect(replan_, &QAction::triggered, this, [this] { (void)plan_.replanFromStep(); });  // a refusal: message()
+  connect(&plan_, &PlanFacet::replanChanged, this, &ExecutionPanel::refreshReplan);
+  connect(&plan_, &PlanFacet::executionRunningChanged, this, [this](bool) { refreshReplan(); });
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1);
   progress_->setValue(0);
@@ -62,6 +75,7 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
 
   target_->setText(tr("Target: %1").arg(plan_.targetDescription()));
   link_->setText(statuses.status(document::Component::Robot).reason);
+  refreshReplan();
   connect(stop_, &QPushButton::clicked, &plan_, &PlanFacet::stop);
   connect(&plan_, &PlanFacet::planSent, this, [this](const QString&) { onSent(); });
   connect(&plan_, &PlanFacet::startedAfresh, this, [this](const QString& why) {
@@ -82,6 +96,20 @@ ExecutionPanel::ExecutionPanel(PlanFacet& plan, const StatusFacet& statuses, QWi
   });
 }
 
+// The re-plan action's text names the step it goes on from; its tooltip why it is disabled.
+void ExecutionPanel::refreshReplan() {
+  const int from = plan_.replanFromStepNumber();
+  const QString text = from > 0 ? tr("Re-plan from step %1").arg(from) : tr("Re-plan from step ...");
+  const QString key = replan_->shortcut().toString(QKeySequence::NativeText);
+  replan_->setText(text);
+  replan_->setEnabled(plan_.canReplan());
+  replan_->setToolTip(plan_.canReplan() ? tr("%1 on the newest view of the cell (%2)").arg(text, key)
+                                        : tr("%1 (%2): %3").arg(text, key, plan_.replanBlocker()));
+  replanButton_->setText(QStringLiteral("%1 (%2)").arg(text, key));
+  replanButton_->setEnabled(replan_->isEnabled());
+  replanButton_->setToolTip(replan_->toolTip());
+}
+
 QString ExecutionPanel::linkText() const { return link_->text(); }
 QString ExecutionPanel::stateText() const { return state_->text(); }
 QString ExecutionPanel::logText() const { return log_->toPlainText(); }
@@ -93,6 +121,12 @@ void ExecutionPanel::onSent() {
     steps_->addItem(QStringLiteral("%1  %2  -  pending").arg(i + 1).arg(qs(d.step(i).actionText)));
   progress_->setRange(0, std::max<int>(1, static_cast<int>(d.size())));
   progress_->setValue(0);
+  // A re-plan goes on from step K+1: the first K ran before the stop.
+  if (const ReplanReview* r = plan_.replanReview(); r && r->sent()) {
+    for (std::size_t i = 0; i < r->executed() && i < d.size(); ++i)
+      markStep(static_cast<int>(i), tr("done before the stop"), QColor(207, 216, 220));
+    progress_->setValue(static_cast<int>(r->executed()));
+  }
   // Sending starts the arm on its first step before planSent reaches this panel: that step's
   // event came when the list was still empty.
   if (plan_.executing() && plan_.executingStep() >= 0) {

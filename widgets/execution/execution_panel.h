@@ -1,12 +1,15 @@
 // The execution dock: where the plan goes (the simulated arm or the rosbridge URL) and the link's
 // state, each sent step with its progress (the one the arm runs highlighted), the run's events,
-// and Stop, which stops the arm at once and voids the approval.
+// and Stop, which stops the arm at once and voids the approval. After a stopped run, "Re-plan from
+// step K+1" (Ctrl+Shift+R; also in the main window's Plan menu and task toolbar) re-plans the
+// steps left on the newest view of the cell (PlanFacet::replanFromStep).
 #pragma once
 
 #include "robot/execution.h"
 
 #include <QWidget>
 
+class QAction;
 class QLabel;
 class QListWidget;
 class QPlainTextEdit;
@@ -30,6 +33,8 @@ class ExecutionPanel : public QWidget {
   QString stateText() const;
   QPushButton& stopButton() { return *stop_; }
   QString logText() const;
+  QAction* replanAction() const { return replan_; }
+  QPushButton& replanButton() { return *replanButton_; }
 
  private:
   PlanFacet& plan_;
@@ -40,6 +45,9 @@ class ExecutionPanel : public QWidget {
   QProgressBar* progress_;
   QPlainTextEdit* log_;
   QPushButton* stop_;
+  QAction* replan_;
+  QPushButton* replanButton_;
+  void refreshReplan();
 
   void onSent();
   void onEvent(const robot::ExecutionEvent& e);

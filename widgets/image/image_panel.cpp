@@ -82,6 +82,7 @@ ImagePanel::ImagePanel(SceneFacet& scene, const LoopFacet& loop, const PlanFacet
   connect(&scene_, &SceneFacet::sceneChanged, this, &ImagePanel::followScene);
   connect(&loop_, &LoopFacet::loopFinished, this, &ImagePanel::followScene);
   connect(&plan_, &PlanFacet::stepSelected, this, &ImagePanel::followSelection);
+  connect(&plan_, &PlanFacet::replanChanged, this, &ImagePanel::followReplan);
   applyLayers();
   followScene();
   showReadout(QString());
@@ -130,6 +131,17 @@ void ImagePanel::followScene() {
                                  : tr("The regions of interest the model asked about: dashed cyan circles, the "
                                       "measured point crossed"));
   view_->setRegionsOfInterest(std::move(rois));
+}
+
+// Marked while the re-plan is under review and its run goes on; its old place is where the
+// approved scene's marker showed in the same camera's image.
+void ImagePanel::followReplan() {
+  std::vector<MovedMark> marks;
+  if (const ReplanReview* r = plan_.replanReview())
+    for (const MovedObject& m : r->moved())
+      marks.push_back({QPointF(m.fromPx.x(), m.fromPx.y()), QPointF(m.toPx.x(), m.toPx.y()),
+                       tr("%1 moved %2 cm").arg(QString::fromStdString(m.name)).arg(m.byM * 100, 0, 'f', 1)});
+  view_->setMovedObjects(std::move(marks));
 }
 
 void ImagePanel::followSelection(int row) { view_->setHighlightedObject(plan_.trace(row).objectIndex); }

@@ -48,6 +48,7 @@ class ImagePanel : public QWidget {
   void showReadout(const QString& text);
   void followScene();
   void followSelection(int row);
+  void followReplan();  // the re-plan's moved objects, ringed
 };
 
 }  // namespace gw::ui

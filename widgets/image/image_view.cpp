@@ -9,6 +9,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPolygonF>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -227,6 +228,48 @@ void ImageView::resizeEvent(QResizeEvent*) {
   if (!userZoomed_) fitToWindow();
 }
 
+void ImageView::setMovedObjects(std::vector<MovedMark> moved) {
+  moved_ = std::move(moved);
+  update();
+}
+
+// Each moved object: its old place a dashed ghost circle, an arrow to where it is now, a ring
+// there, and its name with how far it moved.
+void ImageView::paintMoved(QPainter& p) const {
+  const QColor ring(255, 109, 0);
+  for (const MovedMark& m : moved_) {
+    const QPointF a = toWidget(m.from), b = toWidget(m.to);
+    const double r = std::max(14.0, 22 * scale_);
+    p.setBrush(QColor(255, 255, 255, 60));
+    p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
+    p.drawEllipse(a, r, r);
+    const QPointF d = b - a;
+    const double len = std::hypot(d.x(), d.y());
+    if (len > 2 * r) {  // the arrow between the two circles
+      const QPointF u = d / len;
+      const QPointF s = a + u * r, e = b - u * (r + 2);
+      p.setPen(QPen(ring, 3));
+      p.drawLine(s, e);
+      const QPointF n(-u.y(), u.x());
+      p.setBrush(ring);
+      p.drawPolygon(QPolygonF({e + u * 2, e - u * 12 + n * 7, e - u * 12 - n * 7}));
+    }
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(QColor(0, 0, 0, 160), 6));
+    p.drawEllipse(b, r, r);
+    p.setPen(QPen(ring, 4));
+    p.drawEllipse(b, r, r);
+    QFont f = p.font();
+    f.setBold(true);
+    p.setFont(f);
+    const QRectF box = p.fontMetrics().boundingRect(m.label).adjusted(-4, -2, 4, 2);
+    const QRectF at(b + QPointF(r + 6, -r - box.height()), box.size());
+    p.fillRect(at, QColor(255, 109, 0, 220));
+    p.setPen(Qt::white);
+    p.drawText(at, Qt::AlignCenter, m.label);
+  }
+}
+
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(40, 40, 44));
@@ -251,6 +294,7 @@ void ImageView::paintEvent(QPaintEvent*) {
   p.setRenderHint(QPainter::Antialiasing);
   if (layers_.rois) paintRois(p);
   if (layers_.markers) paintMarkers(p);
+  paintMoved(p);
   if (layers_.heatmap) paintColourBar(p);
   paintLegend(p);
 }

@@ -33,6 +33,13 @@ struct ImageLayers {
   bool sensors = false;
 };
 
+// An object a scene change moved, as the image view marks it: a ring where it is now, its old
+// place ghosted (dashed) and an arrow from there (image pixels).
+struct MovedMark {
+  QPointF from, to;
+  QString label;  // "headphone moved 5.0 cm"
+};
+
 class ImageView : public QWidget {
   Q_OBJECT
 
@@ -44,6 +51,9 @@ class ImageView : public QWidget {
   const ImageLayers& layers() const { return layers_; }
   void setRegionsOfInterest(std::vector<loop::RoiPoint> rois);
   void setHighlightedObject(int objectIndex);
+  // The objects a re-plan's scene change moved (empty: none shown).
+  void setMovedObjects(std::vector<MovedMark> moved);
+  const std::vector<MovedMark>& movedObjects() const { return moved_; }
 
   void fitToWindow();
   void zoomBy(double factor, QPointF aroundWidgetPos);
@@ -83,6 +93,7 @@ class ImageView : public QWidget {
   int noDepthPixels_ = 0;
   ImageLayers layers_;
   std::vector<loop::RoiPoint> rois_;
+  std::vector<MovedMark> moved_;
   int highlighted_ = -1;
   double scale_ = 1;
   QPointF offset_;       // widget position of image pixel (0, 0)'s corner
@@ -100,6 +111,7 @@ class ImageView : public QWidget {
   void paintMarkers(QPainter& p) const;
   QRectF labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const;
   void paintRois(QPainter& p) const;
+  void paintMoved(QPainter& p) const;
   void paintColourBar(QPainter& p) const;
   void paintLegend(QPainter& p) const;
 };

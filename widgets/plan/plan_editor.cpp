@@ -89,6 +89,23 @@ PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet
   for (QAction* a : {up_, down_, undo_, redo_})
     if (auto* b = qobject_cast<QToolButton*>(bar->widgetForAction(a))) b->setToolButtonStyle(Qt::ToolButtonIconOnly);
   layout->addWidget(bar);
+  replanBar_ = new QWidget(this);
+  replanBar_->setObjectName(QStringLiteral("replanBar"));
+  auto* replanRow = new QHBoxLayout(replanBar_);
+  replanRow->setContentsMargins(2, 0, 2, 0);
+  legend_ = new QLabel(replanBar_);
+  legend_->setObjectName(QStringLiteral("replanLegend"));
+  legend_->setWordWrap(true);
+  legend_->setTextFormat(Qt::RichText);
+  replanRow->addWidget(legend_, 1);
+  for (QAction* a : {confirmReplan_, rejectReplan_}) {
+    auto* b = new QToolButton(replanBar_);
+    b->setDefaultAction(a);
+    b->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    replanRow->addWidget(b);
+  }
+  replanBar_->hide();
+  layout->addWidget(replanBar_);
   table_ = new QTableView(this);
   table_->setObjectName(QStringLiteral("planTable"));
   table_->setModel(model_);
@@ -124,10 +141,52 @@ PlanEditor::PlanEditor(PlanFacet& plan, const LoopFacet& loop, const StatusFacet
 
   connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this,
           [this](const QModelIndex& current) { plan_.selectStep(current.isValid() ? current.row() : -1); });
-  connect(&plan_, &PlanFacet::draftChanged, this, &PlanEditor::refresh);
+  connect(&plan_, &PlanFacet::draftChanged, this, &PlanEditor::refreshReplan);
   connect(&plan_, &PlanFacet::editRefused, blocker_,
           [this](const QString& m) { blocker_->setText(QStringLiteral("<b>%1</b>").arg(m.toHtmlEscaped())); });
   connect(&statuses, &StatusFacet::busyChanged, this, &PlanEditor::refresh);
+  connect(&plan_, &PlanFacet::replanChanged, this, &PlanEditor::refreshReplan);
+  refreshReplan();
+}
+
+QString PlanEditor::legendText() const { return replanBar_->isHidden() ? QString() : legend_->text(); }
+
+// The review's legend and its state, and the old-action column beside the new one.
+void PlanEditor::refreshReplan() {
+  const ReplanReview* r = model_->review();
+  replanBar_->setVisible(r != nullptr);
+  if (r) {
+    auto swatch = [](ReplanRow row, const QString& text) {
+      const QColor c = replanRowColour(row);
+      return QStringLiteral("<span style=\"background:%1;\">&nbsp;&nbsp;&nbsp;&nbsp;</span>&nbsp;%2")
+          .arg(c.isValid() ? c.name() : QStringLiteral("#ffffff"), text);
+    };
+    QStringList parts;
+    parts << swatch(ReplanRow::Done, tr("done (ran, locked)")) << swatch(ReplanRow::Changed, tr("changed"))
+          << swatch(ReplanRow::Added, tr("added")) << swatch(ReplanRow::Unchanged, tr("unchanged (approval carried over)"));
+    QString text = tr("<b>Re-plan %1</b><br>").arg(QString::fromStdString(r->summary()).toHtmlEscaped()) +
+                   parts.join(QStringLiteral(" &nbsp; "));
+    QStringList removed;
+    for (const auto& [id, action] : r->removed())
+      removed << QStringLiteral("<s>%1 %2</s>").arg(QString::fromStdString(id), QString::fromStdString(action).toHtmlEscaped());
+    if (!removed.isEmpty()) text += tr("<br>Removed: %1").arg(removed.join(QStringLiteral(", ")));
+    QStringList moved;
+    for (const auto& m : r->moved())
+      moved << tr("%1 by %2 cm").arg(QString::fromStdString(m.name).toHtmlEscaped()).arg(m.byM * 100, 0, 'f', 1);
+    if (!moved.isEmpty()) text += tr("<br>Moved (ringed in the image and 3D views): %1").arg(moved.join(QStringLiteral(", ")));
+    const QString next =
+        r->sent()                                      ? tr("Sent: the arm goes on from step %1.").arg(r->executed() + 1)
+        : r->confirmedAt(plan_.draft().revision())     ? tr("Confirmed: Send goes on from step %1.").arg(r->executed() + 1)
+                                                       : tr("Approve each changed and added step, then Confirm re-plan.");
+    text += QStringLiteral("<br><i>%1</i>").arg(next);
+    legend_->setText(text);
+    // The old action beside the new one.
+    QHeaderView* header = table_->horizontalHeader();
+    const int visual = header->visualIndex(PlanTableModel::BeforeReplanColumn);
+    const int target = header->visualIndex(PlanTableModel::ParametersColumn) + 1;
+    if (visual >= 0 && visual != target) header->moveSection(visual, target);
+    header->setSectionResizeMode(PlanTableModel::BeforeReplanColumn, QHeaderView::ResizeToContents);
+  }
   refresh();
 }
 
@@ -143,7 +202,10 @@ void PlanEditor::createActions() {
   undo_ = makeAction(this, tr("Undo"), QStringLiteral("undo"), QKeySequence::Undo, QStringLiteral("undo"));
   redo_ = makeAction(this, tr("Redo"), QStringLiteral("redo"), QKeySequence::Redo, QStringLiteral("redo"));
   send_ = makeAction(this, tr("Send"), QStringLiteral("send"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Return), QStringLiteral("send"));
-  for (QAction* a : {add_, delete_, up_, down_, approve_, reject_, approveAll_, undo_, redo_, send_}) {
+  confirmReplan_ = makeAction(this, tr("Confirm re-plan"), QStringLiteral("approve_all"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Y),
+                              QStringLiteral("confirmReplan"));
+  rejectReplan_ = makeAction(this, tr("Reject re-plan"), QStringLiteral("reject"), QKeySequence(), QStringLiteral("rejectReplan"));
+  for (QAction* a : {add_, delete_, up_, down_, approve_, reject_, approveAll_, undo_, redo_, send_, confirmReplan_, rejectReplan_}) {
     a->setShortcutContext(Qt::WindowShortcut);
     addAction(a);
   }
@@ -169,14 +231,23 @@ void PlanEditor::createActions() {
   });
   connect(reject_, &QAction::triggered, this, [this, &e] { e.reject(currentRow()); });
   connect(approveAll_, &QAction::triggered, this, [&e] { e.approveAll(); });
+  connect(confirmReplan_, &QAction::triggered, this, [&e] { (void)e.confirmReplan(); });  // a refusal comes as a message
+  connect(rejectReplan_, &QAction::triggered, this, [this, &e] {
+    if (confirm_(tr("Reject the re-plan and put back the plan from before it? The run stays stopped."))) (void)e.rejectReplan();
+  });
   connect(undo_, &QAction::triggered, &e, &PlanFacet::undo);
   connect(redo_, &QAction::triggered, &e, &PlanFacet::redo);
   connect(&e, &PlanFacet::undoChanged, this, &PlanEditor::refresh);
   connect(send_, &QAction::triggered, this, [this] {
     const document::PlanDraft& d = plan_.draft();
-    const QString question = tr("Send the %1 approved step(s) to %2?\n\nThe arm will move. Stop: F12.")
-                                 .arg(d.size())
-                                 .arg(plan_.targetDescription());
+    const ReplanReview* review = model_->review();
+    const QString question =
+        review && !review->sent()
+            ? tr("Send the re-planned plan to %1, going on from step %2 (steps 1 to %3 ran)?\n\nThe arm will move. Stop: F12.")
+                  .arg(plan_.targetDescription())
+                  .arg(review->executed() + 1)
+                  .arg(review->executed())
+            : tr("Send the %1 approved step(s) to %2?\n\nThe arm will move. Stop: F12.").arg(d.size()).arg(plan_.targetDescription());
     if (confirm_(question)) (void)plan_.send();  // a refusal is shown through message()
   });
   connect(&plan_, &PlanFacet::executionProgressed, this, [this](const robot::ExecutionEvent& e) {
@@ -212,10 +283,20 @@ void PlanEditor::refresh() {
   redo_->setEnabled(idle && plan_.canRedo());
   const QString undoKey = undo_->shortcut().toString(QKeySequence::NativeText);
   undo_->setToolTip(plan_.canUndo() ? tr("Undo: %1 (%2)").arg(plan_.undoText(), undoKey) : tr("Undo (%1)").arg(undoKey));
-  send_->setEnabled(idle && !plan_.executing() && d.canSend());
-  const std::vector<std::string> why = d.sendBlockers();
+  const ReplanReview* review = model_->review();
+  std::vector<std::string> why = d.sendBlockers();
+  if (review && !review->sent()) {
+    if (const std::string p = review->prefixProblem(d); !p.empty()) why.insert(why.begin(), "refused: " + p);
+    else if (!review->confirmedAt(d.revision())) why.push_back("the re-plan is not confirmed yet (Confirm re-plan)");
+  }
+  send_->setEnabled(idle && !plan_.executing() && why.empty());
+  const bool reviewing = review && !review->sent();
+  confirmReplan_->setEnabled(reviewing && idle && !review->confirmedAt(d.revision()));
+  rejectReplan_->setEnabled(reviewing && idle);
   if (plan_.executing()) {
     blocker_->setText(tr("Executing on %1: Stop with F12.").arg(plan_.targetDescription()));
+  } else if (why.empty() && review && !review->sent()) {
+    blocker_->setText(tr("Ready to send: the re-plan is confirmed; the arm goes on from step %1.").arg(review->executed() + 1));
   } else if (why.empty()) {
     blocker_->setText(tr("Ready to send: every step approved, the verifier found nothing."));
   } else {
@@ -228,7 +309,7 @@ void PlanEditor::refresh() {
   send_->setToolTip(why.empty() ? tr("Send the plan to %1 (%2)")
                                       .arg(plan_.targetDescription(),
                                            send_->shortcut().toString(QKeySequence::NativeText))
-                                : tr("Send is disabled: %1").arg(QString::fromStdString(d.sendBlocker())));
+                                : tr("Send is disabled: %1").arg(QString::fromStdString(why.front())));
   QStringList plan;
   if (has)
     for (const auto& f : d.planFindings()) plan << QString::fromStdString(f.message);

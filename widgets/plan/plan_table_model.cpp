@@ -30,6 +30,21 @@ QColor stateColour(document::StepState s) {
 
 }  // namespace
 
+QColor replanRowColour(ReplanRow row) {
+  switch (row) {
+    case ReplanRow::Done: return QColor(207, 216, 220);     // grey: ran, locked
+    case ReplanRow::Changed: return QColor(255, 204, 128);  // amber
+    case ReplanRow::Added: return QColor(165, 214, 167);    // green
+    case ReplanRow::Unchanged: return {};
+  }
+  return {};
+}
+
+const ReplanReview* PlanTableModel::review() const {
+  const ReplanReview* r = plan_.replanReview();
+  return r && r->size() == plan_.draft().size() ? r : nullptr;
+}
+
 PlanTableModel::PlanTableModel(PlanFacet& plan, QObject* parent)
     : QAbstractTableModel(parent), plan_(plan) {
   connect(&plan_, &PlanFacet::draftAboutToChange, this, [this](bool structural) {
@@ -43,8 +58,14 @@ PlanTableModel::PlanTableModel(PlanFacet& plan, QObject* parent)
       resetting_ = false;
       endResetModel();
     } else if (rowCount() > 0) {
-      emit dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
+      emit dataChanged(index(0, 0), index(rowCount() - 1, columnCount() - 1));
     }
+  });
+  // The review's column comes and goes, its marks change with it.
+  connect(&plan_, &PlanFacet::replanChanged, this, [this] {
+    if (resetting_) return;
+    beginResetModel();
+    endResetModel();
   });
 }
 
@@ -52,7 +73,9 @@ int PlanTableModel::rowCount(const QModelIndex& parent) const {
   return parent.isValid() ? 0 : static_cast<int>(plan_.draft().size());
 }
 
-int PlanTableModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : ColumnCount; }
+int PlanTableModel::columnCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : ColumnCount + (review() ? 1 : 0);
+}
 
 QVariant PlanTableModel::headerData(int section, Qt::Orientation o, int role) const {
   if (role != Qt::DisplayRole) return {};
@@ -63,6 +86,7 @@ QVariant PlanTableModel::headerData(int section, Qt::Orientation o, int role) co
     case ParametersColumn: return tr("Parameters");
     case FindingsColumn: return tr("Findings");
     case ApprovalColumn: return tr("Approval");
+    case BeforeReplanColumn: return tr("Before re-plan");
     default: return {};
   }
 }
@@ -70,7 +94,9 @@ QVariant PlanTableModel::headerData(int section, Qt::Orientation o, int role) co
 Qt::ItemFlags PlanTableModel::flags(const QModelIndex& index) const {
   if (!index.isValid()) return Qt::NoItemFlags;
   Qt::ItemFlags f = Qt::ItemIsEnabled | Qt::ItemIsSelectable;
-  if (index.column() == ActionColumn || index.column() == ParametersColumn) f |= Qt::ItemIsEditable;
+  const ReplanReview* r = review();
+  const bool locked = r && static_cast<std::size_t>(index.row()) < r->executed();  // ran: never edited
+  if ((index.column() == ActionColumn || index.column() == ParametersColumn) && !locked) f |= Qt::ItemIsEditable;
   return f;
 }
 
@@ -81,6 +107,36 @@ QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
   const document::DraftStep& s = d.step(row);
   const auto findings = d.findingsFor(row);
   const document::StepState state = d.state(row);
+  const ReplanReview* review = this->review();
+  if (review) {  // the diff's marks first
+    const ReplanRow kind = review->row(row);
+    const QString old = QString::fromStdString(review->oldAction(row));
+    if (role == Qt::DisplayRole && index.column() == StepColumn)
+      return QStringLiteral("%1 %2").arg(QString::fromStdString(document::PlanDraft::stepId(row)),
+                                          QString::fromLatin1(replanRowName(kind)));
+    if (role == Qt::DisplayRole && index.column() == BeforeReplanColumn)
+      return kind == ReplanRow::Added ? tr("(new step)") : old;
+    if (role == Qt::DisplayRole && index.column() == ApprovalColumn && kind == ReplanRow::Done)
+      return tr("done (locked)");
+    if (role == Qt::FontRole && index.column() == BeforeReplanColumn && kind == ReplanRow::Changed) {
+      QFont struck;
+      struck.setStrikeOut(true);
+      return struck;
+    }
+    if (role == Qt::ForegroundRole && kind == ReplanRow::Done) return QBrush(QColor(84, 110, 122));
+    if (role == Qt::ForegroundRole && index.column() == BeforeReplanColumn) return QBrush(QColor(97, 97, 97));
+    if (role == Qt::BackgroundRole && index.row() != executingRow_ && index.column() != ApprovalColumn &&
+        index.column() != FindingsColumn && kind != ReplanRow::Unchanged)
+      return QBrush(replanRowColour(kind));
+    if (role == Qt::ToolTipRole && index.column() == BeforeReplanColumn) {
+      switch (kind) {
+        case ReplanRow::Done: return tr("step %1 ran before the stop: locked").arg(row + 1);
+        case ReplanRow::Unchanged: return tr("unchanged by the re-plan (was step %1): its approval carries over").arg(QString::fromStdString(review->oldStepId(row)));
+        case ReplanRow::Changed: return tr("changed by the re-plan: was %1 (step %2)").arg(old, QString::fromStdString(review->oldStepId(row)));
+        case ReplanRow::Added: return tr("added by the re-plan: approve it");
+      }
+    }
+  }
   if (role == Qt::DisplayRole || role == Qt::EditRole) {
     switch (index.column()) {
       case StepColumn: return QString::fromStdString(document::PlanDraft::stepId(row));
@@ -107,6 +163,14 @@ QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
                  .arg(f.severity)
                  .arg(QString::fromStdString(f.message), QString::fromStdString(f.suggestion));
     if (s.sourceIteration >= 0) tip += tr("\nfrom iteration %1, step %2").arg(s.sourceIteration).arg(QString::fromStdString(s.sourceStepId));
+    if (review) {
+      switch (review->row(row)) {
+        case ReplanRow::Done: tip += tr("\nran before the stop: locked"); break;
+        case ReplanRow::Unchanged: tip += tr("\nunchanged by the re-plan"); break;
+        case ReplanRow::Changed: tip += tr("\nre-planned; before: %1").arg(QString::fromStdString(review->oldAction(row))); break;
+        case ReplanRow::Added: tip += tr("\nadded by the re-plan"); break;
+      }
+    }
     return tip;
   }
   if (role == Qt::BackgroundRole && index.column() == ApprovalColumn) return QBrush(stateColour(state));
@@ -131,7 +195,7 @@ void PlanTableModel::setExecutingRow(int row) {
   const int old = executingRow_;
   executingRow_ = row;
   for (int r : {old, row})
-    if (r >= 0 && r < rowCount()) emit dataChanged(index(r, 0), index(r, ColumnCount - 1));
+    if (r >= 0 && r < rowCount()) emit dataChanged(index(r, 0), index(r, columnCount() - 1));
 }
 
 QString PlanTableModel::composedAction(const QModelIndex& index, const QString& cellText) const {

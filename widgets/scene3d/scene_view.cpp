@@ -9,6 +9,9 @@
 
 #include <QComboBox>
 #include <QContextMenuEvent>
+#include <QPainter>
+#include <QPen>
+#include <QPolygonF>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
@@ -177,6 +180,7 @@ void SceneView::paintEvent(QPaintEvent*) {
   p.drawImage(0, 0, frame_);
   p.setRenderHint(QPainter::Antialiasing);
   paintLabels(p);
+  paintMoved(p);
   p.setPen(QColor(200, 200, 200));
   p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom,
              tr("drag: orbit   right-drag: pan   wheel: zoom   double-click: pick   R: reset"));
@@ -184,6 +188,49 @@ void SceneView::paintEvent(QPaintEvent*) {
 
 // Labels are placed one by one where they overlap none placed before (a leader line ties each
 // to its point); the axes' letters come first, so they keep their places.
+void SceneView::setMovedObjects(std::vector<MovedMark3D> moved) {
+  moved_ = std::move(moved);
+  update();
+}
+
+// Each moved object: a dashed ghost circle where it was, an arrow, a ring where it is, each about
+// 4 cm across in the picture's scale there.
+void SceneView::paintMoved(QPainter& p) const {
+  const QColor ring(255, 109, 0);
+  p.setRenderHint(QPainter::Antialiasing);
+  for (const MovedMark3D& m : moved_) {
+    const auto a = widgetPosition(m.from), b = widgetPosition(m.to);
+    const auto edge = widgetPosition(m.to + Eigen::Vector3d(0, 0, 0.04));
+    if (!b) continue;
+    const double r = edge ? std::clamp(std::hypot(edge->x() - b->x(), edge->y() - b->y()), 10.0, 60.0) : 16.0;
+    if (a) {
+      p.setBrush(QColor(255, 255, 255, 50));
+      p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
+      p.drawEllipse(*a, r, r);
+      const QPointF d = *b - *a;
+      const double len = std::hypot(d.x(), d.y());
+      if (len > 2 * r) {
+        const QPointF u = d / len, n(-u.y(), u.x());
+        const QPointF s = *a + u * r, e = *b - u * (r + 2);
+        p.setPen(QPen(ring, 3));
+        p.drawLine(s, e);
+        p.setBrush(ring);
+        p.drawPolygon(QPolygonF({e + u * 2, e - u * 12 + n * 7, e - u * 12 - n * 7}));
+      }
+    }
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(QColor(0, 0, 0, 160), 6));
+    p.drawEllipse(*b, r, r);
+    p.setPen(QPen(ring, 4));
+    p.drawEllipse(*b, r, r);
+    const QRectF box = p.fontMetrics().boundingRect(m.label).adjusted(-4, -2, 4, 2);
+    const QRectF at(*b + QPointF(r + 6, r), box.size());
+    p.fillRect(at, QColor(255, 109, 0, 220));
+    p.setPen(Qt::white);
+    p.drawText(at, Qt::AlignCenter, m.label);
+  }
+}
+
 void SceneView::paintLabels(QPainter& p) const {
   struct Request {
     Eigen::Vector3d at;
@@ -400,6 +447,14 @@ ScenePanel::ScenePanel(SceneFacet& scene, const PlanFacet& plan, SettingsFacet* 
   connect(&plan_, &PlanFacet::stepSelected, this, [this](int row) {
     const StepTrace t = plan_.trace(row);
     view_->setHighlight(t.target, row);
+  });
+  // The re-plan's moved objects, ringed, while it is reviewed and its run goes on.
+  connect(&plan_, &PlanFacet::replanChanged, this, [this] {
+    std::vector<MovedMark3D> marks;
+    if (const ReplanReview* r = plan_.replanReview())
+      for (const MovedObject& m : r->moved())
+        marks.push_back({m.from, m.to, tr("%1 moved %2 cm").arg(QString::fromStdString(m.name)).arg(m.byM * 100, 0, 'f', 1)});
+    view_->setMovedObjects(std::move(marks));
   });
   // The simulated arm as it moves, and the step it runs.
   connect(&plan_, &PlanFacet::armMoved, this, [this] {

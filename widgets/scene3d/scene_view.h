@@ -32,6 +32,13 @@ class SceneFacet;
 class SettingsFacet;
 class WorkspaceDialog;
 
+// An object a scene change moved, as the 3D view marks it: a ring where it is now, its old place
+// ghosted (dashed) and an arrow from there (base frame).
+struct MovedMark3D {
+  Eigen::Vector3d from = Eigen::Vector3d::Zero(), to = Eigen::Vector3d::Zero();
+  QString label;
+};
+
 class SceneView : public QWidget {
   Q_OBJECT
 
@@ -55,6 +62,9 @@ class SceneView : public QWidget {
   // render that leaves the camera and the cloud as they are; both outlast setGeometry3D.
   void setArm(std::optional<document::ArmGlyph> arm);
   void setCurrentStep(std::optional<std::size_t> row);
+  // The objects a re-plan's scene change moved (empty: none), drawn over the picture.
+  void setMovedObjects(std::vector<MovedMark3D> moved);
+  const std::vector<MovedMark3D>& movedObjects() const { return moved_; }
   const std::optional<document::ArmGlyph>& arm() const { return arm_; }
   std::optional<std::size_t> currentStep() const { return currentStep_; }
   void resetView();
@@ -100,6 +110,7 @@ class SceneView : public QWidget {
   int highlightedRow_ = -1;
   std::optional<document::ArmGlyph> arm_;
   std::optional<std::size_t> currentStep_;
+  std::vector<MovedMark3D> moved_;
   int renders_ = 0;
   QImage frame_;
   bool dirty_ = true;
@@ -115,6 +126,7 @@ class SceneView : public QWidget {
   void buildPendingGeometry();
   void renderIfDirty();
   void paintLabels(QPainter& p) const;
+  void paintMoved(QPainter& p) const;
   int markerAt(QPoint widgetPos) const;  // the object whose marker sphere shows there, -1: none
 };
 

@@ -72,6 +72,9 @@ class ReplanReview {
   // Confirmed at `revision` (a later edit of the draft takes the confirmation back).
   bool confirmedAt(std::uint64_t revision) const { return confirmedAt_ != 0 && confirmedAt_ == revision; }
   bool confirmed() const { return confirmedAt_ != 0; }
+  // The confirmed re-plan went out with a Send: it is not under review any more.
+  void markSent() { sent_ = true; }
+  bool sent() const { return sent_; }
 
   // "after step 1: 2 changed (2, 5), 1 added (3), 0 removed, 6 unchanged"
   std::string summary() const;
@@ -90,6 +93,7 @@ class ReplanReview {
   nlohmann::json oldPlan_, newPlan_;
   loop::PlanDiff diff_;
   std::uint64_t confirmedAt_ = 0;
+  bool sent_ = false;
 };
 
 }  // namespace gw::ui

@@ -218,7 +218,6 @@ class Workbench : public QObject {
     std::shared_ptr<const document::SceneState> oldScene;
     plan::VerifierSettings settings;  // with the executed prefix (approve --from-step's)
     std::optional<robot::ResumePoint> resume;  // none when nothing ran (K = 0)
-    bool sent = false;
   };
   std::optional<ReplanState> replan_;
   QString replanBlocker() const;

@@ -52,7 +52,7 @@ Status Workbench::send() {
   // executed prefix intact: the approval binds the prefix's state (settings), as
   // `approve --from-step K+1` does, and the simulated arm resumes where step K left it.
   if (replan_) {
-    if (replan_->sent)
+    if (replan_->review.sent())
       return refuse(tr("not sent: this re-plan went out already; re-plan again from where the run stopped"));
     if (const std::string p = replan_->review.prefixProblem(d); !p.empty())
       return refuse(tr("not sent: refused: %1").arg(qs(p)));
@@ -76,7 +76,7 @@ Status Workbench::send() {
   // again (the run goes on: the draft's revision is unchanged).
   lastRun_ = RunRecord{planJson, scene_, replan_ ? replan_->review.executed() : 0, false, false};
   watchedView_.reset();  // a view from before this run is no newer view of its cell
-  if (replan_) replan_->sent = true;
+  if (replan_) replan_->review.markSent();
   editing_.draft().markSent();
   editing_.undoStack().setClean();  // the edits went out: a new input need not ask about them
   recordDecision("approve", "send: approval " + approval->id + " to " + execution_.targetDescription().toStdString() +

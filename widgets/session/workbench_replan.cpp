@@ -85,7 +85,7 @@ QString Workbench::replanBlocker() const {
   if (lastRun_->finished) return tr("the last run finished: no step is left to re-plan");
   const std::size_t steps = lastRun_->plan.value("task_steps", nlohmann::json::array()).size();
   if (lastRun_->done >= steps) return tr("every step of the last run is done");
-  if (replan_ && !replan_->sent) return tr("a re-plan is under review: confirm and send it, or reject it");
+  if (replan_ && !replan_->review.sent()) return tr("a re-plan is under review: confirm and send it, or reject it");
   if (!scene_) return tr("no scene");
   if (!watchedView_ && scene_ == lastRun_->scene)
     return tr("no newer view of the cell: let the watch see one, or show a newer frame");
@@ -95,7 +95,7 @@ QString Workbench::replanBlocker() const {
 bool Workbench::replanRefusesEdit(int row, bool structural) {
   if (!replan_) return false;
   QString why;
-  if (!replan_->sent && structural)
+  if (!replan_->review.sent() && structural)
     why = tr("the re-plan is under review: its rows stay as planned (approve or reject steps, or reject the re-plan)");
   else if (row >= 0 && static_cast<std::size_t>(row) < replan_->review.executed())
     why = tr("step %1 ran: the executed steps are locked").arg(row + 1);
@@ -236,8 +236,7 @@ void Workbench::finishReplan(Result<std::shared_ptr<ReplanOutput>> result) {
   auto review = ReplanReview::make(lastRun_->plan, out.result.plan, k, out.result.diff,
                                    movedObjects(out.change, before, out.view->planScene()));
   if (!review) return failed(qs(review.error()));
-  ReplanState state{std::move(review).value(), draft().snapshot(), scene_, settings_.verifierSettings(), std::nullopt,
-                    false};
+  ReplanState state{std::move(review).value(), draft().snapshot(), scene_, settings_.verifierSettings(), std::nullopt};
   const loop::PrefixState& prefix = out.result.state;
   if (k > 0) {  // as approve/execute --from-step K+1 (app/commands/from_step.cpp)
     if (!prefix.effector) return failed(tr("where the executed steps left the arm is unknown"));
@@ -294,7 +293,7 @@ void Workbench::finishReplan(Result<std::shared_ptr<ReplanOutput>> result) {
 }
 
 Status Workbench::confirmReplan() {
-  if (!replan_ || replan_->sent) return refuse(tr("no re-plan is under review"));
+  if (!replan_ || replan_->review.sent()) return refuse(tr("no re-plan is under review"));
   if (running()) return refuse(tr("the loop is running"));
   const std::string why = replan_->review.confirmBlocker(draft());
   if (!why.empty()) return refuse(tr("re-plan not confirmed: %1").arg(qs(why)));
@@ -310,7 +309,7 @@ Status Workbench::confirmReplan() {
 }
 
 Status Workbench::rejectReplan() {
-  if (!replan_ || replan_->sent) return refuse(tr("no re-plan is under review"));
+  if (!replan_ || replan_->review.sent()) return refuse(tr("no re-plan is under review"));
   if (running()) return refuse(tr("the loop is running"));
   const nlohmann::json before = draft().toJson();
   ReplanState old = std::move(*replan_);

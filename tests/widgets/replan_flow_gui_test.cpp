@@ -1,0 +1,309 @@
+// The change flow in the workbench (issue 25, section 2), on a generated cell at a seed no other
+// test uses (worldgen, task 1, seed 4646) with its headphone (the target) moved 4 cm in x and 3 cm
+// in y (DIR/changed): the cell is perceived and planned offline, approved and sent to the
+// simulated arm, which the test's clock drives; after step 1 the watch sees the changed cell and
+// stops the arm before step 2. "Re-plan from step 2" (the execution dock's action) re-plans on the
+// watched view in the background; the plan editor shows the diff (the diff's changed and added
+// rows marked, the old action struck through beside the new, step 1 done and locked), the
+// headphone is ringed in the image and 3D views; Send waits until every changed and added step is
+// approved and the whole confirmed; undo takes no approval back; Send goes on from step 2 and the
+// run finishes with the grasp within 3 cm of the moved headphone's true grasp point. Each decision
+// is in the archive. A rejected re-plan puts the old plan and scene back, the run stopped.
+// Screenshots (plan editor with the diff, image view and 3D view with the highlight) go to the
+// scratch folder and are compared with tests/widgets/references/ with a tolerance.
+#include "archive/archive.h"
+#include "execution/execution_panel.h"
+#include "image/image_panel.h"
+#include "image/image_view.h"
+#include "plan/plan_editor.h"
+#include "plan/plan_table_model.h"
+#include "scene3d/scene_view.h"
+#include "support/gui_support.h"
+#include "worldgen/cell.h"
+#include "worldgen/writer.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QFont>
+#include <QPushButton>
+#include <QTableView>
+#include <QVector2D>
+#include <QtTest/QtTest>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+using namespace gw;
+using robot::ExecutionEvent;
+
+namespace {
+
+constexpr std::uint64_t kSeed = 4646;
+
+nlohmann::json readJson(const QString& path) {
+  std::ifstream in(path.toStdString());
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+bool writeCells(const std::string& dir) {
+  worldgen::WorldgenOptions options;
+  options.task = 1;
+  options.seed = kSeed;
+  if (!worldgen::writeWorkCell(options, dir)) return false;
+  auto moved = worldgen::cellWithObjectMoved(worldgen::makeWorkCell(1, kSeed), "headphone", {0.04, 0.03, 0});
+  return moved && worldgen::writeCell(*moved, options, dir + "/changed");
+}
+
+double nearestGraspPoint(const nlohmann::json& truth, const std::string& name, const Eigen::Vector3d& at) {
+  double best = 1e9;
+  for (const auto& o : truth["objects"]) {
+    if (o["name"] != name) continue;
+    for (const auto& g : o["grasp_points"]) best = std::min(best, (Eigen::Vector3d(g[0], g[1], g[2]) - at).norm());
+  }
+  return best;
+}
+
+// The workbench and its panels, stopped by the watch after step 1 of the cell's plan.
+struct Bench {
+  ui::WorkbenchSettings settings = test::testSettings();
+  std::unique_ptr<ui::Workbench> wb;
+  std::unique_ptr<ui::PlanEditor> editor;
+  std::unique_ptr<ui::ExecutionPanel> execution;
+  std::unique_ptr<ui::ImagePanel> image;
+  std::unique_ptr<ui::ScenePanel> scene;
+  std::vector<ExecutionEvent> events;
+  QStringList log;
+  QString dir;
+};
+
+bool stopAfterStep1(Bench& b, const QString& name) {
+  b.dir = test::scratch(name);
+  QDir(b.dir).removeRecursively();
+  if (!writeCells(b.dir.toStdString())) return qWarning("worldgen failed"), false;
+  b.settings.archivePath = test::scratch(name + "_archive.db").toStdString();
+  QFile::remove(QString::fromStdString(b.settings.archivePath));
+  b.wb = std::make_unique<ui::Workbench>(b.settings);
+  ui::Workbench& wb = *b.wb;
+  document::RobotTarget target = wb.execution().target();
+  target.simulationSpeed = 0;  // the simulated arm moves on the test's clock alone
+  if (!wb.execution().setTarget(target)) return false;
+  if (!test::openAndWait(wb, {b.dir + "/scene.json"})) return false;
+  b.editor = std::make_unique<ui::PlanEditor>(wb.plan(), wb.loop(), wb.statuses());
+  b.editor->setConfirmation([](const QString&) { return true; });
+  b.execution = std::make_unique<ui::ExecutionPanel>(wb.plan(), wb.statuses());
+  b.image = std::make_unique<ui::ImagePanel>(wb.scene(), wb.loop(), wb.plan());
+  b.scene = std::make_unique<ui::ScenePanel>(wb.scene(), wb.plan());
+  QObject::connect(&wb.execution(), &document::ExecutionController::progressed, &wb,
+                   [&b](const ExecutionEvent& e) { b.events.push_back(e); });
+  QObject::connect(&wb.statuses(), &ui::StatusFacet::message, &wb, [&b](const QString& line) { b.log << line; });
+  const QString task = QString::fromStdString(readJson(b.dir + "/scene.json")["task"].get<std::string>());
+  if (!wb.loop().run(task) || !wb.waitUntilIdle(180000)) return qWarning("the loop did not run"), false;
+  if (!wb.loop().outcome() || !wb.loop().outcome()->accepted())
+    return qWarning("the plan was not accepted: %s", qPrintable(b.log.join('\n'))), false;
+  b.editor->approveAllAction()->trigger();
+  b.editor->sendAction()->trigger();
+  if (!wb.execution().running()) return qWarning("not sent: %s", qPrintable(b.editor->blockerText())), false;
+  if (b.execution->replanAction()->isEnabled()) return qWarning("re-plan offered while the arm runs"), false;
+  if (auto st = wb.watchView({b.dir + "/changed/scene.json"}); !st) return qWarning("%s", st.error().c_str()), false;
+  if (!QTest::qWaitFor([&] { return wb.sceneWatch().framesPerceived() == 1; }, 120000)) return false;
+  wb.execution().advanceSimulation(3600);  // step 1 runs; the watch stops the arm before step 2
+  if (!QTest::qWaitFor([&] { return !wb.execution().running(); }, 30000)) return false;
+  if (b.events.empty() || b.events.back().kind != ExecutionEvent::Kind::Stopped)
+    return qWarning("the watch did not stop the run: %s", b.events.empty() ? "" : b.events.back().message.c_str()), false;
+  return true;
+}
+
+bool replanAndWait(Bench& b) {
+  b.execution->replanAction()->trigger();
+  if (!b.wb->loop().running()) return qWarning("the re-plan did not start: %s", qPrintable(b.log.join('\n'))), false;
+  if (!b.wb->waitUntilIdle(180000)) return qWarning("the re-plan did not end"), false;
+  if (!b.wb->plan().replanReview()) return qWarning("no review: %s", qPrintable(b.log.join('\n'))), false;
+  return true;
+}
+
+void shoot(QWidget& w, QSize size) {
+  w.resize(size);
+  w.show();
+  QApplication::processEvents();
+  QTest::qWait(100);
+  QApplication::processEvents();
+}
+
+QStringList archivedNotes(const std::string& path) {
+  QStringList notes;
+  auto store = archive::Archive::open(path);
+  if (!store) return notes;
+  auto sessions = (*store)->sessions();
+  if (!sessions) return notes;
+  for (const auto& s : *sessions)
+    if (auto decisions = (*store)->operatorDecisions(s.id))
+      for (const auto& d : *decisions) notes << QString::fromStdString(d.decision + ": " + d.note);
+  return notes;
+}
+
+}  // namespace
+
+class ReplanFlowGuiTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void a_stopped_run_is_replanned_reviewed_confirmed_and_goes_on_from_step_2() {
+    GW_REQUIRE_DISPLAY();
+    Bench b;
+    QVERIFY(stopAfterStep1(b, QStringLiteral("replan_cell_4646")));
+    ui::Workbench& wb = *b.wb;
+    ui::PlanFacet& plan = wb.plan();
+    // The dock's action names the step the run goes on from.
+    QVERIFY2(plan.canReplan(), qPrintable(plan.replanBlocker()));
+    QCOMPARE(b.execution->replanAction()->text(), QStringLiteral("Re-plan from step 2"));
+    QVERIFY(b.execution->replanButton().isEnabled());
+    QCOMPARE(b.execution->replanAction()->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R));
+    const auto oldScene = wb.scene().current();
+    QVERIFY(replanAndWait(b));
+    const ui::ReplanReview& review = *plan.replanReview();
+    QCOMPARE(review.executed(), std::size_t(1));
+    std::printf("FIGURE seed %llu: %s\n", static_cast<unsigned long long>(kSeed), review.summary().c_str());
+    // The re-plan runs on the watched view: the views show it.
+    QVERIFY(wb.scene().current() != oldScene);
+
+    // The diff in the editor: the diff's changed and added steps marked, the old action beside
+    // the new, step 1 done and locked.
+    const ui::PlanTableModel& model = b.editor->model();
+    QCOMPARE(model.columnCount(), int(ui::PlanTableModel::ColumnCount) + 1);
+    QCOMPARE(model.headerData(ui::PlanTableModel::BeforeReplanColumn, Qt::Horizontal).toString(), QStringLiteral("Before re-plan"));
+    const loop::PlanDiff& diff = review.diff();
+    QVERIFY2(!diff.changed.empty(), "the moved target changes the steps aimed at it");
+    QStringList marked;
+    for (int r = 0; r < model.rowCount(); ++r)
+      marked << model.data(model.index(r, ui::PlanTableModel::StepColumn)).toString();
+    for (const std::string& id : diff.changed) {
+      const int row = std::stoi(id) - 1;
+      QVERIFY2(marked[row].endsWith(QStringLiteral("changed")), qPrintable(marked.join(", ")));
+      const QModelIndex old = model.index(row, ui::PlanTableModel::BeforeReplanColumn);
+      QVERIFY(!model.data(old).toString().isEmpty());
+      QVERIFY(model.data(old, Qt::FontRole).value<QFont>().strikeOut());
+      QVERIFY(model.data(model.index(row, ui::PlanTableModel::ActionColumn), Qt::BackgroundRole).isValid());
+    }
+    for (const auto& a : diff.added)
+      QVERIFY2(marked[std::stoi(a["step_id"].get<std::string>()) - 1].endsWith(QStringLiteral("added")), qPrintable(marked.join(", ")));
+    QVERIFY2(marked[0].endsWith(QStringLiteral("done")), qPrintable(marked.join(", ")));
+    QCOMPARE(model.data(model.index(0, ui::PlanTableModel::ApprovalColumn)).toString(), QStringLiteral("done (locked)"));
+    QVERIFY(!(model.flags(model.index(0, ui::PlanTableModel::ActionColumn)) & Qt::ItemIsEditable));
+    QVERIFY(model.flags(model.index(1, ui::PlanTableModel::ActionColumn)) & Qt::ItemIsEditable);
+    QVERIFY(!plan.setAction(0, QStringLiteral("move_to([0.3, 0.0, 0.3])")));  // the executed step is locked
+    QVERIFY(!plan.insertStep(3, QStringLiteral("release()")));                // rows stay the review's
+    QVERIFY2(b.editor->legendText().contains(QStringLiteral("done (ran, locked)")), qPrintable(b.editor->legendText()));
+    QVERIFY2(b.editor->legendText().contains(QStringLiteral("headphone by")), qPrintable(b.editor->legendText()));
+
+    // The moved headphone, ringed in both views: its old place ghosted, an arrow to the new one.
+    QCOMPARE(review.moved().size(), std::size_t(1));
+    const ui::MovedObject& moved = review.moved().front();
+    QCOMPARE(moved.name, std::string("headphone"));
+    QVERIFY2(std::abs(moved.byM - 0.05) < 0.015, qPrintable(QString::number(moved.byM)));
+    QCOMPARE(b.image->view().movedObjects().size(), std::size_t(1));
+    QVERIFY((QVector2D(b.image->view().movedObjects()[0].to - b.image->view().movedObjects()[0].from)).length() > 5);
+    QCOMPARE(b.scene->view().movedObjects().size(), std::size_t(1));
+
+    // Send waits: the changed and added steps are not approved, the whole not confirmed.
+    QVERIFY(!b.editor->sendAction()->isEnabled());
+    QVERIFY(!plan.send());
+    const auto toApprove = review.rowsToApprove();
+    QVERIFY(!toApprove.empty());
+    for (std::size_t r : review.rowsCarriedOver())
+      QCOMPARE(plan.draft().state(r), document::StepState::Approved);
+    const Status early = plan.confirmReplan();
+    QVERIFY2(!early && QString::fromStdString(early.error()).contains(QStringLiteral("approve the changed and added")),
+             early ? "confirmed" : early.error().c_str());
+
+    // Screenshots: the plan editor with the diff, the image and 3D views with the highlight.
+    shoot(*b.editor, QSize(1100, 560));
+    const QImage editorShot = b.editor->grab().toImage();
+    shoot(*b.image, QSize(760, 600));
+    const QImage imageShot = b.image->grab().toImage();
+    shoot(*b.scene, QSize(760, 600));
+    QVERIFY(QTest::qWaitFor([&] { return b.scene->view().renders() > 0; }, 20000));
+    QApplication::processEvents();
+    const QImage sceneShot = b.scene->grab().toImage();
+    const QString e1 = test::matchReference(editorShot, QStringLiteral("replan_plan_editor"), 8.0, 0.05);
+    const QString e2 = test::matchReference(imageShot, QStringLiteral("replan_image_view"), 8.0, 0.05);
+    const QString e3 = test::matchReference(sceneShot, QStringLiteral("replan_scene_view"), 10.0, 0.08);
+
+    // The operator approves each changed and added step; undo takes no approval back.
+    for (std::size_t r : toApprove) QVERIFY(plan.approve(static_cast<int>(r)));
+    const std::uint64_t revision = plan.draft().revision();
+    plan.undo();
+    QCOMPARE(plan.draft().revision(), revision);
+    for (std::size_t r : toApprove) QCOMPARE(plan.draft().state(r), document::StepState::Approved);
+    QVERIFY(!b.editor->sendAction()->isEnabled());  // not confirmed yet
+    QVERIFY(b.editor->confirmReplanAction()->isEnabled());
+    b.editor->confirmReplanAction()->trigger();
+    QVERIFY(review.confirmedAt(plan.draft().revision()));
+    QVERIFY2(b.editor->sendAction()->isEnabled(), qPrintable(b.editor->blockerText()));
+
+    // Send goes on from step 2, the arm standing where step 1 left it.
+    b.events.clear();
+    b.editor->sendAction()->trigger();
+    QVERIFY2(wb.execution().running(), qPrintable(b.log.join('\n')));
+    const auto approval = plan.approvalInForce();
+    QVERIFY(approval.has_value());
+    QVERIFY(QTest::qWaitFor([&] { return !b.events.empty(); }, 5000));
+    std::optional<Eigen::Vector3d> graspedAt;
+    int firstStarted = -1;
+    QObject::connect(&wb.execution(), &document::ExecutionController::progressed, &wb, [&](const ExecutionEvent& e) {
+      if (e.kind == ExecutionEvent::Kind::StepDone && e.step >= 0 &&
+          plan.draft().step(static_cast<std::size_t>(e.step)).actionText.rfind("grasp(", 0) == 0 && !graspedAt)
+        if (auto arm = plan.armState()) graspedAt = arm->tcp.translation();
+    });
+    wb.execution().advanceSimulation(3600);
+    QVERIFY(QTest::qWaitFor([&] { return !wb.execution().running(); }, 30000));
+    for (const auto& e : b.events)
+      if (e.kind == ExecutionEvent::Kind::StepStarted && firstStarted < 0) firstStarted = e.step;
+    QCOMPARE(firstStarted, 1);  // step 2, 0-based 1: step 1 is not run again
+    QVERIFY2(b.events.back().kind == ExecutionEvent::Kind::Finished, b.events.back().message.c_str());
+    QVERIFY(graspedAt.has_value());
+    const nlohmann::json truth = readJson(b.dir + "/changed/truth.json");
+    const double d = nearestGraspPoint(truth, "headphone", *graspedAt);
+    std::printf("FIGURE seed %llu: the resumed run grasped %.4f m from the moved headphone's true grasp point\n",
+                static_cast<unsigned long long>(kSeed), d);
+    QVERIFY2(d < 0.03, qPrintable(QString::number(d)));
+    QVERIFY(!b.execution->replanAction()->isEnabled());  // the run finished: nothing to re-plan
+
+    // Every decision went to the archive.
+    const QString notes = archivedNotes(b.settings.archivePath).join('\n');
+    QVERIFY2(notes.contains(QStringLiteral("approve: re-plan from step 2")), qPrintable(notes));
+    QVERIFY2(notes.contains(QStringLiteral("approve: confirm re-plan")), qPrintable(notes));
+    QVERIFY2(notes.contains(QStringLiteral("approve: send: approval")), qPrintable(notes));
+    QVERIFY2(e1.isEmpty(), qPrintable(e1));
+    QVERIFY2(e2.isEmpty(), qPrintable(e2));
+    QVERIFY2(e3.isEmpty(), qPrintable(e3));
+  }
+
+  void a_rejected_replan_restores_the_old_plan_and_scene() {
+    GW_REQUIRE_DISPLAY();
+    Bench b;
+    QVERIFY(stopAfterStep1(b, QStringLiteral("replan_reject_cell_4646")));
+    ui::Workbench& wb = *b.wb;
+    const nlohmann::json before = wb.plan().draft().toJson();
+    const auto oldScene = wb.scene().current();
+    QVERIFY(replanAndWait(b));
+    QVERIFY(wb.plan().draft().toJson() != before);
+    QVERIFY(b.editor->rejectReplanAction()->isEnabled());
+    b.editor->rejectReplanAction()->trigger();
+    QVERIFY(!wb.plan().replanReview());
+    QCOMPARE(wb.plan().draft().toJson(), before);
+    QCOMPARE(wb.scene().current(), oldScene);
+    QVERIFY(!wb.execution().running());  // the run stays stopped
+    QVERIFY(!b.editor->sendAction()->isEnabled());
+    QCOMPARE(b.editor->model().columnCount(), int(ui::PlanTableModel::ColumnCount));
+    QVERIFY(b.image->view().movedObjects().empty());
+    QVERIFY(b.scene->view().movedObjects().empty());
+    QVERIFY2(archivedNotes(b.settings.archivePath).join('\n').contains(QStringLiteral("reject: re-plan rejected")),
+             qPrintable(archivedNotes(b.settings.archivePath).join('\n')));
+    // Nothing was lost: the re-plan can be asked for again.
+    QVERIFY2(wb.plan().canReplan(), qPrintable(wb.plan().replanBlocker()));
+  }
+};
+
+QTEST_MAIN(ReplanFlowGuiTest)
+#include "replan_flow_gui_test.moc"
