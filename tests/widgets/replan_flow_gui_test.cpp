@@ -191,8 +191,6 @@ class ReplanFlowGuiTest : public QObject {
     QCOMPARE(model.data(model.index(0, ui::PlanTableModel::ApprovalColumn)).toString(), QStringLiteral("done (locked)"));
     QVERIFY(!(model.flags(model.index(0, ui::PlanTableModel::ActionColumn)) & Qt::ItemIsEditable));
     QVERIFY(model.flags(model.index(1, ui::PlanTableModel::ActionColumn)) & Qt::ItemIsEditable);
-    QVERIFY(!plan.setAction(0, QStringLiteral("move_to([0.3, 0.0, 0.3])")));  // the executed step is locked
-    QVERIFY(!plan.insertStep(3, QStringLiteral("release()")));                // rows stay the review's
     QVERIFY2(b.editor->legendText().contains(QStringLiteral("done (ran, locked)")), qPrintable(b.editor->legendText()));
     QVERIFY2(b.editor->legendText().contains(QStringLiteral("headphone by")), qPrintable(b.editor->legendText()));
 
@@ -229,6 +227,10 @@ class ReplanFlowGuiTest : public QObject {
     const QString e2 = test::matchReference(imageShot, QStringLiteral("replan_image_view"), 8.0, 0.05);
     const QString e3 = test::matchReference(sceneShot, QStringLiteral("replan_scene_view"), 10.0, 0.08);
 
+    // After the shots (a refusal replaces the editor's list of what Send waits for).
+    QVERIFY(!plan.setAction(0, QStringLiteral("move_to([0.3, 0.0, 0.3])")));  // the executed step is locked
+    QVERIFY(!plan.insertStep(3, QStringLiteral("release()")));                // rows stay the review's
+
     // The operator approves each changed and added step; undo takes no approval back.
     for (std::size_t r : toApprove) QVERIFY(plan.approve(static_cast<int>(r)));
     const std::uint64_t revision = plan.draft().revision();
@@ -255,8 +257,9 @@ class ReplanFlowGuiTest : public QObject {
           plan.draft().step(static_cast<std::size_t>(e.step)).actionText.rfind("grasp(", 0) == 0 && !graspedAt)
         if (auto arm = plan.armState()) graspedAt = arm->tcp.translation();
     });
-    wb.execution().advanceSimulation(3600);
-    QVERIFY(QTest::qWaitFor([&] { return !wb.execution().running(); }, 30000));
+    // Small ticks, so that the arm's state at the grasp's end is where the grasp closed.
+    for (int tick = 0; tick < 100000 && wb.execution().running(); ++tick) wb.execution().advanceSimulation(0.05);
+    QVERIFY(!wb.execution().running());
     for (const auto& e : b.events)
       if (e.kind == ExecutionEvent::Kind::StepStarted && firstStarted < 0) firstStarted = e.step;
     QCOMPARE(firstStarted, 1);  // step 2, 0-based 1: step 1 is not run again

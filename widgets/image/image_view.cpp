@@ -239,26 +239,28 @@ void ImageView::paintMoved(QPainter& p) const {
   const QColor ring(255, 109, 0);
   for (const MovedMark& m : moved_) {
     const QPointF a = toWidget(m.from), b = toWidget(m.to);
-    const double r = std::max(14.0, 22 * scale_);
-    p.setBrush(QColor(255, 255, 255, 60));
+    const double r = std::max(16.0, 24 * scale_);
+    p.setBrush(QColor(255, 255, 255, 70));
     p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
     p.drawEllipse(a, r, r);
-    const QPointF d = b - a;
-    const double len = std::hypot(d.x(), d.y());
-    if (len > 2 * r) {  // the arrow between the two circles
-      const QPointF u = d / len;
-      const QPointF s = a + u * r, e = b - u * (r + 2);
-      p.setPen(QPen(ring, 3));
-      p.drawLine(s, e);
-      const QPointF n(-u.y(), u.x());
-      p.setBrush(ring);
-      p.drawPolygon(QPolygonF({e + u * 2, e - u * 12 + n * 7, e - u * 12 - n * 7}));
-    }
     p.setBrush(Qt::NoBrush);
     p.setPen(QPen(QColor(0, 0, 0, 160), 6));
     p.drawEllipse(b, r, r);
     p.setPen(QPen(ring, 4));
     p.drawEllipse(b, r, r);
+    const QPointF d = b - a;
+    const double len = std::hypot(d.x(), d.y());
+    if (len > 3) {  // the arrow from the old place's centre to the new one's, over both circles
+      const QPointF u = d / len, n(-u.y(), u.x());
+      const double head = std::min(12.0, len * 0.6);
+      p.setPen(QPen(QColor(0, 0, 0, 160), 5, Qt::SolidLine, Qt::RoundCap));
+      p.drawLine(a, b - u * head);
+      p.setPen(QPen(Qt::white, 2.5, Qt::SolidLine, Qt::RoundCap));
+      p.drawLine(a, b - u * head);
+      p.setPen(QPen(QColor(0, 0, 0, 160), 1));
+      p.setBrush(Qt::white);
+      p.drawPolygon(QPolygonF({b, b - u * head + n * head * 0.6, b - u * head - n * head * 0.6}));
+    }
     QFont f = p.font();
     f.setBold(true);
     p.setFont(f);

@@ -156,10 +156,11 @@ void PlanEditor::refreshReplan() {
   const ReplanReview* r = model_->review();
   replanBar_->setVisible(r != nullptr);
   if (r) {
-    auto swatch = [](ReplanRow row, const QString& text) {
+    auto swatch = [](ReplanRow row, const QString& text) {  // a filled square, an open one for unchanged rows
       const QColor c = replanRowColour(row);
-      return QStringLiteral("<span style=\"background:%1;\">&nbsp;&nbsp;&nbsp;&nbsp;</span>&nbsp;%2")
-          .arg(c.isValid() ? c.name() : QStringLiteral("#ffffff"), text);
+      return QStringLiteral("<span style=\"color:%1;\">%2</span>&nbsp;%3")
+          .arg(c.isValid() ? c.darker(115).name() : QStringLiteral("#757575"),
+               c.isValid() ? QStringLiteral("&#9632;&#9632;") : QStringLiteral("&#9633;&#9633;"), text);
     };
     QStringList parts;
     parts << swatch(ReplanRow::Done, tr("done (ran, locked)")) << swatch(ReplanRow::Changed, tr("changed"))

@@ -116,8 +116,10 @@ QVariant PlanTableModel::data(const QModelIndex& index, int role) const {
                                           QString::fromLatin1(replanRowName(kind)));
     if (role == Qt::DisplayRole && index.column() == BeforeReplanColumn)
       return kind == ReplanRow::Added ? tr("(new step)") : old;
-    if (role == Qt::DisplayRole && index.column() == ApprovalColumn && kind == ReplanRow::Done)
-      return tr("done (locked)");
+    if (index.column() == ApprovalColumn && kind == ReplanRow::Done) {
+      if (role == Qt::DisplayRole) return tr("done (locked)");
+      if (role == Qt::BackgroundRole) return QBrush(replanRowColour(kind));
+    }
     if (role == Qt::FontRole && index.column() == BeforeReplanColumn && kind == ReplanRow::Changed) {
       QFont struck;
       struck.setStrikeOut(true);

@@ -202,27 +202,32 @@ void SceneView::paintMoved(QPainter& p) const {
     const auto a = widgetPosition(m.from), b = widgetPosition(m.to);
     const auto edge = widgetPosition(m.to + Eigen::Vector3d(0, 0, 0.04));
     if (!b) continue;
-    const double r = edge ? std::clamp(std::hypot(edge->x() - b->x(), edge->y() - b->y()), 10.0, 60.0) : 16.0;
+    const double r = edge ? std::clamp(std::hypot(edge->x() - b->x(), edge->y() - b->y()), 16.0, 60.0) : 16.0;
     if (a) {
-      p.setBrush(QColor(255, 255, 255, 50));
+      p.setBrush(QColor(255, 255, 255, 70));
       p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
       p.drawEllipse(*a, r, r);
-      const QPointF d = *b - *a;
-      const double len = std::hypot(d.x(), d.y());
-      if (len > 2 * r) {
-        const QPointF u = d / len, n(-u.y(), u.x());
-        const QPointF s = *a + u * r, e = *b - u * (r + 2);
-        p.setPen(QPen(ring, 3));
-        p.drawLine(s, e);
-        p.setBrush(ring);
-        p.drawPolygon(QPolygonF({e + u * 2, e - u * 12 + n * 7, e - u * 12 - n * 7}));
-      }
     }
     p.setBrush(Qt::NoBrush);
     p.setPen(QPen(QColor(0, 0, 0, 160), 6));
     p.drawEllipse(*b, r, r);
     p.setPen(QPen(ring, 4));
     p.drawEllipse(*b, r, r);
+    if (a) {  // the arrow from the old place's centre to the new one's, over both circles
+      const QPointF d = *b - *a;
+      const double len = std::hypot(d.x(), d.y());
+      if (len > 3) {
+        const QPointF u = d / len, n(-u.y(), u.x());
+        const double head = std::min(12.0, len * 0.6);
+        p.setPen(QPen(QColor(0, 0, 0, 160), 5, Qt::SolidLine, Qt::RoundCap));
+        p.drawLine(*a, *b - u * head);
+        p.setPen(QPen(Qt::white, 2.5, Qt::SolidLine, Qt::RoundCap));
+        p.drawLine(*a, *b - u * head);
+        p.setPen(QPen(QColor(0, 0, 0, 160), 1));
+        p.setBrush(Qt::white);
+        p.drawPolygon(QPolygonF({*b, *b - u * head + n * head * 0.6, *b - u * head - n * head * 0.6}));
+      }
+    }
     const QRectF box = p.fontMetrics().boundingRect(m.label).adjusted(-4, -2, 4, 2);
     const QRectF at(*b + QPointF(r + 6, r), box.size());
     p.fillRect(at, QColor(255, 109, 0, 220));
