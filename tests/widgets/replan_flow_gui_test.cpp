@@ -206,6 +206,8 @@ class ReplanFlowGuiTest : public QObject {
     // Send waits: the changed and added steps are not approved, the whole not confirmed.
     QVERIFY(!b.editor->sendAction()->isEnabled());
     QVERIFY(!plan.send());
+    QVERIFY(!b.editor->approveAllAction()->isEnabled());  // each changed and added step on its own
+    QVERIFY(!plan.approveAll());
     const auto toApprove = review.rowsToApprove();
     QVERIFY(!toApprove.empty());
     for (std::size_t r : review.rowsCarriedOver())

@@ -293,6 +293,8 @@ void PlanEditor::refresh() {
   send_->setEnabled(idle && !plan_.executing() && why.empty());
   const bool reviewing = review && !review->sent();
   confirmReplan_->setEnabled(reviewing && idle && !review->confirmedAt(d.revision()));
+  if (reviewing)  // each changed and added step approved on its own; the rows stay the review's
+    for (QAction* a : {approveAll_, add_, delete_, up_, down_}) a->setEnabled(false);
   rejectReplan_->setEnabled(reviewing && idle);
   if (plan_.executing()) {
     blocker_->setText(tr("Executing on %1: Stop with F12.").arg(plan_.targetDescription()));

@@ -26,7 +26,8 @@ bool WorkbenchPlanFacet::moveStep(int from, int to) {
 }
 bool WorkbenchPlanFacet::approve(int row) { return wb_.editing_.approve(row); }
 bool WorkbenchPlanFacet::reject(int row) { return wb_.editing_.reject(row); }
-bool WorkbenchPlanFacet::approveAll() { return wb_.editing_.approveAll(); }
+// Under a re-plan's review each changed and added step is approved on its own.
+bool WorkbenchPlanFacet::approveAll() { return !wb_.replanRefusesApproveAll() && wb_.editing_.approveAll(); }
 bool WorkbenchPlanFacet::rejectAll() { return wb_.editing_.rejectAll(); }
 bool WorkbenchPlanFacet::canUndo() const { return wb_.editing_.undoStack().canUndo(); }
 bool WorkbenchPlanFacet::canRedo() const { return wb_.editing_.undoStack().canRedo(); }

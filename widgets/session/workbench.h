@@ -227,6 +227,7 @@ class Workbench : public QObject {
   // True (and the refusal said) when the review forbids this edit: an executed row, or a
   // structural edit while the re-plan is under review.
   bool replanRefusesEdit(int row, bool structural);
+  bool replanRefusesApproveAll();
   struct ReplanOutput;
   void finishReplan(Result<std::shared_ptr<ReplanOutput>> result);
   void recordRunEvent(const robot::ExecutionEvent& e);

@@ -105,6 +105,14 @@ bool Workbench::replanRefusesEdit(int row, bool structural) {
   return true;
 }
 
+bool Workbench::replanRefusesApproveAll() {
+  if (!replan_ || replan_->review.sent()) return false;
+  const QString why = tr("the re-plan is under review: approve its changed and added steps one by one (Ctrl+K)");
+  emit planFacet_.editRefused(why);
+  say(why);
+  return true;
+}
+
 Status Workbench::replanFromStep() {
   if (const QString why = replanBlocker(); !why.isEmpty()) return refuse(tr("not re-planned: %1").arg(why));
   auto format = document::parseImageFormat(settings_.imageFormat);
