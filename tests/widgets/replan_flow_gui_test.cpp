@@ -55,6 +55,13 @@ bool writeCells(const std::string& dir) {
   return moved && worldgen::writeCell(*moved, options, dir + "/changed");
 }
 
+bool moveTarget(const std::string& action, Eigen::Vector3d& p) {
+  double x = 0, y = 0, z = 0;
+  if (std::sscanf(action.c_str(), "move_to([%lf, %lf, %lf])", &x, &y, &z) != 3) return false;
+  p = {x, y, z};
+  return true;
+}
+
 double nearestGraspPoint(const nlohmann::json& truth, const std::string& name, const Eigen::Vector3d& at) {
   double best = 1e9;
   for (const auto& o : truth["objects"]) {
@@ -184,6 +191,13 @@ class ReplanFlowGuiTest : public QObject {
       QVERIFY(!model.data(old).toString().isEmpty());
       QVERIFY(model.data(old, Qt::FontRole).value<QFont>().strikeOut());
       QVERIFY(model.data(model.index(row, ui::PlanTableModel::ActionColumn), Qt::BackgroundRole).isValid());
+      // The changed steps are the motions that followed the headphone: the same kind, moved by
+      // about the 5 cm the headphone moved.
+      Eigen::Vector3d was, now;
+      QVERIFY(moveTarget(review.oldAction(static_cast<std::size_t>(row)), was));
+      QVERIFY(moveTarget(plan.draft().step(static_cast<std::size_t>(row)).actionText, now));
+      const double by = (now - was).head<2>().norm();
+      QVERIFY2(by > 0.03 && by < 0.07, qPrintable(QString("step %1 moved %2 m").arg(row + 1).arg(by)));
     }
     for (const auto& a : diff.added)
       QVERIFY2(marked[std::stoi(a["step_id"].get<std::string>()) - 1].endsWith(QStringLiteral("added")), qPrintable(marked.join(", ")));
@@ -207,7 +221,6 @@ class ReplanFlowGuiTest : public QObject {
     QVERIFY(!b.editor->sendAction()->isEnabled());
     QVERIFY(!plan.send());
     QVERIFY(!b.editor->approveAllAction()->isEnabled());  // each changed and added step on its own
-    QVERIFY(!plan.approveAll());
     const auto toApprove = review.rowsToApprove();
     QVERIFY(!toApprove.empty());
     for (std::size_t r : review.rowsCarriedOver())
@@ -232,6 +245,7 @@ class ReplanFlowGuiTest : public QObject {
     // After the shots (a refusal replaces the editor's list of what Send waits for).
     QVERIFY(!plan.setAction(0, QStringLiteral("move_to([0.3, 0.0, 0.3])")));  // the executed step is locked
     QVERIFY(!plan.insertStep(3, QStringLiteral("release()")));                // rows stay the review's
+    QVERIFY(!plan.approveAll());
 
     // The operator approves each changed and added step; undo takes no approval back.
     for (std::size_t r : toApprove) QVERIFY(plan.approve(static_cast<int>(r)));
@@ -291,6 +305,23 @@ class ReplanFlowGuiTest : public QObject {
     ui::Workbench& wb = *b.wb;
     const nlohmann::json before = wb.plan().draft().toJson();
     const auto oldScene = wb.scene().current();
+    // A re-plan that fails (a model that cannot start) says why in the dialogue and changes nothing.
+    const ui::WorkbenchSettings good = wb.settings().get();
+    ui::WorkbenchSettings bad = good;
+    bad.vlm.kind = "replay";
+    bad.vlm.replayPath = (b.dir + "/no_such_session.json").toStdString();
+    wb.settings().set(bad);
+    b.execution->replanAction()->trigger();
+    QVERIFY(wb.waitUntilIdle(60000));
+    QVERIFY(!wb.plan().replanReview());
+    QCOMPARE(wb.plan().draft().toJson(), before);
+    QCOMPARE(wb.scene().current(), oldScene);
+    QString warnings;
+    for (const auto& w : wb.loop().dialogue().warnings()) warnings += QString::fromStdString(w) + '\n';
+    QVERIFY2(warnings.contains(QStringLiteral("re-plan failed")) && warnings.contains(QStringLiteral("no_such_session.json")),
+             qPrintable(warnings));
+    QVERIFY2(wb.plan().canReplan(), qPrintable(wb.plan().replanBlocker()));  // nothing lost: ask again
+    wb.settings().set(good);
     QVERIFY(replanAndWait(b));
     QVERIFY(wb.plan().draft().toJson() != before);
     QVERIFY(b.editor->rejectReplanAction()->isEnabled());
