@@ -9,6 +9,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPolygonF>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -227,6 +228,50 @@ void ImageView::resizeEvent(QResizeEvent*) {
   if (!userZoomed_) fitToWindow();
 }
 
+void ImageView::setMovedObjects(std::vector<MovedMark> moved) {
+  moved_ = std::move(moved);
+  update();
+}
+
+// Each moved object: its old place a dashed ghost circle, an arrow to where it is now, a ring
+// there, and its name with how far it moved.
+void ImageView::paintMoved(QPainter& p) const {
+  const QColor ring(255, 109, 0);
+  for (const MovedMark& m : moved_) {
+    const QPointF a = toWidget(m.from), b = toWidget(m.to);
+    const double r = std::max(16.0, 24 * scale_);
+    p.setBrush(QColor(255, 255, 255, 70));
+    p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
+    p.drawEllipse(a, r, r);
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(QColor(0, 0, 0, 160), 6));
+    p.drawEllipse(b, r, r);
+    p.setPen(QPen(ring, 4));
+    p.drawEllipse(b, r, r);
+    const QPointF d = b - a;
+    const double len = std::hypot(d.x(), d.y());
+    if (len > 3) {  // the arrow from the old place's centre to the new one's, over both circles
+      const QPointF u = d / len, n(-u.y(), u.x());
+      const double head = std::min(12.0, len * 0.6);
+      p.setPen(QPen(QColor(0, 0, 0, 160), 5, Qt::SolidLine, Qt::RoundCap));
+      p.drawLine(a, b - u * head);
+      p.setPen(QPen(Qt::white, 2.5, Qt::SolidLine, Qt::RoundCap));
+      p.drawLine(a, b - u * head);
+      p.setPen(QPen(QColor(0, 0, 0, 160), 1));
+      p.setBrush(Qt::white);
+      p.drawPolygon(QPolygonF({b, b - u * head + n * head * 0.6, b - u * head - n * head * 0.6}));
+    }
+    QFont f = p.font();
+    f.setBold(true);
+    p.setFont(f);
+    const QRectF box = p.fontMetrics().boundingRect(m.label).adjusted(-4, -2, 4, 2);
+    const QRectF at(b + QPointF(r + 6, -r - box.height()), box.size());
+    p.fillRect(at, QColor(255, 109, 0, 220));
+    p.setPen(Qt::white);
+    p.drawText(at, Qt::AlignCenter, m.label);
+  }
+}
+
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(40, 40, 44));
@@ -251,6 +296,7 @@ void ImageView::paintEvent(QPaintEvent*) {
   p.setRenderHint(QPainter::Antialiasing);
   if (layers_.rois) paintRois(p);
   if (layers_.markers) paintMarkers(p);
+  paintMoved(p);
   if (layers_.heatmap) paintColourBar(p);
   paintLegend(p);
 }
