@@ -14,7 +14,6 @@
 #include "perception/perception.h"
 #include "projection/fusion.h"
 #include "projection/projection.h"
-#include "sensors/fused_input.h"
 #include "sensors/lidar_input.h"
 
 #include <opencv2/core.hpp>
@@ -78,34 +77,18 @@ GroundworkFigures timeGroundwork(const Frame& frame, int repeats, segmentation::
   return g;
 }
 
-// RGB-D + LiDAR: the scan of a fused input and its extrinsic, from its scene file or from --lidar
-// with --lidar-to-camera or --kitti-calib.
+// RGB-D + LiDAR: the scan of a fused input and its extrinsic, as the opened input names them (the
+// rgbd-lidar format of --rgb ... --lidar, or a scene file's).
 struct FusedScan {
   std::vector<Eigen::Vector3f> points;  // scan frame
   Eigen::Affine3d lidarToCamera = Eigen::Affine3d::Identity();
 };
 
-Result<FusedScan> fusedScan(const QCommandLineParser& p, const LoadedInput& input) {
-  FusedScan out;
-  std::string lidarPath;
-  if (input.scene && input.scene->kind == sensors::SceneInputKind::RgbdLidar) {
-    lidarPath = input.scene->lidarPath;
-    out.lidarToCamera = input.scene->lidarCalibration.lidarToCamera;
-  } else if (p.isSet("kitti-calib")) {
-    auto calib = sensors::loadKittiCalib(p.value("kitti-calib").toStdString());
-    if (!calib) return Error{calib.error()};
-    lidarPath = p.value("lidar").toStdString();
-    out.lidarToCamera = calib->lidarToCamera;
-  } else {
-    auto T = sensors::loadLidarToCameraFile(p.value("lidar-to-camera").toStdString());
-    if (!T) return Error{T.error()};
-    lidarPath = p.value("lidar").toStdString();
-    out.lidarToCamera = *T;
-  }
-  auto scan = sensors::loadLidarScan(lidarPath);
+Result<FusedScan> fusedScan(const LoadedInput& input) {
+  if (!input.lidar) return makeError(input.frame.source + ": a fused frame, but its input names no LiDAR scan");
+  auto scan = sensors::loadLidarScan(input.lidar->scanPath);
   if (!scan) return Error{scan.error()};
-  out.points = std::move(scan->points);
-  return out;
+  return FusedScan{std::move(scan->points), input.lidar->calibration.lidarToCamera};
 }
 
 int markerCount(const perception::PerceptionResult& r) {
@@ -264,7 +247,7 @@ int benchPerceive(int argc, char** argv) {
                {"clock", "thread CPU time, medians"}};
   if (projection::isFusedFrame(*frame)) {
     // RGB-D + LiDAR: the fused frame beside each sensor alone.
-    auto scan = fusedScan(p, input);
+    auto scan = fusedScan(input);
     if (!scan) return fail(scan.error());
     line["fusion"] = timeFusion(*frame, *scan, repeats, **segmenter, g);
     line["max_abs_diff_note"] =

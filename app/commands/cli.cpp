@@ -3,7 +3,6 @@
 
 #include "document/input_source.h"
 #include "sensors/frame_source.h"
-#include "sensors/fused_input.h"
 #include "sensors/frame_format.h"
 #include "sensors/intrinsics_io.h"
 
@@ -88,31 +87,12 @@ Result<double> positiveNumber(const std::string& text, const std::string& what) 
   return makeError(what + ": expected a positive number, got '" + text + "'");
 }
 
-// --rgb --depth --depth-scale --intrinsics with --lidar and --lidar-to-camera or --kitti-calib: the
-// scan fused into the RGB-D pair (sensors/fused_input.h).
-Result<Frame> fusedFrom(const QCommandLineParser& p, double depthScale, const Intrinsics& K) {
-  sensors::RgbdLidarPaths paths{opt(p, "rgb"), opt(p, "depth"), opt(p, "lidar"), depthScale, K, {}, {}};
-  if (p.isSet("kitti-calib")) {
-    auto calib = sensors::loadKittiCalib(opt(p, "kitti-calib"));
-    if (!calib) return Error{calib.error()};
-    paths.lidarToCamera = calib->lidarToCamera;
-    paths.calibrationSource = opt(p, "kitti-calib");
-  } else {
-    auto T = sensors::loadLidarToCameraFile(opt(p, "lidar-to-camera"));
-    if (!T) return Error{T.error()};
-    paths.lidarToCamera = *T;
-    paths.calibrationSource = opt(p, "lidar-to-camera");
-  }
-  return sensors::loadRgbdLidar(paths);
-}
-
 // What the input options name: a format of the registry (document/input_source.cpp), the paths
 // it opens and what it needs besides them.
 struct NamedInput {
   std::string format;
   std::vector<std::string> paths;
   sensors::FormatOptions options;
-  bool fused = false;  // --rgb --depth with --lidar: opened by fusedFrom, not a registry format
 };
 
 std::variant<NamedInput, InputError> namedInput(const QCommandLineParser& p) {
@@ -134,10 +114,17 @@ std::variant<NamedInput, InputError> namedInput(const QCommandLineParser& p) {
     if (!K) return InputError{K.error()};
     in.format = "rgbd", in.paths = {opt(p, "rgb"), opt(p, "depth")};
     in.options.depthScale = *scale, in.options.K = *K;
-    if (p.isSet("lidar")) {
+    if (p.isSet("lidar")) {  // the scan fused in (sensors/fused_input.h); the format tells the extrinsic by its name
       if (p.isSet("lidar-to-camera") == p.isSet("kitti-calib"))
         return InputError{"--rgb with --lidar needs exactly one of --lidar-to-camera FILE.json and --kitti-calib FILE", true};
-      in.fused = true;
+      const bool json = p.isSet("lidar-to-camera");
+      const std::string extrinsic = opt(p, json ? "lidar-to-camera" : "kitti-calib");
+      if ((sensors::lowerExtension(extrinsic) == ".json") != json)
+        return InputError{json ? "--lidar-to-camera names a JSON file (.json), got '" + extrinsic + "'"
+                               : "--kitti-calib names a KITTI calibration (calib.txt or its folder), not a JSON "
+                                 "file: give a JSON matrix as --lidar-to-camera",
+                          true};
+      in.format = "rgbd-lidar", in.paths.push_back(opt(p, "lidar")), in.paths.push_back(extrinsic);
     } else if (p.isSet("lidar-to-camera")) {
       return InputError{"--lidar-to-camera goes with --lidar", true};
     }
@@ -187,15 +174,6 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
   auto named = namedInput(p);
   if (auto* e = std::get_if<InputError>(&named)) return *e;
   const NamedInput& input = std::get<NamedInput>(named);
-  if (input.fused) {  // one fused frame (sensors/fused_input.h); the registry's rgbd format has no scan
-    auto frame = fusedFrom(p, input.options.depthScale, input.options.K);
-    if (!frame) return InputError{frame.error()};
-    LoadedInput in;
-    in.frame = std::move(*frame);
-    if (p.isSet("masks")) in.masksPath = opt(p, "masks");
-    if (p.isSet("segmenter")) in.segmenter = opt(p, "segmenter");
-    return in;
-  }
   const sensors::FrameFormat* format = document::inputFormats().named(input.format);
   if (!format) return InputError{"no input format '" + input.format + "' in this build"};
   auto opened = format->open(input.paths, input.options);
@@ -215,6 +193,7 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& p) {
   in.masksPath = opened->masksPath;
   for (const auto& o : opened->objects) in.naming.known.push_back({o.label, o.name, o.fragile});
   in.scene = std::move(opened->scene);
+  in.lidar = std::move(opened->lidar);
   if (p.isSet("masks")) in.masksPath = opt(p, "masks");
   if (p.isSet("segmenter")) in.segmenter = opt(p, "segmenter");
   return in;

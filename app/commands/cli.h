@@ -48,6 +48,7 @@ struct LoadedInput {
   std::string masksPath;
   segmentation::ObjectNaming naming;
   std::string segmenter;  // --segmenter (document::makeSegmenter's choice); "" = by the masks
+  std::optional<sensors::LidarInput> lidar;  // the input's LiDAR scan and extrinsic, when it has one
 };
 
 // Fails with a usage message (isUsageError set) when not exactly one input form is given.
@@ -60,7 +61,7 @@ std::variant<LoadedInput, InputError> loadInput(const QCommandLineParser& parser
 std::vector<const Frame*> historyPointers(const LoadedInput& input);
 
 // The first frame of `paths` opened as the input format `format` of the FrameFormat registry
-// (document/input_source.cpp: "pcd", "rgbd", "kitti", "scene", "recording"), as loadInput opens
+// (document/input_source.cpp: "pcd", "rgbd", "rgbd-lidar", "kitti", "scene", "recording"), as loadInput opens
 // them: the benches' inputs.
 Result<Frame> openFrame(const std::string& format, const std::vector<std::string>& paths,
                         const sensors::FormatOptions& options = {});

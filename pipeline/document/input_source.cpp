@@ -17,6 +17,7 @@ const sensors::FormatRegistry& inputFormats() {
     r.add(std::make_unique<sensors::SceneFileFormat>());
     r.add(std::make_unique<sensors::PcdFormat>());
     r.add(std::make_unique<sensors::RgbdPairFormat>());
+    r.add(std::make_unique<sensors::RgbdLidarFormat>());
     r.add(std::make_unique<recordings::RecordingFormat>());
     return r;
   }();

@@ -2,11 +2,13 @@
 #include "sensors/file_formats.h"
 
 #include "core/files.h"
+#include "sensors/fused_input.h"
 #include "sensors/image_decode.h"
 #include "sensors/lidar_input.h"
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace gw::sensors {
@@ -44,6 +46,39 @@ Result<bool> isDepthImage(const std::string& path) {
   return m->channels() == 1 && (m->depth() == CV_16U || m->depth() == CV_32F);
 }
 
+// A LiDAR-to-camera extrinsic as RgbdLidarFormat takes it: a JSON matrix (.json), else a KITTI
+// calibration (a file or the raw calibration's folder), of which only the transform is used.
+Result<LidarCalibration> loadExtrinsic(const std::string& path, const Intrinsics& K) {
+  if (lowerExtension(path) == ".json") {
+    auto T = loadLidarToCameraFile(path);
+    if (!T) return Error{T.error()};
+    return LidarCalibration{K, *T, path};
+  }
+  auto kitti = loadKittiCalib(path);
+  if (!kitti) return Error{kitti.error()};
+  return LidarCalibration{K, kitti->lidarToCamera, path};
+}
+
+// The four paths of an RGB-D pair with a scan, by kind; false when they are not two images, one
+// scan and one calibration.
+struct FusedPaths {
+  std::vector<std::string> images;
+  std::string scan, calibration;
+};
+
+std::optional<FusedPaths> sortFusedPaths(const std::vector<std::string>& paths) {
+  if (paths.size() != 4) return std::nullopt;
+  FusedPaths out;
+  for (const auto& p : paths) {
+    if (isImage(p)) out.images.push_back(p);
+    else if (isScan(p) && out.scan.empty()) out.scan = p;
+    else if (out.calibration.empty()) out.calibration = p;
+    else return std::nullopt;
+  }
+  if (out.images.size() != 2 || out.scan.empty() || out.calibration.empty()) return std::nullopt;
+  return out;
+}
+
 }  // namespace
 
 bool SceneFileFormat::supports(const std::vector<std::string>& paths) const {
@@ -56,6 +91,8 @@ Result<OpenedFrames> SceneFileFormat::open(const std::vector<std::string>& paths
   if (!scene) return Error{scene.error()};
   OpenedFrames in;
   in.source = std::shared_ptr<FrameSource>(makeFrameSource(*scene));
+  if (scene->kind == SceneInputKind::LidarCamera || scene->kind == SceneInputKind::RgbdLidar)
+    in.lidar = LidarInput{scene->lidarPath, scene->lidarCalibration};
   in.masksPath = scene->masksPath;
   in.objects = scene->objects;
   in.task = scene->task;
@@ -102,6 +139,49 @@ Result<OpenedFrames> RgbdPairFormat::open(const std::vector<std::string>& paths,
   return in;
 }
 
+bool RgbdLidarFormat::supports(const std::vector<std::string>& paths) const {
+  const auto sorted = sortFusedPaths(paths);
+  if (!sorted) return false;
+  const std::string ext = lowerExtension(sorted->calibration);
+  return ext == ".json" || ext == ".txt";
+}
+
+std::string RgbdLidarFormat::refusal(const std::vector<std::string>& paths) const {
+  if (paths.size() == 3 && std::count_if(paths.begin(), paths.end(), isImage) == 2 &&
+      std::count_if(paths.begin(), paths.end(), isScan) == 1)
+    return "an RGB-D pair with a LiDAR scan needs the scan's extrinsic too: a LiDAR-to-camera matrix (.json) "
+           "or a KITTI calib.txt";
+  return {};
+}
+
+Result<OpenedFrames> RgbdLidarFormat::open(const std::vector<std::string>& paths, const FormatOptions& d) const {
+  const auto sorted = sortFusedPaths(paths);
+  if (!sorted)
+    return makeError("an RGB-D pair with a LiDAR scan is four files: the colour image, the depth image (.png, "
+                     ".jpg), the scan (.bin, .pcd, .ply) and its extrinsic (.json or a KITTI calib.txt); got " +
+                     std::to_string(paths.size()) + (paths.empty() ? "" : ", starting with " + paths[0]));
+  if (!(d.depthScale > 0)) return makeError("the depth scale must be positive");
+  auto calibration = loadExtrinsic(sorted->calibration, d.K);
+  if (!calibration) return Error{calibration.error()};
+  if (!calibration->lidarToCamera.matrix().allFinite())
+    return makeError(sorted->calibration + ": the LiDAR-to-camera matrix holds a non-finite value");
+  if (auto st = checkReadableFile(sorted->scan, 1ull << 32); !st) return Error{st.error()};
+  const std::vector<std::string>& images = sorted->images;
+  auto firstIsDepth = isDepthImage(images[0]);
+  if (!firstIsDepth) return Error{firstIsDepth.error()};
+  auto secondIsDepth = isDepthImage(images[1]);
+  if (!secondIsDepth) return Error{secondIsDepth.error()};
+  if (*firstIsDepth == *secondIsDepth)
+    return makeError(images[0] + " and " + images[1] +
+                     ": an RGB-D pair needs one colour image and one 16-bit depth image");
+  RgbdLidarPaths fused{*firstIsDepth ? images[1] : images[0], *firstIsDepth ? images[0] : images[1], sorted->scan,
+                       d.depthScale, d.K, calibration->lidarToCamera, sorted->calibration};
+  OpenedFrames in;
+  in.source = std::make_shared<RgbdLidarSource>(fused);
+  in.lidar = LidarInput{sorted->scan, *calibration};
+  return in;
+}
+
 bool KittiFrameFormat::supports(const std::vector<std::string>& paths) const {
   if (paths.size() == 3) return isImage(paths[0]) && isScan(paths[1]) && lowerExtension(paths[2]) == ".txt";
   return paths.size() == 1 && kittiFolder(paths[0]).has_value();
@@ -114,6 +194,7 @@ Result<OpenedFrames> KittiFrameFormat::open(const std::vector<std::string>& path
     if (!calib) return Error{calib.error()};
     OpenedFrames in;
     in.source = std::make_shared<LidarCameraSource>(paths[0], paths[1], *calib);
+    in.lidar = LidarInput{paths[1], *calib};
     return in;
   }
   const auto folder = paths.size() == 1 ? kittiFolder(paths[0]) : std::nullopt;
@@ -126,6 +207,7 @@ Result<OpenedFrames> KittiFrameFormat::open(const std::vector<std::string>& path
   OpenedFrames in;
   in.source = std::make_shared<LidarCameraSource>((dir / "image_2.png").string(),
                                                   (dir / "velodyne.bin").string(), *calib);
+  in.lidar = LidarInput{(dir / "velodyne.bin").string(), *calib};
   std::error_code ec;
   if (fs::is_regular_file(dir / "label_2.txt", ec)) in.masksPath = (dir / "label_2.txt").string();
   return in;

@@ -1,5 +1,5 @@
 // The file formats of the sensors stage as FrameFormats: a scene file (.json), an organized PCD,
-// a colour + depth image pair, and a KITTI frame folder.
+// a colour + depth image pair, the same pair with a LiDAR scan fused in, and a KITTI frame folder.
 #pragma once
 
 #include "sensors/frame_format.h"
@@ -29,6 +29,20 @@ class RgbdPairFormat : public FrameFormat {
  public:
   std::string name() const override { return "rgbd"; }
   std::string description() const override { return "an RGB-D pair (two images)"; }
+  bool supports(const std::vector<std::string>& paths) const override;
+  std::string refusal(const std::vector<std::string>& paths) const override;
+  Result<OpenedFrames> open(const std::vector<std::string>& paths,
+                            const FormatOptions& options) const override;
+};
+
+// An RGB-D pair with a LiDAR scan fused into it (fused_input.h): four paths in any order, the two
+// images (colour and depth, told apart as RgbdPairFormat does), the scan (.bin, .pcd, .ply) and
+// its extrinsic: a JSON LiDAR-to-camera matrix (.json) or a KITTI calibration (calib.txt, or the
+// raw calibration's files or folder), whose transform is taken; the pair's intrinsics project.
+class RgbdLidarFormat : public FrameFormat {
+ public:
+  std::string name() const override { return "rgbd-lidar"; }
+  std::string description() const override { return "an RGB-D pair with a LiDAR scan and its extrinsic"; }
   bool supports(const std::vector<std::string>& paths) const override;
   std::string refusal(const std::vector<std::string>& paths) const override;
   Result<OpenedFrames> open(const std::vector<std::string>& paths,

@@ -38,6 +38,13 @@ struct FormatOptions {
   TopicChoice topics;
 };
 
+// The LiDAR scan of an input that has one (a KITTI frame, an RGB-D pair with a scan, a scene file
+// naming a scan): its file and how it reaches the camera, for a bench that times that step itself.
+struct LidarInput {
+  std::string scanPath;
+  LidarCalibration calibration;  // lidarToCamera and its source file; K the camera's it projects into
+};
+
 struct OpenedFrames {
   std::shared_ptr<FrameSource> source;
   std::optional<SceneDescription> scene;  // a scene file, parsed whole
@@ -46,6 +53,7 @@ struct OpenedFrames {
   std::string task;                       // the scene file's task; "" when it has none
   std::vector<TopicInfo> topics;          // a recording's topics (empty for files)
   TopicChoice chosen;                     // the topics the frames are made from
+  std::optional<LidarInput> lidar;        // the scan, for inputs that have one
 };
 
 class FrameFormat {
