@@ -127,6 +127,17 @@ class FusionCliTest : public QObject {
     r = groundwork(rgbd + QStringList{"--lidar", cell_ + "/lidar.bin", "--lidar-to-camera", broken});
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains(broken), qPrintable(r.err));
+    // The rgbd-lidar format tells the extrinsic by its name: each option names its kind of file.
+    r = groundwork(rgbd + QStringList{"--lidar", cell_ + "/lidar.bin", "--kitti-calib", cell_ + "/lidar_to_camera.json"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--kitti-calib") && r.err.contains("--lidar-to-camera"), qPrintable(r.err));
+    r = groundwork(rgbd + QStringList{"--lidar", cell_ + "/lidar.bin", "--lidar-to-camera", cell_ + "/calib.txt"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("JSON file"), qPrintable(r.err));
+    // A scan that is not there is named.
+    r = groundwork(rgbd + QStringList{"--lidar", cell_ + "/no_such.bin", "--lidar-to-camera", cell_ + "/lidar_to_camera.json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains(cell_ + "/no_such.bin"), qPrintable(r.err));
     r = groundwork({"worldgen", "--task", "1", "--depth-dropout", "headphone", "--out", tmp("nolidar")});
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains("needs --lidar"), qPrintable(r.err));
