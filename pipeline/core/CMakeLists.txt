@@ -4,7 +4,7 @@
 find_package(PNG REQUIRED)
 gw_add_stage(core
   SOURCES encoding.cpp files.cpp json_geometry.cpp json_limits.cpp numbers.cpp sha256.cpp image_codecs.cpp
-          png_codec.cpp modules.cpp
+          png_codec.cpp image_precheck.cpp modules.cpp
   LINKS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG)
 # OpenCV's imgcodecs (with Debian's GDAL, GDCM, OpenEXR ... chain, 139 libraries) is loaded by the
 # first image read or written, from this module (image_codecs.h): no stage links it.

@@ -1,5 +1,6 @@
 #include "core/image_codecs.h"
 
+#include "core/image_precheck.h"
 #include "core/png_codec.h"
 
 #include <dlfcn.h>
@@ -76,61 +77,13 @@ std::optional<cv::Mat> readPng(const std::string& path, int flags) {
   return png::decode(bytes.data(), bytes.size(), flags);
 }
 
-// A JPEG's declared frame size, from its SOF segment (0 when the bytes hold none before the scan
-// data). imgcodecs allocates the whole frame before it decodes a byte, up to 2^30 pixels, so a
-// 700-byte file can cost gigabytes: a frame larger than kMaxJpegPixels, or than the file could
-// hold (a JPEG needs at least about one bit per 8x8 block; kMaxPixelsPerByte gives 4x of margin),
-// is refused before imgcodecs sees it.
-constexpr std::uint64_t kMaxJpegPixels = std::uint64_t(1) << 26;  // 8192 x 8192
-constexpr std::uint64_t kMaxPixelsPerByte = 2048;
-std::uint64_t jpegDeclaredPixels(const unsigned char* b, std::size_t n) {
-  if (n < 4 || b[0] != 0xFF || b[1] != 0xD8) return 0;
-  std::size_t i = 2;
-  while (i + 4 <= n) {
-    if (b[i] != 0xFF) {  // bytes between segments: libjpeg skips them to the next marker, so do we
-      ++i;
-      continue;
-    }
-    const unsigned char m = b[i + 1];
-    if (m == 0xFF) {  // a fill byte
-      ++i;
-      continue;
-    }
-    if (m == 0x01 || (m >= 0xD0 && m <= 0xD8)) {  // markers without a length
-      i += 2;
-      continue;
-    }
-    const std::size_t length = (std::size_t(b[i + 2]) << 8) | b[i + 3];
-    const bool frame = m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC;
-    if (frame) {
-      if (i + 9 > n) return 0;
-      const std::uint64_t height = (std::uint64_t(b[i + 5]) << 8) | b[i + 6];
-      const std::uint64_t width = (std::uint64_t(b[i + 7]) << 8) | b[i + 8];
-      return width * height;
-    }
-    if (m == 0xDA || m == 0xD9) return 0;  // the scan data, or the end, before any frame header
-    i += 2 + length;
-  }
-  return 0;
-}
-
-bool jpegTooLarge(const unsigned char* b, std::size_t n, std::uint64_t fileBytes) {
-  const std::uint64_t pixels = jpegDeclaredPixels(b, n);
-  return pixels > kMaxJpegPixels || pixels > fileBytes * kMaxPixelsPerByte;
-}
-
 }  // namespace
 
+// Every image is judged by its header before a decoder allocates what the header declares
+// (image_precheck.h); a refused one reads as nothing, as a file no decoder takes.
 cv::Mat imread(const std::string& path, int flags) {
+  if (!precheckImageFile(path).empty()) return cv::Mat();
   if (auto png = readPng(path, flags)) return *png;
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::vector<unsigned char> head(64 * 1024);
-    in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    if (!ec && jpegTooLarge(head.data(), std::size_t(in.gcount()), size)) return cv::Mat();
-  }
   const Codecs* c = load();
   return c ? c->imread(path, flags) : cv::Mat();
 }
@@ -149,11 +102,10 @@ bool imwrite(const std::string& path, cv::InputArray image, const std::vector<in
 
 cv::Mat imdecode(cv::InputArray bytes, int flags) {
   const cv::Mat buffer = bytes.getMat();
-  if (buffer.isContinuous() && buffer.depth() == CV_8U && !buffer.empty())
-    if (auto png = png::decode(buffer.ptr<unsigned char>(), buffer.total() * buffer.elemSize(), flags)) return *png;
-  if (buffer.isContinuous() && buffer.depth() == CV_8U &&
-      jpegTooLarge(buffer.ptr<unsigned char>(), buffer.total() * buffer.elemSize(), buffer.total() * buffer.elemSize()))
+  if (!buffer.isContinuous() || buffer.depth() != CV_8U) return cv::Mat();  // not bytes: nothing decodes it
+  if (buffer.empty() || !precheckImageBytes(buffer.ptr<unsigned char>(), buffer.total() * buffer.elemSize()).empty())
     return cv::Mat();
+  if (auto png = png::decode(buffer.ptr<unsigned char>(), buffer.total() * buffer.elemSize(), flags)) return *png;
   const Codecs* c = load();
   return c ? c->imdecode(bytes, flags) : cv::Mat();
 }

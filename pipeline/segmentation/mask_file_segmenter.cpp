@@ -1,5 +1,6 @@
 // Masks from files: a label image, a COCO-style JSON file or a folder of one PNG per object.
 #include "core/files.h"
+#include "core/image_precheck.h"
 #include "preprocess/preprocess.h"
 #include "segmentation/mask_formats.h"
 #include "segmentation/segmentation.h"
@@ -60,6 +61,7 @@ Result<Segmentation> readMasks(const std::string& path, const ObjectNaming& nami
     return fromNamedMasks(*masks, naming, frame.bgr.size());
   }
   if (auto st = checkReadableFile(path); !st) return Error{st.error()};
+  if (auto why = gw::image::precheckImageFile(path); !why.empty()) return makeError(path + ": " + why);
   const cv::Mat raw = readMaskImage(path, false);
   if (raw.empty()) return makeError(path + ": not a readable image (expected a PNG label image)");
   if (raw.channels() != 1)

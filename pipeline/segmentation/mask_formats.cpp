@@ -5,6 +5,7 @@
 #include "core/json_limits.h"
 
 #include "core/image_codecs.h"
+#include "core/image_precheck.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -223,6 +224,7 @@ Result<std::vector<NamedMask>> readMaskFolder(const std::string& folder, int wid
   for (const auto& file : files) {
     const std::string path = file.string();
     if (auto st = checkReadableFile(path); !st) return Error{st.error()};
+    if (auto why = gw::image::precheckImageFile(path); !why.empty()) return makeError(path + ": " + why);
     const cv::Mat raw = readMaskImage(path, true);
     if (raw.empty()) return makeError(path + ": not a readable PNG mask");
     if (raw.cols != width || raw.rows != height)

@@ -5,6 +5,7 @@
 #include "core/numbers.h"
 
 #include "core/image_codecs.h"
+#include "core/image_precheck.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -31,6 +32,7 @@ std::string sizeText(const cv::Mat& m) {
 
 Result<cv::Mat> decodeImageFile(const std::string& path, int flags) {
   if (auto st = checkReadableFile(path, kMaxImageBytes); !st) return Error{st.error()};
+  if (auto why = gw::image::precheckImageFile(path); !why.empty()) return makeError(path + ": " + why);
   try {
     return checked(gw::image::imread(path, flags), path);
   } catch (const cv::Exception& e) {
@@ -42,6 +44,9 @@ Result<cv::Mat> decodeImageBytes(const std::string& bytes, int flags, const std:
   if (bytes.empty()) return makeError(what + ": the compressed image is empty");
   if (bytes.size() > kMaxImageBytes)
     return makeError(what + ": the compressed image is larger than this reader accepts");
+  if (auto why = gw::image::precheckImageBytes(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+      !why.empty())
+    return makeError(what + ": " + why);
   try {
     const cv::Mat buffer(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
     return checked(gw::image::imdecode(buffer, flags), what);
