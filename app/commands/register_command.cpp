@@ -6,9 +6,8 @@
 #include "core/files.h"
 #include "projection/overlay.h"
 #include "projection/projection.h"
-#include "sensors/intrinsics_io.h"
-#include "sensors/lidar_input.h"
-#include "sensors/rgbd_input.h"
+#include "document/input_source.h"
+#include "sensors/frame_format.h"
 
 #include "core/image_codecs.h"
 
@@ -51,26 +50,26 @@ int runRegister(int argc, char** argv) {
   const std::string lidarPath = opt(p, "lidar");
   const std::string outDir = opt(p, "out");
 
-  auto calib = sensors::loadKittiCalib(opt(p, "kitti-calib"));
-  if (!calib) return fail(calib.error());
-  auto image = sensors::loadColorImage(imagePath);
-  if (!image) return fail(image.error());
-  auto scan = sensors::loadLidarScan(lidarPath);
-  if (!scan) return fail(scan.error());
-  Intrinsics K = calib->K;
-  if (auto st = sensors::fitIntrinsicsToImage(K, image->cols, image->rows, imagePath); !st)
-    return fail(st.error());
-
-  const auto points = projection::projectPoints(scan->points, calib->lidarToCamera, K);
+  // The image, the scan and the calibration open as the registry's kitti format, as perceive's
+  // --image --lidar --kitti-calib do; the frame holds the image (K sized to it) and the whole scan in
+  // the camera frame, index for index, and fails when no point lands in the image.
+  const sensors::FrameFormat* kitti = document::inputFormats().named("kitti");
+  if (!kitti) return fail("no input format 'kitti' in this build");
+  auto opened = kitti->open({imagePath, lidarPath, opt(p, "kitti-calib")}, {});
+  if (!opened) return fail(opened.error());
+  auto frame = opened->source->frame(0);
+  if (!frame) return fail(frame.error());
+  const Intrinsics& K = frame->K;
+  const auto points = projection::projectPoints(frame->lidarCamera, Eigen::Affine3d::Identity(), K);
   if (points.empty())
     return fail(lidarPath + ": no LiDAR point lands in " + imagePath + " (wrong calibration?)");
   if (auto st = ensureDirectory(outDir); !st) return fail(st.error());
   const std::string csvPath = (std::filesystem::path(outDir) / "projected.csv").string();
   const std::string pngPath = (std::filesystem::path(outDir) / "overlay.png").string();
   if (auto st = writeFile(csvPath, projection::projectedPointsCsv(points)); !st) return fail(st.error());
-  if (auto st = writePng(pngPath, projection::drawDepthOverlay(*image, points)); !st) return fail(st.error());
+  if (auto st = writePng(pngPath, projection::drawDepthOverlay(frame->bgr, points)); !st) return fail(st.error());
   std::printf("%zu of %zu LiDAR points project into the %dx%d image\n", points.size(),
-              scan->points.size(), K.width, K.height);
+              frame->lidarCamera.size(), K.width, K.height);
   std::printf("wrote %s\nwrote %s\n", csvPath.c_str(), pngPath.c_str());
   return 0;
 }
