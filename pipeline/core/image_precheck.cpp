@@ -22,14 +22,28 @@ constexpr std::uint64_t kLosslessRatio = 4096;
 constexpr std::uint64_t kJpegPixelsPerByte = 2048;
 constexpr std::uint64_t kRlePixelsPerByte = 256;  // a BMP run is 2 bytes for up to 255 pixels
 constexpr int kMaxTiffDirectories = 1024;
+constexpr std::uint64_t kMaxTiffEntries = 1 << 20;  // in all directories together
 constexpr std::size_t kMaxPnmHeader = 4096;
 
+// The bytes through a window of 64 KiB, so that walking a header's small fields (a TIFF's directory
+// entries, say) costs one read a window rather than one a field.
 class Bytes {
  public:
   Bytes(const ReadAt& read, std::uint64_t size) : read_(read), size_(size) {}
   std::uint64_t size() const { return size_; }
   bool get(std::uint64_t offset, unsigned char* out, std::size_t n) const {
-    return offset <= size_ && n <= size_ - offset && read_(offset, out, n) == n;
+    if (offset > size_ || n > size_ - offset) return false;
+    if (n > kWindow / 2) return read_(offset, out, n) == n;
+    if (offset < windowAt_ || offset + n > windowAt_ + window_.size()) {
+      window_.resize(std::size_t(std::min<std::uint64_t>(kWindow, size_ - offset)));
+      if (read_(offset, window_.data(), window_.size()) != window_.size()) {
+        window_.clear();
+        return false;
+      }
+      windowAt_ = offset;
+    }
+    std::memcpy(out, window_.data() + (offset - windowAt_), n);
+    return true;
   }
   std::optional<std::uint32_t> u16(std::uint64_t offset, bool littleEndian) const {
     unsigned char b[2];
@@ -44,8 +58,11 @@ class Bytes {
   }
 
  private:
+  static constexpr std::size_t kWindow = 64 * 1024;
   const ReadAt& read_;
   std::uint64_t size_;
+  mutable std::vector<unsigned char> window_;
+  mutable std::uint64_t windowAt_ = 0;
 };
 
 std::string broken(const char* format, const std::string& what) {
@@ -175,6 +192,7 @@ std::string checkTiffDirectory(const Bytes& in, int index, const TiffDirectory& 
 std::string checkTiff(const Bytes& in, bool le) {
   auto offset = in.u32(4, le);
   std::set<std::uint64_t> seen;
+  std::uint64_t entries = 0;
   for (int index = 0; offset && *offset != 0; ++index) {
     if (index >= kMaxTiffDirectories)
       return broken("TIFF", "chains more than " + std::to_string(kMaxTiffDirectories) + " directories");
@@ -182,6 +200,9 @@ std::string checkTiff(const Bytes& in, bool le) {
     const auto count = in.u16(*offset, le);
     if (!count || *offset + 2 + std::uint64_t(*count) * 12 + 4 > in.size())
       return broken("TIFF", "(directory " + std::to_string(index + 1) + ") runs past the end of the file");
+    entries += *count;
+    if (entries > kMaxTiffEntries)
+      return broken("TIFF", "has more than " + std::to_string(kMaxTiffEntries) + " directory entries");
     TiffDirectory d;
     for (std::uint32_t e = 0; e < *count; ++e) {
       const std::uint64_t entry = *offset + 2 + std::uint64_t(e) * 12;
