@@ -4,8 +4,10 @@
 // name and a step description cut at their limit inside an accented letter; a PCD whose header
 // follows 1,000 blank lines or spells WIDTHX / POINTSX; a PLY with 10,000 comments before a
 // 170-million-vertex header; the sample bag with its first message's data length set to
-// 0xF0000000. Also --valid-for 1.9, which was cut to 1 s. Each child runs under fork/exec so that
-// its peak memory (ru_maxrss) is measured.
+// 0xF0000000. Also --valid-for 1.9, which was cut to 1 s; and every hostile image of
+// fuzz/regressions/image_decode (a small file whose header declares a huge frame, of each format
+// imgcodecs opens) as perceive's colour image and as a mask in a mask folder. Each child runs under
+// fork/exec so that its peak memory (ru_maxrss) is measured.
 #include "support/groundwork_process.h"
 
 #include <QDir>
@@ -206,6 +208,36 @@ class HostileInputCliTest : public QObject {
     expectCleanError(run({"perceive", "--lidar", path, "--image", gw::test::dataPath("kitti/000008/image_2.png"),
                           "--kitti-calib", gw::test::dataPath("kitti/000008/calib.txt"), "--out", dir_ + "/ply_out"}),
                      "more than the");
+  }
+
+  // Images: imgcodecs believes a header's frame size and allocates it first (a 694-byte JPEG cost
+  // 3.17 GB); each committed hostile image is refused by its header, as a colour image and a mask.
+  void every_hostile_image_is_refused_by_its_header_as_a_colour_image_and_a_mask() {
+    const QDir regressions(sourcePath("fuzz/regressions/image_decode"));
+    const QStringList files = regressions.entryList(QDir::Files);
+    QVERIFY2(files.size() >= 26, qPrintable(files.join(", ")));
+    long worstMb = 0;
+    double worstS = 0;
+    for (const QString& name : files) {
+      const std::string bytes = readText(regressions.filePath(name)).substr(1);  // the fuzz harness's first byte
+      const QString image = dir_ + "/" + name;
+      writeText(image, bytes);
+      const Measured m = run({"perceive", "--rgb", image, "--depth", gw::test::dataPath("tum/TUM_depth.png"), "--depth-scale",
+                              "5000", "--intrinsics", "525,525,319.5,239.5", "--out", dir_ + "/image_out"});
+      const bool said = m.err.find("broken image") != std::string::npos || m.err.find("not a format Groundwork reads") != std::string::npos ||
+                        m.err.find(": not read") != std::string::npos;
+      QVERIFY2(said && m.err.find(image.toStdString()) != std::string::npos, describe(m).c_str());
+      expectCleanError(m, image.toStdString().c_str());
+      worstMb = std::max(worstMb, m.maxRssMb), worstS = std::max(worstS, m.seconds);
+    }
+    qInfo("%lld images refused: at most %ld MB and %.2f s each", static_cast<long long>(files.size()), worstMb, worstS);
+    // A mask folder holding one of them (a PNG by its name, a TIFF by its bytes).
+    const QString masks = dir_ + "/masks";
+    QDir().mkpath(masks);
+    writeText(masks + "/mug.png", readText(regressions.filePath("tiff_declares_huge_frame.bin")).substr(1));
+    expectCleanError(run({"perceive", "--pcd", gw::test::dataPath("pcd/table_scene_mug_stereo_textured.pcd"), "--masks",
+                          masks, "--out", dir_ + "/mask_out"}),
+                     "mug.png: broken image: its TIFF header declares 32000 x 32000 pixels");
   }
 
   // "Also seen in the code": --valid-for 1.9 gave an approval valid for 1 s.
