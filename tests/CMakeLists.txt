@@ -114,6 +114,9 @@ foreach(_src IN LISTS _tests)
   if(_name STREQUAL "execute_watch_rosbridge_cli_test")  # execute --robot rosbridge --watch, on the test peer
     target_link_libraries(${_name} PRIVATE gw_test_support_rosbridge)
   endif()
+  if(_name STREQUAL "execute_from_step_rosbridge_cli_test")  # execute --from-step --robot rosbridge, on the test peer
+    target_link_libraries(${_name} PRIVATE gw_test_support_rosbridge)
+  endif()
   if(_folder STREQUAL "archive")  # the archive tests drive the loop with its scripted doubles
     target_link_libraries(${_name} PRIVATE gw_test_support_loop)
   endif()

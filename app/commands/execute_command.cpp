@@ -10,7 +10,9 @@
 // cell after K steps and stops the arm (simulated, or behind rosbridge) before its next step when the
 // change matters to the rest of the plan (plan/scene_change.h), with a scene_changed event and exit code 3.
 // --from-step N runs steps N.. of a plan whose first N-1 have run (approved with the same
-// --from-step, commands/from_step.h): the simulated arm starts where they left it.
+// --from-step, commands/from_step.h): the simulated arm starts where they left it; a robot behind
+// rosbridge is where step N-1 left it (the operator's word, given by approving with --from-step)
+// and is sent only steps N.. with their own ids, from_step and the prefix steps' hash.
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "core/numbers.h"
@@ -62,6 +64,8 @@ struct Checked {
   std::shared_ptr<const robot::ArmModel> arm;
   robot::SimFaults faults;
   plan::VerifierSettings settings;  // with the executed prefix under --from-step
+  int firstStep = 0;                 // --from-step N: N-1
+  std::string prefixSha256;          // --from-step N: the first N-1 steps as written (from_step.h)
 };
 
 // Read before the approval is checked (and so used up): a bad faults file uses nothing.
@@ -96,6 +100,8 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
     if (!n) return Error{n.error()};
     settings = settingsFromStep(opt(p, "plan"), *planned, scene->scene, *n, *settings);
     if (!settings) return Error{settings.error()};
+    c.firstStep = static_cast<int>(*n - 1);
+    c.prefixSha256 = prefixStepsSha256(*planned, static_cast<std::size_t>(*n - 1));
   }
   auto armName = armBinding(p);
   if (!armName) return Error{armName.error()};
@@ -245,7 +251,10 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c, const robot::Exe
   QObject::connect(&client, &rosbridge::RosbridgeClient::connected, &app, [&] {
     if (started) return;  // never resume after a reconnect
     started = true;
-    executor.execute(c.plan, c.approval.id);
+    rosbridge::RunStart start;  // --from-step N: steps N.. only, the robot told it resumes
+    start.firstStep = c.firstStep;
+    start.prefixSha256 = c.prefixSha256;
+    executor.execute(c.plan, c.approval.id, start);
   });
   QObject::connect(&client, &rosbridge::RosbridgeClient::statusLine, &app, [](const QString& line) {
     std::fprintf(stderr, "rosbridge: %s\n", line.toStdString().c_str());
@@ -281,7 +290,9 @@ int runExecute(int argc, char** argv) {
                 "step K is reported done).", "SCENE"},
       {"watch-after-step", "How many steps are done when the --watch view is taken.", "K"},
       {"from-step", "Run from step N: the first N-1 steps have run (a stopped run, or a re-plan's "
-                    "executed prefix); the approval must be given with the same --from-step; --robot sim.", "N"},
+                    "executed prefix); the approval must be given with the same --from-step. The simulated arm "
+                    "starts where they left it; rosbridge sends steps N.. only (the robot must be where "
+                    "step N-1 left it).", "N"},
   });
   p.addOptions({
       {"require-signature", "Refuse an approval not signed by a trusted operator's key, even when no "
@@ -314,8 +325,12 @@ int runExecute(int argc, char** argv) {
     watch.afterStep = static_cast<int>(*k);
   }
   if (p.isSet("from-step")) {
-    if (kind != "sim") return usage("--from-step: only with --robot sim for now (the simulated arm starts where the first steps left it)");
-    if (auto n = integer(p, "from-step", 1, 200); !n) return usage(n.error());
+    const auto n = integer(p, "from-step", 1, 200);
+    if (!n) return usage(n.error());
+    if (watch.afterStep >= 0 && watch.afterStep < *n - 1)
+      return usage("--watch-after-step " + std::to_string(watch.afterStep) + " comes before --from-step " +
+                   std::to_string(*n) + " (the watch is taken once at least " + std::to_string(*n - 1) +
+                   " steps are done)");
   }
   if (p.isSet("require-signature") && p.isSet("allow-unsigned"))
     return usage("--require-signature and --allow-unsigned exclude each other");

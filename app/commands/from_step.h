@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/result.h"
+#include "loop/executed_prefix.h"
 #include "plan/plan.h"
 #include "plan/scene.h"
 #include "plan/verifier.h"
@@ -15,10 +16,10 @@
 
 namespace gw::app {
 
-// The plan file's "executed_prefix" block, which `groundwork replan` writes into DIR2/plan.json:
-// {"executed", "held", "gripper_closed", "effector", "held_offset", "tool_rotation",
-//  "steps_sha256"}; null when the file has none.
-nlohmann::json executedPrefixOf(const std::string& planPath);
+// The plan file's "executed_prefix" block, which `groundwork replan` writes into DIR2/plan.json
+// (loop/executed_prefix.h reads it, every field checked); nullopt when the file has none. A file
+// that cannot be read or parsed, or a block that does not read, is an error naming the file.
+Result<std::optional<loop::ExecutedPrefix>> executedPrefixOf(const std::string& planPath);
 
 // SHA-256 of the first `k` steps' ids and action texts (what the re-plan kept unchanged).
 std::string prefixStepsSha256(const plan::Plan& plan, std::size_t k);

@@ -4,6 +4,7 @@
 
 #include "commands/cli.h"
 #include "core/json_limits.h"
+#include "loop/executed_prefix.h"
 #include "core/files.h"
 #include "document/input_source.h"
 #include "perception/perception.h"
@@ -74,11 +75,7 @@ Result<plan::Plan> readPlanFile(const std::string& path) {
   // Bounded nesting: a plan file nested 100,000 deep is refused while it is read.
   auto parsed = parseJsonBounded(*text, path);
   if (!parsed) return Error{parsed.error()};
-  const nlohmann::json& j = *parsed;
-  if (j.is_object() && !j.contains("task_steps"))
-    for (const char* key : {"parsed", "final_plan"})
-      if (j.contains(key) && j[key].is_object()) return plan::planFromJson(j[key], path + ": " + key);
-  return plan::planFromJson(j, path);
+  return loop::planOfPlanFile(*parsed, path);  // a plan, or session.json's plan (fuzz/fuzz_replan_plan.cpp)
 }
 
 Result<plan::VerifierSettings> readVerifierSettingsFile(const std::string& path) {

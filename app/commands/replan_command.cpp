@@ -15,6 +15,7 @@
 #include "core/json_geometry.h"
 #include "core/json_limits.h"
 #include "document/loop_job.h"
+#include "loop/executed_prefix.h"
 #include "loop/replan.h"
 #include "prompts/prompt_builder.h"
 
@@ -117,16 +118,6 @@ Result<loop::LoopSettings> replanLoopSettings(const QCommandLineParser& p) {
   return s;
 }
 
-nlohmann::json replanPrefixJson(const loop::PrefixState& state, const nlohmann::json& approvedPlan) {
-  nlohmann::json j = state.toJson();
-  j["held_offset"] = state.held.empty() ? nlohmann::json() : gw::toJson(state.heldOffset, 6);
-  nlohmann::json r = nlohmann::json::array();
-  for (int k = 0; k < 9; ++k) r.push_back(state.toolRotation(k / 3, k % 3));
-  j["tool_rotation"] = r;
-  auto parsed = plan::planFromJson(approvedPlan);
-  j["steps_sha256"] = parsed ? prefixStepsSha256(*parsed, state.executed) : std::string();
-  return j;
-}
 
 }  // namespace
 
@@ -213,7 +204,7 @@ int runReplan(int argc, char** argv) {
     return fail("the re-plan gave no plan (" + result->outcome.outcome + ": " + result->outcome.reason + "); see " + out +
                 "/session.json");
   nlohmann::json whole = result->plan;
-  whole["executed_prefix"] = replanPrefixJson(result->state, session->plan);
+  whole["executed_prefix"] = loop::executedPrefixToJson(result->state, session->plan);
   whole["replan"] = {{"session", session->path}, {"after_step", *k}, {"outcome", result->outcome.outcome},
                      {"reason", result->outcome.reason}};
   if (auto st = writeFile(out + "/plan.json", dumpLenient(whole, 2) + "\n"); !st) return fail(st.error());

@@ -5,5 +5,5 @@
 gw_add_stage(loop
   USES core models plan prompts
   SOURCES feedback.cpp supervisor.cpp roi.cpp ranking.cpp loop.cpp session_json.cpp
-          template_prompts.cpp redact.cpp replan.cpp
+          template_prompts.cpp redact.cpp replan.cpp executed_prefix.cpp
   LINKS nlohmann_json::nlohmann_json)

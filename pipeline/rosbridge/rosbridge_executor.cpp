@@ -4,6 +4,7 @@
 #include "core/json_limits.h"
 
 #include <QPointer>
+#include <algorithm>
 #include <utility>
 
 namespace gw::rosbridge {
@@ -20,9 +21,10 @@ nlohmann::json stdString(const nlohmann::json& payload) { return {{"data", dumpL
 
 }  // namespace
 
-nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId) {
+nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId, int firstStep) {
   nlohmann::json poses = nlohmann::json::array();
-  for (const auto& step : plan.steps) {
+  for (std::size_t i = static_cast<std::size_t>(std::max(0, firstStep)); i < plan.steps.size(); ++i) {
+    const plan::PlanStep& step = plan.steps[i];
     if (!step.parse.ok() || step.parse.action->kind != plan::ActionKind::MoveTo ||
         !step.parse.action->position)
       continue;
@@ -34,9 +36,11 @@ nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId
   return {{"header", {{"frame_id", frameId}}}, {"poses", poses}};
 }
 
-nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId) {
+nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId, const RunStart& start) {
+  const std::size_t first = static_cast<std::size_t>(std::max(0, start.firstStep));
   nlohmann::json steps = nlohmann::json::array();
-  for (const auto& s : plan.steps) {
+  for (std::size_t i = first; i < plan.steps.size(); ++i) {
+    const plan::PlanStep& s = plan.steps[i];
     nlohmann::json step = {{"step_id", s.id}, {"action", s.actionText}};
     // The resolved target with its step id: the robot never has to look up a name itself.
     if (s.parse.ok() && s.parse.action->kind == plan::ActionKind::MoveTo && s.parse.action->position) {
@@ -45,9 +49,18 @@ nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId
     }
     steps.push_back(std::move(step));
   }
-  return stdString({{"approval_id", approvalId},
-                    {"plan_sha256", robot::planContentHash(plan)},
-                    {"task_steps", steps}});
+  nlohmann::json message = {{"approval_id", approvalId},
+                             {"plan_sha256", robot::planContentHash(plan)},
+                             {"from_step", first + 1},
+                             {"task_steps", steps}};
+  if (first > 0) {  // a resumed run: what ran before, for the robot's own ledger to confirm
+    nlohmann::json ran = nlohmann::json::array();
+    for (std::size_t i = 0; i < first && i < plan.steps.size(); ++i) ran.push_back(plan.steps[i].id);
+    message["steps_total"] = plan.steps.size();
+    message["prefix_step_ids"] = ran;
+    message["prefix_sha256"] = start.prefixSha256;
+  }
+  return stdString(message);
 }
 
 RosbridgeExecutor::RosbridgeExecutor(RosbridgeClient& client,
@@ -75,7 +88,7 @@ RosbridgeExecutor::RosbridgeExecutor(RosbridgeClient& client,
   client_.subscribe(t.status, "std_msgs/String");
 }
 
-void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& approvalId) {
+void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& approvalId, const RunStart& start) {
   if (executing_) {
     emitEvent(Kind::Refused, -1,
               "approval " + approvalId_ + " is still running; stop it before starting another");
@@ -85,6 +98,18 @@ void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& appro
     emitEvent(Kind::Refused, -1, "nothing was sent: " + why);
     return;
   }
+  if (start.firstStep < 0 || (start.firstStep > 0 && start.firstStep >= int(plan.steps.size()))) {
+    emitEvent(Kind::Refused, -1,
+              "nothing was sent: the run cannot start at step " + std::to_string(start.firstStep + 1) +
+                  " of a plan of " + std::to_string(plan.steps.size()) + " steps");
+    return;
+  }
+  if (start.firstStep > 0 && start.prefixSha256.empty()) {
+    emitEvent(Kind::Refused, -1,
+              "nothing was sent: a run from step " + std::to_string(start.firstStep + 1) +
+                  " needs the hash of the steps before it");
+    return;
+  }
   if (!client_.isConnected()) {
     emitEvent(Kind::Refused, -1,
               "nothing was sent: not connected to " + client_.urlText().toStdString());
@@ -92,16 +117,18 @@ void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& appro
   }
   executing_ = true;
   plan_ = plan;
+  firstStep_ = start.firstStep;
+  start_ = start;
   approvalId_ = lastApprovalId_ = approvalId;
   step_ = -1;
   stepDone_ = false;
   generation_ = authority_.generation();
   approvalTimer_.start(std::max(10, settings_.approvalPollMs));
   const std::uint64_t run = run_;
-  if (!plan_.steps.empty() && !gateAllows(0)) return;
-  if (!guardedPublish(settings_.topics.plan, planMessage(plan_, approvalId_)) || run != run_)
+  if (!plan_.steps.empty() && !gateAllows(firstStep_)) return;
+  if (!guardedPublish(settings_.topics.plan, planMessage(plan_, approvalId_, start_)) || run != run_)
     return;
-  if (!guardedPublish(settings_.topics.targets, targetsMessage(plan_, settings_.baseFrame)) ||
+  if (!guardedPublish(settings_.topics.targets, targetsMessage(plan_, settings_.baseFrame, firstStep_)) ||
       run != run_)
     return;
   if (settings_.useServices) {
@@ -109,7 +136,7 @@ void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& appro
     return;
   }
   emitEvent(Kind::Started, -1,
-            "approval " + approvalId_ + " sent to " + client_.urlText().toStdString());
+            "approval " + approvalId_ + " sent to " + client_.urlText().toStdString() + fromText());
   ackTimer_.start(settings_.ackTimeoutMs);
 }
 
@@ -173,7 +200,7 @@ bool RosbridgeExecutor::guardedStart() {
                                     "; nothing runs, a stop was sent");
           return;
         }
-        emitEvent(Kind::Started, -1, "approval " + approvalId_ + " started by " + service);
+        emitEvent(Kind::Started, -1, "approval " + approvalId_ + " started by " + service + fromText());
         ackTimer_.start(settings_.ackTimeoutMs);
       },
       settings_.serviceTimeoutMs);
@@ -249,7 +276,7 @@ void RosbridgeExecutor::onRobotState(const std::string& state, int index,
   // The steps run in order: the next one may start (or be reported done at once); a report for
   // any other step, a repeated "done", or "finished" before the last step is done is ignored and
   // logged, never taken as progress or as the end of the run.
-  const int next = stepDone_ || step_ < 0 ? step_ + 1 : step_;
+  const int next = step_ < 0 ? firstStep_ : (stepDone_ ? step_ + 1 : step_);
   const auto outOfOrder = [&](const std::string& what) {
     ++statusIgnored_;
     report("ignored an out-of-order status: " + what + " while " +
@@ -307,7 +334,7 @@ void RosbridgeExecutor::onAckTimeout() {
   if (!executing_) return;
   const std::string id = approvalId_;
   const std::string what =
-      step_ < 0 ? "the first step"
+      step_ < 0 ? (firstStep_ > 0 ? "step " + stepText(firstStep_) : std::string("the first step"))
                 : (step_ + 1 < int(plan_.steps.size()) ? "step " + stepText(step_ + 1)
                                                        : std::string("the end of the plan"));
   sendStop(id);
@@ -343,6 +370,10 @@ void RosbridgeExecutor::emitEvent(Kind kind, int step, const std::string& messag
   e.progress = progress;
   report(std::string(robot::executionEventName(kind)) + ": " + message);
   emit progressed(e);
+}
+
+std::string RosbridgeExecutor::fromText() const {
+  return firstStep_ > 0 ? ", from step " + stepText(firstStep_) : std::string();
 }
 
 int RosbridgeExecutor::stepIndex(const std::string& stepId) const {

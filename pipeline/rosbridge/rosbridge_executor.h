@@ -50,13 +50,27 @@ struct SentMessage {
   std::string approvalId;
 };
 
+// Where a run starts: the whole plan (firstStep 0), or, for `execute --from-step N`, step N
+// (firstStep N-1) of a plan whose first N-1 steps have run and whose approval was given with the
+// same --from-step. prefixSha256 is the SHA-256 of those steps' ids and action texts as the plan
+// file has them (commands/from_step.h prefixStepsSha256; a re-plan's executed_prefix.steps_sha256).
+struct RunStart {
+  int firstStep = 0;  // 0-based index of the first step the robot is sent
+  std::string prefixSha256;
+};
+
 // The PoseArray of a plan's move_to targets that have a position (targets named by object only
-// are left out), tool z pointing down: orientation (x, y, z, w) = (1, 0, 0, 0).
-nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId);
-// {"approval_id", "plan_sha256", "task_steps": [{"step_id", "action", "target"?}]} as a
-// std_msgs/String; "target" is [x, y, z] of a move_to with coordinates. `groundwork execute`
+// are left out), from step firstStep on, tool z pointing down: orientation (x, y, z, w) = (1, 0, 0, 0).
+nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId, int firstStep = 0);
+// {"approval_id", "plan_sha256", "from_step", "task_steps": [{"step_id", "action", "target"?}]} as
+// a std_msgs/String; "target" is [x, y, z] of a move_to with coordinates. `groundwork execute`
 // sends the bound plan (robot/bound_plan.h): canonical texts, named targets already resolved.
-nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId);
+// "plan_sha256" is always the whole approved plan's hash; "from_step" is the 1-based number of the
+// first step in "task_steps" (1 for a whole run). A resumed run (start.firstStep > 0) sends only
+// steps firstStep+1.. with their own ids, plus "steps_total" (the whole plan's step count),
+// "prefix_step_ids" (the ids of the steps that ran before) and "prefix_sha256" (start's): what the
+// robot checks against its own ledger (SECURITY.md).
+nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId, const RunStart& start = {});
 
 class RosbridgeExecutor : public QObject {
   Q_OBJECT
@@ -68,8 +82,11 @@ class RosbridgeExecutor : public QObject {
                     RosbridgeTopics topics, QObject* parent = nullptr);
 
   // Refused (and nothing sent) unless authority.refusal(plan, approvalId) is empty, the client is
-  // connected and nothing else runs. Progress comes as progressed() signals.
-  void execute(const plan::Plan& plan, const std::string& approvalId);
+  // connected, nothing else runs and start.firstStep is a step of the plan. `plan` is always the
+  // whole approved plan; with start.firstStep K > 0 only steps K+1.. are sent and followed (the
+  // robot reports them by the plan's own ids), the gate is first asked before step K+1 (index K).
+  // Progress comes as progressed() signals, with the plan's 0-based step indexes.
+  void execute(const plan::Plan& plan, const std::string& approvalId, const RunStart& start = {});
   // Publishes a stop (and calls the stop service) now, whether or not a plan runs.
   void stop();
   // Asked, after the authority, with a step's 0-based index before that step may begin: step 0
@@ -81,7 +98,8 @@ class RosbridgeExecutor : public QObject {
 
   bool isExecuting() const { return executing_; }
   std::string runningApprovalId() const { return executing_ ? approvalId_ : std::string(); }
-  int currentStep() const { return step_; }  // -1 before the first step was acknowledged
+  int currentStep() const { return step_; }  // -1 before the run's first step was acknowledged
+  int firstStep() const { return firstStep_; }  // the running (or last) run's RunStart::firstStep
   const std::deque<SentMessage>& sent() const { return sent_; }  // the newest kMaxLog
   std::uint64_t sentCount() const { return sentCount_; }
   int statusIgnored() const { return statusIgnored_; }
@@ -111,6 +129,7 @@ class RosbridgeExecutor : public QObject {
                  double progress = 0);
   int stepIndex(const std::string& stepId) const;
   std::string stepText(int index) const;
+  std::string fromText() const;  // ", from step ID" for a resumed run
   void record(const std::string& op, const std::string& name, const nlohmann::json& body,
               const std::string& approvalId);
   void report(const std::string& line);
@@ -125,6 +144,8 @@ class RosbridgeExecutor : public QObject {
   plan::Plan plan_;
   std::string approvalId_, lastApprovalId_;
   int step_ = -1;
+  int firstStep_ = 0;
+  RunStart start_;
   bool stepDone_ = false;  // step_ was reported done (the next one has not begun)
   std::uint64_t run_ = 0;  // bumps when a run ends, so late service replies are recognised
   std::uint64_t generation_ = 0;

@@ -5,7 +5,7 @@
 // re-plan is approved with --from-step K+1 and runs to its end from step K+1. A bystander moved
 // far from every path leaves the plan unchanged. A stand moved after the grasp is re-planned from
 // the held state (no new grasp) and runs. Bad input: K out of range, a session without a plan, a
-// missing session, a --from-step that is not the re-plan's, --from-step on rosbridge.
+// missing session, a --from-step that is not the re-plan's, a missing approval on rosbridge.
 #include "support/groundwork_process.h"
 
 #include <QDir>
@@ -278,10 +278,11 @@ class ReplanCliTest : public QObject {
                     "--from-step", "3", "--config-dir", config_});
     QCOMPARE(r.exitCode, 1);
     QVERIFY2(r.err.contains("verifier settings"), qPrintable(r.err));
+    // rosbridge takes --from-step too (execute_from_step_rosbridge_cli_test); a missing approval is refused.
     r = groundwork({"execute", "--plan", dir + "/r/plan.json", "--approval", dir + "/none.json", "--robot",
                     "rosbridge", "--from-step", "2"});
-    QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("--robot sim"), qPrintable(r.err));
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY2(r.err.contains("no valid approval"), qPrintable(r.err));
   }
 };
 

@@ -142,6 +142,9 @@
 #define LLVMFuzzerTestOneInput fuzzRecordingTopics
 #include "../../fuzz/fuzz_recording_topics.cpp"
 #undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzReplanPlan
+#include "../../fuzz/fuzz_replan_plan.cpp"
+#undef LLVMFuzzerTestOneInput
 
 #include <QtTest>
 
@@ -182,7 +185,8 @@ const std::map<std::string, Entry>& targets() {
       {"feedback_cache", fuzzFeedbackCache},
       {"eval_files", fuzzEvalFiles},
       {"prompt_template", fuzzPromptTemplate},
-      {"recording_topics", fuzzRecordingTopics}};
+      {"recording_topics", fuzzRecordingTopics},
+      {"replan_plan", fuzzReplanPlan}};
   return all;
 }
 

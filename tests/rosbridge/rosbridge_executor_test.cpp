@@ -1,6 +1,7 @@
 // The rosbridge executor against a scripted robot on 127.0.0.1: approved plans run to the end with
 // the approval id on every message; unapproved, stale or edited plans send nothing; lost links,
-// refusals, silent robots and operator stops end the run with a stop published.
+// refusals, silent robots and operator stops end the run with a stop published. A run from a later
+// step (execute --from-step) sends and follows only the steps from there, by their own ids.
 #include "rosbridge/rosbridge_executor.h"
 
 #include <QSignalSpy>
@@ -16,6 +17,8 @@ using namespace gw;
 using rosbridge::RosbridgeClient;
 using rosbridge::RosbridgeExecutor;
 using rosbridge::RosbridgeExecutorSettings;
+using rosbridge::RunStart;
+using rosbridge::planMessage;
 using robot::ExecutionEvent;
 using Kind = robot::ExecutionEvent::Kind;
 
@@ -392,6 +395,100 @@ class RosbridgeExecutorTest : public QObject {
     for (const auto& l : lines)
       reported = reported || l[0].toString().contains("ignored a status for approval eeee");
     QVERIFY(reported);
+  }
+
+  // execute --from-step 3: only steps 3.. are sent, with their own ids, from_step, the prefix's
+  // ids and hash; the robot's reports follow the plan's indexes; a report of a step that ran
+  // before (or one skipped) is ignored; the gate is first asked before step 3.
+  void a_run_from_a_later_step_sends_and_follows_only_the_rest() {
+    Rig rig;
+    RosbridgeExecutorSettings settings;
+    QVERIFY(rig.start(settings));
+    std::vector<int> gated;
+    rig.executor->setStepGate([&](int next) {
+      gated.push_back(next);
+      return std::string();
+    });
+    RunStart from;
+    from.firstStep = 2;
+    from.prefixSha256 = std::string(64, 'b');
+    rig.executor->execute(rig.plan, rig.approval.id, from);
+    QVERIFY(rig.waitTerminal());
+    QCOMPARE(rig.last(), Kind::Finished);
+    std::vector<std::string> started;
+    for (const auto& e : rig.events)
+      if (e.kind == Kind::StepStarted) started.push_back(e.stepId + "@" + std::to_string(e.step));
+    QCOMPARE(started, (std::vector<std::string>{"3@2", "4@3"}));
+    QCOMPARE(gated, (std::vector<int>{2, 3}));
+    QVERIFY(rig.events.front().message.find("from step 3") != std::string::npos);
+    const auto plans = rig.server.published("/groundwork/plan");
+    QCOMPARE(int(plans.size()), 1);
+    const auto m = nlohmann::json::parse(plans[0]["data"].get<std::string>());
+    QCOMPARE(m["approval_id"].get<std::string>(), rig.approval.id);
+    QCOMPARE(m["plan_sha256"].get<std::string>(), robot::planContentHash(rig.plan));
+    QCOMPARE(m["from_step"].get<int>(), 3);
+    QCOMPARE(m["steps_total"].get<int>(), 4);
+    QCOMPARE(m["prefix_step_ids"], nlohmann::json::array({"1", "2"}));
+    QCOMPARE(m["prefix_sha256"].get<std::string>(), from.prefixSha256);
+    QCOMPARE(m["task_steps"].size(), std::size_t(2));
+    QCOMPARE(m["task_steps"][0]["step_id"].get<std::string>(), std::string("3"));
+    QCOMPARE(m["task_steps"][0]["target"], nlohmann::json::array({0.30, -0.20, 0.25}));
+    const auto targets = rig.server.published("/groundwork/targets");
+    QCOMPARE(targets[0]["poses"].size(), std::size_t(1));  // step 1's move ran before
+    // A whole run says from_step 1 and nothing about a prefix.
+    const auto whole = nlohmann::json::parse(planMessage(rig.plan, "x")["data"].get<std::string>());
+    QCOMPARE(whole["from_step"].get<int>(), 1);
+    QVERIFY(!whole.contains("prefix_sha256") && !whole.contains("prefix_step_ids"));
+  }
+
+  void a_run_from_a_later_step_ignores_reports_of_the_steps_before() {
+    Driven d;
+    RosbridgeExecutorSettings settings;
+    settings.useServices = false;
+    settings.ackTimeoutMs = 20000;
+    QVERIFY(d.rig.start(settings));
+    QObject::connect(d.rig.executor.get(), &RosbridgeExecutor::statusLine, [&d](const QString& l) { d.lines << l; });
+    RunStart from;
+    from.firstStep = 2;
+    from.prefixSha256 = std::string(64, 'b');
+    d.rig.executor->execute(d.rig.plan, d.rig.approval.id, from);
+    QCOMPARE(d.rig.last(), Kind::Started);
+    QVERIFY(d.say("1", "running"));  // ran in the run before: not this run's
+    QVERIFY(d.say("2", "done"));
+    QVERIFY(d.say("4", "running"));  // skips step 3
+    QCOMPARE(d.rig.executor->statusIgnored(), 3);
+    QCOMPARE(d.rig.executor->currentStep(), -1);
+    QVERIFY(d.say("3", "running"));
+    QCOMPARE(d.rig.last(), Kind::StepStarted);
+    QCOMPARE(d.rig.events.back().step, 2);
+    QVERIFY(d.say("3", "done"));
+    QVERIFY(d.say("", "finished"));  // step 4 has not run
+    QCOMPARE(d.rig.executor->statusIgnored(), 4);
+    QVERIFY(d.say("4", "running"));
+    QVERIFY(d.say("4", "done"));
+    QVERIFY(d.say("", "finished"));
+    QCOMPARE(d.rig.last(), Kind::Finished);
+  }
+
+  void a_start_outside_the_plan_or_without_the_prefix_hash_sends_nothing() {
+    Rig rig;
+    QVERIFY(rig.start());
+    for (int first : {-1, 4, 9}) {
+      RunStart from;
+      from.firstStep = first;
+      from.prefixSha256 = std::string(64, 'b');
+      rig.executor->execute(rig.plan, rig.approval.id, from);
+      QCOMPARE(rig.last(), Kind::Refused);
+      QVERIFY2(rig.lastMessage().contains("cannot start at step"), qPrintable(rig.lastMessage()));
+    }
+    RunStart noHash;
+    noHash.firstStep = 1;
+    rig.executor->execute(rig.plan, rig.approval.id, noHash);
+    QCOMPARE(rig.last(), Kind::Refused);
+    QVERIFY2(rig.lastMessage().contains("hash of the steps before"), qPrintable(rig.lastMessage()));
+    QTest::qWait(50);
+    QCOMPARE(rig.robotMessages(), 0);
+    QVERIFY(!rig.executor->isExecuting());
   }
 
   void finished_while_the_last_step_runs_is_ignored() {
