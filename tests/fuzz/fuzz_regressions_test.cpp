@@ -275,6 +275,19 @@ std::string outcomeOf(const std::string& target, const std::string& bytes) {
     const auto image = gw::transport::decodeImage(json(), "/seed");
     return errorOr(image, image ? image->encoding + " " + std::to_string(image->image.cols) + "x" + std::to_string(image->image.rows) : "");
   }
+  if (target == "replan_plan") {  // the executed_prefix block, then the settings of a run from step K+1
+    const auto file = gw::parseJsonBounded(bytes, "seed");
+    if (!file) return "error: " + file.error();
+    const auto prefix = gw::loop::executedPrefixFromJson(*file, "seed");
+    if (!prefix) return "error: " + prefix.error();
+    if (!*prefix) return "ok: no executed_prefix";
+    const auto plan = gw::loop::planOfPlanFile(*file, "seed");
+    if (!plan) return "error: " + plan.error();
+    const auto settings = gw::loop::settingsFromExecutedPrefix(**prefix, *plan, static_cast<long long>((*prefix)->executed) + 1,
+                                                               gw::plan::VerifierSettings{}, "seed");
+    if (!settings) return "error: " + settings.error();
+    return "ok: from step " + std::to_string((*prefix)->executed + 1) + ", held '" + (*prefix)->held + "'";
+  }
   return "no outcome check for " + target;
 }
 
@@ -365,6 +378,13 @@ class FuzzRegressionsTest : public QObject {
     row("scene", "seeds/scene/bad_missing_cloud.json", "missing.pcd: no such file");
     row("ros_messages", "seeds/ros_messages/image_rgb8.json", "ok: rgb8 4x3");
     row("ros_messages", "seeds/ros_messages/bad_image_data_short.json", "data has 4 bytes, but step 6 x height 1 is 6 (truncated)");
+    row("replan_plan", "seeds/replan_plan/good_holding_after_step_3.json", "ok: from step 4, held 'headphone'");
+    row("replan_plan", "seeds/replan_plan/good_replan_cell_4242.json", "ok: from step 2, held ''");
+    row("replan_plan", "seeds/replan_plan/good_session_form.json", "ok: no executed_prefix");
+    row("replan_plan", "seeds/replan_plan/bad_hash.json", "error: refused: the first 1 steps of seed are not the executed steps");
+    row("replan_plan", "seeds/replan_plan/bad_rotation.json", "error: seed: executed_prefix.tool_rotation: not a rotation");
+    row("replan_plan", "seeds/replan_plan/bad_executed.json", "error: seed: executed_prefix.executed must be a whole number 0 to 200");
+    row("replan_plan", "seeds/replan_plan/bad_steps_sha256_not_text.json", "error: seed: executed_prefix.steps_sha256 must be a SHA-256");
   }
   void the_first_targets_give_the_documented_outcome_on_their_seeds() {
     QFETCH(QString, target);
