@@ -12,7 +12,7 @@
 // --from-step N runs steps N.. of a plan whose first N-1 have run (approved with the same
 // --from-step, commands/from_step.h): the simulated arm starts where they left it; a robot behind
 // rosbridge is where step N-1 left it (the operator's word, given by approving with --from-step)
-// and is sent only steps N.. with their own ids, from_step and the prefix steps' hash.
+// and is sent only steps N.. with their own ids, from_step, the prefix steps and their hash.
 #include "commands/approval_inputs.h"
 #include "commands/cli.h"
 #include "core/numbers.h"
@@ -65,7 +65,6 @@ struct Checked {
   robot::SimFaults faults;
   plan::VerifierSettings settings;  // with the executed prefix under --from-step
   int firstStep = 0;                 // --from-step N: N-1
-  std::string prefixSha256;          // --from-step N: the first N-1 steps as written (from_step.h)
 };
 
 // Read before the approval is checked (and so used up): a bad faults file uses nothing.
@@ -101,7 +100,6 @@ Result<Checked> checkInputs(const QCommandLineParser& p, const std::string& robo
     settings = settingsFromStep(opt(p, "plan"), *planned, scene->scene, *n, *settings);
     if (!settings) return Error{settings.error()};
     c.firstStep = static_cast<int>(*n - 1);
-    c.prefixSha256 = prefixStepsSha256(*planned, static_cast<std::size_t>(*n - 1));
   }
   auto armName = armBinding(p);
   if (!armName) return Error{armName.error()};
@@ -253,7 +251,6 @@ int runRosbridge(const QCommandLineParser& p, const Checked& c, const robot::Exe
     started = true;
     rosbridge::RunStart start;  // --from-step N: steps N.. only, the robot told it resumes
     start.firstStep = c.firstStep;
-    start.prefixSha256 = c.prefixSha256;
     executor.execute(c.plan, c.approval.id, start);
   });
   QObject::connect(&client, &rosbridge::RosbridgeClient::statusLine, &app, [](const QString& line) {

@@ -54,11 +54,15 @@ nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId
                              {"from_step", first + 1},
                              {"task_steps", steps}};
   if (first > 0) {  // a resumed run: what ran before, for the robot's own ledger to confirm
+    plan::Plan prefix;
     nlohmann::json ran = nlohmann::json::array();
-    for (std::size_t i = 0; i < first && i < plan.steps.size(); ++i) ran.push_back(plan.steps[i].id);
+    for (std::size_t i = 0; i < first && i < plan.steps.size(); ++i) {
+      prefix.steps.push_back(plan.steps[i]);
+      ran.push_back({{"step_id", plan.steps[i].id}, {"action", plan.steps[i].actionText}});
+    }
     message["steps_total"] = plan.steps.size();
-    message["prefix_step_ids"] = ran;
-    message["prefix_sha256"] = start.prefixSha256;
+    message["prefix_steps"] = ran;
+    message["prefix_sha256"] = robot::planContentHash(prefix);
   }
   return stdString(message);
 }
@@ -102,12 +106,6 @@ void RosbridgeExecutor::execute(const plan::Plan& plan, const std::string& appro
     emitEvent(Kind::Refused, -1,
               "nothing was sent: the run cannot start at step " + std::to_string(start.firstStep + 1) +
                   " of a plan of " + std::to_string(plan.steps.size()) + " steps");
-    return;
-  }
-  if (start.firstStep > 0 && start.prefixSha256.empty()) {
-    emitEvent(Kind::Refused, -1,
-              "nothing was sent: a run from step " + std::to_string(start.firstStep + 1) +
-                  " needs the hash of the steps before it");
     return;
   }
   if (!client_.isConnected()) {

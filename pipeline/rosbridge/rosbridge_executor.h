@@ -52,11 +52,9 @@ struct SentMessage {
 
 // Where a run starts: the whole plan (firstStep 0), or, for `execute --from-step N`, step N
 // (firstStep N-1) of a plan whose first N-1 steps have run and whose approval was given with the
-// same --from-step. prefixSha256 is the SHA-256 of those steps' ids and action texts as the plan
-// file has them (commands/from_step.h prefixStepsSha256; a re-plan's executed_prefix.steps_sha256).
+// same --from-step (the caller has checked the plan file's record of those steps).
 struct RunStart {
   int firstStep = 0;  // 0-based index of the first step the robot is sent
-  std::string prefixSha256;
 };
 
 // The PoseArray of a plan's move_to targets that have a position (targets named by object only
@@ -65,11 +63,13 @@ nlohmann::json targetsMessage(const plan::Plan& plan, const std::string& frameId
 // {"approval_id", "plan_sha256", "from_step", "task_steps": [{"step_id", "action", "target"?}]} as
 // a std_msgs/String; "target" is [x, y, z] of a move_to with coordinates. `groundwork execute`
 // sends the bound plan (robot/bound_plan.h): canonical texts, named targets already resolved.
-// "plan_sha256" is always the whole approved plan's hash; "from_step" is the 1-based number of the
-// first step in "task_steps" (1 for a whole run). A resumed run (start.firstStep > 0) sends only
-// steps firstStep+1.. with their own ids, plus "steps_total" (the whole plan's step count),
-// "prefix_step_ids" (the ids of the steps that ran before) and "prefix_sha256" (start's): what the
-// robot checks against its own ledger (SECURITY.md).
+// "plan_sha256" is always the whole approved plan's robot::planContentHash (SHA-256 of the compact
+// JSON [[step_id, action], ...] of every step); "from_step" is the 1-based number of the first
+// step in "task_steps" (1 for a whole run). A resumed run (start.firstStep K > 0) sends only steps
+// K+1.. with their own ids, plus "steps_total" (the whole plan's step count), "prefix_steps"
+// ([{"step_id", "action"}] of steps 1..K, which ran before and are not to run) and
+// "prefix_sha256" (planContentHash of those K steps): the robot recomputes both hashes and checks
+// the prefix against its own ledger (SECURITY.md).
 nlohmann::json planMessage(const plan::Plan& plan, const std::string& approvalId, const RunStart& start = {});
 
 class RosbridgeExecutor : public QObject {

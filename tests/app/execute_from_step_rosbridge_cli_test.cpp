@@ -3,7 +3,8 @@
 // headphone moved (worldgen --change) at a seed no other test uses: the cell perceived and planned
 // offline, the changed cell perceived, the plan re-planned after step K = 1 and approved with
 // --from-step 2. The robot is sent exactly steps 2.. with the plan's own ids, the approval id, the
-// whole plan's hash, from_step 2 and the prefix's hash and ids, and runs them to the end; the same
+// whole plan's hash, from_step 2 and the prefix's steps and hash (both hashes recomputed from what
+// was sent), and runs them to the end; the same
 // approval is refused a second time (nothing more is sent). A link dropped after the first step
 // sent ends the run (exit 1) and the approval is used all the same. An approval given without
 // --from-step, a prefix step edited after the approval (with its recorded hash forged to match),
@@ -36,6 +37,10 @@ json readJson(const QString& path) {
 }
 
 void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
+
+std::string sha256(const std::string& text) {
+  return QCryptographicHash::hash(QByteArray::fromStdString(text), QCryptographicHash::Sha256).toHex().toStdString();
+}
 
 std::vector<json> events(const QString& out) {
   std::vector<json> lines;
@@ -163,8 +168,15 @@ class ExecuteFromStepRosbridgeCliTest : public QObject {
     QCOMPARE(m["plan_sha256"].get<std::string>(), a["plan_sha256"].get<std::string>());
     QCOMPARE(m["from_step"].get<int>(), 2);
     QCOMPARE(m["steps_total"].get<std::size_t>(), plan["task_steps"].size());
-    QCOMPARE(m["prefix_step_ids"], json::array({plan["task_steps"][0]["step_id"]}));
-    QCOMPARE(m["prefix_sha256"].get<std::string>(), plan["executed_prefix"]["steps_sha256"].get<std::string>());
+    // The prefix as the robot got it before: its hash, and with the steps sent, the whole plan's.
+    QCOMPARE(m["prefix_steps"].size(), std::size_t(1));
+    QCOMPARE(m["prefix_steps"][0]["step_id"], plan["task_steps"][0]["step_id"]);
+    json prefix = json::array(), whole = json::array();
+    for (const json& s : m["prefix_steps"]) prefix.push_back({s["step_id"], s["action"]});
+    whole = prefix;
+    for (const json& s : m["task_steps"]) whole.push_back({s["step_id"], s["action"]});
+    QCOMPARE(m["prefix_sha256"].get<std::string>(), sha256(prefix.dump()));
+    QCOMPARE(m["plan_sha256"].get<std::string>(), sha256(whole.dump()));
     const std::vector<std::string> expected = idsFrom(plan, 1);
     std::vector<std::string> ids;
     for (const json& s : m["task_steps"]) ids.push_back(s["step_id"]);
@@ -243,8 +255,7 @@ class ExecuteFromStepRosbridgeCliTest : public QObject {
     json plan = readJson(planPath);
     plan["task_steps"][0]["action"] = "move_to([0.3, 0.0, 0.4])";
     json prefix = json::array({json::array({plan["task_steps"][0]["step_id"], plan["task_steps"][0]["action"]})});
-    plan["executed_prefix"]["steps_sha256"] =
-        QCryptographicHash::hash(QByteArray::fromStdString(prefix.dump()), QCryptographicHash::Sha256).toHex().toStdString();
+    plan["executed_prefix"]["steps_sha256"] = sha256(prefix.dump());
     const QString edited = dir_ + "/r/edited.json";
     writeJson(edited, plan);
     r = executeOn(server, edited, approval, {"--from-step", "2"}, statuses);

@@ -411,7 +411,6 @@ class RosbridgeExecutorTest : public QObject {
     });
     RunStart from;
     from.firstStep = 2;
-    from.prefixSha256 = std::string(64, 'b');
     rig.executor->execute(rig.plan, rig.approval.id, from);
     QVERIFY(rig.waitTerminal());
     QCOMPARE(rig.last(), Kind::Finished);
@@ -428,8 +427,12 @@ class RosbridgeExecutorTest : public QObject {
     QCOMPARE(m["plan_sha256"].get<std::string>(), robot::planContentHash(rig.plan));
     QCOMPARE(m["from_step"].get<int>(), 3);
     QCOMPARE(m["steps_total"].get<int>(), 4);
-    QCOMPARE(m["prefix_step_ids"], nlohmann::json::array({"1", "2"}));
-    QCOMPARE(m["prefix_sha256"].get<std::string>(), from.prefixSha256);
+    QCOMPARE(m["prefix_steps"].size(), std::size_t(2));
+    QCOMPARE(m["prefix_steps"][1]["step_id"].get<std::string>(), std::string("2"));
+    QCOMPARE(m["prefix_steps"][1]["action"].get<std::string>(), std::string("grasp('mug', force=5)"));
+    plan::Plan prefix;
+    prefix.steps = {rig.plan.steps[0], rig.plan.steps[1]};
+    QCOMPARE(m["prefix_sha256"].get<std::string>(), robot::planContentHash(prefix));
     QCOMPARE(m["task_steps"].size(), std::size_t(2));
     QCOMPARE(m["task_steps"][0]["step_id"].get<std::string>(), std::string("3"));
     QCOMPARE(m["task_steps"][0]["target"], nlohmann::json::array({0.30, -0.20, 0.25}));
@@ -438,7 +441,7 @@ class RosbridgeExecutorTest : public QObject {
     // A whole run says from_step 1 and nothing about a prefix.
     const auto whole = nlohmann::json::parse(planMessage(rig.plan, "x")["data"].get<std::string>());
     QCOMPARE(whole["from_step"].get<int>(), 1);
-    QVERIFY(!whole.contains("prefix_sha256") && !whole.contains("prefix_step_ids"));
+    QVERIFY(!whole.contains("prefix_sha256") && !whole.contains("prefix_steps"));
   }
 
   void a_run_from_a_later_step_ignores_reports_of_the_steps_before() {
@@ -450,7 +453,6 @@ class RosbridgeExecutorTest : public QObject {
     QObject::connect(d.rig.executor.get(), &RosbridgeExecutor::statusLine, [&d](const QString& l) { d.lines << l; });
     RunStart from;
     from.firstStep = 2;
-    from.prefixSha256 = std::string(64, 'b');
     d.rig.executor->execute(d.rig.plan, d.rig.approval.id, from);
     QCOMPARE(d.rig.last(), Kind::Started);
     QVERIFY(d.say("1", "running"));  // ran in the run before: not this run's
@@ -470,22 +472,16 @@ class RosbridgeExecutorTest : public QObject {
     QCOMPARE(d.rig.last(), Kind::Finished);
   }
 
-  void a_start_outside_the_plan_or_without_the_prefix_hash_sends_nothing() {
+  void a_start_outside_the_plan_sends_nothing() {
     Rig rig;
     QVERIFY(rig.start());
     for (int first : {-1, 4, 9}) {
       RunStart from;
       from.firstStep = first;
-      from.prefixSha256 = std::string(64, 'b');
       rig.executor->execute(rig.plan, rig.approval.id, from);
       QCOMPARE(rig.last(), Kind::Refused);
       QVERIFY2(rig.lastMessage().contains("cannot start at step"), qPrintable(rig.lastMessage()));
     }
-    RunStart noHash;
-    noHash.firstStep = 1;
-    rig.executor->execute(rig.plan, rig.approval.id, noHash);
-    QCOMPARE(rig.last(), Kind::Refused);
-    QVERIFY2(rig.lastMessage().contains("hash of the steps before"), qPrintable(rig.lastMessage()));
     QTest::qWait(50);
     QCOMPARE(rig.robotMessages(), 0);
     QVERIFY(!rig.executor->isExecuting());
