@@ -32,15 +32,7 @@ Result<plan::VerifierSettings> settingsFromStep(const std::string& planPath, con
   auto state = loop::prefixState(plan::planToJson(plan), scene, k, settings);
   if (!state) return makeError("--from-step " + std::to_string(n) + ": " + planPath + ": " + state.error());
   if (!state->effector) return makeError("--from-step " + std::to_string(n) + ": where the first steps leave the arm is unknown");
-  settings.home = *state->effector;
-  plan::PrefixStart start;
-  start.executed = k;
-  start.skipSteps = k;
-  start.held = state->held;
-  if (!state->held.empty()) start.heldOffset = state->heldOffset;
-  start.toolRotation = state->toolRotation;
-  settings.prefix = start;
-  return settings;
+  return loop::settingsAfterPrefix(*state, settings, true);
 }
 
 }  // namespace gw::app

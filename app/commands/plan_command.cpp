@@ -57,27 +57,6 @@ void addPlanOptions(QCommandLineParser& p) {
   addSceneSegmenterOption(p);
 }
 
-Result<loop::LoopSettings> loopSettings(const QCommandLineParser& p) {
-  loop::LoopSettings s;
-  auto iters = number(p, "max-iters", 1, 100);
-  auto tau = number(p, "tau", 0, 0.999);
-  auto eps = number(p, "eps", 0, 10000);
-  if (!iters) return Error{iters.error()};
-  if (!tau) return Error{tau.error()};
-  if (!eps) return Error{eps.error()};
-  s.maxIterations = static_cast<int>(*iters);
-  s.tau = *tau;
-  s.roiEpsilonPx = *eps;
-  s.strategy = opt(p, "strategy");
-  if (!prompts::isVlmStrategy(s.strategy))
-    return makeError("--strategy: " + prompts::vlmStrategyList() + ", not '" + s.strategy + "'");
-  s.fallback = !p.isSet("no-fallback");
-  auto verifier = readVerifierSettings(p, "verifier-settings");
-  if (!verifier) return Error{verifier.error()};
-  s.verifier = *verifier;
-  return s;
-}
-
 void printLoopEvent(const loop::LoopEvent& e) {
   const nlohmann::json line = {{"event", loop::eventTypeName(e.type)}, {"iteration", e.iteration},
                                {"kind", e.kind}, {"data", e.data}};
@@ -118,7 +97,7 @@ int runPlan(int argc, char** argv) {
     return *code;
   for (const char* required : {"scene", "task", "out"})
     if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
-  auto settings = loopSettings(p);
+  auto settings = readLoopSettings(p, true);
   if (!settings) return usage(settings.error());
   auto vlmConfig = modelConfig(p, vlmOptions());
   if (!vlmConfig) return usage(vlmConfig.error());

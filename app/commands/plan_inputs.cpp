@@ -8,6 +8,7 @@
 #include "core/files.h"
 #include "document/input_source.h"
 #include "perception/perception.h"
+#include "prompts/prompt_builder.h"
 
 #include <QStringList>
 
@@ -141,6 +142,29 @@ Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& pa
   if (!arm) return Error{arm.error()};
   if (*arm) settings.reachable = robot::reachabilityCheck(*arm);
   return settings;
+}
+
+Result<loop::LoopSettings> readLoopSettings(const QCommandLineParser& p, bool withRoiEpsilon) {
+  loop::LoopSettings s;
+  auto iters = integer(p, "max-iters", 1, 100);
+  auto tau = number(p, "tau", 0, 0.999);
+  if (!iters) return Error{iters.error()};
+  if (!tau) return Error{tau.error()};
+  s.maxIterations = static_cast<int>(*iters);
+  s.tau = *tau;
+  if (withRoiEpsilon) {
+    auto eps = number(p, "eps", 0, 10000);
+    if (!eps) return Error{eps.error()};
+    s.roiEpsilonPx = *eps;
+  }
+  s.strategy = opt(p, "strategy");
+  if (!prompts::isVlmStrategy(s.strategy))
+    return makeError("--strategy: " + prompts::vlmStrategyList() + ", not '" + s.strategy + "'");
+  s.fallback = !p.isSet("no-fallback");
+  auto verifier = readVerifierSettings(p, "verifier-settings");
+  if (!verifier) return Error{verifier.error()};
+  s.verifier = *verifier;
+  return s;
 }
 
 }  // namespace gw::app

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/result.h"
+#include "loop/loop.h"
 #include "models/backend.h"
 #include "plan/plan.h"
 #include "plan/verifier.h"
@@ -60,5 +61,9 @@ Result<std::shared_ptr<const robot::ArmModel>> readArm(const QCommandLineParser&
 // The settings file, --home, and the arm's reachability check.
 Result<plan::VerifierSettings> readVerifierSettings(const QCommandLineParser& parser,
                                                     const char* settingsOption);
+
+// The supervised loop's settings of `plan` and `replan`: --max-iters, --tau, --strategy,
+// --no-fallback, --verifier-settings (and the verifier options) and, with `withRoiEpsilon`, --eps.
+Result<loop::LoopSettings> readLoopSettings(const QCommandLineParser& p, bool withRoiEpsilon);
 
 }  // namespace gw::app

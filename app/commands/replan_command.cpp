@@ -29,8 +29,6 @@ namespace gw::app {
 
 namespace {
 
-std::string replanValue(const QCommandLineParser& p, const char* name) { return p.value(name).toStdString(); }
-
 ModelOptions replanVlmOptions() {
   ModelOptions m;
   m.role = "the VLM";
@@ -100,25 +98,6 @@ Result<ReplanSession> readReplanSession(const std::string& dir) {
   return s;
 }
 
-Result<loop::LoopSettings> replanLoopSettings(const QCommandLineParser& p) {
-  loop::LoopSettings s;
-  auto iters = integerOption(replanValue(p, "max-iters"), "max-iters", 1, 100);
-  auto tau = numberOption(replanValue(p, "tau"), "tau", 0, 0.999);
-  if (!iters) return Error{iters.error()};
-  if (!tau) return Error{tau.error()};
-  s.maxIterations = static_cast<int>(*iters);
-  s.tau = *tau;
-  s.strategy = replanValue(p, "strategy");
-  if (!prompts::isVlmStrategy(s.strategy))
-    return makeError("--strategy: " + prompts::vlmStrategyList() + ", not '" + s.strategy + "'");
-  s.fallback = !p.isSet("no-fallback");
-  auto verifier = readVerifierSettings(p, "verifier-settings");
-  if (!verifier) return Error{verifier.error()};
-  s.verifier = *verifier;
-  return s;
-}
-
-
 }  // namespace
 
 int runReplan(int argc, char** argv) {
@@ -130,16 +109,16 @@ int runReplan(int argc, char** argv) {
     return *code;
   for (const char* required : {"session", "scene", "after-step", "out"})
     if (!p.isSet(required)) return usage(std::string("--") + required + " is required");
-  const auto k = integerOption(replanValue(p, "after-step"), "after-step", 0, static_cast<long long>(plan::kMaxPlanSteps));
+  const auto k = integer(p, "after-step", 0, static_cast<long long>(plan::kMaxPlanSteps));
   if (!k) return usage(k.error());
-  auto settings = replanLoopSettings(p);
+  auto settings = readLoopSettings(p, false);
   if (!settings) return usage(settings.error());
   auto vlmConfig = modelConfig(p, replanVlmOptions());
   if (!vlmConfig) return usage(vlmConfig.error());
   auto slmConfig = supervisorConfig(p);
   if (!slmConfig) return usage(slmConfig.error());
 
-  auto session = readReplanSession(replanValue(p, "session"));
+  auto session = readReplanSession(opt(p, "session"));
   if (!session) return fail(session.error());
   auto approvedPlan = plan::planFromJson(session->plan, session->path + ": final_plan");
   if (!approvedPlan) return fail(approvedPlan.error());
@@ -150,11 +129,11 @@ int runReplan(int argc, char** argv) {
   auto approvedScene = plan::loadScene(session->scenePath);
   if (!approvedScene) return fail("the session's scene: " + approvedScene.error());
 
-  const std::string out = replanValue(p, "out");
+  const std::string out = opt(p, "out");
   if (!p.isSet("image") && (vlmConfig->kind == "openai" || vlmConfig->kind == "ollama") &&
-      !isSceneDescription(replanValue(p, "scene")))
+      !isSceneDescription(opt(p, "scene")))
     return usage("--image is required with --backend " + vlmConfig->kind);
-  auto planScene = resolvePlanScene(replanValue(p, "scene"), out + "/perceived", replanValue(p, "segmenter"));
+  auto planScene = resolvePlanScene(opt(p, "scene"), out + "/perceived", opt(p, "segmenter"));
   if (!planScene) return fail(planScene.error());
   auto scene = plan::loadScene(planScene->scenePath);
   if (!scene) return fail(scene.error());
@@ -167,7 +146,7 @@ int runReplan(int argc, char** argv) {
   request.executed = static_cast<std::size_t>(*k);
   request.settings = *settings;
   request.sceneRef = planScene->scenePath;
-  const std::string imagePath = p.isSet("image") ? replanValue(p, "image") : planScene->imagePath;
+  const std::string imagePath = p.isSet("image") ? opt(p, "image") : planScene->imagePath;
   if (!imagePath.empty()) {
     auto image = loadChatImage(imagePath);
     if (!image) return fail(image.error());
@@ -187,8 +166,8 @@ int runReplan(int argc, char** argv) {
     job.settings = setup.settings;
     job.vlm = *vlmConfig;
     job.slm = *slmConfig;
-    job.promptsFolder = replanValue(p, "prompts");
-    if (!p.isSet("no-archive")) job.archivePath = p.isSet("archive") ? replanValue(p, "archive") : archive::defaultArchivePath();
+    job.promptsFolder = opt(p, "prompts");
+    if (!p.isSet("no-archive")) job.archivePath = p.isSet("archive") ? opt(p, "archive") : archive::defaultArchivePath();
     job.archiveRequired = true;
     job.client = "groundwork replan";
     return document::runLoopJob(job, loop::LoopListener(), nullptr, &record);

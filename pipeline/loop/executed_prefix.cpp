@@ -137,16 +137,14 @@ Result<plan::VerifierSettings> settingsFromExecutedPrefix(const ExecutedPrefix& 
   if (prefix.stepsSha256 != prefixStepsSha256(plan, k))
     return makeError("refused: the first " + std::to_string(k) + " steps of " + what +
                      " are not the executed steps the re-plan recorded (edited after groundwork replan)");
-  if (!prefix.effector) return settings;  // nothing ran (k is 0), no home
-  settings.home = *prefix.effector;
-  plan::PrefixStart start;
-  start.executed = k;
-  start.skipSteps = k;
-  start.held = prefix.held;
-  if (!prefix.held.empty()) start.heldOffset = prefix.heldOffset;
-  start.toolRotation = prefix.toolRotation;
-  settings.prefix = start;
-  return settings;
+  PrefixState state;  // nothing ran (k is 0) and no home: no effector, settings as they are
+  state.executed = k;
+  state.held = prefix.held;
+  state.gripperClosed = prefix.gripperClosed;
+  state.effector = prefix.effector;
+  state.heldOffset = prefix.heldOffset;
+  state.toolRotation = prefix.toolRotation;
+  return settingsAfterPrefix(state, settings, true);
 }
 
 }  // namespace gw::loop

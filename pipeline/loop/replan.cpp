@@ -164,14 +164,22 @@ Result<ReplanSetup> prepareReplan(const ReplanRequest& r) {
     setup.scene.objects.push_back(r.approvedScene->objects[static_cast<std::size_t>(was)]);
     setup.scene.collisionCache = plan::makeCollisionCache();
   }
-  setup.settings.verifier.home = state->effector;
-  plan::PrefixStart start;
-  start.executed = state->executed;
-  start.held = state->held;
-  if (!state->held.empty()) start.heldOffset = state->heldOffset;
-  start.toolRotation = state->toolRotation;
-  setup.settings.verifier.prefix = start;
+  setup.settings.verifier = settingsAfterPrefix(*state, setup.settings.verifier, false);
   return setup;
+}
+
+plan::VerifierSettings settingsAfterPrefix(const PrefixState& state, plan::VerifierSettings settings,
+                                           bool planHoldsPrefix) {
+  if (!state.effector) return settings;
+  settings.home = *state.effector;
+  plan::PrefixStart start;
+  start.executed = state.executed;
+  start.skipSteps = planHoldsPrefix ? state.executed : 0;
+  start.held = state.held;
+  if (!state.held.empty()) start.heldOffset = state.heldOffset;
+  start.toolRotation = state.toolRotation;
+  settings.prefix = start;
+  return settings;
 }
 
 json PlanDiff::toJson() const {

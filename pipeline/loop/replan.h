@@ -50,6 +50,14 @@ struct PrefixState {
 Result<PrefixState> prefixState(const nlohmann::json& plan, const plan::Scene& approved, std::size_t k,
                                 const plan::VerifierSettings& verifier = {});
 
+// `settings` for judging the steps after the prefix `state` (K = state.executed): home where the
+// prefix left the effector, and its held object, offset and tool rotation as the verifier's prefix.
+// With `planHoldsPrefix` the plan judged is the whole plan, its first K steps the prefix (skipSteps
+// = K: approve/execute --from-step, the workbench's Send after a re-plan); without, the remaining
+// steps alone (the re-plan's loop). `settings` as they are when the prefix left no known effector.
+plan::VerifierSettings settingsAfterPrefix(const PrefixState& state, plan::VerifierSettings settings,
+                                           bool planHoldsPrefix);
+
 struct ReplanRequest {
   std::string task;
   nlohmann::json approvedPlan;  // the plan K of whose steps have run (the VLM format)

@@ -248,14 +248,7 @@ void Workbench::finishReplan(Result<std::shared_ptr<ReplanOutput>> result) {
   const loop::PrefixState& prefix = out.result.state;
   if (k > 0) {  // as approve/execute --from-step K+1 (app/commands/from_step.cpp)
     if (!prefix.effector) return failed(tr("where the executed steps left the arm is unknown"));
-    plan::PrefixStart start;
-    start.executed = k;
-    start.skipSteps = k;
-    start.held = prefix.held;
-    if (!prefix.held.empty()) start.heldOffset = prefix.heldOffset;
-    start.toolRotation = prefix.toolRotation;
-    state.settings.home = *prefix.effector;
-    state.settings.prefix = start;
+    state.settings = loop::settingsAfterPrefix(prefix, state.settings, true);
     robot::ResumePoint resume;
     resume.firstStep = k;
     resume.effector = *prefix.effector;
