@@ -319,7 +319,9 @@ bool lzfDecompress(const std::uint8_t* in, std::size_t inSize, std::uint8_t* out
   return op == outSize;
 }
 
-// One ASCII value into its field's slot; NaN as PCL writes it ("nan"). False when not a number.
+// One ASCII value into its field's slot; NaN as PCL writes it ("nan"). False when not a number
+// or not one of the field's type (a float32 beyond the float's range, an integer outside its type:
+// casting either would be undefined or wrap).
 bool storeAscii(const std::string& text, std::uint8_t type, std::uint8_t* at) {
   using F = pcl::PCLPointField;
   if (type == F::FLOAT32 || type == F::FLOAT64) {
@@ -327,6 +329,7 @@ bool storeAscii(const std::string& text, std::uint8_t type, std::uint8_t* at) {
     if (text == "nan" || text == "NaN" || text == "-nan") v = std::numeric_limits<double>::quiet_NaN();
     else if (!wholeNumber(text, v)) return false;
     if (type == F::FLOAT32) {
+      if (std::isfinite(v) && std::abs(v) > double(std::numeric_limits<float>::max())) return false;
       const float f = static_cast<float>(v);
       std::memcpy(at, &f, 4);
     } else {
@@ -336,6 +339,15 @@ bool storeAscii(const std::string& text, std::uint8_t type, std::uint8_t* at) {
   }
   std::int64_t v = 0;
   if (!wholeNumber(text, v)) return false;
+  const auto within = [v](std::int64_t lo, std::int64_t hi) { return v >= lo && v <= hi; };
+  switch (type) {
+    case F::INT8: if (!within(-128, 127)) return false; break;
+    case F::UINT8: if (!within(0, 255)) return false; break;
+    case F::INT16: if (!within(-32768, 32767)) return false; break;
+    case F::UINT16: if (!within(0, 65535)) return false; break;
+    case F::INT32: if (!within(-2147483648LL, 2147483647LL)) return false; break;
+    default: if (!within(0, 4294967295LL)) return false; break;
+  }
   switch (type) {
     case F::INT8: { const auto x = static_cast<std::int8_t>(v); std::memcpy(at, &x, 1); break; }
     case F::UINT8: { const auto x = static_cast<std::uint8_t>(v); std::memcpy(at, &x, 1); break; }
@@ -401,7 +413,7 @@ Status readPcdBody(const std::string& path, const PcdLayout& layout, pcl::PCLPoi
       for (std::uint32_t c = 0; c < f.count; ++c, ++k)
         if (!storeAscii(st[k], f.datatype, p + f.offset + c * fieldBytes(f.datatype)))
           return makeError(path + ": data line " + std::to_string(lineNo) + ": '" + st[k] +
-                           "' is not a number (field '" + f.name + "')");
+                           "' is not a number, or is out of the range of field '" + f.name + "'");
     ++point;
   }
   if (point < layout.points) return truncated();

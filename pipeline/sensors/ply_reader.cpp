@@ -146,6 +146,25 @@ class PlyValues {
   int format_;  // 0 ascii, 1 little endian, 2 big endian
 };
 
+// Whether an ASCII value (a binary one always fits: it was read as that type) can be stored as
+// `type` without leaving its range: integers whole-valued or not, but finite and in range; reals
+// NaN or within the float's range (an infinity stays one).
+bool fitsType(double v, std::uint8_t type) {
+  using F = pcl::PCLPointField;
+  const auto within = [v](double lo, double hi) { return v >= lo && v <= hi; };  // false for NaN
+  switch (type) {
+    case F::INT8: return within(-128.0, 127.0);
+    case F::UINT8: return within(0.0, 255.0);
+    case F::INT16: return within(-32768.0, 32767.0);
+    case F::UINT16: return within(0.0, 65535.0);
+    case F::INT32: return within(-2147483648.0, 2147483647.0);
+    case F::UINT32: return within(0.0, 4294967295.0);
+    case F::FLOAT32:
+      return std::isnan(v) || std::isinf(v) || std::abs(v) <= double(std::numeric_limits<float>::max());
+    default: return true;
+  }
+}
+
 void storeValue(double v, std::uint8_t type, std::uint8_t* at) {
   using F = pcl::PCLPointField;
   switch (type) {
@@ -269,6 +288,9 @@ Result<pcl::PCLPointCloud2> parsePly(const std::string& path, std::uint64_t head
         if (!point) continue;
         if (slot[k] >= 0) {
           const pcl::PCLPointField& f = blob.fields[std::size_t(slot[k])];
+          if (!fitsType(v, f.datatype))
+            return bad("the value " + formatGeneral(v, 10) + " of " + e.name + " " + std::to_string(i) + ", property '" +
+                       p.name + "', does not fit its type " + p.type);
           storeValue(v, f.datatype, point + f.offset);
         } else {
           const std::string channel = p.name.rfind("diffuse_", 0) == 0 ? p.name.substr(8) : p.name;

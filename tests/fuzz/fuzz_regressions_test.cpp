@@ -366,8 +366,13 @@ class FuzzRegressionsTest : public QObject {
     row("ndjson", "seeds/ndjson/bad_line_over_the_limit.bin", "error: a line over the 16-byte limit");
     row("pcd", "seeds/pcd/organized_ascii.pcd", "ok: 12x10");
     row("pcd", "regressions/pcd/declares_3gb.pcd", "its header has no DATA line");
+    // An ASCII value its field's type cannot hold is refused, not cast (undefined for a float32).
+    row("pcd", "regressions/pcd/ascii_float_beyond_float_range.pcd", "'1e300' is not a number, or is out of the range of field 'z'");
+    row("pcd", "regressions/pcd/ascii_integer_beyond_uchar.pcd", "'910' is not a number, or is out of the range of field 'intensity'");
     row("ply", "seeds/ply/ascii.ply", "ok: 16 points");
     row("ply", "regressions/ply/vertex_list_property.ply", "PLY header gives the vertices a list property (not supported)");
+    // Found by the long run: an ASCII value of 910 for a uchar property was cast to its type (UB).
+    row("ply", "regressions/ply/ascii_value_out_of_uchar_range.ply", "property '$blue', does not fit its type uchar");
     row("kitti_bin", "seeds/kitti_bin/good_two_points.bin", "ok: 2 points");
     row("kitti_bin", "seeds/kitti_bin/bad_not_whole_points.bin", "truncated: 20 bytes is not a whole number of points");
     // P2 of KITTI's frame 000008: 7.215377e+02 0 6.095593e+02 ... 7.215377e+02 1.728540e+02
