@@ -63,13 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const gw::loop::ExecutedPrefix& p = **prefix;
 
   // Written back as replan writes it, read again: the same state.
-  gw::loop::PrefixState state;
-  state.executed = p.executed;
-  state.held = p.held;
-  state.gripperClosed = p.gripperClosed;
-  state.effector = p.effector;
-  state.heldOffset = p.heldOffset;
-  state.toolRotation = p.toolRotation;
+  const gw::loop::PrefixState state = p.state();
   nlohmann::json again = {{"executed_prefix", gw::loop::executedPrefixToJson(state, planJson)}};
   const auto back = gw::loop::executedPrefixFromJson(again, "written back");
   if (!back || !*back) __builtin_trap();

@@ -122,6 +122,17 @@ Result<std::optional<ExecutedPrefix>> executedPrefixFromJson(const json& file, c
   return std::optional<ExecutedPrefix>(std::move(p));
 }
 
+PrefixState ExecutedPrefix::state() const {
+  PrefixState s;
+  s.executed = executed;
+  s.held = held;
+  s.gripperClosed = gripperClosed;
+  s.effector = effector;
+  s.heldOffset = heldOffset;
+  s.toolRotation = toolRotation;
+  return s;
+}
+
 Result<plan::VerifierSettings> settingsFromExecutedPrefix(const ExecutedPrefix& prefix, const plan::Plan& plan,
                                                           long long n, plan::VerifierSettings settings,
                                                           const std::string& what) {
@@ -137,14 +148,8 @@ Result<plan::VerifierSettings> settingsFromExecutedPrefix(const ExecutedPrefix& 
   if (prefix.stepsSha256 != prefixStepsSha256(plan, k))
     return makeError("refused: the first " + std::to_string(k) + " steps of " + what +
                      " are not the executed steps the re-plan recorded (edited after groundwork replan)");
-  PrefixState state;  // nothing ran (k is 0) and no home: no effector, settings as they are
-  state.executed = k;
-  state.held = prefix.held;
-  state.gripperClosed = prefix.gripperClosed;
-  state.effector = prefix.effector;
-  state.heldOffset = prefix.heldOffset;
-  state.toolRotation = prefix.toolRotation;
-  return settingsAfterPrefix(state, settings, true);
+  // Nothing ran (k is 0) and no home: no effector, the settings as they are.
+  return settingsAfterPrefix(prefix.state(), settings, true);
 }
 
 }  // namespace gw::loop

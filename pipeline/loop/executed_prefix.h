@@ -31,6 +31,8 @@ struct ExecutedPrefix {
   Eigen::Vector3d heldOffset = Eigen::Vector3d::Zero();  // when `held` is not ""
   Eigen::Matrix3d toolRotation = Eigen::Matrix3d::Identity();
   std::string stepsSha256;                   // prefixStepsSha256 of the first K steps
+
+  PrefixState state() const;  // the same state without the hash
 };
 
 // The plan of a plan file (`approve`, `execute`, `replan` read them): the file itself when it has
