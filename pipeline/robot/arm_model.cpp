@@ -76,6 +76,8 @@ Eigen::VectorXd randomPose(const Eigen::VectorXd& lower, const Eigen::VectorXd& 
   return q;
 }
 
+constexpr int kAscentRounds = 64;
+
 // The farthest the TCP gets from `from`: the best of many samples, each of the best few refined
 // by coordinate ascent within the limits.
 double farthestReach(const KDL::Chain& chain, const Eigen::VectorXd& lower,
@@ -93,7 +95,11 @@ double farthestReach(const KDL::Chain& chain, const Eigen::VectorXd& lower,
   for (int k = 0; k < 8; ++k) {
     auto [best, q] = samples[static_cast<std::size_t>(k)];
     for (double step = 0.2; step > 1e-5; step /= 2) {
-      for (bool improved = true; improved;) {
+      // At most kAscentRounds sweeps a step size: along a narrow ridge of a long arm the sweeps
+      // zig-zag by tiny gains (a fuzzed 15 m Panda variant took 324,160 sweeps, 0.85 s, where
+      // the stock Panda takes 242 in all); the finer steps after it go on from there.
+      int rounds = 0;
+      for (bool improved = true; improved && rounds < kAscentRounds; ++rounds) {
         improved = false;
         for (Eigen::Index j = 0; j < q.size(); ++j)
           for (double sign : {-1.0, 1.0}) {

@@ -11,6 +11,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <random>
 
@@ -188,6 +190,25 @@ class KinematicsTest : public QObject {
               panda.reach() + 1e-9);
     QVERIFY(panda.reach() > 0.85 && panda.reach() < 1.09);
     qInfo("Panda reach from the shoulder to the fingertip centre: %.4f m", panda.reach());
+  }
+
+  // A fuzzed Panda variant (joint 6 five metres out, joint 5 on link 2): its reach lies along a
+  // narrow ridge the coordinate ascent zig-zags up; with the sweeps bounded a step size it is still
+  // found to within a micrometre of the unbounded search's 15.474825902 m, and no pose beats it.
+  void a_long_arm_reach_along_a_ridge_is_still_found() {
+    std::ifstream in(std::string(GW_SOURCE_DIR) + "/fuzz/regressions/urdf/long_arm_reach_ridge.urdf",
+                     std::ios::binary);
+    std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    QVERIFY(bytes.size() > 4000);
+    const std::string path = kTmp + "/long_arm.urdf";
+    std::ofstream(path, std::ios::binary) << bytes.substr(1);  // byte 0 is the harness's chain pick
+    const auto arm = ArmModel::fromUrdf(path, "panda_link0", "panda_hand_tcp");
+    QVERIFY2(arm.ok(), arm.error().c_str());
+    QVERIFY2(std::abs(arm->reach() - 15.474825902) < 1e-6, std::to_string(arm->reach()).c_str());
+    std::mt19937 rng(9);
+    for (int i = 0; i < 2000; ++i)
+      QVERIFY((arm->forward(randomJoints(*arm, rng)).translation() - arm->shoulder()).norm() <=
+              arm->reach() + 1e-9);
   }
 
   void the_urdf_model_matches_the_dh_model() {
