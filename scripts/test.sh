@@ -10,7 +10,10 @@ export QT_QPA_PLATFORM=offscreen
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 set +e
-xvfb-run -a -s "-screen 0 1600x1200x24" ctest --test-dir build --output-on-failure -j 2 "$@" 2>&1 | tee "$log"
+# Two tests a core: most of a test's time is waiting on its peers (the npm servers, rosbridge, the
+# executable it runs), so on 2 cores -j 4 takes about half the wall time of -j 2 for the same CPU.
+jobs=${GW_TEST_JOBS:-$(( 2 * $(nproc) ))}
+xvfb-run -a -s "-screen 0 1600x1200x24" ctest --test-dir build --output-on-failure -j "$jobs" "$@" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
 ci=$(printf '%s' "${CI:-}" | tr '[:upper:]' '[:lower:]' | tr -d '[:space:]')

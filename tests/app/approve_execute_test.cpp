@@ -14,6 +14,9 @@
 
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace approve_execute_test {
 
 namespace {
 
@@ -452,5 +455,7 @@ class ApproveExecuteTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(ApproveExecuteTest)
+GW_TEST_GUILESS_MAIN(ApproveExecuteTest)
+}  // namespace approve_execute_test
+
 #include "approve_execute_test.moc"

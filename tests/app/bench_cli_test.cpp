@@ -10,6 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include "support/test_main.h"
+
+namespace bench_cli_test {
 
 namespace {
 
@@ -90,5 +93,7 @@ class BenchCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(BenchCliTest)
+GW_TEST_GUILESS_MAIN(BenchCliTest)
+}  // namespace bench_cli_test
+
 #include "bench_cli_test.moc"

@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include "support/test_main.h"
+
+namespace bench_perceive_cli_test {
 
 namespace {
 
@@ -72,5 +75,7 @@ class BenchPerceiveCliTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(BenchPerceiveCliTest)
+GW_TEST_APPLESS_MAIN(BenchPerceiveCliTest)
+}  // namespace bench_perceive_cli_test
+
 #include "bench_perceive_cli_test.moc"

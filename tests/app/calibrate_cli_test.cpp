@@ -15,6 +15,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace calibrate_cli_test {
 
 using namespace gw;
 using gw::test::groundwork;
@@ -186,5 +189,7 @@ class CalibrateCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(CalibrateCliTest)
+GW_TEST_GUILESS_MAIN(CalibrateCliTest)
+}  // namespace calibrate_cli_test
+
 #include "calibrate_cli_test.moc"

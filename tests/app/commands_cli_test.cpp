@@ -12,6 +12,9 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace commands_cli_test {
 
 namespace {
 
@@ -258,5 +261,7 @@ class CommandsCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(CommandsCliTest)
+GW_TEST_GUILESS_MAIN(CommandsCliTest)
+}  // namespace commands_cli_test
+
 #include "commands_cli_test.moc"

@@ -30,6 +30,9 @@
 #include <mutex>
 #include <thread>
 #include <vector>
+#include "support/test_main.h"
+
+namespace docs_examples_test {
 
 namespace {
 
@@ -193,7 +196,8 @@ QSet<QString> anchorsOf(const QString& text) {
 // Problems with the links and paths of one document: "file:line: ...".
 QStringList linkProblems(const QString& file, const QString& text) {
   static const QRegularExpression inlineCode(QStringLiteral("`[^`]*`"));
-  static const QRegularExpression link(QStringLiteral(R"(!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+"[^"]*")?\s*\))"));
+  // \x22 is a double quote: a quote inside a raw string loses moc (it then misreads the class).
+  static const QRegularExpression link(QStringLiteral(R"(!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+\x22[^\x22]*\x22)?\s*\))"));
   static const QRegularExpression reference(QStringLiteral(R"(^\s*\[[^\]]+\]:\s*(\S+))"));
   static const QRegularExpression shared(QStringLiteral(R"(\.\./shared/([A-Za-z0-9_.-]+))"));
   QStringList problems;
@@ -452,5 +456,7 @@ class DocsExamplesTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(DocsExamplesTest)
+GW_TEST_GUILESS_MAIN(DocsExamplesTest)
+}  // namespace docs_examples_test
+
 #include "docs_examples_test.moc"

@@ -7,6 +7,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace eval_cli_test {
 
 namespace {
 
@@ -74,5 +77,7 @@ class EvalCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(EvalCliTest)
+GW_TEST_GUILESS_MAIN(EvalCliTest)
+}  // namespace eval_cli_test
+
 #include "eval_cli_test.moc"

@@ -23,6 +23,9 @@
 #include <fstream>
 
 #include "rosbridge/rosbridge_client.h"
+#include "support/test_main.h"
+
+namespace execute_from_step_rosbridge_cli_test {
 
 namespace {
 
@@ -311,5 +314,7 @@ class ExecuteFromStepRosbridgeCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(ExecuteFromStepRosbridgeCliTest)
+GW_TEST_GUILESS_MAIN(ExecuteFromStepRosbridgeCliTest)
+}  // namespace execute_from_step_rosbridge_cli_test
+
 #include "execute_from_step_rosbridge_cli_test.moc"

@@ -19,6 +19,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace execute_watch_cli_test {
 
 namespace {
 
@@ -190,5 +193,7 @@ class ExecuteWatchCliTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ExecuteWatchCliTest)
+GW_TEST_APPLESS_MAIN(ExecuteWatchCliTest)
+}  // namespace execute_watch_cli_test
+
 #include "execute_watch_cli_test.moc"

@@ -17,6 +17,9 @@
 #include <memory>
 
 #include "rosbridge/rosbridge_client.h"
+#include "support/test_main.h"
+
+namespace execute_watch_rosbridge_cli_test {
 
 namespace {
 
@@ -158,5 +161,7 @@ class ExecuteWatchRosbridgeCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(ExecuteWatchRosbridgeCliTest)
+GW_TEST_GUILESS_MAIN(ExecuteWatchRosbridgeCliTest)
+}  // namespace execute_watch_rosbridge_cli_test
+
 #include "execute_watch_rosbridge_cli_test.moc"

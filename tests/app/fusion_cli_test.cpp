@@ -10,6 +10,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include "support/test_main.h"
+
+namespace fusion_cli_test {
 
 namespace {
 
@@ -147,5 +150,7 @@ class FusionCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(FusionCliTest)
+GW_TEST_GUILESS_MAIN(FusionCliTest)
+}  // namespace fusion_cli_test
+
 #include "fusion_cli_test.moc"

@@ -13,6 +13,9 @@
 
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace gui_recovery_test {
 
 namespace {
 
@@ -102,5 +105,7 @@ class GuiRecoveryTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(GuiRecoveryTest)
+GW_TEST_GUILESS_MAIN(GuiRecoveryTest)
+}  // namespace gui_recovery_test
+
 #include "gui_recovery_test.moc"

@@ -15,6 +15,9 @@
 #include <QRegularExpression>
 #include <QSet>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace headless_libraries_test {
 
 using gw::test::groundworkWith;
 using gw::test::Run;
@@ -143,5 +146,7 @@ class HeadlessLibrariesTest : public QObject {
   QString perceived_;
 };
 
-QTEST_GUILESS_MAIN(HeadlessLibrariesTest)
+GW_TEST_GUILESS_MAIN(HeadlessLibrariesTest)
+}  // namespace headless_libraries_test
+
 #include "headless_libraries_test.moc"

@@ -22,6 +22,9 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "support/test_main.h"
+
+namespace hostile_input_cli_test {
 
 namespace {
 
@@ -292,5 +295,7 @@ class HostileInputCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(HostileInputCliTest)
+GW_TEST_GUILESS_MAIN(HostileInputCliTest)
+}  // namespace hostile_input_cli_test
+
 #include "hostile_input_cli_test.moc"

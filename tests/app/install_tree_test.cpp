@@ -14,6 +14,9 @@
 #include <QtTest/QtTest>
 
 #include <nlohmann/json.hpp>
+#include "support/test_main.h"
+
+namespace install_tree_test {
 
 using nlohmann::json;
 
@@ -122,5 +125,7 @@ class InstallTreeTest : public QObject {
   QTemporaryDir work_{QDir::tempPath() + QStringLiteral("/gw-empty-XXXXXX")};
 };
 
-QTEST_GUILESS_MAIN(InstallTreeTest)
+GW_TEST_GUILESS_MAIN(InstallTreeTest)
+}  // namespace install_tree_test
+
 #include "install_tree_test.moc"

@@ -10,6 +10,9 @@
 #include <QtTest/QtTest>
 
 #include <nlohmann/json.hpp>
+#include "support/test_main.h"
+
+namespace locale_cli_test {
 
 using gw::test::groundworkWith;
 using gw::test::Run;
@@ -103,5 +106,7 @@ class LocaleCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(LocaleCliTest)
+GW_TEST_GUILESS_MAIN(LocaleCliTest)
+}  // namespace locale_cli_test
+
 #include "locale_cli_test.moc"

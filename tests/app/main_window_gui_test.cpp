@@ -29,6 +29,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace main_window_gui_test {
 
 using namespace gw;
 
@@ -254,11 +257,14 @@ class MainWindowGuiTest : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   MainWindowGuiTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace main_window_gui_test
 
 #include "main_window_gui_test.moc"

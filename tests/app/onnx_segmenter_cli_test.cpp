@@ -15,6 +15,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace onnx_segmenter_cli_test {
 
 namespace {
 
@@ -134,5 +137,7 @@ class OnnxSegmenterCliTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(OnnxSegmenterCliTest)
+GW_TEST_APPLESS_MAIN(OnnxSegmenterCliTest)
+}  // namespace onnx_segmenter_cli_test
+
 #include "onnx_segmenter_cli_test.moc"

@@ -5,6 +5,9 @@
 #include "commands/options.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace options_test {
 
 using namespace gw;
 using namespace gw::app;
@@ -156,5 +159,7 @@ class OptionsTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(OptionsTest)
+GW_TEST_GUILESS_MAIN(OptionsTest)
+}  // namespace options_test
+
 #include "options_test.moc"

@@ -17,6 +17,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace replan_cli_test {
 
 namespace {
 
@@ -286,5 +289,7 @@ class ReplanCliTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ReplanCliTest)
+GW_TEST_APPLESS_MAIN(ReplanCliTest)
+}  // namespace replan_cli_test
+
 #include "replan_cli_test.moc"

@@ -9,6 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include "support/test_main.h"
+
+namespace scene_input_cli_test {
 
 namespace {
 
@@ -120,5 +123,7 @@ class SceneInputCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(SceneInputCliTest)
+GW_TEST_GUILESS_MAIN(SceneInputCliTest)
+}  // namespace scene_input_cli_test
+
 #include "scene_input_cli_test.moc"

@@ -20,6 +20,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace workflow_cli_test {
 
 namespace {
 
@@ -328,5 +331,7 @@ class WorkflowCliTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(WorkflowCliTest)
+GW_TEST_GUILESS_MAIN(WorkflowCliTest)
+}  // namespace workflow_cli_test
+
 #include "workflow_cli_test.moc"

@@ -17,13 +17,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace archive_hardening_test {
 
 using namespace gw;
 using namespace gw::archive;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 std::string fresh(const std::string& name) {
   std::filesystem::create_directories(kTmp);
@@ -78,11 +82,11 @@ void ArchiveHardeningTest::many_connections_opening_a_new_archive_at_once_all_su
   }
 }
 
-// The test executable runs itself as the second process (see main below).
+// The test executable runs this test again as the second process (see testMain below).
 void ArchiveHardeningTest::two_processes_opening_a_new_archive_at_once_both_succeed() {
   const std::string path = fresh("two_processes.sqlite");
   QProcess first, second;
-  const QStringList args = {"--open-archive", QString::fromStdString(path)};
+  const QStringList args = {"archive_hardening_test", "--open-archive", QString::fromStdString(path)};
   first.start(QCoreApplication::applicationFilePath(), args);
   second.start(QCoreApplication::applicationFilePath(), args);
   QVERIFY(first.waitForFinished(60000));
@@ -184,7 +188,7 @@ void ArchiveHardeningTest::two_processes_writing_at_once_both_land_every_row() {
   }
   constexpr int kSessions = 40;
   QProcess first, second;
-  const QStringList args = {"--write-sessions", QString::fromStdString(path), QString::number(kSessions)};
+  const QStringList args = {"archive_hardening_test", "--write-sessions", QString::fromStdString(path), QString::number(kSessions)};
   first.start(QCoreApplication::applicationFilePath(), args);
   second.start(QCoreApplication::applicationFilePath(), args);
   QVERIFY(first.waitForFinished(120000));
@@ -275,7 +279,7 @@ int writeSessions(const std::string& path, int n) {
 }
 
 // `--open-archive PATH`: the second process of the race above; opens, writes a session, exits.
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--open-archive") {
     auto a = Archive::open(argv[2]);
     if (!a) {
@@ -294,5 +298,8 @@ int main(int argc, char** argv) {
   ArchiveHardeningTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace archive_hardening_test
 
 #include "archive_hardening_test.moc"

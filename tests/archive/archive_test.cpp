@@ -10,13 +10,17 @@
 #include <QtTest>
 
 #include <filesystem>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace archive_test {
 
 using namespace gw;
 using namespace gw::archive;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 std::string fresh(const std::string& name) {
   const std::string path = kTmp + "/" + name;
@@ -215,5 +219,7 @@ class ArchiveTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ArchiveTest)
+GW_TEST_APPLESS_MAIN(ArchiveTest)
+}  // namespace archive_test
+
 #include "archive_test.moc"

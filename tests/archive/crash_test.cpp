@@ -1,8 +1,8 @@
 // A writer process killed (SIGKILL) while it writes iterations into the archive: afterwards the
 // database opens, checks sound, every iteration the writer saw committed is there and intact,
 // no iteration is half written, and the killed writer's session is marked 'interrupted' while
-// the sessions of this (living) process stay running (issue 23). The writer is this executable,
-// started again with --write-until-killed. An archive of schema version 3 migrates with its
+// the sessions of this (living) process stay running (issue 23). The writer is this test, started
+// again as `archive_tests crash_test --write-until-killed`. An archive of schema version 3 migrates with its
 // sessions and iterations.
 #include "archive/archive.h"
 #include "archive/schema.h"
@@ -20,13 +20,17 @@
 #include <set>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace crash_test {
 
 using namespace gw;
 using namespace gw::archive;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 // The content of iteration `index` of session `session`, reproducible by the checker. Sizes
 // vary from 20 KB to 600 KB so that writes take long enough to be interrupted.
@@ -80,8 +84,8 @@ Progress runAndKill(const std::string& path, int round, int commits, std::mt1993
     dup2(fds[1], STDOUT_FILENO);
     close(fds[0]);
     const std::string r = std::to_string(round);
-    execl("/proc/self/exe", "crash_test", "--write-until-killed", path.c_str(), r.c_str(),
-          static_cast<char*>(nullptr));
+    execl("/proc/self/exe", "archive_tests", "crash_test", "--write-until-killed", path.c_str(),
+          r.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   close(fds[1]);
@@ -202,12 +206,15 @@ class CrashTest : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (argc == 4 && std::strcmp(argv[1], "--write-until-killed") == 0)
     return writeUntilKilled(argv[2], std::atoi(argv[3]));
   CrashTest test;
   QTEST_SET_MAIN_SOURCE_PATH
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace crash_test
 
 #include "crash_test.moc"

@@ -14,6 +14,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace dataset_test {
 
 using namespace gw;
 using gw::test::ScriptedBackend;
@@ -21,7 +25,7 @@ using gw::test::vlmAnswer;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 const std::string kTask = "Hang the headphones on the stand";
 const std::vector<std::string> kGood = {
     "move_to([0.45, 0.20, 0.20])", "move_to([0.45, 0.20, 0.07])", "grasp('headphone', force=4)",
@@ -195,5 +199,7 @@ class DatasetTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(DatasetTest)
+GW_TEST_APPLESS_MAIN(DatasetTest)
+}  // namespace dataset_test
+
 #include "dataset_test.moc"

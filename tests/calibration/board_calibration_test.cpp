@@ -18,6 +18,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace board_calibration_test {
 
 using namespace gw;
 
@@ -194,8 +198,8 @@ class BoardCalibrationTest : public QObject {
     QCOMPARE(j["guess"].get<bool>(), false);
     QCOMPARE(j["corners"].size(), obs->corners.size());
     QVERIFY(j["reprojection_error_px"].get<double>() < 0.5);
-    const std::string path = std::string(GW_TEST_TMP) + "/calibration.json";
-    QVERIFY(ensureDirectory(GW_TEST_TMP));
+    const std::string path = std::string(gw::test::scratchDir()) + "/calibration.json";
+    QVERIFY(ensureDirectory(gw::test::scratchDir()));
     QVERIFY(writeFile(path, dumpLenient(j, 2)));
     auto back = sensors::loadCameraToBaseFile(path);
     QVERIFY2(back, back ? "" : back.error().c_str());
@@ -208,8 +212,8 @@ class BoardCalibrationTest : public QObject {
   }
 
   void bad_camera_to_base_files_name_the_file_and_the_key() {
-    QVERIFY(ensureDirectory(GW_TEST_TMP));
-    const std::string dir = GW_TEST_TMP;
+    QVERIFY(ensureDirectory(gw::test::scratchDir()));
+    const std::string dir = gw::test::scratchDir();
     const std::pair<const char*, const char*> bad[] = {
         {"{\"camera_to_base\": [[1,0,0],[0,1,0],[0,0,1]]}", "camera_to_base: every row must have 4 numbers"},
         {"{\"transform\": []}", "expected {\"camera_to_base\": 4x4"},
@@ -288,5 +292,7 @@ class BoardCalibrationTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(BoardCalibrationTest)
+GW_TEST_GUILESS_MAIN(BoardCalibrationTest)
+}  // namespace board_calibration_test
+
 #include "board_calibration_test.moc"

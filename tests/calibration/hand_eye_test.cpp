@@ -13,6 +13,9 @@
 #include <QtTest/QtTest>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace hand_eye_test {
 
 using namespace gw;
 
@@ -168,5 +171,7 @@ class HandEyeTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(HandEyeTest)
+GW_TEST_GUILESS_MAIN(HandEyeTest)
+}  // namespace hand_eye_test
+
 #include "hand_eye_test.moc"

@@ -5,6 +5,9 @@
 #include <QtTest>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace entropy_terms_test {
 
 using namespace gw;
 
@@ -168,5 +171,7 @@ class EntropyTermsTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(EntropyTermsTest)
+GW_TEST_APPLESS_MAIN(EntropyTermsTest)
+}  // namespace entropy_terms_test
+
 #include "entropy_terms_test.moc"

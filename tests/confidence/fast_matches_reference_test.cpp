@@ -6,6 +6,9 @@
 #include "support/synthetic_frames.h"
 
 #include <QtTest>
+#include "support/test_main.h"
+
+namespace fast_matches_reference_test {
 
 using namespace gw;
 
@@ -105,5 +108,7 @@ class FastMatchesReferenceTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(FastMatchesReferenceTest)
+GW_TEST_APPLESS_MAIN(FastMatchesReferenceTest)
+}  // namespace fast_matches_reference_test
+
 #include "fast_matches_reference_test.moc"

@@ -12,6 +12,9 @@
 #include <QtTest>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace lidar_confidence_test {
 
 using namespace gw;
 
@@ -125,5 +128,7 @@ class LidarConfidenceTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(LidarConfidenceTest)
+GW_TEST_APPLESS_MAIN(LidarConfidenceTest)
+}  // namespace lidar_confidence_test
+
 #include "lidar_confidence_test.moc"

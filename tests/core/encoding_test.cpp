@@ -6,6 +6,9 @@
 #include <QByteArray>
 #include <QRandomGenerator>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace encoding_test {
 
 using namespace gw;
 
@@ -101,5 +104,7 @@ class EncodingTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(EncodingTest)
+GW_TEST_GUILESS_MAIN(EncodingTest)
+}  // namespace encoding_test
+
 #include "encoding_test.moc"

@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <thread>
 #include <vector>
+#include "support/test_main.h"
+
+namespace files_test {
 
 using namespace gw;
 namespace fs = std::filesystem;
@@ -74,5 +77,7 @@ class FilesTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(FilesTest)
+GW_TEST_GUILESS_MAIN(FilesTest)
+}  // namespace files_test
+
 #include "files_test.moc"

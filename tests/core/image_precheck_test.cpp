@@ -17,6 +17,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include "support/test_main.h"
+
+namespace image_precheck_test {
 
 using namespace gw;
 
@@ -240,5 +243,7 @@ class ImagePrecheckTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(ImagePrecheckTest)
+GW_TEST_GUILESS_MAIN(ImagePrecheckTest)
+}  // namespace image_precheck_test
+
 #include "image_precheck_test.moc"

@@ -11,6 +11,9 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace json_limits_test {
 
 using namespace gw;
 namespace fs = std::filesystem;
@@ -137,5 +140,7 @@ class JsonLimitsTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(JsonLimitsTest)
+GW_TEST_GUILESS_MAIN(JsonLimitsTest)
+}  // namespace json_limits_test
+
 #include "json_limits_test.moc"

@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include "support/test_main.h"
+
+namespace numbers_test {
 
 using namespace gw;
 
@@ -101,5 +104,7 @@ class NumbersTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(NumbersTest)
+GW_TEST_APPLESS_MAIN(NumbersTest)
+}  // namespace numbers_test
+
 #include "numbers_test.moc"

@@ -18,6 +18,9 @@
 #include <png.h>
 
 #include <csetjmp>
+#include "support/test_main.h"
+
+namespace png_codec_test {
 
 namespace {
 
@@ -272,5 +275,7 @@ class PngCodecTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(PngCodecTest)
+GW_TEST_GUILESS_MAIN(PngCodecTest)
+}  // namespace png_codec_test
+
 #include "png_codec_test.moc"

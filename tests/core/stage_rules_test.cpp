@@ -11,6 +11,10 @@
 #include <QtTest/QtTest>
 
 #include <map>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace stage_rules_test {
 
 namespace {
 
@@ -149,10 +153,12 @@ class StageRulesTest : public QObject {
   Ran configure() { return run({"-S", src_, "-B", build_, "-G", GW_CMAKE_GENERATOR}); }
   Ran build() { return run({"--build", build_}); }
 
-  const QString root_ = QStringLiteral(GW_TEST_TMP);
+  const QString root_ = QString::fromUtf8(gw::test::scratchDir());
   const QString src_ = root_ + "/src";
   const QString build_ = root_ + "/build";
 };
 
-QTEST_GUILESS_MAIN(StageRulesTest)
+GW_TEST_GUILESS_MAIN(StageRulesTest)
+}  // namespace stage_rules_test
+
 #include "stage_rules_test.moc"

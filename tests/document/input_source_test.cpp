@@ -6,6 +6,9 @@
 #include "sensors/frame_format.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace input_source_test {
 
 using namespace gw;
 
@@ -89,10 +92,13 @@ class InputSourceTest : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   QCoreApplication app(argc, argv);
   InputSourceTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace input_source_test
 
 #include "input_source_test.moc"

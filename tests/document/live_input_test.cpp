@@ -11,6 +11,9 @@
 
 #include <QSignalSpy>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace live_input_test {
 
 using namespace gw;
 
@@ -89,5 +92,7 @@ class LiveInputTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(LiveInputTest)
+GW_TEST_GUILESS_MAIN(LiveInputTest)
+}  // namespace live_input_test
+
 #include "live_input_test.moc"

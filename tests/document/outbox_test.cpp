@@ -10,6 +10,10 @@
 
 #include <filesystem>
 #include <set>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace outbox_test {
 
 using namespace gw;
 
@@ -18,7 +22,7 @@ class OutboxTest : public QObject {
 
  private slots:
   void every_record_gets_its_own_file_in_a_created_folder() {
-    const std::string folder = std::string(GW_TEST_TMP) + "/outbox/nested";
+    const std::string folder = std::string(gw::test::scratchDir()) + "/outbox/nested";
     std::filesystem::remove_all(folder);
     const document::Outbox outbox(folder);
     std::set<std::string> paths;
@@ -34,7 +38,7 @@ class OutboxTest : public QObject {
   }
 
   void a_folder_that_cannot_be_made_is_an_error_naming_it() {
-    const std::string file = std::string(GW_TEST_TMP) + "/a_file";
+    const std::string file = std::string(gw::test::scratchDir()) + "/a_file";
     QVERIFY(writeFile(file, "x").ok());
     auto path = document::Outbox(file + "/outbox").record({{"plan", 1}});
     QVERIFY(!path.ok());
@@ -57,5 +61,7 @@ class OutboxTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(OutboxTest)
+GW_TEST_GUILESS_MAIN(OutboxTest)
+}  // namespace outbox_test
+
 #include "outbox_test.moc"

@@ -8,6 +8,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "support/test_main.h"
+
+namespace prompt_image_test {
 
 using namespace gw;
 
@@ -88,5 +91,7 @@ class PromptImageTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(PromptImageTest)
+GW_TEST_GUILESS_MAIN(PromptImageTest)
+}  // namespace prompt_image_test
+
 #include "prompt_image_test.moc"

@@ -19,6 +19,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace scene_watch_test {
 
 using namespace gw;
 
@@ -90,7 +94,7 @@ class SceneWatchTest : public QObject {
   void a_moved_target_stops_before_the_next_step_and_a_far_bystander_does_not() {
     int bystanders = 0;
     for (const std::uint64_t seed : {5151u, 7373u}) {
-      const std::string base = std::string(GW_TEST_TMP) + "/watch_" + std::to_string(seed);
+      const std::string base = std::string(gw::test::scratchDir()) + "/watch_" + std::to_string(seed);
       QVERIFY(test::writeChangedCells(seed, "", {}, base));
       const auto [bystander, distance] = test::farBystander(readJson(base + "/truth.json"));
       for (const auto& [object, stops] : {std::pair<std::string, bool>{"headphone", true}, {bystander, false}}) {
@@ -138,7 +142,7 @@ class SceneWatchTest : public QObject {
   }
 
   void the_cell_unchanged_lets_every_step_run() {
-    const std::string dir = std::string(GW_TEST_TMP) + "/watch_unchanged";
+    const std::string dir = std::string(gw::test::scratchDir()) + "/watch_unchanged";
     QVERIFY(test::writeChangedCells(6262, "", {}, dir));
     Cell cell;
     std::string why;
@@ -215,5 +219,7 @@ class SceneWatchTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(SceneWatchTest)
+GW_TEST_GUILESS_MAIN(SceneWatchTest)
+}  // namespace scene_watch_test
+
 #include "scene_watch_test.moc"

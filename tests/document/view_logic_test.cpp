@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include "support/test_main.h"
+
+namespace view_logic_test {
 
 using namespace gw;
 using nlohmann::json;
@@ -251,10 +254,13 @@ void ViewLogicTest::classifies_inputs() {
   else QVERIFY(!k.error().empty());
 }
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   QCoreApplication app(argc, argv);
   ViewLogicTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace view_logic_test
 
 #include "view_logic_test.moc"

@@ -12,6 +12,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace authored_case_test {
 
 namespace fs = std::filesystem;
 using namespace gw;
@@ -20,7 +24,7 @@ using nlohmann::json;
 namespace {
 
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::path(GW_TEST_TMP) / name;
+  const fs::path dir = fs::path(gw::test::scratchDir()) / name;
   fs::remove_all(dir);
   return dir.string();
 }
@@ -153,5 +157,7 @@ class AuthoredCaseTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(AuthoredCaseTest)
+GW_TEST_GUILESS_MAIN(AuthoredCaseTest)
+}  // namespace authored_case_test
+
 #include "authored_case_test.moc"

@@ -14,6 +14,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace campaign_test {
 
 namespace fs = std::filesystem;
 using namespace gw;
@@ -22,7 +26,7 @@ using nlohmann::json;
 namespace {
 
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::path(GW_TEST_TMP) / name;
+  const fs::path dir = fs::path(gw::test::scratchDir()) / name;
   fs::remove_all(dir);
   return dir.string();
 }
@@ -282,5 +286,7 @@ class CampaignTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(CampaignTest)
+GW_TEST_GUILESS_MAIN(CampaignTest)
+}  // namespace campaign_test
+
 #include "campaign_test.moc"

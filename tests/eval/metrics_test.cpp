@@ -4,6 +4,9 @@
 #include "eval/metrics.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace metrics_test {
 
 using namespace gw;
 using namespace gw::eval;
@@ -111,5 +114,7 @@ class MetricsTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(MetricsTest)
+GW_TEST_GUILESS_MAIN(MetricsTest)
+}  // namespace metrics_test
+
 #include "metrics_test.moc"

@@ -14,6 +14,9 @@
 #include <QtTest/QtTest>
 
 #include <memory>
+#include "support/test_main.h"
+
+namespace foxglove_live_test {
 
 using namespace gw;
 using foxglove::FoxgloveClient;
@@ -225,5 +228,7 @@ class FoxgloveLiveTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(FoxgloveLiveTest)
+GW_TEST_GUILESS_MAIN(FoxgloveLiveTest)
+}  // namespace foxglove_live_test
+
 #include "foxglove_live_test.moc"

@@ -9,6 +9,10 @@
 
 #include <QSignalSpy>
 #include <QtTest>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace foxglove_workbench_gui_test {
 
 using namespace gw;
 
@@ -17,7 +21,7 @@ namespace {
 ui::WorkbenchSettings quietSettings() {
   ui::WorkbenchSettings s = ui::defaultSettings();
   s.archivePath.clear();
-  s.outboxFolder = std::string(GW_TEST_TMP) + "/outbox";
+  s.outboxFolder = std::string(gw::test::scratchDir()) + "/outbox";
   return s;
 }
 
@@ -81,5 +85,7 @@ class FoxgloveWorkbenchTest : public QObject {
   }
 };
 
-QTEST_MAIN(FoxgloveWorkbenchTest)
+GW_TEST_MAIN(FoxgloveWorkbenchTest)
+}  // namespace foxglove_workbench_gui_test
+
 #include "foxglove_workbench_gui_test.moc"

@@ -152,6 +152,9 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include "support/test_main.h"
+
+namespace fuzz_regressions_test {
 
 namespace {
 
@@ -415,5 +418,7 @@ class FuzzRegressionsTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(FuzzRegressionsTest)
+GW_TEST_GUILESS_MAIN(FuzzRegressionsTest)
+}  // namespace fuzz_regressions_test
+
 #include "fuzz_regressions_test.moc"

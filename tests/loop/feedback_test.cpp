@@ -7,6 +7,9 @@
 #include "loop/supervisor.h"
 
 #include <QtTest>
+#include "support/test_main.h"
+
+namespace feedback_test {
 
 using namespace gw;
 using namespace gw::loop;
@@ -202,5 +205,7 @@ class FeedbackTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(FeedbackTest)
+GW_TEST_APPLESS_MAIN(FeedbackTest)
+}  // namespace feedback_test
+
 #include "feedback_test.moc"

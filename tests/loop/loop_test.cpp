@@ -7,6 +7,9 @@
 #include <QtTest>
 
 #include <set>
+#include "support/test_main.h"
+
+namespace loop_test {
 
 using namespace gw;
 using namespace gw::loop;
@@ -357,5 +360,7 @@ class LoopTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(LoopTest)
+GW_TEST_APPLESS_MAIN(LoopTest)
+}  // namespace loop_test
+
 #include "loop_test.moc"

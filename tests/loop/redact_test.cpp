@@ -3,6 +3,9 @@
 #include "loop/redact.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace redact_test {
 
 using namespace gw;
 
@@ -64,5 +67,7 @@ class RedactTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(RedactTest)
+GW_TEST_APPLESS_MAIN(RedactTest)
+}  // namespace redact_test
+
 #include "redact_test.moc"

@@ -11,6 +11,9 @@
 #include "plan/plan.h"
 
 #include <QtTest>
+#include "support/test_main.h"
+
+namespace replan_test {
 
 using namespace gw;
 using namespace gw::loop;
@@ -308,5 +311,7 @@ class ReplanTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ReplanTest)
+GW_TEST_APPLESS_MAIN(ReplanTest)
+}  // namespace replan_test
+
 #include "replan_test.moc"

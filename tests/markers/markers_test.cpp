@@ -6,6 +6,9 @@
 #include <QtTest>
 
 #include <algorithm>
+#include "support/test_main.h"
+
+namespace markers_test {
 
 using namespace gw;
 
@@ -124,5 +127,7 @@ class MarkersTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(MarkersTest)
+GW_TEST_APPLESS_MAIN(MarkersTest)
+}  // namespace markers_test
+
 #include "markers_test.moc"

@@ -4,6 +4,9 @@
 #include "models/answer.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace answer_test {
 
 using nlohmann::json;
 
@@ -139,5 +142,7 @@ void AnswerTest::excerpts_are_single_line_and_bounded() {
   QVERIFY(gw::models::excerpt("\xC3\xA9\xC3\xA9\xC3\xA9", 3).find("\xC3...") == std::string::npos);
 }
 
-QTEST_GUILESS_MAIN(AnswerTest)
+GW_TEST_GUILESS_MAIN(AnswerTest)
+}  // namespace answer_test
+
 #include "answer_test.moc"

@@ -12,6 +12,10 @@
 
 #include <ctime>
 #include <thread>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace http_client_test {
 
 using gw::test::ScriptedReply;
 using gw::test::ScriptedServer;
@@ -317,7 +321,7 @@ void HttpClientTest::never_sends_loopback_requests_through_a_proxy() {
 void HttpClientTest::refuses_a_server_whose_certificate_cannot_be_verified() {
   const QString openssl = QStandardPaths::findExecutable("openssl");
   if (openssl.isEmpty()) GW_SKIP_OR_FAIL_UNDER_CI("openssl is not installed (apt-get install openssl)");
-  const QString dir = QString(GW_TEST_TMP);
+  const QString dir = QString(gw::test::scratchDir());
   QDir().mkpath(dir);
   QProcess make;
   make.start(openssl, {"req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1", "-subj", "/CN=127.0.0.1",
@@ -359,5 +363,7 @@ void HttpClientTest::joins_urls_with_one_slash() {
   QCOMPARE(gw::models::joinUrl("http://h:1/v1", "chat/completions"), std::string("http://h:1/v1/chat/completions"));
 }
 
-QTEST_GUILESS_MAIN(HttpClientTest)
+GW_TEST_GUILESS_MAIN(HttpClientTest)
+}  // namespace http_client_test
+
 #include "http_client_test.moc"

@@ -12,6 +12,9 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include "support/test_main.h"
+
+namespace http_fault_matrix_test {
 
 using gw::test::ScriptedReply;
 using gw::test::ScriptedServer;
@@ -84,7 +87,6 @@ int closedPort() {
 
 }  // namespace
 
-Q_DECLARE_METATYPE(Fault)
 
 class HttpFaultMatrixTest : public QObject {
   Q_OBJECT
@@ -153,5 +155,7 @@ void HttpFaultMatrixTest::each_fault_is_handled_as_its_row_says() {
   if (firstWaitS >= 0) QCOMPARE(waits.at(0), firstWaitS);
 }
 
-QTEST_GUILESS_MAIN(HttpFaultMatrixTest)
+GW_TEST_GUILESS_MAIN(HttpFaultMatrixTest)
+}  // namespace http_fault_matrix_test
+
 #include "http_fault_matrix_test.moc"

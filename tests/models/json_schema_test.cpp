@@ -3,6 +3,10 @@
 #include "models/json_schema.h"
 
 #include <QtTest/QtTest>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace json_schema_test {
 
 using nlohmann::json;
 
@@ -119,7 +123,7 @@ void JsonSchemaTest::server_copy_drops_extension_keys() {
 
 void JsonSchemaTest::a_schema_that_is_not_an_object_is_refused() {
   QVERIFY(!gw::models::JsonSchema::fromJson(json::array(), "list").ok());
-  const auto missing = gw::models::JsonSchema::load(std::string(GW_TEST_TMP) + "/no-such.schema.json");
+  const auto missing = gw::models::JsonSchema::load(std::string(gw::test::scratchDir()) + "/no-such.schema.json");
   QVERIFY(!missing.ok());
   QVERIFY(missing.error().find("no such file") != std::string::npos);
 }
@@ -131,5 +135,7 @@ void JsonSchemaTest::problems_stop_at_the_limit() {
   QCOMPARE(s->validate(many, 5).size(), std::size_t(5));
 }
 
-QTEST_GUILESS_MAIN(JsonSchemaTest)
+GW_TEST_GUILESS_MAIN(JsonSchemaTest)
+}  // namespace json_schema_test
+
 #include "json_schema_test.moc"

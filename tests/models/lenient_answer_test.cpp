@@ -6,6 +6,9 @@
 #include "support/chat_fixtures.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace lenient_answer_test {
 
 using nlohmann::json;
 
@@ -114,5 +117,7 @@ void LenientAnswerTest::action_texts_and_unknown_flag_words_stay_strict() {
   if (action.startsWith('"')) QCOMPARE(check.parsed["task_steps"][0]["action"], json::parse(action.toStdString()));
 }
 
-QTEST_GUILESS_MAIN(LenientAnswerTest)
+GW_TEST_GUILESS_MAIN(LenientAnswerTest)
+}  // namespace lenient_answer_test
+
 #include "lenient_answer_test.moc"

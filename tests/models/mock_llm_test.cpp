@@ -10,6 +10,10 @@
 #include <QtTest/QtTest>
 
 #include <filesystem>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace mock_llm_test {
 
 using nlohmann::json;
 
@@ -95,8 +99,8 @@ class MockLlmTest : public QObject {
 void MockLlmTest::initTestCase() {
   missing_ = gw::test::missingPeer("@dwmkerr/mock-llm");
   if (!missing_.empty()) return;
-  std::filesystem::create_directories(GW_TEST_TMP);
-  const std::string config = std::string(GW_TEST_TMP) + "/mock-llm.yaml";
+  std::filesystem::create_directories(gw::test::scratchDir());
+  const std::string config = std::string(gw::test::scratchDir()) + "/mock-llm.yaml";
   QVERIFY(gw::writeFile(config, rules().dump(2)).ok());
   mock_ = std::make_unique<gw::test::MockLlm>();
   std::string error;
@@ -178,5 +182,7 @@ void MockLlmTest::keeps_the_key_out_of_the_answer_the_peer_echoes() {
   QVERIFY(reply->request.dump().find(kKey) == std::string::npos);
 }
 
-QTEST_GUILESS_MAIN(MockLlmTest)
+GW_TEST_GUILESS_MAIN(MockLlmTest)
+}  // namespace mock_llm_test
+
 #include "mock_llm_test.moc"

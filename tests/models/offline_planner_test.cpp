@@ -7,6 +7,9 @@
 #include "support/chat_fixtures.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace offline_planner_test {
 
 using nlohmann::json;
 
@@ -289,5 +292,7 @@ void OfflinePlannerTest::reads_hostile_task_text_in_time_linear_in_its_length() 
   QCOMPARE(parsed.intents[0].target, 1);
 }
 
-QTEST_GUILESS_MAIN(OfflinePlannerTest)
+GW_TEST_GUILESS_MAIN(OfflinePlannerTest)
+}  // namespace offline_planner_test
+
 #include "offline_planner_test.moc"

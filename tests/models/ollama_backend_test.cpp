@@ -7,6 +7,9 @@
 #include "support/scripted_server.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace ollama_backend_test {
 
 using gw::test::ScriptedReply;
 using gw::test::ScriptedServer;
@@ -154,5 +157,7 @@ void OllamaBackendTest::takes_the_host_from_ollama_host() {
   QCOMPARE(gw::models::withOllamaEnvironment({}).baseUrl, std::string("http://127.0.0.1:11434"));
 }
 
-QTEST_GUILESS_MAIN(OllamaBackendTest)
+GW_TEST_GUILESS_MAIN(OllamaBackendTest)
+}  // namespace ollama_backend_test
+
 #include "ollama_backend_test.moc"

@@ -9,6 +9,9 @@
 #include <QtTest/QtTest>
 
 #include <cstdlib>
+#include "support/test_main.h"
+
+namespace openai_backend_test {
 
 using gw::test::ScriptedReply;
 using gw::test::ScriptedServer;
@@ -317,5 +320,7 @@ void OpenAiBackendTest::reports_a_reply_that_is_not_a_chat_completion() {
   QVERIFY(empty.error().find("no choices") != std::string::npos);
 }
 
-QTEST_GUILESS_MAIN(OpenAiBackendTest)
+GW_TEST_GUILESS_MAIN(OpenAiBackendTest)
+}  // namespace openai_backend_test
+
 #include "openai_backend_test.moc"

@@ -9,6 +9,10 @@
 #include "support/scripted_server.h"
 
 #include <QtTest/QtTest>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace request_schema_test {
 
 using gw::test::ScriptedServer;
 using nlohmann::json;
@@ -32,7 +36,7 @@ void RequestSchemaTest::initTestCase() {
   missing_ = gw::test::missingPeer("js-yaml");
   if (!missing_.empty()) return;
   std::string error;
-  const std::string path = gw::test::extractOpenApiSchema("CreateChatCompletionRequest", GW_TEST_TMP, error);
+  const std::string path = gw::test::extractOpenApiSchema("CreateChatCompletionRequest", gw::test::scratchDir(), error);
   QVERIFY2(!path.empty(), error.c_str());
   auto schema = gw::models::JsonSchema::load(path);
   QVERIFY2(schema.ok(), schema.error().c_str());
@@ -107,5 +111,7 @@ void RequestSchemaTest::the_check_refuses_malformed_requests() {
   QVERIFY2(problems.front().find(problem.toStdString()) != std::string::npos, problems.front().c_str());
 }
 
-QTEST_GUILESS_MAIN(RequestSchemaTest)
+GW_TEST_GUILESS_MAIN(RequestSchemaTest)
+}  // namespace request_schema_test
+
 #include "request_schema_test.moc"

@@ -14,6 +14,10 @@
 #include <algorithm>
 
 #include <filesystem>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace session_test {
 
 using gw::test::ScriptedServer;
 using gw::test::jsonReply;
@@ -25,8 +29,8 @@ namespace {
 const std::string kKey = "sk-session-key-0123456789";
 
 std::string tmp(const std::string& name) {
-  std::filesystem::create_directories(GW_TEST_TMP);
-  return std::string(GW_TEST_TMP) + "/" + name;
+  std::filesystem::create_directories(gw::test::scratchDir());
+  return std::string(gw::test::scratchDir()) + "/" + name;
 }
 
 std::unique_ptr<gw::models::ModelBackend> openAi(const ScriptedServer& server) {
@@ -259,5 +263,7 @@ void SessionTest::broken_session_files_are_refused_with_a_reason() {
   QVERIFY(replay.error().find(path) != std::string::npos);
 }
 
-QTEST_GUILESS_MAIN(SessionTest)
+GW_TEST_GUILESS_MAIN(SessionTest)
+}  // namespace session_test
+
 #include "session_test.moc"

@@ -4,6 +4,9 @@
 #include "support/scripted_server.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace stream_parsers_test {
 
 class StreamParsersTest : public QObject {
   Q_OBJECT
@@ -93,5 +96,7 @@ void StreamParsersTest::a_handler_can_stop_the_stream() {
   QCOMPARE(seen, 2);
 }
 
-QTEST_GUILESS_MAIN(StreamParsersTest)
+GW_TEST_GUILESS_MAIN(StreamParsersTest)
+}  // namespace stream_parsers_test
+
 #include "stream_parsers_test.moc"

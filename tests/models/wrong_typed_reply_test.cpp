@@ -13,6 +13,9 @@
 
 #include <cmath>
 #include <limits>
+#include "support/test_main.h"
+
+namespace wrong_typed_reply_test {
 
 using gw::test::ScriptedReply;
 using gw::test::ScriptedServer;
@@ -163,7 +166,6 @@ gw::Result<gw::models::ChatReply> ask(ReplyKind kind, const ScriptedServer& serv
 
 }  // namespace
 
-Q_DECLARE_METATYPE(ReplyKind)
 
 class WrongTypedReplyTest : public QObject {
   Q_OBJECT
@@ -369,5 +371,7 @@ void WrongTypedReplyTest::a_retry_after_that_is_garbage_is_ignored() {
   QVERIFY2(waits[0] >= 0 && waits[0] <= options.backoffBaseS, qPrintable(QString::number(waits[0])));  // the backoff
 }
 
-QTEST_GUILESS_MAIN(WrongTypedReplyTest)
+GW_TEST_GUILESS_MAIN(WrongTypedReplyTest)
+}  // namespace wrong_typed_reply_test
+
 #include "wrong_typed_reply_test.moc"

@@ -13,6 +13,10 @@
 
 #include <fstream>
 #include <sstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace any_cell_outputs_test {
 
 using namespace gw;
 
@@ -41,7 +45,7 @@ class AnyCellOutputsTest : public QObject {
     segmentation::TabletopSegmenter segmenter;
     auto result = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
     QVERIFY2(result.ok(), result.error().c_str());
-    const std::string dir = std::string(GW_TEST_TMP) + "/" + file.section('/', 1).toStdString();
+    const std::string dir = std::string(gw::test::scratchDir()) + "/" + file.section('/', 1).toStdString();
     QVERIFY(perception::writePerceptionOutputs(*result, dir).ok());
     const cv::Mat labels = cv::imread(dir + "/labels.png", cv::IMREAD_UNCHANGED);
     QCOMPARE(labels.type(), CV_16UC1);
@@ -74,7 +78,7 @@ class AnyCellOutputsTest : public QObject {
     auto result = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
     QVERIFY2(result.ok(), result.error().c_str());
     QCOMPARE(result->segmenterName, std::string("tabletop"));
-    const std::string dir = std::string(GW_TEST_TMP) + "/kitti";
+    const std::string dir = std::string(gw::test::scratchDir()) + "/kitti";
     QVERIFY(perception::writePerceptionOutputs(*result, dir).ok());
     const nlohmann::json scene = readJson(dir + "/scene.json");
     QVERIFY(scene.contains("table_plane_base"));
@@ -108,5 +112,7 @@ class AnyCellOutputsTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(AnyCellOutputsTest)
+GW_TEST_APPLESS_MAIN(AnyCellOutputsTest)
+}  // namespace any_cell_outputs_test
+
 #include "any_cell_outputs_test.moc"

@@ -19,6 +19,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include "support/test_main.h"
+
+namespace fusion_test {
 
 using namespace gw;
 
@@ -315,5 +318,7 @@ class FusionTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(FusionTest)
+GW_TEST_GUILESS_MAIN(FusionTest)
+}  // namespace fusion_test
+
 #include "fusion_test.moc"

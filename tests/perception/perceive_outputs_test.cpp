@@ -13,6 +13,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace perceive_outputs_test {
 
 using namespace gw;
 
@@ -26,7 +30,7 @@ class PerceiveOutputsTest : public QObject {
     segmentation::TabletopSegmenter segmenter(segmentation::TabletopParams{}, segmentation::ObjectNaming{{{1, "mug", true}}});
     auto result = perception::runPerception(*frame, {}, segmenter, perception::PerceptionOptions{});
     QVERIFY2(result.ok(), result.error().c_str());
-    const std::string dir = std::string(GW_TEST_TMP) + "/mug";
+    const std::string dir = std::string(gw::test::scratchDir()) + "/mug";
     QVERIFY(perception::writePerceptionOutputs(*result, dir).ok());
 
     const cv::Mat annotated = cv::imread(dir + "/annotated.png");
@@ -57,7 +61,7 @@ class PerceiveOutputsTest : public QObject {
 
   void redwood_sequence_uses_previous_frames_for_the_temporal_term() {
     // A scene file written here: five Redwood frames with their camera trajectory.
-    const std::string dir = std::string(GW_TEST_TMP) + "/redwood";
+    const std::string dir = std::string(gw::test::scratchDir()) + "/redwood";
     std::filesystem::create_directories(dir);
     const std::string data = test::sharedData("redwood_livingroom");
     nlohmann::json seq = {{"rgb", nlohmann::json::array()}, {"depth", nlohmann::json::array()},
@@ -119,5 +123,7 @@ class PerceiveOutputsTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(PerceiveOutputsTest)
+GW_TEST_APPLESS_MAIN(PerceiveOutputsTest)
+}  // namespace perceive_outputs_test
+
 #include "perceive_outputs_test.moc"

@@ -23,13 +23,17 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace adversarial_suite_test {
 
 using namespace gw;
 using nlohmann::json;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 const std::string kSuite = std::string(GW_SOURCE_DIR) + "/tests/physics/adversarial_suite.json";
 
 // The stand's geometry in its own frame (pipeline/worldgen/cell.cpp): base 1.5 cm, post 30 cm.
@@ -292,5 +296,7 @@ class AdversarialSuiteTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(AdversarialSuiteTest)
+GW_TEST_GUILESS_MAIN(AdversarialSuiteTest)
+}  // namespace adversarial_suite_test
+
 #include "adversarial_suite_test.moc"

@@ -9,6 +9,9 @@
 #include <QtTest/QtTest>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace truth_simulation_test {
 
 using namespace gw;
 using nlohmann::json;
@@ -155,5 +158,7 @@ class TruthSimulationTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(TruthSimulationTest)
+GW_TEST_APPLESS_MAIN(TruthSimulationTest)
+}  // namespace truth_simulation_test
+
 #include "truth_simulation_test.moc"

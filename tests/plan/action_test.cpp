@@ -3,10 +3,12 @@
 #include "plan/plan.h"
 
 #include <QtTest>
+#include "support/test_main.h"
+
+namespace action_test {
 
 using namespace gw::plan;
 
-Q_DECLARE_METATYPE(std::string)
 
 class ActionTest : public QObject {
   Q_OBJECT
@@ -184,5 +186,7 @@ class ActionTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ActionTest)
+GW_TEST_APPLESS_MAIN(ActionTest)
+}  // namespace action_test
+
 #include "action_test.moc"

@@ -3,6 +3,9 @@
 #include "plan/simulation.h"
 
 #include <QtTest>
+#include "support/test_main.h"
+
+namespace goal_test {
 
 using namespace gw::plan;
 
@@ -164,5 +167,7 @@ class GoalTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(GoalTest)
+GW_TEST_APPLESS_MAIN(GoalTest)
+}  // namespace goal_test
+
 #include "goal_test.moc"

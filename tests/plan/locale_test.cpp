@@ -16,6 +16,9 @@
 #include "support/comma_locales.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace locale_test {
 
 using nlohmann::json;
 using namespace gw;
@@ -120,5 +123,7 @@ class LocaleTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(LocaleTest)
+GW_TEST_APPLESS_MAIN(LocaleTest)
+}  // namespace locale_test
+
 #include "locale_test.moc"

@@ -10,13 +10,17 @@
 #include <QtTest>
 
 #include <random>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace obstacles_test {
 
 using namespace gw;
 using namespace gw::plan;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 }  // namespace
 
@@ -180,5 +184,7 @@ class ObstaclesTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ObstaclesTest)
+GW_TEST_APPLESS_MAIN(ObstaclesTest)
+}  // namespace obstacles_test
+
 #include "obstacles_test.moc"

@@ -9,6 +9,9 @@
 #include <QtTest>
 
 #include <algorithm>
+#include "support/test_main.h"
+
+namespace scene_change_test {
 
 using namespace gw;
 
@@ -177,5 +180,7 @@ class SceneChangeTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(SceneChangeTest)
+GW_TEST_APPLESS_MAIN(SceneChangeTest)
+}  // namespace scene_change_test
+
 #include "scene_change_test.moc"

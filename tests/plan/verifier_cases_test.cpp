@@ -8,6 +8,9 @@
 #include <QtTest>
 
 #include <set>
+#include "support/test_main.h"
+
+namespace verifier_cases_test {
 
 using namespace gw;
 using namespace gw::plan;
@@ -121,5 +124,7 @@ class VerifierCasesTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(VerifierCasesTest)
+GW_TEST_APPLESS_MAIN(VerifierCasesTest)
+}  // namespace verifier_cases_test
+
 #include "verifier_cases_test.moc"

@@ -12,6 +12,9 @@
 #include <cmath>
 #include <map>
 #include <tuple>
+#include "support/test_main.h"
+
+namespace cloud_export_test {
 
 using namespace gw;
 
@@ -195,5 +198,7 @@ class CloudExportTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(CloudExportTest)
+GW_TEST_APPLESS_MAIN(CloudExportTest)
+}  // namespace cloud_export_test
+
 #include "cloud_export_test.moc"

@@ -12,6 +12,9 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <random>
+#include "support/test_main.h"
+
+namespace preprocess_test {
 
 using namespace gw;
 
@@ -183,5 +186,7 @@ class PreprocessTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(PreprocessTest)
+GW_TEST_APPLESS_MAIN(PreprocessTest)
+}  // namespace preprocess_test
+
 #include "preprocess_test.moc"

@@ -9,6 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace backprojection_test {
 
 using namespace gw;
 
@@ -119,5 +122,7 @@ class BackprojectionTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(BackprojectionTest)
+GW_TEST_APPLESS_MAIN(BackprojectionTest)
+}  // namespace backprojection_test
+
 #include "backprojection_test.moc"

@@ -11,6 +11,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace distortion_test {
 
 namespace {
 
@@ -226,5 +229,7 @@ class DistortionTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(DistortionTest)
+GW_TEST_APPLESS_MAIN(DistortionTest)
+}  // namespace distortion_test
+
 #include "distortion_test.moc"

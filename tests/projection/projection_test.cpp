@@ -10,6 +10,9 @@
 
 #include <cmath>
 #include <map>
+#include "support/test_main.h"
+
+namespace projection_test {
 
 using namespace gw;
 
@@ -154,5 +157,7 @@ class ProjectionTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(ProjectionTest)
+GW_TEST_APPLESS_MAIN(ProjectionTest)
+}  // namespace projection_test
+
 #include "projection_test.moc"

@@ -9,6 +9,9 @@
 #include "prompts/prompt_builder.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace prompt_builder_test {
 
 using nlohmann::json;
 
@@ -221,5 +224,7 @@ void PromptBuilderTest::a_built_request_drives_the_offline_planner_end_to_end() 
   }
 }
 
-QTEST_GUILESS_MAIN(PromptBuilderTest)
+GW_TEST_GUILESS_MAIN(PromptBuilderTest)
+}  // namespace prompt_builder_test
+
 #include "prompt_builder_test.moc"

@@ -8,13 +8,17 @@
 #include <QtTest/QtTest>
 
 #include <filesystem>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace prompt_library_test {
 
 namespace fs = std::filesystem;
 
 namespace {
 
 std::string freshFolder(const std::string& name) {
-  const std::string dir = std::string(GW_TEST_TMP) + "/" + name;
+  const std::string dir = std::string(gw::test::scratchDir()) + "/" + name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -99,7 +103,7 @@ void PromptLibraryTest::the_environment_names_an_override_folder() {
 }
 
 void PromptLibraryTest::a_missing_override_folder_is_an_error() {
-  auto library = gw::prompts::PromptLibrary::standard(std::string(GW_TEST_TMP) + "/no-such-folder");
+  auto library = gw::prompts::PromptLibrary::standard(std::string(gw::test::scratchDir()) + "/no-such-folder");
   QVERIFY(!library.ok());
   QVERIFY(library.error().find("prompt folder does not exist") != std::string::npos);
 }
@@ -137,5 +141,7 @@ void PromptLibraryTest::names_that_leave_the_folder_are_refused() {
   QCOMPARE(library.locate(".hidden"), std::string());
 }
 
-QTEST_GUILESS_MAIN(PromptLibraryTest)
+GW_TEST_GUILESS_MAIN(PromptLibraryTest)
+}  // namespace prompt_library_test
+
 #include "prompt_library_test.moc"

@@ -3,6 +3,9 @@
 #include "prompts/text_template.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace text_template_test {
 
 using nlohmann::json;
 
@@ -101,5 +104,7 @@ void TextTemplateTest::refuses_oversized_templates_and_output() {
   QVERIFY(gw::prompts::TextTemplate::parse(deep, "t").error().find("nested deeper") != std::string::npos);
 }
 
-QTEST_GUILESS_MAIN(TextTemplateTest)
+GW_TEST_GUILESS_MAIN(TextTemplateTest)
+}  // namespace text_template_test
+
 #include "text_template_test.moc"

@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <tuple>
+#include "support/test_main.h"
+
+namespace bag_recording_test {
 
 using namespace gw;
 using test::openRecording;
@@ -181,5 +184,7 @@ class BagRecordingTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(BagRecordingTest)
+GW_TEST_GUILESS_MAIN(BagRecordingTest)
+}  // namespace bag_recording_test
+
 #include "bag_recording_test.moc"

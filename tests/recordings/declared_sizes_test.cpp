@@ -18,6 +18,9 @@
 #include <fstream>
 #include <sstream>
 #include <sys/resource.h>
+#include "support/test_main.h"
+
+namespace declared_sizes_test {
 
 using namespace gw;
 using namespace gw::recordings;
@@ -242,5 +245,7 @@ class DeclaredSizesTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(DeclaredSizesTest)
+GW_TEST_GUILESS_MAIN(DeclaredSizesTest)
+}  // namespace declared_sizes_test
+
 #include "declared_sizes_test.moc"

@@ -12,6 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include "support/test_main.h"
+
+namespace mcap_recording_test {
 
 using namespace gw;
 using test::openRecording;
@@ -142,5 +145,7 @@ class McapRecordingTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(McapRecordingTest)
+GW_TEST_GUILESS_MAIN(McapRecordingTest)
+}  // namespace mcap_recording_test
+
 #include "mcap_recording_test.moc"

@@ -14,6 +14,9 @@
 
 #include <cstring>
 #include <string>
+#include "support/test_main.h"
+
+namespace message_codecs_test {
 
 using namespace gw;
 
@@ -181,5 +184,7 @@ class MessageCodecsTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(MessageCodecsTest)
+GW_TEST_GUILESS_MAIN(MessageCodecsTest)
+}  // namespace message_codecs_test
+
 #include "message_codecs_test.moc"

@@ -11,13 +11,17 @@
 #include <sys/stat.h>
 
 #include <filesystem>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace approval_binding_test {
 
 using namespace gw;
 using nlohmann::json;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 plan::Scene mugScene(double x = 0.45) {
   plan::Scene s;
@@ -272,5 +276,7 @@ void ApprovalBindingTest::the_authority_refuses_each_change_with_its_reason() {
   }
 }
 
-QTEST_GUILESS_MAIN(ApprovalBindingTest)
+GW_TEST_GUILESS_MAIN(ApprovalBindingTest)
+}  // namespace approval_binding_test
+
 #include "approval_binding_test.moc"

@@ -15,13 +15,17 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace approval_unit_test {
 
 using namespace gw;
 using nlohmann::json;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 void writeText(const std::string& path, const std::string& text) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
@@ -398,5 +402,7 @@ class ApprovalUnitTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(ApprovalUnitTest)
+GW_TEST_GUILESS_MAIN(ApprovalUnitTest)
+}  // namespace approval_unit_test
+
 #include "approval_unit_test.moc"

@@ -15,6 +15,10 @@
 #include <iterator>
 #include <memory>
 #include <random>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace kinematics_test {
 
 using namespace gw;
 using namespace gw::robot;
@@ -22,7 +26,7 @@ using namespace gw::robot;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 const std::string kPandaUrdf = std::string(GW_SOURCE_DIR) + "/resources/robots/panda.urdf";
 
 // Craig's modified DH link transform, as the product of its four elementary motions.
@@ -320,5 +324,7 @@ class KinematicsTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(KinematicsTest)
+GW_TEST_GUILESS_MAIN(KinematicsTest)
+}  // namespace kinematics_test
+
 #include "kinematics_test.moc"

@@ -9,6 +9,9 @@
 #include <QtTest>
 
 #include <memory>
+#include "support/test_main.h"
+
+namespace sim_arm_test {
 
 using namespace gw;
 using namespace gw::robot;
@@ -343,5 +346,7 @@ class SimArmTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(SimArmTest)
+GW_TEST_GUILESS_MAIN(SimArmTest)
+}  // namespace sim_arm_test
+
 #include "sim_arm_test.moc"

@@ -9,13 +9,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace hostile_input_test {
 
 using namespace gw;
 using nlohmann::json;
 
 namespace {
 
-const std::string kTmp = GW_TEST_TMP;
+const std::string kTmp = gw::test::scratchDir();
 
 std::string write(const std::string& name, const std::string& bytes) {
   std::filesystem::create_directories(kTmp);
@@ -123,5 +127,7 @@ void HostileInputTest::a_ply_header_claiming_more_than_the_file_holds_is_refused
   }
 }
 
-QTEST_GUILESS_MAIN(HostileInputTest)
+GW_TEST_GUILESS_MAIN(HostileInputTest)
+}  // namespace hostile_input_test
+
 #include "hostile_input_test.moc"

@@ -15,6 +15,9 @@
 #include "sensors/frame_source.h"
 #include "sensors/rgbd_input.h"
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
+
+namespace live_sensor_test {
 
 using namespace gw;
 using rosbridge::RosLiveSource;
@@ -457,5 +460,7 @@ class LiveSensorTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(LiveSensorTest)
+GW_TEST_GUILESS_MAIN(LiveSensorTest)
+}  // namespace live_sensor_test
+
 #include "live_sensor_test.moc"

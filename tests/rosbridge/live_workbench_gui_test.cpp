@@ -9,6 +9,10 @@
 #include "sensors/cloud_blob.h"
 #include "session/workbench.h"
 #include "support/rosbridge_test_server.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace live_workbench_gui_test {
 
 using namespace gw;
 
@@ -19,7 +23,7 @@ const std::string kCloud = "/camera/depth/points";
 ui::WorkbenchSettings quietSettings() {
   ui::WorkbenchSettings s = ui::defaultSettings();
   s.archivePath.clear();
-  s.outboxFolder = std::string(GW_TEST_TMP) + "/outbox";
+  s.outboxFolder = std::string(gw::test::scratchDir()) + "/outbox";
   return s;
 }
 
@@ -76,5 +80,7 @@ class LiveWorkbenchTest : public QObject {
   }
 };
 
-QTEST_MAIN(LiveWorkbenchTest)
+GW_TEST_MAIN(LiveWorkbenchTest)
+}  // namespace live_workbench_gui_test
+
 #include "live_workbench_gui_test.moc"

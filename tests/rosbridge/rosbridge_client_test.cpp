@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
+
+namespace rosbridge_client_test {
 
 using namespace gw;
 using rosbridge::RosbridgeClient;
@@ -373,5 +376,7 @@ class RosbridgeClientTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(RosbridgeClientTest)
+GW_TEST_GUILESS_MAIN(RosbridgeClientTest)
+}  // namespace rosbridge_client_test
+
 #include "rosbridge_client_test.moc"

@@ -12,6 +12,9 @@
 #include "plan/plan.h"
 #include "robot/approval.h"
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
+
+namespace rosbridge_executor_test {
 
 using namespace gw;
 using rosbridge::RosbridgeClient;
@@ -619,5 +622,7 @@ class RosbridgeExecutorTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(RosbridgeExecutorTest)
+GW_TEST_GUILESS_MAIN(RosbridgeExecutorTest)
+}  // namespace rosbridge_executor_test
+
 #include "rosbridge_executor_test.moc"

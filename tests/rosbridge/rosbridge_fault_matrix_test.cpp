@@ -12,6 +12,9 @@
 #include "plan/plan.h"
 #include "robot/approval.h"
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
+
+namespace rosbridge_fault_matrix_test {
 
 using namespace gw;
 using rosbridge::RosbridgeClient;
@@ -84,8 +87,6 @@ struct Rig {
 
 }  // namespace
 
-Q_DECLARE_METATYPE(Fault)
-Q_DECLARE_METATYPE(ExecutionEvent::Kind)
 
 class RosbridgeFaultMatrixTest : public QObject {
   Q_OBJECT
@@ -208,5 +209,7 @@ void RosbridgeFaultMatrixTest::each_fault_is_handled_as_its_row_says() {
   QVERIFY(rig.server.count("call_service", "/groundwork/start") <= 1);
 }
 
-QTEST_GUILESS_MAIN(RosbridgeFaultMatrixTest)
+GW_TEST_GUILESS_MAIN(RosbridgeFaultMatrixTest)
+}  // namespace rosbridge_fault_matrix_test
+
 #include "rosbridge_fault_matrix_test.moc"

@@ -29,6 +29,10 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace send_safety_test {
 
 using namespace gw;
 using Kind = robot::ExecutionEvent::Kind;
@@ -658,8 +662,8 @@ class SendSafetyTest : public QObject {
     // /dev/shm where there is one: every accepted send commits to it, and on disk the fdatasync
     // of those ~5000 commits was most of this test's wall time (8 s of each 40 s under load).
     // CTest runs this test's parts side by side, each with a scratch folder of its own.
-    const QByteArray part = qgetenv("GW_TEST_TMP");
-    const std::string tmp = part.isEmpty() ? std::string(GW_TEST_TMP) : part.toStdString();
+    const QByteArray part = qgetenv("gw::test::scratchDir()");
+    const std::string tmp = part.isEmpty() ? std::string(gw::test::scratchDir()) : part.toStdString();
     std::filesystem::remove_all(tmp + "/xdg_data");
     std::string data = tmp + "/xdg_data";
     if (QFileInfo(QStringLiteral("/dev/shm")).isDir() && ledgerFolder_.isValid())
@@ -730,5 +734,7 @@ class SendSafetyTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(SendSafetyTest)
+GW_TEST_GUILESS_MAIN(SendSafetyTest)
+}  // namespace send_safety_test
+
 #include "send_safety_test.moc"

@@ -11,6 +11,9 @@
 #include <tuple>
 
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
+
+namespace websocket_link_test {
 
 using gw::transport::WebSocketLink;
 using gw::transport::WebSocketLinkSettings;
@@ -102,5 +105,7 @@ class WebSocketLinkTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(WebSocketLinkTest)
+GW_TEST_GUILESS_MAIN(WebSocketLinkTest)
+}  // namespace websocket_link_test
+
 #include "websocket_link_test.moc"

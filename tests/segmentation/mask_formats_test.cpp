@@ -14,6 +14,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace mask_formats_test {
 
 namespace {
 
@@ -184,5 +187,7 @@ class MaskFormatsTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(MaskFormatsTest)
+GW_TEST_APPLESS_MAIN(MaskFormatsTest)
+}  // namespace mask_formats_test
+
 #include "mask_formats_test.moc"

@@ -18,6 +18,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace onnx_segmenter_test {
 
 namespace {
 
@@ -252,5 +255,7 @@ class OnnxSegmenterTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(OnnxSegmenterTest)
+GW_TEST_APPLESS_MAIN(OnnxSegmenterTest)
+}  // namespace onnx_segmenter_test
+
 #include "onnx_segmenter_test.moc"

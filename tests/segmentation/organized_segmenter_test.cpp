@@ -10,6 +10,9 @@
 
 #include <limits>
 #include <numeric>
+#include "support/test_main.h"
+
+namespace organized_segmenter_test {
 
 using namespace gw;
 
@@ -161,5 +164,7 @@ class OrganizedSegmenterTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(OrganizedSegmenterTest)
+GW_TEST_APPLESS_MAIN(OrganizedSegmenterTest)
+}  // namespace organized_segmenter_test
+
 #include "organized_segmenter_test.moc"

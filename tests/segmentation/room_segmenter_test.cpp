@@ -21,6 +21,9 @@
 #include <ctime>
 #include <cstdlib>
 #include <map>
+#include "support/test_main.h"
+
+namespace room_segmenter_test {
 
 using namespace gw;
 
@@ -436,5 +439,7 @@ class RoomSegmenterTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(RoomSegmenterTest)
+GW_TEST_APPLESS_MAIN(RoomSegmenterTest)
+}  // namespace room_segmenter_test
+
 #include "room_segmenter_test.moc"

@@ -18,13 +18,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace segmenters_test {
 
 using namespace gw;
 
 namespace {
 std::string tmp(const std::string& name) {
-  std::filesystem::create_directories(GW_TEST_TMP);
-  return std::string(GW_TEST_TMP) + "/" + name;
+  std::filesystem::create_directories(gw::test::scratchDir());
+  return std::string(gw::test::scratchDir()) + "/" + name;
 }
 
 struct PclCluster {
@@ -196,5 +200,7 @@ class SegmentersTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(SegmentersTest)
+GW_TEST_APPLESS_MAIN(SegmentersTest)
+}  // namespace segmenters_test
+
 #include "segmenters_test.moc"

@@ -9,6 +9,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <random>
+#include "support/test_main.h"
+
+namespace table_hull_test {
 
 using namespace gw;
 
@@ -94,5 +97,7 @@ class TableHullTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(TableHullTest)
+GW_TEST_APPLESS_MAIN(TableHullTest)
+}  // namespace table_hull_test
+
 #include "table_hull_test.moc"

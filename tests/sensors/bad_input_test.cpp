@@ -18,6 +18,9 @@
 
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace bad_input_test {
 
 using namespace gw;
 using test::dataPath;
@@ -326,5 +329,7 @@ class BadInputTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(BadInputTest)
+GW_TEST_APPLESS_MAIN(BadInputTest)
+}  // namespace bad_input_test
+
 #include "bad_input_test.moc"

@@ -9,6 +9,9 @@
 #include <QtTest>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace calibration_files_test {
 
 using namespace gw;
 
@@ -228,5 +231,7 @@ class CalibrationFilesTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(CalibrationFilesTest)
+GW_TEST_APPLESS_MAIN(CalibrationFilesTest)
+}  // namespace calibration_files_test
+
 #include "calibration_files_test.moc"

@@ -8,6 +8,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace kitti_raw_calib_test {
 
 namespace {
 
@@ -75,5 +78,7 @@ class KittiRawCalibTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(KittiRawCalibTest)
+GW_TEST_APPLESS_MAIN(KittiRawCalibTest)
+}  // namespace kitti_raw_calib_test
+
 #include "kitti_raw_calib_test.moc"

@@ -14,6 +14,9 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include "support/test_main.h"
+
+namespace lidar_input_test {
 
 using namespace gw;
 
@@ -145,5 +148,7 @@ class LidarInputTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(LidarInputTest)
+GW_TEST_APPLESS_MAIN(LidarInputTest)
+}  // namespace lidar_input_test
+
 #include "lidar_input_test.moc"

@@ -11,6 +11,9 @@
 
 #include <cmath>
 #include <cstring>
+#include "support/test_main.h"
+
+namespace pcd_input_test {
 
 using namespace gw;
 
@@ -178,5 +181,7 @@ class PcdInputTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(PcdInputTest)
+GW_TEST_APPLESS_MAIN(PcdInputTest)
+}  // namespace pcd_input_test
+
 #include "pcd_input_test.moc"

@@ -11,6 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace rgbd_input_test {
 
 using namespace gw;
 
@@ -146,5 +149,7 @@ class RgbdInputTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(RgbdInputTest)
+GW_TEST_APPLESS_MAIN(RgbdInputTest)
+}  // namespace rgbd_input_test
+
 #include "rgbd_input_test.moc"

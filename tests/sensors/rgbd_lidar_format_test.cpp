@@ -14,6 +14,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include "support/test_main.h"
+
+namespace rgbd_lidar_format_test {
 
 using namespace gw;
 
@@ -197,5 +200,7 @@ class RgbdLidarFormatTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(RgbdLidarFormatTest)
+GW_TEST_GUILESS_MAIN(RgbdLidarFormatTest)
+}  // namespace rgbd_lidar_format_test
+
 #include "rgbd_lidar_format_test.moc"

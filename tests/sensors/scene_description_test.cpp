@@ -11,6 +11,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include "support/test_main.h"
+
+namespace scene_description_test {
 
 using namespace gw;
 using nlohmann::json;
@@ -176,5 +179,7 @@ class SceneDescriptionTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(SceneDescriptionTest)
+GW_TEST_APPLESS_MAIN(SceneDescriptionTest)
+}  // namespace scene_description_test
+
 #include "scene_description_test.moc"

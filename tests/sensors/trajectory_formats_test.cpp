@@ -8,6 +8,9 @@
 #include <QtTest>
 
 #include <fstream>
+#include "support/test_main.h"
+
+namespace trajectory_formats_test {
 
 namespace {
 
@@ -84,5 +87,7 @@ class TrajectoryFormatsTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(TrajectoryFormatsTest)
+GW_TEST_APPLESS_MAIN(TrajectoryFormatsTest)
+}  // namespace trajectory_formats_test
+
 #include "trajectory_formats_test.moc"

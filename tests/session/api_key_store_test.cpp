@@ -15,6 +15,9 @@
 #include <QtTest>
 
 #include <memory>
+#include "support/test_main.h"
+
+namespace api_key_store_test {
 
 using namespace gw;
 
@@ -207,5 +210,7 @@ class ApiKeyStoreTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(ApiKeyStoreTest)
+GW_TEST_GUILESS_MAIN(ApiKeyStoreTest)
+}  // namespace api_key_store_test
+
 #include "api_key_store_test.moc"

@@ -9,6 +9,9 @@
 #include "session/replan_review.h"
 
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace replan_review_test {
 
 using namespace gw;
 using nlohmann::json;
@@ -139,5 +142,7 @@ class ReplanReviewTest : public QObject {
   }
 };
 
-QTEST_MAIN(ReplanReviewTest)
+GW_TEST_MAIN(ReplanReviewTest)
+}  // namespace replan_review_test
+
 #include "replan_review_test.moc"

@@ -12,6 +12,9 @@
 #include <QtTest>
 
 #include <string>
+#include "support/test_main.h"
+
+namespace undo_stack_test {
 
 using gw::ui::Workbench;
 
@@ -134,5 +137,7 @@ void UndoStackTest::the_session_library_loads_no_qt_widgets() {
   QVERIFY2(!text.contains("libvtk"), "the session library's test loads VTK");
 }
 
-QTEST_GUILESS_MAIN(UndoStackTest)
+GW_TEST_GUILESS_MAIN(UndoStackTest)
+}  // namespace undo_stack_test
+
 #include "undo_stack_test.moc"

@@ -5,6 +5,9 @@
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QtTest>
+#include "support/test_main.h"
+
+namespace workspace_setting_test {
 
 using namespace gw;
 
@@ -46,5 +49,7 @@ class WorkspaceSettingTest : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(WorkspaceSettingTest)
+GW_TEST_APPLESS_MAIN(WorkspaceSettingTest)
+}  // namespace workspace_setting_test
+
 #include "workspace_setting_test.moc"

@@ -12,4 +12,10 @@ inline std::string scratchRoot() {
   return dir && *dir ? std::string(dir) : std::string("gw-test-tmp");
 }
 
+// The same folder as a C string, for the places that take one (QString, std::filesystem::path).
+inline const char* scratchDir() {
+  static const std::string dir = scratchRoot();
+  return dir.c_str();
+}
+
 }  // namespace gw::test

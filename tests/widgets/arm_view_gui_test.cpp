@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include "support/test_main.h"
+
+namespace arm_view_gui_test {
 
 using namespace gw;
 using document::ArmSegment;
@@ -431,11 +434,14 @@ void ArmViewTest::a_burst_of_scenes_builds_the_cloud_once_for_the_picture_that_s
   QVERIFY(view->offscreen()->counts().armParts > 10);
 }
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   ArmViewTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace arm_view_gui_test
 
 #include "arm_view_gui_test.moc"

@@ -18,6 +18,9 @@
 
 #include <fstream>
 #include <sstream>
+#include "support/test_main.h"
+
+namespace calibrate_dialog_gui_test {
 
 using namespace gw;
 
@@ -106,5 +109,7 @@ class CalibrateDialogTest : public QObject {
   }
 };
 
-QTEST_MAIN(CalibrateDialogTest)
+GW_TEST_MAIN(CalibrateDialogTest)
+}  // namespace calibrate_dialog_gui_test
+
 #include "calibrate_dialog_gui_test.moc"

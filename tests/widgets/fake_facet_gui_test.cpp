@@ -24,6 +24,9 @@
 #include <array>
 #include <string>
 #include <vector>
+#include "support/test_main.h"
+
+namespace fake_facet_gui_test {
 
 using namespace gw;
 
@@ -230,5 +233,7 @@ void FakeFacetTest::the_execution_dock_follows_the_facet() {
   QCOMPARE(plan.stops, 1);
 }
 
-QTEST_MAIN(FakeFacetTest)
+GW_TEST_MAIN(FakeFacetTest)
+}  // namespace fake_facet_gui_test
+
 #include "fake_facet_gui_test.moc"

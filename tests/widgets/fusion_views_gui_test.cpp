@@ -14,6 +14,9 @@
 #include <QtTest/QtTest>
 
 #include <cmath>
+#include "support/test_main.h"
+
+namespace fusion_views_gui_test {
 
 using namespace gw;
 
@@ -126,5 +129,7 @@ class FusionViewsGuiTest : public QObject {
   }
 };
 
-QTEST_MAIN(FusionViewsGuiTest)
+GW_TEST_MAIN(FusionViewsGuiTest)
+}  // namespace fusion_views_gui_test
+
 #include "fusion_views_gui_test.moc"

@@ -12,6 +12,9 @@
 
 #include <cmath>
 #include <optional>
+#include "support/test_main.h"
+
+namespace image_view_gui_test {
 
 using namespace gw;
 
@@ -177,11 +180,14 @@ class ImageViewGuiTest : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   ImageViewGuiTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace image_view_gui_test
 
 #include "image_view_gui_test.moc"

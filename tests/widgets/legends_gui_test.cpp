@@ -38,6 +38,9 @@
 
 #include <cmath>
 #include <memory>
+#include "support/test_main.h"
+
+namespace legends_gui_test {
 
 using namespace gw;
 using ui::Workbench;
@@ -456,11 +459,14 @@ void LegendsTest::path_fields_have_browse_buttons() {
   }
 }
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   LegendsTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace legends_gui_test
 
 #include "legends_gui_test.moc"

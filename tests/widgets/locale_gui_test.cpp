@@ -14,6 +14,9 @@
 #include <clocale>
 #include <cstdlib>
 #include <cstring>
+#include "support/test_main.h"
+
+namespace locale_gui_test {
 
 using namespace gw;
 
@@ -81,12 +84,15 @@ class LocaleGuiTest : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   qputenv("LC_ALL", "de_DE.UTF-8");  // QApplication adopts it: the desktop of the report
   QApplication app(argc, argv);
   LocaleGuiTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace locale_gui_test
 
 #include "locale_gui_test.moc"

@@ -16,6 +16,9 @@
 #include <QLineEdit>
 #include <QUndoStack>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace object_naming_gui_test {
 
 using namespace gw;
 using gw::ui::Workbench;
@@ -152,5 +155,7 @@ class ObjectNamingTest : public QObject {
   }
 };
 
-QTEST_MAIN(ObjectNamingTest)
+GW_TEST_MAIN(ObjectNamingTest)
+}  // namespace object_naming_gui_test
+
 #include "object_naming_gui_test.moc"

@@ -9,6 +9,9 @@
 #include <QtTest/QtTest>
 
 #include <random>
+#include "support/test_main.h"
+
+namespace plan_draft_gui_test {
 
 using namespace gw;
 using document::PlanDraft;
@@ -439,5 +442,7 @@ void PlanDraftTest::random_edit_sequences_never_enable_send_wrongly() {
   QVERIFY2(sendable >= 50 && sendable <= 950, qPrintable(QString::number(sendable)));
 }
 
-QTEST_GUILESS_MAIN(PlanDraftTest)
+GW_TEST_GUILESS_MAIN(PlanDraftTest)
+}  // namespace plan_draft_gui_test
+
 #include "plan_draft_gui_test.moc"

@@ -33,6 +33,9 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include "support/test_main.h"
+
+namespace replan_flow_gui_test {
 
 using namespace gw;
 using robot::ExecutionEvent;
@@ -341,5 +344,7 @@ class ReplanFlowGuiTest : public QObject {
   }
 };
 
-QTEST_MAIN(ReplanFlowGuiTest)
+GW_TEST_MAIN(ReplanFlowGuiTest)
+}  // namespace replan_flow_gui_test
+
 #include "replan_flow_gui_test.moc"

@@ -23,6 +23,9 @@
 #include <QtTest/QtTest>
 
 #include <fstream>
+#include "support/test_main.h"
+
+namespace scene_watch_gui_test {
 
 using namespace gw;
 using robot::ExecutionEvent;
@@ -184,5 +187,7 @@ class SceneWatchGuiTest : public QObject {
   }
 };
 
-QTEST_MAIN(SceneWatchGuiTest)
+GW_TEST_MAIN(SceneWatchGuiTest)
+}  // namespace scene_watch_gui_test
+
 #include "scene_watch_gui_test.moc"

@@ -7,12 +7,16 @@
 
 #include <QApplication>
 #include <QtTest/QtTest>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace swept_volume_gui_test {
 
 using namespace gw;
 
 namespace {
 
-const QString kTmp = QStringLiteral(GW_TEST_TMP);
+const QString kTmp = QString::fromUtf8(gw::test::scratchDir());
 
 document::SceneGeometry twoSegments(bool swept) {
   document::SceneGeometry g;
@@ -92,5 +96,7 @@ class SweptVolumeTest : public QObject {
   }
 };
 
-QTEST_MAIN(SweptVolumeTest)
+GW_TEST_MAIN(SweptVolumeTest)
+}  // namespace swept_volume_gui_test
+
 #include "swept_volume_gui_test.moc"

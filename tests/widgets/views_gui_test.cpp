@@ -15,6 +15,9 @@
 #include <QtTest/QtTest>
 
 #include <memory>
+#include "support/test_main.h"
+
+namespace views_gui_test {
 
 using namespace gw;
 using ui::Workbench;
@@ -184,11 +187,14 @@ void ViewsTest::plan_editor_matches_its_reference() {
   QVERIFY2(why.isEmpty(), qPrintable(why));
 }
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   ViewsTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace views_gui_test
 
 #include "views_gui_test.moc"

@@ -23,6 +23,9 @@
 #include <QSettings>
 #include <QUrl>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace window_parts_gui_test {
 
 using namespace gw;
 using ui::Workbench;
@@ -226,11 +229,14 @@ void WindowPartsTest::drops_of_local_files_only_are_accepted() {
   QVERIFY(ui::droppedPaths(nullptr).isEmpty());
 }
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   WindowPartsTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace window_parts_gui_test
 
 #include "window_parts_gui_test.moc"

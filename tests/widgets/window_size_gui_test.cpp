@@ -13,6 +13,9 @@
 #include <QToolBar>
 #include <QToolButton>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace window_size_gui_test {
 
 using namespace gw;
 
@@ -84,11 +87,14 @@ class WindowSizeTest : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   WindowSizeTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace window_size_gui_test
 
 #include "window_size_gui_test.moc"

@@ -19,6 +19,9 @@
 #include <QSettings>
 #include <QTableView>
 #include <QtTest/QtTest>
+#include "support/test_main.h"
+
+namespace workbench_gui_test {
 
 using namespace gw;
 using document::StepState;
@@ -621,11 +624,14 @@ void WorkbenchTest::settings_never_store_the_api_key() {
   }
 }
 
-int main(int argc, char** argv) {
+int testMain(int argc, char** argv) {
   if (!qEnvironmentVariableIsSet("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   WorkbenchTest test;
   return QTest::qExec(&test, argc, argv);
 }
+GW_TEST_CUSTOM_MAIN(testMain)
+
+}  // namespace workbench_gui_test
 
 #include "workbench_gui_test.moc"

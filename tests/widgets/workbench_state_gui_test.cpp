@@ -24,6 +24,9 @@
 #include <QtTest/QtTest>
 
 #include <filesystem>
+#include "support/test_main.h"
+
+namespace workbench_state_gui_test {
 
 using namespace gw;
 using document::Component;
@@ -461,5 +464,7 @@ void WorkbenchStateTest::the_window_raises_the_dialogue_on_run_and_titles_the_se
   window.grab().save(test::scratch(QStringLiteral("window_after_run_saved.png")));
 }
 
-QTEST_MAIN(WorkbenchStateTest)
+GW_TEST_MAIN(WorkbenchStateTest)
+}  // namespace workbench_state_gui_test
+
 #include "workbench_state_gui_test.moc"

@@ -16,6 +16,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "support/scratch.h"
+#include "support/test_main.h"
+
+namespace worldgen_test {
 
 namespace fs = std::filesystem;
 using namespace gw;
@@ -30,7 +34,7 @@ std::string bytesOf(const fs::path& p) {
 }
 
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::path(GW_TEST_TMP) / name;  // the folder CTest gives this test
+  const fs::path dir = fs::path(gw::test::scratchDir()) / name;  // the folder CTest gives this test
   fs::remove_all(dir);
   return dir.string();
 }
@@ -198,5 +202,7 @@ class WorldgenTest : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(WorldgenTest)
+GW_TEST_GUILESS_MAIN(WorldgenTest)
+}  // namespace worldgen_test
+
 #include "worldgen_test.moc"
