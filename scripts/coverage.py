@@ -39,21 +39,26 @@ def main():
         if not a.full:
             # The warm build's test objects must be current: build them there (a no-op when so).
             subprocess.run(['nice', '-n', '15', 'cmake', '--build', build, '-j', a.jobs,
-                            '--target'] + names, check=True)
+                            '--target'] + sorted({tests[n]['target'] for n in names}), check=True)
         if not a.no_reset:
             for g in glob.glob(os.path.join(cov, '**', '*.gcda'), recursive=True):
                 os.remove(g)
         archives = {rel: os.path.join(cov, rel)
                     for rel in gw_overlay.stage_archives(cov).values()}
         start = time.time()
+        linked = {}  # executable -> whether its link worked (a folder's tests share one)
         for i, n in enumerate(names, 1):
+            target = tests[n]['target']
             if a.full:
-                binary = os.path.join(cov, 'tests', n)
+                binary = os.path.join(cov, 'tests', target)
             else:
-                binary = os.path.join(cov, 'cov-tests', n)
-                ok, out = gw_overlay.relink(build, n, binary, archives, ['--coverage'])
-                if not ok:
-                    print(f'[{i}/{len(names)}] {n}: LINK FAILED\n{out[-1500:]}', flush=True)
+                binary = os.path.join(cov, 'cov-tests', target)
+                if target not in linked:
+                    ok, out = gw_overlay.relink(build, target, binary, archives, ['--coverage'])
+                    linked[target] = ok
+                    if not ok:
+                        print(f'[{i}/{len(names)}] {target}: LINK FAILED\n{out[-1500:]}', flush=True)
+                if not linked[target]:
                     failed.append(n)
                     continue
             # -O0 with counters is several times slower: QtTest's 5-minute limit per test

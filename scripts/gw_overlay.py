@@ -22,7 +22,8 @@ def ninja_command(build, target):
 
 
 def ctest_tests(build, regex=None):
-    """The registered tests of `build` (name -> command, working folder, environment)."""
+    """The registered tests of `build` (name -> command, working folder, environment, and the
+    executable target that holds the test: a folder's tests share one, tests/CMakeLists.txt)."""
     args = ['ctest', '--show-only=json-v1']
     if regex:
         args += ['-R', regex]
@@ -35,7 +36,7 @@ def ctest_tests(build, regex=None):
         for kv in props.get('ENVIRONMENT', []):
             k, _, v = kv.partition('=')
             env[k] = v
-        tests[t['name']] = {'command': t['command'],
+        tests[t['name']] = {'command': t['command'], 'target': os.path.basename(t['command'][0]),
                             'cwd': props.get('WORKING_DIRECTORY', build), 'env': env}
     return tests
 
@@ -51,10 +52,10 @@ def stage_archives(build):
     return out
 
 
-def relink(build, test, out_path, archives, extra_flags=()):
-    """Links `test` of `build` into out_path with each relative archive path in `archives`
-    (dict rel -> absolute replacement) swapped. Returns (ok, output)."""
-    cmd = ninja_command(build, f'tests/{test}')
+def relink(build, target, out_path, archives, extra_flags=()):
+    """Links the test executable `target` of `build` into out_path with each relative archive
+    path in `archives` (dict rel -> absolute replacement) swapped. Returns (ok, output)."""
+    cmd = ninja_command(build, f'tests/{target}')
     words = shlex.split(cmd.replace(': && ', '', 1).rsplit(' && :', 1)[0])
     new = []
     i = 0
@@ -74,7 +75,8 @@ def relink(build, test, out_path, archives, extra_flags=()):
 
 
 def run_test(info, binary, scratch_tmp, timeout, extra_env=None):
-    """Runs one test executable as ctest would, its scratch folder moved to scratch_tmp.
+    """Runs one test as ctest would (`binary` in place of its executable), its scratch folder
+    moved to scratch_tmp.
     Returns (status, seconds, output): status is 'pass', 'fail' or 'timeout'."""
     env = dict(os.environ)
     env.update(info['env'])
@@ -84,7 +86,7 @@ def run_test(info, binary, scratch_tmp, timeout, extra_env=None):
         env.update(extra_env)
     os.makedirs(scratch_tmp, exist_ok=True)
     cmd = [binary] + info['command'][1:]
-    if os.path.basename(binary).endswith('_gui_test'):
+    if info['target'].endswith('_gui_tests'):
         cmd = ['xvfb-run', '-a', '-s', '-screen 0 1600x1200x24'] + cmd
     start = time.time()
     p = subprocess.Popen(cmd, cwd=info['cwd'], env=env, stdout=subprocess.PIPE,

@@ -173,9 +173,10 @@ def main():
             return 2
         needed[m['id']] = chosen
     all_tests = sorted({t for c in needed.values() for t in c})
-    print(f'warm build: bringing {len(all_tests)} test targets up to date', flush=True)
+    targets = sorted({tests[t]['target'] for t in all_tests})
+    print(f'warm build: bringing {len(targets)} test executables up to date', flush=True)
     subprocess.run(['cmake', '--build', build, '-j', os.environ.get('JOBS', '2'), '--target']
-                   + all_tests, check=True, stdout=subprocess.DEVNULL)
+                   + targets, check=True, stdout=subprocess.DEVNULL)
 
     # Baselines: each test must pass unmutated; its time sets its timeout. Kept while the binary
     # is unchanged.
@@ -219,12 +220,16 @@ def main():
         else:
             r['result'] = 'survived'
             order = sorted(needed[m['id']], key=lambda t: base[t]['seconds'])
+            linked = set()  # one link of an executable serves its other tests
             for t in order:
-                binary = os.path.join(scratch, 'bin', t)
-                ok, out = gw_overlay.relink(build, t, binary,
-                                            {f'pipeline/{stage}/libgw_{stage}.a': lib})
-                if not ok:
-                    raise RuntimeError(f'link of {t} failed:\n{out[-2000:]}')
+                target = tests[t]['target']
+                binary = os.path.join(scratch, 'bin', target)
+                if target not in linked:
+                    ok, out = gw_overlay.relink(build, target, binary,
+                                                {f'pipeline/{stage}/libgw_{stage}.a': lib})
+                    if not ok:
+                        raise RuntimeError(f'link of {target} failed:\n{out[-2000:]}')
+                    linked.add(target)
                 timeout = max(30.0, 4 * base[t]['seconds'] + 15)
                 status, secs, out = gw_overlay.run_test(tests[t], binary,
                                                         os.path.join(scratch, 'tmp', t), timeout)

@@ -81,11 +81,12 @@ set(_split_send_safety_test
 # One executable per folder and kind: tests/<stage>/*_test.cpp build <stage>_tests, the folder's
 # _gui_tests (and all of tests/widgets/) <stage>_gui_tests. Each file registers its QtTest class
 # under its own name (tests/support/test_main.h) and CTest runs it as `<stage>_tests <name>`, one
-# entry per file as before. A folder's files compile together in unity batches of
+# entry per file. A folder's files compile together in unity batches of
 # GW_TEST_UNITY_BATCH files: the files of a batch share their template instantiations (JSON,
 # Eigen, QtTest) and one load of the precompiled header, which were most of a test file's compile
-# time, and the folder links once. Each file's code sits in a namespace named after the file, so
-# its helpers never meet another file's.
+# time, and the folder links once (GW_UNITY_BUILD=OFF compiles them file by file, as it does the
+# libraries). Each file's code sits in a namespace named after the file, so its helpers never meet
+# another file's.
 set(GW_TEST_UNITY_BATCH 8 CACHE STRING "Test files compiled together in one unity batch (0: a folder's files in one)")
 
 add_library(gw_test_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
@@ -113,7 +114,7 @@ foreach(_src IN LISTS _tests)
   if(NOT TARGET ${_group})
     add_executable(${_group})
     list(APPEND _groups ${_group})
-    set_target_properties(${_group} PROPERTIES AUTOMOC OFF UNITY_BUILD ON UNITY_BUILD_MODE BATCH
+    set_target_properties(${_group} PROPERTIES AUTOMOC OFF UNITY_BUILD ${GW_UNITY_BUILD} UNITY_BUILD_MODE BATCH
                                                UNITY_BUILD_BATCH_SIZE ${GW_TEST_UNITY_BATCH})
     target_include_directories(${_group} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${_group}_autogen/include
                                                  ${CMAKE_CURRENT_SOURCE_DIR} ${_dir})

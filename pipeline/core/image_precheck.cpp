@@ -115,6 +115,10 @@ std::string checkJpeg(const Bytes& in) {
       ++i;
       continue;
     }
+    if (m[1] == 0x00) {  // FF 00 is no marker: libjpeg discards the pair and looks on
+      i += 2;
+      continue;
+    }
     if (m[1] == 0x01 || (m[1] >= 0xD0 && m[1] <= 0xD8)) {  // markers without a length
       i += 2;
       continue;

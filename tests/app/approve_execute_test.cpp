@@ -7,6 +7,7 @@
 // of used approvals is the per-user one, here under the scratch folder's XDG_DATA_HOME: no
 // command-line option names it (issue 23, row 1).
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QtTest>
@@ -14,7 +15,6 @@
 
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace approve_execute_test {
 
@@ -456,6 +456,7 @@ class ApproveExecuteTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(ApproveExecuteTest)
+
 }  // namespace approve_execute_test
 
 #include "approve_execute_test.moc"

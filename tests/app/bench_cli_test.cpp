@@ -4,13 +4,13 @@
 // then of the moving arm, and the image view's repaints are timed (it needs an X display: a
 // missing one fails under CI, else skips).
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 #include "support/under_ci.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
-#include "support/test_main.h"
 
 namespace bench_cli_test {
 
@@ -94,6 +94,7 @@ class BenchCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(BenchCliTest)
+
 }  // namespace bench_cli_test
 
 #include "bench_cli_test.moc"

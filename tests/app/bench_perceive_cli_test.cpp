@@ -3,12 +3,12 @@
 // scene.json; a LiDAR scan with --peers is refused with the reason; without an input it times the
 // bundled sample; two inputs are refused naming them.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
-#include "support/test_main.h"
 
 namespace bench_perceive_cli_test {
 
@@ -76,6 +76,7 @@ class BenchPerceiveCliTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(BenchPerceiveCliTest)
+
 }  // namespace bench_perceive_cli_test
 
 #include "bench_perceive_cli_test.moc"

@@ -8,6 +8,7 @@
 
 #include "core/files.h"
 #include "core/json_geometry.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
@@ -15,7 +16,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace calibrate_cli_test {
 
@@ -190,6 +190,7 @@ class CalibrateCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(CalibrateCliTest)
+
 }  // namespace calibrate_cli_test
 
 #include "calibrate_cli_test.moc"

@@ -1,6 +1,7 @@
 // The groundwork executable as a user runs it: perceive, register and bench on the shared data,
 // and every bad-input case ending with a clear message and the documented exit code.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
@@ -12,7 +13,6 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace commands_cli_test {
 
@@ -262,6 +262,7 @@ class CommandsCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(CommandsCliTest)
+
 }  // namespace commands_cli_test
 
 #include "commands_cli_test.moc"

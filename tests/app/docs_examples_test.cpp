@@ -13,6 +13,7 @@
 // right above it; the test lists those. Each document runs in its own copy, its lines in order,
 // so a document may use what its earlier lines wrote; the documents run side by side.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QDirIterator>
@@ -30,7 +31,6 @@
 #include <mutex>
 #include <thread>
 #include <vector>
-#include "support/test_main.h"
 
 namespace docs_examples_test {
 
@@ -457,6 +457,7 @@ class DocsExamplesTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(DocsExamplesTest)
+
 }  // namespace docs_examples_test
 
 #include "docs_examples_test.moc"

@@ -2,12 +2,12 @@
 // the unsharded run's table.md, the supervisor options are taken as `plan` takes them, and a
 // broken trial file in a resumed folder ends with a message naming it, not a crash.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <filesystem>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace eval_cli_test {
 
@@ -78,6 +78,7 @@ class EvalCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(EvalCliTest)
+
 }  // namespace eval_cli_test
 
 #include "eval_cli_test.moc"

@@ -315,6 +315,7 @@ class ExecuteFromStepRosbridgeCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(ExecuteFromStepRosbridgeCliTest)
+
 }  // namespace execute_from_step_rosbridge_cli_test
 
 #include "execute_from_step_rosbridge_cli_test.moc"

@@ -8,6 +8,7 @@
 // --watch, is a usage error (--robot rosbridge: execute_watch_rosbridge_cli_test).
 #include "support/changed_cells.h"
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QFile>
@@ -19,7 +20,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace execute_watch_cli_test {
 
@@ -194,6 +194,7 @@ class ExecuteWatchCliTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ExecuteWatchCliTest)
+
 }  // namespace execute_watch_cli_test
 
 #include "execute_watch_cli_test.moc"

@@ -162,6 +162,7 @@ class ExecuteWatchRosbridgeCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(ExecuteWatchRosbridgeCliTest)
+
 }  // namespace execute_watch_rosbridge_cli_test
 
 #include "execute_watch_rosbridge_cli_test.moc"

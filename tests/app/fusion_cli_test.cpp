@@ -3,6 +3,7 @@
 // marker from the LiDAR, within 1.5 cm of its true surface), bench perceive prints the fused frame
 // beside each sensor alone, and bad option sets are usage errors naming the problem.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include "support/test_main.h"
 
 namespace fusion_cli_test {
 
@@ -151,6 +151,7 @@ class FusionCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(FusionCliTest)
+
 }  // namespace fusion_cli_test
 
 #include "fusion_cli_test.moc"

@@ -3,6 +3,7 @@
 // finds the recovery file and restores the same task and plan (the workbench test checks that
 // edits and marker moves are in that file and that a clean end removes it). Runs under Xvfb when a display is set (CI's xvfb-run), else Qt's offscreen platform.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QElapsedTimer>
@@ -13,7 +14,6 @@
 
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace gui_recovery_test {
 
@@ -106,6 +106,7 @@ class GuiRecoveryTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(GuiRecoveryTest)
+
 }  // namespace gui_recovery_test
 
 #include "gui_recovery_test.moc"

@@ -11,11 +11,11 @@
 // module and rosbag_storage, and every headless record must name QtCore... or the test would pass
 // on empty output. A structural check, not a timing: nothing here depends on the machine's load.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QRegularExpression>
 #include <QSet>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace headless_libraries_test {
 
@@ -147,6 +147,7 @@ class HeadlessLibrariesTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(HeadlessLibrariesTest)
+
 }  // namespace headless_libraries_test
 
 #include "headless_libraries_test.moc"

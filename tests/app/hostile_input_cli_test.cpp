@@ -9,6 +9,7 @@
 // imgcodecs opens) as perceive's colour image and as a mask in a mask folder. Each child runs under
 // fork/exec so that its peak memory (ru_maxrss) is measured.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QElapsedTimer>
@@ -22,7 +23,6 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include "support/test_main.h"
 
 namespace hostile_input_cli_test {
 
@@ -218,7 +218,7 @@ class HostileInputCliTest : public QObject {
   void every_hostile_image_is_refused_by_its_header_as_a_colour_image_and_a_mask() {
     const QDir regressions(sourcePath("fuzz/regressions/image_decode"));
     const QStringList files = regressions.entryList(QDir::Files);
-    QVERIFY2(files.size() >= 26, qPrintable(files.join(", ")));
+    QVERIFY2(files.size() >= 27, qPrintable(files.join(", ")));
     long worstMb = 0;
     double worstS = 0;
     for (const QString& name : files) {
@@ -296,6 +296,7 @@ class HostileInputCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(HostileInputCliTest)
+
 }  // namespace hostile_input_cli_test
 
 #include "hostile_input_cli_test.moc"

@@ -5,6 +5,7 @@
 // from the executable). The tree holds the three executables, the data, the desktop entry, the
 // icon and the man page.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QFile>
@@ -14,7 +15,6 @@
 #include <QtTest/QtTest>
 
 #include <nlohmann/json.hpp>
-#include "support/test_main.h"
 
 namespace install_tree_test {
 
@@ -126,6 +126,7 @@ class InstallTreeTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(InstallTreeTest)
+
 }  // namespace install_tree_test
 
 #include "install_tree_test.moc"

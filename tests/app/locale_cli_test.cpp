@@ -5,12 +5,12 @@
 // move_to([0,500, 0,300, 0,187]) under de_DE and the sample ended needs_operator.
 #include "support/comma_locales.h"
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QFile>
 #include <QtTest/QtTest>
 
 #include <nlohmann/json.hpp>
-#include "support/test_main.h"
 
 namespace locale_cli_test {
 
@@ -107,6 +107,7 @@ class LocaleCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(LocaleCliTest)
+
 }  // namespace locale_cli_test
 
 #include "locale_cli_test.moc"

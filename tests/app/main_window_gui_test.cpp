@@ -11,6 +11,7 @@
 #include "execution/execution_panel.h"
 #include "image/image_panel.h"
 #include "plan/plan_editor.h"
+#include "support/test_main.h"
 #include "taskbar/task_bar.h"
 #include "window/main_window.h"
 
@@ -29,7 +30,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace main_window_gui_test {
 
@@ -263,6 +263,7 @@ int testMain(int argc, char** argv) {
   MainWindowGuiTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace main_window_gui_test

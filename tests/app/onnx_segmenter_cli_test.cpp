@@ -4,6 +4,7 @@
 // square named from the classes file, at the squares' depth; a missing model, a network of another
 // layout and --masks beside --segmenter are refused with messages naming them.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QFile>
 #include <QProcess>
@@ -15,7 +16,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace onnx_segmenter_cli_test {
 
@@ -138,6 +138,7 @@ class OnnxSegmenterCliTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(OnnxSegmenterCliTest)
+
 }  // namespace onnx_segmenter_cli_test
 
 #include "onnx_segmenter_cli_test.moc"

@@ -3,9 +3,9 @@
 // a value out of range, an option given without its value, a required option not given.
 #include "commands/cli.h"
 #include "commands/options.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace options_test {
 
@@ -160,6 +160,7 @@ class OptionsTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(OptionsTest)
+
 }  // namespace options_test
 
 #include "options_test.moc"

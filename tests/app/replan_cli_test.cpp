@@ -7,6 +7,7 @@
 // the held state (no new grasp) and runs. Bad input: K out of range, a session without a plan, a
 // missing session, a --from-step that is not the re-plan's, a missing approval on rosbridge.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QFile>
@@ -17,7 +18,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace replan_cli_test {
 
@@ -290,6 +290,7 @@ class ReplanCliTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ReplanCliTest)
+
 }  // namespace replan_cli_test
 
 #include "replan_cli_test.moc"

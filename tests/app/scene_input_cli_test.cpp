@@ -3,13 +3,13 @@
 // ROS camera_info YAML with distortion, KITTI raw calibration, and masks as COCO JSON or a folder
 // of PNGs whose names become the objects' names.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QProcess>
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
-#include "support/test_main.h"
 
 namespace scene_input_cli_test {
 
@@ -124,6 +124,7 @@ class SceneInputCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(SceneInputCliTest)
+
 }  // namespace scene_input_cli_test
 
 #include "scene_input_cli_test.moc"

@@ -5,6 +5,7 @@
 // `plan` wrote and the limits the prompt states, `screenshot` read back with OpenCV, and `gui`'s
 // autosaved plan against `plan`'s.
 #include "support/groundwork_process.h"
+#include "support/test_main.h"
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -20,7 +21,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace workflow_cli_test {
 
@@ -332,6 +332,7 @@ class WorkflowCliTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(WorkflowCliTest)
+
 }  // namespace workflow_cli_test
 
 #include "workflow_cli_test.moc"

@@ -5,6 +5,8 @@
 #include "archive/archive.h"
 #include "archive/slm_dataset.h"
 #include "archive/sqlite.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QCoreApplication>
 #include <QProcess>
@@ -17,8 +19,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace archive_hardening_test {
 
@@ -298,6 +298,7 @@ int testMain(int argc, char** argv) {
   ArchiveHardeningTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace archive_hardening_test

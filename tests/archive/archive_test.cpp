@@ -3,15 +3,15 @@
 #include "archive/archive.h"
 #include "archive/feedback_cache.h"
 #include "archive/schema.h"
-#include "core/sha256.h"
 #include "archive/sqlite.h"
 #include "core/files.h"
+#include "core/sha256.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <filesystem>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace archive_test {
 
@@ -220,6 +220,7 @@ class ArchiveTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ArchiveTest)
+
 }  // namespace archive_test
 
 #include "archive_test.moc"

@@ -8,6 +8,8 @@
 #include "archive/schema.h"
 #include "archive/sqlite.h"
 #include "core/files.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -20,8 +22,6 @@
 #include <set>
 #include <sys/wait.h>
 #include <unistd.h>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace crash_test {
 
@@ -213,6 +213,7 @@ int testMain(int argc, char** argv) {
   QTEST_SET_MAIN_SOURCE_PATH
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace crash_test

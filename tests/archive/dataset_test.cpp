@@ -4,18 +4,18 @@
 #include "archive/augment.h"
 #include "archive/feedback_cache.h"
 #include "archive/recorder.h"
-#include "core/sha256.h"
 #include "archive/slm_dataset.h"
 #include "core/files.h"
+#include "core/sha256.h"
 #include "loop/support/scripted.h"
 #include "loop/template_prompts.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <filesystem>
 #include <fstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace dataset_test {
 
@@ -200,6 +200,7 @@ class DatasetTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(DatasetTest)
+
 }  // namespace dataset_test
 
 #include "dataset_test.moc"

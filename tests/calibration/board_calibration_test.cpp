@@ -10,6 +10,8 @@
 #include "core/files.h"
 #include "core/json_limits.h"
 #include "sensors/camera_to_base_file.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/board_scene.h"
 #include "worldgen/cell.h"
 #include "worldgen/random.h"
@@ -18,8 +20,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace board_calibration_test {
 
@@ -293,6 +293,7 @@ class BoardCalibrationTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(BoardCalibrationTest)
+
 }  // namespace board_calibration_test
 
 #include "board_calibration_test.moc"

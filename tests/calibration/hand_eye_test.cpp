@@ -7,13 +7,13 @@
 #include "calibration/charuco_board.h"
 #include "calibration/hand_eye.h"
 #include "core/files.h"
+#include "support/test_main.h"
 #include "worldgen/board_scene.h"
 #include "worldgen/random.h"
 
 #include <QtTest/QtTest>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace hand_eye_test {
 
@@ -172,6 +172,7 @@ class HandEyeTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(HandEyeTest)
+
 }  // namespace hand_eye_test
 
 #include "hand_eye_test.moc"

@@ -1,11 +1,11 @@
 // Each entropy term of the confidence against its formula on hand-made frames.
 #include "confidence/confidence.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace entropy_terms_test {
 
@@ -172,6 +172,7 @@ class EntropyTermsTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(EntropyTermsTest)
+
 }  // namespace entropy_terms_test
 
 #include "entropy_terms_test.moc"

@@ -4,9 +4,9 @@
 #include "sensors/lidar_input.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
-#include "support/test_main.h"
 
 namespace fast_matches_reference_test {
 
@@ -109,6 +109,7 @@ class FastMatchesReferenceTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(FastMatchesReferenceTest)
+
 }  // namespace fast_matches_reference_test
 
 #include "fast_matches_reference_test.moc"

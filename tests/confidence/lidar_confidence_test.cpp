@@ -8,11 +8,11 @@
 //   (x, y, z): D_M^2 = x^2/(5e-4 + r) + y^2/(5e-4 + r) + (z - 1.01)^2/(1e-4 + r), r = 1e-6.
 #include "confidence/confidence.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace lidar_confidence_test {
 
@@ -129,6 +129,7 @@ class LidarConfidenceTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(LidarConfidenceTest)
+
 }  // namespace lidar_confidence_test
 
 #include "lidar_confidence_test.moc"

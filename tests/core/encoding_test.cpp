@@ -2,11 +2,11 @@
 // random bytes), what the decoder refuses, and the UTF-8 check that decides when a recorded reply
 // needs base64.
 #include "core/encoding.h"
+#include "support/test_main.h"
 
 #include <QByteArray>
 #include <QRandomGenerator>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace encoding_test {
 
@@ -105,6 +105,7 @@ class EncodingTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(EncodingTest)
+
 }  // namespace encoding_test
 
 #include "encoding_test.moc"

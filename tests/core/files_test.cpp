@@ -3,13 +3,13 @@
 // leaves no temporary behind, and reports a folder it cannot write into.
 #include "core/files.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <filesystem>
 #include <thread>
 #include <vector>
-#include "support/test_main.h"
 
 namespace files_test {
 
@@ -78,6 +78,7 @@ class FilesTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(FilesTest)
+
 }  // namespace files_test
 
 #include "files_test.moc"

@@ -9,6 +9,7 @@
 #include "segmentation/mask_formats.h"
 #include "sensors/image_decode.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <opencv2/imgcodecs.hpp>
@@ -17,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include "support/test_main.h"
 
 namespace image_precheck_test {
 
@@ -239,11 +239,12 @@ class ImagePrecheckTest : public QObject {
       QVERIFY2(refused, decoded.error().c_str());
       ++files;
     }
-    QVERIFY2(files >= 26, std::to_string(files).c_str());
+    QVERIFY2(files >= 27, std::to_string(files).c_str());
   }
 };
 
 GW_TEST_GUILESS_MAIN(ImagePrecheckTest)
+
 }  // namespace image_precheck_test
 
 #include "image_precheck_test.moc"

@@ -3,6 +3,7 @@
 // each with a message naming the source; and no source under pipeline/, widgets/ or app/ calls
 // nlohmann's parser itself (issue 23: every reader of outside JSON goes through core).
 #include "core/json_limits.h"
+#include "support/test_main.h"
 
 #include <QElapsedTimer>
 #include <QtTest/QtTest>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace json_limits_test {
 
@@ -141,6 +141,7 @@ class JsonLimitsTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(JsonLimitsTest)
+
 }  // namespace json_limits_test
 
 #include "json_limits_test.moc"

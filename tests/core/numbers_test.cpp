@@ -2,12 +2,12 @@
 // comma locales a German or French desktop sets (QApplication adopts the desktop's locale).
 #include "core/numbers.h"
 #include "support/comma_locales.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <cmath>
 #include <cstdlib>
-#include "support/test_main.h"
 
 namespace numbers_test {
 
@@ -105,6 +105,7 @@ class NumbersTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(NumbersTest)
+
 }  // namespace numbers_test
 
 #include "numbers_test.moc"

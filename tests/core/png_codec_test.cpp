@@ -6,6 +6,7 @@
 // gives.
 #include "core/image_codecs.h"
 #include "core/png_codec.h"
+#include "support/test_main.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -18,7 +19,6 @@
 #include <png.h>
 
 #include <csetjmp>
-#include "support/test_main.h"
 
 namespace png_codec_test {
 
@@ -276,6 +276,7 @@ class PngCodecTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(PngCodecTest)
+
 }  // namespace png_codec_test
 
 #include "png_codec_test.moc"

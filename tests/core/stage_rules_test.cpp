@@ -159,6 +159,7 @@ class StageRulesTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(StageRulesTest)
+
 }  // namespace stage_rules_test
 
 #include "stage_rules_test.moc"

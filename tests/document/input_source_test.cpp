@@ -4,9 +4,9 @@
 #include "document/input_source.h"
 #include "document/scene_state.h"
 #include "sensors/frame_format.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace input_source_test {
 
@@ -97,6 +97,7 @@ int testMain(int argc, char** argv) {
   InputSourceTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace input_source_test

@@ -5,13 +5,13 @@
 // running plan perceives), and resume() hands over only the newest; a URL that is not
 // a WebSocket opens nothing and says why.
 #include "document/live_input.h"
-#include "transport/ros_messages.h"
 #include "sensors/cloud_blob.h"
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
+#include "transport/ros_messages.h"
 
 #include <QSignalSpy>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace live_input_test {
 
@@ -93,6 +93,7 @@ class LiveInputTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(LiveInputTest)
+
 }  // namespace live_input_test
 
 #include "live_input_test.moc"

@@ -3,6 +3,8 @@
 #include "core/files.h"
 #include "document/outbox.h"
 #include "document/worker.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QCoreApplication>
 #include <QSignalSpy>
@@ -10,8 +12,6 @@
 
 #include <filesystem>
 #include <set>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace outbox_test {
 
@@ -62,6 +62,7 @@ class OutboxTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(OutboxTest)
+
 }  // namespace outbox_test
 
 #include "outbox_test.moc"

@@ -3,12 +3,12 @@
 #include "document/prompt_image.h"
 #include "document/scene_state.h"
 #include "sensors/pcd_input.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include "support/test_main.h"
 
 namespace prompt_image_test {
 
@@ -92,6 +92,7 @@ class PromptImageTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(PromptImageTest)
+
 }  // namespace prompt_image_test
 
 #include "prompt_image_test.moc"

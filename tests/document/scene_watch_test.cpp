@@ -9,6 +9,8 @@
 #include "document/input_source.h"
 #include "document/scene_state.h"
 #include "support/changed_cells.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
 
@@ -19,8 +21,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace scene_watch_test {
 
@@ -220,6 +220,7 @@ class SceneWatchTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(SceneWatchTest)
+
 }  // namespace scene_watch_test
 
 #include "scene_watch_test.moc"

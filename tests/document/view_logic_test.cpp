@@ -2,15 +2,15 @@
 // numbers, gripper state, flagged segments) and sampled cloud, the dialogue log built from loop
 // events and from a recorded run, and how dropped or chosen paths are classified.
 #include "document/dialogue_log.h"
-#include "document/scene_geometry.h"
 #include "document/input_source.h"
+#include "document/scene_geometry.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include "support/test_main.h"
 
 namespace view_logic_test {
 
@@ -259,6 +259,7 @@ int testMain(int argc, char** argv) {
   ViewLogicTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace view_logic_test

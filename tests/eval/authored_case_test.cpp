@@ -6,14 +6,14 @@
 #include "eval/authored_case.h"
 #include "eval/campaign.h"
 #include "plan/plan.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/writer.h"
 
 #include <QtTest/QtTest>
 
 #include <filesystem>
 #include <fstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace authored_case_test {
 
@@ -158,6 +158,7 @@ class AuthoredCaseTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(AuthoredCaseTest)
+
 }  // namespace authored_case_test
 
 #include "authored_case_test.moc"

@@ -6,7 +6,9 @@
 #include "eval/campaign.h"
 #include "loop/redact.h"
 #include "plan/scene.h"
+#include "support/scratch.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 #include "worldgen/cell.h"
 
 #include <QtTest/QtTest>
@@ -14,8 +16,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace campaign_test {
 
@@ -287,6 +287,7 @@ class CampaignTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(CampaignTest)
+
 }  // namespace campaign_test
 
 #include "campaign_test.moc"

@@ -2,9 +2,9 @@
 // voxel IoU of a shifted point set, the 0.2 localisation limit, mIoU over objects, the step
 // tokens, executability and task success.
 #include "eval/metrics.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace metrics_test {
 
@@ -115,6 +115,7 @@ class MetricsTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(MetricsTest)
+
 }  // namespace metrics_test
 
 #include "metrics_test.moc"

@@ -9,12 +9,12 @@
 #include "support/foxglove_peer.h"
 #include "support/peers.h"
 #include "support/recording_writers.h"
+#include "support/test_main.h"
 
 #include <QSignalSpy>
 #include <QtTest/QtTest>
 
 #include <memory>
-#include "support/test_main.h"
 
 namespace foxglove_live_test {
 
@@ -229,6 +229,7 @@ class FoxgloveLiveTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(FoxgloveLiveTest)
+
 }  // namespace foxglove_live_test
 
 #include "foxglove_live_test.moc"

@@ -6,11 +6,11 @@
 #include "support/foxglove_peer.h"
 #include "support/peers.h"
 #include "support/recording_writers.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QSignalSpy>
 #include <QtTest>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace foxglove_workbench_gui_test {
 
@@ -86,6 +86,7 @@ class FoxgloveWorkbenchTest : public QObject {
 };
 
 GW_TEST_MAIN(FoxgloveWorkbenchTest)
+
 }  // namespace foxglove_workbench_gui_test
 
 #include "foxglove_workbench_gui_test.moc"

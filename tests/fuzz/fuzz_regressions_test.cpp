@@ -144,6 +144,7 @@
 #undef LLVMFuzzerTestOneInput
 #define LLVMFuzzerTestOneInput fuzzReplanPlan
 #include "../../fuzz/fuzz_replan_plan.cpp"
+#include "support/test_main.h"
 #undef LLVMFuzzerTestOneInput
 
 #include <QtTest>
@@ -152,7 +153,6 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include "support/test_main.h"
 
 namespace fuzz_regressions_test {
 
@@ -419,6 +419,7 @@ class FuzzRegressionsTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(FuzzRegressionsTest)
+
 }  // namespace fuzz_regressions_test
 
 #include "fuzz_regressions_test.moc"

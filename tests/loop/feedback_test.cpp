@@ -5,9 +5,9 @@
 #include "loop/ranking.h"
 #include "loop/roi.h"
 #include "loop/supervisor.h"
+#include "support/test_main.h"
 
 #include <QtTest>
-#include "support/test_main.h"
 
 namespace feedback_test {
 
@@ -206,6 +206,7 @@ class FeedbackTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(FeedbackTest)
+
 }  // namespace feedback_test
 
 #include "feedback_test.moc"

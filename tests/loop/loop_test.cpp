@@ -3,11 +3,11 @@
 // the iterative strategy's region of interest, failures, events and the feedback cache.
 #include "loop/loop.h"
 #include "loop/support/scripted.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <set>
-#include "support/test_main.h"
 
 namespace loop_test {
 
@@ -361,6 +361,7 @@ class LoopTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(LoopTest)
+
 }  // namespace loop_test
 
 #include "loop_test.moc"

@@ -1,9 +1,9 @@
 // The no-2D row's redaction: coordinates in the feedback become the names of the objects they lie
 // at, lone numbers that spell a hidden coordinate are withheld, and a turn loses its ROI.
 #include "loop/redact.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace redact_test {
 
@@ -68,6 +68,7 @@ class RedactTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(RedactTest)
+
 }  // namespace redact_test
 
 #include "redact_test.moc"

@@ -9,9 +9,9 @@
 #include "loop/template_prompts.h"
 #include "models/offline_planner.h"
 #include "plan/plan.h"
+#include "support/test_main.h"
 
 #include <QtTest>
-#include "support/test_main.h"
 
 namespace replan_test {
 
@@ -312,6 +312,7 @@ class ReplanTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ReplanTest)
+
 }  // namespace replan_test
 
 #include "replan_test.moc"

@@ -2,11 +2,11 @@
 // centroid, labels read "name [x, y, z]" in the base frame, and labels never overlap.
 #include "markers/markers.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <algorithm>
-#include "support/test_main.h"
 
 namespace markers_test {
 
@@ -128,6 +128,7 @@ class MarkersTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(MarkersTest)
+
 }  // namespace markers_test
 
 #include "markers_test.moc"

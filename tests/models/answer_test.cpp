@@ -2,9 +2,9 @@
 // replies are bounded, the paper's spelling variants map onto the schema, and errors are classed.
 #include "core/files.h"
 #include "models/answer.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace answer_test {
 
@@ -143,6 +143,7 @@ void AnswerTest::excerpts_are_single_line_and_bounded() {
 }
 
 GW_TEST_GUILESS_MAIN(AnswerTest)
+
 }  // namespace answer_test
 
 #include "answer_test.moc"

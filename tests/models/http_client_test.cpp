@@ -2,7 +2,9 @@
 // Retry-After) and broken connections, no retry on a timeout or a 4xx, cancellation from another
 // thread, the reply-size cap, and messages that never show the API key.
 #include "models/http_client.h"
+#include "support/scratch.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 #include "support/under_ci.h"
 
 #include <QDir>
@@ -12,8 +14,6 @@
 
 #include <ctime>
 #include <thread>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace http_client_test {
 
@@ -364,6 +364,7 @@ void HttpClientTest::joins_urls_with_one_slash() {
 }
 
 GW_TEST_GUILESS_MAIN(HttpClientTest)
+
 }  // namespace http_client_test
 
 #include "http_client_test.moc"

@@ -6,13 +6,13 @@
 #include "models/openai_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-#include "support/test_main.h"
 
 namespace http_fault_matrix_test {
 
@@ -156,6 +156,7 @@ void HttpFaultMatrixTest::each_fault_is_handled_as_its_row_says() {
 }
 
 GW_TEST_GUILESS_MAIN(HttpFaultMatrixTest)
+
 }  // namespace http_fault_matrix_test
 
 #include "http_fault_matrix_test.moc"

@@ -1,10 +1,10 @@
 // The JSON Schema validator: each keyword accepts what it should, refuses what it should, and says
 // where the problem is.
 #include "models/json_schema.h"
-
-#include <QtTest/QtTest>
 #include "support/scratch.h"
 #include "support/test_main.h"
+
+#include <QtTest/QtTest>
 
 namespace json_schema_test {
 
@@ -136,6 +136,7 @@ void JsonSchemaTest::problems_stop_at_the_limit() {
 }
 
 GW_TEST_GUILESS_MAIN(JsonSchemaTest)
+
 }  // namespace json_schema_test
 
 #include "json_schema_test.moc"

@@ -4,9 +4,9 @@
 // still a schema violation.
 #include "models/answer.h"
 #include "support/chat_fixtures.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace lenient_answer_test {
 
@@ -118,6 +118,7 @@ void LenientAnswerTest::action_texts_and_unknown_flag_words_stay_strict() {
 }
 
 GW_TEST_GUILESS_MAIN(LenientAnswerTest)
+
 }  // namespace lenient_answer_test
 
 #include "lenient_answer_test.moc"

@@ -6,12 +6,12 @@
 #include "models/openai_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/peers.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <filesystem>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace mock_llm_test {
 
@@ -183,6 +183,7 @@ void MockLlmTest::keeps_the_key_out_of_the_answer_the_peer_echoes() {
 }
 
 GW_TEST_GUILESS_MAIN(MockLlmTest)
+
 }  // namespace mock_llm_test
 
 #include "mock_llm_test.moc"

@@ -3,11 +3,11 @@
 // unknown requests become issues with flag 0, and it never presents itself as a model.
 #include "models/json_schema.h"
 #include "models/offline_planner.h"
-#include "task/task_parser.h"
 #include "support/chat_fixtures.h"
+#include "support/test_main.h"
+#include "task/task_parser.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace offline_planner_test {
 
@@ -293,6 +293,7 @@ void OfflinePlannerTest::reads_hostile_task_text_in_time_linear_in_its_length() 
 }
 
 GW_TEST_GUILESS_MAIN(OfflinePlannerTest)
+
 }  // namespace offline_planner_test
 
 #include "offline_planner_test.moc"

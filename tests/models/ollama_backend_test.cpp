@@ -5,9 +5,9 @@
 #include "models/ollama_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace ollama_backend_test {
 
@@ -158,6 +158,7 @@ void OllamaBackendTest::takes_the_host_from_ollama_host() {
 }
 
 GW_TEST_GUILESS_MAIN(OllamaBackendTest)
+
 }  // namespace ollama_backend_test
 
 #include "ollama_backend_test.moc"

@@ -5,11 +5,11 @@
 #include "models/openai_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <cstdlib>
-#include "support/test_main.h"
 
 namespace openai_backend_test {
 
@@ -321,6 +321,7 @@ void OpenAiBackendTest::reports_a_reply_that_is_not_a_chat_completion() {
 }
 
 GW_TEST_GUILESS_MAIN(OpenAiBackendTest)
+
 }  // namespace openai_backend_test
 
 #include "openai_backend_test.moc"

@@ -6,11 +6,11 @@
 #include "models/openai_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/peers.h"
+#include "support/scratch.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace request_schema_test {
 
@@ -112,6 +112,7 @@ void RequestSchemaTest::the_check_refuses_malformed_requests() {
 }
 
 GW_TEST_GUILESS_MAIN(RequestSchemaTest)
+
 }  // namespace request_schema_test
 
 #include "request_schema_test.moc"

@@ -7,15 +7,15 @@
 #include "models/openai_backend.h"
 #include "models/session.h"
 #include "support/chat_fixtures.h"
+#include "support/scratch.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <algorithm>
 
 #include <filesystem>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace session_test {
 
@@ -264,6 +264,7 @@ void SessionTest::broken_session_files_are_refused_with_a_reason() {
 }
 
 GW_TEST_GUILESS_MAIN(SessionTest)
+
 }  // namespace session_test
 
 #include "session_test.moc"

@@ -2,9 +2,9 @@
 // boundary, one byte at a time, with LF, CRLF or CR line endings.
 #include "models/stream_parsers.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace stream_parsers_test {
 
@@ -97,6 +97,7 @@ void StreamParsersTest::a_handler_can_stop_the_stream() {
 }
 
 GW_TEST_GUILESS_MAIN(StreamParsersTest)
+
 }  // namespace stream_parsers_test
 
 #include "stream_parsers_test.moc"

@@ -8,12 +8,12 @@
 #include "models/openai_backend.h"
 #include "support/chat_fixtures.h"
 #include "support/scripted_server.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <cmath>
 #include <limits>
-#include "support/test_main.h"
 
 namespace wrong_typed_reply_test {
 
@@ -372,6 +372,7 @@ void WrongTypedReplyTest::a_retry_after_that_is_garbage_is_ignored() {
 }
 
 GW_TEST_GUILESS_MAIN(WrongTypedReplyTest)
+
 }  // namespace wrong_typed_reply_test
 
 #include "wrong_typed_reply_test.moc"

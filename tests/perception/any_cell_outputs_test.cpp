@@ -5,7 +5,9 @@
 #include "perception/perception.h"
 #include "sensors/lidar_input.h"
 #include "sensors/pcd_input.h"
+#include "support/scratch.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
@@ -13,8 +15,6 @@
 
 #include <fstream>
 #include <sstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace any_cell_outputs_test {
 
@@ -113,6 +113,7 @@ class AnyCellOutputsTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(AnyCellOutputsTest)
+
 }  // namespace any_cell_outputs_test
 
 #include "any_cell_outputs_test.moc"

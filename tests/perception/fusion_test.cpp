@@ -10,6 +10,7 @@
 #include "sensors/lidar_input.h"
 #include "sensors/scene_description.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/writer.h"
 
 #include <QtTest>
@@ -19,7 +20,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include "support/test_main.h"
 
 namespace fusion_test {
 
@@ -319,6 +319,7 @@ class FusionTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(FusionTest)
+
 }  // namespace fusion_test
 
 #include "fusion_test.moc"

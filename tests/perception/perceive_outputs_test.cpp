@@ -4,7 +4,9 @@
 #include "preprocess/preprocess.h"
 #include "sensors/pcd_input.h"
 #include "sensors/scene_description.h"
+#include "support/scratch.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <nlohmann/json.hpp>
@@ -13,8 +15,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace perceive_outputs_test {
 
@@ -124,6 +124,7 @@ class PerceiveOutputsTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(PerceiveOutputsTest)
+
 }  // namespace perceive_outputs_test
 
 #include "perceive_outputs_test.moc"

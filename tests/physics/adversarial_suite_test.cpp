@@ -4,8 +4,8 @@
 // scene, and by the physics simulation of the true cell (pipeline/physics, Bullet). Every variant
 // is built from the cell's exact geometry (worldgen), so "through the post" really goes through
 // the post, whatever the seed put where.
-#include "core/numbers.h"
 #include "core/files.h"
+#include "core/numbers.h"
 #include "perception/perception.h"
 #include "physics/truth_simulation.h"
 #include "plan/gripper.h"
@@ -14,6 +14,8 @@
 #include "plan/verifier.h"
 #include "segmentation/segmentation.h"
 #include "sensors/scene_description.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
 
@@ -23,8 +25,6 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace adversarial_suite_test {
 
@@ -297,6 +297,7 @@ class AdversarialSuiteTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(AdversarialSuiteTest)
+
 }  // namespace adversarial_suite_test
 
 #include "adversarial_suite_test.moc"

@@ -4,12 +4,12 @@
 // path through the stand's post.
 #include "physics/truth_simulation.h"
 #include "plan/plan.h"
+#include "support/test_main.h"
 #include "worldgen/cell.h"
 
 #include <QtTest/QtTest>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace truth_simulation_test {
 
@@ -159,6 +159,7 @@ class TruthSimulationTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(TruthSimulationTest)
+
 }  // namespace truth_simulation_test
 
 #include "truth_simulation_test.moc"

@@ -1,9 +1,9 @@
 // The plan language parser: every accepted form, every error kind with its column, bounds on
 // hostile input, and reading plans in the VLM format with its spelling variants.
 #include "plan/plan.h"
+#include "support/test_main.h"
 
 #include <QtTest>
-#include "support/test_main.h"
 
 namespace action_test {
 
@@ -187,6 +187,7 @@ class ActionTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ActionTest)
+
 }  // namespace action_test
 
 #include "action_test.moc"

@@ -1,9 +1,9 @@
 // Goal predicates read from task text, and their evaluation on simulated world states.
 #include "plan/goal.h"
 #include "plan/simulation.h"
+#include "support/test_main.h"
 
 #include <QtTest>
-#include "support/test_main.h"
 
 namespace goal_test {
 
@@ -168,6 +168,7 @@ class GoalTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(GoalTest)
+
 }  // namespace goal_test
 
 #include "goal_test.moc"

@@ -14,9 +14,9 @@
 #include "prompts/prompt_builder.h"
 #include "robot/approval.h"
 #include "support/comma_locales.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace locale_test {
 
@@ -124,6 +124,7 @@ class LocaleTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(LocaleTest)
+
 }  // namespace locale_test
 
 #include "locale_test.moc"

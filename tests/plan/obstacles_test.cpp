@@ -3,6 +3,8 @@
 #include "core/files.h"
 #include "plan/obstacles.h"
 #include "plan/scene.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -10,8 +12,6 @@
 #include <QtTest>
 
 #include <random>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace obstacles_test {
 
@@ -185,6 +185,7 @@ class ObstaclesTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ObstaclesTest)
+
 }  // namespace obstacles_test
 
 #include "obstacles_test.moc"

@@ -5,11 +5,11 @@
 // moves under the tolerance are no change; cloud points where the approved cloud had none, near a
 // remaining motion, make an obstacle, the arm's own do not.
 #include "plan/scene_change.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <algorithm>
-#include "support/test_main.h"
 
 namespace scene_change_test {
 
@@ -181,6 +181,7 @@ class SceneChangeTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(SceneChangeTest)
+
 }  // namespace scene_change_test
 
 #include "scene_change_test.moc"

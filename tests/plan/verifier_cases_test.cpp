@@ -3,12 +3,12 @@
 // message_contains, suggestion_contains}]}). The findings must match exactly, as a set.
 #include "core/files.h"
 #include "plan/verifier.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QtTest>
 
 #include <set>
-#include "support/test_main.h"
 
 namespace verifier_cases_test {
 
@@ -125,6 +125,7 @@ class VerifierCasesTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(VerifierCasesTest)
+
 }  // namespace verifier_cases_test
 
 #include "verifier_cases_test.moc"

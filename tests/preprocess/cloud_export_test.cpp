@@ -5,6 +5,7 @@
 #include "preprocess/preprocess.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <pcl/filters/voxel_grid.h>
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <map>
 #include <tuple>
-#include "support/test_main.h"
 
 namespace cloud_export_test {
 
@@ -199,6 +199,7 @@ class CloudExportTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(CloudExportTest)
+
 }  // namespace cloud_export_test
 
 #include "cloud_export_test.moc"

@@ -4,6 +4,7 @@
 #include "segmentation/segmentation.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <pcl/sample_consensus/method_types.h>
@@ -12,7 +13,6 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <random>
-#include "support/test_main.h"
 
 namespace preprocess_test {
 
@@ -187,6 +187,7 @@ class PreprocessTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(PreprocessTest)
+
 }  // namespace preprocess_test
 
 #include "preprocess_test.moc"

@@ -3,13 +3,13 @@
 #include "projection/lookup.h"
 #include "projection/projection.h"
 #include "sensors/rgbd_input.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace backprojection_test {
 
@@ -123,6 +123,7 @@ class BackprojectionTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(BackprojectionTest)
+
 }  // namespace backprojection_test
 
 #include "backprojection_test.moc"

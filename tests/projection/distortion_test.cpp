@@ -1,17 +1,17 @@
 // Lens distortion: pixels distorted and undistorted through OpenCV round-trip on calibrations with
 // strong distortion, raw images are undistorted the right way round, ROS camera_info YAML (the
 // layout camera_calibration writes) is read with its model, and bad YAML names the file and key.
-#include "transport/ros_messages.h"
 #include "projection/distortion.h"
 #include "sensors/intrinsics_io.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
+#include "transport/ros_messages.h"
 
 #include <QtTest>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace distortion_test {
 
@@ -230,6 +230,7 @@ class DistortionTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(DistortionTest)
+
 }  // namespace distortion_test
 
 #include "distortion_test.moc"

@@ -1,16 +1,16 @@
 // LiDAR-to-image projection: the KITTI frame against P2 * R0_rect * Tr_velo_to_cam computed
 // independently, the nearest-point z-buffer, and the in-front / inside-image rules.
-#include "projection/projection.h"
 #include "projection/overlay.h"
+#include "projection/projection.h"
 #include "sensors/lidar_input.h"
 #include "sensors/rgbd_input.h"
 #include "support/kitti_reference.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <cmath>
 #include <map>
-#include "support/test_main.h"
 
 namespace projection_test {
 
@@ -158,6 +158,7 @@ class ProjectionTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(ProjectionTest)
+
 }  // namespace projection_test
 
 #include "projection_test.moc"

@@ -7,9 +7,9 @@
 #include "models/offline_planner.h"
 #include "plan/scene.h"
 #include "prompts/prompt_builder.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace prompt_builder_test {
 
@@ -225,6 +225,7 @@ void PromptBuilderTest::a_built_request_drives_the_offline_planner_end_to_end() 
 }
 
 GW_TEST_GUILESS_MAIN(PromptBuilderTest)
+
 }  // namespace prompt_builder_test
 
 #include "prompt_builder_test.moc"

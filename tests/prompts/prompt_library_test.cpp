@@ -4,12 +4,12 @@
 #include "core/files.h"
 #include "models/json_schema.h"
 #include "prompts/prompt_library.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <filesystem>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace prompt_library_test {
 
@@ -142,6 +142,7 @@ void PromptLibraryTest::names_that_leave_the_folder_are_refused() {
 }
 
 GW_TEST_GUILESS_MAIN(PromptLibraryTest)
+
 }  // namespace prompt_library_test
 
 #include "prompt_library_test.moc"

@@ -1,9 +1,9 @@
 // The prompt template language: values, lists, conditions and comments render as documented,
 // section-only lines vanish, and every mistake is reported with its file and line.
 #include "prompts/text_template.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace text_template_test {
 
@@ -105,6 +105,7 @@ void TextTemplateTest::refuses_oversized_templates_and_output() {
 }
 
 GW_TEST_GUILESS_MAIN(TextTemplateTest)
+
 }  // namespace text_template_test
 
 #include "text_template_test.moc"

@@ -5,13 +5,13 @@
 // naming the file and the record.
 #include "document/input_source.h"
 #include "support/recording_writers.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <filesystem>
 #include <fstream>
 #include <tuple>
-#include "support/test_main.h"
 
 namespace bag_recording_test {
 
@@ -185,6 +185,7 @@ class BagRecordingTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(BagRecordingTest)
+
 }  // namespace bag_recording_test
 
 #include "bag_recording_test.moc"

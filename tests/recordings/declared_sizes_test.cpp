@@ -7,6 +7,7 @@
 #include "recordings/message_codecs.h"
 #include "recordings/recording.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
@@ -18,7 +19,6 @@
 #include <fstream>
 #include <sstream>
 #include <sys/resource.h>
-#include "support/test_main.h"
 
 namespace declared_sizes_test {
 
@@ -246,6 +246,7 @@ class DeclaredSizesTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(DeclaredSizesTest)
+
 }  // namespace declared_sizes_test
 
 #include "declared_sizes_test.moc"

@@ -4,15 +4,15 @@
 // camera pose follows /tf, and bad files (truncated, a chunk whose CRC is wrong, an unknown
 // chunk compression or message encoding) are errors naming the file and the record.
 #include "document/input_source.h"
-#include "support/recording_writers.h"
 #include "support/peers.h"
+#include "support/recording_writers.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include "support/test_main.h"
 
 namespace mcap_recording_test {
 
@@ -146,6 +146,7 @@ class McapRecordingTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(McapRecordingTest)
+
 }  // namespace mcap_recording_test
 
 #include "mcap_recording_test.moc"

@@ -3,6 +3,7 @@
 // sequence lengths are corrupt (4 G bytes of image data, 4 G cloud fields, 4 G transforms) is an
 // error naming it before anything of that size is allocated, as is every truncation of a valid one.
 #include "recordings/message_codecs.h"
+#include "support/test_main.h"
 
 #include <ros/serialization.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -14,7 +15,6 @@
 
 #include <cstring>
 #include <string>
-#include "support/test_main.h"
 
 namespace message_codecs_test {
 
@@ -185,6 +185,7 @@ class MessageCodecsTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(MessageCodecsTest)
+
 }  // namespace message_codecs_test
 
 #include "message_codecs_test.moc"

@@ -5,14 +5,14 @@
 #include "robot/approval.h"
 #include "robot/bound_plan.h"
 #include "robot/operator_keys.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <sys/stat.h>
 
 #include <filesystem>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace approval_binding_test {
 
@@ -277,6 +277,7 @@ void ApprovalBindingTest::the_authority_refuses_each_change_with_its_reason() {
 }
 
 GW_TEST_GUILESS_MAIN(ApprovalBindingTest)
+
 }  // namespace approval_binding_test
 
 #include "approval_binding_test.moc"

@@ -2,11 +2,13 @@
 // own reason, and each test starts from a fresh approval and a fresh ledger, so that no refusal
 // can pass on an earlier test's "already used" (the forged-hash case fails on the hash, with the
 // approval still unused in its ledger). The scene is a real scene.json beside a real PCD cloud.
+#include "core/sha256.h"
 #include "robot/approval_ledger.h"
 #include "robot/approval_unit.h"
 #include "robot/bound_plan.h"
 #include "robot/operator_keys.h"
-#include "core/sha256.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -15,8 +17,6 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace approval_unit_test {
 
@@ -403,6 +403,7 @@ class ApprovalUnitTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(ApprovalUnitTest)
+
 }  // namespace approval_unit_test
 
 #include "approval_unit_test.moc"

@@ -6,6 +6,8 @@
 #include "plan/scene.h"
 #include "plan/verifier.h"
 #include "robot/arm_model.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -15,8 +17,6 @@
 #include <iterator>
 #include <memory>
 #include <random>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace kinematics_test {
 
@@ -325,6 +325,7 @@ class KinematicsTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(KinematicsTest)
+
 }  // namespace kinematics_test
 
 #include "kinematics_test.moc"

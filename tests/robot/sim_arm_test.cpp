@@ -5,11 +5,11 @@
 #include "plan/verifier.h"
 #include "robot/approval.h"
 #include "robot/sim_arm.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <memory>
-#include "support/test_main.h"
 
 namespace sim_arm_test {
 
@@ -347,6 +347,7 @@ class SimArmTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(SimArmTest)
+
 }  // namespace sim_arm_test
 
 #include "sim_arm_test.moc"

@@ -2,15 +2,15 @@
 // CameraInfo declaring 20000 x 20000 beside a one-point cloud, a PLY header whose element count
 // times its properties' bytes exceeds the file (binary and ASCII), while honest small files still
 // read.
-#include "transport/ros_messages.h"
 #include "sensors/cloud_blob.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
+#include "transport/ros_messages.h"
 
 #include <QtTest>
 
 #include <filesystem>
 #include <fstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace hostile_input_test {
 
@@ -128,6 +128,7 @@ void HostileInputTest::a_ply_header_claiming_more_than_the_file_holds_is_refused
 }
 
 GW_TEST_GUILESS_MAIN(HostileInputTest)
+
 }  // namespace hostile_input_test
 
 #include "hostile_input_test.moc"

@@ -461,6 +461,7 @@ class LiveSensorTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(LiveSensorTest)
+
 }  // namespace live_sensor_test
 
 #include "live_sensor_test.moc"

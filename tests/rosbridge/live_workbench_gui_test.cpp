@@ -81,6 +81,7 @@ class LiveWorkbenchTest : public QObject {
 };
 
 GW_TEST_MAIN(LiveWorkbenchTest)
+
 }  // namespace live_workbench_gui_test
 
 #include "live_workbench_gui_test.moc"

@@ -377,6 +377,7 @@ class RosbridgeClientTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(RosbridgeClientTest)
+
 }  // namespace rosbridge_client_test
 
 #include "rosbridge_client_test.moc"

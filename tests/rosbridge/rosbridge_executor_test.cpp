@@ -623,6 +623,7 @@ class RosbridgeExecutorTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(RosbridgeExecutorTest)
+
 }  // namespace rosbridge_executor_test
 
 #include "rosbridge_executor_test.moc"

@@ -210,6 +210,7 @@ void RosbridgeFaultMatrixTest::each_fault_is_handled_as_its_row_says() {
 }
 
 GW_TEST_GUILESS_MAIN(RosbridgeFaultMatrixTest)
+
 }  // namespace rosbridge_fault_matrix_test
 
 #include "rosbridge_fault_matrix_test.moc"

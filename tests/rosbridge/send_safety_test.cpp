@@ -10,6 +10,8 @@
 #include "robot/arm_model.h"
 #include "robot/bound_plan.h"
 #include "support/rosbridge_test_server.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QElapsedTimer>
 #include <QEventLoop>
@@ -29,8 +31,6 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace send_safety_test {
 
@@ -735,6 +735,7 @@ class SendSafetyTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(SendSafetyTest)
+
 }  // namespace send_safety_test
 
 #include "send_safety_test.moc"

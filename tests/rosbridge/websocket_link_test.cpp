@@ -106,6 +106,7 @@ class WebSocketLinkTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(WebSocketLinkTest)
+
 }  // namespace websocket_link_test
 
 #include "websocket_link_test.moc"

@@ -6,6 +6,7 @@
 #include "segmentation/segmentation.h"
 #include "support/scratch.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QProcess>
 #include <QtTest>
@@ -14,7 +15,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace mask_formats_test {
 
@@ -188,6 +188,7 @@ class MaskFormatsTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(MaskFormatsTest)
+
 }  // namespace mask_formats_test
 
 #include "mask_formats_test.moc"

@@ -9,6 +9,7 @@
 #include "segmentation/onnx_segmenter.h"
 #include "support/scratch.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QFile>
 #include <QProcess>
@@ -18,7 +19,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace onnx_segmenter_test {
 
@@ -256,6 +256,7 @@ class OnnxSegmenterTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(OnnxSegmenterTest)
+
 }  // namespace onnx_segmenter_test
 
 #include "onnx_segmenter_test.moc"

@@ -5,12 +5,12 @@
 #include "segmentation/segmentation.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <limits>
 #include <numeric>
-#include "support/test_main.h"
 
 namespace organized_segmenter_test {
 
@@ -165,6 +165,7 @@ class OrganizedSegmenterTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(OrganizedSegmenterTest)
+
 }  // namespace organized_segmenter_test
 
 #include "organized_segmenter_test.moc"

@@ -8,6 +8,7 @@
 #include "segmentation/segmentation.h"
 #include "sensors/file_formats.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 #include "worldgen/render.h"
 
 #include <QtTest>
@@ -21,7 +22,6 @@
 #include <ctime>
 #include <cstdlib>
 #include <map>
-#include "support/test_main.h"
 
 namespace room_segmenter_test {
 
@@ -440,6 +440,7 @@ class RoomSegmenterTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(RoomSegmenterTest)
+
 }  // namespace room_segmenter_test
 
 #include "room_segmenter_test.moc"

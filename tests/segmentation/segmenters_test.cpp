@@ -3,7 +3,9 @@
 // segmenter's renumbering and error cases.
 #include "segmentation/segmentation.h"
 #include "sensors/pcd_input.h"
+#include "support/scratch.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <opencv2/imgcodecs.hpp>
@@ -18,8 +20,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace segmenters_test {
 
@@ -201,6 +201,7 @@ class SegmentersTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(SegmentersTest)
+
 }  // namespace segmenters_test
 
 #include "segmenters_test.moc"

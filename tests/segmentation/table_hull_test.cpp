@@ -4,12 +4,12 @@
 #include "segmentation/tabletop_table.h"
 #include "sensors/pcd_input.h"
 #include "support/synthetic_frames.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 #include <opencv2/imgproc.hpp>
 
 #include <random>
-#include "support/test_main.h"
 
 namespace table_hull_test {
 
@@ -98,6 +98,7 @@ class TableHullTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(TableHullTest)
+
 }  // namespace table_hull_test
 
 #include "table_hull_test.moc"

@@ -8,6 +8,7 @@
 #include "sensors/scene_description.h"
 #include "sensors/trajectory.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -18,7 +19,6 @@
 
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace bad_input_test {
 
@@ -330,6 +330,7 @@ class BadInputTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(BadInputTest)
+
 }  // namespace bad_input_test
 
 #include "bad_input_test.moc"

@@ -5,11 +5,11 @@
 #include "sensors/camera_to_base_file.h"
 #include "sensors/intrinsics_io.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace calibration_files_test {
 
@@ -232,6 +232,7 @@ class CalibrationFilesTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(CalibrationFilesTest)
+
 }  // namespace calibration_files_test
 
 #include "calibration_files_test.moc"

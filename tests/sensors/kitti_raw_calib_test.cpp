@@ -3,12 +3,12 @@
 // the raw layout, give exactly the same projection, and missing files and keys are named.
 #include "sensors/lidar_input.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <filesystem>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace kitti_raw_calib_test {
 
@@ -79,6 +79,7 @@ class KittiRawCalibTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(KittiRawCalibTest)
+
 }  // namespace kitti_raw_calib_test
 
 #include "kitti_raw_calib_test.moc"

@@ -1,8 +1,9 @@
 // LiDAR input: the KITTI scan and calibration (P2's 4th column folded into the transform), PCD and
 // PLY scans through PCL, and the LiDAR + camera frame source with KITTI or explicit calibration.
-#include "sensors/lidar_input.h"
 #include "sensors/frame_source.h"
+#include "sensors/lidar_input.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -14,7 +15,6 @@
 #include <cstring>
 #include <fstream>
 #include <random>
-#include "support/test_main.h"
 
 namespace lidar_input_test {
 
@@ -149,6 +149,7 @@ class LidarInputTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(LidarInputTest)
+
 }  // namespace lidar_input_test
 
 #include "lidar_input_test.moc"

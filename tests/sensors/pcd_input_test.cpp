@@ -3,6 +3,7 @@
 #include "sensors/cloud_blob.h"
 #include "sensors/pcd_input.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -11,7 +12,6 @@
 
 #include <cmath>
 #include <cstring>
-#include "support/test_main.h"
 
 namespace pcd_input_test {
 
@@ -182,6 +182,7 @@ class PcdInputTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(PcdInputTest)
+
 }  // namespace pcd_input_test
 
 #include "pcd_input_test.moc"

@@ -1,9 +1,10 @@
 // RGB-D pairs: TUM (scale 5000) and Redwood (scale 1000) depth in metres, float depth images,
 // intrinsics from "fx,fy,cx,cy" text and Open3D JSON, and the single-pair frame source.
-#include "sensors/rgbd_input.h"
 #include "sensors/frame_source.h"
 #include "sensors/intrinsics_io.h"
+#include "sensors/rgbd_input.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 #include "support/under_ci.h"
 
 #include <QtTest>
@@ -11,7 +12,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace rgbd_input_test {
 
@@ -150,6 +150,7 @@ class RgbdInputTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(RgbdInputTest)
+
 }  // namespace rgbd_input_test
 
 #include "rgbd_input_test.moc"

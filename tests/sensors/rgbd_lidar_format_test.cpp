@@ -7,6 +7,7 @@
 #include "sensors/file_formats.h"
 #include "sensors/scene_description.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/writer.h"
 
 #include <QtTest>
@@ -14,7 +15,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include "support/test_main.h"
 
 namespace rgbd_lidar_format_test {
 
@@ -201,6 +201,7 @@ class RgbdLidarFormatTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(RgbdLidarFormatTest)
+
 }  // namespace rgbd_lidar_format_test
 
 #include "rgbd_lidar_format_test.moc"

@@ -3,6 +3,7 @@
 #include "sensors/scene_description.h"
 #include "sensors/trajectory.h"
 #include "support/test_files.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
@@ -11,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include "support/test_main.h"
 
 namespace scene_description_test {
 
@@ -180,6 +180,7 @@ class SceneDescriptionTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(SceneDescriptionTest)
+
 }  // namespace scene_description_test
 
 #include "scene_description_test.moc"

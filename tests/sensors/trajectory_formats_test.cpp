@@ -4,11 +4,11 @@
 #include "support/test_files.h"
 
 #include "core/numbers.h"
+#include "support/test_main.h"
 
 #include <QtTest>
 
 #include <fstream>
-#include "support/test_main.h"
 
 namespace trajectory_formats_test {
 
@@ -88,6 +88,7 @@ class TrajectoryFormatsTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(TrajectoryFormatsTest)
+
 }  // namespace trajectory_formats_test
 
 #include "trajectory_formats_test.moc"

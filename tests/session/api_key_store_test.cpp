@@ -6,6 +6,7 @@
 #include "session/api_key_store.h"
 #include "session/workbench_settings.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QFile>
@@ -15,7 +16,6 @@
 #include <QtTest>
 
 #include <memory>
-#include "support/test_main.h"
 
 namespace api_key_store_test {
 
@@ -211,6 +211,7 @@ class ApiKeyStoreTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(ApiKeyStoreTest)
+
 }  // namespace api_key_store_test
 
 #include "api_key_store_test.moc"

@@ -7,9 +7,9 @@
 #include "loop/replan.h"
 #include "plan/plan.h"
 #include "session/replan_review.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace replan_review_test {
 
@@ -143,6 +143,7 @@ class ReplanReviewTest : public QObject {
 };
 
 GW_TEST_MAIN(ReplanReviewTest)
+
 }  // namespace replan_review_test
 
 #include "replan_review_test.moc"

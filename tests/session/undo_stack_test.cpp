@@ -4,6 +4,7 @@
 // name taken back would change the scene under the loop). And the process loads no QtWidgets.
 #include "session/workbench.h"
 #include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QDir>
 #include <QFile>
@@ -12,7 +13,6 @@
 #include <QtTest>
 
 #include <string>
-#include "support/test_main.h"
 
 namespace undo_stack_test {
 
@@ -138,6 +138,7 @@ void UndoStackTest::the_session_library_loads_no_qt_widgets() {
 }
 
 GW_TEST_GUILESS_MAIN(UndoStackTest)
+
 }  // namespace undo_stack_test
 
 #include "undo_stack_test.moc"

@@ -1,11 +1,11 @@
 // The workspace setting: kept in the settings file and read back, checked (a malformed box names
 // the setting and keeps the defaults), and taken from the settings JSON.
 #include "session/workbench_settings.h"
+#include "support/test_main.h"
 
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QtTest>
-#include "support/test_main.h"
 
 namespace workspace_setting_test {
 
@@ -50,6 +50,7 @@ class WorkspaceSettingTest : public QObject {
 };
 
 GW_TEST_APPLESS_MAIN(WorkspaceSettingTest)
+
 }  // namespace workspace_setting_test
 
 #include "workspace_setting_test.moc"

@@ -8,6 +8,7 @@
 #include "robot/sim_arm.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QApplication>
 #include <QtTest/QtTest>
@@ -15,7 +16,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include "support/test_main.h"
 
 namespace arm_view_gui_test {
 
@@ -440,6 +440,7 @@ int testMain(int argc, char** argv) {
   ArmViewTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace arm_view_gui_test

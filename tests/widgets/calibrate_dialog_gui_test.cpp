@@ -8,6 +8,7 @@
 #include "core/files.h"
 #include "core/json_limits.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 #include "worldgen/board_scene.h"
 #include "worldgen/writer.h"
 
@@ -18,7 +19,6 @@
 
 #include <fstream>
 #include <sstream>
-#include "support/test_main.h"
 
 namespace calibrate_dialog_gui_test {
 
@@ -110,6 +110,7 @@ class CalibrateDialogTest : public QObject {
 };
 
 GW_TEST_MAIN(CalibrateDialogTest)
+
 }  // namespace calibrate_dialog_gui_test
 
 #include "calibrate_dialog_gui_test.moc"

@@ -13,6 +13,7 @@
 #include "plan/action.h"
 #include "plan/plan.h"
 #include "plan/verifier.h"
+#include "support/test_main.h"
 
 #include <QAction>
 #include <QListWidget>
@@ -24,7 +25,6 @@
 #include <array>
 #include <string>
 #include <vector>
-#include "support/test_main.h"
 
 namespace fake_facet_gui_test {
 
@@ -234,6 +234,7 @@ void FakeFacetTest::the_execution_dock_follows_the_facet() {
 }
 
 GW_TEST_MAIN(FakeFacetTest)
+
 }  // namespace fake_facet_gui_test
 
 #include "fake_facet_gui_test.moc"

@@ -7,6 +7,7 @@
 #include "projection/fusion.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 #include "worldgen/writer.h"
 
 #include <QApplication>
@@ -14,7 +15,6 @@
 #include <QtTest/QtTest>
 
 #include <cmath>
-#include "support/test_main.h"
 
 namespace fusion_views_gui_test {
 
@@ -130,6 +130,7 @@ class FusionViewsGuiTest : public QObject {
 };
 
 GW_TEST_MAIN(FusionViewsGuiTest)
+
 }  // namespace fusion_views_gui_test
 
 #include "fusion_views_gui_test.moc"

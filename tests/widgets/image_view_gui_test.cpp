@@ -6,13 +6,13 @@
 #include "document/colour_scale.h"
 #include "image/image_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QApplication>
 #include <QtTest/QtTest>
 
 #include <cmath>
 #include <optional>
-#include "support/test_main.h"
 
 namespace image_view_gui_test {
 
@@ -186,6 +186,7 @@ int testMain(int argc, char** argv) {
   ImageViewGuiTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace image_view_gui_test

@@ -21,6 +21,7 @@
 #include "support/gui_support.h"
 
 #include "common/colormap.h"
+#include "support/test_main.h"
 
 #include <QApplication>
 #include <QCheckBox>
@@ -38,7 +39,6 @@
 
 #include <cmath>
 #include <memory>
-#include "support/test_main.h"
 
 namespace legends_gui_test {
 
@@ -465,6 +465,7 @@ int testMain(int argc, char** argv) {
   LegendsTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace legends_gui_test

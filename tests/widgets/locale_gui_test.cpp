@@ -6,6 +6,7 @@
 // checks that the workbench's own code is locale-independent.
 #include "plan/plan_table_model.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QApplication>
 #include <QLocale>
@@ -14,7 +15,6 @@
 #include <clocale>
 #include <cstdlib>
 #include <cstring>
-#include "support/test_main.h"
 
 namespace locale_gui_test {
 
@@ -91,6 +91,7 @@ int testMain(int argc, char** argv) {
   LocaleGuiTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace locale_gui_test

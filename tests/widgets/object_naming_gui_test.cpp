@@ -8,6 +8,7 @@
 #include "plan/plan_editor.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QAction>
 #include <QApplication>
@@ -16,7 +17,6 @@
 #include <QLineEdit>
 #include <QUndoStack>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace object_naming_gui_test {
 
@@ -156,6 +156,7 @@ class ObjectNamingTest : public QObject {
 };
 
 GW_TEST_MAIN(ObjectNamingTest)
+
 }  // namespace object_naming_gui_test
 
 #include "object_naming_gui_test.moc"

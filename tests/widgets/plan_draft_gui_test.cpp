@@ -3,13 +3,13 @@
 // go stale on any change of plan, frame or marker and are used up by a Send, and Send is enabled
 // only when every step is approved at the current revision and the real verifier finds nothing.
 #include "models/offline_planner.h"
-#include "session/plan_editing.h"
 #include "plan/verifier.h"
+#include "session/plan_editing.h"
+#include "support/test_main.h"
 
 #include <QtTest/QtTest>
 
 #include <random>
-#include "support/test_main.h"
 
 namespace plan_draft_gui_test {
 
@@ -443,6 +443,7 @@ void PlanDraftTest::random_edit_sequences_never_enable_send_wrongly() {
 }
 
 GW_TEST_GUILESS_MAIN(PlanDraftTest)
+
 }  // namespace plan_draft_gui_test
 
 #include "plan_draft_gui_test.moc"

@@ -19,6 +19,7 @@
 #include "plan/plan_table_model.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
 
@@ -33,7 +34,6 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include "support/test_main.h"
 
 namespace replan_flow_gui_test {
 
@@ -345,6 +345,7 @@ class ReplanFlowGuiTest : public QObject {
 };
 
 GW_TEST_MAIN(ReplanFlowGuiTest)
+
 }  // namespace replan_flow_gui_test
 
 #include "replan_flow_gui_test.moc"

@@ -10,6 +10,7 @@
 #include "settings/settings_dialog.h"
 #include "support/changed_cells.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
 
@@ -23,7 +24,6 @@
 #include <QtTest/QtTest>
 
 #include <fstream>
-#include "support/test_main.h"
 
 namespace scene_watch_gui_test {
 
@@ -188,6 +188,7 @@ class SceneWatchGuiTest : public QObject {
 };
 
 GW_TEST_MAIN(SceneWatchGuiTest)
+
 }  // namespace scene_watch_gui_test
 
 #include "scene_watch_gui_test.moc"

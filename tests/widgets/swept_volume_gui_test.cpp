@@ -4,11 +4,11 @@
 // kept as tmp/swept_volume_gui_test/swept.png.
 #include "plan/gripper.h"
 #include "scene3d/scene_view.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 
 #include <QApplication>
 #include <QtTest/QtTest>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace swept_volume_gui_test {
 
@@ -97,6 +97,7 @@ class SweptVolumeTest : public QObject {
 };
 
 GW_TEST_MAIN(SweptVolumeTest)
+
 }  // namespace swept_volume_gui_test
 
 #include "swept_volume_gui_test.moc"

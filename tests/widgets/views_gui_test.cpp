@@ -7,6 +7,7 @@
 #include "plan/plan_editor.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QApplication>
 #include <QCheckBox>
@@ -15,7 +16,6 @@
 #include <QtTest/QtTest>
 
 #include <memory>
-#include "support/test_main.h"
 
 namespace views_gui_test {
 
@@ -193,6 +193,7 @@ int testMain(int argc, char** argv) {
   ViewsTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace views_gui_test

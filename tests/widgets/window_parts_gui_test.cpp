@@ -3,11 +3,12 @@
 // Ok / Warn / Error per component, and the settings dialog refuses what the settings refuse.
 #include "common/status_board.h"
 #include "frames/frames_panel.h"
+#include "layout/dock_layout.h"
 #include "plan/plan_editor.h"
 #include "settings/settings_dialog.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 #include "taskbar/task_bar.h"
-#include "layout/dock_layout.h"
 
 #include <QAction>
 #include <QComboBox>
@@ -23,7 +24,6 @@
 #include <QSettings>
 #include <QUrl>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace window_parts_gui_test {
 
@@ -235,6 +235,7 @@ int testMain(int argc, char** argv) {
   WindowPartsTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace window_parts_gui_test

@@ -5,6 +5,7 @@
 #include "window/main_window.h"
 
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QAction>
 #include <QDockWidget>
@@ -13,7 +14,6 @@
 #include <QToolBar>
 #include <QToolButton>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace window_size_gui_test {
 
@@ -93,6 +93,7 @@ int testMain(int argc, char** argv) {
   WindowSizeTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace window_size_gui_test

@@ -2,16 +2,17 @@
 // offline planner runs through the supervision loop on a worker thread, the dialogue fills, the
 // operator edits a step, undoes it, approves all, sends, and a later marker move makes the
 // approvals stale. Also every input form, bad inputs, sessions, and the settings' key rule.
+#include "archive/archive.h"
 #include "dialogue/confidence_chart.h"
 #include "dialogue/dialogue_panel.h"
 #include "image/image_panel.h"
 #include "models/offline_planner.h"
 #include "plan/plan_editor.h"
-#include "archive/archive.h"
 #include "plan/plan_table_model.h"
 #include "robot/approval_ledger.h"
 #include "robot/operator_keys.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 
 #include <QAction>
 #include <QApplication>
@@ -19,7 +20,6 @@
 #include <QSettings>
 #include <QTableView>
 #include <QtTest/QtTest>
-#include "support/test_main.h"
 
 namespace workbench_gui_test {
 
@@ -630,6 +630,7 @@ int testMain(int argc, char** argv) {
   WorkbenchTest test;
   return QTest::qExec(&test, argc, argv);
 }
+
 GW_TEST_CUSTOM_MAIN(testMain)
 
 }  // namespace workbench_gui_test

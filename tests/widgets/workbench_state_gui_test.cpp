@@ -5,12 +5,13 @@
 // a marker drag is an undo step that flags the steps aimed at the old point, an evaluation case
 // whose reference misses its goal is refused, and an applied calibration survives a session.
 #include "archive/archive.h"
-#include "eval/authored_case.h"
 #include "dialogue/dialogue_panel.h"
+#include "eval/authored_case.h"
 #include "execution/execution_panel.h"
 #include "plan/plan_editor.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/test_main.h"
 #include "window/main_window.h"
 
 #include <QApplication>
@@ -24,7 +25,6 @@
 #include <QtTest/QtTest>
 
 #include <filesystem>
-#include "support/test_main.h"
 
 namespace workbench_state_gui_test {
 
@@ -465,6 +465,7 @@ void WorkbenchStateTest::the_window_raises_the_dialogue_on_run_and_titles_the_se
 }
 
 GW_TEST_MAIN(WorkbenchStateTest)
+
 }  // namespace workbench_state_gui_test
 
 #include "workbench_state_gui_test.moc"

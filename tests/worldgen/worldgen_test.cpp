@@ -6,6 +6,8 @@
 #include "plan/verifier.h"
 #include "segmentation/segmentation.h"
 #include "sensors/scene_description.h"
+#include "support/scratch.h"
+#include "support/test_main.h"
 #include "worldgen/render.h"
 #include "worldgen/writer.h"
 
@@ -16,8 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include "support/scratch.h"
-#include "support/test_main.h"
 
 namespace worldgen_test {
 
@@ -203,6 +203,7 @@ class WorldgenTest : public QObject {
 };
 
 GW_TEST_GUILESS_MAIN(WorldgenTest)
+
 }  // namespace worldgen_test
 
 #include "worldgen_test.moc"
