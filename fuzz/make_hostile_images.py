@@ -105,6 +105,9 @@ FILES = {
     "gif_declares_huge_frame.bin": b"GIF89a" + struct.pack("<HHBBB", 65535, 65535, 0, 0, 0) + b";",
     "dicom_preamble.bin": bytes(128) + b"DICM" + bytes(16),
     "bigtiff_declares_huge_frame.bin": b"II+\0" + struct.pack("<HHQ", 8, 0, 16) + bytes(16),
+    # imgcodecs hands these to GDAL's NITF and DTED drivers.
+    "nitf_opened_by_gdal.bin": b"NITF02.10" + b"x" * 64,
+    "dted_opened_by_gdal.bin": b"x" * 140 + b"DTED" + b"x" * 16,
 }
 
 

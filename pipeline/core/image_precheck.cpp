@@ -361,13 +361,17 @@ const char* unreadFormat(const unsigned char* b, std::size_t n) {
   if (startsWith(b, n, "GIF87a", 6) || startsWith(b, n, "GIF89a", 6)) return "a GIF image";
   if (startsWith(b, n, "II+\0", 4) || startsWith(b, n, "MM\0+", 4)) return "a BigTIFF image";
   if (n >= 132 && std::memcmp(b + 128, "DICM", 4) == 0) return "a DICOM image";
+  // imgcodecs hands these two signatures to GDAL (its NITF and DTED drivers), a decoder of its own
+  // far beyond the formats Groundwork reads.
+  if (startsWith(b, n, "NITF", 4) || startsWith(b, n, "NSIF", 4)) return "a NITF image";
+  if (n >= 144 && std::memcmp(b + 140, "DTED", 4) == 0) return "a DTED elevation file";
   return nullptr;
 }
 
 }  // namespace
 
 std::string precheckImage(const ReadAt& read, std::uint64_t size) {
-  unsigned char b[132] = {};
+  unsigned char b[144] = {};
   const std::size_t n = read(0, b, std::size_t(std::min<std::uint64_t>(size, sizeof b)));
   const Bytes in(read, size);
   if (startsWith(b, n, "\x89PNG\r\n\x1a\n", 8)) return checkPng(in);

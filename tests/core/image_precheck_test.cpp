@@ -158,6 +158,10 @@ class ImagePrecheckTest : public QObject {
     row("gif", std::string("GIF89a\xff\xff\xff\xff\0\0\0;", 14), "a GIF image");
     row("dicom", std::string(128, '\0') + "DICM" + std::string(16, '\0'), "a DICOM image");
     row("bigtiff", std::string("II+\0\x08\0\0\0", 8) + std::string(16, '\0'), "a BigTIFF image");
+    // Found by the long run: imgcodecs opens these with GDAL.
+    row("nitf", "NITF02.10" + std::string(64, 'x'), "a NITF image");
+    row("nsif", "NSIF01.00" + std::string(64, 'x'), "a NITF image");
+    row("dted", std::string(140, 'x') + "DTED" + std::string(16, 'x'), "a DTED elevation file");
   }
   void hostile_headers_are_refused_before_decoding() {
     QFETCH(QByteArray, bytes);
@@ -239,7 +243,7 @@ class ImagePrecheckTest : public QObject {
       QVERIFY2(refused, decoded.error().c_str());
       ++files;
     }
-    QVERIFY2(files >= 27, std::to_string(files).c_str());
+    QVERIFY2(files >= 29, std::to_string(files).c_str());
   }
 };
 
