@@ -93,6 +93,7 @@ add_library(gw_test_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cp
 target_include_directories(gw_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gw_test_main PUBLIC Qt6::Test Qt6::Core)
 target_compile_options(gw_test_main PRIVATE ${_test_flags})
+target_compile_definitions(gw_test_main PRIVATE GW_TEST_TMP_ROOT="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 
 set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pcd_input_test cloud_export_test
                                 segmenters_test preprocess_test)

@@ -1,5 +1,6 @@
 // The main() of every test executable: runs the registered test (tests/support/test_main.h) its
 // first argument names, with the rest of the arguments for QtTest; `--list` names them all.
+// GW_TEST_TMP, the test's scratch folder, is CTest's tests/tmp/<test> unless already set.
 #include "support/test_main.h"
 
 #include <cstdio>
@@ -8,6 +9,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace gw::test {
 namespace {
@@ -51,6 +54,15 @@ int main(int argc, char** argv) {
   if (found == tests.end()) {
     std::fprintf(stderr, "%s: no test named '%s'; tests in this executable:\n", argv[0], argv[1]);
     list(stderr);
+    return 2;
+  }
+  // Run by hand (not by CTest): the test's scratch folder is the one CTest would give it, set
+  // before the process starts again, since file-scope constants of the tests read it on start-up.
+  const char* scratch = std::getenv("GW_TEST_TMP");
+  if (!scratch || !*scratch) {
+    const std::string dir = std::string(GW_TEST_TMP_ROOT) + "/" + argv[1];
+    if (setenv("GW_TEST_TMP", dir.c_str(), 1) == 0) execv("/proc/self/exe", argv);
+    std::fprintf(stderr, "%s: cannot start again with GW_TEST_TMP=%s\n", argv[0], dir.c_str());
     return 2;
   }
   // QtTest sees the executable and the arguments after the test's name.
