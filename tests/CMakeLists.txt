@@ -63,7 +63,7 @@ target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
 # the workbench one drives the widgets.
 target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)
 
-# Skips show: CTest has no state per test function, so an executable is reported Skipped when
+# Skips show: CTest has no state per test function, so a test (file) is reported Skipped when
 # none of its functions failed and at least one skipped (QSKIP); its output says which and why,
 # and QtTest's totals line counts them. The rule reads that totals line ("Totals: 7 passed,
 # 0 failed, 1 skipped, ..."), not the exit status: CTest's skip rule wins over a failing exit
