@@ -7,9 +7,10 @@ an independent writer for the recordings tests (and resources/samples/redwood_li
       (millimetres), CameraInfo, an organized XYZRGB PointCloud2, a static transform
   write_bag.py yuv OUT.bag DATA_DIR       a yuv422 colour Image (an encoding the reader refuses)
       with the TUM depth and camera info
-  write_bag.py redwood OUT.bag DATA_DIR [--frames N] [--compressed]
+  write_bag.py redwood OUT.bag DATA_DIR [--frames N] [--compressed [--colour-file FILE]]
       the Redwood living-room frames at 30 Hz (depth 7 ms after colour) with the camera's pose
-      in /tf from trajectory.log; --compressed writes jpeg colour and png depth
+      in /tf from trajectory.log; --compressed writes jpeg colour and png depth, --colour-file
+      the bytes of FILE as every colour CompressedImage (a hostile image inside a real bag)
 """
 import argparse
 import sys
@@ -156,7 +157,7 @@ def read_trajectory(path):
     return poses
 
 
-def write_redwood(out, data, frames, compress):
+def write_redwood(out, data, frames, compress, colour_bytes=None):
     root = f"{data}/redwood_livingroom"
     poses = read_trajectory(f"{root}/trajectory.log")
     optical = "camera_optical"
@@ -168,8 +169,12 @@ def write_redwood(out, data, frames, compress):
             bag.write("/camera/color/camera_info", camera_info(640, 480, t, optical), t)
             colour_file, depth_file = f"{root}/color/{i:05d}.jpg", f"{root}/depth/{i:05d}.png"
             if compress:
-                with open(colour_file, "rb") as f:
-                    bag.write("/camera/color/image_raw/compressed", compressed(f.read(), "jpeg", t, optical), t)
+                if colour_bytes is None:
+                    with open(colour_file, "rb") as f:
+                        colour_bytes_i = f.read()
+                else:
+                    colour_bytes_i = colour_bytes
+                bag.write("/camera/color/image_raw/compressed", compressed(colour_bytes_i, "jpeg", t, optical), t)
                 with open(depth_file, "rb") as f:
                     bag.write("/camera/depth/image_rect_raw/compressed", compressed(f.read(), "png", td, optical), td)
             else:
@@ -186,13 +191,15 @@ def main():
     p.add_argument("data")
     p.add_argument("--frames", type=int, default=5)
     p.add_argument("--compressed", action="store_true")
+    p.add_argument("--colour-file")
     a = p.parse_args()
+    colour = open(a.colour_file, "rb").read() if a.colour_file else None
     if a.kind == "tum":
         write_tum(a.out, a.data)
     elif a.kind == "yuv":
         write_yuv(a.out, a.data)
     else:
-        write_redwood(a.out, a.data, a.frames, a.compressed)
+        write_redwood(a.out, a.data, a.frames, a.compressed, colour)
     return 0
 
 
