@@ -30,16 +30,11 @@ namespace execute_from_step_rosbridge_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 using gw::test::tmpPath;
+using gw::test::writeJson;
 using nlohmann::json;
-
-json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  return json::parse(in, nullptr, false);
-}
-
-void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
 
 std::string sha256(const std::string& text) {
   return QCryptographicHash::hash(QByteArray::fromStdString(text), QCryptographicHash::Sha256).toHex().toStdString();

@@ -26,19 +26,13 @@ namespace execute_watch_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 using gw::test::tmpPath;
+using gw::test::writeJson;
 using nlohmann::json;
 
 const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
-
-json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  return json::parse(in, nullptr, false);
-}
-
-void writeJson(const QString& path, const json& j) { std::ofstream(path.toStdString()) << j.dump(2); }
-
 
 }  // namespace
 

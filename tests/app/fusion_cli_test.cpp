@@ -17,13 +17,9 @@ namespace fusion_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 QString tmp(const QString& name) { return gw::test::tmpPath(name); }
-
-nlohmann::json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  return nlohmann::json::parse(in, nullptr, false);
-}
 
 double distanceToSurface(const nlohmann::json& truthObject, const nlohmann::json& p) {
   double best = std::numeric_limits<double>::infinity();

@@ -13,12 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
-#include <sstream>
 
 namespace gui_recovery_test {
 
 namespace {
 
+using gw::test::readJson;
 using gw::test::sourcePath;
 using gw::test::tmpPath;
 
@@ -27,13 +27,6 @@ const char* kTask = "pick up the mug and place it at [0.4, 0.2, 0.1]";
 QString dataHome() { return tmpPath("recovery_xdg_data"); }
 // QStandardPaths::AppDataLocation of organisation "groundwork", application "groundwork".
 QString recoveryFile() { return dataHome() + "/groundwork/groundwork/recovery/session.json"; }
-
-nlohmann::json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  std::stringstream s;
-  s << in.rdbuf();
-  return nlohmann::json::parse(s.str(), nullptr, false);
-}
 
 void startGui(QProcess& p, const QStringList& args) {
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();

@@ -22,13 +22,9 @@ namespace onnx_segmenter_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 QString tmp(const QString& name) { return gw::test::tmpPath(name); }
-
-nlohmann::json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  return nlohmann::json::parse(in, nullptr, false);
-}
 
 QStringList rgbdArgs() {
   return {"perceive", "--rgb", tmp("rgb.png"), "--depth", tmp("depth.png"), "--depth-scale", "1000",

@@ -24,14 +24,10 @@ namespace replan_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 using gw::test::tmpPath;
 using nlohmann::json;
-
-json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  return json::parse(in, nullptr, false);
-}
 
 bool moveTarget(const std::string& action, Eigen::Vector3d& p) {
   double x = 0, y = 0, z = 0;

@@ -16,16 +16,12 @@ namespace scene_input_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 QString data(const char* relative) { return gw::test::dataPath(relative); }
 QString tmp(const QString& name) { return gw::test::tmpPath(name); }
 QString source(const char* relative) { return gw::test::sourcePath(relative); }
 QString mugScene() { return source("resources/samples/mug_scene.json"); }
-
-nlohmann::json readJson(const QString& path) {
-  std::ifstream in(path.toStdString());
-  return nlohmann::json::parse(in, nullptr, false);
-}
 
 }  // namespace
 

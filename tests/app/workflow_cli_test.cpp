@@ -27,6 +27,7 @@ namespace workflow_cli_test {
 namespace {
 
 using gw::test::groundwork;
+using gw::test::readJson;
 using gw::test::Run;
 using nlohmann::json;
 
@@ -44,8 +45,6 @@ std::string slurp(const QString& path) {
   s << in.rdbuf();
   return s.str();
 }
-
-json readJson(const QString& path) { return json::parse(slurp(path), nullptr, false); }
 
 Eigen::Matrix4d matrixOf(const json& rows) {
   Eigen::Matrix4d m;

@@ -4,6 +4,7 @@
 #include <QProcess>
 
 #include <filesystem>
+#include <fstream>
 
 namespace gw::test {
 
@@ -35,6 +36,15 @@ QString tmpPath(const QString& name) {
 
 QString sourcePath(const char* relative) {
   return QStringLiteral(GW_SOURCE_DIR) + "/" + relative;
+}
+
+nlohmann::json readJson(const QString& path) {
+  std::ifstream in(path.toStdString());
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+void writeJson(const QString& path, const nlohmann::json& value) {
+  std::ofstream(path.toStdString()) << value.dump(2);
 }
 
 }  // namespace gw::test

@@ -1,8 +1,11 @@
-// Runs the groundwork executable as a user would (QProcess) and finds the shared test data.
+// Runs the groundwork executable as a user would (QProcess), finds the shared test data, and
+// reads and writes the JSON files the commands take and write.
 #pragma once
 
 #include <QString>
 #include <QStringList>
+
+#include <nlohmann/json.hpp>
 
 namespace gw::test {
 
@@ -17,5 +20,9 @@ Run groundworkWith(const QStringList& environment, const QStringList& args, int 
 QString dataPath(const char* relative);  // under ../shared/data
 QString tmpPath(const QString& name);    // under this test's scratch folder
 QString sourcePath(const char* relative);
+
+// A JSON file's value; a discarded value (is_discarded()) when it is missing or not JSON.
+nlohmann::json readJson(const QString& path);
+void writeJson(const QString& path, const nlohmann::json& value);  // indented by 2
 
 }  // namespace gw::test
