@@ -59,6 +59,8 @@ endforeach()
 
 # The recordings tests run the npm MCAP writer as the model tests run their npm peers.
 target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
+# The command-line tests execute on the rosbridge test peer (support/rosbridge_execute.h).
+target_link_libraries(gw_test_support_app PUBLIC gw_test_support_rosbridge)
 # The Foxglove tests run an npm server on the shared frames, compared as the recordings tests do;
 # the workbench one drives the widgets.
 target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)
@@ -99,8 +101,6 @@ set(_tests_using_pcl_libraries obstacles_test bad_input_test lidar_input_test pc
                                 segmenters_test preprocess_test)
 # Tests that compose the executable's real main window: they link its library (app/CMakeLists.txt).
 set(_tests_with_window main_window_gui_test workbench_state_gui_test window_size_gui_test)
-# Tests that drive the rosbridge test peer from outside tests/rosbridge/.
-set(_tests_with_rosbridge_peer execute_watch_rosbridge_cli_test execute_from_step_rosbridge_cli_test)
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 set(_groups)
 foreach(_src IN LISTS _tests)
@@ -171,9 +171,6 @@ foreach(_src IN LISTS _tests)
   target_sources(${_group} PRIVATE ${_moc})
   if(_name IN_LIST _tests_with_window)
     target_link_libraries(${_group} PRIVATE gw_window)
-  endif()
-  if(_name IN_LIST _tests_with_rosbridge_peer)
-    target_link_libraries(${_group} PRIVATE gw_test_support_rosbridge)
   endif()
   if(_name STREQUAL "options_test")  # the command line's option layer, linked as the executables link it
     target_link_libraries(${_group} PRIVATE gw_cli)

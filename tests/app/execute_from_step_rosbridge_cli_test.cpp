@@ -11,19 +11,17 @@
 // and a watch before the first step to run are refused before anything is sent; a watch at step
 // K+1 that sees the headphone back where it was stops the run before anything is sent (exit 3).
 #include "support/groundwork_process.h"
+#include "support/rosbridge_execute.h"
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
 
 #include <QCryptographicHash>
 #include <QDir>
 #include <QFile>
-#include <QProcess>
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
-
-#include "rosbridge/rosbridge_client.h"
-#include "support/test_main.h"
 
 namespace execute_from_step_rosbridge_cli_test {
 
@@ -77,32 +75,12 @@ class ExecuteFromStepRosbridgeCliTest : public QObject {
     return r.exitCode == 0 ? out : QString();
   }
 
-  // Runs execute against `server` with the event loop turning (the peer answers in this process)
-  // and records every status the robot published, as a second subscriber sees them.
+  // execute of `plan` with `approval` on the test peer, its statuses recorded.
   Run executeOn(gw::test::RosbridgeTestServer& server, const QString& plan, const QString& approval,
                 const QStringList& extra, std::vector<json>& statuses) {
-    gw::rosbridge::RosbridgeClient watcher;
-    QObject::connect(&watcher, &gw::rosbridge::RosbridgeClient::topicMessage, &watcher,
-                     [&](const QString& topic, const json& msg) {
-                       if (topic != QStringLiteral("/groundwork/status")) return;
-                       const json j = json::parse(msg.value("data", ""), nullptr, false);
-                       if (j.is_object()) statuses.push_back(j);
-                     });
-    watcher.subscribe("/groundwork/status", "std_msgs/String");
-    watcher.connectTo(server.url());
-    if (!QTest::qWaitFor([&] { return watcher.isConnected() && server.isSubscribed("/groundwork/status"); }, 10000))
-      return Run{};
-    QProcess p;
-    p.start(QStringLiteral(GW_GROUNDWORK_BIN),
-            QStringList{"execute", "--plan", plan, "--approval", approval, "--robot", "rosbridge", "--url",
-                        server.url().toString(), "--timeout", "60", "--config-dir", config_} +
-                extra);
-    const bool ended = QTest::qWaitFor([&] { return p.state() == QProcess::NotRunning; }, 120000);
-    if (!ended) p.kill(), p.waitForFinished(5000);
-    QTest::qWait(300);  // a status the robot might still publish would be seen by now
-    watcher.disconnectFromServer();
-    return {ended && p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
-            QString::fromLocal8Bit(p.readAllStandardOutput()), QString::fromLocal8Bit(p.readAllStandardError())};
+    return gw::test::executeOnRosbridge(
+        server, QStringList{"execute", "--plan", plan, "--approval", approval, "--config-dir", config_} + extra,
+        statuses, 300);  // a status the robot might still publish would be seen by then
   }
 
   static std::vector<std::string> idsFrom(const json& plan, std::size_t first) {

@@ -6,18 +6,16 @@
 // end. A watch before any step (K = 0) sends nothing at all.
 #include "support/changed_cells.h"
 #include "support/groundwork_process.h"
+#include "support/rosbridge_execute.h"
 #include "support/rosbridge_test_server.h"
+#include "support/test_main.h"
 
 #include <QDir>
-#include <QProcess>
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <memory>
-
-#include "rosbridge/rosbridge_client.h"
-#include "support/test_main.h"
 
 namespace execute_watch_rosbridge_cli_test {
 
@@ -47,33 +45,13 @@ class ExecuteWatchRosbridgeCliTest : public QObject {
     return r.exitCode == 0 ? out : QString();
   }
 
-  // Runs execute against `server` with the event loop turning (the peer answers in this process),
-  // and records every status the robot published, as a second subscriber sees them.
+  // execute of the approved plan on the test peer, its statuses recorded.
   Run executeOn(gw::test::RosbridgeTestServer& server, const QStringList& extra, std::vector<json>& statuses) {
     const QString approval = approve();
     if (approval.isEmpty()) return Run{};
-    gw::rosbridge::RosbridgeClient watcher;
-    QObject::connect(&watcher, &gw::rosbridge::RosbridgeClient::topicMessage, &watcher,
-                     [&](const QString& topic, const json& msg) {
-                       if (topic != QStringLiteral("/groundwork/status")) return;
-                       const json j = json::parse(msg.value("data", ""), nullptr, false);
-                       if (j.is_object()) statuses.push_back(j);
-                     });
-    watcher.subscribe("/groundwork/status", "std_msgs/String");
-    watcher.connectTo(server.url());
-    if (!QTest::qWaitFor([&] { return watcher.isConnected() && server.isSubscribed("/groundwork/status"); }, 10000))
-      return Run{};
-    QProcess p;
-    p.start(QStringLiteral(GW_GROUNDWORK_BIN),
-            QStringList{"execute", "--plan", plan_, "--approval", approval, "--robot", "rosbridge", "--url",
-                        server.url().toString(), "--timeout", "60", "--config-dir", dir_ + "/config"} +
-                extra);
-    const bool ended = QTest::qWaitFor([&] { return p.state() == QProcess::NotRunning; }, 120000);
-    if (!ended) p.kill(), p.waitForFinished(5000);
-    QTest::qWait(600);  // a step the robot might still have begun would be reported by now
-    watcher.disconnectFromServer();
-    return {ended && p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
-            QString::fromLocal8Bit(p.readAllStandardOutput()), QString::fromLocal8Bit(p.readAllStandardError())};
+    return gw::test::executeOnRosbridge(
+        server, QStringList{"execute", "--plan", plan_, "--approval", approval, "--config-dir", dir_ + "/config"} + extra,
+        statuses, 600);  // a step the robot might still have begun would be reported by then
   }
 
   static int reports(const std::vector<json>& statuses, const std::string& state, const std::string& stepId) {
