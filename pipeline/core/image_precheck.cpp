@@ -375,7 +375,11 @@ std::string precheckImage(const ReadAt& read, std::uint64_t size) {
   const std::size_t n = read(0, b, std::size_t(std::min<std::uint64_t>(size, sizeof b)));
   const Bytes in(read, size);
   if (startsWith(b, n, "\x89PNG\r\n\x1a\n", 8)) return checkPng(in);
-  if (n >= 3 && b[0] == 0xFF && b[1] == 0xD8) return checkJpeg(in);
+  // Each check below claims exactly the files imgcodecs gives that format's decoder (it tries its
+  // decoders in turn, the first whose signature matches decodes): a file the check claimed but
+  // imgcodecs did not would go on to the decoders after them, GDCM's DICOM reader among them (a
+  // JPEG's FF D8 without its third byte FF and DICM at byte 128 aborted the process in GDCM).
+  if (n >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return checkJpeg(in);
   if (startsWith(b, n, "II*\0", 4)) return checkTiff(in, true);
   if (startsWith(b, n, "MM\0*", 4)) return checkTiff(in, false);
   if (startsWith(b, n, "BM", 2)) return checkBmp(in);

@@ -218,7 +218,7 @@ class HostileInputCliTest : public QObject {
   void every_hostile_image_is_refused_by_its_header_as_a_colour_image_and_a_mask() {
     const QDir regressions(sourcePath("fuzz/regressions/image_decode"));
     const QStringList files = regressions.entryList(QDir::Files);
-    QVERIFY2(files.size() >= 29, qPrintable(files.join(", ")));
+    QVERIFY2(files.size() >= 30, qPrintable(files.join(", ")));
     long worstMb = 0;
     double worstS = 0;
     for (const QString& name : files) {

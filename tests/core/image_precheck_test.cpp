@@ -162,6 +162,10 @@ class ImagePrecheckTest : public QObject {
     row("nitf", "NITF02.10" + std::string(64, 'x'), "a NITF image");
     row("nsif", "NSIF01.00" + std::string(64, 'x'), "a NITF image");
     row("dted", std::string(140, 'x') + "DTED" + std::string(16, 'x'), "a DTED elevation file");
+    // Found by the long mask_images run: FF D8 is no JPEG to imgcodecs without a third FF, and the
+    // file went on to GDCM, which aborted the process.
+    row("FF D8 FE then DICM at 128", std::string("\xff\xd8\xfe", 3) + std::string(125, '\0') + "DICM" + std::string(8, '\0'),
+        "a DICOM image");
   }
   void hostile_headers_are_refused_before_decoding() {
     QFETCH(QByteArray, bytes);
@@ -243,7 +247,7 @@ class ImagePrecheckTest : public QObject {
       QVERIFY2(refused, decoded.error().c_str());
       ++files;
     }
-    QVERIFY2(files >= 29, std::to_string(files).c_str());
+    QVERIFY2(files >= 30, std::to_string(files).c_str());
   }
 };
 
