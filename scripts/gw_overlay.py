@@ -87,7 +87,7 @@ def run_test(info, binary, scratch_tmp, timeout, extra_env=None):
     os.makedirs(scratch_tmp, exist_ok=True)
     cmd = [binary] + info['command'][1:]
     if info['target'].endswith('_gui_tests'):
-        cmd = ['xvfb-run', '-a', '-s', '-screen 0 1600x1200x24'] + cmd
+        cmd = ['xvfb-run', '-a', '-s', '-noreset -screen 0 1600x1200x24'] + cmd
     start = time.time()
     p = subprocess.Popen(cmd, cwd=info['cwd'], env=env, stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, text=True, start_new_session=True)

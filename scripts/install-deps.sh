@@ -12,7 +12,7 @@ PACKAGES=(
   libopencv-contrib-dev  # the aruco module: ChArUco boards for camera-to-base calibration
   libsqlite3-dev libssl-dev liborocos-kdl-dev liburdfdom-dev libyaml-cpp-dev
   libpng-dev  # PNG files are read and written through libpng (core/png_codec.h), not imgcodecs
-  xvfb xauth libgl1-mesa-dri mesa-utils locales
+  xvfb xauth x11-utils libgl1-mesa-dri mesa-utils locales
   openssl  # the HTTP client test runs a real TLS server (openssl s_server) with a self-signed certificate
   # recordings: ROS 1 bags (rosbag_storage's headers include ROS 2's pluginlib, class_loader,
   # rcpputils and ament_index headers) and MCAP chunks; the tests write bags with Debian's rosbag

@@ -1,10 +1,11 @@
 """Mutation check of the safety-critical units: applies the mutants of scripts/mutants.json one at a
 time and reports which the tests kill. Called by scripts/mutate.sh (see there for the options).
 
-A mutant is one exact text of one pipeline source file and its replacement. Nothing in the source
+A mutant is one exact text of one source file of a library (a pipeline stage, or widgets/: the
+session or the widgets library) and its replacement. Nothing in the source
 tree or the warm build is changed: the mutated file is written to the scratch folder and compiled
 there (with its own folder on the quote-include path, so its `#include "x.h"` still resolve) as
-the unity batch it belongs to, that batch's include pointed at the copy; the stage's archive is
+the unity batch it belongs to, that batch's include pointed at the copy; the library's archive is
 copied with that batch's object replaced, and each test of the mutant's regex is relinked against the copy and run as ctest
 would run it. A mutant is killed when a test fails or times out, survives when all pass, and
 counts as no-compile when the mutated file does not compile (such a mutant should be rewritten)."""
@@ -35,16 +36,35 @@ class Overlay:
             self.commands[obj] = shlex.split(gw_overlay.ninja_command(self.build, obj))
         return self.commands[obj]
 
+    def library_of(self, rel_file):
+        """(target folder, archive, source folder) in the warm build of the library that compiles
+        rel_file: pipeline/<stage>/ is gw_<stage>; widgets/ is gw_widgets or gw_session (the one
+        whose build holds the file)."""
+        top = rel_file.split('/')[0]
+        if top == 'pipeline':
+            stage = rel_file.split('/')[1]
+            return (f'pipeline/{stage}/CMakeFiles/gw_{stage}.dir', f'pipeline/{stage}/libgw_{stage}.a',
+                    f'pipeline/{stage}')
+        if top == 'widgets':
+            src = os.path.join(self.root, rel_file)
+            for lib in ('gw_widgets', 'gw_session'):
+                tdir = f'widgets/CMakeFiles/{lib}.dir'
+                own = os.path.join(self.build, tdir, os.path.relpath(rel_file, 'widgets') + '.o')
+                batches = glob.glob(os.path.join(self.build, tdir, 'Unity', '*.cxx'))
+                if os.path.exists(own) or any(f'#include "{src}"' in open(u).read() for u in batches):
+                    return tdir, f'widgets/lib{lib}.a', 'widgets'
+            raise RuntimeError(f'{rel_file} is in neither widgets library of the warm build {self.build}')
+        raise RuntimeError(f'{rel_file}: mutants live in pipeline/ or widgets/')
+
     def object_of(self, rel_file):
-        """(base object, [sources of its batch]) of a pipeline source file in the warm build."""
-        stage = rel_file.split('/')[1]
+        """(base object, [sources of its batch]) of a library source file in the warm build."""
         src = os.path.join(self.root, rel_file)
-        tdir = f'pipeline/{stage}/CMakeFiles/gw_{stage}.dir'
+        tdir, _, sdir = self.library_of(rel_file)
         for unity in sorted(glob.glob(os.path.join(self.build, tdir, 'Unity', '*.cxx'))):
             included = re.findall(r'#include "([^"]+)"', open(unity).read())
             if src in included:
                 return os.path.relpath(unity, self.build) + '.o', included
-        return f'{tdir}/{os.path.basename(rel_file)}.o', [src]
+        return f'{tdir}/{os.path.relpath(rel_file, sdir)}.o', [src]
 
     def compile(self, base_cmd, source, out, extra=()):
         """base_cmd with its output, input and dependency file replaced; -Werror dropped (a
@@ -66,12 +86,12 @@ class Overlay:
         return p.returncode == 0, p.stdout + p.stderr
 
     def mutant_archive(self, rel_file, mutated_text, tag, file_by_file=False):
-        """Builds the stage archive holding the mutant; returns (archive or None, compiler output).
+        """Builds the library archive holding the mutant; returns (archive or None, compiler output).
         A file of a unity batch is compiled either as that batch again, its include pointed at
         the mutated copy (one compile, the headers parsed once), or, with file_by_file (for a
         batch many mutants share), alone beside the batch's other files compiled one by one once
         and kept while the warm build's batch object is older than them. ccache answers reruns."""
-        stage = rel_file.split('/')[1]
+        stage = stage_of(rel_file)
         base_obj, batch = self.object_of(rel_file)
         if not os.path.exists(os.path.join(self.build, base_obj)):
             raise RuntimeError(f'{base_obj} is not in the warm build {self.build}')
@@ -108,7 +128,7 @@ class Overlay:
         if not ok:
             return None, log
         objs.append(mobj)
-        lib_rel = f'pipeline/{stage}/libgw_{stage}.a'
+        lib_rel = self.library_of(rel_file)[1]
         lib = os.path.join(self.scratch, 'lib', lib_rel)
         os.makedirs(os.path.dirname(lib), exist_ok=True)
         shutil.copyfile(os.path.join(self.build, lib_rel), lib)
@@ -117,6 +137,12 @@ class Overlay:
         # A member of the same name (the batch, or a file built alone) is replaced.
         subprocess.run(['ar', 'rs', lib] + objs, check=True, capture_output=True)
         return lib, ''
+
+
+def stage_of(rel_file):
+    """The stage a mutant is counted under: pipeline/<stage>/..., or widgets."""
+    parts = rel_file.split('/')
+    return parts[1] if parts[0] == 'pipeline' else parts[0]
 
 
 def load_mutants(path, root):
@@ -150,7 +176,7 @@ def main():
     if a.only:
         mutants = [m for m in mutants if re.search(a.only, m['id'])]
     if a.stage:
-        mutants = [m for m in mutants if m['file'].split('/')[1] == a.stage]
+        mutants = [m for m in mutants if stage_of(m['file']) == a.stage]
 
     bad = []
     for m in mutants:
@@ -212,7 +238,7 @@ def main():
         lib, log = overlay.mutant_archive(m['file'], text, tag,
                                            per_batch[overlay.object_of(m['file'])[0]] >= 4)
         t_build = time.time() - t0
-        stage = m['file'].split('/')[1]
+        stage = stage_of(m['file'])
         r = {'id': m['id'], 'stage': stage, 'file': m['file']}
         if lib is None:
             r['result'] = 'no-compile'
@@ -226,7 +252,7 @@ def main():
                 binary = os.path.join(scratch, 'bin', target)
                 if target not in linked:
                     ok, out = gw_overlay.relink(build, target, binary,
-                                                {f'pipeline/{stage}/libgw_{stage}.a': lib})
+                                                {overlay.library_of(m['file'])[1]: lib})
                     if not ok:
                         raise RuntimeError(f'link of {target} failed:\n{out[-2000:]}')
                     linked.add(target)

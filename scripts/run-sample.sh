@@ -15,7 +15,7 @@ if [ -n "${DISPLAY:-}" ]; then
   exec ./build/app/groundwork gui "$SCENE" --task "$TASK" --backend offline --run
 fi
 mkdir -p out
-QT_QPA_PLATFORM=offscreen xvfb-run -a -s "-screen 0 1920x1200x24" \
+QT_QPA_PLATFORM=offscreen xvfb-run -a -s "-noreset -screen 0 1920x1200x24" \
   ./build/app/groundwork screenshot --scene "$SCENE" --task "$TASK" --backend offline \
   --size 1600x1000 --out out/sample.png
 echo "out/sample.png"

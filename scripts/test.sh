@@ -13,7 +13,10 @@ set +e
 # Two tests a core: most of a test's time is waiting on its peers (the npm servers, rosbridge, the
 # executable it runs), so on 2 cores -j 4 takes about half the wall time of -j 2 for the same CPU.
 jobs=${GW_TEST_JOBS:-$(( 2 * $(nproc) ))}
-xvfb-run -a -s "-screen 0 1600x1200x24" ctest --test-dir build --output-on-failure -j "$jobs" "$@" 2>&1 | tee "$log"
+# -noreset: an X server resets when its last client leaves, and refuses connections while it does;
+# with tests starting and ending side by side that moment comes, and a test's connection failed
+# there (2 to 7 of 200 connections from 4 loops of xdpyinfo, none with -noreset).
+xvfb-run -a -s "-noreset -screen 0 1600x1200x24" ctest --test-dir build --output-on-failure -j "$jobs" "$@" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
 ci=$(printf '%s' "${CI:-}" | tr '[:upper:]' '[:lower:]' | tr -d '[:space:]')

@@ -213,7 +213,7 @@ int benchLive(int argc, char** argv) {
   if (transport != "cbor" && transport != "json") return usage("--transport is cbor or json, not " + transport.toStdString());
   const bool withWindow = p.isSet("window");
   if (withWindow && !ui::renderingAvailable())
-    return fail("bench live --window needs an X display: run it under xvfb-run -a -s \"-screen 0 1600x1200x24\"");
+    return fail("bench live --window needs an X display: run it under xvfb-run -a -s \"-noreset -screen 0 1600x1200x24\"");
 
   auto frame = openFrame("pcd", {opt(p, "pcd")});
   if (!frame) return fail(frame.error());

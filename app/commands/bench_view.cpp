@@ -115,7 +115,7 @@ int benchView(int argc, char** argv) {
   const int width = int(*side(0)), height = int(*side(1));
   if (!ui::renderingAvailable())
     return fail("bench view needs an X display for the 3D view's renderer: run it under "
-                "xvfb-run -a -s \"-screen 0 1600x1200x24\"");
+                "xvfb-run -a -s \"-noreset -screen 0 1600x1200x24\"");
   QApplication application(argc, argv);  // the image view is a widget
 
   cv::setNumThreads(1);
@@ -130,7 +130,9 @@ int benchView(int argc, char** argv) {
   const std::size_t framePoints = geometry.cloud.base.size();
   growTo(geometry.cloud, std::size_t(points));
 
-  ui::OffscreenScene scene;
+  auto ownScene = ui::OffscreenScene::create();
+  if (!ownScene) return fail("bench view: the X display did not open for the 3D view's renderer");
+  ui::OffscreenScene& scene = *ownScene;
   auto t0 = std::chrono::steady_clock::now();
   scene.setGeometry(geometry, document::CloudColoring::Rgb, true, (*state)->frame().cameraToBase);
   const double buildMs = msSince(t0);

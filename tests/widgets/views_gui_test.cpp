@@ -1,7 +1,9 @@
 // Screenshot tests, one per view, of the mug scene after the offline planner's run, against
 // tests/widgets/references/*.png with a tolerance (GW_UPDATE_REFERENCES=1 regenerates them);
 // and what the 3D view's mouse does: colourings differ, orbit moves the picture, reset brings it
-// back, a double-click picks a cloud point.
+// back, a double-click picks a cloud point; and the 3D view's X connection: none opening leaves a
+// view that says so (VTK's own failed connection aborted the process), and an X server resetting
+// between its clients does not make a view fail to connect.
 #include "dialogue/dialogue_panel.h"
 #include "image/image_panel.h"
 #include "plan/plan_editor.h"
@@ -12,9 +14,12 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QLineF>
+#include <QProcess>
 #include <QSlider>
+#include <QStandardPaths>
 #include <QtTest/QtTest>
 
+#include <algorithm>
 #include <memory>
 
 namespace views_gui_test {
@@ -59,6 +64,8 @@ class ViewsTest : public QObject {
   void scene_view_double_click_picks_a_cloud_point();
   void dialogue_panel_matches_its_reference();
   void plan_editor_matches_its_reference();
+  void a_view_whose_x_connection_does_not_open_says_so_and_the_process_goes_on();
+  void a_resetting_x_server_does_not_refuse_a_view_its_connection();
 
  private:
   std::unique_ptr<Workbench> wb_;
@@ -185,6 +192,80 @@ void ViewsTest::plan_editor_matches_its_reference() {
   editor.resize(760, 420);
   const QString why = test::matchReference(shot(editor), QStringLiteral("plan_editor"));
   QVERIFY2(why.isEmpty(), qPrintable(why));
+}
+
+namespace {
+
+// Sets DISPLAY for a scope.
+struct DisplayVariable {
+  QByteArray saved = qgetenv("DISPLAY");
+  bool had = qEnvironmentVariableIsSet("DISPLAY");
+  explicit DisplayVariable(const QByteArray& value) { qputenv("DISPLAY", value); }
+  ~DisplayVariable() { had ? void(qputenv("DISPLAY", saved)) : void(qunsetenv("DISPLAY")); }
+};
+
+}  // namespace
+
+void ViewsTest::a_view_whose_x_connection_does_not_open_says_so_and_the_process_goes_on() {
+  // A display number no server holds (no lock file, no socket): every try is refused.
+  int free = 4900;
+  while (QFile::exists(QStringLiteral("/tmp/.X%1-lock").arg(free)) ||
+         QFile::exists(QStringLiteral("/tmp/.X11-unix/X%1").arg(free)))
+    ++free;
+  DisplayVariable display(QByteArray(":") + QByteArray::number(free));
+  QVERIFY(ui::openRenderDisplay() == nullptr);
+  QVERIFY(ui::OffscreenScene::create() == nullptr);
+  ui::ScenePanel panel(wb_->scene(), wb_->plan());
+  panel.resize(480, 360);
+  QVERIFY(!panel.view().canRender());
+  const QImage image = shot(panel);  // paints the notice instead of rendering
+  QVERIFY(busyShare(image) > 0.001);
+}
+
+void ViewsTest::a_resetting_x_server_does_not_refuse_a_view_its_connection() {
+  const QString xvfb = QStandardPaths::findExecutable(QStringLiteral("Xvfb"));
+  const QString xdpyinfo = QStandardPaths::findExecutable(QStringLiteral("xdpyinfo"));
+  if (xvfb.isEmpty() || xdpyinfo.isEmpty())
+    GW_SKIP_OR_FAIL_UNDER_CI("Xvfb or xdpyinfo is not installed (scripts/install-deps.sh installs both)");
+  // A private server without -noreset, on a number it picks itself (-displayfd: no race with
+  // other servers): it resets whenever its last client leaves.
+  QProcess server;
+  server.start(xvfb, {QStringLiteral("-displayfd"), QStringLiteral("1"), QStringLiteral("-screen"),
+                      QStringLiteral("0"), QStringLiteral("320x240x24"), QStringLiteral("-nolisten"),
+                      QStringLiteral("tcp")});
+  QVERIFY2(server.waitForStarted(10000), "Xvfb did not start");
+  QByteArray number;
+  QVERIFY(QTest::qWaitFor([&] {
+    server.waitForReadyRead(100);
+    number += server.readAllStandardOutput();
+    return number.contains('\n');
+  }, 20000));
+  const QByteArray name = ":" + number.trimmed();
+  DisplayVariable display(name);
+  // Three shell loops of short clients keep the server resetting while the connections open.
+  const QString loop = QStringLiteral("i=0; f=0; while [ $i -lt 150 ]; do %1 >/dev/null 2>&1 || f=$((f+1)); i=$((i+1)); "
+                                      "done; echo $f").arg(xdpyinfo);
+  std::vector<std::unique_ptr<QProcess>> clients;
+  for (int k = 0; k < 3; ++k) {
+    clients.push_back(std::make_unique<QProcess>());
+    clients.back()->start(QStringLiteral("bash"), {QStringLiteral("-c"), loop});
+  }
+  int opened = 0, refused = 0;
+  while (std::any_of(clients.begin(), clients.end(), [](const auto& c) { return c->state() != QProcess::NotRunning; })) {
+    (ui::openRenderDisplay() ? opened : refused) += 1;
+    QCoreApplication::processEvents();
+  }
+  int loopRefusals = 0;
+  for (auto& c : clients) {
+    c->waitForFinished(60000);
+    loopRefusals += c->readAllStandardOutput().trimmed().toInt();
+  }
+  server.terminate();
+  server.waitForFinished(5000);
+  qInfo("FIGURE display %s: %d view connections opened, %d refused; the shell loops' single tries were "
+        "refused %d of 450 times", name.constData(), opened, refused, loopRefusals);
+  QVERIFY(opened > 0);
+  QCOMPARE(refused, 0);
 }
 
 int testMain(int argc, char** argv) {

@@ -232,6 +232,7 @@ using ArmLayout = std::vector<std::pair<document::ArmSegment::Part, document::Ar
 }  // namespace
 
 struct OffscreenScene::Impl {
+  std::shared_ptr<void> display;  // first member: closed after the window is gone
   vtkNew<vtkRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkPointPicker> picker;
@@ -269,7 +270,15 @@ struct OffscreenScene::Impl {
   }
 };
 
-OffscreenScene::OffscreenScene() : impl_(std::make_unique<Impl>()) {
+std::unique_ptr<OffscreenScene> OffscreenScene::create() {
+  auto display = openRenderDisplay();
+  if (!display) return nullptr;
+  return std::make_unique<OffscreenScene>(std::move(display));
+}
+
+OffscreenScene::OffscreenScene(std::shared_ptr<void> display) : impl_(std::make_unique<Impl>()) {
+  impl_->display = std::move(display);
+  impl_->window->SetDisplayId(impl_->display.get());  // VTK then never opens (or closes) one itself
   impl_->window->SetOffScreenRendering(1);
   impl_->window->SetMultiSamples(0);
   impl_->window->AddRenderer(impl_->renderer);
@@ -281,7 +290,9 @@ OffscreenScene::OffscreenScene() : impl_(std::make_unique<Impl>()) {
   resetCamera();
 }
 
-OffscreenScene::~OffscreenScene() = default;
+OffscreenScene::~OffscreenScene() {
+  impl_->window->Finalize();  // its GLX context and drawable go while the connection is open
+}
 
 void OffscreenScene::setGeometry(const document::SceneGeometry& g, document::CloudColoring coloring, bool reset,
                                  const Eigen::Isometry3d& cameraToBase) {

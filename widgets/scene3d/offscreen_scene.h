@@ -15,7 +15,10 @@
 
 namespace gw::ui {
 
-// True when an X display can be opened: VTK's GLX window aborts the process without one.
+// An X connection for one render window (Display*, closed when the last owner lets go), opened
+// with a few tries since an X server refuses connections while it resets; null when none opens.
+std::shared_ptr<void> openRenderDisplay();
+// True when an X display could be opened once in this process (asked once, then remembered).
 bool renderingAvailable();
 
 // What the renderer holds, for tests that check what an update rebuilt.
@@ -32,7 +35,10 @@ struct CameraPose {
 
 class OffscreenScene {
  public:
-  OffscreenScene();
+  // A scene on its own X connection; null when no X display opens (VTK's GLX window would abort
+  // the process on a failed connection of its own).
+  static std::unique_ptr<OffscreenScene> create();
+  explicit OffscreenScene(std::shared_ptr<void> display);
   ~OffscreenScene();
   OffscreenScene(const OffscreenScene&) = delete;
   OffscreenScene& operator=(const OffscreenScene&) = delete;

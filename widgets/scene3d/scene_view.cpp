@@ -33,7 +33,7 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent) {
   setFocusPolicy(Qt::ClickFocus);
   setAttribute(Qt::WA_OpaquePaintEvent);
   setMouseTracking(true);  // hovering a path segment shows its clearance
-  if (renderingAvailable()) scene_ = std::make_unique<OffscreenScene>();
+  scene_ = OffscreenScene::create();
   geometryDue_.setSingleShot(true);
   connect(&geometryDue_, &QTimer::timeout, this, [this] { update(); });
 }
