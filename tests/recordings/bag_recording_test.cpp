@@ -195,6 +195,7 @@ class BagRecordingTest : public QObject {
     QTest::newRow("a TIFF's second directory") << "tiff_second_directory_huge.bin" << "broken image";
     QTest::newRow("a PNG beyond its bytes") << "png_more_than_it_holds.bin" << "bytes could hold";
     QTest::newRow("NITF, which OpenCV hands to GDAL") << "nitf_opened_by_gdal.bin" << "a NITF image: not a format Groundwork reads";
+    QTest::newRow("FF D8 FE with DICM at 128, GDCM's") << "jpeg_without_third_ff_reaches_gdcm.bin" << "a DICOM image: not a format Groundwork reads";
   }
   void a_hostile_compressed_image_inside_a_real_bag_is_refused_by_its_header() {
     QFETCH(QString, regression);

@@ -2,7 +2,8 @@
 // @foxglove/rosmsg2-serialization; tests/recordings/write_mcap.js) from the shared Redwood
 // frames, in zstd, lz4 and uncompressed chunks: the frames equal those of the shared files, the
 // camera pose follows /tf, and bad files (truncated, a chunk whose CRC is wrong, an unknown
-// chunk compression or message encoding) are errors naming the file and the record.
+// chunk compression or message encoding) are errors naming the file and the record; a hostile
+// image as the colour CompressedImage is refused by its header check, naming file and topic.
 #include "document/input_source.h"
 #include "support/peers.h"
 #include "support/recording_writers.h"
@@ -142,6 +143,40 @@ class McapRecordingTest : public QObject {
     QVERIFY2(error.find(path) != std::string::npos, error.c_str());
     QVERIFY2(error.find(expected.toStdString()) != std::string::npos, error.c_str());
     if (damage == "flip-chunk") QVERIFY2(error.find("CRC mismatch") != std::string::npos, error.c_str());
+  }
+
+  // The hostile images of fuzz/regressions/image_decode/ as the colour CompressedImage of an MCAP
+  // file that @mcap/core wrote: the frame is refused by the header check, naming the file and the
+  // topic, before any decoder allocates (the same rows as bag_recording_test's).
+  void a_hostile_compressed_image_inside_a_real_mcap_file_is_refused_by_its_header_data() {
+    QTest::addColumn<QString>("regression");
+    QTest::addColumn<QString>("reason");
+    QTest::newRow("a JPEG declaring 32000 x 32000") << "jpeg_frame_32000_square.bin" << "more than 8192 x 8192";
+    QTest::newRow("FF 00 before the frame header") << "jpeg_stuffed_zero_hides_huge_frame.bin" << "bytes could hold";
+    QTest::newRow("a TIFF's second directory") << "tiff_second_directory_huge.bin" << "broken image";
+    QTest::newRow("a PNG beyond its bytes") << "png_more_than_it_holds.bin" << "bytes could hold";
+    QTest::newRow("NITF, which OpenCV hands to GDAL") << "nitf_opened_by_gdal.bin" << "a NITF image: not a format Groundwork reads";
+    QTest::newRow("FF D8 FE with DICM at 128, GDCM's") << "jpeg_without_third_ff_reaches_gdcm.bin" << "a DICOM image: not a format Groundwork reads";
+  }
+  void a_hostile_compressed_image_inside_a_real_mcap_file_is_refused_by_its_header() {
+    QFETCH(QString, regression);
+    QFETCH(QString, reason);
+    std::ifstream in(std::string(GW_SOURCE_DIR) + "/fuzz/regressions/image_decode/" + regression.toStdString(),
+                     std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    QVERIFY(bytes.size() > 1);
+    const std::string image = scratch("hostile_" + regression.toStdString());
+    std::ofstream(image, std::ios::binary) << bytes.substr(1);  // byte 0 is the fuzz harness's
+    const std::string path = scratch("hostile_" + regression.toStdString() + ".mcap");
+    const std::string written =
+        test::writeMcap(path, "zstd", {"--frames", "1", "--colour-file", QString::fromStdString(image)});
+    QVERIFY2(written.empty(), written.c_str());
+    const std::string error =
+        test::firstError(path, {"/camera/color/image_raw/compressed", "/camera/depth/image_rect_raw", "", ""});
+    qInfo("%s", error.c_str());
+    QVERIFY2(error.find(path) != std::string::npos, error.c_str());
+    QVERIFY2(error.find("/camera/color/image_raw/compressed") != std::string::npos, error.c_str());
+    QVERIFY2(error.find(reason.toStdString()) != std::string::npos, error.c_str());
   }
 };
 

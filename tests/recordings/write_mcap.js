@@ -3,6 +3,7 @@
 // CDR from @foxglove/rosmsg2-serialization: an independent writer for the recordings tests.
 //
 //   NODE_PATH=build-peers/node_modules node write_mcap.js OUT.mcap DATA_DIR RAW_DIR [--compression zstd|lz4|none|brotli]
+//       [--frames N] [--colour-file FILE]
 //
 // The Redwood living-room frames at 30 Hz: colour as sensor_msgs/msg/Image rgb8 and as the
 // JPEG file in a CompressedImage, depth as 16UC1 (millimetres, as recorded) 7 ms after colour and
@@ -12,7 +13,9 @@
 // With lz4 the cloud is left out: lz4js writes frames of more than one 4 MB block that no lz4
 // decoder reads (the lz4 command line tool refuses them too), and a cloud message is 4.9 MB.
 // "brotli" labels the chunks with a compression the reader does not know; a channel in
-// "protobuf" encoding carries one colour message.
+// "protobuf" encoding carries one colour message. --frames writes the first N frames (1..5, all by
+// default); --colour-file puts the bytes of FILE in every colour CompressedImage (a hostile image
+// inside a real MCAP file).
 "use strict";
 const { McapWriter } = require("@mcap/core");
 const { parse } = require("@foxglove/rosmsg");
@@ -22,7 +25,10 @@ const lz4 = require("lz4js");
 const { open, readFile } = require("node:fs/promises");
 
 const [out, dataDir, rawDir, ...rest] = process.argv.slice(2);
-const compression = rest[0] === "--compression" ? rest[1] : "zstd";
+const option = (name, fallback) => (rest.indexOf(name) >= 0 ? rest[rest.indexOf(name) + 1] : fallback);
+const compression = option("--compression", "zstd");
+const frames = Math.min(5, Math.max(1, Number(option("--frames", "5"))));
+const colourFile = option("--colour-file", "");
 const W = 640, H = 480, FX = 525.0, FY = 525.0, CX = 319.5, CY = 239.5;
 
 const SEP = "\n================================================================================\n";
@@ -137,7 +143,8 @@ async function main() {
                         publishTime: BigInt(Math.round(seconds * 1e9)), data: writers[type].writeMessage(msg) });
   const trajectory = await poses();
   const frameId = "camera_optical";
-  for (let i = 0; i < 5; ++i) {
+  const hostileColour = colourFile ? new Uint8Array(await readFile(colourFile)) : null;
+  for (let i = 0; i < frames; ++i) {
     const t = 10 + i / 30, td = t + 0.007, name = String(i).padStart(5, "0");
     const header = { stamp: stamp(t), frame_id: frameId }, depthHeader = { stamp: stamp(td), frame_id: frameId };
     const m = trajectory[i];
@@ -156,7 +163,8 @@ async function main() {
       await writer.addMessage({ channelId: channels["/camera/color/image_protobuf"], sequence: sequence++, logTime: BigInt(Math.round(t * 1e9)),
                                 publishTime: BigInt(Math.round(t * 1e9)), data: new Uint8Array([8, 1, 16, 2]) });
     await add("/camera/color/image_raw/compressed", "sensor_msgs/msg/CompressedImage", t,
-              { header, format: "jpeg", data: new Uint8Array(await readFile(`${dataDir}/redwood_livingroom/color/${name}.jpg`)) });
+              { header, format: "jpeg",
+                data: hostileColour || new Uint8Array(await readFile(`${dataDir}/redwood_livingroom/color/${name}.jpg`)) });
     await add("/camera/depth/image_rect_raw", "sensor_msgs/msg/Image", td, { header: depthHeader, height: H, width: W, encoding: "16UC1",
       is_bigendian: 0, step: 2 * W, data: new Uint8Array(depthBytes.buffer, depthBytes.byteOffset, 2 * W * H) });
     const metres = new Float32Array(W * H);

@@ -65,7 +65,7 @@ std::string writeBag(const std::string& kind, const std::string& out, const QStr
              QProcessEnvironment::systemEnvironment());
 }
 
-std::string writeMcap(const std::string& out, const std::string& compression) {
+std::string writeMcap(const std::string& out, const std::string& compression, const QStringList& extra) {
   if (auto why = missingPeer("@mcap/core"); !why.empty()) return why;
   const std::string raw = out + ".raw";
   std::filesystem::create_directories(raw);
@@ -83,9 +83,9 @@ std::string writeMcap(const std::string& out, const std::string& compression) {
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
   env.insert("NODE_PATH", QString::fromStdString(peersDir() + "/node_modules"));
   return run(QString::fromStdString(nodeExecutable()),
-             {QStringLiteral(GW_SOURCE_DIR "/tests/recordings/write_mcap.js"),
-              QString::fromStdString(out), QStringLiteral(GW_DATA_DIR), QString::fromStdString(raw),
-              QStringLiteral("--compression"), QString::fromStdString(compression)},
+             QStringList{QStringLiteral(GW_SOURCE_DIR "/tests/recordings/write_mcap.js"),
+                         QString::fromStdString(out), QStringLiteral(GW_DATA_DIR), QString::fromStdString(raw),
+                         QStringLiteral("--compression"), QString::fromStdString(compression)} + extra,
              env);
 }
 

@@ -23,8 +23,9 @@ std::string firstError(const std::string& path, sensors::TopicChoice topics);
 
 // Writes a bag (write_bag.py KIND OUT DATA_DIR EXTRA...); "" on success, else what went wrong.
 std::string writeBag(const std::string& kind, const std::string& out, const QStringList& extra = {});
-// Writes the Redwood MCAP with the given chunk compression; "" on success.
-std::string writeMcap(const std::string& out, const std::string& compression);
+// Writes the Redwood MCAP with the given chunk compression; "" on success. `extra` goes to
+// write_mcap.js after it (--frames N, --colour-file FILE).
+std::string writeMcap(const std::string& out, const std::string& compression, const QStringList& extra = {});
 
 // The shared frames: TUM (depth scale 5000) and Redwood frame i (depth scale 1000), both with
 // fx = fy = 525, cx = 319.5, cy = 239.5.
