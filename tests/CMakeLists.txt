@@ -61,6 +61,8 @@ endforeach()
 target_link_libraries(gw_test_support_recordings PUBLIC gw_test_support_models)
 # The command-line tests execute on the rosbridge test peer (support/rosbridge_execute.h).
 target_link_libraries(gw_test_support_app PUBLIC gw_test_support_rosbridge)
+# So does the workbench's re-plan flow, on a robot behind rosbridge.
+target_link_libraries(gw_test_support_widgets PUBLIC gw_test_support_rosbridge)
 # The Foxglove tests run an npm server on the shared frames, compared as the recordings tests do;
 # the workbench one drives the widgets.
 target_link_libraries(gw_test_support_foxglove PUBLIC gw_test_support_recordings)

@@ -79,10 +79,6 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
   // Refused before the approval is given and used up.
   if (target_.kind == RobotTarget::Kind::Rosbridge && (!client_ || !client_->isConnected()))
     return makeError("not sent: " + targetDescription().toStdString() + " is not connected");
-  if (options.resume && target_.kind == RobotTarget::Kind::Rosbridge)
-    return makeError("not sent: going on from step " + std::to_string(options.resume->firstStep + 1) +
-                     " runs on the simulated arm only (" + targetDescription().toStdString() +
-                     " cannot be told where the executed steps left the arm)");
   if (options.resume && (!options.settings || !options.settings->prefix ||
                          options.settings->prefix->skipSteps != options.resume->firstStep))
     return makeError("not sent: going on from step " + std::to_string(options.resume->firstStep + 1) +
@@ -156,7 +152,9 @@ Result<robot::Approval> ExecutionController::send(const PlanDraft& draft, const 
     tickSimulation();
   } else {
     setRunning(true);
-    executor_->execute(plan, approval->id);
+    rosbridge::RunStart start;  // a resume sends steps firstStep+1.. and the prefix's record
+    if (options.resume) start.firstStep = static_cast<int>(options.resume->firstStep);
+    executor_->execute(plan, approval->id, start);
   }
   return approval;
 }

@@ -44,8 +44,11 @@ struct SendOptions {
   bool allowUnsigned = false;  // the workbench setting, off by default
   // A plan whose first steps ran (a re-plan's executed prefix, as `execute --from-step`): the
   // simulated arm stands where they left it (SimulatedArm::resumeAt) and runs from
-  // resume->firstStep; `settings` must then hold the matching prefix (approve --from-step's).
-  // Refused on rosbridge, which has no way to be told where the arm already is.
+  // resume->firstStep; a robot behind rosbridge stands where its own run of those steps stopped
+  // and is sent steps firstStep+1.. with the prefix's record (RosbridgeExecutor's RunStart, as
+  // `execute --from-step` sends them). `settings` must hold the matching prefix (approve
+  // --from-step's); the caller makes sure the prefix ran on this target (the workbench refuses a
+  // resume on another target than the stopped run's).
   std::optional<robot::ResumePoint> resume;
 };
 

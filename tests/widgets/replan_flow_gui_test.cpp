@@ -8,7 +8,10 @@
 // headphone is ringed in the image and 3D views; Send waits until every changed and added step is
 // approved and the whole confirmed; undo takes no approval back; Send goes on from step 2 and the
 // run finishes with the grasp within 3 cm of the moved headphone's true grasp point. Each decision
-// is in the archive. A rejected re-plan puts the old plan and scene back, the run stopped.
+// is in the archive. A rejected re-plan puts the old plan and scene back, the run stopped. On a
+// robot behind rosbridge (the rosbridge test peer playing the arm) the same flow sends steps 2..
+// with the prefix's record, and refuses while another robot target is set than the one step 1
+// ran on.
 // Screenshots (plan editor with the diff, image view and 3D view with the highlight) go to the
 // scratch folder and are compared with tests/widgets/references/ with a tolerance.
 #include "archive/archive.h"
@@ -19,6 +22,7 @@
 #include "plan/plan_table_model.h"
 #include "scene3d/scene_view.h"
 #include "support/gui_support.h"
+#include "support/rosbridge_test_server.h"
 #include "support/test_main.h"
 #include "worldgen/cell.h"
 #include "worldgen/writer.h"
@@ -87,17 +91,30 @@ struct Bench {
   QString dir;
 };
 
-bool stopAfterStep1(Bench& b, const QString& name) {
+bool connected(ui::Workbench& wb) {
+  return QTest::qWaitFor([&] { return wb.execution().client() && wb.execution().client()->isConnected(); }, 20000);
+}
+
+// With `robot`, the plan goes to the rosbridge test peer, whose arm waits for the test to report
+// step 1 (it acknowledges the start an hour later otherwise).
+bool stopAfterStep1(Bench& b, const QString& name, test::RosbridgeTestServer* robot = nullptr) {
   b.dir = test::scratch(name);
   QDir(b.dir).removeRecursively();
   if (!writeCells(b.dir.toStdString())) return qWarning("worldgen failed"), false;
   b.settings.archivePath = test::scratch(name + "_archive.db").toStdString();
   QFile::remove(QString::fromStdString(b.settings.archivePath));
+  if (robot) {
+    b.settings.robotTarget = "rosbridge";
+    b.settings.rosbridgeUrl = robot->url().toString().toStdString();
+    robot->setArm(test::ArmScript::SlowAck);
+    robot->slowAckMs = 3600 * 1000;
+  }
   b.wb = std::make_unique<ui::Workbench>(b.settings);
   ui::Workbench& wb = *b.wb;
   document::RobotTarget target = wb.execution().target();
   target.simulationSpeed = 0;  // the simulated arm moves on the test's clock alone
   if (!wb.execution().setTarget(target)) return false;
+  if (robot && !connected(wb)) return qWarning("the workbench did not connect to the rosbridge peer"), false;
   if (!test::openAndWait(wb, {b.dir + "/scene.json"})) return false;
   b.editor = std::make_unique<ui::PlanEditor>(wb.plan(), wb.loop(), wb.statuses());
   b.editor->setConfirmation([](const QString&) { return true; });
@@ -115,9 +132,20 @@ bool stopAfterStep1(Bench& b, const QString& name) {
   b.editor->sendAction()->trigger();
   if (!wb.execution().running()) return qWarning("not sent: %s", qPrintable(b.editor->blockerText())), false;
   if (b.execution->replanAction()->isEnabled()) return qWarning("re-plan offered while the arm runs"), false;
+  const auto approval = wb.plan().approvalInForce();
+  if (!approval) return qWarning("no approval in force"), false;
+  if (robot) {  // the arm acknowledges the start within the executor's 5 s: step 1 is running
+    if (!QTest::qWaitFor([&] { return !b.events.empty(); }, 10000)) return qWarning("the run did not start"), false;
+    robot->publishStatus(approval->id, "1", "running");
+  }
   if (auto st = wb.watchView({b.dir + "/changed/scene.json"}); !st) return qWarning("%s", st.error().c_str()), false;
-  if (!QTest::qWaitFor([&] { return wb.sceneWatch().framesPerceived() == 1; }, 120000)) return false;
-  wb.execution().advanceSimulation(3600);  // step 1 runs; the watch stops the arm before step 2
+  if (!QTest::qWaitFor([&] { return wb.sceneWatch().framesPerceived() == 1; }, 120000))
+    return qWarning("the watch did not perceive the changed cell: %s", qPrintable(b.log.join('\n'))), false;
+  if (robot) {  // step 1 is done; the watch stops the arm before step 2
+    robot->publishStatus(approval->id, "1", "done");
+  } else {
+    wb.execution().advanceSimulation(3600);  // step 1 runs; the watch stops the arm before step 2
+  }
   if (!QTest::qWaitFor([&] { return !wb.execution().running(); }, 30000)) return false;
   if (b.events.empty() || b.events.back().kind != ExecutionEvent::Kind::Stopped)
     return qWarning("the watch did not stop the run: %s", b.events.empty() ? "" : b.events.back().message.c_str()), false;
@@ -299,6 +327,67 @@ class ReplanFlowGuiTest : public QObject {
     QVERIFY2(e1.isEmpty(), qPrintable(e1));
     QVERIFY2(e2.isEmpty(), qPrintable(e2));
     QVERIFY2(e3.isEmpty(), qPrintable(e3));
+  }
+
+  void on_a_robot_behind_rosbridge_the_replan_goes_on_from_step_2_with_the_prefix_record() {
+    test::RosbridgeTestServer robot;
+    QVERIFY(robot.listen());
+    Bench b;
+    QVERIFY(stopAfterStep1(b, QStringLiteral("replan_rosbridge_cell_4646"), &robot));
+    ui::Workbench& wb = *b.wb;
+    ui::PlanFacet& plan = wb.plan();
+    QVERIFY(QTest::qWaitFor([&] { return robot.stopsReceived() > 0; }, 10000));  // the watch's stop reached the arm
+    const auto firstPlans = robot.published(robot.planTopic);
+    QCOMPARE(firstPlans.size(), std::size_t(1));
+    const nlohmann::json first = nlohmann::json::parse(firstPlans[0]["data"].get<std::string>());
+    QCOMPARE(first["from_step"].get<int>(), 1);
+
+    QVERIFY(replanAndWait(b));
+    const ui::ReplanReview& review = *plan.replanReview();
+    QCOMPARE(review.executed(), std::size_t(1));
+    for (std::size_t r : review.rowsToApprove()) QVERIFY(plan.approve(static_cast<int>(r)));
+    QVERIFY(plan.confirmReplan());
+
+    // Another robot target than the one step 1 ran on: refused, nothing sent.
+    const ui::WorkbenchSettings onRobot = wb.settings().get();
+    ui::WorkbenchSettings onSim = onRobot;
+    onSim.robotTarget = "sim";
+    wb.settings().set(onSim);
+    const Status elsewhere = plan.send();
+    QVERIFY2(!elsewhere && QString::fromStdString(elsewhere.error()).contains(QStringLiteral("the executed steps ran on the robot at")),
+             elsewhere ? "sent" : elsewhere.error().c_str());
+    QVERIFY(!wb.execution().running());
+    QCOMPARE(wb.execution().simulatedStepsStarted(), std::uint64_t(0));
+    wb.settings().set(onRobot);
+    QVERIFY(connected(wb));
+
+    // Back on the robot: steps 2.. go out with the record of step 1, and the arm runs them.
+    robot.setArm(test::ArmScript::Execute);
+    b.events.clear();
+    QVERIFY2(plan.send(), qPrintable(b.log.join('\n')));
+    QVERIFY(QTest::qWaitFor([&] { return !wb.execution().running(); }, 30000));
+    QVERIFY(!b.events.empty());
+    QVERIFY2(b.events.back().kind == ExecutionEvent::Kind::Finished, b.events.back().message.c_str());
+    int firstStarted = -1;
+    for (const auto& e : b.events)
+      if (e.kind == ExecutionEvent::Kind::StepStarted && firstStarted < 0) firstStarted = e.step;
+    QCOMPARE(firstStarted, 1);  // step 2, 0-based 1: step 1 is not run again
+    const auto plans = robot.published(robot.planTopic);
+    QCOMPARE(plans.size(), std::size_t(2));
+    const nlohmann::json resumed = nlohmann::json::parse(plans[1]["data"].get<std::string>());
+    const std::size_t steps = plan.draft().size();
+    QCOMPARE(resumed["from_step"].get<int>(), 2);
+    QCOMPARE(resumed["steps_total"].get<std::size_t>(), steps);
+    QCOMPARE(resumed["prefix_steps"].size(), std::size_t(1));
+    QCOMPARE(resumed["prefix_steps"][0]["step_id"].get<std::string>(), first["task_steps"][0]["step_id"].get<std::string>());
+    QCOMPARE(resumed["prefix_steps"][0]["action"], first["task_steps"][0]["action"]);
+    QCOMPARE(resumed["task_steps"].size(), steps - 1);
+    QCOMPARE(resumed["task_steps"][0]["step_id"].get<std::string>(), std::string("2"));
+    QVERIFY(resumed.contains("prefix_sha256"));
+    QCOMPARE(wb.execution().simulatedStepsStarted(), std::uint64_t(0));  // nothing ran on the simulation
+    const QString notes = archivedNotes(b.settings.archivePath).join('\n');
+    QVERIFY2(notes.contains(QStringLiteral("approve: confirm re-plan")), qPrintable(notes));
+    QVERIFY2(notes.contains(QStringLiteral("(rosbridge)")), qPrintable(notes));
   }
 
   void a_rejected_replan_restores_the_old_plan_and_scene() {

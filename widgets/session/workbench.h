@@ -204,6 +204,7 @@ class Workbench : public QObject {
     std::shared_ptr<const document::SceneState> scene;
     std::size_t done = 0;  // steps done (a resumed run counts its executed prefix)
     bool ended = false, finished = false;
+    QString target;  // the arm it ran on (ExecutionController::targetDescription): a resume goes there only
   };
   std::optional<RunRecord> lastRun_;
   // The newest view of the cell handed to the watch (a scene input, or a held live frame).
@@ -218,7 +219,11 @@ class Workbench : public QObject {
     std::shared_ptr<const document::SceneState> oldScene;
     plan::VerifierSettings settings;  // with the executed prefix (approve --from-step's)
     std::optional<robot::ResumePoint> resume;  // none when nothing ran (K = 0)
+    QString target;  // the arm the executed steps ran on
   };
+  // Why a resume cannot go to the current robot target ("" when it can): the executed steps ran
+  // on `ranOn`, and only that arm stands where they left it.
+  QString resumeTargetProblem(const QString& ranOn) const;
   std::optional<ReplanState> replan_;
   QString replanBlocker() const;
   Status replanFromStep();

@@ -50,7 +50,7 @@ Status Workbench::send() {
   }
   // A re-plan goes on from step K+1 once the operator confirmed it at this revision, with its
   // executed prefix intact: the approval binds the prefix's state (settings), as
-  // `approve --from-step K+1` does, and the simulated arm resumes where step K left it.
+  // `approve --from-step K+1` does, and the arm it ran on resumes where step K left it.
   if (replan_) {
     if (replan_->review.sent())
       return refuse(tr("not sent: this re-plan went out already; re-plan again from where the run stopped"));
@@ -58,6 +58,8 @@ Status Workbench::send() {
       return refuse(tr("not sent: refused: %1").arg(qs(p)));
     if (!replan_->review.confirmedAt(d.revision()))
       return refuse(tr("not sent: confirm the re-plan first (approve its changed and added steps, then Confirm re-plan)"));
+    if (replan_->review.executed() > 0)
+      if (const QString why = resumeTargetProblem(replan_->target); !why.isEmpty()) return refuse(tr("not sent: %1").arg(why));
   }
   // The approval unit decides, as for `approve` and `execute` (document::ExecutionController::send).
   document::SendOptions options;
@@ -74,7 +76,8 @@ Status Workbench::send() {
   }
   // The approvals went out with this send: whatever becomes of the run, they never enable Send
   // again (the run goes on: the draft's revision is unchanged).
-  lastRun_ = RunRecord{planJson, scene_, replan_ ? replan_->review.executed() : 0, false, false};
+  lastRun_ = RunRecord{planJson, scene_, replan_ ? replan_->review.executed() : 0, false, false,
+                       execution_.targetDescription()};
   watchedView_.reset();  // a view from before this run is no newer view of its cell
   if (replan_) replan_->review.markSent();
   editing_.draft().markSent();

@@ -5,9 +5,10 @@
 // (session/replan_review.h): the whole plan in the editor, the executed rows done and locked,
 // the unchanged rows' approvals carried over, the changed and added rows waiting for the
 // operator, who then confirms the whole; Send goes on from step K+1 under the approval unit with
-// the executed prefix in the verifier settings (as `approve/execute --from-step K+1`), and the
-// simulated arm resumes where step K left it. A rejection puts back the plan and the scene from
-// before. Every decision goes to the archive.
+// the executed prefix in the verifier settings (as `approve/execute --from-step K+1`): the
+// simulated arm resumes where step K left it, a robot behind rosbridge is sent steps K+1.. with
+// the prefix's record. Only to the arm the executed steps ran on. A rejection puts back the plan
+// and the scene from before. Every decision goes to the archive.
 #include "session/workbench.h"
 #include "core/qstring.h"
 
@@ -87,9 +88,19 @@ QString Workbench::replanBlocker() const {
   if (lastRun_->done >= steps) return tr("every step of the last run is done");
   if (replan_ && !replan_->review.sent()) return tr("a re-plan is under review: confirm and send it, or reject it");
   if (!scene_) return tr("no scene");
+  if (lastRun_->done > 0)
+    if (const QString why = resumeTargetProblem(lastRun_->target); !why.isEmpty()) return why;
   if (!watchedView_ && scene_ == lastRun_->scene)
     return tr("no newer view of the cell: let the watch see one, or show a newer frame");
   return {};
+}
+
+QString Workbench::resumeTargetProblem(const QString& ranOn) const {
+  const QString now = execution_.targetDescription();
+  if (now == ranOn) return {};
+  return tr("the executed steps ran on %1 and only that arm stands where they left it; the robot target is now %2 "
+            "(set it back, or send a whole plan)")
+      .arg(ranOn, now);
 }
 
 bool Workbench::replanRefusesEdit(int row, bool structural) {
@@ -244,7 +255,8 @@ void Workbench::finishReplan(Result<std::shared_ptr<ReplanOutput>> result) {
   auto review = ReplanReview::make(lastRun_->plan, out.result.plan, k, out.result.diff,
                                    movedObjects(out.change, before, out.view->planScene()));
   if (!review) return failed(qs(review.error()));
-  ReplanState state{std::move(review).value(), draft().snapshot(), scene_, settings_.verifierSettings(), std::nullopt};
+  ReplanState state{std::move(review).value(), draft().snapshot(), scene_, settings_.verifierSettings(), std::nullopt,
+                    lastRun_->target};
   const loop::PrefixState& prefix = out.result.state;
   if (k > 0) {  // as approve/execute --from-step K+1 (app/commands/from_step.cpp)
     if (!prefix.effector) return failed(tr("where the executed steps left the arm is unknown"));
