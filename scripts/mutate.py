@@ -49,9 +49,13 @@ class Overlay:
             src = os.path.join(self.root, rel_file)
             for lib in ('gw_widgets', 'gw_session'):
                 tdir = f'widgets/CMakeFiles/{lib}.dir'
-                own = os.path.join(self.build, tdir, os.path.relpath(rel_file, 'widgets') + '.o')
+                own = f'{tdir}/{os.path.relpath(rel_file, "widgets")}.o'
                 batches = glob.glob(os.path.join(self.build, tdir, 'Unity', '*.cxx'))
-                if os.path.exists(own) or any(f'#include "{src}"' in open(u).read() for u in batches):
+                # An object of the file alone counts only where ninja still builds it (a file
+                # that moved between the libraries leaves its old object behind).
+                known = subprocess.run(['ninja', '-C', self.build, '-t', 'query', own],
+                                       capture_output=True).returncode == 0
+                if known or any(f'#include "{src}"' in open(u).read() for u in batches):
                     return tdir, f'widgets/lib{lib}.a', 'widgets'
             raise RuntimeError(f'{rel_file} is in neither widgets library of the warm build {self.build}')
         raise RuntimeError(f'{rel_file}: mutants live in pipeline/ or widgets/')

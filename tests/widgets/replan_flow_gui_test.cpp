@@ -11,7 +11,9 @@
 // is in the archive. A rejected re-plan puts the old plan and scene back, the run stopped. On a
 // robot behind rosbridge (the rosbridge test peer playing the arm) the same flow sends steps 2..
 // with the prefix's record, and refuses while another robot target is set than the one step 1
-// ran on.
+// ran on. After a crash (the recovery file copied before the clean end removed it) a new
+// workbench restores the stopped run with the session and re-plans from step 2 again; a recovery
+// file whose stopped run does not hold is said and dropped, the session restored all the same.
 // Screenshots (plan editor with the diff, image view and 3D view with the highlight) go to the
 // scratch folder and are compared with tests/widgets/references/ with a tolerance.
 #include "archive/archive.h"
@@ -388,6 +390,77 @@ class ReplanFlowGuiTest : public QObject {
     const QString notes = archivedNotes(b.settings.archivePath).join('\n');
     QVERIFY2(notes.contains(QStringLiteral("approve: confirm re-plan")), qPrintable(notes));
     QVERIFY2(notes.contains(QStringLiteral("(rosbridge)")), qPrintable(notes));
+  }
+
+  void after_a_crash_the_stopped_run_is_restored_and_replanned_from_step_2() {
+    Bench b;
+    QVERIFY(stopAfterStep1(b, QStringLiteral("replan_recovery_cell_4646")));
+    QVERIFY(replanAndWait(b));  // a re-plan under review when the process ends
+    const QString path = test::scratch(QStringLiteral("replan_recovery/session.json"));
+    const QString kept = test::scratch(QStringLiteral("replan_recovery/kept.json"));
+    QFile::remove(path);
+    QFile::remove(kept);
+    b.wb->enableRecovery(path);
+    QVERIFY(b.wb->writeRecovery());
+    nlohmann::json written = readJson(path);
+    const nlohmann::json& run = written["recovery"]["stopped_run"];
+    QVERIFY2(run.is_object(), written.dump().substr(0, 400).c_str());
+    QCOMPARE(run["steps_done"].get<int>(), 1);
+    QVERIFY(run["ended"].get<bool>());
+    QVERIFY(run["replan_under_review"].get<bool>());
+    QVERIFY2(run["target"].get<std::string>().find("simulated arm") != std::string::npos, run.dump().c_str());
+    QVERIFY(QFile::copy(path, kept));  // what a crash would leave
+    const ui::WorkbenchSettings settings = b.settings;
+    b.editor.reset(), b.execution.reset(), b.image.reset(), b.scene.reset();
+    b.wb.reset();  // the clean end removes the recovery file; the copy stays
+    QVERIFY(!QFile::exists(path));
+
+    // A stopped run that does not hold (steps_done past the plan's end): said, dropped.
+    {
+      nlohmann::json broken = readJson(kept);
+      broken["recovery"]["stopped_run"]["steps_done"] = 99;
+      const QString brokenPath = test::scratch(QStringLiteral("replan_recovery/broken.json"));
+      std::ofstream(brokenPath.toStdString()) << broken.dump();
+      ui::Workbench wb(settings);
+      QStringList said;
+      QObject::connect(&wb.statuses(), &ui::StatusFacet::message, &wb, [&](const QString& line) { said << line; });
+      QVERIFY(wb.restoreRecovery(brokenPath));
+      QVERIFY(wb.waitUntilIdle(120000));
+      QTRY_VERIFY(!wb.plan().draft().empty());  // the session itself came back
+      QVERIFY2(said.join('\n').contains(QStringLiteral("stopped run is not restored: steps_done must be")), qPrintable(said.join('\n')));
+      QVERIFY(!wb.plan().canReplan());
+    }
+
+    ui::Workbench again(settings);
+    document::RobotTarget target = again.execution().target();
+    target.simulationSpeed = 0;
+    QVERIFY(again.execution().setTarget(target));
+    QStringList said;
+    QObject::connect(&again.statuses(), &ui::StatusFacet::message, &again, [&](const QString& line) { said << line; });
+    QVERIFY(again.restoreRecovery(kept));
+    QVERIFY(again.waitUntilIdle(120000));
+    QTRY_VERIFY(!again.plan().draft().empty());
+    QVERIFY2(said.join('\n').contains(QStringLiteral("steps 1..1 of the last run ran on the simulated arm")), qPrintable(said.join('\n')));
+    QVERIFY2(again.plan().canReplan(), qPrintable(again.plan().replanBlocker()));
+    QCOMPARE(again.plan().replanFromStepNumber(), 2);
+    QVERIFY(again.plan().replanFromStep());
+    QVERIFY(again.waitUntilIdle(180000));
+    const ui::ReplanReview* review = again.plan().replanReview();
+    QVERIFY2(review, qPrintable(said.join('\n')));
+    QCOMPARE(review->executed(), std::size_t(1));
+    for (std::size_t r : review->rowsToApprove()) QVERIFY(again.plan().approve(static_cast<int>(r)));
+    QVERIFY(again.plan().confirmReplan());
+    std::vector<ExecutionEvent> events;
+    QObject::connect(&again.execution(), &document::ExecutionController::progressed, &again,
+                     [&](const ExecutionEvent& e) { events.push_back(e); });
+    QVERIFY2(again.plan().send(), qPrintable(said.join('\n')));
+    for (int tick = 0; tick < 100000 && again.execution().running(); ++tick) again.execution().advanceSimulation(0.05);
+    QVERIFY(!events.empty());
+    QVERIFY2(events.back().kind == ExecutionEvent::Kind::Finished, events.back().message.c_str());
+    int firstStarted = -1;
+    for (const auto& e : events)
+      if (e.kind == ExecutionEvent::Kind::StepStarted && firstStarted < 0) firstStarted = e.step;
+    QCOMPARE(firstStarted, 1);  // step 1 ran before the crash and is not run again
   }
 
   void a_rejected_replan_restores_the_old_plan_and_scene() {

@@ -74,10 +74,12 @@ class Workbench : public QObject {
   bool waitUntilIdle(int timeoutMs);
 
   // Crash recovery: once enabled, the session (input, frame, task, plan draft with its edits,
-  // marker moves and names, dialogue; the approval states for the record) is written to `path`
-  // after each change and every 5 s; a clean end removes it (discardRecovery, the destructor).
-  // A file still there at the next start is a crash's: restoreRecovery opens it as a session
-  // (never with an approval in force).
+  // marker moves and names, dialogue; the approval states for the record; a run that stopped
+  // after K of its steps: its plan, K and its robot target) is written to `path` after each
+  // change and every 5 s; a clean end removes it (discardRecovery, the destructor). A file still
+  // there at the next start is a crash's: restoreRecovery opens it as a session (never with an
+  // approval in force), says which steps of the stopped run ran, and offers Re-plan from step K+1
+  // again, on the restored view.
   static QString defaultRecoveryPath();
   void enableRecovery(const QString& path);
   Status restoreRecovery(const QString& path);
@@ -205,7 +207,11 @@ class Workbench : public QObject {
     std::size_t done = 0;  // steps done (a resumed run counts its executed prefix)
     bool ended = false, finished = false;
     QString target;  // the arm it ran on (ExecutionController::targetDescription): a resume goes there only
+    bool recovered = false;  // restored from a crash's recovery file: its scene is the restored one
   };
+  // The stopped run for the recovery file (null when there is none to re-plan after), and back.
+  nlohmann::json stoppedRunJson() const;
+  void restoreStoppedRun(const nlohmann::json& record);
   std::optional<RunRecord> lastRun_;
   // The newest view of the cell handed to the watch (a scene input, or a held live frame).
   struct WatchedView {

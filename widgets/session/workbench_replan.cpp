@@ -76,6 +76,7 @@ void Workbench::recordRunEvent(const robot::ExecutionEvent& e) {
     lastRun_->finished = e.kind == K::Finished;
   }
   if (robot::isTerminal(e.kind) || e.kind == K::Started) emit planFacet_.replanChanged();
+  if (e.kind == K::StepDone || robot::isTerminal(e.kind)) scheduleRecovery();  // the steps that ran
 }
 
 QString Workbench::replanBlocker() const {
@@ -90,7 +91,7 @@ QString Workbench::replanBlocker() const {
   if (!scene_) return tr("no scene");
   if (lastRun_->done > 0)
     if (const QString why = resumeTargetProblem(lastRun_->target); !why.isEmpty()) return why;
-  if (!watchedView_ && scene_ == lastRun_->scene)
+  if (!watchedView_ && scene_ == lastRun_->scene && !lastRun_->recovered)
     return tr("no newer view of the cell: let the watch see one, or show a newer frame");
   return {};
 }

@@ -121,6 +121,7 @@ Status Workbench::writeRecovery() {
   nlohmann::json states = nlohmann::json::array();
   for (std::size_t i = 0; i < draft().size(); ++i) states.push_back(document::stepStateName(draft().state(i)));
   doc["recovery"] = {{"approval_states", states}, {"saved_at", QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString()}};
+  if (nlohmann::json run = stoppedRunJson(); !run.is_null()) doc["recovery"]["stopped_run"] = std::move(run);
   recoveryDirty_ = false;
   if (auto st = ensureDirectory(QFileInfo(recoveryPath_).absolutePath().toStdString()); !st) return st;
   return writeFile(recoveryPath_.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
@@ -277,6 +278,52 @@ void Workbench::applyPendingSession() {
   emit sceneFacet_.sceneChanged(false);  // the session's marker moves and names
   recomputeSupervisorStatus();
   say(tr("Session restored: %1").arg(qs(doc.value("task", std::string()))));
+  if (doc.contains("recovery") && doc["recovery"].is_object() && doc["recovery"].contains("stopped_run"))
+    restoreStoppedRun(doc["recovery"]["stopped_run"]);
+}
+
+// {"plan": the plan as sent, "steps_done": K, "target": the arm, "ended": whether the run had
+// ended (a crash during a run leaves the arm stopped by the link's loss, SECURITY.md, after K
+// steps or inside step K+1), "replan_under_review": whether a re-plan waited for the operator}.
+nlohmann::json Workbench::stoppedRunJson() const {
+  if (!lastRun_ || lastRun_->finished || lastRun_->done == 0) return nullptr;
+  const std::size_t steps = lastRun_->plan.value("task_steps", nlohmann::json::array()).size();
+  if (lastRun_->done >= steps) return nullptr;
+  return {{"plan", lastRun_->plan},
+          {"steps_done", lastRun_->done},
+          {"target", lastRun_->target.toStdString()},
+          {"ended", lastRun_->ended},
+          {"replan_under_review", replan_ && !replan_->review.sent()}};
+}
+
+// Every field checked: a recovery file is outside input like any session file. A record that
+// does not hold is said and dropped (the session itself is restored all the same).
+void Workbench::restoreStoppedRun(const nlohmann::json& r) {
+  auto bad = [this](const QString& why) { say(tr("the recovery file's stopped run is not restored: %1").arg(why)); };
+  if (!scene_) return bad(tr("no scene was restored"));
+  if (!r.is_object() || !r.contains("plan") || !r.contains("steps_done") || !r.contains("target"))
+    return bad(tr("it needs plan, steps_done and target"));
+  auto plan = plan::planFromJson(r["plan"], "the stopped run's plan");
+  if (!plan) return bad(qs(plan.error()));
+  if (!r["steps_done"].is_number_unsigned() || r["steps_done"].get<std::uint64_t>() < 1 ||
+      r["steps_done"].get<std::uint64_t>() >= plan->steps.size())
+    return bad(tr("steps_done must be 1..%1 (the plan has %2 steps)").arg(plan->steps.size() - 1).arg(plan->steps.size()));
+  if (!r["target"].is_string() || r["target"].get<std::string>().empty() || r["target"].get<std::string>().size() > 2048)
+    return bad(tr("target must be the robot's description"));
+  const bool ended = !r.contains("ended") || !r["ended"].is_boolean() || r["ended"].get<bool>();
+  const bool underReview =
+      r.contains("replan_under_review") && r["replan_under_review"].is_boolean() && r["replan_under_review"].get<bool>();
+  const std::size_t done = static_cast<std::size_t>(r["steps_done"].get<std::uint64_t>());
+  lastRun_ = RunRecord{r["plan"], scene_, done, true, false, qs(r["target"].get<std::string>()), true};
+  QString text = tr("Before Groundwork ended, steps 1..%1 of the last run ran on %2")
+                     .arg(done)
+                     .arg(lastRun_->target);
+  if (!ended) text += tr(" (it was still running: the arm may have begun step %1)").arg(done + 1);
+  text += underReview ? tr("; its re-plan was under review: Re-plan from step %1 plans it again on this view").arg(done + 1)
+                      : tr("; Re-plan from step %1 plans the rest on this view").arg(done + 1);
+  setStatus(document::Component::Robot, document::Health::Warn, text);
+  say(text);
+  emit planFacet_.replanChanged();
 }
 
 }  // namespace gw::ui
