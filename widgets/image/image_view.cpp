@@ -1,6 +1,7 @@
 #include "image/image_view.h"
 
 #include "common/colormap.h"
+#include "common/overlay.h"
 #include "document/scene_geometry.h"
 #include "projection/fusion.h"
 
@@ -233,45 +234,6 @@ void ImageView::setMovedObjects(std::vector<MovedMark> moved) {
   update();
 }
 
-// Each moved object: its old place a dashed ghost circle, an arrow to where it is now, a ring
-// there, and its name with how far it moved.
-void ImageView::paintMoved(QPainter& p) const {
-  const QColor ring(255, 109, 0);
-  for (const MovedMark& m : moved_) {
-    const QPointF a = toWidget(m.from), b = toWidget(m.to);
-    const double r = std::max(16.0, 24 * scale_);
-    p.setBrush(QColor(255, 255, 255, 70));
-    p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
-    p.drawEllipse(a, r, r);
-    p.setBrush(Qt::NoBrush);
-    p.setPen(QPen(QColor(0, 0, 0, 160), 6));
-    p.drawEllipse(b, r, r);
-    p.setPen(QPen(ring, 4));
-    p.drawEllipse(b, r, r);
-    const QPointF d = b - a;
-    const double len = std::hypot(d.x(), d.y());
-    if (len > 3) {  // the arrow from the old place's centre to the new one's, over both circles
-      const QPointF u = d / len, n(-u.y(), u.x());
-      const double head = std::min(12.0, len * 0.6);
-      p.setPen(QPen(QColor(0, 0, 0, 160), 5, Qt::SolidLine, Qt::RoundCap));
-      p.drawLine(a, b - u * head);
-      p.setPen(QPen(Qt::white, 2.5, Qt::SolidLine, Qt::RoundCap));
-      p.drawLine(a, b - u * head);
-      p.setPen(QPen(QColor(0, 0, 0, 160), 1));
-      p.setBrush(Qt::white);
-      p.drawPolygon(QPolygonF({b, b - u * head + n * head * 0.6, b - u * head - n * head * 0.6}));
-    }
-    QFont f = p.font();
-    f.setBold(true);
-    p.setFont(f);
-    const QRectF box = p.fontMetrics().boundingRect(m.label).adjusted(-4, -2, 4, 2);
-    const QRectF at(b + QPointF(r + 6, -r - box.height()), box.size());
-    p.fillRect(at, QColor(255, 109, 0, 220));
-    p.setPen(Qt::white);
-    p.drawText(at, Qt::AlignCenter, m.label);
-  }
-}
-
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(40, 40, 44));
@@ -295,8 +257,7 @@ void ImageView::paintEvent(QPaintEvent*) {
   if (layers_.depthPoints && !depth_.isNull()) p.drawImage(target, depth_);
   p.setRenderHint(QPainter::Antialiasing);
   if (layers_.rois) paintRois(p);
-  if (layers_.markers) paintMarkers(p);
-  paintMoved(p);
+  paintMarkers(p);
   if (layers_.heatmap) paintColourBar(p);
   paintLegend(p);
 }
@@ -364,8 +325,22 @@ void ImageView::paintLegend(QPainter& p) const {
   p.restore();
 }
 
+// Each moved object first (its old place a dashed ghost circle, an arrow to where it is now, a
+// ring there, and its name with how far it moved), its ring kept clear of the labels after it;
+// then the markers (when shown), each label where it overlaps none placed before.
 void ImageView::paintMarkers(QPainter& p) const {
-  std::vector<QRectF> placed;
+  LabelLayout layout(QRectF(rect()), 12, 12, 3, 6);
+  QFont bold = font();
+  bold.setBold(true);
+  const QFontMetricsF boldMetrics(bold);
+  for (const MovedMark& m : moved_) {
+    const QPointF a = toWidget(m.from), b = toWidget(m.to);
+    const double r = std::max(16.0, 24 * scale_);
+    layout.block(paintMovedMark(p, a, b, r));
+    const QSizeF size(boldMetrics.horizontalAdvance(m.label) + 8, boldMetrics.height() + 4);
+    paintMovedLabel(p, layout.place(b, size, r), m.label);
+  }
+  if (!layers_.markers) return;
   const QFontMetricsF fm(font());
   const auto& markers = scene_->markers();
   for (std::size_t i = 0; i < markers.size(); ++i) {
@@ -384,8 +359,7 @@ void ImageView::paintMarkers(QPainter& p) const {
     p.drawEllipse(at, 6, 6);
     const QString label = QString::fromStdString(markers::markerLabel(m)) + (m.operatorCorrected ? tr(" (operator)") : QString());
     const QSizeF size(fm.horizontalAdvance(label) + 10, fm.height() + 6);
-    QRectF box = labelBox(at, size, placed);
-    placed.push_back(box);
+    const QRectF box = layout.place(at, size);
     p.setPen(QPen(QColor(255, 255, 255, 200), 1));
     p.drawLine(at, box.center().x() < at.x() ? box.topRight() + QPointF(0, size.height() / 2)
                                              : box.topLeft() + QPointF(0, size.height() / 2));
@@ -395,22 +369,6 @@ void ImageView::paintMarkers(QPainter& p) const {
     p.setPen(Qt::white);
     p.drawText(box, Qt::AlignCenter, label);
   }
-}
-
-// The first place, in rings moving away from the marker, that overlaps no label placed before and
-// stays in the view; the first candidate when there is none.
-QRectF ImageView::labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const {
-  for (int ring = 0; ring < 6; ++ring) {
-    const double dy = 12 + ring * (size.height() + 3);
-    for (const QPointF& d : {QPointF(12, -dy - size.height()), QPointF(12, dy), QPointF(-12 - size.width(), -dy - size.height()),
-                             QPointF(-12 - size.width(), dy)}) {
-      const QRectF box(at + d, size);
-      if (rect().contains(box.toRect()) &&
-          std::none_of(placed.begin(), placed.end(), [&](const QRectF& r) { return r.intersects(box); }))
-        return box;
-    }
-  }
-  return QRectF(at + QPointF(12, -12 - size.height()), size);
 }
 
 void ImageView::paintRois(QPainter& p) const {

@@ -109,9 +109,7 @@ class ImageView : public QWidget {
   void rebuildLayers();
   void makeShownLayers();
   void paintMarkers(QPainter& p) const;
-  QRectF labelBox(QPointF at, QSizeF size, const std::vector<QRectF>& placed) const;
   void paintRois(QPainter& p) const;
-  void paintMoved(QPainter& p) const;
   void paintColourBar(QPainter& p) const;
   void paintLegend(QPainter& p) const;
 };

@@ -1,5 +1,6 @@
 #include "scene3d/scene_view.h"
 
+#include "common/overlay.h"
 #include "common/resources.h"
 #include "image/object_name_dialog.h"
 #include "session/plan_facet.h"
@@ -180,77 +181,36 @@ void SceneView::paintEvent(QPaintEvent*) {
   p.drawImage(0, 0, frame_);
   p.setRenderHint(QPainter::Antialiasing);
   paintLabels(p);
-  paintMoved(p);
   p.setPen(QColor(200, 200, 200));
   p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignBottom,
              tr("drag: orbit   right-drag: pan   wheel: zoom   double-click: pick   R: reset"));
 }
 
-// Labels are placed one by one where they overlap none placed before (a leader line ties each
-// to its point); the axes' letters come first, so they keep their places.
 void SceneView::setMovedObjects(std::vector<MovedMark3D> moved) {
   moved_ = std::move(moved);
   update();
 }
 
-// Each moved object: a dashed ghost circle where it was, an arrow, a ring where it is, each about
-// 4 cm across in the picture's scale there.
-void SceneView::paintMoved(QPainter& p) const {
-  const QColor ring(255, 109, 0);
-  p.setRenderHint(QPainter::Antialiasing);
-  for (const MovedMark3D& m : moved_) {
-    const auto a = widgetPosition(m.from), b = widgetPosition(m.to);
-    const auto edge = widgetPosition(m.to + Eigen::Vector3d(0, 0, 0.04));
-    if (!b) continue;
-    const double r = edge ? std::clamp(std::hypot(edge->x() - b->x(), edge->y() - b->y()), 16.0, 60.0) : 16.0;
-    if (a) {
-      p.setBrush(QColor(255, 255, 255, 70));
-      p.setPen(QPen(QColor(236, 239, 241), 2, Qt::DashLine));
-      p.drawEllipse(*a, r, r);
-    }
-    p.setBrush(Qt::NoBrush);
-    p.setPen(QPen(QColor(0, 0, 0, 160), 6));
-    p.drawEllipse(*b, r, r);
-    p.setPen(QPen(ring, 4));
-    p.drawEllipse(*b, r, r);
-    if (a) {  // the arrow from the old place's centre to the new one's, over both circles
-      const QPointF d = *b - *a;
-      const double len = std::hypot(d.x(), d.y());
-      if (len > 3) {
-        const QPointF u = d / len, n(-u.y(), u.x());
-        const double head = std::min(12.0, len * 0.6);
-        p.setPen(QPen(QColor(0, 0, 0, 160), 5, Qt::SolidLine, Qt::RoundCap));
-        p.drawLine(*a, *b - u * head);
-        p.setPen(QPen(Qt::white, 2.5, Qt::SolidLine, Qt::RoundCap));
-        p.drawLine(*a, *b - u * head);
-        p.setPen(QPen(QColor(0, 0, 0, 160), 1));
-        p.setBrush(Qt::white);
-        p.drawPolygon(QPolygonF({*b, *b - u * head + n * head * 0.6, *b - u * head - n * head * 0.6}));
-      }
-    }
-    const QRectF box = p.fontMetrics().boundingRect(m.label).adjusted(-4, -2, 4, 2);
-    const QRectF at(*b + QPointF(r + 6, r), box.size());
-    p.fillRect(at, QColor(255, 109, 0, 220));
-    p.setPen(Qt::white);
-    p.drawText(at, Qt::AlignCenter, m.label);
-  }
-}
-
+// Labels are placed one by one where they overlap none placed before (a leader line ties each
+// to its point): the axes' letters first, so they keep their places; then each moved object's
+// mark (a dashed ghost where it was, an arrow, a ring where it is, about 4 cm across in the
+// picture's scale there), its ring kept clear of every label after it, and its label; then the
+// markers, the path's steps, the workspace and the picked point.
 void SceneView::paintLabels(QPainter& p) const {
   struct Request {
     Eigen::Vector3d at;
     QString text;
     QColor colour;
   };
-  std::vector<Request> requests = {{{0.21, 0, 0}, QStringLiteral("x"), QColor(255, 110, 110)},
-                                   {{0, 0.21, 0}, QStringLiteral("y"), QColor(120, 230, 120)},
-                                   {{0, 0, 0.21}, QStringLiteral("z"), QColor(130, 170, 255)},
-                                   {{0, 0, 0}, tr("base"), QColor(230, 230, 230)}};
+  const std::vector<Request> axes = {{{0.21, 0, 0}, QStringLiteral("x"), QColor(255, 110, 110)},
+                                     {{0, 0.21, 0}, QStringLiteral("y"), QColor(120, 230, 120)},
+                                     {{0, 0, 0.21}, QStringLiteral("z"), QColor(130, 170, 255)},
+                                     {{0, 0, 0}, tr("base"), QColor(230, 230, 230)}};
+  std::vector<Request> requests;
   for (const auto& m : geometry_.markers)
     requests.push_back({m.position, QString::fromStdString(m.label), m.corrected ? QColor(255, 170, 60) : QColor(255, 120, 120)});
   // Steps that end at the same point (the approach above an object and the lift back to it)
   // share one label.
-  std::vector<std::size_t> groupOf;
   std::vector<Request> groups;
   for (const auto& w : geometry_.path) {
     const QString text = QString::number(w.row + 1) + (w.gripperClosed ? tr(" closed") : tr(" open")) +
@@ -269,25 +229,11 @@ void SceneView::paintLabels(QPainter& p) const {
                         QStringLiteral("[%1, %2, %3]").arg(picked_->x(), 0, 'f', 3).arg(picked_->y(), 0, 'f', 3).arg(picked_->z(), 0, 'f', 3),
                         Qt::white});
   const QFontMetrics fm(p.font());
-  std::vector<QRectF> placed;
-  for (const Request& r : requests) {
+  LabelLayout layout(QRectF(rect()), 8, 6, 2, 4);
+  auto label = [&](const Request& r) {
     const auto px = scene_->project(r.at);
-    if (!px) continue;
-    const QSizeF size(fm.horizontalAdvance(r.text) + 8, fm.height() + 4);
-    QRectF box;
-    bool found = false;
-    for (int ring = 0; ring < 4 && !found; ++ring) {
-      const double dy = 6 + ring * (size.height() + 2);
-      for (const QPointF& d : {QPointF(8, -dy - size.height()), QPointF(8, dy), QPointF(-8 - size.width(), -dy - size.height()),
-                               QPointF(-8 - size.width(), dy)}) {
-        box = QRectF(*px + d, size);
-        found = rect().contains(box.toRect()) &&
-                std::none_of(placed.begin(), placed.end(), [&](const QRectF& o) { return o.intersects(box); });
-        if (found) break;
-      }
-    }
-    if (!found) box = QRectF(*px + QPointF(8, -6 - size.height()), size);
-    placed.push_back(box);
+    if (!px) return;
+    const QRectF box = layout.place(*px, QSizeF(fm.horizontalAdvance(r.text) + 8, fm.height() + 4));
     p.setPen(QPen(QColor(255, 255, 255, 120), 1));
     p.drawLine(*px, QPointF(std::clamp(px->x(), box.left(), box.right()), std::clamp(px->y(), box.top(), box.bottom())));
     p.setPen(Qt::NoPen);
@@ -295,7 +241,21 @@ void SceneView::paintLabels(QPainter& p) const {
     p.drawRoundedRect(box, 3, 3);
     p.setPen(r.colour);
     p.drawText(box, Qt::AlignCenter, r.text);
+  };
+  for (const Request& r : axes) label(r);
+  QFont bold = p.font();
+  bold.setBold(true);
+  const QFontMetrics boldMetrics(bold);
+  for (const MovedMark3D& m : moved_) {
+    const auto a = widgetPosition(m.from), b = widgetPosition(m.to);
+    const auto edge = widgetPosition(m.to + Eigen::Vector3d(0, 0, 0.04));
+    if (!b) continue;
+    const double r = edge ? std::clamp(std::hypot(edge->x() - b->x(), edge->y() - b->y()), 16.0, 60.0) : 16.0;
+    layout.block(paintMovedMark(p, a, *b, r));
+    const QSizeF size(boldMetrics.horizontalAdvance(m.label) + 8, boldMetrics.height() + 4);
+    paintMovedLabel(p, layout.place(*b, size, r), m.label);
   }
+  for (const Request& r : requests) label(r);
 }
 
 void SceneView::resizeEvent(QResizeEvent*) { dirty_ = true; }

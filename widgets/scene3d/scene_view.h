@@ -126,7 +126,6 @@ class SceneView : public QWidget {
   void buildPendingGeometry();
   void renderIfDirty();
   void paintLabels(QPainter& p) const;
-  void paintMoved(QPainter& p) const;
   int markerAt(QPoint widgetPos) const;  // the object whose marker sphere shows there, -1: none
 };
 
