@@ -147,26 +147,13 @@ class McapRecordingTest : public QObject {
 
   // The hostile images of fuzz/regressions/image_decode/ as the colour CompressedImage of an MCAP
   // file that @mcap/core wrote: the frame is refused by the header check, naming the file and the
-  // topic, before any decoder allocates (the same rows as bag_recording_test's).
-  void a_hostile_compressed_image_inside_a_real_mcap_file_is_refused_by_its_header_data() {
-    QTest::addColumn<QString>("regression");
-    QTest::addColumn<QString>("reason");
-    QTest::newRow("a JPEG declaring 32000 x 32000") << "jpeg_frame_32000_square.bin" << "more than 8192 x 8192";
-    QTest::newRow("FF 00 before the frame header") << "jpeg_stuffed_zero_hides_huge_frame.bin" << "bytes could hold";
-    QTest::newRow("a TIFF's second directory") << "tiff_second_directory_huge.bin" << "broken image";
-    QTest::newRow("a PNG beyond its bytes") << "png_more_than_it_holds.bin" << "bytes could hold";
-    QTest::newRow("NITF, which OpenCV hands to GDAL") << "nitf_opened_by_gdal.bin" << "a NITF image: not a format Groundwork reads";
-    QTest::newRow("FF D8 FE with DICM at 128, GDCM's") << "jpeg_without_third_ff_reaches_gdcm.bin" << "a DICOM image: not a format Groundwork reads";
-  }
+  // topic, before any decoder allocates (the rows of test::hostileImageRows, as for bags).
+  void a_hostile_compressed_image_inside_a_real_mcap_file_is_refused_by_its_header_data() { test::hostileImageRows(); }
   void a_hostile_compressed_image_inside_a_real_mcap_file_is_refused_by_its_header() {
     QFETCH(QString, regression);
     QFETCH(QString, reason);
-    std::ifstream in(std::string(GW_SOURCE_DIR) + "/fuzz/regressions/image_decode/" + regression.toStdString(),
-                     std::ios::binary);
-    const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    QVERIFY(bytes.size() > 1);
-    const std::string image = scratch("hostile_" + regression.toStdString());
-    std::ofstream(image, std::ios::binary) << bytes.substr(1);  // byte 0 is the fuzz harness's
+    const std::string image = test::hostileImage(regression);
+    QVERIFY2(!image.empty(), qPrintable(regression));
     const std::string path = scratch("hostile_" + regression.toStdString() + ".mcap");
     const std::string written =
         test::writeMcap(path, "zstd", {"--frames", "1", "--colour-file", QString::fromStdString(image)});

@@ -6,6 +6,7 @@
 #include "sensors/rgbd_input.h"
 
 #include <QProcess>
+#include <QtTest/QtTest>
 #include <QProcessEnvironment>
 
 #include <opencv2/imgcodecs.hpp>
@@ -41,6 +42,28 @@ std::string redwoodFile(const char* folder, int index, const char* ext) {
 }  // namespace
 
 std::string scratch(const std::string& name) { return scratchRoot() + "/" + name; }
+
+void hostileImageRows() {
+  QTest::addColumn<QString>("regression");
+  QTest::addColumn<QString>("reason");
+  QTest::newRow("a JPEG declaring 32000 x 32000") << "jpeg_frame_32000_square.bin" << "more than 8192 x 8192";
+  QTest::newRow("FF 00 before the frame header") << "jpeg_stuffed_zero_hides_huge_frame.bin" << "bytes could hold";
+  QTest::newRow("a TIFF's second directory") << "tiff_second_directory_huge.bin" << "broken image";
+  QTest::newRow("a PNG beyond its bytes") << "png_more_than_it_holds.bin" << "bytes could hold";
+  QTest::newRow("NITF, which OpenCV hands to GDAL") << "nitf_opened_by_gdal.bin" << "a NITF image: not a format Groundwork reads";
+  QTest::newRow("FF D8 FE with DICM at 128, GDCM's") << "jpeg_without_third_ff_reaches_gdcm.bin"
+                                                     << "a DICOM image: not a format Groundwork reads";
+}
+
+std::string hostileImage(const QString& regression) {
+  std::ifstream in(std::string(GW_SOURCE_DIR) + "/fuzz/regressions/image_decode/" + regression.toStdString(),
+                   std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (bytes.size() < 2) return {};
+  const std::string image = scratch("hostile_" + regression.toStdString());
+  std::ofstream(image, std::ios::binary) << bytes.substr(1);  // byte 0 is the fuzz harness's
+  return image;
+}
 
 Result<document::OpenedInput> openRecording(const std::string& path, sensors::TopicChoice topics) {
   sensors::FormatOptions options;

@@ -27,6 +27,13 @@ std::string writeBag(const std::string& kind, const std::string& out, const QStr
 // write_mcap.js after it (--frames N, --colour-file FILE).
 std::string writeMcap(const std::string& out, const std::string& compression, const QStringList& extra = {});
 
+// The hostile images of fuzz/regressions/image_decode/ that a recording may carry as its colour
+// CompressedImage: QtTest data columns "regression" (the file) and "reason" (what the refusal
+// says), one row each; and the image of a row written to the scratch folder (without the fuzz
+// harness's byte 0), its path returned ("" when the regression file is missing).
+void hostileImageRows();
+std::string hostileImage(const QString& regression);
+
 // The shared frames: TUM (depth scale 5000) and Redwood frame i (depth scale 1000), both with
 // fx = fy = 525, cx = 319.5, cy = 239.5.
 Frame tumFrame();
