@@ -62,17 +62,11 @@ class ExecuteFromStepRosbridgeCliTest : public QObject {
   Q_OBJECT
 
   QString dir_, task_, config_;
-  int approvals_ = 0;
 
   // approve --from-step `from` (none: a whole-plan approval) of `plan` on the changed scene.
   QString approve(const QString& plan, const QString& from, const QString& scene = QString()) {
-    const QString out = dir_ + QString("/approval_%1.json").arg(++approvals_);
-    QStringList args{"approve", "--plan", plan, "--scene", scene.isEmpty() ? dir_ + "/cp/scene.json" : scene,
-                     "--task", task_, "--operator", "alice", "--out", out, "--config-dir", config_};
-    if (!from.isEmpty()) args << "--from-step" << from;
-    const Run r = groundwork(args);
-    if (r.exitCode != 0) qWarning("%s", qPrintable(r.out + r.err));
-    return r.exitCode == 0 ? out : QString();
+    return gw::test::approveAsAlice(plan, scene.isEmpty() ? dir_ + "/cp/scene.json" : scene, task_, config_,
+                                    from.isEmpty() ? QStringList() : QStringList{"--from-step", from});
   }
 
   // execute of `plan` with `approval` on the test peer, its statuses recorded.

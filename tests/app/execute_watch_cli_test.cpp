@@ -40,14 +40,8 @@ class ExecuteWatchCliTest : public QObject {
   Q_OBJECT
 
   QString dir_, scene_, plan_;
-  int approvals_ = 0;
 
-  QString approve() {
-    const QString out = dir_ + QString("/approval_%1.json").arg(++approvals_);
-    const Run r = groundwork({"approve", "--plan", plan_, "--scene", scene_, "--task", kTask, "--operator", "alice",
-                              "--out", out, "--config-dir", dir_ + "/config"});
-    return r.exitCode == 0 ? out : QString();
-  }
+  QString approve() { return gw::test::approveAsAlice(plan_, scene_, kTask, dir_ + "/config"); }
   Run execute(const QStringList& extra) {
     const QString approval = approve();
     if (approval.isEmpty()) return Run{};

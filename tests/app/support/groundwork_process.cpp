@@ -10,6 +10,17 @@ namespace gw::test {
 
 Run groundwork(const QStringList& args, int timeoutMs) { return groundworkWith({}, args, timeoutMs); }
 
+QString approveAsAlice(const QString& plan, const QString& scene, const QString& task, const QString& configDir,
+                       const QStringList& extra) {
+  static int approvals = 0;
+  const QString out = tmpPath(QString("approval_%1.json").arg(++approvals));
+  const Run r = groundwork(QStringList{"approve", "--plan", plan, "--scene", scene, "--task", task, "--operator", "alice",
+                                       "--out", out, "--config-dir", configDir} +
+                           extra);
+  if (r.exitCode != 0) qWarning("%s", qPrintable(r.out + r.err));
+  return r.exitCode == 0 ? out : QString();
+}
+
 Run groundworkWith(const QStringList& environment, const QStringList& args, int timeoutMs) {
   QProcess p;
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();

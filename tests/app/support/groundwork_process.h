@@ -17,6 +17,12 @@ struct Run {
 Run groundwork(const QStringList& args, int timeoutMs = 120000);
 // The same with variables set in its environment ("LC_ALL=de_DE.UTF-8", ...).
 Run groundworkWith(const QStringList& environment, const QStringList& args, int timeoutMs = 120000);
+// `groundwork approve` of `plan` on `scene` for `task`, by operator alice with the keys and the
+// ledger under `configDir`, written to approval_N.json in the test's scratch folder (N counting
+// up); `extra` goes after (--from-step K). Its path, or "" (and what it printed, as a warning)
+// when it failed.
+QString approveAsAlice(const QString& plan, const QString& scene, const QString& task, const QString& configDir,
+                       const QStringList& extra = {});
 QString dataPath(const char* relative);  // under ../shared/data
 QString tmpPath(const QString& name);    // under this test's scratch folder
 QString sourcePath(const char* relative);
