@@ -13,7 +13,7 @@ set(GW_FUZZ_TARGETS
   completion:gw_models ollama:gw_models http_headers:gw_models session:gw_models
   approval:gw_robot operator_keys:gw_robot urdf:gw_robot sim_faults:gw_robot
   archive:gw_archive feedback_cache:gw_archive eval_files:gw_eval prompt_template:gw_loop
-  recording_topics:gw_recordings replan_plan:gw_loop)
+  recording_topics:gw_recordings replan_plan:gw_loop workbench_session:gw_document)
 add_custom_target(gw_fuzzers)
 foreach(_entry IN LISTS GW_FUZZ_TARGETS)
   string(REPLACE ":" ";" _parts ${_entry})

@@ -24,7 +24,7 @@ prefix() {  # prefix TARGET NAME FILE BYTES: the first BYTES of FILE, when FILE 
 }
 for t in action plan_json answer kitti_bin kitti_calib pcd ply scene settings ros_messages ros_status sse ndjson foxglove bag mcap message_codecs json_bounded \
     image_decode mask_images completion ollama http_headers sim_faults task_goal session approval operator_keys \
-    eval_files archive feedback_cache recording_topics replan_plan; do
+    eval_files archive feedback_cache recording_topics replan_plan workbench_session; do
   copy_seeds "$t"
 done
 prefix bag sample_prefix resources/samples/redwood_livingroom.bag 8192

@@ -32,7 +32,7 @@ JOBS=${GW_FUZZ_JOBS:-$(nproc)}
 ALL_TARGETS="action plan_json settings answer sse ndjson pcd ply kitti_bin kitti_calib scene ros_messages ros_status
   foxglove bag mcap message_codecs json_bounded intrinsics trajectory image_decode coco_masks mask_images kitti_labels
   scene_file task_goal completion ollama http_headers session approval operator_keys urdf sim_faults archive
-  feedback_cache eval_files prompt_template recording_topics replan_plan"
+  feedback_cache eval_files prompt_template recording_topics replan_plan workbench_session"
 TARGETS=${GW_FUZZ_ONLY:-$ALL_TARGETS}
 
 # clang with libFuzzer's runtime: Debian's clang and libclang-rt-14-dev (install-deps.sh --fuzz).
@@ -77,7 +77,7 @@ dict_of() {
     http_headers) echo fuzz/dicts/http.dict ;;
     prompt_template) echo fuzz/dicts/prompt.dict ;;
     plan_json|settings|answer|scene|scene_file|ros_messages|completion|ollama|session|approval|\
-      sim_faults|eval_files|coco_masks|feedback_cache|archive|operator_keys|recording_topics)
+      sim_faults|eval_files|coco_masks|feedback_cache|archive|operator_keys|recording_topics|workbench_session)
       echo fuzz/dicts/json.dict ;;
     replan_plan) echo fuzz/dicts/replan.dict ;;
   esac
@@ -108,7 +108,7 @@ fuzz_one() {  # fuzz_one TARGET: runs it, writes "target runs exec/s seconds cra
       pcd|ply|scene|scene_file) inputs=1500 ;;
       archive|prompt_template|session|mask_images|operator_keys|eval_files|image_decode) inputs=2000 ;;
       answer|intrinsics|trajectory|approval|urdf|feedback_cache|coco_masks|kitti_labels|recording_topics|task_goal|\
-        replan_plan)
+        replan_plan|workbench_session)
         inputs=5000 ;;
       completion|ollama|http_headers|sim_faults) inputs=10000 ;;
       *) inputs=30000 ;;

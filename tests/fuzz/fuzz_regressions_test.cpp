@@ -144,6 +144,9 @@
 #undef LLVMFuzzerTestOneInput
 #define LLVMFuzzerTestOneInput fuzzReplanPlan
 #include "../../fuzz/fuzz_replan_plan.cpp"
+#undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzzWorkbenchSession
+#include "../../fuzz/fuzz_workbench_session.cpp"
 #include "support/test_main.h"
 #undef LLVMFuzzerTestOneInput
 
@@ -189,7 +192,8 @@ const std::map<std::string, Entry>& targets() {
       {"eval_files", fuzzEvalFiles},
       {"prompt_template", fuzzPromptTemplate},
       {"recording_topics", fuzzRecordingTopics},
-      {"replan_plan", fuzzReplanPlan}};
+      {"replan_plan", fuzzReplanPlan},
+      {"workbench_session", fuzzWorkbenchSession}};
   return all;
 }
 

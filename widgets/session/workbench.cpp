@@ -145,7 +145,7 @@ Status Workbench::open(const QStringList& paths, const sensors::TopicChoice& top
                                           formats.join(QLatin1Char('\n'))));
     return refuse(tr("not opened: %1").arg(qs(opened.error())));
   }
-  const bool another = !input_ || input_->paths != list || !pendingSession_.is_null();
+  const bool another = !input_ || input_->paths != list || pendingSession_.has_value();
   if (another && execution_.running())
     return refuse(tr("a plan is executing: stop it (F12) or let it end before opening another input"));
   if (another && hasUnsentEdits() && confirmDiscard_ &&
@@ -277,7 +277,7 @@ void Workbench::finishPerception(int index, Result<std::shared_ptr<document::Sce
   }
   setStatus(document::Component::Sensor, health, reason);
   editing_.draft().frameChanged(makeVerifier());
-  if (!pendingSession_.is_null()) applyPendingSession();
+  if (pendingSession_.has_value()) applyPendingSession();
   emit sceneFacet_.sceneChanged(true);
   emit planFacet_.replanChanged();  // a newer frame may be what a re-plan runs on
 }

@@ -15,6 +15,7 @@
 #include "document/scene_watch.h"
 #include "document/loop_job.h"
 #include "document/scene_state.h"
+#include "document/session_file.h"
 #include "session/plan_editing.h"
 #include "session/workbench_facets.h"
 #include "session/workbench_settings.h"
@@ -118,7 +119,7 @@ class Workbench : public QObject {
   QThread* perceptionThread_ = nullptr;
   QThread* loopThread_ = nullptr;
   std::shared_ptr<models::CancelFlag> cancel_;
-  nlohmann::json pendingSession_;  // applied when the session's frame has been perceived
+  std::optional<document::SessionFile> pendingSession_;  // applied when the session's frame has been perceived
   // The archive session the operator's decisions go to: the loop run's, else one begun for them.
   std::int64_t archiveSession_ = -1;
   std::shared_ptr<document::LoopJobRecord> loopRecord_;
@@ -198,7 +199,7 @@ class Workbench : public QObject {
   void recordDecision(const std::string& decision, const std::string& note, const nlohmann::json& before,
                       const nlohmann::json& after);
   void applyPendingSession();
-  Status openSessionDocument(const nlohmann::json& doc, const std::string& origin);
+  Status openSessionDocument(document::SessionFile session, const std::string& origin);
 
   // Re-planning after a stopped run (workbench_replan.cpp).
   struct RunRecord {  // the last Send: what ran, on which scene, how far
@@ -211,7 +212,7 @@ class Workbench : public QObject {
   };
   // The stopped run for the recovery file (null when there is none to re-plan after), and back.
   nlohmann::json stoppedRunJson() const;
-  void restoreStoppedRun(const nlohmann::json& record);
+  void restoreStoppedRun(const document::StoppedRun& run);
   std::optional<RunRecord> lastRun_;
   // The newest view of the cell handed to the watch (a scene input, or a held live frame).
   struct WatchedView {

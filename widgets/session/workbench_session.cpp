@@ -7,6 +7,7 @@
 #include "archive/archive.h"
 #include "calibration/rebased_source.h"
 #include "core/files.h"
+#include "document/session_file.h"
 #include "core/json_limits.h"
 
 #include <QDateTime>
@@ -18,13 +19,6 @@
 #include <cmath>
 
 namespace gw::ui {
-namespace {
-
-constexpr int kSessionVersion = 1;
-constexpr std::uint64_t kMaxSessionBytes = 64ull << 20;
-
-}  // namespace
-
 Status Workbench::saveSession(const QString& path) {
   if (!input_) return makeError("nothing is open: there is no session to save");
   const QString file = QFileInfo(path).absoluteFilePath();
@@ -36,42 +30,6 @@ Status Workbench::saveSession(const QString& path) {
   return {};
 }
 
-namespace {
-
-nlohmann::json matrixJson(const Eigen::Isometry3d& t) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(t.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// A rigid 4x4 (rows of numbers, an orthonormal rotation, last row 0 0 0 1), else an error.
-Result<Eigen::Isometry3d> matrixFromJson(const nlohmann::json& j, const std::string& what) {
-  Eigen::Matrix4d m;
-  if (!j.is_array() || j.size() != 4) return makeError(what + ": not a 4x4 matrix");
-  for (int r = 0; r < 4; ++r) {
-    const auto& row = j[static_cast<std::size_t>(r)];
-    if (!row.is_array() || row.size() != 4) return makeError(what + ": not a 4x4 matrix");
-    for (int c = 0; c < 4; ++c) {
-      if (!row[static_cast<std::size_t>(c)].is_number()) return makeError(what + ": a matrix entry is not a number");
-      m(r, c) = row[static_cast<std::size_t>(c)].get<double>();
-      if (!std::isfinite(m(r, c))) return makeError(what + ": a matrix entry is not finite");
-    }
-  }
-  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  if (!(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0 ||
-      !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
-    return makeError(what + ": not a rigid transform");
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.matrix() = m;
-  return t;
-}
-
-}  // namespace
-
 nlohmann::json Workbench::sessionDocument() const {
   nlohmann::json corrections = nlohmann::json::array();
   if (scene_)
@@ -81,7 +39,7 @@ nlohmann::json Workbench::sessionDocument() const {
   nlohmann::json objectNames = nlohmann::json::array();  // as the operator named them
   if (scene_)
     for (const auto& m : scene_->markers()) objectNames.push_back({{"name", m.object.name}, {"fragile", m.object.fragile}});
-  nlohmann::json doc = {{"groundwork_session", kSessionVersion},
+  nlohmann::json doc = {{"groundwork_session", document::kSessionVersion},
                         {"inputs", input_->paths},
                         {"frame", frameIndex_},
                         {"task", task_.toStdString()},
@@ -92,9 +50,9 @@ nlohmann::json Workbench::sessionDocument() const {
   // A calibration applied in the workbench (the Calibrate dialog): every frame's camera_to_base
   // moved by one correction, which a reopened session puts back on its input.
   if (const auto* rebased = dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
-    doc["calibration"] = {{"correction", matrixJson(rebased->correction())},
+    doc["calibration"] = {{"correction", document::matrixJson(rebased->correction())},
                           {"label", rebased->label()},
-                          {"camera_to_base", scene_ ? matrixJson(scene_->frame().cameraToBase) : nlohmann::json()}};
+                          {"camera_to_base", scene_ ? document::matrixJson(scene_->frame().cameraToBase) : nlohmann::json()}};
   return doc;
 }
 
@@ -114,7 +72,7 @@ void Workbench::scheduleRecovery() {
 }
 
 Status Workbench::writeRecovery() {
-  if (recoveryPath_.isEmpty() || !input_ || !pendingSession_.is_null()) return {};
+  if (recoveryPath_.isEmpty() || !input_ || pendingSession_) return {};
   nlohmann::json doc = sessionDocument();
   // The approval states as they were, for the record: a recovered plan is never approved (the
   // operator approves it again).
@@ -138,42 +96,23 @@ void Workbench::discardRecovery() {
 }
 
 Status Workbench::openSession(const QString& path) {
-  const std::string file = path.toStdString();
-  auto text = readFile(file, kMaxSessionBytes);
-  if (!text) return Error{text.error()};
-  auto parsed = parseJsonBounded(*text, file, 256);  // a session nested a million deep is refused as it is read
-  if (!parsed) return Error{parsed.error()};
-  const nlohmann::json doc = std::move(parsed).value();
-  if (!doc.is_object() || !doc.contains("groundwork_session"))
-    return makeError(file + ": not a Groundwork session file");
-  if (!doc["groundwork_session"].is_number_integer() || doc["groundwork_session"].get<int>() > kSessionVersion)
-    return makeError(file + ": written by a newer Groundwork");
-  if (auto st = openSessionDocument(doc, file); !st) return st;
+  auto session = document::readSessionFile(path.toStdString());
+  if (!session) return Error{session.error()};
+  if (auto st = openSessionDocument(std::move(session).value(), path.toStdString()); !st) return st;
   if (path != recoveryPath_) setSessionFile(QFileInfo(path).absoluteFilePath());
   return {};
 }
 
-Status Workbench::openSessionDocument(const nlohmann::json& doc, const std::string& origin) {
-  const std::string& file = origin;
-  const auto inputs = doc.value("inputs", nlohmann::json::array());
+Status Workbench::openSessionDocument(document::SessionFile session, const std::string& origin) {
   QStringList paths;
-  if (inputs.is_array())
-    for (const auto& p : inputs)
-      if (p.is_string()) paths << qs(p.get<std::string>());
-  if (paths.isEmpty()) return makeError(file + ": the session names no input");
+  for (const auto& p : session.inputs) paths << qs(p);
   pendingCalibration_.reset();
-  if (doc.contains("calibration") && doc["calibration"].is_object()) {
-    const nlohmann::json& c = doc["calibration"];
-    auto correction = matrixFromJson(c.value("correction", nlohmann::json()), file + ": calibration.correction");
-    if (!correction) return Error{correction.error()};
-    const nlohmann::json label = c.value("label", nlohmann::json("calibrated"));
-    pendingCalibration_.emplace(*correction, label.is_string() ? label.get<std::string>() : std::string("calibrated"));
-  }
-  pendingSession_ = doc;
+  if (session.calibration) pendingCalibration_.emplace(session.calibration->correction, session.calibration->label);
+  pendingSession_ = std::move(session);
   if (auto st = open(paths, {}); !st) {
-    pendingSession_ = nullptr;
+    pendingSession_.reset();
     pendingCalibration_.reset();
-    return makeError(file + ": " + st.error());
+    return makeError(origin + ": " + st.error());
   }
   return {};
 }
@@ -216,7 +155,7 @@ Status Workbench::openArchivedSession(std::int64_t id) {
                           {"findings", r.findings},
                           {"supervisor", r.supervisor}});
   const nlohmann::json doc = {
-      {"groundwork_session", kSessionVersion},
+      {"groundwork_session", document::kSessionVersion},
       {"inputs", nlohmann::json::array({session->sceneRef})},
       {"task", session->task},
       {"plan", session->finalPlan},
@@ -224,62 +163,50 @@ Status Workbench::openArchivedSession(std::int64_t id) {
   const std::string origin = archivePath().toStdString() + ", session " + std::to_string(id);
   if (session->sceneRef.empty() || !QFileInfo::exists(qs(session->sceneRef)))
     return makeError(origin + ": its input " + (session->sceneRef.empty() ? "is not recorded" : session->sceneRef + " is gone"));
-  return openSessionDocument(doc, origin);
+  auto read = document::sessionFromJson(doc, origin);
+  if (!read) return Error{read.error()};
+  return openSessionDocument(std::move(read).value(), origin);
 }
 
 void Workbench::applyPendingSession() {
-  nlohmann::json doc = std::move(pendingSession_);
-  pendingSession_ = nullptr;
-  const int frame = doc.contains("frame") && doc["frame"].is_number_integer() ? doc["frame"].get<int>() : -1;
-  if (frame >= 0 && frame != frameIndex_ && frame < frameCount()) {
-    pendingSession_ = doc;  // perceive the session's own frame first
-    startPerception(frame);
+  document::SessionFile doc = std::move(*pendingSession_);
+  pendingSession_.reset();
+  if (doc.frame && *doc.frame != frameIndex_ && *doc.frame < frameCount()) {
+    pendingSession_ = std::move(doc);  // perceive the session's own frame first
+    startPerception(*pendingSession_->frame);
     return;
   }
-  if (doc.contains("task") && doc["task"].is_string()) task_ = qs(doc["task"].get<std::string>());
-  const auto corrections = doc.value("marker_corrections", nlohmann::json::array());
-  if (corrections.is_array() && scene_) {
+  for (const auto& w : doc.warnings) say(qs(w));
+  if (doc.task) task_ = qs(*doc.task);
+  if (scene_) {
     auto next = std::make_shared<document::SceneState>(*scene_);
-    for (const auto& c : corrections) {
-      if (!c.is_object() || !c.contains("object") || !c["object"].is_number_unsigned() || !c.contains("px") ||
-          !c["px"].is_array() || c["px"].size() != 2 || !c["px"][0].is_number() || !c["px"][1].is_number())
-        continue;
-      const cv::Point px(static_cast<int>(c["px"][0].get<double>()), static_cast<int>(c["px"][1].get<double>()));
-      const auto index = c["object"].get<std::size_t>();
-      if (index < next->markers().size() && next->markers()[index].hasMarker() && !movedFrom_.count(index))
-        movedFrom_[index] = next->markers()[index].marker().base;
-      if (auto st = next->moveMarker(index, px); !st) say(qs(st.error()));
+    for (const auto& c : doc.corrections) {
+      if (c.object < next->markers().size() && next->markers()[c.object].hasMarker() && !movedFrom_.count(c.object))
+        movedFrom_[c.object] = next->markers()[c.object].marker().base;
+      if (auto st = next->moveMarker(c.object, c.px); !st) say(qs(st.error()));
     }
-    const auto names = doc.value("object_names", nlohmann::json::array());
-    for (std::size_t i = 0; names.is_array() && i < names.size() && i < next->markers().size(); ++i) {
-      const auto& n = names[i];
-      if (!n.is_object() || !n.contains("name") || !n["name"].is_string() || !n.contains("fragile") || !n["fragile"].is_boolean())
-        continue;
-      const segmentation::ObjectInfo& now = next->markers()[i].object;
-      if (now.name == n["name"].get<std::string>() && now.fragile == n["fragile"].get<bool>()) continue;
-      if (auto st = next->renameObject(i, n["name"].get<std::string>(), n["fragile"].get<bool>()); !st) say(qs(st.error()));
+    for (const auto& n : doc.objectNames) {
+      if (n.object >= next->markers().size()) continue;
+      const segmentation::ObjectInfo& now = next->markers()[n.object].object;
+      if (now.name == n.name && now.fragile == n.fragile) continue;
+      if (auto st = next->renameObject(n.object, n.name, n.fragile); !st) say(qs(st.error()));
     }
     scene_ = next;
   }
-  if (doc.contains("dialogue") && !doc["dialogue"].is_null()) {
+  if (!doc.dialogue.is_null()) {
     const auto format = document::parseImageFormat(settings_.imageFormat);
     if (auto images = scene_ ? scene_->promptImages(format ? *format : document::ImageFormat::Png)
                              : Result<std::vector<models::ChatImage>>(makeError("no scene")))
       dialogue_.setImages(*images);
-    if (auto st = dialogue_.applySessionJson(doc["dialogue"]); !st) say(qs(st.error()));
+    if (auto st = dialogue_.applySessionJson(doc.dialogue); !st) say(qs(st.error()));
     emit loopFacet_.dialogueChanged(-1);
   }
-  if (doc.contains("plan") && !doc["plan"].is_null()) {
-    auto plan = plan::planFromJson(doc["plan"], "the session's plan");
-    if (plan) editing_.loadPlan(*plan, -1);
-    else say(qs(plan.error()));
-  }
+  if (doc.plan) editing_.loadPlan(*doc.plan, -1);
   editing_.draft().markersChanged(makeVerifier());
   emit sceneFacet_.sceneChanged(false);  // the session's marker moves and names
   recomputeSupervisorStatus();
-  say(tr("Session restored: %1").arg(qs(doc.value("task", std::string()))));
-  if (doc.contains("recovery") && doc["recovery"].is_object() && doc["recovery"].contains("stopped_run"))
-    restoreStoppedRun(doc["recovery"]["stopped_run"]);
+  say(tr("Session restored: %1").arg(qs(doc.task.value_or(std::string()))));
+  if (doc.stoppedRun) restoreStoppedRun(*doc.stoppedRun);
 }
 
 // {"plan": the plan as sent, "steps_done": K, "target": the arm, "ended": whether the run had
@@ -296,31 +223,15 @@ nlohmann::json Workbench::stoppedRunJson() const {
           {"replan_under_review", replan_ && !replan_->review.sent()}};
 }
 
-// Every field checked: a recovery file is outside input like any session file. A record that
-// does not hold is said and dropped (the session itself is restored all the same).
-void Workbench::restoreStoppedRun(const nlohmann::json& r) {
-  auto bad = [this](const QString& why) { say(tr("the recovery file's stopped run is not restored: %1").arg(why)); };
-  if (!scene_) return bad(tr("no scene was restored"));
-  if (!r.is_object() || !r.contains("plan") || !r.contains("steps_done") || !r.contains("target"))
-    return bad(tr("it needs plan, steps_done and target"));
-  auto plan = plan::planFromJson(r["plan"], "the stopped run's plan");
-  if (!plan) return bad(qs(plan.error()));
-  if (!r["steps_done"].is_number_unsigned() || r["steps_done"].get<std::uint64_t>() < 1 ||
-      r["steps_done"].get<std::uint64_t>() >= plan->steps.size())
-    return bad(tr("steps_done must be 1..%1 (the plan has %2 steps)").arg(plan->steps.size() - 1).arg(plan->steps.size()));
-  if (!r["target"].is_string() || r["target"].get<std::string>().empty() || r["target"].get<std::string>().size() > 2048)
-    return bad(tr("target must be the robot's description"));
-  const bool ended = !r.contains("ended") || !r["ended"].is_boolean() || r["ended"].get<bool>();
-  const bool underReview =
-      r.contains("replan_under_review") && r["replan_under_review"].is_boolean() && r["replan_under_review"].get<bool>();
-  const std::size_t done = static_cast<std::size_t>(r["steps_done"].get<std::uint64_t>());
-  lastRun_ = RunRecord{r["plan"], scene_, done, true, false, qs(r["target"].get<std::string>()), true};
-  QString text = tr("Before Groundwork ended, steps 1..%1 of the last run ran on %2")
-                     .arg(done)
-                     .arg(lastRun_->target);
-  if (!ended) text += tr(" (it was still running: the arm may have begun step %1)").arg(done + 1);
-  text += underReview ? tr("; its re-plan was under review: Re-plan from step %1 plans it again on this view").arg(done + 1)
-                      : tr("; Re-plan from step %1 plans the rest on this view").arg(done + 1);
+// Checked as it was read (document/session_file.h); here it becomes the last run again.
+void Workbench::restoreStoppedRun(const document::StoppedRun& r) {
+  if (!scene_) return say(tr("the recovery file's stopped run is not restored: no scene was restored"));
+  lastRun_ = RunRecord{r.plan, scene_, r.stepsDone, true, false, qs(r.target), true};
+  QString text = tr("Before Groundwork ended, steps 1..%1 of the last run ran on %2").arg(r.stepsDone).arg(lastRun_->target);
+  if (!r.ended) text += tr(" (it was still running: the arm may have begun step %1)").arg(r.stepsDone + 1);
+  text += r.replanUnderReview
+              ? tr("; its re-plan was under review: Re-plan from step %1 plans it again on this view").arg(r.stepsDone + 1)
+              : tr("; Re-plan from step %1 plans the rest on this view").arg(r.stepsDone + 1);
   setStatus(document::Component::Robot, document::Health::Warn, text);
   say(text);
   emit planFacet_.replanChanged();
