@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (s->calibration) {
     const Eigen::Matrix3d R = s->calibration->correction.linear();
-    if (!(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-6)) __builtin_trap();
+    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0) __builtin_trap();
   }
   if (!s->dialogue.is_null()) {
     gw::document::DialogueLog log;

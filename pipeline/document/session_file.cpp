@@ -1,42 +1,12 @@
 #include "document/session_file.h"
 
 #include "core/files.h"
+#include "core/json_geometry.h"
 #include "core/json_limits.h"
 
 #include <cmath>
 
 namespace gw::document {
-
-nlohmann::json matrixJson(const Eigen::Isometry3d& t) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(t.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-Result<Eigen::Isometry3d> matrixFromJson(const nlohmann::json& j, const std::string& what) {
-  Eigen::Matrix4d m;
-  if (!j.is_array() || j.size() != 4) return makeError(what + ": not a 4x4 matrix");
-  for (int r = 0; r < 4; ++r) {
-    const auto& row = j[static_cast<std::size_t>(r)];
-    if (!row.is_array() || row.size() != 4) return makeError(what + ": not a 4x4 matrix");
-    for (int c = 0; c < 4; ++c) {
-      if (!row[static_cast<std::size_t>(c)].is_number()) return makeError(what + ": a matrix entry is not a number");
-      m(r, c) = row[static_cast<std::size_t>(c)].get<double>();
-      if (!std::isfinite(m(r, c))) return makeError(what + ": a matrix entry is not finite");
-    }
-  }
-  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  if (!(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0 ||
-      !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
-    return makeError(what + ": not a rigid transform");
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.matrix() = m;
-  return t;
-}
 
 namespace {
 
@@ -124,8 +94,8 @@ Result<SessionFile> sessionFromJson(const nlohmann::json& doc, const std::string
   if (doc.contains("dialogue")) s.dialogue = doc["dialogue"];
   if (doc.contains("calibration") && doc["calibration"].is_object()) {
     const nlohmann::json& c = doc["calibration"];
-    auto correction = matrixFromJson(c.contains("correction") ? c["correction"] : nlohmann::json(),
-                                     origin + ": calibration.correction");
+    auto correction = transformFromJson(c.contains("correction") ? c["correction"] : nlohmann::json(),
+                                        origin + ": calibration.correction");
     if (!correction) return Error{correction.error()};
     SessionCalibration cal;
     cal.correction = *correction;

@@ -36,7 +36,8 @@ struct ObjectName {
 };
 
 struct SessionCalibration {
-  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // rigid
+  // Rigid (core/json_geometry.h's transformFromJson: finite, a rotation, last row 0 0 0 1).
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
   std::string label = "calibrated";
 };
 
@@ -66,9 +67,5 @@ struct SessionFile {
 Result<SessionFile> sessionFromJson(const nlohmann::json& doc, const std::string& origin);
 // The file at `path`: at most kMaxSessionBytes, nested at most 256 deep, then sessionFromJson.
 Result<SessionFile> readSessionFile(const std::string& path);
-
-// A rigid transform as 4 rows of 4 numbers, and back (an error unless rigid and finite).
-nlohmann::json matrixJson(const Eigen::Isometry3d& t);
-Result<Eigen::Isometry3d> matrixFromJson(const nlohmann::json& j, const std::string& what);
 
 }  // namespace gw::document

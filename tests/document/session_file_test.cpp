@@ -5,6 +5,7 @@
 // with a warning naming it while the rest is read; a file nested too deep or too large is refused
 // as it is read.
 #include "core/files.h"
+#include "core/json_geometry.h"
 #include "document/session_file.h"
 #include "support/scratch.h"
 #include "support/test_main.h"
@@ -37,7 +38,7 @@ json goodSession() {
           {"object_names", {{{"name", "mug"}, {"fragile", true}}}},
           {"plan", kPlan},
           {"dialogue", {{"iterations", json::array()}}},
-          {"calibration", {{"correction", document::matrixJson(correction)}, {"label", "board"}}},
+          {"calibration", {{"correction", gw::toJson(correction)}, {"label", "board"}}},
           {"recovery",
            {{"stopped_run", {{"plan", kPlan}, {"steps_done", 1}, {"target", "the simulated arm"}, {"ended", false}}}}}};
 }
@@ -83,8 +84,8 @@ class SessionFileTest : public QObject {
     QTest::newRow("no input") << "/inputs" << "[]" << "names no input";
     QTest::newRow("inputs that are not text") << "/inputs" << "[1, null, \"\"]" << "names no input";
     QTest::newRow("a shearing calibration") << "/calibration/correction"
-                                            << "[[1,0.5,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]" << "not a rigid transform";
-    QTest::newRow("a calibration of text") << "/calibration/correction" << "\"identity\"" << "not a 4x4 matrix";
+                                            << "[[1,0.5,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]" << "not a rotation matrix";
+    QTest::newRow("a calibration of text") << "/calibration/correction" << "\"identity\"" << "expected a 4x4 matrix";
   }
   void what_a_session_cannot_do_without_is_an_error() {
     QFETCH(QString, pointer);

@@ -7,6 +7,7 @@
 #include "archive/archive.h"
 #include "calibration/rebased_source.h"
 #include "core/files.h"
+#include "core/json_geometry.h"
 #include "document/session_file.h"
 #include "core/json_limits.h"
 
@@ -50,9 +51,9 @@ nlohmann::json Workbench::sessionDocument() const {
   // A calibration applied in the workbench (the Calibrate dialog): every frame's camera_to_base
   // moved by one correction, which a reopened session puts back on its input.
   if (const auto* rebased = dynamic_cast<const calibration::RebasedSource*>(input_->source.get()))
-    doc["calibration"] = {{"correction", document::matrixJson(rebased->correction())},
+    doc["calibration"] = {{"correction", gw::toJson(rebased->correction())},
                           {"label", rebased->label()},
-                          {"camera_to_base", scene_ ? document::matrixJson(scene_->frame().cameraToBase) : nlohmann::json()}};
+                          {"camera_to_base", scene_ ? gw::toJson(scene_->frame().cameraToBase) : nlohmann::json()}};
   return doc;
 }
 
