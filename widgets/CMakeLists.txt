@@ -31,8 +31,8 @@ if(_widget_sources)
                                            VTK::RenderingOpenGL2 X11::X11)
   vtk_module_autoinit(TARGETS gw_widgets MODULES VTK::RenderingOpenGL2)
   # Unity build. Compiled on their own, not for a name clash: display_probe.cpp, whose Xlib.h
-  # macros (None, Status, ...) break the Qt headers after it; offscreen_scene.cpp, whose Impl holds
-  # a type from its anonymous namespace (-Wsubobject-linkage outside the main file).
+  # macros (None, Status, ...) break the Qt headers after it; offscreen_scene.cpp, which takes
+  # scene_actors.h's names unqualified (a using-directive that must not reach the batch's other files).
   gw_unity_build(gw_widgets)
   foreach(_own scene3d/display_probe scene3d/offscreen_scene)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${_own}.cpp
