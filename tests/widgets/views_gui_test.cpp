@@ -220,6 +220,7 @@ void ViewsTest::a_view_whose_x_connection_does_not_open_says_so_and_the_process_
   QVERIFY(!panel.view().canRender());
   const QImage image = shot(panel);  // paints the notice instead of rendering
   QVERIFY(busyShare(image) > 0.001);
+  image.save(test::scratch(QStringLiteral("scene_view_without_x.png")));  // for a look
 }
 
 void ViewsTest::a_resetting_x_server_does_not_refuse_a_view_its_connection() {

@@ -174,7 +174,11 @@ void SceneView::paintEvent(QPaintEvent*) {
     p.fillRect(rect(), QColor(40, 40, 44));
     p.setPen(QColor(220, 220, 220));
     p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap,
-               tr("The 3D view needs an X display (VTK renders through GLX).\nRun under xvfb-run when there is no screen."));
+               qEnvironmentVariableIsEmpty("DISPLAY")
+                   ? tr("The 3D view needs an X display (VTK renders through GLX).\nRun under xvfb-run when there is no screen.")
+                   : tr("The 3D view could not connect to the X display %1 (VTK renders through GLX).\nCheck that it runs, "
+                        "then start Groundwork again.")
+                         .arg(qEnvironmentVariable("DISPLAY")));
     return;
   }
   renderIfDirty();
