@@ -226,7 +226,6 @@ class Workbench : public QObject {
     std::shared_ptr<const document::SceneState> oldScene;
     plan::VerifierSettings settings;  // with the executed prefix (approve --from-step's)
     std::optional<robot::ResumePoint> resume;  // none when nothing ran (K = 0)
-    QString target;  // the arm the executed steps ran on
   };
   // Why a resume cannot go to the current robot target ("" when it can): the executed steps ran
   // on `ranOn`, and only that arm stands where they left it.

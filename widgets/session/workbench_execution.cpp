@@ -58,8 +58,12 @@ Status Workbench::send() {
       return refuse(tr("not sent: refused: %1").arg(qs(p)));
     if (!replan_->review.confirmedAt(d.revision()))
       return refuse(tr("not sent: confirm the re-plan first (approve its changed and added steps, then Confirm re-plan)"));
-    if (replan_->review.executed() > 0)
-      if (const QString why = resumeTargetProblem(replan_->target); !why.isEmpty()) return refuse(tr("not sent: %1").arg(why));
+    // The stopped run the review is of is still lastRun_ (a new input resets both; a Send replaces
+    // it only after this check).
+    if (replan_->review.executed() > 0) {
+      if (!lastRun_) return refuse(tr("not sent: the run this re-plan goes on from is gone"));
+      if (const QString why = resumeTargetProblem(lastRun_->target); !why.isEmpty()) return refuse(tr("not sent: %1").arg(why));
+    }
   }
   // The approval unit decides, as for `approve` and `execute` (document::ExecutionController::send).
   document::SendOptions options;

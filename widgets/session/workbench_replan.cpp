@@ -256,8 +256,7 @@ void Workbench::finishReplan(Result<std::shared_ptr<ReplanOutput>> result) {
   auto review = ReplanReview::make(lastRun_->plan, out.result.plan, k, out.result.diff,
                                    movedObjects(out.change, before, out.view->planScene()));
   if (!review) return failed(qs(review.error()));
-  ReplanState state{std::move(review).value(), draft().snapshot(), scene_, settings_.verifierSettings(), std::nullopt,
-                    lastRun_->target};
+  ReplanState state{std::move(review).value(), draft().snapshot(), scene_, settings_.verifierSettings(), std::nullopt};
   const loop::PrefixState& prefix = out.result.state;
   if (k > 0) {  // as approve/execute --from-step K+1 (app/commands/from_step.cpp)
     if (!prefix.effector) return failed(tr("where the executed steps left the arm is unknown"));
